@@ -1,0 +1,92 @@
+/* The domain interface: everything a planner may know about a robot.
+ *
+ * A planner never includes a domain's own header. It sees a state as
+ * `state_size` plain bytes (copied into node pools with memcpy), a small
+ * discrete action set, the decision cycle, and `advance`, which simulates
+ * the robot's blind-walking controller under one action and accumulates the
+ * reward features the planner scores whole plans with.
+ */
+#ifndef MCPLAN_DOMAIN_H
+#define MCPLAN_DOMAIN_H
+
+#include <stddef.h>
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* Upper bound on any domain's action count, so tables can be fixed-size. */
+#define MCP_MAX_ACTIONS 16
+
+/* Reward features, accumulated by advance() over the simulated interval.
+ * They add: the features of a plan are the sum over its segments. */
+typedef struct mcp_features {
+  double time;     /* simulated seconds advanced (stops at a terminal state) */
+  double vel_err2; /* integral of (v - v_goal)^2 dt over that time, m^2/s */
+  double tilt2;    /* integral of pitch^2 (+ roll^2 in 3-D) dt, rad^2 s */
+  double progress; /* displacement along the goal direction, m */
+  int terminal;    /* nonzero once a terminal state was reached */
+} mcp_features;
+
+/* Named quantities for people: traces, pictures, LCM monitoring.
+ * Planners must not use these. Unused fields are zero. */
+typedef struct mcp_obs {
+  double t;                 /* simulated time of the state, s */
+  double x, y, z;           /* body position; planar domains use x (forward)
+                               and z (up) and leave y zero */
+  double roll, pitch, yaw;  /* body orientation, rad */
+  double vx, vy;            /* body velocity in the world frame, m/s */
+  double foot[2][3];        /* foot positions, world frame */
+  int contact[2];           /* foot in contact with the ground */
+  double ground;            /* ground height under the body, m */
+} mcp_obs;
+
+/* Error codes returned by domain (and planner) calls; 0 is success. */
+enum {
+  MCP_OK = 0,
+  MCP_ERR_ARG = -1,    /* a bad argument (NULL, negative time, ...) */
+  MCP_ERR_ACTION = -2, /* action index out of range */
+  MCP_ERR_STATE = -3,  /* state holds NaN / inf or is otherwise invalid */
+  MCP_ERR_SIZE = -4,   /* a buffer is too small for the configuration */
+  MCP_ERR_CONFIG = -5  /* an invalid configuration value */
+};
+
+/* Message for an MCP_ERR_* code (static storage). */
+const char *mcp_strerror(int err);
+
+typedef struct mcp_domain {
+  const char *name;               /* "biped2d", "cassie", ... */
+  size_t state_size;              /* bytes of one state snapshot */
+  int n_actions;                  /* <= MCP_MAX_ACTIONS */
+  const char *const *action_names;
+  int default_action;             /* the plain "walk" action */
+  double cycle;                   /* decision cycle, s (0.3) */
+  double goal_speed;              /* m/s the velocity reward matches */
+  int n_noise;                    /* velocity coordinates perturb() takes */
+  void *ctx;                      /* the domain's model and scratch */
+
+  /* Simulate `seconds` under `action` from `state` (updated in place),
+   * adding to `acc`. Stops early at a terminal state (acc->terminal set,
+   * acc->time counts only what was simulated). Allocates nothing.
+   * Returns MCP_OK or an MCP_ERR_* code (state left unchanged then). */
+  int (*advance)(void *ctx, void *state, int action, double seconds,
+                 mcp_features *acc);
+  /* Nonzero when `state` is terminal (fallen, or collided). */
+  int (*terminal)(void *ctx, const void *state);
+  /* Add dv[0..n_noise-1] to the state's velocities: the paper's stochastic
+   * world (random impulses). */
+  void (*perturb)(void *ctx, void *state, const double *dv);
+  /* Fill `out` from `state`. */
+  void (*observe)(void *ctx, const void *state, mcp_obs *out);
+  /* Check a state from outside (over the wire): MCP_OK or MCP_ERR_STATE. */
+  int (*validate)(void *ctx, const void *state);
+  /* The controller parameters action `a` stands for (n <= 8 values),
+   * for messages and people; returns the count written. */
+  int (*action_params)(void *ctx, int action, double *params, int max);
+} mcp_domain;
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* MCPLAN_DOMAIN_H */

@@ -1,0 +1,132 @@
+/* Planners: UCT, MCDS and the blind baseline behind one interface.
+ *
+ * Memory follows MuJoCo's mjModel/mjData split and its one-buffer habit:
+ * a const configuration, mcp_planner_size() to learn the bytes it needs,
+ * and mcp_planner_init() to lay the whole workspace (node pool, state
+ * arena, RNG, plan seed) into a buffer the caller owns. Nothing allocates
+ * after that. A planning cycle ends with an outcome (mcp_end), which is not
+ * an error: a full pool or a spent budget still returns the best action.
+ */
+#ifndef MCPLAN_PLANNER_H
+#define MCPLAN_PLANNER_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "mcplan/domain.h"
+#include "mcplan/rng.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* Longest plan, in decision cycles, any planner keeps or reports. */
+#define MCP_MAX_PLAN 64
+
+typedef enum mcp_planner_kind {
+  MCP_PLANNER_BLIND = 0, /* always the configured action: the baseline */
+  MCP_PLANNER_UCT,
+  MCP_PLANNER_MCDS,
+  MCP_PLANNER__COUNT
+} mcp_planner_kind;
+
+/* Why a planning cycle stopped. */
+typedef enum mcp_end {
+  MCP_END_BUDGET = 0, /* simulated-time budget spent */
+  MCP_END_DEADLINE,   /* wall-clock deadline reached */
+  MCP_END_POOL_FULL,  /* node pool exhausted */
+  MCP_END_EXHAUSTED,  /* nothing left to try (tiny trees, blind) */
+  MCP_END__COUNT
+} mcp_end;
+
+/* Name of a planner kind ("blind", "uct", "mcds") / of an outcome. */
+const char *mcp_planner_name(mcp_planner_kind k);
+const char *mcp_end_name(mcp_end e);
+/* Parse a planner name; returns -1 if unknown. */
+int mcp_planner_parse(const char *name);
+
+/* Weights of the plan reward (see reward.h for the formula). */
+typedef struct mcp_reward_cfg {
+  double w_speed;    /* reward per second alive for matching the goal speed */
+  double speed_tol;  /* m/s: the speed error that halves that reward */
+  double w_tilt;     /* penalty per rad^2 s of pitch (and roll) */
+  double w_terminal; /* penalty for reaching a terminal state */
+  double w_short;    /* penalty per second a fallen plan falls short */
+} mcp_reward_cfg;
+
+/* Wall clock for the optional deadline; tests pass a simulated one. */
+typedef struct mcp_clock {
+  double (*now)(void *user); /* seconds, monotonic */
+  void *user;
+} mcp_clock;
+
+/* A pluggable MCDS discrepancy generator (the paper's Delta): picks the
+ * node to branch from and the action to try there. The default, uniform
+ * over depth, then node at that depth, then untried action, is used when
+ * the config leaves `dgen` NULL. Implementations live in src/planners/. */
+typedef struct mcp_dgen mcp_dgen;
+
+typedef struct mcp_planner_cfg {
+  mcp_planner_kind kind;
+  double horizon;       /* s of lookahead from the planning root (3.0) */
+  double budget;        /* simulated seconds per cycle, hard (30.0) */
+  double deadline;      /* wall seconds per cycle; 0 = none */
+  double cp;            /* UCB1 exploration constant */
+  int max_nodes;        /* node pool size; 0 = derive from budget/horizon */
+  uint64_t seed;
+  int blind_action;     /* the blind planner's action, and the first one */
+  int reroot;           /* UCT: keep the chosen subtree (off by default) */
+  mcp_reward_cfg reward;
+  const mcp_dgen *dgen; /* MCDS: NULL = uniform */
+} mcp_planner_cfg;
+
+/* The paper's defaults: 3 s horizon, 30 s budget, default reward weights. */
+void mcp_planner_cfg_default(mcp_planner_cfg *cfg, mcp_planner_kind kind);
+
+/* Statistics of one planning cycle. */
+typedef struct mcp_cycle_stats {
+  double sim_seconds;  /* simulated seconds spent (<= budget) */
+  int rollouts;
+  int nodes_used;
+  int nodes_free;
+  int high_water;      /* most nodes ever in use since init */
+  mcp_end end;
+  double wall_seconds; /* by the clock given, 0 if none */
+  double best_reward;
+  int best_len;        /* actions in best_plan */
+  int best_plan[MCP_MAX_PLAN];
+} mcp_cycle_stats;
+
+typedef struct mcp_planner mcp_planner;
+
+/* Bytes the workspace needs for this configuration and domain. */
+size_t mcp_planner_size(const mcp_planner_cfg *cfg, const mcp_domain *dom);
+
+/* Lay the planner into `buf` (aligned to max_align_t, `size` bytes).
+ * Returns NULL on a bad config or a too-small buffer; `err`, if given,
+ * receives the MCP_ERR_* code. The domain must outlive the planner. */
+mcp_planner *mcp_planner_init(const mcp_planner_cfg *cfg,
+                              const mcp_domain *dom, void *buf, size_t size,
+                              int *err);
+
+/* Forget everything carried between cycles (plan seed, tree); re-seed the
+ * RNG from the config. Call at the start of each episode. */
+void mcp_planner_reset(mcp_planner *p);
+
+/* One decision cycle. `state` is the robot's state now, at a cycle
+ * boundary, and `executing` the action it runs for the coming cycle. The
+ * planner predicts the state at the next boundary (this costs one cycle of
+ * the budget) and chooses the action to run from there, written to
+ * `*action`. `clock` may be NULL (no deadline). Returns MCP_OK or an
+ * MCP_ERR_* code (a bad state or action: nothing is changed then). */
+int mcp_planner_plan(mcp_planner *p, const void *state, int executing,
+                     const mcp_clock *clock, int *action,
+                     mcp_cycle_stats *stats);
+
+const mcp_planner_cfg *mcp_planner_cfg_of(const mcp_planner *p);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* MCPLAN_PLANNER_H */

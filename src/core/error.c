@@ -1,0 +1,13 @@
+#include "mcplan/domain.h"
+
+const char *mcp_strerror(int err) {
+  switch (err) {
+    case MCP_OK: return "ok";
+    case MCP_ERR_ARG: return "bad argument";
+    case MCP_ERR_ACTION: return "action index out of range";
+    case MCP_ERR_STATE: return "invalid state (NaN, infinite or out of range)";
+    case MCP_ERR_SIZE: return "buffer too small for the configuration";
+    case MCP_ERR_CONFIG: return "invalid configuration";
+    default: return "unknown error";
+  }
+}
