@@ -48,6 +48,19 @@ double mcp_world_ground(const mcp_world *w, double x);
 /* Names of the domains compiled in, NULL-terminated. */
 const char *const *mcp_world_domains(void);
 
+/* Called every sample_dt of world time (paths for pictures). */
+typedef void (*mcp_sample_cb)(void *user, const mcp_obs *obs);
+
+/* Advance the world by one decision cycle under `action`: first the paper's
+ * velocity noise (sigma `noise`, drawn from `rng`; none if noise is 0),
+ * then the domain's advance, in sample_dt chunks calling on_sample when
+ * given (chunking changes no result). Adds to `acc`. Every program that
+ * steps a world (episodes, mcplan-sim) goes through here, so the same seeds
+ * give the same run in process and over LCM. Returns MCP_OK or MCP_ERR_*. */
+int mcp_world_cycle(mcp_world *w, void *state, int action, double noise,
+                    mcp_rng *rng, mcp_features *acc, double sample_dt,
+                    mcp_sample_cb on_sample, void *user);
+
 typedef struct mcp_episode_cfg {
   double duration;     /* s (30) */
   double noise;        /* sigma of velocity noise per simulator call (0) */
@@ -64,9 +77,6 @@ void mcp_episode_cfg_default(mcp_episode_cfg *cfg);
  * planner's stats (NULL for cycle 0's fixed action). */
 typedef void (*mcp_cycle_cb)(void *user, int cycle, const mcp_obs *obs,
                              int action, const mcp_cycle_stats *stats);
-/* Called every sample_dt of world time (paths for pictures). */
-typedef void (*mcp_sample_cb)(void *user, const mcp_obs *obs);
-
 typedef struct mcp_episode_result {
   int success;            /* upright for the whole duration */
   double fell_at;         /* s, or a negative number if it did not fall */
@@ -90,8 +100,17 @@ int mcp_episode_run(const mcp_episode_cfg *cfg, mcp_world *world,
                     mcp_sample_cb on_sample, void *user,
                     mcp_episode_result *res);
 
-/* One JSON object (no newline) with the result fields, for --json. */
+/* The result as JSON members ("success": true, ...), without braces, so a
+ * program can add its own members to the same object. */
 void mcp_episode_result_json(FILE *f, const mcp_episode_result *res);
+
+/* Most cycles whose wall times an episode keeps for the p99 figure; a
+ * longer episode reports the p99 of its first MCP_EPISODE_MAX_TIMED. */
+#define MCP_EPISODE_MAX_TIMED 8192
+
+/* The monotonic wall clock (CLOCK_MONOTONIC), as an mcp_clock. */
+mcp_clock mcp_clock_monotonic(void);
+double mcp_clock_monotonic_now(void *unused);
 
 #ifdef __cplusplus
 }

@@ -1,0 +1,67 @@
+/* Command-line options shared by the mcplan programs.
+ *
+ * Every program takes the same flags for the world, the planner and the
+ * episode, so a run in process (mcplan-run), over LCM (mcplan-sim with
+ * mcplan-planner) and in a sweep (mcplan-experiment) are described alike.
+ * Parsing is strict: a number must be a whole, finite number in range, and
+ * every error names the flag. Programs exit with status 2 on a bad flag.
+ */
+#ifndef MCPLAN_OPTS_H
+#define MCPLAN_OPTS_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "mcplan/planner.h"
+#include "mcplan/runtime.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+typedef struct mcp_opts {
+  mcp_world_cfg world;
+  mcp_planner_cfg planner; /* kind, horizon, budget, cp, deadline, nodes */
+  mcp_episode_cfg episode; /* duration, noise */
+  uint64_t seed;           /* --seed: planner and noise streams derive */
+  const char *action;      /* --action NAME (blind action, first action) */
+  const char *trace;       /* --trace FILE.csv */
+  const char *svg;         /* --svg FILE.svg */
+  int json;                /* --json */
+  int list_actions;        /* --list-actions */
+  int help;                /* --help */
+} mcp_opts;
+
+/* Defaults: biped2d on gaps terrain, seed 1, blind walk, 30 s, no noise,
+ * and the planner defaults of mcp_planner_cfg_default. */
+void mcp_opts_default(mcp_opts *o);
+
+/* Try to parse argv[*i] (and its value). Returns 1 if it was one of the
+ * shared flags (and advances *i past its value), 0 if it is not a shared
+ * flag (nothing consumed), -1 on a bad value (message in err). */
+int mcp_opts_parse_one(mcp_opts *o, int argc, char **argv, int *i,
+                       char *err, size_t err_len);
+
+/* Strict number parsing for programs' own flags: 0 on success, -1 if `s`
+ * is not a finite number within [lo, hi] (or not a whole number). */
+int mcp_opts_double(const char *s, double lo, double hi, double *out);
+int mcp_opts_u64(const char *s, uint64_t *out);
+int mcp_opts_int(const char *s, long lo, long hi, long *out);
+
+/* After the world exists: resolve --action against the domain, fill the
+ * planner's blind_action and the episode's first action, and derive the
+ * planner and noise seeds from --seed. Returns 0 or -1 (message in err). */
+int mcp_opts_resolve(mcp_opts *o, const mcp_domain *dom, char *err,
+                     size_t err_len);
+
+/* Index of the action called `name` in `dom`, or -1. */
+int mcp_opts_action_index(const mcp_domain *dom, const char *name);
+
+/* The usage text of the shared flags. */
+const char *mcp_opts_usage(void);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* MCPLAN_OPTS_H */

@@ -1,0 +1,167 @@
+/* mcplan-run: one episode in one process. The world is advanced by the
+ * domain while the chosen planner decides each 0.3 s cycle. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "mcplan/opts.h"
+#include "mcplan/planner.h"
+#include "mcplan/runtime.h"
+#include "mcplan/svg.h"
+
+typedef struct run_io {
+  const mcp_domain *dom;
+  FILE *trace;
+  mcp_svg_rec svg;
+} run_io;
+
+static void on_cycle(void *user, int cycle, const mcp_obs *o, int action,
+                     const mcp_cycle_stats *st) {
+  run_io *io = user;
+  if (!io->trace) return;
+  fprintf(io->trace, "%d,%.4f,%s,%.6f,%.6f,%.6f,%.6f,%.6f,%s,%.6g,%.4f,%d,%d\n",
+          cycle, o->t, io->dom->action_names[action], o->x, o->y, o->z,
+          o->pitch, o->vx, mcp_end_name(st->end), st->best_reward,
+          st->sim_seconds, st->rollouts, st->nodes_used);
+}
+
+static void on_sample(void *user, const mcp_obs *o) {
+  run_io *io = user;
+  mcp_svg_rec_add(&io->svg, o);
+}
+
+static void usage(FILE *f) {
+  fprintf(f, "usage: mcplan-run [flags]\n"
+             "Runs one episode: a planner drives the blind-walking controller\n"
+             "of the chosen domain over the chosen terrain.\n\n%s",
+          mcp_opts_usage());
+}
+
+int main(int argc, char **argv) {
+  mcp_opts o;
+  mcp_opts_default(&o);
+  char err[512];
+  for (int i = 1; i < argc; i++) {
+    int rc = mcp_opts_parse_one(&o, argc, argv, &i, err, sizeof err);
+    if (rc == 0) {
+      fprintf(stderr, "mcplan-run: unknown flag '%s' (see --help)\n", argv[i]);
+      return 2;
+    }
+    if (rc < 0) {
+      fprintf(stderr, "mcplan-run: %s\n", err);
+      return 2;
+    }
+  }
+  if (o.help) {
+    usage(stdout);
+    return 0;
+  }
+  mcp_world *world = mcp_world_create(&o.world, err, sizeof err);
+  if (!world) {
+    fprintf(stderr, "mcplan-run: %s\n", err);
+    return 2;
+  }
+  const mcp_domain *dom = mcp_world_domain(world);
+  if (o.list_actions) {
+    for (int a = 0; a < dom->n_actions; a++) puts(dom->action_names[a]);
+    mcp_world_destroy(world);
+    return 0;
+  }
+  if (mcp_opts_resolve(&o, dom, err, sizeof err)) {
+    fprintf(stderr, "mcplan-run: %s\n", err);
+    mcp_world_destroy(world);
+    return 2;
+  }
+
+  /* Everything the run needs is allocated here, before the first cycle. */
+  size_t psize = mcp_planner_size(&o.planner, dom);
+  void *pbuf = psize ? aligned_alloc(64, (psize + 63) / 64 * 64) : NULL;
+  void *state = aligned_alloc(64, (dom->state_size + 63) / 64 * 64);
+  int perr = 0;
+  mcp_planner *p = pbuf ? mcp_planner_init(&o.planner, dom, pbuf, psize, &perr) : NULL;
+  if (!p || !state) {
+    fprintf(stderr, "mcplan-run: planner: %s\n",
+            mcp_strerror(p ? MCP_ERR_SIZE : (perr ? perr : MCP_ERR_CONFIG)));
+    return 2;
+  }
+  run_io io = {dom, NULL, {0}};
+  mcp_obs *samples = NULL;
+  if (o.trace) {
+    io.trace = fopen(o.trace, "w");
+    if (!io.trace) {
+      fprintf(stderr, "mcplan-run: cannot write %s\n", o.trace);
+      return 2;
+    }
+    fputs("cycle,time,action,x,y,z,pitch,vx,status,best_reward,sim_seconds,"
+          "rollouts,nodes\n", io.trace);
+  }
+  mcp_episode_cfg ecfg = o.episode;
+  if (o.svg) {
+    ecfg.sample_dt = 0.02;
+    int cap = (int)(o.episode.duration / ecfg.sample_dt) + 16;
+    samples = malloc(sizeof *samples * (size_t)cap);
+    if (!samples) return 2;
+    mcp_svg_rec_init(&io.svg, samples, cap);
+  }
+
+  mcp_episode_result res;
+  int rc = mcp_episode_run(&ecfg, world, p, state, on_cycle,
+                           o.svg ? on_sample : NULL, &io, &res);
+  if (rc) {
+    fprintf(stderr, "mcplan-run: episode failed: %s\n", mcp_strerror(rc));
+    return 1;
+  }
+  if (io.trace) fclose(io.trace);
+  const char *action_name = dom->action_names[o.planner.blind_action];
+  if (o.svg) {
+    FILE *f = fopen(o.svg, "w");
+    char title[256];
+    snprintf(title, sizeof title, "%s %s on %s terrain (seed %llu), %s",
+             dom->name, mcp_planner_name(o.planner.kind), o.world.terrain,
+             (unsigned long long)o.world.terrain_seed,
+             res.success ? "walked the whole run" : "fell");
+    io.svg.fell = !res.success;
+    if (!f || mcp_svg_write(f, &io.svg, world,
+                            strcmp(dom->name, "cassie") ? MCP_SVG_SIDE : MCP_SVG_TOP,
+                            title)) {
+      fprintf(stderr, "mcplan-run: cannot write %s\n", o.svg);
+      return 1;
+    }
+    fclose(f);
+  }
+  if (o.json) {
+    printf("{\"domain\": \"%s\", \"planner\": \"%s\", \"action\": \"%s\", "
+           "\"terrain\": \"%s\", \"terrain_seed\": %llu, \"seed\": %llu, "
+           "\"horizon\": %.17g, \"budget\": %.17g, \"cp\": %.17g, \"noise\": %.17g, ",
+           dom->name, mcp_planner_name(o.planner.kind), action_name,
+           o.world.terrain, (unsigned long long)o.world.terrain_seed,
+           (unsigned long long)o.seed, o.planner.horizon, o.planner.budget,
+           o.planner.cp, o.episode.noise);
+    mcp_episode_result_json(stdout, &res);
+    puts("}");
+  } else {
+    printf("%s, %s planner (action %s), %s terrain seed %llu, seed %llu\n",
+           dom->name, mcp_planner_name(o.planner.kind), action_name,
+           o.world.terrain, (unsigned long long)o.world.terrain_seed,
+           (unsigned long long)o.seed);
+    if (res.success)
+      printf("  walked the whole %.1f s: %.2f m, rms speed error %.3f m/s\n",
+             res.duration, res.distance, res.rms_velocity_error);
+    else
+      printf("  FELL at %.2f s after %.2f m (rms speed error %.3f m/s)\n",
+             res.fell_at, res.distance, res.rms_velocity_error);
+    if (o.planner.kind != MCP_PLANNER_BLIND)
+      printf("  per cycle: %.1f simulated s (max %.1f), %.1f rollouts, "
+             "wall %.2f ms mean, %.2f ms p99; pool high water %d nodes\n",
+             res.sim_seconds_per_cycle_mean, res.sim_seconds_per_cycle_max,
+             res.rollouts_per_cycle_mean, res.wall_ms_per_cycle_mean,
+             res.wall_ms_per_cycle_p99, res.pool_high_water);
+    if (o.svg) printf("  picture: %s\n", o.svg);
+  }
+  free(samples);
+  free(state);
+  free(pbuf);
+  mcp_world_destroy(world);
+  return 0;
+}

@@ -1,0 +1,183 @@
+#include "mcplan/opts.h"
+
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+/* Seed streams: a run's --seed feeds independent generators, so adding
+ * noise does not change the planner's random choices and vice versa. */
+enum { STREAM_PLANNER = 1, STREAM_NOISE = 2 };
+
+void mcp_opts_default(mcp_opts *o) {
+  memset(o, 0, sizeof *o);
+  o->world.domain = "biped2d";
+  o->world.terrain = "gaps";
+  o->world.terrain_seed = 1;
+  mcp_planner_cfg_default(&o->planner, MCP_PLANNER_BLIND);
+  mcp_episode_cfg_default(&o->episode);
+  o->seed = 1;
+}
+
+int mcp_opts_double(const char *s, double lo, double hi, double *out) {
+  if (!s || !*s) return -1;
+  char *end;
+  errno = 0;
+  double v = strtod(s, &end);
+  if (errno || *end || !isfinite(v) || v < lo || v > hi) return -1;
+  *out = v;
+  return 0;
+}
+
+int mcp_opts_u64(const char *s, uint64_t *out) {
+  if (!s || !*s || *s == '-' || *s == '+') return -1;
+  char *end;
+  errno = 0;
+  unsigned long long v = strtoull(s, &end, 10);
+  if (errno || *end) return -1;
+  *out = (uint64_t)v;
+  return 0;
+}
+
+int mcp_opts_int(const char *s, long lo, long hi, long *out) {
+  if (!s || !*s) return -1;
+  char *end;
+  errno = 0;
+  long v = strtol(s, &end, 10);
+  if (errno || *end || v < lo || v > hi) return -1;
+  *out = v;
+  return 0;
+}
+
+static int bad(char *err, size_t n, const char *flag, const char *val,
+               const char *want) {
+  snprintf(err, n, "bad value '%s' for %s: expected %s", val ? val : "",
+           flag, want);
+  return -1;
+}
+
+int mcp_opts_parse_one(mcp_opts *o, int argc, char **argv, int *i,
+                       char *err, size_t n) {
+  const char *f = argv[*i];
+  /* Flags without a value first. */
+  if (!strcmp(f, "--json")) return o->json = 1;
+  if (!strcmp(f, "--list-actions")) return o->list_actions = 1;
+  if (!strcmp(f, "--help") || !strcmp(f, "-h")) return o->help = 1;
+  if (!strcmp(f, "--reroot")) return o->planner.reroot = 1;
+
+  static const char *const with_value[] = {
+      "--domain", "--terrain", "--terrain-seed", "--model", "--planner",
+      "--horizon", "--budget", "--cp", "--deadline-ms", "--nodes", "--seed",
+      "--action", "--duration", "--noise", "--trace", "--svg", NULL};
+  int known = 0;
+  for (int k = 0; with_value[k]; k++) known |= !strcmp(f, with_value[k]);
+  if (!known) return 0;
+  if (*i + 1 >= argc) {
+    snprintf(err, n, "%s needs a value", f);
+    return -1;
+  }
+  const char *v = argv[++*i];
+  double d;
+  long l;
+  if (!strcmp(f, "--domain")) {
+    o->world.domain = v;
+  } else if (!strcmp(f, "--terrain")) {
+    o->world.terrain = v;
+  } else if (!strcmp(f, "--terrain-seed")) {
+    if (mcp_opts_u64(v, &o->world.terrain_seed))
+      return bad(err, n, f, v, "a non-negative integer");
+  } else if (!strcmp(f, "--model")) {
+    o->world.model = v;
+  } else if (!strcmp(f, "--planner")) {
+    int k = mcp_planner_parse(v);
+    if (k < 0) return bad(err, n, f, v, "blind, uct or mcds");
+    o->planner.kind = (mcp_planner_kind)k;
+  } else if (!strcmp(f, "--horizon")) {
+    if (mcp_opts_double(v, 0.3, 0.3 * MCP_MAX_PLAN, &o->planner.horizon))
+      return bad(err, n, f, v, "seconds in [0.3, 19.2]");
+  } else if (!strcmp(f, "--budget")) {
+    if (mcp_opts_double(v, 1e-6, 1e6, &o->planner.budget))
+      return bad(err, n, f, v, "simulated seconds per cycle, > 0");
+  } else if (!strcmp(f, "--cp")) {
+    if (mcp_opts_double(v, 0, 1e9, &o->planner.cp))
+      return bad(err, n, f, v, "a number >= 0");
+  } else if (!strcmp(f, "--deadline-ms")) {
+    if (mcp_opts_double(v, 0, 1e6, &d))
+      return bad(err, n, f, v, "milliseconds >= 0 (0 = none)");
+    o->planner.deadline = d / 1000.0;
+  } else if (!strcmp(f, "--nodes")) {
+    if (mcp_opts_int(v, 0, 100000000, &l))
+      return bad(err, n, f, v, "a node count >= 0 (0 = derived)");
+    o->planner.max_nodes = (int)l;
+  } else if (!strcmp(f, "--seed")) {
+    if (mcp_opts_u64(v, &o->seed))
+      return bad(err, n, f, v, "a non-negative integer");
+  } else if (!strcmp(f, "--action")) {
+    o->action = v;
+  } else if (!strcmp(f, "--duration")) {
+    if (mcp_opts_double(v, 0.3, 1e5, &o->episode.duration))
+      return bad(err, n, f, v, "seconds >= 0.3");
+  } else if (!strcmp(f, "--noise")) {
+    if (mcp_opts_double(v, 0, 100, &o->episode.noise))
+      return bad(err, n, f, v, "a standard deviation >= 0 (m/s)");
+  } else if (!strcmp(f, "--trace")) {
+    o->trace = v;
+  } else if (!strcmp(f, "--svg")) {
+    o->svg = v;
+  }
+  return 1;
+}
+
+int mcp_opts_action_index(const mcp_domain *dom, const char *name) {
+  for (int a = 0; a < dom->n_actions; a++)
+    if (!strcmp(dom->action_names[a], name)) return a;
+  return -1;
+}
+
+int mcp_opts_resolve(mcp_opts *o, const mcp_domain *dom, char *err,
+                     size_t n) {
+  int a = dom->default_action;
+  if (o->action) {
+    a = mcp_opts_action_index(dom, o->action);
+    if (a < 0) {
+      int k = snprintf(err, n, "unknown action '%s' for %s; actions:",
+                       o->action, dom->name);
+      for (int j = 0; j < dom->n_actions && k > 0 && (size_t)k < n; j++)
+        k += snprintf(err + k, n - (size_t)k, " %s", dom->action_names[j]);
+      return -1;
+    }
+  }
+  o->planner.blind_action = a;
+  o->episode.first_action = a;
+  o->planner.seed = mcp_rng_derive(o->seed, STREAM_PLANNER);
+  o->episode.noise_seed = mcp_rng_derive(o->seed, STREAM_NOISE);
+  return 0;
+}
+
+const char *mcp_opts_usage(void) {
+  return
+      "world:\n"
+      "  --domain biped2d|cassie   robot model (biped2d)\n"
+      "  --terrain KIND            biped2d: flat|steps|gaps, cassie: flat|course (gaps)\n"
+      "  --terrain-seed N          terrain layout seed (1)\n"
+      "  --model FILE              cassie MJCF (models/cassie.xml)\n"
+      "planner:\n"
+      "  --planner blind|uct|mcds  (blind)\n"
+      "  --action NAME             blind planner's action and the first action (walk)\n"
+      "  --horizon S               lookahead, seconds (3)\n"
+      "  --budget S                simulated seconds per 0.3 s cycle, hard (30)\n"
+      "  --cp C                    UCT exploration constant\n"
+      "  --reroot                  UCT: keep the chosen subtree between cycles\n"
+      "  --deadline-ms MS          wall-clock deadline per cycle (0 = none)\n"
+      "  --nodes N                 node pool size (0 = derived from the budget)\n"
+      "  --seed N                  planner and noise seed (1)\n"
+      "episode:\n"
+      "  --duration S              seconds to walk (30)\n"
+      "  --noise SIGMA             velocity noise per simulator call, m/s (0)\n"
+      "output:\n"
+      "  --json                    one JSON object on stdout\n"
+      "  --trace FILE.csv          one row per decision cycle\n"
+      "  --svg FILE.svg            picture of the run\n"
+      "  --list-actions            the domain's actions, one a line\n";
+}

@@ -1,0 +1,103 @@
+#include "mcplan/svg.h"
+
+#include <math.h>
+#include <string.h>
+
+void mcp_svg_rec_init(mcp_svg_rec *r, mcp_obs *buf, int cap) {
+  memset(r, 0, sizeof *r);
+  r->obs = buf;
+  r->cap = cap;
+}
+
+void mcp_svg_rec_add(mcp_svg_rec *r, const mcp_obs *o) {
+  if (r->n < r->cap)
+    r->obs[r->n++] = *o;
+  else
+    r->dropped++;
+}
+
+/* Picture coordinates: metres to pixels, with the up axis flipped. */
+typedef struct frame {
+  double x0, v0, scale;
+  mcp_svg_view view;
+} frame;
+
+static double up_of(const frame *fr, const double p[3]) {
+  return fr->view == MCP_SVG_SIDE ? p[2] : p[1];
+}
+
+static void point(FILE *f, const frame *fr, double x, double up) {
+  fprintf(f, "%.1f,%.1f ", (x - fr->x0) * fr->scale, (fr->v0 - up) * fr->scale);
+}
+
+static void path(FILE *f, const frame *fr, const mcp_svg_rec *r, int which,
+                 const char *color, double width) {
+  fprintf(f, "<polyline fill=\"none\" stroke=\"%s\" stroke-width=\"%.1f\" "
+             "stroke-linejoin=\"round\" points=\"", color, width);
+  for (int i = 0; i < r->n; i++) {
+    const mcp_obs *o = &r->obs[i];
+    double body[3] = {o->x, o->y, o->z};
+    const double *p = which < 0 ? body : o->foot[which];
+    point(f, fr, p[0], up_of(fr, p));
+  }
+  fputs("\"/>\n", f);
+}
+
+int mcp_svg_write(FILE *f, const mcp_svg_rec *r, const mcp_world *world,
+                  mcp_svg_view view, const char *title) {
+  if (r->n == 0) return -1;
+  double xmin = INFINITY, xmax = -INFINITY, umin = INFINITY, umax = -INFINITY;
+  frame fr = {0, 0, 0, view};
+  for (int i = 0; i < r->n; i++) {
+    const mcp_obs *o = &r->obs[i];
+    double body[3] = {o->x, o->y, o->z};
+    const double *pts[3] = {body, o->foot[0], o->foot[1]};
+    for (int k = 0; k < 3; k++) {
+      xmin = fmin(xmin, pts[k][0]);
+      xmax = fmax(xmax, pts[k][0]);
+      umin = fmin(umin, up_of(&fr, pts[k]));
+      umax = fmax(umax, up_of(&fr, pts[k]));
+    }
+  }
+  xmin -= 0.5;
+  xmax += 0.5;
+  umin -= view == MCP_SVG_SIDE ? 0.4 : 1.0;
+  umax += view == MCP_SVG_SIDE ? 0.3 : 1.0;
+  /* Long runs stay readable: about 60 px a metre, at most 4000 px wide. */
+  fr.scale = fmin(60.0, 4000.0 / (xmax - xmin));
+  fr.x0 = xmin;
+  fr.v0 = umax;
+  double w = (xmax - xmin) * fr.scale, h = (umax - umin) * fr.scale + 24;
+  fprintf(f, "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
+             "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"%.0f\" "
+             "height=\"%.0f\" viewBox=\"0 0 %.0f %.0f\">\n"
+             "<rect width=\"100%%\" height=\"100%%\" fill=\"white\"/>\n",
+          w, h, w, h);
+  if (world) mcp_world_svg_terrain(world, f, xmin, xmax, umax, fr.scale);
+  path(f, &fr, r, 0, "#d62728", 1.2);
+  path(f, &fr, r, 1, "#2ca02c", 1.2);
+  path(f, &fr, r, -1, "#1f77b4", 2.0);
+  /* Footholds: where a foot's contact begins. */
+  for (int leg = 0; leg < 2; leg++)
+    for (int i = 1; i < r->n; i++)
+      if (r->obs[i].contact[leg] && !r->obs[i - 1].contact[leg]) {
+        const double *p = r->obs[i].foot[leg];
+        fprintf(f, "<circle cx=\"%.1f\" cy=\"%.1f\" r=\"3\" fill=\"%s\"/>\n",
+                (p[0] - fr.x0) * fr.scale, (fr.v0 - up_of(&fr, p)) * fr.scale,
+                leg ? "#2ca02c" : "#d62728");
+      }
+  if (r->fell) {
+    const mcp_obs *o = &r->obs[r->n - 1];
+    double body[3] = {o->x, o->y, o->z};
+    double cx = (o->x - fr.x0) * fr.scale, cy = (fr.v0 - up_of(&fr, body)) * fr.scale;
+    fprintf(f, "<path d=\"M%.1f,%.1f l12,12 m0,-12 l-12,12\" stroke=\"black\" "
+               "stroke-width=\"3\" transform=\"translate(-6,-6)\"/>\n", cx, cy);
+    fprintf(f, "<text x=\"%.1f\" y=\"%.1f\" font-family=\"sans-serif\" "
+               "font-size=\"13\">fell at %.2f s</text>\n", cx + 10, cy - 10, o->t);
+  }
+  fprintf(f, "<text x=\"6\" y=\"%.0f\" font-family=\"sans-serif\" font-size=\"13\">"
+             "%s &#8212; body (blue), feet (red, green), footholds (dots)</text>\n",
+          h - 7, title ? title : "");
+  fputs("</svg>\n", f);
+  return ferror(f) ? -1 : 0;
+}

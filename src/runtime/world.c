@@ -1,0 +1,83 @@
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "runtime/world_impl.h"
+
+static const char *const domains[] = {"biped2d", "cassie", NULL};
+
+const char *const *mcp_world_domains(void) { return domains; }
+
+mcp_world *mcp_world_create(const mcp_world_cfg *cfg, char *why, size_t n) {
+  char dummy[8];
+  if (!why) { why = dummy; n = sizeof dummy; }
+  if (!cfg || !cfg->domain) {
+    snprintf(why, n, "no domain given");
+    return NULL;
+  }
+  mcp_world *w = calloc(1, sizeof *w);
+  if (!w) {
+    snprintf(why, n, "out of memory");
+    return NULL;
+  }
+  int rc;
+  if (!strcmp(cfg->domain, "biped2d")) {
+    rc = mcp_world_biped2d(w, cfg, why, n);
+  } else if (!strcmp(cfg->domain, "cassie")) {
+    rc = mcp_world_cassie(w, cfg, why, n);
+  } else {
+    snprintf(why, n, "unknown domain '%s' (biped2d or cassie)", cfg->domain);
+    rc = -1;
+  }
+  if (rc) {
+    free(w);
+    return NULL;
+  }
+  return w;
+}
+
+void mcp_world_destroy(mcp_world *w) {
+  if (!w) return;
+  if (w->destroy) w->destroy(w->impl);
+  free(w);
+}
+
+const mcp_domain *mcp_world_domain(const mcp_world *w) { return &w->dom; }
+
+void mcp_world_start(const mcp_world *w, void *state) { w->start(w->impl, state); }
+
+void mcp_world_svg_terrain(const mcp_world *w, FILE *f, double x0, double x1,
+                           double ztop, double scale) {
+  if (w->svg_terrain) w->svg_terrain(w->impl, f, x0, x1, ztop, scale);
+}
+
+double mcp_world_ground(const mcp_world *w, double x) {
+  return w->ground ? w->ground(w->impl, x) : 0.0;
+}
+
+int mcp_world_cycle(mcp_world *w, void *state, int action, double noise,
+                    mcp_rng *rng, mcp_features *acc, double sample_dt,
+                    mcp_sample_cb on_sample, void *user) {
+  const mcp_domain *d = &w->dom;
+  if (action < 0 || action >= d->n_actions) return MCP_ERR_ACTION;
+  /* The paper's stochastic world: an impulse on the velocities before each
+   * simulator call. The planner's model never sees it. */
+  if (noise > 0) {
+    double dv[64];
+    int n = d->n_noise < 64 ? d->n_noise : 64;
+    for (int k = 0; k < n; k++) dv[k] = noise * mcp_rng_normal(rng);
+    d->perturb(d->ctx, state, dv);
+  }
+  if (!on_sample || sample_dt <= 0 || sample_dt >= d->cycle)
+    return d->advance(d->ctx, state, action, d->cycle, acc);
+  int chunks = (int)lround(d->cycle / sample_dt);
+  double step = d->cycle / chunks;
+  for (int k = 0; k < chunks && !acc->terminal; k++) {
+    int rc = d->advance(d->ctx, state, action, step, acc);
+    if (rc) return rc;
+    mcp_obs obs;
+    d->observe(d->ctx, state, &obs);
+    on_sample(user, &obs);
+  }
+  return MCP_OK;
+}
