@@ -1,0 +1,253 @@
+/* mcplan-bench: speed figures anyone can rerun. Ratios (real-time factors,
+ * a planner's share of its cycle) travel between machines better than
+ * milliseconds; both are printed. No test asserts these numbers: wall time
+ * on a shared machine is noisy. `make callgrind` gives the deterministic
+ * instruction counts instead. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "mcplan/opts.h"
+#include "mcplan/planner.h"
+#include "mcplan/runtime.h"
+
+/* A domain that times its inner domain's advance, so a planner's own
+ * overhead (time in a cycle not spent simulating) can be measured without
+ * touching planner code. */
+typedef struct timed_domain {
+  mcp_domain outer;
+  const mcp_domain *inner;
+  double seconds;
+} timed_domain;
+
+static int timed_advance(void *ctx, void *state, int action, double s,
+                         mcp_features *acc) {
+  timed_domain *t = ctx;
+  double t0 = mcp_clock_monotonic_now(NULL);
+  int rc = t->inner->advance(t->inner->ctx, state, action, s, acc);
+  t->seconds += mcp_clock_monotonic_now(NULL) - t0;
+  return rc;
+}
+static int timed_terminal(void *ctx, const void *s) {
+  timed_domain *t = ctx;
+  return t->inner->terminal(t->inner->ctx, s);
+}
+static void timed_perturb(void *ctx, void *s, const double *dv) {
+  timed_domain *t = ctx;
+  t->inner->perturb(t->inner->ctx, s, dv);
+}
+static void timed_observe(void *ctx, const void *s, mcp_obs *o) {
+  timed_domain *t = ctx;
+  t->inner->observe(t->inner->ctx, s, o);
+}
+static int timed_validate(void *ctx, const void *s) {
+  timed_domain *t = ctx;
+  return t->inner->validate ? t->inner->validate(t->inner->ctx, s) : MCP_OK;
+}
+
+static void timed_wrap(timed_domain *t, const mcp_domain *inner) {
+  t->inner = inner;
+  t->seconds = 0;
+  t->outer = *inner;
+  t->outer.ctx = t;
+  t->outer.advance = timed_advance;
+  t->outer.terminal = timed_terminal;
+  t->outer.perturb = timed_perturb;
+  t->outer.observe = timed_observe;
+  t->outer.validate = timed_validate;
+}
+
+static mcp_world *make_world(const char *domain, const char *terrain,
+                             uint64_t seed) {
+  mcp_world_cfg wc = {domain, terrain, seed, NULL};
+  char why[256];
+  mcp_world *w = mcp_world_create(&wc, why, sizeof why);
+  if (!w) fprintf(stderr, "mcplan-bench: %s\n", why);
+  return w;
+}
+
+/* Simulated seconds per wall second of the blind walker on flat ground. */
+static double realtime_factor(const char *domain, double sim_seconds) {
+  mcp_world *w = make_world(domain, "flat", 1);
+  if (!w) return NAN;
+  const mcp_domain *d = mcp_world_domain(w);
+  void *state = aligned_alloc(64, (d->state_size + 63) / 64 * 64);
+  mcp_world_start(w, state);
+  double simulated = 0, t0 = mcp_clock_monotonic_now(NULL);
+  while (simulated < sim_seconds) {
+    mcp_features f = {0};
+    if (d->advance(d->ctx, state, d->default_action, d->cycle, &f)) break;
+    simulated += f.time;
+    if (f.terminal) mcp_world_start(w, state);
+  }
+  double wall = mcp_clock_monotonic_now(NULL) - t0;
+  free(state);
+  mcp_world_destroy(w);
+  return simulated / wall;
+}
+
+typedef struct cycle_bench {
+  double mean_ms, p99_ms, max_ms, overhead, sim_per_cycle;
+  int cycles;
+} cycle_bench;
+
+static int cmp_double(const void *a, const void *b) {
+  double x = *(const double *)a, y = *(const double *)b;
+  return (x > y) - (x < y);
+}
+
+/* Wall time of planning cycles at the paper's defaults (3 s horizon, 30 s
+ * budget) over `episodes` gap terrains, and the share of it spent outside
+ * the simulator. */
+static int cycle_time(const char *domain, mcp_planner_kind kind, int episodes,
+                      double duration, cycle_bench *out) {
+  static double ms[100000];
+  int n = 0;
+  double plan_wall = 0, sim_wall = 0, sim_total = 0;
+  for (int e = 0; e < episodes; e++) {
+    mcp_world *w = make_world(domain, strcmp(domain, "cassie") ? "gaps" : "course",
+                              (uint64_t)e + 1);
+    if (!w) return -1;
+    const mcp_domain *d = mcp_world_domain(w);
+    timed_domain td;
+    timed_wrap(&td, d);
+    mcp_planner_cfg cfg;
+    mcp_planner_cfg_default(&cfg, kind);
+    cfg.blind_action = d->default_action;
+    cfg.seed = (uint64_t)e + 1;
+    size_t size = mcp_planner_size(&cfg, &td.outer);
+    void *buf = aligned_alloc(64, (size + 63) / 64 * 64);
+    void *state = aligned_alloc(64, (d->state_size + 63) / 64 * 64);
+    mcp_planner *p = mcp_planner_init(&cfg, &td.outer, buf, size, NULL);
+    if (!p) return -1;
+    mcp_world_start(w, state);
+    int action = d->default_action;
+    mcp_features acc = {0};
+    for (int c = 0; c < (int)(duration / d->cycle) && !acc.terminal; c++) {
+      mcp_cycle_stats st;
+      int next;
+      double before = td.seconds, t0 = mcp_clock_monotonic_now(NULL);
+      if (mcp_planner_plan(p, state, action, NULL, &next, &st)) return -1;
+      double wall = mcp_clock_monotonic_now(NULL) - t0;
+      plan_wall += wall;
+      sim_wall += td.seconds - before;
+      sim_total += st.sim_seconds;
+      if (n < (int)(sizeof ms / sizeof ms[0])) ms[n++] = 1e3 * wall;
+      if (d->advance(d->ctx, state, action, d->cycle, &acc)) return -1;
+      action = next;
+    }
+    free(state);
+    free(buf);
+    mcp_world_destroy(w);
+  }
+  double sum = 0;
+  for (int i = 0; i < n; i++) sum += ms[i];
+  qsort(ms, (size_t)n, sizeof ms[0], cmp_double);
+  out->cycles = n;
+  out->mean_ms = n ? sum / n : NAN;
+  out->p99_ms = n ? ms[(int)ceil(0.99 * n) - 1] : NAN;
+  out->max_ms = n ? ms[n - 1] : NAN;
+  out->overhead = plan_wall > 0 ? (plan_wall - sim_wall) / plan_wall : NAN;
+  out->sim_per_cycle = n ? sim_total / n : NAN;
+  return 0;
+}
+
+/* For callgrind: a fixed number of planning cycles and nothing else worth
+ * counting; run with --toggle-collect=mcp_planner_plan. */
+static int callgrind_cycles(const char *domain, mcp_planner_kind kind, int cycles) {
+  mcp_world *w = make_world(domain, strcmp(domain, "cassie") ? "gaps" : "course", 1);
+  if (!w) return 2;
+  const mcp_domain *d = mcp_world_domain(w);
+  mcp_planner_cfg cfg;
+  mcp_planner_cfg_default(&cfg, kind);
+  cfg.blind_action = d->default_action;
+  size_t size = mcp_planner_size(&cfg, d);
+  void *buf = aligned_alloc(64, (size + 63) / 64 * 64);
+  void *state = aligned_alloc(64, (d->state_size + 63) / 64 * 64);
+  mcp_planner *p = mcp_planner_init(&cfg, d, buf, size, NULL);
+  if (!p) return 2;
+  mcp_world_start(w, state);
+  int action = d->default_action;
+  double sim = 0;
+  for (int c = 0; c < cycles; c++) {
+    mcp_cycle_stats st;
+    int next;
+    if (mcp_planner_plan(p, state, action, NULL, &next, &st)) return 1;
+    sim += st.sim_seconds;
+    mcp_features acc = {0};
+    d->advance(d->ctx, state, action, d->cycle, &acc);
+    action = next;
+  }
+  printf("%s %s cycles %d simulated_seconds %.6f\n", domain, mcp_planner_name(kind),
+         cycles, sim);
+  free(state);
+  free(buf);
+  mcp_world_destroy(w);
+  return 0;
+}
+
+int main(int argc, char **argv) {
+  int json = 0, quick = 0, cg_cycles = 0;
+  const char *cg_planner = NULL, *domain = "biped2d";
+  for (int i = 1; i < argc; i++) {
+    if (!strcmp(argv[i], "--json")) json = 1;
+    else if (!strcmp(argv[i], "--quick")) quick = 1;
+    else if (!strcmp(argv[i], "--domain") && i + 1 < argc) domain = argv[++i];
+    else if (!strcmp(argv[i], "--callgrind") && i + 2 < argc) {
+      cg_planner = argv[++i];
+      long k;
+      if (mcp_opts_int(argv[++i], 1, 100000, &k)) {
+        fprintf(stderr, "mcplan-bench: --callgrind PLANNER CYCLES\n");
+        return 2;
+      }
+      cg_cycles = (int)k;
+    } else {
+      fprintf(stderr, "usage: mcplan-bench [--json] [--quick] [--domain D] "
+                      "[--callgrind uct|mcds CYCLES]\n");
+      return 2;
+    }
+  }
+  if (cg_planner) {
+    int k = mcp_planner_parse(cg_planner);
+    if (k < 0) {
+      fprintf(stderr, "mcplan-bench: unknown planner '%s'\n", cg_planner);
+      return 2;
+    }
+    return callgrind_cycles(domain, (mcp_planner_kind)k, cg_cycles);
+  }
+
+  double rtf = realtime_factor("biped2d", quick ? 60 : 600);
+  cycle_bench uct, mcds;
+  int episodes = quick ? 1 : 3;
+  double duration = quick ? 6 : 30;
+  if (cycle_time("biped2d", MCP_PLANNER_UCT, episodes, duration, &uct) ||
+      cycle_time("biped2d", MCP_PLANNER_MCDS, episodes, duration, &mcds)) {
+    fprintf(stderr, "mcplan-bench: planning failed\n");
+    return 1;
+  }
+  double overhead = fmax(uct.overhead, mcds.overhead);
+  if (json) {
+    printf("{\"biped2d_realtime_factor\": %.1f, "
+           "\"uct_cycle_ms_mean\": %.3f, \"uct_cycle_ms_p99\": %.3f, \"uct_cycle_ms_max\": %.3f, "
+           "\"mcds_cycle_ms_mean\": %.3f, \"mcds_cycle_ms_p99\": %.3f, \"mcds_cycle_ms_max\": %.3f, "
+           "\"uct_overhead_fraction\": %.4f, \"mcds_overhead_fraction\": %.4f, "
+           "\"planner_overhead_fraction\": %.4f, \"cycles_timed\": %d}\n",
+           rtf, uct.mean_ms, uct.p99_ms, uct.max_ms, mcds.mean_ms, mcds.p99_ms,
+           mcds.max_ms, uct.overhead, mcds.overhead, overhead, uct.cycles + mcds.cycles);
+  } else {
+    printf("biped2d simulation, blind walk on flat ground, one core:\n"
+           "  real-time factor %.0fx (simulated seconds per wall second; target >= 2000x)\n",
+           rtf);
+    printf("planning cycle at the paper's defaults (3 s horizon, 30 s budget), gap terrain:\n");
+    const cycle_bench *b[2] = {&uct, &mcds};
+    const char *nm[2] = {"uct", "mcds"};
+    for (int k = 0; k < 2; k++)
+      printf("  %-4s %4d cycles: %.2f ms mean, %.2f ms p99, %.2f ms max; "
+             "%.1f simulated s a cycle; planner's own share %.2f %%\n",
+             nm[k], b[k]->cycles, b[k]->mean_ms, b[k]->p99_ms, b[k]->max_ms,
+             b[k]->sim_per_cycle, 100 * b[k]->overhead);
+    printf("  targets: p99 < 30 ms (10x faster than the 0.3 s cycle), planner share < 5 %%\n");
+  }
+  return 0;
+}

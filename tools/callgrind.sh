@@ -1,0 +1,20 @@
+#!/usr/bin/env bash
+# Deterministic timing: instructions per planning cycle, counted by
+# valgrind's callgrind inside mcp_planner_plan only. The same binary and
+# inputs give the same count on a busy or an idle machine, so a regression
+# check can hold it to a bound where wall time would flake.
+#   tools/callgrind.sh BUILD_DIR [CYCLES] [DOMAIN]
+set -eu
+build=${1:-build}; cycles=${2:-5}; domain=${3:-biped2d}
+for p in uct mcds; do
+  out=$(mktemp)
+  valgrind --tool=callgrind --toggle-collect=mcp_planner_plan \
+    --callgrind-out-file=/dev/null "$build/mcplan-bench" --domain "$domain" \
+    --callgrind "$p" "$cycles" >"$out.stdout" 2>"$out"
+  ir=$(sed -n 's/.*Collected : *\([0-9]*\).*/\1/p' "$out" | tail -n 1)
+  sim=$(awk '{print $NF}' "$out.stdout")
+  awk -v p="$p" -v ir="$ir" -v c="$cycles" -v s="$sim" -v d="$domain" 'BEGIN {
+    printf "%s %-4s %d cycles: %.4g instructions per cycle, %.4g per simulated second (%.2f simulated s per cycle)\n",
+      d, p, c, ir / c, ir / s, s / c }'
+  rm -f "$out" "$out.stdout"
+done
