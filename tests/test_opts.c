@@ -1,0 +1,124 @@
+#include <math.h>
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <string.h>
+#include <cmocka.h>
+
+#include "mcplan/opts.h"
+
+static int parse(mcp_opts *o, int argc, char **argv, char *err, size_t n) {
+  for (int i = 1; i < argc; i++) {
+    int rc = mcp_opts_parse_one(o, argc, argv, &i, err, n);
+    if (rc <= 0) return rc == 0 ? -2 : -1;
+  }
+  return 0;
+}
+
+static void test_good_flags(void **st) {
+  (void)st;
+  mcp_opts o;
+  mcp_opts_default(&o);
+  char *argv[] = {"x", "--planner", "mcds", "--horizon", "4.5", "--budget",
+                  "12.5", "--seed", "99", "--terrain", "steps", "--json",
+                  "--noise", "0.05", "--terrain-seed", "3", "--deadline-ms", "250"};
+  char err[256];
+  assert_int_equal(parse(&o, 18, argv, err, sizeof err), 0);
+  assert_int_equal(o.planner.kind, MCP_PLANNER_MCDS);
+  assert_true(o.planner.horizon == 4.5);
+  assert_true(o.planner.budget == 12.5);
+  assert_true(o.seed == 99);
+  assert_string_equal(o.world.terrain, "steps");
+  assert_true(o.json);
+  assert_true(o.episode.noise == 0.05);
+  assert_true(o.world.terrain_seed == 3);
+  assert_true(fabs(o.planner.deadline - 0.25) < 1e-12);
+}
+
+static void expect_bad(const char *flag, const char *value, const char *in_msg) {
+  mcp_opts o;
+  mcp_opts_default(&o);
+  char *argv[] = {"x", (char *)flag, (char *)value};
+  char err[256] = "";
+  int i = 1;
+  assert_int_equal(mcp_opts_parse_one(&o, value ? 3 : 2, argv, &i, err, sizeof err), -1);
+  assert_non_null(strstr(err, in_msg));
+}
+
+static void test_bad_values_are_named(void **st) {
+  (void)st;
+  expect_bad("--horizon", "nan", "--horizon");
+  expect_bad("--horizon", "inf", "--horizon");
+  expect_bad("--horizon", "0.1", "--horizon");
+  expect_bad("--budget", "-1", "--budget");
+  expect_bad("--budget", "3x", "--budget");
+  expect_bad("--seed", "-4", "--seed");
+  expect_bad("--seed", "", "--seed");
+  expect_bad("--planner", "greedy", "blind, uct or mcds");
+  expect_bad("--noise", "-0.1", "--noise");
+  expect_bad("--nodes", "1.5", "--nodes");
+  expect_bad("--duration", NULL, "needs a value");
+}
+
+static void test_unknown_flag_not_consumed(void **st) {
+  (void)st;
+  mcp_opts o;
+  mcp_opts_default(&o);
+  char *argv[] = {"x", "--bogus", "1"};
+  char err[64];
+  int i = 1;
+  assert_int_equal(mcp_opts_parse_one(&o, 3, argv, &i, err, sizeof err), 0);
+  assert_int_equal(i, 1);
+}
+
+static void test_strict_numbers(void **st) {
+  (void)st;
+  double d;
+  uint64_t u;
+  long l;
+  assert_int_equal(mcp_opts_double("1e3", 0, 1e4, &d), 0);
+  assert_true(d == 1000);
+  assert_int_equal(mcp_opts_double("1e5", 0, 1e4, &d), -1);
+  assert_int_equal(mcp_opts_double(" ", 0, 1, &d), -1);
+  assert_int_equal(mcp_opts_u64("18446744073709551615", &u), 0);
+  assert_int_equal(mcp_opts_u64("18446744073709551616", &u), -1);
+  assert_int_equal(mcp_opts_int("12", 0, 10, &l), -1);
+  assert_int_equal(mcp_opts_int("7", 0, 10, &l), 0);
+  assert_int_equal(l, 7);
+}
+
+static const char *const names[] = {"walk", "jump"};
+
+static void test_resolve_action(void **st) {
+  (void)st;
+  mcp_domain d;
+  memset(&d, 0, sizeof d);
+  d.name = "toy";
+  d.n_actions = 2;
+  d.action_names = names;
+  d.default_action = 0;
+  mcp_opts o;
+  mcp_opts_default(&o);
+  char err[256];
+  o.action = "jump";
+  assert_int_equal(mcp_opts_resolve(&o, &d, err, sizeof err), 0);
+  assert_int_equal(o.planner.blind_action, 1);
+  assert_int_equal(o.episode.first_action, 1);
+  assert_true(o.planner.seed != o.episode.noise_seed);
+  o.action = "fly";
+  assert_int_equal(mcp_opts_resolve(&o, &d, err, sizeof err), -1);
+  assert_non_null(strstr(err, "unknown action 'fly'"));
+  assert_non_null(strstr(err, "walk jump"));
+}
+
+int main(void) {
+  const struct CMUnitTest tests[] = {
+      cmocka_unit_test(test_good_flags),
+      cmocka_unit_test(test_bad_values_are_named),
+      cmocka_unit_test(test_unknown_flag_not_consumed),
+      cmocka_unit_test(test_strict_numbers),
+      cmocka_unit_test(test_resolve_action),
+  };
+  return cmocka_run_group_tests(tests, NULL, NULL);
+}
