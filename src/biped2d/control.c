@@ -1,0 +1,105 @@
+#include "biped2d/control.h"
+
+#include <math.h>
+
+#include "biped2d/model.h"
+
+/* The action table: the only place the six behaviours are defined.
+ *                    speed  rate  height  push  offset */
+static const b2d_gait actions[B2D_NACTIONS] = {
+    [B2D_WALK] = {1.0, 1.6, 0.12, 0.0, 0.0},
+    [B2D_SHORT] = {1.0, 1.6, 0.12, 0.0, -0.10},
+    [B2D_LONG] = {1.0, 1.6, 0.12, 0.0, 0.10},
+    [B2D_JUMP] = {1.0, 1.6, 0.15, 250.0, 0.05},
+    [B2D_HIGH] = {1.0, 1.6, 0.25, 0.0, 0.0},
+    [B2D_SLOW] = {0.5, 1.4, 0.12, 0.0, 0.0},
+};
+static const char *const action_names[B2D_NACTIONS] = {"walk", "short", "long",
+                                                       "jump", "high", "slow"};
+
+const b2d_gait *b2d_action_gait(int a) {
+  return (a >= 0 && a < B2D_NACTIONS) ? &actions[a] : NULL;
+}
+
+const char *b2d_action_name(int a) {
+  return (a >= 0 && a < B2D_NACTIONS) ? action_names[a] : NULL;
+}
+
+const char *const *b2d_action_names(void) { return action_names; }
+
+/* Controller constants (not actions: these hold for every gait). */
+enum { N_LEGS = 2 };
+static const double stance_len = 0.80;  /* stance leg equilibrium length */
+static const double swing_len = 0.80;   /* swing foot depth below the hip */
+static const double kp_len = 4000.0, kd_len = 50.0;   /* leg length PD */
+static const double kp_ang = 600.0, kd_ang = 20.0;    /* swing angle PD */
+static const double kp_pitch = 2000.0, kd_pitch = 100.0;
+static const double k_raibert = 0.15;   /* foothold shift per m/s of error */
+static const double max_reach = 0.4;    /* foothold limit ahead/behind */
+static const double speed_push = 1000.0; /* N of push per m/s too slow */
+static const double filt_tau = 0.05;    /* s, speed filter */
+static const double touch_lo = 0.005, touch_hi = 0.015; /* m deflection */
+
+static double clampd(double v, double lo, double hi) {
+  return v < lo ? lo : (v > hi ? hi : v);
+}
+
+static double smooth01(double s) {
+  s = clampd(s, 0.0, 1.0);
+  return s * s * (3.0 - 2.0 * s);
+}
+
+void b2d_control(const b2d_ctx *c, b2d_state *s, const b2d_gait *g) {
+  const b2d_params *p = &c->prm;
+  double dtc = p->dt * p->control_div;
+  s->phase += g->step_rate * dtc;
+  s->phase -= floor(s->phase);
+  double vx = s->y[B2D_V(B2D_X)], th = s->y[B2D_TH], w = s->y[B2D_V(B2D_TH)];
+  s->vx_filt += (vx - s->vx_filt) * fmin(1.0, dtc / filt_tau);
+  double t_stance = 0.5 / g->step_rate;
+
+  b2d_leg leg[N_LEGS];
+  double tau[N_LEGS], load[N_LEGS];
+  for (int i = 0; i < N_LEGS; i++) {
+    int le = B2D_LE0 + 2 * i, pe = le + 1;
+    b2d_leg_state(s->y, i, &leg[i]);
+    tau[i] = p->k_ang * (s->y[pe] - leg[i].phi) + p->b_ang * (s->y[B2D_V(pe)] - leg[i].dphi);
+    /* Contact estimate from the length spring's deflection. */
+    load[i] = smooth01((s->y[le] - leg[i].l - touch_lo) / (touch_hi - touch_lo));
+  }
+
+  double weight = p->m_body * p->gravity;
+  double u[4];
+  for (int i = 0; i < N_LEGS; i++) {
+    int le = B2D_LE0 + 2 * i, pe = le + 1;
+    double ph = s->phase + 0.5 * i;
+    ph -= floor(ph);
+    const b2d_leg *L = &leg[i];
+    if (ph < 0.5) {
+      double sp = ph / 0.5;
+      /* Weight support plus a late-stance push (the jump) that also makes up
+       * for being too slow. */
+      double push = g->push + speed_push * (g->speed - s->vx_filt);
+      push = clampd(push, 0.0, 600.0) * sin(B2D_PI * clampd(2.0 * sp - 1.0, 0.0, 1.0));
+      u[2 * i] = load[i] * (weight + push) + kp_len * (stance_len - s->y[le]) -
+                 kd_len * s->y[B2D_V(le)];
+      /* Pitch is held through the stance leg, cancelling the swing leg's
+       * reaction; until the foot is loaded the leg just holds its angle. */
+      double pitch = kp_pitch * th + kd_pitch * w - tau[1 - i];
+      double hold = kp_ang * (L->phi - s->y[pe]) - kd_ang * s->y[B2D_V(pe)];
+      u[2 * i + 1] = load[i] * pitch + (1.0 - load[i]) * hold;
+      s->lift_x[i] = L->rx;
+    } else {
+      double ss = (ph - 0.5) / 0.5;
+      double xtd = s->vx_filt * t_stance * 0.5 +
+                   k_raibert * clampd(s->vx_filt - g->speed, -0.5, 0.5) + g->step_offset;
+      xtd = clampd(xtd, -max_reach, max_reach);
+      double xt = s->lift_x[i] + (xtd - s->lift_x[i]) * smooth01(ss / 0.7);
+      double zt = -(swing_len - g->step_height * sin(B2D_PI * ss));
+      double lt = sqrt(xt * xt + zt * zt), phit = atan2(xt, -zt) - th;
+      u[2 * i] = kp_len * (lt - s->y[le]) - kd_len * s->y[B2D_V(le)];
+      u[2 * i + 1] = kp_ang * (phit - s->y[pe]) - kd_ang * s->y[B2D_V(pe)];
+    }
+  }
+  b2d_clamp_u(c, u, s->u);
+}

@@ -1,0 +1,184 @@
+#include "biped2d/model.h"
+
+#include <math.h>
+#include <string.h>
+
+void b2d_params_default(b2d_params *p) {
+  *p = (b2d_params){
+      .m_body = 30.0, .i_body = 0.3, .m_foot = 0.4, .gravity = 9.81,
+      .k_len = 1e4, .b_len = 1e2, .k_ang = 1e4, .b_ang = 1e2,
+      .rotor_inertia = 1e-3, .rotor_damping = 0.1, .torque_limit = 12.0,
+      .ratio_len = 48.0, .ratio_ang = 16.0,
+      .len_min = 0.3, .len_max = 1.0,
+      .len_stop_kp = 4e3, .len_stop_kd = 4e1, .len_stop_cap = 1e5,
+      .ang_min = -1.5, .ang_max = 1.5,
+      .ang_stop_kp = 1e3, .ang_stop_kd = 1e1, .ang_stop_cap = 1e3,
+      .stop_fade = 0.01,
+      .k_ground = 2e5, .b_ground = 4e2, .mu = 1.0, .slip_damping = 3e2,
+      .dt = 1e-3, .control_div = 1,
+  };
+}
+
+int b2d_model_init(b2d_ctx *c) {
+  const b2d_params *p = &c->prm;
+  const double pos[] = {p->m_body, p->i_body, p->m_foot, p->rotor_inertia,
+                        p->ratio_len, p->ratio_ang, p->dt, p->stop_fade};
+  for (size_t i = 0; i < sizeof pos / sizeof pos[0]; i++)
+    if (!(pos[i] > 0.0) || !isfinite(pos[i])) return MCP_ERR_CONFIG;
+  const double nonneg[] = {p->gravity, p->k_len, p->b_len, p->k_ang, p->b_ang,
+                           p->rotor_damping, p->torque_limit, p->len_stop_kp,
+                           p->len_stop_kd, p->len_stop_cap, p->ang_stop_kp,
+                           p->ang_stop_kd, p->ang_stop_cap, p->k_ground,
+                           p->b_ground, p->mu, p->slip_damping};
+  for (size_t i = 0; i < sizeof nonneg / sizeof nonneg[0]; i++)
+    if (!(nonneg[i] >= 0.0) || !isfinite(nonneg[i])) return MCP_ERR_CONFIG;
+  if (!(p->len_min < p->len_max) || !(p->ang_min < p->ang_max) || p->control_div < 1)
+    return MCP_ERR_CONFIG;
+  c->inv_m_body = 1.0 / p->m_body;
+  c->inv_i_body = 1.0 / p->i_body;
+  c->inv_m_foot = 1.0 / p->m_foot;
+  c->j_len = p->rotor_inertia * p->ratio_len * p->ratio_len;
+  c->j_ang = p->rotor_inertia * p->ratio_ang * p->ratio_ang;
+  c->inv_j_len = 1.0 / c->j_len;
+  c->inv_j_ang = 1.0 / c->j_ang;
+  c->d_len = p->rotor_damping * p->ratio_len * p->ratio_len;
+  c->d_ang = p->rotor_damping * p->ratio_ang * p->ratio_ang;
+  c->u_max_len = p->torque_limit * p->ratio_len;
+  c->u_max_ang = p->torque_limit * p->ratio_ang;
+  return MCP_OK;
+}
+
+static double clampd(double v, double lo, double hi) {
+  return v < lo ? lo : (v > hi ? hi : v);
+}
+
+void b2d_clamp_u(const b2d_ctx *m, const double *u_in, double *u_out) {
+  u_out[0] = clampd(u_in[0], -m->u_max_len, m->u_max_len);
+  u_out[1] = clampd(u_in[1], -m->u_max_ang, m->u_max_ang);
+  u_out[2] = clampd(u_in[2], -m->u_max_len, m->u_max_len);
+  u_out[3] = clampd(u_in[3], -m->u_max_ang, m->u_max_ang);
+}
+
+static double wrap_pi(double a) {
+  if (a > B2D_PI) a -= 2.0 * B2D_PI;
+  else if (a <= -B2D_PI) a += 2.0 * B2D_PI;
+  return a;
+}
+
+void b2d_leg_state(const double *y, int i, b2d_leg *g) {
+  const double *q = y, *v = y + B2D_NQ;
+  int f = B2D_F0X + 2 * i;
+  double rx = q[f] - q[B2D_X], rz = q[f + 1] - q[B2D_Z];
+  double drx = v[f] - v[B2D_X], drz = v[f + 1] - v[B2D_Z];
+  double l2 = rx * rx + rz * rz, l = sqrt(l2);
+  g->rx = rx;
+  g->rz = rz;
+  g->l = l;
+  g->dl = (rx * drx + rz * drz) / l;
+  g->phi = wrap_pi(atan2(rx, -rz) - q[B2D_TH]);
+  g->dphi = (rx * drz - rz * drx) / l2 - v[B2D_TH];
+}
+
+/* Hard stop on a motor coordinate: a one-sided spring beyond [lo, hi] with
+ * its damper faded in over `fade`, the total capped. */
+static double hard_stop(double x, double dx, double lo, double hi, double kp,
+                        double kd, double cap, double fade) {
+  if (x > hi) {
+    double pen = x - hi, f = kp * pen + kd * dx * fmin(pen / fade, 1.0);
+    return -clampd(f, 0.0, cap);
+  }
+  if (x < lo) {
+    double pen = lo - x, f = kp * pen - kd * dx * fmin(pen / fade, 1.0);
+    return clampd(f, 0.0, cap);
+  }
+  return 0.0;
+}
+
+void b2d_deriv(const b2d_ctx *m, const double *y, const double *u, double fx,
+               double *dy) {
+  const b2d_params *p = &m->prm;
+  const double *q = y, *v = y + B2D_NQ;
+  double *dq = dy, *dv = dy + B2D_NQ;
+  memcpy(dq, v, sizeof(double) * B2D_NQ);
+  double fbx = fx, fbz = -p->m_body * p->gravity, tb = 0.0;
+  for (int i = 0; i < 2; i++) {
+    int f = B2D_F0X + 2 * i, le = B2D_LE0 + 2 * i, pe = le + 1;
+    b2d_leg g;
+    b2d_leg_state(y, i, &g);
+    double ux = g.rx / g.l, uz = g.rz / g.l;
+    double fl = p->k_len * (q[le] - g.l) + p->b_len * (v[le] - g.dl);
+    double tau = p->k_ang * (q[pe] - g.phi) + p->b_ang * (v[pe] - g.dphi);
+    /* The angle spring's torque reaches the foot as tau / l across the leg
+     * (direction (-uz, ux)); the body feels the opposite force and -tau. */
+    double tl = tau / fmax(g.l, 0.05);
+    double ffx = fl * ux - tl * uz, ffz = fl * uz + tl * ux;
+    fbx -= ffx;
+    fbz -= ffz;
+    tb -= tau;
+    double depth, nx, nz;
+    if (b2d_terrain_contact(m->terrain, q[f], q[f + 1], &depth, &nx, &nz)) {
+      double vfx = v[f], vfz = v[f + 1];
+      double rate = -(vfx * nx + vfz * nz);
+      double fn = p->k_ground * depth + p->b_ground * rate * depth / (depth + 1e-3);
+      if (fn > 0.0) {
+        /* Smoothed Coulomb: viscous up to the friction cone. */
+        double vt = vfx * nz - vfz * nx, lim = p->mu * fn;
+        double ft = -clampd(p->slip_damping * vt, -lim, lim);
+        ffx += fn * nx + ft * nz;
+        ffz += fn * nz - ft * nx;
+      }
+    }
+    dv[f] = ffx * m->inv_m_foot;
+    dv[f + 1] = ffz * m->inv_m_foot - p->gravity;
+    double sl = hard_stop(q[le], v[le], p->len_min, p->len_max, p->len_stop_kp,
+                          p->len_stop_kd, p->len_stop_cap, p->stop_fade);
+    double sa = hard_stop(q[pe], v[pe], p->ang_min, p->ang_max, p->ang_stop_kp,
+                          p->ang_stop_kd, p->ang_stop_cap, p->stop_fade);
+    dv[le] = (u[2 * i] - m->d_len * v[le] - fl + sl) * m->inv_j_len;
+    dv[pe] = (u[2 * i + 1] - m->d_ang * v[pe] - tau + sa) * m->inv_j_ang;
+  }
+  dv[B2D_X] = fbx * m->inv_m_body;
+  dv[B2D_Z] = fbz * m->inv_m_body;
+  dv[B2D_TH] = tb * m->inv_i_body;
+}
+
+void b2d_rk4(const b2d_ctx *m, double *y, const double *u, double fx) {
+  double h = m->prm.dt, k1[B2D_NY], k2[B2D_NY], k3[B2D_NY], k4[B2D_NY], t[B2D_NY];
+  b2d_deriv(m, y, u, fx, k1);
+  for (int j = 0; j < B2D_NY; j++) t[j] = y[j] + 0.5 * h * k1[j];
+  b2d_deriv(m, t, u, fx, k2);
+  for (int j = 0; j < B2D_NY; j++) t[j] = y[j] + 0.5 * h * k2[j];
+  b2d_deriv(m, t, u, fx, k3);
+  for (int j = 0; j < B2D_NY; j++) t[j] = y[j] + h * k3[j];
+  b2d_deriv(m, t, u, fx, k4);
+  for (int j = 0; j < B2D_NY; j++)
+    y[j] += h / 6.0 * (k1[j] + 2.0 * (k2[j] + k3[j]) + k4[j]);
+}
+
+static double stop_energy(double x, double lo, double hi, double kp) {
+  double pen = x > hi ? x - hi : (x < lo ? lo - x : 0.0);
+  return 0.5 * kp * pen * pen;
+}
+
+double b2d_energy(const b2d_ctx *m, const double *y) {
+  const b2d_params *p = &m->prm;
+  const double *q = y, *v = y + B2D_NQ;
+  double e = 0.5 * p->m_body * (v[B2D_X] * v[B2D_X] + v[B2D_Z] * v[B2D_Z]) +
+             0.5 * p->i_body * v[B2D_TH] * v[B2D_TH] + p->m_body * p->gravity * q[B2D_Z];
+  for (int i = 0; i < 2; i++) {
+    int f = B2D_F0X + 2 * i, le = B2D_LE0 + 2 * i, pe = le + 1;
+    b2d_leg g;
+    b2d_leg_state(y, i, &g);
+    e += 0.5 * p->m_foot * (v[f] * v[f] + v[f + 1] * v[f + 1]) +
+         p->m_foot * p->gravity * q[f + 1];
+    e += 0.5 * m->j_len * v[le] * v[le] + 0.5 * m->j_ang * v[pe] * v[pe];
+    e += 0.5 * p->k_len * (q[le] - g.l) * (q[le] - g.l) +
+         0.5 * p->k_ang * (q[pe] - g.phi) * (q[pe] - g.phi);
+    e += stop_energy(q[le], p->len_min, p->len_max, p->len_stop_kp) +
+         stop_energy(q[pe], p->ang_min, p->ang_max, p->ang_stop_kp);
+    double depth, nx, nz;
+    if (b2d_terrain_contact(m->terrain, q[f], q[f + 1], &depth, &nx, &nz))
+      e += 0.5 * p->k_ground * depth * depth;
+  }
+  return e;
+}

@@ -1,0 +1,41 @@
+/* The biped's equations of motion and RK4 step (private to biped2d).
+ *
+ * The state vector y is b2d_state.y (coordinates, then rates). The mass
+ * matrix is diagonal in these coordinates (body, Cartesian feet, motor
+ * outputs), so the model is M dv/dt = F(q, v, u): the series springs are
+ * functions of the leg length l = |foot - hip| and angle phi, and their
+ * forces follow from the gradient of the spring energy. */
+#ifndef BIPED2D_MODEL_H
+#define BIPED2D_MODEL_H
+
+#include "mcplan/biped2d.h"
+
+#define B2D_PI 3.14159265358979323846
+
+/* Fill ctx's derived constants from ctx->prm; MCP_ERR_CONFIG if a
+ * parameter is out of range. */
+int b2d_model_init(b2d_ctx *c);
+
+/* Leg geometry of leg i from y: length, relative angle, their rates, and
+ * the foot's position relative to the hip. */
+typedef struct b2d_leg {
+  double l, phi, dl, dphi, rx, rz;
+} b2d_leg;
+void b2d_leg_state(const double *y, int i, b2d_leg *g);
+
+/* Clamp output-side commands to the motor limits. */
+void b2d_clamp_u(const b2d_ctx *m, const double *u_in, double *u_out);
+
+/* dy/dt for clamped commands u[4] and an extra horizontal body force fx. */
+void b2d_deriv(const b2d_ctx *m, const double *y, const double *u, double fx,
+               double *dy);
+
+/* One RK4 step of m->p.dt in place (u already clamped). */
+void b2d_rk4(const b2d_ctx *m, double *y, const double *u, double fx);
+
+/* Total mechanical energy: kinetic + gravity + series springs + ground
+ * springs + hard-stop springs (exact when their dampers are zero and the
+ * caps are not reached). */
+double b2d_energy(const b2d_ctx *m, const double *y);
+
+#endif
