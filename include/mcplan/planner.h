@@ -66,15 +66,51 @@ typedef struct mcp_clock {
  * the config leaves `dgen` NULL. Implementations live in src/planners/. */
 typedef struct mcp_dgen mcp_dgen;
 
+typedef struct mcp_planner mcp_planner;
+
+struct mcp_dgen {
+  const char *name;
+  /* Choose where the next MCDS rollout starts: `*node`, an open node (see
+   * mcp_dgen_open_node), and `*action`, an action not yet tried there.
+   * Return 0, or nonzero to end the search (MCP_END_EXHAUSTED). A pick
+   * that is not an open node with that action untried also ends it.
+   * `rng` is the planner's own generator. */
+  int (*pick)(void *user, const mcp_planner *p, mcp_rng *rng, int *node,
+              int *action);
+  void *user;
+};
+
+/* The paper's generator and the default: a depth uniformly among the
+ * depths that have open nodes, an open node uniformly at that depth, an
+ * untried action uniformly at that node. */
+extern const mcp_dgen mcp_dgen_uniform;
+
+/* What a generator may ask of the MCDS tree during a cycle. Depth 0 is the
+ * root (the predicted state); a node at depth d ends d segments later. A
+ * node is open when it can still be branched from: simulated, not
+ * terminal, not cut short by the budget, shallower than the horizon and
+ * with an untried action. */
+int mcp_dgen_depths(const mcp_planner *p); /* depths 0..n-1 can be open */
+int mcp_dgen_open_count(const mcp_planner *p, int depth);
+int mcp_dgen_open_node(const mcp_planner *p, int depth, int i);
+/* Untried actions at `node` into `actions` (MCP_MAX_ACTIONS); the count. */
+int mcp_dgen_untried(const mcp_planner *p, int node, int *actions);
+/* The action that led to `node` (-1 for the root), its parent (-1 for the
+ * root), its depth and its segment's features (any pointer may be NULL).
+ * Returns MCP_ERR_ARG for a node id not in the tree. */
+int mcp_dgen_node(const mcp_planner *p, int node, int *action, int *parent,
+                  int *depth, mcp_features *seg);
+
 typedef struct mcp_planner_cfg {
   mcp_planner_kind kind;
   double horizon;       /* s of lookahead from the planning root (3.0) */
   double budget;        /* simulated seconds per cycle, hard (30.0) */
   double deadline;      /* wall seconds per cycle; 0 = none */
-  double cp;            /* UCB1 exploration constant */
-  int max_nodes;        /* node pool size; 0 = derive from budget/horizon */
+  double cp;            /* UCB1 exploration constant, in reward units (1) */
+  int max_nodes;        /* node pool size; 0 = derive from budget/cycle */
   uint64_t seed;
-  int blind_action;     /* the blind planner's action, and the first one */
+  int blind_action;     /* the blind planner's action; -1 = the domain's
+                           default_action */
   int reroot;           /* UCT: keep the chosen subtree (off by default) */
   mcp_reward_cfg reward;
   const mcp_dgen *dgen; /* MCDS: NULL = uniform */
@@ -96,8 +132,6 @@ typedef struct mcp_cycle_stats {
   int best_len;        /* actions in best_plan */
   int best_plan[MCP_MAX_PLAN];
 } mcp_cycle_stats;
-
-typedef struct mcp_planner mcp_planner;
 
 /* Bytes the workspace needs for this configuration and domain. */
 size_t mcp_planner_size(const mcp_planner_cfg *cfg, const mcp_domain *dom);

@@ -1,5 +1,7 @@
 #include "mcplan/domain.h"
 
+#include "core/noalloc.h"
+
 const char *mcp_strerror(int err) {
   switch (err) {
     case MCP_OK: return "ok";

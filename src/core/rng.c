@@ -2,6 +2,8 @@
 
 #include <math.h>
 
+#include "core/noalloc.h"
+
 static uint64_t splitmix64(uint64_t *x) {
   uint64_t z = (*x += 0x9e3779b97f4a7c15ULL);
   z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;

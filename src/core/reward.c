@@ -1,0 +1,51 @@
+#include "mcplan/reward.h"
+
+#include <math.h>
+
+#include "core/noalloc.h"
+
+void mcp_reward_cfg_default(mcp_reward_cfg *w) {
+  w->w_speed = 1.0;
+  w->speed_tol = 0.25;
+  w->w_tilt = 1.0;
+  w->w_terminal = 100.0;
+  w->w_short = 10.0;
+}
+
+static int nonneg(double x) { return isfinite(x) && x >= 0.0; }
+
+int mcp_reward_check(const mcp_reward_cfg *w, double horizon) {
+  if (!w || !nonneg(w->w_speed) || !nonneg(w->w_tilt) ||
+      !nonneg(w->w_terminal) || !nonneg(w->w_short) ||
+      !isfinite(w->speed_tol) || !(w->speed_tol > 0.0) || !nonneg(horizon))
+    return MCP_ERR_CONFIG;
+  /* The cap on the tilt penalty and this margin together put every fallen
+   * plan below every surviving one (see reward.h). */
+  if (!(w->w_terminal > 2.0 * w->w_speed * horizon)) return MCP_ERR_CONFIG;
+  return MCP_OK;
+}
+
+double mcp_reward_plan(const mcp_reward_cfg *w, const mcp_features *f,
+                       double horizon) {
+  double r = 0.0;
+  double t = f->time > 0.0 ? f->time : 0.0;
+  if (t > 0.0) {
+    double e2 = f->vel_err2 / t;
+    r += w->w_speed * t / (1.0 + e2 / (w->speed_tol * w->speed_tol));
+  }
+  double tilt = w->w_tilt * f->tilt2;
+  r -= tilt < 0.5 * w->w_terminal ? tilt : 0.5 * w->w_terminal;
+  if (f->terminal) {
+    double shortfall = horizon - t;
+    r -= w->w_terminal + w->w_short * (shortfall > 0.0 ? shortfall : 0.0);
+  }
+  return r;
+}
+
+void mcp_reward_add(mcp_features *acc, const mcp_features *seg) {
+  acc->time += seg->time;
+  acc->vel_err2 += seg->vel_err2;
+  acc->tilt2 += seg->tilt2;
+  acc->progress += seg->progress;
+  acc->terminal |= seg->terminal != 0;
+}

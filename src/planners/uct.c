@@ -1,0 +1,210 @@
+/* UCT, as in the paper: UCB1 down the tree, an untried action at the
+ * first node that has one, then the repeat-the-last-action rollout to the
+ * horizon or a terminal state, every segment kept as a node. The plan from
+ * the root is scored with the plan reward and backed up along its path.
+ *
+ * The model is deterministic, so a subtree that has been enumerated to
+ * the horizon (or to terminal states) can teach nothing more: it is
+ * closed, UCB1 skips it, and a closed root ends the cycle (EXHAUSTED).
+ * The action returned is the root child with the best mean value (ties:
+ * the lowest action index). */
+#include <math.h>
+#include <string.h>
+
+#include "core/work.h"
+#include "mcplan/reward.h"
+
+#include "core/noalloc.h"
+
+static int untried_pick(mcp_planner *p, int node) {
+  const mcp_node *n = &p->pool.node[node];
+  int r = (int)mcp_rng_below(&p->rng, (uint32_t)(p->n_actions - n->tried));
+  if (n->child < 0) return r;
+  for (int a = 0; a < p->n_actions; a++)
+    if (!(p->pool.node[n->child + a].flags & MCP_NODE_SIM) && r-- == 0) return a;
+  return -1;
+}
+
+static double mean(const mcp_node *n) { return n->value / n->visits; }
+
+/* UCB1 in Kocsis and Szepesvari's form, mean + 2 Cp sqrt(ln N / n). */
+static int ucb_child(const mcp_planner *p, int node) {
+  const mcp_node *n = &p->pool.node[node];
+  double logn = log((double)(n->visits > 0 ? n->visits : 1));
+  int best = -1;
+  double best_u = 0.0;
+  for (int a = 0; a < p->n_actions; a++) {
+    int c = n->child + a;
+    const mcp_node *cn = &p->pool.node[c];
+    if (cn->flags & MCP_NODE_CLOSED) continue;
+    double u = cn->visits > 0
+                   ? mean(cn) + 2.0 * p->cfg.cp * sqrt(logn / cn->visits)
+                   : HUGE_VAL;
+    if (best < 0 || u > best_u) {
+      best = c;
+      best_u = u;
+    }
+  }
+  return best;
+}
+
+static int closed_now(const mcp_planner *p, int i) {
+  const mcp_node *n = &p->pool.node[i];
+  if (n->flags & MCP_NODE_PARTIAL) return 0;
+  if ((n->flags & MCP_NODE_TERMINAL) || n->depth >= p->depth_max) return 1;
+  if (n->tried < p->n_actions) return 0;
+  for (int a = 0; a < p->n_actions; a++)
+    if (!(p->pool.node[n->child + a].flags & MCP_NODE_CLOSED)) return 0;
+  return 1;
+}
+
+static void close_up(mcp_planner *p, int leaf) {
+  for (int i = leaf; i >= 0 && closed_now(p, i); i = p->pool.node[i].parent)
+    p->pool.node[i].flags |= MCP_NODE_CLOSED;
+}
+
+static void backup(mcp_planner *p, int leaf, double r) {
+  for (int i = leaf; i >= 0; i = p->pool.node[i].parent) {
+    p->pool.node[i].visits++;
+    p->pool.node[i].value += r;
+  }
+}
+
+static void free_below(mcp_pool *pl, int node) {
+  int first = pl->node[node].child;
+  if (first < 0) return;
+  for (int a = 0; a < pl->n_actions; a++) free_below(pl, first + a);
+  mcp_pool_release(pl, first);
+  pl->node[node].child = -1;
+}
+
+/* After re-rooting: depths shift up by one, segments the budget cut short
+ * are forgotten (they end off a cycle boundary), closed flags recomputed
+ * for the nearer horizon. */
+static void refit(mcp_planner *p, int node, int depth) {
+  mcp_node *n = &p->pool.node[node];
+  n->depth = (short)depth;
+  if (n->child >= 0) {
+    for (int a = 0; a < p->n_actions; a++) {
+      int c = n->child + a;
+      mcp_node *cn = &p->pool.node[c];
+      if (cn->flags & MCP_NODE_PARTIAL) {
+        cn->flags = 0;
+        cn->visits = 0;
+        cn->value = 0.0;
+        n->tried--;
+      }
+      refit(p, c, depth + 1);
+    }
+  }
+  n->flags &= (unsigned char)~MCP_NODE_CLOSED;
+  if ((n->flags & MCP_NODE_SIM) && closed_now(p, node)) n->flags |= MCP_NODE_CLOSED;
+}
+
+/* Keep last cycle's chosen subtree when its state is, byte for byte, the
+ * new prediction (a deterministic world that ran the chosen action). Its
+ * values were scored from the previous root and are kept as they are. */
+static int reroot(mcp_planner *p, int executing) {
+  mcp_pool *pl = &p->pool;
+  int c = p->chosen;
+  if (!p->cfg.reroot || !p->tree_live || c <= 0 || pl->node[c].action != executing)
+    return 0;
+  if ((pl->node[c].flags & (MCP_NODE_SIM | MCP_NODE_TERMINAL | MCP_NODE_PARTIAL)) !=
+          MCP_NODE_SIM ||
+      memcmp(mcp_pool_state(pl, c), p->pred, p->dom->state_size) != 0)
+    return 0;
+  int block = pl->node[0].child;
+  for (int a = 0; a < p->n_actions; a++)
+    if (block + a != c) free_below(pl, block + a);
+  pl->node[0] = pl->node[c];
+  memcpy(mcp_pool_state(pl, 0), p->pred, p->dom->state_size);
+  mcp_pool_release(pl, block);
+  mcp_node *root = &pl->node[0];
+  root->parent = -1;
+  root->action = -1;
+  memset(&root->seg, 0, sizeof root->seg);
+  if (root->child >= 0)
+    for (int a = 0; a < p->n_actions; a++) pl->node[root->child + a].parent = 0;
+  refit(p, 0, 0);
+  return 1;
+}
+
+static int best_child(const mcp_planner *p, int node) {
+  const mcp_node *n = &p->pool.node[node];
+  int best = -1;
+  if (n->child < 0) return -1;
+  for (int a = 0; a < p->n_actions; a++) {
+    const mcp_node *cn = &p->pool.node[n->child + a];
+    if (cn->visits > 0 && (best < 0 || mean(cn) > mean(&p->pool.node[best])))
+      best = n->child + a;
+  }
+  return best;
+}
+
+void uct_plan(mcp_planner *p, int executing, int pred_terminal, int *action,
+              mcp_cycle_stats *st) {
+  if (!reroot(p, executing)) mcp_tree_root(p, pred_terminal);
+  p->chosen = -1;
+  mcp_end why = MCP_END_EXHAUSTED;
+
+  for (;;) {
+    if (p->pool.node[0].flags & MCP_NODE_CLOSED) {
+      why = MCP_END_EXHAUSTED;
+      break;
+    }
+    int n = 0;
+    mcp_features f;
+    memset(&f, 0, sizeof f);
+    while (p->pool.node[n].tried == p->n_actions) {
+      int c = ucb_child(p, n);
+      if (c < 0) break;
+      n = c;
+      mcp_reward_add(&f, &p->pool.node[n].seg);
+    }
+    if (mcp_tree_leaf(p, n) || p->pool.node[n].tried == p->n_actions) {
+      /* Only a segment cut by the budget (or an inconsistent closed flag)
+       * gets here: mark it and go on. */
+      if (p->pool.node[n].flags & MCP_NODE_PARTIAL) {
+        why = MCP_END_BUDGET;
+        break;
+      }
+      p->pool.node[n].flags |= MCP_NODE_CLOSED;
+      close_up(p, p->pool.node[n].parent);
+      continue;
+    }
+    int a = untried_pick(p, n);
+    int leaf = mcp_tree_grow(p, n, a, &why);
+    if (leaf < 0) break;
+    mcp_reward_add(&f, &p->pool.node[leaf].seg);
+    int stop = 0;
+    while (!mcp_tree_leaf(p, leaf)) {
+      int c = mcp_tree_grow(p, leaf, a, &why);
+      if (c < 0) {
+        stop = 1;
+        break;
+      }
+      leaf = c;
+      mcp_reward_add(&f, &p->pool.node[leaf].seg);
+    }
+    backup(p, leaf, mcp_reward_plan(&p->cfg.reward, &f, p->horizon_time));
+    p->rollouts++;
+    close_up(p, leaf);
+    if (stop) break;
+  }
+  st->end = why;
+
+  int c = best_child(p, 0);
+  p->tree_live = p->cfg.reroot && c > 0;
+  p->chosen = c;
+  if (c < 0) {
+    *action = executing;
+    return;
+  }
+  *action = p->pool.node[c].action;
+  st->best_reward = mean(&p->pool.node[c]);
+  /* The plan UCT believes in: the best mean child at every level. */
+  int len = 0;
+  for (int i = c; i > 0 && len < MCP_MAX_PLAN; i = best_child(p, i))
+    st->best_plan[len++] = p->pool.node[i].action;
+  st->best_len = len;
+}
