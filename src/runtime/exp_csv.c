@@ -23,11 +23,15 @@ void mcp_exp_fmt_double(char *buf, size_t n, double x) {
     return;
   }
   /* The shortest precision that reads back exactly keeps keys such as
-   * "0.6" readable and still exact. */
+   * "0.6" readable and still exact; "30" reads better than "3e+01". */
+  int first = 0;
   for (int prec = 1; prec <= 17; prec++) {
     snprintf(buf, n, "%.*g", prec, x);
-    if (strtod(buf, NULL) == x) return;
+    if (strtod(buf, NULL) != x) continue;
+    if (!strchr(buf, 'e')) return;
+    if (!first) first = prec;
   }
+  snprintf(buf, n, "%.*g", first ? first : 17, x);
 }
 
 int mcp_exp_row_format(const mcp_exp_row *r, char *buf, size_t n) {

@@ -1,0 +1,423 @@
+/* The pure parts of experiments: statistics, results rows and files,
+ * shards, the grid, merging. No trial is run here. */
+#include <math.h>
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+#include <cmocka.h>
+
+#include "mcplan/experiment.h"
+#include "mcplan/rng.h"
+
+static const double Z95 = 1.959963984540054;
+
+/* Newcombe (1998), Table I, method 3 (Wilson score), to 4 places. */
+static void test_wilson_known(void **st) {
+  (void)st;
+  const struct { long k, n; double lo, hi; } ref[] = {
+      {81, 263, 0.2553, 0.3662}, {15, 148, 0.0624, 0.1605},
+      {0, 20, 0.0, 0.1611},      {1, 29, 0.0061, 0.1718},
+      {5, 10, 0.2366, 0.7634},   {29, 29, 0.8830, 1.0}};
+  for (size_t i = 0; i < sizeof ref / sizeof ref[0]; i++) {
+    double lo, hi;
+    mcp_exp_wilson(ref[i].k, ref[i].n, Z95, &lo, &hi);
+    assert_true(fabs(lo - ref[i].lo) < 5e-5);
+    assert_true(fabs(hi - ref[i].hi) < 5e-5);
+  }
+  double lo, hi;
+  mcp_exp_wilson(0, 0, Z95, &lo, &hi);
+  assert_true(isnan(lo) && isnan(hi));
+  mcp_exp_wilson(3, 2, Z95, &lo, &hi);
+  assert_true(isnan(lo));
+}
+
+static void test_t_quantiles(void **st) {
+  (void)st;
+  assert_true(fabs(mcp_exp_t975(1) - 12.706) < 1e-3);
+  assert_true(fabs(mcp_exp_t975(30) - 2.042) < 1e-3);
+  /* Beyond the table, the expansion: published values to 3 places. */
+  assert_true(fabs(mcp_exp_t975(31) - 2.040) < 1e-3);
+  assert_true(fabs(mcp_exp_t975(40) - 2.021) < 1e-3);
+  assert_true(fabs(mcp_exp_t975(60) - 2.000) < 1e-3);
+  assert_true(fabs(mcp_exp_t975(120) - 1.980) < 1e-3);
+  assert_true(fabs(mcp_exp_t975(100000) - Z95) < 1e-4);
+  assert_true(isnan(mcp_exp_t975(0)));
+}
+
+static void test_fmt_double_round_trips(void **st) {
+  (void)st;
+  char buf[40];
+  mcp_exp_fmt_double(buf, sizeof buf, 0.6);
+  assert_string_equal(buf, "0.6");
+  mcp_exp_fmt_double(buf, sizeof buf, 30);
+  assert_string_equal(buf, "30");
+  mcp_exp_fmt_double(buf, sizeof buf, NAN);
+  assert_string_equal(buf, "");
+  mcp_rng r;
+  mcp_rng_seed(&r, 3);
+  for (int i = 0; i < 2000; i++) {
+    double x = (mcp_rng_uniform(&r) - 0.5) * pow(10, mcp_rng_range(&r, -8, 8));
+    mcp_exp_fmt_double(buf, sizeof buf, x);
+    assert_true(strtod(buf, NULL) == x);
+    assert_null(strchr(buf, ','));
+  }
+}
+
+static mcp_exp_row sample_row(long trial, int planner, double horizon,
+                              int success) {
+  mcp_exp_row r;
+  memset(&r, 0, sizeof r);
+  strcpy(r.cfg.domain, "biped2d");
+  strcpy(r.cfg.terrain, "gaps");
+  r.cfg.planner = (mcp_planner_kind)planner;
+  r.cfg.horizon = horizon;
+  r.cfg.budget = 30;
+  r.cfg.noise = 0.05;
+  r.cfg.cp = 1.0 / 3.0;
+  r.cfg.duration = 30;
+  r.trial = trial;
+  mcp_exp_trial_seeds(1, trial, &r.terrain_seed, &r.seed);
+  r.success = success;
+  r.fell_at = success ? NAN : 12.3 + 0.1 * (double)trial;
+  r.rms_velocity_error = 0.1 + 0.01 * (double)trial;
+  r.distance = 20.5;
+  r.cycles = success ? 100 : 41;
+  r.sim_mean = 29.9;
+  r.sim_max = 30;
+  r.rollouts_mean = 44.25;
+  r.wall_ms_mean = 21.5;
+  r.wall_ms_max = 40.125;
+  return r;
+}
+
+static int rows_equal(const mcp_exp_row *a, const mcp_exp_row *b) {
+  if (mcp_exp_row_cmp(a, b)) return 0;
+  return a->terrain_seed == b->terrain_seed && a->seed == b->seed &&
+         a->success == b->success &&
+         (a->fell_at == b->fell_at || (isnan(a->fell_at) && isnan(b->fell_at))) &&
+         a->rms_velocity_error == b->rms_velocity_error &&
+         a->distance == b->distance && a->cycles == b->cycles &&
+         a->sim_mean == b->sim_mean && a->sim_max == b->sim_max &&
+         a->rollouts_mean == b->rollouts_mean &&
+         a->wall_ms_mean == b->wall_ms_mean && a->wall_ms_max == b->wall_ms_max;
+}
+
+static void test_row_round_trip(void **st) {
+  (void)st;
+  char line[MCP_EXP_LINE], why[160];
+  for (int s = 0; s < 2; s++) {
+    mcp_exp_row a = sample_row(7, MCP_PLANNER_MCDS, 0.6, s), b;
+    int len = mcp_exp_row_format(&a, line, sizeof line);
+    assert_true(len > 0 && line[len - 1] == '\n');
+    assert_int_equal(mcp_exp_row_parse(line, &b, why, sizeof why), 0);
+    assert_true(rows_equal(&a, &b));
+  }
+  /* The header names as many columns as a row has. */
+  int commas = 0;
+  for (const char *p = mcp_exp_header(); *p; p++) commas += *p == ',';
+  assert_int_equal(commas + 1, MCP_EXP_COLUMNS);
+}
+
+static void test_row_parse_rejects(void **st) {
+  (void)st;
+  char line[MCP_EXP_LINE], why[160];
+  mcp_exp_row a = sample_row(2, MCP_PLANNER_UCT, 1.2, 1), b;
+  mcp_exp_row_format(&a, line, sizeof line);
+  char bad[MCP_EXP_LINE];
+  /* Too few fields. */
+  snprintf(bad, sizeof bad, "%.*s", (int)(strrchr(line, ',') - line), line);
+  assert_int_equal(mcp_exp_row_parse(bad, &b, why, sizeof why), -1);
+  assert_non_null(strstr(why, "fields"));
+  /* One field too many. */
+  snprintf(bad, sizeof bad, "%.*s,1\n", (int)strcspn(line, "\n"), line);
+  assert_int_equal(mcp_exp_row_parse(bad, &b, why, sizeof why), -1);
+  /* An unknown planner, a bad number, a success with a fall time. */
+  const char *edits[][2] = {{",uct,", ",greedy,"}, {",1.2,", ",1.2x,"},
+                            {",1,,", ",1,3.5,"}};
+  for (int k = 0; k < 3; k++) {
+    char *at = strstr(line, edits[k][0]);
+    assert_non_null(at);
+    snprintf(bad, sizeof bad, "%.*s%s%s", (int)(at - line), line, edits[k][1],
+             at + strlen(edits[k][0]));
+    assert_int_equal(mcp_exp_row_parse(bad, &b, why, sizeof why), -1);
+  }
+}
+
+static char *tmp_path(const char *name) {
+  static char buf[16][256];
+  static int k;
+  char *p = buf[k++ % 16];
+  snprintf(p, 256, "/tmp/mcp_test_exp_%ld_%s", (long)getpid(), name);
+  unlink(p);
+  return p;
+}
+
+static void write_file(const char *path, const char *text) {
+  FILE *f = fopen(path, "wb");
+  assert_non_null(f);
+  fputs(text, f);
+  fclose(f);
+}
+
+static char *read_all(const char *path) {
+  FILE *f = fopen(path, "rb");
+  if (!f) return NULL;
+  fseek(f, 0, SEEK_END);
+  long n = ftell(f);
+  fseek(f, 0, SEEK_SET);
+  char *s = malloc((size_t)n + 1);
+  assert_int_equal(fread(s, 1, (size_t)n, f), (size_t)n);
+  s[n] = '\0';
+  fclose(f);
+  return s;
+}
+
+/* A results file text of `n` rows of two configurations. */
+static void file_text(char *buf, size_t cap, int n) {
+  size_t len = (size_t)snprintf(buf, cap, "%s\n", mcp_exp_header());
+  for (int t = 0; t < n; t++) {
+    mcp_exp_row r = sample_row(t / 2, t % 2 ? MCP_PLANNER_UCT : MCP_PLANNER_MCDS,
+                               1.8, t % 3 != 0);
+    len += (size_t)mcp_exp_row_format(&r, buf + len, cap - len);
+  }
+}
+
+static void test_load_partial_and_corrupt(void **st) {
+  (void)st;
+  char text[8192], why[512];
+  file_text(text, sizeof text, 6);
+  const char *p = tmp_path("load.csv");
+  mcp_exp_rows rows = {0};
+  long partial;
+
+  write_file(p, text);
+  assert_int_equal(mcp_exp_load(p, &rows, &partial, why, sizeof why), 0);
+  assert_int_equal(rows.n, 6);
+  assert_int_equal(partial, -1);
+  mcp_exp_rows_free(&rows);
+
+  /* A write cut short: the last row loses its tail. */
+  size_t full = strlen(text);
+  char cut[8192];
+  memcpy(cut, text, full - 17);
+  cut[full - 17] = '\0';
+  write_file(p, cut);
+  assert_int_equal(mcp_exp_load(p, &rows, &partial, why, sizeof why), 0);
+  assert_int_equal(rows.n, 5);
+  /* The offset of the cut-off line, where --resume truncates. */
+  assert_int_equal(partial, (long)(strrchr(cut, '\n') - cut) + 1);
+  mcp_exp_rows_free(&rows);
+
+  /* A partial header only. */
+  write_file(p, "domain,terr");
+  assert_int_equal(mcp_exp_load(p, &rows, &partial, why, sizeof why), 0);
+  assert_int_equal(rows.n, 0);
+  assert_int_equal(partial, 0);
+
+  /* Damage inside the file, a foreign header, garbage at the end. */
+  char bad[8192];
+  snprintf(bad, sizeof bad, "%s", text);
+  char *third = strchr(strchr(strchr(bad, '\n') + 1, '\n') + 1, '\n') + 1;
+  third[3] = '#';
+  write_file(p, bad);
+  assert_int_equal(mcp_exp_load(p, &rows, &partial, why, sizeof why), -1);
+  assert_non_null(strstr(why, ":4:"));
+  mcp_exp_rows_free(&rows);
+  write_file(p, "a,b,c\n");
+  assert_int_equal(mcp_exp_load(p, &rows, &partial, why, sizeof why), -1);
+  snprintf(bad, sizeof bad, "%s\x7f\x01zz", text);
+  write_file(p, bad);
+  assert_int_equal(mcp_exp_load(p, &rows, &partial, why, sizeof why), -1);
+  mcp_exp_rows_free(&rows);
+
+  /* Absent: no rows, no error. */
+  unlink(p);
+  assert_int_equal(mcp_exp_load(p, &rows, &partial, why, sizeof why), 0);
+  assert_int_equal(rows.n, 0);
+}
+
+static void test_shards_partition(void **st) {
+  (void)st;
+  for (int n = 1; n <= 7; n++)
+    for (long u = 0; u < 200; u++) {
+      int owners = 0;
+      for (int k = 0; k < n; k++) owners += mcp_exp_shard_has(u, k, n);
+      assert_int_equal(owners, 1);
+    }
+  assert_false(mcp_exp_shard_has(-1, 0, 1));
+  assert_false(mcp_exp_shard_has(3, 0, 0));
+}
+
+static void test_trial_seeds(void **st) {
+  (void)st;
+  uint64_t a, b, c, d;
+  mcp_exp_trial_seeds(1, 0, &a, &b);
+  mcp_exp_trial_seeds(1, 0, &c, &d);
+  assert_true(a == c && b == d);
+  assert_true(a != b);
+  mcp_exp_trial_seeds(1, 1, &c, &d);
+  assert_true(a != c && b != d);
+  mcp_exp_trial_seeds(2, 0, &c, &d);
+  assert_true(a != c && b != d);
+}
+
+static void test_grid(void **st) {
+  (void)st;
+  mcp_exp_spec s;
+  mcp_exp_spec_default(&s);
+  s.n_planners = 3;
+  s.planners[0] = MCP_PLANNER_BLIND;
+  s.planners[1] = MCP_PLANNER_UCT;
+  s.planners[2] = MCP_PLANNER_MCDS;
+  s.n_horizons = 3;
+  s.horizons[1] = 1.2;
+  s.horizons[2] = 4.5;
+  s.n_budgets = 2;
+  s.budgets[1] = 6;
+  s.n_noises = 2;
+  s.noises[1] = 0.1;
+  mcp_exp_config *c;
+  char why[256];
+  long n = mcp_exp_configs(&s, &c, why, sizeof why);
+  /* Blind once per noise; the planners over 3 horizons x 2 budgets. */
+  assert_int_equal(n, 2 * (1 + 2 * 3 * 2));
+  int blind = 0;
+  for (long k = 0; k < n; k++) {
+    if (c[k].planner == MCP_PLANNER_BLIND) {
+      blind++;
+      assert_true(c[k].horizon == 0 && c[k].budget == 0 && c[k].cp == 0);
+    }
+    for (long j = 0; j < k; j++) assert_false(mcp_exp_config_eq(&c[j], &c[k]));
+  }
+  assert_int_equal(blind, 2);
+  free(c);
+  s.n_budgets = 0;
+  assert_int_equal(mcp_exp_configs(&s, &c, why, sizeof why), -1);
+  assert_non_null(strstr(why, "--budget"));
+  s.n_budgets = 1;
+  s.terrains[0] = "ga,ps";
+  assert_int_equal(mcp_exp_configs(&s, &c, why, sizeof why), -1);
+}
+
+static void test_summary(void **st) {
+  (void)st;
+  mcp_exp_rows rows = {0};
+  /* Four trials of one configuration, three successful. */
+  const double vel[4] = {0.2, 0.3, 0.4, 0.9};
+  for (int t = 0; t < 4; t++) {
+    mcp_exp_row r = sample_row(t, MCP_PLANNER_UCT, 3, t != 3);
+    r.rms_velocity_error = vel[t];
+    assert_int_equal(mcp_exp_rows_push(&rows, &r), 0);
+  }
+  mcp_exp_row other = sample_row(0, MCP_PLANNER_MCDS, 3, 1);
+  mcp_exp_rows_push(&rows, &other);
+  assert_int_equal(mcp_exp_rows_sort(&rows), -1);
+  mcp_exp_summary *s;
+  long m = mcp_exp_summarize(&rows, &s);
+  assert_int_equal(m, 2);
+  const mcp_exp_summary *u = s[0].cfg.planner == MCP_PLANNER_UCT ? &s[0] : &s[1];
+  assert_int_equal(u->n, 4);
+  assert_int_equal(u->successes, 3);
+  assert_true(fabs(u->rate - 0.75) < 1e-12);
+  assert_int_equal(u->n_vel, 3);
+  assert_true(fabs(u->vel_mean - 0.3) < 1e-12);
+  /* sd 0.1, t(2) = 4.303: half width 0.1 * 4.303 / sqrt(3). */
+  assert_true(fabs(u->vel_hi - u->vel_mean - 0.4303 / sqrt(3)) < 1e-9);
+  const mcp_exp_summary *o = u == &s[0] ? &s[1] : &s[0];
+  assert_int_equal(o->n_vel, 1);
+  assert_true(isnan(o->vel_lo));
+  free(s);
+  /* A duplicate key is found. */
+  mcp_exp_rows_push(&rows, &other);
+  assert_true(mcp_exp_rows_sort(&rows) >= 0);
+  mcp_exp_rows_free(&rows);
+}
+
+static void test_merge(void **st) {
+  (void)st;
+  char why[512];
+  /* Twelve rows, shuffled into three shard files. */
+  mcp_exp_rows all = {0};
+  for (int t = 0; t < 12; t++) {
+    mcp_exp_row r = sample_row(t / 3, t % 3, t % 3 ? 2.4 : 0, t % 4 != 1);
+    mcp_exp_rows_push(&all, &r);
+  }
+  const char *shard[3] = {tmp_path("s1.csv"), tmp_path("s2.csv"),
+                          tmp_path("s3.csv")};
+  for (int k = 0; k < 3; k++) {
+    mcp_exp_rows part = {0};
+    for (long u = 11; u >= 0; u--)
+      if (mcp_exp_shard_has(u, k, 3)) mcp_exp_rows_push(&part, &all.v[u]);
+    /* Shard files need not be sorted (an interrupted -j run is not). */
+    FILE *f = fopen(shard[k], "w");
+    fprintf(f, "%s\n", mcp_exp_header());
+    char line[MCP_EXP_LINE];
+    for (size_t j = 0; j < part.n; j++) {
+      mcp_exp_row_format(&part.v[j], line, sizeof line);
+      fputs(line, f);
+    }
+    fclose(f);
+    mcp_exp_rows_free(&part);
+  }
+  const char *single = tmp_path("single.csv");
+  mcp_exp_rows_sort(&all);
+  assert_int_equal(mcp_exp_write_atomic(single, &all, why, sizeof why), 0);
+  const char *merged = tmp_path("merged.csv");
+  assert_int_equal(mcp_exp_merge(merged, shard, 3, why, sizeof why), 0);
+  char *a = read_all(single), *b = read_all(merged);
+  assert_string_equal(a, b);
+  free(b);
+
+  /* Never over existing results; the file stays as it was. */
+  assert_int_equal(mcp_exp_merge(merged, shard, 3, why, sizeof why), -1);
+  assert_non_null(strstr(why, "not overwriting"));
+  b = read_all(merged);
+  assert_string_equal(a, b);
+  free(b);
+  /* The same shard twice: duplicate trials. */
+  unlink(merged);
+  const char *twice[2] = {shard[0], shard[0]};
+  assert_int_equal(mcp_exp_merge(merged, twice, 2, why, sizeof why), -1);
+  assert_non_null(strstr(why, "twice"));
+  assert_null(read_all(merged));
+  /* A shard made with another base seed. */
+  mcp_exp_rows other = {0};
+  mcp_exp_row r = all.v[0];
+  r.cfg.noise = 0.2;
+  mcp_exp_trial_seeds(99, r.trial, &r.terrain_seed, &r.seed);
+  mcp_exp_rows_push(&other, &r);
+  const char *foreign = tmp_path("foreign.csv");
+  mcp_exp_write_atomic(foreign, &other, why, sizeof why);
+  const char *mixed[2] = {shard[1], foreign};
+  assert_int_equal(mcp_exp_merge(merged, mixed, 2, why, sizeof why), -1);
+  assert_non_null(strstr(why, "seed"));
+  free(a);
+  for (int k = 0; k < 3; k++) unlink(shard[k]);
+  unlink(single);
+  unlink(foreign);
+  mcp_exp_rows_free(&other);
+  mcp_exp_rows_free(&all);
+}
+
+int main(void) {
+  const struct CMUnitTest tests[] = {
+      cmocka_unit_test(test_wilson_known),
+      cmocka_unit_test(test_t_quantiles),
+      cmocka_unit_test(test_fmt_double_round_trips),
+      cmocka_unit_test(test_row_round_trip),
+      cmocka_unit_test(test_row_parse_rejects),
+      cmocka_unit_test(test_load_partial_and_corrupt),
+      cmocka_unit_test(test_shards_partition),
+      cmocka_unit_test(test_trial_seeds),
+      cmocka_unit_test(test_grid),
+      cmocka_unit_test(test_summary),
+      cmocka_unit_test(test_merge),
+  };
+  return cmocka_run_group_tests(tests, NULL, NULL);
+}
