@@ -1,0 +1,243 @@
+/* mcplan-experiment end to end, with tiny trials: one run equals workers,
+ * equals merged shards (GNU parallel too); resume after an interruption;
+ * bad input is refused and results are never overwritten. */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/wait.h>
+#include <unistd.h>
+#include <cmocka.h>
+
+#include "mcplan/experiment.h"
+
+/* Short trials of the blind walker and MCDS, with and without noise. */
+#define GRID                                                                 \
+  "--planner blind,mcds --horizon 0.6,1.2 --budget 3 --noise 0,0.1 "       \
+  "--duration 1.5 --seed 5 --quiet"
+
+static char dir[200];
+
+static const char *bin(void) {
+  static char path[300];
+  const char *b = getenv("BUILD");
+  snprintf(path, sizeof path, "%s/mcplan-experiment", b && *b ? b : "build");
+  return path;
+}
+
+static const char *file(const char *name) {
+  static char buf[16][400];
+  static int k;
+  char *p = buf[k++ % 16];
+  snprintf(p, 400, "%s/%s", dir, name);
+  return p;
+}
+
+/* Run the program with `args`; stdout and stderr go to a log. Returns the
+ * exit status. */
+static int run(const char *fmt, ...) {
+  char args[2048], cmd[3072];
+  va_list ap;
+  va_start(ap, fmt);
+  vsnprintf(args, sizeof args, fmt, ap);
+  va_end(ap);
+  snprintf(cmd, sizeof cmd, "%s %s >>%s/log 2>&1", bin(), args, dir);
+  int st = system(cmd);
+  return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+}
+
+static char *slurp(const char *path) {
+  FILE *f = fopen(path, "rb");
+  if (!f) return NULL;
+  fseek(f, 0, SEEK_END);
+  long n = ftell(f);
+  fseek(f, 0, SEEK_SET);
+  char *s = malloc((size_t)n + 1);
+  if (fread(s, 1, (size_t)n, f) != (size_t)n) n = 0;
+  s[n] = '\0';
+  fclose(f);
+  return s;
+}
+
+/* The file without its wall-time columns (the last two of each line):
+ * everything else must be identical however the work was split. */
+static char *deterministic(const char *path) {
+  char *s = slurp(path);
+  if (!s) return NULL;
+  char *out = malloc(strlen(s) + 1), *o = out;
+  for (char *line = s; *line;) {
+    char *nl = strchr(line, '\n');
+    size_t len = nl ? (size_t)(nl - line) : strlen(line);
+    int commas = 0;
+    size_t keep = len;
+    for (size_t k = 0; k < len; k++)
+      if (line[k] == ',' && ++commas == MCP_EXP_COLUMNS - 2) {
+        keep = k;
+        break;
+      }
+    memcpy(o, line, keep);
+    o += keep;
+    *o++ = '\n';
+    line += len + (nl ? 1 : 0);
+  }
+  *o = '\0';
+  free(s);
+  return out;
+}
+
+static int count_lines(const char *s) {
+  int n = 0;
+  for (; *s; s++) n += *s == '\n';
+  return n;
+}
+
+static int setup(void **st) {
+  (void)st;
+  snprintf(dir, sizeof dir, "/tmp/mcp_test_exprun_%ld", (long)getpid());
+  char cmd[512];
+  snprintf(cmd, sizeof cmd, "rm -rf %s && mkdir -p %s", dir, dir);
+  return system(cmd);
+}
+
+static int teardown(void **st) {
+  (void)st;
+  char cmd[512];
+  snprintf(cmd, sizeof cmd, "rm -rf %s", dir);
+  return system(cmd);
+}
+
+static void test_jobs_and_shards_equal_one_run(void **st) {
+  (void)st;
+  assert_int_equal(run(GRID " --trials 3 --out %s", file("one.csv")), 0);
+  char *one = deterministic(file("one.csv"));
+  assert_non_null(one);
+  /* 2 noise levels x (blind + 2 MCDS horizons) x 3 trials, and a header. */
+  assert_int_equal(count_lines(one), 1 + 2 * 3 * 3);
+
+  assert_int_equal(run(GRID " --trials 3 -j 2 --out %s", file("two.csv")), 0);
+  char *two = deterministic(file("two.csv"));
+  assert_string_equal(one, two);
+
+  for (int k = 1; k <= 3; k++)
+    assert_int_equal(run(GRID " --trials 3 --shard %d/3 --out %s", k,
+                         file(k == 1 ? "s1.csv" : k == 2 ? "s2.csv" : "s3.csv")),
+                     0);
+  assert_int_equal(run("--merge %s %s %s %s", file("merged.csv"),
+                       file("s3.csv"), file("s1.csv"), file("s2.csv")),
+                   0);
+  char *merged = deterministic(file("merged.csv"));
+  assert_string_equal(one, merged);
+  /* Each shard holds a third: together a partition of the trials. */
+  char *s1 = slurp(file("s1.csv"));
+  assert_int_equal(count_lines(s1), 1 + 6);
+  free(s1);
+  free(one);
+  free(two);
+  free(merged);
+}
+
+static void test_resume_after_interruption(void **st) {
+  (void)st;
+  const char *full = file("full.csv"), *part = file("part.csv");
+  assert_int_equal(run(GRID " --trials 3 --out %s", full), 0);
+  char *want = deterministic(full);
+
+  /* More trials later: the first two are not run again. */
+  assert_int_equal(run(GRID " --trials 2 --out %s", part), 0);
+  assert_int_equal(run(GRID " --trials 3 --resume --out %s", part), 0);
+  char *got = deterministic(part);
+  assert_string_equal(want, got);
+  free(got);
+
+  /* Killed while writing a row: the cut-off row is dropped and rerun. */
+  char *text = slurp(full);
+  size_t n = strlen(text);
+  FILE *f = fopen(part, "wb");
+  fwrite(text, 1, n - 25, f);
+  fclose(f);
+  assert_int_equal(run(GRID " --trials 3 --resume --out %s", part), 0);
+  got = deterministic(part);
+  assert_string_equal(want, got);
+  free(got);
+  free(text);
+  free(want);
+}
+
+static void test_results_never_overwritten(void **st) {
+  (void)st;
+  const char *p = file("keep.csv");
+  assert_int_equal(run(GRID " --trials 1 --out %s", p), 0);
+  char *before = slurp(p);
+  /* Without --resume, an existing results file is an error. */
+  assert_int_equal(run(GRID " --trials 2 --out %s", p), 2);
+  char *after = slurp(p);
+  assert_string_equal(before, after);
+  free(after);
+  /* Another base seed cannot resume this file. */
+  assert_int_equal(run(GRID " --trials 2 --resume --seed 6 --out %s", p), 2);
+  after = slurp(p);
+  assert_string_equal(before, after);
+  free(after);
+  /* A damaged file is refused and left as it is. */
+  char *bad = strdup(before);
+  char *second = strchr(bad, '\n') + 1;
+  memcpy(second, "biped2d,gaps,blimd", 18);
+  FILE *f = fopen(p, "wb");
+  fputs(bad, f);
+  fclose(f);
+  assert_int_equal(run(GRID " --trials 2 --resume --out %s", p), 2);
+  after = slurp(p);
+  assert_string_equal(bad, after);
+  free(after);
+  free(bad);
+  free(before);
+}
+
+static void test_bad_input(void **st) {
+  (void)st;
+  const char *p = file("never.csv");
+  assert_int_equal(run("--planner blind,greedy --out %s", p), 2);
+  assert_int_equal(run("--planner '' --out %s", p), 2);
+  assert_int_equal(run("--horizon 1.2,,3 --out %s", p), 2);
+  assert_int_equal(run("--budget ten --out %s", p), 2);
+  assert_int_equal(run("--horizon 0.1 --out %s", p), 2);
+  assert_int_equal(run("--trials 0 --out %s", p), 2);
+  assert_int_equal(run("--shard 4/3 --out %s", p), 2);
+  assert_int_equal(run("--terrain moon --out %s", p), 2);
+  assert_int_equal(run("--svg x.svg --out %s", p), 2);
+  assert_int_equal(run("--trials 1"), 2);
+  /* None of these created a results file. */
+  assert_int_equal(access(p, F_OK), -1);
+  char *log = slurp(file("log"));
+  assert_non_null(strstr(log, "unknown planner 'greedy'"));
+  assert_non_null(strstr(log, "empty"));
+  free(log);
+}
+
+/* The documented cluster recipe, run locally: GNU parallel runs the shards,
+ * the merge equals one run. */
+static void test_gnu_parallel_shards(void **st) {
+  (void)st;
+  if (system("command -v parallel >/dev/null 2>&1") != 0) skip();
+  char cmd[1024];
+  const char *b = getenv("BUILD");
+  snprintf(cmd, sizeof cmd,
+           "BUILD=%s bash tools/shards-parallel-test.sh %s/par >>%s/log 2>&1",
+           b && *b ? b : "build", dir, dir);
+  int rc = system(cmd);
+  assert_true(WIFEXITED(rc) && WEXITSTATUS(rc) == 0);
+}
+
+int main(void) {
+  const struct CMUnitTest tests[] = {
+      cmocka_unit_test(test_jobs_and_shards_equal_one_run),
+      cmocka_unit_test(test_resume_after_interruption),
+      cmocka_unit_test(test_results_never_overwritten),
+      cmocka_unit_test(test_bad_input),
+      cmocka_unit_test(test_gnu_parallel_shards),
+  };
+  return cmocka_run_group_tests(tests, setup, teardown);
+}
