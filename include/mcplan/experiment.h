@@ -123,7 +123,8 @@ typedef struct mcp_exp_summary {
   long n, successes;
   double rate, rate_lo, rate_hi; /* Wilson 95 % */
   long n_vel;                    /* successful trials */
-  double vel_mean, vel_lo, vel_hi; /* t interval; NAN if undefined */
+  double vel_mean, vel_lo, vel_hi; /* t interval (lo clamped at 0); NAN
+                                      if undefined */
   double sim_mean, wall_ms_mean;   /* over all trials */
 } mcp_exp_summary;
 

@@ -81,7 +81,8 @@ long mcp_exp_summarize(const mcp_exp_rows *rows, mcp_exp_summary **out) {
         }
       double sd = sqrt(ss / (double)(q->n_vel - 1));
       double half = mcp_exp_t975(q->n_vel - 1) * sd / sqrt((double)q->n_vel);
-      q->vel_lo = q->vel_mean - half;
+      /* The mean of non-negative errors is non-negative. */
+      q->vel_lo = fmax(0.0, q->vel_mean - half);
       q->vel_hi = q->vel_mean + half;
     }
     a = b;

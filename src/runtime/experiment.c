@@ -270,7 +270,12 @@ typedef struct progress {
 } progress;
 
 static void progress_show(progress *pg, int final) {
-  if (!pg->on) return;
+  if (!pg->on || (!final && pg->total == 0)) return;
+  if (pg->total == 0) {
+    fprintf(stderr, "mcplan-experiment: nothing to run (%ld trials done before)\n",
+            pg->earlier);
+    return;
+  }
   double now = mcp_clock_monotonic_now(NULL);
   /* A log file gets a line every 30 s, a terminal a live line. */
   if (!final && !pg->tty && now - pg->last < 30.0) return;
