@@ -50,7 +50,18 @@ static int fail(const char *msg, const char *arg) {
 
 /* Split a comma-separated list in place. Returns the count, or -1 with a
  * message for an empty list or an empty item. */
-static int split(char *s, char **items, int max, const char *flag) {
+static int split(const char *arg, char **items, int max, const char *flag) {
+  /* Lists are cut up in a copy: argv stays as given (ps shows it). The
+   * items live until exit, so the copies come from static storage. */
+  static char pool[16384];
+  static size_t used;
+  size_t len = strlen(arg) + 1;
+  if (len > sizeof pool - used) {
+    fprintf(stderr, "mcplan-experiment: %s: list too long\n", flag);
+    return -1;
+  }
+  char *s = memcpy(pool + used, arg, len);
+  used += len;
   int n = 0;
   if (!*s) {
     fprintf(stderr, "mcplan-experiment: %s: empty list\n", flag);
@@ -75,7 +86,7 @@ static int split(char *s, char **items, int max, const char *flag) {
   return n;
 }
 
-static int num_list(char *s, const char *flag, double lo, double hi,
+static int num_list(const char *s, const char *flag, double lo, double hi,
                     const char *want, double *out, int *n_out) {
   char *items[MCP_EXP_MAX_LIST];
   int n = split(s, items, MCP_EXP_MAX_LIST, flag);
@@ -132,7 +143,7 @@ int main(int argc, char **argv) {
       continue;
     }
     if (i + 1 >= argc) return fail("a value is missing after", f);
-    char *v = argv[++i];
+    const char *v = argv[++i];
     long l;
     if (!strcmp(f, "--planner")) {
       char *items[MCP_EXP_MAX_LIST];

@@ -1,0 +1,107 @@
+/* The figures pipeline end to end at toy size: sweeps, summary, gnuplot
+ * pictures (PNG and SVG), the Markdown for the README; a rerun resumes and
+ * runs nothing again. */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/wait.h>
+#include <unistd.h>
+#include <cmocka.h>
+
+static char dir[200];
+
+static char *slurp(const char *name) {
+  char path[300];
+  snprintf(path, sizeof path, "%s/%s", dir, name);
+  FILE *f = fopen(path, "rb");
+  if (!f) return NULL;
+  fseek(f, 0, SEEK_END);
+  long n = ftell(f);
+  fseek(f, 0, SEEK_SET);
+  char *s = malloc((size_t)n + 1);
+  if (fread(s, 1, (size_t)n, f) != (size_t)n) n = 0;
+  s[n] = '\0';
+  fclose(f);
+  return s;
+}
+
+static int count_lines(const char *s) {
+  int n = 0;
+  for (; *s; s++) n += *s == '\n';
+  return n;
+}
+
+static int figures(void) {
+  const char *b = getenv("BUILD");
+  char cmd[1024];
+  snprintf(cmd, sizeof cmd,
+           "FIG_OUT=%s FIG_TRIALS=2 FIG_DURATION=1.5 FIG_HORIZONS=0.6,1.2 "
+           "FIG_BUDGET=6 FIG_BUDGETS=3,6 FIG_HORIZON=0.6 FIG_NOISE=0.05 "
+           "FIG_JOBS=2 BUILD=%s bash tools/figures.sh >>%s/log 2>&1",
+           dir, b && *b ? b : "build", dir);
+  int st = system(cmd);
+  return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+}
+
+static void test_pipeline(void **st) {
+  (void)st;
+  if (system("command -v gnuplot >/dev/null 2>&1") != 0) skip();
+  snprintf(dir, sizeof dir, "/tmp/mcp_test_figures_%ld", (long)getpid());
+  char cmd[512];
+  snprintf(cmd, sizeof cmd, "rm -rf %s && mkdir -p %s", dir, dir);
+  assert_int_equal(system(cmd), 0);
+
+  assert_int_equal(figures(), 0);
+  const char *png[2] = {"fig3.png", "fig4.png"};
+  const char *svg[2] = {"fig3.svg", "fig4.svg"};
+  for (int k = 0; k < 2; k++) {
+    char *p = slurp(png[k]);
+    assert_non_null(p);
+    assert_memory_equal(p, "\x89PNG", 4);
+    free(p);
+    p = slurp(svg[k]);
+    assert_non_null(p);
+    assert_non_null(strstr(p, "<svg"));
+    assert_non_null(strstr(p, "</svg>"));
+    free(p);
+  }
+  /* Figure 3: 2 noise levels x (blind + 2 planners x 2 horizons); Figure 4
+   * adds 2 planners x 1 new budget (the other is Figure 3's point). */
+  char *sum = slurp("summary.csv");
+  assert_non_null(sum);
+  assert_int_equal(count_lines(sum), 1 + 10 + 2);
+  free(sum);
+  char *md = slurp("figures.md");
+  assert_non_null(md);
+  assert_non_null(strstr(md, "![Figure 3 analogue](fig3.png)"));
+  assert_non_null(strstr(md, "| mcds | gaps | 1.2 | 6 | 0.05 | 2 |"));
+  free(md);
+  /* Panel files hold one line per horizon / budget. */
+  char *d = slurp("fig3_uct_sto.dat");
+  assert_int_equal(count_lines(d), 2);
+  free(d);
+
+  /* A rerun carries on the same results file: nothing is run twice. */
+  char *before = slurp("results.csv");
+  assert_int_equal(figures(), 0);
+  char *after = slurp("results.csv");
+  assert_string_equal(before, after);
+  free(before);
+  free(after);
+  char *log = slurp("log");
+  assert_non_null(strstr(log, "nothing to run"));
+  free(log);
+  snprintf(cmd, sizeof cmd, "rm -rf %s", dir);
+  assert_int_equal(system(cmd), 0);
+}
+
+int main(void) {
+  const struct CMUnitTest tests[] = {
+      cmocka_unit_test(test_pipeline),
+  };
+  return cmocka_run_group_tests(tests, NULL, NULL);
+}
