@@ -9,10 +9,11 @@ if (term eq 'svg') {
   set terminal term size 1000,760 font 'sans,10'
 }
 set datafile missing 'NaN'
-set key below horizontal font ',9' samplen 2.5
+# The key sits in headroom above 1, clear of the curves.
+set key top center horizontal font ',9' samplen 2.5 width -1 opaque
 set grid ytics lc '#dddddd'
-set yrange [0:1.05]
-set ytics 0.2 nomirror tc '#1f4fbf'
+set yrange [0:1.22]
+set ytics 0,0.2,1 nomirror tc '#1f4fbf'
 set y2tics nomirror tc '#c0392b'
 set ylabel 'success rate' tc '#1f4fbf'
 set y2label 'velocity error (m/s)' tc '#c0392b'

@@ -85,10 +85,10 @@ range() { # column files... -> the largest finite value, or 1
   awk -v c="$1" 'FNR >= 1 && $c != "NaN" && $c + 0 > m { m = $c + 0 } END { print (m > 0 ? m : 1) }' "${@:2}"
 }
 x3max=$(awk -v m="$(range 1 "$OUT"/fig3_*.dat)" 'BEGIN { print m * 1.08 }')
-v3max=$(awk -v m="$(range 7 "$OUT"/fig3_*.dat)" 'BEGIN { print m * 1.15 }')
+v3max=$(awk -v m="$(range 7 "$OUT"/fig3_*.dat)" 'BEGIN { print m * 1.3 }')
 x4max=$(awk -v m="$(range 1 "$OUT"/fig4_*.dat)" 'BEGIN { print m * 1.4 }')
 x4min=$(awk 'BEGIN { m = 1e300 } $1 + 0 > 0 && $1 + 0 < m { m = $1 + 0 } END { print (m < 1e300 ? m / 1.4 : 1) }' "$OUT"/fig4_*.dat)
-v4max=$(awk -v m="$(range 7 "$OUT"/fig4_*.dat)" 'BEGIN { print m * 1.15 }')
+v4max=$(awk -v m="$(range 7 "$OUT"/fig4_*.dat)" 'BEGIN { print m * 1.3 }')
 
 if gnuplot -e 'set terminal' 2>/dev/null | grep -q pngcairo; then png=pngcairo; else png=png; fi
 for term in $png svg; do
@@ -107,8 +107,10 @@ done
   echo
   echo "![Figure 4 analogue](fig4.png)"
   echo
-  echo "Stochastic world: velocity noise sigma $NOISE per decision cycle. Blind walker:" \
-       "${b0:-?} success (deterministic), ${b1:-?} (stochastic)."
+  pct() { awk -v r="$1" -v l="$2" -v h="$3" 'BEGIN { if (r == "") print "?"; else printf "%.1f %% (95 %% CI %.1f-%.1f)", 100 * r, 100 * l, 100 * h }'; }
+  echo "Stochastic world: velocity noise sigma $NOISE (m/s, rad/s) before each decision cycle." \
+       "Blind walker success: $(pct "${b0:-}" "${b0lo:-}" "${b0hi:-}") deterministic," \
+       "$(pct "${b1:-}" "${b1lo:-}" "${b1hi:-}") stochastic."
   echo "The sweeps took ${secs} s here with $JOBS worker(s) (only trials not already in"\
        "\`results.csv\` were run)."
   echo

@@ -171,57 +171,66 @@ static void *grow(void **buf, size_t *cap, size_t need) {
   return *buf;
 }
 
-static int runner_trial(runner *r, const mcp_exp_config *c, long trial,
-                        mcp_exp_row *row, char *why, size_t wn) {
-  const mcp_exp_spec *s = r->spec;
-  memset(row, 0, sizeof *row);
-  row->cfg = *c;
-  row->trial = trial;
-  mcp_exp_trial_seeds(s->seed, trial, &row->terrain_seed, &row->seed);
-
-  mcp_opts o;
-  mcp_opts_default(&o);
-  o.world.domain = c->domain;
-  o.world.terrain = c->terrain;
-  o.world.terrain_seed = row->terrain_seed;
-  o.world.model = s->model;
+/* The world (reused when it is the same) and a planner for configuration
+ * `c` under trial seeds (ts, seed); `o` receives the episode settings. */
+static int runner_prepare(runner *r, const mcp_exp_config *c, uint64_t ts,
+                          uint64_t seed, mcp_opts *o, mcp_planner **out,
+                          char *why, size_t wn) {
+  mcp_opts_default(o);
+  o->world.domain = c->domain;
+  o->world.terrain = c->terrain;
+  o->world.terrain_seed = ts;
+  o->world.model = r->spec->model;
   /* Trials of one terrain are adjacent units: build its world once. */
-  if (!r->world || strcmp(r->terrain, c->terrain) ||
-      r->terrain_seed != row->terrain_seed) {
+  if (!r->world || strcmp(r->terrain, c->terrain) || r->terrain_seed != ts) {
     mcp_world_destroy(r->world);
-    r->world = mcp_world_create(&o.world, why, wn);
+    r->world = mcp_world_create(&o->world, why, wn);
     if (!r->world) return MCP_ERR_CONFIG;
     snprintf(r->terrain, sizeof r->terrain, "%s", c->terrain);
-    r->terrain_seed = row->terrain_seed;
+    r->terrain_seed = ts;
   }
   const mcp_domain *dom = mcp_world_domain(r->world);
-  mcp_planner_cfg_default(&o.planner, c->planner);
+  mcp_planner_cfg_default(&o->planner, c->planner);
   if (c->planner != MCP_PLANNER_BLIND) {
-    o.planner.horizon = c->horizon;
-    o.planner.budget = c->budget;
-    o.planner.cp = c->cp;
+    o->planner.horizon = c->horizon;
+    o->planner.budget = c->budget;
+    o->planner.cp = c->cp;
   }
-  o.episode.duration = c->duration;
-  o.episode.noise = c->noise;
-  o.seed = row->seed;
-  if (mcp_opts_resolve(&o, dom, why, wn)) return MCP_ERR_CONFIG;
+  o->episode.duration = c->duration;
+  o->episode.noise = c->noise;
+  o->seed = seed;
+  if (mcp_opts_resolve(o, dom, why, wn)) return MCP_ERR_CONFIG;
 
-  size_t psize = mcp_planner_size(&o.planner, dom);
+  size_t psize = mcp_planner_size(&o->planner, dom);
   if (!grow(&r->pbuf, &r->pcap, psize) ||
       !grow(&r->state, &r->scap, dom->state_size)) {
     snprintf(why, wn, "out of memory");
     return MCP_ERR_SIZE;
   }
   int err = 0;
-  mcp_planner *p = mcp_planner_init(&o.planner, dom, r->pbuf, r->pcap, &err);
-  if (!p) {
-    snprintf(why, wn, "planner %s: %s", mcp_planner_name(c->planner),
+  *out = mcp_planner_init(&o->planner, dom, r->pbuf, r->pcap, &err);
+  if (!*out) {
+    snprintf(why, wn, "%s with horizon %g, budget %g, cp %g: %s",
+             mcp_planner_name(c->planner), c->horizon, c->budget, c->cp,
              mcp_strerror(err ? err : MCP_ERR_CONFIG));
     return err ? err : MCP_ERR_CONFIG;
   }
+  return MCP_OK;
+}
+
+static int runner_trial(runner *r, const mcp_exp_config *c, long trial,
+                        mcp_exp_row *row, char *why, size_t wn) {
+  memset(row, 0, sizeof *row);
+  row->cfg = *c;
+  row->trial = trial;
+  mcp_exp_trial_seeds(r->spec->seed, trial, &row->terrain_seed, &row->seed);
+  mcp_opts o;
+  mcp_planner *p;
+  int rc = runner_prepare(r, c, row->terrain_seed, row->seed, &o, &p, why, wn);
+  if (rc) return rc;
   mcp_episode_result res;
-  int rc = mcp_episode_run(&o.episode, r->world, p, r->state, NULL, NULL, NULL,
-                           &res);
+  rc = mcp_episode_run(&o.episode, r->world, p, r->state, NULL, NULL, NULL,
+                       &res);
   if (rc) {
     snprintf(why, wn, "trial %ld: episode failed: %s", trial,
              mcp_strerror(rc));
@@ -571,17 +580,26 @@ int mcp_exp_run(const mcp_exp_spec *s) {
     fprintf(stderr, "mcplan-experiment: %s\n", why);
     return 2;
   }
-  /* A world that cannot be built is bad input: find out before any file
-   * is touched. */
-  for (int t = 0; t < s->n_terrains; t++) {
-    mcp_world_cfg wc = {s->domain, s->terrains[t], 1, s->model};
-    mcp_world *w = mcp_world_create(&wc, why, sizeof why);
-    if (!w) {
+  /* A world or planner that cannot be built is bad input: find out before
+   * any file is touched, with trial 0's seeds. */
+  {
+    runner r;
+    memset(&r, 0, sizeof r);
+    r.spec = s;
+    uint64_t ts, sd;
+    mcp_exp_trial_seeds(s->seed, 0, &ts, &sd);
+    int bad = 0;
+    for (long c = 0; c < n_cfg && !bad; c++) {
+      mcp_opts o;
+      mcp_planner *p;
+      bad = runner_prepare(&r, &cfgs[c], ts, sd, &o, &p, why, sizeof why);
+    }
+    runner_free(&r);
+    if (bad) {
       fprintf(stderr, "mcplan-experiment: %s\n", why);
       free(cfgs);
       return 2;
     }
-    mcp_world_destroy(w);
   }
   mcp_exp_rows done = {0};
   int fresh;
