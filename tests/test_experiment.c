@@ -221,7 +221,7 @@ static void test_load_partial_and_corrupt(void **st) {
   assert_int_equal(partial, 0);
 
   /* Damage inside the file, a foreign header, garbage at the end. */
-  char bad[8192];
+  char bad[8192 + 16];
   snprintf(bad, sizeof bad, "%s", text);
   char *third = strchr(strchr(strchr(bad, '\n') + 1, '\n') + 1, '\n') + 1;
   third[3] = '#';
