@@ -30,9 +30,12 @@ const char *const *b2d_action_names(void) { return action_names; }
 /* Controller constants (not actions: these hold for every gait). */
 enum { N_LEGS = 2 };
 static const double stance_len = 0.80;  /* stance leg equilibrium length */
-static const double swing_len = 0.80;   /* swing foot depth below the hip */
+static const double swing_len = 0.84;   /* swing foot depth at touchdown */
+static const double ground_depth = 0.76; /* nominal ground below the hip */
 static const double kp_len = 4000.0, kd_len = 50.0;   /* leg length PD */
-static const double kp_ang = 600.0, kd_ang = 20.0;    /* swing angle PD */
+static const double kp_ang = 600.0, kd_ang = 20.0;    /* angle hold PD */
+static const double kp_swing = 1500.0, kd_swing = 40.0; /* swing angle PD */
+static const double reach_at = 0.7;     /* swing fraction at the foothold */
 static const double kp_pitch = 2000.0, kd_pitch = 100.0;
 static const double k_raibert = 0.15;   /* foothold shift per m/s of error */
 static const double max_reach = 0.4;    /* foothold limit ahead/behind */
@@ -42,6 +45,10 @@ static const double touch_lo = 0.005, touch_hi = 0.015; /* m deflection */
 
 static double clampd(double v, double lo, double hi) {
   return v < lo ? lo : (v > hi ? hi : v);
+}
+
+static double dsmooth01(double s) {
+  return (s <= 0.0 || s >= 1.0) ? 0.0 : 6.0 * s * (1.0 - s);
 }
 
 static double smooth01(double s) {
@@ -69,7 +76,7 @@ void b2d_control(const b2d_ctx *c, b2d_state *s, const b2d_gait *g) {
   }
 
   double weight = p->m_body * p->gravity;
-  double u[4];
+  double u[4], support[N_LEGS], pd[N_LEGS];
   for (int i = 0; i < N_LEGS; i++) {
     int le = B2D_LE0 + 2 * i, pe = le + 1;
     double ph = s->phase + 0.5 * i;
@@ -83,23 +90,48 @@ void b2d_control(const b2d_ctx *c, b2d_state *s, const b2d_gait *g) {
       push = clampd(push, 0.0, 600.0) * sin(B2D_PI * clampd(2.0 * sp - 1.0, 0.0, 1.0));
       u[2 * i] = load[i] * (weight + push) + kp_len * (stance_len - s->y[le]) -
                  kd_len * s->y[B2D_V(le)];
-      /* Pitch is held through the stance leg, cancelling the swing leg's
-       * reaction; until the foot is loaded the leg just holds its angle. */
-      double pitch = kp_pitch * th + kd_pitch * w - tau[1 - i];
-      double hold = kp_ang * (L->phi - s->y[pe]) - kd_ang * s->y[B2D_V(pe)];
-      u[2 * i + 1] = load[i] * pitch + (1.0 - load[i]) * hold;
+      /* Until the foot is loaded the leg holds its angle. */
+      pd[i] = kp_ang * (L->phi - s->y[pe]) - kd_ang * s->y[B2D_V(pe)];
+      support[i] = load[i];
       s->lift_x[i] = L->rx;
     } else {
-      double ss = (ph - 0.5) / 0.5;
+      double ss = (ph - 0.5) / 0.5, dss = 2.0 * g->step_rate;
       double xtd = s->vx_filt * t_stance * 0.5 +
                    k_raibert * clampd(s->vx_filt - g->speed, -0.5, 0.5) + g->step_offset;
       xtd = clampd(xtd, -max_reach, max_reach);
-      double xt = s->lift_x[i] + (xtd - s->lift_x[i]) * smooth01(ss / 0.7);
-      double zt = -(swing_len - g->step_height * sin(B2D_PI * ss));
-      double lt = sqrt(xt * xt + zt * zt), phit = atan2(xt, -zt) - th;
-      u[2 * i] = kp_len * (lt - s->y[le]) - kd_len * s->y[B2D_V(le)];
-      u[2 * i + 1] = kp_ang * (phit - s->y[pe]) - kd_ang * s->y[B2D_V(pe)];
+      /* The foot target relative to the hip, and its rate (tracked with
+       * velocity feed-forward so the foot lands where it is aimed). */
+      double sx = ss / reach_at, sw = fmin(ss / 0.8, 1.0), sd = (ss - 0.5) / 0.5;
+      double xt = s->lift_x[i] + (xtd - s->lift_x[i]) * smooth01(sx);
+      double dxt = (xtd - s->lift_x[i]) * dsmooth01(sx) * dss / reach_at;
+      /* Lift to step_height above the nominal ground, then reach down past
+       * it so the foot finds ground that is lower than expected. */
+      double zt = ground_depth - g->step_height * sin(B2D_PI * sw) +
+                  (swing_len - ground_depth) * smooth01(sd);
+      double dzt = (ss < 0.8 ? -g->step_height * cos(B2D_PI * sw) * B2D_PI / 0.8 : 0.0) * dss +
+                   (swing_len - ground_depth) * dsmooth01(sd) * dss / 0.5;
+      double lt2 = xt * xt + zt * zt, lt = sqrt(lt2);
+      double phit = atan2(xt, zt) - th, dphit = (zt * dxt - xt * dzt) / lt2 - w;
+      double dlt = (xt * dxt + zt * dzt) / lt;
+      /* The motors' own damping acts on the target rate as feed-forward
+       * and on the error as damping. */
+      u[2 * i] = kp_len * (lt - s->y[le]) + kd_len * (dlt - s->y[B2D_V(le)]) +
+                 c->d_len * dlt;
+      pd[i] = kp_swing * (phit - s->y[pe]) + kd_swing * (dphit - s->y[B2D_V(pe)]) +
+              c->d_ang * dphit;
+      /* A foot still loaded early in swing keeps helping with pitch. */
+      support[i] = load[i] * (1.0 - smooth01(ss / 0.2));
     }
+  }
+  /* Pitch is held through the supporting legs, which also cancel the
+   * reaction of the legs that are being positioned. */
+  double need = kp_pitch * th + kd_pitch * w, total = support[0] + support[1];
+  for (int i = 0; i < N_LEGS; i++) need -= (1.0 - support[i]) * tau[i];
+  for (int i = 0; i < N_LEGS; i++) {
+    double share = total > 0.05 ? support[i] / total : 0.0;
+    /* The motor's own damping is made up for, so torque reaches the leg. */
+    u[2 * i + 1] = support[i] * (share * need + c->d_ang * s->y[B2D_V(B2D_PE0 + 2 * i)]) +
+                   (1.0 - support[i]) * pd[i];
   }
   b2d_clamp_u(c, u, s->u);
 }
