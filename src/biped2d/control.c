@@ -56,7 +56,24 @@ static double smooth01(double s) {
   return s * s * (3.0 - 2.0 * s);
 }
 
-void b2d_control(const b2d_ctx *c, b2d_state *s, const b2d_gait *g) {
+/* Leg geometry reusing the step's reference angles (no atan2). */
+static void leg_from_ref(const double *y, const b2d_ref *ref, int i, b2d_leg *g) {
+  int f = B2D_F0X + 2 * i;
+  double rx = y[f] - y[B2D_X], rz = y[f + 1] - y[B2D_Z];
+  double drx = y[B2D_V(f)] - y[B2D_V(B2D_X)], drz = y[B2D_V(f + 1)] - y[B2D_V(B2D_Z)];
+  double l2 = rx * rx + rz * rz, l = sqrt(l2);
+  g->rx = rx;
+  g->rz = rz;
+  g->l = l;
+  g->dl = (rx * drx + rz * drz) / l;
+  g->phi = ref->a[i] - y[B2D_TH];
+  if (g->phi > B2D_PI) g->phi -= 2.0 * B2D_PI;
+  else if (g->phi <= -B2D_PI) g->phi += 2.0 * B2D_PI;
+  g->dphi = (rx * drz - rz * drx) / l2 - y[B2D_V(B2D_TH)];
+}
+
+void b2d_control(const b2d_ctx *c, b2d_state *s, const b2d_gait *g,
+                 const b2d_ref *ref) {
   const b2d_params *p = &c->prm;
   double dtc = p->dt * p->control_div;
   s->phase += g->step_rate * dtc;
@@ -69,7 +86,7 @@ void b2d_control(const b2d_ctx *c, b2d_state *s, const b2d_gait *g) {
   double tau[N_LEGS], load[N_LEGS];
   for (int i = 0; i < N_LEGS; i++) {
     int le = B2D_LE0 + 2 * i, pe = le + 1;
-    b2d_leg_state(s->y, i, &leg[i]);
+    leg_from_ref(s->y, ref, i, &leg[i]);
     tau[i] = p->k_ang * (s->y[pe] - leg[i].phi) + p->b_ang * (s->y[B2D_V(pe)] - leg[i].dphi);
     /* Contact estimate from the length spring's deflection. */
     load[i] = smooth01((s->y[le] - leg[i].l - touch_lo) / (touch_hi - touch_lo));

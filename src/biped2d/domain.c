@@ -8,7 +8,8 @@
 /* Terminal limits: beyond these the controller cannot keep stepping. */
 static const double min_height = 0.45;  /* body above the ground, m */
 static const double max_pitch = 1.0;    /* rad */
-static const double max_split = 0.8 * B2D_PI; /* angle between the legs, rad */
+static const double cos_max_split = -0.80901699437494742; /* cos(0.8 pi):
+                                                 legs split wider than 144 deg */
 static const double max_foot_sink = 0.2; /* foot below the ground (in a gap), m */
 
 /* Ground height the body and feet are judged against: the platform under
@@ -26,13 +27,17 @@ int b2d_terminal(const b2d_ctx *c, const b2d_state *s) {
   const double *y = s->y;
   if (fabs(y[B2D_TH]) > max_pitch) return 1;
   if (y[B2D_Z] - ground_ref(c->terrain, y[B2D_X]) < min_height) return 1;
-  double a[2];
+  double rx[2], rz[2];
   for (int i = 0; i < 2; i++) {
     int f = B2D_F0X + 2 * i;
-    a[i] = atan2(y[f] - y[B2D_X], y[B2D_Z] - y[f + 1]);
+    rx[i] = y[f] - y[B2D_X];
+    rz[i] = y[f + 1] - y[B2D_Z];
     if (y[f + 1] < ground_ref(c->terrain, y[f]) - max_foot_sink) return 1;
   }
-  return fabs(a[0] - a[1]) > max_split;
+  /* The angle between the legs from their dot product (no atan2). */
+  double dot = rx[0] * rx[1] + rz[0] * rz[1];
+  double n2 = (rx[0] * rx[0] + rz[0] * rz[0]) * (rx[1] * rx[1] + rz[1] * rz[1]);
+  return dot < cos_max_split * sqrt(n2);
 }
 
 /* The simulation loop shared by advance and b2d_run. */
@@ -43,8 +48,10 @@ static long run(const b2d_ctx *c, b2d_state *s, const b2d_gait *g, long steps,
   double x0 = s->y[B2D_X], verr = 0.0, tilt = 0.0;
   long k = 0;
   while (k < steps && !s->fallen) {
-    if (s->steps % (uint64_t)div == 0) b2d_control(c, s, g);
-    b2d_rk4(c, s->y, s->u, fx);
+    b2d_ref ref;
+    b2d_leg_ref(s->y, &ref);
+    if (s->steps % (uint64_t)div == 0) b2d_control(c, s, g, &ref);
+    b2d_rk4_ref(c, s->y, &ref, s->u, fx);
     s->steps++;
     k++;
     double ev = s->y[B2D_V(B2D_X)] - c->goal_speed, th = s->y[B2D_TH];

@@ -15,7 +15,7 @@ void b2d_params_default(b2d_params *p) {
       .ang_stop_kp = 1e3, .ang_stop_kd = 1e1, .ang_stop_cap = 1e3,
       .stop_fade = 0.01,
       .k_ground = 2e5, .b_ground = 4e2, .mu = 1.0, .slip_damping = 3e2,
-      .dt = 1e-3, .control_div = 1,
+      .dt = 1.25e-3, .control_div = 1,
   };
 }
 
@@ -81,36 +81,65 @@ void b2d_leg_state(const double *y, int i, b2d_leg *g) {
 
 /* Hard stop on a motor coordinate: a one-sided spring beyond [lo, hi] with
  * its damper faded in over `fade`, the total capped. */
-static double hard_stop(double x, double dx, double lo, double hi, double kp,
+static inline double hard_stop(double x, double dx, double lo, double hi, double kp,
                         double kd, double cap, double fade) {
   if (x > hi) {
-    double pen = x - hi, f = kp * pen + kd * dx * fmin(pen / fade, 1.0);
+    double pen = x - hi, f = kp * pen + kd * dx * (pen < fade ? pen / fade : 1.0);
     return -clampd(f, 0.0, cap);
   }
   if (x < lo) {
-    double pen = lo - x, f = kp * pen - kd * dx * fmin(pen / fade, 1.0);
+    double pen = lo - x, f = kp * pen - kd * dx * (pen < fade ? pen / fade : 1.0);
     return clampd(f, 0.0, cap);
   }
   return 0.0;
 }
 
-void b2d_deriv(const b2d_ctx *m, const double *y, const double *u, double fx,
-               double *dy) {
+/* atan(t) for |t| <= 0.02 to full double precision (the next series term
+ * is below 1e-20 t). */
+static double atan_small(double t) {
+  double t2 = t * t;
+  return t * (1.0 - t2 * (1.0 / 3 - t2 * (1.0 / 5 - t2 * (1.0 / 7 - t2 * (1.0 / 9)))));
+}
+
+void b2d_leg_ref(const double *y, b2d_ref *ref) {
+  for (int i = 0; i < 2; i++) {
+    double rx = y[B2D_F0X + 2 * i] - y[B2D_X], rz = y[B2D_F0Z + 2 * i] - y[B2D_Z];
+    double l = sqrt(rx * rx + rz * rz);
+    ref->a[i] = atan2(rx, -rz);
+    ref->ux[i] = rx / l;
+    ref->uz[i] = rz / l;
+  }
+}
+
+void b2d_deriv_ref(const b2d_ctx *m, const double *y, const b2d_ref *ref,
+                   const double *u, double fx, double *dy) {
   const b2d_params *p = &m->prm;
   const double *q = y, *v = y + B2D_NQ;
   double *dq = dy, *dv = dy + B2D_NQ;
   memcpy(dq, v, sizeof(double) * B2D_NQ);
   double fbx = fx, fbz = -p->m_body * p->gravity, tb = 0.0;
+  double th = q[B2D_TH], w = v[B2D_TH];
   for (int i = 0; i < 2; i++) {
     int f = B2D_F0X + 2 * i, le = B2D_LE0 + 2 * i, pe = le + 1;
-    b2d_leg g;
-    b2d_leg_state(y, i, &g);
-    double ux = g.rx / g.l, uz = g.rz / g.l;
-    double fl = p->k_len * (q[le] - g.l) + p->b_len * (v[le] - g.dl);
-    double tau = p->k_ang * (q[pe] - g.phi) + p->b_ang * (v[pe] - g.dphi);
+    double rx = q[f] - q[B2D_X], rz = q[f + 1] - q[B2D_Z];
+    double drx = v[f] - v[B2D_X], drz = v[f + 1] - v[B2D_Z];
+    double l2 = rx * rx + rz * rz, l = sqrt(l2), il = 1.0 / l;
+    double ux = rx * il, uz = rz * il;
+    /* The leg's absolute angle relative to the reference direction (the
+     * same for all four RK4 stages), so one atan2 serves a whole step. */
+    double cr = ref->ux[i] * uz - ref->uz[i] * ux, dt_ = ref->ux[i] * ux + ref->uz[i] * uz;
+    double t = cr / dt_;
+    double a = ref->a[i] + ((t < 0.02 && t > -0.02 && dt_ > 0) ? atan_small(t) : atan2(cr, dt_));
+    double phi = a - th;
+    if (phi > B2D_PI) phi -= 2.0 * B2D_PI;
+    else if (phi <= -B2D_PI) phi += 2.0 * B2D_PI;
+    double dl = (rx * drx + rz * drz) * il;
+    double dphi = (rx * drz - rz * drx) * il * il - w;
+    double fl = p->k_len * (q[le] - l) + p->b_len * (v[le] - dl);
+    double tau = p->k_ang * (q[pe] - phi) + p->b_ang * (v[pe] - dphi);
     /* The angle spring's torque reaches the foot as tau / l across the leg
      * (direction (-uz, ux)); the body feels the opposite force and -tau. */
-    double tl = tau / fmax(g.l, 0.05);
+    double tl = tau * (l > 0.05 ? il : 20.0);
     double ffx = fl * ux - tl * uz, ffz = fl * uz + tl * ux;
     fbx -= ffx;
     fbz -= ffz;
@@ -142,15 +171,29 @@ void b2d_deriv(const b2d_ctx *m, const double *y, const double *u, double fx,
   dv[B2D_TH] = tb * m->inv_i_body;
 }
 
+void b2d_deriv(const b2d_ctx *m, const double *y, const double *u, double fx,
+               double *dy) {
+  b2d_ref ref;
+  b2d_leg_ref(y, &ref);
+  b2d_deriv_ref(m, y, &ref, u, fx, dy);
+}
+
 void b2d_rk4(const b2d_ctx *m, double *y, const double *u, double fx) {
+  b2d_ref ref;
+  b2d_leg_ref(y, &ref);
+  b2d_rk4_ref(m, y, &ref, u, fx);
+}
+
+void b2d_rk4_ref(const b2d_ctx *m, double *y, const b2d_ref *r, const double *u,
+                 double fx) {
   double h = m->prm.dt, k1[B2D_NY], k2[B2D_NY], k3[B2D_NY], k4[B2D_NY], t[B2D_NY];
-  b2d_deriv(m, y, u, fx, k1);
+  b2d_deriv_ref(m, y, r, u, fx, k1);
   for (int j = 0; j < B2D_NY; j++) t[j] = y[j] + 0.5 * h * k1[j];
-  b2d_deriv(m, t, u, fx, k2);
+  b2d_deriv_ref(m, t, r, u, fx, k2);
   for (int j = 0; j < B2D_NY; j++) t[j] = y[j] + 0.5 * h * k2[j];
-  b2d_deriv(m, t, u, fx, k3);
+  b2d_deriv_ref(m, t, r, u, fx, k3);
   for (int j = 0; j < B2D_NY; j++) t[j] = y[j] + h * k3[j];
-  b2d_deriv(m, t, u, fx, k4);
+  b2d_deriv_ref(m, t, r, u, fx, k4);
   for (int j = 0; j < B2D_NY; j++)
     y[j] += h / 6.0 * (k1[j] + 2.0 * (k2[j] + k3[j]) + k4[j]);
 }

@@ -26,12 +26,27 @@ void b2d_leg_state(const double *y, int i, b2d_leg *g);
 /* Clamp output-side commands to the motor limits. */
 void b2d_clamp_u(const b2d_ctx *m, const double *u_in, double *u_out);
 
+/* Each leg's direction at the start of a step: absolute angle and unit
+ * vector. Within a step, leg angles are measured from it (a small-angle
+ * series instead of an atan2 per RK4 stage). */
+typedef struct b2d_ref {
+  double a[2], ux[2], uz[2];
+} b2d_ref;
+void b2d_leg_ref(const double *y, b2d_ref *ref);
+/* dy/dt with leg angles measured from `ref`; equal to b2d_deriv to
+ * rounding. */
+void b2d_deriv_ref(const b2d_ctx *m, const double *y, const b2d_ref *ref,
+                   const double *u, double fx, double *dy);
+
 /* dy/dt for clamped commands u[4] and an extra horizontal body force fx. */
 void b2d_deriv(const b2d_ctx *m, const double *y, const double *u, double fx,
                double *dy);
 
-/* One RK4 step of m->p.dt in place (u already clamped). */
+/* One RK4 step of prm.dt in place (u already clamped). */
 void b2d_rk4(const b2d_ctx *m, double *y, const double *u, double fx);
+/* The same with the step's leg reference already computed from y. */
+void b2d_rk4_ref(const b2d_ctx *m, double *y, const b2d_ref *r, const double *u,
+                 double fx);
 
 /* Total mechanical energy: kinetic + gravity + series springs + ground
  * springs + hard-stop springs (exact when their dampers are zero and the
