@@ -1,0 +1,141 @@
+#include "toy.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+static const char *const toy_names[MCP_MAX_ACTIONS] = {
+    "a0", "a1", "a2", "a3", "a4", "a5", "a6", "a7",
+    "a8", "a9", "a10", "a11", "a12", "a13", "a14", "a15"};
+
+static double toy_hash(uint64_t salt, int k, int a, int which) {
+  uint64_t z = salt ^ ((uint64_t)k * 0x9e3779b97f4a7c15ULL) ^
+               ((uint64_t)(a + 1) * 0xbf58476d1ce4e5b9ULL) ^ (uint64_t)which << 60;
+  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+  z ^= z >> 31;
+  return (double)(z >> 11) * 0x1.0p-53;
+}
+
+static int toy_advance(void *ctx, void *state, int action, double seconds,
+                       mcp_features *acc) {
+  toy *t = ctx;
+  toy_state *s = state;
+  if (action < 0 || action >= t->dom.n_actions) return MCP_ERR_ACTION;
+  if (!(seconds >= 0.0) || !acc) return MCP_ERR_ARG;
+  if (t->fail_advance) return MCP_ERR_STATE;
+  t->advances++;
+  t->asked += seconds;
+  t->now += t->per_advance;
+  if (s->fallen) {
+    acc->terminal = 1;
+    return MCP_OK;
+  }
+  int full = seconds >= t->dom.cycle - 1e-9;
+  double err = t->err[action], ran = seconds;
+  int fall = 0;
+  if (t->kind == TOY_CHAIN && s->k >= 1 && s->k <= 3) {
+    int hit = action == t->key[s->k - 1];
+    err = hit ? 0.4 : 0.0;
+    if (full && !hit) s->bad = 1;
+    fall = full && s->k == 3 && s->bad;
+  } else if (t->kind == TOY_HASH) {
+    err = 0.5 * toy_hash(t->salt, s->k, action, 0);
+    if (full && toy_hash(t->salt, s->k, action, 1) < 0.125) {
+      fall = 1;
+      ran = 0.5 * seconds;
+    }
+  }
+  s->t += ran;
+  if (full) s->k++;
+  acc->time += ran;
+  acc->vel_err2 += err * err * ran;
+  acc->progress += ran;
+  t->simulated += ran;
+  if (fall) {
+    s->fallen = 1;
+    acc->terminal = 1;
+  }
+  return MCP_OK;
+}
+
+static int toy_terminal(void *ctx, const void *state) {
+  (void)ctx;
+  return ((const toy_state *)state)->fallen;
+}
+
+static void toy_perturb(void *ctx, void *state, const double *dv) {
+  (void)ctx;
+  (void)state;
+  (void)dv;
+}
+
+static void toy_observe(void *ctx, const void *state, mcp_obs *out) {
+  (void)ctx;
+  memset(out, 0, sizeof *out);
+  out->t = ((const toy_state *)state)->t;
+}
+
+static int toy_validate(void *ctx, const void *state) {
+  (void)ctx;
+  const toy_state *s = state;
+  return isfinite(s->t) && s->k >= 0 ? MCP_OK : MCP_ERR_STATE;
+}
+
+static int toy_params(void *ctx, int action, double *params, int max) {
+  (void)ctx;
+  if (max < 1) return 0;
+  params[0] = action;
+  return 1;
+}
+
+static double toy_now(void *user) { return ((toy *)user)->now; }
+
+void toy_init(toy *t, int kind, int n_actions) {
+  memset(t, 0, sizeof *t);
+  t->kind = kind;
+  t->key[0] = 1;
+  t->key[1] = 2;
+  t->key[2] = 0;
+  t->salt = 12345;
+  for (int a = 0; a < MCP_MAX_ACTIONS; a++) t->err[a] = 0.1 + 0.05 * a;
+  t->dom.name = "toy";
+  t->dom.state_size = sizeof(toy_state);
+  t->dom.n_actions = n_actions;
+  t->dom.action_names = toy_names;
+  t->dom.default_action = 0;
+  t->dom.cycle = 0.3;
+  t->dom.goal_speed = 1.0;
+  t->dom.n_noise = 0;
+  t->dom.ctx = t;
+  t->dom.advance = toy_advance;
+  t->dom.terminal = toy_terminal;
+  t->dom.perturb = toy_perturb;
+  t->dom.observe = toy_observe;
+  t->dom.validate = toy_validate;
+  t->dom.action_params = toy_params;
+}
+
+void toy_start(toy_state *s) { memset(s, 0, sizeof *s); }
+
+void toy_count_reset(toy *t) {
+  t->advances = 0;
+  t->asked = 0.0;
+  t->simulated = 0.0;
+}
+
+mcp_clock toy_clock(toy *t) {
+  mcp_clock c = {toy_now, t};
+  return c;
+}
+
+mcp_planner *toy_planner_new(const mcp_planner_cfg *cfg, const mcp_domain *dom,
+                             int *err) {
+  size_t n = mcp_planner_size(cfg, dom);
+  void *buf = aligned_alloc(16, n ? (n + 15) / 16 * 16 : 16);
+  mcp_planner *p = mcp_planner_init(cfg, dom, buf, n, err);
+  if (!p) free(buf);
+  return p;
+}
+
+void toy_planner_free(mcp_planner *p) { free(p); }

@@ -1,0 +1,61 @@
+/* Toy planning domains with known answers, for the planner tests. They
+ * implement mcp_domain exactly like a robot would, but in a few lines:
+ *
+ *   TOY_BANDIT  no terminal states; action a costs a constant speed error
+ *               err[a], so the best plan repeats argmin err.
+ *   TOY_CHAIN   steps 1..3 after the start (the planner's root is step 1)
+ *               must use key[0..2]; any other sequence is terminal at the
+ *               end of step 3. The key actions have speed error 0.4 and
+ *               the others none, a trap for greedy search. After step 3,
+ *               action a costs err[a].
+ *   TOY_HASH    speed error and a 1-in-8 fall (halfway through the
+ *               segment) drawn from a hash of (salt, step, action): many
+ *               distinct plan values, for determinism and budget tests.
+ *
+ * Every advance call is counted, with the seconds asked and simulated, and
+ * may move a simulated wall clock (`now`) by `per_advance`. */
+#ifndef MCPLAN_TEST_TOY_H
+#define MCPLAN_TEST_TOY_H
+
+#include <stdint.h>
+
+#include "mcplan/domain.h"
+#include "mcplan/planner.h"
+
+enum { TOY_BANDIT, TOY_CHAIN, TOY_HASH };
+
+typedef struct toy_state {
+  double t;   /* seconds since the start */
+  int k;      /* whole segments completed */
+  int bad;    /* chain: a step 1..3 missed its key */
+  int fallen;
+  int pad;
+} toy_state;
+
+typedef struct toy {
+  int kind;
+  int key[3];
+  double err[MCP_MAX_ACTIONS];
+  uint64_t salt;
+  int fail_advance;   /* nonzero: advance returns MCP_ERR_STATE */
+  long advances;
+  double asked, simulated;
+  double now, per_advance;
+  mcp_domain dom;
+} toy;
+
+/* Set up a toy domain with `n_actions` actions (cycle 0.3 s). */
+void toy_init(toy *t, int kind, int n_actions);
+void toy_start(toy_state *s);
+/* Zero the counters. */
+void toy_count_reset(toy *t);
+/* A clock that reads t->now. */
+mcp_clock toy_clock(toy *t);
+
+/* A planner in a fresh heap buffer (free with toy_planner_free); NULL and
+ * `*err` set when init refuses the config. */
+mcp_planner *toy_planner_new(const mcp_planner_cfg *cfg, const mcp_domain *dom,
+                             int *err);
+void toy_planner_free(mcp_planner *p);
+
+#endif

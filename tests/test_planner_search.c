@@ -1,0 +1,302 @@
+/* UCT and MCDS on toy domains whose best plans are known. */
+#include <math.h>
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <string.h>
+#include <cmocka.h>
+
+#include "mcplan/planner.h"
+#include "mcplan/reward.h"
+#include "support/toy.h"
+
+static mcp_planner *make(mcp_planner_kind kind, toy *t, double horizon,
+                         double budget, uint64_t seed, const mcp_dgen *dgen,
+                         int reroot) {
+  mcp_planner_cfg cfg;
+  mcp_planner_cfg_default(&cfg, kind);
+  cfg.horizon = horizon;
+  cfg.budget = budget;
+  cfg.seed = seed;
+  cfg.dgen = dgen;
+  cfg.reroot = reroot;
+  int err = 99;
+  mcp_planner *p = toy_planner_new(&cfg, &t->dom, &err);
+  assert_non_null(p);
+  assert_int_equal(err, MCP_OK);
+  return p;
+}
+
+static void bandit(toy *t) {
+  static const double err[5] = {0.4, 0.3, 0.05, 0.2, 0.35};
+  toy_init(t, TOY_BANDIT, 5);
+  memcpy(t->err, err, sizeof err);
+}
+
+/* One step of lookahead: every arm is tried once, the best one returned,
+ * and the tree is then exhausted. */
+static void test_bandit_one_step(void **st) {
+  (void)st;
+  for (int kind = MCP_PLANNER_UCT; kind <= MCP_PLANNER_MCDS; kind++) {
+    toy t;
+    bandit(&t);
+    mcp_planner *p = make(kind, &t, 0.3, 30.0, 3, NULL, 0);
+    toy_state s;
+    toy_start(&s);
+    int a = -1;
+    mcp_cycle_stats cs;
+    assert_int_equal(mcp_planner_plan(p, &s, 0, NULL, &a, &cs), MCP_OK);
+    assert_int_equal(a, 2);
+    assert_int_equal(cs.end, MCP_END_EXHAUSTED);
+    assert_int_equal(cs.rollouts, 5);
+    assert_int_equal(cs.best_len, 1);
+    assert_int_equal(cs.best_plan[0], 2);
+    assert_true(fabs(cs.sim_seconds - 6 * 0.3) < 1e-9);
+    toy_planner_free(p);
+  }
+}
+
+/* Three steps: the best plan repeats the best arm. */
+static void test_bandit_three_steps(void **st) {
+  (void)st;
+  for (int kind = MCP_PLANNER_UCT; kind <= MCP_PLANNER_MCDS; kind++) {
+    toy t;
+    bandit(&t);
+    mcp_planner *p = make(kind, &t, 0.9, 60.0, 5, NULL, 0);
+    toy_state s;
+    toy_start(&s);
+    int a = -1;
+    mcp_cycle_stats cs;
+    assert_int_equal(mcp_planner_plan(p, &s, 4, NULL, &a, &cs), MCP_OK);
+    assert_int_equal(a, 2);
+    assert_int_equal(cs.end, MCP_END_EXHAUSTED);
+    /* 5 + 25 + 125 segments, each simulated once, plus the prediction. */
+    assert_true(fabs(cs.sim_seconds - 156 * 0.3) < 1e-9);
+    assert_int_equal(cs.best_len, 3);
+    for (int i = 0; i < 3; i++) assert_int_equal(cs.best_plan[i], 2);
+    toy_planner_free(p);
+  }
+}
+
+static void chain(toy *t) {
+  toy_init(t, TOY_CHAIN, 3);
+  t->err[0] = 0.1;
+  t->err[1] = 0.0;
+  t->err[2] = 0.2;
+}
+
+/* The trap: only 1,2,0 survives step 3 and those actions look worst. */
+static void test_chain_finds_the_one_survivor(void **st) {
+  (void)st;
+  for (int kind = MCP_PLANNER_UCT; kind <= MCP_PLANNER_MCDS; kind++) {
+    for (uint64_t seed = 1; seed <= 5; seed++) {
+      toy t;
+      chain(&t);
+      mcp_planner *p = make(kind, &t, 1.5, 90.0, seed, NULL, 0);
+      toy_state s;
+      toy_start(&s);
+      int a = -1;
+      mcp_cycle_stats cs;
+      assert_int_equal(mcp_planner_plan(p, &s, 0, NULL, &a, &cs), MCP_OK);
+      assert_int_equal(a, 1);
+      assert_true(cs.best_len >= 3);
+      assert_int_equal(cs.best_plan[0], 1);
+      assert_int_equal(cs.best_plan[1], 2);
+      assert_int_equal(cs.best_plan[2], 0);
+      if (kind == MCP_PLANNER_MCDS) {
+        /* MCDS reports the single best plan: it survives the horizon and
+         * then repeats the best action. */
+        assert_int_equal(cs.best_len, 5);
+        assert_true(cs.best_reward > 0.0);
+      }
+      toy_planner_free(p);
+    }
+  }
+}
+
+/* Closed loop: the planner's choices keep the world up; blind falls. */
+static void test_chain_episode(void **st) {
+  (void)st;
+  for (int kind = MCP_PLANNER_BLIND; kind <= MCP_PLANNER_MCDS; kind++) {
+    toy t;
+    chain(&t);
+    mcp_planner *p = make(kind, &t, 1.5, 90.0, 9, NULL, 0);
+    toy_state s;
+    toy_start(&s);
+    int exec = 0;
+    for (int cyc = 0; cyc < 8; cyc++) {
+      int a = -1;
+      assert_int_equal(mcp_planner_plan(p, &s, exec, NULL, &a, NULL), MCP_OK);
+      mcp_features f = {0};
+      t.dom.advance(t.dom.ctx, &s, exec, t.dom.cycle, &f);
+      exec = a;
+    }
+    assert_int_equal(s.fallen, kind == MCP_PLANNER_BLIND);
+    toy_planner_free(p);
+  }
+}
+
+/* A generator that checks what it is shown, then defers to the uniform
+ * one, or ends the search when switched off. */
+typedef struct probe {
+  int on;
+  int calls;
+  int bad_pick;
+} probe;
+
+static int probe_pick(void *user, const mcp_planner *p, mcp_rng *rng, int *node,
+                      int *action) {
+  probe *pr = user;
+  pr->calls++;
+  if (!pr->on) return 1;
+  if (pr->bad_pick) {
+    *node = 100000;
+    *action = 0;
+    return 0;
+  }
+  for (int d = 0; d < mcp_dgen_depths(p); d++) {
+    for (int i = 0; i < mcp_dgen_open_count(p, d); i++) {
+      int id = mcp_dgen_open_node(p, d, i), depth = -1, parent = -2, act = -2;
+      assert_int_equal(mcp_dgen_node(p, id, &act, &parent, &depth, NULL), MCP_OK);
+      assert_int_equal(depth, d);
+      assert_true(d == 0 ? parent == -1 && act == -1 : parent >= 0 && act >= 0);
+      int acts[MCP_MAX_ACTIONS];
+      assert_true(mcp_dgen_untried(p, id, acts) > 0);
+    }
+  }
+  assert_int_equal(mcp_dgen_open_node(p, 0, 99), -1);
+  assert_int_equal(mcp_dgen_node(p, -5, NULL, NULL, NULL, NULL), MCP_ERR_ARG);
+  return mcp_dgen_uniform.pick(mcp_dgen_uniform.user, p, rng, node, action);
+}
+
+/* The next cycle's first rollout follows the seed (the rest of the last
+ * best plan) and appends one rollout-policy action; a seed made for
+ * another executing action is dropped. */
+static void test_mcds_seed(void **st) {
+  (void)st;
+  toy t;
+  chain(&t);
+  probe pr = {1, 0, 0};
+  mcp_dgen dg = {"probe", probe_pick, &pr};
+  mcp_planner *p = make(MCP_PLANNER_MCDS, &t, 1.5, 90.0, 2, &dg, 0);
+  toy_state s;
+  toy_start(&s);
+  int a = -1;
+  mcp_cycle_stats cs;
+  assert_int_equal(mcp_planner_plan(p, &s, 0, NULL, &a, &cs), MCP_OK);
+  assert_true(pr.calls > 10);
+  assert_int_equal(a, 1);
+  int plan[MCP_MAX_PLAN];
+  memcpy(plan, cs.best_plan, sizeof plan);
+
+  mcp_features f = {0};
+  t.dom.advance(t.dom.ctx, &s, 0, t.dom.cycle, &f);
+  pr.on = 0;
+  pr.calls = 0;
+  toy_state s1 = s;
+  assert_int_equal(mcp_planner_plan(p, &s, a, NULL, &a, &cs), MCP_OK);
+  assert_int_equal(pr.calls, 1);
+  assert_int_equal(cs.rollouts, 1);
+  assert_int_equal(cs.end, MCP_END_EXHAUSTED);
+  assert_int_equal(cs.best_len, 5);
+  for (int i = 0; i < 4; i++) assert_int_equal(cs.best_plan[i], plan[i + 1]);
+  assert_int_equal(cs.best_plan[4], plan[4]);
+  assert_int_equal(a, 2);
+  assert_true(cs.best_reward > 0.0);
+
+  /* Executing something else than the seed assumed: repeat that instead. */
+  assert_int_equal(mcp_planner_plan(p, &s1, 0, NULL, &a, &cs), MCP_OK);
+  assert_int_equal(cs.rollouts, 1);
+  for (int i = 0; i < cs.best_len; i++) assert_int_equal(cs.best_plan[i], 0);
+  assert_int_equal(a, 0);
+  toy_planner_free(p);
+}
+
+/* A seed that falls from the new prediction is only a bad first plan: the
+ * planner still searches and returns an action. */
+static void test_mcds_seed_that_falls(void **st) {
+  (void)st;
+  toy t;
+  chain(&t);
+  mcp_planner *p = make(MCP_PLANNER_MCDS, &t, 1.5, 9.0, 4, NULL, 0);
+  toy_state s;
+  toy_start(&s);
+  int a = -1;
+  mcp_cycle_stats cs;
+  assert_int_equal(mcp_planner_plan(p, &s, 0, NULL, &a, &cs), MCP_OK);
+  /* The world missed the key at step 1: everything now falls at step 3. */
+  s.k = 1;
+  s.t = 0.3;
+  s.bad = 1;
+  assert_int_equal(mcp_planner_plan(p, &s, a, NULL, &a, &cs), MCP_OK);
+  assert_in_range(a, 0, 2);
+  assert_true(cs.rollouts > 1);
+  assert_true(cs.best_reward < -50.0);
+  assert_true(cs.best_len >= 1);
+  toy_planner_free(p);
+}
+
+static void test_mcds_bad_generator_ends_search(void **st) {
+  (void)st;
+  toy t;
+  chain(&t);
+  probe pr = {1, 0, 1};
+  mcp_dgen dg = {"bad", probe_pick, &pr};
+  mcp_planner *p = make(MCP_PLANNER_MCDS, &t, 1.5, 30.0, 4, &dg, 0);
+  toy_state s;
+  toy_start(&s);
+  int a = -1;
+  mcp_cycle_stats cs;
+  assert_int_equal(mcp_planner_plan(p, &s, 2, NULL, &a, &cs), MCP_OK);
+  assert_int_equal(cs.end, MCP_END_EXHAUSTED);
+  assert_int_equal(cs.rollouts, 1);
+  assert_int_equal(a, 2);
+  toy_planner_free(p);
+}
+
+/* Re-rooting keeps the chosen subtree: the next cycle re-simulates less
+ * and reaches the same answer. */
+static void test_uct_reroot(void **st) {
+  (void)st;
+  double sim[2];
+  int act[2];
+  for (int reroot = 0; reroot <= 1; reroot++) {
+    toy t;
+    chain(&t);
+    mcp_planner *p = make(MCP_PLANNER_UCT, &t, 1.5, 200.0, 6, NULL, reroot);
+    toy_state s;
+    toy_start(&s);
+    int a = -1;
+    mcp_cycle_stats cs;
+    assert_int_equal(mcp_planner_plan(p, &s, 0, NULL, &a, &cs), MCP_OK);
+    assert_int_equal(cs.end, MCP_END_EXHAUSTED);
+    assert_int_equal(a, 1);
+    mcp_features f = {0};
+    t.dom.advance(t.dom.ctx, &s, 0, t.dom.cycle, &f);
+    assert_int_equal(mcp_planner_plan(p, &s, a, NULL, &a, &cs), MCP_OK);
+    assert_int_equal(cs.end, MCP_END_EXHAUSTED);
+    sim[reroot] = cs.sim_seconds;
+    act[reroot] = a;
+    toy_planner_free(p);
+  }
+  assert_int_equal(act[0], 2);
+  assert_int_equal(act[1], 2);
+  /* 52 segments fresh (15.6 s), 28 with the kept subtree. */
+  assert_true(fabs(sim[0] - 15.6) < 1e-9);
+  assert_true(fabs(sim[1] - 8.4) < 1e-9);
+}
+
+int main(void) {
+  const struct CMUnitTest tests[] = {
+      cmocka_unit_test(test_bandit_one_step),
+      cmocka_unit_test(test_bandit_three_steps),
+      cmocka_unit_test(test_chain_finds_the_one_survivor),
+      cmocka_unit_test(test_chain_episode),
+      cmocka_unit_test(test_mcds_seed),
+      cmocka_unit_test(test_mcds_seed_that_falls),
+      cmocka_unit_test(test_mcds_bad_generator_ends_search),
+      cmocka_unit_test(test_uct_reroot),
+  };
+  return cmocka_run_group_tests(tests, NULL, NULL);
+}
