@@ -128,7 +128,7 @@ typedef struct mcp_cycle_stats {
   int high_water;      /* most nodes ever in use since init */
   mcp_end end;
   double wall_seconds; /* by the clock given, 0 if none */
-  double best_reward;
+  double best_reward;  /* reward of best_plan (UCT: its mean), 0 if none */
   int best_len;        /* actions in best_plan */
   int best_plan[MCP_MAX_PLAN];
 } mcp_cycle_stats;
@@ -152,7 +152,31 @@ void mcp_planner_reset(mcp_planner *p);
  * planner predicts the state at the next boundary (this costs one cycle of
  * the budget) and chooses the action to run from there, written to
  * `*action`. `clock` may be NULL (no deadline). Returns MCP_OK or an
- * MCP_ERR_* code (a bad state or action: nothing is changed then). */
+ * MCP_ERR_* code (a bad state or action: nothing is changed then).
+ * `stats` may be NULL.
+ *
+ * Rules every planner keeps:
+ * - Budget: the simulated seconds of the prediction and all rollouts never
+ *   exceed cfg->budget (up to floating-point rounding). A segment that
+ *   does not fit is simulated for the time left only; the rollout it ends
+ *   is scored as a non-terminal plan over the time it covers (and backed
+ *   up, for UCT), and the cycle ends with MCP_END_BUDGET. The horizon is
+ *   floor(horizon / cycle) whole segments.
+ * - Pool: when a segment needs a block the pool cannot give, the rollout
+ *   ends there (scored like a budget-cut one) and so does the cycle, with
+ *   MCP_END_POOL_FULL. The next cycle starts from an empty pool.
+ * - Deadline: the clock is read at the start, before every segment after
+ *   the prediction and at the end; the search stops before the first
+ *   segment at which deadline seconds have passed (MCP_END_DEADLINE).
+ * - If no plan was scored (a terminal prediction, a budget of one cycle)
+ *   the action is MCDS's next seed action if it has one, else `executing`
+ *   (the rollout policy), and best_len is 0.
+ * - UCT returns the root action with the best mean plan reward; its stats
+ *   report that mean and the plan of best-mean children below it. MCDS
+ *   returns the first action of its best plan and keeps the rest as the
+ *   next cycle's seed, used only if the next `executing` is that action.
+ * - A simulator error inside a rollout counts as a fall in that segment;
+ *   on the prediction it is returned as the error. */
 int mcp_planner_plan(mcp_planner *p, const void *state, int executing,
                      const mcp_clock *clock, int *action,
                      mcp_cycle_stats *stats);
