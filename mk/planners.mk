@@ -1,0 +1,17 @@
+# Planners: allocation in src/core and src/planners must fail to compile.
+# Every .c there includes core/noalloc.h last (it poisons malloc & co.),
+# and a probe that calls malloc after it must be rejected by the compiler.
+NOALLOC_SRC := $(wildcard src/core/*.c src/planners/*.c)
+
+.PHONY: noalloc-check
+noalloc-check:
+	@bad=""; for f in $(NOALLOC_SRC); do \
+	  last=$$(grep '^#include' $$f | tail -n 1); \
+	  [ "$$last" = '#include "core/noalloc.h"' ] || bad="$$bad $$f"; \
+	done; \
+	if [ -n "$$bad" ]; then echo "noalloc-check: core/noalloc.h not the last include in:$$bad"; exit 1; fi
+	@if printf '#include <stdlib.h>\n#include "core/noalloc.h"\nvoid *f(void);\nvoid *f(void) { return malloc(1); }\n' | \
+	  $(CC) -std=c11 -Iinclude -Isrc -fsyntax-only -x c - 2>/dev/null; then \
+	  echo "noalloc-check: malloc compiled after core/noalloc.h"; exit 1; fi
+
+test-build: noalloc-check
