@@ -11,11 +11,14 @@
 #include "mcplan/reward.h"
 #include "support/toy.h"
 
+static int pool_nodes; /* max_nodes for make(); 0 = derived */
+
 static mcp_planner *make(mcp_planner_kind kind, toy *t, double horizon,
                          double budget, uint64_t seed, const mcp_dgen *dgen,
                          int reroot) {
   mcp_planner_cfg cfg;
   mcp_planner_cfg_default(&cfg, kind);
+  cfg.max_nodes = pool_nodes;
   cfg.horizon = horizon;
   cfg.budget = budget;
   cfg.seed = seed;
@@ -259,12 +262,16 @@ static void test_mcds_bad_generator_ends_search(void **st) {
  * and reaches the same answer. */
 static void test_uct_reroot(void **st) {
   (void)st;
-  double sim[2];
-  int act[2];
-  for (int reroot = 0; reroot <= 1; reroot++) {
+  double sim[3];
+  int act[3];
+  for (int run = 0; run < 3; run++) {
     toy t;
     chain(&t);
-    mcp_planner *p = make(MCP_PLANNER_UCT, &t, 1.5, 200.0, 6, NULL, reroot);
+    /* Run 2: a pool with room for one cycle (668 segments of 0.3 s) and
+     * little more, so keeping the subtree is declined. */
+    pool_nodes = run == 2 ? 1 + 3 * 668 + 3 * 5 : 0;
+    mcp_planner *p = make(MCP_PLANNER_UCT, &t, 1.5, 200.0, 6, NULL, run >= 1);
+    pool_nodes = 0;
     toy_state s;
     toy_start(&s);
     int a = -1;
@@ -276,12 +283,12 @@ static void test_uct_reroot(void **st) {
     t.dom.advance(t.dom.ctx, &s, 0, t.dom.cycle, &f);
     assert_int_equal(mcp_planner_plan(p, &s, a, NULL, &a, &cs), MCP_OK);
     assert_int_equal(cs.end, MCP_END_EXHAUSTED);
-    sim[reroot] = cs.sim_seconds;
-    act[reroot] = a;
+    sim[run] = cs.sim_seconds;
+    act[run] = a;
     toy_planner_free(p);
   }
-  assert_int_equal(act[0], 2);
-  assert_int_equal(act[1], 2);
+  for (int run = 0; run < 3; run++) assert_int_equal(act[run], 2);
+  assert_true(fabs(sim[2] - 15.6) < 1e-9);
   /* 52 segments fresh (15.6 s), 28 with the kept subtree. */
   assert_true(fabs(sim[0] - 15.6) < 1e-9);
   assert_true(fabs(sim[1] - 8.4) < 1e-9);

@@ -48,7 +48,7 @@ static size_t align16(size_t n) { return (n + 15u) & ~(size_t)15u; }
 
 /* Everything the config and domain imply, checked once. */
 typedef struct layout {
-  int depth_max, cap;
+  int depth_max, cap, segs_max;
   size_t off_pred, off_pool, off_open, total;
 } layout;
 
@@ -84,12 +84,13 @@ static int plan_layout(const mcp_planner_cfg *cfg, const mcp_domain *dom,
   if (cfg->budget < dom->cycle) return MCP_ERR_CONFIG;
   int n = dom->n_actions;
   double want = cfg->max_nodes;
-  if (cfg->max_nodes == 0) {
-    /* One block per simulated segment is the most a cycle can use; a kept
-     * UCT subtree can at most double that. */
-    double segs = ceil(cfg->budget / dom->cycle - 1e-9) + 1.0;
-    want = 1.0 + n * segs * (cfg->reroot ? 2.0 : 1.0);
-  }
+  /* One block per simulated segment is the most a cycle can use; with
+   * re-rooting the kept subtree gets as much again (uct.c keeps it only
+   * while a cycle's worth stays free). */
+  double segs = ceil(cfg->budget / dom->cycle - 1e-9) + 1.0;
+  if (segs > MCP_POOL_MAX) return MCP_ERR_CONFIG;
+  lo->segs_max = (int)segs;
+  if (cfg->max_nodes == 0) want = 1.0 + n * segs * (cfg->reroot ? 2.0 : 1.0);
   if (want > MCP_POOL_MAX) return MCP_ERR_CONFIG;
   lo->cap = mcp_pool_capacity((int)want, n);
   if (lo->cap == 0) return MCP_ERR_CONFIG;
@@ -124,6 +125,7 @@ mcp_planner *mcp_planner_init(const mcp_planner_cfg *cfg,
   p->depth_max = lo.depth_max;
   p->cycle = dom->cycle;
   p->horizon_time = lo.depth_max * dom->cycle;
+  p->segs_max = lo.segs_max;
   p->blind_action = cfg->blind_action >= 0 ? cfg->blind_action : dom->default_action;
   if (p->blind_action < 0 || p->blind_action >= dom->n_actions) p->blind_action = 0;
   p->dgen = cfg->dgen ? cfg->dgen : &mcp_dgen_uniform;

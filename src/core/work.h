@@ -15,6 +15,7 @@ struct mcp_planner {
   int depth_max;          /* segments from the root to the horizon */
   double cycle;           /* s per segment */
   double horizon_time;    /* depth_max * cycle: what the reward sees */
+  int segs_max;           /* most segments one cycle's budget can pay for */
   int blind_action;       /* resolved: never -1 */
 
   mcp_rng rng;

@@ -103,7 +103,8 @@ static void refit(mcp_planner *p, int node, int depth) {
 
 /* Keep last cycle's chosen subtree when its state is, byte for byte, the
  * new prediction (a deterministic world that ran the chosen action). Its
- * values were scored from the previous root and are kept as they are. */
+ * values were scored from the previous root and are kept as they are.
+ * Returns 0 when a fresh root is needed (the pool is then rebuilt). */
 static int reroot(mcp_planner *p, int executing) {
   mcp_pool *pl = &p->pool;
   int c = p->chosen;
@@ -126,6 +127,9 @@ static int reroot(mcp_planner *p, int executing) {
   if (root->child >= 0)
     for (int a = 0; a < p->n_actions; a++) pl->node[root->child + a].parent = 0;
   refit(p, 0, 0);
+  /* A kept subtree must leave room for a whole cycle of new segments, or
+   * keeping it would trade this cycle's search for old nodes. */
+  if (p->pool.cap - p->pool.used < p->n_actions * p->segs_max) return 0;
   return 1;
 }
 
