@@ -258,6 +258,42 @@ static void test_mcds_bad_generator_ends_search(void **st) {
   toy_planner_free(p);
 }
 
+/* Records the depth of every uniform pick. */
+static int depth_hist[MCP_MAX_PLAN];
+static int hist_pick(void *user, const mcp_planner *p, mcp_rng *rng, int *node,
+                     int *action) {
+  (void)user;
+  int rc = mcp_dgen_uniform.pick(NULL, p, rng, node, action);
+  int depth = -1;
+  if (rc == 0 && mcp_dgen_node(p, *node, NULL, NULL, &depth, NULL) == MCP_OK)
+    depth_hist[depth]++;
+  return rc;
+}
+
+/* The paper's generator: depth first, uniformly, whatever the number of
+ * nodes at each depth (here 1 at depth 0, hundreds deeper). */
+static void test_mcds_uniform_depths(void **st) {
+  (void)st;
+  memset(depth_hist, 0, sizeof depth_hist);
+  toy t;
+  toy_init(&t, TOY_BANDIT, 8);
+  mcp_dgen dg = {"hist", hist_pick, NULL};
+  mcp_planner *p = make(MCP_PLANNER_MCDS, &t, 1.5, 30.0, 8, &dg, 0);
+  toy_state s;
+  toy_start(&s);
+  int a = 0, picks = 0;
+  for (int cyc = 0; cyc < 200; cyc++) {
+    mcp_cycle_stats cs;
+    assert_int_equal(mcp_planner_plan(p, &s, a, NULL, &a, &cs), MCP_OK);
+    assert_int_equal(cs.end, MCP_END_BUDGET);
+  }
+  for (int d = 0; d < 5; d++) picks += depth_hist[d];
+  for (int d = 5; d < MCP_MAX_PLAN; d++) assert_int_equal(depth_hist[d], 0);
+  for (int d = 0; d < 5; d++)
+    assert_true(fabs((double)depth_hist[d] / picks - 0.2) < 0.03);
+  toy_planner_free(p);
+}
+
 /* Re-rooting keeps the chosen subtree: the next cycle re-simulates less
  * and reaches the same answer. */
 static void test_uct_reroot(void **st) {
@@ -303,6 +339,7 @@ int main(void) {
       cmocka_unit_test(test_mcds_seed),
       cmocka_unit_test(test_mcds_seed_that_falls),
       cmocka_unit_test(test_mcds_bad_generator_ends_search),
+      cmocka_unit_test(test_mcds_uniform_depths),
       cmocka_unit_test(test_uct_reroot),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
