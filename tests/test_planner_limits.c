@@ -377,6 +377,64 @@ static void test_fallen_prediction(void **st) {
   }
 }
 
+/* Random configurations, invariants every cycle: the budget holds, the
+ * action and plan are in range, the pool adds up, a fully budgeted cycle
+ * says why it stopped. Run under SANITIZE=1 this also hunts memory bugs
+ * in re-rooting and the open lists. */
+static void test_random_configs(void **st) {
+  (void)st;
+  mcp_rng r;
+  mcp_rng_seed(&r, 2024);
+  for (int trial = 0; trial < 300; trial++) {
+    int n = 1 + (int)mcp_rng_below(&r, 8);
+    toy t, w;
+    toy_init(&t, TOY_HASH, n);
+    toy_init(&w, TOY_HASH, n);
+    t.salt = w.salt = mcp_rng_next(&r);
+    mcp_planner_cfg cfg;
+    mcp_planner_cfg_default(&cfg, (mcp_planner_kind)(1 + mcp_rng_below(&r, 2)));
+    int depth = 1 + (int)mcp_rng_below(&r, 8);
+    cfg.horizon = 0.3 * depth + mcp_rng_range(&r, 0.0, 0.29);
+    cfg.budget = mcp_rng_range(&r, 0.3, 12.0);
+    cfg.reroot = (int)mcp_rng_below(&r, 2);
+    cfg.seed = mcp_rng_next(&r);
+    cfg.cp = mcp_rng_range(&r, 0.0, 5.0);
+    if (mcp_rng_below(&r, 2)) cfg.max_nodes = 1 + n + (int)mcp_rng_below(&r, 60);
+    if (mcp_rng_below(&r, 4) == 0) {
+      cfg.deadline = mcp_rng_below(&r, 20) / 1024.0;
+      t.per_advance = 1.0 / 1024;
+    }
+    mcp_planner *p = make_cfg(&cfg, &t);
+    mcp_clock clock = toy_clock(&t);
+    toy_state s;
+    toy_start(&s);
+    int exec = (int)mcp_rng_below(&r, (uint32_t)n), cap = -1;
+    for (int cyc = 0; cyc < 20; cyc++) {
+      toy_count_reset(&t);
+      int a = -1;
+      mcp_cycle_stats cs;
+      assert_int_equal(mcp_planner_plan(p, &s, exec, &clock, &a, &cs), MCP_OK);
+      assert_in_range(a, 0, n - 1);
+      assert_true(cs.sim_seconds <= cfg.budget);
+      assert_true(t.simulated <= cfg.budget + 1e-12);
+      if (cap < 0) cap = cs.nodes_used + cs.nodes_free;
+      assert_int_equal(cs.nodes_used + cs.nodes_free, cap);
+      assert_in_range(cs.nodes_used, 1, cap);
+      assert_true(cs.high_water >= cs.nodes_used && cs.high_water <= cap);
+      assert_in_range(cs.best_len, 0, depth);
+      for (int i = 0; i < cs.best_len; i++) assert_in_range(cs.best_plan[i], 0, n - 1);
+      if (cs.best_len > 0) assert_int_equal(cs.best_plan[0], a);
+      assert_in_range(cs.end, 0, MCP_END__COUNT - 1);
+      if (cs.end == MCP_END_DEADLINE) assert_true(cs.wall_seconds >= cfg.deadline);
+      if (cs.end == MCP_END_BUDGET) assert_true(cs.sim_seconds > cfg.budget - 0.3);
+      assert_true(isfinite(cs.best_reward));
+      world_step(&w, &s, exec);
+      exec = a;
+    }
+    toy_planner_free(p);
+  }
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_budget_never_exceeded),
@@ -389,6 +447,7 @@ int main(void) {
       cmocka_unit_test(test_bad_inputs),
       cmocka_unit_test(test_null_stats),
       cmocka_unit_test(test_fallen_prediction),
+      cmocka_unit_test(test_random_configs),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
