@@ -78,14 +78,18 @@ static void test_budget(void **st) {
   assert_true(mcp_budget_take(&b, 0.3) == 0.3);
   assert_true(mcp_budget_take(&b, 0.3) == 0.3);
   assert_true(mcp_budget_take(&b, 0.3) == 0.3);
-  double last = mcp_budget_take(&b, 0.3);
+  /* All or nothing: 0.1 s left does not pay for a 0.3 s segment. */
+  assert_true(mcp_budget_take(&b, 0.3) == 0.0);
+  assert_true(fabs(b.used - 0.9) < 1e-12);
+  double last = mcp_budget_take(&b, 0.1);
   assert_true(fabs(last - 0.1) < 1e-12);
-  assert_true(b.used == 1.0);
+  assert_true(b.used <= 1.0 && b.used > 1.0 - 1e-12);
   assert_true(mcp_budget_take(&b, 0.3) == 0.0);
   /* Unused time comes back. */
   mcp_budget_settle(&b, last, 0.05);
   assert_true(fabs(b.used - 0.95) < 1e-12);
-  assert_true(fabs(mcp_budget_take(&b, 0.3) - 0.05) < 1e-12);
+  assert_true(mcp_budget_take(&b, 0.3) == 0.0);
+  assert_true(fabs(mcp_budget_take(&b, 0.05) - 0.05) < 1e-12);
   /* Crumbs below MCP_BUDGET_EPS count as spent. */
   mcp_budget_start(&b, 1.0, 0.0, NULL);
   mcp_budget_take(&b, 1.0 - 1e-12);

@@ -74,7 +74,8 @@ static void test_budget_never_exceeded(void **st) {
   }
 }
 
-/* 0.3 s pays for the prediction only; 0.4 s adds a third of a segment. */
+/* 0.3 s and 0.4 s pay for the prediction only (a segment is simulated
+ * whole or not at all); 1.8 s adds exactly one rollout to the horizon. */
 static void test_tiny_budget(void **st) {
   (void)st;
   for (int kind = MCP_PLANNER_UCT; kind <= MCP_PLANNER_MCDS; kind++) {
@@ -96,11 +97,23 @@ static void test_tiny_budget(void **st) {
     toy_count_reset(&t);
     assert_int_equal(mcp_planner_plan(p, &s, 4, NULL, &a, &cs), MCP_OK);
     assert_int_equal(cs.end, MCP_END_BUDGET);
+    assert_int_equal(cs.rollouts, 0);
+    assert_int_equal(a, 4);
+    assert_true(cs.sim_seconds == 0.3);
+    assert_int_equal(t.advances, 1);
+    toy_planner_free(p);
+
+    /* From the start state executing 4, the hash world's rollout of
+     * action 4 does not fall, so it needs all five segments. */
+    p = make(kind, &t, 1.8, 1);
+    toy_count_reset(&t);
+    assert_int_equal(mcp_planner_plan(p, &s, 4, NULL, &a, &cs), MCP_OK);
+    assert_int_equal(cs.end, MCP_END_BUDGET);
     assert_int_equal(cs.rollouts, 1);
-    assert_int_equal(cs.best_len, 1);
+    assert_int_equal(cs.best_len, 5);
     assert_in_range(a, 0, 5);
-    assert_true(cs.sim_seconds <= 0.4);
-    assert_true(fabs(t.asked - 0.4) < 1e-12);
+    assert_int_equal(t.advances, 6);
+    assert_true(cs.sim_seconds <= 1.8);
     toy_planner_free(p);
   }
 }
@@ -113,7 +126,7 @@ static void test_pool_full(void **st) {
     mcp_planner_cfg cfg;
     mcp_planner_cfg_default(&cfg, kind);
     cfg.horizon = 1.5;
-    cfg.max_nodes = 1 + 3 * 6 + 5; /* rounds down to three blocks */
+    cfg.max_nodes = 1 + 12 * 6 + 5; /* rounds down to twelve blocks */
     mcp_planner *p = make_cfg(&cfg, &t);
     toy_state s;
     toy_start(&s);
@@ -122,9 +135,9 @@ static void test_pool_full(void **st) {
     assert_int_equal(mcp_planner_plan(p, &s, 1, NULL, &a, &cs), MCP_OK);
     assert_int_equal(cs.end, MCP_END_POOL_FULL);
     assert_in_range(a, 0, 5);
-    assert_int_equal(cs.nodes_used, 19);
+    assert_int_equal(cs.nodes_used, 73);
     assert_int_equal(cs.nodes_free, 0);
-    assert_int_equal(cs.high_water, 19);
+    assert_int_equal(cs.high_water, 73);
     assert_true(cs.rollouts >= 1);
     assert_true(cs.sim_seconds < cfg.budget);
     /* Again next cycle: a full pool is not a lasting state. */

@@ -88,7 +88,7 @@ extern const mcp_dgen mcp_dgen_uniform;
 /* What a generator may ask of the MCDS tree during a cycle. Depth 0 is the
  * root (the predicted state); a node at depth d ends d segments later. A
  * node is open when it can still be branched from: simulated, not
- * terminal, not cut short by the budget, shallower than the horizon and
+ * terminal, shallower than the horizon and
  * with an untried action. */
 int mcp_dgen_depths(const mcp_planner *p); /* depths 0..n-1 can be open */
 int mcp_dgen_open_count(const mcp_planner *p, int depth);
@@ -157,18 +157,21 @@ void mcp_planner_reset(mcp_planner *p);
  *
  * Rules every planner keeps:
  * - Budget: the simulated seconds of the prediction and all rollouts never
- *   exceed cfg->budget (up to floating-point rounding). A segment that
- *   does not fit is simulated for the time left only; the rollout it ends
- *   is scored as a non-terminal plan over the time it covers (and backed
- *   up, for UCT), and the cycle ends with MCP_END_BUDGET. The horizon is
+ *   exceed cfg->budget. A segment is simulated whole or not at all: when
+ *   less than one cycle is left the cycle ends with MCP_END_BUDGET. The
+ *   rollout that was running then is discarded (not scored, not backed
+ *   up, never a candidate plan): scoring it as a plan would rank "not yet
+ *   seen to fall" above plans known to fall later. The horizon is
  *   floor(horizon / cycle) whole segments.
- * - Pool: when a segment needs a block the pool cannot give, the rollout
- *   ends there (scored like a budget-cut one) and so does the cycle, with
- *   MCP_END_POOL_FULL. The next cycle starts from an empty pool.
+ * - Pool: when a segment needs a block the pool cannot give, the cycle
+ *   ends with MCP_END_POOL_FULL (the running rollout is discarded the same
+ *   way). The next cycle starts from an empty pool.
  * - Deadline: the clock is read at the start, before every segment after
  *   the prediction and at the end; the search stops before the first
- *   segment at which deadline seconds have passed (MCP_END_DEADLINE).
- * - If no plan was scored (a terminal prediction, a budget of one cycle)
+ *   segment at which deadline seconds have passed (MCP_END_DEADLINE), and
+ *   the running rollout is discarded.
+ * - `rollouts` counts complete (scored) rollouts. If none completed (a
+ *   terminal prediction, a budget too small for one rollout)
  *   the action is MCDS's next seed action if it has one, else `executing`
  *   (the rollout policy), and best_len is 0.
  * - UCT returns the root action with the best mean plan reward; its stats

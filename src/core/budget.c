@@ -13,7 +13,7 @@ void mcp_budget_start(mcp_budget *b, double limit, double deadline,
 
 double mcp_budget_take(mcp_budget *b, double want) {
   double left = b->limit - b->used;
-  if (want <= 0.0 || left < MCP_BUDGET_EPS) return 0.0;
+  if (want <= 0.0 || left < want - MCP_BUDGET_EPS) return 0.0;
   if (want >= left) {
     /* Set, not add: used + (limit - used) may round above limit. */
     b->used = b->limit;

@@ -1,11 +1,12 @@
 /* Per-cycle budget: simulated seconds (hard) and an optional wall-clock
  * deadline read through mcp_clock.
  *
- * Simulated time is reserved before each simulator call (mcp_budget_take
- * grants at most what is left) and whatever the simulator did not use is
- * given back (mcp_budget_settle), so the total never exceeds the limit.
- * Less than MCP_BUDGET_EPS seconds left counts as spent, so floating-point
- * crumbs do not turn into micro-segments.
+ * Simulated time is reserved before each simulator call, all or nothing
+ * (a segment that does not fit whole is not simulated: a cut plan would
+ * not be scored anyway), and whatever the simulator did not use is given
+ * back (mcp_budget_settle), so the total never exceeds the limit. Up to
+ * MCP_BUDGET_EPS seconds short still counts as fitting, so floating-point
+ * crumbs (ten 0.3 s segments in 3 s) do not lose a segment.
  *
  * The clock is read once at the start, once per mcp_budget_late call
  * (before every simulated segment) and once by mcp_budget_wall. */
@@ -25,7 +26,8 @@ typedef struct mcp_budget {
 
 void mcp_budget_start(mcp_budget *b, double limit, double deadline,
                       const mcp_clock *clock);
-/* Reserve up to `want` simulated seconds; returns the grant (0 if spent). */
+/* Reserve `want` simulated seconds; returns the grant: `want` (or what is
+ * left, when that is within MCP_BUDGET_EPS of it), else 0. */
 double mcp_budget_take(mcp_budget *b, double want);
 /* Of a grant, only `spent` seconds were simulated: give back the rest. */
 void mcp_budget_settle(mcp_budget *b, double granted, double spent);

@@ -16,8 +16,7 @@
 enum {
   MCP_NODE_SIM = 1,      /* segment simulated, state valid */
   MCP_NODE_TERMINAL = 2, /* segment reached a terminal state */
-  MCP_NODE_PARTIAL = 4,  /* segment cut short by the budget */
-  MCP_NODE_CLOSED = 8    /* UCT: nothing new can be learned below */
+  MCP_NODE_CLOSED = 4    /* UCT: nothing new can be learned below */
 };
 
 typedef struct mcp_node {

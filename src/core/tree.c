@@ -14,8 +14,7 @@ void mcp_tree_root(mcp_planner *p, int pred_terminal) {
 
 int mcp_tree_leaf(const mcp_planner *p, int node) {
   const mcp_node *n = &p->pool.node[node];
-  return (n->flags & (MCP_NODE_TERMINAL | MCP_NODE_PARTIAL)) ||
-         n->depth >= p->depth_max;
+  return (n->flags & MCP_NODE_TERMINAL) || n->depth >= p->depth_max;
 }
 
 int mcp_tree_grow(mcp_planner *p, int node, int action, mcp_end *why) {
@@ -50,7 +49,6 @@ int mcp_tree_grow(mcp_planner *p, int node, int action, mcp_end *why) {
   mcp_budget_settle(&p->budget, granted, cn->seg.time);
   cn->flags = MCP_NODE_SIM;
   if (cn->seg.terminal) cn->flags |= MCP_NODE_TERMINAL;
-  else if (granted < p->cycle - MCP_BUDGET_EPS) cn->flags |= MCP_NODE_PARTIAL;
   pl->node[node].tried++;
   return c;
 }

@@ -44,10 +44,10 @@ struct mcp_planner {
 /* Fresh tree rooted at the predicted state (flags from `pred_terminal`). */
 void mcp_tree_root(mcp_planner *p, int pred_terminal);
 /* Simulate one segment under `action` from `node` into that child. Returns
- * the child, or -1 with `*why` set when the deadline, the budget or the
- * pool stops the search first. A segment cut by the budget is simulated
- * for the time left and flagged MCP_NODE_PARTIAL. A simulator error makes
- * the child terminal (the model failed: treat it as a fall). */
+ * the child, or -1 with `*why` set when the deadline, the budget (less
+ * than a whole segment left) or the pool stops the search first. A
+ * simulator error makes the child terminal (the model failed: treat it as
+ * a fall). */
 int mcp_tree_grow(mcp_planner *p, int node, int action, mcp_end *why);
 /* Whether a rollout may continue below `node`. */
 int mcp_tree_leaf(const mcp_planner *p, int node);

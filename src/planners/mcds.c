@@ -3,8 +3,12 @@
  * generator and roll each out with the repeat-the-last-action policy.
  * Every rollout ends in a new leaf and the tree only grows during a cycle,
  * so scoring each leaf as its rollout ends is the same as scoring all
- * leaves when the budget runs out. Ties keep the earlier plan, which
- * favours the seed and so steadier controller switching. */
+ * leaves when the budget runs out. Only complete plans (to the horizon or
+ * a terminal state) are candidates: a rollout the budget, deadline or pool
+ * cut short is not, because "not yet seen to fall" would outrank every
+ * plan known to fall later (on the gap terrain that picked plans that
+ * fell a cycle later). Ties keep the earlier plan, which favours the
+ * seed and so steadier controller switching. */
 #include <string.h>
 
 #include "core/work.h"
@@ -76,24 +80,20 @@ static void score(mcp_planner *p, int leaf, const mcp_features *f, best *b) {
   }
 }
 
-/* Repeat `action` from `node` to the horizon or a terminal state. Returns
- * 1 when the search must stop (`*why` set). */
+/* Repeat `action` from `node` to the horizon or a terminal state, and
+ * score the plan if it got there. Returns 1 when the search must stop
+ * (`*why` set). */
 static int rollout(mcp_planner *p, int node, int action, best *b, mcp_end *why) {
   mcp_features f;
   mcp_tree_path(p, node, &f);
   int leaf = step(p, node, action, &f, why);
   if (leaf < 0) return 1;
-  int stop = 0;
   while (!mcp_tree_leaf(p, leaf)) {
-    int c = step(p, leaf, action, &f, why);
-    if (c < 0) {
-      stop = 1;
-      break;
-    }
-    leaf = c;
+    leaf = step(p, leaf, action, &f, why);
+    if (leaf < 0) return 1;
   }
   score(p, leaf, &f, b);
-  return stop;
+  return 0;
 }
 
 static int pick_ok(const mcp_planner *p, int node, int action) {
@@ -132,7 +132,7 @@ void mcds_plan(mcp_planner *p, int executing, int pred_terminal, int *action,
     n = c;
     prev = a;
   }
-  if (n != 0) score(p, n, &f, &b);
+  if (!stop && n != 0) score(p, n, &f, &b);
 
   while (!stop) {
     int node = -1, a = -1;

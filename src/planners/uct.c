@@ -50,7 +50,6 @@ static int ucb_child(const mcp_planner *p, int node) {
 
 static int closed_now(const mcp_planner *p, int i) {
   const mcp_node *n = &p->pool.node[i];
-  if (n->flags & MCP_NODE_PARTIAL) return 0;
   if ((n->flags & MCP_NODE_TERMINAL) || n->depth >= p->depth_max) return 1;
   if (n->tried < p->n_actions) return 0;
   for (int a = 0; a < p->n_actions; a++)
@@ -78,25 +77,13 @@ static void free_below(mcp_pool *pl, int node) {
   pl->node[node].child = -1;
 }
 
-/* After re-rooting: depths shift up by one, segments the budget cut short
- * are forgotten (they end off a cycle boundary), closed flags recomputed
- * for the nearer horizon. */
+/* After re-rooting: depths shift up by one and the closed flags are
+ * recomputed for the nearer horizon. */
 static void refit(mcp_planner *p, int node, int depth) {
   mcp_node *n = &p->pool.node[node];
   n->depth = (short)depth;
-  if (n->child >= 0) {
-    for (int a = 0; a < p->n_actions; a++) {
-      int c = n->child + a;
-      mcp_node *cn = &p->pool.node[c];
-      if (cn->flags & MCP_NODE_PARTIAL) {
-        cn->flags = 0;
-        cn->visits = 0;
-        cn->value = 0.0;
-        n->tried--;
-      }
-      refit(p, c, depth + 1);
-    }
-  }
+  if (n->child >= 0)
+    for (int a = 0; a < p->n_actions; a++) refit(p, n->child + a, depth + 1);
   n->flags &= (unsigned char)~MCP_NODE_CLOSED;
   if ((n->flags & MCP_NODE_SIM) && closed_now(p, node)) n->flags |= MCP_NODE_CLOSED;
 }
@@ -110,8 +97,7 @@ static int reroot(mcp_planner *p, int executing) {
   int c = p->chosen;
   if (!p->cfg.reroot || !p->tree_live || c <= 0 || pl->node[c].action != executing)
     return 0;
-  if ((pl->node[c].flags & (MCP_NODE_SIM | MCP_NODE_TERMINAL | MCP_NODE_PARTIAL)) !=
-          MCP_NODE_SIM ||
+  if ((pl->node[c].flags & (MCP_NODE_SIM | MCP_NODE_TERMINAL)) != MCP_NODE_SIM ||
       memcmp(mcp_pool_state(pl, c), p->pred, p->dom->state_size) != 0)
     return 0;
   int block = pl->node[0].child;
@@ -166,12 +152,9 @@ void uct_plan(mcp_planner *p, int executing, int pred_terminal, int *action,
       mcp_reward_add(&f, &p->pool.node[n].seg);
     }
     if (mcp_tree_leaf(p, n) || p->pool.node[n].tried == p->n_actions) {
-      /* Only a segment cut by the budget (or an inconsistent closed flag)
-       * gets here: mark it and go on. */
-      if (p->pool.node[n].flags & MCP_NODE_PARTIAL) {
-        why = MCP_END_BUDGET;
-        break;
-      }
+      /* Cannot happen while the closed flags are right (closed nodes are
+       * never descended into); if they are not, close and retry rather
+       * than loop forever. */
       p->pool.node[n].flags |= MCP_NODE_CLOSED;
       close_up(p, p->pool.node[n].parent);
       continue;
@@ -190,10 +173,12 @@ void uct_plan(mcp_planner *p, int executing, int pred_terminal, int *action,
       leaf = c;
       mcp_reward_add(&f, &p->pool.node[leaf].seg);
     }
+    /* A rollout cut short is not a plan: backing it up would rank "not yet
+     * seen to fall" above plans known to fall later. */
+    if (stop) break;
     backup(p, leaf, mcp_reward_plan(&p->cfg.reward, &f, p->horizon_time));
     p->rollouts++;
     close_up(p, leaf);
-    if (stop) break;
   }
   st->end = why;
 
