@@ -88,8 +88,7 @@ extern const mcp_dgen mcp_dgen_uniform;
 /* What a generator may ask of the MCDS tree during a cycle. Depth 0 is the
  * root (the predicted state); a node at depth d ends d segments later. A
  * node is open when it can still be branched from: simulated, not
- * terminal, shallower than the horizon and
- * with an untried action. */
+ * terminal, shallower than the horizon and with an untried action. */
 int mcp_dgen_depths(const mcp_planner *p); /* depths 0..n-1 can be open */
 int mcp_dgen_open_count(const mcp_planner *p, int depth);
 int mcp_dgen_open_node(const mcp_planner *p, int depth, int i);
