@@ -390,6 +390,38 @@ static void test_fallen_prediction(void **st) {
   }
 }
 
+/* A rollout cut short is discarded, never scored as a plan: in a chain
+ * where every plan falls at depth 3, a cut 1- or 2-segment rollout scored
+ * as non-terminal would beat them all. Whatever the budget, the reported
+ * plan is a complete one that falls. */
+static void test_cut_rollouts_are_not_plans(void **st) {
+  (void)st;
+  for (int kind = MCP_PLANNER_UCT; kind <= MCP_PLANNER_MCDS; kind++) {
+    int scored = 0;
+    for (int k = 4; k <= 40; k++) {
+      toy t;
+      toy_init(&t, TOY_CHAIN, 3);
+      mcp_planner *p = make(kind, &t, 0.3 * k, 3);
+      toy_state s;
+      toy_start(&s);
+      s.bad = 1; /* already off the key: everything falls at step 3 */
+      int a = -1;
+      mcp_cycle_stats cs;
+      assert_int_equal(mcp_planner_plan(p, &s, 0, NULL, &a, &cs), MCP_OK);
+      assert_in_range(a, 0, 2);
+      if (cs.rollouts > 0) {
+        scored++;
+        assert_true(cs.best_reward < -50.0);
+        assert_true(cs.best_len >= 1 && cs.best_len <= 3);
+      } else {
+        assert_int_equal(cs.best_len, 0);
+      }
+      toy_planner_free(p);
+    }
+    assert_true(scored > 30);
+  }
+}
+
 /* Random configurations, invariants every cycle: the budget holds, the
  * action and plan are in range, the pool adds up, a fully budgeted cycle
  * says why it stopped. Run under SANITIZE=1 this also hunts memory bugs
@@ -460,6 +492,7 @@ int main(void) {
       cmocka_unit_test(test_bad_inputs),
       cmocka_unit_test(test_null_stats),
       cmocka_unit_test(test_fallen_prediction),
+      cmocka_unit_test(test_cut_rollouts_are_not_plans),
       cmocka_unit_test(test_random_configs),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
