@@ -1,0 +1,284 @@
+<!--
+  Cassie for mcplan: the project's own MJCF, written from Agility Robotics'
+  published Cassie description (MuJoCo Menagerie, agility_cassie).
+
+  The masses, inertias, joint frames, axes and ranges, spring stiffnesses,
+  closed-chain anchors, gears and control ranges are the manufacturer's
+  figures, and are covered by their licence:
+
+    Copyright (c) 2022 Agility Robotics
+    MIT licence; the full text is in models/LICENSE.cassie.
+
+  What differs from the reference, and why:
+  - No meshes. Every geom is a primitive (capsule, box, sphere). The
+    reference meshes were visual only (contype 0), so the dynamics are the
+    same.
+  - Timestep 2 ms instead of 0.5 ms (the reference notes larger values stay
+    stable). The planner needs ~100x real time; 2 ms alone is ~4x faster
+    than 0.5 ms. The walking controller runs at 500 Hz (one step).
+    Equality and contact solref stay at 0.005 s (>= 2 timesteps, stable).
+  - Only the feet collide with the floor (contype 1 / conaffinity 1).
+    Pelvis, thigh and shin geoms only collide with the course barriers
+    (contype 2 / conaffinity 2), which keeps the contact count at a few
+    foot-floor pairs; robot self-collision is off.
+  - condim 3 on the foot/floor pair (the reference used condim 1 in its
+    defaults with a condim-3 floor; MuJoCo takes the larger).
+  - Solver: Newton with 20 iterations and tolerance 1e-8: converges in a
+    few iterations here, fewer iterations than the default 100 only cap
+    the worst case.
+  - A pool of box geoms ("barrier0".."barrier11") for the barrier course,
+    parked far away; src/cassie/course.c places them from the seed at init.
+  - Sites at the middle of each foot (the controller's foot point).
+-->
+<mujoco model="cassie-mcplan">
+  <compiler eulerseq="zyx" angle="degree" autolimits="true"/>
+
+  <option timestep="0.002" solver="Newton" iterations="20" tolerance="1e-8"/>
+
+  <size nkey="1"/>
+
+  <default>
+    <geom contype="0" conaffinity="0" condim="1" solref="0.005 1" group="1"
+          rgba="0.55 0.55 0.6 1"/>
+    <equality solref="0.005 1"/>
+    <!-- actuated hip roll/yaw joints -->
+    <default class="hip-ry">
+      <joint type="hinge" damping="1" armature="0.038125"/>
+    </default>
+    <!-- actuated hip pitch and knee joints -->
+    <default class="hip-pk">
+      <joint type="hinge" damping="1" armature="0.09344"/>
+    </default>
+    <!-- geoms that only the barriers see -->
+    <default class="body">
+      <geom type="capsule" contype="2" conaffinity="0" rgba="0.25 0.3 0.4 1"/>
+    </default>
+    <!-- feet: floor and barriers -->
+    <default class="sole">
+      <geom type="capsule" contype="3" conaffinity="0" condim="3" friction="1 0.005 0.0001"
+            rgba="0.15 0.15 0.15 1"/>
+    </default>
+    <default class="link">
+      <geom type="capsule" rgba="0.6 0.6 0.65 1"/>
+    </default>
+    <default class="barrier">
+      <geom type="box" contype="0" conaffinity="2" condim="3" size="0.1 0.6 0.5"
+            rgba="0.8 0.3 0.2 1"/>
+    </default>
+  </default>
+
+  <worldbody>
+    <light name="top" pos="0 0 4" dir="0 0 -1" directional="true"/>
+    <geom name="floor" type="plane" size="0 0 0.125" contype="0" conaffinity="1" condim="3"
+          rgba="0.3 0.4 0.5 1"/>
+
+    <!-- barrier pool, parked off-course (placed by the course generator) -->
+    <geom name="barrier0"  class="barrier" pos="0 100 -5"/>
+    <geom name="barrier1"  class="barrier" pos="0 101 -5"/>
+    <geom name="barrier2"  class="barrier" pos="0 102 -5"/>
+    <geom name="barrier3"  class="barrier" pos="0 103 -5"/>
+    <geom name="barrier4"  class="barrier" pos="0 104 -5"/>
+    <geom name="barrier5"  class="barrier" pos="0 105 -5"/>
+    <geom name="barrier6"  class="barrier" pos="0 106 -5"/>
+    <geom name="barrier7"  class="barrier" pos="0 107 -5"/>
+    <geom name="barrier8"  class="barrier" pos="0 108 -5"/>
+    <geom name="barrier9"  class="barrier" pos="0 109 -5"/>
+    <geom name="barrier10" class="barrier" pos="0 110 -5"/>
+    <geom name="barrier11" class="barrier" pos="0 111 -5"/>
+
+    <body name="pelvis" pos="0 0 1.1">
+      <freejoint name="root"/>
+      <inertial pos="0.05066 0.000346 0.02841" mass="10.33"
+                fullinertia="0.085821 0.049222 0.08626 1.276e-05 -0.00016022 -0.000414"/>
+      <geom class="body" type="box" size="0.1 0.12 0.09" pos="0.03 0 0.03"/>
+      <geom class="body" size="0.06" fromto="-0.04 0.14 0.01 0.02 0.14 0.01"/>
+      <geom class="body" size="0.06" fromto="-0.04 -0.14 0.01 0.02 -0.14 0.01"/>
+      <site name="imu" size="0.01" pos="0.03155 0 -0.07996"/>
+
+      <!-- ================= left leg ================= -->
+      <body name="left-hip-roll" pos="0.021 0.135 0" xyaxes="0 0 -1 0 1 0">
+        <inertial pos="-0.01793 0.0001 -0.04428" mass="1.82"
+                  fullinertia="0.003431 0.003793 0.002135 -6.65e-07 -0.00084 3.99e-06"/>
+        <joint name="left-hip-roll" class="hip-ry" range="-15 22.5"/>
+        <geom class="link" size="0.04" fromto="0 0 0 0 0 -0.07"/>
+        <body name="left-hip-yaw" pos="0 0 -0.07" xyaxes="0 0 1 0 1 0">
+          <inertial pos="0 -1e-05 -0.034277" mass="1.171"
+                    fullinertia="0.002443 0.002803 0.000842 -4e-08 2.462e-07 -2.71e-08"/>
+          <joint name="left-hip-yaw" class="hip-ry" range="-22.5 22.5"/>
+          <geom class="link" size="0.035" fromto="0 0 0 0 0 -0.09"/>
+          <body name="left-hip-pitch" pos="0 0 -0.09" xyaxes="0 0 -1 1 0 0">
+            <inertial pos="0.05946 5e-05 -0.03581" mass="5.52"
+                      fullinertia="0.010898 0.029714 0.030257 -0.0002669 -5.721e-05 9.17e-06"/>
+            <joint name="left-hip-pitch" class="hip-pk" range="-50 80"/>
+            <geom class="body" size="0.06" fromto="0 0 -0.05 0.12 0 -0.05"/>
+            <body name="left-achilles-rod" pos="0 0 0.045"
+                  xyaxes="0.7922 -0.60599 -0.072096 0.60349 0.79547 -0.054922">
+              <inertial pos="0.24719 0 0" mass="0.1567"
+                        fullinertia="3.754e-06 0.004487 0.004488 -3.74e-08 -1.61e-08 0"/>
+              <joint name="left-achilles-rod" type="ball" damping="0.01"/>
+              <geom class="link" size="0.007" fromto="0 0 0 0.5012 0 0"/>
+            </body>
+            <body name="left-knee" pos="0.12 0 0.0045" xyaxes="0.70711 -0.70711 0 0.70711 0.70711 0">
+              <inertial pos="0.023 0.03207 -0.002181" mass="0.7578"
+                        fullinertia="0.001376 0.0010335 0.0021637 -0.00039744 -4.085e-05 -5.374e-05"/>
+              <joint name="left-knee" class="hip-pk" ref="-45" range="-164 -37"/>
+              <geom class="link" size="0.03" fromto="0 0 0 0.06068 0.04741 0"/>
+              <body name="left-knee-spring" pos="0.06068 0.08241 0">
+                <inertial pos="0.0836 0.0034 0" mass="0.186"
+                          fullinertia="5.215e-05 0.00041205 0.0003669 6.87e-06 0 0"/>
+                <geom class="link" size="0.01" fromto="0 0 0 0.16 0 0"/>
+              </body>
+              <body name="left-shin" pos="0.06068 0.04741 0">
+                <inertial pos="0.18338 0.001169 0.0002123" mass="0.577"
+                          fullinertia="0.00035939 0.014728 0.014707 -0.00020981 2.266e-05 -1.2e-07"/>
+                <joint name="left-shin" type="hinge" range="-20 20" stiffness="1500" damping="0.1"/>
+                <geom class="body" size="0.03" fromto="-0.045 0.02 0 0.43476 0.02 0"/>
+                <body name="left-tarsus" pos="0.43476 0.02 0" xyaxes="0.52992 0.84805 0 -0.84805 0.52992 0">
+                  <inertial pos="0.11046 -0.03058 -0.00131" mass="0.782"
+                            fullinertia="0.00039238 0.013595 0.013674 0.00023651 -4.987e-05 -4.82e-06"/>
+                  <joint name="left-tarsus" type="hinge" ref="58" range="50 170" damping="0.1"/>
+                  <geom class="body" size="0.025" fromto="0.01 -0.03 0 0.43 -0.04 0"/>
+                  <body name="left-heel-spring" pos="-0.01269 -0.03059 0.00092"
+                        xyaxes="-0.91211 0.40829 0.036948 -0.40992 -0.90952 -0.068841">
+                    <inertial pos="0.081 0.0022 0" mass="0.126"
+                              fullinertia="2.959e-05 0.00022231 0.0002007 7.15e-06 -6e-07 1e-07"/>
+                    <joint name="left-heel-spring" type="hinge" stiffness="1250"/>
+                    <geom class="link" size="0.01" fromto="0 0 0 0.12 0 0"/>
+                  </body>
+                  <body name="left-foot-crank" pos="0.058 -0.034 0.02275">
+                    <inertial pos="0.00493 2e-05 -0.00215" mass="0.1261"
+                              fullinertia="2.6941e-05 4.9621e-05 6.3362e-05 -2.1e-09 -3.9623e-06 -1.09e-08"/>
+                    <joint name="left-foot-crank" type="hinge" range="-140 -30" damping="1"/>
+                    <geom class="link" size="0.01" fromto="0 0 0 0.055 0 -0.00791"/>
+                    <body name="left-plantar-rod" pos="0.055 0 -0.00791">
+                      <inertial pos="0.17792 0 0" mass="0.1186"
+                                fullinertia="2.779e-06 0.001774 0.001775 -2.34e-08 -8.1e-09 0"/>
+                      <joint name="left-plantar-rod" type="hinge"/>
+                      <geom class="link" size="0.006" fromto="0 0 0 0.35012 0 0"/>
+                    </body>
+                  </body>
+                  <body name="left-foot" pos="0.408 -0.04 0">
+                    <inertial pos="0.00474 0.02748 -0.00014" mass="0.1498"
+                              fullinertia="0.00017388 0.00016793 0.00033261 0.00011814 1.36e-06 -4e-07"/>
+                    <joint name="left-foot" type="hinge" range="-140 -30" damping="1" armature="0.01225"/>
+                    <geom name="left-sole" class="sole" size="0.02"
+                          fromto="-0.052821 0.092622 0 0.069746 -0.010224 0"/>
+                    <site name="left-foot" size="0.01" pos="0.00846 0.0412 0"/>
+                  </body>
+                </body>
+              </body>
+            </body>
+          </body>
+        </body>
+      </body>
+
+      <!-- ================= right leg (mirror of the left) ================= -->
+      <body name="right-hip-roll" pos="0.021 -0.135 0" xyaxes="0 0 -1 0 1 0">
+        <inertial pos="-0.01793 0.0001 -0.04428" mass="1.82"
+                  fullinertia="0.003431 0.003793 0.002135 6.65e-07 -0.00084 -3.99e-06"/>
+        <joint name="right-hip-roll" class="hip-ry" range="-22.5 15"/>
+        <geom class="link" size="0.04" fromto="0 0 0 0 0 -0.07"/>
+        <body name="right-hip-yaw" pos="0 0 -0.07" xyaxes="0 0 1 0 1 0">
+          <inertial pos="0 1e-05 -0.034277" mass="1.171"
+                    fullinertia="0.002443 0.002803 0.000842 4e-08 2.462e-07 2.71e-08"/>
+          <joint name="right-hip-yaw" class="hip-ry" range="-22.5 22.5"/>
+          <geom class="link" size="0.035" fromto="0 0 0 0 0 -0.09"/>
+          <body name="right-hip-pitch" pos="0 0 -0.09" xyaxes="0 0 -1 1 0 0">
+            <inertial pos="0.05946 5e-05 0.03581" mass="5.52"
+                      fullinertia="0.010898 0.029714 0.030257 -0.0002669 5.721e-05 -9.17e-06"/>
+            <joint name="right-hip-pitch" class="hip-pk" range="-50 80"/>
+            <geom class="body" size="0.06" fromto="0 0 0.05 0.12 0 0.05"/>
+            <body name="right-achilles-rod" pos="0 0 -0.045"
+                  xyaxes="0.7922 -0.60599 0.072096 0.60349 0.79547 0.054922">
+              <inertial pos="0.24719 0 0" mass="0.1567"
+                        fullinertia="3.754e-06 0.004487 0.004488 -3.74e-08 1.61e-08 0"/>
+              <joint name="right-achilles-rod" type="ball" damping="0.01"/>
+              <geom class="link" size="0.007" fromto="0 0 0 0.5012 0 0"/>
+            </body>
+            <body name="right-knee" pos="0.12 0 -0.0045" xyaxes="0.70711 -0.70711 0 0.70711 0.70711 0">
+              <inertial pos="0.023 0.03207 0.002181" mass="0.7578"
+                        fullinertia="0.001376 0.0010335 0.0021637 -0.00039744 4.085e-05 5.374e-05"/>
+              <joint name="right-knee" class="hip-pk" ref="-45" range="-164 -37"/>
+              <geom class="link" size="0.03" fromto="0 0 0 0.06068 0.04741 0"/>
+              <body name="right-knee-spring" pos="0.06068 0.08241 0">
+                <inertial pos="0.0836 0.0034 0" mass="0.186"
+                          fullinertia="5.215e-05 0.00041205 0.0003669 6.87e-06 0 0"/>
+                <geom class="link" size="0.01" fromto="0 0 0 0.16 0 0"/>
+              </body>
+              <body name="right-shin" pos="0.06068 0.04741 0">
+                <inertial pos="0.18338 0.001169 -0.0002123" mass="0.577"
+                          fullinertia="0.00035939 0.014728 0.014707 -0.00020981 -2.266e-05 1.2e-07"/>
+                <joint name="right-shin" type="hinge" range="-20 20" stiffness="1500" damping="0.1"/>
+                <geom class="body" size="0.03" fromto="-0.045 0.02 0 0.43476 0.02 0"/>
+                <body name="right-tarsus" pos="0.43476 0.02 0" xyaxes="0.52992 0.84805 0 -0.84805 0.52992 0">
+                  <inertial pos="0.11046 -0.03058 0.00131" mass="0.782"
+                            fullinertia="0.00039238 0.013595 0.013674 0.00023651 4.987e-05 4.82e-06"/>
+                  <joint name="right-tarsus" type="hinge" ref="58" range="50 170" damping="0.1"/>
+                  <geom class="body" size="0.025" fromto="0.01 -0.03 0 0.43 -0.04 0"/>
+                  <body name="right-heel-spring" pos="-0.01269 -0.03059 -0.00092"
+                        xyaxes="-0.91211 0.40829 -0.036948 -0.40992 -0.90952 0.068841">
+                    <inertial pos="0.081 0.0022 0" mass="0.126"
+                              fullinertia="2.959e-05 0.00022231 0.0002007 7.15e-06 6e-07 -1e-07"/>
+                    <joint name="right-heel-spring" type="hinge" stiffness="1250"/>
+                    <geom class="link" size="0.01" fromto="0 0 0 0.12 0 0"/>
+                  </body>
+                  <body name="right-foot-crank" pos="0.058 -0.034 -0.02275">
+                    <inertial pos="0.00493 2e-05 0.00215" mass="0.1261"
+                              fullinertia="2.6941e-05 4.9621e-05 6.3362e-05 -2.1e-09 3.9623e-06 1.09e-08"/>
+                    <joint name="right-foot-crank" type="hinge" range="-140 -30" damping="1"/>
+                    <geom class="link" size="0.01" fromto="0 0 0 0.055 0 0.00791"/>
+                    <body name="right-plantar-rod" pos="0.055 0 0.00791">
+                      <inertial pos="0.17792 0 0" mass="0.1186"
+                                fullinertia="2.779e-06 0.001774 0.001775 -2.34e-08 8.1e-09 0"/>
+                      <joint name="right-plantar-rod" type="hinge"/>
+                      <geom class="link" size="0.006" fromto="0 0 0 0.35012 0 0"/>
+                    </body>
+                  </body>
+                  <body name="right-foot" pos="0.408 -0.04 0">
+                    <inertial pos="0.00474 0.02748 0.00014" mass="0.1498"
+                              fullinertia="0.00017388 0.00016793 0.00033261 0.00011814 -1.36e-06 4e-07"/>
+                    <joint name="right-foot" type="hinge" range="-140 -30" damping="1" armature="0.01225"/>
+                    <geom name="right-sole" class="sole" size="0.02"
+                          fromto="-0.052821 0.092622 0 0.069746 -0.010224 0"/>
+                    <site name="right-foot" size="0.01" pos="0.00846 0.0412 0"/>
+                  </body>
+                </body>
+              </body>
+            </body>
+          </body>
+        </body>
+      </body>
+    </body>
+  </worldbody>
+
+  <!-- the achilles and plantar rods close onto the heel spring and the foot -->
+  <equality>
+    <connect name="left-plantar"    body1="left-plantar-rod"   body2="left-foot"         anchor="0.35012 0 0"/>
+    <connect name="left-achilles"   body1="left-achilles-rod"  body2="left-heel-spring"  anchor="0.5012 0 0"/>
+    <connect name="right-plantar"   body1="right-plantar-rod"  body2="right-foot"        anchor="0.35012 0 0"/>
+    <connect name="right-achilles"  body1="right-achilles-rod" body2="right-heel-spring" anchor="0.5012 0 0"/>
+  </equality>
+
+  <!-- ctrl is motor torque (N m); gear is the transmission ratio -->
+  <actuator>
+    <motor name="left-hip-roll"   joint="left-hip-roll"   gear="25" ctrlrange="-4.5 4.5"/>
+    <motor name="left-hip-yaw"    joint="left-hip-yaw"    gear="25" ctrlrange="-4.5 4.5"/>
+    <motor name="left-hip-pitch"  joint="left-hip-pitch"  gear="16" ctrlrange="-12.2 12.2"/>
+    <motor name="left-knee"       joint="left-knee"       gear="16" ctrlrange="-12.2 12.2"/>
+    <motor name="left-foot"       joint="left-foot"       gear="50" ctrlrange="-0.9 0.9"/>
+    <motor name="right-hip-roll"  joint="right-hip-roll"  gear="25" ctrlrange="-4.5 4.5"/>
+    <motor name="right-hip-yaw"   joint="right-hip-yaw"   gear="25" ctrlrange="-4.5 4.5"/>
+    <motor name="right-hip-pitch" joint="right-hip-pitch" gear="16" ctrlrange="-12.2 12.2"/>
+    <motor name="right-knee"      joint="right-knee"      gear="16" ctrlrange="-12.2 12.2"/>
+    <motor name="right-foot"      joint="right-foot"      gear="50" ctrlrange="-0.9 0.9"/>
+  </actuator>
+
+  <!-- standing pose (the manufacturer's) -->
+  <keyframe>
+    <key name="home" qpos="0 0 1.0059301 1 0 0 0
+        0.00449956 0 0.497301 0.97861 -0.0164104 0.0177766 -0.204298 -1.1997 0 1.42671
+        -2.25907e-06 -1.52439 1.50645 -1.59681
+        -0.00449956 0 0.497301 0.97874 0.0038687 -0.0151572 -0.204509 -1.1997 0 1.42671
+        0 -1.52439 1.50645 -1.59681"/>
+  </keyframe>
+</mujoco>
