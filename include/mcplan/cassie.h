@@ -1,0 +1,120 @@
+/* Cassie in MuJoCo: the paper's full-order 3-D domain.
+ *
+ * A cas_world owns one mjModel (models/cassie.xml, with the barrier course
+ * placed from a seed) and one default context. A context (cas_ctx) is the
+ * working memory one thread needs to advance states: its own preallocated
+ * mjData and controller scratch. Any number of contexts can be made from
+ * one world (one per worker thread); they share the read-only model.
+ *
+ * A state is `cas_state_size()` plain bytes: simulated time, qpos, qvel,
+ * act, qacc_warmstart, ctrl, the walking controller's state and any
+ * pending external push. Restoring it into a context's mjData and stepping
+ * continues bit-identically.
+ */
+#ifndef MCPLAN_CASSIE_H
+#define MCPLAN_CASSIE_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "mcplan/domain.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+struct mjModel_;
+struct mjData_;
+
+enum { CAS_TERRAIN_FLAT = 0, CAS_TERRAIN_COURSE = 1 };
+
+/* Actions (one table in src/cassie/control.c). */
+enum {
+  CAS_WALK = 0,
+  CAS_FASTER,
+  CAS_SLOWER,
+  CAS_SIDE_LEFT,
+  CAS_SIDE_RIGHT,
+  CAS_TURN_LEFT,
+  CAS_TURN_RIGHT,
+  CAS_N_ACTIONS
+};
+
+/* Controller parameters an action stands for. */
+enum { CAS_P_VX = 0, CAS_P_VY, CAS_P_YAWRATE, CAS_P_PERIOD, CAS_N_PARAMS };
+
+/* Most barriers in the course pool (the model's barrier0..). */
+#define CAS_MAX_BARRIERS 12
+
+typedef struct cas_barrier {
+  double x, y;          /* centre on the floor, m */
+  double hx, hy, hz;    /* half extents, m */
+} cas_barrier;
+
+typedef struct cas_world cas_world;
+
+/* Per-thread working memory; see cas_ctx_init. Opaque layout, but sized
+ * here so callers can hold contexts by value. */
+typedef struct cas_ctx {
+  const cas_world *w;
+  const struct mjModel_ *m;
+  struct mjData_ *d;
+  double *jac;          /* Jacobian scratch: 2 feet x (jacp, jacr) x 3 x nv */
+} cas_ctx;
+
+struct cas_world {
+  struct mjModel_ *m;
+  int terrain;
+  uint64_t seed;
+  int n_barriers;
+  cas_barrier barrier[CAS_MAX_BARRIERS];
+  int barrier_geom0;    /* geom id of barrier0 */
+  int floor_geom;
+  int foot_geom[2];
+  int pelvis_body;
+  double ctrl_dt;       /* controller period (multiple of the timestep), s */
+  int ctrl_every;       /* timesteps per controller update */
+  double fall_z;        /* pelvis height below which it has fallen, m */
+  double fall_tilt;     /* |roll| or |pitch| beyond which it has fallen, rad */
+  void *ctrl_cfg;       /* the controller's fixed configuration */
+  cas_ctx ctx0;         /* the default context (cas_domain uses it) */
+};
+
+/* "flat" or "course" -> CAS_TERRAIN_*, or -1. */
+int cas_terrain_parse(const char *name);
+
+/* Load the model, place the course (terrain_kind, seed), build the default
+ * context. Returns MCP_OK, or an MCP_ERR_* code with a reason in `why`. */
+int cas_world_init(cas_world *w, const char *model_path, int terrain_kind,
+                   uint64_t seed, char *why, size_t n);
+void cas_world_free(cas_world *w);
+
+/* A further context over the same world (one per extra thread). */
+int cas_ctx_init(cas_ctx *c, const cas_world *w);
+void cas_ctx_free(cas_ctx *c);
+
+/* Bytes of one state snapshot. */
+size_t cas_state_size(void);
+/* The standing start (keyframe "home"), walking under CAS_WALK. */
+void cas_state_start(cas_world *w, void *state);
+
+/* Fill `dom` for the default context. For another context, copy the
+ * domain and set dom.ctx to that cas_ctx. */
+void cas_domain(cas_world *w, mcp_domain *dom);
+
+/* The domain's advance() on an explicit context (same contract). */
+int cas_advance(cas_ctx *c, void *state, int action, double seconds,
+                mcp_features *acc);
+
+/* Schedule an external force (N, world frame) on the pelvis for the next
+ * `duration` seconds of simulated time; it is part of the state. */
+void cas_state_push(void *state, const double force[3], double duration);
+
+/* Nonzero when the state's robot touches a barrier now (tests, pictures). */
+int cas_touching_barrier(cas_ctx *c, const void *state);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* MCPLAN_CASSIE_H */

@@ -1,0 +1,294 @@
+#include "cassie/control.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "mcplan/domain.h"
+
+#define CAS_PI 3.14159265358979323846
+
+const char *const cas_action_names[CAS_N_ACTIONS] = {
+    "walk", "faster", "slower", "side-left", "side-right", "turn-left",
+    "turn-right"};
+
+/* vx (m/s), vy (m/s), yaw rate (rad/s), step period (s). The course needs
+ * forward progress while moving sideways, so sidesteps and turns keep a
+ * forward component. */
+const double cas_action_table[CAS_N_ACTIONS][CAS_N_PARAMS] = {
+    {0.6, 0.0, 0.0, 0.35},   /* walk */
+    {0.9, 0.0, 0.0, 0.33},   /* faster */
+    {0.3, 0.0, 0.0, 0.37},   /* slower */
+    {0.4, 0.3, 0.0, 0.35},   /* side-left */
+    {0.4, -0.3, 0.0, 0.35},  /* side-right */
+    {0.5, 0.0, 0.4, 0.35},   /* turn-left */
+    {0.5, 0.0, -0.4, 0.35},  /* turn-right */
+};
+
+static const char *const leg_joint_names[CAS_J_N] = {
+    "hip-roll", "hip-yaw", "hip-pitch", "knee", "shin", "tarsus", "foot"};
+static const char *const leg_motor_names[CAS_M_N] = {
+    "hip-roll", "hip-yaw", "hip-pitch", "knee", "foot"};
+
+static int find(const mjModel *m, int type, const char *side, const char *name,
+                char *why, size_t n) {
+  char full[64];
+  snprintf(full, sizeof full, "%s%s", side, name);
+  int id = mj_name2id(m, type, full);
+  if (id < 0 && why) snprintf(why, n, "cassie model has no '%s'", full);
+  return id;
+}
+
+int cas_ctrl_cfg_init(cas_ctrl_cfg *c, const mjModel *m, double dt, char *why,
+                      size_t n) {
+  memset(c, 0, sizeof *c);
+  static const char *const sides[2] = {"left-", "right-"};
+  for (int l = 0; l < 2; l++) {
+    cas_leg *leg = &c->leg[l];
+    leg->side = l == 0 ? 1.0 : -1.0;
+    for (int j = 0; j < CAS_J_N; j++) {
+      int id = find(m, mjOBJ_JOINT, sides[l], leg_joint_names[j], why, n);
+      if (id < 0) return MCP_ERR_CONFIG;
+      leg->jnt[j] = id;
+      leg->dof[j] = m->jnt_dofadr[id];
+      leg->qadr[j] = m->jnt_qposadr[id];
+    }
+    for (int a = 0; a < CAS_M_N; a++) {
+      int id = find(m, mjOBJ_ACTUATOR, sides[l], leg_motor_names[a], why, n);
+      if (id < 0) return MCP_ERR_CONFIG;
+      leg->act[a] = id;
+    }
+    if ((leg->site = find(m, mjOBJ_SITE, sides[l], "foot", why, n)) < 0 ||
+        (leg->foot_body = find(m, mjOBJ_BODY, sides[l], "foot", why, n)) < 0)
+      return MCP_ERR_CONFIG;
+  }
+  if ((c->pelvis_body = find(m, mjOBJ_BODY, "", "pelvis", why, n)) < 0)
+    return MCP_ERR_CONFIG;
+  c->nv = m->nv;
+  c->mass = mj_getTotalmass(m);
+  c->gravity = -m->opt.gravity[2];
+  c->dt = dt;
+  /* The sole capsule runs heel (first point) to toe in the foot frame. */
+  double u[3] = {0.069746 + 0.052821, -0.010224 - 0.092622, 0.0};
+  double len = sqrt(u[0] * u[0] + u[1] * u[1]);
+  for (int i = 0; i < 3; i++) c->foot_dir[i] = u[i] / len;
+  c->foot_z = 0.02;
+
+  cas_gains *g = &c->g;
+  g->height = 0.95;
+  g->kp_z = 2000; g->kd_z = 200;
+  g->kp_roll = 400; g->kd_roll = 40;
+  g->kp_pitch = 400; g->kd_pitch = 40;
+  g->kp_yaw = 60; g->kd_yaw = 8;
+  g->kp_swing = 2500; g->kd_swing = 60;
+  g->kp_swing_yaw = 60; g->kd_swing_yaw = 4;
+  g->kp_foot = 40; g->kd_foot = 1.0;
+  g->k_place_x = 0.15; g->k_place_y = 0.15;
+  g->width = 0.12;
+  g->clearance = 0.10;
+  g->blend = 0.12;
+  g->cmd_tau = 0.25;
+  g->pitch_ref = 0.0;
+  return MCP_OK;
+}
+
+void cas_ctrl_reset(const cas_ctrl_cfg *c, cas_ctrl_state *s, const mjData *d) {
+  memset(s, 0, sizeof *s);
+  const double *R = d->xmat + 9 * c->pelvis_body;
+  s->yaw_des = atan2(R[3], R[0]);
+  s->period = 0.35;
+  s->stance = 0;
+  memcpy(s->swing0, d->site_xpos + 3 * c->leg[1].site, sizeof s->swing0);
+}
+
+static double clamp(double x, double lo, double hi) {
+  return x < lo ? lo : x > hi ? hi : x;
+}
+
+static double wrap(double a) {
+  while (a > CAS_PI) a -= 2 * CAS_PI;
+  while (a < -CAS_PI) a += 2 * CAS_PI;
+  return a;
+}
+
+static double dot3(const double *a, const double *b) {
+  return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+}
+
+/* Column `dof` of a 3 x nv Jacobian. */
+static void jcol(const double *J, int nv, int dof, double out[3]) {
+  out[0] = J[dof];
+  out[1] = J[nv + dof];
+  out[2] = J[2 * nv + dof];
+}
+
+/* J * qvel for a 3 x nv Jacobian. */
+static void jmul(const double *J, int nv, const double *qvel, double out[3]) {
+  for (int r = 0; r < 3; r++) {
+    double s = 0;
+    for (int k = 0; k < nv; k++) s += J[r * nv + k] * qvel[k];
+    out[r] = s;
+  }
+}
+
+/* Joint torques (roll, pitch, knee) that make the foot point push with
+ * force f: J^T f, with the knee column taking the tarsus along
+ * (the achilles rod keeps knee + tarsus constant when springs are rigid). */
+static void leg_jt(const cas_leg *leg, const double *jacp, int nv,
+                   const double f[3], double tau[CAS_M_N]) {
+  double col[3], colt[3];
+  jcol(jacp, nv, leg->dof[CAS_J_ROLL], col);
+  tau[0] += dot3(col, f);
+  jcol(jacp, nv, leg->dof[CAS_J_PITCH], col);
+  tau[2] += dot3(col, f);
+  jcol(jacp, nv, leg->dof[CAS_J_KNEE], col);
+  jcol(jacp, nv, leg->dof[CAS_J_TARSUS], colt);
+  for (int i = 0; i < 3; i++) col[i] -= colt[i];
+  tau[3] += dot3(col, f);
+}
+
+/* Foot-levelling torque from the heel-to-toe direction in the world. */
+static double foot_level(const cas_ctrl_cfg *c, const cas_leg *leg,
+                         const mjData *d, const double *jacr, double kp,
+                         double kd) {
+  const double *R = d->xmat + 9 * leg->foot_body;
+  double u[3];
+  for (int r = 0; r < 3; r++)
+    u[r] = R[3 * r] * c->foot_dir[0] + R[3 * r + 1] * c->foot_dir[1] +
+           R[3 * r + 2] * c->foot_dir[2];
+  double w[3];
+  jmul(jacr, c->nv, d->qvel, w);
+  const double *a = d->xaxis + 3 * leg->jnt[CAS_J_FOOT];
+  /* z-rate of u per unit joint rate, and actual z-rate of u */
+  double gain_z = a[0] * u[1] - a[1] * u[0];
+  double udot_z = w[0] * u[1] - w[1] * u[0];
+  double e = asin(clamp(u[2], -1, 1));
+  double sgn = gain_z >= 0 ? 1.0 : -1.0;
+  return -sgn * (kp * e + kd * udot_z);
+}
+
+void cas_ctrl_update(const cas_ctrl_cfg *c, cas_ctrl_state *s,
+                     const double *params, const mjModel *m, mjData *d,
+                     double *jac) {
+  const cas_gains *g = &c->g;
+  const int nv = c->nv;
+  const double dt = c->dt;
+
+  /* Commands follow the action through a first-order filter, so switching
+   * actions every cycle never steps the targets. */
+  double alpha = dt / (g->cmd_tau + dt);
+  for (int i = 0; i < 3; i++) s->cmd[i] += alpha * (params[i] - s->cmd[i]);
+  s->yaw_des = wrap(s->yaw_des + s->cmd[2] * dt);
+
+  /* Gait clock: the swing leg becomes the stance leg at the period's end. */
+  s->t_step += dt;
+  if (s->t_step >= s->period - 1e-9) {
+    s->t_step = 0;
+    s->stance = 1 - s->stance;
+    s->period = clamp(params[CAS_P_PERIOD], 0.25, 0.5);
+    memcpy(s->swing0, d->site_xpos + 3 * c->leg[1 - s->stance].site,
+           sizeof s->swing0);
+  }
+  double phase = s->t_step / s->period;
+
+  /* Pelvis state, heading frame (yaw only). */
+  const double *R = d->xmat + 9 * c->pelvis_body;
+  double yaw = atan2(R[3], R[0]);
+  double pitch = asin(clamp(-R[6], -1, 1));
+  double roll = atan2(R[7], R[8]);
+  const double *wl = d->qvel + 3;
+  double ww[3];
+  for (int r = 0; r < 3; r++)
+    ww[r] = R[3 * r] * wl[0] + R[3 * r + 1] * wl[1] + R[3 * r + 2] * wl[2];
+  double cy = cos(yaw), sy = sin(yaw);
+  const double *v = d->qvel;
+  double vh[2] = {cy * v[0] + sy * v[1], -sy * v[0] + cy * v[1]};
+  double wh[3] = {cy * ww[0] + sy * ww[1], -sy * ww[0] + cy * ww[1], ww[2]};
+  const double *com = d->subtree_com + 3 * c->pelvis_body;
+  double z = d->xpos[3 * c->pelvis_body + 2];
+
+  /* Stance wrench: vertical force for height, pelvis torque for posture. */
+  double fz = c->mass * c->gravity + g->kp_z * (g->height - z) - g->kd_z * v[2];
+  fz = clamp(fz, 0, 3 * c->mass * c->gravity);
+  double th[3] = {
+      -g->kp_roll * roll - g->kd_roll * wh[0],
+      -g->kp_pitch * (pitch - g->pitch_ref) - g->kd_pitch * wh[1],
+      g->kp_yaw * wrap(s->yaw_des - yaw) + g->kd_yaw * (s->cmd[2] - wh[2])};
+  double tw[3] = {cy * th[0] - sy * th[1], sy * th[0] + cy * th[1], th[2]};
+
+  /* Raibert foot placement, relative to the centre of mass. */
+  int sw = 1 - s->stance;
+  double T = s->period;
+  double px = vh[0] * T / 2 + g->k_place_x * (vh[0] - s->cmd[0]);
+  double py = c->leg[sw].side * g->width + vh[1] * T / 2 +
+              g->k_place_y * (vh[1] - s->cmd[1]);
+  px = clamp(px, -0.4, 0.4);
+  py = c->leg[sw].side > 0 ? clamp(py, 0.04, 0.45) : clamp(py, -0.45, -0.04);
+  double target[2] = {com[0] + cy * px - sy * py, com[1] + sy * px + cy * py};
+
+  /* Load hand-over at the start of a step: the new stance leg takes the
+   * wrench over `blend` of the period while the old one lets go. */
+  double wnew = g->blend > 0 ? clamp(phase / g->blend, 0, 1) : 1;
+
+  for (int l = 0; l < 2; l++) {
+    const cas_leg *leg = &c->leg[l];
+    double *jacp = jac + l * 6 * nv, *jacr = jacp + 3 * nv;
+    mj_jacSite(m, d, jacp, jacr, leg->site);
+    const double *pf = d->site_xpos + 3 * leg->site;
+    double vf[3];
+    jmul(jacp, nv, d->qvel, vf);
+
+    double w_st = l == s->stance ? wnew : 1 - wnew;
+    double tau_st[CAS_M_N] = {0}, tau_sw[CAS_M_N] = {0};
+
+    /* stance: push the floor down, hips hold the pelvis */
+    double f[3] = {0, 0, -fz};
+    leg_jt(leg, jacp, nv, f, tau_st);
+    const int hip[3] = {CAS_J_ROLL, CAS_J_YAW, CAS_J_PITCH};
+    for (int h = 0; h < 3; h++) {
+      const double *a = d->xaxis + 3 * leg->jnt[hip[h]];
+      tau_st[h] -= dot3(a, tw);
+    }
+    tau_st[4] = foot_level(c, leg, d, jacr, g->kp_foot * 0.5, g->kd_foot);
+
+    /* swing: track a lift-off to target arc, gravity compensated */
+    if (l == sw) {
+      double b = clamp(phase / 0.8, 0, 1);
+      double sb = b * b * (3 - 2 * b);
+      double dsb = phase < 0.8 ? 6 * b * (1 - b) / (0.8 * T) : 0;
+      double pd[3], vd[3];
+      for (int i = 0; i < 2; i++) {
+        pd[i] = s->swing0[i] + sb * (target[i] - s->swing0[i]);
+        vd[i] = dsb * (target[i] - s->swing0[i]);
+      }
+      pd[2] = c->foot_z + g->clearance * 0.5 * (1 - cos(2 * CAS_PI * phase)) -
+              0.02 * phase;
+      vd[2] = g->clearance * CAS_PI / T * sin(2 * CAS_PI * phase) - 0.02 / T;
+      double fs[3];
+      for (int i = 0; i < 3; i++)
+        fs[i] = g->kp_swing * (pd[i] - pf[i]) + g->kd_swing * (vd[i] - vf[i]);
+      leg_jt(leg, jacp, nv, fs, tau_sw);
+    } else {
+      /* the leg about to stance keeps its foot where it is */
+      double fs[3];
+      for (int i = 0; i < 3; i++) fs[i] = -g->kd_swing * vf[i];
+      leg_jt(leg, jacp, nv, fs, tau_sw);
+    }
+    const double *bias = d->qfrc_bias;
+    tau_sw[0] += bias[leg->dof[CAS_J_ROLL]];
+    tau_sw[1] += bias[leg->dof[CAS_J_YAW]];
+    tau_sw[2] += bias[leg->dof[CAS_J_PITCH]];
+    tau_sw[3] += bias[leg->dof[CAS_J_KNEE]] - bias[leg->dof[CAS_J_TARSUS]];
+    tau_sw[1] += -g->kp_swing_yaw * d->qpos[leg->qadr[CAS_J_YAW]] -
+                 g->kd_swing_yaw * d->qvel[leg->dof[CAS_J_YAW]];
+    tau_sw[4] = foot_level(c, leg, d, jacr, g->kp_foot, g->kd_foot);
+
+    for (int a = 0; a < CAS_M_N; a++) {
+      double tau = w_st * tau_st[a] + (1 - w_st) * tau_sw[a];
+      int id = leg->act[a];
+      double u = tau / m->actuator_gear[6 * id];
+      d->ctrl[id] = clamp(u, m->actuator_ctrlrange[2 * id],
+                          m->actuator_ctrlrange[2 * id + 1]);
+    }
+  }
+}

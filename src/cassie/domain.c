@@ -1,0 +1,360 @@
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <mujoco/mujoco.h>
+
+#include "cassie/control.h"
+#include "cassie/course.h"
+#include "mcplan/cassie.h"
+
+/* Sizes of models/cassie.xml; a model that differs is refused at init so
+ * that the snapshot stays plain fixed-size bytes. The model has no
+ * activation states (na == 0), so `act` needs no room. */
+enum { CAS_NQ = 35, CAS_NV = 32, CAS_NU = 10 };
+
+/* One snapshot. Plain bytes: planners memcpy it. */
+typedef struct cas_state {
+  double time;
+  double qpos[CAS_NQ];
+  double qvel[CAS_NV];
+  double qacc_warmstart[CAS_NV];
+  double ctrl[CAS_NU];
+  double push[3];        /* external force on the pelvis, N */
+  double push_left;      /* s it still acts */
+  cas_ctrl_state cs;
+  int tick;              /* timesteps since the last controller update */
+  int terminal;
+} cas_state;
+
+static const double CAS_CYCLE = 0.3;
+static const double CAS_GOAL_SPEED = 0.6;
+
+int cas_terrain_parse(const char *name) {
+  if (!name) return -1;
+  if (!strcmp(name, "flat")) return CAS_TERRAIN_FLAT;
+  if (!strcmp(name, "course")) return CAS_TERRAIN_COURSE;
+  return -1;
+}
+
+size_t cas_state_size(void) { return sizeof(cas_state); }
+
+int cas_ctx_init(cas_ctx *c, const cas_world *w) {
+  memset(c, 0, sizeof *c);
+  c->w = w;
+  c->m = w->m;
+  c->d = mj_makeData(w->m);
+  c->jac = malloc(sizeof(double) * 12 * (size_t)w->m->nv);
+  if (!c->d || !c->jac) {
+    cas_ctx_free(c);
+    return MCP_ERR_SIZE;
+  }
+  return MCP_OK;
+}
+
+void cas_ctx_free(cas_ctx *c) {
+  if (c->d) mj_deleteData(c->d);
+  free(c->jac);
+  memset(c, 0, sizeof *c);
+}
+
+static int fail(char *why, size_t n, int err, const char *msg) {
+  if (why && n) snprintf(why, n, "%s", msg);
+  return err;
+}
+
+int cas_world_init(cas_world *w, const char *model_path, int terrain_kind,
+                   uint64_t seed, char *why, size_t n) {
+  if (!w || !model_path) return fail(why, n, MCP_ERR_ARG, "no world or model path");
+  memset(w, 0, sizeof *w);
+  if (terrain_kind != CAS_TERRAIN_FLAT && terrain_kind != CAS_TERRAIN_COURSE)
+    return fail(why, n, MCP_ERR_CONFIG, "cassie terrain must be flat or course");
+  char err[512] = "";
+  w->m = mj_loadXML(model_path, NULL, err, sizeof err);
+  if (!w->m) {
+    if (why && n) snprintf(why, n, "cannot load %s: %s", model_path, err);
+    return MCP_ERR_CONFIG;
+  }
+  mjModel *m = w->m;
+  int rc = MCP_ERR_CONFIG;
+  if (m->nq != CAS_NQ || m->nv != CAS_NV || m->nu != CAS_NU || m->na != 0) {
+    fail(why, n, rc, "cassie model sizes differ from models/cassie.xml");
+    goto bad;
+  }
+  w->terrain = terrain_kind;
+  w->seed = seed;
+  w->floor_geom = mj_name2id(m, mjOBJ_GEOM, "floor");
+  w->barrier_geom0 = mj_name2id(m, mjOBJ_GEOM, "barrier0");
+  w->foot_geom[0] = mj_name2id(m, mjOBJ_GEOM, "left-sole");
+  w->foot_geom[1] = mj_name2id(m, mjOBJ_GEOM, "right-sole");
+  w->pelvis_body = mj_name2id(m, mjOBJ_BODY, "pelvis");
+  if (w->floor_geom < 0 || w->barrier_geom0 < 0 || w->foot_geom[0] < 0 ||
+      w->foot_geom[1] < 0 || w->pelvis_body < 0 ||
+      mj_name2id(m, mjOBJ_KEY, "home") < 0) {
+    fail(why, n, rc, "cassie model lacks floor, barrier0, soles, pelvis or home key");
+    goto bad;
+  }
+  /* The pool is consecutive geoms barrier0..barrierK. */
+  int pool = 0;
+  for (int i = 0; i < CAS_MAX_BARRIERS; i++) {
+    char name[32];
+    snprintf(name, sizeof name, "barrier%d", i);
+    if (mj_name2id(m, mjOBJ_GEOM, name) != w->barrier_geom0 + i) break;
+    pool++;
+  }
+  w->n_barriers = terrain_kind == CAS_TERRAIN_COURSE
+                      ? cas_course_layout(seed, w->barrier, pool)
+                      : 0;
+  cas_course_place(m, w->barrier_geom0, pool, w->barrier, w->n_barriers);
+
+  w->ctrl_every = 1;
+  w->ctrl_dt = m->opt.timestep * w->ctrl_every;
+  w->fall_z = 0.65;
+  w->fall_tilt = 0.6;
+  cas_ctrl_cfg *cfg = malloc(sizeof *cfg);
+  if (!cfg) {
+    rc = fail(why, n, MCP_ERR_SIZE, "out of memory");
+    goto bad;
+  }
+  w->ctrl_cfg = cfg;
+  if ((rc = cas_ctrl_cfg_init(cfg, m, w->ctrl_dt, why, n)) != MCP_OK) goto bad;
+  if ((rc = cas_ctx_init(&w->ctx0, w)) != MCP_OK) {
+    fail(why, n, rc, "out of memory");
+    goto bad;
+  }
+  return MCP_OK;
+bad:
+  cas_world_free(w);
+  return rc;
+}
+
+void cas_world_free(cas_world *w) {
+  if (!w) return;
+  if (w->ctx0.d) cas_ctx_free(&w->ctx0);
+  free(w->ctrl_cfg);
+  if (w->m) mj_deleteModel(w->m);
+  memset(w, 0, sizeof *w);
+}
+
+static void restore(cas_ctx *c, const cas_state *s) {
+  mjData *d = c->d;
+  d->time = s->time;
+  memcpy(d->qpos, s->qpos, sizeof s->qpos);
+  memcpy(d->qvel, s->qvel, sizeof s->qvel);
+  memcpy(d->qacc_warmstart, s->qacc_warmstart, sizeof s->qacc_warmstart);
+  memcpy(d->ctrl, s->ctrl, sizeof s->ctrl);
+  memset(d->qfrc_applied, 0, sizeof(double) * CAS_NV);
+  memset(d->xfrc_applied, 0, sizeof(double) * 6 * (size_t)c->m->nbody);
+}
+
+static void save(const cas_ctx *c, cas_state *s) {
+  const mjData *d = c->d;
+  s->time = d->time;
+  memcpy(s->qpos, d->qpos, sizeof s->qpos);
+  memcpy(s->qvel, d->qvel, sizeof s->qvel);
+  memcpy(s->qacc_warmstart, d->qacc_warmstart, sizeof s->qacc_warmstart);
+  memcpy(s->ctrl, d->ctrl, sizeof s->ctrl);
+}
+
+/* roll, pitch, yaw (ZYX) of the pelvis from its quaternion */
+static void rpy(const double *q, double out[3]) {
+  double w = q[0], x = q[1], y = q[2], z = q[3];
+  out[0] = atan2(2 * (w * x + y * z), 1 - 2 * (x * x + y * y));
+  double sp = 2 * (w * y - z * x);
+  out[1] = asin(sp > 1 ? 1 : sp < -1 ? -1 : sp);
+  out[2] = atan2(2 * (w * z + x * y), 1 - 2 * (y * y + z * z));
+}
+
+static int barrier_contact(const cas_world *w, const mjData *d) {
+  if (w->n_barriers == 0) return 0;
+  int lo = w->barrier_geom0, hi = w->barrier_geom0 + w->n_barriers;
+  for (int i = 0; i < d->ncon; i++) {
+    int g1 = d->contact[i].geom1, g2 = d->contact[i].geom2;
+    if ((g1 >= lo && g1 < hi) || (g2 >= lo && g2 < hi)) return 1;
+  }
+  return 0;
+}
+
+static int fallen(const cas_world *w, const double *qpos) {
+  double e[3];
+  rpy(qpos + 3, e);
+  return qpos[2] < w->fall_z || fabs(e[0]) > w->fall_tilt ||
+         fabs(e[1]) > w->fall_tilt;
+}
+
+static int state_ok(const cas_state *s) {
+  const double *p = (const double *)s;
+  size_t nd = offsetof(cas_state, cs) / sizeof(double);
+  for (size_t i = 0; i < nd; i++)
+    if (!isfinite(p[i])) return 0;
+  const cas_ctrl_state *cs = &s->cs;
+  if (!isfinite(cs->t_step) || !isfinite(cs->period) || !isfinite(cs->yaw_des))
+    return 0;
+  for (int i = 0; i < 3; i++)
+    if (!isfinite(cs->cmd[i]) || !isfinite(cs->swing0[i])) return 0;
+  if (cs->stance != 0 && cs->stance != 1) return 0;
+  if (s->tick < 0 || s->push_left < 0) return 0;
+  return 1;
+}
+
+int cas_advance(cas_ctx *c, void *state, int action, double seconds,
+                mcp_features *acc) {
+  if (!c || !state || !acc || !isfinite(seconds) || seconds < 0)
+    return MCP_ERR_ARG;
+  if (action < 0 || action >= CAS_N_ACTIONS) return MCP_ERR_ACTION;
+  cas_state *s = state;
+  if (!state_ok(s)) return MCP_ERR_STATE;
+  if (s->terminal) {
+    acc->terminal = 1;
+    return MCP_OK;
+  }
+  const cas_world *w = c->w;
+  const mjModel *m = c->m;
+  mjData *d = c->d;
+  const cas_ctrl_cfg *cfg = w->ctrl_cfg;
+  const double *params = cas_action_table[action];
+  const double dt = m->opt.timestep;
+  long steps = lround(seconds / dt);
+
+  restore(c, s);
+  double x0 = d->qpos[0];
+  double *xf = d->xfrc_applied + 6 * w->pelvis_body;
+  for (long k = 0; k < steps; k++) {
+    mj_step1(m, d);
+    if (s->tick == 0) cas_ctrl_update(cfg, &s->cs, params, m, d, c->jac);
+    s->tick = (s->tick + 1) % w->ctrl_every;
+    if (s->push_left > 0) {
+      memcpy(xf, s->push, sizeof s->push);
+      s->push_left -= dt;
+      if (s->push_left < 0.5 * dt) s->push_left = 0;
+    } else {
+      xf[0] = xf[1] = xf[2] = 0;
+    }
+    mj_step2(m, d);
+
+    double e[3];
+    rpy(d->qpos + 3, e);
+    double dv = d->qvel[0] - CAS_GOAL_SPEED;
+    acc->time += dt;
+    acc->vel_err2 += dv * dv * dt;
+    acc->tilt2 += (e[0] * e[0] + e[1] * e[1]) * dt;
+    if (fallen(w, d->qpos) || barrier_contact(w, d)) {
+      s->terminal = 1;
+      acc->terminal = 1;
+      break;
+    }
+  }
+  acc->progress += d->qpos[0] - x0;
+  save(c, s);
+  return MCP_OK;
+}
+
+void cas_state_push(void *state, const double force[3], double duration) {
+  cas_state *s = state;
+  memcpy(s->push, force, sizeof s->push);
+  s->push_left = duration > 0 ? duration : 0;
+}
+
+void cas_state_start(cas_world *w, void *state) {
+  cas_state *s = state;
+  memset(s, 0, sizeof *s);
+  const mjModel *m = w->m;
+  mjData *d = w->ctx0.d;
+  mj_resetDataKeyframe(m, d, mj_name2id(m, mjOBJ_KEY, "home"));
+  mj_forward(m, d);
+  cas_ctrl_reset(w->ctrl_cfg, &s->cs, d);
+  save(&w->ctx0, s);
+}
+
+/* Kinematics and contacts of a state in the context's scratch data. */
+static void pose(cas_ctx *c, const cas_state *s) {
+  restore(c, s);
+  mj_fwdPosition(c->m, c->d);
+}
+
+int cas_touching_barrier(cas_ctx *c, const void *state) {
+  pose(c, state);
+  return barrier_contact(c->w, c->d);
+}
+
+static int dom_advance(void *ctx, void *state, int action, double seconds,
+                       mcp_features *acc) {
+  return cas_advance(ctx, state, action, seconds, acc);
+}
+
+static int dom_terminal(void *ctx, const void *state) {
+  const cas_ctx *c = ctx;
+  const cas_state *s = state;
+  return s->terminal || fallen(c->w, s->qpos);
+}
+
+static void dom_perturb(void *ctx, void *state, const double *dv) {
+  (void)ctx;
+  cas_state *s = state;
+  if (!dv) return;
+  s->qvel[0] += dv[0];
+  s->qvel[1] += dv[1];
+}
+
+static void dom_observe(void *ctx, const void *state, mcp_obs *o) {
+  cas_ctx *c = ctx;
+  const cas_state *s = state;
+  const cas_ctrl_cfg *cfg = c->w->ctrl_cfg;
+  memset(o, 0, sizeof *o);
+  pose(c, s);
+  o->t = s->time;
+  o->x = s->qpos[0];
+  o->y = s->qpos[1];
+  o->z = s->qpos[2];
+  double e[3];
+  rpy(s->qpos + 3, e);
+  o->roll = e[0];
+  o->pitch = e[1];
+  o->yaw = e[2];
+  o->vx = s->qvel[0];
+  o->vy = s->qvel[1];
+  const mjData *d = c->d;
+  for (int l = 0; l < 2; l++) {
+    memcpy(o->foot[l], d->site_xpos + 3 * cfg->leg[l].site, 3 * sizeof(double));
+    for (int i = 0; i < d->ncon; i++) {
+      int g1 = d->contact[i].geom1, g2 = d->contact[i].geom2;
+      int f = c->w->foot_geom[l];
+      if ((g1 == f || g2 == f) && (g1 == c->w->floor_geom || g2 == c->w->floor_geom))
+        o->contact[l] = 1;
+    }
+  }
+  o->ground = 0;
+}
+
+static int dom_validate(void *ctx, const void *state) {
+  (void)ctx;
+  return state && state_ok(state) ? MCP_OK : MCP_ERR_STATE;
+}
+
+static int dom_action_params(void *ctx, int action, double *params, int max) {
+  (void)ctx;
+  if (action < 0 || action >= CAS_N_ACTIONS || !params) return 0;
+  int n = max < CAS_N_PARAMS ? max : CAS_N_PARAMS;
+  for (int i = 0; i < n; i++) params[i] = cas_action_table[action][i];
+  return n;
+}
+
+void cas_domain(cas_world *w, mcp_domain *dom) {
+  memset(dom, 0, sizeof *dom);
+  dom->name = "cassie";
+  dom->state_size = sizeof(cas_state);
+  dom->n_actions = CAS_N_ACTIONS;
+  dom->action_names = cas_action_names;
+  dom->default_action = CAS_WALK;
+  dom->cycle = CAS_CYCLE;
+  dom->goal_speed = CAS_GOAL_SPEED;
+  dom->n_noise = 2;
+  dom->ctx = &w->ctx0;
+  dom->advance = dom_advance;
+  dom->terminal = dom_terminal;
+  dom->perturb = dom_perturb;
+  dom->observe = dom_observe;
+  dom->validate = dom_validate;
+  dom->action_params = dom_action_params;
+}

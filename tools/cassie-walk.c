@@ -1,0 +1,54 @@
+/* Development tool: run Cassie's controller under one action (or random
+ * switching) and print the pelvis trajectory and timing.
+ *   build/cassie-walk [action|random] [seconds] [model] */
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include "mcplan/cassie.h"
+#include "mcplan/rng.h"
+
+int main(int argc, char **argv) {
+  const char *act = argc > 1 ? argv[1] : "walk";
+  double secs = argc > 2 ? atof(argv[2]) : 10;
+  const char *model = argc > 3 ? argv[3] : "models/cassie.xml";
+  int terrain = argc > 4 ? cas_terrain_parse(argv[4]) : CAS_TERRAIN_FLAT;
+  static cas_world w;
+  char why[256];
+  if (cas_world_init(&w, model, terrain, 1, why, sizeof why)) {
+    fprintf(stderr, "%s\n", why);
+    return 1;
+  }
+  mcp_domain dom;
+  cas_domain(&w, &dom);
+  int a = -1;
+  for (int i = 0; i < dom.n_actions; i++)
+    if (!strcmp(dom.action_names[i], act)) a = i;
+  int random = !strcmp(act, "random");
+  if (a < 0 && !random) { fprintf(stderr, "unknown action\n"); return 1; }
+  void *s = malloc(dom.state_size);
+  cas_state_start(&w, s);
+  mcp_rng r;
+  mcp_rng_seed(&r, 5);
+  mcp_features f = {0};
+  struct timespec t0, t1;
+  clock_gettime(CLOCK_MONOTONIC, &t0);
+  int cycles = (int)(secs / dom.cycle + 0.5);
+  for (int k = 0; k < cycles && !f.terminal; k++) {
+    int ak = random ? (int)mcp_rng_below(&r, (uint32_t)dom.n_actions) : a;
+    dom.advance(dom.ctx, s, ak, dom.cycle, &f);
+    mcp_obs o;
+    dom.observe(dom.ctx, s, &o);
+    if (k % 5 == 0 || f.terminal)
+      printf("t %6.2f a %d x %6.2f y %6.2f z %5.3f r %6.3f p %6.3f yaw %6.3f vx %5.2f vy %5.2f\n",
+             o.t, ak, o.x, o.y, o.z, o.roll, o.pitch, o.yaw, o.vx, o.vy);
+  }
+  clock_gettime(CLOCK_MONOTONIC, &t1);
+  double wall = (double)(t1.tv_sec - t0.tv_sec) + 1e-9 * (double)(t1.tv_nsec - t0.tv_nsec);
+  printf("sim %.2f s terminal %d mean vx %.3f rtf %.1f\n", f.time, f.terminal,
+         f.progress / (f.time > 0 ? f.time : 1), f.time / wall);
+  free(s);
+  cas_world_free(&w);
+  return 0;
+}
