@@ -6,10 +6,17 @@
 #include <string.h>
 #include <time.h>
 
+#include <stddef.h>
+
+#include "cassie/control.h"
 #include "mcplan/cassie.h"
 #include "mcplan/rng.h"
 
+extern int cas_debug;
 int main(int argc, char **argv) {
+  extern int cas_debug_every;
+  if (getenv("CAS_DEBUG_EVERY")) cas_debug_every = atoi(getenv("CAS_DEBUG_EVERY"));
+  cas_debug = getenv("CAS_DEBUG") ? atoi(getenv("CAS_DEBUG")) : 0;
   const char *act = argc > 1 ? argv[1] : "walk";
   double secs = argc > 2 ? atof(argv[2]) : 10;
   const char *model = argc > 3 ? argv[3] : "models/cassie.xml";
@@ -19,6 +26,22 @@ int main(int argc, char **argv) {
   if (cas_world_init(&w, model, terrain, 1, why, sizeof why)) {
     fprintf(stderr, "%s\n", why);
     return 1;
+  }
+  /* gain overrides from the environment: G_<field>=value */
+  static const struct { const char *n; size_t off; } gf[] = {
+#define F(x) {#x, offsetof(cas_gains, x)}
+      F(height), F(kp_z), F(kd_z), F(kp_roll), F(kd_roll), F(kp_pitch),
+      F(kd_pitch), F(kp_yaw), F(kd_yaw), F(kp_swing), F(kd_swing),
+      F(kp_swing_yaw), F(kd_swing_yaw), F(kp_foot), F(kd_foot),
+      F(k_place_x), F(k_place_y), F(width), F(clearance), F(blend),
+      F(cmd_tau), F(pitch_ref)};
+#undef F
+  cas_gains *g = &((cas_ctrl_cfg *)w.ctrl_cfg)->g;
+  for (size_t i = 0; i < sizeof gf / sizeof gf[0]; i++) {
+    char env[64];
+    snprintf(env, sizeof env, "G_%s", gf[i].n);
+    const char *v = getenv(env);
+    if (v) *(double *)((char *)g + gf[i].off) = atof(v);
   }
   mcp_domain dom;
   cas_domain(&w, &dom);
@@ -40,7 +63,7 @@ int main(int argc, char **argv) {
     dom.advance(dom.ctx, s, ak, dom.cycle, &f);
     mcp_obs o;
     dom.observe(dom.ctx, s, &o);
-    if (k % 5 == 0 || f.terminal)
+    if (getenv("CAS_EVERY") || k % 5 == 0 || f.terminal)
       printf("t %6.2f a %d x %6.2f y %6.2f z %5.3f r %6.3f p %6.3f yaw %6.3f vx %5.2f vy %5.2f\n",
              o.t, ak, o.x, o.y, o.z, o.roll, o.pitch, o.yaw, o.vx, o.vy);
   }

@@ -6,6 +6,8 @@
 
 #include "mcplan/domain.h"
 
+int cas_debug, cas_debug_every = 10;
+static double cas_dbg_t[2];
 #define CAS_PI 3.14159265358979323846
 
 const char *const cas_action_names[CAS_N_ACTIONS] = {
@@ -188,6 +190,12 @@ void cas_ctrl_update(const cas_ctrl_cfg *c, cas_ctrl_state *s,
     s->period = clamp(params[CAS_P_PERIOD], 0.25, 0.5);
     memcpy(s->swing0, d->site_xpos + 3 * c->leg[1 - s->stance].site,
            sizeof s->swing0);
+    if (cas_debug) {
+      const double *pc = d->subtree_com + 3 * c->pelvis_body;
+      const double *pn = d->site_xpos + 3 * c->leg[s->stance].site;
+      fprintf(stderr, "TD t %.3f st %d foot-com %.3f %.3f z %.3f | com %.3f %.3f v %.3f %.3f tgt %.3f %.3f\n", d->time, s->stance,
+              pn[0]-pc[0], pn[1]-pc[1], pn[2], pc[0], pc[1], d->qvel[0], d->qvel[1], cas_dbg_t[0]-pc[0], cas_dbg_t[1]-pc[1]);
+    }
   }
   double phase = s->t_step / s->period;
 
@@ -225,66 +233,80 @@ void cas_ctrl_update(const cas_ctrl_cfg *c, cas_ctrl_state *s,
   px = clamp(px, -0.4, 0.4);
   py = c->leg[sw].side > 0 ? clamp(py, 0.04, 0.45) : clamp(py, -0.45, -0.04);
   double target[2] = {com[0] + cy * px - sy * py, com[1] + sy * px + cy * py};
+  cas_dbg_t[0] = target[0]; cas_dbg_t[1] = target[1];
 
   /* Load hand-over at the start of a step: the new stance leg takes the
    * wrench over `blend` of the period while the old one lets go. */
   double wnew = g->blend > 0 ? clamp(phase / g->blend, 0, 1) : 1;
 
+  if (cas_debug > 1 && ((int)lround(d->time / dt)) % cas_debug_every == 0)
+    fprintf(stderr, "t %.3f st %d ph %.2f z %.3f rpy %.3f %.3f %.3f w %.2f %.2f %.2f fz %.0f\n", d->time,
+            s->stance, phase, z, roll, pitch, yaw, wh[0], wh[1], wh[2], fz);
+  /* Swing legs first: their hip torques react on the pelvis, and the
+   * stance hips take that reaction over on top of the posture torque. */
+  double tau_sw[2][CAS_M_N] = {{0}}, w_st[2], react[3] = {0, 0, 0};
+  static const int hip[3] = {CAS_J_ROLL, CAS_J_YAW, CAS_J_PITCH};
   for (int l = 0; l < 2; l++) {
     const cas_leg *leg = &c->leg[l];
     double *jacp = jac + l * 6 * nv, *jacr = jacp + 3 * nv;
     mj_jacSite(m, d, jacp, jacr, leg->site);
     const double *pf = d->site_xpos + 3 * leg->site;
-    double vf[3];
+    double vf[3], fs[3];
     jmul(jacp, nv, d->qvel, vf);
-
-    double w_st = l == s->stance ? wnew : 1 - wnew;
-    double tau_st[CAS_M_N] = {0}, tau_sw[CAS_M_N] = {0};
-
-    /* stance: push the floor down, hips hold the pelvis */
-    double f[3] = {0, 0, -fz};
-    leg_jt(leg, jacp, nv, f, tau_st);
-    const int hip[3] = {CAS_J_ROLL, CAS_J_YAW, CAS_J_PITCH};
-    for (int h = 0; h < 3; h++) {
-      const double *a = d->xaxis + 3 * leg->jnt[hip[h]];
-      tau_st[h] -= dot3(a, tw);
-    }
-    tau_st[4] = foot_level(c, leg, d, jacr, g->kp_foot * 0.5, g->kd_foot);
-
-    /* swing: track a lift-off to target arc, gravity compensated */
+    w_st[l] = l == s->stance ? wnew : 1 - wnew;
     if (l == sw) {
+      /* track a lift-off-to-target arc */
       double b = clamp(phase / 0.8, 0, 1);
       double sb = b * b * (3 - 2 * b);
       double dsb = phase < 0.8 ? 6 * b * (1 - b) / (0.8 * T) : 0;
       double pd[3], vd[3];
       for (int i = 0; i < 2; i++) {
         pd[i] = s->swing0[i] + sb * (target[i] - s->swing0[i]);
-        vd[i] = dsb * (target[i] - s->swing0[i]);
+        vd[i] = dsb * (target[i] - s->swing0[i]) + sb * v[i];
       }
       pd[2] = c->foot_z + g->clearance * 0.5 * (1 - cos(2 * CAS_PI * phase)) -
               0.02 * phase;
       vd[2] = g->clearance * CAS_PI / T * sin(2 * CAS_PI * phase) - 0.02 / T;
-      double fs[3];
       for (int i = 0; i < 3; i++)
         fs[i] = g->kp_swing * (pd[i] - pf[i]) + g->kd_swing * (vd[i] - vf[i]);
-      leg_jt(leg, jacp, nv, fs, tau_sw);
     } else {
       /* the leg about to stance keeps its foot where it is */
-      double fs[3];
       for (int i = 0; i < 3; i++) fs[i] = -g->kd_swing * vf[i];
-      leg_jt(leg, jacp, nv, fs, tau_sw);
     }
+    double *t = tau_sw[l];
+    leg_jt(leg, jacp, nv, fs, t);
     const double *bias = d->qfrc_bias;
-    tau_sw[0] += bias[leg->dof[CAS_J_ROLL]];
-    tau_sw[1] += bias[leg->dof[CAS_J_YAW]];
-    tau_sw[2] += bias[leg->dof[CAS_J_PITCH]];
-    tau_sw[3] += bias[leg->dof[CAS_J_KNEE]] - bias[leg->dof[CAS_J_TARSUS]];
-    tau_sw[1] += -g->kp_swing_yaw * d->qpos[leg->qadr[CAS_J_YAW]] -
-                 g->kd_swing_yaw * d->qvel[leg->dof[CAS_J_YAW]];
-    tau_sw[4] = foot_level(c, leg, d, jacr, g->kp_foot, g->kd_foot);
+    t[0] += bias[leg->dof[CAS_J_ROLL]];
+    t[1] += bias[leg->dof[CAS_J_YAW]];
+    t[2] += bias[leg->dof[CAS_J_PITCH]];
+    t[3] += bias[leg->dof[CAS_J_KNEE]] - bias[leg->dof[CAS_J_TARSUS]];
+    t[1] += -g->kp_swing_yaw * d->qpos[leg->qadr[CAS_J_YAW]] -
+            g->kd_swing_yaw * d->qvel[leg->dof[CAS_J_YAW]];
+    t[4] = foot_level(c, leg, d, jacr, g->kp_foot, g->kd_foot);
+    for (int h = 0; h < 3; h++) {
+      const double *a = d->xaxis + 3 * leg->jnt[hip[h]];
+      for (int i = 0; i < 3; i++) react[i] -= (1 - w_st[l]) * t[h] * a[i];
+    }
+    if (cas_debug > 1 && ((int)lround(d->time / dt)) % cas_debug_every == 0)
+      fprintf(stderr, "   leg %d wst %.2f q %.2f %.2f %.2f %.2f sh %.3f ta %.2f ft %.2f pf %.3f %.3f %.3f\n", l, w_st[l],
+              d->qpos[leg->qadr[0]], d->qpos[leg->qadr[1]], d->qpos[leg->qadr[2]], d->qpos[leg->qadr[3]], d->qpos[leg->qadr[4]], d->qpos[leg->qadr[5]], d->qpos[leg->qadr[6]], pf[0], pf[1], pf[2]);
+  }
+  for (int i = 0; i < 3; i++) tw[i] -= react[i];
 
+  for (int l = 0; l < 2; l++) {
+    const cas_leg *leg = &c->leg[l];
+    double *jacp = jac + l * 6 * nv, *jacr = jacp + 3 * nv;
+    double tau_st[CAS_M_N] = {0};
+    /* stance: push the floor down, hips hold the pelvis */
+    double f[3] = {0, 0, -fz};
+    leg_jt(leg, jacp, nv, f, tau_st);
+    for (int h = 0; h < 3; h++) {
+      const double *a = d->xaxis + 3 * leg->jnt[hip[h]];
+      tau_st[h] -= dot3(a, tw);
+    }
+    tau_st[4] = foot_level(c, leg, d, jacr, g->kp_foot * 0.5, g->kd_foot);
     for (int a = 0; a < CAS_M_N; a++) {
-      double tau = w_st * tau_st[a] + (1 - w_st) * tau_sw[a];
+      double tau = w_st[l] * tau_st[a] + (1 - w_st[l]) * tau_sw[l][a];
       int id = leg->act[a];
       double u = tau / m->actuator_gear[6 * id];
       d->ctrl[id] = clamp(u, m->actuator_ctrlrange[2 * id],
