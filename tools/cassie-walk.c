@@ -1,6 +1,7 @@
 /* Development tool: run Cassie's controller under one action (or random
  * switching) and print the pelvis trajectory and timing.
  *   build/cassie-walk [action|random] [seconds] [model] */
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -33,7 +34,7 @@ int main(int argc, char **argv) {
       F(height), F(kp_z), F(kd_z), F(kp_roll), F(kd_roll), F(kp_pitch),
       F(kd_pitch), F(kp_yaw), F(kd_yaw), F(kp_swing), F(kd_swing),
       F(kp_swing_yaw), F(kd_swing_yaw), F(kp_foot), F(kd_foot),
-      F(k_place_x), F(k_place_y), F(width), F(clearance), F(blend),
+      F(k_place_x), F(k_place_y), F(width), F(clearance), F(blend), F(ki_place), F(early), F(late),
       F(cmd_tau), F(pitch_ref)};
 #undef F
   cas_gains *g = &((cas_ctrl_cfg *)w.ctrl_cfg)->g;
@@ -45,12 +46,46 @@ int main(int argc, char **argv) {
   }
   mcp_domain dom;
   cas_domain(&w, &dom);
+  void *s = malloc(dom.state_size);
+  if (!strcmp(act, "score")) {
+    /* every action held, then random switching with two seeds:
+     * score = sum of (1 - survived fraction) * 10 + relative speed error */
+    double score = 0;
+    for (int k = 0; k < dom.n_actions + 2; k++) {
+      int rnd = k >= dom.n_actions;
+      mcp_rng r;
+      mcp_rng_seed(&r, (uint64_t)k);
+      cas_state_start(&w, s);
+      mcp_features f = {0}, f2 = {0};
+      int cycles = (int)(secs / dom.cycle + 0.5);
+      for (int c = 0; c < cycles && !f.terminal; c++) {
+        int ak = rnd ? (int)mcp_rng_below(&r, (uint32_t)dom.n_actions) : k;
+        dom.advance(dom.ctx, s, ak, dom.cycle, &f);
+        if (c == cycles / 3) f2 = f;
+      }
+      double alive = f.time / (cycles * dom.cycle);
+      double sc = 10 * (1 - alive);
+      double vmean = 0, vt = 0;
+      if (!rnd && !f.terminal) {
+        double params[4];
+        dom.action_params(dom.ctx, k, params, 4);
+        vt = params[0];
+        vmean = (f.progress - f2.progress) / (f.time - f2.time);
+        if (params[2] == 0) sc += fabs(vmean - vt) / vt;
+      }
+      printf("%s alive %.2f v %.2f/%.2f; ", rnd ? "rnd" : dom.action_names[k], alive, vmean, vt);
+      score += sc;
+    }
+    printf("\nSCORE %.3f\n", score);
+    free(s);
+    cas_world_free(&w);
+    return 0;
+  }
   int a = -1;
   for (int i = 0; i < dom.n_actions; i++)
     if (!strcmp(dom.action_names[i], act)) a = i;
   int random = !strcmp(act, "random");
   if (a < 0 && !random) { fprintf(stderr, "unknown action\n"); return 1; }
-  void *s = malloc(dom.state_size);
   cas_state_start(&w, s);
   mcp_rng r;
   mcp_rng_seed(&r, 5);

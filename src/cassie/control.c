@@ -83,12 +83,15 @@ int cas_ctrl_cfg_init(cas_ctrl_cfg *c, const mjModel *m, double dt, char *why,
   g->kp_pitch = 400; g->kd_pitch = 40;
   g->kp_yaw = 60; g->kd_yaw = 8;
   g->kp_swing = 2500; g->kd_swing = 60;
-  g->kp_swing_yaw = 60; g->kd_swing_yaw = 4;
+  g->kp_swing_yaw = 60; g->kd_swing_yaw = 2.4;
   g->kp_foot = 40; g->kd_foot = 1.0;
   g->k_place_x = 0.15; g->k_place_y = 0.15;
   g->width = 0.12;
-  g->clearance = 0.10;
+  g->clearance = 0.06;
   g->blend = 0.12;
+  g->ki_place = 0.1;
+  g->early = 0.08;
+  g->late = 0.25;
   g->cmd_tau = 0.25;
   g->pitch_ref = 0.0;
   return MCP_OK;
@@ -183,8 +186,14 @@ void cas_ctrl_update(const cas_ctrl_cfg *c, cas_ctrl_state *s,
   s->yaw_des = wrap(s->yaw_des + s->cmd[2] * dt);
 
   /* Gait clock: the swing leg becomes the stance leg at the period's end. */
+  /* Touch-down ends the step once past mid-swing; a late foot keeps
+   * descending for up to a quarter period more. */
   s->t_step += dt;
-  if (s->t_step >= s->period - 1e-9) {
+  const double *pswing = d->site_xpos + 3 * c->leg[1 - s->stance].site;
+  int down = pswing[2] < c->foot_z + 0.004;
+  if ((s->t_step >= 0.5 * s->period && down &&
+       s->t_step >= (1 - g->early) * s->period) ||
+      s->t_step >= (1 + g->late) * s->period - 1e-9) {
     s->t_step = 0;
     s->stance = 1 - s->stance;
     s->period = clamp(params[CAS_P_PERIOD], 0.25, 0.5);
@@ -227,9 +236,14 @@ void cas_ctrl_update(const cas_ctrl_cfg *c, cas_ctrl_state *s,
   /* Raibert foot placement, relative to the centre of mass. */
   int sw = 1 - s->stance;
   double T = s->period;
-  double px = vh[0] * T / 2 + g->k_place_x * (vh[0] - s->cmd[0]);
+  /* An integral of the velocity error removes the steady offset the stance
+   * leg's push leaves. */
+  for (int i = 0; i < 2; i++)
+    s->verr_int[i] = clamp(s->verr_int[i] + (vh[i] - s->cmd[i]) * dt, -1, 1);
+  double px = vh[0] * T / 2 + g->k_place_x * (vh[0] - s->cmd[0]) +
+              g->ki_place * s->verr_int[0];
   double py = c->leg[sw].side * g->width + vh[1] * T / 2 +
-              g->k_place_y * (vh[1] - s->cmd[1]);
+              g->k_place_y * (vh[1] - s->cmd[1]) + g->ki_place * s->verr_int[1];
   px = clamp(px, -0.4, 0.4);
   py = c->leg[sw].side > 0 ? clamp(py, 0.04, 0.45) : clamp(py, -0.45, -0.04);
   double target[2] = {com[0] + cy * px - sy * py, com[1] + sy * px + cy * py};
@@ -264,9 +278,10 @@ void cas_ctrl_update(const cas_ctrl_cfg *c, cas_ctrl_state *s,
         pd[i] = s->swing0[i] + sb * (target[i] - s->swing0[i]);
         vd[i] = dsb * (target[i] - s->swing0[i]) + sb * v[i];
       }
-      pd[2] = c->foot_z + g->clearance * 0.5 * (1 - cos(2 * CAS_PI * phase)) -
+      double ph = phase < 1 ? phase : 1;
+      pd[2] = c->foot_z + g->clearance * 0.5 * (1 - cos(2 * CAS_PI * ph)) -
               0.02 * phase;
-      vd[2] = g->clearance * CAS_PI / T * sin(2 * CAS_PI * phase) - 0.02 / T;
+      vd[2] = g->clearance * CAS_PI / T * sin(2 * CAS_PI * ph) - 0.02 / T;
       for (int i = 0; i < 3; i++)
         fs[i] = g->kp_swing * (pd[i] - pf[i]) + g->kd_swing * (vd[i] - vf[i]);
     } else {

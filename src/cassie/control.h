@@ -35,9 +35,11 @@ typedef struct cas_gains {
   double kp_swing_yaw, kd_swing_yaw;
   double kp_foot, kd_foot;       /* foot levelling, N m/rad */
   double k_place_x, k_place_y;   /* Raibert velocity gains, s */
+  double ki_place;               /* integral of velocity error, 1/s */
   double width;                  /* nominal half step width, m */
   double clearance;              /* swing apex above the floor, m */
   double blend;                  /* fraction of the step to hand over load */
+  double early, late;            /* touch-down window around the period end */
   double cmd_tau;                /* command filter time constant, s */
   double pitch_ref;              /* pelvis pitch target, rad */
 } cas_gains;
@@ -59,6 +61,7 @@ typedef struct cas_ctrl_state {
   double period;        /* this step's period, s */
   double cmd[3];        /* filtered vx, vy, yaw rate commands */
   double yaw_des;       /* integrated heading target, rad */
+  double verr_int[2];   /* integral of the velocity error, heading frame, m */
   double swing0[3];     /* swing foot position at lift-off, world */
   int stance;           /* 0: left foot in stance, 1: right */
   int pad;
