@@ -110,6 +110,10 @@ int cas_advance(cas_ctx *c, void *state, int action, double seconds,
  * `duration` seconds of simulated time; it is part of the state. */
 void cas_state_push(void *state, const double force[3], double duration);
 
+/* Move the robot of `state` by (dx, dy) on the floor, with the world-frame
+ * memory of its controller (starting places, tests). */
+void cas_state_translate(void *state, double dx, double dy);
+
 /* Nonzero when the state's robot touches a barrier now (tests, pictures). */
 int cas_touching_barrier(cas_ctx *c, const void *state);
 

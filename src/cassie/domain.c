@@ -256,6 +256,14 @@ void cas_state_push(void *state, const double force[3], double duration) {
   s->push_left = duration > 0 ? duration : 0;
 }
 
+void cas_state_translate(void *state, double dx, double dy) {
+  cas_state *s = state;
+  s->qpos[0] += dx;
+  s->qpos[1] += dy;
+  s->cs.swing0[0] += dx;
+  s->cs.swing0[1] += dy;
+}
+
 void cas_state_start(cas_world *w, void *state) {
   cas_state *s = state;
   memset(s, 0, sizeof *s);
