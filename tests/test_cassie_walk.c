@@ -1,0 +1,202 @@
+/* Cassie's blind-walking controller, from the standing keyframe, on the
+ * model's fast settings (2 ms steps, sole-only floor contact).
+ *
+ * The issue asks for 60 s runs; MuJoCo is slow next to the rest of the
+ * suite, so these hold each action for CAS_TEST_SECONDS (30 s by default:
+ * build with -DCAS_TEST_SECONDS=60 for the full length). build/cassie-walk
+ * score 60 runs the same checks at 60 s outside the test suite. */
+#include <math.h>
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <stdlib.h>
+#include <string.h>
+#include <cmocka.h>
+
+#include <mujoco/mujoco.h>
+
+#include "mcplan/cassie.h"
+#include "mcplan/rng.h"
+
+#ifndef CAS_TEST_SECONDS
+#define CAS_TEST_SECONDS 30
+#endif
+
+#define MODEL "models/cassie.xml"
+#define PI 3.14159265358979323846
+
+static cas_world world;
+static mcp_domain dom;
+
+static int setup(void **st) {
+  (void)st;
+  char why[256];
+  if (cas_world_init(&world, MODEL, CAS_TERRAIN_FLAT, 1, why, sizeof why)) return -1;
+  cas_domain(&world, &dom);
+  return 0;
+}
+
+static int teardown(void **st) {
+  (void)st;
+  cas_world_free(&world);
+  return 0;
+}
+
+typedef struct run {
+  int fell;
+  double t_end;
+  double vx, vy;       /* mean world velocity over the last two thirds */
+  double yaw_rate;     /* mean over the last two thirds, rad/s */
+  double max_tilt;
+} run;
+
+/* Run `seconds` in cycles; action_of(cycle) picks the action. A push of
+ * `push_y` N for 0.2 s starts at `push_at` s (if push_at >= 0). */
+static run simulate(double seconds, int action, uint64_t random_seed,
+                    double push_at, double push_y) {
+  void *s = malloc(dom.state_size);
+  assert_non_null(s);
+  cas_state_start(&world, s);
+  mcp_rng r;
+  mcp_rng_seed(&r, random_seed);
+  int cycles = (int)lround(seconds / dom.cycle);
+  int third = cycles / 3;
+  run out = {0};
+  mcp_obs o, o3 = {0};
+  double yaw_unwrapped = 0, yaw_prev = 0, yaw3 = 0;
+  mcp_features f = {0};
+  for (int c = 0; c < cycles; c++) {
+    int a = action >= 0 ? action : (int)mcp_rng_below(&r, CAS_N_ACTIONS);
+    if (push_at >= 0 && fabs(c * dom.cycle - push_at) < 1e-6) {
+      double fp[3] = {0, push_y, 0};
+      cas_state_push(s, fp, 0.2);
+    }
+    assert_int_equal(dom.advance(dom.ctx, s, a, dom.cycle, &f), MCP_OK);
+    dom.observe(dom.ctx, s, &o);
+    double dy = o.yaw - yaw_prev;
+    while (dy > PI) dy -= 2 * PI;
+    while (dy < -PI) dy += 2 * PI;
+    yaw_unwrapped += dy;
+    yaw_prev = o.yaw;
+    double tilt = fabs(o.roll) > fabs(o.pitch) ? fabs(o.roll) : fabs(o.pitch);
+    if (tilt > out.max_tilt) out.max_tilt = tilt;
+    if (c + 1 == third) {
+      o3 = o;
+      yaw3 = yaw_unwrapped;
+    }
+    if (f.terminal) break;
+  }
+  out.fell = f.terminal;
+  out.t_end = o.t;
+  double span = o.t - o3.t;
+  if (span > 0) {
+    out.vx = (o.x - o3.x) / span;
+    out.vy = (o.y - o3.y) / span;
+    out.yaw_rate = (yaw_unwrapped - yaw3) / span;
+  }
+  free(s);
+  return out;
+}
+
+static double target(int action, int p) {
+  double params[8];
+  dom.action_params(dom.ctx, action, params, 8);
+  return params[p];
+}
+
+static void check_upright(const run *r, int action) {
+  if (r->fell)
+    print_error("action %s fell at %.1f s\n", dom.action_names[action], r->t_end);
+  assert_false(r->fell);
+  assert_true(r->max_tilt < 0.4);
+}
+
+/* Straight walking at three speeds: upright, and within 15 % of target. */
+static void test_forward_actions(void **st) {
+  (void)st;
+  const int acts[3] = {CAS_WALK, CAS_FASTER, CAS_SLOWER};
+  for (int i = 0; i < 3; i++) {
+    run r = simulate(CAS_TEST_SECONDS, acts[i], 0, -1, 0);
+    check_upright(&r, acts[i]);
+    double v = target(acts[i], CAS_P_VX);
+    if (fabs(r.vx - v) > 0.15 * v)
+      print_error("%s: %.3f m/s for %.3f\n", dom.action_names[acts[i]], r.vx, v);
+    assert_true(fabs(r.vx - v) <= 0.15 * v);
+    assert_true(fabs(r.vy) < 0.1);
+  }
+}
+
+/* Sidesteps keep their forward speed and move the right way sideways. */
+static void test_sidesteps(void **st) {
+  (void)st;
+  const int acts[2] = {CAS_SIDE_LEFT, CAS_SIDE_RIGHT};
+  for (int i = 0; i < 2; i++) {
+    run r = simulate(CAS_TEST_SECONDS, acts[i], 0, -1, 0);
+    check_upright(&r, acts[i]);
+    double vx = target(acts[i], CAS_P_VX), vy = target(acts[i], CAS_P_VY);
+    assert_true(fabs(r.vx - vx) <= 0.15 * vx);
+    assert_true(fabs(r.vy - vy) <= 0.25 * fabs(vy));
+  }
+}
+
+/* Turns keep turning the right way at about the commanded rate. */
+static void test_turns(void **st) {
+  (void)st;
+  const int acts[2] = {CAS_TURN_LEFT, CAS_TURN_RIGHT};
+  for (int i = 0; i < 2; i++) {
+    run r = simulate(CAS_TEST_SECONDS, acts[i], 0, -1, 0);
+    check_upright(&r, acts[i]);
+    double w = target(acts[i], CAS_P_YAWRATE);
+    assert_true(fabs(r.yaw_rate - w) <= 0.25 * fabs(w));
+  }
+}
+
+/* What the planner does: a random action every 0.3 s cycle. */
+static void test_random_switching(void **st) {
+  (void)st;
+  for (uint64_t seed = 1; seed <= 3; seed++) {
+    run r = simulate(CAS_TEST_SECONDS, -1, seed, -1, 0);
+    if (r.fell) print_error("seed %d fell at %.1f s\n", (int)seed, r.t_end);
+    assert_false(r.fell);
+  }
+}
+
+/* A 50 N sideways push for 0.2 s while walking: it keeps walking, and the
+ * sideways drift dies out. */
+static void test_lateral_push(void **st) {
+  (void)st;
+  const double sides[2] = {50, -50};
+  for (int i = 0; i < 2; i++) {
+    run r = simulate(18, CAS_WALK, 0, 6.0, sides[i]);
+    assert_false(r.fell);
+    double v = target(CAS_WALK, CAS_P_VX);
+    assert_true(fabs(r.vx - v) <= 0.15 * v);
+    assert_true(fabs(r.vy) < 0.1);
+  }
+}
+
+/* The speed options hold for these runs: 2 ms steps, the controller on
+ * every step, few solver iterations; walking is as good as asked. */
+static void test_fast_settings_walk(void **st) {
+  (void)st;
+  assert_true(fabs(world.m->opt.timestep - 0.002) < 1e-12);
+  assert_int_equal(world.m->opt.iterations, 20);
+  assert_int_equal(world.ctrl_every, 1);
+  run r = simulate(CAS_TEST_SECONDS, CAS_WALK, 0, -1, 0);
+  check_upright(&r, CAS_WALK);
+  double v = target(CAS_WALK, CAS_P_VX);
+  assert_true(fabs(r.vx - v) <= 0.15 * v);
+}
+
+int main(void) {
+  const struct CMUnitTest tests[] = {
+      cmocka_unit_test(test_forward_actions),
+      cmocka_unit_test(test_sidesteps),
+      cmocka_unit_test(test_turns),
+      cmocka_unit_test(test_random_switching),
+      cmocka_unit_test(test_lateral_push),
+      cmocka_unit_test(test_fast_settings_walk),
+  };
+  return cmocka_run_group_tests(tests, setup, teardown);
+}
