@@ -13,11 +13,7 @@
 #include "mcplan/cassie.h"
 #include "mcplan/rng.h"
 
-extern int cas_debug;
 int main(int argc, char **argv) {
-  extern int cas_debug_every;
-  if (getenv("CAS_DEBUG_EVERY")) cas_debug_every = atoi(getenv("CAS_DEBUG_EVERY"));
-  cas_debug = getenv("CAS_DEBUG") ? atoi(getenv("CAS_DEBUG")) : 0;
   const char *act = argc > 1 ? argv[1] : "walk";
   double secs = argc > 2 ? atof(argv[2]) : 10;
   const char *model = argc > 3 ? argv[3] : "models/cassie.xml";
@@ -51,29 +47,36 @@ int main(int argc, char **argv) {
     /* every action held, then random switching with two seeds:
      * score = sum of (1 - survived fraction) * 10 + relative speed error */
     double score = 0;
-    for (int k = 0; k < dom.n_actions + 2; k++) {
-      int rnd = k >= dom.n_actions;
+    static const double pushes[4][2] = {{0, 70}, {0, -70}, {70, 0}, {-70, 0}};
+    for (int k = 0; k < dom.n_actions + 7; k++) {
+      int rnd = k >= dom.n_actions && k < dom.n_actions + 3;
+      int push = k >= dom.n_actions + 3 ? k - dom.n_actions - 3 : -1;
       mcp_rng r;
       mcp_rng_seed(&r, (uint64_t)k);
       cas_state_start(&w, s);
       mcp_features f = {0}, f2 = {0};
       int cycles = (int)(secs / dom.cycle + 0.5);
       for (int c = 0; c < cycles && !f.terminal; c++) {
-        int ak = rnd ? (int)mcp_rng_below(&r, (uint32_t)dom.n_actions) : k;
+        int ak = rnd ? (int)mcp_rng_below(&r, (uint32_t)dom.n_actions)
+                     : push >= 0 ? 0 : k;
+        if (push >= 0 && c == 20) {
+          double fp[3] = {pushes[push][0], pushes[push][1], 0};
+          cas_state_push(s, fp, 0.2);
+        }
         dom.advance(dom.ctx, s, ak, dom.cycle, &f);
         if (c == cycles / 3) f2 = f;
       }
       double alive = f.time / (cycles * dom.cycle);
-      double sc = 10 * (1 - alive);
+      double sc = 10 * (1 - alive) + 100 * f.tilt2 / (f.time > 0 ? f.time : 1);
       double vmean = 0, vt = 0;
-      if (!rnd && !f.terminal) {
+      if (!rnd && push < 0 && !f.terminal) {
         double params[4];
         dom.action_params(dom.ctx, k, params, 4);
         vt = params[0];
         vmean = (f.progress - f2.progress) / (f.time - f2.time);
         if (params[2] == 0) sc += fabs(vmean - vt) / vt;
       }
-      printf("%s alive %.2f v %.2f/%.2f; ", rnd ? "rnd" : dom.action_names[k], alive, vmean, vt);
+      printf("%s alive %.2f v %.2f/%.2f; ", rnd ? "rnd" : push >= 0 ? "push" : dom.action_names[k], alive, vmean, vt);
       score += sc;
     }
     printf("\nSCORE %.3f\n", score);

@@ -6,8 +6,6 @@
 
 #include "mcplan/domain.h"
 
-int cas_debug, cas_debug_every = 10;
-static double cas_dbg_t[2];
 #define CAS_PI 3.14159265358979323846
 
 const char *const cas_action_names[CAS_N_ACTIONS] = {
@@ -185,9 +183,9 @@ void cas_ctrl_update(const cas_ctrl_cfg *c, cas_ctrl_state *s,
   for (int i = 0; i < 3; i++) s->cmd[i] += alpha * (params[i] - s->cmd[i]);
   s->yaw_des = wrap(s->yaw_des + s->cmd[2] * dt);
 
-  /* Gait clock: the swing leg becomes the stance leg at the period's end. */
-  /* Touch-down ends the step once past mid-swing; a late foot keeps
-   * descending for up to a quarter period more. */
+  /* Gait clock with touch-down: the step ends when the swing foot lands in
+   * the last `early` of the period, or `late` past it at the latest (the
+   * foot keeps descending meanwhile). */
   s->t_step += dt;
   const double *pswing = d->site_xpos + 3 * c->leg[1 - s->stance].site;
   int down = pswing[2] < c->foot_z + 0.004;
@@ -199,12 +197,6 @@ void cas_ctrl_update(const cas_ctrl_cfg *c, cas_ctrl_state *s,
     s->period = clamp(params[CAS_P_PERIOD], 0.25, 0.5);
     memcpy(s->swing0, d->site_xpos + 3 * c->leg[1 - s->stance].site,
            sizeof s->swing0);
-    if (cas_debug) {
-      const double *pc = d->subtree_com + 3 * c->pelvis_body;
-      const double *pn = d->site_xpos + 3 * c->leg[s->stance].site;
-      fprintf(stderr, "TD t %.3f st %d foot-com %.3f %.3f z %.3f | com %.3f %.3f v %.3f %.3f tgt %.3f %.3f\n", d->time, s->stance,
-              pn[0]-pc[0], pn[1]-pc[1], pn[2], pc[0], pc[1], d->qvel[0], d->qvel[1], cas_dbg_t[0]-pc[0], cas_dbg_t[1]-pc[1]);
-    }
   }
   double phase = s->t_step / s->period;
 
@@ -236,8 +228,8 @@ void cas_ctrl_update(const cas_ctrl_cfg *c, cas_ctrl_state *s,
   /* Raibert foot placement, relative to the centre of mass. */
   int sw = 1 - s->stance;
   double T = s->period;
-  /* An integral of the velocity error removes the steady offset the stance
-   * leg's push leaves. */
+  /* An integral of the velocity error removes the steady speed offset the
+   * placement law alone leaves (about +0.3 m/s). */
   for (int i = 0; i < 2; i++)
     s->verr_int[i] = clamp(s->verr_int[i] + (vh[i] - s->cmd[i]) * dt, -1, 1);
   double px = vh[0] * T / 2 + g->k_place_x * (vh[0] - s->cmd[0]) +
@@ -247,15 +239,11 @@ void cas_ctrl_update(const cas_ctrl_cfg *c, cas_ctrl_state *s,
   px = clamp(px, -0.4, 0.4);
   py = c->leg[sw].side > 0 ? clamp(py, 0.04, 0.45) : clamp(py, -0.45, -0.04);
   double target[2] = {com[0] + cy * px - sy * py, com[1] + sy * px + cy * py};
-  cas_dbg_t[0] = target[0]; cas_dbg_t[1] = target[1];
 
   /* Load hand-over at the start of a step: the new stance leg takes the
    * wrench over `blend` of the period while the old one lets go. */
   double wnew = g->blend > 0 ? clamp(phase / g->blend, 0, 1) : 1;
 
-  if (cas_debug > 1 && ((int)lround(d->time / dt)) % cas_debug_every == 0)
-    fprintf(stderr, "t %.3f st %d ph %.2f z %.3f rpy %.3f %.3f %.3f w %.2f %.2f %.2f fz %.0f\n", d->time,
-            s->stance, phase, z, roll, pitch, yaw, wh[0], wh[1], wh[2], fz);
   /* Swing legs first: their hip torques react on the pelvis, and the
    * stance hips take that reaction over on top of the posture torque. */
   double tau_sw[2][CAS_M_N] = {{0}}, w_st[2], react[3] = {0, 0, 0};
@@ -302,9 +290,6 @@ void cas_ctrl_update(const cas_ctrl_cfg *c, cas_ctrl_state *s,
       const double *a = d->xaxis + 3 * leg->jnt[hip[h]];
       for (int i = 0; i < 3; i++) react[i] -= (1 - w_st[l]) * t[h] * a[i];
     }
-    if (cas_debug > 1 && ((int)lround(d->time / dt)) % cas_debug_every == 0)
-      fprintf(stderr, "   leg %d wst %.2f q %.2f %.2f %.2f %.2f sh %.3f ta %.2f ft %.2f pf %.3f %.3f %.3f\n", l, w_st[l],
-              d->qpos[leg->qadr[0]], d->qpos[leg->qadr[1]], d->qpos[leg->qadr[2]], d->qpos[leg->qadr[3]], d->qpos[leg->qadr[4]], d->qpos[leg->qadr[5]], d->qpos[leg->qadr[6]], pf[0], pf[1], pf[2]);
   }
   for (int i = 0; i < 3; i++) tw[i] -= react[i];
 
