@@ -30,7 +30,7 @@ int main(int argc, char **argv) {
       F(height), F(kp_z), F(kd_z), F(kp_roll), F(kd_roll), F(kp_pitch),
       F(kd_pitch), F(kp_yaw), F(kd_yaw), F(kp_swing), F(kd_swing),
       F(kp_swing_yaw), F(kd_swing_yaw), F(kp_foot), F(kd_foot),
-      F(k_place_x), F(k_place_y), F(width), F(clearance), F(blend), F(ki_place), F(early), F(late),
+      F(k_place_x), F(k_place_y), F(width), F(clearance), F(blend), F(ki_place_x), F(ki_place_y), F(early), F(late),
       F(cmd_tau), F(pitch_ref)};
 #undef F
   cas_gains *g = &((cas_ctrl_cfg *)w.ctrl_cfg)->g;
@@ -48,9 +48,12 @@ int main(int argc, char **argv) {
      * score = sum of (1 - survived fraction) * 10 + relative speed error */
     double score = 0;
     static const double pushes[4][2] = {{0, 70}, {0, -70}, {70, 0}, {-70, 0}};
+    /* 0..6 actions held, 7..8 random switching, 9..10 sideways pushes,
+     * 11..13 velocity noise (walk, walk, random) */
     for (int k = 0; k < dom.n_actions + 7; k++) {
-      int rnd = k >= dom.n_actions && k < dom.n_actions + 3;
-      int push = k >= dom.n_actions + 3 ? k - dom.n_actions - 3 : -1;
+      int rnd = k == 7 || k == 8 || k == 13;
+      int push = k == 9 || k == 10 ? k - 9 : -1;
+      double sigma = k >= 11 ? 0.1 : 0;
       mcp_rng r;
       mcp_rng_seed(&r, (uint64_t)k);
       cas_state_start(&w, s);
@@ -58,10 +61,14 @@ int main(int argc, char **argv) {
       int cycles = (int)(secs / dom.cycle + 0.5);
       for (int c = 0; c < cycles && !f.terminal; c++) {
         int ak = rnd ? (int)mcp_rng_below(&r, (uint32_t)dom.n_actions)
-                     : push >= 0 ? 0 : k;
+                     : push >= 0 || sigma > 0 ? 0 : k;
         if (push >= 0 && c == 20) {
           double fp[3] = {pushes[push][0], pushes[push][1], 0};
           cas_state_push(s, fp, 0.2);
+        }
+        if (sigma > 0) {
+          double dv[2] = {sigma * mcp_rng_normal(&r), sigma * mcp_rng_normal(&r)};
+          dom.perturb(dom.ctx, s, dv);
         }
         dom.advance(dom.ctx, s, ak, dom.cycle, &f);
         if (c == cycles / 3) f2 = f;
@@ -69,14 +76,14 @@ int main(int argc, char **argv) {
       double alive = f.time / (cycles * dom.cycle);
       double sc = 10 * (1 - alive) + 100 * f.tilt2 / (f.time > 0 ? f.time : 1);
       double vmean = 0, vt = 0;
-      if (!rnd && push < 0 && !f.terminal) {
+      if (!rnd && push < 0 && sigma == 0 && !f.terminal) {
         double params[4];
         dom.action_params(dom.ctx, k, params, 4);
         vt = params[0];
         vmean = (f.progress - f2.progress) / (f.time - f2.time);
         if (params[2] == 0) sc += fabs(vmean - vt) / vt;
       }
-      printf("%s alive %.2f v %.2f/%.2f; ", rnd ? "rnd" : push >= 0 ? "push" : dom.action_names[k], alive, vmean, vt);
+      printf("%s alive %.2f v %.2f/%.2f; ", sigma > 0 ? "noise" : rnd ? "rnd" : push >= 0 ? "push" : dom.action_names[k], alive, vmean, vt);
       score += sc;
     }
     printf("\nSCORE %.3f\n", score);
@@ -90,14 +97,19 @@ int main(int argc, char **argv) {
   int random = !strcmp(act, "random");
   if (a < 0 && !random) { fprintf(stderr, "unknown action\n"); return 1; }
   cas_state_start(&w, s);
+  double noise = getenv("CAS_NOISE") ? atof(getenv("CAS_NOISE")) : 0;
   mcp_rng r;
-  mcp_rng_seed(&r, 5);
+  mcp_rng_seed(&r, getenv("CAS_SEED") ? strtoull(getenv("CAS_SEED"), NULL, 10) : 5);
   mcp_features f = {0};
   struct timespec t0, t1;
   clock_gettime(CLOCK_MONOTONIC, &t0);
   int cycles = (int)(secs / dom.cycle + 0.5);
   for (int k = 0; k < cycles && !f.terminal; k++) {
     int ak = random ? (int)mcp_rng_below(&r, (uint32_t)dom.n_actions) : a;
+    if (noise > 0) {
+      double dv[2] = {noise * mcp_rng_normal(&r), noise * mcp_rng_normal(&r)};
+      dom.perturb(dom.ctx, s, dv);
+    }
     dom.advance(dom.ctx, s, ak, dom.cycle, &f);
     mcp_obs o;
     dom.observe(dom.ctx, s, &o);

@@ -87,7 +87,7 @@ int cas_ctrl_cfg_init(cas_ctrl_cfg *c, const mjModel *m, double dt, char *why,
   g->width = 0.12;
   g->clearance = 0.06;
   g->blend = 0.12;
-  g->ki_place = 0.1;
+  g->ki_place_x = 0.1; g->ki_place_y = 0.1;
   g->early = 0.08;
   g->late = 0.25;
   g->cmd_tau = 0.25;
@@ -233,9 +233,9 @@ void cas_ctrl_update(const cas_ctrl_cfg *c, cas_ctrl_state *s,
   for (int i = 0; i < 2; i++)
     s->verr_int[i] = clamp(s->verr_int[i] + (vh[i] - s->cmd[i]) * dt, -1, 1);
   double px = vh[0] * T / 2 + g->k_place_x * (vh[0] - s->cmd[0]) +
-              g->ki_place * s->verr_int[0];
+              g->ki_place_x * s->verr_int[0];
   double py = c->leg[sw].side * g->width + vh[1] * T / 2 +
-              g->k_place_y * (vh[1] - s->cmd[1]) + g->ki_place * s->verr_int[1];
+              g->k_place_y * (vh[1] - s->cmd[1]) + g->ki_place_y * s->verr_int[1];
   px = clamp(px, -0.4, 0.4);
   py = c->leg[sw].side > 0 ? clamp(py, 0.04, 0.45) : clamp(py, -0.45, -0.04);
   double target[2] = {com[0] + cy * px - sy * py, com[1] + sy * px + cy * py};

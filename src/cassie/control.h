@@ -35,7 +35,7 @@ typedef struct cas_gains {
   double kp_swing_yaw, kd_swing_yaw;
   double kp_foot, kd_foot;       /* foot levelling, N m/rad */
   double k_place_x, k_place_y;   /* Raibert velocity gains, s */
-  double ki_place;               /* integral of velocity error, 1/s */
+  double ki_place_x, ki_place_y; /* integral of velocity error, 1/s */
   double width;                  /* nominal half step width, m */
   double clearance;              /* swing apex above the floor, m */
   double blend;                  /* fraction of the step to hand over load */
