@@ -102,7 +102,7 @@ int main(int argc, char **argv) {
   mcp_rng_seed(&r, getenv("CAS_SEED") ? strtoull(getenv("CAS_SEED"), NULL, 10) : 5);
   mcp_features f = {0};
   struct timespec t0, t1;
-  clock_gettime(CLOCK_MONOTONIC, &t0);
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t0);
   int cycles = (int)(secs / dom.cycle + 0.5);
   for (int k = 0; k < cycles && !f.terminal; k++) {
     int ak = random ? (int)mcp_rng_below(&r, (uint32_t)dom.n_actions) : a;
@@ -117,9 +117,9 @@ int main(int argc, char **argv) {
       printf("t %6.2f a %d x %6.2f y %6.2f z %5.3f r %6.3f p %6.3f yaw %6.3f vx %5.2f vy %5.2f\n",
              o.t, ak, o.x, o.y, o.z, o.roll, o.pitch, o.yaw, o.vx, o.vy);
   }
-  clock_gettime(CLOCK_MONOTONIC, &t1);
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t1);
   double wall = (double)(t1.tv_sec - t0.tv_sec) + 1e-9 * (double)(t1.tv_nsec - t0.tv_nsec);
-  printf("sim %.2f s terminal %d mean vx %.3f rtf %.1f\n", f.time, f.terminal,
+  printf("sim %.2f s terminal %d mean vx %.3f rtf %.1f (per CPU second)\n", f.time, f.terminal,
          f.progress / (f.time > 0 ? f.time : 1), f.time / wall);
   free(s);
   cas_world_free(&w);

@@ -183,18 +183,17 @@ static int fallen(const cas_world *w, const double *qpos) {
          fabs(e[1]) > w->fall_tilt;
 }
 
-static int state_ok(const cas_state *s) {
+static int state_ok(const cas_world *w, const cas_state *s) {
+  /* every double up to the controller's flags must be finite */
   const double *p = (const double *)s;
-  size_t nd = offsetof(cas_state, cs) / sizeof(double);
+  size_t nd = (offsetof(cas_state, cs) + offsetof(cas_ctrl_state, stance)) /
+              sizeof(double);
   for (size_t i = 0; i < nd; i++)
     if (!isfinite(p[i])) return 0;
   const cas_ctrl_state *cs = &s->cs;
-  if (!isfinite(cs->t_step) || !isfinite(cs->period) || !isfinite(cs->yaw_des))
-    return 0;
-  for (int i = 0; i < 3; i++)
-    if (!isfinite(cs->cmd[i]) || !isfinite(cs->swing0[i])) return 0;
   if (cs->stance != 0 && cs->stance != 1) return 0;
-  if (s->tick < 0 || s->push_left < 0) return 0;
+  if (cs->period <= 0 || cs->t_step < 0) return 0;
+  if (s->tick < 0 || s->tick >= w->ctrl_every || s->push_left < 0) return 0;
   return 1;
 }
 
@@ -204,7 +203,7 @@ int cas_advance(cas_ctx *c, void *state, int action, double seconds,
     return MCP_ERR_ARG;
   if (action < 0 || action >= CAS_N_ACTIONS) return MCP_ERR_ACTION;
   cas_state *s = state;
-  if (!state_ok(s)) return MCP_ERR_STATE;
+  if (!state_ok(c->w, s)) return MCP_ERR_STATE;
   if (s->terminal) {
     acc->terminal = 1;
     return MCP_OK;
@@ -336,8 +335,8 @@ static void dom_observe(void *ctx, const void *state, mcp_obs *o) {
 }
 
 static int dom_validate(void *ctx, const void *state) {
-  (void)ctx;
-  return state && state_ok(state) ? MCP_OK : MCP_ERR_STATE;
+  const cas_ctx *c = ctx;
+  return state && state_ok(c->w, state) ? MCP_OK : MCP_ERR_STATE;
 }
 
 static int dom_action_params(void *ctx, int action, double *params, int max) {
