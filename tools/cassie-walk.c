@@ -49,9 +49,10 @@ int main(int argc, char **argv) {
     double score = 0;
     static const double pushes[4][2] = {{0, 70}, {0, -70}, {70, 0}, {-70, 0}};
     /* 0..6 actions held, 7..8 random switching, 9..10 sideways pushes,
-     * 11..13 velocity noise (walk, walk, random) */
-    for (int k = 0; k < dom.n_actions + 7; k++) {
-      int rnd = k == 7 || k == 8 || k == 13;
+     * then SCORE_NOISE runs with velocity noise (walk and random alternately) */
+    int n_noise = getenv("SCORE_NOISE") ? atoi(getenv("SCORE_NOISE")) : 3;
+    for (int k = 0; k < dom.n_actions + 4 + n_noise; k++) {
+      int rnd = k == 7 || k == 8 || (k >= 11 && k % 2 == 0);
       int push = k == 9 || k == 10 ? k - 9 : -1;
       double sigma = k >= 11 ? 0.1 : 0;
       mcp_rng r;
@@ -91,6 +92,39 @@ int main(int argc, char **argv) {
     cas_world_free(&w);
     return 0;
   }
+  if (!strcmp(act, "course")) {
+    /* a reactive weave: aim for the open side of the next wall */
+    cas_state_start(&w, s);
+    mcp_features f = {0};
+    int cycles = (int)(secs / dom.cycle + 0.5);
+    for (int c = 0; c < cycles && !f.terminal; c++) {
+      mcp_obs o;
+      dom.observe(dom.ctx, s, &o);
+      int next = 0;
+      while (next < w.n_barriers && w.barrier[next].x + 0.3 < o.x) next++;
+      int ak = 0;
+      if (next < w.n_barriers) {
+        const cas_barrier *b = &w.barrier[next];
+        double edge = b->y > 0 ? b->y - b->hy : b->y + b->hy;
+        double goal = b->y > 0 ? edge - 0.45 : edge + 0.45;
+        double yaw_fix = -o.yaw;
+        if (yaw_fix > 0.15) ak = 5;
+        else if (yaw_fix < -0.15) ak = 6;
+        else if (o.y < goal - 0.08) ak = 3;
+        else if (o.y > goal + 0.08) ak = 4;
+      }
+      dom.advance(dom.ctx, s, ak, dom.cycle, &f);
+      if (getenv("CAS_EVERY") || c % 10 == 0 || f.terminal)
+        printf("t %6.2f next %d a %d x %6.2f y %6.2f yaw %6.3f\n", o.t, next, ak, o.x, o.y, o.yaw);
+    }
+    printf("barriers:");
+    for (int i = 0; i < 3; i++) printf(" (%.2f %.2f hy %.2f)", w.barrier[i].x, w.barrier[i].y, w.barrier[i].hy);
+    printf("\n");
+    printf("course: sim %.2f s terminal %d x %.2f\n", f.time, f.terminal, f.progress);
+    free(s);
+    cas_world_free(&w);
+    return 0;
+  }
   int a = -1;
   for (int i = 0; i < dom.n_actions; i++)
     if (!strcmp(dom.action_names[i], act)) a = i;
@@ -106,6 +140,26 @@ int main(int argc, char **argv) {
   int cycles = (int)(secs / dom.cycle + 0.5);
   for (int k = 0; k < cycles && !f.terminal; k++) {
     int ak = random ? (int)mcp_rng_below(&r, (uint32_t)dom.n_actions) : a;
+    if (getenv("CAS_SEQ")) {
+      /* CAS_SEQ="a:n,a:n,...": action a for n cycles, repeating */
+      const char *q = getenv("CAS_SEQ");
+      int total = 0, acts[16], lens[16], m = 0;
+      while (*q && m < 16) {
+        acts[m] = atoi(q);
+        q = strchr(q, ':');
+        if (!q) break;
+        lens[m] = atoi(++q);
+        total += lens[m++];
+        q = strchr(q, ',');
+        if (!q) break;
+        q++;
+      }
+      int pos = total > 0 ? k % total : 0;
+      for (int i = 0; i < m; i++) {
+        if (pos < lens[i]) { ak = acts[i]; break; }
+        pos -= lens[i];
+      }
+    }
     if (noise > 0) {
       double dv[2] = {noise * mcp_rng_normal(&r), noise * mcp_rng_normal(&r)};
       dom.perturb(dom.ctx, s, dv);
