@@ -1,0 +1,45 @@
+# LCM message types: lcm_types/*.lcm -> C (into the library), Java (a types
+# jar for lcm-spy). Generated files live under $(BUILD)/gen and are never
+# committed.
+#   make spy        lcm-spy with our types (needs a display)
+#   make lcm-demo   world and planner in a private network namespace, 30 s
+#   make lcm-jar    just the Java types jar
+
+LCM_TYPES := $(sort $(wildcard lcm_types/*.lcm))
+LCM_NAMES := $(LCM_TYPES:lcm_types/%.lcm=mcplan_%)
+GEN_SRC   += $(LCM_NAMES:%=$(BUILD)/gen/%.c)
+GEN_HDR   += $(LCM_NAMES:%=$(BUILD)/gen/%.h)
+LCM_JAR   := $(BUILD)/gen/mcplan_lcmtypes.jar
+LCM_CLASSPATH := /usr/share/java/lcm.jar:$(LCM_JAR)
+
+# One lcm-gen run writes every type; a stamp keeps make from running it
+# once per file.
+$(BUILD)/gen/.c.stamp: $(LCM_TYPES)
+	@mkdir -p $(BUILD)/gen
+	lcm-gen --c --c-no-pubsub --c-cpath $(BUILD)/gen --c-hpath $(BUILD)/gen $(LCM_TYPES)
+	@touch $@
+
+$(GEN_SRC) $(GEN_HDR): $(BUILD)/gen/.c.stamp ;
+
+# lcm-gen's C is not -Wpedantic clean (function pointer casts in the hash
+# code); it is compiled with the standard flags but without -Werror.
+$(BUILD)/gen/%.o: $(BUILD)/gen/%.c $(GEN_HDR)
+	$(CC) -std=gnu11 $(OPT) -g $(SANFLAGS) -I$(BUILD)/gen -c $< -o $@
+
+$(LCM_JAR): $(LCM_TYPES)
+	@rm -rf $(BUILD)/gen/java && mkdir -p $(BUILD)/gen/java/classes
+	lcm-gen --java --jpath $(BUILD)/gen/java $(LCM_TYPES)
+	javac -nowarn -cp /usr/share/java/lcm.jar -d $(BUILD)/gen/java/classes \
+	  $$(find $(BUILD)/gen/java -name '*.java')
+	jar cf $@ -C $(BUILD)/gen/java/classes .
+
+.PHONY: spy lcm-jar lcm-demo lcm-test
+lcm-jar: $(LCM_JAR)
+
+spy: $(LCM_JAR)
+	CLASSPATH=$(LCM_CLASSPATH) lcm-spy $(if $(LCM_URL),--lcm-url=$(LCM_URL))
+
+LCM_DEMO_ARGS ?= --domain biped2d --planner mcds --terrain gaps \
+                 --terrain-seed 7 --seed 7 --duration 30
+lcm-demo: all
+	@bash tools/lcm-demo.sh $(BUILD) $(LCM_DEMO_ARGS)

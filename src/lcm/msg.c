@@ -1,0 +1,229 @@
+#include "lcm/msg.h"
+
+#include <math.h>
+#include <string.h>
+#include <time.h>
+
+#include "lcm/terrain.h"
+
+const char *mlcm_rej_name(int r) {
+  switch (r) {
+    case MLCM_REJ_DECODE: return "decode";
+    case MLCM_REJ_DOMAIN: return "domain";
+    case MLCM_REJ_VALUE: return "value";
+    case MLCM_REJ_ACTION: return "action";
+    case MLCM_REJ_CYCLE: return "cycle";
+    default: return "unknown";
+  }
+}
+
+int mlcm_msg_max_encoded(void) {
+  /* Every array is fixed, so the size of a zeroed message is the size of
+   * any message of that type. Static: these structs are large. */
+  static mcplan_robot_state_t s;
+  static mcplan_action_cmd_t a;
+  static mcplan_planner_status_t p;
+  static mcplan_terrain_t t;
+  int n = mcplan_robot_state_t_encoded_size(&s);
+  int k = mcplan_action_cmd_t_encoded_size(&a);
+  if (k > n) n = k;
+  k = mcplan_planner_status_t_encoded_size(&p);
+  if (k > n) n = k;
+  k = mcplan_terrain_t_encoded_size(&t);
+  if (k > n) n = k;
+  return n;
+}
+
+void mlcm_name_put(uint8_t dst[16], const char *s) {
+  memset(dst, 0, 16);
+  for (int i = 0; i < 16 && s && s[i]; i++) dst[i] = (uint8_t)s[i];
+}
+
+int mlcm_name_eq(const uint8_t src[16], const char *s) {
+  size_t n = strlen(s);
+  if (n > 16) return 0;
+  if (memcmp(src, s, n)) return 0;
+  for (size_t i = n; i < 16; i++)
+    if (src[i]) return 0;
+  return 1;
+}
+
+void mlcm_name_get(const uint8_t src[16], char out[17]) {
+  int i = 0;
+  for (; i < 16 && src[i]; i++)
+    out[i] = (src[i] >= 0x20 && src[i] < 0x7f) ? (char)src[i] : '?';
+  out[i] = 0;
+}
+
+int64_t mlcm_utime_now(void) {
+  struct timespec ts;
+  clock_gettime(CLOCK_REALTIME, &ts);
+  return (int64_t)ts.tv_sec * 1000000 + ts.tv_nsec / 1000;
+}
+
+/* A message is exactly one encoded struct: fingerprint, fields, nothing
+ * after. lcm-gen's decode checks the fingerprint and bounds. */
+#define DECODE_EXACT(type, buf, len, m)                          \
+  do {                                                           \
+    if (!(buf) || (len) <= 0) return MLCM_REJ_DECODE;            \
+    int used_ = type##_decode((buf), 0, (len), (m));             \
+    if (used_ != (len)) return MLCM_REJ_DECODE;                  \
+    return MLCM_ACCEPT;                                          \
+  } while (0)
+
+int mlcm_decode_state(const void *buf, int len, mcplan_robot_state_t *m) {
+  DECODE_EXACT(mcplan_robot_state_t, buf, len, m);
+}
+int mlcm_decode_action(const void *buf, int len, mcplan_action_cmd_t *m) {
+  DECODE_EXACT(mcplan_action_cmd_t, buf, len, m);
+}
+int mlcm_decode_status(const void *buf, int len, mcplan_planner_status_t *m) {
+  DECODE_EXACT(mcplan_planner_status_t, buf, len, m);
+}
+int mlcm_decode_terrain(const void *buf, int len, mcplan_terrain_t *m) {
+  DECODE_EXACT(mcplan_terrain_t, buf, len, m);
+}
+
+int mlcm_state_fill(mcplan_robot_state_t *m, const mcp_domain *d,
+                    const void *state, int64_t run_id, int cycle,
+                    int64_t terrain_id, int executing, double ground) {
+  if (d->state_size > sizeof m->state) return MCP_ERR_SIZE;
+  mcp_obs o;
+  d->observe(d->ctx, state, &o);
+  m->utime = mlcm_utime_now();
+  m->run_id = run_id;
+  m->cycle = cycle;
+  mlcm_name_put(m->domain, d->name);
+  m->terrain_id = terrain_id;
+  m->t = o.t;
+  m->executing = (int16_t)executing;
+  m->x = o.x;
+  m->z = o.z;
+  m->height = isfinite(ground) ? o.z - ground : o.z;
+  m->pitch = o.pitch;
+  m->vx = o.vx;
+  m->state_size = (int32_t)d->state_size;
+  memcpy(m->state, state, d->state_size);
+  /* Unused tail zeroed: the bytes on the wire depend only on the state. */
+  memset(m->state + d->state_size, 0, sizeof m->state - d->state_size);
+  return MCP_OK;
+}
+
+int mlcm_state_check(const mcplan_robot_state_t *m, const mcp_domain *d,
+                     int64_t terrain_id, void *scratch) {
+  if (!mlcm_name_eq(m->domain, d->name) ||
+      m->state_size != (int32_t)d->state_size)
+    return MLCM_REJ_DOMAIN;
+  if (m->terrain_id != terrain_id) return MLCM_REJ_DOMAIN;
+  double named[] = {m->t, m->x, m->height, m->z, m->pitch, m->vx};
+  for (size_t i = 0; i < sizeof named / sizeof named[0]; i++)
+    if (!isfinite(named[i])) return MLCM_REJ_VALUE;
+  if (m->t < 0 || m->cycle < 0 || m->run_id == 0) return MLCM_REJ_VALUE;
+  if (m->executing < 0 || m->executing >= d->n_actions) return MLCM_REJ_ACTION;
+  memcpy(scratch, m->state, d->state_size);
+  if (d->validate(d->ctx, scratch) != MCP_OK) return MLCM_REJ_VALUE;
+  return MLCM_ACCEPT;
+}
+
+void mlcm_action_fill(mcplan_action_cmd_t *m, const mcp_domain *d,
+                      int64_t run_id, int cycle, int action) {
+  memset(m, 0, sizeof *m);
+  m->utime = mlcm_utime_now();
+  m->run_id = run_id;
+  m->cycle = cycle;
+  mlcm_name_put(m->domain, d->name);
+  m->action = (int16_t)action;
+  int n = d->action_params ? d->action_params(d->ctx, action, m->params, 8) : 0;
+  m->n_params = (int8_t)(n < 0 ? 0 : n);
+}
+
+int mlcm_action_check(const mcplan_action_cmd_t *m, const mcp_domain *d,
+                      int64_t run_id, int cycle) {
+  if (!mlcm_name_eq(m->domain, d->name)) return MLCM_REJ_DOMAIN;
+  if (m->run_id != run_id) return MLCM_REJ_DOMAIN;
+  if (m->cycle != cycle) return MLCM_REJ_CYCLE;
+  if (m->action < 0 || m->action >= d->n_actions) return MLCM_REJ_ACTION;
+  if (m->n_params < 0 || m->n_params > 8) return MLCM_REJ_VALUE;
+  for (int k = 0; k < m->n_params; k++)
+    if (!isfinite(m->params[k])) return MLCM_REJ_VALUE;
+  double mine[8] = {0};
+  int n = d->action_params ? d->action_params(d->ctx, m->action, mine, 8) : 0;
+  if (n != m->n_params) return MLCM_REJ_ACTION;
+  for (int k = 0; k < n; k++)
+    if (fabs(mine[k] - m->params[k]) > 1e-9 * (1 + fabs(mine[k])))
+      return MLCM_REJ_ACTION;
+  return MLCM_ACCEPT;
+}
+
+void mlcm_status_fill(mcplan_planner_status_t *m, const mcp_domain *d,
+                      const mcp_planner_cfg *cfg, uint64_t seed,
+                      int64_t run_id, int cycle, int action,
+                      const mcp_cycle_stats *st, double wall, int met,
+                      const mlcm_pcounts *c) {
+  memset(m, 0, sizeof *m);
+  m->utime = mlcm_utime_now();
+  m->run_id = run_id;
+  m->cycle = cycle;
+  mlcm_name_put(m->domain, d->name);
+  m->planner = (int8_t)cfg->kind;
+  m->horizon = cfg->horizon;
+  m->budget = cfg->budget;
+  m->cp = cfg->cp;
+  m->deadline = cfg->deadline;
+  m->seed = (int64_t)seed;
+  m->action = (int16_t)action;
+  m->sim_seconds = st->sim_seconds;
+  m->rollouts = st->rollouts;
+  m->nodes_used = st->nodes_used;
+  m->nodes_free = st->nodes_free;
+  m->high_water = st->high_water;
+  m->end = (int8_t)st->end;
+  m->wall_seconds = wall;
+  m->deadline_met = met ? 1 : 0;
+  m->best_reward = st->best_reward;
+  int len = st->best_len < 0 ? 0 : st->best_len > 64 ? 64 : st->best_len;
+  m->best_len = (int16_t)len;
+  for (int k = 0; k < len; k++) m->best_plan[k] = (int16_t)st->best_plan[k];
+  m->planned = c->planned;
+  m->deadline_misses = c->deadline_misses;
+  m->resent = c->resent;
+  for (int r = 0; r < MLCM_REJ__COUNT; r++) m->rejected[r] = c->rejected[r];
+}
+
+int mlcm_status_check(const mcplan_planner_status_t *m, const mcp_domain *d,
+                      int64_t run_id, int cycle) {
+  if (!mlcm_name_eq(m->domain, d->name) || m->run_id != run_id)
+    return MLCM_REJ_DOMAIN;
+  if (m->cycle != cycle) return MLCM_REJ_CYCLE;
+  double v[] = {m->horizon, m->budget, m->cp, m->deadline, m->sim_seconds,
+                m->wall_seconds};
+  for (size_t i = 0; i < sizeof v / sizeof v[0]; i++)
+    if (!isfinite(v[i]) || v[i] < 0) return MLCM_REJ_VALUE;
+  /* best_reward may be -inf for an empty tree, never NaN. */
+  if (isnan(m->best_reward)) return MLCM_REJ_VALUE;
+  if (m->planner < 0 || m->planner >= MCP_PLANNER__COUNT || m->end < 0 ||
+      m->end >= MCP_END__COUNT || m->rollouts < 0 || m->nodes_used < 0 ||
+      m->nodes_free < 0 || m->high_water < 0 || m->best_len < 0 ||
+      m->best_len > 64 || (m->deadline_met != 0 && m->deadline_met != 1))
+    return MLCM_REJ_VALUE;
+  if (m->action < 0 || m->action >= d->n_actions) return MLCM_REJ_ACTION;
+  for (int k = 0; k < m->best_len; k++)
+    if (m->best_plan[k] < 0 || m->best_plan[k] >= d->n_actions)
+      return MLCM_REJ_ACTION;
+  return MLCM_ACCEPT;
+}
+
+int mlcm_terrain_check(const mcplan_terrain_t *m) {
+  if (m->n_platforms < 0 || m->n_platforms > MCPLAN_TERRAIN_T_MAX_PLATFORMS)
+    return MLCM_REJ_VALUE;
+  if (!isfinite(m->cycle) || !(m->cycle > 0) || m->run_id == 0)
+    return MLCM_REJ_VALUE;
+  for (int i = 0; i < m->n_platforms; i++) {
+    if (!isfinite(m->x0[i]) || !isfinite(m->x1[i]) || !isfinite(m->z[i]) ||
+        !(m->x0[i] < m->x1[i]) || (i > 0 && m->x0[i] < m->x1[i - 1]))
+      return MLCM_REJ_VALUE;
+  }
+  if (mlcm_terrain_id(m->n_platforms, m->x0, m->x1, m->z) != m->terrain_id)
+    return MLCM_REJ_VALUE;
+  return MLCM_ACCEPT;
+}

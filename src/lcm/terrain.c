@@ -1,0 +1,83 @@
+#include "lcm/terrain.h"
+
+#include <math.h>
+#include <string.h>
+
+#include "lcm/msg.h"
+
+/* Same level (or the same gap) at both points. */
+static int same(double a, double b) {
+  if (isnan(a) || isnan(b)) return isnan(a) && isnan(b);
+  return fabs(a - b) < 1e-9;
+}
+
+/* The edge between xa (ground ga) and xb, where the ground stops being ga. */
+static double edge(const mcp_world *w, double xa, double ga, double xb) {
+  for (int k = 0; k < 40; k++) {
+    double m = 0.5 * (xa + xb);
+    if (same(mcp_world_ground(w, m), ga))
+      xa = m;
+    else
+      xb = m;
+  }
+  return xb;
+}
+
+int mlcm_terrain_scan(const mcp_world *w, double x0, double x1, double *px0,
+                      double *px1, double *pz, int max) {
+  int n = 0;
+  long steps = lround((x1 - x0) / MLCM_TERRAIN_DX);
+  double start = x0, prev_x = x0, prev_g = mcp_world_ground(w, x0);
+  for (long i = 1; i <= steps && n < max; i++) {
+    double x = i == steps ? x1 : x0 + (double)i * MLCM_TERRAIN_DX;
+    double g = mcp_world_ground(w, x);
+    if (same(g, prev_g) && i < steps) {
+      prev_x = x;
+      continue;
+    }
+    /* A change inside (prev_x, x], or the end of the scan. */
+    double e = same(g, prev_g) ? x : edge(w, prev_x, prev_g, x);
+    if (!isnan(prev_g) && e > start) {
+      px0[n] = start;
+      px1[n] = e;
+      pz[n] = prev_g;
+      n++;
+    }
+    start = e;
+    prev_x = x;
+    prev_g = g;
+  }
+  return n;
+}
+
+int64_t mlcm_terrain_id(int n, const double *x0, const double *x1,
+                        const double *z) {
+  uint64_t h = 1469598103934665603ULL;
+  for (int i = 0; i < n; i++) {
+    double v[3] = {x0[i], x1[i], z[i]};
+    for (int k = 0; k < 3; k++) {
+      uint64_t q = (uint64_t)llround(v[k] * 1e4);
+      for (int b = 0; b < 8; b++) {
+        h ^= (q >> (8 * b)) & 0xff;
+        h *= 1099511628211ULL;
+      }
+    }
+  }
+  return h ? (int64_t)h : 1;
+}
+
+int64_t mlcm_terrain_fill(mcplan_terrain_t *m, const mcp_world *w,
+                          const char *kind, uint64_t seed, int64_t run_id) {
+  memset(m, 0, sizeof *m);
+  const mcp_domain *d = mcp_world_domain(w);
+  m->utime = mlcm_utime_now();
+  m->run_id = run_id;
+  mlcm_name_put(m->domain, d->name);
+  mlcm_name_put(m->kind, kind);
+  m->terrain_seed = (int64_t)seed;
+  m->cycle = d->cycle;
+  m->n_platforms = mlcm_terrain_scan(w, MLCM_TERRAIN_X0, MLCM_TERRAIN_X1, m->x0,
+                                     m->x1, m->z, MCPLAN_TERRAIN_T_MAX_PLATFORMS);
+  m->terrain_id = mlcm_terrain_id(m->n_platforms, m->x0, m->x1, m->z);
+  return m->terrain_id;
+}

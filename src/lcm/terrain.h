@@ -1,0 +1,36 @@
+/* The terrain as platforms, for the terrain message, pictures and the
+ * fingerprint that ties every state to the terrain it was simulated on.
+ *
+ * Platforms are found from the world's ground profile (mcp_world_ground),
+ * the one terrain query every world answers: scanned every MLCM_TERRAIN_DX
+ * metres, with each edge then located by bisection, so any domain's
+ * piecewise-level terrain is described without a domain-specific call.
+ * Features narrower than the scan step can be missed.
+ */
+#ifndef MCPLAN_LCM_TERRAIN_H
+#define MCPLAN_LCM_TERRAIN_H
+
+#include <stdint.h>
+
+#include "mcplan/runtime.h"
+#include "mcplan_terrain_t.h"
+
+#define MLCM_TERRAIN_DX 0.02
+#define MLCM_TERRAIN_X0 (-5.0)
+#define MLCM_TERRAIN_X1 200.0
+
+/* Level stretches of ground in [x0, x1] into the arrays (`max` each), in
+ * order; returns how many (at most `max`: the rest is left out). */
+int mlcm_terrain_scan(const mcp_world *w, double x0, double x1, double *px0,
+                      double *px1, double *pz, int max);
+
+/* Fingerprint of a platform list (FNV-1a over 0.1 mm units); never 0. */
+int64_t mlcm_terrain_id(int n, const double *x0, const double *x1,
+                        const double *z);
+
+/* The whole message for a world (utime and run id included); returns the
+ * terrain id. */
+int64_t mlcm_terrain_fill(mcplan_terrain_t *m, const mcp_world *w,
+                          const char *kind, uint64_t seed, int64_t run_id);
+
+#endif
