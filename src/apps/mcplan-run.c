@@ -7,6 +7,7 @@
 
 #include "mcplan/opts.h"
 #include "mcplan/planner.h"
+#include "mcplan/report.h"
 #include "mcplan/runtime.h"
 #include "mcplan/svg.h"
 
@@ -19,11 +20,7 @@ typedef struct run_io {
 static void on_cycle(void *user, int cycle, const mcp_obs *o, int action,
                      const mcp_cycle_stats *st) {
   run_io *io = user;
-  if (!io->trace) return;
-  fprintf(io->trace, "%d,%.4f,%s,%.6f,%.6f,%.6f,%.6f,%.6f,%s,%.6g,%.4f,%d,%d\n",
-          cycle, o->t, io->dom->action_names[action], o->x, o->y, o->z,
-          o->pitch, o->vx, mcp_end_name(st->end), st->best_reward,
-          st->sim_seconds, st->rollouts, st->nodes_used);
+  if (io->trace) mcp_report_trace_row(io->trace, io->dom, cycle, o, action, st);
 }
 
 static void on_sample(void *user, const mcp_obs *o) {
@@ -93,8 +90,7 @@ int main(int argc, char **argv) {
       fprintf(stderr, "mcplan-run: cannot write %s\n", o.trace);
       return 2;
     }
-    fputs("cycle,time,action,x,y,z,pitch,vx,status,best_reward,sim_seconds,"
-          "rollouts,nodes\n", io.trace);
+    mcp_report_trace_header(io.trace);
   }
   mcp_episode_cfg ecfg = o.episode;
   if (o.svg) {
@@ -130,34 +126,17 @@ int main(int argc, char **argv) {
     }
     fclose(f);
   }
+  mcp_report_info info = {dom->name, mcp_planner_name(o.planner.kind),
+                           action_name, o.world.terrain, o.world.terrain_seed,
+                           o.seed, o.planner.horizon, o.planner.budget,
+                           o.planner.cp, o.episode.noise,
+                           o.planner.kind == MCP_PLANNER_BLIND, o.svg};
   if (o.json) {
-    printf("{\"domain\": \"%s\", \"planner\": \"%s\", \"action\": \"%s\", "
-           "\"terrain\": \"%s\", \"terrain_seed\": %llu, \"seed\": %llu, "
-           "\"horizon\": %.17g, \"budget\": %.17g, \"cp\": %.17g, \"noise\": %.17g, ",
-           dom->name, mcp_planner_name(o.planner.kind), action_name,
-           o.world.terrain, (unsigned long long)o.world.terrain_seed,
-           (unsigned long long)o.seed, o.planner.horizon, o.planner.budget,
-           o.planner.cp, o.episode.noise);
-    mcp_episode_result_json(stdout, &res);
+    putchar('{');
+    mcp_report_json(stdout, &info, &res);
     puts("}");
   } else {
-    printf("%s, %s planner (action %s), %s terrain seed %llu, seed %llu\n",
-           dom->name, mcp_planner_name(o.planner.kind), action_name,
-           o.world.terrain, (unsigned long long)o.world.terrain_seed,
-           (unsigned long long)o.seed);
-    if (res.success)
-      printf("  walked the whole %.1f s: %.2f m, rms speed error %.3f m/s\n",
-             res.duration, res.distance, res.rms_velocity_error);
-    else
-      printf("  FELL at %.2f s after %.2f m (rms speed error %.3f m/s)\n",
-             res.fell_at, res.distance, res.rms_velocity_error);
-    if (o.planner.kind != MCP_PLANNER_BLIND)
-      printf("  per cycle: %.1f simulated s (max %.1f), %.1f rollouts, "
-             "wall %.2f ms mean, %.2f ms p99; pool high water %d nodes\n",
-             res.sim_seconds_per_cycle_mean, res.sim_seconds_per_cycle_max,
-             res.rollouts_per_cycle_mean, res.wall_ms_per_cycle_mean,
-             res.wall_ms_per_cycle_p99, res.pool_high_water);
-    if (o.svg) printf("  picture: %s\n", o.svg);
+    mcp_report_text(stdout, &info, &res);
   }
   free(samples);
   free(state);

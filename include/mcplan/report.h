@@ -1,0 +1,45 @@
+/* The end-of-run summary every episode program prints: one human-readable
+ * block, or the members of one JSON object. mcplan-run (in process) and
+ * mcplan-sim (over LCM) print the same, so their outputs compare. */
+#ifndef MCPLAN_REPORT_H
+#define MCPLAN_REPORT_H
+
+#include <stdint.h>
+#include <stdio.h>
+
+#include "mcplan/runtime.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* What was run, as the summary names it. */
+typedef struct mcp_report_info {
+  const char *domain, *planner, *action, *terrain;
+  uint64_t terrain_seed, seed;
+  double horizon, budget, cp, noise;
+  int blind;       /* no planning statistics in the text */
+  const char *svg; /* picture written, or NULL */
+} mcp_report_info;
+
+/* The JSON members (no braces): the run's description, then
+ * mcp_episode_result_json. */
+void mcp_report_json(FILE *f, const mcp_report_info *info,
+                     const mcp_episode_result *res);
+/* The text summary (a few lines). */
+void mcp_report_text(FILE *f, const mcp_report_info *info,
+                     const mcp_episode_result *res);
+
+/* The per-cycle trace (CSV): the header line, and one row for cycle
+ * `cycle` (the state at its start, the action running during it and the
+ * planner's statistics for that cycle). */
+void mcp_report_trace_header(FILE *f);
+void mcp_report_trace_row(FILE *f, const mcp_domain *dom, int cycle,
+                          const mcp_obs *o, int action,
+                          const mcp_cycle_stats *st);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif

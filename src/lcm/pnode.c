@@ -1,0 +1,337 @@
+#include "lcm/pnode.h"
+
+#include <errno.h>
+#include <math.h>
+#include <poll.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "lcm/terrain.h"
+#include "mcplan/runtime.h"
+
+/* Stale states in a row after which the world is taken to have restarted
+ * under the same run id (one forged message cannot lock the planner out). */
+#define STALE_FOLLOW 3
+
+struct mlcm_pnode {
+  mlcm_pnode_cfg cfg;
+  lcm_t *lcm;
+  lcm_subscription_t *sub_state, *sub_terrain;
+
+  /* The model. */
+  mcp_world *world;
+  const mcp_domain *dom;
+  mcp_planner_cfg pcfg;
+  mcp_planner *planner;
+  void *pbuf;
+  size_t pbuf_size;
+  int64_t terrain_id;
+  char kind[17];
+  int64_t failed_id; /* an announced terrain we could not rebuild */
+
+  /* A terrain change asked for by a message, done outside the handler. */
+  int want_rebuild;
+  char want_kind[17];
+  uint64_t want_seed;
+  int64_t want_id;
+
+  /* The run followed and the newest state not yet planned from. */
+  int64_t run_id;
+  int last_cycle, stale_streak, reset_due;
+  int has_pending, pending_cycle, pending_exec;
+  double pending_arrival;
+  void *pending, *scratch; /* state_size bytes each */
+
+  /* The last answer, for a repeated state. */
+  int answered_cycle;
+
+  mlcm_pcounts counts;
+  mcplan_robot_state_t in_state;
+  mcplan_terrain_t in_terrain, own_terrain;
+  mcplan_action_cmd_t out_action;
+  mcplan_planner_status_t out_status;
+  uint8_t *enc;
+  int enc_size;
+};
+
+void mlcm_pnode_cfg_default(mlcm_pnode_cfg *c) {
+  memset(c, 0, sizeof *c);
+  c->ch_state = MLCM_CH_STATE;
+  c->ch_action = MLCM_CH_ACTION;
+  c->ch_status = MLCM_CH_STATUS;
+  c->ch_terrain = MLCM_CH_TERRAIN;
+  c->margin = 0.03;
+  c->follow_terrain = 1;
+  mcp_opts_default(&c->opts);
+}
+
+int mlcm_wait_fd(int fd, double timeout) {
+  struct pollfd p = {fd, POLLIN, 0};
+  int ms = timeout <= 0 ? 0 : (int)ceil(timeout * 1e3);
+  int rc = poll(&p, 1, ms);
+  if (rc < 0) return errno == EINTR ? 0 : -1;
+  return rc > 0;
+}
+
+static void *alloc_aligned(size_t n) {
+  return aligned_alloc(64, (n + 63) / 64 * 64);
+}
+
+/* World, planner and state buffers for a world description; the old ones
+ * are kept until the new ones exist. */
+static int build_model(mlcm_pnode *n, const char *kind, uint64_t seed,
+                       char *why, size_t why_len) {
+  mcp_opts o = n->cfg.opts;
+  char kind_copy[17];
+  snprintf(kind_copy, sizeof kind_copy, "%s", kind);
+  o.world.terrain = kind_copy;
+  o.world.terrain_seed = seed;
+  mcp_world *w = mcp_world_create(&o.world, why, why_len);
+  if (!w) return -1;
+  const mcp_domain *d = mcp_world_domain(w);
+  if (d->state_size > MCPLAN_ROBOT_STATE_T_MAX_STATE_BYTES) {
+    snprintf(why, why_len, "%s states (%zu bytes) do not fit a message",
+             d->name, d->state_size);
+    mcp_world_destroy(w);
+    return -1;
+  }
+  if (mcp_opts_resolve(&o, d, why, why_len)) {
+    mcp_world_destroy(w);
+    return -1;
+  }
+  mcp_planner_cfg pc = o.planner;
+  if (n->cfg.no_deadline)
+    pc.deadline = 0;
+  else if (!(pc.deadline > 0))
+    pc.deadline = d->cycle - n->cfg.margin;
+  if (!(pc.deadline >= 0) || (!n->cfg.no_deadline && pc.deadline <= 0)) {
+    snprintf(why, why_len, "margin %.3f s leaves no time in a %.3f s cycle",
+             n->cfg.margin, d->cycle);
+    mcp_world_destroy(w);
+    return -1;
+  }
+  size_t need = mcp_planner_size(&pc, d);
+  void *pbuf = need ? alloc_aligned(need) : NULL;
+  void *pending = alloc_aligned(d->state_size);
+  void *scratch = alloc_aligned(d->state_size);
+  int err = 0;
+  mcp_planner *p = pbuf ? mcp_planner_init(&pc, d, pbuf, need, &err) : NULL;
+  if (!p || !pending || !scratch) {
+    snprintf(why, why_len, "planner: %s",
+             mcp_strerror(err ? err : need ? MCP_ERR_SIZE : MCP_ERR_CONFIG));
+    free(pbuf);
+    free(pending);
+    free(scratch);
+    mcp_world_destroy(w);
+    return -1;
+  }
+  free(n->pbuf);
+  free(n->pending);
+  free(n->scratch);
+  mcp_world_destroy(n->world);
+  n->world = w;
+  n->dom = d;
+  n->pcfg = pc;
+  n->planner = p;
+  n->pbuf = pbuf;
+  n->pbuf_size = need;
+  n->pending = pending;
+  n->scratch = scratch;
+  snprintf(n->kind, sizeof n->kind, "%s", kind);
+  n->terrain_id = mlcm_terrain_fill(&n->own_terrain, w, kind, seed, 1);
+  n->has_pending = 0;
+  n->reset_due = 1;
+  return 0;
+}
+
+static void on_state(const lcm_recv_buf_t *rb, const char *ch, void *user) {
+  (void)ch;
+  mlcm_pnode *n = user;
+  mcplan_robot_state_t *m = &n->in_state;
+  int r = mlcm_decode_state(rb->data, (int)rb->data_size, m);
+  if (r == MLCM_ACCEPT) r = mlcm_state_check(m, n->dom, n->terrain_id, n->scratch);
+  if (r != MLCM_ACCEPT) {
+    n->counts.rejected[r]++;
+    return;
+  }
+  if (m->run_id != n->run_id) {
+    if (n->cfg.verbose || n->run_id)
+      fprintf(stderr, "mcplan-planner: following run %016llx from cycle %d\n",
+              (unsigned long long)m->run_id, (int)m->cycle);
+    n->run_id = m->run_id;
+    n->reset_due = 1;
+    n->answered_cycle = -1;
+  } else if (m->cycle < n->last_cycle) {
+    if (++n->stale_streak < STALE_FOLLOW) {
+      n->counts.rejected[MLCM_REJ_CYCLE]++;
+      return;
+    }
+    fprintf(stderr, "mcplan-planner: run %016llx went back to cycle %d; "
+            "following it\n", (unsigned long long)m->run_id, (int)m->cycle);
+    n->reset_due = 1;
+    n->answered_cycle = -1;
+  } else if (m->cycle == n->last_cycle) {
+    /* A repeat (lockstep resends while it waits): answer from the cache. */
+    n->stale_streak = 0;
+    if (n->answered_cycle == m->cycle + 1) {
+      int len = mcplan_action_cmd_t_encode(n->enc, 0, n->enc_size, &n->out_action);
+      if (len > 0) lcm_publish(n->lcm, n->cfg.ch_action, n->enc, len);
+      n->counts.resent++;
+    }
+    return;
+  }
+  n->stale_streak = 0;
+  n->last_cycle = m->cycle;
+  memcpy(n->pending, n->scratch, n->dom->state_size);
+  n->pending_cycle = m->cycle;
+  n->pending_exec = m->executing;
+  n->pending_arrival = mcp_clock_monotonic_now(NULL);
+  n->has_pending = 1;
+}
+
+static void on_terrain(const lcm_recv_buf_t *rb, const char *ch, void *user) {
+  (void)ch;
+  mlcm_pnode *n = user;
+  mcplan_terrain_t *m = &n->in_terrain;
+  int r = mlcm_decode_terrain(rb->data, (int)rb->data_size, m);
+  if (r == MLCM_ACCEPT) r = mlcm_terrain_check(m);
+  if (r == MLCM_ACCEPT && !mlcm_name_eq(m->domain, n->dom->name))
+    r = MLCM_REJ_DOMAIN;
+  if (r != MLCM_ACCEPT) {
+    n->counts.rejected[r]++;
+    return;
+  }
+  if (m->terrain_id == n->terrain_id || m->terrain_id == n->failed_id ||
+      !n->cfg.follow_terrain)
+    return;
+  char kind[17];
+  mlcm_name_get(m->kind, kind);
+  n->want_rebuild = 1;
+  snprintf(n->want_kind, sizeof n->want_kind, "%s", kind);
+  n->want_seed = (uint64_t)m->terrain_seed;
+  n->want_id = m->terrain_id;
+}
+
+static void rebuild(mlcm_pnode *n) {
+  n->want_rebuild = 0;
+  char why[256];
+  fprintf(stderr, "mcplan-planner: the world announces %s terrain seed %llu; "
+          "rebuilding the model\n", n->want_kind, (unsigned long long)n->want_seed);
+  if (build_model(n, n->want_kind, n->want_seed, why, sizeof why)) {
+    fprintf(stderr, "mcplan-planner: cannot build that terrain: %s\n", why);
+    n->failed_id = n->want_id;
+    return;
+  }
+  if (n->terrain_id != n->want_id) {
+    fprintf(stderr, "mcplan-planner: the rebuilt terrain does not match the "
+            "announced platforms (%016llx vs %016llx); states on it will be "
+            "rejected\n", (unsigned long long)n->terrain_id,
+            (unsigned long long)n->want_id);
+    n->failed_id = n->want_id;
+  }
+}
+
+mlcm_pnode *mlcm_pnode_create(const mlcm_pnode_cfg *cfg, lcm_t *lcm,
+                              char *why, size_t why_len) {
+  mlcm_pnode *n = calloc(1, sizeof *n);
+  if (!n) {
+    snprintf(why, why_len, "out of memory");
+    return NULL;
+  }
+  n->cfg = *cfg;
+  n->lcm = lcm;
+  n->last_cycle = -1;
+  n->answered_cycle = -1;
+  n->enc_size = mlcm_msg_max_encoded();
+  n->enc = malloc((size_t)n->enc_size);
+  if (!n->enc) {
+    snprintf(why, why_len, "out of memory");
+    free(n);
+    return NULL;
+  }
+  if (build_model(n, cfg->opts.world.terrain, cfg->opts.world.terrain_seed,
+                  why, why_len)) {
+    free(n->enc);
+    free(n);
+    return NULL;
+  }
+  n->sub_state = lcm_subscribe(lcm, cfg->ch_state, on_state, n);
+  n->sub_terrain = lcm_subscribe(lcm, cfg->ch_terrain, on_terrain, n);
+  if (!n->sub_state || !n->sub_terrain) {
+    snprintf(why, why_len, "cannot subscribe to %s / %s", cfg->ch_state,
+             cfg->ch_terrain);
+    mlcm_pnode_destroy(n);
+    return NULL;
+  }
+  return n;
+}
+
+void mlcm_pnode_destroy(mlcm_pnode *n) {
+  if (!n) return;
+  if (n->sub_state) lcm_unsubscribe(n->lcm, n->sub_state);
+  if (n->sub_terrain) lcm_unsubscribe(n->lcm, n->sub_terrain);
+  free(n->pbuf);
+  free(n->pending);
+  free(n->scratch);
+  free(n->enc);
+  mcp_world_destroy(n->world);
+  free(n);
+}
+
+static void publish_encoded(mlcm_pnode *n, const char *ch, int len) {
+  if (len > 0) lcm_publish(n->lcm, ch, n->enc, len);
+}
+
+static int plan_pending(mlcm_pnode *n) {
+  n->has_pending = 0;
+  if (n->reset_due) {
+    mcp_planner_reset(n->planner);
+    n->reset_due = 0;
+  }
+  mcp_clock clock = mcp_clock_monotonic();
+  mcp_cycle_stats st;
+  memset(&st, 0, sizeof st);
+  int action = n->pending_exec;
+  int rc = mcp_planner_plan(n->planner, n->pending, n->pending_exec,
+                            n->pcfg.deadline > 0 ? &clock : NULL, &action, &st);
+  if (rc != MCP_OK) {
+    n->counts.rejected[rc == MCP_ERR_ACTION ? MLCM_REJ_ACTION : MLCM_REJ_VALUE]++;
+    return 0;
+  }
+  mlcm_action_fill(&n->out_action, n->dom, n->run_id, n->pending_cycle + 1, action);
+  publish_encoded(n, n->cfg.ch_action,
+                  mcplan_action_cmd_t_encode(n->enc, 0, n->enc_size, &n->out_action));
+  double wall = mcp_clock_monotonic_now(NULL) - n->pending_arrival;
+  n->answered_cycle = n->pending_cycle + 1;
+  int met = wall <= n->dom->cycle - n->cfg.margin;
+  n->counts.planned++;
+  if (!met) n->counts.deadline_misses++;
+  mlcm_status_fill(&n->out_status, n->dom, &n->pcfg, n->cfg.opts.seed,
+                   n->run_id, n->pending_cycle, action, &st, wall, met,
+                   &n->counts);
+  publish_encoded(n, n->cfg.ch_status,
+                  mcplan_planner_status_t_encode(n->enc, 0, n->enc_size, &n->out_status));
+  if (n->cfg.verbose)
+    fprintf(stderr, "cycle %d: %s -> %s, %.1f sim s, %d rollouts, %.2f ms%s\n",
+            n->pending_cycle, n->dom->action_names[n->pending_exec],
+            n->dom->action_names[action], st.sim_seconds, st.rollouts,
+            1e3 * wall, met ? "" : " LATE");
+  return 1;
+}
+
+int mlcm_pnode_step(mlcm_pnode *n, double timeout) {
+  int rc = mlcm_wait_fd(lcm_get_fileno(n->lcm), timeout);
+  if (rc < 0) return -1;
+  /* Drain everything queued: only the newest state is planned from. */
+  while (rc > 0) rc = lcm_handle_timeout(n->lcm, 0);
+  if (rc < 0) return -1;
+  if (n->want_rebuild) rebuild(n);
+  return n->has_pending ? plan_pending(n) : 0;
+}
+
+const mlcm_pcounts *mlcm_pnode_counts(const mlcm_pnode *n) { return &n->counts; }
+const mcp_domain *mlcm_pnode_domain(const mlcm_pnode *n) { return n->dom; }
+const mcp_planner_cfg *mlcm_pnode_planner_cfg(const mlcm_pnode *n) {
+  return &n->pcfg;
+}
