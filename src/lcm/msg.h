@@ -90,6 +90,7 @@ int mlcm_action_check(const mcplan_action_cmd_t *m, const mcp_domain *d,
 typedef struct mlcm_pcounts {
   int planned, deadline_misses, resent;
   int rejected[MLCM_REJ__COUNT];
+  double wall_sum, wall_max; /* s, arrival to publication (not sent) */
 } mlcm_pcounts;
 
 /* Status (planner side). `wall` is arrival-to-publication seconds. */

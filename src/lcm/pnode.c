@@ -306,6 +306,8 @@ static int plan_pending(mlcm_pnode *n) {
   n->answered_cycle = n->pending_cycle + 1;
   int met = wall <= n->dom->cycle - n->cfg.margin;
   n->counts.planned++;
+  n->counts.wall_sum += wall;
+  if (wall > n->counts.wall_max) n->counts.wall_max = wall;
   if (!met) n->counts.deadline_misses++;
   mlcm_status_fill(&n->out_status, n->dom, &n->pcfg, n->cfg.opts.seed,
                    n->run_id, n->pending_cycle, action, &st, wall, met,

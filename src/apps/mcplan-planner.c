@@ -1,0 +1,189 @@
+/* mcplan-planner: the planner as a standalone real-time daemon. It listens
+ * for the world's state over LCM and answers each cycle with the action for
+ * the next one, before the boundary minus a margin, then a status. */
+#include <errno.h>
+#include <sched.h>
+#include <signal.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/mman.h>
+
+#include <lcm/lcm.h>
+
+#include "lcm/cli.h"
+#include "lcm/pnode.h"
+#include "mcplan/opts.h"
+
+static volatile sig_atomic_t stop_flag;
+
+static void on_signal(int sig) {
+  (void)sig;
+  stop_flag = 1;
+}
+
+static void usage(FILE *f) {
+  fprintf(f,
+          "usage: mcplan-planner [flags]\n"
+          "Plans for a world over LCM (mcplan-sim, or a robot speaking the\n"
+          "mcplan messages): each state in, the next cycle's action out.\n"
+          "The planner's model of the world is built from the world flags and\n"
+          "rebuilt when the world announces another terrain.\n\n"
+          "daemon:\n"
+          "  --margin-ms MS            the action goes out this long before the\n"
+          "                            next boundary: deadline = cycle - margin (30)\n"
+          "  --no-deadline             search the whole budget every cycle\n"
+          "                            (lockstep tests; --deadline-ms overrides both)\n"
+          "  --no-follow-terrain       never rebuild the model from terrain messages\n"
+          "  --rt                      mlockall and SCHED_FIFO (needs privileges)\n"
+          "  --rt-priority N           SCHED_FIFO priority (20)\n"
+          "  --exit-after N            stop after N planned cycles (0 = run until\n"
+          "                            SIGINT or SIGTERM)\n"
+          "  --verbose                 a line per cycle on stderr\n"
+          "%s%s",
+          mlcm_cli_usage(), mcp_opts_usage());
+}
+
+/* Real-time mode: report each refusal plainly and carry on without it. */
+static void go_realtime(int prio) {
+  if (mlockall(MCL_CURRENT | MCL_FUTURE))
+    fprintf(stderr, "mcplan-planner: --rt: cannot lock memory (mlockall: %s); "
+            "this needs CAP_IPC_LOCK or a larger memlock limit (ulimit -l); "
+            "running with pageable memory\n", strerror(errno));
+  else
+    fprintf(stderr, "mcplan-planner: --rt: memory locked\n");
+  struct sched_param sp;
+  memset(&sp, 0, sizeof sp);
+  sp.sched_priority = prio;
+  if (sched_setscheduler(0, SCHED_FIFO, &sp))
+    fprintf(stderr, "mcplan-planner: --rt: SCHED_FIFO priority %d not permitted "
+            "(%s); this needs CAP_SYS_NICE or an rtprio limit (ulimit -r); "
+            "running under the normal scheduler\n", prio, strerror(errno));
+  else
+    fprintf(stderr, "mcplan-planner: --rt: SCHED_FIFO priority %d\n", prio);
+}
+
+int main(int argc, char **argv) {
+  mlcm_pnode_cfg cfg;
+  mlcm_pnode_cfg_default(&cfg);
+  mlcm_cli cli;
+  mlcm_cli_default(&cli);
+  int rt = 0;
+  long prio = 20, exit_after = 0;
+  char err[512];
+  for (int i = 1; i < argc; i++) {
+    const char *f = argv[i];
+    int rc = mcp_opts_parse_one(&cfg.opts, argc, argv, &i, err, sizeof err);
+    if (rc == 0) rc = mlcm_cli_parse_one(&cli, argc, argv, &i, err, sizeof err);
+    if (rc == 0) {
+      rc = 1;
+      double ms;
+      if (!strcmp(f, "--no-deadline")) {
+        cfg.no_deadline = 1;
+      } else if (!strcmp(f, "--no-follow-terrain")) {
+        cfg.follow_terrain = 0;
+      } else if (!strcmp(f, "--rt")) {
+        rt = 1;
+      } else if (!strcmp(f, "--verbose")) {
+        cfg.verbose = 1;
+      } else if (!strcmp(f, "--margin-ms") && i + 1 < argc) {
+        if (mcp_opts_double(argv[++i], 0, 1e6, &ms)) {
+          fprintf(stderr, "mcplan-planner: bad --margin-ms '%s'\n", argv[i]);
+          return 2;
+        }
+        cfg.margin = ms / 1e3;
+      } else if (!strcmp(f, "--rt-priority") && i + 1 < argc) {
+        if (mcp_opts_int(argv[++i], 1, 99, &prio)) {
+          fprintf(stderr, "mcplan-planner: bad --rt-priority '%s' (1-99)\n", argv[i]);
+          return 2;
+        }
+      } else if (!strcmp(f, "--exit-after") && i + 1 < argc) {
+        if (mcp_opts_int(argv[++i], 0, 1000000000, &exit_after)) {
+          fprintf(stderr, "mcplan-planner: bad --exit-after '%s'\n", argv[i]);
+          return 2;
+        }
+      } else {
+        rc = 0;
+      }
+    }
+    if (rc == 0) {
+      fprintf(stderr, "mcplan-planner: unknown flag '%s' (see --help)\n", f);
+      return 2;
+    }
+    if (rc < 0) {
+      fprintf(stderr, "mcplan-planner: %s\n", err);
+      return 2;
+    }
+  }
+  if (cfg.opts.help) {
+    usage(stdout);
+    return 0;
+  }
+  cfg.ch_state = cli.ch_state;
+  cfg.ch_action = cli.ch_action;
+  cfg.ch_status = cli.ch_status;
+  cfg.ch_terrain = cli.ch_terrain;
+
+  lcm_t *lcm = lcm_create(cli.url);
+  if (!lcm) {
+    fprintf(stderr, "mcplan-planner: cannot open LCM (%s); on a machine "
+            "without a multicast route try: ip route add 224.0.0.0/4 dev lo\n",
+            cli.url ? cli.url : "default URL");
+    return 1;
+  }
+  mlcm_pnode *node = mlcm_pnode_create(&cfg, lcm, err, sizeof err);
+  if (!node) {
+    fprintf(stderr, "mcplan-planner: %s\n", err);
+    lcm_destroy(lcm);
+    return 2;
+  }
+  struct sigaction sa;
+  memset(&sa, 0, sizeof sa);
+  sa.sa_handler = on_signal;
+  sigaction(SIGINT, &sa, NULL);
+  sigaction(SIGTERM, &sa, NULL);
+  if (rt) go_realtime((int)prio);
+
+  const mcp_domain *dom = mlcm_pnode_domain(node);
+  const mcp_planner_cfg *pc = mlcm_pnode_planner_cfg(node);
+  fprintf(stderr, "mcplan-planner: %s %s, horizon %.1f s, budget %.1f s, "
+          "deadline %.0f ms; listening on %s\n", dom->name,
+          mcp_planner_name(pc->kind), pc->horizon, pc->budget,
+          1e3 * pc->deadline, cfg.ch_state);
+  int status = 0;
+  while (!stop_flag) {
+    int rc = mlcm_pnode_step(node, 0.1);
+    if (rc < 0) {
+      fprintf(stderr, "mcplan-planner: LCM error\n");
+      status = 1;
+      break;
+    }
+    if (exit_after && mlcm_pnode_counts(node)->planned >= exit_after) break;
+  }
+
+  const mlcm_pcounts *c = mlcm_pnode_counts(node);
+  double met = c->planned ? 100.0 * (c->planned - c->deadline_misses) / c->planned : 100.0;
+  double mean_ms = c->planned ? 1e3 * c->wall_sum / c->planned : 0;
+  if (cfg.opts.json) {
+    printf("{\"planned\": %d, \"deadline_misses\": %d, \"deadlines_met_pct\": %.3f, "
+           "\"wall_ms_mean\": %.3f, \"wall_ms_max\": %.3f, \"resent\": %d",
+           c->planned, c->deadline_misses, met, mean_ms, 1e3 * c->wall_max,
+           c->resent);
+    for (int r = 0; r < MLCM_REJ__COUNT; r++)
+      printf(", \"rejected_%s\": %d", mlcm_rej_name(r), c->rejected[r]);
+    puts("}");
+  } else {
+    printf("mcplan-planner: %d cycles planned, %d deadline misses (%.2f %% met), "
+           "wall %.2f ms mean, %.2f ms max; %d repeated states answered\n",
+           c->planned, c->deadline_misses, met, mean_ms, 1e3 * c->wall_max,
+           c->resent);
+    printf("  rejected:");
+    for (int r = 0; r < MLCM_REJ__COUNT; r++)
+      printf(" %s %d", mlcm_rej_name(r), c->rejected[r]);
+    putchar('\n');
+  }
+  fflush(stdout);
+  mlcm_pnode_destroy(node);
+  lcm_destroy(lcm);
+  return status;
+}

@@ -1,0 +1,218 @@
+/* mcplan-sim: the world as its own process. It publishes the state at each
+ * cycle boundary over LCM, runs the action the planner sent for the cycle
+ * (or the last one again, counted as a miss) and prints the same summary
+ * as mcplan-run at the end. */
+#include <signal.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <lcm/lcm.h>
+
+#include "lcm/cli.h"
+#include "lcm/snode.h"
+#include "mcplan/opts.h"
+#include "mcplan/report.h"
+#include "mcplan/svg.h"
+
+static volatile sig_atomic_t stop_flag;
+
+static void on_signal(int sig) {
+  (void)sig;
+  stop_flag = 1;
+}
+
+static void on_sample(void *user, const mcp_obs *o) {
+  mcp_svg_rec_add(user, o);
+}
+
+static void usage(FILE *f) {
+  fprintf(f,
+          "usage: mcplan-sim [flags]\n"
+          "The world over LCM: publishes the state each cycle, runs the\n"
+          "actions mcplan-planner sends, prints mcplan-run's summary.\n\n"
+          "world node:\n"
+          "  --lockstep                wait for each cycle's action instead of\n"
+          "                            keeping real time (deterministic runs)\n"
+          "  --lockstep-timeout S      lockstep: give up waiting after S s and\n"
+          "                            repeat the last action (10)\n"
+          "  --resend S                lockstep: repeat the state every S s while\n"
+          "                            waiting (1)\n"
+          "  --terrain-period S        s between terrain messages (2)\n"
+          "  --verbose                 a line per cycle on stderr\n"
+          "%s%s"
+          "The planner flags (--planner, --horizon, ...) only name the run in\n"
+          "the summary when no planner status arrives.\n",
+          mlcm_cli_usage(), mcp_opts_usage());
+}
+
+static void print_counts(FILE *f, const char *what, const int *r) {
+  fprintf(f, "%s", what);
+  for (int k = 0; k < MLCM_REJ__COUNT; k++)
+    fprintf(f, " %s %d", mlcm_rej_name(k), r[k]);
+  fputc('\n', f);
+}
+
+int main(int argc, char **argv) {
+  mlcm_snode_cfg cfg;
+  mlcm_snode_cfg_default(&cfg);
+  mlcm_cli cli;
+  mlcm_cli_default(&cli);
+  char err[512];
+  for (int i = 1; i < argc; i++) {
+    const char *f = argv[i];
+    int rc = mcp_opts_parse_one(&cfg.opts, argc, argv, &i, err, sizeof err);
+    if (rc == 0) rc = mlcm_cli_parse_one(&cli, argc, argv, &i, err, sizeof err);
+    if (rc == 0) {
+      rc = 1;
+      double *slot = NULL;
+      if (!strcmp(f, "--lockstep")) cfg.lockstep = 1;
+      else if (!strcmp(f, "--verbose")) cfg.verbose = 1;
+      else if (!strcmp(f, "--lockstep-timeout")) slot = &cfg.lockstep_timeout;
+      else if (!strcmp(f, "--resend")) slot = &cfg.resend;
+      else if (!strcmp(f, "--terrain-period")) slot = &cfg.terrain_period;
+      else rc = 0;
+      if (slot && (i + 1 >= argc || mcp_opts_double(argv[++i], 0.01, 1e6, slot))) {
+        fprintf(stderr, "mcplan-sim: %s needs seconds >= 0.01\n", f);
+        return 2;
+      }
+    }
+    if (rc == 0) {
+      fprintf(stderr, "mcplan-sim: unknown flag '%s' (see --help)\n", f);
+      return 2;
+    }
+    if (rc < 0) {
+      fprintf(stderr, "mcplan-sim: %s\n", err);
+      return 2;
+    }
+  }
+  if (cfg.opts.help) {
+    usage(stdout);
+    return 0;
+  }
+  cfg.ch_state = cli.ch_state;
+  cfg.ch_action = cli.ch_action;
+  cfg.ch_status = cli.ch_status;
+  cfg.ch_terrain = cli.ch_terrain;
+
+  lcm_t *lcm = lcm_create(cli.url);
+  if (!lcm) {
+    fprintf(stderr, "mcplan-sim: cannot open LCM (%s); on a machine without "
+            "a multicast route try: ip route add 224.0.0.0/4 dev lo\n",
+            cli.url ? cli.url : "default URL");
+    return 1;
+  }
+  /* Everything is allocated before the first cycle. */
+  FILE *trace = NULL;
+  if (cfg.opts.trace) {
+    trace = fopen(cfg.opts.trace, "w");
+    if (!trace) {
+      fprintf(stderr, "mcplan-sim: cannot write %s\n", cfg.opts.trace);
+      return 2;
+    }
+    mcp_report_trace_header(trace);
+    cfg.trace = trace;
+  }
+  mcp_svg_rec svg;
+  mcp_obs *samples = NULL;
+  if (cfg.opts.svg) {
+    cfg.sample_dt = 0.02;
+    int cap = (int)(cfg.opts.episode.duration / cfg.sample_dt) + 16;
+    samples = malloc(sizeof *samples * (size_t)cap);
+    if (!samples) return 2;
+    mcp_svg_rec_init(&svg, samples, cap);
+    cfg.on_sample = on_sample;
+    cfg.user = &svg;
+  }
+  mlcm_snode *node = mlcm_snode_create(&cfg, lcm, err, sizeof err);
+  if (!node) {
+    fprintf(stderr, "mcplan-sim: %s\n", err);
+    return 2;
+  }
+  const mcp_opts *o = mlcm_snode_opts(node);
+  const mcp_world *world = mlcm_snode_world(node);
+  const mcp_domain *dom = mcp_world_domain(world);
+  if (o->list_actions) {
+    for (int a = 0; a < dom->n_actions; a++) puts(dom->action_names[a]);
+    return 0;
+  }
+  struct sigaction sa;
+  memset(&sa, 0, sizeof sa);
+  sa.sa_handler = on_signal;
+  sigaction(SIGINT, &sa, NULL);
+  sigaction(SIGTERM, &sa, NULL);
+
+  mlcm_sresult res;
+  int rc = mlcm_snode_run(node, &stop_flag, &res);
+  if (trace) fclose(trace);
+  if (rc) {
+    fprintf(stderr, "mcplan-sim: run failed: %s\n", mcp_strerror(rc));
+    return 1;
+  }
+  const char *action_name = dom->action_names[o->planner.blind_action];
+  mcp_report_info info = {dom->name, mcp_planner_name(o->planner.kind),
+                          action_name, o->world.terrain, o->world.terrain_seed,
+                          o->seed, o->planner.horizon, o->planner.budget,
+                          o->planner.cp, o->episode.noise,
+                          o->planner.kind == MCP_PLANNER_BLIND, o->svg};
+  if (res.have_status) {
+    info.planner = mcp_planner_name((mcp_planner_kind)res.planner_kind);
+    info.horizon = res.horizon;
+    info.budget = res.budget;
+    info.cp = res.cp;
+    info.blind = res.planner_kind == MCP_PLANNER_BLIND;
+  }
+  if (o->svg) {
+    FILE *f = fopen(o->svg, "w");
+    char title[256];
+    snprintf(title, sizeof title, "%s %s on %s terrain (seed %llu), %s",
+             dom->name, info.planner, o->world.terrain,
+             (unsigned long long)o->world.terrain_seed,
+             res.ep.success ? "walked the whole run" : "fell");
+    svg.fell = !res.ep.success;
+    if (!f || mcp_svg_write(f, &svg, world,
+                            strcmp(dom->name, "cassie") ? MCP_SVG_SIDE : MCP_SVG_TOP,
+                            title)) {
+      fprintf(stderr, "mcplan-sim: cannot write %s\n", o->svg);
+      return 1;
+    }
+    fclose(f);
+  }
+  if (o->json) {
+    putchar('{');
+    mcp_report_json(stdout, &info, &res.ep);
+    printf(", \"transport\": \"lcm\", \"lockstep\": %s, \"run_id\": \"%016llx\", "
+           "\"interrupted\": %s, \"actions_received\": %d, \"action_misses\": %d, "
+           "\"duplicates\": %d, \"statuses\": %d, \"overruns\": %d",
+           cfg.lockstep ? "true" : "false", (unsigned long long)res.run_id,
+           stop_flag ? "true" : "false", res.actions, res.misses,
+           res.duplicates, res.statuses, res.overruns);
+    for (int k = 0; k < MLCM_REJ__COUNT; k++)
+      printf(", \"rejected_%s\": %d", mlcm_rej_name(k), res.rejected[k]);
+    if (res.have_status) {
+      printf(", \"planner_planned\": %d, \"planner_deadline_misses\": %d, "
+             "\"planner_resent\": %d", res.p_planned, res.p_deadline_misses,
+             res.p_resent);
+      for (int k = 0; k < MLCM_REJ__COUNT; k++)
+        printf(", \"planner_rejected_%s\": %d", mlcm_rej_name(k), res.p_rejected[k]);
+    }
+    puts("}");
+  } else {
+    mcp_report_text(stdout, &info, &res.ep);
+    printf("  lcm: run %016llx%s, %d actions received, %d misses (last action "
+           "repeated), %d duplicates, %d statuses, %d overruns%s\n",
+           (unsigned long long)res.run_id, cfg.lockstep ? " (lockstep)" : "",
+           res.actions, res.misses, res.duplicates, res.statuses, res.overruns,
+           stop_flag ? "; interrupted" : "");
+    print_counts(stdout, "  world rejected:", res.rejected);
+    if (res.have_status) {
+      printf("  planner: %d planned, %d deadline misses, %d repeated states "
+             "answered\n", res.p_planned, res.p_deadline_misses, res.p_resent);
+      print_counts(stdout, "  planner rejected:", res.p_rejected);
+    }
+  }
+  free(samples);
+  mlcm_snode_destroy(node);
+  lcm_destroy(lcm);
+  return 0;
+}

@@ -1,0 +1,41 @@
+#include "lcm/cli.h"
+
+#include <stdio.h>
+#include <string.h>
+
+#include "lcm/msg.h"
+
+void mlcm_cli_default(mlcm_cli *c) {
+  c->url = NULL;
+  c->ch_state = MLCM_CH_STATE;
+  c->ch_action = MLCM_CH_ACTION;
+  c->ch_status = MLCM_CH_STATUS;
+  c->ch_terrain = MLCM_CH_TERRAIN;
+}
+
+int mlcm_cli_parse_one(mlcm_cli *c, int argc, char **argv, int *i, char *err,
+                       size_t n) {
+  static const char *const flags[] = {"--lcm-url", "--ch-state", "--ch-action",
+                                      "--ch-status", "--ch-terrain", NULL};
+  const char **slots[] = {&c->url, &c->ch_state, &c->ch_action, &c->ch_status,
+                          &c->ch_terrain};
+  for (int k = 0; flags[k]; k++) {
+    if (strcmp(argv[*i], flags[k])) continue;
+    if (*i + 1 >= argc || !argv[*i + 1][0]) {
+      snprintf(err, n, "%s needs a value", flags[k]);
+      return -1;
+    }
+    *slots[k] = argv[++*i];
+    return 1;
+  }
+  return 0;
+}
+
+const char *mlcm_cli_usage(void) {
+  return "lcm:\n"
+         "  --lcm-url URL             e.g. udpm://239.255.76.67:7667?ttl=0 (LCM default)\n"
+         "  --ch-state NAME           state channel (" MLCM_CH_STATE ")\n"
+         "  --ch-action NAME          action channel (" MLCM_CH_ACTION ")\n"
+         "  --ch-status NAME          planner status channel (" MLCM_CH_STATUS ")\n"
+         "  --ch-terrain NAME         terrain channel (" MLCM_CH_TERRAIN ")\n";
+}

@@ -1,0 +1,18 @@
+/* Flags both LCM programs take: the LCM URL and the channel names. */
+#ifndef MCPLAN_LCM_CLI_H
+#define MCPLAN_LCM_CLI_H
+
+#include <stddef.h>
+
+typedef struct mlcm_cli {
+  const char *url; /* NULL: LCM's default (LCM_DEFAULT_URL or udpm) */
+  const char *ch_state, *ch_action, *ch_status, *ch_terrain;
+} mlcm_cli;
+
+void mlcm_cli_default(mlcm_cli *c);
+/* As mcp_opts_parse_one: 1 consumed, 0 not ours, -1 bad (message in err). */
+int mlcm_cli_parse_one(mlcm_cli *c, int argc, char **argv, int *i, char *err,
+                       size_t err_len);
+const char *mlcm_cli_usage(void);
+
+#endif

@@ -1,0 +1,313 @@
+#include "lcm/snode.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+#include <unistd.h>
+
+#include "lcm/pnode.h"
+#include "lcm/terrain.h"
+#include "mcplan/report.h"
+#include "mcplan/runtime.h"
+
+struct mlcm_snode {
+  mlcm_snode_cfg cfg;
+  mcp_opts opts;
+  lcm_t *lcm;
+  lcm_subscription_t *sub_action, *sub_status;
+  mcp_world *world;
+  const mcp_domain *dom;
+  void *state;
+
+  /* What the current cycle waits for. */
+  long long run_id;
+  int cycle, got_action, got_status, next_action;
+  int last_accepted_cycle, last_accepted_action;
+  mlcm_sresult *res;
+
+  mcplan_robot_state_t out_state;
+  mcplan_terrain_t out_terrain;
+  mcplan_action_cmd_t in_action;
+  mcplan_planner_status_t in_status, status;
+  uint8_t *enc;
+  int enc_size, state_len;
+  int64_t terrain_id;
+};
+
+void mlcm_snode_cfg_default(mlcm_snode_cfg *c) {
+  memset(c, 0, sizeof *c);
+  c->ch_state = MLCM_CH_STATE;
+  c->ch_action = MLCM_CH_ACTION;
+  c->ch_status = MLCM_CH_STATUS;
+  c->ch_terrain = MLCM_CH_TERRAIN;
+  c->lockstep_timeout = 10.0;
+  c->resend = 1.0;
+  c->terrain_period = 2.0;
+  c->status_wait = 0.2;
+  mcp_opts_default(&c->opts);
+}
+
+static void on_action(const lcm_recv_buf_t *rb, const char *ch, void *user) {
+  (void)ch;
+  mlcm_snode *n = user;
+  mcplan_action_cmd_t *m = &n->in_action;
+  int r = mlcm_decode_action(rb->data, (int)rb->data_size, m);
+  if (r == MLCM_ACCEPT) r = mlcm_action_check(m, n->dom, n->run_id, n->cycle + 1);
+  /* A planner answering a repeated state sends the same command again. */
+  if (r == MLCM_REJ_CYCLE && m->cycle == n->last_accepted_cycle &&
+      m->action == n->last_accepted_action &&
+      mlcm_action_check(m, n->dom, n->run_id, m->cycle) == MLCM_ACCEPT) {
+    n->res->duplicates++;
+    return;
+  }
+  if (r != MLCM_ACCEPT) {
+    n->res->rejected[r]++;
+    return;
+  }
+  if (n->got_action) {
+    /* A second, different answer for the same cycle: the first stands. */
+    if (m->action != n->next_action) n->res->rejected[MLCM_REJ_CYCLE]++;
+    else n->res->duplicates++;
+    return;
+  }
+  n->got_action = 1;
+  n->next_action = m->action;
+  n->last_accepted_cycle = m->cycle;
+  n->last_accepted_action = m->action;
+}
+
+static void on_status(const lcm_recv_buf_t *rb, const char *ch, void *user) {
+  (void)ch;
+  mlcm_snode *n = user;
+  mcplan_planner_status_t *m = &n->in_status;
+  int r = mlcm_decode_status(rb->data, (int)rb->data_size, m);
+  if (r == MLCM_ACCEPT) r = mlcm_status_check(m, n->dom, n->run_id, n->cycle);
+  if (r != MLCM_ACCEPT) {
+    n->res->rejected[r]++;
+    return;
+  }
+  if (n->got_status) return;
+  n->got_status = 1;
+  n->status = *m;
+}
+
+mlcm_snode *mlcm_snode_create(const mlcm_snode_cfg *cfg, lcm_t *lcm,
+                              char *why, size_t why_len) {
+  mlcm_snode *n = calloc(1, sizeof *n);
+  if (!n) {
+    snprintf(why, why_len, "out of memory");
+    return NULL;
+  }
+  n->cfg = *cfg;
+  n->opts = cfg->opts;
+  n->lcm = lcm;
+  n->world = mcp_world_create(&n->opts.world, why, why_len);
+  if (!n->world) {
+    free(n);
+    return NULL;
+  }
+  n->dom = mcp_world_domain(n->world);
+  if (mcp_opts_resolve(&n->opts, n->dom, why, why_len)) {
+    mlcm_snode_destroy(n);
+    return NULL;
+  }
+  if (n->dom->state_size > MCPLAN_ROBOT_STATE_T_MAX_STATE_BYTES) {
+    snprintf(why, why_len, "%s states (%zu bytes) do not fit a message",
+             n->dom->name, n->dom->state_size);
+    mlcm_snode_destroy(n);
+    return NULL;
+  }
+  n->enc_size = mlcm_msg_max_encoded();
+  n->enc = malloc((size_t)n->enc_size);
+  n->state = aligned_alloc(64, (n->dom->state_size + 63) / 64 * 64);
+  n->sub_action = lcm_subscribe(lcm, cfg->ch_action, on_action, n);
+  n->sub_status = lcm_subscribe(lcm, cfg->ch_status, on_status, n);
+  if (!n->enc || !n->state || !n->sub_action || !n->sub_status) {
+    snprintf(why, why_len, "out of memory or cannot subscribe");
+    mlcm_snode_destroy(n);
+    return NULL;
+  }
+  return n;
+}
+
+void mlcm_snode_destroy(mlcm_snode *n) {
+  if (!n) return;
+  if (n->sub_action) lcm_unsubscribe(n->lcm, n->sub_action);
+  if (n->sub_status) lcm_unsubscribe(n->lcm, n->sub_status);
+  free(n->enc);
+  free(n->state);
+  mcp_world_destroy(n->world);
+  free(n);
+}
+
+const mcp_world *mlcm_snode_world(const mlcm_snode *n) { return n->world; }
+const mcp_opts *mlcm_snode_opts(const mlcm_snode *n) { return &n->opts; }
+
+static double now(void) { return mcp_clock_monotonic_now(NULL); }
+
+/* Handle messages until `until` (monotonic s) or `done` becomes true. */
+static void pump(mlcm_snode *n, double until, const int *done,
+                 volatile sig_atomic_t *stop) {
+  for (;;) {
+    if ((done && *done) || (stop && *stop)) return;
+    double left = until - now();
+    if (left < 0) left = 0;
+    int rc = mlcm_wait_fd(lcm_get_fileno(n->lcm), left);
+    while (rc > 0) rc = lcm_handle_timeout(n->lcm, 0);
+    if (left <= 0) return;
+  }
+}
+
+static void publish_state(mlcm_snode *n) {
+  lcm_publish(n->lcm, n->cfg.ch_state, n->enc, n->state_len);
+}
+
+static void publish_terrain(mlcm_snode *n) {
+  n->out_terrain.utime = mlcm_utime_now();
+  int len = mcplan_terrain_t_encode(n->enc, 0, n->enc_size, &n->out_terrain);
+  if (len > 0) lcm_publish(n->lcm, n->cfg.ch_terrain, n->enc, len);
+}
+
+/* A run id nobody else is likely to draw: the clocks and the pid mixed. */
+static long long draw_run_id(void) {
+  struct timespec a, b;
+  clock_gettime(CLOCK_REALTIME, &a);
+  clock_gettime(CLOCK_MONOTONIC, &b);
+  uint64_t s = (uint64_t)a.tv_sec * 1000000007ULL ^ (uint64_t)a.tv_nsec ^
+               ((uint64_t)b.tv_nsec << 20) ^ ((uint64_t)getpid() << 40);
+  long long id = (long long)(mcp_rng_derive(s, 0x6c636d) & 0x7fffffffffffffffULL);
+  return id ? id : 1;
+}
+
+static int cmp_double(const void *a, const void *b) {
+  double x = *(const double *)a, y = *(const double *)b;
+  return (x > y) - (x < y);
+}
+
+int mlcm_snode_run(mlcm_snode *n, volatile sig_atomic_t *stop,
+                   mlcm_sresult *res) {
+  const mcp_domain *d = n->dom;
+  const mcp_episode_cfg *ec = &n->opts.episode;
+  memset(res, 0, sizeof *res);
+  res->ep.fell_at = -1.0;
+  n->res = res;
+  int action = ec->first_action >= 0 ? ec->first_action : d->default_action;
+  if (action < 0 || action >= d->n_actions) return MCP_ERR_ACTION;
+
+  n->run_id = draw_run_id();
+  res->run_id = n->run_id;
+  n->last_accepted_cycle = -1;
+  mcp_world_start(n->world, n->state);
+  mcp_rng noise;
+  mcp_rng_seed(&noise, ec->noise_seed);
+  n->terrain_id = mlcm_terrain_fill(&n->out_terrain, n->world, n->opts.world.terrain,
+                                    n->opts.world.terrain_seed, n->run_id);
+  publish_terrain(n);
+
+  static double wall_ms[MCP_EPISODE_MAX_TIMED];
+  int timed = 0;
+  double sim_sum = 0, rollouts_sum = 0, wall_sum = 0;
+  int cycles = (int)floor(ec->duration / d->cycle + 1e-9);
+  mcp_features acc = {0};
+  double t0 = now(), next_terrain = t0 + n->cfg.terrain_period;
+  for (int c = 0; c < cycles && !*stop; c++) {
+    if (!n->cfg.lockstep) pump(n, t0 + c * d->cycle, NULL, stop);
+    mcp_obs obs;
+    d->observe(d->ctx, n->state, &obs);
+    n->cycle = c;
+    n->got_action = n->got_status = 0;
+    mlcm_state_fill(&n->out_state, d, n->state, n->run_id, c, n->terrain_id,
+                    action, mcp_world_ground(n->world, obs.x));
+    n->state_len = mcplan_robot_state_t_encode(n->enc, 0, n->enc_size, &n->out_state);
+    publish_state(n);
+
+    if (n->cfg.lockstep) {
+      double give_up = now() + n->cfg.lockstep_timeout;
+      while (!n->got_action && !*stop && now() < give_up) {
+        double next = now() + n->cfg.resend;
+        pump(n, next < give_up ? next : give_up, &n->got_action, stop);
+        if (!n->got_action && !*stop && now() < give_up) publish_state(n);
+      }
+      if (n->got_action)
+        pump(n, now() + n->cfg.status_wait, &n->got_status, stop);
+    }
+    int rc = mcp_world_cycle(n->world, n->state, action, ec->noise, &noise,
+                             &acc, n->cfg.sample_dt, n->cfg.on_sample, n->cfg.user);
+    if (rc) return rc;
+    if (!n->cfg.lockstep) {
+      double boundary = t0 + (c + 1) * d->cycle;
+      if (now() > boundary) res->overruns++;
+      pump(n, boundary, NULL, stop);
+    }
+    if (now() >= next_terrain) {
+      publish_terrain(n);
+      next_terrain = now() + n->cfg.terrain_period;
+    }
+
+    mcp_cycle_stats st;
+    memset(&st, 0, sizeof st);
+    if (n->got_status) {
+      const mcplan_planner_status_t *s = &n->status;
+      st.sim_seconds = s->sim_seconds;
+      st.rollouts = s->rollouts;
+      st.nodes_used = s->nodes_used;
+      st.nodes_free = s->nodes_free;
+      st.high_water = s->high_water;
+      st.end = (mcp_end)s->end;
+      st.best_reward = s->best_reward;
+      double ms = 1e3 * s->wall_seconds;
+      res->statuses++;
+      sim_sum += st.sim_seconds;
+      rollouts_sum += st.rollouts;
+      wall_sum += ms;
+      if (st.sim_seconds > res->ep.sim_seconds_per_cycle_max)
+        res->ep.sim_seconds_per_cycle_max = st.sim_seconds;
+      if (ms > res->ep.wall_ms_per_cycle_max) res->ep.wall_ms_per_cycle_max = ms;
+      if (timed < MCP_EPISODE_MAX_TIMED) wall_ms[timed++] = ms;
+      if (st.high_water > res->ep.pool_high_water)
+        res->ep.pool_high_water = st.high_water;
+      res->ep.end_counts[st.end]++;
+      res->have_status = 1;
+      res->planner_kind = s->planner;
+      res->horizon = s->horizon;
+      res->budget = s->budget;
+      res->cp = s->cp;
+      res->planner_seed = (unsigned long long)s->seed;
+      res->p_planned = s->planned;
+      res->p_deadline_misses = s->deadline_misses;
+      res->p_resent = s->resent;
+      for (int r = 0; r < MLCM_REJ__COUNT; r++) res->p_rejected[r] = s->rejected[r];
+    }
+    if (n->cfg.trace) mcp_report_trace_row(n->cfg.trace, d, c, &obs, action, &st);
+    if (n->cfg.verbose)
+      fprintf(stderr, "cycle %d: x %.2f, ran %s, next %s%s\n", c, obs.x,
+              d->action_names[action],
+              d->action_names[n->got_action ? n->next_action : action],
+              n->got_action ? "" : " (MISS: repeated)");
+    res->ep.cycles = c + 1;
+    if (acc.terminal) {
+      res->ep.fell_at = acc.time;
+      break;
+    }
+    if (n->got_action) {
+      action = n->next_action;
+      res->actions++;
+    } else {
+      res->misses++;
+    }
+  }
+  res->ep.duration = acc.time;
+  res->ep.success = !acc.terminal && res->ep.cycles == cycles;
+  res->ep.distance = acc.progress;
+  res->ep.rms_velocity_error = acc.time > 0 ? sqrt(acc.vel_err2 / acc.time) : 0;
+  if (res->statuses) {
+    res->ep.sim_seconds_per_cycle_mean = sim_sum / res->statuses;
+    res->ep.rollouts_per_cycle_mean = rollouts_sum / res->statuses;
+    res->ep.wall_ms_per_cycle_mean = wall_sum / res->statuses;
+    qsort(wall_ms, (size_t)timed, sizeof wall_ms[0], cmp_double);
+    int k = (int)ceil(0.99 * timed) - 1;
+    res->ep.wall_ms_per_cycle_p99 = wall_ms[k < 0 ? 0 : k];
+  }
+  return MCP_OK;
+}
