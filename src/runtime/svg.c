@@ -43,6 +43,49 @@ static void path(FILE *f, const frame *fr, const mcp_svg_rec *r, int which,
   fputs("\"/>\n", f);
 }
 
+/* Everything of one strip of the run: terrain, paths, footholds, the fall. */
+static void strip(FILE *f, const frame *fr, const mcp_svg_rec *r,
+                  const mcp_world *world, double xa, double xb) {
+  if (world) mcp_world_svg_terrain(world, f, xa, xb, fr->v0, fr->scale);
+  /* The legs every 0.3 s of samples, faint: the gait at a glance. */
+  if (fr->view == MCP_SVG_SIDE) {
+    fputs("<g stroke=\"#999\" stroke-width=\"0.8\">\n", f);
+    for (int i = 0; i < r->n; i += 15) {
+      const mcp_obs *o = &r->obs[i];
+      if (o->x < xa - 1 || o->x > xb + 1) continue;
+      for (int leg = 0; leg < 2; leg++)
+        fprintf(f, "<line x1=\"%.1f\" y1=\"%.1f\" x2=\"%.1f\" y2=\"%.1f\"/>\n",
+                (o->x - fr->x0) * fr->scale, (fr->v0 - o->z) * fr->scale,
+                (o->foot[leg][0] - fr->x0) * fr->scale,
+                (fr->v0 - o->foot[leg][2]) * fr->scale);
+    }
+    fputs("</g>\n", f);
+  }
+  path(f, fr, r, 0, "#d62728", 1.2);
+  path(f, fr, r, 1, "#2ca02c", 1.2);
+  path(f, fr, r, -1, "#1f77b4", 2.0);
+  /* Footholds: where a foot's contact begins. */
+  for (int leg = 0; leg < 2; leg++)
+    for (int i = 1; i < r->n; i++)
+      if (r->obs[i].contact[leg] && !r->obs[i - 1].contact[leg]) {
+        const double *p = r->obs[i].foot[leg];
+        if (p[0] < xa - 0.5 || p[0] > xb + 0.5) continue;
+        fprintf(f, "<circle cx=\"%.1f\" cy=\"%.1f\" r=\"3\" fill=\"%s\"/>\n",
+                (p[0] - fr->x0) * fr->scale, (fr->v0 - up_of(fr, p)) * fr->scale,
+                leg ? "#2ca02c" : "#d62728");
+      }
+  if (r->fell) {
+    const mcp_obs *o = &r->obs[r->n - 1];
+    double body[3] = {o->x, o->y, o->z};
+    double cx = (o->x - fr->x0) * fr->scale;
+    double cy = (fr->v0 - up_of(fr, body)) * fr->scale;
+    fprintf(f, "<path d=\"M%.1f,%.1f l12,12 m0,-12 l-12,12\" stroke=\"black\" "
+               "stroke-width=\"3\"/>\n", cx - 6, cy - 6);
+    fprintf(f, "<text x=\"%.1f\" y=\"%.1f\" font-family=\"sans-serif\" "
+               "font-size=\"13\">fell at %.2f s</text>\n", cx + 10, cy - 10, o->t);
+  }
+}
+
 int mcp_svg_write(FILE *f, const mcp_svg_rec *r, const mcp_world *world,
                   mcp_svg_view view, const char *title) {
   if (r->n == 0) return -1;
@@ -63,37 +106,30 @@ int mcp_svg_write(FILE *f, const mcp_svg_rec *r, const mcp_world *world,
   xmax += 0.5;
   umin -= view == MCP_SVG_SIDE ? 0.4 : 1.0;
   umax += view == MCP_SVG_SIDE ? 0.3 : 1.0;
-  /* Long runs stay readable: about 60 px a metre, at most 4000 px wide. */
-  fr.scale = fmin(60.0, 4000.0 / (xmax - xmin));
-  fr.x0 = xmin;
+  /* A long side view is cut into strips stacked like lines of text, so the
+   * legs stay visible at 100 px a metre; a top view is one frame. */
+  int strips = view == MCP_SVG_SIDE ? (int)ceil((xmax - xmin) / 8.0) : 1;
+  if (strips < 1) strips = 1;
+  double strip_len = (xmax - xmin) / strips;
+  fr.scale = view == MCP_SVG_SIDE ? 100.0 : fmin(60.0, 4000.0 / (xmax - xmin));
   fr.v0 = umax;
-  double w = (xmax - xmin) * fr.scale, h = (umax - umin) * fr.scale + 24;
+  /* Room on the right for the fall label, and for the caption. */
+  double w = fmax(strip_len * fr.scale + 110, 760), sh = (umax - umin) * fr.scale;
+  double h = strips * sh + 24;
   fprintf(f, "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
              "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"%.0f\" "
              "height=\"%.0f\" viewBox=\"0 0 %.0f %.0f\">\n"
              "<rect width=\"100%%\" height=\"100%%\" fill=\"white\"/>\n",
           w, h, w, h);
-  if (world) mcp_world_svg_terrain(world, f, xmin, xmax, umax, fr.scale);
-  path(f, &fr, r, 0, "#d62728", 1.2);
-  path(f, &fr, r, 1, "#2ca02c", 1.2);
-  path(f, &fr, r, -1, "#1f77b4", 2.0);
-  /* Footholds: where a foot's contact begins. */
-  for (int leg = 0; leg < 2; leg++)
-    for (int i = 1; i < r->n; i++)
-      if (r->obs[i].contact[leg] && !r->obs[i - 1].contact[leg]) {
-        const double *p = r->obs[i].foot[leg];
-        fprintf(f, "<circle cx=\"%.1f\" cy=\"%.1f\" r=\"3\" fill=\"%s\"/>\n",
-                (p[0] - fr.x0) * fr.scale, (fr.v0 - up_of(&fr, p)) * fr.scale,
-                leg ? "#2ca02c" : "#d62728");
-      }
-  if (r->fell) {
-    const mcp_obs *o = &r->obs[r->n - 1];
-    double body[3] = {o->x, o->y, o->z};
-    double cx = (o->x - fr.x0) * fr.scale, cy = (fr.v0 - up_of(&fr, body)) * fr.scale;
-    fprintf(f, "<path d=\"M%.1f,%.1f l12,12 m0,-12 l-12,12\" stroke=\"black\" "
-               "stroke-width=\"3\" transform=\"translate(-6,-6)\"/>\n", cx, cy);
-    fprintf(f, "<text x=\"%.1f\" y=\"%.1f\" font-family=\"sans-serif\" "
-               "font-size=\"13\">fell at %.2f s</text>\n", cx + 10, cy - 10, o->t);
+  for (int k = 0; k < strips; k++) {
+    double xa = xmin + k * strip_len, xb = xa + strip_len;
+    fr.x0 = xa;
+    fprintf(f, "<clipPath id=\"strip%d\"><rect width=\"%.1f\" height=\"%.1f\"/>"
+               "</clipPath>\n<g transform=\"translate(0,%.1f)\">"
+               "<g clip-path=\"url(#strip%d)\">\n", k, w, sh, k * sh, k);
+    strip(f, &fr, r, world, xa, xb);
+    fprintf(f, "</g><text x=\"4\" y=\"14\" font-family=\"sans-serif\" "
+               "font-size=\"11\" fill=\"#555\">x = %.0f m</text></g>\n", xa);
   }
   fprintf(f, "<text x=\"6\" y=\"%.0f\" font-family=\"sans-serif\" font-size=\"13\">"
              "%s &#8212; body (blue), feet (red, green), footholds (dots)</text>\n",
