@@ -86,12 +86,12 @@ demo: all
 bench: all
 	$(BUILD)/mcplan-bench
 
-$(BUILD)/mcplan.pc: Makefile
-	@mkdir -p $(dir $@)
-	printf 'prefix=%s\nlibdir=$${prefix}/lib\nincludedir=$${prefix}/include\n\nName: mcplan\nDescription: Real-time Monte-Carlo planner for legged robots (UCT, MCDS)\nVersion: %s\nLibs: -L$${libdir} -lmcplan\nLibs.private: -lmujoco -llcm -lpthread -lm\nCflags: -I$${includedir}\n' \
-	  '$(PREFIX)' '$(VERSION)' > $@
-
-install: all $(BUILD)/mcplan.pc
+# The static library needs its dependencies on every link line, so they go
+# in Libs (not Libs.private).
+install: all
+	@mkdir -p $(BUILD)
+	printf 'prefix=%s\nlibdir=$${prefix}/lib\nincludedir=$${prefix}/include\n\nName: mcplan\nDescription: Real-time Monte-Carlo planner for legged robots (UCT, MCDS)\nVersion: %s\nLibs: -L$${libdir} -lmcplan -lmujoco -llcm -lpthread -lm\nCflags: -I$${includedir}\n' \
+	  '$(PREFIX)' '$(VERSION)' > $(BUILD)/mcplan.pc
 	install -d $(DESTDIR)$(PREFIX)/lib/pkgconfig $(DESTDIR)$(PREFIX)/include/mcplan \
 	  $(DESTDIR)$(PREFIX)/bin $(DESTDIR)$(PREFIX)/share/mcplan/models
 	install -m 644 $(LIB) $(DESTDIR)$(PREFIX)/lib/
