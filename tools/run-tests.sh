@@ -9,9 +9,8 @@ for t in "$@"; do
   CMOCKA_MESSAGE_OUTPUT=stdout "$t" >"$log" 2>&1
   rc=$?
   p=$(grep -c '^\[       OK \]' "$log")
-  f=$(grep -c '^\[  FAILED  \] [^0-9]' "$log")
-  f2=$(grep -E '^\[  ERROR   \]' "$log" | wc -l)
-  f=$((f + f2))
+  # cmocka names a failed case twice (as it fails, and in the list).
+  f=$(grep -E '^\[  FAILED  \] [A-Za-z_]' "$log" | sort -u | wc -l)
   if [ "$rc" != 0 ] && [ "$f" = 0 ]; then f=1; fi
   if [ "$f" != 0 ]; then
     cat "$log"

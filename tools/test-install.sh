@@ -5,7 +5,9 @@
 set -eu
 dest=$(mktemp -d)
 trap 'rm -rf "$dest"' EXIT
-make --no-print-directory -s install DESTDIR="$dest" PREFIX=/opt/mcplan >/dev/null
+# The plain build, even when called from a sanitizer run of make test.
+unset MAKEFLAGS MAKELEVEL MFLAGS
+make --no-print-directory -s install SANITIZE= BUILD=build DESTDIR="$dest" PREFIX=/opt/mcplan >/dev/null
 pc="$dest/opt/mcplan/lib/pkgconfig"
 cat >"$dest/use.c" <<'C'
 #include <stdio.h>
