@@ -30,8 +30,7 @@ struct mlcm_pnode {
   char kind[17];
   int64_t failed_id; /* an announced terrain we could not rebuild */
 
-  /* A terrain change asked for by a message, done outside the handler. */
-  int want_rebuild;
+  /* The terrain a message asked for. */
   char want_kind[17];
   uint64_t want_seed;
   int64_t want_id;
@@ -190,6 +189,8 @@ static void on_state(const lcm_recv_buf_t *rb, const char *ch, void *user) {
   n->has_pending = 1;
 }
 
+static void rebuild(mlcm_pnode *n);
+
 static void on_terrain(const lcm_recv_buf_t *rb, const char *ch, void *user) {
   (void)ch;
   mlcm_pnode *n = user;
@@ -205,16 +206,14 @@ static void on_terrain(const lcm_recv_buf_t *rb, const char *ch, void *user) {
   if (m->terrain_id == n->terrain_id || m->terrain_id == n->failed_id ||
       !n->cfg.follow_terrain)
     return;
-  char kind[17];
-  mlcm_name_get(m->kind, kind);
-  n->want_rebuild = 1;
-  snprintf(n->want_kind, sizeof n->want_kind, "%s", kind);
+  /* Rebuilt here, not later, so a state right behind it is accepted. */
+  mlcm_name_get(m->kind, n->want_kind);
   n->want_seed = (uint64_t)m->terrain_seed;
   n->want_id = m->terrain_id;
+  rebuild(n);
 }
 
 static void rebuild(mlcm_pnode *n) {
-  n->want_rebuild = 0;
   char why[256];
   fprintf(stderr, "mcplan-planner: the world announces %s terrain seed %llu; "
           "rebuilding the model\n", n->want_kind, (unsigned long long)n->want_seed);
@@ -328,7 +327,6 @@ int mlcm_pnode_step(mlcm_pnode *n, double timeout) {
   /* Drain everything queued: only the newest state is planned from. */
   while (rc > 0) rc = lcm_handle_timeout(n->lcm, 0);
   if (rc < 0) return -1;
-  if (n->want_rebuild) rebuild(n);
   return n->has_pending ? plan_pending(n) : 0;
 }
 
