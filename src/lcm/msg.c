@@ -122,6 +122,14 @@ int mlcm_state_check(const mcplan_robot_state_t *m, const mcp_domain *d,
   if (m->executing < 0 || m->executing >= d->n_actions) return MLCM_REJ_ACTION;
   memcpy(scratch, m->state, d->state_size);
   if (d->validate(d->ctx, scratch) != MCP_OK) return MLCM_REJ_VALUE;
+  /* The named fields must be the snapshot's own: a message changed on the
+   * way (or forged carelessly) disagrees with itself. */
+  mcp_obs o;
+  d->observe(d->ctx, scratch, &o);
+  double own[] = {o.t, o.x, o.z, o.pitch, o.vx};
+  double sent[] = {m->t, m->x, m->z, m->pitch, m->vx};
+  for (size_t i = 0; i < sizeof own / sizeof own[0]; i++)
+    if (fabs(own[i] - sent[i]) > 1e-9 * (1 + fabs(own[i]))) return MLCM_REJ_VALUE;
   return MLCM_ACCEPT;
 }
 

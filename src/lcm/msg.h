@@ -70,9 +70,10 @@ int mlcm_state_fill(mcplan_robot_state_t *m, const mcp_domain *d,
                     const void *state, int64_t run_id, int cycle,
                     int64_t terrain_id, int executing, double ground);
 /* State (planner side): domain and layout, terrain, finite named fields,
- * executing action, cycle >= 0, and the domain's own validate() on the
+ * executing action, cycle >= 0, the domain's own validate() on the
  * snapshot, which is first copied into `scratch` (state_size bytes,
- * suitably aligned). On acceptance `scratch` holds the state. */
+ * suitably aligned), and named fields equal to what the snapshot shows.
+ * On acceptance `scratch` holds the state. */
 int mlcm_state_check(const mcplan_robot_state_t *m, const mcp_domain *d,
                      int64_t terrain_id, void *scratch);
 

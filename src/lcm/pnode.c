@@ -38,6 +38,7 @@ struct mlcm_pnode {
   /* The run followed and the newest state not yet planned from. */
   int64_t run_id;
   int last_cycle, stale_streak, reset_due;
+  double last_t;
   int has_pending, pending_cycle, pending_exec;
   double pending_arrival;
   void *pending, *scratch; /* state_size bytes each */
@@ -170,6 +171,13 @@ static void on_state(const lcm_recv_buf_t *rb, const char *ch, void *user) {
             "following it\n", (unsigned long long)m->run_id, (int)m->cycle);
     n->reset_due = 1;
     n->answered_cycle = -1;
+  } else if (m->cycle > n->last_cycle && n->last_cycle >= 0 &&
+             fabs((m->t - n->last_t) - (m->cycle - n->last_cycle) * n->dom->cycle) >
+                 0.5 * n->dom->cycle) {
+    /* Time must advance with the cycle number: a cycle field changed on
+     * the way would otherwise make every real state look stale. */
+    n->counts.rejected[MLCM_REJ_CYCLE]++;
+    return;
   } else if (m->cycle == n->last_cycle) {
     /* A repeat (lockstep resends while it waits): answer from the cache. */
     n->stale_streak = 0;
@@ -182,6 +190,7 @@ static void on_state(const lcm_recv_buf_t *rb, const char *ch, void *user) {
   }
   n->stale_streak = 0;
   n->last_cycle = m->cycle;
+  n->last_t = m->t;
   memcpy(n->pending, n->scratch, n->dom->state_size);
   n->pending_cycle = m->cycle;
   n->pending_exec = m->executing;
