@@ -1,0 +1,246 @@
+/* The planner node over memq:// (LCM's in-process transport): it answers a
+ * state with the next cycle's action and a status, answers a repeated state
+ * from its cache, rejects states from the past and garbage, follows a
+ * restarted world and allocates nothing once running. */
+#include <math.h>
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <stdlib.h>
+#include <string.h>
+#include <cmocka.h>
+
+#include <lcm/lcm.h>
+
+#include "lcm/msg.h"
+#include "lcm/pnode.h"
+#include "lcm/terrain.h"
+#include "mcplan/rng.h"
+#include "mcplan/runtime.h"
+#include "support/alloc.h"
+
+typedef struct heard {
+  int actions, statuses, bad;
+  mcplan_action_cmd_t action;
+  mcplan_planner_status_t status;
+} heard;
+
+typedef struct fixture {
+  lcm_t *lcm;
+  mlcm_pnode *node;
+  mcp_world *world;
+  const mcp_domain *dom;
+  void *state;
+  int64_t terrain_id;
+  heard h;
+  mcplan_robot_state_t msg;
+  mcplan_terrain_t terrain;
+  uint8_t buf[16384];
+} fixture;
+
+static void on_action(const lcm_recv_buf_t *rb, const char *ch, void *user) {
+  (void)ch;
+  heard *h = user;
+  if (mlcm_decode_action(rb->data, (int)rb->data_size, &h->action) == MLCM_ACCEPT)
+    h->actions++;
+  else
+    h->bad++;
+}
+
+static void on_status(const lcm_recv_buf_t *rb, const char *ch, void *user) {
+  (void)ch;
+  heard *h = user;
+  if (mlcm_decode_status(rb->data, (int)rb->data_size, &h->status) == MLCM_ACCEPT)
+    h->statuses++;
+  else
+    h->bad++;
+}
+
+static int setup(void **ctx) {
+  fixture *f = calloc(1, sizeof *f);
+  f->lcm = lcm_create("memq://");
+  assert_non_null(f->lcm);
+  mlcm_pnode_cfg cfg;
+  mlcm_pnode_cfg_default(&cfg);
+  cfg.opts.world.terrain = "gaps";
+  cfg.opts.world.terrain_seed = 2;
+  cfg.opts.planner.kind = MCP_PLANNER_MCDS;
+  cfg.opts.planner.budget = 2.0;
+  cfg.no_deadline = 1;
+  char why[256];
+  f->node = mlcm_pnode_create(&cfg, f->lcm, why, sizeof why);
+  assert_non_null(f->node);
+  mcp_world_cfg wc = {"biped2d", "gaps", 2, NULL};
+  f->world = mcp_world_create(&wc, why, sizeof why);
+  assert_non_null(f->world);
+  f->dom = mcp_world_domain(f->world);
+  f->state = aligned_alloc(64, 4096);
+  mcp_world_start(f->world, f->state);
+  f->terrain_id = mlcm_terrain_fill(&f->terrain, f->world, "gaps", 2, 5);
+  lcm_subscribe(f->lcm, MLCM_CH_ACTION, on_action, &f->h);
+  lcm_subscribe(f->lcm, MLCM_CH_STATUS, on_status, &f->h);
+  *ctx = f;
+  return 0;
+}
+
+static int teardown(void **ctx) {
+  fixture *f = *ctx;
+  mlcm_pnode_destroy(f->node);
+  lcm_destroy(f->lcm);
+  mcp_world_destroy(f->world);
+  free(f->state);
+  free(f);
+  return 0;
+}
+
+/* Publish state(cycle) of run `run` from f->state (advanced by the caller). */
+static void send_state(fixture *f, int64_t run, int cycle, int executing) {
+  assert_int_equal(mlcm_state_fill(&f->msg, f->dom, f->state, run, cycle,
+                                   f->terrain_id, executing, 0.0), MCP_OK);
+  int n = mcplan_robot_state_t_encode(f->buf, 0, sizeof f->buf, &f->msg);
+  assert_true(n > 0);
+  lcm_publish(f->lcm, MLCM_CH_STATE, f->buf, n);
+}
+
+/* Let the node handle and plan, then deliver what it published to us. */
+static int step(fixture *f) {
+  int planned = mlcm_pnode_step(f->node, 0.05);
+  while (lcm_handle_timeout(f->lcm, 0) > 0) {
+  }
+  return planned;
+}
+
+static void advance(fixture *f, int action) {
+  mcp_features acc = {0};
+  assert_int_equal(mcp_world_cycle(f->world, f->state, action, 0, NULL, &acc, 0,
+                                   NULL, NULL), MCP_OK);
+}
+
+static void test_answers_next_cycle(void **ctx) {
+  fixture *f = *ctx;
+  send_state(f, 41, 0, f->dom->default_action);
+  assert_int_equal(step(f), 1);
+  assert_int_equal(f->h.actions, 1);
+  assert_int_equal(f->h.statuses, 1);
+  assert_int_equal(f->h.action.cycle, 1);
+  assert_int_equal(f->h.action.run_id, 41);
+  assert_int_equal(mlcm_action_check(&f->h.action, f->dom, 41, 1), MLCM_ACCEPT);
+  assert_int_equal(f->h.status.cycle, 0);
+  assert_int_equal(mlcm_status_check(&f->h.status, f->dom, 41, 0), MLCM_ACCEPT);
+  assert_true(f->h.status.sim_seconds > 0 && f->h.status.sim_seconds <= 2.0 + 1e-9);
+  assert_int_equal(f->h.status.planned, 1);
+  assert_int_equal(f->h.status.action, f->h.action.action);
+
+  /* The same state again: the cached answer, no second search. */
+  int first = f->h.action.action;
+  send_state(f, 41, 0, f->dom->default_action);
+  assert_int_equal(step(f), 0);
+  assert_int_equal(f->h.actions, 2);
+  assert_int_equal(f->h.statuses, 1);
+  assert_int_equal(f->h.action.action, first);
+  assert_int_equal(mlcm_pnode_counts(f->node)->resent, 1);
+
+  /* The next cycles, then one from the past. */
+  int a = first;
+  for (int c = 1; c <= 3; c++) {
+    advance(f, c == 1 ? f->dom->default_action : a);
+    send_state(f, 41, c, c == 1 ? first : a);
+    assert_int_equal(step(f), 1);
+    assert_int_equal(f->h.action.cycle, c + 1);
+    a = f->h.action.action;
+  }
+  int before = f->h.actions;
+  send_state(f, 41, 1, first); /* f->state no longer matches t: still stale */
+  assert_int_equal(step(f), 0);
+  assert_int_equal(f->h.actions, before);
+  assert_true(mlcm_pnode_counts(f->node)->rejected[MLCM_REJ_CYCLE] >= 1);
+}
+
+static void test_follows_restarted_world(void **ctx) {
+  fixture *f = *ctx;
+  send_state(f, 41, 0, 0);
+  assert_int_equal(step(f), 1);
+  advance(f, 0);
+  send_state(f, 41, 1, 0);
+  assert_int_equal(step(f), 1);
+  /* A new run from cycle 0: followed at once. */
+  mcp_world_start(f->world, f->state);
+  send_state(f, 99, 0, 0);
+  assert_int_equal(step(f), 1);
+  assert_int_equal(f->h.action.run_id, 99);
+  assert_int_equal(f->h.action.cycle, 1);
+  /* The same run id going back: rejected twice, followed the third time. */
+  advance(f, 0);
+  send_state(f, 99, 1, 0);
+  assert_int_equal(step(f), 1);
+  mcp_world_start(f->world, f->state);
+  int rej = mlcm_pnode_counts(f->node)->rejected[MLCM_REJ_CYCLE];
+  send_state(f, 99, 0, 0);
+  assert_int_equal(step(f), 0);
+  send_state(f, 99, 0, 0);
+  assert_int_equal(step(f), 0);
+  send_state(f, 99, 0, 0);
+  assert_int_equal(step(f), 1);
+  assert_int_equal(mlcm_pnode_counts(f->node)->rejected[MLCM_REJ_CYCLE], rej + 2);
+  assert_int_equal(f->h.action.cycle, 1);
+}
+
+static void test_rejects_garbage_and_forgeries(void **ctx) {
+  fixture *f = *ctx;
+  mcp_rng r;
+  mcp_rng_seed(&r, 3);
+  for (int k = 0; k < 50; k++) {
+    int len = 1 + (int)mcp_rng_below(&r, 9000);
+    for (int i = 0; i < len; i++) f->buf[i] = (uint8_t)mcp_rng_next(&r);
+    lcm_publish(f->lcm, k % 2 ? MLCM_CH_STATE : MLCM_CH_TERRAIN, f->buf, len);
+  }
+  assert_int_equal(step(f), 0);
+  assert_int_equal(mlcm_pnode_counts(f->node)->rejected[MLCM_REJ_DECODE], 50);
+  assert_int_equal(f->h.actions, 0);
+  /* A state on another terrain, a forged cycle (time does not follow). */
+  send_state(f, 41, 0, 0);
+  f->msg.terrain_id ^= 2;
+  int n = mcplan_robot_state_t_encode(f->buf, 0, sizeof f->buf, &f->msg);
+  lcm_publish(f->lcm, MLCM_CH_STATE, f->buf, n);
+  assert_int_equal(step(f), 1); /* the genuine one */
+  assert_int_equal(mlcm_pnode_counts(f->node)->rejected[MLCM_REJ_DOMAIN], 1);
+  send_state(f, 41, 7, 0);
+  assert_int_equal(step(f), 0);
+  assert_int_equal(mlcm_pnode_counts(f->node)->rejected[MLCM_REJ_CYCLE], 1);
+  /* A terrain message for our own terrain changes nothing; a corrupt one
+   * is counted. */
+  n = mcplan_terrain_t_encode(f->buf, 0, sizeof f->buf, &f->terrain);
+  lcm_publish(f->lcm, MLCM_CH_TERRAIN, f->buf, n);
+  f->terrain.z[1] = NAN;
+  n = mcplan_terrain_t_encode(f->buf, 0, sizeof f->buf, &f->terrain);
+  lcm_publish(f->lcm, MLCM_CH_TERRAIN, f->buf, n);
+  step(f);
+  assert_int_equal(mlcm_pnode_counts(f->node)->rejected[MLCM_REJ_VALUE], 1);
+}
+
+static void test_no_allocation_when_running(void **ctx) {
+  fixture *f = *ctx;
+  int a = f->dom->default_action;
+  send_state(f, 5, 0, a);
+  assert_int_equal(step(f), 1);
+  test_alloc_counts t0 = test_alloc_get();
+  int exec = a;
+  for (int c = 1; c <= 15; c++) {
+    advance(f, exec);
+    exec = f->h.action.action;
+    send_state(f, 5, c, exec);
+    assert_int_equal(step(f), 1);
+  }
+  assert_int_equal(test_alloc_since(t0), 0);
+}
+
+int main(void) {
+  const struct CMUnitTest tests[] = {
+      cmocka_unit_test_setup_teardown(test_answers_next_cycle, setup, teardown),
+      cmocka_unit_test_setup_teardown(test_follows_restarted_world, setup, teardown),
+      cmocka_unit_test_setup_teardown(test_rejects_garbage_and_forgeries, setup, teardown),
+      cmocka_unit_test_setup_teardown(test_no_allocation_when_running, setup, teardown),
+  };
+  return cmocka_run_group_tests(tests, NULL, NULL);
+}
