@@ -170,20 +170,27 @@ static void test_follows_restarted_world(void **ctx) {
   assert_int_equal(step(f), 1);
   assert_int_equal(f->h.action.run_id, 99);
   assert_int_equal(f->h.action.cycle, 1);
-  /* The same run id going back: rejected twice, followed the third time. */
-  advance(f, 0);
-  send_state(f, 99, 1, 0);
-  assert_int_equal(step(f), 1);
+  /* The same run id going back: a replayed old state never wins; a run
+   * that moves on from there is followed on its third cycle. */
+  for (int c = 1; c <= 5; c++) {
+    advance(f, 0);
+    send_state(f, 99, c, 0);
+    assert_int_equal(step(f), 1);
+  }
   mcp_world_start(f->world, f->state);
   int rej = mlcm_pnode_counts(f->node)->rejected[MLCM_REJ_CYCLE];
-  send_state(f, 99, 0, 0);
+  for (int k = 0; k < 5; k++) {
+    send_state(f, 99, 0, 0);
+    assert_int_equal(step(f), 0);
+  }
+  advance(f, 0);
+  send_state(f, 99, 1, 0);
   assert_int_equal(step(f), 0);
-  send_state(f, 99, 0, 0);
-  assert_int_equal(step(f), 0);
-  send_state(f, 99, 0, 0);
+  advance(f, 0);
+  send_state(f, 99, 2, 0);
   assert_int_equal(step(f), 1);
-  assert_int_equal(mlcm_pnode_counts(f->node)->rejected[MLCM_REJ_CYCLE], rej + 2);
-  assert_int_equal(f->h.action.cycle, 1);
+  assert_int_equal(mlcm_pnode_counts(f->node)->rejected[MLCM_REJ_CYCLE], rej + 6);
+  assert_int_equal(f->h.action.cycle, 3);
 }
 
 static void test_rejects_garbage_and_forgeries(void **ctx) {

@@ -10,8 +10,9 @@
 #include "lcm/terrain.h"
 #include "mcplan/runtime.h"
 
-/* Stale states in a row after which the world is taken to have restarted
- * under the same run id (one forged message cannot lock the planner out). */
+/* Stale states of consecutive cycles after which the world is taken to have
+ * restarted under the same run id (one forged message cannot lock the
+ * planner out). */
 #define STALE_FOLLOW 3
 
 struct mlcm_pnode {
@@ -37,7 +38,7 @@ struct mlcm_pnode {
 
   /* The run followed and the newest state not yet planned from. */
   int64_t run_id;
-  int last_cycle, stale_streak, reset_due;
+  int last_cycle, stale_streak, stale_cycle, reset_due;
   double last_t;
   int has_pending, pending_cycle, pending_exec;
   double pending_arrival;
@@ -163,7 +164,12 @@ static void on_state(const lcm_recv_buf_t *rb, const char *ch, void *user) {
     n->reset_due = 1;
     n->answered_cycle = -1;
   } else if (m->cycle < n->last_cycle) {
-    if (++n->stale_streak < STALE_FOLLOW) {
+    /* Only a stale run that itself moves on counts towards following it,
+     * so replaying one old message again and again never does. */
+    n->stale_streak = n->stale_streak && m->cycle == n->stale_cycle + 1
+                          ? n->stale_streak + 1 : 1;
+    n->stale_cycle = m->cycle;
+    if (n->stale_streak < STALE_FOLLOW) {
       n->counts.rejected[MLCM_REJ_CYCLE]++;
       return;
     }

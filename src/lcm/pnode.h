@@ -13,7 +13,8 @@
  * status(c). A repeated state(c) is answered again from the cache (no
  * second search, so lockstep runs stay deterministic); a state from another
  * run resets the planner (the world restarted); states from the past are
- * rejected, unless three come in a row (then the world is followed).
+ * rejected, unless three of consecutive cycles come in a row (then the
+ * world is followed).
  *
  * All memory is allocated at create (and again only when the model is
  * rebuilt for a new terrain): decode targets, encode buffers, the planner.
