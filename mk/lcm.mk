@@ -43,3 +43,11 @@ LCM_DEMO_ARGS ?= --domain biped2d --planner mcds --terrain gaps \
                  --terrain-seed 7 --seed 7 --duration 30
 lcm-demo: all
 	@bash tools/lcm-demo.sh $(BUILD) $(LCM_DEMO_ARGS)
+
+# Test tools (tools/lcm-*.c): the fuzzer and the log-to-picture converter.
+LCM_TOOL_SRC := $(wildcard tools/lcm-*.c)
+LCM_TOOLS := $(LCM_TOOL_SRC:tools/%.c=$(BUILD)/%)
+$(BUILD)/lcm-%: $(BUILD)/obj/tools/lcm-%.o $(BUILD)/libmcplan.a
+	$(CC) $(SANFLAGS) $(LDFLAGS) $< $(BUILD)/libmcplan.a $(LDLIBS) -o $@
+all test-build: $(LCM_TOOLS)
+-include $(LCM_TOOLS:$(BUILD)/%=$(BUILD)/obj/tools/%.d)

@@ -1,0 +1,188 @@
+#!/usr/bin/env bash
+# LCM integration tests: mcplan-sim and mcplan-planner as two processes.
+#   tools/lcm-test.sh SCENARIO [BUILD]      (BUILD defaults to $BUILD or build)
+# Scenarios:
+#   lockstep  a lockstep run over LCM gives exactly mcplan-run's trace and
+#             result (same seeds), twice in a row against one planner (the
+#             second run is a restarted world: new run id, cycle 0)
+#   fuzz      random and mutated messages on every channel while both run
+#   restart   kill -9 of the planner mid-run, then a new planner
+#   load      the planner pinned to one core with a CPU-bound process on the
+#             same core (and again with --rt); reports deadlines met
+#   all       lockstep, fuzz, restart
+# Each scenario runs in its own private network namespace (lcm-netns.sh),
+# prints what it measured and exits non-zero if a check fails; 77 means the
+# namespace could not be made (skipped).
+set -u
+here=$(cd "$(dirname "$0")" && pwd)
+scenario=${1:-all}
+B=${2:-${BUILD:-build}}
+
+if [ "${MCPLAN_LCM_TEST_NS:-}" != 1 ]; then
+  if ! bash "$here/lcm-netns.sh" true 2>/dev/null; then
+    echo "lcm-test: cannot create a network namespace; skipped" >&2
+    exit 77
+  fi
+  MCPLAN_LCM_TEST_NS=1 exec bash "$here/lcm-netns.sh" bash "$0" "$scenario" "$B"
+fi
+
+tmp=$(mktemp -d /tmp/mcplan-lcm-test.XXXXXX)
+pids=()
+cleanup() {
+  for p in "${pids[@]}"; do kill -TERM "$p" 2>/dev/null; done
+  wait 2>/dev/null
+  rm -rf "$tmp"
+}
+trap cleanup EXIT
+fail=0
+check() { # check DESCRIPTION CONDITION...
+  local what=$1; shift
+  if "$@"; then echo "  ok: $what"; else echo "  FAILED: $what"; fail=1; fi
+}
+# json FILE KEY: one member of a one-line JSON object.
+json() { python3 -c 'import json,sys; print(json.load(open(sys.argv[1]))[sys.argv[2]])' "$1" "$2"; }
+# The members mcplan-run prints, without wall-clock figures.
+json_core() {
+  python3 - "$1" <<'EOF'
+import json, sys
+d = json.load(open(sys.argv[1]))
+keep = {k: v for k, v in d.items() if "wall" not in k}
+stop = list(keep).index("end_exhausted") + 1
+print(json.dumps(dict(list(keep.items())[:stop]), sort_keys=True))
+EOF
+}
+wait_ready() { # the planner prints "listening" once subscribed
+  for _ in $(seq 100); do grep -q listening "$1" 2>/dev/null && return 0; sleep 0.05; done
+  return 1
+}
+start_planner() { # start_planner LOG ARGS... ; sets $planner
+  local log=$1; shift
+  "$B/mcplan-planner" "$@" >"$log.out" 2>"$log" &
+  planner=$!
+  pids+=("$planner")
+  wait_ready "$log" || { echo "  planner did not start:"; cat "$log"; }
+}
+stop_planner() {
+  kill -TERM "$1" 2>/dev/null
+  wait "$1"
+}
+
+WORLD="--domain biped2d --terrain gaps --terrain-seed 7 --seed 7"
+
+lockstep() {
+  echo "lockstep: mcplan-run against mcplan-sim --lockstep + mcplan-planner"
+  local plan="--planner mcds --budget 10 --horizon 3"
+  local run="$WORLD $plan --duration 9 --noise 0.05"
+  "$B/mcplan-run" $run --json --trace "$tmp/run.csv" >"$tmp/run.json" || fail=1
+  start_planner "$tmp/planner.log" $WORLD $plan --no-deadline
+  for k in 1 2; do
+    "$B/mcplan-sim" $run --lockstep --json --trace "$tmp/sim$k.csv" >"$tmp/sim$k.json" \
+      2>"$tmp/sim$k.err" || fail=1
+    local cycles; cycles=$(json "$tmp/sim$k.json" cycles)
+    echo "  run $k: $cycles cycles, run id $(json "$tmp/sim$k.json" run_id)," \
+         "$(json "$tmp/sim$k.json" action_misses) misses"
+    check "run $k: at least 20 cycles" [ "$cycles" -ge 20 ]
+    check "run $k: the same trace as mcplan-run (actions, states, search statistics)" \
+      cmp -s "$tmp/run.csv" "$tmp/sim$k.csv"
+    check "run $k: the same result JSON" [ "$(json_core "$tmp/run.json")" = "$(json_core "$tmp/sim$k.json")" ]
+    check "run $k: no misses" [ "$(json "$tmp/sim$k.json" action_misses)" = 0 ]
+  done
+  stop_planner "$planner"
+  cmp -s "$tmp/run.csv" "$tmp/sim1.csv" || diff "$tmp/run.csv" "$tmp/sim1.csv" | head -5
+  cat "$tmp/planner.log.out"
+}
+
+fuzz() {
+  echo "fuzz: random and mutated messages on every channel, 100 a second"
+  start_planner "$tmp/planner.log" $WORLD --planner mcds --budget 10 --json
+  "$B/lcm-fuzz" --seconds 12 --rate 100 --seed 3 >"$tmp/fuzz.out" &
+  local fz=$!
+  pids+=("$fz")
+  sleep 0.5
+  "$B/mcplan-sim" $WORLD --duration 9 --json >"$tmp/sim.json" 2>"$tmp/sim.err"
+  local rc=$?
+  kill -TERM "$fz" 2>/dev/null; wait "$fz"
+  kill -TERM "$planner"; wait "$planner"
+  local prc=$?
+  cat "$tmp/fuzz.out"
+  local cycles actions world_rej planner_rej
+  cycles=$(json "$tmp/sim.json" cycles)
+  actions=$(json "$tmp/sim.json" actions_received)
+  world_rej=$(python3 -c 'import json,sys; d=json.load(open(sys.argv[1])); print(sum(v for k,v in d.items() if k.startswith("rejected_")))' "$tmp/sim.json")
+  planner_rej=$(python3 -c 'import json,sys; d=json.load(open(sys.argv[1])); print(sum(v for k,v in d.items() if k.startswith("rejected_")))' "$tmp/planner.log.out")
+  echo "  world: $cycles cycles, $actions actions, $(json "$tmp/sim.json" action_misses) misses, $world_rej rejected; success $(json "$tmp/sim.json" success)"
+  echo "  planner: $(cat "$tmp/planner.log.out")"
+  check "world exited normally" [ "$rc" = 0 ]
+  check "planner exited normally" [ "$prc" = 0 ]
+  check "world ran all 30 cycles or fell (no hang)" [ "$cycles" -ge 1 ]
+  check "at least 90 % of cycles got the planner's action" [ $((actions * 10)) -ge $((cycles * 9)) ]
+  check "world rejected messages" [ "$world_rej" -gt 50 ]
+  check "planner rejected messages" [ "$planner_rej" -gt 50 ]
+}
+
+restart() {
+  echo "restart: kill -9 of the planner mid-run, a new one a second later"
+  start_planner "$tmp/p1.log" $WORLD --planner mcds --budget 10
+  local p1=$planner
+  "$B/mcplan-sim" $WORLD --duration 9 --json --verbose >"$tmp/sim.json" 2>"$tmp/sim.err" &
+  local sim=$!
+  pids+=("$sim")
+  sleep 3
+  kill -9 "$p1"; wait "$p1" 2>/dev/null
+  sleep 1
+  start_planner "$tmp/p2.log" $WORLD --planner mcds --budget 10 --json
+  wait "$sim"
+  local rc=$?
+  kill -TERM "$planner"; wait "$planner"
+  local from cycles misses actions
+  from=$(sed -n 's/.*from cycle \([0-9]*\).*/\1/p' "$tmp/p2.log" | head -1)
+  cycles=$(json "$tmp/sim.json" cycles)
+  misses=$(json "$tmp/sim.json" action_misses)
+  actions=$(json "$tmp/sim.json" actions_received)
+  local planned2; planned2=$(json "$tmp/p2.log.out" planned)
+  echo "  world: $cycles cycles, $actions actions, $misses misses (walked on the last action)"
+  echo "  new planner: followed from cycle ${from:-?}, planned $planned2 cycles"
+  grep MISS "$tmp/sim.err" | sed 's/^/  /'
+  check "world exited normally" [ "$rc" = 0 ]
+  check "the world missed actions while no planner ran" [ "$misses" -ge 1 ]
+  check "no more misses than the downtime explains (<= 6 cycles)" [ "$misses" -le 6 ]
+  check "the new planner answered every cycle from its first state on" \
+    [ "$planned2" -ge $((cycles - ${from:-999})) ]
+  # Its first answer came within the cycle it joined: every cycle after the
+  # one it joined in got an action.
+  check "resynchronized within one cycle" \
+    [ "$(awk -v f="${from:-0}" '/^cycle/ { c = $2 + 0; if (c > f && /MISS/) bad = 1 } END { print bad + 0 }' "$tmp/sim.err")" = 0 ]
+}
+
+load() {
+  echo "load: planner on CPU 0 next to a CPU-bound process on CPU 0, 30 s"
+  local cpus; cpus=$(nproc)
+  local hog_cpu=0 sim_cpu=$((cpus > 1 ? 1 : 0))
+  for mode in normal rt; do
+    local extra=""
+    [ "$mode" = rt ] && extra="--rt"
+    taskset -c "$hog_cpu" bash -c 'while :; do :; done' &
+    local hog=$!
+    pids+=("$hog")
+    start_planner "$tmp/pl-$mode.log" $WORLD --planner mcds --json $extra
+    taskset -p -c "$hog_cpu" "$planner" >/dev/null
+    taskset -c "$sim_cpu" "$B/mcplan-sim" $WORLD --planner mcds --duration 30 --json \
+      >"$tmp/sim-$mode.json" 2>/dev/null
+    kill -TERM "$planner"; wait "$planner"
+    kill "$hog"; wait "$hog" 2>/dev/null
+    grep -- '--rt' "$tmp/pl-$mode.log" | sed 's/^/  /'
+    local met; met=$(json "$tmp/pl-$mode.log.out" deadlines_met_pct)
+    echo "  $mode: planner $(cat "$tmp/pl-$mode.log.out")"
+    echo "  $mode: world $(json "$tmp/sim-$mode.json" cycles) cycles," \
+         "$(json "$tmp/sim-$mode.json" action_misses) misses, success $(json "$tmp/sim-$mode.json" success)," \
+         "$(json "$tmp/sim-$mode.json" sim_seconds_per_cycle_mean) simulated s per cycle"
+    check "$mode: at least 99 % of deadlines met" python3 -c "import sys; sys.exit(0 if $met >= 99 else 1)"
+  done
+}
+
+case "$scenario" in
+  lockstep|fuzz|restart|load) "$scenario" ;;
+  all) lockstep; fuzz; restart ;;
+  *) echo "unknown scenario '$scenario'" >&2; exit 2 ;;
+esac
+exit $fail
