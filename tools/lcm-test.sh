@@ -122,6 +122,8 @@ fuzz() {
 
 restart() {
   echo "restart: kill -9 of the planner mid-run, a new one a second later"
+  # Steps, not gaps: the blind walk the world falls back on must survive.
+  local WORLD="--domain biped2d --terrain steps --terrain-seed 7 --seed 7"
   start_planner "$tmp/p1.log" $WORLD --planner mcds --budget 10
   local p1=$planner
   "$B/mcplan-sim" $WORLD --duration 9 --json --verbose >"$tmp/sim.json" 2>"$tmp/sim.err" &

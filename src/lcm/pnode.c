@@ -157,9 +157,8 @@ static void on_state(const lcm_recv_buf_t *rb, const char *ch, void *user) {
     return;
   }
   if (m->run_id != n->run_id) {
-    if (n->cfg.verbose || n->run_id)
-      fprintf(stderr, "mcplan-planner: following run %016llx from cycle %d\n",
-              (unsigned long long)m->run_id, (int)m->cycle);
+    fprintf(stderr, "mcplan-planner: following run %016llx from cycle %d\n",
+            (unsigned long long)m->run_id, (int)m->cycle);
     n->run_id = m->run_id;
     n->reset_due = 1;
     n->answered_cycle = -1;

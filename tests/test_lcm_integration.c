@@ -1,0 +1,47 @@
+/* LCM integration, run from `make test`: world and planner as two
+ * processes in a private network namespace (tools/lcm-test.sh): a lockstep
+ * run equals mcplan-run's, both survive a fuzzer on every channel, and a
+ * planner killed with -9 and restarted is followed within one cycle. */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <sys/wait.h>
+#include <cmocka.h>
+
+static void run_scenario(const char *name) {
+  char cmd[256];
+  snprintf(cmd, sizeof cmd, "bash tools/lcm-test.sh %s", name);
+  fflush(stdout);
+  int rc = system(cmd);
+  assert_true(WIFEXITED(rc));
+  /* 77: no network namespace on this machine (the script says so). */
+  if (WEXITSTATUS(rc) == 77) skip();
+  assert_int_equal(WEXITSTATUS(rc), 0);
+}
+
+static void test_lockstep_equals_in_process(void **st) {
+  (void)st;
+  run_scenario("lockstep");
+}
+
+static void test_fuzzing_every_channel(void **st) {
+  (void)st;
+  run_scenario("fuzz");
+}
+
+static void test_planner_killed_and_restarted(void **st) {
+  (void)st;
+  run_scenario("restart");
+}
+
+int main(void) {
+  const struct CMUnitTest tests[] = {
+      cmocka_unit_test(test_lockstep_equals_in_process),
+      cmocka_unit_test(test_fuzzing_every_channel),
+      cmocka_unit_test(test_planner_killed_and_restarted),
+  };
+  return cmocka_run_group_tests(tests, NULL, NULL);
+}
