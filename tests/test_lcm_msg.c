@@ -236,6 +236,10 @@ static void test_terrain_platforms(void **ctx) {
   assert_int_equal(mlcm_terrain_check(t2), MLCM_REJ_VALUE);
   t2->n_platforms = t->n_platforms;
   assert_int_equal(mlcm_terrain_check(t2), MLCM_ACCEPT);
+  /* The generator's seed is part of the fingerprint. */
+  t2->terrain_seed = 4;
+  assert_int_equal(mlcm_terrain_check(t2), MLCM_REJ_VALUE);
+  assert_true(mlcm_terrain_id(t2) != t->terrain_id);
   free(t2);
   mcp_world_destroy(w2);
 }

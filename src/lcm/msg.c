@@ -231,7 +231,7 @@ int mlcm_terrain_check(const mcplan_terrain_t *m) {
         !(m->x0[i] < m->x1[i]) || (i > 0 && m->x0[i] < m->x1[i - 1]))
       return MLCM_REJ_VALUE;
   }
-  if (mlcm_terrain_id(m->n_platforms, m->x0, m->x1, m->z) != m->terrain_id)
+  if (mlcm_terrain_id(m) != m->terrain_id)
     return MLCM_REJ_VALUE;
   return MLCM_ACCEPT;
 }

@@ -50,18 +50,26 @@ int mlcm_terrain_scan(const mcp_world *w, double x0, double x1, double *px0,
   return n;
 }
 
-int64_t mlcm_terrain_id(int n, const double *x0, const double *x1,
-                        const double *z) {
+static uint64_t fnv(uint64_t h, uint64_t v) {
+  for (int b = 0; b < 8; b++) {
+    h ^= (v >> (8 * b)) & 0xff;
+    h *= 1099511628211ULL;
+  }
+  return h;
+}
+
+int64_t mlcm_terrain_id(const mcplan_terrain_t *m) {
   uint64_t h = 1469598103934665603ULL;
+  for (int i = 0; i < 16; i++) h = fnv(h, m->domain[i]);
+  for (int i = 0; i < 16; i++) h = fnv(h, m->kind[i]);
+  h = fnv(h, (uint64_t)m->terrain_seed);
+  int n = m->n_platforms < 0 ? 0 : m->n_platforms > MCPLAN_TERRAIN_T_MAX_PLATFORMS
+                                        ? MCPLAN_TERRAIN_T_MAX_PLATFORMS : m->n_platforms;
+  h = fnv(h, (uint64_t)n);
   for (int i = 0; i < n; i++) {
-    double v[3] = {x0[i], x1[i], z[i]};
-    for (int k = 0; k < 3; k++) {
-      uint64_t q = (uint64_t)llround(v[k] * 1e4);
-      for (int b = 0; b < 8; b++) {
-        h ^= (q >> (8 * b)) & 0xff;
-        h *= 1099511628211ULL;
-      }
-    }
+    h = fnv(h, (uint64_t)llround(m->x0[i] * 1e4));
+    h = fnv(h, (uint64_t)llround(m->x1[i] * 1e4));
+    h = fnv(h, (uint64_t)llround(m->z[i] * 1e4));
   }
   return h ? (int64_t)h : 1;
 }
@@ -78,6 +86,6 @@ int64_t mlcm_terrain_fill(mcplan_terrain_t *m, const mcp_world *w,
   m->cycle = d->cycle;
   m->n_platforms = mlcm_terrain_scan(w, MLCM_TERRAIN_X0, MLCM_TERRAIN_X1, m->x0,
                                      m->x1, m->z, MCPLAN_TERRAIN_T_MAX_PLATFORMS);
-  m->terrain_id = mlcm_terrain_id(m->n_platforms, m->x0, m->x1, m->z);
+  m->terrain_id = mlcm_terrain_id(m);
   return m->terrain_id;
 }

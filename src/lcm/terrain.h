@@ -24,9 +24,10 @@
 int mlcm_terrain_scan(const mcp_world *w, double x0, double x1, double *px0,
                       double *px1, double *pz, int max);
 
-/* Fingerprint of a platform list (FNV-1a over 0.1 mm units); never 0. */
-int64_t mlcm_terrain_id(int n, const double *x0, const double *x1,
-                        const double *z);
+/* Fingerprint of a terrain message: its domain, generator and seed (a 3-D
+ * course differs from another by more than its ground profile) and its
+ * platforms in 0.1 mm units (FNV-1a); never 0. */
+int64_t mlcm_terrain_id(const mcplan_terrain_t *m);
 
 /* The whole message for a world (utime and run id included); returns the
  * terrain id. */
