@@ -1,7 +1,8 @@
 /* LCM integration, run from `make test`: world and planner as two
  * processes in a private network namespace (tools/lcm-test.sh): a lockstep
  * run equals mcplan-run's, both survive a fuzzer on every channel, and a
- * planner killed with -9 and restarted is followed within one cycle. */
+ * planner killed with -9 and restarted is followed within one cycle, and
+ * an lcm-logger recording turns into mcplan-run's picture. */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -37,11 +38,17 @@ static void test_planner_killed_and_restarted(void **st) {
   run_scenario("restart");
 }
 
+static void test_log_to_picture(void **st) {
+  (void)st;
+  run_scenario("log");
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_lockstep_equals_in_process),
       cmocka_unit_test(test_fuzzing_every_channel),
       cmocka_unit_test(test_planner_killed_and_restarted),
+      cmocka_unit_test(test_log_to_picture),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -9,7 +9,9 @@
 #   restart   kill -9 of the planner mid-run, then a new planner
 #   load      the planner pinned to one core with a CPU-bound process on the
 #             same core (and again with --rt); reports deadlines met
-#   all       lockstep, fuzz, restart
+#   log       lcm-logger records a run; lcm-log-svg draws the same picture
+#             as mcplan-run --svg
+#   all       lockstep, fuzz, restart, log
 # Each scenario runs in its own private network namespace (lcm-netns.sh),
 # prints what it measured and exits non-zero if a check fails; 77 means the
 # namespace could not be made (skipped).
@@ -156,6 +158,24 @@ restart() {
     [ "$(awk -v f="${from:-0}" '/^cycle/ { c = $2 + 0; if (c > f && /MISS/) bad = 1 } END { print bad + 0 }' "$tmp/sim.err")" = 0 ]
 }
 
+log() {
+  echo "log: lcm-logger records a lockstep run; lcm-log-svg draws mcplan-run's picture"
+  local plan="--planner mcds --budget 10"
+  "$B/mcplan-run" $WORLD $plan --duration 9 --svg "$tmp/run.svg" >/dev/null || fail=1
+  lcm-logger -q -f "$tmp/run.lcmlog" 2>/dev/null &
+  local logger=$!
+  pids+=("$logger")
+  start_planner "$tmp/planner.log" $WORLD $plan --no-deadline
+  sleep 0.3
+  "$B/mcplan-sim" $WORLD $plan --duration 9 --lockstep >/dev/null 2>&1 || fail=1
+  sleep 0.3
+  kill -INT "$logger"; wait "$logger"
+  stop_planner "$planner"
+  "$B/lcm-log-svg" "$tmp/run.lcmlog" "$tmp/log.svg" | sed 's/^/  /'
+  check "lcm-log-svg wrote a picture" [ -s "$tmp/log.svg" ]
+  check "the picture from the log is mcplan-run's, byte for byte" cmp -s "$tmp/run.svg" "$tmp/log.svg"
+}
+
 load() {
   echo "load: planner on CPU 0 next to a CPU-bound process on CPU 0, 30 s"
   local cpus; cpus=$(nproc)
@@ -183,8 +203,8 @@ load() {
 }
 
 case "$scenario" in
-  lockstep|fuzz|restart|load) "$scenario" ;;
-  all) lockstep; fuzz; restart ;;
+  lockstep|fuzz|restart|load|log) "$scenario" ;;
+  all) lockstep; fuzz; restart; log ;;
   *) echo "unknown scenario '$scenario'" >&2; exit 2 ;;
 esac
 exit $fail
