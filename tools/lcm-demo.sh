@@ -1,0 +1,34 @@
+#!/usr/bin/env bash
+# make lcm-demo: mcplan-sim (the world, in real time) and mcplan-planner (the
+# planner daemon) as two processes in a private network namespace, for one
+# 30 s run; lcm-logger records it and lcm-log-svg draws it. Both summaries
+# are printed.
+#   tools/lcm-demo.sh BUILD [shared flags: --domain ... --duration S]
+set -u
+here=$(cd "$(dirname "$0")" && pwd)
+B=${1:-build}
+shift || true
+if [ "${MCPLAN_LCM_DEMO_NS:-}" != 1 ]; then
+  MCPLAN_LCM_DEMO_NS=1 exec bash "$here/lcm-netns.sh" bash "$0" "$B" "$@"
+fi
+args=("$@")
+log="$B/lcm-demo.lcmlog"
+svg="$B/lcm-demo.svg"
+lcm-logger -q -f "$log" 2>/dev/null &
+logger=$!
+"$B/mcplan-planner" "${args[@]}" >"$B/lcm-demo-planner.txt" 2>"$B/lcm-demo-planner.err" &
+planner=$!
+trap 'kill -TERM $planner $logger 2>/dev/null' EXIT
+for _ in $(seq 100); do grep -q listening "$B/lcm-demo-planner.err" && break; sleep 0.05; done
+echo "== mcplan-sim (the world, real time) =="
+"$B/mcplan-sim" "${args[@]}" --svg "$B/lcm-demo-sim.svg"
+rc=$?
+sleep 0.2
+kill -TERM "$planner"; wait "$planner"
+kill -INT "$logger"; wait "$logger" 2>/dev/null
+echo "== mcplan-planner (the daemon) =="
+cat "$B/lcm-demo-planner.txt"
+echo "== recording =="
+echo "  $log ($(du -h "$log" | cut -f1))"
+"$B/lcm-log-svg" "$log" "$svg" | sed 's/^/  /'
+exit $rc
