@@ -10,7 +10,6 @@ LCM_NAMES := $(LCM_TYPES:lcm_types/%.lcm=mcplan_%)
 GEN_SRC   += $(LCM_NAMES:%=$(BUILD)/gen/%.c)
 GEN_HDR   += $(LCM_NAMES:%=$(BUILD)/gen/%.h)
 LCM_JAR   := $(BUILD)/gen/mcplan_lcmtypes.jar
-LCM_CLASSPATH := /usr/share/java/lcm.jar:$(LCM_JAR)
 
 # One lcm-gen run writes every type; a stamp keeps make from running it
 # once per file.
@@ -36,8 +35,13 @@ $(LCM_JAR): $(LCM_TYPES)
 .PHONY: spy lcm-jar lcm-demo lcm-test
 lcm-jar: $(LCM_JAR)
 
+# Debian's lcm-spy script passes -Xincgc, which Java 9 and later refuse, so
+# the spy's main class is started directly, with our types on the class
+# path (jchart2d draws its charts when installed).
+LCM_SPY_CP := /usr/share/java/lcm.jar$(if $(wildcard /usr/share/java/jchart2d.jar),:/usr/share/java/jchart2d.jar):$(LCM_JAR)
+LCM_SPY := java -Djava.net.preferIPv4Stack=true -Xmx128m -cp $(LCM_SPY_CP) lcm.spy.Spy
 spy: $(LCM_JAR)
-	CLASSPATH=$(LCM_CLASSPATH) lcm-spy $(if $(LCM_URL),--lcm-url=$(LCM_URL))
+	$(LCM_SPY) $(if $(LCM_URL),--lcm-url='$(LCM_URL)')
 
 LCM_DEMO_ARGS ?= --domain biped2d --planner mcds --terrain gaps \
                  --terrain-seed 7 --seed 7 --duration 30
@@ -49,5 +53,5 @@ LCM_TOOL_SRC := $(wildcard tools/lcm-*.c)
 LCM_TOOLS := $(LCM_TOOL_SRC:tools/%.c=$(BUILD)/%)
 $(BUILD)/lcm-%: $(BUILD)/obj/tools/lcm-%.o $(BUILD)/libmcplan.a
 	$(CC) $(SANFLAGS) $(LDFLAGS) $< $(BUILD)/libmcplan.a $(LDLIBS) -o $@
-all test-build: $(LCM_TOOLS)
+all test-build: $(LCM_TOOLS) $(LCM_JAR)
 -include $(LCM_TOOLS:$(BUILD)/%=$(BUILD)/obj/tools/%.d)

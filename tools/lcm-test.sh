@@ -11,7 +11,8 @@
 #             same core (and again with --rt); reports deadlines met
 #   log       lcm-logger records a run; lcm-log-svg draws the same picture
 #             as mcplan-run --svg
-#   all       lockstep, fuzz, restart, log
+#   spy       lcm-spy starts under xvfb with the types jar and finds our types
+#   all       lockstep, fuzz, restart, log, spy
 # Each scenario runs in its own private network namespace (lcm-netns.sh),
 # prints what it measured and exits non-zero if a check fails; 77 means the
 # namespace could not be made (skipped).
@@ -176,6 +177,33 @@ log() {
   check "the picture from the log is mcplan-run's, byte for byte" cmp -s "$tmp/run.svg" "$tmp/log.svg"
 }
 
+spy() {
+  echo "spy: lcm-spy under xvfb with the types jar, while a run publishes"
+  local jar="$B/gen/mcplan_lcmtypes.jar"
+  local cp=/usr/share/java/lcm.jar
+  [ -f /usr/share/java/jchart2d.jar ] && cp=$cp:/usr/share/java/jchart2d.jar
+  check "the types jar exists" [ -s "$jar" ]
+  check "the jar holds the four mcplan types" \
+    [ "$(unzip -l "$jar" | grep -c 'mcplan/.*_t\.class')" = 4 ]
+  start_planner "$tmp/planner.log" $WORLD --planner blind
+  timeout 8 xvfb-run -a java -Djava.net.preferIPv4Stack=true -Xmx128m \
+    -cp "$cp:$jar" lcm.spy.Spy >"$tmp/spy.out" 2>&1 &
+  local spy=$!
+  sleep 3
+  "$B/mcplan-sim" $WORLD --duration 3 >/dev/null 2>&1
+  wait "$spy"
+  local rc=$?
+  stop_planner "$planner"
+  # Without our jar it finds none: the types found are ours.
+  timeout 5 xvfb-run -a java -Djava.net.preferIPv4Stack=true -Xmx128m \
+    -cp "$cp" lcm.spy.Spy >"$tmp/spy0.out" 2>&1
+  sed 's/^/  spy: /' "$tmp/spy.out"
+  check "lcm-spy ran until stopped (timeout, status 124)" [ "$rc" = 124 ]
+  check "lcm-spy found our 4 types" grep -q "Found 4 LCM types" "$tmp/spy.out"
+  check "without the jar it finds none" grep -q "Found 0 LCM types" "$tmp/spy0.out"
+  check "no Java exception" bash -c "! grep -q Exception '$tmp/spy.out'"
+}
+
 load() {
   echo "load: planner on CPU 0 next to a CPU-bound process on CPU 0, 30 s"
   local cpus; cpus=$(nproc)
@@ -203,8 +231,8 @@ load() {
 }
 
 case "$scenario" in
-  lockstep|fuzz|restart|load|log) "$scenario" ;;
-  all) lockstep; fuzz; restart; log ;;
+  lockstep|fuzz|restart|load|log|spy) "$scenario" ;;
+  all) lockstep; fuzz; restart; log; spy ;;
   *) echo "unknown scenario '$scenario'" >&2; exit 2 ;;
 esac
 exit $fail
