@@ -25,7 +25,8 @@ endif
 WARN    := -Wall -Wextra -Wpedantic -Wvla -Werror -Wshadow -Wstrict-prototypes
 CFLAGS  ?= $(OPT) -g
 ALL_CFLAGS = -std=c11 -D_POSIX_C_SOURCE=200809L $(WARN) $(CFLAGS) $(SANFLAGS) \
-             -Iinclude -Isrc -I$(BUILD)/gen -MMD -MP
+             -Iinclude -Isrc -I$(BUILD)/gen -MMD -MP \
+             -DMCPLAN_DATADIR=\"$(PREFIX)/share/mcplan\"
 LDFLAGS ?=
 LDLIBS  := -lmujoco -llcm -lpthread -lm
 

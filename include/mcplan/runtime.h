@@ -23,7 +23,8 @@ extern "C" {
 /* What builds a world. */
 typedef struct mcp_world_cfg {
   const char *domain;   /* "biped2d" or "cassie" */
-  const char *terrain;  /* biped2d: flat|steps|gaps; cassie: flat|course */
+  const char *terrain;  /* biped2d: flat|steps|gaps; cassie: flat|course;
+                           NULL = the domain's default (gaps, course) */
   uint64_t terrain_seed;
   const char *model;    /* cassie: MJCF path; NULL = models/cassie.xml */
 } mcp_world_cfg;
@@ -45,6 +46,9 @@ void mcp_world_svg_terrain(const mcp_world *w, FILE *f, double x0, double x1,
                            double ztop, double scale);
 /* Ground height under x (for pictures and summaries); NAN over a gap. */
 double mcp_world_ground(const mcp_world *w, double x);
+/* The terrain kind's name the world was built with (the domain's default,
+ * "gaps" or "course", when the config left it NULL). */
+const char *mcp_world_terrain(const mcp_world *w);
 /* Names of the domains compiled in, NULL-terminated. */
 const char *const *mcp_world_domains(void);
 

@@ -51,7 +51,8 @@ int mcp_episode_run(const mcp_episode_cfg *cfg, mcp_world *world,
   static double wall_ms[MCP_EPISODE_MAX_TIMED];
   int timed = 0;
 
-  int cycles = (int)floor(cfg->duration / d->cycle + 1e-9);
+  /* A duration that is not a whole number of cycles rounds up. */
+  int cycles = (int)ceil(cfg->duration / d->cycle - 1e-9);
   mcp_features acc = {0};
   double sim_sum = 0, rollouts_sum = 0, wall_sum = 0;
   int planned = 0;
@@ -86,7 +87,9 @@ int mcp_episode_run(const mcp_episode_cfg *cfg, mcp_world *world,
     }
     action = next;
   }
-  res->duration = acc.time;
+  /* Summing steps drifts in the last digits; a full run lasted exactly its
+   * cycles. */
+  res->duration = acc.terminal ? acc.time : res->cycles * d->cycle;
   res->success = !acc.terminal && res->cycles == cycles;
   res->distance = acc.progress;
   res->rms_velocity_error = acc.time > 0 ? sqrt(acc.vel_err2 / acc.time) : 0;

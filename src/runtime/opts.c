@@ -13,7 +13,6 @@ enum { STREAM_PLANNER = 1, STREAM_NOISE = 2 };
 void mcp_opts_default(mcp_opts *o) {
   memset(o, 0, sizeof *o);
   o->world.domain = "biped2d";
-  o->world.terrain = "gaps";
   o->world.terrain_seed = 1;
   mcp_planner_cfg_default(&o->planner, MCP_PLANNER_BLIND);
   mcp_episode_cfg_default(&o->episode);
@@ -159,7 +158,7 @@ const char *mcp_opts_usage(void) {
   return
       "world:\n"
       "  --domain biped2d|cassie   robot model (biped2d)\n"
-      "  --terrain KIND            biped2d: flat|steps|gaps, cassie: flat|course (gaps)\n"
+      "  --terrain KIND            biped2d: flat|steps|gaps (gaps), cassie: flat|course (course)\n"
       "  --terrain-seed N          terrain layout seed (1)\n"
       "  --model FILE              cassie MJCF (models/cassie.xml)\n"
       "planner:\n"

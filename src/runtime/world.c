@@ -42,6 +42,8 @@ void mcp_world_destroy(mcp_world *w) {
   free(w);
 }
 
+const char *mcp_world_terrain(const mcp_world *w) { return w->terrain; }
+
 const mcp_domain *mcp_world_domain(const mcp_world *w) { return &w->dom; }
 
 void mcp_world_start(const mcp_world *w, void *state) { w->start(w->impl, state); }

@@ -57,6 +57,7 @@ int mcp_world_biped2d(mcp_world *w, const mcp_world_cfg *cfg, char *why,
     return -1;
   }
   w->impl = bw;
+  w->terrain = b2d_terrain_kind_name(kind);
   w->destroy = free;
   w->start = start;
   w->ground = ground;

@@ -1,10 +1,81 @@
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "mcplan/cassie.h"
 #include "runtime/world_impl.h"
 
-/* Replaced when the Cassie domain lands. */
+#ifndef MCPLAN_DATADIR
+#define MCPLAN_DATADIR "/usr/local/share/mcplan"
+#endif
+
+static void start(void *impl, void *state) { cas_state_start(impl, state); }
+
+static double ground(void *impl, double x) {
+  (void)impl;
+  (void)x;
+  return 0.0;
+}
+
+/* The course seen from above: the barriers as blocks. */
+static void svg_course(void *impl, FILE *f, double x0, double x1, double ytop,
+                       double scale) {
+  cas_world *w = impl;
+  fputs("<g fill=\"#8c564b\" fill-opacity=\"0.8\" stroke=\"#3b2a24\">\n", f);
+  for (int i = 0; i < w->n_barriers; i++) {
+    const cas_barrier *b = &w->barrier[i];
+    if (b->x + b->hx < x0 || b->x - b->hx > x1) continue;
+    fprintf(f, "<rect x=\"%.1f\" y=\"%.1f\" width=\"%.1f\" height=\"%.1f\"/>\n",
+            (b->x - b->hx - x0) * scale, (ytop - b->y - b->hy) * scale,
+            2 * b->hx * scale, 2 * b->hy * scale);
+  }
+  fputs("</g>\n", f);
+}
+
+static void destroy(void *impl) {
+  cas_world_free(impl);
+  free(impl);
+}
+
+/* The model file: as given, else $MCPLAN_MODELS, else ./models, else the
+ * installed copy, so the programs work from the source tree and installed. */
+static const char *model_path(const mcp_world_cfg *cfg, char *buf, size_t n) {
+  if (cfg->model) return cfg->model;
+  const char *env = getenv("MCPLAN_MODELS");
+  if (env && *env) {
+    snprintf(buf, n, "%s/cassie.xml", env);
+    return buf;
+  }
+  if (access("models/cassie.xml", R_OK) == 0) return "models/cassie.xml";
+  snprintf(buf, n, "%s/models/cassie.xml", MCPLAN_DATADIR);
+  return buf;
+}
+
 int mcp_world_cassie(mcp_world *w, const mcp_world_cfg *cfg, char *why,
                      size_t n) {
-  (void)w;
-  (void)cfg;
-  snprintf(why, n, "the cassie domain is not built into this version");
-  return -1;
+  const char *name = cfg->terrain ? cfg->terrain : "course";
+  int kind = cas_terrain_parse(name);
+  if (kind < 0) {
+    snprintf(why, n, "unknown cassie terrain '%s' (flat or course)", name);
+    return -1;
+  }
+  cas_world *cw = calloc(1, sizeof *cw);
+  if (!cw) {
+    snprintf(why, n, "out of memory");
+    return -1;
+  }
+  char path[1024];
+  if (cas_world_init(cw, model_path(cfg, path, sizeof path), kind,
+                     cfg->terrain_seed, why, n)) {
+    free(cw);
+    return -1;
+  }
+  cas_domain(cw, &w->dom);
+  w->impl = cw;
+  w->terrain = kind == CAS_TERRAIN_FLAT ? "flat" : "course";
+  w->destroy = destroy;
+  w->start = start;
+  w->ground = ground;
+  w->svg_terrain = svg_course;
+  return 0;
 }

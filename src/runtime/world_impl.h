@@ -7,6 +7,7 @@
 
 struct mcp_world {
   mcp_domain dom;
+  const char *terrain; /* the kind's name (static storage) */
   void *impl;
   void (*destroy)(void *impl);
   void (*start)(void *impl, void *state);
