@@ -1,0 +1,140 @@
+/* Episodes with the real biped2d domain and the real planners: the paper's
+ * central claim at its defaults, determinism, noise, and no allocation. */
+#include <math.h>
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <cmocka.h>
+
+#include "mcplan/planner.h"
+#include "mcplan/runtime.h"
+#include "support/alloc.h"
+
+typedef struct rig {
+  mcp_world *world;
+  mcp_planner *p;
+  void *buf, *state;
+} rig;
+
+static void rig_make(rig *r, const char *terrain, uint64_t tseed,
+                     mcp_planner_kind kind, uint64_t seed) {
+  mcp_world_cfg wc = {"biped2d", terrain, tseed, NULL};
+  char why[256];
+  r->world = mcp_world_create(&wc, why, sizeof why);
+  if (!r->world) fail_msg("world: %s", why);
+  const mcp_domain *d = mcp_world_domain(r->world);
+  mcp_planner_cfg cfg;
+  mcp_planner_cfg_default(&cfg, kind);
+  cfg.blind_action = d->default_action;
+  cfg.seed = seed;
+  size_t n = mcp_planner_size(&cfg, d);
+  r->buf = aligned_alloc(64, (n + 63) / 64 * 64);
+  r->state = aligned_alloc(64, (d->state_size + 63) / 64 * 64);
+  r->p = mcp_planner_init(&cfg, d, r->buf, n, NULL);
+  assert_non_null(r->p);
+}
+
+static void rig_free(rig *r) {
+  mcp_world_destroy(r->world);
+  free(r->buf);
+  free(r->state);
+}
+
+static mcp_episode_result run(const char *terrain, uint64_t tseed,
+                              mcp_planner_kind kind, uint64_t seed,
+                              double noise, double duration) {
+  rig r;
+  rig_make(&r, terrain, tseed, kind, seed);
+  mcp_episode_cfg ec;
+  mcp_episode_cfg_default(&ec);
+  ec.duration = duration;
+  ec.noise = noise;
+  ec.noise_seed = seed + 1000;
+  mcp_episode_result res;
+  assert_int_equal(mcp_episode_run(&ec, r.world, r.p, r.state, NULL, NULL, NULL, &res), 0);
+  rig_free(&r);
+  return res;
+}
+
+/* The paper's result at its defaults (30 s budget, 3 s horizon,
+ * deterministic world): on gap terrains where the blind walker falls,
+ * MCDS walks the full 30 s on most of 20 of them. */
+static void test_mcds_crosses_gaps_blind_cannot(void **st) {
+  (void)st;
+  int tried = 0, blind_falls = 0, mcds_ok = 0;
+  for (uint64_t s = 1; tried < 20 && s < 200; s++) {
+    mcp_episode_result b = run("gaps", s, MCP_PLANNER_BLIND, 1, 0, 30);
+    if (b.success) continue;
+    blind_falls++;
+    tried++;
+    mcp_episode_result m = run("gaps", s, MCP_PLANNER_MCDS, 1, 0, 30);
+    mcds_ok += m.success;
+    assert_true(m.sim_seconds_per_cycle_max <= 30.0 + 1e-9);
+  }
+  print_message("MCDS succeeded on %d of %d gap terrains where the blind walk fell\n",
+                mcds_ok, tried);
+  assert_int_equal(tried, 20);
+  assert_true(mcds_ok > tried / 2);
+}
+
+static int same_but_wall(const mcp_episode_result *a, const mcp_episode_result *b) {
+  return a->success == b->success && a->fell_at == b->fell_at &&
+         a->duration == b->duration && a->distance == b->distance &&
+         a->rms_velocity_error == b->rms_velocity_error &&
+         a->cycles == b->cycles &&
+         a->sim_seconds_per_cycle_mean == b->sim_seconds_per_cycle_mean &&
+         a->rollouts_per_cycle_mean == b->rollouts_per_cycle_mean &&
+         a->pool_high_water == b->pool_high_water &&
+         !memcmp(a->end_counts, b->end_counts, sizeof a->end_counts);
+}
+
+static void test_same_seeds_same_episode(void **st) {
+  (void)st;
+  for (int k = MCP_PLANNER_UCT; k <= MCP_PLANNER_MCDS; k++) {
+    mcp_episode_result a = run("gaps", 5, (mcp_planner_kind)k, 3, 0.05, 9);
+    mcp_episode_result b = run("gaps", 5, (mcp_planner_kind)k, 3, 0.05, 9);
+    assert_true(same_but_wall(&a, &b));
+  }
+}
+
+/* Noise perturbs the world: the run changes, and with it the plans. */
+static void test_noise_changes_the_world(void **st) {
+  (void)st;
+  mcp_episode_result a = run("flat", 1, MCP_PLANNER_BLIND, 3, 0, 6);
+  mcp_episode_result b = run("flat", 1, MCP_PLANNER_BLIND, 3, 0.05, 6);
+  assert_true(a.distance != b.distance);
+}
+
+/* After init, a whole episode (world, rollouts, planning) allocates
+ * nothing, for both planners. */
+static void test_episode_allocates_nothing(void **st) {
+  (void)st;
+  for (int k = MCP_PLANNER_UCT; k <= MCP_PLANNER_MCDS; k++) {
+    rig r;
+    rig_make(&r, "gaps", 2, (mcp_planner_kind)k, 1);
+    mcp_episode_cfg ec;
+    mcp_episode_cfg_default(&ec);
+    ec.duration = 9;
+    ec.noise = 0.05;
+    mcp_episode_result res;
+    test_alloc_counts before = test_alloc_get();
+    assert_int_equal(mcp_episode_run(&ec, r.world, r.p, r.state, NULL, NULL, NULL, &res), 0);
+    assert_int_equal(test_alloc_since(before), 0);
+    assert_true(res.cycles > 5);
+    rig_free(&r);
+  }
+}
+
+int main(void) {
+  const struct CMUnitTest tests[] = {
+      cmocka_unit_test(test_mcds_crosses_gaps_blind_cannot),
+      cmocka_unit_test(test_same_seeds_same_episode),
+      cmocka_unit_test(test_noise_changes_the_world),
+      cmocka_unit_test(test_episode_allocates_nothing),
+  };
+  return cmocka_run_group_tests(tests, NULL, NULL);
+}
