@@ -10,8 +10,9 @@
 #include "lcm/terrain.h"
 #include "mcplan/runtime.h"
 
-/* Stale states in a row after which the world is taken to have restarted
- * under the same run id (one forged message cannot lock the planner out). */
+/* Stale states of consecutive cycles after which the world is taken to have
+ * restarted under the same run id (one forged message cannot lock the
+ * planner out). */
 #define STALE_FOLLOW 3
 
 struct mlcm_pnode {
@@ -30,15 +31,15 @@ struct mlcm_pnode {
   char kind[17];
   int64_t failed_id; /* an announced terrain we could not rebuild */
 
-  /* A terrain change asked for by a message, done outside the handler. */
-  int want_rebuild;
+  /* The terrain a message asked for. */
   char want_kind[17];
   uint64_t want_seed;
   int64_t want_id;
 
   /* The run followed and the newest state not yet planned from. */
   int64_t run_id;
-  int last_cycle, stale_streak, reset_due;
+  int last_cycle, stale_streak, stale_cycle, reset_due;
+  double last_t;
   int has_pending, pending_cycle, pending_exec;
   double pending_arrival;
   void *pending, *scratch; /* state_size bytes each */
@@ -163,7 +164,12 @@ static void on_state(const lcm_recv_buf_t *rb, const char *ch, void *user) {
     n->reset_due = 1;
     n->answered_cycle = -1;
   } else if (m->cycle < n->last_cycle) {
-    if (++n->stale_streak < STALE_FOLLOW) {
+    /* Only a stale run that itself moves on counts towards following it,
+     * so replaying one old message again and again never does. */
+    n->stale_streak = n->stale_streak && m->cycle == n->stale_cycle + 1
+                          ? n->stale_streak + 1 : 1;
+    n->stale_cycle = m->cycle;
+    if (n->stale_streak < STALE_FOLLOW) {
       n->counts.rejected[MLCM_REJ_CYCLE]++;
       return;
     }
@@ -171,6 +177,13 @@ static void on_state(const lcm_recv_buf_t *rb, const char *ch, void *user) {
             "following it\n", (unsigned long long)m->run_id, (int)m->cycle);
     n->reset_due = 1;
     n->answered_cycle = -1;
+  } else if (m->cycle > n->last_cycle && n->last_cycle >= 0 &&
+             fabs((m->t - n->last_t) - (m->cycle - n->last_cycle) * n->dom->cycle) >
+                 0.5 * n->dom->cycle) {
+    /* Time must advance with the cycle number: a cycle field changed on
+     * the way would otherwise make every real state look stale. */
+    n->counts.rejected[MLCM_REJ_CYCLE]++;
+    return;
   } else if (m->cycle == n->last_cycle) {
     /* A repeat (lockstep resends while it waits): answer from the cache. */
     n->stale_streak = 0;
@@ -183,12 +196,15 @@ static void on_state(const lcm_recv_buf_t *rb, const char *ch, void *user) {
   }
   n->stale_streak = 0;
   n->last_cycle = m->cycle;
+  n->last_t = m->t;
   memcpy(n->pending, n->scratch, n->dom->state_size);
   n->pending_cycle = m->cycle;
   n->pending_exec = m->executing;
   n->pending_arrival = mcp_clock_monotonic_now(NULL);
   n->has_pending = 1;
 }
+
+static void rebuild(mlcm_pnode *n);
 
 static void on_terrain(const lcm_recv_buf_t *rb, const char *ch, void *user) {
   (void)ch;
@@ -205,16 +221,14 @@ static void on_terrain(const lcm_recv_buf_t *rb, const char *ch, void *user) {
   if (m->terrain_id == n->terrain_id || m->terrain_id == n->failed_id ||
       !n->cfg.follow_terrain)
     return;
-  char kind[17];
-  mlcm_name_get(m->kind, kind);
-  n->want_rebuild = 1;
-  snprintf(n->want_kind, sizeof n->want_kind, "%s", kind);
+  /* Rebuilt here, not later, so a state right behind it is accepted. */
+  mlcm_name_get(m->kind, n->want_kind);
   n->want_seed = (uint64_t)m->terrain_seed;
   n->want_id = m->terrain_id;
+  rebuild(n);
 }
 
 static void rebuild(mlcm_pnode *n) {
-  n->want_rebuild = 0;
   char why[256];
   fprintf(stderr, "mcplan-planner: the world announces %s terrain seed %llu; "
           "rebuilding the model\n", n->want_kind, (unsigned long long)n->want_seed);
@@ -306,6 +320,8 @@ static int plan_pending(mlcm_pnode *n) {
   n->answered_cycle = n->pending_cycle + 1;
   int met = wall <= n->dom->cycle - n->cfg.margin;
   n->counts.planned++;
+  n->counts.wall_sum += wall;
+  if (wall > n->counts.wall_max) n->counts.wall_max = wall;
   if (!met) n->counts.deadline_misses++;
   mlcm_status_fill(&n->out_status, n->dom, &n->pcfg, n->cfg.opts.seed,
                    n->run_id, n->pending_cycle, action, &st, wall, met,
@@ -326,7 +342,6 @@ int mlcm_pnode_step(mlcm_pnode *n, double timeout) {
   /* Drain everything queued: only the newest state is planned from. */
   while (rc > 0) rc = lcm_handle_timeout(n->lcm, 0);
   if (rc < 0) return -1;
-  if (n->want_rebuild) rebuild(n);
   return n->has_pending ? plan_pending(n) : 0;
 }
 
