@@ -3,9 +3,12 @@
 # valgrind's callgrind inside mcp_planner_plan only. The same binary and
 # inputs give the same count on a busy or an idle machine, so a regression
 # check can hold it to a bound where wall time would flake.
-#   tools/callgrind.sh BUILD_DIR [CYCLES] [DOMAIN]
+#   tools/callgrind.sh BUILD_DIR [CYCLES] [DOMAIN] [MAX_PER_SIM_SECOND]
+# With MAX_PER_SIM_SECOND, exits 1 when a planner needs more instructions
+# per simulated second than that (a regression bound for CI or bisecting).
 set -eu
-build=${1:-build}; cycles=${2:-5}; domain=${3:-biped2d}
+build=${1:-build}; cycles=${2:-5}; domain=${3:-biped2d}; bound=${4:-}
+status=0
 for p in uct mcds; do
   out=$(mktemp)
   valgrind --tool=callgrind --toggle-collect=mcp_planner_plan \
@@ -17,4 +20,9 @@ for p in uct mcds; do
     printf "%s %-4s %d cycles: %.4g instructions per cycle, %.4g per simulated second (%.2f simulated s per cycle)\n",
       d, p, c, ir / c, ir / s, s / c }'
   rm -f "$out" "$out.stdout"
+  if [ -n "$bound" ] && awk -v ir="$ir" -v s="$sim" -v b="$bound" 'BEGIN { exit !(ir / s > b) }'; then
+    echo "$p: over the bound of $bound instructions per simulated second" >&2
+    status=1
+  fi
 done
+exit $status
