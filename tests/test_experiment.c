@@ -231,7 +231,10 @@ static void test_load_partial_and_corrupt(void **st) {
   mcp_exp_rows_free(&rows);
   write_file(p, "a,b,c\n");
   assert_int_equal(mcp_exp_load(p, &rows, &partial, why, sizeof why), -1);
-  snprintf(bad, sizeof bad, "%s\x7f\x01zz", text);
+  size_t len = strlen(text);
+  assert_true(len + 5 <= sizeof bad);
+  memcpy(bad, text, len);
+  memcpy(bad + len, "\x7f\x01zz", 5);
   write_file(p, bad);
   assert_int_equal(mcp_exp_load(p, &rows, &partial, why, sizeof why), -1);
   mcp_exp_rows_free(&rows);
