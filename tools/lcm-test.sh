@@ -5,6 +5,7 @@
 #   lockstep  a lockstep run over LCM gives exactly mcplan-run's trace and
 #             result (same seeds), twice in a row against one planner (the
 #             second run is a restarted world: new run id, cycle 0)
+#   cassie    the same lockstep equality for Cassie on the barrier course
 #   fuzz      random and mutated messages on every channel while both run
 #   restart   kill -9 of the planner mid-run, then a new planner
 #   load      the planner pinned to one core with a CPU-bound process on the
@@ -12,7 +13,7 @@
 #   log       lcm-logger records a run; lcm-log-svg draws the same picture
 #             as mcplan-run --svg
 #   spy       lcm-spy starts under xvfb with the types jar and finds our types
-#   all       lockstep, fuzz, restart, log, spy
+#   all       lockstep, cassie, fuzz, restart, log, spy
 # Each scenario runs in its own private network namespace (lcm-netns.sh),
 # prints what it measured and exits non-zero if a check fails; 77 means the
 # namespace could not be made (skipped).
@@ -34,7 +35,7 @@ pids=()
 cleanup() {
   for p in "${pids[@]}"; do kill -TERM "$p" 2>/dev/null; done
   wait 2>/dev/null
-  rm -rf "$tmp"
+  [ -n "${KEEP:-}" ] && echo "kept $tmp" || rm -rf "$tmp"
 }
 trap cleanup EXIT
 fail=0
@@ -72,19 +73,18 @@ stop_planner() {
 
 WORLD="--domain biped2d --terrain gaps --terrain-seed 7 --seed 7"
 
-lockstep() {
-  echo "lockstep: mcplan-run against mcplan-sim --lockstep + mcplan-planner"
-  local plan="--planner mcds --budget 10 --horizon 3"
-  local run="$WORLD $plan --duration 9 --noise 0.05"
+# lockstep_equal WORLD PLAN DURATION MIN_CYCLES
+lockstep_equal() {
+  local world=$1 plan=$2 run="$1 $2 --duration $3" min=$4
   "$B/mcplan-run" $run --json --trace "$tmp/run.csv" >"$tmp/run.json" || fail=1
-  start_planner "$tmp/planner.log" $WORLD $plan --no-deadline
+  start_planner "$tmp/planner.log" $world $plan --no-deadline
   for k in 1 2; do
     "$B/mcplan-sim" $run --lockstep --json --trace "$tmp/sim$k.csv" >"$tmp/sim$k.json" \
       2>"$tmp/sim$k.err" || fail=1
     local cycles; cycles=$(json "$tmp/sim$k.json" cycles)
     echo "  run $k: $cycles cycles, run id $(json "$tmp/sim$k.json" run_id)," \
          "$(json "$tmp/sim$k.json" action_misses) misses"
-    check "run $k: at least 20 cycles" [ "$cycles" -ge 20 ]
+    check "run $k: at least $min cycles" [ "$cycles" -ge "$min" ]
     check "run $k: the same trace as mcplan-run (actions, states, search statistics)" \
       cmp -s "$tmp/run.csv" "$tmp/sim$k.csv"
     check "run $k: the same result JSON" [ "$(json_core "$tmp/run.json")" = "$(json_core "$tmp/sim$k.json")" ]
@@ -93,6 +93,19 @@ lockstep() {
   stop_planner "$planner"
   cmp -s "$tmp/run.csv" "$tmp/sim1.csv" || diff "$tmp/run.csv" "$tmp/sim1.csv" | head -5
   cat "$tmp/planner.log.out"
+}
+
+lockstep() {
+  echo "lockstep: mcplan-run against mcplan-sim --lockstep + mcplan-planner (biped2d)"
+  # The world's noise too comes from --seed: it is the same in both runs.
+  lockstep_equal "--domain biped2d --terrain gaps --terrain-seed 3 --seed 7" \
+    "--planner mcds --budget 10 --horizon 3 --noise 0.05" 9 20
+}
+
+cassie() {
+  echo "cassie: the same for Cassie on the barrier course"
+  lockstep_equal "--domain cassie --terrain course --terrain-seed 3 --seed 3" \
+    "--planner mcds --budget 1.5 --horizon 1.5" 3 10
 }
 
 fuzz() {
@@ -231,8 +244,8 @@ load() {
 }
 
 case "$scenario" in
-  lockstep|fuzz|restart|load|log|spy) "$scenario" ;;
-  all) lockstep; fuzz; restart; log; spy ;;
+  lockstep|cassie|fuzz|restart|load|log|spy) "$scenario" ;;
+  all) lockstep; cassie; fuzz; restart; log; spy ;;
   *) echo "unknown scenario '$scenario'" >&2; exit 2 ;;
 esac
 exit $fail

@@ -30,6 +30,28 @@ void mcp_report_json(FILE *f, const mcp_report_info *info,
 void mcp_report_text(FILE *f, const mcp_report_info *info,
                      const mcp_episode_result *res);
 
+/* The cycles an episode of `duration` s runs (a part cycle rounds up). */
+int mcp_episode_cycles(double duration, double cycle);
+
+/* Planning statistics summed cycle by cycle into an episode result, so an
+ * episode in process and mcplan-sim over LCM count alike. */
+typedef struct mcp_episode_tally {
+  double sim_sum, rollouts_sum, wall_sum;
+  int planned, timed;
+  double *wall_ms; /* caller's array of MCP_EPISODE_MAX_TIMED */
+} mcp_episode_tally;
+
+void mcp_episode_tally_init(mcp_episode_tally *t, double *wall_ms);
+/* One planned cycle: its statistics and wall milliseconds. */
+void mcp_episode_tally_add(mcp_episode_tally *t, mcp_episode_result *res,
+                           const mcp_cycle_stats *st, double wall_ms);
+/* After the last cycle (res->cycles set): the outcome from the world's
+ * accumulated features (`cycles` planned for, the domain's `cycle`) and
+ * the means and p99 of the planning statistics. */
+void mcp_episode_tally_finish(mcp_episode_tally *t, mcp_episode_result *res,
+                              const mcp_features *acc, int cycles,
+                              double cycle);
+
 /* The per-cycle trace (CSV): the header line, and one row for cycle
  * `cycle` (the state at its start, the action running during it and the
  * planner's statistics for that cycle). */

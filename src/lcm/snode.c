@@ -180,11 +180,6 @@ static long long draw_run_id(void) {
   return id ? id : 1;
 }
 
-static int cmp_double(const void *a, const void *b) {
-  double x = *(const double *)a, y = *(const double *)b;
-  return (x > y) - (x < y);
-}
-
 int mlcm_snode_run(mlcm_snode *n, volatile sig_atomic_t *stop,
                    mlcm_sresult *res) {
   const mcp_domain *d = n->dom;
@@ -206,9 +201,9 @@ int mlcm_snode_run(mlcm_snode *n, volatile sig_atomic_t *stop,
   publish_terrain(n);
 
   static double wall_ms[MCP_EPISODE_MAX_TIMED];
-  int timed = 0;
-  double sim_sum = 0, rollouts_sum = 0, wall_sum = 0;
-  int cycles = (int)floor(ec->duration / d->cycle + 1e-9);
+  mcp_episode_tally tally;
+  mcp_episode_tally_init(&tally, wall_ms);
+  int cycles = mcp_episode_cycles(ec->duration, d->cycle);
   mcp_features acc = {0};
   double t0 = now(), next_terrain = t0 + n->cfg.terrain_period;
   for (int c = 0; c < cycles && !*stop; c++) {
@@ -256,18 +251,8 @@ int mlcm_snode_run(mlcm_snode *n, volatile sig_atomic_t *stop,
       st.high_water = s->high_water;
       st.end = (mcp_end)s->end;
       st.best_reward = s->best_reward;
-      double ms = 1e3 * s->wall_seconds;
       res->statuses++;
-      sim_sum += st.sim_seconds;
-      rollouts_sum += st.rollouts;
-      wall_sum += ms;
-      if (st.sim_seconds > res->ep.sim_seconds_per_cycle_max)
-        res->ep.sim_seconds_per_cycle_max = st.sim_seconds;
-      if (ms > res->ep.wall_ms_per_cycle_max) res->ep.wall_ms_per_cycle_max = ms;
-      if (timed < MCP_EPISODE_MAX_TIMED) wall_ms[timed++] = ms;
-      if (st.high_water > res->ep.pool_high_water)
-        res->ep.pool_high_water = st.high_water;
-      res->ep.end_counts[st.end]++;
+      mcp_episode_tally_add(&tally, &res->ep, &st, 1e3 * s->wall_seconds);
       res->have_status = 1;
       res->planner_kind = s->planner;
       res->horizon = s->horizon;
@@ -286,10 +271,7 @@ int mlcm_snode_run(mlcm_snode *n, volatile sig_atomic_t *stop,
               d->action_names[n->got_action ? n->next_action : action],
               n->got_action ? "" : " (MISS: repeated)");
     res->ep.cycles = c + 1;
-    if (acc.terminal) {
-      res->ep.fell_at = acc.time;
-      break;
-    }
+    if (acc.terminal) break;
     if (n->got_action) {
       action = n->next_action;
       res->actions++;
@@ -297,17 +279,6 @@ int mlcm_snode_run(mlcm_snode *n, volatile sig_atomic_t *stop,
       res->misses++;
     }
   }
-  res->ep.duration = acc.time;
-  res->ep.success = !acc.terminal && res->ep.cycles == cycles;
-  res->ep.distance = acc.progress;
-  res->ep.rms_velocity_error = acc.time > 0 ? sqrt(acc.vel_err2 / acc.time) : 0;
-  if (res->statuses) {
-    res->ep.sim_seconds_per_cycle_mean = sim_sum / res->statuses;
-    res->ep.rollouts_per_cycle_mean = rollouts_sum / res->statuses;
-    res->ep.wall_ms_per_cycle_mean = wall_sum / res->statuses;
-    qsort(wall_ms, (size_t)timed, sizeof wall_ms[0], cmp_double);
-    int k = (int)ceil(0.99 * timed) - 1;
-    res->ep.wall_ms_per_cycle_p99 = wall_ms[k < 0 ? 0 : k];
-  }
+  mcp_episode_tally_finish(&tally, &res->ep, &acc, cycles, d->cycle);
   return MCP_OK;
 }

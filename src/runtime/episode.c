@@ -3,6 +3,7 @@
 #include <string.h>
 #include <time.h>
 
+#include "mcplan/report.h"
 #include "mcplan/runtime.h"
 
 double mcp_clock_monotonic_now(void *unused) {
@@ -21,11 +22,6 @@ void mcp_episode_cfg_default(mcp_episode_cfg *cfg) {
   memset(cfg, 0, sizeof *cfg);
   cfg->duration = 30.0;
   cfg->first_action = -1;
-}
-
-static int cmp_double(const void *a, const void *b) {
-  double x = *(const double *)a, y = *(const double *)b;
-  return (x > y) - (x < y);
 }
 
 int mcp_episode_run(const mcp_episode_cfg *cfg, mcp_world *world,
@@ -49,13 +45,11 @@ int mcp_episode_run(const mcp_episode_cfg *cfg, mcp_world *world,
    * large array on the stack (episodes are not run concurrently in one
    * process). */
   static double wall_ms[MCP_EPISODE_MAX_TIMED];
-  int timed = 0;
+  mcp_episode_tally tally;
+  mcp_episode_tally_init(&tally, wall_ms);
 
-  /* A duration that is not a whole number of cycles rounds up. */
-  int cycles = (int)ceil(cfg->duration / d->cycle - 1e-9);
+  int cycles = mcp_episode_cycles(cfg->duration, d->cycle);
   mcp_features acc = {0};
-  double sim_sum = 0, rollouts_sum = 0, wall_sum = 0;
-  int planned = 0;
   for (int c = 0; c < cycles; c++) {
     mcp_obs obs;
     d->observe(d->ctx, state, &obs);
@@ -65,42 +59,17 @@ int mcp_episode_run(const mcp_episode_cfg *cfg, mcp_world *world,
     int rc = mcp_planner_plan(p, state, action, &clock, &next, &st);
     double ms = 1e3 * (mcp_clock_monotonic_now(NULL) - t0);
     if (rc) return rc;
-    planned++;
-    sim_sum += st.sim_seconds;
-    rollouts_sum += st.rollouts;
-    wall_sum += ms;
-    if (st.sim_seconds > res->sim_seconds_per_cycle_max)
-      res->sim_seconds_per_cycle_max = st.sim_seconds;
-    if (ms > res->wall_ms_per_cycle_max) res->wall_ms_per_cycle_max = ms;
-    if (timed < MCP_EPISODE_MAX_TIMED) wall_ms[timed++] = ms;
-    if (st.high_water > res->pool_high_water) res->pool_high_water = st.high_water;
-    if ((int)st.end >= 0 && st.end < MCP_END__COUNT) res->end_counts[st.end]++;
+    mcp_episode_tally_add(&tally, res, &st, ms);
     if (on_cycle) on_cycle(user, c, &obs, action, &st);
 
     rc = mcp_world_cycle(world, state, action, cfg->noise, &noise, &acc,
                          cfg->sample_dt, on_sample, user);
     if (rc) return rc;
     res->cycles = c + 1;
-    if (acc.terminal) {
-      res->fell_at = acc.time;
-      break;
-    }
+    if (acc.terminal) break;
     action = next;
   }
-  /* Summing steps drifts in the last digits; a full run lasted exactly its
-   * cycles. */
-  res->duration = acc.terminal ? acc.time : res->cycles * d->cycle;
-  res->success = !acc.terminal && res->cycles == cycles;
-  res->distance = acc.progress;
-  res->rms_velocity_error = acc.time > 0 ? sqrt(acc.vel_err2 / acc.time) : 0;
-  if (planned) {
-    res->sim_seconds_per_cycle_mean = sim_sum / planned;
-    res->rollouts_per_cycle_mean = rollouts_sum / planned;
-    res->wall_ms_per_cycle_mean = wall_sum / planned;
-    qsort(wall_ms, (size_t)timed, sizeof wall_ms[0], cmp_double);
-    int k = (int)ceil(0.99 * timed) - 1;
-    res->wall_ms_per_cycle_p99 = wall_ms[k < 0 ? 0 : k];
-  }
+  mcp_episode_tally_finish(&tally, res, &acc, cycles, d->cycle);
   return MCP_OK;
 }
 
