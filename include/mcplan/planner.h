@@ -88,8 +88,7 @@ extern const mcp_dgen mcp_dgen_uniform;
 /* What a generator may ask of the MCDS tree during a cycle. Depth 0 is the
  * root (the predicted state); a node at depth d ends d segments later. A
  * node is open when it can still be branched from: simulated, not
- * terminal, not cut short by the budget, shallower than the horizon and
- * with an untried action. */
+ * terminal, shallower than the horizon and with an untried action. */
 int mcp_dgen_depths(const mcp_planner *p); /* depths 0..n-1 can be open */
 int mcp_dgen_open_count(const mcp_planner *p, int depth);
 int mcp_dgen_open_node(const mcp_planner *p, int depth, int i);
@@ -128,7 +127,7 @@ typedef struct mcp_cycle_stats {
   int high_water;      /* most nodes ever in use since init */
   mcp_end end;
   double wall_seconds; /* by the clock given, 0 if none */
-  double best_reward;
+  double best_reward;  /* reward of best_plan (UCT: its mean), 0 if none */
   int best_len;        /* actions in best_plan */
   int best_plan[MCP_MAX_PLAN];
 } mcp_cycle_stats;
@@ -152,7 +151,34 @@ void mcp_planner_reset(mcp_planner *p);
  * planner predicts the state at the next boundary (this costs one cycle of
  * the budget) and chooses the action to run from there, written to
  * `*action`. `clock` may be NULL (no deadline). Returns MCP_OK or an
- * MCP_ERR_* code (a bad state or action: nothing is changed then). */
+ * MCP_ERR_* code (a bad state or action: nothing is changed then).
+ * `stats` may be NULL.
+ *
+ * Rules every planner keeps:
+ * - Budget: the simulated seconds of the prediction and all rollouts never
+ *   exceed cfg->budget. A segment is simulated whole or not at all: when
+ *   less than one cycle is left the cycle ends with MCP_END_BUDGET. The
+ *   rollout that was running then is discarded (not scored, not backed
+ *   up, never a candidate plan): scoring it as a plan would rank "not yet
+ *   seen to fall" above plans known to fall later. The horizon is
+ *   floor(horizon / cycle) whole segments.
+ * - Pool: when a segment needs a block the pool cannot give, the cycle
+ *   ends with MCP_END_POOL_FULL (the running rollout is discarded the same
+ *   way). The next cycle starts from an empty pool.
+ * - Deadline: the clock is read at the start, before every segment after
+ *   the prediction and at the end; the search stops before the first
+ *   segment at which deadline seconds have passed (MCP_END_DEADLINE), and
+ *   the running rollout is discarded.
+ * - `rollouts` counts complete (scored) rollouts. If none completed (a
+ *   terminal prediction, a budget too small for one rollout)
+ *   the action is MCDS's next seed action if it has one, else `executing`
+ *   (the rollout policy), and best_len is 0.
+ * - UCT returns the root action with the best mean plan reward; its stats
+ *   report that mean and the plan of best-mean children below it. MCDS
+ *   returns the first action of its best plan and keeps the rest as the
+ *   next cycle's seed, used only if the next `executing` is that action.
+ * - A simulator error inside a rollout counts as a fall in that segment;
+ *   on the prediction it is returned as the error. */
 int mcp_planner_plan(mcp_planner *p, const void *state, int executing,
                      const mcp_clock *clock, int *action,
                      mcp_cycle_stats *stats);
