@@ -285,6 +285,7 @@ static void test_grid(void **st) {
   s.budgets[1] = 6;
   s.n_noises = 2;
   s.noises[1] = 0.1;
+  s.terrains[0] = "gaps";
   mcp_exp_config *c;
   char why[256];
   long n = mcp_exp_configs(&s, &c, why, sizeof why);

@@ -145,7 +145,7 @@ typedef struct mcp_exp_spec {
   mcp_planner_kind planners[MCP_EXP_MAX_LIST];
   double horizons[MCP_EXP_MAX_LIST], budgets[MCP_EXP_MAX_LIST];
   double noises[MCP_EXP_MAX_LIST], cps[MCP_EXP_MAX_LIST];
-  const char *terrains[MCP_EXP_MAX_LIST];
+  const char *terrains[MCP_EXP_MAX_LIST]; /* NULL: the domain's default */
   long trials;
   uint64_t seed;     /* base seed */
   double duration;   /* s per trial */
@@ -158,13 +158,15 @@ typedef struct mcp_exp_spec {
   const char *summary_csv, *summary_md; /* summary files, or NULL */
 } mcp_exp_spec;
 
-/* Defaults: biped2d, gaps, blind, horizon 3, budget 30, noise 0, the
- * planner's cp, 10 trials, seed 1, 30 s, shard 0/1, 1 job, progress on. */
+/* Defaults: biped2d on its default terrain, blind, horizon 3, budget 30,
+ * noise 0, the planner's cp, 10 trials, seed 1, 30 s, shard 0/1, 1 job,
+ * progress on. */
 void mcp_exp_spec_default(mcp_exp_spec *s);
 
 /* Expand the grid into configurations (blind collapses over horizon,
- * budget and cp), in grid order, into a freshly allocated array. Returns
- * the count, or -1 with a reason (an empty list, a bad name). */
+ * budget and cp), in grid order, into a freshly allocated array. Terrains
+ * must be named here (mcp_exp_run names NULL ones). Returns the count, or
+ * -1 with a reason (an empty list, a bad name). */
 long mcp_exp_configs(const mcp_exp_spec *s, mcp_exp_config **out, char *why,
                      size_t why_len);
 

@@ -32,7 +32,7 @@ void mcp_exp_spec_default(mcp_exp_spec *s) {
   s->n_noises = 1;
   s->noises[0] = 0.0;
   s->n_terrains = 1;
-  s->terrains[0] = "gaps";
+  s->terrains[0] = NULL; /* the domain's default */
   s->trials = 10;
   s->seed = 1;
   s->duration = 30.0;
@@ -563,8 +563,31 @@ static int cmp_row(const void *a, const void *b) {
   return mcp_exp_row_cmp(a, b);
 }
 
-int mcp_exp_run(const mcp_exp_spec *s) {
+/* Name the domain's default terrain where the spec leaves it NULL: the
+ * results file keys rows by name. */
+static int resolve_terrains(mcp_exp_spec *s, char names[][MCP_EXP_NAME],
+                            char *why, size_t wn) {
+  for (int t = 0; t < s->n_terrains && t < MCP_EXP_MAX_LIST; t++) {
+    if (s->terrains[t]) continue;
+    mcp_world_cfg wc = {s->domain, NULL, 1, s->model};
+    mcp_world *w = mcp_world_create(&wc, why, wn);
+    if (!w) return -1;
+    snprintf(names[t], MCP_EXP_NAME, "%s", mcp_world_terrain(w));
+    mcp_world_destroy(w);
+    s->terrains[t] = names[t];
+  }
+  return 0;
+}
+
+int mcp_exp_run(const mcp_exp_spec *spec) {
   char why[512];
+  static char names[MCP_EXP_MAX_LIST][MCP_EXP_NAME];
+  mcp_exp_spec resolved = *spec;
+  const mcp_exp_spec *s = &resolved;
+  if (resolve_terrains(&resolved, names, why, sizeof why)) {
+    fprintf(stderr, "mcplan-experiment: %s\n", why);
+    return 2;
+  }
   if (!s->out) {
     fprintf(stderr, "mcplan-experiment: no results file (--out FILE.csv)\n");
     return 2;
