@@ -8,6 +8,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <fcntl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 #include <cmocka.h>
@@ -181,6 +182,21 @@ static void test_results_never_overwritten(void **st) {
   after = slurp(p);
   assert_string_equal(before, after);
   free(after);
+  /* A file another run is writing (it holds the lock) is refused. */
+  int fd = open(p, O_RDWR);
+  struct flock fl;
+  memset(&fl, 0, sizeof fl);
+  fl.l_type = F_WRLCK;
+  fl.l_whence = SEEK_SET;
+  assert_int_equal(fcntl(fd, F_SETLK, &fl), 0);
+  assert_int_equal(run(GRID " --trials 2 --resume --out %s", p), 2);
+  close(fd);
+  after = slurp(p);
+  assert_string_equal(before, after);
+  free(after);
+  char *log = slurp(file("log"));
+  assert_non_null(strstr(log, "in use by another run"));
+  free(log);
   /* A damaged file is refused and left as it is. */
   char *bad = strdup(before);
   char *second = strchr(bad, '\n') + 1;

@@ -2,6 +2,7 @@
  * processes appending rows to one results file. */
 #define _DEFAULT_SOURCE /* MAP_ANONYMOUS for the workers' shared counter */
 #include <errno.h>
+#include <fcntl.h>
 #include <math.h>
 #include <stdatomic.h>
 #include <stdio.h>
@@ -624,6 +625,24 @@ int mcp_exp_run(const mcp_exp_spec *spec) {
       return 2;
     }
   }
+  /* One run per results file: a second one appending to it at the same
+   * time would interleave rows with its own sort. */
+  int lk = open(s->out, O_RDWR | O_CREAT, 0666);
+  struct flock fl;
+  memset(&fl, 0, sizeof fl);
+  fl.l_type = F_WRLCK;
+  fl.l_whence = SEEK_SET;
+  if (lk < 0 || fcntl(lk, F_SETLK, &fl) < 0) {
+    if (lk >= 0)
+      fprintf(stderr, "mcplan-experiment: %s is in use by another run\n",
+              s->out);
+    else
+      fprintf(stderr, "mcplan-experiment: cannot open %s: %s\n", s->out,
+              strerror(errno));
+    if (lk >= 0) close(lk);
+    free(cfgs);
+    return 2;
+  }
   mcp_exp_rows done = {0};
   int fresh;
   int rc = check_out(s, &done, &fresh);
@@ -679,6 +698,7 @@ int mcp_exp_run(const mcp_exp_spec *spec) {
     }
   }
   if (!rc) rc = summarize_to(s, &done);
+  close(lk);
   free(pending);
   free(cfgs);
   mcp_exp_rows_free(&done);
