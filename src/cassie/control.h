@@ -36,6 +36,10 @@ typedef struct cas_gains {
   double kp_foot, kd_foot;       /* foot levelling, N m/rad */
   double k_place_x, k_place_y;   /* Raibert velocity gains, s */
   double ki_place_x, ki_place_y; /* integral of velocity error, 1/s */
+  double hlip;                   /* 0: Raibert placement; > 0: H-LIP, gain */
+  double lat_drift;              /* sideways drift of the nominal foot, 1 */
+  double max_step;               /* foot ahead/behind the centre of mass, m */
+  double min_width, max_width;   /* foot beside the centre of mass, m */
   double width;                  /* nominal half step width, m */
   double clearance;              /* swing apex above the floor, m */
   double blend;                  /* fraction of the step to hand over load */
