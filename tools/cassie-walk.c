@@ -20,7 +20,8 @@ int main(int argc, char **argv) {
   int terrain = argc > 4 ? cas_terrain_parse(argv[4]) : CAS_TERRAIN_FLAT;
   static cas_world w;
   char why[256];
-  if (cas_world_init(&w, model, terrain, 1, why, sizeof why)) {
+  uint64_t tseed = getenv("CAS_TERRAIN_SEED") ? strtoull(getenv("CAS_TERRAIN_SEED"), NULL, 10) : 1;
+  if (cas_world_init(&w, model, terrain, tseed, why, sizeof why)) {
     fprintf(stderr, "%s\n", why);
     return 1;
   }
@@ -39,6 +40,15 @@ int main(int argc, char **argv) {
     snprintf(env, sizeof env, "G_%s", gf[i].n);
     const char *v = getenv(env);
     if (v) *(double *)((char *)g + gf[i].off) = atof(v);
+  }
+  if (!strcmp(act, "gains")) {
+    printf("{");
+    for (size_t i = 0; i < sizeof gf / sizeof gf[0]; i++)
+      printf("%s\"%s\": %.10g", i ? ", " : "", gf[i].n,
+             *(double *)((char *)g + gf[i].off));
+    printf("}\n");
+    cas_world_free(&w);
+    return 0;
   }
   mcp_domain dom;
   cas_domain(&w, &dom);

@@ -84,7 +84,8 @@ struct cas_world {
 int cas_terrain_parse(const char *name);
 
 /* Load the model, place the course (terrain_kind, seed), build the default
- * context. Returns MCP_OK, or an MCP_ERR_* code with a reason in `why`. */
+ * context. Returns MCP_OK, or an MCP_ERR_* code with a reason in `why`.
+ * The world must stay where it is afterwards (contexts point to it). */
 int cas_world_init(cas_world *w, const char *model_path, int terrain_kind,
                    uint64_t seed, char *why, size_t n);
 void cas_world_free(cas_world *w);
@@ -95,14 +96,16 @@ void cas_ctx_free(cas_ctx *c);
 
 /* Bytes of one state snapshot. */
 size_t cas_state_size(void);
-/* The standing start (keyframe "home"), walking under CAS_WALK. */
+/* The standing start (keyframe "home"). Uses the default context's data. */
 void cas_state_start(cas_world *w, void *state);
 
 /* Fill `dom` for the default context. For another context, copy the
  * domain and set dom.ctx to that cas_ctx. */
 void cas_domain(cas_world *w, mcp_domain *dom);
 
-/* The domain's advance() on an explicit context (same contract). */
+/* The domain's advance() on an explicit context (same contract).
+ * `seconds` is rounded to whole timesteps (2 ms in models/cassie.xml);
+ * chunks that are whole timesteps add up bit-exactly. */
 int cas_advance(cas_ctx *c, void *state, int action, double seconds,
                 mcp_features *acc);
 
