@@ -176,17 +176,26 @@ static void test_lateral_push(void **st) {
   }
 }
 
-/* The speed options hold for these runs: 2 ms steps, the controller on
- * every step, few solver iterations; walking is as good as asked. */
+/* The speed options hold for these runs (2 ms steps, the controller on
+ * every step, 20 solver iterations, sole-only floor contact), and walking
+ * on them matches walking on the manufacturer's 0.5 ms step. */
 static void test_fast_settings_walk(void **st) {
   (void)st;
   assert_true(fabs(world.m->opt.timestep - 0.002) < 1e-12);
   assert_int_equal(world.m->opt.iterations, 20);
   assert_int_equal(world.ctrl_every, 1);
-  run r = simulate(CAS_TEST_SECONDS, CAS_WALK, 0, -1, 0);
-  check_upright(&r, CAS_WALK);
   double v = target(CAS_WALK, CAS_P_VX);
-  assert_true(fabs(r.vx - v) <= 0.15 * v);
+  run fast = simulate(CAS_TEST_SECONDS, CAS_WALK, 0, -1, 0);
+  check_upright(&fast, CAS_WALK);
+  assert_true(fabs(fast.vx - v) <= 0.15 * v);
+
+  assert_int_equal(cas_world_set_timestep(&world, 0.0005), MCP_OK);
+  run ref = simulate(10, CAS_WALK, 0, -1, 0);
+  assert_int_equal(cas_world_set_timestep(&world, 0.002), MCP_OK);
+  check_upright(&ref, CAS_WALK);
+  assert_true(fabs(ref.vx - v) <= 0.15 * v);
+  assert_int_equal(cas_world_set_timestep(&world, 0.004), MCP_ERR_CONFIG);
+  assert_int_equal(cas_world_set_timestep(&world, NAN), MCP_ERR_CONFIG);
 }
 
 int main(void) {

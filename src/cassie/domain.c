@@ -129,6 +129,14 @@ bad:
   return rc;
 }
 
+int cas_world_set_timestep(cas_world *w, double dt) {
+  if (!w || !w->m || !isfinite(dt) || dt < 1e-4 || dt > 2.5e-3) return MCP_ERR_CONFIG;
+  w->m->opt.timestep = dt;
+  w->ctrl_dt = dt * w->ctrl_every;
+  ((cas_ctrl_cfg *)w->ctrl_cfg)->dt = w->ctrl_dt;
+  return MCP_OK;
+}
+
 void cas_world_free(cas_world *w) {
   if (!w) return;
   if (w->ctx0.d) cas_ctx_free(&w->ctx0);
