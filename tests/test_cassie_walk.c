@@ -189,13 +189,20 @@ static void test_fast_settings_walk(void **st) {
   check_upright(&fast, CAS_WALK);
   assert_true(fabs(fast.vx - v) <= 0.15 * v);
 
-  assert_int_equal(cas_world_set_timestep(&world, 0.0005), MCP_OK);
+  assert_int_equal(cas_world_set_rates(&world, 0.0005, 1), MCP_OK);
   run ref = simulate(10, CAS_WALK, 0, -1, 0);
-  assert_int_equal(cas_world_set_timestep(&world, 0.002), MCP_OK);
   check_upright(&ref, CAS_WALK);
   assert_true(fabs(ref.vx - v) <= 0.15 * v);
-  assert_int_equal(cas_world_set_timestep(&world, 0.004), MCP_ERR_CONFIG);
-  assert_int_equal(cas_world_set_timestep(&world, NAN), MCP_ERR_CONFIG);
+  /* 1 ms physics, the controller at 500 Hz with its output held */
+  assert_int_equal(cas_world_set_rates(&world, 0.001, 2), MCP_OK);
+  run held = simulate(10, CAS_WALK, 0, -1, 0);
+  check_upright(&held, CAS_WALK);
+  assert_true(fabs(held.vx - v) <= 0.15 * v);
+  assert_int_equal(cas_world_set_rates(&world, 0.002, 1), MCP_OK);
+  assert_int_equal(cas_world_set_rates(&world, 0.004, 1), MCP_ERR_CONFIG);
+  assert_int_equal(cas_world_set_rates(&world, 0.002, 3), MCP_ERR_CONFIG);
+  assert_int_equal(cas_world_set_rates(&world, NAN, 1), MCP_ERR_CONFIG);
+  assert_int_equal(cas_world_set_rates(&world, 0.002, 0), MCP_ERR_CONFIG);
 }
 
 int main(void) {

@@ -90,11 +90,13 @@ int cas_world_init(cas_world *w, const char *model_path, int terrain_kind,
                    uint64_t seed, char *why, size_t n);
 void cas_world_free(cas_world *w);
 
-/* Change the simulation timestep (and the controller period with it), for
- * comparing against the manufacturer's 0.5 ms. Call before making states
- * or further contexts. MCP_ERR_CONFIG unless 0.1 ms <= dt <= 2.5 ms (the
- * constraints' 5 ms time constant needs two steps). */
-int cas_world_set_timestep(cas_world *w, double dt);
+/* Change the simulation timestep and run the controller every
+ * `ctrl_every` steps (its output held in between), e.g. to compare with
+ * the manufacturer's 0.5 ms. Call before making states or further
+ * contexts. MCP_ERR_CONFIG unless 0.1 ms <= dt <= 2.5 ms (the constraints'
+ * 5 ms time constant needs two steps) and the control period
+ * dt * ctrl_every is at most 4 ms. */
+int cas_world_set_rates(cas_world *w, double dt, int ctrl_every);
 
 /* A further context over the same world (one per extra thread). */
 int cas_ctx_init(cas_ctx *c, const cas_world *w);

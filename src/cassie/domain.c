@@ -129,9 +129,12 @@ bad:
   return rc;
 }
 
-int cas_world_set_timestep(cas_world *w, double dt) {
-  if (!w || !w->m || !isfinite(dt) || dt < 1e-4 || dt > 2.5e-3) return MCP_ERR_CONFIG;
+int cas_world_set_rates(cas_world *w, double dt, int ctrl_every) {
+  if (!w || !w->m || !isfinite(dt) || dt < 1e-4 || dt > 2.5e-3 ||
+      ctrl_every < 1 || dt * ctrl_every > 4e-3 + 1e-12)
+    return MCP_ERR_CONFIG;
   w->m->opt.timestep = dt;
+  w->ctrl_every = ctrl_every;
   w->ctrl_dt = dt * w->ctrl_every;
   ((cas_ctrl_cfg *)w->ctrl_cfg)->dt = w->ctrl_dt;
   return MCP_OK;
