@@ -9,6 +9,8 @@
 #include <string.h>
 #include <cmocka.h>
 
+#include <pthread.h>
+
 #include "mcplan/cassie.h"
 #include "support/alloc.h"
 
@@ -237,6 +239,44 @@ static void test_barrier_contact_within_cycle(void **st) {
   cas_world_free(&cw);
 }
 
+typedef struct job {
+  cas_ctx ctx;
+  void *state;
+  int rc;
+} job;
+
+static void *run_job(void *arg) {
+  job *j = arg;
+  mcp_features f = {0};
+  j->rc = MCP_OK;
+  for (int i = 0; i < 5 && j->rc == MCP_OK; i++)
+    j->rc = cas_advance(&j->ctx, j->state, i % CAS_N_ACTIONS, 0.3, &f);
+  return NULL;
+}
+
+/* Contexts made from one world advance independently on threads. */
+static void test_contexts_on_threads(void **st) {
+  (void)st;
+  job jobs[2];
+  pthread_t th[2];
+  for (int i = 0; i < 2; i++) {
+    assert_int_equal(cas_ctx_init(&jobs[i].ctx, &world), MCP_OK);
+    jobs[i].state = new_state();
+  }
+  for (int i = 0; i < 2; i++) assert_int_equal(pthread_create(&th[i], NULL, run_job, &jobs[i]), 0);
+  for (int i = 0; i < 2; i++) pthread_join(th[i], NULL);
+  void *ref = new_state();
+  mcp_features f = {0};
+  for (int i = 0; i < 5; i++) dom.advance(dom.ctx, ref, i % CAS_N_ACTIONS, 0.3, &f);
+  for (int i = 0; i < 2; i++) {
+    assert_int_equal(jobs[i].rc, MCP_OK);
+    assert_memory_equal(jobs[i].state, ref, dom.state_size);
+    cas_ctx_free(&jobs[i].ctx);
+    free(jobs[i].state);
+  }
+  free(ref);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_start_and_observe),
@@ -247,6 +287,7 @@ int main(void) {
       cmocka_unit_test(test_features),
       cmocka_unit_test(test_fall_detected_within_cycle),
       cmocka_unit_test(test_barrier_contact_within_cycle),
+      cmocka_unit_test(test_contexts_on_threads),
   };
   return cmocka_run_group_tests(tests, setup, teardown);
 }
