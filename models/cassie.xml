@@ -14,18 +14,21 @@
     reference meshes were visual only (contype 0), so the dynamics are the
     same.
   - Timestep 2 ms instead of 0.5 ms (the reference notes larger values stay
-    stable). The planner needs ~100x real time; 2 ms alone is ~4x faster
-    than 0.5 ms. The walking controller runs at 500 Hz (one step).
-    Equality and contact solref stay at 0.005 s (>= 2 timesteps, stable).
+    stable). The walking controller runs on every step (500 Hz). Measured
+    with the controller walking, one thread, this machine
+    (build/cassie-walk walk 20 MODEL): 0.5 ms 10-11x real time, 1 ms
+    19-21x, 2 ms 40-57x (depending on the machine's load). 4 ms (with
+    solref 0.008) reached 86x but the fastest gait then fell, so 2 ms it
+    is. Equality and contact solref stay at 0.005 s (>= 2 timesteps).
   - Only the feet collide with the floor (contype 1 / conaffinity 1).
     Pelvis, thigh and shin geoms only collide with the course barriers
     (contype 2 / conaffinity 2), which keeps the contact count at a few
     foot-floor pairs; robot self-collision is off.
   - condim 3 on the foot/floor pair (the reference used condim 1 in its
     defaults with a condim-3 floor; MuJoCo takes the larger).
-  - Solver: Newton with 20 iterations and tolerance 1e-8: converges in a
-    few iterations here, fewer iterations than the default 100 only cap
-    the worst case.
+  - Solver: Newton, 20 iterations, tolerance 1e-8. It converges in a few
+    iterations here; 5 iterations, PGS or a dense Jacobian gave the same
+    speed, CG was half as fast and an elliptic cone 20 % slower.
   - A pool of box geoms ("barrier0".."barrier11") for the barrier course,
     parked far away; src/cassie/course.c places them from the seed at init.
   - Sites at the middle of each foot (the controller's foot point).
