@@ -151,7 +151,7 @@ int main(int argc, char **argv) {
   }
   const char *action_name = dom->action_names[o->planner.blind_action];
   mcp_report_info info = {dom->name, mcp_planner_name(o->planner.kind),
-                          action_name, o->world.terrain, o->world.terrain_seed,
+                          action_name, mcp_world_terrain(world), o->world.terrain_seed,
                           o->seed, o->planner.horizon, o->planner.budget,
                           o->planner.cp, o->episode.noise,
                           o->planner.kind == MCP_PLANNER_BLIND, o->svg};
@@ -166,7 +166,7 @@ int main(int argc, char **argv) {
     FILE *f = fopen(o->svg, "w");
     char title[256];
     snprintf(title, sizeof title, "%s %s on %s terrain (seed %llu), %s",
-             dom->name, info.planner, o->world.terrain,
+             dom->name, info.planner, mcp_world_terrain(world),
              (unsigned long long)o->world.terrain_seed,
              res.ep.success ? "walked the whole run" : "fell");
     svg.fell = !res.ep.success;

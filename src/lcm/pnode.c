@@ -84,9 +84,7 @@ static void *alloc_aligned(size_t n) {
 static int build_model(mlcm_pnode *n, const char *kind, uint64_t seed,
                        char *why, size_t why_len) {
   mcp_opts o = n->cfg.opts;
-  char kind_copy[17];
-  snprintf(kind_copy, sizeof kind_copy, "%s", kind);
-  o.world.terrain = kind_copy;
+  o.world.terrain = kind; /* NULL: the domain's default; outlives the world */
   o.world.terrain_seed = seed;
   mcp_world *w = mcp_world_create(&o.world, why, why_len);
   if (!w) return -1;
@@ -139,8 +137,8 @@ static int build_model(mlcm_pnode *n, const char *kind, uint64_t seed,
   n->pbuf_size = need;
   n->pending = pending;
   n->scratch = scratch;
-  snprintf(n->kind, sizeof n->kind, "%s", kind);
-  n->terrain_id = mlcm_terrain_fill(&n->own_terrain, w, kind, seed, 1);
+  snprintf(n->kind, sizeof n->kind, "%s", mcp_world_terrain(w));
+  n->terrain_id = mlcm_terrain_fill(&n->own_terrain, w, n->kind, seed, 1);
   n->has_pending = 0;
   n->reset_due = 1;
   return 0;

@@ -196,7 +196,7 @@ int mlcm_snode_run(mlcm_snode *n, volatile sig_atomic_t *stop,
   mcp_world_start(n->world, n->state);
   mcp_rng noise;
   mcp_rng_seed(&noise, ec->noise_seed);
-  n->terrain_id = mlcm_terrain_fill(&n->out_terrain, n->world, n->opts.world.terrain,
+  n->terrain_id = mlcm_terrain_fill(&n->out_terrain, n->world, mcp_world_terrain(n->world),
                                     n->opts.world.terrain_seed, n->run_id);
   publish_terrain(n);
 
