@@ -30,6 +30,7 @@ struct mlcm_pnode {
   int64_t terrain_id;
   char kind[17];
   int64_t failed_id; /* an announced terrain we could not rebuild */
+  int warned_domain, run_changes;
 
   /* The terrain a message asked for. */
   char want_kind[17];
@@ -141,6 +142,7 @@ static int build_model(mlcm_pnode *n, const char *kind, uint64_t seed,
   n->terrain_id = mlcm_terrain_fill(&n->own_terrain, w, n->kind, seed, 1);
   n->has_pending = 0;
   n->reset_due = 1;
+  n->warned_domain = 0;
   return 0;
 }
 
@@ -152,11 +154,26 @@ static void on_state(const lcm_recv_buf_t *rb, const char *ch, void *user) {
   if (r == MLCM_ACCEPT) r = mlcm_state_check(m, n->dom, n->terrain_id, n->scratch);
   if (r != MLCM_ACCEPT) {
     n->counts.rejected[r]++;
+    /* Say once why a world's states do not fit, not once a cycle. */
+    if (r == MLCM_REJ_DOMAIN && !n->warned_domain) {
+      char dom[17];
+      mlcm_name_get(m->domain, dom);
+      fprintf(stderr, "mcplan-planner: rejecting states of %s (%d-byte states, "
+              "terrain %016llx): the model is %s (%zu bytes, %s terrain "
+              "%016llx); start the planner with the world's --domain, "
+              "--terrain and --terrain-seed, or let it hear the terrain "
+              "message\n", dom, (int)m->state_size,
+              (unsigned long long)m->terrain_id, n->dom->name,
+              n->dom->state_size, n->kind, (unsigned long long)n->terrain_id);
+      n->warned_domain = 1;
+    }
     return;
   }
   if (m->run_id != n->run_id) {
-    fprintf(stderr, "mcplan-planner: following run %016llx from cycle %d\n",
-            (unsigned long long)m->run_id, (int)m->cycle);
+    /* A flood of forged run ids must not flood the log too. */
+    if (n->run_changes++ < 10)
+      fprintf(stderr, "mcplan-planner: following run %016llx from cycle %d\n",
+              (unsigned long long)m->run_id, (int)m->cycle);
     n->run_id = m->run_id;
     n->reset_due = 1;
     n->answered_cycle = -1;
