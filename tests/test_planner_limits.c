@@ -74,7 +74,8 @@ static void test_budget_never_exceeded(void **st) {
   }
 }
 
-/* 0.3 s pays for the prediction only; 0.4 s adds a third of a segment. */
+/* 0.3 s and 0.4 s pay for the prediction only (a segment is simulated
+ * whole or not at all); 1.8 s adds exactly one rollout to the horizon. */
 static void test_tiny_budget(void **st) {
   (void)st;
   for (int kind = MCP_PLANNER_UCT; kind <= MCP_PLANNER_MCDS; kind++) {
@@ -96,11 +97,23 @@ static void test_tiny_budget(void **st) {
     toy_count_reset(&t);
     assert_int_equal(mcp_planner_plan(p, &s, 4, NULL, &a, &cs), MCP_OK);
     assert_int_equal(cs.end, MCP_END_BUDGET);
+    assert_int_equal(cs.rollouts, 0);
+    assert_int_equal(a, 4);
+    assert_true(cs.sim_seconds == 0.3);
+    assert_int_equal(t.advances, 1);
+    toy_planner_free(p);
+
+    /* From the start state executing 4, the hash world's rollout of
+     * action 4 does not fall, so it needs all five segments. */
+    p = make(kind, &t, 1.8, 1);
+    toy_count_reset(&t);
+    assert_int_equal(mcp_planner_plan(p, &s, 4, NULL, &a, &cs), MCP_OK);
+    assert_int_equal(cs.end, MCP_END_BUDGET);
     assert_int_equal(cs.rollouts, 1);
-    assert_int_equal(cs.best_len, 1);
+    assert_int_equal(cs.best_len, 5);
     assert_in_range(a, 0, 5);
-    assert_true(cs.sim_seconds <= 0.4);
-    assert_true(fabs(t.asked - 0.4) < 1e-12);
+    assert_int_equal(t.advances, 6);
+    assert_true(cs.sim_seconds <= 1.8);
     toy_planner_free(p);
   }
 }
@@ -113,7 +126,7 @@ static void test_pool_full(void **st) {
     mcp_planner_cfg cfg;
     mcp_planner_cfg_default(&cfg, kind);
     cfg.horizon = 1.5;
-    cfg.max_nodes = 1 + 3 * 6 + 5; /* rounds down to three blocks */
+    cfg.max_nodes = 1 + 12 * 6 + 5; /* rounds down to twelve blocks */
     mcp_planner *p = make_cfg(&cfg, &t);
     toy_state s;
     toy_start(&s);
@@ -122,9 +135,9 @@ static void test_pool_full(void **st) {
     assert_int_equal(mcp_planner_plan(p, &s, 1, NULL, &a, &cs), MCP_OK);
     assert_int_equal(cs.end, MCP_END_POOL_FULL);
     assert_in_range(a, 0, 5);
-    assert_int_equal(cs.nodes_used, 19);
+    assert_int_equal(cs.nodes_used, 73);
     assert_int_equal(cs.nodes_free, 0);
-    assert_int_equal(cs.high_water, 19);
+    assert_int_equal(cs.high_water, 73);
     assert_true(cs.rollouts >= 1);
     assert_true(cs.sim_seconds < cfg.budget);
     /* Again next cycle: a full pool is not a lasting state. */
@@ -377,6 +390,96 @@ static void test_fallen_prediction(void **st) {
   }
 }
 
+/* A rollout cut short is discarded, never scored as a plan: in a chain
+ * where every plan falls at depth 3, a cut 1- or 2-segment rollout scored
+ * as non-terminal would beat them all. Whatever the budget, the reported
+ * plan is a complete one that falls. */
+static void test_cut_rollouts_are_not_plans(void **st) {
+  (void)st;
+  for (int kind = MCP_PLANNER_UCT; kind <= MCP_PLANNER_MCDS; kind++) {
+    int scored = 0;
+    for (int k = 4; k <= 40; k++) {
+      toy t;
+      toy_init(&t, TOY_CHAIN, 3);
+      mcp_planner *p = make(kind, &t, 0.3 * k, 3);
+      toy_state s;
+      toy_start(&s);
+      s.bad = 1; /* already off the key: everything falls at step 3 */
+      int a = -1;
+      mcp_cycle_stats cs;
+      assert_int_equal(mcp_planner_plan(p, &s, 0, NULL, &a, &cs), MCP_OK);
+      assert_in_range(a, 0, 2);
+      if (cs.rollouts > 0) {
+        scored++;
+        assert_true(cs.best_reward < -50.0);
+        assert_true(cs.best_len >= 1 && cs.best_len <= 3);
+      } else {
+        assert_int_equal(cs.best_len, 0);
+      }
+      toy_planner_free(p);
+    }
+    assert_true(scored > 30);
+  }
+}
+
+/* Random configurations, invariants every cycle: the budget holds, the
+ * action and plan are in range, the pool adds up, a fully budgeted cycle
+ * says why it stopped. Run under SANITIZE=1 this also hunts memory bugs
+ * in re-rooting and the open lists. */
+static void test_random_configs(void **st) {
+  (void)st;
+  mcp_rng r;
+  mcp_rng_seed(&r, 2024);
+  for (int trial = 0; trial < 300; trial++) {
+    int n = 1 + (int)mcp_rng_below(&r, 8);
+    toy t, w;
+    toy_init(&t, TOY_HASH, n);
+    toy_init(&w, TOY_HASH, n);
+    t.salt = w.salt = mcp_rng_next(&r);
+    mcp_planner_cfg cfg;
+    mcp_planner_cfg_default(&cfg, (mcp_planner_kind)(1 + mcp_rng_below(&r, 2)));
+    int depth = 1 + (int)mcp_rng_below(&r, 8);
+    cfg.horizon = 0.3 * depth + mcp_rng_range(&r, 0.0, 0.29);
+    cfg.budget = mcp_rng_range(&r, 0.3, 12.0);
+    cfg.reroot = (int)mcp_rng_below(&r, 2);
+    cfg.seed = mcp_rng_next(&r);
+    cfg.cp = mcp_rng_range(&r, 0.0, 5.0);
+    if (mcp_rng_below(&r, 2)) cfg.max_nodes = 1 + n + (int)mcp_rng_below(&r, 60);
+    if (mcp_rng_below(&r, 4) == 0) {
+      cfg.deadline = mcp_rng_below(&r, 20) / 1024.0;
+      t.per_advance = 1.0 / 1024;
+    }
+    mcp_planner *p = make_cfg(&cfg, &t);
+    mcp_clock clock = toy_clock(&t);
+    toy_state s;
+    toy_start(&s);
+    int exec = (int)mcp_rng_below(&r, (uint32_t)n), cap = -1;
+    for (int cyc = 0; cyc < 20; cyc++) {
+      toy_count_reset(&t);
+      int a = -1;
+      mcp_cycle_stats cs;
+      assert_int_equal(mcp_planner_plan(p, &s, exec, &clock, &a, &cs), MCP_OK);
+      assert_in_range(a, 0, n - 1);
+      assert_true(cs.sim_seconds <= cfg.budget);
+      assert_true(t.simulated <= cfg.budget + 1e-12);
+      if (cap < 0) cap = cs.nodes_used + cs.nodes_free;
+      assert_int_equal(cs.nodes_used + cs.nodes_free, cap);
+      assert_in_range(cs.nodes_used, 1, cap);
+      assert_true(cs.high_water >= cs.nodes_used && cs.high_water <= cap);
+      assert_in_range(cs.best_len, 0, depth);
+      for (int i = 0; i < cs.best_len; i++) assert_in_range(cs.best_plan[i], 0, n - 1);
+      if (cs.best_len > 0) assert_int_equal(cs.best_plan[0], a);
+      assert_in_range(cs.end, 0, MCP_END__COUNT - 1);
+      if (cs.end == MCP_END_DEADLINE) assert_true(cs.wall_seconds >= cfg.deadline);
+      if (cs.end == MCP_END_BUDGET) assert_true(cs.sim_seconds > cfg.budget - 0.3);
+      assert_true(isfinite(cs.best_reward));
+      world_step(&w, &s, exec);
+      exec = a;
+    }
+    toy_planner_free(p);
+  }
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_budget_never_exceeded),
@@ -389,6 +492,8 @@ int main(void) {
       cmocka_unit_test(test_bad_inputs),
       cmocka_unit_test(test_null_stats),
       cmocka_unit_test(test_fallen_prediction),
+      cmocka_unit_test(test_cut_rollouts_are_not_plans),
+      cmocka_unit_test(test_random_configs),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

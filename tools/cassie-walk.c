@@ -13,11 +13,7 @@
 #include "mcplan/cassie.h"
 #include "mcplan/rng.h"
 
-extern int cas_debug;
 int main(int argc, char **argv) {
-  extern int cas_debug_every;
-  if (getenv("CAS_DEBUG_EVERY")) cas_debug_every = atoi(getenv("CAS_DEBUG_EVERY"));
-  cas_debug = getenv("CAS_DEBUG") ? atoi(getenv("CAS_DEBUG")) : 0;
   const char *act = argc > 1 ? argv[1] : "walk";
   double secs = argc > 2 ? atof(argv[2]) : 10;
   const char *model = argc > 3 ? argv[3] : "models/cassie.xml";
@@ -34,7 +30,7 @@ int main(int argc, char **argv) {
       F(height), F(kp_z), F(kd_z), F(kp_roll), F(kd_roll), F(kp_pitch),
       F(kd_pitch), F(kp_yaw), F(kd_yaw), F(kp_swing), F(kd_swing),
       F(kp_swing_yaw), F(kd_swing_yaw), F(kp_foot), F(kd_foot),
-      F(k_place_x), F(k_place_y), F(width), F(clearance), F(blend), F(ki_place), F(early), F(late),
+      F(k_place_x), F(k_place_y), F(width), F(clearance), F(blend), F(ki_place_x), F(ki_place_y), F(early), F(late),
       F(cmd_tau), F(pitch_ref)};
 #undef F
   cas_gains *g = &((cas_ctrl_cfg *)w.ctrl_cfg)->g;
@@ -51,32 +47,80 @@ int main(int argc, char **argv) {
     /* every action held, then random switching with two seeds:
      * score = sum of (1 - survived fraction) * 10 + relative speed error */
     double score = 0;
-    for (int k = 0; k < dom.n_actions + 2; k++) {
-      int rnd = k >= dom.n_actions;
+    static const double pushes[4][2] = {{0, 70}, {0, -70}, {70, 0}, {-70, 0}};
+    /* 0..6 actions held, 7..8 random switching, 9..10 sideways pushes,
+     * then SCORE_NOISE runs with velocity noise (walk and random alternately) */
+    int n_noise = getenv("SCORE_NOISE") ? atoi(getenv("SCORE_NOISE")) : 3;
+    for (int k = 0; k < dom.n_actions + 4 + n_noise; k++) {
+      int rnd = k == 7 || k == 8 || (k >= 11 && k % 2 == 0);
+      int push = k == 9 || k == 10 ? k - 9 : -1;
+      double sigma = k >= 11 ? 0.1 : 0;
       mcp_rng r;
       mcp_rng_seed(&r, (uint64_t)k);
       cas_state_start(&w, s);
       mcp_features f = {0}, f2 = {0};
       int cycles = (int)(secs / dom.cycle + 0.5);
       for (int c = 0; c < cycles && !f.terminal; c++) {
-        int ak = rnd ? (int)mcp_rng_below(&r, (uint32_t)dom.n_actions) : k;
+        int ak = rnd ? (int)mcp_rng_below(&r, (uint32_t)dom.n_actions)
+                     : push >= 0 || sigma > 0 ? 0 : k;
+        if (push >= 0 && c == 20) {
+          double fp[3] = {pushes[push][0], pushes[push][1], 0};
+          cas_state_push(s, fp, 0.2);
+        }
+        if (sigma > 0) {
+          double dv[2] = {sigma * mcp_rng_normal(&r), sigma * mcp_rng_normal(&r)};
+          dom.perturb(dom.ctx, s, dv);
+        }
         dom.advance(dom.ctx, s, ak, dom.cycle, &f);
         if (c == cycles / 3) f2 = f;
       }
       double alive = f.time / (cycles * dom.cycle);
-      double sc = 10 * (1 - alive);
+      double sc = 10 * (1 - alive) + 100 * f.tilt2 / (f.time > 0 ? f.time : 1);
       double vmean = 0, vt = 0;
-      if (!rnd && !f.terminal) {
+      if (!rnd && push < 0 && sigma == 0 && !f.terminal) {
         double params[4];
         dom.action_params(dom.ctx, k, params, 4);
         vt = params[0];
         vmean = (f.progress - f2.progress) / (f.time - f2.time);
         if (params[2] == 0) sc += fabs(vmean - vt) / vt;
       }
-      printf("%s alive %.2f v %.2f/%.2f; ", rnd ? "rnd" : dom.action_names[k], alive, vmean, vt);
+      printf("%s alive %.2f v %.2f/%.2f; ", sigma > 0 ? "noise" : rnd ? "rnd" : push >= 0 ? "push" : dom.action_names[k], alive, vmean, vt);
       score += sc;
     }
     printf("\nSCORE %.3f\n", score);
+    free(s);
+    cas_world_free(&w);
+    return 0;
+  }
+  if (!strcmp(act, "course")) {
+    /* a reactive weave: aim for the open side of the next wall */
+    cas_state_start(&w, s);
+    mcp_features f = {0};
+    int cycles = (int)(secs / dom.cycle + 0.5);
+    for (int c = 0; c < cycles && !f.terminal; c++) {
+      mcp_obs o;
+      dom.observe(dom.ctx, s, &o);
+      int next = 0;
+      while (next < w.n_barriers && w.barrier[next].x + 0.3 < o.x) next++;
+      int ak = 0;
+      if (next < w.n_barriers) {
+        const cas_barrier *b = &w.barrier[next];
+        double edge = b->y > 0 ? b->y - b->hy : b->y + b->hy;
+        double goal = b->y > 0 ? edge - 0.45 : edge + 0.45;
+        double yaw_fix = -o.yaw;
+        if (yaw_fix > 0.15) ak = 5;
+        else if (yaw_fix < -0.15) ak = 6;
+        else if (o.y < goal - 0.08) ak = 3;
+        else if (o.y > goal + 0.08) ak = 4;
+      }
+      dom.advance(dom.ctx, s, ak, dom.cycle, &f);
+      if (getenv("CAS_EVERY") || c % 10 == 0 || f.terminal)
+        printf("t %6.2f next %d a %d x %6.2f y %6.2f yaw %6.3f\n", o.t, next, ak, o.x, o.y, o.yaw);
+    }
+    printf("barriers:");
+    for (int i = 0; i < 3; i++) printf(" (%.2f %.2f hy %.2f)", w.barrier[i].x, w.barrier[i].y, w.barrier[i].hy);
+    printf("\n");
+    printf("course: sim %.2f s terminal %d x %.2f\n", f.time, f.terminal, f.progress);
     free(s);
     cas_world_free(&w);
     return 0;
@@ -87,14 +131,39 @@ int main(int argc, char **argv) {
   int random = !strcmp(act, "random");
   if (a < 0 && !random) { fprintf(stderr, "unknown action\n"); return 1; }
   cas_state_start(&w, s);
+  double noise = getenv("CAS_NOISE") ? atof(getenv("CAS_NOISE")) : 0;
   mcp_rng r;
-  mcp_rng_seed(&r, 5);
+  mcp_rng_seed(&r, getenv("CAS_SEED") ? strtoull(getenv("CAS_SEED"), NULL, 10) : 5);
   mcp_features f = {0};
   struct timespec t0, t1;
-  clock_gettime(CLOCK_MONOTONIC, &t0);
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t0);
   int cycles = (int)(secs / dom.cycle + 0.5);
   for (int k = 0; k < cycles && !f.terminal; k++) {
     int ak = random ? (int)mcp_rng_below(&r, (uint32_t)dom.n_actions) : a;
+    if (getenv("CAS_SEQ")) {
+      /* CAS_SEQ="a:n,a:n,...": action a for n cycles, repeating */
+      const char *q = getenv("CAS_SEQ");
+      int total = 0, acts[16], lens[16], m = 0;
+      while (*q && m < 16) {
+        acts[m] = atoi(q);
+        q = strchr(q, ':');
+        if (!q) break;
+        lens[m] = atoi(++q);
+        total += lens[m++];
+        q = strchr(q, ',');
+        if (!q) break;
+        q++;
+      }
+      int pos = total > 0 ? k % total : 0;
+      for (int i = 0; i < m; i++) {
+        if (pos < lens[i]) { ak = acts[i]; break; }
+        pos -= lens[i];
+      }
+    }
+    if (noise > 0) {
+      double dv[2] = {noise * mcp_rng_normal(&r), noise * mcp_rng_normal(&r)};
+      dom.perturb(dom.ctx, s, dv);
+    }
     dom.advance(dom.ctx, s, ak, dom.cycle, &f);
     mcp_obs o;
     dom.observe(dom.ctx, s, &o);
@@ -102,9 +171,9 @@ int main(int argc, char **argv) {
       printf("t %6.2f a %d x %6.2f y %6.2f z %5.3f r %6.3f p %6.3f yaw %6.3f vx %5.2f vy %5.2f\n",
              o.t, ak, o.x, o.y, o.z, o.roll, o.pitch, o.yaw, o.vx, o.vy);
   }
-  clock_gettime(CLOCK_MONOTONIC, &t1);
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t1);
   double wall = (double)(t1.tv_sec - t0.tv_sec) + 1e-9 * (double)(t1.tv_nsec - t0.tv_nsec);
-  printf("sim %.2f s terminal %d mean vx %.3f rtf %.1f\n", f.time, f.terminal,
+  printf("sim %.2f s terminal %d mean vx %.3f rtf %.1f (per CPU second)\n", f.time, f.terminal,
          f.progress / (f.time > 0 ? f.time : 1), f.time / wall);
   free(s);
   cas_world_free(&w);
