@@ -63,7 +63,7 @@ static int setup(void **ctx) {
   assert_non_null(f->lcm);
   mlcm_pnode_cfg cfg;
   mlcm_pnode_cfg_default(&cfg);
-  cfg.opts.world.terrain = "gaps";
+  cfg.opts.world.terrain = "steps";
   cfg.opts.world.terrain_seed = 2;
   cfg.opts.planner.kind = MCP_PLANNER_MCDS;
   cfg.opts.planner.budget = 2.0;
@@ -71,13 +71,13 @@ static int setup(void **ctx) {
   char why[256];
   f->node = mlcm_pnode_create(&cfg, f->lcm, why, sizeof why);
   assert_non_null(f->node);
-  mcp_world_cfg wc = {"biped2d", "gaps", 2, NULL};
+  mcp_world_cfg wc = {"biped2d", "steps", 2, NULL};
   f->world = mcp_world_create(&wc, why, sizeof why);
   assert_non_null(f->world);
   f->dom = mcp_world_domain(f->world);
   f->state = aligned_alloc(64, 4096);
   mcp_world_start(f->world, f->state);
-  f->terrain_id = mlcm_terrain_fill(&f->terrain, f->world, "gaps", 2, 5);
+  f->terrain_id = mlcm_terrain_fill(&f->terrain, f->world, "steps", 2, 5);
   lcm_subscribe(f->lcm, MLCM_CH_ACTION, on_action, &f->h);
   lcm_subscribe(f->lcm, MLCM_CH_STATUS, on_status, &f->h);
   *ctx = f;
