@@ -45,6 +45,9 @@ struct mlcm_pnode {
   double pending_arrival;
   void *pending, *scratch; /* state_size bytes each */
 
+  /* Deadline keeping: the learned overshoot, s, and this cycle's clock. */
+  double guard, clock_rate;
+
   /* The last answer, for a repeated state. */
   int answered_cycle;
 
@@ -143,6 +146,8 @@ static int build_model(mlcm_pnode *n, const char *kind, uint64_t seed,
   n->has_pending = 0;
   n->reset_due = 1;
   n->warned_domain = 0;
+  /* Until an overshoot has been seen: a tenth of the deadline. */
+  n->guard = 0.1 * pc.deadline;
   return 0;
 }
 
@@ -311,18 +316,36 @@ static void publish_encoded(mlcm_pnode *n, const char *ch, int len) {
   if (len > 0) lcm_publish(n->lcm, ch, n->enc, len);
 }
 
+static double fast_clock_now(void *user) {
+  return mcp_clock_monotonic_now(NULL) * *(const double *)user;
+}
+
 static int plan_pending(mlcm_pnode *n) {
   n->has_pending = 0;
   if (n->reset_due) {
     mcp_planner_reset(n->planner);
     n->reset_due = 0;
   }
-  mcp_clock clock = mcp_clock_monotonic();
+  /* The planner looks at the clock between rollouts, so it stops up to one
+   * rollout past its deadline, and the time since the state arrived counts
+   * too. A clock that runs fast by the right factor makes it stop that much
+   * earlier: the deadline then holds from the state's arrival. */
+  double start = mcp_clock_monotonic_now(NULL);
+  double dl = n->pcfg.deadline, waited = start - n->pending_arrival;
+  double stop_at = dl - n->guard - waited;
+  n->clock_rate = stop_at > 1e-3 ? dl / stop_at : dl / 1e-3;
+  mcp_clock clock = {fast_clock_now, &n->clock_rate};
   mcp_cycle_stats st;
   memset(&st, 0, sizeof st);
   int action = n->pending_exec;
   int rc = mcp_planner_plan(n->planner, n->pending, n->pending_exec,
-                            n->pcfg.deadline > 0 ? &clock : NULL, &action, &st);
+                            dl > 0 ? &clock : NULL, &action, &st);
+  /* Learn the overshoot from searches the deadline ended; forget slowly. */
+  if (dl > 0 && st.end == MCP_END_DEADLINE) {
+    double over = mcp_clock_monotonic_now(NULL) - start - stop_at;
+    n->guard = fmax(1.25 * over, 0.98 * n->guard);
+    n->guard = fmin(fmax(n->guard, 0.0), 0.5 * dl);
+  }
   if (rc != MCP_OK) {
     n->counts.rejected[rc == MCP_ERR_ACTION ? MLCM_REJ_ACTION : MLCM_REJ_VALUE]++;
     return 0;
