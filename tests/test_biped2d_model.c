@@ -232,34 +232,51 @@ static void test_side_face_pushes_out(void **st) {
   assert_true(s.y[B2D_F0X] < 1.0005);
 }
 
-/* 3 s of walking at the working step against a step 8x finer (controller
- * at the same rate, so only integration differs): body position within
- * 2 cm and pitch within 0.02 rad throughout. */
-static void test_walking_vs_finer_step(void **st) {
-  (void)st;
+/* Largest body position and pitch difference over 3 s of walking on flat
+ * ground between the step of `p` and a step 8x finer (controller at the
+ * same rate in both, so only integration differs). */
+static void finer_step_diff(b2d_params p, double *dpos, double *dpitch) {
   b2d_terrain_generate(&terrain, B2D_TERRAIN_FLAT, 1, 0);
-  b2d_params p;
-  b2d_params_default(&p);
   b2d_ctx c1, c8;
   ctx_with(&c1, &p);
   p.dt /= 8;
-  p.control_div = 8;
+  p.control_div *= 8;
   ctx_with(&c8, &p);
   b2d_state a, b;
   b2d_state_start(&a, &terrain);
   b2d_state_start(&b, &terrain);
   const b2d_gait *walk = b2d_action_gait(B2D_WALK);
-  double dx = 0, dz = 0, dth = 0;
+  *dpos = *dpitch = 0.0;
   for (int k = 0; k < 30; k++) {
     b2d_run(&c1, &a, walk, 80, 0.0);
     b2d_run(&c8, &b, walk, 640, 0.0);
-    dx = fmax(dx, fabs(a.y[B2D_X] - b.y[B2D_X]));
-    dz = fmax(dz, fabs(a.y[B2D_Z] - b.y[B2D_Z]));
-    dth = fmax(dth, fabs(a.y[B2D_TH] - b.y[B2D_TH]));
+    *dpos = fmax(*dpos, fmax(fabs(a.y[B2D_X] - b.y[B2D_X]), fabs(a.y[B2D_Z] - b.y[B2D_Z])));
+    *dpitch = fmax(*dpitch, fabs(a.y[B2D_TH] - b.y[B2D_TH]));
   }
-  printf("1.25 ms vs 8x finer over 3 s: |dx| %.4f |dz| %.4f |dpitch| %.4f\n", dx, dz, dth);
   assert_false(a.fallen || b.fallen);
-  assert_true(dx < 0.02 && dz < 0.02 && dth < 0.02);
+}
+
+/* 3 s of walking at the working step (1.25 ms) against a step 8x finer:
+ * body position within 2 mm and pitch within 5 mrad throughout (0.2 mm and
+ * 0.8 mrad measured). The prototype's ground (1e6 N/m at 1.5x critical
+ * damping, friction ramp 1e4 N s/m) at the same step is why the defaults
+ * differ: its foot-ground modes are beyond RK4's stability at 1.25 ms (the
+ * friction ramp alone is 31x over), so it chatters and strays over 2 cm
+ * and 0.05 rad from its own fine-step run. */
+static void test_walking_vs_finer_step(void **st) {
+  (void)st;
+  b2d_params p;
+  b2d_params_default(&p);
+  double dpos, dpitch;
+  finer_step_diff(p, &dpos, &dpitch);
+  printf("1.25 ms vs 8x finer over 3 s: position %.5f m, pitch %.5f rad\n", dpos, dpitch);
+  assert_true(dpos < 0.002 && dpitch < 0.005);
+  p.k_ground = 1e6;
+  p.b_ground = 1.5 * 2.0 * sqrt(1e6 * p.m_foot);
+  p.slip_damping = 1e4;
+  finer_step_diff(p, &dpos, &dpitch);
+  printf("prototype ground, same comparison: position %.4f m, pitch %.4f rad\n", dpos, dpitch);
+  assert_true(dpos > 0.02 && dpitch > 0.05);
 }
 
 int main(void) {
