@@ -181,7 +181,18 @@ typedef struct b2d_ctx {
 } b2d_ctx;
 
 /* Fill `d` (every field) for `t` with default parameters (prm NULL) or
- * `prm`. Returns MCP_OK, MCP_ERR_ARG (NULL) or MCP_ERR_CONFIG. */
+ * `prm`. Returns MCP_OK, MCP_ERR_ARG (NULL) or MCP_ERR_CONFIG.
+ *
+ * The domain: name "biped2d", state_size sizeof(b2d_state), the six
+ * actions above (default walk), cycle 0.3 s, goal_speed the walk speed.
+ * advance() runs whole integration steps (seconds rounded to a multiple of
+ * prm.dt), so chunks that are multiples of dt give the same bytes as one
+ * call. perturb() takes n_noise = 3 values: body vx, vz (m/s) and pitch
+ * rate (rad/s). observe() reports obs.ground as the platform under the
+ * body, or over a gap the lower of the platforms beside it. Terminal (see
+ * b2d_terminal): body less than 0.5 m above that ground, |pitch| > 1 rad,
+ * legs more than 0.8 pi apart, or a foot 0.12 m below the ground (in a
+ * gap). */
 int b2d_domain_init(mcp_domain *d, b2d_ctx *ctx, const b2d_terrain *t,
                     const b2d_params *prm);
 
@@ -198,7 +209,7 @@ long b2d_run(const b2d_ctx *ctx, b2d_state *s, const b2d_gait *g, long steps,
              double fx);
 
 /* Nonzero if `s` is terminal: body too low above the ground or below it,
- * |pitch| too large, or the legs split too wide. */
+ * |pitch| too large, the legs split too wide, or a foot sunk into a gap. */
 int b2d_terminal(const b2d_ctx *ctx, const b2d_state *s);
 
 #ifdef __cplusplus

@@ -116,6 +116,7 @@ static int dom_terminal(void *ctx, const void *state) {
 static void dom_perturb(void *ctx, void *state, const double *dv) {
   (void)ctx;
   b2d_state *s = state;
+  if (!s || !dv) return;
   s->y[B2D_V(B2D_X)] += dv[0];
   s->y[B2D_V(B2D_Z)] += dv[1];
   s->y[B2D_V(B2D_TH)] += dv[2];
