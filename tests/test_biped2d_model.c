@@ -279,6 +279,37 @@ static void test_walking_vs_finer_step(void **st) {
   assert_true(dpos > 0.02 && dpitch > 0.05);
 }
 
+/* Leg angles measured from the step's reference direction (a series for
+ * small turns, atan2 for large ones) give the same derivative as fresh
+ * atan2 angles, to rounding. */
+static void test_reference_angles_exact(void **st) {
+  (void)st;
+  b2d_terrain_generate(&terrain, B2D_TERRAIN_FLAT, 1, 0);
+  b2d_ctx c;
+  ctx_with(&c, NULL);
+  b2d_state s;
+  b2d_state_start(&s, &terrain);
+  const double u[4] = {300.0, -20.0, 50.0, 10.0};
+  const double turns[3] = {1e-3, 0.015, 0.2};
+  for (int k = 0; k < 3; k++) {
+    b2d_ref ref;
+    b2d_leg_ref(s.y, &ref);
+    b2d_state t = s;
+    /* Swing both feet about the hip by the turn, as within a step. */
+    for (int i = 0; i < 2; i++) {
+      int f = B2D_F0X + 2 * i;
+      double rx = t.y[f] - t.y[B2D_X], rz = t.y[f + 1] - t.y[B2D_Z];
+      double cs = cos(turns[k]), sn = sin(turns[k]);
+      t.y[f] = t.y[B2D_X] + cs * rx - sn * rz;
+      t.y[f + 1] = t.y[B2D_Z] + sn * rx + cs * rz;
+    }
+    double a[B2D_NY], b[B2D_NY];
+    b2d_deriv_ref(&c, t.y, &ref, u, 0.0, a);
+    b2d_deriv(&c, t.y, u, 0.0, b);
+    for (int j = 0; j < B2D_NY; j++) assert_true(fabs(a[j] - b[j]) <= 1e-9 * (1.0 + fabs(b[j])));
+  }
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_energy_conserved),
@@ -287,6 +318,7 @@ int main(void) {
       cmocka_unit_test(test_gap_falls_through),
       cmocka_unit_test(test_side_face_pushes_out),
       cmocka_unit_test(test_walking_vs_finer_step),
+      cmocka_unit_test(test_reference_angles_exact),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
