@@ -40,6 +40,7 @@ static const double kp_pitch = 2000.0, kd_pitch = 100.0;
 static const double k_raibert = 0.15;   /* foothold shift per m/s of error */
 static const double max_reach = 0.4;    /* foothold limit ahead/behind */
 static const double speed_push = 1000.0; /* N of push per m/s too slow */
+static const double max_push = 600.0;   /* N (the motor limit binds first) */
 static const double filt_tau = 0.05;    /* s, speed filter */
 static const double touch_lo = 0.005, touch_hi = 0.015; /* m deflection */
 
@@ -104,7 +105,7 @@ void b2d_control(const b2d_ctx *c, b2d_state *s, const b2d_gait *g,
       /* Weight support plus a late-stance push (the jump) that also makes up
        * for being too slow. */
       double push = g->push + speed_push * (g->speed - s->vx_filt);
-      push = clampd(push, 0.0, 600.0) * sin(B2D_PI * clampd(2.0 * sp - 1.0, 0.0, 1.0));
+      push = clampd(push, 0.0, max_push) * sin(B2D_PI * clampd(2.0 * sp - 1.0, 0.0, 1.0));
       u[2 * i] = load[i] * (weight + push) + kp_len * (stance_len - s->y[le]) -
                  kd_len * s->y[B2D_V(le)];
       /* Until the foot is loaded the leg holds its angle. */

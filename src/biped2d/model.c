@@ -81,8 +81,8 @@ void b2d_leg_state(const double *y, int i, b2d_leg *g) {
 
 /* Hard stop on a motor coordinate: a one-sided spring beyond [lo, hi] with
  * its damper faded in over `fade`, the total capped. */
-static inline double hard_stop(double x, double dx, double lo, double hi, double kp,
-                        double kd, double cap, double fade) {
+static inline double hard_stop(double x, double dx, double lo, double hi,
+                               double kp, double kd, double cap, double fade) {
   if (x > hi) {
     double pen = x - hi, f = kp * pen + kd * dx * (pen < fade ? pen / fade : 1.0);
     return -clampd(f, 0.0, cap);
