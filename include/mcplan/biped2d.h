@@ -105,14 +105,17 @@ typedef struct b2d_params {
   double ang_stop_kp, ang_stop_kd, ang_stop_cap; /* 1e3, 1e1, 1e3 */
   double stop_fade;     /* damping fade-in beyond a stop, 0.01 m (rad) */
   /* Ground. The prototype's 1e6 N/m contact with 1.5x critical damping and
-   * a 1e4 N s/m friction ramp need a step near 0.1 ms; these defaults are
-   * chosen for a 1 ms RK4 step (see the model tests). */
+   * a 1e4 N s/m friction ramp were stepped at 1/8 ms; at 1.25 ms they are
+   * beyond RK4's stability for a 0.4 kg foot and chatter. These defaults
+   * are chosen for the 1.25 ms step (test_biped2d_model compares both with
+   * an 8x finer step). */
   double k_ground;      /* 2e5 N/m */
   double b_ground;      /* 4e2 N s/m (0.7 of critical for a foot) */
   double mu;            /* 1 */
   double slip_damping;  /* 3e2 N s/m: friction = -clamp(c v_t / (mu Fn)) mu Fn */
-  double dt;            /* RK4 step, 1e-3 s */
-  int control_div;      /* controller runs every control_div steps (1: 1 kHz) */
+  double dt;            /* RK4 step, 1.25e-3 s (divides the runtime's 0.02 s
+                           chunks and the 0.3 s cycle) */
+  int control_div;      /* controller runs every control_div steps (1: 800 Hz) */
 } b2d_params;
 
 /* The documented defaults above. */
