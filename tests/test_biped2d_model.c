@@ -232,34 +232,82 @@ static void test_side_face_pushes_out(void **st) {
   assert_true(s.y[B2D_F0X] < 1.0005);
 }
 
-/* 3 s of walking at the working step against a step 8x finer (controller
- * at the same rate, so only integration differs): body position within
- * 2 cm and pitch within 0.02 rad throughout. */
-static void test_walking_vs_finer_step(void **st) {
-  (void)st;
+/* Largest body position and pitch difference over 3 s of walking on flat
+ * ground between the step of `p` and a step 8x finer (controller at the
+ * same rate in both, so only integration differs). */
+static void finer_step_diff(b2d_params p, double *dpos, double *dpitch) {
   b2d_terrain_generate(&terrain, B2D_TERRAIN_FLAT, 1, 0);
-  b2d_params p;
-  b2d_params_default(&p);
   b2d_ctx c1, c8;
   ctx_with(&c1, &p);
   p.dt /= 8;
-  p.control_div = 8;
+  p.control_div *= 8;
   ctx_with(&c8, &p);
   b2d_state a, b;
   b2d_state_start(&a, &terrain);
   b2d_state_start(&b, &terrain);
   const b2d_gait *walk = b2d_action_gait(B2D_WALK);
-  double dx = 0, dz = 0, dth = 0;
+  *dpos = *dpitch = 0.0;
   for (int k = 0; k < 30; k++) {
     b2d_run(&c1, &a, walk, 80, 0.0);
     b2d_run(&c8, &b, walk, 640, 0.0);
-    dx = fmax(dx, fabs(a.y[B2D_X] - b.y[B2D_X]));
-    dz = fmax(dz, fabs(a.y[B2D_Z] - b.y[B2D_Z]));
-    dth = fmax(dth, fabs(a.y[B2D_TH] - b.y[B2D_TH]));
+    *dpos = fmax(*dpos, fmax(fabs(a.y[B2D_X] - b.y[B2D_X]), fabs(a.y[B2D_Z] - b.y[B2D_Z])));
+    *dpitch = fmax(*dpitch, fabs(a.y[B2D_TH] - b.y[B2D_TH]));
   }
-  printf("1.25 ms vs 8x finer over 3 s: |dx| %.4f |dz| %.4f |dpitch| %.4f\n", dx, dz, dth);
   assert_false(a.fallen || b.fallen);
-  assert_true(dx < 0.02 && dz < 0.02 && dth < 0.02);
+}
+
+/* 3 s of walking at the working step (1.25 ms) against a step 8x finer:
+ * body position within 2 mm and pitch within 5 mrad throughout (0.2 mm and
+ * 0.8 mrad measured). The prototype's ground (1e6 N/m at 1.5x critical
+ * damping, friction ramp 1e4 N s/m) at the same step is why the defaults
+ * differ: its foot-ground modes are beyond RK4's stability at 1.25 ms (the
+ * friction ramp alone is 31x over), so it chatters and strays over 2 cm
+ * and 0.05 rad from its own fine-step run. */
+static void test_walking_vs_finer_step(void **st) {
+  (void)st;
+  b2d_params p;
+  b2d_params_default(&p);
+  double dpos, dpitch;
+  finer_step_diff(p, &dpos, &dpitch);
+  printf("1.25 ms vs 8x finer over 3 s: position %.5f m, pitch %.5f rad\n", dpos, dpitch);
+  assert_true(dpos < 0.002 && dpitch < 0.005);
+  p.k_ground = 1e6;
+  p.b_ground = 1.5 * 2.0 * sqrt(1e6 * p.m_foot);
+  p.slip_damping = 1e4;
+  finer_step_diff(p, &dpos, &dpitch);
+  printf("prototype ground, same comparison: position %.4f m, pitch %.4f rad\n", dpos, dpitch);
+  assert_true(dpos > 0.02 && dpitch > 0.05);
+}
+
+/* Leg angles measured from the step's reference direction (a series for
+ * small turns, atan2 for large ones) give the same derivative as fresh
+ * atan2 angles, to rounding. */
+static void test_reference_angles_exact(void **st) {
+  (void)st;
+  b2d_terrain_generate(&terrain, B2D_TERRAIN_FLAT, 1, 0);
+  b2d_ctx c;
+  ctx_with(&c, NULL);
+  b2d_state s;
+  b2d_state_start(&s, &terrain);
+  const double u[4] = {300.0, -20.0, 50.0, 10.0};
+  const double turns[3] = {1e-3, 0.015, 0.2};
+  for (int k = 0; k < 3; k++) {
+    b2d_ref ref;
+    b2d_leg_ref(s.y, &ref);
+    b2d_state t = s;
+    /* Swing both feet about the hip by the turn, as within a step. */
+    for (int i = 0; i < 2; i++) {
+      int f = B2D_F0X + 2 * i;
+      double rx = t.y[f] - t.y[B2D_X], rz = t.y[f + 1] - t.y[B2D_Z];
+      double cs = cos(turns[k]), sn = sin(turns[k]);
+      t.y[f] = t.y[B2D_X] + cs * rx - sn * rz;
+      t.y[f + 1] = t.y[B2D_Z] + sn * rx + cs * rz;
+    }
+    double a[B2D_NY], b[B2D_NY];
+    b2d_deriv_ref(&c, t.y, &ref, u, 0.0, a);
+    b2d_deriv(&c, t.y, u, 0.0, b);
+    for (int j = 0; j < B2D_NY; j++) assert_true(fabs(a[j] - b[j]) <= 1e-9 * (1.0 + fabs(b[j])));
+  }
 }
 
 int main(void) {
@@ -270,6 +318,7 @@ int main(void) {
       cmocka_unit_test(test_gap_falls_through),
       cmocka_unit_test(test_side_face_pushes_out),
       cmocka_unit_test(test_walking_vs_finer_step),
+      cmocka_unit_test(test_reference_angles_exact),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
