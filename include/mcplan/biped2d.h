@@ -73,6 +73,11 @@ int b2d_terrain_parse_kind(const char *name);
 /* Name of a kind; NULL if out of range. */
 const char *b2d_terrain_kind_name(int kind);
 
+/* Distance from x to the nearest edge of the platform under it that
+ * borders a gap (where a foot could slip in); INFINITY over a platform with
+ * no such edge, 0 over a gap. */
+double b2d_terrain_edge_distance(const b2d_terrain *t, double x);
+
 /* Ground height under x; NAN over a gap or beyond the terrain. */
 double b2d_terrain_height(const b2d_terrain *t, double x);
 

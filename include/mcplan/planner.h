@@ -52,6 +52,7 @@ typedef struct mcp_reward_cfg {
   double w_tilt;     /* penalty per rad^2 s of pitch (and roll) */
   double w_terminal; /* penalty for reaching a terminal state */
   double w_short;    /* penalty per second a fallen plan falls short */
+  double w_risk;     /* penalty per second of the domain's hazard measure */
 } mcp_reward_cfg;
 
 /* Wall clock for the optional deadline; tests pass a simulated one. */

@@ -10,7 +10,8 @@ static const double min_height = 0.5;  /* body above the ground, m */
 static const double max_pitch = 1.0;    /* rad */
 static const double cos_max_split = -0.80901699437494742; /* cos(0.8 pi):
                                                  legs split wider than 144 deg */
-static const double max_foot_sink = 0.12; /* foot below the ground (in a gap), m */
+static const double max_foot_sink = 0.12;
+static const double edge_margin = 0.05; /* m: footholds nearer a gap are risky */ /* foot below the ground (in a gap), m */
 
 /* Ground height the body and feet are judged against: the platform under
  * x, or over a gap the lower of the two platforms around it. */
@@ -45,7 +46,7 @@ static long run(const b2d_ctx *c, b2d_state *s, const b2d_gait *g, long steps,
                 double fx, mcp_features *acc) {
   const double dt = c->prm.dt;
   const int div = c->prm.control_div;
-  double x0 = s->y[B2D_X], verr = 0.0, tilt = 0.0;
+  double x0 = s->y[B2D_X], verr = 0.0, tilt = 0.0, risk = 0.0;
   long k = 0;
   while (k < steps && !s->fallen) {
     b2d_ref ref;
@@ -57,12 +58,23 @@ static long run(const b2d_ctx *c, b2d_state *s, const b2d_gait *g, long steps,
     double ev = s->y[B2D_V(B2D_X)] - c->goal_speed, th = s->y[B2D_TH];
     verr += ev * ev;
     tilt += th * th;
+    /* Hazard: a foot on the ground within edge_margin of a gap's edge,
+     * weighted by how near. Deterministic plans otherwise happily put a foot
+     * on the very corner, where the smallest disturbance drops it in. */
+    for (int i = 0; i < 2; i++) {
+      double fxp = s->y[B2D_F0X + 2 * i], fzp = s->y[B2D_F0Z + 2 * i];
+      double h = b2d_terrain_height(c->terrain, fxp);
+      if (isnan(h) || fzp > h + 0.01) continue;
+      double d = b2d_terrain_edge_distance(c->terrain, fxp);
+      if (d < edge_margin) risk += 1.0 - d / edge_margin;
+    }
     if (b2d_terminal(c, s)) s->fallen = 1;
   }
   if (acc) {
     acc->time += k * dt;
     acc->vel_err2 += verr * dt;
     acc->tilt2 += tilt * dt;
+    acc->risk += risk * dt;
     acc->progress += s->y[B2D_X] - x0;
     if (s->fallen) acc->terminal = 1;
   }

@@ -88,6 +88,16 @@ static int platform_at(const b2d_terrain *t, double x) {
   return (x >= p->x0 && x < p->x1) ? j : -1;
 }
 
+double b2d_terrain_edge_distance(const b2d_terrain *t, double x) {
+  int i = platform_at(t, x);
+  if (i < 0) return 0.0;
+  const b2d_platform *p = &t->p[i];
+  double d = INFINITY;
+  if (!(i > 0 && t->p[i - 1].x1 >= p->x0)) d = x - p->x0;
+  if (!(i + 1 < t->n && t->p[i + 1].x0 <= p->x1)) d = fmin(d, p->x1 - x);
+  return d;
+}
+
 double b2d_terrain_height(const b2d_terrain *t, double x) {
   int i = platform_at(t, x);
   return i < 0 ? NAN : t->p[i].h;

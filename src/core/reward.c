@@ -10,13 +10,14 @@ void mcp_reward_cfg_default(mcp_reward_cfg *w) {
   w->w_tilt = 1.0;
   w->w_terminal = 100.0;
   w->w_short = 10.0;
+  w->w_risk = 5.0;
 }
 
 static int nonneg(double x) { return isfinite(x) && x >= 0.0; }
 
 int mcp_reward_check(const mcp_reward_cfg *w, double horizon) {
   if (!w || !nonneg(w->w_speed) || !nonneg(w->w_tilt) ||
-      !nonneg(w->w_terminal) || !nonneg(w->w_short) ||
+      !nonneg(w->w_terminal) || !nonneg(w->w_short) || !nonneg(w->w_risk) ||
       !isfinite(w->speed_tol) || !(w->speed_tol > 0.0) || !nonneg(horizon))
     return MCP_ERR_CONFIG;
   /* The cap on the tilt penalty and this margin together put every fallen
@@ -33,7 +34,7 @@ double mcp_reward_plan(const mcp_reward_cfg *w, const mcp_features *f,
     double e2 = f->vel_err2 / t;
     r += w->w_speed * t / (1.0 + e2 / (w->speed_tol * w->speed_tol));
   }
-  double tilt = w->w_tilt * f->tilt2;
+  double tilt = w->w_tilt * f->tilt2 + w->w_risk * f->risk;
   r -= tilt < 0.5 * w->w_terminal ? tilt : 0.5 * w->w_terminal;
   if (f->terminal) {
     double shortfall = horizon - t;
@@ -47,5 +48,6 @@ void mcp_reward_add(mcp_features *acc, const mcp_features *seg) {
   acc->vel_err2 += seg->vel_err2;
   acc->tilt2 += seg->tilt2;
   acc->progress += seg->progress;
+  acc->risk += seg->risk;
   acc->terminal |= seg->terminal != 0;
 }
