@@ -120,7 +120,7 @@ static void test_budget(void **st) {
 }
 
 static mcp_features feat(double time, double e2, double tilt2, int terminal) {
-  mcp_features f = {time, e2, tilt2, 0.0, terminal};
+  mcp_features f = {time, e2, tilt2, 0.0, terminal, 0.0};
   return f;
 }
 

@@ -25,10 +25,10 @@ typedef struct mcp_features {
   double vel_err2; /* integral of (v - v_goal)^2 dt over that time, m^2/s */
   double tilt2;    /* integral of pitch^2 (+ roll^2 in 3-D) dt, rad^2 s */
   double progress; /* displacement along the goal direction, m */
+  int terminal;    /* nonzero once a terminal state was reached */
   double risk;     /* integral of the domain's own hazard measure, s (e.g.
                       a stance foot near a gap's edge, weighted by how near;
                       0 for domains without one) */
-  int terminal;    /* nonzero once a terminal state was reached */
 } mcp_features;
 
 /* Named quantities for people: traces, pictures, LCM monitoring.
