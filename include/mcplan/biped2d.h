@@ -73,6 +73,11 @@ int b2d_terrain_parse_kind(const char *name);
 /* Name of a kind; NULL if out of range. */
 const char *b2d_terrain_kind_name(int kind);
 
+/* Distance from x to the nearest edge of the platform under it that
+ * borders a gap (where a foot could slip in); INFINITY over a platform with
+ * no such edge, 0 over a gap. */
+double b2d_terrain_edge_distance(const b2d_terrain *t, double x);
+
 /* Ground height under x; NAN over a gap or beyond the terrain. */
 double b2d_terrain_height(const b2d_terrain *t, double x);
 
@@ -105,14 +110,17 @@ typedef struct b2d_params {
   double ang_stop_kp, ang_stop_kd, ang_stop_cap; /* 1e3, 1e1, 1e3 */
   double stop_fade;     /* damping fade-in beyond a stop, 0.01 m (rad) */
   /* Ground. The prototype's 1e6 N/m contact with 1.5x critical damping and
-   * a 1e4 N s/m friction ramp need a step near 0.1 ms; these defaults are
-   * chosen for a 1 ms RK4 step (see the model tests). */
+   * a 1e4 N s/m friction ramp were stepped at 1/8 ms; at 1.25 ms they are
+   * beyond RK4's stability for a 0.4 kg foot and chatter. These defaults
+   * are chosen for the 1.25 ms step (test_biped2d_model compares both with
+   * an 8x finer step). */
   double k_ground;      /* 2e5 N/m */
   double b_ground;      /* 4e2 N s/m (0.7 of critical for a foot) */
   double mu;            /* 1 */
   double slip_damping;  /* 3e2 N s/m: friction = -clamp(c v_t / (mu Fn)) mu Fn */
-  double dt;            /* RK4 step, 1e-3 s */
-  int control_div;      /* controller runs every control_div steps (1: 1 kHz) */
+  double dt;            /* RK4 step, 1.25e-3 s (divides the runtime's 0.02 s
+                           chunks and the 0.3 s cycle) */
+  int control_div;      /* controller runs every control_div steps (1: 800 Hz) */
 } b2d_params;
 
 /* The documented defaults above. */
@@ -181,7 +189,18 @@ typedef struct b2d_ctx {
 } b2d_ctx;
 
 /* Fill `d` (every field) for `t` with default parameters (prm NULL) or
- * `prm`. Returns MCP_OK, MCP_ERR_ARG (NULL) or MCP_ERR_CONFIG. */
+ * `prm`. Returns MCP_OK, MCP_ERR_ARG (NULL) or MCP_ERR_CONFIG.
+ *
+ * The domain: name "biped2d", state_size sizeof(b2d_state), the six
+ * actions above (default walk), cycle 0.3 s, goal_speed the walk speed.
+ * advance() runs whole integration steps (seconds rounded to a multiple of
+ * prm.dt), so chunks that are multiples of dt give the same bytes as one
+ * call. perturb() takes n_noise = 3 values: body vx, vz (m/s) and pitch
+ * rate (rad/s). observe() reports obs.ground as the platform under the
+ * body, or over a gap the lower of the platforms beside it. Terminal (see
+ * b2d_terminal): body less than 0.5 m above that ground, |pitch| > 1 rad,
+ * legs more than 0.8 pi apart, or a foot 0.12 m below the ground (in a
+ * gap). */
 int b2d_domain_init(mcp_domain *d, b2d_ctx *ctx, const b2d_terrain *t,
                     const b2d_params *prm);
 
@@ -198,7 +217,7 @@ long b2d_run(const b2d_ctx *ctx, b2d_state *s, const b2d_gait *g, long steps,
              double fx);
 
 /* Nonzero if `s` is terminal: body too low above the ground or below it,
- * |pitch| too large, or the legs split too wide. */
+ * |pitch| too large, the legs split too wide, or a foot sunk into a gap. */
 int b2d_terminal(const b2d_ctx *ctx, const b2d_state *s);
 
 #ifdef __cplusplus
