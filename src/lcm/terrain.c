@@ -27,25 +27,31 @@ int mlcm_terrain_scan(const mcp_world *w, double x0, double x1, double *px0,
                       double *px1, double *pz, int max) {
   int n = 0;
   long steps = lround((x1 - x0) / MLCM_TERRAIN_DX);
-  double start = x0, prev_x = x0, prev_g = mcp_world_ground(w, x0);
+  double start = x0, prev = x0, level = mcp_world_ground(w, x0);
   for (long i = 1; i <= steps && n < max; i++) {
     double x = i == steps ? x1 : x0 + (double)i * MLCM_TERRAIN_DX;
     double g = mcp_world_ground(w, x);
-    if (same(g, prev_g) && i < steps) {
-      prev_x = x;
+    if (same(g, level)) {
+      prev = x;
       continue;
     }
-    /* A change inside (prev_x, x], or the end of the scan. */
-    double e = same(g, prev_g) ? x : edge(w, prev_x, prev_g, x);
-    if (!isnan(prev_g) && e > start) {
+    /* The level changes inside (prev, x]: a platform (or a gap) ends. */
+    double e = edge(w, prev, level, x);
+    if (!isnan(level) && e > start) {
       px0[n] = start;
       px1[n] = e;
-      pz[n] = prev_g;
+      pz[n] = level;
       n++;
     }
     start = e;
-    prev_x = x;
-    prev_g = g;
+    prev = x;
+    level = g;
+  }
+  if (n < max && !isnan(level) && x1 > start) {
+    px0[n] = start;
+    px1[n] = x1;
+    pz[n] = level;
+    n++;
   }
   return n;
 }
