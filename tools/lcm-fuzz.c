@@ -17,7 +17,7 @@
 #include <lcm/lcm.h>
 
 #include "lcm/msg.h"
-#include "lcm/pnode.h"
+#include "lcm/io.h"
 #include "mcplan/opts.h"
 #include "mcplan/rng.h"
 #include "mcplan/runtime.h"
@@ -111,8 +111,7 @@ int main(int argc, char **argv) {
   while (!stop_flag && mcp_clock_monotonic_now(NULL) - t0 < seconds) {
     /* Listen until the next send. */
     double left = next - mcp_clock_monotonic_now(NULL);
-    int rc = mlcm_wait_fd(lcm_get_fileno(lcm), left > 0 ? left : 0);
-    while (rc > 0) rc = lcm_handle_timeout(lcm, 0);
+    mlcm_io_pump(lcm, left > 0 ? left : 0);
     if (mcp_clock_monotonic_now(NULL) < next) continue;
     next += 1.0 / rate;
 

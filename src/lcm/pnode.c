@@ -1,12 +1,11 @@
 #include "lcm/pnode.h"
 
-#include <errno.h>
 #include <math.h>
-#include <poll.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
+#include "lcm/io.h"
 #include "lcm/terrain.h"
 #include "mcplan/runtime.h"
 
@@ -69,14 +68,6 @@ void mlcm_pnode_cfg_default(mlcm_pnode_cfg *c) {
   c->margin = 0.03;
   c->follow_terrain = 1;
   mcp_opts_default(&c->opts);
-}
-
-int mlcm_wait_fd(int fd, double timeout) {
-  struct pollfd p = {fd, POLLIN, 0};
-  int ms = timeout <= 0 ? 0 : (int)ceil(timeout * 1e3);
-  int rc = poll(&p, 1, ms);
-  if (rc < 0) return errno == EINTR ? 0 : -1;
-  return rc > 0;
 }
 
 static void *alloc_aligned(size_t n) {
@@ -374,11 +365,9 @@ static int plan_pending(mlcm_pnode *n) {
 }
 
 int mlcm_pnode_step(mlcm_pnode *n, double timeout) {
-  int rc = mlcm_wait_fd(lcm_get_fileno(n->lcm), timeout);
-  if (rc < 0) return -1;
-  /* Drain everything queued: only the newest state is planned from. */
-  while (rc > 0) rc = lcm_handle_timeout(n->lcm, 0);
-  if (rc < 0) return -1;
+  /* Everything queued is handled first: only the newest state is planned
+   * from. */
+  if (mlcm_io_pump(n->lcm, timeout) < 0) return -1;
   return n->has_pending ? plan_pending(n) : 0;
 }
 

@@ -58,8 +58,4 @@ const mcp_domain *mlcm_pnode_domain(const mlcm_pnode *n);
 /* The planner configuration in use (deadline resolved). */
 const mcp_planner_cfg *mlcm_pnode_planner_cfg(const mlcm_pnode *n);
 
-/* Wait until `fd` is readable or `timeout` s pass (0: just look); returns
- * 1 if readable, 0 on timeout or a signal, -1 on error. */
-int mlcm_wait_fd(int fd, double timeout);
-
 #endif

@@ -6,7 +6,7 @@
 #include <time.h>
 #include <unistd.h>
 
-#include "lcm/pnode.h"
+#include "lcm/io.h"
 #include "lcm/terrain.h"
 #include "mcplan/report.h"
 #include "mcplan/runtime.h"
@@ -153,8 +153,7 @@ static void pump(mlcm_snode *n, double until, const int *done,
     if ((done && *done) || (stop && *stop)) return;
     double left = until - now();
     if (left < 0) left = 0;
-    int rc = mlcm_wait_fd(lcm_get_fileno(n->lcm), left);
-    while (rc > 0) rc = lcm_handle_timeout(n->lcm, 0);
+    mlcm_io_pump(n->lcm, left);
     if (left <= 0) return;
   }
 }
