@@ -43,18 +43,15 @@ check() { # check DESCRIPTION CONDITION...
   local what=$1; shift
   if "$@"; then echo "  ok: $what"; else echo "  FAILED: $what"; fail=1; fi
 }
-# json FILE KEY: one member of a one-line JSON object.
-json() { python3 -c 'import json,sys; print(json.load(open(sys.argv[1]))[sys.argv[2]])' "$1" "$2"; }
+# The programs print one flat JSON object on one line; these read it with
+# sed and awk only. members FILE: one "key": value per line.
+members() { sed -e 's/^{//' -e 's/}$//' -e 's/, "/\n"/g' "$1"; }
+# json FILE KEY: one member's value (strings without their quotes).
+json() { members "$1" | sed -n "s/^\"$2\": \"\{0,1\}\([^\"]*\)\"\{0,1\}\$/\1/p"; }
 # The members mcplan-run prints, without wall-clock figures.
-json_core() {
-  python3 - "$1" <<'EOF'
-import json, sys
-d = json.load(open(sys.argv[1]))
-keep = {k: v for k, v in d.items() if "wall" not in k}
-stop = list(keep).index("end_exhausted") + 1
-print(json.dumps(dict(list(keep.items())[:stop]), sort_keys=True))
-EOF
-}
+json_core() { members "$1" | grep -v wall | sed '/^"end_exhausted"/q'; }
+# sum_rejected FILE: the sum of the "rejected_*" members.
+sum_rejected() { members "$1" | awk -F': ' '/^"rejected_/ { s += $2 } END { print s + 0 }'; }
 wait_ready() { # the planner prints "listening" once subscribed
   for _ in $(seq 100); do grep -q listening "$1" 2>/dev/null && return 0; sleep 0.05; done
   return 1
@@ -135,8 +132,8 @@ fuzz() {
   local cycles actions world_rej planner_rej
   cycles=$(json "$tmp/sim.json" cycles)
   actions=$(json "$tmp/sim.json" actions_received)
-  world_rej=$(python3 -c 'import json,sys; d=json.load(open(sys.argv[1])); print(sum(v for k,v in d.items() if k.startswith("rejected_")))' "$tmp/sim.json")
-  planner_rej=$(python3 -c 'import json,sys; d=json.load(open(sys.argv[1])); print(sum(v for k,v in d.items() if k.startswith("rejected_")))' "$tmp/planner.log.out")
+  world_rej=$(sum_rejected "$tmp/sim.json")
+  planner_rej=$(sum_rejected "$tmp/planner.log.out")
   echo "  world: $cycles cycles, $actions actions, $(json "$tmp/sim.json" action_misses) misses, $world_rej rejected; success $(json "$tmp/sim.json" success)"
   echo "  planner: $(cat "$tmp/planner.log.out")"
   check "world exited normally" [ "$rc" = 0 ]
@@ -208,7 +205,7 @@ spy() {
   [ -f /usr/share/java/jchart2d.jar ] && cp=$cp:/usr/share/java/jchart2d.jar
   check "the types jar exists" [ -s "$jar" ]
   check "the jar holds the four mcplan types" \
-    [ "$(unzip -l "$jar" | grep -c 'mcplan/.*_t\.class')" = 4 ]
+    [ "$(jar tf "$jar" | grep -c '^mcplan/.*_t\.class$')" = 4 ]
   start_planner "$tmp/planner.log" $WORLD --planner blind
   timeout 8 xvfb-run -a java -Djava.net.preferIPv4Stack=true -Xmx128m \
     -cp "$cp:$jar" lcm.spy.Spy >"$tmp/spy.out" 2>&1 &
@@ -250,7 +247,7 @@ load() {
     echo "  $mode: world $(json "$tmp/sim-$mode.json" cycles) cycles," \
          "$(json "$tmp/sim-$mode.json" action_misses) misses, success $(json "$tmp/sim-$mode.json" success)," \
          "$(json "$tmp/sim-$mode.json" sim_seconds_per_cycle_mean) simulated s per cycle"
-    check "$mode: at least 99 % of deadlines met" python3 -c "import sys; sys.exit(0 if $met >= 99 else 1)"
+    check "$mode: at least 99 % of deadlines met" awk -v m="$met" 'BEGIN { exit !(m >= 99) }'
   done
 }
 
