@@ -23,7 +23,8 @@ extern "C" {
 /* What builds a world. */
 typedef struct mcp_world_cfg {
   const char *domain;   /* "biped2d" or "cassie" */
-  const char *terrain;  /* biped2d: flat|steps|gaps; cassie: flat|course */
+  const char *terrain;  /* biped2d: flat|steps|gaps; cassie: flat|course;
+                           NULL = the domain's default (gaps, course) */
   uint64_t terrain_seed;
   const char *model;    /* cassie: MJCF path; NULL = models/cassie.xml */
 } mcp_world_cfg;
@@ -45,8 +46,24 @@ void mcp_world_svg_terrain(const mcp_world *w, FILE *f, double x0, double x1,
                            double ztop, double scale);
 /* Ground height under x (for pictures and summaries); NAN over a gap. */
 double mcp_world_ground(const mcp_world *w, double x);
+/* The terrain kind's name the world was built with (the domain's default,
+ * "gaps" or "course", when the config left it NULL). */
+const char *mcp_world_terrain(const mcp_world *w);
 /* Names of the domains compiled in, NULL-terminated. */
 const char *const *mcp_world_domains(void);
+
+/* Called every sample_dt of world time (paths for pictures). */
+typedef void (*mcp_sample_cb)(void *user, const mcp_obs *obs);
+
+/* Advance the world by one decision cycle under `action`: first the paper's
+ * velocity noise (sigma `noise`, drawn from `rng`; none if noise is 0),
+ * then the domain's advance, in sample_dt chunks calling on_sample when
+ * given (chunking changes no result). Adds to `acc`. Every program that
+ * steps a world (episodes, mcplan-sim) goes through here, so the same seeds
+ * give the same run in process and over LCM. Returns MCP_OK or MCP_ERR_*. */
+int mcp_world_cycle(mcp_world *w, void *state, int action, double noise,
+                    mcp_rng *rng, mcp_features *acc, double sample_dt,
+                    mcp_sample_cb on_sample, void *user);
 
 typedef struct mcp_episode_cfg {
   double duration;     /* s (30) */
@@ -64,9 +81,6 @@ void mcp_episode_cfg_default(mcp_episode_cfg *cfg);
  * planner's stats (NULL for cycle 0's fixed action). */
 typedef void (*mcp_cycle_cb)(void *user, int cycle, const mcp_obs *obs,
                              int action, const mcp_cycle_stats *stats);
-/* Called every sample_dt of world time (paths for pictures). */
-typedef void (*mcp_sample_cb)(void *user, const mcp_obs *obs);
-
 typedef struct mcp_episode_result {
   int success;            /* upright for the whole duration */
   double fell_at;         /* s, or a negative number if it did not fall */
@@ -90,8 +104,17 @@ int mcp_episode_run(const mcp_episode_cfg *cfg, mcp_world *world,
                     mcp_sample_cb on_sample, void *user,
                     mcp_episode_result *res);
 
-/* One JSON object (no newline) with the result fields, for --json. */
+/* The result as JSON members ("success": true, ...), without braces, so a
+ * program can add its own members to the same object. */
 void mcp_episode_result_json(FILE *f, const mcp_episode_result *res);
+
+/* Most cycles whose wall times an episode keeps for the p99 figure; a
+ * longer episode reports the p99 of its first MCP_EPISODE_MAX_TIMED. */
+#define MCP_EPISODE_MAX_TIMED 8192
+
+/* The monotonic wall clock (CLOCK_MONOTONIC), as an mcp_clock. */
+mcp_clock mcp_clock_monotonic(void);
+double mcp_clock_monotonic_now(void *unused);
 
 #ifdef __cplusplus
 }
