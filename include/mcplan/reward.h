@@ -7,7 +7,7 @@
  * H the planning horizon in seconds:
  *
  *   R =   w_speed * T / (1 + e2 / speed_tol^2)          (0 when T == 0)
- *       - min(w_tilt * f.tilt2, w_terminal / 2)
+ *       - min(w_tilt * f.tilt2 + w_risk * f.risk, w_terminal / 2)
  *       - [f.terminal] * (w_terminal + w_short * max(0, H - T))
  *
  * The speed term pays w_speed per second alive, halved when the RMS speed
@@ -18,8 +18,10 @@
  * complete plans are scored (to the horizon or a terminal state): the
  * planners discard rollouts cut short by the budget, deadline or pool.
  *
+ * f.risk is the domain's hazard measure (see mcp_features).
+ *
  * Defaults (mcp_reward_cfg_default): w_speed 1 per s, speed_tol 0.25 m/s,
- * w_tilt 1 per rad^2 s, w_terminal 100, w_short 10 per s. A surviving 3 s
+ * w_tilt 1 per rad^2 s, w_terminal 100, w_short 10 per s, w_risk 5 per s. A surviving 3 s
  * plan scores at most 3; a fallen one at most 3 - 100.
  */
 #ifndef MCPLAN_REWARD_H
