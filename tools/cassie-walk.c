@@ -20,7 +20,8 @@ int main(int argc, char **argv) {
   int terrain = argc > 4 ? cas_terrain_parse(argv[4]) : CAS_TERRAIN_FLAT;
   static cas_world w;
   char why[256];
-  if (cas_world_init(&w, model, terrain, 1, why, sizeof why)) {
+  uint64_t tseed = getenv("CAS_TERRAIN_SEED") ? strtoull(getenv("CAS_TERRAIN_SEED"), NULL, 10) : 1;
+  if (cas_world_init(&w, model, terrain, tseed, why, sizeof why)) {
     fprintf(stderr, "%s\n", why);
     return 1;
   }
@@ -30,7 +31,7 @@ int main(int argc, char **argv) {
       F(height), F(kp_z), F(kd_z), F(kp_roll), F(kd_roll), F(kp_pitch),
       F(kd_pitch), F(kp_yaw), F(kd_yaw), F(kp_swing), F(kd_swing),
       F(kp_swing_yaw), F(kd_swing_yaw), F(kp_foot), F(kd_foot),
-      F(k_place_x), F(k_place_y), F(width), F(clearance), F(blend), F(ki_place_x), F(ki_place_y), F(early), F(late),
+      F(k_place_x), F(k_place_y), F(width), F(clearance), F(blend), F(ki_place_x), F(ki_place_y), F(hlip), F(lat_drift), F(max_step), F(min_width), F(max_width), F(early), F(late),
       F(cmd_tau), F(pitch_ref)};
 #undef F
   cas_gains *g = &((cas_ctrl_cfg *)w.ctrl_cfg)->g;
@@ -39,6 +40,15 @@ int main(int argc, char **argv) {
     snprintf(env, sizeof env, "G_%s", gf[i].n);
     const char *v = getenv(env);
     if (v) *(double *)((char *)g + gf[i].off) = atof(v);
+  }
+  if (!strcmp(act, "gains")) {
+    printf("{");
+    for (size_t i = 0; i < sizeof gf / sizeof gf[0]; i++)
+      printf("%s\"%s\": %.10g", i ? ", " : "", gf[i].n,
+             *(double *)((char *)g + gf[i].off));
+    printf("}\n");
+    cas_world_free(&w);
+    return 0;
   }
   mcp_domain dom;
   cas_domain(&w, &dom);

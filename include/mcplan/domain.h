@@ -26,6 +26,9 @@ typedef struct mcp_features {
   double tilt2;    /* integral of pitch^2 (+ roll^2 in 3-D) dt, rad^2 s */
   double progress; /* displacement along the goal direction, m */
   int terminal;    /* nonzero once a terminal state was reached */
+  double risk;     /* integral of the domain's own hazard measure, s (e.g.
+                      a stance foot near a gap's edge, weighted by how near;
+                      0 for domains without one) */
 } mcp_features;
 
 /* Named quantities for people: traces, pictures, LCM monitoring.

@@ -1,12 +1,11 @@
 #include "lcm/pnode.h"
 
-#include <errno.h>
 #include <math.h>
-#include <poll.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
+#include "lcm/io.h"
 #include "lcm/terrain.h"
 #include "mcplan/runtime.h"
 
@@ -30,6 +29,7 @@ struct mlcm_pnode {
   int64_t terrain_id;
   char kind[17];
   int64_t failed_id; /* an announced terrain we could not rebuild */
+  int warned_domain, run_changes;
 
   /* The terrain a message asked for. */
   char want_kind[17];
@@ -43,6 +43,9 @@ struct mlcm_pnode {
   int has_pending, pending_cycle, pending_exec;
   double pending_arrival;
   void *pending, *scratch; /* state_size bytes each */
+
+  /* Deadline keeping: the learned overshoot, s, and this cycle's clock. */
+  double guard, clock_rate;
 
   /* The last answer, for a repeated state. */
   int answered_cycle;
@@ -67,14 +70,6 @@ void mlcm_pnode_cfg_default(mlcm_pnode_cfg *c) {
   mcp_opts_default(&c->opts);
 }
 
-int mlcm_wait_fd(int fd, double timeout) {
-  struct pollfd p = {fd, POLLIN, 0};
-  int ms = timeout <= 0 ? 0 : (int)ceil(timeout * 1e3);
-  int rc = poll(&p, 1, ms);
-  if (rc < 0) return errno == EINTR ? 0 : -1;
-  return rc > 0;
-}
-
 static void *alloc_aligned(size_t n) {
   return aligned_alloc(64, (n + 63) / 64 * 64);
 }
@@ -84,9 +79,7 @@ static void *alloc_aligned(size_t n) {
 static int build_model(mlcm_pnode *n, const char *kind, uint64_t seed,
                        char *why, size_t why_len) {
   mcp_opts o = n->cfg.opts;
-  char kind_copy[17];
-  snprintf(kind_copy, sizeof kind_copy, "%s", kind);
-  o.world.terrain = kind_copy;
+  o.world.terrain = kind; /* NULL: the domain's default; outlives the world */
   o.world.terrain_seed = seed;
   mcp_world *w = mcp_world_create(&o.world, why, why_len);
   if (!w) return -1;
@@ -139,10 +132,13 @@ static int build_model(mlcm_pnode *n, const char *kind, uint64_t seed,
   n->pbuf_size = need;
   n->pending = pending;
   n->scratch = scratch;
-  snprintf(n->kind, sizeof n->kind, "%s", kind);
-  n->terrain_id = mlcm_terrain_fill(&n->own_terrain, w, kind, seed, 1);
+  snprintf(n->kind, sizeof n->kind, "%s", mcp_world_terrain(w));
+  n->terrain_id = mlcm_terrain_fill(&n->own_terrain, w, n->kind, seed, 1);
   n->has_pending = 0;
   n->reset_due = 1;
+  n->warned_domain = 0;
+  /* Until an overshoot has been seen: a tenth of the deadline. */
+  n->guard = 0.1 * pc.deadline;
   return 0;
 }
 
@@ -154,11 +150,26 @@ static void on_state(const lcm_recv_buf_t *rb, const char *ch, void *user) {
   if (r == MLCM_ACCEPT) r = mlcm_state_check(m, n->dom, n->terrain_id, n->scratch);
   if (r != MLCM_ACCEPT) {
     n->counts.rejected[r]++;
+    /* Say once why a world's states do not fit, not once a cycle. */
+    if (r == MLCM_REJ_DOMAIN && !n->warned_domain) {
+      char dom[17];
+      mlcm_name_get(m->domain, dom);
+      fprintf(stderr, "mcplan-planner: rejecting states of %s (%d-byte states, "
+              "terrain %016llx): the model is %s (%zu bytes, %s terrain "
+              "%016llx); start the planner with the world's --domain, "
+              "--terrain and --terrain-seed, or let it hear the terrain "
+              "message\n", dom, (int)m->state_size,
+              (unsigned long long)m->terrain_id, n->dom->name,
+              n->dom->state_size, n->kind, (unsigned long long)n->terrain_id);
+      n->warned_domain = 1;
+    }
     return;
   }
   if (m->run_id != n->run_id) {
-    fprintf(stderr, "mcplan-planner: following run %016llx from cycle %d\n",
-            (unsigned long long)m->run_id, (int)m->cycle);
+    /* A flood of forged run ids must not flood the log too. */
+    if (n->run_changes++ < 10)
+      fprintf(stderr, "mcplan-planner: following run %016llx from cycle %d\n",
+              (unsigned long long)m->run_id, (int)m->cycle);
     n->run_id = m->run_id;
     n->reset_due = 1;
     n->answered_cycle = -1;
@@ -296,18 +307,36 @@ static void publish_encoded(mlcm_pnode *n, const char *ch, int len) {
   if (len > 0) lcm_publish(n->lcm, ch, n->enc, len);
 }
 
+static double fast_clock_now(void *user) {
+  return mcp_clock_monotonic_now(NULL) * *(const double *)user;
+}
+
 static int plan_pending(mlcm_pnode *n) {
   n->has_pending = 0;
   if (n->reset_due) {
     mcp_planner_reset(n->planner);
     n->reset_due = 0;
   }
-  mcp_clock clock = mcp_clock_monotonic();
+  /* The planner looks at the clock between rollouts, so it stops up to one
+   * rollout past its deadline, and the time since the state arrived counts
+   * too. A clock that runs fast by the right factor makes it stop that much
+   * earlier: the deadline then holds from the state's arrival. */
+  double start = mcp_clock_monotonic_now(NULL);
+  double dl = n->pcfg.deadline, waited = start - n->pending_arrival;
+  double stop_at = dl - n->guard - waited;
+  n->clock_rate = stop_at > 1e-3 ? dl / stop_at : dl / 1e-3;
+  mcp_clock clock = {fast_clock_now, &n->clock_rate};
   mcp_cycle_stats st;
   memset(&st, 0, sizeof st);
   int action = n->pending_exec;
   int rc = mcp_planner_plan(n->planner, n->pending, n->pending_exec,
-                            n->pcfg.deadline > 0 ? &clock : NULL, &action, &st);
+                            dl > 0 ? &clock : NULL, &action, &st);
+  /* Learn the overshoot from searches the deadline ended; forget slowly. */
+  if (dl > 0 && st.end == MCP_END_DEADLINE) {
+    double over = mcp_clock_monotonic_now(NULL) - start - stop_at;
+    n->guard = fmax(1.25 * over, 0.98 * n->guard);
+    n->guard = fmin(fmax(n->guard, 0.0), 0.5 * dl);
+  }
   if (rc != MCP_OK) {
     n->counts.rejected[rc == MCP_ERR_ACTION ? MLCM_REJ_ACTION : MLCM_REJ_VALUE]++;
     return 0;
@@ -336,11 +365,9 @@ static int plan_pending(mlcm_pnode *n) {
 }
 
 int mlcm_pnode_step(mlcm_pnode *n, double timeout) {
-  int rc = mlcm_wait_fd(lcm_get_fileno(n->lcm), timeout);
-  if (rc < 0) return -1;
-  /* Drain everything queued: only the newest state is planned from. */
-  while (rc > 0) rc = lcm_handle_timeout(n->lcm, 0);
-  if (rc < 0) return -1;
+  /* Everything queued is handled first: only the newest state is planned
+   * from. */
+  if (mlcm_io_pump(n->lcm, timeout) < 0) return -1;
   return n->has_pending ? plan_pending(n) : 0;
 }
 
