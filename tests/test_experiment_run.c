@@ -140,6 +140,39 @@ static void test_jobs_and_shards_equal_one_run(void **st) {
   free(merged);
 }
 
+/* One trial run in process (mcp_exp_run_trial) is the row the program
+ * wrote for it: the same seeds, the same walk. */
+static void test_trial_in_process_matches_file(void **st) {
+  (void)st;
+  const char *p = file("row.csv");
+  assert_int_equal(run(GRID " --trials 3 --out %s", p), 0);
+  mcp_exp_rows rows = {0};
+  long partial;
+  char why[256];
+  assert_int_equal(mcp_exp_load(p, &rows, &partial, why, sizeof why), 0);
+  const mcp_exp_row *want = NULL;
+  for (size_t k = 0; k < rows.n; k++)
+    if (rows.v[k].cfg.planner == MCP_PLANNER_MCDS &&
+        rows.v[k].cfg.horizon == 1.2 && rows.v[k].cfg.noise == 0.1 &&
+        rows.v[k].trial == 2)
+      want = &rows.v[k];
+  assert_non_null(want);
+  mcp_exp_spec spec;
+  mcp_exp_spec_default(&spec);
+  spec.seed = 5;
+  mcp_exp_row got;
+  assert_int_equal(mcp_exp_run_trial(&spec, &want->cfg, 2, &got, why,
+                                     sizeof why),
+                   0);
+  assert_true(got.terrain_seed == want->terrain_seed && got.seed == want->seed);
+  assert_int_equal(got.success, want->success);
+  assert_int_equal(got.cycles, want->cycles);
+  assert_true(got.rms_velocity_error == want->rms_velocity_error);
+  assert_true(got.distance == want->distance);
+  assert_true(got.rollouts_mean == want->rollouts_mean);
+  mcp_exp_rows_free(&rows);
+}
+
 static void test_resume_after_interruption(void **st) {
   (void)st;
   const char *full = file("full.csv"), *part = file("part.csv");
@@ -250,6 +283,7 @@ static void test_gnu_parallel_shards(void **st) {
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_jobs_and_shards_equal_one_run),
+      cmocka_unit_test(test_trial_in_process_matches_file),
       cmocka_unit_test(test_resume_after_interruption),
       cmocka_unit_test(test_results_never_overwritten),
       cmocka_unit_test(test_bad_input),
