@@ -48,7 +48,7 @@ static void test_fields(void **st) {
   assert_int_equal(dom.action_params(&ctx, 6, p, 8), 0);
   assert_int_equal(dom.action_params(&ctx, 0, p, 2), 2);
   /* The state is plain bytes without padding. */
-  assert_int_equal(sizeof(b2d_state), (B2D_NY + 8) * sizeof(double) + 2 * sizeof(uint64_t));
+  assert_int_equal(sizeof(b2d_state), (B2D_NY + 10) * sizeof(double) + 2 * sizeof(uint64_t));
 }
 
 static void test_init_rejects(void **st) {

@@ -118,6 +118,10 @@ typedef struct b2d_params {
   double b_ground;      /* 4e2 N s/m (0.7 of critical for a foot) */
   double mu;            /* 1 */
   double slip_damping;  /* 3e2 N s/m: friction = -clamp(c v_t / (mu Fn)) mu Fn */
+  double k_grip;        /* 1e5 N/m: on a platform top the friction also has a
+                           spring to where the foot gripped (b2d_state.grip),
+                           so a loaded foot stands still instead of creeping;
+                           past mu Fn the grip point slides. 0 = viscous only */
   double dt;            /* RK4 step, 1.25e-3 s (divides the runtime's 0.02 s
                            chunks and the 0.3 s cycle) */
   int control_div;      /* controller runs every control_div steps (1: 800 Hz) */
@@ -148,6 +152,9 @@ typedef struct b2d_state {
   double vx_filt;     /* low-passed body forward speed the foot placement uses */
   double u[4];        /* motor commands held between controller updates:
                          output-side force/torque for le0, pe0, le1, pe1 */
+  double grip[2];     /* x of each foot's grip point on a platform top (the
+                         friction spring's rest point); the foot's own x
+                         while it is off the top */
   uint64_t steps;     /* integration steps since the start (time = steps dt) */
   uint64_t fallen;    /* nonzero once terminal */
 } b2d_state;

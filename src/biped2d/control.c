@@ -137,7 +137,13 @@ void b2d_control(const b2d_ctx *c, b2d_state *s, const b2d_gait *g,
                  c->d_len * dlt;
       pd[i] = kp_swing * (phit - s->y[pe]) + kd_swing * (dphit - s->y[B2D_V(pe)]) +
               c->d_ang * dphit;
-      /* A foot still loaded early in swing keeps helping with pitch. */
+      /* A foot still loaded early in swing keeps helping with pitch, and
+       * one that has landed early (late in swing, loaded) already stands:
+       * it complies and helps with pitch instead of being driven on to its
+       * target, which would drag it along the ground or, where it grips,
+       * twist the body. */
+      double landed = load[i] * smooth01((ss - 0.7) / 0.1);
+      pd[i] += landed * (kp_ang * (L->phi - s->y[pe]) - kd_ang * s->y[B2D_V(pe)] - pd[i]);
       support[i] = load[i] * (1.0 - smooth01(ss / 0.2));
     }
   }

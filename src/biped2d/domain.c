@@ -51,8 +51,13 @@ static long run(const b2d_ctx *c, b2d_state *s, const b2d_gait *g, long steps,
   while (k < steps && !s->fallen) {
     b2d_ref ref;
     b2d_leg_ref(s->y, &ref);
+    ref.grip[0] = s->grip[0];
+    ref.grip[1] = s->grip[1];
+    ref.gripped = 1;
     if (s->steps % (uint64_t)div == 0) b2d_control(c, s, g, &ref);
+    const double before[4] = {s->y[B2D_F0X], s->y[B2D_F0Z], s->y[B2D_F1X], s->y[B2D_F1Z]};
     b2d_rk4_ref(c, s->y, &ref, s->u, fx);
+    b2d_grip_update(c, s, before);
     s->steps++;
     k++;
     double ev = s->y[B2D_V(B2D_X)] - c->goal_speed, th = s->y[B2D_TH];
@@ -90,7 +95,7 @@ static int state_ok(const b2d_ctx *c, const b2d_state *s) {
   for (int j = 0; j < B2D_NY; j++)
     if (!isfinite(s->y[j])) return 0;
   const double more[] = {s->phase, s->lift_x[0], s->lift_x[1], s->vx_filt,
-                         s->u[0], s->u[1], s->u[2], s->u[3]};
+                         s->u[0], s->u[1], s->u[2], s->u[3], s->grip[0], s->grip[1]};
   for (size_t j = 0; j < sizeof more / sizeof more[0]; j++)
     if (!isfinite(more[j])) return 0;
   if (!(s->phase >= 0.0 && s->phase < 1.0) || s->fallen > 1) return 0;
@@ -227,5 +232,7 @@ void b2d_state_start(b2d_state *s, const b2d_terrain *t) {
   s->phase = 0.0;
   s->lift_x[0] = half;
   s->lift_x[1] = -half;
+  s->grip[0] = fx[0];
+  s->grip[1] = fx[1];
   s->vx_filt = vx;
 }

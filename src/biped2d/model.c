@@ -15,6 +15,7 @@ void b2d_params_default(b2d_params *p) {
       .ang_stop_kp = 1e3, .ang_stop_kd = 1e1, .ang_stop_cap = 1e3,
       .stop_fade = 0.01,
       .k_ground = 2e5, .b_ground = 4e2, .mu = 1.0, .slip_damping = 3e2,
+      .k_grip = 1e5,
       .dt = 1.25e-3, .control_div = 1,
   };
 }
@@ -29,7 +30,7 @@ int b2d_model_init(b2d_ctx *c) {
                            p->rotor_damping, p->torque_limit, p->len_stop_kp,
                            p->len_stop_kd, p->len_stop_cap, p->ang_stop_kp,
                            p->ang_stop_kd, p->ang_stop_cap, p->k_ground,
-                           p->b_ground, p->mu, p->slip_damping};
+                           p->b_ground, p->mu, p->slip_damping, p->k_grip};
   for (size_t i = 0; i < sizeof nonneg / sizeof nonneg[0]; i++)
     if (!(nonneg[i] >= 0.0) || !isfinite(nonneg[i])) return MCP_ERR_CONFIG;
   if (!(p->len_min < p->len_max) || !(p->ang_min < p->ang_max) || p->control_div < 1)
@@ -108,6 +109,36 @@ void b2d_leg_ref(const double *y, b2d_ref *ref) {
     ref->a[i] = atan2(rx, -rz);
     ref->ux[i] = rx / l;
     ref->uz[i] = rz / l;
+    ref->grip[i] = y[B2D_F0X + 2 * i];
+  }
+  ref->gripped = 0;
+}
+
+/* Normal force of the ground on a foot at depth `depth` closing at `rate`. */
+static double normal_force(const b2d_params *p, double depth, double rate) {
+  return p->k_ground * depth + p->b_ground * rate * depth / (depth + 1e-3);
+}
+
+void b2d_grip_update(const b2d_ctx *m, b2d_state *s, const double *before) {
+  const b2d_params *p = &m->prm;
+  for (int i = 0; i < 2; i++) {
+    int f = B2D_F0X + 2 * i;
+    double x = s->y[f], depth, nx, nz, fn = 0.0;
+    if (b2d_terrain_contact(m->terrain, x, s->y[f + 1], &depth, &nx, &nz) && nz == 1.0)
+      fn = normal_force(p, depth, -s->y[B2D_V(f + 1)]);
+    if (!(fn > 0.0) || !(p->k_grip > 0.0)) {
+      s->grip[i] = x;
+      continue;
+    }
+    /* A foot that was above the top at the step's start grips where it
+     * crossed the surface, not where the step ended (keeps the grip point
+     * independent of the step size). */
+    double z0 = before[i * 2 + 1], z1 = s->y[f + 1], top = z1 + depth;
+    if (s->grip[i] == before[i * 2] && z0 > top && z0 > z1)
+      s->grip[i] = before[i * 2] + (x - before[i * 2]) * (z0 - top) / (z0 - z1);
+    double lim = p->mu * fn / p->k_grip, e = x - s->grip[i];
+    if (e > lim) s->grip[i] = x - lim;
+    else if (e < -lim) s->grip[i] = x + lim;
   }
 }
 
@@ -148,11 +179,13 @@ void b2d_deriv_ref(const b2d_ctx *m, const double *y, const b2d_ref *ref,
     if (b2d_terrain_contact(m->terrain, q[f], q[f + 1], &depth, &nx, &nz)) {
       double vfx = v[f], vfz = v[f + 1];
       double rate = -(vfx * nx + vfz * nz);
-      double fn = p->k_ground * depth + p->b_ground * rate * depth / (depth + 1e-3);
+      double fn = normal_force(p, depth, rate);
       if (fn > 0.0) {
-        /* Smoothed Coulomb: viscous up to the friction cone. */
-        double vt = vfx * nz - vfz * nx, lim = p->mu * fn;
-        double ft = -clampd(p->slip_damping * vt, -lim, lim);
+        /* Smoothed Coulomb: viscous up to the friction cone, plus on a
+         * platform top a spring to the grip point (stiction). */
+        double vt = vfx * nz - vfz * nx, lim = p->mu * fn, ft = p->slip_damping * vt;
+        if (ref->gripped && nz == 1.0) ft += p->k_grip * (q[f] - ref->grip[i]);
+        ft = -clampd(ft, -lim, lim);
         ffx += fn * nx + ft * nz;
         ffz += fn * nz - ft * nx;
       }

@@ -31,8 +31,15 @@ void b2d_clamp_u(const b2d_ctx *m, const double *u_in, double *u_out);
  * series instead of an atan2 per RK4 stage). */
 typedef struct b2d_ref {
   double a[2], ux[2], uz[2];
+  double grip[2]; /* grip points (b2d_state.grip) for the step */
+  int gripped;    /* 0: viscous friction only (b2d_leg_ref sets 0) */
 } b2d_ref;
 void b2d_leg_ref(const double *y, b2d_ref *ref);
+
+/* After a step: move each foot's grip point with it while it is off a
+ * platform top or slipping (spring force beyond mu Fn). `before` holds the
+ * feet's positions at the step's start (x0, z0, x1, z1). */
+void b2d_grip_update(const b2d_ctx *m, b2d_state *s, const double *before);
 /* dy/dt with leg angles measured from `ref`; equal to b2d_deriv to
  * rounding. */
 void b2d_deriv_ref(const b2d_ctx *m, const double *y, const b2d_ref *ref,
