@@ -31,7 +31,7 @@ int main(int argc, char **argv) {
       F(height), F(kp_z), F(kd_z), F(kp_roll), F(kd_roll), F(kp_pitch),
       F(kd_pitch), F(kp_yaw), F(kd_yaw), F(kp_swing), F(kd_swing),
       F(kp_swing_yaw), F(kd_swing_yaw), F(kp_foot), F(kd_foot),
-      F(k_place_x), F(k_place_y), F(width), F(clearance), F(blend), F(ki_place_x), F(ki_place_y), F(hlip), F(lat_drift), F(max_step), F(min_width), F(max_width), F(early), F(late),
+      F(width), F(clearance), F(blend), F(ki_place_x), F(ki_place_y), F(hlip), F(lat_drift), F(max_step), F(min_width), F(max_width), F(early), F(late),
       F(cmd_tau), F(pitch_ref)};
 #undef F
   cas_gains *g = &((cas_ctrl_cfg *)w.ctrl_cfg)->g;

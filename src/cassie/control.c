@@ -76,20 +76,19 @@ int cas_ctrl_cfg_init(cas_ctrl_cfg *c, const mjModel *m, double dt, char *why,
 
   cas_gains *g = &c->g;
   g->height = 0.95;
-  g->kp_z = 2000; g->kd_z = 200;
-  g->kp_roll = 400; g->kd_roll = 40;
-  g->kp_pitch = 400; g->kd_pitch = 40;
-  g->kp_yaw = 60; g->kd_yaw = 8;
-  g->kp_swing = 2500; g->kd_swing = 60;
+  g->kp_z = 2500; g->kd_z = 200;
+  g->kp_roll = 640; g->kd_roll = 50;
+  g->kp_pitch = 400; g->kd_pitch = 50;
+  g->kp_yaw = 60; g->kd_yaw = 12.8;
+  g->kp_swing = 1500; g->kd_swing = 60;
   g->kp_swing_yaw = 60; g->kd_swing_yaw = 2.4;
   g->kp_foot = 40; g->kd_foot = 1.0;
-  g->k_place_x = 0.15; g->k_place_y = 0.15;
   g->width = 0.12;
   g->clearance = 0.06;
-  g->blend = 0.12;
-  g->ki_place_x = 0.05; g->ki_place_y = 0;
-  g->hlip = 0.5;
-  g->lat_drift = 0.5;
+  g->blend = 0.15;
+  g->ki_place_x = 0.03; g->ki_place_y = 0;
+  g->hlip = 0.4;
+  g->lat_drift = 0.35;
   g->max_step = 0.4;
   g->min_width = 0.04; g->max_width = 0.45;
   g->early = 0.08;
@@ -236,52 +235,43 @@ void cas_ctrl_update(const cas_ctrl_cfg *c, cas_ctrl_state *s,
   for (int i = 0; i < 2; i++)
     s->verr_int[i] = clamp(s->verr_int[i] + (vh[i] - s->cmd[i]) * dt, -1, 1);
   double px, py, base[2];
-  if (g->hlip > 0) {
-    /* H-LIP: predict the centre of mass at touch-down with the linear
-     * inverted pendulum over the stance foot, then place the foot so the
-     * next step ends on the orbit's velocity (deadbeat, scaled by hlip). */
-    mj_subtreeVel(m, d);
-    const double *cv = d->subtree_linvel + 3 * c->pelvis_body;
-    const double *st = d->site_xpos + 3 * c->leg[s->stance].site;
-    double dx = com[0] - st[0], dy = com[1] - st[1];
-    double p[2] = {cy * dx + sy * dy, -sy * dx + cy * dy};
-    double vc[2] = {cy * cv[0] + sy * cv[1], -sy * cv[0] + cy * cv[1]};
-    double lam = sqrt(c->gravity / clamp(com[2] - st[2], 0.5, 1.2));
-    double tr = T - s->t_step > 0 ? T - s->t_step : 0;
-    double C = cosh(lam * tr), S = sinh(lam * tr);
-    double CT = cosh(lam * T), ST = sinh(lam * T);
-    double ppre[2], vpre[2];
-    for (int i = 0; i < 2; i++) {
-      ppre[i] = p[i] * C + vc[i] * S / lam;
-      vpre[i] = p[i] * lam * S + vc[i] * C;
-    }
-    /* the orbit: P1 forward, P2 sideways (feet 2 * width apart), both
-     * drifting at the commanded velocity; sideways the pendulum model is
-     * off (the legs' mass swings across), so the drift of the nominal
-     * foot position is scaled by a measured factor */
-    double drift = lam * T / 2 * (CT + 1) / ST;
-    double vx_star = s->cmd[0] * drift;
-    double vy_star = s->cmd[1] * drift -
-                     c->leg[sw].side * lam * g->width * (CT - 1) / ST;
-    double nx = s->cmd[0] * T / 2;
-    double ny = c->leg[sw].side * g->width + g->lat_drift * s->cmd[1] * T / 2;
-    /* nominal placement plus the deadbeat correction */
-    double kx = (vpre[0] * CT - vx_star) / (lam * ST) - nx;
-    double ky = (vpre[1] * CT - vy_star) / (lam * ST) - ny;
-    px = nx + g->hlip * kx + g->ki_place_x * s->verr_int[0];
-    py = ny + g->hlip * ky + g->ki_place_y * s->verr_int[1];
-    /* targets are relative to the predicted touch-down centre of mass */
-    base[0] = st[0] + cy * ppre[0] - sy * ppre[1];
-    base[1] = st[1] + sy * ppre[0] + cy * ppre[1];
-  } else {
-    /* Raibert: relative to the centre of mass, tracked to touch-down */
-    px = vh[0] * T / 2 + g->k_place_x * (vh[0] - s->cmd[0]) +
-         g->ki_place_x * s->verr_int[0];
-    py = c->leg[sw].side * g->width + vh[1] * T / 2 +
-         g->k_place_y * (vh[1] - s->cmd[1]) + g->ki_place_y * s->verr_int[1];
-    base[0] = com[0];
-    base[1] = com[1];
+  /* H-LIP: predict the centre of mass at touch-down with the linear
+   * inverted pendulum over the stance foot, then place the foot so the
+   * next step ends on the orbit's velocity (deadbeat, scaled by hlip). */
+  mj_subtreeVel(m, d);
+  const double *cv = d->subtree_linvel + 3 * c->pelvis_body;
+  const double *st = d->site_xpos + 3 * c->leg[s->stance].site;
+  double dx = com[0] - st[0], dy = com[1] - st[1];
+  double p[2] = {cy * dx + sy * dy, -sy * dx + cy * dy};
+  double vc[2] = {cy * cv[0] + sy * cv[1], -sy * cv[0] + cy * cv[1]};
+  double lam = sqrt(c->gravity / clamp(com[2] - st[2], 0.5, 1.2));
+  double tr = T - s->t_step > 0 ? T - s->t_step : 0;
+  double C = cosh(lam * tr), S = sinh(lam * tr);
+  double CT = cosh(lam * T), ST = sinh(lam * T);
+  double ppre[2], vpre[2];
+  for (int i = 0; i < 2; i++) {
+    ppre[i] = p[i] * C + vc[i] * S / lam;
+    vpre[i] = p[i] * lam * S + vc[i] * C;
   }
+  /* the orbit: P1 forward, P2 sideways (feet 2 * width apart), both
+   * drifting at the commanded velocity; sideways the pendulum model is
+   * off (the legs' mass swings across), so the drift of the nominal
+   * foot position is scaled by a measured factor */
+  double drift = lam * T / 2 * (CT + 1) / ST;
+  double vx_star = s->cmd[0] * drift;
+  double vy_star = s->cmd[1] * drift -
+                   c->leg[sw].side * lam * g->width * (CT - 1) / ST;
+  double nx = s->cmd[0] * T / 2;
+  double ny = c->leg[sw].side * g->width + g->lat_drift * s->cmd[1] * T / 2;
+  /* nominal placement plus the deadbeat correction */
+  double kx = (vpre[0] * CT - vx_star) / (lam * ST) - nx;
+  double ky = (vpre[1] * CT - vy_star) / (lam * ST) - ny;
+  px = nx + g->hlip * kx + g->ki_place_x * s->verr_int[0];
+  py = ny + g->hlip * ky + g->ki_place_y * s->verr_int[1];
+  /* targets are relative to the predicted touch-down centre of mass */
+  base[0] = st[0] + cy * ppre[0] - sy * ppre[1];
+  base[1] = st[1] + sy * ppre[0] + cy * ppre[1];
+
   px = clamp(px, -g->max_step, g->max_step);
   py = c->leg[sw].side > 0 ? clamp(py, g->min_width, g->max_width)
                            : clamp(py, -g->max_width, -g->min_width);

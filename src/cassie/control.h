@@ -1,4 +1,5 @@
-/* Cassie's blind-walking controller: a clock-driven Raibert-style gait.
+/* Cassie's blind-walking controller: a clock-driven gait with H-LIP foot
+ * placement.
  * Private to src/cassie/. */
 #ifndef CASSIE_CONTROL_H
 #define CASSIE_CONTROL_H
@@ -34,9 +35,8 @@ typedef struct cas_gains {
   double kp_swing, kd_swing;     /* swing foot task space, N/m, N s/m */
   double kp_swing_yaw, kd_swing_yaw;
   double kp_foot, kd_foot;       /* foot levelling, N m/rad */
-  double k_place_x, k_place_y;   /* Raibert velocity gains, s */
   double ki_place_x, ki_place_y; /* integral of velocity error, 1/s */
-  double hlip;                   /* 0: Raibert placement; > 0: H-LIP, gain */
+  double hlip;                   /* fraction of the H-LIP deadbeat correction */
   double lat_drift;              /* sideways drift of the nominal foot, 1 */
   double max_step;               /* foot ahead/behind the centre of mass, m */
   double min_width, max_width;   /* foot beside the centre of mass, m */
