@@ -107,7 +107,7 @@ static void test_course_from_seed(void **st) {
   for (int i = 0; i < a.n_barriers; i++) {
     const cas_barrier *r = &a.barrier[i];
     /* regular spacing with seeded jitter */
-    assert_true(fabs(r->x - (3.0 + 3.0 * i)) <= 0.3 + 1e-9);
+    assert_true(fabs(r->x - (3.0 + 4.0 * i)) <= 0.3 + 1e-9);
     /* each wall blocks the centre line; consecutive walls open opposite sides */
     assert_true(r->y - r->hy < 0 && r->y + r->hy > 0);
     if (i > 0) assert_true((r->y > 0) != (a.barrier[i - 1].y > 0));

@@ -4,7 +4,7 @@
 
 #include "mcplan/rng.h"
 
-/* Walls every ~3 m, alternately from the left and from the right, each
+/* Walls every ~4 m, alternately from the left and from the right, each
  * reaching a little past the centre line, so the robot has to move about
  * half a metre to the open side before every wall: a slalom. The seed
  * varies the spacing, which side starts, how far past the centre each
@@ -15,6 +15,7 @@ int cas_course_layout(uint64_t seed, cas_barrier *out, int max) {
   int n = max < CAS_MAX_BARRIERS ? max : CAS_MAX_BARRIERS;
   double side = mcp_rng_uniform(&r) < 0.5 ? 1.0 : -1.0;
   double x = 3.0;
+  const double spacing = 4.0;
   for (int i = 0; i < n; i++) {
     cas_barrier *b = &out[i];
     double reach = 0.05 + 0.15 * mcp_rng_uniform(&r); /* past centre, m */
@@ -25,7 +26,7 @@ int cas_course_layout(uint64_t seed, cas_barrier *out, int max) {
     /* inner edge at -side * reach, wall extends towards +side */
     b->y = side * (b->hy - reach);
     side = -side;
-    x += 3.0;
+    x += spacing;
   }
   return n;
 }
