@@ -199,6 +199,10 @@ static void test_fast_settings_walk(void **st) {
   check_upright(&held, CAS_WALK);
   assert_true(fabs(held.vx - v) <= 0.15 * v);
   assert_int_equal(cas_world_set_rates(&world, 0.002, 1), MCP_OK);
+  /* machine-dependent, so only sane: at least real time on any core */
+  double rtf = cas_realtime_factor(&world, 3.0);
+  assert_true(rtf > 1.0);
+  assert_true(cas_realtime_factor(&world, -1) < 0);
   assert_int_equal(cas_world_set_rates(&world, 0.004, 1), MCP_ERR_CONFIG);
   assert_int_equal(cas_world_set_rates(&world, 0.002, 3), MCP_ERR_CONFIG);
   assert_int_equal(cas_world_set_rates(&world, NAN, 1), MCP_ERR_CONFIG);

@@ -125,6 +125,12 @@ void cas_state_push(void *state, const double force[3], double duration);
  * memory of its controller (starting places, tests). */
 void cas_state_translate(void *state, double dx, double dy);
 
+/* Real-time factor of the walking controller on the calling thread:
+ * simulated seconds per CPU second while walking (CAS_WALK) for `seconds`
+ * of simulated time from the start state, on the default context.
+ * Returns a negative number on error. */
+double cas_realtime_factor(cas_world *w, double seconds);
+
 /* Nonzero when the state's robot touches a barrier now (tests, pictures). */
 int cas_touching_barrier(cas_ctx *c, const void *state);
 

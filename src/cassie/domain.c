@@ -2,6 +2,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 
 #include <mujoco/mujoco.h>
 
@@ -283,6 +284,19 @@ void cas_state_start(cas_world *w, void *state) {
   mj_forward(m, d);
   cas_ctrl_reset(w->ctrl_cfg, &s->cs, d);
   save(&w->ctx0, s);
+}
+
+double cas_realtime_factor(cas_world *w, double seconds) {
+  if (!w || !w->m || !isfinite(seconds) || seconds <= 0) return -1;
+  cas_state s;
+  cas_state_start(w, &s);
+  mcp_features f = {0};
+  struct timespec t0, t1;
+  if (clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t0)) return -1;
+  if (cas_advance(&w->ctx0, &s, CAS_WALK, seconds, &f) != MCP_OK) return -1;
+  if (clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t1)) return -1;
+  double cpu = (double)(t1.tv_sec - t0.tv_sec) + 1e-9 * (double)(t1.tv_nsec - t0.tv_nsec);
+  return cpu > 0 ? f.time / cpu : -1;
 }
 
 /* Kinematics and contacts of a state in the context's scratch data. */
