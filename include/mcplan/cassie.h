@@ -108,7 +108,9 @@ size_t cas_state_size(void);
 void cas_state_start(cas_world *w, void *state);
 
 /* Fill `dom` for the default context. For another context, copy the
- * domain and set dom.ctx to that cas_ctx. */
+ * domain and set dom.ctx to that cas_ctx. Every domain call (observe and
+ * terminal included) uses its context's mjData as scratch, so one context
+ * serves one thread at a time. */
 void cas_domain(cas_world *w, mcp_domain *dom);
 
 /* The domain's advance() on an explicit context (same contract).
