@@ -266,6 +266,9 @@ static void test_deadline_ticking_clock(void **st) {
   mcp_planner_cfg_default(&cfg, MCP_PLANNER_MCDS);
   cfg.horizon = 1.5;
   cfg.deadline = 5.0 / 64;
+  /* One rollout a batch: each rollout of a batch reads the clock once
+   * more when it finds the deadline passed. */
+  cfg.batch = 1;
   mcp_planner *p = make_cfg(&cfg, &t);
   double now = 0.0;
   mcp_clock clock = {tick_now, &now};

@@ -13,6 +13,9 @@
 
 static int pool_nodes; /* max_nodes for make(); 0 = derived */
 
+/* Rollouts per batch for make(); 0 = the default. */
+static int batch_size = 0;
+
 static mcp_planner *make(mcp_planner_kind kind, toy *t, double horizon,
                          double budget, uint64_t seed, const mcp_dgen *dgen,
                          int reroot) {
@@ -24,6 +27,7 @@ static mcp_planner *make(mcp_planner_kind kind, toy *t, double horizon,
   cfg.seed = seed;
   cfg.dgen = dgen;
   cfg.reroot = reroot;
+  cfg.batch = batch_size;
   int err = 99;
   mcp_planner *p = toy_planner_new(&cfg, &t->dom, &err);
   assert_non_null(p);
@@ -182,7 +186,10 @@ static void test_mcds_seed(void **st) {
   chain(&t);
   probe pr = {1, 0, 0};
   mcp_dgen dg = {"probe", probe_pick, &pr};
+  /* One rollout a batch: a batch asks the generator again after it ran. */
+  batch_size = 1;
   mcp_planner *p = make(MCP_PLANNER_MCDS, &t, 1.5, 90.0, 2, &dg, 0);
+  batch_size = 0;
   toy_state s;
   toy_start(&s);
   int a = -1;

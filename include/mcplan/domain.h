@@ -86,6 +86,17 @@ typedef struct mcp_domain {
   /* The controller parameters action `a` stands for (n <= 8 values),
    * for messages and people; returns the count written. */
   int (*action_params)(void *ctx, int action, double *params, int max);
+
+  /* Parallel rollouts (optional: a domain that leaves these zero can only
+   * be planned for with one thread). A planner with T threads advances
+   * with ctx on its own thread (worker 0) and with worker_ctx[i - 1] on
+   * worker i = 1..T-1 while i <= n_worker_ctx; beyond that, only if
+   * ctx_shared says advance() merely reads ctx. Each context must give
+   * bit-identical results, so that plans do not depend on which worker
+   * ran a rollout. */
+  void *const *worker_ctx;
+  int n_worker_ctx;
+  int ctx_shared;
 } mcp_domain;
 
 #ifdef __cplusplus

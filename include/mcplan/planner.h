@@ -22,6 +22,11 @@ extern "C" {
 
 /* Longest plan, in decision cycles, any planner keeps or reports. */
 #define MCP_MAX_PLAN 64
+/* Most rollout threads / rollouts in one batch. */
+#define MCP_MAX_THREADS 64
+#define MCP_MAX_BATCH 64
+/* The default batch: rollouts chosen together, then run in parallel. */
+#define MCP_DEFAULT_BATCH 4
 
 typedef enum mcp_planner_kind {
   MCP_PLANNER_BLIND = 0, /* always the configured action: the baseline */
@@ -114,9 +119,14 @@ typedef struct mcp_planner_cfg {
   int reroot;           /* UCT: keep the chosen subtree (off by default) */
   mcp_reward_cfg reward;
   const mcp_dgen *dgen; /* MCDS: NULL = uniform */
+  int threads;          /* rollout threads, the caller's included (1);
+                           results do not depend on it */
+  int batch;            /* rollouts chosen before any of them runs
+                           (MCP_DEFAULT_BATCH); 1 = one at a time */
 } mcp_planner_cfg;
 
-/* The paper's defaults: 3 s horizon, 30 s budget, default reward weights. */
+/* The paper's defaults: 3 s horizon, 30 s budget, default reward weights,
+ * one thread, batches of MCP_DEFAULT_BATCH. */
 void mcp_planner_cfg_default(mcp_planner_cfg *cfg, mcp_planner_kind kind);
 
 /* Statistics of one planning cycle. */
@@ -131,6 +141,8 @@ typedef struct mcp_cycle_stats {
   double best_reward;  /* reward of best_plan (UCT: its mean), 0 if none */
   int best_len;        /* actions in best_plan */
   int best_plan[MCP_MAX_PLAN];
+  int best_cut;        /* best_plan is a rollout the budget, pool or
+                          deadline cut short (see mcp_planner_plan) */
 } mcp_cycle_stats;
 
 /* Bytes the workspace needs for this configuration and domain. */
@@ -138,10 +150,18 @@ size_t mcp_planner_size(const mcp_planner_cfg *cfg, const mcp_domain *dom);
 
 /* Lay the planner into `buf` (aligned to max_align_t, `size` bytes).
  * Returns NULL on a bad config or a too-small buffer; `err`, if given,
- * receives the MCP_ERR_* code. The domain must outlive the planner. */
+ * receives the MCP_ERR_* code. The domain must outlive the planner. With
+ * cfg->threads > 1 this starts threads - 1 worker threads (the domain
+ * must provide their contexts, see mcp_domain.worker_ctx; MCP_ERR_CONFIG
+ * otherwise): call mcp_planner_fini before freeing or reusing `buf`, and
+ * never move the buffer. */
 mcp_planner *mcp_planner_init(const mcp_planner_cfg *cfg,
                               const mcp_domain *dom, void *buf, size_t size,
                               int *err);
+
+/* Stop and join the worker threads (nothing to do with one thread). The
+ * buffer may be freed afterwards. NULL is ignored. */
+void mcp_planner_fini(mcp_planner *p);
 
 /* Forget everything carried between cycles (plan seed, tree); re-seed the
  * RNG from the config. Call at the start of each episode. */
@@ -156,24 +176,37 @@ void mcp_planner_reset(mcp_planner *p);
  * `stats` may be NULL.
  *
  * Rules every planner keeps:
+ * - Batches: rollouts are chosen `batch` at a time, with the planner's RNG,
+ *   from the tree as it stood after the previous batch (MCDS: discrepancies
+ *   marked taken as they are picked; UCT: UCB1 selections counting the
+ *   batch's earlier selections as virtual visits), then simulated on the
+ *   threads and integrated in batch order. The same seed and batch give
+ *   the same plans and stats for any thread count (no deadline).
  * - Budget: the simulated seconds of the prediction and all rollouts never
- *   exceed cfg->budget. A segment is simulated whole or not at all: when
- *   less than one cycle is left the cycle ends with MCP_END_BUDGET. The
- *   rollout that was running then is discarded (not scored, not backed
- *   up, never a candidate plan): scoring it as a plan would rank "not yet
- *   seen to fall" above plans known to fall later. The horizon is
+ *   exceed cfg->budget. Each rollout reserves its worst case (every
+ *   segment to the horizon) before its batch runs, as far as the budget
+ *   and pool allow, and gets back what it did not use (a fall). A segment
+ *   is simulated whole or not at all. A rollout that could not reserve
+ *   all it needs continues in the next batch when the returns of its own
+ *   batch pay for more; otherwise the cycle ends (MCP_END_BUDGET or
+ *   MCP_END_POOL_FULL) with it cut short. The horizon is
  *   floor(horizon / cycle) whole segments.
- * - Pool: when a segment needs a block the pool cannot give, the cycle
- *   ends with MCP_END_POOL_FULL (the running rollout is discarded the same
- *   way). The next cycle starts from an empty pool.
+ * - Pool: the next cycle starts from an empty pool.
  * - Deadline: the clock is read at the start, before every segment after
- *   the prediction and at the end; the search stops before the first
- *   segment at which deadline seconds have passed (MCP_END_DEADLINE), and
- *   the running rollout is discarded.
- * - `rollouts` counts complete (scored) rollouts. If none completed (a
- *   terminal prediction, a budget too small for one rollout)
- *   the action is MCDS's next seed action if it has one, else `executing`
- *   (the rollout policy), and best_len is 0.
+ *   the prediction (on the worker threads when there are several: the
+ *   clock must then be thread-safe) and at the end; no segment starts once
+ *   deadline seconds have passed (MCP_END_DEADLINE), and the rollouts
+ *   running then are cut short.
+ * - Cut plans: complete plans (to the horizon or a terminal state) rank
+ *   first. A cut plan, scored as non-terminal over the time it covers, is
+ *   chosen only when no complete plan survives the horizon and it covers
+ *   at least as much time as the best complete plan lived before falling
+ *   (or no complete plan exists): among cut plans the longest wins, then
+ *   the best reward. best_cut says so.
+ * - `rollouts` counts complete (scored) rollouts. If no plan at all was
+ *   simulated (a terminal prediction, a budget of one cycle) the action
+ *   is MCDS's next seed action if it has one, else `executing` (the
+ *   rollout policy), and best_len is 0.
  * - UCT returns the root action with the best mean plan reward; its stats
  *   report that mean and the plan of best-mean children below it. MCDS
  *   returns the first action of its best plan and keeps the rest as the

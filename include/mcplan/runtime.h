@@ -49,6 +49,12 @@ double mcp_world_ground(const mcp_world *w, double x);
 /* The terrain kind's name the world was built with (the domain's default,
  * "gaps" or "course", when the config left it NULL). */
 const char *mcp_world_terrain(const mcp_world *w);
+/* Make the domain ready for a planner with `threads` rollout threads
+ * (mcp_planner_cfg.threads): a context for every extra thread where the
+ * domain needs one (Cassie: its own mjData), allocated here, once. Call
+ * before mcp_world_domain's domain is given to a planner. Returns MCP_OK
+ * or MCP_ERR_CONFIG (threads out of range) / MCP_ERR_SIZE (memory). */
+int mcp_world_threads(mcp_world *w, int threads);
 /* Names of the domains compiled in, NULL-terminated. */
 const char *const *mcp_world_domains(void);
 

@@ -42,14 +42,16 @@ void mcp_planner_cfg_default(mcp_planner_cfg *cfg, mcp_planner_kind kind) {
   cfg->reroot = 0;
   mcp_reward_cfg_default(&cfg->reward);
   cfg->dgen = NULL;
+  cfg->threads = 1;
+  cfg->batch = MCP_DEFAULT_BATCH;
 }
 
 static size_t align16(size_t n) { return (n + 15u) & ~(size_t)15u; }
 
 /* Everything the config and domain imply, checked once. */
 typedef struct layout {
-  int depth_max, cap, segs_max;
-  size_t off_pred, off_pool, off_open, total;
+  int depth_max, cap, segs_max, threads, batch;
+  size_t off_pred, off_jobs, off_pool, off_open, total;
 } layout;
 
 static int plan_layout(const mcp_planner_cfg *cfg, const mcp_domain *dom,
@@ -73,9 +75,18 @@ static int plan_layout(const mcp_planner_cfg *cfg, const mcp_domain *dom,
   if (mcp_reward_check(&cfg->reward, lo->depth_max * dom->cycle) != MCP_OK)
     return MCP_ERR_CONFIG;
   if (cfg->dgen && !cfg->dgen->pick) return MCP_ERR_CONFIG;
+  /* 0 reads as the default, so zeroed configs keep working. */
+  lo->threads = cfg->threads == 0 ? 1 : cfg->threads;
+  lo->batch = cfg->batch == 0 ? MCP_DEFAULT_BATCH : cfg->batch;
+  if (lo->threads < 1 || lo->threads > MCP_MAX_THREADS || lo->batch < 1 ||
+      lo->batch > MCP_MAX_BATCH)
+    return MCP_ERR_CONFIG;
+  for (int i = 1; i < lo->threads && cfg->kind != MCP_PLANNER_BLIND; i++)
+    if (i > dom->n_worker_ctx && !dom->ctx_shared) return MCP_ERR_CONFIG;
 
   lo->off_pred = align16(sizeof(mcp_planner));
-  lo->off_pool = lo->off_pred + align16(dom->state_size);
+  lo->off_jobs = lo->off_pred + align16(dom->state_size);
+  lo->off_pool = lo->off_jobs + align16(sizeof(mcp_job) * (size_t)lo->batch);
   lo->off_open = lo->off_pool;
   lo->total = lo->off_pool;
   if (cfg->kind == MCP_PLANNER_BLIND) return MCP_OK;
@@ -132,8 +143,21 @@ mcp_planner *mcp_planner_init(const mcp_planner_cfg *cfg,
   p->pred = base + lo.off_pred;
   mcp_pool_lay(&p->pool, base + lo.off_pool, lo.cap, dom->n_actions, dom->state_size);
   if (cfg->kind == MCP_PLANNER_MCDS) mcds_open_lay(p, (int *)(void *)(base + lo.off_open), lo.cap);
+  p->job = (mcp_job *)(void *)(base + lo.off_jobs);
+  p->batch = lo.batch;
+  p->n_threads = cfg->kind == MCP_PLANNER_BLIND ? 1 : lo.threads;
+  for (int i = 0; i < p->n_threads; i++) {
+    p->worker[i].p = p;
+    p->worker[i].ctx = i == 0 || i > dom->n_worker_ctx ? dom->ctx : dom->worker_ctx[i - 1];
+  }
   mcp_planner_reset(p);
-  return p;
+  e = mcp_workers_start(p);
+  if (err) *err = e;
+  return e == MCP_OK ? p : NULL;
+}
+
+void mcp_planner_fini(mcp_planner *p) {
+  if (p) mcp_workers_stop(p);
 }
 
 void mcp_planner_reset(mcp_planner *p) {

@@ -39,6 +39,7 @@ static void node_fresh(mcp_node *n, int parent, int action, int depth) {
   n->parent = parent;
   n->child = -1;
   n->visits = 0;
+  n->vvisits = 0;
   n->tried = 0;
   n->slot = -1;
   n->depth = (short)depth;

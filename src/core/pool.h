@@ -16,13 +16,15 @@
 enum {
   MCP_NODE_SIM = 1,      /* segment simulated, state valid */
   MCP_NODE_TERMINAL = 2, /* segment reached a terminal state */
-  MCP_NODE_CLOSED = 4    /* UCT: nothing new can be learned below */
+  MCP_NODE_CLOSED = 4,   /* UCT: nothing new can be learned below */
+  MCP_NODE_TAKEN = 8     /* a rollout of the running batch starts here */
 };
 
 typedef struct mcp_node {
   int parent;       /* -1 for the root */
   int child;        /* first slot of the children block, -1 = none yet */
   int visits;
+  int vvisits;      /* UCT: selections of the running batch through here */
   int tried;        /* children simulated */
   int slot;         /* MCDS: index in its depth's open list, -1 = none */
   short depth;

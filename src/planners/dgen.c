@@ -24,7 +24,7 @@ int mcp_dgen_untried(const mcp_planner *p, int node, int *actions) {
   const mcp_node *n = &p->pool.node[node];
   int m = 0;
   for (int a = 0; a < p->n_actions; a++)
-    if (n->child < 0 || !(p->pool.node[n->child + a].flags & MCP_NODE_SIM))
+    if (n->child < 0 || !(p->pool.node[n->child + a].flags & (MCP_NODE_SIM | MCP_NODE_TAKEN)))
       actions[m++] = a;
   return m;
 }

@@ -1,12 +1,14 @@
 /* MCDS, as in the paper: follow last cycle's best plan (plus one
  * rollout-policy action), then branch discrepancies chosen by the
- * generator and roll each out with the repeat-the-last-action policy.
- * Every rollout ends in a new leaf and the tree only grows during a cycle,
- * so scoring each leaf as its rollout ends is the same as scoring all
- * leaves when the budget runs out. Only complete plans (to the horizon or
- * a terminal state) are candidates: a rollout the budget, deadline or pool
- * cut short is not, because "not yet seen to fall" would outrank every
- * plan known to fall later (on the gap terrain that picked plans that
+ * generator and roll each out with the repeat-the-last-action policy,
+ * a batch of rollouts at a time (src/core/search.c). Every rollout ends
+ * in a new leaf and the tree only grows during a cycle, so scoring each
+ * leaf as its rollout is integrated is the same as scoring all leaves
+ * when the budget runs out. Complete plans (to the horizon or a terminal
+ * state) rank first: a rollout the budget, deadline or pool cut short
+ * wins only over complete plans that fell no later than it reached (see
+ * mcp_planner_plan), because "not yet seen to fall" must not outrank a
+ * plan known to live longer (on the gap terrain that picked plans that
  * fell a cycle later). Ties keep the earlier plan, which favours the
  * seed and so steadier controller switching. */
 #include <string.h>
@@ -55,45 +57,26 @@ static void open_drop(mcp_planner *p, int i) {
   n->slot = -1;
 }
 
-/* One segment, keeping the open lists right; -1 when the search stops. */
-static int step(mcp_planner *p, int node, int action, mcp_features *f,
-                mcp_end *why) {
-  int c = mcp_tree_grow(p, node, action, why);
-  if (c < 0) return -1;
-  if (p->pool.node[node].tried >= p->n_actions) open_drop(p, node);
-  open_add(p, c);
-  mcp_reward_add(f, &p->pool.node[c].seg);
-  return c;
-}
-
-typedef struct best {
-  int leaf;
-  double reward;
-} best;
-
-static void score(mcp_planner *p, int leaf, const mcp_features *f, best *b) {
-  double r = mcp_reward_plan(&p->cfg.reward, f, p->horizon_time);
-  p->rollouts++;
-  if (b->leaf < 0 || r > b->reward) {
-    b->leaf = leaf;
-    b->reward = r;
-  }
-}
-
-/* Repeat `action` from `node` to the horizon or a terminal state, and
- * score the plan if it got there. Returns 1 when the search must stop
- * (`*why` set). */
-static int rollout(mcp_planner *p, int node, int action, best *b, mcp_end *why) {
+/* A complete rollout, in batch order: its nodes join the open lists in
+ * segment order and its plan is scored (ties keep the earlier plan). */
+static void mcds_done(mcp_planner *p, const mcp_job *j) {
   mcp_features f;
-  mcp_tree_path(p, node, &f);
-  int leaf = step(p, node, action, &f, why);
-  if (leaf < 0) return 1;
-  while (!mcp_tree_leaf(p, leaf)) {
-    leaf = step(p, leaf, action, &f, why);
-    if (leaf < 0) return 1;
+  mcp_tree_path(p, j->start, &f);
+  for (int k = 0; k < j->done; k++) {
+    if (k > 0) {
+      int parent = j->slot[k - 1];
+      if (++p->pool.node[parent].tried >= p->n_actions) open_drop(p, parent);
+    }
+    open_add(p, j->slot[k]);
+    mcp_reward_add(&f, &p->pool.node[j->slot[k]].seg);
   }
-  score(p, leaf, &f, b);
-  return 0;
+  double r = mcp_reward_plan(&p->cfg.reward, &f, p->horizon_time);
+  p->rollouts++;
+  if (p->best_leaf < 0 || r > p->best_reward) {
+    p->best_leaf = j->slot[j->done - 1];
+    p->best_reward = r;
+    p->best_f = f;
+  }
 }
 
 static int pick_ok(const mcp_planner *p, int node, int action) {
@@ -101,53 +84,69 @@ static int pick_ok(const mcp_planner *p, int node, int action) {
     return 0;
   const mcp_node *n = &p->pool.node[node];
   if (n->slot < 0 || p->open[p->open_off[n->depth] + n->slot] != node) return 0;
-  return n->child < 0 || !(p->pool.node[n->child + action].flags & MCP_NODE_SIM);
+  return n->child < 0 ||
+         !(p->pool.node[n->child + action].flags & (MCP_NODE_SIM | MCP_NODE_TAKEN));
 }
+
+/* The start node gives up the action now, so the batch's later picks see
+ * it as tried. */
+static void take(mcp_planner *p, mcp_job *j, int node) {
+  mcp_node *n = &p->pool.node[node];
+  if (++n->tried >= p->n_actions) open_drop(p, node);
+  j->start = node;
+  j->n_want = p->depth_max - n->depth;
+  j->done = 0;
+  j->terminal = 0;
+}
+
+static int mcds_pick(mcp_planner *p, mcp_job *j) {
+  int node = -1, a = -1;
+  if (p->dgen->pick(p->dgen->user, p, &p->rng, &node, &a) != 0 ||
+      !pick_ok(p, node, a))
+    return 1;
+  take(p, j, node);
+  for (int k = 0; k < j->n_want; k++) j->acts[k] = a;
+  return 0;
+}
+
+static const mcp_search_ops mcds_ops = {mcds_pick, mcds_done};
 
 void mcds_plan(mcp_planner *p, int executing, int pred_terminal, int *action,
                mcp_cycle_stats *st) {
   mcp_tree_root(p, pred_terminal);
   for (int d = 0; d < p->depth_max; d++) p->open_n[d] = 0;
   open_add(p, 0);
+  p->best_leaf = -1;
 
   /* The seed is last cycle's plan after the action it returned; it only
-   * applies if that action is the one executing now. */
+   * applies if that action is the one executing now. The first rollout
+   * follows it, then the rollout policy to the horizon; a seed that now
+   * falls is just a low-scoring first plan. */
   int seed_len = p->seed_first == executing ? p->seed_len : 0;
-  best b = {-1, 0.0};
-  mcp_end why = MCP_END_EXHAUSTED;
-  int stop = 0;
-
-  /* First rollout: the seed, then the rollout policy to the horizon. A
-   * seed that now falls is just a low-scoring first plan. */
-  int n = 0, prev = executing;
-  mcp_features f;
-  memset(&f, 0, sizeof f);
-  for (int i = 0; !mcp_tree_leaf(p, n); i++) {
-    int a = i < seed_len ? p->seed[i] : prev;
-    int c = step(p, n, a, &f, &why);
-    if (c < 0) {
-      stop = 1;
-      break;
+  mcp_job *first = NULL;
+  if (!mcp_tree_leaf(p, 0)) {
+    first = &p->job[0];
+    take(p, first, 0);
+    int prev = executing;
+    for (int k = 0; k < first->n_want; k++) {
+      first->acts[k] = k < seed_len ? p->seed[k] : prev;
+      prev = first->acts[k];
     }
-    n = c;
-    prev = a;
   }
-  if (!stop && n != 0) score(p, n, &f, &b);
+  st->end = mcp_search(p, &mcds_ops, first);
 
-  while (!stop) {
-    int node = -1, a = -1;
-    if (p->dgen->pick(p->dgen->user, p, &p->rng, &node, &a) != 0 ||
-        !pick_ok(p, node, a)) {
-      why = MCP_END_EXHAUSTED;
-      break;
-    }
-    stop = rollout(p, node, a, &b, &why);
+  int leaf = p->best_leaf;
+  if (mcp_cut_wins(p, leaf >= 0 ? &p->best_f : NULL)) {
+    leaf = p->cut.leaf;
+    st->best_reward = p->cut.reward;
+    st->best_cut = 1;
+  } else {
+    st->best_reward = p->best_reward;
   }
-  st->end = why;
-
-  if (b.leaf < 0) {
-    /* Nothing scored (a fallen prediction, a tiny budget): keep walking
+  if (leaf < 0) {
+    /* Nothing simulated (a fallen prediction, a tiny budget): keep walking
      * the old plan if it applies, else keep the current action. */
+    st->best_reward = 0.0;
     if (seed_len > 0) {
       *action = p->seed[0];
       memmove(p->seed, p->seed + 1, (size_t)(seed_len - 1) * sizeof(int));
@@ -160,8 +159,7 @@ void mcds_plan(mcp_planner *p, int executing, int pred_terminal, int *action,
     }
     return;
   }
-  st->best_len = mcp_tree_plan(p, b.leaf, st->best_plan);
-  st->best_reward = b.reward;
+  st->best_len = mcp_tree_plan(p, leaf, st->best_plan);
   *action = st->best_plan[0];
   p->seed_first = *action;
   p->seed_len = st->best_len - 1;

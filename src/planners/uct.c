@@ -16,29 +16,37 @@
 
 #include "core/noalloc.h"
 
+/* `tried` counts the children simulated or taken by the running batch. */
 static int untried_pick(mcp_planner *p, int node) {
   const mcp_node *n = &p->pool.node[node];
   int r = (int)mcp_rng_below(&p->rng, (uint32_t)(p->n_actions - n->tried));
   if (n->child < 0) return r;
   for (int a = 0; a < p->n_actions; a++)
-    if (!(p->pool.node[n->child + a].flags & MCP_NODE_SIM) && r-- == 0) return a;
+    if (!(p->pool.node[n->child + a].flags & (MCP_NODE_SIM | MCP_NODE_TAKEN)) &&
+        r-- == 0)
+      return a;
   return -1;
 }
 
 static double mean(const mcp_node *n) { return n->value / n->visits; }
 
-/* UCB1 in Kocsis and Szepesvari's form, mean + 2 Cp sqrt(ln N / n). */
+/* UCB1 in Kocsis and Szepesvari's form, mean + 2 Cp sqrt(ln N / n), with
+ * the running batch's selections counted as visits (virtual visits, so a
+ * batch spreads out) but not in the mean. A child where a rollout of the
+ * batch starts is skipped until that rollout is integrated. */
 static int ucb_child(const mcp_planner *p, int node) {
   const mcp_node *n = &p->pool.node[node];
-  double logn = log((double)(n->visits > 0 ? n->visits : 1));
+  int nv = n->visits + n->vvisits;
+  double logn = log((double)(nv > 0 ? nv : 1));
   int best = -1;
   double best_u = 0.0;
   for (int a = 0; a < p->n_actions; a++) {
     int c = n->child + a;
     const mcp_node *cn = &p->pool.node[c];
-    if (cn->flags & MCP_NODE_CLOSED) continue;
+    if (cn->flags & (MCP_NODE_CLOSED | MCP_NODE_TAKEN)) continue;
     double u = cn->visits > 0
-                   ? mean(cn) + 2.0 * p->cfg.cp * sqrt(logn / cn->visits)
+                   ? mean(cn) + 2.0 * p->cfg.cp *
+                                    sqrt(logn / (cn->visits + cn->vvisits))
                    : HUGE_VAL;
     if (best < 0 || u > best_u) {
       best = c;
@@ -131,27 +139,26 @@ static int best_child(const mcp_planner *p, int node) {
   return best;
 }
 
-void uct_plan(mcp_planner *p, int executing, int pred_terminal, int *action,
-              mcp_cycle_stats *st) {
-  if (!reroot(p, executing)) mcp_tree_root(p, pred_terminal);
-  p->chosen = -1;
-  mcp_end why = MCP_END_EXHAUSTED;
+static int pending_child(const mcp_planner *p, int node) {
+  const mcp_node *n = &p->pool.node[node];
+  if (n->child < 0) return 0;
+  for (int a = 0; a < p->n_actions; a++)
+    if (p->pool.node[n->child + a].flags & MCP_NODE_TAKEN) return 1;
+  return 0;
+}
 
+static int uct_pick(mcp_planner *p, mcp_job *j) {
   for (;;) {
-    if (p->pool.node[0].flags & MCP_NODE_CLOSED) {
-      why = MCP_END_EXHAUSTED;
-      break;
-    }
+    if (p->pool.node[0].flags & MCP_NODE_CLOSED) return 1;
     int n = 0;
-    mcp_features f;
-    memset(&f, 0, sizeof f);
     while (p->pool.node[n].tried == p->n_actions) {
       int c = ucb_child(p, n);
       if (c < 0) break;
       n = c;
-      mcp_reward_add(&f, &p->pool.node[n].seg);
     }
     if (mcp_tree_leaf(p, n) || p->pool.node[n].tried == p->n_actions) {
+      /* Everything left here is in the running batch: wait for it. */
+      if (pending_child(p, n)) return 2;
       /* Cannot happen while the closed flags are right (closed nodes are
        * never descended into); if they are not, close and retry rather
        * than loop forever. */
@@ -160,29 +167,67 @@ void uct_plan(mcp_planner *p, int executing, int pred_terminal, int *action,
       continue;
     }
     int a = untried_pick(p, n);
-    int leaf = mcp_tree_grow(p, n, a, &why);
-    if (leaf < 0) break;
-    mcp_reward_add(&f, &p->pool.node[leaf].seg);
-    int stop = 0;
-    while (!mcp_tree_leaf(p, leaf)) {
-      int c = mcp_tree_grow(p, leaf, a, &why);
-      if (c < 0) {
-        stop = 1;
-        break;
-      }
-      leaf = c;
-      mcp_reward_add(&f, &p->pool.node[leaf].seg);
-    }
-    /* A rollout cut short is not a plan: backing it up would rank "not yet
-     * seen to fall" above plans known to fall later. */
-    if (stop) break;
-    backup(p, leaf, mcp_reward_plan(&p->cfg.reward, &f, p->horizon_time));
-    p->rollouts++;
-    close_up(p, leaf);
+    p->pool.node[n].tried++;
+    for (int i = n; i >= 0; i = p->pool.node[i].parent) p->pool.node[i].vvisits++;
+    j->start = n;
+    j->n_want = p->depth_max - p->pool.node[n].depth;
+    for (int k = 0; k < j->n_want; k++) j->acts[k] = a;
+    return 0;
   }
-  st->end = why;
+}
+
+/* A complete rollout, in batch order: the plan from the root is scored
+ * and backed up. */
+static void uct_done(mcp_planner *p, const mcp_job *j) {
+  mcp_pool *pl = &p->pool;
+  for (int i = j->start; i >= 0; i = pl->node[i].parent) pl->node[i].vvisits--;
+  mcp_features f;
+  mcp_tree_path_down(p, j->start, &f);
+  for (int k = 0; k < j->done; k++) {
+    if (k > 0) pl->node[j->slot[k - 1]].tried++;
+    mcp_reward_add(&f, &pl->node[j->slot[k]].seg);
+  }
+  int leaf = j->slot[j->done - 1];
+  double r = mcp_reward_plan(&p->cfg.reward, &f, p->horizon_time);
+  /* The leaf's own flags must be final before closing up through it. */
+  pl->node[j->slot[0]].flags &= (unsigned char)~MCP_NODE_TAKEN;
+  backup(p, leaf, r);
+  p->rollouts++;
+  close_up(p, leaf);
+  if (p->best_leaf < 0 || r > p->best_reward) {
+    p->best_leaf = leaf;
+    p->best_reward = r;
+    p->best_f = f;
+  }
+}
+
+static const mcp_search_ops uct_ops = {uct_pick, uct_done};
+
+void uct_plan(mcp_planner *p, int executing, int pred_terminal, int *action,
+              mcp_cycle_stats *st) {
+  if (!reroot(p, executing)) mcp_tree_root(p, pred_terminal);
+  p->chosen = -1;
+  p->best_leaf = -1;
+  st->end = mcp_search(p, &uct_ops, NULL);
+  /* Rollouts cut short leave their batch marks: clear them for a kept
+   * subtree. */
+  for (int i = 0; i < p->pool.bump && i < p->pool.cap; i++) {
+    p->pool.node[i].vvisits = 0;
+    p->pool.node[i].flags &= (unsigned char)~MCP_NODE_TAKEN;
+  }
 
   int c = best_child(p, 0);
+  if (mcp_cut_wins(p, p->best_leaf >= 0 ? &p->best_f : NULL)) {
+    /* No complete plan lives as long as the best cut one: follow it. */
+    st->best_len = mcp_tree_plan(p, p->cut.leaf, st->best_plan);
+    st->best_reward = p->cut.reward;
+    st->best_cut = 1;
+    *action = st->best_plan[0];
+    c = p->pool.node[0].child + *action;
+    p->tree_live = p->cfg.reroot;
+    p->chosen = c;
+    return;
+  }
   p->tree_live = p->cfg.reroot && c > 0;
   p->chosen = c;
   if (c < 0) {

@@ -44,6 +44,11 @@ void mcp_world_destroy(mcp_world *w) {
 
 const char *mcp_world_terrain(const mcp_world *w) { return w->terrain; }
 
+int mcp_world_threads(mcp_world *w, int threads) {
+  if (!w || threads < 1 || threads > MCP_MAX_THREADS) return MCP_ERR_CONFIG;
+  return w->threads ? w->threads(w, threads) : MCP_OK;
+}
+
 const mcp_domain *mcp_world_domain(const mcp_world *w) { return &w->dom; }
 
 void mcp_world_start(const mcp_world *w, void *state) { w->start(w->impl, state); }

@@ -56,6 +56,8 @@ int mcp_world_biped2d(mcp_world *w, const mcp_world_cfg *cfg, char *why,
     free(bw);
     return -1;
   }
+  /* advance() only reads the context: any number of threads share it. */
+  w->dom.ctx_shared = 1;
   w->impl = bw;
   w->terrain = b2d_terrain_kind_name(kind);
   w->destroy = free;

@@ -32,9 +32,35 @@ static void svg_course(void *impl, FILE *f, double x0, double x1, double ytop,
   fputs("</g>\n", f);
 }
 
+/* A Cassie world and the contexts of its extra planner threads. The
+ * world is the first member: impl is also a cas_world *. */
+typedef struct cas_backend {
+  cas_world w;
+  int n_extra;
+  cas_ctx extra[MCP_MAX_THREADS - 1];
+  void *extra_ptr[MCP_MAX_THREADS - 1];
+} cas_backend;
+
 static void destroy(void *impl) {
-  cas_world_free(impl);
-  free(impl);
+  cas_backend *b = impl;
+  for (int i = 0; i < b->n_extra; i++) cas_ctx_free(&b->extra[i]);
+  cas_world_free(&b->w);
+  free(b);
+}
+
+/* Each extra thread gets its own mjData and scratch; contexts made for an
+ * earlier, larger count are kept. */
+static int threads(mcp_world *w, int n) {
+  cas_backend *b = w->impl;
+  while (b->n_extra < n - 1) {
+    int rc = cas_ctx_init(&b->extra[b->n_extra], &b->w);
+    if (rc != MCP_OK) return rc;
+    b->extra_ptr[b->n_extra] = &b->extra[b->n_extra];
+    b->n_extra++;
+  }
+  w->dom.worker_ctx = b->extra_ptr;
+  w->dom.n_worker_ctx = b->n_extra;
+  return MCP_OK;
 }
 
 /* The model file: as given, else $MCPLAN_MODELS, else ./models, else the
@@ -59,7 +85,8 @@ int mcp_world_cassie(mcp_world *w, const mcp_world_cfg *cfg, char *why,
     snprintf(why, n, "unknown cassie terrain '%s' (flat or course)", name);
     return -1;
   }
-  cas_world *cw = calloc(1, sizeof *cw);
+  cas_backend *b = calloc(1, sizeof *b);
+  cas_world *cw = b ? &b->w : NULL;
   if (!cw) {
     snprintf(why, n, "out of memory");
     return -1;
@@ -67,11 +94,12 @@ int mcp_world_cassie(mcp_world *w, const mcp_world_cfg *cfg, char *why,
   char path[1024];
   if (cas_world_init(cw, model_path(cfg, path, sizeof path), kind,
                      cfg->terrain_seed, why, n)) {
-    free(cw);
+    free(b);
     return -1;
   }
   cas_domain(cw, &w->dom);
-  w->impl = cw;
+  w->impl = b;
+  w->threads = threads;
   w->terrain = kind == CAS_TERRAIN_FLAT ? "flat" : "course";
   w->destroy = destroy;
   w->start = start;

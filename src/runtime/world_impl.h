@@ -14,6 +14,8 @@ struct mcp_world {
   void (*svg_terrain)(void *impl, FILE *f, double x0, double x1, double ztop,
                       double scale);
   double (*ground)(void *impl, double x);
+  /* Contexts for `threads` planner threads into dom (NULL: ctx is shared). */
+  int (*threads)(mcp_world *w, int threads);
 };
 
 /* Each fills `w` (everything but nothing else) or returns -1 with a reason. */

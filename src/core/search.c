@@ -1,0 +1,179 @@
+/* The batch driver UCT and MCDS share. A batch is chosen on the calling
+ * thread with the planner's RNG, each rollout reserving its worst case
+ * (a budget grant and a pool block for every segment to the horizon), so
+ * the choice cannot depend on thread timing and the hard budget holds
+ * whatever runs first. The batch then runs on the threads, and the
+ * results are integrated in batch order: unused reservations are given
+ * back, complete rollouts go to the planner, and a rollout whose
+ * reservation ran short continues next batch if the returns paid for more. */
+#include <string.h>
+
+#include "core/work.h"
+#include "mcplan/reward.h"
+
+#include "core/noalloc.h"
+
+void mcp_job_run(mcp_planner *p, mcp_job *j, void *ctx) {
+  mcp_pool *pl = &p->pool;
+  const mcp_domain *dom = p->dom;
+  for (int k = j->done; k < j->n_res; k++) {
+    if (mcp_budget_late(&p->budget)) {
+      j->late = 1;
+      return;
+    }
+    int parent = k ? j->slot[k - 1] : j->start;
+    mcp_node *cn = &pl->node[j->slot[k]];
+    void *s = mcp_pool_state(pl, j->slot[k]);
+    memcpy(s, mcp_pool_state(pl, parent), dom->state_size);
+    memset(&cn->seg, 0, sizeof cn->seg);
+    if (dom->advance(ctx, s, j->acts[k], j->grant[k], &cn->seg) != MCP_OK) {
+      /* The domain could not simulate this (an unstable step, say): count
+       * it as a fall over the whole grant, the conservative reading. */
+      memset(&cn->seg, 0, sizeof cn->seg);
+      cn->seg.time = j->grant[k];
+      cn->seg.terminal = 1;
+    }
+    cn->flags |= MCP_NODE_SIM;
+    j->done = k + 1;
+    if (cn->seg.terminal) {
+      cn->flags |= MCP_NODE_TERMINAL;
+      j->terminal = 1;
+      return;
+    }
+  }
+}
+
+/* Reserve segments from j->done on, as far as the budget and pool go. */
+static void reserve(mcp_planner *p, mcp_job *j) {
+  mcp_pool *pl = &p->pool;
+  j->n_res = j->done;
+  j->late = 0;
+  while (j->n_res < j->n_want) {
+    int k = j->n_res;
+    int parent = k ? j->slot[k - 1] : j->start;
+    double g = mcp_budget_take(&p->budget, p->cycle);
+    if (g <= 0.0) {
+      j->why = MCP_END_BUDGET;
+      return;
+    }
+    int fresh = pl->node[parent].child < 0;
+    if (fresh && mcp_pool_block(pl, parent) < 0) {
+      mcp_budget_settle(&p->budget, g, 0.0);
+      j->why = MCP_END_POOL_FULL;
+      return;
+    }
+    j->grant[k] = g;
+    j->newblk[k] = (unsigned char)fresh;
+    j->slot[k] = pl->node[parent].child + j->acts[k];
+    if (k == 0) pl->node[j->slot[0]].flags |= MCP_NODE_TAKEN;
+    j->n_res++;
+  }
+}
+
+/* Give back what a job reserved and did not simulate: budget in segment
+ * order (as a one-at-a-time search would), blocks deepest first. The
+ * start node's block stays: other jobs of the batch may use it. */
+static void settle(mcp_planner *p, mcp_job *j, int from) {
+  mcp_pool *pl = &p->pool;
+  for (int k = from; k < j->done; k++)
+    mcp_budget_settle(&p->budget, j->grant[k], pl->node[j->slot[k]].seg.time);
+  for (int k = j->done; k < j->n_res; k++)
+    mcp_budget_settle(&p->budget, j->grant[k], 0.0);
+  for (int k = j->n_res - 1; k >= j->done && k > 0; k--) {
+    if (!j->newblk[k]) continue;
+    int parent = j->slot[k - 1];
+    mcp_pool_release(pl, pl->node[parent].child);
+    pl->node[parent].child = -1;
+  }
+  j->n_res = j->done;
+}
+
+/* A rollout that ends the cycle cut short: the tree's counts are made
+ * whole (as if it had been integrated) and it may be the best cut plan. */
+static void cut(mcp_planner *p, const mcp_job *j) {
+  for (int k = 1; k < j->done; k++) p->pool.node[j->slot[k - 1]].tried++;
+  if (j->done == 0) return;
+  int leaf = j->slot[j->done - 1];
+  mcp_features f;
+  mcp_tree_path_down(p, leaf, &f);
+  f.terminal = 0;
+  double r = mcp_reward_plan(&p->cfg.reward, &f, p->horizon_time);
+  /* The longest wins (it has been seen to live longest), then the best. */
+  mcp_cut *c = &p->cut;
+  if (c->leaf < 0 || f.time > c->time + 1e-9 ||
+      (f.time > c->time - 1e-9 && r > c->reward)) {
+    c->leaf = leaf;
+    c->time = f.time;
+    c->reward = r;
+  }
+}
+
+int mcp_cut_wins(const mcp_planner *p, const mcp_features *f) {
+  if (p->cut.leaf < 0) return 0;
+  if (!f) return 1;
+  return f->terminal && p->cut.time >= f->time - 1e-9;
+}
+
+mcp_end mcp_search(mcp_planner *p, const mcp_search_ops *ops,
+                   const mcp_job *first) {
+  p->cut.leaf = -1;
+  int carry = 0;
+  if (first) {
+    p->job[0] = *first;
+    carry = 1;
+  }
+  for (;;) {
+    int n = 0, open = 1;
+    int from[MCP_MAX_BATCH];
+    if (carry) {
+      mcp_job *j = &p->job[0];
+      from[0] = j->done;
+      reserve(p, j);
+      if (j->n_res == j->done) {
+        cut(p, j);
+        return j->why;
+      }
+      n = 1;
+      open = j->n_res == j->n_want;
+    }
+    while (open && n < p->batch) {
+      mcp_job *j = &p->job[n];
+      int r = ops->pick(p, j);
+      if (r != 0) {
+        if (r == 1 && n == 0) return MCP_END_EXHAUSTED;
+        break;
+      }
+      j->done = 0;
+      j->terminal = 0;
+      from[n] = 0;
+      reserve(p, j);
+      open = j->n_res == j->n_want;
+      n++;
+    }
+    if (n == 0) return MCP_END_EXHAUSTED; /* a planner bug: never spin */
+    p->n_jobs = n;
+    mcp_workers_run(p);
+
+    carry = 0;
+    int late = 0;
+    for (int i = 0; i < n; i++) {
+      mcp_job *j = &p->job[i];
+      settle(p, j, from[i]);
+      if (j->terminal || j->done == j->n_want) {
+        ops->done(p, j);
+        p->pool.node[j->slot[0]].flags &= (unsigned char)~MCP_NODE_TAKEN;
+      } else if (j->late) {
+        late = 1;
+        cut(p, j);
+      } else {
+        /* Only the batch's last job can have run short of reservations. */
+        if (i != 0) p->job[0] = *j;
+        carry = 1;
+      }
+    }
+    if (late) {
+      if (carry) cut(p, &p->job[0]);
+      return MCP_END_DEADLINE;
+    }
+  }
+}
