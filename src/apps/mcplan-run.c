@@ -72,6 +72,10 @@ int main(int argc, char **argv) {
   }
 
   /* Everything the run needs is allocated here, before the first cycle. */
+  if (mcp_world_threads(world, o.planner.threads) != MCP_OK) {
+    fprintf(stderr, "mcplan-run: cannot make %d thread contexts\n", o.planner.threads);
+    return 2;
+  }
   size_t psize = mcp_planner_size(&o.planner, dom);
   void *pbuf = psize ? aligned_alloc(64, (psize + 63) / 64 * 64) : NULL;
   void *state = aligned_alloc(64, (dom->state_size + 63) / 64 * 64);
@@ -140,6 +144,7 @@ int main(int argc, char **argv) {
   }
   free(samples);
   free(state);
+  mcp_planner_fini(p);
   free(pbuf);
   mcp_world_destroy(world);
   return 0;

@@ -92,7 +92,11 @@ static void settle(mcp_planner *p, mcp_job *j, int from) {
  * whole (as if it had been integrated) and it may be the best cut plan. */
 static void cut(mcp_planner *p, const mcp_job *j) {
   for (int k = 1; k < j->done; k++) p->pool.node[j->slot[k - 1]].tried++;
-  if (j->done == 0) return;
+  if (j->done == 0) {
+    /* Its pick never ran: a kept tree (UCT re-rooting) must not count it. */
+    p->pool.node[j->start].tried--;
+    return;
+  }
   int leaf = j->slot[j->done - 1];
   mcp_features f;
   mcp_tree_path_down(p, leaf, &f);

@@ -68,7 +68,8 @@ int mcp_opts_parse_one(mcp_opts *o, int argc, char **argv, int *i,
   static const char *const with_value[] = {
       "--domain", "--terrain", "--terrain-seed", "--model", "--planner",
       "--horizon", "--budget", "--cp", "--deadline-ms", "--nodes", "--seed",
-      "--action", "--duration", "--noise", "--trace", "--svg", NULL};
+      "--action", "--duration", "--noise", "--trace", "--svg", "--threads",
+      "--batch", NULL};
   int known = 0;
   for (int k = 0; with_value[k]; k++) known |= !strcmp(f, with_value[k]);
   if (!known) return 0;
@@ -109,6 +110,14 @@ int mcp_opts_parse_one(mcp_opts *o, int argc, char **argv, int *i,
     if (mcp_opts_int(v, 0, 100000000, &l))
       return bad(err, n, f, v, "a node count >= 0 (0 = derived)");
     o->planner.max_nodes = (int)l;
+  } else if (!strcmp(f, "--threads")) {
+    if (mcp_opts_int(v, 1, MCP_MAX_THREADS, &l))
+      return bad(err, n, f, v, "a thread count in [1, 64]");
+    o->planner.threads = (int)l;
+  } else if (!strcmp(f, "--batch")) {
+    if (mcp_opts_int(v, 1, MCP_MAX_BATCH, &l))
+      return bad(err, n, f, v, "rollouts per batch in [1, 64]");
+    o->planner.batch = (int)l;
   } else if (!strcmp(f, "--seed")) {
     if (mcp_opts_u64(v, &o->seed))
       return bad(err, n, f, v, "a non-negative integer");
@@ -170,6 +179,8 @@ const char *mcp_opts_usage(void) {
       "  --reroot                  UCT: keep the chosen subtree between cycles\n"
       "  --deadline-ms MS          wall-clock deadline per cycle (0 = none)\n"
       "  --nodes N                 node pool size (0 = derived from the budget)\n"
+      "  --threads N               rollout threads (1); the plan does not depend on it\n"
+      "  --batch B                 rollouts chosen together, then run in parallel (4)\n"
       "  --seed N                  planner and noise seed (1)\n"
       "episode:\n"
       "  --duration S              seconds to walk (30)\n"

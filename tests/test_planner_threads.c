@@ -1,0 +1,361 @@
+/* Parallel rollouts: the same seed and batch give the same actions and
+ * stats for any thread count (toy domains and biped2d), nothing allocates
+ * per cycle with threads, thread configs are checked, and a budget
+ * smaller than the horizon still avoids a known fall (cut plans). */
+#include <math.h>
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <stdlib.h>
+#include <string.h>
+#include <cmocka.h>
+
+#include "mcplan/planner.h"
+#include "mcplan/runtime.h"
+#include "support/alloc.h"
+#include "support/toy.h"
+
+enum { MAX_T = 3 };
+
+/* A toy whose worker threads each get their own copy (the toy counts its
+ * calls, so it cannot be shared). */
+typedef struct toy_mt {
+  toy main;
+  toy extra[MAX_T - 1];
+  void *extra_ptr[MAX_T - 1];
+} toy_mt;
+
+static void toy_mt_init(toy_mt *m, int kind, int n_actions, uint64_t salt) {
+  toy_init(&m->main, kind, n_actions);
+  m->main.salt = salt;
+  for (int i = 0; i < MAX_T - 1; i++) {
+    toy_init(&m->extra[i], kind, n_actions);
+    m->extra[i].salt = salt;
+    m->extra_ptr[i] = &m->extra[i];
+  }
+  m->main.dom.worker_ctx = m->extra_ptr;
+  m->main.dom.n_worker_ctx = MAX_T - 1;
+}
+
+static mcp_planner *make(const mcp_planner_cfg *cfg, const mcp_domain *dom) {
+  int err = 99;
+  mcp_planner *p = toy_planner_new(cfg, dom, &err);
+  assert_non_null(p);
+  assert_int_equal(err, MCP_OK);
+  return p;
+}
+
+static void drop(mcp_planner *p) {
+  mcp_planner_fini(p);
+  toy_planner_free(p);
+}
+
+static int stats_equal(const mcp_cycle_stats *x, const mcp_cycle_stats *y) {
+  if (x->sim_seconds != y->sim_seconds || x->rollouts != y->rollouts ||
+      x->nodes_used != y->nodes_used || x->nodes_free != y->nodes_free ||
+      x->high_water != y->high_water || x->end != y->end ||
+      x->best_reward != y->best_reward || x->best_len != y->best_len ||
+      x->best_cut != y->best_cut)
+    return 0;
+  return memcmp(x->best_plan, y->best_plan, sizeof(int) * (size_t)x->best_len) == 0;
+}
+
+static void world_step(toy *t, toy_state *s, int action) {
+  mcp_features f = {0};
+  t->dom.advance(t->dom.ctx, s, action, t->dom.cycle, &f);
+  if (s->fallen) toy_start(s);
+}
+
+/* Planners with 1, 2 and 3 threads in lockstep on the hash world, for
+ * both planners, several batch sizes, with and without re-rooting. */
+static void test_toy_threads_lockstep(void **st) {
+  (void)st;
+  const int batches[] = {1, 2, 4, 7};
+  for (int kind = MCP_PLANNER_UCT; kind <= MCP_PLANNER_MCDS; kind++) {
+    for (size_t b = 0; b < sizeof batches / sizeof *batches; b++) {
+      for (int reroot = 0; reroot <= (kind == MCP_PLANNER_UCT); reroot++) {
+        toy_mt m[MAX_T];
+        mcp_planner *p[MAX_T];
+        for (int t = 0; t < MAX_T; t++) {
+          toy_mt_init(&m[t], TOY_HASH, 6, 99);
+          mcp_planner_cfg cfg;
+          mcp_planner_cfg_default(&cfg, (mcp_planner_kind)kind);
+          cfg.horizon = 1.8;
+          cfg.budget = 6.0;
+          cfg.seed = 1234;
+          cfg.reroot = reroot;
+          cfg.batch = batches[b];
+          cfg.threads = t + 1;
+          p[t] = make(&cfg, &m[t].main.dom);
+        }
+        toy w;
+        toy_init(&w, TOY_HASH, 6);
+        w.salt = 99;
+        toy_state s;
+        toy_start(&s);
+        int exec = 0, rollouts = 0;
+        for (int cyc = 0; cyc < 120; cyc++) {
+          int a[MAX_T];
+          mcp_cycle_stats cs[MAX_T];
+          for (int t = 0; t < MAX_T; t++) {
+            assert_int_equal(mcp_planner_plan(p[t], &s, exec, NULL, &a[t], &cs[t]), MCP_OK);
+            assert_true(cs[t].sim_seconds <= 6.0);
+          }
+          for (int t = 1; t < MAX_T; t++) {
+            assert_int_equal(a[t], a[0]);
+            assert_true(stats_equal(&cs[t], &cs[0]));
+          }
+          rollouts += cs[0].rollouts;
+          world_step(&w, &s, exec);
+          exec = a[0];
+        }
+        assert_true(rollouts > 120);
+        for (int t = 0; t < MAX_T; t++) drop(p[t]);
+      }
+    }
+  }
+}
+
+/* Random configurations: two and three threads match one thread, and
+ * the budget holds. */
+static void test_random_threads(void **st) {
+  (void)st;
+  mcp_rng r;
+  mcp_rng_seed(&r, 77);
+  for (int trial = 0; trial < 60; trial++) {
+    int n = 1 + (int)mcp_rng_below(&r, 7);
+    uint64_t salt = mcp_rng_next(&r);
+    mcp_planner_cfg cfg;
+    mcp_planner_cfg_default(&cfg, (mcp_planner_kind)(1 + mcp_rng_below(&r, 2)));
+    cfg.horizon = 0.3 * (1 + (int)mcp_rng_below(&r, 8));
+    cfg.budget = mcp_rng_range(&r, 0.3, 10.0);
+    cfg.batch = 1 + (int)mcp_rng_below(&r, 8);
+    cfg.reroot = (int)mcp_rng_below(&r, 2);
+    cfg.seed = mcp_rng_next(&r);
+    if (mcp_rng_below(&r, 3) == 0) cfg.max_nodes = 1 + n + (int)mcp_rng_below(&r, 60);
+    toy_mt m[MAX_T];
+    mcp_planner *p[MAX_T];
+    for (int t = 0; t < MAX_T; t++) {
+      toy_mt_init(&m[t], TOY_HASH, n, salt);
+      cfg.threads = t + 1;
+      p[t] = make(&cfg, &m[t].main.dom);
+    }
+    toy w;
+    toy_init(&w, TOY_HASH, n);
+    w.salt = salt;
+    toy_state s;
+    toy_start(&s);
+    int exec = 0;
+    for (int cyc = 0; cyc < 15; cyc++) {
+      int a[MAX_T];
+      mcp_cycle_stats cs[MAX_T];
+      for (int t = 0; t < MAX_T; t++) {
+        m[t].main.simulated = 0;
+        for (int i = 0; i < MAX_T - 1; i++) m[t].extra[i].simulated = 0;
+        assert_int_equal(mcp_planner_plan(p[t], &s, exec, NULL, &a[t], &cs[t]), MCP_OK);
+        double sim = m[t].main.simulated;
+        for (int i = 0; i < MAX_T - 1; i++) sim += m[t].extra[i].simulated;
+        assert_true(sim <= cfg.budget + 1e-12);
+        assert_true(cs[t].sim_seconds <= cfg.budget);
+        assert_true(fabs(cs[t].sim_seconds - sim) < 1e-9);
+        assert_in_range(a[t], 0, n - 1);
+        if (cs[t].best_len > 0) assert_int_equal(cs[t].best_plan[0], a[t]);
+      }
+      for (int t = 1; t < MAX_T; t++) {
+        assert_int_equal(a[t], a[0]);
+        assert_true(stats_equal(&cs[t], &cs[0]));
+      }
+      world_step(&w, &s, exec);
+      exec = a[0];
+    }
+    for (int t = 0; t < MAX_T; t++) drop(p[t]);
+  }
+}
+
+/* biped2d on gaps at the paper's defaults: its context is shared by the
+ * threads (read-only); 1, 2 and 3 threads plan the same. */
+static void test_biped2d_threads_lockstep(void **st) {
+  (void)st;
+  mcp_world_cfg wc = {"biped2d", "gaps", 3, NULL};
+  char why[256];
+  mcp_world *w = mcp_world_create(&wc, why, sizeof why);
+  assert_non_null(w);
+  assert_int_equal(mcp_world_threads(w, MAX_T), MCP_OK);
+  const mcp_domain *d = mcp_world_domain(w);
+  for (int kind = MCP_PLANNER_UCT; kind <= MCP_PLANNER_MCDS; kind++) {
+    mcp_planner *p[MAX_T];
+    for (int t = 0; t < MAX_T; t++) {
+      mcp_planner_cfg cfg;
+      mcp_planner_cfg_default(&cfg, (mcp_planner_kind)kind);
+      cfg.seed = 5;
+      cfg.threads = t + 1;
+      p[t] = make(&cfg, d);
+    }
+    unsigned char *state = malloc(d->state_size);
+    assert_non_null(state);
+    mcp_world_start(w, state);
+    int exec = d->default_action;
+    for (int cyc = 0; cyc < 12; cyc++) {
+      int a[MAX_T];
+      mcp_cycle_stats cs[MAX_T];
+      for (int t = 0; t < MAX_T; t++)
+        assert_int_equal(mcp_planner_plan(p[t], state, exec, NULL, &a[t], &cs[t]), MCP_OK);
+      for (int t = 1; t < MAX_T; t++) {
+        assert_int_equal(a[t], a[0]);
+        assert_true(stats_equal(&cs[t], &cs[0]));
+      }
+      assert_true(cs[0].rollouts > 0);
+      mcp_features f = {0};
+      assert_int_equal(d->advance(d->ctx, state, exec, d->cycle, &f), MCP_OK);
+      assert_false(f.terminal);
+      exec = a[0];
+    }
+    free(state);
+    for (int t = 0; t < MAX_T; t++) drop(p[t]);
+  }
+  mcp_world_destroy(w);
+}
+
+static void test_no_allocation_threads(void **st) {
+  (void)st;
+  for (int kind = MCP_PLANNER_UCT; kind <= MCP_PLANNER_MCDS; kind++) {
+    toy_mt m;
+    toy_mt_init(&m, TOY_HASH, 6, 12345);
+    mcp_planner_cfg cfg;
+    mcp_planner_cfg_default(&cfg, (mcp_planner_kind)kind);
+    cfg.threads = MAX_T;
+    mcp_planner *p = make(&cfg, &m.main.dom);
+    toy w;
+    toy_init(&w, TOY_HASH, 6);
+    toy_state s;
+    toy_start(&s);
+    int exec = 0;
+    test_alloc_counts before = test_alloc_get();
+    for (int cyc = 0; cyc < 100; cyc++) {
+      int a;
+      mcp_cycle_stats cs;
+      assert_int_equal(mcp_planner_plan(p, &s, exec, NULL, &a, &cs), MCP_OK);
+      world_step(&w, &s, exec);
+      exec = a;
+    }
+    assert_int_equal(test_alloc_since(before), 0);
+    drop(p);
+  }
+}
+
+static void test_thread_config(void **st) {
+  (void)st;
+  toy t;
+  toy_init(&t, TOY_HASH, 4);
+  mcp_planner_cfg cfg;
+  mcp_planner_cfg_default(&cfg, MCP_PLANNER_MCDS);
+  int err = 0;
+  /* The plain toy has one context and does not share it. */
+  cfg.threads = 2;
+  assert_null(toy_planner_new(&cfg, &t.dom, &err));
+  assert_int_equal(err, MCP_ERR_CONFIG);
+  assert_int_equal(mcp_planner_size(&cfg, &t.dom), 0);
+  t.dom.ctx_shared = 1;
+  mcp_planner *p = toy_planner_new(&cfg, &t.dom, &err);
+  assert_non_null(p);
+  drop(p);
+  cfg.threads = MCP_MAX_THREADS + 1;
+  assert_int_equal(mcp_planner_size(&cfg, &t.dom), 0);
+  cfg.threads = -1;
+  assert_int_equal(mcp_planner_size(&cfg, &t.dom), 0);
+  cfg.threads = 1;
+  cfg.batch = MCP_MAX_BATCH + 1;
+  assert_int_equal(mcp_planner_size(&cfg, &t.dom), 0);
+  cfg.batch = -2;
+  assert_int_equal(mcp_planner_size(&cfg, &t.dom), 0);
+  /* Zero reads as the default. */
+  cfg.batch = 0;
+  cfg.threads = 0;
+  assert_true(mcp_planner_size(&cfg, &t.dom) > 0);
+  /* The blind planner runs no rollouts: threads do not matter to it. */
+  t.dom.ctx_shared = 0;
+  mcp_planner_cfg_default(&cfg, MCP_PLANNER_BLIND);
+  cfg.threads = 4;
+  p = toy_planner_new(&cfg, &t.dom, &err);
+  assert_non_null(p);
+  drop(p);
+  mcp_planner_fini(NULL);
+}
+
+/* A chain one step from its end: from the root, action 0 lives and the
+ * others fall at the end of their first segment. The budget (1.5 s: the
+ * prediction and four segments) is below the 3 s horizon, so no rollout
+ * of action 0 completes; the falls are complete but short. The cut plan
+ * that lives longest wins. */
+static void test_small_budget_avoids_fall(void **st) {
+  (void)st;
+  for (int kind = MCP_PLANNER_UCT; kind <= MCP_PLANNER_MCDS; kind++) {
+    for (int batch = 1; batch <= 4; batch += 3) {
+      for (uint64_t seed = 1; seed <= 8; seed++) {
+        toy t;
+        toy_init(&t, TOY_CHAIN, 3);
+        mcp_planner_cfg cfg;
+        mcp_planner_cfg_default(&cfg, (mcp_planner_kind)kind);
+        cfg.horizon = 3.0;
+        cfg.budget = 1.5;
+        cfg.seed = seed;
+        cfg.batch = batch;
+        mcp_planner *p = make(&cfg, &t.dom);
+        toy_state s;
+        toy_start(&s);
+        s.k = 2; /* the prediction runs step 2: executing its key keeps it */
+        int a = -1;
+        mcp_cycle_stats cs;
+        assert_int_equal(mcp_planner_plan(p, &s, t.key[1], NULL, &a, &cs), MCP_OK);
+        assert_int_equal(a, t.key[2]);
+        assert_true(cs.best_cut);
+        assert_true(cs.best_len >= 1 && cs.best_len < 10);
+        assert_int_equal(cs.best_plan[0], a);
+        assert_true(cs.best_reward > 0.0);
+        assert_true(cs.sim_seconds <= 1.5);
+        assert_int_equal(cs.end, MCP_END_BUDGET);
+        drop(p);
+      }
+    }
+  }
+}
+
+/* With room for complete plans, a complete surviving plan beats every cut
+ * one, and no cut plan is reported. */
+static void test_complete_plans_first(void **st) {
+  (void)st;
+  for (int kind = MCP_PLANNER_UCT; kind <= MCP_PLANNER_MCDS; kind++) {
+    toy t;
+    toy_init(&t, TOY_CHAIN, 3);
+    mcp_planner_cfg cfg;
+    mcp_planner_cfg_default(&cfg, (mcp_planner_kind)kind);
+    cfg.horizon = 1.5;
+    cfg.budget = 7.0;
+    mcp_planner *p = make(&cfg, &t.dom);
+    toy_state s;
+    toy_start(&s);
+    s.k = 2;
+    int a = -1;
+    mcp_cycle_stats cs;
+    assert_int_equal(mcp_planner_plan(p, &s, t.key[1], NULL, &a, &cs), MCP_OK);
+    assert_int_equal(a, t.key[2]);
+    assert_false(cs.best_cut);
+    assert_true(cs.rollouts >= 1);
+    assert_int_equal(cs.best_len, 5);
+    drop(p);
+  }
+}
+
+int main(void) {
+  const struct CMUnitTest tests[] = {
+      cmocka_unit_test(test_toy_threads_lockstep),
+      cmocka_unit_test(test_random_threads),
+      cmocka_unit_test(test_biped2d_threads_lockstep),
+      cmocka_unit_test(test_no_allocation_threads),
+      cmocka_unit_test(test_thread_config),
+      cmocka_unit_test(test_small_budget_avoids_fall),
+      cmocka_unit_test(test_complete_plans_first),
+  };
+  return cmocka_run_group_tests(tests, NULL, NULL);
+}
