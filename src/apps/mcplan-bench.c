@@ -4,9 +4,12 @@
  * on a shared machine is noisy. `make callgrind` gives the deterministic
  * instruction counts instead. */
 #include <math.h>
+#include <pthread.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
+#include <unistd.h>
 
 #include "mcplan/opts.h"
 #include "mcplan/planner.h"
@@ -87,6 +90,72 @@ static double realtime_factor(const char *domain, double sim_seconds) {
   return simulated / wall;
 }
 
+/* One thread's share of the aggregate real-time factor: the blind walker
+ * on flat ground in its own context for `sim_seconds`. */
+typedef struct walk_job {
+  mcp_world *w;
+  void *ctx;
+  const void *start; /* made once: making it uses the default context */
+  double sim_seconds, simulated;
+} walk_job;
+
+static void *walk_thread(void *arg) {
+  walk_job *j = arg;
+  const mcp_domain *d = mcp_world_domain(j->w);
+  void *state = aligned_alloc(64, (d->state_size + 63) / 64 * 64);
+  if (!state) return NULL;
+  memcpy(state, j->start, d->state_size);
+  while (j->simulated < j->sim_seconds) {
+    mcp_features f = {0};
+    if (d->advance(j->ctx, state, d->default_action, d->cycle, &f)) break;
+    j->simulated += f.time;
+    if (f.terminal) memcpy(state, j->start, d->state_size);
+  }
+  free(state);
+  return NULL;
+}
+
+/* Simulated seconds per wall second of `threads` walkers at once, each in
+ * its own context (the planner's worker contexts): the rate a planner
+ * with that many threads can at best simulate at. */
+static double realtime_factor_threads(const char *domain, int threads,
+                                      double sim_seconds, double *per_cpu) {
+  mcp_world *w = make_world(domain, "flat", 1);
+  if (!w || mcp_world_threads(w, threads) != MCP_OK) {
+    mcp_world_destroy(w);
+    return NAN;
+  }
+  const mcp_domain *d = mcp_world_domain(w);
+  void *start = aligned_alloc(64, (d->state_size + 63) / 64 * 64);
+  if (!start) return NAN;
+  mcp_world_start(w, start);
+  walk_job job[MCP_MAX_THREADS];
+  pthread_t tid[MCP_MAX_THREADS];
+  for (int i = 0; i < threads; i++) {
+    job[i].w = w;
+    job[i].ctx = i == 0 || i > d->n_worker_ctx ? d->ctx : d->worker_ctx[i - 1];
+    job[i].start = start;
+    job[i].sim_seconds = sim_seconds / threads;
+    job[i].simulated = 0;
+  }
+  double t0 = mcp_clock_monotonic_now(NULL);
+  clock_t c0 = clock();
+  int started = 0;
+  for (int i = 1; i < threads; i++, started++)
+    if (pthread_create(&tid[i], NULL, walk_thread, &job[i]) != 0) break;
+  walk_thread(&job[0]);
+  for (int i = 1; i <= started; i++) pthread_join(tid[i], NULL);
+  double wall = mcp_clock_monotonic_now(NULL) - t0, simulated = 0;
+  double cpu = (double)(clock() - c0) / CLOCKS_PER_SEC;
+  for (int i = 0; i <= started; i++) simulated += job[i].simulated;
+  /* On a shared machine wall time counts other people's work; CPU time
+   * does not. */
+  *per_cpu = cpu > 0 ? simulated / cpu : NAN;
+  free(start);
+  mcp_world_destroy(w);
+  return simulated / wall;
+}
+
 typedef struct cycle_bench {
   double mean_ms, p99_ms, max_ms, overhead, sim_per_cycle;
   int cycles;
@@ -153,6 +222,53 @@ static int cycle_time(const char *domain, mcp_planner_kind kind, int episodes,
   return 0;
 }
 
+/* Wall time of MCDS planning cycles for Cassie on the course at the
+ * paper's budget (30 s) and a 4.5 s horizon, with `threads` rollout
+ * threads, walking the world with the chosen actions. */
+static int cassie_cycles(int threads, int cycles, cycle_bench *out) {
+  static double ms[1000];
+  mcp_world *w = make_world("cassie", "course", 1);
+  if (!w || mcp_world_threads(w, threads) != MCP_OK) return -1;
+  const mcp_domain *d = mcp_world_domain(w);
+  mcp_planner_cfg cfg;
+  mcp_planner_cfg_default(&cfg, MCP_PLANNER_MCDS);
+  cfg.horizon = 4.5;
+  cfg.threads = threads;
+  cfg.blind_action = d->default_action;
+  size_t size = mcp_planner_size(&cfg, d);
+  void *buf = aligned_alloc(64, (size + 63) / 64 * 64);
+  void *state = aligned_alloc(64, (d->state_size + 63) / 64 * 64);
+  mcp_planner *p = buf ? mcp_planner_init(&cfg, d, buf, size, NULL) : NULL;
+  if (!p || !state) return -1;
+  mcp_world_start(w, state);
+  int action = d->default_action, n = 0;
+  double sum = 0, sim = 0;
+  mcp_features acc = {0};
+  for (int c = 0; c < cycles && c < 1000 && !acc.terminal; c++) {
+    mcp_cycle_stats st;
+    int next;
+    double t0 = mcp_clock_monotonic_now(NULL);
+    if (mcp_planner_plan(p, state, action, NULL, &next, &st)) return -1;
+    ms[n] = 1e3 * (mcp_clock_monotonic_now(NULL) - t0);
+    sum += ms[n++];
+    sim += st.sim_seconds;
+    if (d->advance(d->ctx, state, action, d->cycle, &acc)) return -1;
+    action = next;
+  }
+  qsort(ms, (size_t)n, sizeof ms[0], cmp_double);
+  out->cycles = n;
+  out->mean_ms = n ? sum / n : NAN;
+  out->p99_ms = n ? ms[(int)ceil(0.99 * n) - 1] : NAN;
+  out->max_ms = n ? ms[n - 1] : NAN;
+  out->overhead = NAN;
+  out->sim_per_cycle = n ? sim / n : NAN;
+  mcp_planner_fini(p);
+  free(state);
+  free(buf);
+  mcp_world_destroy(w);
+  return 0;
+}
+
 /* For callgrind: a fixed number of planning cycles and nothing else worth
  * counting; run with --toggle-collect=mcp_planner_plan. */
 static int callgrind_cycles(const char *domain, mcp_planner_kind kind, int cycles) {
@@ -188,11 +304,12 @@ static int callgrind_cycles(const char *domain, mcp_planner_kind kind, int cycle
 }
 
 int main(int argc, char **argv) {
-  int json = 0, quick = 0, cg_cycles = 0;
+  int json = 0, quick = 0, cg_cycles = 0, cassie = 0;
   const char *cg_planner = NULL, *domain = "biped2d";
   for (int i = 1; i < argc; i++) {
     if (!strcmp(argv[i], "--json")) json = 1;
     else if (!strcmp(argv[i], "--quick")) quick = 1;
+    else if (!strcmp(argv[i], "--cassie")) cassie = 1;
     else if (!strcmp(argv[i], "--domain") && i + 1 < argc) domain = argv[++i];
     else if (!strcmp(argv[i], "--callgrind") && i + 2 < argc) {
       cg_planner = argv[++i];
@@ -203,7 +320,7 @@ int main(int argc, char **argv) {
       }
       cg_cycles = (int)k;
     } else {
-      fprintf(stderr, "usage: mcplan-bench [--json] [--quick] [--domain D] "
+      fprintf(stderr, "usage: mcplan-bench [--json] [--quick] [--cassie] [--domain D] "
                       "[--callgrind uct|mcds CYCLES]\n");
       return 2;
     }
@@ -227,14 +344,38 @@ int main(int argc, char **argv) {
     return 1;
   }
   double overhead = fmax(uct.overhead, mcds.overhead);
+  /* Cassie only on request (--cassie, or --domain cassie): it takes
+   * tens of seconds where the biped figures take a few. */
+  cassie |= !strcmp(domain, "cassie");
+  long cores = sysconf(_SC_NPROCESSORS_ONLN);
+  int all = cores < 1 ? 1 : cores > MCP_MAX_THREADS ? MCP_MAX_THREADS : (int)cores;
+  double cas1 = NAN, casn = NAN, cpu1 = NAN, cpun = NAN;
+  cycle_bench cas = {NAN, NAN, NAN, NAN, NAN, 0};
+  if (cassie) {
+    cas1 = realtime_factor_threads("cassie", 1, quick ? 10 : 60, &cpu1);
+    casn = realtime_factor_threads("cassie", all, all * (quick ? 10 : 60), &cpun);
+    if (cassie_cycles(all, quick ? 3 : 20, &cas)) {
+      fprintf(stderr, "mcplan-bench: cassie planning failed\n");
+      return 1;
+    }
+  }
   if (json) {
     printf("{\"biped2d_realtime_factor\": %.1f, "
            "\"uct_cycle_ms_mean\": %.3f, \"uct_cycle_ms_p99\": %.3f, \"uct_cycle_ms_max\": %.3f, "
            "\"mcds_cycle_ms_mean\": %.3f, \"mcds_cycle_ms_p99\": %.3f, \"mcds_cycle_ms_max\": %.3f, "
            "\"uct_overhead_fraction\": %.4f, \"mcds_overhead_fraction\": %.4f, "
-           "\"planner_overhead_fraction\": %.4f, \"cycles_timed\": %d}\n",
+           "\"planner_overhead_fraction\": %.4f, \"cycles_timed\": %d",
            rtf, uct.mean_ms, uct.p99_ms, uct.max_ms, mcds.mean_ms, mcds.p99_ms,
            mcds.max_ms, uct.overhead, mcds.overhead, overhead, uct.cycles + mcds.cycles);
+    if (cassie)
+      printf(", \"cassie_realtime_factor_1thread\": %.1f, "
+             "\"cassie_realtime_factor_all_threads\": %.1f, \"cassie_threads\": %d, "
+             "\"cassie_sim_per_cpu_second_1thread\": %.1f, "
+             "\"cassie_sim_per_cpu_second_all_threads\": %.1f, "
+             "\"cassie_mcds_cycle_ms_mean\": %.1f, \"cassie_mcds_cycle_ms_p99\": %.1f, "
+             "\"cassie_mcds_cycle_ms_max\": %.1f, \"cassie_cycles_timed\": %d",
+             cas1, casn, all, cpu1, cpun, cas.mean_ms, cas.p99_ms, cas.max_ms, cas.cycles);
+    printf("}\n");
   } else {
     printf("biped2d simulation, blind walk on flat ground, one core:\n"
            "  real-time factor %.0fx (simulated seconds per wall second; target >= 2000x)\n",
@@ -248,6 +389,17 @@ int main(int argc, char **argv) {
              nm[k], b[k]->cycles, b[k]->mean_ms, b[k]->p99_ms, b[k]->max_ms,
              b[k]->sim_per_cycle, 100 * b[k]->overhead);
     printf("  targets: p99 < 30 ms (10x faster than the 0.3 s cycle), planner share < 5 %%\n");
+    if (cassie) {
+      printf("cassie simulation, blind walk on flat ground:\n"
+             "  real-time factor %.1fx on one thread, %.1fx over %d threads at once\n"
+             "  (the paper's budget, 30 s per 0.3 s cycle, needs 100x)\n"
+             "  per CPU second (blind to other load): %.1fx on one thread, %.1fx per "
+             "thread over %d\n",
+             cas1, casn, all, cpu1, cpun, all);
+      printf("cassie planning cycle, mcds, 4.5 s horizon, 30 s budget, course, %d threads:\n"
+             "  %d cycles: %.0f ms mean, %.0f ms p99, %.0f ms max; %.1f simulated s a cycle\n",
+             all, cas.cycles, cas.mean_ms, cas.p99_ms, cas.max_ms, cas.sim_per_cycle);
+    }
   }
   return 0;
 }
