@@ -14,9 +14,10 @@
  * error equals speed_tol. The tilt penalty is capped at w_terminal / 2 and
  * the configuration must satisfy w_terminal > 2 * w_speed * H
  * (mcp_reward_check): then every plan that reaches a terminal state scores
- * below every plan that does not, whatever its length or pitch. Only
- * complete plans are scored (to the horizon or a terminal state): the
- * planners discard rollouts cut short by the budget, deadline or pool.
+ * below every plan that does not, whatever its length or pitch. Complete
+ * plans (to the horizon or a terminal state) rank first; a rollout cut
+ * short by the budget, deadline or pool is scored as non-terminal over the
+ * time it covers and used only under the rule of mcp_planner_plan.
  *
  * Defaults (mcp_reward_cfg_default): w_speed 1 per s, speed_tol 0.25 m/s,
  * w_tilt 1 per rad^2 s, w_terminal 100, w_short 10 per s. A surviving 3 s
