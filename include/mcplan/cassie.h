@@ -108,7 +108,9 @@ size_t cas_state_size(void);
 void cas_state_start(cas_world *w, void *state);
 
 /* Fill `dom` for the default context. For another context, copy the
- * domain and set dom.ctx to that cas_ctx. */
+ * domain and set dom.ctx to that cas_ctx. Every domain call (observe and
+ * terminal included) uses its context's mjData as scratch, so one context
+ * serves one thread at a time. */
 void cas_domain(cas_world *w, mcp_domain *dom);
 
 /* The domain's advance() on an explicit context (same contract).
@@ -124,6 +126,12 @@ void cas_state_push(void *state, const double force[3], double duration);
 /* Move the robot of `state` by (dx, dy) on the floor, with the world-frame
  * memory of its controller (starting places, tests). */
 void cas_state_translate(void *state, double dx, double dy);
+
+/* Real-time factor of the walking controller on the calling thread:
+ * simulated seconds per CPU second while walking (CAS_WALK) for `seconds`
+ * of simulated time from the start state, on the default context.
+ * Returns a negative number on error. */
+double cas_realtime_factor(cas_world *w, double seconds);
 
 /* Nonzero when the state's robot touches a barrier now (tests, pictures). */
 int cas_touching_barrier(cas_ctx *c, const void *state);
