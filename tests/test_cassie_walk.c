@@ -176,17 +176,37 @@ static void test_lateral_push(void **st) {
   }
 }
 
-/* The speed options hold for these runs: 2 ms steps, the controller on
- * every step, few solver iterations; walking is as good as asked. */
+/* The speed options hold for these runs (2 ms steps, the controller on
+ * every step, 20 solver iterations, sole-only floor contact), and walking
+ * on them matches walking on the manufacturer's 0.5 ms step. */
 static void test_fast_settings_walk(void **st) {
   (void)st;
   assert_true(fabs(world.m->opt.timestep - 0.002) < 1e-12);
   assert_int_equal(world.m->opt.iterations, 20);
   assert_int_equal(world.ctrl_every, 1);
-  run r = simulate(CAS_TEST_SECONDS, CAS_WALK, 0, -1, 0);
-  check_upright(&r, CAS_WALK);
   double v = target(CAS_WALK, CAS_P_VX);
-  assert_true(fabs(r.vx - v) <= 0.15 * v);
+  run fast = simulate(CAS_TEST_SECONDS, CAS_WALK, 0, -1, 0);
+  check_upright(&fast, CAS_WALK);
+  assert_true(fabs(fast.vx - v) <= 0.15 * v);
+
+  assert_int_equal(cas_world_set_rates(&world, 0.0005, 1), MCP_OK);
+  run ref = simulate(10, CAS_WALK, 0, -1, 0);
+  check_upright(&ref, CAS_WALK);
+  assert_true(fabs(ref.vx - v) <= 0.15 * v);
+  /* 1 ms physics, the controller at 500 Hz with its output held */
+  assert_int_equal(cas_world_set_rates(&world, 0.001, 2), MCP_OK);
+  run held = simulate(10, CAS_WALK, 0, -1, 0);
+  check_upright(&held, CAS_WALK);
+  assert_true(fabs(held.vx - v) <= 0.15 * v);
+  assert_int_equal(cas_world_set_rates(&world, 0.002, 1), MCP_OK);
+  /* machine-dependent, so only sane: at least real time on any core */
+  double rtf = cas_realtime_factor(&world, 3.0);
+  assert_true(rtf > 1.0);
+  assert_true(cas_realtime_factor(&world, -1) < 0);
+  assert_int_equal(cas_world_set_rates(&world, 0.004, 1), MCP_ERR_CONFIG);
+  assert_int_equal(cas_world_set_rates(&world, 0.002, 3), MCP_ERR_CONFIG);
+  assert_int_equal(cas_world_set_rates(&world, NAN, 1), MCP_ERR_CONFIG);
+  assert_int_equal(cas_world_set_rates(&world, 0.002, 0), MCP_ERR_CONFIG);
 }
 
 int main(void) {

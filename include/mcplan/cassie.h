@@ -84,10 +84,19 @@ struct cas_world {
 int cas_terrain_parse(const char *name);
 
 /* Load the model, place the course (terrain_kind, seed), build the default
- * context. Returns MCP_OK, or an MCP_ERR_* code with a reason in `why`. */
+ * context. Returns MCP_OK, or an MCP_ERR_* code with a reason in `why`.
+ * The world must stay where it is afterwards (contexts point to it). */
 int cas_world_init(cas_world *w, const char *model_path, int terrain_kind,
                    uint64_t seed, char *why, size_t n);
 void cas_world_free(cas_world *w);
+
+/* Change the simulation timestep and run the controller every
+ * `ctrl_every` steps (its output held in between), e.g. to compare with
+ * the manufacturer's 0.5 ms. Call before making states or further
+ * contexts. MCP_ERR_CONFIG unless 0.1 ms <= dt <= 2.5 ms (the constraints'
+ * 5 ms time constant needs two steps) and the control period
+ * dt * ctrl_every is at most 4 ms. */
+int cas_world_set_rates(cas_world *w, double dt, int ctrl_every);
 
 /* A further context over the same world (one per extra thread). */
 int cas_ctx_init(cas_ctx *c, const cas_world *w);
@@ -95,14 +104,18 @@ void cas_ctx_free(cas_ctx *c);
 
 /* Bytes of one state snapshot. */
 size_t cas_state_size(void);
-/* The standing start (keyframe "home"), walking under CAS_WALK. */
+/* The standing start (keyframe "home"). Uses the default context's data. */
 void cas_state_start(cas_world *w, void *state);
 
 /* Fill `dom` for the default context. For another context, copy the
- * domain and set dom.ctx to that cas_ctx. */
+ * domain and set dom.ctx to that cas_ctx. Every domain call (observe and
+ * terminal included) uses its context's mjData as scratch, so one context
+ * serves one thread at a time. */
 void cas_domain(cas_world *w, mcp_domain *dom);
 
-/* The domain's advance() on an explicit context (same contract). */
+/* The domain's advance() on an explicit context (same contract).
+ * `seconds` is rounded to whole timesteps (2 ms in models/cassie.xml);
+ * chunks that are whole timesteps add up bit-exactly. */
 int cas_advance(cas_ctx *c, void *state, int action, double seconds,
                 mcp_features *acc);
 
@@ -113,6 +126,12 @@ void cas_state_push(void *state, const double force[3], double duration);
 /* Move the robot of `state` by (dx, dy) on the floor, with the world-frame
  * memory of its controller (starting places, tests). */
 void cas_state_translate(void *state, double dx, double dy);
+
+/* Real-time factor of the walking controller on the calling thread:
+ * simulated seconds per CPU second while walking (CAS_WALK) for `seconds`
+ * of simulated time from the start state, on the default context.
+ * Returns a negative number on error. */
+double cas_realtime_factor(cas_world *w, double seconds);
 
 /* Nonzero when the state's robot touches a barrier now (tests, pictures). */
 int cas_touching_barrier(cas_ctx *c, const void *state);

@@ -6,7 +6,7 @@
 #include <time.h>
 #include <unistd.h>
 
-#include "lcm/pnode.h"
+#include "lcm/io.h"
 #include "lcm/terrain.h"
 #include "mcplan/report.h"
 #include "mcplan/runtime.h"
@@ -153,8 +153,7 @@ static void pump(mlcm_snode *n, double until, const int *done,
     if ((done && *done) || (stop && *stop)) return;
     double left = until - now();
     if (left < 0) left = 0;
-    int rc = mlcm_wait_fd(lcm_get_fileno(n->lcm), left);
-    while (rc > 0) rc = lcm_handle_timeout(n->lcm, 0);
+    mlcm_io_pump(n->lcm, left);
     if (left <= 0) return;
   }
 }
@@ -196,7 +195,7 @@ int mlcm_snode_run(mlcm_snode *n, volatile sig_atomic_t *stop,
   mcp_world_start(n->world, n->state);
   mcp_rng noise;
   mcp_rng_seed(&noise, ec->noise_seed);
-  n->terrain_id = mlcm_terrain_fill(&n->out_terrain, n->world, n->opts.world.terrain,
+  n->terrain_id = mlcm_terrain_fill(&n->out_terrain, n->world, mcp_world_terrain(n->world),
                                     n->opts.world.terrain_seed, n->run_id);
   publish_terrain(n);
 
