@@ -1,6 +1,14 @@
-/* Development tool: run Cassie's controller under one action (or random
- * switching) and print the pelvis trajectory and timing.
- *   build/cassie-walk [action|random] [seconds] [model] */
+/* Development tool for Cassie's controller (make build/cassie-walk).
+ *   build/cassie-walk MODE [seconds] [model] [flat|course]
+ * MODE: an action name, or "random" (a random action every cycle): prints
+ *   the pelvis every 1.5 s (every cycle with CAS_EVERY=1) and the real-time
+ *   factor per CPU second. CAS_NOISE=sigma adds velocity noise each cycle,
+ *   CAS_SEED=n seeds it, CAS_SEQ="a:n,a:n" repeats a sequence of actions.
+ * "score": the tuning objective (every action held, random switching,
+ *   pushes, SCORE_NOISE noisy runs); lower is better.
+ * "course": a reactive weave through the barriers (CAS_TERRAIN_SEED=n).
+ * "gains": the controller gains as JSON.
+ * G_<gain>=value overrides a gain (see cas_gains in src/cassie/control.h). */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
