@@ -203,7 +203,14 @@ static void test_fast_settings_walk(void **st) {
   double rtf = cas_realtime_factor(&world, 3.0);
   assert_true(rtf > 1.0);
   assert_true(cas_realtime_factor(&world, -1) < 0);
-  assert_int_equal(cas_world_set_rates(&world, 0.004, 1), MCP_ERR_CONFIG);
+  /* 4 ms with softer constraints still walks (about 1.6x faster) */
+  assert_int_equal(cas_world_set_rates(&world, 0.004, 1), MCP_OK);
+  run coarse = simulate(10, CAS_WALK, 0, -1, 0);
+  assert_int_equal(cas_world_set_rates(&world, 0.002, 1), MCP_OK);
+  check_upright(&coarse, CAS_WALK);
+  assert_true(fabs(coarse.vx - v) <= 0.15 * v);
+  assert_true(fabs(world.m->geom_solref[0] - 0.005) < 1e-12);
+  assert_int_equal(cas_world_set_rates(&world, 0.005, 1), MCP_ERR_CONFIG);
   assert_int_equal(cas_world_set_rates(&world, 0.002, 3), MCP_ERR_CONFIG);
   assert_int_equal(cas_world_set_rates(&world, NAN, 1), MCP_ERR_CONFIG);
   assert_int_equal(cas_world_set_rates(&world, 0.002, 0), MCP_ERR_CONFIG);

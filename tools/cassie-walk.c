@@ -8,6 +8,7 @@
  *   pushes, SCORE_NOISE noisy runs); lower is better.
  * "course": a reactive weave through the barriers (CAS_TERRAIN_SEED=n).
  * "gains": the controller gains as JSON.
+ * CAS_DT=seconds [CAS_CTRL_EVERY=n] changes the rates (cas_world_set_rates).
  * G_<gain>=value overrides a gain (see cas_gains in src/cassie/control.h). */
 #include <math.h>
 #include <stdio.h>
@@ -31,6 +32,12 @@ int main(int argc, char **argv) {
   uint64_t tseed = getenv("CAS_TERRAIN_SEED") ? strtoull(getenv("CAS_TERRAIN_SEED"), NULL, 10) : 1;
   if (cas_world_init(&w, model, terrain, tseed, why, sizeof why)) {
     fprintf(stderr, "%s\n", why);
+    return 1;
+  }
+  if (getenv("CAS_DT") &&
+      cas_world_set_rates(&w, atof(getenv("CAS_DT")),
+                          getenv("CAS_CTRL_EVERY") ? atoi(getenv("CAS_CTRL_EVERY")) : 1)) {
+    fprintf(stderr, "bad CAS_DT / CAS_CTRL_EVERY\n");
     return 1;
   }
   /* gain overrides from the environment: G_<field>=value */

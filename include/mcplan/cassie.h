@@ -77,6 +77,7 @@ struct cas_world {
   double fall_z;        /* pelvis height below which it has fallen, m */
   double fall_tilt;     /* |roll| or |pitch| beyond which it has fallen, rad */
   void *ctrl_cfg;       /* the controller's fixed configuration */
+  double *solref0;      /* the model's geom then equality time constants */
   cas_ctx ctx0;         /* the default context (cas_domain uses it) */
 };
 
@@ -92,10 +93,11 @@ void cas_world_free(cas_world *w);
 
 /* Change the simulation timestep and run the controller every
  * `ctrl_every` steps (its output held in between), e.g. to compare with
- * the manufacturer's 0.5 ms. Call before making states or further
- * contexts. MCP_ERR_CONFIG unless 0.1 ms <= dt <= 2.5 ms (the constraints'
- * 5 ms time constant needs two steps) and the control period
- * dt * ctrl_every is at most 4 ms. */
+ * the manufacturer's 0.5 ms or to trade fidelity for speed. Contact and
+ * closed-chain time constants are kept at least two steps (the model's
+ * 5 ms, raised to 2 dt above 2.5 ms: softer). Call before making states or
+ * further contexts. MCP_ERR_CONFIG unless 0.1 ms <= dt <= 4 ms and the
+ * control period dt * ctrl_every is at most 4 ms. */
 int cas_world_set_rates(cas_world *w, double dt, int ctrl_every);
 
 /* A further context over the same world (one per extra thread). */

@@ -119,6 +119,13 @@ int cas_world_init(cas_world *w, const char *model_path, int terrain_kind,
     goto bad;
   }
   w->ctrl_cfg = cfg;
+  w->solref0 = malloc(sizeof(double) * (size_t)(m->ngeom + m->neq));
+  if (!w->solref0) {
+    rc = fail(why, n, MCP_ERR_SIZE, "out of memory");
+    goto bad;
+  }
+  for (int i = 0; i < m->ngeom; i++) w->solref0[i] = m->geom_solref[mjNREF * i];
+  for (int i = 0; i < m->neq; i++) w->solref0[m->ngeom + i] = m->eq_solref[mjNREF * i];
   if ((rc = cas_ctrl_cfg_init(cfg, m, w->ctrl_dt, why, n)) != MCP_OK) goto bad;
   if ((rc = cas_ctx_init(&w->ctx0, w)) != MCP_OK) {
     fail(why, n, rc, "out of memory");
@@ -131,10 +138,15 @@ bad:
 }
 
 int cas_world_set_rates(cas_world *w, double dt, int ctrl_every) {
-  if (!w || !w->m || !isfinite(dt) || dt < 1e-4 || dt > 2.5e-3 ||
+  if (!w || !w->m || !isfinite(dt) || dt < 1e-4 || dt > 4e-3 + 1e-12 ||
       ctrl_every < 1 || dt * ctrl_every > 4e-3 + 1e-12)
     return MCP_ERR_CONFIG;
-  w->m->opt.timestep = dt;
+  mjModel *m = w->m;
+  m->opt.timestep = dt;
+  for (int i = 0; i < m->ngeom; i++)
+    m->geom_solref[mjNREF * i] = fmax(w->solref0[i], 2 * dt);
+  for (int i = 0; i < m->neq; i++)
+    m->eq_solref[mjNREF * i] = fmax(w->solref0[m->ngeom + i], 2 * dt);
   w->ctrl_every = ctrl_every;
   w->ctrl_dt = dt * w->ctrl_every;
   ((cas_ctrl_cfg *)w->ctrl_cfg)->dt = w->ctrl_dt;
@@ -145,6 +157,7 @@ void cas_world_free(cas_world *w) {
   if (!w) return;
   if (w->ctx0.d) cas_ctx_free(&w->ctx0);
   free(w->ctrl_cfg);
+  free(w->solref0);
   if (w->m) mj_deleteModel(w->m);
   memset(w, 0, sizeof *w);
 }
