@@ -17,9 +17,11 @@
     stable). The walking controller runs on every step (500 Hz). Measured
     with the controller walking, one thread, this machine
     (build/cassie-walk walk 20 MODEL): 0.5 ms 10-11x real time, 1 ms
-    19-21x, 2 ms 40-57x (depending on the machine's load). 4 ms (with
-    solref 0.008) reached 86x but the fastest gait then fell, so 2 ms it
-    is. Equality and contact solref stay at 0.005 s (>= 2 timesteps).
+    19-21x, 2 ms 40-60x (depending on the machine's load). 4 ms with
+    8 ms constraint time constants (cas_world_set_rates) reaches 80-105x
+    and still walks, but softer: the fastest gait then makes 0.68 of its
+    0.9 m/s, so 2 ms is the default. Equality and contact solref stay at
+    0.005 s (>= 2 timesteps).
   - Only the feet collide with the floor (contype 1 / conaffinity 1).
     Pelvis, thigh and shin geoms only collide with the course barriers
     (contype 2 / conaffinity 2), which keeps the contact count at a few
