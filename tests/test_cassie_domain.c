@@ -204,6 +204,21 @@ static void test_fall_detected_within_cycle(void **st) {
   free(s);
 }
 
+/* A state MuJoCo cannot integrate ends as terminal, never as MuJoCo's
+ * reset to the model's rest pose. */
+static void test_divergence_is_terminal(void **st) {
+  (void)st;
+  void *s = new_state();
+  double dv[2] = {1e12, -1e12};
+  dom.perturb(dom.ctx, s, dv);
+  mcp_features f = {0};
+  assert_int_equal(dom.advance(dom.ctx, s, CAS_WALK, 0.3, &f), MCP_OK);
+  assert_true(f.terminal);
+  assert_true(f.time < 0.3);
+  assert_true(dom.terminal(dom.ctx, s));
+  free(s);
+}
+
 /* Walking straight into the first barrier of a course: the contact ends
  * the advance in the cycle it happens, before any fall. */
 static void test_barrier_contact_within_cycle(void **st) {
@@ -286,6 +301,7 @@ int main(void) {
       cmocka_unit_test(test_no_allocations_in_advance),
       cmocka_unit_test(test_features),
       cmocka_unit_test(test_fall_detected_within_cycle),
+      cmocka_unit_test(test_divergence_is_terminal),
       cmocka_unit_test(test_barrier_contact_within_cycle),
       cmocka_unit_test(test_contexts_on_threads),
   };

@@ -170,6 +170,7 @@ static void restore(cas_ctx *c, const cas_state *s) {
   memcpy(d->qacc_warmstart, s->qacc_warmstart, sizeof s->qacc_warmstart);
   memcpy(d->ctrl, s->ctrl, sizeof s->ctrl);
   memset(d->qfrc_applied, 0, sizeof(double) * CAS_NV);
+  memset(d->warning, 0, sizeof d->warning);
   memset(d->xfrc_applied, 0, sizeof(double) * 6 * (size_t)c->m->nbody);
 }
 
@@ -263,7 +264,12 @@ int cas_advance(cas_ctx *c, void *state, int action, double seconds,
     acc->time += dt;
     acc->vel_err2 += dv * dv * dt;
     acc->tilt2 += (e[0] * e[0] + e[1] * e[1]) * dt;
-    if (fallen(w, d->qpos) || barrier_contact(w, d)) {
+    /* MuJoCo resets the data when the simulation diverges: that is a
+     * failure, not a fresh start */
+    int diverged = d->warning[mjWARN_BADQPOS].number ||
+                   d->warning[mjWARN_BADQVEL].number ||
+                   d->warning[mjWARN_BADQACC].number;
+    if (diverged || fallen(w, d->qpos) || barrier_contact(w, d)) {
       s->terminal = 1;
       acc->terminal = 1;
       break;
