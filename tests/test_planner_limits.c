@@ -393,10 +393,10 @@ static void test_fallen_prediction(void **st) {
   }
 }
 
-/* A rollout cut short is discarded, never scored as a plan: in a chain
+/* A cut rollout never beats a complete plan that lived longer: in a chain
  * where every plan falls at depth 3, a cut 1- or 2-segment rollout scored
- * as non-terminal would beat them all. Whatever the budget, the reported
- * plan is a complete one that falls. */
+ * as non-terminal would beat them all on reward. Whatever the budget, the
+ * reported plan is a complete one that falls. */
 static void test_cut_rollouts_are_not_plans(void **st) {
   (void)st;
   for (int kind = MCP_PLANNER_UCT; kind <= MCP_PLANNER_MCDS; kind++) {
@@ -414,6 +414,7 @@ static void test_cut_rollouts_are_not_plans(void **st) {
       assert_in_range(a, 0, 2);
       if (cs.rollouts > 0) {
         scored++;
+        assert_false(cs.best_cut);
         assert_true(cs.best_reward < -50.0);
         assert_true(cs.best_len >= 1 && cs.best_len <= 3);
       } else {
