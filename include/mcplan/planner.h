@@ -22,6 +22,11 @@ extern "C" {
 
 /* Longest plan, in decision cycles, any planner keeps or reports. */
 #define MCP_MAX_PLAN 64
+/* Most rollout threads / rollouts in one batch. */
+#define MCP_MAX_THREADS 64
+#define MCP_MAX_BATCH 64
+/* The default batch: rollouts chosen together, then run in parallel. */
+#define MCP_DEFAULT_BATCH 4
 
 typedef enum mcp_planner_kind {
   MCP_PLANNER_BLIND = 0, /* always the configured action: the baseline */
@@ -52,6 +57,7 @@ typedef struct mcp_reward_cfg {
   double w_tilt;     /* penalty per rad^2 s of pitch (and roll) */
   double w_terminal; /* penalty for reaching a terminal state */
   double w_short;    /* penalty per second a fallen plan falls short */
+  double w_risk;     /* penalty per second of the domain's hazard measure */
 } mcp_reward_cfg;
 
 /* Wall clock for the optional deadline; tests pass a simulated one. */
@@ -66,21 +72,61 @@ typedef struct mcp_clock {
  * the config leaves `dgen` NULL. Implementations live in src/planners/. */
 typedef struct mcp_dgen mcp_dgen;
 
+typedef struct mcp_planner mcp_planner;
+
+struct mcp_dgen {
+  const char *name;
+  /* Choose where the next MCDS rollout starts: `*node`, an open node (see
+   * mcp_dgen_open_node), and `*action`, an action not yet tried there.
+   * Return 0, or nonzero to end the search (MCP_END_EXHAUSTED). A pick
+   * that is not an open node with that action untried also ends it.
+   * `rng` is the planner's own generator. */
+  int (*pick)(void *user, const mcp_planner *p, mcp_rng *rng, int *node,
+              int *action);
+  void *user;
+};
+
+/* The paper's generator and the default: a depth uniformly among the
+ * depths that have open nodes, an open node uniformly at that depth, an
+ * untried action uniformly at that node. */
+extern const mcp_dgen mcp_dgen_uniform;
+
+/* What a generator may ask of the MCDS tree during a cycle. Depth 0 is the
+ * root (the predicted state); a node at depth d ends d segments later. A
+ * node is open when it can still be branched from: simulated, not
+ * terminal, shallower than the horizon and with an untried action. */
+int mcp_dgen_depths(const mcp_planner *p); /* depths 0..n-1 can be open */
+int mcp_dgen_open_count(const mcp_planner *p, int depth);
+int mcp_dgen_open_node(const mcp_planner *p, int depth, int i);
+/* Untried actions at `node` into `actions` (MCP_MAX_ACTIONS); the count. */
+int mcp_dgen_untried(const mcp_planner *p, int node, int *actions);
+/* The action that led to `node` (-1 for the root), its parent (-1 for the
+ * root), its depth and its segment's features (any pointer may be NULL).
+ * Returns MCP_ERR_ARG for a node id not in the tree. */
+int mcp_dgen_node(const mcp_planner *p, int node, int *action, int *parent,
+                  int *depth, mcp_features *seg);
+
 typedef struct mcp_planner_cfg {
   mcp_planner_kind kind;
   double horizon;       /* s of lookahead from the planning root (3.0) */
   double budget;        /* simulated seconds per cycle, hard (30.0) */
   double deadline;      /* wall seconds per cycle; 0 = none */
-  double cp;            /* UCB1 exploration constant */
-  int max_nodes;        /* node pool size; 0 = derive from budget/horizon */
+  double cp;            /* UCB1 exploration constant, in reward units (1) */
+  int max_nodes;        /* node pool size; 0 = derive from budget/cycle */
   uint64_t seed;
-  int blind_action;     /* the blind planner's action, and the first one */
+  int blind_action;     /* the blind planner's action; -1 = the domain's
+                           default_action */
   int reroot;           /* UCT: keep the chosen subtree (off by default) */
   mcp_reward_cfg reward;
   const mcp_dgen *dgen; /* MCDS: NULL = uniform */
+  int threads;          /* rollout threads, the caller's included (1);
+                           results do not depend on it */
+  int batch;            /* rollouts chosen before any of them runs
+                           (MCP_DEFAULT_BATCH); 1 = one at a time */
 } mcp_planner_cfg;
 
-/* The paper's defaults: 3 s horizon, 30 s budget, default reward weights. */
+/* The paper's defaults: 3 s horizon, 30 s budget, default reward weights,
+ * one thread, batches of MCP_DEFAULT_BATCH. */
 void mcp_planner_cfg_default(mcp_planner_cfg *cfg, mcp_planner_kind kind);
 
 /* Statistics of one planning cycle. */
@@ -92,22 +138,30 @@ typedef struct mcp_cycle_stats {
   int high_water;      /* most nodes ever in use since init */
   mcp_end end;
   double wall_seconds; /* by the clock given, 0 if none */
-  double best_reward;
+  double best_reward;  /* reward of best_plan (UCT: its mean), 0 if none */
   int best_len;        /* actions in best_plan */
   int best_plan[MCP_MAX_PLAN];
+  int best_cut;        /* best_plan is a rollout the budget, pool or
+                          deadline cut short (see mcp_planner_plan) */
 } mcp_cycle_stats;
-
-typedef struct mcp_planner mcp_planner;
 
 /* Bytes the workspace needs for this configuration and domain. */
 size_t mcp_planner_size(const mcp_planner_cfg *cfg, const mcp_domain *dom);
 
 /* Lay the planner into `buf` (aligned to max_align_t, `size` bytes).
  * Returns NULL on a bad config or a too-small buffer; `err`, if given,
- * receives the MCP_ERR_* code. The domain must outlive the planner. */
+ * receives the MCP_ERR_* code. The domain must outlive the planner. With
+ * cfg->threads > 1 this starts threads - 1 worker threads (the domain
+ * must provide their contexts, see mcp_domain.worker_ctx; MCP_ERR_CONFIG
+ * otherwise): call mcp_planner_fini before freeing or reusing `buf`, and
+ * never move the buffer. */
 mcp_planner *mcp_planner_init(const mcp_planner_cfg *cfg,
                               const mcp_domain *dom, void *buf, size_t size,
                               int *err);
+
+/* Stop and join the worker threads (nothing to do with one thread). The
+ * buffer may be freed afterwards. NULL is ignored. */
+void mcp_planner_fini(mcp_planner *p);
 
 /* Forget everything carried between cycles (plan seed, tree); re-seed the
  * RNG from the config. Call at the start of each episode. */
@@ -118,7 +172,47 @@ void mcp_planner_reset(mcp_planner *p);
  * planner predicts the state at the next boundary (this costs one cycle of
  * the budget) and chooses the action to run from there, written to
  * `*action`. `clock` may be NULL (no deadline). Returns MCP_OK or an
- * MCP_ERR_* code (a bad state or action: nothing is changed then). */
+ * MCP_ERR_* code (a bad state or action: nothing is changed then).
+ * `stats` may be NULL.
+ *
+ * Rules every planner keeps:
+ * - Batches: rollouts are chosen `batch` at a time, with the planner's RNG,
+ *   from the tree as it stood after the previous batch (MCDS: discrepancies
+ *   marked taken as they are picked; UCT: UCB1 selections counting the
+ *   batch's earlier selections as virtual visits), then simulated on the
+ *   threads and integrated in batch order. The same seed and batch give
+ *   the same plans and stats for any thread count (no deadline).
+ * - Budget: the simulated seconds of the prediction and all rollouts never
+ *   exceed cfg->budget. Each rollout reserves its worst case (every
+ *   segment to the horizon) before its batch runs, as far as the budget
+ *   and pool allow, and gets back what it did not use (a fall). A segment
+ *   is simulated whole or not at all. A rollout that could not reserve
+ *   all it needs continues in the next batch when the returns of its own
+ *   batch pay for more; otherwise the cycle ends (MCP_END_BUDGET or
+ *   MCP_END_POOL_FULL) with it cut short. The horizon is
+ *   floor(horizon / cycle) whole segments.
+ * - Pool: the next cycle starts from an empty pool.
+ * - Deadline: the clock is read at the start, before every segment after
+ *   the prediction (on the worker threads when there are several: the
+ *   clock must then be thread-safe) and at the end; no segment starts once
+ *   deadline seconds have passed (MCP_END_DEADLINE), and the rollouts
+ *   running then are cut short.
+ * - Cut plans: complete plans (to the horizon or a terminal state) rank
+ *   first. A cut plan, scored as non-terminal over the time it covers, is
+ *   chosen only when no complete plan survives the horizon and it covers
+ *   at least as much time as the best complete plan lived before falling
+ *   (or no complete plan exists): among cut plans the longest wins, then
+ *   the best reward. best_cut says so.
+ * - `rollouts` counts complete (scored) rollouts. If no plan at all was
+ *   simulated (a terminal prediction, a budget of one cycle) the action
+ *   is MCDS's next seed action if it has one, else `executing` (the
+ *   rollout policy), and best_len is 0.
+ * - UCT returns the root action with the best mean plan reward; its stats
+ *   report that mean and the plan of best-mean children below it. MCDS
+ *   returns the first action of its best plan and keeps the rest as the
+ *   next cycle's seed, used only if the next `executing` is that action.
+ * - A simulator error inside a rollout counts as a fall in that segment;
+ *   on the prediction it is returned as the error. */
 int mcp_planner_plan(mcp_planner *p, const void *state, int executing,
                      const mcp_clock *clock, int *action,
                      mcp_cycle_stats *stats);
