@@ -6,3 +6,5 @@ pictures: all
 	  --duration 30 --svg docs/img/biped2d-mcds.svg
 	$(BUILD)/mcplan-run --planner blind --terrain gaps --terrain-seed 7 --seed 7 \
 	  --duration 30 --svg docs/img/biped2d-blind.svg
+	$(BUILD)/mcplan-run --domain cassie --planner mcds --horizon 4.5 --budget 30 \
+	  --threads 2 --terrain-seed 1 --seed 1 --duration 20 --svg docs/img/cassie-mcds.svg
