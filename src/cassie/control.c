@@ -233,7 +233,7 @@ void cas_ctrl_update(const cas_ctrl_cfg *c, cas_ctrl_state *s,
   /* An integral of the velocity error removes the steady speed offset the
    * placement laws alone leave. */
   for (int i = 0; i < 2; i++)
-    s->verr_int[i] = clamp(s->verr_int[i] + (vh[i] - s->cmd[i]) * dt, -3, 3);
+    s->verr_int[i] = clamp(s->verr_int[i] + (vh[i] - s->cmd[i]) * dt, -2, 2);
   double px, py, base[2];
   /* H-LIP: predict the centre of mass at touch-down with the linear
    * inverted pendulum over the stance foot, then place the foot so the
