@@ -191,7 +191,7 @@ void cas_ctrl_update(const cas_ctrl_cfg *c, cas_ctrl_state *s,
    * foot keeps descending meanwhile). */
   s->t_step += dt;
   const double *pswing = d->site_xpos + 3 * c->leg[1 - s->stance].site;
-  int down = pswing[2] < c->foot_z + 0.004;
+  int down = pswing[2] < c->foot_z + 0.004; /* within 4 mm of the floor */
   if ((s->t_step >= 0.5 * s->period && down &&
        s->t_step >= (1 - g->early) * s->period) ||
       s->t_step >= (1 + g->late) * s->period - 1e-9) {
@@ -294,7 +294,9 @@ void cas_ctrl_update(const cas_ctrl_cfg *c, cas_ctrl_state *s,
     jmul(jacp, nv, d->qvel, vf);
     w_st[l] = l == s->stance ? wnew : 1 - wnew;
     if (l == sw) {
-      /* track a lift-off-to-target arc */
+      /* track a lift-off-to-target arc: over the target by 80 % of the
+       * period, apex `clearance` mid-step, and aiming 2 cm into the floor
+       * by the end so that the foot lands rather than hovers */
       double b = clamp(phase / 0.8, 0, 1);
       double sb = b * b * (3 - 2 * b);
       double dsb = phase < 0.8 ? 6 * b * (1 - b) / (0.8 * T) : 0;
