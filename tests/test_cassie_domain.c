@@ -11,6 +11,8 @@
 
 #include <pthread.h>
 
+#include <mujoco/mujoco.h>
+
 #include "mcplan/cassie.h"
 #include "support/alloc.h"
 
@@ -204,10 +206,20 @@ static void test_fall_detected_within_cycle(void **st) {
   free(s);
 }
 
+static int mujoco_warnings;
+static void count_warning(const char *msg) {
+  (void)msg;
+  mujoco_warnings++;
+}
+
 /* A state MuJoCo cannot integrate ends as terminal, never as MuJoCo's
  * reset to the model's rest pose. */
 static void test_divergence_is_terminal(void **st) {
   (void)st;
+  /* MuJoCo's own warning would print and write MUJOCO_LOG.TXT */
+  void (*saved)(const char *) = mju_user_warning;
+  mju_user_warning = count_warning;
+  mujoco_warnings = 0;
   void *s = new_state();
   double dv[2] = {1e12, -1e12};
   dom.perturb(dom.ctx, s, dv);
@@ -216,6 +228,8 @@ static void test_divergence_is_terminal(void **st) {
   assert_true(f.terminal);
   assert_true(f.time < 0.3);
   assert_true(dom.terminal(dom.ctx, s));
+  mju_user_warning = saved;
+  assert_true(mujoco_warnings > 0);
   free(s);
 }
 
