@@ -1,10 +1,9 @@
 /* Cassie's blind-walking controller, from the standing keyframe, on the
  * model's fast settings (2 ms steps, sole-only floor contact).
  *
- * The issue asks for 60 s runs; MuJoCo is slow next to the rest of the
- * suite, so these hold each action for CAS_TEST_SECONDS (30 s by default:
- * build with -DCAS_TEST_SECONDS=60 for the full length). build/cassie-walk
- * score 60 runs the same checks at 60 s outside the test suite. */
+ * Each action is held for CAS_TEST_SECONDS (60 s, as the issue asks; build
+ * with -DCAS_TEST_SECONDS=30 for a quicker run). build/cassie-walk score 60
+ * runs the same checks outside the test suite. */
 #include <math.h>
 #include <setjmp.h>
 #include <stdarg.h>
@@ -20,7 +19,7 @@
 #include "mcplan/rng.h"
 
 #ifndef CAS_TEST_SECONDS
-#define CAS_TEST_SECONDS 30
+#define CAS_TEST_SECONDS 60
 #endif
 
 #define MODEL "models/cassie.xml"
