@@ -1,10 +1,9 @@
 /* Cassie's blind-walking controller, from the standing keyframe, on the
  * model's fast settings (2 ms steps, sole-only floor contact).
  *
- * The issue asks for 60 s runs; MuJoCo is slow next to the rest of the
- * suite, so these hold each action for CAS_TEST_SECONDS (30 s by default:
- * build with -DCAS_TEST_SECONDS=60 for the full length). build/cassie-walk
- * score 60 runs the same checks at 60 s outside the test suite. */
+ * Each action is held for CAS_TEST_SECONDS (60 s, as the issue asks; build
+ * with -DCAS_TEST_SECONDS=30 for a quicker run). build/cassie-walk score 60
+ * runs the same checks outside the test suite. */
 #include <math.h>
 #include <setjmp.h>
 #include <stdarg.h>
@@ -20,7 +19,7 @@
 #include "mcplan/rng.h"
 
 #ifndef CAS_TEST_SECONDS
-#define CAS_TEST_SECONDS 30
+#define CAS_TEST_SECONDS 60
 #endif
 
 #define MODEL "models/cassie.xml"
@@ -199,7 +198,18 @@ static void test_fast_settings_walk(void **st) {
   check_upright(&held, CAS_WALK);
   assert_true(fabs(held.vx - v) <= 0.15 * v);
   assert_int_equal(cas_world_set_rates(&world, 0.002, 1), MCP_OK);
-  assert_int_equal(cas_world_set_rates(&world, 0.004, 1), MCP_ERR_CONFIG);
+  /* machine-dependent, so only sane: at least real time on any core */
+  double rtf = cas_realtime_factor(&world, 3.0);
+  assert_true(rtf > 1.0);
+  assert_true(cas_realtime_factor(&world, -1) < 0);
+  /* 4 ms with softer constraints still walks (about 1.6x faster) */
+  assert_int_equal(cas_world_set_rates(&world, 0.004, 1), MCP_OK);
+  run coarse = simulate(10, CAS_WALK, 0, -1, 0);
+  assert_int_equal(cas_world_set_rates(&world, 0.002, 1), MCP_OK);
+  check_upright(&coarse, CAS_WALK);
+  assert_true(fabs(coarse.vx - v) <= 0.15 * v);
+  assert_true(fabs(world.m->geom_solref[0] - 0.005) < 1e-12);
+  assert_int_equal(cas_world_set_rates(&world, 0.005, 1), MCP_ERR_CONFIG);
   assert_int_equal(cas_world_set_rates(&world, 0.002, 3), MCP_ERR_CONFIG);
   assert_int_equal(cas_world_set_rates(&world, NAN, 1), MCP_ERR_CONFIG);
   assert_int_equal(cas_world_set_rates(&world, 0.002, 0), MCP_ERR_CONFIG);

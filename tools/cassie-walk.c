@@ -1,6 +1,15 @@
-/* Development tool: run Cassie's controller under one action (or random
- * switching) and print the pelvis trajectory and timing.
- *   build/cassie-walk [action|random] [seconds] [model] */
+/* Development tool for Cassie's controller (make build/cassie-walk).
+ *   build/cassie-walk MODE [seconds] [model] [flat|course]
+ * MODE: an action name, or "random" (a random action every cycle): prints
+ *   the pelvis every 1.5 s (every cycle with CAS_EVERY=1) and the real-time
+ *   factor per CPU second. CAS_NOISE=sigma adds velocity noise each cycle,
+ *   CAS_SEED=n seeds it, CAS_SEQ="a:n,a:n" repeats a sequence of actions.
+ * "score": the tuning objective (every action held, random switching,
+ *   pushes, SCORE_NOISE noisy runs); lower is better.
+ * "course": a reactive weave through the barriers (CAS_TERRAIN_SEED=n).
+ * "gains": the controller gains as JSON.
+ * CAS_DT=seconds [CAS_CTRL_EVERY=n] changes the rates (cas_world_set_rates).
+ * G_<gain>=value overrides a gain (see cas_gains in src/cassie/control.h). */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -25,13 +34,19 @@ int main(int argc, char **argv) {
     fprintf(stderr, "%s\n", why);
     return 1;
   }
+  if (getenv("CAS_DT") &&
+      cas_world_set_rates(&w, atof(getenv("CAS_DT")),
+                          getenv("CAS_CTRL_EVERY") ? atoi(getenv("CAS_CTRL_EVERY")) : 1)) {
+    fprintf(stderr, "bad CAS_DT / CAS_CTRL_EVERY\n");
+    return 1;
+  }
   /* gain overrides from the environment: G_<field>=value */
   static const struct { const char *n; size_t off; } gf[] = {
 #define F(x) {#x, offsetof(cas_gains, x)}
       F(height), F(kp_z), F(kd_z), F(kp_roll), F(kd_roll), F(kp_pitch),
       F(kd_pitch), F(kp_yaw), F(kd_yaw), F(kp_swing), F(kd_swing),
       F(kp_swing_yaw), F(kd_swing_yaw), F(kp_foot), F(kd_foot),
-      F(k_place_x), F(k_place_y), F(width), F(clearance), F(blend), F(ki_place_x), F(ki_place_y), F(hlip), F(lat_drift), F(max_step), F(min_width), F(max_width), F(early), F(late),
+      F(width), F(clearance), F(blend), F(ki_place_x), F(ki_place_y), F(hlip), F(lat_drift), F(max_step), F(min_width), F(max_width), F(early), F(late),
       F(cmd_tau), F(pitch_ref)};
 #undef F
   cas_gains *g = &((cas_ctrl_cfg *)w.ctrl_cfg)->g;

@@ -9,8 +9,8 @@
 static const b2d_gait actions[B2D_NACTIONS] = {
     [B2D_WALK] = {1.0, 1.6, 0.12, 0.0, 0.0},
     [B2D_SHORT] = {1.0, 1.6, 0.12, 0.0, -0.10},
-    [B2D_LONG] = {1.0, 1.6, 0.12, 0.0, 0.10},
-    [B2D_JUMP] = {1.0, 1.2, 0.15, 280.0, 0.0},
+    [B2D_LONG] = {1.0, 1.2, 0.12, 0.0, 0.0},
+    [B2D_JUMP] = {1.0, 1.2, 0.20, 280.0, 0.0},
     [B2D_HIGH] = {1.0, 1.6, 0.25, 0.0, 0.0},
     [B2D_SLOW] = {0.5, 1.4, 0.12, 0.0, 0.0},
 };
@@ -137,7 +137,13 @@ void b2d_control(const b2d_ctx *c, b2d_state *s, const b2d_gait *g,
                  c->d_len * dlt;
       pd[i] = kp_swing * (phit - s->y[pe]) + kd_swing * (dphit - s->y[B2D_V(pe)]) +
               c->d_ang * dphit;
-      /* A foot still loaded early in swing keeps helping with pitch. */
+      /* A foot still loaded early in swing keeps helping with pitch, and
+       * one that has landed early (late in swing, loaded) already stands:
+       * it complies and helps with pitch instead of being driven on to its
+       * target, which would drag it along the ground or, where it grips,
+       * twist the body. */
+      double landed = load[i] * smooth01((ss - 0.7) / 0.1);
+      pd[i] += landed * (kp_ang * (L->phi - s->y[pe]) - kd_ang * s->y[B2D_V(pe)] - pd[i]);
       support[i] = load[i] * (1.0 - smooth01(ss / 0.2));
     }
   }

@@ -2,6 +2,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 
 #include <mujoco/mujoco.h>
 
@@ -118,6 +119,13 @@ int cas_world_init(cas_world *w, const char *model_path, int terrain_kind,
     goto bad;
   }
   w->ctrl_cfg = cfg;
+  w->solref0 = malloc(sizeof(double) * (size_t)(m->ngeom + m->neq));
+  if (!w->solref0) {
+    rc = fail(why, n, MCP_ERR_SIZE, "out of memory");
+    goto bad;
+  }
+  for (int i = 0; i < m->ngeom; i++) w->solref0[i] = m->geom_solref[mjNREF * i];
+  for (int i = 0; i < m->neq; i++) w->solref0[m->ngeom + i] = m->eq_solref[mjNREF * i];
   if ((rc = cas_ctrl_cfg_init(cfg, m, w->ctrl_dt, why, n)) != MCP_OK) goto bad;
   if ((rc = cas_ctx_init(&w->ctx0, w)) != MCP_OK) {
     fail(why, n, rc, "out of memory");
@@ -130,10 +138,15 @@ bad:
 }
 
 int cas_world_set_rates(cas_world *w, double dt, int ctrl_every) {
-  if (!w || !w->m || !isfinite(dt) || dt < 1e-4 || dt > 2.5e-3 ||
+  if (!w || !w->m || !isfinite(dt) || dt < 1e-4 || dt > 4e-3 + 1e-12 ||
       ctrl_every < 1 || dt * ctrl_every > 4e-3 + 1e-12)
     return MCP_ERR_CONFIG;
-  w->m->opt.timestep = dt;
+  mjModel *m = w->m;
+  m->opt.timestep = dt;
+  for (int i = 0; i < m->ngeom; i++)
+    m->geom_solref[mjNREF * i] = fmax(w->solref0[i], 2 * dt);
+  for (int i = 0; i < m->neq; i++)
+    m->eq_solref[mjNREF * i] = fmax(w->solref0[m->ngeom + i], 2 * dt);
   w->ctrl_every = ctrl_every;
   w->ctrl_dt = dt * w->ctrl_every;
   ((cas_ctrl_cfg *)w->ctrl_cfg)->dt = w->ctrl_dt;
@@ -144,6 +157,7 @@ void cas_world_free(cas_world *w) {
   if (!w) return;
   if (w->ctx0.d) cas_ctx_free(&w->ctx0);
   free(w->ctrl_cfg);
+  free(w->solref0);
   if (w->m) mj_deleteModel(w->m);
   memset(w, 0, sizeof *w);
 }
@@ -156,6 +170,7 @@ static void restore(cas_ctx *c, const cas_state *s) {
   memcpy(d->qacc_warmstart, s->qacc_warmstart, sizeof s->qacc_warmstart);
   memcpy(d->ctrl, s->ctrl, sizeof s->ctrl);
   memset(d->qfrc_applied, 0, sizeof(double) * CAS_NV);
+  memset(d->warning, 0, sizeof d->warning);
   memset(d->xfrc_applied, 0, sizeof(double) * 6 * (size_t)c->m->nbody);
 }
 
@@ -249,7 +264,12 @@ int cas_advance(cas_ctx *c, void *state, int action, double seconds,
     acc->time += dt;
     acc->vel_err2 += dv * dv * dt;
     acc->tilt2 += (e[0] * e[0] + e[1] * e[1]) * dt;
-    if (fallen(w, d->qpos) || barrier_contact(w, d)) {
+    /* MuJoCo resets the data when the simulation diverges: that is a
+     * failure, not a fresh start */
+    int diverged = d->warning[mjWARN_BADQPOS].number ||
+                   d->warning[mjWARN_BADQVEL].number ||
+                   d->warning[mjWARN_BADQACC].number;
+    if (diverged || fallen(w, d->qpos) || barrier_contact(w, d)) {
       s->terminal = 1;
       acc->terminal = 1;
       break;
@@ -283,6 +303,19 @@ void cas_state_start(cas_world *w, void *state) {
   mj_forward(m, d);
   cas_ctrl_reset(w->ctrl_cfg, &s->cs, d);
   save(&w->ctx0, s);
+}
+
+double cas_realtime_factor(cas_world *w, double seconds) {
+  if (!w || !w->m || !isfinite(seconds) || seconds <= 0) return -1;
+  cas_state s;
+  cas_state_start(w, &s);
+  mcp_features f = {0};
+  struct timespec t0, t1;
+  if (clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t0)) return -1;
+  if (cas_advance(&w->ctx0, &s, CAS_WALK, seconds, &f) != MCP_OK) return -1;
+  if (clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t1)) return -1;
+  double cpu = (double)(t1.tv_sec - t0.tv_sec) + 1e-9 * (double)(t1.tv_nsec - t0.tv_nsec);
+  return cpu > 0 ? f.time / cpu : -1;
 }
 
 /* Kinematics and contacts of a state in the context's scratch data. */
