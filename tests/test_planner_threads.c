@@ -217,6 +217,47 @@ static void test_biped2d_threads_lockstep(void **st) {
   mcp_world_destroy(w);
 }
 
+/* Cassie: every thread has its own mjData; 1 and 2 threads plan the same
+ * (a small budget keeps the test quick). */
+static void test_cassie_threads_lockstep(void **st) {
+  (void)st;
+  mcp_world_cfg wc = {"cassie", "course", 1, NULL};
+  char why[256];
+  mcp_world *w = mcp_world_create(&wc, why, sizeof why);
+  assert_non_null(w);
+  assert_int_equal(mcp_world_threads(w, 2), MCP_OK);
+  const mcp_domain *d = mcp_world_domain(w);
+  assert_int_equal(d->n_worker_ctx, 1);
+  mcp_planner *p[2];
+  for (int t = 0; t < 2; t++) {
+    mcp_planner_cfg cfg;
+    mcp_planner_cfg_default(&cfg, MCP_PLANNER_MCDS);
+    cfg.horizon = 1.5;
+    cfg.budget = 4.5;
+    cfg.threads = t + 1;
+    p[t] = make(&cfg, d);
+  }
+  unsigned char *state = malloc(d->state_size);
+  assert_non_null(state);
+  mcp_world_start(w, state);
+  int exec = d->default_action;
+  for (int cyc = 0; cyc < 3; cyc++) {
+    int a[2];
+    mcp_cycle_stats cs[2];
+    for (int t = 0; t < 2; t++)
+      assert_int_equal(mcp_planner_plan(p[t], state, exec, NULL, &a[t], &cs[t]), MCP_OK);
+    assert_int_equal(a[1], a[0]);
+    assert_true(stats_equal(&cs[1], &cs[0]));
+    assert_true(cs[0].rollouts > 0);
+    mcp_features f = {0};
+    assert_int_equal(d->advance(d->ctx, state, exec, d->cycle, &f), MCP_OK);
+    exec = a[0];
+  }
+  free(state);
+  for (int t = 0; t < 2; t++) drop(p[t]);
+  mcp_world_destroy(w);
+}
+
 static void test_no_allocation_threads(void **st) {
   (void)st;
   for (int kind = MCP_PLANNER_UCT; kind <= MCP_PLANNER_MCDS; kind++) {
@@ -352,6 +393,7 @@ int main(void) {
       cmocka_unit_test(test_toy_threads_lockstep),
       cmocka_unit_test(test_random_threads),
       cmocka_unit_test(test_biped2d_threads_lockstep),
+      cmocka_unit_test(test_cassie_threads_lockstep),
       cmocka_unit_test(test_no_allocation_threads),
       cmocka_unit_test(test_thread_config),
       cmocka_unit_test(test_small_budget_avoids_fall),
