@@ -11,6 +11,7 @@
 #include <string.h>
 #include <cmocka.h>
 
+#include "mcplan/opts.h"
 #include "mcplan/planner.h"
 #include "mcplan/runtime.h"
 #include "support/alloc.h"
@@ -324,6 +325,29 @@ static void test_thread_config(void **st) {
   mcp_planner_fini(NULL);
 }
 
+/* --threads and --batch, shared by every program. */
+static void test_thread_flags(void **st) {
+  (void)st;
+  char *argv[] = {"x", "--threads", "3", "--batch", "2", "--threads", "0", "--batch", "65"};
+  mcp_opts o;
+  mcp_opts_default(&o);
+  assert_int_equal(o.planner.threads, 1);
+  assert_int_equal(o.planner.batch, MCP_DEFAULT_BATCH);
+  char err[128];
+  int i = 1;
+  assert_int_equal(mcp_opts_parse_one(&o, 9, argv, &i, err, sizeof err), 1);
+  i++;
+  assert_int_equal(mcp_opts_parse_one(&o, 9, argv, &i, err, sizeof err), 1);
+  assert_int_equal(o.planner.threads, 3);
+  assert_int_equal(o.planner.batch, 2);
+  i++;
+  assert_int_equal(mcp_opts_parse_one(&o, 9, argv, &i, err, sizeof err), -1);
+  i++;
+  assert_int_equal(mcp_opts_parse_one(&o, 9, argv, &i, err, sizeof err), -1);
+  assert_int_equal(o.planner.threads, 3);
+  assert_int_equal(o.planner.batch, 2);
+}
+
 /* A chain one step from its end: from the root, action 0 lives and the
  * others fall at the end of their first segment. The budget (1.5 s: the
  * prediction and four segments) is below the 3 s horizon, so no rollout
@@ -396,6 +420,7 @@ int main(void) {
       cmocka_unit_test(test_cassie_threads_lockstep),
       cmocka_unit_test(test_no_allocation_threads),
       cmocka_unit_test(test_thread_config),
+      cmocka_unit_test(test_thread_flags),
       cmocka_unit_test(test_small_budget_avoids_fall),
       cmocka_unit_test(test_complete_plans_first),
   };
