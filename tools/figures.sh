@@ -15,7 +15,7 @@
 #   FIG_BUDGET    Figure 3 budget, sim. s   (30)
 #   FIG_BUDGETS   Figure 4 budgets, sim. s  (3,6,10,15,30,60)
 #   FIG_HORIZON   Figure 4 horizon, s       (3)
-#   FIG_NOISE     stochastic world sigma    (0.01 m/s and rad/s per cycle)
+#   FIG_NOISE     stochastic world sigma    (0.015 m/s and rad/s per cycle)
 #   FIG_DURATION  seconds per trial         (30)
 #   FIG_TERRAIN   terrain                   (gaps)
 #   FIG_SEED      base seed                 (1)
@@ -29,7 +29,7 @@ HORIZONS=${FIG_HORIZONS:-0.6,1.2,1.8,2.4,3,3.6,4.5}
 BUDGET=${FIG_BUDGET:-30}
 BUDGETS=${FIG_BUDGETS:-3,6,10,15,30,60}
 HORIZON=${FIG_HORIZON:-3}
-NOISE=${FIG_NOISE:-0.01}
+NOISE=${FIG_NOISE:-0.015}
 DURATION=${FIG_DURATION:-30}
 TERRAIN=${FIG_TERRAIN:-gaps}
 SEED=${FIG_SEED:-1}
