@@ -124,13 +124,8 @@ int main(int argc, char **argv) {
   cfg.ch_status = cli.ch_status;
   cfg.ch_terrain = cli.ch_terrain;
 
-  lcm_t *lcm = lcm_create(cli.url);
-  if (!lcm) {
-    fprintf(stderr, "mcplan-planner: cannot open LCM (%s); on a machine "
-            "without a multicast route try: ip route add 224.0.0.0/4 dev lo\n",
-            cli.url ? cli.url : "default URL");
-    return 1;
-  }
+  lcm_t *lcm = mlcm_cli_open(&cli, "mcplan-planner");
+  if (!lcm) return 1;
   mlcm_pnode *node = mlcm_pnode_create(&cfg, lcm, err, sizeof err);
   if (!node) {
     fprintf(stderr, "mcplan-planner: %s\n", err);

@@ -95,13 +95,8 @@ int main(int argc, char **argv) {
   cfg.ch_status = cli.ch_status;
   cfg.ch_terrain = cli.ch_terrain;
 
-  lcm_t *lcm = lcm_create(cli.url);
-  if (!lcm) {
-    fprintf(stderr, "mcplan-sim: cannot open LCM (%s); on a machine without "
-            "a multicast route try: ip route add 224.0.0.0/4 dev lo\n",
-            cli.url ? cli.url : "default URL");
-    return 1;
-  }
+  lcm_t *lcm = mlcm_cli_open(&cli, "mcplan-sim");
+  if (!lcm) return 1;
   /* Everything is allocated before the first cycle. */
   FILE *trace = NULL;
   if (cfg.opts.trace) {

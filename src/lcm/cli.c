@@ -1,5 +1,7 @@
 #include "lcm/cli.h"
 
+#include <lcm/lcm.h>
+
 #include <stdio.h>
 #include <string.h>
 
@@ -38,4 +40,13 @@ const char *mlcm_cli_usage(void) {
          "  --ch-action NAME          action channel (" MLCM_CH_ACTION ")\n"
          "  --ch-status NAME          planner status channel (" MLCM_CH_STATUS ")\n"
          "  --ch-terrain NAME         terrain channel (" MLCM_CH_TERRAIN ")\n";
+}
+
+struct _lcm_t *mlcm_cli_open(const mlcm_cli *c, const char *prog) {
+  lcm_t *lcm = lcm_create(c->url);
+  if (!lcm)
+    fprintf(stderr, "%s: cannot open LCM (%s); on a machine without a "
+            "multicast route try: ip route add 224.0.0.0/4 dev lo\n", prog,
+            c->url ? c->url : "default URL");
+  return lcm;
 }

@@ -15,4 +15,9 @@ int mlcm_cli_parse_one(mlcm_cli *c, int argc, char **argv, int *i, char *err,
                        size_t err_len);
 const char *mlcm_cli_usage(void);
 
+struct _lcm_t;
+/* Open LCM at c->url; on failure say so on stderr as `prog`, with the usual
+ * cure (a multicast route), and return NULL. */
+struct _lcm_t *mlcm_cli_open(const mlcm_cli *c, const char *prog);
+
 #endif
