@@ -83,6 +83,12 @@ static int build_model(mlcm_pnode *n, const char *kind, uint64_t seed,
   o.world.terrain_seed = seed;
   mcp_world *w = mcp_world_create(&o.world, why, why_len);
   if (!w) return -1;
+  /* One context per planner thread (Cassie: its own mjData each). */
+  if (mcp_world_threads(w, o.planner.threads) != MCP_OK) {
+    snprintf(why, why_len, "cannot make %d thread contexts", o.planner.threads);
+    mcp_world_destroy(w);
+    return -1;
+  }
   const mcp_domain *d = mcp_world_domain(w);
   if (d->state_size > MCPLAN_ROBOT_STATE_T_MAX_STATE_BYTES) {
     snprintf(why, why_len, "%s states (%zu bytes) do not fit a message",
@@ -120,6 +126,8 @@ static int build_model(mlcm_pnode *n, const char *kind, uint64_t seed,
     mcp_world_destroy(w);
     return -1;
   }
+  /* The old planner's threads stop before its buffer goes. */
+  if (n->planner) mcp_planner_fini(n->planner);
   free(n->pbuf);
   free(n->pending);
   free(n->scratch);
@@ -295,6 +303,7 @@ void mlcm_pnode_destroy(mlcm_pnode *n) {
   if (!n) return;
   if (n->sub_state) lcm_unsubscribe(n->lcm, n->sub_state);
   if (n->sub_terrain) lcm_unsubscribe(n->lcm, n->sub_terrain);
+  if (n->planner) mcp_planner_fini(n->planner);
   free(n->pbuf);
   free(n->pending);
   free(n->scratch);
