@@ -122,12 +122,13 @@ int mcp_svg_write(FILE *f, const mcp_svg_rec *r, const mcp_world *world,
              "<rect width=\"100%%\" height=\"100%%\" fill=\"white\"/>\n",
           w, h, w, h);
   for (int k = 0; k < strips; k++) {
-    double xa = xmin + k * strip_len, xb = xa + strip_len;
+    double xa = xmin + k * strip_len;
     fr.x0 = xa;
     fprintf(f, "<clipPath id=\"strip%d\"><rect width=\"%.1f\" height=\"%.1f\"/>"
                "</clipPath>\n<g transform=\"translate(0,%.1f)\">"
                "<g clip-path=\"url(#strip%d)\">\n", k, w, sh, k * sh, k);
-    strip(f, &fr, r, world, xa, xb);
+    /* Draw as far as the strip is wide (its margin shows the next metre). */
+    strip(f, &fr, r, world, xa, xa + w / fr.scale);
     fprintf(f, "</g><text x=\"4\" y=\"14\" font-family=\"sans-serif\" "
                "font-size=\"11\" fill=\"#555\">x = %.0f m</text></g>\n", xa);
   }
