@@ -1,13 +1,25 @@
-# The paper's planar figures (tools/figures.sh; docs/experiments.md).
-#   make figures         200 trials a point: hours (resumable: rerun to carry on)
-#   make figures-quick   the same pipeline, 4 trials a point: a few minutes
-# FIG_* variables (FIG_TRIALS, FIG_NOISE, FIG_JOBS, ...) pass through.
-.PHONY: figures figures-quick
+# The paper's figures (tools/figures.sh, tools/figure5.sh; docs/experiments.md).
+#   make figures         planar Figures 3 and 4 (200 trials a point) and the
+#                        Cassie Figure 5 (50 a point): hours, resumable
+#                        (rerun to carry on)
+#   make figures-planar  only Figures 3 and 4
+#   make figures-cassie  only Figure 5
+#   make figures-quick   the same pipelines at a few trials: a few minutes
+# FIG_* and FIG5_* variables (FIG_TRIALS, FIG_NOISE, FIG_JOBS, FIG5_TRIALS,
+# ...) pass through.
+.PHONY: figures figures-planar figures-cassie figures-quick
 
-FIGURES_ENV = $(foreach v,$(filter FIG_%,$(.VARIABLES)),$(v)='$($(v))')
+FIGURES_ENV = $(foreach v,$(filter FIG_% FIG5_%,$(.VARIABLES)),$(v)='$($(v))')
 
-figures: all
+figures: figures-planar figures-cassie
+
+figures-planar: all
 	$(FIGURES_ENV) BUILD=$(BUILD) bash tools/figures.sh
+
+figures-cassie: all
+	$(FIGURES_ENV) BUILD=$(BUILD) bash tools/figure5.sh
 
 figures-quick: all
 	FIG_OUT=$(BUILD)/figures-quick FIG_TRIALS=4 $(FIGURES_ENV) BUILD=$(BUILD) bash tools/figures.sh
+	FIG_OUT=$(BUILD)/figures-quick FIG5_TRIALS=2 FIG5_DURATION=3 FIG5_HORIZONS=1.5,4.5 \
+	  $(FIGURES_ENV) BUILD=$(BUILD) bash tools/figure5.sh

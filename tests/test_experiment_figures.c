@@ -99,9 +99,64 @@ static void test_pipeline(void **st) {
   assert_int_equal(system(cmd), 0);
 }
 
+static int figure5(void) {
+  const char *b = getenv("BUILD");
+  char cmd[1024];
+  snprintf(cmd, sizeof cmd,
+           "FIG_OUT=%s FIG5_TRIALS=2 FIG5_DURATION=0.9 FIG5_HORIZONS=0.6,1.2 "
+           "FIG5_BUDGET=3 FIG_JOBS=2 BUILD=%s bash tools/figure5.sh >>%s/log 2>&1",
+           dir, b && *b ? b : "build", dir);
+  int st = system(cmd);
+  return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+}
+
+/* Figure 5 (Cassie) the same way: its own results file, the pictures and
+ * the Markdown; a rerun runs nothing again. */
+static void test_pipeline_cassie(void **st) {
+  (void)st;
+  if (system("command -v gnuplot >/dev/null 2>&1") != 0) skip();
+  snprintf(dir, sizeof dir, "/tmp/mcp_test_figure5_%ld", (long)getpid());
+  char cmd[512];
+  snprintf(cmd, sizeof cmd, "rm -rf %s && mkdir -p %s", dir, dir);
+  assert_int_equal(system(cmd), 0);
+
+  assert_int_equal(figure5(), 0);
+  char *p = slurp("fig5.png");
+  assert_non_null(p);
+  assert_memory_equal(p, "\x89PNG", 4);
+  free(p);
+  p = slurp("fig5.svg");
+  assert_non_null(p);
+  assert_non_null(strstr(p, "</svg>"));
+  free(p);
+  /* blind + 2 planners x 2 horizons, 2 trials each */
+  char *sum = slurp("cassie-summary.csv");
+  assert_non_null(sum);
+  assert_int_equal(count_lines(sum), 1 + 5);
+  free(sum);
+  char *res = slurp("cassie-results.csv");
+  assert_int_equal(count_lines(res), 1 + 5 * 2);
+  char *d = slurp("fig5_mcds.dat");
+  assert_int_equal(count_lines(d), 2);
+  free(d);
+  char *md = slurp("figure5.md");
+  assert_non_null(strstr(md, "![Figure 5 analogue](fig5.png)"));
+  assert_non_null(strstr(md, "| mcds | course | 1.2 | 3 | 0 | 2 |"));
+  free(md);
+
+  assert_int_equal(figure5(), 0);
+  char *again = slurp("cassie-results.csv");
+  assert_string_equal(res, again);
+  free(res);
+  free(again);
+  snprintf(cmd, sizeof cmd, "rm -rf %s", dir);
+  assert_int_equal(system(cmd), 0);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_pipeline),
+      cmocka_unit_test(test_pipeline_cassie),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -1,0 +1,88 @@
+#!/usr/bin/env bash
+# The paper's Figure 5, reproduced for our Cassie: success rate and velocity
+# error against the planning horizon at a fixed budget (deterministic
+# world), UCT and MCDS through the barrier course, with the blind walker's
+# rate as the baseline and 95 % intervals (Wilson for rates, t for velocity
+# errors). Runs the sweep with mcplan-experiment (resumable: rerun to carry
+# on) and draws it with gnuplot.
+#
+# Settings (environment):
+#   FIG_OUT        output directory           (build/figures)
+#   FIG5_TRIALS    trials per point           (50)
+#   FIG5_HORIZONS  horizons, s                (1.5,3,4.5,6,7.5)
+#   FIG5_BUDGET    budget, simulated s/cycle  (30)
+#   FIG5_DURATION  seconds per trial          (30)
+#   FIG5_TERRAIN   terrain                    (course)
+#   FIG_SEED       base seed                  (1)
+#   FIG_JOBS       worker processes           (number of cores)
+#   BUILD          build directory            (build)
+set -euo pipefail
+
+OUT=${FIG_OUT:-build/figures}
+TRIALS=${FIG5_TRIALS:-50}
+HORIZONS=${FIG5_HORIZONS:-1.5,3,4.5,6,7.5}
+BUDGET=${FIG5_BUDGET:-30}
+DURATION=${FIG5_DURATION:-30}
+TERRAIN=${FIG5_TERRAIN:-course}
+SEED=${FIG_SEED:-1}
+JOBS=${FIG_JOBS:-$(getconf _NPROCESSORS_ONLN 2>/dev/null || echo 1)}
+EXE=${BUILD:-build}/mcplan-experiment
+HERE=$(cd "$(dirname "$0")" && pwd)
+
+command -v gnuplot >/dev/null || { echo "figure5: gnuplot not found (apt-get install gnuplot-nox)" >&2; exit 2; }
+[ -x "$EXE" ] || { echo "figure5: $EXE not built (make)" >&2; exit 2; }
+mkdir -p "$OUT"
+# Its own results file: the planar sweeps and this one never share a row.
+results=$OUT/cassie-results.csv
+
+start=$(date +%s)
+echo "figure5: Cassie sweep (horizons $HORIZONS, budget $BUDGET, $TERRAIN), $TRIALS trials a point" >&2
+"$EXE" --domain cassie --terrain "$TERRAIN" --duration "$DURATION" \
+  --trials "$TRIALS" --seed "$SEED" -j "$JOBS" --resume --out "$results" \
+  --planner blind,uct,mcds --horizon "$HORIZONS" --budget "$BUDGET" --noise 0 >/dev/null
+secs=$(( $(date +%s) - start ))
+
+"$EXE" --report "$results" --summary "$OUT/cassie-summary.csv" \
+  --summary-md "$OUT/cassie-summary.md" >"$OUT/cassie-summary.txt"
+
+# Panel files as tools/figures.sh writes them: x, rate, lo, hi, vel,
+# vel lo, vel hi, trials (NaN where undefined, which gnuplot skips).
+S=$OUT/cassie-summary.csv
+for p in uct mcds; do
+  awk -F, -v p="$p" -v d="$DURATION" -v t="$TERRAIN" -v b="$BUDGET" '
+    function v(s) { return s == "" ? "NaN" : s }
+    NR > 1 && $3 == p && $2 == t && $6 + 0 == 0 && $8 + 0 == d + 0 && $5 + 0 == b + 0 {
+      print $4, v($11), v($12), v($13), v($15), v($16), v($17), $9 }' "$S" |
+    sort -g >"$OUT/fig5_${p}.dat"
+done
+read -r b0 b0lo b0hi b0n < <(awk -F, -v d="$DURATION" -v t="$TERRAIN" '
+  NR > 1 && $3 == "blind" && $2 == t && $6 + 0 == 0 && $8 + 0 == d + 0 {
+    print $11, $12, $13, $9 }' "$S" || true) || true
+xmax=$(awk 'BEGIN { m = 1 } $1 + 0 > m { m = $1 + 0 } END { print m * 1.08 }' "$OUT"/fig5_*.dat)
+vmax=$(awk 'BEGIN { m = 0 } $7 != "NaN" && $7 + 0 > m { m = $7 + 0 } END { print (m > 0 ? m * 1.3 : 1) }' "$OUT"/fig5_*.dat)
+# The trials behind the title: the smallest count over the points drawn.
+nmin=$(awk 'BEGIN { m = -1 } m < 0 || $8 + 0 < m { m = $8 + 0 } END { print (m < 0 ? 0 : m) }' "$OUT"/fig5_*.dat)
+nmax=$(awk 'BEGIN { m = 0 } $8 + 0 > m { m = $8 + 0 } END { print m }' "$OUT"/fig5_*.dat)
+ntr=$nmin; [ "$nmax" = "$nmin" ] || ntr="$nmin-$nmax"
+
+if gnuplot -e 'set terminal' 2>/dev/null | grep -q pngcairo; then png=pngcairo; else png=png; fi
+for term in $png svg; do
+  ext=${term/pngcairo/png}
+  gnuplot -e "dir='$OUT'; term='$term'; ext='$ext'; budget='$BUDGET'; trials='$nmin';
+              b0=${b0:-NaN}; b0lo=${b0lo:-NaN}; b0hi=${b0hi:-NaN}; xmax=$xmax; vmax=$vmax" \
+    "$HERE/figure5.gp"
+done
+
+{
+  echo "### Cassie: Figure 5 analogue ($ntr trials per point, $TERRAIN, $DURATION s trials)"
+  echo
+  echo "![Figure 5 analogue](fig5.png)"
+  echo
+  pct() { awk -v r="$1" -v l="$2" -v h="$3" 'BEGIN { if (r == "") print "?"; else printf "%.1f %% (95 %% CI %.1f-%.1f)", 100 * r, 100 * l, 100 * h }'; }
+  echo "Deterministic world. Blind walker success: $(pct "${b0:-}" "${b0lo:-}" "${b0hi:-}")" \
+       "over ${b0n:-0} trials. The sweep took ${secs} s here with $JOBS worker(s) (only trials"\
+       "not already in \`cassie-results.csv\` were run)."
+  echo
+  cat "$OUT/cassie-summary.md"
+} >"$OUT/figure5.md"
+echo "figure5: $OUT/fig5.png $OUT/fig5.svg $OUT/figure5.md (${secs} s)" >&2
