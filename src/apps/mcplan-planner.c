@@ -63,68 +63,60 @@ static void go_realtime(int prio) {
     fprintf(stderr, "mcplan-planner: --rt: SCHED_FIFO priority %d\n", prio);
 }
 
+/* The daemon's own flags (mlcm_cli_flag_fn). */
+typedef struct daemon_flags {
+  mlcm_pnode_cfg *cfg;
+  int rt;
+  long prio, exit_after;
+} daemon_flags;
+
+static int daemon_flag(void *user, int argc, char **argv, int *i, char *err,
+                       size_t n) {
+  daemon_flags *d = user;
+  const char *f = argv[*i];
+  const char *v = *i + 1 < argc ? argv[*i + 1] : NULL;
+  double ms;
+  if (!strcmp(f, "--no-deadline")) {
+    d->cfg->no_deadline = 1;
+  } else if (!strcmp(f, "--no-follow-terrain")) {
+    d->cfg->follow_terrain = 0;
+  } else if (!strcmp(f, "--rt")) {
+    d->rt = 1;
+  } else if (!strcmp(f, "--verbose")) {
+    d->cfg->verbose = 1;
+  } else if (!strcmp(f, "--margin-ms") && v) {
+    if (mcp_opts_double(argv[++*i], 0, 1e6, &ms)) goto bad;
+    d->cfg->margin = ms / 1e3;
+  } else if (!strcmp(f, "--rt-priority") && v) {
+    if (mcp_opts_int(argv[++*i], 1, 99, &d->prio)) goto bad;
+  } else if (!strcmp(f, "--exit-after") && v) {
+    if (mcp_opts_int(argv[++*i], 0, 1000000000, &d->exit_after)) goto bad;
+  } else {
+    return 0;
+  }
+  return 1;
+bad:
+  snprintf(err, n, "bad %s '%s'%s", f, v,
+           !strcmp(f, "--rt-priority") ? " (1-99)" : "");
+  return -1;
+}
+
 int main(int argc, char **argv) {
   mlcm_pnode_cfg cfg;
   mlcm_pnode_cfg_default(&cfg);
-  mlcm_cli cli;
-  mlcm_cli_default(&cli);
-  int rt = 0;
-  long prio = 20, exit_after = 0;
+  daemon_flags df = {&cfg, 0, 20, 0};
   char err[512];
-  for (int i = 1; i < argc; i++) {
-    const char *f = argv[i];
-    int rc = mcp_opts_parse_one(&cfg.opts, argc, argv, &i, err, sizeof err);
-    if (rc == 0) rc = mlcm_cli_parse_one(&cli, argc, argv, &i, err, sizeof err);
-    if (rc == 0) {
-      rc = 1;
-      double ms;
-      if (!strcmp(f, "--no-deadline")) {
-        cfg.no_deadline = 1;
-      } else if (!strcmp(f, "--no-follow-terrain")) {
-        cfg.follow_terrain = 0;
-      } else if (!strcmp(f, "--rt")) {
-        rt = 1;
-      } else if (!strcmp(f, "--verbose")) {
-        cfg.verbose = 1;
-      } else if (!strcmp(f, "--margin-ms") && i + 1 < argc) {
-        if (mcp_opts_double(argv[++i], 0, 1e6, &ms)) {
-          fprintf(stderr, "mcplan-planner: bad --margin-ms '%s'\n", argv[i]);
-          return 2;
-        }
-        cfg.margin = ms / 1e3;
-      } else if (!strcmp(f, "--rt-priority") && i + 1 < argc) {
-        if (mcp_opts_int(argv[++i], 1, 99, &prio)) {
-          fprintf(stderr, "mcplan-planner: bad --rt-priority '%s' (1-99)\n", argv[i]);
-          return 2;
-        }
-      } else if (!strcmp(f, "--exit-after") && i + 1 < argc) {
-        if (mcp_opts_int(argv[++i], 0, 1000000000, &exit_after)) {
-          fprintf(stderr, "mcplan-planner: bad --exit-after '%s'\n", argv[i]);
-          return 2;
-        }
-      } else {
-        rc = 0;
-      }
-    }
-    if (rc == 0) {
-      fprintf(stderr, "mcplan-planner: unknown flag '%s' (see --help)\n", f);
-      return 2;
-    }
-    if (rc < 0) {
-      fprintf(stderr, "mcplan-planner: %s\n", err);
-      return 2;
-    }
-  }
+  if (mlcm_cli_parse_args("mcplan-planner", &cfg.opts, &cfg.lcm, daemon_flag,
+                          &df, argc, argv))
+    return 2;
   if (cfg.opts.help) {
     usage(stdout);
     return 0;
   }
-  cfg.ch_state = cli.ch_state;
-  cfg.ch_action = cli.ch_action;
-  cfg.ch_status = cli.ch_status;
-  cfg.ch_terrain = cli.ch_terrain;
+  int rt = df.rt;
+  long prio = df.prio, exit_after = df.exit_after;
 
-  lcm_t *lcm = mlcm_cli_open(&cli, "mcplan-planner");
+  lcm_t *lcm = mlcm_cli_open(&cfg.lcm, "mcplan-planner");
   if (!lcm) return 1;
   mlcm_pnode *node = mlcm_pnode_create(&cfg, lcm, err, sizeof err);
   if (!node) {
@@ -144,7 +136,7 @@ int main(int argc, char **argv) {
   fprintf(stderr, "mcplan-planner: %s %s, horizon %.1f s, budget %.1f s, "
           "deadline %.0f ms; listening on %s\n", dom->name,
           mcp_planner_name(pc->kind), pc->horizon, pc->budget,
-          1e3 * pc->deadline, cfg.ch_state);
+          1e3 * pc->deadline, cfg.lcm.ch_state);
   int status = 0;
   while (!stop_flag) {
     int rc = mlcm_pnode_step(node, 0.1);

@@ -53,49 +53,38 @@ static void print_counts(FILE *f, const char *what, const int *r) {
   fputc('\n', f);
 }
 
+/* The world node's own flags (mlcm_cli_flag_fn). */
+static int node_flag(void *user, int argc, char **argv, int *i, char *err,
+                     size_t n) {
+  mlcm_snode_cfg *cfg = user;
+  const char *f = argv[*i];
+  double *slot = NULL;
+  if (!strcmp(f, "--lockstep")) cfg->lockstep = 1;
+  else if (!strcmp(f, "--verbose")) cfg->verbose = 1;
+  else if (!strcmp(f, "--lockstep-timeout")) slot = &cfg->lockstep_timeout;
+  else if (!strcmp(f, "--resend")) slot = &cfg->resend;
+  else if (!strcmp(f, "--terrain-period")) slot = &cfg->terrain_period;
+  else return 0;
+  if (slot && (*i + 1 >= argc || mcp_opts_double(argv[++*i], 0.01, 1e6, slot))) {
+    snprintf(err, n, "%s needs seconds >= 0.01", f);
+    return -1;
+  }
+  return 1;
+}
+
 int main(int argc, char **argv) {
   mlcm_snode_cfg cfg;
   mlcm_snode_cfg_default(&cfg);
-  mlcm_cli cli;
-  mlcm_cli_default(&cli);
   char err[512];
-  for (int i = 1; i < argc; i++) {
-    const char *f = argv[i];
-    int rc = mcp_opts_parse_one(&cfg.opts, argc, argv, &i, err, sizeof err);
-    if (rc == 0) rc = mlcm_cli_parse_one(&cli, argc, argv, &i, err, sizeof err);
-    if (rc == 0) {
-      rc = 1;
-      double *slot = NULL;
-      if (!strcmp(f, "--lockstep")) cfg.lockstep = 1;
-      else if (!strcmp(f, "--verbose")) cfg.verbose = 1;
-      else if (!strcmp(f, "--lockstep-timeout")) slot = &cfg.lockstep_timeout;
-      else if (!strcmp(f, "--resend")) slot = &cfg.resend;
-      else if (!strcmp(f, "--terrain-period")) slot = &cfg.terrain_period;
-      else rc = 0;
-      if (slot && (i + 1 >= argc || mcp_opts_double(argv[++i], 0.01, 1e6, slot))) {
-        fprintf(stderr, "mcplan-sim: %s needs seconds >= 0.01\n", f);
-        return 2;
-      }
-    }
-    if (rc == 0) {
-      fprintf(stderr, "mcplan-sim: unknown flag '%s' (see --help)\n", f);
-      return 2;
-    }
-    if (rc < 0) {
-      fprintf(stderr, "mcplan-sim: %s\n", err);
-      return 2;
-    }
-  }
+  if (mlcm_cli_parse_args("mcplan-sim", &cfg.opts, &cfg.lcm, node_flag, &cfg,
+                          argc, argv))
+    return 2;
   if (cfg.opts.help) {
     usage(stdout);
     return 0;
   }
-  cfg.ch_state = cli.ch_state;
-  cfg.ch_action = cli.ch_action;
-  cfg.ch_status = cli.ch_status;
-  cfg.ch_terrain = cli.ch_terrain;
 
-  lcm_t *lcm = mlcm_cli_open(&cli, "mcplan-sim");
+  lcm_t *lcm = mlcm_cli_open(&cfg.lcm, "mcplan-sim");
   if (!lcm) return 1;
   /* Everything is allocated before the first cycle. */
   FILE *trace = NULL;

@@ -6,6 +6,7 @@
 #include <string.h>
 
 #include "lcm/msg.h"
+#include "mcplan/opts.h"
 
 void mlcm_cli_default(mlcm_cli *c) {
   c->url = NULL;
@@ -49,4 +50,25 @@ struct _lcm_t *mlcm_cli_open(const mlcm_cli *c, const char *prog) {
             "multicast route try: ip route add 224.0.0.0/4 dev lo\n", prog,
             c->url ? c->url : "default URL");
   return lcm;
+}
+
+int mlcm_cli_parse_args(const char *prog, mcp_opts *opts, mlcm_cli *c,
+                        mlcm_cli_flag_fn own, void *user, int argc,
+                        char **argv) {
+  char err[512];
+  for (int i = 1; i < argc; i++) {
+    const char *f = argv[i];
+    int rc = mcp_opts_parse_one(opts, argc, argv, &i, err, sizeof err);
+    if (rc == 0) rc = mlcm_cli_parse_one(c, argc, argv, &i, err, sizeof err);
+    if (rc == 0 && own) rc = own(user, argc, argv, &i, err, sizeof err);
+    if (rc == 0) {
+      fprintf(stderr, "%s: unknown flag '%s' (see --help)\n", prog, f);
+      return 2;
+    }
+    if (rc < 0) {
+      fprintf(stderr, "%s: %s\n", prog, err);
+      return 2;
+    }
+  }
+  return 0;
 }

@@ -15,6 +15,19 @@ int mlcm_cli_parse_one(mlcm_cli *c, int argc, char **argv, int *i, char *err,
                        size_t err_len);
 const char *mlcm_cli_usage(void);
 
+/* A program's own flags, tried after the shared ones; as
+ * mlcm_cli_parse_one: 1 consumed, 0 not ours, -1 bad (message in err). */
+typedef int (*mlcm_cli_flag_fn)(void *user, int argc, char **argv, int *i,
+                                char *err, size_t err_len);
+
+struct mcp_opts;
+/* The flag loop of both LCM programs: the world/planner flags
+ * (mcp_opts_parse_one), then the LCM ones, then `own` (may be NULL).
+ * Returns 0, or 2 after saying on stderr, as `prog`, which flag was bad. */
+int mlcm_cli_parse_args(const char *prog, struct mcp_opts *opts, mlcm_cli *c,
+                        mlcm_cli_flag_fn own, void *user, int argc,
+                        char **argv);
+
 struct _lcm_t;
 /* Open LCM at c->url; on failure say so on stderr as `prog`, with the usual
  * cure (a multicast route), and return NULL. */

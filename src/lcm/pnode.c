@@ -61,10 +61,7 @@ struct mlcm_pnode {
 
 void mlcm_pnode_cfg_default(mlcm_pnode_cfg *c) {
   memset(c, 0, sizeof *c);
-  c->ch_state = MLCM_CH_STATE;
-  c->ch_action = MLCM_CH_ACTION;
-  c->ch_status = MLCM_CH_STATUS;
-  c->ch_terrain = MLCM_CH_TERRAIN;
+  mlcm_cli_default(&c->lcm);
   c->margin = 0.03;
   c->follow_terrain = 1;
   mcp_opts_default(&c->opts);
@@ -207,7 +204,7 @@ static void on_state(const lcm_recv_buf_t *rb, const char *ch, void *user) {
     n->stale_streak = 0;
     if (n->answered_cycle == m->cycle + 1) {
       int len = mcplan_action_cmd_t_encode(n->enc, 0, n->enc_size, &n->out_action);
-      if (len > 0) lcm_publish(n->lcm, n->cfg.ch_action, n->enc, len);
+      if (len > 0) lcm_publish(n->lcm, n->cfg.lcm.ch_action, n->enc, len);
       n->counts.resent++;
     }
     return;
@@ -288,11 +285,11 @@ mlcm_pnode *mlcm_pnode_create(const mlcm_pnode_cfg *cfg, lcm_t *lcm,
     free(n);
     return NULL;
   }
-  n->sub_state = lcm_subscribe(lcm, cfg->ch_state, on_state, n);
-  n->sub_terrain = lcm_subscribe(lcm, cfg->ch_terrain, on_terrain, n);
+  n->sub_state = lcm_subscribe(lcm, cfg->lcm.ch_state, on_state, n);
+  n->sub_terrain = lcm_subscribe(lcm, cfg->lcm.ch_terrain, on_terrain, n);
   if (!n->sub_state || !n->sub_terrain) {
-    snprintf(why, why_len, "cannot subscribe to %s / %s", cfg->ch_state,
-             cfg->ch_terrain);
+    snprintf(why, why_len, "cannot subscribe to %s / %s", cfg->lcm.ch_state,
+             cfg->lcm.ch_terrain);
     mlcm_pnode_destroy(n);
     return NULL;
   }
@@ -351,7 +348,7 @@ static int plan_pending(mlcm_pnode *n) {
     return 0;
   }
   mlcm_action_fill(&n->out_action, n->dom, n->run_id, n->pending_cycle + 1, action);
-  publish_encoded(n, n->cfg.ch_action,
+  publish_encoded(n, n->cfg.lcm.ch_action,
                   mcplan_action_cmd_t_encode(n->enc, 0, n->enc_size, &n->out_action));
   double wall = mcp_clock_monotonic_now(NULL) - n->pending_arrival;
   n->answered_cycle = n->pending_cycle + 1;
@@ -363,7 +360,7 @@ static int plan_pending(mlcm_pnode *n) {
   mlcm_status_fill(&n->out_status, n->dom, &n->pcfg, n->cfg.opts.seed,
                    n->run_id, n->pending_cycle, action, &st, wall, met,
                    &n->counts);
-  publish_encoded(n, n->cfg.ch_status,
+  publish_encoded(n, n->cfg.lcm.ch_status,
                   mcplan_planner_status_t_encode(n->enc, 0, n->enc_size, &n->out_status));
   if (n->cfg.verbose)
     fprintf(stderr, "cycle %d: %s -> %s, %.1f sim s, %d rollouts, %.2f ms%s\n",

@@ -24,11 +24,12 @@
 
 #include <lcm/lcm.h>
 
+#include "lcm/cli.h"
 #include "lcm/msg.h"
 #include "mcplan/opts.h"
 
 typedef struct mlcm_pnode_cfg {
-  const char *ch_state, *ch_action, *ch_status, *ch_terrain;
+  mlcm_cli lcm;       /* LCM URL and channel names (mlcm_cli_default) */
   double margin;      /* s before the next boundary the action must be out */
   int no_deadline;    /* search the whole budget (deterministic tests) */
   int follow_terrain; /* rebuild the model from terrain messages (1) */

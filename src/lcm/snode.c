@@ -37,10 +37,7 @@ struct mlcm_snode {
 
 void mlcm_snode_cfg_default(mlcm_snode_cfg *c) {
   memset(c, 0, sizeof *c);
-  c->ch_state = MLCM_CH_STATE;
-  c->ch_action = MLCM_CH_ACTION;
-  c->ch_status = MLCM_CH_STATUS;
-  c->ch_terrain = MLCM_CH_TERRAIN;
+  mlcm_cli_default(&c->lcm);
   c->lockstep_timeout = 10.0;
   c->resend = 1.0;
   c->terrain_period = 2.0;
@@ -121,8 +118,8 @@ mlcm_snode *mlcm_snode_create(const mlcm_snode_cfg *cfg, lcm_t *lcm,
   n->enc_size = mlcm_msg_max_encoded();
   n->enc = malloc((size_t)n->enc_size);
   n->state = aligned_alloc(64, (n->dom->state_size + 63) / 64 * 64);
-  n->sub_action = lcm_subscribe(lcm, cfg->ch_action, on_action, n);
-  n->sub_status = lcm_subscribe(lcm, cfg->ch_status, on_status, n);
+  n->sub_action = lcm_subscribe(lcm, cfg->lcm.ch_action, on_action, n);
+  n->sub_status = lcm_subscribe(lcm, cfg->lcm.ch_status, on_status, n);
   if (!n->enc || !n->state || !n->sub_action || !n->sub_status) {
     snprintf(why, why_len, "out of memory or cannot subscribe");
     mlcm_snode_destroy(n);
@@ -159,13 +156,13 @@ static void pump(mlcm_snode *n, double until, const int *done,
 }
 
 static void publish_state(mlcm_snode *n) {
-  lcm_publish(n->lcm, n->cfg.ch_state, n->enc, n->state_len);
+  lcm_publish(n->lcm, n->cfg.lcm.ch_state, n->enc, n->state_len);
 }
 
 static void publish_terrain(mlcm_snode *n) {
   n->out_terrain.utime = mlcm_utime_now();
   int len = mcplan_terrain_t_encode(n->enc, 0, n->enc_size, &n->out_terrain);
-  if (len > 0) lcm_publish(n->lcm, n->cfg.ch_terrain, n->enc, len);
+  if (len > 0) lcm_publish(n->lcm, n->cfg.lcm.ch_terrain, n->enc, len);
 }
 
 /* A run id nobody else is likely to draw: the clocks and the pid mixed. */

@@ -18,11 +18,12 @@
 
 #include <lcm/lcm.h>
 
+#include "lcm/cli.h"
 #include "lcm/msg.h"
 #include "mcplan/opts.h"
 
 typedef struct mlcm_snode_cfg {
-  const char *ch_state, *ch_action, *ch_status, *ch_terrain;
+  mlcm_cli lcm;            /* LCM URL and channel names (mlcm_cli_default) */
   int lockstep;
   double lockstep_timeout; /* s to wait for an action before a miss (10) */
   double resend;           /* lockstep: s between repeats of a state (1) */
