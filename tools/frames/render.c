@@ -8,6 +8,17 @@
 #include "mcplan/cassie.h"
 #include "frames.h"
 
+/* Mesa's drivers keep a few small allocations to the end of the process
+ * and are unloaded by then, so LeakSanitizer reports them from an unknown
+ * module and no suppression can name them. What the driver allocates
+ * while it is being called is not checked; everything else still is. */
+#ifdef __SANITIZE_ADDRESS__
+#include <sanitizer/lsan_interface.h>
+#define DRIVER(call) do { __lsan_disable(); call; __lsan_enable(); } while (0)
+#else
+#define DRIVER(call) do { call; } while (0)
+#endif
+
 static GLFWwindow *gl_window;
 static char gl_error[256];
 
@@ -27,7 +38,9 @@ int frm_gl_open(char *why, size_t n) {
   mju_user_error = on_mujoco_error;
   gl_error[0] = 0;
   glfwSetErrorCallback(on_glfw_error);
-  if (!glfwInit()) {
+  int ok;
+  DRIVER(ok = glfwInit());
+  if (!ok) {
     snprintf(why, n, "cannot start GLFW (%s)", gl_error[0] ? gl_error : "no reason given");
     return -1;
   }
@@ -35,22 +48,21 @@ int frm_gl_open(char *why, size_t n) {
    * the window only carries the context. */
   glfwWindowHint(GLFW_VISIBLE, GLFW_FALSE);
   glfwWindowHint(GLFW_DOUBLEBUFFER, GLFW_FALSE);
-  gl_window = glfwCreateWindow(64, 64, "cassie-frames", NULL, NULL);
+  DRIVER(gl_window = glfwCreateWindow(64, 64, "cassie-frames", NULL, NULL));
   if (!gl_window) {
     snprintf(why, n, "cannot make an OpenGL context (%s)",
              gl_error[0] ? gl_error : "no reason given");
-    glfwTerminate();
+    DRIVER(glfwTerminate());
     return -1;
   }
-  glfwMakeContextCurrent(gl_window);
+  DRIVER(glfwMakeContextCurrent(gl_window));
   return 0;
 }
 
 void frm_gl_close(void) {
   if (!gl_window) return;
-  glfwDestroyWindow(gl_window);
+  DRIVER(glfwDestroyWindow(gl_window); glfwTerminate());
   gl_window = NULL;
-  glfwTerminate();
 }
 
 void frm_look_default(frm_look *l) {
@@ -95,8 +107,8 @@ int frm_view_init(frm_view *v, const mjModel *world_model, int width,
   mjv_defaultScene(&v->scn);
   mjr_defaultContext(&v->con);
   mjv_makeScene(v->m, &v->scn, 2000);
-  mjr_makeContext(v->m, &v->con, mjFONTSCALE_100);
-  mjr_setBuffer(mjFB_OFFSCREEN, &v->con);
+  DRIVER(mjr_makeContext(v->m, &v->con, mjFONTSCALE_100);
+         mjr_setBuffer(mjFB_OFFSCREEN, &v->con));
   if (v->con.currentBuffer != mjFB_OFFSCREEN || v->con.offWidth < width ||
       v->con.offHeight < height) {
     snprintf(why, n, "no offscreen framebuffer of %dx%d", width, height);
@@ -108,7 +120,7 @@ int frm_view_init(frm_view *v, const mjModel *world_model, int width,
 
 void frm_view_free(frm_view *v) {
   if (v->m) {
-    mjr_freeContext(&v->con);
+    DRIVER(mjr_freeContext(&v->con));
     mjv_freeScene(&v->scn);
   }
   if (v->d) mj_deleteData(v->d);
@@ -175,12 +187,12 @@ int frm_view_render(frm_view *v, const frm_look *look, const double *qpos,
   if (look->grid) add_grid(&v->scn, qpos[0], qpos[1], 8);
   if (path_xy) add_path(&v->scn, path_xy, n_path);
 
-  mjr_setBuffer(mjFB_OFFSCREEN, &v->con);
+  DRIVER(mjr_setBuffer(mjFB_OFFSCREEN, &v->con));
   if (v->con.currentBuffer != mjFB_OFFSCREEN) return -1;
   mjrRect vp = {0, 0, v->width, v->height};
-  mjr_render(vp, &v->scn, &v->con);
-  if (label) mjr_overlay(mjFONT_BIG, mjGRID_TOPLEFT, vp, label, NULL, &v->con);
-  mjr_readPixels(v->scratch, NULL, vp, &v->con);
+  DRIVER(mjr_render(vp, &v->scn, &v->con);
+         if (label) mjr_overlay(mjFONT_BIG, mjGRID_TOPLEFT, vp, label, NULL, &v->con);
+         mjr_readPixels(v->scratch, NULL, vp, &v->con));
   size_t row = (size_t)v->width * 3;
   for (int r = 0; r < v->height; r++)
     memcpy(v->rgb + row * (size_t)r, v->scratch + row * (size_t)(v->height - 1 - r), row);
