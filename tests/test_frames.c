@@ -155,8 +155,6 @@ static void trace_replay(void **st) {
   int n = frm_trace_read(f, dom, rows, 16, why, sizeof why);
   fclose(f);
   assert_int_equal(n, 5);
-  int switched = 0;
-  for (int k = 1; k < n; k++) switched |= rows[k].action != rows[0].action;
   void *s = malloc(dom->state_size);
   assert_non_null(s);
   mcp_world_start(w, s);
@@ -181,7 +179,7 @@ static void trace_replay(void **st) {
     int other = (rows[k].action + 1) % dom->n_actions;
     assert_int_equal(mcp_world_cycle(w, s, other, 0, NULL, &acc, 0, NULL, NULL), MCP_OK);
   }
-  assert_true(differs || !switched);
+  assert_true(differs);
   free(s);
 
   static const char *const broken[] = {
