@@ -8,6 +8,12 @@
  *   pushes, SCORE_NOISE noisy runs); lower is better.
  * "course": a reactive weave through the barriers (CAS_TERRAIN_SEED=n).
  * "gains": the controller gains as JSON.
+ * "accuracy": every action held for `seconds` (60), the mean velocity and
+ *   yaw rate over its last two thirds against the targets, then a random
+ *   action every cycle on CAS_SEEDS (20) seeds: the acceptance check.
+ * "physics": a `seconds` (10) walk sampled every 12 ms: mean speed over
+ *   the last two thirds, mean step length and period from touch-downs,
+ *   mean and spread of the pelvis height (compare CAS_DT settings).
  * CAS_DT=seconds [CAS_CTRL_EVERY=n] changes the rates (cas_world_set_rates).
  * G_<gain>=value overrides a gain (see cas_gains in src/cassie/control.h). */
 #include <math.h>
@@ -113,6 +119,91 @@ int main(int argc, char **argv) {
       score += sc;
     }
     printf("\nSCORE %.3f\n", score);
+    free(s);
+    cas_world_free(&w);
+    return 0;
+  }
+  if (!strcmp(act, "accuracy")) {
+    if (argc <= 2) secs = 60;
+    int cycles = (int)(secs / dom.cycle + 0.5), third = cycles / 3;
+    double worst = 0;
+    for (int k = 0; k < dom.n_actions; k++) {
+      double params[4];
+      dom.action_params(dom.ctx, k, params, 4);
+      cas_state_start(&w, s);
+      mcp_features f = {0};
+      mcp_obs o, o3 = {0};
+      double yaw = 0, yaw_prev = 0, yaw3 = 0;
+      for (int c = 0; c < cycles && !f.terminal; c++) {
+        dom.advance(dom.ctx, s, k, dom.cycle, &f);
+        dom.observe(dom.ctx, s, &o);
+        double dy = o.yaw - yaw_prev;
+        dy -= 6.283185307179586 * floor((dy + 3.141592653589793) / 6.283185307179586);
+        yaw += dy;
+        yaw_prev = o.yaw;
+        if (c + 1 == third) { o3 = o; yaw3 = yaw; }
+      }
+      double span = o.t - o3.t;
+      double vx = (o.x - o3.x) / span, vy = (o.y - o3.y) / span;
+      double wz = (yaw - yaw3) / span;
+      /* the error that matters: speed for straight walking, the sideways
+       * speed for sidesteps, the yaw rate for turns */
+      double err = params[2] != 0 ? (wz - params[2]) / params[2]
+                   : params[1] != 0 ? (vy - params[1]) / params[1]
+                                    : (vx - params[0]) / params[0];
+      double errx = params[2] == 0 ? (vx - params[0]) / params[0] : 0;
+      if (f.terminal) err = 1;
+      if (fabs(err) > worst) worst = fabs(err);
+      printf("%-10s fell %d vx %.4f/%.2f vy %+.4f/%+.2f yaw %+.4f/%+.2f err %+.2f %% (vx %+.2f %%)\n",
+             dom.action_names[k], f.terminal, vx, params[0], vy, params[1], wz, params[2],
+             100 * err, 100 * errx);
+    }
+    int seeds = getenv("CAS_SEEDS") ? atoi(getenv("CAS_SEEDS")) : 20, fell = 0;
+    for (int sd = 1; sd <= seeds; sd++) {
+      mcp_rng r;
+      mcp_rng_seed(&r, (uint64_t)sd);
+      cas_state_start(&w, s);
+      mcp_features f = {0};
+      for (int c = 0; c < cycles && !f.terminal; c++)
+        dom.advance(dom.ctx, s, (int)mcp_rng_below(&r, (uint32_t)dom.n_actions), dom.cycle, &f);
+      if (f.terminal) { fell++; printf("random seed %d fell at %.2f s\n", sd, f.time); }
+    }
+    printf("ACCURACY worst %.2f %% random %d/%d upright\n", 100 * worst, seeds - fell, seeds);
+    free(s);
+    cas_world_free(&w);
+    return 0;
+  }
+  if (!strcmp(act, "physics")) {
+    /* 12 ms is a whole number of steps at 0.5, 1, 2, 3 and 4 ms */
+    const double h = 0.012;
+    int n = (int)(secs / h + 0.5), skip = n / 3;
+    cas_state_start(&w, s);
+    mcp_features f = {0};
+    mcp_obs o, o3 = {0};
+    int was[2] = {1, 1}, steps = 0, last_l = -1;
+    double last_x = 0, last_t = 0, len = 0, per = 0, zs = 0, zz = 0;
+    int nz = 0;
+    for (int k = 0; k < n && !f.terminal; k++) {
+      dom.advance(dom.ctx, s, CAS_WALK, h, &f);
+      dom.observe(dom.ctx, s, &o);
+      if (k + 1 == skip) o3 = o;
+      if (k < skip) { was[0] = o.contact[0]; was[1] = o.contact[1]; continue; }
+      zs += o.z; zz += o.z * o.z; nz++;
+      for (int l = 0; l < 2; l++) {
+        /* a touch-down counts when feet alternate (no bounce) */
+        if (o.contact[l] && !was[l] && l != last_l) {
+          last_l = l;
+          if (last_t > 0) { len += o.foot[l][0] - last_x; per += o.t - last_t; steps++; }
+          last_x = o.foot[l][0];
+          last_t = o.t;
+        }
+        was[l] = o.contact[l];
+      }
+    }
+    double zm = zs / nz;
+    printf("PHYSICS dt %.4f ctrl_every %d fell %d vx %.4f step %.4f m period %.4f s (%d steps) z %.4f sd %.4f\n",
+           w.m->opt.timestep, w.ctrl_every, f.terminal, (o.x - o3.x) / (o.t - o3.t),
+           steps ? len / steps : 0, steps ? per / steps : 0, steps, zm, sqrt(fmax(0, zz / nz - zm * zm)));
     free(s);
     cas_world_free(&w);
     return 0;
