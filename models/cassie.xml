@@ -38,7 +38,7 @@
 <mujoco model="cassie-mcplan">
   <compiler eulerseq="zyx" angle="degree" autolimits="true"/>
 
-  <option timestep="0.002" solver="Newton" iterations="20" tolerance="1e-8"/>
+  <option timestep="0.004" solver="Newton" iterations="20" tolerance="1e-8"/>
 
   <size nkey="1"/>
 
@@ -62,9 +62,6 @@
     <default class="sole">
       <geom type="capsule" contype="3" conaffinity="0" condim="3" friction="1 0.005 0.0001"
             rgba="0.15 0.15 0.15 1"/>
-    </default>
-    <default class="link">
-      <geom type="capsule" rgba="0.6 0.6 0.65 1"/>
     </default>
     <default class="barrier">
       <geom type="box" contype="0" conaffinity="2" condim="3" size="0.1 0.6 0.5"
@@ -105,12 +102,10 @@
         <inertial pos="-0.01793 0.0001 -0.04428" mass="1.82"
                   fullinertia="0.003431 0.003793 0.002135 -6.65e-07 -0.00084 3.99e-06"/>
         <joint name="left-hip-roll" class="hip-ry" range="-15 22.5"/>
-        <geom class="link" size="0.04" fromto="0 0 0 0 0 -0.07"/>
         <body name="left-hip-yaw" pos="0 0 -0.07" xyaxes="0 0 1 0 1 0">
           <inertial pos="0 -1e-05 -0.034277" mass="1.171"
                     fullinertia="0.002443 0.002803 0.000842 -4e-08 2.462e-07 -2.71e-08"/>
           <joint name="left-hip-yaw" class="hip-ry" range="-22.5 22.5"/>
-          <geom class="link" size="0.035" fromto="0 0 0 0 0 -0.09"/>
           <body name="left-hip-pitch" pos="0 0 -0.09" xyaxes="0 0 -1 1 0 0">
             <inertial pos="0.05946 5e-05 -0.03581" mass="5.52"
                       fullinertia="0.010898 0.029714 0.030257 -0.0002669 -5.721e-05 9.17e-06"/>
@@ -121,17 +116,14 @@
               <inertial pos="0.24719 0 0" mass="0.1567"
                         fullinertia="3.754e-06 0.004487 0.004488 -3.74e-08 -1.61e-08 0"/>
               <joint name="left-achilles-rod" type="ball" damping="0.01"/>
-              <geom class="link" size="0.007" fromto="0 0 0 0.5012 0 0"/>
             </body>
             <body name="left-knee" pos="0.12 0 0.0045" xyaxes="0.70711 -0.70711 0 0.70711 0.70711 0">
               <inertial pos="0.023 0.03207 -0.002181" mass="0.7578"
                         fullinertia="0.001376 0.0010335 0.0021637 -0.00039744 -4.085e-05 -5.374e-05"/>
               <joint name="left-knee" class="hip-pk" ref="-45" range="-164 -37"/>
-              <geom class="link" size="0.03" fromto="0 0 0 0.06068 0.04741 0"/>
               <body name="left-knee-spring" pos="0.06068 0.08241 0">
                 <inertial pos="0.0836 0.0034 0" mass="0.186"
                           fullinertia="5.215e-05 0.00041205 0.0003669 6.87e-06 0 0"/>
-                <geom class="link" size="0.01" fromto="0 0 0 0.16 0 0"/>
               </body>
               <body name="left-shin" pos="0.06068 0.04741 0">
                 <inertial pos="0.18338 0.001169 0.0002123" mass="0.577"
@@ -148,18 +140,15 @@
                     <inertial pos="0.081 0.0022 0" mass="0.126"
                               fullinertia="2.959e-05 0.00022231 0.0002007 7.15e-06 -6e-07 1e-07"/>
                     <joint name="left-heel-spring" type="hinge" stiffness="1250"/>
-                    <geom class="link" size="0.01" fromto="0 0 0 0.12 0 0"/>
                   </body>
                   <body name="left-foot-crank" pos="0.058 -0.034 0.02275">
                     <inertial pos="0.00493 2e-05 -0.00215" mass="0.1261"
                               fullinertia="2.6941e-05 4.9621e-05 6.3362e-05 -2.1e-09 -3.9623e-06 -1.09e-08"/>
                     <joint name="left-foot-crank" type="hinge" range="-140 -30" damping="1"/>
-                    <geom class="link" size="0.01" fromto="0 0 0 0.055 0 -0.00791"/>
                     <body name="left-plantar-rod" pos="0.055 0 -0.00791">
                       <inertial pos="0.17792 0 0" mass="0.1186"
                                 fullinertia="2.779e-06 0.001774 0.001775 -2.34e-08 -8.1e-09 0"/>
                       <joint name="left-plantar-rod" type="hinge"/>
-                      <geom class="link" size="0.006" fromto="0 0 0 0.35012 0 0"/>
                     </body>
                   </body>
                   <body name="left-foot" pos="0.408 -0.04 0">
@@ -182,12 +171,10 @@
         <inertial pos="-0.01793 0.0001 -0.04428" mass="1.82"
                   fullinertia="0.003431 0.003793 0.002135 6.65e-07 -0.00084 -3.99e-06"/>
         <joint name="right-hip-roll" class="hip-ry" range="-22.5 15"/>
-        <geom class="link" size="0.04" fromto="0 0 0 0 0 -0.07"/>
         <body name="right-hip-yaw" pos="0 0 -0.07" xyaxes="0 0 1 0 1 0">
           <inertial pos="0 1e-05 -0.034277" mass="1.171"
                     fullinertia="0.002443 0.002803 0.000842 4e-08 2.462e-07 2.71e-08"/>
           <joint name="right-hip-yaw" class="hip-ry" range="-22.5 22.5"/>
-          <geom class="link" size="0.035" fromto="0 0 0 0 0 -0.09"/>
           <body name="right-hip-pitch" pos="0 0 -0.09" xyaxes="0 0 -1 1 0 0">
             <inertial pos="0.05946 5e-05 0.03581" mass="5.52"
                       fullinertia="0.010898 0.029714 0.030257 -0.0002669 5.721e-05 -9.17e-06"/>
@@ -198,17 +185,14 @@
               <inertial pos="0.24719 0 0" mass="0.1567"
                         fullinertia="3.754e-06 0.004487 0.004488 -3.74e-08 1.61e-08 0"/>
               <joint name="right-achilles-rod" type="ball" damping="0.01"/>
-              <geom class="link" size="0.007" fromto="0 0 0 0.5012 0 0"/>
             </body>
             <body name="right-knee" pos="0.12 0 -0.0045" xyaxes="0.70711 -0.70711 0 0.70711 0.70711 0">
               <inertial pos="0.023 0.03207 0.002181" mass="0.7578"
                         fullinertia="0.001376 0.0010335 0.0021637 -0.00039744 4.085e-05 5.374e-05"/>
               <joint name="right-knee" class="hip-pk" ref="-45" range="-164 -37"/>
-              <geom class="link" size="0.03" fromto="0 0 0 0.06068 0.04741 0"/>
               <body name="right-knee-spring" pos="0.06068 0.08241 0">
                 <inertial pos="0.0836 0.0034 0" mass="0.186"
                           fullinertia="5.215e-05 0.00041205 0.0003669 6.87e-06 0 0"/>
-                <geom class="link" size="0.01" fromto="0 0 0 0.16 0 0"/>
               </body>
               <body name="right-shin" pos="0.06068 0.04741 0">
                 <inertial pos="0.18338 0.001169 -0.0002123" mass="0.577"
@@ -225,18 +209,15 @@
                     <inertial pos="0.081 0.0022 0" mass="0.126"
                               fullinertia="2.959e-05 0.00022231 0.0002007 7.15e-06 6e-07 -1e-07"/>
                     <joint name="right-heel-spring" type="hinge" stiffness="1250"/>
-                    <geom class="link" size="0.01" fromto="0 0 0 0.12 0 0"/>
                   </body>
                   <body name="right-foot-crank" pos="0.058 -0.034 -0.02275">
                     <inertial pos="0.00493 2e-05 0.00215" mass="0.1261"
                               fullinertia="2.6941e-05 4.9621e-05 6.3362e-05 -2.1e-09 3.9623e-06 1.09e-08"/>
                     <joint name="right-foot-crank" type="hinge" range="-140 -30" damping="1"/>
-                    <geom class="link" size="0.01" fromto="0 0 0 0.055 0 0.00791"/>
                     <body name="right-plantar-rod" pos="0.055 0 0.00791">
                       <inertial pos="0.17792 0 0" mass="0.1186"
                                 fullinertia="2.779e-06 0.001774 0.001775 -2.34e-08 8.1e-09 0"/>
                       <joint name="right-plantar-rod" type="hinge"/>
-                      <geom class="link" size="0.006" fromto="0 0 0 0.35012 0 0"/>
                     </body>
                   </body>
                   <body name="right-foot" pos="0.408 -0.04 0">

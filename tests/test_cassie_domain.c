@@ -99,8 +99,8 @@ static void test_chunk_invariance(void **st) {
   for (int i = 0; i < 4; i++)
     assert_int_equal(dom.advance(dom.ctx, a, CAS_FASTER, 0.3, &fa), MCP_OK);
   assert_int_equal(dom.advance(dom.ctx, b, CAS_FASTER, 0.6, &fb), MCP_OK);
-  assert_int_equal(dom.advance(dom.ctx, b, CAS_FASTER, 0.002, &fb), MCP_OK);
-  assert_int_equal(dom.advance(dom.ctx, b, CAS_FASTER, 0.598, &fb), MCP_OK);
+  assert_int_equal(dom.advance(dom.ctx, b, CAS_FASTER, 0.004, &fb), MCP_OK);
+  assert_int_equal(dom.advance(dom.ctx, b, CAS_FASTER, 0.596, &fb), MCP_OK);
   assert_memory_equal(a, b, dom.state_size);
   assert_true(fabs(fa.time - 1.2) < 1e-9 && fabs(fb.time - 1.2) < 1e-9);
   assert_true(fabs(fa.progress - fb.progress) < 1e-12);

@@ -43,7 +43,7 @@ static void test_loads_flat(void **st) {
   cas_world_free(&w);
 }
 
-/* The speed options (see the comment in models/cassie.xml): 2 ms steps,
+/* The speed options (see the comment in models/cassie.xml): 4 ms steps,
  * only the soles touch the floor, the robot never collides with itself,
  * and the barriers touch only the robot. */
 static void test_speed_options(void **st) {
@@ -52,7 +52,7 @@ static void test_speed_options(void **st) {
   char why[256] = "";
   assert_int_equal(cas_world_init(&w, MODEL, CAS_TERRAIN_COURSE, 3, why, sizeof why), MCP_OK);
   const mjModel *m = w.m;
-  assert_true(fabs(m->opt.timestep - 0.002) < 1e-12);
+  assert_true(fabs(m->opt.timestep - 0.004) < 1e-12);
   int floor = w.floor_geom;
   int robot = 0;
   for (int g = 0; g < m->ngeom; g++) {

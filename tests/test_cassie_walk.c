@@ -1,5 +1,5 @@
 /* Cassie's blind-walking controller, from the standing keyframe, on the
- * model's fast settings (2 ms steps, sole-only floor contact).
+ * model's fast settings (4 ms steps, sole-only floor contact).
  *
  * Each action is held for CAS_TEST_SECONDS (60 s, as the issue asks; build
  * with -DCAS_TEST_SECONDS=30 for a quicker run). build/cassie-walk score 60
@@ -175,12 +175,14 @@ static void test_lateral_push(void **st) {
   }
 }
 
-/* The speed options hold for these runs (2 ms steps, the controller on
+/* The speed options hold for these runs (4 ms steps, the controller on
  * every step, 20 solver iterations, sole-only floor contact), and walking
  * on them matches walking on the manufacturer's 0.5 ms step. */
 static void test_fast_settings_walk(void **st) {
   (void)st;
-  assert_true(fabs(world.m->opt.timestep - 0.002) < 1e-12);
+  assert_true(fabs(world.m->opt.timestep - 0.004) < 1e-12);
+  /* time constants floored at two steps (the model's 5 ms -> 8 ms) */
+  assert_true(fabs(world.m->geom_solref[0] - 0.008) < 1e-12);
   assert_int_equal(world.m->opt.iterations, 20);
   assert_int_equal(world.ctrl_every, 1);
   double v = target(CAS_WALK, CAS_P_VX);
@@ -197,18 +199,18 @@ static void test_fast_settings_walk(void **st) {
   run held = simulate(10, CAS_WALK, 0, -1, 0);
   check_upright(&held, CAS_WALK);
   assert_true(fabs(held.vx - v) <= 0.15 * v);
-  assert_int_equal(cas_world_set_rates(&world, 0.002, 1), MCP_OK);
+  assert_int_equal(cas_world_set_rates(&world, 0.004, 1), MCP_OK);
   /* machine-dependent, so only sane: at least real time on any core */
   double rtf = cas_realtime_factor(&world, 3.0);
   assert_true(rtf > 1.0);
   assert_true(cas_realtime_factor(&world, -1) < 0);
-  /* 4 ms with softer constraints still walks (about 1.6x faster) */
-  assert_int_equal(cas_world_set_rates(&world, 0.004, 1), MCP_OK);
-  run coarse = simulate(10, CAS_WALK, 0, -1, 0);
+  /* the former 2 ms default, with the model's own 5 ms constraints */
   assert_int_equal(cas_world_set_rates(&world, 0.002, 1), MCP_OK);
-  check_upright(&coarse, CAS_WALK);
-  assert_true(fabs(coarse.vx - v) <= 0.15 * v);
   assert_true(fabs(world.m->geom_solref[0] - 0.005) < 1e-12);
+  run fine = simulate(10, CAS_WALK, 0, -1, 0);
+  assert_int_equal(cas_world_set_rates(&world, 0.004, 1), MCP_OK);
+  check_upright(&fine, CAS_WALK);
+  assert_true(fabs(fine.vx - v) <= 0.15 * v);
   assert_int_equal(cas_world_set_rates(&world, 0.005, 1), MCP_ERR_CONFIG);
   assert_int_equal(cas_world_set_rates(&world, 0.002, 3), MCP_ERR_CONFIG);
   assert_int_equal(cas_world_set_rates(&world, NAN, 1), MCP_ERR_CONFIG);

@@ -86,7 +86,7 @@ int cas_ctrl_cfg_init(cas_ctrl_cfg *c, const mjModel *m, double dt, char *why,
   g->width = 0.12;
   g->clearance = 0.06;
   g->blend = 0.15;
-  g->ki_place_x = 0.03; g->ki_place_y = 0;
+  g->ki_place_x = 0.03; g->ki_place_y = 0.02;
   g->hlip = 0.4;
   g->lat_drift = 0.35;
   g->max_step = 0.4;

@@ -127,6 +127,11 @@ int cas_world_init(cas_world *w, const char *model_path, int terrain_kind,
   for (int i = 0; i < m->ngeom; i++) w->solref0[i] = m->geom_solref[mjNREF * i];
   for (int i = 0; i < m->neq; i++) w->solref0[m->ngeom + i] = m->eq_solref[mjNREF * i];
   if ((rc = cas_ctrl_cfg_init(cfg, m, w->ctrl_dt, why, n)) != MCP_OK) goto bad;
+  /* the model's own step gets the same time-constant floor as any other */
+  if ((rc = cas_world_set_rates(w, m->opt.timestep, 1)) != MCP_OK) {
+    fail(why, n, rc, "cassie model timestep outside 0.1-4 ms");
+    goto bad;
+  }
   if ((rc = cas_ctx_init(&w->ctx0, w)) != MCP_OK) {
     fail(why, n, rc, "out of memory");
     goto bad;
