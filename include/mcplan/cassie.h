@@ -78,6 +78,8 @@ struct cas_world {
   double fall_tilt;     /* |roll| or |pitch| beyond which it has fallen, rad */
   void *ctrl_cfg;       /* the controller's fixed configuration */
   double *solref0;      /* the model's geom then equality time constants */
+  double *damping;      /* the model's joint damping per dof, applied by
+                           cas_advance (the model's own is zeroed) */
   cas_ctx ctx0;         /* the default context (cas_domain uses it) */
 };
 

@@ -126,6 +126,15 @@ int cas_world_init(cas_world *w, const char *model_path, int terrain_kind,
   }
   for (int i = 0; i < m->ngeom; i++) w->solref0[i] = m->geom_solref[mjNREF * i];
   for (int i = 0; i < m->neq; i++) w->solref0[m->ngeom + i] = m->eq_solref[mjNREF * i];
+  /* Joint damping makes MuJoCo's Euler step factorize M + h D a second
+   * time each step; cas_advance applies it instead (see damp()). */
+  w->damping = malloc(sizeof(double) * (size_t)m->nv);
+  if (!w->damping) {
+    rc = fail(why, n, MCP_ERR_SIZE, "out of memory");
+    goto bad;
+  }
+  memcpy(w->damping, m->dof_damping, sizeof(double) * (size_t)m->nv);
+  memset(m->dof_damping, 0, sizeof(double) * (size_t)m->nv);
   if ((rc = cas_ctrl_cfg_init(cfg, m, w->ctrl_dt, why, n)) != MCP_OK) goto bad;
   /* the model's own step gets the same time-constant floor as any other */
   if ((rc = cas_world_set_rates(w, m->opt.timestep, 1)) != MCP_OK) {
@@ -163,6 +172,7 @@ void cas_world_free(cas_world *w) {
   if (w->ctx0.d) cas_ctx_free(&w->ctx0);
   free(w->ctrl_cfg);
   free(w->solref0);
+  free(w->damping);
   if (w->m) mj_deleteModel(w->m);
   memset(w, 0, sizeof *w);
 }
@@ -228,6 +238,21 @@ static int state_ok(const cas_world *w, const cas_state *s) {
   return 1;
 }
 
+/* The model's joint damping as an applied force, implicit per dof: each
+ * dof's own velocity decays as MuJoCo's implicit damping would decay it
+ * alone (b / (1 + h b / M_ii)), which stays stable on the light rods where
+ * explicit damping at 4 ms would not. Needs qM (after mj_step1). */
+static void damp(const cas_world *w, const mjModel *m, mjData *d) {
+  const double h = m->opt.timestep;
+  for (int i = 0; i < m->nv; i++) {
+    double b = w->damping[i];
+    if (b > 0) {
+      double mii = d->qM[m->dof_Madr[i]];
+      d->qfrc_applied[i] = -b / (1 + h * b / mii) * d->qvel[i];
+    }
+  }
+}
+
 int cas_advance(cas_ctx *c, void *state, int action, double seconds,
                 mcp_features *acc) {
   if (!c || !state || !acc || !isfinite(seconds) || seconds < 0)
@@ -252,6 +277,7 @@ int cas_advance(cas_ctx *c, void *state, int action, double seconds,
   double *xf = d->xfrc_applied + 6 * w->pelvis_body;
   for (long k = 0; k < steps; k++) {
     mj_step1(m, d);
+    damp(w, m, d);
     if (s->tick == 0) cas_ctrl_update(cfg, &s->cs, params, m, d, c->jac);
     s->tick = (s->tick + 1) % w->ctrl_every;
     if (s->push_left > 0) {
