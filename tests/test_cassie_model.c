@@ -25,6 +25,13 @@ static void test_loads_flat(void **st) {
   assert_int_equal(w.m->neq, 4); /* achilles and plantar closed chains */
   assert_int_equal(w.n_barriers, 0);
   assert_true(fabs(mj_getTotalmass(w.m) - 33.3) < 0.1);
+  /* joint damping moved out of MuJoCo (no second factorization a step)
+   * into cas_advance, with the model's values */
+  int knee = w.m->jnt_dofadr[mj_name2id(w.m, mjOBJ_JOINT, "left-knee")];
+  int shin = w.m->jnt_dofadr[mj_name2id(w.m, mjOBJ_JOINT, "right-shin")];
+  assert_true(fabs(w.damping[knee] - 1.0) < 1e-12);
+  assert_true(fabs(w.damping[shin] - 0.1) < 1e-12);
+  for (int i = 0; i < w.m->nv; i++) assert_true(w.m->dof_damping[i] == 0);
   mcp_domain dom;
   cas_domain(&w, &dom);
   assert_string_equal(dom.name, "cassie");

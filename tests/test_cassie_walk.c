@@ -217,6 +217,32 @@ static void test_fast_settings_walk(void **st) {
   assert_int_equal(cas_world_set_rates(&world, 0.002, 0), MCP_ERR_CONFIG);
 }
 
+/* The joint damping cas_advance applies walks like MuJoCo's own implicit
+ * damping (the model's values put back) on a 1 ms step. */
+static void test_damping_matches_mujoco(void **st) {
+  (void)st;
+  const mjModel *m = world.m;
+  assert_int_equal(cas_world_set_rates(&world, 0.001, 1), MCP_OK);
+  run ours = simulate(6, CAS_WALK, 0, -1, 0);
+  for (int i = 0; i < m->nv; i++) {
+    world.m->dof_damping[i] = world.damping[i];
+    world.damping[i] = 0;
+  }
+  run theirs = simulate(6, CAS_WALK, 0, -1, 0);
+  for (int i = 0; i < m->nv; i++) {
+    world.damping[i] = world.m->dof_damping[i];
+    world.m->dof_damping[i] = 0;
+  }
+  assert_int_equal(cas_world_set_rates(&world, 0.004, 1), MCP_OK);
+  check_upright(&ours, CAS_WALK);
+  check_upright(&theirs, CAS_WALK);
+  if (fabs(ours.vx - theirs.vx) > 0.02 * theirs.vx || fabs(ours.vy - theirs.vy) > 0.01)
+    print_error("applied damping %.4f %.4f m/s, MuJoCo's %.4f %.4f\n", ours.vx, ours.vy,
+                theirs.vx, theirs.vy);
+  assert_true(fabs(ours.vx - theirs.vx) <= 0.02 * theirs.vx);
+  assert_true(fabs(ours.vy - theirs.vy) <= 0.01);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_forward_actions),
@@ -225,6 +251,7 @@ int main(void) {
       cmocka_unit_test(test_random_switching),
       cmocka_unit_test(test_lateral_push),
       cmocka_unit_test(test_fast_settings_walk),
+      cmocka_unit_test(test_damping_matches_mujoco),
   };
   return cmocka_run_group_tests(tests, setup, teardown);
 }
