@@ -10,18 +10,50 @@
     MIT licence; the full text is in models/LICENSE.cassie.
 
   What differs from the reference, and why:
-  - No meshes. Every geom is a primitive (capsule, box, sphere). The
-    reference meshes were visual only (contype 0), so the dynamics are the
-    same.
-  - Timestep 2 ms instead of 0.5 ms (the reference notes larger values stay
-    stable). The walking controller runs on every step (500 Hz). Measured
-    with the controller walking, one thread, this machine
-    (build/cassie-walk walk 20 MODEL): 0.5 ms 10-11x real time, 1 ms
-    19-21x, 2 ms 40-60x (depending on the machine's load). 4 ms with
-    8 ms constraint time constants (cas_world_set_rates) reaches 80-105x
-    and still walks, but softer: the fastest gait then makes 0.68 of its
-    0.9 m/s, so 2 ms is the default. Equality and contact solref stay at
-    0.005 s (>= 2 timesteps).
+  - No meshes, and no purely visual geoms. Every geom is a primitive
+    (capsule, box, sphere) that collides with something: the soles with
+    the floor, the pelvis, thigh, shin and tarsus with the barriers. The
+    reference meshes were visual only (contype 0) and every body has its
+    own inertial, so the dynamics are the same. The rods, springs, cranks
+    and hip links once had contype-0 capsules too; MuJoCo still posed and
+    bounded them every step (7 % of it), so they are gone.
+  - Timestep 4 ms instead of 0.5 ms (the reference notes larger values stay
+    stable); the walking controller runs on every step (250 Hz). The
+    equality and contact time constants below stay the model's 5 ms;
+    cas_world_set_rates floors them at two steps, so at 4 ms they act as
+    8 ms (MuJoCo's refsafe would do the same). cas_world_set_rates goes
+    back to finer steps (the tests walk at 0.5, 1 and 2 ms as well).
+    Instructions in cas_advance per simulated second of walking, counted
+    by callgrind (build/cassie-walk walk 6, collecting in cas_advance only):
+    the former 2 ms default 2.34e8; now 2 ms 2.03e8, 3 ms 1.36e8,
+    4 ms 1.03e8 (2.27x fewer than before). CPU-time real-time factor on
+    one thread (the Cassie figures of build/mcplan-bench, old and new side
+    by side on this loaded 2-core machine): 47-50x before, 101-112x now;
+    an MCDS
+    cycle at the 30 s budget on 2 threads, 560-655 ms before, 300-330 ms
+    now. (An older controller made only 0.68 of `faster`'s 0.9 m/s at
+    4 ms; the current one, with its velocity integrals, makes 0.905.)
+    Accuracy at 4 ms (build/cassie-walk accuracy: each action held 60 s,
+    mean over 20-60 s against its target): walk +0.7 %, faster +0.6 %,
+    slower +1.1 %, side-left/right sideways speed -0.4/-0.3 %, turns'
+    yaw rate +0.1/-0.1 %; a random action every 0.3 s for 60 s stays
+    upright on 20/20 seeds (the sideways velocity integral, ki_place_y in
+    src/cassie/control.c, removes a 3 % sideways shortfall the sidesteps
+    had at 4 ms, and -1.8/-2.3 % at 2 ms). Against the same controller on a 0.5 ms step
+    (build/cassie-walk physics 30, CAS_DT=0.0005): mean speed over 10-30 s
+    0.6037 vs 0.6037 m/s, step length 0.1956 vs 0.1944 m (+0.6 %), step
+    period 0.324 vs 0.322 s, pelvis height 0.973 vs 0.967 m with a
+    3.6 vs 2.3 mm spread: the stiff shin and heel springs are integrated
+    explicitly, and 4 ms is coarse for them. Over a 10 s walk (3.3-10 s,
+    the velocity integrals still settling) the speed is 0.640 vs 0.614
+    m/s. 5 ms and above are refused by cas_world_set_rates.
+  - Joint damping (the hips, knees, feet, foot cranks, shins, tarsi and
+    achilles rods) is read from this file but applied by cas_advance, not
+    by MuJoCo: with any damping MuJoCo's Euler step factorizes M + h D a
+    second time every step (6 % of it). cas_advance applies each dof's
+    damping implicitly on its own (b / (1 + h b / M_ii)), which keeps the
+    light achilles rods' spin stable at 4 ms; at 1 ms a 6 s walk matches
+    MuJoCo's own damping within 2 % (tests/test_cassie_walk.c).
   - Only the feet collide with the floor (contype 1 / conaffinity 1).
     Pelvis, thigh and shin geoms only collide with the course barriers
     (contype 2 / conaffinity 2), which keeps the contact count at a few
@@ -30,7 +62,9 @@
     defaults with a condim-3 floor; MuJoCo takes the larger).
   - Solver: Newton, 20 iterations, tolerance 1e-8. It converges in a few
     iterations here; 5 iterations, PGS or a dense Jacobian gave the same
-    speed, CG was half as fast and an elliptic cone 20 % slower.
+    speed, CG was half as fast and an elliptic cone 20 % slower. At 4 ms
+    a tolerance of 1e-4 counts the same instructions (it stops in about
+    two iterations anyway).
   - A pool of box geoms ("barrier0".."barrier11") for the barrier course,
     parked far away; src/cassie/course.c places them from the seed at init.
   - Sites at the middle of each foot (the controller's foot point).

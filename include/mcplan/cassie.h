@@ -97,7 +97,8 @@ void cas_world_free(cas_world *w);
  * `ctrl_every` steps (its output held in between), e.g. to compare with
  * the manufacturer's 0.5 ms or to trade fidelity for speed. Contact and
  * closed-chain time constants are kept at least two steps (the model's
- * 5 ms, raised to 2 dt above 2.5 ms: softer). Call before making states or
+ * 5 ms, raised to 2 dt above 2.5 ms: softer; cas_world_init applies this
+ * to the model's own step). Call before making states or
  * further contexts. MCP_ERR_CONFIG unless 0.1 ms <= dt <= 4 ms and the
  * control period dt * ctrl_every is at most 4 ms. */
 int cas_world_set_rates(cas_world *w, double dt, int ctrl_every);
@@ -118,7 +119,7 @@ void cas_state_start(cas_world *w, void *state);
 void cas_domain(cas_world *w, mcp_domain *dom);
 
 /* The domain's advance() on an explicit context (same contract).
- * `seconds` is rounded to whole timesteps (2 ms in models/cassie.xml);
+ * `seconds` is rounded to whole timesteps (4 ms in models/cassie.xml);
  * chunks that are whole timesteps add up bit-exactly. */
 int cas_advance(cas_ctx *c, void *state, int action, double seconds,
                 mcp_features *acc);
