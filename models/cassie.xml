@@ -10,18 +10,50 @@
     MIT licence; the full text is in models/LICENSE.cassie.
 
   What differs from the reference, and why:
-  - No meshes. Every geom is a primitive (capsule, box, sphere). The
-    reference meshes were visual only (contype 0), so the dynamics are the
-    same.
-  - Timestep 2 ms instead of 0.5 ms (the reference notes larger values stay
-    stable). The walking controller runs on every step (500 Hz). Measured
-    with the controller walking, one thread, this machine
-    (build/cassie-walk walk 20 MODEL): 0.5 ms 10-11x real time, 1 ms
-    19-21x, 2 ms 40-60x (depending on the machine's load). 4 ms with
-    8 ms constraint time constants (cas_world_set_rates) reaches 80-105x
-    and still walks, but softer: the fastest gait then makes 0.68 of its
-    0.9 m/s, so 2 ms is the default. Equality and contact solref stay at
-    0.005 s (>= 2 timesteps).
+  - No meshes, and no purely visual geoms. Every geom is a primitive
+    (capsule, box, sphere) that collides with something: the soles with
+    the floor, the pelvis, thigh, shin and tarsus with the barriers. The
+    reference meshes were visual only (contype 0) and every body has its
+    own inertial, so the dynamics are the same. The rods, springs, cranks
+    and hip links once had contype-0 capsules too; MuJoCo still posed and
+    bounded them every step (7 % of it), so they are gone.
+  - Timestep 4 ms instead of 0.5 ms (the reference notes larger values stay
+    stable); the walking controller runs on every step (250 Hz). The
+    equality and contact time constants below stay the model's 5 ms;
+    cas_world_set_rates floors them at two steps, so at 4 ms they act as
+    8 ms (MuJoCo's refsafe would do the same). cas_world_set_rates goes
+    back to finer steps (the tests walk at 0.5, 1 and 2 ms as well).
+    Instructions in cas_advance per simulated second of walking, counted
+    by callgrind (build/cassie-walk walk 6, collecting in cas_advance only):
+    the former 2 ms default 2.34e8; now 2 ms 2.03e8, 3 ms 1.36e8,
+    4 ms 1.03e8 (2.27x fewer than before). CPU-time real-time factor on
+    one thread (the Cassie figures of build/mcplan-bench, old and new side
+    by side on this loaded 2-core machine): 47-50x before, 101-112x now;
+    an MCDS
+    cycle at the 30 s budget on 2 threads, 560-655 ms before, 300-330 ms
+    now. (An older controller made only 0.68 of `faster`'s 0.9 m/s at
+    4 ms; the current one, with its velocity integrals, makes 0.905.)
+    Accuracy at 4 ms (build/cassie-walk accuracy: each action held 60 s,
+    mean over 20-60 s against its target): walk +0.7 %, faster +0.6 %,
+    slower +1.1 %, side-left/right sideways speed -0.4/-0.3 %, turns'
+    yaw rate +0.1/-0.1 %; a random action every 0.3 s for 60 s stays
+    upright on 20/20 seeds (the sideways velocity integral, ki_place_y in
+    src/cassie/control.c, removes a 3 % sideways shortfall the sidesteps
+    had at 4 ms, and -1.8/-2.3 % at 2 ms). Against the same controller on a 0.5 ms step
+    (build/cassie-walk physics 30, CAS_DT=0.0005): mean speed over 10-30 s
+    0.6037 vs 0.6037 m/s, step length 0.1956 vs 0.1944 m (+0.6 %), step
+    period 0.324 vs 0.322 s, pelvis height 0.973 vs 0.967 m with a
+    3.6 vs 2.3 mm spread: the stiff shin and heel springs are integrated
+    explicitly, and 4 ms is coarse for them. Over a 10 s walk (3.3-10 s,
+    the velocity integrals still settling) the speed is 0.640 vs 0.614
+    m/s. 5 ms and above are refused by cas_world_set_rates.
+  - Joint damping (the hips, knees, feet, foot cranks, shins, tarsi and
+    achilles rods) is read from this file but applied by cas_advance, not
+    by MuJoCo: with any damping MuJoCo's Euler step factorizes M + h D a
+    second time every step (6 % of it). cas_advance applies each dof's
+    damping implicitly on its own (b / (1 + h b / M_ii)), which keeps the
+    light achilles rods' spin stable at 4 ms; at 1 ms a 6 s walk matches
+    MuJoCo's own damping within 2 % (tests/test_cassie_walk.c).
   - Only the feet collide with the floor (contype 1 / conaffinity 1).
     Pelvis, thigh and shin geoms only collide with the course barriers
     (contype 2 / conaffinity 2), which keeps the contact count at a few
@@ -30,7 +62,9 @@
     defaults with a condim-3 floor; MuJoCo takes the larger).
   - Solver: Newton, 20 iterations, tolerance 1e-8. It converges in a few
     iterations here; 5 iterations, PGS or a dense Jacobian gave the same
-    speed, CG was half as fast and an elliptic cone 20 % slower.
+    speed, CG was half as fast and an elliptic cone 20 % slower. At 4 ms
+    a tolerance of 1e-4 counts the same instructions (it stops in about
+    two iterations anyway).
   - A pool of box geoms ("barrier0".."barrier11") for the barrier course,
     parked far away; src/cassie/course.c places them from the seed at init.
   - Sites at the middle of each foot (the controller's foot point).
@@ -38,7 +72,7 @@
 <mujoco model="cassie-mcplan">
   <compiler eulerseq="zyx" angle="degree" autolimits="true"/>
 
-  <option timestep="0.002" solver="Newton" iterations="20" tolerance="1e-8"/>
+  <option timestep="0.004" solver="Newton" iterations="20" tolerance="1e-8"/>
 
   <size nkey="1"/>
 
@@ -62,9 +96,6 @@
     <default class="sole">
       <geom type="capsule" contype="3" conaffinity="0" condim="3" friction="1 0.005 0.0001"
             rgba="0.15 0.15 0.15 1"/>
-    </default>
-    <default class="link">
-      <geom type="capsule" rgba="0.6 0.6 0.65 1"/>
     </default>
     <default class="barrier">
       <geom type="box" contype="0" conaffinity="2" condim="3" size="0.1 0.6 0.5"
@@ -105,12 +136,10 @@
         <inertial pos="-0.01793 0.0001 -0.04428" mass="1.82"
                   fullinertia="0.003431 0.003793 0.002135 -6.65e-07 -0.00084 3.99e-06"/>
         <joint name="left-hip-roll" class="hip-ry" range="-15 22.5"/>
-        <geom class="link" size="0.04" fromto="0 0 0 0 0 -0.07"/>
         <body name="left-hip-yaw" pos="0 0 -0.07" xyaxes="0 0 1 0 1 0">
           <inertial pos="0 -1e-05 -0.034277" mass="1.171"
                     fullinertia="0.002443 0.002803 0.000842 -4e-08 2.462e-07 -2.71e-08"/>
           <joint name="left-hip-yaw" class="hip-ry" range="-22.5 22.5"/>
-          <geom class="link" size="0.035" fromto="0 0 0 0 0 -0.09"/>
           <body name="left-hip-pitch" pos="0 0 -0.09" xyaxes="0 0 -1 1 0 0">
             <inertial pos="0.05946 5e-05 -0.03581" mass="5.52"
                       fullinertia="0.010898 0.029714 0.030257 -0.0002669 -5.721e-05 9.17e-06"/>
@@ -121,17 +150,14 @@
               <inertial pos="0.24719 0 0" mass="0.1567"
                         fullinertia="3.754e-06 0.004487 0.004488 -3.74e-08 -1.61e-08 0"/>
               <joint name="left-achilles-rod" type="ball" damping="0.01"/>
-              <geom class="link" size="0.007" fromto="0 0 0 0.5012 0 0"/>
             </body>
             <body name="left-knee" pos="0.12 0 0.0045" xyaxes="0.70711 -0.70711 0 0.70711 0.70711 0">
               <inertial pos="0.023 0.03207 -0.002181" mass="0.7578"
                         fullinertia="0.001376 0.0010335 0.0021637 -0.00039744 -4.085e-05 -5.374e-05"/>
               <joint name="left-knee" class="hip-pk" ref="-45" range="-164 -37"/>
-              <geom class="link" size="0.03" fromto="0 0 0 0.06068 0.04741 0"/>
               <body name="left-knee-spring" pos="0.06068 0.08241 0">
                 <inertial pos="0.0836 0.0034 0" mass="0.186"
                           fullinertia="5.215e-05 0.00041205 0.0003669 6.87e-06 0 0"/>
-                <geom class="link" size="0.01" fromto="0 0 0 0.16 0 0"/>
               </body>
               <body name="left-shin" pos="0.06068 0.04741 0">
                 <inertial pos="0.18338 0.001169 0.0002123" mass="0.577"
@@ -148,18 +174,15 @@
                     <inertial pos="0.081 0.0022 0" mass="0.126"
                               fullinertia="2.959e-05 0.00022231 0.0002007 7.15e-06 -6e-07 1e-07"/>
                     <joint name="left-heel-spring" type="hinge" stiffness="1250"/>
-                    <geom class="link" size="0.01" fromto="0 0 0 0.12 0 0"/>
                   </body>
                   <body name="left-foot-crank" pos="0.058 -0.034 0.02275">
                     <inertial pos="0.00493 2e-05 -0.00215" mass="0.1261"
                               fullinertia="2.6941e-05 4.9621e-05 6.3362e-05 -2.1e-09 -3.9623e-06 -1.09e-08"/>
                     <joint name="left-foot-crank" type="hinge" range="-140 -30" damping="1"/>
-                    <geom class="link" size="0.01" fromto="0 0 0 0.055 0 -0.00791"/>
                     <body name="left-plantar-rod" pos="0.055 0 -0.00791">
                       <inertial pos="0.17792 0 0" mass="0.1186"
                                 fullinertia="2.779e-06 0.001774 0.001775 -2.34e-08 -8.1e-09 0"/>
                       <joint name="left-plantar-rod" type="hinge"/>
-                      <geom class="link" size="0.006" fromto="0 0 0 0.35012 0 0"/>
                     </body>
                   </body>
                   <body name="left-foot" pos="0.408 -0.04 0">
@@ -182,12 +205,10 @@
         <inertial pos="-0.01793 0.0001 -0.04428" mass="1.82"
                   fullinertia="0.003431 0.003793 0.002135 6.65e-07 -0.00084 -3.99e-06"/>
         <joint name="right-hip-roll" class="hip-ry" range="-22.5 15"/>
-        <geom class="link" size="0.04" fromto="0 0 0 0 0 -0.07"/>
         <body name="right-hip-yaw" pos="0 0 -0.07" xyaxes="0 0 1 0 1 0">
           <inertial pos="0 1e-05 -0.034277" mass="1.171"
                     fullinertia="0.002443 0.002803 0.000842 4e-08 2.462e-07 2.71e-08"/>
           <joint name="right-hip-yaw" class="hip-ry" range="-22.5 22.5"/>
-          <geom class="link" size="0.035" fromto="0 0 0 0 0 -0.09"/>
           <body name="right-hip-pitch" pos="0 0 -0.09" xyaxes="0 0 -1 1 0 0">
             <inertial pos="0.05946 5e-05 0.03581" mass="5.52"
                       fullinertia="0.010898 0.029714 0.030257 -0.0002669 5.721e-05 -9.17e-06"/>
@@ -198,17 +219,14 @@
               <inertial pos="0.24719 0 0" mass="0.1567"
                         fullinertia="3.754e-06 0.004487 0.004488 -3.74e-08 1.61e-08 0"/>
               <joint name="right-achilles-rod" type="ball" damping="0.01"/>
-              <geom class="link" size="0.007" fromto="0 0 0 0.5012 0 0"/>
             </body>
             <body name="right-knee" pos="0.12 0 -0.0045" xyaxes="0.70711 -0.70711 0 0.70711 0.70711 0">
               <inertial pos="0.023 0.03207 0.002181" mass="0.7578"
                         fullinertia="0.001376 0.0010335 0.0021637 -0.00039744 4.085e-05 5.374e-05"/>
               <joint name="right-knee" class="hip-pk" ref="-45" range="-164 -37"/>
-              <geom class="link" size="0.03" fromto="0 0 0 0.06068 0.04741 0"/>
               <body name="right-knee-spring" pos="0.06068 0.08241 0">
                 <inertial pos="0.0836 0.0034 0" mass="0.186"
                           fullinertia="5.215e-05 0.00041205 0.0003669 6.87e-06 0 0"/>
-                <geom class="link" size="0.01" fromto="0 0 0 0.16 0 0"/>
               </body>
               <body name="right-shin" pos="0.06068 0.04741 0">
                 <inertial pos="0.18338 0.001169 -0.0002123" mass="0.577"
@@ -225,18 +243,15 @@
                     <inertial pos="0.081 0.0022 0" mass="0.126"
                               fullinertia="2.959e-05 0.00022231 0.0002007 7.15e-06 6e-07 -1e-07"/>
                     <joint name="right-heel-spring" type="hinge" stiffness="1250"/>
-                    <geom class="link" size="0.01" fromto="0 0 0 0.12 0 0"/>
                   </body>
                   <body name="right-foot-crank" pos="0.058 -0.034 -0.02275">
                     <inertial pos="0.00493 2e-05 0.00215" mass="0.1261"
                               fullinertia="2.6941e-05 4.9621e-05 6.3362e-05 -2.1e-09 3.9623e-06 1.09e-08"/>
                     <joint name="right-foot-crank" type="hinge" range="-140 -30" damping="1"/>
-                    <geom class="link" size="0.01" fromto="0 0 0 0.055 0 0.00791"/>
                     <body name="right-plantar-rod" pos="0.055 0 0.00791">
                       <inertial pos="0.17792 0 0" mass="0.1186"
                                 fullinertia="2.779e-06 0.001774 0.001775 -2.34e-08 8.1e-09 0"/>
                       <joint name="right-plantar-rod" type="hinge"/>
-                      <geom class="link" size="0.006" fromto="0 0 0 0.35012 0 0"/>
                     </body>
                   </body>
                   <body name="right-foot" pos="0.408 -0.04 0">

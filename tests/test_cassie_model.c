@@ -25,6 +25,13 @@ static void test_loads_flat(void **st) {
   assert_int_equal(w.m->neq, 4); /* achilles and plantar closed chains */
   assert_int_equal(w.n_barriers, 0);
   assert_true(fabs(mj_getTotalmass(w.m) - 33.3) < 0.1);
+  /* joint damping moved out of MuJoCo (no second factorization a step)
+   * into cas_advance, with the model's values */
+  int knee = w.m->jnt_dofadr[mj_name2id(w.m, mjOBJ_JOINT, "left-knee")];
+  int shin = w.m->jnt_dofadr[mj_name2id(w.m, mjOBJ_JOINT, "right-shin")];
+  assert_true(fabs(w.damping[knee] - 1.0) < 1e-12);
+  assert_true(fabs(w.damping[shin] - 0.1) < 1e-12);
+  for (int i = 0; i < w.m->nv; i++) assert_true(w.m->dof_damping[i] == 0);
   mcp_domain dom;
   cas_domain(&w, &dom);
   assert_string_equal(dom.name, "cassie");
@@ -43,7 +50,7 @@ static void test_loads_flat(void **st) {
   cas_world_free(&w);
 }
 
-/* The speed options (see the comment in models/cassie.xml): 2 ms steps,
+/* The speed options (see the comment in models/cassie.xml): 4 ms steps,
  * only the soles touch the floor, the robot never collides with itself,
  * and the barriers touch only the robot. */
 static void test_speed_options(void **st) {
@@ -52,7 +59,7 @@ static void test_speed_options(void **st) {
   char why[256] = "";
   assert_int_equal(cas_world_init(&w, MODEL, CAS_TERRAIN_COURSE, 3, why, sizeof why), MCP_OK);
   const mjModel *m = w.m;
-  assert_true(fabs(m->opt.timestep - 0.002) < 1e-12);
+  assert_true(fabs(m->opt.timestep - 0.004) < 1e-12);
   int floor = w.floor_geom;
   int robot = 0;
   for (int g = 0; g < m->ngeom; g++) {
