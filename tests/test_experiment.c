@@ -118,6 +118,25 @@ static void test_row_round_trip(void **st) {
     assert_int_equal(mcp_exp_row_parse(line, &b, why, sizeof why), 0);
     assert_true(rows_equal(&a, &b));
   }
+  /* The ablation keeps its own name and key. */
+  mcp_exp_row a = sample_row(7, MCP_PLANNER_MCDS, 0.6, 1), b;
+  a.cfg.no_seed = 1;
+  assert_string_equal(mcp_exp_planner_name(&a.cfg), "mcds-noseed");
+  assert_true(mcp_exp_row_format(&a, line, sizeof line) > 0);
+  assert_non_null(strstr(line, ",mcds-noseed,"));
+  assert_int_equal(mcp_exp_row_parse(line, &b, why, sizeof why), 0);
+  assert_true(rows_equal(&a, &b));
+  assert_int_equal(b.cfg.no_seed, 1);
+  mcp_exp_row c = a;
+  c.cfg.no_seed = 0;
+  assert_false(mcp_exp_config_eq(&a.cfg, &c.cfg));
+  mcp_planner_kind k;
+  int ns;
+  assert_int_equal(mcp_exp_planner_parse("mcds-noseed", &k, &ns), 0);
+  assert_true(k == MCP_PLANNER_MCDS && ns == 1);
+  assert_int_equal(mcp_exp_planner_parse("uct", &k, &ns), 0);
+  assert_true(k == MCP_PLANNER_UCT && ns == 0);
+  assert_int_equal(mcp_exp_planner_parse("uct-noseed", &k, &ns), -1);
   /* The header names as many columns as a row has. */
   int commas = 0;
   for (const char *p = mcp_exp_header(); *p; p++) commas += *p == ',';

@@ -12,6 +12,7 @@
 #include "support/toy.h"
 
 static int pool_nodes; /* max_nodes for make(); 0 = derived */
+static int no_seed;    /* cfg.no_seed for make() */
 
 /* Rollouts per batch for make(); 0 = the default. */
 static int batch_size = 0;
@@ -28,6 +29,7 @@ static mcp_planner *make(mcp_planner_kind kind, toy *t, double horizon,
   cfg.dgen = dgen;
   cfg.reroot = reroot;
   cfg.batch = batch_size;
+  cfg.no_seed = no_seed;
   int err = 99;
   mcp_planner *p = toy_planner_new(&cfg, &t->dom, &err);
   assert_non_null(p);
@@ -223,6 +225,36 @@ static void test_mcds_seed(void **st) {
   toy_planner_free(p);
 }
 
+/* The ablation: with no_seed the second cycle's first rollout is the
+ * rollout policy (repeat the executing action), not last cycle's plan. */
+static void test_mcds_no_seed(void **st) {
+  (void)st;
+  toy t;
+  chain(&t);
+  probe pr = {1, 0, 0};
+  mcp_dgen dg = {"probe", probe_pick, &pr};
+  batch_size = 1;
+  no_seed = 1;
+  mcp_planner *p = make(MCP_PLANNER_MCDS, &t, 1.5, 90.0, 2, &dg, 0);
+  batch_size = 0;
+  no_seed = 0;
+  toy_state s;
+  toy_start(&s);
+  int a = -1;
+  mcp_cycle_stats cs;
+  assert_int_equal(mcp_planner_plan(p, &s, 0, NULL, &a, &cs), MCP_OK);
+  /* the first cycle has no seed either way: the same plan as seeded MCDS */
+  assert_int_equal(a, 1);
+  mcp_features f = {0};
+  t.dom.advance(t.dom.ctx, &s, 0, t.dom.cycle, &f);
+  pr.on = 0;
+  assert_int_equal(mcp_planner_plan(p, &s, a, NULL, &a, &cs), MCP_OK);
+  assert_int_equal(cs.rollouts, 1);
+  for (int i = 0; i < cs.best_len; i++) assert_int_equal(cs.best_plan[i], 1);
+  assert_int_equal(a, 1);
+  toy_planner_free(p);
+}
+
 /* A seed that falls from the new prediction is only a bad first plan: the
  * planner still searches and returns an action. */
 static void test_mcds_seed_that_falls(void **st) {
@@ -344,6 +376,7 @@ int main(void) {
       cmocka_unit_test(test_chain_finds_the_one_survivor),
       cmocka_unit_test(test_chain_episode),
       cmocka_unit_test(test_mcds_seed),
+      cmocka_unit_test(test_mcds_no_seed),
       cmocka_unit_test(test_mcds_seed_that_falls),
       cmocka_unit_test(test_mcds_bad_generator_ends_search),
       cmocka_unit_test(test_mcds_uniform_depths),

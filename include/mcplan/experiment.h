@@ -39,6 +39,7 @@ typedef struct mcp_exp_config {
   char domain[MCP_EXP_NAME];
   char terrain[MCP_EXP_NAME];
   mcp_planner_kind planner;
+  int no_seed;     /* MCDS without its seed plan: named "mcds-noseed" */
   double horizon;  /* s */
   double budget;   /* simulated s per cycle */
   double noise;    /* m/s per simulator call */
@@ -66,6 +67,13 @@ typedef struct mcp_exp_row {
  * wall-time columns come last so `cut -d, -f1-19` compares runs. */
 #define MCP_EXP_COLUMNS 21
 const char *mcp_exp_header(void);
+
+/* A grid's planner names: the planner kinds ("blind", "uct", "mcds") and
+ * the ablation "mcds-noseed" (MCDS starting every cycle without last
+ * cycle's plan). Parse: 0, or -1 for an unknown name. */
+const char *mcp_exp_planner_name(const mcp_exp_config *c);
+int mcp_exp_planner_parse(const char *name, mcp_planner_kind *kind,
+                          int *no_seed);
 
 /* Write `row` as one CSV line with its newline into buf (NUL-terminated).
  * Numbers are the shortest text that reads back to the same double.
@@ -143,6 +151,7 @@ typedef struct mcp_exp_spec {
   const char *model; /* cassie MJCF; NULL = default */
   int n_planners, n_horizons, n_budgets, n_noises, n_cps, n_terrains;
   mcp_planner_kind planners[MCP_EXP_MAX_LIST];
+  int planner_no_seed[MCP_EXP_MAX_LIST]; /* with planners[]: "mcds-noseed" */
   double horizons[MCP_EXP_MAX_LIST], budgets[MCP_EXP_MAX_LIST];
   double noises[MCP_EXP_MAX_LIST], cps[MCP_EXP_MAX_LIST];
   const char *terrains[MCP_EXP_MAX_LIST]; /* NULL: the domain's default */

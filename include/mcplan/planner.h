@@ -117,6 +117,8 @@ typedef struct mcp_planner_cfg {
   int blind_action;     /* the blind planner's action; -1 = the domain's
                            default_action */
   int reroot;           /* UCT: keep the chosen subtree (off by default) */
+  int no_seed;          /* MCDS: start every cycle without last cycle's
+                           plan, an ablation (off by default) */
   mcp_reward_cfg reward;
   const mcp_dgen *dgen; /* MCDS: NULL = uniform */
   int threads;          /* rollout threads, the caller's included (1);

@@ -17,7 +17,8 @@ static void usage(FILE *f) {
       "every configuration. One row per trial is appended to --out as it\n"
       "finishes; a summary per configuration goes to stdout.\n\n"
       "grid (comma-separated lists):\n"
-      "  --planner LIST      blind,uct,mcds (blind)\n"
+      "  --planner LIST      blind,uct,mcds (blind); mcds-noseed: MCDS without\n"
+      "                      last cycle's plan (an ablation)\n"
       "  --horizon LIST      lookahead, s, each in [0.3, 19.2] (3)\n"
       "  --budget LIST       simulated s per 0.3 s cycle (30)\n"
       "  --noise LIST        velocity noise sigma per simulator call, m/s (0)\n"
@@ -151,18 +152,20 @@ int main(int argc, char **argv) {
       int n = split(v, items, MCP_EXP_MAX_LIST, f);
       if (n < 0) return 2;
       for (int k = 0; k < n; k++) {
-        int kind = mcp_planner_parse(items[k]);
-        if (kind < 0) {
+        mcp_planner_kind kind;
+        int no_seed;
+        if (mcp_exp_planner_parse(items[k], &kind, &no_seed)) {
           fprintf(stderr,
-                  "mcplan-experiment: unknown planner '%s' (blind, uct or "
-                  "mcds)\n",
+                  "mcplan-experiment: unknown planner '%s' (blind, uct, "
+                  "mcds or mcds-noseed)\n",
                   items[k]);
           return 2;
         }
         for (int j = 0; j < k; j++)
-          if ((int)s.planners[j] == kind)
+          if (s.planners[j] == kind && s.planner_no_seed[j] == no_seed)
             return fail("--planner: given twice:", items[k]);
-        s.planners[k] = (mcp_planner_kind)kind;
+        s.planners[k] = kind;
+        s.planner_no_seed[k] = no_seed;
       }
       s.n_planners = n;
     } else if (!strcmp(f, "--horizon")) {

@@ -130,7 +130,11 @@ int main(int argc, char **argv) {
     }
     fclose(f);
   }
-  mcp_report_info info = {dom->name, mcp_planner_name(o.planner.kind),
+  /* the ablation is named as mcplan-experiment names it */
+  const char *pname = o.planner.kind == MCP_PLANNER_MCDS && o.planner.no_seed
+                          ? "mcds-noseed"
+                          : mcp_planner_name(o.planner.kind);
+  mcp_report_info info = {dom->name, pname,
                            action_name, mcp_world_terrain(world), o.world.terrain_seed,
                            o.seed, o.planner.horizon, o.planner.budget,
                            o.planner.cp, o.episode.noise,

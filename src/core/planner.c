@@ -40,6 +40,7 @@ void mcp_planner_cfg_default(mcp_planner_cfg *cfg, mcp_planner_kind kind) {
   cfg->seed = 1;
   cfg->blind_action = -1;
   cfg->reroot = 0;
+  cfg->no_seed = 0;
   mcp_reward_cfg_default(&cfg->reward);
   cfg->dgen = NULL;
   cfg->threads = 1;

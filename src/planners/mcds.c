@@ -121,8 +121,9 @@ void mcds_plan(mcp_planner *p, int executing, int pred_terminal, int *action,
   /* The seed is last cycle's plan after the action it returned; it only
    * applies if that action is the one executing now. The first rollout
    * follows it, then the rollout policy to the horizon; a seed that now
-   * falls is just a low-scoring first plan. */
-  int seed_len = p->seed_first == executing ? p->seed_len : 0;
+   * falls is just a low-scoring first plan. `no_seed` (an ablation)
+   * starts from the rollout policy alone. */
+  int seed_len = !p->cfg.no_seed && p->seed_first == executing ? p->seed_len : 0;
   mcp_job *first = NULL;
   if (!mcp_tree_leaf(p, 0)) {
     first = &p->job[0];

@@ -46,7 +46,7 @@ int mcp_exp_row_format(const mcp_exp_row *r, char *buf, size_t n) {
                      "%s,%s,%s,%s,%s,%s,%s,%s,%ld,%llu,%llu,%d,%s,%s,%s,%d,"
                      "%s,%s,%s,%s,%s\n",
                      r->cfg.domain, r->cfg.terrain,
-                     mcp_planner_name(r->cfg.planner), d[0], d[1], d[2], d[3],
+                     mcp_exp_planner_name(&r->cfg), d[0], d[1], d[2], d[3],
                      d[4], r->trial, (unsigned long long)r->terrain_seed,
                      (unsigned long long)r->seed, r->success ? 1 : 0, d[5],
                      d[6], d[7], r->cycles, d[8], d[9], d[10], d[11], d[12]);
@@ -139,9 +139,7 @@ int mcp_exp_row_parse(const char *line, mcp_exp_row *r, char *why,
   if (bad < 0) {
     strcpy(r->cfg.domain, f[0]);
     strcpy(r->cfg.terrain, f[1]);
-    int k = mcp_planner_parse(f[2]);
-    if (k < 0) bad = 2;
-    else r->cfg.planner = (mcp_planner_kind)k;
+    if (mcp_exp_planner_parse(f[2], &r->cfg.planner, &r->cfg.no_seed)) bad = 2;
   }
   double *dst[] = {&r->cfg.horizon, &r->cfg.budget, &r->cfg.noise, &r->cfg.cp,
                    &r->cfg.duration};
@@ -176,6 +174,20 @@ int mcp_exp_row_parse(const char *line, mcp_exp_row *r, char *why,
   return 0;
 }
 
+const char *mcp_exp_planner_name(const mcp_exp_config *c) {
+  if (c->no_seed && c->planner == MCP_PLANNER_MCDS) return "mcds-noseed";
+  return mcp_planner_name(c->planner);
+}
+
+int mcp_exp_planner_parse(const char *name, mcp_planner_kind *kind,
+                          int *no_seed) {
+  *no_seed = !strcmp(name, "mcds-noseed");
+  int k = *no_seed ? (int)MCP_PLANNER_MCDS : mcp_planner_parse(name);
+  if (k < 0) return -1;
+  *kind = (mcp_planner_kind)k;
+  return 0;
+}
+
 static int cmp_d(double a, double b) { return (a > b) - (a < b); }
 
 int mcp_exp_row_cmp(const mcp_exp_row *a, const mcp_exp_row *b) {
@@ -183,6 +195,7 @@ int mcp_exp_row_cmp(const mcp_exp_row *a, const mcp_exp_row *b) {
   if (!c) c = strcmp(a->cfg.terrain, b->cfg.terrain);
   if (!c) c = ((int)a->cfg.planner > (int)b->cfg.planner) -
               ((int)a->cfg.planner < (int)b->cfg.planner);
+  if (!c) c = (a->cfg.no_seed > b->cfg.no_seed) - (a->cfg.no_seed < b->cfg.no_seed);
   if (!c) c = cmp_d(a->cfg.horizon, b->cfg.horizon);
   if (!c) c = cmp_d(a->cfg.budget, b->cfg.budget);
   if (!c) c = cmp_d(a->cfg.noise, b->cfg.noise);
@@ -440,7 +453,7 @@ int mcp_exp_merge(const char *out, const char *const *in, int n_in, char *why,
       snprintf(why, wn,
                "trial %ld of %s %s h=%g b=%g noise=%g appears twice: "
                "overlapping shards?",
-               d->trial, mcp_planner_name(d->cfg.planner), d->cfg.terrain,
+               d->trial, mcp_exp_planner_name(&d->cfg), d->cfg.terrain,
                d->cfg.horizon, d->cfg.budget, d->cfg.noise);
       rc = -1;
     }

@@ -118,7 +118,7 @@ void mcp_exp_summary_print(FILE *f, const mcp_exp_summary *s, long n) {
     snprintf(rate, sizeof rate, "%5.1f%% [%5.1f, %5.1f]", 100 * q->rate,
              100 * q->rate_lo, 100 * q->rate_hi);
     fprintf(f, "%-8s %-6s %-7s %7s %7s %6g %5s %5ld  %-22s  %-26s %9.2f\n",
-            q->cfg.domain, q->cfg.terrain, mcp_planner_name(q->cfg.planner),
+            q->cfg.domain, q->cfg.terrain, mcp_exp_planner_name(&q->cfg),
             h, b, q->cfg.noise, cp, q->n, rate, vel, q->sim_mean);
   }
 }
@@ -137,7 +137,7 @@ void mcp_exp_summary_csv(FILE *f, const mcp_exp_summary *s, long n) {
   for (long k = 0; k < n; k++) {
     const mcp_exp_summary *q = &s[k];
     fprintf(f, "%s,%s,%s", q->cfg.domain, q->cfg.terrain,
-            mcp_planner_name(q->cfg.planner));
+            mcp_exp_planner_name(&q->cfg));
     csv_num(f, q->cfg.horizon);
     csv_num(f, q->cfg.budget);
     csv_num(f, q->cfg.noise);
@@ -175,7 +175,7 @@ void mcp_exp_summary_md(FILE *f, const mcp_exp_summary *s, long n) {
     else
       snprintf(vel, sizeof vel, "-");
     fprintf(f, "| %s | %s | %s | %s | %g | %ld | %.1f %% (%.1f-%.1f) | %s |\n",
-            mcp_planner_name(q->cfg.planner), q->cfg.terrain, h, b,
+            mcp_exp_planner_name(&q->cfg), q->cfg.terrain, h, b,
             q->cfg.noise, q->n, 100 * q->rate, 100 * q->rate_lo,
             100 * q->rate_hi, vel);
   }

@@ -127,6 +127,7 @@ long mcp_exp_configs(const mcp_exp_spec *s, mcp_exp_config **out, char *why,
               snprintf(x.domain, sizeof x.domain, "%s", s->domain);
               snprintf(x.terrain, sizeof x.terrain, "%s", s->terrains[t]);
               x.planner = kind;
+              x.no_seed = kind == MCP_PLANNER_MCDS && s->planner_no_seed[p];
               x.noise = s->noises[z];
               x.duration = s->duration;
               if (!blind) {
@@ -196,6 +197,7 @@ static int runner_prepare(runner *r, const mcp_exp_config *c, uint64_t ts,
     o->planner.horizon = c->horizon;
     o->planner.budget = c->budget;
     o->planner.cp = c->cp;
+    o->planner.no_seed = c->no_seed;
   }
   o->episode.duration = c->duration;
   o->episode.noise = c->noise;
@@ -212,7 +214,7 @@ static int runner_prepare(runner *r, const mcp_exp_config *c, uint64_t ts,
   *out = mcp_planner_init(&o->planner, dom, r->pbuf, r->pcap, &err);
   if (!*out) {
     snprintf(why, wn, "%s with horizon %g, budget %g, cp %g: %s",
-             mcp_planner_name(c->planner), c->horizon, c->budget, c->cp,
+             mcp_exp_planner_name(c), c->horizon, c->budget, c->cp,
              mcp_strerror(err ? err : MCP_ERR_CONFIG));
     return err ? err : MCP_ERR_CONFIG;
   }

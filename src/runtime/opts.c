@@ -64,6 +64,7 @@ int mcp_opts_parse_one(mcp_opts *o, int argc, char **argv, int *i,
   if (!strcmp(f, "--list-actions")) return o->list_actions = 1;
   if (!strcmp(f, "--help") || !strcmp(f, "-h")) return o->help = 1;
   if (!strcmp(f, "--reroot")) return o->planner.reroot = 1;
+  if (!strcmp(f, "--no-seed")) return o->planner.no_seed = 1;
 
   static const char *const with_value[] = {
       "--domain", "--terrain", "--terrain-seed", "--model", "--planner",
@@ -177,6 +178,7 @@ const char *mcp_opts_usage(void) {
       "  --budget S                simulated seconds per 0.3 s cycle, hard (30)\n"
       "  --cp C                    UCT exploration constant\n"
       "  --reroot                  UCT: keep the chosen subtree between cycles\n"
+      "  --no-seed                 MCDS: forget last cycle's plan (an ablation)\n"
       "  --deadline-ms MS          wall-clock deadline per cycle (0 = none)\n"
       "  --nodes N                 node pool size (0 = derived from the budget)\n"
       "  --threads N               rollout threads (1); the plan does not depend on it\n"
