@@ -98,7 +98,7 @@ static void param(char *buf, size_t n, const mcp_exp_summary *q, double v) {
 }
 
 void mcp_exp_summary_print(FILE *f, const mcp_exp_summary *s, long n) {
-  fprintf(f, "%-8s %-6s %-7s %7s %7s %6s %5s %5s  %-22s  %-26s %9s\n",
+  fprintf(f, "%-8s %-6s %-11s %7s %7s %6s %5s %5s  %-22s  %-26s %9s\n",
           "domain", "terr.", "planner", "horizon", "budget", "noise", "cp",
           "n", "success [95% CI]", "vel. err m/s [95% CI]", "sim s/cyc");
   for (long k = 0; k < n; k++) {
@@ -117,7 +117,7 @@ void mcp_exp_summary_print(FILE *f, const mcp_exp_summary *s, long n) {
     char rate[48];
     snprintf(rate, sizeof rate, "%5.1f%% [%5.1f, %5.1f]", 100 * q->rate,
              100 * q->rate_lo, 100 * q->rate_hi);
-    fprintf(f, "%-8s %-6s %-7s %7s %7s %6g %5s %5ld  %-22s  %-26s %9.2f\n",
+    fprintf(f, "%-8s %-6s %-11s %7s %7s %6g %5s %5ld  %-22s  %-26s %9.2f\n",
             q->cfg.domain, q->cfg.terrain, mcp_exp_planner_name(&q->cfg),
             h, b, q->cfg.noise, cp, q->n, rate, vel, q->sim_mean);
   }
