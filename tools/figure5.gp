@@ -8,7 +8,7 @@ if (term eq 'svg') {
   set terminal term size 1000,420 font 'sans,10'
 }
 set datafile missing 'NaN'
-set key top center horizontal font ',9' samplen 2.5 width -1 opaque
+set key top center horizontal font ',9' samplen 2.5 width -1 noopaque
 set grid ytics lc '#dddddd'
 set yrange [0:1.22]
 set ytics 0,0.2,1 nomirror tc '#1f4fbf'

@@ -9,8 +9,9 @@ if (term eq 'svg') {
   set terminal term size 1000,760 font 'sans,10'
 }
 set datafile missing 'NaN'
-# The key sits in headroom above 1, clear of the curves.
-set key top center horizontal font ',9' samplen 2.5 width -1 opaque
+# The key sits in headroom above 1, clear of the curves; not opaque, so
+# the right-hand axis labels behind it stay readable.
+set key top center horizontal font ',9' samplen 2.5 width -1 noopaque
 set grid ytics lc '#dddddd'
 set yrange [0:1.22]
 set ytics 0,0.2,1 nomirror tc '#1f4fbf'
