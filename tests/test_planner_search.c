@@ -179,80 +179,84 @@ static int probe_pick(void *user, const mcp_planner *p, mcp_rng *rng, int *node,
   return mcp_dgen_uniform.pick(mcp_dgen_uniform.user, p, rng, node, action);
 }
 
+/* The chain's first MCDS cycle with the probe generator, one rollout a
+ * batch (a batch asks the generator again after it ran); then the state is
+ * advanced a cycle and the generator switched off, so the second cycle runs
+ * only its first rollout. */
+typedef struct seeded {
+  toy t;
+  probe pr;
+  mcp_dgen dg;
+  mcp_planner *p;
+  toy_state s;
+  int a;
+  int plan[MCP_MAX_PLAN];
+} seeded;
+
+static void seeded_first_cycle(seeded *x, int without_seed) {
+  chain(&x->t);
+  x->pr = (probe){1, 0, 0};
+  x->dg = (mcp_dgen){"probe", probe_pick, &x->pr};
+  batch_size = 1;
+  no_seed = without_seed;
+  x->p = make(MCP_PLANNER_MCDS, &x->t, 1.5, 90.0, 2, &x->dg, 0);
+  batch_size = 0;
+  no_seed = 0;
+  toy_start(&x->s);
+  x->a = -1;
+  mcp_cycle_stats cs;
+  assert_int_equal(mcp_planner_plan(x->p, &x->s, 0, NULL, &x->a, &cs), MCP_OK);
+  assert_true(x->pr.calls > 10);
+  /* the first cycle has no seed either way */
+  assert_int_equal(x->a, 1);
+  memcpy(x->plan, cs.best_plan, sizeof x->plan);
+  mcp_features f = {0};
+  x->t.dom.advance(x->t.dom.ctx, &x->s, 0, x->t.dom.cycle, &f);
+  x->pr.on = 0;
+  x->pr.calls = 0;
+}
+
 /* The next cycle's first rollout follows the seed (the rest of the last
  * best plan) and appends one rollout-policy action; a seed made for
  * another executing action is dropped. */
 static void test_mcds_seed(void **st) {
   (void)st;
-  toy t;
-  chain(&t);
-  probe pr = {1, 0, 0};
-  mcp_dgen dg = {"probe", probe_pick, &pr};
-  /* One rollout a batch: a batch asks the generator again after it ran. */
-  batch_size = 1;
-  mcp_planner *p = make(MCP_PLANNER_MCDS, &t, 1.5, 90.0, 2, &dg, 0);
-  batch_size = 0;
-  toy_state s;
-  toy_start(&s);
-  int a = -1;
+  seeded x;
+  seeded_first_cycle(&x, 0);
+  toy_state s1 = x.s;
+  int a = x.a;
   mcp_cycle_stats cs;
-  assert_int_equal(mcp_planner_plan(p, &s, 0, NULL, &a, &cs), MCP_OK);
-  assert_true(pr.calls > 10);
-  assert_int_equal(a, 1);
-  int plan[MCP_MAX_PLAN];
-  memcpy(plan, cs.best_plan, sizeof plan);
-
-  mcp_features f = {0};
-  t.dom.advance(t.dom.ctx, &s, 0, t.dom.cycle, &f);
-  pr.on = 0;
-  pr.calls = 0;
-  toy_state s1 = s;
-  assert_int_equal(mcp_planner_plan(p, &s, a, NULL, &a, &cs), MCP_OK);
-  assert_int_equal(pr.calls, 1);
+  assert_int_equal(mcp_planner_plan(x.p, &x.s, a, NULL, &a, &cs), MCP_OK);
+  assert_int_equal(x.pr.calls, 1);
   assert_int_equal(cs.rollouts, 1);
   assert_int_equal(cs.end, MCP_END_EXHAUSTED);
   assert_int_equal(cs.best_len, 5);
-  for (int i = 0; i < 4; i++) assert_int_equal(cs.best_plan[i], plan[i + 1]);
-  assert_int_equal(cs.best_plan[4], plan[4]);
+  for (int i = 0; i < 4; i++) assert_int_equal(cs.best_plan[i], x.plan[i + 1]);
+  assert_int_equal(cs.best_plan[4], x.plan[4]);
   assert_int_equal(a, 2);
   assert_true(cs.best_reward > 0.0);
 
   /* Executing something else than the seed assumed: repeat that instead. */
-  assert_int_equal(mcp_planner_plan(p, &s1, 0, NULL, &a, &cs), MCP_OK);
+  assert_int_equal(mcp_planner_plan(x.p, &s1, 0, NULL, &a, &cs), MCP_OK);
   assert_int_equal(cs.rollouts, 1);
   for (int i = 0; i < cs.best_len; i++) assert_int_equal(cs.best_plan[i], 0);
   assert_int_equal(a, 0);
-  toy_planner_free(p);
+  toy_planner_free(x.p);
 }
 
 /* The ablation: with no_seed the second cycle's first rollout is the
  * rollout policy (repeat the executing action), not last cycle's plan. */
 static void test_mcds_no_seed(void **st) {
   (void)st;
-  toy t;
-  chain(&t);
-  probe pr = {1, 0, 0};
-  mcp_dgen dg = {"probe", probe_pick, &pr};
-  batch_size = 1;
-  no_seed = 1;
-  mcp_planner *p = make(MCP_PLANNER_MCDS, &t, 1.5, 90.0, 2, &dg, 0);
-  batch_size = 0;
-  no_seed = 0;
-  toy_state s;
-  toy_start(&s);
-  int a = -1;
+  seeded x;
+  seeded_first_cycle(&x, 1);
+  int a = x.a;
   mcp_cycle_stats cs;
-  assert_int_equal(mcp_planner_plan(p, &s, 0, NULL, &a, &cs), MCP_OK);
-  /* the first cycle has no seed either way: the same plan as seeded MCDS */
-  assert_int_equal(a, 1);
-  mcp_features f = {0};
-  t.dom.advance(t.dom.ctx, &s, 0, t.dom.cycle, &f);
-  pr.on = 0;
-  assert_int_equal(mcp_planner_plan(p, &s, a, NULL, &a, &cs), MCP_OK);
+  assert_int_equal(mcp_planner_plan(x.p, &x.s, a, NULL, &a, &cs), MCP_OK);
   assert_int_equal(cs.rollouts, 1);
   for (int i = 0; i < cs.best_len; i++) assert_int_equal(cs.best_plan[i], 1);
   assert_int_equal(a, 1);
-  toy_planner_free(p);
+  toy_planner_free(x.p);
 }
 
 /* A seed that falls from the new prediction is only a bad first plan: the
