@@ -41,7 +41,7 @@ static mcp_episode_result run(const char *planner, const char *terrain, uint64_t
   assert_int_equal(mcp_episode_run(&o.episode, w, p, state, NULL, NULL, NULL, &res), 0);
   free(buf);
   free(state);
-  mcp_world_destroy(w);
+  mcp_world_free(w);
   return res;
 }
 

@@ -39,7 +39,7 @@ static void rig_make(rig *r, const char *terrain, uint64_t tseed,
 }
 
 static void rig_free(rig *r) {
-  mcp_world_destroy(r->world);
+  mcp_world_free(r->world);
   free(r->buf);
   free(r->state);
 }
@@ -109,8 +109,9 @@ static void test_noise_changes_the_world(void **st) {
   assert_true(a.distance != b.distance);
 }
 
-/* After init, a whole episode (world, rollouts, planning) allocates
- * nothing, for both planners. */
+/* After begin, a whole episode (world, rollouts, planning, the tally)
+ * allocates nothing, for both planners; begin allocates the wall-time
+ * array once (and a caller-provided one not even that). */
 static void test_episode_allocates_nothing(void **st) {
   (void)st;
   for (int k = MCP_PLANNER_UCT; k <= MCP_PLANNER_MCDS; k++) {
@@ -121,20 +122,98 @@ static void test_episode_allocates_nothing(void **st) {
     ec.duration = 9;
     ec.noise = 0.05;
     mcp_episode_result res;
+    mcp_episode ep;
+    mcp_episode_planner ps;
     test_alloc_counts before = test_alloc_get();
-    assert_int_equal(mcp_episode_run(&ec, r.world, r.p, r.state, NULL, NULL, NULL, &res), 0);
+    assert_int_equal(mcp_episode_begin(&ep, &ec, r.world, r.state, NULL, 0,
+                                       NULL, NULL, NULL), 0);
+    assert_int_equal(test_alloc_since(before), 1);
+    mcp_action_source src = mcp_episode_planner_source(&ps, r.p);
+    before = test_alloc_get();
+    while (!mcp_episode_done(&ep)) assert_int_equal(mcp_episode_step(&ep, &src), 0);
     assert_int_equal(test_alloc_since(before), 0);
+    mcp_episode_end(&ep, &res);
     assert_true(res.cycles > 5);
     rig_free(&r);
   }
 }
 
+/* A source that never plans (a silent remote planner): the running action
+ * repeats, nothing is tallied, and the episode is the blind walk's. */
+static int silent_ask(void *user, const mcp_episode *ep, const void *state,
+                      int running) {
+  (void)ep; (void)state; (void)running;
+  (*(int *)user)++;
+  return MCP_OK;
+}
+static int silent_answer(void *user, const mcp_episode *ep, int *next,
+                         mcp_cycle_stats *st, double *wall_ms) {
+  (void)user; (void)ep; (void)next; (void)st; (void)wall_ms;
+  return 0;
+}
+
+static void test_stepper_with_a_silent_source_walks_blind(void **st) {
+  (void)st;
+  mcp_episode_result blind = run("flat", 1, MCP_PLANNER_BLIND, 3, 0, 6);
+  rig r;
+  rig_make(&r, "flat", 1, MCP_PLANNER_BLIND, 3);
+  mcp_episode_cfg ec;
+  mcp_episode_cfg_default(&ec);
+  ec.duration = 6;
+  ec.noise_seed = 3 + 1000;
+  double wall[20];
+  mcp_episode ep;
+  /* Too little caller storage for 20 cycles is refused. */
+  assert_int_equal(mcp_episode_begin(&ep, &ec, r.world, r.state, wall, 19,
+                                     NULL, NULL, NULL), MCP_ERR_SIZE);
+  assert_int_equal(mcp_episode_begin(&ep, &ec, r.world, r.state, wall, 20,
+                                     NULL, NULL, NULL), 0);
+  int asked = 0;
+  mcp_action_source src = {silent_ask, silent_answer, &asked};
+  while (!mcp_episode_done(&ep)) assert_int_equal(mcp_episode_step(&ep, &src), 0);
+  mcp_episode_result res;
+  mcp_episode_end(&ep, &res);
+  assert_int_equal(asked, 20);
+  assert_int_equal(res.cycles, 20);
+  assert_true(res.success == blind.success && res.distance == blind.distance);
+  assert_true(res.sim_seconds_per_cycle_mean == 0 && res.pool_high_water == 0);
+  rig_free(&r);
+}
+
+/* The planar biped opens through its kind, without the list of worlds (a
+ * core-only program), and the list finds the same kind by name. */
+static void test_world_opens_by_kind(void **st) {
+  (void)st;
+  mcp_world_cfg wc = {NULL, "steps", 4, NULL};
+  char why[256];
+  mcp_world *w = mcp_world_open(&mcp_world_kind_biped2d, &wc, why, sizeof why);
+  assert_non_null(w);
+  assert_ptr_equal(mcp_world_kind_of(w), &mcp_world_kind_biped2d);
+  assert_string_equal(mcp_world_domain(w)->name, "biped2d");
+  assert_string_equal(mcp_world_terrain(w), "steps");
+  mcp_world_free(w);
+  assert_ptr_equal(mcp_world_kind_find("biped2d"), &mcp_world_kind_biped2d);
+  assert_ptr_equal(mcp_world_kind_find("cassie"), &mcp_world_kind_cassie);
+  assert_null(mcp_world_kind_find("quadruped"));
+  int n = 0;
+  for (const mcp_world_kind *const *k = mcp_world_kinds(); *k; k++) n++;
+  assert_int_equal(n, 2);
+  wc.domain = "quadruped";
+  assert_null(mcp_world_create(&wc, why, sizeof why));
+  assert_string_equal(why, "unknown domain 'quadruped' (biped2d or cassie)");
+  wc.terrain = "moon";
+  assert_null(mcp_world_open(&mcp_world_kind_biped2d, &wc, why, sizeof why));
+  assert_string_equal(why, "unknown biped2d terrain 'moon' (flat, steps or gaps)");
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
+      cmocka_unit_test(test_world_opens_by_kind),
       cmocka_unit_test(test_mcds_crosses_gaps_blind_cannot),
       cmocka_unit_test(test_same_seeds_same_episode),
       cmocka_unit_test(test_noise_changes_the_world),
       cmocka_unit_test(test_episode_allocates_nothing),
+      cmocka_unit_test(test_stepper_with_a_silent_source_walks_blind),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -195,7 +195,7 @@ static void trace_replay(void **st) {
     assert_int_equal(frm_trace_read(b, dom, rows, 16, why, sizeof why), -1);
     fclose(b);
   }
-  mcp_world_destroy(w);
+  mcp_world_free(w);
 }
 
 static int need_display(void) {
@@ -281,7 +281,7 @@ static void render_frame(void **st) {
   free(a);
   free(b);
   frm_view_free(&v);
-  mcp_world_destroy(w);
+  mcp_world_free(w);
 }
 
 /* The program: replays the trace and writes a sheet of two small frames;

@@ -45,7 +45,7 @@ static int setup(void **ctx) {
 
 static int teardown(void **ctx) {
   fixture *f = *ctx;
-  mcp_world_destroy(f->world);
+  mcp_world_free(f->world);
   free(f->state);
   free(f->scratch);
   free(f);
@@ -63,7 +63,7 @@ static void test_state_round_trip(void **ctx) {
   int n = encode_state(f, &f->st);
   assert_int_equal(n, mcplan_robot_state_t_encoded_size(&f->st));
   assert_true(n <= mlcm_msg_max_encoded());
-  assert_int_equal(mlcm_decode_state(f->buf, n, &f->st2), MLCM_ACCEPT);
+  assert_int_equal(mlcm_state_parse(f->buf, n, &f->st2), MLCM_ACCEPT);
   assert_memory_equal(f->st2.state, f->state, f->dom->state_size);
   assert_true(f->st2.x == f->st.x && f->st2.cycle == 0 && f->st2.run_id == 77);
   assert_true(mlcm_name_eq(f->st2.domain, "biped2d"));
@@ -79,28 +79,28 @@ static void test_decode_rejects_bad_bytes(void **ctx) {
   int n = encode_state(f, &f->st);
   /* Truncated anywhere, or one byte too many. */
   for (int cut = 0; cut < n; cut += 97)
-    assert_int_equal(mlcm_decode_state(f->buf, cut, &f->st2), MLCM_REJ_DECODE);
-  assert_int_equal(mlcm_decode_state(f->buf, n - 1, &f->st2), MLCM_REJ_DECODE);
+    assert_int_equal(mlcm_state_parse(f->buf, cut, &f->st2), MLCM_REJ_DECODE);
+  assert_int_equal(mlcm_state_parse(f->buf, n - 1, &f->st2), MLCM_REJ_DECODE);
   f->buf[n] = 0;
-  assert_int_equal(mlcm_decode_state(f->buf, n + 1, &f->st2), MLCM_REJ_DECODE);
-  assert_int_equal(mlcm_decode_state(NULL, n, &f->st2), MLCM_REJ_DECODE);
+  assert_int_equal(mlcm_state_parse(f->buf, n + 1, &f->st2), MLCM_REJ_DECODE);
+  assert_int_equal(mlcm_state_parse(NULL, n, &f->st2), MLCM_REJ_DECODE);
   /* A message of another type: the fingerprint differs. */
   mcplan_action_cmd_t a;
   mlcm_action_fill(&a, f->dom, 77, 1, 0);
   int k = mcplan_action_cmd_t_encode(f->buf2, 0, sizeof f->buf2, &a);
-  assert_int_equal(mlcm_decode_state(f->buf2, k, &f->st2), MLCM_REJ_DECODE);
-  assert_int_equal(mlcm_decode_terrain(f->buf2, k, &f->terrain), MLCM_REJ_DECODE);
+  assert_int_equal(mlcm_state_parse(f->buf2, k, &f->st2), MLCM_REJ_DECODE);
+  assert_int_equal(mlcm_terrain_parse(f->buf2, k, &f->terrain), MLCM_REJ_DECODE);
   mcplan_planner_status_t s;
-  assert_int_equal(mlcm_decode_status(f->buf2, k, &s), MLCM_REJ_DECODE);
-  assert_int_equal(mlcm_decode_action(f->buf2, k, &a), MLCM_ACCEPT);
+  assert_int_equal(mlcm_status_parse(f->buf2, k, &s), MLCM_REJ_DECODE);
+  assert_int_equal(mlcm_action_parse(f->buf2, k, &a), MLCM_ACCEPT);
   /* Random bytes of random lengths never decode. */
   mcp_rng r;
   mcp_rng_seed(&r, 5);
   for (int t = 0; t < 2000; t++) {
     int len = 1 + (int)mcp_rng_below(&r, sizeof f->buf2 - 1);
     for (int i = 0; i < len; i++) f->buf2[i] = (uint8_t)mcp_rng_next(&r);
-    assert_int_equal(mlcm_decode_state(f->buf2, len, &f->st2), MLCM_REJ_DECODE);
-    assert_int_equal(mlcm_decode_action(f->buf2, len, &a), MLCM_REJ_DECODE);
+    assert_int_equal(mlcm_state_parse(f->buf2, len, &f->st2), MLCM_REJ_DECODE);
+    assert_int_equal(mlcm_action_parse(f->buf2, len, &a), MLCM_REJ_DECODE);
   }
 }
 
@@ -179,13 +179,13 @@ static void test_status_check(void **ctx) {
   st.best_reward = 0.5;
   mlcm_pcounts c;
   memset(&c, 0, sizeof c);
-  c.rejected[MLCM_REJ_VALUE] = 4;
+  c.rejected[MLCM_REJ_SLOT(MLCM_REJ_VALUE)] = 4;
   mcplan_planner_status_t s, t;
   mlcm_status_fill(&s, d, &pc, 9, 77, 3, 2, &st, 0.02, 1, &c);
   int n = mcplan_planner_status_t_encode(f->buf, 0, sizeof f->buf, &s);
-  assert_int_equal(mlcm_decode_status(f->buf, n, &t), MLCM_ACCEPT);
+  assert_int_equal(mlcm_status_parse(f->buf, n, &t), MLCM_ACCEPT);
   assert_int_equal(mlcm_status_check(&t, d, 77, 3), MLCM_ACCEPT);
-  assert_int_equal(t.rejected[MLCM_REJ_VALUE], 4);
+  assert_int_equal(t.rejected[MLCM_REJ_SLOT(MLCM_REJ_VALUE)], 4);
   assert_int_equal(t.best_plan[0], 1);
   assert_int_equal(mlcm_status_check(&t, d, 77, 4), MLCM_REJ_CYCLE);
   assert_int_equal(mlcm_status_check(&t, d, 76, 3), MLCM_REJ_DOMAIN);
@@ -241,7 +241,7 @@ static void test_terrain_platforms(void **ctx) {
   assert_int_equal(mlcm_terrain_check(t2), MLCM_REJ_VALUE);
   assert_true(mlcm_terrain_id(t2) != t->terrain_id);
   free(t2);
-  mcp_world_destroy(w2);
+  mcp_world_free(w2);
 }
 
 static void test_names(void **ctx) {
@@ -255,7 +255,7 @@ static void test_names(void **ctx) {
   mlcm_name_get(n, out);
   assert_string_equal(out, "a-?ery-long-name");
   for (int r = 0; r < MLCM_REJ__COUNT; r++)
-    assert_string_not_equal(mlcm_rej_name(r), "unknown");
+    assert_string_not_equal(mlcm_rej_name(MLCM_REJ_OF_SLOT(r)), "unknown");
 }
 
 int main(void) {

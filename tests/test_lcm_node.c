@@ -42,7 +42,7 @@ typedef struct fixture {
 static void on_action(const lcm_recv_buf_t *rb, const char *ch, void *user) {
   (void)ch;
   heard *h = user;
-  if (mlcm_decode_action(rb->data, (int)rb->data_size, &h->action) == MLCM_ACCEPT)
+  if (mlcm_action_parse(rb->data, (int)rb->data_size, &h->action) == MLCM_ACCEPT)
     h->actions++;
   else
     h->bad++;
@@ -51,7 +51,7 @@ static void on_action(const lcm_recv_buf_t *rb, const char *ch, void *user) {
 static void on_status(const lcm_recv_buf_t *rb, const char *ch, void *user) {
   (void)ch;
   heard *h = user;
-  if (mlcm_decode_status(rb->data, (int)rb->data_size, &h->status) == MLCM_ACCEPT)
+  if (mlcm_status_parse(rb->data, (int)rb->data_size, &h->status) == MLCM_ACCEPT)
     h->statuses++;
   else
     h->bad++;
@@ -86,9 +86,9 @@ static int setup(void **ctx) {
 
 static int teardown(void **ctx) {
   fixture *f = *ctx;
-  mlcm_pnode_destroy(f->node);
+  mlcm_pnode_free(f->node);
   lcm_destroy(f->lcm);
-  mcp_world_destroy(f->world);
+  mcp_world_free(f->world);
   free(f->state);
   free(f);
   return 0;
@@ -154,7 +154,7 @@ static void test_answers_next_cycle(void **ctx) {
   send_state(f, 41, 1, first); /* f->state no longer matches t: still stale */
   assert_int_equal(step(f), 0);
   assert_int_equal(f->h.actions, before);
-  assert_true(mlcm_pnode_counts(f->node)->rejected[MLCM_REJ_CYCLE] >= 1);
+  assert_true(mlcm_pnode_counts(f->node)->rejected[MLCM_REJ_SLOT(MLCM_REJ_CYCLE)] >= 1);
 }
 
 static void test_follows_restarted_world(void **ctx) {
@@ -178,7 +178,7 @@ static void test_follows_restarted_world(void **ctx) {
     assert_int_equal(step(f), 1);
   }
   mcp_world_start(f->world, f->state);
-  int rej = mlcm_pnode_counts(f->node)->rejected[MLCM_REJ_CYCLE];
+  int rej = mlcm_pnode_counts(f->node)->rejected[MLCM_REJ_SLOT(MLCM_REJ_CYCLE)];
   for (int k = 0; k < 5; k++) {
     send_state(f, 99, 0, 0);
     assert_int_equal(step(f), 0);
@@ -189,7 +189,7 @@ static void test_follows_restarted_world(void **ctx) {
   advance(f, 0);
   send_state(f, 99, 2, 0);
   assert_int_equal(step(f), 1);
-  assert_int_equal(mlcm_pnode_counts(f->node)->rejected[MLCM_REJ_CYCLE], rej + 6);
+  assert_int_equal(mlcm_pnode_counts(f->node)->rejected[MLCM_REJ_SLOT(MLCM_REJ_CYCLE)], rej + 6);
   assert_int_equal(f->h.action.cycle, 3);
 }
 
@@ -203,7 +203,7 @@ static void test_rejects_garbage_and_forgeries(void **ctx) {
     lcm_publish(f->lcm, k % 2 ? MLCM_CH_STATE : MLCM_CH_TERRAIN, f->buf, len);
   }
   assert_int_equal(step(f), 0);
-  assert_int_equal(mlcm_pnode_counts(f->node)->rejected[MLCM_REJ_DECODE], 50);
+  assert_int_equal(mlcm_pnode_counts(f->node)->rejected[MLCM_REJ_SLOT(MLCM_REJ_DECODE)], 50);
   assert_int_equal(f->h.actions, 0);
   /* A state on another terrain, a forged cycle (time does not follow). */
   send_state(f, 41, 0, 0);
@@ -211,10 +211,10 @@ static void test_rejects_garbage_and_forgeries(void **ctx) {
   int n = mcplan_robot_state_t_encode(f->buf, 0, sizeof f->buf, &f->msg);
   lcm_publish(f->lcm, MLCM_CH_STATE, f->buf, n);
   assert_int_equal(step(f), 1); /* the genuine one */
-  assert_int_equal(mlcm_pnode_counts(f->node)->rejected[MLCM_REJ_DOMAIN], 1);
+  assert_int_equal(mlcm_pnode_counts(f->node)->rejected[MLCM_REJ_SLOT(MLCM_REJ_DOMAIN)], 1);
   send_state(f, 41, 7, 0);
   assert_int_equal(step(f), 0);
-  assert_int_equal(mlcm_pnode_counts(f->node)->rejected[MLCM_REJ_CYCLE], 1);
+  assert_int_equal(mlcm_pnode_counts(f->node)->rejected[MLCM_REJ_SLOT(MLCM_REJ_CYCLE)], 1);
   /* A terrain message for our own terrain changes nothing; a corrupt one
    * is counted. */
   n = mcplan_terrain_t_encode(f->buf, 0, sizeof f->buf, &f->terrain);
@@ -223,7 +223,7 @@ static void test_rejects_garbage_and_forgeries(void **ctx) {
   n = mcplan_terrain_t_encode(f->buf, 0, sizeof f->buf, &f->terrain);
   lcm_publish(f->lcm, MLCM_CH_TERRAIN, f->buf, n);
   step(f);
-  assert_int_equal(mlcm_pnode_counts(f->node)->rejected[MLCM_REJ_VALUE], 1);
+  assert_int_equal(mlcm_pnode_counts(f->node)->rejected[MLCM_REJ_SLOT(MLCM_REJ_VALUE)], 1);
 }
 
 static void test_no_allocation_when_running(void **ctx) {

@@ -64,7 +64,7 @@ static void send_status(fake *f, int64_t run, int cycle, int action) {
 static void on_state(const lcm_recv_buf_t *rb, const char *ch, void *user) {
   (void)ch;
   fake *f = user;
-  assert_int_equal(mlcm_decode_state(rb->data, (int)rb->data_size, &f->st), MLCM_ACCEPT);
+  assert_int_equal(mlcm_state_parse(rb->data, (int)rb->data_size, &f->st), MLCM_ACCEPT);
   int c = f->st.cycle;
   assert_true(c >= 0 && c < 64);
   f->exec[c] = f->st.executing;
@@ -138,7 +138,7 @@ static int setup(void **ctx) {
 
 static int teardown(void **ctx) {
   fixture *f = *ctx;
-  mlcm_snode_destroy(f->node);
+  mlcm_snode_free(f->node);
   lcm_destroy(f->lcm);
   fclose(f->trace_f);
   free(f->trace);
@@ -189,11 +189,11 @@ static void test_rejects_hostile_messages(void **ctx) {
   /* Per cycle: another run (domain), past and future and a second answer
    * (cycle), unknown index and wrong parameters (action), NaN (value),
    * garbage on two channels (decode), a status for another cycle (cycle). */
-  assert_int_equal(res.rejected[MLCM_REJ_DOMAIN], 10);
-  assert_int_equal(res.rejected[MLCM_REJ_ACTION], 20);
-  assert_int_equal(res.rejected[MLCM_REJ_VALUE], 10);
-  assert_int_equal(res.rejected[MLCM_REJ_DECODE], 20);
-  assert_int_equal(res.rejected[MLCM_REJ_CYCLE], 40);
+  assert_int_equal(res.rejected[MLCM_REJ_SLOT(MLCM_REJ_DOMAIN)], 10);
+  assert_int_equal(res.rejected[MLCM_REJ_SLOT(MLCM_REJ_ACTION)], 20);
+  assert_int_equal(res.rejected[MLCM_REJ_SLOT(MLCM_REJ_VALUE)], 10);
+  assert_int_equal(res.rejected[MLCM_REJ_SLOT(MLCM_REJ_DECODE)], 20);
+  assert_int_equal(res.rejected[MLCM_REJ_SLOT(MLCM_REJ_CYCLE)], 40);
   assert_int_equal(res.duplicates, 10);
   assert_int_equal(res.statuses, 10);
 }

@@ -215,7 +215,7 @@ static void test_biped2d_threads_lockstep(void **st) {
     free(state);
     for (int t = 0; t < MAX_T; t++) drop(p[t]);
   }
-  mcp_world_destroy(w);
+  mcp_world_free(w);
 }
 
 /* Cassie: every thread has its own mjData; 1 and 2 threads plan the same
@@ -256,7 +256,7 @@ static void test_cassie_threads_lockstep(void **st) {
   }
   free(state);
   for (int t = 0; t < 2; t++) drop(p[t]);
-  mcp_world_destroy(w);
+  mcp_world_free(w);
 }
 
 static void test_no_allocation_threads(void **st) {

@@ -209,6 +209,6 @@ int main(int argc, char **argv) {
   free(times);
   free(qpos);
   free(rows);
-  mcp_world_destroy(world);
+  mcp_world_free(world);
   return 0;
 }

@@ -70,7 +70,7 @@ int main(int argc, char **argv) {
   for (lcm_eventlog_event_t *e; (e = lcm_eventlog_read_next_event(log));
        lcm_eventlog_free_event(e)) {
     if (!have_terrain && !strcmp(e->channel, ch_terrain)) {
-      if (mlcm_decode_terrain(e->data, e->datalen, &terrain) != MLCM_ACCEPT ||
+      if (mlcm_terrain_parse(e->data, e->datalen, &terrain) != MLCM_ACCEPT ||
           mlcm_terrain_check(&terrain) != MLCM_ACCEPT) {
         bad++;
         continue;
@@ -97,7 +97,7 @@ int main(int argc, char **argv) {
       have_terrain = 1;
     } else if (have_terrain && !strcmp(e->channel, ch_state)) {
       static _Alignas(64) unsigned char scratch[MCPLAN_ROBOT_STATE_T_MAX_STATE_BYTES];
-      if (mlcm_decode_state(e->data, e->datalen, &st) != MLCM_ACCEPT ||
+      if (mlcm_state_parse(e->data, e->datalen, &st) != MLCM_ACCEPT ||
           mlcm_state_check(&st, dom, terrain.terrain_id, scratch) != MLCM_ACCEPT) {
         bad++;
         continue;
@@ -114,7 +114,7 @@ int main(int argc, char **argv) {
       memcpy(arena + cyc[ncyc].off, scratch, state_size);
       ncyc++;
     } else if (have_terrain && !strcmp(e->channel, ch_status)) {
-      if (mlcm_decode_status(e->data, e->datalen, &status) == MLCM_ACCEPT &&
+      if (mlcm_status_parse(e->data, e->datalen, &status) == MLCM_ACCEPT &&
           status.run_id == run_id)
         have_status = 1;
     }
@@ -167,6 +167,6 @@ int main(int argc, char **argv) {
   free(state);
   free(cyc);
   free(arena);
-  mcp_world_destroy(world);
+  mcp_world_free(world);
   return 0;
 }

@@ -81,7 +81,8 @@ lockstep_equal() {
     local cycles; cycles=$(json "$tmp/sim$k.json" cycles)
     echo "  run $k: $cycles cycles, run id $(json "$tmp/sim$k.json" run_id)," \
          "$(json "$tmp/sim$k.json" action_misses) misses"
-    check "run $k: at least $min cycles" [ "$cycles" -ge "$min" ]
+    check "run $k: $(json "$tmp/run.json" cycles) cycles as in process, and at least $min" \
+      test "$cycles" = "$(json "$tmp/run.json" cycles)" -a "$cycles" -ge "$min"
     check "run $k: the same trace as mcplan-run (actions, states, search statistics)" \
       cmp -s "$tmp/run.csv" "$tmp/sim$k.csv"
     check "run $k: the same result JSON" [ "$(json_core "$tmp/run.json")" = "$(json_core "$tmp/sim$k.json")" ]
@@ -138,7 +139,15 @@ fuzz() {
   echo "  planner: $(cat "$tmp/planner.log.out")"
   check "world exited normally" [ "$rc" = 0 ]
   check "planner exited normally" [ "$prc" = 0 ]
-  check "world ran all 30 cycles or fell (no hang)" [ "$cycles" -ge 1 ]
+  # 9 s are 30 cycles of 0.3 s; a fall (the controller's, not the
+  # transport's) ends the run in the cycle it happens in, and nothing else
+  # may end it early.
+  local fell expect
+  fell=$(json "$tmp/sim.json" fell_at)
+  if [ "$(json "$tmp/sim.json" success)" = true ]; then expect=30
+  else expect=$(awk -v f="$fell" 'BEGIN { c = f / 0.3; n = int(c); if (n < c - 1e-9) n++; print n }'); fi
+  check "world ran all 30 cycles, or fell and stopped in the cycle of its fall ($cycles cycles, fell at $fell)" \
+    [ "$cycles" = "$expect" ]
   check "at least 90 % of cycles got the planner's action" [ $((actions * 10)) -ge $((cycles * 9)) ]
   check "world rejected messages" [ "$world_rej" -gt 50 ]
   check "planner rejected messages" [ "$planner_rej" -gt 50 ]

@@ -31,7 +31,7 @@ int main(void) {
   mcp_cycle_stats st;
   if (mcp_planner_plan(p, state, d->default_action, NULL, &a, &st)) return 1;
   printf("%s\n", d->action_names[a]);
-  mcp_world_destroy(w);
+  mcp_world_free(w);
   return 0;
 }
 C

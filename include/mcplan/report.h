@@ -22,6 +22,9 @@ typedef struct mcp_report_info {
   const char *svg; /* picture written, or NULL */
 } mcp_report_info;
 
+/* The result as JSON members ("success": true, ...), without braces, so a
+ * program can add its own members to the same object. */
+void mcp_episode_result_json(FILE *f, const mcp_episode_result *res);
 /* The JSON members (no braces): the run's description, then
  * mcp_episode_result_json. */
 void mcp_report_json(FILE *f, const mcp_report_info *info,
@@ -29,28 +32,6 @@ void mcp_report_json(FILE *f, const mcp_report_info *info,
 /* The text summary (a few lines). */
 void mcp_report_text(FILE *f, const mcp_report_info *info,
                      const mcp_episode_result *res);
-
-/* The cycles an episode of `duration` s runs (a part cycle rounds up). */
-int mcp_episode_cycles(double duration, double cycle);
-
-/* Planning statistics summed cycle by cycle into an episode result, so an
- * episode in process and mcplan-sim over LCM count alike. */
-typedef struct mcp_episode_tally {
-  double sim_sum, rollouts_sum, wall_sum;
-  int planned, timed;
-  double *wall_ms; /* caller's array of MCP_EPISODE_MAX_TIMED */
-} mcp_episode_tally;
-
-void mcp_episode_tally_init(mcp_episode_tally *t, double *wall_ms);
-/* One planned cycle: its statistics and wall milliseconds. */
-void mcp_episode_tally_add(mcp_episode_tally *t, mcp_episode_result *res,
-                           const mcp_cycle_stats *st, double wall_ms);
-/* After the last cycle (res->cycles set): the outcome from the world's
- * accumulated features (`cycles` planned for, the domain's `cycle`) and
- * the means and p99 of the planning statistics. */
-void mcp_episode_tally_finish(mcp_episode_tally *t, mcp_episode_result *res,
-                              const mcp_features *acc, int cycles,
-                              double cycle);
 
 /* The per-cycle trace (CSV): the header line, and one row for cycle
  * `cycle` (the state at its start, the action running during it and the

@@ -32,10 +32,34 @@ typedef struct mcp_world_cfg {
 /* An opaque world: the domain plus whatever owns its memory. */
 typedef struct mcp_world mcp_world;
 
-/* Build a world (allocates, once). On failure returns NULL and writes a
- * one-line reason into `why` (if given). */
+/* A kind of world: one domain's backend (world_<domain>.c), which fills a
+ * world from a config or returns a negative number with a reason. */
+typedef struct mcp_world_kind {
+  const char *name;     /* "biped2d": --domain, and the domain's name */
+  const char *terrains; /* the terrain kinds, for messages: "flat or course" */
+  int (*open)(mcp_world *w, const mcp_world_cfg *cfg, char *why, size_t n);
+} mcp_world_kind;
+
+/* The kinds compiled in. The planar biped's needs only the core library;
+ * Cassie's lives with MuJoCo. */
+extern const mcp_world_kind mcp_world_kind_biped2d;
+extern const mcp_world_kind mcp_world_kind_cassie;
+
+/* Build a world of `kind` (allocates, once; cfg->domain is not read). On
+ * failure returns NULL and writes a one-line reason into `why` (if
+ * given). */
+mcp_world *mcp_world_open(const mcp_world_kind *kind, const mcp_world_cfg *cfg,
+                          char *why, size_t why_len);
+void mcp_world_free(mcp_world *w);
+const mcp_world_kind *mcp_world_kind_of(const mcp_world *w);
+
+/* By name, over the list of every kind (src/runtime/world_list.c, in the
+ * library that has every backend): the kinds, NULL-terminated; the kind
+ * called `name`, or NULL; and a world of
+ * the kind cfg->domain names (an unknown name is refused with the list). */
+const mcp_world_kind *const *mcp_world_kinds(void);
+const mcp_world_kind *mcp_world_kind_find(const char *name);
 mcp_world *mcp_world_create(const mcp_world_cfg *cfg, char *why, size_t why_len);
-void mcp_world_destroy(mcp_world *w);
 /* The domain, for planners and episodes. */
 const mcp_domain *mcp_world_domain(const mcp_world *w);
 /* The standard start state into `state` (domain state_size bytes). */
@@ -55,8 +79,10 @@ const char *mcp_world_terrain(const mcp_world *w);
  * before mcp_world_domain's domain is given to a planner. Returns MCP_OK
  * or MCP_ERR_CONFIG (threads out of range) / MCP_ERR_SIZE (memory). */
 int mcp_world_threads(mcp_world *w, int threads);
-/* Names of the domains compiled in, NULL-terminated. */
-const char *const *mcp_world_domains(void);
+
+/* The monotonic wall clock (CLOCK_MONOTONIC), as an mcp_clock. */
+mcp_clock mcp_clock_monotonic(void);
+double mcp_clock_monotonic_now(void *unused);
 
 /* Called every sample_dt of world time (paths for pictures). */
 typedef void (*mcp_sample_cb)(void *user, const mcp_obs *obs);
@@ -82,9 +108,11 @@ typedef struct mcp_episode_cfg {
 
 void mcp_episode_cfg_default(mcp_episode_cfg *cfg);
 
-/* Called once per cycle, after the planner chose and before the world
- * runs: the state at the cycle's start, the action now running and the
- * planner's stats (NULL for cycle 0's fixed action). */
+/* Called once per cycle, after the world ran it: the state at the cycle's
+ * start, the action that ran during it and the planner's statistics for
+ * it (all zero when the action source had none: cycle 0's fixed action
+ * is planned from too, so only a remote planner that stayed silent gives
+ * zeros). */
 typedef void (*mcp_cycle_cb)(void *user, int cycle, const mcp_obs *obs,
                              int action, const mcp_cycle_stats *stats);
 typedef struct mcp_episode_result {
@@ -101,26 +129,98 @@ typedef struct mcp_episode_result {
   int end_counts[MCP_END__COUNT];
 } mcp_episode_result;
 
+/* The cycles an episode of `duration` s runs (a part cycle rounds up). */
+int mcp_episode_cycles(double duration, double cycle);
+
+/* The episode stepper: the one loop every program that runs a world goes
+ * through (mcp_episode_run in process, the LCM world node over messages),
+ * so both count, trace and end alike. Each step is one decision cycle c:
+ *   1. source.ask: the state at c's start and the action running during c
+ *      (a planner plans here; a remote one is sent the state);
+ *   2. the world runs c (mcp_world_cycle: noise, then the domain);
+ *   3. source.answer: the action for c + 1 and the statistics of the plan
+ *      that chose it (a remote planner's answer is collected here);
+ *   4. the statistics are tallied and on_cycle is called;
+ * until a fall or the duration. The source of actions is the only thing
+ * the two programs do differently. */
+typedef struct mcp_episode mcp_episode;
+typedef struct mcp_action_source {
+  /* Before the world runs cycle ep->cycle from `state` under `running`.
+   * Returns MCP_OK or an MCP_ERR_* code (the episode stops). */
+  int (*ask)(void *user, const mcp_episode *ep, const void *state,
+             int running);
+  /* After the world ran it (ep->acc is up to date): *next (preset to the
+   * running action) becomes the action for the next cycle, and *st and
+   * *wall_ms the statistics of the plan. Returns 1 with statistics, 0
+   * without (they are not tallied), or an MCP_ERR_* code. */
+  int (*answer)(void *user, const mcp_episode *ep, int *next,
+                mcp_cycle_stats *st, double *wall_ms);
+  void *user;
+} mcp_action_source;
+
+/* The stepper's state; the caller owns it (on the stack is fine) and reads
+ * the first block, the rest is the stepper's. */
+struct mcp_episode {
+  const mcp_domain *dom;
+  int cycle;           /* the cycle the next step runs */
+  int cycles;          /* the cycles the duration asks for */
+  int action;          /* the action running during `cycle` */
+  mcp_features acc;    /* the world's features so far */
+  mcp_episode_result res;
+  /* private */
+  mcp_episode_cfg cfg;
+  mcp_world *world;
+  void *state;
+  mcp_rng noise;
+  mcp_cycle_cb on_cycle;
+  mcp_sample_cb on_sample;
+  void *user;
+  double *wall_ms;     /* one per cycle, for the p99 */
+  int own_wall, timed, planned;
+  double sim_sum, rollouts_sum, wall_sum;
+};
+
+/* Start an episode of `world` from its start state, written into `state`
+ * (caller-owned, state_size bytes, holding the current state throughout).
+ * The wall-time storage (one double a cycle) is `wall_ms` with room for
+ * `wall_cap` when the caller gives it, else allocated here, once: nothing
+ * is allocated by the steps. Callbacks may be NULL. Returns MCP_OK or an
+ * MCP_ERR_* code (nothing to end then). */
+int mcp_episode_begin(mcp_episode *ep, const mcp_episode_cfg *cfg,
+                      mcp_world *world, void *state, double *wall_ms,
+                      int wall_cap, mcp_cycle_cb on_cycle,
+                      mcp_sample_cb on_sample, void *user);
+/* Nonzero once the world fell or ran all its cycles. */
+int mcp_episode_done(const mcp_episode *ep);
+/* One cycle (see above). Returns MCP_OK or an MCP_ERR_* code. */
+int mcp_episode_step(mcp_episode *ep, const mcp_action_source *src);
+/* The result of the cycles run so far (a stopped episode covers those),
+ * and the storage begin allocated released. Call once after every
+ * successful begin. */
+void mcp_episode_end(mcp_episode *ep, mcp_episode_result *res);
+
+/* The in-process action source: planner `p` plans at ask from the state at
+ * the cycle's start (on the monotonic clock, for a deadline) and its
+ * choice is the answer. `s` is its storage and must outlive the episode. */
+typedef struct mcp_episode_planner {
+  mcp_planner *p;
+  mcp_clock clock;
+  int next;
+  mcp_cycle_stats st;
+  double ms;
+} mcp_episode_planner;
+mcp_action_source mcp_episode_planner_source(mcp_episode_planner *s,
+                                             mcp_planner *p);
+
 /* Run one episode of `world` with planner `p` (already initialized over a
- * model of the same domain; it is reset here). `state` is caller-owned
- * scratch of state_size bytes; it ends holding the final state. Callbacks
- * may be NULL. Returns MCP_OK or an MCP_ERR_* code. */
+ * model of the same domain; it is reset here) as the action source.
+ * `state` is caller-owned scratch of state_size bytes; it ends holding the
+ * final state. Callbacks may be NULL. Returns MCP_OK or an MCP_ERR_* code. */
 int mcp_episode_run(const mcp_episode_cfg *cfg, mcp_world *world,
                     mcp_planner *p, void *state, mcp_cycle_cb on_cycle,
                     mcp_sample_cb on_sample, void *user,
                     mcp_episode_result *res);
 
-/* The result as JSON members ("success": true, ...), without braces, so a
- * program can add its own members to the same object. */
-void mcp_episode_result_json(FILE *f, const mcp_episode_result *res);
-
-/* Most cycles whose wall times an episode keeps for the p99 figure; a
- * longer episode reports the p99 of its first MCP_EPISODE_MAX_TIMED. */
-#define MCP_EPISODE_MAX_TIMED 8192
-
-/* The monotonic wall clock (CLOCK_MONOTONIC), as an mcp_clock. */
-mcp_clock mcp_clock_monotonic(void);
-double mcp_clock_monotonic_now(void *unused);
 
 #ifdef __cplusplus
 }

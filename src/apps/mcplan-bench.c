@@ -86,7 +86,7 @@ static double realtime_factor(const char *domain, double sim_seconds) {
   }
   double wall = mcp_clock_monotonic_now(NULL) - t0;
   free(state);
-  mcp_world_destroy(w);
+  mcp_world_free(w);
   return simulated / wall;
 }
 
@@ -122,7 +122,7 @@ static double realtime_factor_threads(const char *domain, int threads,
                                       double sim_seconds, double *per_cpu) {
   mcp_world *w = make_world(domain, "flat", 1);
   if (!w || mcp_world_threads(w, threads) != MCP_OK) {
-    mcp_world_destroy(w);
+    mcp_world_free(w);
     return NAN;
   }
   const mcp_domain *d = mcp_world_domain(w);
@@ -152,7 +152,7 @@ static double realtime_factor_threads(const char *domain, int threads,
    * does not. */
   *per_cpu = cpu > 0 ? simulated / cpu : NAN;
   free(start);
-  mcp_world_destroy(w);
+  mcp_world_free(w);
   return simulated / wall;
 }
 
@@ -208,7 +208,7 @@ static int cycle_time(const char *domain, mcp_planner_kind kind, int episodes,
     }
     free(state);
     free(buf);
-    mcp_world_destroy(w);
+    mcp_world_free(w);
   }
   double sum = 0;
   for (int i = 0; i < n; i++) sum += ms[i];
@@ -265,7 +265,7 @@ static int cassie_cycles(int threads, int cycles, cycle_bench *out) {
   mcp_planner_fini(p);
   free(state);
   free(buf);
-  mcp_world_destroy(w);
+  mcp_world_free(w);
   return 0;
 }
 
@@ -299,7 +299,7 @@ static int callgrind_cycles(const char *domain, mcp_planner_kind kind, int cycle
          cycles, sim);
   free(state);
   free(buf);
-  mcp_world_destroy(w);
+  mcp_world_free(w);
   return 0;
 }
 

@@ -157,7 +157,7 @@ int main(int argc, char **argv) {
            c->planned, c->deadline_misses, met, mean_ms, 1e3 * c->wall_max,
            c->resent);
     for (int r = 0; r < MLCM_REJ__COUNT; r++)
-      printf(", \"rejected_%s\": %d", mlcm_rej_name(r), c->rejected[r]);
+      printf(", \"rejected_%s\": %d", mlcm_rej_name(MLCM_REJ_OF_SLOT(r)), c->rejected[r]);
     puts("}");
   } else {
     printf("mcplan-planner: %d cycles planned, %d deadline misses (%.2f %% met), "
@@ -166,11 +166,11 @@ int main(int argc, char **argv) {
            c->resent);
     printf("  rejected:");
     for (int r = 0; r < MLCM_REJ__COUNT; r++)
-      printf(" %s %d", mlcm_rej_name(r), c->rejected[r]);
+      printf(" %s %d", mlcm_rej_name(MLCM_REJ_OF_SLOT(r)), c->rejected[r]);
     putchar('\n');
   }
   fflush(stdout);
-  mlcm_pnode_destroy(node);
+  mlcm_pnode_free(node);
   lcm_destroy(lcm);
   return status;
 }

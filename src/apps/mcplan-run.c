@@ -62,12 +62,12 @@ int main(int argc, char **argv) {
   const mcp_domain *dom = mcp_world_domain(world);
   if (o.list_actions) {
     for (int a = 0; a < dom->n_actions; a++) puts(dom->action_names[a]);
-    mcp_world_destroy(world);
+    mcp_world_free(world);
     return 0;
   }
   if (mcp_opts_resolve(&o, dom, err, sizeof err)) {
     fprintf(stderr, "mcplan-run: %s\n", err);
-    mcp_world_destroy(world);
+    mcp_world_free(world);
     return 2;
   }
 
@@ -150,6 +150,6 @@ int main(int argc, char **argv) {
   free(state);
   mcp_planner_fini(p);
   free(pbuf);
-  mcp_world_destroy(world);
+  mcp_world_free(world);
   return 0;
 }

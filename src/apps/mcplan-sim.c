@@ -49,7 +49,7 @@ static void usage(FILE *f) {
 static void print_counts(FILE *f, const char *what, const int *r) {
   fprintf(f, "%s", what);
   for (int k = 0; k < MLCM_REJ__COUNT; k++)
-    fprintf(f, " %s %d", mlcm_rej_name(k), r[k]);
+    fprintf(f, " %s %d", mlcm_rej_name(MLCM_REJ_OF_SLOT(k)), r[k]);
   fputc('\n', f);
 }
 
@@ -172,13 +172,13 @@ int main(int argc, char **argv) {
            stop_flag ? "true" : "false", res.actions, res.misses,
            res.duplicates, res.statuses, res.overruns);
     for (int k = 0; k < MLCM_REJ__COUNT; k++)
-      printf(", \"rejected_%s\": %d", mlcm_rej_name(k), res.rejected[k]);
+      printf(", \"rejected_%s\": %d", mlcm_rej_name(MLCM_REJ_OF_SLOT(k)), res.rejected[k]);
     if (res.have_status) {
       printf(", \"planner_planned\": %d, \"planner_deadline_misses\": %d, "
              "\"planner_resent\": %d", res.p_planned, res.p_deadline_misses,
              res.p_resent);
       for (int k = 0; k < MLCM_REJ__COUNT; k++)
-        printf(", \"planner_rejected_%s\": %d", mlcm_rej_name(k), res.p_rejected[k]);
+        printf(", \"planner_rejected_%s\": %d", mlcm_rej_name(MLCM_REJ_OF_SLOT(k)), res.p_rejected[k]);
     }
     puts("}");
   } else {
@@ -196,7 +196,7 @@ int main(int argc, char **argv) {
     }
   }
   free(samples);
-  mlcm_snode_destroy(node);
+  mlcm_snode_free(node);
   lcm_destroy(lcm);
   return 0;
 }

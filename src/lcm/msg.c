@@ -4,7 +4,6 @@
 #include <string.h>
 #include <time.h>
 
-#include "lcm/terrain.h"
 
 const char *mlcm_rej_name(int r) {
   switch (r) {
@@ -71,16 +70,16 @@ int64_t mlcm_utime_now(void) {
     return MLCM_ACCEPT;                                          \
   } while (0)
 
-int mlcm_decode_state(const void *buf, int len, mcplan_robot_state_t *m) {
+int mlcm_state_parse(const void *buf, int len, mcplan_robot_state_t *m) {
   DECODE_EXACT(mcplan_robot_state_t, buf, len, m);
 }
-int mlcm_decode_action(const void *buf, int len, mcplan_action_cmd_t *m) {
+int mlcm_action_parse(const void *buf, int len, mcplan_action_cmd_t *m) {
   DECODE_EXACT(mcplan_action_cmd_t, buf, len, m);
 }
-int mlcm_decode_status(const void *buf, int len, mcplan_planner_status_t *m) {
+int mlcm_status_parse(const void *buf, int len, mcplan_planner_status_t *m) {
   DECODE_EXACT(mcplan_planner_status_t, buf, len, m);
 }
-int mlcm_decode_terrain(const void *buf, int len, mcplan_terrain_t *m) {
+int mlcm_terrain_parse(const void *buf, int len, mcplan_terrain_t *m) {
   DECODE_EXACT(mcplan_terrain_t, buf, len, m);
 }
 
@@ -218,20 +217,5 @@ int mlcm_status_check(const mcplan_planner_status_t *m, const mcp_domain *d,
   for (int k = 0; k < m->best_len; k++)
     if (m->best_plan[k] < 0 || m->best_plan[k] >= d->n_actions)
       return MLCM_REJ_ACTION;
-  return MLCM_ACCEPT;
-}
-
-int mlcm_terrain_check(const mcplan_terrain_t *m) {
-  if (m->n_platforms < 0 || m->n_platforms > MCPLAN_TERRAIN_T_MAX_PLATFORMS)
-    return MLCM_REJ_VALUE;
-  if (!isfinite(m->cycle) || !(m->cycle > 0) || m->run_id == 0)
-    return MLCM_REJ_VALUE;
-  for (int i = 0; i < m->n_platforms; i++) {
-    if (!isfinite(m->x0[i]) || !isfinite(m->x1[i]) || !isfinite(m->z[i]) ||
-        !(m->x0[i] < m->x1[i]) || (i > 0 && m->x0[i] < m->x1[i - 1]))
-      return MLCM_REJ_VALUE;
-  }
-  if (mlcm_terrain_id(m) != m->terrain_id)
-    return MLCM_REJ_VALUE;
   return MLCM_ACCEPT;
 }

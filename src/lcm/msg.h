@@ -20,20 +20,27 @@
 #include "mcplan_robot_state_t.h"
 #include "mcplan_terrain_t.h"
 
-/* Why a message was dropped; also the index into the counters. */
+/* Why a message was dropped. Every check returns MLCM_ACCEPT (0) or one of
+ * these, negative like every error in mcplan; the counters (and the status
+ * message's rejected[]) are indexed by MLCM_REJ_SLOT(reason), 0 to
+ * MLCM_REJ__COUNT - 1, in the wire's order. */
 typedef enum mlcm_rej {
-  MLCM_REJ_DECODE = MCPLAN_PLANNER_STATUS_T_REJ_DECODE, /* type, length */
-  MLCM_REJ_DOMAIN = MCPLAN_PLANNER_STATUS_T_REJ_DOMAIN, /* domain, layout,
-                                                           terrain, run */
-  MLCM_REJ_VALUE = MCPLAN_PLANNER_STATUS_T_REJ_VALUE,   /* NaN, inf, range */
-  MLCM_REJ_ACTION = MCPLAN_PLANNER_STATUS_T_REJ_ACTION, /* index, params */
-  MLCM_REJ_CYCLE = MCPLAN_PLANNER_STATUS_T_REJ_CYCLE,   /* past or future */
-  MLCM_REJ__COUNT = MCPLAN_PLANNER_STATUS_T_REJ_COUNT
+  MLCM_REJ_DECODE = -1 - MCPLAN_PLANNER_STATUS_T_REJ_DECODE, /* type, length */
+  MLCM_REJ_DOMAIN = -1 - MCPLAN_PLANNER_STATUS_T_REJ_DOMAIN, /* domain,
+                                                   layout, terrain, run */
+  MLCM_REJ_VALUE = -1 - MCPLAN_PLANNER_STATUS_T_REJ_VALUE,   /* NaN, inf,
+                                                                range */
+  MLCM_REJ_ACTION = -1 - MCPLAN_PLANNER_STATUS_T_REJ_ACTION, /* index, params */
+  MLCM_REJ_CYCLE = -1 - MCPLAN_PLANNER_STATUS_T_REJ_CYCLE    /* past or future */
 } mlcm_rej;
+#define MLCM_REJ__COUNT MCPLAN_PLANNER_STATUS_T_REJ_COUNT
+#define MLCM_REJ_SLOT(reason) (-1 - (int)(reason))
+#define MLCM_REJ_OF_SLOT(slot) ((mlcm_rej)(-1 - (slot)))
 
 /* Result of a check: accepted, or one of mlcm_rej. */
-#define MLCM_ACCEPT (-1)
+#define MLCM_ACCEPT 0
 
+/* The reason's name ("decode", ...; "unknown" for anything else). */
 const char *mlcm_rej_name(int reason);
 
 /* Default channel names. */
@@ -59,10 +66,10 @@ int64_t mlcm_utime_now(void);
 /* Raw bytes to struct. Each returns MLCM_ACCEPT, or MLCM_REJ_DECODE when
  * the bytes are not exactly one message of that type (wrong fingerprint,
  * truncated, trailing bytes, a length field out of range). */
-int mlcm_decode_state(const void *buf, int len, mcplan_robot_state_t *m);
-int mlcm_decode_action(const void *buf, int len, mcplan_action_cmd_t *m);
-int mlcm_decode_status(const void *buf, int len, mcplan_planner_status_t *m);
-int mlcm_decode_terrain(const void *buf, int len, mcplan_terrain_t *m);
+int mlcm_state_parse(const void *buf, int len, mcplan_robot_state_t *m);
+int mlcm_action_parse(const void *buf, int len, mcplan_action_cmd_t *m);
+int mlcm_status_parse(const void *buf, int len, mcplan_planner_status_t *m);
+int mlcm_terrain_parse(const void *buf, int len, mcplan_terrain_t *m);
 
 /* State (world side). `state` is d->state_size bytes; named fields come
  * from d->observe, `ground` the ground height under the body (NAN: none). */
@@ -104,9 +111,5 @@ void mlcm_status_fill(mcplan_planner_status_t *m, const mcp_domain *d,
  * `cycle` (a status for another cycle is MLCM_REJ_CYCLE). */
 int mlcm_status_check(const mcplan_planner_status_t *m, const mcp_domain *d,
                       int64_t run_id, int cycle);
-
-/* Terrain: platforms must be finite, ordered, non-overlapping, with x0 <
- * x1, and the id must be the fingerprint of those platforms. */
-int mlcm_terrain_check(const mcplan_terrain_t *m);
 
 #endif

@@ -83,18 +83,18 @@ static int build_model(mlcm_pnode *n, const char *kind, uint64_t seed,
   /* One context per planner thread (Cassie: its own mjData each). */
   if (mcp_world_threads(w, o.planner.threads) != MCP_OK) {
     snprintf(why, why_len, "cannot make %d thread contexts", o.planner.threads);
-    mcp_world_destroy(w);
+    mcp_world_free(w);
     return -1;
   }
   const mcp_domain *d = mcp_world_domain(w);
   if (d->state_size > MCPLAN_ROBOT_STATE_T_MAX_STATE_BYTES) {
     snprintf(why, why_len, "%s states (%zu bytes) do not fit a message",
              d->name, d->state_size);
-    mcp_world_destroy(w);
+    mcp_world_free(w);
     return -1;
   }
   if (mcp_opts_resolve(&o, d, why, why_len)) {
-    mcp_world_destroy(w);
+    mcp_world_free(w);
     return -1;
   }
   mcp_planner_cfg pc = o.planner;
@@ -105,7 +105,7 @@ static int build_model(mlcm_pnode *n, const char *kind, uint64_t seed,
   if (!(pc.deadline >= 0) || (!n->cfg.no_deadline && pc.deadline <= 0)) {
     snprintf(why, why_len, "margin %.3f s leaves no time in a %.3f s cycle",
              n->cfg.margin, d->cycle);
-    mcp_world_destroy(w);
+    mcp_world_free(w);
     return -1;
   }
   size_t need = mcp_planner_size(&pc, d);
@@ -120,7 +120,7 @@ static int build_model(mlcm_pnode *n, const char *kind, uint64_t seed,
     free(pbuf);
     free(pending);
     free(scratch);
-    mcp_world_destroy(w);
+    mcp_world_free(w);
     return -1;
   }
   /* The old planner's threads stop before its buffer goes. */
@@ -128,7 +128,7 @@ static int build_model(mlcm_pnode *n, const char *kind, uint64_t seed,
   free(n->pbuf);
   free(n->pending);
   free(n->scratch);
-  mcp_world_destroy(n->world);
+  mcp_world_free(n->world);
   n->world = w;
   n->dom = d;
   n->pcfg = pc;
@@ -151,10 +151,10 @@ static void on_state(const lcm_recv_buf_t *rb, const char *ch, void *user) {
   (void)ch;
   mlcm_pnode *n = user;
   mcplan_robot_state_t *m = &n->in_state;
-  int r = mlcm_decode_state(rb->data, (int)rb->data_size, m);
+  int r = mlcm_state_parse(rb->data, (int)rb->data_size, m);
   if (r == MLCM_ACCEPT) r = mlcm_state_check(m, n->dom, n->terrain_id, n->scratch);
   if (r != MLCM_ACCEPT) {
-    n->counts.rejected[r]++;
+    n->counts.rejected[MLCM_REJ_SLOT(r)]++;
     /* Say once why a world's states do not fit, not once a cycle. */
     if (r == MLCM_REJ_DOMAIN && !n->warned_domain) {
       char dom[17];
@@ -185,7 +185,7 @@ static void on_state(const lcm_recv_buf_t *rb, const char *ch, void *user) {
                           ? n->stale_streak + 1 : 1;
     n->stale_cycle = m->cycle;
     if (n->stale_streak < STALE_FOLLOW) {
-      n->counts.rejected[MLCM_REJ_CYCLE]++;
+      n->counts.rejected[MLCM_REJ_SLOT(MLCM_REJ_CYCLE)]++;
       return;
     }
     fprintf(stderr, "mcplan-planner: run %016llx went back to cycle %d; "
@@ -197,7 +197,7 @@ static void on_state(const lcm_recv_buf_t *rb, const char *ch, void *user) {
                  0.5 * n->dom->cycle) {
     /* Time must advance with the cycle number: a cycle field changed on
      * the way would otherwise make every real state look stale. */
-    n->counts.rejected[MLCM_REJ_CYCLE]++;
+    n->counts.rejected[MLCM_REJ_SLOT(MLCM_REJ_CYCLE)]++;
     return;
   } else if (m->cycle == n->last_cycle) {
     /* A repeat (lockstep resends while it waits): answer from the cache. */
@@ -225,12 +225,12 @@ static void on_terrain(const lcm_recv_buf_t *rb, const char *ch, void *user) {
   (void)ch;
   mlcm_pnode *n = user;
   mcplan_terrain_t *m = &n->in_terrain;
-  int r = mlcm_decode_terrain(rb->data, (int)rb->data_size, m);
+  int r = mlcm_terrain_parse(rb->data, (int)rb->data_size, m);
   if (r == MLCM_ACCEPT) r = mlcm_terrain_check(m);
   if (r == MLCM_ACCEPT && !mlcm_name_eq(m->domain, n->dom->name))
     r = MLCM_REJ_DOMAIN;
   if (r != MLCM_ACCEPT) {
-    n->counts.rejected[r]++;
+    n->counts.rejected[MLCM_REJ_SLOT(r)]++;
     return;
   }
   if (m->terrain_id == n->terrain_id || m->terrain_id == n->failed_id ||
@@ -290,13 +290,13 @@ mlcm_pnode *mlcm_pnode_create(const mlcm_pnode_cfg *cfg, lcm_t *lcm,
   if (!n->sub_state || !n->sub_terrain) {
     snprintf(why, why_len, "cannot subscribe to %s / %s", cfg->lcm.ch_state,
              cfg->lcm.ch_terrain);
-    mlcm_pnode_destroy(n);
+    mlcm_pnode_free(n);
     return NULL;
   }
   return n;
 }
 
-void mlcm_pnode_destroy(mlcm_pnode *n) {
+void mlcm_pnode_free(mlcm_pnode *n) {
   if (!n) return;
   if (n->sub_state) lcm_unsubscribe(n->lcm, n->sub_state);
   if (n->sub_terrain) lcm_unsubscribe(n->lcm, n->sub_terrain);
@@ -305,7 +305,7 @@ void mlcm_pnode_destroy(mlcm_pnode *n) {
   free(n->pending);
   free(n->scratch);
   free(n->enc);
-  mcp_world_destroy(n->world);
+  mcp_world_free(n->world);
   free(n);
 }
 
@@ -344,7 +344,7 @@ static int plan_pending(mlcm_pnode *n) {
     n->guard = fmin(fmax(n->guard, 0.0), 0.5 * dl);
   }
   if (rc != MCP_OK) {
-    n->counts.rejected[rc == MCP_ERR_ACTION ? MLCM_REJ_ACTION : MLCM_REJ_VALUE]++;
+    n->counts.rejected[MLCM_REJ_SLOT(rc == MCP_ERR_ACTION ? MLCM_REJ_ACTION : MLCM_REJ_VALUE)]++;
     return 0;
   }
   mlcm_action_fill(&n->out_action, n->dom, n->run_id, n->pending_cycle + 1, action);

@@ -45,7 +45,7 @@ typedef struct mlcm_pnode mlcm_pnode;
  * outlive the node). NULL with a reason on failure. */
 mlcm_pnode *mlcm_pnode_create(const mlcm_pnode_cfg *cfg, lcm_t *lcm,
                               char *why, size_t why_len);
-void mlcm_pnode_destroy(mlcm_pnode *n);
+void mlcm_pnode_free(mlcm_pnode *n);
 
 /* Wait up to `timeout` s for messages, handle all that are queued, and
  * plan and answer if a new state came. Returns 1 if it planned, 0 if not,

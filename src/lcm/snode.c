@@ -33,6 +33,13 @@ struct mlcm_snode {
   uint8_t *enc;
   int enc_size, state_len;
   int64_t terrain_id;
+
+  /* The run in progress: pacing, the stop flag, wall-time storage (one
+   * double a cycle, allocated at create). */
+  double t0, next_terrain;
+  volatile sig_atomic_t *stop;
+  double *wall_ms;
+  int wall_cap;
 };
 
 void mlcm_snode_cfg_default(mlcm_snode_cfg *c) {
@@ -49,7 +56,7 @@ static void on_action(const lcm_recv_buf_t *rb, const char *ch, void *user) {
   (void)ch;
   mlcm_snode *n = user;
   mcplan_action_cmd_t *m = &n->in_action;
-  int r = mlcm_decode_action(rb->data, (int)rb->data_size, m);
+  int r = mlcm_action_parse(rb->data, (int)rb->data_size, m);
   if (r == MLCM_ACCEPT) r = mlcm_action_check(m, n->dom, n->run_id, n->cycle + 1);
   /* A planner answering a repeated state sends the same command again. */
   if (r == MLCM_REJ_CYCLE && m->cycle == n->last_accepted_cycle &&
@@ -59,12 +66,12 @@ static void on_action(const lcm_recv_buf_t *rb, const char *ch, void *user) {
     return;
   }
   if (r != MLCM_ACCEPT) {
-    n->res->rejected[r]++;
+    n->res->rejected[MLCM_REJ_SLOT(r)]++;
     return;
   }
   if (n->got_action) {
     /* A second, different answer for the same cycle: the first stands. */
-    if (m->action != n->next_action) n->res->rejected[MLCM_REJ_CYCLE]++;
+    if (m->action != n->next_action) n->res->rejected[MLCM_REJ_SLOT(MLCM_REJ_CYCLE)]++;
     else n->res->duplicates++;
     return;
   }
@@ -78,10 +85,10 @@ static void on_status(const lcm_recv_buf_t *rb, const char *ch, void *user) {
   (void)ch;
   mlcm_snode *n = user;
   mcplan_planner_status_t *m = &n->in_status;
-  int r = mlcm_decode_status(rb->data, (int)rb->data_size, m);
+  int r = mlcm_status_parse(rb->data, (int)rb->data_size, m);
   if (r == MLCM_ACCEPT) r = mlcm_status_check(m, n->dom, n->run_id, n->cycle);
   if (r != MLCM_ACCEPT) {
-    n->res->rejected[r]++;
+    n->res->rejected[MLCM_REJ_SLOT(r)]++;
     return;
   }
   if (n->got_status) return;
@@ -98,6 +105,7 @@ mlcm_snode *mlcm_snode_create(const mlcm_snode_cfg *cfg, lcm_t *lcm,
   }
   n->cfg = *cfg;
   n->opts = cfg->opts;
+  n->opts.episode.sample_dt = cfg->sample_dt;
   n->lcm = lcm;
   n->world = mcp_world_create(&n->opts.world, why, why_len);
   if (!n->world) {
@@ -106,35 +114,39 @@ mlcm_snode *mlcm_snode_create(const mlcm_snode_cfg *cfg, lcm_t *lcm,
   }
   n->dom = mcp_world_domain(n->world);
   if (mcp_opts_resolve(&n->opts, n->dom, why, why_len)) {
-    mlcm_snode_destroy(n);
+    mlcm_snode_free(n);
     return NULL;
   }
   if (n->dom->state_size > MCPLAN_ROBOT_STATE_T_MAX_STATE_BYTES) {
     snprintf(why, why_len, "%s states (%zu bytes) do not fit a message",
              n->dom->name, n->dom->state_size);
-    mlcm_snode_destroy(n);
+    mlcm_snode_free(n);
     return NULL;
   }
   n->enc_size = mlcm_msg_max_encoded();
   n->enc = malloc((size_t)n->enc_size);
+  n->wall_cap = mcp_episode_cycles(n->opts.episode.duration, n->dom->cycle);
+  if (n->wall_cap < 1) n->wall_cap = 1;
+  n->wall_ms = malloc(sizeof *n->wall_ms * (size_t)n->wall_cap);
   n->state = aligned_alloc(64, (n->dom->state_size + 63) / 64 * 64);
   n->sub_action = lcm_subscribe(lcm, cfg->lcm.ch_action, on_action, n);
   n->sub_status = lcm_subscribe(lcm, cfg->lcm.ch_status, on_status, n);
-  if (!n->enc || !n->state || !n->sub_action || !n->sub_status) {
+  if (!n->enc || !n->state || !n->wall_ms || !n->sub_action || !n->sub_status) {
     snprintf(why, why_len, "out of memory or cannot subscribe");
-    mlcm_snode_destroy(n);
+    mlcm_snode_free(n);
     return NULL;
   }
   return n;
 }
 
-void mlcm_snode_destroy(mlcm_snode *n) {
+void mlcm_snode_free(mlcm_snode *n) {
   if (!n) return;
   if (n->sub_action) lcm_unsubscribe(n->lcm, n->sub_action);
   if (n->sub_status) lcm_unsubscribe(n->lcm, n->sub_status);
   free(n->enc);
   free(n->state);
-  mcp_world_destroy(n->world);
+  free(n->wall_ms);
+  mcp_world_free(n->world);
   free(n);
 }
 
@@ -176,105 +188,121 @@ static long long draw_run_id(void) {
   return id ? id : 1;
 }
 
-int mlcm_snode_run(mlcm_snode *n, volatile sig_atomic_t *stop,
-                   mlcm_sresult *res) {
+/* The action source of the world's episode: at ask the state goes out
+ * (lockstep: and the action is waited for); at answer, after the world ran
+ * the cycle, the boundary is waited for in real time and whatever the
+ * planner sent is taken (nothing: the running action repeats, a miss). */
+static int snode_ask(void *user, const mcp_episode *ep, const void *state,
+                     int running) {
+  mlcm_snode *n = user;
   const mcp_domain *d = n->dom;
-  const mcp_episode_cfg *ec = &n->opts.episode;
-  memset(res, 0, sizeof *res);
-  res->ep.fell_at = -1.0;
-  n->res = res;
-  int action = ec->first_action >= 0 ? ec->first_action : d->default_action;
-  if (action < 0 || action >= d->n_actions) return MCP_ERR_ACTION;
-
-  n->run_id = draw_run_id();
-  res->run_id = n->run_id;
-  n->last_accepted_cycle = -1;
-  mcp_world_start(n->world, n->state);
-  mcp_rng noise;
-  mcp_rng_seed(&noise, ec->noise_seed);
-  n->terrain_id = mlcm_terrain_fill(&n->out_terrain, n->world, mcp_world_terrain(n->world),
-                                    n->opts.world.terrain_seed, n->run_id);
-  publish_terrain(n);
-
-  static double wall_ms[MCP_EPISODE_MAX_TIMED];
-  mcp_episode_tally tally;
-  mcp_episode_tally_init(&tally, wall_ms);
-  int cycles = mcp_episode_cycles(ec->duration, d->cycle);
-  mcp_features acc = {0};
-  double t0 = now(), next_terrain = t0 + n->cfg.terrain_period;
-  for (int c = 0; c < cycles && !*stop; c++) {
-    if (!n->cfg.lockstep) pump(n, t0 + c * d->cycle, NULL, stop);
-    mcp_obs obs;
-    d->observe(d->ctx, n->state, &obs);
-    n->cycle = c;
-    n->got_action = n->got_status = 0;
-    mlcm_state_fill(&n->out_state, d, n->state, n->run_id, c, n->terrain_id,
-                    action, mcp_world_ground(n->world, obs.x));
-    n->state_len = mcplan_robot_state_t_encode(n->enc, 0, n->enc_size, &n->out_state);
-    publish_state(n);
-
-    if (n->cfg.lockstep) {
-      double give_up = now() + n->cfg.lockstep_timeout;
-      while (!n->got_action && !*stop && now() < give_up) {
-        double next = now() + n->cfg.resend;
-        pump(n, next < give_up ? next : give_up, &n->got_action, stop);
-        if (!n->got_action && !*stop && now() < give_up) publish_state(n);
-      }
-      if (n->got_action)
-        pump(n, now() + n->cfg.status_wait, &n->got_status, stop);
+  int c = ep->cycle;
+  if (!n->cfg.lockstep) pump(n, n->t0 + c * d->cycle, NULL, n->stop);
+  mcp_obs obs;
+  d->observe(d->ctx, state, &obs);
+  n->cycle = c;
+  n->got_action = n->got_status = 0;
+  mlcm_state_fill(&n->out_state, d, state, n->run_id, c, n->terrain_id,
+                  running, mcp_world_ground(n->world, obs.x));
+  n->state_len = mcplan_robot_state_t_encode(n->enc, 0, n->enc_size, &n->out_state);
+  publish_state(n);
+  if (n->cfg.lockstep) {
+    volatile sig_atomic_t *stop = n->stop;
+    double give_up = now() + n->cfg.lockstep_timeout;
+    while (!n->got_action && !*stop && now() < give_up) {
+      double next = now() + n->cfg.resend;
+      pump(n, next < give_up ? next : give_up, &n->got_action, stop);
+      if (!n->got_action && !*stop && now() < give_up) publish_state(n);
     }
-    int rc = mcp_world_cycle(n->world, n->state, action, ec->noise, &noise,
-                             &acc, n->cfg.sample_dt, n->cfg.on_sample, n->cfg.user);
-    if (rc) return rc;
-    if (!n->cfg.lockstep) {
-      double boundary = t0 + (c + 1) * d->cycle;
-      if (now() > boundary) res->overruns++;
-      pump(n, boundary, NULL, stop);
-    }
-    if (now() >= next_terrain) {
-      publish_terrain(n);
-      next_terrain = now() + n->cfg.terrain_period;
-    }
+    if (n->got_action)
+      pump(n, now() + n->cfg.status_wait, &n->got_status, stop);
+  }
+  return MCP_OK;
+}
 
-    mcp_cycle_stats st;
-    memset(&st, 0, sizeof st);
-    if (n->got_status) {
-      const mcplan_planner_status_t *s = &n->status;
-      st.sim_seconds = s->sim_seconds;
-      st.rollouts = s->rollouts;
-      st.nodes_used = s->nodes_used;
-      st.nodes_free = s->nodes_free;
-      st.high_water = s->high_water;
-      st.end = (mcp_end)s->end;
-      st.best_reward = s->best_reward;
-      res->statuses++;
-      mcp_episode_tally_add(&tally, &res->ep, &st, 1e3 * s->wall_seconds);
-      res->have_status = 1;
-      res->planner_kind = s->planner;
-      res->horizon = s->horizon;
-      res->budget = s->budget;
-      res->cp = s->cp;
-      res->planner_seed = (unsigned long long)s->seed;
-      res->p_planned = s->planned;
-      res->p_deadline_misses = s->deadline_misses;
-      res->p_resent = s->resent;
-      for (int r = 0; r < MLCM_REJ__COUNT; r++) res->p_rejected[r] = s->rejected[r];
-    }
-    if (n->cfg.trace) mcp_report_trace_row(n->cfg.trace, d, c, &obs, action, &st);
-    if (n->cfg.verbose)
-      fprintf(stderr, "cycle %d: x %.2f, ran %s, next %s%s\n", c, obs.x,
-              d->action_names[action],
-              d->action_names[n->got_action ? n->next_action : action],
-              n->got_action ? "" : " (MISS: repeated)");
-    res->ep.cycles = c + 1;
-    if (acc.terminal) break;
+static int snode_answer(void *user, const mcp_episode *ep, int *next,
+                        mcp_cycle_stats *st, double *wall_ms) {
+  mlcm_snode *n = user;
+  mlcm_sresult *res = n->res;
+  if (!n->cfg.lockstep) {
+    double boundary = n->t0 + (ep->cycle + 1) * n->dom->cycle;
+    if (now() > boundary) res->overruns++;
+    pump(n, boundary, NULL, n->stop);
+  }
+  if (now() >= n->next_terrain) {
+    publish_terrain(n);
+    n->next_terrain = now() + n->cfg.terrain_period;
+  }
+  if (!ep->acc.terminal) {
     if (n->got_action) {
-      action = n->next_action;
+      *next = n->next_action;
       res->actions++;
     } else {
       res->misses++;
     }
   }
-  mcp_episode_tally_finish(&tally, &res->ep, &acc, cycles, d->cycle);
-  return MCP_OK;
+  if (!n->got_status) return 0;
+  const mcplan_planner_status_t *s = &n->status;
+  st->sim_seconds = s->sim_seconds;
+  st->rollouts = s->rollouts;
+  st->nodes_used = s->nodes_used;
+  st->nodes_free = s->nodes_free;
+  st->high_water = s->high_water;
+  st->end = (mcp_end)s->end;
+  st->best_reward = s->best_reward;
+  *wall_ms = 1e3 * s->wall_seconds;
+  res->statuses++;
+  res->have_status = 1;
+  res->planner_kind = s->planner;
+  res->horizon = s->horizon;
+  res->budget = s->budget;
+  res->cp = s->cp;
+  res->planner_seed = (unsigned long long)s->seed;
+  res->p_planned = s->planned;
+  res->p_deadline_misses = s->deadline_misses;
+  res->p_resent = s->resent;
+  for (int r = 0; r < MLCM_REJ__COUNT; r++) res->p_rejected[r] = s->rejected[r];
+  return 1;
+}
+
+static void snode_on_cycle(void *user, int c, const mcp_obs *obs, int action,
+                           const mcp_cycle_stats *st) {
+  mlcm_snode *n = user;
+  const mcp_domain *d = n->dom;
+  if (n->cfg.trace) mcp_report_trace_row(n->cfg.trace, d, c, obs, action, st);
+  if (n->cfg.verbose)
+    fprintf(stderr, "cycle %d: x %.2f, ran %s, next %s%s\n", c, obs->x,
+            d->action_names[action],
+            d->action_names[n->got_action ? n->next_action : action],
+            n->got_action ? "" : " (MISS: repeated)");
+}
+
+static void snode_on_sample(void *user, const mcp_obs *obs) {
+  mlcm_snode *n = user;
+  n->cfg.on_sample(n->cfg.user, obs);
+}
+
+int mlcm_snode_run(mlcm_snode *n, volatile sig_atomic_t *stop,
+                   mlcm_sresult *res) {
+  memset(res, 0, sizeof *res);
+  res->ep.fell_at = -1.0;
+  n->res = res;
+  n->stop = stop;
+  mcp_episode ep;
+  int rc = mcp_episode_begin(&ep, &n->opts.episode, n->world, n->state,
+                             n->wall_ms, n->wall_cap, snode_on_cycle,
+                             n->cfg.on_sample ? snode_on_sample : NULL, n);
+  if (rc) return rc;
+  n->run_id = draw_run_id();
+  res->run_id = n->run_id;
+  n->last_accepted_cycle = -1;
+  n->terrain_id = mlcm_terrain_fill(&n->out_terrain, n->world, mcp_world_terrain(n->world),
+                                    n->opts.world.terrain_seed, n->run_id);
+  publish_terrain(n);
+  n->t0 = now();
+  n->next_terrain = n->t0 + n->cfg.terrain_period;
+  mcp_action_source src = {snode_ask, snode_answer, n};
+  while (!rc && !mcp_episode_done(&ep) && !*stop) rc = mcp_episode_step(&ep, &src);
+  mcp_episode_end(&ep, &res->ep);
+  return rc;
 }

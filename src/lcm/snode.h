@@ -59,7 +59,7 @@ typedef struct mlcm_snode mlcm_snode;
  * NULL with a reason on failure. */
 mlcm_snode *mlcm_snode_create(const mlcm_snode_cfg *cfg, lcm_t *lcm,
                               char *why, size_t why_len);
-void mlcm_snode_destroy(mlcm_snode *n);
+void mlcm_snode_free(mlcm_snode *n);
 const mcp_world *mlcm_snode_world(const mlcm_snode *n);
 /* The resolved flags (first action, seeds). */
 const mcp_opts *mlcm_snode_opts(const mlcm_snode *n);

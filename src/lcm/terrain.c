@@ -95,3 +95,18 @@ int64_t mlcm_terrain_fill(mcplan_terrain_t *m, const mcp_world *w,
   m->terrain_id = mlcm_terrain_id(m);
   return m->terrain_id;
 }
+
+int mlcm_terrain_check(const mcplan_terrain_t *m) {
+  if (m->n_platforms < 0 || m->n_platforms > MCPLAN_TERRAIN_T_MAX_PLATFORMS)
+    return MLCM_REJ_VALUE;
+  if (!isfinite(m->cycle) || !(m->cycle > 0) || m->run_id == 0)
+    return MLCM_REJ_VALUE;
+  for (int i = 0; i < m->n_platforms; i++) {
+    if (!isfinite(m->x0[i]) || !isfinite(m->x1[i]) || !isfinite(m->z[i]) ||
+        !(m->x0[i] < m->x1[i]) || (i > 0 && m->x0[i] < m->x1[i - 1]))
+      return MLCM_REJ_VALUE;
+  }
+  if (mlcm_terrain_id(m) != m->terrain_id)
+    return MLCM_REJ_VALUE;
+  return MLCM_ACCEPT;
+}

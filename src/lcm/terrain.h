@@ -12,6 +12,7 @@
 
 #include <stdint.h>
 
+#include "lcm/msg.h"
 #include "mcplan/runtime.h"
 #include "mcplan_terrain_t.h"
 
@@ -33,5 +34,9 @@ int64_t mlcm_terrain_id(const mcplan_terrain_t *m);
  * terrain id. */
 int64_t mlcm_terrain_fill(mcplan_terrain_t *m, const mcp_world *w,
                           const char *kind, uint64_t seed, int64_t run_id);
+
+/* Terrain: platforms must be finite, ordered, non-overlapping, with x0 <
+ * x1, and the id must be the fingerprint of those platforms. */
+int mlcm_terrain_check(const mcplan_terrain_t *m);
 
 #endif

@@ -1,22 +1,11 @@
+/* The episode stepper (begin / step / end) and the in-process episode, whose
+ * action source is the planner itself. The LCM world node (src/lcm/snode.c)
+ * runs the same stepper with actions from messages. */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 
-#include "mcplan/report.h"
 #include "mcplan/runtime.h"
-
-double mcp_clock_monotonic_now(void *unused) {
-  (void)unused;
-  struct timespec ts;
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
-
-mcp_clock mcp_clock_monotonic(void) {
-  mcp_clock c = {mcp_clock_monotonic_now, NULL};
-  return c;
-}
 
 void mcp_episode_cfg_default(mcp_episode_cfg *cfg) {
   memset(cfg, 0, sizeof *cfg);
@@ -24,77 +13,170 @@ void mcp_episode_cfg_default(mcp_episode_cfg *cfg) {
   cfg->first_action = -1;
 }
 
+int mcp_episode_cycles(double duration, double cycle) {
+  return (int)ceil(duration / cycle - 1e-9);
+}
+
+int mcp_episode_begin(mcp_episode *ep, const mcp_episode_cfg *cfg,
+                      mcp_world *world, void *state, double *wall_ms,
+                      int wall_cap, mcp_cycle_cb on_cycle,
+                      mcp_sample_cb on_sample, void *user) {
+  memset(ep, 0, sizeof *ep);
+  ep->res.fell_at = -1.0;
+  if (!cfg || !world || !state || !(cfg->duration > 0) || !(cfg->noise >= 0) ||
+      !isfinite(cfg->duration))
+    return MCP_ERR_ARG;
+  const mcp_domain *d = mcp_world_domain(world);
+  int action = cfg->first_action >= 0 ? cfg->first_action : d->default_action;
+  if (action < 0 || action >= d->n_actions) return MCP_ERR_ACTION;
+  int cycles = mcp_episode_cycles(cfg->duration, d->cycle);
+  if (cycles < 1) return MCP_ERR_ARG;
+  if (wall_ms && wall_cap < cycles) return MCP_ERR_SIZE;
+  if (!wall_ms) {
+    wall_ms = malloc(sizeof *wall_ms * (size_t)cycles);
+    if (!wall_ms) return MCP_ERR_SIZE;
+    ep->own_wall = 1;
+  }
+  ep->dom = d;
+  ep->cycles = cycles;
+  ep->action = action;
+  ep->cfg = *cfg;
+  ep->world = world;
+  ep->state = state;
+  ep->wall_ms = wall_ms;
+  ep->on_cycle = on_cycle;
+  ep->on_sample = on_sample;
+  ep->user = user;
+  mcp_rng_seed(&ep->noise, cfg->noise_seed);
+  mcp_world_start(world, state);
+  return MCP_OK;
+}
+
+int mcp_episode_done(const mcp_episode *ep) {
+  return ep->acc.terminal || ep->cycle >= ep->cycles;
+}
+
+/* One planned cycle's statistics into the sums and maxima. */
+static void tally(mcp_episode *ep, const mcp_cycle_stats *st, double ms) {
+  mcp_episode_result *res = &ep->res;
+  ep->planned++;
+  ep->sim_sum += st->sim_seconds;
+  ep->rollouts_sum += st->rollouts;
+  ep->wall_sum += ms;
+  if (st->sim_seconds > res->sim_seconds_per_cycle_max)
+    res->sim_seconds_per_cycle_max = st->sim_seconds;
+  if (ms > res->wall_ms_per_cycle_max) res->wall_ms_per_cycle_max = ms;
+  if (ep->timed < ep->cycles) ep->wall_ms[ep->timed++] = ms;
+  if (st->high_water > res->pool_high_water) res->pool_high_water = st->high_water;
+  if ((int)st->end >= 0 && st->end < MCP_END__COUNT) res->end_counts[st->end]++;
+}
+
+int mcp_episode_step(mcp_episode *ep, const mcp_action_source *src) {
+  if (!ep->dom || !src || !src->ask || !src->answer) return MCP_ERR_ARG;
+  if (mcp_episode_done(ep)) return MCP_ERR_ARG;
+  const mcp_domain *d = ep->dom;
+  mcp_obs obs;
+  d->observe(d->ctx, ep->state, &obs);
+  int rc = src->ask(src->user, ep, ep->state, ep->action);
+  if (rc < 0) return rc;
+  rc = mcp_world_cycle(ep->world, ep->state, ep->action, ep->cfg.noise,
+                       &ep->noise, &ep->acc, ep->cfg.sample_dt, ep->on_sample,
+                       ep->user);
+  if (rc < 0) return rc;
+  int next = ep->action;
+  mcp_cycle_stats st;
+  memset(&st, 0, sizeof st);
+  double ms = 0;
+  rc = src->answer(src->user, ep, &next, &st, &ms);
+  if (rc < 0) return rc;
+  if (next < 0 || next >= d->n_actions) return MCP_ERR_ACTION;
+  if (rc > 0) tally(ep, &st, ms);
+  if (ep->on_cycle) ep->on_cycle(ep->user, ep->cycle, &obs, ep->action, &st);
+  ep->cycle++;
+  ep->res.cycles = ep->cycle;
+  ep->action = next;
+  return MCP_OK;
+}
+
+static int cmp_double(const void *a, const void *b) {
+  double x = *(const double *)a, y = *(const double *)b;
+  return (x > y) - (x < y);
+}
+
+void mcp_episode_end(mcp_episode *ep, mcp_episode_result *out) {
+  mcp_episode_result *res = &ep->res;
+  const mcp_features *acc = &ep->acc;
+  if (ep->dom) {
+    if (acc->terminal) res->fell_at = acc->time;
+    /* Summing steps drifts in the last digits; a full run lasted exactly
+     * its cycles. */
+    res->duration = acc->terminal ? acc->time : res->cycles * ep->dom->cycle;
+    res->success = !acc->terminal && res->cycles == ep->cycles;
+    res->distance = acc->progress;
+    res->rms_velocity_error =
+        acc->time > 0 ? sqrt(acc->vel_err2 / acc->time) : 0;
+  }
+  if (ep->planned) {
+    res->sim_seconds_per_cycle_mean = ep->sim_sum / ep->planned;
+    res->rollouts_per_cycle_mean = ep->rollouts_sum / ep->planned;
+    res->wall_ms_per_cycle_mean = ep->wall_sum / ep->planned;
+    qsort(ep->wall_ms, (size_t)ep->timed, sizeof ep->wall_ms[0], cmp_double);
+    int k = (int)ceil(0.99 * ep->timed) - 1;
+    res->wall_ms_per_cycle_p99 = ep->wall_ms[k < 0 ? 0 : k];
+  }
+  if (out) *out = *res;
+  if (ep->own_wall) free(ep->wall_ms);
+  ep->wall_ms = NULL;
+  ep->own_wall = 0;
+}
+
+/* The in-process action source: the planner plans at ask, from the state
+ * at the cycle's start, and its choice is the answer. */
+static int planner_ask(void *user, const mcp_episode *ep, const void *state,
+                       int running) {
+  (void)ep;
+  mcp_episode_planner *s = user;
+  s->next = running;
+  double t0 = mcp_clock_monotonic_now(NULL);
+  int rc = mcp_planner_plan(s->p, state, running, &s->clock, &s->next, &s->st);
+  s->ms = 1e3 * (mcp_clock_monotonic_now(NULL) - t0);
+  return rc;
+}
+
+static int planner_answer(void *user, const mcp_episode *ep, int *next,
+                          mcp_cycle_stats *st, double *wall_ms) {
+  (void)ep;
+  mcp_episode_planner *s = user;
+  *next = s->next;
+  *st = s->st;
+  *wall_ms = s->ms;
+  return 1;
+}
+
 int mcp_episode_run(const mcp_episode_cfg *cfg, mcp_world *world,
                     mcp_planner *p, void *state, mcp_cycle_cb on_cycle,
                     mcp_sample_cb on_sample, void *user,
                     mcp_episode_result *res) {
-  const mcp_domain *d = mcp_world_domain(world);
   memset(res, 0, sizeof *res);
   res->fell_at = -1.0;
-  if (!cfg || !p || !state || !(cfg->duration > 0) || !(cfg->noise >= 0))
-    return MCP_ERR_ARG;
-  int action = cfg->first_action >= 0 ? cfg->first_action : d->default_action;
-  if (action >= d->n_actions) return MCP_ERR_ACTION;
-
+  if (!p) return MCP_ERR_ARG;
+  mcp_episode ep;
+  int rc = mcp_episode_begin(&ep, cfg, world, state, NULL, 0, on_cycle,
+                             on_sample, user);
+  if (rc) return rc;
   mcp_planner_reset(p);
-  mcp_world_start(world, state);
-  mcp_rng noise;
-  mcp_rng_seed(&noise, cfg->noise_seed);
-  mcp_clock clock = mcp_clock_monotonic();
-  /* Wall times kept for the p99; static, so a long episode does not put a
-   * large array on the stack (episodes are not run concurrently in one
-   * process). */
-  static double wall_ms[MCP_EPISODE_MAX_TIMED];
-  mcp_episode_tally tally;
-  mcp_episode_tally_init(&tally, wall_ms);
-
-  int cycles = mcp_episode_cycles(cfg->duration, d->cycle);
-  mcp_features acc = {0};
-  for (int c = 0; c < cycles; c++) {
-    mcp_obs obs;
-    d->observe(d->ctx, state, &obs);
-    int next = action;
-    mcp_cycle_stats st;
-    double t0 = mcp_clock_monotonic_now(NULL);
-    int rc = mcp_planner_plan(p, state, action, &clock, &next, &st);
-    double ms = 1e3 * (mcp_clock_monotonic_now(NULL) - t0);
-    if (rc) return rc;
-    mcp_episode_tally_add(&tally, res, &st, ms);
-    if (on_cycle) on_cycle(user, c, &obs, action, &st);
-
-    rc = mcp_world_cycle(world, state, action, cfg->noise, &noise, &acc,
-                         cfg->sample_dt, on_sample, user);
-    if (rc) return rc;
-    res->cycles = c + 1;
-    if (acc.terminal) break;
-    action = next;
-  }
-  mcp_episode_tally_finish(&tally, res, &acc, cycles, d->cycle);
-  return MCP_OK;
+  mcp_episode_planner ps;
+  mcp_action_source src = mcp_episode_planner_source(&ps, p);
+  while (!rc && !mcp_episode_done(&ep)) rc = mcp_episode_step(&ep, &src);
+  mcp_episode_end(&ep, res);
+  return rc;
 }
 
-static void json_num(FILE *f, const char *key, double v) {
-  if (isfinite(v))
-    fprintf(f, "\"%s\": %.17g", key, v);
-  else
-    fprintf(f, "\"%s\": null", key);
-}
-
-void mcp_episode_result_json(FILE *f, const mcp_episode_result *r) {
-  fprintf(f, "\"success\": %s, ", r->success ? "true" : "false");
-  if (r->fell_at >= 0) json_num(f, "fell_at", r->fell_at);
-  else fputs("\"fell_at\": null", f);
-  fputs(", ", f); json_num(f, "duration", r->duration);
-  fputs(", ", f); json_num(f, "distance", r->distance);
-  fputs(", ", f); json_num(f, "rms_velocity_error", r->rms_velocity_error);
-  fprintf(f, ", \"cycles\": %d, ", r->cycles);
-  json_num(f, "sim_seconds_per_cycle_mean", r->sim_seconds_per_cycle_mean);
-  fputs(", ", f); json_num(f, "sim_seconds_per_cycle_max", r->sim_seconds_per_cycle_max);
-  fputs(", ", f); json_num(f, "rollouts_per_cycle_mean", r->rollouts_per_cycle_mean);
-  fputs(", ", f); json_num(f, "wall_ms_per_cycle_mean", r->wall_ms_per_cycle_mean);
-  fputs(", ", f); json_num(f, "wall_ms_per_cycle_p99", r->wall_ms_per_cycle_p99);
-  fputs(", ", f); json_num(f, "wall_ms_per_cycle_max", r->wall_ms_per_cycle_max);
-  fprintf(f, ", \"pool_high_water\": %d", r->pool_high_water);
-  for (int e = 0; e < MCP_END__COUNT; e++)
-    fprintf(f, ", \"end_%s\": %d", mcp_end_name((mcp_end)e), r->end_counts[e]);
+mcp_action_source mcp_episode_planner_source(mcp_episode_planner *s,
+                                             mcp_planner *p) {
+  memset(s, 0, sizeof *s);
+  s->p = p;
+  s->clock = mcp_clock_monotonic();
+  mcp_action_source src = {planner_ask, planner_answer, s};
+  return src;
 }

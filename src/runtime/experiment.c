@@ -157,7 +157,7 @@ typedef struct runner {
 } runner;
 
 static void runner_free(runner *r) {
-  mcp_world_destroy(r->world);
+  mcp_world_free(r->world);
   free(r->pbuf);
   free(r->state);
   memset(r, 0, sizeof *r);
@@ -185,7 +185,7 @@ static int runner_prepare(runner *r, const mcp_exp_config *c, uint64_t ts,
   o->world.model = r->spec->model;
   /* Trials of one terrain are adjacent units: build its world once. */
   if (!r->world || strcmp(r->terrain, c->terrain) || r->terrain_seed != ts) {
-    mcp_world_destroy(r->world);
+    mcp_world_free(r->world);
     r->world = mcp_world_create(&o->world, why, wn);
     if (!r->world) return MCP_ERR_CONFIG;
     snprintf(r->terrain, sizeof r->terrain, "%s", c->terrain);
@@ -576,7 +576,7 @@ static int resolve_terrains(mcp_exp_spec *s, char names[][MCP_EXP_NAME],
     mcp_world *w = mcp_world_create(&wc, why, wn);
     if (!w) return -1;
     snprintf(names[t], MCP_EXP_NAME, "%s", mcp_world_terrain(w));
-    mcp_world_destroy(w);
+    mcp_world_free(w);
     s->terrains[t] = names[t];
   }
   return 0;

@@ -1,8 +1,36 @@
+/* The end-of-run summary (text, JSON) and the per-cycle trace: formatting
+ * only; it calls nothing else in the runtime. */
 #include "mcplan/report.h"
 
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
+
+static void json_num(FILE *f, const char *key, double v) {
+  if (isfinite(v))
+    fprintf(f, "\"%s\": %.17g", key, v);
+  else
+    fprintf(f, "\"%s\": null", key);
+}
+
+void mcp_episode_result_json(FILE *f, const mcp_episode_result *r) {
+  fprintf(f, "\"success\": %s, ", r->success ? "true" : "false");
+  if (r->fell_at >= 0) json_num(f, "fell_at", r->fell_at);
+  else fputs("\"fell_at\": null", f);
+  fputs(", ", f); json_num(f, "duration", r->duration);
+  fputs(", ", f); json_num(f, "distance", r->distance);
+  fputs(", ", f); json_num(f, "rms_velocity_error", r->rms_velocity_error);
+  fprintf(f, ", \"cycles\": %d, ", r->cycles);
+  json_num(f, "sim_seconds_per_cycle_mean", r->sim_seconds_per_cycle_mean);
+  fputs(", ", f); json_num(f, "sim_seconds_per_cycle_max", r->sim_seconds_per_cycle_max);
+  fputs(", ", f); json_num(f, "rollouts_per_cycle_mean", r->rollouts_per_cycle_mean);
+  fputs(", ", f); json_num(f, "wall_ms_per_cycle_mean", r->wall_ms_per_cycle_mean);
+  fputs(", ", f); json_num(f, "wall_ms_per_cycle_p99", r->wall_ms_per_cycle_p99);
+  fputs(", ", f); json_num(f, "wall_ms_per_cycle_max", r->wall_ms_per_cycle_max);
+  fprintf(f, ", \"pool_high_water\": %d", r->pool_high_water);
+  for (int e = 0; e < MCP_END__COUNT; e++)
+    fprintf(f, ", \"end_%s\": %d", mcp_end_name((mcp_end)e), r->end_counts[e]);
+}
 
 void mcp_report_json(FILE *f, const mcp_report_info *in,
                      const mcp_episode_result *res) {
@@ -49,50 +77,3 @@ void mcp_report_trace_row(FILE *f, const mcp_domain *dom, int cycle,
           st->rollouts, st->nodes_used);
 }
 
-int mcp_episode_cycles(double duration, double cycle) {
-  return (int)ceil(duration / cycle - 1e-9);
-}
-
-void mcp_episode_tally_init(mcp_episode_tally *t, double *wall_ms) {
-  memset(t, 0, sizeof *t);
-  t->wall_ms = wall_ms;
-}
-
-void mcp_episode_tally_add(mcp_episode_tally *t, mcp_episode_result *res,
-                           const mcp_cycle_stats *st, double ms) {
-  t->planned++;
-  t->sim_sum += st->sim_seconds;
-  t->rollouts_sum += st->rollouts;
-  t->wall_sum += ms;
-  if (st->sim_seconds > res->sim_seconds_per_cycle_max)
-    res->sim_seconds_per_cycle_max = st->sim_seconds;
-  if (ms > res->wall_ms_per_cycle_max) res->wall_ms_per_cycle_max = ms;
-  if (t->timed < MCP_EPISODE_MAX_TIMED) t->wall_ms[t->timed++] = ms;
-  if (st->high_water > res->pool_high_water) res->pool_high_water = st->high_water;
-  if ((int)st->end >= 0 && st->end < MCP_END__COUNT) res->end_counts[st->end]++;
-}
-
-static int cmp_double(const void *a, const void *b) {
-  double x = *(const double *)a, y = *(const double *)b;
-  return (x > y) - (x < y);
-}
-
-void mcp_episode_tally_finish(mcp_episode_tally *t, mcp_episode_result *res,
-                              const mcp_features *acc, int cycles,
-                              double cycle) {
-  if (acc->terminal) res->fell_at = acc->time;
-  /* Summing steps drifts in the last digits; a full run lasted exactly its
-   * cycles. */
-  res->duration = acc->terminal ? acc->time : res->cycles * cycle;
-  res->success = !acc->terminal && res->cycles == cycles;
-  res->distance = acc->progress;
-  res->rms_velocity_error = acc->time > 0 ? sqrt(acc->vel_err2 / acc->time) : 0;
-  if (t->planned) {
-    res->sim_seconds_per_cycle_mean = t->sim_sum / t->planned;
-    res->rollouts_per_cycle_mean = t->rollouts_sum / t->planned;
-    res->wall_ms_per_cycle_mean = t->wall_sum / t->planned;
-    qsort(t->wall_ms, (size_t)t->timed, sizeof t->wall_ms[0], cmp_double);
-    int k = (int)ceil(0.99 * t->timed) - 1;
-    res->wall_ms_per_cycle_p99 = t->wall_ms[k < 0 ? 0 : k];
-  }
-}

@@ -1,18 +1,17 @@
+/* Worlds of any kind: the calls every backend answers through its hooks
+ * (world_impl.h), and the one cycle every program steps a world with. */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "runtime/world_impl.h"
 
-static const char *const domains[] = {"biped2d", "cassie", NULL};
-
-const char *const *mcp_world_domains(void) { return domains; }
-
-mcp_world *mcp_world_create(const mcp_world_cfg *cfg, char *why, size_t n) {
+mcp_world *mcp_world_open(const mcp_world_kind *kind, const mcp_world_cfg *cfg,
+                         char *why, size_t n) {
   char dummy[8];
   if (!why) { why = dummy; n = sizeof dummy; }
-  if (!cfg || !cfg->domain) {
-    snprintf(why, n, "no domain given");
+  if (!kind || !kind->open || !cfg) {
+    snprintf(why, n, "no world kind given");
     return NULL;
   }
   mcp_world *w = calloc(1, sizeof *w);
@@ -20,27 +19,21 @@ mcp_world *mcp_world_create(const mcp_world_cfg *cfg, char *why, size_t n) {
     snprintf(why, n, "out of memory");
     return NULL;
   }
-  int rc;
-  if (!strcmp(cfg->domain, "biped2d")) {
-    rc = mcp_world_biped2d(w, cfg, why, n);
-  } else if (!strcmp(cfg->domain, "cassie")) {
-    rc = mcp_world_cassie(w, cfg, why, n);
-  } else {
-    snprintf(why, n, "unknown domain '%s' (biped2d or cassie)", cfg->domain);
-    rc = -1;
-  }
-  if (rc) {
+  if (kind->open(w, cfg, why, n) < 0) {
     free(w);
     return NULL;
   }
+  w->kind = kind;
   return w;
 }
 
-void mcp_world_destroy(mcp_world *w) {
+void mcp_world_free(mcp_world *w) {
   if (!w) return;
-  if (w->destroy) w->destroy(w->impl);
+  if (w->free_impl) w->free_impl(w->impl);
   free(w);
 }
+
+const mcp_world_kind *mcp_world_kind_of(const mcp_world *w) { return w->kind; }
 
 const char *mcp_world_terrain(const mcp_world *w) { return w->terrain; }
 

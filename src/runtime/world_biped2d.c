@@ -36,7 +36,7 @@ static void svg_terrain(void *impl, FILE *f, double x0, double x1, double ztop,
   fputs("</g>\n", f);
 }
 
-int mcp_world_biped2d(mcp_world *w, const mcp_world_cfg *cfg, char *why,
+static int open_world(mcp_world *w, const mcp_world_cfg *cfg, char *why,
                       size_t n) {
   const char *name = cfg->terrain ? cfg->terrain : "gaps";
   int kind = b2d_terrain_parse_kind(name);
@@ -60,9 +60,11 @@ int mcp_world_biped2d(mcp_world *w, const mcp_world_cfg *cfg, char *why,
   w->dom.ctx_shared = 1;
   w->impl = bw;
   w->terrain = b2d_terrain_kind_name(kind);
-  w->destroy = free;
+  w->free_impl = free;
   w->start = start;
   w->ground = ground;
   w->svg_terrain = svg_terrain;
   return 0;
 }
+
+const mcp_world_kind mcp_world_kind_biped2d = {"biped2d", "flat, steps or gaps", open_world};

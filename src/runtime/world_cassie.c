@@ -41,7 +41,7 @@ typedef struct cas_backend {
   void *extra_ptr[MCP_MAX_THREADS - 1];
 } cas_backend;
 
-static void destroy(void *impl) {
+static void free_impl(void *impl) {
   cas_backend *b = impl;
   for (int i = 0; i < b->n_extra; i++) cas_ctx_free(&b->extra[i]);
   cas_world_free(&b->w);
@@ -77,7 +77,7 @@ static const char *model_path(const mcp_world_cfg *cfg, char *buf, size_t n) {
   return buf;
 }
 
-int mcp_world_cassie(mcp_world *w, const mcp_world_cfg *cfg, char *why,
+static int open_world(mcp_world *w, const mcp_world_cfg *cfg, char *why,
                      size_t n) {
   const char *name = cfg->terrain ? cfg->terrain : "course";
   int kind = cas_terrain_parse(name);
@@ -101,9 +101,11 @@ int mcp_world_cassie(mcp_world *w, const mcp_world_cfg *cfg, char *why,
   w->impl = b;
   w->threads = threads;
   w->terrain = kind == CAS_TERRAIN_FLAT ? "flat" : "course";
-  w->destroy = destroy;
+  w->free_impl = free_impl;
   w->start = start;
   w->ground = ground;
   w->svg_terrain = svg_course;
   return 0;
 }
+
+const mcp_world_kind mcp_world_kind_cassie = {"cassie", "flat or course", open_world};
