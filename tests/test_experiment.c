@@ -269,11 +269,11 @@ static void test_shards_partition(void **st) {
   for (int n = 1; n <= 7; n++)
     for (long u = 0; u < 200; u++) {
       int owners = 0;
-      for (int k = 0; k < n; k++) owners += mcp_exp_shard_has(u, k, n);
+      for (int k = 0; k < n; k++) owners += mcp_exp_spec_shard_has(u, k, n);
       assert_int_equal(owners, 1);
     }
-  assert_false(mcp_exp_shard_has(-1, 0, 1));
-  assert_false(mcp_exp_shard_has(3, 0, 0));
+  assert_false(mcp_exp_spec_shard_has(-1, 0, 1));
+  assert_false(mcp_exp_spec_shard_has(3, 0, 0));
 }
 
 static void test_trial_seeds(void **st) {
@@ -307,7 +307,7 @@ static void test_grid(void **st) {
   s.terrains[0] = "gaps";
   mcp_exp_config *c;
   char why[256];
-  long n = mcp_exp_configs(&s, &c, why, sizeof why);
+  long n = mcp_exp_spec_configs(&s, &c, why, sizeof why);
   /* Blind once per noise; the planners over 3 horizons x 2 budgets. */
   assert_int_equal(n, 2 * (1 + 2 * 3 * 2));
   int blind = 0;
@@ -321,11 +321,11 @@ static void test_grid(void **st) {
   assert_int_equal(blind, 2);
   free(c);
   s.n_budgets = 0;
-  assert_int_equal(mcp_exp_configs(&s, &c, why, sizeof why), -1);
+  assert_int_equal(mcp_exp_spec_configs(&s, &c, why, sizeof why), MCP_ERR_CONFIG);
   assert_non_null(strstr(why, "--budget"));
   s.n_budgets = 1;
   s.terrains[0] = "ga,ps";
-  assert_int_equal(mcp_exp_configs(&s, &c, why, sizeof why), -1);
+  assert_int_equal(mcp_exp_spec_configs(&s, &c, why, sizeof why), MCP_ERR_CONFIG);
 }
 
 static void test_summary(void **st) {
@@ -376,7 +376,7 @@ static void test_merge(void **st) {
   for (int k = 0; k < 3; k++) {
     mcp_exp_rows part = {0};
     for (long u = 11; u >= 0; u--)
-      if (mcp_exp_shard_has(u, k, 3)) mcp_exp_rows_push(&part, &all.v[u]);
+      if (mcp_exp_spec_shard_has(u, k, 3)) mcp_exp_rows_push(&part, &all.v[u]);
     /* Shard files need not be sorted (an interrupted -j run is not). */
     FILE *f = fopen(shard[k], "w");
     fprintf(f, "%s\n", mcp_exp_header());

@@ -140,7 +140,7 @@ static void test_jobs_and_shards_equal_one_run(void **st) {
   free(merged);
 }
 
-/* One trial run in process (mcp_exp_run_trial) is the row the program
+/* One trial run in process (mcp_exp_trial_once) is the row the program
  * wrote for it: the same seeds, the same walk. */
 static void test_trial_in_process_matches_file(void **st) {
   (void)st;
@@ -161,7 +161,7 @@ static void test_trial_in_process_matches_file(void **st) {
   mcp_exp_spec_default(&spec);
   spec.seed = 5;
   mcp_exp_row got;
-  assert_int_equal(mcp_exp_run_trial(&spec, &want->cfg, 2, &got, why,
+  assert_int_equal(mcp_exp_trial_once(&spec, &want->cfg, 2, &got, why,
                                      sizeof why),
                    0);
   assert_true(got.terrain_seed == want->terrain_seed && got.seed == want->seed);

@@ -51,7 +51,8 @@ enum {
   MCP_ERR_ACTION = -2, /* action index out of range */
   MCP_ERR_STATE = -3,  /* state holds NaN / inf or is otherwise invalid */
   MCP_ERR_SIZE = -4,   /* a buffer is too small for the configuration */
-  MCP_ERR_CONFIG = -5  /* an invalid configuration value */
+  MCP_ERR_CONFIG = -5, /* an invalid configuration value */
+  MCP_ERR_IO = -6      /* a file or system call failed (results files) */
 };
 
 /* Message for an MCP_ERR_* code (static storage). */

@@ -145,7 +145,10 @@ void mcp_exp_summary_print(FILE *f, const mcp_exp_summary *s, long n);
 void mcp_exp_summary_csv(FILE *f, const mcp_exp_summary *s, long n);
 void mcp_exp_summary_md(FILE *f, const mcp_exp_summary *s, long n);
 
-/* The grid and how to run it. */
+/* The grid and how to run it (exp_spec.c). */
+/* Most worker processes. */
+#define MCP_EXP_MAX_JOBS 256
+
 typedef struct mcp_exp_spec {
   const char *domain;
   const char *model; /* cassie MJCF; NULL = default */
@@ -162,46 +165,132 @@ typedef struct mcp_exp_spec {
                            (0-based k) */
   int jobs;          /* worker processes */
   int resume;
-  int progress;      /* 0 none, 1 on stderr */
   const char *out;   /* results CSV */
-  const char *summary_csv, *summary_md; /* summary files, or NULL */
 } mcp_exp_spec;
 
 /* Defaults: biped2d on its default terrain, blind, horizon 3, budget 30,
- * noise 0, the planner's cp, 10 trials, seed 1, 30 s, shard 0/1, 1 job,
- * progress on. */
+ * noise 0, the planner's cp, 10 trials, seed 1, 30 s, shard 0/1, 1 job. */
 void mcp_exp_spec_default(mcp_exp_spec *s);
+
+/* Storage for the names of default terrains that resolve fills in. */
+typedef struct mcp_exp_names {
+  char v[MCP_EXP_MAX_LIST][MCP_EXP_NAME];
+} mcp_exp_names;
+
+/* Check the run's settings (results file named, trials, shard, jobs) and
+ * name the domain's default terrain where the spec leaves it NULL (the
+ * results file keys rows by name), in `names`, which must outlive `s`.
+ * Returns MCP_OK or MCP_ERR_CONFIG with a reason. */
+int mcp_exp_spec_resolve(mcp_exp_spec *s, mcp_exp_names *names, char *why,
+                         size_t why_len);
 
 /* Expand the grid into configurations (blind collapses over horizon,
  * budget and cp), in grid order, into a freshly allocated array. Terrains
- * must be named here (mcp_exp_run names NULL ones). Returns the count, or
- * -1 with a reason (an empty list, a bad name). */
-long mcp_exp_configs(const mcp_exp_spec *s, mcp_exp_config **out, char *why,
-                     size_t why_len);
+ * must be named here (resolve names NULL ones). Returns the count, or a
+ * negative MCP_ERR_* with a reason (an empty list, a bad name). */
+long mcp_exp_spec_configs(const mcp_exp_spec *s, mcp_exp_config **out,
+                          char *why, size_t why_len);
 
+/* Nonzero when unit `u` belongs to shard k of n (0-based). */
+int mcp_exp_spec_shard_has(long u, int k, int n);
+
+/* The units of this shard whose rows are not in `done` (sorted; NULL:
+ * none done), in unit order, into a fresh array (*out, free() it even on
+ * failure); *n_slice gets the shard's unit count. Returns the count or
+ * MCP_ERR_SIZE. */
+long mcp_exp_spec_pending(const mcp_exp_spec *s, const mcp_exp_config *cfgs,
+                          long n_cfg, const mcp_exp_rows *done, long **out,
+                          long *n_slice);
+
+/* One trial (exp_trial.c). */
 /* Trial i's seeds: terrain seed and run seed (the run seed is mcplan-run's
  * --seed, from which planner and noise streams derive). */
 void mcp_exp_trial_seeds(uint64_t base, long trial, uint64_t *terrain_seed,
                          uint64_t *seed);
 
-/* Nonzero when unit `u` belongs to shard k of n (0-based). */
-int mcp_exp_shard_has(long u, int k, int n);
+/* A process's reusable world, planner workspace and state (the world is
+ * rebuilt only when the terrain or its seed changes). */
+typedef struct mcp_exp_trial {
+  const mcp_exp_spec *spec;
+  struct mcp_world *world;
+  char terrain[MCP_EXP_NAME];
+  uint64_t terrain_seed;
+  void *pbuf, *state;
+  size_t pcap, scap;
+} mcp_exp_trial;
 
-/* Run one trial into `row` (the world is built for it). Returns MCP_OK or
- * an error code with a reason. */
-int mcp_exp_run_trial(const mcp_exp_spec *s, const mcp_exp_config *c,
-                      long trial, mcp_exp_row *row, char *why, size_t why_len);
+void mcp_exp_trial_init(mcp_exp_trial *r, const mcp_exp_spec *s);
+void mcp_exp_trial_free(mcp_exp_trial *r);
+/* Build configuration `c`'s world and planner with trial 0's seeds, to
+ * refuse a configuration before anything runs. MCP_OK or MCP_ERR_*. */
+int mcp_exp_trial_check(mcp_exp_trial *r, const mcp_exp_config *c, char *why,
+                        size_t why_len);
+/* Run trial `trial` of `c` into `row`. MCP_OK or MCP_ERR_* with a reason. */
+int mcp_exp_trial_run(mcp_exp_trial *r, const mcp_exp_config *c, long trial,
+                      mcp_exp_row *row, char *why, size_t why_len);
+/* The same with a runner of its own (built and freed here). */
+int mcp_exp_trial_once(const mcp_exp_spec *s, const mcp_exp_config *c,
+                       long trial, mcp_exp_row *row, char *why,
+                       size_t why_len);
 
-/* Run the spec: check the results file (absent/empty, or valid and
- * --resume), run the missing units of this shard with `jobs` workers
- * appending each row as it finishes, then sort the file. Returns 0 when
- * done, 2 for bad input or a bad results file (message on stderr, the file
- * untouched), 1 if a trial failed to run. */
-int mcp_exp_run(const mcp_exp_spec *s);
+/* Worker processes (exp_pool.c). */
+typedef struct mcp_exp_pool_ops {
+  /* Unit q (0 .. n-1) as one line with its newline (shorter than
+   * PIPE_BUF) into `line`; in a worker process when jobs > 1. MCP_OK or
+   * MCP_ERR_* with a reason (the pool then stops handing out units). */
+  int (*work)(void *user, long q, char *line, size_t n, char *why,
+              size_t why_len);
+  /* In the calling process, each line as it arrives. MCP_OK or MCP_ERR_*. */
+  int (*sink)(void *user, const char *line, char *why, size_t why_len);
+  /* In each worker after its last unit (may be NULL). */
+  void (*fini)(void *user);
+  void *user;
+} mcp_exp_pool_ops;
 
-/* Summarize an existing results file (stdout, and the spec's summary
- * files). Returns 0, 2 for a bad file, 1 if a summary cannot be written. */
-int mcp_exp_report(const mcp_exp_spec *s, const char *path);
+/* Run units 0 .. n-1 with `jobs` forked workers (1: in this process).
+ * Returns MCP_OK, the first failure's code with its reason (a worker's
+ * comes back through the pipe), or MCP_ERR_IO (fork, pipe, a worker that
+ * died). */
+int mcp_exp_pool_run(int jobs, long n, const mcp_exp_pool_ops *ops,
+                     char *why, size_t why_len);
+
+/* The results file's lock (exp_lock.c): one run per file. Opens (creates)
+ * `path` and takes a write lock on it into *fd. MCP_OK, or MCP_ERR_ARG
+ * ("in use by another run", cannot open). */
+int mcp_exp_lock_take(const char *path, int *fd, char *why, size_t why_len);
+void mcp_exp_lock_release(int fd);
+
+/* A line for the user (a program prints it). */
+typedef void (*mcp_exp_note_fn)(void *user, const char *text);
+
+/* The results file before a run (exp_resume.c): absent or empty (*fresh),
+ * or, with --resume, valid, key-unique and of the same base seed; its rows
+ * into `done` (sorted). A cut-off last line is cut off (and `note` told).
+ * Returns MCP_OK, or MCP_ERR_ARG with a reason (the file left as it was). */
+int mcp_exp_resume_check(const mcp_exp_spec *s, mcp_exp_rows *done,
+                         int *fresh, mcp_exp_note_fn note, void *user,
+                         char *why, size_t why_len);
+
+/* What a run tells its program (any member may be NULL). */
+typedef struct mcp_exp_events {
+  /* After every row appended (final 0), and once at the end (final 1):
+   * rows done of `total` pending; `earlier` were in the file before. */
+  void (*progress)(void *user, long done, long total, long earlier,
+                   int final);
+  mcp_exp_note_fn note;
+  void *user;
+} mcp_exp_events;
+
+/* Run the spec (exp_run.c): check it and every configuration, lock and
+ * check the results file, run the missing units of this shard with `jobs`
+ * workers appending each row as it finishes, then sort the file; `rows`
+ * (may be NULL; free it in any case) receives the sorted rows for a
+ * summary. Returns MCP_OK; MCP_ERR_CONFIG (bad spec, world or planner) or
+ * MCP_ERR_ARG (a results file refused) before anything was written, the
+ * file left as it was; anything else once the run began (a trial that
+ * failed, MCP_ERR_IO for a write), with a reason. */
+int mcp_exp_run(const mcp_exp_spec *s, const mcp_exp_events *ev,
+                mcp_exp_rows *rows, char *why, size_t why_len);
 
 #ifdef __cplusplus
 }

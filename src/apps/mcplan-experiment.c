@@ -1,11 +1,14 @@
 /* mcplan-experiment: trials over a grid of configurations, one CSV row per
  * trial, a summary with 95 % intervals; workers, shards, resume, merge. */
+#include <errno.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 #include "mcplan/experiment.h"
 #include "mcplan/opts.h"
+#include "mcplan/runtime.h"
 
 static void usage(FILE *f) {
   fputs(
@@ -110,13 +113,121 @@ static int num_list(const char *s, const char *flag, double lo, double hi,
   return 0;
 }
 
+/* The progress line: a live line on a terminal, a line every 30 s in a
+ * log. */
+typedef struct progress {
+  int on, tty;
+  double t0, last;
+} progress;
+
+static void fmt_time(char *buf, size_t n, double s) {
+  long t = (long)(s + 0.5);
+  if (t >= 3600)
+    snprintf(buf, n, "%ldh%02ldm", t / 3600, t / 60 % 60);
+  else if (t >= 60)
+    snprintf(buf, n, "%ldm%02lds", t / 60, t % 60);
+  else
+    snprintf(buf, n, "%lds", t);
+}
+
+static void on_progress(void *user, long done, long total, long earlier,
+                        int final) {
+  progress *pg = user;
+  if (!pg->on || (!final && total == 0)) return;
+  if (total == 0) {
+    fprintf(stderr, "mcplan-experiment: nothing to run (%ld trials done before)\n",
+            earlier);
+    return;
+  }
+  double now = mcp_clock_monotonic_now(NULL);
+  if (!final && !pg->tty && now - pg->last < 30.0) return;
+  pg->last = now;
+  char el[32], eta[32];
+  fmt_time(el, sizeof el, now - pg->t0);
+  if (done > 0 && done < total)
+    fmt_time(eta, sizeof eta,
+             (now - pg->t0) / (double)done * (double)(total - done));
+  else
+    snprintf(eta, sizeof eta, done ? "0s" : "?");
+  fprintf(stderr, "%smcplan-experiment: %ld/%ld trials", pg->tty ? "\r" : "",
+          done, total);
+  if (earlier) fprintf(stderr, " (+%ld done before)", earlier);
+  fprintf(stderr, ", %s elapsed, about %s left%s", el, eta,
+          pg->tty ? "\033[K" : "\n");
+  if (final && pg->tty) fputc('\n', stderr);
+  fflush(stderr);
+}
+
+static void on_note(void *user, const char *text) {
+  (void)user;
+  fprintf(stderr, "mcplan-experiment: %s\n", text);
+}
+
+/* The summary on stdout and into the summary files. 0, or 1 when a file
+ * cannot be written. */
+static int summarize(const mcp_exp_rows *rows, const char *csv,
+                     const char *md) {
+  mcp_exp_summary *sum;
+  long m = mcp_exp_summarize(rows, &sum);
+  if (m < 0) {
+    fprintf(stderr, "mcplan-experiment: out of memory\n");
+    return 1;
+  }
+  int rc = 0;
+  mcp_exp_summary_print(stdout, sum, m);
+  const char *paths[2] = {csv, md};
+  for (int k = 0; k < 2; k++) {
+    if (!paths[k]) continue;
+    FILE *f = fopen(paths[k], "w");
+    if (!f) {
+      fprintf(stderr, "mcplan-experiment: cannot write %s: %s\n", paths[k],
+              strerror(errno));
+      rc = 1;
+      continue;
+    }
+    if (k == 0) mcp_exp_summary_csv(f, sum, m);
+    else mcp_exp_summary_md(f, sum, m);
+    if (fclose(f)) rc = 1;
+  }
+  free(sum);
+  return rc;
+}
+
+/* --report: summarize an existing results file. 0, 2 for a bad file, 1 if
+ * a summary cannot be written. */
+static int report(const char *path, const char *csv, const char *md) {
+  mcp_exp_rows rows = {0};
+  long partial;
+  char why[512];
+  if (mcp_exp_load(path, &rows, &partial, why, sizeof why)) {
+    fprintf(stderr, "mcplan-experiment: %s\n", why);
+    mcp_exp_rows_free(&rows);
+    return 2;
+  }
+  if (partial >= 0)
+    fprintf(stderr, "mcplan-experiment: %s: ignoring a cut-off last line\n",
+            path);
+  long dup = mcp_exp_rows_sort(&rows);
+  if (dup >= 0) {
+    fprintf(stderr, "mcplan-experiment: %s: trial %ld appears twice\n", path,
+            rows.v[dup].trial);
+    mcp_exp_rows_free(&rows);
+    return 2;
+  }
+  int rc = summarize(&rows, csv, md);
+  mcp_exp_rows_free(&rows);
+  return rc;
+}
+
 int main(int argc, char **argv) {
   mcp_exp_spec s;
   mcp_exp_spec_default(&s);
   mcp_opts o;
   mcp_opts_default(&o);
   o.episode.duration = s.duration;
-  const char *merge_out = NULL, *report = NULL;
+  const char *merge_out = NULL, *report_in = NULL;
+  const char *summary_csv = NULL, *summary_md = NULL;
+  int quiet = 0;
   char err[512];
   int i = 1;
   for (; i < argc; i++) {
@@ -126,7 +237,7 @@ int main(int argc, char **argv) {
       return 0;
     }
     if (!strcmp(f, "--resume")) { s.resume = 1; continue; }
-    if (!strcmp(f, "--quiet")) { s.progress = 0; continue; }
+    if (!strcmp(f, "--quiet")) { quiet = 1; continue; }
     /* Flags with a value. */
     static const char *const own[] = {
         "--planner", "--horizon", "--budget", "--noise", "--cp", "--terrain",
@@ -218,15 +329,15 @@ int main(int argc, char **argv) {
       s.shard_k = (int)k - 1;
       s.shard_n = (int)n;
     } else if (!strcmp(f, "--summary")) {
-      s.summary_csv = v;
+      summary_csv = v;
     } else if (!strcmp(f, "--summary-md")) {
-      s.summary_md = v;
+      summary_md = v;
     } else if (!strcmp(f, "--merge")) {
       merge_out = v;
       i++;
       break; /* the rest are input files */
     } else if (!strcmp(f, "--report")) {
-      report = v;
+      report_in = v;
     }
   }
   if (merge_out) {
@@ -234,12 +345,26 @@ int main(int argc, char **argv) {
     if (mcp_exp_merge(merge_out, (const char *const *)&argv[i], argc - i, err,
                       sizeof err))
       return fail(err, NULL);
-    return mcp_exp_report(&s, merge_out);
+    return report(merge_out, summary_csv, summary_md);
   }
-  if (report) return mcp_exp_report(&s, report);
+  if (report_in) return report(report_in, summary_csv, summary_md);
   s.domain = o.world.domain;
   s.model = o.world.model;
   s.duration = o.episode.duration;
   s.seed = o.seed;
-  return mcp_exp_run(&s);
+  progress pg = {!quiet, isatty(STDERR_FILENO), mcp_clock_monotonic_now(NULL), 0};
+  pg.last = pg.t0;
+  mcp_exp_events ev = {on_progress, on_note, &pg};
+  mcp_exp_rows rows = {0};
+  int rc = mcp_exp_run(&s, &ev, &rows, err, sizeof err);
+  if (rc) {
+    fprintf(stderr, "mcplan-experiment: %s\n", err);
+    mcp_exp_rows_free(&rows);
+    /* Bad input (flags, a world, a planner, a results file refused) left
+     * the file as it was: 2; a run that failed on the way: 1. */
+    return rc == MCP_ERR_CONFIG || rc == MCP_ERR_ARG ? 2 : 1;
+  }
+  rc = summarize(&rows, summary_csv, summary_md);
+  mcp_exp_rows_free(&rows);
+  return rc;
 }

@@ -10,6 +10,7 @@ const char *mcp_strerror(int err) {
     case MCP_ERR_STATE: return "invalid state (NaN, infinite or out of range)";
     case MCP_ERR_SIZE: return "buffer too small for the configuration";
     case MCP_ERR_CONFIG: return "invalid configuration";
+    case MCP_ERR_IO: return "a file or system call failed";
     default: return "unknown error";
   }
 }

@@ -1,0 +1,178 @@
+/* The grid of an experiment: its defaults, its configurations, the units
+ * of a shard and the ones a results file does not hold yet. Pure: no
+ * files, no output. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "mcplan/experiment.h"
+#include "mcplan/runtime.h"
+
+void mcp_exp_spec_default(mcp_exp_spec *s) {
+  memset(s, 0, sizeof *s);
+  s->domain = "biped2d";
+  s->n_planners = 1;
+  s->planners[0] = MCP_PLANNER_BLIND;
+  s->n_horizons = 1;
+  s->horizons[0] = 3.0;
+  s->n_budgets = 1;
+  s->budgets[0] = 30.0;
+  s->n_noises = 1;
+  s->noises[0] = 0.0;
+  s->n_terrains = 1;
+  s->terrains[0] = NULL; /* the domain's default */
+  s->trials = 10;
+  s->seed = 1;
+  s->duration = 30.0;
+  s->shard_n = 1;
+  s->jobs = 1;
+}
+
+int mcp_exp_spec_shard_has(long u, int k, int n) {
+  return n > 0 && u >= 0 && u % n == k;
+}
+
+static int name_valid(const char *s) {
+  size_t n = s ? strlen(s) : 0;
+  if (n == 0 || n >= MCP_EXP_NAME) return 0;
+  for (size_t k = 0; k < n; k++) {
+    char c = s[k];
+    if (!((c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') ||
+          (c >= '0' && c <= '9') || c == '_' || c == '-' || c == '.'))
+      return 0;
+  }
+  return 1;
+}
+
+int mcp_exp_spec_resolve(mcp_exp_spec *s, mcp_exp_names *names, char *why,
+                         size_t wn) {
+  if (!s->out) {
+    snprintf(why, wn, "no results file (--out FILE.csv)");
+    return MCP_ERR_CONFIG;
+  }
+  if (s->trials < 1 || s->shard_n < 1 || s->shard_k < 0 ||
+      s->shard_k >= s->shard_n || s->jobs < 1 || s->jobs > MCP_EXP_MAX_JOBS) {
+    snprintf(why, wn, "bad trials, shard or jobs");
+    return MCP_ERR_CONFIG;
+  }
+  for (int t = 0; t < s->n_terrains && t < MCP_EXP_MAX_LIST; t++) {
+    if (s->terrains[t]) continue;
+    mcp_world_cfg wc = {s->domain, NULL, 1, s->model};
+    mcp_world *w = mcp_world_create(&wc, why, wn);
+    if (!w) return MCP_ERR_CONFIG;
+    snprintf(names->v[t], MCP_EXP_NAME, "%s", mcp_world_terrain(w));
+    mcp_world_free(w);
+    s->terrains[t] = names->v[t];
+  }
+  return MCP_OK;
+}
+
+long mcp_exp_spec_configs(const mcp_exp_spec *s, mcp_exp_config **out,
+                          char *why, size_t wn) {
+  *out = NULL;
+  const struct { const char *flag; int n; } lists[] = {
+      {"--planner", s->n_planners}, {"--horizon", s->n_horizons},
+      {"--budget", s->n_budgets},   {"--noise", s->n_noises},
+      {"--terrain", s->n_terrains}};
+  for (size_t k = 0; k < sizeof lists / sizeof lists[0]; k++)
+    if (lists[k].n < 1 || lists[k].n > MCP_EXP_MAX_LIST) {
+      snprintf(why, wn, "%s: needs 1 to %d values", lists[k].flag,
+               MCP_EXP_MAX_LIST);
+      return MCP_ERR_CONFIG;
+    }
+  if (s->n_cps < 0 || s->n_cps > MCP_EXP_MAX_LIST) {
+    snprintf(why, wn, "--cp: at most %d values", MCP_EXP_MAX_LIST);
+    return MCP_ERR_CONFIG;
+  }
+  if (!name_valid(s->domain)) {
+    snprintf(why, wn, "bad domain name '%s'", s->domain ? s->domain : "");
+    return MCP_ERR_CONFIG;
+  }
+  for (int t = 0; t < s->n_terrains; t++)
+    if (!name_valid(s->terrains[t])) {
+      snprintf(why, wn, "bad terrain name '%s'",
+               s->terrains[t] ? s->terrains[t] : "");
+      return MCP_ERR_CONFIG;
+    }
+  for (int p = 0; p < s->n_planners; p++)
+    if ((int)s->planners[p] < 0 || s->planners[p] >= MCP_PLANNER__COUNT) {
+      snprintf(why, wn, "unknown planner %d", (int)s->planners[p]);
+      return MCP_ERR_CONFIG;
+    }
+  if (!(s->duration > 0) || !isfinite(s->duration)) {
+    snprintf(why, wn, "--duration must be > 0");
+    return MCP_ERR_CONFIG;
+  }
+  size_t cap = (size_t)s->n_terrains * (size_t)s->n_noises *
+               (size_t)s->n_planners * (size_t)s->n_horizons *
+               (size_t)s->n_budgets * (size_t)(s->n_cps ? s->n_cps : 1);
+  mcp_exp_config *c = calloc(cap, sizeof *c);
+  if (!c) {
+    snprintf(why, wn, "out of memory");
+    return MCP_ERR_SIZE;
+  }
+  long n = 0;
+  for (int t = 0; t < s->n_terrains; t++)
+    for (int z = 0; z < s->n_noises; z++)
+      for (int p = 0; p < s->n_planners; p++) {
+        mcp_planner_kind kind = s->planners[p];
+        int blind = kind == MCP_PLANNER_BLIND;
+        mcp_planner_cfg def;
+        mcp_planner_cfg_default(&def, kind);
+        int nh = blind ? 1 : s->n_horizons, nb = blind ? 1 : s->n_budgets;
+        int nc = blind || !s->n_cps ? 1 : s->n_cps;
+        for (int h = 0; h < nh; h++)
+          for (int b = 0; b < nb; b++)
+            for (int k = 0; k < nc; k++) {
+              mcp_exp_config x;
+              memset(&x, 0, sizeof x);
+              snprintf(x.domain, sizeof x.domain, "%s", s->domain);
+              snprintf(x.terrain, sizeof x.terrain, "%s", s->terrains[t]);
+              x.planner = kind;
+              x.no_seed = kind == MCP_PLANNER_MCDS && s->planner_no_seed[p];
+              x.noise = s->noises[z];
+              x.duration = s->duration;
+              if (!blind) {
+                x.horizon = s->horizons[h];
+                x.budget = s->budgets[b];
+                x.cp = s->n_cps ? s->cps[k] : def.cp;
+              }
+              /* A value repeated in a list would run twice under one key. */
+              int dup = 0;
+              for (long j = 0; j < n && !dup; j++)
+                dup = mcp_exp_config_eq(&c[j], &x);
+              if (!dup) c[n++] = x;
+            }
+      }
+  *out = c;
+  return n;
+}
+
+static int cmp_row(const void *a, const void *b) {
+  return mcp_exp_row_cmp(a, b);
+}
+
+long mcp_exp_spec_pending(const mcp_exp_spec *s, const mcp_exp_config *cfgs,
+                          long n_cfg, const mcp_exp_rows *done, long **out,
+                          long *n_slice) {
+  long total = n_cfg * s->trials;
+  long *pending = malloc(sizeof *pending * (size_t)(total / s->shard_n + 1));
+  *out = pending;
+  *n_slice = 0;
+  if (!pending) return MCP_ERR_SIZE;
+  long n = 0;
+  for (long u = 0; u < total; u++) {
+    if (!mcp_exp_spec_shard_has(u, s->shard_k, s->shard_n)) continue;
+    (*n_slice)++;
+    mcp_exp_row key;
+    memset(&key, 0, sizeof key);
+    key.cfg = cfgs[u % n_cfg];
+    key.trial = u / n_cfg;
+    if (done && done->n &&
+        bsearch(&key, done->v, done->n, sizeof key, cmp_row))
+      continue;
+    pending[n++] = u;
+  }
+  return n;
+}

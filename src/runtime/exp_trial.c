@@ -1,0 +1,142 @@
+/* One trial of an experiment: its seeds, and a runner that keeps a world,
+ * a planner workspace and a state across the trials one process runs. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "mcplan/experiment.h"
+#include "mcplan/opts.h"
+#include "mcplan/runtime.h"
+
+/* Seed streams of a trial: the terrain and the run (planner + noise). */
+enum { STREAM_TERRAIN = 1, STREAM_RUN = 2 };
+
+void mcp_exp_trial_seeds(uint64_t base, long trial, uint64_t *terrain_seed,
+                         uint64_t *seed) {
+  uint64_t t = mcp_rng_derive(base, (uint64_t)trial);
+  *terrain_seed = mcp_rng_derive(t, STREAM_TERRAIN);
+  *seed = mcp_rng_derive(t, STREAM_RUN);
+}
+
+void mcp_exp_trial_init(mcp_exp_trial *r, const mcp_exp_spec *s) {
+  memset(r, 0, sizeof *r);
+  r->spec = s;
+}
+
+void mcp_exp_trial_free(mcp_exp_trial *r) {
+  mcp_world_free(r->world);
+  free(r->pbuf);
+  free(r->state);
+  memset(r, 0, sizeof *r);
+}
+
+/* A buffer of at least `need` bytes, 64-aligned, grown only when short. */
+static void *grow(void **buf, size_t *cap, size_t need) {
+  if (need <= *cap && *buf) return *buf;
+  free(*buf);
+  size_t sz = (need + 63) / 64 * 64;
+  *buf = aligned_alloc(64, sz ? sz : 64);
+  *cap = *buf ? sz : 0;
+  return *buf;
+}
+
+/* The world (reused when it is the same) and a planner for configuration
+ * `c` under trial seeds (ts, seed); `o` receives the episode settings. */
+static int prepare(mcp_exp_trial *r, const mcp_exp_config *c, uint64_t ts,
+                   uint64_t seed, mcp_opts *o, mcp_planner **out, char *why,
+                   size_t wn) {
+  mcp_opts_default(o);
+  o->world.domain = c->domain;
+  o->world.terrain = c->terrain;
+  o->world.terrain_seed = ts;
+  o->world.model = r->spec->model;
+  /* Trials of one terrain are adjacent units: build its world once. */
+  if (!r->world || strcmp(r->terrain, c->terrain) || r->terrain_seed != ts) {
+    mcp_world_free(r->world);
+    r->world = mcp_world_create(&o->world, why, wn);
+    if (!r->world) return MCP_ERR_CONFIG;
+    snprintf(r->terrain, sizeof r->terrain, "%s", c->terrain);
+    r->terrain_seed = ts;
+  }
+  const mcp_domain *dom = mcp_world_domain(r->world);
+  mcp_planner_cfg_default(&o->planner, c->planner);
+  if (c->planner != MCP_PLANNER_BLIND) {
+    o->planner.horizon = c->horizon;
+    o->planner.budget = c->budget;
+    o->planner.cp = c->cp;
+    o->planner.no_seed = c->no_seed;
+  }
+  o->episode.duration = c->duration;
+  o->episode.noise = c->noise;
+  o->seed = seed;
+  if (mcp_opts_resolve(o, dom, why, wn)) return MCP_ERR_CONFIG;
+
+  size_t psize = mcp_planner_size(&o->planner, dom);
+  if (!grow(&r->pbuf, &r->pcap, psize) ||
+      !grow(&r->state, &r->scap, dom->state_size)) {
+    snprintf(why, wn, "out of memory");
+    return MCP_ERR_SIZE;
+  }
+  int err = 0;
+  *out = mcp_planner_init(&o->planner, dom, r->pbuf, r->pcap, &err);
+  if (!*out) {
+    snprintf(why, wn, "%s with horizon %g, budget %g, cp %g: %s",
+             mcp_exp_planner_name(c), c->horizon, c->budget, c->cp,
+             mcp_strerror(err ? err : MCP_ERR_CONFIG));
+    return err ? err : MCP_ERR_CONFIG;
+  }
+  return MCP_OK;
+}
+
+int mcp_exp_trial_check(mcp_exp_trial *r, const mcp_exp_config *c, char *why,
+                        size_t wn) {
+  uint64_t ts, sd;
+  mcp_exp_trial_seeds(r->spec->seed, 0, &ts, &sd);
+  mcp_opts o;
+  mcp_planner *p;
+  return prepare(r, c, ts, sd, &o, &p, why, wn);
+}
+
+int mcp_exp_trial_run(mcp_exp_trial *r, const mcp_exp_config *c, long trial,
+                      mcp_exp_row *row, char *why, size_t wn) {
+  memset(row, 0, sizeof *row);
+  row->cfg = *c;
+  row->trial = trial;
+  mcp_exp_trial_seeds(r->spec->seed, trial, &row->terrain_seed, &row->seed);
+  mcp_opts o;
+  mcp_planner *p;
+  int rc = prepare(r, c, row->terrain_seed, row->seed, &o, &p, why, wn);
+  if (rc) return rc;
+  mcp_episode_result res;
+  rc = mcp_episode_run(&o.episode, r->world, p, r->state, NULL, NULL, NULL,
+                       &res);
+  if (rc) {
+    snprintf(why, wn, "trial %ld: episode failed: %s", trial,
+             mcp_strerror(rc));
+    return rc;
+  }
+  row->success = res.success;
+  row->fell_at = res.fell_at >= 0 ? res.fell_at : NAN;
+  /* A row is success xor fell_at; an episode cut short without a fall
+   * (it cannot happen today) would be a fall at its end. */
+  if (!res.success && isnan(row->fell_at)) row->fell_at = res.duration;
+  row->rms_velocity_error = res.rms_velocity_error;
+  row->distance = res.distance;
+  row->cycles = res.cycles;
+  row->sim_mean = res.sim_seconds_per_cycle_mean;
+  row->sim_max = res.sim_seconds_per_cycle_max;
+  row->rollouts_mean = res.rollouts_per_cycle_mean;
+  row->wall_ms_mean = res.wall_ms_per_cycle_mean;
+  row->wall_ms_max = res.wall_ms_per_cycle_max;
+  return MCP_OK;
+}
+
+int mcp_exp_trial_once(const mcp_exp_spec *s, const mcp_exp_config *c,
+                       long trial, mcp_exp_row *row, char *why, size_t wn) {
+  mcp_exp_trial r;
+  mcp_exp_trial_init(&r, s);
+  int rc = mcp_exp_trial_run(&r, c, trial, row, why, wn);
+  mcp_exp_trial_free(&r);
+  return rc;
+}
