@@ -101,14 +101,23 @@ bad:
   return -1;
 }
 
+/* The node's lines: a cycle line as it is (--verbose), a note named. */
+static void on_log(void *user, int cycle_line, const char *text) {
+  (void)user;
+  fprintf(stderr, "%s%s\n", cycle_line ? "" : "mcplan-planner: ", text);
+}
+
 int main(int argc, char **argv) {
   mlcm_pnode_cfg cfg;
   mlcm_pnode_cfg_default(&cfg);
   daemon_flags df = {&cfg, 0, 20, 0};
   char err[512];
-  if (mlcm_cli_parse_args("mcplan-planner", &cfg.opts, &cfg.lcm, daemon_flag,
-                          &df, argc, argv))
+  cfg.log = on_log;
+  if (mlcm_cli_parse(&cfg.opts, &cfg.lcm, daemon_flag, &df, argc, argv, err,
+                     sizeof err)) {
+    fprintf(stderr, "mcplan-planner: %s\n", err);
     return 2;
+  }
   if (cfg.opts.help) {
     usage(stdout);
     return 0;
@@ -116,8 +125,11 @@ int main(int argc, char **argv) {
   int rt = df.rt;
   long prio = df.prio, exit_after = df.exit_after;
 
-  lcm_t *lcm = mlcm_cli_open(&cfg.lcm, "mcplan-planner");
-  if (!lcm) return 1;
+  lcm_t *lcm = mlcm_cli_open(&cfg.lcm, err, sizeof err);
+  if (!lcm) {
+    fprintf(stderr, "mcplan-planner: %s\n", err);
+    return 1;
+  }
   mlcm_pnode *node = mlcm_pnode_create(&cfg, lcm, err, sizeof err);
   if (!node) {
     fprintf(stderr, "mcplan-planner: %s\n", err);

@@ -72,20 +72,31 @@ static int node_flag(void *user, int argc, char **argv, int *i, char *err,
   return 1;
 }
 
+/* The node's lines (--verbose: one a cycle). */
+static void on_log(void *user, int cycle_line, const char *text) {
+  (void)user;
+  fprintf(stderr, "%s%s\n", cycle_line ? "" : "mcplan-sim: ", text);
+}
+
 int main(int argc, char **argv) {
   mlcm_snode_cfg cfg;
   mlcm_snode_cfg_default(&cfg);
   char err[512];
-  if (mlcm_cli_parse_args("mcplan-sim", &cfg.opts, &cfg.lcm, node_flag, &cfg,
-                          argc, argv))
+  cfg.log = on_log;
+  if (mlcm_cli_parse(&cfg.opts, &cfg.lcm, node_flag, &cfg, argc, argv, err, sizeof err)) {
+    fprintf(stderr, "mcplan-sim: %s\n", err);
     return 2;
+  }
   if (cfg.opts.help) {
     usage(stdout);
     return 0;
   }
 
-  lcm_t *lcm = mlcm_cli_open(&cfg.lcm, "mcplan-sim");
-  if (!lcm) return 1;
+  lcm_t *lcm = mlcm_cli_open(&cfg.lcm, err, sizeof err);
+  if (!lcm) {
+    fprintf(stderr, "mcplan-sim: %s\n", err);
+    return 1;
+  }
   /* Everything is allocated before the first cycle. */
   FILE *trace = NULL;
   if (cfg.opts.trace) {

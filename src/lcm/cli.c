@@ -43,32 +43,27 @@ const char *mlcm_cli_usage(void) {
          "  --ch-terrain NAME         terrain channel (" MLCM_CH_TERRAIN ")\n";
 }
 
-struct _lcm_t *mlcm_cli_open(const mlcm_cli *c, const char *prog) {
+struct _lcm_t *mlcm_cli_open(const mlcm_cli *c, char *why, size_t n) {
   lcm_t *lcm = lcm_create(c->url);
   if (!lcm)
-    fprintf(stderr, "%s: cannot open LCM (%s); on a machine without a "
-            "multicast route try: ip route add 224.0.0.0/4 dev lo\n", prog,
-            c->url ? c->url : "default URL");
+    snprintf(why, n, "cannot open LCM (%s); on a machine without a "
+             "multicast route try: ip route add 224.0.0.0/4 dev lo",
+             c->url ? c->url : "default URL");
   return lcm;
 }
 
-int mlcm_cli_parse_args(const char *prog, mcp_opts *opts, mlcm_cli *c,
-                        mlcm_cli_flag_fn own, void *user, int argc,
-                        char **argv) {
-  char err[512];
+int mlcm_cli_parse(mcp_opts *opts, mlcm_cli *c, mlcm_cli_flag_fn own,
+                   void *user, int argc, char **argv, char *err, size_t n) {
   for (int i = 1; i < argc; i++) {
     const char *f = argv[i];
-    int rc = mcp_opts_parse_one(opts, argc, argv, &i, err, sizeof err);
-    if (rc == 0) rc = mlcm_cli_parse_one(c, argc, argv, &i, err, sizeof err);
-    if (rc == 0 && own) rc = own(user, argc, argv, &i, err, sizeof err);
+    int rc = mcp_opts_parse_one(opts, argc, argv, &i, err, n);
+    if (rc == 0) rc = mlcm_cli_parse_one(c, argc, argv, &i, err, n);
+    if (rc == 0 && own) rc = own(user, argc, argv, &i, err, n);
     if (rc == 0) {
-      fprintf(stderr, "%s: unknown flag '%s' (see --help)\n", prog, f);
-      return 2;
+      snprintf(err, n, "unknown flag '%s' (see --help)", f);
+      return MCP_ERR_ARG;
     }
-    if (rc < 0) {
-      fprintf(stderr, "%s: %s\n", prog, err);
-      return 2;
-    }
+    if (rc < 0) return MCP_ERR_ARG;
   }
   return 0;
 }

@@ -23,14 +23,14 @@ typedef int (*mlcm_cli_flag_fn)(void *user, int argc, char **argv, int *i,
 struct mcp_opts;
 /* The flag loop of both LCM programs: the world/planner flags
  * (mcp_opts_parse_one), then the LCM ones, then `own` (may be NULL).
- * Returns 0, or 2 after saying on stderr, as `prog`, which flag was bad. */
-int mlcm_cli_parse_args(const char *prog, struct mcp_opts *opts, mlcm_cli *c,
-                        mlcm_cli_flag_fn own, void *user, int argc,
-                        char **argv);
+ * Returns 0, or MCP_ERR_ARG with the bad flag named in `err`. */
+int mlcm_cli_parse(struct mcp_opts *opts, mlcm_cli *c, mlcm_cli_flag_fn own,
+                   void *user, int argc, char **argv, char *err,
+                   size_t err_len);
 
 struct _lcm_t;
-/* Open LCM at c->url; on failure say so on stderr as `prog`, with the usual
- * cure (a multicast route), and return NULL. */
-struct _lcm_t *mlcm_cli_open(const mlcm_cli *c, const char *prog);
+/* Open LCM at c->url; on failure NULL, with the reason and the usual cure
+ * (a multicast route) in `why`. */
+struct _lcm_t *mlcm_cli_open(const mlcm_cli *c, char *why, size_t why_len);
 
 #endif

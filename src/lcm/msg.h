@@ -43,6 +43,11 @@ typedef enum mlcm_rej {
 /* The reason's name ("decode", ...; "unknown" for anything else). */
 const char *mlcm_rej_name(int reason);
 
+/* A node's lines for its program to show: notes (a run followed, a
+ * terrain rebuilt) and, with verbose, one line a cycle (cycle_line 1). The
+ * nodes print nothing themselves. */
+typedef void (*mlcm_log_fn)(void *user, int cycle_line, const char *text);
+
 /* Default channel names. */
 #define MLCM_CH_STATE "MCPLAN_STATE"
 #define MLCM_CH_ACTION "MCPLAN_ACTION"

@@ -1,6 +1,7 @@
 #include "lcm/pnode.h"
 
 #include <math.h>
+#include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -65,6 +66,18 @@ void mlcm_pnode_cfg_default(mlcm_pnode_cfg *c) {
   c->margin = 0.03;
   c->follow_terrain = 1;
   mcp_opts_default(&c->opts);
+}
+
+/* A line to the program's log callback. */
+__attribute__((format(printf, 3, 4)))
+static void say(const mlcm_pnode *n, int cycle_line, const char *fmt, ...) {
+  if (!n->cfg.log) return;
+  char line[512];
+  va_list ap;
+  va_start(ap, fmt);
+  vsnprintf(line, sizeof line, fmt, ap);
+  va_end(ap);
+  n->cfg.log(n->cfg.log_user, cycle_line, line);
 }
 
 static void *alloc_aligned(size_t n) {
@@ -159,11 +172,11 @@ static void on_state(const lcm_recv_buf_t *rb, const char *ch, void *user) {
     if (r == MLCM_REJ_DOMAIN && !n->warned_domain) {
       char dom[17];
       mlcm_name_get(m->domain, dom);
-      fprintf(stderr, "mcplan-planner: rejecting states of %s (%d-byte states, "
+      say(n, 0, "rejecting states of %s (%d-byte states, "
               "terrain %016llx): the model is %s (%zu bytes, %s terrain "
               "%016llx); start the planner with the world's --domain, "
               "--terrain and --terrain-seed, or let it hear the terrain "
-              "message\n", dom, (int)m->state_size,
+              "message", dom, (int)m->state_size,
               (unsigned long long)m->terrain_id, n->dom->name,
               n->dom->state_size, n->kind, (unsigned long long)n->terrain_id);
       n->warned_domain = 1;
@@ -173,7 +186,7 @@ static void on_state(const lcm_recv_buf_t *rb, const char *ch, void *user) {
   if (m->run_id != n->run_id) {
     /* A flood of forged run ids must not flood the log too. */
     if (n->run_changes++ < 10)
-      fprintf(stderr, "mcplan-planner: following run %016llx from cycle %d\n",
+      say(n, 0, "following run %016llx from cycle %d",
               (unsigned long long)m->run_id, (int)m->cycle);
     n->run_id = m->run_id;
     n->reset_due = 1;
@@ -188,8 +201,8 @@ static void on_state(const lcm_recv_buf_t *rb, const char *ch, void *user) {
       n->counts.rejected[MLCM_REJ_SLOT(MLCM_REJ_CYCLE)]++;
       return;
     }
-    fprintf(stderr, "mcplan-planner: run %016llx went back to cycle %d; "
-            "following it\n", (unsigned long long)m->run_id, (int)m->cycle);
+    say(n, 0, "run %016llx went back to cycle %d; "
+            "following it", (unsigned long long)m->run_id, (int)m->cycle);
     n->reset_due = 1;
     n->answered_cycle = -1;
   } else if (m->cycle > n->last_cycle && n->last_cycle >= 0 &&
@@ -245,17 +258,17 @@ static void on_terrain(const lcm_recv_buf_t *rb, const char *ch, void *user) {
 
 static void rebuild(mlcm_pnode *n) {
   char why[256];
-  fprintf(stderr, "mcplan-planner: the world announces %s terrain seed %llu; "
-          "rebuilding the model\n", n->want_kind, (unsigned long long)n->want_seed);
+  say(n, 0, "the world announces %s terrain seed %llu; "
+          "rebuilding the model", n->want_kind, (unsigned long long)n->want_seed);
   if (build_model(n, n->want_kind, n->want_seed, why, sizeof why)) {
-    fprintf(stderr, "mcplan-planner: cannot build that terrain: %s\n", why);
+    say(n, 0, "cannot build that terrain: %s", why);
     n->failed_id = n->want_id;
     return;
   }
   if (n->terrain_id != n->want_id) {
-    fprintf(stderr, "mcplan-planner: the rebuilt terrain does not match the "
+    say(n, 0, "the rebuilt terrain does not match the "
             "announced platforms (%016llx vs %016llx); states on it will be "
-            "rejected\n", (unsigned long long)n->terrain_id,
+            "rejected", (unsigned long long)n->terrain_id,
             (unsigned long long)n->want_id);
     n->failed_id = n->want_id;
   }
@@ -363,7 +376,7 @@ static int plan_pending(mlcm_pnode *n) {
   publish_encoded(n, n->cfg.lcm.ch_status,
                   mcplan_planner_status_t_encode(n->enc, 0, n->enc_size, &n->out_status));
   if (n->cfg.verbose)
-    fprintf(stderr, "cycle %d: %s -> %s, %.1f sim s, %d rollouts, %.2f ms%s\n",
+    say(n, 1, "cycle %d: %s -> %s, %.1f sim s, %d rollouts, %.2f ms%s",
             n->pending_cycle, n->dom->action_names[n->pending_exec],
             n->dom->action_names[action], st.sim_seconds, st.rollouts,
             1e3 * wall, met ? "" : " LATE");

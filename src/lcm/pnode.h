@@ -33,7 +33,9 @@ typedef struct mlcm_pnode_cfg {
   double margin;      /* s before the next boundary the action must be out */
   int no_deadline;    /* search the whole budget (deterministic tests) */
   int follow_terrain; /* rebuild the model from terrain messages (1) */
-  int verbose;        /* a line per cycle on stderr */
+  int verbose;        /* a line per cycle through `log` */
+  mlcm_log_fn log;    /* notes and cycle lines (NULL: none) */
+  void *log_user;
   mcp_opts opts;      /* world, planner and seed flags */
 } mlcm_pnode_cfg;
 

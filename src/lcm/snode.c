@@ -270,11 +270,14 @@ static void snode_on_cycle(void *user, int c, const mcp_obs *obs, int action,
   mlcm_snode *n = user;
   const mcp_domain *d = n->dom;
   if (n->cfg.trace) mcp_report_trace_row(n->cfg.trace, d, c, obs, action, st);
-  if (n->cfg.verbose)
-    fprintf(stderr, "cycle %d: x %.2f, ran %s, next %s%s\n", c, obs->x,
+  if (n->cfg.verbose && n->cfg.log) {
+    char line[256];
+    snprintf(line, sizeof line, "cycle %d: x %.2f, ran %s, next %s%s", c, obs->x,
             d->action_names[action],
             d->action_names[n->got_action ? n->next_action : action],
             n->got_action ? "" : " (MISS: repeated)");
+    n->cfg.log(n->cfg.log_user, 1, line);
+  }
 }
 
 static void snode_on_sample(void *user, const mcp_obs *obs) {

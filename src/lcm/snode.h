@@ -33,7 +33,9 @@ typedef struct mlcm_snode_cfg {
   mcp_sample_cb on_sample;
   void *user;
   FILE *trace;             /* one CSV row per cycle, as mcplan-run's */
-  int verbose;
+  int verbose;             /* a line per cycle through `log` */
+  mlcm_log_fn log;         /* notes and cycle lines (NULL: none) */
+  void *log_user;
   mcp_opts opts;           /* world and episode flags */
 } mlcm_snode_cfg;
 
