@@ -9,6 +9,8 @@
 #include <stdlib.h>
 #include <string.h>
 #include <fcntl.h>
+#include <signal.h>
+#include <time.h>
 #include <sys/wait.h>
 #include <unistd.h>
 #include <cmocka.h>
@@ -200,6 +202,61 @@ static void test_resume_after_interruption(void **st) {
   free(want);
 }
 
+/* Lines in a file now (0 if it is absent). */
+static int lines_now(const char *path) {
+  char *s = slurp(path);
+  int n = s ? count_lines(s) : 0;
+  free(s);
+  return n;
+}
+
+/* A real crash: a -j 2 sweep (the program and its workers, one process
+ * group) is killed with SIGKILL once some rows are in its file; --resume
+ * then finishes it, and the file equals an uninterrupted run's: no row
+ * lost, none twice. */
+static void test_resume_after_kill_9(void **st) {
+  (void)st;
+  const char *ref = file("k_ref.csv"), *p = file("k_part.csv");
+  const char *grid = GRID " --trials 40 -j 2";
+  assert_int_equal(run("%s --out %s", grid, ref), 0);
+  char *want = deterministic(ref);
+  const int total = 1 + 2 * 3 * 40;
+  assert_int_equal(count_lines(want), total);
+
+  pid_t pid = fork();
+  assert_true(pid >= 0);
+  if (pid == 0) {
+    setpgid(0, 0);
+    char cmd[2048];
+    snprintf(cmd, sizeof cmd, "exec %s %s --out %s >>%s/log 2>&1", bin(), grid,
+             p, dir);
+    execl("/bin/sh", "sh", "-c", cmd, (char *)NULL);
+    _exit(127);
+  }
+  setpgid(pid, pid); /* either side may get here first */
+  int at_kill = 0;
+  for (int k = 0; k < 20000 && (at_kill = lines_now(p)) < 31; k++) {
+    struct timespec ts = {0, 1000000};
+    nanosleep(&ts, NULL);
+  }
+  assert_int_equal(kill(-pid, SIGKILL), 0);
+  int wst;
+  assert_int_equal(waitpid(pid, &wst, 0), pid);
+  assert_true(WIFSIGNALED(wst) && WTERMSIG(wst) == SIGKILL);
+  int left = lines_now(p);
+  print_message("killed with %d of %d lines written (%d after the kill)\n",
+                at_kill, total, left);
+  /* Mid-run: some rows written, not all. */
+  assert_true(at_kill >= 31);
+  assert_true(left < total);
+
+  assert_int_equal(run("%s --resume --out %s", grid, p), 0);
+  char *got = deterministic(p);
+  assert_string_equal(want, got);
+  free(got);
+  free(want);
+}
+
 static void test_results_never_overwritten(void **st) {
   (void)st;
   const char *p = file("keep.csv");
@@ -285,6 +342,7 @@ int main(void) {
       cmocka_unit_test(test_jobs_and_shards_equal_one_run),
       cmocka_unit_test(test_trial_in_process_matches_file),
       cmocka_unit_test(test_resume_after_interruption),
+      cmocka_unit_test(test_resume_after_kill_9),
       cmocka_unit_test(test_results_never_overwritten),
       cmocka_unit_test(test_bad_input),
       cmocka_unit_test(test_gnu_parallel_shards),
