@@ -14,6 +14,7 @@
 
 #include "mcplan/experiment.h"
 #include "mcplan/rng.h"
+#include "support/files.h"
 
 static const double Z95 = 1.959963984540054;
 
@@ -177,26 +178,6 @@ static char *tmp_path(const char *name) {
   return p;
 }
 
-static void write_file(const char *path, const char *text) {
-  FILE *f = fopen(path, "wb");
-  assert_non_null(f);
-  fputs(text, f);
-  fclose(f);
-}
-
-static char *read_all(const char *path) {
-  FILE *f = fopen(path, "rb");
-  if (!f) return NULL;
-  fseek(f, 0, SEEK_END);
-  long n = ftell(f);
-  fseek(f, 0, SEEK_SET);
-  char *s = malloc((size_t)n + 1);
-  assert_int_equal(fread(s, 1, (size_t)n, f), (size_t)n);
-  s[n] = '\0';
-  fclose(f);
-  return s;
-}
-
 /* A results file text of `n` rows of two configurations. */
 static void file_text(char *buf, size_t cap, int n) {
   size_t len = (size_t)snprintf(buf, cap, "%s\n", mcp_exp_header());
@@ -215,7 +196,7 @@ static void test_load_partial_and_corrupt(void **st) {
   mcp_exp_rows rows = {0};
   long partial;
 
-  write_file(p, text);
+  assert_int_equal(tfile_write(p, text), 0);
   assert_int_equal(mcp_exp_load(p, &rows, &partial, why, sizeof why), 0);
   assert_int_equal(rows.n, 6);
   assert_int_equal(partial, -1);
@@ -226,7 +207,7 @@ static void test_load_partial_and_corrupt(void **st) {
   char cut[8192];
   memcpy(cut, text, full - 17);
   cut[full - 17] = '\0';
-  write_file(p, cut);
+  assert_int_equal(tfile_write(p, cut), 0);
   assert_int_equal(mcp_exp_load(p, &rows, &partial, why, sizeof why), 0);
   assert_int_equal(rows.n, 5);
   /* The offset of the cut-off line, where --resume truncates. */
@@ -234,7 +215,7 @@ static void test_load_partial_and_corrupt(void **st) {
   mcp_exp_rows_free(&rows);
 
   /* A partial header only. */
-  write_file(p, "domain,terr");
+  assert_int_equal(tfile_write(p, "domain,terr"), 0);
   assert_int_equal(mcp_exp_load(p, &rows, &partial, why, sizeof why), 0);
   assert_int_equal(rows.n, 0);
   assert_int_equal(partial, 0);
@@ -244,17 +225,17 @@ static void test_load_partial_and_corrupt(void **st) {
   snprintf(bad, sizeof bad, "%s", text);
   char *third = strchr(strchr(strchr(bad, '\n') + 1, '\n') + 1, '\n') + 1;
   third[3] = '#';
-  write_file(p, bad);
+  assert_int_equal(tfile_write(p, bad), 0);
   assert_int_equal(mcp_exp_load(p, &rows, &partial, why, sizeof why), -1);
   assert_non_null(strstr(why, ":4:"));
   mcp_exp_rows_free(&rows);
-  write_file(p, "a,b,c\n");
+  assert_int_equal(tfile_write(p, "a,b,c\n"), 0);
   assert_int_equal(mcp_exp_load(p, &rows, &partial, why, sizeof why), -1);
   size_t len = strlen(text);
   assert_true(len + 5 <= sizeof bad);
   memcpy(bad, text, len);
   memcpy(bad + len, "\x7f\x01zz", 5);
-  write_file(p, bad);
+  assert_int_equal(tfile_write(p, bad), 0);
   assert_int_equal(mcp_exp_load(p, &rows, &partial, why, sizeof why), -1);
   mcp_exp_rows_free(&rows);
 
@@ -393,14 +374,14 @@ static void test_merge(void **st) {
   assert_int_equal(mcp_exp_write_atomic(single, &all, why, sizeof why), 0);
   const char *merged = tmp_path("merged.csv");
   assert_int_equal(mcp_exp_merge(merged, shard, 3, why, sizeof why), 0);
-  char *a = read_all(single), *b = read_all(merged);
+  char *a = tfile_read(single), *b = tfile_read(merged);
   assert_string_equal(a, b);
   free(b);
 
   /* Never over existing results; the file stays as it was. */
   assert_int_equal(mcp_exp_merge(merged, shard, 3, why, sizeof why), -1);
   assert_non_null(strstr(why, "not overwriting"));
-  b = read_all(merged);
+  b = tfile_read(merged);
   assert_string_equal(a, b);
   free(b);
   /* The same shard twice: duplicate trials. */
@@ -408,7 +389,7 @@ static void test_merge(void **st) {
   const char *twice[2] = {shard[0], shard[0]};
   assert_int_equal(mcp_exp_merge(merged, twice, 2, why, sizeof why), -1);
   assert_non_null(strstr(why, "twice"));
-  assert_null(read_all(merged));
+  assert_null(tfile_read(merged));
   /* A shard made with another base seed. */
   mcp_exp_rows other = {0};
   mcp_exp_row r = all.v[0];

@@ -12,27 +12,15 @@
 #include <unistd.h>
 #include <cmocka.h>
 
+#include "support/files.h"
+
 static char dir[200];
 
+/* A file of the figures' directory, whole. */
 static char *slurp(const char *name) {
   char path[300];
   snprintf(path, sizeof path, "%s/%s", dir, name);
-  FILE *f = fopen(path, "rb");
-  if (!f) return NULL;
-  fseek(f, 0, SEEK_END);
-  long n = ftell(f);
-  fseek(f, 0, SEEK_SET);
-  char *s = malloc((size_t)n + 1);
-  if (fread(s, 1, (size_t)n, f) != (size_t)n) n = 0;
-  s[n] = '\0';
-  fclose(f);
-  return s;
-}
-
-static int count_lines(const char *s) {
-  int n = 0;
-  for (; *s; s++) n += *s == '\n';
-  return n;
+  return tfile_read(path);
 }
 
 static int figures(void) {
@@ -73,7 +61,7 @@ static void test_pipeline(void **st) {
    * adds 2 planners x 1 new budget (the other is Figure 3's point). */
   char *sum = slurp("summary.csv");
   assert_non_null(sum);
-  assert_int_equal(count_lines(sum), 1 + 10 + 2);
+  assert_int_equal(tfile_lines(sum), 1 + 10 + 2);
   free(sum);
   char *md = slurp("figures.md");
   assert_non_null(md);
@@ -82,7 +70,7 @@ static void test_pipeline(void **st) {
   free(md);
   /* Panel files hold one line per horizon / budget. */
   char *d = slurp("fig3_uct_sto.dat");
-  assert_int_equal(count_lines(d), 2);
+  assert_int_equal(tfile_lines(d), 2);
   free(d);
 
   /* A rerun carries on the same results file: nothing is run twice. */
@@ -132,12 +120,12 @@ static void test_pipeline_cassie(void **st) {
   /* blind + 2 planners x 2 horizons, 2 trials each */
   char *sum = slurp("cassie-summary.csv");
   assert_non_null(sum);
-  assert_int_equal(count_lines(sum), 1 + 5);
+  assert_int_equal(tfile_lines(sum), 1 + 5);
   free(sum);
   char *res = slurp("cassie-results.csv");
-  assert_int_equal(count_lines(res), 1 + 5 * 2);
+  assert_int_equal(tfile_lines(res), 1 + 5 * 2);
   char *d = slurp("fig5_mcds.dat");
-  assert_int_equal(count_lines(d), 2);
+  assert_int_equal(tfile_lines(d), 2);
   free(d);
   char *md = slurp("figure5.md");
   assert_non_null(strstr(md, "![Figure 5 analogue](fig5.png)"));

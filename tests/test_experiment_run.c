@@ -16,6 +16,7 @@
 #include <cmocka.h>
 
 #include "mcplan/experiment.h"
+#include "support/files.h"
 
 /* Short trials of the blind walker and MCDS, with and without noise. */
 #define GRID                                                                 \
@@ -52,23 +53,10 @@ static int run(const char *fmt, ...) {
   return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
 }
 
-static char *slurp(const char *path) {
-  FILE *f = fopen(path, "rb");
-  if (!f) return NULL;
-  fseek(f, 0, SEEK_END);
-  long n = ftell(f);
-  fseek(f, 0, SEEK_SET);
-  char *s = malloc((size_t)n + 1);
-  if (fread(s, 1, (size_t)n, f) != (size_t)n) n = 0;
-  s[n] = '\0';
-  fclose(f);
-  return s;
-}
-
 /* The file without its wall-time columns (the last two of each line):
  * everything else must be identical however the work was split. */
 static char *deterministic(const char *path) {
-  char *s = slurp(path);
+  char *s = tfile_read(path);
   if (!s) return NULL;
   char *out = malloc(strlen(s) + 1), *o = out;
   for (char *line = s; *line;) {
@@ -89,12 +77,6 @@ static char *deterministic(const char *path) {
   *o = '\0';
   free(s);
   return out;
-}
-
-static int count_lines(const char *s) {
-  int n = 0;
-  for (; *s; s++) n += *s == '\n';
-  return n;
 }
 
 static int setup(void **st) {
@@ -118,7 +100,7 @@ static void test_jobs_and_shards_equal_one_run(void **st) {
   char *one = deterministic(file("one.csv"));
   assert_non_null(one);
   /* 2 noise levels x (blind + 2 MCDS horizons) x 3 trials, and a header. */
-  assert_int_equal(count_lines(one), 1 + 2 * 3 * 3);
+  assert_int_equal(tfile_lines(one), 1 + 2 * 3 * 3);
 
   assert_int_equal(run(GRID " --trials 3 -j 2 --out %s", file("two.csv")), 0);
   char *two = deterministic(file("two.csv"));
@@ -134,8 +116,8 @@ static void test_jobs_and_shards_equal_one_run(void **st) {
   char *merged = deterministic(file("merged.csv"));
   assert_string_equal(one, merged);
   /* Each shard holds a third: together a partition of the trials. */
-  char *s1 = slurp(file("s1.csv"));
-  assert_int_equal(count_lines(s1), 1 + 6);
+  char *s1 = tfile_read(file("s1.csv"));
+  assert_int_equal(tfile_lines(s1), 1 + 6);
   free(s1);
   free(one);
   free(two);
@@ -189,7 +171,7 @@ static void test_resume_after_interruption(void **st) {
   free(got);
 
   /* Killed while writing a row: the cut-off row is dropped and rerun. */
-  char *text = slurp(full);
+  char *text = tfile_read(full);
   size_t n = strlen(text);
   FILE *f = fopen(part, "wb");
   fwrite(text, 1, n - 25, f);
@@ -204,8 +186,8 @@ static void test_resume_after_interruption(void **st) {
 
 /* Lines in a file now (0 if it is absent). */
 static int lines_now(const char *path) {
-  char *s = slurp(path);
-  int n = s ? count_lines(s) : 0;
+  char *s = tfile_read(path);
+  int n = s ? tfile_lines(s) : 0;
   free(s);
   return n;
 }
@@ -221,7 +203,7 @@ static void test_resume_after_kill_9(void **st) {
   assert_int_equal(run("%s --out %s", grid, ref), 0);
   char *want = deterministic(ref);
   const int total = 1 + 2 * 3 * 40;
-  assert_int_equal(count_lines(want), total);
+  assert_int_equal(tfile_lines(want), total);
 
   pid_t pid = fork();
   assert_true(pid >= 0);
@@ -261,15 +243,15 @@ static void test_results_never_overwritten(void **st) {
   (void)st;
   const char *p = file("keep.csv");
   assert_int_equal(run(GRID " --trials 1 --out %s", p), 0);
-  char *before = slurp(p);
+  char *before = tfile_read(p);
   /* Without --resume, an existing results file is an error. */
   assert_int_equal(run(GRID " --trials 2 --out %s", p), 2);
-  char *after = slurp(p);
+  char *after = tfile_read(p);
   assert_string_equal(before, after);
   free(after);
   /* Another base seed cannot resume this file. */
   assert_int_equal(run(GRID " --trials 2 --resume --seed 6 --out %s", p), 2);
-  after = slurp(p);
+  after = tfile_read(p);
   assert_string_equal(before, after);
   free(after);
   /* A file another run is writing (it holds the lock) is refused. */
@@ -281,10 +263,10 @@ static void test_results_never_overwritten(void **st) {
   assert_int_equal(fcntl(fd, F_SETLK, &fl), 0);
   assert_int_equal(run(GRID " --trials 2 --resume --out %s", p), 2);
   close(fd);
-  after = slurp(p);
+  after = tfile_read(p);
   assert_string_equal(before, after);
   free(after);
-  char *log = slurp(file("log"));
+  char *log = tfile_read(file("log"));
   assert_non_null(strstr(log, "in use by another run"));
   free(log);
   /* A damaged file is refused and left as it is. */
@@ -295,7 +277,7 @@ static void test_results_never_overwritten(void **st) {
   fputs(bad, f);
   fclose(f);
   assert_int_equal(run(GRID " --trials 2 --resume --out %s", p), 2);
-  after = slurp(p);
+  after = tfile_read(p);
   assert_string_equal(bad, after);
   free(after);
   free(bad);
@@ -317,7 +299,7 @@ static void test_bad_input(void **st) {
   assert_int_equal(run("--trials 1"), 2);
   /* None of these created a results file. */
   assert_int_equal(access(p, F_OK), -1);
-  char *log = slurp(file("log"));
+  char *log = tfile_read(file("log"));
   assert_non_null(strstr(log, "unknown planner 'greedy'"));
   assert_non_null(strstr(log, "empty"));
   free(log);

@@ -14,8 +14,10 @@
 #include "lcm/terrain.h"
 #include "mcplan/rng.h"
 #include "mcplan/runtime.h"
+#include "support/world.h"
 
 typedef struct fixture {
+  tworld tw;
   mcp_world *world;
   const mcp_domain *dom;
   void *state, *scratch;
@@ -27,14 +29,11 @@ typedef struct fixture {
 
 static int setup(void **ctx) {
   fixture *f = calloc(1, sizeof *f);
-  mcp_world_cfg wc = {"biped2d", "gaps", 3, NULL};
-  f->world = mcp_world_create(&wc, NULL, 0);
-  assert_non_null(f->world);
-  f->dom = mcp_world_domain(f->world);
-  f->state = aligned_alloc(64, 4096);
-  f->scratch = aligned_alloc(64, 4096);
-  assert_true(f->dom->state_size <= 4096);
-  mcp_world_start(f->world, f->state);
+  assert_int_equal(tworld_open(&f->tw, "gaps", 3), 0);
+  f->world = f->tw.world;
+  f->dom = f->tw.dom;
+  f->state = f->tw.state;
+  f->scratch = aligned_alloc(64, TWORLD_STATE_BYTES);
   f->terrain_id = mlcm_terrain_fill(&f->terrain, f->world, "gaps", 3, 77);
   assert_int_equal(mlcm_state_fill(&f->st, f->dom, f->state, 77, 0,
                                    f->terrain_id, f->dom->default_action, 0.0),
@@ -45,8 +44,7 @@ static int setup(void **ctx) {
 
 static int teardown(void **ctx) {
   fixture *f = *ctx;
-  mcp_world_free(f->world);
-  free(f->state);
+  tworld_free(&f->tw);
   free(f->scratch);
   free(f);
   return 0;

@@ -19,6 +19,7 @@
 #include "mcplan/rng.h"
 #include "mcplan/runtime.h"
 #include "support/alloc.h"
+#include "support/world.h"
 
 typedef struct heard {
   int actions, statuses, bad;
@@ -29,6 +30,7 @@ typedef struct heard {
 typedef struct fixture {
   lcm_t *lcm;
   mlcm_pnode *node;
+  tworld tw;
   mcp_world *world;
   const mcp_domain *dom;
   void *state;
@@ -71,12 +73,10 @@ static int setup(void **ctx) {
   char why[256];
   f->node = mlcm_pnode_create(&cfg, f->lcm, why, sizeof why);
   assert_non_null(f->node);
-  mcp_world_cfg wc = {"biped2d", "steps", 2, NULL};
-  f->world = mcp_world_create(&wc, why, sizeof why);
-  assert_non_null(f->world);
-  f->dom = mcp_world_domain(f->world);
-  f->state = aligned_alloc(64, 4096);
-  mcp_world_start(f->world, f->state);
+  assert_int_equal(tworld_open(&f->tw, "steps", 2), 0);
+  f->world = f->tw.world;
+  f->dom = f->tw.dom;
+  f->state = f->tw.state;
   f->terrain_id = mlcm_terrain_fill(&f->terrain, f->world, "steps", 2, 5);
   lcm_subscribe(f->lcm, MLCM_CH_ACTION, on_action, &f->h);
   lcm_subscribe(f->lcm, MLCM_CH_STATUS, on_status, &f->h);
@@ -88,8 +88,7 @@ static int teardown(void **ctx) {
   fixture *f = *ctx;
   mlcm_pnode_free(f->node);
   lcm_destroy(f->lcm);
-  mcp_world_free(f->world);
-  free(f->state);
+  tworld_free(&f->tw);
   free(f);
   return 0;
 }
