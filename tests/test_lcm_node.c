@@ -241,12 +241,52 @@ static void test_no_allocation_when_running(void **ctx) {
   assert_int_equal(test_alloc_since(t0), 0);
 }
 
+/* A terrain message for another world: the node rebuilds its model from
+ * it (the one path, mlcm_terrain_accept / mlcm_terrain_source) and plans
+ * from states on that terrain, which it rejected before. */
+static void test_follows_announced_terrain(void **ctx) {
+  fixture *f = *ctx;
+  tworld other;
+  assert_int_equal(tworld_open(&other, "gaps", 3), 0);
+  mcplan_terrain_t t;
+  int64_t id = mlcm_terrain_fill(&t, other.world, "gaps", 3, 9);
+  assert_true(id != f->terrain_id);
+  /* Before: a state on that terrain is another domain's. */
+  tworld mine = f->tw;
+  f->tw = other;
+  f->world = other.world;
+  f->dom = other.dom;
+  f->state = other.state;
+  f->terrain_id = id;
+  send_state(f, 9, 0, f->dom->default_action);
+  assert_int_equal(step(f), 0);
+  assert_int_equal(mlcm_pnode_counts(f->node)->rejected[MLCM_REJ_SLOT(MLCM_REJ_DOMAIN)], 1);
+  int n = mcplan_terrain_t_encode(f->buf, 0, sizeof f->buf, &t);
+  assert_true(n > 0);
+  lcm_publish(f->lcm, MLCM_CH_TERRAIN, f->buf, n);
+  assert_int_equal(step(f), 0);
+  send_state(f, 9, 1, f->dom->default_action);
+  assert_int_equal(step(f), 1);
+  assert_int_equal(f->h.actions, 1);
+  assert_int_equal(f->h.action.cycle, 2);
+  assert_int_equal(mlcm_pnode_counts(f->node)->rejected[MLCM_REJ_SLOT(MLCM_REJ_DOMAIN)], 1);
+  /* A malformed terrain (platforms out of order) is counted, not followed. */
+  t.x0[1] = t.x0[0] - 1.0;
+  n = mcplan_terrain_t_encode(f->buf, 0, sizeof f->buf, &t);
+  lcm_publish(f->lcm, MLCM_CH_TERRAIN, f->buf, n);
+  assert_int_equal(step(f), 0);
+  assert_int_equal(mlcm_pnode_counts(f->node)->rejected[MLCM_REJ_SLOT(MLCM_REJ_VALUE)], 1);
+  f->tw = mine;
+  tworld_free(&other);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test_setup_teardown(test_answers_next_cycle, setup, teardown),
       cmocka_unit_test_setup_teardown(test_follows_restarted_world, setup, teardown),
       cmocka_unit_test_setup_teardown(test_rejects_garbage_and_forgeries, setup, teardown),
       cmocka_unit_test_setup_teardown(test_no_allocation_when_running, setup, teardown),
+      cmocka_unit_test_setup_teardown(test_follows_announced_terrain, setup, teardown),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -33,9 +33,7 @@ struct mlcm_pnode {
   int warned_domain, run_changes;
 
   /* The terrain a message asked for. */
-  char want_kind[17];
-  uint64_t want_seed;
-  int64_t want_id;
+  mlcm_terrain_src want;
 
   /* The run followed and the newest state not yet planned from. */
   int64_t run_id;
@@ -84,13 +82,13 @@ static void *alloc_aligned(size_t n) {
   return aligned_alloc(64, (n + 63) / 64 * 64);
 }
 
-/* World, planner and state buffers for a world description; the old ones
- * are kept until the new ones exist. */
-static int build_model(mlcm_pnode *n, const char *kind, uint64_t seed,
+/* World, planner and state buffers for the flags' world (src NULL) or the
+ * one a terrain message describes; the old ones are kept until the new ones
+ * exist. */
+static int build_model(mlcm_pnode *n, const mlcm_terrain_src *src,
                        char *why, size_t why_len) {
   mcp_opts o = n->cfg.opts;
-  o.world.terrain = kind; /* NULL: the domain's default; outlives the world */
-  o.world.terrain_seed = seed;
+  if (src) mlcm_terrain_world_cfg(src, &o.world);
   mcp_world *w = mcp_world_create(&o.world, why, why_len);
   if (!w) return -1;
   /* One context per planner thread (Cassie: its own mjData each). */
@@ -151,7 +149,8 @@ static int build_model(mlcm_pnode *n, const char *kind, uint64_t seed,
   n->pending = pending;
   n->scratch = scratch;
   snprintf(n->kind, sizeof n->kind, "%s", mcp_world_terrain(w));
-  n->terrain_id = mlcm_terrain_fill(&n->own_terrain, w, n->kind, seed, 1);
+  n->terrain_id = mlcm_terrain_fill(&n->own_terrain, w, n->kind,
+                                    o.world.terrain_seed, 1);
   n->has_pending = 0;
   n->reset_due = 1;
   n->warned_domain = 0;
@@ -238,10 +237,7 @@ static void on_terrain(const lcm_recv_buf_t *rb, const char *ch, void *user) {
   (void)ch;
   mlcm_pnode *n = user;
   mcplan_terrain_t *m = &n->in_terrain;
-  int r = mlcm_terrain_parse(rb->data, (int)rb->data_size, m);
-  if (r == MLCM_ACCEPT) r = mlcm_terrain_check(m);
-  if (r == MLCM_ACCEPT && !mlcm_name_eq(m->domain, n->dom->name))
-    r = MLCM_REJ_DOMAIN;
+  int r = mlcm_terrain_accept(rb->data, (int)rb->data_size, n->dom, m);
   if (r != MLCM_ACCEPT) {
     n->counts.rejected[MLCM_REJ_SLOT(r)]++;
     return;
@@ -250,27 +246,25 @@ static void on_terrain(const lcm_recv_buf_t *rb, const char *ch, void *user) {
       !n->cfg.follow_terrain)
     return;
   /* Rebuilt here, not later, so a state right behind it is accepted. */
-  mlcm_name_get(m->kind, n->want_kind);
-  n->want_seed = (uint64_t)m->terrain_seed;
-  n->want_id = m->terrain_id;
+  mlcm_terrain_source(m, &n->want);
   rebuild(n);
 }
 
 static void rebuild(mlcm_pnode *n) {
   char why[256];
   say(n, 0, "the world announces %s terrain seed %llu; "
-          "rebuilding the model", n->want_kind, (unsigned long long)n->want_seed);
-  if (build_model(n, n->want_kind, n->want_seed, why, sizeof why)) {
+          "rebuilding the model", n->want.kind, (unsigned long long)n->want.seed);
+  if (build_model(n, &n->want, why, sizeof why)) {
     say(n, 0, "cannot build that terrain: %s", why);
-    n->failed_id = n->want_id;
+    n->failed_id = n->want.id;
     return;
   }
-  if (n->terrain_id != n->want_id) {
+  if (n->terrain_id != n->want.id) {
     say(n, 0, "the rebuilt terrain does not match the "
             "announced platforms (%016llx vs %016llx); states on it will be "
             "rejected", (unsigned long long)n->terrain_id,
-            (unsigned long long)n->want_id);
-    n->failed_id = n->want_id;
+            (unsigned long long)n->want.id);
+    n->failed_id = n->want.id;
   }
 }
 
@@ -292,8 +286,7 @@ mlcm_pnode *mlcm_pnode_create(const mlcm_pnode_cfg *cfg, lcm_t *lcm,
     free(n);
     return NULL;
   }
-  if (build_model(n, cfg->opts.world.terrain, cfg->opts.world.terrain_seed,
-                  why, why_len)) {
+  if (build_model(n, NULL, why, why_len)) {
     free(n->enc);
     free(n);
     return NULL;

@@ -110,3 +110,22 @@ int mlcm_terrain_check(const mcplan_terrain_t *m) {
     return MLCM_REJ_VALUE;
   return MLCM_ACCEPT;
 }
+
+int mlcm_terrain_accept(const void *buf, int len, const mcp_domain *d,
+                        mcplan_terrain_t *m) {
+  int r = mlcm_terrain_parse(buf, len, m);
+  if (r == MLCM_ACCEPT) r = mlcm_terrain_check(m);
+  if (r == MLCM_ACCEPT && !mlcm_name_eq(m->domain, d->name)) r = MLCM_REJ_DOMAIN;
+  return r;
+}
+
+void mlcm_terrain_source(const mcplan_terrain_t *m, mlcm_terrain_src *src) {
+  mlcm_name_get(m->kind, src->kind);
+  src->seed = (uint64_t)m->terrain_seed;
+  src->id = m->terrain_id;
+}
+
+void mlcm_terrain_world_cfg(const mlcm_terrain_src *src, mcp_world_cfg *wc) {
+  wc->terrain = src->kind;
+  wc->terrain_seed = src->seed;
+}

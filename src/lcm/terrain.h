@@ -39,4 +39,25 @@ int64_t mlcm_terrain_fill(mcplan_terrain_t *m, const mcp_world *w,
  * x1, and the id must be the fingerprint of those platforms. */
 int mlcm_terrain_check(const mcplan_terrain_t *m);
 
+
+/* The one path from a terrain message to the planner's model, so the
+ * format can grow (platform and box lists as data, issue 11) in one place:
+ *   mlcm_terrain_accept: the bytes decoded and checked, and for `d`'s
+ *     domain (MLCM_ACCEPT or a reason);
+ *   mlcm_terrain_source: what the model is built from. Today that is the
+ *     generator and seed the message names (the world config's terrain
+ *     and terrain_seed), and the platforms are checked afterwards through
+ *     the id (mlcm_terrain_fill of the rebuilt world must give `id`). */
+int mlcm_terrain_accept(const void *buf, int len, const mcp_domain *d,
+                        mcplan_terrain_t *m);
+typedef struct mlcm_terrain_src {
+  char kind[17];  /* generator name (terrain kind) */
+  uint64_t seed;  /* generator seed */
+  int64_t id;     /* the platforms' fingerprint the model must match */
+} mlcm_terrain_src;
+void mlcm_terrain_source(const mcplan_terrain_t *m, mlcm_terrain_src *src);
+/* Point world config `wc` at `src` (its other fields are kept; `src` must
+ * outlive `wc`'s use). */
+void mlcm_terrain_world_cfg(const mlcm_terrain_src *src, mcp_world_cfg *wc);
+
 #endif
