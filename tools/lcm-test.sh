@@ -85,7 +85,9 @@ lockstep_equal() {
       test "$cycles" = "$(json "$tmp/run.json" cycles)" -a "$cycles" -ge "$min"
     check "run $k: the same trace as mcplan-run (actions, states, search statistics)" \
       cmp -s "$tmp/run.csv" "$tmp/sim$k.csv"
-    check "run $k: the same result JSON" [ "$(json_core "$tmp/run.json")" = "$(json_core "$tmp/sim$k.json")" ]
+    check "run $k: the same result JSON (both written)" \
+      test -s "$tmp/run.json" -a -s "$tmp/sim$k.json" -a \
+      "$(json_core "$tmp/run.json")" = "$(json_core "$tmp/sim$k.json")"
     check "run $k: no misses" [ "$(json "$tmp/sim$k.json" action_misses)" = 0 ]
   done
   stop_planner "$planner"
