@@ -1,5 +1,5 @@
 /* The pure parts of experiments: statistics, results rows and files,
- * shards, the grid, merging. No trial is run here. */
+ * shards, the grid, merging, the worker pool. No trial is run here. */
 #include <math.h>
 #include <setjmp.h>
 #include <stdarg.h>
@@ -409,6 +409,72 @@ static void test_merge(void **st) {
   mcp_exp_rows_free(&all);
 }
 
+/* The worker pool: every unit's line reaches the sink once, in process or
+ * from forked workers; a worker's failure comes back with its code and
+ * reason (nothing printed), and the sink's failure stops the pool. */
+typedef struct pool_probe {
+  long fail_at;      /* unit whose work fails, or -1 */
+  int sink_fails;    /* the sink refuses its first line */
+  long seen[64];     /* how often each unit's line arrived */
+  long lines;
+} pool_probe;
+
+static int probe_work(void *user, long q, char *line, size_t n, char *why,
+                      size_t wn) {
+  pool_probe *p = user;
+  if (q == p->fail_at) {
+    snprintf(why, wn, "unit %ld refused", q);
+    return MCP_ERR_STATE;
+  }
+  snprintf(line, n, "%ld\n", q);
+  return MCP_OK;
+}
+
+static int probe_sink(void *user, const char *line, char *why, size_t wn) {
+  pool_probe *p = user;
+  if (p->sink_fails) {
+    snprintf(why, wn, "disk full");
+    return MCP_ERR_IO;
+  }
+  long q = strtol(line, NULL, 10);
+  assert_true(q >= 0 && q < 64);
+  p->seen[q]++;
+  p->lines++;
+  return MCP_OK;
+}
+
+static void test_pool(void **st) {
+  (void)st;
+  for (int jobs = 1; jobs <= 3; jobs++) {
+    pool_probe p;
+    memset(&p, 0, sizeof p);
+    p.fail_at = -1;
+    mcp_exp_pool_ops ops = {probe_work, probe_sink, NULL, &p};
+    char why[256] = "";
+    assert_int_equal(mcp_exp_pool_run(jobs, 40, &ops, why, sizeof why), MCP_OK);
+    assert_int_equal(p.lines, 40);
+    for (int q = 0; q < 40; q++) assert_int_equal(p.seen[q], 1);
+
+    memset(&p, 0, sizeof p);
+    p.fail_at = 7;
+    assert_int_equal(mcp_exp_pool_run(jobs, 40, &ops, why, sizeof why),
+                     MCP_ERR_STATE);
+    assert_string_equal(why, "unit 7 refused");
+    assert_int_equal(p.seen[7], 0);
+    for (int q = 0; q < 40; q++) assert_true(p.seen[q] <= 1);
+
+    memset(&p, 0, sizeof p);
+    p.fail_at = -1;
+    p.sink_fails = 1;
+    assert_int_equal(mcp_exp_pool_run(jobs, 40, &ops, why, sizeof why),
+                     MCP_ERR_IO);
+    assert_string_equal(why, "disk full");
+  }
+  mcp_exp_pool_ops none = {NULL, probe_sink, NULL, NULL};
+  char why[64];
+  assert_int_equal(mcp_exp_pool_run(2, 3, &none, why, sizeof why), MCP_ERR_ARG);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_wilson_known),
@@ -422,6 +488,7 @@ int main(void) {
       cmocka_unit_test(test_grid),
       cmocka_unit_test(test_summary),
       cmocka_unit_test(test_merge),
+      cmocka_unit_test(test_pool),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
