@@ -1,11 +1,13 @@
 /* Runtime: worlds and episodes.
  *
- * A world is a domain instance built by name from command-line style
- * options (domain, terrain kind, terrain seed). An episode advances a world
- * cycle by cycle while a planner chooses the next action, optionally adding
- * the paper's velocity noise to the world (never to the planner's model),
- * and summarizes the run. The programs (mcplan-run, mcplan-sim,
- * mcplan-experiment) are thin layers over these calls.
+ * A world is a domain instance built from command-line style options
+ * (terrain kind, terrain seed) by its kind (a table of backends, one per
+ * domain), or by name through the list of every kind. An episode advances
+ * a world cycle by cycle (one stepper for every program) while an action
+ * source (a planner in process, messages over LCM) chooses the next action,
+ * optionally adding the paper's velocity noise to the world (never to the
+ * planner's model), and summarizes the run. The programs (mcplan-run,
+ * mcplan-sim, mcplan-experiment) are thin layers over these calls.
  */
 #ifndef MCPLAN_RUNTIME_H
 #define MCPLAN_RUNTIME_H
