@@ -321,7 +321,7 @@ static void test_summary(void **st) {
   }
   mcp_exp_row other = sample_row(0, MCP_PLANNER_MCDS, 3, 1);
   mcp_exp_rows_push(&rows, &other);
-  assert_int_equal(mcp_exp_rows_sort(&rows), -1);
+  assert_int_equal(mcp_exp_rows_sort(&rows, NULL), MCP_OK);
   mcp_exp_summary *s;
   long m = mcp_exp_summarize(&rows, &s);
   assert_int_equal(m, 2);
@@ -339,7 +339,9 @@ static void test_summary(void **st) {
   free(s);
   /* A duplicate key is found. */
   mcp_exp_rows_push(&rows, &other);
-  assert_true(mcp_exp_rows_sort(&rows) >= 0);
+  long dup = -1;
+  assert_int_equal(mcp_exp_rows_sort(&rows, &dup), MCP_ERR_ARG);
+  assert_true(dup >= 1);
   mcp_exp_rows_free(&rows);
 }
 
@@ -370,7 +372,7 @@ static void test_merge(void **st) {
     mcp_exp_rows_free(&part);
   }
   const char *single = tmp_path("single.csv");
-  mcp_exp_rows_sort(&all);
+  assert_int_equal(mcp_exp_rows_sort(&all, NULL), MCP_OK);
   assert_int_equal(mcp_exp_write_atomic(single, &all, why, sizeof why), 0);
   const char *merged = tmp_path("merged.csv");
   assert_int_equal(mcp_exp_merge(merged, shard, 3, why, sizeof why), 0);

@@ -97,9 +97,9 @@ typedef struct mcp_exp_rows {
 
 int mcp_exp_rows_push(mcp_exp_rows *r, const mcp_exp_row *row);
 void mcp_exp_rows_free(mcp_exp_rows *r);
-/* Sort by key; returns the index of the first duplicate key after
- * sorting, or -1 if the keys are unique. */
-long mcp_exp_rows_sort(mcp_exp_rows *r);
+/* Sort by key. Returns 0 if the keys are unique, else MCP_ERR_ARG with the
+ * index of the first duplicate (after sorting) in *dup (may be NULL). */
+int mcp_exp_rows_sort(mcp_exp_rows *r, long *dup);
 
 /* Read a results file. An absent or empty file gives no rows. The header
  * must match and every complete line must parse; a last line without its

@@ -207,8 +207,8 @@ static int report(const char *path, const char *csv, const char *md) {
   if (partial >= 0)
     fprintf(stderr, "mcplan-experiment: %s: ignoring a cut-off last line\n",
             path);
-  long dup = mcp_exp_rows_sort(&rows);
-  if (dup >= 0) {
+  long dup;
+  if (mcp_exp_rows_sort(&rows, &dup)) {
     fprintf(stderr, "mcplan-experiment: %s: trial %ld appears twice\n", path,
             rows.v[dup].trial);
     mcp_exp_rows_free(&rows);

@@ -235,11 +235,14 @@ static int cmp_rows(const void *a, const void *b) {
   return mcp_exp_row_cmp(a, b);
 }
 
-long mcp_exp_rows_sort(mcp_exp_rows *r) {
+int mcp_exp_rows_sort(mcp_exp_rows *r, long *dup) {
   if (r->n > 1) qsort(r->v, r->n, sizeof r->v[0], cmp_rows);
   for (size_t k = 1; k < r->n; k++)
-    if (!mcp_exp_row_cmp(&r->v[k - 1], &r->v[k])) return (long)k;
-  return -1;
+    if (!mcp_exp_row_cmp(&r->v[k - 1], &r->v[k])) {
+      if (dup) *dup = (long)k;
+      return MCP_ERR_ARG;
+    }
+  return MCP_OK;
 }
 
 /* Characters a results file can hold: anything else means it is not one. */
@@ -447,8 +450,8 @@ int mcp_exp_merge(const char *out, const char *const *in, int n_in, char *why,
       }
   }
   if (!rc) {
-    long dup = mcp_exp_rows_sort(&all);
-    if (dup >= 0) {
+    long dup;
+    if (mcp_exp_rows_sort(&all, &dup)) {
       const mcp_exp_row *d = &all.v[dup];
       snprintf(why, wn,
                "trial %ld of %s %s h=%g b=%g noise=%g appears twice: "

@@ -35,8 +35,8 @@ int mcp_exp_resume_check(const mcp_exp_spec *s, mcp_exp_rows *done,
     snprintf(why, wn, "%s (file left as it is)", err);
     return MCP_ERR_ARG;
   }
-  long dup = mcp_exp_rows_sort(done);
-  if (dup >= 0) {
+  long dup;
+  if (mcp_exp_rows_sort(done, &dup)) {
     snprintf(why, wn,
              "%s: trial %ld of one configuration appears twice (file left "
              "as it is)",

@@ -64,7 +64,7 @@ static int sort_file(const char *path, mcp_exp_rows *rows, char *why,
   char err[512];
   snprintf(err, sizeof err, "it changed during the run");
   if (mcp_exp_load(path, rows, &partial, err, sizeof err) || partial >= 0 ||
-      mcp_exp_rows_sort(rows) >= 0 ||
+      mcp_exp_rows_sort(rows, NULL) ||
       mcp_exp_write_atomic(path, rows, err, sizeof err)) {
     snprintf(why, wn, "sorting %s: %s", path, err);
     return MCP_ERR_IO;
