@@ -1,5 +1,5 @@
 /* The pure parts of experiments: statistics, results rows and files,
- * shards, the grid, merging. No trial is run here. */
+ * shards, the grid, merging, the worker pool. No trial is run here. */
 #include <math.h>
 #include <setjmp.h>
 #include <stdarg.h>
@@ -14,6 +14,7 @@
 
 #include "mcplan/experiment.h"
 #include "mcplan/rng.h"
+#include "support/files.h"
 
 static const double Z95 = 1.959963984540054;
 
@@ -177,26 +178,6 @@ static char *tmp_path(const char *name) {
   return p;
 }
 
-static void write_file(const char *path, const char *text) {
-  FILE *f = fopen(path, "wb");
-  assert_non_null(f);
-  fputs(text, f);
-  fclose(f);
-}
-
-static char *read_all(const char *path) {
-  FILE *f = fopen(path, "rb");
-  if (!f) return NULL;
-  fseek(f, 0, SEEK_END);
-  long n = ftell(f);
-  fseek(f, 0, SEEK_SET);
-  char *s = malloc((size_t)n + 1);
-  assert_int_equal(fread(s, 1, (size_t)n, f), (size_t)n);
-  s[n] = '\0';
-  fclose(f);
-  return s;
-}
-
 /* A results file text of `n` rows of two configurations. */
 static void file_text(char *buf, size_t cap, int n) {
   size_t len = (size_t)snprintf(buf, cap, "%s\n", mcp_exp_header());
@@ -215,7 +196,7 @@ static void test_load_partial_and_corrupt(void **st) {
   mcp_exp_rows rows = {0};
   long partial;
 
-  write_file(p, text);
+  assert_int_equal(tfile_write(p, text), 0);
   assert_int_equal(mcp_exp_load(p, &rows, &partial, why, sizeof why), 0);
   assert_int_equal(rows.n, 6);
   assert_int_equal(partial, -1);
@@ -226,7 +207,7 @@ static void test_load_partial_and_corrupt(void **st) {
   char cut[8192];
   memcpy(cut, text, full - 17);
   cut[full - 17] = '\0';
-  write_file(p, cut);
+  assert_int_equal(tfile_write(p, cut), 0);
   assert_int_equal(mcp_exp_load(p, &rows, &partial, why, sizeof why), 0);
   assert_int_equal(rows.n, 5);
   /* The offset of the cut-off line, where --resume truncates. */
@@ -234,7 +215,7 @@ static void test_load_partial_and_corrupt(void **st) {
   mcp_exp_rows_free(&rows);
 
   /* A partial header only. */
-  write_file(p, "domain,terr");
+  assert_int_equal(tfile_write(p, "domain,terr"), 0);
   assert_int_equal(mcp_exp_load(p, &rows, &partial, why, sizeof why), 0);
   assert_int_equal(rows.n, 0);
   assert_int_equal(partial, 0);
@@ -244,17 +225,17 @@ static void test_load_partial_and_corrupt(void **st) {
   snprintf(bad, sizeof bad, "%s", text);
   char *third = strchr(strchr(strchr(bad, '\n') + 1, '\n') + 1, '\n') + 1;
   third[3] = '#';
-  write_file(p, bad);
+  assert_int_equal(tfile_write(p, bad), 0);
   assert_int_equal(mcp_exp_load(p, &rows, &partial, why, sizeof why), -1);
   assert_non_null(strstr(why, ":4:"));
   mcp_exp_rows_free(&rows);
-  write_file(p, "a,b,c\n");
+  assert_int_equal(tfile_write(p, "a,b,c\n"), 0);
   assert_int_equal(mcp_exp_load(p, &rows, &partial, why, sizeof why), -1);
   size_t len = strlen(text);
   assert_true(len + 5 <= sizeof bad);
   memcpy(bad, text, len);
   memcpy(bad + len, "\x7f\x01zz", 5);
-  write_file(p, bad);
+  assert_int_equal(tfile_write(p, bad), 0);
   assert_int_equal(mcp_exp_load(p, &rows, &partial, why, sizeof why), -1);
   mcp_exp_rows_free(&rows);
 
@@ -269,11 +250,11 @@ static void test_shards_partition(void **st) {
   for (int n = 1; n <= 7; n++)
     for (long u = 0; u < 200; u++) {
       int owners = 0;
-      for (int k = 0; k < n; k++) owners += mcp_exp_shard_has(u, k, n);
+      for (int k = 0; k < n; k++) owners += mcp_exp_spec_shard_has(u, k, n);
       assert_int_equal(owners, 1);
     }
-  assert_false(mcp_exp_shard_has(-1, 0, 1));
-  assert_false(mcp_exp_shard_has(3, 0, 0));
+  assert_false(mcp_exp_spec_shard_has(-1, 0, 1));
+  assert_false(mcp_exp_spec_shard_has(3, 0, 0));
 }
 
 static void test_trial_seeds(void **st) {
@@ -307,7 +288,7 @@ static void test_grid(void **st) {
   s.terrains[0] = "gaps";
   mcp_exp_config *c;
   char why[256];
-  long n = mcp_exp_configs(&s, &c, why, sizeof why);
+  long n = mcp_exp_spec_configs(&s, &c, why, sizeof why);
   /* Blind once per noise; the planners over 3 horizons x 2 budgets. */
   assert_int_equal(n, 2 * (1 + 2 * 3 * 2));
   int blind = 0;
@@ -321,11 +302,11 @@ static void test_grid(void **st) {
   assert_int_equal(blind, 2);
   free(c);
   s.n_budgets = 0;
-  assert_int_equal(mcp_exp_configs(&s, &c, why, sizeof why), -1);
+  assert_int_equal(mcp_exp_spec_configs(&s, &c, why, sizeof why), MCP_ERR_CONFIG);
   assert_non_null(strstr(why, "--budget"));
   s.n_budgets = 1;
   s.terrains[0] = "ga,ps";
-  assert_int_equal(mcp_exp_configs(&s, &c, why, sizeof why), -1);
+  assert_int_equal(mcp_exp_spec_configs(&s, &c, why, sizeof why), MCP_ERR_CONFIG);
 }
 
 static void test_summary(void **st) {
@@ -340,7 +321,7 @@ static void test_summary(void **st) {
   }
   mcp_exp_row other = sample_row(0, MCP_PLANNER_MCDS, 3, 1);
   mcp_exp_rows_push(&rows, &other);
-  assert_int_equal(mcp_exp_rows_sort(&rows), -1);
+  assert_int_equal(mcp_exp_rows_sort(&rows, NULL), MCP_OK);
   mcp_exp_summary *s;
   long m = mcp_exp_summarize(&rows, &s);
   assert_int_equal(m, 2);
@@ -358,7 +339,9 @@ static void test_summary(void **st) {
   free(s);
   /* A duplicate key is found. */
   mcp_exp_rows_push(&rows, &other);
-  assert_true(mcp_exp_rows_sort(&rows) >= 0);
+  long dup = -1;
+  assert_int_equal(mcp_exp_rows_sort(&rows, &dup), MCP_ERR_ARG);
+  assert_true(dup >= 1);
   mcp_exp_rows_free(&rows);
 }
 
@@ -376,7 +359,7 @@ static void test_merge(void **st) {
   for (int k = 0; k < 3; k++) {
     mcp_exp_rows part = {0};
     for (long u = 11; u >= 0; u--)
-      if (mcp_exp_shard_has(u, k, 3)) mcp_exp_rows_push(&part, &all.v[u]);
+      if (mcp_exp_spec_shard_has(u, k, 3)) mcp_exp_rows_push(&part, &all.v[u]);
     /* Shard files need not be sorted (an interrupted -j run is not). */
     FILE *f = fopen(shard[k], "w");
     fprintf(f, "%s\n", mcp_exp_header());
@@ -389,18 +372,18 @@ static void test_merge(void **st) {
     mcp_exp_rows_free(&part);
   }
   const char *single = tmp_path("single.csv");
-  mcp_exp_rows_sort(&all);
+  assert_int_equal(mcp_exp_rows_sort(&all, NULL), MCP_OK);
   assert_int_equal(mcp_exp_write_atomic(single, &all, why, sizeof why), 0);
   const char *merged = tmp_path("merged.csv");
   assert_int_equal(mcp_exp_merge(merged, shard, 3, why, sizeof why), 0);
-  char *a = read_all(single), *b = read_all(merged);
+  char *a = tfile_read(single), *b = tfile_read(merged);
   assert_string_equal(a, b);
   free(b);
 
   /* Never over existing results; the file stays as it was. */
   assert_int_equal(mcp_exp_merge(merged, shard, 3, why, sizeof why), -1);
   assert_non_null(strstr(why, "not overwriting"));
-  b = read_all(merged);
+  b = tfile_read(merged);
   assert_string_equal(a, b);
   free(b);
   /* The same shard twice: duplicate trials. */
@@ -408,7 +391,7 @@ static void test_merge(void **st) {
   const char *twice[2] = {shard[0], shard[0]};
   assert_int_equal(mcp_exp_merge(merged, twice, 2, why, sizeof why), -1);
   assert_non_null(strstr(why, "twice"));
-  assert_null(read_all(merged));
+  assert_null(tfile_read(merged));
   /* A shard made with another base seed. */
   mcp_exp_rows other = {0};
   mcp_exp_row r = all.v[0];
@@ -428,6 +411,72 @@ static void test_merge(void **st) {
   mcp_exp_rows_free(&all);
 }
 
+/* The worker pool: every unit's line reaches the sink once, in process or
+ * from forked workers; a worker's failure comes back with its code and
+ * reason (nothing printed), and the sink's failure stops the pool. */
+typedef struct pool_probe {
+  long fail_at;      /* unit whose work fails, or -1 */
+  int sink_fails;    /* the sink refuses its first line */
+  long seen[64];     /* how often each unit's line arrived */
+  long lines;
+} pool_probe;
+
+static int probe_work(void *user, long q, char *line, size_t n, char *why,
+                      size_t wn) {
+  pool_probe *p = user;
+  if (q == p->fail_at) {
+    snprintf(why, wn, "unit %ld refused", q);
+    return MCP_ERR_STATE;
+  }
+  snprintf(line, n, "%ld\n", q);
+  return MCP_OK;
+}
+
+static int probe_sink(void *user, const char *line, char *why, size_t wn) {
+  pool_probe *p = user;
+  if (p->sink_fails) {
+    snprintf(why, wn, "disk full");
+    return MCP_ERR_IO;
+  }
+  long q = strtol(line, NULL, 10);
+  assert_true(q >= 0 && q < 64);
+  p->seen[q]++;
+  p->lines++;
+  return MCP_OK;
+}
+
+static void test_pool(void **st) {
+  (void)st;
+  for (int jobs = 1; jobs <= 3; jobs++) {
+    pool_probe p;
+    memset(&p, 0, sizeof p);
+    p.fail_at = -1;
+    mcp_exp_pool_ops ops = {probe_work, probe_sink, NULL, &p};
+    char why[256] = "";
+    assert_int_equal(mcp_exp_pool_run(jobs, 40, &ops, why, sizeof why), MCP_OK);
+    assert_int_equal(p.lines, 40);
+    for (int q = 0; q < 40; q++) assert_int_equal(p.seen[q], 1);
+
+    memset(&p, 0, sizeof p);
+    p.fail_at = 7;
+    assert_int_equal(mcp_exp_pool_run(jobs, 40, &ops, why, sizeof why),
+                     MCP_ERR_STATE);
+    assert_string_equal(why, "unit 7 refused");
+    assert_int_equal(p.seen[7], 0);
+    for (int q = 0; q < 40; q++) assert_true(p.seen[q] <= 1);
+
+    memset(&p, 0, sizeof p);
+    p.fail_at = -1;
+    p.sink_fails = 1;
+    assert_int_equal(mcp_exp_pool_run(jobs, 40, &ops, why, sizeof why),
+                     MCP_ERR_IO);
+    assert_string_equal(why, "disk full");
+  }
+  mcp_exp_pool_ops none = {NULL, probe_sink, NULL, NULL};
+  char why[64];
+  assert_int_equal(mcp_exp_pool_run(2, 3, &none, why, sizeof why), MCP_ERR_ARG);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_wilson_known),
@@ -441,6 +490,7 @@ int main(void) {
       cmocka_unit_test(test_grid),
       cmocka_unit_test(test_summary),
       cmocka_unit_test(test_merge),
+      cmocka_unit_test(test_pool),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
