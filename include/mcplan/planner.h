@@ -28,6 +28,9 @@ extern "C" {
 /* The default batch: rollouts chosen together, then run in parallel. */
 #define MCP_DEFAULT_BATCH 4
 
+/* The kinds, in the order of the planners' table (src/planners/planner.c):
+ * a new kind is one file in src/planners, one value here and one entry
+ * there. */
 typedef enum mcp_planner_kind {
   MCP_PLANNER_BLIND = 0, /* always the configured action: the baseline */
   MCP_PLANNER_UCT,
@@ -47,7 +50,8 @@ typedef enum mcp_end {
 /* Name of a planner kind ("blind", "uct", "mcds") / of an outcome. */
 const char *mcp_planner_name(mcp_planner_kind k);
 const char *mcp_end_name(mcp_end e);
-/* Parse a planner name; returns -1 if unknown. */
+/* Parse a planner name: its kind (>= 0), or MCP_ERR_ARG (negative) if
+ * unknown. */
 int mcp_planner_parse(const char *name);
 
 /* Weights of the plan reward (see reward.h for the formula). */
@@ -106,12 +110,17 @@ int mcp_dgen_untried(const mcp_planner *p, int node, int *actions);
 int mcp_dgen_node(const mcp_planner *p, int node, int *action, int *parent,
                   int *depth, mcp_features *seg);
 
+/* One configuration for every kind. The shared options come first; then
+ * each kind's own, which are checked whatever the kind (a value that is
+ * bad for one planner is refused for all, so switching planners never
+ * turns a bad value into an ignored one). */
 typedef struct mcp_planner_cfg {
   mcp_planner_kind kind;
   double horizon;       /* s of lookahead from the planning root (3.0) */
   double budget;        /* simulated seconds per cycle, hard (30.0) */
   double deadline;      /* wall seconds per cycle; 0 = none */
-  double cp;            /* UCB1 exploration constant, in reward units (1) */
+  double cp;            /* UCT: UCB1 exploration constant, in reward
+                           units (1) */
   int max_nodes;        /* node pool size; 0 = derive from budget/cycle */
   uint64_t seed;
   int blind_action;     /* the blind planner's action; -1 = the domain's
@@ -125,6 +134,8 @@ typedef struct mcp_planner_cfg {
                            results do not depend on it */
   int batch;            /* rollouts chosen before any of them runs
                            (MCP_DEFAULT_BATCH); 1 = one at a time */
+  /* A new option of a kind goes here, named for it; its table entry
+   * checks it (src/planners/). */
 } mcp_planner_cfg;
 
 /* The paper's defaults: 3 s horizon, 30 s budget, default reward weights,
@@ -147,23 +158,44 @@ typedef struct mcp_cycle_stats {
                           deadline cut short (see mcp_planner_plan) */
 } mcp_cycle_stats;
 
-/* Bytes the workspace needs for this configuration and domain. */
+/* Bytes the workspace needs for this configuration and domain; 0 for a
+ * configuration mcp_planner_init would refuse. */
 size_t mcp_planner_size(const mcp_planner_cfg *cfg, const mcp_domain *dom);
+
+/* Where a configuration's workspace goes (all of it in the one buffer). */
+typedef struct mcp_planner_mem {
+  size_t buffer_bytes; /* the whole buffer: what mcp_planner_size returns */
+  int pool_nodes;      /* tree node slots, the root's included (0: the kind
+                          simulates nothing) */
+  size_t pool_bytes;   /* the node pool: node records and state arena */
+  size_t arena_bytes;  /* of which the state arena, one state per slot */
+  size_t own_bytes;    /* the kind's own region (carried plan, open lists,
+                          traversal stack) */
+} mcp_planner_mem;
+
+/* Fill `mem` for this configuration and domain (zeroed on an error).
+ * Returns MCP_OK, MCP_ERR_ARG (a NULL argument) or MCP_ERR_CONFIG. */
+int mcp_planner_memory(const mcp_planner_cfg *cfg, const mcp_domain *dom,
+                       mcp_planner_mem *mem);
 
 /* Lay the planner into `buf` (aligned to max_align_t, `size` bytes).
  * Returns NULL on a bad config or a too-small buffer; `err`, if given,
  * receives the MCP_ERR_* code. The domain must outlive the planner. With
  * cfg->threads > 1 this starts threads - 1 worker threads (the domain
  * must provide their contexts, see mcp_domain.worker_ctx; MCP_ERR_CONFIG
- * otherwise): call mcp_planner_fini before freeing or reusing `buf`, and
+ * otherwise): call mcp_planner_free before freeing or reusing `buf`, and
  * never move the buffer. */
 mcp_planner *mcp_planner_init(const mcp_planner_cfg *cfg,
                               const mcp_domain *dom, void *buf, size_t size,
                               int *err);
 
-/* Stop and join the worker threads (nothing to do with one thread). The
- * buffer may be freed afterwards. NULL is ignored. */
-void mcp_planner_fini(mcp_planner *p);
+/* Tear the planner down: stop and join the worker threads (nothing to do
+ * with one thread). The buffer is the caller's and may be freed
+ * afterwards. NULL is ignored. */
+void mcp_planner_free(mcp_planner *p);
+/* The old name, for branches written before the rename; use
+ * mcp_planner_free. */
+#define mcp_planner_fini mcp_planner_free
 
 /* Forget everything carried between cycles (plan seed, tree); re-seed the
  * RNG from the config. Call at the start of each episode. */

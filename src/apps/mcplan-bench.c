@@ -262,7 +262,7 @@ static int cassie_cycles(int threads, int cycles, cycle_bench *out) {
   out->max_ms = n ? ms[n - 1] : NAN;
   out->overhead = NAN;
   out->sim_per_cycle = n ? sim / n : NAN;
-  mcp_planner_fini(p);
+  mcp_planner_free(p);
   free(state);
   free(buf);
   mcp_world_destroy(w);

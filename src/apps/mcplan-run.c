@@ -148,7 +148,7 @@ int main(int argc, char **argv) {
   }
   free(samples);
   free(state);
-  mcp_planner_fini(p);
+  mcp_planner_free(p);
   free(pbuf);
   mcp_world_destroy(world);
   return 0;

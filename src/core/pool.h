@@ -5,7 +5,7 @@
  * them is simulated, and child `a` of a node is slot `child + a`. Each slot
  * owns one state in a flat arena (state_size bytes rounded up to 16). A
  * block that cannot be had is a status (-1), never a crash; freed blocks
- * (UCT re-rooting) go on a free list. */
+ * (a planner that keeps a subtree across cycles) go on a free list. */
 #ifndef MCPLAN_CORE_POOL_H
 #define MCPLAN_CORE_POOL_H
 
@@ -16,7 +16,7 @@
 enum {
   MCP_NODE_SIM = 1,      /* segment simulated, state valid */
   MCP_NODE_TERMINAL = 2, /* segment reached a terminal state */
-  MCP_NODE_CLOSED = 4,   /* UCT: nothing new can be learned below */
+  MCP_NODE_CLOSED = 4,   /* the subtree is enumerated: nothing new below */
   MCP_NODE_TAKEN = 8     /* a rollout of the running batch starts here */
 };
 
@@ -24,9 +24,11 @@ typedef struct mcp_node {
   int parent;       /* -1 for the root */
   int child;        /* first slot of the children block, -1 = none yet */
   int visits;
-  int vvisits;      /* UCT: selections of the running batch through here */
+  int vvisits;      /* virtual visits: selections of the running batch
+                       through here, for planners that select by visits */
   int tried;        /* children simulated */
-  int slot;         /* MCDS: index in its depth's open list, -1 = none */
+  int slot;         /* the planner's own index of the node (a list
+                       position, say); -1 = none */
   short depth;
   signed char action; /* action of the segment ending here, -1 = root */
   unsigned char flags;

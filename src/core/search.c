@@ -1,4 +1,4 @@
-/* The batch driver UCT and MCDS share. A batch is chosen on the calling
+/* The batch driver every searching planner shares. A batch is chosen on the calling
  * thread with the planner's RNG, each rollout reserving its worst case
  * (a budget grant and a pool block for every segment to the horizon), so
  * the choice cannot depend on thread timing and the hard budget holds
@@ -13,7 +13,11 @@
 
 #include "core/noalloc.h"
 
-void mcp_job_run(mcp_planner *p, mcp_job *j, void *ctx) {
+/* Simulate a job's reserved segments with domain context `ctx` (a task
+ * of the workers: it touches only the job and its own slots). */
+static void job_run(void *arg, int i, void *ctx) {
+  mcp_planner *p = arg;
+  mcp_job *j = &p->job[i];
   mcp_pool *pl = &p->pool;
   const mcp_domain *dom = p->dom;
   for (int k = j->done; k < j->n_res; k++) {
@@ -93,13 +97,13 @@ static void settle(mcp_planner *p, mcp_job *j, int from) {
 static void cut(mcp_planner *p, const mcp_job *j) {
   for (int k = 1; k < j->done; k++) p->pool.node[j->slot[k - 1]].tried++;
   if (j->done == 0) {
-    /* Its pick never ran: a kept tree (UCT re-rooting) must not count it. */
+    /* Its pick never ran: a tree kept for the next cycle must not count it. */
     p->pool.node[j->start].tried--;
     return;
   }
   int leaf = j->slot[j->done - 1];
   mcp_features f;
-  mcp_tree_path_down(p, leaf, &f);
+  mcp_tree_sum_root_first(p, leaf, &f);
   f.terminal = 0;
   double r = mcp_reward_plan(&p->cfg.reward, &f, p->horizon_time);
   /* The longest wins (it has been seen to live longest), then the best. */
@@ -112,7 +116,15 @@ static void cut(mcp_planner *p, const mcp_job *j) {
   }
 }
 
-int mcp_cut_wins(const mcp_planner *p, const mcp_features *f) {
+void mcp_search_offer(mcp_planner *p, int leaf, double r, const mcp_features *f) {
+  if (p->best_leaf < 0 || r > p->best_reward) {
+    p->best_leaf = leaf;
+    p->best_reward = r;
+    p->best_f = *f;
+  }
+}
+
+int mcp_search_cut_wins(const mcp_planner *p, const mcp_features *f) {
   if (p->cut.leaf < 0) return 0;
   if (!f) return 1;
   return f->terminal && p->cut.time >= f->time - 1e-9;
@@ -155,8 +167,7 @@ mcp_end mcp_search(mcp_planner *p, const mcp_search_ops *ops,
       n++;
     }
     if (n == 0) return MCP_END_EXHAUSTED; /* a planner bug: never spin */
-    p->n_jobs = n;
-    mcp_workers_run(p);
+    mcp_workers_run(&p->workers, n, job_run, p);
 
     carry = 0;
     int late = 0;

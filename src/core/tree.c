@@ -17,7 +17,7 @@ int mcp_tree_leaf(const mcp_planner *p, int node) {
   return (n->flags & MCP_NODE_TERMINAL) || n->depth >= p->depth_max;
 }
 
-void mcp_tree_path(const mcp_planner *p, int node, mcp_features *f) {
+void mcp_tree_sum_leaf_first(const mcp_planner *p, int node, mcp_features *f) {
   memset(f, 0, sizeof *f);
   for (int i = node; i > 0; i = p->pool.node[i].parent)
     mcp_reward_add(f, &p->pool.node[i].seg);
@@ -30,7 +30,7 @@ int mcp_tree_plan(const mcp_planner *p, int node, int *plan) {
   return len;
 }
 
-void mcp_tree_path_down(const mcp_planner *p, int node, mcp_features *f) {
+void mcp_tree_sum_root_first(const mcp_planner *p, int node, mcp_features *f) {
   int path[MCP_MAX_PLAN + 1], n = 0;
   for (int i = node; i > 0 && n <= MCP_MAX_PLAN; i = p->pool.node[i].parent)
     path[n++] = i;

@@ -1,18 +1,25 @@
-/* The planner workspace, shared by src/core (planner.c, tree.c) and the
- * planners in src/planners. Everything here lives in the caller's buffer. */
+/* The planner workspace, shared by src/core and the planners in
+ * src/planners. Everything here lives in the caller's buffer:
+ *
+ *   [mcp_planner | predicted state | batch slots | node pool | own region]
+ *
+ * The core knows a planner only through its table of operations
+ * (mcp_planner_ops): it sizes and lays the shared parts, runs the
+ * prediction, the batch driver and the threads, and fills the stats;
+ * everything a planner keeps of its own (carried plans, open lists, a
+ * traversal stack) is in its own region, which only it reads. */
 #ifndef MCPLAN_CORE_WORK_H
 #define MCPLAN_CORE_WORK_H
-
-#include <pthread.h>
 
 #include "mcplan/planner.h"
 #include "core/budget.h"
 #include "core/pool.h"
+#include "core/workers.h"
 
 /* One rollout of a batch: where it starts, the actions of its segments,
  * and what was reserved for it. Segment k grows slot[k], a child of slot[k-1]
  * (of `start` for k = 0). Only the main thread touches the tree outside
- * job_run, and job_run writes only the job and its own slots. */
+ * a job's run, and a run writes only the job and its own slots. */
 typedef struct mcp_job {
   int start;
   int n_want;            /* segments to the horizon */
@@ -34,61 +41,79 @@ typedef struct mcp_cut {
   double time, reward;
 } mcp_cut;
 
-typedef struct mcp_worker {
-  mcp_planner *p;
-  void *ctx;
-  pthread_t tid;
-} mcp_worker;
+/* What the shared layout implies, for sizing a planner's own region. */
+typedef struct mcp_work_dims {
+  int n_actions;
+  int depth_max;         /* segments from the root to the horizon */
+  int cap;               /* node pool slots (0: the planner simulates nothing) */
+  size_t state_size;
+} mcp_work_dims;
+
+/* A planner kind: one table entry per kind (src/planners/planner.c). */
+typedef struct mcp_planner_ops {
+  const char *name;
+  /* This kind's own options in the config: MCP_OK or MCP_ERR_CONFIG. The
+   * domain and the shared options are already checked. */
+  int (*check)(const mcp_planner_cfg *cfg, const mcp_domain *dom);
+  /* Cycles' worth of segments a derived pool must hold (1: the tree is
+   * rebuilt every cycle; 2: a kept subtree may take as much again). 0: the
+   * kind simulates nothing, so it gets no pool, prediction, budget or
+   * threads and its stats stay zero. */
+  int (*pool_cycles)(const mcp_planner_cfg *cfg);
+  /* Bytes of its own region (laid 16-byte aligned after the pool). */
+  size_t (*bytes)(const mcp_planner_cfg *cfg, const mcp_work_dims *d);
+  /* Lay the region (p->own, bytes() long) once the shared parts are laid. */
+  void (*layout)(mcp_planner *p);
+  /* Forget what is carried between cycles (called by mcp_planner_reset). */
+  void (*reset)(mcp_planner *p);
+  /* One cycle from the prediction in p->pred (pred_terminal: it fell):
+   * write `*action`, st->end, st->best_* and p->rollouts. The core fills
+   * the rest of the stats. */
+  void (*plan)(mcp_planner *p, int executing, int pred_terminal, int *action,
+               mcp_cycle_stats *st);
+} mcp_planner_ops;
 
 struct mcp_planner {
   mcp_planner_cfg cfg;
+  const mcp_planner_ops *ops;
   const mcp_domain *dom;
-  const mcp_dgen *dgen;   /* resolved: never NULL for MCDS */
+  void *own;              /* the kind's own region (ops->bytes long) */
   int n_actions;
   int depth_max;          /* segments from the root to the horizon */
   double cycle;           /* s per segment */
   double horizon_time;    /* depth_max * cycle: what the reward sees */
   int segs_max;           /* most segments one cycle's budget can pay for */
-  int blind_action;       /* resolved: never -1 */
+  int simulates;          /* ops->pool_cycles() > 0 */
 
   mcp_rng rng;
   mcp_pool pool;
   mcp_budget budget;
   unsigned char *pred;    /* the predicted state at the next boundary */
 
-  /* Carried between cycles. MCDS: the best plan's tail and the action it
-   * assumes is executing. UCT: the root child chosen (re-rooting). */
-  int seed_len;
-  int seed_first;
-  int seed[MCP_MAX_PLAN];
-  int tree_live;
-  int chosen;
-
-  /* MCDS: per depth, the open nodes (see mcp_dgen_open_node). */
-  int *open;
-  int open_off[MCP_MAX_PLAN];
-  int open_cap[MCP_MAX_PLAN];
-  int open_n[MCP_MAX_PLAN];
-
   /* This cycle. */
   int rollouts;
   int batch;
-  int n_jobs;
   mcp_job *job;           /* batch slots */
   mcp_cut cut;
   int best_leaf;          /* the best complete plan so far, -1 = none */
   double best_reward;
   mcp_features best_f;
 
-  /* Threads: worker[0] is the caller's. */
-  int n_threads;
-  int threads_live;       /* worker threads started */
-  mcp_worker worker[MCP_MAX_THREADS];
-  pthread_mutex_t mu;
-  pthread_cond_t go, idle;
-  unsigned gen;           /* batch generation */
-  int next_job, busy, quit;
+  mcp_workers workers;    /* worker 0 is the caller's thread */
 };
+
+/* The shared workspace behind the public mcp_planner_* calls, for a kind
+ * given by its operations (the planners' front, src/planners/planner.c,
+ * picks them from cfg->kind and checks each kind's options first). */
+int mcp_work_layout(const mcp_planner_ops *ops, const mcp_planner_cfg *cfg,
+                    const mcp_domain *dom, mcp_planner_mem *mem);
+mcp_planner *mcp_work_init(const mcp_planner_ops *ops,
+                           const mcp_planner_cfg *cfg, const mcp_domain *dom,
+                           void *buf, size_t size, int *err);
+void mcp_work_free(mcp_planner *p);
+void mcp_work_reset(mcp_planner *p);
+int mcp_work_plan(mcp_planner *p, const void *state, int executing,
+                  const mcp_clock *clock, int *action, mcp_cycle_stats *stats);
 
 /* What a planner plugs into the batch driver (src/core/search.c). */
 typedef struct mcp_search_ops {
@@ -104,42 +129,31 @@ typedef struct mcp_search_ops {
 
 /* Run batches from the tree in the pool until the budget, pool, deadline
  * or the planner stops it. `first`, if not NULL, is a rollout to run
- * before any pick (MCDS's seed). Returns why it stopped; p->cut holds the
- * best cut plan. */
+ * before any pick (a carried plan). Returns why it stopped; p->cut holds
+ * the best cut plan. */
 mcp_end mcp_search(mcp_planner *p, const mcp_search_ops *ops,
                    const mcp_job *first);
-/* Features of the plan from the root to `node`, summed root first. */
-void mcp_tree_path_down(const mcp_planner *p, int node, mcp_features *f);
-/* Whether the cut plan should be chosen over the best complete plan
- * (reward `r`, features `f`; f NULL = none). */
-int mcp_cut_wins(const mcp_planner *p, const mcp_features *f);
-
-/* Threads (src/core/workers.c). */
-int mcp_workers_start(mcp_planner *p);
-void mcp_workers_stop(mcp_planner *p);
-/* Run p->job[0..n_jobs-1] on the threads; returns when all are done. */
-void mcp_workers_run(mcp_planner *p);
-/* Simulate a job's reserved segments with domain context `ctx`. */
-void mcp_job_run(mcp_planner *p, mcp_job *j, void *ctx);
+/* Offer a complete plan ending at `leaf` (reward r, summed features f) as
+ * the cycle's best: it wins only with a strictly better reward, so ties
+ * keep the earlier plan. */
+void mcp_search_offer(mcp_planner *p, int leaf, double r, const mcp_features *f);
+/* Whether the cycle's best cut plan should be chosen over the best
+ * complete plan, whose summed features are `f` (NULL: there is none). */
+int mcp_search_cut_wins(const mcp_planner *p, const mcp_features *f);
 
 /* Fresh tree rooted at the predicted state (flags from `pred_terminal`). */
 void mcp_tree_root(mcp_planner *p, int pred_terminal);
-/* Whether a rollout may continue below `node`. */
+/* Nonzero when nothing can grow below `node`: it is terminal or at the
+ * horizon. */
 int mcp_tree_leaf(const mcp_planner *p, int node);
-/* Summed features of the plan from the root to `node`. */
-void mcp_tree_path(const mcp_planner *p, int node, mcp_features *f);
+/* Summed features of the plan from the root to `node`. Two orders, since
+ * floating-point sums depend on order and each planner's scores (and so
+ * its traces) were fixed with one of them:
+ * leaf_first walks up the parents and needs no scratch (any depth);
+ * root_first adds in plan order, as a rollout adds its segments. */
+void mcp_tree_sum_leaf_first(const mcp_planner *p, int node, mcp_features *f);
+void mcp_tree_sum_root_first(const mcp_planner *p, int node, mcp_features *f);
 /* Actions from the root to `node` into plan[]; returns the count. */
 int mcp_tree_plan(const mcp_planner *p, int node, int *plan);
-
-/* Planner entry points; the prediction is in p->pred. Each writes
- * `*action`, `*end`, best_* and rollouts into `st`. */
-void blind_plan(mcp_planner *p, int *action, mcp_cycle_stats *st);
-void uct_plan(mcp_planner *p, int executing, int pred_terminal, int *action,
-              mcp_cycle_stats *st);
-void mcds_plan(mcp_planner *p, int executing, int pred_terminal, int *action,
-               mcp_cycle_stats *st);
-/* Bytes / layout of the MCDS open lists for a pool of `cap` slots. */
-size_t mcds_open_bytes(int depth_max, int n_actions, int cap);
-void mcds_open_lay(mcp_planner *p, int *mem, int cap);
 
 #endif

@@ -124,7 +124,7 @@ static int build_model(mlcm_pnode *n, const char *kind, uint64_t seed,
     return -1;
   }
   /* The old planner's threads stop before its buffer goes. */
-  if (n->planner) mcp_planner_fini(n->planner);
+  if (n->planner) mcp_planner_free(n->planner);
   free(n->pbuf);
   free(n->pending);
   free(n->scratch);
@@ -300,7 +300,7 @@ void mlcm_pnode_destroy(mlcm_pnode *n) {
   if (!n) return;
   if (n->sub_state) lcm_unsubscribe(n->lcm, n->sub_state);
   if (n->sub_terrain) lcm_unsubscribe(n->lcm, n->sub_terrain);
-  if (n->planner) mcp_planner_fini(n->planner);
+  if (n->planner) mcp_planner_free(n->planner);
   free(n->pbuf);
   free(n->pending);
   free(n->scratch);

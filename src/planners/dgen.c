@@ -1,17 +1,21 @@
-#include "core/work.h"
+/* The discrepancy generators' view of the MCDS tree, and the paper's
+ * uniform generator. */
+#include "planners/mcds.h"
 
 #include "core/noalloc.h"
 
 int mcp_dgen_depths(const mcp_planner *p) { return p->depth_max; }
 
 int mcp_dgen_open_count(const mcp_planner *p, int depth) {
-  if (!p->open || depth < 0 || depth >= p->depth_max) return 0;
-  return p->open_n[depth];
+  const mcp_mcds *m = mcp_mcds_of(p);
+  if (!m || depth < 0 || depth >= p->depth_max) return 0;
+  return m->open_n[depth];
 }
 
 int mcp_dgen_open_node(const mcp_planner *p, int depth, int i) {
   if (i < 0 || i >= mcp_dgen_open_count(p, depth)) return -1;
-  return p->open[p->open_off[depth] + i];
+  const mcp_mcds *m = mcp_mcds_of(p);
+  return m->open[m->open_off[depth] + i];
 }
 
 static int in_tree(const mcp_planner *p, int node) {

@@ -13,45 +13,54 @@
  * seed and so steadier controller switching. */
 #include <string.h>
 
-#include "core/work.h"
 #include "mcplan/reward.h"
+#include "planners/mcds.h"
 
 #include "core/noalloc.h"
 
-size_t mcds_open_bytes(int depth_max, int n_actions, int cap) {
-  size_t total = 0, width = 1;
-  for (int d = 0; d < depth_max; d++) {
-    total += width < (size_t)cap ? width : (size_t)cap;
-    if (width < (size_t)cap) width *= (size_t)n_actions;
-  }
-  return total * sizeof(int);
+/* Open-list room at each depth: every node there, up to the pool. */
+static size_t open_width(size_t width, int cap) {
+  return width < (size_t)cap ? width : (size_t)cap;
 }
 
-void mcds_open_lay(mcp_planner *p, int *mem, int cap) {
+static size_t mcds_bytes(const mcp_planner_cfg *cfg, const mcp_work_dims *d) {
+  (void)cfg;
+  size_t total = 0, width = 1;
+  for (int k = 0; k < d->depth_max; k++) {
+    total += open_width(width, d->cap);
+    if (width < (size_t)d->cap) width *= (size_t)d->n_actions;
+  }
+  return sizeof(mcp_mcds) + total * sizeof(int);
+}
+
+static void mcds_layout(mcp_planner *p) {
+  mcp_mcds *m = p->own;
+  m->dgen = p->cfg.dgen ? p->cfg.dgen : &mcp_dgen_uniform;
   size_t off = 0, width = 1;
-  p->open = mem;
   for (int d = 0; d < p->depth_max; d++) {
-    p->open_off[d] = (int)off;
-    p->open_cap[d] = (int)(width < (size_t)cap ? width : (size_t)cap);
-    off += (size_t)p->open_cap[d];
-    if (width < (size_t)cap) width *= (size_t)p->n_actions;
+    m->open_off[d] = (int)off;
+    m->open_cap[d] = (int)open_width(width, p->pool.cap);
+    off += (size_t)m->open_cap[d];
+    if (width < (size_t)p->pool.cap) width *= (size_t)p->n_actions;
   }
 }
 
 static void open_add(mcp_planner *p, int i) {
+  mcp_mcds *m = p->own;
   mcp_node *n = &p->pool.node[i];
   if (mcp_tree_leaf(p, i) || n->tried >= p->n_actions) return;
   int d = n->depth;
-  if (p->open_n[d] >= p->open_cap[d]) return;
-  n->slot = p->open_n[d]++;
-  p->open[p->open_off[d] + n->slot] = i;
+  if (m->open_n[d] >= m->open_cap[d]) return;
+  n->slot = m->open_n[d]++;
+  m->open[m->open_off[d] + n->slot] = i;
 }
 
 static void open_drop(mcp_planner *p, int i) {
+  mcp_mcds *m = p->own;
   mcp_node *n = &p->pool.node[i];
   if (n->slot < 0) return;
-  int *list = p->open + p->open_off[n->depth];
-  int last = list[--p->open_n[n->depth]];
+  int *list = m->open + m->open_off[n->depth];
+  int last = list[--m->open_n[n->depth]];
   list[n->slot] = last;
   p->pool.node[last].slot = n->slot;
   n->slot = -1;
@@ -61,7 +70,7 @@ static void open_drop(mcp_planner *p, int i) {
  * segment order and its plan is scored (ties keep the earlier plan). */
 static void mcds_done(mcp_planner *p, const mcp_job *j) {
   mcp_features f;
-  mcp_tree_path(p, j->start, &f);
+  mcp_tree_sum_leaf_first(p, j->start, &f);
   for (int k = 0; k < j->done; k++) {
     if (k > 0) {
       int parent = j->slot[k - 1];
@@ -72,18 +81,15 @@ static void mcds_done(mcp_planner *p, const mcp_job *j) {
   }
   double r = mcp_reward_plan(&p->cfg.reward, &f, p->horizon_time);
   p->rollouts++;
-  if (p->best_leaf < 0 || r > p->best_reward) {
-    p->best_leaf = j->slot[j->done - 1];
-    p->best_reward = r;
-    p->best_f = f;
-  }
+  mcp_search_offer(p, j->slot[j->done - 1], r, &f);
 }
 
 static int pick_ok(const mcp_planner *p, int node, int action) {
   if (node < 0 || node >= p->pool.bump || action < 0 || action >= p->n_actions)
     return 0;
+  const mcp_mcds *m = p->own;
   const mcp_node *n = &p->pool.node[node];
-  if (n->slot < 0 || p->open[p->open_off[n->depth] + n->slot] != node) return 0;
+  if (n->slot < 0 || m->open[m->open_off[n->depth] + n->slot] != node) return 0;
   return n->child < 0 ||
          !(p->pool.node[n->child + action].flags & (MCP_NODE_SIM | MCP_NODE_TAKEN));
 }
@@ -100,8 +106,9 @@ static void take(mcp_planner *p, mcp_job *j, int node) {
 }
 
 static int mcds_pick(mcp_planner *p, mcp_job *j) {
+  const mcp_dgen *dg = ((const mcp_mcds *)p->own)->dgen;
   int node = -1, a = -1;
-  if (p->dgen->pick(p->dgen->user, p, &p->rng, &node, &a) != 0 ||
+  if (dg->pick(dg->user, p, &p->rng, &node, &a) != 0 ||
       !pick_ok(p, node, a))
     return 1;
   take(p, j, node);
@@ -111,10 +118,11 @@ static int mcds_pick(mcp_planner *p, mcp_job *j) {
 
 static const mcp_search_ops mcds_ops = {mcds_pick, mcds_done};
 
-void mcds_plan(mcp_planner *p, int executing, int pred_terminal, int *action,
-               mcp_cycle_stats *st) {
+static void mcds_plan(mcp_planner *p, int executing, int pred_terminal,
+                      int *action, mcp_cycle_stats *st) {
+  mcp_mcds *m = p->own;
   mcp_tree_root(p, pred_terminal);
-  for (int d = 0; d < p->depth_max; d++) p->open_n[d] = 0;
+  for (int d = 0; d < p->depth_max; d++) m->open_n[d] = 0;
   open_add(p, 0);
   p->best_leaf = -1;
 
@@ -123,21 +131,21 @@ void mcds_plan(mcp_planner *p, int executing, int pred_terminal, int *action,
    * follows it, then the rollout policy to the horizon; a seed that now
    * falls is just a low-scoring first plan. `no_seed` (an ablation)
    * starts from the rollout policy alone. */
-  int seed_len = !p->cfg.no_seed && p->seed_first == executing ? p->seed_len : 0;
+  int seed_len = !p->cfg.no_seed && m->seed_first == executing ? m->seed_len : 0;
   mcp_job *first = NULL;
   if (!mcp_tree_leaf(p, 0)) {
     first = &p->job[0];
     take(p, first, 0);
     int prev = executing;
     for (int k = 0; k < first->n_want; k++) {
-      first->acts[k] = k < seed_len ? p->seed[k] : prev;
+      first->acts[k] = k < seed_len ? m->seed[k] : prev;
       prev = first->acts[k];
     }
   }
   st->end = mcp_search(p, &mcds_ops, first);
 
   int leaf = p->best_leaf;
-  if (mcp_cut_wins(p, leaf >= 0 ? &p->best_f : NULL)) {
+  if (mcp_search_cut_wins(p, leaf >= 0 ? &p->best_f : NULL)) {
     leaf = p->cut.leaf;
     st->best_reward = p->cut.reward;
     st->best_cut = 1;
@@ -149,20 +157,41 @@ void mcds_plan(mcp_planner *p, int executing, int pred_terminal, int *action,
      * the old plan if it applies, else keep the current action. */
     st->best_reward = 0.0;
     if (seed_len > 0) {
-      *action = p->seed[0];
-      memmove(p->seed, p->seed + 1, (size_t)(seed_len - 1) * sizeof(int));
-      p->seed_len = seed_len - 1;
-      p->seed_first = *action;
+      *action = m->seed[0];
+      memmove(m->seed, m->seed + 1, (size_t)(seed_len - 1) * sizeof(int));
+      m->seed_len = seed_len - 1;
+      m->seed_first = *action;
     } else {
       *action = executing;
-      p->seed_len = 0;
-      p->seed_first = -1;
+      m->seed_len = 0;
+      m->seed_first = -1;
     }
     return;
   }
   st->best_len = mcp_tree_plan(p, leaf, st->best_plan);
   *action = st->best_plan[0];
-  p->seed_first = *action;
-  p->seed_len = st->best_len - 1;
-  memcpy(p->seed, st->best_plan + 1, (size_t)p->seed_len * sizeof(int));
+  m->seed_first = *action;
+  m->seed_len = st->best_len - 1;
+  memcpy(m->seed, st->best_plan + 1, (size_t)m->seed_len * sizeof(int));
 }
+
+static int mcds_check(const mcp_planner_cfg *cfg, const mcp_domain *dom) {
+  (void)dom;
+  return cfg->dgen && !cfg->dgen->pick ? MCP_ERR_CONFIG : MCP_OK;
+}
+
+static int mcds_pool_cycles(const mcp_planner_cfg *cfg) {
+  (void)cfg;
+  return 1;
+}
+
+static void mcds_reset(mcp_planner *p) {
+  mcp_mcds *m = p->own;
+  m->seed_len = 0;
+  m->seed_first = -1;
+  for (int d = 0; d < MCP_MAX_PLAN; d++) m->open_n[d] = 0;
+}
+
+const mcp_planner_ops mcp_mcds_ops = {"mcds",      mcds_check,  mcds_pool_cycles,
+                                      mcds_bytes,  mcds_layout, mcds_reset,
+                                      mcds_plan};

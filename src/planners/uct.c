@@ -11,10 +11,27 @@
 #include <math.h>
 #include <string.h>
 
-#include "core/work.h"
 #include "mcplan/reward.h"
+#include "planners/kinds.h"
 
 #include "core/noalloc.h"
+
+/* A step of an iterative walk over a subtree: the node and the next of
+ * its children to visit. */
+typedef struct uct_frame {
+  int node;
+  int next;
+} uct_frame;
+
+/* UCT's own region: what re-rooting carries between cycles, and the
+ * bounded stack of the subtree walks (no recursion: no node is more than
+ * depth_max below the root, so depth_max + 1 frames always do). */
+typedef struct uct {
+  int tree_live;          /* the tree of the last cycle may be kept */
+  int chosen;             /* the root child chosen last cycle, -1 = none */
+  int n_frames;
+  uct_frame frame[];
+} uct;
 
 /* `tried` counts the children simulated or taken by the running batch. */
 static int untried_pick(mcp_planner *p, int node) {
@@ -77,23 +94,52 @@ static void backup(mcp_planner *p, int leaf, double r) {
   }
 }
 
-static void free_below(mcp_pool *pl, int node) {
-  int first = pl->node[node].child;
-  if (first < 0) return;
-  for (int a = 0; a < pl->n_actions; a++) free_below(pl, first + a);
-  mcp_pool_release(pl, first);
-  pl->node[node].child = -1;
+/* Return every block below `node` to the pool, children before their
+ * parents and in action order (a post-order walk on the region's stack). */
+static void free_below(mcp_planner *p, int node) {
+  mcp_pool *pl = &p->pool;
+  uct *u = p->own;
+  int top = 0;
+  u->frame[0] = (uct_frame){node, 0};
+  while (top >= 0) {
+    uct_frame *f = &u->frame[top];
+    int first = pl->node[f->node].child;
+    if (first >= 0 && f->next < pl->n_actions && top + 1 < u->n_frames) {
+      u->frame[top + 1] = (uct_frame){first + f->next++, 0};
+      top++;
+      continue;
+    }
+    if (first >= 0) {
+      mcp_pool_release(pl, first);
+      pl->node[f->node].child = -1;
+    }
+    top--;
+  }
 }
 
 /* After re-rooting: depths shift up by one and the closed flags are
- * recomputed for the nearer horizon. */
+ * recomputed for the nearer horizon, children first (closed_now reads
+ * theirs). The same post-order walk as free_below. */
 static void refit(mcp_planner *p, int node, int depth) {
-  mcp_node *n = &p->pool.node[node];
-  n->depth = (short)depth;
-  if (n->child >= 0)
-    for (int a = 0; a < p->n_actions; a++) refit(p, n->child + a, depth + 1);
-  n->flags &= (unsigned char)~MCP_NODE_CLOSED;
-  if ((n->flags & MCP_NODE_SIM) && closed_now(p, node)) n->flags |= MCP_NODE_CLOSED;
+  mcp_pool *pl = &p->pool;
+  uct *u = p->own;
+  int top = 0;
+  u->frame[0] = (uct_frame){node, 0};
+  pl->node[node].depth = (short)depth;
+  while (top >= 0) {
+    uct_frame *f = &u->frame[top];
+    mcp_node *n = &pl->node[f->node];
+    if (n->child >= 0 && f->next < p->n_actions && top + 1 < u->n_frames) {
+      int c = n->child + f->next++;
+      pl->node[c].depth = (short)(n->depth + 1);
+      u->frame[top + 1] = (uct_frame){c, 0};
+      top++;
+      continue;
+    }
+    n->flags &= (unsigned char)~MCP_NODE_CLOSED;
+    if ((n->flags & MCP_NODE_SIM) && closed_now(p, f->node)) n->flags |= MCP_NODE_CLOSED;
+    top--;
+  }
 }
 
 /* Keep last cycle's chosen subtree when its state is, byte for byte, the
@@ -102,15 +148,16 @@ static void refit(mcp_planner *p, int node, int depth) {
  * Returns 0 when a fresh root is needed (the pool is then rebuilt). */
 static int reroot(mcp_planner *p, int executing) {
   mcp_pool *pl = &p->pool;
-  int c = p->chosen;
-  if (!p->cfg.reroot || !p->tree_live || c <= 0 || pl->node[c].action != executing)
+  const uct *u = p->own;
+  int c = u->chosen;
+  if (!p->cfg.reroot || !u->tree_live || c <= 0 || pl->node[c].action != executing)
     return 0;
   if ((pl->node[c].flags & (MCP_NODE_SIM | MCP_NODE_TERMINAL)) != MCP_NODE_SIM ||
       memcmp(mcp_pool_state(pl, c), p->pred, p->dom->state_size) != 0)
     return 0;
   int block = pl->node[0].child;
   for (int a = 0; a < p->n_actions; a++)
-    if (block + a != c) free_below(pl, block + a);
+    if (block + a != c) free_below(p, block + a);
   pl->node[0] = pl->node[c];
   memcpy(mcp_pool_state(pl, 0), p->pred, p->dom->state_size);
   mcp_pool_release(pl, block);
@@ -182,7 +229,7 @@ static void uct_done(mcp_planner *p, const mcp_job *j) {
   mcp_pool *pl = &p->pool;
   for (int i = j->start; i >= 0; i = pl->node[i].parent) pl->node[i].vvisits--;
   mcp_features f;
-  mcp_tree_path_down(p, j->start, &f);
+  mcp_tree_sum_root_first(p, j->start, &f);
   for (int k = 0; k < j->done; k++) {
     if (k > 0) pl->node[j->slot[k - 1]].tried++;
     mcp_reward_add(&f, &pl->node[j->slot[k]].seg);
@@ -194,19 +241,16 @@ static void uct_done(mcp_planner *p, const mcp_job *j) {
   backup(p, leaf, r);
   p->rollouts++;
   close_up(p, leaf);
-  if (p->best_leaf < 0 || r > p->best_reward) {
-    p->best_leaf = leaf;
-    p->best_reward = r;
-    p->best_f = f;
-  }
+  mcp_search_offer(p, leaf, r, &f);
 }
 
 static const mcp_search_ops uct_ops = {uct_pick, uct_done};
 
-void uct_plan(mcp_planner *p, int executing, int pred_terminal, int *action,
-              mcp_cycle_stats *st) {
+static void uct_plan(mcp_planner *p, int executing, int pred_terminal,
+                     int *action, mcp_cycle_stats *st) {
+  uct *u = p->own;
   if (!reroot(p, executing)) mcp_tree_root(p, pred_terminal);
-  p->chosen = -1;
+  u->chosen = -1;
   p->best_leaf = -1;
   st->end = mcp_search(p, &uct_ops, NULL);
   /* Rollouts cut short leave their batch marks: clear them for a kept
@@ -217,19 +261,19 @@ void uct_plan(mcp_planner *p, int executing, int pred_terminal, int *action,
   }
 
   int c = best_child(p, 0);
-  if (mcp_cut_wins(p, p->best_leaf >= 0 ? &p->best_f : NULL)) {
+  if (mcp_search_cut_wins(p, p->best_leaf >= 0 ? &p->best_f : NULL)) {
     /* No complete plan lives as long as the best cut one: follow it. */
     st->best_len = mcp_tree_plan(p, p->cut.leaf, st->best_plan);
     st->best_reward = p->cut.reward;
     st->best_cut = 1;
     *action = st->best_plan[0];
     c = p->pool.node[0].child + *action;
-    p->tree_live = p->cfg.reroot;
-    p->chosen = c;
+    u->tree_live = p->cfg.reroot;
+    u->chosen = c;
     return;
   }
-  p->tree_live = p->cfg.reroot && c > 0;
-  p->chosen = c;
+  u->tree_live = p->cfg.reroot && c > 0;
+  u->chosen = c;
   if (c < 0) {
     *action = executing;
     return;
@@ -242,3 +286,27 @@ void uct_plan(mcp_planner *p, int executing, int pred_terminal, int *action,
     st->best_plan[len++] = p->pool.node[i].action;
   st->best_len = len;
 }
+
+static int uct_check(const mcp_planner_cfg *cfg, const mcp_domain *dom) {
+  (void)dom;
+  return isfinite(cfg->cp) && cfg->cp >= 0.0 ? MCP_OK : MCP_ERR_CONFIG;
+}
+
+static int uct_pool_cycles(const mcp_planner_cfg *cfg) { return cfg->reroot ? 2 : 1; }
+
+static size_t uct_bytes(const mcp_planner_cfg *cfg, const mcp_work_dims *d) {
+  (void)cfg;
+  return sizeof(uct) + sizeof(uct_frame) * (size_t)(d->depth_max + 1);
+}
+
+static void uct_layout(mcp_planner *p) { ((uct *)p->own)->n_frames = p->depth_max + 1; }
+
+static void uct_reset(mcp_planner *p) {
+  uct *u = p->own;
+  u->tree_live = 0;
+  u->chosen = -1;
+}
+
+const mcp_planner_ops mcp_uct_ops = {"uct",      uct_check,  uct_pool_cycles,
+                                     uct_bytes,  uct_layout, uct_reset,
+                                     uct_plan};

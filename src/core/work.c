@@ -1,0 +1,183 @@
+/* The shared workspace: one layout for every kind, checked once, then the
+ * prediction and the stats around the kind's own plan (see work.h). */
+#include <math.h>
+#include <stdint.h>
+#include <string.h>
+
+#include "core/work.h"
+#include "mcplan/reward.h"
+
+#include "core/noalloc.h"
+
+/* Slots beyond this are a configuration error, not a big allocation. */
+#define MCP_POOL_MAX (1 << 22)
+
+static size_t align16(size_t n) { return (n + 15u) & ~(size_t)15u; }
+
+/* Everything the config and domain imply, checked once. */
+typedef struct layout {
+  int depth_max, cap, segs_max, threads, batch;
+  size_t off_pred, off_jobs, off_pool, off_own, total;
+} layout;
+
+static int plan_layout(const mcp_planner_ops *ops, const mcp_planner_cfg *cfg,
+                       const mcp_domain *dom, layout *lo) {
+  if (!ops || !cfg || !dom) return MCP_ERR_ARG;
+  memset(lo, 0, sizeof *lo);
+  if (dom->n_actions < 1 || dom->n_actions > MCP_MAX_ACTIONS ||
+      dom->state_size == 0 || dom->state_size > ((size_t)1 << 24) ||
+      !dom->advance || !isfinite(dom->cycle) || !(dom->cycle > 0.0))
+    return MCP_ERR_CONFIG;
+  if (!isfinite(cfg->horizon) || !isfinite(cfg->budget) ||
+      !isfinite(cfg->deadline) || cfg->deadline < 0.0 ||
+      !(cfg->budget > 0.0) || cfg->max_nodes < 0)
+    return MCP_ERR_CONFIG;
+  double steps = cfg->horizon / dom->cycle;
+  if (!(steps >= 1.0 - 1e-9) || steps > MCP_MAX_PLAN + 1e-9) return MCP_ERR_CONFIG;
+  lo->depth_max = (int)floor(steps + 1e-9);
+  if (mcp_reward_check(&cfg->reward, lo->depth_max * dom->cycle) != MCP_OK)
+    return MCP_ERR_CONFIG;
+  /* 0 reads as the default, so zeroed configs keep working. */
+  lo->threads = cfg->threads == 0 ? 1 : cfg->threads;
+  lo->batch = cfg->batch == 0 ? MCP_DEFAULT_BATCH : cfg->batch;
+  if (lo->threads < 1 || lo->threads > MCP_MAX_THREADS || lo->batch < 1 ||
+      lo->batch > MCP_MAX_BATCH)
+    return MCP_ERR_CONFIG;
+  int cycles = ops->pool_cycles(cfg);
+  for (int i = 1; i < lo->threads && cycles > 0; i++)
+    if (i > dom->n_worker_ctx && !dom->ctx_shared) return MCP_ERR_CONFIG;
+
+  lo->off_pred = align16(sizeof(mcp_planner));
+  lo->off_jobs = lo->off_pred + align16(dom->state_size);
+  lo->off_pool = lo->off_jobs + align16(sizeof(mcp_job) * (size_t)lo->batch);
+  lo->off_own = lo->off_pool;
+  if (cycles > 0) {
+    /* The prediction must fit, or no cycle could ever plan. */
+    if (cfg->budget < dom->cycle) return MCP_ERR_CONFIG;
+    int n = dom->n_actions;
+    double want = cfg->max_nodes;
+    /* One block per simulated segment is the most a cycle can use; a kind
+     * that keeps a subtree asks for as much again (and keeps it only
+     * while a cycle's worth stays free). */
+    double segs = ceil(cfg->budget / dom->cycle - 1e-9) + 1.0;
+    if (segs > MCP_POOL_MAX) return MCP_ERR_CONFIG;
+    lo->segs_max = (int)segs;
+    if (cfg->max_nodes == 0) want = 1.0 + n * segs * cycles;
+    if (want > MCP_POOL_MAX) return MCP_ERR_CONFIG;
+    lo->cap = mcp_pool_capacity((int)want, n);
+    if (lo->cap == 0) return MCP_ERR_CONFIG;
+    lo->off_own = lo->off_pool + align16(mcp_pool_bytes(lo->cap, dom->state_size));
+  }
+  mcp_work_dims d = {dom->n_actions, lo->depth_max, lo->cap, dom->state_size};
+  lo->total = lo->off_own + align16(ops->bytes(cfg, &d));
+  return MCP_OK;
+}
+
+int mcp_work_layout(const mcp_planner_ops *ops, const mcp_planner_cfg *cfg,
+                    const mcp_domain *dom, mcp_planner_mem *mem) {
+  layout lo;
+  int e = plan_layout(ops, cfg, dom, &lo);
+  if (mem) {
+    memset(mem, 0, sizeof *mem);
+    if (e == MCP_OK) {
+      mem->buffer_bytes = lo.total;
+      mem->pool_nodes = lo.cap;
+      mem->pool_bytes = lo.off_own - lo.off_pool;
+      mem->arena_bytes = lo.cap > 0 ? mcp_pool_bytes(lo.cap, dom->state_size) -
+                                          mcp_pool_bytes(lo.cap, 0)
+                                    : 0;
+      mem->own_bytes = lo.total - lo.off_own;
+    }
+  }
+  return e;
+}
+
+mcp_planner *mcp_work_init(const mcp_planner_ops *ops,
+                           const mcp_planner_cfg *cfg, const mcp_domain *dom,
+                           void *buf, size_t size, int *err) {
+  layout lo;
+  int e = plan_layout(ops, cfg, dom, &lo);
+  if (e == MCP_OK && (!buf || ((uintptr_t)buf & 15u) != 0)) e = MCP_ERR_ARG;
+  if (e == MCP_OK && size < lo.total) e = MCP_ERR_SIZE;
+  if (err) *err = e;
+  if (e != MCP_OK) return NULL;
+
+  unsigned char *base = buf;
+  mcp_planner *p = buf;
+  memset(p, 0, sizeof *p);
+  p->cfg = *cfg;
+  p->ops = ops;
+  p->dom = dom;
+  p->n_actions = dom->n_actions;
+  p->depth_max = lo.depth_max;
+  p->cycle = dom->cycle;
+  p->horizon_time = lo.depth_max * dom->cycle;
+  p->segs_max = lo.segs_max;
+  p->simulates = ops->pool_cycles(cfg) > 0;
+  p->pred = base + lo.off_pred;
+  p->job = (mcp_job *)(void *)(base + lo.off_jobs);
+  p->batch = lo.batch;
+  mcp_pool_lay(&p->pool, base + lo.off_pool, lo.cap, dom->n_actions, dom->state_size);
+  p->own = base + lo.off_own;
+  ops->layout(p);
+  int n_threads = p->simulates ? lo.threads : 1;
+  void *ctx[MCP_MAX_THREADS];
+  for (int i = 0; i < n_threads; i++)
+    ctx[i] = i == 0 || i > dom->n_worker_ctx ? dom->ctx : dom->worker_ctx[i - 1];
+  mcp_work_reset(p);
+  e = mcp_workers_init(&p->workers, n_threads, ctx);
+  if (err) *err = e;
+  return e == MCP_OK ? p : NULL;
+}
+
+void mcp_work_free(mcp_planner *p) {
+  if (p) mcp_workers_free(&p->workers);
+}
+
+void mcp_work_reset(mcp_planner *p) {
+  mcp_rng_seed(&p->rng, p->cfg.seed);
+  mcp_pool_clear(&p->pool);
+  p->ops->reset(p);
+}
+
+int mcp_work_plan(mcp_planner *p, const void *state, int executing,
+                  const mcp_clock *clock, int *action, mcp_cycle_stats *stats) {
+  if (!p || !state || !action) return MCP_ERR_ARG;
+  const mcp_domain *dom = p->dom;
+  if (executing < 0 || executing >= p->n_actions) return MCP_ERR_ACTION;
+  if (dom->validate) {
+    int e = dom->validate(dom->ctx, state);
+    if (e != MCP_OK) return e < 0 ? e : MCP_ERR_STATE;
+  }
+  mcp_cycle_stats local;
+  mcp_cycle_stats *st = stats ? stats : &local;
+  memset(st, 0, sizeof *st);
+
+  if (!p->simulates) {
+    p->ops->plan(p, executing, 0, action, st);
+    return MCP_OK;
+  }
+
+  /* Predict the next boundary into scratch first: if the domain fails
+   * here the error is returned with the tree, carried plan and RNG
+   * untouched. */
+  mcp_budget_start(&p->budget, p->cfg.budget, p->cfg.deadline, clock);
+  double granted = mcp_budget_take(&p->budget, p->cycle);
+  mcp_features f;
+  memset(&f, 0, sizeof f);
+  memcpy(p->pred, state, dom->state_size);
+  int e = dom->advance(dom->ctx, p->pred, executing, granted, &f);
+  if (e != MCP_OK) return e;
+  mcp_budget_settle(&p->budget, granted, f.time);
+
+  p->rollouts = 0;
+  p->ops->plan(p, executing, f.terminal != 0, action, st);
+
+  st->sim_seconds = p->budget.used;
+  st->rollouts = p->rollouts;
+  st->nodes_used = p->pool.used;
+  st->nodes_free = p->pool.cap - p->pool.used;
+  st->high_water = p->pool.high_water;
+  st->wall_seconds = mcp_budget_wall(&p->budget);
+  return MCP_OK;
+}

@@ -1,0 +1,100 @@
+/* The planners' front: the public mcp_planner_* calls. The kind in the
+ * config picks a table entry; the shared workspace (src/core/work.c) does
+ * the rest through it, so the core never names a planner. */
+#include <string.h>
+
+#include "mcplan/reward.h"
+#include "planners/kinds.h"
+
+#include "core/noalloc.h"
+
+/* In mcp_planner_kind order: a new kind is one more line. */
+static const mcp_planner_ops *const kinds[MCP_PLANNER__COUNT] = {
+    [MCP_PLANNER_BLIND] = &mcp_blind_ops,
+    [MCP_PLANNER_UCT] = &mcp_uct_ops,
+    [MCP_PLANNER_MCDS] = &mcp_mcds_ops,
+};
+
+static const char *const end_names[MCP_END__COUNT] = {"budget", "deadline",
+                                                      "pool_full", "exhausted"};
+
+const char *mcp_planner_name(mcp_planner_kind k) {
+  return (unsigned)k < MCP_PLANNER__COUNT ? kinds[k]->name : "unknown";
+}
+
+const char *mcp_end_name(mcp_end e) {
+  return (unsigned)e < MCP_END__COUNT ? end_names[e] : "unknown";
+}
+
+int mcp_planner_parse(const char *name) {
+  if (!name) return MCP_ERR_ARG;
+  for (int k = 0; k < MCP_PLANNER__COUNT; k++)
+    if (strcmp(name, kinds[k]->name) == 0) return k;
+  return MCP_ERR_ARG;
+}
+
+void mcp_planner_cfg_default(mcp_planner_cfg *cfg, mcp_planner_kind kind) {
+  memset(cfg, 0, sizeof *cfg);
+  cfg->kind = kind;
+  cfg->horizon = 3.0;
+  cfg->budget = 30.0;
+  cfg->deadline = 0.0;
+  cfg->cp = 1.0;
+  cfg->max_nodes = 0;
+  cfg->seed = 1;
+  cfg->blind_action = -1;
+  cfg->reroot = 0;
+  cfg->no_seed = 0;
+  mcp_reward_cfg_default(&cfg->reward);
+  cfg->dgen = NULL;
+  cfg->threads = 1;
+  cfg->batch = MCP_DEFAULT_BATCH;
+}
+
+/* Every kind's options are checked whatever the kind (see mcp_planner_cfg),
+ * then the shared layout. */
+static int check(const mcp_planner_cfg *cfg, const mcp_domain *dom,
+                 mcp_planner_mem *mem) {
+  if (mem) memset(mem, 0, sizeof *mem);
+  if (!cfg || !dom) return MCP_ERR_ARG;
+  if ((unsigned)cfg->kind >= MCP_PLANNER__COUNT) return MCP_ERR_CONFIG;
+  for (int k = 0; k < MCP_PLANNER__COUNT; k++) {
+    int e = kinds[k]->check(cfg, dom);
+    if (e != MCP_OK) return e;
+  }
+  return mcp_work_layout(kinds[cfg->kind], cfg, dom, mem);
+}
+
+int mcp_planner_memory(const mcp_planner_cfg *cfg, const mcp_domain *dom,
+                       mcp_planner_mem *mem) {
+  if (!mem) return MCP_ERR_ARG;
+  return check(cfg, dom, mem);
+}
+
+size_t mcp_planner_size(const mcp_planner_cfg *cfg, const mcp_domain *dom) {
+  mcp_planner_mem m;
+  return check(cfg, dom, &m) == MCP_OK ? m.buffer_bytes : 0;
+}
+
+mcp_planner *mcp_planner_init(const mcp_planner_cfg *cfg,
+                              const mcp_domain *dom, void *buf, size_t size,
+                              int *err) {
+  int e = check(cfg, dom, NULL);
+  if (e != MCP_OK) {
+    if (err) *err = e;
+    return NULL;
+  }
+  return mcp_work_init(kinds[cfg->kind], cfg, dom, buf, size, err);
+}
+
+void mcp_planner_free(mcp_planner *p) { mcp_work_free(p); }
+
+void mcp_planner_reset(mcp_planner *p) { mcp_work_reset(p); }
+
+int mcp_planner_plan(mcp_planner *p, const void *state, int executing,
+                     const mcp_clock *clock, int *action,
+                     mcp_cycle_stats *stats) {
+  return mcp_work_plan(p, state, executing, clock, action, stats);
+}
+
+const mcp_planner_cfg *mcp_planner_cfg_of(const mcp_planner *p) { return &p->cfg; }
