@@ -15,7 +15,7 @@
 
 /* Simulate a job's reserved segments with domain context `ctx` (a task
  * of the workers: it touches only the job and its own slots). */
-static void job_run(void *arg, int i, void *ctx) {
+static void job_task(void *arg, int i, void *ctx) {
   mcp_planner *p = arg;
   mcp_job *j = &p->job[i];
   mcp_pool *pl = &p->pool;
@@ -154,7 +154,7 @@ mcp_end mcp_search(mcp_planner *p, const mcp_search_ops *ops,
     }
     while (open && n < p->batch) {
       mcp_job *j = &p->job[n];
-      int r = ops->pick(p, j);
+      int r = ops->select(p, j);
       if (r != 0) {
         if (r == 1 && n == 0) return MCP_END_EXHAUSTED;
         break;
@@ -167,7 +167,7 @@ mcp_end mcp_search(mcp_planner *p, const mcp_search_ops *ops,
       n++;
     }
     if (n == 0) return MCP_END_EXHAUSTED; /* a planner bug: never spin */
-    mcp_workers_run(&p->workers, n, job_run, p);
+    mcp_workers_run(&p->workers, n, job_task, p);
 
     carry = 0;
     int late = 0;

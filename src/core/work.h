@@ -120,9 +120,9 @@ typedef struct mcp_search_ops {
   /* Choose the next rollout into j (start, acts, n_want; done = 0):
    * 0 = chosen, 1 = nothing left to try (the search ends EXHAUSTED when
    * the batch is empty), 2 = nothing can be chosen before this batch is
-   * integrated. The planner counts the pick in the start node's `tried`;
+   * integrated. The planner counts the choice in the start node's `tried`;
    * the driver marks the child taken when it reserves the first segment. */
-  int (*pick)(mcp_planner *p, mcp_job *j);
+  int (*select)(mcp_planner *p, mcp_job *j);
   /* A complete rollout, in batch order. */
   void (*done)(mcp_planner *p, const mcp_job *j);
 } mcp_search_ops;

@@ -19,7 +19,7 @@ static void *worker_main(void *arg) {
     while (w->next < w->n_tasks) {
       int i = w->next++;
       pthread_mutex_unlock(&w->mu);
-      w->fn(w->arg, i, me->ctx);
+      w->task(w->arg, i, me->ctx);
       pthread_mutex_lock(&w->mu);
     }
     if (--w->busy == 0) pthread_cond_signal(&w->idle);
@@ -70,14 +70,14 @@ void mcp_workers_free(mcp_workers *w) {
   w->n_threads = 1;
 }
 
-void mcp_workers_run(mcp_workers *w, int n, mcp_task_fn fn, void *arg) {
+void mcp_workers_run(mcp_workers *w, int n, mcp_task_fn task, void *arg) {
   void *ctx0 = w->worker[0].ctx;
   if (w->live == 0 || n <= 1) {
-    for (int i = 0; i < n; i++) fn(arg, i, ctx0);
+    for (int i = 0; i < n; i++) task(arg, i, ctx0);
     return;
   }
   pthread_mutex_lock(&w->mu);
-  w->fn = fn;
+  w->task = task;
   w->arg = arg;
   w->n_tasks = n;
   w->next = 0;
@@ -87,7 +87,7 @@ void mcp_workers_run(mcp_workers *w, int n, mcp_task_fn fn, void *arg) {
   while (w->next < w->n_tasks) {
     int i = w->next++;
     pthread_mutex_unlock(&w->mu);
-    fn(arg, i, ctx0);
+    task(arg, i, ctx0);
     pthread_mutex_lock(&w->mu);
   }
   while (w->busy > 0) pthread_cond_wait(&w->idle, &w->mu);

@@ -32,7 +32,7 @@ struct mcp_workers {
   pthread_cond_t go, idle;
   unsigned gen;           /* run generation */
   int next, n_tasks, busy, quit;
-  mcp_task_fn fn;
+  mcp_task_fn task;
   void *arg;
 };
 
@@ -43,6 +43,6 @@ int mcp_workers_init(mcp_workers *w, int n_threads, void *const *ctx);
 /* Stop and join the threads; the set then runs everything on the caller. */
 void mcp_workers_free(mcp_workers *w);
 /* Run tasks 0..n-1 on the workers; returns when all are done. */
-void mcp_workers_run(mcp_workers *w, int n, mcp_task_fn fn, void *arg);
+void mcp_workers_run(mcp_workers *w, int n, mcp_task_fn task, void *arg);
 
 #endif

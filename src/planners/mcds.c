@@ -105,7 +105,7 @@ static void take(mcp_planner *p, mcp_job *j, int node) {
   j->terminal = 0;
 }
 
-static int mcds_pick(mcp_planner *p, mcp_job *j) {
+static int mcds_select(mcp_planner *p, mcp_job *j) {
   const mcp_dgen *dg = ((const mcp_mcds *)p->own)->dgen;
   int node = -1, a = -1;
   if (dg->pick(dg->user, p, &p->rng, &node, &a) != 0 ||
@@ -116,7 +116,7 @@ static int mcds_pick(mcp_planner *p, mcp_job *j) {
   return 0;
 }
 
-static const mcp_search_ops mcds_ops = {mcds_pick, mcds_done};
+static const mcp_search_ops mcds_ops = {mcds_select, mcds_done};
 
 static void mcds_plan(mcp_planner *p, int executing, int pred_terminal,
                       int *action, mcp_cycle_stats *st) {

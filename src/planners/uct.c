@@ -194,7 +194,7 @@ static int pending_child(const mcp_planner *p, int node) {
   return 0;
 }
 
-static int uct_pick(mcp_planner *p, mcp_job *j) {
+static int uct_select(mcp_planner *p, mcp_job *j) {
   for (;;) {
     if (p->pool.node[0].flags & MCP_NODE_CLOSED) return 1;
     int n = 0;
@@ -244,7 +244,7 @@ static void uct_done(mcp_planner *p, const mcp_job *j) {
   mcp_search_offer(p, leaf, r, &f);
 }
 
-static const mcp_search_ops uct_ops = {uct_pick, uct_done};
+static const mcp_search_ops uct_ops = {uct_select, uct_done};
 
 static void uct_plan(mcp_planner *p, int executing, int pred_terminal,
                      int *action, mcp_cycle_stats *st) {
