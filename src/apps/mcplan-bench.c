@@ -159,6 +159,7 @@ static double realtime_factor_threads(const char *domain, int threads,
 typedef struct cycle_bench {
   double mean_ms, p99_ms, max_ms, overhead, sim_per_cycle;
   int cycles;
+  mcp_planner_mem mem; /* the planner's buffer for this configuration */
 } cycle_bench;
 
 static int cmp_double(const void *a, const void *b) {
@@ -186,6 +187,7 @@ static int cycle_time(const char *domain, mcp_planner_kind kind, int episodes,
     cfg.blind_action = d->default_action;
     cfg.seed = (uint64_t)e + 1;
     size_t size = mcp_planner_size(&cfg, &td.outer);
+    if (mcp_planner_memory(&cfg, &td.outer, &out->mem)) return -1;
     void *buf = aligned_alloc(64, (size + 63) / 64 * 64);
     void *state = aligned_alloc(64, (d->state_size + 63) / 64 * 64);
     mcp_planner *p = mcp_planner_init(&cfg, &td.outer, buf, size, NULL);
@@ -236,6 +238,7 @@ static int cassie_cycles(int threads, int cycles, cycle_bench *out) {
   cfg.threads = threads;
   cfg.blind_action = d->default_action;
   size_t size = mcp_planner_size(&cfg, d);
+  if (mcp_planner_memory(&cfg, d, &out->mem)) return -1;
   void *buf = aligned_alloc(64, (size + 63) / 64 * 64);
   void *state = aligned_alloc(64, (d->state_size + 63) / 64 * 64);
   mcp_planner *p = buf ? mcp_planner_init(&cfg, d, buf, size, NULL) : NULL;
@@ -350,7 +353,7 @@ int main(int argc, char **argv) {
   long cores = sysconf(_SC_NPROCESSORS_ONLN);
   int all = cores < 1 ? 1 : cores > MCP_MAX_THREADS ? MCP_MAX_THREADS : (int)cores;
   double cas1 = NAN, casn = NAN, cpu1 = NAN, cpun = NAN;
-  cycle_bench cas = {NAN, NAN, NAN, NAN, NAN, 0};
+  cycle_bench cas = {NAN, NAN, NAN, NAN, NAN, 0, {0}};
   if (cassie) {
     cas1 = realtime_factor_threads("cassie", 1, quick ? 10 : 60, &cpu1);
     casn = realtime_factor_threads("cassie", all, all * (quick ? 10 : 60), &cpun);
@@ -367,6 +370,10 @@ int main(int argc, char **argv) {
            "\"planner_overhead_fraction\": %.4f, \"cycles_timed\": %d",
            rtf, uct.mean_ms, uct.p99_ms, uct.max_ms, mcds.mean_ms, mcds.p99_ms,
            mcds.max_ms, uct.overhead, mcds.overhead, overhead, uct.cycles + mcds.cycles);
+    printf(", \"uct_buffer_bytes\": %zu, \"uct_pool_nodes\": %d, \"uct_state_arena_bytes\": %zu"
+           ", \"mcds_buffer_bytes\": %zu, \"mcds_pool_nodes\": %d, \"mcds_state_arena_bytes\": %zu",
+           uct.mem.buffer_bytes, uct.mem.pool_nodes, uct.mem.arena_bytes,
+           mcds.mem.buffer_bytes, mcds.mem.pool_nodes, mcds.mem.arena_bytes);
     if (cassie)
       printf(", \"cassie_realtime_factor_1thread\": %.1f, "
              "\"cassie_realtime_factor_all_threads\": %.1f, \"cassie_threads\": %d, "
@@ -375,6 +382,10 @@ int main(int argc, char **argv) {
              "\"cassie_mcds_cycle_ms_mean\": %.1f, \"cassie_mcds_cycle_ms_p99\": %.1f, "
              "\"cassie_mcds_cycle_ms_max\": %.1f, \"cassie_cycles_timed\": %d",
              cas1, casn, all, cpu1, cpun, cas.mean_ms, cas.p99_ms, cas.max_ms, cas.cycles);
+    if (cassie)
+      printf(", \"cassie_mcds_buffer_bytes\": %zu, \"cassie_mcds_pool_nodes\": %d, "
+             "\"cassie_mcds_state_arena_bytes\": %zu",
+             cas.mem.buffer_bytes, cas.mem.pool_nodes, cas.mem.arena_bytes);
     printf("}\n");
   } else {
     printf("biped2d simulation, blind walk on flat ground, one core:\n"
@@ -389,6 +400,9 @@ int main(int argc, char **argv) {
              nm[k], b[k]->cycles, b[k]->mean_ms, b[k]->p99_ms, b[k]->max_ms,
              b[k]->sim_per_cycle, 100 * b[k]->overhead);
     printf("  targets: p99 < 30 ms (10x faster than the 0.3 s cycle), planner share < 5 %%\n");
+    for (int k = 0; k < 2; k++)
+      printf("  %-4s memory: %zu bytes of buffer, %d pool nodes, %zu bytes of state arena\n",
+             nm[k], b[k]->mem.buffer_bytes, b[k]->mem.pool_nodes, b[k]->mem.arena_bytes);
     if (cassie) {
       printf("cassie simulation, blind walk on flat ground:\n"
              "  real-time factor %.1fx on one thread, %.1fx over %d threads at once\n"
@@ -399,6 +413,8 @@ int main(int argc, char **argv) {
       printf("cassie planning cycle, mcds, 4.5 s horizon, 30 s budget, course, %d threads:\n"
              "  %d cycles: %.0f ms mean, %.0f ms p99, %.0f ms max; %.1f simulated s a cycle\n",
              all, cas.cycles, cas.mean_ms, cas.p99_ms, cas.max_ms, cas.sim_per_cycle);
+      printf("  memory: %zu bytes of buffer, %d pool nodes, %zu bytes of state arena\n",
+             cas.mem.buffer_bytes, cas.mem.pool_nodes, cas.mem.arena_bytes);
     }
   }
   return 0;

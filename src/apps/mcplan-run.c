@@ -142,6 +142,10 @@ int main(int argc, char **argv) {
   if (o.json) {
     putchar('{');
     mcp_report_json(stdout, &info, &res);
+    mcp_planner_mem mem;
+    mcp_planner_memory(&o.planner, dom, &mem);
+    printf(", \"buffer_bytes\": %zu, \"pool_nodes\": %d, \"state_arena_bytes\": %zu",
+           mem.buffer_bytes, mem.pool_nodes, mem.arena_bytes);
     puts("}");
   } else {
     mcp_report_text(stdout, &info, &res);
