@@ -30,13 +30,6 @@ static mcp_planner *make(mcp_planner_kind kind, toy *t, double budget,
   return make_cfg(&cfg, t);
 }
 
-/* The world: the same toy, run with the chosen actions; a fall restarts. */
-static void world_step(toy *t, toy_state *s, int action) {
-  mcp_features f = {0};
-  t->dom.advance(t->dom.ctx, s, action, t->dom.cycle, &f);
-  if (s->fallen) toy_start(s);
-}
-
 static void test_budget_never_exceeded(void **st) {
   (void)st;
   const double budgets[] = {0.3, 0.45, 1.0, 3.0, 7.7};
@@ -65,7 +58,7 @@ static void test_budget_never_exceeded(void **st) {
         assert_int_equal(cs.nodes_used + cs.nodes_free, cap);
         assert_true(cs.nodes_free > 0);
         assert_true(cs.high_water >= cs.nodes_used);
-        world_step(&w, &s, exec);
+        toy_world_step(&w, &s, exec);
         exec = a;
       }
       assert_true(spent > 100);
@@ -147,15 +140,6 @@ static void test_pool_full(void **st) {
   }
 }
 
-static int stats_equal(const mcp_cycle_stats *x, const mcp_cycle_stats *y) {
-  if (x->sim_seconds != y->sim_seconds || x->rollouts != y->rollouts ||
-      x->nodes_used != y->nodes_used || x->nodes_free != y->nodes_free ||
-      x->high_water != y->high_water || x->end != y->end ||
-      x->best_reward != y->best_reward || x->best_len != y->best_len)
-    return 0;
-  return memcmp(x->best_plan, y->best_plan, sizeof(int) * (size_t)x->best_len) == 0;
-}
-
 /* Same seed: identical actions and stats over 100 cycles. Another seed:
  * some difference (the hash world has many near-equal plans). */
 static void test_lockstep_determinism(void **st) {
@@ -181,11 +165,11 @@ static void test_lockstep_determinism(void **st) {
       assert_int_equal(mcp_planner_plan(p1, &s1, e1, NULL, &a1, &c1), MCP_OK);
       assert_int_equal(mcp_planner_plan(p2, &s2, e1, NULL, &a2, &c2), MCP_OK);
       assert_int_equal(a1, a2);
-      assert_true(stats_equal(&c1, &c2));
+      assert_true(toy_stats_equal(&c1, &c2));
       assert_int_equal(mcp_planner_plan(p3, &s3, e3, NULL, &a3, &c3), MCP_OK);
-      differ += a1 != a3 || !stats_equal(&c1, &c3);
-      world_step(&w1, &s1, e1);
-      world_step(&w3, &s3, e3);
+      differ += a1 != a3 || !toy_stats_equal(&c1, &c3);
+      toy_world_step(&w1, &s1, e1);
+      toy_world_step(&w3, &s3, e3);
       e1 = a1;
       e3 = a3;
     }
@@ -201,7 +185,7 @@ static void test_lockstep_determinism(void **st) {
     assert_int_equal(mcp_planner_plan(p4, &s1, 0, NULL, &a2, &c2), MCP_OK);
     assert_int_equal(a1, a2);
     c2.high_water = c1.high_water; /* p1 remembers earlier cycles */
-    assert_true(stats_equal(&c1, &c2));
+    assert_true(toy_stats_equal(&c1, &c2));
     toy_planner_free(p1);
     toy_planner_free(p2);
     toy_planner_free(p3);
@@ -303,7 +287,7 @@ static void test_no_allocation(void **st) {
         int a;
         mcp_cycle_stats cs;
         assert_int_equal(mcp_planner_plan(p, &s, exec, NULL, &a, &cs), MCP_OK);
-        world_step(&w, &s, exec);
+        toy_world_step(&w, &s, exec);
         exec = a;
       }
       assert_int_equal(test_alloc_since(before), 0);
@@ -351,7 +335,7 @@ static void test_bad_inputs(void **st) {
       assert_int_equal(mcp_planner_plan(p1, &s, a1, NULL, &a1, &c1), MCP_OK);
       assert_int_equal(mcp_planner_plan(p2, &s, a2, NULL, &a2, &c2), MCP_OK);
       assert_int_equal(a1, a2);
-      assert_true(stats_equal(&c1, &c2));
+      assert_true(toy_stats_equal(&c1, &c2));
     }
     toy_planner_free(p1);
     toy_planner_free(p2);
@@ -477,7 +461,7 @@ static void test_random_configs(void **st) {
       if (cs.end == MCP_END_DEADLINE) assert_true(cs.wall_seconds >= cfg.deadline);
       if (cs.end == MCP_END_BUDGET) assert_true(cs.sim_seconds > cfg.budget - 0.3);
       assert_true(isfinite(cs.best_reward));
-      world_step(&w, &s, exec);
+      toy_world_step(&w, &s, exec);
       exec = a;
     }
     toy_planner_free(p);

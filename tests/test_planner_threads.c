@@ -17,27 +17,7 @@
 #include "support/alloc.h"
 #include "support/toy.h"
 
-enum { MAX_T = 3 };
-
-/* A toy whose worker threads each get their own copy (the toy counts its
- * calls, so it cannot be shared). */
-typedef struct toy_mt {
-  toy main;
-  toy extra[MAX_T - 1];
-  void *extra_ptr[MAX_T - 1];
-} toy_mt;
-
-static void toy_mt_init(toy_mt *m, int kind, int n_actions, uint64_t salt) {
-  toy_init(&m->main, kind, n_actions);
-  m->main.salt = salt;
-  for (int i = 0; i < MAX_T - 1; i++) {
-    toy_init(&m->extra[i], kind, n_actions);
-    m->extra[i].salt = salt;
-    m->extra_ptr[i] = &m->extra[i];
-  }
-  m->main.dom.worker_ctx = m->extra_ptr;
-  m->main.dom.n_worker_ctx = MAX_T - 1;
-}
+enum { MAX_T = TOY_MT };
 
 static mcp_planner *make(const mcp_planner_cfg *cfg, const mcp_domain *dom) {
   int err = 99;
@@ -50,22 +30,6 @@ static mcp_planner *make(const mcp_planner_cfg *cfg, const mcp_domain *dom) {
 static void drop(mcp_planner *p) {
   mcp_planner_free(p);
   toy_planner_free(p);
-}
-
-static int stats_equal(const mcp_cycle_stats *x, const mcp_cycle_stats *y) {
-  if (x->sim_seconds != y->sim_seconds || x->rollouts != y->rollouts ||
-      x->nodes_used != y->nodes_used || x->nodes_free != y->nodes_free ||
-      x->high_water != y->high_water || x->end != y->end ||
-      x->best_reward != y->best_reward || x->best_len != y->best_len ||
-      x->best_cut != y->best_cut)
-    return 0;
-  return memcmp(x->best_plan, y->best_plan, sizeof(int) * (size_t)x->best_len) == 0;
-}
-
-static void world_step(toy *t, toy_state *s, int action) {
-  mcp_features f = {0};
-  t->dom.advance(t->dom.ctx, s, action, t->dom.cycle, &f);
-  if (s->fallen) toy_start(s);
 }
 
 /* Planners with 1, 2 and 3 threads in lockstep on the hash world, for
@@ -105,10 +69,10 @@ static void test_toy_threads_lockstep(void **st) {
           }
           for (int t = 1; t < MAX_T; t++) {
             assert_int_equal(a[t], a[0]);
-            assert_true(stats_equal(&cs[t], &cs[0]));
+            assert_true(toy_stats_equal(&cs[t], &cs[0]));
           }
           rollouts += cs[0].rollouts;
-          world_step(&w, &s, exec);
+          toy_world_step(&w, &s, exec);
           exec = a[0];
         }
         assert_true(rollouts > 120);
@@ -165,9 +129,9 @@ static void test_random_threads(void **st) {
       }
       for (int t = 1; t < MAX_T; t++) {
         assert_int_equal(a[t], a[0]);
-        assert_true(stats_equal(&cs[t], &cs[0]));
+        assert_true(toy_stats_equal(&cs[t], &cs[0]));
       }
-      world_step(&w, &s, exec);
+      toy_world_step(&w, &s, exec);
       exec = a[0];
     }
     for (int t = 0; t < MAX_T; t++) drop(p[t]);
@@ -204,7 +168,7 @@ static void test_biped2d_threads_lockstep(void **st) {
         assert_int_equal(mcp_planner_plan(p[t], state, exec, NULL, &a[t], &cs[t]), MCP_OK);
       for (int t = 1; t < MAX_T; t++) {
         assert_int_equal(a[t], a[0]);
-        assert_true(stats_equal(&cs[t], &cs[0]));
+        assert_true(toy_stats_equal(&cs[t], &cs[0]));
       }
       assert_true(cs[0].rollouts > 0);
       mcp_features f = {0};
@@ -248,7 +212,7 @@ static void test_cassie_threads_lockstep(void **st) {
     for (int t = 0; t < 2; t++)
       assert_int_equal(mcp_planner_plan(p[t], state, exec, NULL, &a[t], &cs[t]), MCP_OK);
     assert_int_equal(a[1], a[0]);
-    assert_true(stats_equal(&cs[1], &cs[0]));
+    assert_true(toy_stats_equal(&cs[1], &cs[0]));
     assert_true(cs[0].rollouts > 0);
     mcp_features f = {0};
     assert_int_equal(d->advance(d->ctx, state, exec, d->cycle, &f), MCP_OK);
@@ -278,7 +242,7 @@ static void test_no_allocation_threads(void **st) {
       int a;
       mcp_cycle_stats cs;
       assert_int_equal(mcp_planner_plan(p, &s, exec, NULL, &a, &cs), MCP_OK);
-      world_step(&w, &s, exec);
+      toy_world_step(&w, &s, exec);
       exec = a;
     }
     assert_int_equal(test_alloc_since(before), 0);

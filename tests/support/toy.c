@@ -1,8 +1,10 @@
 #include "toy.h"
 
 #include <math.h>
+#include <stdatomic.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 
 static const char *const toy_names[MCP_MAX_ACTIONS] = {
     "a0", "a1", "a2", "a3", "a4", "a5", "a6", "a7",
@@ -17,6 +19,26 @@ static double toy_hash(uint64_t salt, int k, int a, int which) {
   return (double)(z >> 11) * 0x1.0p-53;
 }
 
+static double mono(void) {
+  struct timespec ts;
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return ts.tv_sec + 1e-9 * ts.tv_nsec;
+}
+
+static void toy_meet_here(toy *t) {
+  if (!t->meet || t->met) return;
+  if (t->meet_skip > 0) {
+    t->meet_skip--;
+    return;
+  }
+  t->met = 1;
+  atomic_fetch_add(&t->meet->arrived, 1);
+  double until = mono() + 10.0;
+  struct timespec nap = {0, 100000};
+  while (atomic_load(&t->meet->arrived) < t->meet->need && mono() < until)
+    nanosleep(&nap, NULL);
+}
+
 static int toy_advance(void *ctx, void *state, int action, double seconds,
                        mcp_features *acc) {
   toy *t = ctx;
@@ -25,6 +47,8 @@ static int toy_advance(void *ctx, void *state, int action, double seconds,
   if (!(seconds >= 0.0) || !acc) return MCP_ERR_ARG;
   if (t->fail_advance) return MCP_ERR_STATE;
   t->advances++;
+  if (t->log && t->n_log < t->log_cap) t->log[t->n_log++] = action;
+  toy_meet_here(t);
   t->asked += seconds;
   t->now += t->per_advance;
   if (s->fallen) {
@@ -47,7 +71,10 @@ static int toy_advance(void *ctx, void *state, int action, double seconds,
     }
   }
   s->t += ran;
-  if (full) s->k++;
+  if (full) {
+    s->k++;
+    s->last = action;
+  }
   acc->time += ran;
   acc->vel_err2 += err * err * ran;
   acc->progress += ran;
@@ -116,7 +143,10 @@ void toy_init(toy *t, int kind, int n_actions) {
   t->dom.action_params = toy_params;
 }
 
-void toy_start(toy_state *s) { memset(s, 0, sizeof *s); }
+void toy_start(toy_state *s) {
+  memset(s, 0, sizeof *s);
+  s->last = -1;
+}
 
 void toy_count_reset(toy *t) {
   t->advances = 0;
@@ -139,3 +169,31 @@ mcp_planner *toy_planner_new(const mcp_planner_cfg *cfg, const mcp_domain *dom,
 }
 
 void toy_planner_free(mcp_planner *p) { free(p); }
+
+int toy_stats_equal(const mcp_cycle_stats *x, const mcp_cycle_stats *y) {
+  if (x->sim_seconds != y->sim_seconds || x->rollouts != y->rollouts ||
+      x->nodes_used != y->nodes_used || x->nodes_free != y->nodes_free ||
+      x->high_water != y->high_water || x->end != y->end ||
+      x->best_reward != y->best_reward || x->best_len != y->best_len ||
+      x->best_cut != y->best_cut)
+    return 0;
+  return memcmp(x->best_plan, y->best_plan, sizeof(int) * (size_t)x->best_len) == 0;
+}
+
+void toy_world_step(toy *w, toy_state *s, int action) {
+  mcp_features f = {0};
+  w->dom.advance(w->dom.ctx, s, action, w->dom.cycle, &f);
+  if (s->fallen) toy_start(s);
+}
+
+void toy_mt_init(toy_mt *m, int kind, int n_actions, uint64_t salt) {
+  toy_init(&m->main, kind, n_actions);
+  m->main.salt = salt;
+  for (int i = 0; i < TOY_MT - 1; i++) {
+    toy_init(&m->extra[i], kind, n_actions);
+    m->extra[i].salt = salt;
+    m->extra_ptr[i] = &m->extra[i];
+  }
+  m->main.dom.worker_ctx = m->extra_ptr;
+  m->main.dom.n_worker_ctx = TOY_MT - 1;
+}

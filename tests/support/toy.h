@@ -29,8 +29,17 @@ typedef struct toy_state {
   int k;      /* whole segments completed */
   int bad;    /* chain: a step 1..3 missed its key */
   int fallen;
-  int pad;
+  int last;   /* action of the last whole segment, -1 = none */
 } toy_state;
+
+/* A meeting of several toy contexts (worker threads): each context's
+ * first advance after `skip` of its own waits until `need` contexts have
+ * arrived, or 10 s have passed. Batches of at least `need` rollouts then
+ * reach every thread, whatever the scheduler does. */
+typedef struct toy_meet {
+  int need;
+  _Atomic int arrived;
+} toy_meet;
 
 typedef struct toy {
   int kind;
@@ -41,6 +50,10 @@ typedef struct toy {
   long advances;
   double asked, simulated;
   double now, per_advance;
+  int *log;           /* if set: the action of every advance, log_cap */
+  int log_cap, n_log;
+  toy_meet *meet;     /* if set: this context meets the others */
+  int meet_skip, met;
   mcp_domain dom;
 } toy;
 
@@ -57,5 +70,20 @@ mcp_clock toy_clock(toy *t);
 mcp_planner *toy_planner_new(const mcp_planner_cfg *cfg, const mcp_domain *dom,
                              int *err);
 void toy_planner_free(mcp_planner *p);
+
+/* The same stats, field by field (wall time aside). */
+int toy_stats_equal(const mcp_cycle_stats *x, const mcp_cycle_stats *y);
+/* The world: advance `s` one cycle under `action`; a fall restarts. */
+void toy_world_step(toy *w, toy_state *s, int action);
+
+/* A toy whose worker threads each get their own copy (the toy counts its
+ * calls, so it cannot be shared). */
+enum { TOY_MT = 3 };
+typedef struct toy_mt {
+  toy main;
+  toy extra[TOY_MT - 1];
+  void *extra_ptr[TOY_MT - 1];
+} toy_mt;
+void toy_mt_init(toy_mt *m, int kind, int n_actions, uint64_t salt);
 
 #endif
