@@ -7,8 +7,10 @@
 #include <string.h>
 #include <cmocka.h>
 
+#include "core/work.h"
 #include "mcplan/planner.h"
 #include "mcplan/reward.h"
+#include "planners/uct.h"
 #include "support/toy.h"
 
 static int pool_nodes; /* max_nodes for make(); 0 = derived */
@@ -373,6 +375,174 @@ static void test_uct_reroot(void **st) {
   assert_true(fabs(sim[1] - 8.4) < 1e-9);
 }
 
+
+/* UCB1 on a tree laid by hand: the root's three children were all tried
+ * (visits n, summed values v), each still has untried actions, and the
+ * root has N visits. UCB1 is mean + 2 Cp sqrt(ln N / n), with a batch's
+ * virtual visits counted in N and n but not in the mean:
+ *
+ *   child  n   v    mean   Cp=0.5 (N=17)        Cp=0.1 (N=17)
+ *   c0     10  6.0  0.6    0.6+0.5323 = 1.1323  0.6+0.1065 = 0.7065
+ *   c1     2   0.8  0.4    0.4+1.1902 = 1.5902  0.4+0.2380 = 0.6380
+ *   c2     5   3.5  0.7    0.7+0.7528 = 1.4528  0.7+0.1506 = 0.8506
+ *
+ * so Cp 0.5 explores c1 (the greedy choice is c2, the most visited c0)
+ * and Cp 0.1 takes c2. With Cp 0.5 and three virtual visits through c1
+ * (N = 20, n1 = 5): c0 1.1473, c1 0.4+0.7740 = 1.1740, c2 1.4740: c2. A
+ * random choice passes all three with odds 1 in 27; a greedy or a
+ * most-visited one fails. The rollout starts at the chosen child, whose
+ * untried action it takes, and the pick adds a virtual visit to its path. */
+static void lay_ucb_tree(mcp_planner *p, int root_vv, int c1_vv) {
+  static const int visits[3] = {10, 2, 5};
+  static const double value[3] = {6.0, 0.8, 3.5};
+  mcp_tree_root(p, 0);
+  mcp_node *root = &p->pool.node[0];
+  int first = mcp_pool_block(&p->pool, 0);
+  assert_int_equal(first, 1);
+  root->visits = 17;
+  root->vvisits = root_vv;
+  root->tried = 3;
+  for (int a = 0; a < 3; a++) {
+    mcp_node *c = &p->pool.node[first + a];
+    c->flags = MCP_NODE_SIM;
+    c->visits = visits[a];
+    c->value = value[a];
+    c->tried = 1;
+  }
+  p->pool.node[first + 1].vvisits = c1_vv;
+}
+
+static void test_uct_ucb1_by_hand(void **st) {
+  (void)st;
+  const double cps[3] = {0.5, 0.1, 0.5};
+  const int vv[3] = {0, 0, 3};
+  const int want[3] = {2, 3, 3}; /* slots: c0 = 1, c1 = 2, c2 = 3 */
+  for (int i = 0; i < 3; i++) {
+    toy t;
+    toy_init(&t, TOY_BANDIT, 3);
+    mcp_planner_cfg cfg;
+    mcp_planner_cfg_default(&cfg, MCP_PLANNER_UCT);
+    cfg.horizon = 1.5;
+    cfg.cp = cps[i];
+    mcp_planner *p = toy_planner_new(&cfg, &t.dom, NULL);
+    assert_non_null(p);
+    lay_ucb_tree(p, vv[i], vv[i]);
+    mcp_job j;
+    memset(&j, 0, sizeof j);
+    assert_int_equal(mcp_uct_select(p, &j), 0);
+    assert_int_equal(j.start, want[i]);
+    assert_int_equal(j.n_want, 4);
+    assert_int_equal(p->pool.node[want[i]].tried, 2);
+    assert_int_equal(p->pool.node[want[i]].vvisits, 1 + (want[i] == 2 ? vv[i] : 0));
+    assert_int_equal(p->pool.node[0].vvisits, vv[i] + 1);
+    for (int k = 1; k < j.n_want; k++) assert_int_equal(j.acts[k], j.acts[0]);
+    toy_planner_free(p);
+  }
+}
+
+/* MCDS, not a UCT under its name. The chain's first cycle (best plan
+ * 1,2,0,1,1), the world one cycle on, then a second cycle executing 1:
+ * from its root (step 2) only plans starting 2,0 survive.
+ * (1) The incumbent is kept through a cycle where search runs: with a
+ * budget of two rollouts or so, the first is last cycle's plan (2,0,1,1
+ * and one more 1), which survives; a UCT has no such plan and its
+ * rollouts repeat one action, so all it can find from there falls.
+ * (2) Ties keep the earlier plan: with every tail action free of error,
+ * all surviving plans score the same (exactly: the tails add zeros) and
+ * MCDS keeps the seed's tail 1,1,1 through a full search, where a UCT
+ * reports the lowest-index child on ties (0,0,0). */
+static void test_mcds_keeps_incumbent(void **st) {
+  (void)st;
+  const int first[5] = {1, 2, 0, 1, 1}, want[5] = {2, 0, 1, 1, 1};
+  for (int run = 0; run < 2; run++) {
+    toy t;
+    chain(&t);
+    mcp_planner *p = make(MCP_PLANNER_MCDS, &t, 1.5, 90.0, 2, NULL, 0);
+    toy_state s;
+    toy_start(&s);
+    int a;
+    mcp_cycle_stats cs;
+    assert_int_equal(mcp_planner_plan(p, &s, 0, NULL, &a, &cs), MCP_OK);
+    assert_int_equal(cs.best_len, 5);
+    assert_memory_equal(cs.best_plan, first, sizeof first);
+    mcp_features f = {0};
+    t.dom.advance(t.dom.ctx, &s, 0, t.dom.cycle, &f);
+    if (run == 0) {
+      /* The prediction and ten segments; the pool stays as laid. */
+      p->cfg.budget = 0.3 * 11;
+    } else {
+      for (int i = 0; i < 3; i++) t.err[i] = 0.0;
+    }
+    assert_int_equal(mcp_planner_plan(p, &s, a, NULL, &a, &cs), MCP_OK);
+    assert_int_equal(a, 2);
+    assert_int_equal(cs.best_len, 5);
+    assert_memory_equal(cs.best_plan, want, sizeof want);
+    assert_true(cs.best_reward > 0.0);
+    assert_false(cs.best_cut);
+    assert_true(cs.rollouts >= (run == 0 ? 2 : 20));
+    toy_planner_free(p);
+  }
+}
+
+/* Records each pick and where the toy's log of advanced actions stood. */
+typedef struct pick_log {
+  toy *t;
+  int n;
+  int node[512], action[512], at[512];
+} pick_log;
+
+static int log_pick(void *user, const mcp_planner *p, mcp_rng *rng, int *node,
+                    int *action) {
+  pick_log *l = user;
+  int rc = mcp_dgen_uniform.pick(NULL, p, rng, node, action);
+  if (rc == 0 && l->n < 512) {
+    l->node[l->n] = *node;
+    l->action[l->n] = *action;
+    l->at[l->n] = l->t->n_log;
+    l->n++;
+  }
+  return rc;
+}
+
+/* (3) A rollout after a discrepancy repeats the discrepancy's action to
+ * the horizon (or a fall): one rollout a batch, so the segments advanced
+ * between two picks are the earlier pick's rollout. */
+static void test_mcds_rollouts_repeat_discrepancy(void **st) {
+  (void)st;
+  toy t;
+  toy_init(&t, TOY_HASH, 5);
+  static int log[8192];
+  t.log = log;
+  t.log_cap = 8192;
+  pick_log pl = {&t, 0, {0}, {0}, {0}};
+  mcp_dgen dg = {"log", log_pick, &pl};
+  batch_size = 1;
+  mcp_planner *p = make(MCP_PLANNER_MCDS, &t, 1.8, 30.0, 11, &dg, 0);
+  batch_size = 0;
+  toy_state s;
+  toy_start(&s);
+  int a = 0, checked = 0;
+  for (int cyc = 0; cyc < 5; cyc++) {
+    pl.n = 0;
+    t.n_log = 0;
+    mcp_cycle_stats cs;
+    assert_int_equal(mcp_planner_plan(p, &s, a, NULL, &a, &cs), MCP_OK);
+    assert_true(pl.n > 10);
+    for (int i = 0; i < pl.n; i++) {
+      int end = i + 1 < pl.n ? pl.at[i + 1] : t.n_log, depth = -1;
+      assert_int_equal(mcp_dgen_node(p, pl.node[i], NULL, NULL, &depth, NULL), MCP_OK);
+      /* Only the cycle's last pick can go unsimulated (the budget). */
+      if (i + 1 < pl.n) assert_true(end > pl.at[i]);
+      assert_true(end - pl.at[i] <= 6 - depth);
+      for (int k = pl.at[i]; k < end; k++) assert_int_equal(log[k], pl.action[i]);
+      checked += end - pl.at[i];
+    }
+    toy_world_step(&t, &s, a);
+  }
+  assert_true(checked > 100);
+  toy_planner_free(p);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_bandit_one_step),
@@ -385,6 +555,9 @@ int main(void) {
       cmocka_unit_test(test_mcds_bad_generator_ends_search),
       cmocka_unit_test(test_mcds_uniform_depths),
       cmocka_unit_test(test_uct_reroot),
+      cmocka_unit_test(test_uct_ucb1_by_hand),
+      cmocka_unit_test(test_mcds_keeps_incumbent),
+      cmocka_unit_test(test_mcds_rollouts_repeat_discrepancy),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

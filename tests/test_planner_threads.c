@@ -4,6 +4,7 @@
  * smaller than the horizon still avoids a known fall (cut plans). */
 #include <math.h>
 #include <setjmp.h>
+#include <stdatomic.h>
 #include <stdarg.h>
 #include <stddef.h>
 #include <stdint.h>
@@ -223,6 +224,63 @@ static void test_cassie_threads_lockstep(void **st) {
   mcp_world_destroy(w);
 }
 
+
+/* Every worker runs rollouts. In the first cycle each context's first
+ * rollout segment waits (up to 10 s) until every context has reached its
+ * own (the caller's skips its prediction), so a batch of at least as many
+ * rollouts as threads must reach all of them; then every context,
+ * workers included, has advanced states, and the plans still match one
+ * thread's. A planner that ran everything on the caller's thread would
+ * leave the meeting one short and the workers' counts at zero. */
+static void test_every_worker_advances(void **st) {
+  (void)st;
+  for (int kind = MCP_PLANNER_UCT; kind <= MCP_PLANNER_MCDS; kind++) {
+    for (int threads = 2; threads <= MAX_T; threads++) {
+      toy_mt m, one;
+      toy_mt_init(&m, TOY_HASH, 6, 5);
+      toy_mt_init(&one, TOY_HASH, 6, 5);
+      toy_meet meet = {threads, 0};
+      m.main.meet = &meet;
+      m.main.meet_skip = 1;
+      for (int i = 0; i < threads - 1; i++) m.extra[i].meet = &meet;
+      mcp_planner_cfg cfg;
+      mcp_planner_cfg_default(&cfg, (mcp_planner_kind)kind);
+      cfg.horizon = 1.8;
+      cfg.budget = 9.0;
+      cfg.batch = 4;
+      cfg.threads = threads;
+      mcp_planner *p = make(&cfg, &m.main.dom);
+      cfg.threads = 1;
+      mcp_planner *q = make(&cfg, &one.main.dom);
+      toy w;
+      toy_init(&w, TOY_HASH, 6);
+      w.salt = 5;
+      toy_state s;
+      toy_start(&s);
+      int exec = 0;
+      for (int cyc = 0; cyc < 10; cyc++) {
+        int a, b;
+        mcp_cycle_stats cs, cq;
+        assert_int_equal(mcp_planner_plan(p, &s, exec, NULL, &a, &cs), MCP_OK);
+        assert_int_equal(mcp_planner_plan(q, &s, exec, NULL, &b, &cq), MCP_OK);
+        assert_int_equal(a, b);
+        assert_true(toy_stats_equal(&cs, &cq));
+        if (cyc == 0) assert_int_equal(atomic_load(&meet.arrived), threads);
+        toy_world_step(&w, &s, exec);
+        exec = a;
+      }
+      assert_true(m.main.advances > 10);
+      for (int i = 0; i < threads - 1; i++) {
+        assert_int_equal(m.extra[i].met, 1);
+        assert_true(m.extra[i].advances > 0);
+      }
+      for (int i = threads - 1; i < MAX_T - 1; i++) assert_int_equal(m.extra[i].advances, 0);
+      drop(p);
+      drop(q);
+    }
+  }
+}
+
 static void test_no_allocation_threads(void **st) {
   (void)st;
   for (int kind = MCP_PLANNER_UCT; kind <= MCP_PLANNER_MCDS; kind++) {
@@ -382,6 +440,7 @@ int main(void) {
       cmocka_unit_test(test_random_threads),
       cmocka_unit_test(test_biped2d_threads_lockstep),
       cmocka_unit_test(test_cassie_threads_lockstep),
+      cmocka_unit_test(test_every_worker_advances),
       cmocka_unit_test(test_no_allocation_threads),
       cmocka_unit_test(test_thread_config),
       cmocka_unit_test(test_thread_flags),

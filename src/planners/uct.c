@@ -13,6 +13,7 @@
 
 #include "mcplan/reward.h"
 #include "planners/kinds.h"
+#include "planners/uct.h"
 
 #include "core/noalloc.h"
 
@@ -194,7 +195,7 @@ static int pending_child(const mcp_planner *p, int node) {
   return 0;
 }
 
-static int uct_select(mcp_planner *p, mcp_job *j) {
+int mcp_uct_select(mcp_planner *p, mcp_job *j) {
   for (;;) {
     if (p->pool.node[0].flags & MCP_NODE_CLOSED) return 1;
     int n = 0;
@@ -244,7 +245,7 @@ static void uct_done(mcp_planner *p, const mcp_job *j) {
   mcp_search_offer(p, leaf, r, &f);
 }
 
-static const mcp_search_ops uct_ops = {uct_select, uct_done};
+static const mcp_search_ops uct_ops = {mcp_uct_select, uct_done};
 
 static void uct_plan(mcp_planner *p, int executing, int pred_terminal,
                      int *action, mcp_cycle_stats *st) {
