@@ -292,17 +292,8 @@ static void test_no_allocation_threads(void **st) {
     mcp_planner *p = make(&cfg, &m.main.dom);
     toy w;
     toy_init(&w, TOY_HASH, 6);
-    toy_state s;
-    toy_start(&s);
-    int exec = 0;
     test_alloc_counts before = test_alloc_get();
-    for (int cyc = 0; cyc < 100; cyc++) {
-      int a;
-      mcp_cycle_stats cs;
-      assert_int_equal(mcp_planner_plan(p, &s, exec, NULL, &a, &cs), MCP_OK);
-      toy_world_step(&w, &s, exec);
-      exec = a;
-    }
+    assert_int_equal(toy_walk(p, &w, 100), MCP_OK);
     assert_int_equal(test_alloc_since(before), 0);
     drop(p);
   }

@@ -186,6 +186,21 @@ void toy_world_step(toy *w, toy_state *s, int action) {
   if (s->fallen) toy_start(s);
 }
 
+int toy_walk(mcp_planner *p, toy *w, int cycles) {
+  toy_state s;
+  toy_start(&s);
+  int exec = 0;
+  for (int cyc = 0; cyc < cycles; cyc++) {
+    int a;
+    mcp_cycle_stats cs;
+    int e = mcp_planner_plan(p, &s, exec, NULL, &a, &cs);
+    if (e != MCP_OK) return e;
+    toy_world_step(w, &s, exec);
+    exec = a;
+  }
+  return MCP_OK;
+}
+
 void toy_mt_init(toy_mt *m, int kind, int n_actions, uint64_t salt) {
   toy_init(&m->main, kind, n_actions);
   m->main.salt = salt;

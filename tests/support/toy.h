@@ -76,6 +76,11 @@ int toy_stats_equal(const mcp_cycle_stats *x, const mcp_cycle_stats *y);
 /* The world: advance `s` one cycle under `action`; a fall restarts. */
 void toy_world_step(toy *w, toy_state *s, int action);
 
+/* `cycles` closed-loop cycles from the start state, executing action 0
+ * first: plan, then step the world `w` under the executing action.
+ * Returns MCP_OK or the planner's first error. */
+int toy_walk(mcp_planner *p, toy *w, int cycles);
+
 /* A toy whose worker threads each get their own copy (the toy counts its
  * calls, so it cannot be shared). */
 enum { TOY_MT = 3 };
