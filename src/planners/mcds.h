@@ -20,9 +20,10 @@ typedef struct mcp_mcds {
   int open[];
 } mcp_mcds;
 
-/* The region of an MCDS planner; NULL for any other kind. */
+/* The region of an MCDS planner; NULL for any other kind (by the kind in
+ * its config, so dgen.c needs no symbol of mcds.c: calls go one way). */
 static inline const mcp_mcds *mcp_mcds_of(const mcp_planner *p) {
-  return p->ops == &mcp_mcds_ops ? (const mcp_mcds *)p->own : NULL;
+  return p->cfg.kind == MCP_PLANNER_MCDS ? (const mcp_mcds *)p->own : NULL;
 }
 
 #endif
