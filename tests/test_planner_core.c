@@ -362,6 +362,52 @@ static void test_derived_pool(void **st) {
   }
 }
 
+
+/* The memory report adds up to the buffer, for every kind. */
+static void test_memory_report(void **st) {
+  (void)st;
+  toy t;
+  toy_init(&t, TOY_HASH, 6);
+  size_t stride = (sizeof(toy_state) + 15) / 16 * 16;
+  for (int kind = MCP_PLANNER_BLIND; kind <= MCP_PLANNER_MCDS; kind++) {
+    for (int reroot = 0; reroot <= 1; reroot++) {
+      mcp_planner_cfg c;
+      mcp_planner_cfg_default(&c, kind);
+      c.reroot = reroot;
+      mcp_planner_mem m;
+      assert_int_equal(mcp_planner_memory(&c, &t.dom, &m), MCP_OK);
+      assert_int_equal(m.buffer_bytes, mcp_planner_size(&c, &t.dom));
+      int nodes = kind == MCP_PLANNER_BLIND ? 0
+                  : 1 + 6 * 101 * (kind == MCP_PLANNER_UCT && reroot ? 2 : 1);
+      assert_int_equal(m.pool_nodes, nodes);
+      assert_int_equal(m.arena_bytes, stride * (size_t)nodes);
+      assert_true(m.pool_bytes >= m.arena_bytes + sizeof(mcp_node) * (size_t)nodes);
+      assert_true(m.own_bytes > 0);
+      assert_true(m.pool_bytes + m.own_bytes < m.buffer_bytes);
+      /* The planner runs in exactly that many bytes. */
+      mcp_planner *p = toy_planner_new(&c, &t.dom, NULL);
+      assert_non_null(p);
+      toy_state s;
+      toy_start(&s);
+      int a;
+      mcp_cycle_stats cs;
+      assert_int_equal(mcp_planner_plan(p, &s, 0, NULL, &a, &cs), MCP_OK);
+      assert_int_equal(cs.nodes_used + cs.nodes_free, nodes);
+      toy_planner_free(p);
+    }
+  }
+  mcp_planner_cfg c;
+  mcp_planner_cfg_default(&c, MCP_PLANNER_MCDS);
+  c.budget = -1.0;
+  mcp_planner_mem m;
+  memset(&m, 0xff, sizeof m);
+  assert_int_equal(mcp_planner_memory(&c, &t.dom, &m), MCP_ERR_CONFIG);
+  assert_int_equal(m.buffer_bytes, 0);
+  assert_int_equal(m.pool_nodes, 0);
+  assert_int_equal(mcp_planner_memory(&c, &t.dom, NULL), MCP_ERR_ARG);
+  assert_int_equal(mcp_planner_memory(NULL, &t.dom, &m), MCP_ERR_ARG);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_pool_blocks),
@@ -373,6 +419,7 @@ int main(void) {
       cmocka_unit_test(test_blind),
       cmocka_unit_test(test_bad_config),
       cmocka_unit_test(test_derived_pool),
+      cmocka_unit_test(test_memory_report),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
