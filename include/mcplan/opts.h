@@ -25,6 +25,9 @@ typedef struct mcp_opts {
   mcp_episode_cfg episode; /* duration, noise */
   uint64_t seed;           /* --seed: planner and noise streams derive */
   const char *action;      /* --action NAME (blind action, first action) */
+  const char *dgen_model;  /* --dgen-model FILE (NULL: models/dgen-learned.txt,
+                              as the cassie model is found); read by
+                              mcp_opts_resolve for --dgen learned */
   const char *trace;       /* --trace FILE.csv */
   const char *svg;         /* --svg FILE.svg */
   int json;                /* --json */
@@ -53,6 +56,11 @@ int mcp_opts_int(const char *s, long lo, long hi, long *out);
  * planner and noise seeds from --seed. Returns 0 or -1 (message in err). */
 int mcp_opts_resolve(mcp_opts *o, const mcp_domain *dom, char *err,
                      size_t err_len);
+
+/* Read a learned generator's model file into `m`: 0, or -1 with a reason
+ * naming the file (and line). */
+int mcp_opts_load_dgen_model(const char *path, mcp_dgen_model *m, char *err,
+                             size_t err_len);
 
 /* Index of the action called `name` in `dom`, or -1. */
 int mcp_opts_action_index(const mcp_domain *dom, const char *name);

@@ -109,6 +109,69 @@ int mcp_dgen_untried(const mcp_planner *p, int node, int *actions);
  * Returns MCP_ERR_ARG for a node id not in the tree. */
 int mcp_dgen_node(const mcp_planner *p, int node, int *action, int *parent,
                   int *depth, mcp_features *seg);
+/* Node ids run 0 .. mcp_dgen_nodes(p) - 1 (not all of them in the tree:
+ * mcp_dgen_node says which). */
+int mcp_dgen_nodes(const mcp_planner *p);
+/* The leaf of the cycle's best complete plan so far, -1 = none yet. */
+int mcp_dgen_best(const mcp_planner *p);
+
+/* The informed generators (src/planners/dgen_informed.c), chosen by
+ * cfg->dgen_kind when cfg->dgen is NULL:
+ * - hazard: reads the best plan so far. Its trouble segment is the one
+ *   that fell, else the one of highest hazard (`risk`) rate, else of
+ *   largest speed error. Half the picks (the rest are uniform) branch
+ *   from the open nodes of the best plan at most MCP_DGEN_WINDOW
+ *   segments before it, with the untried action that fared best in the
+ *   tree's segments at the trouble's depth (falls and hazard counted,
+ *   an optimistic prior for actions not yet seen there).
+ * - learned: scores candidates (every untried action at the best plan's
+ *   open nodes, and MCP_DGEN_SAMPLES uniform draws) with a logistic
+ *   regression over mcp_dgen_features and takes the best; a quarter of
+ *   the picks are uniform, so nothing is starved.
+ * Both use the planner's RNG and allocate nothing. */
+typedef enum mcp_dgen_kind {
+  MCP_DGEN_UNIFORM = 0,
+  MCP_DGEN_HAZARD,
+  MCP_DGEN_LEARNED,
+  MCP_DGEN__COUNT
+} mcp_dgen_kind;
+#define MCP_DGEN_WINDOW 3
+#define MCP_DGEN_SAMPLES 8
+extern const mcp_dgen mcp_dgen_hazard;
+extern const mcp_dgen mcp_dgen_learned;
+/* "uniform", "hazard", "learned"; parse: the kind, or MCP_ERR_ARG. */
+const char *mcp_dgen_kind_name(mcp_dgen_kind k);
+int mcp_dgen_kind_parse(const char *name);
+
+/* The learned generator's features of a discrepancy (action `action` at
+ * open node `node`), in this order, for the model and the trainer:
+ * bias, depth / horizon, on the best plan, nearness before its trouble
+ * segment, the best plan fell, hazard rate of the best plan's segment
+ * after the node's depth, the node's own hazard rate, its speed error
+ * (RMS / speed_tol, at most 4), segments since the last switch / horizon,
+ * the action is the best plan's at that time, the node's share of tried
+ * actions, then one indicator per action. */
+#define MCP_DGEN_BASE_FEATURES 11
+#define MCP_DGEN_MAX_FEATURES (MCP_DGEN_BASE_FEATURES + MCP_MAX_ACTIONS)
+/* Feature count for a domain with n_actions actions. */
+int mcp_dgen_feature_count(int n_actions);
+/* Fill x[0 .. mcp_dgen_feature_count - 1]; MCP_OK or MCP_ERR_ARG. */
+int mcp_dgen_features(const mcp_planner *p, int node, int action, double *x);
+
+/* A learned generator's model: logistic regression weights over the
+ * features, for a domain of n_actions actions. */
+typedef struct mcp_dgen_model {
+  int n_actions; /* 0 = no model */
+  double w[MCP_DGEN_MAX_FEATURES];
+} mcp_dgen_model;
+/* Parse a model's text (see models/dgen-learned.txt): '#' comments, the
+ * line "mcplan-dgen-model 1", "actions N", then "w NAME VALUE" for every
+ * feature in order. `file` names it in errors ("FILE:LINE: ..."). MCP_OK
+ * or MCP_ERR_CONFIG with the reason. */
+int mcp_dgen_model_parse(const char *text, const char *file,
+                         mcp_dgen_model *m, char *why, size_t why_len);
+/* The name of feature k (for model files), NULL past the end. */
+const char *mcp_dgen_feature_name(int k, int n_actions);
 
 /* One configuration for every kind. The shared options come first; then
  * each kind's own, which are checked whatever the kind (a value that is
@@ -134,6 +197,15 @@ typedef struct mcp_planner_cfg {
                            results do not depend on it */
   int batch;            /* rollouts chosen before any of them runs
                            (MCP_DEFAULT_BATCH); 1 = one at a time */
+  /* MCDS: the generator when `dgen` is NULL (MCP_DGEN_UNIFORM), and the
+   * learned one's model (copied: the config owns it). */
+  mcp_dgen_kind dgen_kind;
+  mcp_dgen_model dgen_model;
+  /* MCDS: when the new prediction equals, byte for byte, the state last
+   * cycle's best plan predicted for it, the states along that plan are
+   * still valid and are kept instead of simulated again (off by default:
+   * the paper re-simulates). */
+  int reuse;
   /* A new option of a kind goes here, named for it; its table entry
    * checks it (src/planners/). */
 } mcp_planner_cfg;

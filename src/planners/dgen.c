@@ -44,7 +44,7 @@ int mcp_dgen_node(const mcp_planner *p, int node, int *action, int *parent,
   return MCP_OK;
 }
 
-static int uniform_pick(void *user, const mcp_planner *p, mcp_rng *rng,
+int mcp_dgen_uniform_pick(void *user, const mcp_planner *p, mcp_rng *rng,
                         int *node, int *action) {
   (void)user;
   int depths = mcp_dgen_depths(p), live = 0;
@@ -62,4 +62,4 @@ static int uniform_pick(void *user, const mcp_planner *p, mcp_rng *rng,
   return 0;
 }
 
-const mcp_dgen mcp_dgen_uniform = {"uniform", uniform_pick, NULL};
+const mcp_dgen mcp_dgen_uniform = {"uniform", mcp_dgen_uniform_pick, NULL};

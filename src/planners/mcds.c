@@ -11,6 +11,7 @@
  * plan known to live longer (on the gap terrain that picked plans that
  * fell a cycle later). Ties keep the earlier plan, which favours the
  * seed and so steadier controller switching. */
+#include <math.h>
 #include <string.h>
 
 #include "mcplan/reward.h"
@@ -18,24 +19,40 @@
 
 #include "core/noalloc.h"
 
+static void open_add(mcp_planner *p, int i);
+static void open_drop(mcp_planner *p, int i);
+
 /* Open-list room at each depth: every node there, up to the pool. */
 static size_t open_width(size_t width, int cap) {
   return width < (size_t)cap ? width : (size_t)cap;
 }
 
-static size_t mcds_bytes(const mcp_planner_cfg *cfg, const mcp_work_dims *d) {
-  (void)cfg;
+/* The open lists' bytes (ints), then, with reuse, room for one plan's
+ * states from 16 bytes on. */
+static size_t lists_bytes(int depth_max, int n_actions, int cap) {
   size_t total = 0, width = 1;
-  for (int k = 0; k < d->depth_max; k++) {
-    total += open_width(width, d->cap);
-    if (width < (size_t)d->cap) width *= (size_t)d->n_actions;
+  for (int k = 0; k < depth_max; k++) {
+    total += open_width(width, cap);
+    if (width < (size_t)cap) width *= (size_t)n_actions;
   }
-  return sizeof(mcp_mcds) + total * sizeof(int);
+  return (sizeof(mcp_mcds) + total * sizeof(int) + 15) / 16 * 16;
 }
+
+static size_t mcds_bytes(const mcp_planner_cfg *cfg, const mcp_work_dims *d) {
+  size_t b = lists_bytes(d->depth_max, d->n_actions, d->cap);
+  if (cfg->reuse) b += (size_t)d->depth_max * d->state_size;
+  return b;
+}
+
+static const mcp_dgen *const dgens[MCP_DGEN__COUNT] = {
+    [MCP_DGEN_UNIFORM] = &mcp_dgen_uniform,
+    [MCP_DGEN_HAZARD] = &mcp_dgen_hazard,
+    [MCP_DGEN_LEARNED] = &mcp_dgen_learned,
+};
 
 static void mcds_layout(mcp_planner *p) {
   mcp_mcds *m = p->own;
-  m->dgen = p->cfg.dgen ? p->cfg.dgen : &mcp_dgen_uniform;
+  m->dgen = p->cfg.dgen ? p->cfg.dgen : dgens[p->cfg.dgen_kind];
   size_t off = 0, width = 1;
   for (int d = 0; d < p->depth_max; d++) {
     m->open_off[d] = (int)off;
@@ -43,6 +60,66 @@ static void mcds_layout(mcp_planner *p) {
     off += (size_t)m->open_cap[d];
     if (width < (size_t)p->pool.cap) width *= (size_t)p->n_actions;
   }
+  m->keep_state = p->cfg.reuse ? (unsigned char *)m + lists_bytes(p->depth_max,
+                                                                  p->n_actions,
+                                                                  p->pool.cap)
+                               : NULL;
+  m->keep_n = 0;
+}
+
+static unsigned char *kept(const mcp_planner *p, int k) {
+  const mcp_mcds *m = p->own;
+  return m->keep_state + (size_t)k * p->dom->state_size;
+}
+
+/* --reuse, at the start of a cycle: when the prediction is the state last
+ * cycle's plan reached after its first action, byte for byte (the world
+ * did what the model said), the plan's later segments start from the same
+ * states under the same actions, so their states and features are laid
+ * into the fresh tree instead of simulated again. A segment that fell, or
+ * that the budget cut short, is simulated again. Returns the last node
+ * laid (0: none, the root). */
+static int reuse_plan(mcp_planner *p, int seed_len) {
+  mcp_mcds *m = p->own;
+  m->reused = 0;
+  if (!m->keep_state || m->keep_n < 2 || seed_len < 1 ||
+      memcmp(p->pred, kept(p, 0), p->dom->state_size) != 0)
+    return 0;
+  int at = 0;
+  for (int k = 1; k < m->keep_n && k <= seed_len && k < p->depth_max; k++) {
+    const mcp_features *seg = &m->keep_seg[k];
+    if (seg->terminal || seg->time < p->cycle - 1e-9) break;
+    /* Keep a cycle's worth of blocks free for the new segments. */
+    int blk = p->pool.node[at].child;
+    if (blk < 0 && ((p->pool.cap - p->pool.bump) / p->n_actions <= p->segs_max ||
+                    (blk = mcp_pool_block(&p->pool, at)) < 0))
+      break;
+    int c = blk + m->keep_act[k];
+    mcp_node *n = &p->pool.node[c];
+    memcpy(mcp_pool_state(&p->pool, c), kept(p, k), p->dom->state_size);
+    n->seg = *seg;
+    n->flags |= MCP_NODE_SIM;
+    /* As a rollout's integration would: the parent gives up the action. */
+    if (++p->pool.node[at].tried >= p->n_actions) open_drop(p, at);
+    open_add(p, c);
+    at = c;
+    m->reused++;
+  }
+  return at;
+}
+
+/* --reuse, at the end: keep the chosen plan's states below the root. */
+static void keep_plan(mcp_planner *p, int leaf) {
+  mcp_mcds *m = p->own;
+  m->keep_n = 0;
+  if (!m->keep_state || leaf <= 0) return;
+  int len = p->pool.node[leaf].depth;
+  for (int i = leaf, k = len - 1; i > 0 && k >= 0; i = p->pool.node[i].parent, k--) {
+    m->keep_act[k] = p->pool.node[i].action;
+    m->keep_seg[k] = p->pool.node[i].seg;
+    memcpy(kept(p, k), mcp_pool_state(&p->pool, i), p->dom->state_size);
+  }
+  m->keep_n = len;
 }
 
 static void open_add(mcp_planner *p, int i) {
@@ -133,12 +210,14 @@ static void mcds_plan(mcp_planner *p, int executing, int pred_terminal,
    * starts from the rollout policy alone. */
   int seed_len = !p->cfg.no_seed && m->seed_first == executing ? m->seed_len : 0;
   mcp_job *first = NULL;
+  m->reused = 0;
   if (!mcp_tree_leaf(p, 0)) {
+    int at = reuse_plan(p, seed_len), r = m->reused;
     first = &p->job[0];
-    take(p, first, 0);
-    int prev = executing;
+    take(p, first, at);
+    int prev = r ? m->seed[r - 1] : executing;
     for (int k = 0; k < first->n_want; k++) {
-      first->acts[k] = k < seed_len ? m->seed[k] : prev;
+      first->acts[k] = r + k < seed_len ? m->seed[r + k] : prev;
       prev = first->acts[k];
     }
   }
@@ -156,6 +235,7 @@ static void mcds_plan(mcp_planner *p, int executing, int pred_terminal,
     /* Nothing simulated (a fallen prediction, a tiny budget): keep walking
      * the old plan if it applies, else keep the current action. */
     st->best_reward = 0.0;
+    m->keep_n = 0;
     if (seed_len > 0) {
       *action = m->seed[0];
       memmove(m->seed, m->seed + 1, (size_t)(seed_len - 1) * sizeof(int));
@@ -169,6 +249,7 @@ static void mcds_plan(mcp_planner *p, int executing, int pred_terminal,
     return;
   }
   st->best_len = mcp_tree_plan(p, leaf, st->best_plan);
+  keep_plan(p, leaf);
   *action = st->best_plan[0];
   m->seed_first = *action;
   m->seed_len = st->best_len - 1;
@@ -176,19 +257,34 @@ static void mcds_plan(mcp_planner *p, int executing, int pred_terminal,
 }
 
 static int mcds_check(const mcp_planner_cfg *cfg, const mcp_domain *dom) {
-  (void)dom;
-  return cfg->dgen && !cfg->dgen->pick ? MCP_ERR_CONFIG : MCP_OK;
+  if (cfg->dgen && !cfg->dgen->pick) return MCP_ERR_CONFIG;
+  if ((unsigned)cfg->dgen_kind >= MCP_DGEN__COUNT) return MCP_ERR_CONFIG;
+  if (cfg->reuse != 0 && cfg->reuse != 1) return MCP_ERR_CONFIG;
+  /* The learned generator needs a model made for this domain's actions
+   * (a model is checked whatever the kind, like every option). */
+  const mcp_dgen_model *md = &cfg->dgen_model;
+  if (cfg->dgen_kind == MCP_DGEN_LEARNED && !cfg->dgen && md->n_actions == 0)
+    return MCP_ERR_CONFIG;
+  if (md->n_actions != 0) {
+    if (md->n_actions != dom->n_actions) return MCP_ERR_CONFIG;
+    for (int k = 0; k < mcp_dgen_feature_count(md->n_actions); k++)
+      if (!isfinite(md->w[k])) return MCP_ERR_CONFIG;
+  }
+  return MCP_OK;
 }
 
+/* With reuse the kept plan takes up to a horizon of blocks besides a
+ * cycle's worth of new ones (reuse_plan keeps that much free). */
 static int mcds_pool_cycles(const mcp_planner_cfg *cfg) {
-  (void)cfg;
-  return 1;
+  return cfg->reuse ? 2 : 1;
 }
 
 static void mcds_reset(mcp_planner *p) {
   mcp_mcds *m = p->own;
   m->seed_len = 0;
   m->seed_first = -1;
+  m->keep_n = 0;
+  m->reused = 0;
   for (int d = 0; d < MCP_MAX_PLAN; d++) m->open_n[d] = 0;
 }
 

@@ -17,6 +17,15 @@ typedef struct mcp_mcds {
   int open_off[MCP_MAX_PLAN];
   int open_cap[MCP_MAX_PLAN];
   int open_n[MCP_MAX_PLAN];
+  /* --reuse: last cycle's best plan below its root, keep_n segments
+   * (segment k ends at depth k + 1): actions, features and end states
+   * (keep_state, keep_n states of state_size bytes, after the open
+   * lists). NULL without reuse. */
+  int keep_n;
+  int keep_act[MCP_MAX_PLAN];
+  mcp_features keep_seg[MCP_MAX_PLAN];
+  unsigned char *keep_state;
+  int reused;             /* segments kept this cycle (tests read it) */
   int open[];
 } mcp_mcds;
 
@@ -25,5 +34,11 @@ typedef struct mcp_mcds {
 static inline const mcp_mcds *mcp_mcds_of(const mcp_planner *p) {
   return p->cfg.kind == MCP_PLANNER_MCDS ? (const mcp_mcds *)p->own : NULL;
 }
+
+/* The uniform generator's pick, which the informed ones fall back on
+ * (called directly: a call through `pick` would look recursive to
+ * `make stack`). */
+int mcp_dgen_uniform_pick(void *user, const mcp_planner *p, mcp_rng *rng,
+                          int *node, int *action);
 
 #endif

@@ -65,12 +65,13 @@ int mcp_opts_parse_one(mcp_opts *o, int argc, char **argv, int *i,
   if (!strcmp(f, "--help") || !strcmp(f, "-h")) return o->help = 1;
   if (!strcmp(f, "--reroot")) return o->planner.reroot = 1;
   if (!strcmp(f, "--no-seed")) return o->planner.no_seed = 1;
+  if (!strcmp(f, "--reuse")) return o->planner.reuse = 1;
 
   static const char *const with_value[] = {
       "--domain", "--terrain", "--terrain-seed", "--model", "--planner",
       "--horizon", "--budget", "--cp", "--deadline-ms", "--nodes", "--seed",
       "--action", "--duration", "--noise", "--trace", "--svg", "--threads",
-      "--batch", NULL};
+      "--batch", "--dgen", "--dgen-model", NULL};
   int known = 0;
   for (int k = 0; with_value[k]; k++) known |= !strcmp(f, with_value[k]);
   if (!known) return 0;
@@ -119,6 +120,12 @@ int mcp_opts_parse_one(mcp_opts *o, int argc, char **argv, int *i,
     if (mcp_opts_int(v, 1, MCP_MAX_BATCH, &l))
       return bad(err, n, f, v, "rollouts per batch in [1, 64]");
     o->planner.batch = (int)l;
+  } else if (!strcmp(f, "--dgen")) {
+    int k = mcp_dgen_kind_parse(v);
+    if (k < 0) return bad(err, n, f, v, "uniform, hazard or learned");
+    o->planner.dgen_kind = (mcp_dgen_kind)k;
+  } else if (!strcmp(f, "--dgen-model")) {
+    o->dgen_model = v;
   } else if (!strcmp(f, "--seed")) {
     if (mcp_opts_u64(v, &o->seed))
       return bad(err, n, f, v, "a non-negative integer");
@@ -144,8 +151,62 @@ int mcp_opts_action_index(const mcp_domain *dom, const char *name) {
   return -1;
 }
 
+/* The learned generator's model: as given, else $MCPLAN_MODELS, else
+ * ./models, else the installed copy (as the cassie model is found). */
+static const char *dgen_model_path(const mcp_opts *o, char *buf, size_t n) {
+  if (o->dgen_model) return o->dgen_model;
+  const char *env = getenv("MCPLAN_MODELS");
+  if (env && *env) {
+    snprintf(buf, n, "%s/dgen-learned.txt", env);
+    return buf;
+  }
+  FILE *f = fopen("models/dgen-learned.txt", "rb");
+  if (f) {
+    fclose(f);
+    return "models/dgen-learned.txt";
+  }
+  snprintf(buf, n, "%s/models/dgen-learned.txt", MCPLAN_DATADIR);
+  return buf;
+}
+
+int mcp_opts_load_dgen_model(const char *path, mcp_dgen_model *m, char *err,
+                             size_t n) {
+  FILE *f = fopen(path, "rb");
+  if (!f) {
+    snprintf(err, n, "--dgen-model %s: cannot read: %s", path, strerror(errno));
+    return -1;
+  }
+  char text[16384];
+  size_t len = fread(text, 1, sizeof text - 1, f);
+  int big = len == sizeof text - 1 && fgetc(f) != EOF, rd = ferror(f);
+  fclose(f);
+  if (rd || big) {
+    snprintf(err, n, "--dgen-model %s: %s", path,
+             rd ? "read error" : "larger than 16 KB: not a model file");
+    return -1;
+  }
+  text[len] = '\0';
+  if (strlen(text) != len) {
+    snprintf(err, n, "--dgen-model %s: holds a NUL byte: not a model file", path);
+    return -1;
+  }
+  if (mcp_dgen_model_parse(text, path, m, err, n) != MCP_OK) return -1;
+  return 0;
+}
+
 int mcp_opts_resolve(mcp_opts *o, const mcp_domain *dom, char *err,
                      size_t n) {
+  if (o->planner.dgen_kind == MCP_DGEN_LEARNED || o->dgen_model) {
+    char buf[4096];
+    const char *path = dgen_model_path(o, buf, sizeof buf);
+    if (mcp_opts_load_dgen_model(path, &o->planner.dgen_model, err, n))
+      return -1;
+    if (o->planner.dgen_model.n_actions != dom->n_actions) {
+      snprintf(err, n, "--dgen-model %s: made for %d actions, %s has %d", path,
+               o->planner.dgen_model.n_actions, dom->name, dom->n_actions);
+      return -1;
+    }
+  }
   int a = dom->default_action;
   if (o->action) {
     a = mcp_opts_action_index(dom, o->action);
@@ -179,6 +240,10 @@ const char *mcp_opts_usage(void) {
       "  --cp C                    UCT exploration constant\n"
       "  --reroot                  UCT: keep the chosen subtree between cycles\n"
       "  --no-seed                 MCDS: forget last cycle's plan (an ablation)\n"
+      "  --dgen uniform|hazard|learned  MCDS discrepancy generator (uniform, the paper's)\n"
+      "  --dgen-model FILE         learned generator's model (models/dgen-learned.txt)\n"
+      "  --reuse                   MCDS: keep last cycle's plan states when the world\n"
+      "                            did what was predicted (off)\n"
       "  --deadline-ms MS          wall-clock deadline per cycle (0 = none)\n"
       "  --nodes N                 node pool size (0 = derived from the budget)\n"
       "  --threads N               rollout threads (1); the plan does not depend on it\n"
