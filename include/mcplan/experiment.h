@@ -30,6 +30,8 @@ extern "C" {
 #define MCP_EXP_NAME 24
 /* Most values in one grid list. */
 #define MCP_EXP_MAX_LIST 64
+/* Most generators in one grid. */
+#define MCP_MAX_LIST_DGEN MCP_DGEN__COUNT
 /* Longest results line written (a row is far shorter). */
 #define MCP_EXP_LINE 512
 
@@ -40,6 +42,8 @@ typedef struct mcp_exp_config {
   char terrain[MCP_EXP_NAME];
   mcp_planner_kind planner;
   int no_seed;     /* MCDS without its seed plan: named "mcds-noseed" */
+  mcp_dgen_kind dgen; /* MCDS's discrepancy generator (uniform otherwise) */
+  int reuse;          /* MCDS --reuse (0 otherwise) */
   double horizon;  /* s */
   double budget;   /* simulated s per cycle */
   double noise;    /* m/s per simulator call */
@@ -64,9 +68,14 @@ typedef struct mcp_exp_row {
 } mcp_exp_row;
 
 /* Number of CSV columns and the header line (without newline). The two
- * wall-time columns come last so `cut -d, -f1-19` compares runs. */
-#define MCP_EXP_COLUMNS 21
+ * wall-time columns come last so `cut -d, -f1-21` compares runs. Columns
+ * 20 and 21 (dgen, reuse) came later: a file of the first version (21
+ * columns, MCP_EXP_COLUMNS_V1, header mcp_exp_header_v1) reads as the
+ * uniform generator without reuse, and --resume rewrites it in this one. */
+#define MCP_EXP_COLUMNS 23
+#define MCP_EXP_COLUMNS_V1 21
 const char *mcp_exp_header(void);
+const char *mcp_exp_header_v1(void);
 
 /* A grid's planner names: the planner kinds ("blind", "uct", "mcds") and
  * the ablation "mcds-noseed" (MCDS starting every cycle without last
@@ -74,6 +83,12 @@ const char *mcp_exp_header(void);
 const char *mcp_exp_planner_name(const mcp_exp_config *c);
 int mcp_exp_planner_parse(const char *name, mcp_planner_kind *kind,
                           int *no_seed);
+/* A configuration's name for people (summaries, figures): the planner
+ * name, then "/GENERATOR" unless uniform and "+reuse" with reuse, e.g.
+ * "mcds/hazard+reuse"; written into buf (n >= 40) when it is not just the
+ * planner name. */
+const char *mcp_exp_config_label(const mcp_exp_config *c, char *buf,
+                                 size_t n);
 
 /* Write `row` as one CSV line with its newline into buf (NUL-terminated).
  * Numbers are the shortest text that reads back to the same double.
@@ -155,6 +170,10 @@ typedef struct mcp_exp_spec {
   int n_planners, n_horizons, n_budgets, n_noises, n_cps, n_terrains;
   mcp_planner_kind planners[MCP_EXP_MAX_LIST];
   int planner_no_seed[MCP_EXP_MAX_LIST]; /* with planners[]: "mcds-noseed" */
+  /* MCDS only (other planners run once per value): generators and reuse. */
+  int n_dgens, n_reuses;
+  mcp_dgen_kind dgens[MCP_MAX_LIST_DGEN];
+  int reuses[2];
   double horizons[MCP_EXP_MAX_LIST], budgets[MCP_EXP_MAX_LIST];
   double noises[MCP_EXP_MAX_LIST], cps[MCP_EXP_MAX_LIST];
   const char *terrains[MCP_EXP_MAX_LIST]; /* NULL: the domain's default */

@@ -26,6 +26,8 @@ static void usage(FILE *f) {
       "  --budget LIST       simulated s per 0.3 s cycle (30)\n"
       "  --noise LIST        velocity noise sigma per simulator call, m/s (0)\n"
       "  --cp LIST           UCB1 constant (the planner's default)\n"
+      "  --dgen LIST         MCDS generators: uniform,hazard,learned (uniform)\n"
+      "  --reuse LIST        MCDS reuse of last cycle's plan states: 0,1 (0)\n"
       "  --terrain LIST      biped2d: flat|steps|gaps, cassie: flat|course\n"
       "                      (the domain's default: gaps, course)\n"
       "  (the blind walker runs once per terrain and noise: it has no horizon)\n"
@@ -242,7 +244,7 @@ int main(int argc, char **argv) {
     static const char *const own[] = {
         "--planner", "--horizon", "--budget", "--noise", "--cp", "--terrain",
         "--trials", "--out", "-j", "--jobs", "--shard", "--summary",
-        "--summary-md", "--merge", "--report", NULL};
+        "--summary-md", "--merge", "--report", "--dgen", "--reuse", NULL};
     int mine = 0;
     for (int k = 0; own[k]; k++) mine |= !strcmp(f, own[k]);
     if (!mine) {
@@ -279,6 +281,41 @@ int main(int argc, char **argv) {
         s.planner_no_seed[k] = no_seed;
       }
       s.n_planners = n;
+    } else if (!strcmp(f, "--dgen")) {
+      char *items[MCP_EXP_MAX_LIST];
+      int n = split(v, items, MCP_EXP_MAX_LIST, f);
+      if (n < 0) return 2;
+      if (n > MCP_MAX_LIST_DGEN) return fail("--dgen: a generator given twice:", v);
+      for (int k = 0; k < n; k++) {
+        int g = mcp_dgen_kind_parse(items[k]);
+        if (g < 0) {
+          fprintf(stderr,
+                  "mcplan-experiment: --dgen: unknown generator '%s' "
+                  "(uniform, hazard or learned)\n",
+                  items[k]);
+          return 2;
+        }
+        for (int j = 0; j < k; j++)
+          if ((int)s.dgens[j] == g) return fail("--dgen: given twice:", items[k]);
+        s.dgens[k] = (mcp_dgen_kind)g;
+      }
+      s.n_dgens = n;
+    } else if (!strcmp(f, "--reuse")) {
+      char *items[MCP_EXP_MAX_LIST];
+      int n = split(v, items, MCP_EXP_MAX_LIST, f);
+      if (n < 0) return 2;
+      if (n > 2) return fail("--reuse: 0, 1 or 0,1, not", v);
+      for (int k = 0; k < n; k++) {
+        if (strcmp(items[k], "0") && strcmp(items[k], "1")) {
+          fprintf(stderr, "mcplan-experiment: --reuse: '%s' is not 0 or 1\n",
+                  items[k]);
+          return 2;
+        }
+        s.reuses[k] = items[k][0] == '1';
+        if (k == 1 && s.reuses[0] == s.reuses[1])
+          return fail("--reuse: given twice:", items[k]);
+      }
+      s.n_reuses = n;
     } else if (!strcmp(f, "--horizon")) {
       if (num_list(v, f, 0.3, 0.3 * MCP_MAX_PLAN, "seconds in [0.3, 19.2]",
                    s.horizons, &s.n_horizons))

@@ -146,6 +146,9 @@ int main(int argc, char **argv) {
     mcp_planner_memory(&o.planner, dom, &mem);
     printf(", \"buffer_bytes\": %zu, \"pool_nodes\": %d, \"state_arena_bytes\": %zu",
            mem.buffer_bytes, mem.pool_nodes, mem.arena_bytes);
+    if (o.planner.kind == MCP_PLANNER_MCDS)
+      printf(", \"dgen\": \"%s\", \"reuse\": %d",
+             mcp_dgen_kind_name(o.planner.dgen_kind), o.planner.reuse);
     puts("}");
   } else {
     mcp_report_text(stdout, &info, &res);

@@ -11,10 +11,16 @@
 
 #include "mcplan/experiment.h"
 
+#define HEADER_KEYS                                                       \
+  "domain,terrain,planner,horizon,budget,noise,cp,duration,trial,"          \
+  "terrain_seed,seed,success,fell_at,rms_velocity_error,distance,"          \
+  "cycles,sim_s_mean,sim_s_max,rollouts_mean,"
+
 const char *mcp_exp_header(void) {
-  return "domain,terrain,planner,horizon,budget,noise,cp,duration,trial,"
-         "terrain_seed,seed,success,fell_at,rms_velocity_error,distance,"
-         "cycles,sim_s_mean,sim_s_max,rollouts_mean,wall_ms_mean,wall_ms_max";
+  return HEADER_KEYS "dgen,reuse,wall_ms_mean,wall_ms_max";
+}
+const char *mcp_exp_header_v1(void) {
+  return HEADER_KEYS "wall_ms_mean,wall_ms_max";
 }
 
 void mcp_exp_fmt_double(char *buf, size_t n, double x) {
@@ -44,12 +50,14 @@ int mcp_exp_row_format(const mcp_exp_row *r, char *buf, size_t n) {
   for (int k = 0; k < 13; k++) mcp_exp_fmt_double(d[k], sizeof d[k], v[k]);
   int len = snprintf(buf, n,
                      "%s,%s,%s,%s,%s,%s,%s,%s,%ld,%llu,%llu,%d,%s,%s,%s,%d,"
-                     "%s,%s,%s,%s,%s\n",
+                     "%s,%s,%s,%s,%d,%s,%s\n",
                      r->cfg.domain, r->cfg.terrain,
                      mcp_exp_planner_name(&r->cfg), d[0], d[1], d[2], d[3],
                      d[4], r->trial, (unsigned long long)r->terrain_seed,
                      (unsigned long long)r->seed, r->success ? 1 : 0, d[5],
-                     d[6], d[7], r->cycles, d[8], d[9], d[10], d[11], d[12]);
+                     d[6], d[7], r->cycles, d[8], d[9], d[10],
+                     mcp_dgen_kind_name(r->cfg.dgen), r->cfg.reuse ? 1 : 0,
+                     d[11], d[12]);
   if (len < 0 || (size_t)len >= n) return -1;
   return len;
 }
@@ -99,8 +107,17 @@ static int whole(const char *s, long lo, long hi, long *out) {
   return 0;
 }
 
+/* A row of `want` fields (0: either version's count). */
+static int row_parse(const char *line, mcp_exp_row *r, char *why, size_t wn,
+                     int want);
+
 int mcp_exp_row_parse(const char *line, mcp_exp_row *r, char *why,
                       size_t wn) {
+  return row_parse(line, r, why, wn, 0);
+}
+
+static int row_parse(const char *line, mcp_exp_row *r, char *why, size_t wn,
+                     int want) {
   char buf[MCP_EXP_LINE];
   size_t len = strcspn(line, "\n");
   if (len >= sizeof buf) {
@@ -122,8 +139,8 @@ int mcp_exp_row_parse(const char *line, mcp_exp_row *r, char *why,
     *comma = '\0';
     p = comma + 1;
   }
-  if (nf != MCP_EXP_COLUMNS) {
-    snprintf(why, wn, "%d fields, expected %d", nf, MCP_EXP_COLUMNS);
+  if (want ? nf != want : nf != MCP_EXP_COLUMNS && nf != MCP_EXP_COLUMNS_V1) {
+    snprintf(why, wn, "%d fields, expected %d", nf, want ? want : MCP_EXP_COLUMNS);
     return -1;
   }
   memset(r, 0, sizeof *r);
@@ -131,7 +148,7 @@ int mcp_exp_row_parse(const char *line, mcp_exp_row *r, char *why,
       "domain", "terrain", "planner", "horizon", "budget", "noise", "cp",
       "duration", "trial", "terrain_seed", "seed", "success", "fell_at",
       "rms_velocity_error", "distance", "cycles", "sim_s_mean", "sim_s_max",
-      "rollouts_mean", "wall_ms_mean", "wall_ms_max"};
+      "rollouts_mean", "dgen", "reuse", "wall_ms_mean", "wall_ms_max"};
   int bad = -1;
   long l;
   if (!name_ok(f[0], strlen(f[0]))) bad = 0;
@@ -163,12 +180,29 @@ int mcp_exp_row_parse(const char *line, mcp_exp_row *r, char *why,
     if (whole(f[15], 0, INT32_MAX, &l)) bad = 15;
     else r->cycles = (int)l;
   }
-  double *rest[] = {&r->sim_mean, &r->sim_max, &r->rollouts_mean,
-                    &r->wall_ms_mean, &r->wall_ms_max};
-  for (int k = 0; bad < 0 && k < 5; k++)
+  /* The first version has no dgen and reuse columns (uniform, 0). */
+  int v2 = nf == MCP_EXP_COLUMNS, wall = v2 ? 21 : 19;
+  double *rest[] = {&r->sim_mean, &r->sim_max, &r->rollouts_mean};
+  for (int k = 0; bad < 0 && k < 3; k++)
     if (num(f[16 + k], 0, rest[k])) bad = 16 + k;
+  if (bad < 0 && v2) {
+    int g = mcp_dgen_kind_parse(f[19]);
+    if (g < 0) bad = 19;
+    else r->cfg.dgen = (mcp_dgen_kind)g;
+    if (bad < 0 && whole(f[20], 0, 1, &l)) bad = 20;
+    else if (bad < 0) r->cfg.reuse = (int)l;
+    /* Only MCDS has generators and reuse. */
+    if (bad < 0 && r->cfg.planner != MCP_PLANNER_MCDS && r->cfg.dgen) bad = 19;
+    if (bad < 0 && r->cfg.planner != MCP_PLANNER_MCDS && r->cfg.reuse) bad = 20;
+  }
+  double *walls[] = {&r->wall_ms_mean, &r->wall_ms_max};
+  for (int k = 0; bad < 0 && k < 2; k++)
+    if (num(f[wall + k], 0, walls[k])) bad = wall + k;
   if (bad >= 0) {
-    snprintf(why, wn, "bad %s '%s'", names[bad], f[bad]);
+    /* Names by this version's columns; the first version's wall columns
+     * sit two to the left. */
+    if (!v2 && bad >= 19) bad += 2;
+    snprintf(why, wn, "bad %s '%s'", names[bad], f[v2 || bad < 19 ? bad : bad - 2]);
     return -1;
   }
   return 0;
@@ -177,6 +211,16 @@ int mcp_exp_row_parse(const char *line, mcp_exp_row *r, char *why,
 const char *mcp_exp_planner_name(const mcp_exp_config *c) {
   if (c->no_seed && c->planner == MCP_PLANNER_MCDS) return "mcds-noseed";
   return mcp_planner_name(c->planner);
+}
+
+const char *mcp_exp_config_label(const mcp_exp_config *c, char *buf,
+                                 size_t n) {
+  if (c->dgen == MCP_DGEN_UNIFORM && !c->reuse) return mcp_exp_planner_name(c);
+  snprintf(buf, n, "%s%s%s%s", mcp_exp_planner_name(c),
+           c->dgen != MCP_DGEN_UNIFORM ? "/" : "",
+           c->dgen != MCP_DGEN_UNIFORM ? mcp_dgen_kind_name(c->dgen) : "",
+           c->reuse ? "+reuse" : "");
+  return buf;
 }
 
 int mcp_exp_planner_parse(const char *name, mcp_planner_kind *kind,
@@ -196,6 +240,8 @@ int mcp_exp_row_cmp(const mcp_exp_row *a, const mcp_exp_row *b) {
   if (!c) c = ((int)a->cfg.planner > (int)b->cfg.planner) -
               ((int)a->cfg.planner < (int)b->cfg.planner);
   if (!c) c = (a->cfg.no_seed > b->cfg.no_seed) - (a->cfg.no_seed < b->cfg.no_seed);
+  if (!c) c = ((int)a->cfg.dgen > (int)b->cfg.dgen) - ((int)a->cfg.dgen < (int)b->cfg.dgen);
+  if (!c) c = (a->cfg.reuse > b->cfg.reuse) - (a->cfg.reuse < b->cfg.reuse);
   if (!c) c = cmp_d(a->cfg.horizon, b->cfg.horizon);
   if (!c) c = cmp_d(a->cfg.budget, b->cfg.budget);
   if (!c) c = cmp_d(a->cfg.noise, b->cfg.noise);
@@ -261,8 +307,9 @@ int mcp_exp_load(const char *path, mcp_exp_rows *rows, long *partial_at,
     snprintf(why, wn, "%s: cannot read: %s", path, strerror(errno));
     return -1;
   }
-  const char *hdr = mcp_exp_header();
-  size_t hlen = strlen(hdr);
+  const char *hdr = mcp_exp_header(), *hdr1 = mcp_exp_header_v1();
+  size_t hlen = strlen(hdr), hlen1 = strlen(hdr1);
+  int want = MCP_EXP_COLUMNS;
   char line[MCP_EXP_LINE + 2];
   long lineno = 0, offset = 0;
   int rc = 0;
@@ -292,6 +339,7 @@ int mcp_exp_load(const char *path, mcp_exp_rows *rows, long *partial_at,
       /* A cut-off write leaves a prefix of a valid line; anything else is
        * damage, and damage is never silently dropped. */
       int plausible = lineno == 1 ? strncmp(line, hdr, len) == 0 : 1;
+      if (!plausible && lineno == 1) plausible = strncmp(line, hdr1, len) == 0;
       for (size_t k = 0; plausible && k < len; k++)
         plausible = csv_char(line[k]);
       if (!plausible) {
@@ -303,7 +351,9 @@ int mcp_exp_load(const char *path, mcp_exp_rows *rows, long *partial_at,
       break;
     }
     if (lineno == 1) {
-      if (len != hlen || memcmp(line, hdr, hlen)) {
+      if (len == hlen1 && !memcmp(line, hdr1, hlen1)) {
+        want = MCP_EXP_COLUMNS_V1; /* the first version: no dgen, reuse */
+      } else if (len != hlen || memcmp(line, hdr, hlen)) {
         snprintf(why, wn,
                  "%s:1: not a results file of this version (header differs)",
                  path);
@@ -313,7 +363,7 @@ int mcp_exp_load(const char *path, mcp_exp_rows *rows, long *partial_at,
     }
     mcp_exp_row r;
     char rw[160];
-    if (mcp_exp_row_parse(line, &r, rw, sizeof rw)) {
+    if (row_parse(line, &r, rw, sizeof rw, want)) {
       snprintf(why, wn, "%s:%ld: %s", path, lineno, rw);
       rc = -1;
     } else if (mcp_exp_rows_push(rows, &r)) {

@@ -9,6 +9,18 @@
 
 #include "mcplan/experiment.h"
 
+/* Whether the results file starts with the first version's header. */
+static int first_version(const char *path) {
+  FILE *f = fopen(path, "rb");
+  if (!f) return 0;
+  const char *h = mcp_exp_header_v1();
+  size_t n = strlen(h);
+  char buf[MCP_EXP_LINE];
+  size_t got = fread(buf, 1, n + 1, f);
+  fclose(f);
+  return got == n + 1 && !memcmp(buf, h, n) && buf[n] == '\n';
+}
+
 int mcp_exp_resume_check(const mcp_exp_spec *s, mcp_exp_rows *done,
                          int *fresh, mcp_exp_note_fn note, void *user,
                          char *why, size_t wn) {
@@ -70,6 +82,21 @@ int mcp_exp_resume_check(const mcp_exp_spec *s, mcp_exp_rows *done,
       note(user, err);
     }
     *fresh = partial == 0;
+  }
+  if (!*fresh && first_version(s->out)) {
+    /* Rows of the first version (no dgen, reuse columns) are uniform
+     * without reuse; the file is rewritten in this version before rows
+     * of it are appended (atomically, as a finished run sorts it). */
+    if (mcp_exp_write_atomic(s->out, done, err, sizeof err)) {
+      snprintf(why, wn, "%s (file left as it is)", err);
+      return MCP_ERR_ARG;
+    }
+    if (note) {
+      snprintf(err, sizeof err,
+               "%s: rewritten with the dgen and reuse columns (uniform, 0)",
+               s->out);
+      note(user, err);
+    }
   }
   return MCP_OK;
 }

@@ -27,6 +27,10 @@ void mcp_exp_spec_default(mcp_exp_spec *s) {
   s->duration = 30.0;
   s->shard_n = 1;
   s->jobs = 1;
+  s->n_dgens = 1;
+  s->dgens[0] = MCP_DGEN_UNIFORM;
+  s->n_reuses = 1;
+  s->reuses[0] = 0;
 }
 
 int mcp_exp_spec_shard_has(long u, int k, int n) {
@@ -100,13 +104,37 @@ long mcp_exp_spec_configs(const mcp_exp_spec *s, mcp_exp_config **out,
       snprintf(why, wn, "unknown planner %d", (int)s->planners[p]);
       return MCP_ERR_CONFIG;
     }
+  if (s->n_dgens < 0 || s->n_dgens > MCP_MAX_LIST_DGEN || s->n_reuses < 0 ||
+      s->n_reuses > 2) {
+    snprintf(why, wn, "--dgen: at most %d values, --reuse at most 2",
+             MCP_MAX_LIST_DGEN);
+    return MCP_ERR_CONFIG;
+  }
+  for (int g = 0; g < s->n_dgens; g++)
+    if ((unsigned)s->dgens[g] >= MCP_DGEN__COUNT) {
+      snprintf(why, wn, "unknown generator %d", (int)s->dgens[g]);
+      return MCP_ERR_CONFIG;
+    }
+  for (int g = 0; g < s->n_reuses; g++)
+    if (s->reuses[g] != 0 && s->reuses[g] != 1) {
+      snprintf(why, wn, "--reuse: 0 or 1, not %d", s->reuses[g]);
+      return MCP_ERR_CONFIG;
+    }
   if (!(s->duration > 0) || !isfinite(s->duration)) {
     snprintf(why, wn, "--duration must be > 0");
     return MCP_ERR_CONFIG;
   }
+  /* No list given: the paper's uniform generator, no reuse. */
+  static const mcp_dgen_kind uniform_only[1] = {MCP_DGEN_UNIFORM};
+  static const int no_reuse[1] = {0};
+  const mcp_dgen_kind *dgens = s->n_dgens ? s->dgens : uniform_only;
+  const int *reuses = s->n_reuses ? s->reuses : no_reuse;
+  int n_dgens = s->n_dgens ? s->n_dgens : 1;
+  int n_reuses = s->n_reuses ? s->n_reuses : 1;
   size_t cap = (size_t)s->n_terrains * (size_t)s->n_noises *
                (size_t)s->n_planners * (size_t)s->n_horizons *
-               (size_t)s->n_budgets * (size_t)(s->n_cps ? s->n_cps : 1);
+               (size_t)s->n_budgets * (size_t)(s->n_cps ? s->n_cps : 1) *
+               (size_t)n_dgens * (size_t)n_reuses;
   mcp_exp_config *c = calloc(cap, sizeof *c);
   if (!c) {
     snprintf(why, wn, "out of memory");
@@ -122,15 +150,22 @@ long mcp_exp_spec_configs(const mcp_exp_spec *s, mcp_exp_config **out,
         mcp_planner_cfg_default(&def, kind);
         int nh = blind ? 1 : s->n_horizons, nb = blind ? 1 : s->n_budgets;
         int nc = blind || !s->n_cps ? 1 : s->n_cps;
+        /* Generators and reuse are MCDS's: other planners run once. */
+        int mcds = kind == MCP_PLANNER_MCDS;
+        int ng = mcds ? n_dgens : 1, nr = mcds ? n_reuses : 1;
         for (int h = 0; h < nh; h++)
           for (int b = 0; b < nb; b++)
-            for (int k = 0; k < nc; k++) {
+            for (int k = 0; k < nc; k++)
+              for (int g = 0; g < ng; g++)
+                for (int u = 0; u < nr; u++) {
               mcp_exp_config x;
               memset(&x, 0, sizeof x);
               snprintf(x.domain, sizeof x.domain, "%s", s->domain);
               snprintf(x.terrain, sizeof x.terrain, "%s", s->terrains[t]);
               x.planner = kind;
               x.no_seed = kind == MCP_PLANNER_MCDS && s->planner_no_seed[p];
+              x.dgen = mcds ? dgens[g] : MCP_DGEN_UNIFORM;
+              x.reuse = mcds ? reuses[u] : 0;
               x.noise = s->noises[z];
               x.duration = s->duration;
               if (!blind) {

@@ -103,6 +103,7 @@ void mcp_exp_summary_print(FILE *f, const mcp_exp_summary *s, long n) {
           "n", "success [95% CI]", "vel. err m/s [95% CI]", "sim s/cyc");
   for (long k = 0; k < n; k++) {
     const mcp_exp_summary *q = &s[k];
+    char lab[48];
     char h[16], b[16], cp[16], vel[48];
     param(h, sizeof h, q, q->cfg.horizon);
     param(b, sizeof b, q, q->cfg.budget);
@@ -118,7 +119,7 @@ void mcp_exp_summary_print(FILE *f, const mcp_exp_summary *s, long n) {
     snprintf(rate, sizeof rate, "%5.1f%% [%5.1f, %5.1f]", 100 * q->rate,
              100 * q->rate_lo, 100 * q->rate_hi);
     fprintf(f, "%-8s %-6s %-11s %7s %7s %6g %5s %5ld  %-22s  %-26s %9.2f\n",
-            q->cfg.domain, q->cfg.terrain, mcp_exp_planner_name(&q->cfg),
+            q->cfg.domain, q->cfg.terrain, mcp_exp_config_label(&q->cfg, lab, sizeof lab),
             h, b, q->cfg.noise, cp, q->n, rate, vel, q->sim_mean);
   }
 }
@@ -136,8 +137,9 @@ void mcp_exp_summary_csv(FILE *f, const mcp_exp_summary *s, long n) {
         f);
   for (long k = 0; k < n; k++) {
     const mcp_exp_summary *q = &s[k];
+    char lab[48];
     fprintf(f, "%s,%s,%s", q->cfg.domain, q->cfg.terrain,
-            mcp_exp_planner_name(&q->cfg));
+            mcp_exp_config_label(&q->cfg, lab, sizeof lab));
     csv_num(f, q->cfg.horizon);
     csv_num(f, q->cfg.budget);
     csv_num(f, q->cfg.noise);
@@ -164,6 +166,7 @@ void mcp_exp_summary_md(FILE *f, const mcp_exp_summary *s, long n) {
         f);
   for (long k = 0; k < n; k++) {
     const mcp_exp_summary *q = &s[k];
+    char lab[48];
     char h[16], b[16], vel[64];
     param(h, sizeof h, q, q->cfg.horizon);
     param(b, sizeof b, q, q->cfg.budget);
@@ -175,7 +178,7 @@ void mcp_exp_summary_md(FILE *f, const mcp_exp_summary *s, long n) {
     else
       snprintf(vel, sizeof vel, "-");
     fprintf(f, "| %s | %s | %s | %s | %g | %ld | %.1f %% (%.1f-%.1f) | %s |\n",
-            mcp_exp_planner_name(&q->cfg), q->cfg.terrain, h, b,
+            mcp_exp_config_label(&q->cfg, lab, sizeof lab), q->cfg.terrain, h, b,
             q->cfg.noise, q->n, 100 * q->rate, 100 * q->rate_lo,
             100 * q->rate_hi, vel);
   }
