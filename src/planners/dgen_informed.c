@@ -333,7 +333,12 @@ int mcp_dgen_model_parse(const char *text, const char *file,
       t.w[nw++] = v;
     }
   }
-  if (stage < 2 || nw < nf) {
+  if (stage == 0) {
+    snprintf(why, wn, "%s: empty: not a model file", file);
+    return MCP_ERR_CONFIG;
+  }
+  if (stage == 1) return fail(why, wn, file, line, "ends before 'actions N'");
+  if (nw < nf) {
     char what[96];
     snprintf(what, sizeof what, "ends after %d of %d weights", nw, nf);
     return fail(why, wn, file, line, what);

@@ -1,0 +1,10 @@
+# The learned discrepancy generator's model (issue 13, docs/planners.md):
+#   make dgen-model   log MCDS searches on training terrains and fit the
+#                     logistic regression into models/dgen-learned.txt
+# Training terrains are gap seeds 10001..10040 (seed = terrain seed): the
+# evaluation's terrain seeds are hashed from mcplan-experiment's base seed
+# and the tests use small seeds (1..20), so none of them is trained on.
+DGEN_TRAIN_FLAGS ?= --first-seed 10001 --terrains 40 --budget 3,10,30 --duration 30
+.PHONY: dgen-model
+dgen-model: $(BUILD)/mcplan-dgen-train
+	$(BUILD)/mcplan-dgen-train --out models/dgen-learned.txt $(DGEN_TRAIN_FLAGS)
