@@ -167,6 +167,7 @@ void mcp_exp_summary_md(FILE *f, const mcp_exp_summary *s, long n);
 typedef struct mcp_exp_spec {
   const char *domain;
   const char *model; /* cassie MJCF; NULL = default */
+  const char *dgen_model; /* --dgen learned's model; NULL = default */
   int n_planners, n_horizons, n_budgets, n_noises, n_cps, n_terrains;
   mcp_planner_kind planners[MCP_EXP_MAX_LIST];
   int planner_no_seed[MCP_EXP_MAX_LIST]; /* with planners[]: "mcds-noseed" */

@@ -34,6 +34,7 @@ static void usage(FILE *f) {
       "run:\n"
       "  --domain NAME       biped2d|cassie (biped2d)\n"
       "  --model FILE        cassie MJCF\n"
+      "  --dgen-model FILE   model of --dgen learned (models/dgen-learned.txt)\n"
       "  --duration S        seconds per trial (30)\n"
       "  --trials N          trials per configuration (10)\n"
       "  --seed N            base seed of the trial seeds (1)\n"
@@ -249,7 +250,7 @@ int main(int argc, char **argv) {
     for (int k = 0; own[k]; k++) mine |= !strcmp(f, own[k]);
     if (!mine) {
       static const char *const shared[] = {"--domain", "--model", "--duration",
-                                           "--seed", NULL};
+                                           "--seed", "--dgen-model", NULL};
       int ok = 0;
       for (int k = 0; shared[k]; k++) ok |= !strcmp(f, shared[k]);
       if (!ok) return fail("unknown flag (see --help):", f);
@@ -387,6 +388,7 @@ int main(int argc, char **argv) {
   if (report_in) return report(report_in, summary_csv, summary_md);
   s.domain = o.world.domain;
   s.model = o.world.model;
+  s.dgen_model = o.dgen_model;
   s.duration = o.episode.duration;
   s.seed = o.seed;
   progress pg = {!quiet, isatty(STDERR_FILENO), mcp_clock_monotonic_now(NULL), 0};

@@ -68,6 +68,7 @@ static int prepare(mcp_exp_trial *r, const mcp_exp_config *c, uint64_t ts,
     o->planner.no_seed = c->no_seed;
     o->planner.dgen_kind = c->dgen;
     o->planner.reuse = c->reuse;
+    o->dgen_model = r->spec->dgen_model;
   }
   o->episode.duration = c->duration;
   o->episode.noise = c->noise;
