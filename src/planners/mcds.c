@@ -40,8 +40,17 @@ static size_t lists_bytes(int depth_max, int n_actions, int cap) {
 
 static size_t mcds_bytes(const mcp_planner_cfg *cfg, const mcp_work_dims *d) {
   size_t b = lists_bytes(d->depth_max, d->n_actions, d->cap);
-  if (cfg->reuse) b += (size_t)d->depth_max * d->state_size;
+  if (cfg->reuse)
+    b += sizeof(mcp_mcds_keep) + (size_t)d->depth_max * d->state_size;
   return b;
+}
+
+/* The kept plan (NULL without reuse). */
+static mcp_mcds_keep *keep_of(const mcp_planner *p) {
+  if (!p->cfg.reuse) return NULL;
+  return (mcp_mcds_keep *)(void *)((unsigned char *)p->own +
+                                   lists_bytes(p->depth_max, p->n_actions,
+                                               p->pool.cap));
 }
 
 static const mcp_dgen *const dgens[MCP_DGEN__COUNT] = {
@@ -60,16 +69,12 @@ static void mcds_layout(mcp_planner *p) {
     off += (size_t)m->open_cap[d];
     if (width < (size_t)p->pool.cap) width *= (size_t)p->n_actions;
   }
-  m->keep_state = p->cfg.reuse ? (unsigned char *)m + lists_bytes(p->depth_max,
-                                                                  p->n_actions,
-                                                                  p->pool.cap)
-                               : NULL;
-  m->keep_n = 0;
+  mcp_mcds_keep *kp = keep_of(p);
+  if (kp) kp->n = 0;
 }
 
-static unsigned char *kept(const mcp_planner *p, int k) {
-  const mcp_mcds *m = p->own;
-  return m->keep_state + (size_t)k * p->dom->state_size;
+static unsigned char *kept(const mcp_planner *p, mcp_mcds_keep *kp, int k) {
+  return kp->state + (size_t)k * p->dom->state_size;
 }
 
 /* --reuse, at the start of a cycle: when the prediction is the state last
@@ -79,47 +84,48 @@ static unsigned char *kept(const mcp_planner *p, int k) {
  * into the fresh tree instead of simulated again. A segment that fell, or
  * that the budget cut short, is simulated again. Returns the last node
  * laid (0: none, the root). */
-static int reuse_plan(mcp_planner *p, int seed_len) {
-  mcp_mcds *m = p->own;
-  m->reused = 0;
-  if (!m->keep_state || m->keep_n < 2 || seed_len < 1 ||
-      memcmp(p->pred, kept(p, 0), p->dom->state_size) != 0)
+static int reuse_plan(mcp_planner *p, int seed_len, int *reused) {
+  mcp_mcds_keep *kp = keep_of(p);
+  *reused = 0;
+  if (!kp || kp->n < 2 || seed_len < 1 ||
+      memcmp(p->pred, kept(p, kp, 0), p->dom->state_size) != 0)
     return 0;
   int at = 0;
-  for (int k = 1; k < m->keep_n && k <= seed_len && k < p->depth_max; k++) {
-    const mcp_features *seg = &m->keep_seg[k];
+  for (int k = 1; k < kp->n && k <= seed_len && k < p->depth_max; k++) {
+    const mcp_features *seg = &kp->seg[k];
     if (seg->terminal || seg->time < p->cycle - 1e-9) break;
     /* Keep a cycle's worth of blocks free for the new segments. */
     int blk = p->pool.node[at].child;
     if (blk < 0 && ((p->pool.cap - p->pool.bump) / p->n_actions <= p->segs_max ||
                     (blk = mcp_pool_block(&p->pool, at)) < 0))
       break;
-    int c = blk + m->keep_act[k];
+    int c = blk + kp->act[k];
     mcp_node *n = &p->pool.node[c];
-    memcpy(mcp_pool_state(&p->pool, c), kept(p, k), p->dom->state_size);
+    memcpy(mcp_pool_state(&p->pool, c), kept(p, kp, k), p->dom->state_size);
     n->seg = *seg;
     n->flags |= MCP_NODE_SIM;
     /* As a rollout's integration would: the parent gives up the action. */
     if (++p->pool.node[at].tried >= p->n_actions) open_drop(p, at);
     open_add(p, c);
     at = c;
-    m->reused++;
+    (*reused)++;
   }
   return at;
 }
 
 /* --reuse, at the end: keep the chosen plan's states below the root. */
 static void keep_plan(mcp_planner *p, int leaf) {
-  mcp_mcds *m = p->own;
-  m->keep_n = 0;
-  if (!m->keep_state || leaf <= 0) return;
+  mcp_mcds_keep *kp = keep_of(p);
+  if (!kp) return;
+  kp->n = 0;
+  if (leaf <= 0) return;
   int len = p->pool.node[leaf].depth;
   for (int i = leaf, k = len - 1; i > 0 && k >= 0; i = p->pool.node[i].parent, k--) {
-    m->keep_act[k] = p->pool.node[i].action;
-    m->keep_seg[k] = p->pool.node[i].seg;
-    memcpy(kept(p, k), mcp_pool_state(&p->pool, i), p->dom->state_size);
+    kp->act[k] = p->pool.node[i].action;
+    kp->seg[k] = p->pool.node[i].seg;
+    memcpy(kept(p, kp, k), mcp_pool_state(&p->pool, i), p->dom->state_size);
   }
-  m->keep_n = len;
+  kp->n = len;
 }
 
 static void open_add(mcp_planner *p, int i) {
@@ -210,9 +216,8 @@ static void mcds_plan(mcp_planner *p, int executing, int pred_terminal,
    * starts from the rollout policy alone. */
   int seed_len = !p->cfg.no_seed && m->seed_first == executing ? m->seed_len : 0;
   mcp_job *first = NULL;
-  m->reused = 0;
   if (!mcp_tree_leaf(p, 0)) {
-    int at = reuse_plan(p, seed_len), r = m->reused;
+    int r = 0, at = reuse_plan(p, seed_len, &r);
     first = &p->job[0];
     take(p, first, at);
     int prev = r ? m->seed[r - 1] : executing;
@@ -235,7 +240,7 @@ static void mcds_plan(mcp_planner *p, int executing, int pred_terminal,
     /* Nothing simulated (a fallen prediction, a tiny budget): keep walking
      * the old plan if it applies, else keep the current action. */
     st->best_reward = 0.0;
-    m->keep_n = 0;
+    keep_plan(p, -1);
     if (seed_len > 0) {
       *action = m->seed[0];
       memmove(m->seed, m->seed + 1, (size_t)(seed_len - 1) * sizeof(int));
@@ -283,8 +288,7 @@ static void mcds_reset(mcp_planner *p) {
   mcp_mcds *m = p->own;
   m->seed_len = 0;
   m->seed_first = -1;
-  m->keep_n = 0;
-  m->reused = 0;
+  keep_plan(p, -1);
   for (int d = 0; d < MCP_MAX_PLAN; d++) m->open_n[d] = 0;
 }
 

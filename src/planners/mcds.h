@@ -17,17 +17,19 @@ typedef struct mcp_mcds {
   int open_off[MCP_MAX_PLAN];
   int open_cap[MCP_MAX_PLAN];
   int open_n[MCP_MAX_PLAN];
-  /* --reuse: last cycle's best plan below its root, keep_n segments
-   * (segment k ends at depth k + 1): actions, features and end states
-   * (keep_state, keep_n states of state_size bytes, after the open
-   * lists). NULL without reuse. */
-  int keep_n;
-  int keep_act[MCP_MAX_PLAN];
-  mcp_features keep_seg[MCP_MAX_PLAN];
-  unsigned char *keep_state;
-  int reused;             /* segments kept this cycle (tests read it) */
   int open[];
 } mcp_mcds;
+
+/* --reuse: last cycle's best plan below its root, n segments (segment k
+ * ends at depth k + 1): actions, features and end states (state_size
+ * bytes each). It follows the open lists, only when reuse is on, so the
+ * region (and the buffer) is what it was without it. */
+typedef struct mcp_mcds_keep {
+  int n;
+  int act[MCP_MAX_PLAN];
+  mcp_features seg[MCP_MAX_PLAN];
+  unsigned char state[];
+} mcp_mcds_keep;
 
 /* The region of an MCDS planner; NULL for any other kind (by the kind in
  * its config, so dgen.c needs no symbol of mcds.c: calls go one way). */
