@@ -8,3 +8,8 @@ DGEN_TRAIN_FLAGS ?= --first-seed 10001 --terrains 40 --budget 3,10,30 --duration
 .PHONY: dgen-model
 dgen-model: $(BUILD)/mcplan-dgen-train
 	$(BUILD)/mcplan-dgen-train --out models/dgen-learned.txt $(DGEN_TRAIN_FLAGS)
+
+# The "Beyond the paper" figure (README.md) from docs/figures/beyond-fig4.csv.
+.PHONY: beyond-figure
+beyond-figure: all
+	BUILD=$(BUILD) bash tools/beyond.sh docs/figures/beyond-fig4.csv docs/figures
