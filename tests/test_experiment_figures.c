@@ -11,6 +11,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 #include <cmocka.h>
+#include "support/skip.h"
 
 static char dir[200];
 
@@ -49,7 +50,8 @@ static int figures(void) {
 
 static void test_pipeline(void **st) {
   (void)st;
-  if (system("command -v gnuplot >/dev/null 2>&1") != 0) skip();
+  if (system("command -v gnuplot >/dev/null 2>&1") != 0)
+    TEST_SKIP("gnuplot not found (apt-get install gnuplot-nox)");
   snprintf(dir, sizeof dir, "/tmp/mcp_test_figures_%ld", (long)getpid());
   char cmd[512];
   snprintf(cmd, sizeof cmd, "rm -rf %s && mkdir -p %s", dir, dir);
@@ -114,7 +116,8 @@ static int figure5(void) {
  * the Markdown; a rerun runs nothing again. */
 static void test_pipeline_cassie(void **st) {
   (void)st;
-  if (system("command -v gnuplot >/dev/null 2>&1") != 0) skip();
+  if (system("command -v gnuplot >/dev/null 2>&1") != 0)
+    TEST_SKIP("gnuplot not found (apt-get install gnuplot-nox)");
   snprintf(dir, sizeof dir, "/tmp/mcp_test_figure5_%ld", (long)getpid());
   char cmd[512];
   snprintf(cmd, sizeof cmd, "rm -rf %s && mkdir -p %s", dir, dir);

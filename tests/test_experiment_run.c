@@ -12,6 +12,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 #include <cmocka.h>
+#include "support/skip.h"
 
 #include "mcplan/experiment.h"
 
@@ -270,7 +271,8 @@ static void test_bad_input(void **st) {
  * the merge equals one run. */
 static void test_gnu_parallel_shards(void **st) {
   (void)st;
-  if (system("command -v parallel >/dev/null 2>&1") != 0) skip();
+  if (system("command -v parallel >/dev/null 2>&1") != 0)
+    TEST_SKIP("GNU parallel not found (apt-get install parallel)");
   char cmd[1024];
   const char *b = getenv("BUILD");
   snprintf(cmd, sizeof cmd,

@@ -23,6 +23,7 @@
 #include "mcplan/cassie.h"
 #include "mcplan/runtime.h"
 #include "support/cli.h"
+#include "support/skip.h"
 
 /* Set by this binary before it execs xvfb-run: the display is ours. */
 #define OWN_XVFB "MCPLAN_TEST_FRAMES_XVFB"
@@ -201,8 +202,8 @@ static void trace_replay(void **st) {
 static int need_display(void) {
   if (gl_ready) return 1;
   if (getenv(OWN_XVFB)) fail_msg("no frames under our own Xvfb: %s", gl_why);
-  print_message("no display could be made (%s; xvfb-run not found: apt-get install "
-                "xvfb xauth): frame test skipped\n", gl_why);
+  test_skip_note("no display could be made (%s; xvfb-run not found: apt-get install "
+                 "xvfb xauth)", gl_why);
   return 0;
 }
 

@@ -12,6 +12,7 @@
 #include <stdlib.h>
 #include <sys/wait.h>
 #include <cmocka.h>
+#include "support/skip.h"
 
 static void run_scenario(const char *name) {
   char cmd[256];
@@ -20,7 +21,8 @@ static void run_scenario(const char *name) {
   int rc = system(cmd);
   assert_true(WIFEXITED(rc));
   /* 77: no network namespace on this machine (the script says so). */
-  if (WEXITSTATUS(rc) == 77) skip();
+  if (WEXITSTATUS(rc) == 77)
+    TEST_SKIP("lcm-test.sh %s: no private network namespace on this machine", name);
   assert_int_equal(WEXITSTATUS(rc), 0);
 }
 
