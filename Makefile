@@ -45,7 +45,8 @@ TESTS    := $(TEST_SRC:tests/%.c=$(BUILD)/tests/%)
 SUP_OBJ  := $(SUP_SRC:%.c=$(BUILD)/obj/%.o)
 LIB      := $(BUILD)/libmcplan.a
 # Tests count allocations by wrapping the allocator (tests/support/alloc.c).
-TEST_LDFLAGS := -Wl,--wrap=malloc,--wrap=calloc,--wrap=realloc,--wrap=free
+TEST_LDFLAGS := -Wl,--wrap=malloc,--wrap=calloc,--wrap=realloc,--wrap=free \
+                -Wl,--wrap=aligned_alloc,--wrap=posix_memalign,--wrap=strdup,--wrap=strndup
 
 .SECONDARY:
 .PHONY: all test test-build demo bench install uninstall clean deps

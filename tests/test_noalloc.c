@@ -1,0 +1,259 @@
+/* After init nothing allocates: the counter itself (every allocator the
+ * project could call is counted), the planner daemon's cycle as it runs
+ * over LCM (memq://: states, a repeated state, the periodic terrain
+ * message, garbage) for both domains, and whole Cassie planning episodes
+ * (MCDS and UCT, one thread and two). */
+#include <math.h>
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <cmocka.h>
+
+#include <lcm/lcm.h>
+
+#include "lcm/msg.h"
+#include "lcm/pnode.h"
+#include "lcm/terrain.h"
+#include "mcplan/planner.h"
+#include "mcplan/runtime.h"
+#include "support/alloc.h"
+
+/* Each allocator counts once per call; free counts only real pointers.
+ * The pointers go through a volatile so the compiler keeps every call. */
+static void test_counter_counts_every_allocator(void **st) {
+  (void)st;
+  void *volatile keep;
+  char src[8] = "abcdef";
+  test_alloc_counts c0 = test_alloc_get();
+  keep = malloc(16);
+  free(keep);
+  keep = calloc(2, 8);
+  free(keep);
+  void *volatile none = NULL; /* realloc(NULL, n) would become malloc(n) */
+  keep = realloc(none, 16);
+  keep = realloc(keep, 32);
+  free(keep);
+  keep = aligned_alloc(64, 64);
+  free(keep);
+  void *pm = NULL;
+  assert_int_equal(posix_memalign(&pm, 64, 64), 0);
+  keep = pm;
+  free(keep);
+  keep = strdup(src);
+  free(keep);
+  keep = strndup(src, 3);
+  assert_string_equal((char *)keep, "abc");
+  free(keep);
+  free(NULL);
+  test_alloc_counts c = test_alloc_get();
+  assert_int_equal(c.mallocs - c0.mallocs, 1);
+  assert_int_equal(c.callocs - c0.callocs, 1);
+  assert_int_equal(c.reallocs - c0.reallocs, 2);
+  assert_int_equal(c.aligned - c0.aligned, 2);
+  assert_int_equal(c.strdups - c0.strdups, 2);
+  assert_int_equal(c.frees - c0.frees, 7);
+  assert_int_equal(test_alloc_since(c0), 8);
+}
+
+/* ---- the planner daemon over memq:// ---- */
+
+typedef struct daemon_rig {
+  lcm_t *lcm;
+  mlcm_pnode *node;
+  mcp_world *world; /* the world's side, stepped by the test */
+  const mcp_domain *dom;
+  void *state;
+  int64_t terrain_id;
+  int actions, action;
+  mcplan_robot_state_t msg;
+  mcplan_terrain_t terrain;
+  mcplan_action_cmd_t got;
+  uint8_t buf[16384];
+} daemon_rig;
+
+static void on_action(const lcm_recv_buf_t *rb, const char *ch, void *user) {
+  (void)ch;
+  daemon_rig *r = user;
+  if (mlcm_decode_action(rb->data, (int)rb->data_size, &r->got) == MLCM_ACCEPT) {
+    r->actions++;
+    r->action = r->got.action;
+  }
+}
+
+static void publish_state(daemon_rig *r, int cycle, int executing) {
+  assert_int_equal(mlcm_state_fill(&r->msg, r->dom, r->state, 7, cycle, r->terrain_id,
+                                   executing, 0.0), MCP_OK);
+  int n = mcplan_robot_state_t_encode(r->buf, 0, sizeof r->buf, &r->msg);
+  assert_true(n > 0);
+  lcm_publish(r->lcm, MLCM_CH_STATE, r->buf, n);
+}
+
+static int pump(daemon_rig *r) {
+  int planned = mlcm_pnode_step(r->node, 0.05);
+  while (lcm_handle_timeout(r->lcm, 0) > 0) {
+  }
+  return planned;
+}
+
+/* The daemon for `domain` on `terrain`, planning with `kind` and `threads`
+ * at a small budget: its first state (which may allocate: the planner is
+ * set up for the run), then `cycles` more with everything a running world
+ * sends, counted. */
+static void daemon_cycles(const char *domain, const char *terrain, uint64_t tseed,
+                          mcp_planner_kind kind, int threads, double budget,
+                          double horizon, int cycles) {
+  daemon_rig *r = calloc(1, sizeof *r);
+  assert_non_null(r);
+  r->lcm = lcm_create("memq://");
+  assert_non_null(r->lcm);
+  mlcm_pnode_cfg cfg;
+  mlcm_pnode_cfg_default(&cfg);
+  cfg.opts.world.domain = domain;
+  cfg.opts.world.terrain = terrain;
+  cfg.opts.world.terrain_seed = tseed;
+  cfg.opts.planner.kind = kind;
+  cfg.opts.planner.budget = budget;
+  cfg.opts.planner.horizon = horizon;
+  cfg.opts.planner.threads = threads;
+  cfg.no_deadline = 1;
+  char why[256];
+  r->node = mlcm_pnode_create(&cfg, r->lcm, why, sizeof why);
+  if (!r->node) fail_msg("planner node: %s", why);
+  mcp_world_cfg wc = {domain, terrain, tseed, NULL};
+  r->world = mcp_world_create(&wc, why, sizeof why);
+  if (!r->world) fail_msg("world: %s", why);
+  r->dom = mcp_world_domain(r->world);
+  r->state = aligned_alloc(64, (r->dom->state_size + 63) / 64 * 64);
+  assert_non_null(r->state);
+  mcp_world_start(r->world, r->state);
+  r->terrain_id = mlcm_terrain_fill(&r->terrain, r->world, terrain, tseed, 7);
+  int tn = mcplan_terrain_t_encode(r->buf, 0, sizeof r->buf, &r->terrain);
+  assert_true(tn > 0);
+  lcm_publish(r->lcm, MLCM_CH_TERRAIN, r->buf, tn);
+  lcm_subscribe(r->lcm, MLCM_CH_ACTION, on_action, r);
+
+  int exec = r->dom->default_action;
+  publish_state(r, 0, exec);
+  assert_int_equal(pump(r), 1);
+  assert_int_equal(r->actions, 1);
+
+  test_alloc_counts t0 = test_alloc_get();
+  int planned = 0;
+  for (int c = 1; c <= cycles; c++) {
+    mcp_features acc = {0};
+    int next = r->action;
+    assert_int_equal(mcp_world_cycle(r->world, r->state, exec, 0, NULL, &acc, 0, NULL,
+                                     NULL), MCP_OK);
+    exec = next;
+    if (acc.terminal) break;
+    publish_state(r, c, exec);
+    planned += pump(r);
+    /* What else a running world and a hostile network send: the same
+     * state again (answered from the cache), the periodic terrain
+     * message, and bytes that are no message. */
+    publish_state(r, c, exec);
+    int n = mcplan_terrain_t_encode(r->buf, 0, sizeof r->buf, &r->terrain);
+    lcm_publish(r->lcm, MLCM_CH_TERRAIN, r->buf, n);
+    memset(r->buf, 0xa5, 64);
+    lcm_publish(r->lcm, MLCM_CH_STATE, r->buf, 64);
+    pump(r);
+  }
+  size_t allocs = test_alloc_since(t0);
+  const mlcm_pcounts *pc = mlcm_pnode_counts(r->node);
+  printf("%s %s threads %d: %d cycles planned after the first, %d resent, "
+         "%d rejected as garbage, %zu allocations\n",
+         domain, mcp_planner_name(kind), threads, planned, pc->resent,
+         pc->rejected[MLCM_REJ_DECODE], allocs);
+  assert_int_equal(allocs, 0);
+  assert_true(planned >= 3);
+  assert_true(pc->resent >= planned);
+  assert_true(pc->rejected[MLCM_REJ_DECODE] >= planned);
+  mlcm_pnode_destroy(r->node);
+  lcm_destroy(r->lcm);
+  mcp_world_destroy(r->world);
+  free(r->state);
+  free(r);
+}
+
+static void test_daemon_cycle_biped2d(void **st) {
+  (void)st;
+  daemon_cycles("biped2d", "gaps", 7, MCP_PLANNER_MCDS, 1, 3.0, 3.0, 12);
+  daemon_cycles("biped2d", "gaps", 7, MCP_PLANNER_UCT, 2, 3.0, 3.0, 12);
+}
+
+static void test_daemon_cycle_cassie(void **st) {
+  (void)st;
+  daemon_cycles("cassie", "course", 3, MCP_PLANNER_MCDS, 1, 1.5, 1.5, 5);
+}
+
+/* ---- whole Cassie planning episodes ---- */
+
+static void cassie_episode(mcp_planner_kind kind, int threads) {
+  mcp_world_cfg wc = {"cassie", "course", 3, NULL};
+  char why[256];
+  mcp_world *w = mcp_world_create(&wc, why, sizeof why);
+  if (!w) fail_msg("world: %s", why);
+  if (threads > 1) assert_int_equal(mcp_world_threads(w, threads), MCP_OK);
+  const mcp_domain *d = mcp_world_domain(w);
+  mcp_planner_cfg cfg;
+  mcp_planner_cfg_default(&cfg, kind);
+  cfg.blind_action = d->default_action;
+  cfg.seed = 3;
+  cfg.budget = 3;
+  cfg.horizon = 1.5;
+  cfg.threads = threads;
+  size_t n = mcp_planner_size(&cfg, d);
+  void *buf = aligned_alloc(64, (n + 63) / 64 * 64);
+  void *state = aligned_alloc(64, (d->state_size + 63) / 64 * 64);
+  assert_non_null(buf);
+  assert_non_null(state);
+  int err = 0;
+  mcp_planner *p = mcp_planner_init(&cfg, d, buf, n, &err);
+  if (!p) fail_msg("planner: %s", mcp_strerror(err));
+  mcp_episode_cfg ec;
+  mcp_episode_cfg_default(&ec);
+  ec.duration = 3;
+  ec.noise = 0.05;
+  ec.noise_seed = 3;
+  mcp_episode_result res;
+  test_alloc_counts t0 = test_alloc_get();
+  assert_int_equal(mcp_episode_run(&ec, w, p, state, NULL, NULL, NULL, &res), MCP_OK);
+  size_t allocs = test_alloc_since(t0);
+  printf("cassie episode, %s threads %d: %d cycles, %.0f rollouts a cycle, %zu "
+         "allocations\n", mcp_planner_name(kind), threads, res.cycles,
+         res.rollouts_per_cycle_mean, allocs);
+  assert_int_equal(allocs, 0);
+  assert_true(res.cycles >= 5);
+  /* It planned: every cycle spent its whole budget in rollouts. */
+  assert_true(res.rollouts_per_cycle_mean >= 1);
+  assert_true(fabs(res.sim_seconds_per_cycle_mean - cfg.budget) < 1e-9);
+  mcp_planner_fini(p);
+  free(buf);
+  free(state);
+  mcp_world_destroy(w);
+}
+
+static void test_cassie_episode_mcds(void **st) {
+  (void)st;
+  cassie_episode(MCP_PLANNER_MCDS, 1);
+}
+
+static void test_cassie_episode_uct_two_threads(void **st) {
+  (void)st;
+  cassie_episode(MCP_PLANNER_UCT, 2);
+}
+
+int main(void) {
+  const struct CMUnitTest tests[] = {
+      cmocka_unit_test(test_counter_counts_every_allocator),
+      cmocka_unit_test(test_daemon_cycle_biped2d),
+      cmocka_unit_test(test_daemon_cycle_cassie),
+      cmocka_unit_test(test_cassie_episode_mcds),
+      cmocka_unit_test(test_cassie_episode_uct_two_threads),
+  };
+  return cmocka_run_group_tests(tests, NULL, NULL);
+}
