@@ -186,7 +186,17 @@ static void test_gap_falls_through(void **st) {
       b2d_rk4(&c, s.y, u, 0.0);
     }
     if (t == 0) assert_true(s.y[B2D_F0Z] < -1.0 && s.y[B2D_Z] < -0.3);
-    else assert_true(fabs(s.y[B2D_Z] - 0.785) < 0.01);
+    else {
+      /* Beside the gap it stands at the rest height of
+       * test_drop_comes_to_rest: held leg length less the spring's and the
+       * ground's compression under the load (still settling after 0.6 s: 0.24 mm above it). */
+      const b2d_params *p = &c.prm;
+      double leg_load = 0.5 * p->m_body * p->gravity;
+      double rest = 0.8 - leg_load / p->k_len -
+                    (leg_load + p->m_foot * p->gravity) / p->k_ground;
+      printf("beside the gap: height %.6f after 0.6 s, rest height %.6f\n", s.y[B2D_Z], rest);
+      assert_true(fabs(s.y[B2D_Z] - rest) < 1e-3);
+    }
   }
 }
 
