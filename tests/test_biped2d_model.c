@@ -189,7 +189,7 @@ static void test_gap_falls_through(void **st) {
     else {
       /* Beside the gap it stands at the rest height of
        * test_drop_comes_to_rest: held leg length less the spring's and the
-       * ground's compression under the load (still settling after 0.6 s: 0.24 mm above it). */
+       * ground's compression under the load (still settling after 0.6 s: 0.24 mm below it). */
       const b2d_params *p = &c.prm;
       double leg_load = 0.5 * p->m_body * p->gravity;
       double rest = 0.8 - leg_load / p->k_len -
