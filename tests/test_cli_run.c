@@ -25,6 +25,24 @@ static void test_bad_flags_exit_2(void **st) {
   }
 }
 
+/* The messages a user sees for a value out of range, and for a planner
+ * configuration the planner refuses, name the flag and the range. */
+static void test_bad_values_say_the_range(void **st) {
+  (void)st;
+  static const char *const cases[][2] = {
+      {"--duration 1e9", "bad value '1e9' for --duration: expected seconds in [0.3, 100000]"},
+      {"--planner mcds --nodes 1",
+       "planner (mcds): --nodes 1: a tree needs at least 7 (the root and one per action)"},
+      {"--planner uct --budget 0.2", "planner (uct): --budget 0.2: below one cycle"},
+  };
+  for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
+    char cmd[512];
+    snprintf(cmd, sizeof cmd, "%s %s 2>&1", cli_program("mcplan-run"), cases[i][0]);
+    assert_int_equal(cli_run(cmd, out, sizeof out), 2);
+    if (!strstr(out, cases[i][1])) fail_msg("%s: got \"%s\"", cases[i][0], out);
+  }
+}
+
 static void test_list_actions(void **st) {
   (void)st;
   char cmd[512];
@@ -107,6 +125,7 @@ static void test_trace_and_svg(void **st) {
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_bad_flags_exit_2),
+      cmocka_unit_test(test_bad_values_say_the_range),
       cmocka_unit_test(test_list_actions),
       cmocka_unit_test(test_json_fields_and_determinism),
       cmocka_unit_test(test_trace_and_svg),

@@ -8,6 +8,9 @@
 
 #include "mcplan/opts.h"
 
+static const char *const names[] = {"walk", "jump"};
+static const char *const names5[] = {"a", "b", "c", "d", "e"};
+
 static int parse(mcp_opts *o, int argc, char **argv, char *err, size_t n) {
   for (int i = 1; i < argc; i++) {
     int rc = mcp_opts_parse_one(o, argc, argv, &i, err, n);
@@ -61,6 +64,74 @@ static void test_bad_values_are_named(void **st) {
   expect_bad("--duration", NULL, "needs a value");
 }
 
+/* Every numeric flag's message names the flag and the range it checks
+ * (both bounds, as the parser applies them). */
+static void test_messages_give_the_range(void **st) {
+  (void)st;
+  static const char *const cases[][3] = {
+      {"--horizon", "19.5", "--horizon: expected seconds in [0.3, 19.2]"},
+      {"--budget", "1e7", "--budget: expected simulated seconds per cycle in [1e-06, 1000000]"},
+      {"--cp", "-1", "--cp: expected an exploration constant in [0, 1000000000]"},
+      {"--deadline-ms", "2e6", "--deadline-ms: expected milliseconds (0 = none) in [0, 1000000]"},
+      {"--nodes", "1e9", "--nodes: expected a node count (0 = derived), a whole number in [0, 100000000]"},
+      {"--threads", "65", "--threads: expected a thread count, a whole number in [1, 64]"},
+      {"--batch", "0", "--batch: expected rollouts per batch, a whole number in [1, 64]"},
+      {"--duration", "1e9", "--duration: expected seconds in [0.3, 100000]"},
+      {"--duration", "0.2", "--duration: expected seconds in [0.3, 100000]"},
+      {"--noise", "101", "--noise: expected a standard deviation in m/s in [0, 100]"},
+      {"--seed", "-1", "--seed: expected a whole number in [0, 18446744073709551615]"},
+      {"--terrain-seed", "1.5", "--terrain-seed: expected a whole number in [0, 18446744073709551615]"},
+  };
+  for (size_t k = 0; k < sizeof cases / sizeof cases[0]; k++) {
+    char want[256];
+    snprintf(want, sizeof want, "bad value '%s' for %s", cases[k][1], cases[k][2]);
+    mcp_opts o;
+    mcp_opts_default(&o);
+    char *argv[] = {"x", (char *)cases[k][0], (char *)cases[k][1]};
+    char err[256] = "";
+    int i = 1;
+    assert_int_equal(mcp_opts_parse_one(&o, 3, argv, &i, err, sizeof err), -1);
+    if (strcmp(err, want)) fail_msg("got \"%s\", want \"%s\"", err, want);
+  }
+}
+
+static int toy_advance(void *ctx, void *state, int action, double seconds,
+                       mcp_features *f) {
+  (void)ctx, (void)state, (void)action, (void)seconds, (void)f;
+  return MCP_OK;
+}
+
+/* A configuration the planner refuses is explained in the flags' words. */
+static void test_planner_refusal_names_the_flag(void **st) {
+  (void)st;
+  mcp_domain d;
+  memset(&d, 0, sizeof d);
+  d.name = "toy";
+  d.n_actions = 5;
+  d.action_names = names5;
+  d.state_size = 8;
+  d.cycle = 0.3;
+  d.advance = toy_advance;
+  mcp_opts o;
+  mcp_opts_default(&o);
+  char err[256];
+  o.planner.kind = MCP_PLANNER_MCDS;
+  assert_int_equal(mcp_opts_planner_why(&o.planner, &d, err, sizeof err), MCP_OK);
+  o.planner.max_nodes = 1;
+  assert_int_equal(mcp_opts_planner_why(&o.planner, &d, err, sizeof err), MCP_ERR_CONFIG);
+  assert_string_equal(err, "planner (mcds): --nodes 1: a tree needs at least 6 (the root "
+                           "and one per action)");
+  o.planner.max_nodes = 0;
+  o.planner.kind = MCP_PLANNER_UCT;
+  o.planner.budget = 0.1;
+  assert_int_equal(mcp_opts_planner_why(&o.planner, &d, err, sizeof err), MCP_ERR_CONFIG);
+  assert_non_null(strstr(err, "planner (uct): --budget 0.1: below one cycle"));
+  o.planner.budget = 30;
+  o.planner.threads = 2; /* the toy has no worker contexts */
+  assert_int_equal(mcp_opts_planner_why(&o.planner, &d, err, sizeof err), MCP_ERR_CONFIG);
+  assert_non_null(strstr(err, "--threads 2: the toy domain has contexts for 1"));
+}
+
 static void test_unknown_flag_not_consumed(void **st) {
   (void)st;
   mcp_opts o;
@@ -88,7 +159,7 @@ static void test_strict_numbers(void **st) {
   assert_int_equal(l, 7);
 }
 
-static const char *const names[] = {"walk", "jump"};
+
 
 static void test_resolve_action(void **st) {
   (void)st;
@@ -116,6 +187,8 @@ int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_good_flags),
       cmocka_unit_test(test_bad_values_are_named),
+      cmocka_unit_test(test_messages_give_the_range),
+      cmocka_unit_test(test_planner_refusal_names_the_flag),
       cmocka_unit_test(test_unknown_flag_not_consumed),
       cmocka_unit_test(test_strict_numbers),
       cmocka_unit_test(test_resolve_action),

@@ -60,6 +60,13 @@ int mcp_opts_action_index(const mcp_domain *dom, const char *name);
 /* The usage text of the shared flags. */
 const char *mcp_opts_usage(void);
 
+/* Why `cfg` is refused for `dom`, in the words of the flags ("planner
+ * (mcds): --nodes 1: a tree needs at least 6 ..."), into err; returns the
+ * MCP_ERR_* code of mcp_planner_check (MCP_OK: nothing wrong with the
+ * configuration itself, the message is then the generic one). */
+int mcp_opts_planner_why(const mcp_planner_cfg *cfg, const mcp_domain *dom,
+                         char *err, size_t n);
+
 #ifdef __cplusplus
 }
 #endif

@@ -150,6 +150,13 @@ typedef struct mcp_cycle_stats {
 /* Bytes the workspace needs for this configuration and domain. */
 size_t mcp_planner_size(const mcp_planner_cfg *cfg, const mcp_domain *dom);
 
+/* MCP_OK if mcp_planner_size / mcp_planner_init would accept this
+ * configuration for this domain; otherwise the MCP_ERR_* code and, in
+ * `why`, the reason, starting with the config field's name ("max_nodes 1:
+ * a tree needs at least 6 ..."), so a program can name its own flag. */
+int mcp_planner_check(const mcp_planner_cfg *cfg, const mcp_domain *dom, char *why,
+                      size_t why_len);
+
 /* Lay the planner into `buf` (aligned to max_align_t, `size` bytes).
  * Returns NULL on a bad config or a too-small buffer; `err`, if given,
  * receives the MCP_ERR_* code. The domain must outlive the planner. With

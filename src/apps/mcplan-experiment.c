@@ -95,8 +95,8 @@ static int num_list(const char *s, const char *flag, double lo, double hi,
   if (n < 0) return -1;
   for (int k = 0; k < n; k++) {
     if (mcp_opts_double(items[k], lo, hi, &out[k])) {
-      fprintf(stderr, "mcplan-experiment: bad value '%s' in %s: expected %s\n",
-              items[k], flag, want);
+      fprintf(stderr, "mcplan-experiment: bad value '%s' in %s: expected %s in [%.10g, %.10g]\n",
+              items[k], flag, want, lo, hi);
       return -1;
     }
     for (int j = 0; j < k; j++)
@@ -169,19 +169,19 @@ int main(int argc, char **argv) {
       }
       s.n_planners = n;
     } else if (!strcmp(f, "--horizon")) {
-      if (num_list(v, f, 0.3, 0.3 * MCP_MAX_PLAN, "seconds in [0.3, 19.2]",
+      if (num_list(v, f, 0.3, 0.3 * MCP_MAX_PLAN, "seconds",
                    s.horizons, &s.n_horizons))
         return 2;
     } else if (!strcmp(f, "--budget")) {
-      if (num_list(v, f, 1e-6, 1e6, "simulated seconds per cycle, > 0",
+      if (num_list(v, f, 1e-6, 1e6, "simulated seconds per cycle",
                    s.budgets, &s.n_budgets))
         return 2;
     } else if (!strcmp(f, "--noise")) {
-      if (num_list(v, f, 0, 100, "a standard deviation >= 0 (m/s)", s.noises,
+      if (num_list(v, f, 0, 100, "a standard deviation in m/s", s.noises,
                    &s.n_noises))
         return 2;
     } else if (!strcmp(f, "--cp")) {
-      if (num_list(v, f, 0, 1e9, "a number >= 0", s.cps, &s.n_cps)) return 2;
+      if (num_list(v, f, 0, 1e9, "an exploration constant", s.cps, &s.n_cps)) return 2;
     } else if (!strcmp(f, "--terrain")) {
       char *items[MCP_EXP_MAX_LIST];
       int n = split(v, items, MCP_EXP_MAX_LIST, f);
@@ -195,7 +195,7 @@ int main(int argc, char **argv) {
       s.n_terrains = n;
     } else if (!strcmp(f, "--trials")) {
       if (mcp_opts_int(v, 1, 100000000, &l))
-        return fail("--trials: expected a count >= 1, got", v);
+        return fail("--trials: expected a count in [1, 100000000], got", v);
       s.trials = l;
     } else if (!strcmp(f, "--out")) {
       s.out = v;
@@ -214,7 +214,7 @@ int main(int argc, char **argv) {
       a[la] = '\0';
       strcpy(b, slash + 1);
       if (mcp_opts_int(b, 1, 1000000, &n) || mcp_opts_int(a, 1, n, &k))
-        return fail("--shard: expected K/N with 1 <= K <= N, got", v);
+        return fail("--shard: expected K/N with 1 <= K <= N <= 1000000, got", v);
       s.shard_k = (int)k - 1;
       s.shard_n = (int)n;
     } else if (!strcmp(f, "--summary")) {

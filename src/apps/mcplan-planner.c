@@ -96,8 +96,10 @@ static int daemon_flag(void *user, int argc, char **argv, int *i, char *err,
   }
   return 1;
 bad:
-  snprintf(err, n, "bad %s '%s'%s", f, v,
-           !strcmp(f, "--rt-priority") ? " (1-99)" : "");
+  snprintf(err, n, "bad value '%s' for %s: expected %s", v, f,
+           !strcmp(f, "--rt-priority") ? "a whole number in [1, 99]"
+           : !strcmp(f, "--margin-ms") ? "milliseconds in [0, 1000000]"
+                                       : "a whole number of cycles in [0, 1000000000]");
   return -1;
 }
 

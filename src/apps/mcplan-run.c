@@ -82,8 +82,12 @@ int main(int argc, char **argv) {
   int perr = 0;
   mcp_planner *p = pbuf ? mcp_planner_init(&o.planner, dom, pbuf, psize, &perr) : NULL;
   if (!p || !state) {
-    fprintf(stderr, "mcplan-run: planner: %s\n",
-            mcp_strerror(p ? MCP_ERR_SIZE : (perr ? perr : MCP_ERR_CONFIG)));
+    if (p || (perr && perr != MCP_ERR_CONFIG)) {
+      fprintf(stderr, "mcplan-run: planner: %s\n", mcp_strerror(p ? MCP_ERR_SIZE : perr));
+    } else {
+      mcp_opts_planner_why(&o.planner, dom, err, sizeof err);
+      fprintf(stderr, "mcplan-run: %s\n", err);
+    }
     return 2;
   }
   run_io io = {dom, NULL, {0}};

@@ -66,7 +66,7 @@ static int node_flag(void *user, int argc, char **argv, int *i, char *err,
   else if (!strcmp(f, "--terrain-period")) slot = &cfg->terrain_period;
   else return 0;
   if (slot && (*i + 1 >= argc || mcp_opts_double(argv[++*i], 0.01, 1e6, slot))) {
-    snprintf(err, n, "%s needs seconds >= 0.01", f);
+    snprintf(err, n, "%s needs seconds in [0.01, 1000000]", f);
     return -1;
   }
   return 1;

@@ -1,5 +1,6 @@
 #include <math.h>
 #include <stdint.h>
+#include <stdio.h>
 #include <string.h>
 
 #include "core/work.h"
@@ -55,35 +56,52 @@ typedef struct layout {
   size_t off_pred, off_jobs, off_pool, off_open, total;
 } layout;
 
+/* A configuration error with its reason, when the caller asked for one
+ * (mcp_planner_check). Reasons start with the config field's name. */
+#define BAD(...)                                   \
+  do {                                             \
+    if (why && wn) snprintf(why, wn, __VA_ARGS__); \
+    return MCP_ERR_CONFIG;                         \
+  } while (0)
+
 static int plan_layout(const mcp_planner_cfg *cfg, const mcp_domain *dom,
-                       layout *lo) {
+                       layout *lo, char *why, size_t wn) {
   if (!cfg || !dom) return MCP_ERR_ARG;
   memset(lo, 0, sizeof *lo);
   if (dom->n_actions < 1 || dom->n_actions > MCP_MAX_ACTIONS ||
       dom->state_size == 0 || dom->state_size > ((size_t)1 << 24) ||
       !dom->advance || !isfinite(dom->cycle) || !(dom->cycle > 0.0))
-    return MCP_ERR_CONFIG;
-  if ((unsigned)cfg->kind >= MCP_PLANNER__COUNT) return MCP_ERR_CONFIG;
+    BAD("domain %s: not a valid domain", dom->name ? dom->name : "?");
+  if ((unsigned)cfg->kind >= MCP_PLANNER__COUNT) BAD("kind %d: no such planner", (int)cfg->kind);
   if (cfg->blind_action < -1 || cfg->blind_action >= dom->n_actions)
-    return MCP_ERR_CONFIG;
-  if (!isfinite(cfg->horizon) || !isfinite(cfg->budget) ||
-      !isfinite(cfg->deadline) || !isfinite(cfg->cp) || cfg->deadline < 0.0 ||
-      cfg->cp < 0.0 || !(cfg->budget > 0.0) || cfg->max_nodes < 0)
-    return MCP_ERR_CONFIG;
+    BAD("blind_action %d: not in [-1, %d]", cfg->blind_action, dom->n_actions - 1);
+  if (!isfinite(cfg->horizon)) BAD("horizon %g: not finite", cfg->horizon);
+  if (!isfinite(cfg->budget) || !(cfg->budget > 0.0))
+    BAD("budget %g: must be finite and > 0", cfg->budget);
+  if (!isfinite(cfg->deadline) || cfg->deadline < 0.0)
+    BAD("deadline %g: must be finite and >= 0", cfg->deadline);
+  if (!isfinite(cfg->cp) || cfg->cp < 0.0) BAD("cp %g: must be finite and >= 0", cfg->cp);
+  if (cfg->max_nodes < 0) BAD("max_nodes %d: must be >= 0", cfg->max_nodes);
   double steps = cfg->horizon / dom->cycle;
-  if (!(steps >= 1.0 - 1e-9) || steps > MCP_MAX_PLAN + 1e-9) return MCP_ERR_CONFIG;
+  if (!(steps >= 1.0 - 1e-9) || steps > MCP_MAX_PLAN + 1e-9)
+    BAD("horizon %g: must be in [%g, %g] s (1 to %d cycles of %g s)", cfg->horizon,
+        dom->cycle, MCP_MAX_PLAN * dom->cycle, MCP_MAX_PLAN, dom->cycle);
   lo->depth_max = (int)floor(steps + 1e-9);
   if (mcp_reward_check(&cfg->reward, lo->depth_max * dom->cycle) != MCP_OK)
-    return MCP_ERR_CONFIG;
-  if (cfg->dgen && !cfg->dgen->pick) return MCP_ERR_CONFIG;
+    BAD("reward: invalid weights for a %g s horizon (see reward.h)",
+        lo->depth_max * dom->cycle);
+  if (cfg->dgen && !cfg->dgen->pick) BAD("dgen: no pick function");
   /* 0 reads as the default, so zeroed configs keep working. */
   lo->threads = cfg->threads == 0 ? 1 : cfg->threads;
   lo->batch = cfg->batch == 0 ? MCP_DEFAULT_BATCH : cfg->batch;
-  if (lo->threads < 1 || lo->threads > MCP_MAX_THREADS || lo->batch < 1 ||
-      lo->batch > MCP_MAX_BATCH)
-    return MCP_ERR_CONFIG;
+  if (lo->threads < 1 || lo->threads > MCP_MAX_THREADS)
+    BAD("threads %d: must be in [1, %d]", cfg->threads, MCP_MAX_THREADS);
+  if (lo->batch < 1 || lo->batch > MCP_MAX_BATCH)
+    BAD("batch %d: must be in [1, %d]", cfg->batch, MCP_MAX_BATCH);
   for (int i = 1; i < lo->threads && cfg->kind != MCP_PLANNER_BLIND; i++)
-    if (i > dom->n_worker_ctx && !dom->ctx_shared) return MCP_ERR_CONFIG;
+    if (i > dom->n_worker_ctx && !dom->ctx_shared)
+      BAD("threads %d: the %s domain has contexts for %d", lo->threads,
+          dom->name ? dom->name : "?", dom->n_worker_ctx + 1);
 
   lo->off_pred = align16(sizeof(mcp_planner));
   lo->off_jobs = lo->off_pred + align16(dom->state_size);
@@ -93,19 +111,28 @@ static int plan_layout(const mcp_planner_cfg *cfg, const mcp_domain *dom,
   if (cfg->kind == MCP_PLANNER_BLIND) return MCP_OK;
 
   /* The prediction must fit, or no cycle could ever plan. */
-  if (cfg->budget < dom->cycle) return MCP_ERR_CONFIG;
+  if (cfg->budget < dom->cycle)
+    BAD("budget %g: below one cycle (%g simulated s), the least a search needs",
+        cfg->budget, dom->cycle);
   int n = dom->n_actions;
   double want = cfg->max_nodes;
   /* One block per simulated segment is the most a cycle can use; with
    * re-rooting the kept subtree gets as much again (uct.c keeps it only
    * while a cycle's worth stays free). */
   double segs = ceil(cfg->budget / dom->cycle - 1e-9) + 1.0;
-  if (segs > MCP_POOL_MAX) return MCP_ERR_CONFIG;
+  if (segs > MCP_POOL_MAX)
+    BAD("budget %g: more than %d cycles of %g s", cfg->budget, MCP_POOL_MAX, dom->cycle);
   lo->segs_max = (int)segs;
   if (cfg->max_nodes == 0) want = 1.0 + n * segs * (cfg->reroot ? 2.0 : 1.0);
-  if (want > MCP_POOL_MAX) return MCP_ERR_CONFIG;
+  if (want > MCP_POOL_MAX) {
+    if (cfg->max_nodes) BAD("max_nodes %d: above the pool's limit %d", cfg->max_nodes, MCP_POOL_MAX);
+    BAD("budget %g: needs %.0f nodes, above the pool's limit %d", cfg->budget, want,
+        MCP_POOL_MAX);
+  }
   lo->cap = mcp_pool_capacity((int)want, n);
-  if (lo->cap == 0) return MCP_ERR_CONFIG;
+  if (lo->cap == 0)
+    BAD("max_nodes %d: a tree needs at least %d (the root and one per action)",
+        (int)want, 1 + n);
   lo->off_open = lo->off_pool + align16(mcp_pool_bytes(lo->cap, dom->state_size));
   lo->total = lo->off_open;
   if (cfg->kind == MCP_PLANNER_MCDS)
@@ -113,16 +140,27 @@ static int plan_layout(const mcp_planner_cfg *cfg, const mcp_domain *dom,
   return MCP_OK;
 }
 
+#undef BAD
+
+int mcp_planner_check(const mcp_planner_cfg *cfg, const mcp_domain *dom, char *why,
+                      size_t why_len) {
+  layout lo;
+  if (why && why_len) why[0] = '\0';
+  int e = plan_layout(cfg, dom, &lo, why, why_len);
+  if (e != MCP_OK && why && why_len && !why[0]) snprintf(why, why_len, "%s", mcp_strerror(e));
+  return e;
+}
+
 size_t mcp_planner_size(const mcp_planner_cfg *cfg, const mcp_domain *dom) {
   layout lo;
-  return plan_layout(cfg, dom, &lo) == MCP_OK ? lo.total : 0;
+  return plan_layout(cfg, dom, &lo, NULL, 0) == MCP_OK ? lo.total : 0;
 }
 
 mcp_planner *mcp_planner_init(const mcp_planner_cfg *cfg,
                               const mcp_domain *dom, void *buf, size_t size,
                               int *err) {
   layout lo;
-  int e = plan_layout(cfg, dom, &lo);
+  int e = plan_layout(cfg, dom, &lo, NULL, 0);
   if (e == MCP_OK && (!buf || ((uintptr_t)buf & 15u) != 0)) e = MCP_ERR_ARG;
   if (e == MCP_OK && size < lo.total) e = MCP_ERR_SIZE;
   if (err) *err = e;

@@ -115,8 +115,10 @@ static int build_model(mlcm_pnode *n, const char *kind, uint64_t seed,
   int err = 0;
   mcp_planner *p = pbuf ? mcp_planner_init(&pc, d, pbuf, need, &err) : NULL;
   if (!p || !pending || !scratch) {
-    snprintf(why, why_len, "planner: %s",
-             mcp_strerror(err ? err : need ? MCP_ERR_SIZE : MCP_ERR_CONFIG));
+    if (!need || err == MCP_ERR_CONFIG)
+      mcp_opts_planner_why(&pc, d, why, why_len);
+    else
+      snprintf(why, why_len, "planner: %s", mcp_strerror(err ? err : MCP_ERR_SIZE));
     free(pbuf);
     free(pending);
     free(scratch);

@@ -213,9 +213,13 @@ static int runner_prepare(runner *r, const mcp_exp_config *c, uint64_t ts,
   int err = 0;
   *out = mcp_planner_init(&o->planner, dom, r->pbuf, r->pcap, &err);
   if (!*out) {
+    char reason[256];
+    if (!err || err == MCP_ERR_CONFIG)
+      mcp_opts_planner_why(&o->planner, dom, reason, sizeof reason);
+    else
+      snprintf(reason, sizeof reason, "%s", mcp_strerror(err));
     snprintf(why, wn, "%s with horizon %g, budget %g, cp %g: %s",
-             mcp_exp_planner_name(c), c->horizon, c->budget, c->cp,
-             mcp_strerror(err ? err : MCP_ERR_CONFIG));
+             mcp_exp_planner_name(c), c->horizon, c->budget, c->cp, reason);
     return err ? err : MCP_ERR_CONFIG;
   }
   return MCP_OK;

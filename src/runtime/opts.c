@@ -56,6 +56,32 @@ static int bad(char *err, size_t n, const char *flag, const char *val,
   return -1;
 }
 
+/* A number flag: the message names the flag and the accepted range from
+ * the very bounds that are checked, so the two cannot drift apart. */
+static int num(char *err, size_t n, const char *flag, const char *val,
+               double lo, double hi, const char *what, double *out) {
+  if (!mcp_opts_double(val, lo, hi, out)) return 0;
+  snprintf(err, n, "bad value '%s' for %s: expected %s in [%.10g, %.10g]",
+           val ? val : "", flag, what, lo, hi);
+  return -1;
+}
+
+static int whole(char *err, size_t n, const char *flag, const char *val,
+                 long lo, long hi, const char *what, long *out) {
+  if (!mcp_opts_int(val, lo, hi, out)) return 0;
+  snprintf(err, n, "bad value '%s' for %s: expected %s, a whole number in [%ld, %ld]",
+           val ? val : "", flag, what, lo, hi);
+  return -1;
+}
+
+static int seed(char *err, size_t n, const char *flag, const char *val,
+                uint64_t *out) {
+  if (!mcp_opts_u64(val, out)) return 0;
+  snprintf(err, n, "bad value '%s' for %s: expected a whole number in [0, %llu]",
+           val ? val : "", flag, (unsigned long long)UINT64_MAX);
+  return -1;
+}
+
 int mcp_opts_parse_one(mcp_opts *o, int argc, char **argv, int *i,
                        char *err, size_t n) {
   const char *f = argv[*i];
@@ -86,8 +112,7 @@ int mcp_opts_parse_one(mcp_opts *o, int argc, char **argv, int *i,
   } else if (!strcmp(f, "--terrain")) {
     o->world.terrain = v;
   } else if (!strcmp(f, "--terrain-seed")) {
-    if (mcp_opts_u64(v, &o->world.terrain_seed))
-      return bad(err, n, f, v, "a non-negative integer");
+    if (seed(err, n, f, v, &o->world.terrain_seed)) return -1;
   } else if (!strcmp(f, "--model")) {
     o->world.model = v;
   } else if (!strcmp(f, "--planner")) {
@@ -95,41 +120,34 @@ int mcp_opts_parse_one(mcp_opts *o, int argc, char **argv, int *i,
     if (k < 0) return bad(err, n, f, v, "blind, uct or mcds");
     o->planner.kind = (mcp_planner_kind)k;
   } else if (!strcmp(f, "--horizon")) {
-    if (mcp_opts_double(v, 0.3, 0.3 * MCP_MAX_PLAN, &o->planner.horizon))
-      return bad(err, n, f, v, "seconds in [0.3, 19.2]");
+    if (num(err, n, f, v, 0.3, 0.3 * MCP_MAX_PLAN, "seconds", &o->planner.horizon))
+      return -1;
   } else if (!strcmp(f, "--budget")) {
-    if (mcp_opts_double(v, 1e-6, 1e6, &o->planner.budget))
-      return bad(err, n, f, v, "simulated seconds per cycle, > 0");
+    if (num(err, n, f, v, 1e-6, 1e6, "simulated seconds per cycle", &o->planner.budget))
+      return -1;
   } else if (!strcmp(f, "--cp")) {
-    if (mcp_opts_double(v, 0, 1e9, &o->planner.cp))
-      return bad(err, n, f, v, "a number >= 0");
+    if (num(err, n, f, v, 0, 1e9, "an exploration constant", &o->planner.cp)) return -1;
   } else if (!strcmp(f, "--deadline-ms")) {
-    if (mcp_opts_double(v, 0, 1e6, &d))
-      return bad(err, n, f, v, "milliseconds >= 0 (0 = none)");
+    if (num(err, n, f, v, 0, 1e6, "milliseconds (0 = none)", &d)) return -1;
     o->planner.deadline = d / 1000.0;
   } else if (!strcmp(f, "--nodes")) {
-    if (mcp_opts_int(v, 0, 100000000, &l))
-      return bad(err, n, f, v, "a node count >= 0 (0 = derived)");
+    if (whole(err, n, f, v, 0, 100000000, "a node count (0 = derived)", &l)) return -1;
     o->planner.max_nodes = (int)l;
   } else if (!strcmp(f, "--threads")) {
-    if (mcp_opts_int(v, 1, MCP_MAX_THREADS, &l))
-      return bad(err, n, f, v, "a thread count in [1, 64]");
+    if (whole(err, n, f, v, 1, MCP_MAX_THREADS, "a thread count", &l)) return -1;
     o->planner.threads = (int)l;
   } else if (!strcmp(f, "--batch")) {
-    if (mcp_opts_int(v, 1, MCP_MAX_BATCH, &l))
-      return bad(err, n, f, v, "rollouts per batch in [1, 64]");
+    if (whole(err, n, f, v, 1, MCP_MAX_BATCH, "rollouts per batch", &l)) return -1;
     o->planner.batch = (int)l;
   } else if (!strcmp(f, "--seed")) {
-    if (mcp_opts_u64(v, &o->seed))
-      return bad(err, n, f, v, "a non-negative integer");
+    if (seed(err, n, f, v, &o->seed)) return -1;
   } else if (!strcmp(f, "--action")) {
     o->action = v;
   } else if (!strcmp(f, "--duration")) {
-    if (mcp_opts_double(v, 0.3, 1e5, &o->episode.duration))
-      return bad(err, n, f, v, "seconds >= 0.3");
+    if (num(err, n, f, v, 0.3, 1e5, "seconds", &o->episode.duration)) return -1;
   } else if (!strcmp(f, "--noise")) {
-    if (mcp_opts_double(v, 0, 100, &o->episode.noise))
-      return bad(err, n, f, v, "a standard deviation >= 0 (m/s)");
+    if (num(err, n, f, v, 0, 100, "a standard deviation in m/s", &o->episode.noise))
+      return -1;
   } else if (!strcmp(f, "--trace")) {
     o->trace = v;
   } else if (!strcmp(f, "--svg")) {
@@ -162,6 +180,30 @@ int mcp_opts_resolve(mcp_opts *o, const mcp_domain *dom, char *err,
   o->planner.seed = mcp_rng_derive(o->seed, STREAM_PLANNER);
   o->episode.noise_seed = mcp_rng_derive(o->seed, STREAM_NOISE);
   return 0;
+}
+
+int mcp_opts_planner_why(const mcp_planner_cfg *cfg, const mcp_domain *dom,
+                         char *err, size_t n) {
+  char why[256];
+  int e = mcp_planner_check(cfg, dom, why, sizeof why);
+  if (e == MCP_OK) {
+    snprintf(err, n, "planner: %s", mcp_strerror(MCP_ERR_CONFIG));
+    return e;
+  }
+  /* The planner names its config fields; a user typed flags. */
+  static const char *const field_flag[][2] = {
+      {"horizon ", "--horizon "}, {"budget ", "--budget "}, {"cp ", "--cp "},
+      {"max_nodes ", "--nodes "}, {"threads ", "--threads "}, {"batch ", "--batch "}};
+  for (size_t k = 0; k < sizeof field_flag / sizeof field_flag[0]; k++) {
+    size_t fl = strlen(field_flag[k][0]);
+    if (!strncmp(why, field_flag[k][0], fl)) {
+      snprintf(err, n, "planner (%s): %s%s", mcp_planner_name(cfg->kind),
+               field_flag[k][1], why + fl);
+      return e;
+    }
+  }
+  snprintf(err, n, "planner (%s): %s", mcp_planner_name(cfg->kind), why);
+  return e;
 }
 
 const char *mcp_opts_usage(void) {
