@@ -48,7 +48,8 @@ LCM_DEMO_ARGS ?= --domain biped2d --planner mcds --terrain gaps \
 lcm-demo: all
 	@bash tools/lcm-demo.sh $(BUILD) $(LCM_DEMO_ARGS)
 
-# Test tools (tools/lcm-*.c): the fuzzer and the log-to-picture converter.
+# Test tools (tools/lcm-*.c): the log-to-picture converter (the live fuzzer,
+# lcm-fuzz, is built by mk/fuzz.mk from tests/fuzz/lcm_live.c).
 LCM_TOOL_SRC := $(wildcard tools/lcm-*.c)
 LCM_TOOLS := $(LCM_TOOL_SRC:tools/%.c=$(BUILD)/%)
 $(BUILD)/lcm-%: $(BUILD)/obj/tools/lcm-%.o $(BUILD)/libmcplan.a

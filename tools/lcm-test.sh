@@ -114,12 +114,13 @@ cassie() {
 }
 
 fuzz() {
-  echo "fuzz: random and mutated messages on every channel, 100 a second"
+  echo "fuzz: random and mutated messages and the fuzz corpus on every channel, 100 a second"
   # Flat ground, so a fall (the controller's, not the transport's) cannot
   # end the run before the fuzzer has done its work.
   local WORLD="--domain biped2d --terrain flat --seed 7"
   start_planner "$tmp/planner.log" $WORLD --planner mcds --budget 10 --json
-  "$B/lcm-fuzz" --seconds 12 --rate 100 --seed 3 >"$tmp/fuzz.out" &
+  "$B/lcm-fuzz" --seconds 12 --rate 100 --seed 3 --corpus "$here/../tests/fuzz/corpus" \
+    >"$tmp/fuzz.out" &
   local fz=$!
   pids+=("$fz")
   sleep 0.5

@@ -111,9 +111,12 @@ static double clamp(double x, double lo, double hi) {
   return x < lo ? lo : x > hi ? hi : x;
 }
 
+/* Into [-pi, pi]. remainder() is exact, so for the angles a walk produces
+ * (|a| < 4 pi) it gives the same bits as subtracting 2 pi; a loop would
+ * never end on a huge angle from a hostile state message (found by
+ * tests/fuzz/fuzz_state). */
 static double wrap(double a) {
-  while (a > CAS_PI) a -= 2 * CAS_PI;
-  while (a < -CAS_PI) a += 2 * CAS_PI;
+  if (a > CAS_PI || a < -CAS_PI) a = remainder(a, 2 * CAS_PI);
   return a;
 }
 

@@ -1,13 +1,18 @@
-/* lcm-fuzz: publishes malformed messages on every mcplan channel while a
- * world and a planner run, to show both reject them without harm.
+/* lcm-fuzz: the live half of the fuzzing (the coverage-guided half is
+ * tests/fuzz/fuzz_*.c, in process). It publishes malformed messages on
+ * every mcplan channel while a world and a planner run, to show both
+ * processes reject them without harm (tools/lcm-test.sh fuzz).
  *
  * It listens to the real traffic and sends, at --rate messages a second:
  * random bytes, real messages truncated, extended, with bytes flipped, with
  * a field overwritten by NaN or infinity, with another type's fingerprint,
- * other channels' messages, and old messages replayed (cycles from the
- * past). Messages it sent itself are recognised and never reused.
- *   lcm-fuzz [--lcm-url URL] [--seconds S] [--rate HZ] [--seed N]
+ * other channels' messages, old messages replayed (cycles from the past),
+ * and, with --corpus DIR, the inputs libFuzzer kept for that message type
+ * (DIR/state, DIR/action, DIR/status, DIR/terrain: tests/fuzz/corpus).
+ * Messages it sent itself are recognised and never reused.
+ *   lcm-fuzz [--lcm-url URL] [--seconds S] [--rate HZ] [--seed N] [--corpus DIR]
  */
+#include <dirent.h>
 #include <math.h>
 #include <signal.h>
 #include <stdio.h>
@@ -28,6 +33,42 @@
 
 static const char *channels[NCH] = {MLCM_CH_STATE, MLCM_CH_ACTION,
                                     MLCM_CH_STATUS, MLCM_CH_TERRAIN};
+/* The fuzz target (corpus directory) of each channel's message type. */
+static const char *targets[NCH] = {"state", "action", "status", "terrain"};
+
+/* Corpus inputs per channel, loaded once (at most CORPUS_MAX each). */
+#define CORPUS_MAX 256
+typedef struct corpus {
+  uint8_t *data[CORPUS_MAX];
+  int len[CORPUS_MAX];
+  int n;
+} corpus;
+
+static int load_corpus(corpus *c, const char *root, const char *target) {
+  char dir[1024];
+  snprintf(dir, sizeof dir, "%s/%s", root, target);
+  DIR *d = opendir(dir);
+  if (!d) return -1;
+  struct dirent *e;
+  while ((e = readdir(d)) && c->n < CORPUS_MAX) {
+    if (e->d_name[0] == '.') continue;
+    char path[2048];
+    snprintf(path, sizeof path, "%s/%s", dir, e->d_name);
+    FILE *f = fopen(path, "rb");
+    if (!f) continue;
+    uint8_t *buf = malloc(CAP);
+    size_t n = buf ? fread(buf, 1, CAP, f) : 0;
+    fclose(f);
+    if (!n) {
+      free(buf);
+      continue;
+    }
+    c->data[c->n] = buf;
+    c->len[c->n++] = (int)n;
+  }
+  closedir(d);
+  return 0;
+}
 
 typedef struct capture {
   uint8_t latest[CAP], old[CAP];
@@ -42,10 +83,10 @@ typedef struct fuzz {
 } fuzz;
 
 enum { M_RANDOM, M_TRUNCATE, M_EXTEND, M_FLIP, M_NONFINITE, M_FINGERPRINT,
-       M_CROSS, M_REPLAY, M__COUNT };
+       M_CROSS, M_REPLAY, M_CORPUS, M__COUNT };
 static const char *mut_names[M__COUNT] = {"random", "truncate", "extend", "flip",
                                           "nonfinite", "fingerprint", "cross",
-                                          "replay"};
+                                          "replay", "corpus"};
 
 static volatile sig_atomic_t stop_flag;
 static void on_signal(int s) {
@@ -82,15 +123,18 @@ int main(int argc, char **argv) {
   const char *url = NULL;
   double seconds = 10, rate = 100;
   uint64_t seed = 1;
+  const char *corpus_dir = NULL;
   for (int i = 1; i < argc; i++) {
     int ok = i + 1 < argc;
     if (ok && !strcmp(argv[i], "--lcm-url")) url = argv[++i];
     else if (ok && !strcmp(argv[i], "--seconds")) ok = !mcp_opts_double(argv[++i], 0.1, 1e6, &seconds);
     else if (ok && !strcmp(argv[i], "--rate")) ok = !mcp_opts_double(argv[++i], 1, 1e5, &rate);
     else if (ok && !strcmp(argv[i], "--seed")) ok = !mcp_opts_u64(argv[++i], &seed);
+    else if (ok && !strcmp(argv[i], "--corpus")) corpus_dir = argv[++i];
     else ok = 0;
     if (!ok) {
-      fprintf(stderr, "usage: lcm-fuzz [--lcm-url URL] [--seconds S] [--rate HZ] [--seed N]\n");
+      fprintf(stderr, "usage: lcm-fuzz [--lcm-url URL] [--seconds S] [--rate HZ] [--seed N] "
+                      "[--corpus DIR]\n");
       return 2;
     }
   }
@@ -100,6 +144,12 @@ int main(int argc, char **argv) {
     return 1;
   }
   static fuzz fz;
+  static corpus cps[NCH];
+  for (int k = 0; corpus_dir && k < NCH; k++)
+    if (load_corpus(&cps[k], corpus_dir, targets[k]) || !cps[k].n) {
+      fprintf(stderr, "lcm-fuzz: no corpus in %s/%s\n", corpus_dir, targets[k]);
+      return 2;
+    }
   static uint8_t out[CAP + 64];
   for (int k = 0; k < NCH; k++) lcm_subscribe(lcm, channels[k], on_msg, &fz);
   signal(SIGINT, on_signal);
@@ -121,6 +171,7 @@ int main(int argc, char **argv) {
     int n = c->latest_len;
     if (m != M_RANDOM && n < 16) m = M_RANDOM;
     if (m == M_REPLAY && !c->old_len) m = M_RANDOM;
+    if (m == M_CORPUS && !cps[k].n) m = M_RANDOM;
     switch (m) {
       case M_RANDOM:
         n = 1 + (int)mcp_rng_below(&r, 9000);
@@ -169,6 +220,12 @@ int main(int argc, char **argv) {
         n = c->old_len;
         memcpy(out, c->old, (size_t)n);
         break;
+      case M_CORPUS: {
+        int j = (int)mcp_rng_below(&r, (uint32_t)cps[k].n);
+        n = cps[k].len[j];
+        memcpy(out, cps[k].data[j], (size_t)n);
+        break;
+      }
     }
     fz.sent[fz.sent_next++ % RING] = hash(out, n);
     lcm_publish(lcm, channels[k], out, n);
@@ -185,5 +242,7 @@ int main(int argc, char **argv) {
   }
   printf("lcm-fuzz: %ld messages sent, %ld genuine messages heard\n", total, fz.heard);
   lcm_destroy(lcm);
+  for (int k = 0; k < NCH; k++)
+    for (int j = 0; j < cps[k].n; j++) free(cps[k].data[j]);
   return 0;
 }

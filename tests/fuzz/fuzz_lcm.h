@@ -1,0 +1,48 @@
+/* Shared by the LCM message targets: the two real domains the checks run
+ * against (a world of each, built once), and the run and cycle the seed
+ * corpus uses (tests/fuzz/seeds.c). */
+#ifndef MCPLAN_FUZZ_LCM_H
+#define MCPLAN_FUZZ_LCM_H
+
+#include "lcm/msg.h"
+#include "lcm/terrain.h"
+#include "mcplan/runtime.h"
+
+#define FUZZ_RUN 7
+#define FUZZ_CYCLE 5
+
+typedef struct fuzz_world {
+  mcp_world *w;
+  const mcp_domain *d;
+  int64_t terrain_id;
+  void *scratch; /* state_size bytes, aligned */
+} fuzz_world;
+
+/* biped2d on gaps seed 7 (0) and Cassie on the course seed 3 (1); built on
+ * first use, kept for the process. */
+static inline const fuzz_world *fuzz_worlds(void) {
+  static fuzz_world fw[2];
+  static int ready;
+  if (!ready) {
+    static const mcp_world_cfg cfg[2] = {{"biped2d", "gaps", 7, NULL},
+                                         {"cassie", "course", 3, NULL}};
+    static const char *const kinds[2] = {"gaps", "course"};
+    static const uint64_t seeds[2] = {7, 3};
+    static mcplan_terrain_t t;
+    char why[256];
+    for (int k = 0; k < 2; k++) {
+      fw[k].w = mcp_world_create(&cfg[k], why, sizeof why);
+      if (!fw[k].w) {
+        fprintf(stderr, "fuzz: world: %s\n", why);
+        abort();
+      }
+      fw[k].d = mcp_world_domain(fw[k].w);
+      fw[k].terrain_id = mlcm_terrain_fill(&t, fw[k].w, kinds[k], seeds[k], FUZZ_RUN);
+      fw[k].scratch = aligned_alloc(64, (fw[k].d->state_size + 63) / 64 * 64);
+    }
+    ready = 1;
+  }
+  return fw;
+}
+
+#endif

@@ -1,0 +1,35 @@
+/* The terrain message (world -> planner): decode and check. An accepted
+ * terrain has finite, ordered, non-overlapping platforms and carries its
+ * own fingerprint. Each input is checked again with its fingerprint made
+ * right, so the platform checks are reached by mutated platforms too. */
+#include <math.h>
+#include <string.h>
+
+#include "fuzz.h"
+#include "fuzz_lcm.h"
+
+int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
+  static mcplan_terrain_t m;
+  static uint8_t again[32768];
+  if (size > (size_t)1 << 20) return 0;
+  if (mlcm_decode_terrain(data, (int)size, &m) != MLCM_ACCEPT) return 0;
+  int n = mcplan_terrain_t_encode(again, 0, sizeof again, &m);
+  FUZZ_CHECK(n == (int)size && !memcmp(again, data, size));
+  int64_t id = mlcm_terrain_id(&m);
+  FUZZ_CHECK(id != 0);
+  int r = mlcm_terrain_check(&m);
+  FUZZ_CHECK(r == MLCM_ACCEPT || (r >= 0 && r < MLCM_REJ__COUNT));
+  if (r != MLCM_ACCEPT) {
+    m.terrain_id = id;
+    r = mlcm_terrain_check(&m);
+    FUZZ_CHECK(r == MLCM_ACCEPT || (r >= 0 && r < MLCM_REJ__COUNT));
+    if (r != MLCM_ACCEPT) return 0;
+  }
+  FUZZ_CHECK(m.n_platforms >= 0 && m.n_platforms <= MCPLAN_TERRAIN_T_MAX_PLATFORMS);
+  FUZZ_CHECK(id == m.terrain_id);
+  for (int i = 0; i < m.n_platforms; i++) {
+    FUZZ_CHECK(isfinite(m.x0[i]) && isfinite(m.x1[i]) && isfinite(m.z[i]));
+    FUZZ_CHECK(m.x0[i] < m.x1[i] && (i == 0 || m.x1[i - 1] <= m.x0[i]));
+  }
+  return 0;
+}
