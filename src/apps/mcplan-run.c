@@ -74,6 +74,7 @@ int main(int argc, char **argv) {
   /* Everything the run needs is allocated here, before the first cycle. */
   if (mcp_world_threads(world, o.planner.threads) != MCP_OK) {
     fprintf(stderr, "mcplan-run: cannot make %d thread contexts\n", o.planner.threads);
+    mcp_world_destroy(world);
     return 2;
   }
   size_t psize = mcp_planner_size(&o.planner, dom);
@@ -88,6 +89,10 @@ int main(int argc, char **argv) {
       mcp_opts_planner_why(&o.planner, dom, err, sizeof err);
       fprintf(stderr, "mcplan-run: %s\n", err);
     }
+    mcp_planner_fini(p);
+    free(pbuf);
+    free(state);
+    mcp_world_destroy(world);
     return 2;
   }
   run_io io = {dom, NULL, {0}};
