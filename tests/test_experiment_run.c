@@ -9,12 +9,15 @@
 #include <stdlib.h>
 #include <string.h>
 #include <fcntl.h>
+#include <signal.h>
+#include <time.h>
 #include <sys/wait.h>
 #include <unistd.h>
 #include <cmocka.h>
 #include "support/skip.h"
 
 #include "mcplan/experiment.h"
+#include "support/files.h"
 
 /* Short trials of the blind walker and MCDS, with and without noise. */
 #define GRID                                                                 \
@@ -51,23 +54,10 @@ static int run(const char *fmt, ...) {
   return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
 }
 
-static char *slurp(const char *path) {
-  FILE *f = fopen(path, "rb");
-  if (!f) return NULL;
-  fseek(f, 0, SEEK_END);
-  long n = ftell(f);
-  fseek(f, 0, SEEK_SET);
-  char *s = malloc((size_t)n + 1);
-  if (fread(s, 1, (size_t)n, f) != (size_t)n) n = 0;
-  s[n] = '\0';
-  fclose(f);
-  return s;
-}
-
 /* The file without its wall-time columns (the last two of each line):
  * everything else must be identical however the work was split. */
 static char *deterministic(const char *path) {
-  char *s = slurp(path);
+  char *s = tfile_read(path);
   if (!s) return NULL;
   char *out = malloc(strlen(s) + 1), *o = out;
   for (char *line = s; *line;) {
@@ -88,12 +78,6 @@ static char *deterministic(const char *path) {
   *o = '\0';
   free(s);
   return out;
-}
-
-static int count_lines(const char *s) {
-  int n = 0;
-  for (; *s; s++) n += *s == '\n';
-  return n;
 }
 
 static int setup(void **st) {
@@ -117,7 +101,7 @@ static void test_jobs_and_shards_equal_one_run(void **st) {
   char *one = deterministic(file("one.csv"));
   assert_non_null(one);
   /* 2 noise levels x (blind + 2 MCDS horizons) x 3 trials, and a header. */
-  assert_int_equal(count_lines(one), 1 + 2 * 3 * 3);
+  assert_int_equal(tfile_lines(one), 1 + 2 * 3 * 3);
 
   assert_int_equal(run(GRID " --trials 3 -j 2 --out %s", file("two.csv")), 0);
   char *two = deterministic(file("two.csv"));
@@ -133,15 +117,15 @@ static void test_jobs_and_shards_equal_one_run(void **st) {
   char *merged = deterministic(file("merged.csv"));
   assert_string_equal(one, merged);
   /* Each shard holds a third: together a partition of the trials. */
-  char *s1 = slurp(file("s1.csv"));
-  assert_int_equal(count_lines(s1), 1 + 6);
+  char *s1 = tfile_read(file("s1.csv"));
+  assert_int_equal(tfile_lines(s1), 1 + 6);
   free(s1);
   free(one);
   free(two);
   free(merged);
 }
 
-/* One trial run in process (mcp_exp_run_trial) is the row the program
+/* One trial run in process (mcp_exp_trial_once) is the row the program
  * wrote for it: the same seeds, the same walk. */
 static void test_trial_in_process_matches_file(void **st) {
   (void)st;
@@ -162,7 +146,7 @@ static void test_trial_in_process_matches_file(void **st) {
   mcp_exp_spec_default(&spec);
   spec.seed = 5;
   mcp_exp_row got;
-  assert_int_equal(mcp_exp_run_trial(&spec, &want->cfg, 2, &got, why,
+  assert_int_equal(mcp_exp_trial_once(&spec, &want->cfg, 2, &got, why,
                                      sizeof why),
                    0);
   assert_true(got.terrain_seed == want->terrain_seed && got.seed == want->seed);
@@ -188,7 +172,7 @@ static void test_resume_after_interruption(void **st) {
   free(got);
 
   /* Killed while writing a row: the cut-off row is dropped and rerun. */
-  char *text = slurp(full);
+  char *text = tfile_read(full);
   size_t n = strlen(text);
   FILE *f = fopen(part, "wb");
   fwrite(text, 1, n - 25, f);
@@ -201,19 +185,74 @@ static void test_resume_after_interruption(void **st) {
   free(want);
 }
 
+/* Lines in a file now (0 if it is absent). */
+static int lines_now(const char *path) {
+  char *s = tfile_read(path);
+  int n = s ? tfile_lines(s) : 0;
+  free(s);
+  return n;
+}
+
+/* A real crash: a -j 2 sweep (the program and its workers, one process
+ * group) is killed with SIGKILL once some rows are in its file; --resume
+ * then finishes it, and the file equals an uninterrupted run's: no row
+ * lost, none twice. */
+static void test_resume_after_kill_9(void **st) {
+  (void)st;
+  const char *ref = file("k_ref.csv"), *p = file("k_part.csv");
+  const char *grid = GRID " --trials 40 -j 2";
+  assert_int_equal(run("%s --out %s", grid, ref), 0);
+  char *want = deterministic(ref);
+  const int total = 1 + 2 * 3 * 40;
+  assert_int_equal(tfile_lines(want), total);
+
+  pid_t pid = fork();
+  assert_true(pid >= 0);
+  if (pid == 0) {
+    setpgid(0, 0);
+    char cmd[2048];
+    snprintf(cmd, sizeof cmd, "exec %s %s --out %s >>%s/log 2>&1", bin(), grid,
+             p, dir);
+    execl("/bin/sh", "sh", "-c", cmd, (char *)NULL);
+    _exit(127);
+  }
+  setpgid(pid, pid); /* either side may get here first */
+  int at_kill = 0;
+  for (int k = 0; k < 20000 && (at_kill = lines_now(p)) < 31; k++) {
+    struct timespec ts = {0, 1000000};
+    nanosleep(&ts, NULL);
+  }
+  assert_int_equal(kill(-pid, SIGKILL), 0);
+  int wst;
+  assert_int_equal(waitpid(pid, &wst, 0), pid);
+  assert_true(WIFSIGNALED(wst) && WTERMSIG(wst) == SIGKILL);
+  int left = lines_now(p);
+  print_message("killed with %d of %d lines written (%d after the kill)\n",
+                at_kill, total, left);
+  /* Mid-run: some rows written, not all. */
+  assert_true(at_kill >= 31);
+  assert_true(left < total);
+
+  assert_int_equal(run("%s --resume --out %s", grid, p), 0);
+  char *got = deterministic(p);
+  assert_string_equal(want, got);
+  free(got);
+  free(want);
+}
+
 static void test_results_never_overwritten(void **st) {
   (void)st;
   const char *p = file("keep.csv");
   assert_int_equal(run(GRID " --trials 1 --out %s", p), 0);
-  char *before = slurp(p);
+  char *before = tfile_read(p);
   /* Without --resume, an existing results file is an error. */
   assert_int_equal(run(GRID " --trials 2 --out %s", p), 2);
-  char *after = slurp(p);
+  char *after = tfile_read(p);
   assert_string_equal(before, after);
   free(after);
   /* Another base seed cannot resume this file. */
   assert_int_equal(run(GRID " --trials 2 --resume --seed 6 --out %s", p), 2);
-  after = slurp(p);
+  after = tfile_read(p);
   assert_string_equal(before, after);
   free(after);
   /* A file another run is writing (it holds the lock) is refused. */
@@ -225,10 +264,10 @@ static void test_results_never_overwritten(void **st) {
   assert_int_equal(fcntl(fd, F_SETLK, &fl), 0);
   assert_int_equal(run(GRID " --trials 2 --resume --out %s", p), 2);
   close(fd);
-  after = slurp(p);
+  after = tfile_read(p);
   assert_string_equal(before, after);
   free(after);
-  char *log = slurp(file("log"));
+  char *log = tfile_read(file("log"));
   assert_non_null(strstr(log, "in use by another run"));
   free(log);
   /* A damaged file is refused and left as it is. */
@@ -239,7 +278,7 @@ static void test_results_never_overwritten(void **st) {
   fputs(bad, f);
   fclose(f);
   assert_int_equal(run(GRID " --trials 2 --resume --out %s", p), 2);
-  after = slurp(p);
+  after = tfile_read(p);
   assert_string_equal(bad, after);
   free(after);
   free(bad);
@@ -261,7 +300,7 @@ static void test_bad_input(void **st) {
   assert_int_equal(run("--trials 1"), 2);
   /* None of these created a results file. */
   assert_int_equal(access(p, F_OK), -1);
-  char *log = slurp(file("log"));
+  char *log = tfile_read(file("log"));
   assert_non_null(strstr(log, "unknown planner 'greedy'"));
   assert_non_null(strstr(log, "empty"));
   free(log);
@@ -287,6 +326,7 @@ int main(void) {
       cmocka_unit_test(test_jobs_and_shards_equal_one_run),
       cmocka_unit_test(test_trial_in_process_matches_file),
       cmocka_unit_test(test_resume_after_interruption),
+      cmocka_unit_test(test_resume_after_kill_9),
       cmocka_unit_test(test_results_never_overwritten),
       cmocka_unit_test(test_bad_input),
       cmocka_unit_test(test_gnu_parallel_shards),

@@ -2,7 +2,8 @@
  * project could call is counted), the planner daemon's cycle as it runs
  * over LCM (memq://: states, a repeated state, the periodic terrain
  * message, garbage) for both domains, and whole Cassie planning episodes
- * (MCDS and UCT, one thread and two). */
+ * (MCDS and UCT, one thread and two; begin to end, with the caller's
+ * wall-time buffer). */
 #include <math.h>
 #include <setjmp.h>
 #include <stdarg.h>
@@ -78,7 +79,7 @@ typedef struct daemon_rig {
 static void on_action(const lcm_recv_buf_t *rb, const char *ch, void *user) {
   (void)ch;
   daemon_rig *r = user;
-  if (mlcm_decode_action(rb->data, (int)rb->data_size, &r->got) == MLCM_ACCEPT) {
+  if (mlcm_action_parse(rb->data, (int)rb->data_size, &r->got) == MLCM_ACCEPT) {
     r->actions++;
     r->action = r->got.action;
   }
@@ -167,14 +168,14 @@ static void daemon_cycles(const char *domain, const char *terrain, uint64_t tsee
   printf("%s %s threads %d: %d cycles planned after the first, %d resent, "
          "%d rejected as garbage, %zu allocations\n",
          domain, mcp_planner_name(kind), threads, planned, pc->resent,
-         pc->rejected[MLCM_REJ_DECODE], allocs);
+         pc->rejected[MLCM_REJ_SLOT(MLCM_REJ_DECODE)], allocs);
   assert_int_equal(allocs, 0);
   assert_true(planned >= 3);
   assert_true(pc->resent >= planned);
-  assert_true(pc->rejected[MLCM_REJ_DECODE] >= planned);
-  mlcm_pnode_destroy(r->node);
+  assert_true(pc->rejected[MLCM_REJ_SLOT(MLCM_REJ_DECODE)] >= planned);
+  mlcm_pnode_free(r->node);
   lcm_destroy(r->lcm);
-  mcp_world_destroy(r->world);
+  mcp_world_free(r->world);
   free(r->state);
   free(r);
 }
@@ -220,8 +221,18 @@ static void cassie_episode(mcp_planner_kind kind, int threads) {
   ec.noise = 0.05;
   ec.noise_seed = 3;
   mcp_episode_result res;
+  /* The episode as mcp_episode_run steps it, but with the caller's buffer
+   * for the wall times (mcp_episode_run allocates that one at its start),
+   * so from begin to end nothing at all may allocate. */
+  static double wall[64];
+  mcp_episode ep;
+  mcp_episode_planner ps;
   test_alloc_counts t0 = test_alloc_get();
-  assert_int_equal(mcp_episode_run(&ec, w, p, state, NULL, NULL, NULL, &res), MCP_OK);
+  assert_int_equal(mcp_episode_begin(&ep, &ec, w, state, wall, 64, NULL, NULL, NULL), MCP_OK);
+  mcp_planner_reset(p);
+  mcp_action_source src = mcp_episode_planner_source(&ps, p);
+  while (!mcp_episode_done(&ep)) assert_int_equal(mcp_episode_step(&ep, &src), MCP_OK);
+  mcp_episode_end(&ep, &res);
   size_t allocs = test_alloc_since(t0);
   printf("cassie episode, %s threads %d: %d cycles, %.0f rollouts a cycle, %zu "
          "allocations\n", mcp_planner_name(kind), threads, res.cycles,
@@ -234,7 +245,7 @@ static void cassie_episode(mcp_planner_kind kind, int threads) {
   mcp_planner_fini(p);
   free(buf);
   free(state);
-  mcp_world_destroy(w);
+  mcp_world_free(w);
 }
 
 static void test_cassie_episode_mcds(void **st) {

@@ -62,19 +62,19 @@ int main(int argc, char **argv) {
   const mcp_domain *dom = mcp_world_domain(world);
   if (o.list_actions) {
     for (int a = 0; a < dom->n_actions; a++) puts(dom->action_names[a]);
-    mcp_world_destroy(world);
+    mcp_world_free(world);
     return 0;
   }
   if (mcp_opts_resolve(&o, dom, err, sizeof err)) {
     fprintf(stderr, "mcplan-run: %s\n", err);
-    mcp_world_destroy(world);
+    mcp_world_free(world);
     return 2;
   }
 
   /* Everything the run needs is allocated here, before the first cycle. */
   if (mcp_world_threads(world, o.planner.threads) != MCP_OK) {
     fprintf(stderr, "mcplan-run: cannot make %d thread contexts\n", o.planner.threads);
-    mcp_world_destroy(world);
+    mcp_world_free(world);
     return 2;
   }
   size_t psize = mcp_planner_size(&o.planner, dom);
@@ -92,7 +92,7 @@ int main(int argc, char **argv) {
     mcp_planner_fini(p);
     free(pbuf);
     free(state);
-    mcp_world_destroy(world);
+    mcp_world_free(world);
     return 2;
   }
   run_io io = {dom, NULL, {0}};
@@ -159,6 +159,6 @@ int main(int argc, char **argv) {
   free(state);
   mcp_planner_fini(p);
   free(pbuf);
-  mcp_world_destroy(world);
+  mcp_world_free(world);
   return 0;
 }

@@ -49,7 +49,7 @@ static void usage(FILE *f) {
 static void print_counts(FILE *f, const char *what, const int *r) {
   fprintf(f, "%s", what);
   for (int k = 0; k < MLCM_REJ__COUNT; k++)
-    fprintf(f, " %s %d", mlcm_rej_name(k), r[k]);
+    fprintf(f, " %s %d", mlcm_rej_name(MLCM_REJ_OF_SLOT(k)), r[k]);
   fputc('\n', f);
 }
 
@@ -72,20 +72,31 @@ static int node_flag(void *user, int argc, char **argv, int *i, char *err,
   return 1;
 }
 
+/* The node's lines (--verbose: one a cycle). */
+static void on_log(void *user, int cycle_line, const char *text) {
+  (void)user;
+  fprintf(stderr, "%s%s\n", cycle_line ? "" : "mcplan-sim: ", text);
+}
+
 int main(int argc, char **argv) {
   mlcm_snode_cfg cfg;
   mlcm_snode_cfg_default(&cfg);
   char err[512];
-  if (mlcm_cli_parse_args("mcplan-sim", &cfg.opts, &cfg.lcm, node_flag, &cfg,
-                          argc, argv))
+  cfg.log = on_log;
+  if (mlcm_cli_parse(&cfg.opts, &cfg.lcm, node_flag, &cfg, argc, argv, err, sizeof err)) {
+    fprintf(stderr, "mcplan-sim: %s\n", err);
     return 2;
+  }
   if (cfg.opts.help) {
     usage(stdout);
     return 0;
   }
 
-  lcm_t *lcm = mlcm_cli_open(&cfg.lcm, "mcplan-sim");
-  if (!lcm) return 1;
+  lcm_t *lcm = mlcm_cli_open(&cfg.lcm, err, sizeof err);
+  if (!lcm) {
+    fprintf(stderr, "mcplan-sim: %s\n", err);
+    return 1;
+  }
   /* Everything is allocated before the first cycle. */
   FILE *trace = NULL;
   if (cfg.opts.trace) {
@@ -172,13 +183,13 @@ int main(int argc, char **argv) {
            stop_flag ? "true" : "false", res.actions, res.misses,
            res.duplicates, res.statuses, res.overruns);
     for (int k = 0; k < MLCM_REJ__COUNT; k++)
-      printf(", \"rejected_%s\": %d", mlcm_rej_name(k), res.rejected[k]);
+      printf(", \"rejected_%s\": %d", mlcm_rej_name(MLCM_REJ_OF_SLOT(k)), res.rejected[k]);
     if (res.have_status) {
       printf(", \"planner_planned\": %d, \"planner_deadline_misses\": %d, "
              "\"planner_resent\": %d", res.p_planned, res.p_deadline_misses,
              res.p_resent);
       for (int k = 0; k < MLCM_REJ__COUNT; k++)
-        printf(", \"planner_rejected_%s\": %d", mlcm_rej_name(k), res.p_rejected[k]);
+        printf(", \"planner_rejected_%s\": %d", mlcm_rej_name(MLCM_REJ_OF_SLOT(k)), res.p_rejected[k]);
     }
     puts("}");
   } else {
@@ -196,7 +207,7 @@ int main(int argc, char **argv) {
     }
   }
   free(samples);
-  mlcm_snode_destroy(node);
+  mlcm_snode_free(node);
   lcm_destroy(lcm);
   return 0;
 }

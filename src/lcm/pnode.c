@@ -1,6 +1,7 @@
 #include "lcm/pnode.h"
 
 #include <math.h>
+#include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -32,9 +33,7 @@ struct mlcm_pnode {
   int warned_domain, run_changes;
 
   /* The terrain a message asked for. */
-  char want_kind[17];
-  uint64_t want_seed;
-  int64_t want_id;
+  mlcm_terrain_src want;
 
   /* The run followed and the newest state not yet planned from. */
   int64_t run_id;
@@ -67,34 +66,46 @@ void mlcm_pnode_cfg_default(mlcm_pnode_cfg *c) {
   mcp_opts_default(&c->opts);
 }
 
+/* A line to the program's log callback. */
+__attribute__((format(printf, 3, 4)))
+static void say(const mlcm_pnode *n, int cycle_line, const char *fmt, ...) {
+  if (!n->cfg.log) return;
+  char line[512];
+  va_list ap;
+  va_start(ap, fmt);
+  vsnprintf(line, sizeof line, fmt, ap);
+  va_end(ap);
+  n->cfg.log(n->cfg.log_user, cycle_line, line);
+}
+
 static void *alloc_aligned(size_t n) {
   return aligned_alloc(64, (n + 63) / 64 * 64);
 }
 
-/* World, planner and state buffers for a world description; the old ones
- * are kept until the new ones exist. */
-static int build_model(mlcm_pnode *n, const char *kind, uint64_t seed,
+/* World, planner and state buffers for the flags' world (src NULL) or the
+ * one a terrain message describes; the old ones are kept until the new ones
+ * exist. */
+static int build_model(mlcm_pnode *n, const mlcm_terrain_src *src,
                        char *why, size_t why_len) {
   mcp_opts o = n->cfg.opts;
-  o.world.terrain = kind; /* NULL: the domain's default; outlives the world */
-  o.world.terrain_seed = seed;
+  if (src) mlcm_terrain_world_cfg(src, &o.world);
   mcp_world *w = mcp_world_create(&o.world, why, why_len);
   if (!w) return -1;
   /* One context per planner thread (Cassie: its own mjData each). */
   if (mcp_world_threads(w, o.planner.threads) != MCP_OK) {
     snprintf(why, why_len, "cannot make %d thread contexts", o.planner.threads);
-    mcp_world_destroy(w);
+    mcp_world_free(w);
     return -1;
   }
   const mcp_domain *d = mcp_world_domain(w);
   if (d->state_size > MCPLAN_ROBOT_STATE_T_MAX_STATE_BYTES) {
     snprintf(why, why_len, "%s states (%zu bytes) do not fit a message",
              d->name, d->state_size);
-    mcp_world_destroy(w);
+    mcp_world_free(w);
     return -1;
   }
   if (mcp_opts_resolve(&o, d, why, why_len)) {
-    mcp_world_destroy(w);
+    mcp_world_free(w);
     return -1;
   }
   mcp_planner_cfg pc = o.planner;
@@ -105,7 +116,7 @@ static int build_model(mlcm_pnode *n, const char *kind, uint64_t seed,
   if (!(pc.deadline >= 0) || (!n->cfg.no_deadline && pc.deadline <= 0)) {
     snprintf(why, why_len, "margin %.3f s leaves no time in a %.3f s cycle",
              n->cfg.margin, d->cycle);
-    mcp_world_destroy(w);
+    mcp_world_free(w);
     return -1;
   }
   size_t need = mcp_planner_size(&pc, d);
@@ -122,7 +133,7 @@ static int build_model(mlcm_pnode *n, const char *kind, uint64_t seed,
     free(pbuf);
     free(pending);
     free(scratch);
-    mcp_world_destroy(w);
+    mcp_world_free(w);
     return -1;
   }
   /* The old planner's threads stop before its buffer goes. */
@@ -130,7 +141,7 @@ static int build_model(mlcm_pnode *n, const char *kind, uint64_t seed,
   free(n->pbuf);
   free(n->pending);
   free(n->scratch);
-  mcp_world_destroy(n->world);
+  mcp_world_free(n->world);
   n->world = w;
   n->dom = d;
   n->pcfg = pc;
@@ -140,7 +151,8 @@ static int build_model(mlcm_pnode *n, const char *kind, uint64_t seed,
   n->pending = pending;
   n->scratch = scratch;
   snprintf(n->kind, sizeof n->kind, "%s", mcp_world_terrain(w));
-  n->terrain_id = mlcm_terrain_fill(&n->own_terrain, w, n->kind, seed, 1);
+  n->terrain_id = mlcm_terrain_fill(&n->own_terrain, w, n->kind,
+                                    o.world.terrain_seed, 1);
   n->has_pending = 0;
   n->reset_due = 1;
   n->warned_domain = 0;
@@ -153,19 +165,19 @@ static void on_state(const lcm_recv_buf_t *rb, const char *ch, void *user) {
   (void)ch;
   mlcm_pnode *n = user;
   mcplan_robot_state_t *m = &n->in_state;
-  int r = mlcm_decode_state(rb->data, (int)rb->data_size, m);
+  int r = mlcm_state_parse(rb->data, (int)rb->data_size, m);
   if (r == MLCM_ACCEPT) r = mlcm_state_check(m, n->dom, n->terrain_id, n->scratch);
   if (r != MLCM_ACCEPT) {
-    n->counts.rejected[r]++;
+    n->counts.rejected[MLCM_REJ_SLOT(r)]++;
     /* Say once why a world's states do not fit, not once a cycle. */
     if (r == MLCM_REJ_DOMAIN && !n->warned_domain) {
       char dom[17];
       mlcm_name_get(m->domain, dom);
-      fprintf(stderr, "mcplan-planner: rejecting states of %s (%d-byte states, "
+      say(n, 0, "rejecting states of %s (%d-byte states, "
               "terrain %016llx): the model is %s (%zu bytes, %s terrain "
               "%016llx); start the planner with the world's --domain, "
               "--terrain and --terrain-seed, or let it hear the terrain "
-              "message\n", dom, (int)m->state_size,
+              "message", dom, (int)m->state_size,
               (unsigned long long)m->terrain_id, n->dom->name,
               n->dom->state_size, n->kind, (unsigned long long)n->terrain_id);
       n->warned_domain = 1;
@@ -175,7 +187,7 @@ static void on_state(const lcm_recv_buf_t *rb, const char *ch, void *user) {
   if (m->run_id != n->run_id) {
     /* A flood of forged run ids must not flood the log too. */
     if (n->run_changes++ < 10)
-      fprintf(stderr, "mcplan-planner: following run %016llx from cycle %d\n",
+      say(n, 0, "following run %016llx from cycle %d",
               (unsigned long long)m->run_id, (int)m->cycle);
     n->run_id = m->run_id;
     n->reset_due = 1;
@@ -187,11 +199,11 @@ static void on_state(const lcm_recv_buf_t *rb, const char *ch, void *user) {
                           ? n->stale_streak + 1 : 1;
     n->stale_cycle = m->cycle;
     if (n->stale_streak < STALE_FOLLOW) {
-      n->counts.rejected[MLCM_REJ_CYCLE]++;
+      n->counts.rejected[MLCM_REJ_SLOT(MLCM_REJ_CYCLE)]++;
       return;
     }
-    fprintf(stderr, "mcplan-planner: run %016llx went back to cycle %d; "
-            "following it\n", (unsigned long long)m->run_id, (int)m->cycle);
+    say(n, 0, "run %016llx went back to cycle %d; "
+            "following it", (unsigned long long)m->run_id, (int)m->cycle);
     n->reset_due = 1;
     n->answered_cycle = -1;
   } else if (m->cycle > n->last_cycle && n->last_cycle >= 0 &&
@@ -199,7 +211,7 @@ static void on_state(const lcm_recv_buf_t *rb, const char *ch, void *user) {
                  0.5 * n->dom->cycle) {
     /* Time must advance with the cycle number: a cycle field changed on
      * the way would otherwise make every real state look stale. */
-    n->counts.rejected[MLCM_REJ_CYCLE]++;
+    n->counts.rejected[MLCM_REJ_SLOT(MLCM_REJ_CYCLE)]++;
     return;
   } else if (m->cycle == n->last_cycle) {
     /* A repeat (lockstep resends while it waits): answer from the cache. */
@@ -227,39 +239,34 @@ static void on_terrain(const lcm_recv_buf_t *rb, const char *ch, void *user) {
   (void)ch;
   mlcm_pnode *n = user;
   mcplan_terrain_t *m = &n->in_terrain;
-  int r = mlcm_decode_terrain(rb->data, (int)rb->data_size, m);
-  if (r == MLCM_ACCEPT) r = mlcm_terrain_check(m);
-  if (r == MLCM_ACCEPT && !mlcm_name_eq(m->domain, n->dom->name))
-    r = MLCM_REJ_DOMAIN;
+  int r = mlcm_terrain_accept(rb->data, (int)rb->data_size, n->dom, m);
   if (r != MLCM_ACCEPT) {
-    n->counts.rejected[r]++;
+    n->counts.rejected[MLCM_REJ_SLOT(r)]++;
     return;
   }
   if (m->terrain_id == n->terrain_id || m->terrain_id == n->failed_id ||
       !n->cfg.follow_terrain)
     return;
   /* Rebuilt here, not later, so a state right behind it is accepted. */
-  mlcm_name_get(m->kind, n->want_kind);
-  n->want_seed = (uint64_t)m->terrain_seed;
-  n->want_id = m->terrain_id;
+  mlcm_terrain_source(m, &n->want);
   rebuild(n);
 }
 
 static void rebuild(mlcm_pnode *n) {
   char why[256];
-  fprintf(stderr, "mcplan-planner: the world announces %s terrain seed %llu; "
-          "rebuilding the model\n", n->want_kind, (unsigned long long)n->want_seed);
-  if (build_model(n, n->want_kind, n->want_seed, why, sizeof why)) {
-    fprintf(stderr, "mcplan-planner: cannot build that terrain: %s\n", why);
-    n->failed_id = n->want_id;
+  say(n, 0, "the world announces %s terrain seed %llu; "
+          "rebuilding the model", n->want.kind, (unsigned long long)n->want.seed);
+  if (build_model(n, &n->want, why, sizeof why)) {
+    say(n, 0, "cannot build that terrain: %s", why);
+    n->failed_id = n->want.id;
     return;
   }
-  if (n->terrain_id != n->want_id) {
-    fprintf(stderr, "mcplan-planner: the rebuilt terrain does not match the "
+  if (n->terrain_id != n->want.id) {
+    say(n, 0, "the rebuilt terrain does not match the "
             "announced platforms (%016llx vs %016llx); states on it will be "
-            "rejected\n", (unsigned long long)n->terrain_id,
-            (unsigned long long)n->want_id);
-    n->failed_id = n->want_id;
+            "rejected", (unsigned long long)n->terrain_id,
+            (unsigned long long)n->want.id);
+    n->failed_id = n->want.id;
   }
 }
 
@@ -281,8 +288,7 @@ mlcm_pnode *mlcm_pnode_create(const mlcm_pnode_cfg *cfg, lcm_t *lcm,
     free(n);
     return NULL;
   }
-  if (build_model(n, cfg->opts.world.terrain, cfg->opts.world.terrain_seed,
-                  why, why_len)) {
+  if (build_model(n, NULL, why, why_len)) {
     free(n->enc);
     free(n);
     return NULL;
@@ -292,13 +298,13 @@ mlcm_pnode *mlcm_pnode_create(const mlcm_pnode_cfg *cfg, lcm_t *lcm,
   if (!n->sub_state || !n->sub_terrain) {
     snprintf(why, why_len, "cannot subscribe to %s / %s", cfg->lcm.ch_state,
              cfg->lcm.ch_terrain);
-    mlcm_pnode_destroy(n);
+    mlcm_pnode_free(n);
     return NULL;
   }
   return n;
 }
 
-void mlcm_pnode_destroy(mlcm_pnode *n) {
+void mlcm_pnode_free(mlcm_pnode *n) {
   if (!n) return;
   if (n->sub_state) lcm_unsubscribe(n->lcm, n->sub_state);
   if (n->sub_terrain) lcm_unsubscribe(n->lcm, n->sub_terrain);
@@ -307,7 +313,7 @@ void mlcm_pnode_destroy(mlcm_pnode *n) {
   free(n->pending);
   free(n->scratch);
   free(n->enc);
-  mcp_world_destroy(n->world);
+  mcp_world_free(n->world);
   free(n);
 }
 
@@ -346,7 +352,7 @@ static int plan_pending(mlcm_pnode *n) {
     n->guard = fmin(fmax(n->guard, 0.0), 0.5 * dl);
   }
   if (rc != MCP_OK) {
-    n->counts.rejected[rc == MCP_ERR_ACTION ? MLCM_REJ_ACTION : MLCM_REJ_VALUE]++;
+    n->counts.rejected[MLCM_REJ_SLOT(rc == MCP_ERR_ACTION ? MLCM_REJ_ACTION : MLCM_REJ_VALUE)]++;
     return 0;
   }
   mlcm_action_fill(&n->out_action, n->dom, n->run_id, n->pending_cycle + 1, action);
@@ -365,7 +371,7 @@ static int plan_pending(mlcm_pnode *n) {
   publish_encoded(n, n->cfg.lcm.ch_status,
                   mcplan_planner_status_t_encode(n->enc, 0, n->enc_size, &n->out_status));
   if (n->cfg.verbose)
-    fprintf(stderr, "cycle %d: %s -> %s, %.1f sim s, %d rollouts, %.2f ms%s\n",
+    say(n, 1, "cycle %d: %s -> %s, %.1f sim s, %d rollouts, %.2f ms%s",
             n->pending_cycle, n->dom->action_names[n->pending_exec],
             n->dom->action_names[action], st.sim_seconds, st.rollouts,
             1e3 * wall, met ? "" : " LATE");

@@ -4,9 +4,17 @@
 #ifndef MCPLAN_FUZZ_LCM_H
 #define MCPLAN_FUZZ_LCM_H
 
+#include <string.h>
+
+#include <mujoco/mujoco.h>
+
 #include "lcm/msg.h"
 #include "lcm/terrain.h"
 #include "mcplan/runtime.h"
+
+/* A check's result: accepted or a reason that has a name (whatever sign
+ * convention the codes follow). */
+#define FUZZ_REASON_OK(r) ((r) == MLCM_ACCEPT || strcmp(mlcm_rej_name(r), "unknown") != 0)
 
 #define FUZZ_RUN 7
 #define FUZZ_CYCLE 5
@@ -18,12 +26,17 @@ typedef struct fuzz_world {
   void *scratch; /* state_size bytes, aligned */
 } fuzz_world;
 
+static inline void fuzz_quiet(const char *msg) { (void)msg; }
+
 /* biped2d on gaps seed 7 (0) and Cassie on the course seed 3 (1); built on
  * first use, kept for the process. */
 static inline const fuzz_world *fuzz_worlds(void) {
   static fuzz_world fw[2];
   static int ready;
   if (!ready) {
+    /* A hostile state makes MuJoCo warn (and write MUJOCO_LOG.TXT) at
+     * every step: expected here, so silenced. */
+    mju_user_warning = fuzz_quiet;
     static const mcp_world_cfg cfg[2] = {{"biped2d", "gaps", 7, NULL},
                                          {"cassie", "course", 3, NULL}};
     static const char *const kinds[2] = {"gaps", "course"};

@@ -18,13 +18,13 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
   static uint8_t again[16384];
   const fuzz_world *fw = fuzz_worlds();
   if (size > (size_t)1 << 20) return 0;
-  if (mlcm_decode_state(data, (int)size, &m) != MLCM_ACCEPT) return 0;
+  if (mlcm_state_parse(data, (int)size, &m) != MLCM_ACCEPT) return 0;
   int n = mcplan_robot_state_t_encode(again, 0, sizeof again, &m);
   FUZZ_CHECK(n == (int)size && !memcmp(again, data, size));
   for (int k = 0; k < 2; k++) {
     const mcp_domain *d = fw[k].d;
     int r = mlcm_state_check(&m, d, fw[k].terrain_id, fw[k].scratch);
-    FUZZ_CHECK(r == MLCM_ACCEPT || (r >= 0 && r < MLCM_REJ__COUNT));
+    FUZZ_CHECK(FUZZ_REASON_OK(r));
 
     fix = m;
     mlcm_name_put(fix.domain, d->name);

@@ -10,7 +10,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
   static uint8_t again[4096];
   const fuzz_world *fw = fuzz_worlds();
   if (size > (size_t)1 << 20) return 0;
-  if (mlcm_decode_status(data, (int)size, &m) != MLCM_ACCEPT) return 0;
+  if (mlcm_status_parse(data, (int)size, &m) != MLCM_ACCEPT) return 0;
   int n = mcplan_planner_status_t_encode(again, 0, sizeof again, &m);
   FUZZ_CHECK(n == (int)size && !memcmp(again, data, size));
   char name[17];
@@ -20,7 +20,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
   for (int k = 0; k < 2; k++) {
     const mcp_domain *d = fw[k].d;
     int r = mlcm_status_check(&m, d, FUZZ_RUN, FUZZ_CYCLE);
-    FUZZ_CHECK(r == MLCM_ACCEPT || (r >= 0 && r < MLCM_REJ__COUNT));
+    FUZZ_CHECK(FUZZ_REASON_OK(r));
     if (r != MLCM_ACCEPT) continue;
     FUZZ_CHECK(m.best_len >= 0 && m.best_len <= 64);
     FUZZ_CHECK(m.planner >= 0 && m.planner < MCP_PLANNER__COUNT);

@@ -1,7 +1,10 @@
 /* The terrain message (world -> planner): decode and check. An accepted
  * terrain has finite, ordered, non-overlapping platforms and carries its
  * own fingerprint. Each input is checked again with its fingerprint made
- * right, so the platform checks are reached by mutated platforms too. */
+ * right, so the platform checks are reached by mutated platforms too.
+ * Then the planner's own path (mlcm_terrain_accept, the source it builds
+ * its model from) for both domains, and for biped2d the model itself is
+ * built from that source, as the planner would. */
 #include <math.h>
 #include <string.h>
 
@@ -12,17 +15,34 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
   static mcplan_terrain_t m;
   static uint8_t again[32768];
   if (size > (size_t)1 << 20) return 0;
-  if (mlcm_decode_terrain(data, (int)size, &m) != MLCM_ACCEPT) return 0;
+  if (mlcm_terrain_parse(data, (int)size, &m) != MLCM_ACCEPT) return 0;
   int n = mcplan_terrain_t_encode(again, 0, sizeof again, &m);
   FUZZ_CHECK(n == (int)size && !memcmp(again, data, size));
+  const fuzz_world *fw = fuzz_worlds();
+  static mcplan_terrain_t acc;
+  for (int k = 0; k < 2; k++) {
+    int r = mlcm_terrain_accept(data, (int)size, fw[k].d, &acc);
+    FUZZ_CHECK(FUZZ_REASON_OK(r));
+    if (r != MLCM_ACCEPT) continue;
+    mlcm_terrain_src src;
+    mlcm_terrain_source(&acc, &src);
+    FUZZ_CHECK(strlen(src.kind) <= 16);
+    if (k != 0) continue;
+    mcp_world_cfg wc = {"biped2d", NULL, 0, NULL};
+    mlcm_terrain_world_cfg(&src, &wc);
+    char why[256];
+    mcp_world *w = mcp_world_create(&wc, why, sizeof why);
+    if (w) mcp_world_free(w);
+    else FUZZ_CHECK(why[0] != '\0');
+  }
   int64_t id = mlcm_terrain_id(&m);
   FUZZ_CHECK(id != 0);
   int r = mlcm_terrain_check(&m);
-  FUZZ_CHECK(r == MLCM_ACCEPT || (r >= 0 && r < MLCM_REJ__COUNT));
+  FUZZ_CHECK(FUZZ_REASON_OK(r));
   if (r != MLCM_ACCEPT) {
     m.terrain_id = id;
     r = mlcm_terrain_check(&m);
-    FUZZ_CHECK(r == MLCM_ACCEPT || (r >= 0 && r < MLCM_REJ__COUNT));
+    FUZZ_CHECK(FUZZ_REASON_OK(r));
     if (r != MLCM_ACCEPT) return 0;
   }
   FUZZ_CHECK(m.n_platforms >= 0 && m.n_platforms <= MCPLAN_TERRAIN_T_MAX_PLATFORMS);
