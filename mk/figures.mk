@@ -11,7 +11,12 @@
 
 FIGURES_ENV = $(foreach v,$(filter FIG_% FIG5_%,$(.VARIABLES)),$(v)='$($(v))')
 
+# SLURM=1: the same sweeps as Slurm job arrays (mk/slurm.mk).
+ifeq ($(SLURM),1)
+figures: figures-slurm
+else
 figures: figures-planar figures-cassie
+endif
 
 figures-planar: all
 	$(FIGURES_ENV) BUILD=$(BUILD) bash tools/figures.sh
