@@ -252,6 +252,10 @@ say "ok: 1: array of 4 shards and the merge job in $(($(date +%s) - t)) s"
 sweep -d "$S/sweep1" --name check1 "${opts[@]}" -- "${grid[@]}" >"$S/again.out"
 grep -q 'nothing to submit' "$S/again.out" || fail "1: a finished sweep was submitted again: $(cat "$S/again.out")"
 say "ok: 1: resubmitting a finished sweep submits nothing"
+rc=0
+sweep -d "$S/sweep1" --name check1 "${opts[@]}" -- "${grid[@]}" --cp 2 >"$S/other.out" 2>&1 || rc=$?
+[ "$rc" = 2 ] && grep -q 'holds another sweep' "$S/other.out" || fail "1: another grid into the same directory was not refused (exit $rc)"
+say "ok: 1: another sweep into the same directory is refused (exit 2)"
 
 # --- 2. a shard cancelled mid-run, then resubmitted -----------------------
 t=$(date +%s)
@@ -260,6 +264,10 @@ sweep -d "$d2" --name check2 "${opts[@]}" -- "${grid[@]}" | tee "$S/sweep2.out"
 array=$(sed -n 's/.*job array \([0-9]*\):.*/\1/p' "$S/sweep2.out")
 merge=$(sed -n 's/.*merge job \([0-9]*\) .*/\1/p' "$S/sweep2.out")
 [ -n "$array" ] && [ -n "$merge" ] || fail "2: no job ids in the output of slurm-sweep.sh"
+rc=0
+sweep -d "$d2" --name check2 "${opts[@]}" -- "${grid[@]}" >"$S/twice.out" 2>&1 || rc=$?
+[ "$rc" = 2 ] && grep -q 'still in the queue' "$S/twice.out" || fail "2: a second submission while the first is queued was not refused (exit $rc)"
+say "ok: 2: submitting again while the jobs are queued is refused (exit 2)"
 victim=$d2/shards/shard-2.csv
 for ((i = 0; i < 1200; i++)); do
   [ -f "$victim" ] && [ "$(wc -l <"$victim")" -ge 4 ] && break
@@ -282,6 +290,8 @@ st=$(job_state "${array}_1")
 st=$(job_state "$merge")
 [ "$st" = CANCELLED ] || fail "2: merge job $merge is $st after a shard was cancelled, not CANCELLED"
 [ -f "$d2/results.csv" ] && fail "2: a results file was merged from an incomplete sweep"
+sweep -d "$d2" --status | tee "$S/status.out"
+grep -q '3 of 4 shards done' "$S/status.out" || fail "2: --status does not show 3 of 4 shards done"
 say "ok: 2: task ${array}_1 cancelled with $cut_rows rows written ($kept of them checked), merge job $merge cancelled with it"
 sweep -d "$d2" --name check2 "${opts[@]}" -- "${grid[@]}" | tee "$S/resubmit.out"
 grep -q 'shards 2 of 4 (tasks 1)' "$S/resubmit.out" || fail "2: the resubmission did not run shard 2 alone"

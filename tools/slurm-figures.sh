@@ -73,11 +73,11 @@ for p in "${parts[@]}"; do
     [ -n "$b4" ] && grids+=(--grid "$common --planner uct,mcds --horizon $HORIZON --budget $b4 --noise 0")
     BUILD=$build bash "$root/tools/slurm-sweep.sh" -d "$OUT/slurm-planar" --name fig34 \
       -n "${FIG_SHARDS:-32}" --out "$OUT/results.csv" --summary "$OUT/summary" "${opts[@]}" "${grids[@]}" \
-      --then "$then_env bash tools/figures.sh"
+      --then "$then_env bash tools/figures.sh && { echo; echo \"\$SWEEP_COST\"; } >>$(printf %q "$OUT/figures.md")"
   else
     BUILD=$build bash "$root/tools/slurm-sweep.sh" -d "$OUT/slurm-cassie" --name fig5 \
       -n "${FIG5_SHARDS:-32}" --out "$OUT/cassie-results.csv" --summary "$OUT/cassie-summary" "${opts[@]}" \
       --grid "--domain cassie --terrain $TR5 --planner blind,uct,mcds --horizon $H5 --budget $B5 --noise 0 --duration $D5 --trials $T5 --seed $SEED" \
-      --then "$then_env bash tools/figure5.sh"
+      --then "$then_env bash tools/figure5.sh && { echo; echo \"\$SWEEP_COST\"; } >>$(printf %q "$OUT/figure5.md")"
   fi
 done

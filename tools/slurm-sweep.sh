@@ -38,6 +38,7 @@ they resume their files, so only missing trials run.
       --out FILE        merged results (DIR/results.csv)
       --summary PREFIX  summary files PREFIX.csv, .md, .txt (DIR/summary)
       --then CMD        shell command the merge job runs last, in the checkout
+                        (\$SWEEP_COST: a sentence on the shards' wall time)
       --setup CMD       shell command every job runs first (module load ...)
       --sbatch ARG      one more sbatch argument for every job (repeatable)
       --name NAME       job name prefix (mcplan)
@@ -211,10 +212,11 @@ k=\$((SLURM_ARRAY_TASK_ID + 1))
 csv=\$dir/shards/shard-\$k.csv
 echo "shard \$k/$shards: job \${SLURM_ARRAY_JOB_ID}_\${SLURM_ARRAY_TASK_ID} on \$(hostname), \$(date -u +%FT%TZ)"
 rm -f "\$dir/shards/shard-\$k.done"
+t0=\$(date +%s)
 $(for g in "${norm[@]}"; do
   echo "$q_exe ${g}--resume --shard \$k/$shards -j \${SLURM_CPUS_PER_TASK:-1} --out \"\$csv\" >/dev/null"
 done)
-echo "\${SLURM_ARRAY_JOB_ID}_\${SLURM_ARRAY_TASK_ID} \$(date -u +%FT%TZ)" >"\$dir/shards/shard-\$k.done"
+echo "\${SLURM_ARRAY_JOB_ID}_\${SLURM_ARRAY_TASK_ID} \$(date -u +%FT%TZ) \$((\$(date +%s) - t0))" >"\$dir/shards/shard-\$k.done"
 echo "shard \$k/$shards: done, \$((\$(wc -l <"\$csv") - 1)) rows in \$csv"
 EOF
 )
@@ -239,9 +241,14 @@ rm -f "\$tmp"
 $q_exe --merge "\$tmp" "\${files[@]}" >/dev/null
 mv -f "\$tmp" "\$out"
 $q_exe --report "\$out" --summary "\$sum.csv" --summary-md "\$sum.md" >"\$sum.txt"
+# What the sweep cost: the wall time of each shard's last run (resumed
+# shards count only their last part), for the --then command.
+SWEEP_COST=\$(cat "\$dir"/shards/shard-*.done | awk -v n=$shards '{ s += \$3; if (\$3 > m) m = \$3 }
+  END { printf "On Slurm: %d shards, %d s of shard wall time in all, the longest %d s.", n, s, m }')
+export SWEEP_COST
 cd $q_root
 $(printf '%s\n' "$then_cmd")
-echo "job \$SLURM_JOB_ID \$(date -u +%FT%TZ): $shards shards, \$((\$(wc -l <"\$out") - 1)) rows in \$out" >"\$dir/merged.done"
+echo "job \$SLURM_JOB_ID \$(date -u +%FT%TZ): $shards shards, \$((\$(wc -l <"\$out") - 1)) rows in \$out. \$SWEEP_COST" >"\$dir/merged.done"
 cat "\$sum.txt"
 cat "\$dir/merged.done"
 EOF
