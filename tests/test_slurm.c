@@ -36,13 +36,27 @@ static char *slurp(const char *path) {
   return s;
 }
 
+/* The sanitizer build's programs are several times slower: the same check
+ * with 3 trials a point instead of 8 keeps it near a minute. */
+#if defined(__SANITIZE_ADDRESS__)
+#define TRIALS 3
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define TRIALS 3
+#endif
+#endif
+#ifndef TRIALS
+#define TRIALS 8
+#endif
+
 static int run_check(void **st) {
   (void)st;
   const char *b = getenv("BUILD");
   snprintf(logpath, sizeof logpath, "/tmp/mcp_test_slurm_%ld.log", (long)getpid());
   char cmd[512];
-  snprintf(cmd, sizeof cmd, "BUILD=%s bash tools/slurm-check.sh >%s 2>&1",
-           b && *b ? b : "build", logpath);
+  snprintf(cmd, sizeof cmd,
+           "BUILD=%s MCPLAN_SLURM_TRIALS=%d bash tools/slurm-check.sh >%s 2>&1",
+           b && *b ? b : "build", TRIALS, logpath);
   int r = system(cmd);
   status = WIFEXITED(r) ? WEXITSTATUS(r) : -1;
   out = slurp(logpath);

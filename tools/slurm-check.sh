@@ -15,7 +15,8 @@
 # scratch directory (a job step). It fails, saying why, where Slurm cannot
 # run: not root, packages missing, no free ports.
 #   BUILD=build (the programs under test); MCPLAN_SLURM_PORT=16817 (first
-#   port tried); MCPLAN_SLURM_KEEP=1 keeps the scratch directory.
+#   port tried); MCPLAN_SLURM_TRIALS=8 (trials a point of sweeps 1 and 2);
+#   MCPLAN_SLURM_KEEP=1 keeps the scratch directory.
 set -euo pipefail
 me=slurm-check
 say() { echo "$me: $*"; }
@@ -230,8 +231,12 @@ rows() { echo $(($(wc -l <"$1") - 1)); }
 sweep() { BUILD=$build SWEEP_POLL=0.5 bash "$root/tools/slurm-sweep.sh" "$@"; }
 job_state() { scontrol -o show job "$1" | sed -n 's/.*JobState=\([A-Z_]*\).*/\1/p' | head -n 1; }
 
+# 10 configurations x 8 trials, 2-3 CPU seconds a shard (a sanitizer build,
+# several times slower, passes fewer: tests/test_slurm.c).
+trials=${MCPLAN_SLURM_TRIALS:-8}
+[[ $trials =~ ^[0-9]+$ ]] && [ "$trials" -ge 3 ] || fail "MCPLAN_SLURM_TRIALS: expected 3 or more, got '$trials'"
 grid=(--planner blind,uct,mcds --horizon 0.6,1.2 --budget 30 --noise 0,0.1
-      --duration 4 --trials 8 --seed 7)
+      --duration 4 --trials "$trials" --seed 7)
 opts=(-n 4 --partition check --time 00:05:00 --merge-time 00:05:00)
 
 # --- 1. a sweep: 4 shards and the merge ----------------------------------
