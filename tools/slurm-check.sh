@@ -244,8 +244,9 @@ t=$(date +%s)
 "$exe" "${grid[@]}" --quiet -j "$ncpu" --out "$S/local.csv" >/dev/null
 say "local run: $(rows "$S/local.csv") trials in $(($(date +%s) - t)) s"
 t=$(date +%s)
-sweep -d "$S/sweep1" --name check1 "${opts[@]}" -- "${grid[@]}" | tee "$S/sweep1.out"
-wait_queue 120
+sweep -d "$S/sweep1" --name check1 --wait "${opts[@]}" -- "${grid[@]}" | tee "$S/sweep1.out" ||
+  fail "1: slurm-sweep.sh --wait did not end well"
+wait_queue 10
 grep -q '^job ' "$S/sweep1/merged.done" 2>/dev/null || fail "1: the merge job did not finish (logs in $S/sweep1/logs)"
 same "$S/local.csv" "$S/sweep1/results.csv" "1: 4 shards + merge"
 for f in summary.csv summary.md summary.txt; do

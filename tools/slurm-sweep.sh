@@ -38,7 +38,7 @@ they resume their files, so only missing trials run.
       --out FILE        merged results (DIR/results.csv)
       --summary PREFIX  summary files PREFIX.csv, .md, .txt (DIR/summary)
       --then CMD        shell command the merge job runs last, in the checkout
-                        (\$SWEEP_COST: a sentence on the shards' wall time)
+                        ($SWEEP_COST: a sentence on the shards' wall time)
       --setup CMD       shell command every job runs first (module load ...)
       --sbatch ARG      one more sbatch argument for every job (repeatable)
       --name NAME       job name prefix (mcplan)
