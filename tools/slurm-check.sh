@@ -31,7 +31,7 @@ exe=$build/mcplan-experiment
 for v in $(compgen -e | grep -E '^(SLURM|SBATCH|SALLOC|SRUN)_' || true); do unset "$v"; done
 
 [ "$(id -u)" = 0 ] || cannot "it needs root (slurmd runs as root to start jobs); run as root"
-for c in munged mungekey munge unmunge slurmctld slurmd sbatch squeue sinfo scancel scontrol ss; do
+for c in munged mungekey munge unmunge slurmctld slurmd sbatch squeue sinfo scancel scontrol ss flock; do
   command -v "$c" >/dev/null || cannot "$c not found: install slurm-wlm and munge (bash tools/install-deps.sh)"
 done
 [ -x "$exe" ] || fail "$exe not built (make)"
@@ -40,8 +40,11 @@ command -v gnuplot >/dev/null || cannot "gnuplot not found (bash tools/install-d
 host=$(hostname -s)
 ncpu=$(nproc)
 # Two free TCP ports (slurmctld, slurmd); a few pairs are tried so that two
-# checks (two checkouts) can run at once.
+# checks (two checkouts) can run at once. A lock keeps two checks from
+# choosing the same pair: held from the choice until the daemons listen.
 port_used() { ss -Htln "sport = :$1" | grep -q .; }
+exec 9>"${TMPDIR:-/tmp}/mcplan-slurm-check.lock"
+flock -w 120 9 || cannot "another slurm-check has held ${TMPDIR:-/tmp}/mcplan-slurm-check.lock for 2 minutes"
 base=${MCPLAN_SLURM_PORT:-16817}
 port=""
 for ((p = base; p < base + 100; p += 10)); do
@@ -130,7 +133,7 @@ need_alive() {
 start() { # name logfile command... : in the background, in the scratch dir
   local name=$1 log=$2
   shift 2
-  (cd "$S" && exec "$@" >"$log" 2>&1 </dev/null) &
+  (cd "$S" && exec "$@" >"$log" 2>&1 </dev/null 9>&-) &
   daemons+=("$name $!")
 }
 
@@ -200,6 +203,8 @@ for ((i = 0; i < 300; i++)); do
   sleep 0.1
 done
 [ "$state" = idle ] || fail "node $host is '${state:-not known}' after 30 s, not idle"
+flock -u 9
+exec 9>&-
 say "cluster up in $S: $host, $ncpu CPUs, ports $port/$((port + 1)), daemons ${daemons[*]}"
 sinfo
 

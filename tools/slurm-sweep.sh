@@ -35,6 +35,7 @@ they resume their files, so only missing trials run.
   -c, --cpus N          CPUs per shard task; the task runs -j N workers (1)
   -A, --account A       sbatch --account for every job
       --merge-time T    time limit of the merge job (00:30:00)
+      --throttle M      at most M shard tasks running at once (--array=...%M)
       --out FILE        merged results (DIR/results.csv)
       --summary PREFIX  summary files PREFIX.csv, .md, .txt (DIR/summary)
       --then CMD        shell command the merge job runs last, in the checkout
@@ -56,7 +57,7 @@ EOF
 }
 
 dir="" shards=8 partition="" ttime="" cpus=1 account="" merge_time=00:30:00
-out="" summary="" then_cmd="" setup="" name=mcplan wait=0 status=0 dry=0
+out="" summary="" then_cmd="" setup="" name=mcplan wait=0 status=0 dry=0 throttle=""
 sbatch_extra=() grids=()
 need() { [ $# -ge 2 ] && [ -n "$2" ] || die "$1: expected a value"; }
 while [ $# -gt 0 ]; do
@@ -68,6 +69,7 @@ while [ $# -gt 0 ]; do
     -c|--cpus) need "$@"; cpus=$2; shift 2 ;;
     -A|--account) need "$@"; account=$2; shift 2 ;;
     --merge-time) need "$@"; merge_time=$2; shift 2 ;;
+    --throttle) need "$@"; throttle=$2; shift 2 ;;
     --out) need "$@"; out=$2; shift 2 ;;
     --summary) need "$@"; summary=$2; shift 2 ;;
     --then) need "$@"; then_cmd=$2; shift 2 ;;
@@ -88,6 +90,7 @@ done
 [[ $shards =~ ^[1-9][0-9]*$ ]] && [ "$shards" -le 100000 ] || die "--shards: expected 1 to 100000, got '$shards'"
 [[ $cpus =~ ^[1-9][0-9]*$ ]] && [ "$cpus" -le 256 ] || die "--cpus: expected 1 to 256, got '$cpus'"
 [[ $name =~ ^[A-Za-z0-9_.-]+$ ]] || die "--name: letters, digits, _ . - only, got '$name'"
+[ -z "$throttle" ] || [[ $throttle =~ ^[1-9][0-9]*$ ]] || die "--throttle: expected a count >= 1, got '$throttle'"
 
 root=$(cd "$(dirname "$0")/.." && pwd)
 build=${BUILD:-build}
@@ -288,7 +291,7 @@ array=""
 dep=()
 if [ ${#missing[@]} -gt 0 ]; then
   list=$(printf '%s\n' "${missing[@]}" | ranges)
-  args=(--job-name="$name-shards" --array="$list" --cpus-per-task="$cpus"
+  args=(--job-name="$name-shards" --array="$list${throttle:+%$throttle}" --cpus-per-task="$cpus"
         --chdir="$root" --output="$dir/logs/%x-%A_%a.out" "${common[@]}")
   [ -n "$ttime" ] && args+=(--time="$ttime")
   array=$(run "${args[@]}" "$dir/shard.sh")
