@@ -296,6 +296,9 @@ scancel "${array}_1"
 wait_queue 120
 [ -f "$d2/shards/shard-2.done" ] && fail "2: shard 2 ran to its end despite scancel"
 cut_rows=$(rows "$victim")
+# And the end of a write cut short (a full disk, a lost node): half a row
+# without its newline, which the resumed shard must drop and run again.
+tail -n 1 "$victim" | head -c 30 >>"$victim"
 st=$(job_state "${array}_1")
 [ "$st" = CANCELLED ] || fail "2: task ${array}_1 is $st, not CANCELLED"
 st=$(job_state "$merge")
@@ -303,7 +306,7 @@ st=$(job_state "$merge")
 [ -f "$d2/results.csv" ] && fail "2: a results file was merged from an incomplete sweep"
 sweep -d "$d2" --status | tee "$S/status.out"
 grep -q '3 of 4 shards done' "$S/status.out" || fail "2: --status does not show 3 of 4 shards done"
-say "ok: 2: task ${array}_1 cancelled with $cut_rows rows written ($kept of them checked), merge job $merge cancelled with it"
+say "ok: 2: task ${array}_1 cancelled with $cut_rows rows written ($kept of them checked), merge job $merge cancelled with it; a torn half row appended"
 sweep -d "$d2" --name check2 "${opts[@]}" -- "${grid[@]}" | tee "$S/resubmit.out"
 grep -q 'shards 2 of 4 (tasks 1)' "$S/resubmit.out" || fail "2: the resubmission did not run shard 2 alone"
 wait_queue 120
