@@ -287,15 +287,15 @@ for ((i = 0; i < 1200; i++)); do
 done
 [ -f "$d2/shards/shard-2.done" ] && fail "2: shard 2 finished before it could be cancelled (make its trials longer)"
 [ -f "$victim" ] && [ "$(wc -l <"$victim")" -ge 4 ] || fail "2: shard 2 wrote no rows in 60 s"
-# The rows it has written (all whole lines but the last, which may still be
-# growing): they must survive, verbatim, wall-clock columns and all.
-sed -n '2,$p' "$victim" | sed '$d' >"$S/kept.csv"
-kept=$(wc -l <"$S/kept.csv")
-[ "$kept" -ge 1 ] || fail "2: no whole row of shard 2 to check"
 scancel "${array}_1"
 wait_queue 120
+# The rows it wrote (its whole lines) must survive, verbatim, wall-clock
+# columns and all: they are not run again.
+if [ -n "$(tail -c 1 "$victim")" ]; then sed -n '2,$p' "$victim" | sed '$d'; else sed -n '2,$p' "$victim"; fi >"$S/kept.csv"
+kept=$(wc -l <"$S/kept.csv")
+[ "$kept" -ge 3 ] || fail "2: shard 2 has $kept whole rows after the scancel, expected 3 or more"
 [ -f "$d2/shards/shard-2.done" ] && fail "2: shard 2 ran to its end despite scancel"
-cut_rows=$(rows "$victim")
+cut_rows=$kept
 # And the end of a write cut short (a full disk, a lost node): half a row
 # without its newline, which the resumed shard must drop and run again.
 tail -n 1 "$victim" | head -c 30 >>"$victim"
@@ -306,7 +306,7 @@ st=$(job_state "$merge")
 [ -f "$d2/results.csv" ] && fail "2: a results file was merged from an incomplete sweep"
 sweep -d "$d2" --status | tee "$S/status.out"
 grep -q '3 of 4 shards done' "$S/status.out" || fail "2: --status does not show 3 of 4 shards done"
-say "ok: 2: task ${array}_1 cancelled with $cut_rows rows written ($kept of them checked), merge job $merge cancelled with it; a torn half row appended"
+say "ok: 2: task ${array}_1 cancelled with $kept rows written, merge job $merge cancelled with it; a torn half row appended"
 sweep -d "$d2" --name check2 "${opts[@]}" -- "${grid[@]}" | tee "$S/resubmit.out"
 grep -q 'shards 2 of 4 (tasks 1)' "$S/resubmit.out" || fail "2: the resubmission did not run shard 2 alone"
 wait_queue 120
