@@ -141,7 +141,7 @@ fi
 for cmd in sbatch squeue; do
   [ "$dry" = 1 ] || command -v $cmd >/dev/null || die "$cmd not found: this is not a Slurm login node (or: module load slurm)"
 done
-norm=()
+norm=() words=()
 for g in "${grids[@]}"; do
   # Each grid is kept quoted (printf %q), so this only splits it into words.
   eval "words=($g)"
