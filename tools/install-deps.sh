@@ -6,11 +6,7 @@ set -eu
 pkgs="build-essential pkg-config libmujoco-dev libmujoco-samples liblcm-dev
 liblcm-bin liblcm-java libcmocka-dev default-jdk-headless gnuplot-nox xvfb
 valgrind clang iproute2 parallel libjchart2d-java libglfw3-dev zlib1g-dev xauth
-<<<<<<< HEAD
-libgl1-mesa-dri python3"
-=======
-libgl1-mesa-dri slurm-wlm munge"
->>>>>>> slurm
+libgl1-mesa-dri python3 slurm-wlm munge"
 missing=""
 for p in $pkgs; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" \
