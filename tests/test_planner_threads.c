@@ -4,6 +4,7 @@
  * smaller than the horizon still avoids a known fall (cut plans). */
 #include <math.h>
 #include <setjmp.h>
+#include <stdatomic.h>
 #include <stdarg.h>
 #include <stddef.h>
 #include <stdint.h>
@@ -17,27 +18,7 @@
 #include "support/alloc.h"
 #include "support/toy.h"
 
-enum { MAX_T = 3 };
-
-/* A toy whose worker threads each get their own copy (the toy counts its
- * calls, so it cannot be shared). */
-typedef struct toy_mt {
-  toy main;
-  toy extra[MAX_T - 1];
-  void *extra_ptr[MAX_T - 1];
-} toy_mt;
-
-static void toy_mt_init(toy_mt *m, int kind, int n_actions, uint64_t salt) {
-  toy_init(&m->main, kind, n_actions);
-  m->main.salt = salt;
-  for (int i = 0; i < MAX_T - 1; i++) {
-    toy_init(&m->extra[i], kind, n_actions);
-    m->extra[i].salt = salt;
-    m->extra_ptr[i] = &m->extra[i];
-  }
-  m->main.dom.worker_ctx = m->extra_ptr;
-  m->main.dom.n_worker_ctx = MAX_T - 1;
-}
+enum { MAX_T = TOY_MT };
 
 static mcp_planner *make(const mcp_planner_cfg *cfg, const mcp_domain *dom) {
   int err = 99;
@@ -48,24 +29,8 @@ static mcp_planner *make(const mcp_planner_cfg *cfg, const mcp_domain *dom) {
 }
 
 static void drop(mcp_planner *p) {
-  mcp_planner_fini(p);
+  mcp_planner_free(p);
   toy_planner_free(p);
-}
-
-static int stats_equal(const mcp_cycle_stats *x, const mcp_cycle_stats *y) {
-  if (x->sim_seconds != y->sim_seconds || x->rollouts != y->rollouts ||
-      x->nodes_used != y->nodes_used || x->nodes_free != y->nodes_free ||
-      x->high_water != y->high_water || x->end != y->end ||
-      x->best_reward != y->best_reward || x->best_len != y->best_len ||
-      x->best_cut != y->best_cut)
-    return 0;
-  return memcmp(x->best_plan, y->best_plan, sizeof(int) * (size_t)x->best_len) == 0;
-}
-
-static void world_step(toy *t, toy_state *s, int action) {
-  mcp_features f = {0};
-  t->dom.advance(t->dom.ctx, s, action, t->dom.cycle, &f);
-  if (s->fallen) toy_start(s);
 }
 
 /* Planners with 1, 2 and 3 threads in lockstep on the hash world, for
@@ -105,10 +70,10 @@ static void test_toy_threads_lockstep(void **st) {
           }
           for (int t = 1; t < MAX_T; t++) {
             assert_int_equal(a[t], a[0]);
-            assert_true(stats_equal(&cs[t], &cs[0]));
+            assert_true(toy_stats_equal(&cs[t], &cs[0]));
           }
           rollouts += cs[0].rollouts;
-          world_step(&w, &s, exec);
+          toy_world_step(&w, &s, exec);
           exec = a[0];
         }
         assert_true(rollouts > 120);
@@ -165,9 +130,9 @@ static void test_random_threads(void **st) {
       }
       for (int t = 1; t < MAX_T; t++) {
         assert_int_equal(a[t], a[0]);
-        assert_true(stats_equal(&cs[t], &cs[0]));
+        assert_true(toy_stats_equal(&cs[t], &cs[0]));
       }
-      world_step(&w, &s, exec);
+      toy_world_step(&w, &s, exec);
       exec = a[0];
     }
     for (int t = 0; t < MAX_T; t++) drop(p[t]);
@@ -204,7 +169,7 @@ static void test_biped2d_threads_lockstep(void **st) {
         assert_int_equal(mcp_planner_plan(p[t], state, exec, NULL, &a[t], &cs[t]), MCP_OK);
       for (int t = 1; t < MAX_T; t++) {
         assert_int_equal(a[t], a[0]);
-        assert_true(stats_equal(&cs[t], &cs[0]));
+        assert_true(toy_stats_equal(&cs[t], &cs[0]));
       }
       assert_true(cs[0].rollouts > 0);
       mcp_features f = {0};
@@ -248,7 +213,7 @@ static void test_cassie_threads_lockstep(void **st) {
     for (int t = 0; t < 2; t++)
       assert_int_equal(mcp_planner_plan(p[t], state, exec, NULL, &a[t], &cs[t]), MCP_OK);
     assert_int_equal(a[1], a[0]);
-    assert_true(stats_equal(&cs[1], &cs[0]));
+    assert_true(toy_stats_equal(&cs[1], &cs[0]));
     assert_true(cs[0].rollouts > 0);
     mcp_features f = {0};
     assert_int_equal(d->advance(d->ctx, state, exec, d->cycle, &f), MCP_OK);
@@ -257,6 +222,63 @@ static void test_cassie_threads_lockstep(void **st) {
   free(state);
   for (int t = 0; t < 2; t++) drop(p[t]);
   mcp_world_free(w);
+}
+
+
+/* Every worker runs rollouts. In the first cycle each context's first
+ * rollout segment waits (up to 10 s) until every context has reached its
+ * own (the caller's skips its prediction), so a batch of at least as many
+ * rollouts as threads must reach all of them; then every context,
+ * workers included, has advanced states, and the plans still match one
+ * thread's. A planner that ran everything on the caller's thread would
+ * leave the meeting one short and the workers' counts at zero. */
+static void test_every_worker_advances(void **st) {
+  (void)st;
+  for (int kind = MCP_PLANNER_UCT; kind <= MCP_PLANNER_MCDS; kind++) {
+    for (int threads = 2; threads <= MAX_T; threads++) {
+      toy_mt m, one;
+      toy_mt_init(&m, TOY_HASH, 6, 5);
+      toy_mt_init(&one, TOY_HASH, 6, 5);
+      toy_meet meet = {threads, 0};
+      m.main.meet = &meet;
+      m.main.meet_skip = 1;
+      for (int i = 0; i < threads - 1; i++) m.extra[i].meet = &meet;
+      mcp_planner_cfg cfg;
+      mcp_planner_cfg_default(&cfg, (mcp_planner_kind)kind);
+      cfg.horizon = 1.8;
+      cfg.budget = 9.0;
+      cfg.batch = 4;
+      cfg.threads = threads;
+      mcp_planner *p = make(&cfg, &m.main.dom);
+      cfg.threads = 1;
+      mcp_planner *q = make(&cfg, &one.main.dom);
+      toy w;
+      toy_init(&w, TOY_HASH, 6);
+      w.salt = 5;
+      toy_state s;
+      toy_start(&s);
+      int exec = 0;
+      for (int cyc = 0; cyc < 10; cyc++) {
+        int a, b;
+        mcp_cycle_stats cs, cq;
+        assert_int_equal(mcp_planner_plan(p, &s, exec, NULL, &a, &cs), MCP_OK);
+        assert_int_equal(mcp_planner_plan(q, &s, exec, NULL, &b, &cq), MCP_OK);
+        assert_int_equal(a, b);
+        assert_true(toy_stats_equal(&cs, &cq));
+        if (cyc == 0) assert_int_equal(atomic_load(&meet.arrived), threads);
+        toy_world_step(&w, &s, exec);
+        exec = a;
+      }
+      assert_true(m.main.advances > 10);
+      for (int i = 0; i < threads - 1; i++) {
+        assert_int_equal(m.extra[i].met, 1);
+        assert_true(m.extra[i].advances > 0);
+      }
+      for (int i = threads - 1; i < MAX_T - 1; i++) assert_int_equal(m.extra[i].advances, 0);
+      drop(p);
+      drop(q);
+    }
+  }
 }
 
 static void test_no_allocation_threads(void **st) {
@@ -270,17 +292,8 @@ static void test_no_allocation_threads(void **st) {
     mcp_planner *p = make(&cfg, &m.main.dom);
     toy w;
     toy_init(&w, TOY_HASH, 6);
-    toy_state s;
-    toy_start(&s);
-    int exec = 0;
     test_alloc_counts before = test_alloc_get();
-    for (int cyc = 0; cyc < 100; cyc++) {
-      int a;
-      mcp_cycle_stats cs;
-      assert_int_equal(mcp_planner_plan(p, &s, exec, NULL, &a, &cs), MCP_OK);
-      world_step(&w, &s, exec);
-      exec = a;
-    }
+    assert_int_equal(toy_walk(p, &w, 100), MCP_OK);
     assert_int_equal(test_alloc_since(before), 0);
     drop(p);
   }
@@ -322,7 +335,7 @@ static void test_thread_config(void **st) {
   p = toy_planner_new(&cfg, &t.dom, &err);
   assert_non_null(p);
   drop(p);
-  mcp_planner_fini(NULL);
+  mcp_planner_free(NULL);
 }
 
 /* --threads and --batch, shared by every program. */
@@ -418,6 +431,7 @@ int main(void) {
       cmocka_unit_test(test_random_threads),
       cmocka_unit_test(test_biped2d_threads_lockstep),
       cmocka_unit_test(test_cassie_threads_lockstep),
+      cmocka_unit_test(test_every_worker_advances),
       cmocka_unit_test(test_no_allocation_threads),
       cmocka_unit_test(test_thread_config),
       cmocka_unit_test(test_thread_flags),
