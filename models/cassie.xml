@@ -72,7 +72,7 @@
 <mujoco model="cassie-mcplan">
   <compiler eulerseq="zyx" angle="degree" autolimits="true"/>
 
-  <option timestep="0.004" solver="Newton" iterations="20" tolerance="1e-8"/>
+  <option timestep="0.004" solver="Newton" iterations="20" tolerance="1e-8" collision="predefined"/>
 
   <size nkey="1"/>
 
@@ -108,25 +108,12 @@
     <geom name="floor" type="plane" size="0 0 0.125" contype="0" conaffinity="1" condim="3"
           rgba="0.3 0.4 0.5 1"/>
 
-    <!-- barrier pool, parked off-course (placed by the course generator) -->
-    <geom name="barrier0"  class="barrier" pos="0 100 -5"/>
-    <geom name="barrier1"  class="barrier" pos="0 101 -5"/>
-    <geom name="barrier2"  class="barrier" pos="0 102 -5"/>
-    <geom name="barrier3"  class="barrier" pos="0 103 -5"/>
-    <geom name="barrier4"  class="barrier" pos="0 104 -5"/>
-    <geom name="barrier5"  class="barrier" pos="0 105 -5"/>
-    <geom name="barrier6"  class="barrier" pos="0 106 -5"/>
-    <geom name="barrier7"  class="barrier" pos="0 107 -5"/>
-    <geom name="barrier8"  class="barrier" pos="0 108 -5"/>
-    <geom name="barrier9"  class="barrier" pos="0 109 -5"/>
-    <geom name="barrier10" class="barrier" pos="0 110 -5"/>
-    <geom name="barrier11" class="barrier" pos="0 111 -5"/>
 
     <body name="pelvis" pos="0 0 1.1">
       <freejoint name="root"/>
       <inertial pos="0.05066 0.000346 0.02841" mass="10.33"
                 fullinertia="0.085821 0.049222 0.08626 1.276e-05 -0.00016022 -0.000414"/>
-      <geom class="body" type="box" size="0.1 0.12 0.09" pos="0.03 0 0.03"/>
+      <geom name="pelvis" class="body" type="box" size="0.1 0.12 0.09" pos="0.03 0 0.03"/>
       <geom class="body" size="0.06" fromto="-0.04 0.14 0.01 0.02 0.14 0.01"/>
       <geom class="body" size="0.06" fromto="-0.04 -0.14 0.01 0.02 -0.14 0.01"/>
       <site name="imu" size="0.01" pos="0.03155 0 -0.07996"/>
@@ -269,7 +256,151 @@
         </body>
       </body>
     </body>
+    <!-- box pool, parked off-course (placed by the course or field
+         generator). A static body of its own, last, so that its geoms are
+         the tail of the geom list: src/cassie/step.c poses them once
+         instead of every step. -->
+    <body name="boxes">
+      <inertial pos="0 0 0" mass="1e-9" diaginertia="1e-12 1e-12 1e-12"/>
+      <geom name="barrier0"  class="barrier" pos="0 100 -5"/>
+      <geom name="barrier1"  class="barrier" pos="0 101 -5"/>
+      <geom name="barrier2"  class="barrier" pos="0 102 -5"/>
+      <geom name="barrier3"  class="barrier" pos="0 103 -5"/>
+      <geom name="barrier4"  class="barrier" pos="0 104 -5"/>
+      <geom name="barrier5"  class="barrier" pos="0 105 -5"/>
+      <geom name="barrier6"  class="barrier" pos="0 106 -5"/>
+      <geom name="barrier7"  class="barrier" pos="0 107 -5"/>
+      <geom name="barrier8"  class="barrier" pos="0 108 -5"/>
+      <geom name="barrier9"  class="barrier" pos="0 109 -5"/>
+      <geom name="barrier10" class="barrier" pos="0 110 -5"/>
+      <geom name="barrier11" class="barrier" pos="0 111 -5"/>
+      <geom name="barrier12" class="barrier" pos="0 112 -5"/>
+      <geom name="barrier13" class="barrier" pos="0 113 -5"/>
+      <geom name="barrier14" class="barrier" pos="0 114 -5"/>
+      <geom name="barrier15" class="barrier" pos="0 115 -5"/>
+      <geom name="barrier16" class="barrier" pos="0 116 -5"/>
+      <geom name="barrier17" class="barrier" pos="0 117 -5"/>
+      <geom name="barrier18" class="barrier" pos="0 118 -5"/>
+      <geom name="barrier19" class="barrier" pos="0 119 -5"/>
+      <geom name="barrier20" class="barrier" pos="0 120 -5"/>
+      <geom name="barrier21" class="barrier" pos="0 121 -5"/>
+      <geom name="barrier22" class="barrier" pos="0 122 -5"/>
+      <geom name="barrier23" class="barrier" pos="0 123 -5"/>
+      <geom name="barrier24" class="barrier" pos="0 124 -5"/>
+      <geom name="barrier25" class="barrier" pos="0 125 -5"/>
+      <geom name="barrier26" class="barrier" pos="0 126 -5"/>
+      <geom name="barrier27" class="barrier" pos="0 127 -5"/>
+      <geom name="barrier28" class="barrier" pos="0 128 -5"/>
+      <geom name="barrier29" class="barrier" pos="0 129 -5"/>
+      <geom name="barrier30" class="barrier" pos="0 130 -5"/>
+      <geom name="barrier31" class="barrier" pos="0 131 -5"/>
+      <geom name="barrier32" class="barrier" pos="0 132 -5"/>
+      <geom name="barrier33" class="barrier" pos="0 133 -5"/>
+      <geom name="barrier34" class="barrier" pos="0 134 -5"/>
+      <geom name="barrier35" class="barrier" pos="0 135 -5"/>
+      <geom name="barrier36" class="barrier" pos="0 136 -5"/>
+      <geom name="barrier37" class="barrier" pos="0 137 -5"/>
+      <geom name="barrier38" class="barrier" pos="0 138 -5"/>
+      <geom name="barrier39" class="barrier" pos="0 139 -5"/>
+      <geom name="barrier40" class="barrier" pos="0 140 -5"/>
+      <geom name="barrier41" class="barrier" pos="0 141 -5"/>
+      <geom name="barrier42" class="barrier" pos="0 142 -5"/>
+      <geom name="barrier43" class="barrier" pos="0 143 -5"/>
+      <geom name="barrier44" class="barrier" pos="0 144 -5"/>
+      <geom name="barrier45" class="barrier" pos="0 145 -5"/>
+      <geom name="barrier46" class="barrier" pos="0 146 -5"/>
+      <geom name="barrier47" class="barrier" pos="0 147 -5"/>
+      <geom name="barrier48" class="barrier" pos="0 148 -5"/>
+      <geom name="barrier49" class="barrier" pos="0 149 -5"/>
+      <geom name="barrier50" class="barrier" pos="0 150 -5"/>
+      <geom name="barrier51" class="barrier" pos="0 151 -5"/>
+      <geom name="barrier52" class="barrier" pos="0 152 -5"/>
+      <geom name="barrier53" class="barrier" pos="0 153 -5"/>
+      <geom name="barrier54" class="barrier" pos="0 154 -5"/>
+      <geom name="barrier55" class="barrier" pos="0 155 -5"/>
+      <geom name="barrier56" class="barrier" pos="0 156 -5"/>
+      <geom name="barrier57" class="barrier" pos="0 157 -5"/>
+      <geom name="barrier58" class="barrier" pos="0 158 -5"/>
+      <geom name="barrier59" class="barrier" pos="0 159 -5"/>
+      <geom name="barrier60" class="barrier" pos="0 160 -5"/>
+      <geom name="barrier61" class="barrier" pos="0 161 -5"/>
+      <geom name="barrier62" class="barrier" pos="0 162 -5"/>
+      <geom name="barrier63" class="barrier" pos="0 163 -5"/>
+    </body>
   </worldbody>
+
+  <!-- Collision pairs (collision="predefined"): the soles on the floor, then
+       slots that src/cassie/step.c fills every step with the robot geoms
+       whose bounding spheres reach a placed box (MuJoCo 2.2 would otherwise
+       test every robot geom against every world geom each step). -->
+  <contact>
+    <pair geom1="left-sole" geom2="floor" condim="3" friction="1 1 0.005 0.0001 0.0001" solref="0.005 1"/>
+    <pair geom1="right-sole" geom2="floor" condim="3" friction="1 1 0.005 0.0001 0.0001" solref="0.005 1"/>
+    <pair geom1="pelvis" geom2="barrier0" condim="3" friction="1 1 0.005 0.0001 0.0001" solref="0.005 1"/>
+    <pair geom1="pelvis" geom2="barrier0" condim="3" friction="1 1 0.005 0.0001 0.0001" solref="0.005 1"/>
+    <pair geom1="pelvis" geom2="barrier0" condim="3" friction="1 1 0.005 0.0001 0.0001" solref="0.005 1"/>
+    <pair geom1="pelvis" geom2="barrier0" condim="3" friction="1 1 0.005 0.0001 0.0001" solref="0.005 1"/>
+    <pair geom1="pelvis" geom2="barrier0" condim="3" friction="1 1 0.005 0.0001 0.0001" solref="0.005 1"/>
+    <pair geom1="pelvis" geom2="barrier0" condim="3" friction="1 1 0.005 0.0001 0.0001" solref="0.005 1"/>
+    <pair geom1="pelvis" geom2="barrier0" condim="3" friction="1 1 0.005 0.0001 0.0001" solref="0.005 1"/>
+    <pair geom1="pelvis" geom2="barrier0" condim="3" friction="1 1 0.005 0.0001 0.0001" solref="0.005 1"/>
+    <pair geom1="pelvis" geom2="barrier0" condim="3" friction="1 1 0.005 0.0001 0.0001" solref="0.005 1"/>
+    <pair geom1="pelvis" geom2="barrier0" condim="3" friction="1 1 0.005 0.0001 0.0001" solref="0.005 1"/>
+    <pair geom1="pelvis" geom2="barrier0" condim="3" friction="1 1 0.005 0.0001 0.0001" solref="0.005 1"/>
+    <pair geom1="pelvis" geom2="barrier0" condim="3" friction="1 1 0.005 0.0001 0.0001" solref="0.005 1"/>
+    <pair geom1="pelvis" geom2="barrier0" condim="3" friction="1 1 0.005 0.0001 0.0001" solref="0.005 1"/>
+    <pair geom1="pelvis" geom2="barrier0" condim="3" friction="1 1 0.005 0.0001 0.0001" solref="0.005 1"/>
+    <pair geom1="pelvis" geom2="barrier0" condim="3" friction="1 1 0.005 0.0001 0.0001" solref="0.005 1"/>
+    <pair geom1="pelvis" geom2="barrier0" condim="3" friction="1 1 0.005 0.0001 0.0001" solref="0.005 1"/>
+    <pair geom1="pelvis" geom2="barrier0" condim="3" friction="1 1 0.005 0.0001 0.0001" solref="0.005 1"/>
+    <pair geom1="pelvis" geom2="barrier0" condim="3" friction="1 1 0.005 0.0001 0.0001" solref="0.005 1"/>
+    <pair geom1="pelvis" geom2="barrier0" condim="3" friction="1 1 0.005 0.0001 0.0001" solref="0.005 1"/>
+    <pair geom1="pelvis" geom2="barrier0" condim="3" friction="1 1 0.005 0.0001 0.0001" solref="0.005 1"/>
+    <pair geom1="pelvis" geom2="barrier0" condim="3" friction="1 1 0.005 0.0001 0.0001" solref="0.005 1"/>
+    <pair geom1="pelvis" geom2="barrier0" condim="3" friction="1 1 0.005 0.0001 0.0001" solref="0.005 1"/>
+    <pair geom1="pelvis" geom2="barrier0" condim="3" friction="1 1 0.005 0.0001 0.0001" solref="0.005 1"/>
+    <pair geom1="pelvis" geom2="barrier0" condim="3" friction="1 1 0.005 0.0001 0.0001" solref="0.005 1"/>
+    <pair geom1="pelvis" geom2="barrier0" condim="3" friction="1 1 0.005 0.0001 0.0001" solref="0.005 1"/>
+    <pair geom1="pelvis" geom2="barrier0" condim="3" friction="1 1 0.005 0.0001 0.0001" solref="0.005 1"/>
+    <pair geom1="pelvis" geom2="barrier0" condim="3" friction="1 1 0.005 0.0001 0.0001" solref="0.005 1"/>
+    <pair geom1="pelvis" geom2="barrier0" condim="3" friction="1 1 0.005 0.0001 0.0001" solref="0.005 1"/>
+    <pair geom1="pelvis" geom2="barrier0" condim="3" friction="1 1 0.005 0.0001 0.0001" solref="0.005 1"/>
+    <pair geom1="pelvis" geom2="barrier0" condim="3" friction="1 1 0.005 0.0001 0.0001" solref="0.005 1"/>
+    <pair geom1="pelvis" geom2="barrier0" condim="3" friction="1 1 0.005 0.0001 0.0001" solref="0.005 1"/>
+    <pair geom1="pelvis" geom2="barrier0" condim="3" friction="1 1 0.005 0.0001 0.0001" solref="0.005 1"/>
+    <pair geom1="pelvis" geom2="barrier0" condim="3" friction="1 1 0.005 0.0001 0.0001" solref="0.005 1"/>
+    <pair geom1="pelvis" geom2="barrier0" condim="3" friction="1 1 0.005 0.0001 0.0001" solref="0.005 1"/>
+    <pair geom1="pelvis" geom2="barrier0" condim="3" friction="1 1 0.005 0.0001 0.0001" solref="0.005 1"/>
+    <pair geom1="pelvis" geom2="barrier0" condim="3" friction="1 1 0.005 0.0001 0.0001" solref="0.005 1"/>
+    <pair geom1="pelvis" geom2="barrier0" condim="3" friction="1 1 0.005 0.0001 0.0001" solref="0.005 1"/>
+    <pair geom1="pelvis" geom2="barrier0" condim="3" friction="1 1 0.005 0.0001 0.0001" solref="0.005 1"/>
+    <pair geom1="pelvis" geom2="barrier0" condim="3" friction="1 1 0.005 0.0001 0.0001" solref="0.005 1"/>
+    <pair geom1="pelvis" geom2="barrier0" condim="3" friction="1 1 0.005 0.0001 0.0001" solref="0.005 1"/>
+    <pair geom1="pelvis" geom2="barrier0" condim="3" friction="1 1 0.005 0.0001 0.0001" solref="0.005 1"/>
+    <pair geom1="pelvis" geom2="barrier0" condim="3" friction="1 1 0.005 0.0001 0.0001" solref="0.005 1"/>
+    <pair geom1="pelvis" geom2="barrier0" condim="3" friction="1 1 0.005 0.0001 0.0001" solref="0.005 1"/>
+    <pair geom1="pelvis" geom2="barrier0" condim="3" friction="1 1 0.005 0.0001 0.0001" solref="0.005 1"/>
+    <pair geom1="pelvis" geom2="barrier0" condim="3" friction="1 1 0.005 0.0001 0.0001" solref="0.005 1"/>
+    <pair geom1="pelvis" geom2="barrier0" condim="3" friction="1 1 0.005 0.0001 0.0001" solref="0.005 1"/>
+    <pair geom1="pelvis" geom2="barrier0" condim="3" friction="1 1 0.005 0.0001 0.0001" solref="0.005 1"/>
+    <pair geom1="pelvis" geom2="barrier0" condim="3" friction="1 1 0.005 0.0001 0.0001" solref="0.005 1"/>
+    <pair geom1="pelvis" geom2="barrier0" condim="3" friction="1 1 0.005 0.0001 0.0001" solref="0.005 1"/>
+    <pair geom1="pelvis" geom2="barrier0" condim="3" friction="1 1 0.005 0.0001 0.0001" solref="0.005 1"/>
+    <pair geom1="pelvis" geom2="barrier0" condim="3" friction="1 1 0.005 0.0001 0.0001" solref="0.005 1"/>
+    <pair geom1="pelvis" geom2="barrier0" condim="3" friction="1 1 0.005 0.0001 0.0001" solref="0.005 1"/>
+    <pair geom1="pelvis" geom2="barrier0" condim="3" friction="1 1 0.005 0.0001 0.0001" solref="0.005 1"/>
+    <pair geom1="pelvis" geom2="barrier0" condim="3" friction="1 1 0.005 0.0001 0.0001" solref="0.005 1"/>
+    <pair geom1="pelvis" geom2="barrier0" condim="3" friction="1 1 0.005 0.0001 0.0001" solref="0.005 1"/>
+    <pair geom1="pelvis" geom2="barrier0" condim="3" friction="1 1 0.005 0.0001 0.0001" solref="0.005 1"/>
+    <pair geom1="pelvis" geom2="barrier0" condim="3" friction="1 1 0.005 0.0001 0.0001" solref="0.005 1"/>
+    <pair geom1="pelvis" geom2="barrier0" condim="3" friction="1 1 0.005 0.0001 0.0001" solref="0.005 1"/>
+    <pair geom1="pelvis" geom2="barrier0" condim="3" friction="1 1 0.005 0.0001 0.0001" solref="0.005 1"/>
+    <pair geom1="pelvis" geom2="barrier0" condim="3" friction="1 1 0.005 0.0001 0.0001" solref="0.005 1"/>
+    <pair geom1="pelvis" geom2="barrier0" condim="3" friction="1 1 0.005 0.0001 0.0001" solref="0.005 1"/>
+    <pair geom1="pelvis" geom2="barrier0" condim="3" friction="1 1 0.005 0.0001 0.0001" solref="0.005 1"/>
+    <pair geom1="pelvis" geom2="barrier0" condim="3" friction="1 1 0.005 0.0001 0.0001" solref="0.005 1"/>
+    <pair geom1="pelvis" geom2="barrier0" condim="3" friction="1 1 0.005 0.0001 0.0001" solref="0.005 1"/>
+  </contact>
 
   <!-- the achilles and plantar rods close onto the heel spring and the foot -->
   <equality>

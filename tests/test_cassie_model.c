@@ -68,10 +68,11 @@ static void test_speed_options(void **st) {
                      (m->geom_contype[floor] & m->geom_conaffinity[g]);
     int sole = g == w.foot_geom[0] || g == w.foot_geom[1];
     assert_int_equal(with_floor, sole);
-    if (m->geom_bodyid[g] != 0) {
+    /* robot geoms: those on moving bodies (the boxes' body is static) */
+    if (m->body_weldid[m->geom_bodyid[g]] != 0) {
       robot++;
       for (int h = 0; h < m->ngeom; h++)
-        if (m->geom_bodyid[h] != 0)
+        if (m->body_weldid[m->geom_bodyid[h]] != 0)
           assert_false((m->geom_contype[g] & m->geom_conaffinity[h]) ||
                        (m->geom_contype[h] & m->geom_conaffinity[g]));
     }
@@ -108,7 +109,7 @@ static void test_course_from_seed(void **st) {
   assert_int_equal(cas_world_init(&a, MODEL, CAS_TERRAIN_COURSE, 11, why, sizeof why), MCP_OK);
   assert_int_equal(cas_world_init(&b, MODEL, CAS_TERRAIN_COURSE, 11, why, sizeof why), MCP_OK);
   assert_int_equal(cas_world_init(&c, MODEL, CAS_TERRAIN_COURSE, 12, why, sizeof why), MCP_OK);
-  assert_int_equal(a.n_barriers, CAS_MAX_BARRIERS);
+  assert_int_equal(a.n_barriers, CAS_COURSE_WALLS);
   assert_memory_equal(a.barrier, b.barrier, sizeof a.barrier);
   assert_true(memcmp(a.barrier, c.barrier, sizeof a.barrier) != 0);
   for (int i = 0; i < a.n_barriers; i++) {

@@ -176,7 +176,7 @@ static void test_lateral_push(void **st) {
 }
 
 /* The speed options hold for these runs (4 ms steps, the controller on
- * every step, 20 solver iterations, sole-only floor contact), and walking
+ * every step, 3 PGS iterations, sole-only floor contact), and walking
  * on them matches walking on the manufacturer's 0.5 ms step. */
 static void test_fast_settings_walk(void **st) {
   (void)st;
@@ -184,6 +184,7 @@ static void test_fast_settings_walk(void **st) {
   /* time constants floored at two steps (the model's 5 ms -> 8 ms) */
   assert_true(fabs(world.m->geom_solref[0] - 0.008) < 1e-12);
   assert_int_equal(world.m->opt.iterations, 20);
+  assert_int_equal(world.m->opt.solver, mjSOL_NEWTON);
   assert_int_equal(world.ctrl_every, 1);
   double v = target(CAS_WALK, CAS_P_VX);
   run fast = simulate(CAS_TEST_SECONDS, CAS_WALK, 0, -1, 0);

@@ -43,8 +43,12 @@ enum {
 /* Controller parameters an action stands for. */
 enum { CAS_P_VX = 0, CAS_P_VY, CAS_P_YAWRATE, CAS_P_PERIOD, CAS_N_PARAMS };
 
-/* Most barriers in the course pool (the model's barrier0..). */
-#define CAS_MAX_BARRIERS 12
+/* Box geoms the model reserves (barrier0..barrier63): the course uses
+ * CAS_COURSE_WALLS of them, a field up to all. */
+#define CAS_MAX_BARRIERS 64
+#define CAS_COURSE_WALLS 12
+/* Most robot geoms that can touch a box. */
+#define CAS_MAX_ROBOT_GEOMS 16
 
 typedef struct cas_barrier {
   double x, y;          /* centre on the floor, m */
@@ -57,9 +61,13 @@ typedef struct cas_world cas_world;
  * here so callers can hold contexts by value. */
 typedef struct cas_ctx {
   const cas_world *w;
-  const struct mjModel_ *m;
+  /* The world's model for the default context, a private copy for the
+   * others: each step rewrites its collision pair table (src/cassie/step.c). */
+  struct mjModel_ *m;
   struct mjData_ *d;
   double *jac;          /* Jacobian scratch: 2 feet x (jacp, jacr) x 3 x nv */
+  long pair_overflow;   /* robot-box pairs the last step had no slot for
+                           (then counted as touching: see cas_advance) */
 } cas_ctx;
 
 struct cas_world {
@@ -69,6 +77,12 @@ struct cas_world {
   int n_barriers;
   cas_barrier barrier[CAS_MAX_BARRIERS];
   int barrier_geom0;    /* geom id of barrier0 */
+  int n_fixed_pairs;    /* sole-floor pairs at the head of the pair table */
+  int npair_full;       /* pair slots in the model */
+  int n_robot_geom;     /* robot geoms that collide with boxes */
+  int robot_geom[CAS_MAX_ROBOT_GEOMS];
+  double robot_reach;   /* bound on their distance from the pelvis, m */
+  int box_tail;         /* boxes are the static tail of the geom list */
   int floor_geom;
   int foot_geom[2];
   int pelvis_body;

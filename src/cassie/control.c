@@ -173,6 +173,24 @@ static double foot_level(const cas_ctrl_cfg *c, const cas_leg *leg,
   return -sgn * (kp * e + kd * udot_z);
 }
 
+/* Velocity of the robot's centre of mass, sum m_b v_b / M with each
+ * body's centre velocity from cvel (MuJoCo's mj_subtreeVel computes this
+ * and the angular momenta of every subtree, 6 % of a step). */
+static void com_vel(const cas_ctrl_cfg *c, const mjModel *m, const mjData *d,
+                    double out[3]) {
+  double s[3] = {0, 0, 0};
+  for (int b = 1; b < m->nbody; b++) {
+    const double *v = d->cvel + 6 * b, *w = v, *l = v + 3;
+    const double *p = d->xipos + 3 * b, *o = d->subtree_com + 3 * m->body_rootid[b];
+    double r[3] = {p[0] - o[0], p[1] - o[1], p[2] - o[2]};
+    double mb = m->body_mass[b];
+    s[0] += mb * (l[0] + w[1] * r[2] - w[2] * r[1]);
+    s[1] += mb * (l[1] + w[2] * r[0] - w[0] * r[2]);
+    s[2] += mb * (l[2] + w[0] * r[1] - w[1] * r[0]);
+  }
+  for (int i = 0; i < 3; i++) out[i] = s[i] / c->mass;
+}
+
 void cas_ctrl_update(const cas_ctrl_cfg *c, cas_ctrl_state *s,
                      const double *params, const mjModel *m, mjData *d,
                      double *jac) {
@@ -238,8 +256,8 @@ void cas_ctrl_update(const cas_ctrl_cfg *c, cas_ctrl_state *s,
   /* H-LIP: predict the centre of mass at touch-down with the linear
    * inverted pendulum over the stance foot, then place the foot so the
    * next step ends on the orbit's velocity (deadbeat, scaled by hlip). */
-  mj_subtreeVel(m, d);
-  const double *cv = d->subtree_linvel + 3 * c->pelvis_body;
+  double cv[3];
+  com_vel(c, m, d, cv);
   const double *st = d->site_xpos + 3 * c->leg[s->stance].site;
   double dx = com[0] - st[0], dy = com[1] - st[1];
   double p[2] = {cy * dx + sy * dy, -sy * dx + cy * dy};

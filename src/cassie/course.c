@@ -12,7 +12,7 @@
 int cas_course_layout(uint64_t seed, cas_barrier *out, int max) {
   mcp_rng r;
   mcp_rng_seed(&r, seed);
-  int n = max < CAS_MAX_BARRIERS ? max : CAS_MAX_BARRIERS;
+  int n = max < CAS_COURSE_WALLS ? max : CAS_COURSE_WALLS;
   double side = mcp_rng_uniform(&r) < 0.5 ? 1.0 : -1.0;
   double x = 3.0;
   const double spacing = 4.0;

@@ -8,6 +8,7 @@
 
 #include "cassie/control.h"
 #include "cassie/course.h"
+#include "cassie/step.h"
 #include "mcplan/cassie.h"
 
 /* Sizes of models/cassie.xml; a model that differs is refused at init so
@@ -44,8 +45,17 @@ size_t cas_state_size(void) { return sizeof(cas_state); }
 int cas_ctx_init(cas_ctx *c, const cas_world *w) {
   memset(c, 0, sizeof *c);
   c->w = w;
-  c->m = w->m;
-  c->d = mj_makeData(w->m);
+  if (c == &w->ctx0) {
+    c->m = w->m;
+  } else {
+    /* the default context may have shortened the world's pair table */
+    mjModel *wm = w->m;
+    int np = wm->npair;
+    wm->npair = w->npair_full;
+    c->m = mj_copyModel(NULL, wm);
+    wm->npair = np;
+  }
+  c->d = c->m ? mj_makeData(c->m) : NULL;
   c->jac = malloc(sizeof(double) * 12 * (size_t)w->m->nv);
   if (!c->d || !c->jac) {
     cas_ctx_free(c);
@@ -56,6 +66,7 @@ int cas_ctx_init(cas_ctx *c, const cas_world *w) {
 
 void cas_ctx_free(cas_ctx *c) {
   if (c->d) mj_deleteData(c->d);
+  if (c->m && c->w && c->m != c->w->m) mj_deleteModel(c->m);
   free(c->jac);
   memset(c, 0, sizeof *c);
 }
@@ -107,6 +118,7 @@ int cas_world_init(cas_world *w, const char *model_path, int terrain_kind,
   w->n_barriers = terrain_kind == CAS_TERRAIN_COURSE
                       ? cas_course_layout(seed, w->barrier, pool)
                       : 0;
+  if ((rc = cas_step_init(w, why, n)) != MCP_OK) goto bad;
   cas_course_place(m, w->barrier_geom0, pool, w->barrier, w->n_barriers);
 
   w->ctrl_every = 1;
@@ -119,13 +131,15 @@ int cas_world_init(cas_world *w, const char *model_path, int terrain_kind,
     goto bad;
   }
   w->ctrl_cfg = cfg;
-  w->solref0 = malloc(sizeof(double) * (size_t)(m->ngeom + m->neq));
+  w->solref0 = malloc(sizeof(double) * (size_t)(m->ngeom + m->neq + m->npair));
   if (!w->solref0) {
     rc = fail(why, n, MCP_ERR_SIZE, "out of memory");
     goto bad;
   }
   for (int i = 0; i < m->ngeom; i++) w->solref0[i] = m->geom_solref[mjNREF * i];
   for (int i = 0; i < m->neq; i++) w->solref0[m->ngeom + i] = m->eq_solref[mjNREF * i];
+  for (int i = 0; i < m->npair; i++)
+    w->solref0[m->ngeom + m->neq + i] = m->pair_solref[mjNREF * i];
   /* Joint damping makes MuJoCo's Euler step factorize M + h D a second
    * time each step; cas_advance applies it instead (see damp()). */
   w->damping = malloc(sizeof(double) * (size_t)m->nv);
@@ -161,6 +175,8 @@ int cas_world_set_rates(cas_world *w, double dt, int ctrl_every) {
     m->geom_solref[mjNREF * i] = fmax(w->solref0[i], 2 * dt);
   for (int i = 0; i < m->neq; i++)
     m->eq_solref[mjNREF * i] = fmax(w->solref0[m->ngeom + i], 2 * dt);
+  for (int i = 0; i < w->npair_full; i++)
+    m->pair_solref[mjNREF * i] = fmax(w->solref0[m->ngeom + m->neq + i], 2 * dt);
   w->ctrl_every = ctrl_every;
   w->ctrl_dt = dt * w->ctrl_every;
   ((cas_ctrl_cfg *)w->ctrl_cfg)->dt = w->ctrl_dt;
@@ -187,6 +203,8 @@ static void restore(cas_ctx *c, const cas_state *s) {
   memset(d->qfrc_applied, 0, sizeof(double) * CAS_NV);
   memset(d->warning, 0, sizeof d->warning);
   memset(d->xfrc_applied, 0, sizeof(double) * 6 * (size_t)c->m->nbody);
+  /* a reset after a diverged step clears them; 2 % of a 0.3 s advance */
+  cas_pose_boxes(c);
 }
 
 static void save(const cas_ctx *c, cas_state *s) {
@@ -207,8 +225,13 @@ static void rpy(const double *q, double out[3]) {
   out[2] = atan2(2 * (w * z + x * y), 1 - 2 * (y * y + z * z));
 }
 
-static int barrier_contact(const cas_world *w, const mjData *d) {
+static int barrier_contact(const cas_ctx *c) {
+  const cas_world *w = c->w;
+  const mjData *d = c->d;
   if (w->n_barriers == 0) return 0;
+  /* more robot-box sphere overlaps than pair slots: deep among the boxes,
+   * counted as touching rather than missed */
+  if (c->pair_overflow) return 1;
   int lo = w->barrier_geom0, hi = w->barrier_geom0 + w->n_barriers;
   for (int i = 0; i < d->ncon; i++) {
     int g1 = d->contact[i].geom1, g2 = d->contact[i].geom2;
@@ -276,7 +299,7 @@ int cas_advance(cas_ctx *c, void *state, int action, double seconds,
   double x0 = d->qpos[0];
   double *xf = d->xfrc_applied + 6 * w->pelvis_body;
   for (long k = 0; k < steps; k++) {
-    mj_step1(m, d);
+    cas_step1(c);
     damp(w, m, d);
     if (s->tick == 0) cas_ctrl_update(cfg, &s->cs, params, m, d, c->jac);
     s->tick = (s->tick + 1) % w->ctrl_every;
@@ -300,7 +323,7 @@ int cas_advance(cas_ctx *c, void *state, int action, double seconds,
     int diverged = d->warning[mjWARN_BADQPOS].number ||
                    d->warning[mjWARN_BADQVEL].number ||
                    d->warning[mjWARN_BADQACC].number;
-    if (diverged || fallen(w, d->qpos) || barrier_contact(w, d)) {
+    if (diverged || fallen(w, d->qpos) || barrier_contact(c)) {
       s->terminal = 1;
       acc->terminal = 1;
       break;
@@ -352,12 +375,12 @@ double cas_realtime_factor(cas_world *w, double seconds) {
 /* Kinematics and contacts of a state in the context's scratch data. */
 static void pose(cas_ctx *c, const cas_state *s) {
   restore(c, s);
-  mj_fwdPosition(c->m, c->d);
+  cas_fwd_position(c);
 }
 
 int cas_touching_barrier(cas_ctx *c, const void *state) {
   pose(c, state);
-  return barrier_contact(c->w, c->d);
+  return barrier_contact(c);
 }
 
 static int dom_advance(void *ctx, void *state, int action, double seconds,
