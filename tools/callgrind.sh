@@ -6,9 +6,27 @@
 #   tools/callgrind.sh BUILD_DIR [CYCLES] [DOMAIN] [MAX_PER_SIM_SECOND]
 # With MAX_PER_SIM_SECOND, exits 1 when a planner needs more instructions
 # per simulated second than that (a regression bound for CI or bisecting).
+#   tools/callgrind.sh BUILD_DIR SECONDS cassie-walk [MAX]
+# counts Cassie walking instead (build/cassie-walk walk SECONDS, collecting
+# inside cas_advance only): the simulator and controller of every rollout.
 set -eu
 build=${1:-build}; cycles=${2:-5}; domain=${3:-biped2d}; bound=${4:-}
 status=0
+if [ "$domain" = cassie-walk ]; then
+  out=$(mktemp)
+  valgrind --tool=callgrind --toggle-collect=cas_advance --callgrind-out-file=/dev/null \
+    "$build/cassie-walk" walk "$cycles" >"$out.stdout" 2>"$out"
+  ir=$(sed -n 's/.*Collected : *\([0-9]*\).*/\1/p' "$out" | tail -n 1)
+  if grep -q "terminal 1" "$out.stdout"; then echo "cassie fell while walking" >&2; exit 1; fi
+  rm -f "$out" "$out.stdout"
+  awk -v ir="$ir" -v s="$cycles" 'BEGIN {
+    printf "cassie walk %g simulated s: %.4g instructions per simulated second\n", s, ir / s }'
+  if [ -n "$bound" ] && awk -v ir="$ir" -v s="$cycles" -v b="$bound" 'BEGIN { exit !(ir / s > b) }'; then
+    echo "cassie: over the bound of $bound instructions per simulated second" >&2
+    exit 1
+  fi
+  exit 0
+fi
 for p in uct mcds; do
   out=$(mktemp)
   valgrind --tool=callgrind --toggle-collect=mcp_planner_plan \
