@@ -8,6 +8,9 @@
  *   pushes, SCORE_NOISE noisy runs); lower is better.
  * "course": a reactive weave through the barriers (CAS_TERRAIN_SEED=n).
  * "gains": the controller gains as JSON.
+ * "field-held": on CAS_SEEDS (100) field layouts (terrain seeds 1..N),
+ *   each action held for `seconds` (30): how many fail (fall or touch a
+ *   box), with Wilson 95 % intervals; CSV rows to stdout after "csv:".
  * "accuracy": every action held for `seconds` (60), the mean velocity and
  *   yaw rate over its last two thirds against the targets, then a random
  *   action every cycle on CAS_SEEDS (20) seeds: the acceptance check.
@@ -28,8 +31,60 @@
 #include "mcplan/cassie.h"
 #include "mcplan/rng.h"
 
+/* Wilson score interval for k of n at 95 %. */
+static void wilson(int k, int n, double *lo, double *hi) {
+  const double z = 1.959963984540054;
+  double p = (double)k / n, d = 1 + z * z / n;
+  double c = (p + z * z / (2 * n)) / d;
+  double h = z * sqrt(p * (1 - p) / n + z * z / (4.0 * n * n)) / d;
+  *lo = fmax(0, c - h);
+  *hi = fmin(1, c + h);
+}
+
+static int field_held(const char *model, double secs) {
+  int seeds = getenv("CAS_SEEDS") ? atoi(getenv("CAS_SEEDS")) : 100;
+  if (seeds < 1) return 1;
+  int fails[CAS_N_ACTIONS] = {0};
+  double dist[CAS_N_ACTIONS] = {0};
+  printf("csv:terrain_seed,action,failed,time,x\n");
+  for (int sd = 1; sd <= seeds; sd++) {
+    static cas_world fw;
+    char why[256];
+    if (cas_world_init(&fw, model, CAS_TERRAIN_FIELD, (uint64_t)sd, why, sizeof why)) {
+      fprintf(stderr, "%s\n", why);
+      return 1;
+    }
+    void *st = malloc(cas_state_size());
+    mcp_domain dm;
+    cas_domain(&fw, &dm);
+    for (int a = 0; a < CAS_N_ACTIONS; a++) {
+      cas_state_start(&fw, st);
+      mcp_features f = {0};
+      for (double t = 0; t < secs - 1e-9 && !f.terminal; t += dm.cycle)
+        dm.advance(dm.ctx, st, a, dm.cycle, &f);
+      mcp_obs o;
+      dm.observe(dm.ctx, st, &o);
+      fails[a] += f.terminal;
+      dist[a] += o.x;
+      printf("csv:%d,%s,%d,%.3f,%.3f\n", sd, dm.action_names[a], f.terminal, f.time, o.x);
+    }
+    free(st);
+    cas_world_free(&fw);
+  }
+  const char *const *names = cas_action_names;
+  for (int a = 0; a < CAS_N_ACTIONS; a++) {
+    double lo, hi;
+    wilson(fails[a], seeds, &lo, &hi);
+    printf("held %-10s failed %3d/%d = %5.1f %% (95 %% CI %.1f-%.1f), mean x %.2f m\n", names[a],
+           fails[a], seeds, 100.0 * fails[a] / seeds, 100 * lo, 100 * hi, dist[a] / seeds);
+  }
+  return 0;
+}
+
 int main(int argc, char **argv) {
   const char *act = argc > 1 ? argv[1] : "walk";
+  if (!strcmp(act, "field-held"))
+    return field_held(argc > 3 ? argv[3] : "models/cassie.xml", argc > 2 ? atof(argv[2]) : 30);
   double secs = argc > 2 ? atof(argv[2]) : 10;
   const char *model = argc > 3 ? argv[3] : "models/cassie.xml";
   int terrain = argc > 4 ? cas_terrain_parse(argv[4]) : CAS_TERRAIN_FLAT;

@@ -26,7 +26,7 @@ extern "C" {
 struct mjModel_;
 struct mjData_;
 
-enum { CAS_TERRAIN_FLAT = 0, CAS_TERRAIN_COURSE = 1 };
+enum { CAS_TERRAIN_FLAT = 0, CAS_TERRAIN_COURSE = 1, CAS_TERRAIN_FIELD = 2 };
 
 /* Actions (one table in src/cassie/control.c). */
 enum {
@@ -50,9 +50,13 @@ enum { CAS_P_VX = 0, CAS_P_VY, CAS_P_YAWRATE, CAS_P_PERIOD, CAS_N_PARAMS };
 /* Most robot geoms that can touch a box. */
 #define CAS_MAX_ROBOT_GEOMS 16
 
+/* One box on the floor: what a course, a field (or an obstacle message)
+ * is made of; cas_world_init places the list into the model's reserved
+ * box geoms. */
 typedef struct cas_barrier {
   double x, y;          /* centre on the floor, m */
   double hx, hy, hz;    /* half extents, m */
+  double yaw;           /* heading of its x side, rad */
 } cas_barrier;
 
 typedef struct cas_world cas_world;
@@ -97,7 +101,7 @@ struct cas_world {
   cas_ctx ctx0;         /* the default context (cas_domain uses it) */
 };
 
-/* "flat" or "course" -> CAS_TERRAIN_*, or -1. */
+/* "flat", "course" or "field" -> CAS_TERRAIN_*, or -1. */
 int cas_terrain_parse(const char *name);
 
 /* Load the model, place the course (terrain_kind, seed), build the default

@@ -22,6 +22,7 @@ int cas_course_layout(uint64_t seed, cas_barrier *out, int max) {
     b->hx = 0.1;
     b->hy = 0.6 + 0.2 * mcp_rng_uniform(&r);
     b->hz = 0.5;
+    b->yaw = 0;
     b->x = x + 0.3 * (2 * mcp_rng_uniform(&r) - 1);
     /* inner edge at -side * reach, wall extends towards +side */
     b->y = side * (b->hy - reach);
@@ -42,6 +43,9 @@ void cas_course_place(mjModel *m, int geom0, int pool, const cas_barrier *b,
       m->geom_size[3 * g] = b[i].hx;
       m->geom_size[3 * g + 1] = b[i].hy;
       m->geom_size[3 * g + 2] = b[i].hz;
+      m->geom_quat[4 * g] = cos(0.5 * b[i].yaw);
+      m->geom_quat[4 * g + 1] = m->geom_quat[4 * g + 2] = 0;
+      m->geom_quat[4 * g + 3] = sin(0.5 * b[i].yaw);
       m->geom_rbound[g] =
           sqrt(b[i].hx * b[i].hx + b[i].hy * b[i].hy + b[i].hz * b[i].hz);
     } else {

@@ -37,6 +37,7 @@ int cas_terrain_parse(const char *name) {
   if (!name) return -1;
   if (!strcmp(name, "flat")) return CAS_TERRAIN_FLAT;
   if (!strcmp(name, "course")) return CAS_TERRAIN_COURSE;
+  if (!strcmp(name, "field")) return CAS_TERRAIN_FIELD;
   return -1;
 }
 
@@ -80,8 +81,9 @@ int cas_world_init(cas_world *w, const char *model_path, int terrain_kind,
                    uint64_t seed, char *why, size_t n) {
   if (!w || !model_path) return fail(why, n, MCP_ERR_ARG, "no world or model path");
   memset(w, 0, sizeof *w);
-  if (terrain_kind != CAS_TERRAIN_FLAT && terrain_kind != CAS_TERRAIN_COURSE)
-    return fail(why, n, MCP_ERR_CONFIG, "cassie terrain must be flat or course");
+  if (terrain_kind != CAS_TERRAIN_FLAT && terrain_kind != CAS_TERRAIN_COURSE &&
+      terrain_kind != CAS_TERRAIN_FIELD)
+    return fail(why, n, MCP_ERR_CONFIG, "cassie terrain must be flat, course or field");
   char err[512] = "";
   w->m = mj_loadXML(model_path, NULL, err, sizeof err);
   if (!w->m) {
@@ -115,9 +117,13 @@ int cas_world_init(cas_world *w, const char *model_path, int terrain_kind,
     if (mj_name2id(m, mjOBJ_GEOM, name) != w->barrier_geom0 + i) break;
     pool++;
   }
-  w->n_barriers = terrain_kind == CAS_TERRAIN_COURSE
-                      ? cas_course_layout(seed, w->barrier, pool)
-                      : 0;
+  w->n_barriers = terrain_kind == CAS_TERRAIN_COURSE  ? cas_course_layout(seed, w->barrier, pool)
+                  : terrain_kind == CAS_TERRAIN_FIELD ? cas_field_layout(seed, w->barrier, pool)
+                                                      : 0;
+  if (terrain_kind == CAS_TERRAIN_FIELD && w->n_barriers == 0) {
+    fail(why, n, rc, "cassie field: the model has too few box geoms, or no passable layout");
+    goto bad;
+  }
   if ((rc = cas_step_init(w, why, n)) != MCP_OK) goto bad;
   cas_course_place(m, w->barrier_geom0, pool, w->barrier, w->n_barriers);
 

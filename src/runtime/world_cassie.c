@@ -1,3 +1,4 @@
+#include <math.h>
 #include <stdlib.h>
 #include <string.h>
 #include <unistd.h>
@@ -17,17 +18,21 @@ static double ground(void *impl, double x) {
   return 0.0;
 }
 
-/* The course seen from above: the barriers as blocks. */
+/* The course or field seen from above: the boxes, turned by their yaw. */
 static void svg_course(void *impl, FILE *f, double x0, double x1, double ytop,
                        double scale) {
   cas_world *w = impl;
   fputs("<g fill=\"#8c564b\" fill-opacity=\"0.8\" stroke=\"#3b2a24\">\n", f);
   for (int i = 0; i < w->n_barriers; i++) {
     const cas_barrier *b = &w->barrier[i];
-    if (b->x + b->hx < x0 || b->x - b->hx > x1) continue;
-    fprintf(f, "<rect x=\"%.1f\" y=\"%.1f\" width=\"%.1f\" height=\"%.1f\"/>\n",
+    double r = sqrt(b->hx * b->hx + b->hy * b->hy);
+    if (b->x + r < x0 || b->x - r > x1) continue;
+    /* SVG y points down: a yaw turns the other way on the page */
+    fprintf(f, "<rect x=\"%.1f\" y=\"%.1f\" width=\"%.1f\" height=\"%.1f\" "
+               "transform=\"rotate(%.2f %.1f %.1f)\"/>\n",
             (b->x - b->hx - x0) * scale, (ytop - b->y - b->hy) * scale,
-            2 * b->hx * scale, 2 * b->hy * scale);
+            2 * b->hx * scale, 2 * b->hy * scale, -b->yaw * 180 / 3.14159265358979323846,
+            (b->x - x0) * scale, (ytop - b->y) * scale);
   }
   fputs("</g>\n", f);
 }
@@ -82,7 +87,7 @@ int mcp_world_cassie(mcp_world *w, const mcp_world_cfg *cfg, char *why,
   const char *name = cfg->terrain ? cfg->terrain : "course";
   int kind = cas_terrain_parse(name);
   if (kind < 0) {
-    snprintf(why, n, "unknown cassie terrain '%s' (flat or course)", name);
+    snprintf(why, n, "unknown cassie terrain '%s' (flat, course or field)", name);
     return -1;
   }
   cas_backend *b = calloc(1, sizeof *b);
@@ -100,7 +105,7 @@ int mcp_world_cassie(mcp_world *w, const mcp_world_cfg *cfg, char *why,
   cas_domain(cw, &w->dom);
   w->impl = b;
   w->threads = threads;
-  w->terrain = kind == CAS_TERRAIN_FLAT ? "flat" : "course";
+  w->terrain = kind == CAS_TERRAIN_FLAT ? "flat" : kind == CAS_TERRAIN_FIELD ? "field" : "course";
   w->destroy = destroy;
   w->start = start;
   w->ground = ground;
