@@ -1,0 +1,138 @@
+/* The obstacle field (terrain "field"): its layout is a list of boxes
+ * placed into the model's reserved geoms, the blind walker fails on it,
+ * and MCDS plans Cassie through it for 10 s without falling or touching a
+ * box. */
+#include <math.h>
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <stdlib.h>
+#include <string.h>
+#include <cmocka.h>
+
+#include <mujoco/mujoco.h>
+
+#include "mcplan/cassie.h"
+#include "mcplan/planner.h"
+
+#define MODEL "models/cassie.xml"
+
+static void test_layout_is_placed(void **st) {
+  (void)st;
+  static cas_world a, b, c;
+  char why[256] = "";
+  assert_int_equal(cas_world_init(&a, MODEL, CAS_TERRAIN_FIELD, 5, why, sizeof why), MCP_OK);
+  assert_int_equal(cas_world_init(&b, MODEL, CAS_TERRAIN_FIELD, 5, why, sizeof why), MCP_OK);
+  assert_int_equal(cas_world_init(&c, MODEL, CAS_TERRAIN_FIELD, 6, why, sizeof why), MCP_OK);
+  assert_int_equal(cas_terrain_parse("field"), CAS_TERRAIN_FIELD);
+  assert_int_equal(a.n_barriers, 64);
+  assert_memory_equal(a.barrier, b.barrier, sizeof a.barrier);
+  assert_true(memcmp(a.barrier, c.barrier, sizeof a.barrier) != 0);
+  int posts = 0, walls = 0, blocks = 0;
+  for (int i = 0; i < a.n_barriers; i++) {
+    const cas_barrier *r = &a.barrier[i];
+    int g = a.barrier_geom0 + i;
+    const mjModel *m = a.m;
+    assert_true(fabs(m->geom_pos[3 * g] - r->x) < 1e-12);
+    assert_true(fabs(m->geom_pos[3 * g + 1] - r->y) < 1e-12);
+    assert_true(fabs(m->geom_pos[3 * g + 2] - r->hz) < 1e-12); /* on the floor */
+    assert_true(fabs(m->geom_size[3 * g] - r->hx) < 1e-12);
+    assert_true(fabs(m->geom_size[3 * g + 1] - r->hy) < 1e-12);
+    assert_true(fabs(m->geom_quat[4 * g + 3] - sin(0.5 * r->yaw)) < 1e-12);
+    /* the collision bound covers the box */
+    assert_true(m->geom_rbound[g] >= sqrt(r->hx * r->hx + r->hy * r->hy + r->hz * r->hz) - 1e-12);
+    assert_true(m->geom_conaffinity[g] != 0);
+    /* nothing within 0.9 m of the start */
+    double cu = cos(r->yaw), su = sin(r->yaw);
+    double u = fabs(-cu * r->x - su * r->y), v = fabs(su * r->x - cu * r->y);
+    assert_true(hypot(fmax(u - r->hx, 0), fmax(v - r->hy, 0)) > 0.89);
+    if (r->hx < 0.16 && r->hy < 0.16) posts++;
+    else if (r->hy >= 0.5 && r->hx < 0.1) walls++;
+    else blocks++;
+  }
+  assert_true(posts > 5 && walls > 5 && blocks > 5);
+  cas_world_free(&a);
+  cas_world_free(&b);
+  cas_world_free(&c);
+}
+
+/* Holding walk (the blind walker) runs into a box within a few metres. */
+static void test_blind_walker_touches_a_box(void **st) {
+  (void)st;
+  static cas_world w;
+  char why[256] = "";
+  assert_int_equal(cas_world_init(&w, MODEL, CAS_TERRAIN_FIELD, 1, why, sizeof why), MCP_OK);
+  mcp_domain dom;
+  cas_domain(&w, &dom);
+  void *s = malloc(dom.state_size);
+  cas_state_start(&w, s);
+  mcp_features f = {0};
+  for (int c = 0; c < 34 && !f.terminal; c++) dom.advance(dom.ctx, s, CAS_WALK, dom.cycle, &f);
+  assert_true(f.terminal);
+  mcp_obs o;
+  dom.observe(dom.ctx, s, &o);
+  assert_true(o.x < 6.0);
+  /* it touched a box rather than fell */
+  assert_true(cas_touching_barrier(&w.ctx0, s));
+  free(s);
+  cas_world_free(&w);
+}
+
+/* MCDS through the same field for 10.2 s (34 cycles): a 4.5 s horizon and
+ * a 15 s budget on one thread, the cheapest setting that got through the
+ * first seeds tried (a 3 s horizon at 10 s did not). */
+static void test_mcds_through_field(void **st) {
+  (void)st;
+  static cas_world w;
+  char why[256] = "";
+  assert_int_equal(cas_world_init(&w, MODEL, CAS_TERRAIN_FIELD, 1, why, sizeof why), MCP_OK);
+  mcp_domain dom;
+  cas_domain(&w, &dom);
+  mcp_planner_cfg cfg;
+  mcp_planner_cfg_default(&cfg, MCP_PLANNER_MCDS);
+  cfg.horizon = 4.5;
+  cfg.budget = 15;
+  cfg.seed = 1;
+  cfg.blind_action = dom.default_action;
+  size_t size = mcp_planner_size(&cfg, &dom);
+  void *buf = aligned_alloc(64, (size + 63) / 64 * 64);
+  void *s = aligned_alloc(64, (dom.state_size + 63) / 64 * 64);
+  assert_non_null(buf);
+  assert_non_null(s);
+  mcp_planner *p = mcp_planner_init(&cfg, &dom, buf, size, NULL);
+  assert_non_null(p);
+  cas_state_start(&w, s);
+  int action = dom.default_action, switches = 0;
+  mcp_features acc = {0};
+  mcp_obs o;
+  for (int c = 0; c < 34; c++) {
+    mcp_cycle_stats cs;
+    int next;
+    assert_int_equal(mcp_planner_plan(p, s, action, NULL, &next, &cs), MCP_OK);
+    assert_int_equal(dom.advance(dom.ctx, s, action, dom.cycle, &acc), MCP_OK);
+    assert_false(acc.terminal);
+    assert_false(cas_touching_barrier(&w.ctx0, s));
+    dom.observe(dom.ctx, s, &o);
+    assert_true(o.z > w.fall_z);
+    switches += next != action;
+    action = next;
+  }
+  assert_true(fabs(acc.time - 10.2) < 1e-9);
+  /* it went forward, past where walking straight on touched a box */
+  assert_true(o.x > 4.0);
+  assert_true(switches > 0);
+  mcp_planner_fini(p);
+  free(s);
+  free(buf);
+  cas_world_free(&w);
+}
+
+int main(void) {
+  const struct CMUnitTest tests[] = {
+      cmocka_unit_test(test_layout_is_placed),
+      cmocka_unit_test(test_blind_walker_touches_a_box),
+      cmocka_unit_test(test_mcds_through_field),
+  };
+  return cmocka_run_group_tests(tests, NULL, NULL);
+}
