@@ -7,3 +7,11 @@ $(BUILD)/cassie-walk: $(BUILD)/obj/tools/cassie-walk.o $(BUILD)/libmcplan.a
 .PHONY: callgrind-cassie
 callgrind-cassie: $(BUILD)/cassie-walk
 	@bash tools/callgrind.sh $(BUILD) 6 cassie-walk $(CALLGRIND_BOUND)
+
+# How hard the field is: each action held for 30 s on 100 field layouts
+# (Wilson 95 % intervals); rows in docs/figures/cassie-field-held.csv.
+.PHONY: cassie-field-held
+cassie-field-held: $(BUILD)/cassie-walk
+	@$(BUILD)/cassie-walk field-held 30 > $(BUILD)/cassie-field-held.txt
+	@sed -n 's/^csv://p' $(BUILD)/cassie-field-held.txt > docs/figures/cassie-field-held.csv
+	@grep -v '^csv:' $(BUILD)/cassie-field-held.txt

@@ -222,12 +222,13 @@ static int cycle_time(const char *domain, mcp_planner_kind kind, int episodes,
   return 0;
 }
 
-/* Wall time of MCDS planning cycles for Cassie on the course at the
- * paper's budget (30 s) and a 4.5 s horizon, with `threads` rollout
- * threads, walking the world with the chosen actions. */
+/* Wall time of MCDS planning cycles for Cassie on the obstacle field at
+ * the paper's budget (30 s) and a 4.5 s horizon, with `threads` rollout
+ * threads, walking the world with the chosen actions. sim_per_cycle over
+ * the mean cycle is the planner's real-time factor. */
 static int cassie_cycles(int threads, int cycles, cycle_bench *out) {
   static double ms[1000];
-  mcp_world *w = make_world("cassie", "course", 1);
+  mcp_world *w = make_world("cassie", "field", 1);
   if (!w || mcp_world_threads(w, threads) != MCP_OK) return -1;
   const mcp_domain *d = mcp_world_domain(w);
   mcp_planner_cfg cfg;
@@ -350,11 +351,12 @@ int main(int argc, char **argv) {
   long cores = sysconf(_SC_NPROCESSORS_ONLN);
   int all = cores < 1 ? 1 : cores > MCP_MAX_THREADS ? MCP_MAX_THREADS : (int)cores;
   double cas1 = NAN, casn = NAN, cpu1 = NAN, cpun = NAN;
-  cycle_bench cas = {NAN, NAN, NAN, NAN, NAN, 0};
+  cycle_bench cas = {NAN, NAN, NAN, NAN, NAN, 0}, cas_one = cas;
   if (cassie) {
     cas1 = realtime_factor_threads("cassie", 1, quick ? 10 : 60, &cpu1);
     casn = realtime_factor_threads("cassie", all, all * (quick ? 10 : 60), &cpun);
-    if (cassie_cycles(all, quick ? 3 : 20, &cas)) {
+    if (cassie_cycles(all, quick ? 3 : 20, &cas) ||
+        cassie_cycles(1, quick ? 3 : 20, &cas_one)) {
       fprintf(stderr, "mcplan-bench: cassie planning failed\n");
       return 1;
     }
@@ -373,8 +375,16 @@ int main(int argc, char **argv) {
              "\"cassie_sim_per_cpu_second_1thread\": %.1f, "
              "\"cassie_sim_per_cpu_second_all_threads\": %.1f, "
              "\"cassie_mcds_cycle_ms_mean\": %.1f, \"cassie_mcds_cycle_ms_p99\": %.1f, "
-             "\"cassie_mcds_cycle_ms_max\": %.1f, \"cassie_cycles_timed\": %d",
-             cas1, casn, all, cpu1, cpun, cas.mean_ms, cas.p99_ms, cas.max_ms, cas.cycles);
+             "\"cassie_mcds_cycle_ms_max\": %.1f, \"cassie_cycles_timed\": %d, "
+             "\"cassie_mcds_cycle_ms_mean_1thread\": %.1f, "
+             "\"cassie_mcds_realtime_factor_1thread\": %.1f, "
+             "\"cassie_mcds_realtime_factor_all_threads\": %.1f, "
+             "\"cassie_mcds_speedup\": %.3f, \"cassie_parallel_efficiency\": %.3f",
+             cas1, casn, all, cpu1, cpun, cas.mean_ms, cas.p99_ms, cas.max_ms, cas.cycles,
+             cas_one.mean_ms, 1e3 * cas_one.sim_per_cycle / cas_one.mean_ms,
+             1e3 * cas.sim_per_cycle / cas.mean_ms,
+             (cas.sim_per_cycle / cas.mean_ms) / (cas_one.sim_per_cycle / cas_one.mean_ms),
+             (cas.sim_per_cycle / cas.mean_ms) / (cas_one.sim_per_cycle / cas_one.mean_ms) / all);
     printf("}\n");
   } else {
     printf("biped2d simulation, blind walk on flat ground, one core:\n"
@@ -396,9 +406,14 @@ int main(int argc, char **argv) {
              "  per CPU second (blind to other load): %.1fx on one thread, %.1fx per "
              "thread over %d\n",
              cas1, casn, all, cpu1, cpun, all);
-      printf("cassie planning cycle, mcds, 4.5 s horizon, 30 s budget, course, %d threads:\n"
+      printf("cassie planning cycle, mcds, 4.5 s horizon, 30 s budget, field, %d threads:\n"
              "  %d cycles: %.0f ms mean, %.0f ms p99, %.0f ms max; %.1f simulated s a cycle\n",
              all, cas.cycles, cas.mean_ms, cas.p99_ms, cas.max_ms, cas.sim_per_cycle);
+      double r1 = 1e3 * cas_one.sim_per_cycle / cas_one.mean_ms;
+      double rn = 1e3 * cas.sim_per_cycle / cas.mean_ms;
+      printf("  planning real-time factor (simulated s per wall s): %.1fx on 1 thread "
+             "(%.0f ms a cycle), %.1fx on %d; ratio %.2f, parallel efficiency %.0f %%\n",
+             r1, cas_one.mean_ms, rn, all, rn / r1, 100 * rn / r1 / all);
     }
   }
   return 0;

@@ -78,6 +78,11 @@ int cas_step_init(cas_world *w, char *why, size_t n) {
   }
   /* The boxes are the tail of the geom list on a static body at the
    * origin: then cas_fwd_position poses only the robot's geoms. */
+  for (int g = box; g < m->ngeom && g < box + CAS_MAX_BARRIERS; g++)
+    if (m->geom_type[g] != mjGEOM_BOX && m->geom_bodyid[g] == m->geom_bodyid[box]) {
+      snprintf(why, n, "cassie model: the box pool must hold boxes only");
+      return MCP_ERR_CONFIG;
+    }
   int bb = m->geom_bodyid[box];
   w->box_tail = m->body_weldid[bb] == 0 && m->body_parentid[bb] == 0 &&
                 m->body_geomadr[bb] == box && box + m->body_geomnum[bb] == m->ngeom;
@@ -90,10 +95,9 @@ int cas_step_init(cas_world *w, char *why, size_t n) {
 }
 
 /* The pair table for this step: the sole-floor pairs, then every robot
- * geom whose bounding sphere reaches a placed box's (MuJoCo's own
- * bounding-sphere test, so the contacts are the ones all-pairs collision
- * would find). Boxes beyond the robot's reach from the pelvis are skipped
- * after one test. */
+ * geom whose bounding sphere reaches a placed box (so the contacts are the
+ * ones all-pairs collision would find, tested far less often). Boxes
+ * beyond the robot's reach from the pelvis are skipped after one test. */
 static void set_pairs(cas_ctx *c) {
   const cas_world *w = c->w;
   mjModel *m = c->m;
@@ -107,12 +111,22 @@ static void set_pairs(cas_ctx *c) {
     double rb = m->geom_rbound[g], dx = bx[0] - pel[0], dy = bx[1] - pel[1];
     double far = rb + w->robot_reach;
     if (dx * dx + dy * dy > far * far) continue;
+    const double *R = d->geom_xmat + 9 * g, *hs = m->geom_size + 3 * g;
     for (int k = 0; k < w->n_robot_geom; k++) {
       int h = w->robot_geom[k];
       const double *p = d->geom_xpos + 3 * h;
-      double ex = bx[0] - p[0], ey = bx[1] - p[1], ez = bx[2] - p[2];
-      double s = rb + m->geom_rbound[h];
-      if (ex * ex + ey * ey + ez * ez > s * s) continue;
+      double e[3] = {p[0] - bx[0], p[1] - bx[1], p[2] - bx[2]};
+      double s = m->geom_rbound[h] + m->geom_margin[h] + m->geom_margin[g];
+      if (e[0] * e[0] + e[1] * e[1] + e[2] * e[2] > (rb + s) * (rb + s)) continue;
+      /* the geom's bounding sphere against the box itself (in its frame):
+       * tighter than MuJoCo's sphere-sphere test for long walls, and
+       * still never misses a contact */
+      double out2 = 0;
+      for (int a = 0; a < 3; a++) {
+        double u = fabs(R[a] * e[0] + R[3 + a] * e[1] + R[6 + a] * e[2]) - hs[a];
+        if (u > 0) out2 += u * u;
+      }
+      if (out2 > s * s) continue;
       if (np == w->npair_full) {
         c->pair_overflow++;
         continue;
