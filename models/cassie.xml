@@ -55,18 +55,38 @@
     light achilles rods' spin stable at 4 ms; at 1 ms a 6 s walk matches
     MuJoCo's own damping within 2 % (tests/test_cassie_walk.c).
   - Only the feet collide with the floor (contype 1 / conaffinity 1).
-    Pelvis, thigh and shin geoms only collide with the course barriers
-    (contype 2 / conaffinity 2), which keeps the contact count at a few
-    foot-floor pairs; robot self-collision is off.
+    Pelvis, thigh and shin geoms only collide with the boxes (contype 2 /
+    conaffinity 2); robot self-collision is off. Collision is
+    "predefined": MuJoCo 2.2's all-pairs collision tests every robot
+    body against every world geom each step (10 % of a step with the 12
+    parked barriers, and it grows with every box). The <contact> pairs are
+    the two soles on the floor and 64 slots that src/cassie/step.c fills
+    every step with the robot geoms whose bounding spheres reach a placed
+    box (tested against the oriented box), so the contacts are the ones
+    all-pairs collision would find.
   - condim 3 on the foot/floor pair (the reference used condim 1 in its
     defaults with a condim-3 floor; MuJoCo takes the larger).
-  - Solver: Newton, 20 iterations, tolerance 1e-8. It converges in a few
-    iterations here; 5 iterations, PGS or a dense Jacobian gave the same
-    speed, CG was half as fast and an elliptic cone 20 % slower. At 4 ms
-    a tolerance of 1e-4 counts the same instructions (it stops in about
-    two iterations anyway).
-  - A pool of box geoms ("barrier0".."barrier11") for the barrier course,
-    parked far away; src/cassie/course.c places them from the seed at init.
+  - Solver: Newton, 20 iterations, tolerance 1e-8. It converges in 1.2
+    iterations a step on average; the cost is the first dense Hessian
+    (J'DJ + M, 32 dofs, and its Cholesky: a quarter of a step). Measured
+    and not taken (callgrind, build/cassie-walk walk 6, with the explicit
+    pairs): Newton with 1 iteration falls; 2 iterations count the same;
+    jacobian="sparse" 1.15e8 per simulated s (more, not less); PGS with
+    3 iterations and a projection J M^-1 J' of our own over each row's
+    dof support 7.3e7, but it is not converged: a fall overshoots the
+    tilt limit by more than 0.1 rad in one step and a 1 ms walk differs
+    9 % between applied and MuJoCo damping (tests/test_cassie_domain.c,
+    tests/test_cassie_walk.c fail); PGS 8 iterations 8.4e7 still fails
+    the first; CG with 5 iterations falls.
+  - A pool of 64 box geoms ("barrier0".."barrier63") on a static body of
+    their own ("boxes", last in the tree, massless), parked far away;
+    src/cassie/course.c and field.c place a list of boxes (x, y, yaw,
+    half sizes) into them at init. Being the tail of the geom list, they
+    are posed once per state restore rather than in every step's
+    kinematics (64 world geoms cost 3 % of a step there).
+    Instructions per simulated second of walking (make callgrind-cassie):
+    1.03e8 before these three changes, 8.89e7 after (flat; 8.95e7 in the
+    first 3 s on a field, boxes near).
   - Sites at the middle of each foot (the controller's foot point).
 -->
 <mujoco model="cassie-mcplan">
