@@ -159,6 +159,7 @@ static double realtime_factor_threads(const char *domain, int threads,
 typedef struct cycle_bench {
   double mean_ms, p99_ms, max_ms, overhead, sim_per_cycle;
   int cycles;
+  double sim_per_cpu; /* simulated s per process CPU s while planning */
 } cycle_bench;
 
 static int cmp_double(const void *a, const void *b) {
@@ -243,14 +244,16 @@ static int cassie_cycles(int threads, int cycles, cycle_bench *out) {
   if (!p || !state) return -1;
   mcp_world_start(w, state);
   int action = d->default_action, n = 0;
-  double sum = 0, sim = 0;
+  double sum = 0, sim = 0, cpu = 0;
   mcp_features acc = {0};
   for (int c = 0; c < cycles && c < 1000 && !acc.terminal; c++) {
     mcp_cycle_stats st;
     int next;
     double t0 = mcp_clock_monotonic_now(NULL);
+    clock_t c0 = clock();
     if (mcp_planner_plan(p, state, action, NULL, &next, &st)) return -1;
     ms[n] = 1e3 * (mcp_clock_monotonic_now(NULL) - t0);
+    cpu += (double)(clock() - c0) / CLOCKS_PER_SEC;
     sum += ms[n++];
     sim += st.sim_seconds;
     if (d->advance(d->ctx, state, action, d->cycle, &acc)) return -1;
@@ -263,6 +266,7 @@ static int cassie_cycles(int threads, int cycles, cycle_bench *out) {
   out->max_ms = n ? ms[n - 1] : NAN;
   out->overhead = NAN;
   out->sim_per_cycle = n ? sim / n : NAN;
+  out->sim_per_cpu = cpu > 0 ? sim / cpu : NAN;
   mcp_planner_fini(p);
   free(state);
   free(buf);
@@ -351,7 +355,7 @@ int main(int argc, char **argv) {
   long cores = sysconf(_SC_NPROCESSORS_ONLN);
   int all = cores < 1 ? 1 : cores > MCP_MAX_THREADS ? MCP_MAX_THREADS : (int)cores;
   double cas1 = NAN, casn = NAN, cpu1 = NAN, cpun = NAN;
-  cycle_bench cas = {NAN, NAN, NAN, NAN, NAN, 0}, cas_one = cas;
+  cycle_bench cas = {NAN, NAN, NAN, NAN, NAN, 0, NAN}, cas_one = cas;
   if (cassie) {
     cas1 = realtime_factor_threads("cassie", 1, quick ? 10 : 60, &cpu1);
     casn = realtime_factor_threads("cassie", all, all * (quick ? 10 : 60), &cpun);
@@ -379,12 +383,15 @@ int main(int argc, char **argv) {
              "\"cassie_mcds_cycle_ms_mean_1thread\": %.1f, "
              "\"cassie_mcds_realtime_factor_1thread\": %.1f, "
              "\"cassie_mcds_realtime_factor_all_threads\": %.1f, "
-             "\"cassie_mcds_speedup\": %.3f, \"cassie_parallel_efficiency\": %.3f",
+             "\"cassie_mcds_speedup\": %.3f, \"cassie_parallel_efficiency\": %.3f, "
+             "\"cassie_mcds_sim_per_cpu_second_1thread\": %.1f, "
+             "\"cassie_mcds_sim_per_cpu_second_all_threads\": %.1f",
              cas1, casn, all, cpu1, cpun, cas.mean_ms, cas.p99_ms, cas.max_ms, cas.cycles,
              cas_one.mean_ms, 1e3 * cas_one.sim_per_cycle / cas_one.mean_ms,
              1e3 * cas.sim_per_cycle / cas.mean_ms,
              (cas.sim_per_cycle / cas.mean_ms) / (cas_one.sim_per_cycle / cas_one.mean_ms),
-             (cas.sim_per_cycle / cas.mean_ms) / (cas_one.sim_per_cycle / cas_one.mean_ms) / all);
+             (cas.sim_per_cycle / cas.mean_ms) / (cas_one.sim_per_cycle / cas_one.mean_ms) / all,
+             cas_one.sim_per_cpu, cas.sim_per_cpu);
     printf("}\n");
   } else {
     printf("biped2d simulation, blind walk on flat ground, one core:\n"
@@ -414,6 +421,8 @@ int main(int argc, char **argv) {
       printf("  planning real-time factor (simulated s per wall s): %.1fx on 1 thread "
              "(%.0f ms a cycle), %.1fx on %d; ratio %.2f, parallel efficiency %.0f %%\n",
              r1, cas_one.mean_ms, rn, all, rn / r1, 100 * rn / r1 / all);
+      printf("  per process CPU second (blind to other load): %.1f simulated s on 1 thread, "
+             "%.1f on %d\n", cas_one.sim_per_cpu, cas.sim_per_cpu, all);
     }
   }
   return 0;
