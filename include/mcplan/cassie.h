@@ -66,7 +66,8 @@ typedef struct cas_world cas_world;
 typedef struct cas_ctx {
   const cas_world *w;
   /* The world's model for the default context, a private copy for the
-   * others: each step rewrites its collision pair table (src/cassie/step.c). */
+   * others: each step rewrites its collision pair table (src/cassie/step.c;
+   * a private copy's pair count too). */
   struct mjModel_ *m;
   struct mjData_ *d;
   double *jac;          /* Jacobian scratch: 2 feet x (jacp, jacr) x 3 x nv */

@@ -49,12 +49,7 @@ int cas_ctx_init(cas_ctx *c, const cas_world *w) {
   if (c == &w->ctx0) {
     c->m = w->m;
   } else {
-    /* the default context may have shortened the world's pair table */
-    mjModel *wm = w->m;
-    int np = wm->npair;
-    wm->npair = w->npair_full;
-    c->m = mj_copyModel(NULL, wm);
-    wm->npair = np;
+    c->m = mj_copyModel(NULL, w->m);
   }
   c->d = c->m ? mj_makeData(c->m) : NULL;
   c->jac = malloc(sizeof(double) * 12 * (size_t)w->m->nv);

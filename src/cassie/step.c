@@ -94,11 +94,12 @@ int cas_step_init(cas_world *w, char *why, size_t n) {
   return MCP_OK;
 }
 
-/* The pair table for this step: the sole-floor pairs, then every robot
+/* The pair table for this step (returns its length): the sole-floor
+ * pairs, then every robot
  * geom whose bounding sphere reaches a placed box (so the contacts are the
  * ones all-pairs collision would find, tested far less often). Boxes
  * beyond the robot's reach from the pelvis are skipped after one test. */
-static void set_pairs(cas_ctx *c) {
+static int set_pairs(cas_ctx *c) {
   const cas_world *w = c->w;
   mjModel *m = c->m;
   const mjData *d = c->d;
@@ -136,7 +137,7 @@ static void set_pairs(cas_ctx *c) {
       np++;
     }
   }
-  m->npair = np;
+  return np;
 }
 
 void cas_pose_boxes(const cas_ctx *c) {
@@ -165,8 +166,12 @@ void cas_fwd_position(cas_ctx *c) {
   mj_transmission(m, d);
   mj_crb(m, d);
   mj_factorM(m, d);
-  set_pairs(c);
+  /* only the pairs in use are tested; the pair count goes back at once,
+   * so the model looks unchanged to anyone copying it (extra contexts,
+   * renderers) */
+  m->npair = set_pairs(c);
   mj_collision(m, d);
+  m->npair = c->w->npair_full;
   mj_makeConstraint(m, d);
   mj_projectConstraint(m, d); /* nothing for Newton */
 }
