@@ -1,6 +1,7 @@
 #include "cassie/course.h"
 
 #include <math.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "mcplan/rng.h"
@@ -26,9 +27,9 @@ static int inside(const cas_barrier *b, double x, double y, double pad) {
 
 /* Monotone search: reachable cells column by column (+x), spreading
  * sideways within a column through free cells. */
-static int passable(const cas_barrier *b, int n) {
-  static unsigned char occ[GX][GY], reach[GX][GY];
-  memset(occ, 0, sizeof occ);
+static int passable(const cas_barrier *b, int n, unsigned char (*occ)[GY],
+                    unsigned char (*reach)[GY]) {
+  memset(occ, 0, sizeof(unsigned char[GX][GY]));
   for (int i = 0; i < n; i++) {
     double r = sqrt(b[i].hx * b[i].hx + b[i].hy * b[i].hy) + HALF_W;
     int x0 = (int)floor((b[i].x - r - X0) / CELL), x1 = (int)ceil((b[i].x + r - X0) / CELL);
@@ -38,7 +39,7 @@ static int passable(const cas_barrier *b, int n) {
         if (inside(&b[i], X0 + (gx + 0.5) * CELL, Y0 + (gy + 0.5) * CELL, HALF_W))
           occ[gx][gy] = 1;
   }
-  memset(reach, 0, sizeof reach);
+  memset(reach, 0, sizeof(unsigned char[GX][GY]));
   int sx = (int)((0 - X0) / CELL), sy = (int)((0 - Y0) / CELL);
   if (occ[sx][sy]) return 0;
   reach[sx][sy] = 1;
@@ -76,7 +77,11 @@ int cas_field_layout(uint64_t seed, cas_barrier *out, int max) {
   mcp_rng_seed(&r, mcp_rng_derive(seed, 0x6669656c64ULL));
   int n = max < CAS_MAX_BARRIERS ? max : CAS_MAX_BARRIERS;
   if (n < CAS_FIELD_BOXES) return 0;
-  for (int attempt = 0; attempt < 1000; attempt++) {
+  /* the grids (2 x 58 kB) on the heap: init time, and any thread may call */
+  unsigned char(*occ)[GY] = malloc(sizeof(unsigned char[GX][GY]));
+  unsigned char(*reach)[GY] = malloc(sizeof(unsigned char[GX][GY]));
+  int found = 0;
+  for (int attempt = 0; attempt < 1000 && occ && reach && !found; attempt++) {
     int k = 0;
     /* the sides: long walls at |y| = 3.3 m */
     for (int side = -1; side <= 1; side += 2)
@@ -97,7 +102,9 @@ int cas_field_layout(uint64_t seed, cas_barrier *out, int max) {
       if (hypot(b->x, b->y) < 0.9 + rr) continue; /* keep the start clear */
       k++;
     }
-    if (passable(out, k)) return k;
+    found = passable(out, k, occ, reach) ? k : 0;
   }
-  return 0;
+  free(occ);
+  free(reach);
+  return found;
 }
