@@ -10,4 +10,7 @@ pictures: all
 	$(BUILD)/mcplan-run --domain cassie --planner mcds --horizon 4.5 --budget 30 \
 	  --threads 2 --terrain-seed 1 --seed 1 --duration 20 --svg docs/img/cassie-mcds.svg \
 	  --trace $(BUILD)/frames/cassie-run.csv
+	$(BUILD)/mcplan-run --domain cassie --planner mcds --horizon 4.5 --budget 30 \
+	  --threads 2 --terrain field --terrain-seed 1 --seed 1 --duration 30 \
+	  --svg docs/img/cassie-field-mcds.svg
 	@$(MAKE) --no-print-directory cassie-frames
