@@ -23,7 +23,7 @@ static void usage(FILE *f) {
       "  --budget LIST       simulated s per 0.3 s cycle (30)\n"
       "  --noise LIST        velocity noise sigma per simulator call, m/s (0)\n"
       "  --cp LIST           UCB1 constant (the planner's default)\n"
-      "  --terrain LIST      biped2d: flat|steps|gaps, cassie: flat|course\n"
+      "  --terrain LIST      biped2d: flat|steps|gaps, cassie: flat|course|field\n"
       "                      (the domain's default: gaps, course)\n"
       "  (the blind walker runs once per terrain and noise: it has no horizon)\n"
       "run:\n"

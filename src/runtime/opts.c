@@ -168,7 +168,7 @@ const char *mcp_opts_usage(void) {
   return
       "world:\n"
       "  --domain biped2d|cassie   robot model (biped2d)\n"
-      "  --terrain KIND            biped2d: flat|steps|gaps (gaps), cassie: flat|course (course)\n"
+      "  --terrain KIND            biped2d: flat|steps|gaps (gaps), cassie: flat|course|field (course)\n"
       "  --terrain-seed N          terrain layout seed (1)\n"
       "  --model FILE              cassie MJCF (models/cassie.xml)\n"
       "planner:\n"
