@@ -122,7 +122,7 @@ static void test_mcds_through_field(void **st) {
   /* it went forward, past where walking straight on touched a box */
   assert_true(o.x > 4.0);
   assert_true(switches > 0);
-  mcp_planner_fini(p);
+  mcp_planner_free(p);
   free(s);
   free(buf);
   cas_world_free(&w);

@@ -160,6 +160,7 @@ typedef struct cycle_bench {
   double mean_ms, p99_ms, max_ms, overhead, sim_per_cycle;
   int cycles;
   double sim_per_cpu; /* simulated s per process CPU s while planning */
+  mcp_planner_mem mem; /* the planner's buffer for this configuration */
 } cycle_bench;
 
 static int cmp_double(const void *a, const void *b) {
@@ -187,6 +188,7 @@ static int cycle_time(const char *domain, mcp_planner_kind kind, int episodes,
     cfg.blind_action = d->default_action;
     cfg.seed = (uint64_t)e + 1;
     size_t size = mcp_planner_size(&cfg, &td.outer);
+    if (mcp_planner_memory(&cfg, &td.outer, &out->mem)) return -1;
     void *buf = aligned_alloc(64, (size + 63) / 64 * 64);
     void *state = aligned_alloc(64, (d->state_size + 63) / 64 * 64);
     mcp_planner *p = mcp_planner_init(&cfg, &td.outer, buf, size, NULL);
@@ -238,6 +240,7 @@ static int cassie_cycles(int threads, int cycles, cycle_bench *out) {
   cfg.threads = threads;
   cfg.blind_action = d->default_action;
   size_t size = mcp_planner_size(&cfg, d);
+  if (mcp_planner_memory(&cfg, d, &out->mem)) return -1;
   void *buf = aligned_alloc(64, (size + 63) / 64 * 64);
   void *state = aligned_alloc(64, (d->state_size + 63) / 64 * 64);
   mcp_planner *p = buf ? mcp_planner_init(&cfg, d, buf, size, NULL) : NULL;
@@ -267,7 +270,7 @@ static int cassie_cycles(int threads, int cycles, cycle_bench *out) {
   out->overhead = NAN;
   out->sim_per_cycle = n ? sim / n : NAN;
   out->sim_per_cpu = cpu > 0 ? sim / cpu : NAN;
-  mcp_planner_fini(p);
+  mcp_planner_free(p);
   free(state);
   free(buf);
   mcp_world_free(w);
@@ -355,7 +358,7 @@ int main(int argc, char **argv) {
   long cores = sysconf(_SC_NPROCESSORS_ONLN);
   int all = cores < 1 ? 1 : cores > MCP_MAX_THREADS ? MCP_MAX_THREADS : (int)cores;
   double cas1 = NAN, casn = NAN, cpu1 = NAN, cpun = NAN;
-  cycle_bench cas = {NAN, NAN, NAN, NAN, NAN, 0, NAN}, cas_one = cas;
+  cycle_bench cas = {NAN, NAN, NAN, NAN, NAN, 0, NAN, {0}}, cas_one = cas;
   if (cassie) {
     cas1 = realtime_factor_threads("cassie", 1, quick ? 10 : 60, &cpu1);
     casn = realtime_factor_threads("cassie", all, all * (quick ? 10 : 60), &cpun);
@@ -373,6 +376,10 @@ int main(int argc, char **argv) {
            "\"planner_overhead_fraction\": %.4f, \"cycles_timed\": %d",
            rtf, uct.mean_ms, uct.p99_ms, uct.max_ms, mcds.mean_ms, mcds.p99_ms,
            mcds.max_ms, uct.overhead, mcds.overhead, overhead, uct.cycles + mcds.cycles);
+    printf(", \"uct_buffer_bytes\": %zu, \"uct_pool_nodes\": %d, \"uct_state_arena_bytes\": %zu"
+           ", \"mcds_buffer_bytes\": %zu, \"mcds_pool_nodes\": %d, \"mcds_state_arena_bytes\": %zu",
+           uct.mem.buffer_bytes, uct.mem.pool_nodes, uct.mem.arena_bytes,
+           mcds.mem.buffer_bytes, mcds.mem.pool_nodes, mcds.mem.arena_bytes);
     if (cassie)
       printf(", \"cassie_realtime_factor_1thread\": %.1f, "
              "\"cassie_realtime_factor_all_threads\": %.1f, \"cassie_threads\": %d, "
@@ -392,6 +399,10 @@ int main(int argc, char **argv) {
              (cas.sim_per_cycle / cas.mean_ms) / (cas_one.sim_per_cycle / cas_one.mean_ms),
              (cas.sim_per_cycle / cas.mean_ms) / (cas_one.sim_per_cycle / cas_one.mean_ms) / all,
              cas_one.sim_per_cpu, cas.sim_per_cpu);
+    if (cassie)
+      printf(", \"cassie_mcds_buffer_bytes\": %zu, \"cassie_mcds_pool_nodes\": %d, "
+             "\"cassie_mcds_state_arena_bytes\": %zu",
+             cas.mem.buffer_bytes, cas.mem.pool_nodes, cas.mem.arena_bytes);
     printf("}\n");
   } else {
     printf("biped2d simulation, blind walk on flat ground, one core:\n"
@@ -406,6 +417,9 @@ int main(int argc, char **argv) {
              nm[k], b[k]->cycles, b[k]->mean_ms, b[k]->p99_ms, b[k]->max_ms,
              b[k]->sim_per_cycle, 100 * b[k]->overhead);
     printf("  targets: p99 < 30 ms (10x faster than the 0.3 s cycle), planner share < 5 %%\n");
+    for (int k = 0; k < 2; k++)
+      printf("  %-4s memory: %zu bytes of buffer, %d pool nodes, %zu bytes of state arena\n",
+             nm[k], b[k]->mem.buffer_bytes, b[k]->mem.pool_nodes, b[k]->mem.arena_bytes);
     if (cassie) {
       printf("cassie simulation, blind walk on flat ground:\n"
              "  real-time factor %.1fx on one thread, %.1fx over %d threads at once\n"
@@ -423,6 +437,8 @@ int main(int argc, char **argv) {
              r1, cas_one.mean_ms, rn, all, rn / r1, 100 * rn / r1 / all);
       printf("  per process CPU second (blind to other load): %.1f simulated s on 1 thread, "
              "%.1f on %d\n", cas_one.sim_per_cpu, cas.sim_per_cpu, all);
+      printf("  memory: %zu bytes of buffer, %d pool nodes, %zu bytes of state arena\n",
+             cas.mem.buffer_bytes, cas.mem.pool_nodes, cas.mem.arena_bytes);
     }
   }
   return 0;

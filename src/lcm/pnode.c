@@ -135,7 +135,7 @@ static int build_model(mlcm_pnode *n, const mlcm_terrain_src *src,
     return -1;
   }
   /* The old planner's threads stop before its buffer goes. */
-  if (n->planner) mcp_planner_fini(n->planner);
+  if (n->planner) mcp_planner_free(n->planner);
   free(n->pbuf);
   free(n->pending);
   free(n->scratch);
@@ -306,7 +306,7 @@ void mlcm_pnode_free(mlcm_pnode *n) {
   if (!n) return;
   if (n->sub_state) lcm_unsubscribe(n->lcm, n->sub_state);
   if (n->sub_terrain) lcm_unsubscribe(n->lcm, n->sub_terrain);
-  if (n->planner) mcp_planner_fini(n->planner);
+  if (n->planner) mcp_planner_free(n->planner);
   free(n->pbuf);
   free(n->pending);
   free(n->scratch);
