@@ -176,7 +176,8 @@ static void test_lateral_push(void **st) {
 }
 
 /* The speed options hold for these runs (4 ms steps, the controller on
- * every step, 3 PGS iterations, sole-only floor contact), and walking
+ * every step, 20 Newton iterations, sole-only floor contact through
+ * explicit collision pairs), and walking
  * on them matches walking on the manufacturer's 0.5 ms step. */
 static void test_fast_settings_walk(void **st) {
   (void)st;
@@ -185,6 +186,7 @@ static void test_fast_settings_walk(void **st) {
   assert_true(fabs(world.m->geom_solref[0] - 0.008) < 1e-12);
   assert_int_equal(world.m->opt.iterations, 20);
   assert_int_equal(world.m->opt.solver, mjSOL_NEWTON);
+  assert_int_equal(world.m->opt.collision, mjCOL_PAIR);
   assert_int_equal(world.ctrl_every, 1);
   double v = target(CAS_WALK, CAS_P_VX);
   run fast = simulate(CAS_TEST_SECONDS, CAS_WALK, 0, -1, 0);
