@@ -26,7 +26,7 @@ extern "C" {
 struct mjModel_;
 struct mjData_;
 
-enum { CAS_TERRAIN_FLAT = 0, CAS_TERRAIN_COURSE = 1 };
+enum { CAS_TERRAIN_FLAT = 0, CAS_TERRAIN_COURSE = 1, CAS_TERRAIN_FIELD = 2 };
 
 /* Actions (one table in src/cassie/control.c). */
 enum {
@@ -43,12 +43,20 @@ enum {
 /* Controller parameters an action stands for. */
 enum { CAS_P_VX = 0, CAS_P_VY, CAS_P_YAWRATE, CAS_P_PERIOD, CAS_N_PARAMS };
 
-/* Most barriers in the course pool (the model's barrier0..). */
-#define CAS_MAX_BARRIERS 12
+/* Box geoms the model reserves (barrier0..barrier63): the course uses
+ * CAS_COURSE_WALLS of them, a field up to all. */
+#define CAS_MAX_BARRIERS 64
+#define CAS_COURSE_WALLS 12
+/* Most robot geoms that can touch a box. */
+#define CAS_MAX_ROBOT_GEOMS 16
 
+/* One box on the floor: what a course, a field (or an obstacle message)
+ * is made of; cas_world_init places the list into the model's reserved
+ * box geoms. */
 typedef struct cas_barrier {
   double x, y;          /* centre on the floor, m */
   double hx, hy, hz;    /* half extents, m */
+  double yaw;           /* heading of its x side, rad */
 } cas_barrier;
 
 typedef struct cas_world cas_world;
@@ -57,9 +65,14 @@ typedef struct cas_world cas_world;
  * here so callers can hold contexts by value. */
 typedef struct cas_ctx {
   const cas_world *w;
-  const struct mjModel_ *m;
+  /* The world's model for the default context, a private copy for the
+   * others: each step rewrites its collision pair table (src/cassie/step.c;
+   * a private copy's pair count too). */
+  struct mjModel_ *m;
   struct mjData_ *d;
   double *jac;          /* Jacobian scratch: 2 feet x (jacp, jacr) x 3 x nv */
+  long pair_overflow;   /* robot-box pairs the last step had no slot for
+                           (then counted as touching: see cas_advance) */
 } cas_ctx;
 
 struct cas_world {
@@ -69,6 +82,12 @@ struct cas_world {
   int n_barriers;
   cas_barrier barrier[CAS_MAX_BARRIERS];
   int barrier_geom0;    /* geom id of barrier0 */
+  int n_fixed_pairs;    /* sole-floor pairs at the head of the pair table */
+  int npair_full;       /* pair slots in the model */
+  int n_robot_geom;     /* robot geoms that collide with boxes */
+  int robot_geom[CAS_MAX_ROBOT_GEOMS];
+  double robot_reach;   /* bound on their distance from the pelvis, m */
+  int box_tail;         /* boxes are the static tail of the geom list */
   int floor_geom;
   int foot_geom[2];
   int pelvis_body;
@@ -83,7 +102,7 @@ struct cas_world {
   cas_ctx ctx0;         /* the default context (cas_domain uses it) */
 };
 
-/* "flat" or "course" -> CAS_TERRAIN_*, or -1. */
+/* "flat", "course" or "field" -> CAS_TERRAIN_*, or -1. */
 int cas_terrain_parse(const char *name);
 
 /* Load the model, place the course (terrain_kind, seed), build the default
