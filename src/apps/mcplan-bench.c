@@ -159,6 +159,7 @@ static double realtime_factor_threads(const char *domain, int threads,
 typedef struct cycle_bench {
   double mean_ms, p99_ms, max_ms, overhead, sim_per_cycle;
   int cycles;
+  double sim_per_cpu; /* simulated s per process CPU s while planning */
   mcp_planner_mem mem; /* the planner's buffer for this configuration */
 } cycle_bench;
 
@@ -224,12 +225,13 @@ static int cycle_time(const char *domain, mcp_planner_kind kind, int episodes,
   return 0;
 }
 
-/* Wall time of MCDS planning cycles for Cassie on the course at the
- * paper's budget (30 s) and a 4.5 s horizon, with `threads` rollout
- * threads, walking the world with the chosen actions. */
+/* Wall time of MCDS planning cycles for Cassie on the obstacle field at
+ * the paper's budget (30 s) and a 4.5 s horizon, with `threads` rollout
+ * threads, walking the world with the chosen actions. sim_per_cycle over
+ * the mean cycle is the planner's real-time factor. */
 static int cassie_cycles(int threads, int cycles, cycle_bench *out) {
   static double ms[1000];
-  mcp_world *w = make_world("cassie", "course", 1);
+  mcp_world *w = make_world("cassie", "field", 1);
   if (!w || mcp_world_threads(w, threads) != MCP_OK) return -1;
   const mcp_domain *d = mcp_world_domain(w);
   mcp_planner_cfg cfg;
@@ -245,14 +247,16 @@ static int cassie_cycles(int threads, int cycles, cycle_bench *out) {
   if (!p || !state) return -1;
   mcp_world_start(w, state);
   int action = d->default_action, n = 0;
-  double sum = 0, sim = 0;
+  double sum = 0, sim = 0, cpu = 0;
   mcp_features acc = {0};
   for (int c = 0; c < cycles && c < 1000 && !acc.terminal; c++) {
     mcp_cycle_stats st;
     int next;
     double t0 = mcp_clock_monotonic_now(NULL);
+    clock_t c0 = clock();
     if (mcp_planner_plan(p, state, action, NULL, &next, &st)) return -1;
     ms[n] = 1e3 * (mcp_clock_monotonic_now(NULL) - t0);
+    cpu += (double)(clock() - c0) / CLOCKS_PER_SEC;
     sum += ms[n++];
     sim += st.sim_seconds;
     if (d->advance(d->ctx, state, action, d->cycle, &acc)) return -1;
@@ -265,6 +269,7 @@ static int cassie_cycles(int threads, int cycles, cycle_bench *out) {
   out->max_ms = n ? ms[n - 1] : NAN;
   out->overhead = NAN;
   out->sim_per_cycle = n ? sim / n : NAN;
+  out->sim_per_cpu = cpu > 0 ? sim / cpu : NAN;
   mcp_planner_free(p);
   free(state);
   free(buf);
@@ -353,11 +358,12 @@ int main(int argc, char **argv) {
   long cores = sysconf(_SC_NPROCESSORS_ONLN);
   int all = cores < 1 ? 1 : cores > MCP_MAX_THREADS ? MCP_MAX_THREADS : (int)cores;
   double cas1 = NAN, casn = NAN, cpu1 = NAN, cpun = NAN;
-  cycle_bench cas = {NAN, NAN, NAN, NAN, NAN, 0, {0}};
+  cycle_bench cas = {NAN, NAN, NAN, NAN, NAN, 0, NAN, {0}}, cas_one = cas;
   if (cassie) {
     cas1 = realtime_factor_threads("cassie", 1, quick ? 10 : 60, &cpu1);
     casn = realtime_factor_threads("cassie", all, all * (quick ? 10 : 60), &cpun);
-    if (cassie_cycles(all, quick ? 3 : 20, &cas)) {
+    if (cassie_cycles(all, quick ? 3 : 20, &cas) ||
+        cassie_cycles(1, quick ? 3 : 20, &cas_one)) {
       fprintf(stderr, "mcplan-bench: cassie planning failed\n");
       return 1;
     }
@@ -380,8 +386,19 @@ int main(int argc, char **argv) {
              "\"cassie_sim_per_cpu_second_1thread\": %.1f, "
              "\"cassie_sim_per_cpu_second_all_threads\": %.1f, "
              "\"cassie_mcds_cycle_ms_mean\": %.1f, \"cassie_mcds_cycle_ms_p99\": %.1f, "
-             "\"cassie_mcds_cycle_ms_max\": %.1f, \"cassie_cycles_timed\": %d",
-             cas1, casn, all, cpu1, cpun, cas.mean_ms, cas.p99_ms, cas.max_ms, cas.cycles);
+             "\"cassie_mcds_cycle_ms_max\": %.1f, \"cassie_cycles_timed\": %d, "
+             "\"cassie_mcds_cycle_ms_mean_1thread\": %.1f, "
+             "\"cassie_mcds_realtime_factor_1thread\": %.1f, "
+             "\"cassie_mcds_realtime_factor_all_threads\": %.1f, "
+             "\"cassie_mcds_speedup\": %.3f, \"cassie_parallel_efficiency\": %.3f, "
+             "\"cassie_mcds_sim_per_cpu_second_1thread\": %.1f, "
+             "\"cassie_mcds_sim_per_cpu_second_all_threads\": %.1f",
+             cas1, casn, all, cpu1, cpun, cas.mean_ms, cas.p99_ms, cas.max_ms, cas.cycles,
+             cas_one.mean_ms, 1e3 * cas_one.sim_per_cycle / cas_one.mean_ms,
+             1e3 * cas.sim_per_cycle / cas.mean_ms,
+             (cas.sim_per_cycle / cas.mean_ms) / (cas_one.sim_per_cycle / cas_one.mean_ms),
+             (cas.sim_per_cycle / cas.mean_ms) / (cas_one.sim_per_cycle / cas_one.mean_ms) / all,
+             cas_one.sim_per_cpu, cas.sim_per_cpu);
     if (cassie)
       printf(", \"cassie_mcds_buffer_bytes\": %zu, \"cassie_mcds_pool_nodes\": %d, "
              "\"cassie_mcds_state_arena_bytes\": %zu",
@@ -410,9 +427,16 @@ int main(int argc, char **argv) {
              "  per CPU second (blind to other load): %.1fx on one thread, %.1fx per "
              "thread over %d\n",
              cas1, casn, all, cpu1, cpun, all);
-      printf("cassie planning cycle, mcds, 4.5 s horizon, 30 s budget, course, %d threads:\n"
+      printf("cassie planning cycle, mcds, 4.5 s horizon, 30 s budget, field, %d threads:\n"
              "  %d cycles: %.0f ms mean, %.0f ms p99, %.0f ms max; %.1f simulated s a cycle\n",
              all, cas.cycles, cas.mean_ms, cas.p99_ms, cas.max_ms, cas.sim_per_cycle);
+      double r1 = 1e3 * cas_one.sim_per_cycle / cas_one.mean_ms;
+      double rn = 1e3 * cas.sim_per_cycle / cas.mean_ms;
+      printf("  planning real-time factor (simulated s per wall s): %.1fx on 1 thread "
+             "(%.0f ms a cycle), %.1fx on %d; ratio %.2f, parallel efficiency %.0f %%\n",
+             r1, cas_one.mean_ms, rn, all, rn / r1, 100 * rn / r1 / all);
+      printf("  per process CPU second (blind to other load): %.1f simulated s on 1 thread, "
+             "%.1f on %d\n", cas_one.sim_per_cpu, cas.sim_per_cpu, all);
       printf("  memory: %zu bytes of buffer, %d pool nodes, %zu bytes of state arena\n",
              cas.mem.buffer_bytes, cas.mem.pool_nodes, cas.mem.arena_bytes);
     }
