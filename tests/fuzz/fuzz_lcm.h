@@ -27,6 +27,12 @@ typedef struct fuzz_world {
 } fuzz_world;
 
 static inline void fuzz_quiet(const char *msg) { (void)msg; }
+/* MuJoCo's default error handler waits for Enter and exits 1: a finding
+ * must abort instead, so libFuzzer and the replay both report it. */
+static inline void fuzz_mj_error(const char *msg) {
+  fprintf(stderr, "MuJoCo error: %s\n", msg);
+  abort();
+}
 
 /* biped2d on gaps seed 7 (0) and Cassie on the course seed 3 (1); built on
  * first use, kept for the process. */
@@ -37,6 +43,7 @@ static inline const fuzz_world *fuzz_worlds(void) {
     /* A hostile state makes MuJoCo warn (and write MUJOCO_LOG.TXT) at
      * every step: expected here, so silenced. */
     mju_user_warning = fuzz_quiet;
+    mju_user_error = fuzz_mj_error;
     static const mcp_world_cfg cfg[2] = {{"biped2d", "gaps", 7, NULL},
                                          {"cassie", "course", 3, NULL}};
     static const char *const kinds[2] = {"gaps", "course"};
