@@ -74,6 +74,7 @@ int main(int argc, char **argv) {
   /* Everything the run needs is allocated here, before the first cycle. */
   if (mcp_world_threads(world, o.planner.threads) != MCP_OK) {
     fprintf(stderr, "mcplan-run: cannot make %d thread contexts\n", o.planner.threads);
+    mcp_world_free(world);
     return 2;
   }
   size_t psize = mcp_planner_size(&o.planner, dom);
@@ -82,8 +83,16 @@ int main(int argc, char **argv) {
   int perr = 0;
   mcp_planner *p = pbuf ? mcp_planner_init(&o.planner, dom, pbuf, psize, &perr) : NULL;
   if (!p || !state) {
-    fprintf(stderr, "mcplan-run: planner: %s\n",
-            mcp_strerror(p ? MCP_ERR_SIZE : (perr ? perr : MCP_ERR_CONFIG)));
+    if (p || (perr && perr != MCP_ERR_CONFIG)) {
+      fprintf(stderr, "mcplan-run: planner: %s\n", mcp_strerror(p ? MCP_ERR_SIZE : perr));
+    } else {
+      mcp_opts_planner_why(&o.planner, dom, err, sizeof err);
+      fprintf(stderr, "mcplan-run: %s\n", err);
+    }
+    mcp_planner_free(p);
+    free(pbuf);
+    free(state);
+    mcp_world_free(world);
     return 2;
   }
   run_io io = {dom, NULL, {0}};
