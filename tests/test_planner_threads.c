@@ -83,10 +83,25 @@ static void test_toy_threads_lockstep(void **st) {
   }
 }
 
+/* A cycle's thread figures are consistent: the batch model's span lies
+ * between the work spread evenly and all of it on one thread (and is all
+ * of it on one thread), the busiest thread's CPU is no more than all the
+ * threads' and no less than an even share. */
+static void check_thread_stats(const mcp_cycle_stats *c, int threads) {
+  assert_true(c->batches >= 0);
+  assert_true(c->span_seconds <= c->sim_seconds + 1e-9);
+  assert_true(c->span_seconds >= c->sim_seconds / threads - 1e-9);
+  if (threads == 1) assert_true(fabs(c->span_seconds - c->sim_seconds) < 1e-9);
+  assert_true(c->cpu_seconds >= 0.0);
+  assert_true(c->span_cpu_seconds <= c->cpu_seconds + 1e-9);
+  assert_true(c->span_cpu_seconds >= c->cpu_seconds / threads - 1e-9);
+}
+
 /* Random configurations: two and three threads match one thread, and
  * the budget holds. */
 static void test_random_threads(void **st) {
   (void)st;
+  double sim_all = 0.0, span3 = 0.0;
   mcp_rng r;
   mcp_rng_seed(&r, 77);
   for (int trial = 0; trial < 60; trial++) {
@@ -127,16 +142,23 @@ static void test_random_threads(void **st) {
         assert_true(fabs(cs[t].sim_seconds - sim) < 1e-9);
         assert_in_range(a[t], 0, n - 1);
         if (cs[t].best_len > 0) assert_int_equal(cs[t].best_plan[0], a[t]);
+        check_thread_stats(&cs[t], t + 1);
       }
       for (int t = 1; t < MAX_T; t++) {
         assert_int_equal(a[t], a[0]);
         assert_true(toy_stats_equal(&cs[t], &cs[0]));
+        /* The batches do not depend on the threads; only who runs them. */
+        assert_int_equal(cs[t].batches, cs[0].batches);
       }
+      sim_all += cs[0].sim_seconds;
+      span3 += cs[MAX_T - 1].span_seconds;
       toy_world_step(&w, &s, exec);
       exec = a[0];
     }
     for (int t = 0; t < MAX_T; t++) drop(p[t]);
   }
+  /* Batches of several rollouts do spread over three threads. */
+  assert_true(span3 < 0.8 * sim_all);
 }
 
 /* biped2d on gaps at the paper's defaults: its context is shared by the

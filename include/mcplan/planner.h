@@ -156,6 +156,21 @@ typedef struct mcp_cycle_stats {
   int best_plan[MCP_MAX_PLAN];
   int best_cut;        /* best_plan is a rollout the budget, pool or
                           deadline cut short (see mcp_planner_plan) */
+  /* How the cycle used the threads (parallel efficiency is
+   * sim_seconds / (threads * span_seconds), or cpu_seconds / (threads *
+   * span_cpu_seconds) measured): */
+  int batches;         /* batches of rollouts run */
+  double span_seconds; /* simulated s on the busiest thread, the prediction
+                          and each batch's busiest thread summed: a model,
+                          the same for any machine and load (equal to
+                          sim_seconds on one thread) */
+  double cpu_seconds;  /* thread CPU time of the prediction and the
+                          rollouts, all threads (measured, not
+                          deterministic; selection and integration not
+                          counted) */
+  double span_cpu_seconds; /* the same, the busiest thread of each batch
+                          only: the wall time on a machine with a free
+                          core per thread */
 } mcp_cycle_stats;
 
 /* Bytes the workspace needs for this configuration and domain; 0 for a

@@ -161,6 +161,10 @@ typedef struct cycle_bench {
   int cycles;
   double sim_per_cpu; /* simulated s per process CPU s while planning */
   mcp_planner_mem mem; /* the planner's buffer for this configuration */
+  /* Sums over the cycles of the stats' thread figures (cassie_cycles):
+   * simulated s, the model's span, thread CPU s and its span, wall s. */
+  double sim, span, cpu_t, span_cpu, wall;
+  int batches;
 } cycle_bench;
 
 static int cmp_double(const void *a, const void *b) {
@@ -248,6 +252,8 @@ static int cassie_cycles(int threads, int cycles, cycle_bench *out) {
   mcp_world_start(w, state);
   int action = d->default_action, n = 0;
   double sum = 0, sim = 0, cpu = 0;
+  out->sim = out->span = out->cpu_t = out->span_cpu = out->wall = 0;
+  out->batches = 0;
   mcp_features acc = {0};
   for (int c = 0; c < cycles && c < 1000 && !acc.terminal; c++) {
     mcp_cycle_stats st;
@@ -259,6 +265,10 @@ static int cassie_cycles(int threads, int cycles, cycle_bench *out) {
     cpu += (double)(clock() - c0) / CLOCKS_PER_SEC;
     sum += ms[n++];
     sim += st.sim_seconds;
+    out->span += st.span_seconds;
+    out->cpu_t += st.cpu_seconds;
+    out->span_cpu += st.span_cpu_seconds;
+    out->batches += st.batches;
     if (d->advance(d->ctx, state, action, d->cycle, &acc)) return -1;
     action = next;
   }
@@ -270,6 +280,8 @@ static int cassie_cycles(int threads, int cycles, cycle_bench *out) {
   out->overhead = NAN;
   out->sim_per_cycle = n ? sim / n : NAN;
   out->sim_per_cpu = cpu > 0 ? sim / cpu : NAN;
+  out->sim = sim;
+  out->wall = 1e-3 * sum;
   mcp_planner_free(p);
   free(state);
   free(buf);
@@ -358,7 +370,8 @@ int main(int argc, char **argv) {
   long cores = sysconf(_SC_NPROCESSORS_ONLN);
   int all = cores < 1 ? 1 : cores > MCP_MAX_THREADS ? MCP_MAX_THREADS : (int)cores;
   double cas1 = NAN, casn = NAN, cpu1 = NAN, cpun = NAN;
-  cycle_bench cas = {NAN, NAN, NAN, NAN, NAN, 0, NAN, {0}}, cas_one = cas;
+  cycle_bench cas = {NAN, NAN, NAN, NAN, NAN, 0, NAN, {0}, NAN, NAN, NAN, NAN, NAN, 0},
+              cas_one = cas;
   if (cassie) {
     cas1 = realtime_factor_threads("cassie", 1, quick ? 10 : 60, &cpu1);
     casn = realtime_factor_threads("cassie", all, all * (quick ? 10 : 60), &cpun);
@@ -368,6 +381,15 @@ int main(int argc, char **argv) {
       return 1;
     }
   }
+  /* How the threads were used (see mcp_cycle_stats): the batch model's
+   * efficiency (load-free, deterministic), the measured one from thread
+   * CPU times, the real-time factor with a free core per thread (the
+   * busiest thread's CPU is the wall time then) and the share of the wall
+   * time the threads ran (low when other jobs hold the cores). */
+  double eff_model = cas.sim / (all * cas.span);
+  double eff_cpu = cas.cpu_t / (all * cas.span_cpu);
+  double free1 = cas_one.sim / cas_one.span_cpu, freen = cas.sim / cas.span_cpu;
+  double busy = cas.cpu_t / (all * cas.wall), busy1 = cas_one.cpu_t / cas_one.wall;
   if (json) {
     printf("{\"biped2d_realtime_factor\": %.1f, "
            "\"uct_cycle_ms_mean\": %.3f, \"uct_cycle_ms_p99\": %.3f, \"uct_cycle_ms_max\": %.3f, "
@@ -399,6 +421,17 @@ int main(int argc, char **argv) {
              (cas.sim_per_cycle / cas.mean_ms) / (cas_one.sim_per_cycle / cas_one.mean_ms),
              (cas.sim_per_cycle / cas.mean_ms) / (cas_one.sim_per_cycle / cas_one.mean_ms) / all,
              cas_one.sim_per_cpu, cas.sim_per_cpu);
+    if (cassie)
+      printf(", \"cassie_mcds_batches_per_cycle\": %.2f, "
+             "\"cassie_mcds_batch_efficiency\": %.3f, "
+             "\"cassie_mcds_thread_cpu_efficiency\": %.3f, "
+             "\"cassie_mcds_realtime_factor_free_cores_1thread\": %.1f, "
+             "\"cassie_mcds_realtime_factor_free_cores_all_threads\": %.1f, "
+             "\"cassie_mcds_speedup_free_cores\": %.3f, "
+             "\"cassie_mcds_busy_fraction_1thread\": %.3f, "
+             "\"cassie_mcds_busy_fraction_all_threads\": %.3f",
+             (double)cas.batches / cas.cycles, eff_model, eff_cpu, free1, freen,
+             freen / free1, busy1, busy);
     if (cassie)
       printf(", \"cassie_mcds_buffer_bytes\": %zu, \"cassie_mcds_pool_nodes\": %d, "
              "\"cassie_mcds_state_arena_bytes\": %zu",
@@ -437,6 +470,12 @@ int main(int argc, char **argv) {
              r1, cas_one.mean_ms, rn, all, rn / r1, 100 * rn / r1 / all);
       printf("  per process CPU second (blind to other load): %.1f simulated s on 1 thread, "
              "%.1f on %d\n", cas_one.sim_per_cpu, cas.sim_per_cpu, all);
+      printf("  threads: %.1f batches a cycle; efficiency %.0f %% by the batch model, "
+             "%.0f %% by thread CPU time;\n"
+             "  with a free core per thread %.1fx on 1 thread, %.1fx on %d (ratio %.2f); "
+             "the threads ran %.0f %% (1 thread) and %.0f %% (%d) of the wall time\n",
+             (double)cas.batches / cas.cycles, 100 * eff_model, 100 * eff_cpu, free1, freen,
+             all, freen / free1, 100 * busy1, 100 * busy, all);
       printf("  memory: %zu bytes of buffer, %d pool nodes, %zu bytes of state arena\n",
              cas.mem.buffer_bytes, cas.mem.pool_nodes, cas.mem.arena_bytes);
     }

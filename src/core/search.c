@@ -17,7 +17,7 @@
  * of the workers: it touches only the job and its own slots). */
 static void job_task(void *arg, int i, void *ctx) {
   mcp_planner *p = arg;
-  mcp_job *j = &p->job[i];
+  mcp_job *j = &p->job[p->order[i]];
   mcp_pool *pl = &p->pool;
   const mcp_domain *dom = p->dom;
   for (int k = j->done; k < j->n_res; k++) {
@@ -116,6 +116,47 @@ static void cut(mcp_planner *p, const mcp_job *j) {
   }
 }
 
+/* The order the threads take a batch's jobs in: with one thread, batch
+ * order; with more, longest reservation first (stable), so a long rollout
+ * does not start last and leave the other threads idle while it runs
+ * (longest-processing-time list scheduling). The results are integrated
+ * in batch order whatever ran first, so the plan does not change. */
+static void order_batch(mcp_planner *p, int n) {
+  for (int i = 0; i < n; i++) {
+    int left = p->job[i].n_res - p->job[i].done, k = i;
+    if (p->workers.live > 0)
+      while (k > 0) {
+        const mcp_job *q = &p->job[p->order[k - 1]];
+        if (q->n_res - q->done >= left) break;
+        p->order[k] = p->order[k - 1];
+        k--;
+      }
+    p->order[k] = i;
+  }
+}
+
+/* How long the batch just run kept its busiest thread, in simulated
+ * seconds: the handout of mcp_workers_run (each job in `order` to the
+ * thread free first) replayed with each job's cost its simulated time.
+ * A model, exact and load-free, of where the threads wait for each other
+ * (a segment's cost varies a little with its contacts). */
+static double batch_span(const mcp_planner *p, int n, const int *from) {
+  double fin[MCP_MAX_THREADS] = {0}, span = 0.0;
+  int t_n = p->workers.n_threads;
+  for (int i = 0; i < n; i++) {
+    const mcp_job *j = &p->job[p->order[i]];
+    double c = 0.0;
+    for (int k = from[p->order[i]]; k < j->done; k++)
+      c += p->pool.node[j->slot[k]].seg.time;
+    int t = 0;
+    for (int u = 1; u < t_n; u++)
+      if (fin[u] < fin[t]) t = u;
+    fin[t] += c;
+    if (fin[t] > span) span = fin[t];
+  }
+  return span;
+}
+
 void mcp_search_offer(mcp_planner *p, int leaf, double r, const mcp_features *f) {
   if (p->best_leaf < 0 || r > p->best_reward) {
     p->best_leaf = leaf;
@@ -167,7 +208,9 @@ mcp_end mcp_search(mcp_planner *p, const mcp_search_ops *ops,
       n++;
     }
     if (n == 0) return MCP_END_EXHAUSTED; /* a planner bug: never spin */
+    order_batch(p, n);
     mcp_workers_run(&p->workers, n, job_task, p);
+    p->span_sim += batch_span(p, n, from);
 
     carry = 0;
     int late = 0;

@@ -166,11 +166,15 @@ int mcp_work_plan(mcp_planner *p, const void *state, int executing,
   mcp_features f;
   memset(&f, 0, sizeof f);
   memcpy(p->pred, state, dom->state_size);
+  double c0 = mcp_workers_thread_cpu();
   int e = dom->advance(dom->ctx, p->pred, executing, granted, &f);
   if (e != MCP_OK) return e;
+  double c_pred = mcp_workers_thread_cpu() - c0;
   mcp_budget_settle(&p->budget, granted, f.time);
 
   p->rollouts = 0;
+  p->span_sim = 0.0;
+  mcp_workers_acct_reset(&p->workers);
   p->ops->plan(p, executing, f.terminal != 0, action, st);
 
   st->sim_seconds = p->budget.used;
@@ -179,5 +183,9 @@ int mcp_work_plan(mcp_planner *p, const void *state, int executing,
   st->nodes_free = p->pool.cap - p->pool.used;
   st->high_water = p->pool.high_water;
   st->wall_seconds = mcp_budget_wall(&p->budget);
+  st->batches = p->workers.acct.runs;
+  st->span_seconds = f.time + p->span_sim;
+  st->cpu_seconds = c_pred + p->workers.acct.cpu;
+  st->span_cpu_seconds = c_pred + p->workers.acct.span;
   return MCP_OK;
 }

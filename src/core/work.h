@@ -94,6 +94,9 @@ struct mcp_planner {
   int rollouts;
   int batch;
   mcp_job *job;           /* batch slots */
+  int order[MCP_MAX_BATCH]; /* task i of a run simulates job[order[i]] */
+  double span_sim;        /* simulated s on the busiest thread, summed over
+                             this cycle's batches (see mcp_search) */
   mcp_cut cut;
   int best_leaf;          /* the best complete plan so far, -1 = none */
   double best_reward;

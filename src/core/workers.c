@@ -4,8 +4,15 @@
 
 #include <pthread.h>
 #include <string.h>
+#include <time.h>
 
 #include "core/noalloc.h"
+
+double mcp_workers_thread_cpu(void) {
+  struct timespec ts;
+  if (clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts) != 0) return 0.0;
+  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
 
 static void *worker_main(void *arg) {
   mcp_worker *me = arg;
@@ -16,12 +23,14 @@ static void *worker_main(void *arg) {
     while (w->gen == seen && !w->quit) pthread_cond_wait(&w->go, &w->mu);
     if (w->quit) break;
     seen = w->gen;
+    double c0 = mcp_workers_thread_cpu();
     while (w->next < w->n_tasks) {
       int i = w->next++;
       pthread_mutex_unlock(&w->mu);
       w->task(w->arg, i, me->ctx);
       pthread_mutex_lock(&w->mu);
     }
+    me->run_cpu = mcp_workers_thread_cpu() - c0;
     if (--w->busy == 0) pthread_cond_signal(&w->idle);
   }
   pthread_mutex_unlock(&w->mu);
@@ -70,10 +79,19 @@ void mcp_workers_free(mcp_workers *w) {
   w->n_threads = 1;
 }
 
+void mcp_workers_acct_reset(mcp_workers *w) {
+  memset(&w->acct, 0, sizeof w->acct);
+}
+
 void mcp_workers_run(mcp_workers *w, int n, mcp_task_fn task, void *arg) {
   void *ctx0 = w->worker[0].ctx;
+  double c0 = mcp_workers_thread_cpu();
+  w->acct.runs++;
   if (w->live == 0 || n <= 1) {
     for (int i = 0; i < n; i++) task(arg, i, ctx0);
+    double c = mcp_workers_thread_cpu() - c0;
+    w->acct.cpu += c;
+    w->acct.span += c;
     return;
   }
   pthread_mutex_lock(&w->mu);
@@ -90,6 +108,13 @@ void mcp_workers_run(mcp_workers *w, int n, mcp_task_fn task, void *arg) {
     task(arg, i, ctx0);
     pthread_mutex_lock(&w->mu);
   }
+  double span = mcp_workers_thread_cpu() - c0, sum = span;
   while (w->busy > 0) pthread_cond_wait(&w->idle, &w->mu);
+  for (int i = 1; i <= w->live; i++) {
+    sum += w->worker[i].run_cpu;
+    if (w->worker[i].run_cpu > span) span = w->worker[i].run_cpu;
+  }
   pthread_mutex_unlock(&w->mu);
+  w->acct.cpu += sum;
+  w->acct.span += span;
 }
