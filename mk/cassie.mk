@@ -8,7 +8,8 @@ $(BUILD)/cassie-walk: $(BUILD)/obj/tools/cassie-walk.o $(BUILD)/libmcplan.a
 callgrind-cassie: $(BUILD)/cassie-walk
 	@bash tools/callgrind.sh $(BUILD) 6 cassie-walk $(CALLGRIND_BOUND)
 
-# How hard the field is: each action held for 30 s on 100 field layouts
+# How hard the field is: each action held for 30 s on 100 field layouts,
+# failed by the field's rule (fell, touched a box or under half the goal distance)
 # (Wilson 95 % intervals); rows in docs/figures/cassie-field-held.csv.
 .PHONY: cassie-field-held
 cassie-field-held: $(BUILD)/cassie-walk

@@ -1,7 +1,8 @@
 /* The obstacle field (terrain "field"): its layout is a list of boxes
  * placed into the model's reserved geoms, the blind walker fails on it,
- * and MCDS plans Cassie through it for 10 s without falling or touching a
- * box. */
+ * a trial succeeds only with forward progress (holding a turn upright
+ * does not), and MCDS plans Cassie through it for 10 s without falling or
+ * touching a box. */
 #include <math.h>
 #include <setjmp.h>
 #include <stdarg.h>
@@ -15,6 +16,7 @@
 
 #include "mcplan/cassie.h"
 #include "mcplan/planner.h"
+#include "mcplan/runtime.h"
 
 #define MODEL "models/cassie.xml"
 
@@ -79,6 +81,67 @@ static void test_blind_walker_touches_a_box(void **st) {
   cas_world_free(&w);
 }
 
+/* The field's rule: upright and at least half the goal distance (0.6 m/s
+ * x time) along +x; the course asks only for upright. */
+static void test_success_needs_progress(void **st) {
+  (void)st;
+  static cas_world f, c;
+  char why[256] = "";
+  assert_int_equal(cas_world_init(&f, MODEL, CAS_TERRAIN_FIELD, 2, why, sizeof why), MCP_OK);
+  assert_int_equal(cas_world_init(&c, MODEL, CAS_TERRAIN_COURSE, 2, why, sizeof why), MCP_OK);
+  mcp_features a = {0};
+  a.time = 30.0;
+  a.progress = 9.0;
+  assert_true(cas_trial_success(&f, &a));
+  a.progress = 8.99;
+  assert_false(cas_trial_success(&f, &a));
+  assert_true(cas_trial_success(&c, &a));
+  a.progress = -1.0;
+  assert_true(cas_trial_success(&c, &a));
+  a.progress = 20.0;
+  a.terminal = 1;
+  assert_false(cas_trial_success(&f, &a));
+  assert_false(cas_trial_success(&c, &a));
+  cas_world_free(&f);
+  cas_world_free(&c);
+}
+
+/* On field 2, holding turn-left for 30 s walks circles around the start:
+ * it neither falls nor touches a box, and the episode (what mcplan-run and
+ * the experiments report) is not a success. */
+static void test_held_turn_is_no_success(void **st) {
+  (void)st;
+  mcp_world_cfg wc = {"cassie", "field", 2, MODEL};
+  char why[256] = "";
+  mcp_world *w = mcp_world_create(&wc, why, sizeof why);
+  assert_non_null(w);
+  const mcp_domain *d = mcp_world_domain(w);
+  mcp_planner_cfg cfg;
+  mcp_planner_cfg_default(&cfg, MCP_PLANNER_BLIND);
+  cfg.blind_action = CAS_TURN_LEFT;
+  size_t size = mcp_planner_size(&cfg, d);
+  void *buf = aligned_alloc(64, (size + 63) / 64 * 64);
+  void *s = aligned_alloc(64, (d->state_size + 63) / 64 * 64);
+  assert_non_null(buf);
+  assert_non_null(s);
+  mcp_planner *p = mcp_planner_init(&cfg, d, buf, size, NULL);
+  assert_non_null(p);
+  mcp_episode_cfg ec;
+  mcp_episode_cfg_default(&ec);
+  ec.duration = 30.0;
+  ec.first_action = CAS_TURN_LEFT;
+  mcp_episode_result r;
+  assert_int_equal(mcp_episode_run(&ec, w, p, s, NULL, NULL, NULL, &r), MCP_OK);
+  assert_true(r.fell_at < 0);           /* upright all 30 s */
+  assert_int_equal(r.cycles, 100);
+  assert_true(fabs(r.distance) < 3.0);  /* circles, not progress */
+  assert_false(r.success);
+  mcp_planner_free(p);
+  free(s);
+  free(buf);
+  mcp_world_free(w);
+}
+
 /* MCDS through the same field for 10.2 s (34 cycles): a 4.5 s horizon and
  * a 15 s budget on one thread, the cheapest setting that got through the
  * first seeds tried (a 3 s horizon at 10 s did not). */
@@ -132,6 +195,8 @@ int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_layout_is_placed),
       cmocka_unit_test(test_blind_walker_touches_a_box),
+      cmocka_unit_test(test_success_needs_progress),
+      cmocka_unit_test(test_held_turn_is_no_success),
       cmocka_unit_test(test_mcds_through_field),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);

@@ -9,8 +9,10 @@
  * "course": a reactive weave through the barriers (CAS_TERRAIN_SEED=n).
  * "gains": the controller gains as JSON.
  * "field-held": on CAS_SEEDS (100) field layouts (terrain seeds 1..N),
- *   each action held for `seconds` (30): how many fail (fall or touch a
- *   box), with Wilson 95 % intervals; CSV rows to stdout after "csv:".
+ *   each action held for `seconds` (30): how many fail by the field's
+ *   success rule (cas_trial_success: a fall, a box touched, or less than
+ *   half the goal distance walked), with Wilson 95 % intervals, and how
+ *   many fell; CSV rows to stdout after "csv:".
  * "accuracy": every action held for `seconds` (60), the mean velocity and
  *   yaw rate over its last two thirds against the targets, then a random
  *   action every cycle on CAS_SEEDS (20) seeds: the acceptance check.
@@ -44,9 +46,9 @@ static void wilson(int k, int n, double *lo, double *hi) {
 static int field_held(const char *model, double secs) {
   int seeds = getenv("CAS_SEEDS") ? atoi(getenv("CAS_SEEDS")) : 100;
   if (seeds < 1) return 1;
-  int fails[CAS_N_ACTIONS] = {0};
+  int fails[CAS_N_ACTIONS] = {0}, fell[CAS_N_ACTIONS] = {0};
   double dist[CAS_N_ACTIONS] = {0};
-  printf("csv:terrain_seed,action,failed,time,x\n");
+  printf("csv:terrain_seed,action,failed,fell,time,x\n");
   for (int sd = 1; sd <= seeds; sd++) {
     static cas_world fw;
     char why[256];
@@ -64,9 +66,12 @@ static int field_held(const char *model, double secs) {
         dm.advance(dm.ctx, st, a, dm.cycle, &f);
       mcp_obs o;
       dm.observe(dm.ctx, st, &o);
-      fails[a] += f.terminal;
+      int failed = !cas_trial_success(&fw, &f);
+      fails[a] += failed;
+      fell[a] += f.terminal;
       dist[a] += o.x;
-      printf("csv:%d,%s,%d,%.3f,%.3f\n", sd, dm.action_names[a], f.terminal, f.time, o.x);
+      printf("csv:%d,%s,%d,%d,%.3f,%.3f\n", sd, dm.action_names[a], failed, f.terminal,
+             f.time, o.x);
     }
     free(st);
     cas_world_free(&fw);
@@ -75,8 +80,9 @@ static int field_held(const char *model, double secs) {
   for (int a = 0; a < CAS_N_ACTIONS; a++) {
     double lo, hi;
     wilson(fails[a], seeds, &lo, &hi);
-    printf("held %-10s failed %3d/%d = %5.1f %% (95 %% CI %.1f-%.1f), mean x %.2f m\n", names[a],
-           fails[a], seeds, 100.0 * fails[a] / seeds, 100 * lo, 100 * hi, dist[a] / seeds);
+    printf("held %-10s failed %3d/%d = %5.1f %% (95 %% CI %.1f-%.1f), fell or touched %3d, "
+           "mean x %.2f m\n", names[a], fails[a], seeds, 100.0 * fails[a] / seeds, 100 * lo,
+           100 * hi, fell[a], dist[a] / seeds);
   }
   return 0;
 }

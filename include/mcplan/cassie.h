@@ -105,6 +105,17 @@ struct cas_world {
 /* "flat", "course" or "field" -> CAS_TERRAIN_*, or -1. */
 int cas_terrain_parse(const char *name);
 
+/* The field's success rule asks for progress as well as staying upright:
+ * at least this share of the goal distance (goal speed x time) along +x.
+ * Upright alone is not enough there: holding a turn walks circles around
+ * the start, touching nothing, on some layouts. */
+#define CAS_FIELD_PROGRESS 0.5
+/* Whether a trial that ran its whole duration succeeded, from what it
+ * accumulated (`acc`: terminal, time, progress): upright; on the field
+ * also progress >= CAS_FIELD_PROGRESS * goal speed * time. The course
+ * and flat ground ask only for upright (their figures were made so). */
+int cas_trial_success(const cas_world *w, const mcp_features *acc);
+
 /* Load the model, place the course (terrain_kind, seed), build the default
  * context. Returns MCP_OK, or an MCP_ERR_* code with a reason in `why`.
  * The world must stay where it is afterwards (contexts point to it). */

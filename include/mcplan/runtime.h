@@ -70,6 +70,10 @@ void mcp_world_start(const mcp_world *w, void *state);
  * maps world metres to SVG units: u = (x - x0) * scale, v = (ztop - z) * scale. */
 void mcp_world_svg_terrain(const mcp_world *w, FILE *f, double x0, double x1,
                            double ztop, double scale);
+/* Whether an episode that ran its whole duration, accumulating `acc`,
+ * succeeded: it did not end terminal and met the world's own rule, if it
+ * has one (Cassie's field: progress, cas_trial_success). */
+int mcp_world_success(const mcp_world *w, const mcp_features *acc);
 /* Ground height under x (for pictures and summaries); NAN over a gap. */
 double mcp_world_ground(const mcp_world *w, double x);
 /* The terrain kind's name the world was built with (the domain's default,
@@ -118,7 +122,8 @@ void mcp_episode_cfg_default(mcp_episode_cfg *cfg);
 typedef void (*mcp_cycle_cb)(void *user, int cycle, const mcp_obs *obs,
                              int action, const mcp_cycle_stats *stats);
 typedef struct mcp_episode_result {
-  int success;            /* upright for the whole duration */
+  int success;            /* upright for the whole duration and the
+                             world's rule met (mcp_world_success) */
   double fell_at;         /* s, or a negative number if it did not fall */
   double duration;        /* s simulated */
   double distance;        /* m along the goal direction */

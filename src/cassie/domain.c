@@ -41,6 +41,12 @@ int cas_terrain_parse(const char *name) {
   return -1;
 }
 
+int cas_trial_success(const cas_world *w, const mcp_features *acc) {
+  if (acc->terminal) return 0;
+  if (w->terrain != CAS_TERRAIN_FIELD) return 1;
+  return acc->progress >= CAS_FIELD_PROGRESS * CAS_GOAL_SPEED * acc->time - 1e-9;
+}
+
 size_t cas_state_size(void) { return sizeof(cas_state); }
 
 int cas_ctx_init(cas_ctx *c, const cas_world *w) {

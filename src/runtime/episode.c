@@ -111,7 +111,7 @@ void mcp_episode_end(mcp_episode *ep, mcp_episode_result *out) {
     /* Summing steps drifts in the last digits; a full run lasted exactly
      * its cycles. */
     res->duration = acc->terminal ? acc->time : res->cycles * ep->dom->cycle;
-    res->success = !acc->terminal && res->cycles == ep->cycles;
+    res->success = res->cycles == ep->cycles && mcp_world_success(ep->world, acc);
     res->distance = acc->progress;
     res->rms_velocity_error =
         acc->time > 0 ? sqrt(acc->vel_err2 / acc->time) : 0;

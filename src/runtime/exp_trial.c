@@ -118,8 +118,9 @@ int mcp_exp_trial_run(mcp_exp_trial *r, const mcp_exp_config *c, long trial,
   }
   row->success = res.success;
   row->fell_at = res.fell_at >= 0 ? res.fell_at : NAN;
-  /* A row is success xor fell_at; an episode cut short without a fall
-   * (it cannot happen today) would be a fall at its end. */
+  /* A row is success xor fell_at; an episode that failed without a fall
+   * (upright but short of the world's rule: Cassie's field asks for
+   * progress) counts as failed at its end. */
   if (!res.success && isnan(row->fell_at)) row->fell_at = res.duration;
   row->rms_velocity_error = res.rms_velocity_error;
   row->distance = res.distance;

@@ -51,6 +51,11 @@ void mcp_world_svg_terrain(const mcp_world *w, FILE *f, double x0, double x1,
   if (w->svg_terrain) w->svg_terrain(w->impl, f, x0, x1, ztop, scale);
 }
 
+int mcp_world_success(const mcp_world *w, const mcp_features *acc) {
+  if (acc->terminal) return 0;
+  return w->success ? w->success(w->impl, acc) : 1;
+}
+
 double mcp_world_ground(const mcp_world *w, double x) {
   return w->ground ? w->ground(w->impl, x) : 0.0;
 }

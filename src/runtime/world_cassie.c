@@ -12,6 +12,10 @@
 
 static void start(void *impl, void *state) { cas_state_start(impl, state); }
 
+static int success(void *impl, const mcp_features *acc) {
+  return cas_trial_success(impl, acc);
+}
+
 static double ground(void *impl, double x) {
   (void)impl;
   (void)x;
@@ -109,6 +113,7 @@ static int open_world(mcp_world *w, const mcp_world_cfg *cfg, char *why,
   w->free_impl = free_impl;
   w->start = start;
   w->ground = ground;
+  w->success = success;
   w->svg_terrain = svg_course;
   return 0;
 }

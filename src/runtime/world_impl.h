@@ -16,6 +16,9 @@ struct mcp_world {
   void (*svg_terrain)(void *impl, FILE *f, double x0, double x1, double ztop,
                       double scale);
   double (*ground)(void *impl, double x);
+  /* Whether an episode that ran its whole duration succeeded, from its
+   * accumulated features (NULL: it did when it did not end terminal). */
+  int (*success)(void *impl, const mcp_features *acc);
   /* Contexts for `threads` planner threads into dom (NULL: ctx is shared). */
   int (*threads)(mcp_world *w, int threads);
 };
