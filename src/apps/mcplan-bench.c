@@ -165,6 +165,7 @@ typedef struct cycle_bench {
    * simulated s, the model's span, thread CPU s and its span, wall s. */
   double sim, span, cpu_t, span_cpu, wall;
   int batches;
+  double p99_free_ms; /* p99 of the cycles' busiest-thread CPU, ms */
 } cycle_bench;
 
 static int cmp_double(const void *a, const void *b) {
@@ -234,7 +235,7 @@ static int cycle_time(const char *domain, mcp_planner_kind kind, int episodes,
  * threads, walking the world with the chosen actions. sim_per_cycle over
  * the mean cycle is the planner's real-time factor. */
 static int cassie_cycles(int threads, int cycles, cycle_bench *out) {
-  static double ms[1000];
+  static double ms[1000], free_ms[1000];
   mcp_world *w = make_world("cassie", "field", 1);
   if (!w || mcp_world_threads(w, threads) != MCP_OK) return -1;
   const mcp_domain *d = mcp_world_domain(w);
@@ -268,15 +269,18 @@ static int cassie_cycles(int threads, int cycles, cycle_bench *out) {
     out->span += st.span_seconds;
     out->cpu_t += st.cpu_seconds;
     out->span_cpu += st.span_cpu_seconds;
+    free_ms[n - 1] = 1e3 * st.span_cpu_seconds;
     out->batches += st.batches;
     if (d->advance(d->ctx, state, action, d->cycle, &acc)) return -1;
     action = next;
   }
   qsort(ms, (size_t)n, sizeof ms[0], cmp_double);
+  qsort(free_ms, (size_t)n, sizeof free_ms[0], cmp_double);
   out->cycles = n;
   out->mean_ms = n ? sum / n : NAN;
   out->p99_ms = n ? ms[(int)ceil(0.99 * n) - 1] : NAN;
   out->max_ms = n ? ms[n - 1] : NAN;
+  out->p99_free_ms = n ? free_ms[(int)ceil(0.99 * n) - 1] : NAN;
   out->overhead = NAN;
   out->sim_per_cycle = n ? sim / n : NAN;
   out->sim_per_cpu = cpu > 0 ? sim / cpu : NAN;
@@ -370,7 +374,7 @@ int main(int argc, char **argv) {
   long cores = sysconf(_SC_NPROCESSORS_ONLN);
   int all = cores < 1 ? 1 : cores > MCP_MAX_THREADS ? MCP_MAX_THREADS : (int)cores;
   double cas1 = NAN, casn = NAN, cpu1 = NAN, cpun = NAN;
-  cycle_bench cas = {NAN, NAN, NAN, NAN, NAN, 0, NAN, {0}, NAN, NAN, NAN, NAN, NAN, 0},
+  cycle_bench cas = {NAN, NAN, NAN, NAN, NAN, 0, NAN, {0}, NAN, NAN, NAN, NAN, NAN, 0, NAN},
               cas_one = cas;
   if (cassie) {
     cas1 = realtime_factor_threads("cassie", 1, quick ? 10 : 60, &cpu1);
@@ -428,10 +432,12 @@ int main(int argc, char **argv) {
              "\"cassie_mcds_realtime_factor_free_cores_1thread\": %.1f, "
              "\"cassie_mcds_realtime_factor_free_cores_all_threads\": %.1f, "
              "\"cassie_mcds_speedup_free_cores\": %.3f, "
+             "\"cassie_mcds_cycle_ms_mean_free_cores\": %.1f, "
+             "\"cassie_mcds_cycle_ms_p99_free_cores\": %.1f, "
              "\"cassie_mcds_busy_fraction_1thread\": %.3f, "
              "\"cassie_mcds_busy_fraction_all_threads\": %.3f",
              (double)cas.batches / cas.cycles, eff_model, eff_cpu, free1, freen,
-             freen / free1, busy1, busy);
+             freen / free1, 1e3 * cas.span_cpu / cas.cycles, cas.p99_free_ms, busy1, busy);
     if (cassie)
       printf(", \"cassie_mcds_buffer_bytes\": %zu, \"cassie_mcds_pool_nodes\": %d, "
              "\"cassie_mcds_state_arena_bytes\": %zu",
@@ -472,10 +478,12 @@ int main(int argc, char **argv) {
              "%.1f on %d\n", cas_one.sim_per_cpu, cas.sim_per_cpu, all);
       printf("  threads: %.1f batches a cycle; efficiency %.0f %% by the batch model, "
              "%.0f %% by thread CPU time;\n"
-             "  with a free core per thread %.1fx on 1 thread, %.1fx on %d (ratio %.2f); "
-             "the threads ran %.0f %% (1 thread) and %.0f %% (%d) of the wall time\n",
+             "  with a free core per thread %.1fx on 1 thread, %.1fx on %d (ratio %.2f), "
+             "cycles %.0f ms mean, %.0f ms p99;\n"
+             "  the threads ran %.0f %% (1 thread) and %.0f %% (%d) of the wall time\n",
              (double)cas.batches / cas.cycles, 100 * eff_model, 100 * eff_cpu, free1, freen,
-             all, freen / free1, 100 * busy1, 100 * busy, all);
+             all, freen / free1, 1e3 * cas.span_cpu / cas.cycles, cas.p99_free_ms,
+             100 * busy1, 100 * busy, all);
       printf("  memory: %zu bytes of buffer, %d pool nodes, %zu bytes of state arena\n",
              cas.mem.buffer_bytes, cas.mem.pool_nodes, cas.mem.arena_bytes);
     }
