@@ -1,6 +1,7 @@
 /* The planners' front: the public mcp_planner_* calls. The kind in the
  * config picks a table entry; the shared workspace (src/core/work.c) does
  * the rest through it, so the core never names a planner. */
+#include <stdio.h>
 #include <string.h>
 
 #include "mcplan/reward.h"
@@ -63,6 +64,38 @@ static int check(const mcp_planner_cfg *cfg, const mcp_domain *dom,
     if (e != MCP_OK) return e;
   }
   return mcp_work_layout(kinds[cfg->kind], cfg, dom, mem);
+}
+
+int mcp_planner_check(const mcp_planner_cfg *cfg, const mcp_domain *dom, char *why,
+                      size_t why_len) {
+  char none[1];
+  if (!why || !why_len) {
+    why = none;
+    why_len = sizeof none;
+  }
+  why[0] = '\0';
+  if (!cfg || !dom) return MCP_ERR_ARG;
+  if ((unsigned)cfg->kind >= MCP_PLANNER__COUNT) {
+    snprintf(why, why_len, "kind %d: no such planner", (int)cfg->kind);
+    return MCP_ERR_CONFIG;
+  }
+  /* The kinds' own options: what each kind's check looks at. */
+  for (int k = 0; k < MCP_PLANNER__COUNT; k++) {
+    int e = kinds[k]->check(cfg, dom);
+    if (e == MCP_OK) continue;
+    if (k == MCP_PLANNER_BLIND)
+      snprintf(why, why_len, "blind_action %d: not in [-1, %d]", cfg->blind_action,
+               dom->n_actions - 1);
+    else if (k == MCP_PLANNER_UCT)
+      snprintf(why, why_len, "cp %g: must be finite and >= 0", cfg->cp);
+    else
+      snprintf(why, why_len, "%s options refused (dgen without a pick function?)",
+               kinds[k]->name);
+    return e;
+  }
+  int e = mcp_work_check(kinds[cfg->kind], cfg, dom, why, why_len);
+  if (e != MCP_OK && !why[0]) snprintf(why, why_len, "%s", mcp_strerror(e));
+  return e;
 }
 
 int mcp_planner_memory(const mcp_planner_cfg *cfg, const mcp_domain *dom,
