@@ -25,8 +25,7 @@ endif
 WARN    := -Wall -Wextra -Wpedantic -Wvla -Werror -Wshadow -Wstrict-prototypes
 CFLAGS  ?= $(OPT) -g
 ALL_CFLAGS = -std=c11 -D_POSIX_C_SOURCE=200809L $(WARN) $(CFLAGS) $(SANFLAGS) \
-             -Iinclude -Isrc -I$(BUILD)/gen -MMD -MP \
-             -DMCPLAN_DATADIR=\"$(PREFIX)/share/mcplan\"
+             -Iinclude -Isrc -I$(BUILD)/gen -MMD -MP
 LDFLAGS ?=
 LDLIBS  := -lmujoco -llcm -lpthread -lm
 
@@ -81,7 +80,10 @@ test:
 	@$(MAKE) --no-print-directory test-build
 	@BUILD=$(BUILD) bash tools/run-tests.sh $(TESTS)
 
-demo: all
+# The first command on a fresh machine: packages first, as for test.
+demo:
+	@bash tools/install-deps.sh
+	@$(MAKE) --no-print-directory all
 	$(BUILD)/mcplan-run $(DEMO_ARGS)
 
 bench: all

@@ -11,14 +11,15 @@ GEN_SRC   += $(LCM_NAMES:%=$(BUILD)/gen/%.c)
 GEN_HDR   += $(LCM_NAMES:%=$(BUILD)/gen/%.h)
 LCM_JAR   := $(BUILD)/gen/mcplan_lcmtypes.jar
 
-# One lcm-gen run writes every type; a stamp keeps make from running it
-# once per file.
-$(BUILD)/gen/.c.stamp: $(LCM_TYPES)
+# One lcm-gen run writes every type: a grouped target (GNU make 4.3), so
+# make runs it once and knows it made every file. The outputs are touched
+# because lcm-gen may leave an unchanged file's time alone, and a file
+# older than its .lcm would be remade (and everything including it
+# recompiled) on every make.
+$(GEN_SRC) $(GEN_HDR) &: $(LCM_TYPES)
 	@mkdir -p $(BUILD)/gen
 	lcm-gen --c --c-no-pubsub --c-cpath $(BUILD)/gen --c-hpath $(BUILD)/gen $(LCM_TYPES)
-	@touch $@
-
-$(GEN_SRC) $(GEN_HDR): $(BUILD)/gen/.c.stamp ;
+	@touch $(GEN_SRC) $(GEN_HDR)
 
 # lcm-gen's C is not -Wpedantic clean (function pointer casts in the hash
 # code); it is compiled with the standard flags but without -Werror.

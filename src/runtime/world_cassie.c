@@ -1,13 +1,9 @@
 #include <stdlib.h>
 #include <string.h>
-#include <unistd.h>
 
 #include "mcplan/cassie.h"
+#include "runtime/model_path.h"
 #include "runtime/world_impl.h"
-
-#ifndef MCPLAN_DATADIR
-#define MCPLAN_DATADIR "/usr/local/share/mcplan"
-#endif
 
 static void start(void *impl, void *state) { cas_state_start(impl, state); }
 
@@ -63,20 +59,6 @@ static int threads(mcp_world *w, int n) {
   return MCP_OK;
 }
 
-/* The model file: as given, else $MCPLAN_MODELS, else ./models, else the
- * installed copy, so the programs work from the source tree and installed. */
-static const char *model_path(const mcp_world_cfg *cfg, char *buf, size_t n) {
-  if (cfg->model) return cfg->model;
-  const char *env = getenv("MCPLAN_MODELS");
-  if (env && *env) {
-    snprintf(buf, n, "%s/cassie.xml", env);
-    return buf;
-  }
-  if (access("models/cassie.xml", R_OK) == 0) return "models/cassie.xml";
-  snprintf(buf, n, "%s/models/cassie.xml", MCPLAN_DATADIR);
-  return buf;
-}
-
 int mcp_world_cassie(mcp_world *w, const mcp_world_cfg *cfg, char *why,
                      size_t n) {
   const char *name = cfg->terrain ? cfg->terrain : "course";
@@ -91,9 +73,11 @@ int mcp_world_cassie(mcp_world *w, const mcp_world_cfg *cfg, char *why,
     snprintf(why, n, "out of memory");
     return -1;
   }
+  /* The model: --model, else $MCPLAN_MODEL_DIR, else the source tree's or
+   * the installed tree's copy (runtime/model_path.h). */
   char path[1024];
-  if (cas_world_init(cw, model_path(cfg, path, sizeof path), kind,
-                     cfg->terrain_seed, why, n)) {
+  if (mcp_model_path(cfg->model, "cassie.xml", path, sizeof path, why, n) ||
+      cas_world_init(cw, path, kind, cfg->terrain_seed, why, n)) {
     free(b);
     return -1;
   }
