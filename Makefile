@@ -8,6 +8,7 @@
 # Modules add their own rules in mk/*.mk (included below).
 
 CC      ?= cc
+, := ,
 PREFIX  ?= /usr/local
 VERSION := 0.1.0
 
@@ -27,22 +28,44 @@ CFLAGS  ?= $(OPT) -g
 ALL_CFLAGS = -std=c11 -D_POSIX_C_SOURCE=200809L $(WARN) $(CFLAGS) $(SANFLAGS) \
              -Iinclude -Isrc -I$(BUILD)/gen -MMD -MP
 LDFLAGS ?=
-LDLIBS  := -lmujoco -llcm -lpthread -lm
 
-LIB_SRC  := $(filter-out src/apps/%,$(wildcard src/*/*.c))
+# Four libraries, one per set of outside dependencies, so a program (and a
+# user of the pkg-config files) links only what it uses:
+#   libmcplan-core    src/core, src/planners, src/biped2d, src/runtime but
+#                     the Cassie world: the C library and libm only (it
+#                     cross-builds for embedded targets: mk/cross.mk)
+#   libmcplan-cassie  src/cassie, the Cassie world and the list naming every
+#                     world (runtime/world_list.c): needs MuJoCo
+#   libmcplan-lcm     src/lcm and the generated message types: needs LCM
+#   libmcplan-frames  src/frames, offscreen frames: needs GLFW and zlib
+CASSIE_SRC := $(wildcard src/cassie/*.c) src/runtime/world_cassie.c \
+              src/runtime/world_list.c
+LCM_SRC    := $(wildcard src/lcm/*.c)
+FRAMES_SRC := $(wildcard src/frames/*.c)
+CORE_SRC   := $(filter-out $(CASSIE_SRC) $(LCM_SRC) $(FRAMES_SRC) src/apps/%, \
+                $(wildcard src/*/*.c))
+LIB_SRC    := $(CORE_SRC) $(CASSIE_SRC) $(LCM_SRC) $(FRAMES_SRC)
 APP_SRC  := $(wildcard src/apps/mcplan-*.c)
 TEST_SRC := $(wildcard tests/test_*.c)
 SUP_SRC  := $(wildcard tests/support/*.c)
-# Generated sources (lcm-gen) that go into the library; mk/ fragments add.
+# Generated sources (lcm-gen) that go into libmcplan-lcm; mk/lcm.mk adds.
 GEN_SRC  :=
+
+obj = $(patsubst %.c,$(BUILD)/obj/%.o,$(1))
+LIB_CORE   := $(BUILD)/libmcplan-core.a
+LIB_CASSIE := $(BUILD)/libmcplan-cassie.a
+LIB_LCM    := $(BUILD)/libmcplan-lcm.a
+LIB_FRAMES := $(BUILD)/libmcplan-frames.a
+LIBS       := $(LIB_CORE) $(LIB_CASSIE) $(LIB_LCM) $(LIB_FRAMES)
 
 include $(sort $(wildcard mk/*.mk))
 
-LIB_OBJ  := $(LIB_SRC:%.c=$(BUILD)/obj/%.o) $(GEN_SRC:%.c=%.o)
+LIB_OBJ  := $(call obj,$(LIB_SRC)) $(GEN_SRC:%.c=%.o)
 APPS     := $(APP_SRC:src/apps/%.c=$(BUILD)/%)
+# Built for development, not installed (it reads private headers).
+NOINST_APPS := $(BUILD)/mcplan-cassie-walk
 TESTS    := $(TEST_SRC:tests/%.c=$(BUILD)/tests/%)
-SUP_OBJ  := $(SUP_SRC:%.c=$(BUILD)/obj/%.o)
-LIB      := $(BUILD)/libmcplan.a
+SUP_OBJ  := $(call obj,$(SUP_SRC))
 # Tests count allocations by wrapping the allocator (tests/support/alloc.c).
 TEST_LDFLAGS := -Wl,--wrap=malloc,--wrap=calloc,--wrap=realloc,--wrap=free
 
@@ -50,7 +73,7 @@ TEST_LDFLAGS := -Wl,--wrap=malloc,--wrap=calloc,--wrap=realloc,--wrap=free
 .PHONY: all test test-build demo bench install uninstall clean deps
 .DEFAULT_GOAL := all
 
-all: $(LIB) $(APPS)
+all: $(LIBS) $(APPS)
 
 deps:
 	@bash tools/install-deps.sh
@@ -59,20 +82,63 @@ $(BUILD)/obj/%.o: %.c | $(GEN_HDR)
 	@mkdir -p $(dir $@)
 	$(CC) $(ALL_CFLAGS) -c $< -o $@
 
-$(LIB): $(LIB_OBJ)
+$(LIB_CORE): $(call obj,$(CORE_SRC))
+$(LIB_CASSIE): $(call obj,$(CASSIE_SRC))
+$(LIB_LCM): $(call obj,$(LCM_SRC)) $(GEN_SRC:%.c=%.o)
+$(LIB_FRAMES): $(call obj,$(FRAMES_SRC))
+$(LIBS):
 	@mkdir -p $(dir $@)
 	rm -f $@
 	ar rcs $@ $^
 
-$(BUILD)/mcplan-%: $(BUILD)/obj/src/apps/mcplan-%.o $(LIB)
-	$(CC) $(SANFLAGS) $(LDFLAGS) $< $(LIB) $(LDLIBS) -o $@
+# A link line from its prerequisites: objects, then our libraries highest
+# layer first (list them so), then the outside libraries those need. With
+# libmcplan-cassie, the list of every world is taken from it, not core's
+# biped2d-only list (src/runtime/world_impl.h).
+SYSLIBS = $(if $(filter %-frames.a,$^),-lglfw -lz) $(if $(filter %-lcm.a,$^),-llcm) \
+          $(if $(filter %-cassie.a,$^),-lmujoco) -lpthread -lm
+WORLDS  = $(if $(filter %-cassie.a,$^),-Wl$(,)-u$(,)mcp_world_kinds)
+LINK    = $(CC) $(SANFLAGS) $(LDFLAGS) $(WORLDS) $(filter %.o,$^) $(filter %.a,$^) \
+          $(SYSLIBS) -o $@
 
-$(BUILD)/tests/%: $(BUILD)/obj/tests/%.o $(SUP_OBJ) $(LIB)
+# What each program links. A new program must be added to one list (make
+# says "No rule" otherwise).
+CASSIE_APPS := run experiment bench cassie-walk
+LCM_APPS    := planner sim log-svg
+$(CASSIE_APPS:%=$(BUILD)/mcplan-%): $(BUILD)/mcplan-%: $(BUILD)/obj/src/apps/mcplan-%.o \
+                                    $(LIB_CASSIE) $(LIB_CORE)
+	$(LINK)
+$(LCM_APPS:%=$(BUILD)/mcplan-%): $(BUILD)/mcplan-%: $(BUILD)/obj/src/apps/mcplan-%.o \
+                                 $(LIB_LCM) $(LIB_CASSIE) $(LIB_CORE)
+	$(LINK)
+$(BUILD)/mcplan-frames: $(BUILD)/obj/src/apps/mcplan-frames.o $(LIB_FRAMES) \
+                        $(LIB_CASSIE) $(LIB_CORE)
+	$(LINK)
+
+# Tests link what they test: the core's tests link libmcplan-core alone, so
+# that the core building without MuJoCo and LCM is checked on every build.
+CASSIE_TESTS := $(filter $(BUILD)/tests/test_cassie_% $(BUILD)/tests/test_planner_threads,$(TESTS))
+LCM_TESTS    := $(filter $(BUILD)/tests/test_lcm_%,$(TESTS))
+FRAMES_TESTS := $(filter $(BUILD)/tests/test_frames,$(TESTS))
+CORE_TESTS   := $(filter-out $(CASSIE_TESTS) $(LCM_TESTS) $(FRAMES_TESTS),$(TESTS))
+TEST_LINK = $(CC) $(SANFLAGS) $(LDFLAGS) $(TEST_LDFLAGS) $(WORLDS) $(filter %.o,$^) \
+            $(filter %.a,$^) -lcmocka $(SYSLIBS) -o $@
+$(CORE_TESTS): $(BUILD)/tests/%: $(BUILD)/obj/tests/%.o $(SUP_OBJ) $(LIB_CORE)
 	@mkdir -p $(dir $@)
-	$(CC) $(SANFLAGS) $(LDFLAGS) $(TEST_LDFLAGS) $< $(SUP_OBJ) $(LIB) \
-	  -lcmocka $(LDLIBS) -o $@
+	$(TEST_LINK)
+$(CASSIE_TESTS): $(BUILD)/tests/%: $(BUILD)/obj/tests/%.o $(SUP_OBJ) $(LIB_CASSIE) $(LIB_CORE)
+	@mkdir -p $(dir $@)
+	$(TEST_LINK)
+$(LCM_TESTS): $(BUILD)/tests/%: $(BUILD)/obj/tests/%.o $(SUP_OBJ) $(LIB_LCM) \
+              $(LIB_CASSIE) $(LIB_CORE)
+	@mkdir -p $(dir $@)
+	$(TEST_LINK)
+$(FRAMES_TESTS): $(BUILD)/tests/%: $(BUILD)/obj/tests/%.o $(SUP_OBJ) $(LIB_FRAMES) \
+                 $(LIB_CASSIE) $(LIB_CORE)
+	@mkdir -p $(dir $@)
+	$(TEST_LINK)
 
-test-build: $(LIB) $(APPS) $(TESTS)
+test-build: $(LIBS) $(APPS) $(TESTS)
 
 # Packages first (a fresh machine has none), then build, then run.
 test:
@@ -89,23 +155,39 @@ demo:
 bench: all
 	$(BUILD)/mcplan-bench
 
-# The static library needs its dependencies on every link line, so they go
-# in Libs (not Libs.private).
+# pkg-config files, one per library (Requires pulls in the layers below),
+# and mcplan.pc for the whole set but frames. They are written at install
+# time for that PREFIX; nothing else depends on it (the programs find their
+# models relative to themselves), so `make; make install PREFIX=...` works.
+# The static libraries need their outside dependencies on every link line,
+# so those go in Libs (not Libs.private).
+PC_HEAD = prefix=$(PREFIX)\nlibdir=$${prefix}/lib\nincludedir=$${prefix}/include\n
+PC_DESC = Real-time Monte-Carlo planner for legged robots (UCT, MCDS)
+define pc_write
+	printf '$(PC_HEAD)$(4)\nName: $(1)\nDescription: $(PC_DESC): $(2)\nVersion: $(VERSION)\n$(3)Cflags: -I$${includedir}\n' \
+	  > $(BUILD)/pkgconfig/$(1).pc
+endef
+INSTALL_PC := mcplan-core mcplan-cassie mcplan-lcm mcplan-frames mcplan
 install: all
-	@mkdir -p $(BUILD)
-	printf 'prefix=%s\nlibdir=$${prefix}/lib\nincludedir=$${prefix}/include\n\nName: mcplan\nDescription: Real-time Monte-Carlo planner for legged robots (UCT, MCDS)\nVersion: %s\nLibs: -L$${libdir} -lmcplan -lmujoco -llcm -lpthread -lm\nCflags: -I$${includedir}\n' \
-	  '$(PREFIX)' '$(VERSION)' > $(BUILD)/mcplan.pc
+	@mkdir -p $(BUILD)/pkgconfig
+	$(call pc_write,mcplan-core,core planner and planar biped (no MuJoCo, no LCM),Libs: -L$${libdir} -lmcplan-core -lpthread -lm\n)
+	$(call pc_write,mcplan-cassie,Cassie in MuJoCo and every world,Requires: mcplan-core\nLibs: -L$${libdir} -Wl$(,)-u$(,)mcp_world_kinds -lmcplan-cassie -lmujoco\n,modeldir=$${prefix}/share/mcplan/models\n)
+	$(call pc_write,mcplan-lcm,the LCM planner and world nodes,Requires: mcplan-core\nLibs: -L$${libdir} -lmcplan-lcm -llcm\n)
+	$(call pc_write,mcplan-frames,offscreen MuJoCo frames of Cassie runs,Requires: mcplan-cassie\nLibs: -L$${libdir} -lmcplan-frames -lglfw -lz\n)
+	$(call pc_write,mcplan,everything but frames (core$(,) Cassie$(,) LCM),Requires: mcplan-lcm mcplan-cassie\n)
 	install -d $(DESTDIR)$(PREFIX)/lib/pkgconfig $(DESTDIR)$(PREFIX)/include/mcplan \
 	  $(DESTDIR)$(PREFIX)/bin $(DESTDIR)$(PREFIX)/share/mcplan/models
-	install -m 644 $(LIB) $(DESTDIR)$(PREFIX)/lib/
+	install -m 644 $(LIBS) $(DESTDIR)$(PREFIX)/lib/
 	install -m 644 include/mcplan/*.h $(DESTDIR)$(PREFIX)/include/mcplan/
-	install -m 644 $(BUILD)/mcplan.pc $(DESTDIR)$(PREFIX)/lib/pkgconfig/
-	install -m 755 $(APPS) $(DESTDIR)$(PREFIX)/bin/
+	install -m 644 $(INSTALL_PC:%=$(BUILD)/pkgconfig/%.pc) $(DESTDIR)$(PREFIX)/lib/pkgconfig/
+	install -m 755 $(filter-out $(NOINST_APPS),$(APPS)) $(DESTDIR)$(PREFIX)/bin/
 	$(if $(wildcard models/*),install -m 644 $(wildcard models/*) $(DESTDIR)$(PREFIX)/share/mcplan/models/)
 
+# Also removes what earlier versions installed (libmcplan.a).
 uninstall:
 	rm -rf $(DESTDIR)$(PREFIX)/include/mcplan $(DESTDIR)$(PREFIX)/share/mcplan
-	rm -f $(DESTDIR)$(PREFIX)/lib/libmcplan.a $(DESTDIR)$(PREFIX)/lib/pkgconfig/mcplan.pc
+	rm -f $(addprefix $(DESTDIR)$(PREFIX)/lib/,$(notdir $(LIBS)) libmcplan.a)
+	rm -f $(INSTALL_PC:%=$(DESTDIR)$(PREFIX)/lib/pkgconfig/%.pc)
 	rm -f $(addprefix $(DESTDIR)$(PREFIX)/bin/,$(notdir $(APPS)))
 
 clean:

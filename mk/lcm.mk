@@ -49,10 +49,10 @@ LCM_DEMO_ARGS ?= --domain biped2d --planner mcds --terrain gaps \
 lcm-demo: all
 	@bash tools/lcm-demo.sh $(BUILD) $(LCM_DEMO_ARGS)
 
-# Test tools (tools/lcm-*.c): the fuzzer and the log-to-picture converter.
+# The LCM fuzzer (tools/lcm-fuzz.c, a test tool).
 LCM_TOOL_SRC := $(wildcard tools/lcm-*.c)
 LCM_TOOLS := $(LCM_TOOL_SRC:tools/%.c=$(BUILD)/%)
-$(BUILD)/lcm-%: $(BUILD)/obj/tools/lcm-%.o $(BUILD)/libmcplan.a
-	$(CC) $(SANFLAGS) $(LDFLAGS) $< $(BUILD)/libmcplan.a $(LDLIBS) -o $@
+$(BUILD)/lcm-%: $(BUILD)/obj/tools/lcm-%.o $(LIB_LCM) $(LIB_CORE)
+	$(LINK)
 all test-build: $(LCM_TOOLS) $(LCM_JAR)
 -include $(LCM_TOOLS:$(BUILD)/%=$(BUILD)/obj/tools/%.d)

@@ -2,7 +2,7 @@
  * model's fast settings (4 ms steps, sole-only floor contact).
  *
  * Each action is held for CAS_TEST_SECONDS (60 s, as the issue asks; build
- * with -DCAS_TEST_SECONDS=30 for a quicker run). build/cassie-walk score 60
+ * with -DCAS_TEST_SECONDS=30 for a quicker run). build/mcplan-cassie-walk score 60
  * runs the same checks outside the test suite. */
 #include <math.h>
 #include <setjmp.h>

@@ -1,4 +1,4 @@
-/* Frames rendered offscreen by MuJoCo (tools/frames/, tools/cassie-frames):
+/* Frames rendered offscreen by MuJoCo (src/frames/, src/apps/mcplan-frames.c):
  * the PNG writer, the trace replay, and real frames under a display.
  *
  * Without a usable $DISPLAY the binary starts itself again under
@@ -19,7 +19,7 @@
 
 #include <zlib.h>
 
-#include "frames/frames.h"
+#include "mcplan/frames.h"
 #include "mcplan/cassie.h"
 #include "mcplan/runtime.h"
 #include "support/cli.h"
@@ -298,9 +298,9 @@ static void program_sheet(void **st) {
   close(fd);
   char cmd[1024], out[4096];
   snprintf(cmd, sizeof cmd, "%s " RUN_FLAGS " --replay %s --out %s --frames 2 --size 96x72 2>&1",
-           cli_program("cassie-frames"), trace_path, png_path);
+           cli_program("mcplan-frames"), trace_path, png_path);
   int rc = cli_run(cmd, out, sizeof out);
-  if (rc) fail_msg("cassie-frames exited %d: %s", rc, out);
+  if (rc) fail_msg("mcplan-frames exited %d: %s", rc, out);
   assert_non_null(strstr(out, "replayed 5 cycles"));
   FILE *f = fopen(png_path, "rb");
   assert_non_null(f);
@@ -317,7 +317,7 @@ static void program_sheet(void **st) {
   free(png);
 
   snprintf(cmd, sizeof cmd, "%s --domain cassie --terrain-seed 1 --seed 3 --noise 0.1 "
-           "--replay %s --out %s 2>&1", cli_program("cassie-frames"), trace_path, png_path);
+           "--replay %s --out %s 2>&1", cli_program("mcplan-frames"), trace_path, png_path);
   assert_int_equal(cli_run(cmd, out, sizeof out), 1);
   assert_non_null(strstr(out, "replay differs"));
   assert_int_equal(access(png_path, F_OK), -1);

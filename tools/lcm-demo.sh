@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # make lcm-demo: mcplan-sim (the world, in real time) and mcplan-planner (the
 # planner daemon) as two processes in a private network namespace, for one
-# 30 s run; lcm-logger records it and lcm-log-svg draws it. Both summaries
+# 30 s run; lcm-logger records it and mcplan-log-svg draws it. Both summaries
 # are printed.
 #   tools/lcm-demo.sh BUILD [shared flags: --domain ... --duration S]
 set -u
@@ -30,5 +30,5 @@ echo "== mcplan-planner (the daemon) =="
 cat "$B/lcm-demo-planner.txt"
 echo "== recording =="
 echo "  $log ($(du -h "$log" | cut -f1))"
-"$B/lcm-log-svg" "$log" "$svg" | sed 's/^/  /'
+"$B/mcplan-log-svg" "$log" "$svg" | sed 's/^/  /'
 exit $rc

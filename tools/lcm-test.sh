@@ -10,7 +10,7 @@
 #   restart   kill -9 of the planner mid-run, then a new planner
 #   load      the planner pinned to one core with a CPU-bound process on the
 #             same core (and again with --rt); reports deadlines met
-#   log       lcm-logger records a run; lcm-log-svg draws the same picture
+#   log       lcm-logger records a run; mcplan-log-svg draws the same picture
 #             as mcplan-run --svg
 #   spy       lcm-spy starts under xvfb with the types jar and finds our types
 #   all       lockstep, cassie, fuzz, restart, log, spy
@@ -181,7 +181,7 @@ restart() {
 }
 
 log() {
-  echo "log: lcm-logger records a lockstep run; lcm-log-svg draws mcplan-run's picture"
+  echo "log: lcm-logger records a lockstep run; mcplan-log-svg draws mcplan-run's picture"
   local plan="--planner mcds --budget 10"
   "$B/mcplan-run" $WORLD $plan --duration 9 --svg "$tmp/run.svg" >/dev/null || fail=1
   lcm-logger -q -f "$tmp/run.lcmlog" 2>/dev/null &
@@ -193,8 +193,8 @@ log() {
   sleep 0.3
   kill -INT "$logger"; wait "$logger"
   stop_planner "$planner"
-  "$B/lcm-log-svg" "$tmp/run.lcmlog" "$tmp/log.svg" | sed 's/^/  /'
-  check "lcm-log-svg wrote a picture" [ -s "$tmp/log.svg" ]
+  "$B/mcplan-log-svg" "$tmp/run.lcmlog" "$tmp/log.svg" | sed 's/^/  /'
+  check "mcplan-log-svg wrote a picture" [ -s "$tmp/log.svg" ]
   check "the picture from the log is mcplan-run's, byte for byte" cmp -s "$tmp/run.svg" "$tmp/log.svg"
 }
 

@@ -1,7 +1,10 @@
 #!/usr/bin/env bash
-# `make install` into a scratch DESTDIR, then build and run a small program
-# against the installed headers and library through pkg-config, as a
-# robot's own software would.
+# `make install` into a scratch DESTDIR, then build and run small programs
+# against the installed headers and libraries through pkg-config, as a
+# robot's own software would: one on libmcplan-core alone (neither MuJoCo
+# nor LCM on its link line), one on the whole set; then the installed
+# mcplan-run walks Cassie from another directory (models found relative to
+# the program), and a missing model names every path tried.
 set -eu
 dest=$(mktemp -d)
 trap 'rm -rf "$dest"' EXIT
@@ -13,8 +16,8 @@ cat >"$dest/use.c" <<'C'
 #include <stdio.h>
 #include <mcplan/planner.h>
 #include <mcplan/runtime.h>
-int main(void) {
-  mcp_world_cfg wc = {"biped2d", "gaps", 1, NULL};
+int main(int argc, char **argv) {
+  mcp_world_cfg wc = {argc > 1 ? argv[1] : "biped2d", NULL, 1, NULL};
   char why[128];
   mcp_world *w = mcp_world_create(&wc, why, sizeof why);
   if (!w) return 1;
@@ -36,8 +39,45 @@ int main(void) {
 }
 C
 # pkg-config's prefix is the install prefix; point it into DESTDIR.
-flags=$(PKG_CONFIG_PATH="$pc" pkg-config --define-prefix --cflags --libs mcplan)
-cc -std=c11 "$dest/use.c" $flags -o "$dest/use"
+pc_flags() { PKG_CONFIG_PATH="$pc" pkg-config --define-prefix "$@"; }
+core_libs=$(pc_flags --libs mcplan-core)
+case " $core_libs " in
+  *mujoco*|*lcm*) echo "mcplan-core links MuJoCo or LCM: $core_libs"; exit 1 ;;
+esac
+# The planar biped on the core library alone: if anything it pulls in
+# needed MuJoCo or LCM, this link fails.
+cc -std=c11 "$dest/use.c" $(pc_flags --cflags mcplan-core) $core_libs -o "$dest/use-core"
+[ "$("$dest/use-core")" != "" ] || { echo "core-only program printed no action"; exit 1; }
+if "$dest/use-core" cassie 2>/dev/null; then
+  echo "core-only program knows cassie"; exit 1
+fi
+# The whole set: every world, Cassie included.
+cc -std=c11 "$dest/use.c" $(pc_flags --cflags --libs mcplan) -o "$dest/use"
 "$dest/use" >/dev/null
-test -x "$dest/opt/mcplan/bin/mcplan-run"
+"$dest/use" cassie >/dev/null || { echo "mcplan.pc program cannot make a Cassie world"; exit 1; }
+bin="$dest/opt/mcplan/bin"
+test -x "$bin/mcplan-run"
+test ! -e "$bin/mcplan-cassie-walk"
+# A Cassie run of the installed program from an unrelated directory (no
+# ./models there): the model comes from ../share/mcplan/models.
+mkdir -p "$dest/elsewhere"
+out=$(cd "$dest/elsewhere" && "$bin/mcplan-run" --domain cassie --planner mcds \
+        --budget 2 --duration 0.9 --json) || { echo "installed Cassie run failed"; exit 1; }
+case "$out" in *'"cycles": 3'*) ;; *) echo "installed Cassie run: $out"; exit 1 ;; esac
+# MCPLAN_MODEL_DIR overrides; a missing model names each path tried.
+if err=$(cd "$dest/elsewhere" && MCPLAN_MODEL_DIR="$dest/none" "$bin/mcplan-run" \
+           --domain cassie --duration 0.3 2>&1); then
+  echo "a missing MCPLAN_MODEL_DIR was not an error"; exit 1
+fi
+case "$err" in *"$dest/none/cassie.xml"*MCPLAN_MODEL_DIR*) ;; *) echo "message: $err"; exit 1 ;; esac
+mv "$dest/opt/mcplan/share/mcplan/models" "$dest/models-away"
+rc=0
+err=$(cd "$dest/elsewhere" && "$bin/mcplan-run" --domain cassie --duration 0.3 2>&1) || rc=$?
+[ "$rc" = 2 ] || { echo "missing model: exit $rc, not 2: $err"; exit 1; }
+case "$err" in
+  *"models/cassie.xml"*"$bin/../share/mcplan/models/cassie.xml"*--model*MCPLAN_MODEL_DIR*) ;;
+  *) echo "missing model message: $err"; exit 1 ;;
+esac
+(cd "$dest/elsewhere" && MCPLAN_MODEL_DIR="$dest/models-away" "$bin/mcplan-run" \
+   --domain cassie --budget 2 --duration 0.3 >/dev/null) || { echo "MCPLAN_MODEL_DIR not used"; exit 1; }
 echo "install ok"

@@ -26,7 +26,7 @@ typedef struct mcp_world_cfg {
   const char *terrain;  /* biped2d: flat|steps|gaps; cassie: flat|course;
                            NULL = the domain's default (gaps, course) */
   uint64_t terrain_seed;
-  const char *model;    /* cassie: MJCF path; NULL = models/cassie.xml */
+  const char *model;    /* cassie: MJCF path; NULL = looked up (see README) */
 } mcp_world_cfg;
 
 /* An opaque world: the domain plus whatever owns its memory. */

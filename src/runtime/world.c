@@ -4,9 +4,7 @@
 
 #include "runtime/world_impl.h"
 
-static const char *const domains[] = {"biped2d", "cassie", NULL};
-
-const char *const *mcp_world_domains(void) { return domains; }
+const char *const *mcp_world_domains(void) { return mcp_world_kind_names; }
 
 mcp_world *mcp_world_create(const mcp_world_cfg *cfg, char *why, size_t n) {
   char dummy[8];
@@ -20,14 +18,19 @@ mcp_world *mcp_world_create(const mcp_world_cfg *cfg, char *why, size_t n) {
     snprintf(why, n, "out of memory");
     return NULL;
   }
-  int rc;
-  if (!strcmp(cfg->domain, "biped2d")) {
-    rc = mcp_world_biped2d(w, cfg, why, n);
-  } else if (!strcmp(cfg->domain, "cassie")) {
-    rc = mcp_world_cassie(w, cfg, why, n);
+  int rc = -1, k = 0;
+  while (mcp_world_kinds[k] && strcmp(cfg->domain, mcp_world_kinds[k]->name)) k++;
+  if (mcp_world_kinds[k]) {
+    rc = mcp_world_kinds[k]->create(w, cfg, why, n);
   } else {
-    snprintf(why, n, "unknown domain '%s' (biped2d or cassie)", cfg->domain);
-    rc = -1;
+    char known[256] = "";
+    for (int j = 0; mcp_world_kinds[j]; j++) {
+      size_t used = strlen(known);
+      snprintf(known + used, sizeof known - used, "%s%s", j ? ", " : "",
+               mcp_world_kinds[j]->name);
+    }
+    snprintf(why, n, "unknown domain '%s' (this program knows: %s)",
+             cfg->domain, known);
   }
   if (rc) {
     free(w);

@@ -24,4 +24,21 @@ int mcp_world_biped2d(mcp_world *w, const mcp_world_cfg *cfg, char *why,
 int mcp_world_cassie(mcp_world *w, const mcp_world_cfg *cfg, char *why,
                      size_t n);
 
+/* A kind of world: its domain name and the backend that fills a world. */
+typedef struct mcp_world_kind {
+  const char *name;
+  int (*create)(mcp_world *w, const mcp_world_cfg *cfg, char *why, size_t n);
+} mcp_world_kind;
+
+/* The kinds this program knows, NULL-terminated. Two lists define it:
+ * world_list.c (every kind, in libmcplan-cassie, which needs MuJoCo) and
+ * world_list_core.c (biped2d alone, in libmcplan-core). A program linking
+ * both gets the first on its link line, so the libraries list Cassie's
+ * first and force the symbol undefined (-Wl,-u,mcp_world_kinds: see the
+ * Makefile and mcplan-cassie.pc) so it is taken from there; each list file
+ * defines nothing else but the names. */
+extern const mcp_world_kind *const mcp_world_kinds[];
+/* Their names, in the same order, NULL-terminated (the same file). */
+extern const char *const mcp_world_kind_names[];
+
 #endif

@@ -4,7 +4,7 @@
 
 #include <zlib.h>
 
-#include "frames.h"
+#include "mcplan/frames.h"
 
 static void be32(unsigned char *p, uint32_t v) {
   p[0] = (unsigned char)(v >> 24);

@@ -1,6 +1,6 @@
-/* lcm-log-svg: the picture of a run recorded with lcm-logger, the same one
+/* mcplan-log-svg: the picture of a run recorded with lcm-logger, the same one
  * `mcplan-run --svg` (and `mcplan-sim --svg`) draws.
- *   lcm-log-svg LOG OUT.svg [--model FILE] [--ch-state NAME]
+ *   mcplan-log-svg LOG OUT.svg [--model FILE] [--ch-state NAME]
  *               [--ch-status NAME] [--ch-terrain NAME]
  * The world is rebuilt from the first terrain message (domain, generator,
  * seed); each logged state is then advanced through its cycle with the
@@ -45,13 +45,13 @@ int main(int argc, char **argv) {
     }
   }
   if (!log_path || !out_path) {
-    fprintf(stderr, "usage: lcm-log-svg LOG OUT.svg [--model FILE] [--ch-state NAME] "
+    fprintf(stderr, "usage: mcplan-log-svg LOG OUT.svg [--model FILE] [--ch-state NAME] "
                     "[--ch-status NAME] [--ch-terrain NAME]\n");
     return 2;
   }
   lcm_eventlog_t *log = lcm_eventlog_create(log_path, "r");
   if (!log) {
-    fprintf(stderr, "lcm-log-svg: cannot read %s\n", log_path);
+    fprintf(stderr, "mcplan-log-svg: cannot read %s\n", log_path);
     return 1;
   }
   static mcplan_terrain_t terrain;
@@ -81,14 +81,14 @@ int main(int argc, char **argv) {
       mcp_world_cfg wc = {domain, kind, (uint64_t)terrain.terrain_seed, model};
       world = mcp_world_create(&wc, why, sizeof why);
       if (!world) {
-        fprintf(stderr, "lcm-log-svg: cannot rebuild the world: %s\n", why);
+        fprintf(stderr, "mcplan-log-svg: cannot rebuild the world: %s\n", why);
         return 1;
       }
       dom = mcp_world_domain(world);
       static mcplan_terrain_t mine;
       if (mlcm_terrain_fill(&mine, world, kind, (uint64_t)terrain.terrain_seed,
                             terrain.run_id) != terrain.terrain_id) {
-        fprintf(stderr, "lcm-log-svg: the rebuilt %s terrain differs from the "
+        fprintf(stderr, "mcplan-log-svg: the rebuilt %s terrain differs from the "
                 "logged one\n", kind);
         return 1;
       }
@@ -121,7 +121,7 @@ int main(int argc, char **argv) {
   }
   lcm_eventlog_destroy(log);
   if (!have_terrain || ncyc == 0) {
-    fprintf(stderr, "lcm-log-svg: no terrain message or no states in %s\n", log_path);
+    fprintf(stderr, "mcplan-log-svg: no terrain message or no states in %s\n", log_path);
     return 1;
   }
 
@@ -140,7 +140,7 @@ int main(int argc, char **argv) {
     mcp_features acc = {0};
     if (mcp_world_cycle(world, state, cyc[i].executing, 0, NULL, &acc, sample_dt,
                         on_sample, &rec) != MCP_OK) {
-      fprintf(stderr, "lcm-log-svg: cycle %d does not replay\n", cyc[i].cycle);
+      fprintf(stderr, "mcplan-log-svg: cycle %d does not replay\n", cyc[i].cycle);
       return 1;
     }
     fell = acc.terminal;
@@ -155,10 +155,10 @@ int main(int argc, char **argv) {
   if (!f || mcp_svg_write(f, &rec, world,
                           strcmp(dom->name, "cassie") ? MCP_SVG_SIDE : MCP_SVG_TOP,
                           title) || fclose(f)) {
-    fprintf(stderr, "lcm-log-svg: cannot write %s\n", out_path);
+    fprintf(stderr, "mcplan-log-svg: cannot write %s\n", out_path);
     return 1;
   }
-  printf("lcm-log-svg: %d cycles of run %016llx%s%s -> %s", ncyc,
+  printf("mcplan-log-svg: %d cycles of run %016llx%s%s -> %s", ncyc,
          (unsigned long long)run_id, fell ? " (fell)" : "",
          gaps ? " (with missing cycles)" : "", out_path);
   if (bad) printf(" (%ld malformed messages skipped)", bad);

@@ -1,5 +1,5 @@
-/* cassie-frames: a contact sheet of a Cassie run, rendered offscreen by
- * MuJoCo (tools/frames/). It replays the actions of an mcplan-run trace
+/* mcplan-frames: a contact sheet of a Cassie run, rendered offscreen by
+ * MuJoCo (src/frames/, include/mcplan/frames.h). It replays the actions of an mcplan-run trace
  * (--trace) with the same world flags, checks at every cycle that the
  * replayed state is the traced one, and draws evenly spaced moments of the
  * run, the simulated time in each frame's corner, into one PNG. Needs an X
@@ -12,7 +12,7 @@
 #include "mcplan/opts.h"
 #include "mcplan/rng.h"
 #include "mcplan/runtime.h"
-#include "frames/frames.h"
+#include "mcplan/frames.h"
 
 enum { MAX_ROWS = 20000, MAX_FRAMES = 24 };
 
@@ -24,7 +24,7 @@ typedef struct args {
 
 static void usage(FILE *f) {
   fprintf(f,
-          "usage: cassie-frames --replay RUN.csv --out SHEET.png [flags]\n"
+          "usage: mcplan-frames --replay RUN.csv --out SHEET.png [flags]\n"
           "Replays an mcplan-run Cassie trace (give the run's --terrain-seed,\n"
           "--seed, --noise) and renders frames of it with MuJoCo, offscreen.\n"
           "  --frames N        frames, evenly spaced over the run (6)\n"
@@ -77,11 +77,11 @@ int main(int argc, char **argv) {
     int rc = parse_own(&a, argc, argv, &i, err, sizeof err);
     if (rc == 0) rc = mcp_opts_parse_one(&o, argc, argv, &i, err, sizeof err);
     if (rc == 0) {
-      fprintf(stderr, "cassie-frames: unknown flag '%s' (see --help)\n", argv[i]);
+      fprintf(stderr, "mcplan-frames: unknown flag '%s' (see --help)\n", argv[i]);
       return 2;
     }
     if (rc < 0) {
-      fprintf(stderr, "cassie-frames: %s\n", err);
+      fprintf(stderr, "mcplan-frames: %s\n", err);
       return 2;
     }
   }
@@ -90,17 +90,17 @@ int main(int argc, char **argv) {
     return 0;
   }
   if (!a.replay || !a.out || strcmp(o.world.domain, "cassie")) {
-    fprintf(stderr, "cassie-frames: needs --replay and --out, and the cassie domain\n");
+    fprintf(stderr, "mcplan-frames: needs --replay and --out, and the cassie domain\n");
     return 2;
   }
   mcp_world *world = mcp_world_create(&o.world, err, sizeof err);
   if (!world) {
-    fprintf(stderr, "cassie-frames: %s\n", err);
+    fprintf(stderr, "mcplan-frames: %s\n", err);
     return 2;
   }
   const mcp_domain *dom = mcp_world_domain(world);
   if (mcp_opts_resolve(&o, dom, err, sizeof err)) {
-    fprintf(stderr, "cassie-frames: %s\n", err);
+    fprintf(stderr, "mcplan-frames: %s\n", err);
     return 2;
   }
   FILE *tf = fopen(a.replay, "r");
@@ -108,7 +108,7 @@ int main(int argc, char **argv) {
   int n = tf && rows ? frm_trace_read(tf, dom, rows, MAX_ROWS, err, sizeof err) : -1;
   if (tf) fclose(tf);
   if (n <= 0) {
-    fprintf(stderr, "cassie-frames: %s: %s\n", a.replay,
+    fprintf(stderr, "mcplan-frames: %s: %s\n", a.replay,
             !tf ? "cannot read it" : n == 0 ? "no cycles" : err);
     return 2;
   }
@@ -122,7 +122,7 @@ int main(int argc, char **argv) {
   double *path = malloc(sizeof(double) * 2 * (size_t)(n + 1));
   void *state = malloc(dom->state_size);
   if (!qpos || !times || !path || !state) {
-    fprintf(stderr, "cassie-frames: out of memory\n");
+    fprintf(stderr, "mcplan-frames: out of memory\n");
     return 1;
   }
 
@@ -140,7 +140,7 @@ int main(int argc, char **argv) {
     path[2 * k + 1] = obs.y;
     if (k < n && frm_row_differs(&rows[k], &obs)) {
       fprintf(stderr,
-              "cassie-frames: replay differs from %s at cycle %d (t %.4f): x %.6f y %.6f "
+              "mcplan-frames: replay differs from %s at cycle %d (t %.4f): x %.6f y %.6f "
               "z %.6f here, x %.6f y %.6f z %.6f traced; were the same world flags given?\n",
               a.replay, k, obs.t, obs.x, obs.y, obs.z, rows[k].x, rows[k].y, rows[k].z);
       return 1;
@@ -151,27 +151,27 @@ int main(int argc, char **argv) {
     }
     if (k == n) break;
     if (acc.terminal) {
-      fprintf(stderr, "cassie-frames: the replay ended at cycle %d, the trace goes on\n", k);
+      fprintf(stderr, "mcplan-frames: the replay ended at cycle %d, the trace goes on\n", k);
       return 1;
     }
     int rc = mcp_world_cycle(world, state, rows[k].action, o.episode.noise, &noise,
                              &acc, 0, NULL, NULL);
     if (rc) {
-      fprintf(stderr, "cassie-frames: cycle %d: %s\n", k, mcp_strerror(rc));
+      fprintf(stderr, "mcplan-frames: cycle %d: %s\n", k, mcp_strerror(rc));
       return 1;
     }
   }
-  printf("cassie-frames: replayed %d cycles of %s, each as traced; %s at %.2f s\n", n,
+  printf("mcplan-frames: replayed %d cycles of %s, each as traced; %s at %.2f s\n", n,
          a.replay, acc.terminal ? "fell" : "walking", acc.time);
 
   if (frm_gl_open(err, sizeof err)) {
-    fprintf(stderr, "cassie-frames: %s (no display? run under xvfb-run -a)\n", err);
+    fprintf(stderr, "mcplan-frames: %s (no display? run under xvfb-run -a)\n", err);
     return 3;
   }
   frm_view v;
   int w = (int)a.width, h = (int)a.height;
   if (frm_view_init(&v, m, w, h, err, sizeof err)) {
-    fprintf(stderr, "cassie-frames: %s\n", err);
+    fprintf(stderr, "mcplan-frames: %s\n", err);
     return 3;
   }
   /* The sheet: frames in rows of `columns`, a white gap around each. */
@@ -187,7 +187,7 @@ int main(int argc, char **argv) {
     snprintf(label, sizeof label, "t = %.1f s", times[f]);
     if (frm_view_render(&v, &a.look, qpos + (size_t)m->nq * (size_t)f, path, at[f] + 1,
                         label)) {
-      fprintf(stderr, "cassie-frames: rendering failed\n");
+      fprintf(stderr, "mcplan-frames: rendering failed\n");
       return 3;
     }
     int x0 = gap + (f % cols) * (w + gap), y0 = gap + (f / cols) * (h + gap);
@@ -197,10 +197,10 @@ int main(int argc, char **argv) {
   }
   FILE *out = fopen(a.out, "wb");
   if (!out || frm_png_write(out, sheet, sw, sh) || fclose(out)) {
-    fprintf(stderr, "cassie-frames: cannot write %s\n", a.out);
+    fprintf(stderr, "mcplan-frames: cannot write %s\n", a.out);
     return 1;
   }
-  printf("cassie-frames: wrote %s (%dx%d, %d frames of %dx%d)\n", a.out, sw, sh, nf, w, h);
+  printf("mcplan-frames: wrote %s (%dx%d, %d frames of %dx%d)\n", a.out, sw, sh, nf, w, h);
   frm_view_free(&v);
   frm_gl_close();
   free(sheet);

@@ -1,5 +1,7 @@
-/* Development tool for Cassie's controller (make build/cassie-walk).
- *   build/cassie-walk MODE [seconds] [model] [flat|course]
+/* Development tool for Cassie's controller, built, not installed
+ * (build/mcplan-cassie-walk): it reads the controller's private gains
+ * (src/cassie/control.h), which are no public interface.
+ *   build/mcplan-cassie-walk MODE [seconds] [model] [flat|course]
  * MODE: an action name, or "random" (a random action every cycle): prints
  *   the pelvis every 1.5 s (every cycle with CAS_EVERY=1) and the real-time
  *   factor per CPU second. CAS_NOISE=sigma adds velocity noise each cycle,
@@ -26,15 +28,34 @@
 
 #include "cassie/control.h"
 #include "mcplan/cassie.h"
+#include "mcplan/opts.h"
 #include "mcplan/rng.h"
+#include "runtime/model_path.h"
 
 int main(int argc, char **argv) {
   const char *act = argc > 1 ? argv[1] : "walk";
-  double secs = argc > 2 ? atof(argv[2]) : 10;
-  const char *model = argc > 3 ? argv[3] : "models/cassie.xml";
+  double secs = 10;
+  if (argc > 5 || (argc > 1 && argv[1][0] == '-')) {
+    fprintf(stderr, "usage: mcplan-cassie-walk MODE [seconds] [model] [flat|course]\n");
+    return 2;
+  }
+  if (argc > 2 && mcp_opts_double(argv[2], 0, 1e6, &secs)) {
+    fprintf(stderr, "mcplan-cassie-walk: seconds '%s': expected a number 0..1e6\n", argv[2]);
+    return 2;
+  }
   int terrain = argc > 4 ? cas_terrain_parse(argv[4]) : CAS_TERRAIN_FLAT;
+  if (terrain < 0) {
+    fprintf(stderr, "mcplan-cassie-walk: terrain '%s': expected flat or course\n", argv[4]);
+    return 2;
+  }
   static cas_world w;
   char why[256];
+  char model[1024];
+  if (mcp_model_path(argc > 3 ? argv[3] : NULL, "cassie.xml", model, sizeof model,
+                     why, sizeof why)) {
+    fprintf(stderr, "mcplan-cassie-walk: %s\n", why);
+    return 2;
+  }
   uint64_t tseed = getenv("CAS_TERRAIN_SEED") ? strtoull(getenv("CAS_TERRAIN_SEED"), NULL, 10) : 1;
   if (cas_world_init(&w, model, terrain, tseed, why, sizeof why)) {
     fprintf(stderr, "%s\n", why);
@@ -245,7 +266,7 @@ int main(int argc, char **argv) {
   for (int i = 0; i < dom.n_actions; i++)
     if (!strcmp(dom.action_names[i], act)) a = i;
   int random = !strcmp(act, "random");
-  if (a < 0 && !random) { fprintf(stderr, "unknown action\n"); return 1; }
+  if (a < 0 && !random) { fprintf(stderr, "mcplan-cassie-walk: unknown mode or action '%s'\n", act); return 2; }
   cas_state_start(&w, s);
   double noise = getenv("CAS_NOISE") ? atof(getenv("CAS_NOISE")) : 0;
   mcp_rng r;

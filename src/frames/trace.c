@@ -3,7 +3,7 @@
 #include <string.h>
 
 #include "mcplan/opts.h"
-#include "frames.h"
+#include "mcplan/frames.h"
 
 /* The columns mcplan-run writes (mcp_report_trace_header). */
 static const char TRACE_HEAD[] = "cycle,time,action,x,y,z,pitch,vx,";

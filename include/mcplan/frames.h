@@ -1,14 +1,14 @@
 /* Frames of a Cassie run drawn by MuJoCo's own renderer, offscreen, for
- * pictures (tools/cassie-frames.c, tests/test_frames.c). Not part of
- * libmcplan: it needs an OpenGL context (GLFW, a hidden window on an X
+ * pictures (src/apps/mcplan-frames.c, tests/test_frames.c). Its own library,
+ * libmcplan-frames (prefix frm_): it needs an OpenGL context (GLFW, a hidden window on an X
  * display such as Xvfb) and zlib.
  *
  * Rendering never touches simulation memory: a view owns a copy of the
  * world's model (barriers already placed) and its own mjData, into which
  * the pose of a state is copied.
  */
-#ifndef FRAMES_FRAMES_H
-#define FRAMES_FRAMES_H
+#ifndef MCPLAN_FRAMES_H
+#define MCPLAN_FRAMES_H
 
 #include <stddef.h>
 #include <stdio.h>

@@ -6,7 +6,7 @@
 #include <GLFW/glfw3.h>
 
 #include "mcplan/cassie.h"
-#include "frames.h"
+#include "mcplan/frames.h"
 
 /* Mesa's drivers keep a few small allocations to the end of the process
  * and are unloaded by then, so LeakSanitizer reports them from an unknown
@@ -48,7 +48,7 @@ int frm_gl_open(char *why, size_t n) {
    * the window only carries the context. */
   glfwWindowHint(GLFW_VISIBLE, GLFW_FALSE);
   glfwWindowHint(GLFW_DOUBLEBUFFER, GLFW_FALSE);
-  DRIVER(gl_window = glfwCreateWindow(64, 64, "cassie-frames", NULL, NULL));
+  DRIVER(gl_window = glfwCreateWindow(64, 64, "mcplan-frames", NULL, NULL));
   if (!gl_window) {
     snprintf(why, n, "cannot make an OpenGL context (%s)",
              gl_error[0] ? gl_error : "no reason given");
