@@ -6,7 +6,8 @@ set -eu
 pkgs="build-essential pkg-config libmujoco-dev libmujoco-samples liblcm-dev
 liblcm-bin liblcm-java libcmocka-dev default-jdk-headless gnuplot-nox xvfb
 valgrind clang iproute2 parallel libjchart2d-java libglfw3-dev zlib1g-dev xauth
-libgl1-mesa-dri gcc-aarch64-linux-gnu gcc-arm-linux-gnueabihf qemu-user"
+libgl1-mesa-dri gcc-aarch64-linux-gnu gcc-arm-linux-gnueabihf
+libc6-dev-arm64-cross libc6-dev-armhf-cross qemu-user"
 missing=""
 for p in $pkgs; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" \
