@@ -323,10 +323,18 @@ static void program_sheet(void **st) {
   assert_int_equal(access(png_path, F_OK), -1);
 }
 
+/* MuJoCo's own fatal-error handler waits for Enter, which would hang a
+ * make or test run. */
+static void on_mujoco_error(const char *msg) {
+  fprintf(stderr, "test_frames: MuJoCo error: %s\n", msg);
+  exit(1);
+}
+
 int main(int argc, char **argv) {
   (void)argc;
   /* $DISPLAY if it works, else a private Xvfb: the binary again, under
    * xvfb-run, by its own path whatever directory it was started from. */
+  mju_user_error = on_mujoco_error;
   gl_ready = frm_gl_open(gl_why, sizeof gl_why) == 0;
   if (!gl_ready && !getenv(OWN_XVFB)) {
     char self[4096];

@@ -66,6 +66,13 @@ static int parse_own(args *a, int argc, char **argv, int *i, char *err,
   }
 }
 
+/* MuJoCo's own fatal-error handler waits for Enter, which would hang a
+ * make or test run. */
+static void on_mujoco_error(const char *msg) {
+  fprintf(stderr, "mcplan-frames: MuJoCo error: %s\n", msg);
+  exit(1);
+}
+
 int main(int argc, char **argv) {
   mcp_opts o;
   mcp_opts_default(&o);
@@ -164,6 +171,7 @@ int main(int argc, char **argv) {
   printf("mcplan-frames: replayed %d cycles of %s, each as traced; %s at %.2f s\n", n,
          a.replay, acc.terminal ? "fell" : "walking", acc.time);
 
+  mju_user_error = on_mujoco_error;
   if (frm_gl_open(err, sizeof err)) {
     fprintf(stderr, "mcplan-frames: %s (no display? run under xvfb-run -a)\n", err);
     return 3;

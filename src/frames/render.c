@@ -26,16 +26,8 @@ static void on_glfw_error(int code, const char *msg) {
   snprintf(gl_error, sizeof gl_error, "GLFW error %d: %s", code, msg);
 }
 
-/* MuJoCo's own handler waits for Enter on a fatal error, which would hang
- * a test or a make run. */
-static void on_mujoco_error(const char *msg) {
-  fprintf(stderr, "MuJoCo error: %s\n", msg);
-  exit(1);
-}
-
 int frm_gl_open(char *why, size_t n) {
   if (gl_window) return 0;
-  mju_user_error = on_mujoco_error;
   gl_error[0] = 0;
   glfwSetErrorCallback(on_glfw_error);
   int ok;
