@@ -20,7 +20,7 @@
 /* Open the OpenGL context (a hidden GLFW window) and make it current.
  * MuJoCo's fatal errors (a rendering one included) go to mju_user_error,
  * whose default waits for Enter: a program sets its own (it must not
- * return) before calling this. */
+ * return) before calling this.
  * Returns 0, or -1 with the reason in `why` (no display, no GLX, ...).
  * One context per process; frm_gl_close releases it. */
 int frm_gl_open(char *why, size_t n);
