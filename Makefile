@@ -117,7 +117,8 @@ $(BUILD)/mcplan-frames: $(BUILD)/obj/src/apps/mcplan-frames.o $(LIB_FRAMES) \
 
 # Tests link what they test: the core's tests link libmcplan-core alone, so
 # that the core building without MuJoCo and LCM is checked on every build.
-CASSIE_TESTS := $(filter $(BUILD)/tests/test_cassie_% $(BUILD)/tests/test_planner_threads,$(TESTS))
+CASSIE_TESTS := $(filter $(BUILD)/tests/test_cassie_% $(BUILD)/tests/test_planner_threads \
+                  $(BUILD)/tests/test_episode,$(TESTS))
 LCM_TESTS    := $(filter $(BUILD)/tests/test_lcm_%,$(TESTS))
 FRAMES_TESTS := $(filter $(BUILD)/tests/test_frames,$(TESTS))
 CORE_TESTS   := $(filter-out $(CASSIE_TESTS) $(LCM_TESTS) $(FRAMES_TESTS),$(TESTS))

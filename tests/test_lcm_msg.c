@@ -14,8 +14,10 @@
 #include "lcm/terrain.h"
 #include "mcplan/rng.h"
 #include "mcplan/runtime.h"
+#include "support/world.h"
 
 typedef struct fixture {
+  tworld tw;
   mcp_world *world;
   const mcp_domain *dom;
   void *state, *scratch;
@@ -27,14 +29,11 @@ typedef struct fixture {
 
 static int setup(void **ctx) {
   fixture *f = calloc(1, sizeof *f);
-  mcp_world_cfg wc = {"biped2d", "gaps", 3, NULL};
-  f->world = mcp_world_create(&wc, NULL, 0);
-  assert_non_null(f->world);
-  f->dom = mcp_world_domain(f->world);
-  f->state = aligned_alloc(64, 4096);
-  f->scratch = aligned_alloc(64, 4096);
-  assert_true(f->dom->state_size <= 4096);
-  mcp_world_start(f->world, f->state);
+  assert_int_equal(tworld_open(&f->tw, "gaps", 3), 0);
+  f->world = f->tw.world;
+  f->dom = f->tw.dom;
+  f->state = f->tw.state;
+  f->scratch = aligned_alloc(64, TWORLD_STATE_BYTES);
   f->terrain_id = mlcm_terrain_fill(&f->terrain, f->world, "gaps", 3, 77);
   assert_int_equal(mlcm_state_fill(&f->st, f->dom, f->state, 77, 0,
                                    f->terrain_id, f->dom->default_action, 0.0),
@@ -45,8 +44,7 @@ static int setup(void **ctx) {
 
 static int teardown(void **ctx) {
   fixture *f = *ctx;
-  mcp_world_destroy(f->world);
-  free(f->state);
+  tworld_free(&f->tw);
   free(f->scratch);
   free(f);
   return 0;
@@ -63,7 +61,7 @@ static void test_state_round_trip(void **ctx) {
   int n = encode_state(f, &f->st);
   assert_int_equal(n, mcplan_robot_state_t_encoded_size(&f->st));
   assert_true(n <= mlcm_msg_max_encoded());
-  assert_int_equal(mlcm_decode_state(f->buf, n, &f->st2), MLCM_ACCEPT);
+  assert_int_equal(mlcm_state_parse(f->buf, n, &f->st2), MLCM_ACCEPT);
   assert_memory_equal(f->st2.state, f->state, f->dom->state_size);
   assert_true(f->st2.x == f->st.x && f->st2.cycle == 0 && f->st2.run_id == 77);
   assert_true(mlcm_name_eq(f->st2.domain, "biped2d"));
@@ -79,28 +77,28 @@ static void test_decode_rejects_bad_bytes(void **ctx) {
   int n = encode_state(f, &f->st);
   /* Truncated anywhere, or one byte too many. */
   for (int cut = 0; cut < n; cut += 97)
-    assert_int_equal(mlcm_decode_state(f->buf, cut, &f->st2), MLCM_REJ_DECODE);
-  assert_int_equal(mlcm_decode_state(f->buf, n - 1, &f->st2), MLCM_REJ_DECODE);
+    assert_int_equal(mlcm_state_parse(f->buf, cut, &f->st2), MLCM_REJ_DECODE);
+  assert_int_equal(mlcm_state_parse(f->buf, n - 1, &f->st2), MLCM_REJ_DECODE);
   f->buf[n] = 0;
-  assert_int_equal(mlcm_decode_state(f->buf, n + 1, &f->st2), MLCM_REJ_DECODE);
-  assert_int_equal(mlcm_decode_state(NULL, n, &f->st2), MLCM_REJ_DECODE);
+  assert_int_equal(mlcm_state_parse(f->buf, n + 1, &f->st2), MLCM_REJ_DECODE);
+  assert_int_equal(mlcm_state_parse(NULL, n, &f->st2), MLCM_REJ_DECODE);
   /* A message of another type: the fingerprint differs. */
   mcplan_action_cmd_t a;
   mlcm_action_fill(&a, f->dom, 77, 1, 0);
   int k = mcplan_action_cmd_t_encode(f->buf2, 0, sizeof f->buf2, &a);
-  assert_int_equal(mlcm_decode_state(f->buf2, k, &f->st2), MLCM_REJ_DECODE);
-  assert_int_equal(mlcm_decode_terrain(f->buf2, k, &f->terrain), MLCM_REJ_DECODE);
+  assert_int_equal(mlcm_state_parse(f->buf2, k, &f->st2), MLCM_REJ_DECODE);
+  assert_int_equal(mlcm_terrain_parse(f->buf2, k, &f->terrain), MLCM_REJ_DECODE);
   mcplan_planner_status_t s;
-  assert_int_equal(mlcm_decode_status(f->buf2, k, &s), MLCM_REJ_DECODE);
-  assert_int_equal(mlcm_decode_action(f->buf2, k, &a), MLCM_ACCEPT);
+  assert_int_equal(mlcm_status_parse(f->buf2, k, &s), MLCM_REJ_DECODE);
+  assert_int_equal(mlcm_action_parse(f->buf2, k, &a), MLCM_ACCEPT);
   /* Random bytes of random lengths never decode. */
   mcp_rng r;
   mcp_rng_seed(&r, 5);
   for (int t = 0; t < 2000; t++) {
     int len = 1 + (int)mcp_rng_below(&r, sizeof f->buf2 - 1);
     for (int i = 0; i < len; i++) f->buf2[i] = (uint8_t)mcp_rng_next(&r);
-    assert_int_equal(mlcm_decode_state(f->buf2, len, &f->st2), MLCM_REJ_DECODE);
-    assert_int_equal(mlcm_decode_action(f->buf2, len, &a), MLCM_REJ_DECODE);
+    assert_int_equal(mlcm_state_parse(f->buf2, len, &f->st2), MLCM_REJ_DECODE);
+    assert_int_equal(mlcm_action_parse(f->buf2, len, &a), MLCM_REJ_DECODE);
   }
 }
 
@@ -179,13 +177,13 @@ static void test_status_check(void **ctx) {
   st.best_reward = 0.5;
   mlcm_pcounts c;
   memset(&c, 0, sizeof c);
-  c.rejected[MLCM_REJ_VALUE] = 4;
+  c.rejected[MLCM_REJ_SLOT(MLCM_REJ_VALUE)] = 4;
   mcplan_planner_status_t s, t;
   mlcm_status_fill(&s, d, &pc, 9, 77, 3, 2, &st, 0.02, 1, &c);
   int n = mcplan_planner_status_t_encode(f->buf, 0, sizeof f->buf, &s);
-  assert_int_equal(mlcm_decode_status(f->buf, n, &t), MLCM_ACCEPT);
+  assert_int_equal(mlcm_status_parse(f->buf, n, &t), MLCM_ACCEPT);
   assert_int_equal(mlcm_status_check(&t, d, 77, 3), MLCM_ACCEPT);
-  assert_int_equal(t.rejected[MLCM_REJ_VALUE], 4);
+  assert_int_equal(t.rejected[MLCM_REJ_SLOT(MLCM_REJ_VALUE)], 4);
   assert_int_equal(t.best_plan[0], 1);
   assert_int_equal(mlcm_status_check(&t, d, 77, 4), MLCM_REJ_CYCLE);
   assert_int_equal(mlcm_status_check(&t, d, 76, 3), MLCM_REJ_DOMAIN);
@@ -241,7 +239,7 @@ static void test_terrain_platforms(void **ctx) {
   assert_int_equal(mlcm_terrain_check(t2), MLCM_REJ_VALUE);
   assert_true(mlcm_terrain_id(t2) != t->terrain_id);
   free(t2);
-  mcp_world_destroy(w2);
+  mcp_world_free(w2);
 }
 
 static void test_names(void **ctx) {
@@ -255,7 +253,7 @@ static void test_names(void **ctx) {
   mlcm_name_get(n, out);
   assert_string_equal(out, "a-?ery-long-name");
   for (int r = 0; r < MLCM_REJ__COUNT; r++)
-    assert_string_not_equal(mlcm_rej_name(r), "unknown");
+    assert_string_not_equal(mlcm_rej_name(MLCM_REJ_OF_SLOT(r)), "unknown");
 }
 
 int main(void) {

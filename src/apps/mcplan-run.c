@@ -62,12 +62,12 @@ int main(int argc, char **argv) {
   const mcp_domain *dom = mcp_world_domain(world);
   if (o.list_actions) {
     for (int a = 0; a < dom->n_actions; a++) puts(dom->action_names[a]);
-    mcp_world_destroy(world);
+    mcp_world_free(world);
     return 0;
   }
   if (mcp_opts_resolve(&o, dom, err, sizeof err)) {
     fprintf(stderr, "mcplan-run: %s\n", err);
-    mcp_world_destroy(world);
+    mcp_world_free(world);
     return 2;
   }
 
@@ -142,14 +142,18 @@ int main(int argc, char **argv) {
   if (o.json) {
     putchar('{');
     mcp_report_json(stdout, &info, &res);
+    mcp_planner_mem mem;
+    mcp_planner_memory(&o.planner, dom, &mem);
+    printf(", \"buffer_bytes\": %zu, \"pool_nodes\": %d, \"state_arena_bytes\": %zu",
+           mem.buffer_bytes, mem.pool_nodes, mem.arena_bytes);
     puts("}");
   } else {
     mcp_report_text(stdout, &info, &res);
   }
   free(samples);
   free(state);
-  mcp_planner_fini(p);
+  mcp_planner_free(p);
   free(pbuf);
-  mcp_world_destroy(world);
+  mcp_world_free(world);
   return 0;
 }

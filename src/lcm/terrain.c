@@ -95,3 +95,37 @@ int64_t mlcm_terrain_fill(mcplan_terrain_t *m, const mcp_world *w,
   m->terrain_id = mlcm_terrain_id(m);
   return m->terrain_id;
 }
+
+int mlcm_terrain_check(const mcplan_terrain_t *m) {
+  if (m->n_platforms < 0 || m->n_platforms > MCPLAN_TERRAIN_T_MAX_PLATFORMS)
+    return MLCM_REJ_VALUE;
+  if (!isfinite(m->cycle) || !(m->cycle > 0) || m->run_id == 0)
+    return MLCM_REJ_VALUE;
+  for (int i = 0; i < m->n_platforms; i++) {
+    if (!isfinite(m->x0[i]) || !isfinite(m->x1[i]) || !isfinite(m->z[i]) ||
+        !(m->x0[i] < m->x1[i]) || (i > 0 && m->x0[i] < m->x1[i - 1]))
+      return MLCM_REJ_VALUE;
+  }
+  if (mlcm_terrain_id(m) != m->terrain_id)
+    return MLCM_REJ_VALUE;
+  return MLCM_ACCEPT;
+}
+
+int mlcm_terrain_accept(const void *buf, int len, const mcp_domain *d,
+                        mcplan_terrain_t *m) {
+  int r = mlcm_terrain_parse(buf, len, m);
+  if (r == MLCM_ACCEPT) r = mlcm_terrain_check(m);
+  if (r == MLCM_ACCEPT && !mlcm_name_eq(m->domain, d->name)) r = MLCM_REJ_DOMAIN;
+  return r;
+}
+
+void mlcm_terrain_source(const mcplan_terrain_t *m, mlcm_terrain_src *src) {
+  mlcm_name_get(m->kind, src->kind);
+  src->seed = (uint64_t)m->terrain_seed;
+  src->id = m->terrain_id;
+}
+
+void mlcm_terrain_world_cfg(const mlcm_terrain_src *src, mcp_world_cfg *wc) {
+  wc->terrain = src->kind;
+  wc->terrain_seed = src->seed;
+}

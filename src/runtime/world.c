@@ -1,16 +1,17 @@
+/* Worlds of any kind: the calls every backend answers through its hooks
+ * (world_impl.h), and the one cycle every program steps a world with. */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "runtime/world_impl.h"
 
-const char *const *mcp_world_domains(void) { return mcp_world_kind_names; }
-
-mcp_world *mcp_world_create(const mcp_world_cfg *cfg, char *why, size_t n) {
+mcp_world *mcp_world_open(const mcp_world_kind *kind, const mcp_world_cfg *cfg,
+                         char *why, size_t n) {
   char dummy[8];
   if (!why) { why = dummy; n = sizeof dummy; }
-  if (!cfg || !cfg->domain) {
-    snprintf(why, n, "no domain given");
+  if (!kind || !kind->open || !cfg) {
+    snprintf(why, n, "no world kind given");
     return NULL;
   }
   mcp_world *w = calloc(1, sizeof *w);
@@ -18,32 +19,21 @@ mcp_world *mcp_world_create(const mcp_world_cfg *cfg, char *why, size_t n) {
     snprintf(why, n, "out of memory");
     return NULL;
   }
-  int rc = -1, k = 0;
-  while (mcp_world_kinds[k] && strcmp(cfg->domain, mcp_world_kinds[k]->name)) k++;
-  if (mcp_world_kinds[k]) {
-    rc = mcp_world_kinds[k]->create(w, cfg, why, n);
-  } else {
-    char known[256] = "";
-    for (int j = 0; mcp_world_kinds[j]; j++) {
-      size_t used = strlen(known);
-      snprintf(known + used, sizeof known - used, "%s%s", j ? ", " : "",
-               mcp_world_kinds[j]->name);
-    }
-    snprintf(why, n, "unknown domain '%s' (this program knows: %s)",
-             cfg->domain, known);
-  }
-  if (rc) {
+  if (kind->open(w, cfg, why, n) < 0) {
     free(w);
     return NULL;
   }
+  w->kind = kind;
   return w;
 }
 
-void mcp_world_destroy(mcp_world *w) {
+void mcp_world_free(mcp_world *w) {
   if (!w) return;
-  if (w->destroy) w->destroy(w->impl);
+  if (w->free_impl) w->free_impl(w->impl);
   free(w);
 }
+
+const mcp_world_kind *mcp_world_kind_of(const mcp_world *w) { return w->kind; }
 
 const char *mcp_world_terrain(const mcp_world *w) { return w->terrain; }
 
@@ -90,4 +80,34 @@ int mcp_world_cycle(mcp_world *w, void *state, int action, double noise,
     on_sample(user, &obs);
   }
   return MCP_OK;
+}
+
+/* By name over a list of kinds: the one list file a program links
+ * (world_list.c or world_list_core.c) passes its own. */
+const mcp_world_kind *mcp_world_kind_find_in(const mcp_world_kind *const *kinds,
+                                             const char *name) {
+  for (int k = 0; name && kinds[k]; k++)
+    if (!strcmp(kinds[k]->name, name)) return kinds[k];
+  return NULL;
+}
+
+mcp_world *mcp_world_create_in(const mcp_world_kind *const *kinds,
+                               const mcp_world_cfg *cfg, char *why, size_t n) {
+  char dummy[8];
+  if (!why) { why = dummy; n = sizeof dummy; }
+  if (!cfg || !cfg->domain) {
+    snprintf(why, n, "no domain given");
+    return NULL;
+  }
+  const mcp_world_kind *kind = mcp_world_kind_find_in(kinds, cfg->domain);
+  if (!kind) {
+    size_t used = (size_t)snprintf(why, n, "unknown domain '%s' (", cfg->domain);
+    for (int k = 0; kinds[k] && used < n; k++)
+      used += (size_t)snprintf(why + used, n - used, "%s%s",
+                               k ? (kinds[k + 1] ? ", " : " or ") : "",
+                               kinds[k]->name);
+    if (used < n) snprintf(why + used, n - used, ")");
+    return NULL;
+  }
+  return mcp_world_open(kind, cfg, why, n);
 }

@@ -1,5 +1,6 @@
-/* What each domain's world backend provides to world.c. One backend a
- * file (world_<domain>.c), so adding a domain touches no other world. */
+/* What each kind of world (a backend, world_<domain>.c) fills in for
+ * world.c, which calls these and names no particular world. The list of
+ * kinds a program can open by name is world_list.c. */
 #ifndef MCPLAN_RUNTIME_WORLD_IMPL_H
 #define MCPLAN_RUNTIME_WORLD_IMPL_H
 
@@ -7,9 +8,10 @@
 
 struct mcp_world {
   mcp_domain dom;
+  const mcp_world_kind *kind;
   const char *terrain; /* the kind's name (static storage) */
   void *impl;
-  void (*destroy)(void *impl);
+  void (*free_impl)(void *impl);
   void (*start)(void *impl, void *state);
   void (*svg_terrain)(void *impl, FILE *f, double x0, double x1, double ztop,
                       double scale);
@@ -18,27 +20,19 @@ struct mcp_world {
   int (*threads)(mcp_world *w, int threads);
 };
 
-/* Each fills `w` (everything but nothing else) or returns -1 with a reason. */
-int mcp_world_biped2d(mcp_world *w, const mcp_world_cfg *cfg, char *why,
-                      size_t n);
-int mcp_world_cassie(mcp_world *w, const mcp_world_cfg *cfg, char *why,
-                     size_t n);
-
-/* A kind of world: its domain name and the backend that fills a world. */
-typedef struct mcp_world_kind {
-  const char *name;
-  int (*create)(mcp_world *w, const mcp_world_cfg *cfg, char *why, size_t n);
-} mcp_world_kind;
-
-/* The kinds this program knows, NULL-terminated. Two lists define it:
- * world_list.c (every kind, in libmcplan-cassie, which needs MuJoCo) and
- * world_list_core.c (biped2d alone, in libmcplan-core). A program linking
- * both gets the first on its link line, so the libraries list Cassie's
- * first and force the symbol undefined (-Wl,-u,mcp_world_kinds: see the
- * Makefile and mcplan-cassie.pc) so it is taken from there; each list file
- * defines nothing else but the names. */
-extern const mcp_world_kind *const mcp_world_kinds[];
-/* Their names, in the same order, NULL-terminated (the same file). */
-extern const char *const mcp_world_kind_names[];
+/* The list of kinds a program opens by name is defined twice, each file
+ * defining mcp_world_kinds, mcp_world_kind_find and mcp_world_create and
+ * nothing else: world_list.c (every kind; in libmcplan-cassie, as Cassie's
+ * backend needs MuJoCo) and world_list_core.c (the planar biped alone; in
+ * libmcplan-core, so that experiments and core-only programs open worlds
+ * by name without MuJoCo). A program linking both gets the first on its
+ * link line; the link lines (the Makefile, mcplan-cassie.pc) list
+ * libmcplan-cassie first and force -Wl,-u,mcp_world_kinds, so that even a
+ * program whose own code never names a world takes every kind. Both
+ * answer through these, over their own list. */
+const mcp_world_kind *mcp_world_kind_find_in(const mcp_world_kind *const *kinds,
+                                             const char *name);
+mcp_world *mcp_world_create_in(const mcp_world_kind *const *kinds,
+                               const mcp_world_cfg *cfg, char *why, size_t n);
 
 #endif

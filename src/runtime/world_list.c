@@ -1,10 +1,19 @@
-/* Every kind of world: the list of programs built with libmcplan-cassie
- * (it names the Cassie world, which needs MuJoCo). See world_impl.h for
- * how it wins over world_list_core.c. */
+/* The kinds of world a program can open by name (--domain): every kind.
+ * Kept apart from world.c so that world.c names no particular world: this
+ * list needs every backend (Cassie's links MuJoCo), so it is in
+ * libmcplan-cassie; libmcplan-core has its own, the planar biped alone
+ * (world_list_core.c; world_impl.h says which a program gets). */
 #include "runtime/world_impl.h"
 
-static const mcp_world_kind biped2d = {"biped2d", mcp_world_biped2d};
-static const mcp_world_kind cassie = {"cassie", mcp_world_cassie};
+static const mcp_world_kind *const kinds[] = {&mcp_world_kind_biped2d,
+                                              &mcp_world_kind_cassie, NULL};
 
-const mcp_world_kind *const mcp_world_kinds[] = {&biped2d, &cassie, NULL};
-const char *const mcp_world_kind_names[] = {"biped2d", "cassie", NULL};
+const mcp_world_kind *const *mcp_world_kinds(void) { return kinds; }
+
+const mcp_world_kind *mcp_world_kind_find(const char *name) {
+  return mcp_world_kind_find_in(kinds, name);
+}
+
+mcp_world *mcp_world_create(const mcp_world_cfg *cfg, char *why, size_t n) {
+  return mcp_world_create_in(kinds, cfg, why, n);
+}

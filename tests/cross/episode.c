@@ -72,6 +72,6 @@ int main(int argc, char **argv) {
   mcp_planner_fini(p);
   free(buf);
   free(state);
-  mcp_world_destroy(w);
+  mcp_world_free(w);
   return 0;
 }
