@@ -1,7 +1,7 @@
 /* Development tool for Cassie's controller, built, not installed
  * (build/mcplan-cassie-walk): it reads the controller's private gains
  * (src/cassie/control.h), which are no public interface.
- *   build/mcplan-cassie-walk MODE [seconds] [model] [flat|course]
+ *   build/mcplan-cassie-walk MODE [seconds] [model] [flat|course|field]
  * MODE: an action name, or "random" (a random action every cycle): prints
  *   the pelvis every 1.5 s (every cycle with CAS_EVERY=1) and the real-time
  *   factor per CPU second. CAS_NOISE=sigma adds velocity noise each cycle,
@@ -10,6 +10,9 @@
  *   pushes, SCORE_NOISE noisy runs); lower is better.
  * "course": a reactive weave through the barriers (CAS_TERRAIN_SEED=n).
  * "gains": the controller gains as JSON.
+ * "field-held": on CAS_SEEDS (100) field layouts (terrain seeds 1..N),
+ *   each action held for `seconds` (30): how many fail (fall or touch a
+ *   box), with Wilson 95 % intervals; CSV rows to stdout after "csv:".
  * "accuracy": every action held for `seconds` (60), the mean velocity and
  *   yaw rate over its last two thirds against the targets, then a random
  *   action every cycle on CAS_SEEDS (20) seeds: the acceptance check.
@@ -32,11 +35,62 @@
 #include "mcplan/rng.h"
 #include "runtime/model_path.h"
 
+/* Wilson score interval for k of n at 95 %. */
+static void wilson(int k, int n, double *lo, double *hi) {
+  const double z = 1.959963984540054;
+  double p = (double)k / n, d = 1 + z * z / n;
+  double c = (p + z * z / (2 * n)) / d;
+  double h = z * sqrt(p * (1 - p) / n + z * z / (4.0 * n * n)) / d;
+  *lo = fmax(0, c - h);
+  *hi = fmin(1, c + h);
+}
+
+static int field_held(const char *model, double secs) {
+  int seeds = getenv("CAS_SEEDS") ? atoi(getenv("CAS_SEEDS")) : 100;
+  if (seeds < 1) return 1;
+  int fails[CAS_N_ACTIONS] = {0};
+  double dist[CAS_N_ACTIONS] = {0};
+  printf("csv:terrain_seed,action,failed,time,x\n");
+  for (int sd = 1; sd <= seeds; sd++) {
+    static cas_world fw;
+    char why[256];
+    if (cas_world_init(&fw, model, CAS_TERRAIN_FIELD, (uint64_t)sd, why, sizeof why)) {
+      fprintf(stderr, "%s\n", why);
+      return 1;
+    }
+    void *st = malloc(cas_state_size());
+    mcp_domain dm;
+    cas_domain(&fw, &dm);
+    for (int a = 0; a < CAS_N_ACTIONS; a++) {
+      cas_state_start(&fw, st);
+      mcp_features f = {0};
+      for (double t = 0; t < secs - 1e-9 && !f.terminal; t += dm.cycle)
+        dm.advance(dm.ctx, st, a, dm.cycle, &f);
+      mcp_obs o;
+      dm.observe(dm.ctx, st, &o);
+      fails[a] += f.terminal;
+      dist[a] += o.x;
+      printf("csv:%d,%s,%d,%.3f,%.3f\n", sd, dm.action_names[a], f.terminal, f.time, o.x);
+    }
+    free(st);
+    cas_world_free(&fw);
+  }
+  const char *const *names = cas_action_names;
+  for (int a = 0; a < CAS_N_ACTIONS; a++) {
+    double lo, hi;
+    wilson(fails[a], seeds, &lo, &hi);
+    printf("held %-10s failed %3d/%d = %5.1f %% (95 %% CI %.1f-%.1f), mean x %.2f m\n", names[a],
+           fails[a], seeds, 100.0 * fails[a] / seeds, 100 * lo, 100 * hi, dist[a] / seeds);
+  }
+  return 0;
+}
+
 int main(int argc, char **argv) {
   const char *act = argc > 1 ? argv[1] : "walk";
-  double secs = 10;
+  int held = !strcmp(act, "field-held");
+  double secs = held ? 30 : 10;
   if (argc > 5 || (argc > 1 && argv[1][0] == '-')) {
-    fprintf(stderr, "usage: mcplan-cassie-walk MODE [seconds] [model] [flat|course]\n");
+    fprintf(stderr, "usage: mcplan-cassie-walk MODE [seconds] [model] [flat|course|field]\n");
     return 2;
   }
   if (argc > 2 && mcp_opts_double(argv[2], 0, 1e6, &secs)) {
@@ -45,7 +99,7 @@ int main(int argc, char **argv) {
   }
   int terrain = argc > 4 ? cas_terrain_parse(argv[4]) : CAS_TERRAIN_FLAT;
   if (terrain < 0) {
-    fprintf(stderr, "mcplan-cassie-walk: terrain '%s': expected flat or course\n", argv[4]);
+    fprintf(stderr, "mcplan-cassie-walk: terrain '%s': expected flat, course or field\n", argv[4]);
     return 2;
   }
   static cas_world w;
@@ -56,6 +110,7 @@ int main(int argc, char **argv) {
     fprintf(stderr, "mcplan-cassie-walk: %s\n", why);
     return 2;
   }
+  if (held) return field_held(model, secs);
   uint64_t tseed = getenv("CAS_TERRAIN_SEED") ? strtoull(getenv("CAS_TERRAIN_SEED"), NULL, 10) : 1;
   if (cas_world_init(&w, model, terrain, tseed, why, sizeof why)) {
     fprintf(stderr, "%s\n", why);
