@@ -67,7 +67,8 @@ NOINST_APPS := $(BUILD)/mcplan-cassie-walk
 TESTS    := $(TEST_SRC:tests/%.c=$(BUILD)/tests/%)
 SUP_OBJ  := $(call obj,$(SUP_SRC))
 # Tests count allocations by wrapping the allocator (tests/support/alloc.c).
-TEST_LDFLAGS := -Wl,--wrap=malloc,--wrap=calloc,--wrap=realloc,--wrap=free
+TEST_LDFLAGS := -Wl,--wrap=malloc,--wrap=calloc,--wrap=realloc,--wrap=free \
+                -Wl,--wrap=aligned_alloc,--wrap=posix_memalign,--wrap=strdup,--wrap=strndup
 
 .SECONDARY:
 .PHONY: all test test-build demo bench install uninstall clean deps
@@ -119,9 +120,11 @@ $(BUILD)/mcplan-frames: $(BUILD)/obj/src/apps/mcplan-frames.o $(LIB_FRAMES) \
 # that the core building without MuJoCo and LCM is checked on every build.
 CASSIE_TESTS := $(filter $(BUILD)/tests/test_cassie_% $(BUILD)/tests/test_planner_threads \
                   $(BUILD)/tests/test_episode,$(TESTS))
-LCM_TESTS    := $(filter $(BUILD)/tests/test_lcm_%,$(TESTS))
+LCM_TESTS    := $(filter $(BUILD)/tests/test_lcm_% $(BUILD)/tests/test_noalloc,$(TESTS))
 FRAMES_TESTS := $(filter $(BUILD)/tests/test_frames,$(TESTS))
-CORE_TESTS   := $(filter-out $(CASSIE_TESTS) $(LCM_TESTS) $(FRAMES_TESTS),$(TESTS))
+# (mk/fuzz.mk links its replays, build/tests/fuzz/, itself.)
+CORE_TESTS   := $(filter-out $(CASSIE_TESTS) $(LCM_TESTS) $(FRAMES_TESTS) \
+                  $(BUILD)/tests/fuzz/%,$(TESTS))
 TEST_LINK = $(CC) $(SANFLAGS) $(LDFLAGS) $(TEST_LDFLAGS) $(WORLDS) $(filter %.o,$^) \
             $(filter %.a,$^) -lcmocka $(SYSLIBS) -o $@
 $(CORE_TESTS): $(BUILD)/tests/%: $(BUILD)/obj/tests/%.o $(SUP_OBJ) $(LIB_CORE)

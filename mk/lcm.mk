@@ -20,6 +20,10 @@ $(GEN_SRC) $(GEN_HDR) &: $(LCM_TYPES)
 	@mkdir -p $(BUILD)/gen
 	lcm-gen --c --c-no-pubsub --c-cpath $(BUILD)/gen --c-hpath $(BUILD)/gen $(LCM_TYPES)
 	@touch $(GEN_SRC) $(GEN_HDR)
+# A stamp newer than every generated file, for rules read before this file
+# (mk/fuzz.mk), to which GEN_HDR is still empty.
+$(BUILD)/gen/.c.stamp: $(GEN_SRC) $(GEN_HDR)
+	@touch $@
 
 # lcm-gen's C is not -Wpedantic clean (function pointer casts in the hash
 # code); it is compiled with the standard flags but without -Werror.
@@ -49,10 +53,5 @@ LCM_DEMO_ARGS ?= --domain biped2d --planner mcds --terrain gaps \
 lcm-demo: all
 	@bash tools/lcm-demo.sh $(BUILD) $(LCM_DEMO_ARGS)
 
-# The LCM fuzzer (tools/lcm-fuzz.c, a test tool).
-LCM_TOOL_SRC := $(wildcard tools/lcm-*.c)
-LCM_TOOLS := $(LCM_TOOL_SRC:tools/%.c=$(BUILD)/%)
-$(BUILD)/lcm-%: $(BUILD)/obj/tools/lcm-%.o $(LIB_LCM) $(LIB_CORE)
-	$(LINK)
-all test-build: $(LCM_TOOLS) $(LCM_JAR)
--include $(LCM_TOOLS:$(BUILD)/%=$(BUILD)/obj/tools/%.d)
+# (The live fuzzer, lcm-fuzz, is built by mk/fuzz.mk from tests/fuzz/lcm_live.c.)
+all test-build: $(LCM_JAR)
