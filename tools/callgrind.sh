@@ -7,7 +7,7 @@
 # With MAX_PER_SIM_SECOND, exits 1 when a planner needs more instructions
 # per simulated second than that (a regression bound for CI or bisecting).
 #   tools/callgrind.sh BUILD_DIR SECONDS cassie-walk [MAX]
-# counts Cassie walking instead (build/cassie-walk walk SECONDS, collecting
+# counts Cassie walking instead (build/mcplan-cassie-walk walk SECONDS, collecting
 # inside cas_advance only): the simulator and controller of every rollout.
 set -eu
 build=${1:-build}; cycles=${2:-5}; domain=${3:-biped2d}; bound=${4:-}
@@ -15,7 +15,7 @@ status=0
 if [ "$domain" = cassie-walk ]; then
   out=$(mktemp)
   valgrind --tool=callgrind --toggle-collect=cas_advance --callgrind-out-file=/dev/null \
-    "$build/cassie-walk" walk "$cycles" >"$out.stdout" 2>"$out"
+    "$build/mcplan-cassie-walk" walk "$cycles" >"$out.stdout" 2>"$out"
   ir=$(sed -n 's/.*Collected : *\([0-9]*\).*/\1/p' "$out" | tail -n 1)
   if grep -q "terminal 1" "$out.stdout"; then echo "cassie fell while walking" >&2; exit 1; fi
   rm -f "$out" "$out.stdout"
