@@ -233,6 +233,40 @@ static void test_divergence_is_terminal(void **st) {
   free(s);
 }
 
+/* A MuJoCo error (mju_error, whose default handler exits the process) in
+ * the middle of an advance becomes MCP_ERR_STATE and a terminal state, and
+ * the context simulates normally afterwards. The error is provoked by
+ * leaving MuJoCo's scratch stack nearly full, which makes its next stack
+ * allocation fail; a hostile state message did the same through an
+ * undefined contact frame (tests/fuzz/corpus/state replays those). */
+static void test_mujoco_error_is_a_state_error(void **st) {
+  (void)st;
+  void *s = new_state();
+  void *fresh = new_state();
+  mjData *d = world.ctx0.d;
+  d->pstack = d->nstack - 1;
+  mcp_features f = {0};
+  assert_int_equal(dom.advance(dom.ctx, s, CAS_WALK, 0.3, &f), MCP_ERR_STATE);
+  assert_true(f.terminal);
+  assert_int_equal(d->pstack, 0);
+  /* the same context walks a good state as if nothing had happened */
+  void *ref = new_state();
+  mcp_features f1 = {0}, f2 = {0};
+  assert_int_equal(dom.advance(dom.ctx, fresh, CAS_WALK, 0.3, &f1), MCP_OK);
+  cas_world other;
+  char why[256];
+  assert_int_equal(cas_world_init(&other, MODEL, CAS_TERRAIN_FLAT, 1, why, sizeof why), MCP_OK);
+  mcp_domain od;
+  cas_domain(&other, &od);
+  assert_int_equal(od.advance(od.ctx, ref, CAS_WALK, 0.3, &f2), MCP_OK);
+  assert_memory_equal(fresh, ref, dom.state_size);
+  assert_false(f1.terminal);
+  cas_world_free(&other);
+  free(s);
+  free(fresh);
+  free(ref);
+}
+
 /* Walking straight into the first barrier of a course: the contact ends
  * the advance in the cycle it happens, before any fall. */
 static void test_barrier_contact_within_cycle(void **st) {
@@ -316,6 +350,7 @@ int main(void) {
       cmocka_unit_test(test_features),
       cmocka_unit_test(test_fall_detected_within_cycle),
       cmocka_unit_test(test_divergence_is_terminal),
+      cmocka_unit_test(test_mujoco_error_is_a_state_error),
       cmocka_unit_test(test_barrier_contact_within_cycle),
       cmocka_unit_test(test_contexts_on_threads),
   };

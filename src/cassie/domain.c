@@ -8,6 +8,7 @@
 
 #include "cassie/control.h"
 #include "cassie/course.h"
+#include "cassie/guard.h"
 #include "cassie/step.h"
 #include "mcplan/cassie.h"
 
@@ -76,6 +77,7 @@ int cas_world_init(cas_world *w, const char *model_path, int terrain_kind,
                    uint64_t seed, char *why, size_t n) {
   if (!w || !model_path) return fail(why, n, MCP_ERR_ARG, "no world or model path");
   memset(w, 0, sizeof *w);
+  cas_guard_install();
   if (terrain_kind != CAS_TERRAIN_FLAT && terrain_kind != CAS_TERRAIN_COURSE &&
       terrain_kind != CAS_TERRAIN_FIELD)
     return fail(why, n, MCP_ERR_CONFIG, "cassie terrain must be flat, course or field");
@@ -277,17 +279,8 @@ static void damp(const cas_world *w, const mjModel *m, mjData *d) {
   }
 }
 
-int cas_advance(cas_ctx *c, void *state, int action, double seconds,
-                mcp_features *acc) {
-  if (!c || !state || !acc || !isfinite(seconds) || seconds < 0)
-    return MCP_ERR_ARG;
-  if (action < 0 || action >= CAS_N_ACTIONS) return MCP_ERR_ACTION;
-  cas_state *s = state;
-  if (!state_ok(c->w, s)) return MCP_ERR_STATE;
-  if (s->terminal) {
-    acc->terminal = 1;
-    return MCP_OK;
-  }
+static int advance(cas_ctx *c, cas_state *s, int action, double seconds,
+                   mcp_features *acc) {
   const cas_world *w = c->w;
   const mjModel *m = c->m;
   mjData *d = c->d;
@@ -335,6 +328,34 @@ int cas_advance(cas_ctx *c, void *state, int action, double seconds,
   return MCP_OK;
 }
 
+int cas_advance(cas_ctx *c, void *state, int action, double seconds,
+                mcp_features *acc) {
+  if (!c || !state || !acc || !isfinite(seconds) || seconds < 0)
+    return MCP_ERR_ARG;
+  if (action < 0 || action >= CAS_N_ACTIONS) return MCP_ERR_ACTION;
+  cas_state *s = state;
+  if (!state_ok(c->w, s)) return MCP_ERR_STATE;
+  if (s->terminal) {
+    acc->terminal = 1;
+    return MCP_OK;
+  }
+  /* A state MuJoCo cannot simulate (it calls mju_error) is an invalid
+   * state, not the end of the process: the planner counts it as a fall in
+   * a rollout and refuses it as a start (src/cassie/guard.h). */
+  jmp_buf jb;
+  jmp_buf *outer = cas_guard_arm(&jb);
+  if (setjmp(jb)) {
+    cas_guard_disarm(outer);
+    cas_guard_recover(c->d);
+    s->terminal = 1;
+    acc->terminal = 1;
+    return MCP_ERR_STATE;
+  }
+  int rc = advance(c, s, action, seconds, acc);
+  cas_guard_disarm(outer);
+  return rc;
+}
+
 void cas_state_push(void *state, const double force[3], double duration) {
   cas_state *s = state;
   memcpy(s->push, force, sizeof s->push);
@@ -374,13 +395,23 @@ double cas_realtime_factor(cas_world *w, double seconds) {
 }
 
 /* Kinematics and contacts of a state in the context's scratch data. */
-static void pose(cas_ctx *c, const cas_state *s) {
+static int pose(cas_ctx *c, const cas_state *s) {
+  jmp_buf jb;
+  jmp_buf *outer = cas_guard_arm(&jb);
+  if (setjmp(jb)) {
+    cas_guard_disarm(outer);
+    cas_guard_recover(c->d);
+    c->d->ncon = 0;
+    return MCP_ERR_STATE;
+  }
   restore(c, s);
   cas_fwd_position(c);
+  cas_guard_disarm(outer);
+  return MCP_OK;
 }
 
 int cas_touching_barrier(cas_ctx *c, const void *state) {
-  pose(c, state);
+  if (pose(c, state) != MCP_OK) return 0;
   return barrier_contact(c);
 }
 
@@ -408,7 +439,7 @@ static void dom_observe(void *ctx, const void *state, mcp_obs *o) {
   const cas_state *s = state;
   const cas_ctrl_cfg *cfg = c->w->ctrl_cfg;
   memset(o, 0, sizeof *o);
-  pose(c, s);
+  int posed = pose(c, s) == MCP_OK;
   o->t = s->time;
   o->x = s->qpos[0];
   o->y = s->qpos[1];
@@ -421,7 +452,8 @@ static void dom_observe(void *ctx, const void *state, mcp_obs *o) {
   o->vx = s->qvel[0];
   o->vy = s->qvel[1];
   const mjData *d = c->d;
-  for (int l = 0; l < 2; l++) {
+  /* feet and contacts only when MuJoCo could pose the state */
+  for (int l = 0; posed && l < 2; l++) {
     memcpy(o->foot[l], d->site_xpos + 3 * cfg->leg[l].site, 3 * sizeof(double));
     for (int i = 0; i < d->ncon; i++) {
       int g1 = d->contact[i].geom1, g2 = d->contact[i].geom2;
