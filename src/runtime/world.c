@@ -86,3 +86,33 @@ int mcp_world_cycle(mcp_world *w, void *state, int action, double noise,
   }
   return MCP_OK;
 }
+
+/* By name over a list of kinds: the one list file a program links
+ * (world_list.c or world_list_core.c) passes its own. */
+const mcp_world_kind *mcp_world_kind_find_in(const mcp_world_kind *const *kinds,
+                                             const char *name) {
+  for (int k = 0; name && kinds[k]; k++)
+    if (!strcmp(kinds[k]->name, name)) return kinds[k];
+  return NULL;
+}
+
+mcp_world *mcp_world_create_in(const mcp_world_kind *const *kinds,
+                               const mcp_world_cfg *cfg, char *why, size_t n) {
+  char dummy[8];
+  if (!why) { why = dummy; n = sizeof dummy; }
+  if (!cfg || !cfg->domain) {
+    snprintf(why, n, "no domain given");
+    return NULL;
+  }
+  const mcp_world_kind *kind = mcp_world_kind_find_in(kinds, cfg->domain);
+  if (!kind) {
+    size_t used = (size_t)snprintf(why, n, "unknown domain '%s' (", cfg->domain);
+    for (int k = 0; kinds[k] && used < n; k++)
+      used += (size_t)snprintf(why + used, n - used, "%s%s",
+                               k ? (kinds[k + 1] ? ", " : " or ") : "",
+                               kinds[k]->name);
+    if (used < n) snprintf(why + used, n - used, ")");
+    return NULL;
+  }
+  return mcp_world_open(kind, cfg, why, n);
+}

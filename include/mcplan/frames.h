@@ -1,14 +1,14 @@
 /* Frames of a Cassie run drawn by MuJoCo's own renderer, offscreen, for
- * pictures (tools/cassie-frames.c, tests/test_frames.c). Not part of
- * libmcplan: it needs an OpenGL context (GLFW, a hidden window on an X
+ * pictures (src/apps/mcplan-frames.c, tests/test_frames.c). Its own library,
+ * libmcplan-frames (prefix frm_): it needs an OpenGL context (GLFW, a hidden window on an X
  * display such as Xvfb) and zlib.
  *
  * Rendering never touches simulation memory: a view owns a copy of the
  * world's model (barriers already placed) and its own mjData, into which
  * the pose of a state is copied.
  */
-#ifndef FRAMES_FRAMES_H
-#define FRAMES_FRAMES_H
+#ifndef MCPLAN_FRAMES_H
+#define MCPLAN_FRAMES_H
 
 #include <stddef.h>
 #include <stdio.h>
@@ -18,6 +18,9 @@
 #include "mcplan/domain.h"
 
 /* Open the OpenGL context (a hidden GLFW window) and make it current.
+ * MuJoCo's fatal errors (a rendering one included) go to mju_user_error,
+ * whose default waits for Enter: a program sets its own (it must not
+ * return) before calling this.
  * Returns 0, or -1 with the reason in `why` (no display, no GLX, ...).
  * One context per process; frm_gl_close releases it. */
 int frm_gl_open(char *why, size_t n);
