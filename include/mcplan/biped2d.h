@@ -227,6 +227,46 @@ long b2d_run(const b2d_ctx *ctx, b2d_state *s, const b2d_gait *g, long steps,
  * |pitch| too large, the legs split too wide, or a foot sunk into a gap. */
 int b2d_terminal(const b2d_ctx *ctx, const b2d_state *s);
 
+/* The domain's validate() as a direct call: MCP_OK, or MCP_ERR_STATE for
+ * a state that is not finite, has its phase outside [0, 1), commands
+ * beyond the motor limits or a foot at the hip. */
+int b2d_state_check(const b2d_ctx *ctx, const b2d_state *s);
+
+/* ---- Portable state (include/mcplan/portable.h, docs/lcm.md) -------------
+ *
+ * q[0..10] are b2d_state.y[0..10] in the enum's order (body x, z, pitch;
+ * foot 0 x, z; foot 1 x, z; leg 0 motor-side length, angle; leg 1 the
+ * same), m and rad, and v[0..10] their rates. t = steps * dt. The
+ * controller's memory, mem[]:
+ *   0 phase     gait clock of leg 0 in [0, 1); leg 0 is in stance for
+ *               phase < 0.5, leg 1 otherwise (the stance leg is the clock's)
+ *   1, 2 lift_x each foot's x relative to the hip at its last lift-off, m
+ *   3 vx_filt   low-passed forward speed the foot placement uses, m/s
+ *   4..7 u      held motor commands (output side): leg 0 length force N,
+ *               angle torque N m, leg 1 the same (optional)
+ *   8, 9 grip   each foot's friction anchor x, m (optional)
+ * nmem is 4, 8 or 10: commands left out are zero until the controller's
+ * next update (the next step at the default 800 Hz: no difference), grip
+ * points left out are where each foot stands (a loaded foot's friction
+ * spring starts unstretched). No push: push and push_left must be 0. */
+#define B2D_PORT_MEM_MIN 4
+#define B2D_PORT_MEM_U 8
+#define B2D_PORT_MEM_FULL 10
+
+struct mcp_portable;
+/* Everything in `s` (nmem 10): imports back bit-identically. */
+int b2d_portable_export(const b2d_ctx *ctx, const b2d_state *s,
+                        struct mcp_portable *p);
+/* A state from `p` alone: MCP_OK, or MCP_ERR_STATE (wrong layout or
+ * counts, a push, negative or non-finite time, or a state the domain's
+ * validation refuses); `s` is untouched then. */
+int b2d_portable_import(const b2d_ctx *ctx, const struct mcp_portable *p,
+                        b2d_state *s);
+/* Names of q[k] (v[k] is its rate) and mem[k], for docs and clients;
+ * NULL out of range. */
+const char *b2d_portable_q_name(int k);
+const char *b2d_portable_mem_name(int k);
+
 #ifdef __cplusplus
 }
 #endif

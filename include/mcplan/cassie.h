@@ -141,6 +141,43 @@ double cas_realtime_factor(cas_world *w, double seconds);
 /* Nonzero when the state's robot touches a barrier now (tests, pictures). */
 int cas_touching_barrier(cas_ctx *c, const void *state);
 
+/* ---- Portable state (include/mcplan/portable.h, docs/lcm.md) -------------
+ *
+ * q = MuJoCo qpos (35) and v = qvel (32) in the order of models/cassie.xml
+ * (cas_portable_coord_name names each), t = MuJoCo time, push and
+ * push_left the pending push (cas_state_push). The controller's memory:
+ *   0 t_step s into the current step      1 period s of this step
+ *   2..4 cmd: filtered vx, vy (m/s), yaw rate (rad/s) commands
+ *   5 yaw_des integrated heading target, rad
+ *   6, 7 verr_int: integral of the velocity error, heading frame, m
+ *   8..10 swing0: the swing foot's position at lift-off, world, m
+ *   11 stance: 0 left foot, 1 right     12 tick: timesteps since the last
+ *   controller update (0 at the default rates)
+ *   13..22 ctrl: the motor torques held (actuator order), N m (optional)
+ * nmem is 13 or 23. What the import recomputes: MuJoCo's warm-start
+ * accelerations (from the pose, see src/cassie/portable.c) and, with nmem
+ * 13, the held torques (zero; rewritten before the next step whenever
+ * tick is 0). */
+#define CAS_PORT_MEM_MIN 13
+#define CAS_PORT_MEM_FULL 23
+
+struct mcp_portable;
+/* Everything but the warm start (nmem 23). */
+int cas_portable_export(const cas_ctx *c, const void *state,
+                        struct mcp_portable *p);
+/* A snapshot from `p` alone, using c's mjData as scratch: MCP_OK, or
+ * MCP_ERR_STATE (wrong layout or counts, NaN or infinite values, a
+ * quaternion that is not one, a stance other than 0 / 1, a tick out of
+ * range, a negative push time or period); `state` is untouched then. */
+int cas_portable_import(cas_ctx *c, const struct mcp_portable *p, void *state);
+/* Name of qpos (vel 0) or qvel (vel 1) entry k: the joint's name, with
+ * .x .y .z .qw .qx .qy .qz (free joint position), .vx .. .wz (its
+ * velocity), .qw .. .qz / .wx .. .wz (ball joints). */
+int cas_portable_coord_name(const cas_world *w, int k, int vel, char *buf,
+                            size_t n);
+/* Name of mem[k]; NULL out of range. */
+const char *cas_portable_mem_name(int k);
+
 #ifdef __cplusplus
 }
 #endif

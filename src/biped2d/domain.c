@@ -110,6 +110,11 @@ static int state_ok(const b2d_ctx *c, const b2d_state *s) {
   return 1;
 }
 
+int b2d_state_check(const b2d_ctx *c, const b2d_state *s) {
+  if (!c || !s) return MCP_ERR_ARG;
+  return state_ok(c, s) ? MCP_OK : MCP_ERR_STATE;
+}
+
 static int dom_advance(void *ctx, void *state, int action, double seconds,
                        mcp_features *acc) {
   const b2d_ctx *c = ctx;
