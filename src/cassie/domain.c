@@ -10,24 +10,7 @@
 #include "cassie/course.h"
 #include "mcplan/cassie.h"
 
-/* Sizes of models/cassie.xml; a model that differs is refused at init so
- * that the snapshot stays plain fixed-size bytes. The model has no
- * activation states (na == 0), so `act` needs no room. */
-enum { CAS_NQ = 35, CAS_NV = 32, CAS_NU = 10 };
-
-/* One snapshot. Plain bytes: planners memcpy it. */
-typedef struct cas_state {
-  double time;
-  double qpos[CAS_NQ];
-  double qvel[CAS_NV];
-  double qacc_warmstart[CAS_NV];
-  double ctrl[CAS_NU];
-  double push[3];        /* external force on the pelvis, N */
-  double push_left;      /* s it still acts */
-  cas_ctrl_state cs;
-  int tick;              /* timesteps since the last controller update */
-  int terminal;
-} cas_state;
+#include "cassie/state.h"
 
 static const double CAS_CYCLE = 0.3;
 static const double CAS_GOAL_SPEED = 0.6;
