@@ -1,0 +1,80 @@
+/* Terrain files: user-defined worlds as text, and the terrain as plain
+ * data (platform and box lists) that worlds are built from and the LCM
+ * terrain message carries.
+ *
+ * One item a line, '#' starts a comment, blank lines are ignored; metres
+ * and radians:
+ *
+ *   platform X0 X1 Z          level ground for X0 <= x < X1, top at Z
+ *                             (biped2d); in order along x, not overlapping
+ *                             (X0 >= the previous X1; equal: they touch,
+ *                             else the stretch between is a gap)
+ *   box X Y YAW HX HY HZ      a box standing on the floor (Cassie): centre
+ *                             (X, Y), turned YAW about the vertical, half
+ *                             extents HX, HY, HZ > 0 (it reaches z = 2 HZ)
+ *
+ * The parser checks everything a world relies on and stops at the first
+ * problem with "FILE:LINE: what is wrong". Nothing here allocates; the
+ * data is fixed-size.
+ */
+#ifndef MCPLAN_TERRAIN_FILE_H
+#define MCPLAN_TERRAIN_FILE_H
+
+#include <stddef.h>
+#include <stdio.h>
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+#define MTF_MAX_PLATFORMS 512 /* = terrain_t MAX_PLATFORMS, B2D_MAX_PLATFORMS */
+#define MTF_MAX_BOXES 128     /* = terrain_t MAX_BOXES */
+#define MTF_MAX_COORD 1e4     /* |any number| in metres or radians */
+#define MTF_MAX_LINE 1024     /* characters a line */
+
+typedef struct mtf_platform {
+  double x0, x1, z;
+} mtf_platform;
+
+typedef struct mtf_box {
+  double x, y, yaw, hx, hy, hz;
+} mtf_box;
+
+typedef struct mtf_terrain {
+  int n_platforms;
+  mtf_platform platform[MTF_MAX_PLATFORMS];
+  int n_boxes;
+  mtf_box box[MTF_MAX_BOXES];
+} mtf_terrain;
+
+/* Parse `text` (NUL-terminated), named `name` in messages, into `t`.
+ * Returns MCP_OK, or MCP_ERR_CONFIG with "NAME:LINE: what is wrong" in
+ * `why` (`t` then holds what came before). An empty file (no items) is an
+ * error. */
+int mtf_parse(const char *text, const char *name, mtf_terrain *t, char *why,
+              size_t n);
+/* The same from a file; MCP_ERR_ARG with "PATH: reason" when it cannot be
+ * read (missing, a directory, larger than MTF_MAX_BYTES). */
+#define MTF_MAX_BYTES (1 << 20)
+int mtf_load(const char *path, mtf_terrain *t, char *why, size_t n);
+
+/* The checks of the parser on data from elsewhere (a message): counts in
+ * range, numbers finite and within MTF_MAX_COORD, platforms with x0 < x1
+ * in order without overlap, boxes with positive half extents. MCP_OK or
+ * MCP_ERR_CONFIG with a reason ("platform 3: starts before platform 2
+ * ends"). */
+int mtf_check(const mtf_terrain *t, char *why, size_t n);
+
+/* Write `t` in the file format: `comment` (may be NULL or several lines)
+ * as '#' lines first, then the items, numbers with 17 significant digits
+ * so that parsing the output gives `t` back exactly. */
+int mtf_write(FILE *f, const mtf_terrain *t, const char *comment);
+/* mtf_write into a new file at `path`; MCP_ERR_ARG with "PATH: reason". */
+int mtf_save(const char *path, const mtf_terrain *t, const char *comment,
+             char *why, size_t n);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* MCPLAN_TERRAIN_FILE_H */
