@@ -1,0 +1,239 @@
+/* Terrain files: good files parse to the right lists, every bad line gets
+ * its own FILE:LINE message, the writer's output parses back exactly, and
+ * the shipped example worlds are valid. */
+#include <math.h>
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+#include <cmocka.h>
+
+#include "mcplan/domain.h"
+#include "mcplan/terrain_file.h"
+#include "support/alloc.h"
+
+static mtf_terrain t;
+
+static void test_good(void **st) {
+  (void)st;
+  char why[256] = "";
+  const char *text =
+      "# a comment\n"
+      "\n"
+      "platform -2 2 0   # trailing comment\n"
+      "\tplatform 2 2.5 0.1\r\n"
+      "platform 2.65 4 -0.05\n"
+      "box 3 0.5 0.25 0.1 0.7 0.5\n"
+      "box 1e1 -1.5E-1 -3.1 .2 0.3 0.15";
+  assert_int_equal(mtf_parse(text, "good.terrain", &t, why, sizeof why), MCP_OK);
+  assert_int_equal(t.n_platforms, 3);
+  assert_true(t.platform[0].x0 == -2 && t.platform[0].x1 == 2 && t.platform[0].z == 0);
+  assert_true(t.platform[1].x1 == 2.5 && t.platform[1].z == 0.1);
+  assert_true(t.platform[2].x0 == 2.65 && t.platform[2].z == -0.05);
+  assert_int_equal(t.n_boxes, 2);
+  assert_true(t.box[0].x == 3 && t.box[0].y == 0.5 && t.box[0].yaw == 0.25 &&
+              t.box[0].hx == 0.1 && t.box[0].hy == 0.7 && t.box[0].hz == 0.5);
+  assert_true(t.box[1].x == 10 && t.box[1].y == -0.15 && t.box[1].yaw == -3.1 &&
+              t.box[1].hx == 0.2);
+  assert_int_equal(mtf_check(&t, why, sizeof why), MCP_OK);
+}
+
+/* Each bad line, alone after a good first line, and the exact message. */
+static void test_bad_lines(void **st) {
+  (void)st;
+  static const struct {
+    const char *line, *msg;
+  } cases[] = {
+      {"platform 2 1 0", "f:2: platform: X0 2 must be less than X1 1"},
+      {"platform 1 1 0", "f:2: platform: X0 1 must be less than X1 1"},
+      {"platform 1.5 3 0",
+       "f:2: platform: starts at 1.5, before the previous platform ends (2): "
+       "platforms must be in order along x and must not overlap"},
+      {"platform -5 -3 0",
+       "f:2: platform: starts at -5, before the previous platform ends (2): "
+       "platforms must be in order along x and must not overlap"},
+      {"platform 3 4 nan", "f:2: Z: 'nan' is not a finite number"},
+      {"platform 3 inf 0", "f:2: X1: 'inf' is not a finite number"},
+      {"platform 3 4 1e999", "f:2: Z: '1e999' is not a finite number"},
+      {"platform 3 4e5 0", "f:2: platform: X1 400000 is out of range (|value| <= 10000)"},
+      {"platform 3 4", "f:2: 'platform' needs 3 numbers, got 2 (missing Z)"},
+      {"platform", "f:2: 'platform' needs 3 numbers, got 0 (missing X0)"},
+      {"platform 3 4 0 5", "f:2: unexpected '5' after the 3 numbers of 'platform'"},
+      {"platform 3 4 0 junk", "f:2: unexpected 'junk' after the 3 numbers of 'platform'"},
+      {"platform 3 4 0.5m", "f:2: Z: not a number: '0.5m'"},
+      {"platform 3,4 5 0", "f:2: X0: not a number: '3,4'"},
+      {"platform x 4 0", "f:2: X0: not a number: 'x'"},
+      {"box 1 2 0 -0.1 0.2 0.3", "f:2: box: half extent HX must be positive, not -0.1"},
+      {"box 1 2 0 0.1 0 0.3", "f:2: box: half extent HY must be positive, not 0"},
+      {"box 1 2 0 0.1 0.2 -1", "f:2: box: half extent HZ must be positive, not -1"},
+      {"box 1 2 nan 0.1 0.2 0.3", "f:2: YAW: 'nan' is not a finite number"},
+      {"box 1 2 0 0.1 0.2", "f:2: 'box' needs 6 numbers, got 5 (missing HZ)"},
+      {"box 1 2 0 0.1 0.2 0.3 7", "f:2: unexpected '7' after the 6 numbers of 'box'"},
+      {"Platform 3 4 0",
+       "f:2: unknown item 'Platform' (platform X0 X1 Z or box X Y YAW HX HY HZ)"},
+      {"wall 1 2 3",
+       "f:2: unknown item 'wall' (platform X0 X1 Z or box X Y YAW HX HY HZ)"},
+      {"pl\xc3\xa4tform 1 2 3", "f:2: unknown item 'pl?" "?tform' (platform X0 X1 Z or box X Y YAW HX HY HZ)"},
+      {"platform 3 4\x07 0", "f:2: a control character in the line"},
+      {"\x01\x02 1", "f:2: a control character in the line"},
+  };
+  for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
+    char text[256], why[512] = "";
+    snprintf(text, sizeof text, "platform -2 2 0\n%s\n", cases[i].line);
+    int rc = mtf_parse(text, "f", &t, why, sizeof why);
+    if (rc != MCP_ERR_CONFIG || strcmp(why, cases[i].msg))
+      fail_msg("line '%s': rc %d, message '%s', expected '%s'", cases[i].line, rc,
+               why, cases[i].msg);
+  }
+}
+
+static void test_limits(void **st) {
+  (void)st;
+  char why[256];
+  /* empty, or comments only */
+  assert_int_equal(mtf_parse("", "e", &t, why, sizeof why), MCP_ERR_CONFIG);
+  assert_string_equal(why, "e: no platform or box in the file");
+  assert_int_equal(mtf_parse("# nothing\n\n  \n", "e", &t, why, sizeof why), MCP_ERR_CONFIG);
+  /* a line too long, on line 3 */
+  size_t len = MTF_MAX_LINE + 20;
+  char *text = malloc(len + 64);
+  strcpy(text, "# x\n# y\n");
+  size_t k = strlen(text);
+  memset(text + k, ' ', MTF_MAX_LINE + 1);
+  text[k + MTF_MAX_LINE + 1] = 0;
+  assert_int_equal(mtf_parse(text, "long", &t, why, sizeof why), MCP_ERR_CONFIG);
+  assert_string_equal(why, "long:3: line longer than 1024 characters");
+  free(text);
+  /* too many platforms and boxes */
+  size_t cap = 64 * (MTF_MAX_PLATFORMS + MTF_MAX_BOXES + 4);
+  char *big = malloc(cap);
+  size_t at = 0;
+  for (int i = 0; i <= MTF_MAX_PLATFORMS; i++)
+    at += (size_t)snprintf(big + at, cap - at, "platform %d %d.5 0\n", i, i);
+  assert_int_equal(mtf_parse(big, "many", &t, why, sizeof why), MCP_ERR_CONFIG);
+  assert_string_equal(why, "many:513: more than 512 platforms");
+  at = 0;
+  for (int i = 0; i <= MTF_MAX_BOXES; i++)
+    at += (size_t)snprintf(big + at, cap - at, "box %d 0 0 0.1 0.1 0.1\n", i);
+  assert_int_equal(mtf_parse(big, "boxes", &t, why, sizeof why), MCP_ERR_CONFIG);
+  assert_string_equal(why, "boxes:129: more than 128 boxes");
+  /* exactly the maximum is fine */
+  at = 0;
+  for (int i = 0; i < MTF_MAX_BOXES; i++)
+    at += (size_t)snprintf(big + at, cap - at, "box %d 0 0 0.1 0.1 0.1\n", i);
+  assert_int_equal(mtf_parse(big, "boxes", &t, why, sizeof why), MCP_OK);
+  assert_int_equal(t.n_boxes, MTF_MAX_BOXES);
+  free(big);
+}
+
+static void test_check(void **st) {
+  (void)st;
+  char why[256];
+  memset(&t, 0, sizeof t);
+  t.n_platforms = 2;
+  t.platform[0] = (mtf_platform){0, 1, 0};
+  t.platform[1] = (mtf_platform){0.5, 2, 0};
+  assert_int_equal(mtf_check(&t, why, sizeof why), MCP_ERR_CONFIG);
+  assert_string_equal(why, "platform 1: starts at 0.5, before the previous platform ends (1): "
+                           "platforms must be in order along x and must not overlap");
+  t.platform[1] = (mtf_platform){1, 2, NAN};
+  assert_int_equal(mtf_check(&t, why, sizeof why), MCP_ERR_CONFIG);
+  assert_string_equal(why, "platform 1: Z is not finite");
+  t.platform[1].z = 0;
+  assert_int_equal(mtf_check(&t, why, sizeof why), MCP_OK);
+  t.n_boxes = 1;
+  t.box[0] = (mtf_box){0, 0, 0, 0.1, -0.2, 0.3};
+  assert_int_equal(mtf_check(&t, why, sizeof why), MCP_ERR_CONFIG);
+  assert_string_equal(why, "box 0: half extent HY must be positive, not -0.2");
+  t.n_boxes = MTF_MAX_BOXES + 1;
+  assert_int_equal(mtf_check(&t, why, sizeof why), MCP_ERR_CONFIG);
+  assert_string_equal(why, "129 boxes (at most 128)");
+  t.n_boxes = -1;
+  assert_int_equal(mtf_check(&t, why, sizeof why), MCP_ERR_CONFIG);
+  t.n_boxes = 0;
+  t.n_platforms = MTF_MAX_PLATFORMS + 1;
+  assert_int_equal(mtf_check(&t, why, sizeof why), MCP_ERR_CONFIG);
+  assert_string_equal(why, "513 platforms (at most 512)");
+}
+
+/* The writer's output parses back to exactly the same numbers. */
+static void test_write_round_trip(void **st) {
+  (void)st;
+  static mtf_terrain a, b;
+  memset(&a, 0, sizeof a);
+  a.n_platforms = 3;
+  a.platform[0] = (mtf_platform){-2, 2.0000000000000004, 0.1 + 0.2};
+  a.platform[1] = (mtf_platform){2.1234567890123456, 3.3, -1.0 / 3};
+  a.platform[2] = (mtf_platform){3.3, 9999.75, 1e-300};
+  a.n_boxes = 1;
+  a.box[0] = (mtf_box){3.141592653589793, -2.718281828459045, 0.7853981633974483, 0.1, 1.0 / 7, 5e-5};
+  char path[] = "/tmp/mtf-test-XXXXXX";
+  int fd = mkstemp(path);
+  assert_true(fd >= 0);
+  close(fd);
+  char why[256];
+  assert_int_equal(mtf_save(path, &a, "written by a test\nsecond line", why, sizeof why),
+                   MCP_OK);
+  assert_int_equal(mtf_load(path, &b, why, sizeof why), MCP_OK);
+  assert_int_equal(b.n_platforms, 3);
+  assert_int_equal(b.n_boxes, 1);
+  assert_memory_equal(a.platform, b.platform, 3 * sizeof a.platform[0]);
+  assert_memory_equal(a.box, b.box, sizeof a.box[0]);
+  FILE *f = fopen(path, "r");
+  char line[128];
+  assert_non_null(fgets(line, sizeof line, f));
+  assert_string_equal(line, "# written by a test\n");
+  assert_non_null(fgets(line, sizeof line, f));
+  assert_string_equal(line, "# second line\n");
+  fclose(f);
+  /* a NUL byte in a file is named with its line */
+  f = fopen(path, "wb");
+  fwrite("platform 0 1 0\nplat\0form 1 2 0\n", 1, 32, f);
+  fclose(f);
+  assert_int_equal(mtf_load(path, &b, why, sizeof why), MCP_ERR_CONFIG);
+  char want[300];
+  snprintf(want, sizeof want, "%s:2: a NUL byte in the line", path);
+  assert_string_equal(why, want);
+  unlink(path);
+  /* unreadable paths */
+  assert_int_equal(mtf_load("/nonexistent/x.terrain", &b, why, sizeof why), MCP_ERR_ARG);
+  assert_string_equal(why, "/nonexistent/x.terrain: No such file or directory");
+  assert_int_equal(mtf_load("/tmp", &b, why, sizeof why), MCP_ERR_ARG);
+  assert_string_equal(why, "/tmp: Is a directory");
+  assert_int_equal(mtf_save("/nonexistent/x.terrain", &a, NULL, why, sizeof why), MCP_ERR_ARG);
+}
+
+/* The shipped worlds parse, and are what their comments say. */
+static void test_examples(void **st) {
+  (void)st;
+  char why[256];
+  assert_int_equal(mtf_load("models/worlds/quarry.terrain", &t, why, sizeof why), MCP_OK);
+  assert_true(t.n_platforms > 30);
+  assert_int_equal(t.n_boxes, 0);
+  assert_true(t.platform[0].x0 <= 0 && t.platform[0].x1 > 0);
+  assert_true(t.platform[t.n_platforms - 1].x1 > 45);
+  int touching = 0, gaps = 0;
+  for (int i = 1; i < t.n_platforms; i++) {
+    double g = t.platform[i].x0 - t.platform[i - 1].x1;
+    touching += g == 0;
+    gaps += g > 0;
+    assert_true(g <= 0.2 + 1e-9);
+  }
+  assert_true(touching >= 4 && gaps >= 20);
+  assert_int_equal(mtf_load("models/worlds/yard.terrain", &t, why, sizeof why), MCP_OK);
+  assert_int_equal(t.n_platforms, 0);
+  assert_true(t.n_boxes >= 10);
+}
+
+int main(void) {
+  const struct CMUnitTest tests[] = {
+      cmocka_unit_test(test_good),          cmocka_unit_test(test_bad_lines),
+      cmocka_unit_test(test_limits),        cmocka_unit_test(test_check),
+      cmocka_unit_test(test_write_round_trip), cmocka_unit_test(test_examples),
+  };
+  return cmocka_run_group_tests(tests, NULL, NULL);
+}
