@@ -22,7 +22,7 @@ typedef struct fixture {
   int64_t terrain_id;
   mcplan_robot_state_t st, st2;
   mcplan_terrain_t terrain;
-  uint8_t buf[16384], buf2[16384];
+  uint8_t buf[32768], buf2[32768];
 } fixture;
 
 static int setup(void **ctx) {

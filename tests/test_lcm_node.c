@@ -36,7 +36,7 @@ typedef struct fixture {
   heard h;
   mcplan_robot_state_t msg;
   mcplan_terrain_t terrain;
-  uint8_t buf[16384];
+  uint8_t buf[32768];
 } fixture;
 
 static void on_action(const lcm_recv_buf_t *rb, const char *ch, void *user) {

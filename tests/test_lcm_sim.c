@@ -33,7 +33,7 @@ typedef struct fake {
   int states;
   int sent[64];       /* action sent for cycle c + 1, by c */
   int exec[64];       /* the executing action each state reported */
-  uint8_t buf[16384];
+  uint8_t buf[32768];
   mcplan_robot_state_t st;
   mcplan_action_cmd_t a;
   mcplan_planner_status_t s;

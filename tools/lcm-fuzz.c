@@ -23,7 +23,7 @@
 #include "mcplan/runtime.h"
 
 #define NCH 4
-#define CAP 16384
+#define CAP 32768 /* the largest message (terrain_t) is about 18.5 kB */
 #define RING 64
 
 static const char *channels[NCH] = {MLCM_CH_STATE, MLCM_CH_ACTION,

@@ -5,6 +5,7 @@
 #include <time.h>
 
 #include "lcm/terrain.h"
+#include "mcplan/terrain_file.h"
 
 const char *mlcm_rej_name(int r) {
   switch (r) {
@@ -226,10 +227,22 @@ int mlcm_terrain_check(const mcplan_terrain_t *m) {
     return MLCM_REJ_VALUE;
   if (!isfinite(m->cycle) || !(m->cycle > 0) || m->run_id == 0)
     return MLCM_REJ_VALUE;
+  if (m->n_boxes < 0 || m->n_boxes > MCPLAN_TERRAIN_T_MAX_BOXES)
+    return MLCM_REJ_VALUE;
+  /* The rules of a terrain file (mtf_check), on the message in place. */
   for (int i = 0; i < m->n_platforms; i++) {
     if (!isfinite(m->x0[i]) || !isfinite(m->x1[i]) || !isfinite(m->z[i]) ||
+        fabs(m->x0[i]) > MTF_MAX_COORD || fabs(m->x1[i]) > MTF_MAX_COORD ||
+        fabs(m->z[i]) > MTF_MAX_COORD ||
         !(m->x0[i] < m->x1[i]) || (i > 0 && m->x0[i] < m->x1[i - 1]))
       return MLCM_REJ_VALUE;
+  }
+  for (int i = 0; i < m->n_boxes; i++) {
+    const double v[6] = {m->box_x[i], m->box_y[i], m->box_yaw[i],
+                         m->box_hx[i], m->box_hy[i], m->box_hz[i]};
+    for (int k = 0; k < 6; k++)
+      if (!isfinite(v[k]) || fabs(v[k]) > MTF_MAX_COORD || (k >= 3 && !(v[k] > 0)))
+        return MLCM_REJ_VALUE;
   }
   if (mlcm_terrain_id(m) != m->terrain_id)
     return MLCM_REJ_VALUE;

@@ -77,6 +77,14 @@ int64_t mlcm_terrain_id(const mcplan_terrain_t *m) {
     h = fnv(h, (uint64_t)llround(m->x1[i] * 1e4));
     h = fnv(h, (uint64_t)llround(m->z[i] * 1e4));
   }
+  int nb = m->n_boxes < 0 ? 0 : m->n_boxes > MCPLAN_TERRAIN_T_MAX_BOXES
+                                    ? MCPLAN_TERRAIN_T_MAX_BOXES : m->n_boxes;
+  if (nb) h = fnv(h, (uint64_t)nb);
+  for (int i = 0; i < nb; i++) {
+    const double v[6] = {m->box_x[i], m->box_y[i], m->box_yaw[i],
+                         m->box_hx[i], m->box_hy[i], m->box_hz[i]};
+    for (int k = 0; k < 6; k++) h = fnv(h, (uint64_t)llround(v[k] * 1e4));
+  }
   return h ? (int64_t)h : 1;
 }
 

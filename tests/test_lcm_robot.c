@@ -1,0 +1,182 @@
+/* The robot's parts of the messages: the portable state and the terrain
+ * lists survive encoding exactly, and every malformed field is rejected
+ * with its reason. */
+#include <math.h>
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <stdlib.h>
+#include <string.h>
+#include <cmocka.h>
+
+#include "lcm/robot.h"
+#include "lcm/terrain.h"
+#include "mcplan/biped2d.h"
+#include "support/alloc.h"
+
+static uint8_t buf[1 << 16];
+static mcplan_robot_state_t sm, sm2;
+static mcplan_terrain_t tm, tm2;
+static mtf_terrain ta, tb;
+
+static void portable_sample(mcp_portable *p) {
+  memset(p, 0, sizeof *p);
+  p->layout = MCP_PORTABLE_LAYOUT;
+  p->t = 1.25;
+  p->nq = 35;
+  p->nv = 32;
+  p->nmem = 23;
+  for (int i = 0; i < 35; i++) p->q[i] = 0.1 * i - 1.0 / 3;
+  for (int i = 0; i < 32; i++) p->v[i] = -0.01 * i;
+  for (int i = 0; i < 23; i++) p->mem[i] = 1e-3 * i;
+  p->push[0] = 30;
+  p->push_left = 0.05;
+}
+
+static void test_portable_round_trip(void **st) {
+  (void)st;
+  mcp_portable p, back;
+  portable_sample(&p);
+  memset(&sm, 0, sizeof sm);
+  sm.t = p.t;
+  mlcm_portable_put(&sm, &p);
+  int n = mcplan_robot_state_t_encode(buf, 0, sizeof buf, &sm);
+  assert_true(n > 0);
+  assert_int_equal(mlcm_decode_state(buf, n, &sm2), MLCM_ACCEPT);
+  assert_int_equal(mlcm_portable_get(&sm2, &back), MLCM_ACCEPT);
+  assert_memory_equal(&p, &back, sizeof p);
+}
+
+static void test_portable_rejects(void **st) {
+  (void)st;
+  mcp_portable p, out;
+  portable_sample(&p);
+  memset(&sm, 0, sizeof sm);
+  sm.t = p.t;
+  mlcm_portable_put(&sm, &p);
+  struct {
+    const char *what;
+    int reason;
+  } want[] = {
+      {"layout 2", MLCM_REJ_DOMAIN}, {"layout 0", MLCM_REJ_DOMAIN},
+      {"nq 65", MLCM_REJ_VALUE},     {"nq -1", MLCM_REJ_VALUE},
+      {"nv 65", MLCM_REJ_VALUE},     {"n_mem 33", MLCM_REJ_VALUE},
+      {"q NaN", MLCM_REJ_VALUE},     {"v inf", MLCM_REJ_VALUE},
+      {"mem NaN", MLCM_REJ_VALUE},   {"push NaN", MLCM_REJ_VALUE},
+      {"push_left -1", MLCM_REJ_VALUE}, {"push_left inf", MLCM_REJ_VALUE},
+      {"t NaN", MLCM_REJ_VALUE},     {"t negative", MLCM_REJ_VALUE},
+      {"fallen 2", MLCM_REJ_VALUE},
+  };
+  for (size_t i = 0; i < sizeof want / sizeof want[0]; i++) {
+    mcplan_robot_state_t m = sm;
+    switch (i) {
+      case 0: m.layout = 2; break;
+      case 1: m.layout = 0; break;
+      case 2: m.nq = 65; break;
+      case 3: m.nq = -1; break;
+      case 4: m.nv = 65; break;
+      case 5: m.n_mem = 33; break;
+      case 6: m.q[34] = NAN; break;
+      case 7: m.v[0] = INFINITY; break;
+      case 8: m.mem[22] = NAN; break;
+      case 9: m.push[1] = NAN; break;
+      case 10: m.push_left = -1; break;
+      case 11: m.push_left = INFINITY; break;
+      case 12: m.t = NAN; break;
+      case 13: m.t = -0.5; break;
+      case 14: m.fallen = 2; break;
+    }
+    int r = mlcm_portable_get(&m, &out);
+    if (r != want[i].reason)
+      fail_msg("%s: got %s, want %s", want[i].what, mlcm_rej_name(r),
+               mlcm_rej_name(want[i].reason));
+  }
+  /* NaN beyond the counts is not looked at */
+  mcplan_robot_state_t m = sm;
+  m.q[40] = NAN;
+  assert_int_equal(mlcm_portable_get(&m, &out), MLCM_ACCEPT);
+}
+
+static void terrain_sample(mtf_terrain *t) {
+  memset(t, 0, sizeof *t);
+  t->n_platforms = 3;
+  t->platform[0] = (mtf_platform){-2, 2, 0};
+  t->platform[1] = (mtf_platform){2, 2.5, 0.05};
+  t->platform[2] = (mtf_platform){2.65, 40, -0.02};
+  t->n_boxes = MCPLAN_TERRAIN_T_MAX_BOXES;
+  for (int i = 0; i < t->n_boxes; i++)
+    t->box[i] = (mtf_box){0.5 * i, i % 2 ? 0.6 : -0.6, 0.01 * i, 0.1, 0.7, 0.5};
+}
+
+static void test_terrain_round_trip(void **st) {
+  (void)st;
+  terrain_sample(&ta);
+  memset(&tm, 0, sizeof tm);
+  tm.run_id = 5;
+  tm.cycle = 0.3;
+  mlcm_name_put(tm.domain, "cassie");
+  mlcm_terrain_put(&tm, &ta);
+  tm.terrain_id = mlcm_terrain_id(&tm);
+  assert_int_equal(mlcm_terrain_check(&tm), MLCM_ACCEPT);
+  int n = mcplan_terrain_t_encode(buf, 0, sizeof buf, &tm);
+  assert_true(n > 0 && n <= mlcm_msg_max_encoded());
+  assert_int_equal(mlcm_decode_terrain(buf, n, &tm2), MLCM_ACCEPT);
+  assert_int_equal(mlcm_terrain_check(&tm2), MLCM_ACCEPT);
+  assert_int_equal(mlcm_terrain_get(&tm2, &tb), MLCM_ACCEPT);
+  assert_int_equal(tb.n_platforms, 3);
+  assert_int_equal(tb.n_boxes, 128);
+  assert_memory_equal(ta.platform, tb.platform, 3 * sizeof ta.platform[0]);
+  assert_memory_equal(ta.box, tb.box, 128 * sizeof ta.box[0]);
+  /* the fingerprint covers the boxes */
+  int64_t id = tm.terrain_id;
+  tm.box_y[100] += 0.01;
+  assert_true(mlcm_terrain_id(&tm) != id);
+  assert_int_equal(mlcm_terrain_check(&tm), MLCM_REJ_VALUE); /* id stale */
+  tm.box_y[100] -= 0.01;
+  tm.n_boxes = 127;
+  assert_true(mlcm_terrain_id(&tm) != id);
+}
+
+static void test_terrain_rejects(void **st) {
+  (void)st;
+  terrain_sample(&ta);
+  for (int i = 0; i < 14; i++) {
+    memset(&tm, 0, sizeof tm);
+    tm.run_id = 5;
+    tm.cycle = 0.3;
+    mlcm_name_put(tm.domain, "cassie");
+    mlcm_terrain_put(&tm, &ta);
+    const char *what = "";
+    switch (i) {
+      case 0: tm.n_boxes = 129; what = "too many boxes"; break;
+      case 1: tm.n_boxes = -1; what = "negative box count"; break;
+      case 2: tm.box_hx[3] = -0.1; what = "negative half extent"; break;
+      case 3: tm.box_hz[0] = 0; what = "zero half extent"; break;
+      case 4: tm.box_yaw[7] = NAN; what = "NaN yaw"; break;
+      case 5: tm.box_x[127] = INFINITY; what = "infinite box x"; break;
+      case 6: tm.box_y[1] = 2e4; what = "box beyond 10 km"; break;
+      case 7: tm.x0[1] = 1.9; what = "overlapping platforms"; break;
+      case 8: tm.x0[2] = 1; tm.x1[2] = 1.5; what = "unordered platforms"; break;
+      case 9: tm.x1[0] = -2; what = "empty platform"; break;
+      case 10: tm.z[2] = NAN; what = "NaN height"; break;
+      case 11: tm.n_platforms = 513; what = "too many platforms"; break;
+      case 12: tm.x1[2] = 1e5; what = "platform beyond 10 km"; break;
+      case 13: tm.cycle = 0; what = "no cycle"; break;
+    }
+    tm.terrain_id = mlcm_terrain_id(&tm);
+    if (mlcm_terrain_check(&tm) != MLCM_REJ_VALUE) fail_msg("accepted: %s", what);
+    if (i <= 12 && mlcm_terrain_get(&tm, &tb) != MLCM_REJ_VALUE)
+      fail_msg("mlcm_terrain_get accepted: %s", what);
+  }
+}
+
+int main(void) {
+  const struct CMUnitTest tests[] = {
+      cmocka_unit_test(test_portable_round_trip),
+      cmocka_unit_test(test_portable_rejects),
+      cmocka_unit_test(test_terrain_round_trip),
+      cmocka_unit_test(test_terrain_rejects),
+  };
+  return cmocka_run_group_tests(tests, NULL, NULL);
+}
