@@ -6,7 +6,7 @@ set -eu
 pkgs="build-essential pkg-config libmujoco-dev libmujoco-samples liblcm-dev
 liblcm-bin liblcm-java libcmocka-dev default-jdk-headless gnuplot-nox xvfb
 valgrind clang iproute2 parallel libjchart2d-java libglfw3-dev zlib1g-dev xauth
-libgl1-mesa-dri"
+libgl1-mesa-dri python3 python3-venv"
 missing=""
 for p in $pkgs; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" \
