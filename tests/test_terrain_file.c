@@ -13,6 +13,7 @@
 #include <cmocka.h>
 
 #include "mcplan/domain.h"
+#include "mcplan/rng.h"
 #include "mcplan/terrain_file.h"
 #include "support/alloc.h"
 
@@ -229,11 +230,55 @@ static void test_examples(void **st) {
   assert_true(t.n_boxes >= 10);
 }
 
+/* Jitter moves every edge, height and box centre by about sigma and
+ * keeps the list valid; sigma 0 changes nothing. */
+static void test_jitter(void **st) {
+  (void)st;
+  static mtf_terrain a, b;
+  char why[256];
+  assert_int_equal(mtf_load("models/worlds/quarry.terrain", &a, why, sizeof why), MCP_OK);
+  mcp_rng r;
+  mcp_rng_seed(&r, 9);
+  b = a;
+  assert_int_equal(mtf_jitter(&b, 0, &r), MCP_OK);
+  assert_memory_equal(&a, &b, sizeof a);
+  assert_int_equal(mtf_jitter(&b, -1, &r), MCP_ERR_ARG);
+  assert_int_equal(mtf_jitter(&b, NAN, &r), MCP_ERR_ARG);
+  const double sigma = 0.02;
+  double sum2 = 0;
+  int n = 0;
+  for (int rep = 0; rep < 20; rep++) {
+    b = a;
+    assert_int_equal(mtf_jitter(&b, sigma, &r), MCP_OK);
+    assert_int_equal(mtf_check(&b, why, sizeof why), MCP_OK);
+    for (int i = 0; i < a.n_platforms; i++) {
+      sum2 += (b.platform[i].z - a.platform[i].z) * (b.platform[i].z - a.platform[i].z);
+      n++;
+      /* shared edges stay shared */
+      if (i > 0 && a.platform[i].x0 == a.platform[i - 1].x1)
+        assert_true(b.platform[i].x0 == b.platform[i - 1].x1);
+    }
+  }
+  double rms = sqrt(sum2 / n);
+  assert_true(rms > 0.8 * sigma && rms < 1.2 * sigma);
+  /* boxes: centres move, extents do not */
+  assert_int_equal(mtf_load("models/worlds/yard.terrain", &a, why, sizeof why), MCP_OK);
+  b = a;
+  assert_int_equal(mtf_jitter(&b, sigma, &r), MCP_OK);
+  assert_true(b.box[0].x != a.box[0].x && b.box[0].y != a.box[0].y);
+  assert_true(b.box[0].hx == a.box[0].hx && b.box[0].yaw == a.box[0].yaw);
+  /* a huge error still gives a valid list */
+  assert_int_equal(mtf_load("models/worlds/quarry.terrain", &a, why, sizeof why), MCP_OK);
+  assert_int_equal(mtf_jitter(&a, 0.5, &r), MCP_OK);
+  assert_int_equal(mtf_check(&a, why, sizeof why), MCP_OK);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_good),          cmocka_unit_test(test_bad_lines),
       cmocka_unit_test(test_limits),        cmocka_unit_test(test_check),
       cmocka_unit_test(test_write_round_trip), cmocka_unit_test(test_examples),
+      cmocka_unit_test(test_jitter),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -73,6 +73,15 @@ int mtf_write(FILE *f, const mtf_terrain *t, const char *comment);
 int mtf_save(const char *path, const mtf_terrain *t, const char *comment,
              char *why, size_t n);
 
+/* Perception error: add N(0, sigma) (m) to every platform edge and height
+ * and every box centre (x, y), as a robot measuring its surroundings would
+ * report them. Edges two platforms share stay shared, edges never cross
+ * (a gap measured shut becomes a step; a platform keeps at least 1 cm),
+ * so the result passes mtf_check. Draws from `rng` in list order.
+ * MCP_OK, or MCP_ERR_ARG (sigma negative or not finite). */
+struct mcp_rng;
+int mtf_jitter(mtf_terrain *t, double sigma, struct mcp_rng *rng);
+
 #ifdef __cplusplus
 }
 #endif
