@@ -4,8 +4,6 @@
 #include <string.h>
 #include <time.h>
 
-#include "lcm/terrain.h"
-#include "mcplan/terrain_file.h"
 
 const char *mlcm_rej_name(int r) {
   switch (r) {
@@ -72,16 +70,16 @@ int64_t mlcm_utime_now(void) {
     return MLCM_ACCEPT;                                          \
   } while (0)
 
-int mlcm_decode_state(const void *buf, int len, mcplan_robot_state_t *m) {
+int mlcm_state_parse(const void *buf, int len, mcplan_robot_state_t *m) {
   DECODE_EXACT(mcplan_robot_state_t, buf, len, m);
 }
-int mlcm_decode_action(const void *buf, int len, mcplan_action_cmd_t *m) {
+int mlcm_action_parse(const void *buf, int len, mcplan_action_cmd_t *m) {
   DECODE_EXACT(mcplan_action_cmd_t, buf, len, m);
 }
-int mlcm_decode_status(const void *buf, int len, mcplan_planner_status_t *m) {
+int mlcm_status_parse(const void *buf, int len, mcplan_planner_status_t *m) {
   DECODE_EXACT(mcplan_planner_status_t, buf, len, m);
 }
-int mlcm_decode_terrain(const void *buf, int len, mcplan_terrain_t *m) {
+int mlcm_terrain_parse(const void *buf, int len, mcplan_terrain_t *m) {
   DECODE_EXACT(mcplan_terrain_t, buf, len, m);
 }
 
@@ -219,32 +217,5 @@ int mlcm_status_check(const mcplan_planner_status_t *m, const mcp_domain *d,
   for (int k = 0; k < m->best_len; k++)
     if (m->best_plan[k] < 0 || m->best_plan[k] >= d->n_actions)
       return MLCM_REJ_ACTION;
-  return MLCM_ACCEPT;
-}
-
-int mlcm_terrain_check(const mcplan_terrain_t *m) {
-  if (m->n_platforms < 0 || m->n_platforms > MCPLAN_TERRAIN_T_MAX_PLATFORMS)
-    return MLCM_REJ_VALUE;
-  if (!isfinite(m->cycle) || !(m->cycle > 0) || m->run_id == 0)
-    return MLCM_REJ_VALUE;
-  if (m->n_boxes < 0 || m->n_boxes > MCPLAN_TERRAIN_T_MAX_BOXES)
-    return MLCM_REJ_VALUE;
-  /* The rules of a terrain file (mtf_check), on the message in place. */
-  for (int i = 0; i < m->n_platforms; i++) {
-    if (!isfinite(m->x0[i]) || !isfinite(m->x1[i]) || !isfinite(m->z[i]) ||
-        fabs(m->x0[i]) > MTF_MAX_COORD || fabs(m->x1[i]) > MTF_MAX_COORD ||
-        fabs(m->z[i]) > MTF_MAX_COORD ||
-        !(m->x0[i] < m->x1[i]) || (i > 0 && m->x0[i] < m->x1[i - 1]))
-      return MLCM_REJ_VALUE;
-  }
-  for (int i = 0; i < m->n_boxes; i++) {
-    const double v[6] = {m->box_x[i], m->box_y[i], m->box_yaw[i],
-                         m->box_hx[i], m->box_hy[i], m->box_hz[i]};
-    for (int k = 0; k < 6; k++)
-      if (!isfinite(v[k]) || fabs(v[k]) > MTF_MAX_COORD || (k >= 3 && !(v[k] > 0)))
-        return MLCM_REJ_VALUE;
-  }
-  if (mlcm_terrain_id(m) != m->terrain_id)
-    return MLCM_REJ_VALUE;
   return MLCM_ACCEPT;
 }
