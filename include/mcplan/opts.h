@@ -27,6 +27,10 @@ typedef struct mcp_opts {
   const char *action;      /* --action NAME (blind action, first action) */
   const char *trace;       /* --trace FILE.csv */
   const char *svg;         /* --svg FILE.svg */
+  const char *terrain_file; /* --terrain-file PATH (read at parse time) */
+  /* Its contents (mcp_world_create_on's terrain), NULL without the flag:
+   * one process-wide copy, replaced by a later --terrain-file. */
+  const struct mtf_terrain *terrain_data;
   int json;                /* --json */
   int list_actions;        /* --list-actions */
   int help;                /* --help */

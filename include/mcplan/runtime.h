@@ -60,6 +60,21 @@ const mcp_world_kind *mcp_world_kind_of(const mcp_world *w);
 const mcp_world_kind *const *mcp_world_kinds(void);
 const mcp_world_kind *mcp_world_kind_find(const char *name);
 mcp_world *mcp_world_create(const mcp_world_cfg *cfg, char *why, size_t why_len);
+/* The same on given terrain data (a terrain file, a terrain message;
+ * include/mcplan/terrain_file.h), not a generator's: cfg->terrain is then
+ * only a label ("file" if NULL) and terrain_seed unused. biped2d walks on
+ * the platforms (one must be under the start, x = 0; no boxes); Cassie
+ * collides with the boxes on its flat floor (no platforms, or one at z =
+ * 0). `terrain` NULL: the generator, as mcp_world_create. The data is
+ * copied. */
+struct mtf_terrain;
+mcp_world *mcp_world_create_on(const mcp_world_cfg *cfg,
+                               const struct mtf_terrain *terrain, char *why,
+                               size_t why_len);
+mcp_world *mcp_world_open_on(const mcp_world_kind *kind,
+                             const mcp_world_cfg *cfg,
+                             const struct mtf_terrain *terrain, char *why,
+                             size_t why_len);
 /* The domain, for planners and episodes. */
 const mcp_domain *mcp_world_domain(const mcp_world *w);
 /* The standard start state into `state` (domain state_size bytes). */
@@ -79,6 +94,24 @@ const char *mcp_world_terrain(const mcp_world *w);
  * before mcp_world_domain's domain is given to a planner. Returns MCP_OK
  * or MCP_ERR_CONFIG (threads out of range) / MCP_ERR_SIZE (memory). */
 int mcp_world_threads(mcp_world *w, int threads);
+
+/* The world's terrain as data (include/mcplan/terrain_file.h): biped2d
+ * its platforms, Cassie its floor (one platform at z = 0) and its boxes.
+ * What the terrain message carries and --save-terrain writes. Returns
+ * MCP_OK, or MCP_ERR_SIZE if it does not fit the lists. */
+int mcp_world_terrain_data(const mcp_world *w, struct mtf_terrain *out);
+
+/* The portable state (include/mcplan/portable.h) of a domain state, and a
+ * domain state built from a portable one alone (what the import cannot
+ * know it recomputes: see the domain's *_portable_import). Both return
+ * MCP_OK or an MCP_ERR_* code (MCP_ERR_STATE: not a state of this world).
+ * Import uses the world's default context as scratch (Cassie): call it
+ * from the thread that owns the world, never while a planner searches. */
+struct mcp_portable;
+int mcp_world_export(const mcp_world *w, const void *state,
+                     struct mcp_portable *out);
+int mcp_world_import(const mcp_world *w, const struct mcp_portable *p,
+                     void *state);
 
 /* The monotonic wall clock (CLOCK_MONOTONIC), as an mcp_clock. */
 mcp_clock mcp_clock_monotonic(void);

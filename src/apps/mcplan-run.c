@@ -10,6 +10,7 @@
 #include "mcplan/report.h"
 #include "mcplan/runtime.h"
 #include "mcplan/svg.h"
+#include "mcplan/terrain_file.h"
 
 typedef struct run_io {
   const mcp_domain *dom;
@@ -31,7 +32,9 @@ static void on_sample(void *user, const mcp_obs *o) {
 static void usage(FILE *f) {
   fprintf(f, "usage: mcplan-run [flags]\n"
              "Runs one episode: a planner drives the blind-walking controller\n"
-             "of the chosen domain over the chosen terrain.\n\n%s",
+             "of the chosen domain over the chosen terrain.\n\n%s"
+             "  --save-terrain FILE       write the world's terrain as a terrain file\n"
+             "                            (then runs as usual; edit it, replay with --terrain-file)\n",
           mcp_opts_usage());
 }
 
@@ -39,7 +42,16 @@ int main(int argc, char **argv) {
   mcp_opts o;
   mcp_opts_default(&o);
   char err[512];
+  const char *save_terrain = NULL;
   for (int i = 1; i < argc; i++) {
+    if (!strcmp(argv[i], "--save-terrain")) {
+      if (i + 1 >= argc) {
+        fprintf(stderr, "mcplan-run: --save-terrain needs a value\n");
+        return 2;
+      }
+      save_terrain = argv[++i];
+      continue;
+    }
     int rc = mcp_opts_parse_one(&o, argc, argv, &i, err, sizeof err);
     if (rc == 0) {
       fprintf(stderr, "mcplan-run: unknown flag '%s' (see --help)\n", argv[i]);
@@ -54,12 +66,32 @@ int main(int argc, char **argv) {
     usage(stdout);
     return 0;
   }
-  mcp_world *world = mcp_world_create(&o.world, err, sizeof err);
+  mcp_world *world = mcp_world_create_on(&o.world, o.terrain_data, err, sizeof err);
   if (!world) {
     fprintf(stderr, "mcplan-run: %s\n", err);
     return 2;
   }
   const mcp_domain *dom = mcp_world_domain(world);
+  if (save_terrain) {
+    static mtf_terrain t;
+    char note[256];
+    if (o.terrain_file)
+      snprintf(note, sizeof note, "%s terrain from %s\nwritten by mcplan-run --save-terrain",
+               dom->name, o.terrain_file);
+    else
+      snprintf(note, sizeof note,
+               "%s terrain %s, seed %llu (mcplan-run --terrain %s --terrain-seed %llu)\n"
+               "written by mcplan-run --save-terrain; replay with --terrain-file",
+               dom->name, mcp_world_terrain(world), (unsigned long long)o.world.terrain_seed,
+               mcp_world_terrain(world), (unsigned long long)o.world.terrain_seed);
+    int src = mcp_world_terrain_data(world, &t);
+    if (src != MCP_OK || mtf_save(save_terrain, &t, note, err, sizeof err) != MCP_OK) {
+      fprintf(stderr, "mcplan-run: --save-terrain: %s\n",
+              src != MCP_OK ? mcp_strerror(src) : err);
+      mcp_world_free(world);
+      return 2;
+    }
+  }
   if (o.list_actions) {
     for (int a = 0; a < dom->n_actions; a++) puts(dom->action_names[a]);
     mcp_world_free(world);

@@ -6,6 +6,8 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "mcplan/terrain_file.h"
+
 /* Seed streams: a run's --seed feeds independent generators, so adding
  * noise does not change the planner's random choices and vice versa. */
 enum { STREAM_PLANNER = 1, STREAM_NOISE = 2 };
@@ -70,7 +72,7 @@ int mcp_opts_parse_one(mcp_opts *o, int argc, char **argv, int *i,
       "--domain", "--terrain", "--terrain-seed", "--model", "--planner",
       "--horizon", "--budget", "--cp", "--deadline-ms", "--nodes", "--seed",
       "--action", "--duration", "--noise", "--trace", "--svg", "--threads",
-      "--batch", NULL};
+      "--batch", "--terrain-file", NULL};
   int known = 0;
   for (int k = 0; with_value[k]; k++) known |= !strcmp(f, with_value[k]);
   if (!known) return 0;
@@ -88,6 +90,12 @@ int mcp_opts_parse_one(mcp_opts *o, int argc, char **argv, int *i,
   } else if (!strcmp(f, "--terrain-seed")) {
     if (mcp_opts_u64(v, &o->world.terrain_seed))
       return bad(err, n, f, v, "a non-negative integer");
+  } else if (!strcmp(f, "--terrain-file")) {
+    /* Read now, so a bad line stops the program before anything runs. */
+    static mtf_terrain file_terrain;
+    if (mtf_load(v, &file_terrain, err, n) != MCP_OK) return -1;
+    o->terrain_file = v;
+    o->terrain_data = &file_terrain;
   } else if (!strcmp(f, "--model")) {
     o->world.model = v;
   } else if (!strcmp(f, "--planner")) {
@@ -170,6 +178,8 @@ const char *mcp_opts_usage(void) {
       "  --domain biped2d|cassie   robot model (biped2d)\n"
       "  --terrain KIND            biped2d: flat|steps|gaps (gaps), cassie: flat|course (course)\n"
       "  --terrain-seed N          terrain layout seed (1)\n"
+      "  --terrain-file PATH       the terrain from a file: 'platform X0 X1 Z' (biped2d)\n"
+      "                            and 'box X Y YAW HX HY HZ' (cassie) lines, m and rad\n"
       "  --model FILE              cassie MJCF (models/cassie.xml)\n"
       "planner:\n"
       "  --planner blind|uct|mcds  (blind)\n"

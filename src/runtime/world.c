@@ -8,6 +8,12 @@
 
 mcp_world *mcp_world_open(const mcp_world_kind *kind, const mcp_world_cfg *cfg,
                          char *why, size_t n) {
+  return mcp_world_open_on(kind, cfg, NULL, why, n);
+}
+
+mcp_world *mcp_world_open_on(const mcp_world_kind *kind, const mcp_world_cfg *cfg,
+                             const struct mtf_terrain *terrain, char *why,
+                             size_t n) {
   char dummy[8];
   if (!why) { why = dummy; n = sizeof dummy; }
   if (!kind || !kind->open || !cfg) {
@@ -19,10 +25,12 @@ mcp_world *mcp_world_open(const mcp_world_kind *kind, const mcp_world_cfg *cfg,
     snprintf(why, n, "out of memory");
     return NULL;
   }
+  w->terrain_in = terrain;
   if (kind->open(w, cfg, why, n) < 0) {
     free(w);
     return NULL;
   }
+  w->terrain_in = NULL;
   w->kind = kind;
   return w;
 }
@@ -53,6 +61,23 @@ void mcp_world_svg_terrain(const mcp_world *w, FILE *f, double x0, double x1,
 
 double mcp_world_ground(const mcp_world *w, double x) {
   return w->ground ? w->ground(w->impl, x) : 0.0;
+}
+
+int mcp_world_terrain_data(const mcp_world *w, struct mtf_terrain *out) {
+  if (!w || !out) return MCP_ERR_ARG;
+  return w->terrain_data ? w->terrain_data(w->impl, out) : MCP_ERR_CONFIG;
+}
+
+int mcp_world_export(const mcp_world *w, const void *state,
+                     struct mcp_portable *out) {
+  if (!w || !state || !out) return MCP_ERR_ARG;
+  return w->export_state ? w->export_state(w->impl, state, out) : MCP_ERR_CONFIG;
+}
+
+int mcp_world_import(const mcp_world *w, const struct mcp_portable *p,
+                     void *state) {
+  if (!w || !p || !state) return MCP_ERR_ARG;
+  return w->import_state ? w->import_state(w->impl, p, state) : MCP_ERR_CONFIG;
 }
 
 int mcp_world_cycle(mcp_world *w, void *state, int action, double noise,

@@ -3,11 +3,14 @@
 #include <string.h>
 
 #include "mcplan/biped2d.h"
+#include "mcplan/portable.h"
+#include "mcplan/terrain_file.h"
 #include "runtime/world_impl.h"
 
 typedef struct b2d_world {
   b2d_terrain terrain;
   b2d_ctx ctx;
+  char label[17]; /* a world from lists: its label (cfg->terrain or "file") */
 } b2d_world;
 
 static void start(void *impl, void *state) {
@@ -18,6 +21,62 @@ static void start(void *impl, void *state) {
 static double ground(void *impl, double x) {
   b2d_world *bw = impl;
   return b2d_terrain_height(&bw->terrain, x);
+}
+
+static int terrain_data(void *impl, mtf_terrain *out) {
+  b2d_world *bw = impl;
+  const b2d_terrain *t = &bw->terrain;
+  if (t->n > MTF_MAX_PLATFORMS) return MCP_ERR_SIZE;
+  out->n_platforms = t->n;
+  for (int i = 0; i < t->n; i++)
+    out->platform[i] = (mtf_platform){t->p[i].x0, t->p[i].x1, t->p[i].h};
+  out->n_boxes = 0;
+  return MCP_OK;
+}
+
+static int export_state(void *impl, const void *state, mcp_portable *out) {
+  b2d_world *bw = impl;
+  return b2d_portable_export(&bw->ctx, state, out);
+}
+
+static int import_state(void *impl, const mcp_portable *p, void *state) {
+  b2d_world *bw = impl;
+  return b2d_portable_import(&bw->ctx, p, state);
+}
+
+/* The terrain from lists: the platforms as they are (checked as a terrain
+ * file's), the robot's start (x = 0) on one of them. */
+static int from_data(b2d_terrain *t, const mtf_terrain *d, char *why, size_t n) {
+  char reason[200];
+  if (mtf_check(d, reason, sizeof reason) != MCP_OK) {
+    snprintf(why, n, "biped2d terrain: %s", reason);
+    return -1;
+  }
+  if (d->n_boxes > 0) {
+    snprintf(why, n, "biped2d terrain: %d boxes, but biped2d has no obstacles "
+             "(platforms only)", d->n_boxes);
+    return -1;
+  }
+  if (d->n_platforms < 1 || d->n_platforms > B2D_MAX_PLATFORMS) {
+    snprintf(why, n, "biped2d terrain: %d platforms (1 to %d)", d->n_platforms,
+             B2D_MAX_PLATFORMS);
+    return -1;
+  }
+  memset(t, 0, sizeof *t);
+  t->kind = -1;
+  t->n = d->n_platforms;
+  for (int i = 0; i < t->n; i++)
+    t->p[i] = (b2d_platform){d->platform[i].x0, d->platform[i].x1, d->platform[i].z};
+  t->length = t->p[t->n - 1].x1;
+  if (b2d_terrain_finish(t) != MCP_OK) {
+    snprintf(why, n, "biped2d terrain: the platforms are not in order");
+    return -1;
+  }
+  if (isnan(b2d_terrain_height(t, 0.0))) {
+    snprintf(why, n, "biped2d terrain: no platform under the start (x = 0)");
+    return -1;
+  }
+  return 0;
 }
 
 /* Platforms as solid blocks reaching below the picture; gaps stay white. */
@@ -40,7 +99,7 @@ static int open_world(mcp_world *w, const mcp_world_cfg *cfg, char *why,
                       size_t n) {
   const char *name = cfg->terrain ? cfg->terrain : "gaps";
   int kind = b2d_terrain_parse_kind(name);
-  if (kind < 0) {
+  if (kind < 0 && !w->terrain_in) {
     snprintf(why, n, "unknown biped2d terrain '%s' (flat, steps or gaps)", name);
     return -1;
   }
@@ -49,7 +108,16 @@ static int open_world(mcp_world *w, const mcp_world_cfg *cfg, char *why,
     snprintf(why, n, "out of memory");
     return -1;
   }
-  int rc = b2d_terrain_generate(&bw->terrain, kind, cfg->terrain_seed, 0);
+  int rc;
+  if (w->terrain_in) {
+    if (from_data(&bw->terrain, w->terrain_in, why, n)) {
+      free(bw);
+      return -1;
+    }
+    rc = MCP_OK;
+  } else {
+    rc = b2d_terrain_generate(&bw->terrain, kind, cfg->terrain_seed, 0);
+  }
   if (!rc) rc = b2d_domain_init(&w->dom, &bw->ctx, &bw->terrain, NULL);
   if (rc) {
     snprintf(why, n, "biped2d: %s", mcp_strerror(rc));
@@ -59,7 +127,13 @@ static int open_world(mcp_world *w, const mcp_world_cfg *cfg, char *why,
   /* advance() only reads the context: any number of threads share it. */
   w->dom.ctx_shared = 1;
   w->impl = bw;
-  w->terrain = b2d_terrain_kind_name(kind);
+  /* A world from lists keeps the label it was given ("file" if none). */
+  snprintf(bw->label, sizeof bw->label, "%s",
+           cfg->terrain && *cfg->terrain ? cfg->terrain : "file");
+  w->terrain = w->terrain_in ? bw->label : b2d_terrain_kind_name(kind);
+  w->terrain_data = terrain_data;
+  w->export_state = export_state;
+  w->import_state = import_state;
   w->free_impl = free;
   w->start = start;
   w->ground = ground;

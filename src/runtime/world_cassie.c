@@ -3,6 +3,8 @@
 #include <unistd.h>
 
 #include "mcplan/cassie.h"
+#include "mcplan/portable.h"
+#include "mcplan/terrain_file.h"
 #include "runtime/world_impl.h"
 
 #ifndef MCPLAN_DATADIR
@@ -30,6 +32,51 @@ static void svg_course(void *impl, FILE *f, double x0, double x1, double ytop,
             2 * b->hx * scale, 2 * b->hy * scale);
   }
   fputs("</g>\n", f);
+}
+
+/* The floor as the one platform the terrain message has always shown for
+ * Cassie (the scan's extent), the barriers as boxes. */
+#define CAS_FLOOR_X0 (-5.0)
+#define CAS_FLOOR_X1 200.0
+
+static int terrain_data(void *impl, mtf_terrain *out) {
+  const cas_world *w = impl;
+  out->n_platforms = 1;
+  out->platform[0] = (mtf_platform){CAS_FLOOR_X0, CAS_FLOOR_X1, 0.0};
+  if (w->n_barriers > MTF_MAX_BOXES) return MCP_ERR_SIZE;
+  out->n_boxes = w->n_barriers;
+  for (int i = 0; i < w->n_barriers; i++) {
+    const cas_barrier *b = &w->barrier[i];
+    out->box[i] = (mtf_box){b->x, b->y, 0.0, b->hx, b->hy, b->hz};
+  }
+  return MCP_OK;
+}
+
+static int export_state(void *impl, const void *state, mcp_portable *out) {
+  const cas_world *w = impl;
+  return cas_portable_export(&w->ctx0, state, out);
+}
+
+static int import_state(void *impl, const mcp_portable *p, void *state) {
+  cas_world *w = impl;
+  return cas_portable_import(&w->ctx0, p, state);
+}
+
+/* What a Cassie world can be built on from lists: its flat floor (no
+ * platform, or platforms all at z = 0) and boxes. */
+static int check_data(const mtf_terrain *d, char *why, size_t n) {
+  char reason[200];
+  if (mtf_check(d, reason, sizeof reason) != MCP_OK) {
+    snprintf(why, n, "cassie terrain: %s", reason);
+    return -1;
+  }
+  for (int i = 0; i < d->n_platforms; i++)
+    if (d->platform[i].z != 0) {
+      snprintf(why, n, "cassie terrain: platform %d is at z = %g; Cassie walks "
+               "on a flat floor (z = 0): obstacles are boxes", i, d->platform[i].z);
+      return -1;
+    }
+  return 0;
 }
 
 /* A Cassie world and the contexts of its extra planner threads. The
@@ -81,6 +128,15 @@ static int open_world(mcp_world *w, const mcp_world_cfg *cfg, char *why,
                      size_t n) {
   const char *name = cfg->terrain ? cfg->terrain : "course";
   int kind = cas_terrain_parse(name);
+  if (w->terrain_in) {
+    if (check_data(w->terrain_in, why, n)) return -1;
+    if (w->terrain_in->n_boxes > 0) {
+      snprintf(why, n, "cassie terrain: box lists need the field terrain "
+               "(reserved box geoms), not in this build");
+      return -1;
+    }
+    kind = CAS_TERRAIN_FLAT;
+  }
   if (kind < 0) {
     snprintf(why, n, "unknown cassie terrain '%s' (flat or course)", name);
     return -1;
@@ -100,7 +156,10 @@ static int open_world(mcp_world *w, const mcp_world_cfg *cfg, char *why,
   cas_domain(cw, &w->dom);
   w->impl = b;
   w->threads = threads;
-  w->terrain = kind == CAS_TERRAIN_FLAT ? "flat" : "course";
+  w->terrain = w->terrain_in ? "file" : kind == CAS_TERRAIN_FLAT ? "flat" : "course";
+  w->terrain_data = terrain_data;
+  w->export_state = export_state;
+  w->import_state = import_state;
   w->free_impl = free_impl;
   w->start = start;
   w->ground = ground;

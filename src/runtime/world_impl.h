@@ -11,6 +11,9 @@ struct mcp_world {
   const mcp_world_kind *kind;
   const char *terrain; /* the kind's name (static storage) */
   void *impl;
+  /* The terrain data the world is opened on (only during open; NULL: the
+   * generator's). */
+  const struct mtf_terrain *terrain_in;
   void (*free_impl)(void *impl);
   void (*start)(void *impl, void *state);
   void (*svg_terrain)(void *impl, FILE *f, double x0, double x1, double ztop,
@@ -18,6 +21,10 @@ struct mcp_world {
   double (*ground)(void *impl, double x);
   /* Contexts for `threads` planner threads into dom (NULL: ctx is shared). */
   int (*threads)(mcp_world *w, int threads);
+  /* The terrain as lists, and the portable state both ways. */
+  int (*terrain_data)(void *impl, struct mtf_terrain *out);
+  int (*export_state)(void *impl, const void *state, struct mcp_portable *out);
+  int (*import_state)(void *impl, const struct mcp_portable *p, void *state);
 };
 
 #endif

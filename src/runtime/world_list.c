@@ -19,6 +19,12 @@ const mcp_world_kind *mcp_world_kind_find(const char *name) {
 }
 
 mcp_world *mcp_world_create(const mcp_world_cfg *cfg, char *why, size_t n) {
+  return mcp_world_create_on(cfg, NULL, why, n);
+}
+
+mcp_world *mcp_world_create_on(const mcp_world_cfg *cfg,
+                               const struct mtf_terrain *terrain, char *why,
+                               size_t n) {
   char dummy[8];
   if (!why) { why = dummy; n = sizeof dummy; }
   if (!cfg || !cfg->domain) {
@@ -35,5 +41,5 @@ mcp_world *mcp_world_create(const mcp_world_cfg *cfg, char *why, size_t n) {
     if (used < n) snprintf(why + used, n - used, ")");
     return NULL;
   }
-  return mcp_world_open(kind, cfg, why, n);
+  return mcp_world_open_on(kind, cfg, terrain, why, n);
 }
