@@ -35,6 +35,8 @@ static void usage(FILE *f) {
           "  --no-deadline             search the whole budget every cycle\n"
           "                            (lockstep tests; --deadline-ms overrides both)\n"
           "  --no-follow-terrain       never rebuild the model from terrain messages\n"
+          "  --portable-only           plan from the portable state even when a state\n"
+          "                            carries this build's exact snapshot\n"
           "  --rt                      mlockall and SCHED_FIFO (needs privileges)\n"
           "  --rt-priority N           SCHED_FIFO priority (20)\n"
           "  --exit-after N            stop after N planned cycles (0 = run until\n"
@@ -80,6 +82,8 @@ static int daemon_flag(void *user, int argc, char **argv, int *i, char *err,
     d->cfg->no_deadline = 1;
   } else if (!strcmp(f, "--no-follow-terrain")) {
     d->cfg->follow_terrain = 0;
+  } else if (!strcmp(f, "--portable-only")) {
+    d->cfg->portable_only = 1;
   } else if (!strcmp(f, "--rt")) {
     d->rt = 1;
   } else if (!strcmp(f, "--verbose")) {
@@ -165,9 +169,10 @@ int main(int argc, char **argv) {
   double mean_ms = c->planned ? 1e3 * c->wall_sum / c->planned : 0;
   if (cfg.opts.json) {
     printf("{\"planned\": %d, \"deadline_misses\": %d, \"deadlines_met_pct\": %.3f, "
-           "\"wall_ms_mean\": %.3f, \"wall_ms_max\": %.3f, \"resent\": %d",
+           "\"wall_ms_mean\": %.3f, \"wall_ms_max\": %.3f, \"resent\": %d, "
+           "\"from_portable\": %d",
            c->planned, c->deadline_misses, met, mean_ms, 1e3 * c->wall_max,
-           c->resent);
+           c->resent, c->from_portable);
     for (int r = 0; r < MLCM_REJ__COUNT; r++)
       printf(", \"rejected_%s\": %d", mlcm_rej_name(MLCM_REJ_OF_SLOT(r)), c->rejected[r]);
     puts("}");

@@ -39,6 +39,12 @@ static void usage(FILE *f) {
           "  --resend S                lockstep: repeat the state every S s while\n"
           "                            waiting (1)\n"
           "  --terrain-period S        s between terrain messages (2)\n"
+          "  --robot                   publish only what a robot can: the portable\n"
+          "                            state (no snapshot), the terrain's lists\n"
+          "                            labelled \"measured\" (no generator, no seed)\n"
+          "  --terrain-error SIGMA     with --robot: N(0, SIGMA) m of error on each\n"
+          "                            published platform edge and height and box\n"
+          "                            centre (the world walks on the true terrain)\n"
           "  --verbose                 a line per cycle on stderr\n"
           "%s%s"
           "The planner flags (--planner, --horizon, ...) only name the run in\n"
@@ -60,6 +66,13 @@ static int node_flag(void *user, int argc, char **argv, int *i, char *err,
   const char *f = argv[*i];
   double *slot = NULL;
   if (!strcmp(f, "--lockstep")) cfg->lockstep = 1;
+  else if (!strcmp(f, "--robot")) cfg->robot = 1;
+  else if (!strcmp(f, "--terrain-error")) {
+    if (*i + 1 >= argc || mcp_opts_double(argv[++*i], 0, 1, &cfg->terrain_error)) {
+      snprintf(err, n, "--terrain-error needs metres in [0, 1]");
+      return -1;
+    }
+  }
   else if (!strcmp(f, "--verbose")) cfg->verbose = 1;
   else if (!strcmp(f, "--lockstep-timeout")) slot = &cfg->lockstep_timeout;
   else if (!strcmp(f, "--resend")) slot = &cfg->resend;
@@ -90,6 +103,11 @@ int main(int argc, char **argv) {
   if (cfg.opts.help) {
     usage(stdout);
     return 0;
+  }
+  if (cfg.terrain_error > 0 && !cfg.robot) {
+    fprintf(stderr, "mcplan-sim: --terrain-error needs --robot (it is an error "
+            "in what a robot publishes)\n");
+    return 2;
   }
 
   lcm_t *lcm = mlcm_cli_open(&cfg.lcm, err, sizeof err);

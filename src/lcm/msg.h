@@ -104,6 +104,8 @@ typedef struct mlcm_pcounts {
   int planned, deadline_misses, resent;
   int rejected[MLCM_REJ__COUNT];
   double wall_sum, wall_max; /* s, arrival to publication (not sent) */
+  int from_portable;         /* states taken from their portable part, not
+                                the snapshot (not sent) */
 } mlcm_pcounts;
 
 /* Status (planner side). `wall` is arrival-to-publication seconds. */

@@ -7,6 +7,7 @@
 #include <string.h>
 
 #include "lcm/io.h"
+#include "lcm/robot.h"
 #include "lcm/terrain.h"
 #include "mcplan/runtime.h"
 
@@ -36,6 +37,7 @@ struct mlcm_pnode {
   char want_kind[17];
   uint64_t want_seed;
   int64_t want_id;
+  mtf_terrain want_data; /* its lists: what the model is built on */
 
   /* The run followed and the newest state not yet planned from. */
   int64_t run_id;
@@ -87,11 +89,13 @@ static void *alloc_aligned(size_t n) {
 /* World, planner and state buffers for a world description; the old ones
  * are kept until the new ones exist. */
 static int build_model(mlcm_pnode *n, const char *kind, uint64_t seed,
-                       char *why, size_t why_len) {
+                       const mtf_terrain *data, char *why, size_t why_len) {
   mcp_opts o = n->cfg.opts;
   o.world.terrain = kind; /* NULL: the domain's default; outlives the world */
   o.world.terrain_seed = seed;
-  mcp_world *w = mcp_world_create(&o.world, why, why_len);
+  /* With lists (a terrain message, --terrain-file) the model is built on
+   * them; kind and seed are then labels. */
+  mcp_world *w = mcp_world_create_on(&o.world, data, why, why_len);
   if (!w) return -1;
   /* One context per planner thread (Cassie: its own mjData each). */
   if (mcp_world_threads(w, o.planner.threads) != MCP_OK) {
@@ -165,7 +169,9 @@ static void on_state(const lcm_recv_buf_t *rb, const char *ch, void *user) {
   mlcm_pnode *n = user;
   mcplan_robot_state_t *m = &n->in_state;
   int r = mlcm_state_parse(rb->data, (int)rb->data_size, m);
-  if (r == MLCM_ACCEPT) r = mlcm_state_check(m, n->dom, n->terrain_id, n->scratch);
+  if (r == MLCM_ACCEPT)
+    r = mlcm_state_check_world(m, n->world, n->terrain_id, n->cfg.portable_only,
+                               n->scratch);
   if (r != MLCM_ACCEPT) {
     n->counts.rejected[MLCM_REJ_SLOT(r)]++;
     /* Say once why a world's states do not fit, not once a cycle. */
@@ -174,9 +180,9 @@ static void on_state(const lcm_recv_buf_t *rb, const char *ch, void *user) {
       mlcm_name_get(m->domain, dom);
       say(n, 0, "rejecting states of %s (%d-byte states, "
               "terrain %016llx): the model is %s (%zu bytes, %s terrain "
-              "%016llx); start the planner with the world's --domain, "
-              "--terrain and --terrain-seed, or let it hear the terrain "
-              "message", dom, (int)m->state_size,
+              "%016llx); start the planner with the world's --domain "
+              "(and --terrain-file or --terrain and --terrain-seed), or let "
+              "it hear the terrain message", dom, (int)m->state_size,
               (unsigned long long)m->terrain_id, n->dom->name,
               n->dom->state_size, n->kind, (unsigned long long)n->terrain_id);
       n->warned_domain = 1;
@@ -224,6 +230,8 @@ static void on_state(const lcm_recv_buf_t *rb, const char *ch, void *user) {
   }
   n->stale_streak = 0;
   n->last_cycle = m->cycle;
+  if (n->cfg.portable_only || m->state_size != (int32_t)n->dom->state_size)
+    n->counts.from_portable++;
   n->last_t = m->t;
   memcpy(n->pending, n->scratch, n->dom->state_size);
   n->pending_cycle = m->cycle;
@@ -250,6 +258,10 @@ static void on_terrain(const lcm_recv_buf_t *rb, const char *ch, void *user) {
       !n->cfg.follow_terrain)
     return;
   /* Rebuilt here, not later, so a state right behind it is accepted. */
+  if (mlcm_terrain_get(m, &n->want_data) != MLCM_ACCEPT) {
+    n->counts.rejected[MLCM_REJ_SLOT(MLCM_REJ_VALUE)]++;
+    return;
+  }
   mlcm_name_get(m->kind, n->want_kind);
   n->want_seed = (uint64_t)m->terrain_seed;
   n->want_id = m->terrain_id;
@@ -258,9 +270,12 @@ static void on_terrain(const lcm_recv_buf_t *rb, const char *ch, void *user) {
 
 static void rebuild(mlcm_pnode *n) {
   char why[256];
-  say(n, 0, "the world announces %s terrain seed %llu; "
-          "rebuilding the model", n->want_kind, (unsigned long long)n->want_seed);
-  if (build_model(n, n->want_kind, n->want_seed, why, sizeof why)) {
+  say(n, 0, "the world announces a terrain of %d platforms and %d boxes "
+          "(labelled %s, seed %llu); rebuilding the model on it",
+          n->want_data.n_platforms, n->want_data.n_boxes,
+          n->want_kind[0] ? n->want_kind : "-", (unsigned long long)n->want_seed);
+  if (build_model(n, n->want_kind[0] ? n->want_kind : NULL, n->want_seed,
+                  &n->want_data, why, sizeof why)) {
     say(n, 0, "cannot build that terrain: %s", why);
     n->failed_id = n->want_id;
     return;
@@ -293,7 +308,7 @@ mlcm_pnode *mlcm_pnode_create(const mlcm_pnode_cfg *cfg, lcm_t *lcm,
     return NULL;
   }
   if (build_model(n, cfg->opts.world.terrain, cfg->opts.world.terrain_seed,
-                  why, why_len)) {
+                  cfg->opts.terrain_data, why, why_len)) {
     free(n->enc);
     free(n);
     return NULL;

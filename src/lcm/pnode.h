@@ -33,6 +33,8 @@ typedef struct mlcm_pnode_cfg {
   double margin;      /* s before the next boundary the action must be out */
   int no_deadline;    /* search the whole budget (deterministic tests) */
   int follow_terrain; /* rebuild the model from terrain messages (1) */
+  int portable_only;  /* plan from the portable state even when a state
+                         carries this build's exact snapshot */
   int verbose;        /* a line per cycle through `log` */
   mlcm_log_fn log;    /* notes and cycle lines (NULL: none) */
   void *log_user;

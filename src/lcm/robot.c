@@ -100,3 +100,52 @@ int mlcm_terrain_get(const mcplan_terrain_t *m, mtf_terrain *t) {
                           m->box_hx[i], m->box_hy[i], m->box_hz[i]};
   return mtf_check(t, NULL, 0) == MCP_OK ? MLCM_ACCEPT : MLCM_REJ_VALUE;
 }
+
+int mlcm_state_fill_world(mcplan_robot_state_t *m, const mcp_world *w,
+                          const void *state, int64_t run_id, int cycle,
+                          int64_t terrain_id, int executing, int snapshot) {
+  const mcp_domain *d = mcp_world_domain(w);
+  mcp_obs o;
+  d->observe(d->ctx, state, &o);
+  int rc = mlcm_state_fill(m, d, state, run_id, cycle, terrain_id, executing,
+                           mcp_world_ground(w, o.x));
+  if (rc != MCP_OK) return rc;
+  mcp_portable p;
+  rc = mcp_world_export(w, state, &p);
+  if (rc != MCP_OK) return rc;
+  mlcm_portable_put(m, &p);
+  if (!snapshot) {
+    m->state_size = 0;
+    memset(m->state, 0, sizeof m->state);
+  }
+  return MCP_OK;
+}
+
+int mlcm_state_check_world(const mcplan_robot_state_t *m, const mcp_world *w,
+                           int64_t terrain_id, int portable_only, void *scratch) {
+  const mcp_domain *d = mcp_world_domain(w);
+  if (!portable_only && m->state_size == (int32_t)d->state_size)
+    return mlcm_state_check(m, d, terrain_id, scratch);
+  if (!mlcm_name_eq(m->domain, d->name)) return MLCM_REJ_DOMAIN;
+  if (m->terrain_id != terrain_id) return MLCM_REJ_DOMAIN;
+  if (m->state_size < 0 || m->state_size > MCPLAN_ROBOT_STATE_T_MAX_STATE_BYTES)
+    return MLCM_REJ_VALUE;
+  const double named[] = {m->t, m->x, m->height, m->z, m->pitch, m->vx};
+  for (size_t i = 0; i < sizeof named / sizeof named[0]; i++)
+    if (!isfinite(named[i])) return MLCM_REJ_VALUE;
+  if (m->t < 0 || m->cycle < 0 || m->run_id == 0) return MLCM_REJ_VALUE;
+  if (m->executing < 0 || m->executing >= d->n_actions) return MLCM_REJ_ACTION;
+  mcp_portable p;
+  int r = mlcm_portable_get(m, &p);
+  if (r != MLCM_ACCEPT) return r;
+  if (mcp_world_import(w, &p, scratch) != MCP_OK) return MLCM_REJ_VALUE;
+  if (d->validate(d->ctx, scratch) != MCP_OK) return MLCM_REJ_VALUE;
+  mcp_obs o;
+  d->observe(d->ctx, scratch, &o);
+  const double own[] = {o.x, o.z, o.pitch, o.vx};
+  const double sent[] = {m->x, m->z, m->pitch, m->vx};
+  for (size_t i = 0; i < sizeof own / sizeof own[0]; i++)
+    if (fabs(own[i] - sent[i]) > 1e-9 * (1 + fabs(own[i]))) return MLCM_REJ_VALUE;
+  if (fabs(o.t - m->t) > 1e-3) return MLCM_REJ_VALUE;
+  return MLCM_ACCEPT;
+}

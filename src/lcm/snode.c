@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include "lcm/io.h"
+#include "lcm/robot.h"
 #include "lcm/terrain.h"
 #include "mcplan/report.h"
 #include "mcplan/runtime.h"
@@ -33,6 +34,7 @@ struct mlcm_snode {
   uint8_t *enc;
   int enc_size, state_len;
   int64_t terrain_id;
+  mtf_terrain measured;  /* --robot: the terrain as published */
 
   /* The run in progress: pacing, the stop flag, wall-time storage (one
    * double a cycle, allocated at create). */
@@ -107,7 +109,7 @@ mlcm_snode *mlcm_snode_create(const mlcm_snode_cfg *cfg, lcm_t *lcm,
   n->opts = cfg->opts;
   n->opts.episode.sample_dt = cfg->sample_dt;
   n->lcm = lcm;
-  n->world = mcp_world_create(&n->opts.world, why, why_len);
+  n->world = mcp_world_create_on(&n->opts.world, n->opts.terrain_data, why, why_len);
   if (!n->world) {
     free(n);
     return NULL;
@@ -198,12 +200,11 @@ static int snode_ask(void *user, const mcp_episode *ep, const void *state,
   const mcp_domain *d = n->dom;
   int c = ep->cycle;
   if (!n->cfg.lockstep) pump(n, n->t0 + c * d->cycle, NULL, n->stop);
-  mcp_obs obs;
-  d->observe(d->ctx, state, &obs);
   n->cycle = c;
   n->got_action = n->got_status = 0;
-  mlcm_state_fill(&n->out_state, d, state, n->run_id, c, n->terrain_id,
-                  running, mcp_world_ground(n->world, obs.x));
+  int rc = mlcm_state_fill_world(&n->out_state, n->world, state, n->run_id, c,
+                                 n->terrain_id, running, !n->cfg.robot);
+  if (rc != MCP_OK) return rc;
   n->state_len = mcplan_robot_state_t_encode(n->enc, 0, n->enc_size, &n->out_state);
   publish_state(n);
   if (n->cfg.lockstep) {
@@ -299,8 +300,21 @@ int mlcm_snode_run(mlcm_snode *n, volatile sig_atomic_t *stop,
   n->run_id = draw_run_id();
   res->run_id = n->run_id;
   n->last_accepted_cycle = -1;
-  n->terrain_id = mlcm_terrain_fill(&n->out_terrain, n->world, mcp_world_terrain(n->world),
-                                    n->opts.world.terrain_seed, n->run_id);
+  if (n->cfg.robot) {
+    /* What a robot measured: the true lists with perception error. */
+    rc = mcp_world_terrain_data(n->world, &n->measured);
+    if (rc) return rc;
+    mcp_rng r;
+    mcp_rng_seed(&r, mcp_rng_derive(n->opts.seed, 0x7465727261696eULL));
+    rc = mtf_jitter(&n->measured, n->cfg.terrain_error, &r);
+    if (rc) return rc;
+    n->terrain_id = mlcm_terrain_fill_data(&n->out_terrain, n->dom->name, n->dom->cycle,
+                                           &n->measured, "measured", 0, n->run_id);
+  } else {
+    n->terrain_id = mlcm_terrain_fill(&n->out_terrain, n->world,
+                                      mcp_world_terrain(n->world),
+                                      n->opts.world.terrain_seed, n->run_id);
+  }
   publish_terrain(n);
   n->t0 = now();
   n->next_terrain = n->t0 + n->cfg.terrain_period;

@@ -37,6 +37,13 @@ typedef struct mlcm_snode_cfg {
   mlcm_log_fn log;         /* notes and cycle lines (NULL: none) */
   void *log_user;
   mcp_opts opts;           /* world and episode flags */
+  /* As a robot: publish only what a robot can report (the portable state,
+   * no snapshot; the terrain's lists labelled "measured", no generator or
+   * seed), with N(0, terrain_error) m of error on every platform edge and
+   * height and box centre (drawn once a run, from --seed), while the world
+   * walks on the true terrain. */
+  int robot;
+  double terrain_error;    /* m (0) */
 } mlcm_snode_cfg;
 
 void mlcm_snode_cfg_default(mlcm_snode_cfg *cfg);

@@ -4,6 +4,7 @@
 #include <string.h>
 
 #include "lcm/msg.h"
+#include "lcm/robot.h"
 #include "mcplan/terrain_file.h"
 
 /* Same level (or the same gap) at both points. */
@@ -65,34 +66,59 @@ static uint64_t fnv(uint64_t h, uint64_t v) {
   return h;
 }
 
+/* The exact bits of a coordinate (-0 counts as 0). */
+static uint64_t bits(double v) {
+  if (v == 0) v = 0;
+  uint64_t u;
+  memcpy(&u, &v, sizeof u);
+  return u;
+}
+
 int64_t mlcm_terrain_id(const mcplan_terrain_t *m) {
   uint64_t h = 1469598103934665603ULL;
   for (int i = 0; i < 16; i++) h = fnv(h, m->domain[i]);
-  for (int i = 0; i < 16; i++) h = fnv(h, m->kind[i]);
-  h = fnv(h, (uint64_t)m->terrain_seed);
   int n = m->n_platforms < 0 ? 0 : m->n_platforms > MCPLAN_TERRAIN_T_MAX_PLATFORMS
                                         ? MCPLAN_TERRAIN_T_MAX_PLATFORMS : m->n_platforms;
   h = fnv(h, (uint64_t)n);
   for (int i = 0; i < n; i++) {
-    h = fnv(h, (uint64_t)llround(m->x0[i] * 1e4));
-    h = fnv(h, (uint64_t)llround(m->x1[i] * 1e4));
-    h = fnv(h, (uint64_t)llround(m->z[i] * 1e4));
+    h = fnv(h, bits(m->x0[i]));
+    h = fnv(h, bits(m->x1[i]));
+    h = fnv(h, bits(m->z[i]));
   }
   int nb = m->n_boxes < 0 ? 0 : m->n_boxes > MCPLAN_TERRAIN_T_MAX_BOXES
                                     ? MCPLAN_TERRAIN_T_MAX_BOXES : m->n_boxes;
-  if (nb) h = fnv(h, (uint64_t)nb);
+  h = fnv(h, (uint64_t)nb);
   for (int i = 0; i < nb; i++) {
     const double v[6] = {m->box_x[i], m->box_y[i], m->box_yaw[i],
                          m->box_hx[i], m->box_hy[i], m->box_hz[i]};
-    for (int k = 0; k < 6; k++) h = fnv(h, (uint64_t)llround(v[k] * 1e4));
+    for (int k = 0; k < 6; k++) h = fnv(h, bits(v[k]));
   }
   return h ? (int64_t)h : 1;
 }
 
+int64_t mlcm_terrain_fill_data(mcplan_terrain_t *m, const char *domain,
+                               double cycle, const mtf_terrain *t,
+                               const char *kind, uint64_t seed, int64_t run_id) {
+  memset(m, 0, sizeof *m);
+  m->utime = mlcm_utime_now();
+  m->run_id = run_id;
+  mlcm_name_put(m->domain, domain);
+  mlcm_name_put(m->kind, kind);
+  m->terrain_seed = (int64_t)seed;
+  m->cycle = cycle;
+  mlcm_terrain_put(m, t);
+  m->terrain_id = mlcm_terrain_id(m);
+  return m->terrain_id;
+}
+
 int64_t mlcm_terrain_fill(mcplan_terrain_t *m, const mcp_world *w,
                           const char *kind, uint64_t seed, int64_t run_id) {
-  memset(m, 0, sizeof *m);
   const mcp_domain *d = mcp_world_domain(w);
+  mtf_terrain t;
+  if (mcp_world_terrain_data(w, &t) == MCP_OK)
+    return mlcm_terrain_fill_data(m, d->name, d->cycle, &t, kind, seed, run_id);
+  /* A world that cannot list its terrain: its ground profile, scanned. */
+  memset(m, 0, sizeof *m);
   m->utime = mlcm_utime_now();
   m->run_id = run_id;
   mlcm_name_put(m->domain, d->name);

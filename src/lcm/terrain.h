@@ -25,15 +25,22 @@
 int mlcm_terrain_scan(const mcp_world *w, double x0, double x1, double *px0,
                       double *px1, double *pz, int max);
 
-/* Fingerprint of a terrain message: its domain, generator and seed (a 3-D
- * course differs from another by more than its ground profile) and its
- * platforms in 0.1 mm units (FNV-1a); never 0. */
+/* Fingerprint of a terrain message: its domain and its lists, exactly
+ * (FNV-1a over the bits; the labels kind and seed are not part of it: the
+ * planner models what the lists say); never 0. */
 int64_t mlcm_terrain_id(const mcplan_terrain_t *m);
 
-/* The whole message for a world (utime and run id included); returns the
+/* The whole message for a world (utime and run id included), from the
+ * world's terrain data (mcp_world_terrain_data; worlds that have none:
+ * their ground profile scanned), labelled `kind` and `seed`; returns the
  * terrain id. */
 int64_t mlcm_terrain_fill(mcplan_terrain_t *m, const mcp_world *w,
                           const char *kind, uint64_t seed, int64_t run_id);
+/* The same from lists (what a robot measured). */
+struct mtf_terrain;
+int64_t mlcm_terrain_fill_data(mcplan_terrain_t *m, const char *domain,
+                               double cycle, const struct mtf_terrain *t,
+                               const char *kind, uint64_t seed, int64_t run_id);
 
 /* Terrain: platforms must be finite, ordered, non-overlapping, with x0 <
  * x1, and the id must be the fingerprint of those platforms. */
