@@ -43,7 +43,7 @@ static void test_portable_round_trip(void **st) {
   mlcm_portable_put(&sm, &p);
   int n = mcplan_robot_state_t_encode(buf, 0, sizeof buf, &sm);
   assert_true(n > 0);
-  assert_int_equal(mlcm_decode_state(buf, n, &sm2), MLCM_ACCEPT);
+  assert_int_equal(mlcm_state_parse(buf, n, &sm2), MLCM_ACCEPT);
   assert_int_equal(mlcm_portable_get(&sm2, &back), MLCM_ACCEPT);
   assert_memory_equal(&p, &back, sizeof p);
 }
@@ -121,7 +121,7 @@ static void test_terrain_round_trip(void **st) {
   assert_int_equal(mlcm_terrain_check(&tm), MLCM_ACCEPT);
   int n = mcplan_terrain_t_encode(buf, 0, sizeof buf, &tm);
   assert_true(n > 0 && n <= mlcm_msg_max_encoded());
-  assert_int_equal(mlcm_decode_terrain(buf, n, &tm2), MLCM_ACCEPT);
+  assert_int_equal(mlcm_terrain_parse(buf, n, &tm2), MLCM_ACCEPT);
   assert_int_equal(mlcm_terrain_check(&tm2), MLCM_ACCEPT);
   assert_int_equal(mlcm_terrain_get(&tm2, &tb), MLCM_ACCEPT);
   assert_int_equal(tb.n_platforms, 3);

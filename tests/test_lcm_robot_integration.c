@@ -1,6 +1,9 @@
 /* The robot-facing side over LCM, from `make test`: each scenario of
  * tools/lcm-robot-test.sh runs world and planner (and a Python client) as
- * separate processes in a private network namespace. */
+ * separate processes in a private network namespace: the Python client
+ * decodes every cycle, MCDS walks a hand-made terrain file the planner
+ * knows only from the terrain message where blind falls, and lockstep runs
+ * from portable states equal the in-process run. */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -27,9 +30,21 @@ static void test_python_client_decodes_every_cycle(void **st) {
   run_scenario("python");
 }
 
+static void test_hand_made_file_through_messages(void **st) {
+  (void)st;
+  run_scenario("file");
+}
+
+static void test_portable_lockstep_equals_in_process(void **st) {
+  (void)st;
+  run_scenario("portable");
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_python_client_decodes_every_cycle),
+      cmocka_unit_test(test_hand_made_file_through_messages),
+      cmocka_unit_test(test_portable_lockstep_equals_in_process),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

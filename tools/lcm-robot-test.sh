@@ -5,6 +5,13 @@
 # Scenarios:
 #   python    python/mcplan_watch.py (PyPI lcm in $BUILD/pyenv, lcm-gen's
 #             Python types) watches a lockstep run and decodes every cycle
+#   file      a hand-made terrain file (models/worlds/quarry.terrain) that no
+#             generator makes, known to the planner only through the terrain
+#             message, with portable states only (mcplan-sim --robot): MCDS
+#             walks the whole 30 s, blind falls
+#   portable  lockstep with portable states only equals the in-process run:
+#             biped2d (gaps, noise) byte for byte; Cassie on its course within
+#             a stated tolerance of the trace
 #   all       every scenario above
 # Each runs in its own private network namespace (lcm-netns.sh), prints what
 # it measured and exits non-zero when a check fails; 77: no namespace.
@@ -85,9 +92,74 @@ python() {
     [ "$(awk '/^cycle/ { x = $4 } END { print (x > 3 ? 1 : 0) }' "$tmp/watch.out")" = 1 ]
 }
 
+# robot_run LABEL PLANNER_ARGS -- SIM_ARGS: a lockstep run of mcplan-sim
+# --robot against a planner started with PLANNER_ARGS; $tmp/LABEL.json and
+# $tmp/LABEL.planner.json.
+robot_run() {
+  local label=$1; shift
+  local pargs=()
+  while [ "$1" != "--" ]; do pargs+=("$1"); shift; done
+  shift
+  start_planner "$tmp/$label.planner.log" "${pargs[@]}" --no-deadline --json
+  "$B/mcplan-sim" --robot --lockstep --json "$@" >"$tmp/$label.json" 2>"$tmp/$label.err" || fail=1
+  stop_planner "$planner"
+  cp "$tmp/$label.planner.log.out" "$tmp/$label.planner.json"
+}
+
+file() {
+  echo "file: models/worlds/quarry.terrain through messages only (mcplan-sim --robot)"
+  local f=models/worlds/quarry.terrain p
+  for p in mcds blind; do
+    # The planner's flags name another terrain (gaps, seed 1): it must take
+    # the ground from the terrain message.
+    robot_run "$p" --domain biped2d --planner "$p" --seed 5 --       --domain biped2d --terrain-file "$f" --planner "$p" --seed 5 --duration 30
+    echo "  $p: success $(json "$tmp/$p.json" success), fell at $(json "$tmp/$p.json" fell_at),"          "$(json "$tmp/$p.json" cycles) cycles, distance $(json "$tmp/$p.json" distance) m;"          "planner: $(json "$tmp/$p.planner.json" planned) planned, $(json "$tmp/$p.planner.json" from_portable) from portable states"
+  done
+  grep -h "rebuilding" "$tmp/mcds.planner.log" | sed 's/^/  /'
+  check "the planner rebuilt its model from the message's lists"     grep -q "rebuilding the model on it" "$tmp/mcds.planner.log"
+  check "MCDS walked the whole 30 s" [ "$(json "$tmp/mcds.json" success)" = true ]
+  check "MCDS: 100 cycles, every one answered"     [ "$(json "$tmp/mcds.json" cycles)" = 100 ] && [ "$(json "$tmp/mcds.json" action_misses)" = 0 ]
+  check "MCDS: every state planned from its portable part"     [ "$(json "$tmp/mcds.planner.json" from_portable)" = "$(json "$tmp/mcds.planner.json" planned)" ]
+  check "blind fell" [ "$(json "$tmp/blind.json" success)" = false ]
+}
+
+# trace_diff A.csv B.csv: the largest |difference| of x, z and vx over the
+# cycles both have, and whether the action columns agree.
+trace_diff() {
+  awk -F, 'NR == FNR { if (FNR > 1) { x[$1] = $4; z[$1] = $6; v[$1] = $8; a[$1] = $3 }; next }
+           FNR > 1 && ($1 in x) { n++; d = $4 - x[$1]; if (d < 0) d = -d; if (d > m) m = d;
+             d = $6 - z[$1]; if (d < 0) d = -d; if (d > m) m = d;
+             d = $8 - v[$1]; if (d < 0) d = -d; if (d > m) m = d;
+             if ($3 != a[$1]) bad++ }
+           END { printf "%d %.3g %d\n", n, m, bad + 0 }' "$1" "$2"
+}
+
+portable() {
+  echo "portable: lockstep with portable states only against the in-process run"
+  local w="--domain biped2d --terrain gaps --terrain-seed 7 --seed 7"
+  local plan="--planner mcds --budget 10 --horizon 3 --noise 0.05"
+  "$B/mcplan-run" $w $plan --duration 9 --trace "$tmp/run.csv" --json >"$tmp/run.json" || fail=1
+  robot_run b2d --domain biped2d --planner mcds --budget 10 --horizon 3 --seed 7 --     $w $plan --duration 9 --trace "$tmp/b2d.csv"
+  echo "  biped2d: $(json "$tmp/b2d.json" cycles) cycles, $(json "$tmp/b2d.planner.json" from_portable) from portable states"
+  check "biped2d: the same trace as mcplan-run, byte for byte" cmp -s "$tmp/run.csv" "$tmp/b2d.csv"
+  check "biped2d: every state from its portable part"     [ "$(json "$tmp/b2d.planner.json" from_portable)" = "$(json "$tmp/b2d.planner.json" planned)" ]
+  # Cassie: the warm start is recomputed; the planner is started on the
+  # world's own course (until box lists can be built into a model).
+  local cw="--domain cassie --terrain course --terrain-seed 3 --seed 3"
+  local cplan="--planner mcds --budget 1.5 --horizon 1.5"
+  "$B/mcplan-run" $cw $cplan --duration 3 --trace "$tmp/crun.csv" --json >"$tmp/crun.json" || fail=1
+  robot_run cas $cw $cplan -- $cw $cplan --duration 3 --trace "$tmp/cas.csv"
+  local d; d=$(trace_diff "$tmp/crun.csv" "$tmp/cas.csv")
+  echo "  cassie: $(json "$tmp/cas.json" cycles) cycles, $(json "$tmp/cas.planner.json" from_portable) from portable states;"        "cycles compared, largest x/z/vx difference, actions differing: $d"
+  check "cassie: every state from its portable part"     [ "$(json "$tmp/cas.planner.json" from_portable)" = "$(json "$tmp/cas.planner.json" planned)" ]
+  check "cassie: 10 cycles compared" [ "$(echo "$d" | cut -d' ' -f1)" -ge 10 ]
+  check "cassie: the same actions" [ "$(echo "$d" | cut -d' ' -f3)" = 0 ]
+  check "cassie: trace within 1e-6 (m, m/s) of mcplan-run's"     awk -v m="$(echo "$d" | cut -d' ' -f2)" 'BEGIN { exit !(m <= 1e-6) }'
+}
+
 case "$scenario" in
-  all) for s in python; do "$s"; done ;;
-  python) "$scenario" ;;
+  all) for s in python file portable; do "$s"; done ;;
+  python|file|portable) "$scenario" ;;
   *) echo "unknown scenario '$scenario'" >&2; exit 2 ;;
 esac
 [ "$fail" = 0 ] && echo "ok" || echo "FAILED"

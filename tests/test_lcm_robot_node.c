@@ -1,0 +1,254 @@
+/* The planner node as a robot's planner, over memq://: it builds its model
+ * from the terrain message's lists (here a hand-made course no generator
+ * makes, while its own flags name another terrain), plans from portable
+ * states without a snapshot, rejects and counts malformed lists and
+ * portable states, and allocates nothing in its cycle after the first
+ * state (biped2d and Cassie). */
+#include <math.h>
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <stdlib.h>
+#include <string.h>
+#include <cmocka.h>
+
+#include <lcm/lcm.h>
+
+#include "lcm/msg.h"
+#include "lcm/pnode.h"
+#include "lcm/robot.h"
+#include "lcm/terrain.h"
+#include "mcplan/runtime.h"
+#include "mcplan/terrain_file.h"
+#include "support/alloc.h"
+
+typedef struct fixture {
+  lcm_t *lcm;
+  mlcm_pnode *node;
+  mcp_world *world; /* the robot's side */
+  const mcp_domain *dom;
+  void *state;
+  int64_t terrain_id;
+  int actions, statuses;
+  mcplan_action_cmd_t action;
+  mcplan_planner_status_t status;
+  mcplan_robot_state_t msg;
+  mcplan_terrain_t terrain;
+  mtf_terrain lists;
+  uint8_t buf[1 << 16];
+} fixture;
+
+static void on_action(const lcm_recv_buf_t *rb, const char *ch, void *user) {
+  (void)ch;
+  fixture *f = user;
+  if (mlcm_action_parse(rb->data, (int)rb->data_size, &f->action) == MLCM_ACCEPT)
+    f->actions++;
+}
+
+static void on_status(const lcm_recv_buf_t *rb, const char *ch, void *user) {
+  (void)ch;
+  fixture *f = user;
+  if (mlcm_status_parse(rb->data, (int)rb->data_size, &f->status) == MLCM_ACCEPT)
+    f->statuses++;
+}
+
+static void publish_terrain(fixture *f) {
+  int n = mcplan_terrain_t_encode(f->buf, 0, sizeof f->buf, &f->terrain);
+  assert_true(n > 0);
+  lcm_publish(f->lcm, MLCM_CH_TERRAIN, f->buf, n);
+}
+
+/* A planner whose flags say `domain` on its default terrain, and a robot
+ * world on the lists of `file` (NULL: the domain's own course `course`
+ * with seed 3, the same lists either way for the robot). */
+static fixture *make(const char *domain, const char *file, double budget,
+                     uint64_t seed) {
+  fixture *f = calloc(1, sizeof *f);
+  f->lcm = lcm_create("memq://");
+  assert_non_null(f->lcm);
+  mlcm_pnode_cfg cfg;
+  mlcm_pnode_cfg_default(&cfg);
+  cfg.opts.world.domain = domain;
+  cfg.opts.planner.kind = MCP_PLANNER_MCDS;
+  cfg.opts.planner.budget = budget;
+  cfg.opts.planner.horizon = 1.5;
+  cfg.no_deadline = 1;
+  char why[256];
+  f->node = mlcm_pnode_create(&cfg, f->lcm, why, sizeof why);
+  assert_non_null(f->node);
+  mcp_world_cfg wc = {0};
+  wc.domain = domain;
+  wc.terrain_seed = seed;
+  if (file) {
+    assert_int_equal(mtf_load(file, &f->lists, why, sizeof why), MCP_OK);
+    f->world = mcp_world_create_on(&wc, &f->lists, why, sizeof why);
+  } else {
+    f->world = mcp_world_create(&wc, why, sizeof why);
+  }
+  if (!f->world) fail_msg("%s", why);
+  f->dom = mcp_world_domain(f->world);
+  f->state = aligned_alloc(64, (f->dom->state_size + 63) / 64 * 64);
+  mcp_world_start(f->world, f->state);
+  assert_int_equal(mcp_world_terrain_data(f->world, &f->lists), MCP_OK);
+  f->terrain_id = mlcm_terrain_fill_data(&f->terrain, f->dom->name, f->dom->cycle,
+                                         &f->lists, "measured", 0, 7);
+  lcm_subscribe(f->lcm, MLCM_CH_ACTION, on_action, f);
+  lcm_subscribe(f->lcm, MLCM_CH_STATUS, on_status, f);
+  return f;
+}
+
+static void unmake(fixture *f) {
+  mlcm_pnode_free(f->node);
+  lcm_destroy(f->lcm);
+  mcp_world_free(f->world);
+  free(f->state);
+  free(f);
+}
+
+/* What a robot sends: no snapshot. `mutate` changes the message first. */
+static void send_state(fixture *f, int cycle, int executing, int mutate) {
+  assert_int_equal(mlcm_state_fill_world(&f->msg, f->world, f->state, 7, cycle,
+                                         f->terrain_id, executing, 0), MCP_OK);
+  assert_int_equal(f->msg.state_size, 0);
+  switch (mutate) {
+    case 1: f->msg.layout = 2; break;         /* another layout: domain */
+    case 2: f->msg.nq = 10; break;            /* not biped2d's: value */
+    case 3: f->msg.mem[0] = 1.5; break;       /* phase out of range: value */
+    case 4: f->msg.x += 0.1; break;           /* named field disagrees */
+    case 5: f->msg.v[0] = NAN; break;         /* NaN: value */
+  }
+  int n = mcplan_robot_state_t_encode(f->buf, 0, sizeof f->buf, &f->msg);
+  assert_true(n > 0);
+  lcm_publish(f->lcm, MLCM_CH_STATE, f->buf, n);
+}
+
+static int step(fixture *f) {
+  int planned = mlcm_pnode_step(f->node, 0.05);
+  while (lcm_handle_timeout(f->lcm, 0) > 0) {
+  }
+  return planned;
+}
+
+static void advance(fixture *f, int action) {
+  mcp_features acc = {0};
+  assert_int_equal(mcp_world_cycle(f->world, f->state, action, 0, NULL, &acc, 0,
+                                   NULL, NULL), MCP_OK);
+  assert_false(acc.terminal);
+}
+
+static const mlcm_pcounts *counts(fixture *f) { return mlcm_pnode_counts(f->node); }
+
+/* Until the lists arrive, the robot's states are on another terrain. */
+static void test_plans_from_lists_and_portable_states(void **st) {
+  (void)st;
+  fixture *f = make("biped2d", "models/worlds/quarry.terrain", 3.0, 3);
+  int a = f->dom->default_action;
+  send_state(f, 0, a, 0);
+  assert_int_equal(step(f), 0);
+  assert_int_equal(counts(f)->rejected[MLCM_REJ_SLOT(MLCM_REJ_DOMAIN)], 1);
+  publish_terrain(f);
+  send_state(f, 0, a, 0);
+  assert_int_equal(step(f), 1);
+  assert_int_equal(f->actions, 1);
+  assert_int_equal(counts(f)->from_portable, 1);
+  /* malformed portable states, each counted by its reason */
+  static const struct { int mutate, reason; } bad[] = {
+      {1, MLCM_REJ_DOMAIN}, {2, MLCM_REJ_VALUE}, {3, MLCM_REJ_VALUE},
+      {4, MLCM_REJ_VALUE}, {5, MLCM_REJ_VALUE}};
+  advance(f, a);
+  for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
+    int before = counts(f)->rejected[MLCM_REJ_SLOT(bad[i].reason)];
+    send_state(f, 1, f->action.action, bad[i].mutate);
+    assert_int_equal(step(f), 0);
+    assert_int_equal(counts(f)->rejected[MLCM_REJ_SLOT(bad[i].reason)], before + 1);
+  }
+  send_state(f, 1, f->action.action, 0);
+  assert_int_equal(step(f), 1);
+  assert_int_equal(counts(f)->from_portable, 2);
+  unmake(f);
+}
+
+static void test_rejects_malformed_lists(void **st) {
+  (void)st;
+  fixture *f = make("biped2d", "models/worlds/quarry.terrain", 2.0, 3);
+  mcplan_terrain_t good = f->terrain;
+  int before = counts(f)->rejected[MLCM_REJ_SLOT(MLCM_REJ_VALUE)];
+  for (int k = 0; k < 5; k++) {
+    f->terrain = good;
+    switch (k) {
+      case 0: f->terrain.x0[3] = f->terrain.x1[2] - 0.05; break; /* overlap */
+      case 1: f->terrain.z[4] = NAN; break;
+      case 2: f->terrain.n_boxes = 200; break;
+      case 3: f->terrain.n_boxes = 1; f->terrain.box_hx[0] = -1;
+              f->terrain.box_hy[0] = f->terrain.box_hz[0] = 1; break;
+      case 4: f->terrain.x1[5] = f->terrain.x0[5]; break;        /* empty */
+    }
+    f->terrain.terrain_id = mlcm_terrain_id(&f->terrain);
+    publish_terrain(f);
+    step(f);
+  }
+  assert_int_equal(counts(f)->rejected[MLCM_REJ_SLOT(MLCM_REJ_VALUE)], before + 5);
+  /* well formed, but boxes for biped2d: not a world it can build; its
+   * states stay rejected instead of being planned on other ground */
+  f->terrain = good;
+  f->terrain.n_boxes = 1;
+  f->terrain.box_hx[0] = f->terrain.box_hy[0] = f->terrain.box_hz[0] = 0.2;
+  f->terrain.terrain_id = mlcm_terrain_id(&f->terrain);
+  publish_terrain(f);
+  step(f);
+  int64_t keep = f->terrain_id;
+  f->terrain_id = f->terrain.terrain_id;
+  send_state(f, 0, f->dom->default_action, 0);
+  assert_int_equal(step(f), 0);
+  assert_int_equal(counts(f)->planned, 0);
+  f->terrain = good;
+  f->terrain_id = keep;
+  publish_terrain(f);
+  send_state(f, 0, f->dom->default_action, 0);
+  assert_int_equal(step(f), 1);
+  unmake(f);
+}
+
+static void no_allocation(const char *domain, const char *file, double budget,
+                          uint64_t seed, int cycles) {
+  fixture *f = make(domain, file, budget, seed);
+  publish_terrain(f);
+  int a = f->dom->default_action;
+  send_state(f, 0, a, 0);
+  assert_int_equal(step(f), 1);
+  test_alloc_counts t0 = test_alloc_get();
+  int exec = a;
+  for (int c = 1; c <= cycles; c++) {
+    advance(f, exec);
+    exec = f->action.action;
+    send_state(f, c, exec, 0);
+    assert_int_equal(step(f), 1);
+  }
+  assert_int_equal(test_alloc_since(t0), 0);
+  assert_int_equal(counts(f)->from_portable, cycles + 1);
+  unmake(f);
+}
+
+static void test_no_allocation_biped2d(void **st) {
+  (void)st;
+  no_allocation("biped2d", "models/worlds/quarry.terrain", 3.0, 3, 15);
+}
+
+/* Cassie: the robot's course is the planner's own (seed 1: the lists'
+ * fingerprint matches its model); each portable state is imported
+ * (mj_forward for the warm start). */
+static void test_no_allocation_cassie(void **st) {
+  (void)st;
+  no_allocation("cassie", NULL, 0.9, 1, 4);
+}
+
+int main(void) {
+  const struct CMUnitTest tests[] = {
+      cmocka_unit_test(test_plans_from_lists_and_portable_states),
+      cmocka_unit_test(test_rejects_malformed_lists),
+      cmocka_unit_test(test_no_allocation_biped2d),
+      cmocka_unit_test(test_no_allocation_cassie),
+  };
+  return cmocka_run_group_tests(tests, NULL, NULL);
+}
