@@ -166,6 +166,11 @@ typedef struct mcp_exp_spec {
   int jobs;          /* worker processes */
   int resume;
   const char *out;   /* results CSV */
+  /* --terrain-file: every trial walks these lists (the trial's terrain
+   * seed is then unused); the results name the terrain `terrain_label`
+   * (the file's name without folder and extension). NULL: generators. */
+  const struct mtf_terrain *terrain_data;
+  char terrain_label[MCP_EXP_NAME];
 } mcp_exp_spec;
 
 /* Defaults: biped2d on its default terrain, blind, horizon 3, budget 30,

@@ -28,6 +28,7 @@ static void usage(FILE *f) {
       "  --cp LIST           UCB1 constant (the planner's default)\n"
       "  --terrain LIST      biped2d: flat|steps|gaps, cassie: flat|course\n"
       "                      (the domain's default: gaps, course)\n"
+      "  --terrain-file PATH every trial on this terrain file (named after it)\n"
       "  (the blind walker runs once per terrain and noise: it has no horizon)\n"
       "run:\n"
       "  --domain NAME       biped2d|cassie (biped2d)\n"
@@ -247,7 +248,7 @@ int main(int argc, char **argv) {
     for (int k = 0; own[k]; k++) mine |= !strcmp(f, own[k]);
     if (!mine) {
       static const char *const shared[] = {"--domain", "--model", "--duration",
-                                           "--seed", NULL};
+                                           "--seed", "--terrain-file", NULL};
       int ok = 0;
       for (int k = 0; shared[k]; k++) ok |= !strcmp(f, shared[k]);
       if (!ok) return fail("unknown flag (see --help):", f);
@@ -350,6 +351,16 @@ int main(int argc, char **argv) {
   if (report_in) return report(report_in, summary_csv, summary_md);
   s.domain = o.world.domain;
   s.model = o.world.model;
+  if (o.terrain_data) {
+    /* The results name the terrain after the file: models/worlds/quarry.terrain
+     * is "quarry". */
+    const char *base = strrchr(o.terrain_file, '/');
+    base = base ? base + 1 : o.terrain_file;
+    size_t len = strcspn(base, ".");
+    snprintf(s.terrain_label, sizeof s.terrain_label, "%.*s",
+             (int)(len < sizeof s.terrain_label ? len : sizeof s.terrain_label - 1), base);
+    s.terrain_data = o.terrain_data;
+  }
   s.duration = o.episode.duration;
   s.seed = o.seed;
   progress pg = {!quiet, isatty(STDERR_FILENO), mcp_clock_monotonic_now(NULL), 0};

@@ -56,6 +56,20 @@ int mcp_exp_spec_resolve(mcp_exp_spec *s, mcp_exp_names *names, char *why,
     snprintf(why, wn, "bad trials, shard or jobs");
     return MCP_ERR_CONFIG;
   }
+  if (s->terrain_data) {
+    /* One terrain: the file's. */
+    if (s->n_terrains != 1 || s->terrains[0]) {
+      snprintf(why, wn, "--terrain-file and --terrain exclude each other");
+      return MCP_ERR_CONFIG;
+    }
+    if (!name_valid(s->terrain_label)) {
+      snprintf(why, wn, "terrain file name '%s' is not a results name "
+               "(letters, digits, _ - .)", s->terrain_label);
+      return MCP_ERR_CONFIG;
+    }
+    s->terrains[0] = s->terrain_label;
+    return MCP_OK;
+  }
   for (int t = 0; t < s->n_terrains && t < MCP_EXP_MAX_LIST; t++) {
     if (s->terrains[t]) continue;
     mcp_world_cfg wc = {s->domain, NULL, 1, s->model};

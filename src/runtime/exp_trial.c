@@ -6,6 +6,7 @@
 #include <string.h>
 
 #include "mcplan/experiment.h"
+#include "mcplan/terrain_file.h"
 #include "mcplan/opts.h"
 #include "mcplan/runtime.h"
 
@@ -51,10 +52,12 @@ static int prepare(mcp_exp_trial *r, const mcp_exp_config *c, uint64_t ts,
   o->world.terrain = c->terrain;
   o->world.terrain_seed = ts;
   o->world.model = r->spec->model;
-  /* Trials of one terrain are adjacent units: build its world once. */
-  if (!r->world || strcmp(r->terrain, c->terrain) || r->terrain_seed != ts) {
+  /* Trials of one terrain are adjacent units: build its world once (a
+   * terrain file's once for all). */
+  const mtf_terrain *data = r->spec->terrain_data;
+  if (!r->world || strcmp(r->terrain, c->terrain) || (!data && r->terrain_seed != ts)) {
     mcp_world_free(r->world);
-    r->world = mcp_world_create(&o->world, why, wn);
+    r->world = mcp_world_create_on(&o->world, data, why, wn);
     if (!r->world) return MCP_ERR_CONFIG;
     snprintf(r->terrain, sizeof r->terrain, "%s", c->terrain);
     r->terrain_seed = ts;
