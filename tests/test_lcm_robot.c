@@ -171,12 +171,75 @@ static void test_terrain_rejects(void **st) {
   }
 }
 
+/* Mutated encodings of a state and a terrain message (under ASan/UBSan
+ * with make SANITIZE=1): each is refused whole or accepted with fields
+ * that pass every check, never a crash. */
+static void test_fuzz(void **st) {
+  (void)st;
+  mcp_portable p, out;
+  portable_sample(&p);
+  memset(&sm, 0, sizeof sm);
+  sm.t = p.t;
+  sm.run_id = 3;
+  mlcm_name_put(sm.domain, "cassie");
+  mlcm_portable_put(&sm, &p);
+  static uint8_t good[1 << 16], bufm[1 << 16];
+  int n = mcplan_robot_state_t_encode(good, 0, sizeof good, &sm);
+  terrain_sample(&ta);
+  memset(&tm, 0, sizeof tm);
+  tm.run_id = 5;
+  tm.cycle = 0.3;
+  mlcm_terrain_put(&tm, &ta);
+  tm.terrain_id = mlcm_terrain_id(&tm);
+  static uint8_t tgood[1 << 16];
+  int tn = mcplan_terrain_t_encode(tgood, 0, sizeof tgood, &tm);
+  assert_true(n > 0 && tn > 0);
+  mcp_rng r;
+  mcp_rng_seed(&r, 5);
+  int acc = 0, rej = 0;
+  for (int it = 0; it < 4000; it++) {
+    int terrain = it % 2;
+    const uint8_t *src = terrain ? tgood : good;
+    int len = terrain ? tn : n;
+    memcpy(bufm, src, (size_t)len);
+    /* the fingerprint stays, so the fields themselves are tried */
+    int edits = 1 + (int)mcp_rng_below(&r, 6);
+    for (int e = 0; e < edits; e++)
+      bufm[8 + mcp_rng_below(&r, (uint32_t)(len - 8))] = (uint8_t)mcp_rng_next(&r);
+    int cut = mcp_rng_below(&r, 10) == 0 ? (int)mcp_rng_below(&r, (uint32_t)len) : len;
+    if (terrain) {
+      int rc = mlcm_terrain_parse(bufm, cut, &tm2);
+      if (rc == MLCM_ACCEPT) rc = mlcm_terrain_check(&tm2);
+      if (rc == MLCM_ACCEPT) {
+        assert_int_equal(mlcm_terrain_get(&tm2, &tb), MLCM_ACCEPT);
+        assert_int_equal(mtf_check(&tb, NULL, 0), MCP_OK);
+        acc++;
+      } else {
+        rej++;
+      }
+    } else {
+      int rc = mlcm_state_parse(bufm, cut, &sm2);
+      if (rc == MLCM_ACCEPT) rc = mlcm_portable_get(&sm2, &out);
+      if (rc == MLCM_ACCEPT) {
+        assert_true(out.nq >= 0 && out.nq <= 64 && out.nmem >= 0 && out.nmem <= 32);
+        for (int k = 0; k < out.nq; k++) assert_true(isfinite(out.q[k]));
+        acc++;
+      } else {
+        rej++;
+      }
+    }
+  }
+  print_message("fuzz: %d accepted, %d rejected\n", acc, rej);
+  assert_true(acc > 0 && rej > 1000);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_portable_round_trip),
       cmocka_unit_test(test_portable_rejects),
       cmocka_unit_test(test_terrain_round_trip),
       cmocka_unit_test(test_terrain_rejects),
+      cmocka_unit_test(test_fuzz),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -273,12 +273,67 @@ static void test_jitter(void **st) {
   assert_int_equal(mtf_check(&a, why, sizeof why), MCP_OK);
 }
 
+/* Random and mutated input (run under ASan/UBSan by make SANITIZE=1):
+ * the parser accepts or refuses with a FILE:LINE message, never crashes,
+ * and whatever it accepts passes the checks. */
+static void test_fuzz(void **st) {
+  (void)st;
+  static char good[1 << 16], text[1 << 16];
+  FILE *f = fopen("models/worlds/quarry.terrain", "r");
+  assert_non_null(f);
+  size_t len = fread(good, 1, sizeof good - 1, f);
+  fclose(f);
+  good[len] = 0;
+  static const char alphabet[] = "platformbox 0123456789.-+eE#\n\tnaif,x";
+  mcp_rng r;
+  mcp_rng_seed(&r, 11);
+  int accepted = 0, refused = 0;
+  for (int it = 0; it < 3000; it++) {
+    size_t n;
+    if (it % 3 == 0) { /* random text from the format's own characters */
+      n = mcp_rng_below(&r, 400);
+      for (size_t k = 0; k < n; k++)
+        text[k] = alphabet[mcp_rng_below(&r, sizeof alphabet - 1)];
+    } else { /* the example with a few bytes changed, dropped or repeated */
+      memcpy(text, good, len);
+      n = len;
+      int edits = 1 + (int)mcp_rng_below(&r, 4);
+      for (int e = 0; e < edits && n > 1; e++) {
+        size_t at = mcp_rng_below(&r, (uint32_t)n);
+        switch (mcp_rng_below(&r, 3)) {
+          case 0: text[at] = it % 7 ? alphabet[mcp_rng_below(&r, sizeof alphabet - 1)]
+                                    : (char)(1 + mcp_rng_below(&r, 255)); break;
+          case 1: memmove(text + at, text + at + 1, n - at - 1); n--; break;
+          default:
+            if (n + 8 < sizeof text) {
+              memmove(text + at + 8, text + at, n - at);
+              n += 8;
+            }
+        }
+      }
+    }
+    text[n] = 0;
+    char why[512] = "";
+    int rc = mtf_parse(text, "fuzz", &t, why, sizeof why);
+    if (rc == MCP_OK) {
+      accepted++;
+      assert_int_equal(mtf_check(&t, why, sizeof why), MCP_OK);
+    } else {
+      refused++;
+      assert_int_equal(rc, MCP_ERR_CONFIG);
+      assert_true(strncmp(why, "fuzz:", 5) == 0);
+    }
+  }
+  print_message("fuzz: %d accepted, %d refused\n", accepted, refused);
+  assert_true(accepted > 100 && refused > 100);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_good),          cmocka_unit_test(test_bad_lines),
       cmocka_unit_test(test_limits),        cmocka_unit_test(test_check),
       cmocka_unit_test(test_write_round_trip), cmocka_unit_test(test_examples),
-      cmocka_unit_test(test_jitter),
+      cmocka_unit_test(test_jitter),        cmocka_unit_test(test_fuzz),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
