@@ -2,8 +2,9 @@
  * `mcplan-run --svg` (and `mcplan-sim --svg`) draws.
  *   lcm-log-svg LOG OUT.svg [--model FILE] [--ch-state NAME]
  *               [--ch-status NAME] [--ch-terrain NAME]
- * The world is rebuilt from the first terrain message (domain, generator,
- * seed); each logged state is then advanced through its cycle with the
+ * The world is rebuilt from the first terrain message: from its generator
+ * and seed when they give its lists back exactly, else from the lists
+ * (a terrain file, a robot's measured terrain); each logged state is then advanced through its cycle with the
  * action that ran (mcp_world_cycle, sampled every 0.02 s as mcplan-run
  * does), so a noiseless run gives exactly mcplan-run's picture. With
  * --noise the world's impulses are not in the log: the paths within each
@@ -16,6 +17,7 @@
 #include <lcm/eventlog.h>
 
 #include "lcm/msg.h"
+#include "lcm/robot.h"
 #include "lcm/terrain.h"
 #include "mcplan/runtime.h"
 #include "mcplan/svg.h"
@@ -80,25 +82,28 @@ int main(int argc, char **argv) {
       mlcm_name_get(terrain.kind, kind);
       mcp_world_cfg wc = {domain, kind, (uint64_t)terrain.terrain_seed, model};
       world = mcp_world_create(&wc, why, sizeof why);
-      if (!world) {
-        fprintf(stderr, "lcm-log-svg: cannot rebuild the world: %s\n", why);
-        return 1;
+      static mcplan_terrain_t mine;
+      if (!world || mlcm_terrain_fill(&mine, world, kind, (uint64_t)terrain.terrain_seed,
+                                      terrain.run_id) != terrain.terrain_id) {
+        /* Not a generator's (or not this one's): the lists themselves. */
+        static mtf_terrain lists;
+        mcp_world_free(world);
+        world = NULL;
+        if (mlcm_terrain_get(&terrain, &lists) == MLCM_ACCEPT)
+          world = mcp_world_create_on(&wc, &lists, why, sizeof why);
+        if (!world) {
+          fprintf(stderr, "lcm-log-svg: cannot rebuild the world: %s\n", why);
+          return 1;
+        }
       }
       dom = mcp_world_domain(world);
-      static mcplan_terrain_t mine;
-      if (mlcm_terrain_fill(&mine, world, kind, (uint64_t)terrain.terrain_seed,
-                            terrain.run_id) != terrain.terrain_id) {
-        fprintf(stderr, "lcm-log-svg: the rebuilt %s terrain differs from the "
-                "logged one\n", kind);
-        return 1;
-      }
       state_size = dom->state_size;
       run_id = terrain.run_id;
       have_terrain = 1;
     } else if (have_terrain && !strcmp(e->channel, ch_state)) {
       static _Alignas(64) unsigned char scratch[MCPLAN_ROBOT_STATE_T_MAX_STATE_BYTES];
       if (mlcm_state_parse(e->data, e->datalen, &st) != MLCM_ACCEPT ||
-          mlcm_state_check(&st, dom, terrain.terrain_id, scratch) != MLCM_ACCEPT) {
+          mlcm_state_check_world(&st, world, terrain.terrain_id, 0, scratch) != MLCM_ACCEPT) {
         bad++;
         continue;
       }

@@ -149,10 +149,16 @@ int main(int argc, char **argv) {
   if (o.svg) {
     FILE *f = fopen(o.svg, "w");
     char title[256];
-    snprintf(title, sizeof title, "%s %s on %s terrain (seed %llu), %s",
-             dom->name, mcp_planner_name(o.planner.kind), mcp_world_terrain(world),
-             (unsigned long long)o.world.terrain_seed,
-             res.success ? "walked the whole run" : "fell");
+    const char *file = o.terrain_file ? strrchr(o.terrain_file, '/') : NULL;
+    if (o.terrain_file)
+      snprintf(title, sizeof title, "%s %s on %s, %s", dom->name,
+               mcp_planner_name(o.planner.kind), file ? file + 1 : o.terrain_file,
+               res.success ? "walked the whole run" : "fell");
+    else
+      snprintf(title, sizeof title, "%s %s on %s terrain (seed %llu), %s",
+               dom->name, mcp_planner_name(o.planner.kind), mcp_world_terrain(world),
+               (unsigned long long)o.world.terrain_seed,
+               res.success ? "walked the whole run" : "fell");
     io.svg.fell = !res.success;
     if (!f || mcp_svg_write(f, &io.svg, world,
                             strcmp(dom->name, "cassie") ? MCP_SVG_SIDE : MCP_SVG_TOP,

@@ -213,7 +213,13 @@ static int snode_ask(void *user, const mcp_episode *ep, const void *state,
     while (!n->got_action && !*stop && now() < give_up) {
       double next = now() + n->cfg.resend;
       pump(n, next < give_up ? next : give_up, &n->got_action, stop);
-      if (!n->got_action && !*stop && now() < give_up) publish_state(n);
+      /* A planner that started late missed the terrain too: again with
+       * the state, or it would reject the state until the next cycle. */
+      if (!n->got_action && !*stop && now() < give_up) {
+        publish_terrain(n); /* (encodes into the same buffer) */
+        n->state_len = mcplan_robot_state_t_encode(n->enc, 0, n->enc_size, &n->out_state);
+        publish_state(n);
+      }
     }
     if (n->got_action)
       pump(n, now() + n->cfg.status_wait, &n->got_status, stop);

@@ -1,4 +1,5 @@
-# Python client types and the example (python/mcplan_watch.py).
+# The robot-facing side (issue 11): Python client types and the example
+# (python/mcplan_watch.py), the portable-state measurement tool.
 #   make python-types   lcm-gen --python into $(BUILD)/gen/python (in `all`)
 #   make python-venv    a venv under $(BUILD)/pyenv with PyPI's lcm (network)
 PY_TYPES := $(BUILD)/gen/python/mcplan/__init__.py
@@ -20,3 +21,13 @@ python-venv: $(PY_VENV)/.stamp $(PY_TYPES)
 all test-build: $(PY_TYPES)
 # The Python client's test (tests/test_lcm_robot_integration.c) needs it.
 test-build: $(PY_VENV)/.stamp
+
+# The portable-state measurement tool (tools/robot-agree.c) and the
+# measurements of issue 11 (tools/robot-measure.sh; not in make test).
+$(BUILD)/robot-agree: $(BUILD)/obj/tools/robot-agree.o $(LIB)
+	$(CC) $(SANFLAGS) $(LDFLAGS) $< $(LIB) $(LDLIBS) -o $@
+all test-build: $(BUILD)/robot-agree
+-include $(BUILD)/obj/tools/robot-agree.d
+.PHONY: robot-measure
+robot-measure: all
+	bash tools/robot-measure.sh $(BUILD)
