@@ -24,8 +24,8 @@ test-build: $(PY_VENV)/.stamp
 
 # The portable-state measurement tool (tools/robot-agree.c) and the
 # measurements of issue 11 (tools/robot-measure.sh; not in make test).
-$(BUILD)/robot-agree: $(BUILD)/obj/tools/robot-agree.o $(LIB)
-	$(CC) $(SANFLAGS) $(LDFLAGS) $< $(LIB) $(LDLIBS) -o $@
+$(BUILD)/robot-agree: $(BUILD)/obj/tools/robot-agree.o $(BUILD)/libmcplan.a
+	$(CC) $(SANFLAGS) $(LDFLAGS) $< $(BUILD)/libmcplan.a $(LDLIBS) -o $@
 all test-build: $(BUILD)/robot-agree
 -include $(BUILD)/obj/tools/robot-agree.d
 .PHONY: robot-measure
