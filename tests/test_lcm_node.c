@@ -19,6 +19,7 @@
 #include "mcplan/rng.h"
 #include "mcplan/runtime.h"
 #include "support/alloc.h"
+#include "support/world.h"
 
 typedef struct heard {
   int actions, statuses, bad;
@@ -29,6 +30,7 @@ typedef struct heard {
 typedef struct fixture {
   lcm_t *lcm;
   mlcm_pnode *node;
+  tworld tw;
   mcp_world *world;
   const mcp_domain *dom;
   void *state;
@@ -71,12 +73,10 @@ static int setup(void **ctx) {
   char why[256];
   f->node = mlcm_pnode_create(&cfg, f->lcm, why, sizeof why);
   assert_non_null(f->node);
-  mcp_world_cfg wc = {"biped2d", "steps", 2, NULL};
-  f->world = mcp_world_create(&wc, why, sizeof why);
-  assert_non_null(f->world);
-  f->dom = mcp_world_domain(f->world);
-  f->state = aligned_alloc(64, 4096);
-  mcp_world_start(f->world, f->state);
+  assert_int_equal(tworld_open(&f->tw, "steps", 2), 0);
+  f->world = f->tw.world;
+  f->dom = f->tw.dom;
+  f->state = f->tw.state;
   f->terrain_id = mlcm_terrain_fill(&f->terrain, f->world, "steps", 2, 5);
   lcm_subscribe(f->lcm, MLCM_CH_ACTION, on_action, &f->h);
   lcm_subscribe(f->lcm, MLCM_CH_STATUS, on_status, &f->h);
@@ -88,8 +88,7 @@ static int teardown(void **ctx) {
   fixture *f = *ctx;
   mlcm_pnode_free(f->node);
   lcm_destroy(f->lcm);
-  mcp_world_free(f->world);
-  free(f->state);
+  tworld_free(&f->tw);
   free(f);
   return 0;
 }
@@ -242,12 +241,52 @@ static void test_no_allocation_when_running(void **ctx) {
   assert_int_equal(test_alloc_since(t0), 0);
 }
 
+/* A terrain message for another world: the node rebuilds its model from
+ * it (the one path, mlcm_terrain_accept / mlcm_terrain_source) and plans
+ * from states on that terrain, which it rejected before. */
+static void test_follows_announced_terrain(void **ctx) {
+  fixture *f = *ctx;
+  tworld other;
+  assert_int_equal(tworld_open(&other, "gaps", 3), 0);
+  mcplan_terrain_t t;
+  int64_t id = mlcm_terrain_fill(&t, other.world, "gaps", 3, 9);
+  assert_true(id != f->terrain_id);
+  /* Before: a state on that terrain is another domain's. */
+  tworld mine = f->tw;
+  f->tw = other;
+  f->world = other.world;
+  f->dom = other.dom;
+  f->state = other.state;
+  f->terrain_id = id;
+  send_state(f, 9, 0, f->dom->default_action);
+  assert_int_equal(step(f), 0);
+  assert_int_equal(mlcm_pnode_counts(f->node)->rejected[MLCM_REJ_SLOT(MLCM_REJ_DOMAIN)], 1);
+  int n = mcplan_terrain_t_encode(f->buf, 0, sizeof f->buf, &t);
+  assert_true(n > 0);
+  lcm_publish(f->lcm, MLCM_CH_TERRAIN, f->buf, n);
+  assert_int_equal(step(f), 0);
+  send_state(f, 9, 1, f->dom->default_action);
+  assert_int_equal(step(f), 1);
+  assert_int_equal(f->h.actions, 1);
+  assert_int_equal(f->h.action.cycle, 2);
+  assert_int_equal(mlcm_pnode_counts(f->node)->rejected[MLCM_REJ_SLOT(MLCM_REJ_DOMAIN)], 1);
+  /* A malformed terrain (platforms out of order) is counted, not followed. */
+  t.x0[1] = t.x0[0] - 1.0;
+  n = mcplan_terrain_t_encode(f->buf, 0, sizeof f->buf, &t);
+  lcm_publish(f->lcm, MLCM_CH_TERRAIN, f->buf, n);
+  assert_int_equal(step(f), 0);
+  assert_int_equal(mlcm_pnode_counts(f->node)->rejected[MLCM_REJ_SLOT(MLCM_REJ_VALUE)], 1);
+  f->tw = mine;
+  tworld_free(&other);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test_setup_teardown(test_answers_next_cycle, setup, teardown),
       cmocka_unit_test_setup_teardown(test_follows_restarted_world, setup, teardown),
       cmocka_unit_test_setup_teardown(test_rejects_garbage_and_forgeries, setup, teardown),
       cmocka_unit_test_setup_teardown(test_no_allocation_when_running, setup, teardown),
+      cmocka_unit_test_setup_teardown(test_follows_announced_terrain, setup, teardown),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -157,3 +157,24 @@ int mlcm_terrain_check(const mcplan_terrain_t *m) {
     return MLCM_REJ_VALUE;
   return MLCM_ACCEPT;
 }
+
+int mlcm_terrain_accept(const void *buf, int len, const mcp_domain *d,
+                        mcplan_terrain_t *m) {
+  int r = mlcm_terrain_parse(buf, len, m);
+  if (r == MLCM_ACCEPT) r = mlcm_terrain_check(m);
+  if (r == MLCM_ACCEPT && !mlcm_name_eq(m->domain, d->name)) r = MLCM_REJ_DOMAIN;
+  return r;
+}
+
+void mlcm_terrain_source(const mcplan_terrain_t *m, mlcm_terrain_src *src) {
+  mlcm_name_get(m->kind, src->kind);
+  src->seed = (uint64_t)m->terrain_seed;
+  src->id = m->terrain_id;
+  /* Checked by mlcm_terrain_accept already: this cannot fail then. */
+  if (mlcm_terrain_get(m, &src->data) != MLCM_ACCEPT) src->data.n_platforms = 0;
+}
+
+void mlcm_terrain_world_cfg(const mlcm_terrain_src *src, mcp_world_cfg *wc) {
+  wc->terrain = src->kind[0] ? src->kind : NULL;
+  wc->terrain_seed = src->seed;
+}
