@@ -224,9 +224,10 @@ static void test_terrain_platforms(void **ctx) {
   mcplan_terrain_t *t2 = malloc(sizeof *t2);
   assert_true(mlcm_terrain_fill(t2, w2, "gaps", 4, 1) != t->terrain_id);
   assert_true(mlcm_terrain_fill(t2, f->world, "gaps", 3, 1) == t->terrain_id);
+  double x03 = t2->x0[3];
   t2->x0[3] += 0.01;
   assert_int_equal(mlcm_terrain_check(t2), MLCM_REJ_VALUE);
-  t2->x0[3] -= 0.01;
+  t2->x0[3] = x03;
   t2->z[0] = NAN;
   assert_int_equal(mlcm_terrain_check(t2), MLCM_REJ_VALUE);
   t2->z[0] = t->z[0];
@@ -234,10 +235,11 @@ static void test_terrain_platforms(void **ctx) {
   assert_int_equal(mlcm_terrain_check(t2), MLCM_REJ_VALUE);
   t2->n_platforms = t->n_platforms;
   assert_int_equal(mlcm_terrain_check(t2), MLCM_ACCEPT);
-  /* The generator's seed is part of the fingerprint. */
+  /* The generator and seed are labels: the fingerprint is the lists'. */
   t2->terrain_seed = 4;
-  assert_int_equal(mlcm_terrain_check(t2), MLCM_REJ_VALUE);
-  assert_true(mlcm_terrain_id(t2) != t->terrain_id);
+  mlcm_name_put(t2->kind, "measured");
+  assert_int_equal(mlcm_terrain_check(t2), MLCM_ACCEPT);
+  assert_true(mlcm_terrain_id(t2) == t->terrain_id);
   free(t2);
   mcp_world_free(w2);
 }
