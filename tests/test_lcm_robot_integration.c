@@ -2,7 +2,8 @@
  * tools/lcm-robot-test.sh runs world and planner (and a Python client) as
  * separate processes in a private network namespace: the Python client
  * decodes every cycle, MCDS walks a hand-made terrain file the planner
- * knows only from the terrain message where blind falls, and lockstep runs
+ * knows only from the terrain message where blind falls (and the same for
+ * Cassie's box file), and lockstep runs
  * from portable states equal the in-process run. */
 #include <setjmp.h>
 #include <stdarg.h>
@@ -35,6 +36,11 @@ static void test_hand_made_file_through_messages(void **st) {
   run_scenario("file");
 }
 
+static void test_cassie_box_file_through_messages(void **st) {
+  (void)st;
+  run_scenario("yard");
+}
+
 static void test_portable_lockstep_equals_in_process(void **st) {
   (void)st;
   run_scenario("portable");
@@ -44,6 +50,7 @@ int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_python_client_decodes_every_cycle),
       cmocka_unit_test(test_hand_made_file_through_messages),
+      cmocka_unit_test(test_cassie_box_file_through_messages),
       cmocka_unit_test(test_portable_lockstep_equals_in_process),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);

@@ -235,12 +235,23 @@ static void test_no_allocation_biped2d(void **st) {
   no_allocation("biped2d", "models/worlds/quarry.terrain", 3.0, 3, 15);
 }
 
-/* Cassie: the robot's course is the planner's own (seed 1: the lists'
- * fingerprint matches its model); each portable state is imported
- * (mj_forward for the warm start). */
+/* Cassie: the robot's course (seed 3) is not the planner's own (seed 1):
+ * it rebuilds its model from the box list, then imports each portable
+ * state (mj_forward for the warm start). */
 static void test_no_allocation_cassie(void **st) {
   (void)st;
-  no_allocation("cassie", NULL, 0.9, 1, 4);
+  no_allocation("cassie", NULL, 0.9, 3, 4);
+}
+
+/* The hand-made Cassie yard, through the message alone. */
+static void test_cassie_box_file(void **st) {
+  (void)st;
+  fixture *f = make("cassie", "models/worlds/yard.terrain", 0.6, 1);
+  publish_terrain(f);
+  send_state(f, 0, f->dom->default_action, 0);
+  assert_int_equal(step(f), 1);
+  assert_int_equal(counts(f)->from_portable, 1);
+  unmake(f);
 }
 
 int main(void) {
@@ -249,6 +260,7 @@ int main(void) {
       cmocka_unit_test(test_rejects_malformed_lists),
       cmocka_unit_test(test_no_allocation_biped2d),
       cmocka_unit_test(test_no_allocation_cassie),
+      cmocka_unit_test(test_cassie_box_file),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

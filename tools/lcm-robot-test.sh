@@ -9,6 +9,9 @@
 #             generator makes, known to the planner only through the terrain
 #             message, with portable states only (mcplan-sim --robot): MCDS
 #             walks the whole 30 s, blind falls
+#   yard      the same for Cassie: models/worlds/yard.terrain's boxes, the
+#             planner started on another course; MCDS walks 12 s
+#             past the first wall, no box touched, where blind runs into it
 #   portable  lockstep with portable states only equals the in-process run:
 #             biped2d (gaps, noise) byte for byte; Cassie on its course within
 #             a stated tolerance of the trace
@@ -143,12 +146,12 @@ portable() {
   echo "  biped2d: $(json "$tmp/b2d.json" cycles) cycles, $(json "$tmp/b2d.planner.json" from_portable) from portable states"
   check "biped2d: the same trace as mcplan-run, byte for byte" cmp -s "$tmp/run.csv" "$tmp/b2d.csv"
   check "biped2d: every state from its portable part"     [ "$(json "$tmp/b2d.planner.json" from_portable)" = "$(json "$tmp/b2d.planner.json" planned)" ]
-  # Cassie: the warm start is recomputed; the planner is started on the
-  # world's own course (until box lists can be built into a model).
+  # Cassie: the warm start is recomputed; the planner is started on another
+  # course (seed 1) and takes the boxes from the terrain message.
   local cw="--domain cassie --terrain course --terrain-seed 3 --seed 3"
   local cplan="--planner mcds --budget 1.5 --horizon 1.5"
   "$B/mcplan-run" $cw $cplan --duration 3 --trace "$tmp/crun.csv" --json >"$tmp/crun.json" || fail=1
-  robot_run cas $cw $cplan -- $cw $cplan --duration 3 --trace "$tmp/cas.csv"
+  robot_run cas --domain cassie --seed 3 $cplan -- $cw $cplan --duration 3 --trace "$tmp/cas.csv"
   local d; d=$(trace_diff "$tmp/crun.csv" "$tmp/cas.csv")
   echo "  cassie: $(json "$tmp/cas.json" cycles) cycles, $(json "$tmp/cas.planner.json" from_portable) from portable states;"        "cycles compared, largest x/z/vx difference, actions differing: $d"
   check "cassie: every state from its portable part"     [ "$(json "$tmp/cas.planner.json" from_portable)" = "$(json "$tmp/cas.planner.json" planned)" ]
@@ -157,9 +160,29 @@ portable() {
   check "cassie: trace within 1e-6 (m, m/s) of mcplan-run's"     awk -v m="$(echo "$d" | cut -d' ' -f2)" 'BEGIN { exit !(m <= 1e-6) }'
 }
 
+yard() {
+  echo "yard: models/worlds/yard.terrain (Cassie boxes) through messages only"
+  local f=models/worlds/yard.terrain
+  local mcds="--planner mcds --horizon 4.5 --budget 30 --threads 2 --seed 1"
+  robot_run ymcds --domain cassie $mcds -- --domain cassie --terrain-file "$f" $mcds --duration 12
+  robot_run yblind --domain cassie --planner blind -- --domain cassie --terrain-file "$f" --planner blind --duration 12
+  local p
+  for p in ymcds yblind; do
+    echo "  $p: success $(json "$tmp/$p.json" success), fell at $(json "$tmp/$p.json" fell_at)," \
+         "$(json "$tmp/$p.json" cycles) cycles, distance $(json "$tmp/$p.json" distance) m;" \
+         "planner: $(json "$tmp/$p.planner.json" planned) planned, $(json "$tmp/$p.planner.json" from_portable) from portable states"
+  done
+  check "the planner rebuilt its model from the message's boxes" \
+    grep -q "0 platforms and 14 boxes\|1 platforms and 14 boxes" "$tmp/ymcds.planner.log"
+  check "MCDS: 12 s without touching a box (past the first wall)" [ "$(json "$tmp/ymcds.json" success)" = true ]
+  check "MCDS: every state planned from its portable part" \
+    [ "$(json "$tmp/ymcds.planner.json" from_portable)" = "$(json "$tmp/ymcds.planner.json" planned)" ]
+  check "blind ran into a box" [ "$(json "$tmp/yblind.json" success)" = false ]
+}
+
 case "$scenario" in
-  all) for s in python file portable; do "$s"; done ;;
-  python|file|portable) "$scenario" ;;
+  all) for s in python file yard portable; do "$s"; done ;;
+  python|file|yard|portable) "$scenario" ;;
   *) echo "unknown scenario '$scenario'" >&2; exit 2 ;;
 esac
 [ "$fail" = 0 ] && echo "ok" || echo "FAILED"

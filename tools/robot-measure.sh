@@ -46,7 +46,7 @@ agree() {
   local cfg
   for cfg in "--domain biped2d --terrain gaps --terrain-seed 7 --seed 7 --budget $budget --noise 0.05" \
              "--domain cassie --terrain flat --seed 3 --budget 3 --horizon 1.5 --noise 0.05" \
-             "--domain cassie --terrain course --terrain-seed 3 --seed 3 --budget 30 --horizon 1.5"; do
+             "--domain cassie --terrain course --terrain-seed 3 --seed 3 --budget 10 --horizon 1.5"; do
     "$B/robot-agree" $cfg --cycles 100 >"$tmp/a.json" || { echo "robot-agree failed: $cfg"; return 1; }
     local j=$tmp/a.json lo hi
     lo=$(members "$j" | sed -n 's/^"ci95": \[\([^,]*\),.*/\1/p')

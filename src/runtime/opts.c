@@ -176,7 +176,7 @@ const char *mcp_opts_usage(void) {
   return
       "world:\n"
       "  --domain biped2d|cassie   robot model (biped2d)\n"
-      "  --terrain KIND            biped2d: flat|steps|gaps (gaps), cassie: flat|course (course)\n"
+      "  --terrain KIND            biped2d: flat|steps|gaps (gaps), cassie: flat|course|field (course)\n"
       "  --terrain-seed N          terrain layout seed (1)\n"
       "  --terrain-file PATH       the terrain from a file: 'platform X0 X1 Z' (biped2d)\n"
       "                            and 'box X Y YAW HX HY HZ' (cassie) lines, m and rad\n"

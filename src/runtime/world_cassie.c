@@ -1,3 +1,4 @@
+#include <math.h>
 #include <stdlib.h>
 #include <string.h>
 #include <unistd.h>
@@ -19,17 +20,21 @@ static double ground(void *impl, double x) {
   return 0.0;
 }
 
-/* The course seen from above: the barriers as blocks. */
+/* The course or field seen from above: the boxes, turned by their yaw. */
 static void svg_course(void *impl, FILE *f, double x0, double x1, double ytop,
                        double scale) {
   cas_world *w = impl;
   fputs("<g fill=\"#8c564b\" fill-opacity=\"0.8\" stroke=\"#3b2a24\">\n", f);
   for (int i = 0; i < w->n_barriers; i++) {
     const cas_barrier *b = &w->barrier[i];
-    if (b->x + b->hx < x0 || b->x - b->hx > x1) continue;
-    fprintf(f, "<rect x=\"%.1f\" y=\"%.1f\" width=\"%.1f\" height=\"%.1f\"/>\n",
+    double r = sqrt(b->hx * b->hx + b->hy * b->hy);
+    if (b->x + r < x0 || b->x - r > x1) continue;
+    /* SVG y points down: a yaw turns the other way on the page */
+    fprintf(f, "<rect x=\"%.1f\" y=\"%.1f\" width=\"%.1f\" height=\"%.1f\" "
+               "transform=\"rotate(%.2f %.1f %.1f)\"/>\n",
             (b->x - b->hx - x0) * scale, (ytop - b->y - b->hy) * scale,
-            2 * b->hx * scale, 2 * b->hy * scale);
+            2 * b->hx * scale, 2 * b->hy * scale, -b->yaw * 180 / 3.14159265358979323846,
+            (b->x - x0) * scale, (ytop - b->y) * scale);
   }
   fputs("</g>\n", f);
 }
@@ -47,7 +52,7 @@ static int terrain_data(void *impl, mtf_terrain *out) {
   out->n_boxes = w->n_barriers;
   for (int i = 0; i < w->n_barriers; i++) {
     const cas_barrier *b = &w->barrier[i];
-    out->box[i] = (mtf_box){b->x, b->y, 0.0, b->hx, b->hy, b->hz};
+    out->box[i] = (mtf_box){b->x, b->y, b->yaw, b->hx, b->hy, b->hz};
   }
   return MCP_OK;
 }
@@ -130,15 +135,10 @@ static int open_world(mcp_world *w, const mcp_world_cfg *cfg, char *why,
   int kind = cas_terrain_parse(name);
   if (w->terrain_in) {
     if (check_data(w->terrain_in, why, n)) return -1;
-    if (w->terrain_in->n_boxes > 0) {
-      snprintf(why, n, "cassie terrain: box lists need the field terrain "
-               "(reserved box geoms), not in this build");
-      return -1;
-    }
-    kind = CAS_TERRAIN_FLAT;
+    kind = CAS_TERRAIN_FIELD;
   }
   if (kind < 0) {
-    snprintf(why, n, "unknown cassie terrain '%s' (flat or course)", name);
+    snprintf(why, n, "unknown cassie terrain '%s' (flat, course or field)", name);
     return -1;
   }
   cas_backend *b = calloc(1, sizeof *b);
@@ -148,15 +148,31 @@ static int open_world(mcp_world *w, const mcp_world_cfg *cfg, char *why,
     return -1;
   }
   char path[1024];
-  if (cas_world_init(cw, model_path(cfg, path, sizeof path), kind,
-                     cfg->terrain_seed, why, n)) {
+  int rc;
+  if (w->terrain_in) {
+    /* The boxes as listed, into the model's reserved box geoms. */
+    const mtf_terrain *t = w->terrain_in;
+    cas_barrier boxes[MTF_MAX_BOXES];
+    for (int i = 0; i < t->n_boxes; i++) {
+      const mtf_box *x = &t->box[i];
+      boxes[i] = (cas_barrier){x->x, x->y, x->hx, x->hy, x->hz, x->yaw};
+    }
+    rc = cas_world_init_boxes(cw, model_path(cfg, path, sizeof path), boxes,
+                              t->n_boxes, why, n);
+  } else {
+    rc = cas_world_init(cw, model_path(cfg, path, sizeof path), kind,
+                        cfg->terrain_seed, why, n);
+  }
+  if (rc) {
     free(b);
     return -1;
   }
   cas_domain(cw, &w->dom);
   w->impl = b;
   w->threads = threads;
-  w->terrain = w->terrain_in ? "file" : kind == CAS_TERRAIN_FLAT ? "flat" : "course";
+  w->terrain = w->terrain_in ? "file"
+               : kind == CAS_TERRAIN_FLAT ? "flat"
+               : kind == CAS_TERRAIN_FIELD ? "field" : "course";
   w->terrain_data = terrain_data;
   w->export_state = export_state;
   w->import_state = import_state;
@@ -167,4 +183,4 @@ static int open_world(mcp_world *w, const mcp_world_cfg *cfg, char *why,
   return 0;
 }
 
-const mcp_world_kind mcp_world_kind_cassie = {"cassie", "flat or course", open_world};
+const mcp_world_kind mcp_world_kind_cassie = {"cassie", "flat, course or field", open_world};
