@@ -99,7 +99,9 @@ install: all
 	install -m 644 include/mcplan/*.h $(DESTDIR)$(PREFIX)/include/mcplan/
 	install -m 644 $(BUILD)/mcplan.pc $(DESTDIR)$(PREFIX)/lib/pkgconfig/
 	install -m 755 $(APPS) $(DESTDIR)$(PREFIX)/bin/
-	$(if $(wildcard models/*),install -m 644 $(wildcard models/*) $(DESTDIR)$(PREFIX)/share/mcplan/models/)
+	$(if $(wildcard models/*.*),install -m 644 $(wildcard models/*.*) $(DESTDIR)$(PREFIX)/share/mcplan/models/)
+	$(if $(wildcard models/worlds/*),install -d $(DESTDIR)$(PREFIX)/share/mcplan/models/worlds && \
+	  install -m 644 $(wildcard models/worlds/*) $(DESTDIR)$(PREFIX)/share/mcplan/models/worlds/)
 
 uninstall:
 	rm -rf $(DESTDIR)$(PREFIX)/include/mcplan $(DESTDIR)$(PREFIX)/share/mcplan

@@ -5,8 +5,8 @@
 # Parts (default: all three):
 #   agree   over 100 cycles, how often the action planned from the portable
 #           state differs from the one planned from the exact snapshot
-#           (build/robot-agree: biped2d gaps, Cassie flat with noise and
-#           Cassie on its course)
+#           (build/robot-agree: biped2d on gaps and on the quarry file with
+#           noise, Cassie flat with noise and on its course)
 #   ways    50 MCDS runs on gap terrains (terrain seed = seed = trial 1..50)
 #           over LCM each way: states with the snapshot (mcplan-sim) and
 #           portable states only (mcplan-sim --robot)
@@ -44,7 +44,8 @@ agree() {
   local f=$out/robot-agree.csv
   echo "domain,terrain,terrain_seed,planner,budget,horizon,noise,seed,cycles,differ,ci95_lo,ci95_hi,max_position_gap_after_cycle_m,command" >"$f"
   local cfg
-  for cfg in "--domain biped2d --terrain gaps --terrain-seed 7 --seed 7 --budget $budget --noise 0.05" \
+  for cfg in "--domain biped2d --terrain gaps --terrain-seed 7 --seed 7 --budget $budget" \
+             "--domain biped2d --terrain-file models/worlds/quarry.terrain --seed 1 --budget $budget --noise 0.05" \
              "--domain cassie --terrain flat --seed 3 --budget 3 --horizon 1.5 --noise 0.05" \
              "--domain cassie --terrain course --terrain-seed 3 --seed 3 --budget 10 --horizon 1.5"; do
     "$B/robot-agree" $cfg --cycles 100 >"$tmp/a.json" || { echo "robot-agree failed: $cfg"; return 1; }
