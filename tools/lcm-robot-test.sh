@@ -121,7 +121,8 @@ file() {
   grep -h "rebuilding" "$tmp/mcds.planner.log" | sed 's/^/  /'
   check "the planner rebuilt its model from the message's lists"     grep -q "rebuilding the model on it" "$tmp/mcds.planner.log"
   check "MCDS walked the whole 30 s" [ "$(json "$tmp/mcds.json" success)" = true ]
-  check "MCDS: 100 cycles, every one answered"     [ "$(json "$tmp/mcds.json" cycles)" = 100 ] && [ "$(json "$tmp/mcds.json" action_misses)" = 0 ]
+  check "MCDS: 100 cycles" [ "$(json "$tmp/mcds.json" cycles)" = 100 ]
+  check "MCDS: every cycle answered" [ "$(json "$tmp/mcds.json" action_misses)" = 0 ]
   check "MCDS: every state planned from its portable part"     [ "$(json "$tmp/mcds.planner.json" from_portable)" = "$(json "$tmp/mcds.planner.json" planned)" ]
   check "blind fell" [ "$(json "$tmp/blind.json" success)" = false ]
 }
