@@ -105,6 +105,10 @@ struct mcp_planner {
 /* The shared workspace behind the public mcp_planner_* calls, for a kind
  * given by its operations (the planners' front, src/planners/planner.c,
  * picks them from cfg->kind and checks each kind's options first). */
+/* As mcp_work_layout's check, with the reason (the config field's name
+ * first) in `why` on MCP_ERR_CONFIG (mcp_planner_check). */
+int mcp_work_check(const mcp_planner_ops *ops, const mcp_planner_cfg *cfg,
+                   const mcp_domain *dom, char *why, size_t why_len);
 int mcp_work_layout(const mcp_planner_ops *ops, const mcp_planner_cfg *cfg,
                     const mcp_domain *dom, mcp_planner_mem *mem);
 mcp_planner *mcp_work_init(const mcp_planner_ops *ops,
