@@ -3,8 +3,8 @@
  * own fingerprint. Each input is checked again with its fingerprint made
  * right, so the platform checks are reached by mutated platforms too.
  * Then the planner's own path (mlcm_terrain_accept, the source it builds
- * its model from) for both domains, and for biped2d the model itself is
- * built from that source, as the planner would. */
+ * its model from: the lists) for both domains, and for biped2d the model
+ * itself is built on those lists, as the planner would. */
 #include <math.h>
 #include <string.h>
 
@@ -31,7 +31,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
     mcp_world_cfg wc = {"biped2d", NULL, 0, NULL};
     mlcm_terrain_world_cfg(&src, &wc);
     char why[256];
-    mcp_world *w = mcp_world_create(&wc, why, sizeof why);
+    mcp_world *w = mcp_world_create_on(&wc, &src.data, why, sizeof why);
     if (w) mcp_world_free(w);
     else FUZZ_CHECK(why[0] != '\0');
   }
@@ -51,5 +51,9 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
     FUZZ_CHECK(isfinite(m.x0[i]) && isfinite(m.x1[i]) && isfinite(m.z[i]));
     FUZZ_CHECK(m.x0[i] < m.x1[i] && (i == 0 || m.x1[i - 1] <= m.x0[i]));
   }
+  FUZZ_CHECK(m.n_boxes >= 0 && m.n_boxes <= MCPLAN_TERRAIN_T_MAX_BOXES);
+  for (int i = 0; i < m.n_boxes; i++)
+    FUZZ_CHECK(isfinite(m.box_x[i]) && isfinite(m.box_yaw[i]) && m.box_hx[i] > 0 &&
+               m.box_hy[i] > 0 && m.box_hz[i] > 0);
   return 0;
 }
