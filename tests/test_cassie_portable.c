@@ -195,7 +195,7 @@ static void test_partial_and_rejects(void **st) {
 
   memset(out, 0x5a, dom.state_size);
   memcpy(full, out, dom.state_size);
-  struct { const char *what; mcp_portable p; } bad[16];
+  struct { const char *what; mcp_portable p; } bad[20];
   int n = 0;
 #define BAD(name, stmt) do { bad[n].what = name; bad[n].p = good; \
     { mcp_portable *q = &bad[n].p; stmt; } n++; } while (0)
@@ -215,6 +215,9 @@ static void test_partial_and_rejects(void **st) {
   BAD("period 0", q->mem[1] = 0);
   BAD("push_left negative", q->push_left = -0.1);
   BAD("push NaN", q->push[2] = NAN);
+  BAD("hinge 1e119 rad (MuJoCo stops)", q->q[9] = -4.8e119);
+  BAD("pelvis 1 km up", q->q[2] = 1e3);
+  BAD("rate 1e4", q->v[20] = 1e4);
 #undef BAD
   for (int i = 0; i < n; i++) {
     if (cas_portable_import(&world.ctx0, &bad[i].p, out) != MCP_ERR_STATE)

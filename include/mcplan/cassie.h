@@ -193,7 +193,10 @@ int cas_portable_export(const cas_ctx *c, const void *state,
 /* A snapshot from `p` alone, using c's mjData as scratch: MCP_OK, or
  * MCP_ERR_STATE (wrong layout or counts, NaN or infinite values, a
  * quaternion that is not one, a stance other than 0 / 1, a tick out of
- * range, a negative push time or period); `state` is untouched then. */
+ * range, a negative push time or period, or values no Cassie state has:
+ * the pelvis beyond 10 km or 100 m up, a hinge beyond two turns, a rate
+ * beyond 1000, memory beyond 1e4, a push beyond 1e5 N); `state` is
+ * untouched then. */
 int cas_portable_import(cas_ctx *c, const struct mcp_portable *p, void *state);
 /* Name of qpos (vel 0) or qvel (vel 1) entry k: the joint's name, with
  * .x .y .z .qw .qx .qy .qz (free joint position), .vx .. .wz (its

@@ -93,6 +93,15 @@ int cas_portable_export(const cas_ctx *c, const void *state, mcp_portable *p) {
   return MCP_OK;
 }
 
+/* What a state from outside may hold: beyond these it is not Cassie's
+ * (and MuJoCo would stop on it). */
+#define CAS_PORT_MAX_XY 1e4     /* m, the terrain data's extent */
+#define CAS_PORT_MAX_Z 1e2      /* m */
+#define CAS_PORT_MAX_ANGLE 12.6 /* rad, two turns */
+#define CAS_PORT_MAX_RATE 1e3   /* m/s, rad/s */
+#define CAS_PORT_MAX_MEM 1e4    /* controller memory, any unit */
+#define CAS_PORT_MAX_PUSH 1e5   /* N */
+
 static int all_finite(const double *v, int n) {
   for (int i = 0; i < n; i++)
     if (!isfinite(v[i])) return 0;
@@ -116,10 +125,30 @@ int cas_portable_import(cas_ctx *c, const mcp_portable *p, void *state) {
       !all_finite(p->v, CAS_NV) || !all_finite(p->mem, p->nmem) ||
       !all_finite(p->push, 3) || !isfinite(p->push_left) || p->push_left < 0)
     return MCP_ERR_STATE;
-  for (int j = 0; j < m->njnt; j++)
-    if ((m->jnt_type[j] == mjJNT_FREE || m->jnt_type[j] == mjJNT_BALL) &&
-        !unit_quat(p->q + m->jnt_qposadr[j] + (m->jnt_type[j] == mjJNT_FREE ? 3 : 0)))
-      return MCP_ERR_STATE;
+  for (int j = 0; j < m->njnt; j++) {
+    const double *q = p->q + m->jnt_qposadr[j];
+    switch (m->jnt_type[j]) {
+      case mjJNT_FREE:
+        /* on the map (the terrain's 10 km) and near the floor */
+        if (fabs(q[0]) > CAS_PORT_MAX_XY || fabs(q[1]) > CAS_PORT_MAX_XY ||
+            fabs(q[2]) > CAS_PORT_MAX_Z || !unit_quat(q + 3))
+          return MCP_ERR_STATE;
+        break;
+      case mjJNT_BALL:
+        if (!unit_quat(q)) return MCP_ERR_STATE;
+        break;
+      default:
+        /* a hinge two turns round is no joint of Cassie's (MuJoCo stops on
+         * such states) */
+        if (fabs(q[0]) > CAS_PORT_MAX_ANGLE) return MCP_ERR_STATE;
+    }
+  }
+  for (int k = 0; k < CAS_NV; k++)
+    if (fabs(p->v[k]) > CAS_PORT_MAX_RATE) return MCP_ERR_STATE;
+  for (int k = 0; k < p->nmem; k++)
+    if (fabs(p->mem[k]) > CAS_PORT_MAX_MEM) return MCP_ERR_STATE;
+  for (int k = 0; k < 3; k++)
+    if (fabs(p->push[k]) > CAS_PORT_MAX_PUSH) return MCP_ERR_STATE;
   const double *mem = p->mem;
   const cas_world *w = c->w;
   /* stance and tick are small integers carried as doubles */
