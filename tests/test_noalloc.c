@@ -73,7 +73,7 @@ typedef struct daemon_rig {
   mcplan_robot_state_t msg;
   mcplan_terrain_t terrain;
   mcplan_action_cmd_t got;
-  uint8_t buf[16384];
+  uint8_t buf[32768]; /* the terrain message is about 18.5 kB */
 } daemon_rig;
 
 static void on_action(const lcm_recv_buf_t *rb, const char *ch, void *user) {
