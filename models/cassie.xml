@@ -24,7 +24,7 @@
     8 ms (MuJoCo's refsafe would do the same). cas_world_set_rates goes
     back to finer steps (the tests walk at 0.5, 1 and 2 ms as well).
     Instructions in cas_advance per simulated second of walking, counted
-    by callgrind (build/cassie-walk walk 6, collecting in cas_advance only):
+    by callgrind (build/mcplan-cassie-walk walk 6, collecting in cas_advance only):
     the former 2 ms default 2.34e8; now 2 ms 2.03e8, 3 ms 1.36e8,
     4 ms 1.03e8 (2.27x fewer than before). CPU-time real-time factor on
     one thread (the Cassie figures of build/mcplan-bench, old and new side
@@ -33,14 +33,14 @@
     cycle at the 30 s budget on 2 threads, 560-655 ms before, 300-330 ms
     now. (An older controller made only 0.68 of `faster`'s 0.9 m/s at
     4 ms; the current one, with its velocity integrals, makes 0.905.)
-    Accuracy at 4 ms (build/cassie-walk accuracy: each action held 60 s,
+    Accuracy at 4 ms (build/mcplan-cassie-walk accuracy: each action held 60 s,
     mean over 20-60 s against its target): walk +0.7 %, faster +0.6 %,
     slower +1.1 %, side-left/right sideways speed -0.4/-0.3 %, turns'
     yaw rate +0.1/-0.1 %; a random action every 0.3 s for 60 s stays
     upright on 20/20 seeds (the sideways velocity integral, ki_place_y in
     src/cassie/control.c, removes a 3 % sideways shortfall the sidesteps
     had at 4 ms, and -1.8/-2.3 % at 2 ms). Against the same controller on a 0.5 ms step
-    (build/cassie-walk physics 30, CAS_DT=0.0005): mean speed over 10-30 s
+    (build/mcplan-cassie-walk physics 30, CAS_DT=0.0005): mean speed over 10-30 s
     0.6037 vs 0.6037 m/s, step length 0.1956 vs 0.1944 m (+0.6 %), step
     period 0.324 vs 0.322 s, pelvis height 0.973 vs 0.967 m with a
     3.6 vs 2.3 mm spread: the stiff shin and heel springs are integrated
@@ -69,7 +69,7 @@
   - Solver: Newton, 20 iterations, tolerance 1e-8. It converges in 1.2
     iterations a step on average; the cost is the first dense Hessian
     (J'DJ + M, 32 dofs, and its Cholesky: a quarter of a step). Measured
-    and not taken (callgrind, build/cassie-walk walk 6, with the explicit
+    and not taken (callgrind, build/mcplan-cassie-walk walk 6, with the explicit
     pairs): Newton with 1 iteration falls; 2 iterations count the same;
     jacobian="sparse" 1.15e8 per simulated s (more, not less); PGS with
     3 iterations and a projection J M^-1 J' of our own over each row's

@@ -16,6 +16,7 @@
 
 #include <mujoco/mujoco.h>
 
+#include "cassie/guard.h"
 #include "cassie/state.h"
 #include "mcplan/cassie.h"
 #include "mcplan/portable.h"
@@ -115,6 +116,26 @@ static int unit_quat(const double *q) {
   return fabs(n - 1) < 1e-3;
 }
 
+/* mj_forward from the pose, warm started from zero and then from its own
+ * answer; the answer is the warm start. */
+static void warm_start(cas_ctx *c, cas_state *n) {
+  const mjModel *m = c->m;
+  mjData *d = c->d;
+  d->time = n->time;
+  memcpy(d->qpos, n->qpos, sizeof n->qpos);
+  memcpy(d->qvel, n->qvel, sizeof n->qvel);
+  memcpy(d->ctrl, n->ctrl, sizeof n->ctrl);
+  memset(d->qfrc_applied, 0, sizeof(double) * (size_t)m->nv);
+  memset(d->xfrc_applied, 0, sizeof(double) * 6 * (size_t)m->nbody);
+  memset(d->qacc_warmstart, 0, sizeof(double) * (size_t)m->nv);
+  memset(d->warning, 0, sizeof d->warning);
+  for (int pass = 0; pass < 2; pass++) {
+    mj_forward(m, d);
+    memcpy(d->qacc_warmstart, d->qacc, sizeof(double) * (size_t)m->nv);
+  }
+  memcpy(n->qacc_warmstart, d->qacc, sizeof n->qacc_warmstart);
+}
+
 int cas_portable_import(cas_ctx *c, const mcp_portable *p, void *state) {
   if (!c || !c->m || !c->d || !p || !state) return MCP_ERR_ARG;
   const mjModel *m = c->m;
@@ -178,22 +199,19 @@ int cas_portable_import(cas_ctx *c, const mcp_portable *p, void *state) {
   n.push_left = p->push_left;
   n.terminal = p->fallen ? 1 : 0;
 
-  /* The unobservable part: warm-start accelerations from the pose. */
-  mjData *d = c->d;
-  d->time = n.time;
-  memcpy(d->qpos, n.qpos, sizeof n.qpos);
-  memcpy(d->qvel, n.qvel, sizeof n.qvel);
-  memcpy(d->ctrl, n.ctrl, sizeof n.ctrl);
-  memset(d->qfrc_applied, 0, sizeof(double) * (size_t)m->nv);
-  memset(d->xfrc_applied, 0, sizeof(double) * 6 * (size_t)m->nbody);
-  memset(d->qacc_warmstart, 0, sizeof(double) * (size_t)m->nv);
-  memset(d->warning, 0, sizeof d->warning);
-  for (int pass = 0; pass < 2; pass++) {
-    mj_forward(m, d);
-    memcpy(d->qacc_warmstart, d->qacc, sizeof(double) * (size_t)m->nv);
+  /* The unobservable part: warm-start accelerations from the pose. A pose
+   * MuJoCo cannot handle (mju_error) is a bad state, not the end of the
+   * process (src/cassie/guard.h). */
+  jmp_buf jb;
+  jmp_buf *outer = cas_guard_arm(&jb);
+  if (setjmp(jb)) {
+    cas_guard_disarm(outer);
+    cas_guard_recover(c->d);
+    return MCP_ERR_STATE;
   }
-  if (!all_finite(d->qacc, m->nv)) return MCP_ERR_STATE;
-  memcpy(n.qacc_warmstart, d->qacc, sizeof n.qacc_warmstart);
+  warm_start(c, &n);
+  cas_guard_disarm(outer);
+  if (!all_finite(n.qacc_warmstart, CAS_NV)) return MCP_ERR_STATE;
   memcpy(state, &n, sizeof n);
   return MCP_OK;
 }

@@ -1,11 +1,11 @@
-/* lcm-log-svg: the picture of a run recorded with lcm-logger, the same one
+/* mcplan-log-svg: the picture of a run recorded with lcm-logger, the same one
  * `mcplan-run --svg` (and `mcplan-sim --svg`) draws.
- *   lcm-log-svg LOG OUT.svg [--model FILE] [--ch-state NAME]
+ *   mcplan-log-svg LOG OUT.svg [--model FILE] [--ch-state NAME]
  *               [--ch-status NAME] [--ch-terrain NAME]
  * The world is rebuilt from the first terrain message: from its generator
  * and seed when they give its lists back exactly, else from the lists
- * (a terrain file, a robot's measured terrain); each logged state is then advanced through its cycle with the
- * action that ran (mcp_world_cycle, sampled every 0.02 s as mcplan-run
+ * (a terrain file, a robot's measured terrain); each logged state is then
+ * advanced through its cycle with the action that ran (mcp_world_cycle, sampled every 0.02 s as mcplan-run
  * does), so a noiseless run gives exactly mcplan-run's picture. With
  * --noise the world's impulses are not in the log: the paths within each
  * cycle are then the noiseless ones from each logged state.
@@ -47,13 +47,13 @@ int main(int argc, char **argv) {
     }
   }
   if (!log_path || !out_path) {
-    fprintf(stderr, "usage: lcm-log-svg LOG OUT.svg [--model FILE] [--ch-state NAME] "
+    fprintf(stderr, "usage: mcplan-log-svg LOG OUT.svg [--model FILE] [--ch-state NAME] "
                     "[--ch-status NAME] [--ch-terrain NAME]\n");
     return 2;
   }
   lcm_eventlog_t *log = lcm_eventlog_create(log_path, "r");
   if (!log) {
-    fprintf(stderr, "lcm-log-svg: cannot read %s\n", log_path);
+    fprintf(stderr, "mcplan-log-svg: cannot read %s\n", log_path);
     return 1;
   }
   static mcplan_terrain_t terrain;
@@ -92,7 +92,7 @@ int main(int argc, char **argv) {
         if (mlcm_terrain_get(&terrain, &lists) == MLCM_ACCEPT)
           world = mcp_world_create_on(&wc, &lists, why, sizeof why);
         if (!world) {
-          fprintf(stderr, "lcm-log-svg: cannot rebuild the world: %s\n", why);
+          fprintf(stderr, "mcplan-log-svg: cannot rebuild the world: %s\n", why);
           return 1;
         }
       }
@@ -126,7 +126,7 @@ int main(int argc, char **argv) {
   }
   lcm_eventlog_destroy(log);
   if (!have_terrain || ncyc == 0) {
-    fprintf(stderr, "lcm-log-svg: no terrain message or no states in %s\n", log_path);
+    fprintf(stderr, "mcplan-log-svg: no terrain message or no states in %s\n", log_path);
     return 1;
   }
 
@@ -145,7 +145,7 @@ int main(int argc, char **argv) {
     mcp_features acc = {0};
     if (mcp_world_cycle(world, state, cyc[i].executing, 0, NULL, &acc, sample_dt,
                         on_sample, &rec) != MCP_OK) {
-      fprintf(stderr, "lcm-log-svg: cycle %d does not replay\n", cyc[i].cycle);
+      fprintf(stderr, "mcplan-log-svg: cycle %d does not replay\n", cyc[i].cycle);
       return 1;
     }
     fell = acc.terminal;
@@ -160,10 +160,10 @@ int main(int argc, char **argv) {
   if (!f || mcp_svg_write(f, &rec, world,
                           strcmp(dom->name, "cassie") ? MCP_SVG_SIDE : MCP_SVG_TOP,
                           title) || fclose(f)) {
-    fprintf(stderr, "lcm-log-svg: cannot write %s\n", out_path);
+    fprintf(stderr, "mcplan-log-svg: cannot write %s\n", out_path);
     return 1;
   }
-  printf("lcm-log-svg: %d cycles of run %016llx%s%s -> %s", ncyc,
+  printf("mcplan-log-svg: %d cycles of run %016llx%s%s -> %s", ncyc,
          (unsigned long long)run_id, fell ? " (fell)" : "",
          gaps ? " (with missing cycles)" : "", out_path);
   if (bad) printf(" (%ld malformed messages skipped)", bad);

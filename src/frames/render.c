@@ -6,7 +6,7 @@
 #include <GLFW/glfw3.h>
 
 #include "mcplan/cassie.h"
-#include "frames.h"
+#include "mcplan/frames.h"
 
 /* Mesa's drivers keep a few small allocations to the end of the process
  * and are unloaded by then, so LeakSanitizer reports them from an unknown
@@ -26,16 +26,8 @@ static void on_glfw_error(int code, const char *msg) {
   snprintf(gl_error, sizeof gl_error, "GLFW error %d: %s", code, msg);
 }
 
-/* MuJoCo's own handler waits for Enter on a fatal error, which would hang
- * a test or a make run. */
-static void on_mujoco_error(const char *msg) {
-  fprintf(stderr, "MuJoCo error: %s\n", msg);
-  exit(1);
-}
-
 int frm_gl_open(char *why, size_t n) {
   if (gl_window) return 0;
-  mju_user_error = on_mujoco_error;
   gl_error[0] = 0;
   glfwSetErrorCallback(on_glfw_error);
   int ok;
@@ -48,7 +40,7 @@ int frm_gl_open(char *why, size_t n) {
    * the window only carries the context. */
   glfwWindowHint(GLFW_VISIBLE, GLFW_FALSE);
   glfwWindowHint(GLFW_DOUBLEBUFFER, GLFW_FALSE);
-  DRIVER(gl_window = glfwCreateWindow(64, 64, "cassie-frames", NULL, NULL));
+  DRIVER(gl_window = glfwCreateWindow(64, 64, "mcplan-frames", NULL, NULL));
   if (!gl_window) {
     snprintf(why, n, "cannot make an OpenGL context (%s)",
              gl_error[0] ? gl_error : "no reason given");
