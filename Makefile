@@ -119,7 +119,7 @@ $(BUILD)/mcplan-frames: $(BUILD)/obj/src/apps/mcplan-frames.o $(LIB_FRAMES) \
 # Tests link what they test: the core's tests link libmcplan-core alone, so
 # that the core building without MuJoCo and LCM is checked on every build.
 CASSIE_TESTS := $(filter $(BUILD)/tests/test_cassie_% $(BUILD)/tests/test_planner_threads \
-                  $(BUILD)/tests/test_episode,$(TESTS))
+                  $(BUILD)/tests/test_episode $(BUILD)/tests/test_world_terrain,$(TESTS))
 LCM_TESTS    := $(filter $(BUILD)/tests/test_lcm_% $(BUILD)/tests/test_noalloc,$(TESTS))
 FRAMES_TESTS := $(filter $(BUILD)/tests/test_frames,$(TESTS))
 # (mk/fuzz.mk links its replays, build/tests/fuzz/, itself.)
@@ -185,7 +185,9 @@ install: all
 	install -m 644 include/mcplan/*.h $(DESTDIR)$(PREFIX)/include/mcplan/
 	install -m 644 $(INSTALL_PC:%=$(BUILD)/pkgconfig/%.pc) $(DESTDIR)$(PREFIX)/lib/pkgconfig/
 	install -m 755 $(filter-out $(NOINST_APPS),$(APPS)) $(DESTDIR)$(PREFIX)/bin/
-	$(if $(wildcard models/*),install -m 644 $(wildcard models/*) $(DESTDIR)$(PREFIX)/share/mcplan/models/)
+	$(if $(wildcard models/*.*),install -m 644 $(wildcard models/*.*) $(DESTDIR)$(PREFIX)/share/mcplan/models/)
+	$(if $(wildcard models/worlds/*),install -d $(DESTDIR)$(PREFIX)/share/mcplan/models/worlds && \
+	  install -m 644 $(wildcard models/worlds/*) $(DESTDIR)$(PREFIX)/share/mcplan/models/worlds/)
 
 # Also removes what earlier versions installed (libmcplan.a).
 uninstall:

@@ -1,0 +1,190 @@
+#!/usr/bin/env bash
+# LCM tests of the robot-facing side (issue 11): a Python client, the daemon
+# planning from portable states and terrain lists only.
+#   tools/lcm-robot-test.sh SCENARIO [BUILD]   (BUILD defaults to $BUILD or build)
+# Scenarios:
+#   python    python/mcplan_watch.py (PyPI lcm in $BUILD/pyenv, lcm-gen's
+#             Python types) watches a lockstep run and decodes every cycle
+#   file      a hand-made terrain file (models/worlds/quarry.terrain) that no
+#             generator makes, known to the planner only through the terrain
+#             message, with portable states only (mcplan-sim --robot): MCDS
+#             walks the whole 30 s, blind falls
+#   yard      the same for Cassie: models/worlds/yard.terrain's boxes, the
+#             planner started on another course; MCDS walks 12 s
+#             past the first wall, no box touched, where blind runs into it
+#   portable  lockstep with portable states only equals the in-process run:
+#             biped2d (gaps, noise) byte for byte; Cassie on its course within
+#             a stated tolerance of the trace
+#   all       every scenario above
+# Each runs in its own private network namespace (lcm-netns.sh), prints what
+# it measured and exits non-zero when a check fails; 77: no namespace.
+set -u
+here=$(cd "$(dirname "$0")" && pwd)
+scenario=${1:-all}
+B=${2:-${BUILD:-build}}
+
+if [ "${MCPLAN_LCM_TEST_NS:-}" != 1 ]; then
+  if ! bash "$here/lcm-netns.sh" true 2>/dev/null; then
+    echo "lcm-robot-test: cannot create a network namespace; skipped" >&2
+    exit 77
+  fi
+  MCPLAN_LCM_TEST_NS=1 exec bash "$here/lcm-netns.sh" bash "$0" "$scenario" "$B"
+fi
+
+tmp=$(mktemp -d /tmp/mcplan-lcm-robot.XXXXXX)
+pids=()
+cleanup() {
+  for p in "${pids[@]}"; do kill -TERM "$p" 2>/dev/null; done
+  wait 2>/dev/null
+  [ -n "${KEEP:-}" ] && echo "kept $tmp" || rm -rf "$tmp"
+}
+trap cleanup EXIT
+fail=0
+check() { # check DESCRIPTION CONDITION...
+  local what=$1; shift
+  if "$@"; then echo "  ok: $what"; else echo "  FAILED: $what"; fail=1; fi
+}
+members() { sed -e 's/^{//' -e 's/}$//' -e 's/, "/\n"/g' "$1"; }
+json() { members "$1" | sed -n "s/^\"$2\": \"\{0,1\}\([^\"]*\)\"\{0,1\}\$/\1/p"; }
+wait_ready() {
+  for _ in $(seq 100); do grep -q listening "$1" 2>/dev/null && return 0; sleep 0.05; done
+  return 1
+}
+start_planner() { # start_planner LOG ARGS... ; sets $planner
+  local log=$1; shift
+  "$B/mcplan-planner" "$@" >"$log.out" 2>"$log" &
+  planner=$!
+  pids+=("$planner")
+  wait_ready "$log" || { echo "  planner did not start:"; cat "$log"; }
+}
+stop_planner() {
+  kill -TERM "$1" 2>/dev/null
+  wait "$1"
+}
+
+python() {
+  echo "python: python/mcplan_watch.py watches a lockstep run (biped2d, flat, 20 cycles)"
+  local py="$B/pyenv/bin/python"
+  if [ ! -x "$py" ] || ! "$py" -c 'import lcm' 2>/dev/null; then
+    echo "  FAILED: no venv with PyPI's lcm at $B/pyenv (make python-venv BUILD=$B)"
+    fail=1
+    return
+  fi
+  check "lcm-gen's Python types are built" [ -f "$B/gen/python/mcplan/robot_state_t.py" ]
+  local WORLD="--domain biped2d --terrain flat --seed 7"
+  start_planner "$tmp/planner.log" $WORLD --planner mcds --budget 6 --no-deadline
+  "$py" python/mcplan_watch.py --types "$B/gen/python" --idle 3 >"$tmp/watch.out" 2>&1 &
+  local watch=$!
+  pids+=("$watch")
+  sleep 1.5 # the interpreter and lcm import
+  "$B/mcplan-sim" $WORLD --planner mcds --duration 6 --lockstep --json >"$tmp/sim.json" \
+    2>"$tmp/sim.err" || fail=1
+  wait "$watch"
+  local wrc=$?
+  stop_planner "$planner"
+  sed 's/^/  /' "$tmp/watch.out" | tail -4
+  local cycles lines
+  cycles=$(json "$tmp/sim.json" cycles)
+  lines=$(grep -c '^cycle ' "$tmp/watch.out")
+  echo "  world: $cycles cycles; watcher: $lines cycle lines"
+  check "the watcher exited 0 (no cycle missing)" [ "$wrc" = 0 ]
+  check "one line for each cycle the planner answered ($cycles - 1 or more)" \
+    [ "$lines" -ge $((cycles - 1)) ]
+  check "a summary" grep -q '^summary: biped2d' "$tmp/watch.out"
+  check "the watcher's x agrees with the world's distance" \
+    [ "$(awk '/^cycle/ { x = $4 } END { print (x > 3 ? 1 : 0) }' "$tmp/watch.out")" = 1 ]
+}
+
+# robot_run LABEL PLANNER_ARGS -- SIM_ARGS: a lockstep run of mcplan-sim
+# --robot against a planner started with PLANNER_ARGS; $tmp/LABEL.json and
+# $tmp/LABEL.planner.json.
+robot_run() {
+  local label=$1; shift
+  local pargs=()
+  while [ "$1" != "--" ]; do pargs+=("$1"); shift; done
+  shift
+  start_planner "$tmp/$label.planner.log" "${pargs[@]}" --no-deadline --json
+  "$B/mcplan-sim" --robot --lockstep --json "$@" >"$tmp/$label.json" 2>"$tmp/$label.err" || fail=1
+  stop_planner "$planner"
+  cp "$tmp/$label.planner.log.out" "$tmp/$label.planner.json"
+}
+
+file() {
+  echo "file: models/worlds/quarry.terrain through messages only (mcplan-sim --robot)"
+  local f=models/worlds/quarry.terrain p
+  for p in mcds blind; do
+    # The planner's flags name another terrain (gaps, seed 1): it must take
+    # the ground from the terrain message.
+    robot_run "$p" --domain biped2d --planner "$p" --seed 5 --       --domain biped2d --terrain-file "$f" --planner "$p" --seed 5 --duration 30
+    echo "  $p: success $(json "$tmp/$p.json" success), fell at $(json "$tmp/$p.json" fell_at),"          "$(json "$tmp/$p.json" cycles) cycles, distance $(json "$tmp/$p.json" distance) m;"          "planner: $(json "$tmp/$p.planner.json" planned) planned, $(json "$tmp/$p.planner.json" from_portable) from portable states"
+  done
+  grep -h "rebuilding" "$tmp/mcds.planner.log" | sed 's/^/  /'
+  check "the planner rebuilt its model from the message's lists"     grep -q "rebuilding the model on it" "$tmp/mcds.planner.log"
+  check "MCDS walked the whole 30 s" [ "$(json "$tmp/mcds.json" success)" = true ]
+  check "MCDS: 100 cycles" [ "$(json "$tmp/mcds.json" cycles)" = 100 ]
+  check "MCDS: every cycle answered" [ "$(json "$tmp/mcds.json" action_misses)" = 0 ]
+  check "MCDS: every state planned from its portable part"     [ "$(json "$tmp/mcds.planner.json" from_portable)" = "$(json "$tmp/mcds.planner.json" planned)" ]
+  check "blind fell" [ "$(json "$tmp/blind.json" success)" = false ]
+}
+
+# trace_diff A.csv B.csv: the largest |difference| of x, z and vx over the
+# cycles both have, and whether the action columns agree.
+trace_diff() {
+  awk -F, 'NR == FNR { if (FNR > 1) { x[$1] = $4; z[$1] = $6; v[$1] = $8; a[$1] = $3 }; next }
+           FNR > 1 && ($1 in x) { n++; d = $4 - x[$1]; if (d < 0) d = -d; if (d > m) m = d;
+             d = $6 - z[$1]; if (d < 0) d = -d; if (d > m) m = d;
+             d = $8 - v[$1]; if (d < 0) d = -d; if (d > m) m = d;
+             if ($3 != a[$1]) bad++ }
+           END { printf "%d %.3g %d\n", n, m, bad + 0 }' "$1" "$2"
+}
+
+portable() {
+  echo "portable: lockstep with portable states only against the in-process run"
+  local w="--domain biped2d --terrain gaps --terrain-seed 7 --seed 7"
+  local plan="--planner mcds --budget 10 --horizon 3 --noise 0.05"
+  "$B/mcplan-run" $w $plan --duration 9 --trace "$tmp/run.csv" --json >"$tmp/run.json" || fail=1
+  robot_run b2d --domain biped2d --planner mcds --budget 10 --horizon 3 --seed 7 --     $w $plan --duration 9 --trace "$tmp/b2d.csv"
+  echo "  biped2d: $(json "$tmp/b2d.json" cycles) cycles, $(json "$tmp/b2d.planner.json" from_portable) from portable states"
+  check "biped2d: the same trace as mcplan-run, byte for byte" cmp -s "$tmp/run.csv" "$tmp/b2d.csv"
+  check "biped2d: every state from its portable part"     [ "$(json "$tmp/b2d.planner.json" from_portable)" = "$(json "$tmp/b2d.planner.json" planned)" ]
+  # Cassie: the warm start is recomputed; the planner is started on another
+  # course (seed 1) and takes the boxes from the terrain message.
+  local cw="--domain cassie --terrain course --terrain-seed 3 --seed 3"
+  local cplan="--planner mcds --budget 1.5 --horizon 1.5"
+  "$B/mcplan-run" $cw $cplan --duration 3 --trace "$tmp/crun.csv" --json >"$tmp/crun.json" || fail=1
+  robot_run cas --domain cassie --seed 3 $cplan -- $cw $cplan --duration 3 --trace "$tmp/cas.csv"
+  local d; d=$(trace_diff "$tmp/crun.csv" "$tmp/cas.csv")
+  echo "  cassie: $(json "$tmp/cas.json" cycles) cycles, $(json "$tmp/cas.planner.json" from_portable) from portable states;"        "cycles compared, largest x/z/vx difference, actions differing: $d"
+  check "cassie: every state from its portable part"     [ "$(json "$tmp/cas.planner.json" from_portable)" = "$(json "$tmp/cas.planner.json" planned)" ]
+  check "cassie: 10 cycles compared" [ "$(echo "$d" | cut -d' ' -f1)" -ge 10 ]
+  check "cassie: the same actions" [ "$(echo "$d" | cut -d' ' -f3)" = 0 ]
+  check "cassie: trace within 1e-6 (m, m/s) of mcplan-run's"     awk -v m="$(echo "$d" | cut -d' ' -f2)" 'BEGIN { exit !(m <= 1e-6) }'
+}
+
+yard() {
+  echo "yard: models/worlds/yard.terrain (Cassie boxes) through messages only"
+  local f=models/worlds/yard.terrain
+  local mcds="--planner mcds --horizon 4.5 --budget 30 --threads 2 --seed 1"
+  robot_run ymcds --domain cassie $mcds -- --domain cassie --terrain-file "$f" $mcds --duration 12
+  robot_run yblind --domain cassie --planner blind -- --domain cassie --terrain-file "$f" --planner blind --duration 12
+  local p
+  for p in ymcds yblind; do
+    echo "  $p: success $(json "$tmp/$p.json" success), fell at $(json "$tmp/$p.json" fell_at)," \
+         "$(json "$tmp/$p.json" cycles) cycles, distance $(json "$tmp/$p.json" distance) m;" \
+         "planner: $(json "$tmp/$p.planner.json" planned) planned, $(json "$tmp/$p.planner.json" from_portable) from portable states"
+  done
+  check "the planner rebuilt its model from the message's boxes" \
+    grep -q "0 platforms and 14 boxes\|1 platforms and 14 boxes" "$tmp/ymcds.planner.log"
+  check "MCDS: 12 s without touching a box (past the first wall)" [ "$(json "$tmp/ymcds.json" success)" = true ]
+  check "MCDS: every state planned from its portable part" \
+    [ "$(json "$tmp/ymcds.planner.json" from_portable)" = "$(json "$tmp/ymcds.planner.json" planned)" ]
+  check "blind ran into a box" [ "$(json "$tmp/yblind.json" success)" = false ]
+}
+
+case "$scenario" in
+  all) for s in python file yard portable; do "$s"; done ;;
+  python|file|yard|portable) "$scenario" ;;
+  *) echo "unknown scenario '$scenario'" >&2; exit 2 ;;
+esac
+[ "$fail" = 0 ] && echo "ok" || echo "FAILED"
+exit "$fail"
