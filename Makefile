@@ -63,7 +63,7 @@ include $(sort $(wildcard mk/*.mk))
 LIB_OBJ  := $(call obj,$(LIB_SRC)) $(GEN_SRC:%.c=%.o)
 APPS     := $(APP_SRC:src/apps/%.c=$(BUILD)/%)
 # Built for development, not installed (it reads private headers).
-NOINST_APPS := $(BUILD)/mcplan-cassie-walk
+NOINST_APPS := $(BUILD)/mcplan-cassie-walk $(BUILD)/mcplan-robot-agree
 TESTS    := $(TEST_SRC:tests/%.c=$(BUILD)/tests/%)
 SUP_OBJ  := $(call obj,$(SUP_SRC))
 # Tests count allocations by wrapping the allocator (tests/support/alloc.c).
@@ -104,7 +104,7 @@ LINK    = $(CC) $(SANFLAGS) $(LDFLAGS) $(WORLDS) $(filter %.o,$^) $(filter %.a,$
 
 # What each program links. A new program must be added to one list (make
 # says "No rule" otherwise).
-CASSIE_APPS := run experiment bench cassie-walk
+CASSIE_APPS := run experiment bench cassie-walk robot-agree
 LCM_APPS    := planner sim log-svg
 $(CASSIE_APPS:%=$(BUILD)/mcplan-%): $(BUILD)/mcplan-%: $(BUILD)/obj/src/apps/mcplan-%.o \
                                     $(LIB_CASSIE) $(LIB_CORE)

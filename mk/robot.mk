@@ -22,12 +22,8 @@ all test-build: $(PY_TYPES)
 # The Python client's test (tests/test_lcm_robot_integration.c) needs it.
 test-build: $(PY_VENV)/.stamp
 
-# The portable-state measurement tool (tools/robot-agree.c) and the
-# measurements of issue 11 (tools/robot-measure.sh; not in make test).
-$(BUILD)/robot-agree: $(BUILD)/obj/tools/robot-agree.o $(LIB_CASSIE) $(LIB_CORE)
-	$(LINK)
-all test-build: $(BUILD)/robot-agree
--include $(BUILD)/obj/tools/robot-agree.d
+# The portable-state measurement program (src/apps/mcplan-robot-agree.c,
+# built, not installed) and the measurements of issue 11 (tools/robot-measure.sh; not in make test).
 .PHONY: robot-measure
 robot-measure: all
 	bash tools/robot-measure.sh $(BUILD)

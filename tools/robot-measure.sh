@@ -5,7 +5,7 @@
 # Parts (default: all three):
 #   agree   over 100 cycles, how often the action planned from the portable
 #           state differs from the one planned from the exact snapshot
-#           (build/robot-agree: biped2d on gaps and on the quarry file with
+#           (build/mcplan-robot-agree: biped2d on gaps and on the quarry file with
 #           noise, Cassie flat with noise and on its course)
 #   ways    50 MCDS runs on gap terrains (terrain seed = seed = trial 1..50)
 #           over LCM each way: states with the snapshot (mcplan-sim) and
@@ -48,13 +48,13 @@ agree() {
              "--domain biped2d --terrain-file models/worlds/quarry.terrain --seed 1 --budget $budget --noise 0.05" \
              "--domain cassie --terrain flat --seed 3 --budget 3 --horizon 1.5 --noise 0.05" \
              "--domain cassie --terrain course --terrain-seed 3 --seed 3 --budget 10 --horizon 1.5"; do
-    "$B/robot-agree" $cfg --cycles 100 >"$tmp/a.json" || { echo "robot-agree failed: $cfg"; return 1; }
+    "$B/mcplan-robot-agree" $cfg --cycles 100 >"$tmp/a.json" || { echo "mcplan-robot-agree failed: $cfg"; return 1; }
     local j=$tmp/a.json lo hi
     lo=$(members "$j" | sed -n 's/^"ci95": \[\([^,]*\),.*/\1/p')
     hi=$(members "$j" | sed -n 's/^"ci95": \[[^,]*, \([^]]*\)\]/\1/p')
     # the terrain seed as given (flat has none)
     local ts; ts=$(echo "$cfg" | sed -n 's/.*--terrain-seed \([0-9]*\).*/\1/p')
-    echo "$(json $j domain),$(json $j terrain),${ts:-},$(json $j planner),$(json $j budget),$(json $j horizon),$(json $j noise),$(json $j seed),$(json $j cycles),$(json $j differ),$lo,$hi,$(json $j max_position_gap_after_cycle_m),build/robot-agree $cfg --cycles 100" >>"$f"
+    echo "$(json $j domain),$(json $j terrain),${ts:-},$(json $j planner),$(json $j budget),$(json $j horizon),$(json $j noise),$(json $j seed),$(json $j cycles),$(json $j differ),$lo,$hi,$(json $j max_position_gap_after_cycle_m),build/mcplan-robot-agree $cfg --cycles 100" >>"$f"
     echo "agree: $(json $j domain) $(json $j terrain): $(json $j differ) of $(json $j cycles) cycles differ ($(wilson "$(json $j differ)" "$(json $j cycles)")), largest gap after a cycle $(json $j max_position_gap_after_cycle_m) m"
   done
 }

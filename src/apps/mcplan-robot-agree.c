@@ -1,6 +1,6 @@
-/* robot-agree: how often the action planned from a portable state differs
+/* mcplan-robot-agree: how often the action planned from a portable state differs
  * from the one planned from the exact snapshot (issue 11).
- *   robot-agree [mcplan-run's flags] [--cycles N]
+ *   mcplan-robot-agree [mcplan-run's flags] [--cycles N]
  * One world walks N cycles (mcplan-run's world, noise and seeds); at every
  * boundary two planners with the same configuration and seed plan, one
  * from the snapshot, one from the state rebuilt from its portable form
@@ -14,24 +14,11 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "mcplan/experiment.h"
 #include "mcplan/opts.h"
 #include "mcplan/planner.h"
 #include "mcplan/portable.h"
 #include "mcplan/runtime.h"
-
-static void wilson(int k, int n, double *lo, double *hi) {
-  if (n == 0) {
-    *lo = 0;
-    *hi = 1;
-    return;
-  }
-  const double z = 1.959963984540054;
-  double p = (double)k / n, z2 = z * z / n;
-  double c = (p + z2 / 2) / (1 + z2);
-  double h = z * sqrt(p * (1 - p) / n + z * z / (4.0 * n * n)) / (1 + z2);
-  *lo = fmax(0, c - h);
-  *hi = fmin(1, c + h);
-}
 
 static void *alloc64(size_t n) { return aligned_alloc(64, (n + 63) / 64 * 64); }
 
@@ -112,7 +99,7 @@ int main(int argc, char **argv) {
     if (acc.terminal) break;
   }
   double lo, hi;
-  wilson(differ, done, &lo, &hi);
+  mcp_exp_wilson(differ, done, 1.959963984540054, &lo, &hi);
   printf("{\"domain\": \"%s\", \"terrain\": \"%s\", \"planner\": \"%s\", "
          "\"budget\": %g, \"horizon\": %g, \"noise\": %g, \"seed\": %llu, "
          "\"cycles\": %d, \"differ\": %d, \"differ_share\": %.4f, "
