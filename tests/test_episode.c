@@ -61,11 +61,19 @@ static mcp_episode_result run(const char *terrain, uint64_t tseed,
 }
 
 /* The paper's result at its defaults (30 s budget, 3 s horizon,
- * deterministic world): on gap terrains where the blind walker falls,
- * MCDS walks the full 30 s on most of 20 of them. */
+ * deterministic world): on 20 gap terrains where the blind walker falls,
+ * MCDS walks the full 30 s on every one (200/200 in the README's Figure 3
+ * run). Success alone does not tell MCDS from UCT (UCT also reaches 100 %
+ * there), so the test also asks for what only MCDS's search gives: on the
+ * first five of those terrains its velocity error is under half UCT's
+ * (README: 0.152 against 0.559 m/s over 200 trials). A UCT dressed up as
+ * MCDS would fail that; the unit tests in test_planner_search.c pin the
+ * mechanisms (incumbent kept, ties keep it, rollouts repeat the
+ * discrepancy's action). */
 static void test_mcds_crosses_gaps_blind_cannot(void **st) {
   (void)st;
-  int tried = 0, blind_falls = 0, mcds_ok = 0;
+  int tried = 0, blind_falls = 0, mcds_ok = 0, paired = 0;
+  double mcds_err = 0, uct_err = 0;
   for (uint64_t s = 1; tried < 20 && s < 200; s++) {
     mcp_episode_result b = run("gaps", s, MCP_PLANNER_BLIND, 1, 0, 30);
     if (b.success) continue;
@@ -74,11 +82,21 @@ static void test_mcds_crosses_gaps_blind_cannot(void **st) {
     mcp_episode_result m = run("gaps", s, MCP_PLANNER_MCDS, 1, 0, 30);
     mcds_ok += m.success;
     assert_true(m.sim_seconds_per_cycle_max <= 30.0 + 1e-9);
+    if (paired < 5 && m.success) {
+      mcp_episode_result u = run("gaps", s, MCP_PLANNER_UCT, 1, 0, 30);
+      assert_true(u.success);
+      mcds_err += m.rms_velocity_error;
+      uct_err += u.rms_velocity_error;
+      paired++;
+    }
   }
-  print_message("MCDS succeeded on %d of %d gap terrains where the blind walk fell\n",
-                mcds_ok, tried);
+  print_message("MCDS succeeded on %d of %d gap terrains where the blind walk fell; "
+                "velocity error over %d of them: MCDS %.3f, UCT %.3f m/s\n",
+                mcds_ok, tried, paired, mcds_err / paired, uct_err / paired);
   assert_int_equal(tried, 20);
-  assert_true(mcds_ok > tried / 2);
+  assert_int_equal(mcds_ok, tried);
+  assert_int_equal(paired, 5);
+  assert_true(mcds_err < 0.5 * uct_err);
 }
 
 static int same_but_wall(const mcp_episode_result *a, const mcp_episode_result *b) {
