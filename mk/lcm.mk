@@ -38,9 +38,11 @@ lcm-jar: $(LCM_JAR)
 # Debian's lcm-spy script passes -Xincgc, which Java 9 and later refuse, so
 # the spy's main class is started directly, with our types on the class
 # path (jchart2d draws its charts when installed).
-LCM_SPY_CP := /usr/share/java/lcm.jar$(if $(wildcard /usr/share/java/jchart2d.jar),:/usr/share/java/jchart2d.jar):$(LCM_JAR)
+# The plan view plugin (mk/spy.mk) is on the class path too.
+SPY_JAR := $(BUILD)/gen/mcplan-spy.jar
+LCM_SPY_CP := /usr/share/java/lcm.jar$(if $(wildcard /usr/share/java/jchart2d.jar),:/usr/share/java/jchart2d.jar):$(LCM_JAR):$(SPY_JAR)
 LCM_SPY := java -Djava.net.preferIPv4Stack=true -Xmx128m -cp $(LCM_SPY_CP) lcm.spy.Spy
-spy: $(LCM_JAR)
+spy: $(LCM_JAR) $(SPY_JAR)
 	$(LCM_SPY) $(if $(LCM_URL),--lcm-url='$(LCM_URL)')
 
 LCM_DEMO_ARGS ?= --domain biped2d --planner mcds --terrain gaps \

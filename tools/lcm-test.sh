@@ -204,8 +204,8 @@ spy() {
   local cp=/usr/share/java/lcm.jar
   [ -f /usr/share/java/jchart2d.jar ] && cp=$cp:/usr/share/java/jchart2d.jar
   check "the types jar exists" [ -s "$jar" ]
-  check "the jar holds the four mcplan types" \
-    [ "$(jar tf "$jar" | grep -c '^mcplan/.*_t\.class$')" = 4 ]
+  check "the jar holds the five mcplan types" \
+    [ "$(jar tf "$jar" | grep -c '^mcplan/.*_t\.class$')" = 5 ]
   start_planner "$tmp/planner.log" $WORLD --planner blind
   timeout 8 xvfb-run -a java -Djava.net.preferIPv4Stack=true -Xmx128m \
     -cp "$cp:$jar" lcm.spy.Spy >"$tmp/spy.out" 2>&1 &
@@ -220,7 +220,7 @@ spy() {
     -cp "$cp" lcm.spy.Spy >"$tmp/spy0.out" 2>&1
   sed 's/^/  spy: /' "$tmp/spy.out"
   check "lcm-spy ran until stopped (timeout, status 124)" [ "$rc" = 124 ]
-  check "lcm-spy found our 4 types" grep -q "Found 4 LCM types" "$tmp/spy.out"
+  check "lcm-spy found our 5 types" grep -q "Found 5 LCM types" "$tmp/spy.out"
   check "without the jar it finds none" grep -q "Found 0 LCM types" "$tmp/spy0.out"
   check "no Java exception" bash -c "! grep -q Exception '$tmp/spy.out'"
 }

@@ -135,6 +135,7 @@ void mcp_planner_cfg_default(mcp_planner_cfg *cfg, mcp_planner_kind kind);
 typedef struct mcp_cycle_stats {
   double sim_seconds;  /* simulated seconds spent (<= budget) */
   int rollouts;
+  int falls;           /* of them, how many ended in a terminal state */
   int nodes_used;
   int nodes_free;
   int high_water;      /* most nodes ever in use since init */
@@ -220,6 +221,17 @@ int mcp_planner_plan(mcp_planner *p, const void *state, int executing,
                      mcp_cycle_stats *stats);
 
 const mcp_planner_cfg *mcp_planner_cfg_of(const mcp_planner *p);
+
+/* For monitoring (the predicted path people see): the states along `plan`
+ * (`len` actions: the last cycle's stats.best_plan) as that cycle's search
+ * holds them. states[0] is the predicted state at the next boundary (the
+ * tree's root), states[k] the state at the end of plan[k - 1]. Nothing is
+ * simulated, allocated or changed; the pointers stay valid until the next
+ * mcp_planner_plan or mcp_planner_reset. Returns how many were written, at
+ * most `max`: fewer than len + 1 where the tree does not hold the plan,
+ * and 0 for the blind planner (it keeps no tree) or before any cycle. */
+int mcp_planner_plan_states(const mcp_planner *p, const int *plan, int len,
+                            const void **states, int max);
 
 #ifdef __cplusplus
 }

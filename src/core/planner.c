@@ -173,6 +173,26 @@ void mcp_planner_reset(mcp_planner *p) {
 
 const mcp_planner_cfg *mcp_planner_cfg_of(const mcp_planner *p) { return &p->cfg; }
 
+int mcp_planner_plan_states(const mcp_planner *p, const int *plan, int len,
+                            const void **states, int max) {
+  /* Read-only: a walk down the tree from the root along the plan's
+   * actions, stopping where the tree does not hold the next segment. */
+  if (!p || !states || max <= 0 || p->cfg.kind == MCP_PLANNER_BLIND) return 0;
+  const mcp_pool *pl = &p->pool;
+  if (pl->used <= 0 || !(pl->node[0].flags & MCP_NODE_SIM)) return 0;
+  int n = 0, node = 0;
+  states[n++] = mcp_pool_state(pl, 0);
+  for (int k = 0; plan && k < len && n < max; k++) {
+    const mcp_node *nd = &pl->node[node];
+    if (nd->child < 0 || plan[k] < 0 || plan[k] >= p->n_actions) break;
+    int c = nd->child + plan[k];
+    if (!(pl->node[c].flags & MCP_NODE_SIM)) break;
+    states[n++] = mcp_pool_state(pl, c);
+    node = c;
+  }
+  return n;
+}
+
 int mcp_planner_plan(mcp_planner *p, const void *state, int executing,
                      const mcp_clock *clock, int *action,
                      mcp_cycle_stats *stats) {
@@ -204,6 +224,7 @@ int mcp_planner_plan(mcp_planner *p, const void *state, int executing,
   mcp_budget_settle(&p->budget, granted, f.time);
 
   p->rollouts = 0;
+  p->falls = 0;
   if (p->cfg.kind == MCP_PLANNER_UCT)
     uct_plan(p, executing, f.terminal != 0, action, st);
   else
@@ -211,6 +232,7 @@ int mcp_planner_plan(mcp_planner *p, const void *state, int executing,
 
   st->sim_seconds = p->budget.used;
   st->rollouts = p->rollouts;
+  st->falls = p->falls;
   st->nodes_used = p->pool.used;
   st->nodes_free = p->pool.cap - p->pool.used;
   st->high_water = p->pool.high_water;

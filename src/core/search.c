@@ -164,6 +164,7 @@ mcp_end mcp_search(mcp_planner *p, const mcp_search_ops *ops,
       mcp_job *j = &p->job[i];
       settle(p, j, from[i]);
       if (j->terminal || j->done == j->n_want) {
+        if (j->terminal) p->falls++;
         ops->done(p, j);
         p->pool.node[j->slot[0]].flags &= (unsigned char)~MCP_NODE_TAKEN;
       } else if (j->late) {

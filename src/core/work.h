@@ -72,6 +72,7 @@ struct mcp_planner {
 
   /* This cycle. */
   int rollouts;
+  int falls;              /* complete rollouts that ended terminal */
   int batch;
   int n_jobs;
   mcp_job *job;           /* batch slots */

@@ -6,6 +6,7 @@
 #include <string.h>
 
 #include "lcm/msg.h"
+#include "lcm/plan.h"
 #include "mcplan/opts.h"
 
 void mlcm_cli_default(mlcm_cli *c) {
@@ -14,14 +15,16 @@ void mlcm_cli_default(mlcm_cli *c) {
   c->ch_action = MLCM_CH_ACTION;
   c->ch_status = MLCM_CH_STATUS;
   c->ch_terrain = MLCM_CH_TERRAIN;
+  c->ch_plan = MLCM_CH_PLAN;
 }
 
 int mlcm_cli_parse_one(mlcm_cli *c, int argc, char **argv, int *i, char *err,
                        size_t n) {
   static const char *const flags[] = {"--lcm-url", "--ch-state", "--ch-action",
-                                      "--ch-status", "--ch-terrain", NULL};
+                                      "--ch-status", "--ch-terrain",
+                                      "--ch-plan", NULL};
   const char **slots[] = {&c->url, &c->ch_state, &c->ch_action, &c->ch_status,
-                          &c->ch_terrain};
+                          &c->ch_terrain, &c->ch_plan};
   for (int k = 0; flags[k]; k++) {
     if (strcmp(argv[*i], flags[k])) continue;
     if (*i + 1 >= argc || !argv[*i + 1][0]) {
@@ -40,7 +43,8 @@ const char *mlcm_cli_usage(void) {
          "  --ch-state NAME           state channel (" MLCM_CH_STATE ")\n"
          "  --ch-action NAME          action channel (" MLCM_CH_ACTION ")\n"
          "  --ch-status NAME          planner status channel (" MLCM_CH_STATUS ")\n"
-         "  --ch-terrain NAME         terrain channel (" MLCM_CH_TERRAIN ")\n";
+         "  --ch-terrain NAME         terrain channel (" MLCM_CH_TERRAIN ")\n"
+         "  --ch-plan NAME            the planner's predicted path (" MLCM_CH_PLAN ")\n";
 }
 
 struct _lcm_t *mlcm_cli_open(const mlcm_cli *c, const char *prog) {

@@ -7,6 +7,7 @@
 typedef struct mlcm_cli {
   const char *url; /* NULL: LCM's default (LCM_DEFAULT_URL or udpm) */
   const char *ch_state, *ch_action, *ch_status, *ch_terrain;
+  const char *ch_plan; /* the planner's intention, for people (lcm/plan.h) */
 } mlcm_cli;
 
 void mlcm_cli_default(mlcm_cli *c);

@@ -4,6 +4,7 @@
 #include <string.h>
 #include <time.h>
 
+#include "lcm/plan.h"
 #include "lcm/terrain.h"
 
 const char *mlcm_rej_name(int r) {
@@ -24,12 +25,15 @@ int mlcm_msg_max_encoded(void) {
   static mcplan_action_cmd_t a;
   static mcplan_planner_status_t p;
   static mcplan_terrain_t t;
+  static mcplan_planner_plan_t pl;
   int n = mcplan_robot_state_t_encoded_size(&s);
   int k = mcplan_action_cmd_t_encoded_size(&a);
   if (k > n) n = k;
   k = mcplan_planner_status_t_encoded_size(&p);
   if (k > n) n = k;
   k = mcplan_terrain_t_encoded_size(&t);
+  if (k > n) n = k;
+  k = mcplan_planner_plan_t_encoded_size(&pl);
   if (k > n) n = k;
   return n;
 }

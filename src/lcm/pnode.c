@@ -6,6 +6,7 @@
 #include <string.h>
 
 #include "lcm/io.h"
+#include "lcm/plan.h"
 #include "lcm/terrain.h"
 #include "mcplan/runtime.h"
 
@@ -55,6 +56,8 @@ struct mlcm_pnode {
   mcplan_terrain_t in_terrain, own_terrain;
   mcplan_action_cmd_t out_action;
   mcplan_planner_status_t out_status;
+  mcplan_planner_plan_t out_plan;
+  const void *plan_states[MCPLAN_PLANNER_PLAN_T_MAX_POINTS];
   uint8_t *enc;
   int enc_size;
 };
@@ -362,6 +365,15 @@ static int plan_pending(mlcm_pnode *n) {
                    &n->counts);
   publish_encoded(n, n->cfg.lcm.ch_status,
                   mcplan_planner_status_t_encode(n->enc, 0, n->enc_size, &n->out_status));
+  /* For people: the best plan's path, from the states the search holds. */
+  int ns = mcp_planner_plan_states(n->planner, st.best_plan, st.best_len,
+                                   n->plan_states, MCPLAN_PLANNER_PLAN_T_MAX_POINTS);
+  mlcm_plan_src src = {n->dom, &n->pcfg, n->run_id, n->terrain_id,
+                       n->pending_cycle, n->pending, n->pending_exec, action,
+                       &st, n->plan_states, ns, wall, met};
+  mlcm_plan_fill(&n->out_plan, &src);
+  publish_encoded(n, n->cfg.lcm.ch_plan,
+                  mcplan_planner_plan_t_encode(n->enc, 0, n->enc_size, &n->out_plan));
   if (n->cfg.verbose)
     fprintf(stderr, "cycle %d: %s -> %s, %.1f sim s, %d rollouts, %.2f ms%s\n",
             n->pending_cycle, n->dom->action_names[n->pending_exec],
