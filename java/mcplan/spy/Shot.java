@@ -79,6 +79,15 @@ public final class Shot {
     return type.cast(f.get(o));
   }
 
+  static double[] field(Object o, String name) {
+    try {
+      Object v = o.getClass().getField(name).get(o);
+      return v instanceof double[] ? (double[]) v : null;
+    } catch (ReflectiveOperationException e) {
+      return null;
+    }
+  }
+
   static PlanView findView(Component c) {
     if (c instanceof PlanView) return (PlanView) c;
     if (c instanceof Container)
@@ -216,8 +225,10 @@ public final class Shot {
     int failures0 = failures;
     int drawnBlank = ink.run(blank, false);
     failures = failures0;
-    check("the robot, ground and plan checks pass (" + drawn + " of 3), and fail on an empty picture ("
-        + drawnBlank + " of 3 pass there)", drawn == 3 && drawnBlank == 0);
+    int want = ink.expected();
+    check("the robot, ground and plan checks pass (" + drawn + " of " + want
+        + "), and fail on an empty picture (" + drawnBlank + " pass there)",
+        drawn == want && drawnBlank == 0);
 
     spy.getClass(); // lcm-spy stays up until here
     System.exit(failures == 0 ? 0 : 1);
@@ -257,13 +268,34 @@ public final class Shot {
       if (print) check(what, ok);
     }
 
-    /** Runs every check on `image`; returns how many of the three ink
-     * checks (robot, ground, plan) passed. */
+    /** Obstacles the terrain message carries (fields of issue 11's box
+     * list, read as the plugin reads them), or 0. */
+    int boxes() {
+      try {
+        Object n = terrain.getClass().getField("n_boxes").get(terrain);
+        return n instanceof Number ? ((Number) n).intValue() : 0;
+      } catch (ReflectiveOperationException e) {
+        return 0;
+      }
+    }
+
+    boolean top() {
+      return !"biped2d".equals(PlanView.name(plan.domain, 0));
+    }
+
+    /** Ink checks that apply: the robot and the plan, and the ground (from
+     * the side) or the obstacles (from above, when the message has some). */
+    int expected() {
+      return 2 + (!top() || boxes() > 0 ? 1 : 0);
+    }
+
+    /** Runs every check on `image`; returns how many of the ink checks
+     * (robot, ground or obstacles, plan) passed. */
     int run(BufferedImage image, boolean report) {
       im = image;
       print = report;
       inkPassed = 0;
-      boolean top = !"biped2d".equals(PlanView.name(plan.domain, 0));
+      boolean top = top();
       // From the side the view draws the robot from the newest state.
       double rh = top ? plan.x : state.x, rv = top ? plan.y : state.z;
       Point2D r = frame.toPixel(rh, rv);
@@ -302,6 +334,24 @@ public final class Shot {
         }
         if (gapsSeen > 0)
           inkCheck("every gap in view is drawn as a gap (" + gaps + " of " + gapsSeen + ")", gaps == gapsSeen);
+      }
+
+      if (top()) {
+        int nb = boxes();
+        if (nb == 0) {
+          inkCheck("no obstacles in this terrain message (it has no box list): none checked", true);
+        } else {
+          double[] bx = field(terrain, "box_x"), by = field(terrain, "box_y");
+          int seenB = 0, drawnB = 0;
+          for (int i = 0; bx != null && by != null && i < nb && i < bx.length; i++) {
+            Point2D c = frame.toPixel(bx[i], by[i]);
+            if (c.getX() < 10 || c.getY() < 10 || c.getX() > vw - 10 || c.getY() > vh - 10) continue;
+            seenB++;
+            if (has(im, ox + c.getX(), oy + c.getY(), 0, PlanView.BOX)) drawnB++;
+          }
+          ink("every obstacle in view is drawn (" + drawnB + " of " + seenB + ")",
+              seenB > 0 && drawnB == seenB);
+        }
       }
 
       // The plan: each segment's midpoint in its action's colour.
