@@ -63,14 +63,17 @@ for _ in $(seq 300); do grep -q "plugin opened" "$tmp/shot.out" && break
   "$B/mcplan-sim" $world $plan --duration 0.6 --lockstep >/dev/null 2>&1
   sleep 0.2
 done
+t0=$(date +%s.%N)
 "$B/mcplan-sim" $world $plan --duration "$duration" --lockstep --json \
   >"$tmp/sim.json" 2>"$tmp/sim.err"
 rc=$?
+t1=$(date +%s.%N)
 sleep 0.3
 touch "$tmp/done"
 wait "$shot"
 src=$?
 grep -v -e ClassDiscoverer -e "^ *jar: " -e "^ *class: " "$tmp/shot.out" | sed "s/^/  /"
 grep -v -e "^Found" -e "^Debug" -e plugins -e "^$" "$tmp/shot.err" | sed 's/^/  java: /' | head -20
-echo "  world: $(sed -e 's/.*"cycles": \([0-9]*\).*/\1/' "$tmp/sim.json") cycles (status $rc)"
+echo "  world: $(sed -e 's/.*"cycles": \([0-9]*\).*/\1/' "$tmp/sim.json") cycles in" \
+     "$(awk -v a="$t0" -v b="$t1" 'BEGIN { printf "%.2f", b - a }') s (lockstep; status $rc)"
 [ "$rc" = 0 ] && [ "$src" = 0 ] && [ -s "$out" ]

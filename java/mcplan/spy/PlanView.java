@@ -123,6 +123,7 @@ public final class PlanView extends JPanel implements LCMSubscriber {
   // The longest time one message took on the LCM thread, and one frame on
   // Swing's, ns: both must stay far below the 0.3 s cycle.
   private final AtomicLong maxHandle = new AtomicLong(), maxPaint = new AtomicLong();
+  private final AtomicLong sumPaint = new AtomicLong();
   // Written only on the LCM thread.
   private double[] trailH = new double[0], trailV = new double[0];
   private int lastTrailCycle = -1;
@@ -177,6 +178,11 @@ public final class PlanView extends JPanel implements LCMSubscriber {
 
   public double maxPaintSeconds() {
     return maxPaint.get() * 1e-9;
+  }
+
+  public double meanPaintSeconds() {
+    long n = frames.get();
+    return n > 0 ? sumPaint.get() * 1e-9 / n : 0;
   }
 
   private static void raise(AtomicLong max, long v) {
@@ -309,7 +315,9 @@ public final class PlanView extends JPanel implements LCMSubscriber {
       g.dispose();
     }
     frames.incrementAndGet();
-    raise(maxPaint, System.nanoTime() - t0);
+    long dt = System.nanoTime() - t0;
+    raise(maxPaint, dt);
+    sumPaint.addAndGet(dt);
   }
 
   private void paintSnapshot(Graphics2D g, Snapshot s) {

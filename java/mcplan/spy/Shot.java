@@ -200,9 +200,9 @@ public final class Shot {
         snap.plan != null && snap.plan.cycle == plan.cycle && snap.plan.run_id == plan.run_id);
     check("the plugin rejected no message", snap.rejected == 0);
     System.out.printf("  plugin: %d plans, %d states, %d terrains decoded, %d frames painted;"
-        + " this driver: %d plans; longest message %.2f ms, longest frame %.1f ms%n", snap.plans,
-        snap.states, snap.terrains, view.framesPainted(), own.plans, 1e3 * view.maxHandleSeconds(),
-        1e3 * view.maxPaintSeconds());
+        + " this driver: %d plans; longest message %.2f ms; frames %.1f ms mean, %.1f ms longest%n",
+        snap.plans, snap.states, snap.terrains, view.framesPainted(), own.plans,
+        1e3 * view.maxHandleSeconds(), 1e3 * view.meanPaintSeconds(), 1e3 * view.maxPaintSeconds());
     // Reported, not checked: wall-clock times are no test on a shared machine.
 
     // The screenshot: what is on the (virtual) screen where the window is.
