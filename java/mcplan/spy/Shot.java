@@ -73,6 +73,50 @@ public final class Shot {
     }
   }
 
+  /** Publishes malformed messages on the plan, state and terrain channels:
+   * another type, random bytes, a truncated plan, and plans whose path
+   * length, numbers or action indices are wrong. Returns how many. */
+  static int sendBad(LCM lcm, planner_plan_t good) throws IOException {
+    java.util.Random rnd = new java.util.Random(7);
+    List<byte[]> msgs = new ArrayList<>();
+    List<String> chans = new ArrayList<>();
+    byte[] junk = new byte[300];
+    rnd.nextBytes(junk);
+    msgs.add(junk);
+    chans.add("MCPLAN_PLAN");
+    msgs.add(junk);
+    chans.add("MCPLAN_STATE");
+    msgs.add(junk);
+    chans.add("MCPLAN_TERRAIN");
+    if (good != null) {
+      lcm.lcm.LCMDataOutputStream o = new lcm.lcm.LCMDataOutputStream();
+      good.encode(o);
+      byte[] enc = o.toByteArray();
+      msgs.add(java.util.Arrays.copyOf(enc, enc.length / 2)); // truncated
+      chans.add("MCPLAN_PLAN");
+      msgs.add(enc); // a plan on the state channel: another type
+      chans.add("MCPLAN_STATE");
+      for (int k = 0; k < 4; k++) {
+        planner_plan_t p = good.copy();
+        if (k == 0) p.n_points = (short) (p.plan_len + 2);
+        if (k == 1 && p.n_points > 0) p.px[0] = Double.NaN;
+        if (k == 1 && p.n_points == 0) p.x = Double.NaN;
+        if (k == 2 && p.plan_len > 0) p.plan[0] = (short) p.n_actions;
+        if (k == 2 && p.plan_len == 0) p.executing = (short) p.n_actions;
+        if (k == 3) p.falls = p.rollouts + 1;
+        lcm.lcm.LCMDataOutputStream q = new lcm.lcm.LCMDataOutputStream();
+        p.encode(q);
+        msgs.add(q.toByteArray());
+        chans.add("MCPLAN_PLAN");
+      }
+    }
+    for (int i = 0; i < msgs.size(); i++) {
+      byte[] b = msgs.get(i);
+      lcm.publish(chans.get(i), b, 0, b.length);
+    }
+    return msgs.size();
+  }
+
   static <T> T field(Object o, String name, Class<T> type) throws ReflectiveOperationException {
     Field f = o.getClass().getDeclaredField(name);
     f.setAccessible(true);
@@ -178,9 +222,16 @@ public final class Shot {
         win = w;
       }
     }
-    check("the plugin opened its view", view != null);
+    if (view == null) {
+      check("the plugin opened its view", false);
+      System.exit(1);
+    }
+    // Bad messages on the view's channels, each of which it must count and
+    // not draw; sent before the run the picture shows.
+    int bad = sendBad(mine, own.plan.get());
+    for (int i = 0; i < 100 && view.snapshot().rejected < bad; i++) Thread.sleep(20);
+    check("the plugin opened its view", true);
     System.out.flush();
-    if (view == null) System.exit(1);
 
     while (!done.exists() && (System.nanoTime() - t0) * 1e-9 < timeout) Thread.sleep(100);
     check("the run ended within " + timeout + " s", done.exists());
@@ -198,7 +249,8 @@ public final class Shot {
     PlanView.Snapshot snap = frame.snap;
     check("the frame shows the last plan (cycle " + plan.cycle + ")",
         snap.plan != null && snap.plan.cycle == plan.cycle && snap.plan.run_id == plan.run_id);
-    check("the plugin rejected no message", snap.rejected == 0);
+    check("the plugin rejected exactly the " + bad + " bad messages sent to it (" + snap.rejected + ")",
+        snap.rejected == bad);
     System.out.printf("  plugin: %d plans, %d states, %d terrains decoded, %d frames painted;"
         + " this driver: %d plans; longest message %.2f ms; frames %.1f ms mean, %.1f ms longest%n",
         snap.plans, snap.states, snap.terrains, view.framesPainted(), own.plans,
