@@ -120,7 +120,7 @@ static void test_fill_carries_the_path(void **ctx) {
   mcp_obs o;
   for (int k = 0; k < m->n_points; k++) {
     d->observe(d->ctx, f->states[k], &o);
-    assert_true(m->px[k] == o.x && m->pz[k] == o.z && m->py[k] == 0);
+    assert_true(m->px[k] == o.x && m->pz[k] == o.z && m->py[k] == 0 && m->ptime[k] == o.t);
   }
   d->observe(d->ctx, f->state, &o);
   assert_true(m->x == o.x && m->z == o.z && m->t == o.t);
@@ -174,6 +174,10 @@ static void test_rejects_malformed(void **ctx) {
   REJ(MLCM_REJ_VALUE, m->x = INFINITY);
   REJ(MLCM_REJ_VALUE, m->period = 0);
   REJ(MLCM_REJ_VALUE, m->px[1] = NAN);
+  REJ(MLCM_REJ_VALUE, m->ptime[1] = NAN);
+  REJ(MLCM_REJ_VALUE, m->ptime[2] = m->ptime[1]);
+  REJ(MLCM_REJ_VALUE, m->ptime[0] = m->t);
+  REJ(MLCM_REJ_VALUE, m->ptime[MCPLAN_PLANNER_PLAN_T_MAX_POINTS - 1] = 1);
   REJ(MLCM_REJ_VALUE, m->pz[m->n_points - 1] = -INFINITY);
   REJ(MLCM_REJ_VALUE, m->n_points = (int16_t)(m->plan_len + 2));
   REJ(MLCM_REJ_VALUE, m->n_points = (int16_t)m->plan_len);
@@ -201,6 +205,7 @@ static void test_rejects_malformed(void **ctx) {
   REJ(MLCM_REJ_ACTION, m->action = -1);
   /* No path at all is a plan message too (a blind planner). */
   REJ(MLCM_ACCEPT, (m->n_points = 0, memset(m->px, 0, sizeof m->px),
+                    memset(m->ptime, 0, sizeof m->ptime),
                     memset(m->py, 0, sizeof m->py), memset(m->pz, 0, sizeof m->pz)));
 #undef REJ
 }

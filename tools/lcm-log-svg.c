@@ -1,13 +1,19 @@
 /* lcm-log-svg: the picture of a run recorded with lcm-logger, the same one
  * `mcplan-run --svg` (and `mcplan-sim --svg`) draws.
  *   lcm-log-svg LOG OUT.svg [--model FILE] [--ch-state NAME]
- *               [--ch-status NAME] [--ch-terrain NAME]
+ *               [--ch-status NAME] [--ch-terrain NAME] [--ch-plan NAME]
+ *               [--trace-plan FILE.csv]
  * The world is rebuilt from the first terrain message (domain, generator,
  * seed); each logged state is then advanced through its cycle with the
  * action that ran (mcp_world_cycle, sampled every 0.02 s as mcplan-run
  * does), so a noiseless run gives exactly mcplan-run's picture. With
  * --noise the world's impulses are not in the log: the paths within each
- * cycle are then the noiseless ones from each logged state.
+ * cycle are then the noiseless ones from each logged state. The planner's
+ * predicted path of each cycle comes from its plan messages (checked as
+ * every message; malformed ones are skipped and counted), drawn as
+ * mcplan-run draws them; --trace-plan writes them as mcplan-run
+ * --trace-plan does (only a plan's last point can be terminal: rollouts
+ * stop at a fall).
  */
 #include <stdio.h>
 #include <stdlib.h>
@@ -16,7 +22,9 @@
 #include <lcm/eventlog.h>
 
 #include "lcm/msg.h"
+#include "lcm/plan.h"
 #include "lcm/terrain.h"
+#include "mcplan/report.h"
 #include "mcplan/runtime.h"
 #include "mcplan/svg.h"
 
@@ -25,18 +33,28 @@ typedef struct cycle_rec {
   size_t off; /* into the state arena */
 } cycle_rec;
 
+/* A logged plan: its cycle and path. */
+typedef struct plan_rec {
+  int cycle, n, falls, executing;
+  double t[MCPLAN_PLANNER_PLAN_T_MAX_POINTS];
+  short plan[MCPLAN_PLANNER_PLAN_T_MAX_PLAN];
+  double pt[MCPLAN_PLANNER_PLAN_T_MAX_POINTS][3];
+} plan_rec;
+
 static void on_sample(void *user, const mcp_obs *o) { mcp_svg_rec_add(user, o); }
 
 int main(int argc, char **argv) {
-  const char *log_path = NULL, *out_path = NULL, *model = NULL;
+  const char *log_path = NULL, *out_path = NULL, *model = NULL, *trace_plan = NULL;
   const char *ch_state = MLCM_CH_STATE, *ch_status = MLCM_CH_STATUS,
-             *ch_terrain = MLCM_CH_TERRAIN;
+             *ch_terrain = MLCM_CH_TERRAIN, *ch_plan = MLCM_CH_PLAN;
   for (int i = 1; i < argc; i++) {
     int v = i + 1 < argc;
     if (v && !strcmp(argv[i], "--model")) model = argv[++i];
     else if (v && !strcmp(argv[i], "--ch-state")) ch_state = argv[++i];
     else if (v && !strcmp(argv[i], "--ch-status")) ch_status = argv[++i];
     else if (v && !strcmp(argv[i], "--ch-terrain")) ch_terrain = argv[++i];
+    else if (v && !strcmp(argv[i], "--ch-plan")) ch_plan = argv[++i];
+    else if (v && !strcmp(argv[i], "--trace-plan")) trace_plan = argv[++i];
     else if (!log_path && argv[i][0] != '-') log_path = argv[i];
     else if (!out_path && argv[i][0] != '-') out_path = argv[i];
     else {
@@ -46,7 +64,8 @@ int main(int argc, char **argv) {
   }
   if (!log_path || !out_path) {
     fprintf(stderr, "usage: lcm-log-svg LOG OUT.svg [--model FILE] [--ch-state NAME] "
-                    "[--ch-status NAME] [--ch-terrain NAME]\n");
+                    "[--ch-status NAME] [--ch-terrain NAME] [--ch-plan NAME] "
+                    "[--trace-plan FILE.csv]\n");
     return 2;
   }
   lcm_eventlog_t *log = lcm_eventlog_create(log_path, "r");
@@ -57,6 +76,9 @@ int main(int argc, char **argv) {
   static mcplan_terrain_t terrain;
   static mcplan_robot_state_t st;
   static mcplan_planner_status_t status;
+  static mcplan_planner_plan_t plan;
+  plan_rec *plans = NULL;
+  int nplans = 0, plan_cap = 0;
   int have_terrain = 0, have_status = 0, ncyc = 0, cap = 0;
   long bad = 0;
   cycle_rec *cyc = NULL;
@@ -113,6 +135,32 @@ int main(int argc, char **argv) {
       cyc[ncyc] = (cycle_rec){st.cycle, st.executing, state_size * (size_t)ncyc};
       memcpy(arena + cyc[ncyc].off, scratch, state_size);
       ncyc++;
+    } else if (have_terrain && !strcmp(e->channel, ch_plan)) {
+      if (mlcm_decode_plan(e->data, e->datalen, &plan) != MLCM_ACCEPT ||
+          mlcm_plan_check(&plan, dom) != MLCM_ACCEPT) {
+        bad++;
+        continue;
+      }
+      /* This run's, one per cycle, in order. */
+      if (plan.run_id != run_id || (nplans && plan.cycle <= plans[nplans - 1].cycle))
+        continue;
+      if (nplans == plan_cap) {
+        plan_cap = plan_cap ? 2 * plan_cap : 256;
+        plans = realloc(plans, sizeof *plans * (size_t)plan_cap);
+        if (!plans) return 1;
+      }
+      plan_rec *pr = &plans[nplans++];
+      pr->cycle = plan.cycle;
+      pr->n = plan.n_points;
+      pr->falls = plan.plan_falls;
+      pr->executing = plan.executing;
+      memcpy(pr->t, plan.ptime, sizeof pr->t);
+      memcpy(pr->plan, plan.plan, sizeof pr->plan);
+      for (int k = 0; k < plan.n_points; k++) {
+        pr->pt[k][0] = plan.px[k];
+        pr->pt[k][1] = plan.py[k];
+        pr->pt[k][2] = plan.pz[k];
+      }
     } else if (have_terrain && !strcmp(e->channel, ch_status)) {
       if (mlcm_decode_status(e->data, e->datalen, &status) == MLCM_ACCEPT &&
           status.run_id == run_id)
@@ -133,8 +181,35 @@ int main(int argc, char **argv) {
   if (!samples || !state) return 1;
   mcp_svg_rec rec;
   mcp_svg_rec_init(&rec, samples, per_cycle * ncyc);
-  int fell = 0, gaps = 0;
+  /* The predicted paths of the cycles replayed, as mcplan-run keeps them. */
+  mcp_svg_plans svg_plans;
+  double(*plan_pts)[3] = malloc(sizeof *plan_pts * (size_t)(nplans + 1) *
+                                MCPLAN_PLANNER_PLAN_T_MAX_POINTS);
+  int *plan_start = malloc(sizeof *plan_start * (size_t)(nplans + 2));
+  if (!plan_pts || !plan_start) return 1;
+  mcp_svg_plans_init(&svg_plans, plan_pts, (nplans + 1) * MCPLAN_PLANNER_PLAN_T_MAX_POINTS,
+                     plan_start, nplans + 1);
+  FILE *tp = NULL;
+  if (trace_plan) {
+    tp = fopen(trace_plan, "w");
+    if (!tp) {
+      fprintf(stderr, "lcm-log-svg: cannot write %s\n", trace_plan);
+      return 1;
+    }
+    mcp_report_plan_header(tp);
+  }
+  int fell = 0, gaps = 0, next_plan = 0;
   for (int i = 0; i < ncyc && !fell; i++) {
+    while (next_plan < nplans && plans[next_plan].cycle < cyc[i].cycle) next_plan++;
+    if (next_plan < nplans && plans[next_plan].cycle == cyc[i].cycle) {
+      const plan_rec *pr = &plans[next_plan];
+      mcp_svg_plans_add(&svg_plans, (const double(*)[3])pr->pt, pr->n);
+      for (int k = 0; tp && k < pr->n; k++)
+        mcp_report_plan_row(tp, pr->cycle, k, pr->t[k],
+                            dom->action_names[k ? pr->plan[k - 1] : pr->executing],
+                            pr->pt[k][0], pr->pt[k][1], pr->pt[k][2],
+                            k == pr->n - 1 && pr->falls);
+    }
     if (i && cyc[i].cycle != cyc[i - 1].cycle + 1) gaps++;
     memcpy(state, arena + cyc[i].off, state_size);
     mcp_features acc = {0};
@@ -145,6 +220,10 @@ int main(int argc, char **argv) {
     }
     fell = acc.terminal;
   }
+  if (tp && fclose(tp)) {
+    fprintf(stderr, "lcm-log-svg: cannot write %s\n", trace_plan);
+    return 1;
+  }
   char title[256];
   snprintf(title, sizeof title, "%s %s on %s terrain (seed %llu), %s", dom->name,
            have_status ? mcp_planner_name((mcp_planner_kind)status.planner) : "unknown",
@@ -152,18 +231,21 @@ int main(int argc, char **argv) {
            fell ? "fell" : "walked the whole run");
   rec.fell = fell;
   FILE *f = fopen(out_path, "w");
-  if (!f || mcp_svg_write(f, &rec, world,
-                          strcmp(dom->name, "cassie") ? MCP_SVG_SIDE : MCP_SVG_TOP,
-                          title) || fclose(f)) {
+  if (!f || mcp_svg_write_plans(f, &rec, &svg_plans, world,
+                                strcmp(dom->name, "cassie") ? MCP_SVG_SIDE : MCP_SVG_TOP,
+                                title) || fclose(f)) {
     fprintf(stderr, "lcm-log-svg: cannot write %s\n", out_path);
     return 1;
   }
-  printf("lcm-log-svg: %d cycles of run %016llx%s%s -> %s", ncyc,
-         (unsigned long long)run_id, fell ? " (fell)" : "",
+  printf("lcm-log-svg: %d cycles of run %016llx, %d predicted paths%s%s -> %s", ncyc,
+         (unsigned long long)run_id, svg_plans.n, fell ? " (fell)" : "",
          gaps ? " (with missing cycles)" : "", out_path);
   if (bad) printf(" (%ld malformed messages skipped)", bad);
   putchar('\n');
   free(samples);
+  free(plans);
+  free(plan_pts);
+  free(plan_start);
   free(state);
   free(cyc);
   free(arena);

@@ -183,7 +183,8 @@ restart() {
 log() {
   echo "log: lcm-logger records a lockstep run; lcm-log-svg draws mcplan-run's picture"
   local plan="--planner mcds --budget 10"
-  "$B/mcplan-run" $WORLD $plan --duration 9 --svg "$tmp/run.svg" >/dev/null || fail=1
+  "$B/mcplan-run" $WORLD $plan --duration 9 --svg "$tmp/run.svg" \
+    --trace-plan "$tmp/run-plan.csv" >/dev/null || fail=1
   lcm-logger -q -f "$tmp/run.lcmlog" 2>/dev/null &
   local logger=$!
   pids+=("$logger")
@@ -193,9 +194,14 @@ log() {
   sleep 0.3
   kill -INT "$logger"; wait "$logger"
   stop_planner "$planner"
-  "$B/lcm-log-svg" "$tmp/run.lcmlog" "$tmp/log.svg" | sed 's/^/  /'
+  "$B/lcm-log-svg" "$tmp/run.lcmlog" "$tmp/log.svg" --trace-plan "$tmp/log-plan.csv" | sed 's/^/  /'
   check "lcm-log-svg wrote a picture" [ -s "$tmp/log.svg" ]
   check "the picture from the log is mcplan-run's, byte for byte" cmp -s "$tmp/run.svg" "$tmp/log.svg"
+  # The planner daemon's plan messages carry the predicted paths mcplan-run
+  # computes in process (the picture above draws them too).
+  check "the predicted paths in the log are mcplan-run's (--trace-plan, $(($(wc -l <"$tmp/run-plan.csv") - 1)) points), byte for byte" \
+    cmp -s "$tmp/run-plan.csv" "$tmp/log-plan.csv"
+  check "and there are some" [ "$(wc -l <"$tmp/run-plan.csv")" -gt 30 ]
 }
 
 spy() {

@@ -26,6 +26,7 @@ typedef struct mcp_opts {
   uint64_t seed;           /* --seed: planner and noise streams derive */
   const char *action;      /* --action NAME (blind action, first action) */
   const char *trace;       /* --trace FILE.csv */
+  const char *trace_plan;  /* --trace-plan FILE.csv: each cycle's predicted path */
   const char *svg;         /* --svg FILE.svg */
   int json;                /* --json */
   int list_actions;        /* --list-actions */

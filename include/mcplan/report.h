@@ -60,6 +60,20 @@ void mcp_report_trace_row(FILE *f, const mcp_domain *dom, int cycle,
                           const mcp_obs *o, int action,
                           const mcp_cycle_stats *st);
 
+/* The predicted paths (CSV, --trace-plan): for cycle `cycle`, one row per
+ * point of the best plan, from mcp_planner_plan_states (`n` states): point
+ * 0 is the predicted state at the next boundary (reached by `executing`),
+ * point k the end of best_plan[k - 1]; each with the action that reaches
+ * it, the body's position and whether it is terminal. Nothing for n = 0. */
+void mcp_report_plan_header(FILE *f);
+/* One row, from wherever the point comes (a plan message, say). */
+void mcp_report_plan_row(FILE *f, int cycle, int point, double t,
+                         const char *action, double x, double y, double z,
+                         int terminal);
+void mcp_report_plan_rows(FILE *f, const mcp_domain *dom, int cycle,
+                          int executing, const mcp_cycle_stats *st,
+                          const void *const *states, int n);
+
 #ifdef __cplusplus
 }
 #endif

@@ -29,10 +29,34 @@ typedef struct mcp_svg_rec {
 void mcp_svg_rec_init(mcp_svg_rec *r, mcp_obs *buf, int cap);
 void mcp_svg_rec_add(mcp_svg_rec *r, const mcp_obs *o);
 
+/* The planner's predicted paths, one per cycle (its best plan's body
+ * positions at each cycle boundary, from mcp_planner_plan_states or the
+ * plan message), drawn as faint lines over the run: what it intended.
+ * Points go one plan after another into the caller's `pt` (`pt_cap`);
+ * plan i is pt[start[i]] .. pt[start[i + 1] - 1] (`start` has cap + 1
+ * entries). */
+typedef struct mcp_svg_plans {
+  double (*pt)[3];
+  int pt_cap, n_pt;
+  int *start;
+  int cap, n;
+  int dropped; /* plans that did not fit */
+} mcp_svg_plans;
+
+void mcp_svg_plans_init(mcp_svg_plans *pl, double (*pt)[3], int pt_cap,
+                        int *start, int cap);
+/* One cycle's path: `n` points (x, y, z); n < 2 is skipped. */
+void mcp_svg_plans_add(mcp_svg_plans *pl, const double (*pts)[3], int n);
+
 /* Write the whole picture; `world` draws its own terrain (may be NULL).
  * `title` goes in the caption. Returns 0, or -1 if writing failed. */
 int mcp_svg_write(FILE *f, const mcp_svg_rec *r, const mcp_world *world,
                   mcp_svg_view view, const char *title);
+/* The same with the predicted paths drawn under the run (`plans` may be
+ * NULL or empty: then exactly mcp_svg_write's picture). */
+int mcp_svg_write_plans(FILE *f, const mcp_svg_rec *r,
+                        const mcp_svg_plans *plans, const mcp_world *world,
+                        mcp_svg_view view, const char *title);
 
 #ifdef __cplusplus
 }

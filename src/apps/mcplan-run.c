@@ -13,14 +13,35 @@
 
 typedef struct run_io {
   const mcp_domain *dom;
-  FILE *trace;
+  const mcp_planner *planner;
+  FILE *trace, *trace_plan;
   mcp_svg_rec svg;
+  mcp_svg_plans plans; /* each cycle's predicted path, for the picture */
+  int want_plans;
 } run_io;
 
 static void on_cycle(void *user, int cycle, const mcp_obs *o, int action,
                      const mcp_cycle_stats *st) {
   run_io *io = user;
   if (io->trace) mcp_report_trace_row(io->trace, io->dom, cycle, o, action, st);
+  if (!io->trace_plan && !io->want_plans) return;
+  /* What the planner intends, from the states its search holds. */
+  const void *states[MCP_MAX_PLAN + 1];
+  int n = mcp_planner_plan_states(io->planner, st->best_plan, st->best_len,
+                                  states, MCP_MAX_PLAN + 1);
+  if (io->trace_plan)
+    mcp_report_plan_rows(io->trace_plan, io->dom, cycle, action, st, states, n);
+  if (io->want_plans) {
+    double pts[MCP_MAX_PLAN + 1][3];
+    for (int k = 0; k < n; k++) {
+      mcp_obs p;
+      io->dom->observe(io->dom->ctx, states[k], &p);
+      pts[k][0] = p.x;
+      pts[k][1] = p.y;
+      pts[k][2] = p.z;
+    }
+    mcp_svg_plans_add(&io->plans, (const double(*)[3])pts, n);
+  }
 }
 
 static void on_sample(void *user, const mcp_obs *o) {
@@ -86,8 +107,13 @@ int main(int argc, char **argv) {
             mcp_strerror(p ? MCP_ERR_SIZE : (perr ? perr : MCP_ERR_CONFIG)));
     return 2;
   }
-  run_io io = {dom, NULL, {0}};
+  run_io io;
+  memset(&io, 0, sizeof io);
+  io.dom = dom;
+  io.planner = p;
   mcp_obs *samples = NULL;
+  double(*plan_pts)[3] = NULL;
+  int *plan_start = NULL;
   if (o.trace) {
     io.trace = fopen(o.trace, "w");
     if (!io.trace) {
@@ -96,6 +122,14 @@ int main(int argc, char **argv) {
     }
     mcp_report_trace_header(io.trace);
   }
+  if (o.trace_plan) {
+    io.trace_plan = fopen(o.trace_plan, "w");
+    if (!io.trace_plan) {
+      fprintf(stderr, "mcplan-run: cannot write %s\n", o.trace_plan);
+      return 2;
+    }
+    mcp_report_plan_header(io.trace_plan);
+  }
   mcp_episode_cfg ecfg = o.episode;
   if (o.svg) {
     ecfg.sample_dt = 0.02;
@@ -103,6 +137,15 @@ int main(int argc, char **argv) {
     samples = malloc(sizeof *samples * (size_t)cap);
     if (!samples) return 2;
     mcp_svg_rec_init(&io.svg, samples, cap);
+    /* A predicted path per cycle (the blind planner has none). */
+    if (o.planner.kind != MCP_PLANNER_BLIND) {
+      int ncyc = mcp_episode_cycles(o.episode.duration, dom->cycle) + 1;
+      plan_pts = malloc(sizeof *plan_pts * (size_t)ncyc * (MCP_MAX_PLAN + 1));
+      plan_start = malloc(sizeof *plan_start * (size_t)(ncyc + 1));
+      if (!plan_pts || !plan_start) return 2;
+      mcp_svg_plans_init(&io.plans, plan_pts, ncyc * (MCP_MAX_PLAN + 1), plan_start, ncyc);
+      io.want_plans = 1;
+    }
   }
 
   mcp_episode_result res;
@@ -113,6 +156,7 @@ int main(int argc, char **argv) {
     return 1;
   }
   if (io.trace) fclose(io.trace);
+  if (io.trace_plan) fclose(io.trace_plan);
   const char *action_name = dom->action_names[o.planner.blind_action];
   if (o.svg) {
     FILE *f = fopen(o.svg, "w");
@@ -122,9 +166,9 @@ int main(int argc, char **argv) {
              (unsigned long long)o.world.terrain_seed,
              res.success ? "walked the whole run" : "fell");
     io.svg.fell = !res.success;
-    if (!f || mcp_svg_write(f, &io.svg, world,
-                            strcmp(dom->name, "cassie") ? MCP_SVG_SIDE : MCP_SVG_TOP,
-                            title)) {
+    if (!f || mcp_svg_write_plans(f, &io.svg, &io.plans, world,
+                                  strcmp(dom->name, "cassie") ? MCP_SVG_SIDE : MCP_SVG_TOP,
+                                  title)) {
       fprintf(stderr, "mcplan-run: cannot write %s\n", o.svg);
       return 1;
     }
@@ -147,6 +191,8 @@ int main(int argc, char **argv) {
     mcp_report_text(stdout, &info, &res);
   }
   free(samples);
+  free(plan_pts);
+  free(plan_start);
   free(state);
   mcp_planner_fini(p);
   free(pbuf);

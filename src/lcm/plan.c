@@ -42,6 +42,7 @@ void mlcm_plan_fill(mcplan_planner_plan_t *m, const mlcm_plan_src *s) {
     m->n_points = (int16_t)(len + 1);
     for (int k = 0; k <= len; k++) {
       d->observe(d->ctx, s->states[k], &o);
+      m->ptime[k] = o.t;
       m->px[k] = o.x;
       m->py[k] = o.y;
       m->pz[k] = o.z;
@@ -116,13 +117,18 @@ int mlcm_plan_check(const mcplan_planner_plan_t *m, const mcp_domain *d) {
     return MLCM_REJ_ACTION;
   for (int k = 0; k < m->plan_len; k++)
     if (m->plan[k] < 0 || m->plan[k] >= na) return MLCM_REJ_ACTION;
-  for (int k = 0; k < m->n_points; k++)
-    if (!isfinite(m->px[k]) || !isfinite(m->py[k]) || !isfinite(m->pz[k]))
+  for (int k = 0; k < m->n_points; k++) {
+    if (!isfinite(m->px[k]) || !isfinite(m->py[k]) || !isfinite(m->pz[k]) ||
+        !isfinite(m->ptime[k]))
       return MLCM_REJ_VALUE;
+    /* Time moves on along the path (a fall stops a segment early). */
+    if (!(m->ptime[k] > (k ? m->ptime[k - 1] : m->t))) return MLCM_REJ_VALUE;
+  }
   /* Nothing beyond the lengths: the bytes depend only on the contents. */
   for (int k = m->plan_len; k < MCPLAN_PLANNER_PLAN_T_MAX_PLAN; k++)
     if (m->plan[k]) return MLCM_REJ_VALUE;
   for (int k = m->n_points; k < MCPLAN_PLANNER_PLAN_T_MAX_POINTS; k++)
-    if (m->px[k] != 0 || m->py[k] != 0 || m->pz[k] != 0) return MLCM_REJ_VALUE;
+    if (m->px[k] != 0 || m->py[k] != 0 || m->pz[k] != 0 || m->ptime[k] != 0)
+      return MLCM_REJ_VALUE;
   return MLCM_ACCEPT;
 }

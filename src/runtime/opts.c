@@ -70,7 +70,7 @@ int mcp_opts_parse_one(mcp_opts *o, int argc, char **argv, int *i,
       "--domain", "--terrain", "--terrain-seed", "--model", "--planner",
       "--horizon", "--budget", "--cp", "--deadline-ms", "--nodes", "--seed",
       "--action", "--duration", "--noise", "--trace", "--svg", "--threads",
-      "--batch", NULL};
+      "--batch", "--trace-plan", NULL};
   int known = 0;
   for (int k = 0; with_value[k]; k++) known |= !strcmp(f, with_value[k]);
   if (!known) return 0;
@@ -132,6 +132,8 @@ int mcp_opts_parse_one(mcp_opts *o, int argc, char **argv, int *i,
       return bad(err, n, f, v, "a standard deviation >= 0 (m/s)");
   } else if (!strcmp(f, "--trace")) {
     o->trace = v;
+  } else if (!strcmp(f, "--trace-plan")) {
+    o->trace_plan = v;
   } else if (!strcmp(f, "--svg")) {
     o->svg = v;
   }
@@ -190,6 +192,7 @@ const char *mcp_opts_usage(void) {
       "output:\n"
       "  --json                    one JSON object on stdout\n"
       "  --trace FILE.csv          one row per decision cycle\n"
+      "  --trace-plan FILE.csv     each cycle's predicted path: a row per point\n"
       "  --svg FILE.svg            picture of the run\n"
       "  --list-actions            the domain's actions, one a line\n";
 }

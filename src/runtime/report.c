@@ -49,6 +49,29 @@ void mcp_report_trace_row(FILE *f, const mcp_domain *dom, int cycle,
           st->rollouts, st->nodes_used);
 }
 
+void mcp_report_plan_header(FILE *f) {
+  fputs("cycle,point,t,action,x,y,z,terminal\n", f);
+}
+
+void mcp_report_plan_row(FILE *f, int cycle, int point, double t,
+                         const char *action, double x, double y, double z,
+                         int terminal) {
+  fprintf(f, "%d,%d,%.4f,%s,%.6f,%.6f,%.6f,%d\n", cycle, point, t, action, x,
+          y, z, terminal ? 1 : 0);
+}
+
+void mcp_report_plan_rows(FILE *f, const mcp_domain *dom, int cycle,
+                          int executing, const mcp_cycle_stats *st,
+                          const void *const *states, int n) {
+  for (int k = 0; k < n; k++) {
+    mcp_obs o;
+    dom->observe(dom->ctx, states[k], &o);
+    int a = k == 0 ? executing : st->best_plan[k - 1];
+    mcp_report_plan_row(f, cycle, k, o.t, dom->action_names[a], o.x, o.y, o.z,
+                        dom->terminal(dom->ctx, states[k]));
+  }
+}
+
 int mcp_episode_cycles(double duration, double cycle) {
   return (int)ceil(duration / cycle - 1e-9);
 }

@@ -16,6 +16,27 @@ void mcp_svg_rec_add(mcp_svg_rec *r, const mcp_obs *o) {
     r->dropped++;
 }
 
+void mcp_svg_plans_init(mcp_svg_plans *pl, double (*pt)[3], int pt_cap,
+                        int *start, int cap) {
+  memset(pl, 0, sizeof *pl);
+  pl->pt = pt;
+  pl->pt_cap = pt_cap;
+  pl->start = start;
+  pl->cap = cap;
+  if (start && cap >= 0) start[0] = 0;
+}
+
+void mcp_svg_plans_add(mcp_svg_plans *pl, const double (*pts)[3], int n) {
+  if (n < 2) return;
+  if (pl->n >= pl->cap || pl->n_pt + n > pl->pt_cap) {
+    pl->dropped++;
+    return;
+  }
+  memcpy(pl->pt + pl->n_pt, pts, sizeof *pts * (size_t)n);
+  pl->n_pt += n;
+  pl->start[++pl->n] = pl->n_pt;
+}
+
 /* Picture coordinates: metres to pixels, with the up axis flipped. */
 typedef struct frame {
   double x0, v0, scale;
@@ -43,10 +64,36 @@ static void path(FILE *f, const frame *fr, const mcp_svg_rec *r, int which,
   fputs("\"/>\n", f);
 }
 
+/* The predicted paths that reach into [xa, xb]: a faint line each, a dot
+ * where it ends. */
+static void plans_draw(FILE *f, const frame *fr, const mcp_svg_plans *pl,
+                       double xa, double xb) {
+  fputs("<g fill=\"none\" stroke=\"#9467bd\" stroke-opacity=\"0.45\" "
+        "stroke-width=\"1\" stroke-linejoin=\"round\">\n", f);
+  for (int i = 0; i < pl->n; i++) {
+    int a = pl->start[i], b = pl->start[i + 1];
+    double lo = INFINITY, hi = -INFINITY;
+    for (int k = a; k < b; k++) {
+      lo = fmin(lo, pl->pt[k][0]);
+      hi = fmax(hi, pl->pt[k][0]);
+    }
+    if (hi < xa - 1 || lo > xb + 1) continue;
+    fputs("<polyline points=\"", f);
+    for (int k = a; k < b; k++) point(f, fr, pl->pt[k][0], up_of(fr, pl->pt[k]));
+    fputs("\"/>\n", f);
+    fprintf(f, "<circle cx=\"%.1f\" cy=\"%.1f\" r=\"1.5\" fill=\"#9467bd\" "
+               "stroke=\"none\"/>\n", (pl->pt[b - 1][0] - fr->x0) * fr->scale,
+            (fr->v0 - up_of(fr, pl->pt[b - 1])) * fr->scale);
+  }
+  fputs("</g>\n", f);
+}
+
 /* Everything of one strip of the run: terrain, paths, footholds, the fall. */
 static void strip(FILE *f, const frame *fr, const mcp_svg_rec *r,
-                  const mcp_world *world, double xa, double xb) {
+                  const mcp_svg_plans *pl, const mcp_world *world, double xa,
+                  double xb) {
   if (world) mcp_world_svg_terrain(world, f, xa, xb, fr->v0, fr->scale);
+  if (pl && pl->n > 0) plans_draw(f, fr, pl, xa, xb);
   /* The legs every 0.3 s of samples, faint: the gait at a glance. */
   if (fr->view == MCP_SVG_SIDE) {
     fputs("<g stroke=\"#999\" stroke-width=\"0.8\">\n", f);
@@ -88,7 +135,14 @@ static void strip(FILE *f, const frame *fr, const mcp_svg_rec *r,
 
 int mcp_svg_write(FILE *f, const mcp_svg_rec *r, const mcp_world *world,
                   mcp_svg_view view, const char *title) {
+  return mcp_svg_write_plans(f, r, NULL, world, view, title);
+}
+
+int mcp_svg_write_plans(FILE *f, const mcp_svg_rec *r,
+                        const mcp_svg_plans *pl, const mcp_world *world,
+                        mcp_svg_view view, const char *title) {
   if (r->n == 0) return -1;
+  int with_plans = pl && pl->n > 0;
   double xmin = INFINITY, xmax = -INFINITY, umin = INFINITY, umax = -INFINITY;
   frame fr = {0, 0, 0, view};
   for (int i = 0; i < r->n; i++) {
@@ -128,13 +182,14 @@ int mcp_svg_write(FILE *f, const mcp_svg_rec *r, const mcp_world *world,
                "</clipPath>\n<g transform=\"translate(0,%.1f)\">"
                "<g clip-path=\"url(#strip%d)\">\n", k, w, sh, k * sh, k);
     /* Draw as far as the strip is wide (its margin shows the next metre). */
-    strip(f, &fr, r, world, xa, xa + w / fr.scale);
+    strip(f, &fr, r, pl, world, xa, xa + w / fr.scale);
     fprintf(f, "</g><text x=\"4\" y=\"14\" font-family=\"sans-serif\" "
                "font-size=\"11\" fill=\"#555\">x = %.0f m</text></g>\n", xa);
   }
   fprintf(f, "<text x=\"6\" y=\"%.0f\" font-family=\"sans-serif\" font-size=\"13\">"
-             "%s &#8212; body (blue), feet (red, green), footholds (dots)</text>\n",
-          h - 7, title ? title : "");
+             "%s &#8212; body (blue), feet (red, green), footholds (dots)%s</text>\n",
+          h - 7, title ? title : "",
+          with_plans ? ", predicted paths (purple)" : "");
   fputs("</svg>\n", f);
   return ferror(f) ? -1 : 0;
 }

@@ -243,7 +243,7 @@ public final class PlanView extends JPanel implements LCMSubscriber {
     for (int k = 0; k < p.plan_len; k++)
       if (p.plan[k] < 0 || p.plan[k] >= p.n_actions) return false;
     for (int k = 0; k < p.n_points; k++)
-      if (!finite(p.px[k], p.py[k], p.pz[k])) return false;
+      if (!finite(p.px[k], p.py[k], p.pz[k], p.ptime[k])) return false;
     return p.rollouts >= 0 && p.falls >= 0 && p.falls <= p.rollouts;
   }
 
