@@ -188,7 +188,7 @@ log() {
   lcm-logger -q -f "$tmp/run.lcmlog" 2>/dev/null &
   local logger=$!
   pids+=("$logger")
-  start_planner "$tmp/planner.log" $WORLD $plan --no-deadline
+  start_planner "$tmp/planner.log" $WORLD $plan --no-deadline --trace-plan "$tmp/daemon-plan.csv"
   sleep 0.3
   "$B/mcplan-sim" $WORLD $plan --duration 9 --lockstep >/dev/null 2>&1 || fail=1
   sleep 0.3
@@ -202,6 +202,8 @@ log() {
   check "the predicted paths in the log are mcplan-run's (--trace-plan, $(($(wc -l <"$tmp/run-plan.csv") - 1)) points), byte for byte" \
     cmp -s "$tmp/run-plan.csv" "$tmp/log-plan.csv"
   check "and there are some" [ "$(wc -l <"$tmp/run-plan.csv")" -gt 30 ]
+  check "mcplan-planner --trace-plan writes the same, byte for byte" \
+    cmp -s "$tmp/run-plan.csv" "$tmp/daemon-plan.csv"
 }
 
 spy() {

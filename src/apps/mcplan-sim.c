@@ -83,6 +83,11 @@ int main(int argc, char **argv) {
     usage(stdout);
     return 0;
   }
+  if (cfg.opts.trace_plan) {
+    fprintf(stderr, "mcplan-sim: --trace-plan: the world does not plan; "
+            "mcplan-planner (or mcplan-run) writes the predicted paths\n");
+    return 2;
+  }
 
   lcm_t *lcm = mlcm_cli_open(&cfg.lcm, "mcplan-sim");
   if (!lcm) return 1;

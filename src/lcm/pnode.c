@@ -8,6 +8,7 @@
 #include "lcm/io.h"
 #include "lcm/plan.h"
 #include "lcm/terrain.h"
+#include "mcplan/report.h"
 #include "mcplan/runtime.h"
 
 /* Stale states of consecutive cycles after which the world is taken to have
@@ -58,6 +59,8 @@ struct mlcm_pnode {
   mcplan_planner_status_t out_status;
   mcplan_planner_plan_t out_plan;
   const void *plan_states[MCPLAN_PLANNER_PLAN_T_MAX_POINTS];
+  FILE *trace_plan; /* --trace-plan, buffered in trace_buf */
+  char *trace_buf;
   uint8_t *enc;
   int enc_size;
 };
@@ -288,6 +291,18 @@ mlcm_pnode *mlcm_pnode_create(const mlcm_pnode_cfg *cfg, lcm_t *lcm,
     free(n);
     return NULL;
   }
+  if (cfg->opts.trace_plan) {
+    /* Its buffer now, so writing it later allocates nothing. */
+    n->trace_plan = fopen(cfg->opts.trace_plan, "w");
+    n->trace_buf = malloc(1 << 16);
+    if (!n->trace_plan || !n->trace_buf ||
+        setvbuf(n->trace_plan, n->trace_buf, _IOFBF, 1 << 16)) {
+      snprintf(why, why_len, "cannot write %s", cfg->opts.trace_plan);
+      mlcm_pnode_destroy(n);
+      return NULL;
+    }
+    mcp_report_plan_header(n->trace_plan);
+  }
   n->sub_state = lcm_subscribe(lcm, cfg->lcm.ch_state, on_state, n);
   n->sub_terrain = lcm_subscribe(lcm, cfg->lcm.ch_terrain, on_terrain, n);
   if (!n->sub_state || !n->sub_terrain) {
@@ -304,6 +319,8 @@ void mlcm_pnode_destroy(mlcm_pnode *n) {
   if (n->sub_state) lcm_unsubscribe(n->lcm, n->sub_state);
   if (n->sub_terrain) lcm_unsubscribe(n->lcm, n->sub_terrain);
   if (n->planner) mcp_planner_fini(n->planner);
+  if (n->trace_plan) fclose(n->trace_plan);
+  free(n->trace_buf);
   free(n->pbuf);
   free(n->pending);
   free(n->scratch);
@@ -374,6 +391,11 @@ static int plan_pending(mlcm_pnode *n) {
   mlcm_plan_fill(&n->out_plan, &src);
   publish_encoded(n, n->cfg.lcm.ch_plan,
                   mcplan_planner_plan_t_encode(n->enc, 0, n->enc_size, &n->out_plan));
+  if (n->trace_plan) {
+    mcp_report_plan_rows(n->trace_plan, n->dom, n->pending_cycle, n->pending_exec,
+                         &st, n->plan_states, ns);
+    fflush(n->trace_plan);
+  }
   if (n->cfg.verbose)
     fprintf(stderr, "cycle %d: %s -> %s, %.1f sim s, %d rollouts, %.2f ms%s\n",
             n->pending_cycle, n->dom->action_names[n->pending_exec],
