@@ -216,7 +216,7 @@ spy() {
     [ "$(jar tf "$jar" | grep -c '^mcplan/.*_t\.class$')" = 5 ]
   start_planner "$tmp/planner.log" $WORLD --planner blind
   timeout 8 xvfb-run -a java -Djava.net.preferIPv4Stack=true -Xmx128m \
-    -cp "$cp:$jar" lcm.spy.Spy >"$tmp/spy.out" 2>&1 &
+    -cp "$cp:$jar:$B/gen/mcplan-spy.jar" lcm.spy.Spy >"$tmp/spy.out" 2>&1 &
   local spy=$!
   sleep 3
   "$B/mcplan-sim" $WORLD --duration 3 >/dev/null 2>&1
@@ -229,6 +229,7 @@ spy() {
   sed 's/^/  spy: /' "$tmp/spy.out"
   check "lcm-spy ran until stopped (timeout, status 124)" [ "$rc" = 124 ]
   check "lcm-spy found our 5 types" grep -q "Found 5 LCM types" "$tmp/spy.out"
+  check "and our plan view plugin" grep -q "mcplan.spy.PlanPlugin" "$tmp/spy.out"
   check "without the jar it finds none" grep -q "Found 0 LCM types" "$tmp/spy0.out"
   check "no Java exception" bash -c "! grep -q Exception '$tmp/spy.out'"
 }
