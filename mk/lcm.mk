@@ -41,7 +41,8 @@ lcm-jar: $(LCM_JAR)
 # The plan view plugin (mk/spy.mk) is on the class path too.
 SPY_JAR := $(BUILD)/gen/mcplan-spy.jar
 LCM_SPY_CP := /usr/share/java/lcm.jar$(if $(wildcard /usr/share/java/jchart2d.jar),:/usr/share/java/jchart2d.jar):$(LCM_JAR):$(SPY_JAR)
-LCM_SPY := java -Djava.net.preferIPv4Stack=true -Xmx128m -cp $(LCM_SPY_CP) lcm.spy.Spy
+LCM_SPY := java -Djava.net.preferIPv4Stack=true -Xmx128m \
+  $(if $(LCM_URL),-Dmcplan.lcm.url='$(LCM_URL)') -cp $(LCM_SPY_CP) lcm.spy.Spy
 spy: $(LCM_JAR) $(SPY_JAR)
 	$(LCM_SPY) $(if $(LCM_URL),--lcm-url='$(LCM_URL)')
 

@@ -50,7 +50,9 @@ esac
 pids+=($!)
 for _ in $(seq 100); do grep -q listening "$tmp/planner.err" && break; sleep 0.05; done
 
-cp=/usr/share/java/lcm.jar:$B/gen/mcplan_lcmtypes.jar:$B/gen/mcplan-spy.jar
+cp=/usr/share/java/lcm.jar
+[ -f /usr/share/java/jchart2d.jar ] && cp=$cp:/usr/share/java/jchart2d.jar
+cp=$cp:$B/gen/mcplan_lcmtypes.jar:$B/gen/mcplan-spy.jar
 xvfb-run -a -s "-screen 0 1280x800x24" java -Djava.net.preferIPv4Stack=true -Xmx256m \
   -cp "$cp" mcplan.spy.Shot "$out" "$tmp/done" 120 >"$tmp/shot.out" 2>"$tmp/shot.err" &
 shot=$!
