@@ -124,6 +124,7 @@ static void test_fill_carries_the_path(void **ctx) {
   }
   d->observe(d->ctx, f->state, &o);
   assert_true(m->x == o.x && m->z == o.z && m->t == o.t);
+  assert_true(m->foot_x[1] == o.foot[1][0] && m->foot_z[0] == o.foot[0][2]);
   /* Forward: the walk goes along +x. */
   assert_true(m->px[0] > m->x);
   assert_true(m->px[m->n_points - 1] > m->px[0]);
@@ -172,6 +173,7 @@ static void test_rejects_malformed(void **ctx) {
   REJ(MLCM_REJ_VALUE, m->cycle = -1);
   REJ(MLCM_REJ_VALUE, m->t = NAN);
   REJ(MLCM_REJ_VALUE, m->x = INFINITY);
+  REJ(MLCM_REJ_VALUE, m->foot_z[1] = NAN);
   REJ(MLCM_REJ_VALUE, m->period = 0);
   REJ(MLCM_REJ_VALUE, m->px[1] = NAN);
   REJ(MLCM_REJ_VALUE, m->ptime[1] = NAN);

@@ -29,6 +29,11 @@ void mlcm_plan_fill(mcplan_planner_plan_t *m, const mlcm_plan_src *s) {
   m->y = o.y;
   m->z = o.z;
   m->yaw = o.yaw;
+  for (int l = 0; l < 2; l++) {
+    m->foot_x[l] = o.foot[l][0];
+    m->foot_y[l] = o.foot[l][1];
+    m->foot_z[l] = o.foot[l][2];
+  }
   m->executing = (int16_t)s->executing;
   m->action = (int16_t)s->action;
 
@@ -83,7 +88,9 @@ int mlcm_plan_check(const mcplan_planner_plan_t *m, const mcp_domain *d) {
   if (d && !mlcm_name_eq(m->domain, d->name)) return MLCM_REJ_DOMAIN;
   if (m->run_id == 0 || m->cycle < 0) return MLCM_REJ_VALUE;
   double v[] = {m->period, m->t, m->x, m->y, m->z, m->yaw, m->best_reward,
-                m->sim_seconds, m->budget, m->wall_seconds, m->deadline};
+                m->sim_seconds, m->budget, m->wall_seconds, m->deadline,
+                m->foot_x[0], m->foot_x[1], m->foot_y[0], m->foot_y[1],
+                m->foot_z[0], m->foot_z[1]};
   for (size_t i = 0; i < sizeof v / sizeof v[0]; i++)
     if (!isfinite(v[i])) return MLCM_REJ_VALUE;
   if (!(m->period > 0) || m->t < 0 || m->sim_seconds < 0 || m->budget < 0 ||

@@ -89,10 +89,12 @@ public final class PlanView extends JPanel implements LCMSubscriber {
       return !"biped2d".equals(domain);
     }
 
-    /** The robot now, in view coordinates {h, v}; null if unknown. */
+    /** The robot now, in view coordinates {h, v}; null if unknown. The
+     * plan's state (it comes with the feet, and the plan starts there),
+     * else the newest state. */
     public double[] robot() {
-      if (state != null && !top()) return new double[] {state.x, state.z};
       if (plan != null) return new double[] {plan.x, top() ? plan.y : plan.z};
+      if (state != null && !top()) return new double[] {state.x, state.z};
       return null;
     }
   }
@@ -238,6 +240,8 @@ public final class PlanView extends JPanel implements LCMSubscriber {
     if (p.n_points != 0 && p.n_points != p.plan_len + 1) return false;
     if (p.n_actions < 1 || p.n_actions > planner_plan_t.MAX_ACTIONS) return false;
     if (!finite(p.t, p.x, p.y, p.z, p.yaw, p.period)) return false;
+    for (int l = 0; l < 2; l++)
+      if (!finite(p.foot_x[l], p.foot_y[l], p.foot_z[l])) return false;
     if (p.executing < 0 || p.executing >= p.n_actions || p.action < 0 || p.action >= p.n_actions)
       return false;
     for (int k = 0; k < p.plan_len; k++)
@@ -463,15 +467,22 @@ public final class PlanView extends JPanel implements LCMSubscriber {
 
   private void drawRobot(Graphics2D g, Frame f, double[] now) {
     Point2D c = f.toPixel(now[0], now[1]);
+    planner_plan_t p = f.snap.plan;
     g.setColor(ROBOT);
-    if (!f.snap.top() && f.snap.state != null) {
-      // A stroke from the body down to the ground under it.
+    g.setStroke(new BasicStroke(3f, BasicStroke.CAP_ROUND, BasicStroke.JOIN_ROUND));
+    if (p != null) {
+      // The legs: body to each foot (from above, the feet as dots).
+      for (int l = 0; l < 2; l++) {
+        Point2D ft = f.toPixel(p.foot_x[l], f.snap.top() ? p.foot_y[l] : p.foot_z[l]);
+        if (f.snap.top()) g.fill(new java.awt.geom.Ellipse2D.Double(ft.getX() - 4, ft.getY() - 4, 8, 8));
+        else g.draw(new java.awt.geom.Line2D.Double(c, ft));
+      }
+    } else if (!f.snap.top() && f.snap.state != null) {
+      // No plan yet: a stroke from the body down to the ground under it.
       Point2D foot = f.toPixel(now[0], now[1] - f.snap.state.height);
-      g.setStroke(new BasicStroke(3f));
       g.draw(new java.awt.geom.Line2D.Double(c, foot));
     }
     g.fill(new java.awt.geom.Ellipse2D.Double(c.getX() - 8, c.getY() - 8, 16, 16));
-    planner_plan_t p = f.snap.plan;
     if (f.snap.top() && p != null) {
       // The heading.
       g.setStroke(new BasicStroke(3f));

@@ -348,11 +348,20 @@ public final class Shot {
       print = report;
       inkPassed = 0;
       boolean top = top();
-      // From the side the view draws the robot from the newest state.
-      double rh = top ? plan.x : state.x, rv = top ? plan.y : state.z;
+      // The view draws the robot where the plan starts (the state planned from).
+      double rh = plan.x, rv = top ? plan.y : plan.z;
       Point2D r = frame.toPixel(rh, rv);
-      ink(String.format("the robot is drawn at x %.2f m (pixel %.0f, %.0f)", rh, r.getX(), r.getY()),
-          has(im, ox + r.getX(), oy + r.getY(), 2, PlanView.ROBOT));
+      // Its body, and its legs half way to each foot (from above: the feet).
+      boolean body = has(im, ox + r.getX(), oy + r.getY(), 2, PlanView.ROBOT);
+      int legs = 0;
+      for (int l = 0; l < 2; l++) {
+        Point2D ft = frame.toPixel(plan.foot_x[l], top ? plan.foot_y[l] : plan.foot_z[l]);
+        double lx = top ? ft.getX() : 0.5 * (r.getX() + ft.getX());
+        double ly = top ? ft.getY() : 0.5 * (r.getY() + ft.getY());
+        if (has(im, ox + lx, oy + ly, 1, PlanView.ROBOT)) legs++;
+      }
+      ink(String.format("the robot is drawn at x %.2f m (pixel %.0f, %.0f), body and %s (%d of 2)",
+          rh, r.getX(), r.getY(), top ? "feet" : "legs", legs), body && legs == 2);
 
       if (!top) {
         // The platform under the robot, or the nearest one (the body may be
