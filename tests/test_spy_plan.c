@@ -70,9 +70,9 @@ static int setup(void **ctx) {
 
 static int teardown(void **ctx) {
   fixture *f = *ctx;
-  mcp_planner_fini(f->planner);
+  mcp_planner_free(f->planner);
   free(f->pbuf);
-  mcp_world_destroy(f->world);
+  mcp_world_free(f->world);
   free(f->state);
   free(f->tmp);
   free(f);
@@ -143,15 +143,15 @@ static void test_round_trip(void **ctx) {
   fixture *f = *ctx;
   int n = mcplan_planner_plan_t_encode(f->buf, 0, sizeof f->buf, &f->m);
   assert_true(n > 0 && n <= mlcm_msg_max_encoded());
-  assert_int_equal(mlcm_decode_plan(f->buf, n, &f->m2), MLCM_ACCEPT);
+  assert_int_equal(mlcm_plan_parse(f->buf, n, &f->m2), MLCM_ACCEPT);
   assert_memory_equal(&f->m2, &f->m, sizeof f->m);
   /* Truncated anywhere, one byte too many, or another type. */
-  for (int k = 0; k < n; k += 97) assert_int_equal(mlcm_decode_plan(f->buf, k, &f->m2), MLCM_REJ_DECODE);
-  assert_int_equal(mlcm_decode_plan(f->buf, n + 1, &f->m2), MLCM_REJ_DECODE);
+  for (int k = 0; k < n; k += 97) assert_int_equal(mlcm_plan_parse(f->buf, k, &f->m2), MLCM_REJ_DECODE);
+  assert_int_equal(mlcm_plan_parse(f->buf, n + 1, &f->m2), MLCM_REJ_DECODE);
   mcplan_planner_status_t s;
   memset(&s, 0, sizeof s);
   int ns = mcplan_planner_status_t_encode(f->buf, 0, sizeof f->buf, &s);
-  assert_int_equal(mlcm_decode_plan(f->buf, ns, &f->m2), MLCM_REJ_DECODE);
+  assert_int_equal(mlcm_plan_parse(f->buf, ns, &f->m2), MLCM_REJ_DECODE);
 }
 
 /* Each kind of malformed plan, rejected with its reason. */
@@ -254,8 +254,8 @@ static void test_query_changes_nothing(void **ctx) {
       break;
     exec = a1;
   }
-  mcp_planner_fini(p1);
-  mcp_planner_fini(p2);
+  mcp_planner_free(p1);
+  mcp_planner_free(p2);
   free(b1);
   free(b2);
   free(s);
@@ -277,7 +277,7 @@ static void test_blind_has_no_path(void **ctx) {
   mlcm_plan_fill(&f->m2, &src);
   assert_int_equal(f->m2.n_points, 0);
   assert_int_equal(mlcm_plan_check(&f->m2, f->dom), MLCM_ACCEPT);
-  mcp_planner_fini(p);
+  mcp_planner_free(p);
   free(b);
 }
 

@@ -67,7 +67,7 @@ void mlcm_plan_fill(mcplan_planner_plan_t *m, const mlcm_plan_src *s) {
   m->deadline_met = s->met ? 1 : 0;
 }
 
-int mlcm_decode_plan(const void *buf, int len, mcplan_planner_plan_t *m) {
+int mlcm_plan_parse(const void *buf, int len, mcplan_planner_plan_t *m) {
   if (!buf || len <= 0) return MLCM_REJ_DECODE;
   int used = mcplan_planner_plan_t_decode(buf, 0, len, m);
   return used == len ? MLCM_ACCEPT : MLCM_REJ_DECODE;

@@ -37,7 +37,7 @@ void mlcm_plan_fill(mcplan_planner_plan_t *m, const mlcm_plan_src *src);
 
 /* Raw bytes to struct: MLCM_ACCEPT, or MLCM_REJ_DECODE when the bytes are
  * not exactly one planner_plan_t. */
-int mlcm_decode_plan(const void *buf, int len, mcplan_planner_plan_t *m);
+int mlcm_plan_parse(const void *buf, int len, mcplan_planner_plan_t *m);
 
 /* Check a decoded plan: names zero-padded printable ASCII; run id, cycle,
  * time, counts and lengths in range (n_points 0 or plan_len + 1, falls <=

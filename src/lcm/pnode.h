@@ -33,7 +33,9 @@ typedef struct mlcm_pnode_cfg {
   double margin;      /* s before the next boundary the action must be out */
   int no_deadline;    /* search the whole budget (deterministic tests) */
   int follow_terrain; /* rebuild the model from terrain messages (1) */
-  int verbose;        /* a line per cycle on stderr */
+  int verbose;        /* a line per cycle through `log` */
+  mlcm_log_fn log;    /* notes and cycle lines (NULL: none) */
+  void *log_user;
   mcp_opts opts;      /* world, planner and seed flags */
 } mlcm_pnode_cfg;
 
@@ -45,7 +47,7 @@ typedef struct mlcm_pnode mlcm_pnode;
  * outlive the node). NULL with a reason on failure. */
 mlcm_pnode *mlcm_pnode_create(const mlcm_pnode_cfg *cfg, lcm_t *lcm,
                               char *why, size_t why_len);
-void mlcm_pnode_destroy(mlcm_pnode *n);
+void mlcm_pnode_free(mlcm_pnode *n);
 
 /* Wait up to `timeout` s for messages, handle all that are queued, and
  * plan and answer if a new state came. Returns 1 if it planned, 0 if not,
