@@ -6,6 +6,8 @@
 # checks that the ground, the robot and the plan are drawn where the
 # messages put them.
 #   tools/spy-shot.sh [BUILD [OUT.png [DOMAIN]]]   DOMAIN: biped2d (default)
+# SPY_SHOT_REALTIME=1: the world paced in real time (3.3 cycles a second)
+# and the planner with its deadline, instead of lockstep.
 # Exit status: 0 every check passed, 1 a check failed, 77 no namespace.
 set -u
 here=$(cd "$(dirname "$0")" && pwd)
@@ -46,7 +48,9 @@ case "$domain" in
   *) echo "spy-shot: unknown domain '$domain'" >&2; exit 2 ;;
 esac
 
-"$B/mcplan-planner" $world $plan --no-deadline >"$tmp/planner.out" 2>"$tmp/planner.err" &
+pace=--lockstep deadline=--no-deadline
+[ -n "${SPY_SHOT_REALTIME:-}" ] && pace= && deadline=
+"$B/mcplan-planner" $world $plan $deadline >"$tmp/planner.out" 2>"$tmp/planner.err" &
 pids+=($!)
 for _ in $(seq 100); do grep -q listening "$tmp/planner.err" && break; sleep 0.05; done
 
@@ -62,11 +66,11 @@ pids+=($shot)
 # opened on it; then the run the picture shows (a new run id: the view
 # starts its path again and hears that run's terrain message).
 for _ in $(seq 300); do grep -q "plugin opened" "$tmp/shot.out" && break
-  "$B/mcplan-sim" $world $plan --duration 0.6 --lockstep >/dev/null 2>&1
+  "$B/mcplan-sim" $world $plan --duration 0.6 $pace >/dev/null 2>&1
   sleep 0.2
 done
 t0=$(date +%s.%N)
-"$B/mcplan-sim" $world $plan --duration "$duration" --lockstep --json \
+"$B/mcplan-sim" $world $plan --duration "$duration" $pace --json \
   >"$tmp/sim.json" 2>"$tmp/sim.err"
 rc=$?
 t1=$(date +%s.%N)
@@ -77,5 +81,5 @@ src=$?
 grep -v -e ClassDiscoverer -e "^ *jar: " -e "^ *class: " "$tmp/shot.out" | sed "s/^/  /"
 grep -v -e "^Found" -e "^Debug" -e plugins -e "^$" "$tmp/shot.err" | sed 's/^/  java: /' | head -20
 echo "  world: $(sed -e 's/.*"cycles": \([0-9]*\).*/\1/' "$tmp/sim.json") cycles in" \
-     "$(awk -v a="$t0" -v b="$t1" 'BEGIN { printf "%.2f", b - a }') s (lockstep; status $rc)"
+     "$(awk -v a="$t0" -v b="$t1" 'BEGIN { printf "%.2f", b - a }') s (${pace:-real time}; status $rc)"
 [ "$rc" = 0 ] && [ "$src" = 0 ] && [ -s "$out" ]
