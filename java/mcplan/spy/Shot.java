@@ -282,7 +282,7 @@ public final class Shot {
         + "), and fail on an empty picture (" + drawnBlank + " pass there)",
         drawn == want && drawnBlank == 0);
 
-    spy.getClass(); // lcm-spy stays up until here
+    // lcm-spy (and its window) stay up until the process exits here.
     System.exit(failures == 0 ? 0 : 1);
   }
 
