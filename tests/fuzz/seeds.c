@@ -10,6 +10,7 @@
 #include <sys/stat.h>
 
 #include "fuzz_lcm.h"
+#include "lcm/plan.h"
 #include "mcplan/experiment.h"
 #include "mcplan/planner.h"
 
@@ -74,6 +75,36 @@ int main(int argc, char **argv) {
                      &cnt);
     n = mcplan_planner_status_t_encode(buf, 0, sizeof buf, &ps);
     put("status", d->name, buf, (size_t)n);
+    /* A plan from one real planning cycle (small budget), and one with no
+     * path (the blind planner's). */
+    {
+      static mcplan_planner_plan_t pm;
+      mcp_planner_cfg qc;
+      mcp_planner_cfg_default(&qc, MCP_PLANNER_MCDS);
+      qc.budget = k ? 1.5 : 3;
+      qc.horizon = 1.5;
+      size_t need = mcp_planner_size(&qc, d);
+      static _Alignas(64) unsigned char pbuf[1 << 24];
+      if (need > sizeof pbuf) return 1;
+      mcp_planner *p = mcp_planner_init(&qc, d, pbuf, need, NULL);
+      int act = d->default_action;
+      mcp_cycle_stats qs;
+      if (!p || mcp_planner_plan(p, fw[k].scratch, act, NULL, &act, &qs) != MCP_OK) return 1;
+      const void *states[MCPLAN_PLANNER_PLAN_T_MAX_POINTS];
+      int ns = mcp_planner_plan_states(p, qs.best_plan, qs.best_len, states,
+                                       MCPLAN_PLANNER_PLAN_T_MAX_POINTS);
+      for (int b = 0; b < 2; b++) {
+        mlcm_plan_src src = {d, &qc, FUZZ_RUN, fw[k].terrain_id, FUZZ_CYCLE,
+                             fw[k].scratch, d->default_action, act, &qs, states,
+                             b ? 0 : ns, 0.01, 1};
+        mlcm_plan_fill(&pm, &src);
+        n = mcplan_planner_plan_t_encode(buf, 0, sizeof buf, &pm);
+        char name[64];
+        snprintf(name, sizeof name, "%s%s", d->name, b ? "-nopath" : "");
+        put("plan", name, buf, (size_t)n);
+      }
+      mcp_planner_free(p);
+    }
     mlcm_terrain_fill(&te, fw[k].w, kinds[k], seeds[k], FUZZ_RUN);
     n = mcplan_terrain_t_encode(buf, 0, sizeof buf, &te);
     put("terrain", d->name, buf, (size_t)n);
