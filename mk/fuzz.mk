@@ -23,20 +23,24 @@ FUZZ_CFLAGS  := -std=c11 -D_POSIX_C_SOURCE=200809L -g -O1 $(WARN) -Wno-unused-co
                 -Iinclude -Isrc -I$(BUILD)/gen -Itests/fuzz $(FUZZ_SAN) -fsanitize=fuzzer-no-link \
                 -DMCPLAN_DATADIR=\"$(PREFIX)/share/mcplan\"
 
-# (mk/*.mk are read before the Makefile defines LIB, so it is spelled out.)
+# (The Makefile's WORLDS, SYSLIBS and LINK pick the outside libraries from
+# the prerequisites.)
 # Replays: ordinary test binaries, one per target, built and run by make test.
 FUZZ_REPLAYS := $(FUZZ_NAMES:%=$(BUILD)/tests/fuzz/fuzz_%)
 TEST_SRC     += $(FUZZ_SRC)
 $(BUILD)/obj/tests/fuzz/replay_%.o: tests/fuzz/replay.c | $(BUILD)/gen/.c.stamp
 	@mkdir -p $(dir $@)
 	$(CC) $(ALL_CFLAGS) -Itests/fuzz -DFUZZ_TARGET=\"$*\" -c $< -o $@
-$(BUILD)/tests/fuzz/fuzz_%: $(BUILD)/obj/tests/fuzz/fuzz_%.o $(BUILD)/obj/tests/fuzz/replay_%.o $(BUILD)/libmcplan.a
+$(BUILD)/tests/fuzz/fuzz_%: $(BUILD)/obj/tests/fuzz/fuzz_%.o $(BUILD)/obj/tests/fuzz/replay_%.o \
+                            $(LIB_LCM) $(LIB_CASSIE) $(LIB_CORE)
 	@mkdir -p $(dir $@)
-	$(CC) $(SANFLAGS) $(LDFLAGS) $^ -lcmocka $(LDLIBS) -o $@
+	$(CC) $(SANFLAGS) $(LDFLAGS) $(WORLDS) $(filter %.o,$^) $(filter %.a,$^) -lcmocka $(SYSLIBS) -o $@
 test-build: $(FUZZ_REPLAYS)
 
-# libFuzzer builds: the whole library again with clang and coverage.
-FUZZ_LIB_OBJ := $(LIB_SRC:%.c=$(FUZZ_DIR)/obj/%.o) \
+# libFuzzer builds: the libraries but frames again, with clang and
+# coverage, in one archive with the list of every world (not core's).
+FUZZ_LIB_SRC := $(filter-out src/runtime/world_list_core.c $(FRAMES_SRC),$(LIB_SRC))
+FUZZ_LIB_OBJ := $(FUZZ_LIB_SRC:%.c=$(FUZZ_DIR)/obj/%.o) \
                 $(patsubst lcm_types/%.lcm,$(FUZZ_DIR)/obj/gen/mcplan_%.o,$(wildcard lcm_types/*.lcm))
 # (mk/lcm.mk comes after this file, so its GEN_SRC is not known yet.)
 FUZZ_BINS    := $(FUZZ_NAMES:%=$(FUZZ_DIR)/fuzz_%)
@@ -50,12 +54,12 @@ $(FUZZ_DIR)/libmcplan.a: $(FUZZ_LIB_OBJ)
 	rm -f $@
 	ar rcs $@ $^
 $(FUZZ_DIR)/fuzz_%: $(FUZZ_DIR)/obj/tests/fuzz/fuzz_%.o $(FUZZ_DIR)/libmcplan.a
-	$(FUZZ_CC) $(FUZZ_SAN) -fsanitize=fuzzer $^ $(LDLIBS) -o $@
+	$(FUZZ_CC) $(FUZZ_SAN) -fsanitize=fuzzer $^ -llcm -lmujoco -lpthread -lm -o $@
 
 # The seeds: valid messages, rows and flags, written by a small program
 # (run once; its output is committed with the corpus).
-$(BUILD)/fuzz-seeds: $(BUILD)/obj/tests/fuzz/seeds.o $(BUILD)/libmcplan.a
-	$(CC) $(SANFLAGS) $(LDFLAGS) $^ $(LDLIBS) -o $@
+$(BUILD)/fuzz-seeds: $(BUILD)/obj/tests/fuzz/seeds.o $(LIB_LCM) $(LIB_CASSIE) $(LIB_CORE)
+	$(LINK)
 
 .PHONY: fuzz fuzz-build fuzz-merge fuzz-seeds
 fuzz-build: $(FUZZ_BINS)
@@ -72,7 +76,7 @@ fuzz-merge: fuzz-build
 
 # The live fuzzer (tools/lcm-test.sh fuzz): mutated messages and the corpus
 # above published on every channel at running processes.
-$(BUILD)/lcm-fuzz: $(BUILD)/obj/tests/fuzz/lcm_live.o $(BUILD)/libmcplan.a
-	$(CC) $(SANFLAGS) $(LDFLAGS) $^ $(LDLIBS) -o $@
+$(BUILD)/lcm-fuzz: $(BUILD)/obj/tests/fuzz/lcm_live.o $(LIB_LCM) $(LIB_CASSIE) $(LIB_CORE)
+	$(LINK)
 all test-build: $(BUILD)/lcm-fuzz
 -include $(BUILD)/obj/tests/fuzz/lcm_live.d

@@ -11,14 +11,19 @@ GEN_SRC   += $(LCM_NAMES:%=$(BUILD)/gen/%.c)
 GEN_HDR   += $(LCM_NAMES:%=$(BUILD)/gen/%.h)
 LCM_JAR   := $(BUILD)/gen/mcplan_lcmtypes.jar
 
-# One lcm-gen run writes every type; a stamp keeps make from running it
-# once per file.
-$(BUILD)/gen/.c.stamp: $(LCM_TYPES)
+# One lcm-gen run writes every type: a grouped target (GNU make 4.3), so
+# make runs it once and knows it made every file. The outputs are touched
+# because lcm-gen may leave an unchanged file's time alone, and a file
+# older than its .lcm would be remade (and everything including it
+# recompiled) on every make.
+$(GEN_SRC) $(GEN_HDR) &: $(LCM_TYPES)
 	@mkdir -p $(BUILD)/gen
 	lcm-gen --c --c-no-pubsub --c-cpath $(BUILD)/gen --c-hpath $(BUILD)/gen $(LCM_TYPES)
+	@touch $(GEN_SRC) $(GEN_HDR)
+# A stamp newer than every generated file, for rules read before this file
+# (mk/fuzz.mk), to which GEN_HDR is still empty.
+$(BUILD)/gen/.c.stamp: $(GEN_SRC) $(GEN_HDR)
 	@touch $@
-
-$(GEN_SRC) $(GEN_HDR): $(BUILD)/gen/.c.stamp ;
 
 # lcm-gen's C is not -Wpedantic clean (function pointer casts in the hash
 # code); it is compiled with the standard flags but without -Werror.
@@ -51,11 +56,5 @@ LCM_DEMO_ARGS ?= --domain biped2d --planner mcds --terrain gaps \
 lcm-demo: all
 	@bash tools/lcm-demo.sh $(BUILD) $(LCM_DEMO_ARGS)
 
-# Test tools (tools/lcm-*.c): the log-to-picture converter (the live fuzzer,
-# lcm-fuzz, is built by mk/fuzz.mk from tests/fuzz/lcm_live.c).
-LCM_TOOL_SRC := $(wildcard tools/lcm-*.c)
-LCM_TOOLS := $(LCM_TOOL_SRC:tools/%.c=$(BUILD)/%)
-$(BUILD)/lcm-%: $(BUILD)/obj/tools/lcm-%.o $(BUILD)/libmcplan.a
-	$(CC) $(SANFLAGS) $(LDFLAGS) $< $(BUILD)/libmcplan.a $(LDLIBS) -o $@
-all test-build: $(LCM_TOOLS) $(LCM_JAR)
--include $(LCM_TOOLS:$(BUILD)/%=$(BUILD)/obj/tools/%.d)
+# (The live fuzzer, lcm-fuzz, is built by mk/fuzz.mk from tests/fuzz/lcm_live.c.)
+all test-build: $(LCM_JAR)

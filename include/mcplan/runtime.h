@@ -28,7 +28,7 @@ typedef struct mcp_world_cfg {
   const char *terrain;  /* biped2d: flat|steps|gaps; cassie: flat|course;
                            NULL = the domain's default (gaps, course) */
   uint64_t terrain_seed;
-  const char *model;    /* cassie: MJCF path; NULL = models/cassie.xml */
+  const char *model;    /* cassie: MJCF path; NULL = looked up (see README) */
 } mcp_world_cfg;
 
 /* An opaque world: the domain plus whatever owns its memory. */
@@ -55,8 +55,9 @@ mcp_world *mcp_world_open(const mcp_world_kind *kind, const mcp_world_cfg *cfg,
 void mcp_world_free(mcp_world *w);
 const mcp_world_kind *mcp_world_kind_of(const mcp_world *w);
 
-/* By name, over the list of every kind (src/runtime/world_list.c, in the
- * library that has every backend): the kinds, NULL-terminated; the kind
+/* By name, over the list of every kind (src/runtime/world_list.c, in
+ * libmcplan-cassie; a program on libmcplan-core alone gets core's list,
+ * the planar biped only): the kinds, NULL-terminated; the kind
  * called `name`, or NULL; and a world of
  * the kind cfg->domain names (an unknown name is refused with the list). */
 const mcp_world_kind *const *mcp_world_kinds(void);

@@ -1,5 +1,5 @@
 /* The plan message (planner_plan_t, on MCPLAN_PLAN): what the planner
- * intends, for people watching (the lcm-spy plugin, lcm-log-svg). The
+ * intends, for people watching (the lcm-spy plugin, mcplan-log-svg). The
  * planner daemon fills it each cycle from the states its search already
  * holds (mcp_planner_plan_states: nothing is simulated for it); anything
  * that reads it checks it first, as every other message: accepted whole,
