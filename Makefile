@@ -120,7 +120,8 @@ $(BUILD)/mcplan-frames: $(BUILD)/obj/src/apps/mcplan-frames.o $(LIB_FRAMES) \
 # that the core building without MuJoCo and LCM is checked on every build.
 CASSIE_TESTS := $(filter $(BUILD)/tests/test_cassie_% $(BUILD)/tests/test_planner_threads \
                   $(BUILD)/tests/test_episode,$(TESTS))
-LCM_TESTS    := $(filter $(BUILD)/tests/test_lcm_% $(BUILD)/tests/test_noalloc,$(TESTS))
+LCM_TESTS    := $(filter $(BUILD)/tests/test_lcm_% $(BUILD)/tests/test_noalloc \
+                  $(BUILD)/tests/test_spy_plan,$(TESTS))
 FRAMES_TESTS := $(filter $(BUILD)/tests/test_frames,$(TESTS))
 # (mk/fuzz.mk links its replays, build/tests/fuzz/, itself.)
 CORE_TESTS   := $(filter-out $(CASSIE_TESTS) $(LCM_TESTS) $(FRAMES_TESTS) \
