@@ -65,7 +65,7 @@ pids+=($shot)
 # A first short run, so lcm-spy learns the plan channel and the plugin is
 # opened on it; then the run the picture shows (a new run id: the view
 # starts its path again and hears that run's terrain message).
-for _ in $(seq 300); do grep -q "plugin opened" "$tmp/shot.out" && break
+for _ in $(seq 300); do grep -qs "plugin opened" "$tmp/shot.out" && break
   "$B/mcplan-sim" $world $plan --duration 0.6 $pace >/dev/null 2>&1
   sleep 0.2
 done
