@@ -8,6 +8,7 @@
 
 #include "lcm/io.h"
 #include "lcm/plan.h"
+#include "lcm/robot.h"
 #include "lcm/terrain.h"
 #include "mcplan/report.h"
 #include "mcplan/runtime.h"
@@ -88,14 +89,15 @@ static void *alloc_aligned(size_t n) {
   return aligned_alloc(64, (n + 63) / 64 * 64);
 }
 
-/* World, planner and state buffers for the flags' world (src NULL) or the
- * one a terrain message describes; the old ones are kept until the new ones
- * exist. */
+/* World, planner and state buffers for the flags' world (src NULL: the
+ * flags' generator or --terrain-file) or the lists a terrain message
+ * carries; the old ones are kept until the new ones exist. */
 static int build_model(mlcm_pnode *n, const mlcm_terrain_src *src,
                        char *why, size_t why_len) {
   mcp_opts o = n->cfg.opts;
   if (src) mlcm_terrain_world_cfg(src, &o.world);
-  mcp_world *w = mcp_world_create(&o.world, why, why_len);
+  mcp_world *w = mcp_world_create_on(&o.world, src ? &src->data : o.terrain_data,
+                                     why, why_len);
   if (!w) return -1;
   /* One context per planner thread (Cassie: its own mjData each). */
   if (mcp_world_threads(w, o.planner.threads) != MCP_OK) {
@@ -172,7 +174,9 @@ static void on_state(const lcm_recv_buf_t *rb, const char *ch, void *user) {
   mlcm_pnode *n = user;
   mcplan_robot_state_t *m = &n->in_state;
   int r = mlcm_state_parse(rb->data, (int)rb->data_size, m);
-  if (r == MLCM_ACCEPT) r = mlcm_state_check(m, n->dom, n->terrain_id, n->scratch);
+  if (r == MLCM_ACCEPT)
+    r = mlcm_state_check_world(m, n->world, n->terrain_id, n->cfg.portable_only,
+                               n->scratch);
   if (r != MLCM_ACCEPT) {
     n->counts.rejected[MLCM_REJ_SLOT(r)]++;
     /* Say once why a world's states do not fit, not once a cycle. */
@@ -181,9 +185,9 @@ static void on_state(const lcm_recv_buf_t *rb, const char *ch, void *user) {
       mlcm_name_get(m->domain, dom);
       say(n, 0, "rejecting states of %s (%d-byte states, "
               "terrain %016llx): the model is %s (%zu bytes, %s terrain "
-              "%016llx); start the planner with the world's --domain, "
-              "--terrain and --terrain-seed, or let it hear the terrain "
-              "message", dom, (int)m->state_size,
+              "%016llx); start the planner with the world's --domain "
+              "(and --terrain-file or --terrain and --terrain-seed), or let "
+              "it hear the terrain message", dom, (int)m->state_size,
               (unsigned long long)m->terrain_id, n->dom->name,
               n->dom->state_size, n->kind, (unsigned long long)n->terrain_id);
       n->warned_domain = 1;
@@ -231,6 +235,8 @@ static void on_state(const lcm_recv_buf_t *rb, const char *ch, void *user) {
   }
   n->stale_streak = 0;
   n->last_cycle = m->cycle;
+  if (n->cfg.portable_only || m->state_size != (int32_t)n->dom->state_size)
+    n->counts.from_portable++;
   n->last_t = m->t;
   memcpy(n->pending, n->scratch, n->dom->state_size);
   n->pending_cycle = m->cycle;
@@ -260,8 +266,10 @@ static void on_terrain(const lcm_recv_buf_t *rb, const char *ch, void *user) {
 
 static void rebuild(mlcm_pnode *n) {
   char why[256];
-  say(n, 0, "the world announces %s terrain seed %llu; "
-          "rebuilding the model", n->want.kind, (unsigned long long)n->want.seed);
+  say(n, 0, "the world announces a terrain of %d platforms and %d boxes "
+          "(labelled %s, seed %llu); rebuilding the model on it",
+          n->want.data.n_platforms, n->want.data.n_boxes,
+          n->want.kind[0] ? n->want.kind : "-", (unsigned long long)n->want.seed);
   if (build_model(n, &n->want, why, sizeof why)) {
     say(n, 0, "cannot build that terrain: %s", why);
     n->failed_id = n->want.id;

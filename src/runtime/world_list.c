@@ -15,5 +15,11 @@ const mcp_world_kind *mcp_world_kind_find(const char *name) {
 }
 
 mcp_world *mcp_world_create(const mcp_world_cfg *cfg, char *why, size_t n) {
-  return mcp_world_create_in(kinds, cfg, why, n);
+  return mcp_world_create_in(kinds, cfg, NULL, why, n);
+}
+
+mcp_world *mcp_world_create_on(const mcp_world_cfg *cfg,
+                               const struct mtf_terrain *terrain, char *why,
+                               size_t n) {
+  return mcp_world_create_in(kinds, cfg, terrain, why, n);
 }

@@ -532,7 +532,10 @@ public final class PlanView extends JPanel implements LCMSubscriber {
     for (int i = 0; i < lines.length; i++) g.drawString(lines[i], 12, 8 + fm.getAscent() + 2 + i * lh);
     // Legend: the actions of the table, in their colours.
     if (p != null) {
-      int y = 8 + fm.getAscent();
+      int y = 8 + fm.getAscent(), lw = 0;
+      for (int a = 0; a < p.n_actions; a++) lw = Math.max(lw, fm.stringWidth(actionName(p, a)));
+      g.setColor(new Color(255, 255, 255, 210));
+      g.fillRect(w - 34 - lw, 6, lw + 28, lh * p.n_actions + 8);
       for (int a = 0; a < p.n_actions; a++) {
         String n = actionName(p, a);
         int x = w - 12 - fm.stringWidth(n);
