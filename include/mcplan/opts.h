@@ -26,6 +26,7 @@ typedef struct mcp_opts {
   uint64_t seed;           /* --seed: planner and noise streams derive */
   const char *action;      /* --action NAME (blind action, first action) */
   const char *trace;       /* --trace FILE.csv */
+  const char *trace_plan;  /* --trace-plan FILE.csv: each cycle's predicted path */
   const char *svg;         /* --svg FILE.svg */
   const char *terrain_file; /* --terrain-file PATH (read at parse time) */
   /* Its contents (mcp_world_create_on's terrain), NULL without the flag:

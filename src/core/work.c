@@ -208,12 +208,14 @@ int mcp_work_plan(mcp_planner *p, const void *state, int executing,
   mcp_budget_settle(&p->budget, granted, f.time);
 
   p->rollouts = 0;
+  p->falls = 0;
   p->span_sim = 0.0;
   mcp_workers_acct_reset(&p->workers);
   p->ops->plan(p, executing, f.terminal != 0, action, st);
 
   st->sim_seconds = p->budget.used;
   st->rollouts = p->rollouts;
+  st->falls = p->falls;
   st->nodes_used = p->pool.used;
   st->nodes_free = p->pool.cap - p->pool.used;
   st->high_water = p->pool.high_water;
@@ -223,4 +225,25 @@ int mcp_work_plan(mcp_planner *p, const void *state, int executing,
   st->cpu_seconds = c_pred + p->workers.acct.cpu;
   st->span_cpu_seconds = c_pred + p->workers.acct.span;
   return MCP_OK;
+}
+
+int mcp_work_plan_states(const mcp_planner *p, const int *plan, int len,
+                         const void **states, int max) {
+  /* Read-only: a walk down the tree from the root (slot 0) along the
+   * plan's actions, stopping where the tree does not hold the next
+   * segment. A kind that simulates nothing has no tree. */
+  if (!p || !states || max <= 0 || !p->simulates) return 0;
+  const mcp_pool *pl = &p->pool;
+  if (pl->used <= 0 || !(pl->node[0].flags & MCP_NODE_SIM)) return 0;
+  int n = 0, node = 0;
+  states[n++] = mcp_pool_state(pl, 0);
+  for (int k = 0; plan && k < len && n < max; k++) {
+    const mcp_node *nd = &pl->node[node];
+    if (nd->child < 0 || plan[k] < 0 || plan[k] >= p->n_actions) break;
+    int c = nd->child + plan[k];
+    if (!(pl->node[c].flags & MCP_NODE_SIM)) break;
+    states[n++] = mcp_pool_state(pl, c);
+    node = c;
+  }
+  return n;
 }
