@@ -11,14 +11,19 @@ GEN_SRC   += $(LCM_NAMES:%=$(BUILD)/gen/%.c)
 GEN_HDR   += $(LCM_NAMES:%=$(BUILD)/gen/%.h)
 LCM_JAR   := $(BUILD)/gen/mcplan_lcmtypes.jar
 
-# One lcm-gen run writes every type; a stamp keeps make from running it
-# once per file.
-$(BUILD)/gen/.c.stamp: $(LCM_TYPES)
+# One lcm-gen run writes every type: a grouped target (GNU make 4.3), so
+# make runs it once and knows it made every file. The outputs are touched
+# because lcm-gen may leave an unchanged file's time alone, and a file
+# older than its .lcm would be remade (and everything including it
+# recompiled) on every make.
+$(GEN_SRC) $(GEN_HDR) &: $(LCM_TYPES)
 	@mkdir -p $(BUILD)/gen
 	lcm-gen --c --c-no-pubsub --c-cpath $(BUILD)/gen --c-hpath $(BUILD)/gen $(LCM_TYPES)
+	@touch $(GEN_SRC) $(GEN_HDR)
+# A stamp newer than every generated file, for rules read before this file
+# (mk/fuzz.mk), to which GEN_HDR is still empty.
+$(BUILD)/gen/.c.stamp: $(GEN_SRC) $(GEN_HDR)
 	@touch $@
-
-$(GEN_SRC) $(GEN_HDR): $(BUILD)/gen/.c.stamp ;
 
 # lcm-gen's C is not -Wpedantic clean (function pointer casts in the hash
 # code); it is compiled with the standard flags but without -Werror.
@@ -38,9 +43,12 @@ lcm-jar: $(LCM_JAR)
 # Debian's lcm-spy script passes -Xincgc, which Java 9 and later refuse, so
 # the spy's main class is started directly, with our types on the class
 # path (jchart2d draws its charts when installed).
-LCM_SPY_CP := /usr/share/java/lcm.jar$(if $(wildcard /usr/share/java/jchart2d.jar),:/usr/share/java/jchart2d.jar):$(LCM_JAR)
-LCM_SPY := java -Djava.net.preferIPv4Stack=true -Xmx128m -cp $(LCM_SPY_CP) lcm.spy.Spy
-spy: $(LCM_JAR)
+# The plan view plugin (mk/spy.mk) is on the class path too.
+SPY_JAR := $(BUILD)/gen/mcplan-spy.jar
+LCM_SPY_CP := /usr/share/java/lcm.jar$(if $(wildcard /usr/share/java/jchart2d.jar),:/usr/share/java/jchart2d.jar):$(LCM_JAR):$(SPY_JAR)
+LCM_SPY := java -Djava.net.preferIPv4Stack=true -Xmx128m \
+  $(if $(LCM_URL),-Dmcplan.lcm.url='$(LCM_URL)') -cp $(LCM_SPY_CP) lcm.spy.Spy
+spy: $(LCM_JAR) $(SPY_JAR)
 	$(LCM_SPY) $(if $(LCM_URL),--lcm-url='$(LCM_URL)')
 
 LCM_DEMO_ARGS ?= --domain biped2d --planner mcds --terrain gaps \
@@ -48,11 +56,5 @@ LCM_DEMO_ARGS ?= --domain biped2d --planner mcds --terrain gaps \
 lcm-demo: all
 	@bash tools/lcm-demo.sh $(BUILD) $(LCM_DEMO_ARGS)
 
-# Test tools (tools/lcm-*.c): the log-to-picture converter (the live fuzzer,
-# lcm-fuzz, is built by mk/fuzz.mk from tests/fuzz/lcm_live.c).
-LCM_TOOL_SRC := $(wildcard tools/lcm-*.c)
-LCM_TOOLS := $(LCM_TOOL_SRC:tools/%.c=$(BUILD)/%)
-$(BUILD)/lcm-%: $(BUILD)/obj/tools/lcm-%.o $(BUILD)/libmcplan.a
-	$(CC) $(SANFLAGS) $(LDFLAGS) $< $(BUILD)/libmcplan.a $(LDLIBS) -o $@
-all test-build: $(LCM_TOOLS) $(LCM_JAR)
--include $(LCM_TOOLS:$(BUILD)/%=$(BUILD)/obj/tools/%.d)
+# (The live fuzzer, lcm-fuzz, is built by mk/fuzz.mk from tests/fuzz/lcm_live.c.)
+all test-build: $(LCM_JAR)

@@ -29,7 +29,12 @@ typedef struct mcp_opts {
                               as the cassie model is found); read by
                               mcp_opts_resolve for --dgen learned */
   const char *trace;       /* --trace FILE.csv */
+  const char *trace_plan;  /* --trace-plan FILE.csv: each cycle's predicted path */
   const char *svg;         /* --svg FILE.svg */
+  const char *terrain_file; /* --terrain-file PATH (read at parse time) */
+  /* Its contents (mcp_world_create_on's terrain), NULL without the flag:
+   * one process-wide copy, replaced by a later --terrain-file. */
+  const struct mtf_terrain *terrain_data;
   int json;                /* --json */
   int list_actions;        /* --list-actions */
   int help;                /* --help */

@@ -218,6 +218,7 @@ void mcp_planner_cfg_default(mcp_planner_cfg *cfg, mcp_planner_kind kind);
 typedef struct mcp_cycle_stats {
   double sim_seconds;  /* simulated seconds spent (<= budget) */
   int rollouts;
+  int falls;           /* of them, how many ended in a terminal state */
   int nodes_used;
   int nodes_free;
   int high_water;      /* most nodes ever in use since init */
@@ -228,6 +229,21 @@ typedef struct mcp_cycle_stats {
   int best_plan[MCP_MAX_PLAN];
   int best_cut;        /* best_plan is a rollout the budget, pool or
                           deadline cut short (see mcp_planner_plan) */
+  /* How the cycle used the threads (parallel efficiency is
+   * sim_seconds / (threads * span_seconds), or cpu_seconds / (threads *
+   * span_cpu_seconds) measured): */
+  int batches;         /* batches of rollouts run */
+  double span_seconds; /* simulated s on the busiest thread, the prediction
+                          and each batch's busiest thread summed: a model,
+                          the same for any machine and load (equal to
+                          sim_seconds on one thread) */
+  double cpu_seconds;  /* thread CPU time of the prediction and the
+                          rollouts, all threads (measured, not
+                          deterministic; selection and integration not
+                          counted) */
+  double span_cpu_seconds; /* the same, the busiest thread of each batch
+                          only: the wall time on a machine with a free
+                          core per thread */
 } mcp_cycle_stats;
 
 /* Bytes the workspace needs for this configuration and domain; 0 for a
@@ -331,6 +347,17 @@ int mcp_planner_plan(mcp_planner *p, const void *state, int executing,
                      mcp_cycle_stats *stats);
 
 const mcp_planner_cfg *mcp_planner_cfg_of(const mcp_planner *p);
+
+/* For monitoring (the predicted path people see): the states along `plan`
+ * (`len` actions: the last cycle's stats.best_plan) as that cycle's search
+ * holds them. states[0] is the predicted state at the next boundary (the
+ * tree's root), states[k] the state at the end of plan[k - 1]. Nothing is
+ * simulated, allocated or changed; the pointers stay valid until the next
+ * mcp_planner_plan or mcp_planner_reset. Returns how many were written, at
+ * most `max`: fewer than len + 1 where the tree does not hold the plan,
+ * and 0 for the blind planner (it keeps no tree) or before any cycle. */
+int mcp_planner_plan_states(const mcp_planner *p, const int *plan, int len,
+                            const void **states, int max);
 
 #ifdef __cplusplus
 }

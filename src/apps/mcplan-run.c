@@ -10,17 +10,39 @@
 #include "mcplan/report.h"
 #include "mcplan/runtime.h"
 #include "mcplan/svg.h"
+#include "mcplan/terrain_file.h"
 
 typedef struct run_io {
   const mcp_domain *dom;
-  FILE *trace;
+  const mcp_planner *planner;
+  FILE *trace, *trace_plan;
   mcp_svg_rec svg;
+  mcp_svg_plans plans; /* each cycle's predicted path, for the picture */
+  int want_plans;
 } run_io;
 
 static void on_cycle(void *user, int cycle, const mcp_obs *o, int action,
                      const mcp_cycle_stats *st) {
   run_io *io = user;
   if (io->trace) mcp_report_trace_row(io->trace, io->dom, cycle, o, action, st);
+  if (!io->trace_plan && !io->want_plans) return;
+  /* What the planner intends, from the states its search holds. */
+  const void *states[MCP_MAX_PLAN + 1];
+  int n = mcp_planner_plan_states(io->planner, st->best_plan, st->best_len,
+                                  states, MCP_MAX_PLAN + 1);
+  if (io->trace_plan)
+    mcp_report_plan_rows(io->trace_plan, io->dom, cycle, action, st, states, n);
+  if (io->want_plans) {
+    double pts[MCP_MAX_PLAN + 1][3];
+    for (int k = 0; k < n; k++) {
+      mcp_obs p;
+      io->dom->observe(io->dom->ctx, states[k], &p);
+      pts[k][0] = p.x;
+      pts[k][1] = p.y;
+      pts[k][2] = p.z;
+    }
+    mcp_svg_plans_add(&io->plans, (const double(*)[3])pts, n);
+  }
 }
 
 static void on_sample(void *user, const mcp_obs *o) {
@@ -31,7 +53,9 @@ static void on_sample(void *user, const mcp_obs *o) {
 static void usage(FILE *f) {
   fprintf(f, "usage: mcplan-run [flags]\n"
              "Runs one episode: a planner drives the blind-walking controller\n"
-             "of the chosen domain over the chosen terrain.\n\n%s",
+             "of the chosen domain over the chosen terrain.\n\n%s"
+             "  --save-terrain FILE       write the world's terrain as a terrain file\n"
+             "                            (then runs as usual; edit it, replay with --terrain-file)\n",
           mcp_opts_usage());
 }
 
@@ -39,7 +63,16 @@ int main(int argc, char **argv) {
   mcp_opts o;
   mcp_opts_default(&o);
   char err[512];
+  const char *save_terrain = NULL;
   for (int i = 1; i < argc; i++) {
+    if (!strcmp(argv[i], "--save-terrain")) {
+      if (i + 1 >= argc) {
+        fprintf(stderr, "mcplan-run: --save-terrain needs a value\n");
+        return 2;
+      }
+      save_terrain = argv[++i];
+      continue;
+    }
     int rc = mcp_opts_parse_one(&o, argc, argv, &i, err, sizeof err);
     if (rc == 0) {
       fprintf(stderr, "mcplan-run: unknown flag '%s' (see --help)\n", argv[i]);
@@ -54,12 +87,32 @@ int main(int argc, char **argv) {
     usage(stdout);
     return 0;
   }
-  mcp_world *world = mcp_world_create(&o.world, err, sizeof err);
+  mcp_world *world = mcp_world_create_on(&o.world, o.terrain_data, err, sizeof err);
   if (!world) {
     fprintf(stderr, "mcplan-run: %s\n", err);
     return 2;
   }
   const mcp_domain *dom = mcp_world_domain(world);
+  if (save_terrain) {
+    static mtf_terrain t;
+    char note[256];
+    if (o.terrain_file)
+      snprintf(note, sizeof note, "%s terrain from %s\nwritten by mcplan-run --save-terrain",
+               dom->name, o.terrain_file);
+    else
+      snprintf(note, sizeof note,
+               "%s terrain %s, seed %llu (mcplan-run --terrain %s --terrain-seed %llu)\n"
+               "written by mcplan-run --save-terrain; replay with --terrain-file",
+               dom->name, mcp_world_terrain(world), (unsigned long long)o.world.terrain_seed,
+               mcp_world_terrain(world), (unsigned long long)o.world.terrain_seed);
+    int src = mcp_world_terrain_data(world, &t);
+    if (src != MCP_OK || mtf_save(save_terrain, &t, note, err, sizeof err) != MCP_OK) {
+      fprintf(stderr, "mcplan-run: --save-terrain: %s\n",
+              src != MCP_OK ? mcp_strerror(src) : err);
+      mcp_world_free(world);
+      return 2;
+    }
+  }
   if (o.list_actions) {
     for (int a = 0; a < dom->n_actions; a++) puts(dom->action_names[a]);
     mcp_world_free(world);
@@ -95,8 +148,13 @@ int main(int argc, char **argv) {
     mcp_world_free(world);
     return 2;
   }
-  run_io io = {dom, NULL, {0}};
+  run_io io;
+  memset(&io, 0, sizeof io);
+  io.dom = dom;
+  io.planner = p;
   mcp_obs *samples = NULL;
+  double(*plan_pts)[3] = NULL;
+  int *plan_start = NULL;
   if (o.trace) {
     io.trace = fopen(o.trace, "w");
     if (!io.trace) {
@@ -105,6 +163,14 @@ int main(int argc, char **argv) {
     }
     mcp_report_trace_header(io.trace);
   }
+  if (o.trace_plan) {
+    io.trace_plan = fopen(o.trace_plan, "w");
+    if (!io.trace_plan) {
+      fprintf(stderr, "mcplan-run: cannot write %s\n", o.trace_plan);
+      return 2;
+    }
+    mcp_report_plan_header(io.trace_plan);
+  }
   mcp_episode_cfg ecfg = o.episode;
   if (o.svg) {
     ecfg.sample_dt = 0.02;
@@ -112,6 +178,15 @@ int main(int argc, char **argv) {
     samples = malloc(sizeof *samples * (size_t)cap);
     if (!samples) return 2;
     mcp_svg_rec_init(&io.svg, samples, cap);
+    /* A predicted path per cycle (the blind planner has none). */
+    if (o.planner.kind != MCP_PLANNER_BLIND) {
+      int ncyc = mcp_episode_cycles(o.episode.duration, dom->cycle) + 1;
+      plan_pts = malloc(sizeof *plan_pts * (size_t)ncyc * (MCP_MAX_PLAN + 1));
+      plan_start = malloc(sizeof *plan_start * (size_t)(ncyc + 1));
+      if (!plan_pts || !plan_start) return 2;
+      mcp_svg_plans_init(&io.plans, plan_pts, ncyc * (MCP_MAX_PLAN + 1), plan_start, ncyc);
+      io.want_plans = 1;
+    }
   }
 
   mcp_episode_result res;
@@ -122,18 +197,25 @@ int main(int argc, char **argv) {
     return 1;
   }
   if (io.trace) fclose(io.trace);
+  if (io.trace_plan) fclose(io.trace_plan);
   const char *action_name = dom->action_names[o.planner.blind_action];
   if (o.svg) {
     FILE *f = fopen(o.svg, "w");
     char title[256];
-    snprintf(title, sizeof title, "%s %s on %s terrain (seed %llu), %s",
-             dom->name, mcp_planner_name(o.planner.kind), mcp_world_terrain(world),
-             (unsigned long long)o.world.terrain_seed,
-             res.success ? "walked the whole run" : "fell");
+    const char *file = o.terrain_file ? strrchr(o.terrain_file, '/') : NULL;
+    if (o.terrain_file)
+      snprintf(title, sizeof title, "%s %s on %s, %s", dom->name,
+               mcp_planner_name(o.planner.kind), file ? file + 1 : o.terrain_file,
+               res.success ? "walked the whole run" : "fell");
+    else
+      snprintf(title, sizeof title, "%s %s on %s terrain (seed %llu), %s",
+               dom->name, mcp_planner_name(o.planner.kind), mcp_world_terrain(world),
+               (unsigned long long)o.world.terrain_seed,
+               res.success ? "walked the whole run" : "fell");
     io.svg.fell = !res.success;
-    if (!f || mcp_svg_write(f, &io.svg, world,
-                            strcmp(dom->name, "cassie") ? MCP_SVG_SIDE : MCP_SVG_TOP,
-                            title)) {
+    if (!f || mcp_svg_write_plans(f, &io.svg, &io.plans, world,
+                                  strcmp(dom->name, "cassie") ? MCP_SVG_SIDE : MCP_SVG_TOP,
+                                  title)) {
       fprintf(stderr, "mcplan-run: cannot write %s\n", o.svg);
       return 1;
     }
@@ -163,6 +245,8 @@ int main(int argc, char **argv) {
     mcp_report_text(stdout, &info, &res);
   }
   free(samples);
+  free(plan_pts);
+  free(plan_start);
   free(state);
   mcp_planner_free(p);
   free(pbuf);

@@ -8,27 +8,11 @@
 
 #include "cassie/control.h"
 #include "cassie/course.h"
+#include "cassie/guard.h"
 #include "cassie/step.h"
 #include "mcplan/cassie.h"
 
-/* Sizes of models/cassie.xml; a model that differs is refused at init so
- * that the snapshot stays plain fixed-size bytes. The model has no
- * activation states (na == 0), so `act` needs no room. */
-enum { CAS_NQ = 35, CAS_NV = 32, CAS_NU = 10 };
-
-/* One snapshot. Plain bytes: planners memcpy it. */
-typedef struct cas_state {
-  double time;
-  double qpos[CAS_NQ];
-  double qvel[CAS_NV];
-  double qacc_warmstart[CAS_NV];
-  double ctrl[CAS_NU];
-  double push[3];        /* external force on the pelvis, N */
-  double push_left;      /* s it still acts */
-  cas_ctrl_state cs;
-  int tick;              /* timesteps since the last controller update */
-  int terminal;
-} cas_state;
+#include "cassie/state.h"
 
 static const double CAS_CYCLE = 0.3;
 static const double CAS_GOAL_SPEED = 0.6;
@@ -39,6 +23,12 @@ int cas_terrain_parse(const char *name) {
   if (!strcmp(name, "course")) return CAS_TERRAIN_COURSE;
   if (!strcmp(name, "field")) return CAS_TERRAIN_FIELD;
   return -1;
+}
+
+int cas_trial_success(const cas_world *w, const mcp_features *acc) {
+  if (acc->terminal) return 0;
+  if (w->terrain != CAS_TERRAIN_FIELD) return 1;
+  return acc->progress >= CAS_FIELD_PROGRESS * CAS_GOAL_SPEED * acc->time - 1e-9;
 }
 
 size_t cas_state_size(void) { return sizeof(cas_state); }
@@ -72,10 +62,30 @@ static int fail(char *why, size_t n, int err, const char *msg) {
   return err;
 }
 
+/* Both entries: a layout from the seed (boxes NULL) or the given boxes. */
+static int init(cas_world *w, const char *model_path, int terrain_kind,
+                uint64_t seed, const cas_barrier *boxes, int n_boxes, char *why,
+                size_t n);
+
 int cas_world_init(cas_world *w, const char *model_path, int terrain_kind,
                    uint64_t seed, char *why, size_t n) {
+  return init(w, model_path, terrain_kind, seed, NULL, 0, why, n);
+}
+
+int cas_world_init_boxes(cas_world *w, const char *model_path,
+                         const cas_barrier *boxes, int n_boxes, char *why,
+                         size_t n) {
+  if (n_boxes < 0 || (n_boxes > 0 && !boxes))
+    return fail(why, n, MCP_ERR_ARG, "no box list");
+  return init(w, model_path, CAS_TERRAIN_FIELD, 0, boxes, n_boxes, why, n);
+}
+
+static int init(cas_world *w, const char *model_path, int terrain_kind,
+                uint64_t seed, const cas_barrier *boxes, int n_boxes, char *why,
+                size_t n) {
   if (!w || !model_path) return fail(why, n, MCP_ERR_ARG, "no world or model path");
   memset(w, 0, sizeof *w);
+  cas_guard_install();
   if (terrain_kind != CAS_TERRAIN_FLAT && terrain_kind != CAS_TERRAIN_COURSE &&
       terrain_kind != CAS_TERRAIN_FIELD)
     return fail(why, n, MCP_ERR_CONFIG, "cassie terrain must be flat, course or field");
@@ -112,10 +122,22 @@ int cas_world_init(cas_world *w, const char *model_path, int terrain_kind,
     if (mj_name2id(m, mjOBJ_GEOM, name) != w->barrier_geom0 + i) break;
     pool++;
   }
-  w->n_barriers = terrain_kind == CAS_TERRAIN_COURSE  ? cas_course_layout(seed, w->barrier, pool)
-                  : terrain_kind == CAS_TERRAIN_FIELD ? cas_field_layout(seed, w->barrier, pool)
-                                                      : 0;
-  if (terrain_kind == CAS_TERRAIN_FIELD && w->n_barriers == 0) {
+  if (boxes) {
+    /* A list from outside (a terrain file or message): as it is. */
+    if (n_boxes > pool) {
+      if (why && n)
+        snprintf(why, n, "cassie: %d boxes, but the model reserves %d box geoms",
+                 n_boxes, pool);
+      goto bad;
+    }
+    memcpy(w->barrier, boxes, sizeof *boxes * (size_t)n_boxes);
+    w->n_barriers = n_boxes;
+  } else {
+    w->n_barriers = terrain_kind == CAS_TERRAIN_COURSE  ? cas_course_layout(seed, w->barrier, pool)
+                    : terrain_kind == CAS_TERRAIN_FIELD ? cas_field_layout(seed, w->barrier, pool)
+                                                        : 0;
+  }
+  if (!boxes && terrain_kind == CAS_TERRAIN_FIELD && w->n_barriers == 0) {
     fail(why, n, rc, "cassie field: the model has too few box geoms, or no passable layout");
     goto bad;
   }
@@ -277,17 +299,8 @@ static void damp(const cas_world *w, const mjModel *m, mjData *d) {
   }
 }
 
-int cas_advance(cas_ctx *c, void *state, int action, double seconds,
-                mcp_features *acc) {
-  if (!c || !state || !acc || !isfinite(seconds) || seconds < 0)
-    return MCP_ERR_ARG;
-  if (action < 0 || action >= CAS_N_ACTIONS) return MCP_ERR_ACTION;
-  cas_state *s = state;
-  if (!state_ok(c->w, s)) return MCP_ERR_STATE;
-  if (s->terminal) {
-    acc->terminal = 1;
-    return MCP_OK;
-  }
+static int advance(cas_ctx *c, cas_state *s, int action, double seconds,
+                   mcp_features *acc) {
   const cas_world *w = c->w;
   const mjModel *m = c->m;
   mjData *d = c->d;
@@ -335,6 +348,34 @@ int cas_advance(cas_ctx *c, void *state, int action, double seconds,
   return MCP_OK;
 }
 
+int cas_advance(cas_ctx *c, void *state, int action, double seconds,
+                mcp_features *acc) {
+  if (!c || !state || !acc || !isfinite(seconds) || seconds < 0)
+    return MCP_ERR_ARG;
+  if (action < 0 || action >= CAS_N_ACTIONS) return MCP_ERR_ACTION;
+  cas_state *s = state;
+  if (!state_ok(c->w, s)) return MCP_ERR_STATE;
+  if (s->terminal) {
+    acc->terminal = 1;
+    return MCP_OK;
+  }
+  /* A state MuJoCo cannot simulate (it calls mju_error) is an invalid
+   * state, not the end of the process: the planner counts it as a fall in
+   * a rollout and refuses it as a start (src/cassie/guard.h). */
+  jmp_buf jb;
+  jmp_buf *outer = cas_guard_arm(&jb);
+  if (setjmp(jb)) {
+    cas_guard_disarm(outer);
+    cas_guard_recover(c->d);
+    s->terminal = 1;
+    acc->terminal = 1;
+    return MCP_ERR_STATE;
+  }
+  int rc = advance(c, s, action, seconds, acc);
+  cas_guard_disarm(outer);
+  return rc;
+}
+
 void cas_state_push(void *state, const double force[3], double duration) {
   cas_state *s = state;
   memcpy(s->push, force, sizeof s->push);
@@ -374,13 +415,23 @@ double cas_realtime_factor(cas_world *w, double seconds) {
 }
 
 /* Kinematics and contacts of a state in the context's scratch data. */
-static void pose(cas_ctx *c, const cas_state *s) {
+static int pose(cas_ctx *c, const cas_state *s) {
+  jmp_buf jb;
+  jmp_buf *outer = cas_guard_arm(&jb);
+  if (setjmp(jb)) {
+    cas_guard_disarm(outer);
+    cas_guard_recover(c->d);
+    c->d->ncon = 0;
+    return MCP_ERR_STATE;
+  }
   restore(c, s);
   cas_fwd_position(c);
+  cas_guard_disarm(outer);
+  return MCP_OK;
 }
 
 int cas_touching_barrier(cas_ctx *c, const void *state) {
-  pose(c, state);
+  if (pose(c, state) != MCP_OK) return 0;
   return barrier_contact(c);
 }
 
@@ -408,7 +459,7 @@ static void dom_observe(void *ctx, const void *state, mcp_obs *o) {
   const cas_state *s = state;
   const cas_ctrl_cfg *cfg = c->w->ctrl_cfg;
   memset(o, 0, sizeof *o);
-  pose(c, s);
+  int posed = pose(c, s) == MCP_OK;
   o->t = s->time;
   o->x = s->qpos[0];
   o->y = s->qpos[1];
@@ -421,7 +472,8 @@ static void dom_observe(void *ctx, const void *state, mcp_obs *o) {
   o->vx = s->qvel[0];
   o->vy = s->qvel[1];
   const mjData *d = c->d;
-  for (int l = 0; l < 2; l++) {
+  /* feet and contacts only when MuJoCo could pose the state */
+  for (int l = 0; posed && l < 2; l++) {
     memcpy(o->foot[l], d->site_xpos + 3 * cfg->leg[l].site, 3 * sizeof(double));
     for (int i = 0; i < d->ncon; i++) {
       int g1 = d->contact[i].geom1, g2 = d->contact[i].geom2;

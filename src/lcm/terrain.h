@@ -14,6 +14,7 @@
 
 #include "lcm/msg.h"
 #include "mcplan/runtime.h"
+#include "mcplan/terrain_file.h"
 #include "mcplan_terrain_t.h"
 
 #define MLCM_TERRAIN_DX 0.02
@@ -25,39 +26,48 @@
 int mlcm_terrain_scan(const mcp_world *w, double x0, double x1, double *px0,
                       double *px1, double *pz, int max);
 
-/* Fingerprint of a terrain message: its domain, generator and seed (a 3-D
- * course differs from another by more than its ground profile) and its
- * platforms in 0.1 mm units (FNV-1a); never 0. */
+/* Fingerprint of a terrain message: its domain and its lists, exactly
+ * (FNV-1a over the bits; the labels kind and seed are not part of it: the
+ * planner models what the lists say); never 0. */
 int64_t mlcm_terrain_id(const mcplan_terrain_t *m);
 
-/* The whole message for a world (utime and run id included); returns the
+/* The whole message for a world (utime and run id included), from the
+ * world's terrain data (mcp_world_terrain_data; worlds that have none:
+ * their ground profile scanned), labelled `kind` and `seed`; returns the
  * terrain id. */
 int64_t mlcm_terrain_fill(mcplan_terrain_t *m, const mcp_world *w,
                           const char *kind, uint64_t seed, int64_t run_id);
+/* The same from lists (what a robot measured). */
+struct mtf_terrain;
+int64_t mlcm_terrain_fill_data(mcplan_terrain_t *m, const char *domain,
+                               double cycle, const struct mtf_terrain *t,
+                               const char *kind, uint64_t seed, int64_t run_id);
 
-/* Terrain: platforms must be finite, ordered, non-overlapping, with x0 <
- * x1, and the id must be the fingerprint of those platforms. */
+/* Terrain: the lists must pass a terrain file's checks (platforms finite,
+ * ordered, non-overlapping, x0 < x1; boxes with positive half extents; all
+ * within 10 km; at most 512 and 128), and the id must be their
+ * fingerprint. */
 int mlcm_terrain_check(const mcplan_terrain_t *m);
 
 
-/* The one path from a terrain message to the planner's model, so the
- * format can grow (platform and box lists as data, issue 11) in one place:
+/* The one path from a terrain message to the planner's model:
  *   mlcm_terrain_accept: the bytes decoded and checked, and for `d`'s
  *     domain (MLCM_ACCEPT or a reason);
- *   mlcm_terrain_source: what the model is built from. Today that is the
- *     generator and seed the message names (the world config's terrain
- *     and terrain_seed), and the platforms are checked afterwards through
- *     the id (mlcm_terrain_fill of the rebuilt world must give `id`). */
+ *   mlcm_terrain_source: what the model is built from: the message's
+ *     platform and box lists (mcp_world_create_on), whatever generator and
+ *     seed it names (kept as the world's label); the rebuilt world's
+ *     fingerprint must still give `id`. */
 int mlcm_terrain_accept(const void *buf, int len, const mcp_domain *d,
                         mcplan_terrain_t *m);
 typedef struct mlcm_terrain_src {
-  char kind[17];  /* generator name (terrain kind) */
-  uint64_t seed;  /* generator seed */
-  int64_t id;     /* the platforms' fingerprint the model must match */
+  char kind[17];  /* label: generator name, "file", "measured" ("" none) */
+  uint64_t seed;  /* label: generator seed */
+  int64_t id;     /* the lists' fingerprint the model must match */
+  mtf_terrain data; /* the lists (checked by mlcm_terrain_accept) */
 } mlcm_terrain_src;
 void mlcm_terrain_source(const mcplan_terrain_t *m, mlcm_terrain_src *src);
-/* Point world config `wc` at `src` (its other fields are kept; `src` must
- * outlive `wc`'s use). */
+/* Point world config `wc` at `src`'s label (its other fields are kept;
+ * `src` must outlive `wc`'s use); the lists go to mcp_world_create_on. */
 void mlcm_terrain_world_cfg(const mlcm_terrain_src *src, mcp_world_cfg *wc);
 
 #endif

@@ -1,10 +1,13 @@
 #include "mcplan/opts.h"
+#include "runtime/model_path.h"
 
 #include <errno.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+
+#include "mcplan/terrain_file.h"
 
 /* Seed streams: a run's --seed feeds independent generators, so adding
  * noise does not change the planner's random choices and vice versa. */
@@ -97,7 +100,8 @@ int mcp_opts_parse_one(mcp_opts *o, int argc, char **argv, int *i,
       "--domain", "--terrain", "--terrain-seed", "--model", "--planner",
       "--horizon", "--budget", "--cp", "--deadline-ms", "--nodes", "--seed",
       "--action", "--duration", "--noise", "--trace", "--svg", "--threads",
-      "--batch", "--dgen", "--dgen-model", NULL};
+      "--batch", "--dgen", "--dgen-model", "--terrain-file", "--trace-plan",
+      NULL};
   int known = 0;
   for (int k = 0; with_value[k]; k++) known |= !strcmp(f, with_value[k]);
   if (!known) return 0;
@@ -114,6 +118,12 @@ int mcp_opts_parse_one(mcp_opts *o, int argc, char **argv, int *i,
     o->world.terrain = v;
   } else if (!strcmp(f, "--terrain-seed")) {
     if (seed(err, n, f, v, &o->world.terrain_seed)) return -1;
+  } else if (!strcmp(f, "--terrain-file")) {
+    /* Read now, so a bad line stops the program before anything runs. */
+    static mtf_terrain file_terrain;
+    if (mtf_load(v, &file_terrain, err, n) != MCP_OK) return -1;
+    o->terrain_file = v;
+    o->terrain_data = &file_terrain;
   } else if (!strcmp(f, "--model")) {
     o->world.model = v;
   } else if (!strcmp(f, "--planner")) {
@@ -157,6 +167,8 @@ int mcp_opts_parse_one(mcp_opts *o, int argc, char **argv, int *i,
       return -1;
   } else if (!strcmp(f, "--trace")) {
     o->trace = v;
+  } else if (!strcmp(f, "--trace-plan")) {
+    o->trace_plan = v;
   } else if (!strcmp(f, "--svg")) {
     o->svg = v;
   }
@@ -167,24 +179,6 @@ int mcp_opts_action_index(const mcp_domain *dom, const char *name) {
   for (int a = 0; a < dom->n_actions; a++)
     if (!strcmp(dom->action_names[a], name)) return a;
   return -1;
-}
-
-/* The learned generator's model: as given, else $MCPLAN_MODELS, else
- * ./models, else the installed copy (as the cassie model is found). */
-static const char *dgen_model_path(const mcp_opts *o, char *buf, size_t n) {
-  if (o->dgen_model) return o->dgen_model;
-  const char *env = getenv("MCPLAN_MODELS");
-  if (env && *env) {
-    snprintf(buf, n, "%s/dgen-learned.txt", env);
-    return buf;
-  }
-  FILE *f = fopen("models/dgen-learned.txt", "rb");
-  if (f) {
-    fclose(f);
-    return "models/dgen-learned.txt";
-  }
-  snprintf(buf, n, "%s/models/dgen-learned.txt", MCPLAN_DATADIR);
-  return buf;
 }
 
 int mcp_opts_load_dgen_model(const char *path, mcp_dgen_model *m, char *err,
@@ -215,8 +209,17 @@ int mcp_opts_load_dgen_model(const char *path, mcp_dgen_model *m, char *err,
 int mcp_opts_resolve(mcp_opts *o, const mcp_domain *dom, char *err,
                      size_t n) {
   if (o->planner.dgen_kind == MCP_DGEN_LEARNED || o->dgen_model) {
-    char buf[4096];
-    const char *path = dgen_model_path(o, buf, sizeof buf);
+    /* As given, else found as the other models are (model_path.h). */
+    char buf[4096], why[2048];
+    const char *path = o->dgen_model;
+    if (!path) {
+      if (mcp_model_path(NULL, "dgen-learned.txt", buf, sizeof buf, why,
+                         sizeof why) != MCP_OK) {
+        snprintf(err, n, "--dgen learned: %s (or give --dgen-model FILE)", why);
+        return -1;
+      }
+      path = buf;
+    }
     if (mcp_opts_load_dgen_model(path, &o->planner.dgen_model, err, n))
       return -1;
     if (o->planner.dgen_model.n_actions != dom->n_actions) {
@@ -273,6 +276,8 @@ const char *mcp_opts_usage(void) {
       "  --domain biped2d|cassie   robot model (biped2d)\n"
       "  --terrain KIND            biped2d: flat|steps|gaps (gaps), cassie: flat|course|field (course)\n"
       "  --terrain-seed N          terrain layout seed (1)\n"
+      "  --terrain-file PATH       the terrain from a file: 'platform X0 X1 Z' (biped2d)\n"
+      "                            and 'box X Y YAW HX HY HZ' (cassie) lines, m and rad\n"
       "  --model FILE              cassie MJCF (models/cassie.xml)\n"
       "planner:\n"
       "  --planner blind|uct|mcds  (blind)\n"
@@ -297,6 +302,7 @@ const char *mcp_opts_usage(void) {
       "output:\n"
       "  --json                    one JSON object on stdout\n"
       "  --trace FILE.csv          one row per decision cycle\n"
+      "  --trace-plan FILE.csv     each cycle's predicted path: a row per point\n"
       "  --svg FILE.svg            picture of the run\n"
       "  --list-actions            the domain's actions, one a line\n";
 }

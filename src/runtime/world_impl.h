@@ -11,13 +11,40 @@ struct mcp_world {
   const mcp_world_kind *kind;
   const char *terrain; /* the kind's name (static storage) */
   void *impl;
+  /* The terrain data the world is opened on (only during open; NULL: the
+   * generator's). */
+  const struct mtf_terrain *terrain_in;
   void (*free_impl)(void *impl);
   void (*start)(void *impl, void *state);
   void (*svg_terrain)(void *impl, FILE *f, double x0, double x1, double ztop,
                       double scale);
   double (*ground)(void *impl, double x);
+  /* Whether an episode that ran its whole duration succeeded, from its
+   * accumulated features (NULL: it did when it did not end terminal). */
+  int (*success)(void *impl, const mcp_features *acc);
   /* Contexts for `threads` planner threads into dom (NULL: ctx is shared). */
   int (*threads)(mcp_world *w, int threads);
+  /* The terrain as lists, and the portable state both ways. */
+  int (*terrain_data)(void *impl, struct mtf_terrain *out);
+  int (*export_state)(void *impl, const void *state, struct mcp_portable *out);
+  int (*import_state)(void *impl, const struct mcp_portable *p, void *state);
 };
+
+/* The list of kinds a program opens by name is defined twice, each file
+ * defining mcp_world_kinds, mcp_world_kind_find and mcp_world_create and
+ * nothing else: world_list.c (every kind; in libmcplan-cassie, as Cassie's
+ * backend needs MuJoCo) and world_list_core.c (the planar biped alone; in
+ * libmcplan-core, so that experiments and core-only programs open worlds
+ * by name without MuJoCo). A program linking both gets the first on its
+ * link line; the link lines (the Makefile, mcplan-cassie.pc) list
+ * libmcplan-cassie first and force -Wl,-u,mcp_world_kinds, so that even a
+ * program whose own code never names a world takes every kind. Both
+ * answer through these, over their own list. */
+const mcp_world_kind *mcp_world_kind_find_in(const mcp_world_kind *const *kinds,
+                                             const char *name);
+mcp_world *mcp_world_create_in(const mcp_world_kind *const *kinds,
+                               const mcp_world_cfg *cfg,
+                               const struct mtf_terrain *terrain, char *why,
+                               size_t n);
 
 #endif
