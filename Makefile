@@ -47,7 +47,11 @@ CORE_SRC   := $(filter-out $(CASSIE_SRC) $(LCM_SRC) $(FRAMES_SRC) src/apps/%, \
 LIB_SRC    := $(CORE_SRC) $(CASSIE_SRC) $(LCM_SRC) $(FRAMES_SRC)
 APP_SRC  := $(wildcard src/apps/mcplan-*.c)
 TEST_SRC := $(wildcard tests/test_*.c)
-SUP_SRC  := $(wildcard tests/support/*.c)
+# Test support: what every test links, and the fixtures that need the
+# Cassie or LCM library (linked only into the tests that link that library).
+SUP_CASSIE_SRC := tests/support/cassie.c
+SUP_LCM_SRC    := tests/support/lcm.c
+SUP_SRC  := $(filter-out $(SUP_CASSIE_SRC) $(SUP_LCM_SRC),$(wildcard tests/support/*.c))
 # Generated sources (lcm-gen) that go into libmcplan-lcm; mk/lcm.mk adds.
 GEN_SRC  :=
 
@@ -66,6 +70,8 @@ APPS     := $(APP_SRC:src/apps/%.c=$(BUILD)/%)
 NOINST_APPS := $(BUILD)/mcplan-cassie-walk $(BUILD)/mcplan-robot-agree
 TESTS    := $(TEST_SRC:tests/%.c=$(BUILD)/tests/%)
 SUP_OBJ  := $(call obj,$(SUP_SRC))
+SUP_CASSIE_OBJ := $(call obj,$(SUP_CASSIE_SRC))
+SUP_LCM_OBJ    := $(call obj,$(wildcard $(SUP_LCM_SRC)))
 # Tests count allocations by wrapping the allocator (tests/support/alloc.c).
 TEST_LDFLAGS := -Wl,--wrap=malloc,--wrap=calloc,--wrap=realloc,--wrap=free \
                 -Wl,--wrap=aligned_alloc,--wrap=posix_memalign,--wrap=strdup,--wrap=strndup
@@ -130,10 +136,12 @@ TEST_LINK = $(CC) $(SANFLAGS) $(LDFLAGS) $(TEST_LDFLAGS) $(WORLDS) $(filter %.o,
 $(CORE_TESTS): $(BUILD)/tests/%: $(BUILD)/obj/tests/%.o $(SUP_OBJ) $(LIB_CORE)
 	@mkdir -p $(dir $@)
 	$(TEST_LINK)
-$(CASSIE_TESTS): $(BUILD)/tests/%: $(BUILD)/obj/tests/%.o $(SUP_OBJ) $(LIB_CASSIE) $(LIB_CORE)
+$(CASSIE_TESTS): $(BUILD)/tests/%: $(BUILD)/obj/tests/%.o $(SUP_OBJ) $(SUP_CASSIE_OBJ) \
+                 $(LIB_CASSIE) $(LIB_CORE)
 	@mkdir -p $(dir $@)
 	$(TEST_LINK)
-$(LCM_TESTS): $(BUILD)/tests/%: $(BUILD)/obj/tests/%.o $(SUP_OBJ) $(LIB_LCM) \
+$(LCM_TESTS): $(BUILD)/tests/%: $(BUILD)/obj/tests/%.o $(SUP_OBJ) $(SUP_CASSIE_OBJ) \
+              $(SUP_LCM_OBJ) $(LIB_LCM) \
               $(LIB_CASSIE) $(LIB_CORE)
 	@mkdir -p $(dir $@)
 	$(TEST_LINK)
@@ -202,5 +210,5 @@ clean:
 DEMO_ARGS ?= --domain biped2d --planner mcds --terrain gaps --terrain-seed 7 \
              --seed 7 --duration 30 --svg $(BUILD)/demo.svg
 
--include $(LIB_OBJ:.o=.d) $(SUP_OBJ:.o=.d) $(TESTS:$(BUILD)/tests/%=$(BUILD)/obj/tests/%.d) \
+-include $(LIB_OBJ:.o=.d) $(SUP_OBJ:.o=.d) $(SUP_CASSIE_OBJ:.o=.d) $(SUP_LCM_OBJ:.o=.d) $(TESTS:$(BUILD)/tests/%=$(BUILD)/obj/tests/%.d) \
          $(APP_SRC:%.c=$(BUILD)/obj/%.d)

@@ -15,30 +15,17 @@
 
 #include "mcplan/cassie.h"
 #include "support/alloc.h"
+#include "support/cassie.h"
 
-#define MODEL "models/cassie.xml"
 
 static cas_world world;
 static mcp_domain dom;
 
-static int setup(void **st) {
-  (void)st;
-  char why[256];
-  if (cas_world_init(&world, MODEL, CAS_TERRAIN_FLAT, 1, why, sizeof why)) return -1;
-  cas_domain(&world, &dom);
-  return 0;
-}
-
-static int teardown(void **st) {
-  (void)st;
-  cas_world_free(&world);
-  return 0;
-}
+static int setup(void **st) { return tcas_setup(st, &world, &dom, CAS_TERRAIN_FLAT, 1); }
 
 static void *new_state(void) {
-  void *s = malloc(dom.state_size);
+  void *s = tcas_new_state(&world, &dom);
   assert_non_null(s);
-  cas_state_start(&world, s);
   return s;
 }
 
@@ -255,7 +242,7 @@ static void test_mujoco_error_is_a_state_error(void **st) {
   assert_int_equal(dom.advance(dom.ctx, fresh, CAS_WALK, 0.3, &f1), MCP_OK);
   cas_world other;
   char why[256];
-  assert_int_equal(cas_world_init(&other, MODEL, CAS_TERRAIN_FLAT, 1, why, sizeof why), MCP_OK);
+  assert_int_equal(cas_world_init(&other, TCAS_MODEL, CAS_TERRAIN_FLAT, 1, why, sizeof why), MCP_OK);
   mcp_domain od;
   cas_domain(&other, &od);
   assert_int_equal(od.advance(od.ctx, ref, CAS_WALK, 0.3, &f2), MCP_OK);
@@ -273,7 +260,7 @@ static void test_barrier_contact_within_cycle(void **st) {
   (void)st;
   static cas_world cw;
   char why[256];
-  assert_int_equal(cas_world_init(&cw, MODEL, CAS_TERRAIN_COURSE, 5, why, sizeof why), MCP_OK);
+  assert_int_equal(cas_world_init(&cw, TCAS_MODEL, CAS_TERRAIN_COURSE, 5, why, sizeof why), MCP_OK);
   mcp_domain cd;
   cas_domain(&cw, &cd);
   void *s = malloc(cd.state_size), *prev = malloc(cd.state_size);
@@ -354,5 +341,5 @@ int main(void) {
       cmocka_unit_test(test_barrier_contact_within_cycle),
       cmocka_unit_test(test_contexts_on_threads),
   };
-  return cmocka_run_group_tests(tests, setup, teardown);
+  return cmocka_run_group_tests(tests, setup, tcas_teardown);
 }

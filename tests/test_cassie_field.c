@@ -17,8 +17,9 @@
 #include "mcplan/cassie.h"
 #include "mcplan/planner.h"
 #include "mcplan/runtime.h"
+#include "support/cassie.h"
 
-#define MODEL "models/cassie.xml"
+#define MODEL TCAS_MODEL
 
 static void test_layout_is_placed(void **st) {
   (void)st;
@@ -63,12 +64,10 @@ static void test_layout_is_placed(void **st) {
 static void test_blind_walker_touches_a_box(void **st) {
   (void)st;
   static cas_world w;
-  char why[256] = "";
-  assert_int_equal(cas_world_init(&w, MODEL, CAS_TERRAIN_FIELD, 1, why, sizeof why), MCP_OK);
   mcp_domain dom;
-  cas_domain(&w, &dom);
-  void *s = malloc(dom.state_size);
-  cas_state_start(&w, s);
+  assert_int_equal(tcas_open(&w, &dom, CAS_TERRAIN_FIELD, 1), 0);
+  void *s = tcas_new_state(&w, &dom);
+  assert_non_null(s);
   mcp_features f = {0};
   for (int c = 0; c < 34 && !f.terminal; c++) dom.advance(dom.ctx, s, CAS_WALK, dom.cycle, &f);
   assert_true(f.terminal);
@@ -148,10 +147,8 @@ static void test_held_turn_is_no_success(void **st) {
 static void test_mcds_through_field(void **st) {
   (void)st;
   static cas_world w;
-  char why[256] = "";
-  assert_int_equal(cas_world_init(&w, MODEL, CAS_TERRAIN_FIELD, 1, why, sizeof why), MCP_OK);
   mcp_domain dom;
-  cas_domain(&w, &dom);
+  assert_int_equal(tcas_open(&w, &dom, CAS_TERRAIN_FIELD, 1), 0);
   mcp_planner_cfg cfg;
   mcp_planner_cfg_default(&cfg, MCP_PLANNER_MCDS);
   cfg.horizon = 4.5;

@@ -17,25 +17,13 @@
 #include "mcplan/planner.h"
 #include "mcplan/portable.h"
 #include "support/alloc.h"
+#include "support/cassie.h"
 
-#define MODEL "models/cassie.xml"
 
 static cas_world world;
 static mcp_domain dom;
 
-static int setup(void **st) {
-  (void)st;
-  char why[256];
-  if (cas_world_init(&world, MODEL, CAS_TERRAIN_COURSE, 3, why, sizeof why)) return -1;
-  cas_domain(&world, &dom);
-  return 0;
-}
-
-static int teardown(void **st) {
-  (void)st;
-  cas_world_free(&world);
-  return 0;
-}
+static int setup(void **st) { return tcas_setup(st, &world, &dom, CAS_TERRAIN_COURSE, 3); }
 
 /* A state `seconds` into a walk, with a push still acting. */
 static void *walked(double seconds, int push) {
@@ -252,5 +240,5 @@ int main(void) {
       cmocka_unit_test(test_partial_and_rejects),
       cmocka_unit_test(test_no_allocation),
   };
-  return cmocka_run_group_tests(tests, setup, teardown);
+  return cmocka_run_group_tests(tests, setup, tcas_teardown);
 }

@@ -17,30 +17,18 @@
 
 #include "mcplan/cassie.h"
 #include "mcplan/rng.h"
+#include "support/cassie.h"
 
 #ifndef CAS_TEST_SECONDS
 #define CAS_TEST_SECONDS 60
 #endif
 
-#define MODEL "models/cassie.xml"
 #define PI 3.14159265358979323846
 
 static cas_world world;
 static mcp_domain dom;
 
-static int setup(void **st) {
-  (void)st;
-  char why[256];
-  if (cas_world_init(&world, MODEL, CAS_TERRAIN_FLAT, 1, why, sizeof why)) return -1;
-  cas_domain(&world, &dom);
-  return 0;
-}
-
-static int teardown(void **st) {
-  (void)st;
-  cas_world_free(&world);
-  return 0;
-}
+static int setup(void **st) { return tcas_setup(st, &world, &dom, CAS_TERRAIN_FLAT, 1); }
 
 typedef struct run {
   int fell;
@@ -256,5 +244,5 @@ int main(void) {
       cmocka_unit_test(test_fast_settings_walk),
       cmocka_unit_test(test_damping_matches_mujoco),
   };
-  return cmocka_run_group_tests(tests, setup, teardown);
+  return cmocka_run_group_tests(tests, setup, tcas_teardown);
 }
