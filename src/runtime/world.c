@@ -112,26 +112,27 @@ int mcp_world_cycle(mcp_world *w, void *state, int action, double noise,
   return MCP_OK;
 }
 
-/* By name over a list of kinds: the one list file a program links
- * (world_list.c or world_list_core.c) passes its own. */
-const mcp_world_kind *mcp_world_kind_find_in(const mcp_world_kind *const *kinds,
-                                             const char *name) {
+/* By name over the list of kinds: the list is the one list file a program
+ * links (world_list.c or world_list_core.c, see world_impl.h) defines;
+ * everything else about finding and creating by name is here, once. */
+static const mcp_world_kind *kind_find_in(const mcp_world_kind *const *kinds,
+                                          const char *name) {
   for (int k = 0; name && kinds[k]; k++)
     if (!strcmp(kinds[k]->name, name)) return kinds[k];
   return NULL;
 }
 
-mcp_world *mcp_world_create_in(const mcp_world_kind *const *kinds,
-                               const mcp_world_cfg *cfg,
-                               const struct mtf_terrain *terrain, char *why,
-                               size_t n) {
+static mcp_world *create_in(const mcp_world_kind *const *kinds,
+                            const mcp_world_cfg *cfg,
+                            const struct mtf_terrain *terrain, char *why,
+                            size_t n) {
   char dummy[8];
   if (!why) { why = dummy; n = sizeof dummy; }
   if (!cfg || !cfg->domain) {
     snprintf(why, n, "no domain given");
     return NULL;
   }
-  const mcp_world_kind *kind = mcp_world_kind_find_in(kinds, cfg->domain);
+  const mcp_world_kind *kind = kind_find_in(kinds, cfg->domain);
   if (!kind) {
     size_t used = (size_t)snprintf(why, n, "unknown domain '%s' (", cfg->domain);
     for (int k = 0; kinds[k] && used < n; k++)
@@ -142,4 +143,18 @@ mcp_world *mcp_world_create_in(const mcp_world_kind *const *kinds,
     return NULL;
   }
   return mcp_world_open_on(kind, cfg, terrain, why, n);
+}
+
+const mcp_world_kind *mcp_world_kind_find(const char *name) {
+  return kind_find_in(mcp_world_kinds(), name);
+}
+
+mcp_world *mcp_world_create(const mcp_world_cfg *cfg, char *why, size_t n) {
+  return create_in(mcp_world_kinds(), cfg, NULL, why, n);
+}
+
+mcp_world *mcp_world_create_on(const mcp_world_cfg *cfg,
+                               const struct mtf_terrain *terrain, char *why,
+                               size_t n) {
+  return create_in(mcp_world_kinds(), cfg, terrain, why, n);
 }

@@ -31,20 +31,15 @@ struct mcp_world {
 };
 
 /* The list of kinds a program opens by name is defined twice, each file
- * defining mcp_world_kinds, mcp_world_kind_find and mcp_world_create and
- * nothing else: world_list.c (every kind; in libmcplan-cassie, as Cassie's
- * backend needs MuJoCo) and world_list_core.c (the planar biped alone; in
- * libmcplan-core, so that experiments and core-only programs open worlds
- * by name without MuJoCo). A program linking both gets the first on its
- * link line; the link lines (the Makefile, mcplan-cassie.pc) list
- * libmcplan-cassie first and force -Wl,-u,mcp_world_kinds, so that even a
- * program whose own code never names a world takes every kind. Both
- * answer through these, over their own list. */
-const mcp_world_kind *mcp_world_kind_find_in(const mcp_world_kind *const *kinds,
-                                             const char *name);
-mcp_world *mcp_world_create_in(const mcp_world_kind *const *kinds,
-                               const mcp_world_cfg *cfg,
-                               const struct mtf_terrain *terrain, char *why,
-                               size_t n);
+ * defining mcp_world_kinds and nothing else: world_list.c (every kind; in
+ * libmcplan-cassie, as Cassie's backend needs MuJoCo) and world_list_core.c
+ * (the planar biped alone; in libmcplan-core, so that experiments and
+ * core-only programs open worlds by name without MuJoCo). world.c finds
+ * and creates by name over whichever list is linked. A program linking
+ * both gets the first on its link line; the link lines (the Makefile,
+ * mcplan-cassie.pc) list libmcplan-cassie first and force
+ * -Wl,-u,mcp_world_kinds, so that every program on libmcplan-cassie takes
+ * every kind (without it, world.o would pull core's list from its own
+ * archive). */
 
 #endif
