@@ -19,27 +19,20 @@
 set -euo pipefail
 
 OUT=${FIG_OUT:-build/figures}
-TRIALS=${FIG5_TRIALS:-50}
-HORIZONS=${FIG5_HORIZONS:-1.5,3,4.5,6,7.5}
-BUDGET=${FIG5_BUDGET:-30}
-DURATION=${FIG5_DURATION:-30}
-TERRAIN=${FIG5_TERRAIN:-course}
-SEED=${FIG_SEED:-1}
-JOBS=${FIG_JOBS:-$(getconf _NPROCESSORS_ONLN 2>/dev/null || echo 1)}
-EXE=${BUILD:-build}/mcplan-experiment
 HERE=$(cd "$(dirname "$0")" && pwd)
-
-command -v gnuplot >/dev/null || { echo "figure5: gnuplot not found (apt-get install gnuplot-nox)" >&2; exit 2; }
-[ -x "$EXE" ] || { echo "figure5: $EXE not built (make)" >&2; exit 2; }
+# T5, H5, B5, D5, TR5 (FIG5_*), SEED, JOBS, EXE and fig_check
+# (tools/lib-figures.sh).
+. "$HERE/lib-figures.sh"
+fig_check figure5
 mkdir -p "$OUT"
 # Its own results file: the planar sweeps and this one never share a row.
 results=$OUT/cassie-results.csv
 
 start=$(date +%s)
-echo "figure5: Cassie sweep (horizons $HORIZONS, budget $BUDGET, $TERRAIN), $TRIALS trials a point" >&2
-"$EXE" --domain cassie --terrain "$TERRAIN" --duration "$DURATION" \
-  --trials "$TRIALS" --seed "$SEED" -j "$JOBS" --resume --out "$results" \
-  --planner blind,uct,mcds --horizon "$HORIZONS" --budget "$BUDGET" --noise 0 >/dev/null
+echo "figure5: Cassie sweep (horizons $H5, budget $B5, $TR5), $T5 trials a point" >&2
+"$EXE" --domain cassie --terrain "$TR5" --duration "$D5" \
+  --trials "$T5" --seed "$SEED" -j "$JOBS" --resume --out "$results" \
+  --planner blind,uct,mcds --horizon "$H5" --budget "$B5" --noise 0 >/dev/null
 secs=$(( $(date +%s) - start ))
 
 "$EXE" --report "$results" --summary "$OUT/cassie-summary.csv" \
@@ -49,13 +42,13 @@ secs=$(( $(date +%s) - start ))
 # vel lo, vel hi, trials (NaN where undefined, which gnuplot skips).
 S=$OUT/cassie-summary.csv
 for p in uct mcds; do
-  awk -F, -v p="$p" -v d="$DURATION" -v t="$TERRAIN" -v b="$BUDGET" '
+  awk -F, -v p="$p" -v d="$D5" -v t="$TR5" -v b="$B5" '
     function v(s) { return s == "" ? "NaN" : s }
     NR > 1 && $3 == p && $2 == t && $6 + 0 == 0 && $8 + 0 == d + 0 && $5 + 0 == b + 0 {
       print $4, v($11), v($12), v($13), v($15), v($16), v($17), $9 }' "$S" |
     sort -g >"$OUT/fig5_${p}.dat"
 done
-read -r b0 b0lo b0hi b0n < <(awk -F, -v d="$DURATION" -v t="$TERRAIN" '
+read -r b0 b0lo b0hi b0n < <(awk -F, -v d="$D5" -v t="$TR5" '
   NR > 1 && $3 == "blind" && $2 == t && $6 + 0 == 0 && $8 + 0 == d + 0 {
     print $11, $12, $13, $9 }' "$S" || true) || true
 xmax=$(awk 'BEGIN { m = 1 } $1 + 0 > m { m = $1 + 0 } END { print m * 1.08 }' "$OUT"/fig5_*.dat)
@@ -68,13 +61,13 @@ ntr=$nmin; [ "$nmax" = "$nmin" ] || ntr="$nmin-$nmax"
 if gnuplot -e 'set terminal' 2>/dev/null | grep -q pngcairo; then png=pngcairo; else png=png; fi
 for term in $png svg; do
   ext=${term/pngcairo/png}
-  gnuplot -e "dir='$OUT'; term='$term'; ext='$ext'; budget='$BUDGET'; trials='$nmin';
+  gnuplot -e "dir='$OUT'; term='$term'; ext='$ext'; budget='$B5'; trials='$nmin';
               b0=${b0:-NaN}; b0lo=${b0lo:-NaN}; b0hi=${b0hi:-NaN}; xmax=$xmax; vmax=$vmax" \
     "$HERE/figure5.gp"
 done
 
 {
-  echo "### Cassie: Figure 5 analogue ($ntr trials per point, $TERRAIN, $DURATION s trials)"
+  echo "### Cassie: Figure 5 analogue ($ntr trials per point, $TR5, $D5 s trials)"
   echo
   echo "![Figure 5 analogue](fig5.png)"
   echo

@@ -24,21 +24,10 @@
 set -euo pipefail
 
 OUT=${FIG_OUT:-build/figures}
-TRIALS=${FIG_TRIALS:-200}
-HORIZONS=${FIG_HORIZONS:-0.6,1.2,1.8,2.4,3,3.6,4.5}
-BUDGET=${FIG_BUDGET:-30}
-BUDGETS=${FIG_BUDGETS:-3,6,10,15,30,60}
-HORIZON=${FIG_HORIZON:-3}
-NOISE=${FIG_NOISE:-0.015}
-DURATION=${FIG_DURATION:-30}
-TERRAIN=${FIG_TERRAIN:-gaps}
-SEED=${FIG_SEED:-1}
-JOBS=${FIG_JOBS:-$(getconf _NPROCESSORS_ONLN 2>/dev/null || echo 1)}
-EXE=${BUILD:-build}/mcplan-experiment
 HERE=$(cd "$(dirname "$0")" && pwd)
-
-command -v gnuplot >/dev/null || { echo "figures: gnuplot not found (apt-get install gnuplot-nox)" >&2; exit 2; }
-[ -x "$EXE" ] || { echo "figures: $EXE not built (make)" >&2; exit 2; }
+# TRIALS ... SEED, JOBS, EXE and fig_check (tools/lib-figures.sh).
+. "$HERE/lib-figures.sh"
+fig_check figures
 mkdir -p "$OUT"
 results=$OUT/results.csv
 common=(--domain biped2d --terrain "$TERRAIN" --duration "$DURATION"

@@ -24,21 +24,8 @@ case $build in /*) ;; *) build=$root/$build ;; esac
 OUT=${FIG_OUT:-build/figures}
 mkdir -p "$OUT"
 OUT=$(cd "$OUT" && pwd)
-# The defaults of figures.sh and figure5.sh (kept in step with them).
-TRIALS=${FIG_TRIALS:-200}
-HORIZONS=${FIG_HORIZONS:-0.6,1.2,1.8,2.4,3,3.6,4.5}
-BUDGET=${FIG_BUDGET:-30}
-BUDGETS=${FIG_BUDGETS:-3,6,10,15,30,60}
-HORIZON=${FIG_HORIZON:-3}
-NOISE=${FIG_NOISE:-0.015}
-DURATION=${FIG_DURATION:-30}
-TERRAIN=${FIG_TERRAIN:-gaps}
-SEED=${FIG_SEED:-1}
-T5=${FIG5_TRIALS:-50}
-H5=${FIG5_HORIZONS:-1.5,3,4.5,6,7.5}
-B5=${FIG5_BUDGET:-30}
-D5=${FIG5_DURATION:-30}
-TR5=${FIG5_TERRAIN:-course}
+# The settings of figures.sh and figure5.sh, their defaults (the same file).
+. "$root/tools/lib-figures.sh"
 
 parts=("$@")
 [ ${#parts[@]} -gt 0 ] || parts=(planar cassie)
