@@ -23,44 +23,10 @@ here=$(cd "$(dirname "$0")" && pwd)
 scenario=${1:-all}
 B=${2:-${BUILD:-build}}
 
-if [ "${MCPLAN_LCM_TEST_NS:-}" != 1 ]; then
-  if ! bash "$here/lcm-netns.sh" true 2>/dev/null; then
-    echo "lcm-robot-test: cannot create a network namespace; skipped" >&2
-    exit 77
-  fi
-  MCPLAN_LCM_TEST_NS=1 exec bash "$here/lcm-netns.sh" bash "$0" "$scenario" "$B"
-fi
-
-tmp=$(mktemp -d /tmp/mcplan-lcm-robot.XXXXXX)
-pids=()
-cleanup() {
-  for p in "${pids[@]}"; do kill -TERM "$p" 2>/dev/null; done
-  wait 2>/dev/null
-  [ -n "${KEEP:-}" ] && echo "kept $tmp" || rm -rf "$tmp"
-}
-trap cleanup EXIT
-fail=0
-check() { # check DESCRIPTION CONDITION...
-  local what=$1; shift
-  if "$@"; then echo "  ok: $what"; else echo "  FAILED: $what"; fail=1; fi
-}
-members() { sed -e 's/^{//' -e 's/}$//' -e 's/, "/\n"/g' "$1"; }
-json() { members "$1" | sed -n "s/^\"$2\": \"\{0,1\}\([^\"]*\)\"\{0,1\}\$/\1/p"; }
-wait_ready() {
-  for _ in $(seq 100); do grep -q listening "$1" 2>/dev/null && return 0; sleep 0.05; done
-  return 1
-}
-start_planner() { # start_planner LOG ARGS... ; sets $planner
-  local log=$1; shift
-  "$B/mcplan-planner" "$@" >"$log.out" 2>"$log" &
-  planner=$!
-  pids+=("$planner")
-  wait_ready "$log" || { echo "  planner did not start:"; cat "$log"; }
-}
-stop_planner() {
-  kill -TERM "$1" 2>/dev/null
-  wait "$1"
-}
+# Namespace, $tmp, cleanup, check, json, start_planner (tools/lib-lcm.sh).
+lcm_name=lcm-robot-test
+lcm_tmp=/tmp/mcplan-lcm-robot
+. "$here/lib-lcm.sh"
 
 python() {
   echo "python: python/mcplan_watch.py watches a lockstep run (biped2d, flat, 20 cycles)"

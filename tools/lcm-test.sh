@@ -22,51 +22,14 @@ here=$(cd "$(dirname "$0")" && pwd)
 scenario=${1:-all}
 B=${2:-${BUILD:-build}}
 
-if [ "${MCPLAN_LCM_TEST_NS:-}" != 1 ]; then
-  if ! bash "$here/lcm-netns.sh" true 2>/dev/null; then
-    echo "lcm-test: cannot create a network namespace; skipped" >&2
-    exit 77
-  fi
-  MCPLAN_LCM_TEST_NS=1 exec bash "$here/lcm-netns.sh" bash "$0" "$scenario" "$B"
-fi
-
-tmp=$(mktemp -d /tmp/mcplan-lcm-test.XXXXXX)
-pids=()
-cleanup() {
-  for p in "${pids[@]}"; do kill -TERM "$p" 2>/dev/null; done
-  wait 2>/dev/null
-  [ -n "${KEEP:-}" ] && echo "kept $tmp" || rm -rf "$tmp"
-}
-trap cleanup EXIT
-fail=0
-check() { # check DESCRIPTION CONDITION...
-  local what=$1; shift
-  if "$@"; then echo "  ok: $what"; else echo "  FAILED: $what"; fail=1; fi
-}
-# The programs print one flat JSON object on one line; these read it with
-# sed and awk only. members FILE: one "key": value per line.
-members() { sed -e 's/^{//' -e 's/}$//' -e 's/, "/\n"/g' "$1"; }
-# json FILE KEY: one member's value (strings without their quotes).
-json() { members "$1" | sed -n "s/^\"$2\": \"\{0,1\}\([^\"]*\)\"\{0,1\}\$/\1/p"; }
+# Namespace, $tmp, cleanup, check, json, start_planner (tools/lib-lcm.sh).
+lcm_name=lcm-test
+lcm_tmp=/tmp/mcplan-lcm-test
+. "$here/lib-lcm.sh"
 # The members mcplan-run prints, without wall-clock figures.
 json_core() { members "$1" | grep -v wall | sed '/^"end_exhausted"/q'; }
 # sum_rejected FILE: the sum of the "rejected_*" members.
 sum_rejected() { members "$1" | awk -F': ' '/^"rejected_/ { s += $2 } END { print s + 0 }'; }
-wait_ready() { # the planner prints "listening" once subscribed
-  for _ in $(seq 100); do grep -q listening "$1" 2>/dev/null && return 0; sleep 0.05; done
-  return 1
-}
-start_planner() { # start_planner LOG ARGS... ; sets $planner
-  local log=$1; shift
-  "$B/mcplan-planner" "$@" >"$log.out" 2>"$log" &
-  planner=$!
-  pids+=("$planner")
-  wait_ready "$log" || { echo "  planner did not start:"; cat "$log"; }
-}
-stop_planner() {
-  kill -TERM "$1" 2>/dev/null
-  wait "$1"
-}
 
 WORLD="--domain biped2d --terrain gaps --terrain-seed 7 --seed 7"
 
