@@ -19,50 +19,24 @@
 #include "mcplan/rng.h"
 #include "mcplan/runtime.h"
 #include "support/alloc.h"
+#include "support/lcm.h"
 #include "support/world.h"
 
-typedef struct heard {
-  int actions, statuses, bad;
-  mcplan_action_cmd_t action;
-  mcplan_planner_status_t status;
-} heard;
-
 typedef struct fixture {
-  lcm_t *lcm;
-  mlcm_pnode *node;
+  tlcm_node n; /* the node, and what it published */
   tworld tw;
   mcp_world *world;
   const mcp_domain *dom;
   void *state;
   int64_t terrain_id;
-  heard h;
   mcplan_robot_state_t msg;
   mcplan_terrain_t terrain;
   uint8_t buf[32768];
 } fixture;
 
-static void on_action(const lcm_recv_buf_t *rb, const char *ch, void *user) {
-  (void)ch;
-  heard *h = user;
-  if (mlcm_action_parse(rb->data, (int)rb->data_size, &h->action) == MLCM_ACCEPT)
-    h->actions++;
-  else
-    h->bad++;
-}
-
-static void on_status(const lcm_recv_buf_t *rb, const char *ch, void *user) {
-  (void)ch;
-  heard *h = user;
-  if (mlcm_status_parse(rb->data, (int)rb->data_size, &h->status) == MLCM_ACCEPT)
-    h->statuses++;
-  else
-    h->bad++;
-}
-
 static int setup(void **ctx) {
   fixture *f = calloc(1, sizeof *f);
-  f->lcm = lcm_create("memq://");
-  assert_non_null(f->lcm);
+  assert_non_null(f);
   mlcm_pnode_cfg cfg;
   mlcm_pnode_cfg_default(&cfg);
   cfg.opts.world.terrain = "steps";
@@ -70,24 +44,19 @@ static int setup(void **ctx) {
   cfg.opts.planner.kind = MCP_PLANNER_MCDS;
   cfg.opts.planner.budget = 2.0;
   cfg.no_deadline = 1;
-  char why[256];
-  f->node = mlcm_pnode_create(&cfg, f->lcm, why, sizeof why);
-  assert_non_null(f->node);
+  tlcm_node_open(&f->n, &cfg);
   assert_int_equal(tworld_open(&f->tw, "steps", 2), 0);
   f->world = f->tw.world;
   f->dom = f->tw.dom;
   f->state = f->tw.state;
   f->terrain_id = mlcm_terrain_fill(&f->terrain, f->world, "steps", 2, 5);
-  lcm_subscribe(f->lcm, MLCM_CH_ACTION, on_action, &f->h);
-  lcm_subscribe(f->lcm, MLCM_CH_STATUS, on_status, &f->h);
   *ctx = f;
   return 0;
 }
 
 static int teardown(void **ctx) {
   fixture *f = *ctx;
-  mlcm_pnode_free(f->node);
-  lcm_destroy(f->lcm);
+  tlcm_node_close(&f->n);
   tworld_free(&f->tw);
   free(f);
   return 0;
@@ -97,18 +66,11 @@ static int teardown(void **ctx) {
 static void send_state(fixture *f, int64_t run, int cycle, int executing) {
   assert_int_equal(mlcm_state_fill(&f->msg, f->dom, f->state, run, cycle,
                                    f->terrain_id, executing, 0.0), MCP_OK);
-  int n = mcplan_robot_state_t_encode(f->buf, 0, sizeof f->buf, &f->msg);
-  assert_true(n > 0);
-  lcm_publish(f->lcm, MLCM_CH_STATE, f->buf, n);
+  tlcm_publish_state(&f->n, &f->msg, f->buf, sizeof f->buf);
 }
 
 /* Let the node handle and plan, then deliver what it published to us. */
-static int step(fixture *f) {
-  int planned = mlcm_pnode_step(f->node, 0.05);
-  while (lcm_handle_timeout(f->lcm, 0) > 0) {
-  }
-  return planned;
-}
+static int step(fixture *f) { return tlcm_node_step(&f->n); }
 
 static void advance(fixture *f, int action) {
   mcp_features acc = {0};
@@ -120,25 +82,25 @@ static void test_answers_next_cycle(void **ctx) {
   fixture *f = *ctx;
   send_state(f, 41, 0, f->dom->default_action);
   assert_int_equal(step(f), 1);
-  assert_int_equal(f->h.actions, 1);
-  assert_int_equal(f->h.statuses, 1);
-  assert_int_equal(f->h.action.cycle, 1);
-  assert_int_equal(f->h.action.run_id, 41);
-  assert_int_equal(mlcm_action_check(&f->h.action, f->dom, 41, 1), MLCM_ACCEPT);
-  assert_int_equal(f->h.status.cycle, 0);
-  assert_int_equal(mlcm_status_check(&f->h.status, f->dom, 41, 0), MLCM_ACCEPT);
-  assert_true(f->h.status.sim_seconds > 0 && f->h.status.sim_seconds <= 2.0 + 1e-9);
-  assert_int_equal(f->h.status.planned, 1);
-  assert_int_equal(f->h.status.action, f->h.action.action);
+  assert_int_equal(f->n.actions, 1);
+  assert_int_equal(f->n.statuses, 1);
+  assert_int_equal(f->n.action.cycle, 1);
+  assert_int_equal(f->n.action.run_id, 41);
+  assert_int_equal(mlcm_action_check(&f->n.action, f->dom, 41, 1), MLCM_ACCEPT);
+  assert_int_equal(f->n.status.cycle, 0);
+  assert_int_equal(mlcm_status_check(&f->n.status, f->dom, 41, 0), MLCM_ACCEPT);
+  assert_true(f->n.status.sim_seconds > 0 && f->n.status.sim_seconds <= 2.0 + 1e-9);
+  assert_int_equal(f->n.status.planned, 1);
+  assert_int_equal(f->n.status.action, f->n.action.action);
 
   /* The same state again: the cached answer, no second search. */
-  int first = f->h.action.action;
+  int first = f->n.action.action;
   send_state(f, 41, 0, f->dom->default_action);
   assert_int_equal(step(f), 0);
-  assert_int_equal(f->h.actions, 2);
-  assert_int_equal(f->h.statuses, 1);
-  assert_int_equal(f->h.action.action, first);
-  assert_int_equal(mlcm_pnode_counts(f->node)->resent, 1);
+  assert_int_equal(f->n.actions, 2);
+  assert_int_equal(f->n.statuses, 1);
+  assert_int_equal(f->n.action.action, first);
+  assert_int_equal(mlcm_pnode_counts(f->n.node)->resent, 1);
 
   /* The next cycles, then one from the past. */
   int a = first;
@@ -146,14 +108,14 @@ static void test_answers_next_cycle(void **ctx) {
     advance(f, c == 1 ? f->dom->default_action : a);
     send_state(f, 41, c, c == 1 ? first : a);
     assert_int_equal(step(f), 1);
-    assert_int_equal(f->h.action.cycle, c + 1);
-    a = f->h.action.action;
+    assert_int_equal(f->n.action.cycle, c + 1);
+    a = f->n.action.action;
   }
-  int before = f->h.actions;
+  int before = f->n.actions;
   send_state(f, 41, 1, first); /* f->state no longer matches t: still stale */
   assert_int_equal(step(f), 0);
-  assert_int_equal(f->h.actions, before);
-  assert_true(mlcm_pnode_counts(f->node)->rejected[MLCM_REJ_SLOT(MLCM_REJ_CYCLE)] >= 1);
+  assert_int_equal(f->n.actions, before);
+  assert_true(mlcm_pnode_counts(f->n.node)->rejected[MLCM_REJ_SLOT(MLCM_REJ_CYCLE)] >= 1);
 }
 
 static void test_follows_restarted_world(void **ctx) {
@@ -167,8 +129,8 @@ static void test_follows_restarted_world(void **ctx) {
   mcp_world_start(f->world, f->state);
   send_state(f, 99, 0, 0);
   assert_int_equal(step(f), 1);
-  assert_int_equal(f->h.action.run_id, 99);
-  assert_int_equal(f->h.action.cycle, 1);
+  assert_int_equal(f->n.action.run_id, 99);
+  assert_int_equal(f->n.action.cycle, 1);
   /* The same run id going back: a replayed old state never wins; a run
    * that moves on from there is followed on its third cycle. */
   for (int c = 1; c <= 5; c++) {
@@ -177,7 +139,7 @@ static void test_follows_restarted_world(void **ctx) {
     assert_int_equal(step(f), 1);
   }
   mcp_world_start(f->world, f->state);
-  int rej = mlcm_pnode_counts(f->node)->rejected[MLCM_REJ_SLOT(MLCM_REJ_CYCLE)];
+  int rej = mlcm_pnode_counts(f->n.node)->rejected[MLCM_REJ_SLOT(MLCM_REJ_CYCLE)];
   for (int k = 0; k < 5; k++) {
     send_state(f, 99, 0, 0);
     assert_int_equal(step(f), 0);
@@ -188,8 +150,8 @@ static void test_follows_restarted_world(void **ctx) {
   advance(f, 0);
   send_state(f, 99, 2, 0);
   assert_int_equal(step(f), 1);
-  assert_int_equal(mlcm_pnode_counts(f->node)->rejected[MLCM_REJ_SLOT(MLCM_REJ_CYCLE)], rej + 6);
-  assert_int_equal(f->h.action.cycle, 3);
+  assert_int_equal(mlcm_pnode_counts(f->n.node)->rejected[MLCM_REJ_SLOT(MLCM_REJ_CYCLE)], rej + 6);
+  assert_int_equal(f->n.action.cycle, 3);
 }
 
 static void test_rejects_garbage_and_forgeries(void **ctx) {
@@ -199,30 +161,30 @@ static void test_rejects_garbage_and_forgeries(void **ctx) {
   for (int k = 0; k < 50; k++) {
     int len = 1 + (int)mcp_rng_below(&r, 9000);
     for (int i = 0; i < len; i++) f->buf[i] = (uint8_t)mcp_rng_next(&r);
-    lcm_publish(f->lcm, k % 2 ? MLCM_CH_STATE : MLCM_CH_TERRAIN, f->buf, len);
+    lcm_publish(f->n.lcm, k % 2 ? MLCM_CH_STATE : MLCM_CH_TERRAIN, f->buf, len);
   }
   assert_int_equal(step(f), 0);
-  assert_int_equal(mlcm_pnode_counts(f->node)->rejected[MLCM_REJ_SLOT(MLCM_REJ_DECODE)], 50);
-  assert_int_equal(f->h.actions, 0);
+  assert_int_equal(mlcm_pnode_counts(f->n.node)->rejected[MLCM_REJ_SLOT(MLCM_REJ_DECODE)], 50);
+  assert_int_equal(f->n.actions, 0);
   /* A state on another terrain, a forged cycle (time does not follow). */
   send_state(f, 41, 0, 0);
   f->msg.terrain_id ^= 2;
   int n = mcplan_robot_state_t_encode(f->buf, 0, sizeof f->buf, &f->msg);
-  lcm_publish(f->lcm, MLCM_CH_STATE, f->buf, n);
+  lcm_publish(f->n.lcm, MLCM_CH_STATE, f->buf, n);
   assert_int_equal(step(f), 1); /* the genuine one */
-  assert_int_equal(mlcm_pnode_counts(f->node)->rejected[MLCM_REJ_SLOT(MLCM_REJ_DOMAIN)], 1);
+  assert_int_equal(mlcm_pnode_counts(f->n.node)->rejected[MLCM_REJ_SLOT(MLCM_REJ_DOMAIN)], 1);
   send_state(f, 41, 7, 0);
   assert_int_equal(step(f), 0);
-  assert_int_equal(mlcm_pnode_counts(f->node)->rejected[MLCM_REJ_SLOT(MLCM_REJ_CYCLE)], 1);
+  assert_int_equal(mlcm_pnode_counts(f->n.node)->rejected[MLCM_REJ_SLOT(MLCM_REJ_CYCLE)], 1);
   /* A terrain message for our own terrain changes nothing; a corrupt one
    * is counted. */
   n = mcplan_terrain_t_encode(f->buf, 0, sizeof f->buf, &f->terrain);
-  lcm_publish(f->lcm, MLCM_CH_TERRAIN, f->buf, n);
+  lcm_publish(f->n.lcm, MLCM_CH_TERRAIN, f->buf, n);
   f->terrain.z[1] = NAN;
   n = mcplan_terrain_t_encode(f->buf, 0, sizeof f->buf, &f->terrain);
-  lcm_publish(f->lcm, MLCM_CH_TERRAIN, f->buf, n);
+  lcm_publish(f->n.lcm, MLCM_CH_TERRAIN, f->buf, n);
   step(f);
-  assert_int_equal(mlcm_pnode_counts(f->node)->rejected[MLCM_REJ_SLOT(MLCM_REJ_VALUE)], 1);
+  assert_int_equal(mlcm_pnode_counts(f->n.node)->rejected[MLCM_REJ_SLOT(MLCM_REJ_VALUE)], 1);
 }
 
 static void test_no_allocation_when_running(void **ctx) {
@@ -234,7 +196,7 @@ static void test_no_allocation_when_running(void **ctx) {
   int exec = a;
   for (int c = 1; c <= 15; c++) {
     advance(f, exec);
-    exec = f->h.action.action;
+    exec = f->n.action.action;
     send_state(f, 5, c, exec);
     assert_int_equal(step(f), 1);
   }
@@ -260,22 +222,22 @@ static void test_follows_announced_terrain(void **ctx) {
   f->terrain_id = id;
   send_state(f, 9, 0, f->dom->default_action);
   assert_int_equal(step(f), 0);
-  assert_int_equal(mlcm_pnode_counts(f->node)->rejected[MLCM_REJ_SLOT(MLCM_REJ_DOMAIN)], 1);
+  assert_int_equal(mlcm_pnode_counts(f->n.node)->rejected[MLCM_REJ_SLOT(MLCM_REJ_DOMAIN)], 1);
   int n = mcplan_terrain_t_encode(f->buf, 0, sizeof f->buf, &t);
   assert_true(n > 0);
-  lcm_publish(f->lcm, MLCM_CH_TERRAIN, f->buf, n);
+  lcm_publish(f->n.lcm, MLCM_CH_TERRAIN, f->buf, n);
   assert_int_equal(step(f), 0);
   send_state(f, 9, 1, f->dom->default_action);
   assert_int_equal(step(f), 1);
-  assert_int_equal(f->h.actions, 1);
-  assert_int_equal(f->h.action.cycle, 2);
-  assert_int_equal(mlcm_pnode_counts(f->node)->rejected[MLCM_REJ_SLOT(MLCM_REJ_DOMAIN)], 1);
+  assert_int_equal(f->n.actions, 1);
+  assert_int_equal(f->n.action.cycle, 2);
+  assert_int_equal(mlcm_pnode_counts(f->n.node)->rejected[MLCM_REJ_SLOT(MLCM_REJ_DOMAIN)], 1);
   /* A malformed terrain (platforms out of order) is counted, not followed. */
   t.x0[1] = t.x0[0] - 1.0;
   n = mcplan_terrain_t_encode(f->buf, 0, sizeof f->buf, &t);
-  lcm_publish(f->lcm, MLCM_CH_TERRAIN, f->buf, n);
+  lcm_publish(f->n.lcm, MLCM_CH_TERRAIN, f->buf, n);
   assert_int_equal(step(f), 0);
-  assert_int_equal(mlcm_pnode_counts(f->node)->rejected[MLCM_REJ_SLOT(MLCM_REJ_VALUE)], 1);
+  assert_int_equal(mlcm_pnode_counts(f->n.node)->rejected[MLCM_REJ_SLOT(MLCM_REJ_VALUE)], 1);
   f->tw = mine;
   tworld_free(&other);
 }

@@ -22,41 +22,22 @@
 #include "mcplan/runtime.h"
 #include "mcplan/terrain_file.h"
 #include "support/alloc.h"
+#include "support/lcm.h"
 
 typedef struct fixture {
-  lcm_t *lcm;
-  mlcm_pnode *node;
+  tlcm_node n; /* the planner, and what it published */
   mcp_world *world; /* the robot's side */
   const mcp_domain *dom;
   void *state;
   int64_t terrain_id;
-  int actions, statuses;
-  mcplan_action_cmd_t action;
-  mcplan_planner_status_t status;
   mcplan_robot_state_t msg;
   mcplan_terrain_t terrain;
   mtf_terrain lists;
   uint8_t buf[1 << 16];
 } fixture;
 
-static void on_action(const lcm_recv_buf_t *rb, const char *ch, void *user) {
-  (void)ch;
-  fixture *f = user;
-  if (mlcm_action_parse(rb->data, (int)rb->data_size, &f->action) == MLCM_ACCEPT)
-    f->actions++;
-}
-
-static void on_status(const lcm_recv_buf_t *rb, const char *ch, void *user) {
-  (void)ch;
-  fixture *f = user;
-  if (mlcm_status_parse(rb->data, (int)rb->data_size, &f->status) == MLCM_ACCEPT)
-    f->statuses++;
-}
-
 static void publish_terrain(fixture *f) {
-  int n = mcplan_terrain_t_encode(f->buf, 0, sizeof f->buf, &f->terrain);
-  assert_true(n > 0);
-  lcm_publish(f->lcm, MLCM_CH_TERRAIN, f->buf, n);
+  tlcm_publish_terrain(&f->n, &f->terrain, f->buf, sizeof f->buf);
 }
 
 /* A planner whose flags say `domain` on its default terrain, and a robot
@@ -65,8 +46,7 @@ static void publish_terrain(fixture *f) {
 static fixture *make(const char *domain, const char *file, double budget,
                      uint64_t seed) {
   fixture *f = calloc(1, sizeof *f);
-  f->lcm = lcm_create("memq://");
-  assert_non_null(f->lcm);
+  assert_non_null(f);
   mlcm_pnode_cfg cfg;
   mlcm_pnode_cfg_default(&cfg);
   cfg.opts.world.domain = domain;
@@ -74,9 +54,8 @@ static fixture *make(const char *domain, const char *file, double budget,
   cfg.opts.planner.budget = budget;
   cfg.opts.planner.horizon = 1.5;
   cfg.no_deadline = 1;
+  tlcm_node_open(&f->n, &cfg);
   char why[256];
-  f->node = mlcm_pnode_create(&cfg, f->lcm, why, sizeof why);
-  assert_non_null(f->node);
   mcp_world_cfg wc = {0};
   wc.domain = domain;
   wc.terrain_seed = seed;
@@ -93,14 +72,11 @@ static fixture *make(const char *domain, const char *file, double budget,
   assert_int_equal(mcp_world_terrain_data(f->world, &f->lists), MCP_OK);
   f->terrain_id = mlcm_terrain_fill_data(&f->terrain, f->dom->name, f->dom->cycle,
                                          &f->lists, "measured", 0, 7);
-  lcm_subscribe(f->lcm, MLCM_CH_ACTION, on_action, f);
-  lcm_subscribe(f->lcm, MLCM_CH_STATUS, on_status, f);
   return f;
 }
 
 static void unmake(fixture *f) {
-  mlcm_pnode_free(f->node);
-  lcm_destroy(f->lcm);
+  tlcm_node_close(&f->n);
   mcp_world_free(f->world);
   free(f->state);
   free(f);
@@ -118,17 +94,10 @@ static void send_state(fixture *f, int cycle, int executing, int mutate) {
     case 4: f->msg.x += 0.1; break;           /* named field disagrees */
     case 5: f->msg.v[0] = NAN; break;         /* NaN: value */
   }
-  int n = mcplan_robot_state_t_encode(f->buf, 0, sizeof f->buf, &f->msg);
-  assert_true(n > 0);
-  lcm_publish(f->lcm, MLCM_CH_STATE, f->buf, n);
+  tlcm_publish_state(&f->n, &f->msg, f->buf, sizeof f->buf);
 }
 
-static int step(fixture *f) {
-  int planned = mlcm_pnode_step(f->node, 0.05);
-  while (lcm_handle_timeout(f->lcm, 0) > 0) {
-  }
-  return planned;
-}
+static int step(fixture *f) { return tlcm_node_step(&f->n); }
 
 static void advance(fixture *f, int action) {
   mcp_features acc = {0};
@@ -137,7 +106,7 @@ static void advance(fixture *f, int action) {
   assert_false(acc.terminal);
 }
 
-static const mlcm_pcounts *counts(fixture *f) { return mlcm_pnode_counts(f->node); }
+static const mlcm_pcounts *counts(fixture *f) { return mlcm_pnode_counts(f->n.node); }
 
 /* Until the lists arrive, the robot's states are on another terrain. */
 static void test_plans_from_lists_and_portable_states(void **st) {
@@ -150,7 +119,7 @@ static void test_plans_from_lists_and_portable_states(void **st) {
   publish_terrain(f);
   send_state(f, 0, a, 0);
   assert_int_equal(step(f), 1);
-  assert_int_equal(f->actions, 1);
+  assert_int_equal(f->n.actions, 1);
   assert_int_equal(counts(f)->from_portable, 1);
   /* malformed portable states, each counted by its reason */
   static const struct { int mutate, reason; } bad[] = {
@@ -159,11 +128,11 @@ static void test_plans_from_lists_and_portable_states(void **st) {
   advance(f, a);
   for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
     int before = counts(f)->rejected[MLCM_REJ_SLOT(bad[i].reason)];
-    send_state(f, 1, f->action.action, bad[i].mutate);
+    send_state(f, 1, f->n.action.action, bad[i].mutate);
     assert_int_equal(step(f), 0);
     assert_int_equal(counts(f)->rejected[MLCM_REJ_SLOT(bad[i].reason)], before + 1);
   }
-  send_state(f, 1, f->action.action, 0);
+  send_state(f, 1, f->n.action.action, 0);
   assert_int_equal(step(f), 1);
   assert_int_equal(counts(f)->from_portable, 2);
   unmake(f);
@@ -221,7 +190,7 @@ static void no_allocation(const char *domain, const char *file, double budget,
   int exec = a;
   for (int c = 1; c <= cycles; c++) {
     advance(f, exec);
-    exec = f->action.action;
+    exec = f->n.action.action;
     send_state(f, c, exec, 0);
     assert_int_equal(step(f), 1);
   }

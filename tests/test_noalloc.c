@@ -22,6 +22,7 @@
 #include "mcplan/planner.h"
 #include "mcplan/runtime.h"
 #include "support/alloc.h"
+#include "support/lcm.h"
 
 /* Each allocator counts once per call; free counts only real pointers.
  * The pointers go through a volatile so the compiler keeps every call. */
@@ -63,42 +64,23 @@ static void test_counter_counts_every_allocator(void **st) {
 /* ---- the planner daemon over memq:// ---- */
 
 typedef struct daemon_rig {
-  lcm_t *lcm;
-  mlcm_pnode *node;
+  tlcm_node n; /* the daemon, and the actions it published */
   mcp_world *world; /* the world's side, stepped by the test */
   const mcp_domain *dom;
   void *state;
   int64_t terrain_id;
-  int actions, action;
   mcplan_robot_state_t msg;
   mcplan_terrain_t terrain;
-  mcplan_action_cmd_t got;
   uint8_t buf[32768]; /* the terrain message is about 18.5 kB */
 } daemon_rig;
-
-static void on_action(const lcm_recv_buf_t *rb, const char *ch, void *user) {
-  (void)ch;
-  daemon_rig *r = user;
-  if (mlcm_action_parse(rb->data, (int)rb->data_size, &r->got) == MLCM_ACCEPT) {
-    r->actions++;
-    r->action = r->got.action;
-  }
-}
 
 static void publish_state(daemon_rig *r, int cycle, int executing) {
   assert_int_equal(mlcm_state_fill(&r->msg, r->dom, r->state, 7, cycle, r->terrain_id,
                                    executing, 0.0), MCP_OK);
-  int n = mcplan_robot_state_t_encode(r->buf, 0, sizeof r->buf, &r->msg);
-  assert_true(n > 0);
-  lcm_publish(r->lcm, MLCM_CH_STATE, r->buf, n);
+  tlcm_publish_state(&r->n, &r->msg, r->buf, sizeof r->buf);
 }
 
-static int pump(daemon_rig *r) {
-  int planned = mlcm_pnode_step(r->node, 0.05);
-  while (lcm_handle_timeout(r->lcm, 0) > 0) {
-  }
-  return planned;
-}
+static int pump(daemon_rig *r) { return tlcm_node_step(&r->n); }
 
 /* The daemon for `domain` on `terrain`, planning with `kind` and `threads`
  * at a small budget: its first state (which may allocate: the planner is
@@ -109,8 +91,6 @@ static void daemon_cycles(const char *domain, const char *terrain, uint64_t tsee
                           double horizon, int cycles) {
   daemon_rig *r = calloc(1, sizeof *r);
   assert_non_null(r);
-  r->lcm = lcm_create("memq://");
-  assert_non_null(r->lcm);
   mlcm_pnode_cfg cfg;
   mlcm_pnode_cfg_default(&cfg);
   cfg.opts.world.domain = domain;
@@ -121,9 +101,8 @@ static void daemon_cycles(const char *domain, const char *terrain, uint64_t tsee
   cfg.opts.planner.horizon = horizon;
   cfg.opts.planner.threads = threads;
   cfg.no_deadline = 1;
+  tlcm_node_open(&r->n, &cfg);
   char why[256];
-  r->node = mlcm_pnode_create(&cfg, r->lcm, why, sizeof why);
-  if (!r->node) fail_msg("planner node: %s", why);
   mcp_world_cfg wc = {domain, terrain, tseed, NULL};
   r->world = mcp_world_create(&wc, why, sizeof why);
   if (!r->world) fail_msg("world: %s", why);
@@ -132,21 +111,18 @@ static void daemon_cycles(const char *domain, const char *terrain, uint64_t tsee
   assert_non_null(r->state);
   mcp_world_start(r->world, r->state);
   r->terrain_id = mlcm_terrain_fill(&r->terrain, r->world, terrain, tseed, 7);
-  int tn = mcplan_terrain_t_encode(r->buf, 0, sizeof r->buf, &r->terrain);
-  assert_true(tn > 0);
-  lcm_publish(r->lcm, MLCM_CH_TERRAIN, r->buf, tn);
-  lcm_subscribe(r->lcm, MLCM_CH_ACTION, on_action, r);
+  tlcm_publish_terrain(&r->n, &r->terrain, r->buf, sizeof r->buf);
 
   int exec = r->dom->default_action;
   publish_state(r, 0, exec);
   assert_int_equal(pump(r), 1);
-  assert_int_equal(r->actions, 1);
+  assert_int_equal(r->n.actions, 1);
 
   test_alloc_counts t0 = test_alloc_get();
   int planned = 0;
   for (int c = 1; c <= cycles; c++) {
     mcp_features acc = {0};
-    int next = r->action;
+    int next = r->n.action.action;
     assert_int_equal(mcp_world_cycle(r->world, r->state, exec, 0, NULL, &acc, 0, NULL,
                                      NULL), MCP_OK);
     exec = next;
@@ -158,13 +134,13 @@ static void daemon_cycles(const char *domain, const char *terrain, uint64_t tsee
      * message, and bytes that are no message. */
     publish_state(r, c, exec);
     int n = mcplan_terrain_t_encode(r->buf, 0, sizeof r->buf, &r->terrain);
-    lcm_publish(r->lcm, MLCM_CH_TERRAIN, r->buf, n);
+    lcm_publish(r->n.lcm, MLCM_CH_TERRAIN, r->buf, n);
     memset(r->buf, 0xa5, 64);
-    lcm_publish(r->lcm, MLCM_CH_STATE, r->buf, 64);
+    lcm_publish(r->n.lcm, MLCM_CH_STATE, r->buf, 64);
     pump(r);
   }
   size_t allocs = test_alloc_since(t0);
-  const mlcm_pcounts *pc = mlcm_pnode_counts(r->node);
+  const mlcm_pcounts *pc = mlcm_pnode_counts(r->n.node);
   printf("%s %s threads %d: %d cycles planned after the first, %d resent, "
          "%d rejected as garbage, %zu allocations\n",
          domain, mcp_planner_name(kind), threads, planned, pc->resent,
@@ -173,8 +149,7 @@ static void daemon_cycles(const char *domain, const char *terrain, uint64_t tsee
   assert_true(planned >= 3);
   assert_true(pc->resent >= planned);
   assert_true(pc->rejected[MLCM_REJ_SLOT(MLCM_REJ_DECODE)] >= planned);
-  mlcm_pnode_free(r->node);
-  lcm_destroy(r->lcm);
+  tlcm_node_close(&r->n);
   mcp_world_free(r->world);
   free(r->state);
   free(r);

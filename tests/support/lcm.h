@@ -1,0 +1,43 @@
+/* The planner node over memq:// (LCM's in-process transport) for tests:
+ * the transport, the node, and what it publishes parsed as it arrives;
+ * publishing a state message and pumping node and transport. Shared by
+ * the node tests and the allocation test (linked into the LCM tests only:
+ * it needs libmcplan-lcm). */
+#ifndef MCPLAN_TEST_LCM_H
+#define MCPLAN_TEST_LCM_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include <lcm/lcm.h>
+
+#include "lcm/msg.h"
+#include "lcm/pnode.h"
+
+typedef struct tlcm_node {
+  lcm_t *lcm;
+  mlcm_pnode *node;
+  /* Its actions and statuses that parsed (the last of each), and the
+   * messages on those channels that did not. */
+  int actions, statuses, bad;
+  mcplan_action_cmd_t action;
+  mcplan_planner_status_t status;
+} tlcm_node;
+
+/* A memq:// transport and a node with `cfg` on it, listened to. Fails the
+ * test with the reason when either cannot be made. */
+void tlcm_node_open(tlcm_node *n, const mlcm_pnode_cfg *cfg);
+void tlcm_node_close(tlcm_node *n);
+
+/* One step of the node (it handles what came and plans), then everything
+ * it published delivered to us. Returns whether it planned. */
+int tlcm_node_step(tlcm_node *n);
+
+/* Encodes `msg` into buf (`cap` bytes) and publishes it on the state
+ * channel, or the terrain on the terrain channel. */
+void tlcm_publish_state(tlcm_node *n, const mcplan_robot_state_t *msg, uint8_t *buf,
+                        int cap);
+void tlcm_publish_terrain(tlcm_node *n, const mcplan_terrain_t *msg, uint8_t *buf,
+                          int cap);
+
+#endif
