@@ -72,11 +72,7 @@ static void send_state(fixture *f, int64_t run, int cycle, int executing) {
 /* Let the node handle and plan, then deliver what it published to us. */
 static int step(fixture *f) { return tlcm_node_step(&f->n); }
 
-static void advance(fixture *f, int action) {
-  mcp_features acc = {0};
-  assert_int_equal(mcp_world_cycle(f->world, f->state, action, 0, NULL, &acc, 0,
-                                   NULL, NULL), MCP_OK);
-}
+static void advance(fixture *f, int action) { tlcm_cycle(f->world, f->state, action); }
 
 static void test_answers_next_cycle(void **ctx) {
   fixture *f = *ctx;

@@ -9,49 +9,20 @@
 #include <stdarg.h>
 #include <stddef.h>
 #include <stdint.h>
-#include <stdio.h>
-#include <stdlib.h>
-#include <sys/wait.h>
 #include <cmocka.h>
 
-static void run_scenario(const char *name) {
-  char cmd[256];
-  const char *b = getenv("BUILD");
-  snprintf(cmd, sizeof cmd, "bash tools/lcm-robot-test.sh %s %s", name, b ? b : "build");
-  fflush(stdout);
-  int rc = system(cmd);
-  assert_true(WIFEXITED(rc));
-  /* 77: no network namespace on this machine (the script says so). */
-  if (WEXITSTATUS(rc) == 77) skip();
-  assert_int_equal(WEXITSTATUS(rc), 0);
-}
-
-static void test_python_client_decodes_every_cycle(void **st) {
-  (void)st;
-  run_scenario("python");
-}
-
-static void test_hand_made_file_through_messages(void **st) {
-  (void)st;
-  run_scenario("file");
-}
-
-static void test_cassie_box_file_through_messages(void **st) {
-  (void)st;
-  run_scenario("yard");
-}
-
-static void test_portable_lockstep_equals_in_process(void **st) {
-  (void)st;
-  run_scenario("portable");
-}
+#include "support/script.h"
 
 int main(void) {
   const struct CMUnitTest tests[] = {
-      cmocka_unit_test(test_python_client_decodes_every_cycle),
-      cmocka_unit_test(test_hand_made_file_through_messages),
-      cmocka_unit_test(test_cassie_box_file_through_messages),
-      cmocka_unit_test(test_portable_lockstep_equals_in_process),
+      TEST_SCRIPT_CASE("test_python_client_decodes_every_cycle",
+                       "tools/lcm-robot-test.sh python"),
+      TEST_SCRIPT_CASE("test_hand_made_file_through_messages",
+                       "tools/lcm-robot-test.sh file"),
+      TEST_SCRIPT_CASE("test_cassie_box_file_through_messages",
+                       "tools/lcm-robot-test.sh yard"),
+      TEST_SCRIPT_CASE("test_portable_lockstep_equals_in_process",
+                       "tools/lcm-robot-test.sh portable"),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

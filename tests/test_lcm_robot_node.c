@@ -100,10 +100,7 @@ static void send_state(fixture *f, int cycle, int executing, int mutate) {
 static int step(fixture *f) { return tlcm_node_step(&f->n); }
 
 static void advance(fixture *f, int action) {
-  mcp_features acc = {0};
-  assert_int_equal(mcp_world_cycle(f->world, f->state, action, 0, NULL, &acc, 0,
-                                   NULL, NULL), MCP_OK);
-  assert_false(acc.terminal);
+  assert_false(tlcm_cycle(f->world, f->state, action).terminal);
 }
 
 static const mlcm_pcounts *counts(fixture *f) { return mlcm_pnode_counts(f->n.node); }

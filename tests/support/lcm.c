@@ -59,3 +59,9 @@ void tlcm_publish_terrain(tlcm_node *n, const mcplan_terrain_t *msg, uint8_t *bu
   assert_true(len > 0);
   lcm_publish(n->lcm, MLCM_CH_TERRAIN, buf, len);
 }
+
+mcp_features tlcm_cycle(mcp_world *w, void *state, int action) {
+  mcp_features acc = {0};
+  assert_int_equal(mcp_world_cycle(w, state, action, 0, NULL, &acc, 0, NULL, NULL), MCP_OK);
+  return acc;
+}

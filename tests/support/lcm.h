@@ -13,6 +13,7 @@
 
 #include "lcm/msg.h"
 #include "lcm/pnode.h"
+#include "mcplan/runtime.h"
 
 typedef struct tlcm_node {
   lcm_t *lcm;
@@ -39,5 +40,9 @@ void tlcm_publish_state(tlcm_node *n, const mcplan_robot_state_t *msg, uint8_t *
                         int cap);
 void tlcm_publish_terrain(tlcm_node *n, const mcplan_terrain_t *msg, uint8_t *buf,
                           int cap);
+
+/* The world side: one cycle of `w` from `state` with `action` (it must
+ * succeed); what it accumulated. */
+mcp_features tlcm_cycle(mcp_world *w, void *state, int action);
 
 #endif
