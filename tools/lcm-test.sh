@@ -158,19 +158,27 @@ restart() {
 log() {
   echo "log: lcm-logger records a lockstep run; mcplan-log-svg draws mcplan-run's picture"
   local plan="--planner mcds --budget 10"
-  "$B/mcplan-run" $WORLD $plan --duration 9 --svg "$tmp/run.svg" >/dev/null || fail=1
+  "$B/mcplan-run" $WORLD $plan --duration 9 --svg "$tmp/run.svg" \
+    --trace-plan "$tmp/run-plan.csv" >/dev/null || fail=1
   lcm-logger -q -f "$tmp/run.lcmlog" 2>/dev/null &
   local logger=$!
   pids+=("$logger")
-  start_planner "$tmp/planner.log" $WORLD $plan --no-deadline
+  start_planner "$tmp/planner.log" $WORLD $plan --no-deadline --trace-plan "$tmp/daemon-plan.csv"
   sleep 0.3
   "$B/mcplan-sim" $WORLD $plan --duration 9 --lockstep >/dev/null 2>&1 || fail=1
   sleep 0.3
   kill -INT "$logger"; wait "$logger"
   stop_planner "$planner"
-  "$B/mcplan-log-svg" "$tmp/run.lcmlog" "$tmp/log.svg" | sed 's/^/  /'
+  "$B/mcplan-log-svg" "$tmp/run.lcmlog" "$tmp/log.svg" --trace-plan "$tmp/log-plan.csv" | sed 's/^/  /'
   check "mcplan-log-svg wrote a picture" [ -s "$tmp/log.svg" ]
   check "the picture from the log is mcplan-run's, byte for byte" cmp -s "$tmp/run.svg" "$tmp/log.svg"
+  # The planner daemon's plan messages carry the predicted paths mcplan-run
+  # computes in process (the picture above draws them too).
+  check "the predicted paths in the log are mcplan-run's (--trace-plan, $(($(wc -l <"$tmp/run-plan.csv") - 1)) points), byte for byte" \
+    cmp -s "$tmp/run-plan.csv" "$tmp/log-plan.csv"
+  check "and there are some" [ "$(wc -l <"$tmp/run-plan.csv")" -gt 30 ]
+  check "mcplan-planner --trace-plan writes the same, byte for byte" \
+    cmp -s "$tmp/run-plan.csv" "$tmp/daemon-plan.csv"
 }
 
 spy() {
@@ -179,11 +187,11 @@ spy() {
   local cp=/usr/share/java/lcm.jar
   [ -f /usr/share/java/jchart2d.jar ] && cp=$cp:/usr/share/java/jchart2d.jar
   check "the types jar exists" [ -s "$jar" ]
-  check "the jar holds the four mcplan types" \
-    [ "$(jar tf "$jar" | grep -c '^mcplan/.*_t\.class$')" = 4 ]
+  check "the jar holds the five mcplan types" \
+    [ "$(jar tf "$jar" | grep -c '^mcplan/.*_t\.class$')" = 5 ]
   start_planner "$tmp/planner.log" $WORLD --planner blind
   timeout 8 xvfb-run -a java -Djava.net.preferIPv4Stack=true -Xmx128m \
-    -cp "$cp:$jar" lcm.spy.Spy >"$tmp/spy.out" 2>&1 &
+    -cp "$cp:$jar:$B/gen/mcplan-spy.jar" lcm.spy.Spy >"$tmp/spy.out" 2>&1 &
   local spy=$!
   sleep 3
   "$B/mcplan-sim" $WORLD --duration 3 >/dev/null 2>&1
@@ -195,7 +203,8 @@ spy() {
     -cp "$cp" lcm.spy.Spy >"$tmp/spy0.out" 2>&1
   sed 's/^/  spy: /' "$tmp/spy.out"
   check "lcm-spy ran until stopped (timeout, status 124)" [ "$rc" = 124 ]
-  check "lcm-spy found our 4 types" grep -q "Found 4 LCM types" "$tmp/spy.out"
+  check "lcm-spy found our 5 types" grep -q "Found 5 LCM types" "$tmp/spy.out"
+  check "and our plan view plugin" grep -q "mcplan.spy.PlanPlugin" "$tmp/spy.out"
   check "without the jar it finds none" grep -q "Found 0 LCM types" "$tmp/spy0.out"
   check "no Java exception" bash -c "! grep -q Exception '$tmp/spy.out'"
 }

@@ -104,6 +104,11 @@ int main(int argc, char **argv) {
     usage(stdout);
     return 0;
   }
+  if (cfg.opts.trace_plan) {
+    fprintf(stderr, "mcplan-sim: --trace-plan: the world does not plan; "
+            "mcplan-planner (or mcplan-run) writes the predicted paths\n");
+    return 2;
+  }
   if (cfg.terrain_error > 0 && !cfg.robot) {
     fprintf(stderr, "mcplan-sim: --terrain-error needs --robot (it is an error "
             "in what a robot publishes)\n");

@@ -92,6 +92,7 @@ struct mcp_planner {
 
   /* This cycle. */
   int rollouts;
+  int falls;              /* complete rollouts that ended terminal */
   int batch;
   mcp_job *job;           /* batch slots */
   int order[MCP_MAX_BATCH]; /* task i of a run simulates job[order[i]] */
@@ -119,6 +120,9 @@ mcp_planner *mcp_work_init(const mcp_planner_ops *ops,
                            void *buf, size_t size, int *err);
 void mcp_work_free(mcp_planner *p);
 void mcp_work_reset(mcp_planner *p);
+/* mcp_planner_plan_states (see planner.h). */
+int mcp_work_plan_states(const mcp_planner *p, const int *plan, int len,
+                         const void **states, int max);
 int mcp_work_plan(mcp_planner *p, const void *state, int executing,
                   const mcp_clock *clock, int *action, mcp_cycle_stats *stats);
 

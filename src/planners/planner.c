@@ -131,3 +131,8 @@ int mcp_planner_plan(mcp_planner *p, const void *state, int executing,
 }
 
 const mcp_planner_cfg *mcp_planner_cfg_of(const mcp_planner *p) { return &p->cfg; }
+
+int mcp_planner_plan_states(const mcp_planner *p, const int *plan, int len,
+                            const void **states, int max) {
+  return mcp_work_plan_states(p, plan, len, states, max);
+}
