@@ -71,7 +71,7 @@ NOINST_APPS := $(BUILD)/mcplan-cassie-walk $(BUILD)/mcplan-robot-agree
 TESTS    := $(TEST_SRC:tests/%.c=$(BUILD)/tests/%)
 SUP_OBJ  := $(call obj,$(SUP_SRC))
 SUP_CASSIE_OBJ := $(call obj,$(SUP_CASSIE_SRC))
-SUP_LCM_OBJ    := $(call obj,$(wildcard $(SUP_LCM_SRC)))
+SUP_LCM_OBJ    := $(call obj,$(SUP_LCM_SRC))
 # Tests count allocations by wrapping the allocator (tests/support/alloc.c).
 TEST_LDFLAGS := -Wl,--wrap=malloc,--wrap=calloc,--wrap=realloc,--wrap=free \
                 -Wl,--wrap=aligned_alloc,--wrap=posix_memalign,--wrap=strdup,--wrap=strndup
