@@ -24,6 +24,7 @@ scenario=${1:-all}
 B=${2:-${BUILD:-build}}
 
 # Namespace, $tmp, cleanup, check, json, start_planner (tools/lib-lcm.sh).
+lcm_args=("$scenario" "$B")
 lcm_name=lcm-robot-test
 lcm_tmp=/tmp/mcplan-lcm-robot
 . "$here/lib-lcm.sh"

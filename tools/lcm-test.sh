@@ -23,6 +23,7 @@ scenario=${1:-all}
 B=${2:-${BUILD:-build}}
 
 # Namespace, $tmp, cleanup, check, json, start_planner (tools/lib-lcm.sh).
+lcm_args=("$scenario" "$B")
 lcm_name=lcm-test
 lcm_tmp=/tmp/mcplan-lcm-test
 . "$here/lib-lcm.sh"

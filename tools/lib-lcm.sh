@@ -1,9 +1,9 @@
 # Shared by tools/lcm-test.sh and tools/lcm-robot-test.sh; sourced, not run.
-# The caller sets, before sourcing: here (the tools folder), scenario, B
-# (the build folder), lcm_name (its name in messages) and lcm_tmp (the
-# prefix of its temporary folder). Sourcing then re-runs the calling script
-# (same scenario and build) in a private network namespace (lcm-netns.sh;
-# exit 77 when none can be made), makes $tmp, and stops every process in
+# The caller sets, before sourcing: here (the tools folder), lcm_args (its
+# own arguments), lcm_name (its name in messages) and lcm_tmp (the prefix of
+# its temporary folder); B (the build folder) for start_planner. Sourcing
+# then re-runs the calling script (with lcm_args) in a private network
+# namespace (lcm-netns.sh; exit 77 when none can be made), makes $tmp, and stops every process in
 # $pids and removes $tmp on exit (KEEP=1 keeps it). After it: check, the
 # JSON readers and start_planner / stop_planner; $fail is 1 once a check
 # failed.
@@ -13,7 +13,7 @@ if [ "${MCPLAN_LCM_TEST_NS:-}" != 1 ]; then
     echo "$lcm_name: cannot create a network namespace; skipped" >&2
     exit 77
   fi
-  MCPLAN_LCM_TEST_NS=1 exec bash "$here/lcm-netns.sh" bash "$0" "$scenario" "$B"
+  MCPLAN_LCM_TEST_NS=1 exec bash "$here/lcm-netns.sh" bash "$0" "${lcm_args[@]}"
 fi
 
 tmp=$(mktemp -d "$lcm_tmp.XXXXXX")

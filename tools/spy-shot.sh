@@ -14,25 +14,14 @@ here=$(cd "$(dirname "$0")" && pwd)
 B=${1:-${BUILD:-build}}
 out=${2:-$B/spy-plan.png}
 domain=${3:-biped2d}
-if [ "${MCPLAN_SPY_SHOT_NS:-}" != 1 ]; then
-  if ! bash "$here/lcm-netns.sh" true 2>/dev/null; then
-    echo "spy-shot: cannot create a network namespace; skipped" >&2
-    exit 77
-  fi
-  MCPLAN_SPY_SHOT_NS=1 exec bash "$here/lcm-netns.sh" bash "$0" "$B" "$out" "$domain"
-fi
+# Namespace, $tmp and cleanup of $pids (tools/lib-lcm.sh).
+lcm_args=("$B" "$out" "$domain")
+lcm_name=spy-shot
+lcm_tmp=/tmp/mcplan-spy-shot
+. "$here/lib-lcm.sh"
 for f in "$B/mcplan-sim" "$B/mcplan-planner" "$B/gen/mcplan_lcmtypes.jar" "$B/gen/mcplan-spy.jar"; do
   [ -e "$f" ] || { echo "spy-shot: $f missing (make all first)" >&2; exit 1; }
 done
-
-tmp=$(mktemp -d /tmp/mcplan-spy-shot.XXXXXX)
-pids=()
-cleanup() {
-  for p in "${pids[@]}"; do kill -TERM "$p" 2>/dev/null; done
-  wait 2>/dev/null
-  [ -n "${KEEP:-}" ] && echo "kept $tmp" || rm -rf "$tmp"
-}
-trap cleanup EXIT
 
 case "$domain" in
   biped2d)
