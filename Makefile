@@ -110,7 +110,7 @@ LINK    = $(CC) $(SANFLAGS) $(LDFLAGS) $(WORLDS) $(filter %.o,$^) $(filter %.a,$
 
 # What each program links. A new program must be added to one list (make
 # says "No rule" otherwise).
-CASSIE_APPS := run experiment bench cassie-walk robot-agree
+CASSIE_APPS := run experiment bench cassie-walk robot-agree dgen-train
 LCM_APPS    := planner sim log-svg
 $(CASSIE_APPS:%=$(BUILD)/mcplan-%): $(BUILD)/mcplan-%: $(BUILD)/obj/src/apps/mcplan-%.o \
                                     $(LIB_CASSIE) $(LIB_CORE)
