@@ -40,6 +40,13 @@ typedef struct mcp_exp_config {
   char terrain[MCP_EXP_NAME];
   mcp_planner_kind planner;
   int no_seed;     /* MCDS without its seed plan: named "mcds-noseed" */
+  int uct_choice;  /* UCT's final choice (mcp_uct_choice): "uct-visits",
+                      "uct-best" */
+  int reroot;      /* UCT keeping its subtree: "uct-reroot" */
+  int noise_samples; /* plans scored under K noise samples (0: the
+                        deterministic model); its own column, last, so
+                        results files of the previous version still load
+                        (with 0) */
   double horizon;  /* s */
   double budget;   /* simulated s per cycle */
   double noise;    /* m/s per simulator call */
@@ -65,8 +72,15 @@ typedef struct mcp_exp_row {
 
 /* Number of CSV columns and the header line (without newline). The two
  * wall-time columns come last so `cut -d, -f1-19` compares runs. */
-#define MCP_EXP_COLUMNS 21
+#define MCP_EXP_COLUMNS 22
 const char *mcp_exp_header(void);
+/* The previous version's header (21 columns, no noise_samples): such a
+ * file still loads, its rows with noise_samples 0, and a resumed run
+ * rewrites it in the current format first. */
+#define MCP_EXP_COLUMNS_V1 21
+const char *mcp_exp_header_v1(void);
+/* 1 if `path` begins with the previous version's header, else 0. */
+int mcp_exp_file_v1(const char *path);
 
 /* A grid's planner names: the planner kinds ("blind", "uct", "mcds") and
  * the ablation "mcds-noseed" (MCDS starting every cycle without last
@@ -74,6 +88,10 @@ const char *mcp_exp_header(void);
 const char *mcp_exp_planner_name(const mcp_exp_config *c);
 int mcp_exp_planner_parse(const char *name, mcp_planner_kind *kind,
                           int *no_seed);
+/* The same for every variant name (also "uct-visits", "uct-best",
+ * "uct-reroot" and "sampling"): sets c's planner, no_seed, uct_choice and
+ * reroot. 0, or -1 for an unknown name. */
+int mcp_exp_planner_parse_cfg(const char *name, mcp_exp_config *c);
 
 /* Write `row` as one CSV line with its newline into buf (NUL-terminated).
  * Numbers are the shortest text that reads back to the same double.
@@ -155,6 +173,10 @@ typedef struct mcp_exp_spec {
   int n_planners, n_horizons, n_budgets, n_noises, n_cps, n_terrains;
   mcp_planner_kind planners[MCP_EXP_MAX_LIST];
   int planner_no_seed[MCP_EXP_MAX_LIST]; /* with planners[]: "mcds-noseed" */
+  int planner_uct_choice[MCP_EXP_MAX_LIST]; /* with planners[]: "uct-visits" */
+  int planner_reroot[MCP_EXP_MAX_LIST];     /* with planners[]: "uct-reroot" */
+  int n_ksamples;                           /* --noise-samples list (0: 0) */
+  int ksamples[MCP_EXP_MAX_LIST];
   double horizons[MCP_EXP_MAX_LIST], budgets[MCP_EXP_MAX_LIST];
   double noises[MCP_EXP_MAX_LIST], cps[MCP_EXP_MAX_LIST];
   const char *terrains[MCP_EXP_MAX_LIST]; /* NULL: the domain's default */

@@ -30,6 +30,9 @@ typedef struct mcp_opts {
   int json;                /* --json */
   int list_actions;        /* --list-actions */
   int help;                /* --help */
+  double plan_noise;       /* --plan-noise, if plan_noise_set; else the
+                              planner's noise model is the world's --noise */
+  int plan_noise_set;
 } mcp_opts;
 
 /* Defaults: biped2d on gaps terrain, seed 1, blind walk, 30 s, no noise,
@@ -53,6 +56,11 @@ int mcp_opts_int(const char *s, long lo, long hi, long *out);
  * planner and noise seeds from --seed. Returns 0 or -1 (message in err). */
 int mcp_opts_resolve(mcp_opts *o, const mcp_domain *dom, char *err,
                      size_t err_len);
+
+/* UCT's final-choice rules by name ("mean", "visits", "best"): the
+ * mcp_uct_choice, or -1; and the name of one. */
+int mcp_opts_uct_choice(const char *name);
+const char *mcp_opts_uct_choice_name(int c);
 
 /* Index of the action called `name` in `dom`, or -1. */
 int mcp_opts_action_index(const mcp_domain *dom, const char *name);

@@ -27,6 +27,18 @@ extern "C" {
 #define MCP_MAX_BATCH 64
 /* The default batch: rollouts chosen together, then run in parallel. */
 #define MCP_DEFAULT_BATCH 4
+/* Most noise samples a plan is scored under (cfg.noise_samples), and most
+ * velocity coordinates a domain's noise model perturbs. */
+#define MCP_MAX_SAMPLES 32
+#define MCP_MAX_NOISE 64
+
+/* UCT's final choice among the root's children (cfg.uct_choice). */
+typedef enum mcp_uct_choice {
+  MCP_UCT_MEAN = 0, /* the best mean plan reward (the paper's; default) */
+  MCP_UCT_VISITS,   /* the most visits (ties: the better mean) */
+  MCP_UCT_BEST,     /* the first action of the best single plan scored */
+  MCP_UCT_CHOICE__COUNT
+} mcp_uct_choice;
 
 /* The kinds, in the order of the planners' table (src/planners/planner.c):
  * a new kind is one file in src/planners, one value here and one entry
@@ -35,6 +47,8 @@ typedef enum mcp_planner_kind {
   MCP_PLANNER_BLIND = 0, /* always the configured action: the baseline */
   MCP_PLANNER_UCT,
   MCP_PLANNER_MCDS,
+  MCP_PLANNER_SAMPLING, /* predictive sampling (MuJoCo MPC's): a nominal
+                           plan and random perturbations of it */
   MCP_PLANNER__COUNT
 } mcp_planner_kind;
 
@@ -134,6 +148,21 @@ typedef struct mcp_planner_cfg {
                            results do not depend on it */
   int batch;            /* rollouts chosen before any of them runs
                            (MCP_DEFAULT_BATCH); 1 = one at a time */
+  /* Noise-aware scoring (every searching kind; src/core/search.c): each
+   * plan is simulated under `noise_samples` sampled noise sequences, the
+   * same K sequences for every plan of a cycle (common random numbers),
+   * drawn from the planner's RNG with the world's model: before every
+   * segment, a normal impulse of sigma `plan_noise` on each of the
+   * domain's n_noise velocities (mcp_domain.perturb). A plan scores the
+   * mean of its K plan rewards. Every sample's segments count against the
+   * budget. 0 = the deterministic model of the paper (the default). */
+  int noise_samples;
+  double plan_noise;    /* m/s per cycle; >= 0 */
+  int uct_choice;       /* UCT: mcp_uct_choice (MCP_UCT_MEAN) */
+  int sample_n;         /* sampling: perturbed plans per cycle, 0 = as
+                           many as the budget pays for (0) */
+  double sample_p;      /* sampling: probability that a step of the
+                           nominal plan switches to another action (0.1) */
   /* A new option of a kind goes here, named for it; its table entry
    * checks it (src/planners/). */
 } mcp_planner_cfg;

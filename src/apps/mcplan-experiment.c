@@ -20,8 +20,12 @@ static void usage(FILE *f) {
       "every configuration. One row per trial is appended to --out as it\n"
       "finishes; a summary per configuration goes to stdout.\n\n"
       "grid (comma-separated lists):\n"
-      "  --planner LIST      blind,uct,mcds (blind); mcds-noseed: MCDS without\n"
-      "                      last cycle's plan (an ablation)\n"
+      "  --planner LIST      blind,uct,mcds,sampling (blind); mcds-noseed: MCDS\n"
+      "                      without last cycle's plan (an ablation); uct-visits,\n"
+      "                      uct-best: UCT choosing by visits / the best plan;\n"
+      "                      uct-reroot: UCT keeping its chosen subtree\n"
+      "  --noise-samples LIST  plans scored under K noise samples (0 = the\n"
+      "                      deterministic model), the world's noise as model\n"
       "  --horizon LIST      lookahead, s, each in [0.3, 19.2] (3)\n"
       "  --budget LIST       simulated s per 0.3 s cycle (30)\n"
       "  --noise LIST        velocity noise sigma per simulator call, m/s (0)\n"
@@ -242,7 +246,7 @@ int main(int argc, char **argv) {
     static const char *const own[] = {
         "--planner", "--horizon", "--budget", "--noise", "--cp", "--terrain",
         "--trials", "--out", "-j", "--jobs", "--shard", "--summary",
-        "--summary-md", "--merge", "--report", NULL};
+        "--summary-md", "--merge", "--report", "--noise-samples", NULL};
     int mine = 0;
     for (int k = 0; own[k]; k++) mine |= !strcmp(f, own[k]);
     if (!mine) {
@@ -263,20 +267,25 @@ int main(int argc, char **argv) {
       int n = split(v, items, MCP_EXP_MAX_LIST, f);
       if (n < 0) return 2;
       for (int k = 0; k < n; k++) {
-        mcp_planner_kind kind;
-        int no_seed;
-        if (mcp_exp_planner_parse(items[k], &kind, &no_seed)) {
+        mcp_exp_config pc;
+        memset(&pc, 0, sizeof pc);
+        if (mcp_exp_planner_parse_cfg(items[k], &pc)) {
           fprintf(stderr,
                   "mcplan-experiment: unknown planner '%s' (blind, uct, "
-                  "mcds or mcds-noseed)\n",
+                  "uct-visits, uct-best, uct-reroot, mcds, mcds-noseed or "
+                  "sampling)\n",
                   items[k]);
           return 2;
         }
         for (int j = 0; j < k; j++)
-          if (s.planners[j] == kind && s.planner_no_seed[j] == no_seed)
+          if (s.planners[j] == pc.planner && s.planner_no_seed[j] == pc.no_seed &&
+              s.planner_uct_choice[j] == pc.uct_choice &&
+              s.planner_reroot[j] == pc.reroot)
             return fail("--planner: given twice:", items[k]);
-        s.planners[k] = kind;
-        s.planner_no_seed[k] = no_seed;
+        s.planners[k] = pc.planner;
+        s.planner_no_seed[k] = pc.no_seed;
+        s.planner_uct_choice[k] = pc.uct_choice;
+        s.planner_reroot[k] = pc.reroot;
       }
       s.n_planners = n;
     } else if (!strcmp(f, "--horizon")) {
@@ -291,6 +300,16 @@ int main(int argc, char **argv) {
       if (num_list(v, f, 0, 100, "a standard deviation >= 0 (m/s)", s.noises,
                    &s.n_noises))
         return 2;
+    } else if (!strcmp(f, "--noise-samples")) {
+      double ks[MCP_EXP_MAX_LIST];
+      if (num_list(v, f, 0, MCP_MAX_SAMPLES, "sample counts in [0, 32]", ks,
+                   &s.n_ksamples))
+        return 2;
+      for (int k = 0; k < s.n_ksamples; k++) {
+        if (ks[k] != (double)(int)ks[k])
+          return fail("--noise-samples: not a whole number:", v);
+        s.ksamples[k] = (int)ks[k];
+      }
     } else if (!strcmp(f, "--cp")) {
       if (num_list(v, f, 0, 1e9, "a number >= 0", s.cps, &s.n_cps)) return 2;
     } else if (!strcmp(f, "--terrain")) {

@@ -13,6 +13,50 @@
 
 #include "core/noalloc.h"
 
+/* One segment under every noise sample (cfg.noise_samples > 0): each
+ * sample's state gets its impulse for this depth, then the segment; a
+ * sample that fell stays fallen and costs nothing more. The node's own
+ * features are the samples' mean, terminal when every sample is; what
+ * the budget is charged is the sum. */
+static void noisy_segment(mcp_planner *p, void *ctx, mcp_job *j, int k,
+                          int parent, mcp_node *cn) {
+  const mcp_domain *dom = p->dom;
+  int child = j->slot[k];
+  int d = p->pool.node[parent].depth;
+  double g = j->grant[k] / p->samples, spent = 0.0;
+  int fallen = 0;
+  memcpy(mcp_pool_state(&p->pool, child), mcp_pool_state(&p->pool, parent),
+         (size_t)p->samples * p->srec);
+  memset(&cn->seg, 0, sizeof cn->seg);
+  for (int s = 0; s < p->samples; s++) {
+    void *st = mcp_tree_sample_state(p, child, s);
+    mcp_features *cum = mcp_tree_sample_f(p, child, s);
+    if (cum->terminal) {
+      fallen++;
+      continue;
+    }
+    mcp_features f;
+    memset(&f, 0, sizeof f);
+    dom->perturb(ctx, st, p->xi + ((size_t)s * (size_t)p->depth_max + (size_t)d) *
+                                      (size_t)p->n_noise);
+    if (dom->advance(ctx, st, j->acts[k], g, &f) != MCP_OK) {
+      memset(&f, 0, sizeof f);
+      f.time = g;
+      f.terminal = 1;
+    }
+    spent += f.time;
+    mcp_reward_add(cum, &f);
+    if (f.terminal) fallen++;
+    cn->seg.time += f.time / p->samples;
+    cn->seg.vel_err2 += f.vel_err2 / p->samples;
+    cn->seg.tilt2 += f.tilt2 / p->samples;
+    cn->seg.progress += f.progress / p->samples;
+    cn->seg.risk += f.risk / p->samples;
+  }
+  cn->seg.terminal = fallen == p->samples;
+  j->spent[k] = spent;
+}
+
 /* Simulate a job's reserved segments with domain context `ctx` (a task
  * of the workers: it touches only the job and its own slots). */
 static void job_task(void *arg, int i, void *ctx) {
@@ -27,15 +71,21 @@ static void job_task(void *arg, int i, void *ctx) {
     }
     int parent = k ? j->slot[k - 1] : j->start;
     mcp_node *cn = &pl->node[j->slot[k]];
-    void *s = mcp_pool_state(pl, j->slot[k]);
-    memcpy(s, mcp_pool_state(pl, parent), dom->state_size);
-    memset(&cn->seg, 0, sizeof cn->seg);
-    if (dom->advance(ctx, s, j->acts[k], j->grant[k], &cn->seg) != MCP_OK) {
-      /* The domain could not simulate this (an unstable step, say): count
-       * it as a fall over the whole grant, the conservative reading. */
+    if (p->samples > 0) {
+      noisy_segment(p, ctx, j, k, parent, cn);
+    } else {
+      void *s = mcp_pool_state(pl, j->slot[k]);
+      memcpy(s, mcp_pool_state(pl, parent), dom->state_size);
       memset(&cn->seg, 0, sizeof cn->seg);
-      cn->seg.time = j->grant[k];
-      cn->seg.terminal = 1;
+      if (dom->advance(ctx, s, j->acts[k], j->grant[k], &cn->seg) != MCP_OK) {
+        /* The domain could not simulate this (an unstable step, say):
+         * count it as a fall over the whole grant, the conservative
+         * reading. */
+        memset(&cn->seg, 0, sizeof cn->seg);
+        cn->seg.time = j->grant[k];
+        cn->seg.terminal = 1;
+      }
+      j->spent[k] = cn->seg.time;
     }
     cn->flags |= MCP_NODE_SIM;
     j->done = k + 1;
@@ -55,7 +105,7 @@ static void reserve(mcp_planner *p, mcp_job *j) {
   while (j->n_res < j->n_want) {
     int k = j->n_res;
     int parent = k ? j->slot[k - 1] : j->start;
-    double g = mcp_budget_take(&p->budget, p->cycle);
+    double g = mcp_budget_take(&p->budget, p->seg_cost);
     if (g <= 0.0) {
       j->why = MCP_END_BUDGET;
       return;
@@ -80,7 +130,7 @@ static void reserve(mcp_planner *p, mcp_job *j) {
 static void settle(mcp_planner *p, mcp_job *j, int from) {
   mcp_pool *pl = &p->pool;
   for (int k = from; k < j->done; k++)
-    mcp_budget_settle(&p->budget, j->grant[k], pl->node[j->slot[k]].seg.time);
+    mcp_budget_settle(&p->budget, j->grant[k], j->spent[k]);
   for (int k = j->done; k < j->n_res; k++)
     mcp_budget_settle(&p->budget, j->grant[k], 0.0);
   for (int k = j->n_res - 1; k >= j->done && k > 0; k--) {

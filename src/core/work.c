@@ -16,8 +16,9 @@ static size_t align16(size_t n) { return (n + 15u) & ~(size_t)15u; }
 
 /* Everything the config and domain imply, checked once. */
 typedef struct layout {
-  int depth_max, cap, segs_max, threads, batch;
-  size_t off_pred, off_jobs, off_pool, off_own, total;
+  int depth_max, cap, segs_max, threads, batch, samples;
+  size_t srec, sfeat, slot_bytes; /* noise samples: see mcp_planner */
+  size_t off_pred, off_jobs, off_xi, off_pool, off_own, total;
 } layout;
 
 static int plan_layout(const mcp_planner_ops *ops, const mcp_planner_cfg *cfg,
@@ -43,13 +44,27 @@ static int plan_layout(const mcp_planner_ops *ops, const mcp_planner_cfg *cfg,
   if (lo->threads < 1 || lo->threads > MCP_MAX_THREADS || lo->batch < 1 ||
       lo->batch > MCP_MAX_BATCH)
     return MCP_ERR_CONFIG;
+  /* Noise samples: K records per node, each a state and its features. */
+  if (cfg->noise_samples < 0 || cfg->noise_samples > MCP_MAX_SAMPLES ||
+      !isfinite(cfg->plan_noise) || cfg->plan_noise < 0.0)
+    return MCP_ERR_CONFIG;
+  lo->samples = cfg->noise_samples;
+  if (lo->samples > 0 && (!dom->perturb || dom->n_noise < 1 ||
+                          dom->n_noise > MCP_MAX_NOISE))
+    return MCP_ERR_CONFIG;
+  lo->sfeat = align16(dom->state_size);
+  lo->srec = lo->sfeat + align16(sizeof(mcp_features));
+  lo->slot_bytes = lo->samples ? lo->srec * (size_t)lo->samples : dom->state_size;
   int cycles = ops->pool_cycles(cfg);
   for (int i = 1; i < lo->threads && cycles > 0; i++)
     if (i > dom->n_worker_ctx && !dom->ctx_shared) return MCP_ERR_CONFIG;
 
   lo->off_pred = align16(sizeof(mcp_planner));
   lo->off_jobs = lo->off_pred + align16(dom->state_size);
-  lo->off_pool = lo->off_jobs + align16(sizeof(mcp_job) * (size_t)lo->batch);
+  lo->off_xi = lo->off_jobs + align16(sizeof(mcp_job) * (size_t)lo->batch);
+  lo->off_pool = lo->off_xi + align16(sizeof(double) * (size_t)lo->samples *
+                                      (size_t)lo->depth_max *
+                                      (size_t)(lo->samples ? dom->n_noise : 0));
   lo->off_own = lo->off_pool;
   if (cycles > 0) {
     /* The prediction must fit, or no cycle could ever plan. */
@@ -59,14 +74,15 @@ static int plan_layout(const mcp_planner_ops *ops, const mcp_planner_cfg *cfg,
     /* One block per simulated segment is the most a cycle can use; a kind
      * that keeps a subtree asks for as much again (and keeps it only
      * while a cycle's worth stays free). */
-    double segs = ceil(cfg->budget / dom->cycle - 1e-9) + 1.0;
+    double seg_cost = dom->cycle * (lo->samples ? lo->samples : 1);
+    double segs = ceil(cfg->budget / seg_cost - 1e-9) + 1.0;
     if (segs > MCP_POOL_MAX) return MCP_ERR_CONFIG;
     lo->segs_max = (int)segs;
     if (cfg->max_nodes == 0) want = 1.0 + n * segs * cycles;
     if (want > MCP_POOL_MAX) return MCP_ERR_CONFIG;
     lo->cap = mcp_pool_capacity((int)want, n);
     if (lo->cap == 0) return MCP_ERR_CONFIG;
-    lo->off_own = lo->off_pool + align16(mcp_pool_bytes(lo->cap, dom->state_size));
+    lo->off_own = lo->off_pool + align16(mcp_pool_bytes(lo->cap, lo->slot_bytes));
   }
   mcp_work_dims d = {dom->n_actions, lo->depth_max, lo->cap, dom->state_size};
   lo->total = lo->off_own + align16(ops->bytes(cfg, &d));
@@ -83,7 +99,7 @@ int mcp_work_layout(const mcp_planner_ops *ops, const mcp_planner_cfg *cfg,
       mem->buffer_bytes = lo.total;
       mem->pool_nodes = lo.cap;
       mem->pool_bytes = lo.off_own - lo.off_pool;
-      mem->arena_bytes = lo.cap > 0 ? mcp_pool_bytes(lo.cap, dom->state_size) -
+      mem->arena_bytes = lo.cap > 0 ? mcp_pool_bytes(lo.cap, lo.slot_bytes) -
                                           mcp_pool_bytes(lo.cap, 0)
                                     : 0;
       mem->own_bytes = lo.total - lo.off_own;
@@ -117,7 +133,13 @@ mcp_planner *mcp_work_init(const mcp_planner_ops *ops,
   p->pred = base + lo.off_pred;
   p->job = (mcp_job *)(void *)(base + lo.off_jobs);
   p->batch = lo.batch;
-  mcp_pool_lay(&p->pool, base + lo.off_pool, lo.cap, dom->n_actions, dom->state_size);
+  mcp_pool_lay(&p->pool, base + lo.off_pool, lo.cap, dom->n_actions, lo.slot_bytes);
+  p->samples = lo.samples;
+  p->srec = lo.srec;
+  p->sfeat = lo.sfeat;
+  p->n_noise = lo.samples ? dom->n_noise : 0;
+  p->xi = (double *)(void *)(base + lo.off_xi);
+  p->seg_cost = dom->cycle * (lo.samples ? lo.samples : 1);
   p->own = base + lo.off_own;
   ops->layout(p);
   int n_threads = p->simulates ? lo.threads : 1;
@@ -169,6 +191,11 @@ int mcp_work_plan(mcp_planner *p, const void *state, int executing,
   int e = dom->advance(dom->ctx, p->pred, executing, granted, &f);
   if (e != MCP_OK) return e;
   mcp_budget_settle(&p->budget, granted, f.time);
+
+  /* This cycle's noise samples, shared by every plan (common random
+   * numbers), from the planner's own generator. */
+  size_t n_xi = (size_t)p->samples * (size_t)p->depth_max * (size_t)p->n_noise;
+  for (size_t k = 0; k < n_xi; k++) p->xi[k] = p->cfg.plan_noise * mcp_rng_normal(&p->rng);
 
   p->rollouts = 0;
   p->ops->plan(p, executing, f.terminal != 0, action, st);

@@ -33,6 +33,8 @@ typedef struct mcp_job {
   unsigned char newblk[MCP_MAX_PLAN]; /* segment k's parent got its block
                                          for this job */
   double grant[MCP_MAX_PLAN];
+  double spent[MCP_MAX_PLAN]; /* simulated s of segment k, every noise
+                                 sample's (what the budget is charged) */
 } mcp_job;
 
 /* The best cut plan of a cycle (see mcp_planner_plan). */
@@ -99,6 +101,17 @@ struct mcp_planner {
   double best_reward;
   mcp_features best_f;
 
+  /* Noise-aware scoring (cfg.noise_samples > 0): a node's state slot
+   * holds `samples` records, one per noise sample, each the sample's state
+   * followed (at `sfeat`) by its plan features summed from the root. The
+   * noise table xi[(s * depth_max + d) * n_noise + c] is drawn each cycle:
+   * sample s's impulse before the segment that starts at depth d. */
+  int samples;            /* K; 0 = the deterministic model */
+  size_t srec, sfeat;     /* bytes per sample record; features offset */
+  int n_noise;
+  double *xi;
+  double seg_cost;        /* budget reserved per segment: cycle * max(1, K) */
+
   mcp_workers workers;    /* worker 0 is the caller's thread */
 };
 
@@ -153,6 +166,11 @@ int mcp_tree_leaf(const mcp_planner *p, int node);
  * root_first adds in plan order, as a rollout adds its segments. */
 void mcp_tree_sum_leaf_first(const mcp_planner *p, int node, mcp_features *f);
 void mcp_tree_sum_root_first(const mcp_planner *p, int node, mcp_features *f);
+/* With noise samples: sample s's state and summed features at `node`, and
+ * the plan's score (the mean of its samples' plan rewards). */
+void *mcp_tree_sample_state(const mcp_planner *p, int node, int s);
+mcp_features *mcp_tree_sample_f(const mcp_planner *p, int node, int s);
+double mcp_tree_noisy_score(const mcp_planner *p, int node);
 /* Actions from the root to `node` into plan[]; returns the count. */
 int mcp_tree_plan(const mcp_planner *p, int node, int *plan);
 

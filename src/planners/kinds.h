@@ -10,5 +10,6 @@
 extern const mcp_planner_ops mcp_blind_ops;
 extern const mcp_planner_ops mcp_uct_ops;
 extern const mcp_planner_ops mcp_mcds_ops;
+extern const mcp_planner_ops mcp_sampling_ops;
 
 #endif

@@ -79,9 +79,11 @@ static void mcds_done(mcp_planner *p, const mcp_job *j) {
     open_add(p, j->slot[k]);
     mcp_reward_add(&f, &p->pool.node[j->slot[k]].seg);
   }
-  double r = mcp_reward_plan(&p->cfg.reward, &f, p->horizon_time);
+  int leaf = j->slot[j->done - 1];
+  double r = p->samples ? mcp_tree_noisy_score(p, leaf)
+                        : mcp_reward_plan(&p->cfg.reward, &f, p->horizon_time);
   p->rollouts++;
-  mcp_search_offer(p, j->slot[j->done - 1], r, &f);
+  mcp_search_offer(p, leaf, r, &f);
 }
 
 static int pick_ok(const mcp_planner *p, int node, int action) {

@@ -13,6 +13,7 @@ static const mcp_planner_ops *const kinds[MCP_PLANNER__COUNT] = {
     [MCP_PLANNER_BLIND] = &mcp_blind_ops,
     [MCP_PLANNER_UCT] = &mcp_uct_ops,
     [MCP_PLANNER_MCDS] = &mcp_mcds_ops,
+    [MCP_PLANNER_SAMPLING] = &mcp_sampling_ops,
 };
 
 static const char *const end_names[MCP_END__COUNT] = {"budget", "deadline",
@@ -49,6 +50,11 @@ void mcp_planner_cfg_default(mcp_planner_cfg *cfg, mcp_planner_kind kind) {
   cfg->dgen = NULL;
   cfg->threads = 1;
   cfg->batch = MCP_DEFAULT_BATCH;
+  cfg->noise_samples = 0;
+  cfg->plan_noise = 0.0;
+  cfg->uct_choice = MCP_UCT_MEAN;
+  cfg->sample_n = 0;
+  cfg->sample_p = 0.1;
 }
 
 /* Every kind's options are checked whatever the kind (see mcp_planner_cfg),

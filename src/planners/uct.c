@@ -7,7 +7,9 @@
  * the horizon (or to terminal states) can teach nothing more: it is
  * closed, UCB1 skips it, and a closed root ends the cycle (EXHAUSTED).
  * The action returned is the root child with the best mean value (ties:
- * the lowest action index). */
+ * the lowest action index), or by cfg.uct_choice the most visited one or
+ * the first step of the best single plan. With noise samples every plan
+ * is scored by the mean over its samples (src/core/search.c). */
 #include <math.h>
 #include <string.h>
 
@@ -187,6 +189,31 @@ static int best_child(const mcp_planner *p, int node) {
   return best;
 }
 
+/* The root child the final-choice rule picks (cfg.uct_choice): the best
+ * mean (the paper's), the most visits (ties: the better mean, then the
+ * lower index) or the first step of the best single plan scored. */
+static int chosen_child(const mcp_planner *p) {
+  const mcp_node *root = &p->pool.node[0];
+  if (root->child < 0) return -1;
+  if (p->cfg.uct_choice == MCP_UCT_BEST && p->best_leaf > 0) {
+    int i = p->best_leaf;
+    while (p->pool.node[i].parent > 0) i = p->pool.node[i].parent;
+    return i;
+  }
+  if (p->cfg.uct_choice != MCP_UCT_VISITS) return best_child(p, 0);
+  int best = -1;
+  for (int a = 0; a < p->n_actions; a++) {
+    int c = root->child + a;
+    const mcp_node *cn = &p->pool.node[c];
+    if (cn->visits <= 0) continue;
+    const mcp_node *bn = best >= 0 ? &p->pool.node[best] : NULL;
+    if (!bn || cn->visits > bn->visits ||
+        (cn->visits == bn->visits && mean(cn) > mean(bn)))
+      best = c;
+  }
+  return best;
+}
+
 static int pending_child(const mcp_planner *p, int node) {
   const mcp_node *n = &p->pool.node[node];
   if (n->child < 0) return 0;
@@ -236,7 +263,8 @@ static void uct_done(mcp_planner *p, const mcp_job *j) {
     mcp_reward_add(&f, &pl->node[j->slot[k]].seg);
   }
   int leaf = j->slot[j->done - 1];
-  double r = mcp_reward_plan(&p->cfg.reward, &f, p->horizon_time);
+  double r = p->samples ? mcp_tree_noisy_score(p, leaf)
+                        : mcp_reward_plan(&p->cfg.reward, &f, p->horizon_time);
   /* The leaf's own flags must be final before closing up through it. */
   pl->node[j->slot[0]].flags &= (unsigned char)~MCP_NODE_TAKEN;
   backup(p, leaf, r);
@@ -261,7 +289,7 @@ static void uct_plan(mcp_planner *p, int executing, int pred_terminal,
     p->pool.node[i].flags &= (unsigned char)~MCP_NODE_TAKEN;
   }
 
-  int c = best_child(p, 0);
+  int c = chosen_child(p);
   if (mcp_search_cut_wins(p, p->best_leaf >= 0 ? &p->best_f : NULL)) {
     /* No complete plan lives as long as the best cut one: follow it. */
     st->best_len = mcp_tree_plan(p, p->cut.leaf, st->best_plan);
@@ -280,6 +308,11 @@ static void uct_plan(mcp_planner *p, int executing, int pred_terminal,
     return;
   }
   *action = p->pool.node[c].action;
+  if (p->cfg.uct_choice == MCP_UCT_BEST && p->best_leaf > 0) {
+    st->best_reward = p->best_reward;
+    st->best_len = mcp_tree_plan(p, p->best_leaf, st->best_plan);
+    return;
+  }
   st->best_reward = mean(&p->pool.node[c]);
   /* The plan UCT believes in: the best mean child at every level. */
   int len = 0;
@@ -288,8 +321,12 @@ static void uct_plan(mcp_planner *p, int executing, int pred_terminal,
   st->best_len = len;
 }
 
+/* Re-rooting keeps states and per-sample sums of last cycle's noise
+ * samples, which are redrawn every cycle: the two do not combine. */
 static int uct_check(const mcp_planner_cfg *cfg, const mcp_domain *dom) {
   (void)dom;
+  if ((unsigned)cfg->uct_choice >= MCP_UCT_CHOICE__COUNT) return MCP_ERR_CONFIG;
+  if (cfg->reroot && cfg->noise_samples > 0) return MCP_ERR_CONFIG;
   return isfinite(cfg->cp) && cfg->cp >= 0.0 ? MCP_OK : MCP_ERR_CONFIG;
 }
 

@@ -14,7 +14,25 @@
 const char *mcp_exp_header(void) {
   return "domain,terrain,planner,horizon,budget,noise,cp,duration,trial,"
          "terrain_seed,seed,success,fell_at,rms_velocity_error,distance,"
+         "cycles,sim_s_mean,sim_s_max,rollouts_mean,wall_ms_mean,wall_ms_max,"
+         "noise_samples";
+}
+
+const char *mcp_exp_header_v1(void) {
+  return "domain,terrain,planner,horizon,budget,noise,cp,duration,trial,"
+         "terrain_seed,seed,success,fell_at,rms_velocity_error,distance,"
          "cycles,sim_s_mean,sim_s_max,rollouts_mean,wall_ms_mean,wall_ms_max";
+}
+
+int mcp_exp_file_v1(const char *path) {
+  FILE *f = fopen(path, "rb");
+  if (!f) return 0;
+  char line[MCP_EXP_LINE];
+  int v1 = fgets(line, sizeof line, f) != NULL &&
+           strcspn(line, "\n") == strlen(mcp_exp_header_v1()) &&
+           !strncmp(line, mcp_exp_header_v1(), strlen(mcp_exp_header_v1()));
+  fclose(f);
+  return v1;
 }
 
 void mcp_exp_fmt_double(char *buf, size_t n, double x) {
@@ -44,12 +62,13 @@ int mcp_exp_row_format(const mcp_exp_row *r, char *buf, size_t n) {
   for (int k = 0; k < 13; k++) mcp_exp_fmt_double(d[k], sizeof d[k], v[k]);
   int len = snprintf(buf, n,
                      "%s,%s,%s,%s,%s,%s,%s,%s,%ld,%llu,%llu,%d,%s,%s,%s,%d,"
-                     "%s,%s,%s,%s,%s\n",
+                     "%s,%s,%s,%s,%s,%d\n",
                      r->cfg.domain, r->cfg.terrain,
                      mcp_exp_planner_name(&r->cfg), d[0], d[1], d[2], d[3],
                      d[4], r->trial, (unsigned long long)r->terrain_seed,
                      (unsigned long long)r->seed, r->success ? 1 : 0, d[5],
-                     d[6], d[7], r->cycles, d[8], d[9], d[10], d[11], d[12]);
+                     d[6], d[7], r->cycles, d[8], d[9], d[10], d[11], d[12],
+                     r->cfg.noise_samples);
   if (len < 0 || (size_t)len >= n) return -1;
   return len;
 }
@@ -122,7 +141,7 @@ int mcp_exp_row_parse(const char *line, mcp_exp_row *r, char *why,
     *comma = '\0';
     p = comma + 1;
   }
-  if (nf != MCP_EXP_COLUMNS) {
+  if (nf != MCP_EXP_COLUMNS && nf != MCP_EXP_COLUMNS_V1) {
     snprintf(why, wn, "%d fields, expected %d", nf, MCP_EXP_COLUMNS);
     return -1;
   }
@@ -131,7 +150,7 @@ int mcp_exp_row_parse(const char *line, mcp_exp_row *r, char *why,
       "domain", "terrain", "planner", "horizon", "budget", "noise", "cp",
       "duration", "trial", "terrain_seed", "seed", "success", "fell_at",
       "rms_velocity_error", "distance", "cycles", "sim_s_mean", "sim_s_max",
-      "rollouts_mean", "wall_ms_mean", "wall_ms_max"};
+      "rollouts_mean", "wall_ms_mean", "wall_ms_max", "noise_samples"};
   int bad = -1;
   long l;
   if (!name_ok(f[0], strlen(f[0]))) bad = 0;
@@ -139,7 +158,7 @@ int mcp_exp_row_parse(const char *line, mcp_exp_row *r, char *why,
   if (bad < 0) {
     strcpy(r->cfg.domain, f[0]);
     strcpy(r->cfg.terrain, f[1]);
-    if (mcp_exp_planner_parse(f[2], &r->cfg.planner, &r->cfg.no_seed)) bad = 2;
+    if (mcp_exp_planner_parse_cfg(f[2], &r->cfg)) bad = 2;
   }
   double *dst[] = {&r->cfg.horizon, &r->cfg.budget, &r->cfg.noise, &r->cfg.cp,
                    &r->cfg.duration};
@@ -167,6 +186,10 @@ int mcp_exp_row_parse(const char *line, mcp_exp_row *r, char *why,
                     &r->wall_ms_mean, &r->wall_ms_max};
   for (int k = 0; bad < 0 && k < 5; k++)
     if (num(f[16 + k], 0, rest[k])) bad = 16 + k;
+  if (bad < 0 && nf == MCP_EXP_COLUMNS) {
+    if (whole(f[21], 0, MCP_MAX_SAMPLES, &l)) bad = 21;
+    else r->cfg.noise_samples = (int)l;
+  }
   if (bad >= 0) {
     snprintf(why, wn, "bad %s '%s'", names[bad], f[bad]);
     return -1;
@@ -176,7 +199,35 @@ int mcp_exp_row_parse(const char *line, mcp_exp_row *r, char *why,
 
 const char *mcp_exp_planner_name(const mcp_exp_config *c) {
   if (c->no_seed && c->planner == MCP_PLANNER_MCDS) return "mcds-noseed";
+  if (c->planner == MCP_PLANNER_UCT) {
+    if (c->reroot) return "uct-reroot";
+    if (c->uct_choice == MCP_UCT_VISITS) return "uct-visits";
+    if (c->uct_choice == MCP_UCT_BEST) return "uct-best";
+  }
   return mcp_planner_name(c->planner);
+}
+
+int mcp_exp_planner_parse_cfg(const char *name, mcp_exp_config *c) {
+  c->no_seed = 0;
+  c->uct_choice = MCP_UCT_MEAN;
+  c->reroot = 0;
+  int k;
+  if (!strcmp(name, "uct-visits")) {
+    k = MCP_PLANNER_UCT;
+    c->uct_choice = MCP_UCT_VISITS;
+  } else if (!strcmp(name, "uct-best")) {
+    k = MCP_PLANNER_UCT;
+    c->uct_choice = MCP_UCT_BEST;
+  } else if (!strcmp(name, "uct-reroot")) {
+    k = MCP_PLANNER_UCT;
+    c->reroot = 1;
+  } else if (mcp_exp_planner_parse(name, &c->planner, &c->no_seed)) {
+    return -1;
+  } else {
+    return 0;
+  }
+  c->planner = (mcp_planner_kind)k;
+  return 0;
 }
 
 int mcp_exp_planner_parse(const char *name, mcp_planner_kind *kind,
@@ -196,6 +247,11 @@ int mcp_exp_row_cmp(const mcp_exp_row *a, const mcp_exp_row *b) {
   if (!c) c = ((int)a->cfg.planner > (int)b->cfg.planner) -
               ((int)a->cfg.planner < (int)b->cfg.planner);
   if (!c) c = (a->cfg.no_seed > b->cfg.no_seed) - (a->cfg.no_seed < b->cfg.no_seed);
+  if (!c) c = (a->cfg.uct_choice > b->cfg.uct_choice) -
+              (a->cfg.uct_choice < b->cfg.uct_choice);
+  if (!c) c = (a->cfg.reroot > b->cfg.reroot) - (a->cfg.reroot < b->cfg.reroot);
+  if (!c) c = (a->cfg.noise_samples > b->cfg.noise_samples) -
+              (a->cfg.noise_samples < b->cfg.noise_samples);
   if (!c) c = cmp_d(a->cfg.horizon, b->cfg.horizon);
   if (!c) c = cmp_d(a->cfg.budget, b->cfg.budget);
   if (!c) c = cmp_d(a->cfg.noise, b->cfg.noise);
@@ -265,7 +321,7 @@ int mcp_exp_load(const char *path, mcp_exp_rows *rows, long *partial_at,
   size_t hlen = strlen(hdr);
   char line[MCP_EXP_LINE + 2];
   long lineno = 0, offset = 0;
-  int rc = 0;
+  int rc = 0, v1 = 0;
   while (!rc) {
     long start = offset;
     size_t len = 0;
@@ -303,7 +359,9 @@ int mcp_exp_load(const char *path, mcp_exp_rows *rows, long *partial_at,
       break;
     }
     if (lineno == 1) {
-      if (len != hlen || memcmp(line, hdr, hlen)) {
+      const char *h1 = mcp_exp_header_v1();
+      v1 = len == strlen(h1) && !memcmp(line, h1, len);
+      if (!v1 && (len != hlen || memcmp(line, hdr, hlen))) {
         snprintf(why, wn,
                  "%s:1: not a results file of this version (header differs)",
                  path);
@@ -313,7 +371,13 @@ int mcp_exp_load(const char *path, mcp_exp_rows *rows, long *partial_at,
     }
     mcp_exp_row r;
     char rw[160];
-    if (mcp_exp_row_parse(line, &r, rw, sizeof rw)) {
+    int commas = 0;
+    for (size_t k = 0; k < len; k++) commas += line[k] == ',';
+    if (commas + 1 != (v1 ? MCP_EXP_COLUMNS_V1 : MCP_EXP_COLUMNS)) {
+      snprintf(why, wn, "%s:%ld: %d fields, expected %d", path, lineno,
+               commas + 1, v1 ? MCP_EXP_COLUMNS_V1 : MCP_EXP_COLUMNS);
+      rc = -1;
+    } else if (mcp_exp_row_parse(line, &r, rw, sizeof rw)) {
       snprintf(why, wn, "%s:%ld: %s", path, lineno, rw);
       rc = -1;
     } else if (mcp_exp_rows_push(rows, &r)) {

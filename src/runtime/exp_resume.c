@@ -56,6 +56,22 @@ int mcp_exp_resume_check(const mcp_exp_spec *s, mcp_exp_rows *done,
       return MCP_ERR_ARG;
     }
   }
+  if (mcp_exp_file_v1(s->out)) {
+    /* The previous format (no noise_samples column): rewritten whole in
+     * this one (its rows with 0) before anything is appended. */
+    if (mcp_exp_write_atomic(s->out, done, err, sizeof err)) {
+      snprintf(why, wn, "%s (file left as it is)", err);
+      return MCP_ERR_IO;
+    }
+    if (note) {
+      snprintf(err, sizeof err,
+               "%s: rewritten with the noise_samples column (0 for its rows)",
+               s->out);
+      note(user, err);
+    }
+    *fresh = 0;
+    return MCP_OK;
+  }
   if (partial >= 0) {
     /* An interrupted write: the cut-off row is run again. */
     if (truncate(s->out, (off_t)partial)) {

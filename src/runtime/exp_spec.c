@@ -22,6 +22,8 @@ void mcp_exp_spec_default(mcp_exp_spec *s) {
   s->noises[0] = 0.0;
   s->n_terrains = 1;
   s->terrains[0] = NULL; /* the domain's default */
+  s->n_ksamples = 1;
+  s->ksamples[0] = 0;
   s->trials = 10;
   s->seed = 1;
   s->duration = 30.0;
@@ -74,7 +76,7 @@ long mcp_exp_spec_configs(const mcp_exp_spec *s, mcp_exp_config **out,
   const struct { const char *flag; int n; } lists[] = {
       {"--planner", s->n_planners}, {"--horizon", s->n_horizons},
       {"--budget", s->n_budgets},   {"--noise", s->n_noises},
-      {"--terrain", s->n_terrains}};
+      {"--terrain", s->n_terrains}, {"--noise-samples", s->n_ksamples}};
   for (size_t k = 0; k < sizeof lists / sizeof lists[0]; k++)
     if (lists[k].n < 1 || lists[k].n > MCP_EXP_MAX_LIST) {
       snprintf(why, wn, "%s: needs 1 to %d values", lists[k].flag,
@@ -106,7 +108,8 @@ long mcp_exp_spec_configs(const mcp_exp_spec *s, mcp_exp_config **out,
   }
   size_t cap = (size_t)s->n_terrains * (size_t)s->n_noises *
                (size_t)s->n_planners * (size_t)s->n_horizons *
-               (size_t)s->n_budgets * (size_t)(s->n_cps ? s->n_cps : 1);
+               (size_t)s->n_budgets * (size_t)(s->n_cps ? s->n_cps : 1) *
+               (size_t)s->n_ksamples;
   mcp_exp_config *c = calloc(cap, sizeof *c);
   if (!c) {
     snprintf(why, wn, "out of memory");
@@ -122,15 +125,21 @@ long mcp_exp_spec_configs(const mcp_exp_spec *s, mcp_exp_config **out,
         mcp_planner_cfg_default(&def, kind);
         int nh = blind ? 1 : s->n_horizons, nb = blind ? 1 : s->n_budgets;
         int nc = blind || !s->n_cps ? 1 : s->n_cps;
+        int nk = blind ? 1 : s->n_ksamples;
         for (int h = 0; h < nh; h++)
           for (int b = 0; b < nb; b++)
-            for (int k = 0; k < nc; k++) {
+            for (int k = 0; k < nc; k++)
+            for (int q = 0; q < nk; q++) {
               mcp_exp_config x;
               memset(&x, 0, sizeof x);
               snprintf(x.domain, sizeof x.domain, "%s", s->domain);
               snprintf(x.terrain, sizeof x.terrain, "%s", s->terrains[t]);
               x.planner = kind;
               x.no_seed = kind == MCP_PLANNER_MCDS && s->planner_no_seed[p];
+              x.uct_choice = kind == MCP_PLANNER_UCT ? s->planner_uct_choice[p] : 0;
+              x.reroot = kind == MCP_PLANNER_UCT && s->planner_reroot[p];
+              x.noise_samples = blind ? 0 : s->ksamples[q];
+              if (x.reroot && x.noise_samples) continue; /* see uct.c */
               x.noise = s->noises[z];
               x.duration = s->duration;
               if (!blind) {

@@ -92,6 +92,15 @@ long mcp_exp_summarize(const mcp_exp_rows *rows, mcp_exp_summary **out) {
 }
 
 /* Horizon, budget and cp mean nothing to the blind walker. */
+/* The planner's name, with its noise samples when it has any. */
+static const char *label(char *buf, size_t n, const mcp_exp_summary *q) {
+  if (q->cfg.noise_samples > 0)
+    snprintf(buf, n, "%s K=%d", mcp_exp_planner_name(&q->cfg), q->cfg.noise_samples);
+  else
+    snprintf(buf, n, "%s", mcp_exp_planner_name(&q->cfg));
+  return buf;
+}
+
 static void param(char *buf, size_t n, const mcp_exp_summary *q, double v) {
   if (q->cfg.planner == MCP_PLANNER_BLIND) snprintf(buf, n, "-");
   else snprintf(buf, n, "%g", v);
@@ -103,7 +112,7 @@ void mcp_exp_summary_print(FILE *f, const mcp_exp_summary *s, long n) {
           "n", "success [95% CI]", "vel. err m/s [95% CI]", "sim s/cyc");
   for (long k = 0; k < n; k++) {
     const mcp_exp_summary *q = &s[k];
-    char h[16], b[16], cp[16], vel[48];
+    char h[16], b[16], cp[16], vel[48], name[48];
     param(h, sizeof h, q, q->cfg.horizon);
     param(b, sizeof b, q, q->cfg.budget);
     param(cp, sizeof cp, q, q->cfg.cp);
@@ -118,7 +127,7 @@ void mcp_exp_summary_print(FILE *f, const mcp_exp_summary *s, long n) {
     snprintf(rate, sizeof rate, "%5.1f%% [%5.1f, %5.1f]", 100 * q->rate,
              100 * q->rate_lo, 100 * q->rate_hi);
     fprintf(f, "%-8s %-6s %-11s %7s %7s %6g %5s %5ld  %-22s  %-26s %9.2f\n",
-            q->cfg.domain, q->cfg.terrain, mcp_exp_planner_name(&q->cfg),
+            q->cfg.domain, q->cfg.terrain, label(name, sizeof name, q),
             h, b, q->cfg.noise, cp, q->n, rate, vel, q->sim_mean);
   }
 }
@@ -132,7 +141,7 @@ static void csv_num(FILE *f, double v) {
 void mcp_exp_summary_csv(FILE *f, const mcp_exp_summary *s, long n) {
   fputs("domain,terrain,planner,horizon,budget,noise,cp,duration,n,"
         "successes,success_rate,success_lo,success_hi,n_vel,vel_err_mean,"
-        "vel_err_lo,vel_err_hi,sim_s_mean,wall_ms_mean\n",
+        "vel_err_lo,vel_err_hi,sim_s_mean,wall_ms_mean,noise_samples\n",
         f);
   for (long k = 0; k < n; k++) {
     const mcp_exp_summary *q = &s[k];
@@ -153,7 +162,7 @@ void mcp_exp_summary_csv(FILE *f, const mcp_exp_summary *s, long n) {
     csv_num(f, q->vel_hi);
     csv_num(f, q->sim_mean);
     csv_num(f, q->wall_ms_mean);
-    fputc('\n', f);
+    fprintf(f, ",%d\n", q->cfg.noise_samples);
   }
 }
 
@@ -164,7 +173,7 @@ void mcp_exp_summary_md(FILE *f, const mcp_exp_summary *s, long n) {
         f);
   for (long k = 0; k < n; k++) {
     const mcp_exp_summary *q = &s[k];
-    char h[16], b[16], vel[64];
+    char h[16], b[16], vel[64], name[48];
     param(h, sizeof h, q, q->cfg.horizon);
     param(b, sizeof b, q, q->cfg.budget);
     if (q->n_vel > 1)
@@ -175,7 +184,7 @@ void mcp_exp_summary_md(FILE *f, const mcp_exp_summary *s, long n) {
     else
       snprintf(vel, sizeof vel, "-");
     fprintf(f, "| %s | %s | %s | %s | %g | %ld | %.1f %% (%.1f-%.1f) | %s |\n",
-            mcp_exp_planner_name(&q->cfg), q->cfg.terrain, h, b,
+            label(name, sizeof name, q), q->cfg.terrain, h, b,
             q->cfg.noise, q->n, 100 * q->rate, 100 * q->rate_lo,
             100 * q->rate_hi, vel);
   }

@@ -70,7 +70,8 @@ int mcp_opts_parse_one(mcp_opts *o, int argc, char **argv, int *i,
       "--domain", "--terrain", "--terrain-seed", "--model", "--planner",
       "--horizon", "--budget", "--cp", "--deadline-ms", "--nodes", "--seed",
       "--action", "--duration", "--noise", "--trace", "--svg", "--threads",
-      "--batch", NULL};
+      "--batch", "--noise-samples", "--plan-noise", "--uct-choice",
+      "--samples", "--sample-p", NULL};
   int known = 0;
   for (int k = 0; with_value[k]; k++) known |= !strcmp(f, with_value[k]);
   if (!known) return 0;
@@ -92,7 +93,7 @@ int mcp_opts_parse_one(mcp_opts *o, int argc, char **argv, int *i,
     o->world.model = v;
   } else if (!strcmp(f, "--planner")) {
     int k = mcp_planner_parse(v);
-    if (k < 0) return bad(err, n, f, v, "blind, uct or mcds");
+    if (k < 0) return bad(err, n, f, v, "blind, uct, mcds or sampling");
     o->planner.kind = (mcp_planner_kind)k;
   } else if (!strcmp(f, "--horizon")) {
     if (mcp_opts_double(v, 0.3, 0.3 * MCP_MAX_PLAN, &o->planner.horizon))
@@ -130,12 +131,44 @@ int mcp_opts_parse_one(mcp_opts *o, int argc, char **argv, int *i,
   } else if (!strcmp(f, "--noise")) {
     if (mcp_opts_double(v, 0, 100, &o->episode.noise))
       return bad(err, n, f, v, "a standard deviation >= 0 (m/s)");
+  } else if (!strcmp(f, "--noise-samples")) {
+    if (mcp_opts_int(v, 0, MCP_MAX_SAMPLES, &l))
+      return bad(err, n, f, v, "a sample count in [0, 32] (0 = deterministic)");
+    o->planner.noise_samples = (int)l;
+  } else if (!strcmp(f, "--plan-noise")) {
+    if (mcp_opts_double(v, 0, 100, &o->plan_noise))
+      return bad(err, n, f, v, "a standard deviation >= 0 (m/s)");
+    o->plan_noise_set = 1;
+  } else if (!strcmp(f, "--uct-choice")) {
+    int c = mcp_opts_uct_choice(v);
+    if (c < 0) return bad(err, n, f, v, "mean, visits or best");
+    o->planner.uct_choice = c;
+  } else if (!strcmp(f, "--samples")) {
+    if (mcp_opts_int(v, 0, 100000000, &l))
+      return bad(err, n, f, v, "a count >= 0 (0 = as many as the budget pays for)");
+    o->planner.sample_n = (int)l;
+  } else if (!strcmp(f, "--sample-p")) {
+    if (mcp_opts_double(v, 0, 1, &o->planner.sample_p))
+      return bad(err, n, f, v, "a probability in [0, 1]");
   } else if (!strcmp(f, "--trace")) {
     o->trace = v;
   } else if (!strcmp(f, "--svg")) {
     o->svg = v;
   }
   return 1;
+}
+
+static const char *const uct_choices[MCP_UCT_CHOICE__COUNT] = {"mean", "visits",
+                                                               "best"};
+
+int mcp_opts_uct_choice(const char *name) {
+  for (int c = 0; name && c < MCP_UCT_CHOICE__COUNT; c++)
+    if (!strcmp(name, uct_choices[c])) return c;
+  return -1;
+}
+
+const char *mcp_opts_uct_choice_name(int c) {
+  return c >= 0 && c < MCP_UCT_CHOICE__COUNT ? uct_choices[c] : "unknown";
 }
 
 int mcp_opts_action_index(const mcp_domain *dom, const char *name) {
@@ -160,6 +193,8 @@ int mcp_opts_resolve(mcp_opts *o, const mcp_domain *dom, char *err,
   o->planner.blind_action = a;
   o->episode.first_action = a;
   o->planner.seed = mcp_rng_derive(o->seed, STREAM_PLANNER);
+  /* The planner's noise model defaults to the world's. */
+  o->planner.plan_noise = o->plan_noise_set ? o->plan_noise : o->episode.noise;
   o->episode.noise_seed = mcp_rng_derive(o->seed, STREAM_NOISE);
   return 0;
 }
@@ -172,13 +207,18 @@ const char *mcp_opts_usage(void) {
       "  --terrain-seed N          terrain layout seed (1)\n"
       "  --model FILE              cassie MJCF (models/cassie.xml)\n"
       "planner:\n"
-      "  --planner blind|uct|mcds  (blind)\n"
+      "  --planner blind|uct|mcds|sampling  (blind)\n"
       "  --action NAME             blind planner's action and the first action (walk)\n"
       "  --horizon S               lookahead, seconds (3)\n"
       "  --budget S                simulated seconds per 0.3 s cycle, hard (30)\n"
       "  --cp C                    UCT exploration constant\n"
       "  --reroot                  UCT: keep the chosen subtree between cycles\n"
       "  --no-seed                 MCDS: forget last cycle's plan (an ablation)\n"
+      "  --uct-choice mean|visits|best  UCT's final choice (mean, the paper's)\n"
+      "  --noise-samples K         score plans under K sampled noise sequences (0)\n"
+      "  --plan-noise SIGMA        the planner's noise model, m/s (the world's --noise)\n"
+      "  --samples N               sampling: perturbed plans per cycle (0 = budget)\n"
+      "  --sample-p P              sampling: chance a step switches action (0.1)\n"
       "  --deadline-ms MS          wall-clock deadline per cycle (0 = none)\n"
       "  --nodes N                 node pool size (0 = derived from the budget)\n"
       "  --threads N               rollout threads (1); the plan does not depend on it\n"
