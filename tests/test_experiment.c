@@ -477,6 +477,82 @@ static void test_pool(void **st) {
   assert_int_equal(mcp_exp_pool_run(2, 3, &none, why, sizeof why), MCP_ERR_ARG);
 }
 
+/* The variants and noise samples are part of the key and round-trip; a
+ * results file of the previous version (21 columns, no noise_samples)
+ * still loads, its rows with 0, and resuming rewrites it in this format
+ * with the same rows. */
+static void test_variants_and_old_files(void **st) {
+  (void)st;
+  char line[MCP_EXP_LINE], why[512];
+  const char *names[] = {"uct-visits", "uct-best", "uct-reroot", "sampling",
+                         "mcds-noseed", "uct", "mcds"};
+  for (size_t k = 0; k < sizeof names / sizeof *names; k++) {
+    mcp_exp_row a = sample_row(3, MCP_PLANNER_UCT, 3, 1), b;
+    assert_int_equal(mcp_exp_planner_parse_cfg(names[k], &a.cfg), 0);
+    a.cfg.noise_samples = (int)k;
+    assert_true(mcp_exp_row_format(&a, line, sizeof line) > 0);
+    assert_int_equal(mcp_exp_row_parse(line, &b, why, sizeof why), 0);
+    assert_true(rows_equal(&a, &b));
+    assert_int_equal(b.cfg.noise_samples, (int)k);
+    assert_string_equal(mcp_exp_planner_name(&b.cfg), names[k]);
+    mcp_exp_row c = a;
+    c.cfg.noise_samples = (int)k + 1;
+    assert_int_not_equal(mcp_exp_row_cmp(&a, &c), 0);
+  }
+  mcp_exp_config x;
+  assert_int_equal(mcp_exp_planner_parse_cfg("uct-median", &x), -1);
+  /* A row of this version has 22 fields: 21 is refused. */
+  mcp_exp_row a = sample_row(2, MCP_PLANNER_MCDS, 3, 0), b;
+  mcp_exp_row_format(&a, line, sizeof line);
+  char old[MCP_EXP_LINE];
+  /* The same row as the previous version wrote it: no 20th column. */
+  char *f20 = line;
+  for (int c = 0; c < 19; c++) f20 = strchr(f20, ',') + 1;
+  snprintf(old, sizeof old, "%.*s%s", (int)(f20 - line), line, strchr(f20, ',') + 1);
+  assert_int_equal(mcp_exp_row_parse(old, &b, why, sizeof why), -1);
+
+  char dir[] = "/tmp/mcplan-exp-old-XXXXXX";
+  assert_non_null(mkdtemp(dir));
+  char path[256], text[2 * MCP_EXP_LINE];
+  snprintf(path, sizeof path, "%s/old.csv", dir);
+  snprintf(text, sizeof text, "%s\n%s", mcp_exp_header_v1(), old);
+  assert_int_equal(tfile_write(path, text), 0);
+  assert_int_equal(mcp_exp_file_v1(path), 1);
+  mcp_exp_rows rows = {0};
+  long partial;
+  assert_int_equal(mcp_exp_load(path, &rows, &partial, why, sizeof why), 0);
+  assert_int_equal(rows.n, 1);
+  assert_int_equal(rows.v[0].cfg.noise_samples, 0);
+  assert_true(rows_equal(&rows.v[0], &a));
+  mcp_exp_rows_free(&rows);
+  /* A new row in an old file is damage. */
+  snprintf(text, sizeof text, "%s\n%s", mcp_exp_header_v1(), line);
+  assert_int_equal(tfile_write(path, text), 0);
+  assert_int_equal(mcp_exp_load(path, &rows, &partial, why, sizeof why), -1);
+  mcp_exp_rows_free(&rows);
+
+  snprintf(text, sizeof text, "%s\n%s", mcp_exp_header_v1(), old);
+  assert_int_equal(tfile_write(path, text), 0);
+  mcp_exp_spec s;
+  mcp_exp_spec_default(&s);
+  s.out = path;
+  s.resume = 1;
+  mcp_exp_rows done = {0};
+  int fresh = 1;
+  assert_int_equal(mcp_exp_resume_check(&s, &done, &fresh, NULL, NULL, why, sizeof why),
+                   MCP_OK);
+  assert_int_equal(fresh, 0);
+  assert_int_equal(mcp_exp_file_v1(path), 0);
+  char *now = tfile_read(path);
+  assert_non_null(now);
+  snprintf(text, sizeof text, "%s\n%s", mcp_exp_header(), line);
+  assert_string_equal(now, text);
+  free(now);
+  mcp_exp_rows_free(&done);
+  unlink(path);
+  rmdir(dir);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_wilson_known),
@@ -491,6 +567,7 @@ int main(void) {
       cmocka_unit_test(test_summary),
       cmocka_unit_test(test_merge),
       cmocka_unit_test(test_pool),
+      cmocka_unit_test(test_variants_and_old_files),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -55,7 +55,15 @@ static void test_bad_values_are_named(void **st) {
   expect_bad("--budget", "3x", "--budget");
   expect_bad("--seed", "-4", "--seed");
   expect_bad("--seed", "", "--seed");
-  expect_bad("--planner", "greedy", "blind, uct or mcds");
+  expect_bad("--planner", "greedy", "blind, uct, mcds or sampling");
+  expect_bad("--noise-samples", "33", "--noise-samples");
+  expect_bad("--noise-samples", "-1", "--noise-samples");
+  expect_bad("--noise-samples", "2.5", "--noise-samples");
+  expect_bad("--plan-noise", "-0.1", "--plan-noise");
+  expect_bad("--plan-noise", "nan", "--plan-noise");
+  expect_bad("--uct-choice", "median", "mean, visits or best");
+  expect_bad("--samples", "-3", "--samples");
+  expect_bad("--sample-p", "1.5", "--sample-p");
   expect_bad("--noise", "-0.1", "--noise");
   expect_bad("--nodes", "1.5", "--nodes");
   expect_bad("--duration", NULL, "needs a value");

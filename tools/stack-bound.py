@@ -29,6 +29,7 @@ import sys
 # folders: the domain, the clock, a caller's discrepancy generator.
 EXTERNAL_MEMBERS = {
     "advance": "the domain's advance",
+    "perturb": "the domain's perturb",
     "validate": "the domain's validate",
     "now": "the clock",
     "pick": "a caller's discrepancy generator (besides the ones here)",

@@ -44,9 +44,9 @@ typedef struct mcp_exp_config {
                       "uct-best" */
   int reroot;      /* UCT keeping its subtree: "uct-reroot" */
   int noise_samples; /* plans scored under K noise samples (0: the
-                        deterministic model); its own column, last, so
-                        results files of the previous version still load
-                        (with 0) */
+                        deterministic model); its own column (20th,
+                        before the wall times), so results files of the
+                        previous version still load (with 0) */
   double horizon;  /* s */
   double budget;   /* simulated s per cycle */
   double noise;    /* m/s per simulator call */
@@ -71,7 +71,7 @@ typedef struct mcp_exp_row {
 } mcp_exp_row;
 
 /* Number of CSV columns and the header line (without newline). The two
- * wall-time columns come last so `cut -d, -f1-19` compares runs. */
+ * wall-time columns come last so `cut -d, -f1-20` compares runs. */
 #define MCP_EXP_COLUMNS 22
 const char *mcp_exp_header(void);
 /* The previous version's header (21 columns, no noise_samples): such a

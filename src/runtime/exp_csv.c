@@ -14,8 +14,8 @@
 const char *mcp_exp_header(void) {
   return "domain,terrain,planner,horizon,budget,noise,cp,duration,trial,"
          "terrain_seed,seed,success,fell_at,rms_velocity_error,distance,"
-         "cycles,sim_s_mean,sim_s_max,rollouts_mean,wall_ms_mean,wall_ms_max,"
-         "noise_samples";
+         "cycles,sim_s_mean,sim_s_max,rollouts_mean,noise_samples,wall_ms_mean,"
+         "wall_ms_max";
 }
 
 const char *mcp_exp_header_v1(void) {
@@ -62,13 +62,13 @@ int mcp_exp_row_format(const mcp_exp_row *r, char *buf, size_t n) {
   for (int k = 0; k < 13; k++) mcp_exp_fmt_double(d[k], sizeof d[k], v[k]);
   int len = snprintf(buf, n,
                      "%s,%s,%s,%s,%s,%s,%s,%s,%ld,%llu,%llu,%d,%s,%s,%s,%d,"
-                     "%s,%s,%s,%s,%s,%d\n",
+                     "%s,%s,%s,%d,%s,%s\n",
                      r->cfg.domain, r->cfg.terrain,
                      mcp_exp_planner_name(&r->cfg), d[0], d[1], d[2], d[3],
                      d[4], r->trial, (unsigned long long)r->terrain_seed,
                      (unsigned long long)r->seed, r->success ? 1 : 0, d[5],
-                     d[6], d[7], r->cycles, d[8], d[9], d[10], d[11], d[12],
-                     r->cfg.noise_samples);
+                     d[6], d[7], r->cycles, d[8], d[9], d[10],
+                     r->cfg.noise_samples, d[11], d[12]);
   if (len < 0 || (size_t)len >= n) return -1;
   return len;
 }
@@ -118,8 +118,10 @@ static int whole(const char *s, long lo, long hi, long *out) {
   return 0;
 }
 
-int mcp_exp_row_parse(const char *line, mcp_exp_row *r, char *why,
-                      size_t wn) {
+/* A row of a file with `cols` columns (this version's, or the previous
+ * one's without noise_samples). */
+static int row_parse(const char *line, mcp_exp_row *r, char *why, size_t wn,
+                     int cols) {
   char buf[MCP_EXP_LINE];
   size_t len = strcspn(line, "\n");
   if (len >= sizeof buf) {
@@ -141,16 +143,23 @@ int mcp_exp_row_parse(const char *line, mcp_exp_row *r, char *why,
     *comma = '\0';
     p = comma + 1;
   }
-  if (nf != MCP_EXP_COLUMNS && nf != MCP_EXP_COLUMNS_V1) {
-    snprintf(why, wn, "%d fields, expected %d", nf, MCP_EXP_COLUMNS);
+  if (nf != cols) {
+    snprintf(why, wn, "%d fields, expected %d", nf, cols);
     return -1;
+  }
+  /* The previous version had no noise_samples (column 20): it reads 0. */
+  static char zero[] = "0";
+  if (cols == MCP_EXP_COLUMNS_V1) {
+    f[21] = f[20];
+    f[20] = f[19];
+    f[19] = zero;
   }
   memset(r, 0, sizeof *r);
   static const char *const names[MCP_EXP_COLUMNS] = {
       "domain", "terrain", "planner", "horizon", "budget", "noise", "cp",
       "duration", "trial", "terrain_seed", "seed", "success", "fell_at",
       "rms_velocity_error", "distance", "cycles", "sim_s_mean", "sim_s_max",
-      "rollouts_mean", "wall_ms_mean", "wall_ms_max", "noise_samples"};
+      "rollouts_mean", "noise_samples", "wall_ms_mean", "wall_ms_max"};
   int bad = -1;
   long l;
   if (!name_ok(f[0], strlen(f[0]))) bad = 0;
@@ -182,19 +191,26 @@ int mcp_exp_row_parse(const char *line, mcp_exp_row *r, char *why,
     if (whole(f[15], 0, INT32_MAX, &l)) bad = 15;
     else r->cycles = (int)l;
   }
-  double *rest[] = {&r->sim_mean, &r->sim_max, &r->rollouts_mean,
-                    &r->wall_ms_mean, &r->wall_ms_max};
-  for (int k = 0; bad < 0 && k < 5; k++)
+  double *rest[] = {&r->sim_mean, &r->sim_max, &r->rollouts_mean};
+  for (int k = 0; bad < 0 && k < 3; k++)
     if (num(f[16 + k], 0, rest[k])) bad = 16 + k;
-  if (bad < 0 && nf == MCP_EXP_COLUMNS) {
-    if (whole(f[21], 0, MCP_MAX_SAMPLES, &l)) bad = 21;
+  if (bad < 0) {
+    if (whole(f[19], 0, MCP_MAX_SAMPLES, &l)) bad = 19;
     else r->cfg.noise_samples = (int)l;
   }
+  double *wall[] = {&r->wall_ms_mean, &r->wall_ms_max};
+  for (int k = 0; bad < 0 && k < 2; k++)
+    if (num(f[20 + k], 0, wall[k])) bad = 20 + k;
   if (bad >= 0) {
     snprintf(why, wn, "bad %s '%s'", names[bad], f[bad]);
     return -1;
   }
   return 0;
+}
+
+int mcp_exp_row_parse(const char *line, mcp_exp_row *r, char *why,
+                      size_t wn) {
+  return row_parse(line, r, why, wn, MCP_EXP_COLUMNS);
 }
 
 const char *mcp_exp_planner_name(const mcp_exp_config *c) {
@@ -371,13 +387,8 @@ int mcp_exp_load(const char *path, mcp_exp_rows *rows, long *partial_at,
     }
     mcp_exp_row r;
     char rw[160];
-    int commas = 0;
-    for (size_t k = 0; k < len; k++) commas += line[k] == ',';
-    if (commas + 1 != (v1 ? MCP_EXP_COLUMNS_V1 : MCP_EXP_COLUMNS)) {
-      snprintf(why, wn, "%s:%ld: %d fields, expected %d", path, lineno,
-               commas + 1, v1 ? MCP_EXP_COLUMNS_V1 : MCP_EXP_COLUMNS);
-      rc = -1;
-    } else if (mcp_exp_row_parse(line, &r, rw, sizeof rw)) {
+    if (row_parse(line, &r, rw, sizeof rw,
+                  v1 ? MCP_EXP_COLUMNS_V1 : MCP_EXP_COLUMNS)) {
       snprintf(why, wn, "%s:%ld: %s", path, lineno, rw);
       rc = -1;
     } else if (mcp_exp_rows_push(rows, &r)) {

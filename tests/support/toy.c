@@ -63,6 +63,13 @@ static int toy_advance(void *ctx, void *state, int action, double seconds,
     err = hit ? 0.4 : 0.0;
     if (full && !hit) s->bad = 1;
     fall = full && s->k == 3 && s->bad;
+  } else if (t->kind == TOY_NOISY) {
+    err = action == 0 ? 0.3
+                      : 0.1 + 0.05 * (action - 1) + 0.05 * toy_hash(t->salt, s->k, action, 0);
+    if (action != 0 && fabs(s->drift) > 0.05) {
+      fall = 1;
+      ran = 0.5 * seconds;
+    }
   } else if (t->kind == TOY_HASH) {
     err = 0.5 * toy_hash(t->salt, s->k, action, 0);
     if (full && toy_hash(t->salt, s->k, action, 1) < 0.125) {
@@ -92,9 +99,8 @@ static int toy_terminal(void *ctx, const void *state) {
 }
 
 static void toy_perturb(void *ctx, void *state, const double *dv) {
-  (void)ctx;
-  (void)state;
-  (void)dv;
+  const toy *t = ctx;
+  if (t->kind == TOY_NOISY) ((toy_state *)state)->drift += dv[0];
 }
 
 static void toy_observe(void *ctx, const void *state, mcp_obs *out) {
@@ -133,7 +139,7 @@ void toy_init(toy *t, int kind, int n_actions) {
   t->dom.default_action = 0;
   t->dom.cycle = 0.3;
   t->dom.goal_speed = 1.0;
-  t->dom.n_noise = 0;
+  t->dom.n_noise = kind == TOY_NOISY ? 1 : 0;
   t->dom.ctx = t;
   t->dom.advance = toy_advance;
   t->dom.terminal = toy_terminal;

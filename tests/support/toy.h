@@ -11,6 +11,12 @@
  *   TOY_HASH    speed error and a 1-in-8 fall (halfway through the
  *               segment) drawn from a hash of (salt, step, action): many
  *               distinct plan values, for determinism and budget tests.
+ *   TOY_NOISY   a world with one noisy velocity (mcp_domain.perturb adds
+ *               to `drift`, n_noise 1). Action 0 is safe and slow (speed
+ *               error 0.3); actions a >= 1 are better (0.1 + 0.05 (a - 1),
+ *               plus a little hash noise per step) but fall halfway through
+ *               a segment begun with |drift| > 0.05: the deterministic best
+ *               plan is fragile, the robust one is all 0.
  *
  * Every advance call is counted, with the seconds asked and simulated, and
  * may move a simulated wall clock (`now`) by `per_advance`. */
@@ -22,7 +28,7 @@
 #include "mcplan/domain.h"
 #include "mcplan/planner.h"
 
-enum { TOY_BANDIT, TOY_CHAIN, TOY_HASH };
+enum { TOY_BANDIT, TOY_CHAIN, TOY_HASH, TOY_NOISY };
 
 typedef struct toy_state {
   double t;   /* seconds since the start */
@@ -30,6 +36,7 @@ typedef struct toy_state {
   int bad;    /* chain: a step 1..3 missed its key */
   int fallen;
   int last;   /* action of the last whole segment, -1 = none */
+  double drift; /* noisy: the perturbed velocity */
 } toy_state;
 
 /* A meeting of several toy contexts (worker threads): each context's

@@ -1,0 +1,471 @@
+/* Noise-aware scoring (cfg.noise_samples), UCT's final-choice rules and
+ * the predictive-sampling planner: a fragile deterministic best loses to
+ * the robust plan under the planner's noise model, the budget holds
+ * exactly with every sample counted, nothing allocates, any thread count
+ * plans the same, and sampling replaces its nominal only with a better
+ * plan. */
+#include <math.h>
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <stdlib.h>
+#include <string.h>
+#include <cmocka.h>
+
+#include "core/work.h"
+#include "mcplan/planner.h"
+#include "mcplan/reward.h"
+#include "mcplan/rng.h"
+#include "mcplan/runtime.h"
+#include "support/alloc.h"
+#include "support/toy.h"
+
+static mcp_planner *make(const mcp_planner_cfg *cfg, const mcp_domain *dom) {
+  int err = 99;
+  mcp_planner *p = toy_planner_new(cfg, dom, &err);
+  assert_non_null(p);
+  assert_int_equal(err, MCP_OK);
+  return p;
+}
+
+static void drop(mcp_planner *p) {
+  mcp_planner_free(p);
+  toy_planner_free(p);
+}
+
+static const mcp_planner_kind searching[] = {MCP_PLANNER_UCT, MCP_PLANNER_MCDS,
+                                             MCP_PLANNER_SAMPLING};
+enum { N_SEARCHING = 3 };
+
+static void noisy_cfg(mcp_planner_cfg *cfg, mcp_planner_kind kind, int k,
+                      double sigma, double budget) {
+  mcp_planner_cfg_default(cfg, kind);
+  cfg->horizon = 1.5;
+  cfg->budget = budget;
+  cfg->seed = 21;
+  cfg->noise_samples = k;
+  cfg->plan_noise = sigma;
+  /* UCT's best mean would not do here: most plans below the safe first
+   * action take a risky one later and fall, so its mean is as bad as a
+   * risky child's (measured: -96.5 against -96.4). */
+  cfg->uct_choice = MCP_UCT_BEST;
+}
+
+/* One cycle from the start with action 0 executing: the action chosen. */
+static int first_choice(mcp_planner_kind kind, int k, double sigma) {
+  toy t;
+  toy_init(&t, TOY_NOISY, 3);
+  mcp_planner_cfg cfg;
+  noisy_cfg(&cfg, kind, k, sigma, 60.0);
+  mcp_planner *p = make(&cfg, &t.dom);
+  toy_state s;
+  toy_start(&s);
+  int a = -1;
+  mcp_cycle_stats cs;
+  assert_int_equal(mcp_planner_plan(p, &s, 0, NULL, &a, &cs), MCP_OK);
+  assert_true(cs.rollouts > 1);
+  drop(p);
+  return a;
+}
+
+/* The toy's risky actions are better in the model and fall once the
+ * drift passes 0.05. Without samples (or with a noise model of sigma 0)
+ * every planner (UCT choosing its best plan) takes a risky action; with 4 samples of sigma 0.1 it
+ * keeps the safe one. In a closed loop whose world has that noise, the
+ * deterministic planners fall and the noise-aware ones walk. */
+static void test_fragile_plan_loses_under_samples(void **st) {
+  (void)st;
+  for (int i = 0; i < N_SEARCHING; i++) {
+    mcp_planner_kind kind = searching[i];
+    assert_int_not_equal(first_choice(kind, 0, 0.0), 0);
+    assert_int_not_equal(first_choice(kind, 4, 0.0), 0);
+    assert_int_equal(first_choice(kind, 4, 0.1), 0);
+
+    int falls[2] = {0, 0};
+    for (int robust = 0; robust <= 1; robust++) {
+      toy t, w;
+      toy_init(&t, TOY_NOISY, 3);
+      toy_init(&w, TOY_NOISY, 3);
+      mcp_planner_cfg cfg;
+      noisy_cfg(&cfg, kind, robust ? 8 : 0, 0.1, 60.0);
+      mcp_planner *p = make(&cfg, &t.dom);
+      mcp_rng world_noise;
+      mcp_rng_seed(&world_noise, 7);
+      toy_state s;
+      toy_start(&s);
+      int exec = 0;
+      for (int cyc = 0; cyc < 30; cyc++) {
+        int a = -1;
+        assert_int_equal(mcp_planner_plan(p, &s, exec, NULL, &a, NULL), MCP_OK);
+        double dv = 0.1 * mcp_rng_normal(&world_noise);
+        w.dom.perturb(&w, &s, &dv);
+        mcp_features f = {0};
+        assert_int_equal(w.dom.advance(&w, &s, exec, w.dom.cycle, &f), MCP_OK);
+        if (s.fallen) {
+          falls[robust]++;
+          toy_start(&s);
+        }
+        exec = a;
+      }
+      drop(p);
+    }
+    assert_true(falls[0] > 0);
+    assert_int_equal(falls[1], 0);
+  }
+}
+
+/* Every sample's segments count: the budget is never exceeded, what the
+ * toy simulated (prediction and all samples) is what the stats say, and
+ * a cycle ends on the budget only when less than one segment of every
+ * sample (K cycles) is left. */
+static void test_samples_budget_exact(void **st) {
+  (void)st;
+  const double budgets[] = {0.3, 1.0, 3.0, 7.7};
+  const int ks[] = {1, 3};
+  for (int i = 0; i < N_SEARCHING; i++)
+    for (size_t b = 0; b < sizeof budgets / sizeof *budgets; b++)
+      for (size_t q = 0; q < sizeof ks / sizeof *ks; q++) {
+        toy t, w;
+        toy_init(&t, TOY_NOISY, 4);
+        toy_init(&w, TOY_NOISY, 4);
+        mcp_planner_cfg cfg;
+        noisy_cfg(&cfg, searching[i], ks[q], 0.03, budgets[b]);
+        mcp_planner *p = make(&cfg, &t.dom);
+        toy_state s;
+        toy_start(&s);
+        int exec = 0, on_budget = 0;
+        for (int cyc = 0; cyc < 60; cyc++) {
+          toy_count_reset(&t);
+          int a = -1;
+          mcp_cycle_stats cs;
+          assert_int_equal(mcp_planner_plan(p, &s, exec, NULL, &a, &cs), MCP_OK);
+          assert_true(cs.sim_seconds <= budgets[b]);
+          assert_true(fabs(cs.sim_seconds - t.simulated) < 1e-9);
+          if (cs.end == MCP_END_BUDGET) {
+            on_budget++;
+            assert_true(budgets[b] - cs.sim_seconds < 0.3 * ks[q] + 1e-9);
+          }
+          toy_world_step(&w, &s, exec);
+          exec = a;
+        }
+        assert_true(on_budget > 0);
+        drop(p);
+      }
+}
+
+/* 100 closed-loop cycles allocate nothing, with and without samples. */
+static void test_no_allocation_noise_sampling(void **st) {
+  (void)st;
+  for (int i = 0; i < N_SEARCHING; i++)
+    for (int k = 0; k <= 3; k += 3) {
+      toy t, w;
+      toy_init(&t, TOY_NOISY, 4);
+      toy_init(&w, TOY_NOISY, 4);
+      mcp_planner_cfg cfg;
+      noisy_cfg(&cfg, searching[i], k, 0.03, 10.0);
+      mcp_planner *p = make(&cfg, &t.dom);
+      test_alloc_counts before = test_alloc_get();
+      assert_int_equal(toy_walk(p, &w, 100), MCP_OK);
+      assert_int_equal(test_alloc_since(before), 0);
+      drop(p);
+    }
+}
+
+/* 1, 2 and 3 threads in lockstep: sampling and noise samples, several
+ * batch sizes. */
+static void test_threads_lockstep_noise_sampling(void **st) {
+  (void)st;
+  const int batches[] = {1, 4, 7};
+  for (int i = 0; i < N_SEARCHING; i++)
+    for (int k = 0; k <= 3; k += 3)
+      for (size_t b = 0; b < sizeof batches / sizeof *batches; b++) {
+        if (searching[i] != MCP_PLANNER_SAMPLING && k == 0) continue;
+        toy_mt m[TOY_MT];
+        mcp_planner *p[TOY_MT];
+        for (int t = 0; t < TOY_MT; t++) {
+          toy_mt_init(&m[t], TOY_NOISY, 4, 99);
+          mcp_planner_cfg cfg;
+          noisy_cfg(&cfg, searching[i], k, 0.03, 12.0);
+          cfg.batch = batches[b];
+          cfg.threads = t + 1;
+          p[t] = make(&cfg, &m[t].main.dom);
+        }
+        toy w;
+        toy_init(&w, TOY_NOISY, 4);
+        w.salt = 99;
+        toy_state s;
+        toy_start(&s);
+        int exec = 0, rollouts = 0;
+        for (int cyc = 0; cyc < 60; cyc++) {
+          int a[TOY_MT];
+          mcp_cycle_stats cs[TOY_MT];
+          for (int t = 0; t < TOY_MT; t++)
+            assert_int_equal(mcp_planner_plan(p[t], &s, exec, NULL, &a[t], &cs[t]),
+                             MCP_OK);
+          for (int t = 1; t < TOY_MT; t++) {
+            assert_int_equal(a[t], a[0]);
+            assert_true(toy_stats_equal(&cs[t], &cs[0]));
+          }
+          rollouts += cs[0].rollouts;
+          toy_world_step(&w, &s, exec);
+          exec = a[0];
+        }
+        assert_true(rollouts > 60);
+        for (int t = 0; t < TOY_MT; t++) drop(p[t]);
+      }
+}
+
+/* biped2d on gaps: sampling, and MCDS with 2 noise samples, plan the same
+ * with 1 and 3 threads. */
+static void test_biped2d_threads_noise_sampling(void **st) {
+  (void)st;
+  mcp_world_cfg wc = {"biped2d", "gaps", 3, NULL};
+  char why[256];
+  mcp_world *w = mcp_world_create(&wc, why, sizeof why);
+  assert_non_null(w);
+  assert_int_equal(mcp_world_threads(w, 3), MCP_OK);
+  const mcp_domain *d = mcp_world_domain(w);
+  for (int v = 0; v < 2; v++) {
+    mcp_planner *p[2];
+    for (int t = 0; t < 2; t++) {
+      mcp_planner_cfg cfg;
+      mcp_planner_cfg_default(&cfg, v ? MCP_PLANNER_MCDS : MCP_PLANNER_SAMPLING);
+      cfg.seed = 5;
+      cfg.budget = 10.0;
+      cfg.noise_samples = v ? 2 : 0;
+      cfg.plan_noise = 0.015;
+      cfg.threads = t ? 3 : 1;
+      p[t] = make(&cfg, d);
+    }
+    unsigned char *state = malloc(d->state_size);
+    assert_non_null(state);
+    mcp_world_start(w, state);
+    int exec = d->default_action;
+    for (int cyc = 0; cyc < 8; cyc++) {
+      int a[2];
+      mcp_cycle_stats cs[2];
+      for (int t = 0; t < 2; t++)
+        assert_int_equal(mcp_planner_plan(p[t], state, exec, NULL, &a[t], &cs[t]), MCP_OK);
+      assert_int_equal(a[1], a[0]);
+      assert_true(toy_stats_equal(&cs[1], &cs[0]));
+      assert_true(cs[0].rollouts > 0);
+      mcp_features f = {0};
+      assert_int_equal(d->advance(d->ctx, state, exec, d->cycle, &f), MCP_OK);
+      exec = a[0];
+    }
+    free(state);
+    for (int t = 0; t < 2; t++) drop(p[t]);
+  }
+  mcp_world_free(w);
+}
+
+/* The bandit where action 2 has no speed error: the nominal (repeat the
+ * executing 0) is rolled out first, a perturbed plan with action 2 in it
+ * replaces it, and the next cycle's first rollout follows that plan
+ * shifted by one. With every action alike, the nominal is kept (ties). */
+static void test_sampling_replaces_nominal(void **st) {
+  (void)st;
+  toy t;
+  toy_init(&t, TOY_BANDIT, 4);
+  t.err[0] = t.err[1] = t.err[3] = 0.4;
+  t.err[2] = 0.0;
+  int log[4096];
+  t.log = log;
+  t.log_cap = 4096;
+  mcp_planner_cfg cfg;
+  mcp_planner_cfg_default(&cfg, MCP_PLANNER_SAMPLING);
+  cfg.horizon = 1.5;
+  cfg.budget = 9.0;
+  cfg.batch = 1;
+  cfg.seed = 3;
+  mcp_planner *p = make(&cfg, &t.dom);
+  toy_state s;
+  toy_start(&s);
+  int a = -1;
+  mcp_cycle_stats cs;
+  assert_int_equal(mcp_planner_plan(p, &s, 0, NULL, &a, &cs), MCP_OK);
+  /* log[0] is the prediction; the nominal's five segments follow. */
+  for (int k = 1; k <= 5; k++) assert_int_equal(log[k], 0);
+  assert_int_equal(cs.best_len, 5);
+  int twos = 0;
+  for (int k = 0; k < 5; k++) twos += cs.best_plan[k] == 2;
+  assert_true(twos > 0);
+  mcp_features nominal = {0};
+  nominal.time = 1.5;
+  nominal.vel_err2 = 0.4 * 0.4 * 1.5;
+  assert_true(cs.best_reward > mcp_reward_plan(&cfg.reward, &nominal, 1.5));
+  int plan[MCP_MAX_PLAN];
+  memcpy(plan, cs.best_plan, sizeof plan);
+
+  t.n_log = 0;
+  int b = -1;
+  assert_int_equal(mcp_planner_plan(p, &s, a, NULL, &b, &cs), MCP_OK);
+  for (int k = 1; k <= 4; k++) assert_int_equal(log[k], plan[k]);
+  assert_int_equal(log[5], plan[4]);
+  assert_true(cs.rollouts > 1);
+  drop(p);
+
+  /* Ties: every action alike, the nominal stays. */
+  toy_init(&t, TOY_BANDIT, 4);
+  for (int k = 0; k < 4; k++) t.err[k] = 0.2;
+  p = make(&cfg, &t.dom);
+  toy_start(&s);
+  assert_int_equal(mcp_planner_plan(p, &s, 1, NULL, &a, &cs), MCP_OK);
+  assert_true(cs.rollouts > 1);
+  assert_int_equal(a, 1);
+  for (int k = 0; k < cs.best_len; k++) assert_int_equal(cs.best_plan[k], 1);
+  drop(p);
+}
+
+/* sample_n bounds the perturbed plans of a cycle: 0 uses the budget. */
+static void test_sampling_count(void **st) {
+  (void)st;
+  for (int n = 0; n <= 3; n += 3) {
+    toy t;
+    toy_init(&t, TOY_HASH, 6);
+    mcp_planner_cfg cfg;
+    mcp_planner_cfg_default(&cfg, MCP_PLANNER_SAMPLING);
+    cfg.horizon = 1.5;
+    cfg.budget = 30.0;
+    cfg.sample_n = n;
+    cfg.sample_p = 0.3;
+    mcp_planner *p = make(&cfg, &t.dom);
+    toy_state s;
+    toy_start(&s);
+    int a;
+    mcp_cycle_stats cs;
+    assert_int_equal(mcp_planner_plan(p, &s, 0, NULL, &a, &cs), MCP_OK);
+    if (n) {
+      assert_true(cs.rollouts <= 1 + n);
+      assert_int_equal(cs.end, MCP_END_EXHAUSTED);
+    } else {
+      assert_true(cs.rollouts > 10);
+      assert_int_equal(cs.end, MCP_END_BUDGET);
+    }
+    drop(p);
+  }
+}
+
+/* The final-choice rules, read against the tree the cycle left: the
+ * best mean, the most visits, the first step of the best plan. */
+static void test_uct_choice_rules(void **st) {
+  (void)st;
+  int differ = 0;
+  for (uint64_t seed = 1; seed <= 12; seed++)
+    for (int rule = 0; rule < MCP_UCT_CHOICE__COUNT; rule++) {
+      toy t;
+      toy_init(&t, TOY_HASH, 5);
+      t.salt = seed;
+      mcp_planner_cfg cfg;
+      mcp_planner_cfg_default(&cfg, MCP_PLANNER_UCT);
+      cfg.horizon = 1.5;
+      cfg.budget = 12.0;
+      cfg.seed = seed;
+      cfg.uct_choice = rule;
+      mcp_planner *p = make(&cfg, &t.dom);
+      toy_state s;
+      toy_start(&s);
+      int a;
+      mcp_cycle_stats cs;
+      assert_int_equal(mcp_planner_plan(p, &s, 0, NULL, &a, &cs), MCP_OK);
+      const mcp_node *root = &p->pool.node[0];
+      if (root->child < 0) { /* the prediction fell: nothing to choose */
+        assert_int_equal(cs.rollouts, 0);
+        drop(p);
+        continue;
+      }
+      int best_mean = -1, most = -1;
+      for (int k = 0; k < 5; k++) {
+        const mcp_node *c = &p->pool.node[root->child + k];
+        if (c->visits == 0) continue;
+        double m = c->value / c->visits;
+        if (best_mean < 0 ||
+            m > p->pool.node[root->child + best_mean].value /
+                    p->pool.node[root->child + best_mean].visits)
+          best_mean = k;
+        if (most < 0 || c->visits > p->pool.node[root->child + most].visits)
+          most = k;
+      }
+      if (cs.best_cut) {
+        drop(p);
+        continue;
+      }
+      if (rule == MCP_UCT_MEAN) assert_int_equal(a, best_mean);
+      if (rule == MCP_UCT_VISITS)
+        assert_int_equal(p->pool.node[root->child + a].visits,
+                         p->pool.node[root->child + most].visits);
+      if (rule == MCP_UCT_BEST) {
+        assert_int_equal(a, cs.best_plan[0]);
+        assert_true(cs.best_reward == p->best_reward);
+        /* No root child's mean beats the best single plan. */
+        assert_true(cs.best_reward >=
+                    p->pool.node[root->child + best_mean].value /
+                        p->pool.node[root->child + best_mean].visits);
+        differ += a != best_mean;
+      }
+      drop(p);
+    }
+  /* On some of these trees the rules disagree, or the test shows nothing. */
+  assert_true(differ > 0);
+}
+
+/* Bad values are refused (whatever the kind): sample counts, the noise
+ * model, a domain without noise, re-rooting with samples, the rule and
+ * sampling's options. */
+static void test_config_checks(void **st) {
+  (void)st;
+  toy t, h;
+  toy_init(&t, TOY_NOISY, 3);
+  toy_init(&h, TOY_HASH, 3);
+  for (int kind = MCP_PLANNER_BLIND; kind < MCP_PLANNER__COUNT; kind++) {
+    mcp_planner_cfg c;
+    mcp_planner_cfg_default(&c, (mcp_planner_kind)kind);
+    assert_true(mcp_planner_size(&c, &t.dom) > 0);
+    mcp_planner_cfg x = c;
+    x.noise_samples = MCP_MAX_SAMPLES + 1;
+    assert_int_equal(mcp_planner_size(&x, &t.dom), 0);
+    x = c;
+    x.noise_samples = -1;
+    assert_int_equal(mcp_planner_size(&x, &t.dom), 0);
+    x = c;
+    x.noise_samples = 2;
+    x.plan_noise = NAN;
+    assert_int_equal(mcp_planner_size(&x, &t.dom), 0);
+    x.plan_noise = -0.1;
+    assert_int_equal(mcp_planner_size(&x, &t.dom), 0);
+    x.plan_noise = 0.1;
+    assert_true(mcp_planner_size(&x, &t.dom) > 0);
+    assert_int_equal(mcp_planner_size(&x, &h.dom), 0); /* n_noise 0 */
+    x.reroot = 1;
+    assert_int_equal(mcp_planner_size(&x, &t.dom), 0);
+    x = c;
+    x.uct_choice = MCP_UCT_CHOICE__COUNT;
+    assert_int_equal(mcp_planner_size(&x, &t.dom), 0);
+    x = c;
+    x.sample_p = 1.5;
+    assert_int_equal(mcp_planner_size(&x, &t.dom), 0);
+    x.sample_p = NAN;
+    assert_int_equal(mcp_planner_size(&x, &t.dom), 0);
+    x = c;
+    x.sample_n = -1;
+    assert_int_equal(mcp_planner_size(&x, &t.dom), 0);
+  }
+  assert_string_equal(mcp_planner_name(MCP_PLANNER_SAMPLING), "sampling");
+  assert_int_equal(mcp_planner_parse("sampling"), MCP_PLANNER_SAMPLING);
+}
+
+int main(void) {
+  const struct CMUnitTest tests[] = {
+      cmocka_unit_test(test_fragile_plan_loses_under_samples),
+      cmocka_unit_test(test_samples_budget_exact),
+      cmocka_unit_test(test_no_allocation_noise_sampling),
+      cmocka_unit_test(test_threads_lockstep_noise_sampling),
+      cmocka_unit_test(test_biped2d_threads_noise_sampling),
+      cmocka_unit_test(test_sampling_replaces_nominal),
+      cmocka_unit_test(test_sampling_count),
+      cmocka_unit_test(test_uct_choice_rules),
+      cmocka_unit_test(test_config_checks),
+  };
+  return cmocka_run_group_tests(tests, NULL, NULL);
+}
