@@ -43,6 +43,8 @@ typedef struct mcp_exp_config {
   int uct_choice;  /* UCT's final choice (mcp_uct_choice): "uct-visits",
                       "uct-best" */
   int reroot;      /* UCT keeping its subtree: "uct-reroot" */
+  int noise_tree;  /* MCDS with its noise samples in the tree:
+                      "mcds-tree" (cfg.noise_tree) */
   int noise_samples; /* plans scored under K noise samples (0: the
                         deterministic model); its own column (20th,
                         before the wall times), so results files of the
@@ -175,6 +177,7 @@ typedef struct mcp_exp_spec {
   int planner_no_seed[MCP_EXP_MAX_LIST]; /* with planners[]: "mcds-noseed" */
   int planner_uct_choice[MCP_EXP_MAX_LIST]; /* with planners[]: "uct-visits" */
   int planner_reroot[MCP_EXP_MAX_LIST];     /* with planners[]: "uct-reroot" */
+  int planner_noise_tree[MCP_EXP_MAX_LIST]; /* with planners[]: "mcds-tree" */
   int n_ksamples;                           /* --noise-samples list (0: 0) */
   int ksamples[MCP_EXP_MAX_LIST];
   double horizons[MCP_EXP_MAX_LIST], budgets[MCP_EXP_MAX_LIST];

@@ -31,6 +31,8 @@ extern "C" {
  * velocity coordinates a domain's noise model perturbs. */
 #define MCP_MAX_SAMPLES 32
 #define MCP_MAX_NOISE 64
+/* Most candidate plans a cycle re-checks under its noise samples. */
+#define MCP_MAX_CANDIDATES 16
 
 /* UCT's final choice among the root's children (cfg.uct_choice). */
 typedef enum mcp_uct_choice {
@@ -158,6 +160,16 @@ typedef struct mcp_planner_cfg {
    * budget. 0 = the deterministic model of the paper (the default). */
   int noise_samples;
   double plan_noise;    /* m/s per cycle; >= 0 */
+  /* How the samples are used. 0 (the default): the search runs on the
+   * deterministic model with (1 - noise_share) of the budget; then its
+   * candidates (the cycle's first plan, which for MCDS and sampling is
+   * last cycle's plan, then the best complete plans by their
+   * deterministic reward) are re-checked, best first, each under all K
+   * samples, while the rest of the budget pays, and the best mean wins.
+   * 1: every node of the search holds K sampled states (every plan is
+   * scored under the samples; each segment costs K). */
+  int noise_tree;
+  double noise_share;   /* of the budget for re-checks, in (0, 1) (0.5) */
   int uct_choice;       /* UCT: mcp_uct_choice (MCP_UCT_MEAN) */
   int sample_n;         /* sampling: perturbed plans per cycle, 0 = as
                            many as the budget pays for (0) */

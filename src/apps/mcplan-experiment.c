@@ -23,7 +23,8 @@ static void usage(FILE *f) {
       "  --planner LIST      blind,uct,mcds,sampling (blind); mcds-noseed: MCDS\n"
       "                      without last cycle's plan (an ablation); uct-visits,\n"
       "                      uct-best: UCT choosing by visits / the best plan;\n"
-      "                      uct-reroot: UCT keeping its chosen subtree\n"
+      "                      uct-reroot: UCT keeping its chosen subtree;\n"
+      "                      mcds-tree: MCDS with its noise samples in the tree\n"
       "  --noise-samples LIST  plans scored under K noise samples (0 = the\n"
       "                      deterministic model), the world's noise as model\n"
       "  --horizon LIST      lookahead, s, each in [0.3, 19.2] (3)\n"
@@ -272,20 +273,22 @@ int main(int argc, char **argv) {
         if (mcp_exp_planner_parse_cfg(items[k], &pc)) {
           fprintf(stderr,
                   "mcplan-experiment: unknown planner '%s' (blind, uct, "
-                  "uct-visits, uct-best, uct-reroot, mcds, mcds-noseed or "
-                  "sampling)\n",
+                  "uct-visits, uct-best, uct-reroot, mcds, mcds-noseed, "
+                  "mcds-tree or sampling)\n",
                   items[k]);
           return 2;
         }
         for (int j = 0; j < k; j++)
           if (s.planners[j] == pc.planner && s.planner_no_seed[j] == pc.no_seed &&
               s.planner_uct_choice[j] == pc.uct_choice &&
-              s.planner_reroot[j] == pc.reroot)
+              s.planner_reroot[j] == pc.reroot &&
+              s.planner_noise_tree[j] == pc.noise_tree)
             return fail("--planner: given twice:", items[k]);
         s.planners[k] = pc.planner;
         s.planner_no_seed[k] = pc.no_seed;
         s.planner_uct_choice[k] = pc.uct_choice;
         s.planner_reroot[k] = pc.reroot;
+        s.planner_noise_tree[k] = pc.noise_tree;
       }
       s.n_planners = n;
     } else if (!strcmp(f, "--horizon")) {

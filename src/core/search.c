@@ -166,7 +166,91 @@ static void cut(mcp_planner *p, const mcp_job *j) {
   }
 }
 
+/* Re-check candidates: the cycle's first complete plan, and the best
+ * ones that did not fall, best reward first (ties: the earlier). */
+static void keep_candidate(mcp_planner *p, int leaf, double r, const mcp_features *f) {
+  if (p->cand_first < 0) p->cand_first = leaf;
+  if (f->terminal || leaf == p->cand_first) return;
+  int n = p->n_cand;
+  if (n == MCP_MAX_CANDIDATES && !(r > p->cand_r[n - 1])) return;
+  if (n < MCP_MAX_CANDIDATES) n++;
+  int k = n - 1;
+  while (k > 0 && r > p->cand_r[k - 1]) {
+    p->cand[k] = p->cand[k - 1];
+    p->cand_r[k] = p->cand_r[k - 1];
+    k--;
+  }
+  p->cand[k] = leaf;
+  p->cand_r[k] = r;
+  p->n_cand = n;
+}
+
+/* Sample i's rollout of the plan being re-checked, from the prediction
+ * (a task of the workers: it touches only its own scratch). */
+static void check_task(void *arg, int i, void *ctx) {
+  mcp_planner *p = arg;
+  const mcp_domain *dom = p->dom;
+  void *s = p->chk_state + (size_t)i * ((dom->state_size + 15u) & ~(size_t)15u);
+  mcp_features *f = &p->chk_f[i];
+  memcpy(s, p->pred, dom->state_size);
+  memset(f, 0, sizeof *f);
+  for (int d = 0; d < p->chk_len && !f->terminal; d++) {
+    if (mcp_budget_late(&p->budget)) {
+      f->time = -1.0; /* unfinished: the check does not count */
+      return;
+    }
+    dom->perturb(ctx, s, p->xi + ((size_t)i * (size_t)p->depth_max + (size_t)d) *
+                                     (size_t)p->n_noise);
+    mcp_features g;
+    memset(&g, 0, sizeof g);
+    if (dom->advance(ctx, s, p->chk_plan[d], p->cycle, &g) != MCP_OK) {
+      memset(&g, 0, sizeof g);
+      g.time = p->cycle;
+      g.terminal = 1;
+    }
+    mcp_reward_add(f, &g);
+  }
+}
+
+void mcp_search_recheck(mcp_planner *p) {
+  int order[MCP_MAX_CANDIDATES + 1], n = 0;
+  if (p->cand_first >= 0 && !(p->pool.node[p->cand_first].flags & MCP_NODE_TERMINAL))
+    order[n++] = p->cand_first;
+  for (int k = 0; k < p->n_cand; k++) order[n++] = p->cand[k];
+  int best = -1;
+  double best_r = 0.0;
+  for (int c = 0; c < n; c++) {
+    p->chk_len = mcp_tree_plan(p, order[c], p->chk_plan);
+    if (p->chk_len < 1) continue;
+    double g = mcp_budget_take(&p->budget, p->cycle * p->chk_len * p->checks);
+    if (g <= 0.0) break;
+    mcp_workers_run(&p->workers, p->checks, check_task, p);
+    double spent = 0.0, sum = 0.0;
+    int late = 0;
+    for (int i = 0; i < p->checks; i++) {
+      if (p->chk_f[i].time < 0.0) {
+        late = 1;
+        continue;
+      }
+      spent += p->chk_f[i].time;
+      sum += mcp_reward_plan(&p->cfg.reward, &p->chk_f[i], p->horizon_time);
+    }
+    mcp_budget_settle(&p->budget, g, late ? g : spent);
+    if (late) break;
+    double r = sum / p->checks;
+    if (best < 0 || r > best_r) {
+      best = order[c];
+      best_r = r;
+    }
+  }
+  if (best < 0) return; /* nothing re-checked: the deterministic best */
+  p->best_leaf = best;
+  p->best_reward = best_r;
+  mcp_tree_sum_leaf_first(p, best, &p->best_f);
+}
+
 void mcp_search_offer(mcp_planner *p, int leaf, double r, const mcp_features *f) {
+  if (p->checks) keep_candidate(p, leaf, r, f);
   if (p->best_leaf < 0 || r > p->best_reward) {
     p->best_leaf = leaf;
     p->best_reward = r;
@@ -180,8 +264,27 @@ int mcp_search_cut_wins(const mcp_planner *p, const mcp_features *f) {
   return f->terminal && p->cut.time >= f->time - 1e-9;
 }
 
+static mcp_end search_run(mcp_planner *p, const mcp_search_ops *ops,
+                          const mcp_job *first);
+
+/* With re-checks, the search gets (1 - noise_share) of the budget and the
+ * candidates' re-checks the rest. */
 mcp_end mcp_search(mcp_planner *p, const mcp_search_ops *ops,
                    const mcp_job *first) {
+  p->n_cand = 0;
+  p->cand_first = -1;
+  if (!p->checks) return search_run(p, ops, first);
+  double limit = p->budget.limit;
+  p->budget.limit = limit * (1.0 - p->cfg.noise_share);
+  if (p->budget.limit < p->budget.used) p->budget.limit = p->budget.used;
+  mcp_end e = search_run(p, ops, first);
+  p->budget.limit = limit;
+  mcp_search_recheck(p);
+  return e;
+}
+
+static mcp_end search_run(mcp_planner *p, const mcp_search_ops *ops,
+                          const mcp_job *first) {
   p->cut.leaf = -1;
   int carry = 0;
   if (first) {

@@ -16,9 +16,9 @@ static size_t align16(size_t n) { return (n + 15u) & ~(size_t)15u; }
 
 /* Everything the config and domain imply, checked once. */
 typedef struct layout {
-  int depth_max, cap, segs_max, threads, batch, samples;
+  int depth_max, cap, segs_max, threads, batch, samples, checks;
   size_t srec, sfeat, slot_bytes; /* noise samples: see mcp_planner */
-  size_t off_pred, off_jobs, off_xi, off_pool, off_own, total;
+  size_t off_pred, off_jobs, off_xi, off_chk, off_pool, off_own, total;
 } layout;
 
 static int plan_layout(const mcp_planner_ops *ops, const mcp_planner_cfg *cfg,
@@ -46,10 +46,15 @@ static int plan_layout(const mcp_planner_ops *ops, const mcp_planner_cfg *cfg,
     return MCP_ERR_CONFIG;
   /* Noise samples: K records per node, each a state and its features. */
   if (cfg->noise_samples < 0 || cfg->noise_samples > MCP_MAX_SAMPLES ||
-      !isfinite(cfg->plan_noise) || cfg->plan_noise < 0.0)
+      !isfinite(cfg->plan_noise) || cfg->plan_noise < 0.0 ||
+      (cfg->noise_tree != 0 && cfg->noise_tree != 1) ||
+      !isfinite(cfg->noise_share) || !(cfg->noise_share > 0.0) ||
+      !(cfg->noise_share < 1.0))
     return MCP_ERR_CONFIG;
-  lo->samples = cfg->noise_samples;
-  if (lo->samples > 0 && (!dom->perturb || dom->n_noise < 1 ||
+  int k_all = cfg->noise_samples;
+  lo->samples = cfg->noise_tree ? k_all : 0;
+  lo->checks = cfg->noise_tree ? 0 : k_all;
+  if (k_all > 0 && (!dom->perturb || dom->n_noise < 1 ||
                           dom->n_noise > MCP_MAX_NOISE))
     return MCP_ERR_CONFIG;
   lo->sfeat = align16(dom->state_size);
@@ -62,9 +67,11 @@ static int plan_layout(const mcp_planner_ops *ops, const mcp_planner_cfg *cfg,
   lo->off_pred = align16(sizeof(mcp_planner));
   lo->off_jobs = lo->off_pred + align16(dom->state_size);
   lo->off_xi = lo->off_jobs + align16(sizeof(mcp_job) * (size_t)lo->batch);
-  lo->off_pool = lo->off_xi + align16(sizeof(double) * (size_t)lo->samples *
-                                      (size_t)lo->depth_max *
-                                      (size_t)(lo->samples ? dom->n_noise : 0));
+  lo->off_chk = lo->off_xi + align16(sizeof(double) * (size_t)k_all *
+                                     (size_t)lo->depth_max *
+                                     (size_t)(k_all ? dom->n_noise : 0));
+  lo->off_pool = lo->off_chk + (align16(dom->state_size) + align16(sizeof(mcp_features))) *
+                                   (size_t)lo->checks;
   lo->off_own = lo->off_pool;
   if (cycles > 0) {
     /* The prediction must fit, or no cycle could ever plan. */
@@ -137,7 +144,11 @@ mcp_planner *mcp_work_init(const mcp_planner_ops *ops,
   p->samples = lo.samples;
   p->srec = lo.srec;
   p->sfeat = lo.sfeat;
-  p->n_noise = lo.samples ? dom->n_noise : 0;
+  p->checks = lo.checks;
+  p->n_noise = lo.samples || lo.checks ? dom->n_noise : 0;
+  p->chk_state = base + lo.off_chk;
+  p->chk_f = (mcp_features *)(void *)(base + lo.off_chk +
+                                      align16(dom->state_size) * (size_t)lo.checks);
   p->xi = (double *)(void *)(base + lo.off_xi);
   p->seg_cost = dom->cycle * (lo.samples ? lo.samples : 1);
   p->own = base + lo.off_own;
@@ -194,7 +205,8 @@ int mcp_work_plan(mcp_planner *p, const void *state, int executing,
 
   /* This cycle's noise samples, shared by every plan (common random
    * numbers), from the planner's own generator. */
-  size_t n_xi = (size_t)p->samples * (size_t)p->depth_max * (size_t)p->n_noise;
+  size_t n_xi = (size_t)(p->samples + p->checks) * (size_t)p->depth_max *
+                (size_t)p->n_noise;
   for (size_t k = 0; k < n_xi; k++) p->xi[k] = p->cfg.plan_noise * mcp_rng_normal(&p->rng);
 
   p->rollouts = 0;

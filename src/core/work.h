@@ -106,7 +106,15 @@ struct mcp_planner {
    * followed (at `sfeat`) by its plan features summed from the root. The
    * noise table xi[(s * depth_max + d) * n_noise + c] is drawn each cycle:
    * sample s's impulse before the segment that starts at depth d. */
-  int samples;            /* K; 0 = the deterministic model */
+  int samples;            /* K in the tree (noise_tree); else 0 */
+  int checks;             /* K for re-checks (noise_tree 0); else 0 */
+  int n_cand;             /* candidates kept: cand[], best reward first */
+  int cand_first;         /* the cycle's first complete plan, -1 = none */
+  int cand[MCP_MAX_CANDIDATES];
+  double cand_r[MCP_MAX_CANDIDATES];
+  unsigned char *chk_state; /* checks: one scratch state per sample */
+  mcp_features *chk_f;    /* checks: each sample's plan features */
+  int chk_len, chk_plan[MCP_MAX_PLAN]; /* the plan being re-checked */
   size_t srec, sfeat;     /* bytes per sample record; features offset */
   int n_noise;
   double *xi;
@@ -146,6 +154,10 @@ typedef struct mcp_search_ops {
  * the best cut plan. */
 mcp_end mcp_search(mcp_planner *p, const mcp_search_ops *ops,
                    const mcp_job *first);
+/* Re-check the cycle's candidates under the noise samples (cfg.checks):
+ * the budget left after the search pays; the best mean becomes
+ * p->best_leaf. Called by mcp_search. */
+void mcp_search_recheck(mcp_planner *p);
 /* Offer a complete plan ending at `leaf` (reward r, summed features f) as
  * the cycle's best: it wins only with a strictly better reward, so ties
  * keep the earlier plan. */

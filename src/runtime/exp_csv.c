@@ -215,6 +215,7 @@ int mcp_exp_row_parse(const char *line, mcp_exp_row *r, char *why,
 
 const char *mcp_exp_planner_name(const mcp_exp_config *c) {
   if (c->no_seed && c->planner == MCP_PLANNER_MCDS) return "mcds-noseed";
+  if (c->noise_tree && c->planner == MCP_PLANNER_MCDS) return "mcds-tree";
   if (c->planner == MCP_PLANNER_UCT) {
     if (c->reroot) return "uct-reroot";
     if (c->uct_choice == MCP_UCT_VISITS) return "uct-visits";
@@ -227,8 +228,12 @@ int mcp_exp_planner_parse_cfg(const char *name, mcp_exp_config *c) {
   c->no_seed = 0;
   c->uct_choice = MCP_UCT_MEAN;
   c->reroot = 0;
+  c->noise_tree = 0;
   int k;
-  if (!strcmp(name, "uct-visits")) {
+  if (!strcmp(name, "mcds-tree")) {
+    k = MCP_PLANNER_MCDS;
+    c->noise_tree = 1;
+  } else if (!strcmp(name, "uct-visits")) {
     k = MCP_PLANNER_UCT;
     c->uct_choice = MCP_UCT_VISITS;
   } else if (!strcmp(name, "uct-best")) {
@@ -266,6 +271,8 @@ int mcp_exp_row_cmp(const mcp_exp_row *a, const mcp_exp_row *b) {
   if (!c) c = (a->cfg.uct_choice > b->cfg.uct_choice) -
               (a->cfg.uct_choice < b->cfg.uct_choice);
   if (!c) c = (a->cfg.reroot > b->cfg.reroot) - (a->cfg.reroot < b->cfg.reroot);
+  if (!c) c = (a->cfg.noise_tree > b->cfg.noise_tree) -
+              (a->cfg.noise_tree < b->cfg.noise_tree);
   if (!c) c = (a->cfg.noise_samples > b->cfg.noise_samples) -
               (a->cfg.noise_samples < b->cfg.noise_samples);
   if (!c) c = cmp_d(a->cfg.horizon, b->cfg.horizon);

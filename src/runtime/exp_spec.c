@@ -138,6 +138,7 @@ long mcp_exp_spec_configs(const mcp_exp_spec *s, mcp_exp_config **out,
               x.no_seed = kind == MCP_PLANNER_MCDS && s->planner_no_seed[p];
               x.uct_choice = kind == MCP_PLANNER_UCT ? s->planner_uct_choice[p] : 0;
               x.reroot = kind == MCP_PLANNER_UCT && s->planner_reroot[p];
+              x.noise_tree = kind == MCP_PLANNER_MCDS && s->planner_noise_tree[p];
               x.noise_samples = blind ? 0 : s->ksamples[q];
               if (x.reroot && x.noise_samples) continue; /* see uct.c */
               x.noise = s->noises[z];

@@ -68,6 +68,7 @@ static int prepare(mcp_exp_trial *r, const mcp_exp_config *c, uint64_t ts,
     o->planner.no_seed = c->no_seed;
     o->planner.uct_choice = c->uct_choice;
     o->planner.reroot = c->reroot;
+    o->planner.noise_tree = c->noise_tree;
     o->planner.noise_samples = c->noise_samples;
   }
   o->episode.duration = c->duration;

@@ -65,13 +65,14 @@ int mcp_opts_parse_one(mcp_opts *o, int argc, char **argv, int *i,
   if (!strcmp(f, "--help") || !strcmp(f, "-h")) return o->help = 1;
   if (!strcmp(f, "--reroot")) return o->planner.reroot = 1;
   if (!strcmp(f, "--no-seed")) return o->planner.no_seed = 1;
+  if (!strcmp(f, "--noise-tree")) return o->planner.noise_tree = 1;
 
   static const char *const with_value[] = {
       "--domain", "--terrain", "--terrain-seed", "--model", "--planner",
       "--horizon", "--budget", "--cp", "--deadline-ms", "--nodes", "--seed",
       "--action", "--duration", "--noise", "--trace", "--svg", "--threads",
       "--batch", "--noise-samples", "--plan-noise", "--uct-choice",
-      "--samples", "--sample-p", NULL};
+      "--samples", "--sample-p", "--noise-share", NULL};
   int known = 0;
   for (int k = 0; with_value[k]; k++) known |= !strcmp(f, with_value[k]);
   if (!known) return 0;
@@ -139,6 +140,9 @@ int mcp_opts_parse_one(mcp_opts *o, int argc, char **argv, int *i,
     if (mcp_opts_double(v, 0, 100, &o->plan_noise))
       return bad(err, n, f, v, "a standard deviation >= 0 (m/s)");
     o->plan_noise_set = 1;
+  } else if (!strcmp(f, "--noise-share")) {
+    if (mcp_opts_double(v, 0.01, 0.99, &o->planner.noise_share))
+      return bad(err, n, f, v, "a share of the budget in [0.01, 0.99]");
   } else if (!strcmp(f, "--uct-choice")) {
     int c = mcp_opts_uct_choice(v);
     if (c < 0) return bad(err, n, f, v, "mean, visits or best");
@@ -217,6 +221,8 @@ const char *mcp_opts_usage(void) {
       "  --uct-choice mean|visits|best  UCT's final choice (mean, the paper's)\n"
       "  --noise-samples K         score plans under K sampled noise sequences (0)\n"
       "  --plan-noise SIGMA        the planner's noise model, m/s (the world's --noise)\n"
+      "  --noise-share F           share of the budget re-checking candidates (0.5)\n"
+      "  --noise-tree              samples in every node instead (each segment costs K)\n"
       "  --samples N               sampling: perturbed plans per cycle (0 = budget)\n"
       "  --sample-p P              sampling: chance a step switches action (0.1)\n"
       "  --deadline-ms MS          wall-clock deadline per cycle (0 = none)\n"
