@@ -170,6 +170,12 @@ typedef struct mcp_planner_cfg {
    * scored under the samples; each segment costs K). */
   int noise_tree;
   double noise_share;   /* of the budget for re-checks, in (0, 1) (0.5) */
+  /* Re-checks: how far ahead the samples reach, s (0 = the whole plan).
+   * A sample runs the plan's first noise_window seconds under noise; the
+   * rest of the plan is scored by its segments in the deterministic
+   * tree. The world replans every cycle, so what the samples must catch
+   * is what the next cycles commit to; beyond, the plan will change. */
+  double noise_window;
   int uct_choice;       /* UCT: mcp_uct_choice (MCP_UCT_MEAN) */
   int sample_n;         /* sampling: perturbed plans per cycle, 0 = as
                            many as the budget pays for (0) */

@@ -194,7 +194,8 @@ static void check_task(void *arg, int i, void *ctx) {
   mcp_features *f = &p->chk_f[i];
   memcpy(s, p->pred, dom->state_size);
   memset(f, 0, sizeof *f);
-  for (int d = 0; d < p->chk_len && !f->terminal; d++) {
+  int n = p->chk_len < p->chk_window ? p->chk_len : p->chk_window;
+  for (int d = 0; d < n && !f->terminal; d++) {
     if (mcp_budget_late(&p->budget)) {
       f->time = -1.0; /* unfinished: the check does not count */
       return;
@@ -222,18 +223,27 @@ void mcp_search_recheck(mcp_planner *p) {
   for (int c = 0; c < n; c++) {
     p->chk_len = mcp_tree_plan(p, order[c], p->chk_plan);
     if (p->chk_len < 1) continue;
-    double g = mcp_budget_take(&p->budget, p->cycle * p->chk_len * p->checks);
+    int n_noisy = p->chk_len < p->chk_window ? p->chk_len : p->chk_window;
+    double g = mcp_budget_take(&p->budget, p->cycle * n_noisy * p->checks);
     if (g <= 0.0) break;
     mcp_workers_run(&p->workers, p->checks, check_task, p);
+    /* Beyond the window: the plan's own segments, from the tree. */
+    mcp_features rest;
+    memset(&rest, 0, sizeof rest);
+    for (int i = order[c]; i > 0 && p->pool.node[i].depth > n_noisy;
+         i = p->pool.node[i].parent)
+      mcp_reward_add(&rest, &p->pool.node[i].seg);
     double spent = 0.0, sum = 0.0;
     int late = 0;
     for (int i = 0; i < p->checks; i++) {
-      if (p->chk_f[i].time < 0.0) {
+      mcp_features *f = &p->chk_f[i];
+      if (f->time < 0.0) {
         late = 1;
         continue;
       }
-      spent += p->chk_f[i].time;
-      sum += mcp_reward_plan(&p->cfg.reward, &p->chk_f[i], p->horizon_time);
+      spent += f->time;
+      if (!f->terminal) mcp_reward_add(f, &rest);
+      sum += mcp_reward_plan(&p->cfg.reward, f, p->horizon_time);
     }
     mcp_budget_settle(&p->budget, g, late ? g : spent);
     if (late) break;

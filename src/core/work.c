@@ -49,7 +49,8 @@ static int plan_layout(const mcp_planner_ops *ops, const mcp_planner_cfg *cfg,
       !isfinite(cfg->plan_noise) || cfg->plan_noise < 0.0 ||
       (cfg->noise_tree != 0 && cfg->noise_tree != 1) ||
       !isfinite(cfg->noise_share) || !(cfg->noise_share > 0.0) ||
-      !(cfg->noise_share < 1.0))
+      !(cfg->noise_share < 1.0) || !isfinite(cfg->noise_window) ||
+      cfg->noise_window < 0.0)
     return MCP_ERR_CONFIG;
   int k_all = cfg->noise_samples;
   lo->samples = cfg->noise_tree ? k_all : 0;
@@ -145,6 +146,10 @@ mcp_planner *mcp_work_init(const mcp_planner_ops *ops,
   p->srec = lo.srec;
   p->sfeat = lo.sfeat;
   p->checks = lo.checks;
+  p->chk_window = cfg->noise_window > 0.0
+                      ? (int)floor(cfg->noise_window / dom->cycle + 1e-9)
+                      : lo.depth_max;
+  if (p->chk_window < 1) p->chk_window = 1;
   p->n_noise = lo.samples || lo.checks ? dom->n_noise : 0;
   p->chk_state = base + lo.off_chk;
   p->chk_f = (mcp_features *)(void *)(base + lo.off_chk +

@@ -115,6 +115,7 @@ struct mcp_planner {
   unsigned char *chk_state; /* checks: one scratch state per sample */
   mcp_features *chk_f;    /* checks: each sample's plan features */
   int chk_len, chk_plan[MCP_MAX_PLAN]; /* the plan being re-checked */
+  int chk_window;         /* segments under noise (cfg.noise_window) */
   size_t srec, sfeat;     /* bytes per sample record; features offset */
   int n_noise;
   double *xi;

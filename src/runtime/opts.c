@@ -72,7 +72,7 @@ int mcp_opts_parse_one(mcp_opts *o, int argc, char **argv, int *i,
       "--horizon", "--budget", "--cp", "--deadline-ms", "--nodes", "--seed",
       "--action", "--duration", "--noise", "--trace", "--svg", "--threads",
       "--batch", "--noise-samples", "--plan-noise", "--uct-choice",
-      "--samples", "--sample-p", "--noise-share", NULL};
+      "--samples", "--sample-p", "--noise-share", "--noise-window", NULL};
   int known = 0;
   for (int k = 0; with_value[k]; k++) known |= !strcmp(f, with_value[k]);
   if (!known) return 0;
@@ -143,6 +143,9 @@ int mcp_opts_parse_one(mcp_opts *o, int argc, char **argv, int *i,
   } else if (!strcmp(f, "--noise-share")) {
     if (mcp_opts_double(v, 0.01, 0.99, &o->planner.noise_share))
       return bad(err, n, f, v, "a share of the budget in [0.01, 0.99]");
+  } else if (!strcmp(f, "--noise-window")) {
+    if (mcp_opts_double(v, 0, 0.3 * MCP_MAX_PLAN, &o->planner.noise_window))
+      return bad(err, n, f, v, "seconds >= 0 (0 = the whole plan)");
   } else if (!strcmp(f, "--uct-choice")) {
     int c = mcp_opts_uct_choice(v);
     if (c < 0) return bad(err, n, f, v, "mean, visits or best");
@@ -222,6 +225,7 @@ const char *mcp_opts_usage(void) {
       "  --noise-samples K         score plans under K sampled noise sequences (0)\n"
       "  --plan-noise SIGMA        the planner's noise model, m/s (the world's --noise)\n"
       "  --noise-share F           share of the budget re-checking candidates (0.5)\n"
+      "  --noise-window S          re-checks: seconds of the plan under noise (0 = all)\n"
       "  --noise-tree              samples in every node instead (each segment costs K)\n"
       "  --samples N               sampling: perturbed plans per cycle (0 = budget)\n"
       "  --sample-p P              sampling: chance a step switches action (0.1)\n"
