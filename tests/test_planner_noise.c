@@ -38,7 +38,8 @@ static const mcp_planner_kind searching[] = {MCP_PLANNER_UCT, MCP_PLANNER_MCDS,
                                              MCP_PLANNER_SAMPLING};
 enum { N_SEARCHING = 3 };
 
-/* Which use of the samples the tests run: re-checks (0) or in the tree. */
+/* Which use of the samples the tests run: re-checks of the whole plan (0),
+ * in the tree (1), re-checks of the first 0.6 s (2). */
 static int tree_mode;
 
 static void noisy_cfg(mcp_planner_cfg *cfg, mcp_planner_kind kind, int k,
@@ -49,7 +50,8 @@ static void noisy_cfg(mcp_planner_cfg *cfg, mcp_planner_kind kind, int k,
   cfg->seed = 21;
   cfg->noise_samples = k;
   cfg->plan_noise = sigma;
-  cfg->noise_tree = tree_mode;
+  cfg->noise_tree = tree_mode == 1;
+  cfg->noise_window = tree_mode == 2 ? 0.6 : 0.0; /* 2: re-checks of 2 segments */
   cfg->sample_p = 0.3; /* sampling: a first-step switch within the budget */
   /* UCT's best mean would not do here: most plans below the safe first
    * action take a risky one later and fall, so its mean is as bad as a
@@ -81,7 +83,7 @@ static int first_choice(mcp_planner_kind kind, int k, double sigma) {
  * deterministic planners fall and the noise-aware ones walk. */
 static void test_fragile_plan_loses_under_samples(void **st) {
   (void)st;
-  for (tree_mode = 0; tree_mode <= 1; tree_mode++)
+  for (tree_mode = 0; tree_mode <= 2; tree_mode++)
   for (int i = 0; i < N_SEARCHING; i++) {
     mcp_planner_kind kind = searching[i];
     assert_int_not_equal(first_choice(kind, 0, 0.0), 0);
@@ -130,7 +132,7 @@ static void test_samples_budget_exact(void **st) {
   (void)st;
   const double budgets[] = {0.3, 1.0, 3.0, 7.7};
   const int ks[] = {1, 3};
-  for (tree_mode = 0; tree_mode <= 1; tree_mode++)
+  for (tree_mode = 0; tree_mode <= 2; tree_mode++)
   for (int i = 0; i < N_SEARCHING; i++)
     for (size_t b = 0; b < sizeof budgets / sizeof *budgets; b++)
       for (size_t q = 0; q < sizeof ks / sizeof *ks; q++) {
@@ -154,7 +156,8 @@ static void test_samples_budget_exact(void **st) {
             on_budget++;
             /* In the tree a segment costs K cycles. (Re-checks may leave
              * budget over when the candidates run out.) */
-            if (tree_mode) assert_true(budgets[b] - cs.sim_seconds < 0.3 * ks[q] + 1e-9);
+            if (tree_mode == 1)
+              assert_true(budgets[b] - cs.sim_seconds < 0.3 * ks[q] + 1e-9);
           }
           toy_world_step(&w, &s, exec);
           exec = a;
@@ -168,7 +171,7 @@ static void test_samples_budget_exact(void **st) {
 /* 100 closed-loop cycles allocate nothing, with and without samples. */
 static void test_no_allocation_noise_sampling(void **st) {
   (void)st;
-  for (tree_mode = 0; tree_mode <= 1; tree_mode++)
+  for (tree_mode = 0; tree_mode <= 2; tree_mode++)
   for (int i = 0; i < N_SEARCHING; i++)
     for (int k = 0; k <= 3; k += 3) {
       toy t, w;
@@ -190,7 +193,7 @@ static void test_no_allocation_noise_sampling(void **st) {
 static void test_threads_lockstep_noise_sampling(void **st) {
   (void)st;
   const int batches[] = {1, 4, 7};
-  for (tree_mode = 0; tree_mode <= 1; tree_mode++)
+  for (tree_mode = 0; tree_mode <= 2; tree_mode++)
   for (int i = 0; i < N_SEARCHING; i++)
     for (int k = 0; k <= 3; k += 3)
       for (size_t b = 0; b < sizeof batches / sizeof *batches; b++) {
@@ -459,6 +462,13 @@ static void test_config_checks(void **st) {
     x.noise_share = 0.5;
     x.noise_tree = 2;
     assert_int_equal(mcp_planner_size(&x, &t.dom), 0);
+    x.noise_tree = 0;
+    x.noise_window = -0.3;
+    assert_int_equal(mcp_planner_size(&x, &t.dom), 0);
+    x.noise_window = NAN;
+    assert_int_equal(mcp_planner_size(&x, &t.dom), 0);
+    x.noise_window = 0.6;
+    assert_true(mcp_planner_size(&x, &t.dom) > 0);
     x.noise_tree = 1;
     x.reroot = 1;
     assert_int_equal(mcp_planner_size(&x, &t.dom), 0);
