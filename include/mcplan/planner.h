@@ -176,6 +176,10 @@ typedef struct mcp_planner_cfg {
    * tree. The world replans every cycle, so what the samples must catch
    * is what the next cycles commit to; beyond, the plan will change. */
   double noise_window;
+  /* Re-checks: how candidates rank. 0 (default): fewest samples that
+   * fell, then the deterministic plan reward (then the earlier). 1: the
+   * mean of the samples' plan rewards. */
+  int noise_rank;
   int uct_choice;       /* UCT: mcp_uct_choice (MCP_UCT_MEAN) */
   int sample_n;         /* sampling: perturbed plans per cycle, 0 = as
                            many as the budget pays for (0) */

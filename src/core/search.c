@@ -218,7 +218,7 @@ void mcp_search_recheck(mcp_planner *p) {
   if (p->cand_first >= 0 && !(p->pool.node[p->cand_first].flags & MCP_NODE_TERMINAL))
     order[n++] = p->cand_first;
   for (int k = 0; k < p->n_cand; k++) order[n++] = p->cand[k];
-  int best = -1;
+  int best = -1, best_falls = 0;
   double best_r = 0.0;
   for (int c = 0; c < n; c++) {
     p->chk_len = mcp_tree_plan(p, order[c], p->chk_plan);
@@ -234,7 +234,7 @@ void mcp_search_recheck(mcp_planner *p) {
          i = p->pool.node[i].parent)
       mcp_reward_add(&rest, &p->pool.node[i].seg);
     double spent = 0.0, sum = 0.0;
-    int late = 0;
+    int late = 0, falls = 0;
     for (int i = 0; i < p->checks; i++) {
       mcp_features *f = &p->chk_f[i];
       if (f->time < 0.0) {
@@ -242,11 +242,27 @@ void mcp_search_recheck(mcp_planner *p) {
         continue;
       }
       spent += f->time;
+      falls += f->terminal != 0;
       if (!f->terminal) mcp_reward_add(f, &rest);
       sum += mcp_reward_plan(&p->cfg.reward, f, p->horizon_time);
     }
     mcp_budget_settle(&p->budget, g, late ? g : spent);
     if (late) break;
+    if (p->cfg.noise_rank == 0) {
+      /* Falls first, then the model's own reward: a handful of samples
+       * estimates how often a plan falls far better than its reward, and
+       * ranking on noisy rewards would switch plans on luck (the winner's
+       * curse), which costs MCDS the steadiness of its seed. */
+      mcp_features own;
+      mcp_tree_sum_leaf_first(p, order[c], &own);
+      double r = mcp_reward_plan(&p->cfg.reward, &own, p->horizon_time);
+      if (best < 0 || falls < best_falls || (falls == best_falls && r > best_r)) {
+        best = order[c];
+        best_r = r;
+        best_falls = falls;
+      }
+      continue;
+    }
     double r = sum / p->checks;
     if (best < 0 || r > best_r) {
       best = order[c];

@@ -50,7 +50,7 @@ static int plan_layout(const mcp_planner_ops *ops, const mcp_planner_cfg *cfg,
       (cfg->noise_tree != 0 && cfg->noise_tree != 1) ||
       !isfinite(cfg->noise_share) || !(cfg->noise_share > 0.0) ||
       !(cfg->noise_share < 1.0) || !isfinite(cfg->noise_window) ||
-      cfg->noise_window < 0.0)
+      cfg->noise_window < 0.0 || (cfg->noise_rank != 0 && cfg->noise_rank != 1))
     return MCP_ERR_CONFIG;
   int k_all = cfg->noise_samples;
   lo->samples = cfg->noise_tree ? k_all : 0;

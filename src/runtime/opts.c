@@ -72,7 +72,7 @@ int mcp_opts_parse_one(mcp_opts *o, int argc, char **argv, int *i,
       "--horizon", "--budget", "--cp", "--deadline-ms", "--nodes", "--seed",
       "--action", "--duration", "--noise", "--trace", "--svg", "--threads",
       "--batch", "--noise-samples", "--plan-noise", "--uct-choice",
-      "--samples", "--sample-p", "--noise-share", "--noise-window", NULL};
+      "--samples", "--sample-p", "--noise-share", "--noise-window", "--noise-rank", NULL};
   int known = 0;
   for (int k = 0; with_value[k]; k++) known |= !strcmp(f, with_value[k]);
   if (!known) return 0;
@@ -146,6 +146,10 @@ int mcp_opts_parse_one(mcp_opts *o, int argc, char **argv, int *i,
   } else if (!strcmp(f, "--noise-window")) {
     if (mcp_opts_double(v, 0, 0.3 * MCP_MAX_PLAN, &o->planner.noise_window))
       return bad(err, n, f, v, "seconds >= 0 (0 = the whole plan)");
+  } else if (!strcmp(f, "--noise-rank")) {
+    if (!strcmp(v, "falls")) o->planner.noise_rank = 0;
+    else if (!strcmp(v, "mean")) o->planner.noise_rank = 1;
+    else return bad(err, n, f, v, "falls or mean");
   } else if (!strcmp(f, "--uct-choice")) {
     int c = mcp_opts_uct_choice(v);
     if (c < 0) return bad(err, n, f, v, "mean, visits or best");
@@ -226,6 +230,7 @@ const char *mcp_opts_usage(void) {
       "  --plan-noise SIGMA        the planner's noise model, m/s (the world's --noise)\n"
       "  --noise-share F           share of the budget re-checking candidates (0.5)\n"
       "  --noise-window S          re-checks: seconds of the plan under noise (0 = all)\n"
+      "  --noise-rank falls|mean   re-checks: fewest falls, then the model's reward (falls)\n"
       "  --noise-tree              samples in every node instead (each segment costs K)\n"
       "  --samples N               sampling: perturbed plans per cycle (0 = budget)\n"
       "  --sample-p P              sampling: chance a step switches action (0.1)\n"
