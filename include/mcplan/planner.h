@@ -169,8 +169,9 @@ typedef struct mcp_planner_cfg {
    * 1: every node of the search holds K sampled states (every plan is
    * scored under the samples; each segment costs K). */
   int noise_tree;
-  double noise_share;   /* of the budget for re-checks, in (0, 1) (0.5) */
-  /* Re-checks: how far ahead the samples reach, s (0 = the whole plan).
+  double noise_share;   /* of the budget for re-checks, in (0, 1) (0.1) */
+  /* Re-checks: how far ahead the samples reach, s (0 = the whole plan;
+   * 0.6, two cycles, by default).
    * A sample runs the plan's first noise_window seconds under noise; the
    * rest of the plan is scored by its segments in the deterministic
    * tree. The world replans every cycle, so what the samples must catch

@@ -53,8 +53,8 @@ void mcp_planner_cfg_default(mcp_planner_cfg *cfg, mcp_planner_kind kind) {
   cfg->noise_samples = 0;
   cfg->plan_noise = 0.0;
   cfg->noise_tree = 0;
-  cfg->noise_share = 0.5;
-  cfg->noise_window = 0.0;
+  cfg->noise_share = 0.1;
+  cfg->noise_window = 0.6;
   cfg->noise_rank = 0;
   cfg->uct_choice = MCP_UCT_MEAN;
   cfg->sample_n = 0;
