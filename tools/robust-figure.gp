@@ -22,8 +22,6 @@ plot dir.'/uct.dat' using 1:2 with lines lc rgb '#777777' lw 2 dt 2 title 'UCT (
      dir.'/mcds.dat' using 1:2:3:4 with yerrorbars lc rgb '#1f4fbf' pt 6 ps 0.5 notitle, \
      dir.'/mcds2.dat' using ($1+0.04):2 with lines lc rgb '#1f4fbf' lw 2 title 'MCDS, 2 noise samples', \
      dir.'/mcds2.dat' using ($1+0.04):2:3:4 with yerrorbars lc rgb '#1f4fbf' pt 7 ps 0.5 notitle, \
-     dir.'/uctbest2.dat' using ($1+0.08):2 with lines lc rgb '#27ae60' lw 2 title 'UCT best plan, 2 noise samples', \
-     dir.'/uctbest2.dat' using ($1+0.08):2:3:4 with yerrorbars lc rgb '#27ae60' pt 7 ps 0.5 notitle, \
      dir.'/sampling.dat' using ($1-0.04):2 with lines lc rgb '#c0392b' lw 2 title 'predictive sampling', \
      dir.'/sampling.dat' using ($1-0.04):2:3:4 with yerrorbars lc rgb '#c0392b' pt 5 ps 0.5 notitle
 set title 'velocity error of the successful trials (m/s)'
@@ -35,8 +33,6 @@ plot dir.'/uct.dat' using 1:5 with lines lc rgb '#777777' lw 2 dt 2 title 'UCT (
      dir.'/mcds.dat' using 1:5:6:7 with yerrorbars lc rgb '#1f4fbf' pt 6 ps 0.5 notitle, \
      dir.'/mcds2.dat' using ($1+0.04):5 with lines lc rgb '#1f4fbf' lw 2 title 'MCDS, 2 noise samples', \
      dir.'/mcds2.dat' using ($1+0.04):5:6:7 with yerrorbars lc rgb '#1f4fbf' pt 7 ps 0.5 notitle, \
-     dir.'/uctbest2.dat' using ($1+0.08):5 with lines lc rgb '#27ae60' lw 2 title 'UCT best plan, 2 noise samples', \
-     dir.'/uctbest2.dat' using ($1+0.08):5:6:7 with yerrorbars lc rgb '#27ae60' pt 7 ps 0.5 notitle, \
      dir.'/sampling.dat' using ($1-0.04):5 with lines lc rgb '#c0392b' lw 2 title 'predictive sampling', \
      dir.'/sampling.dat' using ($1-0.04):5:6:7 with yerrorbars lc rgb '#c0392b' pt 5 ps 0.5 notitle
 unset multiplot

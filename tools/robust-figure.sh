@@ -1,15 +1,15 @@
 #!/usr/bin/env bash
 # Figure 3's stochastic panel (success and velocity error against the
 # planning horizon, budget 30, noise 0.015) with the planners of issue 13
-# beside the paper's: predictive sampling, MCDS with noise re-checks and
-# UCT choosing its best plan with noise re-checks. The paper's UCT and MCDS
+# beside the paper's: predictive sampling and MCDS with 2 noise samples
+# (re-checks, the defaults). The paper's UCT and MCDS
 # come from the committed Figure 3 results (docs/figures/results.csv, base
 # seed 1), cut to the same first FIG_TRIALS trials, so every curve walks the
 # same terrains with the same noise (paired).
-#   FIG_OUT (docs/figures), FIG_TRIALS (40), FIG_JOBS (1), BUILD (build)
+#   FIG_OUT (docs/figures), FIG_TRIALS (20), FIG_JOBS (1), BUILD (build)
 set -euo pipefail
 OUT=${FIG_OUT:-docs/figures}
-TRIALS=${FIG_TRIALS:-40}
+TRIALS=${FIG_TRIALS:-20}
 JOBS=${FIG_JOBS:-1}
 EXE=${BUILD:-build}/mcplan-experiment
 HERE=$(cd "$(dirname "$0")" && pwd)
@@ -20,8 +20,8 @@ command -v gnuplot >/dev/null || { echo "robust-figure: gnuplot not found" >&2; 
 new=$OUT/robust-fig3.csv
 common=(--domain biped2d --terrain gaps --duration 30 --trials "$TRIALS" --seed 1
         -j "$JOBS" --resume --quiet --horizon "$HORIZONS" --budget 30 --noise "$NOISE")
+"$EXE" "${common[@]}" --planner mcds --noise-samples 2 --out "$new" >/dev/null
 "$EXE" "${common[@]}" --planner sampling --out "$new" >/dev/null
-"$EXE" "${common[@]}" --planner mcds,uct-best --noise-samples 2 --out "$new" >/dev/null
 
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
@@ -40,7 +40,6 @@ curve "$tmp/old-summary.csv" uct 0 >"$tmp/uct.dat"
 curve "$tmp/old-summary.csv" mcds 0 >"$tmp/mcds.dat"
 curve "$tmp/new-summary.csv" sampling 0 >"$tmp/sampling.dat"
 curve "$tmp/new-summary.csv" mcds 2 >"$tmp/mcds2.dat"
-curve "$tmp/new-summary.csv" uct-best 2 >"$tmp/uctbest2.dat"
 if gnuplot -e 'set terminal' 2>/dev/null | grep -q pngcairo; then png=pngcairo; else png=png; fi
 for term in $png svg; do
   ext=${term/pngcairo/png}
