@@ -24,7 +24,7 @@
     8 ms (MuJoCo's refsafe would do the same). cas_world_set_rates goes
     back to finer steps (the tests walk at 0.5, 1 and 2 ms as well).
     Instructions in cas_advance per simulated second of walking, counted
-    by callgrind (build/cassie-walk walk 6, collecting in cas_advance only):
+    by callgrind (build/mcplan-cassie-walk walk 6, collecting in cas_advance only):
     the former 2 ms default 2.34e8; now 2 ms 2.03e8, 3 ms 1.36e8,
     4 ms 1.03e8 (2.27x fewer than before). CPU-time real-time factor on
     one thread (the Cassie figures of build/mcplan-bench, old and new side
@@ -33,14 +33,14 @@
     cycle at the 30 s budget on 2 threads, 560-655 ms before, 300-330 ms
     now. (An older controller made only 0.68 of `faster`'s 0.9 m/s at
     4 ms; the current one, with its velocity integrals, makes 0.905.)
-    Accuracy at 4 ms (build/cassie-walk accuracy: each action held 60 s,
+    Accuracy at 4 ms (build/mcplan-cassie-walk accuracy: each action held 60 s,
     mean over 20-60 s against its target): walk +0.7 %, faster +0.6 %,
     slower +1.1 %, side-left/right sideways speed -0.4/-0.3 %, turns'
     yaw rate +0.1/-0.1 %; a random action every 0.3 s for 60 s stays
     upright on 20/20 seeds (the sideways velocity integral, ki_place_y in
     src/cassie/control.c, removes a 3 % sideways shortfall the sidesteps
     had at 4 ms, and -1.8/-2.3 % at 2 ms). Against the same controller on a 0.5 ms step
-    (build/cassie-walk physics 30, CAS_DT=0.0005): mean speed over 10-30 s
+    (build/mcplan-cassie-walk physics 30, CAS_DT=0.0005): mean speed over 10-30 s
     0.6037 vs 0.6037 m/s, step length 0.1956 vs 0.1944 m (+0.6 %), step
     period 0.324 vs 0.322 s, pelvis height 0.973 vs 0.967 m with a
     3.6 vs 2.3 mm spread: the stiff shin and heel springs are integrated
@@ -55,24 +55,44 @@
     light achilles rods' spin stable at 4 ms; at 1 ms a 6 s walk matches
     MuJoCo's own damping within 2 % (tests/test_cassie_walk.c).
   - Only the feet collide with the floor (contype 1 / conaffinity 1).
-    Pelvis, thigh and shin geoms only collide with the course barriers
-    (contype 2 / conaffinity 2), which keeps the contact count at a few
-    foot-floor pairs; robot self-collision is off.
+    Pelvis, thigh and shin geoms only collide with the boxes (contype 2 /
+    conaffinity 2); robot self-collision is off. Collision is
+    "predefined": MuJoCo 2.2's all-pairs collision tests every robot
+    body against every world geom each step (10 % of a step with the 12
+    parked barriers, and it grows with every box). The <contact> pairs are
+    the two soles on the floor and 64 slots that src/cassie/step.c fills
+    every step with the robot geoms whose bounding spheres reach a placed
+    box (tested against the oriented box), so the contacts are the ones
+    all-pairs collision would find.
   - condim 3 on the foot/floor pair (the reference used condim 1 in its
     defaults with a condim-3 floor; MuJoCo takes the larger).
-  - Solver: Newton, 20 iterations, tolerance 1e-8. It converges in a few
-    iterations here; 5 iterations, PGS or a dense Jacobian gave the same
-    speed, CG was half as fast and an elliptic cone 20 % slower. At 4 ms
-    a tolerance of 1e-4 counts the same instructions (it stops in about
-    two iterations anyway).
-  - A pool of box geoms ("barrier0".."barrier11") for the barrier course,
-    parked far away; src/cassie/course.c places them from the seed at init.
+  - Solver: Newton, 20 iterations, tolerance 1e-8. It converges in 1.2
+    iterations a step on average; the cost is the first dense Hessian
+    (J'DJ + M, 32 dofs, and its Cholesky: a quarter of a step). Measured
+    and not taken (callgrind, build/mcplan-cassie-walk walk 6, with the explicit
+    pairs): Newton with 1 iteration falls; 2 iterations count the same;
+    jacobian="sparse" 1.15e8 per simulated s (more, not less); PGS with
+    3 iterations and a projection J M^-1 J' of our own over each row's
+    dof support 7.3e7, but it is not converged: a fall overshoots the
+    tilt limit by more than 0.1 rad in one step and a 1 ms walk differs
+    9 % between applied and MuJoCo damping (tests/test_cassie_domain.c,
+    tests/test_cassie_walk.c fail); PGS 8 iterations 8.4e7 still fails
+    the first; CG with 5 iterations falls.
+  - A pool of 64 box geoms ("barrier0".."barrier63") on a static body of
+    their own ("boxes", last in the tree, massless), parked far away;
+    src/cassie/course.c and field.c place a list of boxes (x, y, yaw,
+    half sizes) into them at init. Being the tail of the geom list, they
+    are posed once per state restore rather than in every step's
+    kinematics (64 world geoms cost 3 % of a step there).
+    Instructions per simulated second of walking (make callgrind-cassie):
+    1.03e8 before these three changes, 8.89e7 after (flat; 8.95e7 in the
+    first 3 s on a field, boxes near).
   - Sites at the middle of each foot (the controller's foot point).
 -->
 <mujoco model="cassie-mcplan">
   <compiler eulerseq="zyx" angle="degree" autolimits="true"/>
 
-  <option timestep="0.004" solver="Newton" iterations="20" tolerance="1e-8"/>
+  <option timestep="0.004" solver="Newton" iterations="20" tolerance="1e-8" collision="predefined"/>
 
   <size nkey="1"/>
 
@@ -108,25 +128,12 @@
     <geom name="floor" type="plane" size="0 0 0.125" contype="0" conaffinity="1" condim="3"
           rgba="0.3 0.4 0.5 1"/>
 
-    <!-- barrier pool, parked off-course (placed by the course generator) -->
-    <geom name="barrier0"  class="barrier" pos="0 100 -5"/>
-    <geom name="barrier1"  class="barrier" pos="0 101 -5"/>
-    <geom name="barrier2"  class="barrier" pos="0 102 -5"/>
-    <geom name="barrier3"  class="barrier" pos="0 103 -5"/>
-    <geom name="barrier4"  class="barrier" pos="0 104 -5"/>
-    <geom name="barrier5"  class="barrier" pos="0 105 -5"/>
-    <geom name="barrier6"  class="barrier" pos="0 106 -5"/>
-    <geom name="barrier7"  class="barrier" pos="0 107 -5"/>
-    <geom name="barrier8"  class="barrier" pos="0 108 -5"/>
-    <geom name="barrier9"  class="barrier" pos="0 109 -5"/>
-    <geom name="barrier10" class="barrier" pos="0 110 -5"/>
-    <geom name="barrier11" class="barrier" pos="0 111 -5"/>
 
     <body name="pelvis" pos="0 0 1.1">
       <freejoint name="root"/>
       <inertial pos="0.05066 0.000346 0.02841" mass="10.33"
                 fullinertia="0.085821 0.049222 0.08626 1.276e-05 -0.00016022 -0.000414"/>
-      <geom class="body" type="box" size="0.1 0.12 0.09" pos="0.03 0 0.03"/>
+      <geom name="pelvis" class="body" type="box" size="0.1 0.12 0.09" pos="0.03 0 0.03"/>
       <geom class="body" size="0.06" fromto="-0.04 0.14 0.01 0.02 0.14 0.01"/>
       <geom class="body" size="0.06" fromto="-0.04 -0.14 0.01 0.02 -0.14 0.01"/>
       <site name="imu" size="0.01" pos="0.03155 0 -0.07996"/>
@@ -269,7 +276,151 @@
         </body>
       </body>
     </body>
+    <!-- box pool, parked off-course (placed by the course or field
+         generator). A static body of its own, last, so that its geoms are
+         the tail of the geom list: src/cassie/step.c poses them once
+         instead of every step. -->
+    <body name="boxes">
+      <inertial pos="0 0 0" mass="1e-9" diaginertia="1e-12 1e-12 1e-12"/>
+      <geom name="barrier0"  class="barrier" pos="0 100 -5"/>
+      <geom name="barrier1"  class="barrier" pos="0 101 -5"/>
+      <geom name="barrier2"  class="barrier" pos="0 102 -5"/>
+      <geom name="barrier3"  class="barrier" pos="0 103 -5"/>
+      <geom name="barrier4"  class="barrier" pos="0 104 -5"/>
+      <geom name="barrier5"  class="barrier" pos="0 105 -5"/>
+      <geom name="barrier6"  class="barrier" pos="0 106 -5"/>
+      <geom name="barrier7"  class="barrier" pos="0 107 -5"/>
+      <geom name="barrier8"  class="barrier" pos="0 108 -5"/>
+      <geom name="barrier9"  class="barrier" pos="0 109 -5"/>
+      <geom name="barrier10" class="barrier" pos="0 110 -5"/>
+      <geom name="barrier11" class="barrier" pos="0 111 -5"/>
+      <geom name="barrier12" class="barrier" pos="0 112 -5"/>
+      <geom name="barrier13" class="barrier" pos="0 113 -5"/>
+      <geom name="barrier14" class="barrier" pos="0 114 -5"/>
+      <geom name="barrier15" class="barrier" pos="0 115 -5"/>
+      <geom name="barrier16" class="barrier" pos="0 116 -5"/>
+      <geom name="barrier17" class="barrier" pos="0 117 -5"/>
+      <geom name="barrier18" class="barrier" pos="0 118 -5"/>
+      <geom name="barrier19" class="barrier" pos="0 119 -5"/>
+      <geom name="barrier20" class="barrier" pos="0 120 -5"/>
+      <geom name="barrier21" class="barrier" pos="0 121 -5"/>
+      <geom name="barrier22" class="barrier" pos="0 122 -5"/>
+      <geom name="barrier23" class="barrier" pos="0 123 -5"/>
+      <geom name="barrier24" class="barrier" pos="0 124 -5"/>
+      <geom name="barrier25" class="barrier" pos="0 125 -5"/>
+      <geom name="barrier26" class="barrier" pos="0 126 -5"/>
+      <geom name="barrier27" class="barrier" pos="0 127 -5"/>
+      <geom name="barrier28" class="barrier" pos="0 128 -5"/>
+      <geom name="barrier29" class="barrier" pos="0 129 -5"/>
+      <geom name="barrier30" class="barrier" pos="0 130 -5"/>
+      <geom name="barrier31" class="barrier" pos="0 131 -5"/>
+      <geom name="barrier32" class="barrier" pos="0 132 -5"/>
+      <geom name="barrier33" class="barrier" pos="0 133 -5"/>
+      <geom name="barrier34" class="barrier" pos="0 134 -5"/>
+      <geom name="barrier35" class="barrier" pos="0 135 -5"/>
+      <geom name="barrier36" class="barrier" pos="0 136 -5"/>
+      <geom name="barrier37" class="barrier" pos="0 137 -5"/>
+      <geom name="barrier38" class="barrier" pos="0 138 -5"/>
+      <geom name="barrier39" class="barrier" pos="0 139 -5"/>
+      <geom name="barrier40" class="barrier" pos="0 140 -5"/>
+      <geom name="barrier41" class="barrier" pos="0 141 -5"/>
+      <geom name="barrier42" class="barrier" pos="0 142 -5"/>
+      <geom name="barrier43" class="barrier" pos="0 143 -5"/>
+      <geom name="barrier44" class="barrier" pos="0 144 -5"/>
+      <geom name="barrier45" class="barrier" pos="0 145 -5"/>
+      <geom name="barrier46" class="barrier" pos="0 146 -5"/>
+      <geom name="barrier47" class="barrier" pos="0 147 -5"/>
+      <geom name="barrier48" class="barrier" pos="0 148 -5"/>
+      <geom name="barrier49" class="barrier" pos="0 149 -5"/>
+      <geom name="barrier50" class="barrier" pos="0 150 -5"/>
+      <geom name="barrier51" class="barrier" pos="0 151 -5"/>
+      <geom name="barrier52" class="barrier" pos="0 152 -5"/>
+      <geom name="barrier53" class="barrier" pos="0 153 -5"/>
+      <geom name="barrier54" class="barrier" pos="0 154 -5"/>
+      <geom name="barrier55" class="barrier" pos="0 155 -5"/>
+      <geom name="barrier56" class="barrier" pos="0 156 -5"/>
+      <geom name="barrier57" class="barrier" pos="0 157 -5"/>
+      <geom name="barrier58" class="barrier" pos="0 158 -5"/>
+      <geom name="barrier59" class="barrier" pos="0 159 -5"/>
+      <geom name="barrier60" class="barrier" pos="0 160 -5"/>
+      <geom name="barrier61" class="barrier" pos="0 161 -5"/>
+      <geom name="barrier62" class="barrier" pos="0 162 -5"/>
+      <geom name="barrier63" class="barrier" pos="0 163 -5"/>
+    </body>
   </worldbody>
+
+  <!-- Collision pairs (collision="predefined"): the soles on the floor, then
+       slots that src/cassie/step.c fills every step with the robot geoms
+       whose bounding spheres reach a placed box (MuJoCo 2.2 would otherwise
+       test every robot geom against every world geom each step). -->
+  <contact>
+    <pair geom1="left-sole" geom2="floor" condim="3" friction="1 1 0.005 0.0001 0.0001" solref="0.005 1"/>
+    <pair geom1="right-sole" geom2="floor" condim="3" friction="1 1 0.005 0.0001 0.0001" solref="0.005 1"/>
+    <pair geom1="pelvis" geom2="barrier0" condim="3" friction="1 1 0.005 0.0001 0.0001" solref="0.005 1"/>
+    <pair geom1="pelvis" geom2="barrier0" condim="3" friction="1 1 0.005 0.0001 0.0001" solref="0.005 1"/>
+    <pair geom1="pelvis" geom2="barrier0" condim="3" friction="1 1 0.005 0.0001 0.0001" solref="0.005 1"/>
+    <pair geom1="pelvis" geom2="barrier0" condim="3" friction="1 1 0.005 0.0001 0.0001" solref="0.005 1"/>
+    <pair geom1="pelvis" geom2="barrier0" condim="3" friction="1 1 0.005 0.0001 0.0001" solref="0.005 1"/>
+    <pair geom1="pelvis" geom2="barrier0" condim="3" friction="1 1 0.005 0.0001 0.0001" solref="0.005 1"/>
+    <pair geom1="pelvis" geom2="barrier0" condim="3" friction="1 1 0.005 0.0001 0.0001" solref="0.005 1"/>
+    <pair geom1="pelvis" geom2="barrier0" condim="3" friction="1 1 0.005 0.0001 0.0001" solref="0.005 1"/>
+    <pair geom1="pelvis" geom2="barrier0" condim="3" friction="1 1 0.005 0.0001 0.0001" solref="0.005 1"/>
+    <pair geom1="pelvis" geom2="barrier0" condim="3" friction="1 1 0.005 0.0001 0.0001" solref="0.005 1"/>
+    <pair geom1="pelvis" geom2="barrier0" condim="3" friction="1 1 0.005 0.0001 0.0001" solref="0.005 1"/>
+    <pair geom1="pelvis" geom2="barrier0" condim="3" friction="1 1 0.005 0.0001 0.0001" solref="0.005 1"/>
+    <pair geom1="pelvis" geom2="barrier0" condim="3" friction="1 1 0.005 0.0001 0.0001" solref="0.005 1"/>
+    <pair geom1="pelvis" geom2="barrier0" condim="3" friction="1 1 0.005 0.0001 0.0001" solref="0.005 1"/>
+    <pair geom1="pelvis" geom2="barrier0" condim="3" friction="1 1 0.005 0.0001 0.0001" solref="0.005 1"/>
+    <pair geom1="pelvis" geom2="barrier0" condim="3" friction="1 1 0.005 0.0001 0.0001" solref="0.005 1"/>
+    <pair geom1="pelvis" geom2="barrier0" condim="3" friction="1 1 0.005 0.0001 0.0001" solref="0.005 1"/>
+    <pair geom1="pelvis" geom2="barrier0" condim="3" friction="1 1 0.005 0.0001 0.0001" solref="0.005 1"/>
+    <pair geom1="pelvis" geom2="barrier0" condim="3" friction="1 1 0.005 0.0001 0.0001" solref="0.005 1"/>
+    <pair geom1="pelvis" geom2="barrier0" condim="3" friction="1 1 0.005 0.0001 0.0001" solref="0.005 1"/>
+    <pair geom1="pelvis" geom2="barrier0" condim="3" friction="1 1 0.005 0.0001 0.0001" solref="0.005 1"/>
+    <pair geom1="pelvis" geom2="barrier0" condim="3" friction="1 1 0.005 0.0001 0.0001" solref="0.005 1"/>
+    <pair geom1="pelvis" geom2="barrier0" condim="3" friction="1 1 0.005 0.0001 0.0001" solref="0.005 1"/>
+    <pair geom1="pelvis" geom2="barrier0" condim="3" friction="1 1 0.005 0.0001 0.0001" solref="0.005 1"/>
+    <pair geom1="pelvis" geom2="barrier0" condim="3" friction="1 1 0.005 0.0001 0.0001" solref="0.005 1"/>
+    <pair geom1="pelvis" geom2="barrier0" condim="3" friction="1 1 0.005 0.0001 0.0001" solref="0.005 1"/>
+    <pair geom1="pelvis" geom2="barrier0" condim="3" friction="1 1 0.005 0.0001 0.0001" solref="0.005 1"/>
+    <pair geom1="pelvis" geom2="barrier0" condim="3" friction="1 1 0.005 0.0001 0.0001" solref="0.005 1"/>
+    <pair geom1="pelvis" geom2="barrier0" condim="3" friction="1 1 0.005 0.0001 0.0001" solref="0.005 1"/>
+    <pair geom1="pelvis" geom2="barrier0" condim="3" friction="1 1 0.005 0.0001 0.0001" solref="0.005 1"/>
+    <pair geom1="pelvis" geom2="barrier0" condim="3" friction="1 1 0.005 0.0001 0.0001" solref="0.005 1"/>
+    <pair geom1="pelvis" geom2="barrier0" condim="3" friction="1 1 0.005 0.0001 0.0001" solref="0.005 1"/>
+    <pair geom1="pelvis" geom2="barrier0" condim="3" friction="1 1 0.005 0.0001 0.0001" solref="0.005 1"/>
+    <pair geom1="pelvis" geom2="barrier0" condim="3" friction="1 1 0.005 0.0001 0.0001" solref="0.005 1"/>
+    <pair geom1="pelvis" geom2="barrier0" condim="3" friction="1 1 0.005 0.0001 0.0001" solref="0.005 1"/>
+    <pair geom1="pelvis" geom2="barrier0" condim="3" friction="1 1 0.005 0.0001 0.0001" solref="0.005 1"/>
+    <pair geom1="pelvis" geom2="barrier0" condim="3" friction="1 1 0.005 0.0001 0.0001" solref="0.005 1"/>
+    <pair geom1="pelvis" geom2="barrier0" condim="3" friction="1 1 0.005 0.0001 0.0001" solref="0.005 1"/>
+    <pair geom1="pelvis" geom2="barrier0" condim="3" friction="1 1 0.005 0.0001 0.0001" solref="0.005 1"/>
+    <pair geom1="pelvis" geom2="barrier0" condim="3" friction="1 1 0.005 0.0001 0.0001" solref="0.005 1"/>
+    <pair geom1="pelvis" geom2="barrier0" condim="3" friction="1 1 0.005 0.0001 0.0001" solref="0.005 1"/>
+    <pair geom1="pelvis" geom2="barrier0" condim="3" friction="1 1 0.005 0.0001 0.0001" solref="0.005 1"/>
+    <pair geom1="pelvis" geom2="barrier0" condim="3" friction="1 1 0.005 0.0001 0.0001" solref="0.005 1"/>
+    <pair geom1="pelvis" geom2="barrier0" condim="3" friction="1 1 0.005 0.0001 0.0001" solref="0.005 1"/>
+    <pair geom1="pelvis" geom2="barrier0" condim="3" friction="1 1 0.005 0.0001 0.0001" solref="0.005 1"/>
+    <pair geom1="pelvis" geom2="barrier0" condim="3" friction="1 1 0.005 0.0001 0.0001" solref="0.005 1"/>
+    <pair geom1="pelvis" geom2="barrier0" condim="3" friction="1 1 0.005 0.0001 0.0001" solref="0.005 1"/>
+    <pair geom1="pelvis" geom2="barrier0" condim="3" friction="1 1 0.005 0.0001 0.0001" solref="0.005 1"/>
+    <pair geom1="pelvis" geom2="barrier0" condim="3" friction="1 1 0.005 0.0001 0.0001" solref="0.005 1"/>
+    <pair geom1="pelvis" geom2="barrier0" condim="3" friction="1 1 0.005 0.0001 0.0001" solref="0.005 1"/>
+    <pair geom1="pelvis" geom2="barrier0" condim="3" friction="1 1 0.005 0.0001 0.0001" solref="0.005 1"/>
+    <pair geom1="pelvis" geom2="barrier0" condim="3" friction="1 1 0.005 0.0001 0.0001" solref="0.005 1"/>
+    <pair geom1="pelvis" geom2="barrier0" condim="3" friction="1 1 0.005 0.0001 0.0001" solref="0.005 1"/>
+    <pair geom1="pelvis" geom2="barrier0" condim="3" friction="1 1 0.005 0.0001 0.0001" solref="0.005 1"/>
+    <pair geom1="pelvis" geom2="barrier0" condim="3" friction="1 1 0.005 0.0001 0.0001" solref="0.005 1"/>
+    <pair geom1="pelvis" geom2="barrier0" condim="3" friction="1 1 0.005 0.0001 0.0001" solref="0.005 1"/>
+    <pair geom1="pelvis" geom2="barrier0" condim="3" friction="1 1 0.005 0.0001 0.0001" solref="0.005 1"/>
+    <pair geom1="pelvis" geom2="barrier0" condim="3" friction="1 1 0.005 0.0001 0.0001" solref="0.005 1"/>
+    <pair geom1="pelvis" geom2="barrier0" condim="3" friction="1 1 0.005 0.0001 0.0001" solref="0.005 1"/>
+    <pair geom1="pelvis" geom2="barrier0" condim="3" friction="1 1 0.005 0.0001 0.0001" solref="0.005 1"/>
+    <pair geom1="pelvis" geom2="barrier0" condim="3" friction="1 1 0.005 0.0001 0.0001" solref="0.005 1"/>
+    <pair geom1="pelvis" geom2="barrier0" condim="3" friction="1 1 0.005 0.0001 0.0001" solref="0.005 1"/>
+    <pair geom1="pelvis" geom2="barrier0" condim="3" friction="1 1 0.005 0.0001 0.0001" solref="0.005 1"/>
+    <pair geom1="pelvis" geom2="barrier0" condim="3" friction="1 1 0.005 0.0001 0.0001" solref="0.005 1"/>
+  </contact>
 
   <!-- the achilles and plantar rods close onto the heel spring and the foot -->
   <equality>

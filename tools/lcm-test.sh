@@ -10,7 +10,7 @@
 #   restart   kill -9 of the planner mid-run, then a new planner
 #   load      the planner pinned to one core with a CPU-bound process on the
 #             same core (and again with --rt); reports deadlines met
-#   log       lcm-logger records a run; lcm-log-svg draws the same picture
+#   log       lcm-logger records a run; mcplan-log-svg draws the same picture
 #             as mcplan-run --svg
 #   spy       lcm-spy starts under xvfb with the types jar and finds our types
 #   all       lockstep, cassie, fuzz, restart, log, spy
@@ -117,12 +117,13 @@ cassie() {
 }
 
 fuzz() {
-  echo "fuzz: random and mutated messages on every channel, 100 a second"
+  echo "fuzz: random and mutated messages and the fuzz corpus on every channel, 100 a second"
   # Flat ground, so a fall (the controller's, not the transport's) cannot
   # end the run before the fuzzer has done its work.
   local WORLD="--domain biped2d --terrain flat --seed 7"
   start_planner "$tmp/planner.log" $WORLD --planner mcds --budget 10 --json
-  "$B/lcm-fuzz" --seconds 12 --rate 100 --seed 3 >"$tmp/fuzz.out" &
+  "$B/lcm-fuzz" --seconds 12 --rate 100 --seed 3 --corpus "$here/../tests/fuzz/corpus" \
+    >"$tmp/fuzz.out" &
   local fz=$!
   pids+=("$fz")
   sleep 0.5
@@ -192,7 +193,7 @@ restart() {
 }
 
 log() {
-  echo "log: lcm-logger records a lockstep run; lcm-log-svg draws mcplan-run's picture"
+  echo "log: lcm-logger records a lockstep run; mcplan-log-svg draws mcplan-run's picture"
   local plan="--planner mcds --budget 10"
   "$B/mcplan-run" $WORLD $plan --duration 9 --svg "$tmp/run.svg" >/dev/null || fail=1
   lcm-logger -q -f "$tmp/run.lcmlog" 2>/dev/null &
@@ -204,8 +205,8 @@ log() {
   sleep 0.3
   kill -INT "$logger"; wait "$logger"
   stop_planner "$planner"
-  "$B/lcm-log-svg" "$tmp/run.lcmlog" "$tmp/log.svg" | sed 's/^/  /'
-  check "lcm-log-svg wrote a picture" [ -s "$tmp/log.svg" ]
+  "$B/mcplan-log-svg" "$tmp/run.lcmlog" "$tmp/log.svg" | sed 's/^/  /'
+  check "mcplan-log-svg wrote a picture" [ -s "$tmp/log.svg" ]
   check "the picture from the log is mcplan-run's, byte for byte" cmp -s "$tmp/run.svg" "$tmp/log.svg"
 }
 
