@@ -218,7 +218,7 @@ void mcp_search_recheck(mcp_planner *p) {
   if (p->cand_first >= 0 && !(p->pool.node[p->cand_first].flags & MCP_NODE_TERMINAL))
     order[n++] = p->cand_first;
   for (int k = 0; k < p->n_cand; k++) order[n++] = p->cand[k];
-  int best = -1, best_falls = 0;
+  int best = -1, best_falls = 0, det_checked = 0;
   double best_r = 0.0;
   for (int c = 0; c < n; c++) {
     p->chk_len = mcp_tree_plan(p, order[c], p->chk_plan);
@@ -248,6 +248,7 @@ void mcp_search_recheck(mcp_planner *p) {
     }
     mcp_budget_settle(&p->budget, g, late ? g : spent);
     if (late) break;
+    det_checked |= order[c] == p->best_leaf;
     if (p->cfg.noise_rank == 0) {
       /* Falls first, then the model's own reward: a handful of samples
        * estimates how often a plan falls far better than its reward, and
@@ -270,6 +271,11 @@ void mcp_search_recheck(mcp_planner *p) {
     }
   }
   if (best < 0) return; /* nothing re-checked: the deterministic best */
+  /* The budget did not reach the deterministic best (large K, a small
+   * share): the samples cannot say it is worse, so it stands. */
+  if (p->best_leaf >= 0 && !(p->pool.node[p->best_leaf].flags & MCP_NODE_TERMINAL) &&
+      !det_checked)
+    return;
   p->best_leaf = best;
   p->best_reward = best_r;
   mcp_tree_sum_leaf_first(p, best, &p->best_f);
