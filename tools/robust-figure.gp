@@ -20,8 +20,8 @@ plot dir.'/uct.dat' using 1:2 with lines lc rgb '#777777' lw 2 dt 2 title 'UCT (
      dir.'/uct.dat' using 1:2:3:4 with yerrorbars lc rgb '#777777' pt 6 ps 0.5 notitle, \
      dir.'/mcds.dat' using 1:2 with lines lc rgb '#1f4fbf' lw 2 dt 2 title 'MCDS (paper)', \
      dir.'/mcds.dat' using 1:2:3:4 with yerrorbars lc rgb '#1f4fbf' pt 6 ps 0.5 notitle, \
-     dir.'/mcds2.dat' using ($1+0.04):2 with lines lc rgb '#1f4fbf' lw 2 title 'MCDS, 2 noise samples', \
-     dir.'/mcds2.dat' using ($1+0.04):2:3:4 with yerrorbars lc rgb '#1f4fbf' pt 7 ps 0.5 notitle, \
+     dir.'/mcds2.dat' using ($1+0.04):2 with lines lc rgb '#8e44ad' lw 2 title 'MCDS, 2 noise samples', \
+     dir.'/mcds2.dat' using ($1+0.04):2:3:4 with yerrorbars lc rgb '#8e44ad' pt 7 ps 0.5 notitle, \
      dir.'/sampling.dat' using ($1-0.04):2 with lines lc rgb '#c0392b' lw 2 title 'predictive sampling', \
      dir.'/sampling.dat' using ($1-0.04):2:3:4 with yerrorbars lc rgb '#c0392b' pt 5 ps 0.5 notitle
 set title 'velocity error of the successful trials (m/s)'
@@ -31,8 +31,8 @@ plot dir.'/uct.dat' using 1:5 with lines lc rgb '#777777' lw 2 dt 2 title 'UCT (
      dir.'/uct.dat' using 1:5:6:7 with yerrorbars lc rgb '#777777' pt 6 ps 0.5 notitle, \
      dir.'/mcds.dat' using 1:5 with lines lc rgb '#1f4fbf' lw 2 dt 2 title 'MCDS (paper)', \
      dir.'/mcds.dat' using 1:5:6:7 with yerrorbars lc rgb '#1f4fbf' pt 6 ps 0.5 notitle, \
-     dir.'/mcds2.dat' using ($1+0.04):5 with lines lc rgb '#1f4fbf' lw 2 title 'MCDS, 2 noise samples', \
-     dir.'/mcds2.dat' using ($1+0.04):5:6:7 with yerrorbars lc rgb '#1f4fbf' pt 7 ps 0.5 notitle, \
+     dir.'/mcds2.dat' using ($1+0.04):5 with lines lc rgb '#8e44ad' lw 2 title 'MCDS, 2 noise samples', \
+     dir.'/mcds2.dat' using ($1+0.04):5:6:7 with yerrorbars lc rgb '#8e44ad' pt 7 ps 0.5 notitle, \
      dir.'/sampling.dat' using ($1-0.04):5 with lines lc rgb '#c0392b' lw 2 title 'predictive sampling', \
      dir.'/sampling.dat' using ($1-0.04):5:6:7 with yerrorbars lc rgb '#c0392b' pt 5 ps 0.5 notitle
 unset multiplot
