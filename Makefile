@@ -63,7 +63,7 @@ include $(sort $(wildcard mk/*.mk))
 LIB_OBJ  := $(call obj,$(LIB_SRC)) $(GEN_SRC:%.c=%.o)
 APPS     := $(APP_SRC:src/apps/%.c=$(BUILD)/%)
 # Built for development, not installed (it reads private headers).
-NOINST_APPS := $(BUILD)/mcplan-cassie-walk
+NOINST_APPS := $(BUILD)/mcplan-cassie-walk $(BUILD)/mcplan-robot-agree
 TESTS    := $(TEST_SRC:tests/%.c=$(BUILD)/tests/%)
 SUP_OBJ  := $(call obj,$(SUP_SRC))
 # Tests count allocations by wrapping the allocator (tests/support/alloc.c).
@@ -104,7 +104,7 @@ LINK    = $(CC) $(SANFLAGS) $(LDFLAGS) $(WORLDS) $(filter %.o,$^) $(filter %.a,$
 
 # What each program links. A new program must be added to one list (make
 # says "No rule" otherwise).
-CASSIE_APPS := run experiment bench cassie-walk
+CASSIE_APPS := run experiment bench cassie-walk robot-agree
 LCM_APPS    := planner sim log-svg
 $(CASSIE_APPS:%=$(BUILD)/mcplan-%): $(BUILD)/mcplan-%: $(BUILD)/obj/src/apps/mcplan-%.o \
                                     $(LIB_CASSIE) $(LIB_CORE)
@@ -119,8 +119,9 @@ $(BUILD)/mcplan-frames: $(BUILD)/obj/src/apps/mcplan-frames.o $(LIB_FRAMES) \
 # Tests link what they test: the core's tests link libmcplan-core alone, so
 # that the core building without MuJoCo and LCM is checked on every build.
 CASSIE_TESTS := $(filter $(BUILD)/tests/test_cassie_% $(BUILD)/tests/test_planner_threads \
-                  $(BUILD)/tests/test_episode,$(TESTS))
-LCM_TESTS    := $(filter $(BUILD)/tests/test_lcm_% $(BUILD)/tests/test_noalloc,$(TESTS))
+                  $(BUILD)/tests/test_episode $(BUILD)/tests/test_world_terrain,$(TESTS))
+LCM_TESTS    := $(filter $(BUILD)/tests/test_lcm_% $(BUILD)/tests/test_noalloc \
+                  $(BUILD)/tests/test_spy_plan,$(TESTS))
 FRAMES_TESTS := $(filter $(BUILD)/tests/test_frames,$(TESTS))
 # (mk/fuzz.mk links its replays, build/tests/fuzz/, itself.)
 CORE_TESTS   := $(filter-out $(CASSIE_TESTS) $(LCM_TESTS) $(FRAMES_TESTS) \
@@ -185,7 +186,9 @@ install: all
 	install -m 644 include/mcplan/*.h $(DESTDIR)$(PREFIX)/include/mcplan/
 	install -m 644 $(INSTALL_PC:%=$(BUILD)/pkgconfig/%.pc) $(DESTDIR)$(PREFIX)/lib/pkgconfig/
 	install -m 755 $(filter-out $(NOINST_APPS),$(APPS)) $(DESTDIR)$(PREFIX)/bin/
-	$(if $(wildcard models/*),install -m 644 $(wildcard models/*) $(DESTDIR)$(PREFIX)/share/mcplan/models/)
+	$(if $(wildcard models/*.*),install -m 644 $(wildcard models/*.*) $(DESTDIR)$(PREFIX)/share/mcplan/models/)
+	$(if $(wildcard models/worlds/*),install -d $(DESTDIR)$(PREFIX)/share/mcplan/models/worlds && \
+	  install -m 644 $(wildcard models/worlds/*) $(DESTDIR)$(PREFIX)/share/mcplan/models/worlds/)
 
 # Also removes what earlier versions installed (libmcplan.a).
 uninstall:

@@ -105,11 +105,28 @@ struct cas_world {
 /* "flat", "course" or "field" -> CAS_TERRAIN_*, or -1. */
 int cas_terrain_parse(const char *name);
 
+/* The field's success rule asks for progress as well as staying upright:
+ * at least this share of the goal distance (goal speed x time) along +x.
+ * Upright alone is not enough there: holding a turn walks circles around
+ * the start, touching nothing, on some layouts. */
+#define CAS_FIELD_PROGRESS 0.5
+/* Whether a trial that ran its whole duration succeeded, from what it
+ * accumulated (`acc`: terminal, time, progress): upright; on the field
+ * also progress >= CAS_FIELD_PROGRESS * goal speed * time. The course
+ * and flat ground ask only for upright (their figures were made so). */
+int cas_trial_success(const cas_world *w, const mcp_features *acc);
+
 /* Load the model, place the course (terrain_kind, seed), build the default
  * context. Returns MCP_OK, or an MCP_ERR_* code with a reason in `why`.
  * The world must stay where it is afterwards (contexts point to it). */
 int cas_world_init(cas_world *w, const char *model_path, int terrain_kind,
                    uint64_t seed, char *why, size_t n);
+/* The same on a given box list (a terrain file, an obstacle message):
+ * up to the model's CAS_MAX_BARRIERS reserved box geoms, placed as the
+ * field's are (terrain CAS_TERRAIN_FIELD, seed 0). */
+int cas_world_init_boxes(cas_world *w, const char *model_path,
+                         const cas_barrier *boxes, int n_boxes, char *why,
+                         size_t n);
 void cas_world_free(cas_world *w);
 
 /* Change the simulation timestep and run the controller every
@@ -159,6 +176,46 @@ double cas_realtime_factor(cas_world *w, double seconds);
 
 /* Nonzero when the state's robot touches a barrier now (tests, pictures). */
 int cas_touching_barrier(cas_ctx *c, const void *state);
+
+/* ---- Portable state (include/mcplan/portable.h, docs/lcm.md) -------------
+ *
+ * q = MuJoCo qpos (35) and v = qvel (32) in the order of models/cassie.xml
+ * (cas_portable_coord_name names each), t = MuJoCo time, push and
+ * push_left the pending push (cas_state_push). The controller's memory:
+ *   0 t_step s into the current step      1 period s of this step
+ *   2..4 cmd: filtered vx, vy (m/s), yaw rate (rad/s) commands
+ *   5 yaw_des integrated heading target, rad
+ *   6, 7 verr_int: integral of the velocity error, heading frame, m
+ *   8..10 swing0: the swing foot's position at lift-off, world, m
+ *   11 stance: 0 left foot, 1 right     12 tick: timesteps since the last
+ *   controller update (0 at the default rates)
+ *   13..22 ctrl: the motor torques held (actuator order), N m (optional)
+ * nmem is 13 or 23. What the import recomputes: MuJoCo's warm-start
+ * accelerations (from the pose, see src/cassie/portable.c) and, with nmem
+ * 13, the held torques (zero; rewritten before the next step whenever
+ * tick is 0). */
+#define CAS_PORT_MEM_MIN 13
+#define CAS_PORT_MEM_FULL 23
+
+struct mcp_portable;
+/* Everything but the warm start (nmem 23). */
+int cas_portable_export(const cas_ctx *c, const void *state,
+                        struct mcp_portable *p);
+/* A snapshot from `p` alone, using c's mjData as scratch: MCP_OK, or
+ * MCP_ERR_STATE (wrong layout or counts, NaN or infinite values, a
+ * quaternion that is not one, a stance other than 0 / 1, a tick out of
+ * range, a negative push time or period, or values no Cassie state has:
+ * the pelvis beyond 10 km or 100 m up, a hinge beyond two turns, a rate
+ * beyond 1000, memory beyond 1e4, a push beyond 1e5 N); `state` is
+ * untouched then. */
+int cas_portable_import(cas_ctx *c, const struct mcp_portable *p, void *state);
+/* Name of qpos (vel 0) or qvel (vel 1) entry k: the joint's name, with
+ * .x .y .z .qw .qx .qy .qz (free joint position), .vx .. .wz (its
+ * velocity), .qw .. .qz / .wx .. .wz (ball joints). */
+int cas_portable_coord_name(const cas_world *w, int k, int vel, char *buf,
+                            size_t n);
+/* Name of mem[k]; NULL out of range. */
+const char *cas_portable_mem_name(int k);
 
 #ifdef __cplusplus
 }

@@ -63,6 +63,21 @@ const mcp_world_kind *mcp_world_kind_of(const mcp_world *w);
 const mcp_world_kind *const *mcp_world_kinds(void);
 const mcp_world_kind *mcp_world_kind_find(const char *name);
 mcp_world *mcp_world_create(const mcp_world_cfg *cfg, char *why, size_t why_len);
+/* The same on given terrain data (a terrain file, a terrain message;
+ * include/mcplan/terrain_file.h), not a generator's: cfg->terrain is then
+ * only a label ("file" if NULL) and terrain_seed unused. biped2d walks on
+ * the platforms (one must be under the start, x = 0; no boxes); Cassie
+ * collides with the boxes on its flat floor (no platforms, or one at z =
+ * 0). `terrain` NULL: the generator, as mcp_world_create. The data is
+ * copied. */
+struct mtf_terrain;
+mcp_world *mcp_world_create_on(const mcp_world_cfg *cfg,
+                               const struct mtf_terrain *terrain, char *why,
+                               size_t why_len);
+mcp_world *mcp_world_open_on(const mcp_world_kind *kind,
+                             const mcp_world_cfg *cfg,
+                             const struct mtf_terrain *terrain, char *why,
+                             size_t why_len);
 /* The domain, for planners and episodes. */
 const mcp_domain *mcp_world_domain(const mcp_world *w);
 /* The standard start state into `state` (domain state_size bytes). */
@@ -71,6 +86,10 @@ void mcp_world_start(const mcp_world *w, void *state);
  * maps world metres to SVG units: u = (x - x0) * scale, v = (ztop - z) * scale. */
 void mcp_world_svg_terrain(const mcp_world *w, FILE *f, double x0, double x1,
                            double ztop, double scale);
+/* Whether an episode that ran its whole duration, accumulating `acc`,
+ * succeeded: it did not end terminal and met the world's own rule, if it
+ * has one (Cassie's field: progress, cas_trial_success). */
+int mcp_world_success(const mcp_world *w, const mcp_features *acc);
 /* Ground height under x (for pictures and summaries); NAN over a gap. */
 double mcp_world_ground(const mcp_world *w, double x);
 /* The terrain kind's name the world was built with (the domain's default,
@@ -82,6 +101,24 @@ const char *mcp_world_terrain(const mcp_world *w);
  * before mcp_world_domain's domain is given to a planner. Returns MCP_OK
  * or MCP_ERR_CONFIG (threads out of range) / MCP_ERR_SIZE (memory). */
 int mcp_world_threads(mcp_world *w, int threads);
+
+/* The world's terrain as data (include/mcplan/terrain_file.h): biped2d
+ * its platforms, Cassie its floor (one platform at z = 0) and its boxes.
+ * What the terrain message carries and --save-terrain writes. Returns
+ * MCP_OK, or MCP_ERR_SIZE if it does not fit the lists. */
+int mcp_world_terrain_data(const mcp_world *w, struct mtf_terrain *out);
+
+/* The portable state (include/mcplan/portable.h) of a domain state, and a
+ * domain state built from a portable one alone (what the import cannot
+ * know it recomputes: see the domain's *_portable_import). Both return
+ * MCP_OK or an MCP_ERR_* code (MCP_ERR_STATE: not a state of this world).
+ * Import uses the world's default context as scratch (Cassie): call it
+ * from the thread that owns the world, never while a planner searches. */
+struct mcp_portable;
+int mcp_world_export(const mcp_world *w, const void *state,
+                     struct mcp_portable *out);
+int mcp_world_import(const mcp_world *w, const struct mcp_portable *p,
+                     void *state);
 
 /* The monotonic wall clock (CLOCK_MONOTONIC), as an mcp_clock. */
 mcp_clock mcp_clock_monotonic(void);
@@ -119,7 +156,8 @@ void mcp_episode_cfg_default(mcp_episode_cfg *cfg);
 typedef void (*mcp_cycle_cb)(void *user, int cycle, const mcp_obs *obs,
                              int action, const mcp_cycle_stats *stats);
 typedef struct mcp_episode_result {
-  int success;            /* upright for the whole duration */
+  int success;            /* upright for the whole duration and the
+                             world's rule met (mcp_world_success) */
   double fell_at;         /* s, or a negative number if it did not fall */
   double duration;        /* s simulated */
   double distance;        /* m along the goal direction */

@@ -12,24 +12,7 @@
 #include "cassie/step.h"
 #include "mcplan/cassie.h"
 
-/* Sizes of models/cassie.xml; a model that differs is refused at init so
- * that the snapshot stays plain fixed-size bytes. The model has no
- * activation states (na == 0), so `act` needs no room. */
-enum { CAS_NQ = 35, CAS_NV = 32, CAS_NU = 10 };
-
-/* One snapshot. Plain bytes: planners memcpy it. */
-typedef struct cas_state {
-  double time;
-  double qpos[CAS_NQ];
-  double qvel[CAS_NV];
-  double qacc_warmstart[CAS_NV];
-  double ctrl[CAS_NU];
-  double push[3];        /* external force on the pelvis, N */
-  double push_left;      /* s it still acts */
-  cas_ctrl_state cs;
-  int tick;              /* timesteps since the last controller update */
-  int terminal;
-} cas_state;
+#include "cassie/state.h"
 
 static const double CAS_CYCLE = 0.3;
 static const double CAS_GOAL_SPEED = 0.6;
@@ -40,6 +23,12 @@ int cas_terrain_parse(const char *name) {
   if (!strcmp(name, "course")) return CAS_TERRAIN_COURSE;
   if (!strcmp(name, "field")) return CAS_TERRAIN_FIELD;
   return -1;
+}
+
+int cas_trial_success(const cas_world *w, const mcp_features *acc) {
+  if (acc->terminal) return 0;
+  if (w->terrain != CAS_TERRAIN_FIELD) return 1;
+  return acc->progress >= CAS_FIELD_PROGRESS * CAS_GOAL_SPEED * acc->time - 1e-9;
 }
 
 size_t cas_state_size(void) { return sizeof(cas_state); }
@@ -73,8 +62,27 @@ static int fail(char *why, size_t n, int err, const char *msg) {
   return err;
 }
 
+/* Both entries: a layout from the seed (boxes NULL) or the given boxes. */
+static int init(cas_world *w, const char *model_path, int terrain_kind,
+                uint64_t seed, const cas_barrier *boxes, int n_boxes, char *why,
+                size_t n);
+
 int cas_world_init(cas_world *w, const char *model_path, int terrain_kind,
                    uint64_t seed, char *why, size_t n) {
+  return init(w, model_path, terrain_kind, seed, NULL, 0, why, n);
+}
+
+int cas_world_init_boxes(cas_world *w, const char *model_path,
+                         const cas_barrier *boxes, int n_boxes, char *why,
+                         size_t n) {
+  if (n_boxes < 0 || (n_boxes > 0 && !boxes))
+    return fail(why, n, MCP_ERR_ARG, "no box list");
+  return init(w, model_path, CAS_TERRAIN_FIELD, 0, boxes, n_boxes, why, n);
+}
+
+static int init(cas_world *w, const char *model_path, int terrain_kind,
+                uint64_t seed, const cas_barrier *boxes, int n_boxes, char *why,
+                size_t n) {
   if (!w || !model_path) return fail(why, n, MCP_ERR_ARG, "no world or model path");
   memset(w, 0, sizeof *w);
   cas_guard_install();
@@ -114,10 +122,22 @@ int cas_world_init(cas_world *w, const char *model_path, int terrain_kind,
     if (mj_name2id(m, mjOBJ_GEOM, name) != w->barrier_geom0 + i) break;
     pool++;
   }
-  w->n_barriers = terrain_kind == CAS_TERRAIN_COURSE  ? cas_course_layout(seed, w->barrier, pool)
-                  : terrain_kind == CAS_TERRAIN_FIELD ? cas_field_layout(seed, w->barrier, pool)
-                                                      : 0;
-  if (terrain_kind == CAS_TERRAIN_FIELD && w->n_barriers == 0) {
+  if (boxes) {
+    /* A list from outside (a terrain file or message): as it is. */
+    if (n_boxes > pool) {
+      if (why && n)
+        snprintf(why, n, "cassie: %d boxes, but the model reserves %d box geoms",
+                 n_boxes, pool);
+      goto bad;
+    }
+    memcpy(w->barrier, boxes, sizeof *boxes * (size_t)n_boxes);
+    w->n_barriers = n_boxes;
+  } else {
+    w->n_barriers = terrain_kind == CAS_TERRAIN_COURSE  ? cas_course_layout(seed, w->barrier, pool)
+                    : terrain_kind == CAS_TERRAIN_FIELD ? cas_field_layout(seed, w->barrier, pool)
+                                                        : 0;
+  }
+  if (!boxes && terrain_kind == CAS_TERRAIN_FIELD && w->n_barriers == 0) {
     fail(why, n, rc, "cassie field: the model has too few box geoms, or no passable layout");
     goto bad;
   }

@@ -7,7 +7,10 @@
 #include <string.h>
 
 #include "lcm/io.h"
+#include "lcm/plan.h"
+#include "lcm/robot.h"
 #include "lcm/terrain.h"
+#include "mcplan/report.h"
 #include "mcplan/runtime.h"
 
 /* Stale states of consecutive cycles after which the world is taken to have
@@ -54,6 +57,10 @@ struct mlcm_pnode {
   mcplan_terrain_t in_terrain, own_terrain;
   mcplan_action_cmd_t out_action;
   mcplan_planner_status_t out_status;
+  mcplan_planner_plan_t out_plan;
+  const void *plan_states[MCPLAN_PLANNER_PLAN_T_MAX_POINTS];
+  FILE *trace_plan; /* --trace-plan, buffered in trace_buf */
+  char *trace_buf;
   uint8_t *enc;
   int enc_size;
 };
@@ -82,14 +89,15 @@ static void *alloc_aligned(size_t n) {
   return aligned_alloc(64, (n + 63) / 64 * 64);
 }
 
-/* World, planner and state buffers for the flags' world (src NULL) or the
- * one a terrain message describes; the old ones are kept until the new ones
- * exist. */
+/* World, planner and state buffers for the flags' world (src NULL: the
+ * flags' generator or --terrain-file) or the lists a terrain message
+ * carries; the old ones are kept until the new ones exist. */
 static int build_model(mlcm_pnode *n, const mlcm_terrain_src *src,
                        char *why, size_t why_len) {
   mcp_opts o = n->cfg.opts;
   if (src) mlcm_terrain_world_cfg(src, &o.world);
-  mcp_world *w = mcp_world_create(&o.world, why, why_len);
+  mcp_world *w = mcp_world_create_on(&o.world, src ? &src->data : o.terrain_data,
+                                     why, why_len);
   if (!w) return -1;
   /* One context per planner thread (Cassie: its own mjData each). */
   if (mcp_world_threads(w, o.planner.threads) != MCP_OK) {
@@ -166,7 +174,9 @@ static void on_state(const lcm_recv_buf_t *rb, const char *ch, void *user) {
   mlcm_pnode *n = user;
   mcplan_robot_state_t *m = &n->in_state;
   int r = mlcm_state_parse(rb->data, (int)rb->data_size, m);
-  if (r == MLCM_ACCEPT) r = mlcm_state_check(m, n->dom, n->terrain_id, n->scratch);
+  if (r == MLCM_ACCEPT)
+    r = mlcm_state_check_world(m, n->world, n->terrain_id, n->cfg.portable_only,
+                               n->scratch);
   if (r != MLCM_ACCEPT) {
     n->counts.rejected[MLCM_REJ_SLOT(r)]++;
     /* Say once why a world's states do not fit, not once a cycle. */
@@ -175,9 +185,9 @@ static void on_state(const lcm_recv_buf_t *rb, const char *ch, void *user) {
       mlcm_name_get(m->domain, dom);
       say(n, 0, "rejecting states of %s (%d-byte states, "
               "terrain %016llx): the model is %s (%zu bytes, %s terrain "
-              "%016llx); start the planner with the world's --domain, "
-              "--terrain and --terrain-seed, or let it hear the terrain "
-              "message", dom, (int)m->state_size,
+              "%016llx); start the planner with the world's --domain "
+              "(and --terrain-file or --terrain and --terrain-seed), or let "
+              "it hear the terrain message", dom, (int)m->state_size,
               (unsigned long long)m->terrain_id, n->dom->name,
               n->dom->state_size, n->kind, (unsigned long long)n->terrain_id);
       n->warned_domain = 1;
@@ -225,6 +235,8 @@ static void on_state(const lcm_recv_buf_t *rb, const char *ch, void *user) {
   }
   n->stale_streak = 0;
   n->last_cycle = m->cycle;
+  if (n->cfg.portable_only || m->state_size != (int32_t)n->dom->state_size)
+    n->counts.from_portable++;
   n->last_t = m->t;
   memcpy(n->pending, n->scratch, n->dom->state_size);
   n->pending_cycle = m->cycle;
@@ -254,8 +266,10 @@ static void on_terrain(const lcm_recv_buf_t *rb, const char *ch, void *user) {
 
 static void rebuild(mlcm_pnode *n) {
   char why[256];
-  say(n, 0, "the world announces %s terrain seed %llu; "
-          "rebuilding the model", n->want.kind, (unsigned long long)n->want.seed);
+  say(n, 0, "the world announces a terrain of %d platforms and %d boxes "
+          "(labelled %s, seed %llu); rebuilding the model on it",
+          n->want.data.n_platforms, n->want.data.n_boxes,
+          n->want.kind[0] ? n->want.kind : "-", (unsigned long long)n->want.seed);
   if (build_model(n, &n->want, why, sizeof why)) {
     say(n, 0, "cannot build that terrain: %s", why);
     n->failed_id = n->want.id;
@@ -293,6 +307,18 @@ mlcm_pnode *mlcm_pnode_create(const mlcm_pnode_cfg *cfg, lcm_t *lcm,
     free(n);
     return NULL;
   }
+  if (cfg->opts.trace_plan) {
+    /* Its buffer now, so writing it later allocates nothing. */
+    n->trace_plan = fopen(cfg->opts.trace_plan, "w");
+    n->trace_buf = malloc(1 << 16);
+    if (!n->trace_plan || !n->trace_buf ||
+        setvbuf(n->trace_plan, n->trace_buf, _IOFBF, 1 << 16)) {
+      snprintf(why, why_len, "cannot write %s", cfg->opts.trace_plan);
+      mlcm_pnode_free(n);
+      return NULL;
+    }
+    mcp_report_plan_header(n->trace_plan);
+  }
   n->sub_state = lcm_subscribe(lcm, cfg->lcm.ch_state, on_state, n);
   n->sub_terrain = lcm_subscribe(lcm, cfg->lcm.ch_terrain, on_terrain, n);
   if (!n->sub_state || !n->sub_terrain) {
@@ -309,6 +335,8 @@ void mlcm_pnode_free(mlcm_pnode *n) {
   if (n->sub_state) lcm_unsubscribe(n->lcm, n->sub_state);
   if (n->sub_terrain) lcm_unsubscribe(n->lcm, n->sub_terrain);
   if (n->planner) mcp_planner_free(n->planner);
+  if (n->trace_plan) fclose(n->trace_plan);
+  free(n->trace_buf);
   free(n->pbuf);
   free(n->pending);
   free(n->scratch);
@@ -370,6 +398,20 @@ static int plan_pending(mlcm_pnode *n) {
                    &n->counts);
   publish_encoded(n, n->cfg.lcm.ch_status,
                   mcplan_planner_status_t_encode(n->enc, 0, n->enc_size, &n->out_status));
+  /* For people: the best plan's path, from the states the search holds. */
+  int ns = mcp_planner_plan_states(n->planner, st.best_plan, st.best_len,
+                                   n->plan_states, MCPLAN_PLANNER_PLAN_T_MAX_POINTS);
+  mlcm_plan_src src = {n->dom, &n->pcfg, n->run_id, n->terrain_id,
+                       n->pending_cycle, n->pending, n->pending_exec, action,
+                       &st, n->plan_states, ns, wall, met};
+  mlcm_plan_fill(&n->out_plan, &src);
+  publish_encoded(n, n->cfg.lcm.ch_plan,
+                  mcplan_planner_plan_t_encode(n->enc, 0, n->enc_size, &n->out_plan));
+  if (n->trace_plan) {
+    mcp_report_plan_rows(n->trace_plan, n->dom, n->pending_cycle, n->pending_exec,
+                         &st, n->plan_states, ns);
+    fflush(n->trace_plan);
+  }
   if (n->cfg.verbose)
     say(n, 1, "cycle %d: %s -> %s, %.1f sim s, %d rollouts, %.2f ms%s",
             n->pending_cycle, n->dom->action_names[n->pending_exec],

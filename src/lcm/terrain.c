@@ -4,6 +4,8 @@
 #include <string.h>
 
 #include "lcm/msg.h"
+#include "lcm/robot.h"
+#include "mcplan/terrain_file.h"
 
 /* Same level (or the same gap) at both points. */
 static int same(double a, double b) {
@@ -64,26 +66,59 @@ static uint64_t fnv(uint64_t h, uint64_t v) {
   return h;
 }
 
+/* The exact bits of a coordinate (-0 counts as 0). */
+static uint64_t bits(double v) {
+  if (v == 0) v = 0;
+  uint64_t u;
+  memcpy(&u, &v, sizeof u);
+  return u;
+}
+
 int64_t mlcm_terrain_id(const mcplan_terrain_t *m) {
   uint64_t h = 1469598103934665603ULL;
   for (int i = 0; i < 16; i++) h = fnv(h, m->domain[i]);
-  for (int i = 0; i < 16; i++) h = fnv(h, m->kind[i]);
-  h = fnv(h, (uint64_t)m->terrain_seed);
   int n = m->n_platforms < 0 ? 0 : m->n_platforms > MCPLAN_TERRAIN_T_MAX_PLATFORMS
                                         ? MCPLAN_TERRAIN_T_MAX_PLATFORMS : m->n_platforms;
   h = fnv(h, (uint64_t)n);
   for (int i = 0; i < n; i++) {
-    h = fnv(h, (uint64_t)llround(m->x0[i] * 1e4));
-    h = fnv(h, (uint64_t)llround(m->x1[i] * 1e4));
-    h = fnv(h, (uint64_t)llround(m->z[i] * 1e4));
+    h = fnv(h, bits(m->x0[i]));
+    h = fnv(h, bits(m->x1[i]));
+    h = fnv(h, bits(m->z[i]));
+  }
+  int nb = m->n_boxes < 0 ? 0 : m->n_boxes > MCPLAN_TERRAIN_T_MAX_BOXES
+                                    ? MCPLAN_TERRAIN_T_MAX_BOXES : m->n_boxes;
+  h = fnv(h, (uint64_t)nb);
+  for (int i = 0; i < nb; i++) {
+    const double v[6] = {m->box_x[i], m->box_y[i], m->box_yaw[i],
+                         m->box_hx[i], m->box_hy[i], m->box_hz[i]};
+    for (int k = 0; k < 6; k++) h = fnv(h, bits(v[k]));
   }
   return h ? (int64_t)h : 1;
 }
 
+int64_t mlcm_terrain_fill_data(mcplan_terrain_t *m, const char *domain,
+                               double cycle, const mtf_terrain *t,
+                               const char *kind, uint64_t seed, int64_t run_id) {
+  memset(m, 0, sizeof *m);
+  m->utime = mlcm_utime_now();
+  m->run_id = run_id;
+  mlcm_name_put(m->domain, domain);
+  mlcm_name_put(m->kind, kind);
+  m->terrain_seed = (int64_t)seed;
+  m->cycle = cycle;
+  mlcm_terrain_put(m, t);
+  m->terrain_id = mlcm_terrain_id(m);
+  return m->terrain_id;
+}
+
 int64_t mlcm_terrain_fill(mcplan_terrain_t *m, const mcp_world *w,
                           const char *kind, uint64_t seed, int64_t run_id) {
-  memset(m, 0, sizeof *m);
   const mcp_domain *d = mcp_world_domain(w);
+  mtf_terrain t;
+  if (mcp_world_terrain_data(w, &t) == MCP_OK)
+    return mlcm_terrain_fill_data(m, d->name, d->cycle, &t, kind, seed, run_id);
+  /* A world that cannot list its terrain: its ground profile, scanned. */
+  memset(m, 0, sizeof *m);
   m->utime = mlcm_utime_now();
   m->run_id = run_id;
   mlcm_name_put(m->domain, d->name);
@@ -101,10 +136,22 @@ int mlcm_terrain_check(const mcplan_terrain_t *m) {
     return MLCM_REJ_VALUE;
   if (!isfinite(m->cycle) || !(m->cycle > 0) || m->run_id == 0)
     return MLCM_REJ_VALUE;
+  if (m->n_boxes < 0 || m->n_boxes > MCPLAN_TERRAIN_T_MAX_BOXES)
+    return MLCM_REJ_VALUE;
+  /* The rules of a terrain file (mtf_check), on the message in place. */
   for (int i = 0; i < m->n_platforms; i++) {
     if (!isfinite(m->x0[i]) || !isfinite(m->x1[i]) || !isfinite(m->z[i]) ||
+        fabs(m->x0[i]) > MTF_MAX_COORD || fabs(m->x1[i]) > MTF_MAX_COORD ||
+        fabs(m->z[i]) > MTF_MAX_COORD ||
         !(m->x0[i] < m->x1[i]) || (i > 0 && m->x0[i] < m->x1[i - 1]))
       return MLCM_REJ_VALUE;
+  }
+  for (int i = 0; i < m->n_boxes; i++) {
+    const double v[6] = {m->box_x[i], m->box_y[i], m->box_yaw[i],
+                         m->box_hx[i], m->box_hy[i], m->box_hz[i]};
+    for (int k = 0; k < 6; k++)
+      if (!isfinite(v[k]) || fabs(v[k]) > MTF_MAX_COORD || (k >= 3 && !(v[k] > 0)))
+        return MLCM_REJ_VALUE;
   }
   if (mlcm_terrain_id(m) != m->terrain_id)
     return MLCM_REJ_VALUE;
@@ -123,9 +170,11 @@ void mlcm_terrain_source(const mcplan_terrain_t *m, mlcm_terrain_src *src) {
   mlcm_name_get(m->kind, src->kind);
   src->seed = (uint64_t)m->terrain_seed;
   src->id = m->terrain_id;
+  /* Checked by mlcm_terrain_accept already: this cannot fail then. */
+  if (mlcm_terrain_get(m, &src->data) != MLCM_ACCEPT) src->data.n_platforms = 0;
 }
 
 void mlcm_terrain_world_cfg(const mlcm_terrain_src *src, mcp_world_cfg *wc) {
-  wc->terrain = src->kind;
+  wc->terrain = src->kind[0] ? src->kind : NULL;
   wc->terrain_seed = src->seed;
 }

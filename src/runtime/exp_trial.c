@@ -6,6 +6,7 @@
 #include <string.h>
 
 #include "mcplan/experiment.h"
+#include "mcplan/terrain_file.h"
 #include "mcplan/opts.h"
 #include "mcplan/runtime.h"
 
@@ -51,10 +52,12 @@ static int prepare(mcp_exp_trial *r, const mcp_exp_config *c, uint64_t ts,
   o->world.terrain = c->terrain;
   o->world.terrain_seed = ts;
   o->world.model = r->spec->model;
-  /* Trials of one terrain are adjacent units: build its world once. */
-  if (!r->world || strcmp(r->terrain, c->terrain) || r->terrain_seed != ts) {
+  /* Trials of one terrain are adjacent units: build its world once (a
+   * terrain file's once for all). */
+  const mtf_terrain *data = r->spec->terrain_data;
+  if (!r->world || strcmp(r->terrain, c->terrain) || (!data && r->terrain_seed != ts)) {
     mcp_world_free(r->world);
-    r->world = mcp_world_create(&o->world, why, wn);
+    r->world = mcp_world_create_on(&o->world, data, why, wn);
     if (!r->world) return MCP_ERR_CONFIG;
     snprintf(r->terrain, sizeof r->terrain, "%s", c->terrain);
     r->terrain_seed = ts;
@@ -126,8 +129,9 @@ int mcp_exp_trial_run(mcp_exp_trial *r, const mcp_exp_config *c, long trial,
   }
   row->success = res.success;
   row->fell_at = res.fell_at >= 0 ? res.fell_at : NAN;
-  /* A row is success xor fell_at; an episode cut short without a fall
-   * (it cannot happen today) would be a fall at its end. */
+  /* A row is success xor fell_at; an episode that failed without a fall
+   * (upright but short of the world's rule: Cassie's field asks for
+   * progress) counts as failed at its end. */
   if (!res.success && isnan(row->fell_at)) row->fell_at = res.duration;
   row->rms_velocity_error = res.rms_velocity_error;
   row->distance = res.distance;

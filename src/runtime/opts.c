@@ -6,6 +6,8 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "mcplan/terrain_file.h"
+
 /* Seed streams: a run's --seed feeds independent generators, so adding
  * noise does not change the planner's random choices and vice versa. */
 enum { STREAM_PLANNER = 1, STREAM_NOISE = 2 };
@@ -97,8 +99,9 @@ int mcp_opts_parse_one(mcp_opts *o, int argc, char **argv, int *i,
       "--domain", "--terrain", "--terrain-seed", "--model", "--planner",
       "--horizon", "--budget", "--cp", "--deadline-ms", "--nodes", "--seed",
       "--action", "--duration", "--noise", "--trace", "--svg", "--threads",
-      "--batch", "--noise-samples", "--plan-noise", "--uct-choice",
-      "--samples", "--sample-p", "--noise-share", "--noise-window", "--noise-rank", NULL};
+      "--batch", "--terrain-file", "--trace-plan", "--noise-samples", "--plan-noise",
+      "--uct-choice", "--samples", "--sample-p", "--noise-share", "--noise-window",
+      "--noise-rank", NULL};
   int known = 0;
   for (int k = 0; with_value[k]; k++) known |= !strcmp(f, with_value[k]);
   if (!known) return 0;
@@ -115,6 +118,12 @@ int mcp_opts_parse_one(mcp_opts *o, int argc, char **argv, int *i,
     o->world.terrain = v;
   } else if (!strcmp(f, "--terrain-seed")) {
     if (seed(err, n, f, v, &o->world.terrain_seed)) return -1;
+  } else if (!strcmp(f, "--terrain-file")) {
+    /* Read now, so a bad line stops the program before anything runs. */
+    static mtf_terrain file_terrain;
+    if (mtf_load(v, &file_terrain, err, n) != MCP_OK) return -1;
+    o->terrain_file = v;
+    o->terrain_data = &file_terrain;
   } else if (!strcmp(f, "--model")) {
     o->world.model = v;
   } else if (!strcmp(f, "--planner")) {
@@ -181,6 +190,8 @@ int mcp_opts_parse_one(mcp_opts *o, int argc, char **argv, int *i,
       return bad(err, n, f, v, "a probability in [0, 1]");
   } else if (!strcmp(f, "--trace")) {
     o->trace = v;
+  } else if (!strcmp(f, "--trace-plan")) {
+    o->trace_plan = v;
   } else if (!strcmp(f, "--svg")) {
     o->svg = v;
   }
@@ -258,6 +269,8 @@ const char *mcp_opts_usage(void) {
       "  --domain biped2d|cassie   robot model (biped2d)\n"
       "  --terrain KIND            biped2d: flat|steps|gaps (gaps), cassie: flat|course|field (course)\n"
       "  --terrain-seed N          terrain layout seed (1)\n"
+      "  --terrain-file PATH       the terrain from a file: 'platform X0 X1 Z' (biped2d)\n"
+      "                            and 'box X Y YAW HX HY HZ' (cassie) lines, m and rad\n"
       "  --model FILE              cassie MJCF (models/cassie.xml)\n"
       "planner:\n"
       "  --planner blind|uct|mcds|sampling  (blind)\n"
@@ -287,6 +300,7 @@ const char *mcp_opts_usage(void) {
       "output:\n"
       "  --json                    one JSON object on stdout\n"
       "  --trace FILE.csv          one row per decision cycle\n"
+      "  --trace-plan FILE.csv     each cycle's predicted path: a row per point\n"
       "  --svg FILE.svg            picture of the run\n"
       "  --list-actions            the domain's actions, one a line\n";
 }
