@@ -189,7 +189,7 @@ static void test_rejects_malformed(void **ctx) {
   REJ(MLCM_REJ_VALUE, m->plan[MCPLAN_PLANNER_PLAN_T_MAX_PLAN - 1] = 1);
   REJ(MLCM_REJ_VALUE, m->falls = m->rollouts + 1);
   REJ(MLCM_REJ_VALUE, m->rollouts = -1);
-  REJ(MLCM_REJ_VALUE, m->planner = 3);
+  REJ(MLCM_REJ_VALUE, m->planner = MCP_PLANNER__COUNT);
   REJ(MLCM_REJ_VALUE, m->end = 4);
   REJ(MLCM_REJ_VALUE, m->deadline_met = 2);
   REJ(MLCM_REJ_VALUE, m->plan_falls = -1);

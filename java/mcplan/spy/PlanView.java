@@ -497,7 +497,7 @@ public final class PlanView extends JPanel implements LCMSubscriber {
     return s.isEmpty() ? "#" + a : s;
   }
 
-  private static final String[] PLANNERS = {"blind", "uct", "mcds"};
+  private static final String[] PLANNERS = {"blind", "uct", "mcds", "sampling"};
   private static final String[] ENDS = {"budget", "deadline", "pool full", "exhausted"};
 
   private void drawText(Graphics2D g, Snapshot s, int w) {
