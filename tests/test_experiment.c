@@ -150,8 +150,13 @@ static void test_row_parse_rejects(void **st) {
   mcp_exp_row a = sample_row(2, MCP_PLANNER_UCT, 1.2, 1), b;
   mcp_exp_row_format(&a, line, sizeof line);
   char bad[MCP_EXP_LINE];
-  /* Too few fields. */
-  snprintf(bad, sizeof bad, "%.*s", (int)(strrchr(line, ',') - line), line);
+  /* Too few fields (one fewer than this version is no version's count:
+   * 23 would read as the second version, 21 as the first). */
+  {
+    const char *cut = line;
+    for (int c = 0; c < MCP_EXP_COLUMNS - 2; c++) cut = strchr(cut, ',') + 1;
+    snprintf(bad, sizeof bad, "%.*s", (int)(cut - 1 - line), line);
+  }
   assert_int_equal(mcp_exp_row_parse(bad, &b, why, sizeof why), -1);
   assert_non_null(strstr(why, "fields"));
   /* One field too many. */
@@ -505,11 +510,16 @@ static void test_variants_and_old_files(void **st) {
   mcp_exp_row a = sample_row(2, MCP_PLANNER_MCDS, 3, 0), b;
   mcp_exp_row_format(&a, line, sizeof line);
   char old[MCP_EXP_LINE];
-  /* The same row as the previous version wrote it: no 20th column. */
+  /* The same row as the first version wrote it: no dgen, reuse and
+   * noise_samples columns (20-22). */
   char *f20 = line;
   for (int c = 0; c < 19; c++) f20 = strchr(f20, ',') + 1;
-  snprintf(old, sizeof old, "%.*s%s", (int)(f20 - line), line, strchr(f20, ',') + 1);
-  assert_int_equal(mcp_exp_row_parse(old, &b, why, sizeof why), -1);
+  const char *f23 = f20;
+  for (int c = 0; c < 3; c++) f23 = strchr(f23, ',') + 1;
+  snprintf(old, sizeof old, "%.*s%s", (int)(f20 - line), line, f23);
+  /* A row alone reads in any version's layout, with the defaults. */
+  assert_int_equal(mcp_exp_row_parse(old, &b, why, sizeof why), 0);
+  assert_true(rows_equal(&b, &a));
 
   char dir[] = "/tmp/mcplan-exp-old-XXXXXX";
   assert_non_null(mkdtemp(dir));
@@ -517,7 +527,7 @@ static void test_variants_and_old_files(void **st) {
   snprintf(path, sizeof path, "%s/old.csv", dir);
   snprintf(text, sizeof text, "%s\n%s", mcp_exp_header_v1(), old);
   assert_int_equal(tfile_write(path, text), 0);
-  assert_int_equal(mcp_exp_file_v1(path), 1);
+  assert_int_equal(mcp_exp_file_old(path), 1);
   mcp_exp_rows rows = {0};
   long partial;
   assert_int_equal(mcp_exp_load(path, &rows, &partial, why, sizeof why), 0);
@@ -542,7 +552,7 @@ static void test_variants_and_old_files(void **st) {
   assert_int_equal(mcp_exp_resume_check(&s, &done, &fresh, NULL, NULL, why, sizeof why),
                    MCP_OK);
   assert_int_equal(fresh, 0);
-  assert_int_equal(mcp_exp_file_v1(path), 0);
+  assert_int_equal(mcp_exp_file_old(path), 0);
   char *now = tfile_read(path);
   assert_non_null(now);
   snprintf(text, sizeof text, "%s\n%s", mcp_exp_header(), line);

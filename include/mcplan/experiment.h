@@ -30,6 +30,8 @@ extern "C" {
 #define MCP_EXP_NAME 24
 /* Most values in one grid list. */
 #define MCP_EXP_MAX_LIST 64
+/* Most generators in one grid. */
+#define MCP_MAX_LIST_DGEN MCP_DGEN__COUNT
 /* Longest results line written (a row is far shorter). */
 #define MCP_EXP_LINE 512
 
@@ -49,6 +51,8 @@ typedef struct mcp_exp_config {
                         deterministic model); its own column (20th,
                         before the wall times), so results files of the
                         previous version still load (with 0) */
+  mcp_dgen_kind dgen; /* MCDS's discrepancy generator (uniform otherwise) */
+  int reuse;          /* MCDS --reuse (0 otherwise) */
   double horizon;  /* s */
   double budget;   /* simulated s per cycle */
   double noise;    /* m/s per simulator call */
@@ -73,16 +77,19 @@ typedef struct mcp_exp_row {
 } mcp_exp_row;
 
 /* Number of CSV columns and the header line (without newline). The two
- * wall-time columns come last so `cut -d, -f1-20` compares runs. */
-#define MCP_EXP_COLUMNS 22
-const char *mcp_exp_header(void);
-/* The previous version's header (21 columns, no noise_samples): such a
- * file still loads, its rows with noise_samples 0, and a resumed run
- * rewrites it in the current format first. */
+ * wall-time columns come last so `cut -d, -f1-22` compares runs. Columns
+ * 20-22 (dgen, reuse, noise_samples) came later: a file of the first
+ * version (21 columns, no dgen, reuse, noise_samples) or of the second (23,
+ * no noise_samples) reads with their defaults (uniform, 0, 0), and
+ * --resume rewrites it in this version first. */
+#define MCP_EXP_COLUMNS 24
+#define MCP_EXP_COLUMNS_V2 23
 #define MCP_EXP_COLUMNS_V1 21
+const char *mcp_exp_header(void);
+const char *mcp_exp_header_v2(void);
 const char *mcp_exp_header_v1(void);
-/* 1 if `path` begins with the previous version's header, else 0. */
-int mcp_exp_file_v1(const char *path);
+/* 1 if `path` begins with an older version's header (v1 or v2), else 0. */
+int mcp_exp_file_old(const char *path);
 
 /* A grid's planner names: the planner kinds ("blind", "uct", "mcds") and
  * the ablation "mcds-noseed" (MCDS starting every cycle without last
@@ -94,6 +101,12 @@ int mcp_exp_planner_parse(const char *name, mcp_planner_kind *kind,
  * "uct-reroot" and "sampling"): sets c's planner, no_seed, uct_choice and
  * reroot. 0, or -1 for an unknown name. */
 int mcp_exp_planner_parse_cfg(const char *name, mcp_exp_config *c);
+/* A configuration's name for people (summaries, figures): the planner
+ * name, then "/GENERATOR" unless uniform and "+reuse" with reuse, e.g.
+ * "mcds/hazard+reuse"; written into buf (n >= 40) when it is not just the
+ * planner name. */
+const char *mcp_exp_config_label(const mcp_exp_config *c, char *buf,
+                                 size_t n);
 
 /* Write `row` as one CSV line with its newline into buf (NUL-terminated).
  * Numbers are the shortest text that reads back to the same double.
@@ -172,6 +185,7 @@ void mcp_exp_summary_md(FILE *f, const mcp_exp_summary *s, long n);
 typedef struct mcp_exp_spec {
   const char *domain;
   const char *model; /* cassie MJCF; NULL = default */
+  const char *dgen_model; /* --dgen learned's model; NULL = default */
   int n_planners, n_horizons, n_budgets, n_noises, n_cps, n_terrains;
   mcp_planner_kind planners[MCP_EXP_MAX_LIST];
   int planner_no_seed[MCP_EXP_MAX_LIST]; /* with planners[]: "mcds-noseed" */
@@ -180,6 +194,10 @@ typedef struct mcp_exp_spec {
   int planner_noise_tree[MCP_EXP_MAX_LIST]; /* with planners[]: "mcds-tree" */
   int n_ksamples;                           /* --noise-samples list (0: 0) */
   int ksamples[MCP_EXP_MAX_LIST];
+  /* MCDS only (other planners run once per value): generators and reuse. */
+  int n_dgens, n_reuses;
+  mcp_dgen_kind dgens[MCP_MAX_LIST_DGEN];
+  int reuses[2];
   double horizons[MCP_EXP_MAX_LIST], budgets[MCP_EXP_MAX_LIST];
   double noises[MCP_EXP_MAX_LIST], cps[MCP_EXP_MAX_LIST];
   const char *terrains[MCP_EXP_MAX_LIST]; /* NULL: the domain's default */

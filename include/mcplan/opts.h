@@ -25,6 +25,9 @@ typedef struct mcp_opts {
   mcp_episode_cfg episode; /* duration, noise */
   uint64_t seed;           /* --seed: planner and noise streams derive */
   const char *action;      /* --action NAME (blind action, first action) */
+  const char *dgen_model;  /* --dgen-model FILE (NULL: models/dgen-learned.txt,
+                              as the cassie model is found); read by
+                              mcp_opts_resolve for --dgen learned */
   const char *trace;       /* --trace FILE.csv */
   const char *trace_plan;  /* --trace-plan FILE.csv: each cycle's predicted path */
   const char *svg;         /* --svg FILE.svg */
@@ -66,6 +69,10 @@ int mcp_opts_resolve(mcp_opts *o, const mcp_domain *dom, char *err,
  * mcp_uct_choice, or -1; and the name of one. */
 int mcp_opts_uct_choice(const char *name);
 const char *mcp_opts_uct_choice_name(int c);
+/* Read a learned generator's model file into `m`: 0, or -1 with a reason
+ * naming the file (and line). */
+int mcp_opts_load_dgen_model(const char *path, mcp_dgen_model *m, char *err,
+                             size_t err_len);
 
 /* Index of the action called `name` in `dom`, or -1. */
 int mcp_opts_action_index(const mcp_domain *dom, const char *name);

@@ -31,6 +31,8 @@ static void usage(FILE *f) {
       "  --budget LIST       simulated s per 0.3 s cycle (30)\n"
       "  --noise LIST        velocity noise sigma per simulator call, m/s (0)\n"
       "  --cp LIST           UCB1 constant (the planner's default)\n"
+      "  --dgen LIST         MCDS generators: uniform,hazard,learned (uniform)\n"
+      "  --reuse LIST        MCDS reuse of last cycle's plan states: 0,1 (0)\n"
       "  --terrain LIST      biped2d: flat|steps|gaps, cassie: flat|course|field\n"
       "                      (the domain's default: gaps, course)\n"
       "  --terrain-file PATH every trial on this terrain file (named after it)\n"
@@ -38,6 +40,7 @@ static void usage(FILE *f) {
       "run:\n"
       "  --domain NAME       biped2d|cassie (biped2d)\n"
       "  --model FILE        cassie MJCF\n"
+      "  --dgen-model FILE   model of --dgen learned (models/dgen-learned.txt)\n"
       "  --duration S        seconds per trial (30)\n"
       "  --trials N          trials per configuration (10)\n"
       "  --seed N            base seed of the trial seeds (1)\n"
@@ -248,12 +251,14 @@ int main(int argc, char **argv) {
     static const char *const own[] = {
         "--planner", "--horizon", "--budget", "--noise", "--cp", "--terrain",
         "--trials", "--out", "-j", "--jobs", "--shard", "--summary",
-        "--summary-md", "--merge", "--report", "--noise-samples", NULL};
+        "--summary-md", "--merge", "--report", "--noise-samples", "--dgen",
+        "--reuse", NULL};
     int mine = 0;
     for (int k = 0; own[k]; k++) mine |= !strcmp(f, own[k]);
     if (!mine) {
       static const char *const shared[] = {"--domain", "--model", "--duration",
-                                           "--seed", "--terrain-file", NULL};
+                                           "--seed", "--dgen-model", "--terrain-file",
+                                           NULL};
       int ok = 0;
       for (int k = 0; shared[k]; k++) ok |= !strcmp(f, shared[k]);
       if (!ok) return fail("unknown flag (see --help):", f);
@@ -292,6 +297,41 @@ int main(int argc, char **argv) {
         s.planner_noise_tree[k] = pc.noise_tree;
       }
       s.n_planners = n;
+    } else if (!strcmp(f, "--dgen")) {
+      char *items[MCP_EXP_MAX_LIST];
+      int n = split(v, items, MCP_EXP_MAX_LIST, f);
+      if (n < 0) return 2;
+      if (n > MCP_MAX_LIST_DGEN) return fail("--dgen: a generator given twice:", v);
+      for (int k = 0; k < n; k++) {
+        int g = mcp_dgen_kind_parse(items[k]);
+        if (g < 0) {
+          fprintf(stderr,
+                  "mcplan-experiment: --dgen: unknown generator '%s' "
+                  "(uniform, hazard or learned)\n",
+                  items[k]);
+          return 2;
+        }
+        for (int j = 0; j < k; j++)
+          if ((int)s.dgens[j] == g) return fail("--dgen: given twice:", items[k]);
+        s.dgens[k] = (mcp_dgen_kind)g;
+      }
+      s.n_dgens = n;
+    } else if (!strcmp(f, "--reuse")) {
+      char *items[MCP_EXP_MAX_LIST];
+      int n = split(v, items, MCP_EXP_MAX_LIST, f);
+      if (n < 0) return 2;
+      if (n > 2) return fail("--reuse: 0, 1 or 0,1, not", v);
+      for (int k = 0; k < n; k++) {
+        if (strcmp(items[k], "0") && strcmp(items[k], "1")) {
+          fprintf(stderr, "mcplan-experiment: --reuse: '%s' is not 0 or 1\n",
+                  items[k]);
+          return 2;
+        }
+        s.reuses[k] = items[k][0] == '1';
+        if (k == 1 && s.reuses[0] == s.reuses[1])
+          return fail("--reuse: given twice:", items[k]);
+      }
+      s.n_reuses = n;
     } else if (!strcmp(f, "--horizon")) {
       if (num_list(v, f, 0.3, 0.3 * MCP_MAX_PLAN, "seconds",
                    s.horizons, &s.n_horizons))
@@ -373,6 +413,7 @@ int main(int argc, char **argv) {
   if (report_in) return report(report_in, summary_csv, summary_md);
   s.domain = o.world.domain;
   s.model = o.world.model;
+  s.dgen_model = o.dgen_model;
   if (o.terrain_data) {
     /* The results name the terrain after the file: models/worlds/quarry.terrain
      * is "quarry". */

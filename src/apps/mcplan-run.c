@@ -244,6 +244,9 @@ int main(int argc, char **argv) {
            o.planner.noise_samples, o.planner.plan_noise, o.planner.noise_tree,
            o.planner.noise_share, mcp_opts_uct_choice_name(o.planner.uct_choice),
            o.planner.sample_n, o.planner.sample_p);
+    if (o.planner.kind == MCP_PLANNER_MCDS)
+      printf(", \"dgen\": \"%s\", \"reuse\": %d",
+             mcp_dgen_kind_name(o.planner.dgen_kind), o.planner.reuse);
     puts("}");
   } else {
     mcp_report_text(stdout, &info, &res);

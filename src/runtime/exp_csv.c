@@ -11,28 +11,36 @@
 
 #include "mcplan/experiment.h"
 
+#define HEADER_KEYS                                                       \
+  "domain,terrain,planner,horizon,budget,noise,cp,duration,trial,"          \
+  "terrain_seed,seed,success,fell_at,rms_velocity_error,distance,"          \
+  "cycles,sim_s_mean,sim_s_max,rollouts_mean,"
+
 const char *mcp_exp_header(void) {
-  return "domain,terrain,planner,horizon,budget,noise,cp,duration,trial,"
-         "terrain_seed,seed,success,fell_at,rms_velocity_error,distance,"
-         "cycles,sim_s_mean,sim_s_max,rollouts_mean,noise_samples,wall_ms_mean,"
-         "wall_ms_max";
+  return HEADER_KEYS "dgen,reuse,noise_samples,wall_ms_mean,wall_ms_max";
 }
-
+const char *mcp_exp_header_v2(void) {
+  return HEADER_KEYS "dgen,reuse,wall_ms_mean,wall_ms_max";
+}
 const char *mcp_exp_header_v1(void) {
-  return "domain,terrain,planner,horizon,budget,noise,cp,duration,trial,"
-         "terrain_seed,seed,success,fell_at,rms_velocity_error,distance,"
-         "cycles,sim_s_mean,sim_s_max,rollouts_mean,wall_ms_mean,wall_ms_max";
+  return HEADER_KEYS "wall_ms_mean,wall_ms_max";
 }
 
-int mcp_exp_file_v1(const char *path) {
+/* The version of a header line (3 this one, 2, 1), or 0. */
+static int header_version(const char *line, size_t len) {
+  const char *h[3] = {mcp_exp_header_v1(), mcp_exp_header_v2(), mcp_exp_header()};
+  for (int v = 0; v < 3; v++)
+    if (len == strlen(h[v]) && !memcmp(line, h[v], len)) return v + 1;
+  return 0;
+}
+
+int mcp_exp_file_old(const char *path) {
   FILE *f = fopen(path, "rb");
   if (!f) return 0;
   char line[MCP_EXP_LINE];
-  int v1 = fgets(line, sizeof line, f) != NULL &&
-           strcspn(line, "\n") == strlen(mcp_exp_header_v1()) &&
-           !strncmp(line, mcp_exp_header_v1(), strlen(mcp_exp_header_v1()));
+  int v = fgets(line, sizeof line, f) ? header_version(line, strcspn(line, "\n")) : 0;
   fclose(f);
-  return v1;
+  return v == 1 || v == 2;
 }
 
 void mcp_exp_fmt_double(char *buf, size_t n, double x) {
@@ -62,12 +70,13 @@ int mcp_exp_row_format(const mcp_exp_row *r, char *buf, size_t n) {
   for (int k = 0; k < 13; k++) mcp_exp_fmt_double(d[k], sizeof d[k], v[k]);
   int len = snprintf(buf, n,
                      "%s,%s,%s,%s,%s,%s,%s,%s,%ld,%llu,%llu,%d,%s,%s,%s,%d,"
-                     "%s,%s,%s,%d,%s,%s\n",
+                     "%s,%s,%s,%s,%d,%d,%s,%s\n",
                      r->cfg.domain, r->cfg.terrain,
                      mcp_exp_planner_name(&r->cfg), d[0], d[1], d[2], d[3],
                      d[4], r->trial, (unsigned long long)r->terrain_seed,
                      (unsigned long long)r->seed, r->success ? 1 : 0, d[5],
                      d[6], d[7], r->cycles, d[8], d[9], d[10],
+                     mcp_dgen_kind_name(r->cfg.dgen), r->cfg.reuse ? 1 : 0,
                      r->cfg.noise_samples, d[11], d[12]);
   if (len < 0 || (size_t)len >= n) return -1;
   return len;
@@ -118,10 +127,17 @@ static int whole(const char *s, long lo, long hi, long *out) {
   return 0;
 }
 
-/* A row of a file with `cols` columns (this version's, or the previous
- * one's without noise_samples). */
+/* A row of `want` fields (0: either version's count). */
 static int row_parse(const char *line, mcp_exp_row *r, char *why, size_t wn,
-                     int cols) {
+                     int want);
+
+int mcp_exp_row_parse(const char *line, mcp_exp_row *r, char *why,
+                      size_t wn) {
+  return row_parse(line, r, why, wn, 0);
+}
+
+static int row_parse(const char *line, mcp_exp_row *r, char *why, size_t wn,
+                     int want) {
   char buf[MCP_EXP_LINE];
   size_t len = strcspn(line, "\n");
   if (len >= sizeof buf) {
@@ -143,23 +159,36 @@ static int row_parse(const char *line, mcp_exp_row *r, char *why, size_t wn,
     *comma = '\0';
     p = comma + 1;
   }
-  if (nf != cols) {
-    snprintf(why, wn, "%d fields, expected %d", nf, cols);
+  if (want ? nf != want
+           : nf != MCP_EXP_COLUMNS && nf != MCP_EXP_COLUMNS_V2 &&
+                 nf != MCP_EXP_COLUMNS_V1) {
+    snprintf(why, wn, "%d fields, expected %d", nf, want ? want : MCP_EXP_COLUMNS);
     return -1;
   }
-  /* The previous version had no noise_samples (column 20): it reads 0. */
-  static char zero[] = "0";
-  if (cols == MCP_EXP_COLUMNS_V1) {
-    f[21] = f[20];
-    f[20] = f[19];
-    f[19] = zero;
+  /* Older versions read as this one with the later columns' defaults:
+   * version 1 had no dgen, reuse, noise_samples; version 2 no
+   * noise_samples. */
+  static char uniform[] = "uniform", zero[] = "0";
+  int old = nf;
+  if (nf == MCP_EXP_COLUMNS_V1) {
+    f[23] = f[20];
+    f[22] = f[19];
+    f[19] = uniform;
+    f[20] = zero;
+    f[21] = zero;
+  } else if (nf == MCP_EXP_COLUMNS_V2) {
+    f[23] = f[22];
+    f[22] = f[21];
+    f[21] = zero;
   }
+  nf = MCP_EXP_COLUMNS;
   memset(r, 0, sizeof *r);
   static const char *const names[MCP_EXP_COLUMNS] = {
       "domain", "terrain", "planner", "horizon", "budget", "noise", "cp",
       "duration", "trial", "terrain_seed", "seed", "success", "fell_at",
       "rms_velocity_error", "distance", "cycles", "sim_s_mean", "sim_s_max",
-      "rollouts_mean", "noise_samples", "wall_ms_mean", "wall_ms_max"};
+      "rollouts_mean", "dgen", "reuse", "noise_samples", "wall_ms_mean",
+      "wall_ms_max"};
   int bad = -1;
   long l;
   if (!name_ok(f[0], strlen(f[0]))) bad = 0;
@@ -195,22 +224,30 @@ static int row_parse(const char *line, mcp_exp_row *r, char *why, size_t wn,
   for (int k = 0; bad < 0 && k < 3; k++)
     if (num(f[16 + k], 0, rest[k])) bad = 16 + k;
   if (bad < 0) {
-    if (whole(f[19], 0, MCP_MAX_SAMPLES, &l)) bad = 19;
+    int g = mcp_dgen_kind_parse(f[19]);
+    if (g < 0) bad = 19;
+    else r->cfg.dgen = (mcp_dgen_kind)g;
+    if (bad < 0 && whole(f[20], 0, 1, &l)) bad = 20;
+    else if (bad < 0) r->cfg.reuse = (int)l;
+    /* Only MCDS has generators and reuse. */
+    if (bad < 0 && r->cfg.planner != MCP_PLANNER_MCDS && r->cfg.dgen) bad = 19;
+    if (bad < 0 && r->cfg.planner != MCP_PLANNER_MCDS && r->cfg.reuse) bad = 20;
+  }
+  if (bad < 0) {
+    if (whole(f[21], 0, MCP_MAX_SAMPLES, &l)) bad = 21;
     else r->cfg.noise_samples = (int)l;
   }
-  double *wall[] = {&r->wall_ms_mean, &r->wall_ms_max};
+  double *walls[] = {&r->wall_ms_mean, &r->wall_ms_max};
   for (int k = 0; bad < 0 && k < 2; k++)
-    if (num(f[20 + k], 0, wall[k])) bad = 20 + k;
+    if (num(f[22 + k], 0, walls[k])) bad = 22 + k;
   if (bad >= 0) {
+    /* Named by this version's columns (an older file's value is where it
+     * was read from). */
+    (void)old;
     snprintf(why, wn, "bad %s '%s'", names[bad], f[bad]);
     return -1;
   }
   return 0;
-}
-
-int mcp_exp_row_parse(const char *line, mcp_exp_row *r, char *why,
-                      size_t wn) {
-  return row_parse(line, r, why, wn, MCP_EXP_COLUMNS);
 }
 
 const char *mcp_exp_planner_name(const mcp_exp_config *c) {
@@ -251,6 +288,16 @@ int mcp_exp_planner_parse_cfg(const char *name, mcp_exp_config *c) {
   return 0;
 }
 
+const char *mcp_exp_config_label(const mcp_exp_config *c, char *buf,
+                                 size_t n) {
+  if (c->dgen == MCP_DGEN_UNIFORM && !c->reuse) return mcp_exp_planner_name(c);
+  snprintf(buf, n, "%s%s%s%s", mcp_exp_planner_name(c),
+           c->dgen != MCP_DGEN_UNIFORM ? "/" : "",
+           c->dgen != MCP_DGEN_UNIFORM ? mcp_dgen_kind_name(c->dgen) : "",
+           c->reuse ? "+reuse" : "");
+  return buf;
+}
+
 int mcp_exp_planner_parse(const char *name, mcp_planner_kind *kind,
                           int *no_seed) {
   *no_seed = !strcmp(name, "mcds-noseed");
@@ -275,6 +322,8 @@ int mcp_exp_row_cmp(const mcp_exp_row *a, const mcp_exp_row *b) {
               (a->cfg.noise_tree < b->cfg.noise_tree);
   if (!c) c = (a->cfg.noise_samples > b->cfg.noise_samples) -
               (a->cfg.noise_samples < b->cfg.noise_samples);
+  if (!c) c = ((int)a->cfg.dgen > (int)b->cfg.dgen) - ((int)a->cfg.dgen < (int)b->cfg.dgen);
+  if (!c) c = (a->cfg.reuse > b->cfg.reuse) - (a->cfg.reuse < b->cfg.reuse);
   if (!c) c = cmp_d(a->cfg.horizon, b->cfg.horizon);
   if (!c) c = cmp_d(a->cfg.budget, b->cfg.budget);
   if (!c) c = cmp_d(a->cfg.noise, b->cfg.noise);
@@ -340,11 +389,12 @@ int mcp_exp_load(const char *path, mcp_exp_rows *rows, long *partial_at,
     snprintf(why, wn, "%s: cannot read: %s", path, strerror(errno));
     return -1;
   }
-  const char *hdr = mcp_exp_header();
-  size_t hlen = strlen(hdr);
+  const char *hdr = mcp_exp_header(), *hdr1 = mcp_exp_header_v1(),
+             *hdr2 = mcp_exp_header_v2();
+  int want = MCP_EXP_COLUMNS;
   char line[MCP_EXP_LINE + 2];
   long lineno = 0, offset = 0;
-  int rc = 0, v1 = 0;
+  int rc = 0;
   while (!rc) {
     long start = offset;
     size_t len = 0;
@@ -371,6 +421,8 @@ int mcp_exp_load(const char *path, mcp_exp_rows *rows, long *partial_at,
       /* A cut-off write leaves a prefix of a valid line; anything else is
        * damage, and damage is never silently dropped. */
       int plausible = lineno == 1 ? strncmp(line, hdr, len) == 0 : 1;
+      if (!plausible && lineno == 1) plausible = strncmp(line, hdr1, len) == 0;
+      if (!plausible && lineno == 1) plausible = strncmp(line, hdr2, len) == 0;
       for (size_t k = 0; plausible && k < len; k++)
         plausible = csv_char(line[k]);
       if (!plausible) {
@@ -382,9 +434,11 @@ int mcp_exp_load(const char *path, mcp_exp_rows *rows, long *partial_at,
       break;
     }
     if (lineno == 1) {
-      const char *h1 = mcp_exp_header_v1();
-      v1 = len == strlen(h1) && !memcmp(line, h1, len);
-      if (!v1 && (len != hlen || memcmp(line, hdr, hlen))) {
+      /* older versions read with the later columns' defaults */
+      int v = header_version(line, len);
+      if (v == 1) want = MCP_EXP_COLUMNS_V1;
+      else if (v == 2) want = MCP_EXP_COLUMNS_V2;
+      if (!v) {
         snprintf(why, wn,
                  "%s:1: not a results file of this version (header differs)",
                  path);
@@ -394,8 +448,7 @@ int mcp_exp_load(const char *path, mcp_exp_rows *rows, long *partial_at,
     }
     mcp_exp_row r;
     char rw[160];
-    if (row_parse(line, &r, rw, sizeof rw,
-                  v1 ? MCP_EXP_COLUMNS_V1 : MCP_EXP_COLUMNS)) {
+    if (row_parse(line, &r, rw, sizeof rw, want)) {
       snprintf(why, wn, "%s:%ld: %s", path, lineno, rw);
       rc = -1;
     } else if (mcp_exp_rows_push(rows, &r)) {

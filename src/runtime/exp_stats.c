@@ -93,11 +93,15 @@ long mcp_exp_summarize(const mcp_exp_rows *rows, mcp_exp_summary **out) {
 
 /* Horizon, budget and cp mean nothing to the blind walker. */
 /* The planner's name, with its noise samples when it has any. */
+/* The configuration's label (planner, generator, reuse) and K when the
+ * plans were scored under noise samples. */
 static const char *label(char *buf, size_t n, const mcp_exp_summary *q) {
+  char lab[48];
+  const char *base = mcp_exp_config_label(&q->cfg, lab, sizeof lab);
   if (q->cfg.noise_samples > 0)
-    snprintf(buf, n, "%s K=%d", mcp_exp_planner_name(&q->cfg), q->cfg.noise_samples);
+    snprintf(buf, n, "%s K=%d", base, q->cfg.noise_samples);
   else
-    snprintf(buf, n, "%s", mcp_exp_planner_name(&q->cfg));
+    snprintf(buf, n, "%s", base);
   return buf;
 }
 
@@ -145,8 +149,9 @@ void mcp_exp_summary_csv(FILE *f, const mcp_exp_summary *s, long n) {
         f);
   for (long k = 0; k < n; k++) {
     const mcp_exp_summary *q = &s[k];
+    char lab[48];
     fprintf(f, "%s,%s,%s", q->cfg.domain, q->cfg.terrain,
-            mcp_exp_planner_name(&q->cfg));
+            mcp_exp_config_label(&q->cfg, lab, sizeof lab));
     csv_num(f, q->cfg.horizon);
     csv_num(f, q->cfg.budget);
     csv_num(f, q->cfg.noise);

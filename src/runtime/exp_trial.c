@@ -73,6 +73,9 @@ static int prepare(mcp_exp_trial *r, const mcp_exp_config *c, uint64_t ts,
     o->planner.reroot = c->reroot;
     o->planner.noise_tree = c->noise_tree;
     o->planner.noise_samples = c->noise_samples;
+    o->planner.dgen_kind = c->dgen;
+    o->planner.reuse = c->reuse;
+    o->dgen_model = r->spec->dgen_model;
   }
   o->episode.duration = c->duration;
   o->episode.noise = c->noise;

@@ -1,4 +1,5 @@
 #include "mcplan/opts.h"
+#include "runtime/model_path.h"
 
 #include <errno.h>
 #include <math.h>
@@ -94,14 +95,15 @@ int mcp_opts_parse_one(mcp_opts *o, int argc, char **argv, int *i,
   if (!strcmp(f, "--reroot")) return o->planner.reroot = 1;
   if (!strcmp(f, "--no-seed")) return o->planner.no_seed = 1;
   if (!strcmp(f, "--noise-tree")) return o->planner.noise_tree = 1;
+  if (!strcmp(f, "--reuse")) return o->planner.reuse = 1;
 
   static const char *const with_value[] = {
       "--domain", "--terrain", "--terrain-seed", "--model", "--planner",
       "--horizon", "--budget", "--cp", "--deadline-ms", "--nodes", "--seed",
       "--action", "--duration", "--noise", "--trace", "--svg", "--threads",
-      "--batch", "--terrain-file", "--trace-plan", "--noise-samples", "--plan-noise",
-      "--uct-choice", "--samples", "--sample-p", "--noise-share", "--noise-window",
-      "--noise-rank", NULL};
+      "--batch", "--dgen", "--dgen-model", "--terrain-file", "--trace-plan",
+      "--noise-samples", "--plan-noise", "--uct-choice", "--samples", "--sample-p",
+      "--noise-share", "--noise-window", "--noise-rank", NULL};
   int known = 0;
   for (int k = 0; with_value[k]; k++) known |= !strcmp(f, with_value[k]);
   if (!known) return 0;
@@ -150,6 +152,12 @@ int mcp_opts_parse_one(mcp_opts *o, int argc, char **argv, int *i,
   } else if (!strcmp(f, "--batch")) {
     if (whole(err, n, f, v, 1, MCP_MAX_BATCH, "rollouts per batch", &l)) return -1;
     o->planner.batch = (int)l;
+  } else if (!strcmp(f, "--dgen")) {
+    int k = mcp_dgen_kind_parse(v);
+    if (k < 0) return bad(err, n, f, v, "uniform, hazard or learned");
+    o->planner.dgen_kind = (mcp_dgen_kind)k;
+  } else if (!strcmp(f, "--dgen-model")) {
+    o->dgen_model = v;
   } else if (!strcmp(f, "--seed")) {
     if (seed(err, n, f, v, &o->seed)) return -1;
   } else if (!strcmp(f, "--action")) {
@@ -217,8 +225,53 @@ int mcp_opts_action_index(const mcp_domain *dom, const char *name) {
   return -1;
 }
 
+int mcp_opts_load_dgen_model(const char *path, mcp_dgen_model *m, char *err,
+                             size_t n) {
+  FILE *f = fopen(path, "rb");
+  if (!f) {
+    snprintf(err, n, "--dgen-model %s: cannot read: %s", path, strerror(errno));
+    return -1;
+  }
+  char text[16384];
+  size_t len = fread(text, 1, sizeof text - 1, f);
+  int big = len == sizeof text - 1 && fgetc(f) != EOF, rd = ferror(f);
+  fclose(f);
+  if (rd || big) {
+    snprintf(err, n, "--dgen-model %s: %s", path,
+             rd ? "read error" : "larger than 16 KB: not a model file");
+    return -1;
+  }
+  text[len] = '\0';
+  if (strlen(text) != len) {
+    snprintf(err, n, "--dgen-model %s: holds a NUL byte: not a model file", path);
+    return -1;
+  }
+  if (mcp_dgen_model_parse(text, path, m, err, n) != MCP_OK) return -1;
+  return 0;
+}
+
 int mcp_opts_resolve(mcp_opts *o, const mcp_domain *dom, char *err,
                      size_t n) {
+  if (o->planner.dgen_kind == MCP_DGEN_LEARNED || o->dgen_model) {
+    /* As given, else found as the other models are (model_path.h). */
+    char buf[4096], why[2048];
+    const char *path = o->dgen_model;
+    if (!path) {
+      if (mcp_model_path(NULL, "dgen-learned.txt", buf, sizeof buf, why,
+                         sizeof why) != MCP_OK) {
+        snprintf(err, n, "--dgen learned: %s (or give --dgen-model FILE)", why);
+        return -1;
+      }
+      path = buf;
+    }
+    if (mcp_opts_load_dgen_model(path, &o->planner.dgen_model, err, n))
+      return -1;
+    if (o->planner.dgen_model.n_actions != dom->n_actions) {
+      snprintf(err, n, "--dgen-model %s: made for %d actions, %s has %d", path,
+               o->planner.dgen_model.n_actions, dom->name, dom->n_actions);
+      return -1;
+    }
+  }
   int a = dom->default_action;
   if (o->action) {
     a = mcp_opts_action_index(dom, o->action);
@@ -289,6 +342,10 @@ const char *mcp_opts_usage(void) {
       "  --noise-tree              samples in every node instead (each segment costs K)\n"
       "  --samples N               sampling: perturbed plans per cycle (0 = budget)\n"
       "  --sample-p P              sampling: chance a step switches action (0.1)\n"
+      "  --dgen uniform|hazard|learned  MCDS discrepancy generator (uniform, the paper's)\n"
+      "  --dgen-model FILE         learned generator's model (models/dgen-learned.txt)\n"
+      "  --reuse                   MCDS: keep last cycle's plan states when the world\n"
+      "                            did what was predicted (off)\n"
       "  --deadline-ms MS          wall-clock deadline per cycle (0 = none)\n"
       "  --nodes N                 node pool size (0 = derived from the budget)\n"
       "  --threads N               rollout threads (1); the plan does not depend on it\n"
