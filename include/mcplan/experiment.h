@@ -42,6 +42,15 @@ typedef struct mcp_exp_config {
   char terrain[MCP_EXP_NAME];
   mcp_planner_kind planner;
   int no_seed;     /* MCDS without its seed plan: named "mcds-noseed" */
+  int uct_choice;  /* UCT's final choice (mcp_uct_choice): "uct-visits",
+                      "uct-best" */
+  int reroot;      /* UCT keeping its subtree: "uct-reroot" */
+  int noise_tree;  /* MCDS with its noise samples in the tree:
+                      "mcds-tree" (cfg.noise_tree) */
+  int noise_samples; /* plans scored under K noise samples (0: the
+                        deterministic model); its own column (20th,
+                        before the wall times), so results files of the
+                        previous version still load (with 0) */
   mcp_dgen_kind dgen; /* MCDS's discrepancy generator (uniform otherwise) */
   int reuse;          /* MCDS --reuse (0 otherwise) */
   double horizon;  /* s */
@@ -68,14 +77,19 @@ typedef struct mcp_exp_row {
 } mcp_exp_row;
 
 /* Number of CSV columns and the header line (without newline). The two
- * wall-time columns come last so `cut -d, -f1-21` compares runs. Columns
- * 20 and 21 (dgen, reuse) came later: a file of the first version (21
- * columns, MCP_EXP_COLUMNS_V1, header mcp_exp_header_v1) reads as the
- * uniform generator without reuse, and --resume rewrites it in this one. */
-#define MCP_EXP_COLUMNS 23
+ * wall-time columns come last so `cut -d, -f1-22` compares runs. Columns
+ * 20-22 (dgen, reuse, noise_samples) came later: a file of the first
+ * version (21 columns, no dgen, reuse, noise_samples) or of the second (23,
+ * no noise_samples) reads with their defaults (uniform, 0, 0), and
+ * --resume rewrites it in this version first. */
+#define MCP_EXP_COLUMNS 24
+#define MCP_EXP_COLUMNS_V2 23
 #define MCP_EXP_COLUMNS_V1 21
 const char *mcp_exp_header(void);
+const char *mcp_exp_header_v2(void);
 const char *mcp_exp_header_v1(void);
+/* 1 if `path` begins with an older version's header (v1 or v2), else 0. */
+int mcp_exp_file_old(const char *path);
 
 /* A grid's planner names: the planner kinds ("blind", "uct", "mcds") and
  * the ablation "mcds-noseed" (MCDS starting every cycle without last
@@ -83,6 +97,10 @@ const char *mcp_exp_header_v1(void);
 const char *mcp_exp_planner_name(const mcp_exp_config *c);
 int mcp_exp_planner_parse(const char *name, mcp_planner_kind *kind,
                           int *no_seed);
+/* The same for every variant name (also "uct-visits", "uct-best",
+ * "uct-reroot" and "sampling"): sets c's planner, no_seed, uct_choice and
+ * reroot. 0, or -1 for an unknown name. */
+int mcp_exp_planner_parse_cfg(const char *name, mcp_exp_config *c);
 /* A configuration's name for people (summaries, figures): the planner
  * name, then "/GENERATOR" unless uniform and "+reuse" with reuse, e.g.
  * "mcds/hazard+reuse"; written into buf (n >= 40) when it is not just the
@@ -171,6 +189,11 @@ typedef struct mcp_exp_spec {
   int n_planners, n_horizons, n_budgets, n_noises, n_cps, n_terrains;
   mcp_planner_kind planners[MCP_EXP_MAX_LIST];
   int planner_no_seed[MCP_EXP_MAX_LIST]; /* with planners[]: "mcds-noseed" */
+  int planner_uct_choice[MCP_EXP_MAX_LIST]; /* with planners[]: "uct-visits" */
+  int planner_reroot[MCP_EXP_MAX_LIST];     /* with planners[]: "uct-reroot" */
+  int planner_noise_tree[MCP_EXP_MAX_LIST]; /* with planners[]: "mcds-tree" */
+  int n_ksamples;                           /* --noise-samples list (0: 0) */
+  int ksamples[MCP_EXP_MAX_LIST];
   /* MCDS only (other planners run once per value): generators and reuse. */
   int n_dgens, n_reuses;
   mcp_dgen_kind dgens[MCP_MAX_LIST_DGEN];

@@ -38,6 +38,9 @@ typedef struct mcp_opts {
   int json;                /* --json */
   int list_actions;        /* --list-actions */
   int help;                /* --help */
+  double plan_noise;       /* --plan-noise, if plan_noise_set; else the
+                              planner's noise model is the world's --noise */
+  int plan_noise_set;
 } mcp_opts;
 
 /* Defaults: biped2d on gaps terrain, seed 1, blind walk, 30 s, no noise,
@@ -62,6 +65,10 @@ int mcp_opts_int(const char *s, long lo, long hi, long *out);
 int mcp_opts_resolve(mcp_opts *o, const mcp_domain *dom, char *err,
                      size_t err_len);
 
+/* UCT's final-choice rules by name ("mean", "visits", "best"): the
+ * mcp_uct_choice, or -1; and the name of one. */
+int mcp_opts_uct_choice(const char *name);
+const char *mcp_opts_uct_choice_name(int c);
 /* Read a learned generator's model file into `m`: 0, or -1 with a reason
  * naming the file (and line). */
 int mcp_opts_load_dgen_model(const char *path, mcp_dgen_model *m, char *err,

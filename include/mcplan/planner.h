@@ -27,6 +27,20 @@ extern "C" {
 #define MCP_MAX_BATCH 64
 /* The default batch: rollouts chosen together, then run in parallel. */
 #define MCP_DEFAULT_BATCH 4
+/* Most noise samples a plan is scored under (cfg.noise_samples), and most
+ * velocity coordinates a domain's noise model perturbs. */
+#define MCP_MAX_SAMPLES 32
+#define MCP_MAX_NOISE 64
+/* Most candidate plans a cycle re-checks under its noise samples. */
+#define MCP_MAX_CANDIDATES 16
+
+/* UCT's final choice among the root's children (cfg.uct_choice). */
+typedef enum mcp_uct_choice {
+  MCP_UCT_MEAN = 0, /* the best mean plan reward (the paper's; default) */
+  MCP_UCT_VISITS,   /* the most visits (ties: the better mean) */
+  MCP_UCT_BEST,     /* the first action of the best single plan scored */
+  MCP_UCT_CHOICE__COUNT
+} mcp_uct_choice;
 
 /* The kinds, in the order of the planners' table (src/planners/planner.c):
  * a new kind is one file in src/planners, one value here and one entry
@@ -35,6 +49,8 @@ typedef enum mcp_planner_kind {
   MCP_PLANNER_BLIND = 0, /* always the configured action: the baseline */
   MCP_PLANNER_UCT,
   MCP_PLANNER_MCDS,
+  MCP_PLANNER_SAMPLING, /* predictive sampling (MuJoCo MPC's): a nominal
+                           plan and random perturbations of it */
   MCP_PLANNER__COUNT
 } mcp_planner_kind;
 
@@ -197,6 +213,42 @@ typedef struct mcp_planner_cfg {
                            results do not depend on it */
   int batch;            /* rollouts chosen before any of them runs
                            (MCP_DEFAULT_BATCH); 1 = one at a time */
+  /* Noise-aware scoring (every searching kind; src/core/search.c): each
+   * plan is simulated under `noise_samples` sampled noise sequences, the
+   * same K sequences for every plan of a cycle (common random numbers),
+   * drawn from the planner's RNG with the world's model: before every
+   * segment, a normal impulse of sigma `plan_noise` on each of the
+   * domain's n_noise velocities (mcp_domain.perturb). A plan scores the
+   * mean of its K plan rewards. Every sample's segments count against the
+   * budget. 0 = the deterministic model of the paper (the default). */
+  int noise_samples;
+  double plan_noise;    /* m/s per cycle; >= 0 */
+  /* How the samples are used. 0 (the default): the search runs on the
+   * deterministic model with (1 - noise_share) of the budget; then its
+   * candidates (the cycle's first plan, which for MCDS and sampling is
+   * last cycle's plan, then the best complete plans by their
+   * deterministic reward) are re-checked, best first, each under all K
+   * samples, while the rest of the budget pays, and the best mean wins.
+   * 1: every node of the search holds K sampled states (every plan is
+   * scored under the samples; each segment costs K). */
+  int noise_tree;
+  double noise_share;   /* of the budget for re-checks, in (0, 1) (0.1) */
+  /* Re-checks: how far ahead the samples reach, s (0 = the whole plan;
+   * 0.6, two cycles, by default).
+   * A sample runs the plan's first noise_window seconds under noise; the
+   * rest of the plan is scored by its segments in the deterministic
+   * tree. The world replans every cycle, so what the samples must catch
+   * is what the next cycles commit to; beyond, the plan will change. */
+  double noise_window;
+  /* Re-checks: how candidates rank. 0 (default): fewest samples that
+   * fell, then the deterministic plan reward (then the earlier). 1: the
+   * mean of the samples' plan rewards. */
+  int noise_rank;
+  int uct_choice;       /* UCT: mcp_uct_choice (MCP_UCT_MEAN) */
+  int sample_n;         /* sampling: perturbed plans per cycle, 0 = as
+                           many as the budget pays for (0) */
+  double sample_p;      /* sampling: probability that a step of the
+                           nominal plan switches to another action (0.1) */
   /* MCDS: the generator when `dgen` is NULL (MCP_DGEN_UNIFORM), and the
    * learned one's model (copied: the config owns it). */
   mcp_dgen_kind dgen_kind;

@@ -17,8 +17,9 @@ static size_t align16(size_t n) { return (n + 15u) & ~(size_t)15u; }
 
 /* Everything the config and domain imply, checked once. */
 typedef struct layout {
-  int depth_max, cap, segs_max, threads, batch;
-  size_t off_pred, off_jobs, off_pool, off_own, total;
+  int depth_max, cap, segs_max, threads, batch, samples, checks;
+  size_t srec, sfeat, slot_bytes; /* noise samples: see mcp_planner */
+  size_t off_pred, off_jobs, off_xi, off_chk, off_pool, off_own, total;
 } layout;
 
 /* A configuration error with its reason, when the caller asked for one
@@ -58,6 +59,28 @@ static int plan_layout(const mcp_planner_ops *ops, const mcp_planner_cfg *cfg,
     BAD("threads %d: must be in [1, %d]", cfg->threads, MCP_MAX_THREADS);
   if (lo->batch < 1 || lo->batch > MCP_MAX_BATCH)
     BAD("batch %d: must be in [1, %d]", cfg->batch, MCP_MAX_BATCH);
+  /* Noise samples: K records per node, each a state and its features. */
+  if (cfg->noise_samples < 0 || cfg->noise_samples > MCP_MAX_SAMPLES)
+    BAD("noise_samples %d: must be in [0, %d]", cfg->noise_samples, MCP_MAX_SAMPLES);
+  if (!isfinite(cfg->plan_noise) || cfg->plan_noise < 0.0)
+    BAD("plan_noise %g: must be finite and >= 0", cfg->plan_noise);
+  if (cfg->noise_tree != 0 && cfg->noise_tree != 1)
+    BAD("noise_tree %d: must be 0 or 1", cfg->noise_tree);
+  if (!isfinite(cfg->noise_share) || !(cfg->noise_share > 0.0) || !(cfg->noise_share < 1.0))
+    BAD("noise_share %g: must be in (0, 1)", cfg->noise_share);
+  if (!isfinite(cfg->noise_window) || cfg->noise_window < 0.0)
+    BAD("noise_window %g: must be finite and >= 0", cfg->noise_window);
+  if (cfg->noise_rank != 0 && cfg->noise_rank != 1)
+    BAD("noise_rank %d: must be 0 (falls) or 1 (mean)", cfg->noise_rank);
+  int k_all = cfg->noise_samples;
+  lo->samples = cfg->noise_tree ? k_all : 0;
+  lo->checks = cfg->noise_tree ? 0 : k_all;
+  if (k_all > 0 && (!dom->perturb || dom->n_noise < 1 || dom->n_noise > MCP_MAX_NOISE))
+    BAD("noise_samples %d: the %s domain has no noise model (perturb, n_noise 1 to %d)",
+        k_all, dom->name ? dom->name : "?", MCP_MAX_NOISE);
+  lo->sfeat = align16(dom->state_size);
+  lo->srec = lo->sfeat + align16(sizeof(mcp_features));
+  lo->slot_bytes = lo->samples ? lo->srec * (size_t)lo->samples : dom->state_size;
   int cycles = ops->pool_cycles(cfg);
   for (int i = 1; i < lo->threads && cycles > 0; i++)
     if (i > dom->n_worker_ctx && !dom->ctx_shared)
@@ -66,7 +89,12 @@ static int plan_layout(const mcp_planner_ops *ops, const mcp_planner_cfg *cfg,
 
   lo->off_pred = align16(sizeof(mcp_planner));
   lo->off_jobs = lo->off_pred + align16(dom->state_size);
-  lo->off_pool = lo->off_jobs + align16(sizeof(mcp_job) * (size_t)lo->batch);
+  lo->off_xi = lo->off_jobs + align16(sizeof(mcp_job) * (size_t)lo->batch);
+  lo->off_chk = lo->off_xi + align16(sizeof(double) * (size_t)k_all *
+                                     (size_t)lo->depth_max *
+                                     (size_t)(k_all ? dom->n_noise : 0));
+  lo->off_pool = lo->off_chk + (align16(dom->state_size) + align16(sizeof(mcp_features))) *
+                                   (size_t)lo->checks;
   lo->off_own = lo->off_pool;
   if (cycles > 0) {
     /* The prediction must fit, or no cycle could ever plan. */
@@ -78,7 +106,8 @@ static int plan_layout(const mcp_planner_ops *ops, const mcp_planner_cfg *cfg,
     /* One block per simulated segment is the most a cycle can use; a kind
      * that keeps a subtree asks for as much again (and keeps it only
      * while a cycle's worth stays free). */
-    double segs = ceil(cfg->budget / dom->cycle - 1e-9) + 1.0;
+    double seg_cost = dom->cycle * (lo->samples ? lo->samples : 1);
+    double segs = ceil(cfg->budget / seg_cost - 1e-9) + 1.0;
     if (segs > MCP_POOL_MAX)
       BAD("budget %g: more than %d cycles of %g s", cfg->budget, MCP_POOL_MAX, dom->cycle);
     lo->segs_max = (int)segs;
@@ -93,7 +122,7 @@ static int plan_layout(const mcp_planner_ops *ops, const mcp_planner_cfg *cfg,
     if (lo->cap == 0)
       BAD("max_nodes %d: a tree needs at least %d (the root and one per action)",
           (int)want, 1 + n);
-    lo->off_own = lo->off_pool + align16(mcp_pool_bytes(lo->cap, dom->state_size));
+    lo->off_own = lo->off_pool + align16(mcp_pool_bytes(lo->cap, lo->slot_bytes));
   }
   mcp_work_dims d = {dom->n_actions, lo->depth_max, lo->cap, dom->state_size};
   lo->total = lo->off_own + align16(ops->bytes(cfg, &d));
@@ -118,7 +147,7 @@ int mcp_work_layout(const mcp_planner_ops *ops, const mcp_planner_cfg *cfg,
       mem->buffer_bytes = lo.total;
       mem->pool_nodes = lo.cap;
       mem->pool_bytes = lo.off_own - lo.off_pool;
-      mem->arena_bytes = lo.cap > 0 ? mcp_pool_bytes(lo.cap, dom->state_size) -
+      mem->arena_bytes = lo.cap > 0 ? mcp_pool_bytes(lo.cap, lo.slot_bytes) -
                                           mcp_pool_bytes(lo.cap, 0)
                                     : 0;
       mem->own_bytes = lo.total - lo.off_own;
@@ -152,7 +181,21 @@ mcp_planner *mcp_work_init(const mcp_planner_ops *ops,
   p->pred = base + lo.off_pred;
   p->job = (mcp_job *)(void *)(base + lo.off_jobs);
   p->batch = lo.batch;
-  mcp_pool_lay(&p->pool, base + lo.off_pool, lo.cap, dom->n_actions, dom->state_size);
+  mcp_pool_lay(&p->pool, base + lo.off_pool, lo.cap, dom->n_actions, lo.slot_bytes);
+  p->samples = lo.samples;
+  p->srec = lo.srec;
+  p->sfeat = lo.sfeat;
+  p->checks = lo.checks;
+  p->chk_window = cfg->noise_window > 0.0
+                      ? (int)floor(cfg->noise_window / dom->cycle + 1e-9)
+                      : lo.depth_max;
+  if (p->chk_window < 1) p->chk_window = 1;
+  p->n_noise = lo.samples || lo.checks ? dom->n_noise : 0;
+  p->chk_state = base + lo.off_chk;
+  p->chk_f = (mcp_features *)(void *)(base + lo.off_chk +
+                                      align16(dom->state_size) * (size_t)lo.checks);
+  p->xi = (double *)(void *)(base + lo.off_xi);
+  p->seg_cost = dom->cycle * (lo.samples ? lo.samples : 1);
   p->own = base + lo.off_own;
   ops->layout(p);
   int n_threads = p->simulates ? lo.threads : 1;
@@ -206,6 +249,12 @@ int mcp_work_plan(mcp_planner *p, const void *state, int executing,
   if (e != MCP_OK) return e;
   double c_pred = mcp_workers_thread_cpu() - c0;
   mcp_budget_settle(&p->budget, granted, f.time);
+
+  /* This cycle's noise samples, shared by every plan (common random
+   * numbers), from the planner's own generator. */
+  size_t n_xi = (size_t)(p->samples + p->checks) * (size_t)p->depth_max *
+                (size_t)p->n_noise;
+  for (size_t k = 0; k < n_xi; k++) p->xi[k] = p->cfg.plan_noise * mcp_rng_normal(&p->rng);
 
   p->rollouts = 0;
   p->falls = 0;

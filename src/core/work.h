@@ -33,6 +33,8 @@ typedef struct mcp_job {
   unsigned char newblk[MCP_MAX_PLAN]; /* segment k's parent got its block
                                          for this job */
   double grant[MCP_MAX_PLAN];
+  double spent[MCP_MAX_PLAN]; /* simulated s of segment k, every noise
+                                 sample's (what the budget is charged) */
 } mcp_job;
 
 /* The best cut plan of a cycle (see mcp_planner_plan). */
@@ -103,6 +105,26 @@ struct mcp_planner {
   double best_reward;
   mcp_features best_f;
 
+  /* Noise-aware scoring (cfg.noise_samples > 0): a node's state slot
+   * holds `samples` records, one per noise sample, each the sample's state
+   * followed (at `sfeat`) by its plan features summed from the root. The
+   * noise table xi[(s * depth_max + d) * n_noise + c] is drawn each cycle:
+   * sample s's impulse before the segment that starts at depth d. */
+  int samples;            /* K in the tree (noise_tree); else 0 */
+  int checks;             /* K for re-checks (noise_tree 0); else 0 */
+  int n_cand;             /* candidates kept: cand[], best reward first */
+  int cand_first;         /* the cycle's first complete plan, -1 = none */
+  int cand[MCP_MAX_CANDIDATES];
+  double cand_r[MCP_MAX_CANDIDATES];
+  unsigned char *chk_state; /* checks: one scratch state per sample */
+  mcp_features *chk_f;    /* checks: each sample's plan features */
+  int chk_len, chk_plan[MCP_MAX_PLAN]; /* the plan being re-checked */
+  int chk_window;         /* segments under noise (cfg.noise_window) */
+  size_t srec, sfeat;     /* bytes per sample record; features offset */
+  int n_noise;
+  double *xi;
+  double seg_cost;        /* budget reserved per segment: cycle * max(1, K) */
+
   mcp_workers workers;    /* worker 0 is the caller's thread */
 };
 
@@ -144,6 +166,10 @@ typedef struct mcp_search_ops {
  * the best cut plan. */
 mcp_end mcp_search(mcp_planner *p, const mcp_search_ops *ops,
                    const mcp_job *first);
+/* Re-check the cycle's candidates under the noise samples (cfg.checks):
+ * the budget left after the search pays; the best mean becomes
+ * p->best_leaf. Called by mcp_search. */
+void mcp_search_recheck(mcp_planner *p);
 /* Offer a complete plan ending at `leaf` (reward r, summed features f) as
  * the cycle's best: it wins only with a strictly better reward, so ties
  * keep the earlier plan. */
@@ -164,6 +190,11 @@ int mcp_tree_leaf(const mcp_planner *p, int node);
  * root_first adds in plan order, as a rollout adds its segments. */
 void mcp_tree_sum_leaf_first(const mcp_planner *p, int node, mcp_features *f);
 void mcp_tree_sum_root_first(const mcp_planner *p, int node, mcp_features *f);
+/* With noise samples: sample s's state and summed features at `node`, and
+ * the plan's score (the mean of its samples' plan rewards). */
+void *mcp_tree_sample_state(const mcp_planner *p, int node, int s);
+mcp_features *mcp_tree_sample_f(const mcp_planner *p, int node, int s);
+double mcp_tree_noisy_score(const mcp_planner *p, int node);
 /* Actions from the root to `node` into plan[]; returns the count. */
 int mcp_tree_plan(const mcp_planner *p, int node, int *plan);
 

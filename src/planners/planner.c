@@ -14,6 +14,7 @@ static const mcp_planner_ops *const kinds[MCP_PLANNER__COUNT] = {
     [MCP_PLANNER_BLIND] = &mcp_blind_ops,
     [MCP_PLANNER_UCT] = &mcp_uct_ops,
     [MCP_PLANNER_MCDS] = &mcp_mcds_ops,
+    [MCP_PLANNER_SAMPLING] = &mcp_sampling_ops,
 };
 
 static const char *const end_names[MCP_END__COUNT] = {"budget", "deadline",
@@ -50,6 +51,15 @@ void mcp_planner_cfg_default(mcp_planner_cfg *cfg, mcp_planner_kind kind) {
   cfg->dgen = NULL;
   cfg->threads = 1;
   cfg->batch = MCP_DEFAULT_BATCH;
+  cfg->noise_samples = 0;
+  cfg->plan_noise = 0.0;
+  cfg->noise_tree = 0;
+  cfg->noise_share = 0.1;
+  cfg->noise_window = 0.6;
+  cfg->noise_rank = 0;
+  cfg->uct_choice = MCP_UCT_MEAN;
+  cfg->sample_n = 0;
+  cfg->sample_p = 0.1;
 }
 
 /* Every kind's options are checked whatever the kind (see mcp_planner_cfg),
@@ -86,8 +96,16 @@ int mcp_planner_check(const mcp_planner_cfg *cfg, const mcp_domain *dom, char *w
     if (k == MCP_PLANNER_BLIND)
       snprintf(why, why_len, "blind_action %d: not in [-1, %d]", cfg->blind_action,
                dom->n_actions - 1);
+    else if (k == MCP_PLANNER_UCT && (unsigned)cfg->uct_choice >= MCP_UCT_CHOICE__COUNT)
+      snprintf(why, why_len, "uct_choice %d: not mean, visits or best", cfg->uct_choice);
+    else if (k == MCP_PLANNER_UCT && cfg->reroot && cfg->noise_samples > 0)
+      snprintf(why, why_len, "reroot with noise_samples %d: kept states belong to last "
+                             "cycle's samples", cfg->noise_samples);
     else if (k == MCP_PLANNER_UCT)
       snprintf(why, why_len, "cp %g: must be finite and >= 0", cfg->cp);
+    else if (k == MCP_PLANNER_SAMPLING)
+      snprintf(why, why_len, "sampling: sample_n %d must be >= 0 and sample_p %g in [0, 1]",
+               cfg->sample_n, cfg->sample_p);
     else
       snprintf(why, why_len, "%s options refused (dgen without a pick function?)",
                kinds[k]->name);

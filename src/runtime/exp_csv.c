@@ -17,10 +17,30 @@
   "cycles,sim_s_mean,sim_s_max,rollouts_mean,"
 
 const char *mcp_exp_header(void) {
+  return HEADER_KEYS "dgen,reuse,noise_samples,wall_ms_mean,wall_ms_max";
+}
+const char *mcp_exp_header_v2(void) {
   return HEADER_KEYS "dgen,reuse,wall_ms_mean,wall_ms_max";
 }
 const char *mcp_exp_header_v1(void) {
   return HEADER_KEYS "wall_ms_mean,wall_ms_max";
+}
+
+/* The version of a header line (3 this one, 2, 1), or 0. */
+static int header_version(const char *line, size_t len) {
+  const char *h[3] = {mcp_exp_header_v1(), mcp_exp_header_v2(), mcp_exp_header()};
+  for (int v = 0; v < 3; v++)
+    if (len == strlen(h[v]) && !memcmp(line, h[v], len)) return v + 1;
+  return 0;
+}
+
+int mcp_exp_file_old(const char *path) {
+  FILE *f = fopen(path, "rb");
+  if (!f) return 0;
+  char line[MCP_EXP_LINE];
+  int v = fgets(line, sizeof line, f) ? header_version(line, strcspn(line, "\n")) : 0;
+  fclose(f);
+  return v == 1 || v == 2;
 }
 
 void mcp_exp_fmt_double(char *buf, size_t n, double x) {
@@ -50,14 +70,14 @@ int mcp_exp_row_format(const mcp_exp_row *r, char *buf, size_t n) {
   for (int k = 0; k < 13; k++) mcp_exp_fmt_double(d[k], sizeof d[k], v[k]);
   int len = snprintf(buf, n,
                      "%s,%s,%s,%s,%s,%s,%s,%s,%ld,%llu,%llu,%d,%s,%s,%s,%d,"
-                     "%s,%s,%s,%s,%d,%s,%s\n",
+                     "%s,%s,%s,%s,%d,%d,%s,%s\n",
                      r->cfg.domain, r->cfg.terrain,
                      mcp_exp_planner_name(&r->cfg), d[0], d[1], d[2], d[3],
                      d[4], r->trial, (unsigned long long)r->terrain_seed,
                      (unsigned long long)r->seed, r->success ? 1 : 0, d[5],
                      d[6], d[7], r->cycles, d[8], d[9], d[10],
                      mcp_dgen_kind_name(r->cfg.dgen), r->cfg.reuse ? 1 : 0,
-                     d[11], d[12]);
+                     r->cfg.noise_samples, d[11], d[12]);
   if (len < 0 || (size_t)len >= n) return -1;
   return len;
 }
@@ -139,16 +159,36 @@ static int row_parse(const char *line, mcp_exp_row *r, char *why, size_t wn,
     *comma = '\0';
     p = comma + 1;
   }
-  if (want ? nf != want : nf != MCP_EXP_COLUMNS && nf != MCP_EXP_COLUMNS_V1) {
+  if (want ? nf != want
+           : nf != MCP_EXP_COLUMNS && nf != MCP_EXP_COLUMNS_V2 &&
+                 nf != MCP_EXP_COLUMNS_V1) {
     snprintf(why, wn, "%d fields, expected %d", nf, want ? want : MCP_EXP_COLUMNS);
     return -1;
   }
+  /* Older versions read as this one with the later columns' defaults:
+   * version 1 had no dgen, reuse, noise_samples; version 2 no
+   * noise_samples. */
+  static char uniform[] = "uniform", zero[] = "0";
+  int old = nf;
+  if (nf == MCP_EXP_COLUMNS_V1) {
+    f[23] = f[20];
+    f[22] = f[19];
+    f[19] = uniform;
+    f[20] = zero;
+    f[21] = zero;
+  } else if (nf == MCP_EXP_COLUMNS_V2) {
+    f[23] = f[22];
+    f[22] = f[21];
+    f[21] = zero;
+  }
+  nf = MCP_EXP_COLUMNS;
   memset(r, 0, sizeof *r);
   static const char *const names[MCP_EXP_COLUMNS] = {
       "domain", "terrain", "planner", "horizon", "budget", "noise", "cp",
       "duration", "trial", "terrain_seed", "seed", "success", "fell_at",
       "rms_velocity_error", "distance", "cycles", "sim_s_mean", "sim_s_max",
-      "rollouts_mean", "dgen", "reuse", "wall_ms_mean", "wall_ms_max"};
+      "rollouts_mean", "dgen", "reuse", "noise_samples", "wall_ms_mean",
+      "wall_ms_max"};
   int bad = -1;
   long l;
   if (!name_ok(f[0], strlen(f[0]))) bad = 0;
@@ -156,7 +196,7 @@ static int row_parse(const char *line, mcp_exp_row *r, char *why, size_t wn,
   if (bad < 0) {
     strcpy(r->cfg.domain, f[0]);
     strcpy(r->cfg.terrain, f[1]);
-    if (mcp_exp_planner_parse(f[2], &r->cfg.planner, &r->cfg.no_seed)) bad = 2;
+    if (mcp_exp_planner_parse_cfg(f[2], &r->cfg)) bad = 2;
   }
   double *dst[] = {&r->cfg.horizon, &r->cfg.budget, &r->cfg.noise, &r->cfg.cp,
                    &r->cfg.duration};
@@ -180,12 +220,10 @@ static int row_parse(const char *line, mcp_exp_row *r, char *why, size_t wn,
     if (whole(f[15], 0, INT32_MAX, &l)) bad = 15;
     else r->cycles = (int)l;
   }
-  /* The first version has no dgen and reuse columns (uniform, 0). */
-  int v2 = nf == MCP_EXP_COLUMNS, wall = v2 ? 21 : 19;
   double *rest[] = {&r->sim_mean, &r->sim_max, &r->rollouts_mean};
   for (int k = 0; bad < 0 && k < 3; k++)
     if (num(f[16 + k], 0, rest[k])) bad = 16 + k;
-  if (bad < 0 && v2) {
+  if (bad < 0) {
     int g = mcp_dgen_kind_parse(f[19]);
     if (g < 0) bad = 19;
     else r->cfg.dgen = (mcp_dgen_kind)g;
@@ -195,14 +233,18 @@ static int row_parse(const char *line, mcp_exp_row *r, char *why, size_t wn,
     if (bad < 0 && r->cfg.planner != MCP_PLANNER_MCDS && r->cfg.dgen) bad = 19;
     if (bad < 0 && r->cfg.planner != MCP_PLANNER_MCDS && r->cfg.reuse) bad = 20;
   }
+  if (bad < 0) {
+    if (whole(f[21], 0, MCP_MAX_SAMPLES, &l)) bad = 21;
+    else r->cfg.noise_samples = (int)l;
+  }
   double *walls[] = {&r->wall_ms_mean, &r->wall_ms_max};
   for (int k = 0; bad < 0 && k < 2; k++)
-    if (num(f[wall + k], 0, walls[k])) bad = wall + k;
+    if (num(f[22 + k], 0, walls[k])) bad = 22 + k;
   if (bad >= 0) {
-    /* Names by this version's columns; the first version's wall columns
-     * sit two to the left. */
-    if (!v2 && bad >= 19) bad += 2;
-    snprintf(why, wn, "bad %s '%s'", names[bad], f[v2 || bad < 19 ? bad : bad - 2]);
+    /* Named by this version's columns (an older file's value is where it
+     * was read from). */
+    (void)old;
+    snprintf(why, wn, "bad %s '%s'", names[bad], f[bad]);
     return -1;
   }
   return 0;
@@ -210,7 +252,40 @@ static int row_parse(const char *line, mcp_exp_row *r, char *why, size_t wn,
 
 const char *mcp_exp_planner_name(const mcp_exp_config *c) {
   if (c->no_seed && c->planner == MCP_PLANNER_MCDS) return "mcds-noseed";
+  if (c->noise_tree && c->planner == MCP_PLANNER_MCDS) return "mcds-tree";
+  if (c->planner == MCP_PLANNER_UCT) {
+    if (c->reroot) return "uct-reroot";
+    if (c->uct_choice == MCP_UCT_VISITS) return "uct-visits";
+    if (c->uct_choice == MCP_UCT_BEST) return "uct-best";
+  }
   return mcp_planner_name(c->planner);
+}
+
+int mcp_exp_planner_parse_cfg(const char *name, mcp_exp_config *c) {
+  c->no_seed = 0;
+  c->uct_choice = MCP_UCT_MEAN;
+  c->reroot = 0;
+  c->noise_tree = 0;
+  int k;
+  if (!strcmp(name, "mcds-tree")) {
+    k = MCP_PLANNER_MCDS;
+    c->noise_tree = 1;
+  } else if (!strcmp(name, "uct-visits")) {
+    k = MCP_PLANNER_UCT;
+    c->uct_choice = MCP_UCT_VISITS;
+  } else if (!strcmp(name, "uct-best")) {
+    k = MCP_PLANNER_UCT;
+    c->uct_choice = MCP_UCT_BEST;
+  } else if (!strcmp(name, "uct-reroot")) {
+    k = MCP_PLANNER_UCT;
+    c->reroot = 1;
+  } else if (mcp_exp_planner_parse(name, &c->planner, &c->no_seed)) {
+    return -1;
+  } else {
+    return 0;
+  }
+  c->planner = (mcp_planner_kind)k;
+  return 0;
 }
 
 const char *mcp_exp_config_label(const mcp_exp_config *c, char *buf,
@@ -240,6 +315,13 @@ int mcp_exp_row_cmp(const mcp_exp_row *a, const mcp_exp_row *b) {
   if (!c) c = ((int)a->cfg.planner > (int)b->cfg.planner) -
               ((int)a->cfg.planner < (int)b->cfg.planner);
   if (!c) c = (a->cfg.no_seed > b->cfg.no_seed) - (a->cfg.no_seed < b->cfg.no_seed);
+  if (!c) c = (a->cfg.uct_choice > b->cfg.uct_choice) -
+              (a->cfg.uct_choice < b->cfg.uct_choice);
+  if (!c) c = (a->cfg.reroot > b->cfg.reroot) - (a->cfg.reroot < b->cfg.reroot);
+  if (!c) c = (a->cfg.noise_tree > b->cfg.noise_tree) -
+              (a->cfg.noise_tree < b->cfg.noise_tree);
+  if (!c) c = (a->cfg.noise_samples > b->cfg.noise_samples) -
+              (a->cfg.noise_samples < b->cfg.noise_samples);
   if (!c) c = ((int)a->cfg.dgen > (int)b->cfg.dgen) - ((int)a->cfg.dgen < (int)b->cfg.dgen);
   if (!c) c = (a->cfg.reuse > b->cfg.reuse) - (a->cfg.reuse < b->cfg.reuse);
   if (!c) c = cmp_d(a->cfg.horizon, b->cfg.horizon);
@@ -307,8 +389,8 @@ int mcp_exp_load(const char *path, mcp_exp_rows *rows, long *partial_at,
     snprintf(why, wn, "%s: cannot read: %s", path, strerror(errno));
     return -1;
   }
-  const char *hdr = mcp_exp_header(), *hdr1 = mcp_exp_header_v1();
-  size_t hlen = strlen(hdr), hlen1 = strlen(hdr1);
+  const char *hdr = mcp_exp_header(), *hdr1 = mcp_exp_header_v1(),
+             *hdr2 = mcp_exp_header_v2();
   int want = MCP_EXP_COLUMNS;
   char line[MCP_EXP_LINE + 2];
   long lineno = 0, offset = 0;
@@ -340,6 +422,7 @@ int mcp_exp_load(const char *path, mcp_exp_rows *rows, long *partial_at,
        * damage, and damage is never silently dropped. */
       int plausible = lineno == 1 ? strncmp(line, hdr, len) == 0 : 1;
       if (!plausible && lineno == 1) plausible = strncmp(line, hdr1, len) == 0;
+      if (!plausible && lineno == 1) plausible = strncmp(line, hdr2, len) == 0;
       for (size_t k = 0; plausible && k < len; k++)
         plausible = csv_char(line[k]);
       if (!plausible) {
@@ -351,9 +434,11 @@ int mcp_exp_load(const char *path, mcp_exp_rows *rows, long *partial_at,
       break;
     }
     if (lineno == 1) {
-      if (len == hlen1 && !memcmp(line, hdr1, hlen1)) {
-        want = MCP_EXP_COLUMNS_V1; /* the first version: no dgen, reuse */
-      } else if (len != hlen || memcmp(line, hdr, hlen)) {
+      /* older versions read with the later columns' defaults */
+      int v = header_version(line, len);
+      if (v == 1) want = MCP_EXP_COLUMNS_V1;
+      else if (v == 2) want = MCP_EXP_COLUMNS_V2;
+      if (!v) {
         snprintf(why, wn,
                  "%s:1: not a results file of this version (header differs)",
                  path);

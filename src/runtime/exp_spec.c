@@ -22,6 +22,8 @@ void mcp_exp_spec_default(mcp_exp_spec *s) {
   s->noises[0] = 0.0;
   s->n_terrains = 1;
   s->terrains[0] = NULL; /* the domain's default */
+  s->n_ksamples = 1;
+  s->ksamples[0] = 0;
   s->trials = 10;
   s->seed = 1;
   s->duration = 30.0;
@@ -92,7 +94,7 @@ long mcp_exp_spec_configs(const mcp_exp_spec *s, mcp_exp_config **out,
   const struct { const char *flag; int n; } lists[] = {
       {"--planner", s->n_planners}, {"--horizon", s->n_horizons},
       {"--budget", s->n_budgets},   {"--noise", s->n_noises},
-      {"--terrain", s->n_terrains}};
+      {"--terrain", s->n_terrains}, {"--noise-samples", s->n_ksamples}};
   for (size_t k = 0; k < sizeof lists / sizeof lists[0]; k++)
     if (lists[k].n < 1 || lists[k].n > MCP_EXP_MAX_LIST) {
       snprintf(why, wn, "%s: needs 1 to %d values", lists[k].flag,
@@ -148,7 +150,7 @@ long mcp_exp_spec_configs(const mcp_exp_spec *s, mcp_exp_config **out,
   size_t cap = (size_t)s->n_terrains * (size_t)s->n_noises *
                (size_t)s->n_planners * (size_t)s->n_horizons *
                (size_t)s->n_budgets * (size_t)(s->n_cps ? s->n_cps : 1) *
-               (size_t)n_dgens * (size_t)n_reuses;
+               (size_t)s->n_ksamples * (size_t)n_dgens * (size_t)n_reuses;
   mcp_exp_config *c = calloc(cap, sizeof *c);
   if (!c) {
     snprintf(why, wn, "out of memory");
@@ -164,12 +166,14 @@ long mcp_exp_spec_configs(const mcp_exp_spec *s, mcp_exp_config **out,
         mcp_planner_cfg_default(&def, kind);
         int nh = blind ? 1 : s->n_horizons, nb = blind ? 1 : s->n_budgets;
         int nc = blind || !s->n_cps ? 1 : s->n_cps;
+        int nk = blind ? 1 : s->n_ksamples;
         /* Generators and reuse are MCDS's: other planners run once. */
         int mcds = kind == MCP_PLANNER_MCDS;
         int ng = mcds ? n_dgens : 1, nr = mcds ? n_reuses : 1;
         for (int h = 0; h < nh; h++)
           for (int b = 0; b < nb; b++)
             for (int k = 0; k < nc; k++)
+            for (int q = 0; q < nk; q++)
               for (int g = 0; g < ng; g++)
                 for (int u = 0; u < nr; u++) {
               mcp_exp_config x;
@@ -178,6 +182,11 @@ long mcp_exp_spec_configs(const mcp_exp_spec *s, mcp_exp_config **out,
               snprintf(x.terrain, sizeof x.terrain, "%s", s->terrains[t]);
               x.planner = kind;
               x.no_seed = kind == MCP_PLANNER_MCDS && s->planner_no_seed[p];
+              x.uct_choice = kind == MCP_PLANNER_UCT ? s->planner_uct_choice[p] : 0;
+              x.reroot = kind == MCP_PLANNER_UCT && s->planner_reroot[p];
+              x.noise_tree = kind == MCP_PLANNER_MCDS && s->planner_noise_tree[p];
+              x.noise_samples = blind ? 0 : s->ksamples[q];
+              if (x.reroot && x.noise_samples) continue; /* see uct.c */
               x.dgen = mcds ? dgens[g] : MCP_DGEN_UNIFORM;
               x.reuse = mcds ? reuses[u] : 0;
               x.noise = s->noises[z];

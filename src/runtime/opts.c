@@ -94,6 +94,7 @@ int mcp_opts_parse_one(mcp_opts *o, int argc, char **argv, int *i,
   if (!strcmp(f, "--help") || !strcmp(f, "-h")) return o->help = 1;
   if (!strcmp(f, "--reroot")) return o->planner.reroot = 1;
   if (!strcmp(f, "--no-seed")) return o->planner.no_seed = 1;
+  if (!strcmp(f, "--noise-tree")) return o->planner.noise_tree = 1;
   if (!strcmp(f, "--reuse")) return o->planner.reuse = 1;
 
   static const char *const with_value[] = {
@@ -101,7 +102,8 @@ int mcp_opts_parse_one(mcp_opts *o, int argc, char **argv, int *i,
       "--horizon", "--budget", "--cp", "--deadline-ms", "--nodes", "--seed",
       "--action", "--duration", "--noise", "--trace", "--svg", "--threads",
       "--batch", "--dgen", "--dgen-model", "--terrain-file", "--trace-plan",
-      NULL};
+      "--noise-samples", "--plan-noise", "--uct-choice", "--samples", "--sample-p",
+      "--noise-share", "--noise-window", "--noise-rank", NULL};
   int known = 0;
   for (int k = 0; with_value[k]; k++) known |= !strcmp(f, with_value[k]);
   if (!known) return 0;
@@ -128,7 +130,7 @@ int mcp_opts_parse_one(mcp_opts *o, int argc, char **argv, int *i,
     o->world.model = v;
   } else if (!strcmp(f, "--planner")) {
     int k = mcp_planner_parse(v);
-    if (k < 0) return bad(err, n, f, v, "blind, uct or mcds");
+    if (k < 0) return bad(err, n, f, v, "blind, uct, mcds or sampling");
     o->planner.kind = (mcp_planner_kind)k;
   } else if (!strcmp(f, "--horizon")) {
     if (num(err, n, f, v, 0.3, 0.3 * MCP_MAX_PLAN, "seconds", &o->planner.horizon))
@@ -165,6 +167,35 @@ int mcp_opts_parse_one(mcp_opts *o, int argc, char **argv, int *i,
   } else if (!strcmp(f, "--noise")) {
     if (num(err, n, f, v, 0, 100, "a standard deviation in m/s", &o->episode.noise))
       return -1;
+  } else if (!strcmp(f, "--noise-samples")) {
+    if (mcp_opts_int(v, 0, MCP_MAX_SAMPLES, &l))
+      return bad(err, n, f, v, "a sample count in [0, 32] (0 = deterministic)");
+    o->planner.noise_samples = (int)l;
+  } else if (!strcmp(f, "--plan-noise")) {
+    if (mcp_opts_double(v, 0, 100, &o->plan_noise))
+      return bad(err, n, f, v, "a standard deviation >= 0 (m/s)");
+    o->plan_noise_set = 1;
+  } else if (!strcmp(f, "--noise-share")) {
+    if (mcp_opts_double(v, 0.01, 0.99, &o->planner.noise_share))
+      return bad(err, n, f, v, "a share of the budget in [0.01, 0.99]");
+  } else if (!strcmp(f, "--noise-window")) {
+    if (mcp_opts_double(v, 0, 0.3 * MCP_MAX_PLAN, &o->planner.noise_window))
+      return bad(err, n, f, v, "seconds >= 0 (0 = the whole plan)");
+  } else if (!strcmp(f, "--noise-rank")) {
+    if (!strcmp(v, "falls")) o->planner.noise_rank = 0;
+    else if (!strcmp(v, "mean")) o->planner.noise_rank = 1;
+    else return bad(err, n, f, v, "falls or mean");
+  } else if (!strcmp(f, "--uct-choice")) {
+    int c = mcp_opts_uct_choice(v);
+    if (c < 0) return bad(err, n, f, v, "mean, visits or best");
+    o->planner.uct_choice = c;
+  } else if (!strcmp(f, "--samples")) {
+    if (mcp_opts_int(v, 0, 100000000, &l))
+      return bad(err, n, f, v, "a count >= 0 (0 = as many as the budget pays for)");
+    o->planner.sample_n = (int)l;
+  } else if (!strcmp(f, "--sample-p")) {
+    if (mcp_opts_double(v, 0, 1, &o->planner.sample_p))
+      return bad(err, n, f, v, "a probability in [0, 1]");
   } else if (!strcmp(f, "--trace")) {
     o->trace = v;
   } else if (!strcmp(f, "--trace-plan")) {
@@ -173,6 +204,19 @@ int mcp_opts_parse_one(mcp_opts *o, int argc, char **argv, int *i,
     o->svg = v;
   }
   return 1;
+}
+
+static const char *const uct_choices[MCP_UCT_CHOICE__COUNT] = {"mean", "visits",
+                                                               "best"};
+
+int mcp_opts_uct_choice(const char *name) {
+  for (int c = 0; name && c < MCP_UCT_CHOICE__COUNT; c++)
+    if (!strcmp(name, uct_choices[c])) return c;
+  return -1;
+}
+
+const char *mcp_opts_uct_choice_name(int c) {
+  return c >= 0 && c < MCP_UCT_CHOICE__COUNT ? uct_choices[c] : "unknown";
 }
 
 int mcp_opts_action_index(const mcp_domain *dom, const char *name) {
@@ -242,6 +286,8 @@ int mcp_opts_resolve(mcp_opts *o, const mcp_domain *dom, char *err,
   o->planner.blind_action = a;
   o->episode.first_action = a;
   o->planner.seed = mcp_rng_derive(o->seed, STREAM_PLANNER);
+  /* The planner's noise model defaults to the world's. */
+  o->planner.plan_noise = o->plan_noise_set ? o->plan_noise : o->episode.noise;
   o->episode.noise_seed = mcp_rng_derive(o->seed, STREAM_NOISE);
   return 0;
 }
@@ -280,13 +326,22 @@ const char *mcp_opts_usage(void) {
       "                            and 'box X Y YAW HX HY HZ' (cassie) lines, m and rad\n"
       "  --model FILE              cassie MJCF (models/cassie.xml)\n"
       "planner:\n"
-      "  --planner blind|uct|mcds  (blind)\n"
+      "  --planner blind|uct|mcds|sampling  (blind)\n"
       "  --action NAME             blind planner's action and the first action (walk)\n"
       "  --horizon S               lookahead, seconds (3)\n"
       "  --budget S                simulated seconds per 0.3 s cycle, hard (30)\n"
       "  --cp C                    UCT exploration constant\n"
       "  --reroot                  UCT: keep the chosen subtree between cycles\n"
       "  --no-seed                 MCDS: forget last cycle's plan (an ablation)\n"
+      "  --uct-choice mean|visits|best  UCT's final choice (mean, the paper's)\n"
+      "  --noise-samples K         score plans under K sampled noise sequences (0)\n"
+      "  --plan-noise SIGMA        the planner's noise model, m/s (the world's --noise)\n"
+      "  --noise-share F           share of the budget re-checking candidates (0.1)\n"
+      "  --noise-window S          re-checks: seconds of the plan under noise (0.6; 0 = all)\n"
+      "  --noise-rank falls|mean   re-checks: fewest falls, then the model's reward (falls)\n"
+      "  --noise-tree              samples in every node instead (each segment costs K)\n"
+      "  --samples N               sampling: perturbed plans per cycle (0 = budget)\n"
+      "  --sample-p P              sampling: chance a step switches action (0.1)\n"
       "  --dgen uniform|hazard|learned  MCDS discrepancy generator (uniform, the paper's)\n"
       "  --dgen-model FILE         learned generator's model (models/dgen-learned.txt)\n"
       "  --reuse                   MCDS: keep last cycle's plan states when the world\n"
