@@ -337,6 +337,17 @@ int mcp_search_cut_wins(const mcp_planner *p, const mcp_features *f) {
   return f->terminal && p->cut.time >= f->time - 1e-9;
 }
 
+int mcp_search_final_leaf(const mcp_planner *p, mcp_cycle_stats *st) {
+  int leaf = p->best_leaf;
+  if (mcp_search_cut_wins(p, leaf >= 0 ? &p->best_f : NULL)) {
+    st->best_reward = p->cut.reward;
+    st->best_cut = 1;
+    return p->cut.leaf;
+  }
+  st->best_reward = p->best_reward;
+  return leaf;
+}
+
 static mcp_end search_run(mcp_planner *p, const mcp_search_ops *ops,
                           const mcp_job *first);
 

@@ -177,6 +177,10 @@ void mcp_search_offer(mcp_planner *p, int leaf, double r, const mcp_features *f)
 /* Whether the cycle's best cut plan should be chosen over the best
  * complete plan, whose summed features are `f` (NULL: there is none). */
 int mcp_search_cut_wins(const mcp_planner *p, const mcp_features *f);
+/* The leaf of the plan the cycle settles on: the best complete plan, or
+ * the best cut one when it wins; its reward and cut flag go into `st`.
+ * -1 when nothing was simulated. */
+int mcp_search_final_leaf(const mcp_planner *p, mcp_cycle_stats *st);
 
 /* Fresh tree rooted at the predicted state (flags from `pred_terminal`). */
 void mcp_tree_root(mcp_planner *p, int pred_terminal);

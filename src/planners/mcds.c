@@ -230,14 +230,7 @@ static void mcds_plan(mcp_planner *p, int executing, int pred_terminal,
   }
   st->end = mcp_search(p, &mcds_ops, first);
 
-  int leaf = p->best_leaf;
-  if (mcp_search_cut_wins(p, leaf >= 0 ? &p->best_f : NULL)) {
-    leaf = p->cut.leaf;
-    st->best_reward = p->cut.reward;
-    st->best_cut = 1;
-  } else {
-    st->best_reward = p->best_reward;
-  }
+  int leaf = mcp_search_final_leaf(p, st);
   if (leaf < 0) {
     /* Nothing simulated (a fallen prediction, a tiny budget): keep walking
      * the old plan if it applies, else keep the current action. */

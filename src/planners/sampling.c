@@ -138,14 +138,7 @@ static void sampling_plan(mcp_planner *p, int executing, int pred_terminal,
   }
   st->end = mcp_search(p, &sampling_search, first);
 
-  int leaf = p->best_leaf;
-  if (mcp_search_cut_wins(p, leaf >= 0 ? &p->best_f : NULL)) {
-    leaf = p->cut.leaf;
-    st->best_reward = p->cut.reward;
-    st->best_cut = 1;
-  } else {
-    st->best_reward = p->best_reward;
-  }
+  int leaf = mcp_search_final_leaf(p, st);
   if (leaf < 0) {
     /* Nothing simulated: walk on along the nominal (as MCDS does). */
     st->best_reward = 0.0;
