@@ -15,3 +15,11 @@ cassie-field-held: $(BUILD)/mcplan-cassie-walk
 	@$(BUILD)/mcplan-cassie-walk field-held 30 > $(BUILD)/cassie-field-held.txt
 	@sed -n 's/^csv://p' $(BUILD)/cassie-field-held.txt > docs/figures/cassie-field-held.csv
 	@grep -v '^csv:' $(BUILD)/cassie-field-held.txt
+
+# Cassie on the field in real time over LCM (world and planner as two
+# processes, 60 s, the paper's 30 s budget): the recording, the path, each
+# cycle's wall time against the deadline (tools/cassie-realtime.sh; RT_*
+# variables). Wall time: run it on a quiet machine and say the load.
+.PHONY: cassie-realtime
+cassie-realtime: all
+	@BUILD=$(BUILD) bash tools/cassie-realtime.sh

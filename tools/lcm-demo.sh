@@ -4,6 +4,8 @@
 # 30 s run; lcm-logger records it and mcplan-log-svg draws it. Both summaries
 # are printed.
 #   tools/lcm-demo.sh BUILD [shared flags: --domain ... --duration S]
+# The files go to $LCM_DEMO_OUT (default BUILD): lcm-demo.lcmlog, lcm-demo.svg
+# (drawn from the recording), lcm-demo-sim.svg, lcm-demo-planner.{txt,err}.
 set -u
 here=$(cd "$(dirname "$0")" && pwd)
 B=${1:-build}
@@ -12,23 +14,25 @@ if [ "${MCPLAN_LCM_DEMO_NS:-}" != 1 ]; then
   MCPLAN_LCM_DEMO_NS=1 exec bash "$here/lcm-netns.sh" bash "$0" "$B" "$@"
 fi
 args=("$@")
-log="$B/lcm-demo.lcmlog"
-svg="$B/lcm-demo.svg"
+O=${LCM_DEMO_OUT:-$B}
+mkdir -p "$O"
+log="$O/lcm-demo.lcmlog"
+svg="$O/lcm-demo.svg"
 lcm-logger -q -f "$log" 2>/dev/null &
 logger=$!
-"$B/mcplan-planner" "${args[@]}" >"$B/lcm-demo-planner.txt" 2>"$B/lcm-demo-planner.err" &
+"$B/mcplan-planner" "${args[@]}" >"$O/lcm-demo-planner.txt" 2>"$O/lcm-demo-planner.err" &
 planner=$!
 trap 'kill -TERM $planner $logger 2>/dev/null' EXIT
-for _ in $(seq 100); do grep -q listening "$B/lcm-demo-planner.err" && break; sleep 0.05; done
+for _ in $(seq 100); do grep -q listening "$O/lcm-demo-planner.err" && break; sleep 0.05; done
 echo "== mcplan-sim (the world, real time) =="
-"$B/mcplan-sim" "${args[@]}" --svg "$B/lcm-demo-sim.svg"
+"$B/mcplan-sim" "${args[@]}" --svg "$O/lcm-demo-sim.svg"
 rc=$?
 sleep 0.2
 kill -TERM "$planner"; wait "$planner"
 kill -INT "$logger"; wait "$logger" 2>/dev/null
 echo "== mcplan-planner (the daemon) =="
-cat "$B/lcm-demo-planner.txt"
+cat "$O/lcm-demo-planner.txt"
 echo "== recording =="
 echo "  $log ($(du -h "$log" | cut -f1))"
-"$B/mcplan-log-svg" "$log" "$svg" | sed 's/^/  /'
+"$B/mcplan-log-svg" "$log" "$svg" ${LCM_DEMO_CYCLES:+--cycles-csv "$LCM_DEMO_CYCLES"} | sed 's/^/  /'
 exit $rc

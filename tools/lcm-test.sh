@@ -170,8 +170,15 @@ log() {
   sleep 0.3
   kill -INT "$logger"; wait "$logger"
   stop_planner "$planner"
-  "$B/mcplan-log-svg" "$tmp/run.lcmlog" "$tmp/log.svg" --trace-plan "$tmp/log-plan.csv" | sed 's/^/  /'
+  "$B/mcplan-log-svg" "$tmp/run.lcmlog" "$tmp/log.svg" --trace-plan "$tmp/log-plan.csv" \
+    --cycles-csv "$tmp/log-cycles.csv" | sed 's/^/  /'
   check "mcplan-log-svg wrote a picture" [ -s "$tmp/log.svg" ]
+  # --cycles-csv: one row per planned cycle (9 s = 30 cycles), numbered from
+  # 0, each within the budget of 10 simulated s, with a wall time and an
+  # action of the domain's.
+  check "--cycles-csv: a row for each of the 30 cycles, in order, budget kept" \
+    awk -F, 'NR == 1 { next } { if ($1 != NR - 2 || !($2 > 0) || $5 > 10 || $5 <= 0 || $8 == "") bad = 1 }
+      END { exit bad || NR - 1 != 30 }' "$tmp/log-cycles.csv"
   check "the picture from the log is mcplan-run's, byte for byte" cmp -s "$tmp/run.svg" "$tmp/log.svg"
   # The planner daemon's plan messages carry the predicted paths mcplan-run
   # computes in process (the picture above draws them too).

@@ -2,7 +2,7 @@
  * `mcplan-run --svg` (and `mcplan-sim --svg`) draws.
  *   mcplan-log-svg LOG OUT.svg [--model FILE] [--ch-state NAME]
  *               [--ch-status NAME] [--ch-terrain NAME] [--ch-plan NAME]
- *               [--trace-plan FILE.csv]
+ *               [--trace-plan FILE.csv] [--cycles-csv FILE.csv]
  * The world is rebuilt from the first terrain message: from its generator
  * and seed when they give its lists back exactly, else from the lists
  * (a terrain file, a robot's measured terrain); each logged state is then
@@ -14,7 +14,9 @@
  * every message; malformed ones are skipped and counted), drawn as
  * mcplan-run draws them; --trace-plan writes them as mcplan-run
  * --trace-plan does (only a plan's last point can be terminal: rollouts
- * stop at a fall).
+ * stop at a fall). --cycles-csv writes the planner's status of each cycle
+ * (wall time against its deadline, simulated seconds, rollouts, why the
+ * cycle ended): the timing record of a real-time run, to draw.
  */
 #include <stdio.h>
 #include <stdlib.h>
@@ -46,7 +48,8 @@ typedef struct plan_rec {
 static void on_sample(void *user, const mcp_obs *o) { mcp_svg_rec_add(user, o); }
 
 int main(int argc, char **argv) {
-  const char *log_path = NULL, *out_path = NULL, *model = NULL, *trace_plan = NULL;
+  const char *log_path = NULL, *out_path = NULL, *model = NULL, *trace_plan = NULL,
+             *cycles_csv = NULL;
   const char *ch_state = MLCM_CH_STATE, *ch_status = MLCM_CH_STATUS,
              *ch_terrain = MLCM_CH_TERRAIN, *ch_plan = MLCM_CH_PLAN;
   for (int i = 1; i < argc; i++) {
@@ -57,6 +60,7 @@ int main(int argc, char **argv) {
     else if (v && !strcmp(argv[i], "--ch-terrain")) ch_terrain = argv[++i];
     else if (v && !strcmp(argv[i], "--ch-plan")) ch_plan = argv[++i];
     else if (v && !strcmp(argv[i], "--trace-plan")) trace_plan = argv[++i];
+    else if (v && !strcmp(argv[i], "--cycles-csv")) cycles_csv = argv[++i];
     else if (!log_path && argv[i][0] != '-') log_path = argv[i];
     else if (!out_path && argv[i][0] != '-') out_path = argv[i];
     else {
@@ -67,13 +71,21 @@ int main(int argc, char **argv) {
   if (!log_path || !out_path) {
     fprintf(stderr, "usage: mcplan-log-svg LOG OUT.svg [--model FILE] [--ch-state NAME] "
                     "[--ch-status NAME] [--ch-terrain NAME] [--ch-plan NAME] "
-                    "[--trace-plan FILE.csv]\n");
+                    "[--trace-plan FILE.csv] [--cycles-csv FILE.csv]\n");
     return 2;
   }
   lcm_eventlog_t *log = lcm_eventlog_create(log_path, "r");
   if (!log) {
     fprintf(stderr, "mcplan-log-svg: cannot read %s\n", log_path);
     return 1;
+  }
+  FILE *cc = NULL;
+  if (cycles_csv) {
+    if (!(cc = fopen(cycles_csv, "w"))) {
+      fprintf(stderr, "mcplan-log-svg: cannot write %s\n", cycles_csv);
+      return 1;
+    }
+    fprintf(cc, "cycle,wall_ms,deadline_ms,deadline_met,sim_seconds,rollouts,end,action\n");
   }
   static mcplan_terrain_t terrain;
   static mcplan_robot_state_t st;
@@ -168,11 +180,21 @@ int main(int argc, char **argv) {
       }
     } else if (have_terrain && !strcmp(e->channel, ch_status)) {
       if (mlcm_status_parse(e->data, e->datalen, &status) == MLCM_ACCEPT &&
-          status.run_id == run_id)
+          status.run_id == run_id) {
         have_status = 1;
+        if (cc && status.action >= 0 && status.action < dom->n_actions)
+          fprintf(cc, "%d,%.3f,%.3f,%d,%.6f,%d,%d,%s\n", status.cycle,
+                  1e3 * status.wall_seconds, 1e3 * status.deadline, status.deadline_met ? 1 : 0,
+                  status.sim_seconds, status.rollouts, status.end,
+                  dom->action_names[status.action]);
+      }
     }
   }
   lcm_eventlog_destroy(log);
+  if (cc && fclose(cc)) {
+    fprintf(stderr, "mcplan-log-svg: cannot write %s\n", cycles_csv);
+    return 1;
+  }
   if (!have_terrain || ncyc == 0) {
     fprintf(stderr, "mcplan-log-svg: no terrain message or no states in %s\n", log_path);
     return 1;
