@@ -11,6 +11,7 @@
 #include <cmocka.h>
 
 #include "mcplan/planner.h"
+#include "mcplan/report.h"
 #include "mcplan/runtime.h"
 #include "support/alloc.h"
 
@@ -224,9 +225,41 @@ static void test_world_opens_by_kind(void **st) {
   assert_string_equal(why, "unknown biped2d terrain 'moon' (flat, steps or gaps)");
 }
 
+/* The text summary names the three endings apart: walked, fell (at a
+ * time), and upright to the end but short of the world's rule (the
+ * field's progress), which must not print a fall at -1 s. */
+static void test_report_text_names_each_ending(void **st) {
+  (void)st;
+  mcp_report_info in = {"cassie", "mcds", "walk", "field", 1, 1, 4.5, 30, 1, 0, 1, NULL};
+  mcp_episode_result r = {0};
+  char buf[512];
+  r.duration = 30;
+  r.distance = 14.0;
+  r.fell_at = -1.0;
+  r.success = 1;
+  FILE *f = fmemopen(buf, sizeof buf, "w");
+  mcp_report_text(f, &in, &r);
+  fclose(f);
+  assert_non_null(strstr(buf, "walked the whole 30.0 s: 14.00 m"));
+  r.success = 0;
+  r.fell_at = 7.9;
+  f = fmemopen(buf, sizeof buf, "w");
+  mcp_report_text(f, &in, &r);
+  fclose(f);
+  assert_non_null(strstr(buf, "FELL at 7.90 s"));
+  r.fell_at = -1.0;
+  r.distance = 0.5;
+  f = fmemopen(buf, sizeof buf, "w");
+  mcp_report_text(f, &in, &r);
+  fclose(f);
+  assert_null(strstr(buf, "FELL"));
+  assert_non_null(strstr(buf, "upright for the whole 30.0 s but only 0.50 m"));
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_world_opens_by_kind),
+      cmocka_unit_test(test_report_text_names_each_ending),
       cmocka_unit_test(test_mcds_crosses_gaps_blind_cannot),
       cmocka_unit_test(test_same_seeds_same_episode),
       cmocka_unit_test(test_noise_changes_the_world),

@@ -51,9 +51,13 @@ void mcp_report_text(FILE *f, const mcp_report_info *in,
   if (res->success)
     fprintf(f, "  walked the whole %.1f s: %.2f m, rms speed error %.3f m/s\n",
             res->duration, res->distance, res->rms_velocity_error);
-  else
+  else if (res->fell_at >= 0)
     fprintf(f, "  FELL at %.2f s after %.2f m (rms speed error %.3f m/s)\n",
             res->fell_at, res->distance, res->rms_velocity_error);
+  else /* upright to the end but short of the world's rule (the field's progress) */
+    fprintf(f, "  FAILED: upright for the whole %.1f s but only %.2f m, short of the "
+               "terrain's success rule (rms speed error %.3f m/s)\n",
+            res->duration, res->distance, res->rms_velocity_error);
   if (!in->blind)
     fprintf(f, "  per cycle: %.1f simulated s (max %.1f), %.1f rollouts, "
                "wall %.2f ms mean, %.2f ms p99; pool high water %d nodes\n",
