@@ -23,3 +23,10 @@ cassie-field-held: $(BUILD)/mcplan-cassie-walk
 .PHONY: cassie-realtime
 cassie-realtime: all
 	@BUILD=$(BUILD) bash tools/cassie-realtime.sh
+
+# Why UCT and MCDS come out level on the field (tools/cassie-field-why.sh):
+# a budget sweep at the 4.5 s horizon on Figure 5's terrains, and per-cycle
+# traces (rollouts, action switches). WHY_* variables; about 40 CPU min.
+.PHONY: cassie-field-why
+cassie-field-why: all
+	@BUILD=$(BUILD) bash tools/cassie-field-why.sh
