@@ -4,8 +4,9 @@
 # Figure 5 (same base seed, so trial i is the same layout in both):
 #  1. a budget sweep at the 4.5 s horizon (WHY_BUDGETS, default 5,10,15;
 #     the 30 s point is Figure 5's), UCT, MCDS and predictive sampling,
-#     WHY_TRIALS trials a point (20): if the planners differ in how well
-#     they spend a budget, it shows where the budget is short;
+#     WHY_TRIALS trials a point (20), and sampling at 30 s as well: if the
+#     planners differ in how well they spend a budget, it shows where the
+#     budget is short;
 #  2. how the planners act at 4.5 s / 30 s, from per-cycle traces of the
 #     first WHY_TRACES trials (10): rollouts a cycle, how often the chosen
 #     action changes from one cycle to the next, how many actions a run uses.
@@ -28,6 +29,10 @@ csv=$OUT/cassie-field-why.csv
 "$EXE" --domain cassie --terrain field --duration 30 --trials "$T" --seed "$SEED" -j "$JOBS" \
   --resume --quiet --out "$csv" --planner uct,mcds,sampling --horizon 4.5 --budget "$BUD" \
   --noise 0 >/dev/null
+# Predictive sampling at Figure 5's own point (4.5 s, 30 s), where UCT and
+# MCDS come from the Figure 5 sweep.
+"$EXE" --domain cassie --terrain field --duration 30 --trials "$T" --seed "$SEED" -j "$JOBS" \
+  --resume --quiet --out "$csv" --planner sampling --horizon 4.5 --budget 30 --noise 0 >/dev/null
 "$EXE" --report "$csv" --summary-md "$OUT/cassie-field-why-summary.md" >/dev/null
 
 # 2. Traces: the trial seeds come from the sweep's rows (trial i's
