@@ -5,7 +5,7 @@
 #  1. a budget sweep at the 4.5 s horizon (WHY_BUDGETS, default 5,10,15;
 #     the 30 s point is Figure 5's), UCT, MCDS and predictive sampling,
 #     WHY_TRIALS trials a point (20), and sampling and MCDS with the hazard
-#     generator at 30 s as well: if the
+#     generator and/or --reuse at 30 s as well: if the
 #     planners differ in how well they spend a budget, it shows where the
 #     budget is short;
 #  2. how the planners act at 4.5 s / 30 s, from per-cycle traces of the
@@ -34,10 +34,14 @@ csv=$OUT/cassie-field-why.csv
 # MCDS come from the Figure 5 sweep.
 "$EXE" --domain cassie --terrain field --duration 30 --trials "$T" --seed "$SEED" -j "$JOBS" \
   --resume --quiet --out "$csv" --planner sampling --horizon 4.5 --budget 30 --noise 0 >/dev/null
-# MCDS with the hazard generator (issue 13: discrepancies just before the
-# best plan's trouble) at the same point: does placing them help here?
+# MCDS with issue 13's additions at the same point: the hazard generator
+# (discrepancies just before the best plan's trouble) and --reuse (last
+# cycle's plan states kept, so the budget goes to new discrepancies).
 "$EXE" --domain cassie --terrain field --duration 30 --trials "$T" --seed "$SEED" -j "$JOBS" \
-  --resume --quiet --out "$csv" --planner mcds --dgen hazard --horizon 4.5 --budget 30 \
+  --resume --quiet --out "$csv" --planner mcds --dgen hazard --reuse 0,1 --horizon 4.5 \
+  --budget 30 --noise 0 >/dev/null
+"$EXE" --domain cassie --terrain field --duration 30 --trials "$T" --seed "$SEED" -j "$JOBS" \
+  --resume --quiet --out "$csv" --planner mcds --reuse 1 --horizon 4.5 --budget 30 \
   --noise 0 >/dev/null
 "$EXE" --report "$csv" --summary-md "$OUT/cassie-field-why-summary.md" >/dev/null
 
