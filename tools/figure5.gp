@@ -1,6 +1,7 @@
 # Draws the analogue of the paper's Figure 5 (Cassie, success rate and
 # velocity error against horizon) from the panel files tools/figure5.sh
-# writes. Variables (set with -e): dir, term, ext, budget, trials, the blind
+# writes. Variables (set with -e): dir, term, ext, place (the terrain's
+# name in the title), budget, trials, the blind
 # baseline b0/b0lo/b0hi, axis ranges xmax, vmax.
 if (term eq 'svg') {
   set terminal svg size 1000,420 dynamic font 'sans,12' background '#ffffff'
@@ -20,7 +21,7 @@ blue = '#1f4fbf'; red = '#c0392b'; grey = '#777777'
 set style fill transparent solid 0.15 noborder
 
 set output dir.'/fig5.'.ext
-set multiplot layout 1,2 title sprintf("Cassie through the barrier course: success rate and velocity error against planning horizon\n(budget %s simulated s per cycle, deterministic world, at least %s trials per point, 95%% intervals)", budget, trials) font ',11'
+set multiplot layout 1,2 title sprintf("Cassie through the %s: success rate and velocity error against planning horizon\n(budget %s simulated s per cycle, deterministic world, at least %s trials per point, 95%% intervals)", place, budget, trials) font ',11'
 set xlabel 'planning horizon (s)'
 set xrange [0:xmax]
 set y2range [0:vmax]

@@ -59,9 +59,10 @@ nmax=$(awk 'BEGIN { m = 0 } $8 + 0 > m { m = $8 + 0 } END { print m }' "$OUT"/fi
 ntr=$nmin; [ "$nmax" = "$nmin" ] || ntr="$nmin-$nmax"
 
 if gnuplot -e 'set terminal' 2>/dev/null | grep -q pngcairo; then png=pngcairo; else png=png; fi
+case $TR5 in course) place="barrier course" ;; field) place="obstacle field" ;; *) place="$TR5 terrain" ;; esac
 for term in $png svg; do
   ext=${term/pngcairo/png}
-  gnuplot -e "dir='$OUT'; term='$term'; ext='$ext'; budget='$B5'; trials='$nmin';
+  gnuplot -e "dir='$OUT'; term='$term'; ext='$ext'; place='$place'; budget='$B5'; trials='$nmin';
               b0=${b0:-NaN}; b0lo=${b0lo:-NaN}; b0hi=${b0hi:-NaN}; xmax=$xmax; vmax=$vmax" \
     "$HERE/figure5.gp"
 done
