@@ -496,6 +496,98 @@ static void test_config_checks(void **st) {
   assert_int_equal(mcp_planner_parse("sampling"), MCP_PLANNER_SAMPLING);
 }
 
+/* cfg.uct_seed: the plan UCT reported last cycle, shifted by the cycle
+ * that ran, is this cycle's first rollout: its path is in the tree, first
+ * child of the root simulated. Plans are the same for 1, 2 and 3 threads,
+ * and nothing is allocated. Without the seed the path is not always
+ * there (else the test would show nothing). */
+static void test_uct_seed(void **st) {
+  (void)st;
+  int missing_without = 0, checked = 0;
+  for (int with = 0; with <= 1; with++)
+    for (uint64_t seed = 1; seed <= 8; seed++) {
+      toy t, w;
+      toy_init(&t, TOY_HASH, 5);
+      toy_init(&w, TOY_HASH, 5);
+      t.salt = w.salt = seed;
+      mcp_planner_cfg cfg;
+      mcp_planner_cfg_default(&cfg, MCP_PLANNER_UCT);
+      cfg.horizon = 1.5;
+      cfg.budget = 4.0;
+      cfg.seed = seed;
+      cfg.uct_seed = with;
+      mcp_planner *p = make(&cfg, &t.dom);
+      toy_state s;
+      toy_start(&s);
+      int exec = 0, plan[MCP_MAX_PLAN] = {0}, len = 0;
+      for (int cyc = 0; cyc < 6; cyc++) {
+        int a;
+        mcp_cycle_stats cs;
+        assert_int_equal(mcp_planner_plan(p, &s, exec, NULL, &a, &cs), MCP_OK);
+        const mcp_node *root = &p->pool.node[0];
+        if (cyc > 0 && len > 1 && plan[0] == exec && root->child >= 0) {
+          /* Last cycle's plan from its second step, as far as it got. */
+          int n = root->child + plan[1], ok = (p->pool.node[n].flags & MCP_NODE_SIM) != 0;
+          for (int k = 2; ok && k < len && p->pool.node[n].child >= 0; k++) {
+            n = p->pool.node[n].child + plan[k];
+            ok = (p->pool.node[n].flags & MCP_NODE_SIM) != 0;
+          }
+          if (with) assert_true(ok), checked++;
+          else missing_without += !ok;
+        }
+        len = cs.best_len;
+        memcpy(plan, cs.best_plan, sizeof plan);
+        toy_world_step(&w, &s, exec);
+        exec = a;
+      }
+      drop(p);
+    }
+  assert_true(missing_without > 0);
+  assert_true(checked >= 20); /* 8 seeds x 5 cycles, most with a plan */
+
+  /* Threads and allocations, on the noisy toy. */
+  toy_mt m[TOY_MT];
+  mcp_planner *p[TOY_MT];
+  for (int t = 0; t < TOY_MT; t++) {
+    toy_mt_init(&m[t], TOY_NOISY, 4, 99);
+    mcp_planner_cfg cfg;
+    noisy_cfg(&cfg, MCP_PLANNER_UCT, 0, 0.0, 12.0);
+    cfg.uct_choice = MCP_UCT_MEAN;
+    cfg.uct_seed = 1;
+    cfg.threads = t + 1;
+    p[t] = make(&cfg, &m[t].main.dom);
+  }
+  toy w;
+  toy_init(&w, TOY_NOISY, 4);
+  w.salt = 99;
+  toy_state s;
+  toy_start(&s);
+  int exec = 0;
+  test_alloc_counts before = test_alloc_get();
+  for (int cyc = 0; cyc < 40; cyc++) {
+    int a[TOY_MT];
+    mcp_cycle_stats cs[TOY_MT];
+    for (int t = 0; t < TOY_MT; t++)
+      assert_int_equal(mcp_planner_plan(p[t], &s, exec, NULL, &a[t], &cs[t]), MCP_OK);
+    for (int t = 1; t < TOY_MT; t++) {
+      assert_int_equal(a[t], a[0]);
+      assert_true(toy_stats_equal(&cs[t], &cs[0]));
+    }
+    toy_world_step(&w, &s, exec);
+    exec = a[0];
+  }
+  assert_int_equal(test_alloc_since(before), 0);
+  for (int t = 0; t < TOY_MT; t++) drop(p[t]);
+
+  /* Re-rooting already keeps last cycle's subtree: the two are refused together. */
+  mcp_planner_cfg x;
+  mcp_planner_cfg_default(&x, MCP_PLANNER_UCT);
+  x.uct_seed = 1;
+  assert_true(mcp_planner_size(&x, &w.dom) > 0);
+  x.reroot = 1;
+  assert_int_equal(mcp_planner_size(&x, &w.dom), 0);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_fragile_plan_loses_under_samples),
@@ -506,6 +598,7 @@ int main(void) {
       cmocka_unit_test(test_sampling_replaces_nominal),
       cmocka_unit_test(test_sampling_count),
       cmocka_unit_test(test_uct_choice_rules),
+      cmocka_unit_test(test_uct_seed),
       cmocka_unit_test(test_config_checks),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);

@@ -207,6 +207,8 @@ typedef struct mcp_planner_cfg {
   int reroot;           /* UCT: keep the chosen subtree (off by default) */
   int no_seed;          /* MCDS: start every cycle without last cycle's
                            plan, an ablation (off by default) */
+  int uct_seed;         /* UCT: last cycle's plan, shifted, is each cycle's
+                           first rollout, as MCDS's seed (off: the paper's) */
   mcp_reward_cfg reward;
   const mcp_dgen *dgen; /* MCDS: NULL = uniform */
   int threads;          /* rollout threads, the caller's included (1);

@@ -47,6 +47,7 @@ void mcp_planner_cfg_default(mcp_planner_cfg *cfg, mcp_planner_kind kind) {
   cfg->blind_action = -1;
   cfg->reroot = 0;
   cfg->no_seed = 0;
+  cfg->uct_seed = 0;
   mcp_reward_cfg_default(&cfg->reward);
   cfg->dgen = NULL;
   cfg->threads = 1;
@@ -98,6 +99,9 @@ int mcp_planner_check(const mcp_planner_cfg *cfg, const mcp_domain *dom, char *w
                dom->n_actions - 1);
     else if (k == MCP_PLANNER_UCT && (unsigned)cfg->uct_choice >= MCP_UCT_CHOICE__COUNT)
       snprintf(why, why_len, "uct_choice %d: not mean, visits or best", cfg->uct_choice);
+    else if (k == MCP_PLANNER_UCT && cfg->reroot && cfg->uct_seed)
+      snprintf(why, why_len, "reroot with uct_seed: a kept subtree already holds last "
+                             "cycle's plan");
     else if (k == MCP_PLANNER_UCT && cfg->reroot && cfg->noise_samples > 0)
       snprintf(why, why_len, "reroot with noise_samples %d: kept states belong to last "
                              "cycle's samples", cfg->noise_samples);

@@ -9,7 +9,12 @@
  * The action returned is the root child with the best mean value (ties:
  * the lowest action index), or by cfg.uct_choice the most visited one or
  * the first step of the best single plan. With noise samples every plan
- * is scored by the mean over its samples (src/core/search.c). */
+ * is scored by the mean over its samples (src/core/search.c).
+ *
+ * cfg.uct_seed (not in the paper) gives UCT MCDS's plan memory: the plan
+ * it reported last cycle, shifted by the cycle that has run, is the
+ * cycle's first rollout (then UCB1 as usual), so last cycle's plan is in
+ * the tree and is scored like any other. */
 #include <math.h>
 #include <string.h>
 
@@ -32,6 +37,9 @@ typedef struct uct_frame {
 typedef struct uct {
   int tree_live;          /* the tree of the last cycle may be kept */
   int chosen;             /* the root child chosen last cycle, -1 = none */
+  int seed_len;           /* cfg.uct_seed: last cycle's plan (0 = none) */
+  int seed_pending;       /* its rollout not yet handed out this cycle */
+  int seed[MCP_MAX_PLAN];
   int n_frames;
   uct_frame frame[];
 } uct;
@@ -273,7 +281,36 @@ static void uct_done(mcp_planner *p, const mcp_job *j) {
   mcp_search_offer(p, leaf, r, &f);
 }
 
+/* cfg.uct_seed: the first job of a cycle is last cycle's plan from the
+ * root (its first step has run: the rest, then its last action repeated
+ * to the horizon), handed out as an untried root child like any other. */
+static int uct_select_seeded(mcp_planner *p, mcp_job *j) {
+  uct *u = p->own;
+  if (u->seed_pending) {
+    u->seed_pending = 0;
+    const mcp_node *root = &p->pool.node[0];
+    if (!(root->flags & MCP_NODE_CLOSED) && !mcp_tree_leaf(p, 0) && root->tried == 0) {
+      p->pool.node[0].tried++;
+      p->pool.node[0].vvisits++;
+      j->start = 0;
+      j->n_want = p->depth_max;
+      for (int k = 0; k < j->n_want; k++)
+        j->acts[k] = u->seed[1 + k < u->seed_len ? 1 + k : u->seed_len - 1];
+      return 0;
+    }
+  }
+  return mcp_uct_select(p, j);
+}
+
 static const mcp_search_ops uct_ops = {mcp_uct_select, uct_done};
+static const mcp_search_ops uct_seeded_ops = {uct_select_seeded, uct_done};
+
+/* Keep the plan reported this cycle (starting with the action chosen) as
+ * next cycle's seed. */
+static void keep_seed(uct *u, const mcp_cycle_stats *st, int action) {
+  u->seed_len = st->best_len > 0 && st->best_plan[0] == action ? st->best_len : 0;
+  for (int k = 0; k < u->seed_len; k++) u->seed[k] = st->best_plan[k];
+}
 
 static void uct_plan(mcp_planner *p, int executing, int pred_terminal,
                      int *action, mcp_cycle_stats *st) {
@@ -281,7 +318,9 @@ static void uct_plan(mcp_planner *p, int executing, int pred_terminal,
   if (!reroot(p, executing)) mcp_tree_root(p, pred_terminal);
   u->chosen = -1;
   p->best_leaf = -1;
-  st->end = mcp_search(p, &uct_ops, NULL);
+  /* Last cycle's plan is a seed only if its first step is what ran. */
+  u->seed_pending = p->cfg.uct_seed && u->seed_len > 1 && u->seed[0] == executing;
+  st->end = mcp_search(p, p->cfg.uct_seed ? &uct_seeded_ops : &uct_ops, NULL);
   /* Rollouts cut short leave their batch marks: clear them for a kept
    * subtree. */
   for (int i = 0; i < p->pool.bump && i < p->pool.cap; i++) {
@@ -299,18 +338,21 @@ static void uct_plan(mcp_planner *p, int executing, int pred_terminal,
     c = p->pool.node[0].child + *action;
     u->tree_live = p->cfg.reroot;
     u->chosen = c;
+    keep_seed(u, st, *action);
     return;
   }
   u->tree_live = p->cfg.reroot && c > 0;
   u->chosen = c;
   if (c < 0) {
     *action = executing;
+    u->seed_len = 0;
     return;
   }
   *action = p->pool.node[c].action;
   if (p->cfg.uct_choice == MCP_UCT_BEST && p->best_leaf > 0) {
     st->best_reward = p->best_reward;
     st->best_len = mcp_tree_plan(p, p->best_leaf, st->best_plan);
+    keep_seed(u, st, *action);
     return;
   }
   st->best_reward = mean(&p->pool.node[c]);
@@ -319,6 +361,7 @@ static void uct_plan(mcp_planner *p, int executing, int pred_terminal,
   for (int i = c; i > 0 && len < MCP_MAX_PLAN; i = best_child(p, i))
     st->best_plan[len++] = p->pool.node[i].action;
   st->best_len = len;
+  keep_seed(u, st, *action);
 }
 
 /* Re-rooting keeps states and per-sample sums of last cycle's noise
@@ -327,6 +370,7 @@ static int uct_check(const mcp_planner_cfg *cfg, const mcp_domain *dom) {
   (void)dom;
   if ((unsigned)cfg->uct_choice >= MCP_UCT_CHOICE__COUNT) return MCP_ERR_CONFIG;
   if (cfg->reroot && cfg->noise_samples > 0) return MCP_ERR_CONFIG;
+  if (cfg->reroot && cfg->uct_seed) return MCP_ERR_CONFIG;
   return isfinite(cfg->cp) && cfg->cp >= 0.0 ? MCP_OK : MCP_ERR_CONFIG;
 }
 
@@ -343,6 +387,8 @@ static void uct_reset(mcp_planner *p) {
   uct *u = p->own;
   u->tree_live = 0;
   u->chosen = -1;
+  u->seed_len = 0;
+  u->seed_pending = 0;
 }
 
 const mcp_planner_ops mcp_uct_ops = {"uct",      uct_check,  uct_pool_cycles,

@@ -94,6 +94,7 @@ int mcp_opts_parse_one(mcp_opts *o, int argc, char **argv, int *i,
   if (!strcmp(f, "--help") || !strcmp(f, "-h")) return o->help = 1;
   if (!strcmp(f, "--reroot")) return o->planner.reroot = 1;
   if (!strcmp(f, "--no-seed")) return o->planner.no_seed = 1;
+  if (!strcmp(f, "--uct-seed")) return o->planner.uct_seed = 1;
   if (!strcmp(f, "--noise-tree")) return o->planner.noise_tree = 1;
   if (!strcmp(f, "--reuse")) return o->planner.reuse = 1;
 
@@ -334,6 +335,7 @@ const char *mcp_opts_usage(void) {
       "  --reroot                  UCT: keep the chosen subtree between cycles\n"
       "  --no-seed                 MCDS: forget last cycle's plan (an ablation)\n"
       "  --uct-choice mean|visits|best  UCT's final choice (mean, the paper's)\n"
+      "  --uct-seed                UCT: last cycle's plan is the first rollout (off)\n"
       "  --noise-samples K         score plans under K sampled noise sequences (0)\n"
       "  --plan-noise SIGMA        the planner's noise model, m/s (the world's --noise)\n"
       "  --noise-share F           share of the budget re-checking candidates (0.1)\n"
