@@ -18,7 +18,7 @@ test-build: noalloc-check
 
 # Where UCT's gap to MCDS under noise lies (issue 13, part 3;
 # tools/uct-noise-why.sh): traces of 40 committed noise trials per planner
-# (switch rates, plan shapes) and UCT's exploration constant. A few CPU min.
+# (switch rates, plan shapes) and UCT's exploration constant. About 15 CPU min.
 .PHONY: uct-noise-why
 uct-noise-why: all
 	@BUILD=$(BUILD) bash tools/uct-noise-why.sh

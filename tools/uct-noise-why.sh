@@ -9,9 +9,12 @@
 #   plan_switches  action changes inside the chosen plan, a cycle on average
 #   plan_depth_1st how far into the chosen plan (segments) its first change is
 # and UCT's exploration constant is swept under the best-plan rule
-# (uct-best, cp WHY_CPS, default 0.25,4 beside the committed cp 1).
-# Rows: $WHY_OUT/uct-noise-why.csv (one per run), uct-noise-cp.csv.
-#   WHY_OUT (docs/figures), WHY_TRIALS (40), WHY_CPS, FIG_JOBS, BUILD
+# (uct-best, cp WHY_CPS, default 0.25,4 beside the committed cp 1);
+# then UCT with --uct-seed (last cycle's plan as its first rollout, MCDS's
+# plan memory) on all 200 trials, both rules, paired with the committed rows.
+# Rows: $WHY_OUT/uct-noise-why.csv (one per run), uct-noise-cp.csv, uct-seed.csv.
+#   WHY_OUT (docs/figures), WHY_TRIALS (40), WHY_CPS, WHY_SEED_TRIALS (200),
+#   FIG_JOBS, BUILD
 set -euo pipefail
 B=${BUILD:-build}
 OUT=${WHY_OUT:-docs/figures}
@@ -65,4 +68,39 @@ awk -F, 'NR > 1 { n[$1]++; ok[$1] += $3; sw[$1] += $6; ps[$1] += $7; if ($8 >= 0
 # UCT's exploration constant under the best-plan rule.
 "$B/mcplan-experiment" "${common[@]}" --trials "$N" --seed 130013 -j "$JOBS" --resume --quiet \
   --planner uct-best --cp "$CPS" --out "$OUT/uct-noise-cp.csv" | tail -n +1
-echo "uct-noise-why: $out $OUT/uct-noise-cp.csv" >&2
+# UCT with last cycle's plan as its first rollout (--uct-seed), under both
+# choice rules, on all WHY_SEED_TRIALS (200) committed trials, paired with
+# the committed rows of the same rule without it.
+NS=${WHY_SEED_TRIALS:-200}
+seeded=$OUT/uct-seed.csv
+echo "planner,trial,success,fell_at,rms_velocity_error,committed_success" >"$seeded"
+for spec in "uct-seed||uct" "uct-best-seed|--uct-choice best|uct-best"; do
+  IFS='|' read -r label flags ref <<<"$spec"
+  awk -F, -v n="$NS" 'NR > 1 && $3 == "uct" && $9 < n && $22 == 0 { print $9, $10, $11 }' "$SRC" |
+    sort -n -u | while read -r trial ts s; do
+    # shellcheck disable=SC2086
+    "$B/mcplan-run" "${common[@]}" --planner uct --uct-seed $flags --terrain-seed "$ts" \
+      --seed "$s" --json >"$tmp/r.json"
+    ok=$(grep -o '"success": [a-z]*' "$tmp/r.json" | awk '{ print ($2 == "true") }')
+    fell=$(grep -o '"fell_at": [0-9.e+-]*' "$tmp/r.json" | awk '{ print $2 }')
+    rms=$(grep -o '"rms_velocity_error": [0-9.e+-]*' "$tmp/r.json" | awk '{ print $2 }')
+    committed=$(awk -F, -v p="$ref" -v t="$trial" '$3 == p && $9 == t && $22 == 0 { print $12 }' "$SRC")
+    echo "$label,$trial,$ok,${fell:-},$rms,$committed" >>"$seeded"
+  done
+done
+# Success with a Wilson 95 % interval; against the same rule without the
+# seed on the same trials: trials won / lost and the exact two-sided
+# McNemar p on them; velocity error of the successes with a normal interval.
+awk -F, 'NR > 1 { n[$1]++; k[$1] += $3; if ($3) { v[$1] += $5; v2[$1] += $5 * $5; nv[$1]++ }
+                  if ($3 && !$6) won[$1]++; if (!$3 && $6) lost[$1]++ }
+  function binp(w, l,   m, i, c, t) { m = w + l; if (m == 0) return 1; t = 0; c = 1
+    for (i = 0; i <= (w < l ? w : l); i++) { t += c; c = c * (m - i) / (i + 1) }
+    t = 2 * t / 2 ^ m; return t > 1 ? 1 : t }
+  END { z = 1.959964
+    for (p in n) { q = k[p] / n[p]; d = 1 + z * z / n[p]; c = (q + z * z / (2 * n[p])) / d
+      h = z * sqrt(q * (1 - q) / n[p] + z * z / (4 * n[p] * n[p])) / d
+      m = nv[p] ? v[p] / nv[p] : 0; sd = nv[p] > 1 ? sqrt((v2[p] - nv[p] * m * m) / (nv[p] - 1)) : 0
+      printf "%-14s %d trials: success %.1f %% (%.1f-%.1f), velocity error %.3f (%.3f-%.3f) m/s; against the rule without the seed: %d won, %d lost (p = %.3g)\n",
+        p, n[p], 100 * q, 100 * (c - h), 100 * (c + h), m, m - z * sd / sqrt(nv[p] ? nv[p] : 1),
+        m + z * sd / sqrt(nv[p] ? nv[p] : 1), won[p], lost[p], binp(won[p], lost[p]) } }' "$seeded" | sort
+echo "uct-noise-why: $out $OUT/uct-noise-cp.csv $seeded" >&2
