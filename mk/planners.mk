@@ -22,3 +22,10 @@ test-build: noalloc-check
 .PHONY: uct-noise-why
 uct-noise-why: all
 	@BUILD=$(BUILD) bash tools/uct-noise-why.sh
+
+# Figure 3's two panels with the planners of issue 13 beside the paper's
+# (tools/robust-figure.sh): runs what is missing, then draws
+# docs/figures/robust-fig3{,-det}.{png,svg}.
+.PHONY: robust-figure
+robust-figure: all
+	@BUILD=$(BUILD) bash tools/robust-figure.sh
