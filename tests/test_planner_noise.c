@@ -223,15 +223,9 @@ static void test_threads_lockstep_noise_sampling(void **st) {
         toy_start(&s);
         int exec = 0, rollouts = 0;
         for (int cyc = 0; cyc < 60; cyc++) {
-          int a[TOY_MT];
-          mcp_cycle_stats cs[TOY_MT];
-          for (int t = 0; t < TOY_MT; t++)
-            assert_int_equal(mcp_planner_plan(p[t], &s, exec, NULL, &a[t], &cs[t]),
-                             MCP_OK);
-          for (int t = 1; t < TOY_MT; t++) {
-            assert_int_equal(a[t], a[0]);
-            assert_true(toy_stats_equal(&cs[t], &cs[0]));
-          }
+          int a[1];
+          mcp_cycle_stats cs[1];
+          assert_int_equal(toy_plan_alike(p, TOY_MT, &s, exec, a, cs), 0);
           rollouts += cs[0].rollouts;
           toy_world_step(&w, &s, exec);
           exec = a[0];
@@ -565,14 +559,9 @@ static void test_uct_seed(void **st) {
   int exec = 0;
   test_alloc_counts before = test_alloc_get();
   for (int cyc = 0; cyc < 40; cyc++) {
-    int a[TOY_MT];
-    mcp_cycle_stats cs[TOY_MT];
-    for (int t = 0; t < TOY_MT; t++)
-      assert_int_equal(mcp_planner_plan(p[t], &s, exec, NULL, &a[t], &cs[t]), MCP_OK);
-    for (int t = 1; t < TOY_MT; t++) {
-      assert_int_equal(a[t], a[0]);
-      assert_true(toy_stats_equal(&cs[t], &cs[0]));
-    }
+    int a[1];
+    mcp_cycle_stats cs[1];
+    assert_int_equal(toy_plan_alike(p, TOY_MT, &s, exec, a, cs), 0);
     toy_world_step(&w, &s, exec);
     exec = a[0];
   }

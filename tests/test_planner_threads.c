@@ -185,14 +185,9 @@ static void test_biped2d_threads_lockstep(void **st) {
     mcp_world_start(w, state);
     int exec = d->default_action;
     for (int cyc = 0; cyc < 12; cyc++) {
-      int a[MAX_T];
-      mcp_cycle_stats cs[MAX_T];
-      for (int t = 0; t < MAX_T; t++)
-        assert_int_equal(mcp_planner_plan(p[t], state, exec, NULL, &a[t], &cs[t]), MCP_OK);
-      for (int t = 1; t < MAX_T; t++) {
-        assert_int_equal(a[t], a[0]);
-        assert_true(toy_stats_equal(&cs[t], &cs[0]));
-      }
+      int a[1];
+      mcp_cycle_stats cs[1];
+      assert_int_equal(toy_plan_alike(p, MAX_T, state, exec, a, cs), 0);
       assert_true(cs[0].rollouts > 0);
       mcp_features f = {0};
       assert_int_equal(d->advance(d->ctx, state, exec, d->cycle, &f), MCP_OK);

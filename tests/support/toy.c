@@ -186,6 +186,23 @@ int toy_stats_equal(const mcp_cycle_stats *x, const mcp_cycle_stats *y) {
   return memcmp(x->best_plan, y->best_plan, sizeof(int) * (size_t)x->best_len) == 0;
 }
 
+int toy_plan_alike(mcp_planner *const *p, int n, const void *state, int exec,
+                   int *a, mcp_cycle_stats *cs) {
+  for (int t = 0; t < n; t++) {
+    int at;
+    mcp_cycle_stats ct;
+    int rc = mcp_planner_plan(p[t], state, exec, NULL, &at, &ct);
+    if (rc != MCP_OK) return rc;
+    if (t == 0) {
+      *a = at;
+      *cs = ct;
+    } else if (at != *a || !toy_stats_equal(&ct, cs)) {
+      return -1;
+    }
+  }
+  return 0;
+}
+
 void toy_world_step(toy *w, toy_state *s, int action) {
   mcp_features f = {0};
   w->dom.advance(w->dom.ctx, s, action, w->dom.cycle, &f);

@@ -80,6 +80,12 @@ void toy_planner_free(mcp_planner *p);
 
 /* The same stats, field by field (wall time aside). */
 int toy_stats_equal(const mcp_cycle_stats *x, const mcp_cycle_stats *y);
+/* One lockstep cycle: each of the n planners (the same configuration at
+ * different thread counts) plans from `state` with `exec` running. 0 when
+ * every one chose the same action with the same stats (the first's in
+ * *a, *cs), -1 when one differed, or the first planner error. */
+int toy_plan_alike(mcp_planner *const *p, int n, const void *state, int exec,
+                   int *a, mcp_cycle_stats *cs);
 /* The world: advance `s` one cycle under `action`; a fall restarts. */
 void toy_world_step(toy *w, toy_state *s, int action);
 
