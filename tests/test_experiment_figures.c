@@ -119,6 +119,8 @@ static void test_pipeline_cassie(void **st) {
   p = slurp("fig5.svg");
   assert_non_null(p);
   assert_non_null(strstr(p, "</svg>"));
+  /* The title names the terrain (the course by default). */
+  assert_non_null(strstr(p, "through the barrier course"));
   free(p);
   /* blind + 2 planners x 2 horizons, 2 trials each */
   char *sum = slurp("cassie-summary.csv");
