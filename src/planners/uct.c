@@ -284,7 +284,7 @@ static void uct_done(mcp_planner *p, const mcp_job *j) {
 /* cfg.uct_seed: the first job of a cycle is last cycle's plan from the
  * root (its first step has run: the rest, then its last action repeated
  * to the horizon), handed out as an untried root child like any other. */
-static int uct_select_seeded(mcp_planner *p, mcp_job *j) {
+static int uct_seeded_select(mcp_planner *p, mcp_job *j) {
   uct *u = p->own;
   if (u->seed_pending) {
     u->seed_pending = 0;
@@ -303,7 +303,7 @@ static int uct_select_seeded(mcp_planner *p, mcp_job *j) {
 }
 
 static const mcp_search_ops uct_ops = {mcp_uct_select, uct_done};
-static const mcp_search_ops uct_seeded_ops = {uct_select_seeded, uct_done};
+static const mcp_search_ops uct_seeded_ops = {uct_seeded_select, uct_done};
 
 /* Keep the plan reported this cycle (starting with the action chosen) as
  * next cycle's seed. */
