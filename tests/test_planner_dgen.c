@@ -86,21 +86,7 @@ static void test_threads_lockstep(void **st) {
         set_gen(&cfg, g);
         p[t] = make(&cfg, d);
       }
-      unsigned char *state = malloc(d->state_size);
-      assert_non_null(state);
-      mcp_world_start(w, state);
-      int exec = d->default_action;
-      for (int cyc = 0; cyc < 10; cyc++) {
-        int a[1];
-        mcp_cycle_stats cs[1];
-        assert_int_equal(toy_plan_alike(p, MAX_T, state, exec, a, cs), 0);
-        assert_true(cs[0].rollouts > 0);
-        mcp_features f = {0};
-        assert_int_equal(d->advance(d->ctx, state, exec, d->cycle, &f), MCP_OK);
-        assert_false(f.terminal);
-        exec = a[0];
-      }
-      free(state);
+      assert_int_equal(toy_world_alike(p, MAX_T, w, 10, 1), 0);
       for (int t = 0; t < MAX_T; t++) drop(p[t]);
     }
   mcp_world_free(w);

@@ -223,12 +223,12 @@ static void test_threads_lockstep_noise_sampling(void **st) {
         toy_start(&s);
         int exec = 0, rollouts = 0;
         for (int cyc = 0; cyc < 60; cyc++) {
-          int a[1];
-          mcp_cycle_stats cs[1];
-          assert_int_equal(toy_plan_alike(p, TOY_MT, &s, exec, a, cs), 0);
-          rollouts += cs[0].rollouts;
+          int a;
+          mcp_cycle_stats cs;
+          assert_int_equal(toy_plan_alike(p, TOY_MT, &s, exec, &a, &cs), 0);
+          rollouts += cs.rollouts;
           toy_world_step(&w, &s, exec);
-          exec = a[0];
+          exec = a;
         }
         assert_true(rollouts > 60);
         for (int t = 0; t < TOY_MT; t++) drop(p[t]);
@@ -258,23 +258,7 @@ static void test_biped2d_threads_noise_sampling(void **st) {
       cfg.threads = t ? 3 : 1;
       p[t] = make(&cfg, d);
     }
-    unsigned char *state = malloc(d->state_size);
-    assert_non_null(state);
-    mcp_world_start(w, state);
-    int exec = d->default_action;
-    for (int cyc = 0; cyc < 8; cyc++) {
-      int a[2];
-      mcp_cycle_stats cs[2];
-      for (int t = 0; t < 2; t++)
-        assert_int_equal(mcp_planner_plan(p[t], state, exec, NULL, &a[t], &cs[t]), MCP_OK);
-      assert_int_equal(a[1], a[0]);
-      assert_true(toy_stats_equal(&cs[1], &cs[0]));
-      assert_true(cs[0].rollouts > 0);
-      mcp_features f = {0};
-      assert_int_equal(d->advance(d->ctx, state, exec, d->cycle, &f), MCP_OK);
-      exec = a[0];
-    }
-    free(state);
+    assert_int_equal(toy_world_alike(p, 2, w, 8, 0), 0);
     for (int t = 0; t < 2; t++) drop(p[t]);
   }
   mcp_world_free(w);
@@ -559,11 +543,11 @@ static void test_uct_seed(void **st) {
   int exec = 0;
   test_alloc_counts before = test_alloc_get();
   for (int cyc = 0; cyc < 40; cyc++) {
-    int a[1];
-    mcp_cycle_stats cs[1];
-    assert_int_equal(toy_plan_alike(p, TOY_MT, &s, exec, a, cs), 0);
+    int a;
+    mcp_cycle_stats cs;
+    assert_int_equal(toy_plan_alike(p, TOY_MT, &s, exec, &a, &cs), 0);
     toy_world_step(&w, &s, exec);
-    exec = a[0];
+    exec = a;
   }
   assert_int_equal(test_alloc_since(before), 0);
   for (int t = 0; t < TOY_MT; t++) drop(p[t]);

@@ -180,21 +180,7 @@ static void test_biped2d_threads_lockstep(void **st) {
       cfg.threads = t + 1;
       p[t] = make(&cfg, d);
     }
-    unsigned char *state = malloc(d->state_size);
-    assert_non_null(state);
-    mcp_world_start(w, state);
-    int exec = d->default_action;
-    for (int cyc = 0; cyc < 12; cyc++) {
-      int a[1];
-      mcp_cycle_stats cs[1];
-      assert_int_equal(toy_plan_alike(p, MAX_T, state, exec, a, cs), 0);
-      assert_true(cs[0].rollouts > 0);
-      mcp_features f = {0};
-      assert_int_equal(d->advance(d->ctx, state, exec, d->cycle, &f), MCP_OK);
-      assert_false(f.terminal);
-      exec = a[0];
-    }
-    free(state);
+    assert_int_equal(toy_world_alike(p, MAX_T, w, 12, 1), 0);
     for (int t = 0; t < MAX_T; t++) drop(p[t]);
   }
   mcp_world_free(w);
@@ -220,23 +206,7 @@ static void test_cassie_threads_lockstep(void **st) {
     cfg.threads = t + 1;
     p[t] = make(&cfg, d);
   }
-  unsigned char *state = malloc(d->state_size);
-  assert_non_null(state);
-  mcp_world_start(w, state);
-  int exec = d->default_action;
-  for (int cyc = 0; cyc < 3; cyc++) {
-    int a[2];
-    mcp_cycle_stats cs[2];
-    for (int t = 0; t < 2; t++)
-      assert_int_equal(mcp_planner_plan(p[t], state, exec, NULL, &a[t], &cs[t]), MCP_OK);
-    assert_int_equal(a[1], a[0]);
-    assert_true(toy_stats_equal(&cs[1], &cs[0]));
-    assert_true(cs[0].rollouts > 0);
-    mcp_features f = {0};
-    assert_int_equal(d->advance(d->ctx, state, exec, d->cycle, &f), MCP_OK);
-    exec = a[0];
-  }
-  free(state);
+  assert_int_equal(toy_world_alike(p, 2, w, 3, 0), 0);
   for (int t = 0; t < 2; t++) drop(p[t]);
   mcp_world_free(w);
 }

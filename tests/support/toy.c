@@ -197,10 +197,31 @@ int toy_plan_alike(mcp_planner *const *p, int n, const void *state, int exec,
       *a = at;
       *cs = ct;
     } else if (at != *a || !toy_stats_equal(&ct, cs)) {
-      return -1;
+      return 1;
     }
   }
   return 0;
+}
+
+int toy_world_alike(mcp_planner *const *p, int n, mcp_world *w, int cycles, int upright) {
+  const mcp_domain *d = mcp_world_domain(w);
+  void *state = malloc(d->state_size);
+  if (!state) return MCP_ERR_SIZE;
+  mcp_world_start(w, state);
+  int exec = d->default_action, rc = 0;
+  for (int cyc = 0; cyc < cycles && !rc; cyc++) {
+    int a;
+    mcp_cycle_stats cs;
+    if ((rc = toy_plan_alike(p, n, state, exec, &a, &cs)) != 0) break;
+    if (cs.rollouts <= 0) rc = 2;
+    mcp_features f = {0};
+    if (!rc && (rc = d->advance(d->ctx, state, exec, d->cycle, &f)) == MCP_OK && upright &&
+        f.terminal)
+      rc = 3;
+    exec = a;
+  }
+  free(state);
+  return rc;
 }
 
 void toy_world_step(toy *w, toy_state *s, int action) {

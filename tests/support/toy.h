@@ -27,6 +27,7 @@
 
 #include "mcplan/domain.h"
 #include "mcplan/planner.h"
+#include "mcplan/runtime.h"
 
 enum { TOY_BANDIT, TOY_CHAIN, TOY_HASH, TOY_NOISY };
 
@@ -83,9 +84,16 @@ int toy_stats_equal(const mcp_cycle_stats *x, const mcp_cycle_stats *y);
 /* One lockstep cycle: each of the n planners (the same configuration at
  * different thread counts) plans from `state` with `exec` running. 0 when
  * every one chose the same action with the same stats (the first's in
- * *a, *cs), -1 when one differed, or the first planner error. */
+ * *a, *cs), 1 when one differed, or the first planner error (MCP_ERR_*,
+ * negative). */
 int toy_plan_alike(mcp_planner *const *p, int n, const void *state, int exec,
                    int *a, mcp_cycle_stats *cs);
+/* `cycles` lockstep cycles on world `w` from its start: the n planners
+ * plan alike (toy_plan_alike), some rollout runs, then the domain
+ * advances the state under the executing action (with `upright`, without
+ * reaching a terminal state). 0; 1 plans differed, 2 a cycle ran no
+ * rollout, 3 terminal; or the first error (MCP_ERR_*, negative). */
+int toy_world_alike(mcp_planner *const *p, int n, mcp_world *w, int cycles, int upright);
 /* The world: advance `s` one cycle under `action`; a fall restarts. */
 void toy_world_step(toy *w, toy_state *s, int action);
 
