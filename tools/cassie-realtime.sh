@@ -30,18 +30,18 @@ cat "$out/run.txt"
 
 # The figures: every cycle's wall time from the state's arrival to the
 # action's publication, against the deadline the planner holds itself to.
+# The rows sorted by wall time, so the p99 is the nearest-rank row, as
+# mcplan-run reports it.
+tail -n +2 "$out/cycles.csv" | sort -t, -k2,2g |
 awk -F, -v load="$load" -v when="$started" -v thr="$thr" -v seed="$seed" -v dur="$dur" '
-  NR == 1 { next }
   { n++; w[n] = $2; s += $2; if ($2 > mx) mx = $2; dl = $3; miss += !$4; sim += $5
     if ($7 == 1) cut++ }
   END {
-    # p99 by the nearest-rank rule, as mcplan-run reports it
-    for (i = 1; i <= n; i++) for (j = i + 1; j <= n; j++) if (w[j] < w[i]) { t = w[i]; w[i] = w[j]; w[j] = t }
     k = int(0.99 * n + 0.999999); if (k < 1) k = 1
     printf "started,%s\nload_average,%s\nthreads,%s\nfield_seed,%s\nduration_s,%s\ncycles,%d\n", when, load, thr, seed, dur, n
     printf "deadline_ms,%.0f\nmisses,%d\nwall_ms_mean,%.1f\nwall_ms_p99,%.1f\nwall_ms_max,%.1f\n", dl, miss, s / n, w[k], mx
     printf "sim_s_mean,%.2f\ncycles_ended_by_deadline,%d\n", sim / n, cut
-  }' "$out/cycles.csv" >"$out/summary.csv"
+  }' >"$out/summary.csv"
 sed 's/,/: /' "$out/summary.csv" | sed 's/^/  /'
 if command -v gnuplot >/dev/null; then
   dl=$(awk -F, '$1 == "deadline_ms" { print $2 }' "$out/summary.csv")

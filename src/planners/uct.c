@@ -305,9 +305,10 @@ static int uct_seeded_select(mcp_planner *p, mcp_job *j) {
 static const mcp_search_ops uct_ops = {mcp_uct_select, uct_done};
 static const mcp_search_ops uct_seeded_ops = {uct_seeded_select, uct_done};
 
-/* Keep the plan reported this cycle (starting with the action chosen) as
- * next cycle's seed. */
-static void keep_seed(uct *u, const mcp_cycle_stats *st, int action) {
+/* cfg.uct_seed: keep the plan reported this cycle (starting with the
+ * action chosen) as next cycle's seed. */
+static void keep_seed(const mcp_planner *p, uct *u, const mcp_cycle_stats *st, int action) {
+  if (!p->cfg.uct_seed) return;
   u->seed_len = st->best_len > 0 && st->best_plan[0] == action ? st->best_len : 0;
   for (int k = 0; k < u->seed_len; k++) u->seed[k] = st->best_plan[k];
 }
@@ -338,7 +339,7 @@ static void uct_plan(mcp_planner *p, int executing, int pred_terminal,
     c = p->pool.node[0].child + *action;
     u->tree_live = p->cfg.reroot;
     u->chosen = c;
-    keep_seed(u, st, *action);
+    keep_seed(p, u, st, *action);
     return;
   }
   u->tree_live = p->cfg.reroot && c > 0;
@@ -352,7 +353,7 @@ static void uct_plan(mcp_planner *p, int executing, int pred_terminal,
   if (p->cfg.uct_choice == MCP_UCT_BEST && p->best_leaf > 0) {
     st->best_reward = p->best_reward;
     st->best_len = mcp_tree_plan(p, p->best_leaf, st->best_plan);
-    keep_seed(u, st, *action);
+    keep_seed(p, u, st, *action);
     return;
   }
   st->best_reward = mean(&p->pool.node[c]);
@@ -361,7 +362,7 @@ static void uct_plan(mcp_planner *p, int executing, int pred_terminal,
   for (int i = c; i > 0 && len < MCP_MAX_PLAN; i = best_child(p, i))
     st->best_plan[len++] = p->pool.node[i].action;
   st->best_len = len;
-  keep_seed(u, st, *action);
+  keep_seed(p, u, st, *action);
 }
 
 /* Re-rooting keeps states and per-sample sums of last cycle's noise
