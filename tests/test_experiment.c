@@ -150,11 +150,11 @@ static void test_row_parse_rejects(void **st) {
   mcp_exp_row a = sample_row(2, MCP_PLANNER_UCT, 1.2, 1), b;
   mcp_exp_row_format(&a, line, sizeof line);
   char bad[MCP_EXP_LINE];
-  /* Too few fields (one fewer than this version is no version's count:
-   * 23 would read as the second version, 21 as the first). */
+  /* Too few fields (22 is no version's count: 24 would read as the third
+   * version, 23 as the second, 21 as the first). */
   {
     const char *cut = line;
-    for (int c = 0; c < MCP_EXP_COLUMNS - 2; c++) cut = strchr(cut, ',') + 1;
+    for (int c = 0; c < 22; c++) cut = strchr(cut, ',') + 1;
     snprintf(bad, sizeof bad, "%.*s", (int)(cut - 1 - line), line);
   }
   assert_int_equal(mcp_exp_row_parse(bad, &b, why, sizeof why), -1);
@@ -495,10 +495,15 @@ static void test_variants_and_old_files(void **st) {
     mcp_exp_row a = sample_row(3, MCP_PLANNER_UCT, 3, 1), b;
     assert_int_equal(mcp_exp_planner_parse_cfg(names[k], &a.cfg), 0);
     a.cfg.noise_samples = (int)k;
+    a.cfg.fall_tau = 0.25 * (double)k;
     assert_true(mcp_exp_row_format(&a, line, sizeof line) > 0);
     assert_int_equal(mcp_exp_row_parse(line, &b, why, sizeof why), 0);
     assert_true(rows_equal(&a, &b));
     assert_int_equal(b.cfg.noise_samples, (int)k);
+    assert_true(b.cfg.fall_tau == 0.25 * (double)k);
+    mcp_exp_row d = a;
+    d.cfg.fall_tau += 0.5;
+    assert_int_not_equal(mcp_exp_row_cmp(&a, &d), 0);
     assert_string_equal(mcp_exp_planner_name(&b.cfg), names[k]);
     mcp_exp_row c = a;
     c.cfg.noise_samples = (int)k + 1;
@@ -510,16 +515,47 @@ static void test_variants_and_old_files(void **st) {
   mcp_exp_row a = sample_row(2, MCP_PLANNER_MCDS, 3, 0), b;
   mcp_exp_row_format(&a, line, sizeof line);
   char old[MCP_EXP_LINE];
-  /* The same row as the first version wrote it: no dgen, reuse and
-   * noise_samples columns (20-22). */
+  /* The same row as the first version wrote it: no dgen, reuse,
+   * noise_samples and fall_tau columns (20-23). */
   char *f20 = line;
   for (int c = 0; c < 19; c++) f20 = strchr(f20, ',') + 1;
-  const char *f23 = f20;
-  for (int c = 0; c < 3; c++) f23 = strchr(f23, ',') + 1;
-  snprintf(old, sizeof old, "%.*s%s", (int)(f20 - line), line, f23);
+  const char *f24 = f20;
+  for (int c = 0; c < 4; c++) f24 = strchr(f24, ',') + 1;
+  snprintf(old, sizeof old, "%.*s%s", (int)(f20 - line), line, f24);
   /* A row alone reads in any version's layout, with the defaults. */
   assert_int_equal(mcp_exp_row_parse(old, &b, why, sizeof why), 0);
   assert_true(rows_equal(&b, &a));
+  /* As the third version wrote it: all but fall_tau (23), read as 0. */
+  {
+    char v3[MCP_EXP_LINE];
+    const char *f23 = line;
+    for (int c = 0; c < 22; c++) f23 = strchr(f23, ',') + 1;
+    snprintf(v3, sizeof v3, "%.*s%s", (int)(f23 - line), line,
+             strchr(f23, ',') + 1);
+    assert_int_equal(mcp_exp_row_parse(v3, &b, why, sizeof why), 0);
+    assert_true(rows_equal(&b, &a));
+    assert_true(b.cfg.fall_tau == 0.0);
+    /* A negative or non-number tau, or one on the blind walker, is refused
+     * and named. */
+    mcp_exp_row t = a;
+    t.cfg.fall_tau = 0.5;
+    char tl[MCP_EXP_LINE];
+    mcp_exp_row_format(&t, tl, sizeof tl);
+    char *at = strstr(tl, ",0.5,");
+    assert_non_null(at);
+    const char *repl[] = {",-0.5,", ",x,", ",nan,"};
+    for (int k = 0; k < 3; k++) {
+      char badl[MCP_EXP_LINE];
+      snprintf(badl, sizeof badl, "%.*s%s%s", (int)(at - tl), tl, repl[k], at + 5);
+      assert_int_equal(mcp_exp_row_parse(badl, &b, why, sizeof why), -1);
+      assert_non_null(strstr(why, "fall_tau"));
+    }
+    mcp_exp_row bl = sample_row(2, MCP_PLANNER_BLIND, 0, 0);
+    bl.cfg.fall_tau = 0.5;
+    mcp_exp_row_format(&bl, tl, sizeof tl);
+    assert_int_equal(mcp_exp_row_parse(tl, &b, why, sizeof why), -1);
+    assert_non_null(strstr(why, "fall_tau"));
+  }
 
   char dir[] = "/tmp/mcplan-exp-old-XXXXXX";
   assert_non_null(mkdtemp(dir));

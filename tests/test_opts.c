@@ -37,6 +37,11 @@ static void test_good_flags(void **st) {
   assert_true(o.episode.noise == 0.05);
   assert_true(o.world.terrain_seed == 3);
   assert_true(fabs(o.planner.deadline - 0.25) < 1e-12);
+  assert_true(o.planner.reward.fall_tau == 0.0);
+  char *more[] = {"x", "--fall-tau", "0.5"};
+  int i = 1;
+  assert_int_equal(mcp_opts_parse_one(&o, 3, more, &i, err, sizeof err), 1);
+  assert_true(o.planner.reward.fall_tau == 0.5);
 }
 
 static void expect_bad(const char *flag, const char *value, const char *in_msg) {
@@ -67,6 +72,9 @@ static void test_bad_values_are_named(void **st) {
   expect_bad("--uct-choice", "median", "mean, visits or best");
   expect_bad("--samples", "-3", "--samples");
   expect_bad("--sample-p", "1.5", "--sample-p");
+  expect_bad("--fall-tau", "-0.5", "--fall-tau");
+  expect_bad("--fall-tau", "nan", "--fall-tau");
+  expect_bad("--fall-tau", "0.5s", "--fall-tau");
   expect_bad("--noise", "-0.1", "--noise");
   expect_bad("--nodes", "1.5", "--nodes");
   expect_bad("--duration", NULL, "needs a value");

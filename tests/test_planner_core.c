@@ -151,6 +151,39 @@ static void test_reward_terms(void **st) {
               acc.progress == 1.5 && acc.terminal == 1);
 }
 
+/* --fall-tau: a fall's penalty times exp(-t / tau); 0 keeps the paper's
+ * reward bit for bit; a late fall can then outrank a poor survivor, an
+ * early one still cannot; a negative or NaN tau is refused. */
+static void test_reward_fall_tau(void **st) {
+  (void)st;
+  mcp_reward_cfg w;
+  mcp_reward_cfg_default(&w);
+  assert_true(w.fall_tau == 0.0);
+  mcp_features late = feat(2.7, 0.0, 0.0, 1), early = feat(0.3, 0.0, 0.0, 1);
+  double paper_late = mcp_reward_plan(&w, &late, 3.0);
+  assert_true(fabs(paper_late - (2.7 - (100.0 + 10.0 * (3.0 - 2.7)))) < 1e-12);
+  w.fall_tau = 0.5;
+  assert_int_equal(mcp_reward_check(&w, 3.0), MCP_OK);
+  double g = exp(-2.7 / 0.5);
+  assert_true(fabs(mcp_reward_plan(&w, &late, 3.0) -
+                   (2.7 - g * (100.0 + 10.0 * (3.0 - 2.7)))) < 1e-12);
+  /* A survivor pitching hard (penalty 2.9) against the late and the early
+   * fall. */
+  mcp_features poor = feat(3.0, 0.0, 2.9, 0);
+  double rp = mcp_reward_plan(&w, &poor, 3.0);
+  assert_true(mcp_reward_plan(&w, &late, 3.0) > rp);
+  assert_true(mcp_reward_plan(&w, &early, 3.0) < rp);
+  /* Surviving plans do not change. */
+  mcp_features up = feat(3.0, 0.1, 0.2, 0);
+  mcp_reward_cfg p;
+  mcp_reward_cfg_default(&p);
+  assert_true(mcp_reward_plan(&w, &up, 3.0) == mcp_reward_plan(&p, &up, 3.0));
+  w.fall_tau = -0.1;
+  assert_int_equal(mcp_reward_check(&w, 3.0), MCP_ERR_CONFIG);
+  w.fall_tau = NAN;
+  assert_int_equal(mcp_reward_check(&w, 3.0), MCP_ERR_CONFIG);
+}
+
 /* Any plan that falls scores below any plan that does not, over random
  * features including absurd pitch, for the defaults and random valid
  * weights. */
@@ -414,6 +447,7 @@ int main(void) {
       cmocka_unit_test(test_budget),
       cmocka_unit_test(test_reward_terms),
       cmocka_unit_test(test_reward_falls_rank_last),
+      cmocka_unit_test(test_reward_fall_tau),
       cmocka_unit_test(test_names),
       cmocka_unit_test(test_cfg_default),
       cmocka_unit_test(test_blind),

@@ -18,7 +18,7 @@ parallel --halt now,fail=1 -j 2 \
   ::: $(seq 1 $shards)
 "$exe" --merge "$work/merged.csv" "$work"/shard*.csv >/dev/null
 
-strip() { cut -d, -f1-22 "$1"; }
+strip() { cut -d, -f1-23 "$1"; }  # all but the two wall-time columns
 if ! diff <(strip "$work/single.csv") <(strip "$work/merged.csv") >/dev/null; then
   echo "merged shards differ from a single run" >&2
   diff <(strip "$work/single.csv") <(strip "$work/merged.csv") | head >&2

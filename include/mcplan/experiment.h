@@ -51,6 +51,8 @@ typedef struct mcp_exp_config {
                         deterministic model); its own column (20th,
                         before the wall times), so results files of the
                         previous version still load (with 0) */
+  double fall_tau;    /* the reward's fall_tau, s (0: the paper's; --fall-tau);
+                         its own column, after noise_samples */
   mcp_dgen_kind dgen; /* MCDS's discrepancy generator (uniform otherwise) */
   int reuse;          /* MCDS --reuse (0 otherwise) */
   double horizon;  /* s */
@@ -77,18 +79,21 @@ typedef struct mcp_exp_row {
 } mcp_exp_row;
 
 /* Number of CSV columns and the header line (without newline). The two
- * wall-time columns come last so `cut -d, -f1-22` compares runs. Columns
- * 20-22 (dgen, reuse, noise_samples) came later: a file of the first
- * version (21 columns, no dgen, reuse, noise_samples) or of the second (23,
- * no noise_samples) reads with their defaults (uniform, 0, 0), and
- * --resume rewrites it in this version first. */
-#define MCP_EXP_COLUMNS 24
+ * wall-time columns come last so `cut -d, -f1-23` compares runs. Columns
+ * 20-23 (dgen, reuse, noise_samples, fall_tau) came later: a file of the
+ * first version (21 columns, no dgen, reuse, noise_samples, fall_tau), of
+ * the second (23, no noise_samples, fall_tau) or of the third (24, no
+ * fall_tau) reads with their defaults (uniform, 0, 0, 0), and --resume
+ * rewrites it in this version first. */
+#define MCP_EXP_COLUMNS 25
+#define MCP_EXP_COLUMNS_V3 24
 #define MCP_EXP_COLUMNS_V2 23
 #define MCP_EXP_COLUMNS_V1 21
 const char *mcp_exp_header(void);
+const char *mcp_exp_header_v3(void);
 const char *mcp_exp_header_v2(void);
 const char *mcp_exp_header_v1(void);
-/* 1 if `path` begins with an older version's header (v1 or v2), else 0. */
+/* 1 if `path` begins with an older version's header (v1 to v3), else 0. */
 int mcp_exp_file_old(const char *path);
 
 /* A grid's planner names: the planner kinds ("blind", "uct", "mcds") and
@@ -194,6 +199,8 @@ typedef struct mcp_exp_spec {
   int planner_noise_tree[MCP_EXP_MAX_LIST]; /* with planners[]: "mcds-tree" */
   int n_ksamples;                           /* --noise-samples list (0: 0) */
   int ksamples[MCP_EXP_MAX_LIST];
+  int n_fall_taus;                          /* --fall-tau list (0: 0) */
+  double fall_taus[MCP_EXP_MAX_LIST];
   /* MCDS only (other planners run once per value): generators and reuse. */
   int n_dgens, n_reuses;
   mcp_dgen_kind dgens[MCP_MAX_LIST_DGEN];

@@ -78,6 +78,11 @@ typedef struct mcp_reward_cfg {
   double w_terminal; /* penalty for reaching a terminal state */
   double w_short;    /* penalty per second a fallen plan falls short */
   double w_risk;     /* penalty per second of the domain's hazard measure */
+  double fall_tau;   /* s; 0 = off (the paper's reward). A plan predicted to
+                        fall t s ahead pays its fall penalties times
+                        exp(-t / fall_tau): under noise a far predicted fall
+                        is one the next cycles can still avoid, a near one
+                        is not (--fall-tau) */
 } mcp_reward_cfg;
 
 /* Wall clock for the optional deadline; tests pass a simulated one. */

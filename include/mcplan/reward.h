@@ -21,8 +21,16 @@
  *
  * f.risk is the domain's hazard measure (see mcp_features).
  *
+ * With fall_tau > 0 (off by default) the last line is multiplied by
+ * exp(-T / fall_tau), T being when the plan falls: a planner replanning
+ * every cycle in a noisy world can still avoid a fall its deterministic
+ * model predicts far ahead, not one just ahead. The ordering above then
+ * no longer holds: a plan that falls late may outrank a poor one that
+ * survives, which is the point.
+ *
  * Defaults (mcp_reward_cfg_default): w_speed 1 per s, speed_tol 0.25 m/s,
- * w_tilt 1 per rad^2 s, w_terminal 100, w_short 10 per s, w_risk 5 per s. A surviving 3 s
+ * w_tilt 1 per rad^2 s, w_terminal 100, w_short 10 per s, w_risk 5 per s,
+ * fall_tau 0. A surviving 3 s
  * plan scores at most 3; a fallen one at most 3 - 100.
  */
 #ifndef MCPLAN_REWARD_H
@@ -38,7 +46,7 @@ extern "C" {
 /* The default weights listed above. */
 void mcp_reward_cfg_default(mcp_reward_cfg *w);
 
-/* MCP_OK when the weights are finite, non-negative, speed_tol > 0 and
+/* MCP_OK when the weights (and fall_tau) are finite, non-negative, speed_tol > 0 and
  * w_terminal > 2 * w_speed * horizon; MCP_ERR_CONFIG otherwise. */
 int mcp_reward_check(const mcp_reward_cfg *w, double horizon);
 

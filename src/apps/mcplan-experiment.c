@@ -33,6 +33,8 @@ static void usage(FILE *f) {
       "  --cp LIST           UCB1 constant (the planner's default)\n"
       "  --dgen LIST         MCDS generators: uniform,hazard,learned (uniform)\n"
       "  --reuse LIST        MCDS reuse of last cycle's plan states: 0,1 (0)\n"
+      "  --fall-tau LIST     a fall predicted t s ahead costs exp(-t/tau) of the\n"
+      "                      paper's penalty, s (0 = off, the paper's)\n"
       "  --terrain LIST      biped2d: flat|steps|gaps, cassie: flat|course|field\n"
       "                      (the domain's default: gaps, course)\n"
       "  --terrain-file PATH every trial on this terrain file (named after it)\n"
@@ -252,7 +254,7 @@ int main(int argc, char **argv) {
         "--planner", "--horizon", "--budget", "--noise", "--cp", "--terrain",
         "--trials", "--out", "-j", "--jobs", "--shard", "--summary",
         "--summary-md", "--merge", "--report", "--noise-samples", "--dgen",
-        "--reuse", NULL};
+        "--reuse", "--fall-tau", NULL};
     int mine = 0;
     for (int k = 0; own[k]; k++) mine |= !strcmp(f, own[k]);
     if (!mine) {
@@ -354,6 +356,10 @@ int main(int argc, char **argv) {
           return fail("--noise-samples: not a whole number:", v);
         s.ksamples[k] = (int)ks[k];
       }
+    } else if (!strcmp(f, "--fall-tau")) {
+      if (num_list(v, f, 0, 1e6, "seconds >= 0 (0 = the paper's fall penalty)",
+                   s.fall_taus, &s.n_fall_taus))
+        return 2;
     } else if (!strcmp(f, "--cp")) {
       if (num_list(v, f, 0, 1e9, "an exploration constant", s.cps, &s.n_cps)) return 2;
     } else if (!strcmp(f, "--terrain")) {

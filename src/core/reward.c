@@ -11,13 +11,14 @@ void mcp_reward_cfg_default(mcp_reward_cfg *w) {
   w->w_terminal = 100.0;
   w->w_short = 10.0;
   w->w_risk = 5.0;
+  w->fall_tau = 0.0;
 }
 
 static int nonneg(double x) { return isfinite(x) && x >= 0.0; }
 
 int mcp_reward_check(const mcp_reward_cfg *w, double horizon) {
   if (!w || !nonneg(w->w_speed) || !nonneg(w->w_tilt) ||
-      !nonneg(w->w_terminal) || !nonneg(w->w_short) || !nonneg(w->w_risk) ||
+      !nonneg(w->w_terminal) || !nonneg(w->w_short) || !nonneg(w->w_risk) || !nonneg(w->fall_tau) ||
       !isfinite(w->speed_tol) || !(w->speed_tol > 0.0) || !nonneg(horizon))
     return MCP_ERR_CONFIG;
   /* The cap on the tilt penalty and this margin together put every fallen
@@ -38,7 +39,9 @@ double mcp_reward_plan(const mcp_reward_cfg *w, const mcp_features *f,
   r -= tilt < 0.5 * w->w_terminal ? tilt : 0.5 * w->w_terminal;
   if (f->terminal) {
     double shortfall = horizon - t;
-    r -= w->w_terminal + w->w_short * (shortfall > 0.0 ? shortfall : 0.0);
+    /* exp() only when asked: the paper's reward stays bit-identical. */
+    double g = w->fall_tau > 0.0 ? exp(-t / w->fall_tau) : 1.0;
+    r -= g * (w->w_terminal + w->w_short * (shortfall > 0.0 ? shortfall : 0.0));
   }
   return r;
 }

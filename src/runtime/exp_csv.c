@@ -17,6 +17,9 @@
   "cycles,sim_s_mean,sim_s_max,rollouts_mean,"
 
 const char *mcp_exp_header(void) {
+  return HEADER_KEYS "dgen,reuse,noise_samples,fall_tau,wall_ms_mean,wall_ms_max";
+}
+const char *mcp_exp_header_v3(void) {
   return HEADER_KEYS "dgen,reuse,noise_samples,wall_ms_mean,wall_ms_max";
 }
 const char *mcp_exp_header_v2(void) {
@@ -26,10 +29,11 @@ const char *mcp_exp_header_v1(void) {
   return HEADER_KEYS "wall_ms_mean,wall_ms_max";
 }
 
-/* The version of a header line (3 this one, 2, 1), or 0. */
+/* The version of a header line (4 this one, 3, 2, 1), or 0. */
 static int header_version(const char *line, size_t len) {
-  const char *h[3] = {mcp_exp_header_v1(), mcp_exp_header_v2(), mcp_exp_header()};
-  for (int v = 0; v < 3; v++)
+  const char *h[4] = {mcp_exp_header_v1(), mcp_exp_header_v2(),
+                      mcp_exp_header_v3(), mcp_exp_header()};
+  for (int v = 0; v < 4; v++)
     if (len == strlen(h[v]) && !memcmp(line, h[v], len)) return v + 1;
   return 0;
 }
@@ -40,7 +44,7 @@ int mcp_exp_file_old(const char *path) {
   char line[MCP_EXP_LINE];
   int v = fgets(line, sizeof line, f) ? header_version(line, strcspn(line, "\n")) : 0;
   fclose(f);
-  return v == 1 || v == 2;
+  return v >= 1 && v <= 3;
 }
 
 void mcp_exp_fmt_double(char *buf, size_t n, double x) {
@@ -66,18 +70,18 @@ int mcp_exp_row_format(const mcp_exp_row *r, char *buf, size_t n) {
                         r->cfg.cp, r->cfg.duration, r->fell_at,
                         r->rms_velocity_error, r->distance, r->sim_mean,
                         r->sim_max, r->rollouts_mean, r->wall_ms_mean,
-                        r->wall_ms_max, 0};
-  for (int k = 0; k < 13; k++) mcp_exp_fmt_double(d[k], sizeof d[k], v[k]);
+                        r->wall_ms_max, r->cfg.fall_tau};
+  for (int k = 0; k < 14; k++) mcp_exp_fmt_double(d[k], sizeof d[k], v[k]);
   int len = snprintf(buf, n,
                      "%s,%s,%s,%s,%s,%s,%s,%s,%ld,%llu,%llu,%d,%s,%s,%s,%d,"
-                     "%s,%s,%s,%s,%d,%d,%s,%s\n",
+                     "%s,%s,%s,%s,%d,%d,%s,%s,%s\n",
                      r->cfg.domain, r->cfg.terrain,
                      mcp_exp_planner_name(&r->cfg), d[0], d[1], d[2], d[3],
                      d[4], r->trial, (unsigned long long)r->terrain_seed,
                      (unsigned long long)r->seed, r->success ? 1 : 0, d[5],
                      d[6], d[7], r->cycles, d[8], d[9], d[10],
                      mcp_dgen_kind_name(r->cfg.dgen), r->cfg.reuse ? 1 : 0,
-                     r->cfg.noise_samples, d[11], d[12]);
+                     r->cfg.noise_samples, d[13], d[11], d[12]);
   if (len < 0 || (size_t)len >= n) return -1;
   return len;
 }
@@ -160,26 +164,32 @@ static int row_parse(const char *line, mcp_exp_row *r, char *why, size_t wn,
     p = comma + 1;
   }
   if (want ? nf != want
-           : nf != MCP_EXP_COLUMNS && nf != MCP_EXP_COLUMNS_V2 &&
-                 nf != MCP_EXP_COLUMNS_V1) {
+           : nf != MCP_EXP_COLUMNS && nf != MCP_EXP_COLUMNS_V3 &&
+                 nf != MCP_EXP_COLUMNS_V2 && nf != MCP_EXP_COLUMNS_V1) {
     snprintf(why, wn, "%d fields, expected %d", nf, want ? want : MCP_EXP_COLUMNS);
     return -1;
   }
   /* Older versions read as this one with the later columns' defaults:
-   * version 1 had no dgen, reuse, noise_samples; version 2 no
-   * noise_samples. */
+   * version 1 had no dgen, reuse, noise_samples, fall_tau; version 2 no
+   * noise_samples, fall_tau; version 3 no fall_tau. */
   static char uniform[] = "uniform", zero[] = "0";
   int old = nf;
   if (nf == MCP_EXP_COLUMNS_V1) {
-    f[23] = f[20];
-    f[22] = f[19];
+    f[24] = f[20];
+    f[23] = f[19];
     f[19] = uniform;
     f[20] = zero;
     f[21] = zero;
+    f[22] = zero;
   } else if (nf == MCP_EXP_COLUMNS_V2) {
-    f[23] = f[22];
-    f[22] = f[21];
+    f[24] = f[22];
+    f[23] = f[21];
     f[21] = zero;
+    f[22] = zero;
+  } else if (nf == MCP_EXP_COLUMNS_V3) {
+    f[24] = f[23];
+    f[23] = f[22];
+    f[22] = zero;
   }
   nf = MCP_EXP_COLUMNS;
   memset(r, 0, sizeof *r);
@@ -187,8 +197,8 @@ static int row_parse(const char *line, mcp_exp_row *r, char *why, size_t wn,
       "domain", "terrain", "planner", "horizon", "budget", "noise", "cp",
       "duration", "trial", "terrain_seed", "seed", "success", "fell_at",
       "rms_velocity_error", "distance", "cycles", "sim_s_mean", "sim_s_max",
-      "rollouts_mean", "dgen", "reuse", "noise_samples", "wall_ms_mean",
-      "wall_ms_max"};
+      "rollouts_mean", "dgen", "reuse", "noise_samples", "fall_tau",
+      "wall_ms_mean", "wall_ms_max"};
   int bad = -1;
   long l;
   if (!name_ok(f[0], strlen(f[0]))) bad = 0;
@@ -237,9 +247,15 @@ static int row_parse(const char *line, mcp_exp_row *r, char *why, size_t wn,
     if (whole(f[21], 0, MCP_MAX_SAMPLES, &l)) bad = 21;
     else r->cfg.noise_samples = (int)l;
   }
+  if (bad < 0 && (num(f[22], 0, &r->cfg.fall_tau) || !isfinite(r->cfg.fall_tau) ||
+                  r->cfg.fall_tau < 0))
+    bad = 22;
+  /* Blind plans nothing: its key keeps 0 (as for horizon and budget). */
+  if (bad < 0 && r->cfg.planner == MCP_PLANNER_BLIND && r->cfg.fall_tau != 0)
+    bad = 22;
   double *walls[] = {&r->wall_ms_mean, &r->wall_ms_max};
   for (int k = 0; bad < 0 && k < 2; k++)
-    if (num(f[22 + k], 0, walls[k])) bad = 22 + k;
+    if (num(f[23 + k], 0, walls[k])) bad = 23 + k;
   if (bad >= 0) {
     /* Named by this version's columns (an older file's value is where it
      * was read from). */
@@ -322,6 +338,7 @@ int mcp_exp_row_cmp(const mcp_exp_row *a, const mcp_exp_row *b) {
               (a->cfg.noise_tree < b->cfg.noise_tree);
   if (!c) c = (a->cfg.noise_samples > b->cfg.noise_samples) -
               (a->cfg.noise_samples < b->cfg.noise_samples);
+  if (!c) c = cmp_d(a->cfg.fall_tau, b->cfg.fall_tau);
   if (!c) c = ((int)a->cfg.dgen > (int)b->cfg.dgen) - ((int)a->cfg.dgen < (int)b->cfg.dgen);
   if (!c) c = (a->cfg.reuse > b->cfg.reuse) - (a->cfg.reuse < b->cfg.reuse);
   if (!c) c = cmp_d(a->cfg.horizon, b->cfg.horizon);
@@ -390,7 +407,7 @@ int mcp_exp_load(const char *path, mcp_exp_rows *rows, long *partial_at,
     return -1;
   }
   const char *hdr = mcp_exp_header(), *hdr1 = mcp_exp_header_v1(),
-             *hdr2 = mcp_exp_header_v2();
+             *hdr2 = mcp_exp_header_v2(), *hdr3 = mcp_exp_header_v3();
   int want = MCP_EXP_COLUMNS;
   char line[MCP_EXP_LINE + 2];
   long lineno = 0, offset = 0;
@@ -423,6 +440,7 @@ int mcp_exp_load(const char *path, mcp_exp_rows *rows, long *partial_at,
       int plausible = lineno == 1 ? strncmp(line, hdr, len) == 0 : 1;
       if (!plausible && lineno == 1) plausible = strncmp(line, hdr1, len) == 0;
       if (!plausible && lineno == 1) plausible = strncmp(line, hdr2, len) == 0;
+      if (!plausible && lineno == 1) plausible = strncmp(line, hdr3, len) == 0;
       for (size_t k = 0; plausible && k < len; k++)
         plausible = csv_char(line[k]);
       if (!plausible) {
@@ -438,6 +456,7 @@ int mcp_exp_load(const char *path, mcp_exp_rows *rows, long *partial_at,
       int v = header_version(line, len);
       if (v == 1) want = MCP_EXP_COLUMNS_V1;
       else if (v == 2) want = MCP_EXP_COLUMNS_V2;
+      else if (v == 3) want = MCP_EXP_COLUMNS_V3;
       if (!v) {
         snprintf(why, wn,
                  "%s:1: not a results file of this version (header differs)",

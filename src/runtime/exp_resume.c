@@ -72,7 +72,7 @@ int mcp_exp_resume_check(const mcp_exp_spec *s, mcp_exp_rows *done,
     *fresh = partial == 0;
   }
   if (!*fresh && mcp_exp_file_old(s->out)) {
-    /* Rows of an older version (no dgen, reuse or noise_samples columns)
+    /* Rows of an older version (no dgen, reuse, noise_samples or fall_tau)
      * read with their defaults; the file is rewritten in this version
      * before rows of it are appended (atomically, as a finished run sorts
      * it). */
@@ -82,8 +82,8 @@ int mcp_exp_resume_check(const mcp_exp_spec *s, mcp_exp_rows *done,
     }
     if (note) {
       snprintf(err, sizeof err,
-               "%s: rewritten with the dgen, reuse and noise_samples columns "
-               "(uniform, 0, 0 for its rows)",
+               "%s: rewritten with the dgen, reuse, noise_samples and fall_tau "
+               "columns (uniform, 0, 0, 0 for its rows)",
                s->out);
       note(user, err);
     }

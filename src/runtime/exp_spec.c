@@ -24,6 +24,8 @@ void mcp_exp_spec_default(mcp_exp_spec *s) {
   s->terrains[0] = NULL; /* the domain's default */
   s->n_ksamples = 1;
   s->ksamples[0] = 0;
+  s->n_fall_taus = 1;
+  s->fall_taus[0] = 0.0;
   s->trials = 10;
   s->seed = 1;
   s->duration = 30.0;
@@ -94,7 +96,8 @@ long mcp_exp_spec_configs(const mcp_exp_spec *s, mcp_exp_config **out,
   const struct { const char *flag; int n; } lists[] = {
       {"--planner", s->n_planners}, {"--horizon", s->n_horizons},
       {"--budget", s->n_budgets},   {"--noise", s->n_noises},
-      {"--terrain", s->n_terrains}, {"--noise-samples", s->n_ksamples}};
+      {"--terrain", s->n_terrains}, {"--noise-samples", s->n_ksamples},
+      {"--fall-tau", s->n_fall_taus}};
   for (size_t k = 0; k < sizeof lists / sizeof lists[0]; k++)
     if (lists[k].n < 1 || lists[k].n > MCP_EXP_MAX_LIST) {
       snprintf(why, wn, "%s: needs 1 to %d values", lists[k].flag,
@@ -136,6 +139,11 @@ long mcp_exp_spec_configs(const mcp_exp_spec *s, mcp_exp_config **out,
       snprintf(why, wn, "--reuse: 0 or 1, not %d", s->reuses[g]);
       return MCP_ERR_CONFIG;
     }
+  for (int k = 0; k < s->n_fall_taus; k++)
+    if (!isfinite(s->fall_taus[k]) || s->fall_taus[k] < 0) {
+      snprintf(why, wn, "--fall-tau: seconds >= 0, not %g", s->fall_taus[k]);
+      return MCP_ERR_CONFIG;
+    }
   if (!(s->duration > 0) || !isfinite(s->duration)) {
     snprintf(why, wn, "--duration must be > 0");
     return MCP_ERR_CONFIG;
@@ -150,7 +158,8 @@ long mcp_exp_spec_configs(const mcp_exp_spec *s, mcp_exp_config **out,
   size_t cap = (size_t)s->n_terrains * (size_t)s->n_noises *
                (size_t)s->n_planners * (size_t)s->n_horizons *
                (size_t)s->n_budgets * (size_t)(s->n_cps ? s->n_cps : 1) *
-               (size_t)s->n_ksamples * (size_t)n_dgens * (size_t)n_reuses;
+               (size_t)s->n_ksamples * (size_t)n_dgens * (size_t)n_reuses *
+               (size_t)s->n_fall_taus;
   mcp_exp_config *c = calloc(cap, sizeof *c);
   if (!c) {
     snprintf(why, wn, "out of memory");
@@ -166,7 +175,7 @@ long mcp_exp_spec_configs(const mcp_exp_spec *s, mcp_exp_config **out,
         mcp_planner_cfg_default(&def, kind);
         int nh = blind ? 1 : s->n_horizons, nb = blind ? 1 : s->n_budgets;
         int nc = blind || !s->n_cps ? 1 : s->n_cps;
-        int nk = blind ? 1 : s->n_ksamples;
+        int nk = blind ? 1 : s->n_ksamples, nf = blind ? 1 : s->n_fall_taus;
         /* Generators and reuse are MCDS's: other planners run once. */
         int mcds = kind == MCP_PLANNER_MCDS;
         int ng = mcds ? n_dgens : 1, nr = mcds ? n_reuses : 1;
@@ -175,7 +184,8 @@ long mcp_exp_spec_configs(const mcp_exp_spec *s, mcp_exp_config **out,
             for (int k = 0; k < nc; k++)
             for (int q = 0; q < nk; q++)
               for (int g = 0; g < ng; g++)
-                for (int u = 0; u < nr; u++) {
+                for (int u = 0; u < nr; u++)
+                  for (int w = 0; w < nf; w++) {
               mcp_exp_config x;
               memset(&x, 0, sizeof x);
               snprintf(x.domain, sizeof x.domain, "%s", s->domain);
@@ -189,6 +199,7 @@ long mcp_exp_spec_configs(const mcp_exp_spec *s, mcp_exp_config **out,
               if (x.reroot && x.noise_samples) continue; /* see uct.c */
               x.dgen = mcds ? dgens[g] : MCP_DGEN_UNIFORM;
               x.reuse = mcds ? reuses[u] : 0;
+              x.fall_tau = blind ? 0.0 : s->fall_taus[w];
               x.noise = s->noises[z];
               x.duration = s->duration;
               if (!blind) {

@@ -93,15 +93,14 @@ long mcp_exp_summarize(const mcp_exp_rows *rows, mcp_exp_summary **out) {
 
 /* Horizon, budget and cp mean nothing to the blind walker. */
 /* The planner's name, with its noise samples when it has any. */
-/* The configuration's label (planner, generator, reuse) and K when the
- * plans were scored under noise samples. */
+/* The configuration's label (planner, generator, reuse), K when the
+ * plans were scored under noise samples and tau with a fall discount. */
 static const char *label(char *buf, size_t n, const mcp_exp_summary *q) {
-  char lab[48];
+  char lab[48], k[16] = "", t[24] = "";
   const char *base = mcp_exp_config_label(&q->cfg, lab, sizeof lab);
-  if (q->cfg.noise_samples > 0)
-    snprintf(buf, n, "%s K=%d", base, q->cfg.noise_samples);
-  else
-    snprintf(buf, n, "%s", base);
+  if (q->cfg.noise_samples > 0) snprintf(k, sizeof k, " K=%d", q->cfg.noise_samples);
+  if (q->cfg.fall_tau > 0) snprintf(t, sizeof t, " tau=%g", q->cfg.fall_tau);
+  snprintf(buf, n, "%s%s%s", base, k, t);
   return buf;
 }
 
@@ -145,7 +144,7 @@ static void csv_num(FILE *f, double v) {
 void mcp_exp_summary_csv(FILE *f, const mcp_exp_summary *s, long n) {
   fputs("domain,terrain,planner,horizon,budget,noise,cp,duration,n,"
         "successes,success_rate,success_lo,success_hi,n_vel,vel_err_mean,"
-        "vel_err_lo,vel_err_hi,sim_s_mean,wall_ms_mean,noise_samples\n",
+        "vel_err_lo,vel_err_hi,sim_s_mean,wall_ms_mean,noise_samples,fall_tau\n",
         f);
   for (long k = 0; k < n; k++) {
     const mcp_exp_summary *q = &s[k];
@@ -167,7 +166,9 @@ void mcp_exp_summary_csv(FILE *f, const mcp_exp_summary *s, long n) {
     csv_num(f, q->vel_hi);
     csv_num(f, q->sim_mean);
     csv_num(f, q->wall_ms_mean);
-    fprintf(f, ",%d\n", q->cfg.noise_samples);
+    fprintf(f, ",%d", q->cfg.noise_samples);
+    csv_num(f, q->cfg.fall_tau);
+    fputc('\n', f);
   }
 }
 

@@ -75,6 +75,7 @@ static int prepare(mcp_exp_trial *r, const mcp_exp_config *c, uint64_t ts,
     o->planner.noise_samples = c->noise_samples;
     o->planner.dgen_kind = c->dgen;
     o->planner.reuse = c->reuse;
+    o->planner.reward.fall_tau = c->fall_tau;
     o->dgen_model = r->spec->dgen_model;
   }
   o->episode.duration = c->duration;

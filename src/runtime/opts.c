@@ -104,7 +104,7 @@ int mcp_opts_parse_one(mcp_opts *o, int argc, char **argv, int *i,
       "--action", "--duration", "--noise", "--trace", "--svg", "--threads",
       "--batch", "--dgen", "--dgen-model", "--terrain-file", "--trace-plan",
       "--noise-samples", "--plan-noise", "--uct-choice", "--samples", "--sample-p",
-      "--noise-share", "--noise-window", "--noise-rank", NULL};
+      "--noise-share", "--noise-window", "--noise-rank", "--fall-tau", NULL};
   int known = 0;
   for (int k = 0; with_value[k]; k++) known |= !strcmp(f, with_value[k]);
   if (!known) return 0;
@@ -182,6 +182,9 @@ int mcp_opts_parse_one(mcp_opts *o, int argc, char **argv, int *i,
   } else if (!strcmp(f, "--noise-window")) {
     if (mcp_opts_double(v, 0, 0.3 * MCP_MAX_PLAN, &o->planner.noise_window))
       return bad(err, n, f, v, "seconds >= 0 (0 = the whole plan)");
+  } else if (!strcmp(f, "--fall-tau")) {
+    if (mcp_opts_double(v, 0, 1e6, &o->planner.reward.fall_tau))
+      return bad(err, n, f, v, "seconds >= 0 (0 = the paper's fall penalty)");
   } else if (!strcmp(f, "--noise-rank")) {
     if (!strcmp(v, "falls")) o->planner.noise_rank = 0;
     else if (!strcmp(v, "mean")) o->planner.noise_rank = 1;
@@ -342,6 +345,8 @@ const char *mcp_opts_usage(void) {
       "  --noise-window S          re-checks: seconds of the plan under noise (0.6; 0 = all)\n"
       "  --noise-rank falls|mean   re-checks: fewest falls, then the model's reward (falls)\n"
       "  --noise-tree              samples in every node instead (each segment costs K)\n"
+      "  --fall-tau S              a fall predicted t s ahead costs exp(-t/S) of the\n"
+      "                            paper's penalty: far falls count less (0 = off)\n"
       "  --samples N               sampling: perturbed plans per cycle (0 = budget)\n"
       "  --sample-p P              sampling: chance a step switches action (0.1)\n"
       "  --dgen uniform|hazard|learned  MCDS discrepancy generator (uniform, the paper's)\n"
