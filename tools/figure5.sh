@@ -13,6 +13,8 @@
 #   FIG5_BUDGET    budget, simulated s/cycle  (30)
 #   FIG5_DURATION  seconds per trial          (30)
 #   FIG5_TERRAIN   terrain                    (course)
+#   FIG5_PLANNERS  planners, a panel each but blind's baseline
+#                  (blind,uct,mcds; e.g. blind,uct,mcds,sampling)
 #   FIG_SEED       base seed                  (1)
 #   FIG_JOBS       worker processes           (number of cores)
 #   BUILD          build directory            (build)
@@ -20,7 +22,7 @@ set -euo pipefail
 
 OUT=${FIG_OUT:-build/figures}
 HERE=$(cd "$(dirname "$0")" && pwd)
-# T5, H5, B5, D5, TR5 (FIG5_*), SEED, JOBS, EXE and fig_check
+# T5, H5, B5, D5, TR5, P5 (FIG5_*), SEED, JOBS, EXE and fig_check
 # (tools/lib-figures.sh).
 . "$HERE/lib-figures.sh"
 fig_check figure5
@@ -32,7 +34,7 @@ start=$(date +%s)
 echo "figure5: Cassie sweep (horizons $H5, budget $B5, $TR5), $T5 trials a point" >&2
 "$EXE" --domain cassie --terrain "$TR5" --duration "$D5" \
   --trials "$T5" --seed "$SEED" -j "$JOBS" --resume --out "$results" \
-  --planner blind,uct,mcds --horizon "$H5" --budget "$B5" --noise 0 >/dev/null
+  --planner "$P5" --horizon "$H5" --budget "$B5" --noise 0 >/dev/null
 secs=$(( $(date +%s) - start ))
 
 "$EXE" --report "$results" --summary "$OUT/cassie-summary.csv" \
@@ -41,7 +43,11 @@ secs=$(( $(date +%s) - start ))
 # Panel files as tools/figures.sh writes them: x, rate, lo, hi, vel,
 # vel lo, vel hi, trials (NaN where undefined, which gnuplot skips).
 S=$OUT/cassie-summary.csv
-for p in uct mcds; do
+# One panel per planner but the blind walker (drawn in each as the baseline).
+panels=$(echo "$P5" | tr ',' '\n' | grep -vx blind | tr '\n' ' ' | sed 's/ $//')
+[ -n "$panels" ] || { echo "figure5: FIG5_PLANNERS names no planner to draw" >&2; exit 2; }
+rm -f "$OUT"/fig5_*.dat
+for p in $panels; do
   awk -F, -v p="$p" -v d="$D5" -v t="$TR5" -v b="$B5" '
     function v(s) { return s == "" ? "NaN" : s }
     NR > 1 && $3 == p && $2 == t && $6 + 0 == 0 && $8 + 0 == d + 0 && $5 + 0 == b + 0 {
@@ -62,7 +68,7 @@ if gnuplot -e 'set terminal' 2>/dev/null | grep -q pngcairo; then png=pngcairo; 
 case $TR5 in course) place="barrier course" ;; field) place="obstacle field" ;; *) place="$TR5 terrain" ;; esac
 for term in $png svg; do
   ext=${term/pngcairo/png}
-  gnuplot -e "dir='$OUT'; term='$term'; ext='$ext'; place='$place'; budget='$B5'; trials='$nmin';
+  gnuplot -e "dir='$OUT'; term='$term'; ext='$ext'; place='$place'; budget='$B5'; trials='$nmin'; panels='$panels';
               b0=${b0:-NaN}; b0lo=${b0lo:-NaN}; b0hi=${b0hi:-NaN}; xmax=$xmax; vmax=$vmax" \
     "$HERE/figure5.gp"
 done

@@ -20,6 +20,7 @@ H5=${FIG5_HORIZONS:-1.5,3,4.5,6,7.5}
 B5=${FIG5_BUDGET:-30}
 D5=${FIG5_DURATION:-30}
 TR5=${FIG5_TERRAIN:-course}
+P5=${FIG5_PLANNERS:-blind,uct,mcds}
 # Running them here.
 JOBS=${FIG_JOBS:-$(getconf _NPROCESSORS_ONLN 2>/dev/null || echo 1)}
 EXE=${BUILD:-build}/mcplan-experiment
