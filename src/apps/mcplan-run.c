@@ -237,13 +237,14 @@ int main(int argc, char **argv) {
     mcp_planner_memory(&o.planner, dom, &mem);
     printf(", \"buffer_bytes\": %zu, \"pool_nodes\": %d, \"state_arena_bytes\": %zu",
            mem.buffer_bytes, mem.pool_nodes, mem.arena_bytes);
-    /* The options of issue 13 (noise samples, UCT's rule, sampling). */
+    /* The options of issue 13 (noise samples, UCT's rule, sampling, the
+     * fall discount). */
     printf(", \"noise_samples\": %d, \"plan_noise\": %.17g, \"noise_tree\": %d, "
            "\"noise_share\": %.17g, \"uct_choice\": \"%s\", \"samples\": %d, "
-           "\"sample_p\": %.17g",
+           "\"sample_p\": %.17g, \"fall_tau\": %.17g",
            o.planner.noise_samples, o.planner.plan_noise, o.planner.noise_tree,
            o.planner.noise_share, mcp_opts_uct_choice_name(o.planner.uct_choice),
-           o.planner.sample_n, o.planner.sample_p);
+           o.planner.sample_n, o.planner.sample_p, o.planner.reward.fall_tau);
     if (o.planner.kind == MCP_PLANNER_MCDS)
       printf(", \"dgen\": \"%s\", \"reuse\": %d",
              mcp_dgen_kind_name(o.planner.dgen_kind), o.planner.reuse);
