@@ -10,6 +10,7 @@ if (term eq 'svg') {
 set output out.'.'.ext
 t2 = system('test -s '.dir.'/mcds2.dat && echo 1 || echo 0') eq '1' ? 'MCDS, 2 noise samples' : ''
 tt = system('test -s '.dir.'/mcdst.dat && echo 1 || echo 0') eq '1' ? sprintf('MCDS, falls discounted (tau %s s)', tau) : ''
+tu = system('test -s '.dir.'/ucttau.dat && echo 1 || echo 0') eq '1' ? sprintf('UCT best plan, falls discounted (tau %s s)', tau) : ''
 set datafile missing 'NaN'
 set key top right font ',9' samplen 2.5 noopaque
 set grid ytics lc '#dddddd'
@@ -29,7 +30,9 @@ plot dir.'/uct.dat' using 1:2 with lines lc rgb '#777777' lw 2 dt 2 title 'UCT (
      dir.'/sampling.dat' using ($1-0.04):2 with lines lc rgb '#c0392b' lw 2 title 'predictive sampling', \
      dir.'/sampling.dat' using ($1-0.04):2:3:4 with yerrorbars lc rgb '#c0392b' pt 5 ps 0.5 notitle, \
      dir.'/mcdst.dat' using ($1+0.08):2 with lines lc rgb '#16a085' lw 2 title tt, \
-     dir.'/mcdst.dat' using ($1+0.08):2:3:4 with yerrorbars lc rgb '#16a085' pt 9 ps 0.6 notitle
+     dir.'/mcdst.dat' using ($1+0.08):2:3:4 with yerrorbars lc rgb '#16a085' pt 9 ps 0.6 notitle, \
+     dir.'/ucttau.dat' using ($1-0.08):2 with lines lc rgb '#d68910' lw 2 title tu, \
+     dir.'/ucttau.dat' using ($1-0.08):2:3:4 with yerrorbars lc rgb '#d68910' pt 11 ps 0.6 notitle
 set title 'velocity error of the successful trials (m/s)'
 set yrange [0:*]
 set ytics auto
@@ -42,5 +45,7 @@ plot dir.'/uct.dat' using 1:5 with lines lc rgb '#777777' lw 2 dt 2 title 'UCT (
      dir.'/sampling.dat' using ($1-0.04):5 with lines lc rgb '#c0392b' lw 2 title 'predictive sampling', \
      dir.'/sampling.dat' using ($1-0.04):5:6:7 with yerrorbars lc rgb '#c0392b' pt 5 ps 0.5 notitle, \
      dir.'/mcdst.dat' using ($1+0.08):5 with lines lc rgb '#16a085' lw 2 title tt, \
-     dir.'/mcdst.dat' using ($1+0.08):5:6:7 with yerrorbars lc rgb '#16a085' pt 9 ps 0.6 notitle
+     dir.'/mcdst.dat' using ($1+0.08):5:6:7 with yerrorbars lc rgb '#16a085' pt 9 ps 0.6 notitle, \
+     dir.'/ucttau.dat' using ($1-0.08):5 with lines lc rgb '#d68910' lw 2 title tu, \
+     dir.'/ucttau.dat' using ($1-0.08):5:6:7 with yerrorbars lc rgb '#d68910' pt 11 ps 0.6 notitle
 unset multiplot

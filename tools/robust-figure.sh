@@ -2,8 +2,9 @@
 # Figure 3's two panels (success and velocity error against the planning
 # horizon, budget 30) with the planners of issue 13 beside the paper's:
 #  - stochastic (noise 0.015): predictive sampling, MCDS with 2 noise
-#    samples (re-checks, the defaults) and MCDS with its falls discounted
-#    (--fall-tau ROBUST_TAU, 0.5 s), FIG_TRIALS (20) trials a point,
+#    samples (re-checks, the defaults), and MCDS and UCT's best-plan rule
+#    with their falls discounted (--fall-tau ROBUST_TAU, 0.5 s),
+#    FIG_TRIALS (20) trials a point,
 #    robust-fig3.{png,svg}, rows in robust-fig3.csv;
 #  - deterministic: predictive sampling, ROBUST_DET_TRIALS (100) trials a
 #    point, robust-fig3-det.{png,svg}, rows in robust-fig3-det.csv.
@@ -42,7 +43,7 @@ panel() {
                 -j "$JOBS" --resume --quiet --horizon "$HORIZONS" --budget 30 --noise "$noise")
   if [ "$noise" != 0 ]; then
     "$EXE" "${common[@]}" --planner mcds --noise-samples 2 --out "$new" >/dev/null
-    "$EXE" "${common[@]}" --planner mcds --fall-tau "$TAU" --out "$new" >/dev/null
+    "$EXE" "${common[@]}" --planner mcds,uct-best --fall-tau "$TAU" --out "$new" >/dev/null
   fi
   "$EXE" "${common[@]}" --planner sampling --out "$new" >/dev/null
   # The paper's planners: the same trials of the committed Figure 3 sweep.
@@ -57,6 +58,7 @@ panel() {
   curve "$d/new-summary.csv" sampling 0 >"$d/sampling.dat"
   curve "$d/new-summary.csv" mcds 2 >"$d/mcds2.dat"
   curve "$d/new-summary.csv" mcds 0 "$TAU" >"$d/mcdst.dat"
+  curve "$d/new-summary.csv" uct-best 0 "$TAU" >"$d/ucttau.dat"
   local world="Stochastic world (noise $noise)"
   [ "$noise" = 0 ] && world="Deterministic world"
   for term in $png svg; do
