@@ -33,7 +33,7 @@ echo "planner,trial,success,fell_at,cycles,switch_rate,plan_switches,plan_depth_
 for spec in "uct||uct" "uct-best|--uct-choice best|uct-best" "mcds-noseed|--no-seed|" "mcds||mcds"; do
   IFS='|' read -r label flags ref <<<"$spec"
   p=${label%%-*}
-  awk -F, -v n="$N" 'NR > 1 && $3 == "uct" && $9 < n && $22 == 0 && $23 == 0 { print $9, $10, $11 }' "$SRC" |
+  awk -F, -v n="$N" 'NR > 1 && $3 == "uct" && $9 < n && $20 == "uniform" && $22 == 0 && $23 == 0 { print $9, $10, $11 }' "$SRC" |
     sort -n -u | while read -r trial ts s; do
     # shellcheck disable=SC2086
     "$B/mcplan-run" "${common[@]}" --planner "$p" $flags --terrain-seed "$ts" --seed "$s" \
@@ -42,7 +42,7 @@ for spec in "uct||uct" "uct-best|--uct-choice best|uct-best" "mcds-noseed|--no-s
     fell=$(grep -o '"fell_at": [0-9.e+-]*' "$tmp/r.json" | awk '{ print $2 }')
     same=-
     if [ -n "$ref" ]; then
-      committed=$(awk -F, -v p="$ref" -v t="$trial" '$3 == p && $9 == t && $22 == 0 && $23 == 0 { print $12 }' "$SRC")
+      committed=$(awk -F, -v p="$ref" -v t="$trial" '$3 == p && $9 == t && $20 == "uniform" && $22 == 0 && $23 == 0 { print $12 }' "$SRC")
       same=$([ "$committed" = "$ok" ] && echo 1 || echo 0)
     fi
     # plan rows: cycle,point,t,action,...; a change between consecutive
@@ -76,7 +76,7 @@ seeded=$OUT/uct-seed.csv
 echo "planner,trial,success,fell_at,rms_velocity_error,committed_success" >"$seeded"
 for spec in "uct-seed||uct" "uct-best-seed|--uct-choice best|uct-best"; do
   IFS='|' read -r label flags ref <<<"$spec"
-  awk -F, -v n="$NS" 'NR > 1 && $3 == "uct" && $9 < n && $22 == 0 && $23 == 0 { print $9, $10, $11 }' "$SRC" |
+  awk -F, -v n="$NS" 'NR > 1 && $3 == "uct" && $9 < n && $20 == "uniform" && $22 == 0 && $23 == 0 { print $9, $10, $11 }' "$SRC" |
     sort -n -u | while read -r trial ts s; do
     # shellcheck disable=SC2086
     "$B/mcplan-run" "${common[@]}" --planner uct --uct-seed $flags --terrain-seed "$ts" \
@@ -84,7 +84,7 @@ for spec in "uct-seed||uct" "uct-best-seed|--uct-choice best|uct-best"; do
     ok=$(grep -o '"success": [a-z]*' "$tmp/r.json" | awk '{ print ($2 == "true") }')
     fell=$(grep -o '"fell_at": [0-9.e+-]*' "$tmp/r.json" | awk '{ print $2 }')
     rms=$(grep -o '"rms_velocity_error": [0-9.e+-]*' "$tmp/r.json" | awk '{ print $2 }')
-    committed=$(awk -F, -v p="$ref" -v t="$trial" '$3 == p && $9 == t && $22 == 0 && $23 == 0 { print $12 }' "$SRC")
+    committed=$(awk -F, -v p="$ref" -v t="$trial" '$3 == p && $9 == t && $20 == "uniform" && $22 == 0 && $23 == 0 { print $12 }' "$SRC")
     echo "$label,$trial,$ok,${fell:-},$rms,$committed" >>"$seeded"
   done
 done
