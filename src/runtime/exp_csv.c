@@ -29,12 +29,39 @@ const char *mcp_exp_header_v1(void) {
   return HEADER_KEYS "wall_ms_mean,wall_ms_max";
 }
 
-/* The version of a header line (4 this one, 3, 2, 1), or 0. */
+/* Every version's header and column count, oldest first (version k is
+ * versions[k - 1]; the last is this one). Each version added columns just
+ * before the two wall-time ones, so an older row is this version's row
+ * with a run of columns missing there (row_parse). */
+static const struct {
+  const char *(*header)(void);
+  int columns;
+} versions[] = {{mcp_exp_header_v1, MCP_EXP_COLUMNS_V1},
+                {mcp_exp_header_v2, MCP_EXP_COLUMNS_V2},
+                {mcp_exp_header_v3, MCP_EXP_COLUMNS_V3},
+                {mcp_exp_header, MCP_EXP_COLUMNS}};
+enum { N_VERSIONS = sizeof versions / sizeof versions[0] };
+
+/* The version of a header line (1 to N_VERSIONS), or 0. */
 static int header_version(const char *line, size_t len) {
-  const char *h[4] = {mcp_exp_header_v1(), mcp_exp_header_v2(),
-                      mcp_exp_header_v3(), mcp_exp_header()};
-  for (int v = 0; v < 4; v++)
-    if (len == strlen(h[v]) && !memcmp(line, h[v], len)) return v + 1;
+  for (int v = 0; v < N_VERSIONS; v++) {
+    const char *h = versions[v].header();
+    if (len == strlen(h) && !memcmp(line, h, len)) return v + 1;
+  }
+  return 0;
+}
+
+/* 1 if `line` (len bytes, no newline) begins some version's header. */
+static int header_prefix(const char *line, size_t len) {
+  for (int v = 0; v < N_VERSIONS; v++)
+    if (!strncmp(line, versions[v].header(), len)) return 1;
+  return 0;
+}
+
+/* 1 if `nf` is some version's column count. */
+static int columns_known(int nf) {
+  for (int v = 0; v < N_VERSIONS; v++)
+    if (versions[v].columns == nf) return 1;
   return 0;
 }
 
@@ -44,7 +71,7 @@ int mcp_exp_file_old(const char *path) {
   char line[MCP_EXP_LINE];
   int v = fgets(line, sizeof line, f) ? header_version(line, strcspn(line, "\n")) : 0;
   fclose(f);
-  return v >= 1 && v <= 3;
+  return v >= 1 && v < N_VERSIONS;
 }
 
 void mcp_exp_fmt_double(char *buf, size_t n, double x) {
@@ -163,33 +190,21 @@ static int row_parse(const char *line, mcp_exp_row *r, char *why, size_t wn,
     *comma = '\0';
     p = comma + 1;
   }
-  if (want ? nf != want
-           : nf != MCP_EXP_COLUMNS && nf != MCP_EXP_COLUMNS_V3 &&
-                 nf != MCP_EXP_COLUMNS_V2 && nf != MCP_EXP_COLUMNS_V1) {
+  if (want ? nf != want : !columns_known(nf)) {
     snprintf(why, wn, "%d fields, expected %d", nf, want ? want : MCP_EXP_COLUMNS);
     return -1;
   }
   /* Older versions read as this one with the later columns' defaults:
-   * version 1 had no dgen, reuse, noise_samples, fall_tau; version 2 no
-   * noise_samples, fall_tau; version 3 no fall_tau. */
+   * version 1 had no dgen, reuse, noise_samples, fall_tau (19-22);
+   * version 2 no noise_samples, fall_tau; version 3 no fall_tau. The wall
+   * times move to the end, the missing columns take their defaults. */
   static char uniform[] = "uniform", zero[] = "0";
+  static char *const later[] = {uniform, zero, zero, zero}; /* 19-22 */
   int old = nf;
-  if (nf == MCP_EXP_COLUMNS_V1) {
-    f[24] = f[20];
-    f[23] = f[19];
-    f[19] = uniform;
-    f[20] = zero;
-    f[21] = zero;
-    f[22] = zero;
-  } else if (nf == MCP_EXP_COLUMNS_V2) {
-    f[24] = f[22];
-    f[23] = f[21];
-    f[21] = zero;
-    f[22] = zero;
-  } else if (nf == MCP_EXP_COLUMNS_V3) {
-    f[24] = f[23];
-    f[23] = f[22];
-    f[22] = zero;
+  if (nf < MCP_EXP_COLUMNS) {
+    f[MCP_EXP_COLUMNS - 1] = f[nf - 1];
+    f[MCP_EXP_COLUMNS - 2] = f[nf - 2];
+    for (int c = nf - 2; c < MCP_EXP_COLUMNS - 2; c++) f[c] = later[c - 19];
   }
   nf = MCP_EXP_COLUMNS;
   memset(r, 0, sizeof *r);
@@ -406,8 +421,6 @@ int mcp_exp_load(const char *path, mcp_exp_rows *rows, long *partial_at,
     snprintf(why, wn, "%s: cannot read: %s", path, strerror(errno));
     return -1;
   }
-  const char *hdr = mcp_exp_header(), *hdr1 = mcp_exp_header_v1(),
-             *hdr2 = mcp_exp_header_v2(), *hdr3 = mcp_exp_header_v3();
   int want = MCP_EXP_COLUMNS;
   char line[MCP_EXP_LINE + 2];
   long lineno = 0, offset = 0;
@@ -437,10 +450,7 @@ int mcp_exp_load(const char *path, mcp_exp_rows *rows, long *partial_at,
     if (!nl) {
       /* A cut-off write leaves a prefix of a valid line; anything else is
        * damage, and damage is never silently dropped. */
-      int plausible = lineno == 1 ? strncmp(line, hdr, len) == 0 : 1;
-      if (!plausible && lineno == 1) plausible = strncmp(line, hdr1, len) == 0;
-      if (!plausible && lineno == 1) plausible = strncmp(line, hdr2, len) == 0;
-      if (!plausible && lineno == 1) plausible = strncmp(line, hdr3, len) == 0;
+      int plausible = lineno == 1 ? header_prefix(line, len) : 1;
       for (size_t k = 0; plausible && k < len; k++)
         plausible = csv_char(line[k]);
       if (!plausible) {
@@ -454,9 +464,7 @@ int mcp_exp_load(const char *path, mcp_exp_rows *rows, long *partial_at,
     if (lineno == 1) {
       /* older versions read with the later columns' defaults */
       int v = header_version(line, len);
-      if (v == 1) want = MCP_EXP_COLUMNS_V1;
-      else if (v == 2) want = MCP_EXP_COLUMNS_V2;
-      else if (v == 3) want = MCP_EXP_COLUMNS_V3;
+      if (v) want = versions[v - 1].columns;
       if (!v) {
         snprintf(why, wn,
                  "%s:1: not a results file of this version (header differs)",

@@ -91,8 +91,6 @@ long mcp_exp_summarize(const mcp_exp_rows *rows, mcp_exp_summary **out) {
   return m;
 }
 
-/* Horizon, budget and cp mean nothing to the blind walker. */
-/* The planner's name, with its noise samples when it has any. */
 /* The configuration's label (planner, generator, reuse), K when the
  * plans were scored under noise samples and tau with a fall discount. */
 static const char *label(char *buf, size_t n, const mcp_exp_summary *q) {
@@ -104,6 +102,7 @@ static const char *label(char *buf, size_t n, const mcp_exp_summary *q) {
   return buf;
 }
 
+/* Horizon, budget and cp mean nothing to the blind walker. */
 static void param(char *buf, size_t n, const mcp_exp_summary *q, double v) {
   if (q->cfg.planner == MCP_PLANNER_BLIND) snprintf(buf, n, "-");
   else snprintf(buf, n, "%g", v);
