@@ -120,6 +120,24 @@ int mcp_world_export(const mcp_world *w, const void *state,
 int mcp_world_import(const mcp_world *w, const struct mcp_portable *p,
                      void *state);
 
+/* Model error: the world's physical parameters (biped2d: body mass and
+ * inertia, leg stiffness and damping, ground stiffness and friction;
+ * Cassie: link masses, joint damping, spring stiffness, friction) each
+ * scaled by its own factor drawn uniformly from [1-f, 1+f], in a fixed
+ * order from `seed`. The planner's model stays nominal: call it on the
+ * world that plays the truth only, once after open. f = 0 changes nothing.
+ * Returns MCP_OK, MCP_ERR_ARG (f outside [0, 0.9]) or MCP_ERR_CONFIG (the
+ * kind has no parameters to scale; reason in why). */
+int mcp_world_perturb(mcp_world *w, double f, uint64_t seed, char *why,
+                      size_t why_len);
+/* Replace the world's terrain in place (a map re-measured): the same
+ * checks as mcp_world_open_on's, within the capacity the world was opened
+ * with, nothing allocated. Call between cycles, never while a planner
+ * searches. Returns MCP_OK or MCP_ERR_* (reason in why; the world keeps
+ * its old terrain then). */
+int mcp_world_set_terrain(mcp_world *w, const struct mtf_terrain *t,
+                          char *why, size_t why_len);
+
 /* The monotonic wall clock (CLOCK_MONOTONIC), as an mcp_clock. */
 mcp_clock mcp_clock_monotonic(void);
 double mcp_clock_monotonic_now(void *unused);

@@ -2,8 +2,10 @@
  * (world_impl.h), and the one cycle every program steps a world with. */
 #include <math.h>
 #include <stdlib.h>
+#include <stdio.h>
 #include <string.h>
 
+#include "mcplan/rng.h"
 #include "runtime/world_impl.h"
 
 mcp_world *mcp_world_open(const mcp_world_kind *kind, const mcp_world_cfg *cfg,
@@ -71,6 +73,29 @@ double mcp_world_ground(const mcp_world *w, double x) {
 int mcp_world_terrain_data(const mcp_world *w, struct mtf_terrain *out) {
   if (!w || !out) return MCP_ERR_ARG;
   return w->terrain_data ? w->terrain_data(w->impl, out) : MCP_ERR_CONFIG;
+}
+
+int mcp_world_perturb(mcp_world *w, double f, uint64_t seed, char *why,
+                      size_t n) {
+  if (!w || !isfinite(f) || f < 0 || f > 0.9) return MCP_ERR_ARG;
+  if (f == 0) return MCP_OK;
+  if (!w->perturb) {
+    if (why) snprintf(why, n, "%s has no model parameters to perturb", w->dom.name);
+    return MCP_ERR_CONFIG;
+  }
+  mcp_rng r;
+  mcp_rng_seed(&r, seed);
+  return w->perturb(w->impl, f, &r, why, n);
+}
+
+int mcp_world_set_terrain(mcp_world *w, const struct mtf_terrain *t,
+                          char *why, size_t n) {
+  if (!w || !t) return MCP_ERR_ARG;
+  if (!w->set_terrain) {
+    if (why) snprintf(why, n, "%s cannot take a new terrain in place", w->dom.name);
+    return MCP_ERR_CONFIG;
+  }
+  return w->set_terrain(w->impl, t, why, n);
 }
 
 int mcp_world_export(const mcp_world *w, const void *state,

@@ -4,6 +4,7 @@
 #ifndef MCPLAN_RUNTIME_WORLD_IMPL_H
 #define MCPLAN_RUNTIME_WORLD_IMPL_H
 
+#include "mcplan/rng.h"
 #include "mcplan/runtime.h"
 
 struct mcp_world {
@@ -28,6 +29,14 @@ struct mcp_world {
   int (*terrain_data)(void *impl, struct mtf_terrain *out);
   int (*export_state)(void *impl, const void *state, struct mcp_portable *out);
   int (*import_state)(void *impl, const struct mcp_portable *p, void *state);
+  /* Model error (mcp_world_perturb): scale the world's physical parameters
+   * each by a factor drawn from [1-f, 1+f] with `rng` (NULL: the kind has
+   * none to scale). Called once after open, before any state is made. */
+  int (*perturb)(void *impl, double f, struct mcp_rng *rng, char *why, size_t n);
+  /* A new map in place (mcp_world_set_terrain): rewrite platforms and boxes
+   * into the existing model within its reserved capacity, allocating
+   * nothing (NULL: the kind cannot). */
+  int (*set_terrain)(void *impl, const struct mtf_terrain *t, char *why, size_t n);
 };
 
 /* The list of kinds a program opens by name is defined twice, each file
