@@ -10,7 +10,7 @@
 CC      ?= cc
 , := ,
 PREFIX  ?= /usr/local
-VERSION := 0.1.0
+VERSION := $(shell sed -n 's/^#define MCP_VERSION "\(.*\)"/\1/p' include/mcplan/version.h)
 
 ifeq ($(SANITIZE),1)
 BUILD   ?= build/sanitize

@@ -3,10 +3,15 @@
 #include <stdarg.h>
 #include <stddef.h>
 #include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 #include <cmocka.h>
 
 #include "mcplan/opts.h"
+#include "mcplan/version.h"
+#include "support/files.h"
 
 static const char *const names[] = {"walk", "jump"};
 static const char *const names5[] = {"a", "b", "c", "d", "e"};
@@ -199,6 +204,128 @@ static void test_resolve_action(void **st) {
   assert_non_null(strstr(err, "walk jump"));
 }
 
+/* --help is made from the flag table: every flag it lists is one the
+ * parser takes (a flag in the help that parsing forgot, or the reverse
+ * for the flags named here, fails). */
+static void test_help_is_the_table(void **st) {
+  (void)st;
+  const char *u = mcp_opts_usage();
+  int listed = 0;
+  for (const char *l = u; l && *l; l = strchr(l, '\n') ? strchr(l, '\n') + 1 : NULL) {
+    if (strncmp(l, "  --", 4)) continue;
+    char flag[64];
+    size_t len = strcspn(l + 2, " \n");
+    assert_true(len < sizeof flag);
+    memcpy(flag, l + 2, len);
+    flag[len] = '\0';
+    mcp_opts o;
+    mcp_opts_default(&o);
+    char *argv[] = {"x", flag};
+    char err[256] = "";
+    int i = 1;
+    int rc = mcp_opts_parse_one(&o, 2, argv, &i, err, sizeof err);
+    if (rc == 0) fail_msg("%s is in --help but not parsed", flag);
+    if (rc < 0 && !strstr(err, "needs a value")) fail_msg("%s: %s", flag, err);
+    listed++;
+  }
+  static const char *const must[] = {"--terrain-error", "--state-error-pos", "--state-error-vel",
+                                     "--model-error", "--world-model", "--preset", "--version",
+                                     "--fall-tau", "--noise-samples", "--reuse", "--dgen"};
+  for (size_t k = 0; k < sizeof must / sizeof must[0]; k++) {
+    char pat[64];
+    snprintf(pat, sizeof pat, "  %s ", must[k]);
+    if (!strstr(u, pat)) fail_msg("%s missing from --help", must[k]);
+  }
+  assert_true(listed >= 45);
+  /* The bounds the help and the refusal show are the checked ones. */
+  expect_bad("--noise-samples", "33", "[0, 32]");
+  expect_bad("--model-error", "0.95", "--model-error: expected a fraction in [0, 0.9]");
+  expect_bad("--terrain-error", "-0.01", "--terrain-error");
+  expect_bad("--preset", "lab", "paper or robot");
+}
+
+/* A terrain file's refusal names the flag (a fuzz_opts finding: the bare
+ * path did not), and each options struct keeps its own terrain. */
+static void test_terrain_file_per_opts(void **st) {
+  (void)st;
+  char a[] = "/tmp/mcplan-opts-a-XXXXXX", b[] = "/tmp/mcplan-opts-b-XXXXXX";
+  int fa = mkstemp(a), fb = mkstemp(b);
+  assert_true(fa >= 0 && fb >= 0);
+  close(fa);
+  close(fb);
+  assert_int_equal(tfile_write(a, "platform -1 5 0\n"), 0);
+  assert_int_equal(tfile_write(b, "platform -1 5 0\nplatform 5.5 9 0.1\n"), 0);
+  mcp_opts oa, ob;
+  mcp_opts_default(&oa);
+  mcp_opts_default(&ob);
+  char *va[] = {"x", "--terrain-file", a}, *vb[] = {"x", "--terrain-file", b};
+  char err[512] = "";
+  int i = 1;
+  assert_int_equal(mcp_opts_parse_one(&oa, 3, va, &i, err, sizeof err), 1);
+  i = 1;
+  assert_int_equal(mcp_opts_parse_one(&ob, 3, vb, &i, err, sizeof err), 1);
+  assert_int_equal(oa.terrain_data->n_platforms, 1);
+  assert_int_equal(ob.terrain_data->n_platforms, 2);
+  unlink(a);
+  unlink(b);
+  char *bad[] = {"x", "--terrain-seed", "2", "--terrain-file", "1"};
+  i = 3;
+  err[0] = '\0';
+  assert_int_equal(mcp_opts_parse_one(&oa, 5, bad, &i, err, sizeof err), MCP_ERR_ARG);
+  assert_non_null(strstr(err, "--terrain-file"));
+  assert_int_equal(oa.terrain_data->n_platforms, 1);
+}
+
+/* --preset robot sets only what was not given, whatever the order; its
+ * expansion says what it set; paper sets nothing. */
+static void test_preset(void **st) {
+  (void)st;
+  mcp_opts o;
+  mcp_opts_default(&o);
+  char *argv[] = {"x", "--fall-tau", "0.25", "--preset", "robot", "--planner", "mcds"};
+  char err[256] = "";
+  assert_int_equal(parse(&o, 7, argv, err, sizeof err), 0);
+  assert_int_equal(o.preset, MCP_PRESET_ROBOT);
+  assert_int_equal(mcp_opts_apply_preset(&o, err, sizeof err), MCP_OK);
+  assert_int_equal(o.planner.dgen_kind, MCP_DGEN_LEARNED);
+  assert_int_equal(o.planner.reuse, 1);
+  assert_true(o.planner.reward.fall_tau == 0.25);
+  char ex[256];
+  assert_int_equal(mcp_opts_preset_expansion(&o, ex, sizeof ex), MCP_OK);
+  assert_string_equal(ex, "--dgen learned --reuse");
+  /* UCT gets the discount only. */
+  mcp_opts u;
+  mcp_opts_default(&u);
+  char *uv[] = {"x", "--preset", "robot", "--planner", "uct"};
+  assert_int_equal(parse(&u, 5, uv, err, sizeof err), 0);
+  assert_int_equal(mcp_opts_apply_preset(&u, err, sizeof err), MCP_OK);
+  assert_int_equal(u.planner.dgen_kind, MCP_DGEN_UNIFORM);
+  assert_int_equal(u.planner.reuse, 0);
+  assert_true(u.planner.reward.fall_tau == 0.5);
+  mcp_opts p;
+  mcp_opts_default(&p);
+  char *pv[] = {"x", "--preset", "paper", "--planner", "mcds"};
+  assert_int_equal(parse(&p, 5, pv, err, sizeof err), 0);
+  assert_int_equal(mcp_opts_apply_preset(&p, err, sizeof err), MCP_OK);
+  assert_int_equal(p.planner.dgen_kind, MCP_DGEN_UNIFORM);
+  assert_true(p.planner.reward.fall_tau == 0.0);
+  assert_int_equal(mcp_opts_preset_expansion(&p, ex, sizeof ex), MCP_OK);
+  assert_string_equal(ex, "");
+}
+
+static void test_version(void **st) {
+  (void)st;
+  char *argv[] = {"x", "--seed", "3", "--version"};
+  assert_true(mcp_opts_version_asked(4, argv));
+  assert_false(mcp_opts_version_asked(3, argv));
+  char buf[64] = "";
+  FILE *f = fmemopen(buf, sizeof buf, "w");
+  assert_non_null(f);
+  assert_int_equal(mcp_opts_print_version(f, "mcplan-run"), 0);
+  fclose(f);
+  assert_string_equal(buf, "mcplan-run " MCP_VERSION "\n");
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_good_flags),
@@ -208,6 +335,10 @@ int main(void) {
       cmocka_unit_test(test_unknown_flag_not_consumed),
       cmocka_unit_test(test_strict_numbers),
       cmocka_unit_test(test_resolve_action),
+      cmocka_unit_test(test_help_is_the_table),
+      cmocka_unit_test(test_terrain_file_per_opts),
+      cmocka_unit_test(test_preset),
+      cmocka_unit_test(test_version),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

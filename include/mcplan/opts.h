@@ -11,13 +11,20 @@
 
 #include <stddef.h>
 #include <stdint.h>
+#include <stdio.h>
 
 #include "mcplan/planner.h"
 #include "mcplan/runtime.h"
+#include "mcplan/terrain_file.h"
 
 #ifdef __cplusplus
 extern "C" {
 #endif
+
+/* Presets (--preset): named sets of flags applied under the flags given. */
+enum { MCP_PRESET_PAPER = 0, MCP_PRESET_ROBOT = 1 };
+/* Room for a mark per row of the flag table (src/runtime/opts.c). */
+#define MCP_OPTS_MAX_FLAGS 96
 
 typedef struct mcp_opts {
   mcp_world_cfg world;
@@ -33,11 +40,19 @@ typedef struct mcp_opts {
   const char *svg;         /* --svg FILE.svg */
   const char *terrain_file; /* --terrain-file PATH (read at parse time) */
   /* Its contents (mcp_world_create_on's terrain), NULL without the flag:
-   * one process-wide copy, replaced by a later --terrain-file. */
+   * points into terrain_store (so copying the options by value keeps a
+   * pointer to the original's copy; re-point it if that one goes). */
   const struct mtf_terrain *terrain_data;
+  mtf_terrain terrain_store;
+  mcp_error_cfg errors;    /* --terrain-error, --state-error-*, --model-error,
+                              --world-model */
+  int preset, preset_set;  /* --preset (MCP_PRESET_*) */
   int json;                /* --json */
   int list_actions;        /* --list-actions */
   int help;                /* --help */
+  int version;             /* --version */
+  unsigned char given[MCP_OPTS_MAX_FLAGS]; /* the flags given, by table row:
+                              a preset sets only the others */
   double plan_noise;       /* --plan-noise, if plan_noise_set; else the
                               planner's noise model is the world's --noise */
   int plan_noise_set;
@@ -49,7 +64,8 @@ void mcp_opts_default(mcp_opts *o);
 
 /* Try to parse argv[*i] (and its value). Returns 1 if it was one of the
  * shared flags (and advances *i past its value), 0 if it is not a shared
- * flag (nothing consumed), -1 on a bad value (message in err). */
+ * flag (nothing consumed), MCP_ERR_ARG on a bad value (message in err,
+ * naming the flag). */
 int mcp_opts_parse_one(mcp_opts *o, int argc, char **argv, int *i,
                        char *err, size_t err_len);
 
@@ -65,6 +81,16 @@ int mcp_opts_int(const char *s, long lo, long hi, long *out);
 int mcp_opts_resolve(mcp_opts *o, const mcp_domain *dom, char *err,
                      size_t err_len);
 
+/* --preset robot: the flags it stands for (the learned generator and
+ * reuse for MCDS, the fall discount for every planner, and the robust
+ * options), set unless given explicitly; --preset paper changes nothing.
+ * mcp_opts_resolve calls it; MCP_OK or MCP_ERR_ARG. The expansion, as
+ * flags ("--dgen learned --reuse --fall-tau 0.5"; "" for paper), for
+ * --json and the results file: call it after mcp_opts_apply_preset. */
+int mcp_opts_apply_preset(mcp_opts *o, char *err, size_t err_len);
+int mcp_opts_preset_expansion(const mcp_opts *o, char *out, size_t n);
+const char *mcp_opts_preset_name(int preset);
+
 /* UCT's final-choice rules by name ("mean", "visits", "best"): the
  * mcp_uct_choice, or -1; and the name of one. */
 int mcp_opts_uct_choice(const char *name);
@@ -77,8 +103,14 @@ int mcp_opts_load_dgen_model(const char *path, mcp_dgen_model *m, char *err,
 /* Index of the action called `name` in `dom`, or -1. */
 int mcp_opts_action_index(const mcp_domain *dom, const char *name);
 
-/* The usage text of the shared flags. */
+/* The usage text of the shared flags, made from the flag table. */
 const char *mcp_opts_usage(void);
+/* "PROGRAM VERSION" and a newline into f (--version); returns 0, the exit
+ * status. */
+int mcp_opts_print_version(FILE *f, const char *program);
+/* Whether --version is among the arguments: every program answers it
+ * first, before its own flags. */
+int mcp_opts_version_asked(int argc, char **argv);
 
 /* Why `cfg` is refused for `dom`, in the words of the flags ("planner
  * (mcds): --nodes 1: a tree needs at least 6 ..."), into err; returns the

@@ -31,6 +31,20 @@ typedef struct mcp_world_cfg {
   const char *model;    /* cassie: MJCF path; NULL = looked up (see README) */
 } mcp_world_cfg;
 
+/* What the planner is told wrong, in process (the world walks the truth
+ * and the planner plans on its own world built from what it is told):
+ * the --terrain-error, --state-error-*, --model-error and --world-model
+ * flags. All zero: the planner's model is the world, as in the paper. */
+typedef struct mcp_error_cfg {
+  double terrain;     /* m: N(0, terrain) on each platform edge and height
+                         and box centre, box yaw N(0, terrain / 0.5 m) rad */
+  int terrain_fresh;  /* 1: drawn anew every cycle; 0: once a trial */
+  double state_pos;   /* m (rad): pelvis position and orientation */
+  double state_vel;   /* m/s (rad/s): pelvis velocity */
+  double model;       /* the world's parameters scaled by U[1-f, 1+f] */
+  const char *world_model; /* cassie: the world's MJCF (NULL: the planner's) */
+} mcp_error_cfg;
+
 /* An opaque world: the domain plus whatever owns its memory. */
 typedef struct mcp_world mcp_world;
 

@@ -328,6 +328,7 @@ static int callgrind_cycles(const char *domain, mcp_planner_kind kind, int cycle
 }
 
 int main(int argc, char **argv) {
+  if (mcp_opts_version_asked(argc, argv)) return mcp_opts_print_version(stdout, "mcplan-bench");
   int json = 0, quick = 0, cg_cycles = 0, cassie = 0;
   const char *cg_planner = NULL, *domain = "biped2d";
   for (int i = 1; i < argc; i++) {

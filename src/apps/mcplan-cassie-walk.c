@@ -92,6 +92,7 @@ static int field_held(const char *model, double secs) {
 }
 
 int main(int argc, char **argv) {
+  if (mcp_opts_version_asked(argc, argv)) return mcp_opts_print_version(stdout, "mcplan-cassie-walk");
   const char *act = argc > 1 ? argv[1] : "walk";
   int held = !strcmp(act, "field-held");
   double secs = held ? 30 : 10;

@@ -230,6 +230,7 @@ static int usage(FILE *f, int rc) {
 }
 
 int main(int argc, char **argv) {
+  if (mcp_opts_version_asked(argc, argv)) return mcp_opts_print_version(stdout, "mcplan-dgen-train");
   const char *out = NULL;
   uint64_t first = 10001;
   long terrains = 40;

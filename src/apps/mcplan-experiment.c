@@ -231,6 +231,7 @@ static int report(const char *path, const char *csv, const char *md) {
 }
 
 int main(int argc, char **argv) {
+  if (mcp_opts_version_asked(argc, argv)) return mcp_opts_print_version(stdout, "mcplan-experiment");
   mcp_exp_spec s;
   mcp_exp_spec_default(&s);
   mcp_opts o;

@@ -74,6 +74,7 @@ static void on_mujoco_error(const char *msg) {
 }
 
 int main(int argc, char **argv) {
+  if (mcp_opts_version_asked(argc, argv)) return mcp_opts_print_version(stdout, "mcplan-frames");
   mcp_opts o;
   mcp_opts_default(&o);
   o.world.domain = "cassie";

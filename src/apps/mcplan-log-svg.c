@@ -28,6 +28,7 @@
 #include "lcm/plan.h"
 #include "lcm/robot.h"
 #include "lcm/terrain.h"
+#include "mcplan/opts.h"
 #include "mcplan/report.h"
 #include "mcplan/runtime.h"
 #include "mcplan/svg.h"
@@ -48,6 +49,7 @@ typedef struct plan_rec {
 static void on_sample(void *user, const mcp_obs *o) { mcp_svg_rec_add(user, o); }
 
 int main(int argc, char **argv) {
+  if (mcp_opts_version_asked(argc, argv)) return mcp_opts_print_version(stdout, "mcplan-log-svg");
   const char *log_path = NULL, *out_path = NULL, *model = NULL, *trace_plan = NULL,
              *cycles_csv = NULL;
   const char *ch_state = MLCM_CH_STATE, *ch_status = MLCM_CH_STATUS,

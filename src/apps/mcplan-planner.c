@@ -114,6 +114,7 @@ static void on_log(void *user, int cycle_line, const char *text) {
 }
 
 int main(int argc, char **argv) {
+  if (mcp_opts_version_asked(argc, argv)) return mcp_opts_print_version(stdout, "mcplan-planner");
   mlcm_pnode_cfg cfg;
   mlcm_pnode_cfg_default(&cfg);
   daemon_flags df = {&cfg, 0, 20, 0};

@@ -23,6 +23,7 @@
 static void *alloc64(size_t n) { return aligned_alloc(64, (n + 63) / 64 * 64); }
 
 int main(int argc, char **argv) {
+  if (mcp_opts_version_asked(argc, argv)) return mcp_opts_print_version(stdout, "mcplan-robot-agree");
   mcp_opts o;
   mcp_opts_default(&o);
   o.planner.kind = MCP_PLANNER_MCDS;

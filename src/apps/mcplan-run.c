@@ -60,6 +60,7 @@ static void usage(FILE *f) {
 }
 
 int main(int argc, char **argv) {
+  if (mcp_opts_version_asked(argc, argv)) return mcp_opts_print_version(stdout, "mcplan-run");
   mcp_opts o;
   mcp_opts_default(&o);
   char err[512];

@@ -92,6 +92,7 @@ static void on_log(void *user, int cycle_line, const char *text) {
 }
 
 int main(int argc, char **argv) {
+  if (mcp_opts_version_asked(argc, argv)) return mcp_opts_print_version(stdout, "mcplan-sim");
   mlcm_snode_cfg cfg;
   mlcm_snode_cfg_default(&cfg);
   char err[512];

@@ -2,12 +2,14 @@
 #include "runtime/model_path.h"
 
 #include <errno.h>
+#include <stddef.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "mcplan/terrain_file.h"
+#include "mcplan/version.h"
 
 /* Seed streams: a run's --seed feeds independent generators, so adding
  * noise does not change the planner's random choices and vice versa. */
@@ -52,162 +54,324 @@ int mcp_opts_int(const char *s, long lo, long hi, long *out) {
   return 0;
 }
 
-static int bad(char *err, size_t n, const char *flag, const char *val,
-               const char *want) {
-  snprintf(err, n, "bad value '%s' for %s: expected %s", val ? val : "",
-           flag, want);
-  return -1;
+/* The flag table: every shared flag written once (name, value, where it
+ * goes, bounds, help), as MuJoCo's mjxmacro.h names each model field once.
+ * Parsing, range checks, the refusal messages and --help all come from it,
+ * so they cannot drift apart. */
+typedef enum flag_type {
+  F_SECTION, /* a heading of the help text, not a flag */
+  F_BOOL,    /* no value: sets an int to 1 */
+  F_REAL,    /* a finite double in [lo, hi], stored times `scale` */
+  F_WHOLE,   /* an int in [lo, hi] */
+  F_SEED,    /* a uint64_t */
+  F_TEXT,    /* a string, kept as given (argv outlives the options) */
+  F_CHOICE,  /* a name, stored as the index `choice` gives it */
+  F_CUSTOM   /* handled by `custom` */
+} flag_type;
+
+typedef struct flag_def {
+  const char *name;  /* "--horizon"; for F_SECTION the heading */
+  const char *meta;  /* the value's placeholder in --help ("S") */
+  flag_type type;
+  size_t off;        /* offset of the field in mcp_opts */
+  double lo, hi;     /* F_REAL, F_WHOLE bounds */
+  double scale;      /* F_REAL: stored = value * scale (0 = 1) */
+  const char *what;  /* what the value is, for refusals ("seconds") */
+  int (*choice)(const char *v); /* F_CHOICE: index or < 0 */
+  int (*custom)(mcp_opts *o, const char *v, char *err, size_t n);
+  size_t set_off;    /* nonzero: an int set to 1 when given */
+  const char *field; /* the mcp_planner_cfg field it fills (for
+                        mcp_opts_planner_why), NULL if none */
+  const char *def;   /* the default as shown; NULL: printed from
+                        mcp_opts_default for numbers, "off" for F_BOOL */
+  const char *help;  /* one or more lines ('\n' continues) */
+} flag_def;
+
+static int noise_rank_parse(const char *v) {
+  return !strcmp(v, "falls") ? 0 : !strcmp(v, "mean") ? 1 : -1;
 }
 
-/* A number flag: the message names the flag and the accepted range from
- * the very bounds that are checked, so the two cannot drift apart. */
-static int num(char *err, size_t n, const char *flag, const char *val,
-               double lo, double hi, const char *what, double *out) {
-  if (!mcp_opts_double(val, lo, hi, out)) return 0;
-  snprintf(err, n, "bad value '%s' for %s: expected %s in [%.10g, %.10g]",
-           val ? val : "", flag, what, lo, hi);
-  return -1;
+static int preset_parse(const char *v) {
+  return !strcmp(v, "paper") ? MCP_PRESET_PAPER : !strcmp(v, "robot") ? MCP_PRESET_ROBOT : -1;
 }
 
-static int whole(char *err, size_t n, const char *flag, const char *val,
-                 long lo, long hi, const char *what, long *out) {
-  if (!mcp_opts_int(val, lo, hi, out)) return 0;
-  snprintf(err, n, "bad value '%s' for %s: expected %s, a whole number in [%ld, %ld]",
-           val ? val : "", flag, what, lo, hi);
-  return -1;
+/* Read now, so a bad line stops the program before anything runs; the
+ * data lives in these options, not in the parser. */
+static int terrain_file_set(mcp_opts *o, const char *v, char *err, size_t n) {
+  char why[480];
+  if (mtf_load(v, &o->terrain_store, why, sizeof why) != MCP_OK) {
+    snprintf(err, n, "--terrain-file: %s", why);
+    return MCP_ERR_ARG;
+  }
+  o->terrain_file = v;
+  o->terrain_data = &o->terrain_store;
+  return MCP_OK;
 }
 
-static int seed(char *err, size_t n, const char *flag, const char *val,
-                uint64_t *out) {
-  if (!mcp_opts_u64(val, out)) return 0;
-  snprintf(err, n, "bad value '%s' for %s: expected a whole number in [0, %llu]",
-           val ? val : "", flag, (unsigned long long)UINT64_MAX);
-  return -1;
+#define AT(m) offsetof(mcp_opts, m)
+#define SECTION(t) {t, NULL, F_SECTION, 0, 0, 0, 0, NULL, NULL, NULL, 0, NULL, NULL, NULL}
+static const flag_def flags[] = {
+    SECTION("world:"),
+    {"--domain", "biped2d|cassie", F_TEXT, AT(world.domain), 0, 0, 0, NULL, NULL, NULL, 0,
+     NULL, "biped2d", "robot model"},
+    {"--terrain", "KIND", F_TEXT, AT(world.terrain), 0, 0, 0, NULL, NULL, NULL, 0, NULL,
+     "gaps, course", "biped2d: flat|steps|gaps, cassie: flat|course|field|weave"},
+    {"--terrain-seed", "N", F_SEED, AT(world.terrain_seed), 0, 0, 0, NULL, NULL, NULL, 0,
+     NULL, NULL, "terrain layout seed"},
+    {"--terrain-file", "PATH", F_CUSTOM, 0, 0, 0, 0, NULL, NULL, terrain_file_set, 0, NULL,
+     "none", "the terrain from a file: 'platform X0 X1 Z' (biped2d)\n"
+             "and 'box X Y YAW HX HY HZ' (cassie) lines, m and rad"},
+    {"--model", "FILE", F_TEXT, AT(world.model), 0, 0, 0, NULL, NULL, NULL, 0, NULL,
+     "models/cassie.xml", "cassie MJCF the planner simulates"},
+    SECTION("planner:"),
+    {"--preset", "paper|robot", F_CHOICE, AT(preset), 0, 0, 0, "paper or robot", preset_parse,
+     NULL, AT(preset_set), NULL, "paper", "paper: the paper's planner; robot: the settings we\n"
+                             "recommend next to a robot (flags given override it)"},
+    {"--planner", "KIND", F_CHOICE, AT(planner.kind), 0, 0, 0, "blind, uct, mcds or sampling",
+     mcp_planner_parse, NULL, 0, NULL, "blind", "blind|uct|mcds|sampling"},
+    {"--action", "NAME", F_TEXT, AT(action), 0, 0, 0, NULL, NULL, NULL, 0, NULL, "walk",
+     "blind planner's action and the first action"},
+    {"--horizon", "S", F_REAL, AT(planner.horizon), 0.3, 0.3 * MCP_MAX_PLAN, 0, "seconds",
+     NULL, NULL, 0, "horizon", NULL, "lookahead, seconds"},
+    {"--budget", "S", F_REAL, AT(planner.budget), 1e-6, 1e6, 0, "simulated seconds per cycle",
+     NULL, NULL, 0, "budget", NULL, "simulated seconds per 0.3 s cycle, hard"},
+    {"--cp", "C", F_REAL, AT(planner.cp), 0, 1e9, 0, "an exploration constant", NULL, NULL, 0,
+     "cp", NULL, "UCT exploration constant"},
+    {"--reroot", NULL, F_BOOL, AT(planner.reroot), 0, 0, 0, NULL, NULL, NULL, 0, "reroot", NULL,
+     "UCT: keep the chosen subtree between cycles"},
+    {"--no-seed", NULL, F_BOOL, AT(planner.no_seed), 0, 0, 0, NULL, NULL, NULL, 0, "no_seed",
+     NULL, "MCDS: forget last cycle's plan (an ablation)"},
+    {"--uct-choice", "RULE", F_CHOICE, AT(planner.uct_choice), 0, 0, 0, "mean, visits or best",
+     mcp_opts_uct_choice, NULL, 0, "uct_choice", "mean", "UCT's final choice: mean (the\n"
+                                                          "paper's), visits or best"},
+    {"--uct-seed", NULL, F_BOOL, AT(planner.uct_seed), 0, 0, 0, NULL, NULL, NULL, 0,
+     "uct_seed", NULL, "UCT: last cycle's plan is the first rollout"},
+    {"--noise-samples", "K", F_WHOLE, AT(planner.noise_samples), 0, MCP_MAX_SAMPLES, 0,
+     "a sample count (0 = deterministic)", NULL, NULL, 0, "noise_samples", NULL,
+     "score plans under K sampled noise sequences"},
+    {"--plan-noise", "SIGMA", F_REAL, AT(plan_noise), 0, 100, 0, "a standard deviation in m/s",
+     NULL, NULL, AT(plan_noise_set), "plan_noise", "the world's --noise",
+     "the planner's noise model, m/s"},
+    {"--noise-share", "F", F_REAL, AT(planner.noise_share), 0.01, 0.99, 0,
+     "a share of the budget", NULL, NULL, 0, "noise_share", NULL,
+     "share of the budget re-checking candidates"},
+    {"--noise-window", "S", F_REAL, AT(planner.noise_window), 0, 0.3 * MCP_MAX_PLAN, 0,
+     "seconds (0 = the whole plan)", NULL, NULL, 0, "noise_window", NULL,
+     "re-checks: seconds of the plan under noise (0 = all)"},
+    {"--noise-rank", "falls|mean", F_CHOICE, AT(planner.noise_rank), 0, 0, 0, "falls or mean",
+     noise_rank_parse, NULL, 0, "noise_rank", "falls",
+     "re-checks: fewest falls, then the model's reward"},
+    {"--noise-tree", NULL, F_BOOL, AT(planner.noise_tree), 0, 0, 0, NULL, NULL, NULL, 0,
+     "noise_tree", NULL, "samples in every node instead (each segment costs K)"},
+    {"--fall-tau", "S", F_REAL, AT(planner.reward.fall_tau), 0, 1e6, 0,
+     "seconds (0 = the paper's fall penalty)", NULL, NULL, 0, "fall_tau", NULL,
+     "a fall predicted t s ahead costs exp(-t/S) of the\n"
+     "paper's penalty: far falls count less (0 = off)"},
+    {"--samples", "N", F_WHOLE, AT(planner.sample_n), 0, 100000000, 0,
+     "a count (0 = as many as the budget pays for)", NULL, NULL, 0, "sample_n", NULL,
+     "sampling: perturbed plans per cycle (0 = budget)"},
+    {"--sample-p", "P", F_REAL, AT(planner.sample_p), 0, 1, 0, "a probability", NULL, NULL, 0,
+     "sample_p", NULL, "sampling: chance a step switches action"},
+    {"--dgen", "KIND", F_CHOICE, AT(planner.dgen_kind), 0, 0, 0, "uniform, hazard or learned",
+     mcp_dgen_kind_parse, NULL, 0, "dgen_kind", "uniform",
+     "MCDS discrepancy generator: uniform (the paper's),\nhazard or learned"},
+    {"--dgen-model", "FILE", F_TEXT, AT(dgen_model), 0, 0, 0, NULL, NULL, NULL, 0, NULL,
+     "models/dgen-learned.txt", "learned generator's model"},
+    {"--reuse", NULL, F_BOOL, AT(planner.reuse), 0, 0, 0, NULL, NULL, NULL, 0, "reuse", NULL,
+     "MCDS: keep last cycle's plan states when the world\ndid what was predicted"},
+    {"--deadline-ms", "MS", F_REAL, AT(planner.deadline), 0, 1e6, 1e-3,
+     "milliseconds (0 = none)", NULL, NULL, 0, "deadline", "0 = none",
+     "wall-clock deadline per cycle"},
+    {"--nodes", "N", F_WHOLE, AT(planner.max_nodes), 0, 100000000, 0,
+     "a node count (0 = derived)", NULL, NULL, 0, "max_nodes", NULL,
+     "node pool size (0 = derived from the budget)"},
+    {"--threads", "N", F_WHOLE, AT(planner.threads), 1, MCP_MAX_THREADS, 0, "a thread count",
+     NULL, NULL, 0, "threads", NULL, "rollout threads; the plan does not depend on it"},
+    {"--batch", "B", F_WHOLE, AT(planner.batch), 1, MCP_MAX_BATCH, 0, "rollouts per batch",
+     NULL, NULL, 0, "batch", NULL, "rollouts chosen together, then run in parallel"},
+    {"--seed", "N", F_SEED, AT(seed), 0, 0, 0, NULL, NULL, NULL, 0, NULL, NULL,
+     "planner, noise and error seed"},
+    SECTION("imperfect model (in process the world walks the truth, the planner is told):"),
+    {"--terrain-error", "SIGMA", F_REAL, AT(errors.terrain), 0, 1, 0, "metres", NULL, NULL, 0,
+     NULL, NULL, "m: N(0, SIGMA) on each platform edge and height and\n"
+                 "box centre, box yaw N(0, SIGMA / 0.5 m) rad; drawn once a trial"},
+    {"--terrain-error-fresh", NULL, F_BOOL, AT(errors.terrain_fresh), 0, 0, 0, NULL, NULL, NULL,
+     0, NULL, NULL, "draw the terrain error anew every cycle (a map\nthat is re-measured)"},
+    {"--state-error-pos", "SIGMA", F_REAL, AT(errors.state_pos), 0, 1, 0, "metres (radians)",
+     NULL, NULL, 0, NULL, NULL, "m (rad): N(0, SIGMA) on the estimated pelvis\n"
+                                "position and orientation, fresh every cycle"},
+    {"--state-error-vel", "SIGMA", F_REAL, AT(errors.state_vel), 0, 10, 0, "m/s (rad/s)", NULL,
+     NULL, 0, NULL, NULL, "m/s (rad/s): N(0, SIGMA) on the estimated pelvis\n"
+                          "velocity, fresh every cycle (not the joint encoders)"},
+    {"--model-error", "F", F_REAL, AT(errors.model), 0, 0.9, 0, "a fraction", NULL, NULL, 0, NULL,
+     NULL, "the world's physical parameters each scaled by a\n"
+           "factor from [1-F, 1+F], drawn a trial"},
+    {"--world-model", "FILE", F_TEXT, AT(errors.world_model), 0, 0, 0, NULL, NULL, NULL, 0, NULL,
+     "--model", "cassie: the MJCF the world simulates"},
+    SECTION("episode:"),
+    {"--duration", "S", F_REAL, AT(episode.duration), 0.3, 1e5, 0, "seconds", NULL, NULL, 0,
+     NULL, NULL, "seconds to walk"},
+    {"--noise", "SIGMA", F_REAL, AT(episode.noise), 0, 100, 0, "a standard deviation in m/s",
+     NULL, NULL, 0, NULL, NULL, "velocity noise per simulator call, m/s"},
+    SECTION("output:"),
+    {"--json", NULL, F_BOOL, AT(json), 0, 0, 0, NULL, NULL, NULL, 0, NULL, NULL,
+     "one JSON object on stdout"},
+    {"--trace", "FILE.csv", F_TEXT, AT(trace), 0, 0, 0, NULL, NULL, NULL, 0, NULL, "none",
+     "one row per decision cycle"},
+    {"--trace-plan", "FILE.csv", F_TEXT, AT(trace_plan), 0, 0, 0, NULL, NULL, NULL, 0, NULL,
+     "none", "each cycle's predicted path: a row per point"},
+    {"--svg", "FILE.svg", F_TEXT, AT(svg), 0, 0, 0, NULL, NULL, NULL, 0, NULL, "none",
+     "picture of the run"},
+    {"--list-actions", NULL, F_BOOL, AT(list_actions), 0, 0, 0, NULL, NULL, NULL, 0, NULL, NULL,
+     "the domain's actions, one a line"},
+    {"--help", NULL, F_BOOL, AT(help), 0, 0, 0, NULL, NULL, NULL, 0, NULL, NULL, "this text"},
+    {"--version", NULL, F_BOOL, AT(version), 0, 0, 0, NULL, NULL, NULL, 0, NULL, NULL,
+     "the program's name and version"},
+};
+#undef SECTION
+#undef AT
+enum { N_FLAGS = sizeof flags / sizeof flags[0] };
+_Static_assert(N_FLAGS <= MCP_OPTS_MAX_FLAGS, "mcp_opts.given holds a mark per table row");
+
+_Static_assert(sizeof(mcp_planner_kind) == sizeof(int) && sizeof(mcp_dgen_kind) == sizeof(int),
+               "choice flags store their index through an int");
+
+static const flag_def *flag_find(const char *name) {
+  if (!strcmp(name, "-h")) name = "--help";
+  for (int k = 0; k < N_FLAGS; k++)
+    if (flags[k].type != F_SECTION && !strcmp(flags[k].name, name)) return &flags[k];
+  return NULL;
 }
 
-int mcp_opts_parse_one(mcp_opts *o, int argc, char **argv, int *i,
-                       char *err, size_t n) {
-  const char *f = argv[*i];
-  /* Flags without a value first. */
-  if (!strcmp(f, "--json")) return o->json = 1;
-  if (!strcmp(f, "--list-actions")) return o->list_actions = 1;
-  if (!strcmp(f, "--help") || !strcmp(f, "-h")) return o->help = 1;
-  if (!strcmp(f, "--reroot")) return o->planner.reroot = 1;
-  if (!strcmp(f, "--no-seed")) return o->planner.no_seed = 1;
-  if (!strcmp(f, "--uct-seed")) return o->planner.uct_seed = 1;
-  if (!strcmp(f, "--noise-tree")) return o->planner.noise_tree = 1;
-  if (!strcmp(f, "--reuse")) return o->planner.reuse = 1;
+/* The refusal of a value: names the flag and what it accepts, from the
+ * very bounds that are checked. */
+static int refuse(const flag_def *d, const char *v, char *err, size_t n) {
+  if (d->type == F_REAL)
+    snprintf(err, n, "bad value '%s' for %s: expected %s in [%.10g, %.10g]", v, d->name,
+             d->what, d->lo, d->hi);
+  else if (d->type == F_WHOLE)
+    snprintf(err, n, "bad value '%s' for %s: expected %s, a whole number in [%.0f, %.0f]", v,
+             d->name, d->what, d->lo, d->hi);
+  else if (d->type == F_SEED)
+    snprintf(err, n, "bad value '%s' for %s: expected a whole number in [0, %llu]", v, d->name,
+             (unsigned long long)UINT64_MAX);
+  else
+    snprintf(err, n, "bad value '%s' for %s: expected %s", v, d->name, d->what);
+  return MCP_ERR_ARG;
+}
 
-  static const char *const with_value[] = {
-      "--domain", "--terrain", "--terrain-seed", "--model", "--planner",
-      "--horizon", "--budget", "--cp", "--deadline-ms", "--nodes", "--seed",
-      "--action", "--duration", "--noise", "--trace", "--svg", "--threads",
-      "--batch", "--dgen", "--dgen-model", "--terrain-file", "--trace-plan",
-      "--noise-samples", "--plan-noise", "--uct-choice", "--samples", "--sample-p",
-      "--noise-share", "--noise-window", "--noise-rank", "--fall-tau", NULL};
-  int known = 0;
-  for (int k = 0; with_value[k]; k++) known |= !strcmp(f, with_value[k]);
-  if (!known) return 0;
+int mcp_opts_parse_one(mcp_opts *o, int argc, char **argv, int *i, char *err, size_t n) {
+  const flag_def *d = flag_find(argv[*i]);
+  if (!d) return 0;
+  char *base = (char *)o;
+  o->given[d - flags] = 1;
+  if (d->type == F_BOOL) {
+    *(int *)(base + d->off) = 1;
+    return 1;
+  }
   if (*i + 1 >= argc) {
-    snprintf(err, n, "%s needs a value", f);
-    return -1;
+    snprintf(err, n, "%s needs a value", d->name);
+    return MCP_ERR_ARG;
   }
   const char *v = argv[++*i];
-  double d;
+  double x;
   long l;
-  if (!strcmp(f, "--domain")) {
-    o->world.domain = v;
-  } else if (!strcmp(f, "--terrain")) {
-    o->world.terrain = v;
-  } else if (!strcmp(f, "--terrain-seed")) {
-    if (seed(err, n, f, v, &o->world.terrain_seed)) return -1;
-  } else if (!strcmp(f, "--terrain-file")) {
-    /* Read now, so a bad line stops the program before anything runs. */
-    static mtf_terrain file_terrain;
-    if (mtf_load(v, &file_terrain, err, n) != MCP_OK) return -1;
-    o->terrain_file = v;
-    o->terrain_data = &file_terrain;
-  } else if (!strcmp(f, "--model")) {
-    o->world.model = v;
-  } else if (!strcmp(f, "--planner")) {
-    int k = mcp_planner_parse(v);
-    if (k < 0) return bad(err, n, f, v, "blind, uct, mcds or sampling");
-    o->planner.kind = (mcp_planner_kind)k;
-  } else if (!strcmp(f, "--horizon")) {
-    if (num(err, n, f, v, 0.3, 0.3 * MCP_MAX_PLAN, "seconds", &o->planner.horizon))
-      return -1;
-  } else if (!strcmp(f, "--budget")) {
-    if (num(err, n, f, v, 1e-6, 1e6, "simulated seconds per cycle", &o->planner.budget))
-      return -1;
-  } else if (!strcmp(f, "--cp")) {
-    if (num(err, n, f, v, 0, 1e9, "an exploration constant", &o->planner.cp)) return -1;
-  } else if (!strcmp(f, "--deadline-ms")) {
-    if (num(err, n, f, v, 0, 1e6, "milliseconds (0 = none)", &d)) return -1;
-    o->planner.deadline = d / 1000.0;
-  } else if (!strcmp(f, "--nodes")) {
-    if (whole(err, n, f, v, 0, 100000000, "a node count (0 = derived)", &l)) return -1;
-    o->planner.max_nodes = (int)l;
-  } else if (!strcmp(f, "--threads")) {
-    if (whole(err, n, f, v, 1, MCP_MAX_THREADS, "a thread count", &l)) return -1;
-    o->planner.threads = (int)l;
-  } else if (!strcmp(f, "--batch")) {
-    if (whole(err, n, f, v, 1, MCP_MAX_BATCH, "rollouts per batch", &l)) return -1;
-    o->planner.batch = (int)l;
-  } else if (!strcmp(f, "--dgen")) {
-    int k = mcp_dgen_kind_parse(v);
-    if (k < 0) return bad(err, n, f, v, "uniform, hazard or learned");
-    o->planner.dgen_kind = (mcp_dgen_kind)k;
-  } else if (!strcmp(f, "--dgen-model")) {
-    o->dgen_model = v;
-  } else if (!strcmp(f, "--seed")) {
-    if (seed(err, n, f, v, &o->seed)) return -1;
-  } else if (!strcmp(f, "--action")) {
-    o->action = v;
-  } else if (!strcmp(f, "--duration")) {
-    if (num(err, n, f, v, 0.3, 1e5, "seconds", &o->episode.duration)) return -1;
-  } else if (!strcmp(f, "--noise")) {
-    if (num(err, n, f, v, 0, 100, "a standard deviation in m/s", &o->episode.noise))
-      return -1;
-  } else if (!strcmp(f, "--noise-samples")) {
-    if (mcp_opts_int(v, 0, MCP_MAX_SAMPLES, &l))
-      return bad(err, n, f, v, "a sample count in [0, 32] (0 = deterministic)");
-    o->planner.noise_samples = (int)l;
-  } else if (!strcmp(f, "--plan-noise")) {
-    if (mcp_opts_double(v, 0, 100, &o->plan_noise))
-      return bad(err, n, f, v, "a standard deviation >= 0 (m/s)");
-    o->plan_noise_set = 1;
-  } else if (!strcmp(f, "--noise-share")) {
-    if (mcp_opts_double(v, 0.01, 0.99, &o->planner.noise_share))
-      return bad(err, n, f, v, "a share of the budget in [0.01, 0.99]");
-  } else if (!strcmp(f, "--noise-window")) {
-    if (mcp_opts_double(v, 0, 0.3 * MCP_MAX_PLAN, &o->planner.noise_window))
-      return bad(err, n, f, v, "seconds >= 0 (0 = the whole plan)");
-  } else if (!strcmp(f, "--fall-tau")) {
-    if (mcp_opts_double(v, 0, 1e6, &o->planner.reward.fall_tau))
-      return bad(err, n, f, v, "seconds >= 0 (0 = the paper's fall penalty)");
-  } else if (!strcmp(f, "--noise-rank")) {
-    if (!strcmp(v, "falls")) o->planner.noise_rank = 0;
-    else if (!strcmp(v, "mean")) o->planner.noise_rank = 1;
-    else return bad(err, n, f, v, "falls or mean");
-  } else if (!strcmp(f, "--uct-choice")) {
-    int c = mcp_opts_uct_choice(v);
-    if (c < 0) return bad(err, n, f, v, "mean, visits or best");
-    o->planner.uct_choice = c;
-  } else if (!strcmp(f, "--samples")) {
-    if (mcp_opts_int(v, 0, 100000000, &l))
-      return bad(err, n, f, v, "a count >= 0 (0 = as many as the budget pays for)");
-    o->planner.sample_n = (int)l;
-  } else if (!strcmp(f, "--sample-p")) {
-    if (mcp_opts_double(v, 0, 1, &o->planner.sample_p))
-      return bad(err, n, f, v, "a probability in [0, 1]");
-  } else if (!strcmp(f, "--trace")) {
-    o->trace = v;
-  } else if (!strcmp(f, "--trace-plan")) {
-    o->trace_plan = v;
-  } else if (!strcmp(f, "--svg")) {
-    o->svg = v;
+  switch (d->type) {
+  case F_REAL:
+    if (mcp_opts_double(v, d->lo, d->hi, &x)) return refuse(d, v, err, n);
+    *(double *)(base + d->off) = d->scale ? x * d->scale : x;
+    break;
+  case F_WHOLE:
+    if (mcp_opts_int(v, (long)d->lo, (long)d->hi, &l)) return refuse(d, v, err, n);
+    *(int *)(base + d->off) = (int)l;
+    break;
+  case F_SEED:
+    if (mcp_opts_u64(v, (uint64_t *)(base + d->off))) return refuse(d, v, err, n);
+    break;
+  case F_TEXT:
+    *(const char **)(base + d->off) = v;
+    break;
+  case F_CHOICE: {
+    int c = d->choice(v);
+    if (c < 0) return refuse(d, v, err, n);
+    *(int *)(base + d->off) = c;
+    break;
   }
+  case F_CUSTOM:
+    if (d->custom(o, v, err, n) != MCP_OK) return MCP_ERR_ARG;
+    break;
+  default:
+    return 0;
+  }
+  if (d->set_off) *(int *)(base + d->set_off) = 1;
   return 1;
+}
+
+/* The help text, made from the table once (its defaults from
+ * mcp_opts_default), then kept: the first call fills it. */
+static char usage_text[12288];
+
+static void usage_line(char *out, size_t cap, size_t *at, const flag_def *d,
+                       const mcp_opts *def) {
+  char head[64], dflt[64] = "";
+  snprintf(head, sizeof head, "  %s%s%s", d->name, d->meta ? " " : "", d->meta ? d->meta : "");
+  const char *b = (const char *)def;
+  if (d->def)
+    snprintf(dflt, sizeof dflt, " (%s)", d->def);
+  else if (d->type == F_BOOL && d->off != offsetof(mcp_opts, help) &&
+           d->off != offsetof(mcp_opts, version) && d->off != offsetof(mcp_opts, json) &&
+           d->off != offsetof(mcp_opts, list_actions))
+    snprintf(dflt, sizeof dflt, " (off)");
+  else if (d->type == F_REAL)
+    snprintf(dflt, sizeof dflt, " (%g)", *(const double *)(b + d->off) / (d->scale ? d->scale : 1));
+  else if (d->type == F_WHOLE)
+    snprintf(dflt, sizeof dflt, " (%d)", *(const int *)(b + d->off));
+  else if (d->type == F_SEED)
+    snprintf(dflt, sizeof dflt, " (%llu)", (unsigned long long)*(const uint64_t *)(b + d->off));
+  /* The help's lines: the first beside the flag, the rest under it, the
+   * default after the last. */
+  const char *h = d->help;
+  int first = 1;
+  while (*h && *at < cap) {
+    const char *nl = strchr(h, '\n');
+    int len = nl ? (int)(nl - h) : (int)strlen(h);
+    int w = snprintf(out + *at, cap - *at, "%-28s%.*s%s\n", first ? head : "", len, h,
+                     nl ? "" : dflt);
+    if (w > 0) *at += (size_t)w;
+    if (strlen(head) >= 28 && first) {
+      /* A long flag: its text starts on the flag's line after a space. */
+    }
+    first = 0;
+    h = nl ? nl + 1 : h + len;
+  }
+  if (*at > cap) *at = cap;
+}
+
+const char *mcp_opts_usage(void) {
+  if (usage_text[0]) return usage_text;
+  mcp_opts def;
+  mcp_opts_default(&def);
+  size_t at = 0;
+  for (int k = 0; k < N_FLAGS && at < sizeof usage_text; k++) {
+    if (flags[k].type == F_SECTION) {
+      int w = snprintf(usage_text + at, sizeof usage_text - at, "%s\n", flags[k].name);
+      if (w > 0) at += (size_t)w;
+    } else {
+      usage_line(usage_text, sizeof usage_text, &at, &flags[k], &def);
+    }
+  }
+  return usage_text;
+}
+
+int mcp_opts_version_asked(int argc, char **argv) {
+  for (int i = 1; i < argc; i++)
+    if (argv[i] && !strcmp(argv[i], "--version")) return 1;
+  return 0;
+}
+
+int mcp_opts_print_version(FILE *f, const char *program) {
+  fprintf(f, "%s %s\n", program, MCP_VERSION);
+  return 0;
 }
 
 static const char *const uct_choices[MCP_UCT_CHOICE__COUNT] = {"mean", "visits",
@@ -254,8 +418,52 @@ int mcp_opts_load_dgen_model(const char *path, mcp_dgen_model *m, char *err,
   return 0;
 }
 
+/* The presets, as the flags they stand for: applied by the same parser, only
+ * for flags not given, so an explicit flag always wins whatever its place.
+ * `mcds` rows apply only to MCDS (the others refuse or ignore them). */
+typedef struct preset_row {
+  const char *flag, *value;
+  int mcds;
+} preset_row;
+static const preset_row robot_preset[] = {
+    {"--dgen", "learned", 1}, {"--reuse", NULL, 1}, {"--fall-tau", "0.5", 0}, {NULL, NULL, 0}};
+
+int mcp_opts_apply_preset(mcp_opts *o, char *err, size_t n) {
+  if (o->preset != MCP_PRESET_ROBOT) return MCP_OK;
+  for (const preset_row *r = robot_preset; r->flag; r++) {
+    const flag_def *d = flag_find(r->flag);
+    if (!d || o->given[d - flags]) continue;
+    if (r->mcds && o->planner.kind != MCP_PLANNER_MCDS) continue;
+    char *argv[3] = {(char *)"preset", (char *)r->flag, (char *)r->value};
+    int i = 1;
+    if (mcp_opts_parse_one(o, r->value ? 3 : 2, argv, &i, err, n) != 1) return MCP_ERR_ARG;
+    o->given[d - flags] = 0; /* set by the preset, not given */
+  }
+  return MCP_OK;
+}
+
+const char *mcp_opts_preset_name(int preset) {
+  return preset == MCP_PRESET_ROBOT ? "robot" : preset == MCP_PRESET_PAPER ? "paper" : "unknown";
+}
+
+int mcp_opts_preset_expansion(const mcp_opts *o, char *out, size_t n) {
+  size_t at = 0;
+  if (n) out[0] = '\0';
+  if (o->preset != MCP_PRESET_ROBOT) return MCP_OK;
+  for (const preset_row *r = robot_preset; r->flag; r++) {
+    const flag_def *d = flag_find(r->flag);
+    if (!d || o->given[d - flags] || (r->mcds && o->planner.kind != MCP_PLANNER_MCDS)) continue;
+    int w = snprintf(out + at, n > at ? n - at : 0, "%s%s%s%s", at ? " " : "", r->flag,
+                     r->value ? " " : "", r->value ? r->value : "");
+    if (w < 0 || (size_t)w >= (n > at ? n - at : 0)) return MCP_ERR_SIZE;
+    at += (size_t)w;
+  }
+  return MCP_OK;
+}
+
 int mcp_opts_resolve(mcp_opts *o, const mcp_domain *dom, char *err,
                      size_t n) {
+  if (mcp_opts_apply_preset(o, err, n) != MCP_OK) return -1;
   if (o->planner.dgen_kind == MCP_DGEN_LEARNED || o->dgen_model) {
     /* As given, else found as the other models are (model_path.h). */
     char buf[4096], why[2048];
@@ -304,67 +512,17 @@ int mcp_opts_planner_why(const mcp_planner_cfg *cfg, const mcp_domain *dom,
     snprintf(err, n, "planner: %s", mcp_strerror(MCP_ERR_CONFIG));
     return e;
   }
-  /* The planner names its config fields; a user typed flags. */
-  static const char *const field_flag[][2] = {
-      {"horizon ", "--horizon "}, {"budget ", "--budget "}, {"cp ", "--cp "},
-      {"max_nodes ", "--nodes "}, {"threads ", "--threads "}, {"batch ", "--batch "}};
-  for (size_t k = 0; k < sizeof field_flag / sizeof field_flag[0]; k++) {
-    size_t fl = strlen(field_flag[k][0]);
-    if (!strncmp(why, field_flag[k][0], fl)) {
-      snprintf(err, n, "planner (%s): %s%s", mcp_planner_name(cfg->kind),
-               field_flag[k][1], why + fl);
+  /* The planner's reason starts with the id of the config field it refuses
+   * (planner.h); the flag table knows which flag fills that field. */
+  size_t id = strcspn(why, " :");
+  for (int k = 0; k < N_FLAGS; k++) {
+    const char *fd = flags[k].field;
+    if (fd && strlen(fd) == id && !strncmp(why, fd, id)) {
+      snprintf(err, n, "planner (%s): %s%s", mcp_planner_name(cfg->kind), flags[k].name,
+               why + id);
       return e;
     }
   }
   snprintf(err, n, "planner (%s): %s", mcp_planner_name(cfg->kind), why);
   return e;
-}
-
-const char *mcp_opts_usage(void) {
-  return
-      "world:\n"
-      "  --domain biped2d|cassie   robot model (biped2d)\n"
-      "  --terrain KIND            biped2d: flat|steps|gaps (gaps), cassie: flat|course|field (course)\n"
-      "  --terrain-seed N          terrain layout seed (1)\n"
-      "  --terrain-file PATH       the terrain from a file: 'platform X0 X1 Z' (biped2d)\n"
-      "                            and 'box X Y YAW HX HY HZ' (cassie) lines, m and rad\n"
-      "  --model FILE              cassie MJCF (models/cassie.xml)\n"
-      "planner:\n"
-      "  --planner blind|uct|mcds|sampling  (blind)\n"
-      "  --action NAME             blind planner's action and the first action (walk)\n"
-      "  --horizon S               lookahead, seconds (3)\n"
-      "  --budget S                simulated seconds per 0.3 s cycle, hard (30)\n"
-      "  --cp C                    UCT exploration constant\n"
-      "  --reroot                  UCT: keep the chosen subtree between cycles\n"
-      "  --no-seed                 MCDS: forget last cycle's plan (an ablation)\n"
-      "  --uct-choice mean|visits|best  UCT's final choice (mean, the paper's)\n"
-      "  --uct-seed                UCT: last cycle's plan is the first rollout (off)\n"
-      "  --noise-samples K         score plans under K sampled noise sequences (0)\n"
-      "  --plan-noise SIGMA        the planner's noise model, m/s (the world's --noise)\n"
-      "  --noise-share F           share of the budget re-checking candidates (0.1)\n"
-      "  --noise-window S          re-checks: seconds of the plan under noise (0.6; 0 = all)\n"
-      "  --noise-rank falls|mean   re-checks: fewest falls, then the model's reward (falls)\n"
-      "  --noise-tree              samples in every node instead (each segment costs K)\n"
-      "  --fall-tau S              a fall predicted t s ahead costs exp(-t/S) of the\n"
-      "                            paper's penalty: far falls count less (0 = off)\n"
-      "  --samples N               sampling: perturbed plans per cycle (0 = budget)\n"
-      "  --sample-p P              sampling: chance a step switches action (0.1)\n"
-      "  --dgen uniform|hazard|learned  MCDS discrepancy generator (uniform, the paper's)\n"
-      "  --dgen-model FILE         learned generator's model (models/dgen-learned.txt)\n"
-      "  --reuse                   MCDS: keep last cycle's plan states when the world\n"
-      "                            did what was predicted (off)\n"
-      "  --deadline-ms MS          wall-clock deadline per cycle (0 = none)\n"
-      "  --nodes N                 node pool size (0 = derived from the budget)\n"
-      "  --threads N               rollout threads (1); the plan does not depend on it\n"
-      "  --batch B                 rollouts chosen together, then run in parallel (4)\n"
-      "  --seed N                  planner and noise seed (1)\n"
-      "episode:\n"
-      "  --duration S              seconds to walk (30)\n"
-      "  --noise SIGMA             velocity noise per simulator call, m/s (0)\n"
-      "output:\n"
-      "  --json                    one JSON object on stdout\n"
-      "  --trace FILE.csv          one row per decision cycle\n"
-      "  --trace-plan FILE.csv     each cycle's predicted path: a row per point\n"
-      "  --svg FILE.svg            picture of the run\n"
-      "  --list-actions            the domain's actions, one a line\n";
 }
