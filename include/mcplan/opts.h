@@ -44,8 +44,9 @@ typedef struct mcp_opts {
    * pointer to the original's copy; re-point it if that one goes). */
   const struct mtf_terrain *terrain_data;
   mtf_terrain terrain_store;
-  mcp_error_cfg errors;    /* --terrain-error, --state-error-*, --model-error,
-                              --world-model */
+  mcp_view_cfg view;       /* --terrain-error, --state-error-*, --model-error,
+                              --world-model, --ground-fix, --diagnose (its
+                              seed derives from --seed at resolve) */
   int preset, preset_set;  /* --preset (MCP_PRESET_*) */
   int json;                /* --json */
   int list_actions;        /* --list-actions */
@@ -80,6 +81,9 @@ int mcp_opts_int(const char *s, long lo, long hi, long *out);
  * planner and noise seeds from --seed. Returns 0 or -1 (message in err). */
 int mcp_opts_resolve(mcp_opts *o, const mcp_domain *dom, char *err,
                      size_t err_len);
+/* The seeds alone (planner, noise, errors from --seed), as resolve derives
+ * them: for what must be built before the domain is known (a view). */
+void mcp_opts_resolve_seeds(mcp_opts *o);
 
 /* --preset robot: the flags it stands for (the learned generator and
  * reuse for MCDS, the fall discount for every planner, and the robust

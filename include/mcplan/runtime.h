@@ -294,6 +294,56 @@ int mcp_episode_run(const mcp_episode_cfg *cfg, mcp_world *world,
                     mcp_sample_cb on_sample, void *user,
                     mcp_episode_result *res);
 
+/* The planner's view of a world (src/runtime/view.c): in process the world
+ * walks the truth and the planner plans on a world of its own, built from
+ * what a robot would be told (mcp_error_cfg). The state crosses through
+ * the portable state as over LCM (copied when nothing is wrong with it, so
+ * a view with every error zero plans exactly as on the world itself). */
+typedef struct mcp_view mcp_view;
+typedef struct mcp_view_cfg {
+  mcp_error_cfg err;
+  uint64_t seed;  /* the error streams (terrain, state, model) derive */
+  int ground_fix; /* the map under the feet the robot feels on the ground
+                     corrected each cycle: the platform's top to the foot's
+                     estimated height, a mapped gap's edge out to the foot
+                     (biped2d; --ground-fix) */
+  int diagnose;   /* measure each cycle: the planner's one-cycle prediction
+                     against the world, and the stance feet's start inside
+                     or above the planner's ground (costs a cycle of
+                     simulation outside the budget) */
+} mcp_view_cfg;
+typedef struct mcp_view_stats {
+  int cycles;
+  int import_refused;   /* reported states the planner's model refused */
+  int height_fixes, edge_fixes; /* ground_fix corrections */
+  /* diagnose: */
+  int predicted, predicted_falls; /* predictions; predicted a fall that
+                                     did not happen */
+  double pred_x_rms, pred_z_rms, pred_pitch_rms, pred_vx_rms; /* m, rad, m/s */
+  double contact_gap_mean, contact_gap_max; /* m: stance foot height above the
+                                               planner's ground (< 0: inside) */
+  int contact_inside, contact_above, contact_over_gap; /* > 5 mm, or no ground */
+} mcp_view_stats;
+/* Whether a configuration needs a view at all (any error, fix or
+ * diagnosis). */
+int mcp_view_needed(const mcp_view_cfg *cfg);
+/* A view of `truth` (which it perturbs once if cfg->err.model > 0: open
+ * the truth anew for each trial). The planner's world is opened from
+ * `planner` (its model, terrain kind and seed) on the truth's map as
+ * measured (cfg->err.terrain > 0), else on `given` (a terrain file, or
+ * NULL for the generator). Allocates, once; NULL with a reason. */
+mcp_view *mcp_view_open(mcp_world *truth, const mcp_world_cfg *planner,
+                        const struct mtf_terrain *given, const mcp_view_cfg *cfg,
+                        char *why, size_t why_len);
+void mcp_view_free(mcp_view *v);
+/* The planner's world: initialize the planner (and its threads) on its
+ * domain. */
+mcp_world *mcp_view_world(mcp_view *v);
+void mcp_view_stats_get(const mcp_view *v, mcp_view_stats *out);
+/* mcp_episode_run with the planner planning on its view each cycle. */
+int mcp_view_episode(const mcp_episode_cfg *cfg, mcp_view *v, mcp_planner *p, void *state,
+                     mcp_cycle_cb on_cycle, mcp_sample_cb on_sample, void *user,
+                     mcp_episode_result *res);
 
 #ifdef __cplusplus
 }

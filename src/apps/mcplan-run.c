@@ -88,12 +88,27 @@ int main(int argc, char **argv) {
     usage(stdout);
     return 0;
   }
-  mcp_world *world = mcp_world_create_on(&o.world, o.terrain_data, err, sizeof err);
+  /* The world walks the truth: another MJCF with --world-model. */
+  mcp_world_cfg truth_cfg = o.world;
+  if (o.view.err.world_model) truth_cfg.model = o.view.err.world_model;
+  mcp_world *world = mcp_world_create_on(&truth_cfg, o.terrain_data, err, sizeof err);
   if (!world) {
     fprintf(stderr, "mcplan-run: %s\n", err);
     return 2;
   }
-  const mcp_domain *dom = mcp_world_domain(world);
+  /* What the planner is told (a view), when anything is wrong with it. */
+  mcp_view *view = NULL;
+  if (mcp_view_needed(&o.view)) {
+    mcp_opts_resolve_seeds(&o);
+    view = mcp_view_open(world, &o.world, o.terrain_data, &o.view, err, sizeof err);
+    if (!view) {
+      fprintf(stderr, "mcplan-run: %s\n", err);
+      mcp_world_free(world);
+      return 2;
+    }
+  }
+  mcp_world *pworld = view ? mcp_view_world(view) : world;
+  const mcp_domain *dom = mcp_world_domain(pworld);
   if (save_terrain) {
     static mtf_terrain t;
     char note[256];
@@ -126,7 +141,7 @@ int main(int argc, char **argv) {
   }
 
   /* Everything the run needs is allocated here, before the first cycle. */
-  if (mcp_world_threads(world, o.planner.threads) != MCP_OK) {
+  if (mcp_world_threads(pworld, o.planner.threads) != MCP_OK) {
     fprintf(stderr, "mcplan-run: cannot make %d thread contexts\n", o.planner.threads);
     mcp_world_free(world);
     return 2;
@@ -191,8 +206,10 @@ int main(int argc, char **argv) {
   }
 
   mcp_episode_result res;
-  int rc = mcp_episode_run(&ecfg, world, p, state, on_cycle,
-                           o.svg ? on_sample : NULL, &io, &res);
+  int rc = view ? mcp_view_episode(&ecfg, view, p, state, on_cycle, o.svg ? on_sample : NULL,
+                                   &io, &res)
+                : mcp_episode_run(&ecfg, world, p, state, on_cycle, o.svg ? on_sample : NULL,
+                                  &io, &res);
   if (rc) {
     fprintf(stderr, "mcplan-run: episode failed: %s\n", mcp_strerror(rc));
     return 1;
@@ -249,6 +266,33 @@ int main(int argc, char **argv) {
     if (o.planner.kind == MCP_PLANNER_MCDS)
       printf(", \"dgen\": \"%s\", \"reuse\": %d",
              mcp_dgen_kind_name(o.planner.dgen_kind), o.planner.reuse);
+    char preset[256];
+    mcp_opts_preset_expansion(&o, preset, sizeof preset);
+    printf(", \"preset\": \"%s\", \"preset_flags\": \"%s\"",
+           mcp_opts_preset_name(o.preset), preset);
+    const mcp_view_cfg *vc = &o.view;
+    printf(", \"terrain_error\": %.17g, \"terrain_error_fresh\": %d, \"state_error_pos\": "
+           "%.17g, \"state_error_vel\": %.17g, \"model_error\": %.17g, \"world_model\": ",
+           vc->err.terrain, vc->err.terrain_fresh, vc->err.state_pos, vc->err.state_vel,
+           vc->err.model);
+    if (vc->err.world_model) printf("\"%s\"", vc->err.world_model);
+    else fputs("null", stdout);
+    printf(", \"ground_fix\": %d", vc->ground_fix);
+    if (view) {
+      mcp_view_stats vs;
+      mcp_view_stats_get(view, &vs);
+      printf(", \"view\": {\"cycles\": %d, \"import_refused\": %d, \"height_fixes\": %d, "
+             "\"edge_fixes\": %d", vs.cycles, vs.import_refused, vs.height_fixes, vs.edge_fixes);
+      if (vc->diagnose)
+        printf(", \"predicted\": %d, \"predicted_falls\": %d, \"pred_x_rms\": %.6g, "
+               "\"pred_z_rms\": %.6g, \"pred_pitch_rms\": %.6g, \"pred_vx_rms\": %.6g, "
+               "\"contact_gap_mean\": %.6g, \"contact_gap_max\": %.6g, \"contact_inside\": %d, "
+               "\"contact_above\": %d, \"contact_over_gap\": %d",
+               vs.predicted, vs.predicted_falls, vs.pred_x_rms, vs.pred_z_rms, vs.pred_pitch_rms,
+               vs.pred_vx_rms, vs.contact_gap_mean, vs.contact_gap_max, vs.contact_inside,
+               vs.contact_above, vs.contact_over_gap);
+      putchar('}');
+    }
     puts("}");
   } else {
     mcp_report_text(stdout, &info, &res);
@@ -259,6 +303,7 @@ int main(int argc, char **argv) {
   free(state);
   mcp_planner_free(p);
   free(pbuf);
+  mcp_view_free(view);
   mcp_world_free(world);
   return 0;
 }

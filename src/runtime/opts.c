@@ -13,7 +13,7 @@
 
 /* Seed streams: a run's --seed feeds independent generators, so adding
  * noise does not change the planner's random choices and vice versa. */
-enum { STREAM_PLANNER = 1, STREAM_NOISE = 2 };
+enum { STREAM_PLANNER = 1, STREAM_NOISE = 2, STREAM_ERRORS = 3 };
 
 void mcp_opts_default(mcp_opts *o) {
   memset(o, 0, sizeof *o);
@@ -192,22 +192,28 @@ static const flag_def flags[] = {
     {"--seed", "N", F_SEED, AT(seed), 0, 0, 0, NULL, NULL, NULL, 0, NULL, NULL,
      "planner, noise and error seed"},
     SECTION("imperfect model (in process the world walks the truth, the planner is told):"),
-    {"--terrain-error", "SIGMA", F_REAL, AT(errors.terrain), 0, 1, 0, "metres", NULL, NULL, 0,
+    {"--terrain-error", "SIGMA", F_REAL, AT(view.err.terrain), 0, 1, 0, "metres", NULL, NULL, 0,
      NULL, NULL, "m: N(0, SIGMA) on each platform edge and height and\n"
                  "box centre, box yaw N(0, SIGMA / 0.5 m) rad; drawn once a trial"},
-    {"--terrain-error-fresh", NULL, F_BOOL, AT(errors.terrain_fresh), 0, 0, 0, NULL, NULL, NULL,
+    {"--terrain-error-fresh", NULL, F_BOOL, AT(view.err.terrain_fresh), 0, 0, 0, NULL, NULL, NULL,
      0, NULL, NULL, "draw the terrain error anew every cycle (a map\nthat is re-measured)"},
-    {"--state-error-pos", "SIGMA", F_REAL, AT(errors.state_pos), 0, 1, 0, "metres (radians)",
+    {"--state-error-pos", "SIGMA", F_REAL, AT(view.err.state_pos), 0, 1, 0, "metres (radians)",
      NULL, NULL, 0, NULL, NULL, "m (rad): N(0, SIGMA) on the estimated pelvis\n"
                                 "position and orientation, fresh every cycle"},
-    {"--state-error-vel", "SIGMA", F_REAL, AT(errors.state_vel), 0, 10, 0, "m/s (rad/s)", NULL,
+    {"--state-error-vel", "SIGMA", F_REAL, AT(view.err.state_vel), 0, 10, 0, "m/s (rad/s)", NULL,
      NULL, 0, NULL, NULL, "m/s (rad/s): N(0, SIGMA) on the estimated pelvis\n"
                           "velocity, fresh every cycle (not the joint encoders)"},
-    {"--model-error", "F", F_REAL, AT(errors.model), 0, 0.9, 0, "a fraction", NULL, NULL, 0, NULL,
+    {"--model-error", "F", F_REAL, AT(view.err.model), 0, 0.9, 0, "a fraction", NULL, NULL, 0, NULL,
      NULL, "the world's physical parameters each scaled by a\n"
            "factor from [1-F, 1+F], drawn a trial"},
-    {"--world-model", "FILE", F_TEXT, AT(errors.world_model), 0, 0, 0, NULL, NULL, NULL, 0, NULL,
+    {"--world-model", "FILE", F_TEXT, AT(view.err.world_model), 0, 0, 0, NULL, NULL, NULL, 0, NULL,
      "--model", "cassie: the MJCF the world simulates"},
+    {"--ground-fix", NULL, F_BOOL, AT(view.ground_fix), 0, 0, 0, NULL, NULL, NULL, 0, NULL,
+     NULL, "robust: each cycle the planner's map under the feet\n"
+           "the robot feels on the ground is set to their height (biped2d)"},
+    {"--diagnose", NULL, F_BOOL, AT(view.diagnose), 0, 0, 0, NULL, NULL, NULL, 0, NULL, NULL,
+     "measure the planner's one-cycle prediction error and\n"
+     "where its stance feet start against its ground (--json)"},
     SECTION("episode:"),
     {"--duration", "S", F_REAL, AT(episode.duration), 0.3, 1e5, 0, "seconds", NULL, NULL, 0,
      NULL, NULL, "seconds to walk"},
@@ -461,6 +467,12 @@ int mcp_opts_preset_expansion(const mcp_opts *o, char *out, size_t n) {
   return MCP_OK;
 }
 
+void mcp_opts_resolve_seeds(mcp_opts *o) {
+  o->planner.seed = mcp_rng_derive(o->seed, STREAM_PLANNER);
+  o->episode.noise_seed = mcp_rng_derive(o->seed, STREAM_NOISE);
+  o->view.seed = mcp_rng_derive(o->seed, STREAM_ERRORS);
+}
+
 int mcp_opts_resolve(mcp_opts *o, const mcp_domain *dom, char *err,
                      size_t n) {
   if (mcp_opts_apply_preset(o, err, n) != MCP_OK) return -1;
@@ -497,10 +509,9 @@ int mcp_opts_resolve(mcp_opts *o, const mcp_domain *dom, char *err,
   }
   o->planner.blind_action = a;
   o->episode.first_action = a;
-  o->planner.seed = mcp_rng_derive(o->seed, STREAM_PLANNER);
+  mcp_opts_resolve_seeds(o);
   /* The planner's noise model defaults to the world's. */
   o->planner.plan_noise = o->plan_noise_set ? o->plan_noise : o->episode.noise;
-  o->episode.noise_seed = mcp_rng_derive(o->seed, STREAM_NOISE);
   return 0;
 }
 

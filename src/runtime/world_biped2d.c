@@ -4,6 +4,7 @@
 
 #include "mcplan/biped2d.h"
 #include "mcplan/portable.h"
+#include "mcplan/rng.h"
 #include "mcplan/terrain_file.h"
 #include "runtime/world_impl.h"
 
@@ -79,6 +80,74 @@ static int from_data(b2d_terrain *t, const mtf_terrain *d, char *why, size_t n) 
   return 0;
 }
 
+/* Model error: the parameters the issue of imperfect models names, each
+ * its own factor, drawn in this order (so a seed means the same world on
+ * any machine). The domain is laid out anew on them: b2d_model_init
+ * derives the reflected inertias from the parameters. */
+static int perturb(void *impl, double f, mcp_rng *rng, char *why, size_t n) {
+  b2d_world *bw = impl;
+  b2d_params prm = bw->ctx.prm;
+  double *scaled[] = {&prm.m_body, &prm.i_body, &prm.k_len,    &prm.b_len, &prm.k_ang,
+                      &prm.b_ang,  &prm.k_ground, &prm.b_ground, &prm.mu};
+  for (size_t k = 0; k < sizeof scaled / sizeof scaled[0]; k++)
+    *scaled[k] *= 1.0 + f * (2.0 * mcp_rng_uniform(rng) - 1.0);
+  mcp_domain d;
+  int rc = b2d_domain_init(&d, &bw->ctx, &bw->terrain, &prm);
+  if (rc) {
+    snprintf(why, n, "biped2d: perturbed parameters refused: %s", mcp_strerror(rc));
+    return rc;
+  }
+  return MCP_OK;
+}
+
+/* A new map in place: checked into a scratch copy first, so a refused one
+ * leaves the old terrain; the context keeps pointing at bw->terrain. */
+static int set_terrain(void *impl, const mtf_terrain *t, char *why, size_t n) {
+  b2d_world *bw = impl;
+  static _Thread_local b2d_terrain scratch;
+  if (from_data(&scratch, t, why, n)) return MCP_ERR_CONFIG;
+  bw->terrain = scratch;
+  return MCP_OK;
+}
+
+/* A state estimator's error: the floating base (body x, z, pitch and their
+ * rates) is what a real estimator gets wrong; the joint encoders (leg
+ * lengths and angles) are exact, so the feet move rigidly with the body:
+ * shifted by the position error, turned about the body by the pitch
+ * error, and their velocities by the base's velocity error. */
+static int state_error(void *impl, mcp_portable *p, double pos, double vel, mcp_rng *rng) {
+  (void)impl;
+  if (p->nq != B2D_NQ || p->nv != B2D_NQ) return MCP_ERR_STATE;
+  double dx = pos * mcp_rng_normal(rng), dz = pos * mcp_rng_normal(rng);
+  double dth = pos * mcp_rng_normal(rng);
+  double dvx = vel * mcp_rng_normal(rng), dvz = vel * mcp_rng_normal(rng);
+  double dw = vel * mcp_rng_normal(rng);
+  double bx = p->q[B2D_X], bz = p->q[B2D_Z];
+  double c = cos(dth), sn = sin(dth);
+  for (int i = 0; i < 2; i++) {
+    int fx = B2D_F0X + 2 * i, fz = fx + 1;
+    double rx = p->q[fx] - bx, rz = p->q[fz] - bz;
+    /* The leg's world angle is atan2(rx, -rz) = encoder angle + pitch
+     * (model.c), so a pitch error turns r by dth that way; a pitch-rate
+     * error moves the foot at dw (-rz, rx). */
+    double nx = c * rx - sn * rz, nz = sn * rx + c * rz;
+    p->q[fx] = bx + dx + nx;
+    p->q[fz] = bz + dz + nz;
+    p->v[fx] += dvx - dw * nz;
+    p->v[fz] += dvz + dw * nx;
+  }
+  p->q[B2D_X] += dx;
+  p->q[B2D_Z] += dz;
+  p->q[B2D_TH] += dth;
+  p->v[B2D_X] += dvx;
+  p->v[B2D_Z] += dvz;
+  p->v[B2D_TH] += dw;
+  /* The grip points are where each foot gripped: they move with the feet. */
+  if (p->nmem >= B2D_PORT_MEM_FULL)
+    for (int i = 0; i < 2; i++) p->mem[8 + i] = p->q[B2D_F0X + 2 * i];
+  return MCP_OK;
+}
+
 /* Platforms as solid blocks reaching below the picture; gaps stay white. */
 static void svg_terrain(void *impl, FILE *f, double x0, double x1, double ztop,
                         double scale) {
@@ -138,6 +207,9 @@ static int open_world(mcp_world *w, const mcp_world_cfg *cfg, char *why,
   w->start = start;
   w->ground = ground;
   w->svg_terrain = svg_terrain;
+  w->perturb = perturb;
+  w->set_terrain = set_terrain;
+  w->state_error = state_error;
   return 0;
 }
 

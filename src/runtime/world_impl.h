@@ -37,6 +37,11 @@ struct mcp_world {
    * into the existing model within its reserved capacity, allocating
    * nothing (NULL: the kind cannot). */
   int (*set_terrain)(void *impl, const struct mtf_terrain *t, char *why, size_t n);
+  /* A state estimator's error on a portable state (mcp_world_state_error):
+   * N(0, pos) m (rad) and N(0, vel) m/s (rad/s) on the coordinates a real
+   * estimator gets wrong, the rest kept consistent (NULL: none). */
+  int (*state_error)(void *impl, struct mcp_portable *p, double pos, double vel,
+                     struct mcp_rng *rng);
 };
 
 /* The list of kinds a program opens by name is defined twice, each file

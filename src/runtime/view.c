@@ -1,0 +1,338 @@
+/* The planner's view of a world (mcp_view): in process, the world walks
+ * the truth while the planner plans on a world of its own, built from what
+ * a robot would be told: a measured map (--terrain-error), an estimated
+ * state (--state-error-*), nominal parameters while the truth's are off
+ * (--model-error), or another MJCF (--world-model). The state crosses
+ * from the truth to the planner as a robot reports it, through the
+ * portable state, as it does over LCM; with no state error and the same
+ * model it is copied, so a view with every error zero plans exactly as
+ * the planner on the world itself.
+ *
+ * Everything is allocated at open; a cycle allocates nothing. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "mcplan/portable.h"
+#include "mcplan/rng.h"
+#include "mcplan/terrain_file.h"
+#include "runtime/world_impl.h"
+
+/* Error streams of a view's seed: each error draws from its own, so adding
+ * one error leaves the others' draws as they were. */
+enum { STREAM_TERRAIN = 1, STREAM_STATE = 2, STREAM_MODEL = 3 };
+
+struct mcp_view {
+  mcp_view_cfg cfg;
+  mcp_world *truth; /* the caller's */
+  mcp_world *model; /* the planner's, owned */
+  int direct;       /* the state is copied, not reported */
+  mcp_rng rng_terrain, rng_state;
+  mtf_terrain truth_map, seen; /* the truth's map and what the planner has */
+  void *pstate;                /* the planner's state of the cycle */
+  void *pred;                  /* diagnose: the planner's prediction */
+  int have_pred, map_dirty;
+  mcp_view_stats st;
+  double sum_x2, sum_z2, sum_p2, sum_v2, sum_gap;
+  int n_gap;
+};
+
+int mcp_view_needed(const mcp_view_cfg *c) {
+  const mcp_error_cfg *e = &c->err;
+  return e->terrain > 0 || e->state_pos > 0 || e->state_vel > 0 || e->model > 0 ||
+         (e->world_model && *e->world_model) || c->ground_fix || c->diagnose;
+}
+
+static int bad_cfg(const mcp_view_cfg *c, char *why, size_t n) {
+  const mcp_error_cfg *e = &c->err;
+  const char *f = !(e->terrain >= 0 && e->terrain <= 1)       ? "--terrain-error"
+                  : !(e->state_pos >= 0 && e->state_pos <= 1) ? "--state-error-pos"
+                  : !(e->state_vel >= 0 && e->state_vel <= 10) ? "--state-error-vel"
+                  : !(e->model >= 0 && e->model <= 0.9)       ? "--model-error"
+                                                               : NULL;
+  if (f) snprintf(why, n, "%s: out of range", f);
+  return f != NULL;
+}
+
+mcp_view *mcp_view_open(mcp_world *truth, const mcp_world_cfg *planner,
+                        const struct mtf_terrain *given, const mcp_view_cfg *cfg,
+                        char *why, size_t n) {
+  if (!truth || !planner || !cfg) return NULL;
+  if (bad_cfg(cfg, why, n)) return NULL;
+  mcp_view *v = calloc(1, sizeof *v);
+  if (!v) {
+    snprintf(why, n, "out of memory");
+    return NULL;
+  }
+  v->cfg = *cfg;
+  v->truth = truth;
+  mcp_rng_seed(&v->rng_terrain, mcp_rng_derive(cfg->seed, STREAM_TERRAIN));
+  mcp_rng_seed(&v->rng_state, mcp_rng_derive(cfg->seed, STREAM_STATE));
+  const mcp_error_cfg *e = &cfg->err;
+  int rc = MCP_OK;
+  char reason[480];
+  /* The truth's parameters are off; the planner keeps the nominal ones. */
+  if (e->model > 0) {
+    rc = mcp_world_perturb(truth, e->model, mcp_rng_derive(cfg->seed, STREAM_MODEL), reason,
+                           sizeof reason);
+    if (rc) {
+      snprintf(why, n, "--model-error: %s", reason);
+      goto fail;
+    }
+  }
+  /* The planner's map: the truth's as a robot measured it, or the same. */
+  if (e->terrain > 0 || cfg->ground_fix) {
+    rc = mcp_world_terrain_data(truth, &v->truth_map);
+    if (rc) {
+      snprintf(why, n, "--terrain-error: the world's terrain as data: %s", mcp_strerror(rc));
+      goto fail;
+    }
+    v->seen = v->truth_map;
+    if (e->terrain > 0 && (rc = mtf_jitter(&v->seen, e->terrain, &v->rng_terrain))) goto fail;
+    v->model = mcp_world_create_on(planner, &v->seen, reason, sizeof reason);
+  } else {
+    v->model = mcp_world_create_on(planner, given, reason, sizeof reason);
+  }
+  if (!v->model) {
+    snprintf(why, n, "the planner's world: %s", reason);
+    goto fail;
+  }
+  const mcp_domain *dt = mcp_world_domain(truth), *dm = mcp_world_domain(v->model);
+  if (strcmp(dt->name, dm->name) || dt->n_actions != dm->n_actions || dt->cycle != dm->cycle) {
+    snprintf(why, n, "the planner's world (%s) is not the world's kind (%s)", dm->name,
+             dt->name);
+    goto fail;
+  }
+  v->direct = !(e->state_pos > 0 || e->state_vel > 0) && !(e->world_model && *e->world_model) &&
+              dt->state_size == dm->state_size;
+  if (!v->direct && (!truth->export_state || !v->model->import_state)) {
+    snprintf(why, n, "%s cannot report its state (portable export/import)", dt->name);
+    goto fail;
+  }
+  if ((e->state_pos > 0 || e->state_vel > 0) && !truth->state_error) {
+    snprintf(why, n, "--state-error-*: %s has no state estimator model", dt->name);
+    goto fail;
+  }
+  if (e->terrain_fresh && e->terrain > 0 && !v->model->set_terrain) {
+    snprintf(why, n, "--terrain-error-fresh: %s cannot take a map in place", dm->name);
+    goto fail;
+  }
+  if (cfg->ground_fix && (!v->model->set_terrain || v->seen.n_boxes > 0)) {
+    snprintf(why, n, "--ground-fix: %s has no platforms to correct in place", dm->name);
+    goto fail;
+  }
+  v->pstate = aligned_alloc(64, (dm->state_size + 63) / 64 * 64);
+  v->pred = aligned_alloc(64, (dm->state_size + 63) / 64 * 64);
+  if (!v->pstate || !v->pred) {
+    snprintf(why, n, "out of memory");
+    goto fail;
+  }
+  return v;
+fail:
+  if (rc && !why[0]) snprintf(why, n, "%s", mcp_strerror(rc));
+  mcp_view_free(v);
+  return NULL;
+}
+
+void mcp_view_free(mcp_view *v) {
+  if (!v) return;
+  mcp_world_free(v->model);
+  free(v->pstate);
+  free(v->pred);
+  free(v);
+}
+
+mcp_world *mcp_view_world(mcp_view *v) { return v ? v->model : NULL; }
+
+void mcp_view_stats_get(const mcp_view *v, mcp_view_stats *out) {
+  *out = v->st;
+  int k = v->st.predicted;
+  if (k > 0) {
+    out->pred_x_rms = sqrt(v->sum_x2 / k);
+    out->pred_z_rms = sqrt(v->sum_z2 / k);
+    out->pred_pitch_rms = sqrt(v->sum_p2 / k);
+    out->pred_vx_rms = sqrt(v->sum_v2 / k);
+  }
+  out->contact_gap_mean = v->n_gap ? v->sum_gap / v->n_gap : 0;
+}
+
+/* The ground made consistent with the robot's own contacts: a foot the
+ * robot feels on the ground stands on the map. The platform under it (in
+ * the planner's map) gets its top at the foot's estimated height; a foot
+ * over a mapped gap stands on the nearer platform, whose edge moves out to
+ * it. Returns whether the map changed. */
+static int fix_ground(mcp_view *v, const mcp_obs *truth_obs, const mcp_obs *seen_obs) {
+  int changed = 0;
+  mtf_terrain *m = &v->seen;
+  for (int f = 0; f < 2; f++) {
+    if (!truth_obs->contact[f]) continue;
+    double x = seen_obs->foot[f][0], z = seen_obs->foot[f][2];
+    int at = -1, near = -1;
+    double best = INFINITY;
+    for (int i = 0; i < m->n_platforms; i++) {
+      const mtf_platform *p = &m->platform[i];
+      if (x >= p->x0 && x <= p->x1) {
+        at = i;
+        break;
+      }
+      double d = x < p->x0 ? p->x0 - x : x - p->x1;
+      if (d < best) best = d, near = i;
+    }
+    if (at < 0 && near >= 0 && best < 0.3) {
+      /* The foot stands where the map has a gap: the edge was measured
+       * wrong. Move it just past the foot, never over a neighbour. */
+      mtf_platform *p = &m->platform[near];
+      const double pad = 0.02;
+      if (x < p->x0) {
+        double lim = near > 0 ? m->platform[near - 1].x1 : -INFINITY;
+        p->x0 = fmax(x - pad, lim);
+      } else {
+        double lim = near + 1 < m->n_platforms ? m->platform[near + 1].x0 : INFINITY;
+        p->x1 = fmin(x + pad, lim);
+      }
+      at = near;
+      v->st.edge_fixes++;
+      changed = 1;
+    }
+    if (at >= 0 && m->platform[at].z != z) {
+      m->platform[at].z = z;
+      v->st.height_fixes++;
+      changed = 1;
+    }
+  }
+  return changed;
+}
+
+/* Make the planner's state of this cycle from the truth's `state`. */
+static int tell(mcp_view *v, const void *state) {
+  const mcp_domain *dm = mcp_world_domain(v->model);
+  const mcp_error_cfg *e = &v->cfg.err;
+  char why[256];
+  if (e->terrain_fresh && e->terrain > 0) {
+    /* A map measured anew: the truth's, with a fresh error. */
+    v->seen = v->truth_map;
+    int rc = mtf_jitter(&v->seen, e->terrain, &v->rng_terrain);
+    if (rc) return rc;
+    v->map_dirty = 1;
+  }
+  if (v->direct) {
+    memcpy(v->pstate, state, dm->state_size);
+  } else {
+    mcp_portable port;
+    int rc = mcp_world_export(v->truth, state, &port);
+    if (rc) return rc;
+    if (e->state_pos > 0 || e->state_vel > 0) {
+      rc = v->truth->state_error(v->truth->impl, &port, e->state_pos, e->state_vel,
+                                 &v->rng_state);
+      if (rc) return rc;
+    }
+    rc = mcp_world_import(v->model, &port, v->pstate);
+    if (rc) {
+      /* An estimate the model cannot hold (a foot estimated under its
+       * ground beyond what it accepts): the robot plans from the last
+       * one it could; counted. */
+      v->st.import_refused++;
+      return MCP_OK;
+    }
+  }
+  if (v->cfg.ground_fix) {
+    const mcp_domain *dt = mcp_world_domain(v->truth);
+    mcp_obs to, so;
+    dt->observe(dt->ctx, state, &to);
+    dm->observe(dm->ctx, v->pstate, &so);
+    if (fix_ground(v, &to, &so)) v->map_dirty = 1;
+  }
+  if (v->map_dirty) {
+    int rc = mcp_world_set_terrain(v->model, &v->seen, why, sizeof why);
+    if (rc) return rc;
+    v->map_dirty = 0;
+  }
+  return MCP_OK;
+}
+
+/* Diagnostics: how far the stance feet start from the planner's ground,
+ * and the planner's one-cycle prediction (checked after the cycle). */
+static void diagnose_before(mcp_view *v, const void *state, int running) {
+  const mcp_domain *dt = mcp_world_domain(v->truth), *dm = mcp_world_domain(v->model);
+  mcp_obs to, so;
+  dt->observe(dt->ctx, state, &to);
+  dm->observe(dm->ctx, v->pstate, &so);
+  for (int f = 0; f < 2; f++) {
+    if (!to.contact[f]) continue;
+    double g = mcp_world_ground(v->model, so.foot[f][0]);
+    double gap = isnan(g) ? NAN : so.foot[f][2] - g;
+    if (isnan(gap)) {
+      v->st.contact_over_gap++;
+      continue;
+    }
+    v->sum_gap += gap;
+    v->n_gap++;
+    if (fabs(gap) > fabs(v->st.contact_gap_max)) v->st.contact_gap_max = gap;
+    if (gap < -0.005) v->st.contact_inside++;
+    if (gap > 0.005) v->st.contact_above++;
+  }
+  memcpy(v->pred, v->pstate, dm->state_size);
+  mcp_features f;
+  memset(&f, 0, sizeof f);
+  v->have_pred = dm->advance(dm->ctx, v->pred, running, dm->cycle, &f) == MCP_OK;
+}
+
+static void diagnose_after(mcp_view *v, const void *state) {
+  if (!v->have_pred) return;
+  const mcp_domain *dt = mcp_world_domain(v->truth), *dm = mcp_world_domain(v->model);
+  mcp_obs to, po;
+  dt->observe(dt->ctx, state, &to);
+  dm->observe(dm->ctx, v->pred, &po);
+  double dx = po.x - to.x, dz = po.z - to.z, dp = po.pitch - to.pitch, dv = po.vx - to.vx;
+  v->sum_x2 += dx * dx;
+  v->sum_z2 += dz * dz;
+  v->sum_p2 += dp * dp;
+  v->sum_v2 += dv * dv;
+  v->st.predicted++;
+  if (dm->terminal(dm->ctx, v->pred) && !dt->terminal(dt->ctx, state)) v->st.predicted_falls++;
+  v->have_pred = 0;
+}
+
+/* The action source: the planner plans on its view of the cycle's state. */
+typedef struct view_src {
+  mcp_view *v;
+  mcp_episode_planner inner;
+  mcp_action_source planner;
+} view_src;
+
+static int view_ask(void *user, const mcp_episode *ep, const void *state, int running) {
+  view_src *s = user;
+  int rc = tell(s->v, state);
+  if (rc) return rc;
+  s->v->st.cycles++;
+  if (s->v->cfg.diagnose) diagnose_before(s->v, state, running);
+  return s->planner.ask(s->planner.user, ep, s->v->pstate, running);
+}
+
+static int view_answer(void *user, const mcp_episode *ep, int *next, mcp_cycle_stats *st,
+                       double *wall_ms) {
+  view_src *s = user;
+  if (s->v->cfg.diagnose) diagnose_after(s->v, ep->state);
+  return s->planner.answer(s->planner.user, ep, next, st, wall_ms);
+}
+
+int mcp_view_episode(const mcp_episode_cfg *cfg, mcp_view *v, mcp_planner *p, void *state,
+                     mcp_cycle_cb on_cycle, mcp_sample_cb on_sample, void *user,
+                     mcp_episode_result *res) {
+  memset(res, 0, sizeof *res);
+  res->fell_at = -1.0;
+  if (!v || !p) return MCP_ERR_ARG;
+  mcp_episode ep;
+  int rc = mcp_episode_begin(&ep, cfg, v->truth, state, NULL, 0, on_cycle, on_sample, user);
+  if (rc) return rc;
+  mcp_planner_reset(p);
+  view_src s;
+  memset(&s, 0, sizeof s);
+  s.v = v;
+  s.planner = mcp_episode_planner_source(&s.inner, p);
+  mcp_action_source src = {view_ask, view_answer, &s};
+  while (!rc && !mcp_episode_done(&ep)) rc = mcp_episode_step(&ep, &src);
+  mcp_episode_end(&ep, res);
+  return rc;
+}
