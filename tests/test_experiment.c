@@ -86,6 +86,7 @@ static mcp_exp_row sample_row(long trial, int planner, double horizon,
   mcp_exp_trial_seeds(1, trial, &r.terrain_seed, &r.seed);
   r.success = success;
   r.fell_at = success ? NAN : 12.3 + 0.1 * (double)trial;
+  r.cause = success ? MCP_EXP_CAUSE_NONE : MCP_EXP_CAUSE_FALL;
   r.rms_velocity_error = 0.1 + 0.01 * (double)trial;
   r.distance = 20.5;
   r.cycles = success ? 100 : 41;
@@ -107,6 +108,24 @@ static int rows_equal(const mcp_exp_row *a, const mcp_exp_row *b) {
          a->sim_mean == b->sim_mean && a->sim_max == b->sim_max &&
          a->rollouts_mean == b->rollouts_mean &&
          a->wall_ms_mean == b->wall_ms_mean && a->wall_ms_max == b->wall_ms_max;
+}
+
+/* A row of this version as version v wrote it: the columns each version
+ * added dropped (written out here from the file history, apart from the
+ * code's table, so the two check each other). */
+static void as_version(const char *line, int v, char *out, size_t n) {
+  static const int added[MCP_EXP_COLUMNS] = {1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1,
+                                             1, 1, 2, 2, 3, 4, 5, 5, 5, 5, 5, 5, 5, 5, 5, 1, 1};
+  size_t at = 0;
+  const char *p = line;
+  for (int c = 0; c < MCP_EXP_COLUMNS && *p; c++) {
+    size_t len = strcspn(p, ",\n");
+    if (added[c] <= v)
+      at += (size_t)snprintf(out + at, n - at, "%s%.*s", at ? "," : "", (int)len, p);
+    p += len;
+    if (*p == ',') p++;
+  }
+  snprintf(out + at, n - at, "\n");
 }
 
 static void test_row_round_trip(void **st) {
@@ -516,22 +535,17 @@ static void test_variants_and_old_files(void **st) {
   mcp_exp_row_format(&a, line, sizeof line);
   char old[MCP_EXP_LINE];
   /* The same row as the first version wrote it: no dgen, reuse,
-   * noise_samples and fall_tau columns (20-23). */
-  char *f20 = line;
-  for (int c = 0; c < 19; c++) f20 = strchr(f20, ',') + 1;
-  const char *f24 = f20;
-  for (int c = 0; c < 4; c++) f24 = strchr(f24, ',') + 1;
-  snprintf(old, sizeof old, "%.*s%s", (int)(f20 - line), line, f24);
-  /* A row alone reads in any version's layout, with the defaults. */
+   * noise_samples, fall_tau and version 5's columns. */
+  as_version(line, 1, old, sizeof old);
+  /* A row alone reads in any version's layout, with the defaults (an old
+   * row's cause is not known: it failed, the row says no more). */
   assert_int_equal(mcp_exp_row_parse(old, &b, why, sizeof why), 0);
   assert_true(rows_equal(&b, &a));
+  assert_int_equal(b.cause, MCP_EXP_CAUSE_UNKNOWN);
   /* As the third version wrote it: all but fall_tau (23), read as 0. */
   {
     char v3[MCP_EXP_LINE];
-    const char *f23 = line;
-    for (int c = 0; c < 22; c++) f23 = strchr(f23, ',') + 1;
-    snprintf(v3, sizeof v3, "%.*s%s", (int)(f23 - line), line,
-             strchr(f23, ',') + 1);
+    as_version(line, 3, v3, sizeof v3);
     assert_int_equal(mcp_exp_row_parse(v3, &b, why, sizeof why), 0);
     assert_true(rows_equal(&b, &a));
     assert_true(b.cfg.fall_tau == 0.0);
@@ -571,6 +585,20 @@ static void test_variants_and_old_files(void **st) {
   assert_int_equal(rows.v[0].cfg.noise_samples, 0);
   assert_true(rows_equal(&rows.v[0], &a));
   mcp_exp_rows_free(&rows);
+  /* A version-4 file reads too, and its columns say the paper's preset and
+   * no error. */
+  {
+    char v4[MCP_EXP_LINE];
+    as_version(line, 4, v4, sizeof v4);
+    snprintf(text, sizeof text, "%s\n%s", mcp_exp_header_v4(), v4);
+    assert_int_equal(tfile_write(path, text), 0);
+    assert_int_equal(mcp_exp_load(path, &rows, &partial, why, sizeof why), 0);
+    assert_int_equal(rows.n, 1);
+    assert_true(rows_equal(&rows.v[0], &a));
+    assert_int_equal(rows.v[0].cfg.preset, 0);
+    assert_true(rows.v[0].cfg.terrain_error == 0 && rows.v[0].cfg.model_error == 0);
+    mcp_exp_rows_free(&rows);
+  }
   /* A new row in an old file is damage. */
   snprintf(text, sizeof text, "%s\n%s", mcp_exp_header_v1(), line);
   assert_int_equal(tfile_write(path, text), 0);
@@ -591,7 +619,12 @@ static void test_variants_and_old_files(void **st) {
   assert_int_equal(mcp_exp_file_old(path), 0);
   char *now = tfile_read(path);
   assert_non_null(now);
-  snprintf(text, sizeof text, "%s\n%s", mcp_exp_header(), line);
+  /* Rewritten in this version: the old row's failure has an unknown cause. */
+  mcp_exp_row u = a;
+  u.cause = MCP_EXP_CAUSE_UNKNOWN;
+  char uline[MCP_EXP_LINE];
+  mcp_exp_row_format(&u, uline, sizeof uline);
+  snprintf(text, sizeof text, "%s\n%s", mcp_exp_header(), uline);
   assert_string_equal(now, text);
   free(now);
   mcp_exp_rows_free(&done);

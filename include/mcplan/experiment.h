@@ -61,7 +61,32 @@ typedef struct mcp_exp_config {
   double cp;       /* UCB1 constant as used (the planner's default if none
                       was given) */
   double duration; /* s per trial */
+  /* Version 5: the preset (0 paper, 1 robot: its expansion is in the
+   * columns above and below) and the imperfect model (mcp_error_cfg,
+   * --ground-fix); world_model is the --world-model file's name without
+   * folder and extension ("" = the planner's own). */
+  int preset;
+  double terrain_error;
+  int terrain_fresh;
+  double state_error_pos, state_error_vel, model_error;
+  char world_model[MCP_EXP_NAME];
+  int ground_fix;
 } mcp_exp_config;
+
+/* Why a trial ended (the results file's cause column). */
+enum {
+  MCP_EXP_CAUSE_NONE = 0, /* a success */
+  MCP_EXP_CAUSE_FALL,     /* fell */
+  MCP_EXP_CAUSE_OBSTACLE, /* touched an obstacle */
+  MCP_EXP_CAUSE_SHORT,    /* upright but short of the world's rule */
+  MCP_EXP_CAUSE_UNKNOWN,  /* a failure in a file older than version 5 */
+  MCP_EXP_CAUSE__COUNT
+};
+const char *mcp_exp_cause_name(int cause);
+int mcp_exp_cause_parse(const char *name);
+/* "paper" (0) and "robot" (1), as in --preset. */
+const char *mcp_exp_preset_name(int preset);
+int mcp_exp_preset_parse(const char *name);
 
 /* One trial's results row. */
 typedef struct mcp_exp_row {
@@ -75,6 +100,7 @@ typedef struct mcp_exp_row {
   int cycles;
   double sim_mean, sim_max;  /* simulated s per cycle */
   double rollouts_mean;
+  int cause;                 /* MCP_EXP_CAUSE_* */
   double wall_ms_mean, wall_ms_max; /* the only machine-dependent columns */
 } mcp_exp_row;
 
@@ -85,15 +111,18 @@ typedef struct mcp_exp_row {
  * the second (23, no noise_samples, fall_tau) or of the third (24, no
  * fall_tau) reads with their defaults (uniform, 0, 0, 0), and --resume
  * rewrites it in this version first. */
-#define MCP_EXP_COLUMNS 25
+#define MCP_EXP_VERSION 5
+#define MCP_EXP_COLUMNS 34
+#define MCP_EXP_COLUMNS_V4 25
 #define MCP_EXP_COLUMNS_V3 24
 #define MCP_EXP_COLUMNS_V2 23
 #define MCP_EXP_COLUMNS_V1 21
 const char *mcp_exp_header(void);
+const char *mcp_exp_header_v4(void);
 const char *mcp_exp_header_v3(void);
 const char *mcp_exp_header_v2(void);
 const char *mcp_exp_header_v1(void);
-/* 1 if `path` begins with an older version's header (v1 to v3), else 0. */
+/* 1 if `path` begins with an older version's header (v1 to v4), else 0. */
 int mcp_exp_file_old(const char *path);
 
 /* A grid's planner names: the planner kinds ("blind", "uct", "mcds") and
@@ -113,10 +142,17 @@ int mcp_exp_planner_parse_cfg(const char *name, mcp_exp_config *c);
 const char *mcp_exp_config_label(const mcp_exp_config *c, char *buf,
                                  size_t n);
 
+/* The imperfect model and preset of a configuration for people, each
+ * part with a leading space (" @robot te=0.02 me=0.1 +gfix"; "" if none). */
+const char *mcp_exp_config_errors(const mcp_exp_config *c, char *buf, size_t n);
+
 /* Write `row` as one CSV line with its newline into buf (NUL-terminated).
  * Numbers are the shortest text that reads back to the same double.
  * Returns the length, or -1 if it does not fit. */
 int mcp_exp_row_format(const mcp_exp_row *row, char *buf, size_t n);
+/* Column k's text of `row` (as the row format writes it) into out; its
+ * length, or -1. */
+int mcp_exp_row_field(const mcp_exp_row *row, int k, char *out, size_t n);
 /* Parse one CSV line (newline optional). Returns 0, or -1 with a reason. */
 int mcp_exp_row_parse(const char *line, mcp_exp_row *row, char *why,
                       size_t why_len);
@@ -172,6 +208,7 @@ typedef struct mcp_exp_summary {
   double vel_mean, vel_lo, vel_hi; /* t interval (lo clamped at 0); NAN
                                       if undefined */
   double sim_mean, wall_ms_mean;   /* over all trials */
+  long causes[MCP_EXP_CAUSE__COUNT]; /* trials by terminal cause */
 } mcp_exp_summary;
 
 /* Summaries of sorted, key-unique rows, one per configuration, in key
@@ -191,6 +228,9 @@ typedef struct mcp_exp_spec {
   const char *domain;
   const char *model; /* cassie MJCF; NULL = default */
   const char *dgen_model; /* --dgen learned's model; NULL = default */
+  const char *world_model; /* --world-model: the truth's MJCF (NULL: model);
+                              rows name it by world_model_label */
+  char world_model_label[MCP_EXP_NAME];
   int n_planners, n_horizons, n_budgets, n_noises, n_cps, n_terrains;
   mcp_planner_kind planners[MCP_EXP_MAX_LIST];
   int planner_no_seed[MCP_EXP_MAX_LIST]; /* with planners[]: "mcds-noseed" */
@@ -208,6 +248,17 @@ typedef struct mcp_exp_spec {
   double horizons[MCP_EXP_MAX_LIST], budgets[MCP_EXP_MAX_LIST];
   double noises[MCP_EXP_MAX_LIST], cps[MCP_EXP_MAX_LIST];
   const char *terrains[MCP_EXP_MAX_LIST]; /* NULL: the domain's default */
+  /* Version 5's axes: presets (MCP_PRESET_*; a robot configuration gets
+   * the preset's settings for the axes not in `given`), the imperfect
+   * model (0 values: none) and --ground-fix (0/1). Terrain, state and
+   * ground-fix axes vary for planners only; model error for every one. */
+  int n_presets, presets[2];
+  int n_terrain_errors, n_state_pos, n_state_vel, n_model_errors, n_ground_fixes;
+  double terrain_errors[MCP_EXP_MAX_LIST], state_pos[MCP_EXP_MAX_LIST];
+  double state_vel[MCP_EXP_MAX_LIST], model_errors[MCP_EXP_MAX_LIST];
+  int ground_fixes[2];
+  int terrain_fresh; /* --terrain-error-fresh for every terrain error */
+  unsigned given;    /* the axes given explicitly: 1 << MCP_EXP_GIVEN_* */
   long trials;
   uint64_t seed;     /* base seed */
   double duration;   /* s per trial */
@@ -222,6 +273,9 @@ typedef struct mcp_exp_spec {
   const struct mtf_terrain *terrain_data;
   char terrain_label[MCP_EXP_NAME];
 } mcp_exp_spec;
+
+enum { MCP_EXP_GIVEN_DGEN, MCP_EXP_GIVEN_REUSE, MCP_EXP_GIVEN_FALL_TAU,
+       MCP_EXP_GIVEN_GROUND_FIX, MCP_EXP_GIVEN__COUNT };
 
 /* Defaults: biped2d on its default terrain, blind, horizon 3, budget 30,
  * noise 0, the planner's cp, 10 trials, seed 1, 30 s, shard 0/1, 1 job. */
@@ -267,7 +321,10 @@ void mcp_exp_trial_seeds(uint64_t base, long trial, uint64_t *terrain_seed,
  * rebuilt only when the terrain or its seed changes). */
 typedef struct mcp_exp_trial {
   const mcp_exp_spec *spec;
-  struct mcp_world *world;
+  struct mcp_world *world;   /* the truth */
+  struct mcp_view *view;     /* the planner's view of it (NULL: the world
+                                itself), this trial's */
+  int perturbed;             /* the world carries a trial's model error */
   char terrain[MCP_EXP_NAME];
   uint64_t terrain_seed;
   void *pbuf, *state;

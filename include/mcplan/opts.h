@@ -92,6 +92,10 @@ void mcp_opts_resolve_seeds(mcp_opts *o);
  * flags ("--dgen learned --reuse --fall-tau 0.5"; "" for paper), for
  * --json and the results file: call it after mcp_opts_apply_preset. */
 int mcp_opts_apply_preset(mcp_opts *o, char *err, size_t err_len);
+/* Count `flag` as given (a preset then leaves it): for callers that set
+ * the field themselves (an experiment's grid axes). MCP_OK or MCP_ERR_ARG
+ * (not a shared flag). */
+int mcp_opts_mark_given(mcp_opts *o, const char *flag);
 int mcp_opts_preset_expansion(const mcp_opts *o, char *out, size_t n);
 const char *mcp_opts_preset_name(int preset);
 

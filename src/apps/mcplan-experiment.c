@@ -39,6 +39,18 @@ static void usage(FILE *f) {
       "                      (the domain's default: gaps, course)\n"
       "  --terrain-file PATH every trial on this terrain file (named after it)\n"
       "  (the blind walker runs once per terrain and noise: it has no horizon)\n"
+      "imperfect model (lists; in process the world walks the truth):\n"
+      "  --preset LIST       paper,robot: robot stands for the learned generator,\n"
+      "                      reuse, --fall-tau 0.5 and --ground-fix, for the\n"
+      "                      axes not given here (paper)\n"
+      "  --terrain-error LIST  m of map error, N(0, SIGMA) per edge, height and box\n"
+      "                      centre, drawn once a trial (0)\n"
+      "  --terrain-error-fresh  the map error drawn anew every cycle\n"
+      "  --state-error-pos LIST  m (rad) of estimate error on the floating base (0)\n"
+      "  --state-error-vel LIST  m/s (rad/s) on its velocity (0)\n"
+      "  --model-error LIST  the world's parameters scaled by U[1-F, 1+F] (0)\n"
+      "  --ground-fix LIST   0,1: the map under the feet on the ground corrected (0)\n"
+      "  --world-model FILE  cassie: the world's MJCF (rows name it by its file)\n"
       "run:\n"
       "  --domain NAME       biped2d|cassie (biped2d)\n"
       "  --model FILE        cassie MJCF\n"
@@ -249,13 +261,15 @@ int main(int argc, char **argv) {
       return 0;
     }
     if (!strcmp(f, "--resume")) { s.resume = 1; continue; }
+    if (!strcmp(f, "--terrain-error-fresh")) { s.terrain_fresh = 1; continue; }
     if (!strcmp(f, "--quiet")) { quiet = 1; continue; }
     /* Flags with a value. */
     static const char *const own[] = {
         "--planner", "--horizon", "--budget", "--noise", "--cp", "--terrain",
         "--trials", "--out", "-j", "--jobs", "--shard", "--summary",
         "--summary-md", "--merge", "--report", "--noise-samples", "--dgen",
-        "--reuse", "--fall-tau", NULL};
+        "--reuse", "--fall-tau", "--preset", "--terrain-error", "--state-error-pos",
+        "--state-error-vel", "--model-error", "--ground-fix", "--world-model", NULL};
     int mine = 0;
     for (int k = 0; own[k]; k++) mine |= !strcmp(f, own[k]);
     if (!mine) {
@@ -319,6 +333,7 @@ int main(int argc, char **argv) {
         s.dgens[k] = (mcp_dgen_kind)g;
       }
       s.n_dgens = n;
+      s.given |= 1u << MCP_EXP_GIVEN_DGEN;
     } else if (!strcmp(f, "--reuse")) {
       char *items[MCP_EXP_MAX_LIST];
       int n = split(v, items, MCP_EXP_MAX_LIST, f);
@@ -335,6 +350,56 @@ int main(int argc, char **argv) {
           return fail("--reuse: given twice:", items[k]);
       }
       s.n_reuses = n;
+      s.given |= 1u << MCP_EXP_GIVEN_REUSE;
+    } else if (!strcmp(f, "--preset") || !strcmp(f, "--ground-fix")) {
+      /* Two-valued lists: presets by name, the fix as 0/1. */
+      int preset = !strcmp(f, "--preset");
+      char *items[MCP_EXP_MAX_LIST];
+      int n = split(v, items, MCP_EXP_MAX_LIST, f);
+      if (n < 0) return 2;
+      if (n > 2) return fail(preset ? "--preset: paper, robot or both, not" :
+                                      "--ground-fix: 0, 1 or 0,1, not", v);
+      int *dst = preset ? s.presets : s.ground_fixes;
+      for (int k = 0; k < n; k++) {
+        int x = preset ? mcp_exp_preset_parse(items[k])
+                       : !strcmp(items[k], "0") ? 0 : !strcmp(items[k], "1") ? 1 : -1;
+        if (x < 0) {
+          fprintf(stderr, "mcplan-experiment: %s: '%s' is not %s\n", f, items[k],
+                  preset ? "paper or robot" : "0 or 1");
+          return 2;
+        }
+        if (k == 1 && dst[0] == x) return fail(preset ? "--preset: given twice:" :
+                                                        "--ground-fix: given twice:", items[k]);
+        dst[k] = x;
+      }
+      if (preset) s.n_presets = n;
+      else s.n_ground_fixes = n, s.given |= 1u << MCP_EXP_GIVEN_GROUND_FIX;
+    } else if (!strcmp(f, "--terrain-error")) {
+      if (num_list(v, f, 0, 1, "metres", s.terrain_errors, &s.n_terrain_errors)) return 2;
+    } else if (!strcmp(f, "--state-error-pos")) {
+      if (num_list(v, f, 0, 1, "metres (radians)", s.state_pos, &s.n_state_pos)) return 2;
+    } else if (!strcmp(f, "--state-error-vel")) {
+      if (num_list(v, f, 0, 10, "m/s (rad/s)", s.state_vel, &s.n_state_vel)) return 2;
+    } else if (!strcmp(f, "--model-error")) {
+      if (num_list(v, f, 0, 0.9, "a fraction", s.model_errors, &s.n_model_errors)) return 2;
+    } else if (!strcmp(f, "--world-model")) {
+      /* Rows name the world's model by its file: models/menagerie/cassie.xml
+       * is "cassie" of folder "menagerie", written "menagerie-cassie". */
+      s.world_model = v;
+      const char *base = strrchr(v, '/');
+      const char *file = base ? base + 1 : v;
+      const char *dir = v;
+      size_t dl = 0;
+      if (base) {
+        const char *prev = base;
+        while (prev > v && prev[-1] != '/') prev--;
+        dir = prev;
+        dl = (size_t)(base - prev);
+      }
+      size_t fl = strcspn(file, ".");
+      if (dl) snprintf(s.world_model_label, sizeof s.world_model_label, "%.*s-%.*s", (int)dl,
+                       dir, (int)fl, file);
+      else snprintf(s.world_model_label, sizeof s.world_model_label, "%.*s", (int)fl, file);
     } else if (!strcmp(f, "--horizon")) {
       if (num_list(v, f, 0.3, 0.3 * MCP_MAX_PLAN, "seconds",
                    s.horizons, &s.n_horizons))
@@ -361,6 +426,7 @@ int main(int argc, char **argv) {
       if (num_list(v, f, 0, 1e6, "seconds >= 0 (0 = the paper's fall penalty)",
                    s.fall_taus, &s.n_fall_taus))
         return 2;
+      s.given |= 1u << MCP_EXP_GIVEN_FALL_TAU;
     } else if (!strcmp(f, "--cp")) {
       if (num_list(v, f, 0, 1e9, "an exploration constant", s.cps, &s.n_cps)) return 2;
     } else if (!strcmp(f, "--terrain")) {

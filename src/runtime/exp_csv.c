@@ -2,6 +2,7 @@
 #include <errno.h>
 #include <limits.h>
 #include <math.h>
+#include <stddef.h>
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -11,57 +12,126 @@
 
 #include "mcplan/experiment.h"
 
-#define HEADER_KEYS                                                       \
-  "domain,terrain,planner,horizon,budget,noise,cp,duration,trial,"          \
-  "terrain_seed,seed,success,fell_at,rms_velocity_error,distance,"          \
-  "cycles,sim_s_mean,sim_s_max,rollouts_mean,"
+/* The columns, written once (as MuJoCo's mjxmacro.h names each field
+ * once): name, type, the version of the file that added it, the value an
+ * older file's row reads with, where it lives in a row and its bounds.
+ * The header, the row format and the row parse all come from this table.
+ * A version's file holds the columns of that version or older, in table
+ * order; each version added its columns just before the two wall times
+ * (the only machine-dependent ones, last, so `cut -d, -f1-N` compares
+ * runs). */
+typedef enum col_type {
+  T_NAME,    /* a results name (letters, digits, _ - .) */
+  T_LABEL,   /* the same, or empty */
+  T_PLANNER, /* a planner name (mcp_exp_planner_parse_cfg) */
+  T_KEY,     /* a finite number in [lo, hi] (a key column) */
+  T_NUM,     /* any number (not NaN) */
+  T_OPT,     /* a number or empty (NaN) */
+  T_LONG,    /* a whole number in [lo, hi] into a long */
+  T_INT,     /* the same into an int */
+  T_U64,     /* a seed */
+  T_DGEN,    /* a generator name */
+  T_PRESET,  /* paper or robot */
+  T_CAUSE    /* a terminal cause name */
+} col_type;
 
-const char *mcp_exp_header(void) {
-  return HEADER_KEYS "dgen,reuse,noise_samples,fall_tau,wall_ms_mean,wall_ms_max";
-}
-const char *mcp_exp_header_v3(void) {
-  return HEADER_KEYS "dgen,reuse,noise_samples,wall_ms_mean,wall_ms_max";
-}
-const char *mcp_exp_header_v2(void) {
-  return HEADER_KEYS "dgen,reuse,wall_ms_mean,wall_ms_max";
-}
-const char *mcp_exp_header_v1(void) {
-  return HEADER_KEYS "wall_ms_mean,wall_ms_max";
+typedef struct col_def {
+  const char *name;
+  col_type type;
+  int version;
+  const char *def; /* what a file older than `version` reads */
+  size_t off;      /* in mcp_exp_row */
+  double lo, hi;
+} col_def;
+
+#define R(m) offsetof(mcp_exp_row, m)
+#define C(m) offsetof(mcp_exp_row, cfg.m)
+static const col_def cols[] = {
+    {"domain", T_NAME, 1, NULL, C(domain), 0, 0},
+    {"terrain", T_NAME, 1, NULL, C(terrain), 0, 0},
+    {"planner", T_PLANNER, 1, NULL, C(planner), 0, 0},
+    {"horizon", T_KEY, 1, NULL, C(horizon), 0, HUGE_VAL},
+    {"budget", T_KEY, 1, NULL, C(budget), 0, HUGE_VAL},
+    {"noise", T_KEY, 1, NULL, C(noise), 0, HUGE_VAL},
+    {"cp", T_KEY, 1, NULL, C(cp), 0, HUGE_VAL},
+    {"duration", T_KEY, 1, NULL, C(duration), 0, HUGE_VAL},
+    {"trial", T_LONG, 1, NULL, R(trial), 0, (double)LONG_MAX},
+    {"terrain_seed", T_U64, 1, NULL, R(terrain_seed), 0, 0},
+    {"seed", T_U64, 1, NULL, R(seed), 0, 0},
+    {"success", T_INT, 1, NULL, R(success), 0, 1},
+    {"fell_at", T_OPT, 1, NULL, R(fell_at), 0, 0},
+    {"rms_velocity_error", T_NUM, 1, NULL, R(rms_velocity_error), 0, 0},
+    {"distance", T_NUM, 1, NULL, R(distance), 0, 0},
+    {"cycles", T_INT, 1, NULL, R(cycles), 0, INT32_MAX},
+    {"sim_s_mean", T_NUM, 1, NULL, R(sim_mean), 0, 0},
+    {"sim_s_max", T_NUM, 1, NULL, R(sim_max), 0, 0},
+    {"rollouts_mean", T_NUM, 1, NULL, R(rollouts_mean), 0, 0},
+    {"dgen", T_DGEN, 2, "uniform", C(dgen), 0, 0},
+    {"reuse", T_INT, 2, "0", C(reuse), 0, 1},
+    {"noise_samples", T_INT, 3, "0", C(noise_samples), 0, MCP_MAX_SAMPLES},
+    {"fall_tau", T_KEY, 4, "0", C(fall_tau), 0, HUGE_VAL},
+    {"preset", T_PRESET, 5, "paper", C(preset), 0, 0},
+    {"terrain_error", T_KEY, 5, "0", C(terrain_error), 0, 1},
+    {"terrain_fresh", T_INT, 5, "0", C(terrain_fresh), 0, 1},
+    {"state_error_pos", T_KEY, 5, "0", C(state_error_pos), 0, 1},
+    {"state_error_vel", T_KEY, 5, "0", C(state_error_vel), 0, 10},
+    {"model_error", T_KEY, 5, "0", C(model_error), 0, 0.9},
+    {"world_model", T_LABEL, 5, "", C(world_model), 0, 0},
+    {"ground_fix", T_INT, 5, "0", C(ground_fix), 0, 1},
+    {"cause", T_CAUSE, 5, "unknown", R(cause), 0, 0},
+    {"wall_ms_mean", T_NUM, 1, NULL, R(wall_ms_mean), 0, 0},
+    {"wall_ms_max", T_NUM, 1, NULL, R(wall_ms_max), 0, 0},
+};
+#undef R
+#undef C
+enum { N_COLS = sizeof cols / sizeof cols[0], N_VERSIONS = MCP_EXP_VERSION };
+_Static_assert(N_COLS == MCP_EXP_COLUMNS, "experiment.h's column count is the table's");
+
+/* Columns a file of version v holds. */
+static int version_columns(int v) {
+  int n = 0;
+  for (int k = 0; k < N_COLS; k++) n += cols[k].version <= v;
+  return n;
 }
 
-/* Every version's header and column count, oldest first (version k is
- * versions[k - 1]; the last is this one). Each version added columns just
- * before the two wall-time ones, so an older row is this version's row
- * with a run of columns missing there (row_parse). */
-static const struct {
-  const char *(*header)(void);
-  int columns;
-} versions[] = {{mcp_exp_header_v1, MCP_EXP_COLUMNS_V1},
-                {mcp_exp_header_v2, MCP_EXP_COLUMNS_V2},
-                {mcp_exp_header_v3, MCP_EXP_COLUMNS_V3},
-                {mcp_exp_header, MCP_EXP_COLUMNS}};
-enum { N_VERSIONS = sizeof versions / sizeof versions[0] };
+/* Each version's header, made from the table once. */
+static const char *header_of(int v) {
+  static char text[MCP_EXP_VERSION][1024];
+  char *h = text[v - 1];
+  if (h[0]) return h;
+  size_t at = 0;
+  for (int k = 0; k < N_COLS; k++)
+    if (cols[k].version <= v)
+      at += (size_t)snprintf(h + at, sizeof text[0] - at, "%s%s", at ? "," : "", cols[k].name);
+  return h;
+}
+
+const char *mcp_exp_header(void) { return header_of(MCP_EXP_VERSION); }
+const char *mcp_exp_header_v4(void) { return header_of(4); }
+const char *mcp_exp_header_v3(void) { return header_of(3); }
+const char *mcp_exp_header_v2(void) { return header_of(2); }
+const char *mcp_exp_header_v1(void) { return header_of(1); }
 
 /* The version of a header line (1 to N_VERSIONS), or 0. */
 static int header_version(const char *line, size_t len) {
-  for (int v = 0; v < N_VERSIONS; v++) {
-    const char *h = versions[v].header();
-    if (len == strlen(h) && !memcmp(line, h, len)) return v + 1;
+  for (int v = 1; v <= N_VERSIONS; v++) {
+    const char *h = header_of(v);
+    if (len == strlen(h) && !memcmp(line, h, len)) return v;
   }
   return 0;
 }
 
 /* 1 if `line` (len bytes, no newline) begins some version's header. */
 static int header_prefix(const char *line, size_t len) {
-  for (int v = 0; v < N_VERSIONS; v++)
-    if (!strncmp(line, versions[v].header(), len)) return 1;
+  for (int v = 1; v <= N_VERSIONS; v++)
+    if (!strncmp(line, header_of(v), len)) return 1;
   return 0;
 }
 
-/* 1 if `nf` is some version's column count. */
-static int columns_known(int nf) {
-  for (int v = 0; v < N_VERSIONS; v++)
-    if (versions[v].columns == nf) return 1;
+/* The version whose rows have `nf` columns, or 0. */
+static int columns_version(int nf) {
+  for (int v = N_VERSIONS; v >= 1; v--)
+    if (version_columns(v) == nf) return v;
   return 0;
 }
 
@@ -73,6 +143,25 @@ int mcp_exp_file_old(const char *path) {
   fclose(f);
   return v >= 1 && v < N_VERSIONS;
 }
+
+static const char *const cause_names[MCP_EXP_CAUSE__COUNT] = {"none", "fall", "obstacle",
+                                                               "short", "unknown"};
+
+const char *mcp_exp_cause_name(int c) {
+  return c >= 0 && c < MCP_EXP_CAUSE__COUNT ? cause_names[c] : "unknown";
+}
+
+int mcp_exp_cause_parse(const char *s) {
+  for (int c = 0; c < MCP_EXP_CAUSE__COUNT; c++)
+    if (!strcmp(s, cause_names[c])) return c;
+  return -1;
+}
+
+int mcp_exp_preset_parse(const char *s) {
+  return !strcmp(s, "paper") ? 0 : !strcmp(s, "robot") ? 1 : -1;
+}
+
+const char *mcp_exp_preset_name(int p) { return p == 1 ? "robot" : "paper"; }
 
 void mcp_exp_fmt_double(char *buf, size_t n, double x) {
   if (isnan(x)) {
@@ -92,25 +181,35 @@ void mcp_exp_fmt_double(char *buf, size_t n, double x) {
 }
 
 int mcp_exp_row_format(const mcp_exp_row *r, char *buf, size_t n) {
-  char d[14][32];
-  const double v[14] = {r->cfg.horizon, r->cfg.budget, r->cfg.noise,
-                        r->cfg.cp, r->cfg.duration, r->fell_at,
-                        r->rms_velocity_error, r->distance, r->sim_mean,
-                        r->sim_max, r->rollouts_mean, r->wall_ms_mean,
-                        r->wall_ms_max, r->cfg.fall_tau};
-  for (int k = 0; k < 14; k++) mcp_exp_fmt_double(d[k], sizeof d[k], v[k]);
-  int len = snprintf(buf, n,
-                     "%s,%s,%s,%s,%s,%s,%s,%s,%ld,%llu,%llu,%d,%s,%s,%s,%d,"
-                     "%s,%s,%s,%s,%d,%d,%s,%s,%s\n",
-                     r->cfg.domain, r->cfg.terrain,
-                     mcp_exp_planner_name(&r->cfg), d[0], d[1], d[2], d[3],
-                     d[4], r->trial, (unsigned long long)r->terrain_seed,
-                     (unsigned long long)r->seed, r->success ? 1 : 0, d[5],
-                     d[6], d[7], r->cycles, d[8], d[9], d[10],
-                     mcp_dgen_kind_name(r->cfg.dgen), r->cfg.reuse ? 1 : 0,
-                     r->cfg.noise_samples, d[13], d[11], d[12]);
-  if (len < 0 || (size_t)len >= n) return -1;
-  return len;
+  const char *base = (const char *)r;
+  size_t at = 0;
+  for (int k = 0; k < N_COLS; k++) {
+    const col_def *c = &cols[k];
+    const void *p = base + c->off;
+    char v[40];
+    const char *text = v;
+    switch (c->type) {
+    case T_NAME:
+    case T_LABEL: text = p; break;
+    case T_PLANNER: text = mcp_exp_planner_name(&r->cfg); break;
+    case T_KEY:
+    case T_NUM:
+    case T_OPT: mcp_exp_fmt_double(v, sizeof v, *(const double *)p); break;
+    case T_LONG: snprintf(v, sizeof v, "%ld", *(const long *)p); break;
+    case T_INT: snprintf(v, sizeof v, "%d", *(const int *)p); break;
+    case T_U64: snprintf(v, sizeof v, "%llu", (unsigned long long)*(const uint64_t *)p); break;
+    case T_DGEN: text = mcp_dgen_kind_name(*(const mcp_dgen_kind *)p); break;
+    case T_PRESET: text = mcp_exp_preset_name(*(const int *)p); break;
+    case T_CAUSE: text = mcp_exp_cause_name(*(const int *)p); break;
+    }
+    int w = snprintf(buf + at, n > at ? n - at : 0, "%s%s", k ? "," : "", text);
+    if (w < 0 || (size_t)w >= (n > at ? n - at : 0)) return -1;
+    at += (size_t)w;
+  }
+  if (at + 2 > n) return -1;
+  buf[at++] = '\n';
+  buf[at] = '\0';
+  return (int)at;
 }
 
 static int name_ok(const char *s, size_t len) {
@@ -158,13 +257,84 @@ static int whole(const char *s, long lo, long hi, long *out) {
   return 0;
 }
 
-/* A row of `want` fields (0: either version's count). */
+/* A row of `want` fields (0: any version's count). */
 static int row_parse(const char *line, mcp_exp_row *r, char *why, size_t wn,
                      int want);
 
 int mcp_exp_row_parse(const char *line, mcp_exp_row *r, char *why,
                       size_t wn) {
   return row_parse(line, r, why, wn, 0);
+}
+
+/* One field into its place; 0, or -1 if it is not a valid value. */
+static int field_parse(const col_def *c, const char *f, mcp_exp_row *r) {
+  void *p = (char *)r + c->off;
+  double d;
+  long l;
+  int k;
+  switch (c->type) {
+  case T_NAME:
+  case T_LABEL:
+    if (!(c->type == T_LABEL && !*f) && !name_ok(f, strlen(f))) return -1;
+    strcpy(p, f);
+    return 0;
+  case T_PLANNER: return mcp_exp_planner_parse_cfg(f, &r->cfg) ? -1 : 0;
+  case T_KEY:
+    if (num(f, 0, &d) || !isfinite(d) || d < c->lo || d > c->hi) return -1;
+    *(double *)p = d;
+    return 0;
+  case T_NUM:
+  case T_OPT: return num(f, c->type == T_OPT, (double *)p);
+  case T_LONG:
+    if (whole(f, (long)c->lo, LONG_MAX, &l)) return -1;
+    *(long *)p = l;
+    return 0;
+  case T_INT:
+    if (whole(f, (long)c->lo, (long)c->hi, &l)) return -1;
+    *(int *)p = (int)l;
+    return 0;
+  case T_U64: return u64(f, (uint64_t *)p);
+  case T_DGEN:
+    if ((k = mcp_dgen_kind_parse(f)) < 0) return -1;
+    *(mcp_dgen_kind *)p = (mcp_dgen_kind)k;
+    return 0;
+  case T_PRESET:
+    if ((k = mcp_exp_preset_parse(f)) < 0) return -1;
+    *(int *)p = k;
+    return 0;
+  case T_CAUSE:
+    if ((k = mcp_exp_cause_parse(f)) < 0) return -1;
+    *(int *)p = k;
+    return 0;
+  }
+  return -1;
+}
+
+/* The index of the column called `name` (it is in the table). */
+static int col_index(const char *name) {
+  for (int k = 0; k < N_COLS; k++)
+    if (!strcmp(cols[k].name, name)) return k;
+  return 0;
+}
+
+/* What no single field shows: the column it names, or -1. */
+static int row_consistent(const mcp_exp_row *r) {
+  const mcp_exp_config *c = &r->cfg;
+  int blind = c->planner == MCP_PLANNER_BLIND, mcds = c->planner == MCP_PLANNER_MCDS;
+  /* A trial either walked the whole run or fell at some time. */
+  if (r->success != isnan(r->fell_at)) return col_index("fell_at");
+  /* Only MCDS has generators and reuse; blind plans nothing, its key keeps
+   * 0 for the planner's options (as for horizon and budget). */
+  if (!mcds && c->dgen) return col_index("dgen");
+  if (!mcds && c->reuse) return col_index("reuse");
+  if (blind && c->fall_tau != 0) return col_index("fall_tau");
+  if (blind && c->preset) return col_index("preset");
+  if (blind && (c->terrain_error != 0 || c->terrain_fresh || c->state_error_pos != 0 ||
+                c->state_error_vel != 0 || c->ground_fix))
+    return col_index("terrain_error");
+  /* A success ended for no cause; a failure for one. */
+  if (r->success ? r->cause != MCP_EXP_CAUSE_NONE : r->cause == MCP_EXP_CAUSE_NONE) return col_index("cause");
+  return -1;
 }
 
 static int row_parse(const char *line, mcp_exp_row *r, char *why, size_t wn,
@@ -190,95 +360,50 @@ static int row_parse(const char *line, mcp_exp_row *r, char *why, size_t wn,
     *comma = '\0';
     p = comma + 1;
   }
-  if (want ? nf != want : !columns_known(nf)) {
+  int v = columns_version(nf);
+  if (want ? nf != want : !v) {
     snprintf(why, wn, "%d fields, expected %d", nf, want ? want : MCP_EXP_COLUMNS);
     return -1;
   }
-  /* Older versions read as this one with the later columns' defaults:
-   * version 1 had no dgen, reuse, noise_samples, fall_tau (19-22);
-   * version 2 no noise_samples, fall_tau; version 3 no fall_tau. The wall
-   * times move to the end, the missing columns take their defaults. */
-  static char uniform[] = "uniform", zero[] = "0";
-  static char *const later[] = {uniform, zero, zero, zero}; /* 19-22 */
-  int old = nf;
-  if (nf < MCP_EXP_COLUMNS) {
-    f[MCP_EXP_COLUMNS - 1] = f[nf - 1];
-    f[MCP_EXP_COLUMNS - 2] = f[nf - 2];
-    for (int c = nf - 2; c < MCP_EXP_COLUMNS - 2; c++) f[c] = later[c - 19];
-  }
-  nf = MCP_EXP_COLUMNS;
   memset(r, 0, sizeof *r);
-  static const char *const names[MCP_EXP_COLUMNS] = {
-      "domain", "terrain", "planner", "horizon", "budget", "noise", "cp",
-      "duration", "trial", "terrain_seed", "seed", "success", "fell_at",
-      "rms_velocity_error", "distance", "cycles", "sim_s_mean", "sim_s_max",
-      "rollouts_mean", "dgen", "reuse", "noise_samples", "fall_tau",
-      "wall_ms_mean", "wall_ms_max"};
-  int bad = -1;
-  long l;
-  if (!name_ok(f[0], strlen(f[0]))) bad = 0;
-  else if (!name_ok(f[1], strlen(f[1]))) bad = 1;
-  if (bad < 0) {
-    strcpy(r->cfg.domain, f[0]);
-    strcpy(r->cfg.terrain, f[1]);
-    if (mcp_exp_planner_parse_cfg(f[2], &r->cfg)) bad = 2;
+  /* Column k of this version is the file's next field if the file's
+   * version has it, else its default. */
+  static char defs[N_COLS][16];
+  int at = 0, bad = -1;
+  for (int k = 0; k < N_COLS && bad < 0; k++) {
+    const char *text = f[at];
+    if (cols[k].version <= v) {
+      at++;
+    } else {
+      snprintf(defs[k], sizeof defs[k], "%s", cols[k].def);
+      text = defs[k];
+    }
+    if (field_parse(&cols[k], text, r)) {
+      bad = k;
+      snprintf(why, wn, "bad %s '%s'", cols[k].name, text);
+    }
   }
-  double *dst[] = {&r->cfg.horizon, &r->cfg.budget, &r->cfg.noise, &r->cfg.cp,
-                   &r->cfg.duration};
-  for (int k = 0; bad < 0 && k < 5; k++)
-    if (num(f[3 + k], 0, dst[k]) || !isfinite(*dst[k]) || *dst[k] < 0)
-      bad = 3 + k;
-  if (bad < 0 && whole(f[8], 0, LONG_MAX, &r->trial)) bad = 8;
-  if (bad < 0 && u64(f[9], &r->terrain_seed)) bad = 9;
-  if (bad < 0 && u64(f[10], &r->seed)) bad = 10;
-  if (bad < 0) {
-    if (whole(f[11], 0, 1, &l)) bad = 11;
-    else r->success = (int)l;
+  /* An older file names no cause: a success had none, a failure's is not
+   * known. */
+  if (bad < 0 && v < 5) r->cause = r->success ? MCP_EXP_CAUSE_NONE : MCP_EXP_CAUSE_UNKNOWN;
+  if (bad < 0 && (bad = row_consistent(r)) >= 0) {
+    char text[64];
+    if (mcp_exp_row_field(r, bad, text, sizeof text) < 0) text[0] = '\0';
+    snprintf(why, wn, "bad %s '%s'", cols[bad].name, text);
   }
-  if (bad < 0 && num(f[12], 1, &r->fell_at)) bad = 12;
-  /* A trial either walked the whole run or fell at some time. */
-  if (bad < 0 && r->success != isnan(r->fell_at)) bad = 12;
-  double *tail[] = {&r->rms_velocity_error, &r->distance};
-  for (int k = 0; bad < 0 && k < 2; k++)
-    if (num(f[13 + k], 0, tail[k])) bad = 13 + k;
-  if (bad < 0) {
-    if (whole(f[15], 0, INT32_MAX, &l)) bad = 15;
-    else r->cycles = (int)l;
-  }
-  double *rest[] = {&r->sim_mean, &r->sim_max, &r->rollouts_mean};
-  for (int k = 0; bad < 0 && k < 3; k++)
-    if (num(f[16 + k], 0, rest[k])) bad = 16 + k;
-  if (bad < 0) {
-    int g = mcp_dgen_kind_parse(f[19]);
-    if (g < 0) bad = 19;
-    else r->cfg.dgen = (mcp_dgen_kind)g;
-    if (bad < 0 && whole(f[20], 0, 1, &l)) bad = 20;
-    else if (bad < 0) r->cfg.reuse = (int)l;
-    /* Only MCDS has generators and reuse. */
-    if (bad < 0 && r->cfg.planner != MCP_PLANNER_MCDS && r->cfg.dgen) bad = 19;
-    if (bad < 0 && r->cfg.planner != MCP_PLANNER_MCDS && r->cfg.reuse) bad = 20;
-  }
-  if (bad < 0) {
-    if (whole(f[21], 0, MCP_MAX_SAMPLES, &l)) bad = 21;
-    else r->cfg.noise_samples = (int)l;
-  }
-  if (bad < 0 && (num(f[22], 0, &r->cfg.fall_tau) || !isfinite(r->cfg.fall_tau) ||
-                  r->cfg.fall_tau < 0))
-    bad = 22;
-  /* Blind plans nothing: its key keeps 0 (as for horizon and budget). */
-  if (bad < 0 && r->cfg.planner == MCP_PLANNER_BLIND && r->cfg.fall_tau != 0)
-    bad = 22;
-  double *walls[] = {&r->wall_ms_mean, &r->wall_ms_max};
-  for (int k = 0; bad < 0 && k < 2; k++)
-    if (num(f[23 + k], 0, walls[k])) bad = 23 + k;
-  if (bad >= 0) {
-    /* Named by this version's columns (an older file's value is where it
-     * was read from). */
-    (void)old;
-    snprintf(why, wn, "bad %s '%s'", names[bad], f[bad]);
-    return -1;
-  }
-  return 0;
+  return bad < 0 ? 0 : -1;
+}
+
+int mcp_exp_row_field(const mcp_exp_row *r, int k, char *out, size_t n) {
+  char line[MCP_EXP_LINE];
+  if (k < 0 || k >= N_COLS || mcp_exp_row_format(r, line, sizeof line) < 0) return -1;
+  const char *p = line;
+  for (int j = 0; j < k; j++) p = strchr(p, ',') + 1;
+  size_t len = strcspn(p, ",\n");
+  if (len >= n) return -1;
+  memcpy(out, p, len);
+  out[len] = '\0';
+  return (int)len;
 }
 
 const char *mcp_exp_planner_name(const mcp_exp_config *c) {
@@ -329,6 +454,25 @@ const char *mcp_exp_config_label(const mcp_exp_config *c, char *buf,
   return buf;
 }
 
+const char *mcp_exp_config_errors(const mcp_exp_config *c, char *buf, size_t n) {
+  size_t at = 0;
+  if (n) buf[0] = '\0';
+#define ADD(...)                                                              \
+  do {                                                                        \
+    int w_ = snprintf(buf + at, n > at ? n - at : 0, __VA_ARGS__);            \
+    if (w_ > 0) at = at + (size_t)w_ < n ? at + (size_t)w_ : (n ? n - 1 : 0); \
+  } while (0)
+  if (c->preset) ADD(" @%s", mcp_exp_preset_name(c->preset));
+  if (c->terrain_error > 0) ADD(" te=%g%s", c->terrain_error, c->terrain_fresh ? "~" : "");
+  if (c->state_error_pos > 0) ADD(" sp=%g", c->state_error_pos);
+  if (c->state_error_vel > 0) ADD(" sv=%g", c->state_error_vel);
+  if (c->model_error > 0) ADD(" me=%g", c->model_error);
+  if (c->world_model[0]) ADD(" wm=%s", c->world_model);
+  if (c->ground_fix) ADD(" +gfix");
+#undef ADD
+  return buf;
+}
+
 int mcp_exp_planner_parse(const char *name, mcp_planner_kind *kind,
                           int *no_seed) {
   *no_seed = !strcmp(name, "mcds-noseed");
@@ -361,6 +505,17 @@ int mcp_exp_row_cmp(const mcp_exp_row *a, const mcp_exp_row *b) {
   if (!c) c = cmp_d(a->cfg.noise, b->cfg.noise);
   if (!c) c = cmp_d(a->cfg.cp, b->cfg.cp);
   if (!c) c = cmp_d(a->cfg.duration, b->cfg.duration);
+  /* Version 5's keys come after the older ones: files sorted by an older
+   * version stay sorted. */
+  if (!c) c = (a->cfg.preset > b->cfg.preset) - (a->cfg.preset < b->cfg.preset);
+  if (!c) c = cmp_d(a->cfg.terrain_error, b->cfg.terrain_error);
+  if (!c) c = (a->cfg.terrain_fresh > b->cfg.terrain_fresh) -
+              (a->cfg.terrain_fresh < b->cfg.terrain_fresh);
+  if (!c) c = cmp_d(a->cfg.state_error_pos, b->cfg.state_error_pos);
+  if (!c) c = cmp_d(a->cfg.state_error_vel, b->cfg.state_error_vel);
+  if (!c) c = cmp_d(a->cfg.model_error, b->cfg.model_error);
+  if (!c) c = strcmp(a->cfg.world_model, b->cfg.world_model);
+  if (!c) c = (a->cfg.ground_fix > b->cfg.ground_fix) - (a->cfg.ground_fix < b->cfg.ground_fix);
   if (!c) c = (a->trial > b->trial) - (a->trial < b->trial);
   return c;
 }
@@ -464,7 +619,7 @@ int mcp_exp_load(const char *path, mcp_exp_rows *rows, long *partial_at,
     if (lineno == 1) {
       /* older versions read with the later columns' defaults */
       int v = header_version(line, len);
-      if (v) want = versions[v - 1].columns;
+      if (v) want = version_columns(v);
       if (!v) {
         snprintf(why, wn,
                  "%s:1: not a results file of this version (header differs)",

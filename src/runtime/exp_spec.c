@@ -7,6 +7,7 @@
 #include <string.h>
 
 #include "mcplan/experiment.h"
+#include "mcplan/opts.h"
 #include "mcplan/runtime.h"
 
 void mcp_exp_spec_default(mcp_exp_spec *s) {
@@ -36,6 +37,7 @@ void mcp_exp_spec_default(mcp_exp_spec *s) {
   s->n_reuses = 1;
   s->reuses[0] = 0;
 }
+
 
 int mcp_exp_spec_shard_has(long u, int k, int n) {
   return n > 0 && u >= 0 && u % n == k;
@@ -88,6 +90,28 @@ int mcp_exp_spec_resolve(mcp_exp_spec *s, mcp_exp_names *names, char *why,
     s->terrains[t] = names->v[t];
   }
   return MCP_OK;
+}
+
+/* A robot-preset configuration gets what --preset robot stands for
+ * (mcp_opts_apply_preset: the one list of it), except for the axes the
+ * grid gave explicitly (spec->given). */
+static void expand_preset(const mcp_exp_spec *s, mcp_exp_config *x) {
+  mcp_opts o;
+  mcp_opts_default(&o);
+  o.planner.kind = x->planner;
+  o.preset = MCP_PRESET_ROBOT;
+  static const char *const flag[MCP_EXP_GIVEN__COUNT] = {"--dgen", "--reuse", "--fall-tau",
+                                                          "--ground-fix"};
+  for (int k = 0; k < MCP_EXP_GIVEN__COUNT; k++)
+    if (s->given & (1u << k)) mcp_opts_mark_given(&o, flag[k]);
+  char why[128];
+  if (mcp_opts_apply_preset(&o, why, sizeof why) != MCP_OK) return;
+  if (!(s->given & (1u << MCP_EXP_GIVEN_DGEN)) && x->planner == MCP_PLANNER_MCDS)
+    x->dgen = o.planner.dgen_kind;
+  if (!(s->given & (1u << MCP_EXP_GIVEN_REUSE)) && x->planner == MCP_PLANNER_MCDS)
+    x->reuse = o.planner.reuse;
+  if (!(s->given & (1u << MCP_EXP_GIVEN_FALL_TAU))) x->fall_tau = o.planner.reward.fall_tau;
+  if (!(s->given & (1u << MCP_EXP_GIVEN_GROUND_FIX))) x->ground_fix = o.view.ground_fix;
 }
 
 long mcp_exp_spec_configs(const mcp_exp_spec *s, mcp_exp_config **out,
@@ -148,19 +172,83 @@ long mcp_exp_spec_configs(const mcp_exp_spec *s, mcp_exp_config **out,
     snprintf(why, wn, "--duration must be > 0");
     return MCP_ERR_CONFIG;
   }
-  /* No list given: the paper's uniform generator, no reuse. */
-  static const mcp_dgen_kind uniform_only[1] = {MCP_DGEN_UNIFORM};
-  static const int no_reuse[1] = {0};
-  const mcp_dgen_kind *dgens = s->n_dgens ? s->dgens : uniform_only;
-  const int *reuses = s->n_reuses ? s->reuses : no_reuse;
-  int n_dgens = s->n_dgens ? s->n_dgens : 1;
-  int n_reuses = s->n_reuses ? s->n_reuses : 1;
-  size_t cap = (size_t)s->n_terrains * (size_t)s->n_noises *
-               (size_t)s->n_planners * (size_t)s->n_horizons *
-               (size_t)s->n_budgets * (size_t)(s->n_cps ? s->n_cps : 1) *
-               (size_t)s->n_ksamples * (size_t)n_dgens * (size_t)n_reuses *
-               (size_t)s->n_fall_taus;
-  mcp_exp_config *c = calloc(cap, sizeof *c);
+  for (int k = 0; k < s->n_presets; k++)
+    if (s->presets[k] != MCP_PRESET_PAPER && s->presets[k] != MCP_PRESET_ROBOT) {
+      snprintf(why, wn, "--preset: paper or robot, not %d", s->presets[k]);
+      return MCP_ERR_CONFIG;
+    }
+  for (int k = 0; k < s->n_ground_fixes; k++)
+    if (s->ground_fixes[k] != 0 && s->ground_fixes[k] != 1) {
+      snprintf(why, wn, "--ground-fix: 0 or 1, not %d", s->ground_fixes[k]);
+      return MCP_ERR_CONFIG;
+    }
+  const struct {
+    const char *flag;
+    int n;
+    const double *v;
+    double lo, hi;
+  } errs[] = {{"--terrain-error", s->n_terrain_errors, s->terrain_errors, 0, 1},
+              {"--state-error-pos", s->n_state_pos, s->state_pos, 0, 1},
+              {"--state-error-vel", s->n_state_vel, s->state_vel, 0, 10},
+              {"--model-error", s->n_model_errors, s->model_errors, 0, 0.9}};
+  for (size_t e = 0; e < sizeof errs / sizeof errs[0]; e++) {
+    if (errs[e].n < 0 || errs[e].n > MCP_EXP_MAX_LIST) {
+      snprintf(why, wn, "%s: at most %d values", errs[e].flag, MCP_EXP_MAX_LIST);
+      return MCP_ERR_CONFIG;
+    }
+    for (int k = 0; k < errs[e].n; k++)
+      if (!(errs[e].v[k] >= errs[e].lo && errs[e].v[k] <= errs[e].hi)) {
+        snprintf(why, wn, "%s: %g is not in [%g, %g]", errs[e].flag, errs[e].v[k], errs[e].lo,
+                 errs[e].hi);
+        return MCP_ERR_CONFIG;
+      }
+  }
+  if (s->world_model && !name_valid(s->world_model_label)) {
+    snprintf(why, wn, "--world-model: the file's name '%s' is not a results name "
+             "(letters, digits, _ - .)", s->world_model_label);
+    return MCP_ERR_CONFIG;
+  }
+  /* The grid after terrain, noise and planner, as axes of an odometer,
+   * the last fastest. Each axis is a list of values (an absent list: its
+   * one default); `scope` says which planners it varies for (the others
+   * run it once, at the key's 0). */
+  enum { ALL, PLANNED, MCDS_ONLY };
+  enum { AX_H, AX_B, AX_CP, AX_K, AX_G, AX_U, AX_TAU, AX_PRESET, AX_TE, AX_SP, AX_SV, AX_ME,
+         AX_GF, AX__N };
+  double vals[AX__N][MCP_EXP_MAX_LIST];
+  int nv[AX__N];
+  static const int scope[AX__N] = {PLANNED, PLANNED, PLANNED, PLANNED, MCDS_ONLY, MCDS_ONLY,
+                                   PLANNED, PLANNED, PLANNED, PLANNED, PLANNED, ALL, PLANNED};
+  const struct {
+    int n;
+    const double *d;
+    const int *i;
+    double def;
+  } src[AX__N] = {{s->n_horizons, s->horizons, NULL, 0},
+                  {s->n_budgets, s->budgets, NULL, 0},
+                  {s->n_cps, s->cps, NULL, NAN}, /* NAN: the planner's default */
+                  {s->n_ksamples, NULL, s->ksamples, 0},
+                  {s->n_dgens, NULL, (const int *)s->dgens, MCP_DGEN_UNIFORM},
+                  {s->n_reuses, NULL, s->reuses, 0},
+                  {s->n_fall_taus, s->fall_taus, NULL, 0},
+                  {s->n_presets, NULL, s->presets, MCP_PRESET_PAPER},
+                  {s->n_terrain_errors, s->terrain_errors, NULL, 0},
+                  {s->n_state_pos, s->state_pos, NULL, 0},
+                  {s->n_state_vel, s->state_vel, NULL, 0},
+                  {s->n_model_errors, s->model_errors, NULL, 0},
+                  {s->n_ground_fixes, NULL, s->ground_fixes, 0}};
+  size_t cap = (size_t)s->n_terrains * (size_t)s->n_noises * (size_t)s->n_planners;
+  for (int a = 0; a < AX__N; a++) {
+    nv[a] = src[a].n ? src[a].n : 1;
+    for (int k = 0; k < nv[a]; k++)
+      vals[a][k] = !src[a].n ? src[a].def : src[a].d ? src[a].d[k] : (double)src[a].i[k];
+    cap *= (size_t)nv[a];
+  }
+  if (cap > ((size_t)1 << 24)) {
+    snprintf(why, wn, "a grid of %zu configurations: too large", cap);
+    return MCP_ERR_CONFIG;
+  }
+  mcp_exp_config *c = calloc(cap ? cap : 1, sizeof *c);
   if (!c) {
     snprintf(why, wn, "out of memory");
     return MCP_ERR_SIZE;
@@ -170,49 +258,56 @@ long mcp_exp_spec_configs(const mcp_exp_spec *s, mcp_exp_config **out,
     for (int z = 0; z < s->n_noises; z++)
       for (int p = 0; p < s->n_planners; p++) {
         mcp_planner_kind kind = s->planners[p];
-        int blind = kind == MCP_PLANNER_BLIND;
+        int blind = kind == MCP_PLANNER_BLIND, mcds = kind == MCP_PLANNER_MCDS;
         mcp_planner_cfg def;
         mcp_planner_cfg_default(&def, kind);
-        int nh = blind ? 1 : s->n_horizons, nb = blind ? 1 : s->n_budgets;
-        int nc = blind || !s->n_cps ? 1 : s->n_cps;
-        int nk = blind ? 1 : s->n_ksamples, nf = blind ? 1 : s->n_fall_taus;
-        /* Generators and reuse are MCDS's: other planners run once. */
-        int mcds = kind == MCP_PLANNER_MCDS;
-        int ng = mcds ? n_dgens : 1, nr = mcds ? n_reuses : 1;
-        for (int h = 0; h < nh; h++)
-          for (int b = 0; b < nb; b++)
-            for (int k = 0; k < nc; k++)
-            for (int q = 0; q < nk; q++)
-              for (int g = 0; g < ng; g++)
-                for (int u = 0; u < nr; u++)
-                  for (int w = 0; w < nf; w++) {
-              mcp_exp_config x;
-              memset(&x, 0, sizeof x);
-              snprintf(x.domain, sizeof x.domain, "%s", s->domain);
-              snprintf(x.terrain, sizeof x.terrain, "%s", s->terrains[t]);
-              x.planner = kind;
-              x.no_seed = kind == MCP_PLANNER_MCDS && s->planner_no_seed[p];
-              x.uct_choice = kind == MCP_PLANNER_UCT ? s->planner_uct_choice[p] : 0;
-              x.reroot = kind == MCP_PLANNER_UCT && s->planner_reroot[p];
-              x.noise_tree = kind == MCP_PLANNER_MCDS && s->planner_noise_tree[p];
-              x.noise_samples = blind ? 0 : s->ksamples[q];
-              if (x.reroot && x.noise_samples) continue; /* see uct.c */
-              x.dgen = mcds ? dgens[g] : MCP_DGEN_UNIFORM;
-              x.reuse = mcds ? reuses[u] : 0;
-              x.fall_tau = blind ? 0.0 : s->fall_taus[w];
-              x.noise = s->noises[z];
-              x.duration = s->duration;
-              if (!blind) {
-                x.horizon = s->horizons[h];
-                x.budget = s->budgets[b];
-                x.cp = s->n_cps ? s->cps[k] : def.cp;
-              }
-              /* A value repeated in a list would run twice under one key. */
-              int dup = 0;
-              for (long j = 0; j < n && !dup; j++)
-                dup = mcp_exp_config_eq(&c[j], &x);
-              if (!dup) c[n++] = x;
-            }
+        int len[AX__N], at[AX__N] = {0};
+        for (int a = 0; a < AX__N; a++)
+          len[a] = (scope[a] == PLANNED && blind) || (scope[a] == MCDS_ONLY && !mcds) ? 1 : nv[a];
+        for (;;) {
+          mcp_exp_config x;
+          memset(&x, 0, sizeof x);
+          snprintf(x.domain, sizeof x.domain, "%s", s->domain);
+          snprintf(x.terrain, sizeof x.terrain, "%s", s->terrains[t]);
+          x.planner = kind;
+          x.no_seed = mcds && s->planner_no_seed[p];
+          x.uct_choice = kind == MCP_PLANNER_UCT ? s->planner_uct_choice[p] : 0;
+          x.reroot = kind == MCP_PLANNER_UCT && s->planner_reroot[p];
+          x.noise_tree = mcds && s->planner_noise_tree[p];
+          x.noise = s->noises[z];
+          x.duration = s->duration;
+          x.model_error = vals[AX_ME][at[AX_ME]];
+          if (s->world_model) snprintf(x.world_model, sizeof x.world_model, "%s",
+                                       s->world_model_label);
+          if (!blind) {
+            x.horizon = vals[AX_H][at[AX_H]];
+            x.budget = vals[AX_B][at[AX_B]];
+            double cp = vals[AX_CP][at[AX_CP]];
+            x.cp = isnan(cp) ? def.cp : cp;
+            x.noise_samples = (int)vals[AX_K][at[AX_K]];
+            x.fall_tau = vals[AX_TAU][at[AX_TAU]];
+            x.preset = (int)vals[AX_PRESET][at[AX_PRESET]];
+            x.terrain_error = vals[AX_TE][at[AX_TE]];
+            x.terrain_fresh = x.terrain_error > 0 && s->terrain_fresh;
+            x.state_error_pos = vals[AX_SP][at[AX_SP]];
+            x.state_error_vel = vals[AX_SV][at[AX_SV]];
+            x.ground_fix = (int)vals[AX_GF][at[AX_GF]];
+          }
+          if (mcds) {
+            x.dgen = (mcp_dgen_kind)(int)vals[AX_G][at[AX_G]];
+            x.reuse = (int)vals[AX_U][at[AX_U]];
+          }
+          int keep = !(x.reroot && x.noise_samples); /* see uct.c */
+          if (keep && x.preset == MCP_PRESET_ROBOT) expand_preset(s, &x);
+          /* A value repeated in a list would run twice under one key. */
+          for (long j = 0; keep && j < n; j++)
+            if (mcp_exp_config_eq(&c[j], &x)) keep = 0;
+          if (keep) c[n++] = x;
+          /* The next combination: the last axis turns fastest. */
+          int a = AX__N - 1;
+          while (a >= 0 && ++at[a] == len[a]) at[a--] = 0;
+          if (a < 0) break;
+        }
       }
   *out = c;
   return n;

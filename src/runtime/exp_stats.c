@@ -59,6 +59,7 @@ long mcp_exp_summarize(const mcp_exp_rows *rows, mcp_exp_summary **out) {
       q->n++;
       sim += r->sim_mean;
       wall += r->wall_ms_mean;
+      if (r->cause >= 0 && r->cause < MCP_EXP_CAUSE__COUNT) q->causes[r->cause]++;
       if (r->success) {
         q->successes++;
         q->n_vel++;
@@ -94,11 +95,12 @@ long mcp_exp_summarize(const mcp_exp_rows *rows, mcp_exp_summary **out) {
 /* The configuration's label (planner, generator, reuse), K when the
  * plans were scored under noise samples and tau with a fall discount. */
 static const char *label(char *buf, size_t n, const mcp_exp_summary *q) {
-  char lab[48], k[16] = "", t[24] = "";
+  char lab[48], k[16] = "", t[24] = "", e[160];
   const char *base = mcp_exp_config_label(&q->cfg, lab, sizeof lab);
   if (q->cfg.noise_samples > 0) snprintf(k, sizeof k, " K=%d", q->cfg.noise_samples);
   if (q->cfg.fall_tau > 0) snprintf(t, sizeof t, " tau=%g", q->cfg.fall_tau);
-  snprintf(buf, n, "%s%s%s", base, k, t);
+  mcp_exp_config_errors(&q->cfg, e, sizeof e);
+  snprintf(buf, n, "%s%s%s%s", base, k, t, e);
   return buf;
 }
 
@@ -114,7 +116,7 @@ void mcp_exp_summary_print(FILE *f, const mcp_exp_summary *s, long n) {
           "n", "success [95% CI]", "vel. err m/s [95% CI]", "sim s/cyc");
   for (long k = 0; k < n; k++) {
     const mcp_exp_summary *q = &s[k];
-    char h[16], b[16], cp[16], vel[48], name[48];
+    char h[16], b[16], cp[16], vel[48], name[224];
     param(h, sizeof h, q, q->cfg.horizon);
     param(b, sizeof b, q, q->cfg.budget);
     param(cp, sizeof cp, q, q->cfg.cp);
@@ -143,7 +145,9 @@ static void csv_num(FILE *f, double v) {
 void mcp_exp_summary_csv(FILE *f, const mcp_exp_summary *s, long n) {
   fputs("domain,terrain,planner,horizon,budget,noise,cp,duration,n,"
         "successes,success_rate,success_lo,success_hi,n_vel,vel_err_mean,"
-        "vel_err_lo,vel_err_hi,sim_s_mean,wall_ms_mean,noise_samples,fall_tau\n",
+        "vel_err_lo,vel_err_hi,sim_s_mean,wall_ms_mean,noise_samples,fall_tau,"
+        "preset,terrain_error,terrain_fresh,state_error_pos,state_error_vel,model_error,"
+        "world_model,ground_fix,falls,obstacle,short,unknown\n",
         f);
   for (long k = 0; k < n; k++) {
     const mcp_exp_summary *q = &s[k];
@@ -167,7 +171,16 @@ void mcp_exp_summary_csv(FILE *f, const mcp_exp_summary *s, long n) {
     csv_num(f, q->wall_ms_mean);
     fprintf(f, ",%d", q->cfg.noise_samples);
     csv_num(f, q->cfg.fall_tau);
-    fputc('\n', f);
+    const mcp_exp_config *c = &q->cfg;
+    fprintf(f, ",%s", mcp_exp_preset_name(c->preset));
+    csv_num(f, c->terrain_error);
+    fprintf(f, ",%d", c->terrain_fresh);
+    csv_num(f, c->state_error_pos);
+    csv_num(f, c->state_error_vel);
+    csv_num(f, c->model_error);
+    fprintf(f, ",%s,%d,%ld,%ld,%ld,%ld\n", c->world_model, c->ground_fix,
+            q->causes[MCP_EXP_CAUSE_FALL], q->causes[MCP_EXP_CAUSE_OBSTACLE],
+            q->causes[MCP_EXP_CAUSE_SHORT], q->causes[MCP_EXP_CAUSE_UNKNOWN]);
   }
 }
 
@@ -178,7 +191,7 @@ void mcp_exp_summary_md(FILE *f, const mcp_exp_summary *s, long n) {
         f);
   for (long k = 0; k < n; k++) {
     const mcp_exp_summary *q = &s[k];
-    char h[16], b[16], vel[64], name[48];
+    char h[16], b[16], vel[64], name[224];
     param(h, sizeof h, q, q->cfg.horizon);
     param(b, sizeof b, q, q->cfg.budget);
     if (q->n_vel > 1)

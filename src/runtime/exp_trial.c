@@ -26,6 +26,7 @@ void mcp_exp_trial_init(mcp_exp_trial *r, const mcp_exp_spec *s) {
 }
 
 void mcp_exp_trial_free(mcp_exp_trial *r) {
+  mcp_view_free(r->view);
   mcp_world_free(r->world);
   free(r->pbuf);
   free(r->state);
@@ -55,14 +56,40 @@ static int prepare(mcp_exp_trial *r, const mcp_exp_config *c, uint64_t ts,
   /* Trials of one terrain are adjacent units: build its world once (a
    * terrain file's once for all). */
   const mtf_terrain *data = r->spec->terrain_data;
-  if (!r->world || strcmp(r->terrain, c->terrain) || (!data && r->terrain_seed != ts)) {
+  /* What the planner is told (version 5's columns); the truth may be
+   * another MJCF. */
+  o->view.err.terrain = c->terrain_error;
+  o->view.err.terrain_fresh = c->terrain_fresh;
+  o->view.err.state_pos = c->state_error_pos;
+  o->view.err.state_vel = c->state_error_vel;
+  o->view.err.model = c->model_error;
+  o->view.err.world_model = r->spec->world_model;
+  o->view.ground_fix = c->ground_fix;
+  o->seed = seed;
+  mcp_opts_resolve_seeds(o);
+  mcp_world_cfg truth_cfg = o->world;
+  if (r->spec->world_model) truth_cfg.model = r->spec->world_model;
+  /* A perturbed truth is this trial's own: open it anew. */
+  int fresh = c->model_error > 0 || r->perturbed;
+  mcp_view_free(r->view);
+  r->view = NULL;
+  if (fresh || !r->world || strcmp(r->terrain, c->terrain) ||
+      (!data && r->terrain_seed != ts)) {
     mcp_world_free(r->world);
-    r->world = mcp_world_create_on(&o->world, data, why, wn);
+    r->world = mcp_world_create_on(&truth_cfg, data, why, wn);
     if (!r->world) return MCP_ERR_CONFIG;
     snprintf(r->terrain, sizeof r->terrain, "%s", c->terrain);
     r->terrain_seed = ts;
+    r->perturbed = 0;
   }
-  const mcp_domain *dom = mcp_world_domain(r->world);
+  mcp_world *pworld = r->world;
+  if (mcp_view_needed(&o->view)) {
+    r->view = mcp_view_open(r->world, &o->world, data, &o->view, why, wn);
+    if (!r->view) return MCP_ERR_CONFIG;
+    r->perturbed = c->model_error > 0;
+    pworld = mcp_view_world(r->view);
+  }
+  const mcp_domain *dom = mcp_world_domain(pworld);
   mcp_planner_cfg_default(&o->planner, c->planner);
   if (c->planner != MCP_PLANNER_BLIND) {
     o->planner.horizon = c->horizon;
@@ -80,8 +107,11 @@ static int prepare(mcp_exp_trial *r, const mcp_exp_config *c, uint64_t ts,
   }
   o->episode.duration = c->duration;
   o->episode.noise = c->noise;
-  o->seed = seed;
   if (mcp_opts_resolve(o, dom, why, wn)) return MCP_ERR_CONFIG;
+  if (mcp_world_threads(pworld, o->planner.threads) != MCP_OK) {
+    snprintf(why, wn, "cannot make %d thread contexts", o->planner.threads);
+    return MCP_ERR_SIZE;
+  }
 
   size_t psize = mcp_planner_size(&o->planner, dom);
   if (!grow(&r->pbuf, &r->pcap, psize) ||
@@ -124,8 +154,8 @@ int mcp_exp_trial_run(mcp_exp_trial *r, const mcp_exp_config *c, long trial,
   int rc = prepare(r, c, row->terrain_seed, row->seed, &o, &p, why, wn);
   if (rc) return rc;
   mcp_episode_result res;
-  rc = mcp_episode_run(&o.episode, r->world, p, r->state, NULL, NULL, NULL,
-                       &res);
+  rc = r->view ? mcp_view_episode(&o.episode, r->view, p, r->state, NULL, NULL, NULL, &res)
+               : mcp_episode_run(&o.episode, r->world, p, r->state, NULL, NULL, NULL, &res);
   if (rc) {
     snprintf(why, wn, "trial %ld: episode failed: %s", trial,
              mcp_strerror(rc));
@@ -145,6 +175,9 @@ int mcp_exp_trial_run(mcp_exp_trial *r, const mcp_exp_config *c, long trial,
   row->rollouts_mean = res.rollouts_per_cycle_mean;
   row->wall_ms_mean = res.wall_ms_per_cycle_mean;
   row->wall_ms_max = res.wall_ms_per_cycle_max;
+  row->cause = res.success          ? MCP_EXP_CAUSE_NONE
+               : res.fell_at >= 0.0 ? MCP_EXP_CAUSE_FALL
+                                    : MCP_EXP_CAUSE_SHORT;
   return MCP_OK;
 }
 

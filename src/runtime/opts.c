@@ -434,6 +434,13 @@ typedef struct preset_row {
 static const preset_row robot_preset[] = {
     {"--dgen", "learned", 1}, {"--reuse", NULL, 1}, {"--fall-tau", "0.5", 0}, {NULL, NULL, 0}};
 
+int mcp_opts_mark_given(mcp_opts *o, const char *flag) {
+  const flag_def *d = flag_find(flag);
+  if (!d) return MCP_ERR_ARG;
+  o->given[d - flags] = 1;
+  return MCP_OK;
+}
+
 int mcp_opts_apply_preset(mcp_opts *o, char *err, size_t n) {
   if (o->preset != MCP_PRESET_ROBOT) return MCP_OK;
   for (const preset_row *r = robot_preset; r->flag; r++) {
