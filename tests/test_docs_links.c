@@ -41,7 +41,7 @@
  * and how many links of each kind it looked at. */
 typedef struct errs {
   int n;
-  char msg[MAX_ERRS][4 * MAX_PATH + 64];
+  char msg[MAX_ERRS][6 * MAX_PATH];
   int relative, anchors, external;
 } errs;
 
@@ -301,7 +301,7 @@ static void check_dest(const char *file, const char *text, int line,
   char *other = strcmp(target, file) ? tfile_read(target) : NULL;
   char *anchors = anchors_of(other ? other : text);
   if (!has_anchor(anchors, anchor)) {
-    char why[2 * MAX_PATH];
+    char why[2 * MAX_PATH + 64];
     snprintf(why, sizeof why, "no heading with anchor #%s in %s", anchor,
              target);
     add_err(e, file, line, dest, why);
