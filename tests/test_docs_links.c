@@ -16,6 +16,10 @@
  * GitHub names them: lower case, punctuation dropped, spaces to hyphens,
  * "-1", "-2" for repeated headings.
  *
+ * A last case asks the converse: every file under docs/figures/ and
+ * docs/img/ (the committed rows, figures and pictures) is linked from some
+ * page, so a result moved between pages cannot lose its CSV.
+ *
  * It runs from the repository root (tools/run-tests.sh does) and never
  * skips: without README.md it fails. A first case feeds the checker a
  * page with known good and broken links, so a checker that accepts
@@ -36,6 +40,7 @@
 #define MAX_PATH 1024
 #define MAX_DOCS 256
 #define MAX_ERRS 200
+#define MAX_TARGETS 1024
 
 /* What a run of the checker found: each broken link as "FILE:LINE: why",
  * and how many links of each kind it looked at. */
@@ -43,7 +48,23 @@ typedef struct errs {
   int n;
   char msg[MAX_ERRS][6 * MAX_PATH];
   int relative, anchors, external;
+  /* Every file or folder a link resolved to, once each. */
+  int n_targets;
+  char targets[MAX_TARGETS][MAX_PATH];
 } errs;
+
+static void add_target(errs *e, const char *path) {
+  for (int i = 0; i < e->n_targets; i++)
+    if (!strcmp(e->targets[i], path)) return;
+  assert_true(e->n_targets < MAX_TARGETS);
+  snprintf(e->targets[e->n_targets++], MAX_PATH, "%s", path);
+}
+
+static int is_target(const errs *e, const char *path) {
+  for (int i = 0; i < e->n_targets; i++)
+    if (!strcmp(e->targets[i], path)) return 1;
+  return 0;
+}
 
 static void add_err(errs *e, const char *file, int line, const char *dest,
                     const char *why) {
@@ -290,6 +311,7 @@ static void check_dest(const char *file, const char *text, int line,
       add_err(e, file, line, dest, why);
       return;
     }
+    add_target(e, target);
   }
   if (!*anchor) return;
   e->anchors++;
@@ -537,10 +559,51 @@ static void test_readme_and_docs_links(void **st) {
   assert_true(found.relative >= 150);
 }
 
+/* Every committed figure, CSV and picture under docs/figures/ and docs/img/
+ * is linked from some page: results moved between pages must keep the
+ * link to their rows and figures. */
+static void test_every_figure_is_linked(void **st) {
+  (void)st;
+  char *docs[MAX_DOCS];
+  int n = 0;
+  docs[n++] = strdup("README.md");
+  find_md("docs", docs, &n);
+  memset(&found, 0, sizeof found);
+  for (int i = 0; i < n; i++) {
+    char *text = tfile_read(docs[i]);
+    if (!text) fail_msg("%s: cannot be read", docs[i]);
+    check_text(docs[i], text, &found);
+    free(text);
+    free(docs[i]);
+  }
+  static const char *dirs[] = {"docs/figures", "docs/img"};
+  int files = 0, orphans = 0;
+  for (size_t d = 0; d < sizeof dirs / sizeof dirs[0]; d++) {
+    DIR *dir = opendir(dirs[d]);
+    if (!dir) fail_msg("%s: not found: run from the repository root", dirs[d]);
+    struct dirent *ent;
+    while ((ent = readdir(dir))) {
+      if (ent->d_name[0] == '.') continue;
+      char path[MAX_PATH];
+      snprintf(path, sizeof path, "%s/%s", dirs[d], ent->d_name);
+      files++;
+      if (!is_target(&found, path)) {
+        print_error("%s: no page links it\n", path);
+        orphans++;
+      }
+    }
+    closedir(dir);
+  }
+  print_message("%d files under docs/figures and docs/img\n", files);
+  if (orphans) fail_msg("%d files no page links (listed above)", orphans);
+  assert_true(files >= 20);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_checker_finds_each_break),
       cmocka_unit_test(test_readme_and_docs_links),
+      cmocka_unit_test(test_every_figure_is_linked),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
