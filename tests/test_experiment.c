@@ -82,6 +82,7 @@ static mcp_exp_row sample_row(long trial, int planner, double horizon,
   r.cfg.noise = 0.05;
   r.cfg.cp = 1.0 / 3.0;
   r.cfg.duration = 30;
+  r.cfg.noise_share = 0.1; /* the planner's default re-check share */
   r.trial = trial;
   mcp_exp_trial_seeds(1, trial, &r.terrain_seed, &r.seed);
   r.success = success;
@@ -115,7 +116,8 @@ static int rows_equal(const mcp_exp_row *a, const mcp_exp_row *b) {
  * code's table, so the two check each other). */
 static void as_version(const char *line, int v, char *out, size_t n) {
   static const int added[MCP_EXP_COLUMNS] = {1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1,
-                                             1, 1, 2, 2, 3, 4, 5, 5, 5, 5, 5, 5, 5, 5, 5, 1, 1};
+                                             1, 1, 2, 2, 3, 4, 5, 5, 5, 5, 5, 5, 5, 5, 5, 5, 5,
+                                             1, 1};
   size_t at = 0;
   const char *p = line;
   for (int c = 0; c < MCP_EXP_COLUMNS && *p; c++) {

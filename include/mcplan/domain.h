@@ -98,6 +98,16 @@ typedef struct mcp_domain {
   void *const *worker_ctx;
   int n_worker_ctx;
   int ctx_shared;
+
+  /* Sampled worlds (optional): contexts of the same domain on worlds drawn
+   * from an error model (another map, other parameters). Noise-aware
+   * scoring (mcp_planner_cfg.noise_samples) runs sample s of a cycle on
+   * sample_ctx[s % n_sample_ctx] instead of its thread's context, so a
+   * plan is scored under the worlds it may be in. They are only read
+   * (any thread may use any one) and the caller may rewrite them between
+   * cycles, never during one. */
+  void *const *sample_ctx;
+  int n_sample_ctx;
 } mcp_domain;
 
 #ifdef __cplusplus

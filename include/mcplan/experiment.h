@@ -71,6 +71,9 @@ typedef struct mcp_exp_config {
   double state_error_pos, state_error_vel, model_error;
   char world_model[MCP_EXP_NAME];
   int ground_fix;
+  int world_samples;  /* --world-samples K (0: none) */
+  double noise_share; /* the budget's share for noise re-checks (0.1; the
+                         blind walker's key keeps it 0.1 too) */
 } mcp_exp_config;
 
 /* Why a trial ended (the results file's cause column). */
@@ -112,7 +115,7 @@ typedef struct mcp_exp_row {
  * fall_tau) reads with their defaults (uniform, 0, 0, 0), and --resume
  * rewrites it in this version first. */
 #define MCP_EXP_VERSION 5
-#define MCP_EXP_COLUMNS 34
+#define MCP_EXP_COLUMNS 36
 #define MCP_EXP_COLUMNS_V4 25
 #define MCP_EXP_COLUMNS_V3 24
 #define MCP_EXP_COLUMNS_V2 23
@@ -257,6 +260,9 @@ typedef struct mcp_exp_spec {
   double terrain_errors[MCP_EXP_MAX_LIST], state_pos[MCP_EXP_MAX_LIST];
   double state_vel[MCP_EXP_MAX_LIST], model_errors[MCP_EXP_MAX_LIST];
   int ground_fixes[2];
+  int n_world_samples, world_samples[MCP_EXP_MAX_LIST];
+  int n_noise_shares;
+  double noise_shares[MCP_EXP_MAX_LIST];
   int terrain_fresh; /* --terrain-error-fresh for every terrain error */
   unsigned given;    /* the axes given explicitly: 1 << MCP_EXP_GIVEN_* */
   long trials;
@@ -275,7 +281,8 @@ typedef struct mcp_exp_spec {
 } mcp_exp_spec;
 
 enum { MCP_EXP_GIVEN_DGEN, MCP_EXP_GIVEN_REUSE, MCP_EXP_GIVEN_FALL_TAU,
-       MCP_EXP_GIVEN_GROUND_FIX, MCP_EXP_GIVEN__COUNT };
+       MCP_EXP_GIVEN_GROUND_FIX, MCP_EXP_GIVEN_WORLD_SAMPLES, MCP_EXP_GIVEN_NOISE_SHARE,
+       MCP_EXP_GIVEN__COUNT };
 
 /* Defaults: biped2d on its default terrain, blind, horizon 3, budget 30,
  * noise 0, the planner's cp, 10 trials, seed 1, 30 s, shard 0/1, 1 job. */

@@ -307,6 +307,12 @@ typedef struct mcp_view_cfg {
                      corrected each cycle: the platform's top to the foot's
                      estimated height, a mapped gap's edge out to the foot
                      (biped2d; --ground-fix) */
+  double edge_margin; /* m: the planner's map has every edge that borders a
+                         gap moved this far inward (--edge-margin; 0) */
+  int world_samples; /* K worlds drawn each cycle from the error model around
+                        the planner's map (and, with a model error, K
+                        parameter draws), on which the planner's K noise
+                        samples score plans (--world-samples; 0 = none) */
   int diagnose;   /* measure each cycle: the planner's one-cycle prediction
                      against the world, and the stance feet's start inside
                      or above the planner's ground (costs a cycle of

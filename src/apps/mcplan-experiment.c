@@ -51,6 +51,9 @@ static void usage(FILE *f) {
       "  --model-error LIST  the world's parameters scaled by U[1-F, 1+F] (0)\n"
       "  --ground-fix LIST   0,1: the map under the feet on the ground corrected (0)\n"
       "  --world-model FILE  cassie: the world's MJCF (rows name it by its file)\n"
+      "  --world-samples LIST  robust: re-check plans on K worlds drawn each cycle\n"
+      "                      from the error model (0)\n"
+      "  --noise-share LIST  the budget's share for those re-checks (0.1)\n"
       "run:\n"
       "  --domain NAME       biped2d|cassie (biped2d)\n"
       "  --model FILE        cassie MJCF\n"
@@ -269,7 +272,8 @@ int main(int argc, char **argv) {
         "--trials", "--out", "-j", "--jobs", "--shard", "--summary",
         "--summary-md", "--merge", "--report", "--noise-samples", "--dgen",
         "--reuse", "--fall-tau", "--preset", "--terrain-error", "--state-error-pos",
-        "--state-error-vel", "--model-error", "--ground-fix", "--world-model", NULL};
+        "--state-error-vel", "--model-error", "--ground-fix", "--world-model", "--world-samples",
+        "--noise-share", NULL};
     int mine = 0;
     for (int k = 0; own[k]; k++) mine |= !strcmp(f, own[k]);
     if (!mine) {
@@ -374,6 +378,21 @@ int main(int argc, char **argv) {
       }
       if (preset) s.n_presets = n;
       else s.n_ground_fixes = n, s.given |= 1u << MCP_EXP_GIVEN_GROUND_FIX;
+    } else if (!strcmp(f, "--world-samples")) {
+      double ks[MCP_EXP_MAX_LIST];
+      if (num_list(v, f, 0, MCP_MAX_SAMPLES, "sample counts in [0, 32]", ks,
+                   &s.n_world_samples))
+        return 2;
+      for (int k = 0; k < s.n_world_samples; k++) {
+        if (ks[k] != (double)(int)ks[k])
+          return fail("--world-samples: not a whole number:", v);
+        s.world_samples[k] = (int)ks[k];
+      }
+      s.given |= 1u << MCP_EXP_GIVEN_WORLD_SAMPLES;
+    } else if (!strcmp(f, "--noise-share")) {
+      if (num_list(v, f, 0.01, 0.99, "a share of the budget", s.noise_shares, &s.n_noise_shares))
+        return 2;
+      s.given |= 1u << MCP_EXP_GIVEN_NOISE_SHARE;
     } else if (!strcmp(f, "--terrain-error")) {
       if (num_list(v, f, 0, 1, "metres", s.terrain_errors, &s.n_terrain_errors)) return 2;
     } else if (!strcmp(f, "--state-error-pos")) {

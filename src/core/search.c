@@ -18,7 +18,13 @@
  * sample that fell stays fallen and costs nothing more. The node's own
  * features are the samples' mean, terminal when every sample is; what
  * the budget is charged is the sum. */
-static void noisy_segment(mcp_planner *p, void *ctx, mcp_job *j, int k,
+/* The context sample s runs on: a sampled world's when the domain has
+ * them (mcp_domain.sample_ctx), else the thread's own. */
+static void *sample_ctx(const mcp_domain *dom, void *ctx, int s) {
+  return dom->n_sample_ctx > 0 ? dom->sample_ctx[s % dom->n_sample_ctx] : ctx;
+}
+
+static void noisy_segment(mcp_planner *p, void *thread_ctx, mcp_job *j, int k,
                           int parent, mcp_node *cn) {
   const mcp_domain *dom = p->dom;
   int child = j->slot[k];
@@ -37,6 +43,7 @@ static void noisy_segment(mcp_planner *p, void *ctx, mcp_job *j, int k,
     }
     mcp_features f;
     memset(&f, 0, sizeof f);
+    void *ctx = sample_ctx(dom, thread_ctx, s);
     dom->perturb(ctx, st, p->xi + ((size_t)s * (size_t)p->depth_max + (size_t)d) *
                                       (size_t)p->n_noise);
     if (dom->advance(ctx, st, j->acts[k], g, &f) != MCP_OK) {
@@ -187,9 +194,10 @@ static void keep_candidate(mcp_planner *p, int leaf, double r, const mcp_feature
 
 /* Sample i's rollout of the plan being re-checked, from the prediction
  * (a task of the workers: it touches only its own scratch). */
-static void check_task(void *arg, int i, void *ctx) {
+static void check_task(void *arg, int i, void *thread_ctx) {
   mcp_planner *p = arg;
   const mcp_domain *dom = p->dom;
+  void *ctx = sample_ctx(dom, thread_ctx, i);
   void *s = p->chk_state + (size_t)i * ((dom->state_size + 15u) & ~(size_t)15u);
   mcp_features *f = &p->chk_f[i];
   memcpy(s, p->pred, dom->state_size);

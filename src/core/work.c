@@ -75,6 +75,11 @@ static int plan_layout(const mcp_planner_ops *ops, const mcp_planner_cfg *cfg,
   int k_all = cfg->noise_samples;
   lo->samples = cfg->noise_tree ? k_all : 0;
   lo->checks = cfg->noise_tree ? 0 : k_all;
+  if (dom->n_sample_ctx < 0 || (dom->n_sample_ctx > 0 && !dom->sample_ctx))
+    BAD("sample_ctx: %d sampled worlds without their contexts", dom->n_sample_ctx);
+  if (dom->n_sample_ctx > 0 && lo->threads > 1 && !dom->ctx_shared)
+    BAD("threads %d: sampled worlds are shared by the threads, and the %s domain's "
+        "contexts cannot be", lo->threads, dom->name ? dom->name : "?");
   if (k_all > 0 && (!dom->perturb || dom->n_noise < 1 || dom->n_noise > MCP_MAX_NOISE))
     BAD("noise_samples %d: the %s domain has no noise model (perturb, n_noise 1 to %d)",
         k_all, dom->name ? dom->name : "?", MCP_MAX_NOISE);

@@ -100,8 +100,8 @@ static void expand_preset(const mcp_exp_spec *s, mcp_exp_config *x) {
   mcp_opts_default(&o);
   o.planner.kind = x->planner;
   o.preset = MCP_PRESET_ROBOT;
-  static const char *const flag[MCP_EXP_GIVEN__COUNT] = {"--dgen", "--reuse", "--fall-tau",
-                                                          "--ground-fix"};
+  static const char *const flag[MCP_EXP_GIVEN__COUNT] = {
+      "--dgen", "--reuse", "--fall-tau", "--ground-fix", "--world-samples", "--noise-share"};
   for (int k = 0; k < MCP_EXP_GIVEN__COUNT; k++)
     if (s->given & (1u << k)) mcp_opts_mark_given(&o, flag[k]);
   char why[128];
@@ -112,6 +112,10 @@ static void expand_preset(const mcp_exp_spec *s, mcp_exp_config *x) {
     x->reuse = o.planner.reuse;
   if (!(s->given & (1u << MCP_EXP_GIVEN_FALL_TAU))) x->fall_tau = o.planner.reward.fall_tau;
   if (!(s->given & (1u << MCP_EXP_GIVEN_GROUND_FIX))) x->ground_fix = o.view.ground_fix;
+  if (!(s->given & (1u << MCP_EXP_GIVEN_WORLD_SAMPLES)) && x->terrain_error > 0)
+    x->world_samples = o.view.world_samples;
+  if (!(s->given & (1u << MCP_EXP_GIVEN_NOISE_SHARE)) && (x->world_samples || x->noise_samples))
+    x->noise_share = o.planner.noise_share;
 }
 
 long mcp_exp_spec_configs(const mcp_exp_spec *s, mcp_exp_config **out,
@@ -214,11 +218,12 @@ long mcp_exp_spec_configs(const mcp_exp_spec *s, mcp_exp_config **out,
    * run it once, at the key's 0). */
   enum { ALL, PLANNED, MCDS_ONLY };
   enum { AX_H, AX_B, AX_CP, AX_K, AX_G, AX_U, AX_TAU, AX_PRESET, AX_TE, AX_SP, AX_SV, AX_ME,
-         AX_GF, AX__N };
+         AX_GF, AX_WS, AX_NS, AX__N };
   double vals[AX__N][MCP_EXP_MAX_LIST];
   int nv[AX__N];
-  static const int scope[AX__N] = {PLANNED, PLANNED, PLANNED, PLANNED, MCDS_ONLY, MCDS_ONLY,
-                                   PLANNED, PLANNED, PLANNED, PLANNED, PLANNED, ALL, PLANNED};
+  static const int scope[AX__N] = {PLANNED, PLANNED, PLANNED, PLANNED, MCDS_ONLY,
+                                   MCDS_ONLY, PLANNED, PLANNED, PLANNED, PLANNED,
+                                   PLANNED, ALL, PLANNED, PLANNED, PLANNED};
   const struct {
     int n;
     const double *d;
@@ -236,7 +241,9 @@ long mcp_exp_spec_configs(const mcp_exp_spec *s, mcp_exp_config **out,
                   {s->n_state_pos, s->state_pos, NULL, 0},
                   {s->n_state_vel, s->state_vel, NULL, 0},
                   {s->n_model_errors, s->model_errors, NULL, 0},
-                  {s->n_ground_fixes, NULL, s->ground_fixes, 0}};
+                  {s->n_ground_fixes, NULL, s->ground_fixes, 0},
+                  {s->n_world_samples, NULL, s->world_samples, 0},
+                  {s->n_noise_shares, s->noise_shares, NULL, 0.1}};
   size_t cap = (size_t)s->n_terrains * (size_t)s->n_noises * (size_t)s->n_planners;
   for (int a = 0; a < AX__N; a++) {
     nv[a] = src[a].n ? src[a].n : 1;
@@ -292,6 +299,10 @@ long mcp_exp_spec_configs(const mcp_exp_spec *s, mcp_exp_config **out,
             x.state_error_pos = vals[AX_SP][at[AX_SP]];
             x.state_error_vel = vals[AX_SV][at[AX_SV]];
             x.ground_fix = (int)vals[AX_GF][at[AX_GF]];
+            x.world_samples = (int)vals[AX_WS][at[AX_WS]];
+            x.noise_share = vals[AX_NS][at[AX_NS]];
+          } else {
+            x.noise_share = 0.1;
           }
           if (mcds) {
             x.dgen = (mcp_dgen_kind)(int)vals[AX_G][at[AX_G]];

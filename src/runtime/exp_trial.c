@@ -65,6 +65,7 @@ static int prepare(mcp_exp_trial *r, const mcp_exp_config *c, uint64_t ts,
   o->view.err.model = c->model_error;
   o->view.err.world_model = r->spec->world_model;
   o->view.ground_fix = c->ground_fix;
+  o->view.world_samples = c->world_samples;
   o->seed = seed;
   mcp_opts_resolve_seeds(o);
   mcp_world_cfg truth_cfg = o->world;
@@ -103,6 +104,8 @@ static int prepare(mcp_exp_trial *r, const mcp_exp_config *c, uint64_t ts,
     o->planner.dgen_kind = c->dgen;
     o->planner.reuse = c->reuse;
     o->planner.reward.fall_tau = c->fall_tau;
+    /* A configuration made by hand may leave it 0: the planner's default. */
+    if (c->noise_share > 0) o->planner.noise_share = c->noise_share;
     o->dgen_model = r->spec->dgen_model;
   }
   o->episode.duration = c->duration;

@@ -211,6 +211,13 @@ static const flag_def flags[] = {
     {"--ground-fix", NULL, F_BOOL, AT(view.ground_fix), 0, 0, 0, NULL, NULL, NULL, 0, NULL,
      NULL, "robust: each cycle the planner's map under the feet\n"
            "the robot feels on the ground is set to their height (biped2d)"},
+    {"--edge-margin", "M", F_REAL, AT(view.edge_margin), 0, 0.2, 0, "metres", NULL, NULL, 0,
+     NULL, NULL, "robust: the planner's map with every gap's edges moved\n"
+                 "M inward, so footholds keep M from them (biped2d)"},
+    {"--world-samples", "K", F_WHOLE, AT(view.world_samples), 0, MCP_MAX_SAMPLES, 0,
+     "a sample count", NULL, NULL, 0, NULL, NULL,
+     "robust: plans re-checked on K worlds drawn each cycle\n"
+     "from the error model (--noise-samples at least K)"},
     {"--diagnose", NULL, F_BOOL, AT(view.diagnose), 0, 0, 0, NULL, NULL, NULL, 0, NULL, NULL,
      "measure the planner's one-cycle prediction error and\n"
      "where its stance feet start against its ground (--json)"},
@@ -517,6 +524,9 @@ int mcp_opts_resolve(mcp_opts *o, const mcp_domain *dom, char *err,
   o->planner.blind_action = a;
   o->episode.first_action = a;
   mcp_opts_resolve_seeds(o);
+  /* Sampled worlds are scored by the noise samples: at least one each. */
+  if (o->view.world_samples > o->planner.noise_samples)
+    o->planner.noise_samples = o->view.world_samples;
   /* The planner's noise model defaults to the world's. */
   o->planner.plan_noise = o->plan_noise_set ? o->plan_noise : o->episode.noise;
   return 0;

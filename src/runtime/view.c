@@ -21,7 +21,13 @@
 
 /* Error streams of a view's seed: each error draws from its own, so adding
  * one error leaves the others' draws as they were. */
-enum { STREAM_TERRAIN = 1, STREAM_STATE = 2, STREAM_MODEL = 3 };
+enum { STREAM_TERRAIN = 1, STREAM_STATE = 2, STREAM_MODEL = 3, STREAM_SAMPLES = 4 };
+
+/* --ground-fix: how deep a loaded foot rests in the planner's ground (m;
+ * biped2d's 30.8 kg on its 2e5 N/m contact), and how far off the map must
+ * be before it is corrected (m). */
+#define GROUND_REST_DEPTH 0.0015
+#define GROUND_DEADBAND 0.003
 
 struct mcp_view {
   mcp_view_cfg cfg;
@@ -33,15 +39,30 @@ struct mcp_view {
   void *pstate;                /* the planner's state of the cycle */
   void *pred;                  /* diagnose: the planner's prediction */
   int have_pred, map_dirty;
+  /* Platforms a foot has stood on (ground fix): their height is known, so
+   * sampled worlds keep it. */
+  unsigned char known[MTF_MAX_PLATFORMS];
+  double fix_limit; /* ground fix: a map off by more is not the foot's top */
+  /* --world-samples: worlds drawn from the error model around what the
+   * planner is told, for noise-aware scoring (mcp_domain.sample_ctx). */
+  int n_samples;
+  mcp_world *sample[MCP_MAX_SAMPLES];
+  void *sample_ctx[MCP_MAX_SAMPLES];
+  mtf_terrain scratch, planned; /* a sample's map; the map with margins */
+  mcp_rng rng_samples;
   mcp_view_stats st;
   double sum_x2, sum_z2, sum_p2, sum_v2, sum_gap;
   int n_gap;
 };
 
+static void with_margin(const mtf_terrain *in, double m, const mcp_obs *so, const int *stance,
+                        mtf_terrain *out);
+
 int mcp_view_needed(const mcp_view_cfg *c) {
   const mcp_error_cfg *e = &c->err;
   return e->terrain > 0 || e->state_pos > 0 || e->state_vel > 0 || e->model > 0 ||
-         (e->world_model && *e->world_model) || c->ground_fix || c->diagnose;
+         (e->world_model && *e->world_model) || c->ground_fix || c->diagnose ||
+         c->world_samples > 0 || c->edge_margin > 0;
 }
 
 static int bad_cfg(const mcp_view_cfg *c, char *why, size_t n) {
@@ -67,6 +88,7 @@ mcp_view *mcp_view_open(mcp_world *truth, const mcp_world_cfg *planner,
   }
   v->cfg = *cfg;
   v->truth = truth;
+  v->fix_limit = fmax(0.01, 4.0 * cfg->err.terrain);
   mcp_rng_seed(&v->rng_terrain, mcp_rng_derive(cfg->seed, STREAM_TERRAIN));
   mcp_rng_seed(&v->rng_state, mcp_rng_derive(cfg->seed, STREAM_STATE));
   const mcp_error_cfg *e = &cfg->err;
@@ -82,7 +104,7 @@ mcp_view *mcp_view_open(mcp_world *truth, const mcp_world_cfg *planner,
     }
   }
   /* The planner's map: the truth's as a robot measured it, or the same. */
-  if (e->terrain > 0 || cfg->ground_fix) {
+  if (e->terrain > 0 || cfg->ground_fix || cfg->edge_margin > 0) {
     rc = mcp_world_terrain_data(truth, &v->truth_map);
     if (rc) {
       snprintf(why, n, "--terrain-error: the world's terrain as data: %s", mcp_strerror(rc));
@@ -90,7 +112,9 @@ mcp_view *mcp_view_open(mcp_world *truth, const mcp_world_cfg *planner,
     }
     v->seen = v->truth_map;
     if (e->terrain > 0 && (rc = mtf_jitter(&v->seen, e->terrain, &v->rng_terrain))) goto fail;
-    v->model = mcp_world_create_on(planner, &v->seen, reason, sizeof reason);
+    v->planned = v->seen;
+    if (cfg->edge_margin > 0) with_margin(&v->seen, cfg->edge_margin, NULL, NULL, &v->planned);
+    v->model = mcp_world_create_on(planner, &v->planned, reason, sizeof reason);
   } else {
     v->model = mcp_world_create_on(planner, given, reason, sizeof reason);
   }
@@ -122,6 +146,39 @@ mcp_view *mcp_view_open(mcp_world *truth, const mcp_world_cfg *planner,
     snprintf(why, n, "--ground-fix: %s has no platforms to correct in place", dm->name);
     goto fail;
   }
+  if (cfg->world_samples < 0 || cfg->world_samples > MCP_MAX_SAMPLES) {
+    snprintf(why, n, "--world-samples %d: 0 to %d", cfg->world_samples, MCP_MAX_SAMPLES);
+    goto fail;
+  }
+  if (cfg->world_samples > 0) {
+    /* Each sampled world: the planner's map as it might truly be (the
+     * measured one with the error model's error again) and, with a model
+     * error, parameters drawn as the truth's were. */
+    mcp_rng_seed(&v->rng_samples, mcp_rng_derive(cfg->seed, STREAM_SAMPLES));
+    if (e->terrain > 0 && !v->model->set_terrain) {
+      snprintf(why, n, "--world-samples: %s cannot take a map in place", dm->name);
+      goto fail;
+    }
+    int has_map = e->terrain > 0 || cfg->ground_fix || cfg->edge_margin > 0;
+    for (int k = 0; k < cfg->world_samples; k++) {
+      v->sample[k] = mcp_world_create_on(planner, has_map ? &v->planned : given, reason,
+                                         sizeof reason);
+      if (!v->sample[k]) {
+        snprintf(why, n, "--world-samples: %s", reason);
+        goto fail;
+      }
+      if (e->model > 0 &&
+          (rc = mcp_world_perturb(v->sample[k], e->model, mcp_rng_next(&v->rng_samples),
+                                  reason, sizeof reason))) {
+        snprintf(why, n, "--world-samples: %s", reason);
+        goto fail;
+      }
+      v->sample_ctx[k] = mcp_world_domain(v->sample[k])->ctx;
+    }
+    v->n_samples = cfg->world_samples;
+    v->model->dom.sample_ctx = v->sample_ctx;
+    v->model->dom.n_sample_ctx = v->n_samples;
+  }
   v->pstate = aligned_alloc(64, (dm->state_size + 63) / 64 * 64);
   v->pred = aligned_alloc(64, (dm->state_size + 63) / 64 * 64);
   if (!v->pstate || !v->pred) {
@@ -137,6 +194,7 @@ fail:
 
 void mcp_view_free(mcp_view *v) {
   if (!v) return;
+  for (int k = 0; k < MCP_MAX_SAMPLES; k++) mcp_world_free(v->sample[k]);
   mcp_world_free(v->model);
   free(v->pstate);
   free(v->pred);
@@ -195,13 +253,46 @@ static int fix_ground(mcp_view *v, const mcp_obs *truth_obs, const mcp_obs *seen
       v->st.edge_fixes++;
       changed = 1;
     }
-    if (at >= 0 && m->platform[at].z != z) {
-      m->platform[at].z = z;
+    /* A loaded foot rests a little inside the ground (biped2d: its
+     * weight on the contact spring, about 1.5 mm): the top goes that far
+     * above the foot, and only when the map is off by more than the
+     * deadband, so an exact map stays as it is. */
+    if (at >= 0) v->known[at] = 1;
+    /* A foot far off the top is on an edge's side, not standing on it. */
+    double off = fabs(m->platform[at < 0 ? 0 : at].z - (z + GROUND_REST_DEPTH));
+    if (at >= 0 && off > GROUND_DEADBAND && off < v->fix_limit) {
+      m->platform[at].z = z + GROUND_REST_DEPTH;
       v->st.height_fixes++;
       changed = 1;
     }
   }
   return changed;
+}
+
+/* --edge-margin: the planner's map with every edge that borders a gap
+ * moved M inward (a step's shared edge stays), so plans keep their
+ * footholds M from where the map says an edge is; a platform keeps at
+ * least 2 cm, and an edge never moves past a foot the robot stands on. */
+static void with_margin(const mtf_terrain *in, double m, const mcp_obs *so, const int *stance,
+                        mtf_terrain *out) {
+  *out = *in;
+  for (int i = 0; i < out->n_platforms; i++) {
+    mtf_platform *p = &out->platform[i];
+    const mtf_platform *q = &in->platform[i];
+    int gap_before = i > 0 && in->platform[i - 1].x1 < q->x0;
+    int gap_after = i + 1 < in->n_platforms && in->platform[i + 1].x0 > q->x1;
+    double cut = fmin(m, 0.5 * (q->x1 - q->x0 - 0.02));
+    if (cut <= 0) continue;
+    double x0 = gap_before ? q->x0 + cut : q->x0, x1 = gap_after ? q->x1 - cut : q->x1;
+    for (int f = 0; so && f < 2; f++) {
+      if (!stance[f]) continue;
+      double fx = so->foot[f][0];
+      if (fx >= q->x0 && fx < x0) x0 = fmax(q->x0, fx - 0.02);
+      if (fx <= q->x1 && fx > x1) x1 = fmin(q->x1, fx + 0.02);
+    }
+    p->x0 = x0;
+    p->x1 = x1;
+  }
 }
 
 /* Make the planner's state of this cycle from the truth's `state`. */
@@ -236,18 +327,49 @@ static int tell(mcp_view *v, const void *state) {
       return MCP_OK;
     }
   }
-  if (v->cfg.ground_fix) {
-    const mcp_domain *dt = mcp_world_domain(v->truth);
-    mcp_obs to, so;
-    dt->observe(dt->ctx, state, &to);
-    dm->observe(dm->ctx, v->pstate, &so);
-    if (fix_ground(v, &to, &so)) v->map_dirty = 1;
-  }
-  if (v->map_dirty) {
-    int rc = mcp_world_set_terrain(v->model, &v->seen, why, sizeof why);
+  const mcp_domain *dt = mcp_world_domain(v->truth);
+  mcp_obs to, so;
+  dt->observe(dt->ctx, state, &to);
+  dm->observe(dm->ctx, v->pstate, &so);
+  if (v->cfg.ground_fix && fix_ground(v, &to, &so)) v->map_dirty = 1;
+  double m = v->cfg.edge_margin;
+  if (v->map_dirty || m > 0) {
+    const mtf_terrain *plan = &v->seen;
+    if (m > 0) {
+      with_margin(&v->seen, m, &so, to.contact, &v->planned);
+      plan = &v->planned;
+    }
+    int rc = mcp_world_set_terrain(v->model, plan, why, sizeof why);
     if (rc) return rc;
     v->map_dirty = 0;
   }
+  /* The sampled worlds, drawn anew each cycle around the planner's map;
+   * what the feet have measured stays: the height of a platform stood on,
+   * and the ground under a foot on it now. */
+  if (e->terrain > 0)
+    for (int k = 0; k < v->n_samples; k++) {
+      v->scratch = v->seen;
+      int rc = mtf_jitter(&v->scratch, e->terrain, &v->rng_samples);
+      for (int i = 0; !rc && i < v->scratch.n_platforms; i++) {
+        mtf_platform *p = &v->scratch.platform[i];
+        const mtf_platform *q = &v->seen.platform[i];
+        if (v->known[i]) p->z = q->z;
+        for (int f = 0; f < 2; f++) {
+          double fx = so.foot[f][0];
+          if (!to.contact[f] || fx < q->x0 || fx > q->x1) continue;
+          p->z = q->z;
+          if (fx < p->x0) p->x0 = fx - 0.02 > q->x0 ? fx - 0.02 : q->x0;
+          if (fx > p->x1) p->x1 = fx + 0.02 < q->x1 ? fx + 0.02 : q->x1;
+        }
+      }
+      if (!rc) rc = mtf_check(&v->scratch, why, sizeof why);
+      if (!rc && m > 0) {
+        v->planned = v->scratch;
+        with_margin(&v->planned, m, &so, to.contact, &v->scratch);
+      }
+      if (!rc) rc = mcp_world_set_terrain(v->sample[k], &v->scratch, why, sizeof why);
+      if (rc) return rc;
+    }
   return MCP_OK;
 }
 
