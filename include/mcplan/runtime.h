@@ -307,6 +307,9 @@ typedef struct mcp_view_cfg {
                      corrected each cycle: the platform's top to the foot's
                      estimated height, a mapped gap's edge out to the foot
                      (biped2d; --ground-fix) */
+  int map_fusion;     /* with a map re-measured every cycle: the planner's map
+                         is the mean of every measurement so far, as a
+                         robot's map fusion would keep it (--map-fusion) */
   double edge_margin; /* m: the planner's map has every edge that borders a
                          gap moved this far inward (--edge-margin; 0) */
   int world_samples; /* K worlds drawn each cycle from the error model around

@@ -211,6 +211,9 @@ static const flag_def flags[] = {
     {"--ground-fix", NULL, F_BOOL, AT(view.ground_fix), 0, 0, 0, NULL, NULL, NULL, 0, NULL,
      NULL, "robust: each cycle the planner's map under the feet\n"
            "the robot feels on the ground is set to their height (biped2d)"},
+    {"--map-fusion", NULL, F_BOOL, AT(view.map_fusion), 0, 0, 0, NULL, NULL, NULL, 0, NULL,
+     NULL, "robust: with --terrain-error-fresh, the planner's map is\n"
+           "the mean of every map measured so far"},
     {"--edge-margin", "M", F_REAL, AT(view.edge_margin), 0, 0.2, 0, "metres", NULL, NULL, 0,
      NULL, NULL, "robust: the planner's map with every gap's edges moved\n"
                  "M inward, so footholds keep M from them (biped2d)"},

@@ -42,6 +42,10 @@ struct mcp_view {
   /* Platforms a foot has stood on (ground fix): their height is known, so
    * sampled worlds keep it. */
   unsigned char known[MTF_MAX_PLATFORMS];
+  double known_z[MTF_MAX_PLATFORMS];
+  /* --map-fusion: the sums of every map measured so far, and their count. */
+  double sum[MTF_MAX_PLATFORMS][3];
+  long n_fused;
   double fix_limit; /* ground fix: a map off by more is not the foot's top */
   /* --world-samples: worlds drawn from the error model around what the
    * planner is told, for noise-aware scoring (mcp_domain.sample_ctx). */
@@ -136,6 +140,11 @@ mcp_view *mcp_view_open(mcp_world *truth, const mcp_world_cfg *planner,
   }
   if ((e->state_pos > 0 || e->state_vel > 0) && !truth->state_error) {
     snprintf(why, n, "--state-error-*: %s has no state estimator model", dt->name);
+    goto fail;
+  }
+  if (cfg->map_fusion && !(e->terrain_fresh && e->terrain > 0)) {
+    snprintf(why, n, "--map-fusion needs --terrain-error-fresh: a map measured once has "
+             "nothing to fuse");
     goto fail;
   }
   if (e->terrain_fresh && e->terrain > 0 && !v->model->set_terrain) {
@@ -265,6 +274,7 @@ static int fix_ground(mcp_view *v, const mcp_obs *truth_obs, const mcp_obs *seen
       v->st.height_fixes++;
       changed = 1;
     }
+    if (at >= 0) v->known_z[at] = m->platform[at].z;
   }
   return changed;
 }
@@ -301,10 +311,27 @@ static int tell(mcp_view *v, const void *state) {
   const mcp_error_cfg *e = &v->cfg.err;
   char why[256];
   if (e->terrain_fresh && e->terrain > 0) {
-    /* A map measured anew: the truth's, with a fresh error. */
+    /* A map measured anew: the truth's, with a fresh error; with fusion,
+     * the mean of every map measured so far (each edge and height; means
+     * of ordered maps stay ordered and shared edges shared). What the
+     * feet measured stays. */
     v->seen = v->truth_map;
     int rc = mtf_jitter(&v->seen, e->terrain, &v->rng_terrain);
     if (rc) return rc;
+    if (v->cfg.map_fusion) {
+      v->n_fused++;
+      for (int i = 0; i < v->seen.n_platforms; i++) {
+        mtf_platform *p = &v->seen.platform[i];
+        v->sum[i][0] += p->x0;
+        v->sum[i][1] += p->x1;
+        v->sum[i][2] += p->z;
+        p->x0 = v->sum[i][0] / (double)v->n_fused;
+        p->x1 = v->sum[i][1] / (double)v->n_fused;
+        p->z = v->sum[i][2] / (double)v->n_fused;
+      }
+    }
+    for (int i = 0; i < v->seen.n_platforms; i++)
+      if (v->known[i]) v->seen.platform[i].z = v->known_z[i];
     v->map_dirty = 1;
   }
   if (v->direct) {
@@ -353,7 +380,7 @@ static int tell(mcp_view *v, const void *state) {
       for (int i = 0; !rc && i < v->scratch.n_platforms; i++) {
         mtf_platform *p = &v->scratch.platform[i];
         const mtf_platform *q = &v->seen.platform[i];
-        if (v->known[i]) p->z = q->z;
+        if (v->known[i]) p->z = v->known_z[i];
         for (int f = 0; f < 2; f++) {
           double fx = so.foot[f][0];
           if (!to.contact[f] || fx < q->x0 || fx > q->x1) continue;
