@@ -71,6 +71,8 @@ typedef struct mcp_exp_config {
   double state_error_pos, state_error_vel, model_error;
   char world_model[MCP_EXP_NAME];
   int ground_fix;
+  int map_fusion;     /* --map-fusion (with a fresh map error) */
+  double edge_margin; /* --edge-margin, m */
   int world_samples;  /* --world-samples K (0: none) */
   double noise_share; /* the budget's share for noise re-checks (0.1; the
                          blind walker's key keeps it 0.1 too) */
@@ -115,7 +117,7 @@ typedef struct mcp_exp_row {
  * fall_tau) reads with their defaults (uniform, 0, 0, 0), and --resume
  * rewrites it in this version first. */
 #define MCP_EXP_VERSION 5
-#define MCP_EXP_COLUMNS 36
+#define MCP_EXP_COLUMNS 38
 #define MCP_EXP_COLUMNS_V4 25
 #define MCP_EXP_COLUMNS_V3 24
 #define MCP_EXP_COLUMNS_V2 23
@@ -261,6 +263,9 @@ typedef struct mcp_exp_spec {
   double state_vel[MCP_EXP_MAX_LIST], model_errors[MCP_EXP_MAX_LIST];
   int ground_fixes[2];
   int n_world_samples, world_samples[MCP_EXP_MAX_LIST];
+  int n_map_fusions, map_fusions[2];
+  int n_edge_margins;
+  double edge_margins[MCP_EXP_MAX_LIST];
   int n_noise_shares;
   double noise_shares[MCP_EXP_MAX_LIST];
   int terrain_fresh; /* --terrain-error-fresh for every terrain error */
@@ -282,7 +287,7 @@ typedef struct mcp_exp_spec {
 
 enum { MCP_EXP_GIVEN_DGEN, MCP_EXP_GIVEN_REUSE, MCP_EXP_GIVEN_FALL_TAU,
        MCP_EXP_GIVEN_GROUND_FIX, MCP_EXP_GIVEN_WORLD_SAMPLES, MCP_EXP_GIVEN_NOISE_SHARE,
-       MCP_EXP_GIVEN__COUNT };
+       MCP_EXP_GIVEN_MAP_FUSION, MCP_EXP_GIVEN_EDGE_MARGIN, MCP_EXP_GIVEN__COUNT };
 
 /* Defaults: biped2d on its default terrain, blind, horizon 3, budget 30,
  * noise 0, the planner's cp, 10 trials, seed 1, 30 s, shard 0/1, 1 job. */

@@ -54,6 +54,9 @@ static void usage(FILE *f) {
       "  --world-samples LIST  robust: re-check plans on K worlds drawn each cycle\n"
       "                      from the error model (0)\n"
       "  --noise-share LIST  the budget's share for those re-checks (0.1)\n"
+      "  --map-fusion LIST   0,1: with a fresh map error, the planner's map is the\n"
+      "                      mean of every map measured so far (0)\n"
+      "  --edge-margin LIST  m: gap edges moved inward on the planner's map (0)\n"
       "run:\n"
       "  --domain NAME       biped2d|cassie (biped2d)\n"
       "  --model FILE        cassie MJCF\n"
@@ -273,7 +276,7 @@ int main(int argc, char **argv) {
         "--summary-md", "--merge", "--report", "--noise-samples", "--dgen",
         "--reuse", "--fall-tau", "--preset", "--terrain-error", "--state-error-pos",
         "--state-error-vel", "--model-error", "--ground-fix", "--world-model", "--world-samples",
-        "--noise-share", NULL};
+        "--noise-share", "--map-fusion", "--edge-margin", NULL};
     int mine = 0;
     for (int k = 0; own[k]; k++) mine |= !strcmp(f, own[k]);
     if (!mine) {
@@ -355,15 +358,16 @@ int main(int argc, char **argv) {
       }
       s.n_reuses = n;
       s.given |= 1u << MCP_EXP_GIVEN_REUSE;
-    } else if (!strcmp(f, "--preset") || !strcmp(f, "--ground-fix")) {
-      /* Two-valued lists: presets by name, the fix as 0/1. */
-      int preset = !strcmp(f, "--preset");
+    } else if (!strcmp(f, "--preset") || !strcmp(f, "--ground-fix") ||
+               !strcmp(f, "--map-fusion")) {
+      /* Two-valued lists: presets by name, the fix and fusion as 0/1. */
+      int preset = !strcmp(f, "--preset"), fusion = !strcmp(f, "--map-fusion");
       char *items[MCP_EXP_MAX_LIST];
       int n = split(v, items, MCP_EXP_MAX_LIST, f);
       if (n < 0) return 2;
       if (n > 2) return fail(preset ? "--preset: paper, robot or both, not" :
-                                      "--ground-fix: 0, 1 or 0,1, not", v);
-      int *dst = preset ? s.presets : s.ground_fixes;
+                                      "0, 1 or 0,1, not", v);
+      int *dst = preset ? s.presets : fusion ? s.map_fusions : s.ground_fixes;
       for (int k = 0; k < n; k++) {
         int x = preset ? mcp_exp_preset_parse(items[k])
                        : !strcmp(items[k], "0") ? 0 : !strcmp(items[k], "1") ? 1 : -1;
@@ -372,11 +376,11 @@ int main(int argc, char **argv) {
                   preset ? "paper or robot" : "0 or 1");
           return 2;
         }
-        if (k == 1 && dst[0] == x) return fail(preset ? "--preset: given twice:" :
-                                                        "--ground-fix: given twice:", items[k]);
+        if (k == 1 && dst[0] == x) return fail("a value given twice:", items[k]);
         dst[k] = x;
       }
       if (preset) s.n_presets = n;
+      else if (fusion) s.n_map_fusions = n, s.given |= 1u << MCP_EXP_GIVEN_MAP_FUSION;
       else s.n_ground_fixes = n, s.given |= 1u << MCP_EXP_GIVEN_GROUND_FIX;
     } else if (!strcmp(f, "--world-samples")) {
       double ks[MCP_EXP_MAX_LIST];
@@ -389,6 +393,9 @@ int main(int argc, char **argv) {
         s.world_samples[k] = (int)ks[k];
       }
       s.given |= 1u << MCP_EXP_GIVEN_WORLD_SAMPLES;
+    } else if (!strcmp(f, "--edge-margin")) {
+      if (num_list(v, f, 0, 0.2, "metres", s.edge_margins, &s.n_edge_margins)) return 2;
+      s.given |= 1u << MCP_EXP_GIVEN_EDGE_MARGIN;
     } else if (!strcmp(f, "--noise-share")) {
       if (num_list(v, f, 0.01, 0.99, "a share of the budget", s.noise_shares, &s.n_noise_shares))
         return 2;

@@ -78,6 +78,8 @@ static const col_def cols[] = {
     {"model_error", T_KEY, 5, "0", C(model_error), 0, 0.9},
     {"world_model", T_LABEL, 5, "", C(world_model), 0, 0},
     {"ground_fix", T_INT, 5, "0", C(ground_fix), 0, 1},
+    {"map_fusion", T_INT, 5, "0", C(map_fusion), 0, 1},
+    {"edge_margin", T_KEY, 5, "0", C(edge_margin), 0, 0.2},
     {"world_samples", T_INT, 5, "0", C(world_samples), 0, MCP_MAX_SAMPLES},
     {"noise_share", T_KEY, 5, "0.1", C(noise_share), 0, 1},
     {"cause", T_CAUSE, 5, "unknown", R(cause), 0, 0},
@@ -332,7 +334,8 @@ static int row_consistent(const mcp_exp_row *r) {
   if (blind && c->fall_tau != 0) return col_index("fall_tau");
   if (blind && c->preset) return col_index("preset");
   if (blind && (c->terrain_error != 0 || c->terrain_fresh || c->state_error_pos != 0 ||
-                c->state_error_vel != 0 || c->ground_fix || c->world_samples))
+                c->state_error_vel != 0 || c->ground_fix || c->world_samples || c->map_fusion ||
+                c->edge_margin != 0))
     return col_index("terrain_error");
   /* A success ended for no cause; a failure for one. */
   if (r->success ? r->cause != MCP_EXP_CAUSE_NONE : r->cause == MCP_EXP_CAUSE_NONE) return col_index("cause");
@@ -471,6 +474,8 @@ const char *mcp_exp_config_errors(const mcp_exp_config *c, char *buf, size_t n) 
   if (c->model_error > 0) ADD(" me=%g", c->model_error);
   if (c->world_model[0]) ADD(" wm=%s", c->world_model);
   if (c->ground_fix) ADD(" +gfix");
+  if (c->map_fusion) ADD(" +fusion");
+  if (c->edge_margin > 0) ADD(" margin=%g", c->edge_margin);
   if (c->world_samples) ADD(" W=%d", c->world_samples);
   if (c->noise_share != 0.1 && (c->world_samples || c->noise_samples))
     ADD(" share=%g", c->noise_share);
@@ -521,6 +526,8 @@ int mcp_exp_row_cmp(const mcp_exp_row *a, const mcp_exp_row *b) {
   if (!c) c = cmp_d(a->cfg.model_error, b->cfg.model_error);
   if (!c) c = strcmp(a->cfg.world_model, b->cfg.world_model);
   if (!c) c = (a->cfg.ground_fix > b->cfg.ground_fix) - (a->cfg.ground_fix < b->cfg.ground_fix);
+  if (!c) c = (a->cfg.map_fusion > b->cfg.map_fusion) - (a->cfg.map_fusion < b->cfg.map_fusion);
+  if (!c) c = cmp_d(a->cfg.edge_margin, b->cfg.edge_margin);
   if (!c) c = (a->cfg.world_samples > b->cfg.world_samples) -
               (a->cfg.world_samples < b->cfg.world_samples);
   if (!c) c = cmp_d(a->cfg.noise_share, b->cfg.noise_share);
