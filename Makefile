@@ -34,8 +34,9 @@ LDFLAGS ?=
 #   libmcplan-core    src/core, src/planners, src/biped2d, src/runtime but
 #                     the Cassie world: the C library and libm only (it
 #                     cross-builds for embedded targets: mk/cross.mk)
-#   libmcplan-cassie  src/cassie, the Cassie world and the list naming every
-#                     world (runtime/world_list.c): needs MuJoCo
+#   libmcplan-cassie  src/cassie, the Cassie world and the list of every
+#                     world a program hands to mcp_world_use
+#                     (runtime/world_list.c): needs MuJoCo
 #   libmcplan-lcm     src/lcm and the generated message types: needs LCM
 #   libmcplan-frames  src/frames, offscreen frames: needs GLFW and zlib
 CASSIE_SRC := $(wildcard src/cassie/*.c) src/runtime/world_cassie.c \
@@ -99,13 +100,12 @@ $(LIBS):
 	ar rcs $@ $^
 
 # A link line from its prerequisites: objects, then our libraries highest
-# layer first (list them so), then the outside libraries those need. With
-# libmcplan-cassie, the list of every world is taken from it, not core's
-# biped2d-only list (src/runtime/world_impl.h).
+# layer first (list them so), then the outside libraries those need. (The
+# worlds a program opens by name are the list it hands to mcp_world_use,
+# not something the link line picks.)
 SYSLIBS = $(if $(filter %-frames.a,$^),-lglfw -lz) $(if $(filter %-lcm.a,$^),-llcm) \
           $(if $(filter %-cassie.a,$^),-lmujoco) -lpthread -lm
-WORLDS  = $(if $(filter %-cassie.a,$^),-Wl$(,)-u$(,)mcp_world_kinds)
-LINK    = $(CC) $(SANFLAGS) $(LDFLAGS) $(WORLDS) $(filter %.o,$^) $(filter %.a,$^) \
+LINK    = $(CC) $(SANFLAGS) $(LDFLAGS) $(filter %.o,$^) $(filter %.a,$^) \
           $(SYSLIBS) -o $@
 
 # What each program links. A new program must be added to one list (make
@@ -132,7 +132,7 @@ FRAMES_TESTS := $(filter $(BUILD)/tests/test_frames,$(TESTS))
 # (mk/fuzz.mk links its replays, build/tests/fuzz/, itself.)
 CORE_TESTS   := $(filter-out $(CASSIE_TESTS) $(LCM_TESTS) $(FRAMES_TESTS) \
                   $(BUILD)/tests/fuzz/%,$(TESTS))
-TEST_LINK = $(CC) $(SANFLAGS) $(LDFLAGS) $(TEST_LDFLAGS) $(WORLDS) $(filter %.o,$^) \
+TEST_LINK = $(CC) $(SANFLAGS) $(LDFLAGS) $(TEST_LDFLAGS) $(filter %.o,$^) \
             $(filter %.a,$^) -lcmocka $(SYSLIBS) -o $@
 $(CORE_TESTS): $(BUILD)/tests/%: $(BUILD)/obj/tests/%.o $(SUP_OBJ) $(LIB_CORE)
 	@mkdir -p $(dir $@)
@@ -184,7 +184,7 @@ INSTALL_PC := mcplan-core mcplan-cassie mcplan-lcm mcplan-frames mcplan
 install: all
 	@mkdir -p $(BUILD)/pkgconfig
 	$(call pc_write,mcplan-core,core planner and planar biped (no MuJoCo, no LCM),Libs: -L$${libdir} -lmcplan-core -lpthread -lm\n)
-	$(call pc_write,mcplan-cassie,Cassie in MuJoCo and every world,Requires: mcplan-core\nLibs: -L$${libdir} -Wl$(,)-u$(,)mcp_world_kinds -lmcplan-cassie -lmujoco\n,modeldir=$${prefix}/share/mcplan/models\n)
+	$(call pc_write,mcplan-cassie,Cassie in MuJoCo and every world,Requires: mcplan-core\nLibs: -L$${libdir} -lmcplan-cassie -lmujoco\n,modeldir=$${prefix}/share/mcplan/models\n)
 	$(call pc_write,mcplan-lcm,the LCM planner and world nodes,Requires: mcplan-core\nLibs: -L$${libdir} -lmcplan-lcm -llcm\n)
 	$(call pc_write,mcplan-frames,offscreen MuJoCo frames of Cassie runs,Requires: mcplan-cassie\nLibs: -L$${libdir} -lmcplan-frames -lglfw -lz\n)
 	$(call pc_write,mcplan,everything but frames (core$(,) Cassie$(,) LCM),Requires: mcplan-lcm mcplan-cassie\n)

@@ -23,7 +23,7 @@ FUZZ_CFLAGS  := -std=c11 -D_POSIX_C_SOURCE=200809L -g -O1 $(WARN) -Wno-unused-co
                 -Iinclude -Isrc -I$(BUILD)/gen -Itests/fuzz $(FUZZ_SAN) -fsanitize=fuzzer-no-link \
                 -DMCPLAN_DATADIR=\"$(PREFIX)/share/mcplan\"
 
-# (The Makefile's WORLDS, SYSLIBS and LINK pick the outside libraries from
+# (The Makefile's SYSLIBS and LINK pick the outside libraries from
 # the prerequisites.)
 # Replays: ordinary test binaries, one per target, built and run by make test.
 FUZZ_REPLAYS := $(FUZZ_NAMES:%=$(BUILD)/tests/fuzz/fuzz_%)
@@ -34,12 +34,12 @@ $(BUILD)/obj/tests/fuzz/replay_%.o: tests/fuzz/replay.c | $(BUILD)/gen/.c.stamp
 $(BUILD)/tests/fuzz/fuzz_%: $(BUILD)/obj/tests/fuzz/fuzz_%.o $(BUILD)/obj/tests/fuzz/replay_%.o \
                             $(LIB_LCM) $(LIB_CASSIE) $(LIB_CORE)
 	@mkdir -p $(dir $@)
-	$(CC) $(SANFLAGS) $(LDFLAGS) $(WORLDS) $(filter %.o,$^) $(filter %.a,$^) -lcmocka $(SYSLIBS) -o $@
+	$(CC) $(SANFLAGS) $(LDFLAGS) $(filter %.o,$^) $(filter %.a,$^) -lcmocka $(SYSLIBS) -o $@
 test-build: $(FUZZ_REPLAYS)
 
 # libFuzzer builds: the libraries but frames again, with clang and
-# coverage, in one archive with the list of every world (not core's).
-FUZZ_LIB_SRC := $(filter-out src/runtime/world_list_core.c $(FRAMES_SRC),$(LIB_SRC))
+# coverage, in one archive.
+FUZZ_LIB_SRC := $(filter-out $(FRAMES_SRC),$(LIB_SRC))
 FUZZ_LIB_OBJ := $(FUZZ_LIB_SRC:%.c=$(FUZZ_DIR)/obj/%.o) \
                 $(patsubst lcm_types/%.lcm,$(FUZZ_DIR)/obj/gen/mcplan_%.o,$(wildcard lcm_types/*.lcm))
 # (mk/lcm.mk comes after this file, so its GEN_SRC is not known yet.)

@@ -17,6 +17,7 @@
 #include "mcplan/cassie.h"
 #include "mcplan/planner.h"
 #include "mcplan/runtime.h"
+#include "mcplan/runtime_cassie.h"
 #include "support/cassie.h"
 
 #define MODEL TCAS_MODEL
@@ -189,6 +190,7 @@ static void test_mcds_through_field(void **st) {
 }
 
 int main(void) {
+  mcp_world_use(mcp_world_kinds_cassie());
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_layout_is_placed),
       cmocka_unit_test(test_blind_walker_touches_a_box),

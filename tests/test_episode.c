@@ -13,6 +13,7 @@
 #include "mcplan/planner.h"
 #include "mcplan/report.h"
 #include "mcplan/runtime.h"
+#include "mcplan/runtime_cassie.h"
 #include "support/alloc.h"
 
 typedef struct rig {
@@ -199,8 +200,10 @@ static void test_stepper_with_a_silent_source_walks_blind(void **st) {
   rig_free(&r);
 }
 
-/* The planar biped opens through its kind, without the list of worlds (a
- * core-only program), and the list finds the same kind by name. */
+/* The planar biped opens through its kind, without any list (a core-only
+ * program); by name, a world is found only in the list the program handed
+ * in: core's (biped2d alone) until mcp_world_use, every kind after it, and
+ * a list naming a kind twice is refused and leaves the list in use. */
 static void test_world_opens_by_kind(void **st) {
   (void)st;
   mcp_world_cfg wc = {NULL, "steps", 4, NULL};
@@ -211,13 +214,29 @@ static void test_world_opens_by_kind(void **st) {
   assert_string_equal(mcp_world_domain(w)->name, "biped2d");
   assert_string_equal(mcp_world_terrain(w), "steps");
   mcp_world_free(w);
+
+  assert_int_equal(mcp_world_use(NULL), MCP_OK);
+  assert_ptr_equal(mcp_world_kinds(), mcp_world_kinds_core());
+  assert_null(mcp_world_kind_find("cassie"));
+  wc.domain = "cassie";
+  assert_null(mcp_world_create(&wc, why, sizeof why));
+  assert_string_equal(why, "unknown domain 'cassie' (biped2d)");
+
+  assert_int_equal(mcp_world_use(mcp_world_kinds_cassie()), MCP_OK);
   assert_ptr_equal(mcp_world_kind_find("biped2d"), &mcp_world_kind_biped2d);
   assert_ptr_equal(mcp_world_kind_find("cassie"), &mcp_world_kind_cassie);
   assert_null(mcp_world_kind_find("quadruped"));
   int n = 0;
   for (const mcp_world_kind *const *k = mcp_world_kinds(); *k; k++) n++;
   assert_int_equal(n, 2);
+  static const mcp_world_kind *const twice[] = {&mcp_world_kind_biped2d,
+                                                &mcp_world_kind_biped2d, NULL};
+  static const mcp_world_kind *const none[] = {NULL};
+  assert_int_equal(mcp_world_use(twice), MCP_ERR_ARG);
+  assert_int_equal(mcp_world_use(none), MCP_ERR_ARG);
+  assert_ptr_equal(mcp_world_kinds(), mcp_world_kinds_cassie());
   wc.domain = "quadruped";
+  wc.terrain = "steps";
   assert_null(mcp_world_create(&wc, why, sizeof why));
   assert_string_equal(why, "unknown domain 'quadruped' (biped2d or cassie)");
   wc.terrain = "moon";
@@ -257,6 +276,7 @@ static void test_report_text_names_each_ending(void **st) {
 }
 
 int main(void) {
+  mcp_world_use(mcp_world_kinds_cassie());
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_world_opens_by_kind),
       cmocka_unit_test(test_report_text_names_each_ending),

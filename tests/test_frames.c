@@ -22,6 +22,7 @@
 #include "mcplan/frames.h"
 #include "mcplan/cassie.h"
 #include "mcplan/runtime.h"
+#include "mcplan/runtime_cassie.h"
 #include "support/cli.h"
 #include "support/skip.h"
 
@@ -332,6 +333,7 @@ static void on_mujoco_error(const char *msg) {
 }
 
 int main(int argc, char **argv) {
+  mcp_world_use(mcp_world_kinds_cassie());
   (void)argc;
   /* $DISPLAY if it works, else a private Xvfb: the binary again, under
    * xvfb-run, by its own path whatever directory it was started from. */

@@ -21,6 +21,7 @@
 #include "lcm/terrain.h"
 #include "mcplan/runtime.h"
 #include "mcplan/terrain_file.h"
+#include "mcplan/runtime_cassie.h"
 #include "support/alloc.h"
 #include "support/lcm.h"
 
@@ -221,6 +222,7 @@ static void test_cassie_box_file(void **st) {
 }
 
 int main(void) {
+  mcp_world_use(mcp_world_kinds_cassie());
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_plans_from_lists_and_portable_states),
       cmocka_unit_test(test_rejects_malformed_lists),

@@ -21,6 +21,7 @@
 #include "lcm/terrain.h"
 #include "mcplan/planner.h"
 #include "mcplan/runtime.h"
+#include "mcplan/runtime_cassie.h"
 #include "support/alloc.h"
 #include "support/lcm.h"
 
@@ -234,6 +235,7 @@ static void test_cassie_episode_uct_two_threads(void **st) {
 }
 
 int main(void) {
+  mcp_world_use(mcp_world_kinds_cassie());
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_counter_counts_every_allocator),
       cmocka_unit_test(test_daemon_cycle_biped2d),

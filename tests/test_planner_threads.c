@@ -15,6 +15,7 @@
 #include "mcplan/opts.h"
 #include "mcplan/planner.h"
 #include "mcplan/runtime.h"
+#include "mcplan/runtime_cassie.h"
 #include "support/alloc.h"
 #include "support/toy.h"
 
@@ -413,6 +414,7 @@ static void test_complete_plans_first(void **st) {
 }
 
 int main(void) {
+  mcp_world_use(mcp_world_kinds_cassie());
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_toy_threads_lockstep),
       cmocka_unit_test(test_random_threads),

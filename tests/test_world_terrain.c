@@ -14,6 +14,7 @@
 #include "mcplan/portable.h"
 #include "mcplan/runtime.h"
 #include "mcplan/terrain_file.h"
+#include "mcplan/runtime_cassie.h"
 
 static mtf_terrain a, b;
 
@@ -148,6 +149,7 @@ static void test_portable_through_world(void **st) {
 }
 
 int main(void) {
+  mcp_world_use(mcp_world_kinds_cassie());
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_lists_back_exactly),
       cmocka_unit_test(test_same_run_as_generator),

@@ -4,7 +4,10 @@
 # robot's own software would: one on libmcplan-core alone (neither MuJoCo
 # nor LCM on its link line), one on the whole set; then the installed
 # mcplan-run walks Cassie from another directory (models found relative to
-# the program), and a missing model names every path tried.
+# the program), and a missing model names every path tried. The worlds a
+# program opens by name are the list it hands in (mcp_world_use), so the
+# order of the libraries on its link line changes nothing, and no symbol is
+# defined by two libraries.
 set -eu
 dest=$(mktemp -d)
 trap 'rm -rf "$dest"' EXIT
@@ -16,7 +19,15 @@ cat >"$dest/use.c" <<'C'
 #include <stdio.h>
 #include <mcplan/planner.h>
 #include <mcplan/runtime.h>
+#include <mcplan/version.h>
+#ifdef WITH_CASSIE
+#include <mcplan/runtime_cassie.h>
+#endif
 int main(int argc, char **argv) {
+#ifdef WITH_CASSIE
+  if (mcp_world_use(mcp_world_kinds_cassie())) return 1;
+#endif
+  if (argc > 2) { puts(MCP_VERSION); return 0; }
   mcp_world_cfg wc = {argc > 1 ? argv[1] : "biped2d", NULL, 1, NULL};
   char why[128];
   mcp_world *w = mcp_world_create(&wc, why, sizeof why);
@@ -51,10 +62,29 @@ cc -std=c11 "$dest/use.c" $(pc_flags --cflags mcplan-core) $core_libs -o "$dest/
 if "$dest/use-core" cassie 2>/dev/null; then
   echo "core-only program knows cassie"; exit 1
 fi
-# The whole set: every world, Cassie included.
-cc -std=c11 "$dest/use.c" $(pc_flags --cflags --libs mcplan) -o "$dest/use"
+# The whole set: every world, Cassie included, with the libraries in
+# pkg-config's order and in the other order (a group, so that either
+# resolves); both know cassie, since the list is handed in.
+cc -std=c11 -DWITH_CASSIE "$dest/use.c" $(pc_flags --cflags --libs mcplan) -o "$dest/use"
 "$dest/use" >/dev/null
 "$dest/use" cassie >/dev/null || { echo "mcplan.pc program cannot make a Cassie world"; exit 1; }
+lib="$dest/opt/mcplan/lib"
+cc -std=c11 -DWITH_CASSIE "$dest/use.c" $(pc_flags --cflags mcplan-core) -Wl,--start-group \
+  "$lib/libmcplan-core.a" "$lib/libmcplan-cassie.a" -Wl,--end-group -lmujoco -lpthread -lm \
+  -o "$dest/use-core-first"
+"$dest/use-core-first" cassie >/dev/null || { echo "core-first link cannot make a Cassie world"; exit 1; }
+# The Cassie library without the call: core's list, cassie refused.
+cc -std=c11 "$dest/use.c" $(pc_flags --cflags --libs mcplan-cassie) -o "$dest/use-no-list"
+if "$dest/use-no-list" cassie 2>/dev/null; then
+  echo "a program that handed in no list knows cassie"; exit 1
+fi
+# No global symbol is defined in two installed libraries.
+dups=$(for a in "$lib"/libmcplan-*.a; do nm -g --defined-only "$a" 2>/dev/null; done |
+       awk 'NF == 3 {print $3}' | sort | uniq -d)
+[ -z "$dups" ] || { echo "defined in two libraries: $dups"; exit 1; }
+# The header's version is the Makefile's (the pkg-config files carry it).
+[ "$("$dest/use" biped2d version)" = "$(pc_flags --modversion mcplan-core)" ] ||
+  { echo "MCP_VERSION is not the Makefile's VERSION"; exit 1; }
 bin="$dest/opt/mcplan/bin"
 test -x "$bin/mcplan-run"
 test ! -e "$bin/mcplan-cassie-walk"

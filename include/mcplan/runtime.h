@@ -42,10 +42,10 @@ typedef struct mcp_world_kind {
   int (*open)(mcp_world *w, const mcp_world_cfg *cfg, char *why, size_t n);
 } mcp_world_kind;
 
-/* The kinds compiled in. The planar biped's needs only the core library;
- * Cassie's lives with MuJoCo. */
+/* The planar biped's kind, in this (the core) library. Other libraries
+ * declare their own kinds in their own headers (Cassie's:
+ * mcplan/runtime_cassie.h). */
 extern const mcp_world_kind mcp_world_kind_biped2d;
-extern const mcp_world_kind mcp_world_kind_cassie;
 
 /* Build a world of `kind` (allocates, once; cfg->domain is not read). On
  * failure returns NULL and writes a one-line reason into `why` (if
@@ -55,11 +55,19 @@ mcp_world *mcp_world_open(const mcp_world_kind *kind, const mcp_world_cfg *cfg,
 void mcp_world_free(mcp_world *w);
 const mcp_world_kind *mcp_world_kind_of(const mcp_world *w);
 
-/* By name, over the list of every kind (src/runtime/world_list.c, in
- * libmcplan-cassie; a program on libmcplan-core alone gets core's list,
- * the planar biped only): the kinds, NULL-terminated; the kind
- * called `name`, or NULL; and a world of
- * the kind cfg->domain names (an unknown name is refused with the list). */
+/* By name (--domain), over the list of kinds the program hands in. Each
+ * library offers the list of kinds it and the libraries below it define:
+ * mcp_world_kinds_core() here (the planar biped), mcp_world_kinds_cassie()
+ * in libmcplan-cassie (mcplan/runtime_cassie.h). A program calls
+ * mcp_world_use once at start, before any world is made by name and
+ * before any thread: `kinds` is NULL-terminated, must stay valid, and
+ * names no kind twice (MCP_ERR_ARG otherwise, and the list in use is
+ * kept); NULL restores core's list, which is also the list until a call.
+ * mcp_world_kinds() is the list in use; mcp_world_kind_find, the kind in
+ * it called `name` (or NULL); mcp_world_create, a world of the kind
+ * cfg->domain names (an unknown name is refused with the list). */
+const mcp_world_kind *const *mcp_world_kinds_core(void);
+int mcp_world_use(const mcp_world_kind *const *kinds);
 const mcp_world_kind *const *mcp_world_kinds(void);
 const mcp_world_kind *mcp_world_kind_find(const char *name);
 mcp_world *mcp_world_create(const mcp_world_cfg *cfg, char *why, size_t why_len);

@@ -14,6 +14,7 @@
 #include "mcplan/opts.h"
 #include "mcplan/planner.h"
 #include "mcplan/runtime.h"
+#include "mcplan/runtime_cassie.h"
 
 /* A domain that times its inner domain's advance, so a planner's own
  * overhead (time in a cycle not spent simulating) can be measured without
@@ -328,6 +329,7 @@ static int callgrind_cycles(const char *domain, mcp_planner_kind kind, int cycle
 }
 
 int main(int argc, char **argv) {
+  mcp_world_use(mcp_world_kinds_cassie()); /* --domain: every kind linked */
   int json = 0, quick = 0, cg_cycles = 0, cassie = 0;
   const char *cg_planner = NULL, *domain = "biped2d";
   for (int i = 1; i < argc; i++) {

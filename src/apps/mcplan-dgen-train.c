@@ -17,6 +17,7 @@
 #include "mcplan/opts.h"
 #include "mcplan/planner.h"
 #include "mcplan/runtime.h"
+#include "mcplan/runtime_cassie.h"
 
 enum { MAX_PENDING = 4096 };
 
@@ -230,6 +231,7 @@ static int usage(FILE *f, int rc) {
 }
 
 int main(int argc, char **argv) {
+  mcp_world_use(mcp_world_kinds_cassie()); /* --domain: every kind linked */
   const char *out = NULL;
   uint64_t first = 10001;
   long terrains = 40;

@@ -9,6 +9,7 @@
 #include "mcplan/experiment.h"
 #include "mcplan/opts.h"
 #include "mcplan/runtime.h"
+#include "mcplan/runtime_cassie.h"
 
 static void usage(FILE *f) {
   fputs(
@@ -231,6 +232,7 @@ static int report(const char *path, const char *csv, const char *md) {
 }
 
 int main(int argc, char **argv) {
+  mcp_world_use(mcp_world_kinds_cassie()); /* --domain: every kind linked */
   mcp_exp_spec s;
   mcp_exp_spec_default(&s);
   mcp_opts o;

@@ -13,6 +13,7 @@
 #include "mcplan/rng.h"
 #include "mcplan/runtime.h"
 #include "mcplan/frames.h"
+#include "mcplan/runtime_cassie.h"
 
 enum { MAX_ROWS = 20000, MAX_FRAMES = 24 };
 
@@ -74,6 +75,7 @@ static void on_mujoco_error(const char *msg) {
 }
 
 int main(int argc, char **argv) {
+  mcp_world_use(mcp_world_kinds_cassie()); /* --domain: every kind linked */
   mcp_opts o;
   mcp_opts_default(&o);
   o.world.domain = "cassie";

@@ -31,6 +31,7 @@
 #include "mcplan/report.h"
 #include "mcplan/runtime.h"
 #include "mcplan/svg.h"
+#include "mcplan/runtime_cassie.h"
 
 typedef struct cycle_rec {
   int cycle, executing;
@@ -48,6 +49,7 @@ typedef struct plan_rec {
 static void on_sample(void *user, const mcp_obs *o) { mcp_svg_rec_add(user, o); }
 
 int main(int argc, char **argv) {
+  mcp_world_use(mcp_world_kinds_cassie()); /* --domain: every kind linked */
   const char *log_path = NULL, *out_path = NULL, *model = NULL, *trace_plan = NULL,
              *cycles_csv = NULL;
   const char *ch_state = MLCM_CH_STATE, *ch_status = MLCM_CH_STATUS,

@@ -14,6 +14,7 @@
 #include "lcm/cli.h"
 #include "lcm/pnode.h"
 #include "mcplan/opts.h"
+#include "mcplan/runtime_cassie.h"
 
 static volatile sig_atomic_t stop_flag;
 
@@ -114,6 +115,7 @@ static void on_log(void *user, int cycle_line, const char *text) {
 }
 
 int main(int argc, char **argv) {
+  mcp_world_use(mcp_world_kinds_cassie()); /* --domain: every kind linked */
   mlcm_pnode_cfg cfg;
   mlcm_pnode_cfg_default(&cfg);
   daemon_flags df = {&cfg, 0, 20, 0};

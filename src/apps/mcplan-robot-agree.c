@@ -19,10 +19,12 @@
 #include "mcplan/planner.h"
 #include "mcplan/portable.h"
 #include "mcplan/runtime.h"
+#include "mcplan/runtime_cassie.h"
 
 static void *alloc64(size_t n) { return aligned_alloc(64, (n + 63) / 64 * 64); }
 
 int main(int argc, char **argv) {
+  mcp_world_use(mcp_world_kinds_cassie()); /* --domain: every kind linked */
   mcp_opts o;
   mcp_opts_default(&o);
   o.planner.kind = MCP_PLANNER_MCDS;

@@ -11,6 +11,7 @@
 #include "mcplan/runtime.h"
 #include "mcplan/svg.h"
 #include "mcplan/terrain_file.h"
+#include "mcplan/runtime_cassie.h"
 
 typedef struct run_io {
   const mcp_domain *dom;
@@ -60,6 +61,7 @@ static void usage(FILE *f) {
 }
 
 int main(int argc, char **argv) {
+  mcp_world_use(mcp_world_kinds_cassie()); /* --domain: every kind linked */
   mcp_opts o;
   mcp_opts_default(&o);
   char err[512];

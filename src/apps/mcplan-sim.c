@@ -14,6 +14,7 @@
 #include "mcplan/opts.h"
 #include "mcplan/report.h"
 #include "mcplan/svg.h"
+#include "mcplan/runtime_cassie.h"
 
 static volatile sig_atomic_t stop_flag;
 
@@ -92,6 +93,7 @@ static void on_log(void *user, int cycle_line, const char *text) {
 }
 
 int main(int argc, char **argv) {
+  mcp_world_use(mcp_world_kinds_cassie()); /* --domain: every kind linked */
   mlcm_snode_cfg cfg;
   mlcm_snode_cfg_default(&cfg);
   char err[512];

@@ -137,15 +137,36 @@ int mcp_world_cycle(mcp_world *w, void *state, int action, double noise,
   return MCP_OK;
 }
 
-/* By name over the list of kinds: the list is the one list file a program
- * links (world_list.c or world_list_core.c, see world_impl.h) defines;
- * everything else about finding and creating by name is here, once. */
+/* By name, over the list the program handed in (mcp_world_use): one
+ * pointer, written at start before any thread, read by every lookup. Core
+ * knows only its own kind; a library above it (Cassie's) offers its list
+ * as a function, so no list is defined twice and no link order picks
+ * one. */
+static const mcp_world_kind *const core_kinds[] = {&mcp_world_kind_biped2d, NULL};
+static const mcp_world_kind *const *kinds_in_use = core_kinds;
+
+const mcp_world_kind *const *mcp_world_kinds_core(void) { return core_kinds; }
+
 static const mcp_world_kind *kind_find_in(const mcp_world_kind *const *kinds,
                                           const char *name) {
   for (int k = 0; name && kinds[k]; k++)
     if (!strcmp(kinds[k]->name, name)) return kinds[k];
   return NULL;
 }
+
+int mcp_world_use(const mcp_world_kind *const *kinds) {
+  if (!kinds) kinds = core_kinds;
+  if (!kinds[0]) return MCP_ERR_ARG;
+  for (int k = 0; kinds[k]; k++) {
+    if (!kinds[k]->name || !kinds[k]->open) return MCP_ERR_ARG;
+    for (int j = 0; j < k; j++)
+      if (!strcmp(kinds[j]->name, kinds[k]->name)) return MCP_ERR_ARG;
+  }
+  kinds_in_use = kinds;
+  return MCP_OK;
+}
+
+const mcp_world_kind *const *mcp_world_kinds(void) { return kinds_in_use; }
 
 static mcp_world *create_in(const mcp_world_kind *const *kinds,
                             const mcp_world_cfg *cfg,

@@ -4,6 +4,7 @@
 
 #include "mcplan/cassie.h"
 #include "mcplan/portable.h"
+#include "mcplan/runtime_cassie.h"
 #include "mcplan/terrain_file.h"
 #include "runtime/model_path.h"
 #include "runtime/world_impl.h"

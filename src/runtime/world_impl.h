@@ -1,6 +1,5 @@
 /* What each kind of world (a backend, world_<domain>.c) fills in for
- * world.c, which calls these and names no particular world. The list of
- * kinds a program can open by name is world_list.c. */
+ * world.c, which calls these and names no particular world. */
 #ifndef MCPLAN_RUNTIME_WORLD_IMPL_H
 #define MCPLAN_RUNTIME_WORLD_IMPL_H
 
@@ -39,16 +38,9 @@ struct mcp_world {
   int (*set_terrain)(void *impl, const struct mtf_terrain *t, char *why, size_t n);
 };
 
-/* The list of kinds a program opens by name is defined twice, each file
- * defining mcp_world_kinds and nothing else: world_list.c (every kind; in
- * libmcplan-cassie, as Cassie's backend needs MuJoCo) and world_list_core.c
- * (the planar biped alone; in libmcplan-core, so that experiments and
- * core-only programs open worlds by name without MuJoCo). world.c finds
- * and creates by name over whichever list is linked. A program linking
- * both gets the first on its link line; the link lines (the Makefile,
- * mcplan-cassie.pc) list libmcplan-cassie first and force
- * -Wl,-u,mcp_world_kinds, so that every program on libmcplan-cassie takes
- * every kind (without it, world.o would pull core's list from its own
- * archive). */
+/* A kind is reached by name only through the list the program handed to
+ * mcp_world_use (world.c): core's own (biped2d) until then, and each
+ * library above core offers its list as a function of its own
+ * (world_list.c: mcp_world_kinds_cassie). */
 
 #endif

@@ -1,11 +1,10 @@
-/* The kinds of world a program can open by name (--domain): every kind.
- * Kept apart from world.c so that world.c names no particular world: this
- * list needs every backend (Cassie's links MuJoCo), so it is in
- * libmcplan-cassie; libmcplan-core has its own, the planar biped alone
- * (world_list_core.c; world_impl.h says which a program gets). */
-#include "runtime/world_impl.h"
+/* The list of kinds libmcplan-cassie offers a program: every kind there is,
+ * the planar biped (core's) and Cassie. It lives in this library, not in
+ * world.c, because naming Cassie's kind needs MuJoCo; a program linking it
+ * hands this list to mcp_world_use at start (mcplan/runtime_cassie.h). */
+#include "mcplan/runtime_cassie.h"
 
 static const mcp_world_kind *const kinds[] = {&mcp_world_kind_biped2d,
                                               &mcp_world_kind_cassie, NULL};
 
-const mcp_world_kind *const *mcp_world_kinds(void) { return kinds; }
+const mcp_world_kind *const *mcp_world_kinds_cassie(void) { return kinds; }

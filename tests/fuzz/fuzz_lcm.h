@@ -11,6 +11,7 @@
 #include "lcm/msg.h"
 #include "lcm/terrain.h"
 #include "mcplan/runtime.h"
+#include "mcplan/runtime_cassie.h"
 
 /* A check's result: accepted or a reason that has a name (whatever sign
  * convention the codes follow). */
@@ -44,6 +45,7 @@ static inline const fuzz_world *fuzz_worlds(void) {
      * every step: expected here, so silenced. */
     mju_user_warning = fuzz_quiet;
     mju_user_error = fuzz_mj_error;
+    mcp_world_use(mcp_world_kinds_cassie());
     static const mcp_world_cfg cfg[2] = {{"biped2d", "gaps", 7, NULL},
                                          {"cassie", "course", 3, NULL}};
     static const char *const kinds[2] = {"gaps", "course"};
