@@ -136,7 +136,7 @@ static void test_held_turn_is_no_success(void **st) {
   assert_int_equal(r.cycles, 100);
   assert_true(fabs(r.distance) < 3.0);  /* circles, not progress */
   assert_false(r.success);
-  mcp_planner_free(p);
+  mcp_planner_stop(p);
   free(s);
   free(buf);
   mcp_world_free(w);
@@ -183,7 +183,7 @@ static void test_mcds_through_field(void **st) {
   /* it went forward, past where walking straight on touched a box */
   assert_true(o.x > 4.0);
   assert_true(switches > 0);
-  mcp_planner_free(p);
+  mcp_planner_stop(p);
   free(s);
   free(buf);
   cas_world_free(&w);

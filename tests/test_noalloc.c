@@ -218,7 +218,7 @@ static void cassie_episode(mcp_planner_kind kind, int threads) {
   /* It planned: every cycle spent its whole budget in rollouts. */
   assert_true(res.rollouts_per_cycle_mean >= 1);
   assert_true(fabs(res.sim_seconds_per_cycle_mean - cfg.budget) < 1e-9);
-  mcp_planner_free(p);
+  mcp_planner_stop(p);
   free(buf);
   free(state);
   mcp_world_free(w);

@@ -31,7 +31,7 @@ static mcp_planner *make(const mcp_planner_cfg *cfg, const mcp_domain *dom) {
 }
 
 static void drop(mcp_planner *p) {
-  mcp_planner_free(p);
+  mcp_planner_stop(p);
   toy_planner_free(p);
 }
 

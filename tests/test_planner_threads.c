@@ -30,7 +30,7 @@ static mcp_planner *make(const mcp_planner_cfg *cfg, const mcp_domain *dom) {
 }
 
 static void drop(mcp_planner *p) {
-  mcp_planner_free(p);
+  mcp_planner_stop(p);
   toy_planner_free(p);
 }
 
@@ -323,7 +323,7 @@ static void test_thread_config(void **st) {
   p = toy_planner_new(&cfg, &t.dom, &err);
   assert_non_null(p);
   drop(p);
-  mcp_planner_free(NULL);
+  mcp_planner_stop(NULL);
 }
 
 /* --threads and --batch, shared by every program. */

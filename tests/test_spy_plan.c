@@ -70,7 +70,7 @@ static int setup(void **ctx) {
 
 static int teardown(void **ctx) {
   fixture *f = *ctx;
-  mcp_planner_free(f->planner);
+  mcp_planner_stop(f->planner);
   free(f->pbuf);
   mcp_world_free(f->world);
   free(f->state);
@@ -254,8 +254,8 @@ static void test_query_changes_nothing(void **ctx) {
       break;
     exec = a1;
   }
-  mcp_planner_free(p1);
-  mcp_planner_free(p2);
+  mcp_planner_stop(p1);
+  mcp_planner_stop(p2);
   free(b1);
   free(b2);
   free(s);
@@ -277,7 +277,7 @@ static void test_blind_has_no_path(void **ctx) {
   mlcm_plan_fill(&f->m2, &src);
   assert_int_equal(f->m2.n_points, 0);
   assert_int_equal(mlcm_plan_check(&f->m2, f->dom), MLCM_ACCEPT);
-  mcp_planner_free(p);
+  mcp_planner_stop(p);
   free(b);
 }
 

@@ -185,13 +185,8 @@ typedef struct mcp_dgen_model {
   int n_actions; /* 0 = no model */
   double w[MCP_DGEN_MAX_FEATURES];
 } mcp_dgen_model;
-/* Parse a model's text (see models/dgen-learned.txt): '#' comments, the
- * line "mcplan-dgen-model 1", "actions N", then "w NAME VALUE" for every
- * feature in order. `file` names it in errors ("FILE:LINE: ..."). MCP_OK
- * or MCP_ERR_CONFIG with the reason. */
-int mcp_dgen_model_parse(const char *text, const char *file,
-                         mcp_dgen_model *m, char *why, size_t why_len);
-/* The name of feature k (for model files), NULL past the end. */
+/* The name of feature k, NULL past the end (model files are read by
+ * mcp_dgen_model_parse in mcplan/runtime.h). */
 const char *mcp_dgen_feature_name(int k, int n_actions);
 
 /* One configuration for every kind. The shared options come first; then
@@ -337,19 +332,16 @@ int mcp_planner_check(const mcp_planner_cfg *cfg, const mcp_domain *dom, char *w
  * receives the MCP_ERR_* code. The domain must outlive the planner. With
  * cfg->threads > 1 this starts threads - 1 worker threads (the domain
  * must provide their contexts, see mcp_domain.worker_ctx; MCP_ERR_CONFIG
- * otherwise): call mcp_planner_free before freeing or reusing `buf`, and
+ * otherwise): call mcp_planner_stop before freeing or reusing `buf`, and
  * never move the buffer. */
 mcp_planner *mcp_planner_init(const mcp_planner_cfg *cfg,
                               const mcp_domain *dom, void *buf, size_t size,
                               int *err);
 
-/* Tear the planner down: stop and join the worker threads (nothing to do
- * with one thread). The buffer is the caller's and may be freed
- * afterwards. NULL is ignored. */
-void mcp_planner_free(mcp_planner *p);
-/* The old name, for branches written before the rename; use
- * mcp_planner_free. */
-#define mcp_planner_fini mcp_planner_free
+/* Stop the planner for good: stop and join its worker threads (nothing
+ * to do with one thread). It frees nothing: the buffer is the caller's,
+ * to free or reuse afterwards. NULL is ignored. */
+void mcp_planner_stop(mcp_planner *p);
 
 /* Forget everything carried between cycles (plan seed, tree); re-seed the
  * RNG from the config. Call at the start of each episode. */

@@ -288,6 +288,13 @@ int mcp_episode_run(const mcp_episode_cfg *cfg, mcp_world *world,
                     mcp_sample_cb on_sample, void *user,
                     mcp_episode_result *res);
 
+/* A learned generator's model from its text (models/dgen-learned.txt),
+ * read here, above the planners, which see only the weights: '#'
+ * comments, the line "mcplan-dgen-model 1", "actions N", then "w NAME
+ * VALUE" for every feature in order. `file` names it in errors ("FILE:LINE: ..."). MCP_OK
+ * or MCP_ERR_CONFIG with the reason. */
+int mcp_dgen_model_parse(const char *text, const char *file,
+                         mcp_dgen_model *m, char *why, size_t why_len);
 
 #ifdef __cplusplus
 }

@@ -287,7 +287,7 @@ static int cassie_cycles(int threads, int cycles, cycle_bench *out) {
   out->sim_per_cpu = cpu > 0 ? sim / cpu : NAN;
   out->sim = sim;
   out->wall = 1e-3 * sum;
-  mcp_planner_free(p);
+  mcp_planner_stop(p);
   free(state);
   free(buf);
   mcp_world_free(w);

@@ -344,7 +344,7 @@ int main(int argc, char **argv) {
       }
       episodes++;
       walked += res.success;
-      mcp_planner_free(p);
+      mcp_planner_stop(p);
       free(pbuf);
       free(state);
       mcp_world_free(w);

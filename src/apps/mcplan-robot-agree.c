@@ -110,8 +110,8 @@ int main(int argc, char **argv) {
          o.planner.budget, o.planner.horizon, o.episode.noise,
          (unsigned long long)o.seed, done, differ, done ? (double)differ / done : 0,
          lo, hi, worst);
-  mcp_planner_fini(pa);
-  mcp_planner_fini(pb);
+  mcp_planner_stop(pa);
+  mcp_planner_stop(pb);
   free(ba);
   free(bb);
   free(s);

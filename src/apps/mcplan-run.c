@@ -144,7 +144,7 @@ int main(int argc, char **argv) {
       mcp_opts_planner_why(&o.planner, dom, err, sizeof err);
       fprintf(stderr, "mcplan-run: %s\n", err);
     }
-    mcp_planner_free(p);
+    mcp_planner_stop(p);
     free(pbuf);
     free(state);
     mcp_world_free(world);
@@ -258,7 +258,7 @@ int main(int argc, char **argv) {
   free(plan_pts);
   free(plan_start);
   free(state);
-  mcp_planner_free(p);
+  mcp_planner_stop(p);
   free(pbuf);
   mcp_world_free(world);
   return 0;

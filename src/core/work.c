@@ -208,8 +208,8 @@ mcp_planner *mcp_work_init(const mcp_planner_ops *ops,
   return e == MCP_OK ? p : NULL;
 }
 
-void mcp_work_free(mcp_planner *p) {
-  if (p) mcp_workers_free(&p->workers);
+void mcp_work_stop(mcp_planner *p) {
+  if (p) mcp_workers_stop(&p->workers);
 }
 
 void mcp_work_reset(mcp_planner *p) {

@@ -73,6 +73,13 @@ typedef struct mcp_planner_ops {
    * the rest of the stats. */
   void (*plan)(mcp_planner *p, int executing, int pred_terminal, int *action,
                mcp_cycle_stats *st);
+  /* What a discrepancy generator reads of the tree (the mcp_dgen_* calls,
+   * src/planners/dgen.c), so that it needs no kind's region: the open
+   * nodes at `depth` (see mcp_dgen_open_node), counted and by index
+   * (0 <= i < count). NULL for a kind no generator runs on (every kind
+   * lists both, so -Wmissing-field-initializers checks the table). */
+  int (*open_count)(const mcp_planner *p, int depth);
+  int (*open_node)(const mcp_planner *p, int depth, int i);
 } mcp_planner_ops;
 
 struct mcp_planner {
@@ -140,7 +147,7 @@ int mcp_work_layout(const mcp_planner_ops *ops, const mcp_planner_cfg *cfg,
 mcp_planner *mcp_work_init(const mcp_planner_ops *ops,
                            const mcp_planner_cfg *cfg, const mcp_domain *dom,
                            void *buf, size_t size, int *err);
-void mcp_work_free(mcp_planner *p);
+void mcp_work_stop(mcp_planner *p);
 void mcp_work_reset(mcp_planner *p);
 /* mcp_planner_plan_states (see planner.h). */
 int mcp_work_plan_states(const mcp_planner *p, const int *plan, int len,

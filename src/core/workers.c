@@ -50,7 +50,7 @@ int mcp_workers_init(mcp_workers *w, int n_threads, void *const *ctx) {
   if (pthread_cond_init(&w->idle, NULL) != 0) goto fail2;
   for (int i = 1; i < w->n_threads; i++) {
     if (pthread_create(&w->worker[i].tid, NULL, worker_main, &w->worker[i]) != 0) {
-      mcp_workers_free(w);
+      mcp_workers_stop(w);
       return MCP_ERR_CONFIG;
     }
     w->live++;
@@ -65,7 +65,7 @@ fail0:
   return MCP_ERR_CONFIG;
 }
 
-void mcp_workers_free(mcp_workers *w) {
+void mcp_workers_stop(mcp_workers *w) {
   if (w->n_threads <= 1) return;
   pthread_mutex_lock(&w->mu);
   w->quit = 1;

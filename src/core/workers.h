@@ -58,7 +58,7 @@ struct mcp_workers {
  * (nothing left running then). */
 int mcp_workers_init(mcp_workers *w, int n_threads, void *const *ctx);
 /* Stop and join the threads; the set then runs everything on the caller. */
-void mcp_workers_free(mcp_workers *w);
+void mcp_workers_stop(mcp_workers *w);
 /* Run tasks 0..n-1 on the workers; returns when all are done. */
 void mcp_workers_run(mcp_workers *w, int n, mcp_task_fn task, void *arg);
 /* Zero the accounting. */

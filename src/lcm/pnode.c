@@ -145,7 +145,7 @@ static int build_model(mlcm_pnode *n, const mlcm_terrain_src *src,
     return -1;
   }
   /* The old planner's threads stop before its buffer goes. */
-  if (n->planner) mcp_planner_free(n->planner);
+  if (n->planner) mcp_planner_stop(n->planner);
   free(n->pbuf);
   free(n->pending);
   free(n->scratch);
@@ -334,7 +334,7 @@ void mlcm_pnode_free(mlcm_pnode *n) {
   if (!n) return;
   if (n->sub_state) lcm_unsubscribe(n->lcm, n->sub_state);
   if (n->sub_terrain) lcm_unsubscribe(n->lcm, n->sub_terrain);
-  if (n->planner) mcp_planner_free(n->planner);
+  if (n->planner) mcp_planner_stop(n->planner);
   if (n->trace_plan) fclose(n->trace_plan);
   free(n->trace_buf);
   free(n->pbuf);

@@ -45,4 +45,4 @@ static void blind_plan(mcp_planner *p, int executing, int pred_terminal,
 const mcp_planner_ops mcp_blind_ops = {"blind",       blind_check,
                                        blind_pool_cycles, blind_bytes,
                                        blind_layout,  blind_reset,
-                                       blind_plan};
+                                       blind_plan,        NULL, NULL};

@@ -1,21 +1,21 @@
-/* The discrepancy generators' view of the MCDS tree, and the paper's
- * uniform generator. */
-#include "planners/mcds.h"
+/* The discrepancy generators' view of the tree, and the paper's uniform
+ * generator. The open lists are asked of the planner's kind (its
+ * open_count/open_node operations), so a generator depends on no kind's
+ * layout; the rest is the shared node pool. */
+#include "planners/dgen.h"
 
 #include "core/noalloc.h"
 
 int mcp_dgen_depths(const mcp_planner *p) { return p->depth_max; }
 
 int mcp_dgen_open_count(const mcp_planner *p, int depth) {
-  const mcp_mcds *m = mcp_mcds_of(p);
-  if (!m || depth < 0 || depth >= p->depth_max) return 0;
-  return m->open_n[depth];
+  if (!p->ops->open_count || depth < 0 || depth >= p->depth_max) return 0;
+  return p->ops->open_count(p, depth);
 }
 
 int mcp_dgen_open_node(const mcp_planner *p, int depth, int i) {
   if (i < 0 || i >= mcp_dgen_open_count(p, depth)) return -1;
-  const mcp_mcds *m = mcp_mcds_of(p);
-  return m->open[m->open_off[depth] + i];
+  return p->ops->open_node(p, depth, i);
 }
 
 static int in_tree(const mcp_planner *p, int node) {

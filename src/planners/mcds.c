@@ -15,9 +15,38 @@
 #include <string.h>
 
 #include "mcplan/reward.h"
-#include "planners/mcds.h"
+#include "planners/dgen.h"
+#include "planners/kinds.h"
 
 #include "core/noalloc.h"
+
+/* MCDS's own region (p->own), which only this file reads; generators
+ * see its open lists through mcp_mcds_ops.open_count/open_node. */
+typedef struct mcp_mcds {
+  const mcp_dgen *dgen;   /* resolved: never NULL */
+  /* Carried between cycles: the best plan's tail and the action it
+   * assumes is executing. */
+  int seed_len;
+  int seed_first;
+  int seed[MCP_MAX_PLAN];
+  /* Per depth, the open nodes (see mcp_dgen_open_node): open_n[d] of
+   * them at open[open_off[d]..], room for open_cap[d]. */
+  int open_off[MCP_MAX_PLAN];
+  int open_cap[MCP_MAX_PLAN];
+  int open_n[MCP_MAX_PLAN];
+  int open[];
+} mcp_mcds;
+
+/* --reuse: last cycle's best plan below its root, n segments (segment k
+ * ends at depth k + 1): actions, features and end states (state_size
+ * bytes each). It follows the open lists, only when reuse is on, so the
+ * region (and the buffer) is what it was without it. */
+typedef struct mcp_mcds_keep {
+  int n;
+  int act[MCP_MAX_PLAN];
+  mcp_features seg[MCP_MAX_PLAN];
+  unsigned char state[];
+} mcp_mcds_keep;
 
 static void open_add(mcp_planner *p, int i);
 static void open_drop(mcp_planner *p, int i);
@@ -287,6 +316,16 @@ static void mcds_reset(mcp_planner *p) {
   for (int d = 0; d < MCP_MAX_PLAN; d++) m->open_n[d] = 0;
 }
 
-const mcp_planner_ops mcp_mcds_ops = {"mcds",      mcds_check,  mcds_pool_cycles,
-                                      mcds_bytes,  mcds_layout, mcds_reset,
-                                      mcds_plan};
+static int mcds_open_count(const mcp_planner *p, int depth) {
+  const mcp_mcds *m = p->own;
+  return depth >= 0 && depth < p->depth_max ? m->open_n[depth] : 0;
+}
+
+static int mcds_open_node(const mcp_planner *p, int depth, int i) {
+  const mcp_mcds *m = p->own;
+  return m->open[m->open_off[depth] + i];
+}
+
+const mcp_planner_ops mcp_mcds_ops = {"mcds",      mcds_check,      mcds_pool_cycles,
+                                      mcds_bytes,  mcds_layout,     mcds_reset,
+                                      mcds_plan,   mcds_open_count, mcds_open_node};

@@ -142,7 +142,7 @@ mcp_planner *mcp_planner_init(const mcp_planner_cfg *cfg,
   return mcp_work_init(kinds[cfg->kind], cfg, dom, buf, size, err);
 }
 
-void mcp_planner_free(mcp_planner *p) { mcp_work_free(p); }
+void mcp_planner_stop(mcp_planner *p) { mcp_work_stop(p); }
 
 void mcp_planner_reset(mcp_planner *p) { mcp_work_reset(p); }
 

@@ -394,4 +394,4 @@ static void uct_reset(mcp_planner *p) {
 
 const mcp_planner_ops mcp_uct_ops = {"uct",      uct_check,  uct_pool_cycles,
                                      uct_bytes,  uct_layout, uct_reset,
-                                     uct_plan};
+                                     uct_plan,   NULL,       NULL};

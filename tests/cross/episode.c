@@ -69,7 +69,7 @@ int main(int argc, char **argv) {
   }
   printf("result success %d cycles %d distance %a rms %a\n", r.success,
          r.cycles, r.distance, r.rms_velocity_error);
-  mcp_planner_fini(p);
+  mcp_planner_stop(p);
   free(buf);
   free(state);
   mcp_world_free(w);

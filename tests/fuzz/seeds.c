@@ -103,7 +103,7 @@ int main(int argc, char **argv) {
         snprintf(name, sizeof name, "%s%s", d->name, b ? "-nopath" : "");
         put("plan", name, buf, (size_t)n);
       }
-      mcp_planner_free(p);
+      mcp_planner_stop(p);
     }
     mlcm_terrain_fill(&te, fw[k].w, kinds[k], seeds[k], FUZZ_RUN);
     n = mcplan_terrain_t_encode(buf, 0, sizeof buf, &te);
