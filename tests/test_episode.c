@@ -15,24 +15,29 @@
 #include "mcplan/runtime.h"
 #include "mcplan/runtime_cassie.h"
 #include "support/alloc.h"
+#include "support/count.h"
 
 typedef struct rig {
   mcp_world *world;
+  count_domain cd; /* the planner's domain: the world's, counted */
   mcp_planner *p;
   void *buf, *state;
 } rig;
 
+/* `no_seed`: MCDS without its plan memory (cfg.no_seed, the ablation). */
 static void rig_make(rig *r, const char *terrain, uint64_t tseed,
-                     mcp_planner_kind kind, uint64_t seed) {
+                     mcp_planner_kind kind, uint64_t seed, int no_seed) {
   mcp_world_cfg wc = {"biped2d", terrain, tseed, NULL};
   char why[256];
   r->world = mcp_world_create(&wc, why, sizeof why);
   if (!r->world) fail_msg("world: %s", why);
-  const mcp_domain *d = mcp_world_domain(r->world);
+  count_domain_init(&r->cd, mcp_world_domain(r->world), 1);
+  const mcp_domain *d = &r->cd.dom;
   mcp_planner_cfg cfg;
   mcp_planner_cfg_default(&cfg, kind);
   cfg.blind_action = d->default_action;
   cfg.seed = seed;
+  cfg.no_seed = no_seed;
   size_t n = mcp_planner_size(&cfg, d);
   r->buf = aligned_alloc(64, (n + 63) / 64 * 64);
   r->state = aligned_alloc(64, (d->state_size + 63) / 64 * 64);
@@ -46,20 +51,48 @@ static void rig_free(rig *r) {
   free(r->state);
 }
 
-static mcp_episode_result run(const char *terrain, uint64_t tseed,
-                              mcp_planner_kind kind, uint64_t seed,
-                              double noise, double duration) {
+/* The actions an episode executed, cycle by cycle. */
+typedef struct actions {
+  int n;
+  int a[256];
+} actions;
+
+static void record_action(void *user, int cycle, const mcp_obs *obs, int action,
+                          const mcp_cycle_stats *stats) {
+  (void)cycle; (void)obs; (void)stats;
+  actions *l = user;
+  if (l->n < 256) l->a[l->n++] = action;
+}
+
+static mcp_episode_result run_with(const char *terrain, uint64_t tseed,
+                                   mcp_planner_kind kind, uint64_t seed,
+                                   double noise, double duration, int no_seed,
+                                   actions *acts) {
   rig r;
-  rig_make(&r, terrain, tseed, kind, seed);
+  rig_make(&r, terrain, tseed, kind, seed, no_seed);
   mcp_episode_cfg ec;
   mcp_episode_cfg_default(&ec);
   ec.duration = duration;
   ec.noise = noise;
   ec.noise_seed = seed + 1000;
   mcp_episode_result res;
-  assert_int_equal(mcp_episode_run(&ec, r.world, r.p, r.state, NULL, NULL, NULL, &res), 0);
+  if (acts) acts->n = 0;
+  assert_int_equal(mcp_episode_run(&ec, r.world, r.p, r.state,
+                                   acts ? record_action : NULL, NULL, acts, &res), 0);
+  /* The planner's seconds as its domain ran them: what it reported, cycle
+   * by cycle (the mean over the cycles), never over the budget. */
+  double ran = count_domain_seconds(&r.cd);
+  assert_true(fabs(ran - res.sim_seconds_per_cycle_mean * res.cycles) <
+              1e-9 * (1 + ran));
+  assert_true(res.sim_seconds_per_cycle_max <= mcp_planner_cfg_of(r.p)->budget + 1e-9);
   rig_free(&r);
   return res;
+}
+
+static mcp_episode_result run(const char *terrain, uint64_t tseed,
+                              mcp_planner_kind kind, uint64_t seed,
+                              double noise, double duration) {
+  return run_with(terrain, tseed, kind, seed, noise, duration, 0, NULL);
 }
 
 /* The paper's result at its defaults (30 s budget, 3 s horizon,
@@ -72,10 +105,16 @@ static mcp_episode_result run(const char *terrain, uint64_t tseed,
  * MCDS would fail that; the unit tests in test_planner_search.c pin the
  * mechanisms (incumbent kept, ties keep it, rollouts repeat the
  * discrepancy's action). */
+/* MCDS without its plan memory (no_seed: every cycle starts from the
+ * rollout policy, not last cycle's plan) still crosses the gaps, and is
+ * far from a UCT, but its velocity error on those five terrains is well
+ * above MCDS's (measured: see the message printed); an MCDS whose seed
+ * were dropped by mistake fails this. */
+#define BARE_RATIO 0.8
 static void test_mcds_crosses_gaps_blind_cannot(void **st) {
   (void)st;
   int tried = 0, blind_falls = 0, mcds_ok = 0, paired = 0;
-  double mcds_err = 0, uct_err = 0;
+  double mcds_err = 0, uct_err = 0, bare_err = 0;
   for (uint64_t s = 1; tried < 20 && s < 200; s++) {
     mcp_episode_result b = run("gaps", s, MCP_PLANNER_BLIND, 1, 0, 30);
     if (b.success) continue;
@@ -87,18 +126,23 @@ static void test_mcds_crosses_gaps_blind_cannot(void **st) {
     if (paired < 5 && m.success) {
       mcp_episode_result u = run("gaps", s, MCP_PLANNER_UCT, 1, 0, 30);
       assert_true(u.success);
+      mcp_episode_result bare = run_with("gaps", s, MCP_PLANNER_MCDS, 1, 0, 30, 1, NULL);
       mcds_err += m.rms_velocity_error;
       uct_err += u.rms_velocity_error;
+      bare_err += bare.rms_velocity_error;
       paired++;
     }
   }
   print_message("MCDS succeeded on %d of %d gap terrains where the blind walk fell; "
-                "velocity error over %d of them: MCDS %.3f, UCT %.3f m/s\n",
-                mcds_ok, tried, paired, mcds_err / paired, uct_err / paired);
+                "velocity error over %d of them: MCDS %.3f, UCT %.3f, MCDS without "
+                "its plan memory %.3f m/s\n",
+                mcds_ok, tried, paired, mcds_err / paired, uct_err / paired,
+                bare_err / paired);
   assert_int_equal(tried, 20);
   assert_int_equal(mcds_ok, tried);
   assert_int_equal(paired, 5);
   assert_true(mcds_err < 0.5 * uct_err);
+  assert_true(mcds_err < BARE_RATIO * bare_err);
 }
 
 static int same_but_wall(const mcp_episode_result *a, const mcp_episode_result *b) {
@@ -121,12 +165,23 @@ static void test_same_seeds_same_episode(void **st) {
   }
 }
 
-/* Noise perturbs the world: the run changes, and with it the plans. */
+/* Noise perturbs the world: the run changes (the blind walker goes
+ * elsewhere), and with it the plans (MCDS executes other actions, from
+ * the same seeds). */
 static void test_noise_changes_the_world(void **st) {
   (void)st;
   mcp_episode_result a = run("flat", 1, MCP_PLANNER_BLIND, 3, 0, 6);
   mcp_episode_result b = run("flat", 1, MCP_PLANNER_BLIND, 3, 0.05, 6);
   assert_true(a.distance != b.distance);
+  static actions quiet, noisy;
+  run_with("gaps", 5, MCP_PLANNER_MCDS, 3, 0, 9, 0, &quiet);
+  run_with("gaps", 5, MCP_PLANNER_MCDS, 3, 0.05, 9, 0, &noisy);
+  assert_int_equal(quiet.n, 30);
+  assert_int_equal(noisy.n, 30);
+  int differ = 0;
+  for (int k = 0; k < 30; k++) differ += quiet.a[k] != noisy.a[k];
+  print_message("MCDS with and without noise: %d of 30 actions differ\n", differ);
+  assert_true(differ >= 3);
 }
 
 /* After begin, a whole episode (world, rollouts, planning, the tally)
@@ -136,7 +191,7 @@ static void test_episode_allocates_nothing(void **st) {
   (void)st;
   for (int k = MCP_PLANNER_UCT; k <= MCP_PLANNER_MCDS; k++) {
     rig r;
-    rig_make(&r, "gaps", 2, (mcp_planner_kind)k, 1);
+    rig_make(&r, "gaps", 2, (mcp_planner_kind)k, 1, 0);
     mcp_episode_cfg ec;
     mcp_episode_cfg_default(&ec);
     ec.duration = 9;
@@ -176,7 +231,7 @@ static void test_stepper_with_a_silent_source_walks_blind(void **st) {
   (void)st;
   mcp_episode_result blind = run("flat", 1, MCP_PLANNER_BLIND, 3, 0, 6);
   rig r;
-  rig_make(&r, "flat", 1, MCP_PLANNER_BLIND, 3);
+  rig_make(&r, "flat", 1, MCP_PLANNER_BLIND, 3, 0);
   mcp_episode_cfg ec;
   mcp_episode_cfg_default(&ec);
   ec.duration = 6;

@@ -23,6 +23,7 @@
 #include "mcplan/runtime.h"
 #include "mcplan/runtime_cassie.h"
 #include "support/alloc.h"
+#include "support/count.h"
 #include "support/lcm.h"
 
 /* Each allocator counts once per call; free counts only real pointers.
@@ -175,12 +176,15 @@ static void cassie_episode(mcp_planner_kind kind, int threads) {
   mcp_world *w = mcp_world_create(&wc, why, sizeof why);
   if (!w) fail_msg("world: %s", why);
   if (threads > 1) assert_int_equal(mcp_world_threads(w, threads), MCP_OK);
-  const mcp_domain *d = mcp_world_domain(w);
+  /* The planner simulates through a counter of the world's domain. */
+  static count_domain cd;
+  count_domain_init(&cd, mcp_world_domain(w), threads);
+  const mcp_domain *d = &cd.dom;
   mcp_planner_cfg cfg;
   mcp_planner_cfg_default(&cfg, kind);
   cfg.blind_action = d->default_action;
   cfg.seed = 3;
-  cfg.budget = 3;
+  cfg.budget = 3.1; /* not whole segments */
   cfg.horizon = 1.5;
   cfg.threads = threads;
   size_t n = mcp_planner_size(&cfg, d);
@@ -215,9 +219,13 @@ static void cassie_episode(mcp_planner_kind kind, int threads) {
          res.rollouts_per_cycle_mean, allocs);
   assert_int_equal(allocs, 0);
   assert_true(res.cycles >= 5);
-  /* It planned: every cycle spent its whole budget in rollouts. */
+  /* It planned: every cycle spent its budget's whole segments in
+   * rollouts, as the domain counted them, and never more. */
   assert_true(res.rollouts_per_cycle_mean >= 1);
-  assert_true(fabs(res.sim_seconds_per_cycle_mean - cfg.budget) < 1e-9);
+  double ran = count_domain_seconds(&cd);
+  assert_true(fabs(ran - res.sim_seconds_per_cycle_mean * res.cycles) < 1e-9 * (1 + ran));
+  assert_true(res.sim_seconds_per_cycle_max <= cfg.budget + 1e-9);
+  assert_true(res.sim_seconds_per_cycle_mean > cfg.budget - d->cycle);
   mcp_planner_stop(p);
   free(buf);
   free(state);

@@ -19,6 +19,7 @@
 #include "mcplan/planner.h"
 #include "mcplan/runtime.h"
 #include "support/alloc.h"
+#include "support/count.h"
 #include "support/toy.h"
 
 enum { MAX_T = TOY_MT };
@@ -104,7 +105,7 @@ static void test_toy_threads_lockstep(void **st) {
         mcp_planner_cfg cfg;
         mcp_planner_cfg_default(&cfg, MCP_PLANNER_MCDS);
         cfg.horizon = 1.8;
-        cfg.budget = 6.0;
+        cfg.budget = 6.1; /* not whole segments: a 0.1 s crumb is left */
         cfg.seed = 99;
         cfg.threads = t + 1;
         cfg.reuse = reuse;
@@ -121,8 +122,13 @@ static void test_toy_threads_lockstep(void **st) {
         int a[MAX_T];
         mcp_cycle_stats cs[MAX_T];
         for (int t = 0; t < MAX_T; t++) {
+          toy_mt_count_reset(&m[t]);
           assert_int_equal(mcp_planner_plan(p[t], &s, exec, NULL, &a[t], &cs[t]), MCP_OK);
-          assert_true(cs[t].sim_seconds <= 6.0);
+          /* What the toy ran (every thread's context), not the planner's
+           * counter: exactly what it reports, and within the budget. */
+          double ran = toy_mt_simulated(&m[t]);
+          assert_true(fabs(ran - cs[t].sim_seconds) < 1e-9);
+          assert_true(ran <= 6.1 + 1e-9);
         }
         for (int t = 1; t < MAX_T; t++) {
           assert_int_equal(a[t], a[0]);
@@ -188,8 +194,12 @@ static void test_no_allocation(void **st) {
 static void test_reuse_budget_and_noise(void **st) {
   (void)st;
   mcp_world *w = gaps(4, 1);
-  const mcp_domain *d = mcp_world_domain(w);
-  const double budget = 3.0;
+  /* The planners simulate through a counting wrapper (the world's own
+   * domain steps the world): their seconds as the domain ran them. */
+  static count_domain cd;
+  count_domain_init(&cd, mcp_world_domain(w), 1);
+  const mcp_domain *d = &cd.dom;
+  const double budget = 3.1; /* ten segments and a crumb */
   for (int noisy = 0; noisy <= 1; noisy++) {
     mcp_planner *p[2];
     for (int r = 0; r < 2; r++) {
@@ -210,8 +220,11 @@ static void test_reuse_budget_and_noise(void **st) {
       int a[2];
       mcp_cycle_stats cs[2];
       for (int r = 0; r < 2; r++) {
+        count_domain_reset(&cd);
         assert_int_equal(mcp_planner_plan(p[r], s0, exec, NULL, &a[r], &cs[r]), MCP_OK);
-        assert_true(cs[r].sim_seconds <= budget);
+        double ran = count_domain_seconds(&cd);
+        assert_true(fabs(ran - cs[r].sim_seconds) < 1e-9);
+        assert_true(ran <= budget + 1e-9);
         if (cs[r].end == MCP_END_BUDGET)
           assert_true(cs[r].sim_seconds > budget - d->cycle - 1e-9);
       }
@@ -227,12 +240,13 @@ static void test_reuse_budget_and_noise(void **st) {
       }
       mcp_features f = {0};
       /* The world follows the reuse planner: both plan from its states. */
-      assert_int_equal(d->advance(d->ctx, s0, exec, d->cycle, &f), MCP_OK);
+      const mcp_domain *wd = mcp_world_domain(w);
+      assert_int_equal(wd->advance(wd->ctx, s0, exec, wd->cycle, &f), MCP_OK);
       if (f.terminal) break;
       if (noisy) {
         double dv[8];
         for (int k = 0; k < d->n_noise && k < 8; k++) dv[k] = mcp_rng_normal(&rng) * 0.01;
-        d->perturb(d->ctx, s0, dv);
+        wd->perturb(wd->ctx, s0, dv);
       }
       exec = a[1];
     }
@@ -245,8 +259,9 @@ static void test_reuse_budget_and_noise(void **st) {
   mcp_world_free(w);
 }
 
-/* Exactly N segments of budget with reuse on a deterministic world: the
- * prediction and N - 1 segments, never more, in every cycle. */
+/* Seven segments and a crumb of budget with reuse on a deterministic
+ * world: the prediction and six segments, never more, in every cycle, as
+ * the toy counts them. */
 static void test_reuse_budget_exact_toy(void **st) {
   (void)st;
   toy t;
@@ -255,7 +270,7 @@ static void test_reuse_budget_exact_toy(void **st) {
   mcp_planner_cfg cfg;
   mcp_planner_cfg_default(&cfg, MCP_PLANNER_MCDS);
   cfg.horizon = 3.0;
-  cfg.budget = 2.1; /* seven segments */
+  cfg.budget = 2.2; /* seven segments and 0.1 s */
   cfg.reuse = 1;
   mcp_planner *p = make(&cfg, &t.dom);
   toy_state s;
@@ -267,9 +282,9 @@ static void test_reuse_budget_exact_toy(void **st) {
     mcp_cycle_stats cs;
     assert_int_equal(mcp_planner_plan(p, &s, exec, NULL, &a, &cs), MCP_OK);
     assert_true(t.advances <= 7);
-    assert_true(cs.sim_seconds <= 2.1 + 1e-12);
+    assert_true(t.simulated <= 2.1 + 1e-9);
     assert_true(fabs(t.simulated - cs.sim_seconds) < 1e-9);
-    /* Without reuse the 3 s plan cannot be re-simulated in 2.1 s: only
+    /* Without reuse the 3 s plan cannot be re-simulated in 2.2 s: only
      * cut plans (6 segments). With it, the kept plan completes. */
     kept += !cs.best_cut && cs.best_len == 10 && cs.rollouts >= 1;
     toy_world_step(&t, &s, exec);

@@ -323,14 +323,20 @@ static void test_mcds_uniform_depths(void **st) {
   toy t;
   toy_init(&t, TOY_BANDIT, 8);
   mcp_dgen dg = {"hist", hist_pick, NULL};
-  mcp_planner *p = make(MCP_PLANNER_MCDS, &t, 1.5, 30.0, 8, &dg, 0);
+  /* 30.1 s: a hundred segments and a crumb that pays for none. */
+  mcp_planner *p = make(MCP_PLANNER_MCDS, &t, 1.5, 30.1, 8, &dg, 0);
   toy_state s;
   toy_start(&s);
   int a = 0, picks = 0;
   for (int cyc = 0; cyc < 200; cyc++) {
     mcp_cycle_stats cs;
+    toy_count_reset(&t);
     assert_int_equal(mcp_planner_plan(p, &s, a, NULL, &a, &cs), MCP_OK);
     assert_int_equal(cs.end, MCP_END_BUDGET);
+    /* The budget as the domain ran it: what the planner reports, and no
+     * more than the budget's whole segments. */
+    assert_true(fabs(t.simulated - cs.sim_seconds) < 1e-9);
+    assert_true(fabs(t.simulated - 30.0) < 1e-9);
   }
   for (int d = 0; d < 5; d++) picks += depth_hist[d];
   for (int d = 5; d < MCP_MAX_PLAN; d++) assert_int_equal(depth_hist[d], 0);
@@ -468,12 +474,16 @@ static void test_mcds_keeps_incumbent(void **st) {
     mcp_features f = {0};
     t.dom.advance(t.dom.ctx, &s, 0, t.dom.cycle, &f);
     if (run == 0) {
-      /* The prediction and ten segments; the pool stays as laid. */
-      p->cfg.budget = 0.3 * 11;
+      /* The prediction and ten segments, and 0.2 s that pays for none;
+       * the pool stays as laid. */
+      p->cfg.budget = 0.3 * 11 + 0.2;
     } else {
       for (int i = 0; i < 3; i++) t.err[i] = 0.0;
     }
+    toy_count_reset(&t);
     assert_int_equal(mcp_planner_plan(p, &s, a, NULL, &a, &cs), MCP_OK);
+    assert_true(fabs(t.simulated - cs.sim_seconds) < 1e-9);
+    if (run == 0) assert_true(fabs(t.simulated - 0.3 * 11) < 1e-9);
     assert_int_equal(a, 2);
     assert_int_equal(cs.best_len, 5);
     assert_memory_equal(cs.best_plan, want, sizeof want);

@@ -256,3 +256,14 @@ void toy_mt_init(toy_mt *m, int kind, int n_actions, uint64_t salt) {
   m->main.dom.worker_ctx = m->extra_ptr;
   m->main.dom.n_worker_ctx = TOY_MT - 1;
 }
+
+void toy_mt_count_reset(toy_mt *m) {
+  toy_count_reset(&m->main);
+  for (int i = 0; i < TOY_MT - 1; i++) toy_count_reset(&m->extra[i]);
+}
+
+double toy_mt_simulated(const toy_mt *m) {
+  double s = m->main.simulated;
+  for (int i = 0; i < TOY_MT - 1; i++) s += m->extra[i].simulated;
+  return s;
+}

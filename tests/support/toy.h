@@ -111,5 +111,8 @@ typedef struct toy_mt {
   void *extra_ptr[TOY_MT - 1];
 } toy_mt;
 void toy_mt_init(toy_mt *m, int kind, int n_actions, uint64_t salt);
+/* Zero every context's counters; seconds simulated on all of them. */
+void toy_mt_count_reset(toy_mt *m);
+double toy_mt_simulated(const toy_mt *m);
 
 #endif
