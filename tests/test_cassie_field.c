@@ -61,9 +61,9 @@ static void test_layout_is_placed(void **st) {
   cas_world_free(&c);
 }
 
-/* Holding walk (the blind walker) runs into a box within a few metres. */
-static void test_blind_walker_touches_a_box(void **st) {
-  (void)st;
+/* Where holding walk (the blind walker) ends on field seed 1: it runs
+ * into a box within a few metres (touching it rather than falling). */
+static double blind_touch_x(void) {
   static cas_world w;
   mcp_domain dom;
   assert_int_equal(tcas_open(&w, &dom, CAS_TERRAIN_FIELD, 1), 0);
@@ -74,11 +74,17 @@ static void test_blind_walker_touches_a_box(void **st) {
   assert_true(f.terminal);
   mcp_obs o;
   dom.observe(dom.ctx, s, &o);
-  assert_true(o.x < 6.0);
-  /* it touched a box rather than fell */
   assert_true(cas_touching_barrier(&w.ctx0, s));
   free(s);
   cas_world_free(&w);
+  return o.x;
+}
+
+static void test_blind_walker_touches_a_box(void **st) {
+  (void)st;
+  double x = blind_touch_x();
+  print_message("the blind walker touched a box at x = %.2f m\n", x);
+  assert_true(x > 2.0 && x < 3.0); /* measured: 2.74 m */
 }
 
 /* The field's rule: upright and at least half the goal distance (0.6 m/s
@@ -180,8 +186,12 @@ static void test_mcds_through_field(void **st) {
     action = next;
   }
   assert_true(fabs(acc.time - 10.2) < 1e-9);
-  /* it went forward, past where walking straight on touched a box */
-  assert_true(o.x > 4.0);
+  /* it went forward, 1.5 m past where walking straight on touched a box
+   * (measured here, not assumed: 4.45 m against 2.74 m) */
+  double touch = blind_touch_x();
+  print_message("MCDS reached x = %.2f m; the blind walker touched a box at %.2f m\n",
+                o.x, touch);
+  assert_true(o.x > touch + 1.5);
   assert_true(switches > 0);
   mcp_planner_stop(p);
   free(s);

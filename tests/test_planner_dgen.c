@@ -316,18 +316,25 @@ static int rec_pick(void *user, const mcp_planner *p, mcp_rng *rng, int *node,
   return rc;
 }
 
-/* A known case: MCDS on gap terrain 3 at budget 10, where the best plans
- * meet gaps. Hazard and learned put far more discrepancies just before
- * the best plan's trouble segment than uniform does, and pick other
- * (node, action) pairs from the same trees. */
+/* A known case: MCDS on gap terrain 3, where the best plans meet gaps.
+ * Hazard and learned put far more discrepancies just before the best
+ * plan's trouble segment, and on the best plan, than uniform does. The
+ * learned one must also beat its own rule with a score that ignores the
+ * features (every weight zero, so the first candidate wins: the best
+ * plan's shallowest open node), which alone already lands near the
+ * trouble often; what the weights add is the margin over it. */
+#define ON_PLAN_RATIO 1.15 /* measured: hazard 1.30, learned 1.66 */
+#define CONSTANT_RATIO 1.6 /* measured: 2.3 (78 % against 34 %) */
+enum { G_UNIFORM, G_HAZARD, G_LEARNED, G_CONSTANT, G_COUNT };
 static void test_informed_picks_differ(void **st) {
   (void)st;
   mcp_world *w = gaps(3, 1);
   const mcp_domain *d = mcp_world_domain(w);
-  static rec r[MCP_DGEN__COUNT];
-  const mcp_dgen *gens[MCP_DGEN__COUNT] = {&mcp_dgen_uniform, &mcp_dgen_hazard,
-                                           &mcp_dgen_learned};
-  for (int g = 0; g < MCP_DGEN__COUNT; g++) {
+  static rec r[G_COUNT];
+  const mcp_dgen *gens[G_COUNT] = {&mcp_dgen_uniform, &mcp_dgen_hazard,
+                                   &mcp_dgen_learned, &mcp_dgen_learned};
+  const char *names[G_COUNT] = {"uniform", "hazard", "learned", "constant score"};
+  for (int g = 0; g < G_COUNT; g++) {
     memset(&r[g], 0, sizeof r[g]);
     r[g].inner = gens[g];
     mcp_dgen dg = {"rec", rec_pick, &r[g]};
@@ -337,6 +344,8 @@ static void test_informed_picks_differ(void **st) {
     cfg.budget = 30;
     cfg.batch = 1;
     set_gen(&cfg, MCP_DGEN_LEARNED); /* the model the learned pick reads */
+    if (g == G_CONSTANT)
+      for (int k = 0; k < MCP_DGEN_MAX_FEATURES; k++) cfg.dgen_model.w[k] = 0.0;
     cfg.dgen = &dg;
     mcp_planner *p = make(&cfg, d);
     unsigned char *state = malloc(d->state_size);
@@ -356,20 +365,20 @@ static void test_informed_picks_differ(void **st) {
     drop(p);
   }
   mcp_world_free(w);
-  assert_true(r[0].n > 50);
-  for (int g = 1; g < MCP_DGEN__COUNT; g++) {
-    double fu = (double)r[0].before / r[0].n, fg = (double)r[g].before / r[g].n;
-    print_message("%s: %d picks, %.0f %% before trouble (uniform %.0f %%), %.0f %% "
-                  "on the plan (uniform %.0f %%)\n",
-                  gens[g]->name, r[g].n, 100 * fg, 100 * fu,
-                  100.0 * r[g].on_plan / r[g].n, 100.0 * r[0].on_plan / r[0].n);
-    assert_true(fg > 1.5 * fu);
-    assert_true(fg > 0.2);
-    int diff = 0, n = r[g].n < r[0].n ? r[g].n : r[0].n;
-    for (int k = 0; k < n; k++)
-      diff += r[g].node[k] != r[0].node[k] || r[g].act[k] != r[0].act[k];
-    assert_true(diff > n / 4);
+  double before[G_COUNT], on_plan[G_COUNT];
+  for (int g = 0; g < G_COUNT; g++) {
+    assert_true(r[g].n > 50);
+    before[g] = (double)r[g].before / r[g].n;
+    on_plan[g] = (double)r[g].on_plan / r[g].n;
+    print_message("%s: %d picks, %.0f %% before trouble, %.0f %% on the plan\n",
+                  names[g], r[g].n, 100 * before[g], 100 * on_plan[g]);
   }
+  for (int g = G_HAZARD; g <= G_LEARNED; g++) {
+    assert_true(before[g] > 1.5 * before[G_UNIFORM]);
+    assert_true(before[g] > 0.2);
+    assert_true(on_plan[g] > ON_PLAN_RATIO * on_plan[G_UNIFORM]);
+  }
+  assert_true(before[G_LEARNED] > CONSTANT_RATIO * before[G_CONSTANT]);
 }
 
 static void test_model_parse(void **st) {

@@ -22,6 +22,17 @@
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
 int LLVMFuzzerInitialize(int *argc, char ***argv);
 
+/* The parser under test accepted this input (call once per input, where
+ * the target's parser said yes). The corpus replay (replay.c) defines
+ * fuzz_accept and checks which inputs each target accepts against
+ * tests/fuzz/accepted/<target>, so a parser that rejects (or accepts)
+ * everything fails `make test`; under libFuzzer it is not defined. */
+__attribute__((weak)) void fuzz_accept(void);
+#define FUZZ_ACCEPT()       \
+  do {                      \
+    if (fuzz_accept) fuzz_accept(); \
+  } while (0)
+
 /* An invariant of the code under test: abort (a finding) if it fails. */
 #define FUZZ_CHECK(cond)                                                     \
   do {                                                                       \

@@ -16,7 +16,9 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
   memcpy(line, data, n);
   line[n] = '\0';
   mcp_exp_row r, back;
+  int took = 0;
   if (!mcp_exp_row_parse(line, &r, why, sizeof why)) {
+    took = 1;
     int len = mcp_exp_row_format(&r, out, sizeof out);
     FUZZ_CHECK(len > 0);
     FUZZ_CHECK(!mcp_exp_row_parse(out, &back, why, sizeof why));
@@ -39,6 +41,9 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
   int rc = mcp_exp_load(path, &rows, &partial, why, sizeof why);
   if (rc) FUZZ_CHECK(why[0] != '\0');
   else FUZZ_CHECK(partial == -1 || (partial >= 0 && (size_t)partial <= size));
+  /* Accepted: a row of this version, or a results file (any version)
+   * with at least one row. */
+  if (took || (!rc && rows.n > 0)) FUZZ_ACCEPT();
   mcp_exp_rows_free(&rows);
   unlink(path);
   return 0;

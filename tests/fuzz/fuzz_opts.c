@@ -26,6 +26,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
   mcp_opts o;
   mcp_opts_default(&o);
   char err[512];
+  int refused = 0;
   for (int i = 1; i < argc; i++) {
     err[0] = '\0';
     const char *flag = argv[i];
@@ -33,10 +34,13 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
     FUZZ_CHECK(rc == -1 || rc == 0 || rc == 1);
     if (rc < 0) {
       FUZZ_CHECK(err[0] != '\0' && strstr(err, flag) != NULL);
+      refused = 1;
       break;
     }
     FUZZ_CHECK(i < argc);
   }
+  /* Every argument taken: the flags are accepted. */
+  if (!refused) FUZZ_ACCEPT();
   FUZZ_CHECK(isfinite(o.planner.horizon) && o.planner.horizon > 0);
   FUZZ_CHECK(isfinite(o.planner.budget) && o.planner.budget > 0);
   FUZZ_CHECK(isfinite(o.episode.duration) && o.episode.duration > 0);

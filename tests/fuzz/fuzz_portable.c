@@ -17,6 +17,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
   const fuzz_world *fw = fuzz_worlds();
   if (size > (size_t)1 << 20) return 0;
   if (mlcm_state_parse(data, (int)size, &m) != MLCM_ACCEPT) return 0;
+  FUZZ_ACCEPT();
   for (int k = 0; k < 2; k++) {
     const mcp_domain *d = fw[k].d;
     int r = mlcm_state_check_world(&m, fw[k].w, fw[k].terrain_id, 1, fw[k].scratch);

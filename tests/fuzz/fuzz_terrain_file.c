@@ -24,6 +24,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
     FUZZ_CHECK(!strncmp(why, "fuzz:", 5));
     return 0;
   }
+  FUZZ_ACCEPT();
   FUZZ_CHECK(mtf_check(&t, NULL, 0) == MCP_OK);
   char *out = NULL;
   size_t len = 0;
