@@ -13,6 +13,8 @@
 #include <sys/wait.h>
 #include <cmocka.h>
 
+#include "support/skip.h"
+
 static void test_plan_view_draws_ground_robot_and_plan(void **st) {
   (void)st;
   const char *b = getenv("BUILD");
@@ -23,7 +25,8 @@ static void test_plan_view_draws_ground_robot_and_plan(void **st) {
   int rc = system(cmd);
   assert_true(WIFEXITED(rc));
   /* 77: no network namespace on this machine (the script says so). */
-  if (WEXITSTATUS(rc) == 77) skip();
+  if (WEXITSTATUS(rc) == 77)
+    TEST_SKIP("tools/spy-shot.sh: no network namespace here (it needs unshare -n)");
   assert_int_equal(WEXITSTATUS(rc), 0);
 }
 
