@@ -15,6 +15,7 @@
 #include "mcplan/runtime.h"
 #include "mcplan/runtime_cassie.h"
 #include "support/alloc.h"
+#include "support/toy.h"
 #include "support/count.h"
 
 typedef struct rig {
@@ -158,7 +159,7 @@ static int same_but_wall(const mcp_episode_result *a, const mcp_episode_result *
 
 static void test_same_seeds_same_episode(void **st) {
   (void)st;
-  for (int k = MCP_PLANNER_UCT; k <= MCP_PLANNER_MCDS; k++) {
+  TOY_FOR_SEARCHING(k) {
     mcp_episode_result a = run("gaps", 5, (mcp_planner_kind)k, 3, 0.05, 9);
     mcp_episode_result b = run("gaps", 5, (mcp_planner_kind)k, 3, 0.05, 9);
     assert_true(same_but_wall(&a, &b));
@@ -189,7 +190,7 @@ static void test_noise_changes_the_world(void **st) {
  * array once (and a caller-provided one not even that). */
 static void test_episode_allocates_nothing(void **st) {
   (void)st;
-  for (int k = MCP_PLANNER_UCT; k <= MCP_PLANNER_MCDS; k++) {
+  TOY_FOR_SEARCHING(k) {
     rig r;
     rig_make(&r, "gaps", 2, (mcp_planner_kind)k, 1, 0);
     mcp_episode_cfg ec;

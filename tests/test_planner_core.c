@@ -303,7 +303,7 @@ static void test_bad_config(void **st) {
   (void)st;
   toy t;
   toy_init(&t, TOY_HASH, 6);
-  for (int kind = MCP_PLANNER_BLIND; kind <= MCP_PLANNER_MCDS; kind++) {
+  for (int kind = 0; kind < MCP_PLANNER__COUNT; kind++) {
     mcp_planner_cfg c;
 #define BAD(stmt)                          \
   do {                                     \
@@ -374,7 +374,7 @@ static void test_bad_config(void **st) {
  * default config never reports a full pool. */
 static void test_derived_pool(void **st) {
   (void)st;
-  for (int kind = MCP_PLANNER_UCT; kind <= MCP_PLANNER_MCDS; kind++) {
+  TOY_FOR_SEARCHING(kind) {
     toy t;
     toy_init(&t, TOY_HASH, 6);
     mcp_planner_cfg c;
@@ -402,7 +402,7 @@ static void test_memory_report(void **st) {
   toy t;
   toy_init(&t, TOY_HASH, 6);
   size_t stride = (sizeof(toy_state) + 15) / 16 * 16;
-  for (int kind = MCP_PLANNER_BLIND; kind <= MCP_PLANNER_MCDS; kind++) {
+  for (int kind = 0; kind < MCP_PLANNER__COUNT; kind++) {
     for (int reroot = 0; reroot <= 1; reroot++) {
       mcp_planner_cfg c;
       mcp_planner_cfg_default(&c, kind);

@@ -36,19 +36,6 @@ static const char model_text[] =
     "w action0 0\nw action1 0.1\nw action2 0.2\nw action3 0.3\nw action4 0\n"
     "w action5 -0.1\n";
 
-static mcp_planner *make(const mcp_planner_cfg *cfg, const mcp_domain *dom) {
-  int err = 99;
-  mcp_planner *p = toy_planner_new(cfg, dom, &err);
-  assert_non_null(p);
-  assert_int_equal(err, MCP_OK);
-  return p;
-}
-
-static void drop(mcp_planner *p) {
-  mcp_planner_stop(p);
-  toy_planner_free(p);
-}
-
 static void set_gen(mcp_planner_cfg *cfg, int g) {
   cfg->dgen_kind = (mcp_dgen_kind)g;
   if (g == MCP_DGEN_LEARNED) {
@@ -60,12 +47,7 @@ static void set_gen(mcp_planner_cfg *cfg, int g) {
 }
 
 static mcp_world *gaps(uint64_t seed, int threads) {
-  mcp_world_cfg wc = {"biped2d", "gaps", seed, NULL};
-  char why[256];
-  mcp_world *w = mcp_world_create(&wc, why, sizeof why);
-  assert_non_null(w);
-  assert_int_equal(mcp_world_threads(w, threads), MCP_OK);
-  return w;
+  return toy_world_open("biped2d", "gaps", seed, threads);
 }
 
 /* biped2d on gaps: 1, 2 and 3 threads plan the same with each generator,
@@ -73,22 +55,15 @@ static mcp_world *gaps(uint64_t seed, int threads) {
 static void test_threads_lockstep(void **st) {
   (void)st;
   mcp_world *w = gaps(3, MAX_T);
-  const mcp_domain *d = mcp_world_domain(w);
   for (int g = 0; g < MCP_DGEN__COUNT; g++)
     for (int reuse = 0; reuse <= 1; reuse++) {
-      mcp_planner *p[MAX_T];
-      for (int t = 0; t < MAX_T; t++) {
-        mcp_planner_cfg cfg;
-        mcp_planner_cfg_default(&cfg, MCP_PLANNER_MCDS);
-        cfg.seed = 5;
-        cfg.budget = 10;
-        cfg.threads = t + 1;
-        cfg.reuse = reuse;
-        set_gen(&cfg, g);
-        p[t] = make(&cfg, d);
-      }
-      assert_int_equal(toy_world_alike(p, MAX_T, w, 10, 1), 0);
-      for (int t = 0; t < MAX_T; t++) drop(p[t]);
+      mcp_planner_cfg cfg;
+      mcp_planner_cfg_default(&cfg, MCP_PLANNER_MCDS);
+      cfg.seed = 5;
+      cfg.budget = 10;
+      cfg.reuse = reuse;
+      set_gen(&cfg, g);
+      assert_int_equal(toy_world_threads_alike(&cfg, w, MAX_T, 10, 1), 0);
     }
   mcp_world_free(w);
 }
@@ -110,7 +85,7 @@ static void test_toy_threads_lockstep(void **st) {
         cfg.threads = t + 1;
         cfg.reuse = reuse;
         set_gen(&cfg, g);
-        p[t] = make(&cfg, &m[t].main.dom);
+        p[t] = toy_planner_make(&cfg, &m[t].main.dom);
       }
       toy w;
       toy_init(&w, TOY_HASH, 6);
@@ -137,7 +112,7 @@ static void test_toy_threads_lockstep(void **st) {
         toy_world_step(&w, &s, exec);
         exec = a[0];
       }
-      for (int t = 0; t < MAX_T; t++) drop(p[t]);
+      for (int t = 0; t < MAX_T; t++) toy_planner_free(p[t]);
     }
 }
 
@@ -151,13 +126,13 @@ static void test_no_allocation(void **st) {
       mcp_planner_cfg_default(&cfg, MCP_PLANNER_MCDS);
       cfg.reuse = reuse;
       set_gen(&cfg, g);
-      mcp_planner *p = make(&cfg, &t.dom);
+      mcp_planner *p = toy_planner_make(&cfg, &t.dom);
       toy w;
       toy_init(&w, TOY_HASH, 6);
       test_alloc_counts before = test_alloc_get();
       assert_int_equal(toy_walk(p, &w, 100), MCP_OK);
       assert_int_equal(test_alloc_since(before), 0);
-      drop(p);
+      toy_planner_free(p);
     }
   /* biped2d too (its states are the ones reuse copies). */
   mcp_world *wd = gaps(2, 1);
@@ -167,7 +142,7 @@ static void test_no_allocation(void **st) {
   cfg.budget = 6;
   cfg.reuse = 1;
   set_gen(&cfg, MCP_DGEN_LEARNED);
-  mcp_planner *p = make(&cfg, d);
+  mcp_planner *p = toy_planner_make(&cfg, d);
   unsigned char *state = malloc(d->state_size);
   mcp_world_start(wd, state);
   int exec = d->default_action;
@@ -182,7 +157,7 @@ static void test_no_allocation(void **st) {
   }
   assert_int_equal(test_alloc_since(before), 0);
   free(state);
-  drop(p);
+  toy_planner_free(p);
   mcp_world_free(wd);
 }
 
@@ -208,7 +183,7 @@ static void test_reuse_budget_and_noise(void **st) {
       cfg.seed = 11;
       cfg.budget = budget;
       cfg.reuse = r;
-      p[r] = make(&cfg, d);
+      p[r] = toy_planner_make(&cfg, d);
     }
     unsigned char *s0 = malloc(d->state_size);
     mcp_world_start(w, s0);
@@ -253,8 +228,8 @@ static void test_reuse_budget_and_noise(void **st) {
     if (noisy) assert_true(equal_cycles >= 8);
     else assert_true(more >= 8);
     free(s0);
-    drop(p[0]);
-    drop(p[1]);
+    toy_planner_free(p[0]);
+    toy_planner_free(p[1]);
   }
   mcp_world_free(w);
 }
@@ -272,7 +247,7 @@ static void test_reuse_budget_exact_toy(void **st) {
   cfg.horizon = 3.0;
   cfg.budget = 2.2; /* seven segments and 0.1 s */
   cfg.reuse = 1;
-  mcp_planner *p = make(&cfg, &t.dom);
+  mcp_planner *p = toy_planner_make(&cfg, &t.dom);
   toy_state s;
   toy_start(&s);
   int exec = 0, kept = 0;
@@ -291,7 +266,7 @@ static void test_reuse_budget_exact_toy(void **st) {
     exec = a;
   }
   assert_true(kept >= 25);
-  drop(p);
+  toy_planner_free(p);
 }
 
 /* Every pick a generator makes, with the features at that moment. */
@@ -347,7 +322,7 @@ static void test_informed_picks_differ(void **st) {
     if (g == G_CONSTANT)
       for (int k = 0; k < MCP_DGEN_MAX_FEATURES; k++) cfg.dgen_model.w[k] = 0.0;
     cfg.dgen = &dg;
-    mcp_planner *p = make(&cfg, d);
+    mcp_planner *p = toy_planner_make(&cfg, d);
     unsigned char *state = malloc(d->state_size);
     mcp_world_start(w, state);
     /* The same states for every generator: the world walks blind. */
@@ -362,7 +337,7 @@ static void test_informed_picks_differ(void **st) {
       if (f.terminal) break;
     }
     free(state);
-    drop(p);
+    toy_planner_free(p);
   }
   mcp_world_free(w);
   double before[G_COUNT], on_plan[G_COUNT];

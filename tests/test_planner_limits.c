@@ -33,7 +33,7 @@ static mcp_planner *make(mcp_planner_kind kind, toy *t, double budget,
 static void test_budget_never_exceeded(void **st) {
   (void)st;
   const double budgets[] = {0.3, 0.45, 1.0, 3.0, 7.7};
-  for (int kind = MCP_PLANNER_UCT; kind <= MCP_PLANNER_MCDS; kind++) {
+  TOY_FOR_SEARCHING(kind) {
     for (size_t b = 0; b < sizeof budgets / sizeof *budgets; b++) {
       toy t, w;
       toy_init(&t, TOY_HASH, 6);
@@ -71,7 +71,7 @@ static void test_budget_never_exceeded(void **st) {
  * whole or not at all); 1.8 s adds exactly one rollout to the horizon. */
 static void test_tiny_budget(void **st) {
   (void)st;
-  for (int kind = MCP_PLANNER_UCT; kind <= MCP_PLANNER_MCDS; kind++) {
+  TOY_FOR_SEARCHING(kind) {
     toy t;
     toy_init(&t, TOY_HASH, 6);
     mcp_planner *p = make(kind, &t, 0.3, 1);
@@ -113,7 +113,7 @@ static void test_tiny_budget(void **st) {
 
 static void test_pool_full(void **st) {
   (void)st;
-  for (int kind = MCP_PLANNER_UCT; kind <= MCP_PLANNER_MCDS; kind++) {
+  TOY_FOR_SEARCHING(kind) {
     toy t;
     toy_init(&t, TOY_HASH, 6);
     mcp_planner_cfg cfg;
@@ -144,7 +144,7 @@ static void test_pool_full(void **st) {
  * some difference (the hash world has many near-equal plans). */
 static void test_lockstep_determinism(void **st) {
   (void)st;
-  for (int kind = MCP_PLANNER_UCT; kind <= MCP_PLANNER_MCDS; kind++) {
+  TOY_FOR_SEARCHING(kind) {
     toy t1, t2, t3, w1, w3;
     toy_init(&t1, TOY_HASH, 6);
     toy_init(&t2, TOY_HASH, 6);
@@ -197,7 +197,7 @@ static void test_lockstep_determinism(void **st) {
  * of 10/1024 s allows exactly ten calls, the prediction included. */
 static void test_deadline_exact(void **st) {
   (void)st;
-  for (int kind = MCP_PLANNER_UCT; kind <= MCP_PLANNER_MCDS; kind++) {
+  TOY_FOR_SEARCHING(kind) {
     toy t;
     toy_init(&t, TOY_HASH, 6);
     t.per_advance = 1.0 / 1024;
@@ -270,7 +270,7 @@ static void test_deadline_ticking_clock(void **st) {
 
 static void test_no_allocation(void **st) {
   (void)st;
-  for (int kind = MCP_PLANNER_BLIND; kind <= MCP_PLANNER_MCDS; kind++) {
+  for (int kind = 0; kind < MCP_PLANNER__COUNT; kind++) {
     for (int reroot = 0; reroot <= 1; reroot++) {
       toy t, w;
       toy_init(&t, TOY_HASH, 6);
@@ -291,7 +291,7 @@ static void test_no_allocation(void **st) {
  * bad calls stays in lockstep. */
 static void test_bad_inputs(void **st) {
   (void)st;
-  for (int kind = MCP_PLANNER_BLIND; kind <= MCP_PLANNER_MCDS; kind++) {
+  for (int kind = 0; kind < MCP_PLANNER__COUNT; kind++) {
     toy t1, t2;
     toy_init(&t1, TOY_HASH, 6);
     toy_init(&t2, TOY_HASH, 6);
@@ -350,7 +350,7 @@ static void test_null_stats(void **st) {
 /* A fallen prediction leaves nothing to plan: an action still comes back. */
 static void test_fallen_prediction(void **st) {
   (void)st;
-  for (int kind = MCP_PLANNER_UCT; kind <= MCP_PLANNER_MCDS; kind++) {
+  TOY_FOR_SEARCHING(kind) {
     toy t;
     toy_init(&t, TOY_HASH, 6);
     mcp_planner *p = make(kind, &t, 3.0, 5);
@@ -374,7 +374,7 @@ static void test_fallen_prediction(void **st) {
  * reported plan is a complete one that falls. */
 static void test_cut_rollouts_are_not_plans(void **st) {
   (void)st;
-  for (int kind = MCP_PLANNER_UCT; kind <= MCP_PLANNER_MCDS; kind++) {
+  TOY_FOR_SEARCHING(kind) {
     int scored = 0;
     for (int k = 4; k <= 40; k++) {
       toy t;

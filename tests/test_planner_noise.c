@@ -22,19 +22,6 @@
 #include "support/alloc.h"
 #include "support/toy.h"
 
-static mcp_planner *make(const mcp_planner_cfg *cfg, const mcp_domain *dom) {
-  int err = 99;
-  mcp_planner *p = toy_planner_new(cfg, dom, &err);
-  assert_non_null(p);
-  assert_int_equal(err, MCP_OK);
-  return p;
-}
-
-static void drop(mcp_planner *p) {
-  mcp_planner_stop(p);
-  toy_planner_free(p);
-}
-
 static const mcp_planner_kind searching[] = {MCP_PLANNER_UCT, MCP_PLANNER_MCDS,
                                              MCP_PLANNER_SAMPLING};
 enum { N_SEARCHING = 3 };
@@ -67,14 +54,14 @@ static int first_choice(mcp_planner_kind kind, int k, double sigma) {
   toy_init(&t, TOY_NOISY, 3);
   mcp_planner_cfg cfg;
   noisy_cfg(&cfg, kind, k, sigma, 120.0);
-  mcp_planner *p = make(&cfg, &t.dom);
+  mcp_planner *p = toy_planner_make(&cfg, &t.dom);
   toy_state s;
   toy_start(&s);
   int a = -1;
   mcp_cycle_stats cs;
   assert_int_equal(mcp_planner_plan(p, &s, 0, NULL, &a, &cs), MCP_OK);
   assert_true(cs.rollouts > 1);
-  drop(p);
+  toy_planner_free(p);
   return a;
 }
 
@@ -99,7 +86,7 @@ static void test_fragile_plan_loses_under_samples(void **st) {
       toy_init(&w, TOY_NOISY, 3);
       mcp_planner_cfg cfg;
       noisy_cfg(&cfg, kind, robust ? 8 : 0, 0.1, 60.0);
-      mcp_planner *p = make(&cfg, &t.dom);
+      mcp_planner *p = toy_planner_make(&cfg, &t.dom);
       mcp_rng world_noise;
       mcp_rng_seed(&world_noise, 7);
       toy_state s;
@@ -118,7 +105,7 @@ static void test_fragile_plan_loses_under_samples(void **st) {
         }
         exec = a;
       }
-      drop(p);
+      toy_planner_free(p);
     }
     assert_true(falls[0] > 0);
     /* UCT's candidates are its first plan and its best ones by the model:
@@ -149,7 +136,7 @@ static void test_samples_budget_exact(void **st) {
         toy_init(&w, TOY_NOISY, 4);
         mcp_planner_cfg cfg;
         noisy_cfg(&cfg, searching[i], ks[q], 0.03, budgets[b]);
-        mcp_planner *p = make(&cfg, &t.dom);
+        mcp_planner *p = toy_planner_make(&cfg, &t.dom);
         toy_state s;
         toy_start(&s);
         int exec = 0, on_budget = 0;
@@ -171,7 +158,7 @@ static void test_samples_budget_exact(void **st) {
           exec = a;
         }
         assert_true(on_budget > 0);
-        drop(p);
+        toy_planner_free(p);
       }
   tree_mode = 0;
 }
@@ -187,11 +174,11 @@ static void test_no_allocation_noise_sampling(void **st) {
       toy_init(&w, TOY_NOISY, 4);
       mcp_planner_cfg cfg;
       noisy_cfg(&cfg, searching[i], k, 0.03, 10.0);
-      mcp_planner *p = make(&cfg, &t.dom);
+      mcp_planner *p = toy_planner_make(&cfg, &t.dom);
       test_alloc_counts before = test_alloc_get();
       assert_int_equal(toy_walk(p, &w, 100), MCP_OK);
       assert_int_equal(test_alloc_since(before), 0);
-      drop(p);
+      toy_planner_free(p);
     }
   tree_mode = 0;
 }
@@ -214,7 +201,7 @@ static void test_threads_lockstep_noise_sampling(void **st) {
           noisy_cfg(&cfg, searching[i], k, 0.03, 12.0);
           cfg.batch = batches[b];
           cfg.threads = t + 1;
-          p[t] = make(&cfg, &m[t].main.dom);
+          p[t] = toy_planner_make(&cfg, &m[t].main.dom);
         }
         toy w;
         toy_init(&w, TOY_NOISY, 4);
@@ -231,35 +218,24 @@ static void test_threads_lockstep_noise_sampling(void **st) {
           exec = a;
         }
         assert_true(rollouts > 60);
-        for (int t = 0; t < TOY_MT; t++) drop(p[t]);
+        for (int t = 0; t < TOY_MT; t++) toy_planner_free(p[t]);
       }
   tree_mode = 0;
 }
 
 /* biped2d on gaps: sampling, and MCDS with 2 noise samples, plan the same
- * with 1 and 3 threads. */
+ * with 1, 2 and 3 threads. */
 static void test_biped2d_threads_noise_sampling(void **st) {
   (void)st;
-  mcp_world_cfg wc = {"biped2d", "gaps", 3, NULL};
-  char why[256];
-  mcp_world *w = mcp_world_create(&wc, why, sizeof why);
-  assert_non_null(w);
-  assert_int_equal(mcp_world_threads(w, 3), MCP_OK);
-  const mcp_domain *d = mcp_world_domain(w);
+  mcp_world *w = toy_world_open("biped2d", "gaps", 3, 3);
   for (int v = 0; v < 2; v++) {
-    mcp_planner *p[2];
-    for (int t = 0; t < 2; t++) {
-      mcp_planner_cfg cfg;
-      mcp_planner_cfg_default(&cfg, v ? MCP_PLANNER_MCDS : MCP_PLANNER_SAMPLING);
-      cfg.seed = 5;
-      cfg.budget = 10.0;
-      cfg.noise_samples = v ? 2 : 0;
-      cfg.plan_noise = 0.015;
-      cfg.threads = t ? 3 : 1;
-      p[t] = make(&cfg, d);
-    }
-    assert_int_equal(toy_world_alike(p, 2, w, 8, 0), 0);
-    for (int t = 0; t < 2; t++) drop(p[t]);
+    mcp_planner_cfg cfg;
+    mcp_planner_cfg_default(&cfg, v ? MCP_PLANNER_MCDS : MCP_PLANNER_SAMPLING);
+    cfg.seed = 5;
+    cfg.budget = 10.0;
+    cfg.noise_samples = v ? 2 : 0;
+    cfg.plan_noise = 0.015;
+    assert_int_equal(toy_world_threads_alike(&cfg, w, 3, 8, 0), 0);
   }
   mcp_world_free(w);
 }
@@ -283,7 +259,7 @@ static void test_sampling_replaces_nominal(void **st) {
   cfg.budget = 9.0;
   cfg.batch = 1;
   cfg.seed = 3;
-  mcp_planner *p = make(&cfg, &t.dom);
+  mcp_planner *p = toy_planner_make(&cfg, &t.dom);
   toy_state s;
   toy_start(&s);
   int a = -1;
@@ -308,18 +284,18 @@ static void test_sampling_replaces_nominal(void **st) {
   for (int k = 1; k <= 4; k++) assert_int_equal(log[k], plan[k]);
   assert_int_equal(log[5], plan[4]);
   assert_true(cs.rollouts > 1);
-  drop(p);
+  toy_planner_free(p);
 
   /* Ties: every action alike, the nominal stays. */
   toy_init(&t, TOY_BANDIT, 4);
   for (int k = 0; k < 4; k++) t.err[k] = 0.2;
-  p = make(&cfg, &t.dom);
+  p = toy_planner_make(&cfg, &t.dom);
   toy_start(&s);
   assert_int_equal(mcp_planner_plan(p, &s, 1, NULL, &a, &cs), MCP_OK);
   assert_true(cs.rollouts > 1);
   assert_int_equal(a, 1);
   for (int k = 0; k < cs.best_len; k++) assert_int_equal(cs.best_plan[k], 1);
-  drop(p);
+  toy_planner_free(p);
 }
 
 /* sample_n bounds the perturbed plans of a cycle: 0 uses the budget. */
@@ -334,7 +310,7 @@ static void test_sampling_count(void **st) {
     cfg.budget = 30.0;
     cfg.sample_n = n;
     cfg.sample_p = 0.3;
-    mcp_planner *p = make(&cfg, &t.dom);
+    mcp_planner *p = toy_planner_make(&cfg, &t.dom);
     toy_state s;
     toy_start(&s);
     int a;
@@ -347,7 +323,7 @@ static void test_sampling_count(void **st) {
       assert_true(cs.rollouts > 10);
       assert_int_equal(cs.end, MCP_END_BUDGET);
     }
-    drop(p);
+    toy_planner_free(p);
   }
 }
 
@@ -367,7 +343,7 @@ static void test_uct_choice_rules(void **st) {
       cfg.budget = 12.0;
       cfg.seed = seed;
       cfg.uct_choice = rule;
-      mcp_planner *p = make(&cfg, &t.dom);
+      mcp_planner *p = toy_planner_make(&cfg, &t.dom);
       toy_state s;
       toy_start(&s);
       int a;
@@ -376,7 +352,7 @@ static void test_uct_choice_rules(void **st) {
       const mcp_node *root = &p->pool.node[0];
       if (root->child < 0) { /* the prediction fell: nothing to choose */
         assert_int_equal(cs.rollouts, 0);
-        drop(p);
+        toy_planner_free(p);
         continue;
       }
       int best_mean = -1, most = -1;
@@ -392,7 +368,7 @@ static void test_uct_choice_rules(void **st) {
           most = k;
       }
       if (cs.best_cut) {
-        drop(p);
+        toy_planner_free(p);
         continue;
       }
       if (rule == MCP_UCT_MEAN) assert_int_equal(a, best_mean);
@@ -408,7 +384,7 @@ static void test_uct_choice_rules(void **st) {
                         p->pool.node[root->child + best_mean].visits);
         differ += a != best_mean;
       }
-      drop(p);
+      toy_planner_free(p);
     }
   /* On some of these trees the rules disagree, or the test shows nothing. */
   assert_true(differ > 0);
@@ -494,7 +470,7 @@ static void test_uct_seed(void **st) {
       cfg.budget = 4.0;
       cfg.seed = seed;
       cfg.uct_seed = with;
-      mcp_planner *p = make(&cfg, &t.dom);
+      mcp_planner *p = toy_planner_make(&cfg, &t.dom);
       toy_state s;
       toy_start(&s);
       int exec = 0, plan[MCP_MAX_PLAN] = {0}, len = 0;
@@ -518,7 +494,7 @@ static void test_uct_seed(void **st) {
         toy_world_step(&w, &s, exec);
         exec = a;
       }
-      drop(p);
+      toy_planner_free(p);
     }
   assert_true(missing_without > 0);
   assert_true(checked >= 20); /* 8 seeds x 5 cycles, most with a plan */
@@ -533,7 +509,7 @@ static void test_uct_seed(void **st) {
     cfg.uct_choice = MCP_UCT_MEAN;
     cfg.uct_seed = 1;
     cfg.threads = t + 1;
-    p[t] = make(&cfg, &m[t].main.dom);
+    p[t] = toy_planner_make(&cfg, &m[t].main.dom);
   }
   toy w;
   toy_init(&w, TOY_NOISY, 4);
@@ -550,7 +526,7 @@ static void test_uct_seed(void **st) {
     exec = a;
   }
   assert_int_equal(test_alloc_since(before), 0);
-  for (int t = 0; t < TOY_MT; t++) drop(p[t]);
+  for (int t = 0; t < TOY_MT; t++) toy_planner_free(p[t]);
 
   /* Re-rooting already keeps last cycle's subtree: the two are refused together. */
   mcp_planner_cfg x;

@@ -45,51 +45,6 @@ static void bandit(toy *t) {
   memcpy(t->err, err, sizeof err);
 }
 
-/* One step of lookahead: every arm is tried once, the best one returned,
- * and the tree is then exhausted. */
-static void test_bandit_one_step(void **st) {
-  (void)st;
-  for (int kind = MCP_PLANNER_UCT; kind <= MCP_PLANNER_MCDS; kind++) {
-    toy t;
-    bandit(&t);
-    mcp_planner *p = make(kind, &t, 0.3, 30.0, 3, NULL, 0);
-    toy_state s;
-    toy_start(&s);
-    int a = -1;
-    mcp_cycle_stats cs;
-    assert_int_equal(mcp_planner_plan(p, &s, 0, NULL, &a, &cs), MCP_OK);
-    assert_int_equal(a, 2);
-    assert_int_equal(cs.end, MCP_END_EXHAUSTED);
-    assert_int_equal(cs.rollouts, 5);
-    assert_int_equal(cs.best_len, 1);
-    assert_int_equal(cs.best_plan[0], 2);
-    assert_true(fabs(cs.sim_seconds - 6 * 0.3) < 1e-9);
-    toy_planner_free(p);
-  }
-}
-
-/* Three steps: the best plan repeats the best arm. */
-static void test_bandit_three_steps(void **st) {
-  (void)st;
-  for (int kind = MCP_PLANNER_UCT; kind <= MCP_PLANNER_MCDS; kind++) {
-    toy t;
-    bandit(&t);
-    mcp_planner *p = make(kind, &t, 0.9, 60.0, 5, NULL, 0);
-    toy_state s;
-    toy_start(&s);
-    int a = -1;
-    mcp_cycle_stats cs;
-    assert_int_equal(mcp_planner_plan(p, &s, 4, NULL, &a, &cs), MCP_OK);
-    assert_int_equal(a, 2);
-    assert_int_equal(cs.end, MCP_END_EXHAUSTED);
-    /* 5 + 25 + 125 segments, each simulated once, plus the prediction. */
-    assert_true(fabs(cs.sim_seconds - 156 * 0.3) < 1e-9);
-    assert_int_equal(cs.best_len, 3);
-    for (int i = 0; i < 3; i++) assert_int_equal(cs.best_plan[i], 2);
-    toy_planner_free(p);
-  }
-}
-
 static void chain(toy *t) {
   toy_init(t, TOY_CHAIN, 3);
   t->err[0] = 0.1;
@@ -97,31 +52,68 @@ static void chain(toy *t) {
   t->err[2] = 0.2;
 }
 
-/* The trap: only 1,2,0 survives step 3 and those actions look worst. */
-static void test_chain_finds_the_one_survivor(void **st) {
+/* Plan-and-assert cases: one cycle of every searching kind on a toy with
+ * a known answer; what each asserts is in its row (-1: not asserted).
+ *  - the bandit, one step of lookahead: every arm tried once, the best
+ *    returned, the tree then exhausted (the prediction and five
+ *    segments);
+ *  - the bandit, three steps: the best plan repeats the best arm, each of
+ *    the 5 + 25 + 125 segments simulated once, plus the prediction: for
+ *    the tree searches only (sampling is a local search around its
+ *    nominal plan, which one cycle need not carry to the optimum: it
+ *    returns arm 1 here);
+ *  - the chain's trap, five seeds: only 1,2,0 survives step 3 and those
+ *    actions look worst; MCDS reports its single best plan, which
+ *    survives the horizon and then repeats the best action (5 long). */
+typedef struct search_case {
+  const char *name;
+  void (*domain)(toy *t);
+  double horizon, budget;
+  uint64_t seed_lo, seed_hi;
+  int exec, action, end, rollouts, best_len;
+  int min_len; /* best_len >= this (the chain: at least the trap) */
+  int plan[3]; /* the plan's first actions (best_len of them, at most 3) */
+  double sim;  /* sim_seconds, -1 = any */
+  int tree_only; /* the case is for the tree kinds (uct, mcds) only */
+  int mcds_len;  /* MCDS's best_len (-1 = as best_len) */
+} search_case;
+
+static const search_case search_cases[] = {
+    {"bandit, one step", bandit, 0.3, 30.0, 3, 3, 0, 2, MCP_END_EXHAUSTED, 5, 1, 1,
+     {2}, 6 * 0.3, 0, -1},
+    {"bandit, three steps", bandit, 0.9, 60.0, 5, 5, 4, 2, MCP_END_EXHAUSTED, -1, 3, 3,
+     {2, 2, 2}, 156 * 0.3, 1, -1},
+    {"chain trap", chain, 1.5, 90.0, 1, 5, 0, 1, -1, -1, -1, 3, {1, 2, 0}, -1, 0, 5},
+};
+
+static void test_searches_find_the_known_answer(void **st) {
   (void)st;
-  for (int kind = MCP_PLANNER_UCT; kind <= MCP_PLANNER_MCDS; kind++) {
-    for (uint64_t seed = 1; seed <= 5; seed++) {
-      toy t;
-      chain(&t);
-      mcp_planner *p = make(kind, &t, 1.5, 90.0, seed, NULL, 0);
-      toy_state s;
-      toy_start(&s);
-      int a = -1;
-      mcp_cycle_stats cs;
-      assert_int_equal(mcp_planner_plan(p, &s, 0, NULL, &a, &cs), MCP_OK);
-      assert_int_equal(a, 1);
-      assert_true(cs.best_len >= 3);
-      assert_int_equal(cs.best_plan[0], 1);
-      assert_int_equal(cs.best_plan[1], 2);
-      assert_int_equal(cs.best_plan[2], 0);
-      if (kind == MCP_PLANNER_MCDS) {
-        /* MCDS reports the single best plan: it survives the horizon and
-         * then repeats the best action. */
-        assert_int_equal(cs.best_len, 5);
-        assert_true(cs.best_reward > 0.0);
+  for (size_t c = 0; c < sizeof search_cases / sizeof search_cases[0]; c++) {
+    const search_case *x = &search_cases[c];
+    TOY_FOR_SEARCHING(kind) {
+      int tree = kind == MCP_PLANNER_UCT || kind == MCP_PLANNER_MCDS;
+      if (x->tree_only && !tree) continue;
+      for (uint64_t seed = x->seed_lo; seed <= x->seed_hi; seed++) {
+        toy t;
+        x->domain(&t);
+        mcp_planner *p = make(kind, &t, x->horizon, x->budget, seed, NULL, 0);
+        toy_state s;
+        toy_start(&s);
+        int a = -1;
+        mcp_cycle_stats cs;
+        print_message("%s, %s, seed %d\n", x->name, mcp_planner_name(kind), (int)seed);
+        assert_int_equal(mcp_planner_plan(p, &s, x->exec, NULL, &a, &cs), MCP_OK);
+        assert_int_equal(a, x->action);
+        if (x->end >= 0) assert_int_equal(cs.end, x->end);
+        if (x->rollouts >= 0) assert_int_equal(cs.rollouts, x->rollouts);
+        int len = kind == MCP_PLANNER_MCDS && x->mcds_len >= 0 ? x->mcds_len : x->best_len;
+        if (len >= 0) assert_int_equal(cs.best_len, len);
+        assert_true(cs.best_len >= x->min_len);
+        for (int i = 0; i < x->min_len; i++) assert_int_equal(cs.best_plan[i], x->plan[i]);
+        if (x->sim >= 0) assert_true(fabs(cs.sim_seconds - x->sim) < 1e-9);
+        if (kind == MCP_PLANNER_MCDS && c == 2) assert_true(cs.best_reward > 0.0);
+        toy_planner_free(p);
       }
-      toy_planner_free(p);
     }
   }
 }
@@ -129,7 +121,7 @@ static void test_chain_finds_the_one_survivor(void **st) {
 /* Closed loop: the planner's choices keep the world up; blind falls. */
 static void test_chain_episode(void **st) {
   (void)st;
-  for (int kind = MCP_PLANNER_BLIND; kind <= MCP_PLANNER_MCDS; kind++) {
+  for (int kind = 0; kind < MCP_PLANNER__COUNT; kind++) {
     toy t;
     chain(&t);
     mcp_planner *p = make(kind, &t, 1.5, 90.0, 9, NULL, 0);
@@ -555,9 +547,7 @@ static void test_mcds_rollouts_repeat_discrepancy(void **st) {
 
 int main(void) {
   const struct CMUnitTest tests[] = {
-      cmocka_unit_test(test_bandit_one_step),
-      cmocka_unit_test(test_bandit_three_steps),
-      cmocka_unit_test(test_chain_finds_the_one_survivor),
+      cmocka_unit_test(test_searches_find_the_known_answer),
       cmocka_unit_test(test_chain_episode),
       cmocka_unit_test(test_mcds_seed),
       cmocka_unit_test(test_mcds_no_seed),

@@ -21,25 +21,12 @@
 
 enum { MAX_T = TOY_MT };
 
-static mcp_planner *make(const mcp_planner_cfg *cfg, const mcp_domain *dom) {
-  int err = 99;
-  mcp_planner *p = toy_planner_new(cfg, dom, &err);
-  assert_non_null(p);
-  assert_int_equal(err, MCP_OK);
-  return p;
-}
-
-static void drop(mcp_planner *p) {
-  mcp_planner_stop(p);
-  toy_planner_free(p);
-}
-
 /* Planners with 1, 2 and 3 threads in lockstep on the hash world, for
  * both planners, several batch sizes, with and without re-rooting. */
 static void test_toy_threads_lockstep(void **st) {
   (void)st;
   const int batches[] = {1, 2, 4, 7};
-  for (int kind = MCP_PLANNER_UCT; kind <= MCP_PLANNER_MCDS; kind++) {
+  TOY_FOR_SEARCHING(kind) {
     for (size_t b = 0; b < sizeof batches / sizeof *batches; b++) {
       for (int reroot = 0; reroot <= (kind == MCP_PLANNER_UCT); reroot++) {
         toy_mt m[MAX_T];
@@ -54,7 +41,7 @@ static void test_toy_threads_lockstep(void **st) {
           cfg.reroot = reroot;
           cfg.batch = batches[b];
           cfg.threads = t + 1;
-          p[t] = make(&cfg, &m[t].main.dom);
+          p[t] = toy_planner_make(&cfg, &m[t].main.dom);
         }
         toy w;
         toy_init(&w, TOY_HASH, 6);
@@ -78,7 +65,7 @@ static void test_toy_threads_lockstep(void **st) {
           exec = a[0];
         }
         assert_true(rollouts > 120);
-        for (int t = 0; t < MAX_T; t++) drop(p[t]);
+        for (int t = 0; t < MAX_T; t++) toy_planner_free(p[t]);
       }
     }
   }
@@ -121,7 +108,7 @@ static void test_random_threads(void **st) {
     for (int t = 0; t < MAX_T; t++) {
       toy_mt_init(&m[t], TOY_HASH, n, salt);
       cfg.threads = t + 1;
-      p[t] = make(&cfg, &m[t].main.dom);
+      p[t] = toy_planner_make(&cfg, &m[t].main.dom);
     }
     toy w;
     toy_init(&w, TOY_HASH, n);
@@ -156,7 +143,7 @@ static void test_random_threads(void **st) {
       toy_world_step(&w, &s, exec);
       exec = a[0];
     }
-    for (int t = 0; t < MAX_T; t++) drop(p[t]);
+    for (int t = 0; t < MAX_T; t++) toy_planner_free(p[t]);
   }
   /* Batches of several rollouts do spread over three threads. */
   assert_true(span3 < 0.8 * sim_all);
@@ -166,23 +153,12 @@ static void test_random_threads(void **st) {
  * threads (read-only); 1, 2 and 3 threads plan the same. */
 static void test_biped2d_threads_lockstep(void **st) {
   (void)st;
-  mcp_world_cfg wc = {"biped2d", "gaps", 3, NULL};
-  char why[256];
-  mcp_world *w = mcp_world_create(&wc, why, sizeof why);
-  assert_non_null(w);
-  assert_int_equal(mcp_world_threads(w, MAX_T), MCP_OK);
-  const mcp_domain *d = mcp_world_domain(w);
-  for (int kind = MCP_PLANNER_UCT; kind <= MCP_PLANNER_MCDS; kind++) {
-    mcp_planner *p[MAX_T];
-    for (int t = 0; t < MAX_T; t++) {
-      mcp_planner_cfg cfg;
-      mcp_planner_cfg_default(&cfg, (mcp_planner_kind)kind);
-      cfg.seed = 5;
-      cfg.threads = t + 1;
-      p[t] = make(&cfg, d);
-    }
-    assert_int_equal(toy_world_alike(p, MAX_T, w, 12, 1), 0);
-    for (int t = 0; t < MAX_T; t++) drop(p[t]);
+  mcp_world *w = toy_world_open("biped2d", "gaps", 3, MAX_T);
+  TOY_FOR_SEARCHING(kind) {
+    mcp_planner_cfg cfg;
+    mcp_planner_cfg_default(&cfg, (mcp_planner_kind)kind);
+    cfg.seed = 5;
+    assert_int_equal(toy_world_threads_alike(&cfg, w, MAX_T, 12, 1), 0);
   }
   mcp_world_free(w);
 }
@@ -191,24 +167,13 @@ static void test_biped2d_threads_lockstep(void **st) {
  * (a small budget keeps the test quick). */
 static void test_cassie_threads_lockstep(void **st) {
   (void)st;
-  mcp_world_cfg wc = {"cassie", "course", 1, NULL};
-  char why[256];
-  mcp_world *w = mcp_world_create(&wc, why, sizeof why);
-  assert_non_null(w);
-  assert_int_equal(mcp_world_threads(w, 2), MCP_OK);
-  const mcp_domain *d = mcp_world_domain(w);
-  assert_int_equal(d->n_worker_ctx, 1);
-  mcp_planner *p[2];
-  for (int t = 0; t < 2; t++) {
-    mcp_planner_cfg cfg;
-    mcp_planner_cfg_default(&cfg, MCP_PLANNER_MCDS);
-    cfg.horizon = 1.5;
-    cfg.budget = 4.5;
-    cfg.threads = t + 1;
-    p[t] = make(&cfg, d);
-  }
-  assert_int_equal(toy_world_alike(p, 2, w, 3, 0), 0);
-  for (int t = 0; t < 2; t++) drop(p[t]);
+  mcp_world *w = toy_world_open("cassie", "course", 1, 2);
+  assert_int_equal(mcp_world_domain(w)->n_worker_ctx, 1);
+  mcp_planner_cfg cfg;
+  mcp_planner_cfg_default(&cfg, MCP_PLANNER_MCDS);
+  cfg.horizon = 1.5;
+  cfg.budget = 4.5;
+  assert_int_equal(toy_world_threads_alike(&cfg, w, 2, 3, 0), 0);
   mcp_world_free(w);
 }
 
@@ -222,24 +187,29 @@ static void test_cassie_threads_lockstep(void **st) {
  * leave the meeting one short and the workers' counts at zero. */
 static void test_every_worker_advances(void **st) {
   (void)st;
-  for (int kind = MCP_PLANNER_UCT; kind <= MCP_PLANNER_MCDS; kind++) {
+  TOY_FOR_SEARCHING(kind) {
     for (int threads = 2; threads <= MAX_T; threads++) {
       toy_mt m, one;
       toy_mt_init(&m, TOY_HASH, 6, 5);
       toy_mt_init(&one, TOY_HASH, 6, 5);
       toy_meet meet = {threads, 0};
-      m.main.meet = &meet;
+      /* Sampling's batches wait on the plan they branch from (the nominal
+       * runs alone first), so no batch need reach every thread at once:
+       * no meeting for it (without one, which threads run is up to the
+       * scheduler), only the plans matching one thread's. */
+      int meets = kind != MCP_PLANNER_SAMPLING;
+      m.main.meet = meets ? &meet : NULL;
       m.main.meet_skip = 1;
-      for (int i = 0; i < threads - 1; i++) m.extra[i].meet = &meet;
+      for (int i = 0; i < threads - 1; i++) m.extra[i].meet = meets ? &meet : NULL;
       mcp_planner_cfg cfg;
       mcp_planner_cfg_default(&cfg, (mcp_planner_kind)kind);
       cfg.horizon = 1.8;
       cfg.budget = 9.0;
       cfg.batch = 4;
       cfg.threads = threads;
-      mcp_planner *p = make(&cfg, &m.main.dom);
+      mcp_planner *p = toy_planner_make(&cfg, &m.main.dom);
       cfg.threads = 1;
-      mcp_planner *q = make(&cfg, &one.main.dom);
+      mcp_planner *q = toy_planner_make(&cfg, &one.main.dom);
       toy w;
       toy_init(&w, TOY_HASH, 6);
       w.salt = 5;
@@ -253,37 +223,37 @@ static void test_every_worker_advances(void **st) {
         assert_int_equal(mcp_planner_plan(q, &s, exec, NULL, &b, &cq), MCP_OK);
         assert_int_equal(a, b);
         assert_true(toy_stats_equal(&cs, &cq));
-        if (cyc == 0) assert_int_equal(atomic_load(&meet.arrived), threads);
+        if (cyc == 0 && meets) assert_int_equal(atomic_load(&meet.arrived), threads);
         toy_world_step(&w, &s, exec);
         exec = a;
       }
       assert_true(m.main.advances > 10);
       for (int i = 0; i < threads - 1; i++) {
-        assert_int_equal(m.extra[i].met, 1);
-        assert_true(m.extra[i].advances > 0);
+        assert_int_equal(m.extra[i].met, meets);
+        if (meets) assert_true(m.extra[i].advances > 0);
       }
       for (int i = threads - 1; i < MAX_T - 1; i++) assert_int_equal(m.extra[i].advances, 0);
-      drop(p);
-      drop(q);
+      toy_planner_free(p);
+      toy_planner_free(q);
     }
   }
 }
 
 static void test_no_allocation_threads(void **st) {
   (void)st;
-  for (int kind = MCP_PLANNER_UCT; kind <= MCP_PLANNER_MCDS; kind++) {
+  TOY_FOR_SEARCHING(kind) {
     toy_mt m;
     toy_mt_init(&m, TOY_HASH, 6, 12345);
     mcp_planner_cfg cfg;
     mcp_planner_cfg_default(&cfg, (mcp_planner_kind)kind);
     cfg.threads = MAX_T;
-    mcp_planner *p = make(&cfg, &m.main.dom);
+    mcp_planner *p = toy_planner_make(&cfg, &m.main.dom);
     toy w;
     toy_init(&w, TOY_HASH, 6);
     test_alloc_counts before = test_alloc_get();
     assert_int_equal(toy_walk(p, &w, 100), MCP_OK);
     assert_int_equal(test_alloc_since(before), 0);
-    drop(p);
+    toy_planner_free(p);
   }
 }
 
@@ -302,7 +272,7 @@ static void test_thread_config(void **st) {
   t.dom.ctx_shared = 1;
   mcp_planner *p = toy_planner_new(&cfg, &t.dom, &err);
   assert_non_null(p);
-  drop(p);
+  toy_planner_free(p);
   cfg.threads = MCP_MAX_THREADS + 1;
   assert_int_equal(mcp_planner_size(&cfg, &t.dom), 0);
   cfg.threads = -1;
@@ -322,7 +292,7 @@ static void test_thread_config(void **st) {
   cfg.threads = 4;
   p = toy_planner_new(&cfg, &t.dom, &err);
   assert_non_null(p);
-  drop(p);
+  toy_planner_free(p);
   mcp_planner_stop(NULL);
 }
 
@@ -356,7 +326,7 @@ static void test_thread_flags(void **st) {
  * that lives longest wins. */
 static void test_small_budget_avoids_fall(void **st) {
   (void)st;
-  for (int kind = MCP_PLANNER_UCT; kind <= MCP_PLANNER_MCDS; kind++) {
+  TOY_FOR_SEARCHING(kind) {
     for (int batch = 1; batch <= 4; batch += 3) {
       for (uint64_t seed = 1; seed <= 8; seed++) {
         toy t;
@@ -367,7 +337,7 @@ static void test_small_budget_avoids_fall(void **st) {
         cfg.budget = 1.5;
         cfg.seed = seed;
         cfg.batch = batch;
-        mcp_planner *p = make(&cfg, &t.dom);
+        mcp_planner *p = toy_planner_make(&cfg, &t.dom);
         toy_state s;
         toy_start(&s);
         s.k = 2; /* the prediction runs step 2: executing its key keeps it */
@@ -381,7 +351,7 @@ static void test_small_budget_avoids_fall(void **st) {
         assert_true(cs.best_reward > 0.0);
         assert_true(cs.sim_seconds <= 1.5);
         assert_int_equal(cs.end, MCP_END_BUDGET);
-        drop(p);
+        toy_planner_free(p);
       }
     }
   }
@@ -391,14 +361,14 @@ static void test_small_budget_avoids_fall(void **st) {
  * one, and no cut plan is reported. */
 static void test_complete_plans_first(void **st) {
   (void)st;
-  for (int kind = MCP_PLANNER_UCT; kind <= MCP_PLANNER_MCDS; kind++) {
+  TOY_FOR_SEARCHING(kind) {
     toy t;
     toy_init(&t, TOY_CHAIN, 3);
     mcp_planner_cfg cfg;
     mcp_planner_cfg_default(&cfg, (mcp_planner_kind)kind);
     cfg.horizon = 1.5;
     cfg.budget = 7.0;
-    mcp_planner *p = make(&cfg, &t.dom);
+    mcp_planner *p = toy_planner_make(&cfg, &t.dom);
     toy_state s;
     toy_start(&s);
     s.k = 2;
@@ -409,7 +379,7 @@ static void test_complete_plans_first(void **st) {
     assert_false(cs.best_cut);
     assert_true(cs.rollouts >= 1);
     assert_int_equal(cs.best_len, 5);
-    drop(p);
+    toy_planner_free(p);
   }
 }
 

@@ -1,4 +1,5 @@
-/* Planners: UCT, MCDS and the blind baseline behind one interface.
+/* Planners: UCT, MCDS, predictive sampling and the blind baseline behind
+ * one interface.
  *
  * Memory follows MuJoCo's mjModel/mjData split and its one-buffer habit:
  * a const configuration, mcp_planner_size() to learn the bytes it needs,
@@ -63,12 +64,18 @@ typedef enum mcp_end {
   MCP_END__COUNT
 } mcp_end;
 
-/* Name of a planner kind ("blind", "uct", "mcds") / of an outcome. */
+/* Name of a planner kind ("blind", "uct", "mcds", "sampling") / of an
+ * outcome. */
 const char *mcp_planner_name(mcp_planner_kind k);
 const char *mcp_end_name(mcp_end e);
 /* Parse a planner name: its kind (>= 0), or MCP_ERR_ARG (negative) if
  * unknown. */
 int mcp_planner_parse(const char *name);
+/* Nonzero for a kind that searches (simulates rollouts within a budget:
+ * every kind but blind), from the kinds' table; 0 for blind and for a
+ * value that is no kind. For loops over the searching kinds that must not
+ * miss one added later. */
+int mcp_planner_searches(mcp_planner_kind k);
 
 /* Weights of the plan reward (see reward.h for the formula). */
 typedef struct mcp_reward_cfg {

@@ -24,6 +24,13 @@ const char *mcp_planner_name(mcp_planner_kind k) {
   return (unsigned)k < MCP_PLANNER__COUNT ? kinds[k]->name : "unknown";
 }
 
+int mcp_planner_searches(mcp_planner_kind k) {
+  if ((unsigned)k >= MCP_PLANNER__COUNT) return 0;
+  mcp_planner_cfg cfg;
+  mcp_planner_cfg_default(&cfg, k);
+  return kinds[k]->pool_cycles(&cfg) > 0;
+}
+
 const char *mcp_end_name(mcp_end e) {
   return (unsigned)e < MCP_END__COUNT ? end_names[e] : "unknown";
 }

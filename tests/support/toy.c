@@ -1,5 +1,10 @@
 #include "toy.h"
 
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <cmocka.h>
+
 #include <math.h>
 #include <stdatomic.h>
 #include <stdlib.h>
@@ -174,7 +179,17 @@ mcp_planner *toy_planner_new(const mcp_planner_cfg *cfg, const mcp_domain *dom,
   return p;
 }
 
-void toy_planner_free(mcp_planner *p) { free(p); }
+mcp_planner *toy_planner_make(const mcp_planner_cfg *cfg, const mcp_domain *dom) {
+  int err = 99;
+  mcp_planner *p = toy_planner_new(cfg, dom, &err);
+  if (!p || err != MCP_OK) fail_msg("planner init: %s", mcp_strerror(err));
+  return p;
+}
+
+void toy_planner_free(mcp_planner *p) {
+  mcp_planner_stop(p);
+  free(p);
+}
 
 int toy_stats_equal(const mcp_cycle_stats *x, const mcp_cycle_stats *y) {
   if (x->sim_seconds != y->sim_seconds || x->rollouts != y->rollouts ||
@@ -266,4 +281,28 @@ double toy_mt_simulated(const toy_mt *m) {
   double s = m->main.simulated;
   for (int i = 0; i < TOY_MT - 1; i++) s += m->extra[i].simulated;
   return s;
+}
+
+int toy_world_threads_alike(const mcp_planner_cfg *cfg, mcp_world *w, int max_threads,
+                            int cycles, int upright) {
+  mcp_planner *p[TOY_MAX_ALIKE] = {0};
+  int n = max_threads < TOY_MAX_ALIKE ? max_threads : TOY_MAX_ALIKE;
+  for (int t = 0; t < n; t++) {
+    mcp_planner_cfg c = *cfg;
+    c.threads = t + 1;
+    p[t] = toy_planner_make(&c, mcp_world_domain(w));
+  }
+  int rc = toy_world_alike(p, n, w, cycles, upright);
+  for (int t = 0; t < n; t++) toy_planner_free(p[t]);
+  return rc;
+}
+
+mcp_world *toy_world_open(const char *domain, const char *terrain, uint64_t seed,
+                          int threads) {
+  mcp_world_cfg wc = {domain, terrain, seed, NULL};
+  char why[256];
+  mcp_world *w = mcp_world_create(&wc, why, sizeof why);
+  if (!w) fail_msg("world %s %s: %s", domain, terrain, why);
+  if (mcp_world_threads(w, threads) != MCP_OK) fail_msg("world: %d threads", threads);
+  return w;
 }

@@ -31,6 +31,14 @@
 
 enum { TOY_BANDIT, TOY_CHAIN, TOY_HASH, TOY_NOISY };
 
+/* For each searching planner kind (all but blind, from the kinds' table:
+ * mcp_planner_searches), so a loop cannot miss a kind added later:
+ *   TOY_FOR_SEARCHING(kind) { ... } */
+#define TOY_FOR_SEARCHING(k)                      \
+  for (int k = 0; k < MCP_PLANNER__COUNT; k++)    \
+    if (!mcp_planner_searches((mcp_planner_kind)k)) { \
+    } else
+
 typedef struct toy_state {
   double t;   /* seconds since the start */
   int k;      /* whole segments completed */
@@ -74,9 +82,12 @@ void toy_count_reset(toy *t);
 mcp_clock toy_clock(toy *t);
 
 /* A planner in a fresh heap buffer (free with toy_planner_free); NULL and
- * `*err` set when init refuses the config. */
+ * `*err` set when init refuses the config. toy_planner_make: the same for
+ * a config that must be accepted (the test fails otherwise). Free stops
+ * the planner's threads, then frees its buffer. */
 mcp_planner *toy_planner_new(const mcp_planner_cfg *cfg, const mcp_domain *dom,
                              int *err);
+mcp_planner *toy_planner_make(const mcp_planner_cfg *cfg, const mcp_domain *dom);
 void toy_planner_free(mcp_planner *p);
 
 /* The same stats, field by field (wall time aside). */
@@ -94,6 +105,15 @@ int toy_plan_alike(mcp_planner *const *p, int n, const void *state, int exec,
  * reaching a terminal state). 0; 1 plans differed, 2 a cycle ran no
  * rollout, 3 terminal; or the first error (MCP_ERR_*, negative). */
 int toy_world_alike(mcp_planner *const *p, int n, mcp_world *w, int cycles, int upright);
+/* A world by name (mcp_world_create), ready for `threads` planner
+ * threads; the test fails if it cannot be made. */
+mcp_world *toy_world_open(const char *domain, const char *terrain, uint64_t seed,
+                          int threads);
+/* The same for planners of config `cfg` at 1, 2, ... max_threads threads
+ * (at most TOY_MAX_ALIKE), made and freed here. */
+enum { TOY_MAX_ALIKE = 8 };
+int toy_world_threads_alike(const mcp_planner_cfg *cfg, mcp_world *w, int max_threads,
+                            int cycles, int upright);
 /* The world: advance `s` one cycle under `action`; a fall restarts. */
 void toy_world_step(toy *w, toy_state *s, int action);
 
