@@ -1,6 +1,9 @@
 # mcplan: one Makefile, out-of-tree objects under build/.
 #   make            library and programs (build/)
 #   make test       install missing packages, build, run every CMocka test
+#   make check      the fast loop: core, planners, biped2d, the flags and the
+#                   LCM unit tests over memq://, the fuzz corpora (no Java,
+#                   Slurm, qemu, network namespaces or sweeps; < 1 min)
 #   make demo       the main job (MCDS on a random gap terrain)
 #   make bench      speed figures (ratios, rerunnable)
 #   make SANITIZE=1 the same with AddressSanitizer + UBSan (build/sanitize/)
@@ -78,7 +81,7 @@ TEST_LDFLAGS := -Wl,--wrap=malloc,--wrap=calloc,--wrap=realloc,--wrap=free \
                 -Wl,--wrap=aligned_alloc,--wrap=posix_memalign,--wrap=strdup,--wrap=strndup
 
 .SECONDARY:
-.PHONY: all test test-build demo bench install uninstall clean deps
+.PHONY: all test test-build check demo bench install uninstall clean deps
 .DEFAULT_GOAL := all
 
 all: $(LIBS) $(APPS)
@@ -158,6 +161,18 @@ test:
 	@bash tools/install-deps.sh
 	@$(MAKE) --no-print-directory test-build
 	@BUILD=$(BUILD) bash tools/run-tests.sh $(TESTS)
+
+# The edit-compile-test loop (46 s here): the unit tests that need no
+# outside service or long run. Slurm, the LCM processes in network
+# namespaces, lcm-spy (Java), the qemu cross builds, the install, frames,
+# the experiment figures and the long episodes stay in make test, which is
+# the whole suite and what CI runs.
+CHECK_TESTS := $(filter $(addprefix $(BUILD)/tests/,test_rng test_planner_% test_biped2d_% \
+                 test_terrain_file test_world_terrain test_opts test_cli_run test_cli_options \
+                 test_experiment test_lcm_msg test_lcm_node test_lcm_robot test_lcm_robot_node \
+                 test_lcm_sim test_spy_plan test_noalloc fuzz/%),$(TESTS))
+check: $(LIBS) $(APPS) $(CHECK_TESTS)
+	@BUILD=$(BUILD) bash tools/run-tests.sh $(CHECK_TESTS)
 
 # The first command on a fresh machine: packages first, as for test.
 demo:
