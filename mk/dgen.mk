@@ -1,4 +1,4 @@
-# The learned discrepancy generator's model (issue 13, docs/planners.md):
+# The learned discrepancy generator's model (beyond the paper, docs/planners.md):
 #   make dgen-model   log MCDS searches on training terrains and fit the
 #                     logistic regression into models/dgen-learned.txt
 # Training terrains are gap seeds 10001..10040 (seed = terrain seed): the

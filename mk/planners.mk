@@ -16,14 +16,14 @@ noalloc-check:
 
 test-build: noalloc-check
 
-# Where UCT's gap to MCDS under noise lies (issue 13, part 3;
+# Where UCT's gap to MCDS under noise lies (beyond the paper;
 # tools/uct-noise-why.sh): traces of 40 committed noise trials per planner
 # (switch rates, plan shapes) and UCT's exploration constant. About 15 CPU min.
 .PHONY: uct-noise-why
 uct-noise-why: all
 	@BUILD=$(BUILD) bash tools/uct-noise-why.sh
 
-# Figure 3's two panels with the planners of issue 13 beside the paper's
+# Figure 3's two panels with the planners beyond the paper beside the paper's
 # (tools/robust-figure.sh): runs what is missing, then draws
 # docs/figures/robust-fig3{,-det}.{png,svg}.
 .PHONY: robust-figure

@@ -1,4 +1,4 @@
-# The robot-facing side (issue 11): Python client types and the example
+# The robot-facing side: Python client types and the example
 # (python/mcplan_watch.py), the portable-state measurement tool.
 #   make python-types   lcm-gen --python into $(BUILD)/gen/python (in `all`)
 #   make python-venv    a venv under $(BUILD)/pyenv with PyPI's lcm (network)
@@ -23,7 +23,8 @@ all test-build: $(PY_TYPES)
 test-build: $(PY_VENV)/.stamp
 
 # The portable-state measurement program (src/apps/mcplan-robot-agree.c,
-# built, not installed) and the measurements of issue 11 (tools/robot-measure.sh; not in make test).
+# built, not installed) and the robot-facing measurements (tools/robot-measure.sh;
+# not in make test).
 .PHONY: robot-measure
 robot-measure: all
 	bash tools/robot-measure.sh $(BUILD)

@@ -1,5 +1,5 @@
 /* The informed discrepancy generators (hazard, learned) and MCDS --reuse
- * (issue 13): thread-count determinism for each, no allocation in the
+ * (beyond the paper): thread-count determinism for each, no allocation in the
  * cycle, the exact budget with reuse, reuse only when the prediction
  * matches (noise: everything simulated again), the generators' picks
  * differ from uniform on a known case, and model files and flags are

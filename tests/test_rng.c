@@ -1,3 +1,7 @@
+/* The generator's contract (rng.h): equal seeds give equal streams, the
+ * reference values of xoshiro256**, ranges and moments of the derived draws,
+ * and per-purpose streams that differ, since determinism everywhere else
+ * rests on it. */
 #include <math.h>
 #include <setjmp.h>
 #include <stdarg.h>

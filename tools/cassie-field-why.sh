@@ -34,7 +34,7 @@ csv=$OUT/cassie-field-why.csv
 # MCDS come from the Figure 5 sweep.
 "$EXE" --domain cassie --terrain field --duration 30 --trials "$T" --seed "$SEED" -j "$JOBS" \
   --resume --quiet --out "$csv" --planner sampling --horizon 4.5 --budget 30 --noise 0 >/dev/null
-# MCDS with issue 13's additions at the same point: the hazard generator
+# MCDS with the additions beyond the paper at the same point: the hazard generator
 # (discrepancies just before the best plan's trouble) and --reuse (last
 # cycle's plan states kept, so the budget goes to new discrepancies).
 "$EXE" --domain cassie --terrain field --duration 30 --trials "$T" --seed "$SEED" -j "$JOBS" \

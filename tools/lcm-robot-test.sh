@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# LCM tests of the robot-facing side (issue 11): a Python client, the daemon
+# LCM tests of the robot-facing side: a Python client, the daemon
 # planning from portable states and terrain lists only.
 #   tools/lcm-robot-test.sh SCENARIO [BUILD]   (BUILD defaults to $BUILD or build)
 # Scenarios:

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The measurements of issue 11 (the planner daemon for a robot), written to
+# The measurements of the robot-facing side (the planner daemon for a robot), written to
 # docs/figures/robot-*.csv and summarized with 95 % Wilson intervals.
 #   tools/robot-measure.sh [BUILD] [PART...]     (make robot-measure)
 # Parts (default: all three):

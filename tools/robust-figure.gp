@@ -1,4 +1,4 @@
-# A Figure 3 panel with the planners of issue 13 (see tools/robust-figure.sh,
+# A Figure 3 panel with the planners beyond the paper (see tools/robust-figure.sh,
 # which sets dir, out (without extension), term, ext, world, trials, tau).
 # A curve whose file is empty (no MCDS with samples or with a fall
 # discount in a deterministic panel) draws nothing.

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Figure 3's two panels (success and velocity error against the planning
-# horizon, budget 30) with the planners of issue 13 beside the paper's:
+# horizon, budget 30) with the planners beyond the paper beside the paper's:
 #  - stochastic (noise 0.015): predictive sampling, MCDS with 2 noise
 #    samples (re-checks, the defaults), and MCDS and UCT's best-plan rule
 #    with their falls discounted (--fall-tau ROBUST_TAU, 0.5 s),

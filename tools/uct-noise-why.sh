@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # make uct-noise-why: where the rest of UCT's gap to MCDS under noise lies
-# (issue 13, part 3). On the first WHY_TRIALS (40) trials of the committed
+# (beyond the paper: UCT under noise). On the first WHY_TRIALS (40) trials of the committed
 # 200-trial noise runs (docs/figures/robust-noise.csv: gap terrain, horizon
 # 3 s, budget 30, noise 0.015, held-out base seed 130013), each planner is
 # run again with per-cycle traces (mcplan-run --trace, --trace-plan; the

@@ -1,5 +1,5 @@
 /* mcplan-dgen-train: the learned discrepancy generator's model, trained
- * offline from logged searches (issue 13).
+ * offline from logged searches (an addition beyond the paper).
  *
  * It walks MCDS with the paper's uniform generator over training terrains
  * (seeds FIRST .. FIRST + N - 1, which no evaluation uses: mcplan-experiment

@@ -1,5 +1,6 @@
 /* mcplan-robot-agree: how often the action planned from a portable state differs
- * from the one planned from the exact snapshot (issue 11).
+ * from the one planned from the exact snapshot (a robot reports only the
+ * portable part).
  *   mcplan-robot-agree [mcplan-run's flags] [--cycles N]
  * One world walks N cycles (mcplan-run's world, noise and seeds); at every
  * boundary two planners with the same configuration and seed plan, one

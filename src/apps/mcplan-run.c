@@ -239,8 +239,8 @@ int main(int argc, char **argv) {
     mcp_planner_memory(&o.planner, dom, &mem);
     printf(", \"buffer_bytes\": %zu, \"pool_nodes\": %d, \"state_arena_bytes\": %zu",
            mem.buffer_bytes, mem.pool_nodes, mem.arena_bytes);
-    /* The options of issue 13 (noise samples, UCT's rule, sampling, the
-     * fall discount). */
+    /* The options beyond the paper (noise samples, UCT's rule, sampling,
+     * the fall discount). */
     printf(", \"noise_samples\": %d, \"plan_noise\": %.17g, \"noise_tree\": %d, "
            "\"noise_share\": %.17g, \"uct_choice\": \"%s\", \"samples\": %d, "
            "\"sample_p\": %.17g, \"fall_tau\": %.17g",

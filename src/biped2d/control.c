@@ -1,3 +1,8 @@
+/* The planar biped's blind-walking controller and its action table: each
+ * action is a gait (speed, step rate, swing height, push, foot offset), and
+ * the controller turns the held gait into motor commands every control step.
+ * The planner only ever picks a row of the table, so the behaviours a plan
+ * can use are defined here and nowhere else. */
 #include "biped2d/control.h"
 
 #include <math.h>

@@ -1,3 +1,8 @@
+/* The planar biped as an mcp_domain: its advance (the model stepped under an
+ * action's gait for a given time, with the reward features summed on the
+ * way), when a state is terminal (fallen, legs split, a foot sunk in a gap)
+ * and the checks a state from outside must pass. Planners reach the biped
+ * only through this table, never through its headers. */
 #include <math.h>
 #include <string.h>
 

@@ -1,3 +1,7 @@
+/* The planar biped's physics: default parameters, the equations of motion
+ * (series-elastic legs as springs on leg length and angle, the ground as
+ * stiff penalty contacts) and the RK4 step. Plain arithmetic on the caller's
+ * state, no allocation, so a planner can copy and advance states at will. */
 #include "biped2d/model.h"
 
 #include <math.h>

@@ -1,3 +1,7 @@
+/* The planar terrains: platforms generated from a kind (flat, steps, gaps)
+ * and a seed, and the queries the model and the pictures need (height under
+ * x, distance to an edge, contact with a platform's top or face). A terrain
+ * is a small fixed array, so worlds and planners copy it freely. */
 #include <math.h>
 #include <string.h>
 

@@ -1,3 +1,8 @@
+/* A planning cycle's budget: simulated seconds reserved before each
+ * simulator call and what was not used given back, so the cycle never spends
+ * more than its limit, and the wall-clock deadline read through the clock
+ * the caller passes (so deadline logic is testable with a simulated clock).
+ * See budget.h for the rules. */
 #include "core/budget.h"
 
 #include "core/noalloc.h"

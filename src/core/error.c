@@ -1,3 +1,5 @@
+/* The one table of messages for the MCP_ERR_* codes (mcp_strerror), kept
+ * apart from every module that returns them so each code has one wording. */
 #include "mcplan/domain.h"
 
 #include "core/noalloc.h"

@@ -1,3 +1,7 @@
+/* The node pool: every tree node of a planner and its state in one
+ * caller-owned buffer, children in blocks, a free list for the blocks a
+ * kept subtree gives back. Running out is a status (-1) the search
+ * handles, never an allocation or a crash (pool.h). */
 #include "core/pool.h"
 
 #include <string.h>

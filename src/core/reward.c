@@ -1,3 +1,6 @@
+/* The plan reward every planner scores plans with: the paper's weights by
+ * default, their checks, and the sum over a plan's features (reward.h has
+ * the formula). One function, so UCT, MCDS and sampling rank plans alike. */
 #include "mcplan/reward.h"
 
 #include <math.h>

@@ -1,3 +1,6 @@
+/* The project's generator (xoshiro256** seeded through splitmix64, rng.h):
+ * explicit state in its owner's workspace, so equal seeds give equal plans
+ * on any machine and no global is shared between planners or threads. */
 #include "mcplan/rng.h"
 
 #include <math.h>

@@ -1,3 +1,7 @@
+/* The tree operations the searching kinds share over the node pool: rooting
+ * a cycle at the predicted state, a node's plan and features summed either
+ * way along its path, and its noise samples' states and score. Kept here so
+ * UCT, MCDS and sampling read the tree the same way. */
 #include <string.h>
 
 #include "core/work.h"

@@ -1,3 +1,6 @@
+/* PNG files of rendered frames, written with zlib alone (one IDAT chunk, no
+ * filtering): the frames library needs no image library, and the test can
+ * check the bytes. */
 #include <stdint.h>
 #include <stdlib.h>
 #include <string.h>

@@ -1,3 +1,7 @@
+/* MuJoCo's own renderer, offscreen, for frames of Cassie runs: a hidden GLFW
+ * window gives the OpenGL context, and a view draws the pose of a state
+ * copied into its own model and data (never the simulation's), with the
+ * planned path and the terrain as extra geoms. */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>

@@ -1,3 +1,6 @@
+/* Reading back the trace mcplan-run writes (--trace), so frames can be drawn
+ * from a run after the fact, and checking a replayed state against its row
+ * (the frames are of the run that was measured, not of another). */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>

@@ -1,4 +1,4 @@
-/* Informed discrepancy generators (issue 13, part 1): where the paper's
+/* Informed discrepancy generators (beyond the paper): where the paper's
  * uniform generator spreads discrepancies over depths and nodes, these
  * read the best plan found so far and branch where it goes wrong.
  *

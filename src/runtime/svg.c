@@ -1,3 +1,7 @@
+/* Pictures of runs as SVG (the paper's Figure 1, top): a recorder keeps
+ * observations in the caller's array during the run, and the picture (the
+ * terrain, the body's and the feet's paths, footholds, the fall) is written
+ * once after it, so recording costs no allocation in the loop. */
 #include "mcplan/svg.h"
 
 #include <math.h>

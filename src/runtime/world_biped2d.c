@@ -1,3 +1,7 @@
+/* The planar biped's kind of world (mcp_world_kind_biped2d): opens a biped2d
+ * domain on a generated terrain or on given platforms, and answers world.c's
+ * hooks (start state, success, pictures, portable states, model error, a new
+ * map). In libmcplan-core: it needs neither MuJoCo nor LCM. */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>

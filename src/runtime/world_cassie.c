@@ -1,3 +1,7 @@
+/* Cassie's kind of world (mcp_world_kind_cassie): opens the MuJoCo model on
+ * a course, a field or given boxes, makes the per-thread contexts, and
+ * answers world.c's hooks. In libmcplan-cassie, with MuJoCo; a program hands
+ * it in through mcp_world_use (mcplan/runtime_cassie.h). */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>

@@ -1,3 +1,6 @@
+/* The allocation counter: every allocator call of a test binary goes through
+ * these wrappers (the link's --wrap flags), so a test can prove that a
+ * planning cycle, an episode or a daemon cycle allocates nothing. */
 #include "alloc.h"
 
 #include <stdatomic.h>

@@ -1,3 +1,6 @@
+/* Cassie fixtures for tests: a world and domain opened on the test model,
+ * and a start state in memory of the right alignment, with the reason
+ * printed when MuJoCo refuses. */
 #include "cassie.h"
 
 #include <stdio.h>

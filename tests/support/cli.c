@@ -1,3 +1,6 @@
+/* Running the programs from tests: their path in the build directory
+ * ($BUILD), their output captured, and wall-clock members dropped from JSON
+ * so identical runs compare equal. */
 #include "cli.h"
 
 #include <stdio.h>

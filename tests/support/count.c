@@ -1,3 +1,6 @@
+/* The counting domain (count.h): each planner thread's context wraps the
+ * inner domain's and sums the seconds its advance calls ran, so budget tests
+ * read what was simulated rather than what the planner reports. */
 #include "count.h"
 
 #include <string.h>

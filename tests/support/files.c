@@ -1,3 +1,5 @@
+/* Small file helpers for tests that check what the programs write (results
+ * files, traces, model files). */
 #include "files.h"
 
 #include <stdio.h>

@@ -1,3 +1,6 @@
+/* A test case that runs a scenario of a test script (tools/lcm-test.sh and
+ * the like) and fails with its output, or skips with the reason when the
+ * script says it cannot run here (exit 77). */
 #include "script.h"
 
 #include <setjmp.h>

@@ -1,3 +1,5 @@
+/* The reason line of a skip ("SKIP: ..."), which tools/run-tests.sh
+ * collects, prints and, under CI, fails: no test skips silently. */
 #include "skip.h"
 
 #include <stdarg.h>

@@ -1,3 +1,6 @@
+/* Toy planning domains with known answers and the planner fixtures the
+ * planner tests share (toy.h): lockstep runs of several planners, planners
+ * in heap buffers, worlds by name. */
 #include "toy.h"
 
 #include <setjmp.h>

@@ -1,3 +1,5 @@
+/* A planar-biped world for tests opened through its kind, so tests that need
+ * a world but no list of worlds stay on libmcplan-core. */
 #include "world.h"
 
 #include <stdlib.h>
