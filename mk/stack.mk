@@ -2,8 +2,9 @@
 # every .c in src/core and src/planners compiled with gcc's stack usage
 # and call graph, once as the library is (the bound of the real build) and
 # once at -O0 (every call of the source kept, so a recursion the
-# optimiser turned into a loop still fails). tools/stack-bound.py fails on recursion, unbounded frames or an
-# unresolved call through a pointer, and prints the bounds.
+# optimiser turned into a loop still fails). tools/stack-bound.py fails
+# on recursion, unbounded frames or an unresolved call through a pointer,
+# and prints the bounds.
 #   make stack
 STACK_SRC := $(wildcard src/core/*.c src/planners/*.c)
 STACK_DIR := $(BUILD)/stack
