@@ -11,11 +11,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
   static mcplan_planner_plan_t m;
   static uint8_t again[8192];
   const fuzz_world *fw = fuzz_worlds();
-  if (size > (size_t)1 << 20) return 0;
-  if (mlcm_plan_parse(data, (int)size, &m) != MLCM_ACCEPT) return 0;
-  FUZZ_ACCEPT();
-  int n = mcplan_planner_plan_t_encode(again, 0, sizeof again, &m);
-  FUZZ_CHECK(n == (int)size && !memcmp(again, data, size));
+  FUZZ_LCM_DECODE(mlcm_plan_parse, mcplan_planner_plan_t_encode, m, again);
   for (int k = -1; k < 2; k++) {
     const mcp_domain *d = k < 0 ? NULL : fw[k].d;
     int r = mlcm_plan_check(&m, d);

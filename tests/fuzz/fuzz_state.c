@@ -17,11 +17,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
   static mcplan_robot_state_t m, fix;
   static uint8_t again[16384];
   const fuzz_world *fw = fuzz_worlds();
-  if (size > (size_t)1 << 20) return 0;
-  if (mlcm_state_parse(data, (int)size, &m) != MLCM_ACCEPT) return 0;
-  FUZZ_ACCEPT();
-  int n = mcplan_robot_state_t_encode(again, 0, sizeof again, &m);
-  FUZZ_CHECK(n == (int)size && !memcmp(again, data, size));
+  FUZZ_LCM_DECODE(mlcm_state_parse, mcplan_robot_state_t_encode, m, again);
   for (int k = 0; k < 2; k++) {
     const mcp_domain *d = fw[k].d;
     int r = mlcm_state_check(&m, d, fw[k].terrain_id, fw[k].scratch);

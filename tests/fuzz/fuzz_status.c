@@ -9,11 +9,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
   static mcplan_planner_status_t m;
   static uint8_t again[4096];
   const fuzz_world *fw = fuzz_worlds();
-  if (size > (size_t)1 << 20) return 0;
-  if (mlcm_status_parse(data, (int)size, &m) != MLCM_ACCEPT) return 0;
-  FUZZ_ACCEPT();
-  int n = mcplan_planner_status_t_encode(again, 0, sizeof again, &m);
-  FUZZ_CHECK(n == (int)size && !memcmp(again, data, size));
+  FUZZ_LCM_DECODE(mlcm_status_parse, mcplan_planner_status_t_encode, m, again);
   char name[17];
   mlcm_name_get(m.domain, name);
   FUZZ_CHECK(strlen(name) <= 16);

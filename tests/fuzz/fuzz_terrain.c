@@ -14,11 +14,7 @@
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
   static mcplan_terrain_t m;
   static uint8_t again[32768];
-  if (size > (size_t)1 << 20) return 0;
-  if (mlcm_terrain_parse(data, (int)size, &m) != MLCM_ACCEPT) return 0;
-  FUZZ_ACCEPT();
-  int n = mcplan_terrain_t_encode(again, 0, sizeof again, &m);
-  FUZZ_CHECK(n == (int)size && !memcmp(again, data, size));
+  FUZZ_LCM_DECODE(mlcm_terrain_parse, mcplan_terrain_t_encode, m, again);
   const fuzz_world *fw = fuzz_worlds();
   static mcplan_terrain_t acc;
   for (int k = 0; k < 2; k++) {
