@@ -37,26 +37,18 @@ echo "figure5: Cassie sweep (horizons $H5, budget $B5, $TR5), $T5 trials a point
   --planner "$P5" --horizon "$H5" --budget "$B5" --noise 0 >/dev/null
 secs=$(( $(date +%s) - start ))
 
-"$EXE" --report "$results" --summary "$OUT/cassie-summary.csv" \
-  --summary-md "$OUT/cassie-summary.md" >"$OUT/cassie-summary.txt"
+fig_summarize "$results" "$OUT/cassie-summary"
 
-# Panel files as tools/figures.sh writes them: x, rate, lo, hi, vel,
-# vel lo, vel hi, trials (NaN where undefined, which gnuplot skips).
+# Panel files as tools/figures.sh writes them (fig_panel).
 S=$OUT/cassie-summary.csv
 # One panel per planner but the blind walker (drawn in each as the baseline).
 panels=$(echo "$P5" | tr ',' '\n' | grep -vx blind | tr '\n' ' ' | sed 's/ $//')
 [ -n "$panels" ] || { echo "figure5: FIG5_PLANNERS names no planner to draw" >&2; exit 2; }
 rm -f "$OUT"/fig5_*.dat
 for p in $panels; do
-  awk -F, -v p="$p" -v d="$D5" -v t="$TR5" -v b="$B5" '
-    function v(s) { return s == "" ? "NaN" : s }
-    NR > 1 && $3 == p && $2 == t && $6 + 0 == 0 && $8 + 0 == d + 0 && $5 + 0 == b + 0 {
-      print $4, v($11), v($12), v($13), v($15), v($16), v($17), $9 }' "$S" |
-    sort -g >"$OUT/fig5_${p}.dat"
+  fig_panel "$S" "$p" 0 4 5 "$B5" "$D5" "$TR5" >"$OUT/fig5_${p}.dat"
 done
-read -r b0 b0lo b0hi b0n < <(awk -F, -v d="$D5" -v t="$TR5" '
-  NR > 1 && $3 == "blind" && $2 == t && $6 + 0 == 0 && $8 + 0 == d + 0 {
-    print $11, $12, $13, $9 }' "$S" || true) || true
+read -r b0 b0lo b0hi b0n < <(fig_baseline "$S" 0 "$D5" "$TR5" || true) || true
 xmax=$(awk 'BEGIN { m = 1 } $1 + 0 > m { m = $1 + 0 } END { print m * 1.08 }' "$OUT"/fig5_*.dat)
 vmax=$(awk 'BEGIN { m = 0 } $7 != "NaN" && $7 + 0 > m { m = $7 + 0 } END { print (m > 0 ? m * 1.3 : 1) }' "$OUT"/fig5_*.dat)
 # The trials behind the title: the smallest count over the points drawn.
@@ -64,7 +56,7 @@ nmin=$(awk 'BEGIN { m = -1 } m < 0 || $8 + 0 < m { m = $8 + 0 } END { print (m <
 nmax=$(awk 'BEGIN { m = 0 } $8 + 0 > m { m = $8 + 0 } END { print m }' "$OUT"/fig5_*.dat)
 ntr=$nmin; [ "$nmax" = "$nmin" ] || ntr="$nmin-$nmax"
 
-if gnuplot -e 'set terminal' 2>/dev/null | grep -q pngcairo; then png=pngcairo; else png=png; fi
+png=$(fig_png)
 case $TR5 in course) place="barrier course" ;; field) place="obstacle field" ;; *) place="$TR5 terrain" ;; esac
 for term in $png svg; do
   ext=${term/pngcairo/png}
@@ -78,8 +70,7 @@ done
   echo
   echo "![Figure 5 analogue](fig5.png)"
   echo
-  pct() { awk -v r="$1" -v l="$2" -v h="$3" 'BEGIN { if (r == "") print "?"; else printf "%.1f %% (95 %% CI %.1f-%.1f)", 100 * r, 100 * l, 100 * h }'; }
-  echo "Deterministic world. Blind walker success: $(pct "${b0:-}" "${b0lo:-}" "${b0hi:-}")" \
+  echo "Deterministic world. Blind walker success: $(fig_pct "${b0:-}" "${b0lo:-}" "${b0hi:-}")" \
        "over ${b0n:-0} trials. The sweep took ${secs} s here with $JOBS worker(s) (only trials"\
        "not already in \`cassie-results.csv\` were run)."
   echo

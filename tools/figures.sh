@@ -44,23 +44,12 @@ echo "figures: Figure 4 sweep (budgets $BUDGETS, horizon $HORIZON, noise 0)" >&2
   --budget "$BUDGETS" --noise 0 >/dev/null
 secs=$(( $(date +%s) - start ))
 
-"$EXE" --report "$results" --summary "$OUT/summary.csv" \
-  --summary-md "$OUT/summary.md" >"$OUT/summary.txt"
+fig_summarize "$results" "$OUT/summary"
 
-# Panel data, one file per curve: x, rate, lo, hi, vel, vel lo, vel hi (NaN
-# where a value is undefined, which gnuplot skips).
+# Panel data, one file per curve (fig_panel), and the blind baselines.
 S=$OUT/summary.csv
-panel() { # planner noise xcol fixedcol fixedval -> stdout
-  awk -F, -v p="$1" -v z="$2" -v xc="$3" -v fc="$4" -v fv="$5" -v d="$DURATION" -v t="$TERRAIN" '
-    function v(s) { return s == "" ? "NaN" : s }
-    NR > 1 && $3 == p && $2 == t && $6 + 0 == z + 0 && $8 + 0 == d + 0 && $fc + 0 == fv + 0 {
-      print $xc, v($11), v($12), v($13), v($15), v($16), v($17), $9 }' "$S" | sort -g
-}
-baseline() { # noise -> "rate lo hi n" of the blind walker
-  awk -F, -v z="$1" -v d="$DURATION" -v t="$TERRAIN" '
-    NR > 1 && $3 == "blind" && $2 == t && $6 + 0 == z + 0 && $8 + 0 == d + 0 {
-      print $11, $12, $13, $9 }' "$S"
-}
+panel() { fig_panel "$S" "$@" "$DURATION" "$TERRAIN"; } # planner noise xcol fixedcol fixedval
+baseline() { fig_baseline "$S" "$1" "$DURATION" "$TERRAIN"; } # noise
 for p in uct mcds; do
   panel $p 0 4 5 "$BUDGET" >"$OUT/fig3_${p}_det.dat"
   panel $p "$NOISE" 4 5 "$BUDGET" >"$OUT/fig3_${p}_sto.dat"
@@ -79,7 +68,7 @@ x4max=$(awk -v m="$(range 1 "$OUT"/fig4_*.dat)" 'BEGIN { print m * 1.4 }')
 x4min=$(awk 'BEGIN { m = 1e300 } $1 + 0 > 0 && $1 + 0 < m { m = $1 + 0 } END { print (m < 1e300 ? m / 1.4 : 1) }' "$OUT"/fig4_*.dat)
 v4max=$(awk -v m="$(range 7 "$OUT"/fig4_*.dat)" 'BEGIN { print m * 1.3 }')
 
-if gnuplot -e 'set terminal' 2>/dev/null | grep -q pngcairo; then png=pngcairo; else png=png; fi
+png=$(fig_png)
 for term in $png svg; do
   ext=${term/pngcairo/png}
   gnuplot -e "dir='$OUT'; term='$term'; ext='$ext'; noise='$NOISE'; budget='$BUDGET'; horizon='$HORIZON'; trials='$TRIALS';
@@ -96,10 +85,9 @@ done
   echo
   echo "![Figure 4 analogue](fig4.png)"
   echo
-  pct() { awk -v r="$1" -v l="$2" -v h="$3" 'BEGIN { if (r == "") print "?"; else printf "%.1f %% (95 %% CI %.1f-%.1f)", 100 * r, 100 * l, 100 * h }'; }
   echo "Stochastic world: velocity noise sigma $NOISE (m/s, rad/s) before each decision cycle." \
-       "Blind walker success: $(pct "${b0:-}" "${b0lo:-}" "${b0hi:-}") deterministic," \
-       "$(pct "${b1:-}" "${b1lo:-}" "${b1hi:-}") stochastic."
+       "Blind walker success: $(fig_pct "${b0:-}" "${b0lo:-}" "${b0hi:-}") deterministic," \
+       "$(fig_pct "${b1:-}" "${b1lo:-}" "${b1hi:-}") stochastic."
   echo "The sweeps took ${secs} s here with $JOBS worker(s) (only trials not already in"\
        "\`results.csv\` were run)."
   echo
