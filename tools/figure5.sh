@@ -20,13 +20,11 @@
 #   BUILD          build directory            (build)
 set -euo pipefail
 
-OUT=${FIG_OUT:-build/figures}
 HERE=$(cd "$(dirname "$0")" && pwd)
-# T5, H5, B5, D5, TR5, P5 (FIG5_*), SEED, JOBS, EXE and fig_check
-# (tools/lib-figures.sh).
+# T5, H5, B5, D5, TR5, P5 (FIG5_*), SEED, JOBS, EXE, OUT and the fig_*
+# steps (tools/lib-figures.sh).
 . "$HERE/lib-figures.sh"
-fig_check figure5
-mkdir -p "$OUT"
+fig_start figure5
 # Its own results file: the planar sweeps and this one never share a row.
 results=$OUT/cassie-results.csv
 

@@ -23,12 +23,10 @@
 #   BUILD         build directory           (build)
 set -euo pipefail
 
-OUT=${FIG_OUT:-build/figures}
 HERE=$(cd "$(dirname "$0")" && pwd)
-# TRIALS ... SEED, JOBS, EXE and fig_check (tools/lib-figures.sh).
+# TRIALS ... SEED, JOBS, EXE, OUT and the fig_* steps (tools/lib-figures.sh).
 . "$HERE/lib-figures.sh"
-fig_check figures
-mkdir -p "$OUT"
+fig_start figures
 results=$OUT/results.csv
 common=(--domain biped2d --terrain "$TERRAIN" --duration "$DURATION"
         --trials "$TRIALS" --seed "$SEED" -j "$JOBS" --resume --out "$results")

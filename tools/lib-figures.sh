@@ -25,6 +25,13 @@ P5=${FIG5_PLANNERS:-blind,uct,mcds}
 JOBS=${FIG_JOBS:-$(getconf _NPROCESSORS_ONLN 2>/dev/null || echo 1)}
 EXE=${BUILD:-build}/mcplan-experiment
 
+# fig_start NAME: a figure script's start: OUT (FIG_OUT, build/figures)
+# made, and fig_check.
+fig_start() {
+  OUT=${FIG_OUT:-build/figures}
+  fig_check "$1"
+  mkdir -p "$OUT"
+}
 # fig_check NAME: gnuplot and $EXE are there, or a message and exit 2.
 fig_check() {
   command -v gnuplot >/dev/null || { echo "$1: gnuplot not found (apt-get install gnuplot-nox)" >&2; exit 2; }
