@@ -68,51 +68,24 @@ static void test_threads_lockstep(void **st) {
   mcp_world_free(w);
 }
 
-/* The same on the toy hash world, with threads as separate contexts. */
+/* The same on the toy hash world, with threads as separate contexts, the
+ * seconds counted by the toy (every thread's context), not the planner:
+ * exactly what it reports, and within a budget of 6.1 s (not whole
+ * segments: a 0.1 s crumb is left). */
 static void test_toy_threads_lockstep(void **st) {
   (void)st;
   for (int g = 0; g < MCP_DGEN__COUNT; g++)
     for (int reuse = 0; reuse <= 1; reuse++) {
-      toy_mt m[MAX_T];
-      mcp_planner *p[MAX_T];
-      for (int t = 0; t < MAX_T; t++) {
-        toy_mt_init(&m[t], TOY_HASH, 6, 77);
-        mcp_planner_cfg cfg;
-        mcp_planner_cfg_default(&cfg, MCP_PLANNER_MCDS);
-        cfg.horizon = 1.8;
-        cfg.budget = 6.1; /* not whole segments: a 0.1 s crumb is left */
-        cfg.seed = 99;
-        cfg.threads = t + 1;
-        cfg.reuse = reuse;
-        set_gen(&cfg, g);
-        p[t] = toy_planner_make(&cfg, &m[t].main.dom);
-      }
-      toy w;
-      toy_init(&w, TOY_HASH, 6);
-      w.salt = 77;
-      toy_state s;
-      toy_start(&s);
-      int exec = 0;
-      for (int cyc = 0; cyc < 80; cyc++) {
-        int a[MAX_T];
-        mcp_cycle_stats cs[MAX_T];
-        for (int t = 0; t < MAX_T; t++) {
-          toy_mt_count_reset(&m[t]);
-          assert_int_equal(mcp_planner_plan(p[t], &s, exec, NULL, &a[t], &cs[t]), MCP_OK);
-          /* What the toy ran (every thread's context), not the planner's
-           * counter: exactly what it reports, and within the budget. */
-          double ran = toy_mt_simulated(&m[t]);
-          assert_true(fabs(ran - cs[t].sim_seconds) < 1e-9);
-          assert_true(ran <= 6.1 + 1e-9);
-        }
-        for (int t = 1; t < MAX_T; t++) {
-          assert_int_equal(a[t], a[0]);
-          assert_true(toy_stats_equal(&cs[t], &cs[0]));
-        }
-        toy_world_step(&w, &s, exec);
-        exec = a[0];
-      }
-      for (int t = 0; t < MAX_T; t++) toy_planner_free(p[t]);
+      mcp_planner_cfg cfg;
+      mcp_planner_cfg_default(&cfg, MCP_PLANNER_MCDS);
+      cfg.horizon = 1.8;
+      cfg.budget = 6.1;
+      cfg.seed = 99;
+      cfg.reuse = reuse;
+      set_gen(&cfg, g);
+      long rollouts;
+      assert_int_equal(toy_mt_lockstep(&cfg, TOY_HASH, 6, 77, 80, &rollouts), 0);
+      assert_true(rollouts > 80);
     }
 }
 

@@ -193,32 +193,12 @@ static void test_threads_lockstep_noise_sampling(void **st) {
     for (int k = 0; k <= 3; k += 3)
       for (size_t b = 0; b < sizeof batches / sizeof *batches; b++) {
         if (searching[i] != MCP_PLANNER_SAMPLING && k == 0) continue;
-        toy_mt m[TOY_MT];
-        mcp_planner *p[TOY_MT];
-        for (int t = 0; t < TOY_MT; t++) {
-          toy_mt_init(&m[t], TOY_NOISY, 4, 99);
-          mcp_planner_cfg cfg;
-          noisy_cfg(&cfg, searching[i], k, 0.03, 12.0);
-          cfg.batch = batches[b];
-          cfg.threads = t + 1;
-          p[t] = toy_planner_make(&cfg, &m[t].main.dom);
-        }
-        toy w;
-        toy_init(&w, TOY_NOISY, 4);
-        w.salt = 99;
-        toy_state s;
-        toy_start(&s);
-        int exec = 0, rollouts = 0;
-        for (int cyc = 0; cyc < 60; cyc++) {
-          int a;
-          mcp_cycle_stats cs;
-          assert_int_equal(toy_plan_alike(p, TOY_MT, &s, exec, &a, &cs), 0);
-          rollouts += cs.rollouts;
-          toy_world_step(&w, &s, exec);
-          exec = a;
-        }
+        mcp_planner_cfg cfg;
+        noisy_cfg(&cfg, searching[i], k, 0.03, 12.0);
+        cfg.batch = batches[b];
+        long rollouts;
+        assert_int_equal(toy_mt_lockstep(&cfg, TOY_NOISY, 4, 99, 60, &rollouts), 0);
         assert_true(rollouts > 60);
-        for (int t = 0; t < TOY_MT; t++) toy_planner_free(p[t]);
       }
   tree_mode = 0;
 }

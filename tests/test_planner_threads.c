@@ -29,43 +29,16 @@ static void test_toy_threads_lockstep(void **st) {
   TOY_FOR_SEARCHING(kind) {
     for (size_t b = 0; b < sizeof batches / sizeof *batches; b++) {
       for (int reroot = 0; reroot <= (kind == MCP_PLANNER_UCT); reroot++) {
-        toy_mt m[MAX_T];
-        mcp_planner *p[MAX_T];
-        for (int t = 0; t < MAX_T; t++) {
-          toy_mt_init(&m[t], TOY_HASH, 6, 99);
-          mcp_planner_cfg cfg;
-          mcp_planner_cfg_default(&cfg, (mcp_planner_kind)kind);
-          cfg.horizon = 1.8;
-          cfg.budget = 6.0;
-          cfg.seed = 1234;
-          cfg.reroot = reroot;
-          cfg.batch = batches[b];
-          cfg.threads = t + 1;
-          p[t] = toy_planner_make(&cfg, &m[t].main.dom);
-        }
-        toy w;
-        toy_init(&w, TOY_HASH, 6);
-        w.salt = 99;
-        toy_state s;
-        toy_start(&s);
-        int exec = 0, rollouts = 0;
-        for (int cyc = 0; cyc < 120; cyc++) {
-          int a[MAX_T];
-          mcp_cycle_stats cs[MAX_T];
-          for (int t = 0; t < MAX_T; t++) {
-            assert_int_equal(mcp_planner_plan(p[t], &s, exec, NULL, &a[t], &cs[t]), MCP_OK);
-            assert_true(cs[t].sim_seconds <= 6.0);
-          }
-          for (int t = 1; t < MAX_T; t++) {
-            assert_int_equal(a[t], a[0]);
-            assert_true(toy_stats_equal(&cs[t], &cs[0]));
-          }
-          rollouts += cs[0].rollouts;
-          toy_world_step(&w, &s, exec);
-          exec = a[0];
-        }
+        mcp_planner_cfg cfg;
+        mcp_planner_cfg_default(&cfg, (mcp_planner_kind)kind);
+        cfg.horizon = 1.8;
+        cfg.budget = 6.1;
+        cfg.seed = 1234;
+        cfg.reroot = reroot;
+        cfg.batch = batches[b];
+        long rollouts;
+        assert_int_equal(toy_mt_lockstep(&cfg, TOY_HASH, 6, 99, 120, &rollouts), 0);
         assert_true(rollouts > 120);
-        for (int t = 0; t < MAX_T; t++) toy_planner_free(p[t]);
       }
     }
   }

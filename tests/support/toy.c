@@ -309,3 +309,38 @@ mcp_world *toy_world_open(const char *domain, const char *terrain, uint64_t seed
   if (mcp_world_threads(w, threads) != MCP_OK) fail_msg("world: %d threads", threads);
   return w;
 }
+
+int toy_mt_lockstep(const mcp_planner_cfg *cfg, int kind, int n_actions, uint64_t salt,
+                    int cycles, long *rollouts) {
+  static toy_mt m[TOY_MT];
+  mcp_planner *p[TOY_MT];
+  for (int t = 0; t < TOY_MT; t++) {
+    toy_mt_init(&m[t], kind, n_actions, salt);
+    mcp_planner_cfg c = *cfg;
+    c.threads = t + 1;
+    p[t] = toy_planner_make(&c, &m[t].main.dom);
+  }
+  toy w;
+  toy_init(&w, kind, n_actions);
+  w.salt = salt;
+  toy_state s;
+  toy_start(&s);
+  int exec = 0, rc = 0;
+  *rollouts = 0;
+  for (int cyc = 0; cyc < cycles && rc == 0; cyc++) {
+    for (int t = 0; t < TOY_MT; t++) toy_mt_count_reset(&m[t]);
+    int a;
+    mcp_cycle_stats cs;
+    rc = toy_plan_alike(p, TOY_MT, &s, exec, &a, &cs);
+    /* Every planner's seconds as its contexts ran them. */
+    for (int t = 0; t < TOY_MT && rc == 0; t++) {
+      double ran = toy_mt_simulated(&m[t]);
+      if (fabs(ran - cs.sim_seconds) > 1e-9 || ran > cfg->budget + 1e-9) rc = 2;
+    }
+    *rollouts += cs.rollouts;
+    toy_world_step(&w, &s, exec);
+    exec = a;
+  }
+  for (int t = 0; t < TOY_MT; t++) toy_planner_free(p[t]);
+  return rc;
+}

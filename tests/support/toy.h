@@ -134,5 +134,13 @@ void toy_mt_init(toy_mt *m, int kind, int n_actions, uint64_t salt);
 /* Zero every context's counters; seconds simulated on all of them. */
 void toy_mt_count_reset(toy_mt *m);
 double toy_mt_simulated(const toy_mt *m);
+/* Planners of config `cfg` at 1 .. TOY_MT threads, each on its own toy_mt
+ * of `kind` (salt `salt`), walk `cycles` closed-loop cycles of a toy world
+ * in lockstep (toy_plan_alike). 0: every cycle alike, each planner's
+ * seconds as its contexts counted them equal to what it reported and
+ * within the budget; 1: plans differed; 2: the seconds did not hold; or
+ * the first planner error. `*rollouts`: the cycles' rollouts summed. */
+int toy_mt_lockstep(const mcp_planner_cfg *cfg, int kind, int n_actions, uint64_t salt,
+                    int cycles, long *rollouts);
 
 #endif
