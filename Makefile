@@ -1,6 +1,9 @@
 # mcplan: one Makefile, out-of-tree objects under build/.
 #   make            library and programs (build/)
 #   make test       install missing packages, build, run every CMocka test
+#   make check      the fast loop: core, planners, biped2d, the flags and the
+#                   LCM unit tests over memq://, the fuzz corpora (no Java,
+#                   Slurm, qemu, network namespaces or sweeps; < 1 min)
 #   make demo       the main job (MCDS on a random gap terrain)
 #   make bench      speed figures (ratios, rerunnable)
 #   make SANITIZE=1 the same with AddressSanitizer + UBSan (build/sanitize/)
@@ -34,8 +37,9 @@ LDFLAGS ?=
 #   libmcplan-core    src/core, src/planners, src/biped2d, src/runtime but
 #                     the Cassie world: the C library and libm only (it
 #                     cross-builds for embedded targets: mk/cross.mk)
-#   libmcplan-cassie  src/cassie, the Cassie world and the list naming every
-#                     world (runtime/world_list.c): needs MuJoCo
+#   libmcplan-cassie  src/cassie, the Cassie world and the list of every
+#                     world a program hands to mcp_world_use
+#                     (runtime/world_list.c): needs MuJoCo
 #   libmcplan-lcm     src/lcm and the generated message types: needs LCM
 #   libmcplan-frames  src/frames, offscreen frames: needs GLFW and zlib
 CASSIE_SRC := $(wildcard src/cassie/*.c) src/runtime/world_cassie.c \
@@ -77,7 +81,7 @@ TEST_LDFLAGS := -Wl,--wrap=malloc,--wrap=calloc,--wrap=realloc,--wrap=free \
                 -Wl,--wrap=aligned_alloc,--wrap=posix_memalign,--wrap=strdup,--wrap=strndup
 
 .SECONDARY:
-.PHONY: all test test-build demo bench install uninstall clean deps
+.PHONY: all test test-build check demo bench install uninstall clean deps
 .DEFAULT_GOAL := all
 
 all: $(LIBS) $(APPS)
@@ -99,13 +103,12 @@ $(LIBS):
 	ar rcs $@ $^
 
 # A link line from its prerequisites: objects, then our libraries highest
-# layer first (list them so), then the outside libraries those need. With
-# libmcplan-cassie, the list of every world is taken from it, not core's
-# biped2d-only list (src/runtime/world_impl.h).
+# layer first (list them so), then the outside libraries those need. (The
+# worlds a program opens by name are the list it hands to mcp_world_use,
+# not something the link line picks.)
 SYSLIBS = $(if $(filter %-frames.a,$^),-lglfw -lz) $(if $(filter %-lcm.a,$^),-llcm) \
           $(if $(filter %-cassie.a,$^),-lmujoco) -lpthread -lm
-WORLDS  = $(if $(filter %-cassie.a,$^),-Wl$(,)-u$(,)mcp_world_kinds)
-LINK    = $(CC) $(SANFLAGS) $(LDFLAGS) $(WORLDS) $(filter %.o,$^) $(filter %.a,$^) \
+LINK    = $(CC) $(SANFLAGS) $(LDFLAGS) $(filter %.o,$^) $(filter %.a,$^) \
           $(SYSLIBS) -o $@
 
 # What each program links. A new program must be added to one list (make
@@ -132,7 +135,7 @@ FRAMES_TESTS := $(filter $(BUILD)/tests/test_frames,$(TESTS))
 # (mk/fuzz.mk links its replays, build/tests/fuzz/, itself.)
 CORE_TESTS   := $(filter-out $(CASSIE_TESTS) $(LCM_TESTS) $(FRAMES_TESTS) \
                   $(BUILD)/tests/fuzz/%,$(TESTS))
-TEST_LINK = $(CC) $(SANFLAGS) $(LDFLAGS) $(TEST_LDFLAGS) $(WORLDS) $(filter %.o,$^) \
+TEST_LINK = $(CC) $(SANFLAGS) $(LDFLAGS) $(TEST_LDFLAGS) $(filter %.o,$^) \
             $(filter %.a,$^) -lcmocka $(SYSLIBS) -o $@
 $(CORE_TESTS): $(BUILD)/tests/%: $(BUILD)/obj/tests/%.o $(SUP_OBJ) $(LIB_CORE)
 	@mkdir -p $(dir $@)
@@ -159,6 +162,18 @@ test:
 	@$(MAKE) --no-print-directory test-build
 	@BUILD=$(BUILD) bash tools/run-tests.sh $(TESTS)
 
+# The edit-compile-test loop (46 s here): the unit tests that need no
+# outside service or long run. Slurm, the LCM processes in network
+# namespaces, lcm-spy (Java), the qemu cross builds, the install, frames,
+# the experiment figures and the long episodes stay in make test, which is
+# the whole suite and what CI runs.
+CHECK_TESTS := $(filter $(addprefix $(BUILD)/tests/,test_rng test_planner_% test_biped2d_% \
+                 test_terrain_file test_world_terrain test_opts test_cli_run test_cli_options \
+                 test_experiment test_lcm_msg test_lcm_node test_lcm_robot test_lcm_robot_node \
+                 test_lcm_sim test_spy_plan test_noalloc fuzz/%),$(TESTS))
+check: $(LIBS) $(APPS) $(CHECK_TESTS)
+	@BUILD=$(BUILD) bash tools/run-tests.sh $(CHECK_TESTS)
+
 # The first command on a fresh machine: packages first, as for test.
 demo:
 	@bash tools/install-deps.sh
@@ -184,7 +199,7 @@ INSTALL_PC := mcplan-core mcplan-cassie mcplan-lcm mcplan-frames mcplan
 install: all
 	@mkdir -p $(BUILD)/pkgconfig
 	$(call pc_write,mcplan-core,core planner and planar biped (no MuJoCo, no LCM),Libs: -L$${libdir} -lmcplan-core -lpthread -lm\n)
-	$(call pc_write,mcplan-cassie,Cassie in MuJoCo and every world,Requires: mcplan-core\nLibs: -L$${libdir} -Wl$(,)-u$(,)mcp_world_kinds -lmcplan-cassie -lmujoco\n,modeldir=$${prefix}/share/mcplan/models\n)
+	$(call pc_write,mcplan-cassie,Cassie in MuJoCo and every world,Requires: mcplan-core\nLibs: -L$${libdir} -lmcplan-cassie -lmujoco\n,modeldir=$${prefix}/share/mcplan/models\n)
 	$(call pc_write,mcplan-lcm,the LCM planner and world nodes,Requires: mcplan-core\nLibs: -L$${libdir} -lmcplan-lcm -llcm\n)
 	$(call pc_write,mcplan-frames,offscreen MuJoCo frames of Cassie runs,Requires: mcplan-cassie\nLibs: -L$${libdir} -lmcplan-frames -lglfw -lz\n)
 	$(call pc_write,mcplan,everything but frames (core$(,) Cassie$(,) LCM),Requires: mcplan-lcm mcplan-cassie\n)

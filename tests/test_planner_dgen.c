@@ -1,5 +1,5 @@
 /* The informed discrepancy generators (hazard, learned) and MCDS --reuse
- * (issue 13): thread-count determinism for each, no allocation in the
+ * (beyond the paper): thread-count determinism for each, no allocation in the
  * cycle, the exact budget with reuse, reuse only when the prediction
  * matches (noise: everything simulated again), the generators' picks
  * differ from uniform on a known case, and model files and flags are
@@ -19,6 +19,7 @@
 #include "mcplan/planner.h"
 #include "mcplan/runtime.h"
 #include "support/alloc.h"
+#include "support/count.h"
 #include "support/toy.h"
 
 enum { MAX_T = TOY_MT };
@@ -35,19 +36,6 @@ static const char model_text[] =
     "w action0 0\nw action1 0.1\nw action2 0.2\nw action3 0.3\nw action4 0\n"
     "w action5 -0.1\n";
 
-static mcp_planner *make(const mcp_planner_cfg *cfg, const mcp_domain *dom) {
-  int err = 99;
-  mcp_planner *p = toy_planner_new(cfg, dom, &err);
-  assert_non_null(p);
-  assert_int_equal(err, MCP_OK);
-  return p;
-}
-
-static void drop(mcp_planner *p) {
-  mcp_planner_free(p);
-  toy_planner_free(p);
-}
-
 static void set_gen(mcp_planner_cfg *cfg, int g) {
   cfg->dgen_kind = (mcp_dgen_kind)g;
   if (g == MCP_DGEN_LEARNED) {
@@ -59,12 +47,7 @@ static void set_gen(mcp_planner_cfg *cfg, int g) {
 }
 
 static mcp_world *gaps(uint64_t seed, int threads) {
-  mcp_world_cfg wc = {"biped2d", "gaps", seed, NULL};
-  char why[256];
-  mcp_world *w = mcp_world_create(&wc, why, sizeof why);
-  assert_non_null(w);
-  assert_int_equal(mcp_world_threads(w, threads), MCP_OK);
-  return w;
+  return toy_world_open("biped2d", "gaps", seed, threads);
 }
 
 /* biped2d on gaps: 1, 2 and 3 threads plan the same with each generator,
@@ -72,66 +55,37 @@ static mcp_world *gaps(uint64_t seed, int threads) {
 static void test_threads_lockstep(void **st) {
   (void)st;
   mcp_world *w = gaps(3, MAX_T);
-  const mcp_domain *d = mcp_world_domain(w);
   for (int g = 0; g < MCP_DGEN__COUNT; g++)
     for (int reuse = 0; reuse <= 1; reuse++) {
-      mcp_planner *p[MAX_T];
-      for (int t = 0; t < MAX_T; t++) {
-        mcp_planner_cfg cfg;
-        mcp_planner_cfg_default(&cfg, MCP_PLANNER_MCDS);
-        cfg.seed = 5;
-        cfg.budget = 10;
-        cfg.threads = t + 1;
-        cfg.reuse = reuse;
-        set_gen(&cfg, g);
-        p[t] = make(&cfg, d);
-      }
-      assert_int_equal(toy_world_alike(p, MAX_T, w, 10, 1), 0);
-      for (int t = 0; t < MAX_T; t++) drop(p[t]);
+      mcp_planner_cfg cfg;
+      mcp_planner_cfg_default(&cfg, MCP_PLANNER_MCDS);
+      cfg.seed = 5;
+      cfg.budget = 10;
+      cfg.reuse = reuse;
+      set_gen(&cfg, g);
+      assert_int_equal(toy_world_threads_alike(&cfg, w, MAX_T, 10, 1), 0);
     }
   mcp_world_free(w);
 }
 
-/* The same on the toy hash world, with threads as separate contexts. */
+/* The same on the toy hash world, with threads as separate contexts, the
+ * seconds counted by the toy (every thread's context), not the planner:
+ * exactly what it reports, and within a budget of 6.1 s (not whole
+ * segments: a 0.1 s crumb is left). */
 static void test_toy_threads_lockstep(void **st) {
   (void)st;
   for (int g = 0; g < MCP_DGEN__COUNT; g++)
     for (int reuse = 0; reuse <= 1; reuse++) {
-      toy_mt m[MAX_T];
-      mcp_planner *p[MAX_T];
-      for (int t = 0; t < MAX_T; t++) {
-        toy_mt_init(&m[t], TOY_HASH, 6, 77);
-        mcp_planner_cfg cfg;
-        mcp_planner_cfg_default(&cfg, MCP_PLANNER_MCDS);
-        cfg.horizon = 1.8;
-        cfg.budget = 6.0;
-        cfg.seed = 99;
-        cfg.threads = t + 1;
-        cfg.reuse = reuse;
-        set_gen(&cfg, g);
-        p[t] = make(&cfg, &m[t].main.dom);
-      }
-      toy w;
-      toy_init(&w, TOY_HASH, 6);
-      w.salt = 77;
-      toy_state s;
-      toy_start(&s);
-      int exec = 0;
-      for (int cyc = 0; cyc < 80; cyc++) {
-        int a[MAX_T];
-        mcp_cycle_stats cs[MAX_T];
-        for (int t = 0; t < MAX_T; t++) {
-          assert_int_equal(mcp_planner_plan(p[t], &s, exec, NULL, &a[t], &cs[t]), MCP_OK);
-          assert_true(cs[t].sim_seconds <= 6.0);
-        }
-        for (int t = 1; t < MAX_T; t++) {
-          assert_int_equal(a[t], a[0]);
-          assert_true(toy_stats_equal(&cs[t], &cs[0]));
-        }
-        toy_world_step(&w, &s, exec);
-        exec = a[0];
-      }
-      for (int t = 0; t < MAX_T; t++) drop(p[t]);
+      mcp_planner_cfg cfg;
+      mcp_planner_cfg_default(&cfg, MCP_PLANNER_MCDS);
+      cfg.horizon = 1.8;
+      cfg.budget = 6.1;
+      cfg.seed = 99;
+      cfg.reuse = reuse;
+      set_gen(&cfg, g);
+      long rollouts;
+      assert_int_equal(toy_mt_lockstep(&cfg, TOY_HASH, 6, 77, 80, &rollouts), 0);
+      assert_true(rollouts > 80);
     }
 }
 
@@ -145,13 +99,13 @@ static void test_no_allocation(void **st) {
       mcp_planner_cfg_default(&cfg, MCP_PLANNER_MCDS);
       cfg.reuse = reuse;
       set_gen(&cfg, g);
-      mcp_planner *p = make(&cfg, &t.dom);
+      mcp_planner *p = toy_planner_make(&cfg, &t.dom);
       toy w;
       toy_init(&w, TOY_HASH, 6);
       test_alloc_counts before = test_alloc_get();
       assert_int_equal(toy_walk(p, &w, 100), MCP_OK);
       assert_int_equal(test_alloc_since(before), 0);
-      drop(p);
+      toy_planner_free(p);
     }
   /* biped2d too (its states are the ones reuse copies). */
   mcp_world *wd = gaps(2, 1);
@@ -161,7 +115,7 @@ static void test_no_allocation(void **st) {
   cfg.budget = 6;
   cfg.reuse = 1;
   set_gen(&cfg, MCP_DGEN_LEARNED);
-  mcp_planner *p = make(&cfg, d);
+  mcp_planner *p = toy_planner_make(&cfg, d);
   unsigned char *state = malloc(d->state_size);
   mcp_world_start(wd, state);
   int exec = d->default_action;
@@ -176,7 +130,7 @@ static void test_no_allocation(void **st) {
   }
   assert_int_equal(test_alloc_since(before), 0);
   free(state);
-  drop(p);
+  toy_planner_free(p);
   mcp_world_free(wd);
 }
 
@@ -188,8 +142,12 @@ static void test_no_allocation(void **st) {
 static void test_reuse_budget_and_noise(void **st) {
   (void)st;
   mcp_world *w = gaps(4, 1);
-  const mcp_domain *d = mcp_world_domain(w);
-  const double budget = 3.0;
+  /* The planners simulate through a counting wrapper (the world's own
+   * domain steps the world): their seconds as the domain ran them. */
+  static count_domain cd;
+  count_domain_init(&cd, mcp_world_domain(w), 1);
+  const mcp_domain *d = &cd.dom;
+  const double budget = 3.1; /* ten segments and a crumb */
   for (int noisy = 0; noisy <= 1; noisy++) {
     mcp_planner *p[2];
     for (int r = 0; r < 2; r++) {
@@ -198,7 +156,7 @@ static void test_reuse_budget_and_noise(void **st) {
       cfg.seed = 11;
       cfg.budget = budget;
       cfg.reuse = r;
-      p[r] = make(&cfg, d);
+      p[r] = toy_planner_make(&cfg, d);
     }
     unsigned char *s0 = malloc(d->state_size);
     mcp_world_start(w, s0);
@@ -210,8 +168,11 @@ static void test_reuse_budget_and_noise(void **st) {
       int a[2];
       mcp_cycle_stats cs[2];
       for (int r = 0; r < 2; r++) {
+        count_domain_reset(&cd);
         assert_int_equal(mcp_planner_plan(p[r], s0, exec, NULL, &a[r], &cs[r]), MCP_OK);
-        assert_true(cs[r].sim_seconds <= budget);
+        double ran = count_domain_seconds(&cd);
+        assert_true(fabs(ran - cs[r].sim_seconds) < 1e-9);
+        assert_true(ran <= budget + 1e-9);
         if (cs[r].end == MCP_END_BUDGET)
           assert_true(cs[r].sim_seconds > budget - d->cycle - 1e-9);
       }
@@ -227,26 +188,28 @@ static void test_reuse_budget_and_noise(void **st) {
       }
       mcp_features f = {0};
       /* The world follows the reuse planner: both plan from its states. */
-      assert_int_equal(d->advance(d->ctx, s0, exec, d->cycle, &f), MCP_OK);
+      const mcp_domain *wd = mcp_world_domain(w);
+      assert_int_equal(wd->advance(wd->ctx, s0, exec, wd->cycle, &f), MCP_OK);
       if (f.terminal) break;
       if (noisy) {
         double dv[8];
         for (int k = 0; k < d->n_noise && k < 8; k++) dv[k] = mcp_rng_normal(&rng) * 0.01;
-        d->perturb(d->ctx, s0, dv);
+        wd->perturb(wd->ctx, s0, dv);
       }
       exec = a[1];
     }
     if (noisy) assert_true(equal_cycles >= 8);
     else assert_true(more >= 8);
     free(s0);
-    drop(p[0]);
-    drop(p[1]);
+    toy_planner_free(p[0]);
+    toy_planner_free(p[1]);
   }
   mcp_world_free(w);
 }
 
-/* Exactly N segments of budget with reuse on a deterministic world: the
- * prediction and N - 1 segments, never more, in every cycle. */
+/* Seven segments and a crumb of budget with reuse on a deterministic
+ * world: the prediction and six segments, never more, in every cycle, as
+ * the toy counts them. */
 static void test_reuse_budget_exact_toy(void **st) {
   (void)st;
   toy t;
@@ -255,9 +218,9 @@ static void test_reuse_budget_exact_toy(void **st) {
   mcp_planner_cfg cfg;
   mcp_planner_cfg_default(&cfg, MCP_PLANNER_MCDS);
   cfg.horizon = 3.0;
-  cfg.budget = 2.1; /* seven segments */
+  cfg.budget = 2.2; /* seven segments and 0.1 s */
   cfg.reuse = 1;
-  mcp_planner *p = make(&cfg, &t.dom);
+  mcp_planner *p = toy_planner_make(&cfg, &t.dom);
   toy_state s;
   toy_start(&s);
   int exec = 0, kept = 0;
@@ -267,16 +230,16 @@ static void test_reuse_budget_exact_toy(void **st) {
     mcp_cycle_stats cs;
     assert_int_equal(mcp_planner_plan(p, &s, exec, NULL, &a, &cs), MCP_OK);
     assert_true(t.advances <= 7);
-    assert_true(cs.sim_seconds <= 2.1 + 1e-12);
+    assert_true(t.simulated <= 2.1 + 1e-9);
     assert_true(fabs(t.simulated - cs.sim_seconds) < 1e-9);
-    /* Without reuse the 3 s plan cannot be re-simulated in 2.1 s: only
+    /* Without reuse the 3 s plan cannot be re-simulated in 2.2 s: only
      * cut plans (6 segments). With it, the kept plan completes. */
     kept += !cs.best_cut && cs.best_len == 10 && cs.rollouts >= 1;
     toy_world_step(&t, &s, exec);
     exec = a;
   }
   assert_true(kept >= 25);
-  drop(p);
+  toy_planner_free(p);
 }
 
 /* Every pick a generator makes, with the features at that moment. */
@@ -301,18 +264,25 @@ static int rec_pick(void *user, const mcp_planner *p, mcp_rng *rng, int *node,
   return rc;
 }
 
-/* A known case: MCDS on gap terrain 3 at budget 10, where the best plans
- * meet gaps. Hazard and learned put far more discrepancies just before
- * the best plan's trouble segment than uniform does, and pick other
- * (node, action) pairs from the same trees. */
+/* A known case: MCDS on gap terrain 3, where the best plans meet gaps.
+ * Hazard and learned put far more discrepancies just before the best
+ * plan's trouble segment, and on the best plan, than uniform does. The
+ * learned one must also beat its own rule with a score that ignores the
+ * features (every weight zero, so the first candidate wins: the best
+ * plan's shallowest open node), which alone already lands near the
+ * trouble often; what the weights add is the margin over it. */
+#define ON_PLAN_RATIO 1.15 /* measured: hazard 1.30, learned 1.66 */
+#define CONSTANT_RATIO 1.6 /* measured: 2.3 (78 % against 34 %) */
+enum { G_UNIFORM, G_HAZARD, G_LEARNED, G_CONSTANT, G_COUNT };
 static void test_informed_picks_differ(void **st) {
   (void)st;
   mcp_world *w = gaps(3, 1);
   const mcp_domain *d = mcp_world_domain(w);
-  static rec r[MCP_DGEN__COUNT];
-  const mcp_dgen *gens[MCP_DGEN__COUNT] = {&mcp_dgen_uniform, &mcp_dgen_hazard,
-                                           &mcp_dgen_learned};
-  for (int g = 0; g < MCP_DGEN__COUNT; g++) {
+  static rec r[G_COUNT];
+  const mcp_dgen *gens[G_COUNT] = {&mcp_dgen_uniform, &mcp_dgen_hazard,
+                                   &mcp_dgen_learned, &mcp_dgen_learned};
+  const char *names[G_COUNT] = {"uniform", "hazard", "learned", "constant score"};
+  for (int g = 0; g < G_COUNT; g++) {
     memset(&r[g], 0, sizeof r[g]);
     r[g].inner = gens[g];
     mcp_dgen dg = {"rec", rec_pick, &r[g]};
@@ -322,8 +292,10 @@ static void test_informed_picks_differ(void **st) {
     cfg.budget = 30;
     cfg.batch = 1;
     set_gen(&cfg, MCP_DGEN_LEARNED); /* the model the learned pick reads */
+    if (g == G_CONSTANT)
+      for (int k = 0; k < MCP_DGEN_MAX_FEATURES; k++) cfg.dgen_model.w[k] = 0.0;
     cfg.dgen = &dg;
-    mcp_planner *p = make(&cfg, d);
+    mcp_planner *p = toy_planner_make(&cfg, d);
     unsigned char *state = malloc(d->state_size);
     mcp_world_start(w, state);
     /* The same states for every generator: the world walks blind. */
@@ -338,23 +310,23 @@ static void test_informed_picks_differ(void **st) {
       if (f.terminal) break;
     }
     free(state);
-    drop(p);
+    toy_planner_free(p);
   }
   mcp_world_free(w);
-  assert_true(r[0].n > 50);
-  for (int g = 1; g < MCP_DGEN__COUNT; g++) {
-    double fu = (double)r[0].before / r[0].n, fg = (double)r[g].before / r[g].n;
-    print_message("%s: %d picks, %.0f %% before trouble (uniform %.0f %%), %.0f %% "
-                  "on the plan (uniform %.0f %%)\n",
-                  gens[g]->name, r[g].n, 100 * fg, 100 * fu,
-                  100.0 * r[g].on_plan / r[g].n, 100.0 * r[0].on_plan / r[0].n);
-    assert_true(fg > 1.5 * fu);
-    assert_true(fg > 0.2);
-    int diff = 0, n = r[g].n < r[0].n ? r[g].n : r[0].n;
-    for (int k = 0; k < n; k++)
-      diff += r[g].node[k] != r[0].node[k] || r[g].act[k] != r[0].act[k];
-    assert_true(diff > n / 4);
+  double before[G_COUNT], on_plan[G_COUNT];
+  for (int g = 0; g < G_COUNT; g++) {
+    assert_true(r[g].n > 50);
+    before[g] = (double)r[g].before / r[g].n;
+    on_plan[g] = (double)r[g].on_plan / r[g].n;
+    print_message("%s: %d picks, %.0f %% before trouble, %.0f %% on the plan\n",
+                  names[g], r[g].n, 100 * before[g], 100 * on_plan[g]);
   }
+  for (int g = G_HAZARD; g <= G_LEARNED; g++) {
+    assert_true(before[g] > 1.5 * before[G_UNIFORM]);
+    assert_true(before[g] > 0.2);
+    assert_true(on_plan[g] > ON_PLAN_RATIO * on_plan[G_UNIFORM]);
+  }
+  assert_true(before[G_LEARNED] > CONSTANT_RATIO * before[G_CONSTANT]);
 }
 
 static void test_model_parse(void **st) {

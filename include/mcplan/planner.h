@@ -1,4 +1,5 @@
-/* Planners: UCT, MCDS and the blind baseline behind one interface.
+/* Planners: UCT, MCDS, predictive sampling and the blind baseline behind
+ * one interface.
  *
  * Memory follows MuJoCo's mjModel/mjData split and its one-buffer habit:
  * a const configuration, mcp_planner_size() to learn the bytes it needs,
@@ -63,12 +64,18 @@ typedef enum mcp_end {
   MCP_END__COUNT
 } mcp_end;
 
-/* Name of a planner kind ("blind", "uct", "mcds") / of an outcome. */
+/* Name of a planner kind ("blind", "uct", "mcds", "sampling") / of an
+ * outcome. */
 const char *mcp_planner_name(mcp_planner_kind k);
 const char *mcp_end_name(mcp_end e);
 /* Parse a planner name: its kind (>= 0), or MCP_ERR_ARG (negative) if
  * unknown. */
 int mcp_planner_parse(const char *name);
+/* Nonzero for a kind that searches (simulates rollouts within a budget:
+ * every kind but blind), from the kinds' table; 0 for blind and for a
+ * value that is no kind. For loops over the searching kinds that must not
+ * miss one added later. */
+int mcp_planner_searches(mcp_planner_kind k);
 
 /* Weights of the plan reward (see reward.h for the formula). */
 typedef struct mcp_reward_cfg {
@@ -185,13 +192,8 @@ typedef struct mcp_dgen_model {
   int n_actions; /* 0 = no model */
   double w[MCP_DGEN_MAX_FEATURES];
 } mcp_dgen_model;
-/* Parse a model's text (see models/dgen-learned.txt): '#' comments, the
- * line "mcplan-dgen-model 1", "actions N", then "w NAME VALUE" for every
- * feature in order. `file` names it in errors ("FILE:LINE: ..."). MCP_OK
- * or MCP_ERR_CONFIG with the reason. */
-int mcp_dgen_model_parse(const char *text, const char *file,
-                         mcp_dgen_model *m, char *why, size_t why_len);
-/* The name of feature k (for model files), NULL past the end. */
+/* The name of feature k, NULL past the end (model files are read by
+ * mcp_dgen_model_parse in mcplan/runtime.h). */
 const char *mcp_dgen_feature_name(int k, int n_actions);
 
 /* One configuration for every kind. The shared options come first; then
@@ -337,19 +339,16 @@ int mcp_planner_check(const mcp_planner_cfg *cfg, const mcp_domain *dom, char *w
  * receives the MCP_ERR_* code. The domain must outlive the planner. With
  * cfg->threads > 1 this starts threads - 1 worker threads (the domain
  * must provide their contexts, see mcp_domain.worker_ctx; MCP_ERR_CONFIG
- * otherwise): call mcp_planner_free before freeing or reusing `buf`, and
+ * otherwise): call mcp_planner_stop before freeing or reusing `buf`, and
  * never move the buffer. */
 mcp_planner *mcp_planner_init(const mcp_planner_cfg *cfg,
                               const mcp_domain *dom, void *buf, size_t size,
                               int *err);
 
-/* Tear the planner down: stop and join the worker threads (nothing to do
- * with one thread). The buffer is the caller's and may be freed
- * afterwards. NULL is ignored. */
-void mcp_planner_free(mcp_planner *p);
-/* The old name, for branches written before the rename; use
- * mcp_planner_free. */
-#define mcp_planner_fini mcp_planner_free
+/* Stop the planner for good: stop and join its worker threads (nothing
+ * to do with one thread). It frees nothing: the buffer is the caller's,
+ * to free or reuse afterwards. NULL is ignored. */
+void mcp_planner_stop(mcp_planner *p);
 
 /* Forget everything carried between cycles (plan seed, tree); re-seed the
  * RNG from the config. Call at the start of each episode. */

@@ -14,6 +14,7 @@
 #include "mcplan/opts.h"
 #include "mcplan/planner.h"
 #include "mcplan/runtime.h"
+#include "mcplan/runtime_cassie.h"
 
 /* A domain that times its inner domain's advance, so a planner's own
  * overhead (time in a cycle not spent simulating) can be measured without
@@ -286,7 +287,7 @@ static int cassie_cycles(int threads, int cycles, cycle_bench *out) {
   out->sim_per_cpu = cpu > 0 ? sim / cpu : NAN;
   out->sim = sim;
   out->wall = 1e-3 * sum;
-  mcp_planner_free(p);
+  mcp_planner_stop(p);
   free(state);
   free(buf);
   mcp_world_free(w);
@@ -329,6 +330,7 @@ static int callgrind_cycles(const char *domain, mcp_planner_kind kind, int cycle
 
 int main(int argc, char **argv) {
   if (mcp_opts_version_asked(argc, argv)) return mcp_opts_print_version(stdout, "mcplan-bench");
+  mcp_world_use(mcp_world_kinds_cassie()); /* --domain: every kind linked */
   int json = 0, quick = 0, cg_cycles = 0, cassie = 0;
   const char *cg_planner = NULL, *domain = "biped2d";
   for (int i = 1; i < argc; i++) {

@@ -1,5 +1,5 @@
 /* mcplan-dgen-train: the learned discrepancy generator's model, trained
- * offline from logged searches (issue 13).
+ * offline from logged searches (an addition beyond the paper).
  *
  * It walks MCDS with the paper's uniform generator over training terrains
  * (seeds FIRST .. FIRST + N - 1, which no evaluation uses: mcplan-experiment
@@ -17,6 +17,7 @@
 #include "mcplan/opts.h"
 #include "mcplan/planner.h"
 #include "mcplan/runtime.h"
+#include "mcplan/runtime_cassie.h"
 
 enum { MAX_PENDING = 4096 };
 
@@ -231,6 +232,7 @@ static int usage(FILE *f, int rc) {
 
 int main(int argc, char **argv) {
   if (mcp_opts_version_asked(argc, argv)) return mcp_opts_print_version(stdout, "mcplan-dgen-train");
+  mcp_world_use(mcp_world_kinds_cassie()); /* --domain: every kind linked */
   const char *out = NULL;
   uint64_t first = 10001;
   long terrains = 40;
@@ -343,7 +345,7 @@ int main(int argc, char **argv) {
       }
       episodes++;
       walked += res.success;
-      mcp_planner_free(p);
+      mcp_planner_stop(p);
       free(pbuf);
       free(state);
       mcp_world_free(w);

@@ -1,5 +1,6 @@
 /* mcplan-robot-agree: how often the action planned from a portable state differs
- * from the one planned from the exact snapshot (issue 11).
+ * from the one planned from the exact snapshot (a robot reports only the
+ * portable part).
  *   mcplan-robot-agree [mcplan-run's flags] [--cycles N]
  * One world walks N cycles (mcplan-run's world, noise and seeds); at every
  * boundary two planners with the same configuration and seed plan, one
@@ -19,11 +20,13 @@
 #include "mcplan/planner.h"
 #include "mcplan/portable.h"
 #include "mcplan/runtime.h"
+#include "mcplan/runtime_cassie.h"
 
 static void *alloc64(size_t n) { return aligned_alloc(64, (n + 63) / 64 * 64); }
 
 int main(int argc, char **argv) {
   if (mcp_opts_version_asked(argc, argv)) return mcp_opts_print_version(stdout, "mcplan-robot-agree");
+  mcp_world_use(mcp_world_kinds_cassie()); /* --domain: every kind linked */
   mcp_opts o;
   mcp_opts_default(&o);
   o.planner.kind = MCP_PLANNER_MCDS;
@@ -109,8 +112,8 @@ int main(int argc, char **argv) {
          o.planner.budget, o.planner.horizon, o.episode.noise,
          (unsigned long long)o.seed, done, differ, done ? (double)differ / done : 0,
          lo, hi, worst);
-  mcp_planner_fini(pa);
-  mcp_planner_fini(pb);
+  mcp_planner_stop(pa);
+  mcp_planner_stop(pb);
   free(ba);
   free(bb);
   free(s);

@@ -11,6 +11,7 @@
 #include "mcplan/runtime.h"
 #include "mcplan/svg.h"
 #include "mcplan/terrain_file.h"
+#include "mcplan/runtime_cassie.h"
 
 typedef struct run_io {
   const mcp_domain *dom;
@@ -61,6 +62,7 @@ static void usage(FILE *f) {
 
 int main(int argc, char **argv) {
   if (mcp_opts_version_asked(argc, argv)) return mcp_opts_print_version(stdout, "mcplan-run");
+  mcp_world_use(mcp_world_kinds_cassie()); /* --domain: every kind linked */
   mcp_opts o;
   mcp_opts_default(&o);
   char err[512];
@@ -158,7 +160,7 @@ int main(int argc, char **argv) {
       mcp_opts_planner_why(&o.planner, dom, err, sizeof err);
       fprintf(stderr, "mcplan-run: %s\n", err);
     }
-    mcp_planner_free(p);
+    mcp_planner_stop(p);
     free(pbuf);
     free(state);
     mcp_world_free(world);
@@ -255,8 +257,8 @@ int main(int argc, char **argv) {
     mcp_planner_memory(&o.planner, dom, &mem);
     printf(", \"buffer_bytes\": %zu, \"pool_nodes\": %d, \"state_arena_bytes\": %zu",
            mem.buffer_bytes, mem.pool_nodes, mem.arena_bytes);
-    /* The options of issue 13 (noise samples, UCT's rule, sampling, the
-     * fall discount). */
+    /* The options beyond the paper (noise samples, UCT's rule, sampling,
+     * the fall discount). */
     printf(", \"noise_samples\": %d, \"plan_noise\": %.17g, \"noise_tree\": %d, "
            "\"noise_share\": %.17g, \"uct_choice\": \"%s\", \"samples\": %d, "
            "\"sample_p\": %.17g, \"fall_tau\": %.17g",
@@ -301,7 +303,7 @@ int main(int argc, char **argv) {
   free(plan_pts);
   free(plan_start);
   free(state);
-  mcp_planner_free(p);
+  mcp_planner_stop(p);
   free(pbuf);
   mcp_view_free(view);
   mcp_world_free(world);

@@ -1,4 +1,12 @@
+/* Toy planning domains with known answers and the planner fixtures the
+ * planner tests share (toy.h): lockstep runs of several planners, planners
+ * in heap buffers, worlds by name. */
 #include "toy.h"
+
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <cmocka.h>
 
 #include <math.h>
 #include <stdatomic.h>
@@ -174,7 +182,17 @@ mcp_planner *toy_planner_new(const mcp_planner_cfg *cfg, const mcp_domain *dom,
   return p;
 }
 
-void toy_planner_free(mcp_planner *p) { free(p); }
+mcp_planner *toy_planner_make(const mcp_planner_cfg *cfg, const mcp_domain *dom) {
+  int err = 99;
+  mcp_planner *p = toy_planner_new(cfg, dom, &err);
+  if (!p || err != MCP_OK) fail_msg("planner init: %s", mcp_strerror(err));
+  return p;
+}
+
+void toy_planner_free(mcp_planner *p) {
+  mcp_planner_stop(p);
+  free(p);
+}
 
 int toy_stats_equal(const mcp_cycle_stats *x, const mcp_cycle_stats *y) {
   if (x->sim_seconds != y->sim_seconds || x->rollouts != y->rollouts ||
@@ -255,4 +273,74 @@ void toy_mt_init(toy_mt *m, int kind, int n_actions, uint64_t salt) {
   }
   m->main.dom.worker_ctx = m->extra_ptr;
   m->main.dom.n_worker_ctx = TOY_MT - 1;
+}
+
+void toy_mt_count_reset(toy_mt *m) {
+  toy_count_reset(&m->main);
+  for (int i = 0; i < TOY_MT - 1; i++) toy_count_reset(&m->extra[i]);
+}
+
+double toy_mt_simulated(const toy_mt *m) {
+  double s = m->main.simulated;
+  for (int i = 0; i < TOY_MT - 1; i++) s += m->extra[i].simulated;
+  return s;
+}
+
+int toy_world_threads_alike(const mcp_planner_cfg *cfg, mcp_world *w, int max_threads,
+                            int cycles, int upright) {
+  mcp_planner *p[TOY_MAX_ALIKE] = {0};
+  int n = max_threads < TOY_MAX_ALIKE ? max_threads : TOY_MAX_ALIKE;
+  for (int t = 0; t < n; t++) {
+    mcp_planner_cfg c = *cfg;
+    c.threads = t + 1;
+    p[t] = toy_planner_make(&c, mcp_world_domain(w));
+  }
+  int rc = toy_world_alike(p, n, w, cycles, upright);
+  for (int t = 0; t < n; t++) toy_planner_free(p[t]);
+  return rc;
+}
+
+mcp_world *toy_world_open(const char *domain, const char *terrain, uint64_t seed,
+                          int threads) {
+  mcp_world_cfg wc = {domain, terrain, seed, NULL};
+  char why[256];
+  mcp_world *w = mcp_world_create(&wc, why, sizeof why);
+  if (!w) fail_msg("world %s %s: %s", domain, terrain, why);
+  if (mcp_world_threads(w, threads) != MCP_OK) fail_msg("world: %d threads", threads);
+  return w;
+}
+
+int toy_mt_lockstep(const mcp_planner_cfg *cfg, int kind, int n_actions, uint64_t salt,
+                    int cycles, long *rollouts) {
+  static toy_mt m[TOY_MT];
+  mcp_planner *p[TOY_MT];
+  for (int t = 0; t < TOY_MT; t++) {
+    toy_mt_init(&m[t], kind, n_actions, salt);
+    mcp_planner_cfg c = *cfg;
+    c.threads = t + 1;
+    p[t] = toy_planner_make(&c, &m[t].main.dom);
+  }
+  toy w;
+  toy_init(&w, kind, n_actions);
+  w.salt = salt;
+  toy_state s;
+  toy_start(&s);
+  int exec = 0, rc = 0;
+  *rollouts = 0;
+  for (int cyc = 0; cyc < cycles && rc == 0; cyc++) {
+    for (int t = 0; t < TOY_MT; t++) toy_mt_count_reset(&m[t]);
+    int a;
+    mcp_cycle_stats cs;
+    rc = toy_plan_alike(p, TOY_MT, &s, exec, &a, &cs);
+    /* Every planner's seconds as its contexts ran them. */
+    for (int t = 0; t < TOY_MT && rc == 0; t++) {
+      double ran = toy_mt_simulated(&m[t]);
+      if (fabs(ran - cs.sim_seconds) > 1e-9 || ran > cfg->budget + 1e-9) rc = 2;
+    }
+    *rollouts += cs.rollouts;
+    toy_world_step(&w, &s, exec);
+    exec = a;
+  }
+  for (int t = 0; t < TOY_MT; t++) toy_planner_free(p[t]);
+  return rc;
 }
