@@ -90,6 +90,11 @@ int main(int argc, char **argv) {
     usage(stdout);
     return 0;
   }
+  /* A preset's settings first: the view below is built from them. */
+  if (mcp_opts_apply_preset(&o, err, sizeof err) != MCP_OK) {
+    fprintf(stderr, "mcplan-run: --preset: %s\n", err);
+    return 2;
+  }
   /* The world walks the truth: another MJCF with --world-model. */
   mcp_world_cfg truth_cfg = o.world;
   if (o.view.err.world_model) truth_cfg.model = o.view.err.world_model;

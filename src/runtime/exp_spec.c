@@ -99,6 +99,9 @@ static void expand_preset(const mcp_exp_spec *s, mcp_exp_config *x) {
   mcp_opts o;
   mcp_opts_default(&o);
   o.planner.kind = x->planner;
+  o.world.domain = s->domain;
+  o.view.err.terrain = x->terrain_error;
+  o.view.err.terrain_fresh = x->terrain_fresh;
   o.preset = MCP_PRESET_ROBOT;
   static const char *const flag[MCP_EXP_GIVEN__COUNT] = {
       "--dgen",          "--reuse",       "--fall-tau",   "--ground-fix",

@@ -439,10 +439,25 @@ int mcp_opts_load_dgen_model(const char *path, mcp_dgen_model *m, char *err,
  * `mcds` rows apply only to MCDS (the others refuse or ignore them). */
 typedef struct preset_row {
   const char *flag, *value;
-  int mcds;
+  int when; /* PRE_ALL, or only for MCDS, the planar biped, a map re-measured */
 } preset_row;
-static const preset_row robot_preset[] = {
-    {"--dgen", "learned", 1}, {"--reuse", NULL, 1}, {"--fall-tau", "0.5", 0}, {NULL, NULL, 0}};
+enum { PRE_ALL, PRE_MCDS, PRE_BIPED2D, PRE_FRESH };
+static const preset_row robot_preset[] = {{"--dgen", "learned", PRE_MCDS},
+                                          {"--reuse", NULL, PRE_MCDS},
+                                          {"--fall-tau", "0.5", PRE_ALL},
+                                          {"--ground-fix", NULL, PRE_BIPED2D},
+                                          {"--map-fusion", NULL, PRE_FRESH},
+                                          {NULL, NULL, 0}};
+
+/* Whether a preset row applies to these options. */
+static int preset_applies(const preset_row *r, const mcp_opts *o) {
+  switch (r->when) {
+  case PRE_MCDS: return o->planner.kind == MCP_PLANNER_MCDS;
+  case PRE_BIPED2D: return o->world.domain && !strcmp(o->world.domain, "biped2d");
+  case PRE_FRESH: return o->view.err.terrain_fresh && o->view.err.terrain > 0;
+  default: return 1;
+  }
+}
 
 int mcp_opts_mark_given(mcp_opts *o, const char *flag) {
   const flag_def *d = flag_find(flag);
@@ -455,8 +470,7 @@ int mcp_opts_apply_preset(mcp_opts *o, char *err, size_t n) {
   if (o->preset != MCP_PRESET_ROBOT) return MCP_OK;
   for (const preset_row *r = robot_preset; r->flag; r++) {
     const flag_def *d = flag_find(r->flag);
-    if (!d || o->given[d - flags]) continue;
-    if (r->mcds && o->planner.kind != MCP_PLANNER_MCDS) continue;
+    if (!d || o->given[d - flags] || !preset_applies(r, o)) continue;
     char *argv[3] = {(char *)"preset", (char *)r->flag, (char *)r->value};
     int i = 1;
     if (mcp_opts_parse_one(o, r->value ? 3 : 2, argv, &i, err, n) != 1) return MCP_ERR_ARG;
@@ -475,7 +489,7 @@ int mcp_opts_preset_expansion(const mcp_opts *o, char *out, size_t n) {
   if (o->preset != MCP_PRESET_ROBOT) return MCP_OK;
   for (const preset_row *r = robot_preset; r->flag; r++) {
     const flag_def *d = flag_find(r->flag);
-    if (!d || o->given[d - flags] || (r->mcds && o->planner.kind != MCP_PLANNER_MCDS)) continue;
+    if (!d || o->given[d - flags] || !preset_applies(r, o)) continue;
     int w = snprintf(out + at, n > at ? n - at : 0, "%s%s%s%s", at ? " " : "", r->flag,
                      r->value ? " " : "", r->value ? r->value : "");
     if (w < 0 || (size_t)w >= (n > at ? n - at : 0)) return MCP_ERR_SIZE;
