@@ -43,31 +43,13 @@ int mcp_planner_parse(const char *name) {
 }
 
 void mcp_planner_cfg_default(mcp_planner_cfg *cfg, mcp_planner_kind kind) {
-  memset(cfg, 0, sizeof *cfg);
-  cfg->kind = kind;
-  cfg->horizon = 3.0;
-  cfg->budget = 30.0;
-  cfg->deadline = 0.0;
-  cfg->cp = 1.0;
-  cfg->max_nodes = 0;
-  cfg->seed = 1;
-  cfg->blind_action = -1;
-  cfg->reroot = 0;
-  cfg->no_seed = 0;
-  cfg->uct_seed = 0;
+  /* What is not named is 0: off, none, or derived from the rest. */
+  *cfg = (mcp_planner_cfg){.kind = kind, .horizon = 3.0, .budget = 30.0,
+                           .cp = 1.0, .seed = 1, .blind_action = -1,
+                           .threads = 1, .batch = MCP_DEFAULT_BATCH,
+                           .noise_share = 0.1, .noise_window = 0.6,
+                           .uct_choice = MCP_UCT_MEAN, .sample_p = 0.1};
   mcp_reward_cfg_default(&cfg->reward);
-  cfg->dgen = NULL;
-  cfg->threads = 1;
-  cfg->batch = MCP_DEFAULT_BATCH;
-  cfg->noise_samples = 0;
-  cfg->plan_noise = 0.0;
-  cfg->noise_tree = 0;
-  cfg->noise_share = 0.1;
-  cfg->noise_window = 0.6;
-  cfg->noise_rank = 0;
-  cfg->uct_choice = MCP_UCT_MEAN;
-  cfg->sample_n = 0;
-  cfg->sample_p = 0.1;
 }
 
 /* Every kind's options are checked whatever the kind (see mcp_planner_cfg),
