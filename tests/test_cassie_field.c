@@ -19,6 +19,7 @@
 #include "mcplan/runtime.h"
 #include "mcplan/runtime_cassie.h"
 #include "support/cassie.h"
+#include "support/toy.h"
 
 #define MODEL TCAS_MODEL
 
@@ -125,13 +126,9 @@ static void test_held_turn_is_no_success(void **st) {
   mcp_planner_cfg cfg;
   mcp_planner_cfg_default(&cfg, MCP_PLANNER_BLIND);
   cfg.blind_action = CAS_TURN_LEFT;
-  size_t size = mcp_planner_size(&cfg, d);
-  void *buf = aligned_alloc(64, (size + 63) / 64 * 64);
+  mcp_planner *p = toy_planner_make(&cfg, d);
   void *s = aligned_alloc(64, (d->state_size + 63) / 64 * 64);
-  assert_non_null(buf);
   assert_non_null(s);
-  mcp_planner *p = mcp_planner_init(&cfg, d, buf, size, NULL);
-  assert_non_null(p);
   mcp_episode_cfg ec;
   mcp_episode_cfg_default(&ec);
   ec.duration = 30.0;
@@ -142,9 +139,8 @@ static void test_held_turn_is_no_success(void **st) {
   assert_int_equal(r.cycles, 100);
   assert_true(fabs(r.distance) < 3.0);  /* circles, not progress */
   assert_false(r.success);
-  mcp_planner_stop(p);
+  toy_planner_free(p);
   free(s);
-  free(buf);
   mcp_world_free(w);
 }
 
@@ -162,13 +158,9 @@ static void test_mcds_through_field(void **st) {
   cfg.budget = 15;
   cfg.seed = 1;
   cfg.blind_action = dom.default_action;
-  size_t size = mcp_planner_size(&cfg, &dom);
-  void *buf = aligned_alloc(64, (size + 63) / 64 * 64);
+  mcp_planner *p = toy_planner_make(&cfg, &dom);
   void *s = aligned_alloc(64, (dom.state_size + 63) / 64 * 64);
-  assert_non_null(buf);
   assert_non_null(s);
-  mcp_planner *p = mcp_planner_init(&cfg, &dom, buf, size, NULL);
-  assert_non_null(p);
   cas_state_start(&w, s);
   int action = dom.default_action, switches = 0;
   mcp_features acc = {0};
@@ -193,9 +185,8 @@ static void test_mcds_through_field(void **st) {
                 o.x, touch);
   assert_true(o.x > touch + 1.5);
   assert_true(switches > 0);
-  mcp_planner_stop(p);
+  toy_planner_free(p);
   free(s);
-  free(buf);
   cas_world_free(&w);
 }
 

@@ -24,6 +24,7 @@
 #include "mcplan/runtime_cassie.h"
 #include "support/alloc.h"
 #include "support/count.h"
+#include "support/toy.h"
 #include "support/lcm.h"
 
 /* Each allocator counts once per call; free counts only real pointers.
@@ -187,14 +188,9 @@ static void cassie_episode(mcp_planner_kind kind, int threads) {
   cfg.budget = 3.1; /* not whole segments */
   cfg.horizon = 1.5;
   cfg.threads = threads;
-  size_t n = mcp_planner_size(&cfg, d);
-  void *buf = aligned_alloc(64, (n + 63) / 64 * 64);
+  mcp_planner *p = toy_planner_make(&cfg, d);
   void *state = aligned_alloc(64, (d->state_size + 63) / 64 * 64);
-  assert_non_null(buf);
   assert_non_null(state);
-  int err = 0;
-  mcp_planner *p = mcp_planner_init(&cfg, d, buf, n, &err);
-  if (!p) fail_msg("planner: %s", mcp_strerror(err));
   mcp_episode_cfg ec;
   mcp_episode_cfg_default(&ec);
   ec.duration = 3;
@@ -226,8 +222,7 @@ static void cassie_episode(mcp_planner_kind kind, int threads) {
   assert_true(fabs(ran - res.sim_seconds_per_cycle_mean * res.cycles) < 1e-9 * (1 + ran));
   assert_true(res.sim_seconds_per_cycle_max <= cfg.budget + 1e-9);
   assert_true(res.sim_seconds_per_cycle_mean > cfg.budget - d->cycle);
-  mcp_planner_stop(p);
-  free(buf);
+  toy_planner_free(p);
   free(state);
   mcp_world_free(w);
 }
