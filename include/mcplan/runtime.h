@@ -318,6 +318,10 @@ typedef struct mcp_view_cfg {
   int map_fusion;     /* with a map re-measured every cycle: the planner's map
                          is the mean of every measurement so far, as a
                          robot's map fusion would keep it (--map-fusion) */
+  double state_filter; /* in [0, 1): a model-based estimator: the reported
+                          floating base pulled this far toward the model's
+                          prediction of it from last cycle's estimate
+                          (--state-filter; 0 = the report as it is) */
   double edge_margin; /* m: the planner's map has every edge that borders a
                          gap moved this far inward (--edge-margin; 0) */
   int world_samples; /* K worlds drawn each cycle from the error model around

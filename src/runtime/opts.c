@@ -214,6 +214,9 @@ static const flag_def flags[] = {
     {"--map-fusion", NULL, F_BOOL, AT(view.map_fusion), 0, 0, 0, NULL, NULL, NULL, 0, NULL,
      NULL, "robust: with --terrain-error-fresh, the planner's map is\n"
            "the mean of every map measured so far"},
+    {"--state-filter", "A", F_REAL, AT(view.state_filter), 0, 0.99, 0, "a weight", NULL, NULL,
+     0, NULL, NULL, "robust: the estimated floating base pulled A of the way\n"
+                    "toward the model's prediction of it (0 = off)"},
     {"--edge-margin", "M", F_REAL, AT(view.edge_margin), 0, 0.2, 0, "metres", NULL, NULL, 0,
      NULL, NULL, "robust: the planner's map with every gap's edges moved\n"
                  "M inward, so footholds keep M from them (biped2d)"},

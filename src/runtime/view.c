@@ -38,6 +38,9 @@ struct mcp_view {
   mtf_terrain truth_map, seen; /* the truth's map and what the planner has */
   void *pstate;                /* the planner's state of the cycle */
   void *pred;                  /* diagnose: the planner's prediction */
+  void *fpred;                 /* --state-filter: the model's prediction of
+                                  this cycle's state from last cycle's */
+  int have_filter;
   int have_pred, map_dirty;
   /* Platforms a foot has stood on (ground fix): their height is known, so
    * sampled worlds keep it. */
@@ -66,7 +69,7 @@ int mcp_view_needed(const mcp_view_cfg *c) {
   const mcp_error_cfg *e = &c->err;
   return e->terrain > 0 || e->state_pos > 0 || e->state_vel > 0 || e->model > 0 ||
          (e->world_model && *e->world_model) || c->ground_fix || c->diagnose ||
-         c->world_samples > 0 || c->edge_margin > 0;
+         c->world_samples > 0 || c->edge_margin > 0 || c->state_filter > 0;
 }
 
 static int bad_cfg(const mcp_view_cfg *c, char *why, size_t n) {
@@ -132,13 +135,15 @@ mcp_view *mcp_view_open(mcp_world *truth, const mcp_world_cfg *planner,
              dt->name);
     goto fail;
   }
-  v->direct = !(e->state_pos > 0 || e->state_vel > 0) && !(e->world_model && *e->world_model) &&
+  v->direct = !(e->state_pos > 0 || e->state_vel > 0) && !(cfg->state_filter > 0) &&
+              !(e->world_model && *e->world_model) &&
               dt->state_size == dm->state_size;
   if (!v->direct && (!truth->export_state || !v->model->import_state)) {
     snprintf(why, n, "%s cannot report its state (portable export/import)", dt->name);
     goto fail;
   }
-  if ((e->state_pos > 0 || e->state_vel > 0) && !truth->state_error) {
+  if ((e->state_pos > 0 || e->state_vel > 0 || cfg->state_filter > 0) &&
+      (!truth->base || !truth->shift_base)) {
     snprintf(why, n, "--state-error-*: %s has no state estimator model", dt->name);
     goto fail;
   }
@@ -190,7 +195,12 @@ mcp_view *mcp_view_open(mcp_world *truth, const mcp_world_cfg *planner,
   }
   v->pstate = aligned_alloc(64, (dm->state_size + 63) / 64 * 64);
   v->pred = aligned_alloc(64, (dm->state_size + 63) / 64 * 64);
-  if (!v->pstate || !v->pred) {
+  v->fpred = aligned_alloc(64, (dm->state_size + 63) / 64 * 64);
+  if (!(cfg->state_filter >= 0 && cfg->state_filter < 1)) {
+    snprintf(why, n, "--state-filter %g: a weight in [0, 1)", cfg->state_filter);
+    goto fail;
+  }
+  if (!v->pstate || !v->pred || !v->fpred) {
     snprintf(why, n, "out of memory");
     goto fail;
   }
@@ -207,6 +217,7 @@ void mcp_view_free(mcp_view *v) {
   mcp_world_free(v->model);
   free(v->pstate);
   free(v->pred);
+  free(v->fpred);
   free(v);
 }
 
@@ -341,9 +352,29 @@ static int tell(mcp_view *v, const void *state) {
     int rc = mcp_world_export(v->truth, state, &port);
     if (rc) return rc;
     if (e->state_pos > 0 || e->state_vel > 0) {
-      rc = v->truth->state_error(v->truth->impl, &port, e->state_pos, e->state_vel,
-                                 &v->rng_state);
+      /* The estimate: N(0, pos) on each base position, N(0, vel) on each
+       * rate, in the base's order. */
+      double b[MCP_MAX_BASE], d[MCP_MAX_BASE];
+      int nb = v->truth->base(v->truth->impl, &port, b);
+      if (nb < 0 || nb > MCP_MAX_BASE) return MCP_ERR_STATE;
+      for (int k = 0; k < nb; k++)
+        d[k] = (k < nb / 2 ? e->state_pos : e->state_vel) * mcp_rng_normal(&v->rng_state);
+      rc = v->truth->shift_base(v->truth->impl, &port, d);
       if (rc) return rc;
+    }
+    if (v->cfg.state_filter > 0 && v->have_filter) {
+      /* A model-based estimator: the base pulled toward where the model
+       * predicted it from last cycle's estimate, by the filter's weight. */
+      mcp_portable pred;
+      double bm[MCP_MAX_BASE], bp[MCP_MAX_BASE], d[MCP_MAX_BASE];
+      int nm = v->truth->base(v->truth->impl, &port, bm);
+      rc = mcp_world_export(v->model, v->fpred, &pred);
+      int np = rc ? -1 : v->model->base(v->model->impl, &pred, bp);
+      if (nm > 0 && nm == np) {
+        for (int k = 0; k < nm; k++) d[k] = v->cfg.state_filter * (bp[k] - bm[k]);
+        rc = v->truth->shift_base(v->truth->impl, &port, d);
+        if (rc) return rc;
+      }
     }
     rc = mcp_world_import(v->model, &port, v->pstate);
     if (rc) {
@@ -456,6 +487,18 @@ static int view_ask(void *user, const mcp_episode *ep, const void *state, int ru
   if (rc) return rc;
   s->v->st.cycles++;
   if (s->v->cfg.diagnose) diagnose_before(s->v, state, running);
+  if (s->v->cfg.state_filter > 0) {
+    /* The estimator's prediction of the next cycle's state: this cycle's
+     * estimate under the action that runs (one cycle of the planner's
+     * model, outside the planning budget, as a robot's estimator runs its
+     * own). */
+    const mcp_domain *dm = mcp_world_domain(s->v->model);
+    memcpy(s->v->fpred, s->v->pstate, dm->state_size);
+    mcp_features f;
+    memset(&f, 0, sizeof f);
+    s->v->have_filter = dm->advance(dm->ctx, s->v->fpred, running, dm->cycle, &f) == MCP_OK &&
+                        !f.terminal;
+  }
   return s->planner.ask(s->planner.user, ep, s->v->pstate, running);
 }
 

@@ -114,31 +114,41 @@ static int set_terrain(void *impl, const mtf_terrain *t, char *why, size_t n) {
   return MCP_OK;
 }
 
-/* A state estimator's error: the floating base (body x, z, pitch and their
- * rates) is what a real estimator gets wrong; the joint encoders (leg
- * lengths and angles) are exact, so the feet move rigidly with the body:
- * shifted by the position error, turned about the body by the pitch
- * error, and their velocities by the base's velocity error. */
-static int state_error(void *impl, mcp_portable *p, double pos, double vel, mcp_rng *rng) {
+/* The floating base (body x, z, pitch, then their rates): what a real
+ * state estimator gets wrong; the joint encoders (leg lengths and angles)
+ * are exact, so the feet move rigidly with the body. */
+static int base(void *impl, const mcp_portable *p, double *b) {
   (void)impl;
   if (p->nq != B2D_NQ || p->nv != B2D_NQ) return MCP_ERR_STATE;
-  double dx = pos * mcp_rng_normal(rng), dz = pos * mcp_rng_normal(rng);
-  double dth = pos * mcp_rng_normal(rng);
-  double dvx = vel * mcp_rng_normal(rng), dvz = vel * mcp_rng_normal(rng);
-  double dw = vel * mcp_rng_normal(rng);
+  const double v[6] = {p->q[B2D_X], p->q[B2D_Z], p->q[B2D_TH],
+                       p->v[B2D_X], p->v[B2D_Z], p->v[B2D_TH]};
+  memcpy(b, v, sizeof v);
+  return 6;
+}
+
+/* The base moved by d (dx, dz, dpitch, dvx, dvz, dpitch rate) and the feet
+ * with it: shifted by the position change, turned about the body by the
+ * pitch change, their velocities by the base's; the grip points (where
+ * each foot gripped) move as their feet do. */
+static int shift_base(void *impl, mcp_portable *p, const double *d) {
+  (void)impl;
+  if (p->nq != B2D_NQ || p->nv != B2D_NQ) return MCP_ERR_STATE;
+  double dx = d[0], dz = d[1], dth = d[2], dvx = d[3], dvz = d[4], dw = d[5];
   double bx = p->q[B2D_X], bz = p->q[B2D_Z];
   double c = cos(dth), sn = sin(dth);
   for (int i = 0; i < 2; i++) {
     int fx = B2D_F0X + 2 * i, fz = fx + 1;
     double rx = p->q[fx] - bx, rz = p->q[fz] - bz;
     /* The leg's world angle is atan2(rx, -rz) = encoder angle + pitch
-     * (model.c), so a pitch error turns r by dth that way; a pitch-rate
-     * error moves the foot at dw (-rz, rx). */
+     * (model.c), so a pitch change turns r by dth that way; a pitch-rate
+     * change moves the foot at dw (-rz, rx). */
     double nx = c * rx - sn * rz, nz = sn * rx + c * rz;
+    double old_x = p->q[fx];
     p->q[fx] = bx + dx + nx;
     p->q[fz] = bz + dz + nz;
     p->v[fx] += dvx - dw * nz;
     p->v[fz] += dvz + dw * nx;
+    if (p->nmem >= B2D_PORT_MEM_FULL) p->mem[8 + i] += p->q[fx] - old_x;
   }
   p->q[B2D_X] += dx;
   p->q[B2D_Z] += dz;
@@ -146,9 +156,6 @@ static int state_error(void *impl, mcp_portable *p, double pos, double vel, mcp_
   p->v[B2D_X] += dvx;
   p->v[B2D_Z] += dvz;
   p->v[B2D_TH] += dw;
-  /* The grip points are where each foot gripped: they move with the feet. */
-  if (p->nmem >= B2D_PORT_MEM_FULL)
-    for (int i = 0; i < 2; i++) p->mem[8 + i] = p->q[B2D_F0X + 2 * i];
   return MCP_OK;
 }
 
@@ -213,7 +220,8 @@ static int open_world(mcp_world *w, const mcp_world_cfg *cfg, char *why,
   w->svg_terrain = svg_terrain;
   w->perturb = perturb;
   w->set_terrain = set_terrain;
-  w->state_error = state_error;
+  w->base = base;
+  w->shift_base = shift_base;
   return 0;
 }
 

@@ -6,6 +6,9 @@
 #include "mcplan/rng.h"
 #include "mcplan/runtime.h"
 
+/* Most floating-base coordinates (positions and rates) a kind reports. */
+#define MCP_MAX_BASE 12
+
 struct mcp_world {
   mcp_domain dom;
   const mcp_world_kind *kind;
@@ -36,11 +39,14 @@ struct mcp_world {
    * into the existing model within its reserved capacity, allocating
    * nothing (NULL: the kind cannot). */
   int (*set_terrain)(void *impl, const struct mtf_terrain *t, char *why, size_t n);
-  /* A state estimator's error on a portable state (mcp_world_state_error):
-   * N(0, pos) m (rad) and N(0, vel) m/s (rad/s) on the coordinates a real
-   * estimator gets wrong, the rest kept consistent (NULL: none). */
-  int (*state_error)(void *impl, struct mcp_portable *p, double pos, double vel,
-                     struct mcp_rng *rng);
+  /* The floating base of a portable state, what a state estimator gets
+   * wrong (the joint encoders are exact): its n coordinates into b (the
+   * first n/2 positions, m and rad, the rest their rates), returning n
+   * (at most MCP_MAX_BASE); and the state with its base moved by d (the
+   * same n), the rest kept consistent (the feet move with the base).
+   * NULL: the kind has no estimator model. */
+  int (*base)(void *impl, const struct mcp_portable *p, double *b);
+  int (*shift_base)(void *impl, struct mcp_portable *p, const double *d);
 };
 
 /* A kind is reached by name only through the list the program handed to

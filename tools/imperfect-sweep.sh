@@ -1,0 +1,35 @@
+#!/usr/bin/env bash
+# The imperfect-model sweeps (docs/results/imperfect.md): the paper's MCDS
+# and --preset robot (and UCT) under terrain, state and model error on the
+# planar biped's gap terrain, horizon 3 s, budget 30 s, on held-out trial
+# seeds (base seed 8128; the options were chosen on base seed 4242, see
+# docs/figures/imperfect-tuning-*.csv). Resumable: each sweep carries on its
+# CSV (--resume); rerun to extend. IMPERFECT_TRIALS (100) sets the trials
+# per point, IMPERFECT_JOBS (2) the workers, IMPERFECT_ONLY one sweep.
+#   bash tools/imperfect-sweep.sh [BUILD]
+set -eu
+b=${1:-build}
+n=${IMPERFECT_TRIALS:-100}
+j=${IMPERFECT_JOBS:-2}
+only=${IMPERFECT_ONLY:-}
+out=docs/figures
+run() { # NAME FLAGS...
+  local name=$1; shift
+  [ -n "$only" ] && [ "$only" != "$name" ] && return 0
+  local csv=$out/imperfect-$name.csv
+  local resume=""
+  [ -s "$csv" ] && resume=--resume
+  echo "imperfect-sweep: $name: $n trials a point -> $csv" >&2
+  nice -n 19 "$b/mcplan-experiment" --seed 8128 --trials "$n" -j "$j" --quiet $resume \
+    --out "$csv" --summary "$out/imperfect-$name-summary.csv" "$@"
+}
+# A map re-measured every cycle (fresh error), 2 and 4 cm.
+run terrain-fresh --planner mcds --preset paper,robot --terrain-error 0.02,0.04 \
+  --terrain-error-fresh
+# A map measured once a trial: the case the robust options do not fix.
+run terrain-once --planner mcds --preset paper,robot --terrain-error 0.02
+# State estimate error 1 cm / 0.05 m/s; model error 10 and 20 %.
+run state --planner mcds --preset paper,robot --state-error-pos 0.01 --state-error-vel 0.05
+run model --planner mcds --preset paper,robot --model-error 0.1,0.2
+# No error: the preset must not cost the paper's MCDS anything.
+run none --planner mcds --preset paper,robot
