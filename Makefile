@@ -168,7 +168,7 @@ test:
 # the experiment figures and the long episodes stay in make test, which is
 # the whole suite and what CI runs.
 CHECK_TESTS := $(filter $(addprefix $(BUILD)/tests/,test_rng test_planner_% test_biped2d_% \
-                 test_terrain_file test_world_terrain test_opts test_cli_run test_cli_options \
+                 test_terrain_file test_world_terrain test_opts test_cli_run test_cli_options test_view \
                  test_experiment test_lcm_msg test_lcm_node test_lcm_robot test_lcm_robot_node \
                  test_lcm_sim test_spy_plan test_noalloc fuzz/%),$(TESTS))
 check: $(LIBS) $(APPS) $(CHECK_TESTS)

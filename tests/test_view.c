@@ -1,0 +1,249 @@
+/* The planner's view of a world (src/runtime/view.c) on the planar biped:
+ * a view with nothing wrong plans exactly as on the world itself; errors
+ * are seeded and deterministic and change the run; the robust options do
+ * what they say (the ground fix corrects the map under a stance foot, map
+ * fusion needs a re-measured map); a cycle allocates nothing the plain
+ * episode does not; bad configurations are refused by their flag. */
+#include <math.h>
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <stdlib.h>
+#include <string.h>
+#include <cmocka.h>
+
+#include "mcplan/planner.h"
+#include "mcplan/runtime.h"
+#include "mcplan/terrain_file.h"
+#include "support/alloc.h"
+
+/* A short MCDS episode on gap terrain seed 3, on the world itself (view
+ * NULL config) or through a view with `vc`. */
+typedef struct run {
+  mcp_episode_result res;
+  mcp_view_stats vs;
+  size_t allocs; /* allocations during the episode itself */
+  int rc;
+} run;
+
+static run episode(const mcp_view_cfg *vc, double seconds) {
+  run r;
+  memset(&r, 0, sizeof r);
+  mcp_world_cfg wc = {"biped2d", "gaps", 3, NULL};
+  char why[256] = "";
+  mcp_world *w = mcp_world_open(&mcp_world_kind_biped2d, &wc, why, sizeof why);
+  assert_non_null(w);
+  mcp_view *v = NULL;
+  if (vc) {
+    v = mcp_view_open(w, &wc, NULL, vc, why, sizeof why);
+    if (!v) fail_msg("view refused: %s", why);
+  }
+  const mcp_domain *dom = mcp_world_domain(v ? mcp_view_world(v) : w);
+  mcp_planner_cfg pc;
+  mcp_planner_cfg_default(&pc, MCP_PLANNER_MCDS);
+  pc.budget = 6;
+  pc.seed = 11;
+  size_t sz = mcp_planner_size(&pc, dom);
+  assert_true(sz > 0);
+  void *buf = aligned_alloc(64, (sz + 63) / 64 * 64);
+  int err = 0;
+  mcp_planner *p = mcp_planner_init(&pc, dom, buf, sz, &err);
+  assert_non_null(p);
+  static _Alignas(64) unsigned char state[4096];
+  mcp_episode_cfg ec;
+  mcp_episode_cfg_default(&ec);
+  ec.duration = seconds;
+  test_alloc_counts before = test_alloc_get();
+  r.rc = v ? mcp_view_episode(&ec, v, p, state, NULL, NULL, NULL, &r.res)
+           : mcp_episode_run(&ec, w, p, state, NULL, NULL, NULL, &r.res);
+  r.allocs = test_alloc_since(before);
+  if (v) mcp_view_stats_get(v, &r.vs);
+  mcp_planner_stop(p);
+  free(buf);
+  mcp_view_free(v);
+  mcp_world_free(w);
+  return r;
+}
+
+static int same_result(const mcp_episode_result *a, const mcp_episode_result *b) {
+  return a->success == b->success && a->fell_at == b->fell_at && a->distance == b->distance &&
+         a->rms_velocity_error == b->rms_velocity_error && a->cycles == b->cycles &&
+         a->rollouts_per_cycle_mean == b->rollouts_per_cycle_mean;
+}
+
+/* Nothing wrong: the view plans exactly as on the world (bit for bit),
+ * and with --diagnose its one-cycle prediction is exact. */
+static void test_exact_view_is_the_world(void **st) {
+  (void)st;
+  run plain = episode(NULL, 4.5);
+  mcp_view_cfg vc;
+  memset(&vc, 0, sizeof vc);
+  vc.seed = 5;
+  vc.diagnose = 1;
+  run viewed = episode(&vc, 4.5);
+  assert_int_equal(plain.rc, MCP_OK);
+  assert_int_equal(viewed.rc, MCP_OK);
+  assert_true(same_result(&plain.res, &viewed.res));
+  assert_int_equal(viewed.vs.cycles, plain.res.cycles);
+  assert_int_equal(viewed.vs.predicted, plain.res.cycles);
+  assert_true(viewed.vs.pred_x_rms == 0 && viewed.vs.pred_vx_rms == 0);
+  /* Loaded feet rest ~1.5 mm in the ground; none starts 5 mm off it. */
+  assert_int_equal(viewed.vs.contact_inside + viewed.vs.contact_above, 0);
+  /* The exact map under the feet is left alone by the fix. */
+  vc.ground_fix = 1;
+  run fixed = episode(&vc, 4.5);
+  assert_int_equal(fixed.vs.height_fixes + fixed.vs.edge_fixes, 0);
+  assert_true(same_result(&plain.res, &fixed.res));
+}
+
+/* Each error is drawn from the seed: the same seed, the same run; another
+ * seed, another; and each error changes the run (it reaches the planner). */
+static void test_errors_are_seeded(void **st) {
+  (void)st;
+  run plain = episode(NULL, 3);
+  const struct {
+    double te, sp, sv, me;
+  } cases[] = {{0.02, 0, 0, 0}, {0, 0.01, 0, 0}, {0, 0, 0.05, 0}, {0, 0, 0, 0.2}};
+  for (size_t k = 0; k < sizeof cases / sizeof cases[0]; k++) {
+    mcp_view_cfg vc;
+    memset(&vc, 0, sizeof vc);
+    vc.err.terrain = cases[k].te;
+    vc.err.state_pos = cases[k].sp;
+    vc.err.state_vel = cases[k].sv;
+    vc.err.model = cases[k].me;
+    vc.seed = 21;
+    run a = episode(&vc, 3), b = episode(&vc, 3);
+    vc.seed = 22;
+    run c = episode(&vc, 3);
+    assert_true(same_result(&a.res, &b.res));
+    if (same_result(&a.res, &plain.res)) fail_msg("error case %zu did not change the run", k);
+    if (same_result(&a.res, &c.res)) fail_msg("error case %zu: the seed changed nothing", k);
+  }
+}
+
+/* The ground fix: under a 2 cm map error the stance feet start inside or
+ * above the planner's ground unless the map under them is corrected. */
+static void test_ground_fix_meets_the_feet(void **st) {
+  (void)st;
+  mcp_view_cfg vc;
+  memset(&vc, 0, sizeof vc);
+  vc.err.terrain = 0.02;
+  vc.seed = 9;
+  vc.diagnose = 1;
+  run off = episode(&vc, 6);
+  vc.ground_fix = 1;
+  run fixed = episode(&vc, 6);
+  print_message("contact gap max %.4f m without the fix, %.4f m with it (%d fixes)\n",
+                off.vs.contact_gap_max, fixed.vs.contact_gap_max, fixed.vs.height_fixes);
+  assert_true(off.vs.contact_inside + off.vs.contact_above > 0);
+  assert_int_equal(fixed.vs.contact_inside + fixed.vs.contact_above, 0);
+  assert_true(fixed.vs.height_fixes > 0);
+  assert_true(fabs(fixed.vs.contact_gap_max) < fabs(off.vs.contact_gap_max));
+}
+
+/* A cycle allocates nothing: with every option on, the view's episode
+ * allocates what the plain episode does (its wall-time storage), no more. */
+static void test_cycles_allocate_nothing(void **st) {
+  (void)st;
+  run plain = episode(NULL, 3);
+  mcp_view_cfg vc;
+  memset(&vc, 0, sizeof vc);
+  vc.err.terrain = 0.02;
+  vc.err.terrain_fresh = 1;
+  vc.err.state_pos = 0.005;
+  vc.err.state_vel = 0.02;
+  vc.err.model = 0.1;
+  vc.map_fusion = 1;
+  vc.ground_fix = 1;
+  vc.edge_margin = 0.02;
+  vc.world_samples = 2;
+  vc.state_filter = 0.5;
+  vc.diagnose = 1;
+  vc.seed = 4;
+  run all = episode(&vc, 3);
+  assert_int_equal(all.rc, MCP_OK);
+  assert_true(all.vs.cycles == all.res.cycles && all.res.cycles > 3);
+  assert_int_equal(all.allocs, plain.allocs);
+}
+
+/* Refusals name the flag. */
+static void test_bad_views_are_refused(void **st) {
+  (void)st;
+  mcp_world_cfg wc = {"biped2d", "gaps", 3, NULL};
+  char why[256];
+  mcp_world *w = mcp_world_open(&mcp_world_kind_biped2d, &wc, why, sizeof why);
+  assert_non_null(w);
+  mcp_view_cfg vc;
+  memset(&vc, 0, sizeof vc);
+  vc.map_fusion = 1; /* nothing to fuse without a fresh map error */
+  why[0] = '\0';
+  assert_null(mcp_view_open(w, &wc, NULL, &vc, why, sizeof why));
+  assert_non_null(strstr(why, "--map-fusion"));
+  memset(&vc, 0, sizeof vc);
+  vc.err.model = 1.5;
+  assert_null(mcp_view_open(w, &wc, NULL, &vc, why, sizeof why));
+  assert_non_null(strstr(why, "--model-error"));
+  memset(&vc, 0, sizeof vc);
+  vc.world_samples = MCP_MAX_SAMPLES + 1;
+  assert_null(mcp_view_open(w, &wc, NULL, &vc, why, sizeof why));
+  assert_non_null(strstr(why, "--world-samples"));
+  memset(&vc, 0, sizeof vc);
+  vc.state_filter = 1;
+  assert_null(mcp_view_open(w, &wc, NULL, &vc, why, sizeof why));
+  assert_non_null(strstr(why, "--state-filter"));
+  /* A world that refused a map keeps its old one. */
+  mtf_terrain t, back;
+  assert_int_equal(mcp_world_terrain_data(w, &t), MCP_OK);
+  mtf_terrain bad = t;
+  bad.platform[1].x0 = bad.platform[0].x0 - 1; /* out of order */
+  assert_int_not_equal(mcp_world_set_terrain(w, &bad, why, sizeof why), MCP_OK);
+  assert_int_equal(mcp_world_terrain_data(w, &back), MCP_OK);
+  assert_memory_equal(&t, &back, sizeof t);
+  assert_false(mcp_view_needed(&(mcp_view_cfg){0}));
+  mcp_world_free(w);
+}
+
+/* Model error: f = 0 changes nothing, the same seed the same world, and a
+ * perturbed world walks differently; out of range is refused. */
+static void test_perturb(void **st) {
+  (void)st;
+  mcp_world_cfg wc = {"biped2d", "flat", 1, NULL};
+  char why[256];
+  mcp_world *w = mcp_world_open(&mcp_world_kind_biped2d, &wc, why, sizeof why);
+  assert_non_null(w);
+  assert_int_equal(mcp_world_perturb(w, 0, 7, why, sizeof why), MCP_OK);
+  assert_int_equal(mcp_world_perturb(w, 0.95, 7, why, sizeof why), MCP_ERR_ARG);
+  assert_int_equal(mcp_world_perturb(w, NAN, 7, why, sizeof why), MCP_ERR_ARG);
+  double x[3];
+  for (int k = 0; k < 3; k++) {
+    mcp_world *u = mcp_world_open(&mcp_world_kind_biped2d, &wc, why, sizeof why);
+    assert_non_null(u);
+    if (k) assert_int_equal(mcp_world_perturb(u, 0.3, 7, why, sizeof why), MCP_OK);
+    const mcp_domain *d = mcp_world_domain(u);
+    static _Alignas(64) unsigned char s[4096];
+    mcp_world_start(u, s);
+    mcp_features f;
+    memset(&f, 0, sizeof f);
+    assert_int_equal(d->advance(d->ctx, s, d->default_action, 1.2, &f), MCP_OK);
+    mcp_obs o;
+    d->observe(d->ctx, s, &o);
+    x[k] = o.x;
+    mcp_world_free(u);
+  }
+  assert_true(x[1] == x[2]); /* the same seed, the same world */
+  assert_true(x[0] != x[1]); /* and not the nominal one */
+  mcp_world_free(w);
+}
+
+int main(void) {
+  const struct CMUnitTest tests[] = {
+      cmocka_unit_test(test_exact_view_is_the_world),
+      cmocka_unit_test(test_errors_are_seeded),
+      cmocka_unit_test(test_ground_fix_meets_the_feet),
+      cmocka_unit_test(test_cycles_allocate_nothing),
+      cmocka_unit_test(test_bad_views_are_refused),
+      cmocka_unit_test(test_perturb),
+  };
+  return cmocka_run_group_tests(tests, NULL, NULL);
+}
