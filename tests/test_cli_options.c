@@ -77,6 +77,8 @@ static const run_case run_cases[] = {
     {"--edge-margin", "--planner mcds", "--edge-margin 0.05", 0},
     {"--world-samples", "--planner mcds --terrain-error 0.02", "--world-samples 2", 0},
     {"--diagnose", "--planner mcds --terrain-error 0.02", "--diagnose", 1},
+    {"--exact-near", "--planner mcds --terrain-error 0.02", "--exact-near 1", 0},
+    {"--state-filter", "--planner mcds --state-error-vel 0.05", "--state-filter 0.5", 0},
 };
 enum { N_RUN_CASES = sizeof run_cases / sizeof run_cases[0] };
 

@@ -328,6 +328,9 @@ typedef struct mcp_view_cfg {
                         the planner's map (and, with a model error, K
                         parameter draws), on which the planner's K noise
                         samples score plans (--world-samples; 0 = none) */
+  double exact_near; /* a diagnosis: the planner's map exact for platforms
+                        that begin within this many m ahead of the body
+                        (--exact-near; 0 = off) */
   int diagnose;   /* measure each cycle: the planner's one-cycle prediction
                      against the world, and the stance feet's start inside
                      or above the planner's ground (costs a cycle of

@@ -224,6 +224,9 @@ static const flag_def flags[] = {
      "a sample count", NULL, NULL, 0, NULL, NULL,
      "robust: plans re-checked on K worlds drawn each cycle\n"
      "from the error model (--noise-samples at least K)"},
+    {"--exact-near", "D", F_REAL, AT(view.exact_near), 0, 100, 0, "metres", NULL, NULL, 0, NULL,
+     NULL, "a diagnosis: the map exact for platforms beginning within\n"
+           "D m ahead of the body (where does an error matter?)"},
     {"--diagnose", NULL, F_BOOL, AT(view.diagnose), 0, 0, 0, NULL, NULL, NULL, 0, NULL, NULL,
      "measure the planner's one-cycle prediction error and\n"
      "where its stance feet start against its ground (--json)"},

@@ -69,7 +69,7 @@ int mcp_view_needed(const mcp_view_cfg *c) {
   const mcp_error_cfg *e = &c->err;
   return e->terrain > 0 || e->state_pos > 0 || e->state_vel > 0 || e->model > 0 ||
          (e->world_model && *e->world_model) || c->ground_fix || c->diagnose ||
-         c->world_samples > 0 || c->edge_margin > 0 || c->state_filter > 0;
+         c->world_samples > 0 || c->edge_margin > 0 || c->state_filter > 0 || c->exact_near > 0;
 }
 
 static int bad_cfg(const mcp_view_cfg *c, char *why, size_t n) {
@@ -111,7 +111,7 @@ mcp_view *mcp_view_open(mcp_world *truth, const mcp_world_cfg *planner,
     }
   }
   /* The planner's map: the truth's as a robot measured it, or the same. */
-  if (e->terrain > 0 || cfg->ground_fix || cfg->edge_margin > 0) {
+  if (e->terrain > 0 || cfg->ground_fix || cfg->edge_margin > 0 || cfg->exact_near > 0) {
     rc = mcp_world_terrain_data(truth, &v->truth_map);
     if (rc) {
       snprintf(why, n, "--terrain-error: the world's terrain as data: %s", mcp_strerror(rc));
@@ -154,6 +154,10 @@ mcp_view *mcp_view_open(mcp_world *truth, const mcp_world_cfg *planner,
   }
   if (e->terrain_fresh && e->terrain > 0 && !v->model->set_terrain) {
     snprintf(why, n, "--terrain-error-fresh: %s cannot take a map in place", dm->name);
+    goto fail;
+  }
+  if (cfg->exact_near > 0 && (!v->model->set_terrain || v->seen.n_boxes > 0)) {
+    snprintf(why, n, "--exact-near: %s has no platforms to make exact in place", dm->name);
     goto fail;
   }
   if (cfg->ground_fix && (!v->model->set_terrain || v->seen.n_boxes > 0)) {
@@ -390,6 +394,17 @@ static int tell(mcp_view *v, const void *state) {
   dt->observe(dt->ctx, state, &to);
   dm->observe(dm->ctx, v->pstate, &so);
   if (v->cfg.ground_fix && fix_ground(v, &to, &so)) v->map_dirty = 1;
+  if (v->cfg.exact_near > 0) {
+    /* A diagnosis, not a method: the map exact where platforms begin
+     * within exact_near m ahead of the body (sensing that is perfect up
+     * close), to find where an error matters. */
+    for (int i = 0; i < v->seen.n_platforms; i++)
+      if (v->truth_map.platform[i].x0 < to.x + v->cfg.exact_near &&
+          memcmp(&v->seen.platform[i], &v->truth_map.platform[i], sizeof(mtf_platform))) {
+        v->seen.platform[i] = v->truth_map.platform[i];
+        v->map_dirty = 1;
+      }
+  }
   double m = v->cfg.edge_margin;
   if (v->map_dirty || m > 0) {
     const mtf_terrain *plan = &v->seen;
