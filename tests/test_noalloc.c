@@ -19,6 +19,8 @@
 #include "lcm/msg.h"
 #include "lcm/pnode.h"
 #include "lcm/terrain.h"
+#include "mcplan/rng.h"
+#include "mcplan/terrain_file.h"
 #include "mcplan/planner.h"
 #include "mcplan/runtime.h"
 #include "mcplan/runtime_cassie.h"
@@ -89,9 +91,9 @@ static int pump(daemon_rig *r) { return tlcm_node_step(&r->n); }
  * at a small budget: its first state (which may allocate: the planner is
  * set up for the run), then `cycles` more with everything a running world
  * sends, counted. */
-static void daemon_cycles(const char *domain, const char *terrain, uint64_t tseed,
-                          mcp_planner_kind kind, int threads, double budget,
-                          double horizon, int cycles) {
+static void daemon_cycles_map(const char *domain, const char *terrain, uint64_t tseed,
+                              mcp_planner_kind kind, int threads, double budget,
+                              double horizon, int cycles, double fresh_map) {
   daemon_rig *r = calloc(1, sizeof *r);
   assert_non_null(r);
   mlcm_pnode_cfg cfg;
@@ -121,6 +123,12 @@ static void daemon_cycles(const char *domain, const char *terrain, uint64_t tsee
   assert_int_equal(pump(r), 1);
   assert_int_equal(r->n.actions, 1);
 
+  /* fresh_map > 0: a robot that re-measures its map sends a new one (this
+   * error in m on every edge and height) before every state. */
+  static mtf_terrain truth, seen;
+  mcp_rng mr;
+  mcp_rng_seed(&mr, 99);
+  if (fresh_map > 0) assert_int_equal(mcp_world_terrain_data(r->world, &truth), MCP_OK);
   test_alloc_counts t0 = test_alloc_get();
   int planned = 0;
   for (int c = 1; c <= cycles; c++) {
@@ -130,6 +138,13 @@ static void daemon_cycles(const char *domain, const char *terrain, uint64_t tsee
                                      NULL), MCP_OK);
     exec = next;
     if (acc.terminal) break;
+    if (fresh_map > 0) {
+      seen = truth;
+      assert_int_equal(mtf_jitter(&seen, fresh_map, &mr), MCP_OK);
+      r->terrain_id = mlcm_terrain_fill_data(&r->terrain, r->dom->name, r->dom->cycle, &seen,
+                                             "measured", 0, 7);
+      tlcm_publish_terrain(&r->n, &r->terrain, r->buf, sizeof r->buf);
+    }
     publish_state(r, c, exec);
     planned += pump(r);
     /* What else a running world and a hostile network send: the same
@@ -150,6 +165,15 @@ static void daemon_cycles(const char *domain, const char *terrain, uint64_t tsee
          pc->rejected[MLCM_REJ_SLOT(MLCM_REJ_DECODE)], allocs);
   assert_int_equal(allocs, 0);
   assert_true(planned >= 3);
+  if (fresh_map > 0) {
+    /* Every new map taken in place, none rebuilt, every state planned on
+     * its own map. */
+    printf("  a fresh map before every state: %d taken in place, %d rebuilt\n",
+           pc->terrains_in_place, pc->terrains_rebuilt);
+    assert_true(pc->terrains_in_place >= planned);
+    assert_int_equal(pc->terrains_rebuilt, 0);
+    assert_int_equal(pc->rejected[MLCM_REJ_SLOT(MLCM_REJ_DOMAIN)], 0);
+  }
   assert_true(pc->resent >= planned);
   assert_true(pc->rejected[MLCM_REJ_SLOT(MLCM_REJ_DECODE)] >= planned);
   tlcm_node_close(&r->n);
@@ -158,8 +182,15 @@ static void daemon_cycles(const char *domain, const char *terrain, uint64_t tsee
   free(r);
 }
 
+static void daemon_cycles(const char *domain, const char *terrain, uint64_t tseed,
+                          mcp_planner_kind kind, int threads, double budget, double horizon,
+                          int cycles) {
+  daemon_cycles_map(domain, terrain, tseed, kind, threads, budget, horizon, cycles, 0);
+}
+
 static void test_daemon_cycle_biped2d(void **st) {
   (void)st;
+  daemon_cycles_map("biped2d", "gaps", 7, MCP_PLANNER_MCDS, 1, 3.0, 3.0, 12, 0.01);
   daemon_cycles("biped2d", "gaps", 7, MCP_PLANNER_MCDS, 1, 3.0, 3.0, 12);
   daemon_cycles("biped2d", "gaps", 7, MCP_PLANNER_UCT, 2, 3.0, 3.0, 12);
 }

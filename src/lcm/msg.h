@@ -106,6 +106,9 @@ typedef struct mlcm_pcounts {
   double wall_sum, wall_max; /* s, arrival to publication (not sent) */
   int from_portable;         /* states taken from their portable part, not
                                 the snapshot (not sent) */
+  int terrains_in_place;     /* terrain messages taken into the model in
+                                place (no rebuild, no allocation; not sent) */
+  int terrains_rebuilt;      /* ... that needed a new model (not sent) */
 } mlcm_pcounts;
 
 /* Status (planner side). `wall` is arrival-to-publication seconds. */

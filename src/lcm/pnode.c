@@ -266,6 +266,24 @@ static void on_terrain(const lcm_recv_buf_t *rb, const char *ch, void *user) {
 
 static void rebuild(mlcm_pnode *n) {
   char why[256];
+  /* A new map of the same world (a robot re-measures its map every cycle):
+   * rewritten into the model in place, within the capacity it was built
+   * with, allocating nothing; the planner and its plan stay. Anything the
+   * model cannot take in place (another kind, more boxes than it holds)
+   * is rebuilt below. */
+  if (n->world && mcp_world_set_terrain(n->world, &n->want.data, why, sizeof why) == MCP_OK) {
+    int64_t id = mlcm_terrain_fill(&n->own_terrain, n->world, n->want.kind, n->want.seed, 1);
+    if (id == n->want.id) {
+      n->terrain_id = id;
+      snprintf(n->kind, sizeof n->kind, "%s", n->want.kind);
+      if (!n->counts.terrains_in_place++)
+        say(n, 0, "the world announces a new map (%d platforms, %d boxes): taken in "
+                "place, and so will later ones be", n->want.data.n_platforms,
+            n->want.data.n_boxes);
+      return;
+    }
+  }
+  n->counts.terrains_rebuilt++;
   say(n, 0, "the world announces a terrain of %d platforms and %d boxes "
           "(labelled %s, seed %llu); rebuilding the model on it",
           n->want.data.n_platforms, n->want.data.n_boxes,
