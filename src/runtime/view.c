@@ -65,6 +65,18 @@ struct mcp_view {
 static void with_margin(const mtf_terrain *in, double m, const mcp_obs *so, const int *stance,
                         mtf_terrain *out);
 
+/* A measurement of map `t` in place: N(0, sigma) on every edge, height and
+ * box (mtf_jitter). A world with boxes (Cassie) stands on a floor it knows
+ * exactly: its platforms stay as they are, only the obstacles are off. */
+static int measure(mtf_terrain *t, double sigma, mcp_rng *rng) {
+  if (t->n_boxes == 0) return mtf_jitter(t, sigma, rng);
+  mtf_terrain floor = *t;
+  int rc = mtf_jitter(t, sigma, rng);
+  t->n_platforms = floor.n_platforms;
+  memcpy(t->platform, floor.platform, sizeof t->platform[0] * (size_t)floor.n_platforms);
+  return rc;
+}
+
 int mcp_view_needed(const mcp_view_cfg *c) {
   const mcp_error_cfg *e = &c->err;
   return e->terrain > 0 || e->state_pos > 0 || e->state_vel > 0 || e->model > 0 ||
@@ -118,7 +130,7 @@ mcp_view *mcp_view_open(mcp_world *truth, const mcp_world_cfg *planner,
       goto fail;
     }
     v->seen = v->truth_map;
-    if (e->terrain > 0 && (rc = mtf_jitter(&v->seen, e->terrain, &v->rng_terrain))) goto fail;
+    if (e->terrain > 0 && (rc = measure(&v->seen, e->terrain, &v->rng_terrain))) goto fail;
     v->planned = v->seen;
     if (cfg->edge_margin > 0) with_margin(&v->seen, cfg->edge_margin, NULL, NULL, &v->planned);
     v->model = mcp_world_create_on(planner, &v->planned, reason, sizeof reason);
@@ -331,7 +343,7 @@ static int tell(mcp_view *v, const void *state) {
      * of ordered maps stay ordered and shared edges shared). What the
      * feet measured stays. */
     v->seen = v->truth_map;
-    int rc = mtf_jitter(&v->seen, e->terrain, &v->rng_terrain);
+    int rc = measure(&v->seen, e->terrain, &v->rng_terrain);
     if (rc) return rc;
     if (v->cfg.map_fusion) {
       v->n_fused++;
@@ -422,7 +434,7 @@ static int tell(mcp_view *v, const void *state) {
   if (e->terrain > 0)
     for (int k = 0; k < v->n_samples; k++) {
       v->scratch = v->seen;
-      int rc = mtf_jitter(&v->scratch, e->terrain, &v->rng_samples);
+      int rc = measure(&v->scratch, e->terrain, &v->rng_samples);
       for (int i = 0; !rc && i < v->scratch.n_platforms; i++) {
         mtf_platform *p = &v->scratch.platform[i];
         const mtf_platform *q = &v->seen.platform[i];
