@@ -26,7 +26,8 @@ extern "C" {
 struct mjModel_;
 struct mjData_;
 
-enum { CAS_TERRAIN_FLAT = 0, CAS_TERRAIN_COURSE = 1, CAS_TERRAIN_FIELD = 2 };
+enum { CAS_TERRAIN_FLAT = 0, CAS_TERRAIN_COURSE = 1, CAS_TERRAIN_FIELD = 2,
+       CAS_TERRAIN_WEAVE = 3 };
 
 /* Actions (one table in src/cassie/control.c). */
 enum {
@@ -102,7 +103,7 @@ struct cas_world {
   cas_ctx ctx0;         /* the default context (cas_domain uses it) */
 };
 
-/* "flat", "course" or "field" -> CAS_TERRAIN_*, or -1. */
+/* "flat", "course", "field" or "weave" -> CAS_TERRAIN_*, or -1. */
 int cas_terrain_parse(const char *name);
 
 /* The field's success rule asks for progress as well as staying upright:
@@ -112,8 +113,11 @@ int cas_terrain_parse(const char *name);
 #define CAS_FIELD_PROGRESS 0.5
 /* Whether a trial that ran its whole duration succeeded, from what it
  * accumulated (`acc`: terminal, time, progress): upright; on the field
- * also progress >= CAS_FIELD_PROGRESS * goal speed * time. The course
- * and flat ground ask only for upright (their figures were made so). */
+ * also progress >= CAS_FIELD_PROGRESS * goal speed * time; on the weave
+ * course, the pelvis past its end line (CAS_WEAVE_END_X, 12.5 m: through
+ * every row). The course and flat ground ask only for upright (their
+ * figures were made so). */
+#define CAS_WEAVE_END_X 12.5
 int cas_trial_success(const cas_world *w, const mcp_features *acc);
 
 /* Load the model, place the course (terrain_kind, seed), build the default

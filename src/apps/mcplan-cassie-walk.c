@@ -1,7 +1,7 @@
 /* Development tool for Cassie's controller, built, not installed
  * (build/mcplan-cassie-walk): it reads the controller's private gains
  * (src/cassie/control.h), which are no public interface.
- *   build/mcplan-cassie-walk MODE [seconds] [model] [flat|course|field]
+ *   build/mcplan-cassie-walk MODE [seconds] [model] [flat|course|field|weave]
  * MODE: an action name, or "random" (a random action every cycle): prints
  *   the pelvis every 1.5 s (every cycle with CAS_EVERY=1) and the real-time
  *   factor per CPU second. CAS_NOISE=sigma adds velocity noise each cycle,
@@ -10,6 +10,9 @@
  *   pushes, SCORE_NOISE noisy runs); lower is better.
  * "course": a reactive weave through the barriers (CAS_TERRAIN_SEED=n).
  * "gains": the controller gains as JSON.
+ * "primitives": each action's 0.3 s segment held and in the segments after
+ *   a switch from every action (docs/figures/cassie-primitives.csv, the
+ *   kinematic model of src/cassie/weave.c), and the robot's extent.
  * "field-held": on CAS_SEEDS (100) field layouts (terrain seeds 1..N),
  *   each action held for `seconds` (30): how many fail by the field's
  *   success rule (cas_trial_success: a fall, a box touched, or less than
@@ -31,7 +34,11 @@
 
 #include <stddef.h>
 
+#include <mujoco/mujoco.h>
+
 #include "cassie/control.h"
+#include "cassie/course.h"
+#include "cassie/state.h"
 #include "mcplan/cassie.h"
 #include "mcplan/opts.h"
 #include "mcplan/rng.h"
@@ -91,12 +98,273 @@ static int field_held(const char *model, double secs) {
   return 0;
 }
 
+/* The robot's extent around the pelvis in its heading frame: every geom
+ * that can touch a box (capsule ends and box corners exactly, anything
+ * else by its bounding sphere). ext: max forward, max back, max left, max
+ * right (all as positive distances). */
+static void extent(const cas_world *w, const mjData *d, double yaw, double ext[4]) {
+  const mjModel *m = w->m;
+  double c = cos(yaw), sn = sin(yaw);
+  const double *p0 = d->xpos + 3 * w->pelvis_body;
+  for (int k = 0; k < w->n_robot_geom; k++) {
+    int g = w->robot_geom[k];
+    const double *x = d->geom_xpos + 3 * g, *R = d->geom_xmat + 9 * g;
+    const double *sz = m->geom_size + 3 * g;
+    double pts[8][3], r = 0;
+    int np = 0;
+    if (m->geom_type[g] == mjGEOM_CAPSULE) {
+      for (int e = -1; e <= 1; e += 2, np++)
+        for (int i = 0; i < 3; i++) pts[np][i] = x[i] + e * sz[1] * R[3 * i + 2];
+      r = sz[0];
+    } else if (m->geom_type[g] == mjGEOM_BOX) {
+      for (int cx = -1; cx <= 1; cx += 2)
+        for (int cy = -1; cy <= 1; cy += 2)
+          for (int cz = -1; cz <= 1; cz += 2, np++)
+            for (int i = 0; i < 3; i++)
+              pts[np][i] = x[i] + cx * sz[0] * R[3 * i] + cy * sz[1] * R[3 * i + 1] +
+                           cz * sz[2] * R[3 * i + 2];
+    } else {
+      for (int i = 0; i < 3; i++) pts[0][i] = x[i];
+      np = 1;
+      r = m->geom_rbound[g];
+    }
+    for (int j = 0; j < np; j++) {
+      double dx = pts[j][0] - p0[0], dy = pts[j][1] - p0[1];
+      double u = c * dx + sn * dy, v = -sn * dx + c * dy;
+      ext[0] = fmax(ext[0], u + r);
+      ext[1] = fmax(ext[1], -u + r);
+      ext[2] = fmax(ext[2], v + r);
+      ext[3] = fmax(ext[3], -v + r);
+    }
+  }
+}
+
+static double wrap(double a) {
+  return a - 6.283185307179586 * floor((a + 3.141592653589793) / 6.283185307179586);
+}
+
+/* One 0.3 s segment from `s`: its displacement in the heading frame of
+ * its start (forward, left, heading change), and the robot's extent. The
+ * heading is the controller's (its integrated yaw target): the pelvis yaw
+ * itself swings by about 0.1 rad with every step. */
+static int segment(cas_world *w, mcp_domain *dom, void *s, int a, double out[3],
+                   double ext[4]) {
+  mcp_obs o0, o1;
+  mcp_features f = {0};
+  dom->observe(dom->ctx, s, &o0);
+  double h0 = ((cas_state *)s)->cs.yaw_des;
+  /* sample the extent every 12 ms through the segment */
+  for (int k = 0; k < 25 && !f.terminal; k++) {
+    dom->advance(dom->ctx, s, a, dom->cycle / 25, &f);
+    mcp_obs o;
+    dom->observe(dom->ctx, s, &o); /* poses the state in ctx0's data */
+    if (ext) extent(w, w->ctx0.d, ((cas_state *)s)->cs.yaw_des, ext);
+  }
+  dom->observe(dom->ctx, s, &o1);
+  double h1 = ((cas_state *)s)->cs.yaw_des;
+  double dx = o1.x - o0.x, dy = o1.y - o0.y, c = cos(h0), sn = sin(h0);
+  out[0] = c * dx + sn * dy;
+  out[1] = -sn * dx + c * dy;
+  out[2] = wrap(h1 - h0);
+  return f.terminal;
+}
+
+/* "primitives": what each action does on the real model, per 0.3 s
+ * segment in the heading frame at the segment's start: held (the steady
+ * segment, mean over cycles 25..44 of a hold from the start: the start's
+ * own transient, a sideways sway of ~0.35 m, has died out by 7.5 s), and
+ * after a switch (from action a held 25..25+P-1 cycles, so the switch meets the
+ * gait at P phases, to b: the K segments after the switch, mean and the
+ * largest deviation from it over the phases). CSV rows after "csv:":
+ * from,to,segment (-1 = held),dx,dy,dyaw,dev_dx,dev_dy,dev_dyaw,fell;
+ * rows from "start" are the pelvis x, y and heading (world frame) at the
+ * end of each cycle of walking from the standing start.
+ * Then the robot's extent around the pelvis (heading frame) over all of it. */
+static int primitives(cas_world *w, mcp_domain *dom, void *s) {
+  enum { K = 8, P = 6, HOLD = 25 };
+  double ext[4] = {0};
+  int nact = dom->n_actions, bad = 0;
+  printf("csv:from,to,segment,dx,dy,dyaw,dev_dx,dev_dy,dev_dyaw,fell\n");
+  for (int a = 0; a < nact; a++) {
+    double sum[3] = {0}, seg[20][3];
+    int fell = 0;
+    cas_state_start(w, s);
+    for (int c = 0; c < HOLD + 20; c++) {
+      double d3[3];
+      fell |= segment(w, dom, s, a, d3, ext);
+      if (c >= HOLD) for (int i = 0; i < 3; i++) sum[i] += (seg[c - HOLD][i] = d3[i]) / 20;
+    }
+    double dev[3] = {0};
+    for (int c = 0; c < 20; c++)
+      for (int i = 0; i < 3; i++) dev[i] = fmax(dev[i], fabs(seg[c][i] - sum[i]));
+    printf("csv:%s,%s,-1,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%d\n", dom->action_names[a],
+           dom->action_names[a], sum[0], sum[1], sum[2], dev[0], dev[1], dev[2], fell);
+    bad |= fell;
+  }
+  for (int a = 0; a < nact; a++)
+    for (int b = 0; b < nact; b++) {
+      double v[P][K][3];
+      int fell = 0;
+      for (int p = 0; p < P; p++) {
+        cas_state_start(w, s);
+        double d3[3];
+        for (int c = 0; c < HOLD + p; c++) fell |= segment(w, dom, s, a, d3, ext);
+        for (int k = 0; k < K; k++) fell |= segment(w, dom, s, b, v[p][k], ext);
+      }
+      for (int k = 0; k < K; k++) {
+        double mean[3] = {0}, dev[3] = {0};
+        for (int p = 0; p < P; p++)
+          for (int i = 0; i < 3; i++) mean[i] += v[p][k][i] / P;
+        for (int p = 0; p < P; p++)
+          for (int i = 0; i < 3; i++) dev[i] = fmax(dev[i], fabs(v[p][k][i] - mean[i]));
+        printf("csv:%s,%s,%d,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%d\n", dom->action_names[a],
+               dom->action_names[b], k, mean[0], mean[1], mean[2], dev[0], dev[1], dev[2], fell);
+      }
+      bad |= fell;
+    }
+  /* the start: walk held from standing, the pelvis (world frame) and the
+   * heading at the end of each cycle: the start's own transient */
+  cas_state_start(w, s);
+  for (int c = 0; c < 40; c++) {
+    double d3[3];
+    bad |= segment(w, dom, s, CAS_WALK, d3, ext);
+    const cas_state *cs = s;
+    printf("csv:start,walk,%d,%.4f,%.4f,%.4f,0,0,0,0\n", c, cs->qpos[0], cs->qpos[1],
+           cs->cs.yaw_des);
+  }
+  printf("extent forward %.3f back %.3f left %.3f right %.3f m (heading frame, from the pelvis)\n",
+         ext[0], ext[1], ext[2], ext[3]);
+  return bad;
+}
+
+/* "reference": how far the robot strays from the command-integral model
+ * of src/cassie/weave.c (the controller's filtered commands integrated:
+ * its heading target exactly, and the place its velocity integrator pulls
+ * the pelvis to), on CAS_SEEDS (50) random action sequences of `seconds`
+ * (30), each action held 1-5 cycles. Prints the largest distance after
+ * each time mark, forward and sideways in the heading frame. */
+static int reference(cas_world *w, mcp_domain *dom, void *s, double secs) {
+  int seeds = getenv("CAS_SEEDS") ? atoi(getenv("CAS_SEEDS")) : 50;
+  int cycles = (int)(secs / dom->cycle + 0.5);
+  enum { NB = 6 };
+  static const double marks[NB] = {0, 1.5, 3, 4.5, 6, 9};
+  double worst_u[NB] = {0}, worst_v[NB] = {0};
+  int fell = 0;
+  const double tau = ((cas_ctrl_cfg *)w->ctrl_cfg)->g.cmd_tau, dt = w->ctrl_dt;
+  for (int sd = 1; sd <= seeds; sd++) {
+    mcp_rng r;
+    mcp_rng_seed(&r, (uint64_t)sd);
+    cas_state_start(w, s);
+    cas_state *cs = s;
+    double cmd[3] = {cs->cs.cmd[0], cs->cs.cmd[1], cs->cs.cmd[2]};
+    double x = cs->qpos[0], y = cs->qpos[1], psi = cs->cs.yaw_des;
+    mcp_features f = {0};
+    int a = CAS_WALK, left = 1;
+    for (int c = 0; c < cycles && !f.terminal; c++) {
+      if (--left <= 0 && c > 0) {
+        a = (int)mcp_rng_below(&r, (uint32_t)dom->n_actions);
+        left = 1 + (int)mcp_rng_below(&r, 5);
+      }
+      dom->advance(dom->ctx, s, a, dom->cycle, &f);
+      long n = lround(dom->cycle / dt);
+      for (long k = 0; k < n; k++) {
+        double al = dt / (tau + dt);
+        for (int i = 0; i < 3; i++) cmd[i] += al * (cas_action_table[a][i] - cmd[i]);
+        psi += cmd[2] * dt;
+        x += (cos(psi) * cmd[0] - sin(psi) * cmd[1]) * dt;
+        y += (sin(psi) * cmd[0] + cos(psi) * cmd[1]) * dt;
+      }
+      double ex = cs->qpos[0] - x, ey = cs->qpos[1] - y;
+      double u = cos(psi) * ex + sin(psi) * ey, v = -sin(psi) * ex + cos(psi) * ey;
+      double t = (c + 1) * dom->cycle;
+      for (int b = 0; b < NB; b++)
+        if (t >= marks[b]) {
+          worst_u[b] = fmax(worst_u[b], fabs(u));
+          worst_v[b] = fmax(worst_v[b], fabs(v));
+        }
+      if (getenv("CAS_EVERY") && sd == 1)
+        printf("t %.1f a %d ref %.3f %.3f %.3f real %.3f %.3f %.3f  u %+.3f v %+.3f\n", t, a,
+               x, y, psi, cs->qpos[0], cs->qpos[1], cs->cs.yaw_des, u, v);
+    }
+    fell += f.terminal;
+  }
+  for (int b = 0; b < NB; b++)
+    printf("after %4.1f s: largest |forward| %.3f m, |sideways| %.3f m\n", marks[b],
+           worst_u[b], worst_v[b]);
+  printf("fell %d/%d\n", fell, seeds);
+  return fell > 0;
+}
+
+/* "weave": on CAS_SEEDS (20) weave layouts from CAS_SEED0 (1): the
+ * route the generator found (src/cassie/weave.c), replayed in MuJoCo for
+ * `seconds` (30; walk after the route ends): whether it clears every box,
+ * stays upright and passes the end line, and how far the pelvis strayed
+ * from the model's prediction (largest distance over the route). CSV rows
+ * after "csv:". */
+static int weave_check(const char *model, double secs) {
+  int seeds = getenv("CAS_SEEDS") ? atoi(getenv("CAS_SEEDS")) : 20;
+  int seed0 = getenv("CAS_SEED0") ? atoi(getenv("CAS_SEED0")) : 1;
+  double clear = getenv("CAS_CLEAR") ? atof(getenv("CAS_CLEAR")) : CAS_WEAVE_CLEARANCE;
+  int ok = 0, cleared = 0;
+  double worst = 0;
+  printf("csv:terrain_seed,route_cycles,cleared,fell,touched,success,x,max_dev,time_ms\n");
+  for (int sd = seed0; sd < seed0 + seeds; sd++) {
+    static cas_world fw;
+    char why[256];
+    struct timespec t0, t1;
+    clock_gettime(CLOCK_MONOTONIC, &t0);
+    if (cas_world_init(&fw, model, CAS_TERRAIN_WEAVE, (uint64_t)sd, why, sizeof why)) {
+      fprintf(stderr, "seed %d: %s\n", sd, why);
+      return 1;
+    }
+    clock_gettime(CLOCK_MONOTONIC, &t1);
+    double ms = 1e3 * (double)(t1.tv_sec - t0.tv_sec) + 1e-6 * (double)(t1.tv_nsec - t0.tv_nsec);
+    int acts[CAS_WEAVE_ROUTE_CYCLES];
+    int len = cas_weave_route(fw.barrier, fw.n_barriers, clear, acts, CAS_WEAVE_ROUTE_CYCLES);
+    mcp_domain dm;
+    cas_domain(&fw, &dm);
+    void *st = malloc(cas_state_size());
+    cas_state_start(&fw, st);
+    cas_weave_pose p;
+    cas_weave_model_start(&p);
+    mcp_features f = {0};
+    double dev = 0;
+    int cycles = (int)(secs / dm.cycle + 0.5), touched = 0, c;
+    for (c = 0; c < cycles && !f.terminal; c++) {
+      int a = c < len ? acts[c] : CAS_WALK;
+      dm.advance(dm.ctx, st, a, dm.cycle, &f);
+      const cas_state *cs = st;
+      if (c < len) {
+        cas_weave_model_step(&p, a);
+        dev = fmax(dev, hypot(cs->qpos[0] - p.x, cs->qpos[1] - p.y));
+      }
+      if (f.terminal) touched = cas_touching_barrier(dm.ctx, st);
+      if (getenv("CAS_EVERY") && c < len)
+        printf("c %d a %d model %.3f %.3f %.3f real %.3f %.3f %.3f\n", c, a, p.x, p.y, p.psi,
+               cs->qpos[0], cs->qpos[1], cs->cs.yaw_des);
+    }
+    const cas_state *cs = st;
+    int success = cas_trial_success(&fw, &f);
+    int clr = len > 0 && !f.terminal;
+    ok += success;
+    cleared += clr;
+    worst = fmax(worst, dev);
+    printf("csv:%d,%d,%d,%d,%d,%d,%.3f,%.3f,%.1f\n", sd, len, clr, f.terminal && !touched,
+           touched, success, cs->qpos[0], dev, ms);
+    free(st);
+    cas_world_free(&fw);
+  }
+  printf("weave: routes replayed in MuJoCo cleared %d/%d, succeeded %d/%d, largest model "
+         "error %.3f m (clearance %.2f m)\n", cleared, seeds, ok, seeds, worst, clear);
+  return 0;
+}
+
 int main(int argc, char **argv) {
   const char *act = argc > 1 ? argv[1] : "walk";
   int held = !strcmp(act, "field-held");
   double secs = held ? 30 : 10;
   if (argc > 5 || (argc > 1 && argv[1][0] == '-')) {
-    fprintf(stderr, "usage: mcplan-cassie-walk MODE [seconds] [model] [flat|course|field]\n");
+    fprintf(stderr, "usage: mcplan-cassie-walk MODE [seconds] [model] [flat|course|field|weave]\n");
     return 2;
   }
   if (argc > 2 && mcp_opts_double(argv[2], 0, 1e6, &secs)) {
@@ -105,7 +373,7 @@ int main(int argc, char **argv) {
   }
   int terrain = argc > 4 ? cas_terrain_parse(argv[4]) : CAS_TERRAIN_FLAT;
   if (terrain < 0) {
-    fprintf(stderr, "mcplan-cassie-walk: terrain '%s': expected flat, course or field\n", argv[4]);
+    fprintf(stderr, "mcplan-cassie-walk: terrain '%s': expected flat, course, field or weave\n", argv[4]);
     return 2;
   }
   static cas_world w;
@@ -117,6 +385,7 @@ int main(int argc, char **argv) {
     return 2;
   }
   if (held) return field_held(model, secs);
+  if (!strcmp(act, "weave")) return weave_check(model, argc > 2 ? secs : 30);
   uint64_t tseed = getenv("CAS_TERRAIN_SEED") ? strtoull(getenv("CAS_TERRAIN_SEED"), NULL, 10) : 1;
   if (cas_world_init(&w, model, terrain, tseed, why, sizeof why)) {
     fprintf(stderr, "%s\n", why);
@@ -156,6 +425,18 @@ int main(int argc, char **argv) {
   mcp_domain dom;
   cas_domain(&w, &dom);
   void *s = malloc(dom.state_size);
+  if (!strcmp(act, "reference")) {
+    int bad = reference(&w, &dom, s, argc > 2 ? secs : 30);
+    free(s);
+    cas_world_free(&w);
+    return bad;
+  }
+  if (!strcmp(act, "primitives")) {
+    int bad = primitives(&w, &dom, s);
+    free(s);
+    cas_world_free(&w);
+    return bad;
+  }
   if (!strcmp(act, "score")) {
     /* every action held, then random switching with two seeds:
      * score = sum of (1 - survived fraction) * 10 + relative speed error */

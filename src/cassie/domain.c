@@ -22,11 +22,14 @@ int cas_terrain_parse(const char *name) {
   if (!strcmp(name, "flat")) return CAS_TERRAIN_FLAT;
   if (!strcmp(name, "course")) return CAS_TERRAIN_COURSE;
   if (!strcmp(name, "field")) return CAS_TERRAIN_FIELD;
+  if (!strcmp(name, "weave")) return CAS_TERRAIN_WEAVE;
   return -1;
 }
 
 int cas_trial_success(const cas_world *w, const mcp_features *acc) {
   if (acc->terminal) return 0;
+  /* the start is at x = 0: progress is the pelvis x */
+  if (w->terrain == CAS_TERRAIN_WEAVE) return acc->progress >= CAS_WEAVE_END_X;
   if (w->terrain != CAS_TERRAIN_FIELD) return 1;
   return acc->progress >= CAS_FIELD_PROGRESS * CAS_GOAL_SPEED * acc->time - 1e-9;
 }
@@ -87,8 +90,8 @@ static int init(cas_world *w, const char *model_path, int terrain_kind,
   memset(w, 0, sizeof *w);
   cas_guard_install();
   if (terrain_kind != CAS_TERRAIN_FLAT && terrain_kind != CAS_TERRAIN_COURSE &&
-      terrain_kind != CAS_TERRAIN_FIELD)
-    return fail(why, n, MCP_ERR_CONFIG, "cassie terrain must be flat, course or field");
+      terrain_kind != CAS_TERRAIN_FIELD && terrain_kind != CAS_TERRAIN_WEAVE)
+    return fail(why, n, MCP_ERR_CONFIG, "cassie terrain must be flat, course, field or weave");
   char err[512] = "";
   w->m = mj_loadXML(model_path, NULL, err, sizeof err);
   if (!w->m) {
@@ -135,7 +138,12 @@ static int init(cas_world *w, const char *model_path, int terrain_kind,
   } else {
     w->n_barriers = terrain_kind == CAS_TERRAIN_COURSE  ? cas_course_layout(seed, w->barrier, pool)
                     : terrain_kind == CAS_TERRAIN_FIELD ? cas_field_layout(seed, w->barrier, pool)
+                    : terrain_kind == CAS_TERRAIN_WEAVE ? cas_weave_layout(seed, w->barrier, pool)
                                                         : 0;
+  }
+  if (!boxes && terrain_kind == CAS_TERRAIN_WEAVE && w->n_barriers == 0) {
+    fail(why, n, rc, "cassie weave: the model has too few box geoms, or no feasible layout");
+    goto bad;
   }
   if (!boxes && terrain_kind == CAS_TERRAIN_FIELD && w->n_barriers == 0) {
     fail(why, n, rc, "cassie field: the model has too few box geoms, or no passable layout");

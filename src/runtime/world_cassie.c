@@ -124,7 +124,7 @@ static int open_world(mcp_world *w, const mcp_world_cfg *cfg, char *why,
     kind = CAS_TERRAIN_FIELD;
   }
   if (kind < 0) {
-    snprintf(why, n, "unknown cassie terrain '%s' (flat, course or field)", name);
+    snprintf(why, n, "unknown cassie terrain '%s' (flat, course, field or weave)", name);
     return -1;
   }
   cas_backend *b = calloc(1, sizeof *b);
@@ -158,7 +158,8 @@ static int open_world(mcp_world *w, const mcp_world_cfg *cfg, char *why,
   w->threads = threads;
   w->terrain = w->terrain_in ? "file"
                : kind == CAS_TERRAIN_FLAT ? "flat"
-               : kind == CAS_TERRAIN_FIELD ? "field" : "course";
+               : kind == CAS_TERRAIN_FIELD ? "field"
+               : kind == CAS_TERRAIN_WEAVE ? "weave" : "course";
   w->terrain_data = terrain_data;
   w->export_state = export_state;
   w->import_state = import_state;
@@ -170,4 +171,4 @@ static int open_world(mcp_world *w, const mcp_world_cfg *cfg, char *why,
   return 0;
 }
 
-const mcp_world_kind mcp_world_kind_cassie = {"cassie", "flat, course or field", open_world};
+const mcp_world_kind mcp_world_kind_cassie = {"cassie", "flat, course, field or weave", open_world};
