@@ -31,40 +31,41 @@
 #include <pthread.h>
 #include <stdlib.h>
 #include <string.h>
-#include <stdio.h>
 
 #include "mcplan/rng.h"
 
 /* ---- the kinematic model ----------------------------------------------
  * A linear model of how the walking controller answers its commands,
- * fitted to the measured primitives (docs/figures/cassie-primitives.csv,
- * `mcplan-cassie-walk primitives`: each action held, and the eight 0.3 s
- * segments after every switch, from six gait phases):
+ * built from what the real model does (docs/cassie-weave.md):
  *  - the heading is the controller's own (its yaw-rate command filtered
  *    with time constant CAS_WEAVE_CMD_TAU at CAS_WEAVE_CTRL_DT and
  *    integrated, as src/cassie/control.c does): exact whatever the switches;
  *  - the pelvis velocity in the heading frame follows the same filtered
- *    commands (forward, sideways, plus VY_TURN of the yaw rate sideways)
- *    through VEL_STAGES first-order lags of VEL_TAU each: the measured
- *    answer to a switch takes about two seconds (a sidestep reaches half
- *    its sideways speed ~1.2 s after the switch); fitted by least squares
- *    over all 49 switches x 8 segments (tools/weave-primitives.sh prints
- *    the fit; residual 0.03 m RMS per segment, the size of the gait's own
- *    sway from phase to phase);
+ *    commands through first-order lags: forward, X_STAGES lags of X_TAU;
+ *    sideways, Y_GAIN times the command (plus VY_TURN of the yaw rate)
+ *    through Y_STAGES lags of Y_TAU. The measured answer to a switch takes
+ *    about two seconds (docs/figures/cassie-primitives.csv: a sidestep
+ *    reaches half its sideways speed ~1.2 s after the switch from walk).
+ *    The constants are a least-squares fit (tools/weave-fit.py) of the
+ *    pelvis positions of MuJoCo replays of 30 routes: per cycle error
+ *    0.06 m RMS on each axis, at most 0.2-0.25 m forward and 0.15-0.17 m
+ *    sideways, on the fitted and on held-out routes alike;
  *  - the start's own transient (the first steps from standing lag and sway
- *    sideways by up to 0.36 m, which the controller's velocity integrator
+ *    sideways by up to 0.4 m, which the controller's velocity integrator
  *    takes back over ~7 s): START[c] is where walking from the start put
  *    the pelvis after cycle c, and the model adds START[c] less where the
- *    model itself puts held walking from rest, as a world-frame correction
+ *    model itself puts walking from rest, as a world-frame correction
  *    (constant after the table). */
 #define CAS_WEAVE_NSTART 40
-#define VEL_TAU 0.7
-#define VEL_STAGES 3
+#define X_TAU 0.9
+#define X_STAGES 3
+#define Y_TAU 0.6
+#define Y_STAGES 2
+#define Y_GAIN 1.2
 #define VY_TURN 0.12
-#ifndef CAS_WEAVE_GUIDE
-#define CAS_WEAVE_GUIDE 4.0
-#endif
 #define SUB 15 /* velocity substeps per segment (20 ms, 5 controller periods) */
+/* the beam's sideways guide: m of progress a m off the next gap costs */
+#define GUIDE 4.0
 
 /* BEGIN primitives (tools/weave-primitives.sh rewrites this block) */
 /* measured by `mcplan-cassie-walk primitives` on models/cassie.xml:
@@ -117,7 +118,7 @@ static const float START[CAS_WEAVE_NSTART][2] = {
 static void raw_step(cas_weave_pose *p, int action) {
   const double dt = CAS_WEAVE_CTRL_DT, al = dt / (CAS_WEAVE_CMD_TAU + dt), r = 1 - al;
   const int per = (int)lround(0.3 / dt) / SUB; /* controller periods per substep */
-  const double h = per * dt, bl = 1 - exp(-h / VEL_TAU);
+  const double h = per * dt, bx = 1 - exp(-h / X_TAU), by = 1 - exp(-h / Y_TAU);
   const double *tgt = cas_action_table[action];
   double rn = pow(r, per), geo = r * (1 - rn) / (1 - r);
   for (int j = 0; j < SUB; j++) {
@@ -125,12 +126,12 @@ static void raw_step(cas_weave_pose *p, int action) {
     double c2 = p->cmd[2];
     p->psi += dt * (per * tgt[2] + (c2 - tgt[2]) * geo);
     for (int i = 0; i < 3; i++) p->cmd[i] = tgt[i] + (p->cmd[i] - tgt[i]) * rn;
-    double u[2] = {p->cmd[0], p->cmd[1] + VY_TURN * p->cmd[2]};
-    for (int s = 0; s < VEL_STAGES; s++)
-      for (int i = 0; i < 2; i++) u[i] = p->v[s][i] += bl * (u[i] - p->v[s][i]);
+    double u = p->cmd[0], v = Y_GAIN * p->cmd[1] + VY_TURN * p->cmd[2];
+    for (int s = 0; s < X_STAGES; s++) u = p->v[s][0] += bx * (u - p->v[s][0]);
+    for (int s = 0; s < Y_STAGES; s++) v = p->v[s][1] += by * (v - p->v[s][1]);
     double c = cos(p->psi), sn = sin(p->psi);
-    p->bx += h * (c * u[0] - sn * u[1]);
-    p->by += h * (sn * u[0] + c * u[1]);
+    p->bx += h * (c * u - sn * v);
+    p->by += h * (sn * u + c * v);
   }
 }
 
@@ -251,7 +252,7 @@ static double score(const cas_weave_pose *p, const double (*gap)[2], double clea
     if (p->x > x + 0.1 + CAS_WEAVE_FOOT_BACK + clear) continue;
     double lo = gap[i][0] + half, hi = gap[i][1] - half;
     double off = p->y < lo ? lo - p->y : p->y > hi ? p->y - hi : 0;
-    return p->x - CAS_WEAVE_GUIDE * off;
+    return p->x - GUIDE * off;
   }
   return p->x;
 }
@@ -272,8 +273,8 @@ static uint64_t cell_key(const cas_weave_pose *p) {
   k = k << 8 | ((uint64_t)(lround(p->y / 0.05) + 128) & 255);
   k = k << 7 | ((uint64_t)(lround(p->psi / 0.05) + 64) & 127);
   for (int i = 0; i < 3; i++) k = k << 5 | ((uint64_t)(lround(p->cmd[i] / 0.1) + 16) & 31);
-  for (int i = 0; i < 2; i++)
-    k = k << 6 | ((uint64_t)(lround(p->v[VEL_STAGES - 1][i] / 0.04) + 32) & 63);
+  k = k << 6 | ((uint64_t)(lround(p->v[X_STAGES - 1][0] / 0.04) + 32) & 63);
+  k = k << 6 | ((uint64_t)(lround(p->v[Y_STAGES - 1][1] / 0.04) + 32) & 63);
   k = k << 6 | ((uint64_t)(lround(p->v[0][1] / 0.04) + 32) & 63);
   return k; /* 10 + 8 + 7 + 15 + 18 = 58 bits */
 }
@@ -345,7 +346,6 @@ int cas_weave_route(const cas_barrier *b, int n, double clear, int *acts, int ma
         }
         nc++;
       }
-    if (getenv("WEAVE_DEBUG")) { double mx = -9, my = 9, My = -9; for (int i = 0; i < nc; i++) { mx = fmax(mx, cand[i].p.x); my = fmin(my, cand[i].p.y); My = fmax(My, cand[i].p.y); } fprintf(stderr, "d %d nc %d maxx %.2f y %.2f..%.2f\n", d, nc, mx, my, My); }
     if (nc == 0) goto done;
     /* one node per cell (the best), then the best BEAM */
     qsort(cand, (size_t)nc, sizeof *cand, by_key_then_score);
