@@ -30,3 +30,17 @@ cassie-realtime: all
 .PHONY: cassie-field-why
 cassie-field-why: all
 	@BUILD=$(BUILD) bash tools/cassie-field-why.sh
+
+# How hard the weave course is (tools/weave-held.sh): each action held for
+# 30 s and the blind walker on 100 weave layouts, and each layout's route
+# replayed in MuJoCo; rows in docs/figures/weave-{held,blind,routes}.csv.
+.PHONY: weave-held
+weave-held: $(BUILD)/mcplan-cassie-walk $(BUILD)/mcplan-run
+	@bash tools/weave-held.sh $(BUILD)
+
+# Cassie's action primitives measured on models/cassie.xml
+# (tools/weave-primitives.sh): docs/figures/cassie-primitives.csv and the
+# start's walk in src/cassie/weave.c.
+.PHONY: weave-primitives
+weave-primitives: $(BUILD)/mcplan-cassie-walk
+	@bash tools/weave-primitives.sh $(BUILD)

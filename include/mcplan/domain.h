@@ -25,11 +25,17 @@ typedef struct mcp_features {
   double vel_err2; /* integral of (v - v_goal)^2 dt over that time, m^2/s */
   double tilt2;    /* integral of pitch^2 (+ roll^2 in 3-D) dt, rad^2 s */
   double progress; /* displacement along the goal direction, m */
-  int terminal;    /* nonzero once a terminal state was reached */
+  int terminal;    /* nonzero once a terminal state was reached: a domain
+                      that can tell why says MCP_TERMINAL_CONTACT (an
+                      obstacle touched); MCP_TERMINAL_FALL (1) otherwise.
+                      Summed features keep only nonzero (core/reward.c). */
   double risk;     /* integral of the domain's own hazard measure, s (e.g.
                       a stance foot near a gap's edge, weighted by how near;
                       0 for domains without one) */
 } mcp_features;
+
+/* Why a state is terminal (mcp_features.terminal). */
+enum { MCP_TERMINAL_FALL = 1, MCP_TERMINAL_CONTACT = 2 };
 
 /* Named quantities for people: traces, pictures, LCM monitoring.
  * Planners must not use these. Unused fields are zero. */

@@ -186,7 +186,17 @@ typedef struct mcp_episode_result {
   double wall_ms_per_cycle_mean, wall_ms_per_cycle_p99, wall_ms_per_cycle_max;
   int pool_high_water;
   int end_counts[MCP_END__COUNT];
+  int terminal_cause;     /* MCP_CAUSE_*: why the trial ended as it did */
 } mcp_episode_result;
+
+/* The terminal cause of a trial (mcp_episode_result.terminal_cause):
+ * none (a success), a fall, an obstacle touched (a domain that tells it,
+ * mcp_features.terminal == MCP_TERMINAL_CONTACT), or upright to the end
+ * but short of the world's rule (too little distance, or stopped early). */
+enum { MCP_CAUSE_NONE = 0, MCP_CAUSE_FALL, MCP_CAUSE_CONTACT, MCP_CAUSE_SHORT,
+       MCP_CAUSE__COUNT };
+/* "none", "fall", "contact", "short" (NULL out of range). */
+const char *mcp_cause_name(int cause);
 
 /* The cycles an episode of `duration` s runs (a part cycle rounds up). */
 int mcp_episode_cycles(double duration, double cycle);

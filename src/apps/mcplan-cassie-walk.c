@@ -18,6 +18,11 @@
  *   success rule (cas_trial_success: a fall, a box touched, or less than
  *   half the goal distance walked), with Wilson 95 % intervals, and how
  *   many fell; CSV rows to stdout after "csv:".
+ * "weave-held": the same on CAS_SEEDS (100) weave layouts: how many touch
+ *   a barrier, fall or succeed (docs/figures/weave-held.csv).
+ * "weave": the generator's routes replayed in MuJoCo (CAS_SEEDS, CAS_SEED0,
+ *   CAS_CLEAR, CAS_EVERY; see weave_check).
+ * "reference", "primitives": see their functions.
  * "accuracy": every action held for `seconds` (60), the mean velocity and
  *   yaw rate over its last two thirds against the targets, then a random
  *   action every cycle on CAS_SEEDS (20) seeds: the acceptance check.
@@ -359,9 +364,58 @@ static int weave_check(const char *model, double secs) {
   return 0;
 }
 
+/* "weave-held": on CAS_SEEDS (100) weave layouts (terrain seeds 1..N),
+ * each action held from the start for `seconds` (30): whether it touched
+ * a barrier, fell, or succeeded by the weave's rule (cas_trial_success:
+ * upright, no box touched, past the end line), with Wilson 95 %
+ * intervals; CSV rows to stdout after "csv:". */
+static int weave_held(const char *model, double secs) {
+  int seeds = getenv("CAS_SEEDS") ? atoi(getenv("CAS_SEEDS")) : 100;
+  if (seeds < 1) return 1;
+  int hit[CAS_N_ACTIONS] = {0}, fell[CAS_N_ACTIONS] = {0}, ok[CAS_N_ACTIONS] = {0};
+  double tsum[CAS_N_ACTIONS] = {0};
+  printf("csv:terrain_seed,action,touched,fell,success,time,x,y\n");
+  for (int sd = 1; sd <= seeds; sd++) {
+    static cas_world fw;
+    char why[256];
+    if (cas_world_init(&fw, model, CAS_TERRAIN_WEAVE, (uint64_t)sd, why, sizeof why)) {
+      fprintf(stderr, "seed %d: %s\n", sd, why);
+      return 1;
+    }
+    void *st = malloc(cas_state_size());
+    mcp_domain dm;
+    cas_domain(&fw, &dm);
+    for (int a = 0; a < CAS_N_ACTIONS; a++) {
+      cas_state_start(&fw, st);
+      mcp_features f = {0};
+      for (double t = 0; t < secs - 1e-9 && !f.terminal; t += dm.cycle)
+        dm.advance(dm.ctx, st, a, dm.cycle, &f);
+      const cas_state *cs = st;
+      int touched = f.terminal == MCP_TERMINAL_CONTACT, fl = f.terminal == MCP_TERMINAL_FALL;
+      int success = cas_trial_success(&fw, &f);
+      hit[a] += touched;
+      fell[a] += fl;
+      ok[a] += success;
+      tsum[a] += f.time;
+      printf("csv:%d,%s,%d,%d,%d,%.1f,%.3f,%.3f\n", sd, dm.action_names[a], touched, fl,
+             success, f.time, cs->qpos[0], cs->qpos[1]);
+    }
+    free(st);
+    cas_world_free(&fw);
+  }
+  for (int a = 0; a < CAS_N_ACTIONS; a++) {
+    double lo, hi;
+    wilson(hit[a], seeds, &lo, &hi);
+    printf("held %-10s touched a barrier %3d/%d = %5.1f %% (95 %% CI %.1f-%.1f), fell %d, "
+           "succeeded %d, mean time %.1f s\n", cas_action_names[a], hit[a], seeds,
+           100.0 * hit[a] / seeds, 100 * lo, 100 * hi, fell[a], ok[a], tsum[a] / seeds);
+  }
+  return 0;
+}
+
 int main(int argc, char **argv) {
   const char *act = argc > 1 ? argv[1] : "walk";
-  int held = !strcmp(act, "field-held");
+  int held = !strcmp(act, "field-held") || !strcmp(act, "weave-held");
   double secs = held ? 30 : 10;
   if (argc > 5 || (argc > 1 && argv[1][0] == '-')) {
     fprintf(stderr, "usage: mcplan-cassie-walk MODE [seconds] [model] [flat|course|field|weave]\n");
@@ -384,7 +438,7 @@ int main(int argc, char **argv) {
     fprintf(stderr, "mcplan-cassie-walk: %s\n", why);
     return 2;
   }
-  if (held) return field_held(model, secs);
+  if (held) return !strcmp(act, "weave-held") ? weave_held(model, secs) : field_held(model, secs);
   if (!strcmp(act, "weave")) return weave_check(model, argc > 2 ? secs : 30);
   uint64_t tseed = getenv("CAS_TERRAIN_SEED") ? strtoull(getenv("CAS_TERRAIN_SEED"), NULL, 10) : 1;
   if (cas_world_init(&w, model, terrain, tseed, why, sizeof why)) {

@@ -235,6 +235,7 @@ int main(int argc, char **argv) {
     mcp_report_json(stdout, &info, &res);
     mcp_planner_mem mem;
     mcp_planner_memory(&o.planner, dom, &mem);
+    printf(", \"terminal_cause\": \"%s\"", mcp_cause_name(res.terminal_cause));
     printf(", \"buffer_bytes\": %zu, \"pool_nodes\": %d, \"state_arena_bytes\": %zu",
            mem.buffer_bytes, mem.pool_nodes, mem.arena_bytes);
     /* The options of issue 13 (noise samples, UCT's rule, sampling, the

@@ -345,9 +345,11 @@ static int advance(cas_ctx *c, cas_state *s, int action, double seconds,
     int diverged = d->warning[mjWARN_BADQPOS].number ||
                    d->warning[mjWARN_BADQVEL].number ||
                    d->warning[mjWARN_BADQACC].number;
-    if (diverged || fallen(w, d->qpos) || barrier_contact(c)) {
-      s->terminal = 1;
-      acc->terminal = 1;
+    /* a fall when it fell (or diverged), whatever else it touched */
+    int fell = diverged || fallen(w, d->qpos);
+    if (fell || barrier_contact(c)) {
+      s->terminal = fell ? MCP_TERMINAL_FALL : MCP_TERMINAL_CONTACT;
+      acc->terminal = s->terminal;
       break;
     }
   }
@@ -364,7 +366,7 @@ int cas_advance(cas_ctx *c, void *state, int action, double seconds,
   cas_state *s = state;
   if (!state_ok(c->w, s)) return MCP_ERR_STATE;
   if (s->terminal) {
-    acc->terminal = 1;
+    acc->terminal = s->terminal;
     return MCP_OK;
   }
   /* A state MuJoCo cannot simulate (it calls mju_error) is an invalid

@@ -13,6 +13,11 @@ void mcp_episode_cfg_default(mcp_episode_cfg *cfg) {
   cfg->first_action = -1;
 }
 
+const char *mcp_cause_name(int cause) {
+  static const char *const names[MCP_CAUSE__COUNT] = {"none", "fall", "contact", "short"};
+  return cause >= 0 && cause < MCP_CAUSE__COUNT ? names[cause] : NULL;
+}
+
 int mcp_episode_cycles(double duration, double cycle) {
   return (int)ceil(duration / cycle - 1e-9);
 }
@@ -112,6 +117,10 @@ void mcp_episode_end(mcp_episode *ep, mcp_episode_result *out) {
      * its cycles. */
     res->duration = acc->terminal ? acc->time : res->cycles * ep->dom->cycle;
     res->success = res->cycles == ep->cycles && mcp_world_success(ep->world, acc);
+    res->terminal_cause = res->success ? MCP_CAUSE_NONE
+                          : acc->terminal == MCP_TERMINAL_CONTACT ? MCP_CAUSE_CONTACT
+                          : acc->terminal                         ? MCP_CAUSE_FALL
+                                                                  : MCP_CAUSE_SHORT;
     res->distance = acc->progress;
     res->rms_velocity_error =
         acc->time > 0 ? sqrt(acc->vel_err2 / acc->time) : 0;
