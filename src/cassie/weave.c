@@ -291,8 +291,9 @@ static int by_score(const void *a, const void *b) {
 }
 
 int cas_weave_route(const cas_barrier *b, int n, double clear, int *acts, int max) {
-  if (max < 1) return 0;
   int depth = max < CAS_WEAVE_ROUTE_CYCLES ? max : CAS_WEAVE_ROUTE_CYCLES;
+  /* the run-up alone does not reach the end line */
+  if (depth <= CAS_WEAVE_RUNUP) return 0;
   /* every depth's beam, kept for the way back; candidates of one depth */
   node *keep = malloc(sizeof(node) * BEAM * (size_t)depth);
   node *cand = malloc(sizeof(node) * BEAM * CAS_N_ACTIONS);
