@@ -22,6 +22,8 @@
  *   a barrier, fall or succeed (docs/figures/weave-held.csv).
  * "weave": the generator's routes replayed in MuJoCo (CAS_SEEDS, CAS_SEED0,
  *   CAS_CLEAR, CAS_EVERY; see weave_check).
+ * "model-error": a planning model's next-cycle prediction against the
+ *   world's model (CAS_PLAN_MODEL, CAS_SEEDS; see model_error).
  * "reference", "primitives": see their functions.
  * "accuracy": every action held for `seconds` (60), the mean velocity and
  *   yaw rate over its last two thirds against the targets, then a random
@@ -413,6 +415,90 @@ static int weave_held(const char *model, double secs) {
   return 0;
 }
 
+/* "model-error": how well a planning model (CAS_PLAN_MODEL, default
+ * models/cassie-plan.xml) predicts the world's model (`model`): from
+ * CAS_SEEDS (300) states sampled along random walking on the world's model
+ * (a random action every cycle, one state every cycle, restarting at the
+ * start after a fall), the next 0.3 s cycle under a random action, on
+ * both; the state is copied as it is (the planning model's couplings pull
+ * its passive joints onto their curves within a few steps). Prints the
+ * pelvis position, heading and velocity errors (mean, 95th percentile,
+ * max) and how many predicted a fall the world did not (or back). */
+static int cmp_dbl(const void *a, const void *b) {
+  double x = *(const double *)a, y = *(const double *)b;
+  return (x > y) - (x < y);
+}
+
+static int model_error(const char *model) {
+  const char *plan = getenv("CAS_PLAN_MODEL") ? getenv("CAS_PLAN_MODEL") : "models/cassie-plan.xml";
+  int n = getenv("CAS_SEEDS") ? atoi(getenv("CAS_SEEDS")) : 300;
+  if (n < 1 || n > 100000) return 1;
+  static cas_world wf, wp;
+  char why[256];
+  if (cas_world_init(&wf, model, CAS_TERRAIN_FLAT, 1, why, sizeof why) ||
+      cas_world_init(&wp, plan, CAS_TERRAIN_FLAT, 1, why, sizeof why)) {
+    fprintf(stderr, "%s\n", why);
+    return 1;
+  }
+  mcp_domain df, dp;
+  cas_domain(&wf, &df);
+  cas_domain(&wp, &dp);
+  cas_state *walker = malloc(sizeof *walker), *a = malloc(sizeof *a), *b = malloc(sizeof *b);
+  double *err[6];
+  for (int i = 0; i < 6; i++) err[i] = malloc(sizeof(double) * (size_t)n);
+  static const char *const what[6] = {"position (m)", "sideways (m)", "height (m)",
+                                      "pelvis yaw (rad)", "speed (m/s)", "pelvis tilt (rad)"};
+  mcp_rng r;
+  mcp_rng_seed(&r, 11);
+  cas_state_start(&wf, walker);
+  int fall_only_plan = 0, fall_only_world = 0, k = 0;
+  while (k < n) {
+    mcp_features fw = {0};
+    df.advance(df.ctx, walker, (int)mcp_rng_below(&r, CAS_N_ACTIONS), df.cycle, &fw);
+    if (fw.terminal) {
+      cas_state_start(&wf, walker);
+      continue;
+    }
+    if (walker->time < 1.5) continue; /* past the first steps */
+    int act = (int)mcp_rng_below(&r, CAS_N_ACTIONS);
+    *a = *walker;
+    *b = *walker;
+    mcp_features fa = {0}, fb = {0};
+    df.advance(df.ctx, a, act, df.cycle, &fa);
+    dp.advance(dp.ctx, b, act, dp.cycle, &fb);
+    fall_only_world += fa.terminal && !fb.terminal;
+    fall_only_plan += fb.terminal && !fa.terminal;
+    mcp_obs oa, ob;
+    df.observe(df.ctx, a, &oa);
+    dp.observe(dp.ctx, b, &ob);
+    double c = cos(oa.yaw), s = sin(oa.yaw);
+    double ex = ob.x - oa.x, ey = ob.y - oa.y;
+    err[0][k] = hypot(ex, ey);
+    err[1][k] = fabs(-s * ex + c * ey);
+    err[2][k] = fabs(ob.z - oa.z);
+    err[3][k] = fabs(wrap(ob.yaw - oa.yaw));
+    err[4][k] = hypot(ob.vx - oa.vx, ob.vy - oa.vy);
+    err[5][k] = hypot(ob.roll - oa.roll, ob.pitch - oa.pitch);
+    k++;
+  }
+  printf("model-error: %s predicting %s, %d states, the next 0.3 s cycle\n", plan, model, n);
+  for (int i = 0; i < 6; i++) {
+    double sum = 0;
+    for (int j = 0; j < n; j++) sum += err[i][j];
+    qsort(err[i], (size_t)n, sizeof(double), cmp_dbl);
+    printf("  %-18s mean %.4f p95 %.4f max %.4f\n", what[i], sum / n, err[i][(int)(0.95 * (n - 1))],
+           err[i][n - 1]);
+    free(err[i]);
+  }
+  printf("  falls: the world only %d, the planning model only %d\n", fall_only_world, fall_only_plan);
+  free(walker);
+  free(a);
+  free(b);
+  cas_world_free(&wf);
+  cas_world_free(&wp);
+  return 0;
+}
+
 int main(int argc, char **argv) {
   const char *act = argc > 1 ? argv[1] : "walk";
   int held = !strcmp(act, "field-held") || !strcmp(act, "weave-held");
@@ -440,6 +526,7 @@ int main(int argc, char **argv) {
   }
   if (held) return !strcmp(act, "weave-held") ? weave_held(model, secs) : field_held(model, secs);
   if (!strcmp(act, "weave")) return weave_check(model, argc > 2 ? secs : 30);
+  if (!strcmp(act, "model-error")) return model_error(model);
   uint64_t tseed = getenv("CAS_TERRAIN_SEED") ? strtoull(getenv("CAS_TERRAIN_SEED"), NULL, 10) : 1;
   if (cas_world_init(&w, model, terrain, tseed, why, sizeof why)) {
     fprintf(stderr, "%s\n", why);
