@@ -12,10 +12,26 @@
     tarsus(knee), foot-crank(foot), plantar-rod(foot), quartic/cubic
     polynomials fitted to the exact rigid four-bar of models/cassie.xml
     (shin and heel springs at rest, solved numerically; fit error < 1e-5
-    rad over the walking range). The heel springs are held at rest (one
-    row each); the shin springs stay. The achilles rods hang free (their
-    ball joints are leaves: they move nothing else).
-  - 8 one-row equalities instead of 12 connect rows.
+    rad over the walking range). The achilles rods hang free (their ball
+    joints are leaves: they move nothing else).
+  - The shin and heel springs are held at rest by one-row joint
+    equalities, and have no stiffness: a spring that stiff (1250-1500
+    N m/rad on light links), integrated explicitly, is what limits the
+    full model to 5 ms steps (it diverges at 6 ms); held rigid, it does
+    not oscillate. The legs are rigid: 10 one-row equalities instead of
+    12 connect rows.
+  - Timestep 7.5 ms (40 steps a 0.3 s cycle) instead of 4 ms; it declares
+    it here, and cas_world_set_rates takes up to a model file's own step
+    (src/cassie/domain.c, w->dt_max). It walks at 6, 7.5 and 10 ms.
+  Measured (make callgrind-cassie, make cassie-plan-error,
+  build/mcplan-cassie-walk accuracy 30 models/cassie-plan.xml):
+    instructions per simulated second of walking 4.42e7 (the full model
+    8.89e7; this file at 4 ms 8.2e7, at 10 ms 3.38e7);
+    the next 0.3 s cycle from 300 states of random walking on the full
+    model, against the full model: pelvis position mean 7 mm (95th
+    percentile 13 mm, max 16 mm), height 12 mm, yaw 0.008 rad (p95 0.016),
+    velocity 0.047 m/s (p95 0.076); no fall predicted that did not happen
+    or back.
   The rest of the file is models/cassie.xml as it is, including its notes:
 -->
 <!--
@@ -112,7 +128,7 @@
 <mujoco model="cassie-mcplan-plan">
   <compiler eulerseq="zyx" angle="degree" autolimits="true"/>
 
-  <option timestep="0.004" solver="Newton" iterations="20" tolerance="1e-8" collision="predefined"/>
+  <option timestep="0.0075" solver="Newton" iterations="20" tolerance="1e-8" collision="predefined"/>
 
   <size nkey="1"/>
 
@@ -189,7 +205,7 @@
               <body name="left-shin" pos="0.06068 0.04741 0">
                 <inertial pos="0.18338 0.001169 0.0002123" mass="0.577"
                           fullinertia="0.00035939 0.014728 0.014707 -0.00020981 2.266e-05 -1.2e-07"/>
-                <joint name="left-shin" type="hinge" range="-20 20" stiffness="1500" damping="0.1"/>
+                <joint name="left-shin" type="hinge" range="-20 20" damping="0.1"/>
                 <geom class="body" size="0.03" fromto="-0.045 0.02 0 0.43476 0.02 0"/>
                 <body name="left-tarsus" pos="0.43476 0.02 0" xyaxes="0.52992 0.84805 0 -0.84805 0.52992 0">
                   <inertial pos="0.11046 -0.03058 -0.00131" mass="0.782"
@@ -200,7 +216,7 @@
                         xyaxes="-0.91211 0.40829 0.036948 -0.40992 -0.90952 -0.068841">
                     <inertial pos="0.081 0.0022 0" mass="0.126"
                               fullinertia="2.959e-05 0.00022231 0.0002007 7.15e-06 -6e-07 1e-07"/>
-                    <joint name="left-heel-spring" type="hinge" stiffness="1250"/>
+                    <joint name="left-heel-spring" type="hinge"/>
                   </body>
                   <body name="left-foot-crank" pos="0.058 -0.034 0.02275">
                     <inertial pos="0.00493 2e-05 -0.00215" mass="0.1261"
@@ -258,7 +274,7 @@
               <body name="right-shin" pos="0.06068 0.04741 0">
                 <inertial pos="0.18338 0.001169 -0.0002123" mass="0.577"
                           fullinertia="0.00035939 0.014728 0.014707 -0.00020981 -2.266e-05 1.2e-07"/>
-                <joint name="right-shin" type="hinge" range="-20 20" stiffness="1500" damping="0.1"/>
+                <joint name="right-shin" type="hinge" range="-20 20" damping="0.1"/>
                 <geom class="body" size="0.03" fromto="-0.045 0.02 0 0.43476 0.02 0"/>
                 <body name="right-tarsus" pos="0.43476 0.02 0" xyaxes="0.52992 0.84805 0 -0.84805 0.52992 0">
                   <inertial pos="0.11046 -0.03058 0.00131" mass="0.782"
@@ -269,7 +285,7 @@
                         xyaxes="-0.91211 0.40829 -0.036948 -0.40992 -0.90952 0.068841">
                     <inertial pos="0.081 0.0022 0" mass="0.126"
                               fullinertia="2.959e-05 0.00022231 0.0002007 7.15e-06 6e-07 -1e-07"/>
-                    <joint name="right-heel-spring" type="hinge" stiffness="1250"/>
+                    <joint name="right-heel-spring" type="hinge"/>
                   </body>
                   <body name="right-foot-crank" pos="0.058 -0.034 -0.02275">
                     <inertial pos="0.00493 2e-05 0.00215" mass="0.1261"

@@ -3,7 +3,8 @@
  * walls; the generator's route exists and, replayed in MuJoCo, clears
  * every box and passes the end line (so a trial can succeed); holding any
  * one action touches a barrier; a trial's terminal cause tells a contact
- * from a fall; bad arguments are refused. */
+ * from a fall; the planning model walks on its own longer step; bad
+ * arguments are refused. */
 #include <math.h>
 #include <setjmp.h>
 #include <stdarg.h>
@@ -13,6 +14,8 @@
 #include <stdlib.h>
 #include <string.h>
 #include <cmocka.h>
+
+#include <mujoco/mujoco.h>
 
 #include "cassie/course.h"
 #include "cassie/state.h"
@@ -148,6 +151,44 @@ static void test_blind_run_cause(void **st) {
   assert_null(mcp_cause_name(-1));
 }
 
+/* The planning model (models/cassie-plan.xml) loads as a Cassie world
+ * with the same state, takes its own 7.5 ms step (the full model refuses
+ * a step past 4 ms) and walks 30 s upright. */
+static void test_plan_model_walks(void **st) {
+  (void)st;
+  static cas_world w, full;
+  char why[256] = "";
+  assert_int_equal(cas_world_init(&w, "models/cassie-plan.xml", CAS_TERRAIN_FLAT, 1, why,
+                                  sizeof why), MCP_OK);
+  assert_int_equal(cas_world_init(&full, TCAS_MODEL, CAS_TERRAIN_FLAT, 1, why, sizeof why),
+                   MCP_OK);
+  assert_true(fabs(w.m->opt.timestep - 0.0075) < 1e-12);
+  assert_int_equal(w.m->nq, full.m->nq);
+  assert_int_equal(w.m->nv, full.m->nv);
+  /* one-row joint couplings (10 rows) for the four 3-row connects (12) */
+  for (int i = 0; i < w.m->neq; i++) assert_int_equal(w.m->eq_type[i], mjEQ_JOINT);
+  for (int i = 0; i < full.m->neq; i++) assert_int_equal(full.m->eq_type[i], mjEQ_CONNECT);
+  assert_int_equal(w.m->neq, 10);
+  assert_int_equal(full.m->neq, 4);
+  assert_int_equal(cas_world_set_rates(&full, 0.0075, 1), MCP_ERR_CONFIG);
+  assert_int_equal(cas_world_set_rates(&w, 0.01, 1), MCP_ERR_CONFIG);
+  assert_int_equal(cas_world_set_rates(&w, 0.0075, 1), MCP_OK);
+  mcp_domain dom;
+  cas_domain(&w, &dom);
+  void *s = tcas_new_state(&w, &dom);
+  assert_non_null(s);
+  mcp_features f = {0};
+  for (int c = 0; c < 100 && !f.terminal; c++)
+    assert_int_equal(dom.advance(dom.ctx, s, c % 20 < 10 ? CAS_WALK : CAS_SIDE_LEFT, dom.cycle, &f),
+                     MCP_OK);
+  assert_int_equal(f.terminal, 0);
+  assert_true(fabs(f.time - 30.0) < 1e-9);
+  assert_true(f.progress > 12.0);
+  free(s);
+  cas_world_free(&w);
+  cas_world_free(&full);
+}
+
 /* Bad names, sizes and arguments are refused with a reason. */
 static void test_bad_input(void **st) {
   (void)st;
@@ -177,6 +218,7 @@ int main(void) {
       cmocka_unit_test(test_route_clears_in_mujoco),
       cmocka_unit_test(test_held_action_touches),
       cmocka_unit_test(test_blind_run_cause),
+      cmocka_unit_test(test_plan_model_walks),
       cmocka_unit_test(test_bad_input),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);

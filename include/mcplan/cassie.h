@@ -96,6 +96,9 @@ struct cas_world {
   int ctrl_every;       /* timesteps per controller update */
   double fall_z;        /* pelvis height below which it has fallen, m */
   double fall_tilt;     /* |roll| or |pitch| beyond which it has fallen, rad */
+  double dt_max;        /* longest step cas_world_set_rates takes: 4 ms, or
+                           the model file's own step if longer (a model
+                           that declares one, models/cassie-plan.xml) */
   void *ctrl_cfg;       /* the controller's fixed configuration */
   double *solref0;      /* the model's geom then equality time constants */
   double *damping;      /* the model's joint damping per dof, applied by
@@ -140,7 +143,8 @@ void cas_world_free(cas_world *w);
  * 5 ms, raised to 2 dt above 2.5 ms: softer; cas_world_init applies this
  * to the model's own step). Call before making states or
  * further contexts. MCP_ERR_CONFIG unless 0.1 ms <= dt <= 4 ms and the
- * control period dt * ctrl_every is at most 4 ms. */
+ * control period dt * ctrl_every is at most 4 ms (or, for both, at most
+ * the model file's own timestep when that is longer: w->dt_max). */
 int cas_world_set_rates(cas_world *w, double dt, int ctrl_every);
 
 /* A further context over the same world (one per extra thread). */

@@ -181,9 +181,12 @@ static int init(cas_world *w, const char *model_path, int terrain_kind,
   memcpy(w->damping, m->dof_damping, sizeof(double) * (size_t)m->nv);
   memset(m->dof_damping, 0, sizeof(double) * (size_t)m->nv);
   if ((rc = cas_ctrl_cfg_init(cfg, m, w->ctrl_dt, why, n)) != MCP_OK) goto bad;
+  /* a model file may declare a step longer than 4 ms for itself (the
+   * planning model, models/cassie-plan.xml, which has no stiff springs) */
+  w->dt_max = fmax(4e-3, m->opt.timestep);
   /* the model's own step gets the same time-constant floor as any other */
   if ((rc = cas_world_set_rates(w, m->opt.timestep, 1)) != MCP_OK) {
-    fail(why, n, rc, "cassie model timestep outside 0.1-4 ms");
+    fail(why, n, rc, "cassie model timestep below 0.1 ms");
     goto bad;
   }
   if ((rc = cas_ctx_init(&w->ctx0, w)) != MCP_OK) {
@@ -197,8 +200,8 @@ bad:
 }
 
 int cas_world_set_rates(cas_world *w, double dt, int ctrl_every) {
-  if (!w || !w->m || !isfinite(dt) || dt < 1e-4 || dt > 4e-3 + 1e-12 ||
-      ctrl_every < 1 || dt * ctrl_every > 4e-3 + 1e-12)
+  if (!w || !w->m || !isfinite(dt) || dt < 1e-4 || dt > w->dt_max + 1e-12 ||
+      ctrl_every < 1 || dt * ctrl_every > w->dt_max + 1e-12)
     return MCP_ERR_CONFIG;
   mjModel *m = w->m;
   m->opt.timestep = dt;
