@@ -1,57 +1,97 @@
 #!/usr/bin/env python3
-"""Fit the weave model's velocity lags (src/cassie/weave.c: VEL_STAGES
-first-order lags of VEL_TAU after the controller's command filter) to the
-measured switch rows of docs/figures/cassie-primitives.csv: the sum of
-squared per-segment errors (dx, dy in the heading frame at the segment's
-start) over all 49 switches x 8 segments, on a grid; prints the best."""
-import csv, math, sys
+"""Fit the weave model's velocity lags (src/cassie/weave.c: X_TAU,
+X_STAGES forward; Y_TAU, Y_STAGES, Y_GAIN sideways) to MuJoCo replays of
+routes: the pelvis position after every cycle, against the model's
+prediction from the same actions, least squares on a grid; the first half
+of the routes fits, the second half is held out.
+  CAS_EVERY=1 CAS_SEEDS=30 build/mcplan-cassie-walk weave > trace.txt
+  tools/weave-fit.py trace.txt [docs/figures/cassie-primitives.csv]
+(The routes come from the model being fitted, so refit after a change of
+the model and check again: make weave-held replays 100 routes.)"""
+import csv, math, re, sys
 
-ACT = {"walk": (0.6, 0, 0), "faster": (0.9, 0, 0), "slower": (0.3, 0, 0),
-       "side-left": (0.4, 0.3, 0), "side-right": (0.4, -0.3, 0),
-       "turn-left": (0.5, 0, 0.4), "turn-right": (0.5, 0, -0.4)}
-DT, CMD_TAU, VY_TURN = 0.004, 0.25, 0.12
+ACT = [(0.6, 0, 0), (0.9, 0, 0), (0.3, 0, 0), (0.4, 0.3, 0), (0.4, -0.3, 0),
+       (0.5, 0, 0.4), (0.5, 0, -0.4)]
+DT, CMD_TAU, SUB = 0.004, 0.25, 15
 
 
-def segments(a, b, stages, tau, k=8):
-    c = list(ACT[a])
-    v = [[c[0], c[1] + VY_TURN * c[2]] for _ in range(stages)]
-    al, bl = DT / (CMD_TAU + DT), 1 - math.exp(-DT / tau)
-    out = []
-    for _ in range(k):
-        x = y = psi = 0.0
-        for _ in range(75):
-            c = [c[j] + al * (ACT[b][j] - c[j]) for j in range(3)]
-            psi += c[2] * DT
-            u = [c[0], c[1] + VY_TURN * c[2]]
-            for s in range(stages):
-                v[s] = [v[s][j] + bl * (u[j] - v[s][j]) for j in range(2)]
-                u = v[s]
-            x += DT * (math.cos(psi) * u[0] - math.sin(psi) * u[1])
-            y += DT * (math.sin(psi) * u[0] + math.cos(psi) * u[1])
-        out.append((x, y))
+def load(trace, prims):
+    start = [None] * 40
+    for r in csv.DictReader(open(prims)):
+        if r["from"] == "start":
+            start[int(r["segment"])] = (float(r["dx"]), float(r["dy"]))
+    seqs, cur = [], None
+    for line in open(trace):
+        m = re.match(r"c (\d+) a (\d+) model \S+ \S+ \S+ real (\S+) (\S+) (\S+)", line)
+        if m:
+            if int(m.group(1)) == 0:
+                cur = []
+                seqs.append(cur)
+            cur.append((int(m.group(2)), float(m.group(3)), float(m.group(4))))
+    return start, seqs
+
+
+def predict(acts, start, tx, nx, ty, ny, gy):
+    """The model of src/cassie/weave.c for routes that keep their heading."""
+    al = DT / (CMD_TAU + DT)
+    per = 75 // SUB
+    h, rn = per * DT, (1 - al) ** per
+    bx, by = 1 - math.exp(-h / tx), 1 - math.exp(-h / ty)
+
+    def step(st, a):
+        cmd, vx, vy, px, py = st
+        for _ in range(SUB):
+            cmd = [ACT[a][i] + (cmd[i] - ACT[a][i]) * rn for i in range(3)]
+            u = cmd[0]
+            for s in range(nx):
+                vx[s] += bx * (u - vx[s])
+                u = vx[s]
+            px += h * u
+            u = gy * cmd[1]
+            for s in range(ny):
+                vy[s] += by * (u - vy[s])
+                u = vy[s]
+            py += h * u
+        return (cmd, vx, vy, px, py)
+
+    fresh = lambda: ([0.0] * 3, [0.0] * nx, [0.0] * ny, 0.0, 0.0)
+    st, rest = fresh(), []
+    for _ in range(40):
+        st = step(st, 0)
+        rest.append((st[3], st[4]))
+    st, out = fresh(), []
+    for c, a in enumerate(acts):
+        st = step(st, a)
+        i = min(c, 39)
+        out.append((st[3] + start[i][0] - rest[i][0], st[4] + start[i][1] - rest[i][1]))
     return out
 
 
-def main(path):
-    meas = {}
-    for r in csv.DictReader(open(path)):
-        if r["from"] in ACT and int(r["segment"]) >= 0:
-            meas[r["from"], r["to"], int(r["segment"])] = (float(r["dx"]), float(r["dy"]))
-    best = None
-    for stages in (1, 2, 3, 4):
-        for tau in (0.3, 0.45, 0.6, 0.7, 0.8):
-            e = n = 0
-            for a in ACT:
-                for b in ACT:
-                    for k, (x, y) in enumerate(segments(a, b, stages, tau)):
-                        mx, my = meas[a, b, k]
-                        e += (x - mx) ** 2 + (y - my) ** 2
-                        n += 2
-            rms = math.sqrt(e / n)
-            print(f"stages {stages} tau {tau:.2f}: rms {rms:.4f} m per segment coordinate")
-            if best is None or rms < best[0]:
-                best = (rms, stages, tau)
-    print(f"best: VEL_STAGES {best[1]} VEL_TAU {best[2]} (rms {best[0]:.4f} m)")
+def errors(seqs, start, p):
+    ex = ey = mx = my = 0.0
+    n = 0
+    for sq in seqs:
+        for (a, x, y), (px, py) in zip(sq, predict([a for a, _, _ in sq], start, *p)):
+            ex += (x - px) ** 2
+            ey += (y - py) ** 2
+            mx, my, n = max(mx, abs(x - px)), max(my, abs(y - py)), n + 1
+    return math.sqrt(ex / n), mx, math.sqrt(ey / n), my
 
 
-main(sys.argv[1] if len(sys.argv) > 1 else "docs/figures/cassie-primitives.csv")
+def main():
+    start, seqs = load(sys.argv[1], sys.argv[2] if len(sys.argv) > 2 else
+                       "docs/figures/cassie-primitives.csv")
+    fit, held = seqs[: len(seqs) // 2], seqs[len(seqs) // 2:]
+    # the axes are independent for routes that keep their heading
+    bx = min(((errors(fit, start, (tx, nx, 0.6, 2, 1.2))[0], tx, nx)
+              for tx in (0.5, 0.7, 0.9, 1.1) for nx in (2, 3, 4)))
+    by = min(((errors(fit, start, (bx[1], bx[2], ty, ny, g))[2], ty, ny, g)
+              for ty in (0.4, 0.6, 0.8, 1.0) for ny in (1, 2, 3) for g in (1.0, 1.1, 1.2, 1.3)))
+    p = (bx[1], bx[2], by[1], by[2], by[3])
+    print(f"{len(seqs)} routes: X_TAU {p[0]} X_STAGES {p[1]} Y_TAU {p[2]} Y_STAGES {p[3]} Y_GAIN {p[4]}")
+    for name, s in (("fitted", fit), ("held out", held)):
+        e = errors(s, start, p)
+        print(f"  {name}: forward rms {e[0]:.3f} max {e[1]:.3f} m, sideways rms {e[2]:.3f} max {e[3]:.3f} m")
+
+
+main()

@@ -3,7 +3,6 @@
 # the weave course's kinematic model reads them:
 #   docs/figures/cassie-primitives.csv   (every row, with the spread)
 #   src/cassie/weave.c                   (the start's walk, between BEGIN/END primitives)
-# and print the least-squares fit of the model's velocity lags.
 #   tools/weave-primitives.sh [BUILD_DIR]     (make weave-primitives)
 # The C block is made from the CSV, so the two always agree; the extent
 # line goes to stdout (compare CAS_WEAVE_FOOT_* in src/cassie/course.h).
@@ -29,7 +28,5 @@ awk -v blk="$block" '
   !skip { print }' src/cassie/weave.c > "$out.c"
 mv "$out.c" src/cassie/weave.c
 rm -f "$out" "$block"
-# The velocity lags of the model (VEL_TAU, VEL_STAGES in src/cassie/weave.c),
-# fitted to the switch rows: the residual for a few choices.
-python3 tools/weave-fit.py docs/figures/cassie-primitives.csv
+echo "(the model's velocity lags are fitted to MuJoCo replays: tools/weave-fit.py)"
 echo "wrote docs/figures/cassie-primitives.csv and the table in src/cassie/weave.c"
