@@ -145,6 +145,12 @@ static void test_blind_run_cause(void **st) {
            cli_program("mcplan-run"));
   assert_int_equal(cli_run(cmd, out, sizeof out), 0);
   assert_non_null(strstr(out, "\"terminal_cause\": \"short\""));
+  /* the planar biped knows only falls: the blind walker falls into a gap */
+  snprintf(cmd, sizeof cmd, "%s --domain biped2d --planner blind --terrain gaps --json",
+           cli_program("mcplan-run"));
+  assert_int_equal(cli_run(cmd, out, sizeof out), 0);
+  assert_non_null(strstr(out, "\"success\": false"));
+  assert_non_null(strstr(out, "\"terminal_cause\": \"fall\""));
   assert_string_equal(mcp_cause_name(MCP_CAUSE_NONE), "none");
   assert_string_equal(mcp_cause_name(MCP_CAUSE_FALL), "fall");
   assert_null(mcp_cause_name(MCP_CAUSE__COUNT));
