@@ -244,10 +244,11 @@ static int primitives(cas_world *w, mcp_domain *dom, void *s) {
   return bad;
 }
 
-/* "reference": how far the robot strays from the command-integral model
- * of src/cassie/weave.c (the controller's filtered commands integrated:
- * its heading target exactly, and the place its velocity integrator pulls
- * the pelvis to), on CAS_SEEDS (50) random action sequences of `seconds`
+/* "reference": how far the robot strays from a command-integral model
+ * (the controller's filtered commands integrated: its heading target
+ * exactly, and the place its velocity integrator would pull the pelvis
+ * to; a first candidate for src/cassie/weave.c's model, off by up to
+ * 1.5 m in 30 s, so not used), on CAS_SEEDS (50) random action sequences of `seconds`
  * (30), each action held 1-5 cycles. Prints the largest distance after
  * each time mark, forward and sideways in the heading frame. */
 static int reference(cas_world *w, mcp_domain *dom, void *s, double secs) {

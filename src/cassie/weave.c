@@ -15,23 +15,24 @@
  * segments, starting with the fixed first cycle of walk, that reaches the
  * end line (CAS_WEAVE_END) within CAS_WEAVE_ROUTE_CYCLES cycles with the
  * robot's footprint, inflated by CAS_WEAVE_CLEARANCE, touching no box,
- * under a kinematic model of the actions measured on the real model
- * (the table below, from `mcplan-cassie-walk primitives`,
- * docs/figures/cassie-primitives.csv); and only if no action held from
- * the start reaches the end line under that model. Otherwise the
- * generator draws again from the same stream. The search is a beam
- * search over (x, y, heading, action, the action before, segments since
- * the switch). docs/cassie-weave.md says how well the model predicts
+ * under a kinematic model of the actions built from what the real model
+ * does (below; docs/figures/cassie-primitives.csv); and only if no action
+ * held from the start reaches the end line under that model. Otherwise
+ * the generator draws again from the same seed's stream. The search is a
+ * beam search over the model's poses (place, heading, filtered commands,
+ * velocity lags); routes walk straight for CAS_WEAVE_RUNUP cycles, then
+ * keep their heading. The layout depends on the seed alone (not on the
+ * MuJoCo model loaded), so a planner on another model sees the same
+ * course. docs/cassie-weave.md says how well the model predicts
  * MuJoCo and how many found routes, replayed in MuJoCo, clear every box. */
 #include "cassie/course.h"
-
-#include "cassie/control.h"
 
 #include <math.h>
 #include <pthread.h>
 #include <stdlib.h>
 #include <string.h>
 
+#include "cassie/control.h"
 #include "mcplan/rng.h"
 
 /* ---- the kinematic model ----------------------------------------------
