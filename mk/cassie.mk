@@ -2,10 +2,19 @@
 # (src/apps/mcplan-cassie-walk.c; linked by the Makefile's CASSIE_APPS).
 
 # Instructions per simulated second of Cassie walking (callgrind, inside
-# cas_advance): make callgrind-cassie [CALLGRIND_BOUND=N]
+# cas_advance), on the full model (the world's) and on the planning model
+# (models/cassie-plan.xml, docs/cassie-weave.md):
+#   make callgrind-cassie [CALLGRIND_BOUND=N] [CALLGRIND_PLAN_BOUND=N]
 .PHONY: callgrind-cassie
 callgrind-cassie: $(BUILD)/mcplan-cassie-walk
 	@bash tools/callgrind.sh $(BUILD) 6 cassie-walk $(CALLGRIND_BOUND)
+	@bash tools/weave-callgrind.sh $(BUILD) 6 models/cassie-plan.xml $(CALLGRIND_PLAN_BOUND)
+
+# How well the planning model predicts the full one: the next 0.3 s cycle
+# from 300 states sampled from random walking (docs/figures/cassie-plan-error.txt).
+.PHONY: cassie-plan-error
+cassie-plan-error: $(BUILD)/mcplan-cassie-walk
+	@$(BUILD)/mcplan-cassie-walk model-error | tee docs/figures/cassie-plan-error.txt
 
 # How hard the field is: each action held for 30 s on 100 field layouts,
 # failed by the field's rule (fell, touched a box or under half the goal distance)
@@ -30,3 +39,28 @@ cassie-realtime: all
 .PHONY: cassie-field-why
 cassie-field-why: all
 	@BUILD=$(BUILD) bash tools/cassie-field-why.sh
+
+# How hard the weave course is (tools/weave-held.sh): each action held for
+# 30 s and the blind walker on 100 weave layouts, and each layout's route
+# replayed in MuJoCo; rows in docs/figures/weave-{held,blind,routes}.csv.
+.PHONY: weave-held
+weave-held: $(BUILD)/mcplan-cassie-walk $(BUILD)/mcplan-run
+	@bash tools/weave-held.sh $(BUILD)
+
+# Cassie's action primitives measured on models/cassie.xml
+# (tools/weave-primitives.sh): docs/figures/cassie-primitives.csv and the
+# start's walk in src/cassie/weave.c.
+.PHONY: weave-primitives
+weave-primitives: $(BUILD)/mcplan-cassie-walk
+	@bash tools/weave-primitives.sh $(BUILD)
+
+# Figure 5 on the weave course (tools/figure5.sh with FIG5_TERRAIN=weave):
+# horizons 1.5..7.5 s, the 30 s budget, blind, UCT, MCDS and predictive
+# sampling, 100 trials a point from seed 1001 (held out: no layout of
+# those seeds was looked at while the course was made). Resumable (rerun
+# to carry on); the results file and the figure in docs/figures/weave-fig5/.
+# Any FIG_* / FIG5_* variable overrides these. Hours of CPU: run at nice 19.
+.PHONY: figure5-weave
+figure5-weave: all
+	@FIG_OUT=docs/figures/weave-fig5 FIG5_TERRAIN=weave FIG5_TRIALS=100 FIG_SEED=1001 \
+	  FIG5_PLANNERS=blind,uct,mcds,sampling $(FIGURES_ENV) BUILD=$(BUILD) nice -n 19 bash tools/figure5.sh

@@ -26,7 +26,8 @@ extern "C" {
 struct mjModel_;
 struct mjData_;
 
-enum { CAS_TERRAIN_FLAT = 0, CAS_TERRAIN_COURSE = 1, CAS_TERRAIN_FIELD = 2 };
+enum { CAS_TERRAIN_FLAT = 0, CAS_TERRAIN_COURSE = 1, CAS_TERRAIN_FIELD = 2,
+       CAS_TERRAIN_WEAVE = 3 };
 
 /* Actions (one table in src/cassie/control.c). */
 enum {
@@ -95,6 +96,9 @@ struct cas_world {
   int ctrl_every;       /* timesteps per controller update */
   double fall_z;        /* pelvis height below which it has fallen, m */
   double fall_tilt;     /* |roll| or |pitch| beyond which it has fallen, rad */
+  double dt_max;        /* longest step cas_world_set_rates takes: 4 ms, or
+                           the model file's own step if longer (a model
+                           that declares one, models/cassie-plan.xml) */
   void *ctrl_cfg;       /* the controller's fixed configuration */
   double *solref0;      /* the model's geom then equality time constants */
   double *damping;      /* the model's joint damping per dof, applied by
@@ -102,7 +106,7 @@ struct cas_world {
   cas_ctx ctx0;         /* the default context (cas_domain uses it) */
 };
 
-/* "flat", "course" or "field" -> CAS_TERRAIN_*, or -1. */
+/* "flat", "course", "field" or "weave" -> CAS_TERRAIN_*, or -1. */
 int cas_terrain_parse(const char *name);
 
 /* The field's success rule asks for progress as well as staying upright:
@@ -112,8 +116,11 @@ int cas_terrain_parse(const char *name);
 #define CAS_FIELD_PROGRESS 0.5
 /* Whether a trial that ran its whole duration succeeded, from what it
  * accumulated (`acc`: terminal, time, progress): upright; on the field
- * also progress >= CAS_FIELD_PROGRESS * goal speed * time. The course
- * and flat ground ask only for upright (their figures were made so). */
+ * also progress >= CAS_FIELD_PROGRESS * goal speed * time; on the weave
+ * course, the pelvis past its end line (CAS_WEAVE_END_X, 12.5 m: through
+ * every row). The course and flat ground ask only for upright (their
+ * figures were made so). */
+#define CAS_WEAVE_END_X 12.5
 int cas_trial_success(const cas_world *w, const mcp_features *acc);
 
 /* Load the model, place the course (terrain_kind, seed), build the default
@@ -136,7 +143,8 @@ void cas_world_free(cas_world *w);
  * 5 ms, raised to 2 dt above 2.5 ms: softer; cas_world_init applies this
  * to the model's own step). Call before making states or
  * further contexts. MCP_ERR_CONFIG unless 0.1 ms <= dt <= 4 ms and the
- * control period dt * ctrl_every is at most 4 ms. */
+ * control period dt * ctrl_every is at most 4 ms (or, for both, at most
+ * the model file's own timestep when that is longer: w->dt_max). */
 int cas_world_set_rates(cas_world *w, double dt, int ctrl_every);
 
 /* A further context over the same world (one per extra thread). */

@@ -36,7 +36,7 @@ static void usage(FILE *f) {
       "  --reuse LIST        MCDS reuse of last cycle's plan states: 0,1 (0)\n"
       "  --fall-tau LIST     a fall predicted t s ahead costs exp(-t/tau) of the\n"
       "                      paper's penalty, s (0 = off, the paper's)\n"
-      "  --terrain LIST      biped2d: flat|steps|gaps, cassie: flat|course|field\n"
+      "  --terrain LIST      biped2d: flat|steps|gaps, cassie: flat|course|field|weave\n"
       "                      (the domain's default: gaps, course)\n"
       "  --terrain-file PATH every trial on this terrain file (named after it)\n"
       "  (the blind walker runs once per terrain and noise: it has no horizon)\n"

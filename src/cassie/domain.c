@@ -22,11 +22,14 @@ int cas_terrain_parse(const char *name) {
   if (!strcmp(name, "flat")) return CAS_TERRAIN_FLAT;
   if (!strcmp(name, "course")) return CAS_TERRAIN_COURSE;
   if (!strcmp(name, "field")) return CAS_TERRAIN_FIELD;
+  if (!strcmp(name, "weave")) return CAS_TERRAIN_WEAVE;
   return -1;
 }
 
 int cas_trial_success(const cas_world *w, const mcp_features *acc) {
   if (acc->terminal) return 0;
+  /* the start is at x = 0: progress is the pelvis x */
+  if (w->terrain == CAS_TERRAIN_WEAVE) return acc->progress >= CAS_WEAVE_END_X;
   if (w->terrain != CAS_TERRAIN_FIELD) return 1;
   return acc->progress >= CAS_FIELD_PROGRESS * CAS_GOAL_SPEED * acc->time - 1e-9;
 }
@@ -87,8 +90,8 @@ static int init(cas_world *w, const char *model_path, int terrain_kind,
   memset(w, 0, sizeof *w);
   cas_guard_install();
   if (terrain_kind != CAS_TERRAIN_FLAT && terrain_kind != CAS_TERRAIN_COURSE &&
-      terrain_kind != CAS_TERRAIN_FIELD)
-    return fail(why, n, MCP_ERR_CONFIG, "cassie terrain must be flat, course or field");
+      terrain_kind != CAS_TERRAIN_FIELD && terrain_kind != CAS_TERRAIN_WEAVE)
+    return fail(why, n, MCP_ERR_CONFIG, "cassie terrain must be flat, course, field or weave");
   char err[512] = "";
   w->m = mj_loadXML(model_path, NULL, err, sizeof err);
   if (!w->m) {
@@ -135,7 +138,12 @@ static int init(cas_world *w, const char *model_path, int terrain_kind,
   } else {
     w->n_barriers = terrain_kind == CAS_TERRAIN_COURSE  ? cas_course_layout(seed, w->barrier, pool)
                     : terrain_kind == CAS_TERRAIN_FIELD ? cas_field_layout(seed, w->barrier, pool)
+                    : terrain_kind == CAS_TERRAIN_WEAVE ? cas_weave_layout(seed, w->barrier, pool)
                                                         : 0;
+  }
+  if (!boxes && terrain_kind == CAS_TERRAIN_WEAVE && w->n_barriers == 0) {
+    fail(why, n, rc, "cassie weave: the model has too few box geoms, or no feasible layout");
+    goto bad;
   }
   if (!boxes && terrain_kind == CAS_TERRAIN_FIELD && w->n_barriers == 0) {
     fail(why, n, rc, "cassie field: the model has too few box geoms, or no passable layout");
@@ -173,9 +181,12 @@ static int init(cas_world *w, const char *model_path, int terrain_kind,
   memcpy(w->damping, m->dof_damping, sizeof(double) * (size_t)m->nv);
   memset(m->dof_damping, 0, sizeof(double) * (size_t)m->nv);
   if ((rc = cas_ctrl_cfg_init(cfg, m, w->ctrl_dt, why, n)) != MCP_OK) goto bad;
+  /* a model file may declare a step longer than 4 ms for itself (the
+   * planning model, models/cassie-plan.xml, which has no stiff springs) */
+  w->dt_max = fmax(4e-3, m->opt.timestep);
   /* the model's own step gets the same time-constant floor as any other */
   if ((rc = cas_world_set_rates(w, m->opt.timestep, 1)) != MCP_OK) {
-    fail(why, n, rc, "cassie model timestep outside 0.1-4 ms");
+    fail(why, n, rc, "cassie model timestep below 0.1 ms");
     goto bad;
   }
   if ((rc = cas_ctx_init(&w->ctx0, w)) != MCP_OK) {
@@ -189,8 +200,8 @@ bad:
 }
 
 int cas_world_set_rates(cas_world *w, double dt, int ctrl_every) {
-  if (!w || !w->m || !isfinite(dt) || dt < 1e-4 || dt > 4e-3 + 1e-12 ||
-      ctrl_every < 1 || dt * ctrl_every > 4e-3 + 1e-12)
+  if (!w || !w->m || !isfinite(dt) || dt < 1e-4 || dt > w->dt_max + 1e-12 ||
+      ctrl_every < 1 || dt * ctrl_every > w->dt_max + 1e-12)
     return MCP_ERR_CONFIG;
   mjModel *m = w->m;
   m->opt.timestep = dt;
@@ -337,9 +348,11 @@ static int advance(cas_ctx *c, cas_state *s, int action, double seconds,
     int diverged = d->warning[mjWARN_BADQPOS].number ||
                    d->warning[mjWARN_BADQVEL].number ||
                    d->warning[mjWARN_BADQACC].number;
-    if (diverged || fallen(w, d->qpos) || barrier_contact(c)) {
-      s->terminal = 1;
-      acc->terminal = 1;
+    /* a fall when it fell (or diverged), whatever else it touched */
+    int fell = diverged || fallen(w, d->qpos);
+    if (fell || barrier_contact(c)) {
+      s->terminal = fell ? MCP_TERMINAL_FALL : MCP_TERMINAL_CONTACT;
+      acc->terminal = s->terminal;
       break;
     }
   }
@@ -356,7 +369,7 @@ int cas_advance(cas_ctx *c, void *state, int action, double seconds,
   cas_state *s = state;
   if (!state_ok(c->w, s)) return MCP_ERR_STATE;
   if (s->terminal) {
-    acc->terminal = 1;
+    acc->terminal = s->terminal;
     return MCP_OK;
   }
   /* A state MuJoCo cannot simulate (it calls mju_error) is an invalid

@@ -180,9 +180,17 @@ int mcp_exp_trial_run(mcp_exp_trial *r, const mcp_exp_config *c, long trial,
   row->rollouts_mean = res.rollouts_per_cycle_mean;
   row->wall_ms_mean = res.wall_ms_per_cycle_mean;
   row->wall_ms_max = res.wall_ms_per_cycle_max;
-  row->cause = res.success          ? MCP_EXP_CAUSE_NONE
-               : res.fell_at >= 0.0 ? MCP_EXP_CAUSE_FALL
-                                    : MCP_EXP_CAUSE_SHORT;
+  /* The episode's terminal cause, in the results file's words. */
+  static const int cause_of[MCP_CAUSE__COUNT] = {
+      [MCP_CAUSE_NONE] = MCP_EXP_CAUSE_NONE, [MCP_CAUSE_FALL] = MCP_EXP_CAUSE_FALL,
+      [MCP_CAUSE_CONTACT] = MCP_EXP_CAUSE_OBSTACLE, [MCP_CAUSE_SHORT] = MCP_EXP_CAUSE_SHORT};
+  row->cause = res.terminal_cause >= 0 && res.terminal_cause < MCP_CAUSE__COUNT
+                   ? cause_of[res.terminal_cause]
+                   : MCP_EXP_CAUSE_UNKNOWN;
+  /* A row's cause and success agree (a success with a cause or a failure
+   * without one would not load). */
+  if (res.success) row->cause = MCP_EXP_CAUSE_NONE;
+  else if (row->cause == MCP_EXP_CAUSE_NONE) row->cause = MCP_EXP_CAUSE_UNKNOWN;
   return MCP_OK;
 }
 
