@@ -31,5 +31,10 @@ run terrain-once --planner mcds --preset paper,robot --terrain-error 0.02
 # State estimate error 1 cm / 0.05 m/s; model error 10 and 20 %.
 run state --planner mcds --preset paper,robot --state-error-pos 0.01 --state-error-vel 0.05
 run model --planner mcds --preset paper,robot --model-error 0.1,0.2
-# No error: the preset must not cost the paper's MCDS anything.
+# No error: the preset must not cost the paper's MCDS anything; and at a
+# 10 s budget.
 run none --planner mcds --preset paper,robot
+run none-10s --planner mcds --preset paper,robot --budget 10
+# UCT on the re-measured map.
+run terrain-fresh-uct --planner uct --preset paper,robot --terrain-error 0.02 \
+  --terrain-error-fresh
