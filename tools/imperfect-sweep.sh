@@ -35,6 +35,10 @@ run model --planner mcds --preset paper,robot --model-error 0.1,0.2
 # 10 s budget.
 run none --planner mcds --preset paper,robot
 run none-10s --planner mcds --preset paper,robot --budget 10
+# Cassie: the boxes off by 5 cm (measured once), on the course and the
+# field, horizon 4.5 s (about 20 CPU s a trial).
+run cassie-box --domain cassie --planner mcds --terrain course,field --horizon 4.5 \
+  --terrain-error 0,0.05
 # UCT on the re-measured map.
 run terrain-fresh-uct --planner uct --preset paper,robot --terrain-error 0.02 \
   --terrain-error-fresh
