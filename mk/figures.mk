@@ -28,3 +28,16 @@ figures-quick: all
 	FIG_OUT=$(BUILD)/figures-quick FIG_TRIALS=4 $(FIGURES_ENV) BUILD=$(BUILD) bash tools/figures.sh
 	FIG_OUT=$(BUILD)/figures-quick FIG5_TRIALS=2 FIG5_DURATION=3 FIG5_HORIZONS=1.5,4.5 \
 	  $(FIGURES_ENV) BUILD=$(BUILD) bash tools/figure5.sh
+
+# The imperfect model (docs/results/imperfect.md): the held-out sweeps
+# (resumable; IMPERFECT_TRIALS, IMPERFECT_JOBS, IMPERFECT_ONLY pass
+# through), the mechanism (TRIALS runs a case) and the figure.
+.PHONY: imperfect imperfect-why imperfect-figure
+imperfect: all
+	IMPERFECT_TRIALS=$(IMPERFECT_TRIALS) IMPERFECT_JOBS=$(IMPERFECT_JOBS) \
+	  IMPERFECT_ONLY=$(IMPERFECT_ONLY) bash tools/imperfect-sweep.sh $(BUILD)
+	bash tools/imperfect-figure.sh
+imperfect-why: all
+	bash tools/imperfect-why.sh $(BUILD)
+imperfect-figure:
+	bash tools/imperfect-figure.sh

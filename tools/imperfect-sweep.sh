@@ -10,7 +10,9 @@
 set -eu
 b=${1:-build}
 n=${IMPERFECT_TRIALS:-100}
+[ -n "$n" ] || n=100
 j=${IMPERFECT_JOBS:-2}
+[ -n "$j" ] || j=2
 only=${IMPERFECT_ONLY:-}
 out=docs/figures
 run() { # NAME FLAGS...

@@ -147,7 +147,8 @@ void mcp_exp_summary_csv(FILE *f, const mcp_exp_summary *s, long n) {
         "successes,success_rate,success_lo,success_hi,n_vel,vel_err_mean,"
         "vel_err_lo,vel_err_hi,sim_s_mean,wall_ms_mean,noise_samples,fall_tau,"
         "preset,terrain_error,terrain_fresh,state_error_pos,state_error_vel,model_error,"
-        "world_model,ground_fix,falls,obstacle,short,unknown\n",
+        "world_model,ground_fix,map_fusion,edge_margin,world_samples,noise_share,falls,obstacle,"
+        "short,unknown\n",
         f);
   for (long k = 0; k < n; k++) {
     const mcp_exp_summary *q = &s[k];
@@ -178,9 +179,13 @@ void mcp_exp_summary_csv(FILE *f, const mcp_exp_summary *s, long n) {
     csv_num(f, c->state_error_pos);
     csv_num(f, c->state_error_vel);
     csv_num(f, c->model_error);
-    fprintf(f, ",%s,%d,%ld,%ld,%ld,%ld\n", c->world_model, c->ground_fix,
-            q->causes[MCP_EXP_CAUSE_FALL], q->causes[MCP_EXP_CAUSE_OBSTACLE],
-            q->causes[MCP_EXP_CAUSE_SHORT], q->causes[MCP_EXP_CAUSE_UNKNOWN]);
+    fprintf(f, ",%s,%d,%d", c->world_model, c->ground_fix, c->map_fusion);
+    csv_num(f, c->edge_margin);
+    fprintf(f, ",%d", c->world_samples);
+    csv_num(f, c->noise_share);
+    fprintf(f, ",%ld,%ld,%ld,%ld\n", q->causes[MCP_EXP_CAUSE_FALL],
+            q->causes[MCP_EXP_CAUSE_OBSTACLE], q->causes[MCP_EXP_CAUSE_SHORT],
+            q->causes[MCP_EXP_CAUSE_UNKNOWN]);
   }
 }
 
