@@ -197,6 +197,8 @@ install: all
 	$(if $(wildcard models/*.*),install -m 644 $(wildcard models/*.*) $(DESTDIR)$(PREFIX)/share/mcplan/models/)
 	$(if $(wildcard models/worlds/*),install -d $(DESTDIR)$(PREFIX)/share/mcplan/models/worlds && \
 	  install -m 644 $(wildcard models/worlds/*) $(DESTDIR)$(PREFIX)/share/mcplan/models/worlds/)
+	$(if $(wildcard models/menagerie/*),install -d $(DESTDIR)$(PREFIX)/share/mcplan/models/menagerie && \
+	  install -m 644 $(wildcard models/menagerie/*) $(DESTDIR)$(PREFIX)/share/mcplan/models/menagerie/)
 
 # Also removes what earlier versions installed (libmcplan.a).
 uninstall:
