@@ -47,6 +47,10 @@ enum { CAS_P_VX = 0, CAS_P_VY, CAS_P_YAWRATE, CAS_P_PERIOD, CAS_N_PARAMS };
  * CAS_COURSE_WALLS of them, a field up to all. */
 #define CAS_MAX_BARRIERS 64
 #define CAS_COURSE_WALLS 12
+/* Sizes of a Cassie model (models/cassie.xml; any other must match). */
+#define CAS_PORT_NQ 35
+#define CAS_PORT_NV 32
+#define CAS_PORT_NU 10
 /* Most robot geoms that can touch a box. */
 #define CAS_MAX_ROBOT_GEOMS 16
 
@@ -100,6 +104,18 @@ struct cas_world {
   double *damping;      /* the model's joint damping per dof, applied by
                            cas_advance (the model's own is zeroed) */
   cas_ctx ctx0;         /* the default context (cas_domain uses it) */
+  /* A model not written for mcplan (docs/cassie-world-model.md): MuJoCo's
+   * own collision and joint damping, and what the world added to it. */
+  int foreign;
+  char note[256];       /* what was added or computed ("" for ours) */
+  int n_pool;           /* box geoms reserved: cas_world_set_boxes' room */
+  int pool_contype, pool_conaffinity; /* their collision bits when placed */
+  int home_key;         /* keyframe "home", or -1: start_qpos is computed */
+  double *start_qpos;   /* the computed standing start (no "home" key) */
+  /* The portable order (models/cassie.xml's) in this model: portable
+   * entry k is qpos[port_q[k]], qvel[port_v[k]], ctrl[port_u[k]]. */
+  int port_identity;
+  int port_q[CAS_PORT_NQ], port_v[CAS_PORT_NV], port_u[CAS_PORT_NU];
 };
 
 /* "flat", "course" or "field" -> CAS_TERRAIN_*, or -1. */
@@ -138,6 +154,28 @@ void cas_world_free(cas_world *w);
  * further contexts. MCP_ERR_CONFIG unless 0.1 ms <= dt <= 4 ms and the
  * control period dt * ctrl_every is at most 4 ms. */
 int cas_world_set_rates(cas_world *w, double dt, int ctrl_every);
+
+/* Model error (mcp_world_perturb, docs/cassie-world-model.md): scale, each
+ * by its own factor drawn uniformly from [1-f, 1+f] from `rng`, in this
+ * order: every body's mass (its inertia with it), every joint's damping,
+ * every joint's spring stiffness, every geom's friction, then the
+ * sole-floor pairs' friction and one factor for all box slot pairs
+ * (models/cassie.xml's predefined pairs). The controller keeps the nominal
+ * mass. 0 <= f <= 0.9, else MCP_ERR_ARG; f = 0 changes nothing. Call
+ * before making states; cas_ctx_sync_model brings other contexts along. */
+struct mcp_rng;
+int cas_world_perturb(cas_world *w, double f, struct mcp_rng *rng, char *why,
+                      size_t n);
+/* A new box list in place: the model's reserved box geoms (w->n_pool)
+ * rewritten, nothing allocated, nothing rebuilt. MCP_ERR_SIZE beyond the
+ * pool, MCP_ERR_ARG on a box that is not finite or has a half size <= 0
+ * or > 50 m (the reason in `why`); the world is unchanged then. Apply
+ * between advances; cas_ctx_sync_model brings other contexts along. */
+int cas_world_set_boxes(cas_world *w, const cas_barrier *boxes, int n_boxes,
+                        char *why, size_t n);
+/* Copy what cas_world_perturb and cas_world_set_boxes change from the
+ * world's model into the context's private copy (none for ctx0). */
+void cas_ctx_sync_model(cas_ctx *c);
 
 /* A further context over the same world (one per extra thread). */
 int cas_ctx_init(cas_ctx *c, const cas_world *w);

@@ -62,7 +62,11 @@ int cas_ctrl_cfg_init(cas_ctrl_cfg *c, const mjModel *m, double dt, char *why,
         (leg->foot_body = find(m, mjOBJ_BODY, sides[l], "foot", why, n)) < 0)
       return MCP_ERR_CONFIG;
   }
-  if ((c->pelvis_body = find(m, mjOBJ_BODY, "", "pelvis", why, n)) < 0)
+  /* the pelvis: by name, else (a model from elsewhere) the free joint's body */
+  c->pelvis_body = mj_name2id(m, mjOBJ_BODY, "pelvis");
+  if (c->pelvis_body < 0 && m->njnt > 0 && m->jnt_type[0] == mjJNT_FREE)
+    c->pelvis_body = m->jnt_bodyid[0];
+  if (c->pelvis_body < 0 && (find(m, mjOBJ_BODY, "", "pelvis", why, n), 1))
     return MCP_ERR_CONFIG;
   c->nv = m->nv;
   c->mass = mj_getTotalmass(m);

@@ -8,6 +8,7 @@
 
 #include "cassie/control.h"
 #include "cassie/course.h"
+#include "cassie/foreign.h"
 #include "cassie/guard.h"
 #include "cassie/step.h"
 #include "mcplan/cassie.h"
@@ -80,6 +81,152 @@ int cas_world_init_boxes(cas_world *w, const char *model_path,
   return init(w, model_path, CAS_TERRAIN_FIELD, 0, boxes, n_boxes, why, n);
 }
 
+/* Init, stage by stage. Each returns MCP_OK or an MCP_ERR_* code with a
+ * reason in `why`. */
+
+/* The parts the domain names: the floor, the box pool, the soles, the
+ * pelvis and the start. In our model by name; in a foreign one (see
+ * cassie/foreign.h) what the loader added by name, the soles as the foot
+ * bodies' colliding geoms, the pelvis as the free joint's body. */
+static int find_parts(cas_world *w, char *why, size_t n) {
+  const mjModel *m = w->m;
+  if (m->njnt < 1 || m->jnt_type[0] != mjJNT_FREE || m->jnt_qposadr[0] != 0) {
+    fail(why, n, MCP_ERR_CONFIG, "cassie model: the pelvis's free joint must come first");
+    return MCP_ERR_CONFIG;
+  }
+  w->floor_geom = mj_name2id(m, mjOBJ_GEOM, "floor");
+  w->barrier_geom0 = mj_name2id(m, mjOBJ_GEOM, "barrier0");
+  w->foot_geom[0] = mj_name2id(m, mjOBJ_GEOM, "left-sole");
+  w->foot_geom[1] = mj_name2id(m, mjOBJ_GEOM, "right-sole");
+  w->pelvis_body = mj_name2id(m, mjOBJ_BODY, "pelvis");
+  w->home_key = mj_name2id(m, mjOBJ_KEY, "home");
+  if (w->foreign) {
+    for (int g = 0; w->floor_geom < 0 && g < m->ngeom; g++)
+      if (m->geom_bodyid[g] == 0 && m->geom_type[g] == mjGEOM_PLANE) w->floor_geom = g;
+    static const char *const feet[2] = {"left-foot", "right-foot"};
+    for (int l = 0; l < 2; l++) {
+      int b = mj_name2id(m, mjOBJ_BODY, feet[l]);
+      for (int g = 0; w->foot_geom[l] < 0 && b >= 0 && g < m->ngeom; g++)
+        if (m->geom_bodyid[g] == b && (m->geom_contype[g] || m->geom_conaffinity[g]))
+          w->foot_geom[l] = g;
+    }
+    if (w->pelvis_body < 0) w->pelvis_body = m->jnt_bodyid[0];
+  }
+  if (w->floor_geom < 0 || w->barrier_geom0 < 0 || w->foot_geom[0] < 0 ||
+      w->foot_geom[1] < 0 || w->pelvis_body < 0 || (!w->foreign && w->home_key < 0)) {
+    fail(why, n, MCP_ERR_CONFIG, "cassie model lacks floor, barrier0, soles, pelvis or home key");
+    return MCP_ERR_CONFIG;
+  }
+  /* The pool is consecutive geoms barrier0..barrierK. */
+  w->n_pool = 0;
+  for (int i = 0; i < CAS_MAX_BARRIERS; i++) {
+    char name[32];
+    snprintf(name, sizeof name, "barrier%d", i);
+    if (mj_name2id(m, mjOBJ_GEOM, name) != w->barrier_geom0 + i) break;
+    w->n_pool++;
+  }
+  w->pool_contype = m->geom_contype[w->barrier_geom0];
+  w->pool_conaffinity = m->geom_conaffinity[w->barrier_geom0];
+  return MCP_OK;
+}
+
+/* The boxes: a list from outside as it is, or a layout from the seed. */
+static int lay_out(cas_world *w, int terrain_kind, uint64_t seed,
+                   const cas_barrier *boxes, int n_boxes, char *why, size_t n) {
+  int pool = w->n_pool;
+  if (boxes) {
+    /* A list from outside (a terrain file or message): as it is. */
+    if (n_boxes > pool) {
+      if (why && n)
+        snprintf(why, n, "cassie: %d boxes, but the model reserves %d box geoms",
+                 n_boxes, pool);
+      return MCP_ERR_CONFIG;
+    }
+    memcpy(w->barrier, boxes, sizeof *boxes * (size_t)n_boxes);
+    w->n_barriers = n_boxes;
+  } else {
+    w->n_barriers = terrain_kind == CAS_TERRAIN_COURSE  ? cas_course_layout(seed, w->barrier, pool)
+                    : terrain_kind == CAS_TERRAIN_FIELD ? cas_field_layout(seed, w->barrier, pool)
+                                                        : 0;
+  }
+  if (!boxes && terrain_kind == CAS_TERRAIN_FIELD && w->n_barriers == 0)
+    return fail(why, n, MCP_ERR_CONFIG,
+                "cassie field: the model has too few box geoms, or no passable layout");
+  return MCP_OK;
+}
+
+/* The model's time constants (for cas_world_set_rates' floor) and joint
+ * damping. Joint damping makes MuJoCo's Euler step factorize M + h D a
+ * second time each step; on our model cas_advance applies it instead (see
+ * damp()). A foreign model keeps MuJoCo's own (the world simulates it as
+ * written; its 0.5 ms step needs no help). */
+static int keep_parameters(cas_world *w, char *why, size_t n) {
+  mjModel *m = w->m;
+  w->solref0 = malloc(sizeof(double) * (size_t)(m->ngeom + m->neq + m->npair));
+  w->damping = calloc((size_t)m->nv, sizeof(double));
+  if (!w->solref0 || !w->damping) return fail(why, n, MCP_ERR_SIZE, "out of memory");
+  for (int i = 0; i < m->ngeom; i++) w->solref0[i] = m->geom_solref[mjNREF * i];
+  for (int i = 0; i < m->neq; i++) w->solref0[m->ngeom + i] = m->eq_solref[mjNREF * i];
+  for (int i = 0; i < m->npair; i++)
+    w->solref0[m->ngeom + m->neq + i] = m->pair_solref[mjNREF * i];
+  if (!w->foreign) {
+    memcpy(w->damping, m->dof_damping, sizeof(double) * (size_t)m->nv);
+    memset(m->dof_damping, 0, sizeof(double) * (size_t)m->nv);
+  }
+  return MCP_OK;
+}
+
+/* The lowest point of the soles above the floor in d's pose (kinematics
+ * done): capsule ends less the radius. */
+static double sole_clearance(const cas_world *w, const mjData *d) {
+  const mjModel *m = w->m;
+  double low = INFINITY;
+  for (int l = 0; l < 2; l++) {
+    int g = w->foot_geom[l];
+    const double *p = d->geom_xpos + 3 * g, *R = d->geom_xmat + 9 * g;
+    double half = m->geom_type[g] == mjGEOM_CAPSULE ? m->geom_size[3 * g + 1] : 0;
+    double r = m->geom_type[g] == mjGEOM_CAPSULE || m->geom_type[g] == mjGEOM_SPHERE
+                   ? m->geom_size[3 * g] : m->geom_rbound[g];
+    for (int e = -1; e <= 1; e += 2) {
+      double z = p[2] + e * half * R[8] - r;
+      if (z < low) low = z;
+    }
+  }
+  return low - m->geom_pos[3 * w->floor_geom + 2];
+}
+
+/* A standing start for a model without the key "home": models/cassie.xml's
+ * standing pose mapped by joint names, lowered or raised so that the soles
+ * touch the floor. */
+static int compute_start(cas_world *w, char *why, size_t n) {
+  const mjModel *m = w->m;
+  w->start_qpos = malloc(sizeof(double) * CAS_NQ);
+  mjData *d = mj_makeData(m);
+  if (!w->start_qpos || !d) {
+    if (d) mj_deleteData(d);
+    return fail(why, n, MCP_ERR_SIZE, "out of memory");
+  }
+  for (int k = 0; k < CAS_NQ; k++) w->start_qpos[w->port_q[k]] = cas_portable_home[k];
+  memcpy(d->qpos, w->start_qpos, sizeof(double) * CAS_NQ);
+  mj_kinematics(m, d);
+  w->start_qpos[2] -= sole_clearance(w, d);
+  mj_deleteData(d);
+  return MCP_OK;
+}
+
+/* What a foreign model was given, on stderr once and in w->note. */
+static void say_adapted(cas_world *w, const char *model_path) {
+  char extra[160];
+  snprintf(extra, sizeof extra, "; %s", w->home_key >= 0
+               ? "start: its key 'home'"
+               : "start: computed (mcplan's standing pose by joint names, soles on the floor)");
+  size_t used = strlen(w->note);
+  if (used + 1 < sizeof w->note)
+    snprintf(w->note + used, sizeof w->note - used, "%s%s", used ? "" : "nothing added", extra);
+  fprintf(stderr, "cassie: %s is not mcplan's model: MuJoCo's own collision and joint "
+                  "damping; added %s\n", model_path, w->note);
+}
+
 static int init(cas_world *w, const char *model_path, int terrain_kind,
                 uint64_t seed, const cas_barrier *boxes, int n_boxes, char *why,
                 size_t n) {
@@ -89,12 +236,10 @@ static int init(cas_world *w, const char *model_path, int terrain_kind,
   if (terrain_kind != CAS_TERRAIN_FLAT && terrain_kind != CAS_TERRAIN_COURSE &&
       terrain_kind != CAS_TERRAIN_FIELD)
     return fail(why, n, MCP_ERR_CONFIG, "cassie terrain must be flat, course or field");
-  char err[512] = "";
-  w->m = mj_loadXML(model_path, NULL, err, sizeof err);
-  if (!w->m) {
-    if (why && n) snprintf(why, n, "cannot load %s: %s", model_path, err);
-    return MCP_ERR_CONFIG;
-  }
+  char dummy[8];
+  if (!why) { why = dummy; n = sizeof dummy; }
+  w->m = cas_model_load(model_path, &w->foreign, w->note, sizeof w->note, why, n);
+  if (!w->m) return MCP_ERR_CONFIG;
   mjModel *m = w->m;
   int rc = MCP_ERR_CONFIG;
   if (m->nq != CAS_NQ || m->nv != CAS_NV || m->nu != CAS_NU || m->na != 0) {
@@ -103,46 +248,11 @@ static int init(cas_world *w, const char *model_path, int terrain_kind,
   }
   w->terrain = terrain_kind;
   w->seed = seed;
-  w->floor_geom = mj_name2id(m, mjOBJ_GEOM, "floor");
-  w->barrier_geom0 = mj_name2id(m, mjOBJ_GEOM, "barrier0");
-  w->foot_geom[0] = mj_name2id(m, mjOBJ_GEOM, "left-sole");
-  w->foot_geom[1] = mj_name2id(m, mjOBJ_GEOM, "right-sole");
-  w->pelvis_body = mj_name2id(m, mjOBJ_BODY, "pelvis");
-  if (w->floor_geom < 0 || w->barrier_geom0 < 0 || w->foot_geom[0] < 0 ||
-      w->foot_geom[1] < 0 || w->pelvis_body < 0 ||
-      mj_name2id(m, mjOBJ_KEY, "home") < 0) {
-    fail(why, n, rc, "cassie model lacks floor, barrier0, soles, pelvis or home key");
-    goto bad;
-  }
-  /* The pool is consecutive geoms barrier0..barrierK. */
-  int pool = 0;
-  for (int i = 0; i < CAS_MAX_BARRIERS; i++) {
-    char name[32];
-    snprintf(name, sizeof name, "barrier%d", i);
-    if (mj_name2id(m, mjOBJ_GEOM, name) != w->barrier_geom0 + i) break;
-    pool++;
-  }
-  if (boxes) {
-    /* A list from outside (a terrain file or message): as it is. */
-    if (n_boxes > pool) {
-      if (why && n)
-        snprintf(why, n, "cassie: %d boxes, but the model reserves %d box geoms",
-                 n_boxes, pool);
-      goto bad;
-    }
-    memcpy(w->barrier, boxes, sizeof *boxes * (size_t)n_boxes);
-    w->n_barriers = n_boxes;
-  } else {
-    w->n_barriers = terrain_kind == CAS_TERRAIN_COURSE  ? cas_course_layout(seed, w->barrier, pool)
-                    : terrain_kind == CAS_TERRAIN_FIELD ? cas_field_layout(seed, w->barrier, pool)
-                                                        : 0;
-  }
-  if (!boxes && terrain_kind == CAS_TERRAIN_FIELD && w->n_barriers == 0) {
-    fail(why, n, rc, "cassie field: the model has too few box geoms, or no passable layout");
-    goto bad;
-  }
+  if ((rc = find_parts(w, why, n)) != MCP_OK) goto bad;
+  if ((rc = cas_portable_map(w, why, n)) != MCP_OK) goto bad;
+  if ((rc = lay_out(w, terrain_kind, seed, boxes, n_boxes, why, n)) != MCP_OK) goto bad;
   if ((rc = cas_step_init(w, why, n)) != MCP_OK) goto bad;
-  cas_course_place(m, w->barrier_geom0, pool, w->barrier, w->n_barriers);
+  cas_course_place(m, w->barrier_geom0, w->n_pool, w->barrier, w->n_barriers);
 
   w->ctrl_every = 1;
   w->ctrl_dt = m->opt.timestep * w->ctrl_every;
@@ -154,34 +264,19 @@ static int init(cas_world *w, const char *model_path, int terrain_kind,
     goto bad;
   }
   w->ctrl_cfg = cfg;
-  w->solref0 = malloc(sizeof(double) * (size_t)(m->ngeom + m->neq + m->npair));
-  if (!w->solref0) {
-    rc = fail(why, n, MCP_ERR_SIZE, "out of memory");
-    goto bad;
-  }
-  for (int i = 0; i < m->ngeom; i++) w->solref0[i] = m->geom_solref[mjNREF * i];
-  for (int i = 0; i < m->neq; i++) w->solref0[m->ngeom + i] = m->eq_solref[mjNREF * i];
-  for (int i = 0; i < m->npair; i++)
-    w->solref0[m->ngeom + m->neq + i] = m->pair_solref[mjNREF * i];
-  /* Joint damping makes MuJoCo's Euler step factorize M + h D a second
-   * time each step; cas_advance applies it instead (see damp()). */
-  w->damping = malloc(sizeof(double) * (size_t)m->nv);
-  if (!w->damping) {
-    rc = fail(why, n, MCP_ERR_SIZE, "out of memory");
-    goto bad;
-  }
-  memcpy(w->damping, m->dof_damping, sizeof(double) * (size_t)m->nv);
-  memset(m->dof_damping, 0, sizeof(double) * (size_t)m->nv);
+  if ((rc = keep_parameters(w, why, n)) != MCP_OK) goto bad;
   if ((rc = cas_ctrl_cfg_init(cfg, m, w->ctrl_dt, why, n)) != MCP_OK) goto bad;
   /* the model's own step gets the same time-constant floor as any other */
   if ((rc = cas_world_set_rates(w, m->opt.timestep, 1)) != MCP_OK) {
     fail(why, n, rc, "cassie model timestep outside 0.1-4 ms");
     goto bad;
   }
+  if (w->home_key < 0 && (rc = compute_start(w, why, n)) != MCP_OK) goto bad;
   if ((rc = cas_ctx_init(&w->ctx0, w)) != MCP_OK) {
     fail(why, n, rc, "out of memory");
     goto bad;
   }
+  if (w->foreign) say_adapted(w, model_path);
   return MCP_OK;
 bad:
   cas_world_free(w);
@@ -212,6 +307,7 @@ void cas_world_free(cas_world *w) {
   free(w->ctrl_cfg);
   free(w->solref0);
   free(w->damping);
+  free(w->start_qpos);
   if (w->m) mj_deleteModel(w->m);
   memset(w, 0, sizeof *w);
 }
@@ -395,7 +491,12 @@ void cas_state_start(cas_world *w, void *state) {
   memset(s, 0, sizeof *s);
   const mjModel *m = w->m;
   mjData *d = w->ctx0.d;
-  mj_resetDataKeyframe(m, d, mj_name2id(m, mjOBJ_KEY, "home"));
+  if (w->home_key >= 0) {
+    mj_resetDataKeyframe(m, d, w->home_key);
+  } else {
+    mj_resetData(m, d);
+    memcpy(d->qpos, w->start_qpos, sizeof(double) * CAS_NQ);
+  }
   mj_forward(m, d);
   cas_ctrl_reset(w->ctrl_cfg, &s->cs, d);
   save(&w->ctx0, s);

@@ -28,6 +28,63 @@ static const char *const mem_names[CAS_PORT_MEM_FULL] = {
     "ctrl2",      "ctrl3",      "ctrl4",      "ctrl5",      "ctrl6",
     "ctrl7",      "ctrl8",      "ctrl9"};
 
+/* The portable order is models/cassie.xml's: its joints (the pelvis's
+ * free joint first, then each leg, left first) and motors, by name. */
+static const char *const leg_joints[] = {
+    "hip-roll", "hip-yaw", "hip-pitch", "achilles-rod", "knee", "shin",
+    "tarsus", "heel-spring", "foot-crank", "plantar-rod", "foot"};
+enum { LEG_JOINTS = sizeof leg_joints / sizeof *leg_joints };
+static const char *const leg_motors[] = {"hip-roll", "hip-yaw", "hip-pitch", "knee", "foot"};
+
+/* models/cassie.xml's key "home" (the manufacturer's standing pose). */
+const double cas_portable_home[CAS_NQ] = {
+    0, 0, 1.0059301, 1, 0, 0, 0,
+    0.00449956, 0, 0.497301, 0.97861, -0.0164104, 0.0177766, -0.204298, -1.1997, 0, 1.42671,
+    -2.25907e-06, -1.52439, 1.50645, -1.59681,
+    -0.00449956, 0, 0.497301, 0.97874, 0.0038687, -0.0151572, -0.204509, -1.1997, 0, 1.42671,
+    0, -1.52439, 1.50645, -1.59681};
+
+int cas_portable_map(cas_world *w, char *why, size_t n) {
+  const mjModel *m = w->m;
+  int kq = 0, kv = 0, ku = 0;
+  /* the free joint: cas_world_init checked it is joint 0 at address 0 */
+  for (int i = 0; i < 7; i++) w->port_q[kq++] = i;
+  for (int i = 0; i < 6; i++) w->port_v[kv++] = i;
+  static const char *const sides[2] = {"left-", "right-"};
+  for (int l = 0; l < 2; l++) {
+    for (int j = 0; j < LEG_JOINTS; j++) {
+      char name[64];
+      snprintf(name, sizeof name, "%s%s", sides[l], leg_joints[j]);
+      int id = mj_name2id(m, mjOBJ_JOINT, name);
+      int type = !strcmp(leg_joints[j], "achilles-rod") ? mjJNT_BALL : mjJNT_HINGE;
+      if (id < 0 || m->jnt_type[id] != type) {
+        snprintf(why, n, "cassie model: no %s joint '%s' (the portable state's order "
+                 "is models/cassie.xml's, by joint names)",
+                 type == mjJNT_BALL ? "ball" : "hinge", name);
+        return MCP_ERR_CONFIG;
+      }
+      int nq = type == mjJNT_BALL ? 4 : 1, nv = type == mjJNT_BALL ? 3 : 1;
+      for (int i = 0; i < nq; i++) w->port_q[kq++] = m->jnt_qposadr[id] + i;
+      for (int i = 0; i < nv; i++) w->port_v[kv++] = m->jnt_dofadr[id] + i;
+    }
+    for (int a = 0; a < CAS_M_N; a++) {
+      char name[64];
+      snprintf(name, sizeof name, "%s%s", sides[l], leg_motors[a]);
+      int id = mj_name2id(m, mjOBJ_ACTUATOR, name);
+      if (id < 0) {
+        snprintf(why, n, "cassie model: no actuator '%s'", name);
+        return MCP_ERR_CONFIG;
+      }
+      w->port_u[ku++] = id;
+    }
+  }
+  w->port_identity = 1;
+  for (int k = 0; k < CAS_NQ; k++) w->port_identity &= w->port_q[k] == k;
+  for (int k = 0; k < CAS_NV; k++) w->port_identity &= w->port_v[k] == k;
+  for (int k = 0; k < CAS_NU; k++) w->port_identity &= w->port_u[k] == k;
+  return MCP_OK;
+}
+
 const char *cas_portable_mem_name(int k) {
   return k >= 0 && k < CAS_PORT_MEM_FULL ? mem_names[k] : NULL;
 }
@@ -77,8 +134,9 @@ int cas_portable_export(const cas_ctx *c, const void *state, mcp_portable *p) {
   p->t = s->time;
   p->nq = CAS_NQ;
   p->nv = CAS_NV;
-  memcpy(p->q, s->qpos, sizeof s->qpos);
-  memcpy(p->v, s->qvel, sizeof s->qvel);
+  const cas_world *w = c->w;
+  for (int k = 0; k < CAS_NQ; k++) p->q[k] = s->qpos[w->port_q[k]];
+  for (int k = 0; k < CAS_NV; k++) p->v[k] = s->qvel[w->port_v[k]];
   const cas_ctrl_state *cs = &s->cs;
   const double mem[CAS_PORT_MEM_MIN] = {
       cs->t_step,      cs->period,      cs->cmd[0],      cs->cmd[1],
@@ -86,7 +144,7 @@ int cas_portable_export(const cas_ctx *c, const void *state, mcp_portable *p) {
       cs->swing0[0],   cs->swing0[1],   cs->swing0[2],   (double)cs->stance,
       (double)s->tick};
   memcpy(p->mem, mem, sizeof mem);
-  memcpy(p->mem + CAS_PORT_MEM_MIN, s->ctrl, sizeof s->ctrl);
+  for (int k = 0; k < CAS_NU; k++) p->mem[CAS_PORT_MEM_MIN + k] = s->ctrl[w->port_u[k]];
   p->nmem = CAS_PORT_MEM_FULL;
   memcpy(p->push, s->push, sizeof s->push);
   p->push_left = s->push_left;
@@ -146,8 +204,12 @@ int cas_portable_import(cas_ctx *c, const mcp_portable *p, void *state) {
       !all_finite(p->v, CAS_NV) || !all_finite(p->mem, p->nmem) ||
       !all_finite(p->push, 3) || !isfinite(p->push_left) || p->push_left < 0)
     return MCP_ERR_STATE;
+  /* into this model's order (the same for models/cassie.xml) */
+  const cas_world *w = c->w;
+  double qm[CAS_NQ];
+  for (int k = 0; k < CAS_NQ; k++) qm[w->port_q[k]] = p->q[k];
   for (int j = 0; j < m->njnt; j++) {
-    const double *q = p->q + m->jnt_qposadr[j];
+    const double *q = qm + m->jnt_qposadr[j];
     switch (m->jnt_type[j]) {
       case mjJNT_FREE:
         /* on the map (the terrain's 10 km) and near the floor */
@@ -171,7 +233,6 @@ int cas_portable_import(cas_ctx *c, const mcp_portable *p, void *state) {
   for (int k = 0; k < 3; k++)
     if (fabs(p->push[k]) > CAS_PORT_MAX_PUSH) return MCP_ERR_STATE;
   const double *mem = p->mem;
-  const cas_world *w = c->w;
   /* stance and tick are small integers carried as doubles */
   if ((mem[11] != 0 && mem[11] != 1) || mem[12] != floor(mem[12]) ||
       mem[12] < 0 || mem[12] >= w->ctrl_every || !(mem[1] > 0) || mem[0] < 0)
@@ -180,8 +241,8 @@ int cas_portable_import(cas_ctx *c, const mcp_portable *p, void *state) {
   cas_state n;
   memset(&n, 0, sizeof n);
   n.time = p->t;
-  memcpy(n.qpos, p->q, sizeof n.qpos);
-  memcpy(n.qvel, p->v, sizeof n.qvel);
+  memcpy(n.qpos, qm, sizeof n.qpos);
+  for (int k = 0; k < CAS_NV; k++) n.qvel[w->port_v[k]] = p->v[k];
   cas_ctrl_state *cs = &n.cs;
   cs->t_step = mem[0];
   cs->period = mem[1];
@@ -194,7 +255,8 @@ int cas_portable_import(cas_ctx *c, const mcp_portable *p, void *state) {
   n.tick = (int)mem[12];
   /* Held motor commands: left out, zero; the controller writes them before
    * the next step whenever tick is 0 (always at the default rates). */
-  if (p->nmem == CAS_PORT_MEM_FULL) memcpy(n.ctrl, mem + CAS_PORT_MEM_MIN, sizeof n.ctrl);
+  if (p->nmem == CAS_PORT_MEM_FULL)
+    for (int k = 0; k < CAS_NU; k++) n.ctrl[w->port_u[k]] = mem[CAS_PORT_MEM_MIN + k];
   memcpy(n.push, p->push, sizeof n.push);
   n.push_left = p->push_left;
   n.terminal = p->fallen ? 1 : 0;

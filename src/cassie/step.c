@@ -27,6 +27,18 @@ static double reach_of(const mjModel *m, int g, int pelvis) {
 
 int cas_step_init(cas_world *w, char *why, size_t n) {
   mjModel *m = w->m;
+  if (w->foreign) {
+    /* MuJoCo's own collision (all pairs by contype / conaffinity): the
+     * floor and boxes the loader added collide with the robot's geoms */
+    if (m->opt.collision == mjCOL_PAIR) {
+      snprintf(why, n, "a cassie model of our own kind needs its pair table; a foreign "
+                       "one must not use collision=\"predefined\"");
+      return MCP_ERR_CONFIG;
+    }
+    w->n_fixed_pairs = 0;
+    w->npair_full = m->npair;
+    return MCP_OK;
+  }
   if (m->opt.collision != mjCOL_PAIR) {
     snprintf(why, n, "cassie model must use collision=\"predefined\" (explicit pairs)");
     return MCP_ERR_CONFIG;
@@ -152,6 +164,10 @@ void cas_pose_boxes(const cas_ctx *c) {
 void cas_fwd_position(cas_ctx *c) {
   mjModel *m = c->m;
   mjData *d = c->d;
+  if (c->w->foreign) {
+    mj_fwdPosition(m, d);
+    return;
+  }
   if (c->w->box_tail) {
     /* the static boxes keep the poses cas_pose_boxes gave them */
     int ng = m->ngeom;
@@ -179,6 +195,10 @@ void cas_fwd_position(cas_ctx *c) {
 void cas_step1(cas_ctx *c) {
   const mjModel *m = c->m;
   mjData *d = c->d;
+  if (c->w->foreign) {
+    mj_step1(m, d);
+    return;
+  }
   mj_checkPos(m, d);
   mj_checkVel(m, d);
   cas_fwd_position(c);

@@ -4,6 +4,7 @@
 
 #include "mcplan/cassie.h"
 #include "mcplan/portable.h"
+#include "mcplan/rng.h"
 #include "mcplan/terrain_file.h"
 #include "runtime/model_path.h"
 #include "runtime/world_impl.h"
@@ -115,6 +116,29 @@ static int threads(mcp_world *w, int n) {
   return MCP_OK;
 }
 
+/* Model error: the world's model, then any planner-thread copies. */
+static int perturb(void *impl, double f, struct mcp_rng *rng, char *why, size_t n) {
+  cas_backend *b = impl;
+  int rc = cas_world_perturb(&b->w, f, rng, why, n);
+  for (int i = 0; rc == MCP_OK && i < b->n_extra; i++) cas_ctx_sync_model(&b->extra[i]);
+  return rc;
+}
+
+/* A new map in place: the boxes into the reserved box geoms, nothing
+ * allocated (the floor stays the floor: platforms must be at z = 0). */
+static int set_terrain(void *impl, const mtf_terrain *t, char *why, size_t n) {
+  cas_backend *b = impl;
+  if (check_data(t, why, n)) return MCP_ERR_ARG;
+  cas_barrier boxes[MTF_MAX_BOXES];
+  for (int i = 0; i < t->n_boxes; i++) {
+    const mtf_box *x = &t->box[i];
+    boxes[i] = (cas_barrier){x->x, x->y, x->hx, x->hy, x->hz, x->yaw};
+  }
+  int rc = cas_world_set_boxes(&b->w, boxes, t->n_boxes, why, n);
+  for (int i = 0; rc == MCP_OK && i < b->n_extra; i++) cas_ctx_sync_model(&b->extra[i]);
+  return rc;
+}
+
 static int open_world(mcp_world *w, const mcp_world_cfg *cfg, char *why,
                      size_t n) {
   const char *name = cfg->terrain ? cfg->terrain : "course";
@@ -167,6 +191,8 @@ static int open_world(mcp_world *w, const mcp_world_cfg *cfg, char *why,
   w->ground = ground;
   w->success = success;
   w->svg_terrain = svg_course;
+  w->perturb = perturb;
+  w->set_terrain = set_terrain;
   return 0;
 }
 
