@@ -261,12 +261,37 @@ static void test_jitter(void **st) {
   }
   double rms = sqrt(sum2 / n);
   assert_true(rms > 0.8 * sigma && rms < 1.2 * sigma);
-  /* boxes: centres move, extents do not */
+  /* boxes: centres and headings move (sigma / 0.5 m rad), extents do not */
   assert_int_equal(mtf_load("models/worlds/yard.terrain", &a, why, sizeof why), MCP_OK);
   b = a;
   assert_int_equal(mtf_jitter(&b, sigma, &r), MCP_OK);
   assert_true(b.box[0].x != a.box[0].x && b.box[0].y != a.box[0].y);
-  assert_true(b.box[0].hx == a.box[0].hx && b.box[0].yaw == a.box[0].yaw);
+  assert_true(b.box[0].hx == a.box[0].hx && b.box[0].yaw != a.box[0].yaw);
+  double yaw2 = 0;
+  int ny = 0;
+  for (int rep = 0; rep < 200; rep++) {
+    b = a;
+    assert_int_equal(mtf_jitter(&b, sigma, &r), MCP_OK);
+    for (int i = 0; i < a.n_boxes; i++, ny++)
+      yaw2 += (b.box[i].yaw - a.box[i].yaw) * (b.box[i].yaw - a.box[i].yaw);
+  }
+  double yaw_rms = sqrt(yaw2 / ny);
+  assert_true(yaw_rms > 0.8 * sigma / 0.5 && yaw_rms < 1.2 * sigma / 0.5);
+  /* platforms draw first: a box list after them leaves their error as it
+   * was without boxes */
+  assert_int_equal(mtf_load("models/worlds/quarry.terrain", &a, why, sizeof why), MCP_OK);
+  mtf_terrain *c = &b;
+  *c = a;
+  mcp_rng r1, r2;
+  mcp_rng_seed(&r1, 5);
+  mcp_rng_seed(&r2, 5);
+  static mtf_terrain withbox;
+  withbox = a;
+  withbox.n_boxes = 1;
+  withbox.box[0] = (mtf_box){1, 0, 0, 0.2, 0.2, 0.2};
+  assert_int_equal(mtf_jitter(c, sigma, &r1), MCP_OK);
+  assert_int_equal(mtf_jitter(&withbox, sigma, &r2), MCP_OK);
+  assert_memory_equal(c->platform, withbox.platform, sizeof c->platform);
   /* a huge error still gives a valid list */
   assert_int_equal(mtf_load("models/worlds/quarry.terrain", &a, why, sizeof why), MCP_OK);
   assert_int_equal(mtf_jitter(&a, 0.5, &r), MCP_OK);

@@ -74,8 +74,9 @@ int mtf_save(const char *path, const mtf_terrain *t, const char *comment,
              char *why, size_t n);
 
 /* Perception error: add N(0, sigma) (m) to every platform edge and height
- * and every box centre (x, y), as a robot measuring its surroundings would
- * report them. Edges two platforms share stay shared, edges never cross
+ * and every box centre (x, y), and N(0, sigma / 0.5 m) (rad) to every
+ * box's yaw (its corners half a metre out move by about sigma), as a robot
+ * measuring its surroundings would report them. Edges two platforms share stay shared, edges never cross
  * (a gap measured shut becomes a step; a platform keeps at least 1 cm),
  * so the result passes mtf_check. Draws from `rng` in list order.
  * MCP_OK, or MCP_ERR_ARG (sigma negative or not finite). */

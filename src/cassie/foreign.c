@@ -203,6 +203,12 @@ mjModel *cas_model_load(const char *path, int *foreign, char *note, size_t nn,
     return NULL;
   }
   if (cas_model_is_native(m0)) return m0;
+  if (m0->nq != CAS_PORT_NQ || m0->nv != CAS_PORT_NV || m0->nu != CAS_PORT_NU) {
+    snprintf(why, n, "%s: cassie model sizes differ from models/cassie.xml (nq %d, nv %d, "
+             "nu %d; a Cassie has 35, 32, 10)", path, m0->nq, m0->nv, m0->nu);
+    mj_deleteModel(m0);
+    return NULL;
+  }
   *foreign = 1;
   int contype, conaff;
   robot_bits(m0, &contype, &conaff);

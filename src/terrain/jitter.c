@@ -8,6 +8,8 @@
 
 /* Narrowest platform a jittered list keeps, m. */
 #define MIN_WIDTH 0.01
+/* The lever arm of a box's heading error, m (see below). */
+#define BOX_YAW_ARM 0.5
 
 int mtf_jitter(mtf_terrain *t, double sigma, mcp_rng *rng) {
   if (!t || !rng || !isfinite(sigma) || sigma < 0) return MCP_ERR_ARG;
@@ -33,10 +35,15 @@ int mtf_jitter(mtf_terrain *t, double sigma, mcp_rng *rng) {
     p->z += ez;
     prev_x1 = x1;
   }
+  /* Boxes after every platform (a list of platforms alone jitters as it
+   * always did): the centre, then the heading, in that order a box. The
+   * heading error is sigma / BOX_YAW_ARM rad: the corners of a box about
+   * a metre across move by about sigma, as its centre does. */
   for (int i = 0; i < t->n_boxes; i++) {
     mtf_box *b = &t->box[i];
     b->x += sigma * mcp_rng_normal(rng);
     b->y += sigma * mcp_rng_normal(rng);
+    b->yaw += sigma / BOX_YAW_ARM * mcp_rng_normal(rng);
   }
   return MCP_OK;
 }
