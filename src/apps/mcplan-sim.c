@@ -45,6 +45,9 @@ static void usage(FILE *f) {
           "  --terrain-error SIGMA     with --robot: N(0, SIGMA) m of error on each\n"
           "                            published platform edge and height and box\n"
           "                            centre (the world walks on the true terrain)\n"
+          "  --world-model FILE        cassie: the world simulates this MJCF (e.g.\n"
+          "                            models/menagerie/cassie.xml; needs --robot), the\n"
+          "                            planner its own --model\n"
           "  --verbose                 a line per cycle on stderr\n"
           "%s%s"
           "The planner flags (--planner, --horizon, ...) only name the run in\n"
@@ -59,6 +62,8 @@ static void print_counts(FILE *f, const char *what, const int *r) {
   fputc('\n', f);
 }
 
+static const char *world_model; /* --world-model */
+
 /* The world node's own flags (mlcm_cli_flag_fn). */
 static int node_flag(void *user, int argc, char **argv, int *i, char *err,
                      size_t n) {
@@ -72,6 +77,14 @@ static int node_flag(void *user, int argc, char **argv, int *i, char *err,
       snprintf(err, n, "--terrain-error needs metres in [0, 1]");
       return -1;
     }
+  }
+  else if (!strcmp(f, "--world-model")) {
+    /* cassie: the world simulates this MJCF (main applies it over --model) */
+    if (*i + 1 >= argc) {
+      snprintf(err, n, "--world-model needs an MJCF file");
+      return -1;
+    }
+    world_model = argv[++*i];
   }
   else if (!strcmp(f, "--verbose")) cfg->verbose = 1;
   else if (!strcmp(f, "--lockstep-timeout")) slot = &cfg->lockstep_timeout;
@@ -103,6 +116,20 @@ int main(int argc, char **argv) {
   if (cfg.opts.help) {
     usage(stdout);
     return 0;
+  }
+  if (world_model) {
+    if (!cfg.opts.world.domain || strcmp(cfg.opts.world.domain, "cassie")) {
+      fprintf(stderr, "mcplan-sim: --world-model: only --domain cassie has an MJCF\n");
+      return 2;
+    }
+    if (!cfg.robot) {
+      /* a snapshot is this model's memory layout; the portable state is
+       * by joint names (docs/cassie-world-model.md) */
+      fprintf(stderr, "mcplan-sim: --world-model needs --robot (a planner on another "
+              "model reads the portable state)\n");
+      return 2;
+    }
+    cfg.opts.world.model = world_model;
   }
   if (cfg.opts.trace_plan) {
     fprintf(stderr, "mcplan-sim: --trace-plan: the world does not plan; "
