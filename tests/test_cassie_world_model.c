@@ -311,6 +311,16 @@ static void test_portable_both_ways(void **st) {
   d2.observe(d2.ctx, c, &o2);
   for (int l = 0; l < 2; l++)
     for (int i = 0; i < 3; i++) assert_true(fabs(o1.foot[l][i] - o2.foot[l][i]) < 1e-9);
+  /* every portable coordinate has the same name in all three */
+  for (int vel = 0; vel < 2; vel++)
+    for (int k = 0; k < (vel ? CAS_PORT_NV : CAS_PORT_NQ); k++) {
+      char n1[64], n2[64], n3[64];
+      assert_int_equal(cas_portable_coord_name(&ours, k, vel, n1, sizeof n1), MCP_OK);
+      assert_int_equal(cas_portable_coord_name(&theirs, k, vel, n2, sizeof n2), MCP_OK);
+      assert_int_equal(cas_portable_coord_name(&swapped, k, vel, n3, sizeof n3), MCP_OK);
+      assert_string_equal(n1, n2);
+      assert_string_equal(n1, n3);
+    }
   mcp_features h = {0};
   assert_int_equal(cas_advance(&swapped.ctx0, c, CAS_WALK, 0.6, &h), MCP_OK);
   assert_false(h.terminal);

@@ -106,9 +106,13 @@ int cas_portable_coord_name(const cas_world *w, int k, int vel, char *buf,
   if (!w || !w->m || !buf || n == 0) return MCP_ERR_ARG;
   const mjModel *m = w->m;
   if (k < 0 || k >= (vel ? m->nv : m->nq)) return MCP_ERR_ARG;
-  int within = 0, j = joint_of(m, k, vel, &within);
+  /* portable entry k is the model's entry port_q[k] (port_v[k]) */
+  int adr = vel ? w->port_v[k] : w->port_q[k];
+  int within = 0, j = joint_of(m, adr, vel, &within);
   if (j < 0) return MCP_ERR_ARG;
   const char *name = mj_id2name(m, mjOBJ_JOINT, j);
+  /* models/cassie.xml names the free joint; a model from elsewhere may not */
+  if (!name && m->jnt_type[j] == mjJNT_FREE) name = "root";
   static const char *const freepos[7] = {"x", "y", "z", "qw", "qx", "qy", "qz"};
   static const char *const freevel[6] = {"vx", "vy", "vz", "wx", "wy", "wz"};
   static const char *const ballpos[4] = {"qw", "qx", "qy", "qz"};
