@@ -198,22 +198,34 @@ static void com_vel(const cas_ctrl_cfg *c, const mjModel *m, const mjData *d,
   for (int i = 0; i < 3; i++) out[i] = s[i] / c->mass;
 }
 
-void cas_ctrl_update(const cas_ctrl_cfg *c, cas_ctrl_state *s,
-                     const double *params, const mjModel *m, mjData *d,
-                     double *jac) {
-  const cas_gains *g = &c->g;
-  const int nv = c->nv;
-  const double dt = c->dt;
+/* The controller's update, stage by stage. Each stage keeps the
+ * expressions (and their order) of the single function it was cut from,
+ * so the torques are bit-identical. */
 
-  /* Commands follow the action through a first-order filter, so switching
-   * actions every cycle never steps the targets. */
+/* The pelvis in the heading frame (yaw only), read once an update. */
+typedef struct pelvis_view {
+  double yaw, pitch, roll;
+  double cy, sy;        /* cos, sin of the yaw */
+  double vh[2];         /* pelvis velocity, heading frame */
+  double wh[3];         /* angular velocity, heading frame */
+  const double *v;      /* qvel (the free joint's linear velocity first) */
+  const double *com;    /* centre of mass of the robot, world */
+  double z;             /* pelvis height */
+} pelvis_view;
+
+/* Commands follow the action through a first-order filter, so switching
+ * actions every cycle never steps the targets. Then the gait clock with
+ * touch-down: the step ends when the swing foot lands in the last `early`
+ * of the period, or `late` past it at the latest (the foot keeps
+ * descending meanwhile). Returns the phase of the step. */
+static double clock_update(const cas_ctrl_cfg *c, cas_ctrl_state *s,
+                           const double *params, const mjData *d) {
+  const cas_gains *g = &c->g;
+  const double dt = c->dt;
   double alpha = dt / (g->cmd_tau + dt);
   for (int i = 0; i < 3; i++) s->cmd[i] += alpha * (params[i] - s->cmd[i]);
   s->yaw_des = wrap(s->yaw_des + s->cmd[2] * dt);
 
-  /* Gait clock with touch-down: the step ends when the swing foot lands in
-   * the last `early` of the period, or `late` past it at the latest (the
-   * foot keeps descending meanwhile). */
   s->t_step += dt;
   const double *pswing = d->site_xpos + 3 * c->leg[1 - s->stance].site;
   int down = pswing[2] < c->foot_z + 0.004; /* within 4 mm of the floor */
@@ -226,43 +238,64 @@ void cas_ctrl_update(const cas_ctrl_cfg *c, cas_ctrl_state *s,
     memcpy(s->swing0, d->site_xpos + 3 * c->leg[1 - s->stance].site,
            sizeof s->swing0);
   }
-  double phase = s->t_step / s->period;
+  return s->t_step / s->period;
+}
 
-  /* Pelvis state, heading frame (yaw only). */
+static void pelvis_read(const cas_ctrl_cfg *c, const mjData *d, pelvis_view *p) {
   const double *R = d->xmat + 9 * c->pelvis_body;
-  double yaw = atan2(R[3], R[0]);
-  double pitch = asin(clamp(-R[6], -1, 1));
-  double roll = atan2(R[7], R[8]);
+  p->yaw = atan2(R[3], R[0]);
+  p->pitch = asin(clamp(-R[6], -1, 1));
+  p->roll = atan2(R[7], R[8]);
   const double *wl = d->qvel + 3;
   double ww[3];
   for (int r = 0; r < 3; r++)
     ww[r] = R[3 * r] * wl[0] + R[3 * r + 1] * wl[1] + R[3 * r + 2] * wl[2];
-  double cy = cos(yaw), sy = sin(yaw);
+  p->cy = cos(p->yaw);
+  p->sy = sin(p->yaw);
+  const double cy = p->cy, sy = p->sy;
   const double *v = d->qvel;
-  double vh[2] = {cy * v[0] + sy * v[1], -sy * v[0] + cy * v[1]};
-  double wh[3] = {cy * ww[0] + sy * ww[1], -sy * ww[0] + cy * ww[1], ww[2]};
-  const double *com = d->subtree_com + 3 * c->pelvis_body;
-  double z = d->xpos[3 * c->pelvis_body + 2];
+  p->v = v;
+  p->vh[0] = cy * v[0] + sy * v[1];
+  p->vh[1] = -sy * v[0] + cy * v[1];
+  p->wh[0] = cy * ww[0] + sy * ww[1];
+  p->wh[1] = -sy * ww[0] + cy * ww[1];
+  p->wh[2] = ww[2];
+  p->com = d->subtree_com + 3 * c->pelvis_body;
+  p->z = d->xpos[3 * c->pelvis_body + 2];
+}
 
-  /* Stance wrench: vertical force for height, pelvis torque for posture. */
-  double fz = c->mass * c->gravity + g->kp_z * (g->height - z) - g->kd_z * v[2];
+/* Stance wrench: vertical force for height (returned), pelvis torque for
+ * posture (tw, world frame). */
+static double stance_wrench(const cas_ctrl_cfg *c, const cas_ctrl_state *s,
+                            const pelvis_view *p, double tw[3]) {
+  const cas_gains *g = &c->g;
+  double fz = c->mass * c->gravity + g->kp_z * (g->height - p->z) - g->kd_z * p->v[2];
   fz = clamp(fz, 0, 3 * c->mass * c->gravity);
   double th[3] = {
-      -g->kp_roll * roll - g->kd_roll * wh[0],
-      -g->kp_pitch * (pitch - g->pitch_ref) - g->kd_pitch * wh[1],
-      g->kp_yaw * wrap(s->yaw_des - yaw) + g->kd_yaw * (s->cmd[2] - wh[2])};
-  double tw[3] = {cy * th[0] - sy * th[1], sy * th[0] + cy * th[1], th[2]};
+      -g->kp_roll * p->roll - g->kd_roll * p->wh[0],
+      -g->kp_pitch * (p->pitch - g->pitch_ref) - g->kd_pitch * p->wh[1],
+      g->kp_yaw * wrap(s->yaw_des - p->yaw) + g->kd_yaw * (s->cmd[2] - p->wh[2])};
+  tw[0] = p->cy * th[0] - p->sy * th[1];
+  tw[1] = p->sy * th[0] + p->cy * th[1];
+  tw[2] = th[2];
+  return fz;
+}
 
+/* Where the swing foot goes (world x, y). An integral of the velocity
+ * error removes the steady speed offset the placement laws alone leave.
+ * H-LIP: predict the centre of mass at touch-down with the linear
+ * inverted pendulum over the stance foot, then place the foot so the next
+ * step ends on the orbit's velocity (deadbeat, scaled by hlip). */
+static void foot_target(const cas_ctrl_cfg *c, cas_ctrl_state *s, const mjModel *m,
+                        const mjData *d, const pelvis_view *pv, double target[2]) {
+  const cas_gains *g = &c->g;
+  const double dt = c->dt, cy = pv->cy, sy = pv->sy;
+  const double *com = pv->com;
   int sw = 1 - s->stance;
   double T = s->period;
-  /* An integral of the velocity error removes the steady speed offset the
-   * placement laws alone leave. */
   for (int i = 0; i < 2; i++)
-    s->verr_int[i] = clamp(s->verr_int[i] + (vh[i] - s->cmd[i]) * dt, -2, 2);
+    s->verr_int[i] = clamp(s->verr_int[i] + (pv->vh[i] - s->cmd[i]) * dt, -2, 2);
   double px, py, base[2];
-  /* H-LIP: predict the centre of mass at touch-down with the linear
-   * inverted pendulum over the stance foot, then place the foot so the
-   * next step ends on the orbit's velocity (deadbeat, scaled by hlip). */
   double cv[3];
   com_vel(c, m, d, cv);
   const double *st = d->site_xpos + 3 * c->leg[s->stance].site;
@@ -300,16 +333,28 @@ void cas_ctrl_update(const cas_ctrl_cfg *c, cas_ctrl_state *s,
   px = clamp(px, -g->max_step, g->max_step);
   py = c->leg[sw].side > 0 ? clamp(py, g->min_width, g->max_width)
                            : clamp(py, -g->max_width, -g->min_width);
-  double target[2] = {base[0] + cy * px - sy * py, base[1] + sy * px + cy * py};
+  target[0] = base[0] + cy * px - sy * py;
+  target[1] = base[1] + sy * px + cy * py;
+}
 
+static const int hip_joints[3] = {CAS_J_ROLL, CAS_J_YAW, CAS_J_PITCH};
+
+/* Swing legs first: their hip torques react on the pelvis, and the stance
+ * hips take that reaction over on top of the posture torque. Fills each
+ * leg's swing torques, its stance weight and the reaction on the pelvis;
+ * computes the feet's Jacobians into jac. */
+static void swing_torques(const cas_ctrl_cfg *c, const cas_ctrl_state *s,
+                          const mjModel *m, mjData *d, double *jac, double phase,
+                          const double target[2], double tau_sw[2][CAS_M_N],
+                          double w_st[2], double react[3]) {
+  const cas_gains *g = &c->g;
+  const int nv = c->nv;
+  const double *v = d->qvel;
+  int sw = 1 - s->stance;
+  double T = s->period;
   /* Load hand-over at the start of a step: the new stance leg takes the
    * wrench over `blend` of the period while the old one lets go. */
   double wnew = g->blend > 0 ? clamp(phase / g->blend, 0, 1) : 1;
-
-  /* Swing legs first: their hip torques react on the pelvis, and the
-   * stance hips take that reaction over on top of the posture torque. */
-  double tau_sw[2][CAS_M_N] = {{0}}, w_st[2], react[3] = {0, 0, 0};
-  static const int hip[3] = {CAS_J_ROLL, CAS_J_YAW, CAS_J_PITCH};
   for (int l = 0; l < 2; l++) {
     const cas_leg *leg = &c->leg[l];
     double *jacp = jac + l * 6 * nv, *jacr = jacp + 3 * nv;
@@ -351,21 +396,28 @@ void cas_ctrl_update(const cas_ctrl_cfg *c, cas_ctrl_state *s,
             g->kd_swing_yaw * d->qvel[leg->dof[CAS_J_YAW]];
     t[4] = foot_level(c, leg, d, jacr, g->kp_foot, g->kd_foot);
     for (int h = 0; h < 3; h++) {
-      const double *a = d->xaxis + 3 * leg->jnt[hip[h]];
+      const double *a = d->xaxis + 3 * leg->jnt[hip_joints[h]];
       for (int i = 0; i < 3; i++) react[i] -= (1 - w_st[l]) * t[h] * a[i];
     }
   }
-  for (int i = 0; i < 3; i++) tw[i] -= react[i];
+}
 
+/* Stance torques (push the floor down, hips hold the pelvis), blended
+ * with the swing torques by each leg's stance weight, into the motor
+ * commands within their limits. */
+static void write_ctrl(const cas_ctrl_cfg *c, const mjModel *m, mjData *d,
+                       const double *jac, double fz, const double tw[3],
+                       double tau_sw[2][CAS_M_N], const double w_st[2]) {
+  const cas_gains *g = &c->g;
+  const int nv = c->nv;
   for (int l = 0; l < 2; l++) {
     const cas_leg *leg = &c->leg[l];
-    double *jacp = jac + l * 6 * nv, *jacr = jacp + 3 * nv;
+    const double *jacp = jac + l * 6 * nv, *jacr = jacp + 3 * nv;
     double tau_st[CAS_M_N] = {0};
-    /* stance: push the floor down, hips hold the pelvis */
     double f[3] = {0, 0, -fz};
     leg_jt(leg, jacp, nv, f, tau_st);
     for (int h = 0; h < 3; h++) {
-      const double *a = d->xaxis + 3 * leg->jnt[hip[h]];
+      const double *a = d->xaxis + 3 * leg->jnt[hip_joints[h]];
       tau_st[h] -= dot3(a, tw);
     }
     tau_st[4] = foot_level(c, leg, d, jacr, g->kp_foot * 0.5, g->kd_foot);
@@ -377,4 +429,20 @@ void cas_ctrl_update(const cas_ctrl_cfg *c, cas_ctrl_state *s,
                           m->actuator_ctrlrange[2 * id + 1]);
     }
   }
+}
+
+void cas_ctrl_update(const cas_ctrl_cfg *c, cas_ctrl_state *s,
+                     const double *params, const mjModel *m, mjData *d,
+                     double *jac) {
+  double phase = clock_update(c, s, params, d);
+  pelvis_view pv;
+  pelvis_read(c, d, &pv);
+  double tw[3];
+  double fz = stance_wrench(c, s, &pv, tw);
+  double target[2];
+  foot_target(c, s, m, d, &pv, target);
+  double tau_sw[2][CAS_M_N] = {{0}}, w_st[2], react[3] = {0, 0, 0};
+  swing_torques(c, s, m, d, jac, phase, target, tau_sw, w_st, react);
+  for (int i = 0; i < 3; i++) tw[i] -= react[i];
+  write_ctrl(c, m, d, jac, fz, tw, tau_sw, w_st);
 }
