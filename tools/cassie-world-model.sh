@@ -24,7 +24,8 @@ O=models/cassie.xml
 for seed in 1 2 3; do
   for pair in "$M $O" "$M $O 0.0005" "$O $O" "$M $M"; do
     set -- $pair
-    tag=$(basename "$1" .xml)-$(basename $(dirname "$1"))_on_$(basename "$2" .xml)-$(basename $(dirname "$2"))${3:+_dt$3}
+    short() { case "$1" in "$M") echo menagerie ;; "$O") echo ours ;; *) basename "$1" .xml ;; esac; }
+    tag=world-$(short "$1")_planner-$(short "$2")${3:+-dt$3}
     "$bin" predict "$1" "$2" 200 "$seed" ${3:-} 2>>"$out/predict.txt" | sed -n 's/^csv://p;/^[0-9]/p' \
       > "$out/predict-$tag-seed$seed.csv"
   done
