@@ -21,6 +21,7 @@
 #include "mcplan/runtime.h"
 #include "mcplan/terrain_file.h"
 #include "support/alloc.h"
+#include "support/cli.h"
 
 #define OURS "models/cassie.xml"
 #define MENAGERIE "models/menagerie/cassie.xml"
@@ -543,6 +544,24 @@ static void test_set_terrain_menagerie(void **st) {
   check_set_terrain(MENAGERIE);
 }
 
+/* mcplan-sim --world-model: refused where it cannot mean anything (the
+ * run itself is tools/cassie-world-model-lcm.sh, over LCM). */
+static void test_sim_flag(void **st) {
+  (void)st;
+  char cmd[1024], out[4096];
+  snprintf(cmd, sizeof cmd, "%s --world-model " MENAGERIE " 2>&1", cli_program("mcplan-sim"));
+  assert_int_equal(cli_run(cmd, out, sizeof out), 2);
+  assert_non_null(strstr(out, "only --domain cassie"));
+  snprintf(cmd, sizeof cmd, "%s --domain cassie --world-model " MENAGERIE " 2>&1",
+           cli_program("mcplan-sim"));
+  assert_int_equal(cli_run(cmd, out, sizeof out), 2);
+  assert_non_null(strstr(out, "needs --robot"));
+  snprintf(cmd, sizeof cmd, "%s --domain cassie --robot --world-model 2>&1",
+           cli_program("mcplan-sim"));
+  assert_int_equal(cli_run(cmd, out, sizeof out), 2);
+  assert_non_null(strstr(out, "--world-model needs an MJCF file"));
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_tool),
@@ -554,6 +573,7 @@ int main(void) {
       cmocka_unit_test(test_set_terrain_ours),
       cmocka_unit_test(test_set_terrain_menagerie),
       cmocka_unit_test(test_walks_60s),
+      cmocka_unit_test(test_sim_flag),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
