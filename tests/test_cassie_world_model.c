@@ -171,11 +171,11 @@ static void test_world_opens(void **st) {
   /* without a key: the start is computed, the soles on the floor */
   char *text = slurp(MENAGERIE);
   cut(text, "<keyframe>", "</keyframe>");
-  spit("models/menagerie/.test-nokey.xml", text);
+  spit("build/test-wm-nokey.xml", text);
   free(text);
-  assert_int_equal(cas_world_init(&w, "models/menagerie/.test-nokey.xml", CAS_TERRAIN_FLAT, 1,
+  assert_int_equal(cas_world_init(&w, "build/test-wm-nokey.xml", CAS_TERRAIN_FLAT, 1,
                                   why, sizeof why), MCP_OK);
-  remove("models/menagerie/.test-nokey.xml");
+  remove("build/test-wm-nokey.xml");
   assert_true(w.home_key < 0);
   assert_non_null(strstr(w.note, "computed"));
   double s[4096 / 8];
@@ -269,10 +269,10 @@ static void test_portable_both_ways(void **st) {
   assert_int_equal(cas_world_init(&ours, OURS, CAS_TERRAIN_FLAT, 1, why, sizeof why), MCP_OK);
   assert_int_equal(cas_world_init(&theirs, MENAGERIE, CAS_TERRAIN_FLAT, 1, why, sizeof why),
                    MCP_OK);
-  write_swapped("models/menagerie/.test-swapped.xml");
-  int rc = cas_world_init(&swapped, "models/menagerie/.test-swapped.xml", CAS_TERRAIN_FLAT, 1,
+  write_swapped("build/test-wm-swapped.xml");
+  int rc = cas_world_init(&swapped, "build/test-wm-swapped.xml", CAS_TERRAIN_FLAT, 1,
                           why, sizeof why);
-  remove("models/menagerie/.test-swapped.xml");
+  remove("build/test-wm-swapped.xml");
   assert_int_equal(rc, MCP_OK);
   assert_true(ours.port_identity && theirs.port_identity);
   assert_false(swapped.port_identity);

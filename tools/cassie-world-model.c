@@ -6,13 +6,15 @@
  *     mean speed over the last two thirds, pelvis height mean and spread,
  *     largest roll and pitch, step period from touch-downs. DT: another
  *     timestep (cas_world_set_rates).
- *   predict TRUTH PLANNER CYCLES SEED [PLANNER_DT]
+ *   predict TRUTH PLANNER CYCLES SEED [PLANNER_DT [MODEL_ERROR]]
  *     the world on TRUTH walks with a random action every 0.3 s cycle
  *     (seeded); at each cycle's start its portable state goes to a world
  *     on PLANNER (as the in-process runtime hands it over), both run the
  *     cycle's action for 0.3 s, and the planner's predicted end is
  *     compared with the truth's: pelvis position, velocity, yaw, and
- *     whether the prediction fell. One CSV row per cycle on stdout after
+ *     whether the prediction fell. MODEL_ERROR f: the world's model
+ *     scaled first (cas_world_perturb, seeded by SEED; PLANNER_DT 0 keeps
+ *     the planner's own step). One CSV row per cycle on stdout after
  *     "csv:", a summary on stderr.
  */
 #include <math.h>
@@ -87,9 +89,19 @@ static int walk(const char *model, double seconds, double dt) {
 }
 
 static int predict(const char *truth_model, const char *plan_model, int cycles,
-                   uint64_t seed, double plan_dt) {
+                   uint64_t seed, double plan_dt, double model_error) {
   static cas_world tw, pw;
   if (open_world(&tw, truth_model, 0) || open_world(&pw, plan_model, plan_dt)) return 1;
+  if (model_error > 0) {
+    /* the world's parameters scaled as --model-error scales them */
+    mcp_rng pr;
+    mcp_rng_seed(&pr, seed);
+    char why[200];
+    if (cas_world_perturb(&tw, model_error, &pr, why, sizeof why)) {
+      fprintf(stderr, "%s\n", why);
+      return 1;
+    }
+  }
   mcp_domain td, pd;
   cas_domain(&tw, &td);
   cas_domain(&pw, &pd);
@@ -143,10 +155,11 @@ static int predict(const char *truth_model, const char *plan_model, int cycles,
     }
   int k95 = n > 0 ? (int)(0.95 * (n - 1)) : 0;
   fprintf(stderr,
-          "truth %s, planner %s (dt %.4f), seed %llu: %d cycles%s%s; next-cycle error: "
+          "truth %s (model error %.2f), planner %s (dt %.4f), seed %llu: %d cycles%s%s; "
+          "next-cycle error: "
           "pelvis position mean %.4f p95 %.4f max %.4f m, velocity mean %.4f p95 %.4f max "
           "%.4f m/s, yaw mean %.4f rad; predicted falls %d\n",
-          truth_model, plan_model, pw.m->opt.timestep, (unsigned long long)seed, n,
+          truth_model, model_error, plan_model, pw.m->opt.timestep, (unsigned long long)seed, n,
           tf.terminal ? " (truth fell)" : "", bad_import ? " (import refused)" : "",
           n ? sum_p / n : 0, n ? ep[k95] : 0, max_p, n ? sum_v / n : 0, n ? ev[k95] : 0, max_v,
           n ? sum_yaw / n : 0, pred_fell);
@@ -160,8 +173,8 @@ int main(int argc, char **argv) {
     return walk(argv[2], atof(argv[3]), argc > 4 ? atof(argv[4]) : 0);
   if (argc >= 6 && !strcmp(argv[1], "predict"))
     return predict(argv[2], argv[3], atoi(argv[4]), strtoull(argv[5], NULL, 10),
-                   argc > 6 ? atof(argv[6]) : 0);
+                   argc > 6 ? atof(argv[6]) : 0, argc > 7 ? atof(argv[7]) : 0);
   fprintf(stderr, "usage: %s walk MODEL SECONDS [DT] | predict TRUTH PLANNER CYCLES SEED "
-                  "[PLANNER_DT]\n", argv[0]);
+                  "[PLANNER_DT [MODEL_ERROR]]\n", argv[0]);
   return 2;
 }

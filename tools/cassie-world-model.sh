@@ -21,13 +21,16 @@ O=models/cassie.xml
   "$bin" walk $M 60 0.002
   "$bin" walk $M 60 0.004 || true
 } 2>/dev/null | tee "$out/walk.txt"
+: >"$out/predict.txt"
+short() { case "$1" in "$M") echo menagerie ;; "$O") echo ours ;; *) basename "$1" .xml ;; esac; }
+# WORLD PLANNER [PLANNER_DT (0: its own) [MODEL_ERROR of the world]]
 for seed in 1 2 3; do
-  for pair in "$M $O" "$M $O 0.0005" "$O $O" "$M $M"; do
+  for pair in "$M $O" "$M $O 0.0005" "$O $O" "$M $M" "$O $O 0 0.1" "$O $O 0 0.2" "$M $O 0 0.1"; do
     set -- $pair
-    short() { case "$1" in "$M") echo menagerie ;; "$O") echo ours ;; *) basename "$1" .xml ;; esac; }
-    tag=world-$(short "$1")_planner-$(short "$2")${3:+-dt$3}
-    "$bin" predict "$1" "$2" 200 "$seed" ${3:-} 2>>"$out/predict.txt" | sed -n 's/^csv://p;/^[0-9]/p' \
-      > "$out/predict-$tag-seed$seed.csv"
+    tag=world-$(short "$1")${4:+-error$4}_planner-$(short "$2")
+    [ "${3:-0}" != 0 ] && tag=$tag-dt$3
+    "$bin" predict "$1" "$2" 200 "$seed" ${3:-} ${4:-} 2>>"$out/predict.txt" |
+      sed -n 's/^csv://p;/^[0-9]/p' > "$out/predict-$tag-seed$seed.csv"
   done
 done 2> >(grep -v '^cassie:' >&2)
 grep -v '^cassie:' "$out/predict.txt" > "$out/predict.tmp" && mv "$out/predict.tmp" "$out/predict.txt"
