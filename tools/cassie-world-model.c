@@ -53,13 +53,26 @@ static int walk(const char *model, double seconds, double dt) {
   const double chunk = 0.012;
   int n = (int)lround(seconds / chunk);
   double x0 = 0, t0 = seconds / 3, zs = 0, zz = 0, maxr = 0, maxp = 0;
-  int nz = 0, touch = 0, was[2] = {1, 1};
+  int nz = 0, touch = 0, was[2] = {1, 1}, npen = 0;
+  double pen = 0;
   double first_touch = -1, last_touch = -1;
   mcp_features f = {0};
   mcp_obs o;
   for (int k = 0; k < n && !f.terminal; k++) {
     if (cas_advance(&w.ctx0, s, CAS_WALK, chunk, &f) != MCP_OK) break;
     dom.observe(dom.ctx, s, &o);
+    /* the soles' depth in the floor (observe posed the state) */
+    const mjData *d = w.ctx0.d;
+    double deepest = 0;
+    for (int i = 0; i < d->ncon; i++) {
+      int g1 = d->contact[i].geom1, g2 = d->contact[i].geom2;
+      if ((g1 == w.floor_geom || g2 == w.floor_geom) && -d->contact[i].dist > deepest)
+        deepest = -d->contact[i].dist;
+    }
+    if (o.t >= t0) {
+      pen += deepest;
+      npen++;
+    }
     if (o.t >= t0 && nz == 0) x0 = o.x;
     if (o.t >= t0) {
       zs += o.z;
@@ -80,10 +93,11 @@ static int walk(const char *model, double seconds, double dt) {
   }
   double zm = nz ? zs / nz : 0, zsd = nz ? sqrt(fmax(0, zz / nz - zm * zm)) : 0;
   printf("model %s dt %.4f: %s after %.2f s, x %.2f m, mean vx %.3f m/s (%.0f-%.0f s), "
-         "pelvis z %.3f +- %.4f m, max |roll| %.3f |pitch| %.3f rad, step period %.3f s\n",
+         "pelvis z %.3f +- %.4f m, max |roll| %.3f |pitch| %.3f rad, step period %.3f s, "
+         "sole depth in the floor %.2f mm\n",
          model, w.m->opt.timestep, f.terminal ? "FELL" : "upright", f.time, o.x,
          (o.x - x0) / (o.t - t0), t0, o.t, zm, zsd, maxr, maxp,
-         touch > 1 ? (last_touch - first_touch) / (touch - 1) : 0);
+         touch > 1 ? (last_touch - first_touch) / (touch - 1) : 0, npen ? 1e3 * pen / npen : 0);
   cas_world_free(&w);
   return f.terminal;
 }
