@@ -46,6 +46,9 @@ static void usage(FILE *f) {
           "  --terrain-error SIGMA     with --robot: N(0, SIGMA) m of error on each\n"
           "                            published platform edge and height and box\n"
           "                            centre (the world walks on the true terrain)\n"
+          "  --world-model FILE        cassie: the world simulates this MJCF (e.g.\n"
+          "                            models/menagerie/cassie.xml; needs --robot), the\n"
+          "                            planner its own --model\n"
           "  --verbose                 a line per cycle on stderr\n"
           "%s%s"
           "The planner flags (--planner, --horizon, ...) only name the run in\n"
@@ -59,6 +62,7 @@ static void print_counts(FILE *f, const char *what, const int *r) {
     fprintf(f, " %s %d", mlcm_rej_name(MLCM_REJ_OF_SLOT(k)), r[k]);
   fputc('\n', f);
 }
+
 
 /* The world node's own flags (mlcm_cli_flag_fn). */
 static int node_flag(void *user, int argc, char **argv, int *i, char *err,
@@ -106,6 +110,23 @@ int main(int argc, char **argv) {
   if (cfg.opts.help) {
     usage(stdout);
     return 0;
+  }
+  /* --world-model is a shared flag (the planner's view of errors in
+   * process); the world node simulates it itself. */
+  const char *world_model = cfg.opts.view.err.world_model;
+  if (world_model) {
+    if (!cfg.opts.world.domain || strcmp(cfg.opts.world.domain, "cassie")) {
+      fprintf(stderr, "mcplan-sim: --world-model: only --domain cassie has an MJCF\n");
+      return 2;
+    }
+    if (!cfg.robot) {
+      /* a snapshot is this model's memory layout; the portable state is
+       * by joint names (docs/cassie-world-model.md) */
+      fprintf(stderr, "mcplan-sim: --world-model needs --robot (a planner on another "
+              "model reads the portable state)\n");
+      return 2;
+    }
+    cfg.opts.world.model = world_model;
   }
   if (cfg.opts.trace_plan) {
     fprintf(stderr, "mcplan-sim: --trace-plan: the world does not plan; "
