@@ -68,6 +68,47 @@ static int export_state(void *impl, const void *state, mcp_portable *out) {
   return cas_portable_export(&w->ctx0, state, out);
 }
 
+/* The floating base of a portable state (the pelvis's free joint, first in
+ * the portable order: x y z qw qx qy qz, then vx vy vz wx wy wz): what a
+ * state estimator gets wrong; the joints (encoders) are exact and the rest
+ * of the robot follows the pelvis through the kinematic tree. Positions,
+ * the orientation as roll, pitch, yaw, then the six rates. */
+static int base(void *impl, const mcp_portable *p, double *b) {
+  (void)impl;
+  if (p->nq < 7 || p->nv < 6) return MCP_ERR_STATE;
+  double w = p->q[3], x = p->q[4], y = p->q[5], z = p->q[6];
+  b[0] = p->q[0];
+  b[1] = p->q[1];
+  b[2] = p->q[2];
+  b[3] = atan2(2 * (w * x + y * z), 1 - 2 * (x * x + y * y));
+  double sp = 2 * (w * y - z * x);
+  b[4] = asin(sp > 1 ? 1 : sp < -1 ? -1 : sp);
+  b[5] = atan2(2 * (w * z + x * y), 1 - 2 * (y * y + z * z));
+  for (int k = 0; k < 6; k++) b[6 + k] = p->v[k];
+  return 12;
+}
+
+/* The base moved by d: the position by d[0..2], the orientation turned by
+ * the small world-frame rotation (d[3], d[4], d[5]) (roll, pitch, yaw
+ * axes), the six rates by d[6..11]. */
+static int shift_base(void *impl, mcp_portable *p, const double *d) {
+  (void)impl;
+  if (p->nq < 7 || p->nv < 6) return MCP_ERR_STATE;
+  for (int k = 0; k < 3; k++) p->q[k] += d[k];
+  double ang = sqrt(d[3] * d[3] + d[4] * d[4] + d[5] * d[5]);
+  if (ang > 0) {
+    double s = sin(0.5 * ang) / ang, r[4] = {cos(0.5 * ang), d[3] * s, d[4] * s, d[5] * s};
+    const double *q = &p->q[3];
+    double o[4] = {r[0] * q[0] - r[1] * q[1] - r[2] * q[2] - r[3] * q[3],
+                   r[0] * q[1] + r[1] * q[0] + r[2] * q[3] - r[3] * q[2],
+                   r[0] * q[2] - r[1] * q[3] + r[2] * q[0] + r[3] * q[1],
+                   r[0] * q[3] + r[1] * q[2] - r[2] * q[1] + r[3] * q[0]};
+    for (int k = 0; k < 4; k++) p->q[3 + k] = o[k];
+  }
+  for (int k = 0; k < 6; k++) p->v[k] += d[6 + k];
+  return MCP_OK;
+}
+
 static int import_state(void *impl, const mcp_portable *p, void *state) {
   cas_world *w = impl;
   return cas_portable_import(&w->ctx0, p, state);
@@ -192,6 +233,8 @@ static int open_world(mcp_world *w, const mcp_world_cfg *cfg, char *why,
   w->terrain_data = terrain_data;
   w->export_state = export_state;
   w->import_state = import_state;
+  w->base = base;
+  w->shift_base = shift_base;
   w->free_impl = free_impl;
   w->start = start;
   w->ground = ground;
