@@ -84,7 +84,7 @@ static void test_decode_rejects_bad_bytes(void **ctx) {
   assert_int_equal(mlcm_state_parse(NULL, n, &f->st2), MLCM_REJ_DECODE);
   /* A message of another type: the fingerprint differs. */
   mcplan_action_cmd_t a;
-  mlcm_action_fill(&a, f->dom, 77, 1, 0);
+  mlcm_action_fill(&a, f->dom, 77, 3, 1, 0);
   int k = mcplan_action_cmd_t_encode(f->buf2, 0, sizeof f->buf2, &a);
   assert_int_equal(mlcm_state_parse(f->buf2, k, &f->st2), MLCM_REJ_DECODE);
   assert_int_equal(mlcm_terrain_parse(f->buf2, k, &f->terrain), MLCM_REJ_DECODE);
@@ -138,7 +138,7 @@ static void test_action_check(void **ctx) {
   fixture *f = *ctx;
   const mcp_domain *d = f->dom;
   mcplan_action_cmd_t a, b;
-  mlcm_action_fill(&a, d, 77, 5, 2);
+  mlcm_action_fill(&a, d, 77, 3, 5, 2);
   assert_true(a.n_params > 0);
   assert_int_equal(mlcm_action_check(&a, d, 77, 5), MLCM_ACCEPT);
   assert_int_equal(mlcm_action_check(&a, d, 78, 5), MLCM_REJ_DOMAIN);
@@ -179,7 +179,7 @@ static void test_status_check(void **ctx) {
   memset(&c, 0, sizeof c);
   c.rejected[MLCM_REJ_SLOT(MLCM_REJ_VALUE)] = 4;
   mcplan_planner_status_t s, t;
-  mlcm_status_fill(&s, d, &pc, 9, 77, 3, 2, &st, 0.02, 1, &c);
+  mlcm_status_fill(&s, d, &pc, 9, 77, 3, 3, 2, &st, 0.02, 1, &c);
   int n = mcplan_planner_status_t_encode(f->buf, 0, sizeof f->buf, &s);
   assert_int_equal(mlcm_status_parse(f->buf, n, &t), MLCM_ACCEPT);
   assert_int_equal(mlcm_status_check(&t, d, 77, 3), MLCM_ACCEPT);

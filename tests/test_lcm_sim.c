@@ -20,6 +20,9 @@
 #include "mcplan/runtime.h"
 #include "support/alloc.h"
 
+/* The fake planner's id. */
+#define FAKE_ID 9
+
 typedef enum script {
   SCRIPT_ANSWER,   /* one good action (cycle-dependent) and a status */
   SCRIPT_HOSTILE,  /* bad messages first, then the good one, then others */
@@ -56,7 +59,7 @@ static void send_status(fake *f, int64_t run, int cycle, int action) {
   st.end = MCP_END_POOL_FULL;
   mlcm_pcounts c;
   memset(&c, 0, sizeof c);
-  mlcm_status_fill(&f->s, f->dom, &pc, 1, run, cycle, action, &st, 0.002, 1, &c);
+  mlcm_status_fill(&f->s, f->dom, &pc, 1, run, FAKE_ID, cycle, action, &st, 0.002, 1, &c);
   int n = mcplan_planner_status_t_encode(f->buf, 0, sizeof f->buf, &f->s);
   lcm_publish(f->lcm, MLCM_CH_STATUS, f->buf, n);
 }
@@ -73,31 +76,31 @@ static void on_state(const lcm_recv_buf_t *rb, const char *ch, void *user) {
   int64_t run = f->st.run_id;
   int good = (c * 7 + 1) % f->dom->n_actions;
   if (f->how == SCRIPT_HOSTILE) {
-    mlcm_action_fill(&f->a, f->dom, run + 1, c + 1, good); /* another run */
+    mlcm_action_fill(&f->a, f->dom, run + 1, FAKE_ID, c + 1, good); /* another run */
     send_action(f, &f->a);
-    mlcm_action_fill(&f->a, f->dom, run, c, good); /* the past */
+    mlcm_action_fill(&f->a, f->dom, run, FAKE_ID, c, good); /* the past */
     send_action(f, &f->a);
-    mlcm_action_fill(&f->a, f->dom, run, c + 2, good); /* the future */
+    mlcm_action_fill(&f->a, f->dom, run, FAKE_ID, c + 2, good); /* the future */
     send_action(f, &f->a);
-    mlcm_action_fill(&f->a, f->dom, run, c + 1, good);
+    mlcm_action_fill(&f->a, f->dom, run, FAKE_ID, c + 1, good);
     f->a.action = (int16_t)f->dom->n_actions; /* unknown index */
     send_action(f, &f->a);
-    mlcm_action_fill(&f->a, f->dom, run, c + 1, good);
+    mlcm_action_fill(&f->a, f->dom, run, FAKE_ID, c + 1, good);
     f->a.params[0] += 0.5; /* parameters of no action */
     send_action(f, &f->a);
-    mlcm_action_fill(&f->a, f->dom, run, c + 1, good);
+    mlcm_action_fill(&f->a, f->dom, run, FAKE_ID, c + 1, good);
     f->a.params[1] = NAN;
     send_action(f, &f->a);
     lcm_publish(f->lcm, MLCM_CH_ACTION, "garbage", 7);
     lcm_publish(f->lcm, MLCM_CH_STATUS, "garbage", 7);
   }
-  mlcm_action_fill(&f->a, f->dom, run, c + 1, good);
+  mlcm_action_fill(&f->a, f->dom, run, FAKE_ID, c + 1, good);
   send_action(f, &f->a);
   f->sent[c] = good;
   send_status(f, run, c, good);
   if (f->how == SCRIPT_HOSTILE) {
     send_action(f, &f->a); /* the same again: a duplicate */
-    mlcm_action_fill(&f->a, f->dom, run, c + 1, (good + 1) % f->dom->n_actions);
+    mlcm_action_fill(&f->a, f->dom, run, FAKE_ID, c + 1, (good + 1) % f->dom->n_actions);
     send_action(f, &f->a); /* a second, different answer: the first stands */
     send_status(f, run, c + 5, good); /* a status for another cycle */
   }

@@ -62,7 +62,7 @@ static int setup(void **ctx) {
                                         f->states, MCPLAN_PLANNER_PLAN_T_MAX_POINTS);
   mlcm_plan_src src = {f->dom, &f->pc, 77, 1234, 0, f->state,
                        f->dom->default_action, f->action, &f->st, f->states,
-                       f->n_states, 0.01, 1};
+                       f->n_states, 0.01, 1, 5};
   mlcm_plan_fill(&f->m, &src);
   *ctx = f;
   return 0;
@@ -236,7 +236,7 @@ static void test_query_changes_nothing(void **ctx) {
     test_alloc_counts before = test_alloc_get();
     int n = mcp_planner_plan_states(p1, st1.best_plan, st1.best_len, f->states,
                                     MCPLAN_PLANNER_PLAN_T_MAX_POINTS);
-    mlcm_plan_src src = {d, &pc, 77, 1234, c, s, exec, a1, &st1, f->states, n, 0, 1};
+    mlcm_plan_src src = {d, &pc, 77, 1234, c, s, exec, a1, &st1, f->states, n, 0, 1, 5};
     mlcm_plan_fill(&f->m, &src);
     int len = mcplan_planner_plan_t_encode(f->buf, 0, sizeof f->buf, &f->m);
     assert_int_equal(test_alloc_since(before), 0);
@@ -273,7 +273,7 @@ static void test_blind_has_no_path(void **ctx) {
   assert_int_equal(mcp_planner_plan(p, f->state, 0, NULL, &a, &st), MCP_OK);
   int n = mcp_planner_plan_states(p, st.best_plan, st.best_len, f->states, 65);
   assert_int_equal(n, 0);
-  mlcm_plan_src src = {f->dom, &pc, 77, 1234, 0, f->state, 0, a, &st, f->states, n, 0, 1};
+  mlcm_plan_src src = {f->dom, &pc, 77, 1234, 0, f->state, 0, a, &st, f->states, n, 0, 1, 5};
   mlcm_plan_fill(&f->m2, &src);
   assert_int_equal(f->m2.n_points, 0);
   assert_int_equal(mlcm_plan_check(&f->m2, f->dom), MLCM_ACCEPT);

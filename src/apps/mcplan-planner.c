@@ -11,8 +11,7 @@
 
 #include <lcm/lcm.h>
 
-#include "lcm/cli.h"
-#include "lcm/pnode.h"
+#include "mcplan/lcm.h"
 #include "mcplan/opts.h"
 
 static volatile sig_atomic_t stop_flag;
@@ -42,6 +41,9 @@ static void usage(FILE *f) {
           "  --exit-after N            stop after N planned cycles (0 = run until\n"
           "                            SIGINT or SIGTERM)\n"
           "  --verbose                 a line per cycle on stderr\n"
+          "  --planner-id N            this planner's id in its messages (> 0;\n"
+          "                            default: drawn at start); mcplan-sim\n"
+          "                            --follow-planner N follows only it\n"
           "%s%s",
           mlcm_cli_usage(), mcp_opts_usage());
 }
@@ -95,6 +97,10 @@ static int daemon_flag(void *user, int argc, char **argv, int *i, char *err,
     if (mcp_opts_int(argv[++*i], 1, 99, &d->prio)) goto bad;
   } else if (!strcmp(f, "--exit-after") && v) {
     if (mcp_opts_int(argv[++*i], 0, 1000000000, &d->exit_after)) goto bad;
+  } else if (!strcmp(f, "--planner-id") && v) {
+    long id;
+    if (mcp_opts_int(argv[++*i], 1, 0x7fffffffffffffffL, &id)) goto bad;
+    d->cfg->planner_id = id;
   } else {
     return 0;
   }
@@ -102,6 +108,7 @@ static int daemon_flag(void *user, int argc, char **argv, int *i, char *err,
 bad:
   snprintf(err, n, "bad value '%s' for %s: expected %s", v, f,
            !strcmp(f, "--rt-priority") ? "a whole number in [1, 99]"
+           : !strcmp(f, "--planner-id") ? "a whole number > 0"
            : !strcmp(f, "--margin-ms") ? "milliseconds in [0, 1000000]"
                                        : "a whole number of cycles in [0, 1000000000]");
   return -1;
@@ -152,9 +159,9 @@ int main(int argc, char **argv) {
   const mcp_domain *dom = mlcm_pnode_domain(node);
   const mcp_planner_cfg *pc = mlcm_pnode_planner_cfg(node);
   fprintf(stderr, "mcplan-planner: %s %s, horizon %.1f s, budget %.1f s, "
-          "deadline %.0f ms; listening on %s\n", dom->name,
+          "deadline %.0f ms; planner id %lld; listening on %s\n", dom->name,
           mcp_planner_name(pc->kind), pc->horizon, pc->budget,
-          1e3 * pc->deadline, cfg.lcm.ch_state);
+          1e3 * pc->deadline, (long long)mlcm_pnode_id(node), cfg.lcm.ch_state);
   int status = 0;
   while (!stop_flag) {
     int rc = mlcm_pnode_step(node, 0.1);
@@ -172,11 +179,13 @@ int main(int argc, char **argv) {
   if (cfg.opts.json) {
     printf("{\"planned\": %d, \"deadline_misses\": %d, \"deadlines_met_pct\": %.3f, "
            "\"wall_ms_mean\": %.3f, \"wall_ms_max\": %.3f, \"resent\": %d, "
-           "\"from_portable\": %d",
+           "\"from_portable\": %d, \"planner_id\": %lld, \"other_planners\": %d",
            c->planned, c->deadline_misses, met, mean_ms, 1e3 * c->wall_max,
-           c->resent, c->from_portable);
+           c->resent, c->from_portable, (long long)mlcm_pnode_id(node), c->other_planners);
     for (int r = 0; r < MLCM_REJ__COUNT; r++)
       printf(", \"rejected_%s\": %d", mlcm_rej_name(MLCM_REJ_OF_SLOT(r)), c->rejected[r]);
+    for (int k = 0; k < MLCM_FAULT__COUNT; k++)
+      printf(", \"fault_%s\": %d", mlcm_fault_name(k), c->faults[k]);
     puts("}");
   } else {
     printf("mcplan-planner: %d cycles planned, %d deadline misses (%.2f %% met), "
@@ -187,6 +196,13 @@ int main(int argc, char **argv) {
     for (int r = 0; r < MLCM_REJ__COUNT; r++)
       printf(" %s %d", mlcm_rej_name(MLCM_REJ_OF_SLOT(r)), c->rejected[r]);
     putchar('\n');
+    printf("  planner id %lld; %d statuses of other planners heard\n",
+           (long long)mlcm_pnode_id(node), c->other_planners);
+    if (mlcm_fault_on(&cfg.lcm.fault)) {
+      printf("  faults injected:");
+      for (int k = 0; k < MLCM_FAULT__COUNT; k++) printf(" %s %d", mlcm_fault_name(k), c->faults[k]);
+      putchar('\n');
+    }
   }
   fflush(stdout);
   mlcm_pnode_free(node);

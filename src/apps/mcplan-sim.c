@@ -9,8 +9,7 @@
 
 #include <lcm/lcm.h>
 
-#include "lcm/cli.h"
-#include "lcm/snode.h"
+#include "mcplan/lcm.h"
 #include "mcplan/opts.h"
 #include "mcplan/report.h"
 #include "mcplan/svg.h"
@@ -46,6 +45,12 @@ static void usage(FILE *f) {
           "                            published platform edge and height and box\n"
           "                            centre (the world walks on the true terrain)\n"
           "  --verbose                 a line per cycle on stderr\n"
+          "  --follow-planner ID       follow only the planner with this id\n"
+          "                            (mcplan-planner --planner-id); default: the\n"
+          "                            first whose answer comes, others ignored\n"
+          "  --planner-switch-cycles K without --follow-planner: after K cycles\n"
+          "                            with no answer from the planner followed,\n"
+          "                            follow the next one to answer (3; 0 never)\n"
           "%s%s"
           "The planner flags (--planner, --horizon, ...) only name the run in\n"
           "the summary when no planner status arrives.\n",
@@ -57,6 +62,21 @@ static void print_counts(FILE *f, const char *what, const int *r) {
   for (int k = 0; k < MLCM_REJ__COUNT; k++)
     fprintf(f, " %s %d", mlcm_rej_name(MLCM_REJ_OF_SLOT(k)), r[k]);
   fputc('\n', f);
+}
+
+static void print_faults(FILE *f, const char *what, const int *c) {
+  fprintf(f, "%s", what);
+  for (int k = 0; k < MLCM_FAULT__COUNT; k++) fprintf(f, " %s %d", mlcm_fault_name(k), c[k]);
+  fputc('\n', f);
+}
+
+/* The planners heard, for the summary: their ids, space separated. */
+static void planner_list(const mlcm_sresult *r, char *out, size_t n) {
+  out[0] = 0;
+  size_t used = 0;
+  int kept = r->planners_seen < MLCM_MAX_PLANNERS ? r->planners_seen : MLCM_MAX_PLANNERS;
+  for (int k = 0; k < kept && used < n; k++)
+    used += (size_t)snprintf(out + used, n - used, "%s%lld", k ? " " : "", r->planner_ids[k]);
 }
 
 /* The world node's own flags (mlcm_cli_flag_fn). */
@@ -74,6 +94,18 @@ static int node_flag(void *user, int argc, char **argv, int *i, char *err,
     }
   }
   else if (!strcmp(f, "--verbose")) cfg->verbose = 1;
+  else if (!strcmp(f, "--follow-planner") || !strcmp(f, "--planner-switch-cycles")) {
+    long v;
+    int follow = !strcmp(f, "--follow-planner");
+    if (*i + 1 >= argc ||
+        mcp_opts_int(argv[++*i], follow ? 1 : 0, follow ? 0x7fffffffffffffffL : 1000000, &v)) {
+      snprintf(err, n, "%s needs %s", f,
+               follow ? "a planner id (a whole number > 0)" : "a whole number of cycles in [0, 1000000]");
+      return -1;
+    }
+    if (follow) cfg->follow_planner = v;
+    else cfg->switch_after = (int)v;
+  }
   else if (!strcmp(f, "--lockstep-timeout")) slot = &cfg->lockstep_timeout;
   else if (!strcmp(f, "--resend")) slot = &cfg->resend;
   else if (!strcmp(f, "--terrain-period")) slot = &cfg->terrain_period;
@@ -196,6 +228,8 @@ int main(int argc, char **argv) {
     }
     fclose(f);
   }
+  char ids[16 * MLCM_MAX_PLANNERS + 1];
+  planner_list(&res, ids, sizeof ids);
   if (o->json) {
     putchar('{');
     mcp_report_json(stdout, &info, &res.ep);
@@ -207,12 +241,21 @@ int main(int argc, char **argv) {
            res.duplicates, res.statuses, res.overruns);
     for (int k = 0; k < MLCM_REJ__COUNT; k++)
       printf(", \"rejected_%s\": %d", mlcm_rej_name(MLCM_REJ_OF_SLOT(k)), res.rejected[k]);
+    printf(", \"followed_planner\": %lld, \"planners_seen\": %d, \"planner_ids\": \"%s\", "
+           "\"actions_ignored_other_planner\": %d, \"statuses_ignored_other_planner\": %d, "
+           "\"planner_switches\": %d", res.followed_planner, res.planners_seen, ids,
+           res.actions_ignored_other_planner, res.statuses_ignored_other_planner,
+           res.planner_switches);
+    for (int k = 0; k < MLCM_FAULT__COUNT; k++)
+      printf(", \"fault_%s\": %d", mlcm_fault_name(k), res.faults[k]);
     if (res.have_status) {
       printf(", \"planner_planned\": %d, \"planner_deadline_misses\": %d, "
-             "\"planner_resent\": %d", res.p_planned, res.p_deadline_misses,
-             res.p_resent);
+             "\"planner_resent\": %d, \"planner_other_planners\": %d", res.p_planned,
+             res.p_deadline_misses, res.p_resent, res.p_other_planners);
       for (int k = 0; k < MLCM_REJ__COUNT; k++)
         printf(", \"planner_rejected_%s\": %d", mlcm_rej_name(MLCM_REJ_OF_SLOT(k)), res.p_rejected[k]);
+      for (int k = 0; k < MLCM_FAULT__COUNT; k++)
+        printf(", \"planner_fault_%s\": %d", mlcm_fault_name(k), res.p_faults[k]);
     }
     puts("}");
   } else {
@@ -223,10 +266,17 @@ int main(int argc, char **argv) {
            res.actions, res.misses, res.duplicates, res.statuses, res.overruns,
            stop_flag ? "; interrupted" : "");
     print_counts(stdout, "  world rejected:", res.rejected);
+    printf("  planners: followed %lld; %d seen (%s); ignored from others: %d actions, "
+           "%d statuses; %d switches\n", res.followed_planner, res.planners_seen, ids,
+           res.actions_ignored_other_planner, res.statuses_ignored_other_planner,
+           res.planner_switches);
+    if (mlcm_fault_on(&cfg.lcm.fault)) print_faults(stdout, "  world faults injected:", res.faults);
     if (res.have_status) {
       printf("  planner: %d planned, %d deadline misses, %d repeated states "
-             "answered\n", res.p_planned, res.p_deadline_misses, res.p_resent);
+             "answered, %d statuses of other planners heard\n", res.p_planned,
+             res.p_deadline_misses, res.p_resent, res.p_other_planners);
       print_counts(stdout, "  planner rejected:", res.p_rejected);
+      print_faults(stdout, "  planner faults injected:", res.p_faults);
     }
   }
   free(samples);

@@ -16,6 +16,46 @@ void mlcm_cli_default(mlcm_cli *c) {
   c->ch_status = MLCM_CH_STATUS;
   c->ch_terrain = MLCM_CH_TERRAIN;
   c->ch_plan = MLCM_CH_PLAN;
+  memset(&c->fault, 0, sizeof c->fault);
+  c->fault.seed = 1;
+}
+
+/* --fault-*: probabilities, a delay in ms, a seed. */
+static int fault_flag(mlcm_fault_cfg *fc, int argc, char **argv, int *i,
+                      char *err, size_t n) {
+  static const char *const prob[] = {"--fault-drop", "--fault-dup",
+                                     "--fault-reorder", NULL};
+  double *pslot[] = {&fc->drop, &fc->dup, &fc->reorder};
+  const char *f = argv[*i];
+  const char *v = *i + 1 < argc ? argv[*i + 1] : NULL;
+  for (int k = 0; prob[k]; k++) {
+    if (strcmp(f, prob[k])) continue;
+    if (!v || mcp_opts_double(v, 0, 1, pslot[k])) {
+      snprintf(err, n, "%s needs a probability in [0, 1]", f);
+      return -1;
+    }
+    ++*i;
+    return 1;
+  }
+  if (!strcmp(f, "--fault-delay-ms")) {
+    double ms;
+    if (!v || mcp_opts_double(v, 0, 10000, &ms)) {
+      snprintf(err, n, "--fault-delay-ms needs milliseconds in [0, 10000]");
+      return -1;
+    }
+    fc->delay = ms / 1e3;
+    ++*i;
+    return 1;
+  }
+  if (!strcmp(f, "--fault-seed")) {
+    if (!v || mcp_opts_u64(v, &fc->seed)) {
+      snprintf(err, n, "--fault-seed needs a whole number in [0, 2^64)");
+      return -1;
+    }
+    ++*i;
+    return 1;
+  }
+  return 0;
 }
 
 int mlcm_cli_parse_one(mlcm_cli *c, int argc, char **argv, int *i, char *err,
@@ -34,7 +74,7 @@ int mlcm_cli_parse_one(mlcm_cli *c, int argc, char **argv, int *i, char *err,
     *slots[k] = argv[++*i];
     return 1;
   }
-  return 0;
+  return fault_flag(&c->fault, argc, argv, i, err, n);
 }
 
 const char *mlcm_cli_usage(void) {
@@ -44,10 +84,17 @@ const char *mlcm_cli_usage(void) {
          "  --ch-action NAME          action channel (" MLCM_CH_ACTION ")\n"
          "  --ch-status NAME          planner status channel (" MLCM_CH_STATUS ")\n"
          "  --ch-terrain NAME         terrain channel (" MLCM_CH_TERRAIN ")\n"
-         "  --ch-plan NAME            the planner's predicted path (" MLCM_CH_PLAN ")\n";
+         "  --ch-plan NAME            the planner's predicted path (" MLCM_CH_PLAN ")\n"
+         "faults injected on receive (docs/faults.md; all off by default):\n"
+         "  --fault-drop P            drop each message with probability P\n"
+         "  --fault-delay-ms D        deliver every message D ms late\n"
+         "  --fault-dup P             deliver a message twice with probability P\n"
+         "  --fault-reorder P         hold a message back behind the next one on\n"
+         "                            its channel with probability P\n"
+         "  --fault-seed N            seed of the faults' draws (1)\n";
 }
 
-struct _lcm_t *mlcm_cli_open(const mlcm_cli *c, char *why, size_t n) {
+lcm_t *mlcm_cli_open(const mlcm_cli *c, char *why, size_t n) {
   lcm_t *lcm = lcm_create(c->url);
   if (!lcm)
     snprintf(why, n, "cannot open LCM (%s); on a machine without a "

@@ -3,8 +3,32 @@
 #include <math.h>
 #include <string.h>
 #include <time.h>
+#include <unistd.h>
+
+#include "mcplan/rng.h"
 
 #include "lcm/plan.h"
+
+const char *mlcm_fault_name(int k) {
+  static const char *const names[MLCM_FAULT__COUNT] = {
+      "dropped", "delayed", "duplicated", "reordered", "overflow"};
+  return k >= 0 && k < MLCM_FAULT__COUNT ? names[k] : "unknown";
+}
+
+int mlcm_fault_on(const mlcm_fault_cfg *c) {
+  return c->drop > 0 || c->dup > 0 || c->reorder > 0 || c->delay > 0;
+}
+
+/* An id nobody else is likely to draw: the clocks and the pid mixed. */
+int64_t mlcm_draw_id(void) {
+  struct timespec a, b;
+  clock_gettime(CLOCK_REALTIME, &a);
+  clock_gettime(CLOCK_MONOTONIC, &b);
+  uint64_t s = (uint64_t)a.tv_sec * 1000000007ULL ^ (uint64_t)a.tv_nsec ^
+               ((uint64_t)b.tv_nsec << 20) ^ ((uint64_t)getpid() << 40);
+  int64_t id = (int64_t)(mcp_rng_derive(s, 0x6c636d) & 0x7fffffffffffffffULL);
+  return id ? id : 1;
+}
 
 const char *mlcm_rej_name(int r) {
   switch (r) {
@@ -137,10 +161,11 @@ int mlcm_state_check(const mcplan_robot_state_t *m, const mcp_domain *d,
 }
 
 void mlcm_action_fill(mcplan_action_cmd_t *m, const mcp_domain *d,
-                      int64_t run_id, int cycle, int action) {
+                      int64_t run_id, int64_t planner_id, int cycle, int action) {
   memset(m, 0, sizeof *m);
   m->utime = mlcm_utime_now();
   m->run_id = run_id;
+  m->planner_id = planner_id;
   m->cycle = cycle;
   mlcm_name_put(m->domain, d->name);
   m->action = (int16_t)action;
@@ -152,6 +177,7 @@ int mlcm_action_check(const mcplan_action_cmd_t *m, const mcp_domain *d,
                       int64_t run_id, int cycle) {
   if (!mlcm_name_eq(m->domain, d->name)) return MLCM_REJ_DOMAIN;
   if (m->run_id != run_id) return MLCM_REJ_DOMAIN;
+  if (m->planner_id <= 0) return MLCM_REJ_VALUE;
   if (m->cycle != cycle) return MLCM_REJ_CYCLE;
   if (m->action < 0 || m->action >= d->n_actions) return MLCM_REJ_ACTION;
   if (m->n_params < 0 || m->n_params > 8) return MLCM_REJ_VALUE;
@@ -168,12 +194,13 @@ int mlcm_action_check(const mcplan_action_cmd_t *m, const mcp_domain *d,
 
 void mlcm_status_fill(mcplan_planner_status_t *m, const mcp_domain *d,
                       const mcp_planner_cfg *cfg, uint64_t seed,
-                      int64_t run_id, int cycle, int action,
+                      int64_t run_id, int64_t planner_id, int cycle, int action,
                       const mcp_cycle_stats *st, double wall, int met,
                       const mlcm_pcounts *c) {
   memset(m, 0, sizeof *m);
   m->utime = mlcm_utime_now();
   m->run_id = run_id;
+  m->planner_id = planner_id;
   m->cycle = cycle;
   mlcm_name_put(m->domain, d->name);
   m->planner = (int8_t)cfg->kind;
@@ -199,6 +226,8 @@ void mlcm_status_fill(mcplan_planner_status_t *m, const mcp_domain *d,
   m->deadline_misses = c->deadline_misses;
   m->resent = c->resent;
   for (int r = 0; r < MLCM_REJ__COUNT; r++) m->rejected[r] = c->rejected[r];
+  m->other_planners = c->other_planners;
+  for (int k = 0; k < MLCM_FAULT__COUNT; k++) m->faults[k] = c->faults[k];
 }
 
 int mlcm_status_check(const mcplan_planner_status_t *m, const mcp_domain *d,
@@ -215,8 +244,11 @@ int mlcm_status_check(const mcplan_planner_status_t *m, const mcp_domain *d,
   if (m->planner < 0 || m->planner >= MCP_PLANNER__COUNT || m->end < 0 ||
       m->end >= MCP_END__COUNT || m->rollouts < 0 || m->nodes_used < 0 ||
       m->nodes_free < 0 || m->high_water < 0 || m->best_len < 0 ||
-      m->best_len > 64 || (m->deadline_met != 0 && m->deadline_met != 1))
+      m->best_len > 64 || (m->deadline_met != 0 && m->deadline_met != 1) ||
+      m->planner_id <= 0 || m->other_planners < 0)
     return MLCM_REJ_VALUE;
+  for (int k = 0; k < MLCM_FAULT__COUNT; k++)
+    if (m->faults[k] < 0) return MLCM_REJ_VALUE;
   if (m->action < 0 || m->action >= d->n_actions) return MLCM_REJ_ACTION;
   for (int k = 0; k < m->best_len; k++)
     if (m->best_plan[k] < 0 || m->best_plan[k] >= d->n_actions)

@@ -14,45 +14,30 @@
 #include <stdint.h>
 
 #include "mcplan/domain.h"
+#include "mcplan/lcm.h"
 #include "mcplan/planner.h"
 #include "mcplan_action_cmd_t.h"
 #include "mcplan_planner_status_t.h"
 #include "mcplan_robot_state_t.h"
 #include "mcplan_terrain_t.h"
 
-/* Why a message was dropped. Every check returns MLCM_ACCEPT (0) or one of
- * these, negative like every error in mcplan; the counters (and the status
- * message's rejected[]) are indexed by MLCM_REJ_SLOT(reason), 0 to
- * MLCM_REJ__COUNT - 1, in the wire's order. */
-typedef enum mlcm_rej {
-  MLCM_REJ_DECODE = -1 - MCPLAN_PLANNER_STATUS_T_REJ_DECODE, /* type, length */
-  MLCM_REJ_DOMAIN = -1 - MCPLAN_PLANNER_STATUS_T_REJ_DOMAIN, /* domain,
-                                                   layout, terrain, run */
-  MLCM_REJ_VALUE = -1 - MCPLAN_PLANNER_STATUS_T_REJ_VALUE,   /* NaN, inf,
-                                                                range */
-  MLCM_REJ_ACTION = -1 - MCPLAN_PLANNER_STATUS_T_REJ_ACTION, /* index, params */
-  MLCM_REJ_CYCLE = -1 - MCPLAN_PLANNER_STATUS_T_REJ_CYCLE    /* past or future */
-} mlcm_rej;
-#define MLCM_REJ__COUNT MCPLAN_PLANNER_STATUS_T_REJ_COUNT
-#define MLCM_REJ_SLOT(reason) (-1 - (int)(reason))
-#define MLCM_REJ_OF_SLOT(slot) ((mlcm_rej)(-1 - (slot)))
-
-/* Result of a check: accepted, or one of mlcm_rej. */
-#define MLCM_ACCEPT 0
-
-/* The reason's name ("decode", ...; "unknown" for anything else). */
-const char *mlcm_rej_name(int reason);
-
-/* A node's lines for its program to show: notes (a run followed, a
- * terrain rebuilt) and, with verbose, one line a cycle (cycle_line 1). The
- * nodes print nothing themselves. */
-typedef void (*mlcm_log_fn)(void *user, int cycle_line, const char *text);
-
-/* Default channel names. */
-#define MLCM_CH_STATE "MCPLAN_STATE"
-#define MLCM_CH_ACTION "MCPLAN_ACTION"
-#define MLCM_CH_STATUS "MCPLAN_STATUS"
-#define MLCM_CH_TERRAIN "MCPLAN_TERRAIN"
+/* The reasons a message is dropped (mlcm_rej), the channel names and the
+ * counters are public (mcplan/lcm.h); their numbers are the wire's (the
+ * REJ_* and FAULT_* constants of planner_status_t), checked here. */
+_Static_assert(MLCM_REJ_DECODE == -1 - MCPLAN_PLANNER_STATUS_T_REJ_DECODE &&
+               MLCM_REJ_DOMAIN == -1 - MCPLAN_PLANNER_STATUS_T_REJ_DOMAIN &&
+               MLCM_REJ_VALUE == -1 - MCPLAN_PLANNER_STATUS_T_REJ_VALUE &&
+               MLCM_REJ_ACTION == -1 - MCPLAN_PLANNER_STATUS_T_REJ_ACTION &&
+               MLCM_REJ_CYCLE == -1 - MCPLAN_PLANNER_STATUS_T_REJ_CYCLE &&
+               MLCM_REJ__COUNT == MCPLAN_PLANNER_STATUS_T_REJ_COUNT,
+               "mlcm_rej follows planner_status_t REJ_*");
+_Static_assert(MLCM_FAULT_DROP == MCPLAN_PLANNER_STATUS_T_FAULT_DROP &&
+               MLCM_FAULT_DELAY == MCPLAN_PLANNER_STATUS_T_FAULT_DELAY &&
+               MLCM_FAULT_DUP == MCPLAN_PLANNER_STATUS_T_FAULT_DUP &&
+               MLCM_FAULT_REORDER == MCPLAN_PLANNER_STATUS_T_FAULT_REORDER &&
+               MLCM_FAULT_OVERFLOW == MCPLAN_PLANNER_STATUS_T_FAULT_OVERFLOW &&
+               MLCM_FAULT__COUNT == MCPLAN_PLANNER_STATUS_T_FAULT_COUNT,
+               "mlcm_fault_kind follows planner_status_t FAULT_*");
 
 /* Bytes the largest of our messages encodes to (encode buffers). */
 int mlcm_msg_max_encoded(void);
@@ -91,27 +76,19 @@ int mlcm_state_check(const mcplan_robot_state_t *m, const mcp_domain *d,
 
 /* Action (planner side). */
 void mlcm_action_fill(mcplan_action_cmd_t *m, const mcp_domain *d,
-                      int64_t run_id, int cycle, int action);
+                      int64_t run_id, int64_t planner_id, int cycle, int action);
 /* Action (world side): for run `run_id`, expected for cycle `cycle`. A
  * cycle before it is MLCM_REJ_CYCLE, after it too (nothing may be queued
  * ahead); the index must be in the table and the parameters must be the
- * ones the world's own table gives for it. */
+ * ones the world's own table gives for it; the planner id positive
+ * (MLCM_REJ_VALUE). Which planner the world follows is the world's. */
 int mlcm_action_check(const mcplan_action_cmd_t *m, const mcp_domain *d,
                       int64_t run_id, int cycle);
-
-/* Planner-side counters carried in every status message. */
-typedef struct mlcm_pcounts {
-  int planned, deadline_misses, resent;
-  int rejected[MLCM_REJ__COUNT];
-  double wall_sum, wall_max; /* s, arrival to publication (not sent) */
-  int from_portable;         /* states taken from their portable part, not
-                                the snapshot (not sent) */
-} mlcm_pcounts;
 
 /* Status (planner side). `wall` is arrival-to-publication seconds. */
 void mlcm_status_fill(mcplan_planner_status_t *m, const mcp_domain *d,
                       const mcp_planner_cfg *cfg, uint64_t seed,
-                      int64_t run_id, int cycle, int action,
+                      int64_t run_id, int64_t planner_id, int cycle, int action,
                       const mcp_cycle_stats *st, double wall, int met,
                       const mlcm_pcounts *counts);
 /* Status (world side): finite, in-range statistics for this run's cycle

@@ -11,6 +11,7 @@ void mlcm_plan_fill(mcplan_planner_plan_t *m, const mlcm_plan_src *s) {
   memset(m, 0, sizeof *m);
   m->utime = mlcm_utime_now();
   m->run_id = s->run_id;
+  m->planner_id = s->planner_id;
   m->cycle = s->cycle;
   mlcm_name_put(m->domain, d->name);
   m->terrain_id = s->terrain_id;
@@ -86,7 +87,7 @@ static int name_ok(const uint8_t *s) {
 int mlcm_plan_check(const mcplan_planner_plan_t *m, const mcp_domain *d) {
   if (!name_ok(m->domain)) return MLCM_REJ_VALUE;
   if (d && !mlcm_name_eq(m->domain, d->name)) return MLCM_REJ_DOMAIN;
-  if (m->run_id == 0 || m->cycle < 0) return MLCM_REJ_VALUE;
+  if (m->run_id == 0 || m->planner_id < 0 || m->cycle < 0) return MLCM_REJ_VALUE;
   double v[] = {m->period, m->t, m->x, m->y, m->z, m->yaw, m->best_reward,
                 m->sim_seconds, m->budget, m->wall_seconds, m->deadline,
                 m->foot_x[0], m->foot_x[1], m->foot_y[0], m->foot_y[1],

@@ -11,10 +11,11 @@
 #include <stdint.h>
 
 #include "mcplan/domain.h"
+#include "mcplan/lcm.h"
 #include "mcplan/planner.h"
 #include "mcplan_planner_plan_t.h"
 
-#define MLCM_CH_PLAN "MCPLAN_PLAN"
+/* (Its channel, MLCM_CH_PLAN, is in mcplan/lcm.h.) */
 
 /* What the plan message is made from: the cycle's state and search. */
 typedef struct mlcm_plan_src {
@@ -29,6 +30,7 @@ typedef struct mlcm_plan_src {
   int n_states;
   double wall;               /* s from the state's arrival to the action */
   int met;                   /* the deadline was met */
+  int64_t planner_id;        /* the planner daemon's id (0: none) */
 } mlcm_plan_src;
 
 /* Fill the whole message (utime included). Points beyond n_states (or all

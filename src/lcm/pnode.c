@@ -6,6 +6,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "lcm/fault.h"
 #include "lcm/io.h"
 #include "lcm/plan.h"
 #include "lcm/robot.h"
@@ -21,7 +22,10 @@
 struct mlcm_pnode {
   mlcm_pnode_cfg cfg;
   lcm_t *lcm;
-  lcm_subscription_t *sub_state, *sub_terrain;
+  mlcm_fault *fault; /* --fault-*: between LCM and the handlers */
+  lcm_subscription_t *sub_state, *sub_terrain, *sub_status;
+  int64_t id;        /* this planner's id, in all it sends */
+  int warned_other;  /* another planner's status was noted */
 
   /* The model. */
   mcp_world *world;
@@ -56,7 +60,7 @@ struct mlcm_pnode {
   mcplan_robot_state_t in_state;
   mcplan_terrain_t in_terrain, own_terrain;
   mcplan_action_cmd_t out_action;
-  mcplan_planner_status_t out_status;
+  mcplan_planner_status_t out_status, in_status;
   mcplan_planner_plan_t out_plan;
   const void *plan_states[MCPLAN_PLANNER_PLAN_T_MAX_POINTS];
   FILE *trace_plan; /* --trace-plan, buffered in trace_buf */
@@ -245,6 +249,23 @@ static void on_state(const lcm_recv_buf_t *rb, const char *ch, void *user) {
   n->has_pending = 1;
 }
 
+/* Statuses on our own channel: ours come back (LCM loops them back); any
+ * other planner id means two planners answer one world. */
+static void on_status(const lcm_recv_buf_t *rb, const char *ch, void *user) {
+  mlcm_pnode *n = user;
+  mcplan_planner_status_t *m = &n->in_status;
+  if (mlcm_status_parse(rb->data, (int)rb->data_size, m) != MLCM_ACCEPT ||
+      m->planner_id <= 0 || m->planner_id == n->id)
+    return;
+  n->counts.other_planners++;
+  if (n->warned_other) return;
+  n->warned_other = 1;
+  say(n, 0, "WARNING: another planner (id %lld) publishes on %s: two planners "
+          "answer one world; the world follows one of them (mcplan-sim "
+          "--follow-planner picks which); this one is planner %lld",
+      (long long)m->planner_id, ch, (long long)n->id);
+}
+
 static void rebuild(mlcm_pnode *n);
 
 static void on_terrain(const lcm_recv_buf_t *rb, const char *ch, void *user) {
@@ -293,6 +314,7 @@ mlcm_pnode *mlcm_pnode_create(const mlcm_pnode_cfg *cfg, lcm_t *lcm,
   }
   n->cfg = *cfg;
   n->lcm = lcm;
+  n->id = cfg->planner_id > 0 ? cfg->planner_id : mlcm_draw_id();
   n->last_cycle = -1;
   n->answered_cycle = -1;
   n->enc_size = mlcm_msg_max_encoded();
@@ -302,7 +324,10 @@ mlcm_pnode *mlcm_pnode_create(const mlcm_pnode_cfg *cfg, lcm_t *lcm,
     free(n);
     return NULL;
   }
-  if (build_model(n, NULL, why, why_len)) {
+  /* The planner's draws: stream 'p' (the world's is 'w'). */
+  n->fault = mlcm_fault_create(&cfg->lcm.fault, lcm, 'p', why, why_len);
+  if (!n->fault || build_model(n, NULL, why, why_len)) {
+    mlcm_fault_free(n->fault);
     free(n->enc);
     free(n);
     return NULL;
@@ -319,11 +344,12 @@ mlcm_pnode *mlcm_pnode_create(const mlcm_pnode_cfg *cfg, lcm_t *lcm,
     }
     mcp_report_plan_header(n->trace_plan);
   }
-  n->sub_state = lcm_subscribe(lcm, cfg->lcm.ch_state, on_state, n);
-  n->sub_terrain = lcm_subscribe(lcm, cfg->lcm.ch_terrain, on_terrain, n);
-  if (!n->sub_state || !n->sub_terrain) {
-    snprintf(why, why_len, "cannot subscribe to %s / %s", cfg->lcm.ch_state,
-             cfg->lcm.ch_terrain);
+  n->sub_state = mlcm_fault_subscribe(n->fault, cfg->lcm.ch_state, on_state, n);
+  n->sub_terrain = mlcm_fault_subscribe(n->fault, cfg->lcm.ch_terrain, on_terrain, n);
+  n->sub_status = mlcm_fault_subscribe(n->fault, cfg->lcm.ch_status, on_status, n);
+  if (!n->sub_state || !n->sub_terrain || !n->sub_status) {
+    snprintf(why, why_len, "cannot subscribe to %s / %s / %s", cfg->lcm.ch_state,
+             cfg->lcm.ch_terrain, cfg->lcm.ch_status);
     mlcm_pnode_free(n);
     return NULL;
   }
@@ -332,8 +358,10 @@ mlcm_pnode *mlcm_pnode_create(const mlcm_pnode_cfg *cfg, lcm_t *lcm,
 
 void mlcm_pnode_free(mlcm_pnode *n) {
   if (!n) return;
-  if (n->sub_state) lcm_unsubscribe(n->lcm, n->sub_state);
-  if (n->sub_terrain) lcm_unsubscribe(n->lcm, n->sub_terrain);
+  if (n->sub_state) mlcm_fault_unsubscribe(n->fault, n->sub_state);
+  if (n->sub_terrain) mlcm_fault_unsubscribe(n->fault, n->sub_terrain);
+  if (n->sub_status) mlcm_fault_unsubscribe(n->fault, n->sub_status);
+  mlcm_fault_free(n->fault);
   if (n->planner) mcp_planner_free(n->planner);
   if (n->trace_plan) fclose(n->trace_plan);
   free(n->trace_buf);
@@ -383,7 +411,8 @@ static int plan_pending(mlcm_pnode *n) {
     n->counts.rejected[MLCM_REJ_SLOT(rc == MCP_ERR_ACTION ? MLCM_REJ_ACTION : MLCM_REJ_VALUE)]++;
     return 0;
   }
-  mlcm_action_fill(&n->out_action, n->dom, n->run_id, n->pending_cycle + 1, action);
+  mlcm_action_fill(&n->out_action, n->dom, n->run_id, n->id, n->pending_cycle + 1,
+                   action);
   publish_encoded(n, n->cfg.lcm.ch_action,
                   mcplan_action_cmd_t_encode(n->enc, 0, n->enc_size, &n->out_action));
   double wall = mcp_clock_monotonic_now(NULL) - n->pending_arrival;
@@ -393,8 +422,9 @@ static int plan_pending(mlcm_pnode *n) {
   n->counts.wall_sum += wall;
   if (wall > n->counts.wall_max) n->counts.wall_max = wall;
   if (!met) n->counts.deadline_misses++;
+  memcpy(n->counts.faults, mlcm_fault_counts(n->fault), sizeof n->counts.faults);
   mlcm_status_fill(&n->out_status, n->dom, &n->pcfg, n->cfg.opts.seed,
-                   n->run_id, n->pending_cycle, action, &st, wall, met,
+                   n->run_id, n->id, n->pending_cycle, action, &st, wall, met,
                    &n->counts);
   publish_encoded(n, n->cfg.lcm.ch_status,
                   mcplan_planner_status_t_encode(n->enc, 0, n->enc_size, &n->out_status));
@@ -403,7 +433,7 @@ static int plan_pending(mlcm_pnode *n) {
                                    n->plan_states, MCPLAN_PLANNER_PLAN_T_MAX_POINTS);
   mlcm_plan_src src = {n->dom, &n->pcfg, n->run_id, n->terrain_id,
                        n->pending_cycle, n->pending, n->pending_exec, action,
-                       &st, n->plan_states, ns, wall, met};
+                       &st, n->plan_states, ns, wall, met, n->id};
   mlcm_plan_fill(&n->out_plan, &src);
   publish_encoded(n, n->cfg.lcm.ch_plan,
                   mcplan_planner_plan_t_encode(n->enc, 0, n->enc_size, &n->out_plan));
@@ -423,11 +453,13 @@ static int plan_pending(mlcm_pnode *n) {
 int mlcm_pnode_step(mlcm_pnode *n, double timeout) {
   /* Everything queued is handled first: only the newest state is planned
    * from. */
-  if (mlcm_io_pump(n->lcm, timeout) < 0) return -1;
+  if (mlcm_fault_pump(n->fault, timeout) < 0) return -1;
+  memcpy(n->counts.faults, mlcm_fault_counts(n->fault), sizeof n->counts.faults);
   return n->has_pending ? plan_pending(n) : 0;
 }
 
 const mlcm_pcounts *mlcm_pnode_counts(const mlcm_pnode *n) { return &n->counts; }
+int64_t mlcm_pnode_id(const mlcm_pnode *n) { return n->id; }
 const mcp_domain *mlcm_pnode_domain(const mlcm_pnode *n) { return n->dom; }
 const mcp_planner_cfg *mlcm_pnode_planner_cfg(const mlcm_pnode *n) {
   return &n->pcfg;

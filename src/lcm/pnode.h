@@ -1,4 +1,5 @@
-/* The planner as an LCM node (mcplan-planner's body).
+/* The planner as an LCM node (mcplan-planner's body). Its interface is
+ * public: mcplan/lcm.h (mlcm_pnode_cfg, mlcm_pcounts, mlcm_pnode_*).
  *
  * It keeps its own model of the world, built with mcp_world_create from the
  * same flags as the world's, and checks every state against it through the
@@ -17,50 +18,13 @@
  * world is followed).
  *
  * All memory is allocated at create (and again only when the model is
- * rebuilt for a new terrain): decode targets, encode buffers, the planner.
+ * rebuilt for a new terrain): decode targets, encode buffers, the planner,
+ * the fault injector's queue.
  */
 #ifndef MCPLAN_LCM_PNODE_H
 #define MCPLAN_LCM_PNODE_H
 
-#include <lcm/lcm.h>
-
-#include "lcm/cli.h"
 #include "lcm/msg.h"
-#include "mcplan/opts.h"
-
-typedef struct mlcm_pnode_cfg {
-  mlcm_cli lcm;       /* LCM URL and channel names (mlcm_cli_default) */
-  double margin;      /* s before the next boundary the action must be out */
-  int no_deadline;    /* search the whole budget (deterministic tests) */
-  int follow_terrain; /* rebuild the model from terrain messages (1) */
-  int portable_only;  /* plan from the portable state even when a state
-                         carries this build's exact snapshot */
-  int verbose;        /* a line per cycle through `log` */
-  mlcm_log_fn log;    /* notes and cycle lines (NULL: none) */
-  void *log_user;
-  mcp_opts opts;      /* world, planner and seed flags */
-} mlcm_pnode_cfg;
-
-void mlcm_pnode_cfg_default(mlcm_pnode_cfg *cfg);
-
-typedef struct mlcm_pnode mlcm_pnode;
-
-/* Build the model and the planner and subscribe on `lcm` (which must
- * outlive the node). NULL with a reason on failure. */
-mlcm_pnode *mlcm_pnode_create(const mlcm_pnode_cfg *cfg, lcm_t *lcm,
-                              char *why, size_t why_len);
-void mlcm_pnode_free(mlcm_pnode *n);
-
-/* Wait up to `timeout` s for messages, handle all that are queued, and
- * plan and answer if a new state came. Returns 1 if it planned, 0 if not,
- * -1 on an LCM error. */
-int mlcm_pnode_step(mlcm_pnode *n, double timeout);
-
-/* Counters so far. */
-const mlcm_pcounts *mlcm_pnode_counts(const mlcm_pnode *n);
-/* The domain of the current model. */
-const mcp_domain *mlcm_pnode_domain(const mlcm_pnode *n);
-/* The planner configuration in use (deadline resolved). */
-const mcp_planner_cfg *mlcm_pnode_planner_cfg(const mlcm_pnode *n);
+#include "mcplan/lcm.h"
 
 #endif

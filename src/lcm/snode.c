@@ -1,11 +1,13 @@
 #include "lcm/snode.h"
 
 #include <math.h>
+#include <stdarg.h>
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
 #include <unistd.h>
 
+#include "lcm/fault.h"
 #include "lcm/io.h"
 #include "lcm/robot.h"
 #include "lcm/terrain.h"
@@ -16,6 +18,7 @@ struct mlcm_snode {
   mlcm_snode_cfg cfg;
   mcp_opts opts;
   lcm_t *lcm;
+  mlcm_fault *fault; /* --fault-*: between LCM and the handlers */
   lcm_subscription_t *sub_action, *sub_status;
   mcp_world *world;
   const mcp_domain *dom;
@@ -26,6 +29,11 @@ struct mlcm_snode {
   int cycle, got_action, got_status, next_action;
   int last_accepted_cycle, last_accepted_action;
   mlcm_sresult *res;
+
+  /* The planner followed (0: none yet, or let go), the cycles in a row it
+   * has not answered, and whether the others were noted. */
+  int64_t followed, answered_by; /* answered_by: whose action this cycle took */
+  int silent, warned_other;
 
   mcplan_robot_state_t out_state;
   mcplan_terrain_t out_terrain;
@@ -51,7 +59,46 @@ void mlcm_snode_cfg_default(mlcm_snode_cfg *c) {
   c->resend = 1.0;
   c->terrain_period = 2.0;
   c->status_wait = 0.2;
+  c->switch_after = 3;
   mcp_opts_default(&c->opts);
+}
+
+/* A line to the program's log callback. */
+__attribute__((format(printf, 2, 3)))
+static void say(const mlcm_snode *n, const char *fmt, ...) {
+  if (!n->cfg.log) return;
+  char line[512];
+  va_list ap;
+  va_start(ap, fmt);
+  vsnprintf(line, sizeof line, fmt, ap);
+  va_end(ap);
+  n->cfg.log(n->cfg.log_user, 0, line);
+}
+
+/* A planner id that sent something valid: remembered (the first
+ * MLCM_MAX_PLANNERS) and counted once. */
+static void saw_planner(mlcm_snode *n, int64_t id) {
+  mlcm_sresult *res = n->res;
+  int k = 0, kept = res->planners_seen < MLCM_MAX_PLANNERS ? res->planners_seen
+                                                           : MLCM_MAX_PLANNERS;
+  for (; k < kept; k++)
+    if (res->planner_ids[k] == id) return;
+  if (res->planners_seen >= MLCM_MAX_PLANNERS) return; /* not told apart */
+  res->planner_ids[res->planners_seen++] = id;
+}
+
+/* A valid message of a planner not followed: ignored, counted, noted once. */
+static void ignore_other(mlcm_snode *n, int64_t id, int *counter) {
+  (*counter)++;
+  if (n->warned_other) return;
+  n->warned_other = 1;
+  if (n->followed)
+    say(n, "WARNING: another planner (id %lld) answers this world; following "
+           "planner %lld only and ignoring the others (counted as "
+           "actions_ignored_other_planner)", (long long)id, (long long)n->followed);
+  else
+    say(n, "WARNING: planner %lld answers, but this world follows planner %lld "
+           "(--follow-planner) only", (long long)id, (long long)n->cfg.follow_planner);
 }
 
 static void on_action(const lcm_recv_buf_t *rb, const char *ch, void *user) {
@@ -59,17 +106,36 @@ static void on_action(const lcm_recv_buf_t *rb, const char *ch, void *user) {
   mlcm_snode *n = user;
   mcplan_action_cmd_t *m = &n->in_action;
   int r = mlcm_action_parse(rb->data, (int)rb->data_size, m);
-  if (r == MLCM_ACCEPT) r = mlcm_action_check(m, n->dom, n->run_id, n->cycle + 1);
-  /* A planner answering a repeated state sends the same command again. */
-  if (r == MLCM_REJ_CYCLE && m->cycle == n->last_accepted_cycle &&
-      m->action == n->last_accepted_action &&
-      mlcm_action_check(m, n->dom, n->run_id, m->cycle) == MLCM_ACCEPT) {
-    n->res->duplicates++;
-    return;
-  }
+  /* A valid action of this run for some cycle, first; then whose. */
+  if (r == MLCM_ACCEPT) r = mlcm_action_check(m, n->dom, n->run_id, m->cycle);
   if (r != MLCM_ACCEPT) {
     n->res->rejected[MLCM_REJ_SLOT(r)]++;
     return;
+  }
+  int64_t id = m->planner_id;
+  saw_planner(n, id);
+  if ((n->followed && id != n->followed) ||
+      (!n->followed && n->cfg.follow_planner && id != n->cfg.follow_planner)) {
+    ignore_other(n, id, &n->res->actions_ignored_other_planner);
+    return;
+  }
+  int wanted = n->cycle + 1;
+  /* A planner answering a repeated state sends the same command again. */
+  if (m->cycle != wanted) {
+    if (m->cycle == n->last_accepted_cycle && m->action == n->last_accepted_action)
+      n->res->duplicates++;
+    else
+      n->res->rejected[MLCM_REJ_SLOT(MLCM_REJ_CYCLE)]++;
+    return;
+  }
+  if (!n->followed) {
+    /* The first answer for the cycle waited for: this planner, from now. */
+    if (n->res->followed_planner && n->res->followed_planner != id)
+      n->res->planner_switches++;
+    say(n, "following planner %lld from cycle %d", (long long)id, wanted);
+    n->followed = id;
+    n->res->followed_planner = id;
+    n->silent = 0;
   }
   if (n->got_action) {
     /* A second, different answer for the same cycle: the first stands. */
@@ -78,6 +144,7 @@ static void on_action(const lcm_recv_buf_t *rb, const char *ch, void *user) {
     return;
   }
   n->got_action = 1;
+  n->answered_by = id;
   n->next_action = m->action;
   n->last_accepted_cycle = m->cycle;
   n->last_accepted_action = m->action;
@@ -91,6 +158,14 @@ static void on_status(const lcm_recv_buf_t *rb, const char *ch, void *user) {
   if (r == MLCM_ACCEPT) r = mlcm_status_check(m, n->dom, n->run_id, n->cycle);
   if (r != MLCM_ACCEPT) {
     n->res->rejected[MLCM_REJ_SLOT(r)]++;
+    return;
+  }
+  saw_planner(n, m->planner_id);
+  /* Only the followed planner's, and only once it gave this cycle's
+   * action: a status never describes another planner's answer. */
+  if (m->planner_id != n->followed) {
+    if (n->followed || (n->cfg.follow_planner && m->planner_id != n->cfg.follow_planner))
+      ignore_other(n, m->planner_id, &n->res->statuses_ignored_other_planner);
     return;
   }
   if (n->got_status) return;
@@ -109,8 +184,15 @@ mlcm_snode *mlcm_snode_create(const mlcm_snode_cfg *cfg, lcm_t *lcm,
   n->opts = cfg->opts;
   n->opts.episode.sample_dt = cfg->sample_dt;
   n->lcm = lcm;
+  /* The world's draws: stream 'w' (the planner's is 'p'). */
+  n->fault = mlcm_fault_create(&cfg->lcm.fault, lcm, 'w', why, why_len);
+  if (!n->fault) {
+    free(n);
+    return NULL;
+  }
   n->world = mcp_world_create_on(&n->opts.world, n->opts.terrain_data, why, why_len);
   if (!n->world) {
+    mlcm_fault_free(n->fault);
     free(n);
     return NULL;
   }
@@ -131,8 +213,8 @@ mlcm_snode *mlcm_snode_create(const mlcm_snode_cfg *cfg, lcm_t *lcm,
   if (n->wall_cap < 1) n->wall_cap = 1;
   n->wall_ms = malloc(sizeof *n->wall_ms * (size_t)n->wall_cap);
   n->state = aligned_alloc(64, (n->dom->state_size + 63) / 64 * 64);
-  n->sub_action = lcm_subscribe(lcm, cfg->lcm.ch_action, on_action, n);
-  n->sub_status = lcm_subscribe(lcm, cfg->lcm.ch_status, on_status, n);
+  n->sub_action = mlcm_fault_subscribe(n->fault, cfg->lcm.ch_action, on_action, n);
+  n->sub_status = mlcm_fault_subscribe(n->fault, cfg->lcm.ch_status, on_status, n);
   if (!n->enc || !n->state || !n->wall_ms || !n->sub_action || !n->sub_status) {
     snprintf(why, why_len, "out of memory or cannot subscribe");
     mlcm_snode_free(n);
@@ -143,8 +225,9 @@ mlcm_snode *mlcm_snode_create(const mlcm_snode_cfg *cfg, lcm_t *lcm,
 
 void mlcm_snode_free(mlcm_snode *n) {
   if (!n) return;
-  if (n->sub_action) lcm_unsubscribe(n->lcm, n->sub_action);
-  if (n->sub_status) lcm_unsubscribe(n->lcm, n->sub_status);
+  if (n->sub_action) mlcm_fault_unsubscribe(n->fault, n->sub_action);
+  if (n->sub_status) mlcm_fault_unsubscribe(n->fault, n->sub_status);
+  mlcm_fault_free(n->fault);
   free(n->enc);
   free(n->state);
   free(n->wall_ms);
@@ -164,7 +247,7 @@ static void pump(mlcm_snode *n, double until, const int *done,
     if ((done && *done) || (stop && *stop)) return;
     double left = until - now();
     if (left < 0) left = 0;
-    mlcm_io_pump(n->lcm, left);
+    mlcm_fault_pump(n->fault, left);
     if (left <= 0) return;
   }
 }
@@ -177,17 +260,6 @@ static void publish_terrain(mlcm_snode *n) {
   n->out_terrain.utime = mlcm_utime_now();
   int len = mcplan_terrain_t_encode(n->enc, 0, n->enc_size, &n->out_terrain);
   if (len > 0) lcm_publish(n->lcm, n->cfg.lcm.ch_terrain, n->enc, len);
-}
-
-/* A run id nobody else is likely to draw: the clocks and the pid mixed. */
-static long long draw_run_id(void) {
-  struct timespec a, b;
-  clock_gettime(CLOCK_REALTIME, &a);
-  clock_gettime(CLOCK_MONOTONIC, &b);
-  uint64_t s = (uint64_t)a.tv_sec * 1000000007ULL ^ (uint64_t)a.tv_nsec ^
-               ((uint64_t)b.tv_nsec << 20) ^ ((uint64_t)getpid() << 40);
-  long long id = (long long)(mcp_rng_derive(s, 0x6c636d) & 0x7fffffffffffffffULL);
-  return id ? id : 1;
 }
 
 /* The action source of the world's episode: at ask the state goes out
@@ -248,6 +320,18 @@ static int snode_answer(void *user, const mcp_episode *ep, int *next,
       res->misses++;
     }
   }
+  /* A followed planner silent for switch_after cycles is let go here,
+   * between cycles: the next cycle's answer may come from another. */
+  n->silent = n->got_action ? 0 : n->silent + 1;
+  if (n->followed && !n->cfg.follow_planner && n->cfg.switch_after > 0 &&
+      n->silent >= n->cfg.switch_after) {
+    say(n, "planner %lld has not answered for %d cycles; from cycle %d the "
+           "first planner to answer is followed", (long long)n->followed,
+        n->silent, ep->cycle + 2);
+    n->followed = 0;
+    n->warned_other = 0;
+  }
+  memcpy(res->faults, mlcm_fault_counts(n->fault), sizeof res->faults);
   if (!n->got_status) return 0;
   const mcplan_planner_status_t *s = &n->status;
   st->sim_seconds = s->sim_seconds;
@@ -268,7 +352,9 @@ static int snode_answer(void *user, const mcp_episode *ep, int *next,
   res->p_planned = s->planned;
   res->p_deadline_misses = s->deadline_misses;
   res->p_resent = s->resent;
+  res->p_other_planners = s->other_planners;
   for (int r = 0; r < MLCM_REJ__COUNT; r++) res->p_rejected[r] = s->rejected[r];
+  for (int k = 0; k < MLCM_FAULT__COUNT; k++) res->p_faults[k] = s->faults[k];
   return 1;
 }
 
@@ -279,10 +365,11 @@ static void snode_on_cycle(void *user, int c, const mcp_obs *obs, int action,
   if (n->cfg.trace) mcp_report_trace_row(n->cfg.trace, d, c, obs, action, st);
   if (n->cfg.verbose && n->cfg.log) {
     char line[256];
-    snprintf(line, sizeof line, "cycle %d: x %.2f, ran %s, next %s%s", c, obs->x,
-            d->action_names[action],
-            d->action_names[n->got_action ? n->next_action : action],
-            n->got_action ? "" : " (MISS: repeated)");
+    snprintf(line, sizeof line, "cycle %d: x %.2f, ran %s, next %s%s, planner %lld",
+             c, obs->x, d->action_names[action],
+             d->action_names[n->got_action ? n->next_action : action],
+             n->got_action ? "" : " (MISS: repeated)",
+             n->got_action ? (long long)n->answered_by : 0LL);
     n->cfg.log(n->cfg.log_user, 1, line);
   }
 }
@@ -303,9 +390,13 @@ int mlcm_snode_run(mlcm_snode *n, volatile sig_atomic_t *stop,
                              n->wall_ms, n->wall_cap, snode_on_cycle,
                              n->cfg.on_sample ? snode_on_sample : NULL, n);
   if (rc) return rc;
-  n->run_id = draw_run_id();
+  n->run_id = mlcm_draw_id();
   res->run_id = n->run_id;
   n->last_accepted_cycle = -1;
+  /* A new run follows afresh (the run before may have had another). */
+  n->followed = 0;
+  n->silent = 0;
+  n->warned_other = 0;
   if (n->cfg.robot) {
     /* What a robot measured: the true lists with perception error. */
     rc = mcp_world_terrain_data(n->world, &n->measured);
@@ -327,5 +418,6 @@ int mlcm_snode_run(mlcm_snode *n, volatile sig_atomic_t *stop,
   mcp_action_source src = {snode_ask, snode_answer, n};
   while (!rc && !mcp_episode_done(&ep) && !*stop) rc = mcp_episode_step(&ep, &src);
   mcp_episode_end(&ep, &res->ep);
+  memcpy(res->faults, mlcm_fault_counts(n->fault), sizeof res->faults);
   return rc;
 }

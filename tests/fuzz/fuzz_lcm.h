@@ -18,6 +18,7 @@
 
 #define FUZZ_RUN 7
 #define FUZZ_CYCLE 5
+#define FUZZ_PLANNER 3
 
 typedef struct fuzz_world {
   mcp_world *w;

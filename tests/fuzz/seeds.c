@@ -53,7 +53,7 @@ int main(int argc, char **argv) {
     n = mcplan_robot_state_t_encode(buf, 0, sizeof buf, &st);
     put("state", d->name, buf, (size_t)n);
     for (int a = 0; a < d->n_actions && a < 3; a++) {
-      mlcm_action_fill(&ac, d, FUZZ_RUN, FUZZ_CYCLE, a);
+      mlcm_action_fill(&ac, d, FUZZ_RUN, FUZZ_PLANNER, FUZZ_CYCLE, a);
       n = mcplan_action_cmd_t_encode(buf, 0, sizeof buf, &ac);
       char name[64];
       snprintf(name, sizeof name, "%s-%d", d->name, a);
@@ -71,7 +71,7 @@ int main(int argc, char **argv) {
     mlcm_pcounts cnt;
     memset(&cnt, 0, sizeof cnt);
     cnt.planned = 5;
-    mlcm_status_fill(&ps, d, &pc, 1, FUZZ_RUN, FUZZ_CYCLE, d->default_action, &cs, 0.01, 1,
+    mlcm_status_fill(&ps, d, &pc, 1, FUZZ_RUN, FUZZ_PLANNER, FUZZ_CYCLE, d->default_action, &cs, 0.01, 1,
                      &cnt);
     n = mcplan_planner_status_t_encode(buf, 0, sizeof buf, &ps);
     put("status", d->name, buf, (size_t)n);
@@ -96,7 +96,7 @@ int main(int argc, char **argv) {
       for (int b = 0; b < 2; b++) {
         mlcm_plan_src src = {d, &qc, FUZZ_RUN, fw[k].terrain_id, FUZZ_CYCLE,
                              fw[k].scratch, d->default_action, act, &qs, states,
-                             b ? 0 : ns, 0.01, 1};
+                             b ? 0 : ns, 0.01, 1, FUZZ_PLANNER};
         mlcm_plan_fill(&pm, &src);
         n = mcplan_planner_plan_t_encode(buf, 0, sizeof buf, &pm);
         char name[64];
