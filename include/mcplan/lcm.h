@@ -212,7 +212,9 @@ int mlcm_snode_run(mlcm_snode *n, volatile sig_atomic_t *stop,
  * (the world restarted); states from the past are rejected, unless three
  * of consecutive cycles come in a row (then the world is followed). Of
  * several states queued (a planner that was stopped), only the newest is
- * planned from. Every message it sends carries its planner id; a status
+ * planned from, and its deadline counts from the state's publication
+ * (its utime stamp, when plausible). Every message it sends carries its
+ * planner id; a status
  * of another id on its status channel is counted and noted once. */
 typedef struct mlcm_pnode_cfg {
   mlcm_cli lcm;       /* LCM URL, channel names, faults */
@@ -226,6 +228,9 @@ typedef struct mlcm_pnode_cfg {
   void *log_user;
   mcp_opts opts;      /* world, planner and seed flags */
   int64_t planner_id; /* --planner-id N (> 0; 0: mlcm_draw_id at create) */
+  int ignore_stamps;  /* --ignore-stamps: the deadline counts from a
+                         state's arrival, not from its publication stamp
+                         (utime, used when 0 to a cycle old) */
 } mlcm_pnode_cfg;
 
 void mlcm_pnode_cfg_default(mlcm_pnode_cfg *cfg);

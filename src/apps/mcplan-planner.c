@@ -34,6 +34,9 @@ static void usage(FILE *f) {
           "  --no-deadline             search the whole budget every cycle\n"
           "                            (lockstep tests; --deadline-ms overrides both)\n"
           "  --no-follow-terrain       never rebuild the model from terrain messages\n"
+          "  --ignore-stamps           count the deadline from a state's arrival,\n"
+          "                            not from its publication stamp (used when\n"
+          "                            it is 0 to 1 cycle old: same-clock hosts)\n"
           "  --portable-only           plan from the portable state even when a state\n"
           "                            carries this build's exact snapshot\n"
           "  --rt                      mlockall and SCHED_FIFO (needs privileges)\n"
@@ -84,6 +87,8 @@ static int daemon_flag(void *user, int argc, char **argv, int *i, char *err,
     d->cfg->no_deadline = 1;
   } else if (!strcmp(f, "--no-follow-terrain")) {
     d->cfg->follow_terrain = 0;
+  } else if (!strcmp(f, "--ignore-stamps")) {
+    d->cfg->ignore_stamps = 1;
   } else if (!strcmp(f, "--portable-only")) {
     d->cfg->portable_only = 1;
   } else if (!strcmp(f, "--rt")) {

@@ -245,7 +245,14 @@ static void on_state(const lcm_recv_buf_t *rb, const char *ch, void *user) {
   memcpy(n->pending, n->scratch, n->dom->state_size);
   n->pending_cycle = m->cycle;
   n->pending_exec = m->executing;
-  n->pending_arrival = mcp_clock_monotonic_now(NULL);
+  /* The deadline holds from the state's publication: a state that spent
+   * time on the way (a slow network, a queue read late) leaves that much
+   * less. The age comes from its stamp against our wall clock, so it is
+   * only used when plausible (0 to a cycle: two machines' clocks that
+   * disagree more make it 0); ignore_stamps turns it off. */
+  double age = n->cfg.ignore_stamps ? 0 : (double)(mlcm_utime_now() - m->utime) / 1e6;
+  if (!(age > 0 && age < n->dom->cycle)) age = 0;
+  n->pending_arrival = mcp_clock_monotonic_now(NULL) - age;
   n->has_pending = 1;
 }
 
