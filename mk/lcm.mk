@@ -58,3 +58,12 @@ lcm-demo: all
 
 # (The live fuzzer, lcm-fuzz, is built by mk/fuzz.mk from tests/fuzz/lcm_live.c.)
 all test-build: $(LCM_JAR)
+
+# Faults a network has (docs/faults.md): success and action misses over LCM
+# in real time under injected drops and delays, resumable (rows already in
+# docs/figures/faults-runs.csv are skipped). Not part of make test.
+#   make faults-measure [FAULTS_PARTS="biped cassie"]
+FAULTS_PARTS ?= biped cassie
+.PHONY: faults-measure
+faults-measure: all
+	nice -n 19 bash tools/faults-measure.sh $(BUILD) $(FAULTS_PARTS)
