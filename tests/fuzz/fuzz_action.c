@@ -18,7 +18,8 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
     const mcp_domain *d = fw[k].d;
     int r = mlcm_action_check(&m, d, FUZZ_RUN, FUZZ_CYCLE);
     FUZZ_CHECK(FUZZ_REASON_OK(r));
-    if (r == MLCM_ACCEPT) FUZZ_CHECK(m.action >= 0 && m.action < d->n_actions);
+    if (r == MLCM_ACCEPT)
+      FUZZ_CHECK(m.action >= 0 && m.action < d->n_actions && m.planner_id > 0);
     /* The checks must not depend on the cycle they are asked about. */
     r = mlcm_action_check(&m, d, m.run_id, m.cycle);
     FUZZ_CHECK(FUZZ_REASON_OK(r));

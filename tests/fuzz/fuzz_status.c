@@ -23,6 +23,8 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
     FUZZ_CHECK(FUZZ_REASON_OK(r));
     if (r != MLCM_ACCEPT) continue;
     FUZZ_CHECK(m.best_len >= 0 && m.best_len <= 64);
+    FUZZ_CHECK(m.planner_id > 0 && m.other_planners >= 0);
+    for (int f = 0; f < MLCM_FAULT__COUNT; f++) FUZZ_CHECK(m.faults[f] >= 0);
     FUZZ_CHECK(m.planner >= 0 && m.planner < MCP_PLANNER__COUNT);
     FUZZ_CHECK(mcp_planner_name((mcp_planner_kind)m.planner) != NULL);
     FUZZ_CHECK(mcp_end_name((mcp_end)m.end) != NULL);
