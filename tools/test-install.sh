@@ -58,6 +58,34 @@ cc -std=c11 "$dest/use.c" $(pc_flags --cflags --libs mcplan) -o "$dest/use"
 bin="$dest/opt/mcplan/bin"
 test -x "$bin/mcplan-run"
 test ! -e "$bin/mcplan-cassie-walk"
+# Installed programs use public headers only: each one's source includes
+# no header of ours but mcplan/*.h, and each of those is installed.
+for p in "$bin"/*; do
+  src=src/apps/$(basename "$p").c
+  [ -f "$src" ] || { echo "installed $p has no source $src"; exit 1; }
+  bad=$(grep -n '^[[:space:]]*#[[:space:]]*include[[:space:]]*"' "$src" | grep -v '"mcplan/' || true)
+  [ -z "$bad" ] || { echo "$src (installed) includes private headers: $bad"; exit 1; }
+  for h in $(sed -n 's/^[[:space:]]*#[[:space:]]*include[[:space:]]*"\(mcplan\/[^"]*\)".*/\1/p' "$src"); do
+    [ -f "$dest/opt/mcplan/include/$h" ] || { echo "$src includes $h, which is not installed"; exit 1; }
+  done
+done
+# The LCM nodes from the installed header and libraries alone.
+cat >"$dest/use-lcm.c" <<'C'
+#include <stdio.h>
+#include <mcplan/lcm.h>
+int main(int argc, char **argv) {
+  mlcm_pnode_cfg pc;
+  mlcm_snode_cfg sc;
+  char err[256];
+  mlcm_pnode_cfg_default(&pc);
+  mlcm_snode_cfg_default(&sc);
+  if (mlcm_cli_parse(&pc.opts, &pc.lcm, NULL, NULL, argc, argv, err, sizeof err)) return 1;
+  printf("%s %g\n", pc.lcm.ch_state, pc.lcm.fault.drop);
+  return 0;
+}
+C
+cc -std=c11 "$dest/use-lcm.c" $(pc_flags --cflags --libs mcplan) -o "$dest/use-lcm"
+[ "$("$dest/use-lcm" --fault-drop 0.25)" = "MCPLAN_STATE 0.25" ] || { echo "LCM program on the installed header failed"; exit 1; }
 # A Cassie run of the installed program from an unrelated directory (no
 # ./models there): the model comes from ../share/mcplan/models.
 mkdir -p "$dest/elsewhere"

@@ -1,7 +1,8 @@
 /* The LCM nodes (libmcplan-lcm): the world (mcplan-sim's body) and the
  * planner (mcplan-planner's body) as nodes on an lcm_t, the flags both
- * programs take, and the counts they report. A program that runs a world
- * or a planner over LCM needs this header, <lcm/lcm.h> and the public
+ * programs take, the counts they report, and the messages of a recorded
+ * run as plain structs. A program that runs a world or a planner over
+ * LCM, or reads what they sent, needs this header, <lcm/lcm.h> and the public
  * mcplan headers only; the messages themselves (lcm_types/, decoded and
  * checked in the library) stay inside it. docs/lcm.md describes the
  * protocol, docs/faults.md the planner identity and the injected faults.
@@ -265,6 +266,55 @@ const mcp_domain *mlcm_pnode_domain(const mlcm_pnode *n);
 const mcp_planner_cfg *mlcm_pnode_planner_cfg(const mlcm_pnode *n);
 /* This node's planner id. */
 int64_t mlcm_pnode_id(const mlcm_pnode *n);
+
+/* ---- Recorded messages (an lcm-logger file; mcplan-log-svg) ----------
+ * Each call decodes one message's bytes and checks it as the nodes do,
+ * into a plain struct: MLCM_ACCEPT or the reason it was refused. */
+#define MLCM_MAX_STATE_BYTES 8192 /* robot_state_t MAX_STATE_BYTES */
+#define MLCM_MAX_PLAN 64          /* planner_plan_t MAX_PLAN */
+#define MLCM_MAX_PLAN_POINTS 65   /* planner_plan_t MAX_POINTS */
+
+typedef struct mlcm_rec_terrain {
+  char domain[17], kind[17]; /* kind: the generator's label ("" none) */
+  uint64_t seed;             /* the generator's seed (a label) */
+  int64_t run_id, terrain_id;
+  double cycle;              /* the world's decision cycle, s */
+} mlcm_rec_terrain;
+/* A terrain message; the world it describes into *world (NULL when the
+ * message is refused or the world cannot be made, the reason in `why`):
+ * from its generator and seed when they give the same lists back exactly,
+ * else from the lists themselves (a terrain file, a robot's measured
+ * terrain). `model` is the Cassie MJCF (NULL: found as usual). */
+int mlcm_rec_terrain_read(const void *buf, int len, const char *model,
+                          mlcm_rec_terrain *out, mcp_world **world, char *why,
+                          size_t why_len);
+
+typedef struct mlcm_rec_state {
+  int64_t run_id;
+  int cycle, executing;
+} mlcm_rec_state;
+/* A state message of world `w` on terrain `terrain_id`; the state itself
+ * into `scratch` (the domain's state_size bytes, 64-aligned). */
+int mlcm_rec_state_read(const void *buf, int len, const mcp_world *w,
+                        int64_t terrain_id, void *scratch, mlcm_rec_state *out);
+
+typedef struct mlcm_rec_plan {
+  int64_t run_id, planner_id;
+  int cycle, executing, n_points, falls;
+  double t[MLCM_MAX_PLAN_POINTS];
+  short plan[MLCM_MAX_PLAN];
+  double pt[MLCM_MAX_PLAN_POINTS][3]; /* x, y, z */
+} mlcm_rec_plan;
+/* A plan message for domain `d` (may be NULL: any). */
+int mlcm_rec_plan_read(const void *buf, int len, const mcp_domain *d, mlcm_rec_plan *out);
+
+typedef struct mlcm_rec_status {
+  int64_t run_id, planner_id;
+  int cycle, planner, action, rollouts, end, deadline_met;
+  double wall_seconds, deadline, sim_seconds;
+} mlcm_rec_status;
+/* A status message (decoded only: its cycle is not known to a reader). */
+int mlcm_rec_status_read(const void *buf, int len, mlcm_rec_status *out);
 
 #ifdef __cplusplus
 }

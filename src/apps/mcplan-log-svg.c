@@ -24,10 +24,7 @@
 
 #include <lcm/eventlog.h>
 
-#include "lcm/msg.h"
-#include "lcm/plan.h"
-#include "lcm/robot.h"
-#include "lcm/terrain.h"
+#include "mcplan/lcm.h"
 #include "mcplan/report.h"
 #include "mcplan/runtime.h"
 #include "mcplan/svg.h"
@@ -37,13 +34,8 @@ typedef struct cycle_rec {
   size_t off; /* into the state arena */
 } cycle_rec;
 
-/* A logged plan: its cycle and path. */
-typedef struct plan_rec {
-  int cycle, n, falls, executing;
-  double t[MCPLAN_PLANNER_PLAN_T_MAX_POINTS];
-  short plan[MCPLAN_PLANNER_PLAN_T_MAX_PLAN];
-  double pt[MCPLAN_PLANNER_PLAN_T_MAX_POINTS][3];
-} plan_rec;
+/* A logged plan: its cycle and path (mcplan/lcm.h). */
+typedef mlcm_rec_plan plan_rec;
 
 static void on_sample(void *user, const mcp_obs *o) { mcp_svg_rec_add(user, o); }
 
@@ -87,57 +79,42 @@ int main(int argc, char **argv) {
     }
     fprintf(cc, "cycle,wall_ms,deadline_ms,deadline_met,sim_seconds,rollouts,end,action\n");
   }
-  static mcplan_terrain_t terrain;
-  static mcplan_robot_state_t st;
-  static mcplan_planner_status_t status;
-  static mcplan_planner_plan_t plan;
+  mlcm_rec_terrain terrain;
+  mlcm_rec_status status;
+  mlcm_rec_plan plan;
+  mlcm_rec_state st;
   plan_rec *plans = NULL;
   int nplans = 0, plan_cap = 0;
   int have_terrain = 0, have_status = 0, ncyc = 0, cap = 0;
-  long bad = 0;
+  long bad = 0, other_planners = 0;
   cycle_rec *cyc = NULL;
   unsigned char *arena = NULL;
   size_t state_size = 0;
-  int64_t run_id = 0;
+  int64_t run_id = 0, planner_id = 0;
   mcp_world *world = NULL;
   const mcp_domain *dom = NULL;
-  char kind[17] = "", why[256];
+  char why[256];
 
   for (lcm_eventlog_event_t *e; (e = lcm_eventlog_read_next_event(log));
        lcm_eventlog_free_event(e)) {
     if (!have_terrain && !strcmp(e->channel, ch_terrain)) {
-      if (mlcm_terrain_parse(e->data, e->datalen, &terrain) != MLCM_ACCEPT ||
-          mlcm_terrain_check(&terrain) != MLCM_ACCEPT) {
+      if (mlcm_rec_terrain_read(e->data, e->datalen, model, &terrain, &world, why,
+                                sizeof why) != MLCM_ACCEPT) {
         bad++;
         continue;
       }
-      char domain[17];
-      mlcm_name_get(terrain.domain, domain);
-      mlcm_name_get(terrain.kind, kind);
-      mcp_world_cfg wc = {domain, kind, (uint64_t)terrain.terrain_seed, model};
-      world = mcp_world_create(&wc, why, sizeof why);
-      static mcplan_terrain_t mine;
-      if (!world || mlcm_terrain_fill(&mine, world, kind, (uint64_t)terrain.terrain_seed,
-                                      terrain.run_id) != terrain.terrain_id) {
-        /* Not a generator's (or not this one's): the lists themselves. */
-        static mtf_terrain lists;
-        mcp_world_free(world);
-        world = NULL;
-        if (mlcm_terrain_get(&terrain, &lists) == MLCM_ACCEPT)
-          world = mcp_world_create_on(&wc, &lists, why, sizeof why);
-        if (!world) {
-          fprintf(stderr, "mcplan-log-svg: cannot rebuild the world: %s\n", why);
-          return 1;
-        }
+      if (!world) {
+        fprintf(stderr, "mcplan-log-svg: cannot rebuild the world: %s\n", why);
+        return 1;
       }
       dom = mcp_world_domain(world);
       state_size = dom->state_size;
       run_id = terrain.run_id;
       have_terrain = 1;
     } else if (have_terrain && !strcmp(e->channel, ch_state)) {
-      static _Alignas(64) unsigned char scratch[MCPLAN_ROBOT_STATE_T_MAX_STATE_BYTES];
-      if (mlcm_state_parse(e->data, e->datalen, &st) != MLCM_ACCEPT ||
-          mlcm_state_check_world(&st, world, terrain.terrain_id, 0, scratch) != MLCM_ACCEPT) {
+      static _Alignas(64) unsigned char scratch[MLCM_MAX_STATE_BYTES];
+      if (mlcm_rec_state_read(e->data, e->datalen, world, terrain.terrain_id, scratch, &st) !=
+          MLCM_ACCEPT) {
         bad++;
         continue;
       }
@@ -153,12 +130,17 @@ int main(int argc, char **argv) {
       memcpy(arena + cyc[ncyc].off, scratch, state_size);
       ncyc++;
     } else if (have_terrain && !strcmp(e->channel, ch_plan)) {
-      if (mlcm_plan_parse(e->data, e->datalen, &plan) != MLCM_ACCEPT ||
-          mlcm_plan_check(&plan, dom) != MLCM_ACCEPT) {
+      if (mlcm_rec_plan_read(e->data, e->datalen, dom, &plan) != MLCM_ACCEPT) {
         bad++;
         continue;
       }
-      /* This run's, one per cycle, in order. */
+      /* This run's, of one planner (the first heard: two planners on one
+       * world would draw two minds), one per cycle, in order. */
+      if (!planner_id) planner_id = plan.planner_id;
+      if (plan.planner_id != planner_id) {
+        other_planners++;
+        continue;
+      }
       if (plan.run_id != run_id || (nplans && plan.cycle <= plans[nplans - 1].cycle))
         continue;
       if (nplans == plan_cap) {
@@ -166,21 +148,11 @@ int main(int argc, char **argv) {
         plans = realloc(plans, sizeof *plans * (size_t)plan_cap);
         if (!plans) return 1;
       }
-      plan_rec *pr = &plans[nplans++];
-      pr->cycle = plan.cycle;
-      pr->n = plan.n_points;
-      pr->falls = plan.plan_falls;
-      pr->executing = plan.executing;
-      memcpy(pr->t, plan.ptime, sizeof pr->t);
-      memcpy(pr->plan, plan.plan, sizeof pr->plan);
-      for (int k = 0; k < plan.n_points; k++) {
-        pr->pt[k][0] = plan.px[k];
-        pr->pt[k][1] = plan.py[k];
-        pr->pt[k][2] = plan.pz[k];
-      }
+      plans[nplans++] = plan;
     } else if (have_terrain && !strcmp(e->channel, ch_status)) {
-      if (mlcm_status_parse(e->data, e->datalen, &status) == MLCM_ACCEPT &&
-          status.run_id == run_id) {
+      if (mlcm_rec_status_read(e->data, e->datalen, &status) == MLCM_ACCEPT &&
+          status.run_id == run_id && (!planner_id || status.planner_id == planner_id)) {
+        if (!planner_id) planner_id = status.planner_id;
         have_status = 1;
         if (cc && status.action >= 0 && status.action < dom->n_actions)
           fprintf(cc, "%d,%.3f,%.3f,%d,%.6f,%d,%d,%s\n", status.cycle,
@@ -211,10 +183,10 @@ int main(int argc, char **argv) {
   /* The predicted paths of the cycles replayed, as mcplan-run keeps them. */
   mcp_svg_plans svg_plans;
   double(*plan_pts)[3] = malloc(sizeof *plan_pts * (size_t)(nplans + 1) *
-                                MCPLAN_PLANNER_PLAN_T_MAX_POINTS);
+                                MLCM_MAX_PLAN_POINTS);
   int *plan_start = malloc(sizeof *plan_start * (size_t)(nplans + 2));
   if (!plan_pts || !plan_start) return 1;
-  mcp_svg_plans_init(&svg_plans, plan_pts, (nplans + 1) * MCPLAN_PLANNER_PLAN_T_MAX_POINTS,
+  mcp_svg_plans_init(&svg_plans, plan_pts, (nplans + 1) * MLCM_MAX_PLAN_POINTS,
                      plan_start, nplans + 1);
   FILE *tp = NULL;
   if (trace_plan) {
@@ -230,12 +202,12 @@ int main(int argc, char **argv) {
     while (next_plan < nplans && plans[next_plan].cycle < cyc[i].cycle) next_plan++;
     if (next_plan < nplans && plans[next_plan].cycle == cyc[i].cycle) {
       const plan_rec *pr = &plans[next_plan];
-      mcp_svg_plans_add(&svg_plans, (const double(*)[3])pr->pt, pr->n);
-      for (int k = 0; tp && k < pr->n; k++)
+      mcp_svg_plans_add(&svg_plans, (const double(*)[3])pr->pt, pr->n_points);
+      for (int k = 0; tp && k < pr->n_points; k++)
         mcp_report_plan_row(tp, pr->cycle, k, pr->t[k],
                             dom->action_names[k ? pr->plan[k - 1] : pr->executing],
                             pr->pt[k][0], pr->pt[k][1], pr->pt[k][2],
-                            k == pr->n - 1 && pr->falls);
+                            k == pr->n_points - 1 && pr->falls);
     }
     if (i && cyc[i].cycle != cyc[i - 1].cycle + 1) gaps++;
     memcpy(state, arena + cyc[i].off, state_size);
@@ -254,7 +226,7 @@ int main(int argc, char **argv) {
   char title[256];
   snprintf(title, sizeof title, "%s %s on %s terrain (seed %llu), %s", dom->name,
            have_status ? mcp_planner_name((mcp_planner_kind)status.planner) : "unknown",
-           kind, (unsigned long long)terrain.terrain_seed,
+           terrain.kind, (unsigned long long)terrain.seed,
            fell ? "fell" : "walked the whole run");
   rec.fell = fell;
   FILE *f = fopen(out_path, "w");
@@ -268,6 +240,9 @@ int main(int argc, char **argv) {
          (unsigned long long)run_id, svg_plans.n, fell ? " (fell)" : "",
          gaps ? " (with missing cycles)" : "", out_path);
   if (bad) printf(" (%ld malformed messages skipped)", bad);
+  if (other_planners)
+    printf(" (%ld plans of other planners than %lld skipped)", other_planners,
+           (long long)planner_id);
   putchar('\n');
   free(samples);
   free(plans);
