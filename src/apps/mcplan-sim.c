@@ -15,6 +15,7 @@
 #include "mcplan/svg.h"
 
 static volatile sig_atomic_t stop_flag;
+static long repeat_runs = 1; /* --repeat N (0: until a signal) */
 
 static void on_signal(int sig) {
   (void)sig;
@@ -45,6 +46,9 @@ static void usage(FILE *f) {
           "                            published platform edge and height and box\n"
           "                            centre (the world walks on the true terrain)\n"
           "  --verbose                 a line per cycle on stderr\n"
+          "  --repeat N                run the course N times (0: until SIGINT or\n"
+          "                            SIGTERM), a new run id each time, a summary\n"
+          "                            each (1)\n"
           "  --follow-planner ID       follow only the planner with this id\n"
           "                            (mcplan-planner --planner-id); default: the\n"
           "                            first whose answer comes, others ignored\n"
@@ -94,6 +98,12 @@ static int node_flag(void *user, int argc, char **argv, int *i, char *err,
     }
   }
   else if (!strcmp(f, "--verbose")) cfg->verbose = 1;
+  else if (!strcmp(f, "--repeat")) {
+    if (*i + 1 >= argc || mcp_opts_int(argv[++*i], 0, 1000000000, &repeat_runs)) {
+      snprintf(err, n, "--repeat needs a whole number of runs in [0, 1000000000]");
+      return -1;
+    }
+  }
   else if (!strcmp(f, "--follow-planner") || !strcmp(f, "--planner-switch-cycles")) {
     long v;
     int follow = !strcmp(f, "--follow-planner");
@@ -139,6 +149,10 @@ int main(int argc, char **argv) {
   if (cfg.opts.trace_plan) {
     fprintf(stderr, "mcplan-sim: --trace-plan: the world does not plan; "
             "mcplan-planner (or mcplan-run) writes the predicted paths\n");
+    return 2;
+  }
+  if (repeat_runs != 1 && cfg.opts.svg) {
+    fprintf(stderr, "mcplan-sim: --svg draws one run; not with --repeat\n");
     return 2;
   }
   if (cfg.terrain_error > 0 && !cfg.robot) {
@@ -192,9 +206,12 @@ int main(int argc, char **argv) {
   sigaction(SIGINT, &sa, NULL);
   sigaction(SIGTERM, &sa, NULL);
 
+  /* --repeat: the course again and again (a new run id each time: the
+   * planner sees a restarted world), one summary a run, until N runs or a
+   * signal. */
+  for (long run = 0; (!repeat_runs || run < repeat_runs) && !stop_flag; run++) {
   mlcm_sresult res;
   int rc = mlcm_snode_run(node, &stop_flag, &res);
-  if (trace) fclose(trace);
   if (rc) {
     fprintf(stderr, "mcplan-sim: run failed: %s\n", mcp_strerror(rc));
     return 1;
@@ -233,6 +250,7 @@ int main(int argc, char **argv) {
   if (o->json) {
     putchar('{');
     mcp_report_json(stdout, &info, &res.ep);
+    if (repeat_runs != 1) printf(", \"repeat_run\": %ld", run);
     printf(", \"transport\": \"lcm\", \"lockstep\": %s, \"run_id\": \"%016llx\", "
            "\"interrupted\": %s, \"actions_received\": %d, \"action_misses\": %d, "
            "\"duplicates\": %d, \"statuses\": %d, \"overruns\": %d",
@@ -279,6 +297,9 @@ int main(int argc, char **argv) {
       print_faults(stdout, "  planner faults injected:", res.p_faults);
     }
   }
+  fflush(stdout);
+  }
+  if (trace) fclose(trace);
   free(samples);
   mlcm_snode_free(node);
   lcm_destroy(lcm);
