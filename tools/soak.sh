@@ -97,7 +97,7 @@ soak() {
       next_sample=$((next_sample + sample_s))
     fi
     if [ "$t" -ge "$next_restart" ]; then
-      kill -9 "$planner" 2>/dev/null
+      kill -9 "$planner" 2>/dev/null; wait "$planner" 2>/dev/null
       echo "$t,planner killed and restarted" >>"$events"
       restarts=$((restarts + 1))
       start_p
@@ -134,7 +134,7 @@ soak() {
   local around
   around=$(awk -F, 'NR == FNR { if (FNR > 1 && $2 ~ /restarted/) r[++n] = $1; next }
     / \(MISS/ { t = $1 + 0; for (i = 1; i <= n; i++) if (t >= r[i] && t < r[i] + 10) m[i]++ }
-    END { for (i = 1; i <= n; i++) printf "%s%d", i > 1 ? " " : "", m[i] + 0; print "" }' \
+    END { for (i = 1; i <= n; i++) printf "%s%d", (i > 1 ? " " : ""), m[i] + 0; print "" }' \
     "$events" "$tmp/$part-world.log")
   # Memory after each process's first minute: the world's from 60 s on;
   # each planner's from 60 s after its start, against its own value then.
@@ -156,8 +156,9 @@ soak() {
   check "$part: the world's memory flat after its first minute" [ "$wgrowth" = 0 ]
   check "$part: each planner's memory flat after its first minute" [ "$pgrowth" = 0 ]
   check "$part: no file descriptors leaked" [ "$fdgrowth" = 0 ]
-  check "$part: the world walked (at least 90 % of its cycles got an action)" \
-    [ $((world_misses * 10)) -le "$world_cycles" ]
+  # 5 % lost each way: 90 % of the round trips get through on average.
+  check "$part: the planner answered (at least 80 % of the world's cycles got an action)" \
+    [ $((world_misses * 5)) -le "$world_cycles" ]
   gnuplot -e "samples='$samples'; cycles='$cycles'; events='$events'; out='$out/soak-$part.png'; title='$part: $minutes min, planner restarted every $restart_s s, CPU hog every $hog_every s, $drop loss'" \
     "$here/soak.gp" || { echo "  gnuplot failed"; fail=1; }
 }
