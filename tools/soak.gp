@@ -10,11 +10,15 @@ set key top left horizontal
 set grid
 set xlabel 'time (min)'
 set ylabel 'resident memory (MB)'
-set yrange [0:*]
+stats samples using ($2/1024) every ::1 nooutput
+pm = STATS_max
+stats samples using ($3/1024) every ::1 nooutput
+ytop = 1.25 * (STATS_max > pm ? STATS_max : pm)
+set yrange [0:ytop]
 plot samples using ($1/60):($2/1024) every ::1 with lines lw 2 lc '#1f4fbf' title 'planner', \
      samples using ($1/60):($3/1024) every ::1 with lines lw 2 lc '#c0392b' title 'world', \
-     events using ($1/60):(strstrt(strcol(2), 'restart') ? 1e6 : 1/0) every ::1 with impulses lc '#999999' title 'planner restart', \
-     events using ($1/60):(strstrt(strcol(2), 'hog') ? 1e6 : 1/0) every ::1 with impulses lw 3 lc '#e67e22' title 'CPU hog starts'
+     events using ($1/60):(strstrt(strcol(2), 'restart') ? ytop : 1/0) every ::1 with impulses lc '#999999' title 'planner restart', \
+     events using ($1/60):(strstrt(strcol(2), 'hog') ? ytop : 1/0) every ::1 with impulses lw 3 lc '#e67e22' title 'CPU hog starts'
 set ylabel 'planning wall time a cycle (ms)'
 set yrange [0:*]
 plot cycles using ($1/60):3 every ::1 with points pt 7 ps 0.3 lc '#1f4fbf' title 'planned cycle', \

@@ -261,8 +261,11 @@ static void on_state(const lcm_recv_buf_t *rb, const char *ch, void *user) {
 static void on_status(const lcm_recv_buf_t *rb, const char *ch, void *user) {
   mlcm_pnode *n = user;
   mcplan_planner_status_t *m = &n->in_status;
+  /* A well-formed status of our domain (any run, any cycle): a mutated or
+   * foreign message is not taken for a planner. */
   if (mlcm_status_parse(rb->data, (int)rb->data_size, m) != MLCM_ACCEPT ||
-      m->planner_id <= 0 || m->planner_id == n->id)
+      mlcm_status_check(m, n->dom, m->run_id, m->cycle) != MLCM_ACCEPT ||
+      m->planner_id == n->id)
     return;
   n->counts.other_planners++;
   if (n->warned_other) return;
