@@ -90,7 +90,7 @@ file() {
   check "MCDS walked the whole 30 s" [ "$(json "$tmp/mcds.json" success)" = true ]
   check "MCDS: 100 cycles" [ "$(json "$tmp/mcds.json" cycles)" = 100 ]
   check "MCDS: every cycle answered" [ "$(json "$tmp/mcds.json" action_misses)" = 0 ]
-  check "MCDS: every state planned from its portable part"     [ "$(json "$tmp/mcds.planner.json" from_portable)" = "$(json "$tmp/mcds.planner.json" planned)" ]
+  check "MCDS: every state planned from its portable part (and some planned)"     [ "$(json "$tmp/mcds.planner.json" planned)" -gt 0 -a "$(json "$tmp/mcds.planner.json" from_portable)" = "$(json "$tmp/mcds.planner.json" planned)" ]
   check "blind fell" [ "$(json "$tmp/blind.json" success)" = false ]
 }
 
@@ -113,7 +113,7 @@ portable() {
   robot_run b2d --domain biped2d --planner mcds --budget 10 --horizon 3 --seed 7 --     $w $plan --duration 9 --trace "$tmp/b2d.csv"
   echo "  biped2d: $(json "$tmp/b2d.json" cycles) cycles, $(json "$tmp/b2d.planner.json" from_portable) from portable states"
   check "biped2d: the same trace as mcplan-run, byte for byte" cmp -s "$tmp/run.csv" "$tmp/b2d.csv"
-  check "biped2d: every state from its portable part"     [ "$(json "$tmp/b2d.planner.json" from_portable)" = "$(json "$tmp/b2d.planner.json" planned)" ]
+  check "biped2d: every state from its portable part"     [ "$(json "$tmp/b2d.planner.json" planned)" -gt 0 -a "$(json "$tmp/b2d.planner.json" from_portable)" = "$(json "$tmp/b2d.planner.json" planned)" ]
   # Cassie: the warm start is recomputed; the planner is started on another
   # course (seed 1) and takes the boxes from the terrain message.
   local cw="--domain cassie --terrain course --terrain-seed 3 --seed 3"
@@ -122,7 +122,7 @@ portable() {
   robot_run cas --domain cassie --seed 3 $cplan -- $cw $cplan --duration 3 --trace "$tmp/cas.csv"
   local d; d=$(trace_diff "$tmp/crun.csv" "$tmp/cas.csv")
   echo "  cassie: $(json "$tmp/cas.json" cycles) cycles, $(json "$tmp/cas.planner.json" from_portable) from portable states;"        "cycles compared, largest x/z/vx difference, actions differing: $d"
-  check "cassie: every state from its portable part"     [ "$(json "$tmp/cas.planner.json" from_portable)" = "$(json "$tmp/cas.planner.json" planned)" ]
+  check "cassie: every state from its portable part"     [ "$(json "$tmp/cas.planner.json" planned)" -gt 0 -a "$(json "$tmp/cas.planner.json" from_portable)" = "$(json "$tmp/cas.planner.json" planned)" ]
   check "cassie: 10 cycles compared" [ "$(echo "$d" | cut -d' ' -f1)" -ge 10 ]
   check "cassie: the same actions" [ "$(echo "$d" | cut -d' ' -f3)" = 0 ]
   check "cassie: trace within 1e-6 (m, m/s) of mcplan-run's"     awk -v m="$(echo "$d" | cut -d' ' -f2)" 'BEGIN { exit !(m <= 1e-6) }'
@@ -143,8 +143,8 @@ yard() {
   check "the planner rebuilt its model from the message's boxes" \
     grep -q "0 platforms and 14 boxes\|1 platforms and 14 boxes" "$tmp/ymcds.planner.log"
   check "MCDS: 12 s without touching a box (past the first wall)" [ "$(json "$tmp/ymcds.json" success)" = true ]
-  check "MCDS: every state planned from its portable part" \
-    [ "$(json "$tmp/ymcds.planner.json" from_portable)" = "$(json "$tmp/ymcds.planner.json" planned)" ]
+  check "MCDS: every state planned from its portable part (and some planned)" \
+    [ "$(json "$tmp/ymcds.planner.json" planned)" -gt 0 -a "$(json "$tmp/ymcds.planner.json" from_portable)" = "$(json "$tmp/ymcds.planner.json" planned)" ]
   check "blind ran into a box" [ "$(json "$tmp/yblind.json" success)" = false ]
 }
 

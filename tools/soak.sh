@@ -168,7 +168,7 @@ for part in $parts; do
     biped) soak biped "${SOAK_MINUTES:-60}" "--domain biped2d --terrain gaps --terrain-seed 7 --seed 7" \
              "--planner mcds" 60 ;;
     cassie) soak cassie "${SOAK_CASSIE_MINUTES:-15}" "--domain cassie --terrain course --terrain-seed 3 --seed 3" \
-              "--planner mcds --horizon 1.5 --budget 3" 30 ;;
+              "--planner mcds --horizon 4.5" 30 ;;
     *) echo "unknown part '$part'" >&2; exit 2 ;;
   esac
 done
