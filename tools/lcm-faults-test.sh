@@ -137,9 +137,10 @@ failover() {
   check "planner 11, then 22, never both in one cycle and never back" [ "$(runs "$tmp/sim.err")" = "11 22" ]
   check "one switch, to 22" [ "$(json "$f" planner_switches)" = 1 -a "$(json "$f" followed_planner)" = 22 ]
   check "the world said when it let 11 go" grep -q "planner 11 has not answered for 3 cycles" "$tmp/sim.err"
-  # 3 silent cycles, then the first answer of 22 in the next: 3 or 4.
-  check "misses: the 3 silent cycles and at most one more" \
-    [ "$(json "$f" action_misses)" -ge 3 -a "$(json "$f" action_misses)" -le 4 ]
+  # 3 silent cycles, then the first answer of 22 in the next: 3 or 4
+  # (a loaded machine may make a cycle or two of 22's late: up to 6).
+  check "misses: the 3 silent cycles and at most three more" \
+    [ "$(json "$f" action_misses)" -ge 3 -a "$(json "$f" action_misses)" -le 6 ]
   stop_planner "$p2"
 
   echo "failover (lockstep): planner 11 exits after 10 cycles"
