@@ -213,6 +213,9 @@ static void fake_send(fake *f, int k, int64_t run, int c, int action) {
   mcp_cycle_stats st;
   memset(&st, 0, sizeof st);
   st.sim_seconds = 1.0 + k; /* whose status the world kept */
+  /* Its plan: the action, then the next three of the table. */
+  st.best_len = 4;
+  for (int j = 0; j < 4; j++) st.best_plan[j] = (action + j) % f->dom->n_actions;
   mlcm_pcounts cnt;
   memset(&cnt, 0, sizeof cnt);
   mlcm_status_fill(&f->s, f->dom, &pc, 1, run, f->ids[k], c, action, &st, 0.002, 1, &cnt);
@@ -255,6 +258,8 @@ static void on_note(void *user, int cycle_line, const char *text) {
   if (n > 0 && w->notes_len + (size_t)n < sizeof w->notes) w->notes_len += (size_t)n;
 }
 
+static int on_miss_plan; /* for the next wrig_open */
+
 static wrig *wrig_open(int lockstep, const mlcm_fault_cfg *fault, int64_t follow,
                        int switch_after) {
   wrig *w = calloc(1, sizeof *w);
@@ -272,6 +277,7 @@ static wrig *wrig_open(int lockstep, const mlcm_fault_cfg *fault, int64_t follow
   cfg.switch_after = switch_after;
   cfg.log = on_note;
   cfg.log_user = w;
+  cfg.on_miss_plan = on_miss_plan;
   if (fault) cfg.lcm.fault = *fault;
   char why[256];
   w->node = mlcm_snode_create(&cfg, w->lcm, why, sizeof why);
@@ -442,6 +448,35 @@ static void test_world_switches_after_silence(void **ctx) {
   wrig_close(w);
 }
 
+static void test_world_runs_the_plan_on_a_miss(void **ctx) {
+  (void)ctx;
+  /* --on-miss plan: planner 9 answers states 0-4, then falls silent. The
+   * world runs its last plan's next steps (cycles 6, 7, 8: plan[1..3] of
+   * the status of cycle 4), then holds the last of them. */
+  on_miss_plan = 1;
+  wrig *w = wrig_open(1, NULL, 0, 0);
+  on_miss_plan = 0;
+  w->fk.silent_from[0] = 5;
+  volatile sig_atomic_t stop = 0;
+  mlcm_sresult res;
+  assert_int_equal(mlcm_snode_run(w->node, &stop, &res), MCP_OK);
+  const fake *f = &w->fk;
+  int n = f->dom->n_actions, a4 = f->sent[0][4];
+  for (int c = 1; c <= 5; c++) assert_int_equal(f->exec[c], f->sent[0][c - 1]);
+  for (int k = 1; k <= 3; k++) assert_int_equal(f->exec[5 + k], (a4 + k) % n);
+  for (int c = 9; c < 20; c++) assert_int_equal(f->exec[c], (a4 + 3) % n);
+  assert_int_equal(res.misses, 15);
+  assert_int_equal(res.misses_plan_steps, 3);
+  wrig_close(w);
+  /* Off (hold, the default): the last action throughout. */
+  w = wrig_open(1, NULL, 0, 0);
+  w->fk.silent_from[0] = 5;
+  assert_int_equal(mlcm_snode_run(w->node, &stop, &res), MCP_OK);
+  for (int c = 6; c < 20; c++) assert_int_equal(w->fk.exec[c], w->fk.sent[0][4]);
+  assert_int_equal(res.misses_plan_steps, 0);
+  wrig_close(w);
+}
+
 /* ---- The planner under faults ----------------------------------------- */
 
 typedef struct prig {
@@ -597,6 +632,7 @@ int main(void) {
       cmocka_unit_test(test_world_follows_the_first_planner),
       cmocka_unit_test(test_world_follows_the_named_planner),
       cmocka_unit_test(test_world_switches_after_silence),
+      cmocka_unit_test(test_world_runs_the_plan_on_a_miss),
       cmocka_unit_test(test_planner_never_plans_twice_for_one_state),
       cmocka_unit_test(test_planner_no_allocation_under_faults),
       cmocka_unit_test(test_planner_notes_another_planner),

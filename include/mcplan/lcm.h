@@ -160,6 +160,11 @@ typedef struct mlcm_snode_cfg {
   int switch_after;        /* --planner-switch-cycles K: silent cycles
                               before another planner may take over (3;
                               0 never) */
+  int on_miss_plan;        /* --on-miss plan: when no action came, run the
+                              next step of the followed planner's last
+                              plan (its status's best_plan), as long as the
+                              world has been following that plan; 0 (hold):
+                              the last action again */
 } mlcm_snode_cfg;
 
 void mlcm_snode_cfg_default(mlcm_snode_cfg *cfg);
@@ -171,6 +176,7 @@ typedef struct mlcm_sresult {
   mcp_episode_result ep;   /* as mcp_episode_run fills it */
   long long run_id;
   int actions, duplicates, misses, statuses, overruns;
+  int misses_plan_steps; /* of the misses, how many ran a plan's step */
   int rejected[MLCM_REJ__COUNT];
   /* Planners: the one followed at the end (0 none), how many distinct ids
    * sent a valid action or status, what was ignored from the others, and

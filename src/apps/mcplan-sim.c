@@ -46,6 +46,10 @@ static void usage(FILE *f) {
           "                            published platform edge and height and box\n"
           "                            centre (the world walks on the true terrain)\n"
           "  --verbose                 a line per cycle on stderr\n"
+          "  --on-miss hold|plan       when no action came in time: run the last\n"
+          "                            action again (hold), or the next step of\n"
+          "                            the planner's last plan while the world has\n"
+          "                            followed it (plan) (hold)\n"
           "  --repeat N                run the course N times (0: until SIGINT or\n"
           "                            SIGTERM), a new run id each time, a summary\n"
           "                            each (1)\n"
@@ -98,6 +102,15 @@ static int node_flag(void *user, int argc, char **argv, int *i, char *err,
     }
   }
   else if (!strcmp(f, "--verbose")) cfg->verbose = 1;
+  else if (!strcmp(f, "--on-miss")) {
+    const char *v = *i + 1 < argc ? argv[++*i] : "";
+    if (!strcmp(v, "plan")) cfg->on_miss_plan = 1;
+    else if (!strcmp(v, "hold")) cfg->on_miss_plan = 0;
+    else {
+      snprintf(err, n, "--on-miss needs hold or plan");
+      return -1;
+    }
+  }
   else if (!strcmp(f, "--repeat")) {
     if (*i + 1 >= argc || mcp_opts_int(argv[++*i], 0, 1000000000, &repeat_runs)) {
       snprintf(err, n, "--repeat needs a whole number of runs in [0, 1000000000]");
@@ -253,10 +266,10 @@ int main(int argc, char **argv) {
     if (repeat_runs != 1) printf(", \"repeat_run\": %ld", run);
     printf(", \"transport\": \"lcm\", \"lockstep\": %s, \"run_id\": \"%016llx\", "
            "\"interrupted\": %s, \"actions_received\": %d, \"action_misses\": %d, "
-           "\"duplicates\": %d, \"statuses\": %d, \"overruns\": %d",
+           "\"misses_plan_steps\": %d, \"duplicates\": %d, \"statuses\": %d, \"overruns\": %d",
            cfg.lockstep ? "true" : "false", (unsigned long long)res.run_id,
            stop_flag ? "true" : "false", res.actions, res.misses,
-           res.duplicates, res.statuses, res.overruns);
+           res.misses_plan_steps, res.duplicates, res.statuses, res.overruns);
     for (int k = 0; k < MLCM_REJ__COUNT; k++)
       printf(", \"rejected_%s\": %d", mlcm_rej_name(MLCM_REJ_OF_SLOT(k)), res.rejected[k]);
     printf(", \"followed_planner\": %lld, \"planners_seen\": %d, \"planner_ids\": \"%s\", "
@@ -278,10 +291,12 @@ int main(int argc, char **argv) {
     puts("}");
   } else {
     mcp_report_text(stdout, &info, &res.ep);
-    printf("  lcm: run %016llx%s, %d actions received, %d misses (last action "
-           "repeated), %d duplicates, %d statuses, %d overruns%s\n",
+    printf("  lcm: run %016llx%s, %d actions received, %d misses (%d ran the plan's "
+           "next step, the others the last action), %d duplicates, %d statuses, "
+           "%d overruns%s\n",
            (unsigned long long)res.run_id, cfg.lockstep ? " (lockstep)" : "",
-           res.actions, res.misses, res.duplicates, res.statuses, res.overruns,
+           res.actions, res.misses, res.misses_plan_steps, res.duplicates, res.statuses,
+           res.overruns,
            stop_flag ? "; interrupted" : "");
     print_counts(stdout, "  world rejected:", res.rejected);
     printf("  planners: followed %lld; %d seen (%s); ignored from others: %d actions, "

@@ -35,6 +35,12 @@ struct mlcm_snode {
   int64_t followed, answered_by; /* answered_by: whose action this cycle took */
   int silent, warned_other;
 
+  /* on_miss_plan: the followed planner's last plan (its status of cycle
+   * plan_cycle: plan[k] is its action for cycle plan_cycle + 1 + k), and
+   * the step a miss ran this cycle (-1: held the last action). */
+  int plan_cycle, plan_len, plan_step;
+  int16_t plan[MLCM_MAX_PLAN]; /* (status best_plan[64]) */
+
   mcplan_robot_state_t out_state;
   mcplan_terrain_t out_terrain;
   mcplan_action_cmd_t in_action;
@@ -171,6 +177,12 @@ static void on_status(const lcm_recv_buf_t *rb, const char *ch, void *user) {
   if (n->got_status) return;
   n->got_status = 1;
   n->status = *m;
+  /* A plan that starts with the action taken (MCDS's and UCT's do). */
+  if (m->best_len > 0 && n->got_action && m->best_plan[0] == n->next_action) {
+    n->plan_cycle = m->cycle;
+    n->plan_len = m->best_len;
+    memcpy(n->plan, m->best_plan, sizeof n->plan[0] * (size_t)m->best_len);
+  }
 }
 
 mlcm_snode *mlcm_snode_create(const mlcm_snode_cfg *cfg, lcm_t *lcm,
@@ -313,11 +325,22 @@ static int snode_answer(void *user, const mcp_episode *ep, int *next,
     n->next_terrain = now() + n->cfg.terrain_period;
   }
   if (!ep->acc.terminal) {
+    n->plan_step = -1;
     if (n->got_action) {
       *next = n->next_action;
       res->actions++;
     } else {
       res->misses++;
+      /* --on-miss plan: the step of the last plan meant for the next
+       * cycle, if the world has followed that plan up to now (the action
+       * that ran is the plan's step before it); else the last action. */
+      int k = ep->cycle + 1 - (n->plan_cycle + 1);
+      if (n->cfg.on_miss_plan && n->plan_cycle >= 0 && k >= 1 && k < n->plan_len &&
+          *next == n->plan[k - 1]) {
+        n->plan_step = n->plan[k];
+        *next = n->plan_step;
+        res->misses_plan_steps++;
+      }
     }
   }
   /* A followed planner silent for switch_after cycles is let go here,
@@ -330,6 +353,7 @@ static int snode_answer(void *user, const mcp_episode *ep, int *next,
         n->silent, ep->cycle + 2);
     n->followed = 0;
     n->warned_other = 0;
+    n->plan_cycle = -1; /* the next planner's plans only */
   }
   memcpy(res->faults, mlcm_fault_counts(n->fault), sizeof res->faults);
   if (!n->got_status) return 0;
@@ -367,8 +391,10 @@ static void snode_on_cycle(void *user, int c, const mcp_obs *obs, int action,
     char line[256];
     snprintf(line, sizeof line, "cycle %d: x %.2f, ran %s, next %s%s, planner %lld",
              c, obs->x, d->action_names[action],
-             d->action_names[n->got_action ? n->next_action : action],
-             n->got_action ? "" : " (MISS: repeated)",
+             d->action_names[n->got_action ? n->next_action
+                              : n->plan_step >= 0 ? n->plan_step : action],
+             n->got_action ? "" : n->plan_step >= 0 ? " (MISS: the plan's next step)"
+                                                    : " (MISS: repeated)",
              n->got_action ? (long long)n->answered_by : 0LL);
     n->cfg.log(n->cfg.log_user, 1, line);
   }
@@ -397,6 +423,8 @@ int mlcm_snode_run(mlcm_snode *n, volatile sig_atomic_t *stop,
   n->followed = 0;
   n->silent = 0;
   n->warned_other = 0;
+  n->plan_cycle = -1;
+  n->plan_step = -1;
   if (n->cfg.robot) {
     /* What a robot measured: the true lists with perception error. */
     rc = mcp_world_terrain_data(n->world, &n->measured);
