@@ -62,8 +62,8 @@ all test-build: $(LCM_JAR)
 # Faults a network has (docs/faults.md): success and action misses over LCM
 # in real time under injected drops and delays, resumable (rows already in
 # docs/figures/faults-runs.csv are skipped). Not part of make test.
-#   make faults-measure [FAULTS_PARTS="biped cassie"]
-FAULTS_PARTS ?= biped cassie
+#   make faults-measure [FAULTS_PARTS="biped biped-plan cassie"]
+FAULTS_PARTS ?= biped biped-plan cassie
 .PHONY: faults-measure
 faults-measure: all
 	nice -n 19 bash tools/faults-measure.sh $(BUILD) $(FAULTS_PARTS)
