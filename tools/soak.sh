@@ -69,7 +69,9 @@ soak() {
     mkfifo "$fifo"
     stamp "$t0" <"$fifo" >>"$tmp/$part-planner.log" &
     kids+=("$!")
-    "$B/mcplan-planner" $world $plan --fault-drop "$drop" --fault-seed "$incarnation" --verbose \
+    # One planner id for every incarnation (a supervisor restarting "the"
+    # planner): the world takes the new process back at once.
+    "$B/mcplan-planner" $world $plan --planner-id 1 --fault-drop "$drop" --fault-seed "$incarnation" --verbose \
       2>"$fifo" >/dev/null &
     planner=$!
     kids+=("$planner")

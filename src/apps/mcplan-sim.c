@@ -147,6 +147,10 @@ static void on_log(void *user, int cycle_line, const char *text) {
 }
 
 int main(int argc, char **argv) {
+  /* stdout's buffer now, not at the first summary: a long --repeat run
+   * allocates nothing (and its memory does not step) after its start. */
+  static char out_buf[1 << 14];
+  setvbuf(stdout, out_buf, _IOFBF, sizeof out_buf);
   mlcm_snode_cfg cfg;
   mlcm_snode_cfg_default(&cfg);
   char err[512];
