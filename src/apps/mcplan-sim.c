@@ -225,7 +225,7 @@ int main(int argc, char **argv) {
 
   /* --repeat: the course again and again (a new run id each time: the
    * planner sees a restarted world), one summary a run, until N runs or a
-   * signal. */
+   * signal. (The loop's body keeps its old indentation: a small diff.) */
   for (long run = 0; (!repeat_runs || run < repeat_runs) && !stop_flag; run++) {
   mlcm_sresult res;
   int rc = mlcm_snode_run(node, &stop_flag, &res);
