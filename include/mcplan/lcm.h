@@ -169,7 +169,7 @@ typedef struct mlcm_snode_cfg {
 
 void mlcm_snode_cfg_default(mlcm_snode_cfg *cfg);
 
-/* Distinct planner ids a world remembers (more are counted, not kept). */
+/* Distinct planner ids a world tells apart (planners_seen stops there). */
 #define MLCM_MAX_PLANNERS 16
 
 typedef struct mlcm_sresult {

@@ -3,6 +3,7 @@
  * the next one, before the boundary minus a margin, then a status. */
 #include <errno.h>
 #include <sched.h>
+#include <limits.h>
 #include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -104,7 +105,7 @@ static int daemon_flag(void *user, int argc, char **argv, int *i, char *err,
     if (mcp_opts_int(argv[++*i], 0, 1000000000, &d->exit_after)) goto bad;
   } else if (!strcmp(f, "--planner-id") && v) {
     long id;
-    if (mcp_opts_int(argv[++*i], 1, 0x7fffffffffffffffL, &id)) goto bad;
+    if (mcp_opts_int(argv[++*i], 1, LONG_MAX, &id)) goto bad;
     d->cfg->planner_id = id;
   } else {
     return 0;

@@ -2,6 +2,7 @@
  * cycle boundary over LCM, runs the action the planner sent for the cycle
  * (or the last one again, counted as a miss) and prints the same summary
  * as mcplan-run at the end. */
+#include <limits.h>
 #include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -121,7 +122,7 @@ static int node_flag(void *user, int argc, char **argv, int *i, char *err,
     long v;
     int follow = !strcmp(f, "--follow-planner");
     if (*i + 1 >= argc ||
-        mcp_opts_int(argv[++*i], follow ? 1 : 0, follow ? 0x7fffffffffffffffL : 1000000, &v)) {
+        mcp_opts_int(argv[++*i], follow ? 1 : 0, follow ? LONG_MAX : 1000000, &v)) {
       snprintf(err, n, "%s needs %s", f,
                follow ? "a planner id (a whole number > 0)" : "a whole number of cycles in [0, 1000000]");
       return -1;
@@ -262,7 +263,7 @@ int main(int argc, char **argv) {
     }
     fclose(f);
   }
-  char ids[16 * MLCM_MAX_PLANNERS + 1];
+  char ids[21 * MLCM_MAX_PLANNERS + 1]; /* up to 19 digits and a space each */
   planner_list(&res, ids, sizeof ids);
   if (o->json) {
     putchar('{');
