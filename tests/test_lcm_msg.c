@@ -144,6 +144,12 @@ static void test_action_check(void **ctx) {
   assert_int_equal(mlcm_action_check(&a, d, 78, 5), MLCM_REJ_DOMAIN);
   assert_int_equal(mlcm_action_check(&a, d, 77, 6), MLCM_REJ_CYCLE);
   assert_int_equal(mlcm_action_check(&a, d, 77, 4), MLCM_REJ_CYCLE);
+  /* Every action names its planner (version 2): 0 or negative is none. */
+  assert_int_equal(a.planner_id, 3);
+  b = a; b.planner_id = 0;
+  assert_int_equal(mlcm_action_check(&b, d, 77, 5), MLCM_REJ_VALUE);
+  b = a; b.planner_id = -3;
+  assert_int_equal(mlcm_action_check(&b, d, 77, 5), MLCM_REJ_VALUE);
   b = a; b.action = (int16_t)d->n_actions;
   assert_int_equal(mlcm_action_check(&b, d, 77, 5), MLCM_REJ_ACTION);
   b = a; b.action = -1;
@@ -194,6 +200,15 @@ static void test_status_check(void **ctx) {
   t = s; t.end = MCP_END__COUNT;
   assert_int_equal(mlcm_status_check(&t, d, 77, 3), MLCM_REJ_VALUE);
   t = s; t.deadline_met = 2;
+  assert_int_equal(mlcm_status_check(&t, d, 77, 3), MLCM_REJ_VALUE);
+  /* Version 2: the planner's id (> 0), its counts of other planners and
+   * injected faults (>= 0) are carried and checked. */
+  assert_int_equal(t.planner_id, 3);
+  t = s; t.planner_id = 0;
+  assert_int_equal(mlcm_status_check(&t, d, 77, 3), MLCM_REJ_VALUE);
+  t = s; t.other_planners = -1;
+  assert_int_equal(mlcm_status_check(&t, d, 77, 3), MLCM_REJ_VALUE);
+  t = s; t.faults[MLCM_FAULT_REORDER] = -1;
   assert_int_equal(mlcm_status_check(&t, d, 77, 3), MLCM_REJ_VALUE);
   t = s; t.best_len = 65;
   assert_int_equal(mlcm_status_check(&t, d, 77, 3), MLCM_REJ_VALUE);
