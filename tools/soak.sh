@@ -30,6 +30,14 @@ hog_every=${SOAK_HOG_EVERY_S:-900}
 hog_s=${SOAK_HOG_S:-60}
 drop=${SOAK_DROP:-0.05}
 sample_s=${SOAK_SAMPLE_S:-10}
+# Both processes lock their memory (--mlock): every page resident from the
+# start, so what the samples see growing is memory allocated, not a
+# library's buffer touched deeper the first time (LCM's receive ring
+# restarts at its beginning whenever it empties, so it only reaches
+# further pages when messages pile up: under the CPU hog). SOAK_MLOCK=0:
+# pageable, as before.
+mlock=--mlock
+[ "${SOAK_MLOCK:-1}" = 0 ] && mlock=
 tmp=$(mktemp -d /tmp/mcplan-soak.XXXXXX)
 kids=()
 cleanup() {
@@ -71,7 +79,7 @@ soak() {
     kids+=("$!")
     # One planner id for every incarnation (a supervisor restarting "the"
     # planner): the world takes the new process back at once.
-    "$B/mcplan-planner" $world $plan --planner-id 1 --fault-drop "$drop" --fault-seed "$incarnation" --verbose \
+    "$B/mcplan-planner" $world $plan --planner-id 1 $mlock --fault-drop "$drop" --fault-seed "$incarnation" --verbose \
       2>"$fifo" >/dev/null &
     planner=$!
     kids+=("$planner")
@@ -80,7 +88,7 @@ soak() {
   mkfifo "$tmp/$part-world.fifo"
   stamp "$t0" <"$tmp/$part-world.fifo" >"$tmp/$part-world.log" &
   kids+=("$!")
-  "$B/mcplan-sim" $world --repeat 0 --duration "$lap" --fault-drop "$drop" --fault-seed 7 \
+  "$B/mcplan-sim" $world --repeat 0 --duration "$lap" $mlock --fault-drop "$drop" --fault-seed 7 \
     --json --verbose 2>"$tmp/$part-world.fifo" >"$tmp/$part-world.json" &
   local world_pid=$!
   kids+=("$world_pid")

@@ -41,6 +41,9 @@ static void usage(FILE *f) {
           "  --portable-only           plan from the portable state even when a state\n"
           "                            carries this build's exact snapshot\n"
           "  --rt                      mlockall and SCHED_FIFO (needs privileges)\n"
+          "  --mlock                   mlockall only: every page resident from the\n"
+          "                            start (libraries' buffers too), so memory\n"
+          "                            cannot step later (the soak, make soak)\n"
           "  --rt-priority N           SCHED_FIFO priority (20)\n"
           "  --exit-after N            stop after N planned cycles (0 = run until\n"
           "                            SIGINT or SIGTERM)\n"
@@ -74,7 +77,7 @@ static void go_realtime(int prio) {
 /* The daemon's own flags (mlcm_cli_flag_fn). */
 typedef struct daemon_flags {
   mlcm_pnode_cfg *cfg;
-  int rt;
+  int rt, mlock;
   long prio, exit_after;
 } daemon_flags;
 
@@ -92,6 +95,8 @@ static int daemon_flag(void *user, int argc, char **argv, int *i, char *err,
     d->cfg->ignore_stamps = 1;
   } else if (!strcmp(f, "--portable-only")) {
     d->cfg->portable_only = 1;
+  } else if (!strcmp(f, "--mlock")) {
+    d->mlock = 1;
   } else if (!strcmp(f, "--rt")) {
     d->rt = 1;
   } else if (!strcmp(f, "--verbose")) {
@@ -129,7 +134,7 @@ static void on_log(void *user, int cycle_line, const char *text) {
 int main(int argc, char **argv) {
   mlcm_pnode_cfg cfg;
   mlcm_pnode_cfg_default(&cfg);
-  daemon_flags df = {&cfg, 0, 20, 0};
+  daemon_flags df = {&cfg, 0, 0, 20, 0};
   char err[512];
   cfg.log = on_log;
   if (mlcm_cli_parse(&cfg.opts, &cfg.lcm, daemon_flag, &df, argc, argv, err,
@@ -161,6 +166,9 @@ int main(int argc, char **argv) {
   sigaction(SIGINT, &sa, NULL);
   sigaction(SIGTERM, &sa, NULL);
   if (rt) go_realtime((int)prio);
+  else if (df.mlock && mlockall(MCL_CURRENT | MCL_FUTURE))
+    fprintf(stderr, "mcplan-planner: --mlock: cannot lock memory (mlockall: %s); "
+            "running with pageable memory\n", strerror(errno));
 
   const mcp_domain *dom = mlcm_pnode_domain(node);
   const mcp_planner_cfg *pc = mlcm_pnode_planner_cfg(node);

@@ -2,11 +2,13 @@
  * cycle boundary over LCM, runs the action the planner sent for the cycle
  * (or the last one again, counted as a miss) and prints the same summary
  * as mcplan-run at the end. */
+#include <errno.h>
 #include <limits.h>
 #include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/mman.h>
 
 #include <lcm/lcm.h>
 
@@ -17,6 +19,7 @@
 
 static volatile sig_atomic_t stop_flag;
 static long repeat_runs = 1; /* --repeat N (0: until a signal) */
+static int lock_memory;      /* --mlock */
 
 static void on_signal(int sig) {
   (void)sig;
@@ -51,6 +54,10 @@ static void usage(FILE *f) {
           "                            action again (hold), or the next step of\n"
           "                            the planner's last plan while the world has\n"
           "                            followed it (plan) (hold)\n"
+          "  --mlock                   mlockall: every page resident from the start\n"
+          "                            (LCM's receive ring too, which otherwise\n"
+          "                            touches new pages the first time messages\n"
+          "                            pile up), so memory cannot step later\n"
           "  --repeat N                run the course N times (0: until SIGINT or\n"
           "                            SIGTERM), a new run id each time, a summary\n"
           "                            each (1)\n"
@@ -112,6 +119,7 @@ static int node_flag(void *user, int argc, char **argv, int *i, char *err,
       return -1;
     }
   }
+  else if (!strcmp(f, "--mlock")) lock_memory = 1;
   else if (!strcmp(f, "--repeat")) {
     if (*i + 1 >= argc || mcp_opts_int(argv[++*i], 0, 1000000000, &repeat_runs)) {
       snprintf(err, n, "--repeat needs a whole number of runs in [0, 1000000000]");
@@ -223,6 +231,9 @@ int main(int argc, char **argv) {
   sa.sa_handler = on_signal;
   sigaction(SIGINT, &sa, NULL);
   sigaction(SIGTERM, &sa, NULL);
+  if (lock_memory && mlockall(MCL_CURRENT | MCL_FUTURE))
+    fprintf(stderr, "mcplan-sim: --mlock: cannot lock memory (mlockall: %s); "
+            "running with pageable memory\n", strerror(errno));
 
   /* --repeat: the course again and again (a new run id each time: the
    * planner sees a restarted world), one summary a run, until N runs or a
