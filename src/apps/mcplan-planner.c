@@ -3,6 +3,7 @@
  * the next one, before the boundary minus a margin, then a status. */
 #include <errno.h>
 #include <sched.h>
+#include <limits.h>
 #include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -11,8 +12,7 @@
 
 #include <lcm/lcm.h>
 
-#include "lcm/cli.h"
-#include "lcm/pnode.h"
+#include "mcplan/lcm.h"
 #include "mcplan/opts.h"
 #include "mcplan/runtime_cassie.h"
 
@@ -36,13 +36,22 @@ static void usage(FILE *f) {
           "  --no-deadline             search the whole budget every cycle\n"
           "                            (lockstep tests; --deadline-ms overrides both)\n"
           "  --no-follow-terrain       never rebuild the model from terrain messages\n"
+          "  --ignore-stamps           count the deadline from a state's arrival,\n"
+          "                            not from its publication stamp (used when\n"
+          "                            it is 0 to 1 cycle old: same-clock hosts)\n"
           "  --portable-only           plan from the portable state even when a state\n"
           "                            carries this build's exact snapshot\n"
           "  --rt                      mlockall and SCHED_FIFO (needs privileges)\n"
+          "  --mlock                   mlockall only: every page resident from the\n"
+          "                            start (libraries' buffers too), so memory\n"
+          "                            cannot step later (the soak, make soak)\n"
           "  --rt-priority N           SCHED_FIFO priority (20)\n"
           "  --exit-after N            stop after N planned cycles (0 = run until\n"
           "                            SIGINT or SIGTERM)\n"
           "  --verbose                 a line per cycle on stderr\n"
+          "  --planner-id N            this planner's id in its messages (> 0;\n"
+          "                            default: drawn at start); mcplan-sim\n"
+          "                            --follow-planner N follows only it\n"
           "%s%s",
           mlcm_cli_usage(), mcp_opts_usage());
 }
@@ -69,7 +78,7 @@ static void go_realtime(int prio) {
 /* The daemon's own flags (mlcm_cli_flag_fn). */
 typedef struct daemon_flags {
   mlcm_pnode_cfg *cfg;
-  int rt;
+  int rt, mlock;
   long prio, exit_after;
 } daemon_flags;
 
@@ -83,8 +92,12 @@ static int daemon_flag(void *user, int argc, char **argv, int *i, char *err,
     d->cfg->no_deadline = 1;
   } else if (!strcmp(f, "--no-follow-terrain")) {
     d->cfg->follow_terrain = 0;
+  } else if (!strcmp(f, "--ignore-stamps")) {
+    d->cfg->ignore_stamps = 1;
   } else if (!strcmp(f, "--portable-only")) {
     d->cfg->portable_only = 1;
+  } else if (!strcmp(f, "--mlock")) {
+    d->mlock = 1;
   } else if (!strcmp(f, "--rt")) {
     d->rt = 1;
   } else if (!strcmp(f, "--verbose")) {
@@ -96,6 +109,10 @@ static int daemon_flag(void *user, int argc, char **argv, int *i, char *err,
     if (mcp_opts_int(argv[++*i], 1, 99, &d->prio)) goto bad;
   } else if (!strcmp(f, "--exit-after") && v) {
     if (mcp_opts_int(argv[++*i], 0, 1000000000, &d->exit_after)) goto bad;
+  } else if (!strcmp(f, "--planner-id") && v) {
+    long id;
+    if (mcp_opts_int(argv[++*i], 1, LONG_MAX, &id)) goto bad;
+    d->cfg->planner_id = id;
   } else {
     return 0;
   }
@@ -103,6 +120,7 @@ static int daemon_flag(void *user, int argc, char **argv, int *i, char *err,
 bad:
   snprintf(err, n, "bad value '%s' for %s: expected %s", v, f,
            !strcmp(f, "--rt-priority") ? "a whole number in [1, 99]"
+           : !strcmp(f, "--planner-id") ? "a whole number > 0"
            : !strcmp(f, "--margin-ms") ? "milliseconds in [0, 1000000]"
                                        : "a whole number of cycles in [0, 1000000000]");
   return -1;
@@ -119,7 +137,7 @@ int main(int argc, char **argv) {
   mcp_world_use(mcp_world_kinds_cassie()); /* --domain: every kind linked */
   mlcm_pnode_cfg cfg;
   mlcm_pnode_cfg_default(&cfg);
-  daemon_flags df = {&cfg, 0, 20, 0};
+  daemon_flags df = {&cfg, 0, 0, 20, 0};
   char err[512];
   cfg.log = on_log;
   if (mlcm_cli_parse(&cfg.opts, &cfg.lcm, daemon_flag, &df, argc, argv, err,
@@ -151,13 +169,16 @@ int main(int argc, char **argv) {
   sigaction(SIGINT, &sa, NULL);
   sigaction(SIGTERM, &sa, NULL);
   if (rt) go_realtime((int)prio);
+  else if (df.mlock && mlockall(MCL_CURRENT | MCL_FUTURE))
+    fprintf(stderr, "mcplan-planner: --mlock: cannot lock memory (mlockall: %s); "
+            "running with pageable memory\n", strerror(errno));
 
   const mcp_domain *dom = mlcm_pnode_domain(node);
   const mcp_planner_cfg *pc = mlcm_pnode_planner_cfg(node);
   fprintf(stderr, "mcplan-planner: %s %s, horizon %.1f s, budget %.1f s, "
-          "deadline %.0f ms; listening on %s\n", dom->name,
+          "deadline %.0f ms; planner id %lld; listening on %s\n", dom->name,
           mcp_planner_name(pc->kind), pc->horizon, pc->budget,
-          1e3 * pc->deadline, cfg.lcm.ch_state);
+          1e3 * pc->deadline, (long long)mlcm_pnode_id(node), cfg.lcm.ch_state);
   int status = 0;
   while (!stop_flag) {
     int rc = mlcm_pnode_step(node, 0.1);
@@ -175,11 +196,13 @@ int main(int argc, char **argv) {
   if (cfg.opts.json) {
     printf("{\"planned\": %d, \"deadline_misses\": %d, \"deadlines_met_pct\": %.3f, "
            "\"wall_ms_mean\": %.3f, \"wall_ms_max\": %.3f, \"resent\": %d, "
-           "\"from_portable\": %d",
+           "\"from_portable\": %d, \"planner_id\": %lld, \"other_planners\": %d",
            c->planned, c->deadline_misses, met, mean_ms, 1e3 * c->wall_max,
-           c->resent, c->from_portable);
+           c->resent, c->from_portable, (long long)mlcm_pnode_id(node), c->other_planners);
     for (int r = 0; r < MLCM_REJ__COUNT; r++)
       printf(", \"rejected_%s\": %d", mlcm_rej_name(MLCM_REJ_OF_SLOT(r)), c->rejected[r]);
+    for (int k = 0; k < MLCM_FAULT__COUNT; k++)
+      printf(", \"fault_%s\": %d", mlcm_fault_name(k), c->faults[k]);
     puts("}");
   } else {
     printf("mcplan-planner: %d cycles planned, %d deadline misses (%.2f %% met), "
@@ -190,6 +213,13 @@ int main(int argc, char **argv) {
     for (int r = 0; r < MLCM_REJ__COUNT; r++)
       printf(" %s %d", mlcm_rej_name(MLCM_REJ_OF_SLOT(r)), c->rejected[r]);
     putchar('\n');
+    printf("  planner id %lld; %d statuses of other planners heard\n",
+           (long long)mlcm_pnode_id(node), c->other_planners);
+    if (mlcm_fault_on(&cfg.lcm.fault)) {
+      printf("  faults injected:");
+      for (int k = 0; k < MLCM_FAULT__COUNT; k++) printf(" %s %d", mlcm_fault_name(k), c->faults[k]);
+      putchar('\n');
+    }
   }
   fflush(stdout);
   mlcm_pnode_free(node);

@@ -2,21 +2,25 @@
  * cycle boundary over LCM, runs the action the planner sent for the cycle
  * (or the last one again, counted as a miss) and prints the same summary
  * as mcplan-run at the end. */
+#include <errno.h>
+#include <limits.h>
 #include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/mman.h>
 
 #include <lcm/lcm.h>
 
-#include "lcm/cli.h"
-#include "lcm/snode.h"
+#include "mcplan/lcm.h"
 #include "mcplan/opts.h"
 #include "mcplan/report.h"
 #include "mcplan/svg.h"
 #include "mcplan/runtime_cassie.h"
 
 static volatile sig_atomic_t stop_flag;
+static long repeat_runs = 1; /* --repeat N (0: until a signal) */
+static int lock_memory;      /* --mlock */
 
 static void on_signal(int sig) {
   (void)sig;
@@ -50,6 +54,23 @@ static void usage(FILE *f) {
           "                            models/menagerie/cassie.xml; needs --robot), the\n"
           "                            planner its own --model\n"
           "  --verbose                 a line per cycle on stderr\n"
+          "  --on-miss hold|plan       when no action came in time: run the last\n"
+          "                            action again (hold), or the next step of\n"
+          "                            the planner's last plan while the world has\n"
+          "                            followed it (plan) (hold)\n"
+          "  --mlock                   mlockall: every page resident from the start\n"
+          "                            (LCM's receive ring too, which otherwise\n"
+          "                            touches new pages the first time messages\n"
+          "                            pile up), so memory cannot step later\n"
+          "  --repeat N                run the course N times (0: until SIGINT or\n"
+          "                            SIGTERM), a new run id each time, a summary\n"
+          "                            each (1)\n"
+          "  --follow-planner ID       follow only the planner with this id\n"
+          "                            (mcplan-planner --planner-id); default: the\n"
+          "                            first whose answer comes, others ignored\n"
+          "  --planner-switch-cycles K without --follow-planner: after K cycles\n"
+          "                            with no answer from the planner followed,\n"
+          "                            follow the next one to answer (3; 0 never)\n"
           "%s%s"
           "The planner flags (--planner, --horizon, ...) only name the run in\n"
           "the summary when no planner status arrives.\n",
@@ -63,6 +84,20 @@ static void print_counts(FILE *f, const char *what, const int *r) {
   fputc('\n', f);
 }
 
+static void print_faults(FILE *f, const char *what, const int *c) {
+  fprintf(f, "%s", what);
+  for (int k = 0; k < MLCM_FAULT__COUNT; k++) fprintf(f, " %s %d", mlcm_fault_name(k), c[k]);
+  fputc('\n', f);
+}
+
+/* The planners heard, for the summary: their ids, space separated. */
+static void planner_list(const mlcm_sresult *r, char *out, size_t n) {
+  out[0] = 0;
+  size_t used = 0;
+  int kept = r->planners_seen < MLCM_MAX_PLANNERS ? r->planners_seen : MLCM_MAX_PLANNERS;
+  for (int k = 0; k < kept && used < n; k++)
+    used += (size_t)snprintf(out + used, n - used, "%s%lld", k ? " " : "", r->planner_ids[k]);
+}
 
 /* The world node's own flags (mlcm_cli_flag_fn). */
 static int node_flag(void *user, int argc, char **argv, int *i, char *err,
@@ -79,6 +114,34 @@ static int node_flag(void *user, int argc, char **argv, int *i, char *err,
     }
   }
   else if (!strcmp(f, "--verbose")) cfg->verbose = 1;
+  else if (!strcmp(f, "--on-miss")) {
+    const char *v = *i + 1 < argc ? argv[++*i] : "";
+    if (!strcmp(v, "plan")) cfg->on_miss_plan = 1;
+    else if (!strcmp(v, "hold")) cfg->on_miss_plan = 0;
+    else {
+      snprintf(err, n, "--on-miss needs hold or plan");
+      return -1;
+    }
+  }
+  else if (!strcmp(f, "--mlock")) lock_memory = 1;
+  else if (!strcmp(f, "--repeat")) {
+    if (*i + 1 >= argc || mcp_opts_int(argv[++*i], 0, 1000000000, &repeat_runs)) {
+      snprintf(err, n, "--repeat needs a whole number of runs in [0, 1000000000]");
+      return -1;
+    }
+  }
+  else if (!strcmp(f, "--follow-planner") || !strcmp(f, "--planner-switch-cycles")) {
+    long v;
+    int follow = !strcmp(f, "--follow-planner");
+    if (*i + 1 >= argc ||
+        mcp_opts_int(argv[++*i], follow ? 1 : 0, follow ? LONG_MAX : 1000000, &v)) {
+      snprintf(err, n, "%s needs %s", f,
+               follow ? "a planner id (a whole number > 0)" : "a whole number of cycles in [0, 1000000]");
+      return -1;
+    }
+    if (follow) cfg->follow_planner = v;
+    else cfg->switch_after = (int)v;
+  }
   else if (!strcmp(f, "--lockstep-timeout")) slot = &cfg->lockstep_timeout;
   else if (!strcmp(f, "--resend")) slot = &cfg->resend;
   else if (!strcmp(f, "--terrain-period")) slot = &cfg->terrain_period;
@@ -99,6 +162,10 @@ static void on_log(void *user, int cycle_line, const char *text) {
 int main(int argc, char **argv) {
   if (mcp_opts_version_asked(argc, argv)) return mcp_opts_print_version(stdout, "mcplan-sim");
   mcp_world_use(mcp_world_kinds_cassie()); /* --domain: every kind linked */
+  /* stdout's buffer now, not at the first summary: a long --repeat run
+   * allocates nothing (and its memory does not step) after its start. */
+  static char out_buf[1 << 14];
+  setvbuf(stdout, out_buf, _IOFBF, sizeof out_buf);
   mlcm_snode_cfg cfg;
   mlcm_snode_cfg_default(&cfg);
   char err[512];
@@ -131,6 +198,10 @@ int main(int argc, char **argv) {
   if (cfg.opts.trace_plan) {
     fprintf(stderr, "mcplan-sim: --trace-plan: the world does not plan; "
             "mcplan-planner (or mcplan-run) writes the predicted paths\n");
+    return 2;
+  }
+  if (repeat_runs != 1 && cfg.opts.svg) {
+    fprintf(stderr, "mcplan-sim: --svg draws one run; not with --repeat\n");
     return 2;
   }
   if (cfg.terrain_error > 0 && !cfg.robot) {
@@ -183,10 +254,16 @@ int main(int argc, char **argv) {
   sa.sa_handler = on_signal;
   sigaction(SIGINT, &sa, NULL);
   sigaction(SIGTERM, &sa, NULL);
+  if (lock_memory && mlockall(MCL_CURRENT | MCL_FUTURE))
+    fprintf(stderr, "mcplan-sim: --mlock: cannot lock memory (mlockall: %s); "
+            "running with pageable memory\n", strerror(errno));
 
+  /* --repeat: the course again and again (a new run id each time: the
+   * planner sees a restarted world), one summary a run, until N runs or a
+   * signal. (The loop's body keeps its old indentation: a small diff.) */
+  for (long run = 0; (!repeat_runs || run < repeat_runs) && !stop_flag; run++) {
   mlcm_sresult res;
   int rc = mlcm_snode_run(node, &stop_flag, &res);
-  if (trace) fclose(trace);
   if (rc) {
     fprintf(stderr, "mcplan-sim: run failed: %s\n", mcp_strerror(rc));
     return 1;
@@ -220,39 +297,63 @@ int main(int argc, char **argv) {
     }
     fclose(f);
   }
+  char ids[21 * MLCM_MAX_PLANNERS + 1]; /* up to 19 digits and a space each */
+  planner_list(&res, ids, sizeof ids);
   if (o->json) {
     putchar('{');
     mcp_report_json(stdout, &info, &res.ep);
+    if (repeat_runs != 1) printf(", \"repeat_run\": %ld", run);
     printf(", \"transport\": \"lcm\", \"lockstep\": %s, \"run_id\": \"%016llx\", "
            "\"interrupted\": %s, \"actions_received\": %d, \"action_misses\": %d, "
-           "\"duplicates\": %d, \"statuses\": %d, \"overruns\": %d",
+           "\"misses_plan_steps\": %d, \"duplicates\": %d, \"statuses\": %d, \"overruns\": %d",
            cfg.lockstep ? "true" : "false", (unsigned long long)res.run_id,
            stop_flag ? "true" : "false", res.actions, res.misses,
-           res.duplicates, res.statuses, res.overruns);
+           res.misses_plan_steps, res.duplicates, res.statuses, res.overruns);
     for (int k = 0; k < MLCM_REJ__COUNT; k++)
       printf(", \"rejected_%s\": %d", mlcm_rej_name(MLCM_REJ_OF_SLOT(k)), res.rejected[k]);
+    printf(", \"followed_planner\": %lld, \"planners_seen\": %d, \"planner_ids\": \"%s\", "
+           "\"actions_ignored_other_planner\": %d, \"statuses_ignored_other_planner\": %d, "
+           "\"planner_switches\": %d", res.followed_planner, res.planners_seen, ids,
+           res.actions_ignored_other_planner, res.statuses_ignored_other_planner,
+           res.planner_switches);
+    for (int k = 0; k < MLCM_FAULT__COUNT; k++)
+      printf(", \"fault_%s\": %d", mlcm_fault_name(k), res.faults[k]);
     if (res.have_status) {
       printf(", \"planner_planned\": %d, \"planner_deadline_misses\": %d, "
-             "\"planner_resent\": %d", res.p_planned, res.p_deadline_misses,
-             res.p_resent);
+             "\"planner_resent\": %d, \"planner_other_planners\": %d", res.p_planned,
+             res.p_deadline_misses, res.p_resent, res.p_other_planners);
       for (int k = 0; k < MLCM_REJ__COUNT; k++)
         printf(", \"planner_rejected_%s\": %d", mlcm_rej_name(MLCM_REJ_OF_SLOT(k)), res.p_rejected[k]);
+      for (int k = 0; k < MLCM_FAULT__COUNT; k++)
+        printf(", \"planner_fault_%s\": %d", mlcm_fault_name(k), res.p_faults[k]);
     }
     puts("}");
   } else {
     mcp_report_text(stdout, &info, &res.ep);
-    printf("  lcm: run %016llx%s, %d actions received, %d misses (last action "
-           "repeated), %d duplicates, %d statuses, %d overruns%s\n",
+    printf("  lcm: run %016llx%s, %d actions received, %d misses (%d ran the plan's "
+           "next step, the others the last action), %d duplicates, %d statuses, "
+           "%d overruns%s\n",
            (unsigned long long)res.run_id, cfg.lockstep ? " (lockstep)" : "",
-           res.actions, res.misses, res.duplicates, res.statuses, res.overruns,
+           res.actions, res.misses, res.misses_plan_steps, res.duplicates, res.statuses,
+           res.overruns,
            stop_flag ? "; interrupted" : "");
     print_counts(stdout, "  world rejected:", res.rejected);
+    printf("  planners: followed %lld; %d seen (%s); ignored from others: %d actions, "
+           "%d statuses; %d switches\n", res.followed_planner, res.planners_seen, ids,
+           res.actions_ignored_other_planner, res.statuses_ignored_other_planner,
+           res.planner_switches);
+    if (mlcm_fault_on(&cfg.lcm.fault)) print_faults(stdout, "  world faults injected:", res.faults);
     if (res.have_status) {
       printf("  planner: %d planned, %d deadline misses, %d repeated states "
-             "answered\n", res.p_planned, res.p_deadline_misses, res.p_resent);
+             "answered, %d statuses of other planners heard\n", res.p_planned,
+             res.p_deadline_misses, res.p_resent, res.p_other_planners);
       print_counts(stdout, "  planner rejected:", res.p_rejected);
+      print_faults(stdout, "  planner faults injected:", res.p_faults);
     }
   }
+  fflush(stdout);
+  }
+  if (trace) fclose(trace);
   free(samples);
   mlcm_snode_free(node);
   lcm_destroy(lcm);
