@@ -41,6 +41,9 @@ run none-10s --planner mcds --preset paper,robot --budget 10
 # field, horizon 4.5 s (about 20 CPU s a trial).
 run cassie-box --domain cassie --planner mcds --terrain course,field --horizon 4.5 \
   --terrain-error 0,0.05
+# ... and with the planner's boxes 10 cm larger on each side.
+run cassie-box-margin --domain cassie --planner mcds --terrain course --horizon 4.5 \
+  --terrain-error 0.05 --edge-margin 0.1
 # UCT on the re-measured map.
 run terrain-fresh-uct --planner uct --preset paper,robot --terrain-error 0.02 \
   --terrain-error-fresh

@@ -333,7 +333,8 @@ typedef struct mcp_view_cfg {
                           prediction of it from last cycle's estimate
                           (--state-filter; 0 = the report as it is) */
   double edge_margin; /* m: the planner's map has every edge that borders a
-                         gap moved this far inward (--edge-margin; 0) */
+                         gap moved this far inward, and every box this much
+                         larger on each side (--edge-margin; 0) */
   int world_samples; /* K worlds drawn each cycle from the error model around
                         the planner's map (and, with a model error, K
                         parameter draws), on which the planner's K noise

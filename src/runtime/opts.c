@@ -219,7 +219,7 @@ static const flag_def flags[] = {
                     "toward the model's prediction of it (0 = off)"},
     {"--edge-margin", "M", F_REAL, AT(view.edge_margin), 0, 0.2, 0, "metres", NULL, NULL, 0,
      NULL, NULL, "robust: the planner's map with every gap's edges moved\n"
-                 "M inward, so footholds keep M from them (biped2d)"},
+                 "M inward and every box M larger on each side"},
     {"--world-samples", "K", F_WHOLE, AT(view.world_samples), 0, MCP_MAX_SAMPLES, 0,
      "a sample count", NULL, NULL, 0, NULL, NULL,
      "robust: plans re-checked on K worlds drawn each cycle\n"

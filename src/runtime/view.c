@@ -330,6 +330,12 @@ static void with_margin(const mtf_terrain *in, double m, const mcp_obs *so, cons
     p->x0 = x0;
     p->x1 = x1;
   }
+  /* Obstacles (Cassie's boxes) grow by M on every side: a plan keeps M
+   * from where the map says a box is. */
+  for (int i = 0; i < out->n_boxes; i++) {
+    out->box[i].hx += m;
+    out->box[i].hy += m;
+  }
 }
 
 /* Make the planner's state of this cycle from the truth's `state`. */
