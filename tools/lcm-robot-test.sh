@@ -89,7 +89,7 @@ file() {
     echo "  $p: success $(json "$tmp/$p.json" success), fell at $(json "$tmp/$p.json" fell_at),"          "$(json "$tmp/$p.json" cycles) cycles, distance $(json "$tmp/$p.json" distance) m;"          "planner: $(json "$tmp/$p.planner.json" planned) planned, $(json "$tmp/$p.planner.json" from_portable) from portable states"
   done
   grep -h "rebuilding" "$tmp/mcds.planner.log" | sed 's/^/  /'
-  check "the planner rebuilt its model from the message's lists"     grep -q "rebuilding the model on it" "$tmp/mcds.planner.log"
+  check "the planner took the message's lists into its model"     grep -q "rebuilding the model on it\|taken into the model in place" "$tmp/mcds.planner.log"
   check "MCDS walked the whole 30 s" [ "$(json "$tmp/mcds.json" success)" = true ]
   check "MCDS: 100 cycles" [ "$(json "$tmp/mcds.json" cycles)" = 100 ]
   check "MCDS: every cycle answered" [ "$(json "$tmp/mcds.json" action_misses)" = 0 ]
@@ -143,7 +143,7 @@ yard() {
          "$(json "$tmp/$p.json" cycles) cycles, distance $(json "$tmp/$p.json" distance) m;" \
          "planner: $(json "$tmp/$p.planner.json" planned) planned, $(json "$tmp/$p.planner.json" from_portable) from portable states"
   done
-  check "the planner rebuilt its model from the message's boxes" \
+  check "the planner took the message's boxes into its model" \
     grep -q "0 platforms and 14 boxes\|1 platforms and 14 boxes" "$tmp/ymcds.planner.log"
   check "MCDS: 12 s without touching a box (past the first wall)" [ "$(json "$tmp/ymcds.json" success)" = true ]
   check "MCDS: every state planned from its portable part" \

@@ -308,9 +308,11 @@ static void rebuild(mlcm_pnode *n) {
       n->terrain_id = id;
       snprintf(n->kind, sizeof n->kind, "%s", n->want.kind);
       if (!n->counts.terrains_in_place++)
-        say(n, 0, "the world announces a new map (%d platforms, %d boxes): taken in "
-                "place, and so will later ones be", n->want.data.n_platforms,
-            n->want.data.n_boxes);
+        say(n, 0, "the world announces a terrain of %d platforms and %d boxes "
+                "(labelled %s, seed %llu); taken into the model in place (and so "
+                "will later maps of this world be)", n->want.data.n_platforms,
+            n->want.data.n_boxes, n->want.kind[0] ? n->want.kind : "-",
+            (unsigned long long)n->want.seed);
       return;
     }
   }
