@@ -193,9 +193,13 @@ static void test_bad_views_are_refused(void **st) {
   assert_null(mcp_view_open(w, &wc, NULL, &vc, why, sizeof why));
   assert_non_null(strstr(why, "--state-filter"));
   /* A world that refused a map keeps its old one. */
-  mtf_terrain t, back;
+  /* Zeroed first: the lists' unused tails are compared too. */
+  static mtf_terrain t, back;
+  memset(&t, 0, sizeof t);
+  memset(&back, 0, sizeof back);
   assert_int_equal(mcp_world_terrain_data(w, &t), MCP_OK);
-  mtf_terrain bad = t;
+  static mtf_terrain bad;
+  bad = t;
   bad.platform[1].x0 = bad.platform[0].x0 - 1; /* out of order */
   assert_int_not_equal(mcp_world_set_terrain(w, &bad, why, sizeof why), MCP_OK);
   assert_int_equal(mcp_world_terrain_data(w, &back), MCP_OK);
