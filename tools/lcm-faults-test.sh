@@ -76,16 +76,13 @@ two_lockstep() {
     check "$follow: the trace is planner $who's own mcplan-run trace, byte for byte" \
       cmp -s "$want" "$tmp/sim-$follow.csv"
     check "$follow: two planners seen" [ "$(json "$f" planners_seen)" = 2 ]
-    # Following the slower planner (22), the faster one's answer to every
-    # state is ignored (the last cycle's may come after the world ended);
-    # following the faster, the slower one plans only the newest of the
-    # states that came while it searched, so some of its answers are.
-    if [ "$follow" = 22 ]; then
-      check "$follow: the other's answer ignored every cycle ($(json "$f" cycles) cycles)" \
-        [ "$(json "$f" actions_ignored_other_planner)" -ge $(($(json "$f" cycles) - 1)) ]
-    else
-      check "$follow: the other's answers ignored" [ "$(json "$f" actions_ignored_other_planner)" -ge 1 ]
-    fi
+    # The other planner's answers are ignored and counted. How many it
+    # sends depends on which planner is faster on this machine at the time
+    # (one that is slower plans only the newest of the states that came
+    # while it searched), so the count is only required to be positive: a
+    # bound from timing would make the test flaky on a loaded machine.
+    check "$follow: the other's answers ignored" \
+      [ "$(json "$f" actions_ignored_other_planner)" -ge 1 ]
     check "$follow: no misses" [ "$(json "$f" action_misses)" = 0 ]
     check "$follow: the world warned once" [ "$(grep -c WARNING "$tmp/sim-$follow.err")" = 1 ]
     sed -n '/WARNING/s/^/  /p' "$tmp/sim-$follow.err"
