@@ -8,6 +8,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "mcplan/experiment.h"
 #include "mcplan/terrain_file.h"
 #include "mcplan/version.h"
 
@@ -91,9 +92,8 @@ static int noise_rank_parse(const char *v) {
   return !strcmp(v, "falls") ? 0 : !strcmp(v, "mean") ? 1 : -1;
 }
 
-static int preset_parse(const char *v) {
-  return !strcmp(v, "paper") ? MCP_PRESET_PAPER : !strcmp(v, "robot") ? MCP_PRESET_ROBOT : -1;
-}
+/* The names are the results file's (one list of them). */
+static int preset_parse(const char *v) { return mcp_exp_preset_parse(v); }
 
 /* Read now, so a bad line stops the program before anything runs; the
  * data lives in these options, not in the parser. */
@@ -360,9 +360,6 @@ static void usage_line(char *out, size_t cap, size_t *at, const flag_def *d,
     int w = snprintf(out + *at, cap - *at, "%-28s%.*s%s\n", first ? head : "", len, h,
                      nl ? "" : dflt);
     if (w > 0) *at += (size_t)w;
-    if (strlen(head) >= 28 && first) {
-      /* A long flag: its text starts on the flag's line after a space. */
-    }
     first = 0;
     h = nl ? nl + 1 : h + len;
   }
