@@ -13,6 +13,7 @@
 
 #include "mcplan/opts.h"
 #include "mcplan/planner.h"
+#include "mcplan/portable.h"
 #include "mcplan/runtime.h"
 #include "mcplan/runtime_cassie.h"
 
@@ -60,6 +61,21 @@ static void timed_wrap(timed_domain *t, const mcp_domain *inner) {
   t->outer.perturb = timed_perturb;
   t->outer.observe = timed_observe;
   t->outer.validate = timed_validate;
+}
+
+/* Cassie's planning figures: the planner's MJCF (--model; NULL = the
+ * project's full model) and the terrain it plans on (--terrain). With a
+ * model of its own the planner plans on it while the world walks the full
+ * model, the state crossing through the portable state as over LCM. */
+static const char *plan_model = NULL, *plan_terrain = "field";
+
+static mcp_world *make_world_on(const char *domain, const char *terrain, uint64_t seed,
+                                const char *model) {
+  mcp_world_cfg wc = {domain, terrain, seed, model};
+  char why[256];
+  mcp_world *w = mcp_world_create(&wc, why, sizeof why);
+  if (!w) fprintf(stderr, "mcplan-bench: %s\n", why);
+  return w;
 }
 
 static mcp_world *make_world(const char *domain, const char *terrain,
@@ -121,7 +137,7 @@ static void *walk_thread(void *arg) {
  * with that many threads can at best simulate at. */
 static double realtime_factor_threads(const char *domain, int threads,
                                       double sim_seconds, double *per_cpu) {
-  mcp_world *w = make_world(domain, "flat", 1);
+  mcp_world *w = make_world_on(domain, "flat", 1, plan_model);
   if (!w || mcp_world_threads(w, threads) != MCP_OK) {
     mcp_world_free(w);
     return NAN;
@@ -237,9 +253,12 @@ static int cycle_time(const char *domain, mcp_planner_kind kind, int episodes,
  * the mean cycle is the planner's real-time factor. */
 static int cassie_cycles(int threads, int cycles, cycle_bench *out) {
   static double ms[1000], free_ms[1000];
-  mcp_world *w = make_world("cassie", "field", 1);
-  if (!w || mcp_world_threads(w, threads) != MCP_OK) return -1;
-  const mcp_domain *d = mcp_world_domain(w);
+  /* w: what the planner plans on; truth: the world walked (the same
+   * unless the planner has a model of its own). */
+  mcp_world *w = make_world_on("cassie", plan_terrain, 1, plan_model);
+  mcp_world *truth = plan_model ? make_world_on("cassie", plan_terrain, 1, NULL) : w;
+  if (!w || !truth || mcp_world_threads(w, threads) != MCP_OK) return -1;
+  const mcp_domain *d = mcp_world_domain(w), *dt = mcp_world_domain(truth);
   mcp_planner_cfg cfg;
   mcp_planner_cfg_default(&cfg, MCP_PLANNER_MCDS);
   cfg.horizon = 4.5;
@@ -248,10 +267,11 @@ static int cassie_cycles(int threads, int cycles, cycle_bench *out) {
   size_t size = mcp_planner_size(&cfg, d);
   if (mcp_planner_memory(&cfg, d, &out->mem)) return -1;
   void *buf = aligned_alloc(64, (size + 63) / 64 * 64);
-  void *state = aligned_alloc(64, (d->state_size + 63) / 64 * 64);
+  void *state = aligned_alloc(64, (dt->state_size + 63) / 64 * 64);
+  void *pstate = aligned_alloc(64, (d->state_size + 63) / 64 * 64);
   mcp_planner *p = buf ? mcp_planner_init(&cfg, d, buf, size, NULL) : NULL;
-  if (!p || !state) return -1;
-  mcp_world_start(w, state);
+  if (!p || !state || !pstate) return -1;
+  mcp_world_start(truth, state);
   int action = d->default_action, n = 0;
   double sum = 0, sim = 0, cpu = 0;
   out->sim = out->span = out->cpu_t = out->span_cpu = out->wall = 0;
@@ -260,9 +280,16 @@ static int cassie_cycles(int threads, int cycles, cycle_bench *out) {
   for (int c = 0; c < cycles && c < 1000 && !acc.terminal; c++) {
     mcp_cycle_stats st;
     int next;
+    if (w != truth) {
+      mcp_portable port;
+      if (mcp_world_export(truth, state, &port) || mcp_world_import(w, &port, pstate))
+        return -1;
+    } else {
+      memcpy(pstate, state, d->state_size);
+    }
     double t0 = mcp_clock_monotonic_now(NULL);
     clock_t c0 = clock();
-    if (mcp_planner_plan(p, state, action, NULL, &next, &st)) return -1;
+    if (mcp_planner_plan(p, pstate, action, NULL, &next, &st)) return -1;
     ms[n] = 1e3 * (mcp_clock_monotonic_now(NULL) - t0);
     cpu += (double)(clock() - c0) / CLOCKS_PER_SEC;
     sum += ms[n++];
@@ -272,7 +299,7 @@ static int cassie_cycles(int threads, int cycles, cycle_bench *out) {
     out->span_cpu += st.span_cpu_seconds;
     free_ms[n - 1] = 1e3 * st.span_cpu_seconds;
     out->batches += st.batches;
-    if (d->advance(d->ctx, state, action, d->cycle, &acc)) return -1;
+    if (dt->advance(dt->ctx, state, action, dt->cycle, &acc)) return -1;
     action = next;
   }
   qsort(ms, (size_t)n, sizeof ms[0], cmp_double);
@@ -289,7 +316,9 @@ static int cassie_cycles(int threads, int cycles, cycle_bench *out) {
   out->wall = 1e-3 * sum;
   mcp_planner_stop(p);
   free(state);
+  free(pstate);
   free(buf);
+  if (truth != w) mcp_world_free(truth);
   mcp_world_free(w);
   return 0;
 }
@@ -338,6 +367,8 @@ int main(int argc, char **argv) {
     else if (!strcmp(argv[i], "--quick")) quick = 1;
     else if (!strcmp(argv[i], "--cassie")) cassie = 1;
     else if (!strcmp(argv[i], "--domain") && i + 1 < argc) domain = argv[++i];
+    else if (!strcmp(argv[i], "--model") && i + 1 < argc) plan_model = argv[++i], cassie = 1;
+    else if (!strcmp(argv[i], "--terrain") && i + 1 < argc) plan_terrain = argv[++i];
     else if (!strcmp(argv[i], "--callgrind") && i + 2 < argc) {
       cg_planner = argv[++i];
       long k;
@@ -348,7 +379,10 @@ int main(int argc, char **argv) {
       cg_cycles = (int)k;
     } else {
       fprintf(stderr, "usage: mcplan-bench [--json] [--quick] [--cassie] [--domain D] "
-                      "[--callgrind uct|mcds CYCLES]\n");
+                      "[--model FILE] [--terrain T] [--callgrind uct|mcds CYCLES]\n"
+                      "  --model FILE  Cassie: the planner plans on this MJCF while the world\n"
+                      "                walks the project's full model (e.g. models/cassie-plan.xml)\n"
+                      "  --terrain T   Cassie's planning terrain: course|field|weave (field)\n");
       return 2;
     }
   }
@@ -442,6 +476,9 @@ int main(int argc, char **argv) {
              (double)cas.batches / cas.cycles, eff_model, eff_cpu, free1, freen,
              freen / free1, 1e3 * cas.span_cpu / cas.cycles, cas.p99_free_ms, busy1, busy);
     if (cassie)
+      printf(", \"cassie_plan_model\": \"%s\", \"cassie_plan_terrain\": \"%s\"",
+             plan_model ? plan_model : "(the world's)", plan_terrain);
+    if (cassie)
       printf(", \"cassie_mcds_buffer_bytes\": %zu, \"cassie_mcds_pool_nodes\": %d, "
              "\"cassie_mcds_state_arena_bytes\": %zu",
              cas.mem.buffer_bytes, cas.mem.pool_nodes, cas.mem.arena_bytes);
@@ -463,15 +500,17 @@ int main(int argc, char **argv) {
       printf("  %-4s memory: %zu bytes of buffer, %d pool nodes, %zu bytes of state arena\n",
              nm[k], b[k]->mem.buffer_bytes, b[k]->mem.pool_nodes, b[k]->mem.arena_bytes);
     if (cassie) {
+      printf("cassie planner model: %s (the world walks the project's full model)\n",
+             plan_model ? plan_model : "the world's own");
       printf("cassie simulation, blind walk on flat ground:\n"
              "  real-time factor %.1fx on one thread, %.1fx over %d threads at once\n"
              "  (the paper's budget, 30 s per 0.3 s cycle, needs 100x)\n"
              "  per CPU second (blind to other load): %.1fx on one thread, %.1fx per "
              "thread over %d\n",
              cas1, casn, all, cpu1, cpun, all);
-      printf("cassie planning cycle, mcds, 4.5 s horizon, 30 s budget, field, %d threads:\n"
+      printf("cassie planning cycle, mcds, 4.5 s horizon, 30 s budget, %s, %d threads:\n"
              "  %d cycles: %.0f ms mean, %.0f ms p99, %.0f ms max; %.1f simulated s a cycle\n",
-             all, cas.cycles, cas.mean_ms, cas.p99_ms, cas.max_ms, cas.sim_per_cycle);
+             plan_terrain, all, cas.cycles, cas.mean_ms, cas.p99_ms, cas.max_ms, cas.sim_per_cycle);
       double r1 = 1e3 * cas_one.sim_per_cycle / cas_one.mean_ms;
       double rn = 1e3 * cas.sim_per_cycle / cas.mean_ms;
       printf("  planning real-time factor (simulated s per wall s): %.1fx on 1 thread "
