@@ -6,6 +6,9 @@
 #   tools/lcm-demo.sh BUILD [shared flags: --domain ... --duration S]
 # The files go to $LCM_DEMO_OUT (default BUILD): lcm-demo.lcmlog, lcm-demo.svg
 # (drawn from the recording), lcm-demo-sim.svg, lcm-demo-planner.{txt,err}.
+# $LCM_DEMO_PLANNER_ARGS: flags for the planner only (e.g. "--model
+# models/cassie-plan.xml": the planner on its planning model, the world on
+# the full one).
 set -u
 here=$(cd "$(dirname "$0")" && pwd)
 B=${1:-build}
@@ -20,7 +23,8 @@ log="$O/lcm-demo.lcmlog"
 svg="$O/lcm-demo.svg"
 lcm-logger -q -f "$log" 2>/dev/null &
 logger=$!
-"$B/mcplan-planner" "${args[@]}" >"$O/lcm-demo-planner.txt" 2>"$O/lcm-demo-planner.err" &
+# shellcheck disable=SC2086 # word-split on purpose: a list of flags
+"$B/mcplan-planner" "${args[@]}" ${LCM_DEMO_PLANNER_ARGS:-} >"$O/lcm-demo-planner.txt" 2>"$O/lcm-demo-planner.err" &
 planner=$!
 trap 'kill -TERM $planner $logger 2>/dev/null' EXIT
 for _ in $(seq 100); do grep -q listening "$O/lcm-demo-planner.err" && break; sleep 0.05; done
