@@ -20,3 +20,24 @@ cassie-frames: $(BUILD)/mcplan-frames $(BUILD)/frames/cassie-run.csv
 	@mkdir -p docs/img
 	xvfb-run -a -s '-screen 0 1024x768x24' $(BUILD)/mcplan-frames $(FRAMES_RUN) \
 	  --replay $(BUILD)/frames/cassie-run.csv --out docs/img/cassie-frames.png
+
+# The world on a model no one here wrote (docs/cassie-world-model.md):
+# MCDS planning on models/cassie.xml while the world simulates Menagerie's
+# Cassie (its collision-only copy, models/menagerie/), 20 s of the course,
+# traced, then replayed on Menagerie's model and rendered (its capsules:
+# the copy has no meshes), and the run's path as an SVG.
+#   make menagerie-frames   docs/img/menagerie-frames.png, menagerie-mcds.svg
+MENAGERIE_RUN := --domain cassie --planner mcds --horizon 4.5 --budget 30 --threads 2 \
+                 --terrain-seed 1 --seed 1 --duration 20
+MENAGERIE_MJCF := models/menagerie/cassie.xml
+$(BUILD)/frames/menagerie-run.csv: $(BUILD)/mcplan-run
+	@mkdir -p $(dir $@) docs/img
+	$(BUILD)/mcplan-run $(MENAGERIE_RUN) --world-model $(MENAGERIE_MJCF) --trace $@.tmp \
+	  --svg docs/img/menagerie-mcds.svg
+	mv $@.tmp $@
+
+.PHONY: menagerie-frames
+menagerie-frames: $(BUILD)/mcplan-frames $(BUILD)/frames/menagerie-run.csv
+	xvfb-run -a -s '-screen 0 1024x768x24' $(BUILD)/mcplan-frames $(MENAGERIE_RUN) \
+	  --model $(MENAGERIE_MJCF) --replay $(BUILD)/frames/menagerie-run.csv \
+	  --out docs/img/menagerie-frames.png

@@ -100,6 +100,19 @@ int frm_view_init(frm_view *v, const mjModel *world_model, int width,
       v->m->vis.headlight.diffuse[2] = 0.55f;
   mjv_defaultCamera(&v->cam);
   mjv_defaultOption(&v->opt);
+  /* A collision-only copy of a model (tools/mjcf-collision: the visual
+   * meshes dropped) may keep the robot only in geom group 3, which MuJoCo
+   * hides by default (Menagerie's "collision" class): draw group 3 when
+   * no geom of the robot (a body under a jointed root: not the floor nor
+   * the obstacles) is in the groups shown. */
+  int shown = 0;
+  for (int g = 0; g < v->m->ngeom; g++) {
+    int b = v->m->geom_bodyid[g], grp = v->m->geom_group[g];
+    if (b > 0 && v->m->body_jntnum[v->m->body_rootid[b]] > 0 && grp >= 0 && grp < 3 &&
+        v->opt.geomgroup[grp])
+      shown++;
+  }
+  if (!shown) v->opt.geomgroup[3] = 1;
   mjv_defaultScene(&v->scn);
   mjr_defaultContext(&v->con);
   mjv_makeScene(v->m, &v->scn, 2000);
