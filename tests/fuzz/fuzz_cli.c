@@ -1,0 +1,52 @@
+/* The LCM programs' flag loop (mlcm_cli_parse: mcplan-sim's and
+ * mcplan-planner's shared flags, the LCM URL and channels, and the
+ * injected faults --fault-*): the input split at NUL bytes into argv.
+ * Every refusal names the flag it refused (or the unknown one); every
+ * accepted fault setting lies in its documented range. */
+#include <math.h>
+#include <string.h>
+
+#include "fuzz.h"
+#include "mcplan/lcm.h"
+#include "mcplan/opts.h"
+
+enum { MAX_ARGS = 64 };
+
+int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
+  static char buf[4096 + 1];
+  if (size > sizeof buf - 1) return 0;
+  memcpy(buf, data, size);
+  buf[size] = '\0';
+  char *argv[MAX_ARGS + 1];
+  int argc = 0;
+  argv[argc++] = "fuzz";
+  for (size_t at = 0; at < size && argc < MAX_ARGS;) {
+    argv[argc++] = buf + at;
+    at += strlen(buf + at) + 1;
+  }
+  argv[argc] = NULL;
+  mcp_opts o;
+  mcp_opts_default(&o);
+  mlcm_cli c;
+  mlcm_cli_default(&c);
+  char err[512];
+  err[0] = '\0';
+  int rc = mlcm_cli_parse(&o, &c, NULL, NULL, argc, argv, err, sizeof err);
+  FUZZ_CHECK(rc == 0 || rc == MCP_ERR_ARG);
+  if (rc) {
+    /* The message names one of the arguments given (the refused flag). */
+    int named = 0;
+    for (int i = 1; i < argc && !named; i++)
+      named = argv[i][0] == '-' && strstr(err, argv[i]) != NULL;
+    FUZZ_CHECK(err[0] != '\0' && named);
+    return 0;
+  }
+  FUZZ_ACCEPT();
+  const mlcm_fault_cfg *f = &c.fault;
+  FUZZ_CHECK(f->drop >= 0 && f->drop <= 1 && f->dup >= 0 && f->dup <= 1);
+  FUZZ_CHECK(f->reorder >= 0 && f->reorder <= 1);
+  FUZZ_CHECK(isfinite(f->delay) && f->delay >= 0 && f->delay <= 10);
+  FUZZ_CHECK(c.ch_state && c.ch_state[0] && c.ch_action && c.ch_action[0]);
+  FUZZ_CHECK(isfinite(o.planner.budget) && o.planner.budget > 0);
+  return 0;
+}
