@@ -4,6 +4,7 @@
  * Every refusal names the flag it refused (or the unknown one); every
  * accepted fault setting lies in its documented range. */
 #include <math.h>
+#include <stdio.h>
 #include <string.h>
 
 #include "fuzz.h"
@@ -34,10 +35,14 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
   int rc = mlcm_cli_parse(&o, &c, NULL, NULL, argc, argv, err, sizeof err);
   FUZZ_CHECK(rc == 0 || rc == MCP_ERR_ARG);
   if (rc) {
-    /* The message names one of the arguments given (the refused flag). */
+    /* The message names one of the arguments given: the refused flag, or
+     * the argument that is no flag at all, quoted ('' for an empty one). */
     int named = 0;
-    for (int i = 1; i < argc && !named; i++)
-      named = argv[i][0] == '-' && strstr(err, argv[i]) != NULL;
+    for (int i = 1; i < argc && !named; i++) {
+      char quoted[4096 + 32];
+      snprintf(quoted, sizeof quoted, "unknown flag '%s'", argv[i]);
+      named = (argv[i][0] == '-' && strstr(err, argv[i]) != NULL) || strstr(err, quoted) != NULL;
+    }
     FUZZ_CHECK(err[0] != '\0' && named);
     return 0;
   }
