@@ -191,55 +191,36 @@ static void test_delay_holds_messages_back(void **ctx) {
 
 /* A scripted planner (or two) answering each state from its handler. */
 typedef struct fake {
-  lcm_t *lcm;
-  const mcp_domain *dom;
-  int states;
+  tlcm_fake t;
   int64_t ids[2];     /* the planners answering (0: none) */
   int silent_from[2]; /* planner k answers states of cycles below this */
   int sent[2][64];    /* action planner k sent for cycle c + 1, by c */
-  int exec[64];       /* the executing action each state reported */
-  uint8_t buf[32768];
-  mcplan_robot_state_t st;
-  mcplan_action_cmd_t a;
-  mcplan_planner_status_t s;
 } fake;
 
 static void fake_send(fake *f, int k, int64_t run, int c, int action) {
-  mlcm_action_fill(&f->a, f->dom, run, f->ids[k], c + 1, action);
-  int n = mcplan_action_cmd_t_encode(f->buf, 0, sizeof f->buf, &f->a);
-  lcm_publish(f->lcm, MLCM_CH_ACTION, f->buf, n);
-  mcp_planner_cfg pc;
-  mcp_planner_cfg_default(&pc, MCP_PLANNER_UCT);
-  mcp_cycle_stats st;
-  memset(&st, 0, sizeof st);
-  st.sim_seconds = 1.0 + k; /* whose status the world kept */
-  /* Its plan: the action, then the next three of the table. */
-  st.best_len = 4;
-  for (int j = 0; j < 4; j++) st.best_plan[j] = (action + j) % f->dom->n_actions;
-  mlcm_pcounts cnt;
-  memset(&cnt, 0, sizeof cnt);
-  mlcm_status_fill(&f->s, f->dom, &pc, 1, run, f->ids[k], c, action, &st, 0.002, 1, &cnt);
-  n = mcplan_planner_status_t_encode(f->buf, 0, sizeof f->buf, &f->s);
-  lcm_publish(f->lcm, MLCM_CH_STATUS, f->buf, n);
+  const mcp_domain *d = f->t.dom;
+  mlcm_action_fill(&f->t.a, d, run, f->ids[k], c + 1, action);
+  tlcm_fake_send_action(&f->t);
+  /* Whose status the world kept (sim_seconds); its plan: the action,
+   * then the next three of the table. */
+  mcp_cycle_stats st = {.sim_seconds = 1.0 + k, .best_len = 4};
+  for (int j = 0; j < 4; j++) st.best_plan[j] = (action + j) % d->n_actions;
+  tlcm_fake_send_status(&f->t, run, f->ids[k], c, action, &st);
 }
 
 static void fake_on_state(const lcm_recv_buf_t *rb, const char *ch, void *user) {
   (void)ch;
   fake *f = user;
-  assert_int_equal(mlcm_state_parse(rb->data, (int)rb->data_size, &f->st), MLCM_ACCEPT);
-  int c = f->st.cycle;
-  assert_true(c >= 0 && c < 64);
-  f->exec[c] = f->st.executing;
-  f->states++;
+  int c = tlcm_fake_state(&f->t, rb);
   for (int k = 0; k < 2; k++) {
     if (!f->ids[k] || c >= f->silent_from[k]) continue;
     /* A different action each cycle and each planner: what ran says who
      * sent it for which cycle. */
-    int a = (c * 7 + 1 + 3 * k) % f->dom->n_actions;
+    int a = (c * 7 + 1 + 3 * k) % f->t.dom->n_actions;
     f->sent[k][c] = a;
-    fake_send(f, k, f->st.run_id, c, a);
+    fake_send(f, k, f->t.st.run_id, c, a);
     /* And the last cycle's answer again, late (a stale duplicate). */
-    if (c > 0) fake_send(f, k, f->st.run_id, c - 1, f->sent[k][c - 1]);
+    if (c > 0) fake_send(f, k, f->t.st.run_id, c - 1, f->sent[k][c - 1]);
   }
 }
 
@@ -282,8 +263,8 @@ static wrig *wrig_open(int lockstep, const mlcm_fault_cfg *fault, int64_t follow
   char why[256];
   w->node = mlcm_snode_create(&cfg, w->lcm, why, sizeof why);
   if (!w->node) fail_msg("world node: %s", why);
-  w->fk.lcm = w->lcm;
-  w->fk.dom = mcp_world_domain(mlcm_snode_world(w->node));
+  w->fk.t.lcm = w->lcm;
+  w->fk.t.dom = mcp_world_domain(mlcm_snode_world(w->node));
   w->fk.ids[0] = 9;
   w->fk.silent_from[0] = w->fk.silent_from[1] = 1000;
   memset(w->fk.sent, 0xff, sizeof w->fk.sent); /* -1: nothing sent */
@@ -303,13 +284,13 @@ static void wrig_close(wrig *w) {
  * what planner k sent for them. */
 static int check_held_or_answered(const fake *f, int cycles, int k) {
   int answered = 0;
-  assert_int_equal(f->exec[0], f->dom->default_action);
+  assert_int_equal(f->t.exec[0], f->t.dom->default_action);
   for (int c = 1; c < cycles; c++) {
-    int own = f->exec[c] == f->sent[k][c - 1];
-    int held = f->exec[c] == f->exec[c - 1];
+    int own = f->t.exec[c] == f->sent[k][c - 1];
+    int held = f->t.exec[c] == f->t.exec[c - 1];
     if (!own && !held)
       fail_msg("cycle %d ran %d: neither the answer for it (%d) nor the last (%d)", c,
-               f->exec[c], f->sent[k][c - 1], f->exec[c - 1]);
+               f->t.exec[c], f->sent[k][c - 1], f->t.exec[c - 1]);
     answered += own;
   }
   return answered;
@@ -323,10 +304,8 @@ static void test_world_drops_hold_the_last_action(void **ctx) {
   fc.dup = 0.2;
   fc.seed = 4;
   wrig *w = wrig_open(1, &fc, 0, 3);
-  volatile sig_atomic_t stop = 0;
-  mlcm_sresult res;
   test_alloc_counts t0 = test_alloc_get();
-  assert_int_equal(mlcm_snode_run(w->node, &stop, &res), MCP_OK);
+  mlcm_sresult res = tlcm_world_run(w->node, 0);
   assert_int_equal(test_alloc_since(t0), 0);
   assert_int_equal(res.ep.cycles, 20);
   assert_int_equal(res.actions + res.misses, 20);
@@ -347,13 +326,11 @@ static void test_world_late_actions_never_apply(void **ctx) {
   fc.delay = 0.08;
   fc.seed = 1;
   wrig *w = wrig_open(1, &fc, 0, 0);
-  volatile sig_atomic_t stop = 0;
-  mlcm_sresult res;
-  assert_int_equal(mlcm_snode_run(w->node, &stop, &res), MCP_OK);
+  mlcm_sresult res = tlcm_world_run(w->node, 0);
   assert_int_equal(res.ep.cycles, 20);
   assert_int_equal(res.actions, 0);
   assert_int_equal(res.misses, 20);
-  for (int c = 0; c < 20; c++) assert_int_equal(w->fk.exec[c], w->fk.dom->default_action);
+  for (int c = 0; c < 20; c++) assert_int_equal(w->fk.t.exec[c], w->fk.t.dom->default_action);
   assert_true(res.rejected[MLCM_REJ_SLOT(MLCM_REJ_CYCLE)] >= 15);
   wrig_close(w);
 }
@@ -365,19 +342,17 @@ static void test_world_real_time_delays(void **ctx) {
   fc.delay = 0.1;
   fc.seed = 1;
   wrig *w = wrig_open(0, &fc, 0, 0);
-  volatile sig_atomic_t stop = 0;
-  mlcm_sresult res;
-  assert_int_equal(mlcm_snode_run(w->node, &stop, &res), MCP_OK);
+  mlcm_sresult res = tlcm_world_run(w->node, 0);
   assert_int_equal(res.actions, 20);
   assert_int_equal(check_held_or_answered(&w->fk, 20, 0), 19);
   wrig_close(w);
   /* ...0.35 s late never does: the first action throughout. */
   fc.delay = 0.35;
   w = wrig_open(0, &fc, 0, 0);
-  assert_int_equal(mlcm_snode_run(w->node, &stop, &res), MCP_OK);
+  res = tlcm_world_run(w->node, 0);
   assert_int_equal(res.actions, 0);
   assert_int_equal(res.misses, 20);
-  for (int c = 0; c < 20; c++) assert_int_equal(w->fk.exec[c], w->fk.dom->default_action);
+  for (int c = 0; c < 20; c++) assert_int_equal(w->fk.t.exec[c], w->fk.t.dom->default_action);
   wrig_close(w);
 }
 
@@ -385,9 +360,7 @@ static void test_world_follows_the_first_planner(void **ctx) {
   (void)ctx;
   wrig *w = wrig_open(1, NULL, 0, 3);
   w->fk.ids[1] = 10; /* answers right after planner 9, every cycle */
-  volatile sig_atomic_t stop = 0;
-  mlcm_sresult res;
-  assert_int_equal(mlcm_snode_run(w->node, &stop, &res), MCP_OK);
+  mlcm_sresult res = tlcm_world_run(w->node, 0);
   assert_int_equal(res.actions, 20);
   assert_int_equal(check_held_or_answered(&w->fk, 20, 0), 19);
   assert_int_equal(res.followed_planner, 9);
@@ -411,9 +384,7 @@ static void test_world_follows_the_named_planner(void **ctx) {
   wrig *w = wrig_open(1, NULL, 10, 3);
   w->fk.ids[1] = 10;
   w->fk.silent_from[1] = 12; /* and the named one falls silent: never switched */
-  volatile sig_atomic_t stop = 0;
-  mlcm_sresult res;
-  assert_int_equal(mlcm_snode_run(w->node, &stop, &res), MCP_OK);
+  mlcm_sresult res = tlcm_world_run(w->node, 0);
   assert_int_equal(check_held_or_answered(&w->fk, 20, 1), 12);
   assert_int_equal(res.followed_planner, 10);
   assert_int_equal(res.planner_switches, 0);
@@ -429,17 +400,15 @@ static void test_world_switches_after_silence(void **ctx) {
   wrig *w = wrig_open(1, NULL, 0, 2);
   w->fk.ids[1] = 10;
   w->fk.silent_from[0] = 5; /* planner 9 answers states 0-4, then dies */
-  volatile sig_atomic_t stop = 0;
-  mlcm_sresult res;
-  assert_int_equal(mlcm_snode_run(w->node, &stop, &res), MCP_OK);
+  mlcm_sresult res = tlcm_world_run(w->node, 0);
   const fake *f = &w->fk;
   /* Cycles 1-5 ran 9's answers; 6 and 7 nothing new (9 silent for the
    * answers to states 5 and 6: two cycles); from the answer to state 7
    * on, 10's: every cycle one planner's answer or the last one held. */
-  for (int c = 1; c <= 5; c++) assert_int_equal(f->exec[c], f->sent[0][c - 1]);
-  assert_int_equal(f->exec[6], f->exec[5]);
-  assert_int_equal(f->exec[7], f->exec[5]);
-  for (int c = 8; c < 20; c++) assert_int_equal(f->exec[c], f->sent[1][c - 1]);
+  for (int c = 1; c <= 5; c++) assert_int_equal(f->t.exec[c], f->sent[0][c - 1]);
+  assert_int_equal(f->t.exec[6], f->t.exec[5]);
+  assert_int_equal(f->t.exec[7], f->t.exec[5]);
+  for (int c = 8; c < 20; c++) assert_int_equal(f->t.exec[c], f->sent[1][c - 1]);
   assert_int_equal(res.followed_planner, 10);
   assert_int_equal(res.planner_switches, 1);
   assert_int_equal(res.misses, 2);
@@ -457,22 +426,20 @@ static void test_world_runs_the_plan_on_a_miss(void **ctx) {
   wrig *w = wrig_open(1, NULL, 0, 0);
   on_miss_plan = 0;
   w->fk.silent_from[0] = 5;
-  volatile sig_atomic_t stop = 0;
-  mlcm_sresult res;
-  assert_int_equal(mlcm_snode_run(w->node, &stop, &res), MCP_OK);
+  mlcm_sresult res = tlcm_world_run(w->node, 0);
   const fake *f = &w->fk;
-  int n = f->dom->n_actions, a4 = f->sent[0][4];
-  for (int c = 1; c <= 5; c++) assert_int_equal(f->exec[c], f->sent[0][c - 1]);
-  for (int k = 1; k <= 3; k++) assert_int_equal(f->exec[5 + k], (a4 + k) % n);
-  for (int c = 9; c < 20; c++) assert_int_equal(f->exec[c], (a4 + 3) % n);
+  int n = f->t.dom->n_actions, a4 = f->sent[0][4];
+  for (int c = 1; c <= 5; c++) assert_int_equal(f->t.exec[c], f->sent[0][c - 1]);
+  for (int k = 1; k <= 3; k++) assert_int_equal(f->t.exec[5 + k], (a4 + k) % n);
+  for (int c = 9; c < 20; c++) assert_int_equal(f->t.exec[c], (a4 + 3) % n);
   assert_int_equal(res.misses, 15);
   assert_int_equal(res.misses_plan_steps, 3);
   wrig_close(w);
   /* Off (hold, the default): the last action throughout. */
   w = wrig_open(1, NULL, 0, 0);
   w->fk.silent_from[0] = 5;
-  assert_int_equal(mlcm_snode_run(w->node, &stop, &res), MCP_OK);
-  for (int c = 6; c < 20; c++) assert_int_equal(w->fk.exec[c], w->fk.sent[0][4]);
+  res = tlcm_world_run(w->node, 0);
+  for (int c = 6; c < 20; c++) assert_int_equal(w->fk.t.exec[c], w->fk.sent[0][4]);
   assert_int_equal(res.misses_plan_steps, 0);
   wrig_close(w);
 }

@@ -19,6 +19,7 @@
 #include "lcm/snode.h"
 #include "mcplan/runtime.h"
 #include "support/alloc.h"
+#include "support/lcm.h"
 
 /* The fake planner's id. */
 #define FAKE_ID 9
@@ -30,78 +31,53 @@ typedef enum script {
 } script;
 
 typedef struct fake {
-  lcm_t *lcm;
-  const mcp_domain *dom;
+  tlcm_fake t;
   script how;
-  int states;
-  int sent[64];       /* action sent for cycle c + 1, by c */
-  int exec[64];       /* the executing action each state reported */
-  uint8_t buf[32768];
-  mcplan_robot_state_t st;
-  mcplan_action_cmd_t a;
-  mcplan_planner_status_t s;
+  int sent[64]; /* action sent for cycle c + 1, by c */
 } fake;
 
-static void send_action(fake *f, const mcplan_action_cmd_t *a) {
-  int n = mcplan_action_cmd_t_encode(f->buf, 0, sizeof f->buf, a);
-  assert_true(n > 0);
-  lcm_publish(f->lcm, MLCM_CH_ACTION, f->buf, n);
-}
+static void send_action(fake *f) { tlcm_fake_send_action(&f->t); }
 
 static void send_status(fake *f, int64_t run, int cycle, int action) {
-  mcp_planner_cfg pc;
-  mcp_planner_cfg_default(&pc, MCP_PLANNER_UCT);
-  mcp_cycle_stats st;
-  memset(&st, 0, sizeof st);
-  st.sim_seconds = 4.5;
-  st.rollouts = 3;
-  st.high_water = 10 + cycle;
-  st.end = MCP_END_POOL_FULL;
-  mlcm_pcounts c;
-  memset(&c, 0, sizeof c);
-  mlcm_status_fill(&f->s, f->dom, &pc, 1, run, FAKE_ID, cycle, action, &st, 0.002, 1, &c);
-  int n = mcplan_planner_status_t_encode(f->buf, 0, sizeof f->buf, &f->s);
-  lcm_publish(f->lcm, MLCM_CH_STATUS, f->buf, n);
+  mcp_cycle_stats st = {.sim_seconds = 4.5, .rollouts = 3, .high_water = 10 + cycle,
+                        .end = MCP_END_POOL_FULL};
+  tlcm_fake_send_status(&f->t, run, FAKE_ID, cycle, action, &st);
 }
 
 static void on_state(const lcm_recv_buf_t *rb, const char *ch, void *user) {
   (void)ch;
   fake *f = user;
-  assert_int_equal(mlcm_state_parse(rb->data, (int)rb->data_size, &f->st), MLCM_ACCEPT);
-  int c = f->st.cycle;
-  assert_true(c >= 0 && c < 64);
-  f->exec[c] = f->st.executing;
-  f->states++;
+  int c = tlcm_fake_state(&f->t, rb);
   if (f->how == SCRIPT_SILENT) return;
-  int64_t run = f->st.run_id;
-  int good = (c * 7 + 1) % f->dom->n_actions;
+  int64_t run = f->t.st.run_id;
+  int good = (c * 7 + 1) % f->t.dom->n_actions;
   if (f->how == SCRIPT_HOSTILE) {
-    mlcm_action_fill(&f->a, f->dom, run + 1, FAKE_ID, c + 1, good); /* another run */
-    send_action(f, &f->a);
-    mlcm_action_fill(&f->a, f->dom, run, FAKE_ID, c, good); /* the past */
-    send_action(f, &f->a);
-    mlcm_action_fill(&f->a, f->dom, run, FAKE_ID, c + 2, good); /* the future */
-    send_action(f, &f->a);
-    mlcm_action_fill(&f->a, f->dom, run, FAKE_ID, c + 1, good);
-    f->a.action = (int16_t)f->dom->n_actions; /* unknown index */
-    send_action(f, &f->a);
-    mlcm_action_fill(&f->a, f->dom, run, FAKE_ID, c + 1, good);
-    f->a.params[0] += 0.5; /* parameters of no action */
-    send_action(f, &f->a);
-    mlcm_action_fill(&f->a, f->dom, run, FAKE_ID, c + 1, good);
-    f->a.params[1] = NAN;
-    send_action(f, &f->a);
-    lcm_publish(f->lcm, MLCM_CH_ACTION, "garbage", 7);
-    lcm_publish(f->lcm, MLCM_CH_STATUS, "garbage", 7);
+    mlcm_action_fill(&f->t.a, f->t.dom, run + 1, FAKE_ID, c + 1, good); /* another run */
+    send_action(f);
+    mlcm_action_fill(&f->t.a, f->t.dom, run, FAKE_ID, c, good); /* the past */
+    send_action(f);
+    mlcm_action_fill(&f->t.a, f->t.dom, run, FAKE_ID, c + 2, good); /* the future */
+    send_action(f);
+    mlcm_action_fill(&f->t.a, f->t.dom, run, FAKE_ID, c + 1, good);
+    f->t.a.action = (int16_t)f->t.dom->n_actions; /* unknown index */
+    send_action(f);
+    mlcm_action_fill(&f->t.a, f->t.dom, run, FAKE_ID, c + 1, good);
+    f->t.a.params[0] += 0.5; /* parameters of no action */
+    send_action(f);
+    mlcm_action_fill(&f->t.a, f->t.dom, run, FAKE_ID, c + 1, good);
+    f->t.a.params[1] = NAN;
+    send_action(f);
+    lcm_publish(f->t.lcm, MLCM_CH_ACTION, "garbage", 7);
+    lcm_publish(f->t.lcm, MLCM_CH_STATUS, "garbage", 7);
   }
-  mlcm_action_fill(&f->a, f->dom, run, FAKE_ID, c + 1, good);
-  send_action(f, &f->a);
+  mlcm_action_fill(&f->t.a, f->t.dom, run, FAKE_ID, c + 1, good);
+  send_action(f);
   f->sent[c] = good;
   send_status(f, run, c, good);
   if (f->how == SCRIPT_HOSTILE) {
-    send_action(f, &f->a); /* the same again: a duplicate */
-    mlcm_action_fill(&f->a, f->dom, run, FAKE_ID, c + 1, (good + 1) % f->dom->n_actions);
-    send_action(f, &f->a); /* a second, different answer: the first stands */
+    send_action(f); /* the same again: a duplicate */
+    mlcm_action_fill(&f->t.a, f->t.dom, run, FAKE_ID, c + 1, (good + 1) % f->t.dom->n_actions);
+    send_action(f); /* a second, different answer: the first stands */
     send_status(f, run, c + 5, good); /* a status for another cycle */
   }
 }
@@ -132,8 +108,8 @@ static int setup(void **ctx) {
   char why[256];
   f->node = mlcm_snode_create(&cfg, f->lcm, why, sizeof why);
   assert_non_null(f->node);
-  f->fk.lcm = f->lcm;
-  f->fk.dom = mcp_world_domain(mlcm_snode_world(f->node));
+  f->fk.t.lcm = f->lcm;
+  f->fk.t.dom = mcp_world_domain(mlcm_snode_world(f->node));
   lcm_subscribe(f->lcm, MLCM_CH_STATE, on_state, &f->fk);
   *ctx = f;
   return 0;
@@ -152,14 +128,12 @@ static int teardown(void **ctx) {
 static void test_runs_the_answers(void **ctx) {
   fixture *f = *ctx;
   f->fk.how = SCRIPT_ANSWER;
-  volatile sig_atomic_t stop = 0;
-  mlcm_sresult res;
   test_alloc_counts t0 = test_alloc_get();
-  assert_int_equal(mlcm_snode_run(f->node, &stop, &res), MCP_OK);
+  mlcm_sresult res = tlcm_world_run(f->node, 0);
   /* Only the trace stream (libc, not counted) may allocate in the run. */
   assert_int_equal(test_alloc_since(t0), 0);
   assert_int_equal(res.ep.cycles, 10);
-  assert_int_equal(f->fk.states, 10);
+  assert_int_equal(f->fk.t.states, 10);
   assert_int_equal(res.actions, 10);
   assert_int_equal(res.misses, 0);
   assert_int_equal(res.statuses, 10);
@@ -170,8 +144,8 @@ static void test_runs_the_answers(void **ctx) {
   for (int r = 0; r < MLCM_REJ__COUNT; r++) assert_int_equal(res.rejected[r], 0);
   /* Each state reports the action the planner sent for its cycle. */
   int first = mcp_world_domain(mlcm_snode_world(f->node))->default_action;
-  assert_int_equal(f->fk.exec[0], first);
-  for (int c = 1; c < 10; c++) assert_int_equal(f->fk.exec[c], f->fk.sent[c - 1]);
+  assert_int_equal(f->fk.t.exec[0], first);
+  for (int c = 1; c < 10; c++) assert_int_equal(f->fk.t.exec[c], f->fk.sent[c - 1]);
   /* One trace row a cycle, with the planner's statistics of that cycle. */
   fflush(f->trace_f);
   int rows = 0;
@@ -182,13 +156,11 @@ static void test_runs_the_answers(void **ctx) {
 static void test_rejects_hostile_messages(void **ctx) {
   fixture *f = *ctx;
   f->fk.how = SCRIPT_HOSTILE;
-  volatile sig_atomic_t stop = 0;
-  mlcm_sresult res;
-  assert_int_equal(mlcm_snode_run(f->node, &stop, &res), MCP_OK);
+  mlcm_sresult res = tlcm_world_run(f->node, 0);
   assert_int_equal(res.ep.cycles, 10);
   assert_int_equal(res.actions, 10);
   assert_int_equal(res.misses, 0);
-  for (int c = 1; c < 10; c++) assert_int_equal(f->fk.exec[c], f->fk.sent[c - 1]);
+  for (int c = 1; c < 10; c++) assert_int_equal(f->fk.t.exec[c], f->fk.sent[c - 1]);
   /* Per cycle: another run (domain), past and future and a second answer
    * (cycle), unknown index and wrong parameters (action), NaN (value),
    * garbage on two channels (decode), a status for another cycle (cycle). */
@@ -204,9 +176,7 @@ static void test_rejects_hostile_messages(void **ctx) {
 static void test_silent_planner_means_misses(void **ctx) {
   fixture *f = *ctx;
   f->fk.how = SCRIPT_SILENT;
-  volatile sig_atomic_t stop = 0;
-  mlcm_sresult res;
-  assert_int_equal(mlcm_snode_run(f->node, &stop, &res), MCP_OK);
+  mlcm_sresult res = tlcm_world_run(f->node, 0);
   assert_int_equal(res.ep.cycles, 10);
   assert_int_equal(res.actions, 0);
   assert_int_equal(res.misses, 10);
@@ -214,7 +184,7 @@ static void test_silent_planner_means_misses(void **ctx) {
   assert_false(res.have_status);
   /* The first action runs throughout, and the world still walked. */
   int first = mcp_world_domain(mlcm_snode_world(f->node))->default_action;
-  for (int c = 0; c < 10; c++) assert_int_equal(f->fk.exec[c], first);
+  for (int c = 0; c < 10; c++) assert_int_equal(f->fk.t.exec[c], first);
   assert_true(res.ep.success);
   assert_true(res.ep.distance > 1.0);
 }
@@ -222,9 +192,7 @@ static void test_silent_planner_means_misses(void **ctx) {
 static void test_stop_flag_ends_the_run(void **ctx) {
   fixture *f = *ctx;
   f->fk.how = SCRIPT_ANSWER;
-  volatile sig_atomic_t stop = 1;
-  mlcm_sresult res;
-  assert_int_equal(mlcm_snode_run(f->node, &stop, &res), MCP_OK);
+  mlcm_sresult res = tlcm_world_run(f->node, 1);
   assert_int_equal(res.ep.cycles, 0);
   assert_false(res.ep.success);
 }

@@ -81,6 +81,11 @@ int mcp_opts_int(const char *s, long lo, long hi, long *out);
  * planner and noise seeds from --seed. Returns 0 or -1 (message in err). */
 int mcp_opts_resolve(mcp_opts *o, const mcp_domain *dom, char *err,
                      size_t err_len);
+/* The world the options name (mcp_world_create_on with --terrain-file's
+ * contents), then mcp_opts_resolve against its domain: what every program
+ * does after parsing. NULL with the message in err (the world, if made,
+ * freed). */
+mcp_world *mcp_opts_world_open(mcp_opts *o, char *err, size_t err_len);
 /* The seeds alone (planner, noise, errors from --seed), as resolve derives
  * them: for what must be built before the domain is known (a view). */
 void mcp_opts_resolve_seeds(mcp_opts *o);

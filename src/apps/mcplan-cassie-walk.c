@@ -61,20 +61,22 @@ static void wilson(int k, int n, double *lo, double *hi) {
   *hi = fmin(1, c + h);
 }
 
-static int field_held(const char *model, double secs) {
-  int seeds = getenv("CAS_SEEDS") ? atoi(getenv("CAS_SEEDS")) : 100;
-  if (seeds < 1) return 1;
-  int fails[CAS_N_ACTIONS] = {0}, fell[CAS_N_ACTIONS] = {0};
-  double dist[CAS_N_ACTIONS] = {0};
-  printf("csv:terrain_seed,action,failed,fell,time,x\n");
+/* Each action held from the start for `secs` (or until a terminal state)
+ * on terrain seeds 1..seeds of `terrain`: `row` sees each trial's end
+ * state and features. 0, or 1 when a world cannot be made. */
+typedef void held_row(void *acc, const cas_world *fw, const mcp_domain *dm, int sd, int a,
+                      const void *st, const mcp_features *f);
+static int held_trials(const char *model, int terrain, int seeds, double secs, held_row *row,
+                       void *acc) {
+  void *st = malloc(cas_state_size());
   for (int sd = 1; sd <= seeds; sd++) {
     static cas_world fw;
     char why[256];
-    if (cas_world_init(&fw, model, CAS_TERRAIN_FIELD, (uint64_t)sd, why, sizeof why)) {
-      fprintf(stderr, "%s\n", why);
+    if (cas_world_init(&fw, model, terrain, (uint64_t)sd, why, sizeof why)) {
+      fprintf(stderr, "seed %d: %s\n", sd, why);
+      free(st);
       return 1;
     }
-    void *st = malloc(cas_state_size());
     mcp_domain dm;
     cas_domain(&fw, &dm);
     for (int a = 0; a < CAS_N_ACTIONS; a++) {
@@ -82,25 +84,46 @@ static int field_held(const char *model, double secs) {
       mcp_features f = {0};
       for (double t = 0; t < secs - 1e-9 && !f.terminal; t += dm.cycle)
         dm.advance(dm.ctx, st, a, dm.cycle, &f);
-      mcp_obs o;
-      dm.observe(dm.ctx, st, &o);
-      int failed = !cas_trial_success(&fw, &f);
-      fails[a] += failed;
-      fell[a] += f.terminal;
-      dist[a] += o.x;
-      printf("csv:%d,%s,%d,%d,%.3f,%.3f\n", sd, dm.action_names[a], failed, f.terminal,
-             f.time, o.x);
+      row(acc, &fw, &dm, sd, a, st, &f);
     }
-    free(st);
     cas_world_free(&fw);
   }
+  free(st);
+  return 0;
+}
+
+typedef struct field_acc {
+  int fails[CAS_N_ACTIONS], fell[CAS_N_ACTIONS];
+  double dist[CAS_N_ACTIONS];
+} field_acc;
+
+static void field_row(void *acc, const cas_world *fw, const mcp_domain *dm, int sd, int a,
+                      const void *st, const mcp_features *f) {
+  field_acc *c = acc;
+  mcp_obs o;
+  dm->observe(dm->ctx, st, &o);
+  int failed = !cas_trial_success(fw, f);
+  c->fails[a] += failed;
+  c->fell[a] += f->terminal;
+  c->dist[a] += o.x;
+  printf("csv:%d,%s,%d,%d,%.3f,%.3f\n", sd, dm->action_names[a], failed, f->terminal,
+         f->time, o.x);
+}
+
+static int field_held(const char *model, double secs) {
+  int seeds = getenv("CAS_SEEDS") ? atoi(getenv("CAS_SEEDS")) : 100;
+  if (seeds < 1) return 1;
+  field_acc c;
+  memset(&c, 0, sizeof c);
+  printf("csv:terrain_seed,action,failed,fell,time,x\n");
+  if (held_trials(model, CAS_TERRAIN_FIELD, seeds, secs, field_row, &c)) return 1;
   const char *const *names = cas_action_names;
   for (int a = 0; a < CAS_N_ACTIONS; a++) {
     double lo, hi;
-    wilson(fails[a], seeds, &lo, &hi);
+    wilson(c.fails[a], seeds, &lo, &hi);
     printf("held %-10s failed %3d/%d = %5.1f %% (95 %% CI %.1f-%.1f), fell or touched %3d, "
-           "mean x %.2f m\n", names[a], fails[a], seeds, 100.0 * fails[a] / seeds, 100 * lo,
-           100 * hi, fell[a], dist[a] / seeds);
+           "mean x %.2f m\n", names[a], c.fails[a], seeds, 100.0 * c.fails[a] / seeds,
+           100 * lo, 100 * hi, c.fell[a], c.dist[a] / seeds);
   }
   return 0;
 }
@@ -372,46 +395,38 @@ static int weave_check(const char *model, double secs) {
  * a barrier, fell, or succeeded by the weave's rule (cas_trial_success:
  * upright, no box touched, past the end line), with Wilson 95 %
  * intervals; CSV rows to stdout after "csv:". */
+typedef struct weave_acc {
+  int hit[CAS_N_ACTIONS], fell[CAS_N_ACTIONS], ok[CAS_N_ACTIONS];
+  double tsum[CAS_N_ACTIONS];
+} weave_acc;
+
+static void weave_row(void *acc, const cas_world *fw, const mcp_domain *dm, int sd, int a,
+                      const void *st, const mcp_features *f) {
+  weave_acc *c = acc;
+  const cas_state *cs = st;
+  int touched = f->terminal == MCP_TERMINAL_CONTACT, fl = f->terminal == MCP_TERMINAL_FALL;
+  int success = cas_trial_success(fw, f);
+  c->hit[a] += touched;
+  c->fell[a] += fl;
+  c->ok[a] += success;
+  c->tsum[a] += f->time;
+  printf("csv:%d,%s,%d,%d,%d,%.1f,%.3f,%.3f\n", sd, dm->action_names[a], touched, fl,
+         success, f->time, cs->qpos[0], cs->qpos[1]);
+}
+
 static int weave_held(const char *model, double secs) {
   int seeds = getenv("CAS_SEEDS") ? atoi(getenv("CAS_SEEDS")) : 100;
   if (seeds < 1) return 1;
-  int hit[CAS_N_ACTIONS] = {0}, fell[CAS_N_ACTIONS] = {0}, ok[CAS_N_ACTIONS] = {0};
-  double tsum[CAS_N_ACTIONS] = {0};
+  weave_acc c;
+  memset(&c, 0, sizeof c);
   printf("csv:terrain_seed,action,touched,fell,success,time,x,y\n");
-  for (int sd = 1; sd <= seeds; sd++) {
-    static cas_world fw;
-    char why[256];
-    if (cas_world_init(&fw, model, CAS_TERRAIN_WEAVE, (uint64_t)sd, why, sizeof why)) {
-      fprintf(stderr, "seed %d: %s\n", sd, why);
-      return 1;
-    }
-    void *st = malloc(cas_state_size());
-    mcp_domain dm;
-    cas_domain(&fw, &dm);
-    for (int a = 0; a < CAS_N_ACTIONS; a++) {
-      cas_state_start(&fw, st);
-      mcp_features f = {0};
-      for (double t = 0; t < secs - 1e-9 && !f.terminal; t += dm.cycle)
-        dm.advance(dm.ctx, st, a, dm.cycle, &f);
-      const cas_state *cs = st;
-      int touched = f.terminal == MCP_TERMINAL_CONTACT, fl = f.terminal == MCP_TERMINAL_FALL;
-      int success = cas_trial_success(&fw, &f);
-      hit[a] += touched;
-      fell[a] += fl;
-      ok[a] += success;
-      tsum[a] += f.time;
-      printf("csv:%d,%s,%d,%d,%d,%.1f,%.3f,%.3f\n", sd, dm.action_names[a], touched, fl,
-             success, f.time, cs->qpos[0], cs->qpos[1]);
-    }
-    free(st);
-    cas_world_free(&fw);
-  }
+  if (held_trials(model, CAS_TERRAIN_WEAVE, seeds, secs, weave_row, &c)) return 1;
   for (int a = 0; a < CAS_N_ACTIONS; a++) {
     double lo, hi;
-    wilson(hit[a], seeds, &lo, &hi);
+    wilson(c.hit[a], seeds, &lo, &hi);
     printf("held %-10s touched a barrier %3d/%d = %5.1f %% (95 %% CI %.1f-%.1f), fell %d, "
-           "succeeded %d, mean time %.1f s\n", cas_action_names[a], hit[a], seeds,
-           100.0 * hit[a] / seeds, 100 * lo, 100 * hi, fell[a], ok[a], tsum[a] / seeds);
+           "succeeded %d, mean time %.1f s\n", cas_action_names[a], c.hit[a], seeds,
+           100.0 * c.hit[a] / seeds, 100 * lo, 100 * hi, c.fell[a], c.ok[a], c.tsum[a] / seeds);
   }
   return 0;
 }

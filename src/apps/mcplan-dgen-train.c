@@ -308,16 +308,12 @@ int main(int argc, char **argv) {
       o.episode.duration = duration;
       mcp_planner_cfg_default(&o.planner, MCP_PLANNER_MCDS);
       o.planner.budget = budgets[b];
-      mcp_world *w = mcp_world_create(&o.world, err, sizeof err);
+      mcp_world *w = mcp_opts_world_open(&o, err, sizeof err);
       if (!w) {
         fprintf(stderr, "mcplan-dgen-train: %s\n", err);
         return 1;
       }
       const mcp_domain *dom = mcp_world_domain(w);
-      if (mcp_opts_resolve(&o, dom, err, sizeof err)) {
-        fprintf(stderr, "mcplan-dgen-train: %s\n", err);
-        return 1;
-      }
       lg->nf = mcp_dgen_feature_count(dom->n_actions);
       mcp_dgen dg = {"log", log_pick, lg};
       o.planner.dgen = &dg;

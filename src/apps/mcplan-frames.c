@@ -86,11 +86,8 @@ int main(int argc, char **argv) {
   for (int i = 1; i < argc; i++) {
     int rc = parse_own(&a, argc, argv, &i, err, sizeof err);
     if (rc == 0) rc = mcp_opts_parse_one(&o, argc, argv, &i, err, sizeof err);
-    if (rc == 0) {
-      fprintf(stderr, "mcplan-frames: unknown flag '%s' (see --help)\n", argv[i]);
-      return 2;
-    }
-    if (rc < 0) {
+    if (rc <= 0) {
+      if (rc == 0) snprintf(err, sizeof err, "unknown flag '%s' (see --help)", argv[i]);
       fprintf(stderr, "mcplan-frames: %s\n", err);
       return 2;
     }
@@ -103,16 +100,12 @@ int main(int argc, char **argv) {
     fprintf(stderr, "mcplan-frames: needs --replay and --out, and the cassie domain\n");
     return 2;
   }
-  mcp_world *world = mcp_world_create(&o.world, err, sizeof err);
+  mcp_world *world = mcp_opts_world_open(&o, err, sizeof err);
   if (!world) {
     fprintf(stderr, "mcplan-frames: %s\n", err);
     return 2;
   }
   const mcp_domain *dom = mcp_world_domain(world);
-  if (mcp_opts_resolve(&o, dom, err, sizeof err)) {
-    fprintf(stderr, "mcplan-frames: %s\n", err);
-    return 2;
-  }
   FILE *tf = fopen(a.replay, "r");
   frm_row *rows = malloc(sizeof *rows * MAX_ROWS);
   int n = tf && rows ? frm_trace_read(tf, dom, rows, MAX_ROWS, err, sizeof err) : -1;

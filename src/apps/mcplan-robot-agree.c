@@ -46,16 +46,12 @@ int main(int argc, char **argv) {
       return 2;
     }
   }
-  mcp_world *w = mcp_world_create_on(&o.world, o.terrain_data, err, sizeof err);
+  mcp_world *w = mcp_opts_world_open(&o, err, sizeof err);
   if (!w) {
     fprintf(stderr, "robot-agree: %s\n", err);
     return 2;
   }
   const mcp_domain *d = mcp_world_domain(w);
-  if (mcp_opts_resolve(&o, d, err, sizeof err)) {
-    fprintf(stderr, "robot-agree: %s\n", err);
-    return 2;
-  }
   size_t ps = mcp_planner_size(&o.planner, d);
   void *ba = alloc64(ps), *bb = alloc64(ps);
   void *s = alloc64(d->state_size), *p = alloc64(d->state_size);

@@ -552,6 +552,15 @@ int mcp_opts_resolve(mcp_opts *o, const mcp_domain *dom, char *err,
   return 0;
 }
 
+mcp_world *mcp_opts_world_open(mcp_opts *o, char *err, size_t n) {
+  mcp_world *w = mcp_world_create_on(&o->world, o->terrain_data, err, n);
+  if (w && mcp_opts_resolve(o, mcp_world_domain(w), err, n)) {
+    mcp_world_free(w);
+    return NULL;
+  }
+  return w;
+}
+
 int mcp_opts_planner_why(const mcp_planner_cfg *cfg, const mcp_domain *dom,
                          char *err, size_t n) {
   char why[256];

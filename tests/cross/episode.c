@@ -42,16 +42,12 @@ int main(int argc, char **argv) {
       return 2;
     }
   }
-  mcp_world *w = mcp_world_create(&o.world, err, sizeof err);
+  mcp_world *w = mcp_opts_world_open(&o, err, sizeof err);
   if (!w) {
     fprintf(stderr, "episode: %s\n", err);
     return 2;
   }
   const mcp_domain *d = mcp_world_domain(w);
-  if (mcp_opts_resolve(&o, d, err, sizeof err)) {
-    fprintf(stderr, "episode: %s\n", err);
-    return 2;
-  }
   size_t bytes = mcp_planner_size(&o.planner, d);
   void *buf = aligned_alloc(64, (bytes + 63) / 64 * 64);
   void *state = aligned_alloc(64, (d->state_size + 63) / 64 * 64);

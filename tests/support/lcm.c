@@ -1,6 +1,8 @@
 #include "lcm.h"
 
 #include <setjmp.h>
+#include <signal.h>
+#include <string.h>
 #include <stdarg.h>
 #include <cmocka.h>
 
@@ -64,4 +66,37 @@ mcp_features tlcm_cycle(mcp_world *w, void *state, int action) {
   mcp_features acc = {0};
   assert_int_equal(mcp_world_cycle(w, state, action, 0, NULL, &acc, 0, NULL, NULL), MCP_OK);
   return acc;
+}
+
+int tlcm_fake_state(tlcm_fake *f, const lcm_recv_buf_t *rb) {
+  assert_int_equal(mlcm_state_parse(rb->data, (int)rb->data_size, &f->st), MLCM_ACCEPT);
+  int c = f->st.cycle;
+  assert_true(c >= 0 && c < 64);
+  f->exec[c] = f->st.executing;
+  f->states++;
+  return c;
+}
+
+void tlcm_fake_send_action(tlcm_fake *f) {
+  int n = mcplan_action_cmd_t_encode(f->buf, 0, sizeof f->buf, &f->a);
+  assert_true(n > 0);
+  lcm_publish(f->lcm, MLCM_CH_ACTION, f->buf, n);
+}
+
+void tlcm_fake_send_status(tlcm_fake *f, int64_t run, int64_t id, int cycle, int action,
+                           const mcp_cycle_stats *st) {
+  mcp_planner_cfg pc;
+  mcp_planner_cfg_default(&pc, MCP_PLANNER_UCT);
+  mlcm_pcounts cnt;
+  memset(&cnt, 0, sizeof cnt);
+  mlcm_status_fill(&f->s, f->dom, &pc, 1, run, id, cycle, action, st, 0.002, 1, &cnt);
+  int n = mcplan_planner_status_t_encode(f->buf, 0, sizeof f->buf, &f->s);
+  lcm_publish(f->lcm, MLCM_CH_STATUS, f->buf, n);
+}
+
+mlcm_sresult tlcm_world_run(mlcm_snode *node, int stop) {
+  volatile sig_atomic_t flag = stop;
+  mlcm_sresult res;
+  assert_int_equal(mlcm_snode_run(node, &flag, &res), MCP_OK);
+  return res;
 }

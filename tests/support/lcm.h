@@ -13,6 +13,7 @@
 
 #include "lcm/msg.h"
 #include "lcm/pnode.h"
+#include "lcm/snode.h"
 #include "mcplan/runtime.h"
 
 typedef struct tlcm_node {
@@ -44,5 +45,32 @@ void tlcm_publish_terrain(tlcm_node *n, const mcplan_terrain_t *msg, uint8_t *bu
 /* The world side: one cycle of `w` from `state` with `action` (it must
  * succeed); what it accumulated. */
 mcp_features tlcm_cycle(mcp_world *w, void *state, int action);
+
+/* The world node's whole run (it must return MCP_OK), with the stop flag
+ * at `stop` throughout. */
+mlcm_sresult tlcm_world_run(mlcm_snode *node, int stop);
+
+/* A scripted planner answering the world node from its state handler
+ * (the tests embed it and add their script): the states it saw and the
+ * action each reported executing, and its message buffers. */
+typedef struct tlcm_fake {
+  lcm_t *lcm;
+  const mcp_domain *dom;
+  int states;
+  int exec[64]; /* the executing action each state reported, by cycle */
+  uint8_t buf[32768];
+  mcplan_robot_state_t st;
+  mcplan_action_cmd_t a;
+  mcplan_planner_status_t s;
+} tlcm_fake;
+
+/* A state message (it must parse, for cycle 0..63) into f->st, counted
+ * and its executing action noted: its cycle. */
+int tlcm_fake_state(tlcm_fake *f, const lcm_recv_buf_t *rb);
+/* Publish f->a on the action channel. */
+void tlcm_fake_send_action(tlcm_fake *f);
+/* Publish the status of UCT planner `id` for `cycle` with these stats. */
+void tlcm_fake_send_status(tlcm_fake *f, int64_t run, int64_t id, int cycle, int action,
+                           const mcp_cycle_stats *st);
 
 #endif
