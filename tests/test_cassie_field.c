@@ -152,11 +152,7 @@ static void test_mcds_through_field(void **st) {
   static cas_world w;
   mcp_domain dom;
   assert_int_equal(tcas_open(&w, &dom, CAS_TERRAIN_FIELD, 1), 0);
-  mcp_planner_cfg cfg;
-  mcp_planner_cfg_default(&cfg, MCP_PLANNER_MCDS);
-  cfg.horizon = 4.5;
-  cfg.budget = 15;
-  cfg.seed = 1;
+  mcp_planner_cfg cfg = toy_cfg(MCP_PLANNER_MCDS, 4.5, 15, 1);
   cfg.blind_action = dom.default_action;
   mcp_planner *p = toy_planner_make(&cfg, &dom);
   void *s = aligned_alloc(64, (dom.state_size + 63) / 64 * 64);

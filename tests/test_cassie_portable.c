@@ -18,6 +18,7 @@
 #include "mcplan/portable.h"
 #include "support/alloc.h"
 #include "support/cassie.h"
+#include "support/toy.h"
 
 
 static cas_world world;
@@ -96,11 +97,7 @@ static void test_drift(void **st) {
  * run's choice. Reports how often the choices differ. */
 static void test_plans(void **st) {
   (void)st;
-  mcp_planner_cfg cfg;
-  mcp_planner_cfg_default(&cfg, MCP_PLANNER_MCDS);
-  cfg.budget = 3.0;
-  cfg.horizon = 1.2;
-  cfg.seed = 5;
+  mcp_planner_cfg cfg = toy_cfg(MCP_PLANNER_MCDS, 1.2, 3.0, 5);
   size_t size = mcp_planner_size(&cfg, &dom);
   void *ba = malloc(size), *bb = malloc(size);
   int err = 0;

@@ -296,14 +296,15 @@ static int check_held_or_answered(const fake *f, int cycles, int k) {
   return answered;
 }
 
+/* No answer ever ran: the first action throughout the 20 cycles. */
+static void check_first_throughout(const fake *f) {
+  for (int c = 0; c < 20; c++) assert_int_equal(f->t.exec[c], f->t.dom->default_action);
+}
+
 static void test_world_drops_hold_the_last_action(void **ctx) {
   (void)ctx;
-  mlcm_fault_cfg fc = {0};
-  fc.drop = 0.3;
-  fc.reorder = 0.2;
-  fc.dup = 0.2;
-  fc.seed = 4;
-  wrig *w = wrig_open(1, &fc, 0, 3);
+  wrig *w = wrig_open(1, &(mlcm_fault_cfg){.drop = 0.3, .reorder = 0.2, .dup = 0.2, .seed = 4},
+                      0, 3);
   test_alloc_counts t0 = test_alloc_get();
   mlcm_sresult res = tlcm_world_run(w->node, 0);
   assert_int_equal(test_alloc_since(t0), 0);
@@ -322,15 +323,12 @@ static void test_world_late_actions_never_apply(void **ctx) {
   (void)ctx;
   /* Later than the lockstep wait: each answer arrives during the next
    * cycle, for the cycle before; all held, none applied. */
-  mlcm_fault_cfg fc = {0};
-  fc.delay = 0.08;
-  fc.seed = 1;
-  wrig *w = wrig_open(1, &fc, 0, 0);
+  wrig *w = wrig_open(1, &(mlcm_fault_cfg){.delay = 0.08, .seed = 1}, 0, 0);
   mlcm_sresult res = tlcm_world_run(w->node, 0);
   assert_int_equal(res.ep.cycles, 20);
   assert_int_equal(res.actions, 0);
   assert_int_equal(res.misses, 20);
-  for (int c = 0; c < 20; c++) assert_int_equal(w->fk.t.exec[c], w->fk.t.dom->default_action);
+  check_first_throughout(&w->fk);
   assert_true(res.rejected[MLCM_REJ_SLOT(MLCM_REJ_CYCLE)] >= 15);
   wrig_close(w);
 }
@@ -338,9 +336,7 @@ static void test_world_late_actions_never_apply(void **ctx) {
 static void test_world_real_time_delays(void **ctx) {
   (void)ctx;
   /* Real time (0.3 s cycles): 0.1 s late still makes the boundary... */
-  mlcm_fault_cfg fc = {0};
-  fc.delay = 0.1;
-  fc.seed = 1;
+  mlcm_fault_cfg fc = {.delay = 0.1, .seed = 1};
   wrig *w = wrig_open(0, &fc, 0, 0);
   mlcm_sresult res = tlcm_world_run(w->node, 0);
   assert_int_equal(res.actions, 20);
@@ -352,7 +348,7 @@ static void test_world_real_time_delays(void **ctx) {
   res = tlcm_world_run(w->node, 0);
   assert_int_equal(res.actions, 0);
   assert_int_equal(res.misses, 20);
-  for (int c = 0; c < 20; c++) assert_int_equal(w->fk.t.exec[c], w->fk.t.dom->default_action);
+  check_first_throughout(&w->fk);
   wrig_close(w);
 }
 
@@ -478,13 +474,8 @@ static void prig_close(prig *r) {
 
 static void test_planner_never_plans_twice_for_one_state(void **ctx) {
   (void)ctx;
-  mlcm_fault_cfg fc = {0};
-  fc.dup = 0.5;
-  fc.reorder = 0.3;
-  fc.drop = 0.1;
-  fc.seed = 8;
   static prig r;
-  prig_open(&r, &fc, 77);
+  prig_open(&r, &(mlcm_fault_cfg){.dup = 0.5, .reorder = 0.3, .drop = 0.1, .seed = 8}, 77);
   int exec = r.tw.dom->default_action;
   for (int c = 0; c < 60; c++) {
     assert_int_equal(mlcm_state_fill(&r.msg, r.tw.dom, r.tw.state, 3, c, r.terrain_id, exec, 0.0),
@@ -520,13 +511,8 @@ static void test_planner_never_plans_twice_for_one_state(void **ctx) {
 
 static void test_planner_no_allocation_under_faults(void **ctx) {
   (void)ctx;
-  mlcm_fault_cfg fc = {0};
-  fc.delay = 0.002;
-  fc.dup = 0.3;
-  fc.reorder = 0.3;
-  fc.seed = 2;
   static prig r;
-  prig_open(&r, &fc, 5);
+  prig_open(&r, &(mlcm_fault_cfg){.delay = 0.002, .dup = 0.3, .reorder = 0.3, .seed = 2}, 5);
   int exec = r.tw.dom->default_action;
   test_alloc_counts t0 = test_alloc_get();
   for (int c = 0; c < 20; c++) {

@@ -125,6 +125,13 @@ static int teardown(void **ctx) {
   return 0;
 }
 
+/* A run of the 10 cycles, with these counts of actions and misses. */
+static void check_run(const mlcm_sresult *res, int actions, int misses) {
+  assert_int_equal(res->ep.cycles, 10);
+  assert_int_equal(res->actions, actions);
+  assert_int_equal(res->misses, misses);
+}
+
 static void test_runs_the_answers(void **ctx) {
   fixture *f = *ctx;
   f->fk.how = SCRIPT_ANSWER;
@@ -132,10 +139,8 @@ static void test_runs_the_answers(void **ctx) {
   mlcm_sresult res = tlcm_world_run(f->node, 0);
   /* Only the trace stream (libc, not counted) may allocate in the run. */
   assert_int_equal(test_alloc_since(t0), 0);
-  assert_int_equal(res.ep.cycles, 10);
+  check_run(&res, 10, 0);
   assert_int_equal(f->fk.t.states, 10);
-  assert_int_equal(res.actions, 10);
-  assert_int_equal(res.misses, 0);
   assert_int_equal(res.statuses, 10);
   assert_true(res.have_status && res.planner_kind == MCP_PLANNER_UCT);
   assert_true(fabs(res.ep.sim_seconds_per_cycle_mean - 4.5) < 1e-12);
@@ -157,9 +162,7 @@ static void test_rejects_hostile_messages(void **ctx) {
   fixture *f = *ctx;
   f->fk.how = SCRIPT_HOSTILE;
   mlcm_sresult res = tlcm_world_run(f->node, 0);
-  assert_int_equal(res.ep.cycles, 10);
-  assert_int_equal(res.actions, 10);
-  assert_int_equal(res.misses, 0);
+  check_run(&res, 10, 0);
   for (int c = 1; c < 10; c++) assert_int_equal(f->fk.t.exec[c], f->fk.sent[c - 1]);
   /* Per cycle: another run (domain), past and future and a second answer
    * (cycle), unknown index and wrong parameters (action), NaN (value),
@@ -177,9 +180,7 @@ static void test_silent_planner_means_misses(void **ctx) {
   fixture *f = *ctx;
   f->fk.how = SCRIPT_SILENT;
   mlcm_sresult res = tlcm_world_run(f->node, 0);
-  assert_int_equal(res.ep.cycles, 10);
-  assert_int_equal(res.actions, 0);
-  assert_int_equal(res.misses, 10);
+  check_run(&res, 0, 10);
   assert_int_equal(res.statuses, 0);
   assert_false(res.have_status);
   /* The first action runs throughout, and the world still walked. */

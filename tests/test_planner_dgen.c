@@ -57,10 +57,7 @@ static void test_threads_lockstep(void **st) {
   mcp_world *w = gaps(3, MAX_T);
   for (int g = 0; g < MCP_DGEN__COUNT; g++)
     for (int reuse = 0; reuse <= 1; reuse++) {
-      mcp_planner_cfg cfg;
-      mcp_planner_cfg_default(&cfg, MCP_PLANNER_MCDS);
-      cfg.seed = 5;
-      cfg.budget = 10;
+      mcp_planner_cfg cfg = toy_cfg(MCP_PLANNER_MCDS, 3.0, 10, 5);
       cfg.reuse = reuse;
       set_gen(&cfg, g);
       assert_int_equal(toy_world_threads_alike(&cfg, w, MAX_T, 10, 1), 0);
@@ -76,11 +73,7 @@ static void test_toy_threads_lockstep(void **st) {
   (void)st;
   for (int g = 0; g < MCP_DGEN__COUNT; g++)
     for (int reuse = 0; reuse <= 1; reuse++) {
-      mcp_planner_cfg cfg;
-      mcp_planner_cfg_default(&cfg, MCP_PLANNER_MCDS);
-      cfg.horizon = 1.8;
-      cfg.budget = 6.1;
-      cfg.seed = 99;
+      mcp_planner_cfg cfg = toy_cfg(MCP_PLANNER_MCDS, 1.8, 6.1, 99);
       cfg.reuse = reuse;
       set_gen(&cfg, g);
       long rollouts;
@@ -151,10 +144,7 @@ static void test_reuse_budget_and_noise(void **st) {
   for (int noisy = 0; noisy <= 1; noisy++) {
     mcp_planner *p[2];
     for (int r = 0; r < 2; r++) {
-      mcp_planner_cfg cfg;
-      mcp_planner_cfg_default(&cfg, MCP_PLANNER_MCDS);
-      cfg.seed = 11;
-      cfg.budget = budget;
+      mcp_planner_cfg cfg = toy_cfg(MCP_PLANNER_MCDS, 3.0, budget, 11);
       cfg.reuse = r;
       p[r] = toy_planner_make(&cfg, d);
     }
@@ -286,10 +276,7 @@ static void test_informed_picks_differ(void **st) {
     memset(&r[g], 0, sizeof r[g]);
     r[g].inner = gens[g];
     mcp_dgen dg = {"rec", rec_pick, &r[g]};
-    mcp_planner_cfg cfg;
-    mcp_planner_cfg_default(&cfg, MCP_PLANNER_MCDS);
-    cfg.seed = 8;
-    cfg.budget = 30;
+    mcp_planner_cfg cfg = toy_cfg(MCP_PLANNER_MCDS, 3.0, 30, 8);
     cfg.batch = 1;
     set_gen(&cfg, MCP_DGEN_LEARNED); /* the model the learned pick reads */
     if (g == G_CONSTANT)

@@ -22,11 +22,7 @@ static mcp_planner *make_cfg(const mcp_planner_cfg *cfg, toy *t) {
 
 static mcp_planner *make(mcp_planner_kind kind, toy *t, double budget,
                          uint64_t seed) {
-  mcp_planner_cfg cfg;
-  mcp_planner_cfg_default(&cfg, kind);
-  cfg.horizon = 1.5;
-  cfg.budget = budget;
-  cfg.seed = seed;
+  mcp_planner_cfg cfg = toy_cfg(kind, 1.5, budget, seed);
   return make_cfg(&cfg, t);
 }
 

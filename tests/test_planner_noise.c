@@ -209,10 +209,7 @@ static void test_biped2d_threads_noise_sampling(void **st) {
   (void)st;
   mcp_world *w = toy_world_open("biped2d", "gaps", 3, 3);
   for (int v = 0; v < 2; v++) {
-    mcp_planner_cfg cfg;
-    mcp_planner_cfg_default(&cfg, v ? MCP_PLANNER_MCDS : MCP_PLANNER_SAMPLING);
-    cfg.seed = 5;
-    cfg.budget = 10.0;
+    mcp_planner_cfg cfg = toy_cfg(v ? MCP_PLANNER_MCDS : MCP_PLANNER_SAMPLING, 3.0, 10.0, 5);
     cfg.noise_samples = v ? 2 : 0;
     cfg.plan_noise = 0.015;
     assert_int_equal(toy_world_threads_alike(&cfg, w, 3, 8, 0), 0);
@@ -233,10 +230,7 @@ static void test_sampling_replaces_nominal(void **st) {
   int log[4096];
   t.log = log;
   t.log_cap = 4096;
-  mcp_planner_cfg cfg;
-  mcp_planner_cfg_default(&cfg, MCP_PLANNER_SAMPLING);
-  cfg.horizon = 1.5;
-  cfg.budget = 9.0;
+  mcp_planner_cfg cfg = toy_cfg(MCP_PLANNER_SAMPLING, 1.5, 9.0, 1);
   cfg.batch = 1;
   cfg.seed = 3;
   mcp_planner *p = toy_planner_make(&cfg, &t.dom);
@@ -284,10 +278,7 @@ static void test_sampling_count(void **st) {
   for (int n = 0; n <= 3; n += 3) {
     toy t;
     toy_init(&t, TOY_HASH, 6);
-    mcp_planner_cfg cfg;
-    mcp_planner_cfg_default(&cfg, MCP_PLANNER_SAMPLING);
-    cfg.horizon = 1.5;
-    cfg.budget = 30.0;
+    mcp_planner_cfg cfg = toy_cfg(MCP_PLANNER_SAMPLING, 1.5, 30.0, 1);
     cfg.sample_n = n;
     cfg.sample_p = 0.3;
     mcp_planner *p = toy_planner_make(&cfg, &t.dom);
@@ -317,11 +308,7 @@ static void test_uct_choice_rules(void **st) {
       toy t;
       toy_init(&t, TOY_HASH, 5);
       t.salt = seed;
-      mcp_planner_cfg cfg;
-      mcp_planner_cfg_default(&cfg, MCP_PLANNER_UCT);
-      cfg.horizon = 1.5;
-      cfg.budget = 12.0;
-      cfg.seed = seed;
+      mcp_planner_cfg cfg = toy_cfg(MCP_PLANNER_UCT, 1.5, 12.0, seed);
       cfg.uct_choice = rule;
       mcp_planner *p = toy_planner_make(&cfg, &t.dom);
       toy_state s;
@@ -444,11 +431,7 @@ static void test_uct_seed(void **st) {
       toy_init(&t, TOY_HASH, 5);
       toy_init(&w, TOY_HASH, 5);
       t.salt = w.salt = seed;
-      mcp_planner_cfg cfg;
-      mcp_planner_cfg_default(&cfg, MCP_PLANNER_UCT);
-      cfg.horizon = 1.5;
-      cfg.budget = 4.0;
-      cfg.seed = seed;
+      mcp_planner_cfg cfg = toy_cfg(MCP_PLANNER_UCT, 1.5, 4.0, seed);
       cfg.uct_seed = with;
       mcp_planner *p = toy_planner_make(&cfg, &t.dom);
       toy_state s;

@@ -29,11 +29,7 @@ static void test_toy_threads_lockstep(void **st) {
   TOY_FOR_SEARCHING(kind) {
     for (size_t b = 0; b < sizeof batches / sizeof *batches; b++) {
       for (int reroot = 0; reroot <= (kind == MCP_PLANNER_UCT); reroot++) {
-        mcp_planner_cfg cfg;
-        mcp_planner_cfg_default(&cfg, (mcp_planner_kind)kind);
-        cfg.horizon = 1.8;
-        cfg.budget = 6.1;
-        cfg.seed = 1234;
+        mcp_planner_cfg cfg = toy_cfg((mcp_planner_kind)kind, 1.8, 6.1, 1234);
         cfg.reroot = reroot;
         cfg.batch = batches[b];
         long rollouts;
@@ -68,10 +64,7 @@ static void test_random_threads(void **st) {
   for (int trial = 0; trial < 60; trial++) {
     int n = 1 + (int)mcp_rng_below(&r, 7);
     uint64_t salt = mcp_rng_next(&r);
-    mcp_planner_cfg cfg;
-    mcp_planner_cfg_default(&cfg, (mcp_planner_kind)(1 + mcp_rng_below(&r, 2)));
-    cfg.horizon = 0.3 * (1 + (int)mcp_rng_below(&r, 8));
-    cfg.budget = mcp_rng_range(&r, 0.3, 10.0);
+    mcp_planner_cfg cfg = toy_cfg((mcp_planner_kind)(1 + mcp_rng_below(&r, 2)), 0.3 * (1 + (int)mcp_rng_below(&r, 8)), mcp_rng_range(&r, 0.3, 10.0), 1);
     cfg.batch = 1 + (int)mcp_rng_below(&r, 8);
     cfg.reroot = (int)mcp_rng_below(&r, 2);
     cfg.seed = mcp_rng_next(&r);
@@ -142,10 +135,7 @@ static void test_cassie_threads_lockstep(void **st) {
   (void)st;
   mcp_world *w = toy_world_open("cassie", "course", 1, 2);
   assert_int_equal(mcp_world_domain(w)->n_worker_ctx, 1);
-  mcp_planner_cfg cfg;
-  mcp_planner_cfg_default(&cfg, MCP_PLANNER_MCDS);
-  cfg.horizon = 1.5;
-  cfg.budget = 4.5;
+  mcp_planner_cfg cfg = toy_cfg(MCP_PLANNER_MCDS, 1.5, 4.5, 1);
   assert_int_equal(toy_world_threads_alike(&cfg, w, 2, 3, 0), 0);
   mcp_world_free(w);
 }
@@ -174,10 +164,7 @@ static void test_every_worker_advances(void **st) {
       m.main.meet = meets ? &meet : NULL;
       m.main.meet_skip = 1;
       for (int i = 0; i < threads - 1; i++) m.extra[i].meet = meets ? &meet : NULL;
-      mcp_planner_cfg cfg;
-      mcp_planner_cfg_default(&cfg, (mcp_planner_kind)kind);
-      cfg.horizon = 1.8;
-      cfg.budget = 9.0;
+      mcp_planner_cfg cfg = toy_cfg((mcp_planner_kind)kind, 1.8, 9.0, 1);
       cfg.batch = 4;
       cfg.threads = threads;
       mcp_planner *p = toy_planner_make(&cfg, &m.main.dom);
@@ -304,11 +291,7 @@ static void test_small_budget_avoids_fall(void **st) {
       for (uint64_t seed = 1; seed <= 8; seed++) {
         toy t;
         toy_init(&t, TOY_CHAIN, 3);
-        mcp_planner_cfg cfg;
-        mcp_planner_cfg_default(&cfg, (mcp_planner_kind)kind);
-        cfg.horizon = 3.0;
-        cfg.budget = 1.5;
-        cfg.seed = seed;
+        mcp_planner_cfg cfg = toy_cfg((mcp_planner_kind)kind, 3.0, 1.5, seed);
         cfg.batch = batch;
         mcp_planner *p = toy_planner_make(&cfg, &t.dom);
         toy_state s;
@@ -337,10 +320,7 @@ static void test_complete_plans_first(void **st) {
   TOY_FOR_SEARCHING(kind) {
     toy t;
     toy_init(&t, TOY_CHAIN, 3);
-    mcp_planner_cfg cfg;
-    mcp_planner_cfg_default(&cfg, (mcp_planner_kind)kind);
-    cfg.horizon = 1.5;
-    cfg.budget = 7.0;
+    mcp_planner_cfg cfg = toy_cfg((mcp_planner_kind)kind, 1.5, 7.0, 1);
     mcp_planner *p = toy_planner_make(&cfg, &t.dom);
     toy_state s;
     toy_start(&s);

@@ -17,6 +17,7 @@
 #include "mcplan/runtime.h"
 #include "mcplan/terrain_file.h"
 #include "support/alloc.h"
+#include "support/toy.h"
 
 /* A short MCDS episode on gap terrain seed 3, on the world itself (view
  * NULL config) or through a view with `vc`. */
@@ -40,10 +41,7 @@ static run episode(const mcp_view_cfg *vc, double seconds) {
     if (!v) fail_msg("view refused: %s", why);
   }
   const mcp_domain *dom = mcp_world_domain(v ? mcp_view_world(v) : w);
-  mcp_planner_cfg pc;
-  mcp_planner_cfg_default(&pc, MCP_PLANNER_MCDS);
-  pc.budget = 6;
-  pc.seed = 11;
+  mcp_planner_cfg pc = toy_cfg(MCP_PLANNER_MCDS, 3.0, 6, 11);
   size_t sz = mcp_planner_size(&pc, dom);
   assert_true(sz > 0);
   void *buf = aligned_alloc(64, (sz + 63) / 64 * 64);

@@ -344,3 +344,12 @@ int toy_mt_lockstep(const mcp_planner_cfg *cfg, int kind, int n_actions, uint64_
   for (int t = 0; t < TOY_MT; t++) toy_planner_free(p[t]);
   return rc;
 }
+
+mcp_planner_cfg toy_cfg(mcp_planner_kind kind, double horizon, double budget, uint64_t seed) {
+  mcp_planner_cfg c;
+  mcp_planner_cfg_default(&c, kind);
+  c.horizon = horizon;
+  c.budget = budget;
+  c.seed = seed;
+  return c;
+}

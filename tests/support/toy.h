@@ -89,6 +89,9 @@ mcp_planner *toy_planner_new(const mcp_planner_cfg *cfg, const mcp_domain *dom,
                              int *err);
 mcp_planner *toy_planner_make(const mcp_planner_cfg *cfg, const mcp_domain *dom);
 void toy_planner_free(mcp_planner *p);
+/* The default config of `kind` with this horizon, budget and seed (the
+ * defaults: 3.0, 30.0, 1). */
+mcp_planner_cfg toy_cfg(mcp_planner_kind kind, double horizon, double budget, uint64_t seed);
 
 /* The same stats, field by field (wall time aside). */
 int toy_stats_equal(const mcp_cycle_stats *x, const mcp_cycle_stats *y);
