@@ -180,9 +180,14 @@ static void on_raw(const lcm_recv_buf_t *rb, const char *ch, void *user) {
 
 lcm_subscription_t *mlcm_fault_subscribe(mlcm_fault *f, const char *channel,
                                          lcm_msg_handler_t handler, void *user) {
-  if (!f->on) return lcm_subscribe(f->lcm, channel, handler, user);
   if (f->nsubs == MLCM_FAULT_SUBS) return NULL;
   fsub *s = &f->subs[f->nsubs];
+  if (!f->on) {
+    /* Straight through, kept only for mlcm_fault_free to unsubscribe. */
+    s->lcm_sub = lcm_subscribe(f->lcm, channel, handler, user);
+    if (s->lcm_sub) f->nsubs++;
+    return s->lcm_sub;
+  }
   s->f = f;
   s->handler = handler;
   s->user = user;
@@ -198,10 +203,6 @@ lcm_subscription_t *mlcm_fault_subscribe(mlcm_fault *f, const char *channel,
 
 void mlcm_fault_unsubscribe(mlcm_fault *f, lcm_subscription_t *sub) {
   if (!sub) return;
-  if (!f->on) {
-    lcm_unsubscribe(f->lcm, sub);
-    return;
-  }
   for (int k = 0; k < f->nsubs; k++)
     if (f->subs[k].lcm_sub == sub) {
       lcm_unsubscribe(f->lcm, sub);

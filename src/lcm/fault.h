@@ -46,9 +46,11 @@ typedef struct mlcm_fault mlcm_fault;
  * probabilities, no memory). */
 mlcm_fault *mlcm_fault_create(const mlcm_fault_cfg *cfg, lcm_t *lcm,
                               uint64_t stream, char *why, size_t why_len);
+/* Unsubscribes what is still subscribed through it, then frees it. */
 void mlcm_fault_free(mlcm_fault *f);
 
-/* lcm_subscribe through the injector (at most MLCM_FAULT_SUBS). */
+/* lcm_subscribe through the injector (at most MLCM_FAULT_SUBS, also when
+ * it injects nothing). */
 lcm_subscription_t *mlcm_fault_subscribe(mlcm_fault *f, const char *channel,
                                          lcm_msg_handler_t handler, void *user);
 void mlcm_fault_unsubscribe(mlcm_fault *f, lcm_subscription_t *s);

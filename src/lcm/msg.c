@@ -160,14 +160,19 @@ int mlcm_state_check(const mcplan_robot_state_t *m, const mcp_domain *d,
   return MLCM_ACCEPT;
 }
 
+/* What an action and a status start with: zeroed, then who sent it for
+ * which cycle of which run, now. */
+#define HEAD(m, d, run, id, c)                                             \
+  do {                                                                     \
+    memset(m, 0, sizeof *(m));                                             \
+    (m)->utime = mlcm_utime_now();                                         \
+    (m)->run_id = (run), (m)->planner_id = (id), (m)->cycle = (c);         \
+    mlcm_name_put((m)->domain, (d)->name);                                 \
+  } while (0)
+
 void mlcm_action_fill(mcplan_action_cmd_t *m, const mcp_domain *d,
                       int64_t run_id, int64_t planner_id, int cycle, int action) {
-  memset(m, 0, sizeof *m);
-  m->utime = mlcm_utime_now();
-  m->run_id = run_id;
-  m->planner_id = planner_id;
-  m->cycle = cycle;
-  mlcm_name_put(m->domain, d->name);
+  HEAD(m, d, run_id, planner_id, cycle);
   m->action = (int16_t)action;
   int n = d->action_params ? d->action_params(d->ctx, action, m->params, 8) : 0;
   m->n_params = (int8_t)(n < 0 ? 0 : n);
@@ -197,12 +202,7 @@ void mlcm_status_fill(mcplan_planner_status_t *m, const mcp_domain *d,
                       int64_t run_id, int64_t planner_id, int cycle, int action,
                       const mcp_cycle_stats *st, double wall, int met,
                       const mlcm_pcounts *c) {
-  memset(m, 0, sizeof *m);
-  m->utime = mlcm_utime_now();
-  m->run_id = run_id;
-  m->planner_id = planner_id;
-  m->cycle = cycle;
-  mlcm_name_put(m->domain, d->name);
+  HEAD(m, d, run_id, planner_id, cycle);
   m->planner = (int8_t)cfg->kind;
   m->horizon = cfg->horizon;
   m->budget = cfg->budget;

@@ -388,10 +388,7 @@ mlcm_pnode *mlcm_pnode_create(const mlcm_pnode_cfg *cfg, lcm_t *lcm,
 
 void mlcm_pnode_free(mlcm_pnode *n) {
   if (!n) return;
-  if (n->sub_state) mlcm_fault_unsubscribe(n->fault, n->sub_state);
-  if (n->sub_terrain) mlcm_fault_unsubscribe(n->fault, n->sub_terrain);
-  if (n->sub_status) mlcm_fault_unsubscribe(n->fault, n->sub_status);
-  mlcm_fault_free(n->fault);
+  mlcm_fault_free(n->fault); /* and the subscriptions */
   if (n->planner) mcp_planner_stop(n->planner);
   if (n->trace_plan) fclose(n->trace_plan);
   free(n->trace_buf);

@@ -58,14 +58,15 @@ int mlcm_rec_state_read(const void *buf, int len, const mcp_world *w,
   return MLCM_ACCEPT;
 }
 
+/* Whose message, of which run and cycle: the same in plans and statuses. */
+#define HEAD(o, m) ((o)->run_id = (m).run_id, (o)->planner_id = (m).planner_id, (o)->cycle = (m).cycle)
+
 int mlcm_rec_plan_read(const void *buf, int len, const mcp_domain *d, mlcm_rec_plan *out) {
   mcplan_planner_plan_t m;
   int r = mlcm_plan_parse(buf, len, &m);
   if (r == MLCM_ACCEPT) r = mlcm_plan_check(&m, d);
   if (r != MLCM_ACCEPT) return r;
-  out->run_id = m.run_id;
-  out->planner_id = m.planner_id;
-  out->cycle = m.cycle;
+  HEAD(out, m);
   out->executing = m.executing;
   out->n_points = m.n_points;
   out->falls = m.plan_falls;
@@ -83,9 +84,7 @@ int mlcm_rec_status_read(const void *buf, int len, mlcm_rec_status *out) {
   mcplan_planner_status_t m;
   int r = mlcm_status_parse(buf, len, &m);
   if (r != MLCM_ACCEPT) return r;
-  out->run_id = m.run_id;
-  out->planner_id = m.planner_id;
-  out->cycle = m.cycle;
+  HEAD(out, m);
   out->planner = m.planner;
   out->action = m.action;
   out->rollouts = m.rollouts;

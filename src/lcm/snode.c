@@ -237,9 +237,7 @@ mlcm_snode *mlcm_snode_create(const mlcm_snode_cfg *cfg, lcm_t *lcm,
 
 void mlcm_snode_free(mlcm_snode *n) {
   if (!n) return;
-  if (n->sub_action) mlcm_fault_unsubscribe(n->fault, n->sub_action);
-  if (n->sub_status) mlcm_fault_unsubscribe(n->fault, n->sub_status);
-  mlcm_fault_free(n->fault);
+  mlcm_fault_free(n->fault); /* and the subscriptions */
   free(n->enc);
   free(n->state);
   free(n->wall_ms);
