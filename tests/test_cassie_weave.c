@@ -131,26 +131,15 @@ static void test_held_action_touches(void **st) {
  * and --json says so; a full-length run is needed for a success. */
 static void test_blind_run_cause(void **st) {
   (void)st;
-  char cmd[512], out[8192];
-  snprintf(cmd, sizeof cmd,
-           "%s --domain cassie --planner blind --terrain weave --terrain-seed 1 --json",
-           cli_program("mcplan-run"));
-  assert_int_equal(cli_run(cmd, out, sizeof out), 0);
-  assert_non_null(strstr(out, "\"terrain\": \"weave\""));
-  assert_non_null(strstr(out, "\"success\": false"));
-  assert_non_null(strstr(out, "\"terminal_cause\": \"contact\""));
-  snprintf(cmd, sizeof cmd,
-           "%s --domain cassie --planner blind --terrain weave --terrain-seed 1 "
-           "--duration 0.3 --json",
-           cli_program("mcplan-run"));
-  assert_int_equal(cli_run(cmd, out, sizeof out), 0);
-  assert_non_null(strstr(out, "\"terminal_cause\": \"short\""));
+  cli_expect("mcplan-run", "--domain cassie --planner blind --terrain weave --terrain-seed 1 --json",
+             0, "\"terrain\": \"weave\"", "\"success\": false",
+             "\"terminal_cause\": \"contact\"", NULL);
+  cli_expect("mcplan-run",
+             "--domain cassie --planner blind --terrain weave --terrain-seed 1 --duration 0.3 --json",
+             0, "\"terminal_cause\": \"short\"", NULL);
   /* the planar biped knows only falls: the blind walker falls into a gap */
-  snprintf(cmd, sizeof cmd, "%s --domain biped2d --planner blind --terrain gaps --json",
-           cli_program("mcplan-run"));
-  assert_int_equal(cli_run(cmd, out, sizeof out), 0);
-  assert_non_null(strstr(out, "\"success\": false"));
-  assert_non_null(strstr(out, "\"terminal_cause\": \"fall\""));
+  cli_expect("mcplan-run", "--domain biped2d --planner blind --terrain gaps --json", 0,
+             "\"success\": false", "\"terminal_cause\": \"fall\"", NULL);
   assert_string_equal(mcp_cause_name(MCP_CAUSE_NONE), "none");
   assert_string_equal(mcp_cause_name(MCP_CAUSE_FALL), "fall");
   assert_null(mcp_cause_name(MCP_CAUSE__COUNT));
@@ -207,15 +196,10 @@ static void test_bad_input(void **st) {
   assert_int_equal(cas_weave_route(few, 0, 0.1, acts, 0), 0);
   /* a route too short to reach the end line is none */
   assert_int_equal(cas_weave_route(few, 0, 0.1, acts, 4), 0);
-  char cmd[512], out[4096];
-  snprintf(cmd, sizeof cmd, "%s --domain cassie --terrain weeve --duration 0.3 2>&1",
-           cli_program("mcplan-run"));
-  assert_int_not_equal(cli_run(cmd, out, sizeof out), 0);
-  assert_non_null(strstr(out, "weave"));
-  snprintf(cmd, sizeof cmd, "%s --domain cassie --terrain weave --terrain-seed x 2>&1",
-           cli_program("mcplan-run"));
-  assert_int_not_equal(cli_run(cmd, out, sizeof out), 0);
-  assert_non_null(strstr(out, "terrain-seed"));
+  cli_expect("mcplan-run", "--domain cassie --terrain weeve --duration 0.3", CLI_FAILS, "weave",
+             NULL);
+  cli_expect("mcplan-run", "--domain cassie --terrain weave --terrain-seed x", CLI_FAILS,
+             "terrain-seed", NULL);
 }
 
 int main(void) {

@@ -549,18 +549,10 @@ static void test_set_terrain_menagerie(void **st) {
  * run itself is tools/cassie-world-model-lcm.sh, over LCM). */
 static void test_sim_flag(void **st) {
   (void)st;
-  char cmd[1024], out[4096];
-  snprintf(cmd, sizeof cmd, "%s --world-model " MENAGERIE " 2>&1", cli_program("mcplan-sim"));
-  assert_int_equal(cli_run(cmd, out, sizeof out), 2);
-  assert_non_null(strstr(out, "only --domain cassie"));
-  snprintf(cmd, sizeof cmd, "%s --domain cassie --world-model " MENAGERIE " 2>&1",
-           cli_program("mcplan-sim"));
-  assert_int_equal(cli_run(cmd, out, sizeof out), 2);
-  assert_non_null(strstr(out, "needs --robot"));
-  snprintf(cmd, sizeof cmd, "%s --domain cassie --robot --world-model 2>&1",
-           cli_program("mcplan-sim"));
-  assert_int_equal(cli_run(cmd, out, sizeof out), 2);
-  assert_non_null(strstr(out, "--world-model needs a value"));
+  cli_expect("mcplan-sim", "--world-model " MENAGERIE, 2, "only --domain cassie", NULL);
+  cli_expect("mcplan-sim", "--domain cassie --world-model " MENAGERIE, 2, "needs --robot", NULL);
+  cli_expect("mcplan-sim", "--domain cassie --robot --world-model", 2,
+             "--world-model needs a value", NULL);
 }
 
 int main(void) {

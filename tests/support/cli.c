@@ -3,10 +3,14 @@
  * so identical runs compare equal. */
 #include "cli.h"
 
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/wait.h>
+#include <cmocka.h>
 
 const char *cli_program(const char *name) {
   static char path[4][512];
@@ -58,4 +62,17 @@ void cli_strip_wall(const char *json, char *out, size_t cap) {
     out[o++] = *p++;
   }
   out[o] = 0;
+}
+
+void cli_expect(const char *name, const char *args, int status, ...) {
+  static char cmd[2048], out[16384];
+  snprintf(cmd, sizeof cmd, "%s %s 2>&1", cli_program(name), args);
+  int rc = cli_run(cmd, out, sizeof out);
+  if (status == CLI_FAILS ? rc == 0 : rc != status)
+    fail_msg("%s: exit %d, not %d; it said:\n%s", cmd, rc, status, out);
+  va_list ap;
+  va_start(ap, status);
+  for (const char *says; (says = va_arg(ap, const char *));)
+    if (!strstr(out, says)) fail_msg("%s: no '%s' in:\n%s", cmd, says, out);
+  va_end(ap);
 }
