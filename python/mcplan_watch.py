@@ -67,39 +67,37 @@ def main():
         print(f"cycle {c:4d}  x {s.x:8.3f} m  speed {s.vx:6.3f} m/s  "
               f"action {a:<10s} rollouts {p.rollouts:6d}", flush=True)
 
-    def on_state(ch, data):
+    def decoded(msg_type, data):
+        """The message, or None (counted) for another type or a corrupt one."""
         try:
-            m = robot_state_t.decode(data)
-        except Exception:  # another type or a corrupt message
+            return msg_type.decode(data)
+        except Exception:
             seen["bad"] += 1
+            return None
+
+    def keep(table, m):
+        seen["last"] = time.monotonic()
+        table.setdefault(m.cycle, m)
+        emit(m.cycle)
+
+    def on_state(ch, data):
+        m = decoded(robot_state_t, data)
+        if m is None:
             return
         if seen["run"] is None:
             seen["run"] = m.run_id
-        if m.run_id != seen["run"]:
-            return
-        seen["last"] = time.monotonic()
-        states.setdefault(m.cycle, m)
-        emit(m.cycle)
+        if m.run_id == seen["run"]:
+            keep(states, m)
 
     def on_status(ch, data):
-        try:
-            m = planner_status_t.decode(data)
-        except Exception:
-            seen["bad"] += 1
-            return
-        if seen["run"] is not None and m.run_id != seen["run"]:
-            return
-        seen["last"] = time.monotonic()
-        statuses.setdefault(m.cycle, m)
-        emit(m.cycle)
+        m = decoded(planner_status_t, data)
+        if m is not None and seen["run"] in (None, m.run_id):
+            keep(statuses, m)
 
     def on_terrain(ch, data):
-        try:
-            m = terrain_t.decode(data)
-        except Exception:
-            seen["bad"] += 1
-            return
-        seen["terrain"] = m
+        m = decoded(terrain_t, data)
+        if m is not None:
+            seen["terrain"] = m
 
     lc.subscribe(args.ch_state, on_state)
     lc.subscribe(args.ch_status, on_status)

@@ -110,6 +110,18 @@ static void param(char *buf, size_t n, const mcp_exp_summary *q, double v) {
   else snprintf(buf, n, "%g", v);
 }
 
+/* A point's velocity error: the mean and its interval, or why there is
+ * none; `md`: in the Markdown table's words. */
+static void vel_text(char *buf, size_t n, const mcp_exp_summary *q, int md) {
+  if (q->n_vel > 1)
+    snprintf(buf, n, md ? "%.3f (%.3f-%.3f)" : "%.3f [%.3f, %.3f]", q->vel_mean, q->vel_lo,
+             q->vel_hi);
+  else if (q->n_vel == 1)
+    snprintf(buf, n, md ? "%.3f (1 trial)" : "%.3f (one trial)", q->vel_mean);
+  else
+    snprintf(buf, n, "%s", md ? "-" : "- (no successes)");
+}
+
 void mcp_exp_summary_print(FILE *f, const mcp_exp_summary *s, long n) {
   fprintf(f, "%-8s %-6s %-11s %7s %7s %6s %5s %5s  %-22s  %-26s %9s\n",
           "domain", "terr.", "planner", "horizon", "budget", "noise", "cp",
@@ -120,13 +132,7 @@ void mcp_exp_summary_print(FILE *f, const mcp_exp_summary *s, long n) {
     param(h, sizeof h, q, q->cfg.horizon);
     param(b, sizeof b, q, q->cfg.budget);
     param(cp, sizeof cp, q, q->cfg.cp);
-    if (q->n_vel > 1)
-      snprintf(vel, sizeof vel, "%.3f [%.3f, %.3f]", q->vel_mean, q->vel_lo,
-               q->vel_hi);
-    else if (q->n_vel == 1)
-      snprintf(vel, sizeof vel, "%.3f (one trial)", q->vel_mean);
-    else
-      snprintf(vel, sizeof vel, "- (no successes)");
+    vel_text(vel, sizeof vel, q, 0);
     char rate[48];
     snprintf(rate, sizeof rate, "%5.1f%% [%5.1f, %5.1f]", 100 * q->rate,
              100 * q->rate_lo, 100 * q->rate_hi);
@@ -199,13 +205,7 @@ void mcp_exp_summary_md(FILE *f, const mcp_exp_summary *s, long n) {
     char h[16], b[16], vel[64], name[224];
     param(h, sizeof h, q, q->cfg.horizon);
     param(b, sizeof b, q, q->cfg.budget);
-    if (q->n_vel > 1)
-      snprintf(vel, sizeof vel, "%.3f (%.3f-%.3f)", q->vel_mean, q->vel_lo,
-               q->vel_hi);
-    else if (q->n_vel == 1)
-      snprintf(vel, sizeof vel, "%.3f (1 trial)", q->vel_mean);
-    else
-      snprintf(vel, sizeof vel, "-");
+    vel_text(vel, sizeof vel, q, 1);
     fprintf(f, "| %s | %s | %s | %s | %g | %ld | %.1f %% (%.1f-%.1f) | %s |\n",
             label(name, sizeof name, q), q->cfg.terrain, h, b,
             q->cfg.noise, q->n, 100 * q->rate, 100 * q->rate_lo,

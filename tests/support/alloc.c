@@ -11,43 +11,30 @@
 int posix_memalign(void **p, size_t align, size_t n);
 char *strndup(const char *s, size_t n);
 
-void *__real_malloc(size_t n);
-void *__real_calloc(size_t n, size_t m);
-void *__real_realloc(void *p, size_t n);
-void *__real_aligned_alloc(size_t a, size_t n);
-int __real_posix_memalign(void **p, size_t a, size_t n);
-char *__real_strdup(const char *s);
-char *__real_strndup(const char *s, size_t n);
-void __real_free(void *p);
-void *__wrap_malloc(size_t n);
-void *__wrap_calloc(size_t n, size_t m);
-void *__wrap_realloc(void *p, size_t n);
-void *__wrap_aligned_alloc(size_t a, size_t n);
-int __wrap_posix_memalign(void **p, size_t a, size_t n);
-char *__wrap_strdup(const char *s);
-char *__wrap_strndup(const char *s, size_t n);
-void __wrap_free(void *p);
-
 static atomic_size_t n_malloc, n_calloc, n_realloc, n_aligned, n_strdup, n_free;
 
 #define COUNT(c) atomic_fetch_add_explicit(&(c), 1, memory_order_relaxed)
 
-void *__wrap_malloc(size_t n) { COUNT(n_malloc); return __real_malloc(n); }
-void *__wrap_calloc(size_t n, size_t m) { COUNT(n_calloc); return __real_calloc(n, m); }
-void *__wrap_realloc(void *p, size_t n) { COUNT(n_realloc); return __real_realloc(p, n); }
-void *__wrap_aligned_alloc(size_t a, size_t n) {
-  COUNT(n_aligned);
-  return __real_aligned_alloc(a, n);
-}
-int __wrap_posix_memalign(void **p, size_t a, size_t n) {
-  COUNT(n_aligned);
-  return __real_posix_memalign(p, a, n);
-}
-char *__wrap_strdup(const char *s) { COUNT(n_strdup); return __real_strdup(s); }
-char *__wrap_strndup(const char *s, size_t n) {
-  COUNT(n_strdup);
-  return __real_strndup(s, n);
-}
+/* The allocator's `name` (__real_) and its counting stand-in (__wrap_,
+ * which the link's --wrap flags call instead). */
+#define WRAP(type, name, counter, params, args) \
+  type __real_##name params;                    \
+  type __wrap_##name params;                    \
+  type __wrap_##name params {                   \
+    COUNT(counter);                             \
+    return __real_##name args;                  \
+  }
+
+WRAP(void *, malloc, n_malloc, (size_t n), (n))
+WRAP(void *, calloc, n_calloc, (size_t n, size_t m), (n, m))
+WRAP(void *, realloc, n_realloc, (void *p, size_t n), (p, n))
+WRAP(void *, aligned_alloc, n_aligned, (size_t a, size_t n), (a, n))
+WRAP(int, posix_memalign, n_aligned, (void **p, size_t a, size_t n), (p, a, n))
+WRAP(char *, strdup, n_strdup, (const char *s), (s))
+WRAP(char *, strndup, n_strdup, (const char *s, size_t n), (s, n))
+
+void __real_free(void *p);
+void __wrap_free(void *p);
 void __wrap_free(void *p) {
   if (p) COUNT(n_free);
   __real_free(p);
