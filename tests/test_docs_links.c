@@ -528,14 +528,11 @@ static void test_checker_finds_each_break(void **st) {
   assert_int_equal(found.anchors, 6);
 }
 
-/* The repository's own pages. */
-static void test_readme_and_docs_links(void **st) {
-  (void)st;
-  char *docs[MAX_DOCS];
+/* The README and every page under docs/ (their names into docs, README
+ * first, the others sorted; free them), each checked into `found`: how
+ * many. */
+static int check_pages(char **docs) {
   int n = 0;
-  struct stat sb;
-  if (stat("README.md", &sb) || stat("docs", &sb))
-    fail_msg("README.md or docs/ not found: run from the repository root");
   docs[n++] = strdup("README.md");
   find_md("docs", docs, &n);
   qsort(docs + 1, (size_t)(n - 1), sizeof docs[0], cmp_str);
@@ -546,6 +543,17 @@ static void test_readme_and_docs_links(void **st) {
     check_text(docs[i], text, &found);
     free(text);
   }
+  return n;
+}
+
+/* The repository's own pages. */
+static void test_readme_and_docs_links(void **st) {
+  (void)st;
+  struct stat sb;
+  if (stat("README.md", &sb) || stat("docs", &sb))
+    fail_msg("README.md or docs/ not found: run from the repository root");
+  char *docs[MAX_DOCS];
+  int n = check_pages(docs);
   print_message("%d pages, %d relative links, %d anchors, %d external "
                 "(not fetched)\n",
                 n, found.relative, found.anchors, found.external);
@@ -565,17 +573,8 @@ static void test_readme_and_docs_links(void **st) {
 static void test_every_figure_is_linked(void **st) {
   (void)st;
   char *docs[MAX_DOCS];
-  int n = 0;
-  docs[n++] = strdup("README.md");
-  find_md("docs", docs, &n);
-  memset(&found, 0, sizeof found);
-  for (int i = 0; i < n; i++) {
-    char *text = tfile_read(docs[i]);
-    if (!text) fail_msg("%s: cannot be read", docs[i]);
-    check_text(docs[i], text, &found);
-    free(text);
-    free(docs[i]);
-  }
+  int n = check_pages(docs);
+  for (int i = 0; i < n; i++) free(docs[i]);
   static const char *dirs[] = {"docs/figures", "docs/img"};
   int files = 0, orphans = 0;
   for (size_t d = 0; d < sizeof dirs / sizeof dirs[0]; d++) {

@@ -81,6 +81,9 @@ int mlcm_fault_on(const mlcm_fault_cfg *c);
  * terrain rebuilt, another planner heard) and, with verbose, one line a
  * cycle (cycle_line 1). The nodes print nothing themselves. */
 typedef void (*mlcm_log_fn)(void *user, int cycle_line, const char *text);
+/* The programs' log: to stderr, a cycle line as it is and a note after
+ * the program's name (`user`: a const char *). */
+void mlcm_log_stderr(void *user, int cycle_line, const char *text);
 
 /* Flags both LCM programs take: the LCM URL, the channel names and the
  * injected faults. */

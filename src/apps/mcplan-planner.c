@@ -126,12 +126,6 @@ bad:
   return -1;
 }
 
-/* The node's lines: a cycle line as it is (--verbose), a note named. */
-static void on_log(void *user, int cycle_line, const char *text) {
-  (void)user;
-  fprintf(stderr, "%s%s\n", cycle_line ? "" : "mcplan-planner: ", text);
-}
-
 int main(int argc, char **argv) {
   if (mcp_opts_version_asked(argc, argv)) return mcp_opts_print_version(stdout, "mcplan-planner");
   mcp_world_use(mcp_world_kinds_cassie()); /* --domain: every kind linked */
@@ -139,7 +133,8 @@ int main(int argc, char **argv) {
   mlcm_pnode_cfg_default(&cfg);
   daemon_flags df = {&cfg, 0, 0, 20, 0};
   char err[512];
-  cfg.log = on_log;
+  cfg.log = mlcm_log_stderr; /* the node's notes, named; --verbose: a line a cycle */
+  cfg.log_user = (void *)"mcplan-planner";
   if (mlcm_cli_parse(&cfg.opts, &cfg.lcm, daemon_flag, &df, argc, argv, err,
                      sizeof err)) {
     fprintf(stderr, "mcplan-planner: %s\n", err);

@@ -153,12 +153,6 @@ static int node_flag(void *user, int argc, char **argv, int *i, char *err,
   return 1;
 }
 
-/* The node's lines (--verbose: one a cycle). */
-static void on_log(void *user, int cycle_line, const char *text) {
-  (void)user;
-  fprintf(stderr, "%s%s\n", cycle_line ? "" : "mcplan-sim: ", text);
-}
-
 int main(int argc, char **argv) {
   if (mcp_opts_version_asked(argc, argv)) return mcp_opts_print_version(stdout, "mcplan-sim");
   mcp_world_use(mcp_world_kinds_cassie()); /* --domain: every kind linked */
@@ -169,7 +163,8 @@ int main(int argc, char **argv) {
   mlcm_snode_cfg cfg;
   mlcm_snode_cfg_default(&cfg);
   char err[512];
-  cfg.log = on_log;
+  cfg.log = mlcm_log_stderr; /* the node's notes, named; --verbose: a line a cycle */
+  cfg.log_user = (void *)"mcplan-sim";
   if (mlcm_cli_parse(&cfg.opts, &cfg.lcm, node_flag, &cfg, argc, argv, err, sizeof err)) {
     fprintf(stderr, "mcplan-sim: %s\n", err);
     return 2;

@@ -94,6 +94,13 @@ const char *mlcm_cli_usage(void) {
          "  --fault-seed N            seed of the faults' draws (1)\n";
 }
 
+void mlcm_log_stderr(void *user, int cycle_line, const char *text) {
+  if (cycle_line)
+    fprintf(stderr, "%s\n", text);
+  else
+    fprintf(stderr, "%s: %s\n", (const char *)user, text);
+}
+
 lcm_t *mlcm_cli_open(const mlcm_cli *c, char *why, size_t n) {
   lcm_t *lcm = lcm_create(c->url);
   if (!lcm)
