@@ -115,6 +115,11 @@ int mlcm_cli_parse(mcp_opts *opts, mlcm_cli *c, mlcm_cli_flag_fn own,
 lcm_t *mlcm_cli_open(const mlcm_cli *c, char *why, size_t why_len);
 /* A random id for a planner (> 0), from the clocks and the pid. */
 int64_t mlcm_draw_id(void);
+/* The programs' stop flag: set by SIGINT and SIGTERM from this call on. */
+volatile sig_atomic_t *mlcm_cli_stop_on_signals(void);
+/* --mlock: every page resident (mlockall), or a warning on stderr naming
+ * the program that it runs with pageable memory. */
+void mlcm_cli_lock_memory(const char *program);
 
 /* ---- The world node ------------------------------------------------
  * Each cycle c: publish state(c) (the state at the boundary and the

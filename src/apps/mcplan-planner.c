@@ -16,12 +16,6 @@
 #include "mcplan/opts.h"
 #include "mcplan/runtime_cassie.h"
 
-static volatile sig_atomic_t stop_flag;
-
-static void on_signal(int sig) {
-  (void)sig;
-  stop_flag = 1;
-}
 
 static void usage(FILE *f) {
   fprintf(f,
@@ -158,15 +152,10 @@ int main(int argc, char **argv) {
     lcm_destroy(lcm);
     return 2;
   }
-  struct sigaction sa;
-  memset(&sa, 0, sizeof sa);
-  sa.sa_handler = on_signal;
-  sigaction(SIGINT, &sa, NULL);
-  sigaction(SIGTERM, &sa, NULL);
+  volatile sig_atomic_t *stop = mlcm_cli_stop_on_signals();
   if (rt) go_realtime((int)prio);
-  else if (df.mlock && mlockall(MCL_CURRENT | MCL_FUTURE))
-    fprintf(stderr, "mcplan-planner: --mlock: cannot lock memory (mlockall: %s); "
-            "running with pageable memory\n", strerror(errno));
+  else if (df.mlock)
+    mlcm_cli_lock_memory("mcplan-planner");
 
   const mcp_domain *dom = mlcm_pnode_domain(node);
   const mcp_planner_cfg *pc = mlcm_pnode_planner_cfg(node);
@@ -175,7 +164,7 @@ int main(int argc, char **argv) {
           mcp_planner_name(pc->kind), pc->horizon, pc->budget,
           1e3 * pc->deadline, (long long)mlcm_pnode_id(node), cfg.lcm.ch_state);
   int status = 0;
-  while (!stop_flag) {
+  while (!*stop) {
     int rc = mlcm_pnode_step(node, 0.1);
     if (rc < 0) {
       fprintf(stderr, "mcplan-planner: LCM error\n");

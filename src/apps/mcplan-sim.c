@@ -18,14 +18,8 @@
 #include "mcplan/svg.h"
 #include "mcplan/runtime_cassie.h"
 
-static volatile sig_atomic_t stop_flag;
 static long repeat_runs = 1; /* --repeat N (0: until a signal) */
 static int lock_memory;      /* --mlock */
-
-static void on_signal(int sig) {
-  (void)sig;
-  stop_flag = 1;
-}
 
 static void on_sample(void *user, const mcp_obs *o) {
   mcp_svg_rec_add(user, o);
@@ -244,21 +238,15 @@ int main(int argc, char **argv) {
     for (int a = 0; a < dom->n_actions; a++) puts(dom->action_names[a]);
     return 0;
   }
-  struct sigaction sa;
-  memset(&sa, 0, sizeof sa);
-  sa.sa_handler = on_signal;
-  sigaction(SIGINT, &sa, NULL);
-  sigaction(SIGTERM, &sa, NULL);
-  if (lock_memory && mlockall(MCL_CURRENT | MCL_FUTURE))
-    fprintf(stderr, "mcplan-sim: --mlock: cannot lock memory (mlockall: %s); "
-            "running with pageable memory\n", strerror(errno));
+  volatile sig_atomic_t *stop = mlcm_cli_stop_on_signals();
+  if (lock_memory) mlcm_cli_lock_memory("mcplan-sim");
 
   /* --repeat: the course again and again (a new run id each time: the
    * planner sees a restarted world), one summary a run, until N runs or a
    * signal. (The loop's body keeps its old indentation: a small diff.) */
-  for (long run = 0; (!repeat_runs || run < repeat_runs) && !stop_flag; run++) {
+  for (long run = 0; (!repeat_runs || run < repeat_runs) && !*stop; run++) {
   mlcm_sresult res;
-  int rc = mlcm_snode_run(node, &stop_flag, &res);
+  int rc = mlcm_snode_run(node, stop, &res);
   if (rc) {
     fprintf(stderr, "mcplan-sim: run failed: %s\n", mcp_strerror(rc));
     return 1;
@@ -302,7 +290,7 @@ int main(int argc, char **argv) {
            "\"interrupted\": %s, \"actions_received\": %d, \"action_misses\": %d, "
            "\"misses_plan_steps\": %d, \"duplicates\": %d, \"statuses\": %d, \"overruns\": %d",
            cfg.lockstep ? "true" : "false", (unsigned long long)res.run_id,
-           stop_flag ? "true" : "false", res.actions, res.misses,
+           *stop ? "true" : "false", res.actions, res.misses,
            res.misses_plan_steps, res.duplicates, res.statuses, res.overruns);
     for (int k = 0; k < MLCM_REJ__COUNT; k++)
       printf(", \"rejected_%s\": %d", mlcm_rej_name(MLCM_REJ_OF_SLOT(k)), res.rejected[k]);
@@ -331,7 +319,7 @@ int main(int argc, char **argv) {
            (unsigned long long)res.run_id, cfg.lockstep ? " (lockstep)" : "",
            res.actions, res.misses, res.misses_plan_steps, res.duplicates, res.statuses,
            res.overruns,
-           stop_flag ? "; interrupted" : "");
+           *stop ? "; interrupted" : "");
     print_counts(stdout, "  world rejected:", res.rejected);
     printf("  planners: followed %lld; %d seen (%s); ignored from others: %d actions, "
            "%d statuses; %d switches\n", res.followed_planner, res.planners_seen, ids,

@@ -2,8 +2,11 @@
 
 #include <lcm/lcm.h>
 
+#include <errno.h>
+#include <signal.h>
 #include <stdio.h>
 #include <string.h>
+#include <sys/mman.h>
 
 #include "lcm/msg.h"
 #include "lcm/plan.h"
@@ -124,4 +127,26 @@ int mlcm_cli_parse(mcp_opts *opts, mlcm_cli *c, mlcm_cli_flag_fn own,
     if (rc < 0) return MCP_ERR_ARG;
   }
   return 0;
+}
+
+static volatile sig_atomic_t stop_flag;
+
+static void on_signal(int sig) {
+  (void)sig;
+  stop_flag = 1;
+}
+
+volatile sig_atomic_t *mlcm_cli_stop_on_signals(void) {
+  struct sigaction sa;
+  memset(&sa, 0, sizeof sa);
+  sa.sa_handler = on_signal;
+  sigaction(SIGINT, &sa, NULL);
+  sigaction(SIGTERM, &sa, NULL);
+  return &stop_flag;
+}
+
+void mlcm_cli_lock_memory(const char *program) {
+  if (mlockall(MCL_CURRENT | MCL_FUTURE))
+    fprintf(stderr, "%s: --mlock: cannot lock memory (mlockall: %s); "
+            "running with pageable memory\n", program, strerror(errno));
 }
