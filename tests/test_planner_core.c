@@ -277,11 +277,8 @@ static void test_blind(void **st) {
     mcp_planner *p = toy_planner_new(&c, &t.dom, NULL);
     assert_non_null(p);
     assert_int_equal(mcp_planner_cfg_of(p)->kind, MCP_PLANNER_BLIND);
-    toy_state s;
-    toy_start(&s);
     int a = -1;
-    mcp_cycle_stats cs;
-    assert_int_equal(mcp_planner_plan(p, &s, 1, NULL, &a, &cs), MCP_OK);
+    mcp_cycle_stats cs = toy_plan_start(p, 1, &a);
     assert_int_equal(a, which ? 2 : 4);
     assert_int_equal(cs.end, MCP_END_EXHAUSTED);
     assert_true(cs.sim_seconds == 0.0);

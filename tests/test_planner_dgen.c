@@ -93,11 +93,7 @@ static void test_no_allocation(void **st) {
       cfg.reuse = reuse;
       set_gen(&cfg, g);
       mcp_planner *p = toy_planner_make(&cfg, &t.dom);
-      toy w;
-      toy_init(&w, TOY_HASH, 6);
-      test_alloc_counts before = test_alloc_get();
-      assert_int_equal(toy_walk(p, &w, 100), MCP_OK);
-      assert_int_equal(test_alloc_since(before), 0);
+      toy_walk_noalloc(p, TOY_HASH, 6, 100);
       toy_planner_free(p);
     }
   /* biped2d too (its states are the ones reuse copies). */

@@ -71,11 +71,8 @@ static void test_tiny_budget(void **st) {
     toy t;
     toy_init(&t, TOY_HASH, 6);
     mcp_planner *p = make(kind, &t, 0.3, 1);
-    toy_state s;
-    toy_start(&s);
     int a = -1;
-    mcp_cycle_stats cs;
-    assert_int_equal(mcp_planner_plan(p, &s, 4, NULL, &a, &cs), MCP_OK);
+    mcp_cycle_stats cs = toy_plan_start(p, 4, &a);
     assert_int_equal(cs.end, MCP_END_BUDGET);
     assert_int_equal(cs.rollouts, 0);
     assert_int_equal(cs.best_len, 0);
@@ -84,7 +81,7 @@ static void test_tiny_budget(void **st) {
 
     p = make(kind, &t, 0.4, 1);
     toy_count_reset(&t);
-    assert_int_equal(mcp_planner_plan(p, &s, 4, NULL, &a, &cs), MCP_OK);
+    cs = toy_plan_start(p, 4, &a);
     assert_int_equal(cs.end, MCP_END_BUDGET);
     assert_int_equal(cs.rollouts, 0);
     assert_int_equal(a, 4);
@@ -96,7 +93,7 @@ static void test_tiny_budget(void **st) {
      * action 4 does not fall, so it needs all five segments. */
     p = make(kind, &t, 1.8, 1);
     toy_count_reset(&t);
-    assert_int_equal(mcp_planner_plan(p, &s, 4, NULL, &a, &cs), MCP_OK);
+    cs = toy_plan_start(p, 4, &a);
     assert_int_equal(cs.end, MCP_END_BUDGET);
     assert_int_equal(cs.rollouts, 1);
     assert_int_equal(cs.best_len, 5);
@@ -117,11 +114,8 @@ static void test_pool_full(void **st) {
     cfg.horizon = 1.5;
     cfg.max_nodes = 1 + 12 * 6 + 5; /* rounds down to twelve blocks */
     mcp_planner *p = make_cfg(&cfg, &t);
-    toy_state s;
-    toy_start(&s);
     int a = -1;
-    mcp_cycle_stats cs;
-    assert_int_equal(mcp_planner_plan(p, &s, 1, NULL, &a, &cs), MCP_OK);
+    mcp_cycle_stats cs = toy_plan_start(p, 1, &a);
     assert_int_equal(cs.end, MCP_END_POOL_FULL);
     assert_in_range(a, 0, 5);
     assert_int_equal(cs.nodes_used, 73);
@@ -130,7 +124,7 @@ static void test_pool_full(void **st) {
     assert_true(cs.rollouts >= 1);
     assert_true(cs.sim_seconds < cfg.budget);
     /* Again next cycle: a full pool is not a lasting state. */
-    assert_int_equal(mcp_planner_plan(p, &s, a, NULL, &a, &cs), MCP_OK);
+    cs = toy_plan_start(p, a, &a); /* the same state */
     assert_int_equal(cs.end, MCP_END_POOL_FULL);
     toy_planner_free(p);
   }

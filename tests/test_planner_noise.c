@@ -55,11 +55,8 @@ static int first_choice(mcp_planner_kind kind, int k, double sigma) {
   mcp_planner_cfg cfg;
   noisy_cfg(&cfg, kind, k, sigma, 120.0);
   mcp_planner *p = toy_planner_make(&cfg, &t.dom);
-  toy_state s;
-  toy_start(&s);
   int a = -1;
-  mcp_cycle_stats cs;
-  assert_int_equal(mcp_planner_plan(p, &s, 0, NULL, &a, &cs), MCP_OK);
+  mcp_cycle_stats cs = toy_plan_start(p, 0, &a);
   assert_true(cs.rollouts > 1);
   toy_planner_free(p);
   return a;
@@ -234,11 +231,8 @@ static void test_sampling_replaces_nominal(void **st) {
   cfg.batch = 1;
   cfg.seed = 3;
   mcp_planner *p = toy_planner_make(&cfg, &t.dom);
-  toy_state s;
-  toy_start(&s);
   int a = -1;
-  mcp_cycle_stats cs;
-  assert_int_equal(mcp_planner_plan(p, &s, 0, NULL, &a, &cs), MCP_OK);
+  mcp_cycle_stats cs = toy_plan_start(p, 0, &a);
   /* log[0] is the prediction; the nominal's five segments follow. */
   for (int k = 1; k <= 5; k++) assert_int_equal(log[k], 0);
   assert_int_equal(cs.best_len, 5);

@@ -260,11 +260,10 @@ static void test_mcds_seed_that_falls(void **st) {
   toy t;
   chain(&t);
   mcp_planner *p = make(MCP_PLANNER_MCDS, &t, 1.5, 9.0, 4, NULL, 0);
-  toy_state s;
+  toy_state s; /* the start, moved on below */
   toy_start(&s);
   int a = -1;
-  mcp_cycle_stats cs;
-  assert_int_equal(mcp_planner_plan(p, &s, 0, NULL, &a, &cs), MCP_OK);
+  mcp_cycle_stats cs = toy_plan_start(p, 0, &a);
   /* The world missed the key at step 1: everything now falls at step 3. */
   s.k = 1;
   s.t = 0.3;
@@ -284,11 +283,8 @@ static void test_mcds_bad_generator_ends_search(void **st) {
   probe pr = {1, 0, 1};
   mcp_dgen dg = {"bad", probe_pick, &pr};
   mcp_planner *p = make(MCP_PLANNER_MCDS, &t, 1.5, 30.0, 4, &dg, 0);
-  toy_state s;
-  toy_start(&s);
   int a = -1;
-  mcp_cycle_stats cs;
-  assert_int_equal(mcp_planner_plan(p, &s, 2, NULL, &a, &cs), MCP_OK);
+  mcp_cycle_stats cs = toy_plan_start(p, 2, &a);
   assert_int_equal(cs.end, MCP_END_EXHAUSTED);
   assert_int_equal(cs.rollouts, 1);
   assert_int_equal(a, 2);
@@ -351,11 +347,10 @@ static void test_uct_reroot(void **st) {
     pool_nodes = run == 2 ? 1 + 3 * 668 + 3 * 5 : 0;
     mcp_planner *p = make(MCP_PLANNER_UCT, &t, 1.5, 200.0, 6, NULL, run >= 1);
     pool_nodes = 0;
-    toy_state s;
+    toy_state s; /* the start, moved on below */
     toy_start(&s);
     int a = -1;
-    mcp_cycle_stats cs;
-    assert_int_equal(mcp_planner_plan(p, &s, 0, NULL, &a, &cs), MCP_OK);
+    mcp_cycle_stats cs = toy_plan_start(p, 0, &a);
     assert_int_equal(cs.end, MCP_END_EXHAUSTED);
     assert_int_equal(a, 1);
     mcp_features f = {0};

@@ -208,11 +208,7 @@ static void test_no_allocation_threads(void **st) {
     mcp_planner_cfg_default(&cfg, (mcp_planner_kind)kind);
     cfg.threads = MAX_T;
     mcp_planner *p = toy_planner_make(&cfg, &m.main.dom);
-    toy w;
-    toy_init(&w, TOY_HASH, 6);
-    test_alloc_counts before = test_alloc_get();
-    assert_int_equal(toy_walk(p, &w, 100), MCP_OK);
-    assert_int_equal(test_alloc_since(before), 0);
+    toy_walk_noalloc(p, TOY_HASH, 6, 100);
     toy_planner_free(p);
   }
 }

@@ -2,6 +2,7 @@
  * planner tests share (toy.h): lockstep runs of several planners, planners
  * in heap buffers, worlds by name. */
 #include "toy.h"
+#include "alloc.h"
 
 #include <setjmp.h>
 #include <stdarg.h>
@@ -352,4 +353,20 @@ mcp_planner_cfg toy_cfg(mcp_planner_kind kind, double horizon, double budget, ui
   c.budget = budget;
   c.seed = seed;
   return c;
+}
+
+void toy_walk_noalloc(mcp_planner *p, int kind, int n_actions, int cycles) {
+  toy w;
+  toy_init(&w, kind, n_actions);
+  test_alloc_counts before = test_alloc_get();
+  assert_int_equal(toy_walk(p, &w, cycles), MCP_OK);
+  assert_int_equal(test_alloc_since(before), 0);
+}
+
+mcp_cycle_stats toy_plan_start(mcp_planner *p, int exec, int *a) {
+  toy_state s;
+  toy_start(&s);
+  mcp_cycle_stats cs;
+  assert_int_equal(mcp_planner_plan(p, &s, exec, NULL, a, &cs), MCP_OK);
+  return cs;
 }

@@ -124,6 +124,12 @@ void toy_world_step(toy *w, toy_state *s, int action);
  * first: plan, then step the world `w` under the executing action.
  * Returns MCP_OK or the planner's first error. */
 int toy_walk(mcp_planner *p, toy *w, int cycles);
+/* The same on a fresh toy world of `kind` with `n_actions`, asserting
+ * that the walk allocates nothing. */
+void toy_walk_noalloc(mcp_planner *p, int kind, int n_actions, int cycles);
+/* One cycle planned from the toy's start state with `exec` executing (it
+ * must return MCP_OK): the action in *a, the cycle's stats returned. */
+mcp_cycle_stats toy_plan_start(mcp_planner *p, int exec, int *a);
 
 /* A toy whose worker threads each get their own copy (the toy counts its
  * calls, so it cannot be shared). */
