@@ -77,8 +77,7 @@ static void run_injector(const mlcm_fault_cfg *cfg, int count, sink *out, int *c
 
 static void test_off_passes_everything(void **ctx) {
   (void)ctx;
-  mlcm_fault_cfg cfg = {0};
-  cfg.seed = 1;
+  mlcm_fault_cfg cfg = {.seed = 1};
   assert_false(mlcm_fault_on(&cfg));
   static sink s;
   int c[MLCM_FAULT__COUNT];
@@ -90,9 +89,7 @@ static void test_off_passes_everything(void **ctx) {
 
 static void test_drops_are_seeded_and_counted(void **ctx) {
   (void)ctx;
-  mlcm_fault_cfg cfg = {0};
-  cfg.drop = 0.2;
-  cfg.seed = 5;
+  mlcm_fault_cfg cfg = {.drop = 0.2, .seed = 5};
   static sink a, b, other;
   int c[MLCM_FAULT__COUNT];
   run_injector(&cfg, 2000, &a, c);
@@ -112,9 +109,7 @@ static void test_drops_are_seeded_and_counted(void **ctx) {
 
 static void test_duplicates_follow_their_original(void **ctx) {
   (void)ctx;
-  mlcm_fault_cfg cfg = {0};
-  cfg.dup = 0.3;
-  cfg.seed = 2;
+  mlcm_fault_cfg cfg = {.dup = 0.3, .seed = 2};
   static sink s;
   int c[MLCM_FAULT__COUNT];
   run_injector(&cfg, 1000, &s, c);
@@ -126,9 +121,7 @@ static void test_duplicates_follow_their_original(void **ctx) {
 
 static void test_reorder_swaps_with_the_next(void **ctx) {
   (void)ctx;
-  mlcm_fault_cfg cfg = {0};
-  cfg.reorder = 1.0;
-  cfg.seed = 3;
+  mlcm_fault_cfg cfg = {.reorder = 1.0, .seed = 3};
   static sink s;
   int c[MLCM_FAULT__COUNT];
   run_injector(&cfg, 9, &s, c);
@@ -148,9 +141,7 @@ static void test_reorder_swaps_with_the_next(void **ctx) {
 static void test_delay_holds_messages_back(void **ctx) {
   (void)ctx;
   lcm_t *lcm = lcm_create("memq://");
-  mlcm_fault_cfg cfg = {0};
-  cfg.delay = 0.08;
-  cfg.seed = 1;
+  mlcm_fault_cfg cfg = {.delay = 0.08, .seed = 1};
   char why[128];
   mlcm_fault *f = mlcm_fault_create(&cfg, lcm, 'x', why, sizeof why);
   assert_non_null(f);

@@ -174,16 +174,9 @@ static void test_status_check(void **ctx) {
   const mcp_domain *d = f->dom;
   mcp_planner_cfg pc;
   mcp_planner_cfg_default(&pc, MCP_PLANNER_MCDS);
-  mcp_cycle_stats st;
-  memset(&st, 0, sizeof st);
-  st.sim_seconds = 30;
-  st.rollouts = 12;
-  st.best_len = 3;
-  st.best_plan[0] = 1;
-  st.best_reward = 0.5;
-  mlcm_pcounts c;
-  memset(&c, 0, sizeof c);
-  c.rejected[MLCM_REJ_SLOT(MLCM_REJ_VALUE)] = 4;
+  mcp_cycle_stats st = {
+      .sim_seconds = 30, .rollouts = 12, .best_len = 3, .best_plan = {1}, .best_reward = 0.5};
+  mlcm_pcounts c = {.rejected[MLCM_REJ_SLOT(MLCM_REJ_VALUE)] = 4};
   mcplan_planner_status_t s, t;
   mlcm_status_fill(&s, d, &pc, 9, 77, 3, 3, 2, &st, 0.02, 1, &c);
   int n = mcplan_planner_status_t_encode(f->buf, 0, sizeof f->buf, &s);

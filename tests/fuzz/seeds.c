@@ -61,16 +61,9 @@ int main(int argc, char **argv) {
     }
     mcp_planner_cfg pc;
     mcp_planner_cfg_default(&pc, MCP_PLANNER_MCDS);
-    mcp_cycle_stats cs;
-    memset(&cs, 0, sizeof cs);
-    cs.sim_seconds = 30;
-    cs.rollouts = 40;
-    cs.nodes_used = 100;
-    cs.best_len = 3;
-    cs.best_reward = 1.5;
-    mlcm_pcounts cnt;
-    memset(&cnt, 0, sizeof cnt);
-    cnt.planned = 5;
+    mcp_cycle_stats cs = {
+        .sim_seconds = 30, .rollouts = 40, .nodes_used = 100, .best_len = 3, .best_reward = 1.5};
+    mlcm_pcounts cnt = {.planned = 5};
     mlcm_status_fill(&ps, d, &pc, 1, FUZZ_RUN, FUZZ_PLANNER, FUZZ_CYCLE, d->default_action, &cs, 0.01, 1,
                      &cnt);
     n = mcplan_planner_status_t_encode(buf, 0, sizeof buf, &ps);
