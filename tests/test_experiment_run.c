@@ -80,6 +80,14 @@ static char *deterministic(const char *path) {
   return out;
 }
 
+/* The file at `path` holds `text`, to the byte. */
+static void check_file(const char *path, const char *text) {
+  char *now = tfile_read(path);
+  assert_non_null(now);
+  assert_string_equal(text, now);
+  free(now);
+}
+
 static int setup(void **st) {
   (void)st;
   snprintf(dir, sizeof dir, "/tmp/mcp_test_exprun_%ld", (long)getpid());
@@ -247,14 +255,10 @@ static void test_results_never_overwritten(void **st) {
   char *before = tfile_read(p);
   /* Without --resume, an existing results file is an error. */
   assert_int_equal(run(GRID " --trials 2 --out %s", p), 2);
-  char *after = tfile_read(p);
-  assert_string_equal(before, after);
-  free(after);
+  check_file(p, before);
   /* Another base seed cannot resume this file. */
   assert_int_equal(run(GRID " --trials 2 --resume --seed 6 --out %s", p), 2);
-  after = tfile_read(p);
-  assert_string_equal(before, after);
-  free(after);
+  check_file(p, before);
   /* A file another run is writing (it holds the lock) is refused. */
   int fd = open(p, O_RDWR);
   struct flock fl;
@@ -264,9 +268,7 @@ static void test_results_never_overwritten(void **st) {
   assert_int_equal(fcntl(fd, F_SETLK, &fl), 0);
   assert_int_equal(run(GRID " --trials 2 --resume --out %s", p), 2);
   close(fd);
-  after = tfile_read(p);
-  assert_string_equal(before, after);
-  free(after);
+  check_file(p, before);
   char *log = tfile_read(file("log"));
   assert_non_null(strstr(log, "in use by another run"));
   free(log);
@@ -278,9 +280,7 @@ static void test_results_never_overwritten(void **st) {
   fputs(bad, f);
   fclose(f);
   assert_int_equal(run(GRID " --trials 2 --resume --out %s", p), 2);
-  after = tfile_read(p);
-  assert_string_equal(bad, after);
-  free(after);
+  check_file(p, bad);
   free(bad);
   free(before);
 }
