@@ -16,6 +16,7 @@
 #include "mcplan/opts.h"
 #include "mcplan/planner.h"
 #include "mcplan/runtime.h"
+#include "support/toy.h"
 
 /* One episode as mcplan-run would run it. */
 static mcp_episode_result run(const char *planner, const char *terrain, uint64_t seed,
@@ -34,7 +35,7 @@ static mcp_episode_result run(const char *planner, const char *terrain, uint64_t
   assert_int_equal(mcp_opts_resolve(&o, d, why, sizeof why), 0);
   size_t n = mcp_planner_size(&o.planner, d);
   void *buf = aligned_alloc(64, (n + 63) / 64 * 64);
-  void *state = aligned_alloc(64, (d->state_size + 63) / 64 * 64);
+  void *state = toy_state_alloc(d);
   mcp_planner *p = mcp_planner_init(&o.planner, d, buf, n, NULL);
   assert_non_null(p);
   mcp_episode_result res;

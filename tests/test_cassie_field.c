@@ -127,8 +127,7 @@ static void test_held_turn_is_no_success(void **st) {
   mcp_planner_cfg_default(&cfg, MCP_PLANNER_BLIND);
   cfg.blind_action = CAS_TURN_LEFT;
   mcp_planner *p = toy_planner_make(&cfg, d);
-  void *s = aligned_alloc(64, (d->state_size + 63) / 64 * 64);
-  assert_non_null(s);
+  void *s = toy_state_alloc(d);
   mcp_episode_cfg ec;
   mcp_episode_cfg_default(&ec);
   ec.duration = 30.0;

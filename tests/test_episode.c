@@ -41,7 +41,7 @@ static void rig_make(rig *r, const char *terrain, uint64_t tseed,
   cfg.no_seed = no_seed;
   size_t n = mcp_planner_size(&cfg, d);
   r->buf = aligned_alloc(64, (n + 63) / 64 * 64);
-  r->state = aligned_alloc(64, (d->state_size + 63) / 64 * 64);
+  r->state = toy_state_alloc(d);
   r->p = mcp_planner_init(&cfg, d, r->buf, n, NULL);
   assert_non_null(r->p);
 }

@@ -220,8 +220,7 @@ static void cassie_episode(mcp_planner_kind kind, int threads) {
   cfg.horizon = 1.5;
   cfg.threads = threads;
   mcp_planner *p = toy_planner_make(&cfg, d);
-  void *state = aligned_alloc(64, (d->state_size + 63) / 64 * 64);
-  assert_non_null(state);
+  void *state = toy_state_alloc(d);
   mcp_episode_cfg ec;
   mcp_episode_cfg_default(&ec);
   ec.duration = 3;

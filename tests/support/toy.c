@@ -370,3 +370,9 @@ mcp_cycle_stats toy_plan_start(mcp_planner *p, int exec, int *a) {
   assert_int_equal(mcp_planner_plan(p, &s, exec, NULL, a, &cs), MCP_OK);
   return cs;
 }
+
+void *toy_state_alloc(const mcp_domain *d) {
+  void *s = aligned_alloc(64, (d->state_size + 63) / 64 * 64);
+  assert_non_null(s);
+  return s;
+}

@@ -130,6 +130,8 @@ void toy_walk_noalloc(mcp_planner *p, int kind, int n_actions, int cycles);
 /* One cycle planned from the toy's start state with `exec` executing (it
  * must return MCP_OK): the action in *a, the cycle's stats returned. */
 mcp_cycle_stats toy_plan_start(mcp_planner *p, int exec, int *a);
+/* A state buffer of domain `d` (64-byte aligned; free() it). */
+void *toy_state_alloc(const mcp_domain *d);
 
 /* A toy whose worker threads each get their own copy (the toy counts its
  * calls, so it cannot be shared). */
