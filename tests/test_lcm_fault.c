@@ -444,12 +444,7 @@ typedef struct prig {
 
 static void prig_open(prig *r, const mlcm_fault_cfg *fc, int64_t id) {
   memset(r, 0, sizeof *r);
-  mlcm_pnode_cfg cfg;
-  mlcm_pnode_cfg_default(&cfg);
-  cfg.opts.world.terrain = "flat";
-  cfg.opts.planner.kind = MCP_PLANNER_MCDS;
-  cfg.opts.planner.budget = 1.0;
-  cfg.no_deadline = 1;
+  mlcm_pnode_cfg cfg = tlcm_pnode_cfg(NULL, "flat", MCP_PLANNER_MCDS, 1.0);
   cfg.planner_id = id;
   if (fc) cfg.lcm.fault = *fc;
   tlcm_node_open(&r->n, &cfg);

@@ -37,13 +37,8 @@ typedef struct fixture {
 static int setup(void **ctx) {
   fixture *f = calloc(1, sizeof *f);
   assert_non_null(f);
-  mlcm_pnode_cfg cfg;
-  mlcm_pnode_cfg_default(&cfg);
-  cfg.opts.world.terrain = "steps";
+  mlcm_pnode_cfg cfg = tlcm_pnode_cfg(NULL, "steps", MCP_PLANNER_MCDS, 2.0);
   cfg.opts.world.terrain_seed = 2;
-  cfg.opts.planner.kind = MCP_PLANNER_MCDS;
-  cfg.opts.planner.budget = 2.0;
-  cfg.no_deadline = 1;
   tlcm_node_open(&f->n, &cfg);
   assert_int_equal(tworld_open(&f->tw, "steps", 2), 0);
   f->world = f->tw.world;

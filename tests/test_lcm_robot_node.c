@@ -48,13 +48,8 @@ static fixture *make(const char *domain, const char *file, double budget,
                      uint64_t seed) {
   fixture *f = calloc(1, sizeof *f);
   assert_non_null(f);
-  mlcm_pnode_cfg cfg;
-  mlcm_pnode_cfg_default(&cfg);
-  cfg.opts.world.domain = domain;
-  cfg.opts.planner.kind = MCP_PLANNER_MCDS;
-  cfg.opts.planner.budget = budget;
+  mlcm_pnode_cfg cfg = tlcm_pnode_cfg(domain, NULL, MCP_PLANNER_MCDS, budget);
   cfg.opts.planner.horizon = 1.5;
-  cfg.no_deadline = 1;
   tlcm_node_open(&f->n, &cfg);
   char why[256];
   mcp_world_cfg wc = {0};

@@ -96,16 +96,10 @@ static void daemon_cycles_map(const char *domain, const char *terrain, uint64_t 
                               double horizon, int cycles, double fresh_map) {
   daemon_rig *r = calloc(1, sizeof *r);
   assert_non_null(r);
-  mlcm_pnode_cfg cfg;
-  mlcm_pnode_cfg_default(&cfg);
-  cfg.opts.world.domain = domain;
-  cfg.opts.world.terrain = terrain;
+  mlcm_pnode_cfg cfg = tlcm_pnode_cfg(domain, terrain, kind, budget);
   cfg.opts.world.terrain_seed = tseed;
-  cfg.opts.planner.kind = kind;
-  cfg.opts.planner.budget = budget;
   cfg.opts.planner.horizon = horizon;
   cfg.opts.planner.threads = threads;
-  cfg.no_deadline = 1;
   tlcm_node_open(&r->n, &cfg);
   char why[256];
   mcp_world_cfg wc = {domain, terrain, tseed, NULL};

@@ -24,6 +24,18 @@ static void on_status(const lcm_recv_buf_t *rb, const char *ch, void *user) {
     n->bad++;
 }
 
+mlcm_pnode_cfg tlcm_pnode_cfg(const char *domain, const char *terrain, mcp_planner_kind kind,
+                              double budget) {
+  mlcm_pnode_cfg cfg;
+  mlcm_pnode_cfg_default(&cfg);
+  if (domain) cfg.opts.world.domain = domain;
+  if (terrain) cfg.opts.world.terrain = terrain;
+  cfg.opts.planner.kind = kind;
+  cfg.opts.planner.budget = budget;
+  cfg.no_deadline = 1;
+  return cfg;
+}
+
 void tlcm_node_open(tlcm_node *n, const mlcm_pnode_cfg *cfg) {
   n->lcm = lcm_create("memq://");
   if (!n->lcm) fail_msg("lcm_create(memq://) failed");

@@ -26,6 +26,13 @@ typedef struct tlcm_node {
   mcplan_planner_status_t status;
 } tlcm_node;
 
+/* The planner node's default config planning with `kind` at `budget`
+ * simulated seconds a cycle, on `domain`'s `terrain` (NULL: the default
+ * for either), with no wall-clock deadline (a test's timing is not the
+ * robot's). */
+mlcm_pnode_cfg tlcm_pnode_cfg(const char *domain, const char *terrain, mcp_planner_kind kind,
+                              double budget);
+
 /* A memq:// transport and a node with `cfg` on it, listened to. Fails the
  * test with the reason when either cannot be made. */
 void tlcm_node_open(tlcm_node *n, const mlcm_pnode_cfg *cfg);
