@@ -417,11 +417,8 @@ static void test_memory_report(void **st) {
       /* The planner runs in exactly that many bytes. */
       mcp_planner *p = toy_planner_new(&c, &t.dom, NULL);
       assert_non_null(p);
-      toy_state s;
-      toy_start(&s);
       int a;
-      mcp_cycle_stats cs;
-      assert_int_equal(mcp_planner_plan(p, &s, 0, NULL, &a, &cs), MCP_OK);
+      mcp_cycle_stats cs = toy_plan_start(p, 0, &a);
       assert_int_equal(cs.nodes_used + cs.nodes_free, nodes);
       toy_planner_free(p);
     }

@@ -248,7 +248,7 @@ static void test_sampling_replaces_nominal(void **st) {
 
   t.n_log = 0;
   int b = -1;
-  assert_int_equal(mcp_planner_plan(p, &s, a, NULL, &b, &cs), MCP_OK);
+  cs = toy_plan_start(p, a, &b); /* the same state again */
   for (int k = 1; k <= 4; k++) assert_int_equal(log[k], plan[k]);
   assert_int_equal(log[5], plan[4]);
   assert_true(cs.rollouts > 1);
@@ -276,11 +276,8 @@ static void test_sampling_count(void **st) {
     cfg.sample_n = n;
     cfg.sample_p = 0.3;
     mcp_planner *p = toy_planner_make(&cfg, &t.dom);
-    toy_state s;
-    toy_start(&s);
     int a;
-    mcp_cycle_stats cs;
-    assert_int_equal(mcp_planner_plan(p, &s, 0, NULL, &a, &cs), MCP_OK);
+    mcp_cycle_stats cs = toy_plan_start(p, 0, &a);
     if (n) {
       assert_true(cs.rollouts <= 1 + n);
       assert_int_equal(cs.end, MCP_END_EXHAUSTED);
@@ -305,11 +302,8 @@ static void test_uct_choice_rules(void **st) {
       mcp_planner_cfg cfg = toy_cfg(MCP_PLANNER_UCT, 1.5, 12.0, seed);
       cfg.uct_choice = rule;
       mcp_planner *p = toy_planner_make(&cfg, &t.dom);
-      toy_state s;
-      toy_start(&s);
       int a;
-      mcp_cycle_stats cs;
-      assert_int_equal(mcp_planner_plan(p, &s, 0, NULL, &a, &cs), MCP_OK);
+      mcp_cycle_stats cs = toy_plan_start(p, 0, &a);
       const mcp_node *root = &p->pool.node[0];
       if (root->child < 0) { /* the prediction fell: nothing to choose */
         assert_int_equal(cs.rollouts, 0);
@@ -469,10 +463,8 @@ static void test_uct_seed(void **st) {
     p[t] = toy_planner_make(&cfg, &m[t].main.dom);
   }
   toy w;
-  toy_init(&w, TOY_NOISY, 4);
-  w.salt = 99;
   toy_state s;
-  toy_start(&s);
+  toy_world_start(&w, &s, TOY_NOISY, 4, 99);
   int exec = 0;
   test_alloc_counts before = test_alloc_get();
   for (int cyc = 0; cyc < 40; cyc++) {

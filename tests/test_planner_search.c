@@ -451,11 +451,8 @@ static void test_mcds_keeps_incumbent(void **st) {
     toy t;
     chain(&t);
     mcp_planner *p = make(MCP_PLANNER_MCDS, &t, 1.5, 90.0, 2, NULL, 0);
-    toy_state s;
-    toy_start(&s);
     int a;
-    mcp_cycle_stats cs;
-    assert_int_equal(mcp_planner_plan(p, &s, 0, NULL, &a, &cs), MCP_OK);
+    mcp_cycle_stats cs = toy_plan_start(p, 0, &a);
     assert_int_equal(cs.best_len, 5);
     assert_memory_equal(cs.best_plan, first, sizeof first);
     mcp_features f = {0};

@@ -77,10 +77,8 @@ static void test_random_threads(void **st) {
       p[t] = toy_planner_make(&cfg, &m[t].main.dom);
     }
     toy w;
-    toy_init(&w, TOY_HASH, n);
-    w.salt = salt;
     toy_state s;
-    toy_start(&s);
+    toy_world_start(&w, &s, TOY_HASH, n, salt);
     int exec = 0;
     for (int cyc = 0; cyc < 15; cyc++) {
       int a[MAX_T];
@@ -171,10 +169,8 @@ static void test_every_worker_advances(void **st) {
       cfg.threads = 1;
       mcp_planner *q = toy_planner_make(&cfg, &one.main.dom);
       toy w;
-      toy_init(&w, TOY_HASH, 6);
-      w.salt = 5;
       toy_state s;
-      toy_start(&s);
+      toy_world_start(&w, &s, TOY_HASH, 6, 5);
       int exec = 0;
       for (int cyc = 0; cyc < 10; cyc++) {
         int a, b;

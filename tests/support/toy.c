@@ -322,10 +322,8 @@ int toy_mt_lockstep(const mcp_planner_cfg *cfg, int kind, int n_actions, uint64_
     p[t] = toy_planner_make(&c, &m[t].main.dom);
   }
   toy w;
-  toy_init(&w, kind, n_actions);
-  w.salt = salt;
   toy_state s;
-  toy_start(&s);
+  toy_world_start(&w, &s, kind, n_actions, salt);
   int exec = 0, rc = 0;
   *rollouts = 0;
   for (int cyc = 0; cyc < cycles && rc == 0; cyc++) {
@@ -375,4 +373,10 @@ void *toy_state_alloc(const mcp_domain *d) {
   void *s = aligned_alloc(64, (d->state_size + 63) / 64 * 64);
   assert_non_null(s);
   return s;
+}
+
+void toy_world_start(toy *w, toy_state *s, int kind, int n_actions, uint64_t salt) {
+  toy_init(w, kind, n_actions);
+  w->salt = salt;
+  toy_start(s);
 }

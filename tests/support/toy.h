@@ -119,6 +119,9 @@ int toy_world_threads_alike(const mcp_planner_cfg *cfg, mcp_world *w, int max_th
                             int cycles, int upright);
 /* The world: advance `s` one cycle under `action`; a fall restarts. */
 void toy_world_step(toy *w, toy_state *s, int action);
+/* A world `w` of `kind` with `n_actions` and hash salt `salt`, and its
+ * start state in `s`. */
+void toy_world_start(toy *w, toy_state *s, int kind, int n_actions, uint64_t salt);
 
 /* `cycles` closed-loop cycles from the start state, executing action 0
  * first: plan, then step the world `w` under the executing action.
