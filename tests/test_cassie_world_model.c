@@ -388,7 +388,8 @@ static mcp_world *open_cassie(const char *model, const char *terrain) {
   return w;
 }
 
-static void check_perturb(const char *model) {
+static void test_perturb(void **st) {
+  const char *model = *st; /* OURS or MENAGERIE */
   static params p0, p1, p2, p3;
   const double f = 0.2;
   mcp_world *a = open_cassie(model, "flat"), *b = open_cassie(model, "flat");
@@ -454,19 +455,10 @@ static void check_perturb(const char *model) {
   mcp_world_free(c);
 }
 
-static void test_perturb_ours(void **st) {
-  (void)st;
-  check_perturb(OURS);
-}
-
-static void test_perturb_menagerie(void **st) {
-  (void)st;
-  check_perturb(MENAGERIE);
-}
-
 /* ---- a new map in place ---- */
 
-static void check_set_terrain(const char *model) {
+static void test_set_terrain(void **st) {
+  const char *model = *st; /* OURS or MENAGERIE */
   mcp_world *w = open_cassie(model, "course");
   cas_world *c = cw(w);
   assert_int_equal(c->n_barriers, CAS_COURSE_WALLS);
@@ -535,16 +527,6 @@ static void check_set_terrain(const char *model) {
   mcp_world_free(w);
 }
 
-static void test_set_terrain_ours(void **st) {
-  (void)st;
-  check_set_terrain(OURS);
-}
-
-static void test_set_terrain_menagerie(void **st) {
-  (void)st;
-  check_set_terrain(MENAGERIE);
-}
-
 /* mcplan-sim --world-model: refused where it cannot mean anything (the
  * run itself is tools/cassie-world-model-lcm.sh, over LCM). */
 static void test_sim_flag(void **st) {
@@ -562,10 +544,10 @@ int main(void) {
       cmocka_unit_test(test_copy_loads),
       cmocka_unit_test(test_world_opens),
       cmocka_unit_test(test_portable_both_ways),
-      cmocka_unit_test(test_perturb_ours),
-      cmocka_unit_test(test_perturb_menagerie),
-      cmocka_unit_test(test_set_terrain_ours),
-      cmocka_unit_test(test_set_terrain_menagerie),
+      {"test_perturb_ours", test_perturb, NULL, NULL, (void *)OURS},
+      {"test_perturb_menagerie", test_perturb, NULL, NULL, (void *)MENAGERIE},
+      {"test_set_terrain_ours", test_set_terrain, NULL, NULL, (void *)OURS},
+      {"test_set_terrain_menagerie", test_set_terrain, NULL, NULL, (void *)MENAGERIE},
       cmocka_unit_test(test_walks_60s),
       cmocka_unit_test(test_sim_flag),
   };

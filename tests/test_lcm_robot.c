@@ -34,13 +34,18 @@ static void portable_sample(mcp_portable *p) {
   p->push_left = 0.05;
 }
 
+/* The sample, put into an otherwise empty state message `sm`. */
+static void put_sample(mcp_portable *p) {
+  portable_sample(p);
+  memset(&sm, 0, sizeof sm);
+  sm.t = p->t;
+  mlcm_portable_put(&sm, p);
+}
+
 static void test_portable_round_trip(void **st) {
   (void)st;
   mcp_portable p, back;
-  portable_sample(&p);
-  memset(&sm, 0, sizeof sm);
-  sm.t = p.t;
-  mlcm_portable_put(&sm, &p);
+  put_sample(&p);
   int n = mcplan_robot_state_t_encode(buf, 0, sizeof buf, &sm);
   assert_true(n > 0);
   assert_int_equal(mlcm_state_parse(buf, n, &sm2), MLCM_ACCEPT);
@@ -51,10 +56,7 @@ static void test_portable_round_trip(void **st) {
 static void test_portable_rejects(void **st) {
   (void)st;
   mcp_portable p, out;
-  portable_sample(&p);
-  memset(&sm, 0, sizeof sm);
-  sm.t = p.t;
-  mlcm_portable_put(&sm, &p);
+  put_sample(&p);
   struct {
     const char *what;
     int reason;

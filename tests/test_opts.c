@@ -125,14 +125,8 @@ static int toy_advance(void *ctx, void *state, int action, double seconds,
 /* A configuration the planner refuses is explained in the flags' words. */
 static void test_planner_refusal_names_the_flag(void **st) {
   (void)st;
-  mcp_domain d;
-  memset(&d, 0, sizeof d);
-  d.name = "toy";
-  d.n_actions = 5;
-  d.action_names = names5;
-  d.state_size = 8;
-  d.cycle = 0.3;
-  d.advance = toy_advance;
+  mcp_domain d = {.name = "toy", .n_actions = 5, .action_names = names5, .state_size = 8,
+                  .cycle = 0.3, .advance = toy_advance};
   mcp_opts o;
   mcp_opts_default(&o);
   char err[256];
@@ -184,12 +178,7 @@ static void test_strict_numbers(void **st) {
 
 static void test_resolve_action(void **st) {
   (void)st;
-  mcp_domain d;
-  memset(&d, 0, sizeof d);
-  d.name = "toy";
-  d.n_actions = 2;
-  d.action_names = names;
-  d.default_action = 0;
+  mcp_domain d = {.name = "toy", .n_actions = 2, .action_names = names, .default_action = 0};
   mcp_opts o;
   mcp_opts_default(&o);
   char err[256];
