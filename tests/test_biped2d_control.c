@@ -9,6 +9,7 @@
 #include <cmocka.h>
 
 #include "mcplan/biped2d.h"
+#include "support/world.h"
 
 static b2d_terrain terrain;
 static b2d_ctx ctx;
@@ -22,11 +23,7 @@ static void use_terrain(int kind, uint64_t seed) {
 /* Flat ground up to x = g, then a gap of width w (0: none), then ground
  * at height dh. */
 static void use_edge(double g, double w, double dh) {
-  memset(&terrain, 0, sizeof terrain);
-  terrain.n = 2;
-  terrain.p[0] = (b2d_platform){-2.0, g, 0.0};
-  terrain.p[1] = (b2d_platform){g + w, 30.0, dh};
-  assert_int_equal(b2d_terrain_finish(&terrain), MCP_OK);
+  tworld_ground(&terrain, 2, (b2d_platform[]){{-2.0, g, 0.0}, {g + w, 30.0, dh}});
   assert_int_equal(b2d_domain_init(&dom, &ctx, &terrain, NULL), MCP_OK);
 }
 

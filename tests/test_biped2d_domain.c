@@ -10,6 +10,7 @@
 #include "mcplan/biped2d.h"
 #include "mcplan/domain.h"
 #include "support/alloc.h"
+#include "support/world.h"
 
 static b2d_terrain terrain;
 static b2d_ctx ctx;
@@ -167,11 +168,7 @@ static void test_features(void **st) {
 static void test_terminal_stops(void **st) {
   (void)st;
   static b2d_terrain cliff;
-  memset(&cliff, 0, sizeof cliff);
-  cliff.n = 2;
-  cliff.p[0] = (b2d_platform){-2.0, 1.5, 0.0};
-  cliff.p[1] = (b2d_platform){3.5, 10.0, 0.0};
-  assert_int_equal(b2d_terrain_finish(&cliff), MCP_OK);
+  tworld_ground(&cliff, 2, (b2d_platform[]){{-2.0, 1.5, 0.0}, {3.5, 10.0, 0.0}});
   mcp_domain d;
   b2d_ctx c;
   assert_int_equal(b2d_domain_init(&d, &c, &cliff, NULL), MCP_OK);

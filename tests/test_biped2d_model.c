@@ -10,14 +10,12 @@
 
 #include "biped2d/model.h"
 #include "mcplan/biped2d.h"
+#include "support/world.h"
 
 static b2d_terrain terrain;
 
 static void flat_at(double h) {
-  memset(&terrain, 0, sizeof terrain);
-  terrain.n = 1;
-  terrain.p[0] = (b2d_platform){-50.0, 50.0, h};
-  assert_int_equal(b2d_terrain_finish(&terrain), MCP_OK);
+  tworld_ground(&terrain, 1, (b2d_platform[]){{-50.0, 50.0, h}});
 }
 
 static void ctx_with(b2d_ctx *c, const b2d_params *p) {
@@ -168,11 +166,7 @@ static void test_drop_comes_to_rest(void **st) {
  * through, while the same drop beside the gap stands. */
 static void test_gap_falls_through(void **st) {
   (void)st;
-  memset(&terrain, 0, sizeof terrain);
-  terrain.n = 2;
-  terrain.p[0] = (b2d_platform){-5.0, 1.0, 0.0};
-  terrain.p[1] = (b2d_platform){1.2, 5.0, 0.0};
-  assert_int_equal(b2d_terrain_finish(&terrain), MCP_OK);
+  tworld_ground(&terrain, 2, (b2d_platform[]){{-5.0, 1.0, 0.0}, {1.2, 5.0, 0.0}});
   b2d_ctx c;
   ctx_with(&c, NULL);
   const double xs[2] = {1.1, 0.9};
@@ -205,11 +199,7 @@ static void test_gap_falls_through(void **st) {
  * and it ends outside. */
 static void test_side_face_pushes_out(void **st) {
   (void)st;
-  memset(&terrain, 0, sizeof terrain);
-  terrain.n = 2;
-  terrain.p[0] = (b2d_platform){-5.0, 1.0, 0.0};
-  terrain.p[1] = (b2d_platform){1.0, 5.0, 0.1};
-  assert_int_equal(b2d_terrain_finish(&terrain), MCP_OK);
+  tworld_ground(&terrain, 2, (b2d_platform[]){{-5.0, 1.0, 0.0}, {1.0, 5.0, 0.1}});
   double d, nx, nz;
   assert_int_equal(b2d_terrain_contact(&terrain, 1.003, 0.05, &d, &nx, &nz), 1);
   assert_true(fabs(d - 0.003) < 1e-12 && nx == -1.0 && nz == 0.0);

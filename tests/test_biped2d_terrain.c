@@ -8,6 +8,7 @@
 #include <cmocka.h>
 
 #include "mcplan/biped2d.h"
+#include "support/world.h"
 
 static b2d_terrain a, b;
 
@@ -105,12 +106,7 @@ static void test_height_query(void **st) {
  * walls push sideways; outside the ground, nothing. */
 static void test_contact_geometry(void **st) {
   (void)st;
-  memset(&a, 0, sizeof a);
-  a.n = 3;
-  a.p[0] = (b2d_platform){-2.0, 1.0, 0.0};
-  a.p[1] = (b2d_platform){1.0, 2.0, 0.1};
-  a.p[2] = (b2d_platform){2.15, 3.0, 0.0};
-  assert_int_equal(b2d_terrain_finish(&a), MCP_OK);
+  tworld_ground(&a, 3, (b2d_platform[]){{-2.0, 1.0, 0.0}, {1.0, 2.0, 0.1}, {2.15, 3.0, 0.0}});
   double d, nx, nz;
   assert_int_equal(b2d_terrain_contact(&a, 0.5, 0.01, &d, &nx, &nz), 0);
   assert_int_equal(b2d_terrain_contact(&a, 0.5, -0.002, &d, &nx, &nz), 1);

@@ -2,8 +2,12 @@
  * a world but no list of worlds stay on libmcplan-core. */
 #include "world.h"
 
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
 #include <stdlib.h>
 #include <string.h>
+#include <cmocka.h>
 
 int tworld_open(tworld *t, const char *terrain, uint64_t seed) {
   memset(t, 0, sizeof *t);
@@ -24,4 +28,11 @@ void tworld_free(tworld *t) {
   mcp_world_free(t->world);
   free(t->state);
   memset(t, 0, sizeof *t);
+}
+
+void tworld_ground(b2d_terrain *t, int n, const b2d_platform *p) {
+  memset(t, 0, sizeof *t);
+  t->n = n;
+  for (int k = 0; k < n; k++) t->p[k] = p[k];
+  assert_int_equal(b2d_terrain_finish(t), MCP_OK);
 }

@@ -5,6 +5,7 @@
 
 #include <stdint.h>
 
+#include "mcplan/biped2d.h"
 #include "mcplan/runtime.h"
 
 /* Room for any domain's state in tests (checked at open). */
@@ -20,5 +21,9 @@ typedef struct tworld {
  * to free then). */
 int tworld_open(tworld *t, const char *terrain, uint64_t seed);
 void tworld_free(tworld *t);
+
+/* Ground `t` made of the n platforms `p` (in order), finished (it must
+ * be valid). */
+void tworld_ground(b2d_terrain *t, int n, const b2d_platform *p);
 
 #endif
