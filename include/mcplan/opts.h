@@ -70,6 +70,17 @@ void mcp_opts_default(mcp_opts *o);
 int mcp_opts_parse_one(mcp_opts *o, int argc, char **argv, int *i,
                        char *err, size_t err_len);
 
+/* A program's own flags, tried after the shared ones; as
+ * mcp_opts_parse_one (1 consumed, 0 not one of them, MCP_ERR_ARG bad with
+ * the message in err). */
+typedef int (*mcp_opts_own_fn)(void *user, int argc, char **argv, int *i, char *err,
+                               size_t err_len);
+/* A program's whole flag loop: each argument a shared flag or one of
+ * `own`'s (NULL: none). MCP_OK, or MCP_ERR_ARG with the message in err
+ * (an unknown flag: "unknown flag '--x' (see --help)"). */
+int mcp_opts_parse(mcp_opts *o, mcp_opts_own_fn own, void *user, int argc, char **argv,
+                   char *err, size_t err_len);
+
 /* Strict number parsing for programs' own flags: 0 on success, -1 if `s`
  * is not a finite number within [lo, hi] (or not a whole number). */
 int mcp_opts_double(const char *s, double lo, double hi, double *out);

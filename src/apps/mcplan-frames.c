@@ -38,8 +38,8 @@ static void usage(FILE *f) {
 }
 
 /* This program's own flags; 1 if argv[*i] was one, 0 if not, -1 if bad. */
-static int parse_own(args *a, int argc, char **argv, int *i, char *err,
-                     size_t n) {
+static int parse_own(void *user, int argc, char **argv, int *i, char *err, size_t n) {
+  args *a = user;
   const char *f = argv[*i];
   static const char *const own[] = {"--replay", "--out", "--frames", "--columns",
                                     "--size", "--azimuth", "--elevation",
@@ -83,14 +83,9 @@ int main(int argc, char **argv) {
   args a = {.frames = 6, .columns = 3, .width = 480, .height = 360};
   frm_look_default(&a.look);
   char err[512];
-  for (int i = 1; i < argc; i++) {
-    int rc = parse_own(&a, argc, argv, &i, err, sizeof err);
-    if (rc == 0) rc = mcp_opts_parse_one(&o, argc, argv, &i, err, sizeof err);
-    if (rc <= 0) {
-      if (rc == 0) snprintf(err, sizeof err, "unknown flag '%s' (see --help)", argv[i]);
-      fprintf(stderr, "mcplan-frames: %s\n", err);
-      return 2;
-    }
+  if (mcp_opts_parse(&o, parse_own, &a, argc, argv, err, sizeof err)) {
+    fprintf(stderr, "mcplan-frames: %s\n", err);
+    return 2;
   }
   if (o.help) {
     usage(stdout);

@@ -24,6 +24,17 @@
 
 static void *alloc64(size_t n) { return aligned_alloc(64, (n + 63) / 64 * 64); }
 
+/* --cycles N, its own flag. */
+static int cycles_flag(void *user, int argc, char **argv, int *i, char *err, size_t n) {
+  if (strcmp(argv[*i], "--cycles")) return 0;
+  if (*i + 1 >= argc || mcp_opts_int(argv[*i + 1], 1, 100000, user)) {
+    snprintf(err, n, "bad --cycles '%s'", *i + 1 < argc ? argv[*i + 1] : "");
+    return MCP_ERR_ARG;
+  }
+  ++*i;
+  return 1;
+}
+
 int main(int argc, char **argv) {
   if (mcp_opts_version_asked(argc, argv)) return mcp_opts_print_version(stdout, "mcplan-robot-agree");
   mcp_world_use(mcp_world_kinds_cassie()); /* --domain: every kind linked */
@@ -32,19 +43,9 @@ int main(int argc, char **argv) {
   o.planner.kind = MCP_PLANNER_MCDS;
   long cycles = 100;
   char err[512];
-  for (int i = 1; i < argc; i++) {
-    if (!strcmp(argv[i], "--cycles") && i + 1 < argc) {
-      if (mcp_opts_int(argv[++i], 1, 100000, &cycles)) {
-        fprintf(stderr, "robot-agree: bad --cycles '%s'\n", argv[i]);
-        return 2;
-      }
-      continue;
-    }
-    int rc = mcp_opts_parse_one(&o, argc, argv, &i, err, sizeof err);
-    if (rc <= 0) {
-      fprintf(stderr, "robot-agree: %s\n", rc ? err : "unknown flag");
-      return 2;
-    }
+  if (mcp_opts_parse(&o, cycles_flag, &cycles, argc, argv, err, sizeof err)) {
+    fprintf(stderr, "robot-agree: %s\n", err);
+    return 2;
   }
   mcp_world *w = mcp_opts_world_open(&o, err, sizeof err);
   if (!w) {

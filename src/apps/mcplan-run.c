@@ -60,6 +60,17 @@ static void usage(FILE *f) {
           mcp_opts_usage());
 }
 
+/* --save-terrain FILE, this program's one flag of its own. */
+static int own_flag(void *user, int argc, char **argv, int *i, char *err, size_t n) {
+  if (strcmp(argv[*i], "--save-terrain")) return 0;
+  if (*i + 1 >= argc) {
+    snprintf(err, n, "--save-terrain needs a value");
+    return MCP_ERR_ARG;
+  }
+  *(const char **)user = argv[++*i];
+  return 1;
+}
+
 int main(int argc, char **argv) {
   if (mcp_opts_version_asked(argc, argv)) return mcp_opts_print_version(stdout, "mcplan-run");
   mcp_world_use(mcp_world_kinds_cassie()); /* --domain: every kind linked */
@@ -67,24 +78,9 @@ int main(int argc, char **argv) {
   mcp_opts_default(&o);
   char err[512];
   const char *save_terrain = NULL;
-  for (int i = 1; i < argc; i++) {
-    if (!strcmp(argv[i], "--save-terrain")) {
-      if (i + 1 >= argc) {
-        fprintf(stderr, "mcplan-run: --save-terrain needs a value\n");
-        return 2;
-      }
-      save_terrain = argv[++i];
-      continue;
-    }
-    int rc = mcp_opts_parse_one(&o, argc, argv, &i, err, sizeof err);
-    if (rc == 0) {
-      fprintf(stderr, "mcplan-run: unknown flag '%s' (see --help)\n", argv[i]);
-      return 2;
-    }
-    if (rc < 0) {
-      fprintf(stderr, "mcplan-run: %s\n", err);
-      return 2;
-    }
+  if (mcp_opts_parse(&o, own_flag, &save_terrain, argc, argv, err, sizeof err)) {
+    fprintf(stderr, "mcplan-run: %s\n", err);
+    return 2;
   }
   if (o.help) {
     usage(stdout);

@@ -113,20 +113,24 @@ lcm_t *mlcm_cli_open(const mlcm_cli *c, char *why, size_t n) {
   return lcm;
 }
 
+typedef struct cli_own {
+  mlcm_cli *c;
+  mlcm_cli_flag_fn own;
+  void *user;
+} cli_own;
+
+/* After the shared flags: the LCM ones, then the program's own. */
+static int cli_flag(void *user, int argc, char **argv, int *i, char *err, size_t n) {
+  cli_own *x = user;
+  int rc = mlcm_cli_parse_one(x->c, argc, argv, i, err, n);
+  if (rc == 0 && x->own) rc = x->own(x->user, argc, argv, i, err, n);
+  return rc;
+}
+
 int mlcm_cli_parse(mcp_opts *opts, mlcm_cli *c, mlcm_cli_flag_fn own,
                    void *user, int argc, char **argv, char *err, size_t n) {
-  for (int i = 1; i < argc; i++) {
-    const char *f = argv[i];
-    int rc = mcp_opts_parse_one(opts, argc, argv, &i, err, n);
-    if (rc == 0) rc = mlcm_cli_parse_one(c, argc, argv, &i, err, n);
-    if (rc == 0 && own) rc = own(user, argc, argv, &i, err, n);
-    if (rc == 0) {
-      snprintf(err, n, "unknown flag '%s' (see --help)", f);
-      return MCP_ERR_ARG;
-    }
-    if (rc < 0) return MCP_ERR_ARG;
-  }
-  return 0;
+  cli_own x = {c, own, user};
+  return mcp_opts_parse(opts, cli_flag, &x, argc, argv, err, n);
 }
 
 static volatile sig_atomic_t stop_flag;

@@ -552,6 +552,21 @@ int mcp_opts_resolve(mcp_opts *o, const mcp_domain *dom, char *err,
   return 0;
 }
 
+int mcp_opts_parse(mcp_opts *o, mcp_opts_own_fn own, void *user, int argc, char **argv,
+                   char *err, size_t n) {
+  for (int i = 1; i < argc; i++) {
+    const char *f = argv[i];
+    int rc = mcp_opts_parse_one(o, argc, argv, &i, err, n);
+    if (rc == 0 && own) rc = own(user, argc, argv, &i, err, n);
+    if (rc == 0) {
+      snprintf(err, n, "unknown flag '%s' (see --help)", f);
+      return MCP_ERR_ARG;
+    }
+    if (rc < 0) return MCP_ERR_ARG;
+  }
+  return MCP_OK;
+}
+
 mcp_world *mcp_opts_world_open(mcp_opts *o, char *err, size_t n) {
   mcp_world *w = mcp_world_create_on(&o->world, o->terrain_data, err, n);
   if (w && mcp_opts_resolve(o, mcp_world_domain(w), err, n)) {

@@ -35,12 +35,9 @@ int main(int argc, char **argv) {
   mcp_opts o;
   mcp_opts_default(&o);
   char err[512];
-  for (int i = 1; i < argc; i++) {
-    int rc = mcp_opts_parse_one(&o, argc, argv, &i, err, sizeof err);
-    if (rc <= 0) {
-      fprintf(stderr, "episode: %s\n", rc ? err : "unknown flag");
-      return 2;
-    }
+  if (mcp_opts_parse(&o, NULL, NULL, argc, argv, err, sizeof err)) {
+    fprintf(stderr, "episode: %s\n", err);
+    return 2;
   }
   mcp_world *w = mcp_opts_world_open(&o, err, sizeof err);
   if (!w) {
