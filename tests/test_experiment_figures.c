@@ -24,26 +24,43 @@ static char *slurp(const char *name) {
   return tfile_read(path);
 }
 
-static int figures(void) {
+/* tools/<script> with the figures' settings `env`, logged into the
+ * directory: its exit status. */
+static int run_script(const char *env, const char *script) {
   const char *b = getenv("BUILD");
   char cmd[1024];
-  snprintf(cmd, sizeof cmd,
-           "FIG_OUT=%s FIG_TRIALS=2 FIG_DURATION=1.5 FIG_HORIZONS=0.6,1.2 "
-           "FIG_BUDGET=6 FIG_BUDGETS=3,6 FIG_HORIZON=0.6 FIG_NOISE=0.05 "
-           "FIG_JOBS=2 BUILD=%s bash tools/figures.sh >>%s/log 2>&1",
-           dir, b && *b ? b : "build", dir);
+  snprintf(cmd, sizeof cmd, "FIG_OUT=%s %s FIG_JOBS=2 BUILD=%s bash tools/%s >>%s/log 2>&1", dir,
+           env, b && *b ? b : "build", script, dir);
   int st = system(cmd);
   return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
 }
 
-static void test_pipeline(void **st) {
-  (void)st;
+static int figures(void) {
+  return run_script("FIG_TRIALS=2 FIG_DURATION=1.5 FIG_HORIZONS=0.6,1.2 FIG_BUDGET=6 "
+                    "FIG_BUDGETS=3,6 FIG_HORIZON=0.6 FIG_NOISE=0.05",
+                    "figures.sh");
+}
+
+static int figure5(void) {
+  return run_script("FIG5_TRIALS=2 FIG5_DURATION=0.9 FIG5_HORIZONS=0.6,1.2 FIG5_BUDGET=3",
+                    "figure5.sh");
+}
+
+/* A fresh directory /tmp/mcp_test_<name>_<pid> for a pipeline (gnuplot
+ * needed: the test is skipped, saying why, without it). */
+static void fresh_dir(const char *name) {
   if (system("command -v gnuplot >/dev/null 2>&1") != 0)
     TEST_SKIP("gnuplot not found (apt-get install gnuplot-nox)");
-  snprintf(dir, sizeof dir, "/tmp/mcp_test_figures_%ld", (long)getpid());
+  snprintf(dir, sizeof dir, "/tmp/mcp_test_%s_%ld", name, (long)getpid());
   char cmd[512];
   snprintf(cmd, sizeof cmd, "rm -rf %s && mkdir -p %s", dir, dir);
   assert_int_equal(system(cmd), 0);
+}
+
+static void test_pipeline(void **st) {
+  (void)st;
+  fresh_dir("figures");
+  char cmd[512];
 
   assert_int_equal(figures(), 0);
   const char *png[2] = {"fig3.png", "fig4.png"};
@@ -89,27 +106,12 @@ static void test_pipeline(void **st) {
   assert_int_equal(system(cmd), 0);
 }
 
-static int figure5(void) {
-  const char *b = getenv("BUILD");
-  char cmd[1024];
-  snprintf(cmd, sizeof cmd,
-           "FIG_OUT=%s FIG5_TRIALS=2 FIG5_DURATION=0.9 FIG5_HORIZONS=0.6,1.2 "
-           "FIG5_BUDGET=3 FIG_JOBS=2 BUILD=%s bash tools/figure5.sh >>%s/log 2>&1",
-           dir, b && *b ? b : "build", dir);
-  int st = system(cmd);
-  return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-}
-
 /* Figure 5 (Cassie) the same way: its own results file, the pictures and
  * the Markdown; a rerun runs nothing again. */
 static void test_pipeline_cassie(void **st) {
   (void)st;
-  if (system("command -v gnuplot >/dev/null 2>&1") != 0)
-    TEST_SKIP("gnuplot not found (apt-get install gnuplot-nox)");
-  snprintf(dir, sizeof dir, "/tmp/mcp_test_figure5_%ld", (long)getpid());
+  fresh_dir("figure5");
   char cmd[512];
-  snprintf(cmd, sizeof cmd, "rm -rf %s && mkdir -p %s", dir, dir);
-  assert_int_equal(system(cmd), 0);
 
   assert_int_equal(figure5(), 0);
   char *p = slurp("fig5.png");

@@ -143,6 +143,21 @@ static int num_list(const char *s, const char *flag, double lo, double hi,
   return 0;
 }
 
+/* A list of sample counts: whole numbers in [0, MCP_MAX_SAMPLES]. 0, or
+ * -1 after saying why. */
+static int count_list(const char *s, const char *flag, int *out, int *n_out) {
+  double ks[MCP_EXP_MAX_LIST];
+  if (num_list(s, flag, 0, MCP_MAX_SAMPLES, "sample counts in [0, 32]", ks, n_out)) return -1;
+  for (int k = 0; k < *n_out; k++) {
+    if (ks[k] != (double)(int)ks[k]) {
+      fprintf(stderr, "mcplan-experiment: %s: not a whole number: %s\n", flag, s);
+      return -1;
+    }
+    out[k] = (int)ks[k];
+  }
+  return 0;
+}
+
 /* The progress line: a live line on a terminal, a line every 30 s in a
  * log. */
 typedef struct progress {
@@ -385,15 +400,7 @@ int main(int argc, char **argv) {
       else if (fusion) s.n_map_fusions = n, s.given |= 1u << MCP_EXP_GIVEN_MAP_FUSION;
       else s.n_ground_fixes = n, s.given |= 1u << MCP_EXP_GIVEN_GROUND_FIX;
     } else if (!strcmp(f, "--world-samples")) {
-      double ks[MCP_EXP_MAX_LIST];
-      if (num_list(v, f, 0, MCP_MAX_SAMPLES, "sample counts in [0, 32]", ks,
-                   &s.n_world_samples))
-        return 2;
-      for (int k = 0; k < s.n_world_samples; k++) {
-        if (ks[k] != (double)(int)ks[k])
-          return fail("--world-samples: not a whole number:", v);
-        s.world_samples[k] = (int)ks[k];
-      }
+      if (count_list(v, f, s.world_samples, &s.n_world_samples)) return 2;
       s.given |= 1u << MCP_EXP_GIVEN_WORLD_SAMPLES;
     } else if (!strcmp(f, "--edge-margin")) {
       if (num_list(v, f, 0, 0.2, "metres", s.edge_margins, &s.n_edge_margins)) return 2;
@@ -441,15 +448,7 @@ int main(int argc, char **argv) {
                    &s.n_noises))
         return 2;
     } else if (!strcmp(f, "--noise-samples")) {
-      double ks[MCP_EXP_MAX_LIST];
-      if (num_list(v, f, 0, MCP_MAX_SAMPLES, "sample counts in [0, 32]", ks,
-                   &s.n_ksamples))
-        return 2;
-      for (int k = 0; k < s.n_ksamples; k++) {
-        if (ks[k] != (double)(int)ks[k])
-          return fail("--noise-samples: not a whole number:", v);
-        s.ksamples[k] = (int)ks[k];
-      }
+      if (count_list(v, f, s.ksamples, &s.n_ksamples)) return 2;
     } else if (!strcmp(f, "--fall-tau")) {
       if (num_list(v, f, 0, 1e6, "seconds >= 0 (0 = the paper's fall penalty)",
                    s.fall_taus, &s.n_fall_taus))

@@ -43,12 +43,10 @@ int main(int argc, char **argv) {
   o.planner.kind = MCP_PLANNER_MCDS;
   long cycles = 100;
   char err[512];
-  if (mcp_opts_parse(&o, cycles_flag, &cycles, argc, argv, err, sizeof err)) {
-    fprintf(stderr, "robot-agree: %s\n", err);
-    return 2;
-  }
-  mcp_world *w = mcp_opts_world_open(&o, err, sizeof err);
-  if (!w) {
+  /* The flags, then the world they name. */
+  mcp_world *w = NULL;
+  if (mcp_opts_parse(&o, cycles_flag, &cycles, argc, argv, err, sizeof err) ||
+      !(w = mcp_opts_world_open(&o, err, sizeof err))) {
     fprintf(stderr, "robot-agree: %s\n", err);
     return 2;
   }

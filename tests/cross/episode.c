@@ -35,12 +35,10 @@ int main(int argc, char **argv) {
   mcp_opts o;
   mcp_opts_default(&o);
   char err[512];
-  if (mcp_opts_parse(&o, NULL, NULL, argc, argv, err, sizeof err)) {
-    fprintf(stderr, "episode: %s\n", err);
-    return 2;
-  }
-  mcp_world *w = mcp_opts_world_open(&o, err, sizeof err);
-  if (!w) {
+  /* The flags, then the world they name. */
+  mcp_world *w = NULL;
+  if (mcp_opts_parse(&o, NULL, NULL, argc, argv, err, sizeof err) ||
+      !(w = mcp_opts_world_open(&o, err, sizeof err))) {
     fprintf(stderr, "episode: %s\n", err);
     return 2;
   }
