@@ -62,12 +62,16 @@ static void wilson(int k, int n, double *lo, double *hi) {
 }
 
 /* Each action held from the start for `secs` (or until a terminal state)
- * on terrain seeds 1..seeds of `terrain`: `row` sees each trial's end
- * state and features. 0, or 1 when a world cannot be made. */
+ * on terrain seeds 1..CAS_SEEDS (100) of `terrain`, after the CSV
+ * `header`: `row` sees each trial's end state and features. The number
+ * of seeds, or -1 (a world could not be made, or no seeds). */
 typedef void held_row(void *acc, const cas_world *fw, const mcp_domain *dm, int sd, int a,
                       const void *st, const mcp_features *f);
-static int held_trials(const char *model, int terrain, int seeds, double secs, held_row *row,
-                       void *acc) {
+static int held_trials(const char *model, int terrain, double secs, const char *header,
+                       held_row *row, void *acc) {
+  int seeds = getenv("CAS_SEEDS") ? atoi(getenv("CAS_SEEDS")) : 100;
+  if (seeds < 1) return -1;
+  printf("csv:%s\n", header);
   void *st = malloc(cas_state_size());
   for (int sd = 1; sd <= seeds; sd++) {
     static cas_world fw;
@@ -75,7 +79,7 @@ static int held_trials(const char *model, int terrain, int seeds, double secs, h
     if (cas_world_init(&fw, model, terrain, (uint64_t)sd, why, sizeof why)) {
       fprintf(stderr, "seed %d: %s\n", sd, why);
       free(st);
-      return 1;
+      return -1;
     }
     mcp_domain dm;
     cas_domain(&fw, &dm);
@@ -89,7 +93,7 @@ static int held_trials(const char *model, int terrain, int seeds, double secs, h
     cas_world_free(&fw);
   }
   free(st);
-  return 0;
+  return seeds;
 }
 
 typedef struct field_acc {
@@ -111,12 +115,11 @@ static void field_row(void *acc, const cas_world *fw, const mcp_domain *dm, int 
 }
 
 static int field_held(const char *model, double secs) {
-  int seeds = getenv("CAS_SEEDS") ? atoi(getenv("CAS_SEEDS")) : 100;
-  if (seeds < 1) return 1;
   field_acc c;
   memset(&c, 0, sizeof c);
-  printf("csv:terrain_seed,action,failed,fell,time,x\n");
-  if (held_trials(model, CAS_TERRAIN_FIELD, seeds, secs, field_row, &c)) return 1;
+  int seeds = held_trials(model, CAS_TERRAIN_FIELD, secs, "terrain_seed,action,failed,fell,time,x",
+                          field_row, &c);
+  if (seeds < 0) return 1;
   const char *const *names = cas_action_names;
   for (int a = 0; a < CAS_N_ACTIONS; a++) {
     double lo, hi;
@@ -415,12 +418,11 @@ static void weave_row(void *acc, const cas_world *fw, const mcp_domain *dm, int 
 }
 
 static int weave_held(const char *model, double secs) {
-  int seeds = getenv("CAS_SEEDS") ? atoi(getenv("CAS_SEEDS")) : 100;
-  if (seeds < 1) return 1;
   weave_acc c;
   memset(&c, 0, sizeof c);
-  printf("csv:terrain_seed,action,touched,fell,success,time,x,y\n");
-  if (held_trials(model, CAS_TERRAIN_WEAVE, seeds, secs, weave_row, &c)) return 1;
+  int seeds = held_trials(model, CAS_TERRAIN_WEAVE, secs,
+                          "terrain_seed,action,touched,fell,success,time,x,y", weave_row, &c);
+  if (seeds < 0) return 1;
   for (int a = 0; a < CAS_N_ACTIONS; a++) {
     double lo, hi;
     wilson(c.hit[a], seeds, &lo, &hi);

@@ -60,6 +60,13 @@ static void usage(FILE *f) {
           mcp_opts_usage());
 }
 
+/* `path` opened for writing, or NULL after saying so. */
+static FILE *open_out(const char *path) {
+  FILE *f = fopen(path, "w");
+  if (!f) fprintf(stderr, "mcplan-run: cannot write %s\n", path);
+  return f;
+}
+
 /* --save-terrain FILE, this program's one flag of its own. */
 static int own_flag(void *user, int argc, char **argv, int *i, char *err, size_t n) {
   if (strcmp(argv[*i], "--save-terrain")) return 0;
@@ -174,22 +181,11 @@ int main(int argc, char **argv) {
   mcp_obs *samples = NULL;
   double(*plan_pts)[3] = NULL;
   int *plan_start = NULL;
-  if (o.trace) {
-    io.trace = fopen(o.trace, "w");
-    if (!io.trace) {
-      fprintf(stderr, "mcplan-run: cannot write %s\n", o.trace);
-      return 2;
-    }
-    mcp_report_trace_header(io.trace);
-  }
-  if (o.trace_plan) {
-    io.trace_plan = fopen(o.trace_plan, "w");
-    if (!io.trace_plan) {
-      fprintf(stderr, "mcplan-run: cannot write %s\n", o.trace_plan);
-      return 2;
-    }
-    mcp_report_plan_header(io.trace_plan);
-  }
+  if ((o.trace && !(io.trace = open_out(o.trace))) ||
+      (o.trace_plan && !(io.trace_plan = open_out(o.trace_plan))))
+    return 2;
+  if (io.trace) mcp_report_trace_header(io.trace);
+  if (io.trace_plan) mcp_report_plan_header(io.trace_plan);
   mcp_episode_cfg ecfg = o.episode;
   if (o.svg) {
     ecfg.sample_dt = 0.02;

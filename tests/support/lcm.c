@@ -6,22 +6,14 @@
 #include <stdarg.h>
 #include <cmocka.h>
 
-static void on_action(const lcm_recv_buf_t *rb, const char *ch, void *user) {
-  (void)ch;
+/* What the node published: its actions and statuses, parsed. */
+static void on_message(const lcm_recv_buf_t *rb, const char *ch, void *user) {
   tlcm_node *n = user;
-  if (mlcm_action_parse(rb->data, (int)rb->data_size, &n->action) == MLCM_ACCEPT)
-    n->actions++;
-  else
-    n->bad++;
-}
-
-static void on_status(const lcm_recv_buf_t *rb, const char *ch, void *user) {
-  (void)ch;
-  tlcm_node *n = user;
-  if (mlcm_status_parse(rb->data, (int)rb->data_size, &n->status) == MLCM_ACCEPT)
-    n->statuses++;
-  else
-    n->bad++;
+  int action = !strcmp(ch, MLCM_CH_ACTION);
+  int r = action ? mlcm_action_parse(rb->data, (int)rb->data_size, &n->action)
+                 : mlcm_status_parse(rb->data, (int)rb->data_size, &n->status);
+  int *count = r != MLCM_ACCEPT ? &n->bad : action ? &n->actions : &n->statuses;
+  (*count)++;
 }
 
 mlcm_pnode_cfg tlcm_pnode_cfg(const char *domain, const char *terrain, mcp_planner_kind kind,
@@ -42,8 +34,8 @@ void tlcm_node_open(tlcm_node *n, const mlcm_pnode_cfg *cfg) {
   char why[256] = "";
   n->node = mlcm_pnode_create(cfg, n->lcm, why, sizeof why);
   if (!n->node) fail_msg("planner node: %s", why);
-  lcm_subscribe(n->lcm, MLCM_CH_ACTION, on_action, n);
-  lcm_subscribe(n->lcm, MLCM_CH_STATUS, on_status, n);
+  lcm_subscribe(n->lcm, MLCM_CH_ACTION, on_message, n);
+  lcm_subscribe(n->lcm, MLCM_CH_STATUS, on_message, n);
 }
 
 void tlcm_node_close(tlcm_node *n) {
