@@ -158,7 +158,7 @@ static void test_row_round_trip(void **st) {
   assert_true(k == MCP_PLANNER_MCDS && ns == 1);
   assert_int_equal(mcp_exp_planner_parse("uct", &k, &ns), 0);
   assert_true(k == MCP_PLANNER_UCT && ns == 0);
-  assert_int_equal(mcp_exp_planner_parse("uct-noseed", &k, &ns), -1);
+  assert_int_equal(mcp_exp_planner_parse("uct-noseed", &k, &ns), MCP_ERR_ARG);
   /* The header names as many columns as a row has. */
   int commas = 0;
   for (const char *p = mcp_exp_header(); *p; p++) commas += *p == ',';
@@ -178,11 +178,11 @@ static void test_row_parse_rejects(void **st) {
     for (int c = 0; c < 22; c++) cut = strchr(cut, ',') + 1;
     snprintf(bad, sizeof bad, "%.*s", (int)(cut - 1 - line), line);
   }
-  assert_int_equal(mcp_exp_row_parse(bad, &b, why, sizeof why), -1);
+  assert_int_equal(mcp_exp_row_parse(bad, &b, why, sizeof why), MCP_ERR_ARG);
   assert_non_null(strstr(why, "fields"));
   /* One field too many. */
   snprintf(bad, sizeof bad, "%.*s,1\n", (int)strcspn(line, "\n"), line);
-  assert_int_equal(mcp_exp_row_parse(bad, &b, why, sizeof why), -1);
+  assert_int_equal(mcp_exp_row_parse(bad, &b, why, sizeof why), MCP_ERR_ARG);
   /* An unknown planner, a bad number, a success with a fall time. */
   const char *edits[][2] = {{",uct,", ",greedy,"}, {",1.2,", ",1.2x,"},
                             {",1,,", ",1,3.5,"}};
@@ -191,7 +191,7 @@ static void test_row_parse_rejects(void **st) {
     assert_non_null(at);
     snprintf(bad, sizeof bad, "%.*s%s%s", (int)(at - line), line, edits[k][1],
              at + strlen(edits[k][0]));
-    assert_int_equal(mcp_exp_row_parse(bad, &b, why, sizeof why), -1);
+    assert_int_equal(mcp_exp_row_parse(bad, &b, why, sizeof why), MCP_ERR_ARG);
   }
 }
 
@@ -252,17 +252,19 @@ static void test_load_partial_and_corrupt(void **st) {
   char *third = strchr(strchr(strchr(bad, '\n') + 1, '\n') + 1, '\n') + 1;
   third[3] = '#';
   assert_int_equal(tfile_write(p, bad), 0);
-  assert_int_equal(mcp_exp_load(p, &rows, &partial, why, sizeof why), -1);
+  assert_int_equal(mcp_exp_load(p, &rows, &partial, why, sizeof why), MCP_ERR_ARG);
   assert_non_null(strstr(why, ":4:"));
   mcp_exp_rows_free(&rows);
   assert_int_equal(tfile_write(p, "a,b,c\n"), 0);
-  assert_int_equal(mcp_exp_load(p, &rows, &partial, why, sizeof why), -1);
+  assert_int_equal(mcp_exp_load(p, &rows, &partial, why, sizeof why), MCP_ERR_ARG);
+  /* What cannot be read is another error than what is not a results file. */
+  assert_int_equal(mcp_exp_load("/", &rows, &partial, why, sizeof why), MCP_ERR_IO);
   size_t len = strlen(text);
   assert_true(len + 5 <= sizeof bad);
   memcpy(bad, text, len);
   memcpy(bad + len, "\x7f\x01zz", 5);
   assert_int_equal(tfile_write(p, bad), 0);
-  assert_int_equal(mcp_exp_load(p, &rows, &partial, why, sizeof why), -1);
+  assert_int_equal(mcp_exp_load(p, &rows, &partial, why, sizeof why), MCP_ERR_ARG);
   mcp_exp_rows_free(&rows);
 
   /* Absent: no rows, no error. */
@@ -407,7 +409,7 @@ static void test_merge(void **st) {
   free(b);
 
   /* Never over existing results; the file stays as it was. */
-  assert_int_equal(mcp_exp_merge(merged, shard, 3, why, sizeof why), -1);
+  assert_int_equal(mcp_exp_merge(merged, shard, 3, why, sizeof why), MCP_ERR_ARG);
   assert_non_null(strstr(why, "not overwriting"));
   b = tfile_read(merged);
   assert_string_equal(a, b);
@@ -415,7 +417,7 @@ static void test_merge(void **st) {
   /* The same shard twice: duplicate trials. */
   unlink(merged);
   const char *twice[2] = {shard[0], shard[0]};
-  assert_int_equal(mcp_exp_merge(merged, twice, 2, why, sizeof why), -1);
+  assert_int_equal(mcp_exp_merge(merged, twice, 2, why, sizeof why), MCP_ERR_ARG);
   assert_non_null(strstr(why, "twice"));
   assert_null(tfile_read(merged));
   /* A shard made with another base seed. */
@@ -427,7 +429,7 @@ static void test_merge(void **st) {
   const char *foreign = tmp_path("foreign.csv");
   mcp_exp_write_atomic(foreign, &other, why, sizeof why);
   const char *mixed[2] = {shard[1], foreign};
-  assert_int_equal(mcp_exp_merge(merged, mixed, 2, why, sizeof why), -1);
+  assert_int_equal(mcp_exp_merge(merged, mixed, 2, why, sizeof why), MCP_ERR_ARG);
   assert_non_null(strstr(why, "seed"));
   free(a);
   for (int k = 0; k < 3; k++) unlink(shard[k]);
@@ -531,7 +533,7 @@ static void test_variants_and_old_files(void **st) {
     assert_int_not_equal(mcp_exp_row_cmp(&a, &c), 0);
   }
   mcp_exp_config x;
-  assert_int_equal(mcp_exp_planner_parse_cfg("uct-median", &x), -1);
+  assert_int_equal(mcp_exp_planner_parse_cfg("uct-median", &x), MCP_ERR_ARG);
   /* A row of this version has 22 fields: 21 is refused. */
   mcp_exp_row a = sample_row(2, MCP_PLANNER_MCDS, 3, 0), b;
   mcp_exp_row_format(&a, line, sizeof line);
@@ -563,13 +565,13 @@ static void test_variants_and_old_files(void **st) {
     for (int k = 0; k < 3; k++) {
       char badl[MCP_EXP_LINE];
       snprintf(badl, sizeof badl, "%.*s%s%s", (int)(at - tl), tl, repl[k], at + 5);
-      assert_int_equal(mcp_exp_row_parse(badl, &b, why, sizeof why), -1);
+      assert_int_equal(mcp_exp_row_parse(badl, &b, why, sizeof why), MCP_ERR_ARG);
       assert_non_null(strstr(why, "fall_tau"));
     }
     mcp_exp_row bl = sample_row(2, MCP_PLANNER_BLIND, 0, 0);
     bl.cfg.fall_tau = 0.5;
     mcp_exp_row_format(&bl, tl, sizeof tl);
-    assert_int_equal(mcp_exp_row_parse(tl, &b, why, sizeof why), -1);
+    assert_int_equal(mcp_exp_row_parse(tl, &b, why, sizeof why), MCP_ERR_ARG);
     assert_non_null(strstr(why, "fall_tau"));
   }
 
@@ -604,7 +606,7 @@ static void test_variants_and_old_files(void **st) {
   /* A new row in an old file is damage. */
   snprintf(text, sizeof text, "%s\n%s", mcp_exp_header_v1(), line);
   assert_int_equal(tfile_write(path, text), 0);
-  assert_int_equal(mcp_exp_load(path, &rows, &partial, why, sizeof why), -1);
+  assert_int_equal(mcp_exp_load(path, &rows, &partial, why, sizeof why), MCP_ERR_ARG);
   mcp_exp_rows_free(&rows);
 
   snprintf(text, sizeof text, "%s\n%s", mcp_exp_header_v1(), old);

@@ -55,7 +55,7 @@ static void expect_bad(const char *flag, const char *value, const char *in_msg) 
   char *argv[] = {"x", (char *)flag, (char *)value};
   char err[256] = "";
   int i = 1;
-  assert_int_equal(mcp_opts_parse_one(&o, value ? 3 : 2, argv, &i, err, sizeof err), -1);
+  assert_int_equal(mcp_opts_parse_one(&o, value ? 3 : 2, argv, &i, err, sizeof err), MCP_ERR_ARG);
   assert_non_null(strstr(err, in_msg));
 }
 
@@ -111,7 +111,7 @@ static void test_messages_give_the_range(void **st) {
     char *argv[] = {"x", (char *)cases[k][0], (char *)cases[k][1]};
     char err[256] = "";
     int i = 1;
-    assert_int_equal(mcp_opts_parse_one(&o, 3, argv, &i, err, sizeof err), -1);
+    assert_int_equal(mcp_opts_parse_one(&o, 3, argv, &i, err, sizeof err), MCP_ERR_ARG);
     if (strcmp(err, want)) fail_msg("got \"%s\", want \"%s\"", err, want);
   }
 }
@@ -165,11 +165,11 @@ static void test_strict_numbers(void **st) {
   long l;
   assert_int_equal(mcp_opts_double("1e3", 0, 1e4, &d), 0);
   assert_true(d == 1000);
-  assert_int_equal(mcp_opts_double("1e5", 0, 1e4, &d), -1);
-  assert_int_equal(mcp_opts_double(" ", 0, 1, &d), -1);
+  assert_int_equal(mcp_opts_double("1e5", 0, 1e4, &d), MCP_ERR_ARG);
+  assert_int_equal(mcp_opts_double(" ", 0, 1, &d), MCP_ERR_ARG);
   assert_int_equal(mcp_opts_u64("18446744073709551615", &u), 0);
-  assert_int_equal(mcp_opts_u64("18446744073709551616", &u), -1);
-  assert_int_equal(mcp_opts_int("12", 0, 10, &l), -1);
+  assert_int_equal(mcp_opts_u64("18446744073709551616", &u), MCP_ERR_ARG);
+  assert_int_equal(mcp_opts_int("12", 0, 10, &l), MCP_ERR_ARG);
   assert_int_equal(mcp_opts_int("7", 0, 10, &l), 0);
   assert_int_equal(l, 7);
 }
@@ -188,7 +188,7 @@ static void test_resolve_action(void **st) {
   assert_int_equal(o.episode.first_action, 1);
   assert_true(o.planner.seed != o.episode.noise_seed);
   o.action = "fly";
-  assert_int_equal(mcp_opts_resolve(&o, &d, err, sizeof err), -1);
+  assert_int_equal(mcp_opts_resolve(&o, &d, err, sizeof err), MCP_ERR_ARG);
   assert_non_null(strstr(err, "unknown action 'fly'"));
   assert_non_null(strstr(err, "walk jump"));
 }

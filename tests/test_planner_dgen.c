@@ -359,7 +359,8 @@ static void test_trained_model_file(void **st) {
   char why[512];
   assert_int_equal(mcp_opts_load_dgen_model("models/dgen-learned.txt", &m, why, sizeof why), 0);
   assert_int_equal(m.n_actions, 6);
-  assert_int_equal(mcp_opts_load_dgen_model("models/no-such-model.txt", &m, why, sizeof why), -1);
+  assert_int_equal(mcp_opts_load_dgen_model("models/no-such-model.txt", &m, why, sizeof why),
+                   MCP_ERR_IO);
   assert_non_null(strstr(why, "--dgen-model models/no-such-model.txt: cannot read"));
 }
 
@@ -410,7 +411,7 @@ static void test_flags(void **st) {
   assert_int_equal(mcp_opts_parse_one(&o, 8, argv, &i, err, sizeof err), 1);
   assert_int_equal(o.planner.reuse, 1);
   i = 4;
-  assert_int_equal(mcp_opts_parse_one(&o, 8, argv, &i, err, sizeof err), -1);
+  assert_int_equal(mcp_opts_parse_one(&o, 8, argv, &i, err, sizeof err), MCP_ERR_ARG);
   assert_string_equal(err, "bad value 'bogus' for --dgen: expected uniform, hazard or learned");
   i = 6;
   assert_int_equal(mcp_opts_parse_one(&o, 8, argv, &i, err, sizeof err), 1);
@@ -419,7 +420,7 @@ static void test_flags(void **st) {
   mcp_world *w = gaps(1, 1);
   o.planner.dgen_kind = MCP_DGEN_LEARNED;
   o.dgen_model = "tests/no-such-model.txt";
-  assert_int_equal(mcp_opts_resolve(&o, mcp_world_domain(w), err, sizeof err), -1);
+  assert_int_equal(mcp_opts_resolve(&o, mcp_world_domain(w), err, sizeof err), MCP_ERR_IO);
   assert_non_null(strstr(err, "--dgen-model tests/no-such-model.txt: cannot read"));
   o.dgen_model = NULL; /* models/dgen-learned.txt */
   assert_int_equal(mcp_opts_resolve(&o, mcp_world_domain(w), err, sizeof err), 0);
@@ -454,15 +455,15 @@ static void test_results_columns(void **st) {
   /* Generators and reuse are MCDS's only. */
   const char *uct = "biped2d,gaps,uct,3,3,0,1,30,4,11,12,1,,0.25,29.5,100,2.9,3,2.5,"
                     "learned,0,1.5,4.5\n";
-  assert_int_equal(mcp_exp_row_parse(uct, &b, why, sizeof why), -1);
+  assert_int_equal(mcp_exp_row_parse(uct, &b, why, sizeof why), MCP_ERR_ARG);
   assert_string_equal(why, "bad dgen 'learned'");
   const char *bad = "biped2d,gaps,mcds,3,3,0,1,30,4,11,12,1,,0.25,29.5,100,2.9,3,2.5,"
                     "mcds,0,1.5,4.5\n";
-  assert_int_equal(mcp_exp_row_parse(bad, &b, why, sizeof why), -1);
+  assert_int_equal(mcp_exp_row_parse(bad, &b, why, sizeof why), MCP_ERR_ARG);
   assert_string_equal(why, "bad dgen 'mcds'");
   const char *v1bad =
       "biped2d,gaps,mcds,3,3,0,1,30,4,11,12,1,,0.25,29.5,100,2.9,3,2.5,x,4.5\n";
-  assert_int_equal(mcp_exp_row_parse(v1bad, &b, why, sizeof why), -1);
+  assert_int_equal(mcp_exp_row_parse(v1bad, &b, why, sizeof why), MCP_ERR_ARG);
   assert_string_equal(why, "bad wall_ms_mean 'x'");
 }
 

@@ -264,9 +264,9 @@ static void test_thread_flags(void **st) {
   assert_int_equal(o.planner.threads, 3);
   assert_int_equal(o.planner.batch, 2);
   i++;
-  assert_int_equal(mcp_opts_parse_one(&o, 9, argv, &i, err, sizeof err), -1);
+  assert_int_equal(mcp_opts_parse_one(&o, 9, argv, &i, err, sizeof err), MCP_ERR_ARG);
   i++;
-  assert_int_equal(mcp_opts_parse_one(&o, 9, argv, &i, err, sizeof err), -1);
+  assert_int_equal(mcp_opts_parse_one(&o, 9, argv, &i, err, sizeof err), MCP_ERR_ARG);
   assert_int_equal(o.planner.threads, 3);
   assert_int_equal(o.planner.batch, 2);
 }

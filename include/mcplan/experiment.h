@@ -132,13 +132,13 @@ int mcp_exp_file_old(const char *path);
 
 /* A grid's planner names: the planner kinds ("blind", "uct", "mcds") and
  * the ablation "mcds-noseed" (MCDS starting every cycle without last
- * cycle's plan). Parse: 0, or -1 for an unknown name. */
+ * cycle's plan). Parse: MCP_OK, or MCP_ERR_ARG for an unknown name. */
 const char *mcp_exp_planner_name(const mcp_exp_config *c);
 int mcp_exp_planner_parse(const char *name, mcp_planner_kind *kind,
                           int *no_seed);
 /* The same for every variant name (also "uct-visits", "uct-best",
  * "uct-reroot" and "sampling"): sets c's planner, no_seed, uct_choice and
- * reroot. 0, or -1 for an unknown name. */
+ * reroot. MCP_OK, or MCP_ERR_ARG for an unknown name. */
 int mcp_exp_planner_parse_cfg(const char *name, mcp_exp_config *c);
 /* A configuration's name for people (summaries, figures): the planner
  * name, then "/GENERATOR" unless uniform and "+reuse" with reuse, e.g.
@@ -153,12 +153,13 @@ const char *mcp_exp_config_errors(const mcp_exp_config *c, char *buf, size_t n);
 
 /* Write `row` as one CSV line with its newline into buf (NUL-terminated).
  * Numbers are the shortest text that reads back to the same double.
- * Returns the length, or -1 if it does not fit. */
+ * Returns the length, or MCP_ERR_SIZE if it does not fit. */
 int mcp_exp_row_format(const mcp_exp_row *row, char *buf, size_t n);
 /* Column k's text of `row` (as the row format writes it) into out; its
- * length, or -1. */
+ * length, MCP_ERR_ARG (no column k) or MCP_ERR_SIZE (does not fit). */
 int mcp_exp_row_field(const mcp_exp_row *row, int k, char *out, size_t n);
-/* Parse one CSV line (newline optional). Returns 0, or -1 with a reason. */
+/* Parse one CSV line (newline optional). Returns MCP_OK, or MCP_ERR_ARG
+ * with a reason. */
 int mcp_exp_row_parse(const char *line, mcp_exp_row *row, char *why,
                       size_t why_len);
 /* Total order on (configuration, trial); 0 only for the same key. */
@@ -174,6 +175,7 @@ typedef struct mcp_exp_rows {
   size_t n, cap;
 } mcp_exp_rows;
 
+/* MCP_OK, or MCP_ERR_SIZE when out of memory. */
 int mcp_exp_rows_push(mcp_exp_rows *r, const mcp_exp_row *row);
 void mcp_exp_rows_free(mcp_exp_rows *r);
 /* Sort by key. Returns 0 if the keys are unique, else MCP_ERR_ARG with the
@@ -184,17 +186,21 @@ int mcp_exp_rows_sort(mcp_exp_rows *r, long *dup);
  * must match and every complete line must parse; a last line without its
  * newline (a write cut short) is dropped and its byte offset returned in
  * *partial_at (else -1), so the caller can cut it off before appending.
- * Returns 0, or -1 with a reason naming the file and line. */
+ * Returns MCP_OK; MCP_ERR_IO (it cannot be read), MCP_ERR_ARG (not a
+ * results file of a known version, a damaged line) or MCP_ERR_SIZE (out
+ * of memory), with a reason naming the file and line. */
 int mcp_exp_load(const char *path, mcp_exp_rows *rows, long *partial_at,
                  char *why, size_t why_len);
 /* Write header and rows to `path` through a temporary file in the same
- * directory and rename(), so a reader never sees half a file. */
+ * directory and rename(), so a reader never sees half a file. MCP_OK,
+ * or MCP_ERR_IO / MCP_ERR_SIZE with a reason. */
 int mcp_exp_write_atomic(const char *path, const mcp_exp_rows *rows,
                          char *why, size_t why_len);
 /* Combine results files into `out` (which must be absent or empty):
  * headers must match, a (configuration, trial) may appear once, and a
  * trial index must carry the same seeds in every file. Sorted output.
- * Returns 0, or -1 with a reason. */
+ * Returns MCP_OK, or with a reason MCP_ERR_ARG (the inputs disagree or
+ * `out` is not empty), MCP_ERR_IO or MCP_ERR_SIZE. */
 int mcp_exp_merge(const char *out, const char *const *in, int n_in,
                   char *why, size_t why_len);
 
@@ -218,7 +224,7 @@ typedef struct mcp_exp_summary {
 
 /* Summaries of sorted, key-unique rows, one per configuration, in key
  * order, into a freshly allocated array (*out, free()). Returns the count
- * or -1 when out of memory. */
+ * or MCP_ERR_SIZE when out of memory. */
 long mcp_exp_summarize(const mcp_exp_rows *rows, mcp_exp_summary **out);
 /* The summary as an aligned table for people, as CSV, as Markdown. */
 void mcp_exp_summary_print(FILE *f, const mcp_exp_summary *s, long n);

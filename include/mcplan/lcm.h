@@ -95,7 +95,8 @@ typedef struct mlcm_cli {
 } mlcm_cli;
 
 void mlcm_cli_default(mlcm_cli *c);
-/* As mcp_opts_parse_one: 1 consumed, 0 not ours, -1 bad (message in err). */
+/* As mcp_opts_parse_one: 1 consumed, 0 not ours, MCP_ERR_ARG bad (message
+ * in err). */
 int mlcm_cli_parse_one(mlcm_cli *c, int argc, char **argv, int *i, char *err,
                        size_t err_len);
 /* The --help lines of those flags. */
@@ -273,7 +274,7 @@ mlcm_pnode *mlcm_pnode_create(const mlcm_pnode_cfg *cfg, lcm_t *lcm,
 void mlcm_pnode_free(mlcm_pnode *n);
 /* Wait up to `timeout` s for messages, handle all that are queued, and
  * plan and answer if a new state came. Returns 1 if it planned, 0 if not,
- * -1 on an LCM error. */
+ * MCP_ERR_IO on an LCM error. */
 int mlcm_pnode_step(mlcm_pnode *n, double timeout);
 /* Counters so far. */
 const mlcm_pcounts *mlcm_pnode_counts(const mlcm_pnode *n);

@@ -81,15 +81,18 @@ typedef int (*mcp_opts_own_fn)(void *user, int argc, char **argv, int *i, char *
 int mcp_opts_parse(mcp_opts *o, mcp_opts_own_fn own, void *user, int argc, char **argv,
                    char *err, size_t err_len);
 
-/* Strict number parsing for programs' own flags: 0 on success, -1 if `s`
- * is not a finite number within [lo, hi] (or not a whole number). */
+/* Strict number parsing for programs' own flags: MCP_OK, or MCP_ERR_ARG if
+ * `s` is not a finite number within [lo, hi] (or not a whole number). */
 int mcp_opts_double(const char *s, double lo, double hi, double *out);
 int mcp_opts_u64(const char *s, uint64_t *out);
 int mcp_opts_int(const char *s, long lo, long hi, long *out);
 
 /* After the world exists: resolve --action against the domain, fill the
  * planner's blind_action and the episode's first action, and derive the
- * planner and noise seeds from --seed. Returns 0 or -1 (message in err). */
+ * planner and noise seeds from --seed. Returns MCP_OK, or with the message
+ * in err MCP_ERR_ARG (a bad flag value), MCP_ERR_IO (the learned model
+ * cannot be found or read) or MCP_ERR_CONFIG (a model for another
+ * domain). */
 int mcp_opts_resolve(mcp_opts *o, const mcp_domain *dom, char *err,
                      size_t err_len);
 /* The world the options name (mcp_world_create_on with --terrain-file's
@@ -116,15 +119,17 @@ int mcp_opts_preset_expansion(const mcp_opts *o, char *out, size_t n);
 const char *mcp_opts_preset_name(int preset);
 
 /* UCT's final-choice rules by name ("mean", "visits", "best"): the
- * mcp_uct_choice, or -1; and the name of one. */
+ * mcp_uct_choice, or -1 (not a rule's name: an index, not an error);
+ * and the name of one. */
 int mcp_opts_uct_choice(const char *name);
 const char *mcp_opts_uct_choice_name(int c);
-/* Read a learned generator's model file into `m`: 0, or -1 with a reason
- * naming the file (and line). */
+/* Read a learned generator's model file into `m`: MCP_OK, or with a
+ * reason naming the file (and line) MCP_ERR_IO (cannot be read) or
+ * MCP_ERR_ARG (not a model file). */
 int mcp_opts_load_dgen_model(const char *path, mcp_dgen_model *m, char *err,
                              size_t err_len);
 
-/* Index of the action called `name` in `dom`, or -1. */
+/* Index of the action called `name` in `dom`, or -1 (no such action). */
 int mcp_opts_action_index(const mcp_domain *dom, const char *name);
 
 /* The usage text of the shared flags, made from the flag table. */

@@ -49,7 +49,8 @@ void mcp_svg_plans_init(mcp_svg_plans *pl, double (*pt)[3], int pt_cap,
 void mcp_svg_plans_add(mcp_svg_plans *pl, const double (*pts)[3], int n);
 
 /* Write the whole picture; `world` draws its own terrain (may be NULL).
- * `title` goes in the caption. Returns 0, or -1 if writing failed. */
+ * `title` goes in the caption. Returns MCP_OK, MCP_ERR_ARG (nothing
+ * recorded) or MCP_ERR_IO (writing failed). */
 int mcp_svg_write(FILE *f, const mcp_svg_rec *r, const mcp_world *world,
                   mcp_svg_view view, const char *title);
 /* The same with the predicted paths drawn under the run (`plans` may be

@@ -185,7 +185,7 @@ static int cycle_time(const char *domain, mcp_planner_kind kind, int episodes,
   for (int e = 0; e < episodes; e++) {
     mcp_world *w = make_world(domain, strcmp(domain, "cassie") ? "gaps" : "course",
                               (uint64_t)e + 1);
-    if (!w) return -1;
+    if (!w) return MCP_ERR_CONFIG;
     const mcp_domain *d = mcp_world_domain(w);
     timed_domain td;
     timed_wrap(&td, d);
@@ -194,11 +194,12 @@ static int cycle_time(const char *domain, mcp_planner_kind kind, int episodes,
     cfg.blind_action = d->default_action;
     cfg.seed = (uint64_t)e + 1;
     size_t size = mcp_planner_size(&cfg, &td.outer);
-    if (mcp_planner_memory(&cfg, &td.outer, &out->mem)) return -1;
+    int rc = mcp_planner_memory(&cfg, &td.outer, &out->mem);
+    if (rc) return rc;
     void *buf = aligned_alloc(64, (size + 63) / 64 * 64);
     void *state = aligned_alloc(64, (d->state_size + 63) / 64 * 64);
     mcp_planner *p = mcp_planner_init(&cfg, &td.outer, buf, size, NULL);
-    if (!p) return -1;
+    if (!p) return MCP_ERR_SIZE;
     mcp_world_start(w, state);
     int action = d->default_action;
     mcp_features acc = {0};
@@ -206,13 +207,13 @@ static int cycle_time(const char *domain, mcp_planner_kind kind, int episodes,
       mcp_cycle_stats st;
       int next;
       double before = td.seconds, t0 = mcp_clock_monotonic_now(NULL);
-      if (mcp_planner_plan(p, state, action, NULL, &next, &st)) return -1;
+      if ((rc = mcp_planner_plan(p, state, action, NULL, &next, &st))) return rc;
       double wall = mcp_clock_monotonic_now(NULL) - t0;
       plan_wall += wall;
       sim_wall += td.seconds - before;
       sim_total += st.sim_seconds;
       if (n < (int)(sizeof ms / sizeof ms[0])) ms[n++] = 1e3 * wall;
-      if (d->advance(d->ctx, state, action, d->cycle, &acc)) return -1;
+      if ((rc = d->advance(d->ctx, state, action, d->cycle, &acc))) return rc;
       action = next;
     }
     free(state);
@@ -238,7 +239,7 @@ static int cycle_time(const char *domain, mcp_planner_kind kind, int episodes,
 static int cassie_cycles(int threads, int cycles, cycle_bench *out) {
   static double ms[1000], free_ms[1000];
   mcp_world *w = make_world("cassie", "field", 1);
-  if (!w || mcp_world_threads(w, threads) != MCP_OK) return -1;
+  if (!w || mcp_world_threads(w, threads) != MCP_OK) return MCP_ERR_CONFIG;
   const mcp_domain *d = mcp_world_domain(w);
   mcp_planner_cfg cfg;
   mcp_planner_cfg_default(&cfg, MCP_PLANNER_MCDS);
@@ -246,11 +247,12 @@ static int cassie_cycles(int threads, int cycles, cycle_bench *out) {
   cfg.threads = threads;
   cfg.blind_action = d->default_action;
   size_t size = mcp_planner_size(&cfg, d);
-  if (mcp_planner_memory(&cfg, d, &out->mem)) return -1;
+  int rc = mcp_planner_memory(&cfg, d, &out->mem);
+  if (rc) return rc;
   void *buf = aligned_alloc(64, (size + 63) / 64 * 64);
   void *state = aligned_alloc(64, (d->state_size + 63) / 64 * 64);
   mcp_planner *p = buf ? mcp_planner_init(&cfg, d, buf, size, NULL) : NULL;
-  if (!p || !state) return -1;
+  if (!p || !state) return MCP_ERR_SIZE;
   mcp_world_start(w, state);
   int action = d->default_action, n = 0;
   double sum = 0, sim = 0, cpu = 0;
@@ -262,7 +264,7 @@ static int cassie_cycles(int threads, int cycles, cycle_bench *out) {
     int next;
     double t0 = mcp_clock_monotonic_now(NULL);
     clock_t c0 = clock();
-    if (mcp_planner_plan(p, state, action, NULL, &next, &st)) return -1;
+    if ((rc = mcp_planner_plan(p, state, action, NULL, &next, &st))) return rc;
     ms[n] = 1e3 * (mcp_clock_monotonic_now(NULL) - t0);
     cpu += (double)(clock() - c0) / CLOCKS_PER_SEC;
     sum += ms[n++];
@@ -272,7 +274,7 @@ static int cassie_cycles(int threads, int cycles, cycle_bench *out) {
     out->span_cpu += st.span_cpu_seconds;
     free_ms[n - 1] = 1e3 * st.span_cpu_seconds;
     out->batches += st.batches;
-    if (d->advance(d->ctx, state, action, d->cycle, &acc)) return -1;
+    if ((rc = d->advance(d->ctx, state, action, d->cycle, &acc))) return rc;
     action = next;
   }
   qsort(ms, (size_t)n, sizeof ms[0], cmp_double);

@@ -64,13 +64,13 @@ static void wilson(int k, int n, double *lo, double *hi) {
 /* Each action held from the start for `secs` (or until a terminal state)
  * on terrain seeds 1..CAS_SEEDS (100) of `terrain`, after the CSV
  * `header`: `row` sees each trial's end state and features. The number
- * of seeds, or -1 (a world could not be made, or no seeds). */
+ * of seeds, or MCP_ERR_CONFIG (a world could not be made, or no seeds). */
 typedef void held_row(void *acc, const cas_world *fw, const mcp_domain *dm, int sd, int a,
                       const void *st, const mcp_features *f);
 static int held_trials(const char *model, int terrain, double secs, const char *header,
                        held_row *row, void *acc) {
   int seeds = getenv("CAS_SEEDS") ? atoi(getenv("CAS_SEEDS")) : 100;
-  if (seeds < 1) return -1;
+  if (seeds < 1) return MCP_ERR_CONFIG;
   printf("csv:%s\n", header);
   void *st = malloc(cas_state_size());
   for (int sd = 1; sd <= seeds; sd++) {
@@ -79,7 +79,7 @@ static int held_trials(const char *model, int terrain, double secs, const char *
     if (cas_world_init(&fw, model, terrain, (uint64_t)sd, why, sizeof why)) {
       fprintf(stderr, "seed %d: %s\n", sd, why);
       free(st);
-      return -1;
+      return MCP_ERR_CONFIG;
     }
     mcp_domain dm;
     cas_domain(&fw, &dm);

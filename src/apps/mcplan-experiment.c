@@ -83,8 +83,8 @@ static int fail(const char *msg, const char *arg) {
   return 2;
 }
 
-/* Split a comma-separated list in place. Returns the count, or -1 with a
- * message for an empty list or an empty item. */
+/* Split a comma-separated list in place. Returns the count, or MCP_ERR_ARG
+ * with a message for an empty list or an empty item. */
 static int split(const char *arg, char **items, int max, const char *flag) {
   /* Lists are cut up in a copy: argv stays as given (ps shows it). The
    * items live until exit, so the copies come from static storage. */
@@ -93,26 +93,26 @@ static int split(const char *arg, char **items, int max, const char *flag) {
   size_t len = strlen(arg) + 1;
   if (len > sizeof pool - used) {
     fprintf(stderr, "mcplan-experiment: %s: list too long\n", flag);
-    return -1;
+    return MCP_ERR_ARG;
   }
   char *s = memcpy(pool + used, arg, len);
   used += len;
   int n = 0;
   if (!*s) {
     fprintf(stderr, "mcplan-experiment: %s: empty list\n", flag);
-    return -1;
+    return MCP_ERR_ARG;
   }
   for (char *p = s;;) {
     char *comma = strchr(p, ',');
     if (comma) *comma = '\0';
     if (!*p) {
       fprintf(stderr, "mcplan-experiment: %s: empty item in list\n", flag);
-      return -1;
+      return MCP_ERR_ARG;
     }
     if (n == max) {
       fprintf(stderr, "mcplan-experiment: %s: more than %d values\n", flag,
               max);
-      return -1;
+      return MCP_ERR_ARG;
     }
     items[n++] = p;
     if (!comma) break;
@@ -125,18 +125,18 @@ static int num_list(const char *s, const char *flag, double lo, double hi,
                     const char *want, double *out, int *n_out) {
   char *items[MCP_EXP_MAX_LIST];
   int n = split(s, items, MCP_EXP_MAX_LIST, flag);
-  if (n < 0) return -1;
+  if (n < 0) return MCP_ERR_ARG;
   for (int k = 0; k < n; k++) {
     if (mcp_opts_double(items[k], lo, hi, &out[k])) {
       fprintf(stderr, "mcplan-experiment: bad value '%s' in %s: expected %s in [%.10g, %.10g]\n",
               items[k], flag, want, lo, hi);
-      return -1;
+      return MCP_ERR_ARG;
     }
     for (int j = 0; j < k; j++)
       if (out[j] == out[k]) {
         fprintf(stderr, "mcplan-experiment: %s: '%s' given twice\n", flag,
                 items[k]);
-        return -1;
+        return MCP_ERR_ARG;
       }
   }
   *n_out = n;
@@ -144,14 +144,14 @@ static int num_list(const char *s, const char *flag, double lo, double hi,
 }
 
 /* A list of sample counts: whole numbers in [0, MCP_MAX_SAMPLES]. 0, or
- * -1 after saying why. */
+ * MCP_ERR_ARG after saying why. */
 static int count_list(const char *s, const char *flag, int *out, int *n_out) {
   double ks[MCP_EXP_MAX_LIST];
-  if (num_list(s, flag, 0, MCP_MAX_SAMPLES, "sample counts in [0, 32]", ks, n_out)) return -1;
+  if (num_list(s, flag, 0, MCP_MAX_SAMPLES, "sample counts in [0, 32]", ks, n_out)) return MCP_ERR_ARG;
   for (int k = 0; k < *n_out; k++) {
     if (ks[k] != (double)(int)ks[k]) {
       fprintf(stderr, "mcplan-experiment: %s: not a whole number: %s\n", flag, s);
-      return -1;
+      return MCP_ERR_ARG;
     }
     out[k] = (int)ks[k];
   }

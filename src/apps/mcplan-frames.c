@@ -37,7 +37,7 @@ static void usage(FILE *f) {
           mcp_opts_usage());
 }
 
-/* This program's own flags; 1 if argv[*i] was one, 0 if not, -1 if bad. */
+/* This program's own flags; 1 if argv[*i] was one, 0 if not, MCP_ERR_ARG if bad. */
 static int parse_own(void *user, int argc, char **argv, int *i, char *err, size_t n) {
   args *a = user;
   const char *f = argv[*i];
@@ -48,22 +48,22 @@ static int parse_own(void *user, int argc, char **argv, int *i, char *err, size_
   while (own[k] && strcmp(f, own[k])) k++;
   if (!own[k]) return 0;
   snprintf(err, n, "%s needs a valid value (see --help)", f);
-  if (*i + 1 >= argc) return -1;
+  if (*i + 1 >= argc) return MCP_ERR_ARG;
   const char *v = argv[++*i];
   switch (k) {
   case 0: a->replay = v; return 1;
   case 1: a->out = v; return 1;
-  case 2: return mcp_opts_int(v, 1, MAX_FRAMES, &a->frames) ? -1 : 1;
-  case 3: return mcp_opts_int(v, 1, MAX_FRAMES, &a->columns) ? -1 : 1;
+  case 2: return mcp_opts_int(v, 1, MAX_FRAMES, &a->frames) ? MCP_ERR_ARG : 1;
+  case 3: return mcp_opts_int(v, 1, MAX_FRAMES, &a->columns) ? MCP_ERR_ARG : 1;
   case 4: {
     char w[16], h[16];
-    if (sscanf(v, "%15[0-9]x%15[0-9]", w, h) != 2) return -1;
+    if (sscanf(v, "%15[0-9]x%15[0-9]", w, h) != 2) return MCP_ERR_ARG;
     return mcp_opts_int(w, 16, 4096, &a->width) || mcp_opts_int(h, 16, 4096, &a->height)
-               ? -1 : 1;
+               ? MCP_ERR_ARG : 1;
   }
-  case 5: return mcp_opts_double(v, -360, 360, &a->look.azimuth) ? -1 : 1;
-  case 6: return mcp_opts_double(v, -89, 89, &a->look.elevation) ? -1 : 1;
-  default: return mcp_opts_double(v, 0.5, 50, &a->look.distance) ? -1 : 1;
+  case 5: return mcp_opts_double(v, -360, 360, &a->look.azimuth) ? MCP_ERR_ARG : 1;
+  case 6: return mcp_opts_double(v, -89, 89, &a->look.elevation) ? MCP_ERR_ARG : 1;
+  default: return mcp_opts_double(v, 0.5, 50, &a->look.distance) ? MCP_ERR_ARG : 1;
   }
 }
 

@@ -117,7 +117,7 @@ bad:
            : !strcmp(f, "--planner-id") ? "a whole number > 0"
            : !strcmp(f, "--margin-ms") ? "milliseconds in [0, 1000000]"
                                        : "a whole number of cycles in [0, 1000000000]");
-  return -1;
+  return MCP_ERR_ARG;
 }
 
 int main(int argc, char **argv) {

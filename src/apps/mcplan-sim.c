@@ -104,7 +104,7 @@ static int node_flag(void *user, int argc, char **argv, int *i, char *err,
   else if (!strcmp(f, "--terrain-error")) {
     if (*i + 1 >= argc || mcp_opts_double(argv[++*i], 0, 1, &cfg->terrain_error)) {
       snprintf(err, n, "--terrain-error needs metres in [0, 1]");
-      return -1;
+      return MCP_ERR_ARG;
     }
   }
   else if (!strcmp(f, "--verbose")) cfg->verbose = 1;
@@ -114,14 +114,14 @@ static int node_flag(void *user, int argc, char **argv, int *i, char *err,
     else if (!strcmp(v, "hold")) cfg->on_miss_plan = 0;
     else {
       snprintf(err, n, "--on-miss needs hold or plan");
-      return -1;
+      return MCP_ERR_ARG;
     }
   }
   else if (!strcmp(f, "--mlock")) lock_memory = 1;
   else if (!strcmp(f, "--repeat")) {
     if (*i + 1 >= argc || mcp_opts_int(argv[++*i], 0, 1000000000, &repeat_runs)) {
       snprintf(err, n, "--repeat needs a whole number of runs in [0, 1000000000]");
-      return -1;
+      return MCP_ERR_ARG;
     }
   }
   else if (!strcmp(f, "--follow-planner") || !strcmp(f, "--planner-switch-cycles")) {
@@ -131,7 +131,7 @@ static int node_flag(void *user, int argc, char **argv, int *i, char *err,
         mcp_opts_int(argv[++*i], follow ? 1 : 0, follow ? LONG_MAX : 1000000, &v)) {
       snprintf(err, n, "%s needs %s", f,
                follow ? "a planner id (a whole number > 0)" : "a whole number of cycles in [0, 1000000]");
-      return -1;
+      return MCP_ERR_ARG;
     }
     if (follow) cfg->follow_planner = v;
     else cfg->switch_after = (int)v;
@@ -142,7 +142,7 @@ static int node_flag(void *user, int argc, char **argv, int *i, char *err,
   else return 0;
   if (slot && (*i + 1 >= argc || mcp_opts_double(argv[++*i], 0.01, 1e6, slot))) {
     snprintf(err, n, "%s needs seconds in [0.01, 1000000]", f);
-    return -1;
+    return MCP_ERR_ARG;
   }
   return 1;
 }

@@ -35,7 +35,7 @@ static int fault_flag(mlcm_fault_cfg *fc, int argc, char **argv, int *i,
     if (strcmp(f, prob[k])) continue;
     if (!v || mcp_opts_double(v, 0, 1, pslot[k])) {
       snprintf(err, n, "%s needs a probability in [0, 1]", f);
-      return -1;
+      return MCP_ERR_ARG;
     }
     ++*i;
     return 1;
@@ -44,7 +44,7 @@ static int fault_flag(mlcm_fault_cfg *fc, int argc, char **argv, int *i,
     double ms;
     if (!v || mcp_opts_double(v, 0, 10000, &ms)) {
       snprintf(err, n, "--fault-delay-ms needs milliseconds in [0, 10000]");
-      return -1;
+      return MCP_ERR_ARG;
     }
     fc->delay = ms / 1e3;
     ++*i;
@@ -53,7 +53,7 @@ static int fault_flag(mlcm_fault_cfg *fc, int argc, char **argv, int *i,
   if (!strcmp(f, "--fault-seed")) {
     if (!v || mcp_opts_u64(v, &fc->seed)) {
       snprintf(err, n, "--fault-seed needs a whole number in [0, 2^64)");
-      return -1;
+      return MCP_ERR_ARG;
     }
     ++*i;
     return 1;
@@ -72,7 +72,7 @@ int mlcm_cli_parse_one(mlcm_cli *c, int argc, char **argv, int *i, char *err,
     if (strcmp(argv[*i], flags[k])) continue;
     if (*i + 1 >= argc || !argv[*i + 1][0]) {
       snprintf(err, n, "%s needs a value", flags[k]);
-      return -1;
+      return MCP_ERR_ARG;
     }
     *slots[k] = argv[++*i];
     return 1;

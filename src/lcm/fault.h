@@ -57,7 +57,7 @@ void mlcm_fault_unsubscribe(mlcm_fault *f, lcm_subscription_t *s);
 
 /* As mlcm_io_pump: wait up to `timeout` s for a message (or for a held one
  * to come due), then handle what arrived and deliver what is due. Returns
- * 0, or -1 on an LCM error. */
+ * MCP_OK, or MCP_ERR_IO on an LCM error. */
 int mlcm_fault_pump(mlcm_fault *f, double timeout);
 
 /* Messages hit so far, by MLCM_FAULT_* (mcplan/lcm.h). */

@@ -5,8 +5,8 @@
 #include <lcm/lcm.h>
 
 /* Wait up to `timeout` s (0: just look) for a message, then handle every
- * message already queued. Returns 0 (a signal or the timeout ends the wait
- * too) or -1 on an LCM error. */
+ * message already queued. Returns MCP_OK (a signal or the timeout ends the
+ * wait too) or MCP_ERR_IO on an LCM error. */
 int mlcm_io_pump(lcm_t *lcm, double timeout);
 
 #endif

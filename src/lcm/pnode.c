@@ -102,23 +102,23 @@ static int build_model(mlcm_pnode *n, const mlcm_terrain_src *src,
   if (src) mlcm_terrain_world_cfg(src, &o.world);
   mcp_world *w = mcp_world_create_on(&o.world, src ? &src->data : o.terrain_data,
                                      why, why_len);
-  if (!w) return -1;
+  if (!w) return MCP_ERR_CONFIG;
   /* One context per planner thread (Cassie: its own mjData each). */
   if (mcp_world_threads(w, o.planner.threads) != MCP_OK) {
     snprintf(why, why_len, "cannot make %d thread contexts", o.planner.threads);
     mcp_world_free(w);
-    return -1;
+    return MCP_ERR_SIZE;
   }
   const mcp_domain *d = mcp_world_domain(w);
   if (d->state_size > MCPLAN_ROBOT_STATE_T_MAX_STATE_BYTES) {
     snprintf(why, why_len, "%s states (%zu bytes) do not fit a message",
              d->name, d->state_size);
     mcp_world_free(w);
-    return -1;
+    return MCP_ERR_SIZE;
   }
   if (mcp_opts_resolve(&o, d, why, why_len)) {
     mcp_world_free(w);
-    return -1;
+    return MCP_ERR_CONFIG;
   }
   mcp_planner_cfg pc = o.planner;
   if (n->cfg.no_deadline)
@@ -129,7 +129,7 @@ static int build_model(mlcm_pnode *n, const mlcm_terrain_src *src,
     snprintf(why, why_len, "margin %.3f s leaves no time in a %.3f s cycle",
              n->cfg.margin, d->cycle);
     mcp_world_free(w);
-    return -1;
+    return MCP_ERR_CONFIG;
   }
   size_t need = mcp_planner_size(&pc, d);
   void *pbuf = need ? alloc_aligned(need) : NULL;
@@ -146,7 +146,7 @@ static int build_model(mlcm_pnode *n, const mlcm_terrain_src *src,
     free(pending);
     free(scratch);
     mcp_world_free(w);
-    return -1;
+    return err ? err : MCP_ERR_SIZE;
   }
   /* The old planner's threads stop before its buffer goes. */
   if (n->planner) mcp_planner_stop(n->planner);
@@ -480,7 +480,7 @@ static int plan_pending(mlcm_pnode *n) {
 int mlcm_pnode_step(mlcm_pnode *n, double timeout) {
   /* Everything queued is handled first: only the newest state is planned
    * from. */
-  if (mlcm_fault_pump(n->fault, timeout) < 0) return -1;
+  if (mlcm_fault_pump(n->fault, timeout) < 0) return MCP_ERR_IO;
   memcpy(n->counts.faults, mlcm_fault_counts(n->fault), sizeof n->counts.faults);
   return n->has_pending ? plan_pending(n) : 0;
 }

@@ -207,10 +207,10 @@ int mcp_exp_row_format(const mcp_exp_row *r, char *buf, size_t n) {
     case T_CAUSE: text = mcp_exp_cause_name(*(const int *)p); break;
     }
     int w = snprintf(buf + at, n > at ? n - at : 0, "%s%s", k ? "," : "", text);
-    if (w < 0 || (size_t)w >= (n > at ? n - at : 0)) return -1;
+    if (w < 0 || (size_t)w >= (n > at ? n - at : 0)) return MCP_ERR_SIZE;
     at += (size_t)w;
   }
-  if (at + 2 > n) return -1;
+  if (at + 2 > n) return MCP_ERR_SIZE;
   buf[at++] = '\n';
   buf[at] = '\0';
   return (int)at;
@@ -229,34 +229,34 @@ static int name_ok(const char *s, size_t len) {
 
 static int num(const char *s, int allow_empty, double *out) {
   if (!*s) {
-    if (!allow_empty) return -1;
+    if (!allow_empty) return MCP_ERR_ARG;
     *out = NAN;
     return 0;
   }
   char *end;
   errno = 0;
   double v = strtod(s, &end);
-  if (errno || *end || isnan(v)) return -1;
+  if (errno || *end || isnan(v)) return MCP_ERR_ARG;
   *out = v;
   return 0;
 }
 
 static int u64(const char *s, uint64_t *out) {
-  if (!*s || *s == '-' || *s == '+') return -1;
+  if (!*s || *s == '-' || *s == '+') return MCP_ERR_ARG;
   char *end;
   errno = 0;
   unsigned long long v = strtoull(s, &end, 10);
-  if (errno || *end) return -1;
+  if (errno || *end) return MCP_ERR_ARG;
   *out = (uint64_t)v;
   return 0;
 }
 
 static int whole(const char *s, long lo, long hi, long *out) {
-  if (!*s) return -1;
+  if (!*s) return MCP_ERR_ARG;
   char *end;
   errno = 0;
   long v = strtol(s, &end, 10);
-  if (errno || *end || v < lo || v > hi) return -1;
+  if (errno || *end || v < lo || v > hi) return MCP_ERR_ARG;
   *out = v;
   return 0;
 }
@@ -279,39 +279,39 @@ static int field_parse(const col_def *c, const char *f, mcp_exp_row *r) {
   switch (c->type) {
   case T_NAME:
   case T_LABEL:
-    if (!(c->type == T_LABEL && !*f) && !name_ok(f, strlen(f))) return -1;
+    if (!(c->type == T_LABEL && !*f) && !name_ok(f, strlen(f))) return MCP_ERR_ARG;
     strcpy(p, f);
     return 0;
-  case T_PLANNER: return mcp_exp_planner_parse_cfg(f, &r->cfg) ? -1 : 0;
+  case T_PLANNER: return mcp_exp_planner_parse_cfg(f, &r->cfg) ? MCP_ERR_ARG : MCP_OK;
   case T_KEY:
-    if (num(f, 0, &d) || !isfinite(d) || d < c->lo || d > c->hi) return -1;
+    if (num(f, 0, &d) || !isfinite(d) || d < c->lo || d > c->hi) return MCP_ERR_ARG;
     *(double *)p = d;
     return 0;
   case T_NUM:
   case T_OPT: return num(f, c->type == T_OPT, (double *)p);
   case T_LONG:
-    if (whole(f, (long)c->lo, LONG_MAX, &l)) return -1;
+    if (whole(f, (long)c->lo, LONG_MAX, &l)) return MCP_ERR_ARG;
     *(long *)p = l;
     return 0;
   case T_INT:
-    if (whole(f, (long)c->lo, (long)c->hi, &l)) return -1;
+    if (whole(f, (long)c->lo, (long)c->hi, &l)) return MCP_ERR_ARG;
     *(int *)p = (int)l;
     return 0;
   case T_U64: return u64(f, (uint64_t *)p);
   case T_DGEN:
-    if ((k = mcp_dgen_kind_parse(f)) < 0) return -1;
+    if ((k = mcp_dgen_kind_parse(f)) < 0) return MCP_ERR_ARG;
     *(mcp_dgen_kind *)p = (mcp_dgen_kind)k;
     return 0;
   case T_PRESET:
-    if ((k = mcp_exp_preset_parse(f)) < 0) return -1;
+    if ((k = mcp_exp_preset_parse(f)) < 0) return MCP_ERR_ARG;
     *(int *)p = k;
     return 0;
   case T_CAUSE:
-    if ((k = mcp_exp_cause_parse(f)) < 0) return -1;
+    if ((k = mcp_exp_cause_parse(f)) < 0) return MCP_ERR_ARG;
     *(int *)p = k;
     return 0;
   }
-  return -1;
+  return MCP_ERR_ARG;
 }
 
 /* The index of the column called `name` (it is in the table). */
@@ -339,7 +339,7 @@ static int row_consistent(const mcp_exp_row *r) {
     return col_index("terrain_error");
   /* A success ended for no cause; a failure for one. */
   if (r->success ? r->cause != MCP_EXP_CAUSE_NONE : r->cause == MCP_EXP_CAUSE_NONE) return col_index("cause");
-  return -1;
+  return MCP_ERR_ARG;
 }
 
 static int row_parse(const char *line, mcp_exp_row *r, char *why, size_t wn,
@@ -348,7 +348,7 @@ static int row_parse(const char *line, mcp_exp_row *r, char *why, size_t wn,
   size_t len = strcspn(line, "\n");
   if (len >= sizeof buf) {
     snprintf(why, wn, "line too long");
-    return -1;
+    return MCP_ERR_ARG;
   }
   memcpy(buf, line, len);
   buf[len] = '\0';
@@ -357,7 +357,7 @@ static int row_parse(const char *line, mcp_exp_row *r, char *why, size_t wn,
   for (char *p = buf;;) {
     if (nf == MCP_EXP_COLUMNS) {
       snprintf(why, wn, "more than %d fields", MCP_EXP_COLUMNS);
-      return -1;
+      return MCP_ERR_ARG;
     }
     f[nf++] = p;
     char *comma = strchr(p, ',');
@@ -368,7 +368,7 @@ static int row_parse(const char *line, mcp_exp_row *r, char *why, size_t wn,
   int v = columns_version(nf);
   if (want ? nf != want : !v) {
     snprintf(why, wn, "%d fields, expected %d", nf, want ? want : MCP_EXP_COLUMNS);
-    return -1;
+    return MCP_ERR_ARG;
   }
   memset(r, 0, sizeof *r);
   /* Column k of this version is the file's next field if the file's
@@ -396,16 +396,16 @@ static int row_parse(const char *line, mcp_exp_row *r, char *why, size_t wn,
     if (mcp_exp_row_field(r, bad, text, sizeof text) < 0) text[0] = '\0';
     snprintf(why, wn, "bad %s '%s'", cols[bad].name, text);
   }
-  return bad < 0 ? 0 : -1;
+  return bad < 0 ? MCP_OK : MCP_ERR_ARG;
 }
 
 int mcp_exp_row_field(const mcp_exp_row *r, int k, char *out, size_t n) {
   char line[MCP_EXP_LINE];
-  if (k < 0 || k >= N_COLS || mcp_exp_row_format(r, line, sizeof line) < 0) return -1;
+  if (k < 0 || k >= N_COLS || mcp_exp_row_format(r, line, sizeof line) < 0) return MCP_ERR_ARG;
   const char *p = line;
   for (int j = 0; j < k; j++) p = strchr(p, ',') + 1;
   size_t len = strcspn(p, ",\n");
-  if (len >= n) return -1;
+  if (len >= n) return MCP_ERR_SIZE;
   memcpy(out, p, len);
   out[len] = '\0';
   return (int)len;
@@ -441,7 +441,7 @@ int mcp_exp_planner_parse_cfg(const char *name, mcp_exp_config *c) {
     k = MCP_PLANNER_UCT;
     c->reroot = 1;
   } else if (mcp_exp_planner_parse(name, &c->planner, &c->no_seed)) {
-    return -1;
+    return MCP_ERR_ARG;
   } else {
     return 0;
   }
@@ -487,7 +487,7 @@ int mcp_exp_planner_parse(const char *name, mcp_planner_kind *kind,
                           int *no_seed) {
   *no_seed = !strcmp(name, "mcds-noseed");
   int k = *no_seed ? (int)MCP_PLANNER_MCDS : mcp_planner_parse(name);
-  if (k < 0) return -1;
+  if (k < 0) return MCP_ERR_ARG;
   *kind = (mcp_planner_kind)k;
   return 0;
 }
@@ -548,7 +548,7 @@ int mcp_exp_rows_push(mcp_exp_rows *r, const mcp_exp_row *row) {
   if (r->n == r->cap) {
     size_t cap = r->cap ? 2 * r->cap : 64;
     mcp_exp_row *v = realloc(r->v, cap * sizeof *v);
-    if (!v) return -1;
+    if (!v) return MCP_ERR_SIZE;
     r->v = v;
     r->cap = cap;
   }
@@ -589,7 +589,7 @@ int mcp_exp_load(const char *path, mcp_exp_rows *rows, long *partial_at,
   if (!f) {
     if (errno == ENOENT) return 0;
     snprintf(why, wn, "%s: cannot read: %s", path, strerror(errno));
-    return -1;
+    return MCP_ERR_IO;
   }
   int want = MCP_EXP_COLUMNS;
   char line[MCP_EXP_LINE + 2];
@@ -613,7 +613,7 @@ int mcp_exp_load(const char *path, mcp_exp_rows *rows, long *partial_at,
     if (len >= sizeof line - 1) {
       snprintf(why, wn, "%s:%ld: line too long: not a results file", path,
                lineno);
-      rc = -1;
+      rc = MCP_ERR_ARG;
       break;
     }
     line[len] = '\0';
@@ -625,7 +625,7 @@ int mcp_exp_load(const char *path, mcp_exp_rows *rows, long *partial_at,
         plausible = csv_char(line[k]);
       if (!plausible) {
         snprintf(why, wn, "%s:%ld: corrupt last line", path, lineno);
-        rc = -1;
+        rc = MCP_ERR_ARG;
       } else {
         *partial_at = start;
       }
@@ -639,7 +639,7 @@ int mcp_exp_load(const char *path, mcp_exp_rows *rows, long *partial_at,
         snprintf(why, wn,
                  "%s:1: not a results file of this version (header differs)",
                  path);
-        rc = -1;
+        rc = MCP_ERR_ARG;
       }
       continue;
     }
@@ -647,26 +647,26 @@ int mcp_exp_load(const char *path, mcp_exp_rows *rows, long *partial_at,
     char rw[160];
     if (row_parse(line, &r, rw, sizeof rw, want)) {
       snprintf(why, wn, "%s:%ld: %s", path, lineno, rw);
-      rc = -1;
+      rc = MCP_ERR_ARG;
     } else if (mcp_exp_rows_push(rows, &r)) {
       snprintf(why, wn, "out of memory");
-      rc = -1;
+      rc = MCP_ERR_SIZE;
     }
   }
   if (!rc && ferror(f)) {
     snprintf(why, wn, "%s: read error", path);
-    rc = -1;
+    rc = MCP_ERR_IO;
   }
   fclose(f);
   return rc;
 }
 
 static int write_rows(FILE *f, const mcp_exp_rows *rows) {
-  if (fprintf(f, "%s\n", mcp_exp_header()) < 0) return -1;
+  if (fprintf(f, "%s\n", mcp_exp_header()) < 0) return MCP_ERR_IO;
   char line[MCP_EXP_LINE];
   for (size_t k = 0; k < rows->n; k++) {
-    if (mcp_exp_row_format(&rows->v[k], line, sizeof line) < 0) return -1;
-    if (fputs(line, f) < 0) return -1;
+    if (mcp_exp_row_format(&rows->v[k], line, sizeof line) < 0) return MCP_ERR_SIZE;
+    if (fputs(line, f) < 0) return MCP_ERR_IO;
   }
   return fflush(f);
 }
@@ -677,13 +677,13 @@ int mcp_exp_write_atomic(const char *path, const mcp_exp_rows *rows,
   char *tmp = malloc(pl + 16);
   if (!tmp) {
     snprintf(why, wn, "out of memory");
-    return -1;
+    return MCP_ERR_SIZE;
   }
   memcpy(tmp, path, pl);
   memcpy(tmp + pl, ".tmp.XXXXXX", 12);
   int fd = mkstemp(tmp);
   FILE *f = fd >= 0 ? fdopen(fd, "w") : NULL;
-  int rc = -1;
+  int rc = MCP_ERR_IO;
   if (f) {
     int bad = write_rows(f, rows) || fsync(fd);
     bad |= fclose(f) != 0;
@@ -691,7 +691,7 @@ int mcp_exp_write_atomic(const char *path, const mcp_exp_rows *rows,
     mode_t um = umask(0);
     umask(um);
     if (!bad) bad = chmod(tmp, 0666 & ~um) != 0;
-    if (!bad && rename(tmp, path) == 0) rc = 0;
+    if (!bad && rename(tmp, path) == 0) rc = MCP_OK;
   } else if (fd >= 0) {
     close(fd);
   }
@@ -720,11 +720,11 @@ int mcp_exp_merge(const char *out, const char *const *in, int n_in, char *why,
   if (stat(out, &st) == 0 && st.st_size > 0) {
     snprintf(why, wn, "%s exists and is not empty: not overwriting results",
              out);
-    return -1;
+    return MCP_ERR_ARG;
   }
   if (n_in < 1) {
     snprintf(why, wn, "no input files");
-    return -1;
+    return MCP_ERR_ARG;
   }
   mcp_exp_rows all = {0};
   int *from = NULL;
@@ -736,21 +736,21 @@ int mcp_exp_merge(const char *out, const char *const *in, int n_in, char *why,
     struct stat is;
     if (stat(in[k], &is) != 0) {
       snprintf(why, wn, "%s: %s", in[k], strerror(errno));
-      rc = -1;
-    } else if (mcp_exp_load(in[k], &all, &partial, why, wn)) {
-      rc = -1;
+      rc = MCP_ERR_IO;
+    } else if ((rc = mcp_exp_load(in[k], &all, &partial, why, wn))) {
+      /* its own code: unreadable (MCP_ERR_IO) or not a results file */
     } else if (partial >= 0) {
       snprintf(why, wn,
                "%s: last line cut off (an interrupted run): --resume it first",
                in[k]);
-      rc = -1;
+      rc = MCP_ERR_ARG;
     }
     if (!rc && all.n > from_cap) {
       from_cap = all.cap;
       int *nf = realloc(from, from_cap * sizeof *nf);
       if (!nf) {
         snprintf(why, wn, "out of memory");
-        rc = -1;
+        rc = MCP_ERR_SIZE;
       } else {
         from = nf;
       }
@@ -763,7 +763,7 @@ int mcp_exp_merge(const char *out, const char *const *in, int n_in, char *why,
     sr = malloc(all.n * sizeof *sr);
     if (!sr) {
       snprintf(why, wn, "out of memory");
-      rc = -1;
+      rc = MCP_ERR_SIZE;
     }
   }
   if (!rc && all.n) {
@@ -778,7 +778,7 @@ int mcp_exp_merge(const char *out, const char *const *in, int n_in, char *why,
                  "trial %ld has different seeds in %s and %s: made with "
                  "different --seed",
                  sr[j].trial, in[sr[j - 1].file], in[sr[j].file]);
-        rc = -1;
+        rc = MCP_ERR_ARG;
       }
   }
   if (!rc) {
@@ -790,7 +790,7 @@ int mcp_exp_merge(const char *out, const char *const *in, int n_in, char *why,
                "overlapping shards?",
                d->trial, mcp_exp_planner_name(&d->cfg), d->cfg.terrain,
                d->cfg.horizon, d->cfg.budget, d->cfg.noise);
-      rc = -1;
+      rc = MCP_ERR_ARG;
     }
   }
   if (!rc) rc = mcp_exp_write_atomic(out, &all, why, wn);

@@ -45,7 +45,7 @@ long mcp_exp_summarize(const mcp_exp_rows *rows, mcp_exp_summary **out) {
   *out = NULL;
   if (!rows->n) return 0;
   mcp_exp_summary *s = calloc(rows->n, sizeof *s);
-  if (!s) return -1;
+  if (!s) return MCP_ERR_SIZE;
   long m = 0;
   for (size_t a = 0; a < rows->n;) {
     size_t b = a;

@@ -26,31 +26,31 @@ void mcp_opts_default(mcp_opts *o) {
 }
 
 int mcp_opts_double(const char *s, double lo, double hi, double *out) {
-  if (!s || !*s) return -1;
+  if (!s || !*s) return MCP_ERR_ARG;
   char *end;
   errno = 0;
   double v = strtod(s, &end);
-  if (errno || *end || !isfinite(v) || v < lo || v > hi) return -1;
+  if (errno || *end || !isfinite(v) || v < lo || v > hi) return MCP_ERR_ARG;
   *out = v;
   return 0;
 }
 
 int mcp_opts_u64(const char *s, uint64_t *out) {
-  if (!s || !*s || *s == '-' || *s == '+') return -1;
+  if (!s || !*s || *s == '-' || *s == '+') return MCP_ERR_ARG;
   char *end;
   errno = 0;
   unsigned long long v = strtoull(s, &end, 10);
-  if (errno || *end) return -1;
+  if (errno || *end) return MCP_ERR_ARG;
   *out = (uint64_t)v;
   return 0;
 }
 
 int mcp_opts_int(const char *s, long lo, long hi, long *out) {
-  if (!s || !*s) return -1;
+  if (!s || !*s) return MCP_ERR_ARG;
   char *end;
   errno = 0;
   long v = strtol(s, &end, 10);
-  if (errno || *end || v < lo || v > hi) return -1;
+  if (errno || *end || v < lo || v > hi) return MCP_ERR_ARG;
   *out = v;
   return 0;
 }
@@ -417,7 +417,7 @@ int mcp_opts_load_dgen_model(const char *path, mcp_dgen_model *m, char *err,
   FILE *f = fopen(path, "rb");
   if (!f) {
     snprintf(err, n, "--dgen-model %s: cannot read: %s", path, strerror(errno));
-    return -1;
+    return MCP_ERR_IO;
   }
   char text[16384];
   size_t len = fread(text, 1, sizeof text - 1, f);
@@ -426,14 +426,14 @@ int mcp_opts_load_dgen_model(const char *path, mcp_dgen_model *m, char *err,
   if (rd || big) {
     snprintf(err, n, "--dgen-model %s: %s", path,
              rd ? "read error" : "larger than 16 KB: not a model file");
-    return -1;
+    return rd ? MCP_ERR_IO : MCP_ERR_ARG;
   }
   text[len] = '\0';
   if (strlen(text) != len) {
     snprintf(err, n, "--dgen-model %s: holds a NUL byte: not a model file", path);
-    return -1;
+    return MCP_ERR_ARG;
   }
-  if (mcp_dgen_model_parse(text, path, m, err, n) != MCP_OK) return -1;
+  if (mcp_dgen_model_parse(text, path, m, err, n) != MCP_OK) return MCP_ERR_ARG;
   return 0;
 }
 
@@ -509,7 +509,7 @@ void mcp_opts_resolve_seeds(mcp_opts *o) {
 
 int mcp_opts_resolve(mcp_opts *o, const mcp_domain *dom, char *err,
                      size_t n) {
-  if (mcp_opts_apply_preset(o, err, n) != MCP_OK) return -1;
+  if (mcp_opts_apply_preset(o, err, n) != MCP_OK) return MCP_ERR_ARG;
   if (o->planner.dgen_kind == MCP_DGEN_LEARNED || o->dgen_model) {
     /* As given, else found as the other models are (model_path.h). */
     char buf[4096], why[2048];
@@ -518,16 +518,16 @@ int mcp_opts_resolve(mcp_opts *o, const mcp_domain *dom, char *err,
       if (mcp_model_path(NULL, "dgen-learned.txt", buf, sizeof buf, why,
                          sizeof why) != MCP_OK) {
         snprintf(err, n, "--dgen learned: %s (or give --dgen-model FILE)", why);
-        return -1;
+        return MCP_ERR_IO;
       }
       path = buf;
     }
-    if (mcp_opts_load_dgen_model(path, &o->planner.dgen_model, err, n))
-      return -1;
+    int rc = mcp_opts_load_dgen_model(path, &o->planner.dgen_model, err, n);
+    if (rc != MCP_OK) return rc;
     if (o->planner.dgen_model.n_actions != dom->n_actions) {
       snprintf(err, n, "--dgen-model %s: made for %d actions, %s has %d", path,
                o->planner.dgen_model.n_actions, dom->name, dom->n_actions);
-      return -1;
+      return MCP_ERR_CONFIG;
     }
   }
   int a = dom->default_action;
@@ -538,7 +538,7 @@ int mcp_opts_resolve(mcp_opts *o, const mcp_domain *dom, char *err,
                        o->action, dom->name);
       for (int j = 0; j < dom->n_actions && k > 0 && (size_t)k < n; j++)
         k += snprintf(err + k, n - (size_t)k, " %s", dom->action_names[j]);
-      return -1;
+      return MCP_ERR_ARG;
     }
   }
   o->planner.blind_action = a;

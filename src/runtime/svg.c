@@ -145,7 +145,7 @@ int mcp_svg_write(FILE *f, const mcp_svg_rec *r, const mcp_world *world,
 int mcp_svg_write_plans(FILE *f, const mcp_svg_rec *r,
                         const mcp_svg_plans *pl, const mcp_world *world,
                         mcp_svg_view view, const char *title) {
-  if (r->n == 0) return -1;
+  if (r->n == 0) return MCP_ERR_ARG; /* nothing recorded */
   int with_plans = pl && pl->n > 0;
   double xmin = INFINITY, xmax = -INFINITY, umin = INFINITY, umax = -INFINITY;
   frame fr = {0, 0, 0, view};
@@ -195,5 +195,5 @@ int mcp_svg_write_plans(FILE *f, const mcp_svg_rec *r,
           h - 7, title ? title : "",
           with_plans ? ", predicted paths (purple)" : "");
   fputs("</svg>\n", f);
-  return ferror(f) ? -1 : 0;
+  return ferror(f) ? MCP_ERR_IO : MCP_OK;
 }

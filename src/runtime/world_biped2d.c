@@ -55,17 +55,17 @@ static int from_data(b2d_terrain *t, const mtf_terrain *d, char *why, size_t n) 
   char reason[200];
   if (mtf_check(d, reason, sizeof reason) != MCP_OK) {
     snprintf(why, n, "biped2d terrain: %s", reason);
-    return -1;
+    return MCP_ERR_ARG;
   }
   if (d->n_boxes > 0) {
     snprintf(why, n, "biped2d terrain: %d boxes, but biped2d has no obstacles "
              "(platforms only)", d->n_boxes);
-    return -1;
+    return MCP_ERR_ARG;
   }
   if (d->n_platforms < 1 || d->n_platforms > B2D_MAX_PLATFORMS) {
     snprintf(why, n, "biped2d terrain: %d platforms (1 to %d)", d->n_platforms,
              B2D_MAX_PLATFORMS);
-    return -1;
+    return MCP_ERR_ARG;
   }
   memset(t, 0, sizeof *t);
   t->kind = -1;
@@ -75,13 +75,13 @@ static int from_data(b2d_terrain *t, const mtf_terrain *d, char *why, size_t n) 
   t->length = t->p[t->n - 1].x1;
   if (b2d_terrain_finish(t) != MCP_OK) {
     snprintf(why, n, "biped2d terrain: the platforms are not in order");
-    return -1;
+    return MCP_ERR_ARG;
   }
   if (isnan(b2d_terrain_height(t, 0.0))) {
     snprintf(why, n, "biped2d terrain: no platform under the start (x = 0)");
-    return -1;
+    return MCP_ERR_ARG;
   }
-  return 0;
+  return MCP_OK;
 }
 
 /* Model error: the parameters the issue of imperfect models names, each
@@ -181,20 +181,20 @@ static int open_world(mcp_world *w, const mcp_world_cfg *cfg, char *why,
   int kind = b2d_terrain_parse_kind(name);
   if (kind < 0 && !w->terrain_in) {
     snprintf(why, n, "unknown biped2d terrain '%s' (flat, steps or gaps)", name);
-    return -1;
+    return MCP_ERR_CONFIG;
   }
   b2d_world *bw = calloc(1, sizeof *bw);
   if (!bw) {
     snprintf(why, n, "out of memory");
-    return -1;
+    return MCP_ERR_SIZE;
   }
   int rc;
   if (w->terrain_in) {
-    if (from_data(&bw->terrain, w->terrain_in, why, n)) {
+    rc = from_data(&bw->terrain, w->terrain_in, why, n);
+    if (rc) {
       free(bw);
-      return -1;
+      return rc;
     }
-    rc = MCP_OK;
   } else {
     rc = b2d_terrain_generate(&bw->terrain, kind, cfg->terrain_seed, 0);
   }
@@ -202,7 +202,7 @@ static int open_world(mcp_world *w, const mcp_world_cfg *cfg, char *why,
   if (rc) {
     snprintf(why, n, "biped2d: %s", mcp_strerror(rc));
     free(bw);
-    return -1;
+    return rc;
   }
   /* advance() only reads the context: any number of threads share it. */
   w->dom.ctx_shared = 1;

@@ -120,13 +120,13 @@ static int check_data(const mtf_terrain *d, char *why, size_t n) {
   char reason[200];
   if (mtf_check(d, reason, sizeof reason) != MCP_OK) {
     snprintf(why, n, "cassie terrain: %s", reason);
-    return -1;
+    return MCP_ERR_ARG;
   }
   for (int i = 0; i < d->n_platforms; i++)
     if (d->platform[i].z != 0) {
       snprintf(why, n, "cassie terrain: platform %d is at z = %g; Cassie walks "
                "on a flat floor (z = 0): obstacles are boxes", i, d->platform[i].z);
-      return -1;
+      return MCP_ERR_ARG;
     }
   return 0;
 }
@@ -190,18 +190,19 @@ static int open_world(mcp_world *w, const mcp_world_cfg *cfg, char *why,
   const char *name = cfg->terrain ? cfg->terrain : "course";
   int kind = cas_terrain_parse(name);
   if (w->terrain_in) {
-    if (check_data(w->terrain_in, why, n)) return -1;
+    int bad = check_data(w->terrain_in, why, n);
+    if (bad) return bad;
     kind = CAS_TERRAIN_FIELD;
   }
   if (kind < 0) {
     snprintf(why, n, "unknown cassie terrain '%s' (flat, course, field or weave)", name);
-    return -1;
+    return MCP_ERR_CONFIG;
   }
   cas_backend *b = calloc(1, sizeof *b);
   cas_world *cw = b ? &b->w : NULL;
   if (!cw) {
     snprintf(why, n, "out of memory");
-    return -1;
+    return MCP_ERR_SIZE;
   }
   /* The model: --model, else $MCPLAN_MODEL_DIR, else the source tree's or
    * the installed tree's copy (runtime/model_path.h). */
@@ -221,7 +222,7 @@ static int open_world(mcp_world *w, const mcp_world_cfg *cfg, char *why,
   }
   if (rc) {
     free(b);
-    return -1;
+    return rc;
   }
   cas_domain(cw, &w->dom);
   w->impl = b;
