@@ -30,10 +30,9 @@ typedef struct layout {
     return MCP_ERR_CONFIG;                         \
   } while (0)
 
-static int plan_layout(const mcp_planner_ops *ops, const mcp_planner_cfg *cfg,
-                       const mcp_domain *dom, layout *lo, char *why, size_t wn) {
-  if (!ops || !cfg || !dom) return MCP_ERR_ARG;
-  memset(lo, 0, sizeof *lo);
+/* Stage 1: the domain, the times and the reward; the plan's depth. */
+static int check_times(const mcp_planner_cfg *cfg, const mcp_domain *dom, layout *lo, char *why,
+                       size_t wn) {
   if (dom->n_actions < 1 || dom->n_actions > MCP_MAX_ACTIONS ||
       dom->state_size == 0 || dom->state_size > ((size_t)1 << 24) ||
       !dom->advance || !isfinite(dom->cycle) || !(dom->cycle > 0.0))
@@ -52,6 +51,13 @@ static int plan_layout(const mcp_planner_ops *ops, const mcp_planner_cfg *cfg,
   if (mcp_reward_check(&cfg->reward, lo->depth_max * dom->cycle) != MCP_OK)
     BAD("reward: invalid weights for a %g s horizon (see reward.h)",
         lo->depth_max * dom->cycle);
+  return MCP_OK;
+}
+
+/* Stage 2: threads, batches and noise samples, and what the domain must
+ * offer for them (`cycles`: the kind's pool cycles, 0 for no tree). */
+static int check_parallel(const mcp_planner_cfg *cfg, const mcp_domain *dom, int cycles,
+                          layout *lo, char *why, size_t wn) {
   /* 0 reads as the default, so zeroed configs keep working. */
   lo->threads = cfg->threads == 0 ? 1 : cfg->threads;
   lo->batch = cfg->batch == 0 ? MCP_DEFAULT_BATCH : cfg->batch;
@@ -83,15 +89,19 @@ static int plan_layout(const mcp_planner_ops *ops, const mcp_planner_cfg *cfg,
   if (k_all > 0 && (!dom->perturb || dom->n_noise < 1 || dom->n_noise > MCP_MAX_NOISE))
     BAD("noise_samples %d: the %s domain has no noise model (perturb, n_noise 1 to %d)",
         k_all, dom->name ? dom->name : "?", MCP_MAX_NOISE);
-  lo->sfeat = align16(dom->state_size);
-  lo->srec = lo->sfeat + align16(sizeof(mcp_features));
-  lo->slot_bytes = lo->samples ? lo->srec * (size_t)lo->samples : dom->state_size;
-  int cycles = ops->pool_cycles(cfg);
   for (int i = 1; i < lo->threads && cycles > 0; i++)
     if (i > dom->n_worker_ctx && !dom->ctx_shared)
       BAD("threads %d: the %s domain has contexts for %d", lo->threads,
           dom->name ? dom->name : "?", dom->n_worker_ctx + 1);
+  return MCP_OK;
+}
 
+/* Stage 3: where everything before the pool goes (no checks). */
+static void place(const mcp_planner_cfg *cfg, const mcp_domain *dom, layout *lo) {
+  int k_all = cfg->noise_samples;
+  lo->sfeat = align16(dom->state_size);
+  lo->srec = lo->sfeat + align16(sizeof(mcp_features));
+  lo->slot_bytes = lo->samples ? lo->srec * (size_t)lo->samples : dom->state_size;
   lo->off_pred = align16(sizeof(mcp_planner));
   lo->off_jobs = lo->off_pred + align16(dom->state_size);
   lo->off_xi = lo->off_jobs + align16(sizeof(mcp_job) * (size_t)lo->batch);
@@ -101,34 +111,54 @@ static int plan_layout(const mcp_planner_ops *ops, const mcp_planner_cfg *cfg,
   lo->off_pool = lo->off_chk + (align16(dom->state_size) + align16(sizeof(mcp_features))) *
                                    (size_t)lo->checks;
   lo->off_own = lo->off_pool;
-  if (cycles > 0) {
-    /* The prediction must fit, or no cycle could ever plan. */
-    if (cfg->budget < dom->cycle)
-      BAD("budget %g: below one cycle (%g simulated s), the least a search needs",
-          cfg->budget, dom->cycle);
-    int n = dom->n_actions;
-    double want = cfg->max_nodes;
-    /* One block per simulated segment is the most a cycle can use; a kind
-     * that keeps a subtree asks for as much again (and keeps it only
-     * while a cycle's worth stays free). */
-    double seg_cost = dom->cycle * (lo->samples ? lo->samples : 1);
-    double segs = ceil(cfg->budget / seg_cost - 1e-9) + 1.0;
-    if (segs > MCP_POOL_MAX)
-      BAD("budget %g: more than %d cycles of %g s", cfg->budget, MCP_POOL_MAX, dom->cycle);
-    lo->segs_max = (int)segs;
-    if (cfg->max_nodes == 0) want = 1.0 + n * segs * cycles;
-    if (want > MCP_POOL_MAX) {
-      if (cfg->max_nodes)
-        BAD("max_nodes %d: above the pool's limit %d", cfg->max_nodes, MCP_POOL_MAX);
-      BAD("budget %g: needs %.0f nodes, above the pool's limit %d", cfg->budget, want,
-          MCP_POOL_MAX);
-    }
-    lo->cap = mcp_pool_capacity((int)want, n);
-    if (lo->cap == 0)
-      BAD("max_nodes %d: a tree needs at least %d (the root and one per action)",
-          (int)want, 1 + n);
-    lo->off_own = lo->off_pool + align16(mcp_pool_bytes(lo->cap, lo->slot_bytes));
+}
+
+/* Stage 4: the tree's pool, for a kind that keeps one (`cycles` > 0): its
+ * capacity from the budget (or max_nodes), checked, and its bytes. */
+static int size_pool(const mcp_planner_cfg *cfg, const mcp_domain *dom, int cycles, layout *lo,
+                     char *why, size_t wn) {
+  if (cycles <= 0) return MCP_OK;
+  /* The prediction must fit, or no cycle could ever plan. */
+  if (cfg->budget < dom->cycle)
+    BAD("budget %g: below one cycle (%g simulated s), the least a search needs",
+        cfg->budget, dom->cycle);
+  int n = dom->n_actions;
+  double want = cfg->max_nodes;
+  /* One block per simulated segment is the most a cycle can use; a kind
+   * that keeps a subtree asks for as much again (and keeps it only
+   * while a cycle's worth stays free). */
+  double seg_cost = dom->cycle * (lo->samples ? lo->samples : 1);
+  double segs = ceil(cfg->budget / seg_cost - 1e-9) + 1.0;
+  if (segs > MCP_POOL_MAX)
+    BAD("budget %g: more than %d cycles of %g s", cfg->budget, MCP_POOL_MAX, dom->cycle);
+  lo->segs_max = (int)segs;
+  if (cfg->max_nodes == 0) want = 1.0 + n * segs * cycles;
+  if (want > MCP_POOL_MAX) {
+    if (cfg->max_nodes)
+      BAD("max_nodes %d: above the pool's limit %d", cfg->max_nodes, MCP_POOL_MAX);
+    BAD("budget %g: needs %.0f nodes, above the pool's limit %d", cfg->budget, want,
+        MCP_POOL_MAX);
   }
+  lo->cap = mcp_pool_capacity((int)want, n);
+  if (lo->cap == 0)
+    BAD("max_nodes %d: a tree needs at least %d (the root and one per action)",
+        (int)want, 1 + n);
+  lo->off_own = lo->off_pool + align16(mcp_pool_bytes(lo->cap, lo->slot_bytes));
+  return MCP_OK;
+}
+
+/* The layout, stage by stage: the checks, then the offsets, then the
+ * pool, then the kind's own bytes at the end. */
+static int plan_layout(const mcp_planner_ops *ops, const mcp_planner_cfg *cfg,
+                       const mcp_domain *dom, layout *lo, char *why, size_t wn) {
+  if (!ops || !cfg || !dom) return MCP_ERR_ARG;
+  memset(lo, 0, sizeof *lo);
+  int rc = check_times(cfg, dom, lo, why, wn);
+  if (rc) return rc;
+  int cycles = ops->pool_cycles(cfg);
+  if ((rc = check_parallel(cfg, dom, cycles, lo, why, wn))) return rc;
+  place(cfg, dom, lo);
+  if ((rc = size_pool(cfg, dom, cycles, lo, why, wn))) return rc;
   mcp_work_dims d = {dom->n_actions, lo->depth_max, lo->cap, dom->state_size};
   lo->total = lo->off_own + align16(ops->bytes(cfg, &d));
   return MCP_OK;
