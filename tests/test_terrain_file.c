@@ -14,8 +14,10 @@
 
 #include "mcplan/domain.h"
 #include "mcplan/rng.h"
+#include "mcplan/runtime.h"
 #include "mcplan/terrain_file.h"
 #include "support/alloc.h"
+#include "support/files.h"
 
 static mtf_terrain t;
 
@@ -353,12 +355,68 @@ static void test_fuzz(void **st) {
   assert_true(accepted > 100 && refused > 100);
 }
 
+/* A file world biped2d cannot use: the refusal names the file and the
+ * line of the platform or box at fault, or the file for the whole of it
+ * (and counts a single box as one box). */
+static void expect_world_refuses(const char *text, const char *says) {
+  const char *path = "build/test-terrain-world.terrain";
+  assert_int_equal(tfile_write(path, text), 0);
+  static mtf_terrain w;
+  char why[512] = "";
+  assert_int_equal(mtf_load(path, &w, why, sizeof why), MCP_OK);
+  mcp_world_cfg wc = {0};
+  wc.domain = "biped2d";
+  mcp_world *world = mcp_world_create_on(&wc, &w, why, sizeof why);
+  if (world) fail_msg("biped2d accepted %s", text);
+  print_message("%s\n", why);
+  if (!strstr(why, says)) fail_msg("reason '%s', want '%s'", why, says);
+}
+
+static void test_world_names_file_and_line(void **st) {
+  (void)st;
+  const char *f = "build/test-terrain-world.terrain";
+  char want[256];
+  /* the start in a gap: the platform before it, line 3 */
+  snprintf(want, sizeof want, "%s:3: biped2d terrain: no platform under the start (x = 0): "
+           "it falls in the gap from x = -0.5", f);
+  expect_world_refuses("# a gap at the start\n\nplatform -5 -0.5 0\nplatform 0.5 9 0\n", want);
+  /* the start before the first platform (line 2) */
+  snprintf(want, sizeof want, "%s:2: biped2d terrain: no platform under the start (x = 0): "
+           "the first platform starts at x = 1", f);
+  expect_world_refuses("# late\nplatform 1 9 0\n", want);
+  /* one box (line 3): "1 box", not "1 boxes" */
+  snprintf(want, sizeof want, "%s:3: biped2d terrain: 1 box, but biped2d has no obstacles", f);
+  expect_world_refuses("platform -5 9 0\n\nbox 3 0 0 0.1 0.5 0.5\n", want);
+  snprintf(want, sizeof want, "%s:2: biped2d terrain: 2 boxes, but", f);
+  expect_world_refuses("platform -5 9 0\nbox 3 0 0 0.1 0.5 0.5\nbox 5 0 0 0.1 0.5 0.5\n", want);
+  /* about the whole file: its name alone */
+  static mtf_terrain w;
+  assert_int_equal(mtf_load(f, &w, want, sizeof want), MCP_OK);
+  char where[300];
+  snprintf(want, sizeof want, "%s: ", f);
+  assert_string_equal(mtf_where(&w, 0, 0, where, sizeof where), want);
+  snprintf(want, sizeof want, "%s:3: ", f);
+  assert_string_equal(mtf_where(&w, 'b', 1, where, sizeof where), want);
+  /* lists from elsewhere (a message) name no file */
+  static mtf_terrain m;
+  memset(&m, 0, sizeof m);
+  m.n_platforms = 1;
+  m.platform[0] = (mtf_platform){0.5, 10, 0};
+  char why[256];
+  assert_string_equal(mtf_where(&m, 'p', 0, where, sizeof where), "");
+  mcp_world_cfg wc = {0};
+  wc.domain = "biped2d";
+  assert_null(mcp_world_create_on(&wc, &m, why, sizeof why));
+  assert_int_equal(strncmp(why, "biped2d terrain: no platform under the start", 44), 0);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_good),          cmocka_unit_test(test_bad_lines),
       cmocka_unit_test(test_limits),        cmocka_unit_test(test_check),
       cmocka_unit_test(test_write_round_trip), cmocka_unit_test(test_examples),
       cmocka_unit_test(test_jitter),        cmocka_unit_test(test_fuzz),
+      cmocka_unit_test(test_world_names_file_and_line),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -40,11 +40,19 @@ typedef struct mtf_box {
   double x, y, yaw, hx, hy, hz;
 } mtf_box;
 
+#define MTF_MAX_SOURCE 256    /* characters of a file name kept for messages */
+
 typedef struct mtf_terrain {
   int n_platforms;
   mtf_platform platform[MTF_MAX_PLATFORMS];
   int n_boxes;
   mtf_box box[MTF_MAX_BOXES];
+  /* Where the lists came from, for a world's messages about an item it
+   * cannot use: the file's name ("" when the lists are not a file's: a
+   * message, a generator) and each item's line in it. mtf_parse fills
+   * them; whoever fills the lists otherwise empties `source`. */
+  char source[MTF_MAX_SOURCE];
+  int platform_line[MTF_MAX_PLATFORMS], box_line[MTF_MAX_BOXES];
 } mtf_terrain;
 
 /* Parse `text` (NUL-terminated), named `name` in messages, into `t`.
@@ -64,6 +72,12 @@ int mtf_load(const char *path, mtf_terrain *t, char *why, size_t n);
  * MCP_ERR_CONFIG with a reason ("platform 3: starts before platform 2
  * ends"). */
 int mtf_check(const mtf_terrain *t, char *why, size_t n);
+
+/* Where an item of `t` is, for a message: "FILE:LINE: " for platform
+ * (`what` 'p') or box ('b') i of a file, "FILE: " for the whole file
+ * (`what` 0, or an item without a line), "" when `t` is not a file's.
+ * Into buf; returns buf. */
+const char *mtf_where(const mtf_terrain *t, char what, int i, char *buf, size_t n);
 
 /* Write `t` in the file format: `comment` (may be NULL or several lines)
  * as '#' lines first, then the items, numbers with 17 significant digits

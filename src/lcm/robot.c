@@ -91,6 +91,7 @@ int mlcm_terrain_get(const mcplan_terrain_t *m, mtf_terrain *t) {
       m->n_platforms > MTF_MAX_PLATFORMS || m->n_boxes < 0 ||
       m->n_boxes > MCPLAN_TERRAIN_T_MAX_BOXES || m->n_boxes > MTF_MAX_BOXES)
     return MLCM_REJ_VALUE;
+  t->source[0] = '\0'; /* a message's, not a file's */
   t->n_platforms = m->n_platforms;
   for (int i = 0; i < m->n_platforms; i++)
     t->platform[i] = (mtf_platform){m->x0[i], m->x1[i], m->z[i]};

@@ -36,6 +36,7 @@ static int terrain_data(void *impl, mtf_terrain *out) {
   for (int i = 0; i < t->n; i++)
     out->platform[i] = (mtf_platform){t->p[i].x0, t->p[i].x1, t->p[i].h};
   out->n_boxes = 0;
+  out->source[0] = '\0'; /* the world's, not a file's */
   return MCP_OK;
 }
 
@@ -49,22 +50,45 @@ static int import_state(void *impl, const mcp_portable *p, void *state) {
   return b2d_portable_import(&bw->ctx, p, state);
 }
 
+/* Why the start (x = 0) has no platform under it, and the platform to
+ * name: the one before the gap it falls in, else the first. */
+static int start_off(const mtf_terrain *d, char *why, size_t n) {
+  int before = -1;
+  for (int i = 0; i < d->n_platforms && d->platform[i].x1 <= 0.0; i++) before = i;
+  int at = before >= 0 ? before : 0;
+  char where[MTF_MAX_SOURCE + 16];
+  mtf_where(d, 'p', at, where, sizeof where);
+  if (before < 0)
+    snprintf(why, n, "%sbiped2d terrain: no platform under the start (x = 0): the first "
+             "platform starts at x = %g", where, d->platform[0].x0);
+  else if (before == d->n_platforms - 1)
+    snprintf(why, n, "%sbiped2d terrain: no platform under the start (x = 0): the last "
+             "platform ends at x = %g", where, d->platform[before].x1);
+  else
+    snprintf(why, n, "%sbiped2d terrain: no platform under the start (x = 0): it falls "
+             "in the gap from x = %g (this platform's end) to x = %g", where,
+             d->platform[before].x1, d->platform[before + 1].x0);
+  return MCP_ERR_ARG;
+}
+
 /* The terrain from lists: the platforms as they are (checked as a terrain
- * file's), the robot's start (x = 0) on one of them. */
+ * file's), the robot's start (x = 0) on one of them. A message about an
+ * item of a file names the file and the item's line (mtf_where). */
 static int from_data(b2d_terrain *t, const mtf_terrain *d, char *why, size_t n) {
-  char reason[200];
+  char reason[200], where[MTF_MAX_SOURCE + 16];
   if (mtf_check(d, reason, sizeof reason) != MCP_OK) {
-    snprintf(why, n, "biped2d terrain: %s", reason);
+    snprintf(why, n, "%sbiped2d terrain: %s", mtf_where(d, 0, 0, where, sizeof where), reason);
     return MCP_ERR_ARG;
   }
   if (d->n_boxes > 0) {
-    snprintf(why, n, "biped2d terrain: %d boxes, but biped2d has no obstacles "
-             "(platforms only)", d->n_boxes);
+    snprintf(why, n, "%sbiped2d terrain: %d %s, but biped2d has no obstacles (platforms only)",
+             mtf_where(d, 'b', 0, where, sizeof where), d->n_boxes,
+             d->n_boxes == 1 ? "box" : "boxes");
     return MCP_ERR_ARG;
   }
   if (d->n_platforms < 1 || d->n_platforms > B2D_MAX_PLATFORMS) {
-    snprintf(why, n, "biped2d terrain: %d platforms (1 to %d)", d->n_platforms,
-             B2D_MAX_PLATFORMS);
+    snprintf(why, n, "%sbiped2d terrain: %d platforms (1 to %d)",
+             mtf_where(d, 0, 0, where, sizeof where), d->n_platforms, B2D_MAX_PLATFORMS);
     return MCP_ERR_ARG;
   }
   memset(t, 0, sizeof *t);
@@ -74,13 +98,11 @@ static int from_data(b2d_terrain *t, const mtf_terrain *d, char *why, size_t n) 
     t->p[i] = (b2d_platform){d->platform[i].x0, d->platform[i].x1, d->platform[i].z};
   t->length = t->p[t->n - 1].x1;
   if (b2d_terrain_finish(t) != MCP_OK) {
-    snprintf(why, n, "biped2d terrain: the platforms are not in order");
+    snprintf(why, n, "%sbiped2d terrain: the platforms are not in order",
+             mtf_where(d, 0, 0, where, sizeof where));
     return MCP_ERR_ARG;
   }
-  if (isnan(b2d_terrain_height(t, 0.0))) {
-    snprintf(why, n, "biped2d terrain: no platform under the start (x = 0)");
-    return MCP_ERR_ARG;
-  }
+  if (isnan(b2d_terrain_height(t, 0.0))) return start_off(d, why, n);
   return MCP_OK;
 }
 

@@ -52,6 +52,7 @@ static void svg_course(void *impl, FILE *f, double x0, double x1, double ytop,
 
 static int terrain_data(void *impl, mtf_terrain *out) {
   const cas_world *w = impl;
+  out->source[0] = '\0'; /* the world's, not a file's */
   out->n_platforms = 1;
   out->platform[0] = (mtf_platform){CAS_FLOOR_X0, CAS_FLOOR_X1, 0.0};
   if (w->n_barriers > MTF_MAX_BOXES) return MCP_ERR_SIZE;
@@ -117,15 +118,16 @@ static int import_state(void *impl, const mcp_portable *p, void *state) {
 /* What a Cassie world can be built on from lists: its flat floor (no
  * platform, or platforms all at z = 0) and boxes. */
 static int check_data(const mtf_terrain *d, char *why, size_t n) {
-  char reason[200];
+  char reason[200], where[MTF_MAX_SOURCE + 16];
   if (mtf_check(d, reason, sizeof reason) != MCP_OK) {
-    snprintf(why, n, "cassie terrain: %s", reason);
+    snprintf(why, n, "%scassie terrain: %s", mtf_where(d, 0, 0, where, sizeof where), reason);
     return MCP_ERR_ARG;
   }
   for (int i = 0; i < d->n_platforms; i++)
     if (d->platform[i].z != 0) {
-      snprintf(why, n, "cassie terrain: platform %d is at z = %g; Cassie walks "
-               "on a flat floor (z = 0): obstacles are boxes", i, d->platform[i].z);
+      snprintf(why, n, "%scassie terrain: platform %d is at z = %g; Cassie walks "
+               "on a flat floor (z = 0): obstacles are boxes",
+               mtf_where(d, 'p', i, where, sizeof where), i, d->platform[i].z);
       return MCP_ERR_ARG;
     }
   return 0;

@@ -141,6 +141,7 @@ int mtf_parse(const char *text, const char *name, mtf_terrain *t, char *why,
   if (!name) name = "terrain";
   t->n_platforms = 0;
   t->n_boxes = 0;
+  snprintf(t->source, sizeof t->source, "%s", name);
   static const char *const pnames[3] = {"X0", "X1", "Z"};
   static const char *const bnames[6] = {"X", "Y", "YAW", "HX", "HY", "HZ"};
   const char *p = text;
@@ -172,7 +173,7 @@ int mtf_parse(const char *text, const char *name, mtf_terrain *t, char *why,
       t->platform[t->n_platforms] = (mtf_platform){v[0], v[1], v[2]};
       if (!check_platform(t, t->n_platforms, msg, sizeof msg))
         return failf(why, n, MCP_ERR_CONFIG, "%s:%d: platform: %s", name, lineno, msg);
-      t->n_platforms++;
+      t->platform_line[t->n_platforms++] = lineno;
     } else if (!strcmp(kw, "box")) {
       if (!numbers(rest, kw, bnames, 6, v, msg, sizeof msg))
         return failf(why, n, MCP_ERR_CONFIG, "%s:%d: %s", name, lineno, msg);
@@ -182,6 +183,7 @@ int mtf_parse(const char *text, const char *name, mtf_terrain *t, char *why,
       mtf_box b = {v[0], v[1], v[2], v[3], v[4], v[5]};
       if (!check_box(&b, msg, sizeof msg))
         return failf(why, n, MCP_ERR_CONFIG, "%s:%d: box: %s", name, lineno, msg);
+      t->box_line[t->n_boxes] = lineno;
       t->box[t->n_boxes++] = b;
     } else {
       char shown[17];
@@ -194,6 +196,20 @@ int mtf_parse(const char *text, const char *name, mtf_terrain *t, char *why,
   if (t->n_platforms == 0 && t->n_boxes == 0)
     return failf(why, n, MCP_ERR_CONFIG, "%s: no platform or box in the file", name);
   return MCP_OK;
+}
+
+const char *mtf_where(const mtf_terrain *t, char what, int i, char *buf, size_t n) {
+  if (!buf || !n) return "";
+  buf[0] = '\0';
+  if (!t || !t->source[0]) return buf;
+  int line = 0;
+  if (what == 'p' && i >= 0 && i < t->n_platforms) line = t->platform_line[i];
+  if (what == 'b' && i >= 0 && i < t->n_boxes) line = t->box_line[i];
+  if (line > 0)
+    snprintf(buf, n, "%s:%d: ", t->source, line);
+  else
+    snprintf(buf, n, "%s: ", t->source);
+  return buf;
 }
 
 int mtf_load(const char *path, mtf_terrain *t, char *why, size_t n) {
