@@ -14,6 +14,7 @@
 
 typedef struct b2d_world {
   b2d_terrain terrain;
+  b2d_terrain scratch; /* set_terrain's check of a new map (fixed memory) */
   b2d_ctx ctx;
   char label[17]; /* a world from lists: its label (cfg->terrain or "file") */
 } b2d_world;
@@ -126,13 +127,14 @@ static int perturb(void *impl, double f, mcp_rng *rng, char *why, size_t n) {
   return MCP_OK;
 }
 
-/* A new map in place: checked into a scratch copy first, so a refused one
- * leaves the old terrain; the context keeps pointing at bw->terrain. */
+/* A new map in place: checked into the world's scratch copy first (made
+ * with the world: nothing allocates here, and no static is shared between
+ * worlds), so a refused one leaves the old terrain; the context keeps
+ * pointing at bw->terrain. */
 static int set_terrain(void *impl, const mtf_terrain *t, char *why, size_t n) {
   b2d_world *bw = impl;
-  static _Thread_local b2d_terrain scratch;
-  if (from_data(&scratch, t, why, n)) return MCP_ERR_CONFIG;
-  bw->terrain = scratch;
+  if (from_data(&bw->scratch, t, why, n)) return MCP_ERR_CONFIG;
+  bw->terrain = bw->scratch;
   return MCP_OK;
 }
 
