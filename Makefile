@@ -81,7 +81,7 @@ TEST_LDFLAGS := -Wl,--wrap=malloc,--wrap=calloc,--wrap=realloc,--wrap=free \
                 -Wl,--wrap=aligned_alloc,--wrap=posix_memalign,--wrap=strdup,--wrap=strndup
 
 .SECONDARY:
-.PHONY: all test test-build check demo bench install uninstall clean deps
+.PHONY: all test test-build check demo bench install uninstall clean deps format-check
 .DEFAULT_GOAL := all
 
 all: $(LIBS) $(APPS)
@@ -173,6 +173,11 @@ CHECK_TESTS := $(filter $(addprefix $(BUILD)/tests/,test_rng test_planner_% test
                  test_lcm_sim test_spy_plan test_noalloc fuzz/%),$(TESTS))
 check: $(LIBS) $(APPS) $(CHECK_TESTS)
 	@BUILD=$(BUILD) bash tools/run-tests.sh $(CHECK_TESTS)
+
+# The files that do not follow .clang-format (not in test or check: the
+# tree is reformatted in one commit; see docs/maintaining.md).
+format-check:
+	@bash tools/format-check.sh
 
 # The first command on a fresh machine: packages first, as for test.
 demo:
