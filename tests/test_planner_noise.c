@@ -258,8 +258,7 @@ static void test_sampling_replaces_nominal(void **st) {
   toy_init(&t, TOY_BANDIT, 4);
   for (int k = 0; k < 4; k++) t.err[k] = 0.2;
   p = toy_planner_make(&cfg, &t.dom);
-  toy_start(&s);
-  assert_int_equal(mcp_planner_plan(p, &s, 1, NULL, &a, &cs), MCP_OK);
+  cs = toy_plan_start(p, 1, &a);
   assert_true(cs.rollouts > 1);
   assert_int_equal(a, 1);
   for (int k = 0; k < cs.best_len; k++) assert_int_equal(cs.best_plan[k], 1);

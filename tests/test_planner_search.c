@@ -451,6 +451,8 @@ static void test_mcds_keeps_incumbent(void **st) {
     toy t;
     chain(&t);
     mcp_planner *p = make(MCP_PLANNER_MCDS, &t, 1.5, 90.0, 2, NULL, 0);
+    toy_state s; /* the start, moved on below */
+    toy_start(&s);
     int a;
     mcp_cycle_stats cs = toy_plan_start(p, 0, &a);
     assert_int_equal(cs.best_len, 5);
