@@ -125,9 +125,8 @@ static void expand_preset(const mcp_exp_spec *s, mcp_exp_config *x) {
   if (!(s->given & (1u << MCP_EXP_GIVEN_EDGE_MARGIN))) x->edge_margin = o.view.edge_margin;
 }
 
-long mcp_exp_spec_configs(const mcp_exp_spec *s, mcp_exp_config **out,
-                          char *why, size_t wn) {
-  *out = NULL;
+/* Stage 1a: the grid's main lists in range, every name a results name. */
+static int spec_check_lists(const mcp_exp_spec *s, char *why, size_t wn) {
   const struct { const char *flag; int n; } lists[] = {
       {"--planner", s->n_planners}, {"--horizon", s->n_horizons},
       {"--budget", s->n_budgets},   {"--noise", s->n_noises},
@@ -158,6 +157,11 @@ long mcp_exp_spec_configs(const mcp_exp_spec *s, mcp_exp_config **out,
       snprintf(why, wn, "unknown planner %d", (int)s->planners[p]);
       return MCP_ERR_CONFIG;
     }
+  return MCP_OK;
+}
+
+/* Stage 1b: the values of the other axes. */
+static int spec_check_values(const mcp_exp_spec *s, char *why, size_t wn) {
   if (s->n_dgens < 0 || s->n_dgens > MCP_MAX_LIST_DGEN || s->n_reuses < 0 ||
       s->n_reuses > 2) {
     snprintf(why, wn, "--dgen: at most %d values, --reuse at most 2",
@@ -219,19 +223,27 @@ long mcp_exp_spec_configs(const mcp_exp_spec *s, mcp_exp_config **out,
              "(letters, digits, _ - .)", s->world_model_label);
     return MCP_ERR_CONFIG;
   }
-  /* The grid after terrain, noise and planner, as axes of an odometer,
-   * the last fastest. Each axis is a list of values (an absent list: its
-   * one default); `scope` says which planners it varies for (the others
-   * run it once, at the key's 0). */
-  enum { ALL, PLANNED, MCDS_ONLY };
-  enum { AX_H, AX_B, AX_CP, AX_K, AX_G, AX_U, AX_TAU, AX_PRESET, AX_TE, AX_SP, AX_SV, AX_ME,
-         AX_GF, AX_WS, AX_NS, AX_MF, AX_EM, AX__N };
+  return MCP_OK;
+}
+
+/* The grid after terrain, noise and planner, as axes of an odometer, the
+ * last fastest. Each axis is a list of values (an absent list: its one
+ * default); `axis_scope` says which planners it varies for (the others run
+ * it once, at the key's 0). */
+enum { ALL, PLANNED, MCDS_ONLY };
+enum { AX_H, AX_B, AX_CP, AX_K, AX_G, AX_U, AX_TAU, AX_PRESET, AX_TE, AX_SP, AX_SV, AX_ME,
+       AX_GF, AX_WS, AX_NS, AX_MF, AX_EM, AX__N };
+static const int axis_scope[AX__N] = {PLANNED, PLANNED, PLANNED, PLANNED, MCDS_ONLY,
+                                      MCDS_ONLY, PLANNED, PLANNED, PLANNED, PLANNED,
+                                      PLANNED, ALL, PLANNED, PLANNED, PLANNED, PLANNED,
+                                      PLANNED};
+typedef struct axes {
   double vals[AX__N][MCP_EXP_MAX_LIST];
   int nv[AX__N];
-  static const int scope[AX__N] = {PLANNED, PLANNED, PLANNED, PLANNED, MCDS_ONLY,
-                                   MCDS_ONLY, PLANNED, PLANNED, PLANNED, PLANNED,
-                                   PLANNED, ALL, PLANNED, PLANNED, PLANNED, PLANNED,
-                                   PLANNED};
+} axes;
+
+/* Stage 2: the axes' values from the spec; the grid's size. */
+static size_t spec_axes(const mcp_exp_spec *s, axes *g) {
   const struct {
     int n;
     const double *d;
@@ -256,11 +268,73 @@ long mcp_exp_spec_configs(const mcp_exp_spec *s, mcp_exp_config **out,
                   {s->n_edge_margins, s->edge_margins, NULL, 0}};
   size_t cap = (size_t)s->n_terrains * (size_t)s->n_noises * (size_t)s->n_planners;
   for (int a = 0; a < AX__N; a++) {
-    nv[a] = src[a].n ? src[a].n : 1;
-    for (int k = 0; k < nv[a]; k++)
-      vals[a][k] = !src[a].n ? src[a].def : src[a].d ? src[a].d[k] : (double)src[a].i[k];
-    cap *= (size_t)nv[a];
+    g->nv[a] = src[a].n ? src[a].n : 1;
+    for (int k = 0; k < g->nv[a]; k++)
+      g->vals[a][k] = !src[a].n ? src[a].def : src[a].d ? src[a].d[k] : (double)src[a].i[k];
+    cap *= (size_t)g->nv[a];
   }
+  return cap;
+}
+
+/* Stage 3: the configuration at terrain t, noise z, planner p and the
+ * odometer's position `at` (the values a planner does not take stay 0). */
+static void config_at(const mcp_exp_spec *s, const axes *g, int t, int z, int p, const int *at,
+                      mcp_exp_config *x) {
+  const double(*vals)[MCP_EXP_MAX_LIST] = g->vals;
+  mcp_planner_kind kind = s->planners[p];
+  int blind = kind == MCP_PLANNER_BLIND, mcds = kind == MCP_PLANNER_MCDS;
+  mcp_planner_cfg def;
+  mcp_planner_cfg_default(&def, kind);
+  memset(x, 0, sizeof *x);
+  snprintf(x->domain, sizeof x->domain, "%s", s->domain);
+  snprintf(x->terrain, sizeof x->terrain, "%s", s->terrains[t]);
+  x->planner = kind;
+  x->no_seed = mcds && s->planner_no_seed[p];
+  x->uct_choice = kind == MCP_PLANNER_UCT ? s->planner_uct_choice[p] : 0;
+  x->reroot = kind == MCP_PLANNER_UCT && s->planner_reroot[p];
+  x->noise_tree = mcds && s->planner_noise_tree[p];
+  x->noise = s->noises[z];
+  x->duration = s->duration;
+  x->model_error = vals[AX_ME][at[AX_ME]];
+  if (s->world_model) snprintf(x->world_model, sizeof x->world_model, "%s",
+                               s->world_model_label);
+  if (!blind) {
+    x->horizon = vals[AX_H][at[AX_H]];
+    x->budget = vals[AX_B][at[AX_B]];
+    double cp = vals[AX_CP][at[AX_CP]];
+    x->cp = isnan(cp) ? def.cp : cp;
+    x->noise_samples = (int)vals[AX_K][at[AX_K]];
+    x->fall_tau = vals[AX_TAU][at[AX_TAU]];
+    x->preset = (int)vals[AX_PRESET][at[AX_PRESET]];
+    x->terrain_error = vals[AX_TE][at[AX_TE]];
+    x->terrain_fresh = x->terrain_error > 0 && s->terrain_fresh;
+    x->state_error_pos = vals[AX_SP][at[AX_SP]];
+    x->state_error_vel = vals[AX_SV][at[AX_SV]];
+    x->ground_fix = (int)vals[AX_GF][at[AX_GF]];
+    x->world_samples = (int)vals[AX_WS][at[AX_WS]];
+    x->noise_share = vals[AX_NS][at[AX_NS]];
+    /* Fusion has something to fuse only with a fresh map error. */
+    x->map_fusion = x->terrain_fresh ? (int)vals[AX_MF][at[AX_MF]] : 0;
+    x->edge_margin = vals[AX_EM][at[AX_EM]];
+  } else {
+    x->noise_share = 0.1;
+  }
+  if (mcds) {
+    x->dgen = (mcp_dgen_kind)(int)vals[AX_G][at[AX_G]];
+    x->reuse = (int)vals[AX_U][at[AX_U]];
+  }
+}
+
+/* The whole grid, stage by stage: the spec checked, its axes, then every
+ * combination in order (stage 4: the odometer), a repeat kept once. */
+long mcp_exp_spec_configs(const mcp_exp_spec *s, mcp_exp_config **out,
+                          char *why, size_t wn) {
+  *out = NULL;
+  int rc = spec_check_lists(s, why, wn);
+  if (!rc) rc = spec_check_values(s, why, wn);
+  if (rc) return rc;
+  axes g;
+  size_t cap = spec_axes(s, &g);
   if (cap > ((size_t)1 << 24)) {
     snprintf(why, wn, "a grid of %zu configurations: too large", cap);
     return MCP_ERR_CONFIG;
@@ -276,51 +350,14 @@ long mcp_exp_spec_configs(const mcp_exp_spec *s, mcp_exp_config **out,
       for (int p = 0; p < s->n_planners; p++) {
         mcp_planner_kind kind = s->planners[p];
         int blind = kind == MCP_PLANNER_BLIND, mcds = kind == MCP_PLANNER_MCDS;
-        mcp_planner_cfg def;
-        mcp_planner_cfg_default(&def, kind);
         int len[AX__N], at[AX__N] = {0};
         for (int a = 0; a < AX__N; a++)
-          len[a] = (scope[a] == PLANNED && blind) || (scope[a] == MCDS_ONLY && !mcds) ? 1 : nv[a];
+          len[a] = (axis_scope[a] == PLANNED && blind) || (axis_scope[a] == MCDS_ONLY && !mcds)
+                       ? 1
+                       : g.nv[a];
         for (;;) {
           mcp_exp_config x;
-          memset(&x, 0, sizeof x);
-          snprintf(x.domain, sizeof x.domain, "%s", s->domain);
-          snprintf(x.terrain, sizeof x.terrain, "%s", s->terrains[t]);
-          x.planner = kind;
-          x.no_seed = mcds && s->planner_no_seed[p];
-          x.uct_choice = kind == MCP_PLANNER_UCT ? s->planner_uct_choice[p] : 0;
-          x.reroot = kind == MCP_PLANNER_UCT && s->planner_reroot[p];
-          x.noise_tree = mcds && s->planner_noise_tree[p];
-          x.noise = s->noises[z];
-          x.duration = s->duration;
-          x.model_error = vals[AX_ME][at[AX_ME]];
-          if (s->world_model) snprintf(x.world_model, sizeof x.world_model, "%s",
-                                       s->world_model_label);
-          if (!blind) {
-            x.horizon = vals[AX_H][at[AX_H]];
-            x.budget = vals[AX_B][at[AX_B]];
-            double cp = vals[AX_CP][at[AX_CP]];
-            x.cp = isnan(cp) ? def.cp : cp;
-            x.noise_samples = (int)vals[AX_K][at[AX_K]];
-            x.fall_tau = vals[AX_TAU][at[AX_TAU]];
-            x.preset = (int)vals[AX_PRESET][at[AX_PRESET]];
-            x.terrain_error = vals[AX_TE][at[AX_TE]];
-            x.terrain_fresh = x.terrain_error > 0 && s->terrain_fresh;
-            x.state_error_pos = vals[AX_SP][at[AX_SP]];
-            x.state_error_vel = vals[AX_SV][at[AX_SV]];
-            x.ground_fix = (int)vals[AX_GF][at[AX_GF]];
-            x.world_samples = (int)vals[AX_WS][at[AX_WS]];
-            x.noise_share = vals[AX_NS][at[AX_NS]];
-            /* Fusion has something to fuse only with a fresh map error. */
-            x.map_fusion = x.terrain_fresh ? (int)vals[AX_MF][at[AX_MF]] : 0;
-            x.edge_margin = vals[AX_EM][at[AX_EM]];
-          } else {
-            x.noise_share = 0.1;
-          }
-          if (mcds) {
-            x.dgen = (mcp_dgen_kind)(int)vals[AX_G][at[AX_G]];
-            x.reuse = (int)vals[AX_U][at[AX_U]];
-          }
+          config_at(s, &g, t, z, p, at, &x);
           int keep = !(x.reroot && x.noise_samples); /* see uct.c */
           if (keep && x.preset == MCP_PRESET_ROBOT) expand_preset(s, &x);
           /* A value repeated in a list would run twice under one key. */
