@@ -266,14 +266,17 @@ static void test_names(void **ctx) {
     assert_string_not_equal(mlcm_rej_name(MLCM_REJ_OF_SLOT(r)), "unknown");
 }
 
+/* Every test on a fresh fixture (setup, teardown above). */
+#define WITH_FIXTURE(test) cmocka_unit_test_setup_teardown(test, setup, teardown)
+
 int main(void) {
   const struct CMUnitTest tests[] = {
-      cmocka_unit_test_setup_teardown(test_state_round_trip, setup, teardown),
-      cmocka_unit_test_setup_teardown(test_decode_rejects_bad_bytes, setup, teardown),
-      cmocka_unit_test_setup_teardown(test_state_check_rejects, setup, teardown),
-      cmocka_unit_test_setup_teardown(test_action_check, setup, teardown),
-      cmocka_unit_test_setup_teardown(test_status_check, setup, teardown),
-      cmocka_unit_test_setup_teardown(test_terrain_platforms, setup, teardown),
+      WITH_FIXTURE(test_state_round_trip),
+      WITH_FIXTURE(test_decode_rejects_bad_bytes),
+      WITH_FIXTURE(test_state_check_rejects),
+      WITH_FIXTURE(test_action_check),
+      WITH_FIXTURE(test_status_check),
+      WITH_FIXTURE(test_terrain_platforms),
       cmocka_unit_test(test_names),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);

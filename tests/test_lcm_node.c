@@ -233,13 +233,16 @@ static void test_follows_announced_terrain(void **ctx) {
   tworld_free(&other);
 }
 
+/* Every test on a fresh fixture (setup, teardown above). */
+#define WITH_FIXTURE(test) cmocka_unit_test_setup_teardown(test, setup, teardown)
+
 int main(void) {
   const struct CMUnitTest tests[] = {
-      cmocka_unit_test_setup_teardown(test_answers_next_cycle, setup, teardown),
-      cmocka_unit_test_setup_teardown(test_follows_restarted_world, setup, teardown),
-      cmocka_unit_test_setup_teardown(test_rejects_garbage_and_forgeries, setup, teardown),
-      cmocka_unit_test_setup_teardown(test_no_allocation_when_running, setup, teardown),
-      cmocka_unit_test_setup_teardown(test_follows_announced_terrain, setup, teardown),
+      WITH_FIXTURE(test_answers_next_cycle),
+      WITH_FIXTURE(test_follows_restarted_world),
+      WITH_FIXTURE(test_rejects_garbage_and_forgeries),
+      WITH_FIXTURE(test_no_allocation_when_running),
+      WITH_FIXTURE(test_follows_announced_terrain),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

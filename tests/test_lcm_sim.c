@@ -198,12 +198,15 @@ static void test_stop_flag_ends_the_run(void **ctx) {
   assert_false(res.ep.success);
 }
 
+/* Every test on a fresh fixture (setup, teardown above). */
+#define WITH_FIXTURE(test) cmocka_unit_test_setup_teardown(test, setup, teardown)
+
 int main(void) {
   const struct CMUnitTest tests[] = {
-      cmocka_unit_test_setup_teardown(test_runs_the_answers, setup, teardown),
-      cmocka_unit_test_setup_teardown(test_rejects_hostile_messages, setup, teardown),
-      cmocka_unit_test_setup_teardown(test_silent_planner_means_misses, setup, teardown),
-      cmocka_unit_test_setup_teardown(test_stop_flag_ends_the_run, setup, teardown),
+      WITH_FIXTURE(test_runs_the_answers),
+      WITH_FIXTURE(test_rejects_hostile_messages),
+      WITH_FIXTURE(test_silent_planner_means_misses),
+      WITH_FIXTURE(test_stop_flag_ends_the_run),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -281,14 +281,17 @@ static void test_blind_has_no_path(void **ctx) {
   free(b);
 }
 
+/* Every test on a fresh fixture (setup, teardown above). */
+#define WITH_FIXTURE(test) cmocka_unit_test_setup_teardown(test, setup, teardown)
+
 int main(void) {
   const struct CMUnitTest tests[] = {
-      cmocka_unit_test_setup_teardown(test_states_are_the_plans, setup, teardown),
-      cmocka_unit_test_setup_teardown(test_fill_carries_the_path, setup, teardown),
-      cmocka_unit_test_setup_teardown(test_round_trip, setup, teardown),
-      cmocka_unit_test_setup_teardown(test_rejects_malformed, setup, teardown),
-      cmocka_unit_test_setup_teardown(test_query_changes_nothing, setup, teardown),
-      cmocka_unit_test_setup_teardown(test_blind_has_no_path, setup, teardown),
+      WITH_FIXTURE(test_states_are_the_plans),
+      WITH_FIXTURE(test_fill_carries_the_path),
+      WITH_FIXTURE(test_round_trip),
+      WITH_FIXTURE(test_rejects_malformed),
+      WITH_FIXTURE(test_query_changes_nothing),
+      WITH_FIXTURE(test_blind_has_no_path),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
