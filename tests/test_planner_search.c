@@ -210,6 +210,18 @@ static void seeded_first_cycle(seeded *x, int without_seed) {
   x->pr.calls = 0;
 }
 
+/* One cycle from `s` executing `exec` has a single rollout, the rollout
+ * policy's (repeat `exec`), and chooses `exec`; then frees the planner. */
+static void check_one_repeat(mcp_planner *p, const toy_state *s, int exec) {
+  int a = exec;
+  mcp_cycle_stats cs;
+  assert_int_equal(mcp_planner_plan(p, s, exec, NULL, &a, &cs), MCP_OK);
+  assert_int_equal(cs.rollouts, 1);
+  for (int i = 0; i < cs.best_len; i++) assert_int_equal(cs.best_plan[i], exec);
+  assert_int_equal(a, exec);
+  toy_planner_free(p);
+}
+
 /* The next cycle's first rollout follows the seed (the rest of the last
  * best plan) and appends one rollout-policy action; a seed made for
  * another executing action is dropped. */
@@ -231,11 +243,7 @@ static void test_mcds_seed(void **st) {
   assert_true(cs.best_reward > 0.0);
 
   /* Executing something else than the seed assumed: repeat that instead. */
-  assert_int_equal(mcp_planner_plan(x.p, &s1, 0, NULL, &a, &cs), MCP_OK);
-  assert_int_equal(cs.rollouts, 1);
-  for (int i = 0; i < cs.best_len; i++) assert_int_equal(cs.best_plan[i], 0);
-  assert_int_equal(a, 0);
-  toy_planner_free(x.p);
+  check_one_repeat(x.p, &s1, 0);
 }
 
 /* The ablation: with no_seed the second cycle's first rollout is the
@@ -244,13 +252,7 @@ static void test_mcds_no_seed(void **st) {
   (void)st;
   seeded x;
   seeded_first_cycle(&x, 1);
-  int a = x.a;
-  mcp_cycle_stats cs;
-  assert_int_equal(mcp_planner_plan(x.p, &x.s, a, NULL, &a, &cs), MCP_OK);
-  assert_int_equal(cs.rollouts, 1);
-  for (int i = 0; i < cs.best_len; i++) assert_int_equal(cs.best_plan[i], 1);
-  assert_int_equal(a, 1);
-  toy_planner_free(x.p);
+  check_one_repeat(x.p, &x.s, x.a);
 }
 
 /* A seed that falls from the new prediction is only a bad first plan: the
