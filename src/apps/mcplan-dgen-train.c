@@ -230,6 +230,12 @@ static int usage(FILE *f, int rc) {
   return rc;
 }
 
+/* A flag's value refused: said, and the exit status for it. */
+static int bad_value(const char *flag, const char *v, const char *range) {
+  fprintf(stderr, "mcplan-dgen-train: bad value '%s' for %s%s\n", v, flag, range);
+  return 2;
+}
+
 int main(int argc, char **argv) {
   if (mcp_opts_version_asked(argc, argv)) return mcp_opts_print_version(stdout, "mcplan-dgen-train");
   mcp_world_use(mcp_world_kinds_cassie()); /* --domain: every kind linked */
@@ -249,25 +255,13 @@ int main(int argc, char **argv) {
     if (!strcmp(f, "--out")) {
       out = v;
     } else if (!strcmp(f, "--first-seed")) {
-      if (mcp_opts_u64(v, &first)) {
-        fprintf(stderr, "mcplan-dgen-train: bad value '%s' for --first-seed\n", v);
-        return 2;
-      }
+      if (mcp_opts_u64(v, &first)) return bad_value(f, v, "");
     } else if (!strcmp(f, "--terrains")) {
-      if (mcp_opts_int(v, 1, 100000, &terrains)) {
-        fprintf(stderr, "mcplan-dgen-train: bad value '%s' for --terrains: 1 to 100000\n", v);
-        return 2;
-      }
+      if (mcp_opts_int(v, 1, 100000, &terrains)) return bad_value(f, v, ": 1 to 100000");
     } else if (!strcmp(f, "--duration")) {
-      if (mcp_opts_double(v, 0.3, 1e5, &duration)) {
-        fprintf(stderr, "mcplan-dgen-train: bad value '%s' for --duration\n", v);
-        return 2;
-      }
+      if (mcp_opts_double(v, 0.3, 1e5, &duration)) return bad_value(f, v, "");
     } else if (!strcmp(f, "--lambda")) {
-      if (mcp_opts_double(v, 0, 1e9, &lambda)) {
-        fprintf(stderr, "mcplan-dgen-train: bad value '%s' for --lambda\n", v);
-        return 2;
-      }
+      if (mcp_opts_double(v, 0, 1e9, &lambda)) return bad_value(f, v, "");
     } else if (!strcmp(f, "--budget")) {
       char buf[256];
       snprintf(buf, sizeof buf, "%s", v);

@@ -107,6 +107,14 @@ static void ignore_other(mlcm_snode *n, int64_t id, int *counter) {
            "(--follow-planner) only", (long long)id, (long long)n->cfg.follow_planner);
 }
 
+/* A message that did not parse or check (r, an MLCM_REJ_*): counted by
+ * reason. 1 if refused. */
+static int refused(mlcm_snode *n, int r) {
+  if (r == MLCM_ACCEPT) return 0;
+  n->res->rejected[MLCM_REJ_SLOT(r)]++;
+  return 1;
+}
+
 static void on_action(const lcm_recv_buf_t *rb, const char *ch, void *user) {
   (void)ch;
   mlcm_snode *n = user;
@@ -114,10 +122,7 @@ static void on_action(const lcm_recv_buf_t *rb, const char *ch, void *user) {
   int r = mlcm_action_parse(rb->data, (int)rb->data_size, m);
   /* A valid action of this run for some cycle, first; then whose. */
   if (r == MLCM_ACCEPT) r = mlcm_action_check(m, n->dom, n->run_id, m->cycle);
-  if (r != MLCM_ACCEPT) {
-    n->res->rejected[MLCM_REJ_SLOT(r)]++;
-    return;
-  }
+  if (refused(n, r)) return;
   int64_t id = m->planner_id;
   saw_planner(n, id);
   if ((n->followed && id != n->followed) ||
@@ -162,10 +167,7 @@ static void on_status(const lcm_recv_buf_t *rb, const char *ch, void *user) {
   mcplan_planner_status_t *m = &n->in_status;
   int r = mlcm_status_parse(rb->data, (int)rb->data_size, m);
   if (r == MLCM_ACCEPT) r = mlcm_status_check(m, n->dom, n->run_id, n->cycle);
-  if (r != MLCM_ACCEPT) {
-    n->res->rejected[MLCM_REJ_SLOT(r)]++;
-    return;
-  }
+  if (refused(n, r)) return;
   saw_planner(n, m->planner_id);
   /* Only the followed planner's, and only once it gave this cycle's
    * action: a status never describes another planner's answer. */
