@@ -226,7 +226,7 @@ static int open_world(mcp_world *w, const mcp_world_cfg *cfg, char *why,
   if (rc) {
     snprintf(why, n, "biped2d: %s", mcp_strerror(rc));
     free(bw);
-    return rc;
+    return rc < 0 ? rc : MCP_ERR_CONFIG; /* open must return a negative code */
   }
   /* advance() only reads the context: any number of threads share it. */
   w->dom.ctx_shared = 1;

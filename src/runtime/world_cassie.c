@@ -224,7 +224,7 @@ static int open_world(mcp_world *w, const mcp_world_cfg *cfg, char *why,
   }
   if (rc) {
     free(b);
-    return rc;
+    return rc < 0 ? rc : MCP_ERR_CONFIG; /* open must return a negative code */
   }
   cas_domain(cw, &w->dom);
   w->impl = b;
