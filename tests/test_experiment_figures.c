@@ -57,53 +57,65 @@ static void fresh_dir(const char *name) {
   assert_int_equal(system(cmd), 0);
 }
 
-static void test_pipeline(void **st) {
-  (void)st;
-  fresh_dir("figures");
-  char cmd[512];
+/* A picture in both forms: a PNG, and an SVG that holds `says` (may be
+ * NULL). */
+static void has_picture(const char *png, const char *svg, const char *says) {
+  char *p = slurp(png);
+  assert_non_null(p);
+  assert_memory_equal(p, "\x89PNG", 4);
+  free(p);
+  p = slurp(svg);
+  assert_non_null(p);
+  assert_non_null(strstr(p, "<svg"));
+  assert_non_null(strstr(p, "</svg>"));
+  if (says) assert_non_null(strstr(p, says));
+  free(p);
+}
 
-  assert_int_equal(figures(), 0);
-  const char *png[2] = {"fig3.png", "fig4.png"};
-  const char *svg[2] = {"fig3.svg", "fig4.svg"};
-  for (int k = 0; k < 2; k++) {
-    char *p = slurp(png[k]);
-    assert_non_null(p);
-    assert_memory_equal(p, "\x89PNG", 4);
-    free(p);
-    p = slurp(svg[k]);
-    assert_non_null(p);
-    assert_non_null(strstr(p, "<svg"));
-    assert_non_null(strstr(p, "</svg>"));
-    free(p);
-  }
-  /* Figure 3: 2 noise levels x (blind + 2 planners x 2 horizons); Figure 4
-   * adds 2 planners x 1 new budget (the other is Figure 3's point). */
-  char *sum = slurp("summary.csv");
-  assert_non_null(sum);
-  assert_int_equal(tfile_lines(sum), 1 + 10 + 2);
-  free(sum);
-  char *md = slurp("figures.md");
-  assert_non_null(md);
-  assert_non_null(strstr(md, "![Figure 3 analogue](fig3.png)"));
-  assert_non_null(strstr(md, "| mcds | gaps | 1.2 | 6 | 0.05 | 2 |"));
-  free(md);
-  /* Panel files hold one line per horizon / budget. */
-  char *d = slurp("fig3_uct_sto.dat");
-  assert_int_equal(tfile_lines(d), 2);
-  free(d);
+/* A file of the directory with `lines` lines (-1: any number), holding
+ * each of the NULL-ended strings after it. */
+static void has_lines(const char *name, int lines, ...) {
+  char *t = slurp(name);
+  if (!t) fail_msg("%s/%s: missing", dir, name);
+  if (lines >= 0) assert_int_equal(tfile_lines(t), lines);
+  va_list ap;
+  va_start(ap, lines);
+  for (const char *w; (w = va_arg(ap, const char *));)
+    if (!strstr(t, w)) fail_msg("%s: no '%s'", name, w);
+  va_end(ap);
+  free(t);
+}
 
-  /* A rerun carries on the same results file: nothing is run twice. */
-  char *before = slurp("results.csv");
-  assert_int_equal(figures(), 0);
-  char *after = slurp("results.csv");
+/* A rerun carries on the same results file: nothing is run twice (and
+ * the log says so, when `log_says`); then the directory goes. */
+static void rerun_changes_nothing(int (*run)(void), const char *results, const char *log_says) {
+  char *before = slurp(results);
+  assert_non_null(before);
+  assert_int_equal(run(), 0);
+  char *after = slurp(results);
   assert_string_equal(before, after);
   free(before);
   free(after);
-  char *log = slurp("log");
-  assert_non_null(strstr(log, "nothing to run"));
-  free(log);
+  if (log_says) has_lines("log", -1, log_says, NULL);
+  char cmd[512];
   snprintf(cmd, sizeof cmd, "rm -rf %s", dir);
   assert_int_equal(system(cmd), 0);
+}
+
+static void test_pipeline(void **st) {
+  (void)st;
+  fresh_dir("figures");
+  assert_int_equal(figures(), 0);
+  has_picture("fig3.png", "fig3.svg", NULL);
+  has_picture("fig4.png", "fig4.svg", NULL);
+  /* Figure 3: 2 noise levels x (blind + 2 planners x 2 horizons); Figure 4
+   * adds 2 planners x 1 new budget (the other is Figure 3's point). */
+  has_lines("summary.csv", 1 + 10 + 2, NULL);
+  has_lines("figures.md", -1, "![Figure 3 analogue](fig3.png)", "| mcds | gaps | 1.2 | 6 | 0.05 | 2 |",
+            NULL);
+  /* Panel files hold one line per horizon / budget. */
+  has_lines("fig3_uct_sto.dat", 2, NULL);
+  rerun_changes_nothing(figures, "results.csv", "nothing to run");
 }
 
 /* Figure 5 (Cassie) the same way: its own results file, the pictures and
@@ -111,41 +123,16 @@ static void test_pipeline(void **st) {
 static void test_pipeline_cassie(void **st) {
   (void)st;
   fresh_dir("figure5");
-  char cmd[512];
-
   assert_int_equal(figure5(), 0);
-  char *p = slurp("fig5.png");
-  assert_non_null(p);
-  assert_memory_equal(p, "\x89PNG", 4);
-  free(p);
-  p = slurp("fig5.svg");
-  assert_non_null(p);
-  assert_non_null(strstr(p, "</svg>"));
   /* The title names the terrain (the course by default). */
-  assert_non_null(strstr(p, "through the barrier course"));
-  free(p);
+  has_picture("fig5.png", "fig5.svg", "through the barrier course");
   /* blind + 2 planners x 2 horizons, 2 trials each */
-  char *sum = slurp("cassie-summary.csv");
-  assert_non_null(sum);
-  assert_int_equal(tfile_lines(sum), 1 + 5);
-  free(sum);
-  char *res = slurp("cassie-results.csv");
-  assert_int_equal(tfile_lines(res), 1 + 5 * 2);
-  char *d = slurp("fig5_mcds.dat");
-  assert_int_equal(tfile_lines(d), 2);
-  free(d);
-  char *md = slurp("figure5.md");
-  assert_non_null(strstr(md, "![Figure 5 analogue](fig5.png)"));
-  assert_non_null(strstr(md, "| mcds | course | 1.2 | 3 | 0 | 2 |"));
-  free(md);
-
-  assert_int_equal(figure5(), 0);
-  char *again = slurp("cassie-results.csv");
-  assert_string_equal(res, again);
-  free(res);
-  free(again);
-  snprintf(cmd, sizeof cmd, "rm -rf %s", dir);
-  assert_int_equal(system(cmd), 0);
+  has_lines("cassie-summary.csv", 1 + 5, NULL);
+  has_lines("cassie-results.csv", 1 + 5 * 2, NULL);
+  has_lines("fig5_mcds.dat", 2, NULL);
+  has_lines("figure5.md", -1, "![Figure 5 analogue](fig5.png)", "| mcds | course | 1.2 | 3 | 0 | 2 |",
+            NULL);
+  rerun_changes_nothing(figure5, "cassie-results.csv", NULL);
 }
 
 int main(void) {
