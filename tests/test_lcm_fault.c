@@ -77,8 +77,7 @@ static void run_injector(const mlcm_fault_cfg *cfg, int count, sink *out, int *c
 
 static void test_off_passes_everything(void **ctx) {
   (void)ctx;
-  mlcm_fault_cfg cfg = {0};
-  cfg.seed = 1;
+  mlcm_fault_cfg cfg = {.seed = 1};
   assert_false(mlcm_fault_on(&cfg));
   static sink s;
   int c[MLCM_FAULT__COUNT];
@@ -90,9 +89,7 @@ static void test_off_passes_everything(void **ctx) {
 
 static void test_drops_are_seeded_and_counted(void **ctx) {
   (void)ctx;
-  mlcm_fault_cfg cfg = {0};
-  cfg.drop = 0.2;
-  cfg.seed = 5;
+  mlcm_fault_cfg cfg = {.drop = 0.2, .seed = 5};
   static sink a, b, other;
   int c[MLCM_FAULT__COUNT];
   run_injector(&cfg, 2000, &a, c);
@@ -112,9 +109,7 @@ static void test_drops_are_seeded_and_counted(void **ctx) {
 
 static void test_duplicates_follow_their_original(void **ctx) {
   (void)ctx;
-  mlcm_fault_cfg cfg = {0};
-  cfg.dup = 0.3;
-  cfg.seed = 2;
+  mlcm_fault_cfg cfg = {.dup = 0.3, .seed = 2};
   static sink s;
   int c[MLCM_FAULT__COUNT];
   run_injector(&cfg, 1000, &s, c);
@@ -126,9 +121,7 @@ static void test_duplicates_follow_their_original(void **ctx) {
 
 static void test_reorder_swaps_with_the_next(void **ctx) {
   (void)ctx;
-  mlcm_fault_cfg cfg = {0};
-  cfg.reorder = 1.0;
-  cfg.seed = 3;
+  mlcm_fault_cfg cfg = {.reorder = 1.0, .seed = 3};
   static sink s;
   int c[MLCM_FAULT__COUNT];
   run_injector(&cfg, 9, &s, c);
@@ -148,9 +141,7 @@ static void test_reorder_swaps_with_the_next(void **ctx) {
 static void test_delay_holds_messages_back(void **ctx) {
   (void)ctx;
   lcm_t *lcm = lcm_create("memq://");
-  mlcm_fault_cfg cfg = {0};
-  cfg.delay = 0.08;
-  cfg.seed = 1;
+  mlcm_fault_cfg cfg = {.delay = 0.08, .seed = 1};
   char why[128];
   mlcm_fault *f = mlcm_fault_create(&cfg, lcm, 'x', why, sizeof why);
   assert_non_null(f);
@@ -191,55 +182,36 @@ static void test_delay_holds_messages_back(void **ctx) {
 
 /* A scripted planner (or two) answering each state from its handler. */
 typedef struct fake {
-  lcm_t *lcm;
-  const mcp_domain *dom;
-  int states;
+  tlcm_fake t;
   int64_t ids[2];     /* the planners answering (0: none) */
   int silent_from[2]; /* planner k answers states of cycles below this */
   int sent[2][64];    /* action planner k sent for cycle c + 1, by c */
-  int exec[64];       /* the executing action each state reported */
-  uint8_t buf[32768];
-  mcplan_robot_state_t st;
-  mcplan_action_cmd_t a;
-  mcplan_planner_status_t s;
 } fake;
 
 static void fake_send(fake *f, int k, int64_t run, int c, int action) {
-  mlcm_action_fill(&f->a, f->dom, run, f->ids[k], c + 1, action);
-  int n = mcplan_action_cmd_t_encode(f->buf, 0, sizeof f->buf, &f->a);
-  lcm_publish(f->lcm, MLCM_CH_ACTION, f->buf, n);
-  mcp_planner_cfg pc;
-  mcp_planner_cfg_default(&pc, MCP_PLANNER_UCT);
-  mcp_cycle_stats st;
-  memset(&st, 0, sizeof st);
-  st.sim_seconds = 1.0 + k; /* whose status the world kept */
-  /* Its plan: the action, then the next three of the table. */
-  st.best_len = 4;
-  for (int j = 0; j < 4; j++) st.best_plan[j] = (action + j) % f->dom->n_actions;
-  mlcm_pcounts cnt;
-  memset(&cnt, 0, sizeof cnt);
-  mlcm_status_fill(&f->s, f->dom, &pc, 1, run, f->ids[k], c, action, &st, 0.002, 1, &cnt);
-  n = mcplan_planner_status_t_encode(f->buf, 0, sizeof f->buf, &f->s);
-  lcm_publish(f->lcm, MLCM_CH_STATUS, f->buf, n);
+  const mcp_domain *d = f->t.dom;
+  mlcm_action_fill(&f->t.a, d, run, f->ids[k], c + 1, action);
+  tlcm_fake_send_action(&f->t);
+  /* Whose status the world kept (sim_seconds); its plan: the action,
+   * then the next three of the table. */
+  mcp_cycle_stats st = {.sim_seconds = 1.0 + k, .best_len = 4};
+  for (int j = 0; j < 4; j++) st.best_plan[j] = (action + j) % d->n_actions;
+  tlcm_fake_send_status(&f->t, run, f->ids[k], c, action, &st);
 }
 
 static void fake_on_state(const lcm_recv_buf_t *rb, const char *ch, void *user) {
   (void)ch;
   fake *f = user;
-  assert_int_equal(mlcm_state_parse(rb->data, (int)rb->data_size, &f->st), MLCM_ACCEPT);
-  int c = f->st.cycle;
-  assert_true(c >= 0 && c < 64);
-  f->exec[c] = f->st.executing;
-  f->states++;
+  int c = tlcm_fake_state(&f->t, rb);
   for (int k = 0; k < 2; k++) {
     if (!f->ids[k] || c >= f->silent_from[k]) continue;
     /* A different action each cycle and each planner: what ran says who
      * sent it for which cycle. */
-    int a = (c * 7 + 1 + 3 * k) % f->dom->n_actions;
+    int a = (c * 7 + 1 + 3 * k) % f->t.dom->n_actions;
     f->sent[k][c] = a;
-    fake_send(f, k, f->st.run_id, c, a);
+    fake_send(f, k, f->t.st.run_id, c, a);
     /* And the last cycle's answer again, late (a stale duplicate). */
-    if (c > 0) fake_send(f, k, f->st.run_id, c - 1, f->sent[k][c - 1]);
+    if (c > 0) fake_send(f, k, f->t.st.run_id, c - 1, f->sent[k][c - 1]);
   }
 }
 
@@ -282,8 +254,8 @@ static wrig *wrig_open(int lockstep, const mlcm_fault_cfg *fault, int64_t follow
   char why[256];
   w->node = mlcm_snode_create(&cfg, w->lcm, why, sizeof why);
   if (!w->node) fail_msg("world node: %s", why);
-  w->fk.lcm = w->lcm;
-  w->fk.dom = mcp_world_domain(mlcm_snode_world(w->node));
+  w->fk.t.lcm = w->lcm;
+  w->fk.t.dom = mcp_world_domain(mlcm_snode_world(w->node));
   w->fk.ids[0] = 9;
   w->fk.silent_from[0] = w->fk.silent_from[1] = 1000;
   memset(w->fk.sent, 0xff, sizeof w->fk.sent); /* -1: nothing sent */
@@ -303,30 +275,29 @@ static void wrig_close(wrig *w) {
  * what planner k sent for them. */
 static int check_held_or_answered(const fake *f, int cycles, int k) {
   int answered = 0;
-  assert_int_equal(f->exec[0], f->dom->default_action);
+  assert_int_equal(f->t.exec[0], f->t.dom->default_action);
   for (int c = 1; c < cycles; c++) {
-    int own = f->exec[c] == f->sent[k][c - 1];
-    int held = f->exec[c] == f->exec[c - 1];
+    int own = f->t.exec[c] == f->sent[k][c - 1];
+    int held = f->t.exec[c] == f->t.exec[c - 1];
     if (!own && !held)
       fail_msg("cycle %d ran %d: neither the answer for it (%d) nor the last (%d)", c,
-               f->exec[c], f->sent[k][c - 1], f->exec[c - 1]);
+               f->t.exec[c], f->sent[k][c - 1], f->t.exec[c - 1]);
     answered += own;
   }
   return answered;
 }
 
+/* No answer ever ran: the first action throughout the 20 cycles. */
+static void check_first_throughout(const fake *f) {
+  for (int c = 0; c < 20; c++) assert_int_equal(f->t.exec[c], f->t.dom->default_action);
+}
+
 static void test_world_drops_hold_the_last_action(void **ctx) {
   (void)ctx;
-  mlcm_fault_cfg fc = {0};
-  fc.drop = 0.3;
-  fc.reorder = 0.2;
-  fc.dup = 0.2;
-  fc.seed = 4;
-  wrig *w = wrig_open(1, &fc, 0, 3);
-  volatile sig_atomic_t stop = 0;
-  mlcm_sresult res;
+  wrig *w = wrig_open(1, &(mlcm_fault_cfg){.drop = 0.3, .reorder = 0.2, .dup = 0.2, .seed = 4},
+                      0, 3);
   test_alloc_counts t0 = test_alloc_get();
-  assert_int_equal(mlcm_snode_run(w->node, &stop, &res), MCP_OK);
+  mlcm_sresult res = tlcm_world_run(w->node, 0);
   assert_int_equal(test_alloc_since(t0), 0);
   assert_int_equal(res.ep.cycles, 20);
   assert_int_equal(res.actions + res.misses, 20);
@@ -343,17 +314,12 @@ static void test_world_late_actions_never_apply(void **ctx) {
   (void)ctx;
   /* Later than the lockstep wait: each answer arrives during the next
    * cycle, for the cycle before; all held, none applied. */
-  mlcm_fault_cfg fc = {0};
-  fc.delay = 0.08;
-  fc.seed = 1;
-  wrig *w = wrig_open(1, &fc, 0, 0);
-  volatile sig_atomic_t stop = 0;
-  mlcm_sresult res;
-  assert_int_equal(mlcm_snode_run(w->node, &stop, &res), MCP_OK);
+  wrig *w = wrig_open(1, &(mlcm_fault_cfg){.delay = 0.08, .seed = 1}, 0, 0);
+  mlcm_sresult res = tlcm_world_run(w->node, 0);
   assert_int_equal(res.ep.cycles, 20);
   assert_int_equal(res.actions, 0);
   assert_int_equal(res.misses, 20);
-  for (int c = 0; c < 20; c++) assert_int_equal(w->fk.exec[c], w->fk.dom->default_action);
+  check_first_throughout(&w->fk);
   assert_true(res.rejected[MLCM_REJ_SLOT(MLCM_REJ_CYCLE)] >= 15);
   wrig_close(w);
 }
@@ -361,23 +327,19 @@ static void test_world_late_actions_never_apply(void **ctx) {
 static void test_world_real_time_delays(void **ctx) {
   (void)ctx;
   /* Real time (0.3 s cycles): 0.1 s late still makes the boundary... */
-  mlcm_fault_cfg fc = {0};
-  fc.delay = 0.1;
-  fc.seed = 1;
+  mlcm_fault_cfg fc = {.delay = 0.1, .seed = 1};
   wrig *w = wrig_open(0, &fc, 0, 0);
-  volatile sig_atomic_t stop = 0;
-  mlcm_sresult res;
-  assert_int_equal(mlcm_snode_run(w->node, &stop, &res), MCP_OK);
+  mlcm_sresult res = tlcm_world_run(w->node, 0);
   assert_int_equal(res.actions, 20);
   assert_int_equal(check_held_or_answered(&w->fk, 20, 0), 19);
   wrig_close(w);
   /* ...0.35 s late never does: the first action throughout. */
   fc.delay = 0.35;
   w = wrig_open(0, &fc, 0, 0);
-  assert_int_equal(mlcm_snode_run(w->node, &stop, &res), MCP_OK);
+  res = tlcm_world_run(w->node, 0);
   assert_int_equal(res.actions, 0);
   assert_int_equal(res.misses, 20);
-  for (int c = 0; c < 20; c++) assert_int_equal(w->fk.exec[c], w->fk.dom->default_action);
+  check_first_throughout(&w->fk);
   wrig_close(w);
 }
 
@@ -385,9 +347,7 @@ static void test_world_follows_the_first_planner(void **ctx) {
   (void)ctx;
   wrig *w = wrig_open(1, NULL, 0, 3);
   w->fk.ids[1] = 10; /* answers right after planner 9, every cycle */
-  volatile sig_atomic_t stop = 0;
-  mlcm_sresult res;
-  assert_int_equal(mlcm_snode_run(w->node, &stop, &res), MCP_OK);
+  mlcm_sresult res = tlcm_world_run(w->node, 0);
   assert_int_equal(res.actions, 20);
   assert_int_equal(check_held_or_answered(&w->fk, 20, 0), 19);
   assert_int_equal(res.followed_planner, 9);
@@ -411,9 +371,7 @@ static void test_world_follows_the_named_planner(void **ctx) {
   wrig *w = wrig_open(1, NULL, 10, 3);
   w->fk.ids[1] = 10;
   w->fk.silent_from[1] = 12; /* and the named one falls silent: never switched */
-  volatile sig_atomic_t stop = 0;
-  mlcm_sresult res;
-  assert_int_equal(mlcm_snode_run(w->node, &stop, &res), MCP_OK);
+  mlcm_sresult res = tlcm_world_run(w->node, 0);
   assert_int_equal(check_held_or_answered(&w->fk, 20, 1), 12);
   assert_int_equal(res.followed_planner, 10);
   assert_int_equal(res.planner_switches, 0);
@@ -429,17 +387,15 @@ static void test_world_switches_after_silence(void **ctx) {
   wrig *w = wrig_open(1, NULL, 0, 2);
   w->fk.ids[1] = 10;
   w->fk.silent_from[0] = 5; /* planner 9 answers states 0-4, then dies */
-  volatile sig_atomic_t stop = 0;
-  mlcm_sresult res;
-  assert_int_equal(mlcm_snode_run(w->node, &stop, &res), MCP_OK);
+  mlcm_sresult res = tlcm_world_run(w->node, 0);
   const fake *f = &w->fk;
   /* Cycles 1-5 ran 9's answers; 6 and 7 nothing new (9 silent for the
    * answers to states 5 and 6: two cycles); from the answer to state 7
    * on, 10's: every cycle one planner's answer or the last one held. */
-  for (int c = 1; c <= 5; c++) assert_int_equal(f->exec[c], f->sent[0][c - 1]);
-  assert_int_equal(f->exec[6], f->exec[5]);
-  assert_int_equal(f->exec[7], f->exec[5]);
-  for (int c = 8; c < 20; c++) assert_int_equal(f->exec[c], f->sent[1][c - 1]);
+  for (int c = 1; c <= 5; c++) assert_int_equal(f->t.exec[c], f->sent[0][c - 1]);
+  assert_int_equal(f->t.exec[6], f->t.exec[5]);
+  assert_int_equal(f->t.exec[7], f->t.exec[5]);
+  for (int c = 8; c < 20; c++) assert_int_equal(f->t.exec[c], f->sent[1][c - 1]);
   assert_int_equal(res.followed_planner, 10);
   assert_int_equal(res.planner_switches, 1);
   assert_int_equal(res.misses, 2);
@@ -457,22 +413,20 @@ static void test_world_runs_the_plan_on_a_miss(void **ctx) {
   wrig *w = wrig_open(1, NULL, 0, 0);
   on_miss_plan = 0;
   w->fk.silent_from[0] = 5;
-  volatile sig_atomic_t stop = 0;
-  mlcm_sresult res;
-  assert_int_equal(mlcm_snode_run(w->node, &stop, &res), MCP_OK);
+  mlcm_sresult res = tlcm_world_run(w->node, 0);
   const fake *f = &w->fk;
-  int n = f->dom->n_actions, a4 = f->sent[0][4];
-  for (int c = 1; c <= 5; c++) assert_int_equal(f->exec[c], f->sent[0][c - 1]);
-  for (int k = 1; k <= 3; k++) assert_int_equal(f->exec[5 + k], (a4 + k) % n);
-  for (int c = 9; c < 20; c++) assert_int_equal(f->exec[c], (a4 + 3) % n);
+  int n = f->t.dom->n_actions, a4 = f->sent[0][4];
+  for (int c = 1; c <= 5; c++) assert_int_equal(f->t.exec[c], f->sent[0][c - 1]);
+  for (int k = 1; k <= 3; k++) assert_int_equal(f->t.exec[5 + k], (a4 + k) % n);
+  for (int c = 9; c < 20; c++) assert_int_equal(f->t.exec[c], (a4 + 3) % n);
   assert_int_equal(res.misses, 15);
   assert_int_equal(res.misses_plan_steps, 3);
   wrig_close(w);
   /* Off (hold, the default): the last action throughout. */
   w = wrig_open(1, NULL, 0, 0);
   w->fk.silent_from[0] = 5;
-  assert_int_equal(mlcm_snode_run(w->node, &stop, &res), MCP_OK);
-  for (int c = 6; c < 20; c++) assert_int_equal(w->fk.exec[c], w->fk.sent[0][4]);
+  res = tlcm_world_run(w->node, 0);
+  for (int c = 6; c < 20; c++) assert_int_equal(w->fk.t.exec[c], w->fk.sent[0][4]);
   assert_int_equal(res.misses_plan_steps, 0);
   wrig_close(w);
 }
@@ -490,12 +444,7 @@ typedef struct prig {
 
 static void prig_open(prig *r, const mlcm_fault_cfg *fc, int64_t id) {
   memset(r, 0, sizeof *r);
-  mlcm_pnode_cfg cfg;
-  mlcm_pnode_cfg_default(&cfg);
-  cfg.opts.world.terrain = "flat";
-  cfg.opts.planner.kind = MCP_PLANNER_MCDS;
-  cfg.opts.planner.budget = 1.0;
-  cfg.no_deadline = 1;
+  mlcm_pnode_cfg cfg = tlcm_pnode_cfg(NULL, "flat", MCP_PLANNER_MCDS, 1.0);
   cfg.planner_id = id;
   if (fc) cfg.lcm.fault = *fc;
   tlcm_node_open(&r->n, &cfg);
@@ -511,13 +460,8 @@ static void prig_close(prig *r) {
 
 static void test_planner_never_plans_twice_for_one_state(void **ctx) {
   (void)ctx;
-  mlcm_fault_cfg fc = {0};
-  fc.dup = 0.5;
-  fc.reorder = 0.3;
-  fc.drop = 0.1;
-  fc.seed = 8;
   static prig r;
-  prig_open(&r, &fc, 77);
+  prig_open(&r, &(mlcm_fault_cfg){.dup = 0.5, .reorder = 0.3, .drop = 0.1, .seed = 8}, 77);
   int exec = r.tw.dom->default_action;
   for (int c = 0; c < 60; c++) {
     assert_int_equal(mlcm_state_fill(&r.msg, r.tw.dom, r.tw.state, 3, c, r.terrain_id, exec, 0.0),
@@ -553,13 +497,8 @@ static void test_planner_never_plans_twice_for_one_state(void **ctx) {
 
 static void test_planner_no_allocation_under_faults(void **ctx) {
   (void)ctx;
-  mlcm_fault_cfg fc = {0};
-  fc.delay = 0.002;
-  fc.dup = 0.3;
-  fc.reorder = 0.3;
-  fc.seed = 2;
   static prig r;
-  prig_open(&r, &fc, 5);
+  prig_open(&r, &(mlcm_fault_cfg){.delay = 0.002, .dup = 0.3, .reorder = 0.3, .seed = 2}, 5);
   int exec = r.tw.dom->default_action;
   test_alloc_counts t0 = test_alloc_get();
   for (int c = 0; c < 20; c++) {

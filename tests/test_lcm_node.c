@@ -37,13 +37,8 @@ typedef struct fixture {
 static int setup(void **ctx) {
   fixture *f = calloc(1, sizeof *f);
   assert_non_null(f);
-  mlcm_pnode_cfg cfg;
-  mlcm_pnode_cfg_default(&cfg);
-  cfg.opts.world.terrain = "steps";
+  mlcm_pnode_cfg cfg = tlcm_pnode_cfg(NULL, "steps", MCP_PLANNER_MCDS, 2.0);
   cfg.opts.world.terrain_seed = 2;
-  cfg.opts.planner.kind = MCP_PLANNER_MCDS;
-  cfg.opts.planner.budget = 2.0;
-  cfg.no_deadline = 1;
   tlcm_node_open(&f->n, &cfg);
   assert_int_equal(tworld_open(&f->tw, "steps", 2), 0);
   f->world = f->tw.world;
@@ -238,13 +233,16 @@ static void test_follows_announced_terrain(void **ctx) {
   tworld_free(&other);
 }
 
+/* Every test on a fresh fixture (setup, teardown above). */
+#define WITH_FIXTURE(test) cmocka_unit_test_setup_teardown(test, setup, teardown)
+
 int main(void) {
   const struct CMUnitTest tests[] = {
-      cmocka_unit_test_setup_teardown(test_answers_next_cycle, setup, teardown),
-      cmocka_unit_test_setup_teardown(test_follows_restarted_world, setup, teardown),
-      cmocka_unit_test_setup_teardown(test_rejects_garbage_and_forgeries, setup, teardown),
-      cmocka_unit_test_setup_teardown(test_no_allocation_when_running, setup, teardown),
-      cmocka_unit_test_setup_teardown(test_follows_announced_terrain, setup, teardown),
+      WITH_FIXTURE(test_answers_next_cycle),
+      WITH_FIXTURE(test_follows_restarted_world),
+      WITH_FIXTURE(test_rejects_garbage_and_forgeries),
+      WITH_FIXTURE(test_no_allocation_when_running),
+      WITH_FIXTURE(test_follows_announced_terrain),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -96,16 +96,10 @@ static void daemon_cycles_map(const char *domain, const char *terrain, uint64_t 
                               double horizon, int cycles, double fresh_map) {
   daemon_rig *r = calloc(1, sizeof *r);
   assert_non_null(r);
-  mlcm_pnode_cfg cfg;
-  mlcm_pnode_cfg_default(&cfg);
-  cfg.opts.world.domain = domain;
-  cfg.opts.world.terrain = terrain;
+  mlcm_pnode_cfg cfg = tlcm_pnode_cfg(domain, terrain, kind, budget);
   cfg.opts.world.terrain_seed = tseed;
-  cfg.opts.planner.kind = kind;
-  cfg.opts.planner.budget = budget;
   cfg.opts.planner.horizon = horizon;
   cfg.opts.planner.threads = threads;
-  cfg.no_deadline = 1;
   tlcm_node_open(&r->n, &cfg);
   char why[256];
   mcp_world_cfg wc = {domain, terrain, tseed, NULL};
@@ -220,8 +214,7 @@ static void cassie_episode(mcp_planner_kind kind, int threads) {
   cfg.horizon = 1.5;
   cfg.threads = threads;
   mcp_planner *p = toy_planner_make(&cfg, d);
-  void *state = aligned_alloc(64, (d->state_size + 63) / 64 * 64);
-  assert_non_null(state);
+  void *state = toy_state_alloc(d);
   mcp_episode_cfg ec;
   mcp_episode_cfg_default(&ec);
   ec.duration = 3;

@@ -55,7 +55,7 @@ static void expect_bad(const char *flag, const char *value, const char *in_msg) 
   char *argv[] = {"x", (char *)flag, (char *)value};
   char err[256] = "";
   int i = 1;
-  assert_int_equal(mcp_opts_parse_one(&o, value ? 3 : 2, argv, &i, err, sizeof err), -1);
+  assert_int_equal(mcp_opts_parse_one(&o, value ? 3 : 2, argv, &i, err, sizeof err), MCP_ERR_ARG);
   assert_non_null(strstr(err, in_msg));
 }
 
@@ -111,7 +111,7 @@ static void test_messages_give_the_range(void **st) {
     char *argv[] = {"x", (char *)cases[k][0], (char *)cases[k][1]};
     char err[256] = "";
     int i = 1;
-    assert_int_equal(mcp_opts_parse_one(&o, 3, argv, &i, err, sizeof err), -1);
+    assert_int_equal(mcp_opts_parse_one(&o, 3, argv, &i, err, sizeof err), MCP_ERR_ARG);
     if (strcmp(err, want)) fail_msg("got \"%s\", want \"%s\"", err, want);
   }
 }
@@ -125,14 +125,8 @@ static int toy_advance(void *ctx, void *state, int action, double seconds,
 /* A configuration the planner refuses is explained in the flags' words. */
 static void test_planner_refusal_names_the_flag(void **st) {
   (void)st;
-  mcp_domain d;
-  memset(&d, 0, sizeof d);
-  d.name = "toy";
-  d.n_actions = 5;
-  d.action_names = names5;
-  d.state_size = 8;
-  d.cycle = 0.3;
-  d.advance = toy_advance;
+  mcp_domain d = {.name = "toy", .n_actions = 5, .action_names = names5, .state_size = 8,
+                  .cycle = 0.3, .advance = toy_advance};
   mcp_opts o;
   mcp_opts_default(&o);
   char err[256];
@@ -171,11 +165,11 @@ static void test_strict_numbers(void **st) {
   long l;
   assert_int_equal(mcp_opts_double("1e3", 0, 1e4, &d), 0);
   assert_true(d == 1000);
-  assert_int_equal(mcp_opts_double("1e5", 0, 1e4, &d), -1);
-  assert_int_equal(mcp_opts_double(" ", 0, 1, &d), -1);
+  assert_int_equal(mcp_opts_double("1e5", 0, 1e4, &d), MCP_ERR_ARG);
+  assert_int_equal(mcp_opts_double(" ", 0, 1, &d), MCP_ERR_ARG);
   assert_int_equal(mcp_opts_u64("18446744073709551615", &u), 0);
-  assert_int_equal(mcp_opts_u64("18446744073709551616", &u), -1);
-  assert_int_equal(mcp_opts_int("12", 0, 10, &l), -1);
+  assert_int_equal(mcp_opts_u64("18446744073709551616", &u), MCP_ERR_ARG);
+  assert_int_equal(mcp_opts_int("12", 0, 10, &l), MCP_ERR_ARG);
   assert_int_equal(mcp_opts_int("7", 0, 10, &l), 0);
   assert_int_equal(l, 7);
 }
@@ -184,12 +178,7 @@ static void test_strict_numbers(void **st) {
 
 static void test_resolve_action(void **st) {
   (void)st;
-  mcp_domain d;
-  memset(&d, 0, sizeof d);
-  d.name = "toy";
-  d.n_actions = 2;
-  d.action_names = names;
-  d.default_action = 0;
+  mcp_domain d = {.name = "toy", .n_actions = 2, .action_names = names, .default_action = 0};
   mcp_opts o;
   mcp_opts_default(&o);
   char err[256];
@@ -199,7 +188,7 @@ static void test_resolve_action(void **st) {
   assert_int_equal(o.episode.first_action, 1);
   assert_true(o.planner.seed != o.episode.noise_seed);
   o.action = "fly";
-  assert_int_equal(mcp_opts_resolve(&o, &d, err, sizeof err), -1);
+  assert_int_equal(mcp_opts_resolve(&o, &d, err, sizeof err), MCP_ERR_ARG);
   assert_non_null(strstr(err, "unknown action 'fly'"));
   assert_non_null(strstr(err, "walk jump"));
 }

@@ -57,10 +57,7 @@ static void test_threads_lockstep(void **st) {
   mcp_world *w = gaps(3, MAX_T);
   for (int g = 0; g < MCP_DGEN__COUNT; g++)
     for (int reuse = 0; reuse <= 1; reuse++) {
-      mcp_planner_cfg cfg;
-      mcp_planner_cfg_default(&cfg, MCP_PLANNER_MCDS);
-      cfg.seed = 5;
-      cfg.budget = 10;
+      mcp_planner_cfg cfg = toy_cfg(MCP_PLANNER_MCDS, 3.0, 10, 5);
       cfg.reuse = reuse;
       set_gen(&cfg, g);
       assert_int_equal(toy_world_threads_alike(&cfg, w, MAX_T, 10, 1), 0);
@@ -76,11 +73,7 @@ static void test_toy_threads_lockstep(void **st) {
   (void)st;
   for (int g = 0; g < MCP_DGEN__COUNT; g++)
     for (int reuse = 0; reuse <= 1; reuse++) {
-      mcp_planner_cfg cfg;
-      mcp_planner_cfg_default(&cfg, MCP_PLANNER_MCDS);
-      cfg.horizon = 1.8;
-      cfg.budget = 6.1;
-      cfg.seed = 99;
+      mcp_planner_cfg cfg = toy_cfg(MCP_PLANNER_MCDS, 1.8, 6.1, 99);
       cfg.reuse = reuse;
       set_gen(&cfg, g);
       long rollouts;
@@ -100,11 +93,7 @@ static void test_no_allocation(void **st) {
       cfg.reuse = reuse;
       set_gen(&cfg, g);
       mcp_planner *p = toy_planner_make(&cfg, &t.dom);
-      toy w;
-      toy_init(&w, TOY_HASH, 6);
-      test_alloc_counts before = test_alloc_get();
-      assert_int_equal(toy_walk(p, &w, 100), MCP_OK);
-      assert_int_equal(test_alloc_since(before), 0);
+      toy_walk_noalloc(p, TOY_HASH, 6, 100);
       toy_planner_free(p);
     }
   /* biped2d too (its states are the ones reuse copies). */
@@ -151,10 +140,7 @@ static void test_reuse_budget_and_noise(void **st) {
   for (int noisy = 0; noisy <= 1; noisy++) {
     mcp_planner *p[2];
     for (int r = 0; r < 2; r++) {
-      mcp_planner_cfg cfg;
-      mcp_planner_cfg_default(&cfg, MCP_PLANNER_MCDS);
-      cfg.seed = 11;
-      cfg.budget = budget;
+      mcp_planner_cfg cfg = toy_cfg(MCP_PLANNER_MCDS, 3.0, budget, 11);
       cfg.reuse = r;
       p[r] = toy_planner_make(&cfg, d);
     }
@@ -286,10 +272,7 @@ static void test_informed_picks_differ(void **st) {
     memset(&r[g], 0, sizeof r[g]);
     r[g].inner = gens[g];
     mcp_dgen dg = {"rec", rec_pick, &r[g]};
-    mcp_planner_cfg cfg;
-    mcp_planner_cfg_default(&cfg, MCP_PLANNER_MCDS);
-    cfg.seed = 8;
-    cfg.budget = 30;
+    mcp_planner_cfg cfg = toy_cfg(MCP_PLANNER_MCDS, 3.0, 30, 8);
     cfg.batch = 1;
     set_gen(&cfg, MCP_DGEN_LEARNED); /* the model the learned pick reads */
     if (g == G_CONSTANT)
@@ -376,7 +359,8 @@ static void test_trained_model_file(void **st) {
   char why[512];
   assert_int_equal(mcp_opts_load_dgen_model("models/dgen-learned.txt", &m, why, sizeof why), 0);
   assert_int_equal(m.n_actions, 6);
-  assert_int_equal(mcp_opts_load_dgen_model("models/no-such-model.txt", &m, why, sizeof why), -1);
+  assert_int_equal(mcp_opts_load_dgen_model("models/no-such-model.txt", &m, why, sizeof why),
+                   MCP_ERR_IO);
   assert_non_null(strstr(why, "--dgen-model models/no-such-model.txt: cannot read"));
 }
 
@@ -427,7 +411,7 @@ static void test_flags(void **st) {
   assert_int_equal(mcp_opts_parse_one(&o, 8, argv, &i, err, sizeof err), 1);
   assert_int_equal(o.planner.reuse, 1);
   i = 4;
-  assert_int_equal(mcp_opts_parse_one(&o, 8, argv, &i, err, sizeof err), -1);
+  assert_int_equal(mcp_opts_parse_one(&o, 8, argv, &i, err, sizeof err), MCP_ERR_ARG);
   assert_string_equal(err, "bad value 'bogus' for --dgen: expected uniform, hazard or learned");
   i = 6;
   assert_int_equal(mcp_opts_parse_one(&o, 8, argv, &i, err, sizeof err), 1);
@@ -436,7 +420,7 @@ static void test_flags(void **st) {
   mcp_world *w = gaps(1, 1);
   o.planner.dgen_kind = MCP_DGEN_LEARNED;
   o.dgen_model = "tests/no-such-model.txt";
-  assert_int_equal(mcp_opts_resolve(&o, mcp_world_domain(w), err, sizeof err), -1);
+  assert_int_equal(mcp_opts_resolve(&o, mcp_world_domain(w), err, sizeof err), MCP_ERR_IO);
   assert_non_null(strstr(err, "--dgen-model tests/no-such-model.txt: cannot read"));
   o.dgen_model = NULL; /* models/dgen-learned.txt */
   assert_int_equal(mcp_opts_resolve(&o, mcp_world_domain(w), err, sizeof err), 0);
@@ -471,15 +455,15 @@ static void test_results_columns(void **st) {
   /* Generators and reuse are MCDS's only. */
   const char *uct = "biped2d,gaps,uct,3,3,0,1,30,4,11,12,1,,0.25,29.5,100,2.9,3,2.5,"
                     "learned,0,1.5,4.5\n";
-  assert_int_equal(mcp_exp_row_parse(uct, &b, why, sizeof why), -1);
+  assert_int_equal(mcp_exp_row_parse(uct, &b, why, sizeof why), MCP_ERR_ARG);
   assert_string_equal(why, "bad dgen 'learned'");
   const char *bad = "biped2d,gaps,mcds,3,3,0,1,30,4,11,12,1,,0.25,29.5,100,2.9,3,2.5,"
                     "mcds,0,1.5,4.5\n";
-  assert_int_equal(mcp_exp_row_parse(bad, &b, why, sizeof why), -1);
+  assert_int_equal(mcp_exp_row_parse(bad, &b, why, sizeof why), MCP_ERR_ARG);
   assert_string_equal(why, "bad dgen 'mcds'");
   const char *v1bad =
       "biped2d,gaps,mcds,3,3,0,1,30,4,11,12,1,,0.25,29.5,100,2.9,3,2.5,x,4.5\n";
-  assert_int_equal(mcp_exp_row_parse(v1bad, &b, why, sizeof why), -1);
+  assert_int_equal(mcp_exp_row_parse(v1bad, &b, why, sizeof why), MCP_ERR_ARG);
   assert_string_equal(why, "bad wall_ms_mean 'x'");
 }
 

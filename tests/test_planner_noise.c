@@ -55,11 +55,8 @@ static int first_choice(mcp_planner_kind kind, int k, double sigma) {
   mcp_planner_cfg cfg;
   noisy_cfg(&cfg, kind, k, sigma, 120.0);
   mcp_planner *p = toy_planner_make(&cfg, &t.dom);
-  toy_state s;
-  toy_start(&s);
   int a = -1;
-  mcp_cycle_stats cs;
-  assert_int_equal(mcp_planner_plan(p, &s, 0, NULL, &a, &cs), MCP_OK);
+  mcp_cycle_stats cs = toy_plan_start(p, 0, &a);
   assert_true(cs.rollouts > 1);
   toy_planner_free(p);
   return a;
@@ -209,10 +206,7 @@ static void test_biped2d_threads_noise_sampling(void **st) {
   (void)st;
   mcp_world *w = toy_world_open("biped2d", "gaps", 3, 3);
   for (int v = 0; v < 2; v++) {
-    mcp_planner_cfg cfg;
-    mcp_planner_cfg_default(&cfg, v ? MCP_PLANNER_MCDS : MCP_PLANNER_SAMPLING);
-    cfg.seed = 5;
-    cfg.budget = 10.0;
+    mcp_planner_cfg cfg = toy_cfg(v ? MCP_PLANNER_MCDS : MCP_PLANNER_SAMPLING, 3.0, 10.0, 5);
     cfg.noise_samples = v ? 2 : 0;
     cfg.plan_noise = 0.015;
     assert_int_equal(toy_world_threads_alike(&cfg, w, 3, 8, 0), 0);
@@ -233,18 +227,12 @@ static void test_sampling_replaces_nominal(void **st) {
   int log[4096];
   t.log = log;
   t.log_cap = 4096;
-  mcp_planner_cfg cfg;
-  mcp_planner_cfg_default(&cfg, MCP_PLANNER_SAMPLING);
-  cfg.horizon = 1.5;
-  cfg.budget = 9.0;
+  mcp_planner_cfg cfg = toy_cfg(MCP_PLANNER_SAMPLING, 1.5, 9.0, 1);
   cfg.batch = 1;
   cfg.seed = 3;
   mcp_planner *p = toy_planner_make(&cfg, &t.dom);
-  toy_state s;
-  toy_start(&s);
   int a = -1;
-  mcp_cycle_stats cs;
-  assert_int_equal(mcp_planner_plan(p, &s, 0, NULL, &a, &cs), MCP_OK);
+  mcp_cycle_stats cs = toy_plan_start(p, 0, &a);
   /* log[0] is the prediction; the nominal's five segments follow. */
   for (int k = 1; k <= 5; k++) assert_int_equal(log[k], 0);
   assert_int_equal(cs.best_len, 5);
@@ -260,7 +248,7 @@ static void test_sampling_replaces_nominal(void **st) {
 
   t.n_log = 0;
   int b = -1;
-  assert_int_equal(mcp_planner_plan(p, &s, a, NULL, &b, &cs), MCP_OK);
+  cs = toy_plan_start(p, a, &b); /* the same state again */
   for (int k = 1; k <= 4; k++) assert_int_equal(log[k], plan[k]);
   assert_int_equal(log[5], plan[4]);
   assert_true(cs.rollouts > 1);
@@ -270,8 +258,7 @@ static void test_sampling_replaces_nominal(void **st) {
   toy_init(&t, TOY_BANDIT, 4);
   for (int k = 0; k < 4; k++) t.err[k] = 0.2;
   p = toy_planner_make(&cfg, &t.dom);
-  toy_start(&s);
-  assert_int_equal(mcp_planner_plan(p, &s, 1, NULL, &a, &cs), MCP_OK);
+  cs = toy_plan_start(p, 1, &a);
   assert_true(cs.rollouts > 1);
   assert_int_equal(a, 1);
   for (int k = 0; k < cs.best_len; k++) assert_int_equal(cs.best_plan[k], 1);
@@ -284,18 +271,12 @@ static void test_sampling_count(void **st) {
   for (int n = 0; n <= 3; n += 3) {
     toy t;
     toy_init(&t, TOY_HASH, 6);
-    mcp_planner_cfg cfg;
-    mcp_planner_cfg_default(&cfg, MCP_PLANNER_SAMPLING);
-    cfg.horizon = 1.5;
-    cfg.budget = 30.0;
+    mcp_planner_cfg cfg = toy_cfg(MCP_PLANNER_SAMPLING, 1.5, 30.0, 1);
     cfg.sample_n = n;
     cfg.sample_p = 0.3;
     mcp_planner *p = toy_planner_make(&cfg, &t.dom);
-    toy_state s;
-    toy_start(&s);
     int a;
-    mcp_cycle_stats cs;
-    assert_int_equal(mcp_planner_plan(p, &s, 0, NULL, &a, &cs), MCP_OK);
+    mcp_cycle_stats cs = toy_plan_start(p, 0, &a);
     if (n) {
       assert_true(cs.rollouts <= 1 + n);
       assert_int_equal(cs.end, MCP_END_EXHAUSTED);
@@ -317,18 +298,11 @@ static void test_uct_choice_rules(void **st) {
       toy t;
       toy_init(&t, TOY_HASH, 5);
       t.salt = seed;
-      mcp_planner_cfg cfg;
-      mcp_planner_cfg_default(&cfg, MCP_PLANNER_UCT);
-      cfg.horizon = 1.5;
-      cfg.budget = 12.0;
-      cfg.seed = seed;
+      mcp_planner_cfg cfg = toy_cfg(MCP_PLANNER_UCT, 1.5, 12.0, seed);
       cfg.uct_choice = rule;
       mcp_planner *p = toy_planner_make(&cfg, &t.dom);
-      toy_state s;
-      toy_start(&s);
       int a;
-      mcp_cycle_stats cs;
-      assert_int_equal(mcp_planner_plan(p, &s, 0, NULL, &a, &cs), MCP_OK);
+      mcp_cycle_stats cs = toy_plan_start(p, 0, &a);
       const mcp_node *root = &p->pool.node[0];
       if (root->child < 0) { /* the prediction fell: nothing to choose */
         assert_int_equal(cs.rollouts, 0);
@@ -444,11 +418,7 @@ static void test_uct_seed(void **st) {
       toy_init(&t, TOY_HASH, 5);
       toy_init(&w, TOY_HASH, 5);
       t.salt = w.salt = seed;
-      mcp_planner_cfg cfg;
-      mcp_planner_cfg_default(&cfg, MCP_PLANNER_UCT);
-      cfg.horizon = 1.5;
-      cfg.budget = 4.0;
-      cfg.seed = seed;
+      mcp_planner_cfg cfg = toy_cfg(MCP_PLANNER_UCT, 1.5, 4.0, seed);
       cfg.uct_seed = with;
       mcp_planner *p = toy_planner_make(&cfg, &t.dom);
       toy_state s;
@@ -492,10 +462,8 @@ static void test_uct_seed(void **st) {
     p[t] = toy_planner_make(&cfg, &m[t].main.dom);
   }
   toy w;
-  toy_init(&w, TOY_NOISY, 4);
-  w.salt = 99;
   toy_state s;
-  toy_start(&s);
+  toy_world_start(&w, &s, TOY_NOISY, 4, 99);
   int exec = 0;
   test_alloc_counts before = test_alloc_get();
   for (int cyc = 0; cyc < 40; cyc++) {

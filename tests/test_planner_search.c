@@ -210,6 +210,18 @@ static void seeded_first_cycle(seeded *x, int without_seed) {
   x->pr.calls = 0;
 }
 
+/* One cycle from `s` executing `exec` has a single rollout, the rollout
+ * policy's (repeat `exec`), and chooses `exec`; then frees the planner. */
+static void check_one_repeat(mcp_planner *p, const toy_state *s, int exec) {
+  int a = exec;
+  mcp_cycle_stats cs;
+  assert_int_equal(mcp_planner_plan(p, s, exec, NULL, &a, &cs), MCP_OK);
+  assert_int_equal(cs.rollouts, 1);
+  for (int i = 0; i < cs.best_len; i++) assert_int_equal(cs.best_plan[i], exec);
+  assert_int_equal(a, exec);
+  toy_planner_free(p);
+}
+
 /* The next cycle's first rollout follows the seed (the rest of the last
  * best plan) and appends one rollout-policy action; a seed made for
  * another executing action is dropped. */
@@ -231,11 +243,7 @@ static void test_mcds_seed(void **st) {
   assert_true(cs.best_reward > 0.0);
 
   /* Executing something else than the seed assumed: repeat that instead. */
-  assert_int_equal(mcp_planner_plan(x.p, &s1, 0, NULL, &a, &cs), MCP_OK);
-  assert_int_equal(cs.rollouts, 1);
-  for (int i = 0; i < cs.best_len; i++) assert_int_equal(cs.best_plan[i], 0);
-  assert_int_equal(a, 0);
-  toy_planner_free(x.p);
+  check_one_repeat(x.p, &s1, 0);
 }
 
 /* The ablation: with no_seed the second cycle's first rollout is the
@@ -244,13 +252,7 @@ static void test_mcds_no_seed(void **st) {
   (void)st;
   seeded x;
   seeded_first_cycle(&x, 1);
-  int a = x.a;
-  mcp_cycle_stats cs;
-  assert_int_equal(mcp_planner_plan(x.p, &x.s, a, NULL, &a, &cs), MCP_OK);
-  assert_int_equal(cs.rollouts, 1);
-  for (int i = 0; i < cs.best_len; i++) assert_int_equal(cs.best_plan[i], 1);
-  assert_int_equal(a, 1);
-  toy_planner_free(x.p);
+  check_one_repeat(x.p, &x.s, x.a);
 }
 
 /* A seed that falls from the new prediction is only a bad first plan: the
@@ -260,11 +262,10 @@ static void test_mcds_seed_that_falls(void **st) {
   toy t;
   chain(&t);
   mcp_planner *p = make(MCP_PLANNER_MCDS, &t, 1.5, 9.0, 4, NULL, 0);
-  toy_state s;
+  toy_state s; /* the start, moved on below */
   toy_start(&s);
   int a = -1;
-  mcp_cycle_stats cs;
-  assert_int_equal(mcp_planner_plan(p, &s, 0, NULL, &a, &cs), MCP_OK);
+  mcp_cycle_stats cs = toy_plan_start(p, 0, &a);
   /* The world missed the key at step 1: everything now falls at step 3. */
   s.k = 1;
   s.t = 0.3;
@@ -284,11 +285,8 @@ static void test_mcds_bad_generator_ends_search(void **st) {
   probe pr = {1, 0, 1};
   mcp_dgen dg = {"bad", probe_pick, &pr};
   mcp_planner *p = make(MCP_PLANNER_MCDS, &t, 1.5, 30.0, 4, &dg, 0);
-  toy_state s;
-  toy_start(&s);
   int a = -1;
-  mcp_cycle_stats cs;
-  assert_int_equal(mcp_planner_plan(p, &s, 2, NULL, &a, &cs), MCP_OK);
+  mcp_cycle_stats cs = toy_plan_start(p, 2, &a);
   assert_int_equal(cs.end, MCP_END_EXHAUSTED);
   assert_int_equal(cs.rollouts, 1);
   assert_int_equal(a, 2);
@@ -351,11 +349,10 @@ static void test_uct_reroot(void **st) {
     pool_nodes = run == 2 ? 1 + 3 * 668 + 3 * 5 : 0;
     mcp_planner *p = make(MCP_PLANNER_UCT, &t, 1.5, 200.0, 6, NULL, run >= 1);
     pool_nodes = 0;
-    toy_state s;
+    toy_state s; /* the start, moved on below */
     toy_start(&s);
     int a = -1;
-    mcp_cycle_stats cs;
-    assert_int_equal(mcp_planner_plan(p, &s, 0, NULL, &a, &cs), MCP_OK);
+    mcp_cycle_stats cs = toy_plan_start(p, 0, &a);
     assert_int_equal(cs.end, MCP_END_EXHAUSTED);
     assert_int_equal(a, 1);
     mcp_features f = {0};
@@ -456,11 +453,10 @@ static void test_mcds_keeps_incumbent(void **st) {
     toy t;
     chain(&t);
     mcp_planner *p = make(MCP_PLANNER_MCDS, &t, 1.5, 90.0, 2, NULL, 0);
-    toy_state s;
+    toy_state s; /* the start, moved on below */
     toy_start(&s);
     int a;
-    mcp_cycle_stats cs;
-    assert_int_equal(mcp_planner_plan(p, &s, 0, NULL, &a, &cs), MCP_OK);
+    mcp_cycle_stats cs = toy_plan_start(p, 0, &a);
     assert_int_equal(cs.best_len, 5);
     assert_memory_equal(cs.best_plan, first, sizeof first);
     mcp_features f = {0};

@@ -81,6 +81,9 @@ int mlcm_fault_on(const mlcm_fault_cfg *c);
  * terrain rebuilt, another planner heard) and, with verbose, one line a
  * cycle (cycle_line 1). The nodes print nothing themselves. */
 typedef void (*mlcm_log_fn)(void *user, int cycle_line, const char *text);
+/* The programs' log: to stderr, a cycle line as it is and a note after
+ * the program's name (`user`: a const char *). */
+void mlcm_log_stderr(void *user, int cycle_line, const char *text);
 
 /* Flags both LCM programs take: the LCM URL, the channel names and the
  * injected faults. */
@@ -92,7 +95,8 @@ typedef struct mlcm_cli {
 } mlcm_cli;
 
 void mlcm_cli_default(mlcm_cli *c);
-/* As mcp_opts_parse_one: 1 consumed, 0 not ours, -1 bad (message in err). */
+/* As mcp_opts_parse_one: 1 consumed, 0 not ours, MCP_ERR_ARG bad (message
+ * in err). */
 int mlcm_cli_parse_one(mlcm_cli *c, int argc, char **argv, int *i, char *err,
                        size_t err_len);
 /* The --help lines of those flags. */
@@ -112,6 +116,11 @@ int mlcm_cli_parse(mcp_opts *opts, mlcm_cli *c, mlcm_cli_flag_fn own,
 lcm_t *mlcm_cli_open(const mlcm_cli *c, char *why, size_t why_len);
 /* A random id for a planner (> 0), from the clocks and the pid. */
 int64_t mlcm_draw_id(void);
+/* The programs' stop flag: set by SIGINT and SIGTERM from this call on. */
+volatile sig_atomic_t *mlcm_cli_stop_on_signals(void);
+/* --mlock: every page resident (mlockall), or a warning on stderr naming
+ * the program that it runs with pageable memory. */
+void mlcm_cli_lock_memory(const char *program);
 
 /* ---- The world node ------------------------------------------------
  * Each cycle c: publish state(c) (the state at the boundary and the
@@ -265,7 +274,7 @@ mlcm_pnode *mlcm_pnode_create(const mlcm_pnode_cfg *cfg, lcm_t *lcm,
 void mlcm_pnode_free(mlcm_pnode *n);
 /* Wait up to `timeout` s for messages, handle all that are queued, and
  * plan and answer if a new state came. Returns 1 if it planned, 0 if not,
- * -1 on an LCM error. */
+ * MCP_ERR_IO on an LCM error. */
 int mlcm_pnode_step(mlcm_pnode *n, double timeout);
 /* Counters so far. */
 const mlcm_pcounts *mlcm_pnode_counts(const mlcm_pnode *n);

@@ -37,9 +37,9 @@ static void usage(FILE *f) {
           mcp_opts_usage());
 }
 
-/* This program's own flags; 1 if argv[*i] was one, 0 if not, -1 if bad. */
-static int parse_own(args *a, int argc, char **argv, int *i, char *err,
-                     size_t n) {
+/* This program's own flags; 1 if argv[*i] was one, 0 if not, MCP_ERR_ARG if bad. */
+static int parse_own(void *user, int argc, char **argv, int *i, char *err, size_t n) {
+  args *a = user;
   const char *f = argv[*i];
   static const char *const own[] = {"--replay", "--out", "--frames", "--columns",
                                     "--size", "--azimuth", "--elevation",
@@ -48,22 +48,22 @@ static int parse_own(args *a, int argc, char **argv, int *i, char *err,
   while (own[k] && strcmp(f, own[k])) k++;
   if (!own[k]) return 0;
   snprintf(err, n, "%s needs a valid value (see --help)", f);
-  if (*i + 1 >= argc) return -1;
+  if (*i + 1 >= argc) return MCP_ERR_ARG;
   const char *v = argv[++*i];
   switch (k) {
   case 0: a->replay = v; return 1;
   case 1: a->out = v; return 1;
-  case 2: return mcp_opts_int(v, 1, MAX_FRAMES, &a->frames) ? -1 : 1;
-  case 3: return mcp_opts_int(v, 1, MAX_FRAMES, &a->columns) ? -1 : 1;
+  case 2: return mcp_opts_int(v, 1, MAX_FRAMES, &a->frames) ? MCP_ERR_ARG : 1;
+  case 3: return mcp_opts_int(v, 1, MAX_FRAMES, &a->columns) ? MCP_ERR_ARG : 1;
   case 4: {
     char w[16], h[16];
-    if (sscanf(v, "%15[0-9]x%15[0-9]", w, h) != 2) return -1;
+    if (sscanf(v, "%15[0-9]x%15[0-9]", w, h) != 2) return MCP_ERR_ARG;
     return mcp_opts_int(w, 16, 4096, &a->width) || mcp_opts_int(h, 16, 4096, &a->height)
-               ? -1 : 1;
+               ? MCP_ERR_ARG : 1;
   }
-  case 5: return mcp_opts_double(v, -360, 360, &a->look.azimuth) ? -1 : 1;
-  case 6: return mcp_opts_double(v, -89, 89, &a->look.elevation) ? -1 : 1;
-  default: return mcp_opts_double(v, 0.5, 50, &a->look.distance) ? -1 : 1;
+  case 5: return mcp_opts_double(v, -360, 360, &a->look.azimuth) ? MCP_ERR_ARG : 1;
+  case 6: return mcp_opts_double(v, -89, 89, &a->look.elevation) ? MCP_ERR_ARG : 1;
+  default: return mcp_opts_double(v, 0.5, 50, &a->look.distance) ? MCP_ERR_ARG : 1;
   }
 }
 
@@ -83,17 +83,9 @@ int main(int argc, char **argv) {
   args a = {.frames = 6, .columns = 3, .width = 480, .height = 360};
   frm_look_default(&a.look);
   char err[512];
-  for (int i = 1; i < argc; i++) {
-    int rc = parse_own(&a, argc, argv, &i, err, sizeof err);
-    if (rc == 0) rc = mcp_opts_parse_one(&o, argc, argv, &i, err, sizeof err);
-    if (rc == 0) {
-      fprintf(stderr, "mcplan-frames: unknown flag '%s' (see --help)\n", argv[i]);
-      return 2;
-    }
-    if (rc < 0) {
-      fprintf(stderr, "mcplan-frames: %s\n", err);
-      return 2;
-    }
+  if (mcp_opts_parse(&o, parse_own, &a, argc, argv, err, sizeof err)) {
+    fprintf(stderr, "mcplan-frames: %s\n", err);
+    return 2;
   }
   if (o.help) {
     usage(stdout);
@@ -103,16 +95,12 @@ int main(int argc, char **argv) {
     fprintf(stderr, "mcplan-frames: needs --replay and --out, and the cassie domain\n");
     return 2;
   }
-  mcp_world *world = mcp_world_create(&o.world, err, sizeof err);
+  mcp_world *world = mcp_opts_world_open(&o, err, sizeof err);
   if (!world) {
     fprintf(stderr, "mcplan-frames: %s\n", err);
     return 2;
   }
   const mcp_domain *dom = mcp_world_domain(world);
-  if (mcp_opts_resolve(&o, dom, err, sizeof err)) {
-    fprintf(stderr, "mcplan-frames: %s\n", err);
-    return 2;
-  }
   FILE *tf = fopen(a.replay, "r");
   frm_row *rows = malloc(sizeof *rows * MAX_ROWS);
   int n = tf && rows ? frm_trace_read(tf, dom, rows, MAX_ROWS, err, sizeof err) : -1;

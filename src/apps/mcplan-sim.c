@@ -18,14 +18,8 @@
 #include "mcplan/svg.h"
 #include "mcplan/runtime_cassie.h"
 
-static volatile sig_atomic_t stop_flag;
 static long repeat_runs = 1; /* --repeat N (0: until a signal) */
 static int lock_memory;      /* --mlock */
-
-static void on_signal(int sig) {
-  (void)sig;
-  stop_flag = 1;
-}
 
 static void on_sample(void *user, const mcp_obs *o) {
   mcp_svg_rec_add(user, o);
@@ -110,7 +104,7 @@ static int node_flag(void *user, int argc, char **argv, int *i, char *err,
   else if (!strcmp(f, "--terrain-error")) {
     if (*i + 1 >= argc || mcp_opts_double(argv[++*i], 0, 1, &cfg->terrain_error)) {
       snprintf(err, n, "--terrain-error needs metres in [0, 1]");
-      return -1;
+      return MCP_ERR_ARG;
     }
   }
   else if (!strcmp(f, "--verbose")) cfg->verbose = 1;
@@ -120,14 +114,14 @@ static int node_flag(void *user, int argc, char **argv, int *i, char *err,
     else if (!strcmp(v, "hold")) cfg->on_miss_plan = 0;
     else {
       snprintf(err, n, "--on-miss needs hold or plan");
-      return -1;
+      return MCP_ERR_ARG;
     }
   }
   else if (!strcmp(f, "--mlock")) lock_memory = 1;
   else if (!strcmp(f, "--repeat")) {
     if (*i + 1 >= argc || mcp_opts_int(argv[++*i], 0, 1000000000, &repeat_runs)) {
       snprintf(err, n, "--repeat needs a whole number of runs in [0, 1000000000]");
-      return -1;
+      return MCP_ERR_ARG;
     }
   }
   else if (!strcmp(f, "--follow-planner") || !strcmp(f, "--planner-switch-cycles")) {
@@ -137,7 +131,7 @@ static int node_flag(void *user, int argc, char **argv, int *i, char *err,
         mcp_opts_int(argv[++*i], follow ? 1 : 0, follow ? LONG_MAX : 1000000, &v)) {
       snprintf(err, n, "%s needs %s", f,
                follow ? "a planner id (a whole number > 0)" : "a whole number of cycles in [0, 1000000]");
-      return -1;
+      return MCP_ERR_ARG;
     }
     if (follow) cfg->follow_planner = v;
     else cfg->switch_after = (int)v;
@@ -148,15 +142,9 @@ static int node_flag(void *user, int argc, char **argv, int *i, char *err,
   else return 0;
   if (slot && (*i + 1 >= argc || mcp_opts_double(argv[++*i], 0.01, 1e6, slot))) {
     snprintf(err, n, "%s needs seconds in [0.01, 1000000]", f);
-    return -1;
+    return MCP_ERR_ARG;
   }
   return 1;
-}
-
-/* The node's lines (--verbose: one a cycle). */
-static void on_log(void *user, int cycle_line, const char *text) {
-  (void)user;
-  fprintf(stderr, "%s%s\n", cycle_line ? "" : "mcplan-sim: ", text);
 }
 
 int main(int argc, char **argv) {
@@ -169,7 +157,8 @@ int main(int argc, char **argv) {
   mlcm_snode_cfg cfg;
   mlcm_snode_cfg_default(&cfg);
   char err[512];
-  cfg.log = on_log;
+  cfg.log = mlcm_log_stderr; /* the node's notes, named; --verbose: a line a cycle */
+  cfg.log_user = (void *)"mcplan-sim";
   if (mlcm_cli_parse(&cfg.opts, &cfg.lcm, node_flag, &cfg, argc, argv, err, sizeof err)) {
     fprintf(stderr, "mcplan-sim: %s\n", err);
     return 2;
@@ -249,21 +238,15 @@ int main(int argc, char **argv) {
     for (int a = 0; a < dom->n_actions; a++) puts(dom->action_names[a]);
     return 0;
   }
-  struct sigaction sa;
-  memset(&sa, 0, sizeof sa);
-  sa.sa_handler = on_signal;
-  sigaction(SIGINT, &sa, NULL);
-  sigaction(SIGTERM, &sa, NULL);
-  if (lock_memory && mlockall(MCL_CURRENT | MCL_FUTURE))
-    fprintf(stderr, "mcplan-sim: --mlock: cannot lock memory (mlockall: %s); "
-            "running with pageable memory\n", strerror(errno));
+  volatile sig_atomic_t *stop = mlcm_cli_stop_on_signals();
+  if (lock_memory) mlcm_cli_lock_memory("mcplan-sim");
 
   /* --repeat: the course again and again (a new run id each time: the
    * planner sees a restarted world), one summary a run, until N runs or a
    * signal. (The loop's body keeps its old indentation: a small diff.) */
-  for (long run = 0; (!repeat_runs || run < repeat_runs) && !stop_flag; run++) {
+  for (long run = 0; (!repeat_runs || run < repeat_runs) && !*stop; run++) {
   mlcm_sresult res;
-  int rc = mlcm_snode_run(node, &stop_flag, &res);
+  int rc = mlcm_snode_run(node, stop, &res);
   if (rc) {
     fprintf(stderr, "mcplan-sim: run failed: %s\n", mcp_strerror(rc));
     return 1;
@@ -307,7 +290,7 @@ int main(int argc, char **argv) {
            "\"interrupted\": %s, \"actions_received\": %d, \"action_misses\": %d, "
            "\"misses_plan_steps\": %d, \"duplicates\": %d, \"statuses\": %d, \"overruns\": %d",
            cfg.lockstep ? "true" : "false", (unsigned long long)res.run_id,
-           stop_flag ? "true" : "false", res.actions, res.misses,
+           *stop ? "true" : "false", res.actions, res.misses,
            res.misses_plan_steps, res.duplicates, res.statuses, res.overruns);
     for (int k = 0; k < MLCM_REJ__COUNT; k++)
       printf(", \"rejected_%s\": %d", mlcm_rej_name(MLCM_REJ_OF_SLOT(k)), res.rejected[k]);
@@ -336,7 +319,7 @@ int main(int argc, char **argv) {
            (unsigned long long)res.run_id, cfg.lockstep ? " (lockstep)" : "",
            res.actions, res.misses, res.misses_plan_steps, res.duplicates, res.statuses,
            res.overruns,
-           stop_flag ? "; interrupted" : "");
+           *stop ? "; interrupted" : "");
     print_counts(stdout, "  world rejected:", res.rejected);
     printf("  planners: followed %lld; %d seen (%s); ignored from others: %d actions, "
            "%d statuses; %d switches\n", res.followed_planner, res.planners_seen, ids,

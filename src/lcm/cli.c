@@ -2,8 +2,11 @@
 
 #include <lcm/lcm.h>
 
+#include <errno.h>
+#include <signal.h>
 #include <stdio.h>
 #include <string.h>
+#include <sys/mman.h>
 
 #include "lcm/msg.h"
 #include "lcm/plan.h"
@@ -32,7 +35,7 @@ static int fault_flag(mlcm_fault_cfg *fc, int argc, char **argv, int *i,
     if (strcmp(f, prob[k])) continue;
     if (!v || mcp_opts_double(v, 0, 1, pslot[k])) {
       snprintf(err, n, "%s needs a probability in [0, 1]", f);
-      return -1;
+      return MCP_ERR_ARG;
     }
     ++*i;
     return 1;
@@ -41,7 +44,7 @@ static int fault_flag(mlcm_fault_cfg *fc, int argc, char **argv, int *i,
     double ms;
     if (!v || mcp_opts_double(v, 0, 10000, &ms)) {
       snprintf(err, n, "--fault-delay-ms needs milliseconds in [0, 10000]");
-      return -1;
+      return MCP_ERR_ARG;
     }
     fc->delay = ms / 1e3;
     ++*i;
@@ -50,7 +53,7 @@ static int fault_flag(mlcm_fault_cfg *fc, int argc, char **argv, int *i,
   if (!strcmp(f, "--fault-seed")) {
     if (!v || mcp_opts_u64(v, &fc->seed)) {
       snprintf(err, n, "--fault-seed needs a whole number in [0, 2^64)");
-      return -1;
+      return MCP_ERR_ARG;
     }
     ++*i;
     return 1;
@@ -69,7 +72,7 @@ int mlcm_cli_parse_one(mlcm_cli *c, int argc, char **argv, int *i, char *err,
     if (strcmp(argv[*i], flags[k])) continue;
     if (*i + 1 >= argc || !argv[*i + 1][0]) {
       snprintf(err, n, "%s needs a value", flags[k]);
-      return -1;
+      return MCP_ERR_ARG;
     }
     *slots[k] = argv[++*i];
     return 1;
@@ -94,6 +97,13 @@ const char *mlcm_cli_usage(void) {
          "  --fault-seed N            seed of the faults' draws (1)\n";
 }
 
+void mlcm_log_stderr(void *user, int cycle_line, const char *text) {
+  if (cycle_line)
+    fprintf(stderr, "%s\n", text);
+  else
+    fprintf(stderr, "%s: %s\n", (const char *)user, text);
+}
+
 lcm_t *mlcm_cli_open(const mlcm_cli *c, char *why, size_t n) {
   lcm_t *lcm = lcm_create(c->url);
   if (!lcm)
@@ -103,18 +113,44 @@ lcm_t *mlcm_cli_open(const mlcm_cli *c, char *why, size_t n) {
   return lcm;
 }
 
+typedef struct cli_own {
+  mlcm_cli *c;
+  mlcm_cli_flag_fn own;
+  void *user;
+} cli_own;
+
+/* After the shared flags: the LCM ones, then the program's own. */
+static int cli_flag(void *user, int argc, char **argv, int *i, char *err, size_t n) {
+  cli_own *x = user;
+  int rc = mlcm_cli_parse_one(x->c, argc, argv, i, err, n);
+  if (rc == 0 && x->own) rc = x->own(x->user, argc, argv, i, err, n);
+  return rc;
+}
+
 int mlcm_cli_parse(mcp_opts *opts, mlcm_cli *c, mlcm_cli_flag_fn own,
                    void *user, int argc, char **argv, char *err, size_t n) {
-  for (int i = 1; i < argc; i++) {
-    const char *f = argv[i];
-    int rc = mcp_opts_parse_one(opts, argc, argv, &i, err, n);
-    if (rc == 0) rc = mlcm_cli_parse_one(c, argc, argv, &i, err, n);
-    if (rc == 0 && own) rc = own(user, argc, argv, &i, err, n);
-    if (rc == 0) {
-      snprintf(err, n, "unknown flag '%s' (see --help)", f);
-      return MCP_ERR_ARG;
-    }
-    if (rc < 0) return MCP_ERR_ARG;
-  }
-  return 0;
+  cli_own x = {c, own, user};
+  return mcp_opts_parse(opts, cli_flag, &x, argc, argv, err, n);
+}
+
+static volatile sig_atomic_t stop_flag;
+
+static void on_signal(int sig) {
+  (void)sig;
+  stop_flag = 1;
+}
+
+volatile sig_atomic_t *mlcm_cli_stop_on_signals(void) {
+  struct sigaction sa;
+  memset(&sa, 0, sizeof sa);
+  sa.sa_handler = on_signal;
+  sigaction(SIGINT, &sa, NULL);
+  sigaction(SIGTERM, &sa, NULL);
+  return &stop_flag;
+}
+
+void mlcm_cli_lock_memory(const char *program) {
+  if (mlockall(MCL_CURRENT | MCL_FUTURE))
+    fprintf(stderr, "%s: --mlock: cannot lock memory (mlockall: %s); "
+            "running with pageable memory\n", program, strerror(errno));
 }

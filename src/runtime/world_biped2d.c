@@ -14,6 +14,7 @@
 
 typedef struct b2d_world {
   b2d_terrain terrain;
+  b2d_terrain scratch; /* set_terrain's check of a new map (fixed memory) */
   b2d_ctx ctx;
   char label[17]; /* a world from lists: its label (cfg->terrain or "file") */
 } b2d_world;
@@ -36,6 +37,7 @@ static int terrain_data(void *impl, mtf_terrain *out) {
   for (int i = 0; i < t->n; i++)
     out->platform[i] = (mtf_platform){t->p[i].x0, t->p[i].x1, t->p[i].h};
   out->n_boxes = 0;
+  out->source[0] = '\0'; /* the world's, not a file's */
   return MCP_OK;
 }
 
@@ -49,23 +51,46 @@ static int import_state(void *impl, const mcp_portable *p, void *state) {
   return b2d_portable_import(&bw->ctx, p, state);
 }
 
+/* Why the start (x = 0) has no platform under it, and the platform to
+ * name: the one before the gap it falls in, else the first. */
+static int start_off(const mtf_terrain *d, char *why, size_t n) {
+  int before = -1;
+  for (int i = 0; i < d->n_platforms && d->platform[i].x1 <= 0.0; i++) before = i;
+  int at = before >= 0 ? before : 0;
+  char where[MTF_MAX_SOURCE + 16];
+  mtf_where(d, 'p', at, where, sizeof where);
+  if (before < 0)
+    snprintf(why, n, "%sbiped2d terrain: no platform under the start (x = 0): the first "
+             "platform starts at x = %g", where, d->platform[0].x0);
+  else if (before == d->n_platforms - 1)
+    snprintf(why, n, "%sbiped2d terrain: no platform under the start (x = 0): the last "
+             "platform ends at x = %g", where, d->platform[before].x1);
+  else
+    snprintf(why, n, "%sbiped2d terrain: no platform under the start (x = 0): it falls "
+             "in the gap from x = %g (this platform's end) to x = %g", where,
+             d->platform[before].x1, d->platform[before + 1].x0);
+  return MCP_ERR_ARG;
+}
+
 /* The terrain from lists: the platforms as they are (checked as a terrain
- * file's), the robot's start (x = 0) on one of them. */
+ * file's), the robot's start (x = 0) on one of them. A message about an
+ * item of a file names the file and the item's line (mtf_where). */
 static int from_data(b2d_terrain *t, const mtf_terrain *d, char *why, size_t n) {
-  char reason[200];
+  char reason[200], where[MTF_MAX_SOURCE + 16];
   if (mtf_check(d, reason, sizeof reason) != MCP_OK) {
-    snprintf(why, n, "biped2d terrain: %s", reason);
-    return -1;
+    snprintf(why, n, "%sbiped2d terrain: %s", mtf_where(d, 0, 0, where, sizeof where), reason);
+    return MCP_ERR_ARG;
   }
   if (d->n_boxes > 0) {
-    snprintf(why, n, "biped2d terrain: %d boxes, but biped2d has no obstacles "
-             "(platforms only)", d->n_boxes);
-    return -1;
+    snprintf(why, n, "%sbiped2d terrain: %d %s, but biped2d has no obstacles (platforms only)",
+             mtf_where(d, 'b', 0, where, sizeof where), d->n_boxes,
+             d->n_boxes == 1 ? "box" : "boxes");
+    return MCP_ERR_ARG;
   }
   if (d->n_platforms < 1 || d->n_platforms > B2D_MAX_PLATFORMS) {
-    snprintf(why, n, "biped2d terrain: %d platforms (1 to %d)", d->n_platforms,
-             B2D_MAX_PLATFORMS);
-    return -1;
+    snprintf(why, n, "%sbiped2d terrain: %d platforms (1 to %d)",
+             mtf_where(d, 0, 0, where, sizeof where), d->n_platforms, B2D_MAX_PLATFORMS);
+    return MCP_ERR_ARG;
   }
   memset(t, 0, sizeof *t);
   t->kind = -1;
@@ -74,14 +99,12 @@ static int from_data(b2d_terrain *t, const mtf_terrain *d, char *why, size_t n) 
     t->p[i] = (b2d_platform){d->platform[i].x0, d->platform[i].x1, d->platform[i].z};
   t->length = t->p[t->n - 1].x1;
   if (b2d_terrain_finish(t) != MCP_OK) {
-    snprintf(why, n, "biped2d terrain: the platforms are not in order");
-    return -1;
+    snprintf(why, n, "%sbiped2d terrain: the platforms are not in order",
+             mtf_where(d, 0, 0, where, sizeof where));
+    return MCP_ERR_ARG;
   }
-  if (isnan(b2d_terrain_height(t, 0.0))) {
-    snprintf(why, n, "biped2d terrain: no platform under the start (x = 0)");
-    return -1;
-  }
-  return 0;
+  if (isnan(b2d_terrain_height(t, 0.0))) return start_off(d, why, n);
+  return MCP_OK;
 }
 
 /* Model error: the parameters the issue of imperfect models names, each
@@ -104,13 +127,14 @@ static int perturb(void *impl, double f, mcp_rng *rng, char *why, size_t n) {
   return MCP_OK;
 }
 
-/* A new map in place: checked into a scratch copy first, so a refused one
- * leaves the old terrain; the context keeps pointing at bw->terrain. */
+/* A new map in place: checked into the world's scratch copy first (made
+ * with the world: nothing allocates here, and no static is shared between
+ * worlds), so a refused one leaves the old terrain; the context keeps
+ * pointing at bw->terrain. */
 static int set_terrain(void *impl, const mtf_terrain *t, char *why, size_t n) {
   b2d_world *bw = impl;
-  static _Thread_local b2d_terrain scratch;
-  if (from_data(&scratch, t, why, n)) return MCP_ERR_CONFIG;
-  bw->terrain = scratch;
+  if (from_data(&bw->scratch, t, why, n)) return MCP_ERR_CONFIG;
+  bw->terrain = bw->scratch;
   return MCP_OK;
 }
 
@@ -181,20 +205,20 @@ static int open_world(mcp_world *w, const mcp_world_cfg *cfg, char *why,
   int kind = b2d_terrain_parse_kind(name);
   if (kind < 0 && !w->terrain_in) {
     snprintf(why, n, "unknown biped2d terrain '%s' (flat, steps or gaps)", name);
-    return -1;
+    return MCP_ERR_CONFIG;
   }
   b2d_world *bw = calloc(1, sizeof *bw);
   if (!bw) {
     snprintf(why, n, "out of memory");
-    return -1;
+    return MCP_ERR_SIZE;
   }
   int rc;
   if (w->terrain_in) {
-    if (from_data(&bw->terrain, w->terrain_in, why, n)) {
+    rc = from_data(&bw->terrain, w->terrain_in, why, n);
+    if (rc) {
       free(bw);
-      return -1;
+      return rc;
     }
-    rc = MCP_OK;
   } else {
     rc = b2d_terrain_generate(&bw->terrain, kind, cfg->terrain_seed, 0);
   }
@@ -202,7 +226,7 @@ static int open_world(mcp_world *w, const mcp_world_cfg *cfg, char *why,
   if (rc) {
     snprintf(why, n, "biped2d: %s", mcp_strerror(rc));
     free(bw);
-    return -1;
+    return rc < 0 ? rc : MCP_ERR_CONFIG; /* open must return a negative code */
   }
   /* advance() only reads the context: any number of threads share it. */
   w->dom.ctx_shared = 1;

@@ -52,6 +52,7 @@ static void svg_course(void *impl, FILE *f, double x0, double x1, double ytop,
 
 static int terrain_data(void *impl, mtf_terrain *out) {
   const cas_world *w = impl;
+  out->source[0] = '\0'; /* the world's, not a file's */
   out->n_platforms = 1;
   out->platform[0] = (mtf_platform){CAS_FLOOR_X0, CAS_FLOOR_X1, 0.0};
   if (w->n_barriers > MTF_MAX_BOXES) return MCP_ERR_SIZE;
@@ -117,16 +118,17 @@ static int import_state(void *impl, const mcp_portable *p, void *state) {
 /* What a Cassie world can be built on from lists: its flat floor (no
  * platform, or platforms all at z = 0) and boxes. */
 static int check_data(const mtf_terrain *d, char *why, size_t n) {
-  char reason[200];
+  char reason[200], where[MTF_MAX_SOURCE + 16];
   if (mtf_check(d, reason, sizeof reason) != MCP_OK) {
-    snprintf(why, n, "cassie terrain: %s", reason);
-    return -1;
+    snprintf(why, n, "%scassie terrain: %s", mtf_where(d, 0, 0, where, sizeof where), reason);
+    return MCP_ERR_ARG;
   }
   for (int i = 0; i < d->n_platforms; i++)
     if (d->platform[i].z != 0) {
-      snprintf(why, n, "cassie terrain: platform %d is at z = %g; Cassie walks "
-               "on a flat floor (z = 0): obstacles are boxes", i, d->platform[i].z);
-      return -1;
+      snprintf(why, n, "%scassie terrain: platform %d is at z = %g; Cassie walks "
+               "on a flat floor (z = 0): obstacles are boxes",
+               mtf_where(d, 'p', i, where, sizeof where), i, d->platform[i].z);
+      return MCP_ERR_ARG;
     }
   return 0;
 }
@@ -190,18 +192,19 @@ static int open_world(mcp_world *w, const mcp_world_cfg *cfg, char *why,
   const char *name = cfg->terrain ? cfg->terrain : "course";
   int kind = cas_terrain_parse(name);
   if (w->terrain_in) {
-    if (check_data(w->terrain_in, why, n)) return -1;
+    int bad = check_data(w->terrain_in, why, n);
+    if (bad) return bad;
     kind = CAS_TERRAIN_FIELD;
   }
   if (kind < 0) {
     snprintf(why, n, "unknown cassie terrain '%s' (flat, course, field or weave)", name);
-    return -1;
+    return MCP_ERR_CONFIG;
   }
   cas_backend *b = calloc(1, sizeof *b);
   cas_world *cw = b ? &b->w : NULL;
   if (!cw) {
     snprintf(why, n, "out of memory");
-    return -1;
+    return MCP_ERR_SIZE;
   }
   /* The model: --model, else $MCPLAN_MODEL_DIR, else the source tree's or
    * the installed tree's copy (runtime/model_path.h). */
@@ -221,7 +224,7 @@ static int open_world(mcp_world *w, const mcp_world_cfg *cfg, char *why,
   }
   if (rc) {
     free(b);
-    return -1;
+    return rc < 0 ? rc : MCP_ERR_CONFIG; /* open must return a negative code */
   }
   cas_domain(cw, &w->dom);
   w->impl = b;

@@ -35,23 +35,14 @@ int main(int argc, char **argv) {
   mcp_opts o;
   mcp_opts_default(&o);
   char err[512];
-  for (int i = 1; i < argc; i++) {
-    int rc = mcp_opts_parse_one(&o, argc, argv, &i, err, sizeof err);
-    if (rc <= 0) {
-      fprintf(stderr, "episode: %s\n", rc ? err : "unknown flag");
-      return 2;
-    }
-  }
-  mcp_world *w = mcp_world_create(&o.world, err, sizeof err);
-  if (!w) {
+  /* The flags, then the world they name. */
+  mcp_world *w = NULL;
+  if (mcp_opts_parse(&o, NULL, NULL, argc, argv, err, sizeof err) ||
+      !(w = mcp_opts_world_open(&o, err, sizeof err))) {
     fprintf(stderr, "episode: %s\n", err);
     return 2;
   }
   const mcp_domain *d = mcp_world_domain(w);
-  if (mcp_opts_resolve(&o, d, err, sizeof err)) {
-    fprintf(stderr, "episode: %s\n", err);
-    return 2;
-  }
   size_t bytes = mcp_planner_size(&o.planner, d);
   void *buf = aligned_alloc(64, (bytes + 63) / 64 * 64);
   void *state = aligned_alloc(64, (d->state_size + 63) / 64 * 64);

@@ -2,6 +2,7 @@
  * planner tests share (toy.h): lockstep runs of several planners, planners
  * in heap buffers, worlds by name. */
 #include "toy.h"
+#include "alloc.h"
 
 #include <setjmp.h>
 #include <stdarg.h>
@@ -321,10 +322,8 @@ int toy_mt_lockstep(const mcp_planner_cfg *cfg, int kind, int n_actions, uint64_
     p[t] = toy_planner_make(&c, &m[t].main.dom);
   }
   toy w;
-  toy_init(&w, kind, n_actions);
-  w.salt = salt;
   toy_state s;
-  toy_start(&s);
+  toy_world_start(&w, &s, kind, n_actions, salt);
   int exec = 0, rc = 0;
   *rollouts = 0;
   for (int cyc = 0; cyc < cycles && rc == 0; cyc++) {
@@ -343,4 +342,41 @@ int toy_mt_lockstep(const mcp_planner_cfg *cfg, int kind, int n_actions, uint64_
   }
   for (int t = 0; t < TOY_MT; t++) toy_planner_free(p[t]);
   return rc;
+}
+
+mcp_planner_cfg toy_cfg(mcp_planner_kind kind, double horizon, double budget, uint64_t seed) {
+  mcp_planner_cfg c;
+  mcp_planner_cfg_default(&c, kind);
+  c.horizon = horizon;
+  c.budget = budget;
+  c.seed = seed;
+  return c;
+}
+
+void toy_walk_noalloc(mcp_planner *p, int kind, int n_actions, int cycles) {
+  toy w;
+  toy_init(&w, kind, n_actions);
+  test_alloc_counts before = test_alloc_get();
+  assert_int_equal(toy_walk(p, &w, cycles), MCP_OK);
+  assert_int_equal(test_alloc_since(before), 0);
+}
+
+mcp_cycle_stats toy_plan_start(mcp_planner *p, int exec, int *a) {
+  toy_state s;
+  toy_start(&s);
+  mcp_cycle_stats cs;
+  assert_int_equal(mcp_planner_plan(p, &s, exec, NULL, a, &cs), MCP_OK);
+  return cs;
+}
+
+void *toy_state_alloc(const mcp_domain *d) {
+  void *s = aligned_alloc(64, (d->state_size + 63) / 64 * 64);
+  assert_non_null(s);
+  return s;
+}
+
+void toy_world_start(toy *w, toy_state *s, int kind, int n_actions, uint64_t salt) {
+  toy_init(w, kind, n_actions);
+  w->salt = salt;
+  toy_start(s);
 }

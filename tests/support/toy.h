@@ -89,6 +89,9 @@ mcp_planner *toy_planner_new(const mcp_planner_cfg *cfg, const mcp_domain *dom,
                              int *err);
 mcp_planner *toy_planner_make(const mcp_planner_cfg *cfg, const mcp_domain *dom);
 void toy_planner_free(mcp_planner *p);
+/* The default config of `kind` with this horizon, budget and seed (the
+ * defaults: 3.0, 30.0, 1). */
+mcp_planner_cfg toy_cfg(mcp_planner_kind kind, double horizon, double budget, uint64_t seed);
 
 /* The same stats, field by field (wall time aside). */
 int toy_stats_equal(const mcp_cycle_stats *x, const mcp_cycle_stats *y);
@@ -116,11 +119,22 @@ int toy_world_threads_alike(const mcp_planner_cfg *cfg, mcp_world *w, int max_th
                             int cycles, int upright);
 /* The world: advance `s` one cycle under `action`; a fall restarts. */
 void toy_world_step(toy *w, toy_state *s, int action);
+/* A world `w` of `kind` with `n_actions` and hash salt `salt`, and its
+ * start state in `s`. */
+void toy_world_start(toy *w, toy_state *s, int kind, int n_actions, uint64_t salt);
 
 /* `cycles` closed-loop cycles from the start state, executing action 0
  * first: plan, then step the world `w` under the executing action.
  * Returns MCP_OK or the planner's first error. */
 int toy_walk(mcp_planner *p, toy *w, int cycles);
+/* The same on a fresh toy world of `kind` with `n_actions`, asserting
+ * that the walk allocates nothing. */
+void toy_walk_noalloc(mcp_planner *p, int kind, int n_actions, int cycles);
+/* One cycle planned from the toy's start state with `exec` executing (it
+ * must return MCP_OK): the action in *a, the cycle's stats returned. */
+mcp_cycle_stats toy_plan_start(mcp_planner *p, int exec, int *a);
+/* A state buffer of domain `d` (64-byte aligned; free() it). */
+void *toy_state_alloc(const mcp_domain *d);
 
 /* A toy whose worker threads each get their own copy (the toy counts its
  * calls, so it cannot be shared). */
