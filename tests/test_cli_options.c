@@ -80,6 +80,12 @@ static const run_case run_cases[] = {
     {"--diagnose", "--planner mcds --terrain-error 0.02", "--diagnose", 1},
     {"--exact-near", "--planner mcds --terrain-error 0.02", "--exact-near 1", 0},
     {"--state-filter", "--planner mcds --state-error-vel 0.05", "--state-filter 0.5", 0},
+    {"--state-filter-axes", "--planner mcds --state-error-vel 0.05 --state-filter 0.5",
+     "--state-filter-axes vx", 0},
+    {"--state-error-axes", "--planner mcds --state-error-pos 0.01 --state-error-vel 0.05",
+     "--state-error-axes x", 0},
+    {"--contact-base", "--planner mcds --state-error-pos 0.01", "--contact-base", 0},
+    {"--leg-velocity", "--planner mcds --state-error-vel 0.05", "--leg-velocity", 0},
 };
 enum { N_RUN_CASES = sizeof run_cases / sizeof run_cases[0] };
 

@@ -142,6 +142,106 @@ static void test_ground_fix_meets_the_feet(void **st) {
   assert_true(fabs(fixed.vs.contact_gap_max) < fabs(off.vs.contact_gap_max));
 }
 
+/* A state error on the chosen coordinates only (--state-error-axes, a
+ * diagnosis): the others are estimated exactly. */
+static void test_state_error_axes(void **st) {
+  (void)st;
+  mcp_view_cfg vc;
+  memset(&vc, 0, sizeof vc);
+  vc.err.state_pos = 0.01;
+  vc.err.state_vel = 0.05;
+  vc.state_error_axes = 1u << 3; /* vx */
+  vc.diagnose = 1;
+  vc.seed = 7;
+  run r = episode(&vc, 4.5);
+  assert_int_equal(r.rc, MCP_OK);
+  print_message("est rms %g %g %g %g %g %g\n", r.vs.est_rms[0], r.vs.est_rms[1], r.vs.est_rms[2],
+                r.vs.est_rms[3], r.vs.est_rms[4], r.vs.est_rms[5]);
+  for (int k = 0; k < 6; k++)
+    if (k != 3) assert_true(r.vs.est_rms[k] < 1e-12);
+  assert_true(r.vs.est_rms[3] > 0.02 && r.vs.est_rms[3] < 0.1);
+}
+
+/* --contact-base: a 1 cm height error puts stance feet inside or above
+ * the planner's ground; the contact-consistent base puts them on it (the
+ * estimate's z error falls with it). With a map error alone (the estimate
+ * exact) it moves nothing: the map's part is the ground fix's. */
+static void test_contact_base_rests_the_feet(void **st) {
+  (void)st;
+  mcp_view_cfg vc;
+  memset(&vc, 0, sizeof vc);
+  vc.err.state_pos = 0.01;
+  vc.state_error_axes = 1u << 1; /* z */
+  vc.diagnose = 1;
+  vc.seed = 9;
+  run off = episode(&vc, 4.5);
+  vc.contact_base = 1;
+  run on = episode(&vc, 4.5);
+  print_message("feet off the ground: %d of %d cycles raw, %d with the fix (%d fixes); "
+                "z error %.4f -> %.4f m\n",
+                off.vs.contact_inside + off.vs.contact_above, off.vs.cycles,
+                on.vs.contact_inside + on.vs.contact_above, on.vs.base_fixes, off.vs.est_rms[1],
+                on.vs.est_rms[1]);
+  assert_true(off.vs.contact_inside + off.vs.contact_above > 3);
+  assert_int_equal(on.vs.contact_inside + on.vs.contact_above, 0);
+  assert_true(on.vs.base_fixes > on.vs.cycles / 2);
+  assert_true(on.vs.est_rms[1] < 0.5 * off.vs.est_rms[1]);
+  memset(&vc, 0, sizeof vc);
+  vc.err.terrain = 0.02;
+  vc.ground_fix = 1;
+  vc.seed = 9;
+  run map = episode(&vc, 4.5);
+  vc.contact_base = 1;
+  run map_cb = episode(&vc, 4.5);
+  assert_int_equal(map_cb.vs.base_fixes, 0);
+  assert_true(same_result(&map.res, &map_cb.res));
+}
+
+/* --leg-velocity: with a velocity error on vx and vz, a stance foot that
+ * stands still gives them back far better than the report. */
+static void test_leg_velocity(void **st) {
+  (void)st;
+  mcp_view_cfg vc;
+  memset(&vc, 0, sizeof vc);
+  vc.err.state_vel = 0.05;
+  vc.state_error_axes = (1u << 3) | (1u << 4); /* vx, vz */
+  vc.diagnose = 1;
+  vc.seed = 3;
+  run off = episode(&vc, 4.5);
+  vc.leg_velocity = 1;
+  run on = episode(&vc, 4.5);
+  print_message("vz error %.4f -> %.4f m/s (%d fixes), vx %.4f -> %.4f\n", off.vs.est_rms[4],
+                on.vs.est_rms[4], on.vs.velocity_fixes, off.vs.est_rms[3], on.vs.est_rms[3]);
+  assert_true(on.vs.velocity_fixes > on.vs.cycles / 2);
+  assert_true(on.vs.est_rms[4] < 0.7 * off.vs.est_rms[4]);
+}
+
+/* --state-filter-axes: the filter acts on the coordinates named, and
+ * leaves the others as reported. An x error alone (x hardly changes the
+ * dynamics, so the model predicts it well): filtered on x its error falls,
+ * filtered on vz only it stays the report's. */
+static void test_state_filter_axes(void **st) {
+  (void)st;
+  mcp_view_cfg vc;
+  memset(&vc, 0, sizeof vc);
+  vc.err.state_pos = 0.01;
+  vc.state_error_axes = 1u << 0; /* x */
+  vc.diagnose = 1;
+  vc.seed = 5;
+  vc.state_filter = 0.8;
+  vc.state_filter_axes = 1u << 4; /* vz: not the one in error */
+  run other = episode(&vc, 4.5);
+  vc.state_filter_axes = 1u << 0; /* x */
+  run on_x = episode(&vc, 4.5);
+  print_message("x error %.4f filtered elsewhere, %.4f filtered on x\n", other.vs.est_rms[0],
+                on_x.vs.est_rms[0]);
+  assert_true(other.vs.est_rms[0] > 0.007);
+  assert_true(on_x.vs.est_rms[0] < 0.7 * other.vs.est_rms[0]);
+  /* Filtered elsewhere, the other coordinates stay within what the
+   * filter's own (exact) prediction moves them: z, pitch exact. */
+  assert_true(other.vs.est_rms[1] < 1e-9 && other.vs.est_rms[2] < 1e-9);
+}
+
 /* A cycle allocates nothing: with every option on, the view's episode
  * allocates what the plain episode does (its wall-time storage), no more. */
 static void test_cycles_allocate_nothing(void **st) {
@@ -159,6 +259,9 @@ static void test_cycles_allocate_nothing(void **st) {
   vc.edge_margin = 0.02;
   vc.world_samples = 2;
   vc.state_filter = 0.5;
+  vc.state_filter_axes = 0x19; /* x, vx, vz */
+  vc.contact_base = 1;
+  vc.leg_velocity = 1;
   vc.diagnose = 1;
   vc.seed = 4;
   run all = episode(&vc, 3);
@@ -245,6 +348,10 @@ int main(void) {
       cmocka_unit_test(test_exact_view_is_the_world),
       cmocka_unit_test(test_errors_are_seeded),
       cmocka_unit_test(test_ground_fix_meets_the_feet),
+      cmocka_unit_test(test_state_error_axes),
+      cmocka_unit_test(test_contact_base_rests_the_feet),
+      cmocka_unit_test(test_leg_velocity),
+      cmocka_unit_test(test_state_filter_axes),
       cmocka_unit_test(test_cycles_allocate_nothing),
       cmocka_unit_test(test_bad_views_are_refused),
       cmocka_unit_test(test_perturb),

@@ -76,6 +76,11 @@ typedef struct mcp_exp_config {
   int world_samples;  /* --world-samples K (0: none) */
   double noise_share; /* the budget's share for noise re-checks (0.1; the
                          blind walker's key keeps it 0.1 too) */
+  /* Version 6: the planner-side state estimator (mcp_view_cfg's
+   * contact_base, leg_velocity, state_filter, state_filter_axes). */
+  int contact_base, leg_velocity;
+  double state_filter;
+  int state_filter_axes;
 } mcp_exp_config;
 
 /* Why a trial ended (the results file's cause column). */
@@ -116,8 +121,8 @@ typedef struct mcp_exp_row {
  * the second (23, no noise_samples, fall_tau) or of the third (24, no
  * fall_tau) reads with their defaults (uniform, 0, 0, 0), and --resume
  * rewrites it in this version first. */
-#define MCP_EXP_VERSION 5
-#define MCP_EXP_COLUMNS 38
+#define MCP_EXP_VERSION 6
+#define MCP_EXP_COLUMNS 42
 #define MCP_EXP_COLUMNS_V4 25
 #define MCP_EXP_COLUMNS_V3 24
 #define MCP_EXP_COLUMNS_V2 23
@@ -269,6 +274,12 @@ typedef struct mcp_exp_spec {
   int n_noise_shares;
   double noise_shares[MCP_EXP_MAX_LIST];
   int terrain_fresh; /* --terrain-error-fresh for every terrain error */
+  /* Version 6: the state estimator's options, one value for every
+   * planner configuration (--contact-base, --leg-velocity 0|1,
+   * --state-filter A, --state-filter-axes LIST); a robot preset's
+   * configuration gets the preset's where not given. */
+  int contact_base, leg_velocity, state_filter_axes;
+  double state_filter;
   unsigned given;    /* the axes given explicitly: 1 << MCP_EXP_GIVEN_* */
   long trials;
   uint64_t seed;     /* base seed */
@@ -287,7 +298,8 @@ typedef struct mcp_exp_spec {
 
 enum { MCP_EXP_GIVEN_DGEN, MCP_EXP_GIVEN_REUSE, MCP_EXP_GIVEN_FALL_TAU,
        MCP_EXP_GIVEN_GROUND_FIX, MCP_EXP_GIVEN_WORLD_SAMPLES, MCP_EXP_GIVEN_NOISE_SHARE,
-       MCP_EXP_GIVEN_MAP_FUSION, MCP_EXP_GIVEN_EDGE_MARGIN, MCP_EXP_GIVEN__COUNT };
+       MCP_EXP_GIVEN_MAP_FUSION, MCP_EXP_GIVEN_EDGE_MARGIN, MCP_EXP_GIVEN_CONTACT_BASE,
+       MCP_EXP_GIVEN_LEG_VELOCITY, MCP_EXP_GIVEN_STATE_FILTER, MCP_EXP_GIVEN__COUNT };
 
 /* Defaults: biped2d on its default terrain, blind, horizon 3, budget 30,
  * noise 0, the planner's cp, 10 trials, seed 1, 30 s, shard 0/1, 1 job. */

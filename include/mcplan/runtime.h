@@ -332,6 +332,24 @@ typedef struct mcp_view_cfg {
                           floating base pulled this far toward the model's
                           prediction of it from last cycle's estimate
                           (--state-filter; 0 = the report as it is) */
+  unsigned state_filter_axes; /* bit k: the filter acts on base coordinate k
+                                 (the order of state_error_axes); 0 = all
+                                 (--state-filter-axes) */
+  /* The planner-side state estimator (biped2d; each off by default; they
+   * act only when a state error is configured, whose sizes are their noise
+   * model: an estimate with no error is trusted as it is): */
+  int contact_base; /* the floating base shifted so every stance foot (one
+                       the robot feels on the ground, loaded by its leg's
+                       spring) rests on the planner's ground at the depth
+                       its load holds it (two stance feet far enough apart
+                       fix the pitch too); with a map error the
+                       discrepancy is split by the two variances, the
+                       map's part left to --ground-fix (--contact-base) */
+  int leg_velocity; /* the base's velocity from the stance legs'
+                       kinematics: a stance foot does not move and the
+                       joint rates are exact, so vx, vz (and with two stance
+                       feet the pitch rate) are what make it still
+                       (--leg-velocity) */
   double edge_margin; /* m: the planner's map has every edge that borders a
                          gap moved this far inward, and every box this much
                          larger on each side (--edge-margin; 0) */
@@ -342,6 +360,11 @@ typedef struct mcp_view_cfg {
   double exact_near; /* a diagnosis: the planner's map exact for platforms
                         that begin within this many m ahead of the body
                         (--exact-near; 0 = off) */
+  unsigned state_error_axes; /* a diagnosis: bit k set: base coordinate k
+                                (biped2d: 0 x, 1 z, 2 pitch, 3 vx, 4 vz, 5
+                                pitch rate) gets its --state-error-* noise,
+                                the others none (the draws stay as they
+                                are); 0 = all (--state-error-axes) */
   int diagnose;   /* measure each cycle: the planner's one-cycle prediction
                      against the world, and the stance feet's start inside
                      or above the planner's ground (costs a cycle of
@@ -351,6 +374,7 @@ typedef struct mcp_view_stats {
   int cycles;
   int import_refused;   /* reported states the planner's model refused */
   int height_fixes, edge_fixes; /* ground_fix corrections */
+  int base_fixes, velocity_fixes; /* contact_base, leg_velocity corrections */
   /* diagnose: */
   int predicted, predicted_falls; /* predictions; predicted a fall that
                                      did not happen */
@@ -358,6 +382,10 @@ typedef struct mcp_view_stats {
   double contact_gap_mean, contact_gap_max; /* m: stance foot height above the
                                                planner's ground (< 0: inside) */
   int contact_inside, contact_above, contact_over_gap; /* > 5 mm, or no ground */
+  /* diagnose: the planner's estimate of the floating base against the
+   * truth's at each cycle, RMS (biped2d: x, z, pitch, vx, vz, pitch rate;
+   * m, rad, m/s, rad/s), after every estimation option. */
+  double est_rms[6];
 } mcp_view_stats;
 /* Whether a configuration needs a view at all (any error, fix or
  * diagnosis). */

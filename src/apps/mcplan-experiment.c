@@ -58,7 +58,15 @@ static void usage(FILE *f) {
       "  --map-fusion LIST   0,1: with a fresh map error, the planner's map is the\n"
       "                      mean of every map measured so far (0)\n"
       "  --edge-margin LIST  m: gap edges moved inward on the planner's map (0)\n"
-      "run:\n"
+      "  --contact-base 0|1  the state estimate's base moved so the stance feet\n"
+      "                      rest on the planner's ground (0; one value)\n"
+      "  --leg-velocity 0|1  its velocity from the stance leg's kinematics (0)\n"
+      "  --state-filter A    its base pulled A toward the model's prediction (0)\n"
+      "  --state-filter-axes LIST  the coordinates filtered: x,z,pitch,vx,vz,w (all)\n",
+      f);
+  /* Two strings: one would pass the 4095 characters C requires compilers
+   * to take. */
+  fputs("run:\n"
       "  --domain NAME       biped2d|cassie (biped2d)\n"
       "  --model FILE        cassie MJCF\n"
       "  --dgen-model FILE   model of --dgen learned (models/dgen-learned.txt)\n"
@@ -278,7 +286,8 @@ int main(int argc, char **argv) {
         "--summary-md", "--merge", "--report", "--noise-samples", "--dgen",
         "--reuse", "--fall-tau", "--preset", "--terrain-error", "--state-error-pos",
         "--state-error-vel", "--model-error", "--ground-fix", "--world-model", "--world-samples",
-        "--noise-share", "--map-fusion", "--edge-margin", NULL};
+        "--noise-share", "--map-fusion", "--edge-margin", "--contact-base", "--leg-velocity",
+        "--state-filter", "--state-filter-axes", NULL};
     int mine = 0;
     for (int k = 0; own[k]; k++) mine |= !strcmp(f, own[k]);
     if (!mine) {
@@ -395,6 +404,25 @@ int main(int argc, char **argv) {
         s.world_samples[k] = (int)ks[k];
       }
       s.given |= 1u << MCP_EXP_GIVEN_WORLD_SAMPLES;
+    } else if (!strcmp(f, "--contact-base") || !strcmp(f, "--leg-velocity")) {
+      /* One value for every configuration (not a grid axis). */
+      int cb = !strcmp(f, "--contact-base");
+      if (strcmp(v, "0") && strcmp(v, "1")) return fail("0 or 1, not", v);
+      *(cb ? &s.contact_base : &s.leg_velocity) = v[0] == '1';
+      s.given |= 1u << (cb ? MCP_EXP_GIVEN_CONTACT_BASE : MCP_EXP_GIVEN_LEG_VELOCITY);
+    } else if (!strcmp(f, "--state-filter") || !strcmp(f, "--state-filter-axes")) {
+      /* Parsed by the shared table (the same bounds and names as mcplan-run). */
+      mcp_opts t;
+      mcp_opts_default(&t);
+      int j = 0;
+      char *fv[2] = {(char *)f, (char *)v};
+      if (mcp_opts_parse_one(&t, 2, fv, &j, err, sizeof err) != 1) return fail(err, NULL);
+      if (!strcmp(f, "--state-filter")) {
+        s.state_filter = t.view.state_filter;
+        s.given |= 1u << MCP_EXP_GIVEN_STATE_FILTER;
+      } else {
+        s.state_filter_axes = (int)t.view.state_filter_axes;
+      }
     } else if (!strcmp(f, "--edge-margin")) {
       if (num_list(v, f, 0, 0.2, "metres", s.edge_margins, &s.n_edge_margins)) return 2;
       s.given |= 1u << MCP_EXP_GIVEN_EDGE_MARGIN;

@@ -290,7 +290,8 @@ int main(int argc, char **argv) {
       mcp_view_stats vs;
       mcp_view_stats_get(view, &vs);
       printf(", \"view\": {\"cycles\": %d, \"import_refused\": %d, \"height_fixes\": %d, "
-             "\"edge_fixes\": %d", vs.cycles, vs.import_refused, vs.height_fixes, vs.edge_fixes);
+             "\"edge_fixes\": %d, \"base_fixes\": %d, \"velocity_fixes\": %d", vs.cycles,
+             vs.import_refused, vs.height_fixes, vs.edge_fixes, vs.base_fixes, vs.velocity_fixes);
       if (vc->diagnose)
         printf(", \"predicted\": %d, \"predicted_falls\": %d, \"pred_x_rms\": %.6g, "
                "\"pred_z_rms\": %.6g, \"pred_pitch_rms\": %.6g, \"pred_vx_rms\": %.6g, "
@@ -299,6 +300,9 @@ int main(int argc, char **argv) {
                vs.predicted, vs.predicted_falls, vs.pred_x_rms, vs.pred_z_rms, vs.pred_pitch_rms,
                vs.pred_vx_rms, vs.contact_gap_mean, vs.contact_gap_max, vs.contact_inside,
                vs.contact_above, vs.contact_over_gap);
+      if (vc->diagnose)
+        printf(", \"est_rms\": [%.6g, %.6g, %.6g, %.6g, %.6g, %.6g]", vs.est_rms[0],
+               vs.est_rms[1], vs.est_rms[2], vs.est_rms[3], vs.est_rms[4], vs.est_rms[5]);
       putchar('}');
     }
     puts("}");

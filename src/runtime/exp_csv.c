@@ -83,6 +83,10 @@ static const col_def cols[] = {
     {"world_samples", T_INT, 5, "0", C(world_samples), 0, MCP_MAX_SAMPLES},
     {"noise_share", T_KEY, 5, "0.1", C(noise_share), 0, 1},
     {"cause", T_CAUSE, 5, "unknown", R(cause), 0, 0},
+    {"contact_base", T_INT, 6, "0", C(contact_base), 0, 1},
+    {"leg_velocity", T_INT, 6, "0", C(leg_velocity), 0, 1},
+    {"state_filter", T_KEY, 6, "0", C(state_filter), 0, 0.99},
+    {"state_filter_axes", T_INT, 6, "0", C(state_filter_axes), 0, 63},
     {"wall_ms_mean", T_NUM, 1, NULL, R(wall_ms_mean), 0, 0},
     {"wall_ms_max", T_NUM, 1, NULL, R(wall_ms_max), 0, 0},
 };
@@ -335,7 +339,8 @@ static int row_consistent(const mcp_exp_row *r) {
   if (blind && c->preset) return col_index("preset");
   if (blind && (c->terrain_error != 0 || c->terrain_fresh || c->state_error_pos != 0 ||
                 c->state_error_vel != 0 || c->ground_fix || c->world_samples || c->map_fusion ||
-                c->edge_margin != 0))
+                c->edge_margin != 0 || c->contact_base || c->leg_velocity || c->state_filter != 0 ||
+                c->state_filter_axes))
     return col_index("terrain_error");
   /* A success ended for no cause; a failure for one. */
   if (r->success ? r->cause != MCP_EXP_CAUSE_NONE : r->cause == MCP_EXP_CAUSE_NONE) return col_index("cause");
@@ -477,6 +482,10 @@ const char *mcp_exp_config_errors(const mcp_exp_config *c, char *buf, size_t n) 
   if (c->map_fusion) ADD(" +fusion");
   if (c->edge_margin > 0) ADD(" margin=%g", c->edge_margin);
   if (c->world_samples) ADD(" W=%d", c->world_samples);
+  if (c->contact_base) ADD(" +cbase");
+  if (c->leg_velocity) ADD(" +legvel");
+  if (c->state_filter > 0) ADD(" filter=%g", c->state_filter);
+  if (c->state_filter_axes) ADD(" faxes=%d", c->state_filter_axes);
   if (c->noise_share != 0.1 && (c->world_samples || c->noise_samples))
     ADD(" share=%g", c->noise_share);
 #undef ADD
@@ -531,6 +540,13 @@ int mcp_exp_row_cmp(const mcp_exp_row *a, const mcp_exp_row *b) {
   if (!c) c = (a->cfg.world_samples > b->cfg.world_samples) -
               (a->cfg.world_samples < b->cfg.world_samples);
   if (!c) c = cmp_d(a->cfg.noise_share, b->cfg.noise_share);
+  if (!c) c = (a->cfg.contact_base > b->cfg.contact_base) -
+              (a->cfg.contact_base < b->cfg.contact_base);
+  if (!c) c = (a->cfg.leg_velocity > b->cfg.leg_velocity) -
+              (a->cfg.leg_velocity < b->cfg.leg_velocity);
+  if (!c) c = cmp_d(a->cfg.state_filter, b->cfg.state_filter);
+  if (!c) c = (a->cfg.state_filter_axes > b->cfg.state_filter_axes) -
+              (a->cfg.state_filter_axes < b->cfg.state_filter_axes);
   if (!c) c = (a->trial > b->trial) - (a->trial < b->trial);
   return c;
 }

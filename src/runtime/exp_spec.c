@@ -102,10 +102,13 @@ static void expand_preset(const mcp_exp_spec *s, mcp_exp_config *x) {
   o.world.domain = s->domain;
   o.view.err.terrain = x->terrain_error;
   o.view.err.terrain_fresh = x->terrain_fresh;
+  o.view.err.state_pos = x->state_error_pos;
+  o.view.err.state_vel = x->state_error_vel;
   o.preset = MCP_PRESET_ROBOT;
   static const char *const flag[MCP_EXP_GIVEN__COUNT] = {
       "--dgen",          "--reuse",       "--fall-tau",   "--ground-fix",
-      "--world-samples", "--noise-share", "--map-fusion", "--edge-margin"};
+      "--world-samples", "--noise-share", "--map-fusion", "--edge-margin",
+      "--contact-base",  "--leg-velocity", "--state-filter"};
   for (int k = 0; k < MCP_EXP_GIVEN__COUNT; k++)
     if (s->given & (1u << k)) mcp_opts_mark_given(&o, flag[k]);
   char why[128];
@@ -123,6 +126,12 @@ static void expand_preset(const mcp_exp_spec *s, mcp_exp_config *x) {
   if (!(s->given & (1u << MCP_EXP_GIVEN_MAP_FUSION)) && x->terrain_fresh)
     x->map_fusion = o.view.map_fusion;
   if (!(s->given & (1u << MCP_EXP_GIVEN_EDGE_MARGIN))) x->edge_margin = o.view.edge_margin;
+  if (!(s->given & (1u << MCP_EXP_GIVEN_CONTACT_BASE))) x->contact_base = o.view.contact_base;
+  if (!(s->given & (1u << MCP_EXP_GIVEN_LEG_VELOCITY))) x->leg_velocity = o.view.leg_velocity;
+  if (!(s->given & (1u << MCP_EXP_GIVEN_STATE_FILTER))) {
+    x->state_filter = o.view.state_filter;
+    x->state_filter_axes = o.view.state_filter > 0 ? (int)o.view.state_filter_axes : 0;
+  }
 }
 
 long mcp_exp_spec_configs(const mcp_exp_spec *s, mcp_exp_config **out,
@@ -314,6 +323,10 @@ long mcp_exp_spec_configs(const mcp_exp_spec *s, mcp_exp_config **out,
             /* Fusion has something to fuse only with a fresh map error. */
             x.map_fusion = x.terrain_fresh ? (int)vals[AX_MF][at[AX_MF]] : 0;
             x.edge_margin = vals[AX_EM][at[AX_EM]];
+            x.contact_base = s->contact_base;
+            x.leg_velocity = s->leg_velocity;
+            x.state_filter = s->state_filter;
+            x.state_filter_axes = s->state_filter > 0 ? s->state_filter_axes : 0;
           } else {
             x.noise_share = 0.1;
           }

@@ -68,6 +68,10 @@ static int prepare(mcp_exp_trial *r, const mcp_exp_config *c, uint64_t ts,
   o->view.world_samples = c->world_samples;
   o->view.map_fusion = c->map_fusion;
   o->view.edge_margin = c->edge_margin;
+  o->view.contact_base = c->contact_base;
+  o->view.leg_velocity = c->leg_velocity;
+  o->view.state_filter = c->state_filter;
+  o->view.state_filter_axes = (unsigned)c->state_filter_axes;
   o->seed = seed;
   mcp_opts_resolve_seeds(o);
   mcp_world_cfg truth_cfg = o->world;

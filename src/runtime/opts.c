@@ -108,6 +108,41 @@ static int terrain_file_set(mcp_opts *o, const char *v, char *err, size_t n) {
   return MCP_OK;
 }
 
+/* --state-error-axes: base coordinate names (biped2d's base order) to a
+ * mask; the same name twice or an unknown one is refused. */
+static int axes_parse(const char *flag, const char *v, unsigned *out, char *err, size_t n) {
+  static const char *const names[] = {"x", "z", "pitch", "vx", "vz", "w"};
+  unsigned mask = 0;
+  const char *at = v;
+  while (*at) {
+    size_t len = strcspn(at, ",");
+    int k = 0;
+    while (k < 6 && !(strlen(names[k]) == len && !strncmp(at, names[k], len))) k++;
+    if (k == 6 || (mask & (1u << k))) {
+      snprintf(err, n, "bad value '%s' for %s: expected distinct names "
+               "among x, z, pitch, vx, vz, w, comma-separated", v, flag);
+      return MCP_ERR_ARG;
+    }
+    mask |= 1u << k;
+    at += len;
+    if (*at == ',') at++;
+  }
+  if (!mask) {
+    snprintf(err, n, "bad value '%s' for %s: no coordinate named", v, flag);
+    return MCP_ERR_ARG;
+  }
+  *out = mask;
+  return MCP_OK;
+}
+
+static int state_axes_set(mcp_opts *o, const char *v, char *err, size_t n) {
+  return axes_parse("--state-error-axes", v, &o->view.state_error_axes, err, n);
+}
+
+static int filter_axes_set(mcp_opts *o, const char *v, char *err, size_t n) {
+  return axes_parse("--state-filter-axes", v, &o->view.state_filter_axes, err, n);
+}
+
 #define AT(m) offsetof(mcp_opts, m)
 #define SECTION(t) {t, NULL, F_SECTION, 0, 0, 0, 0, NULL, NULL, NULL, 0, NULL, NULL, NULL}
 static const flag_def flags[] = {
@@ -203,6 +238,9 @@ static const flag_def flags[] = {
     {"--state-error-vel", "SIGMA", F_REAL, AT(view.err.state_vel), 0, 10, 0, "m/s (rad/s)", NULL,
      NULL, 0, NULL, NULL, "m/s (rad/s): N(0, SIGMA) on the estimated pelvis\n"
                           "velocity, fresh every cycle (not the joint encoders)"},
+    {"--state-error-axes", "LIST", F_CUSTOM, 0, 0, 0, 0, NULL, NULL, state_axes_set, 0, NULL,
+     "all", "a diagnosis: only these base coordinates are off\n"
+            "(biped2d: x,z,pitch,vx,vz,w; the others exact)"},
     {"--model-error", "F", F_REAL, AT(view.err.model), 0, 0.9, 0, "a fraction", NULL, NULL, 0, NULL,
      NULL, "the world's physical parameters each scaled by a\n"
            "factor from [1-F, 1+F], drawn a trial"},
@@ -217,6 +255,16 @@ static const flag_def flags[] = {
     {"--state-filter", "A", F_REAL, AT(view.state_filter), 0, 0.99, 0, "a weight", NULL, NULL,
      0, NULL, NULL, "robust: the estimated floating base pulled A of the way\n"
                     "toward the model's prediction of it (0 = off)"},
+    {"--state-filter-axes", "LIST", F_CUSTOM, 0, 0, 0, 0, NULL, NULL, filter_axes_set, 0, NULL,
+     "all", "the base coordinates --state-filter filters (biped2d:\n"
+            "x,z,pitch,vx,vz,w; the others as reported)"},
+    {"--contact-base", NULL, F_BOOL, AT(view.contact_base), 0, 0, 0, NULL, NULL, NULL, 0, NULL,
+     NULL, "robust (biped2d): the estimated base moved so each stance\n"
+           "foot rests on the planner's ground (with a map error: the\n"
+           "difference split by the two errors' variances)"},
+    {"--leg-velocity", NULL, F_BOOL, AT(view.leg_velocity), 0, 0, 0, NULL, NULL, NULL, 0, NULL,
+     NULL, "robust (biped2d): the estimated base velocity from the\n"
+           "stance legs' kinematics (a stance foot stands still)"},
     {"--edge-margin", "M", F_REAL, AT(view.edge_margin), 0, 0.2, 0, "metres", NULL, NULL, 0,
      NULL, NULL, "robust: the planner's map with every gap's edges moved\n"
                  "M inward and every box M larger on each side"},

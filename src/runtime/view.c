@@ -50,6 +50,9 @@ struct mcp_view {
   double sum[MTF_MAX_PLATFORMS][3];
   long n_fused;
   double fix_limit; /* ground fix: a map off by more is not the foot's top */
+  /* --contact-base: the variance of what the feet have measured of each
+   * platform's height (m^2; known[] says which were measured). */
+  double known_var[MTF_MAX_PLATFORMS];
   /* --world-samples: worlds drawn from the error model around what the
    * planner is told, for noise-aware scoring (mcp_domain.sample_ctx). */
   int n_samples;
@@ -60,6 +63,9 @@ struct mcp_view {
   mcp_view_stats st;
   double sum_x2, sum_z2, sum_p2, sum_v2, sum_gap;
   int n_gap;
+  double sum_est2[6]; /* diagnose: the estimate's squared error, by base
+                         coordinate */
+  int n_est;
 };
 
 static void with_margin(const mtf_terrain *in, double m, const mcp_obs *so, const int *stance,
@@ -81,7 +87,8 @@ int mcp_view_needed(const mcp_view_cfg *c) {
   const mcp_error_cfg *e = &c->err;
   return e->terrain > 0 || e->state_pos > 0 || e->state_vel > 0 || e->model > 0 ||
          (e->world_model && *e->world_model) || c->ground_fix || c->diagnose ||
-         c->world_samples > 0 || c->edge_margin > 0 || c->state_filter > 0 || c->exact_near > 0;
+         c->world_samples > 0 || c->edge_margin > 0 || c->state_filter > 0 || c->exact_near > 0 ||
+         c->contact_base || c->leg_velocity;
 }
 
 static int bad_cfg(const mcp_view_cfg *c, char *why, size_t n) {
@@ -123,7 +130,8 @@ mcp_view *mcp_view_open(mcp_world *truth, const mcp_world_cfg *planner,
     }
   }
   /* The planner's map: the truth's as a robot measured it, or the same. */
-  if (e->terrain > 0 || cfg->ground_fix || cfg->edge_margin > 0 || cfg->exact_near > 0) {
+  if (e->terrain > 0 || cfg->ground_fix || cfg->edge_margin > 0 || cfg->exact_near > 0 ||
+      cfg->contact_base || cfg->leg_velocity) {
     rc = mcp_world_terrain_data(truth, &v->truth_map);
     if (rc) {
       snprintf(why, n, "--terrain-error: the world's terrain as data: %s", mcp_strerror(rc));
@@ -157,6 +165,12 @@ mcp_view *mcp_view_open(mcp_world *truth, const mcp_world_cfg *planner,
   if ((e->state_pos > 0 || e->state_vel > 0 || cfg->state_filter > 0) &&
       (!truth->base || !truth->shift_base)) {
     snprintf(why, n, "--state-error-*: %s has no state estimator model", dt->name);
+    goto fail;
+  }
+  if ((cfg->contact_base || cfg->leg_velocity) &&
+      (!truth->base || !truth->shift_base || !v->model->feet || v->seen.n_boxes > 0)) {
+    snprintf(why, n, "%s: %s has no planar feet to estimate from",
+             cfg->contact_base ? "--contact-base" : "--leg-velocity", dt->name);
     goto fail;
   }
   if (cfg->map_fusion && !(e->terrain_fresh && e->terrain > 0)) {
@@ -249,6 +263,7 @@ void mcp_view_stats_get(const mcp_view *v, mcp_view_stats *out) {
     out->pred_vx_rms = sqrt(v->sum_v2 / k);
   }
   out->contact_gap_mean = v->n_gap ? v->sum_gap / v->n_gap : 0;
+  for (int c = 0; c < 6; c++) out->est_rms[c] = v->n_est ? sqrt(v->sum_est2[c] / v->n_est) : 0;
 }
 
 /* The ground made consistent with the robot's own contacts: a foot the
@@ -338,6 +353,94 @@ static void with_margin(const mtf_terrain *in, double m, const mcp_obs *so, cons
   }
 }
 
+/* The platform of map `m` whose top is under x, or -1 (a gap). */
+static int platform_at(const mtf_terrain *m, double x) {
+  for (int i = 0; i < m->n_platforms; i++)
+    if (x >= m->platform[i].x0 && x < m->platform[i].x1) return i;
+  return -1;
+}
+
+/* Two feet this far apart along x (m) fix a rotation too; nearer, the
+ * pitch (rate) they give is too sensitive to their own errors. */
+#define TWO_FEET_SPAN 0.15
+/* --leg-velocity: how fast a loaded stance foot still moves (m/s RMS; the
+ * biped's feet measured so: 0.01 in tests/test_view.c's run). */
+#define LEG_SLIP 0.01
+
+/* The planner-side estimator's kinematic constraints on the reported
+ * state `port` (--contact-base, --leg-velocity): the stance feet (felt on
+ * the ground, `felt`, and loaded) rest on the planner's map and stand
+ * still. Positions first, then the rates of the moved state. */
+static int constrain(mcp_view *v, mcp_portable *port, const int *felt) {
+  const mcp_error_cfg *e = &v->cfg.err;
+  double pos[2][2], vel[2][2], load[2], rest[2], b[MCP_MAX_BASE], d[MCP_MAX_BASE];
+  int stance[2], on[2], plat[2];
+  mcp_world *w = v->model;
+  int nf = w->feet(w->impl, port, pos, vel, load, stance, rest);
+  int nb = w->base(w->impl, port, b);
+  if (nf != 2 || nb != 6) return MCP_ERR_STATE;
+  int n_on = 0;
+  for (int f = 0; f < 2; f++) {
+    plat[f] = platform_at(&v->seen, pos[f][0]);
+    on[f] = felt[f] && stance[f] && plat[f] >= 0;
+    n_on += on[f];
+  }
+  if (!n_on) return MCP_OK;
+  int two = n_on == 2 && fabs(pos[1][0] - pos[0][0]) > TWO_FEET_SPAN;
+  if (v->cfg.contact_base && e->state_pos > 0) {
+    /* Each stance foot's height error against the map, the base's share of
+     * it by the variances: the base's (state_pos^2) against the map's under
+     * that foot (the map error's, fewer by fusion, or what the feet have
+     * measured of that platform). The map's share is --ground-fix's. */
+    double err[2] = {0, 0}, vp = e->state_pos * e->state_pos;
+    for (int f = 0; f < 2; f++) {
+      if (!on[f]) continue;
+      int i = plat[f];
+      double vg = e->terrain * e->terrain / (v->n_fused > 1 ? (double)v->n_fused : 1.0);
+      if (v->known[i] && v->known_var[i] < vg) vg = v->known_var[i];
+      double share = vp / (vp + vg);
+      err[f] = share * (v->seen.platform[i].z - rest[f] - pos[f][1]);
+      v->known_var[i] = vp * vg / (vp + vg);
+    }
+    memset(d, 0, sizeof d);
+    if (two) {
+      /* dz + dpitch rx_f = err_f for both feet (a pitch turns a foot at
+       * rx from the hip by rx dpitch in z). */
+      double r0 = pos[0][0] - b[0], r1 = pos[1][0] - b[0];
+      d[2] = (err[1] - err[0]) / (r1 - r0);
+      d[1] = err[0] - d[2] * r0;
+    } else {
+      d[1] = (err[0] + err[1]) / n_on;
+    }
+    v->st.base_fixes++;
+    int rc = w->shift_base(w->impl, port, d);
+    if (rc) return rc;
+    w->feet(w->impl, port, pos, vel, load, stance, rest);
+    w->base(w->impl, port, b);
+  }
+  if (v->cfg.leg_velocity && e->state_vel > 0) {
+    /* A stance foot stands still: after the shift (dvx, dvz) its velocity
+     * is v + (dvx, dvz). (The pitch rate from two stance feet was tried:
+     * their slip, a few cm/s, makes it worse than the report.) */
+    /* The most loaded stance foot only (a lightly loaded one slips), its
+     * velocity fused with the report by the variances: the report's
+     * (state_vel^2) against the kinematics', which is the foot's own slip
+     * (LEG_SLIP) and the reported pitch rate's error carried by the leg
+     * (r x dw: |rz| state_vel along x, |rx| state_vel along z). */
+    memset(d, 0, sizeof d);
+    int best = on[0] && (!on[1] || load[0] >= load[1]) ? 0 : 1;
+    double vv = e->state_vel * e->state_vel;
+    double rx = pos[best][0] - b[0], rz = pos[best][1] - b[1];
+    double kx = LEG_SLIP * LEG_SLIP + rz * rz * vv, kz = LEG_SLIP * LEG_SLIP + rx * rx * vv;
+    d[3] = -vel[best][0] * vv / (vv + kx);
+    d[4] = -vel[best][1] * vv / (vv + kz);
+    v->st.velocity_fixes++;
+    int rc = w->shift_base(w->impl, port, d);
+    if (rc) return rc;
+  }
+  return MCP_OK;
+}
+
 /* Make the planner's state of this cycle from the truth's `state`. */
 static int tell(mcp_view *v, const void *state) {
   const mcp_domain *dm = mcp_world_domain(v->model);
@@ -367,6 +470,9 @@ static int tell(mcp_view *v, const void *state) {
       if (v->known[i]) v->seen.platform[i].z = v->known_z[i];
     v->map_dirty = 1;
   }
+  const mcp_domain *dt = mcp_world_domain(v->truth);
+  mcp_obs to, so;
+  dt->observe(dt->ctx, state, &to);
   if (v->direct) {
     memcpy(v->pstate, state, dm->state_size);
   } else {
@@ -379,8 +485,12 @@ static int tell(mcp_view *v, const void *state) {
       double b[MCP_MAX_BASE], d[MCP_MAX_BASE];
       int nb = v->truth->base(v->truth->impl, &port, b);
       if (nb < 0 || nb > MCP_MAX_BASE) return MCP_ERR_STATE;
-      for (int k = 0; k < nb; k++)
+      for (int k = 0; k < nb; k++) {
         d[k] = (k < nb / 2 ? e->state_pos : e->state_vel) * mcp_rng_normal(&v->rng_state);
+        /* --state-error-axes (a diagnosis): only these coordinates are off;
+         * every draw is still made, so the others keep theirs. */
+        if (v->cfg.state_error_axes && !(v->cfg.state_error_axes & (1u << k))) d[k] = 0;
+      }
       rc = v->truth->shift_base(v->truth->impl, &port, d);
       if (rc) return rc;
     }
@@ -393,11 +503,16 @@ static int tell(mcp_view *v, const void *state) {
       rc = mcp_world_export(v->model, v->fpred, &pred);
       int np = rc ? -1 : v->model->base(v->model->impl, &pred, bp);
       if (nm > 0 && nm == np) {
-        for (int k = 0; k < nm; k++) d[k] = v->cfg.state_filter * (bp[k] - bm[k]);
+        for (int k = 0; k < nm; k++)
+          d[k] = !v->cfg.state_filter_axes || (v->cfg.state_filter_axes & (1u << k))
+                     ? v->cfg.state_filter * (bp[k] - bm[k])
+                     : 0;
         rc = v->truth->shift_base(v->truth->impl, &port, d);
         if (rc) return rc;
       }
     }
+    if ((v->cfg.contact_base || v->cfg.leg_velocity) && (rc = constrain(v, &port, to.contact)))
+      return rc;
     rc = mcp_world_import(v->model, &port, v->pstate);
     if (rc) {
       /* An estimate the model cannot hold (a foot estimated under its
@@ -407,9 +522,6 @@ static int tell(mcp_view *v, const void *state) {
       return MCP_OK;
     }
   }
-  const mcp_domain *dt = mcp_world_domain(v->truth);
-  mcp_obs to, so;
-  dt->observe(dt->ctx, state, &to);
   dm->observe(dm->ctx, v->pstate, &so);
   if (v->cfg.ground_fix && fix_ground(v, &to, &so)) v->map_dirty = 1;
   if (v->cfg.exact_near > 0) {
@@ -484,6 +596,17 @@ static void diagnose_before(mcp_view *v, const void *state, int running) {
     if (fabs(gap) > fabs(v->st.contact_gap_max)) v->st.contact_gap_max = gap;
     if (gap < -0.005) v->st.contact_inside++;
     if (gap > 0.005) v->st.contact_above++;
+  }
+  /* The estimate against the truth, coordinate by coordinate. */
+  mcp_portable pt, pp;
+  double bt[MCP_MAX_BASE], bp[MCP_MAX_BASE];
+  if (v->truth->base && v->model->base && mcp_world_export(v->truth, state, &pt) == MCP_OK &&
+      mcp_world_export(v->model, v->pstate, &pp) == MCP_OK) {
+    int nt = v->truth->base(v->truth->impl, &pt, bt), np = v->model->base(v->model->impl, &pp, bp);
+    if (nt == np && nt > 0) {
+      for (int k = 0; k < nt && k < 6; k++) v->sum_est2[k] += (bp[k] - bt[k]) * (bp[k] - bt[k]);
+      v->n_est++;
+    }
   }
   memcpy(v->pred, v->pstate, dm->state_size);
   mcp_features f;

@@ -159,6 +159,32 @@ static int shift_base(void *impl, mcp_portable *p, const double *d) {
   return MCP_OK;
 }
 
+/* The feet for the estimator: positions and velocities as reported, the
+ * load each leg's length spring carries (k_len (motor length - leg
+ * length), from the encoders alone), stance when it is more than a fifth
+ * of the body's weight, and the depth the ground holds a foot at under
+ * the vertical part of that load (the foot's own weight left out: 0.02 mm). */
+static int feet(void *impl, const mcp_portable *p, double pos[][2], double vel[][2],
+                double *load, int *stance, double *rest) {
+  b2d_world *bw = impl;
+  const b2d_params *prm = &bw->ctx.prm;
+  if (p->nq != B2D_NQ || p->nv != B2D_NQ) return MCP_ERR_STATE;
+  for (int i = 0; i < 2; i++) {
+    int fx = B2D_F0X + 2 * i, fz = fx + 1, le = B2D_LE0 + 2 * i;
+    double rx = p->q[fx] - p->q[B2D_X], rz = p->q[fz] - p->q[B2D_Z];
+    double l = sqrt(rx * rx + rz * rz);
+    pos[i][0] = p->q[fx];
+    pos[i][1] = p->q[fz];
+    vel[i][0] = p->v[fx];
+    vel[i][1] = p->v[fz];
+    load[i] = prm->k_len * (p->q[le] - l);
+    stance[i] = load[i] > 0.2 * prm->m_body * prm->gravity;
+    double down = l > 0 ? load[i] * -rz / l : 0;
+    rest[i] = down > 0 && prm->k_ground > 0 ? down / prm->k_ground : 0;
+  }
+  return 2;
+}
+
 /* Platforms as solid blocks reaching below the picture; gaps stay white. */
 static void svg_terrain(void *impl, FILE *f, double x0, double x1, double ztop,
                         double scale) {
@@ -222,6 +248,7 @@ static int open_world(mcp_world *w, const mcp_world_cfg *cfg, char *why,
   w->set_terrain = set_terrain;
   w->base = base;
   w->shift_base = shift_base;
+  w->feet = feet;
   return 0;
 }
 

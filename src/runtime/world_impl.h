@@ -47,6 +47,16 @@ struct mcp_world {
    * NULL: the kind has no estimator model. */
   int (*base)(void *impl, const struct mcp_portable *p, double *b);
   int (*shift_base)(void *impl, struct mcp_portable *p, const double *d);
+  /* A planar kind's feet as its estimator sees them (the planner-side
+   * estimation options of view.c): each foot's world position and
+   * velocity (x, z) as the portable state has them (so they move with its
+   * base), the load on it from its leg's spring deflection (N; the joint
+   * encoders are exact, so a robot knows it), whether that load is a
+   * stance's (more than a fifth of the body's weight), and how deep the
+   * ground would hold a foot under that load (m). Returns the number of
+   * feet (at most 2), or < 0. NULL: the kind has none. */
+  int (*feet)(void *impl, const struct mcp_portable *p, double pos[][2], double vel[][2],
+              double *load, int *stance, double *rest);
 };
 
 /* A kind is reached by name only through the list the program handed to

@@ -1,0 +1,53 @@
+#!/usr/bin/env bash
+# Why the planner falls under a state-estimate error (docs/results/imperfect.md,
+# "State estimate error: why and what helps"): for each case, TRIALS runs of
+# mcplan-run --diagnose (MCDS --preset robot, gap terrain, horizon 3 s, budget
+# 30 s; run k walks --terrain-seed k --seed k, k = 1..TRIALS), the successes,
+# the mean time walked, the one-cycle prediction error of the body (x, z,
+# pitch, vx, RMS), how often a stance foot starts a cycle more than 5 mm off
+# the planner's ground, and the estimate's own error against the truth (x, z,
+# pitch, vx, vz, pitch rate, RMS). Cases split the error by coordinate
+# (--state-error-axes, a diagnosis) and add the estimation options.
+#   bash tools/imperfect-state-why.sh [BUILD] [OUT] [CASES-FILE]   (TRIALS=20)
+# CASES-FILE: lines "name|flags" (default: the cases below).
+set -eu
+b=${1:-build}
+out=${2:-docs/figures/imperfect-state-why.csv}
+n=${TRIALS:-20}
+E="--state-error-pos 0.01 --state-error-vel 0.05"
+cases=(
+  "none|"
+  "1 cm / 0.05 m/s|$E"
+  "1 cm / 0.05 m/s, no ground fix|$E --preset paper --dgen learned --reuse --fall-tau 0.5"
+  "position only (1 cm, 0.01 rad)|--state-error-pos 0.01"
+  "velocity only (0.05 m/s, rad/s)|--state-error-vel 0.05"
+  "x only|$E --state-error-axes x"
+  "z only|$E --state-error-axes z"
+  "pitch only|$E --state-error-axes pitch"
+  "vx only|$E --state-error-axes vx"
+  "vz only|$E --state-error-axes vz"
+  "pitch rate only|$E --state-error-axes w"
+)
+if [ $# -ge 3 ]; then mapfile -t cases < "$3"; fi
+echo "case,flags,trials,successes,walked_mean_s,pred_x_rms,pred_z_rms,pred_pitch_rms,pred_vx_rms,contact_off_per_cycle,est_x_rms,est_z_rms,est_pitch_rms,est_vx_rms,est_vz_rms,est_w_rms,command" > "$out.tmp"
+for c in "${cases[@]}"; do
+  [ -z "$c" ] && continue
+  name=${c%%|*}
+  flags=${c#*|}
+  acc=$(for k in $(seq 1 "$n"); do
+    # shellcheck disable=SC2086
+    nice -n 19 "$b/mcplan-run" --planner mcds --preset robot --terrain gaps --horizon 3 \
+      --budget 30 --terrain-seed "$k" --seed "$k" --json --diagnose $flags
+  done | awk '
+    function val(k,   r) { if (match($0, "\"" k "\": [^,}]*")) { r = substr($0, RSTART, RLENGTH); sub(/.*: /, "", r); return r } return 0 }
+    { n++; ok += val("success") == "true"; dur += val("duration");
+      px += val("pred_x_rms")^2; pz += val("pred_z_rms")^2; pp += val("pred_pitch_rms")^2; pv += val("pred_vx_rms")^2;
+      off += val("contact_inside") + val("contact_above"); cyc += val("cycles");
+      match($0, /"est_rms": \[[^]]*\]/); s = substr($0, RSTART + 12, RLENGTH - 13); m = split(s, e, ", ");
+      for (i = 1; i <= 6; i++) es[i] += e[i]^2 }
+    END { printf "%d,%d,%.2f,%.4f,%.4f,%.4f,%.4f,%.3f", n, ok, dur / n, sqrt(px / n), sqrt(pz / n), sqrt(pp / n), sqrt(pv / n), off / cyc;
+          for (i = 1; i <= 6; i++) printf ",%.4f", sqrt(es[i] / n) }')
+  echo "$name,$flags,$acc,mcplan-run --planner mcds --preset robot --terrain gaps --horizon 3 --budget 30 --terrain-seed K --seed K --json --diagnose $flags" >> "$out.tmp"
+  echo "imperfect-state-why: $name: $acc" >&2
+done
+mv "$out.tmp" "$out"
