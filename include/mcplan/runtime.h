@@ -332,6 +332,13 @@ typedef struct mcp_view_cfg {
                           floating base pulled this far toward the model's
                           prediction of it from last cycle's estimate
                           (--state-filter; 0 = the report as it is) */
+  double state_kalman; /* > 0: a Kalman filter on the floating base instead
+                          (biped2d): the model's one-cycle prediction and its
+                          Jacobian (by differences of one error's size on
+                          each coordinate, outside the budget) against the
+                          report, whose noise is the configured state error;
+                          the model's own error taken as this fraction of
+                          the report's (--state-kalman Q; 0 = off) */
   unsigned state_filter_axes; /* bit k: the filter acts on base coordinate k
                                  (the order of state_error_axes); 0 = all
                                  (--state-filter-axes) */
@@ -375,6 +382,7 @@ typedef struct mcp_view_stats {
   int import_refused;   /* reported states the planner's model refused */
   int height_fixes, edge_fixes; /* ground_fix corrections */
   int base_fixes, velocity_fixes; /* contact_base, leg_velocity corrections */
+  int kalman_updates;             /* state_kalman updates made */
   /* diagnose: */
   int predicted, predicted_falls; /* predictions; predicted a fall that
                                      did not happen */

@@ -255,6 +255,11 @@ static const flag_def flags[] = {
     {"--state-filter", "A", F_REAL, AT(view.state_filter), 0, 0.99, 0, "a weight", NULL, NULL,
      0, NULL, NULL, "robust: the estimated floating base pulled A of the way\n"
                     "toward the model's prediction of it (0 = off)"},
+    {"--state-kalman", "Q", F_REAL, AT(view.state_kalman), 0, 10, 0,
+     "a fraction of the report's noise", NULL, NULL, 0, NULL, NULL,
+     "robust (biped2d): a Kalman filter on the estimated base:\n"
+     "the model's prediction and Jacobian against the report,\n"
+     "the model's error Q times the report's (0 = off)"},
     {"--state-filter-axes", "LIST", F_CUSTOM, 0, 0, 0, 0, NULL, NULL, filter_axes_set, 0, NULL,
      "all", "the base coordinates --state-filter filters (biped2d:\n"
             "x,z,pitch,vx,vz,w; the others as reported)"},

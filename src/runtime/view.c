@@ -41,6 +41,11 @@ struct mcp_view {
   void *fpred;                 /* --state-filter: the model's prediction of
                                   this cycle's state from last cycle's */
   int have_filter;
+  /* --state-kalman: the base's covariance (m, rad, m/s, rad/s squared), the
+   * one-cycle Jacobian of the prediction, and a scratch state to make it. */
+  double P[6][6], F[6][6];
+  int have_P;
+  void *fd;
   int have_pred, map_dirty;
   /* Platforms a foot has stood on (ground fix): their height is known, so
    * sampled worlds keep it. */
@@ -88,7 +93,7 @@ int mcp_view_needed(const mcp_view_cfg *c) {
   return e->terrain > 0 || e->state_pos > 0 || e->state_vel > 0 || e->model > 0 ||
          (e->world_model && *e->world_model) || c->ground_fix || c->diagnose ||
          c->world_samples > 0 || c->edge_margin > 0 || c->state_filter > 0 || c->exact_near > 0 ||
-         c->contact_base || c->leg_velocity;
+         c->contact_base || c->leg_velocity || c->state_kalman > 0;
 }
 
 static int bad_cfg(const mcp_view_cfg *c, char *why, size_t n) {
@@ -156,6 +161,7 @@ mcp_view *mcp_view_open(mcp_world *truth, const mcp_world_cfg *planner,
     goto fail;
   }
   v->direct = !(e->state_pos > 0 || e->state_vel > 0) && !(cfg->state_filter > 0) &&
+              !(cfg->state_kalman > 0) &&
               !(e->world_model && *e->world_model) &&
               dt->state_size == dm->state_size;
   if (!v->direct && (!truth->export_state || !v->model->import_state)) {
@@ -226,11 +232,16 @@ mcp_view *mcp_view_open(mcp_world *truth, const mcp_world_cfg *planner,
   v->pstate = aligned_alloc(64, (dm->state_size + 63) / 64 * 64);
   v->pred = aligned_alloc(64, (dm->state_size + 63) / 64 * 64);
   v->fpred = aligned_alloc(64, (dm->state_size + 63) / 64 * 64);
+  v->fd = aligned_alloc(64, (dm->state_size + 63) / 64 * 64);
   if (!(cfg->state_filter >= 0 && cfg->state_filter < 1)) {
     snprintf(why, n, "--state-filter %g: a weight in [0, 1)", cfg->state_filter);
     goto fail;
   }
-  if (!v->pstate || !v->pred || !v->fpred) {
+  if (cfg->state_kalman > 0 && (!truth->base || !truth->shift_base || !v->model->feet)) {
+    snprintf(why, n, "--state-kalman: %s has no planar base to filter", dt->name);
+    goto fail;
+  }
+  if (!v->pstate || !v->pred || !v->fpred || !v->fd) {
     snprintf(why, n, "out of memory");
     goto fail;
   }
@@ -248,6 +259,7 @@ void mcp_view_free(mcp_view *v) {
   free(v->pstate);
   free(v->pred);
   free(v->fpred);
+  free(v->fd);
   free(v);
 }
 
@@ -392,7 +404,7 @@ static int constrain(mcp_view *v, mcp_portable *port, const int *felt) {
      * it by the variances: the base's (state_pos^2) against the map's under
      * that foot (the map error's, fewer by fusion, or what the feet have
      * measured of that platform). The map's share is --ground-fix's. */
-    double err[2] = {0, 0}, vp = e->state_pos * e->state_pos;
+    double err[2] = {0, 0}, vp = e->state_pos * e->state_pos, kept = 0;
     for (int f = 0; f < 2; f++) {
       if (!on[f]) continue;
       int i = plat[f];
@@ -400,6 +412,7 @@ static int constrain(mcp_view *v, mcp_portable *port, const int *felt) {
       if (v->known[i] && v->known_var[i] < vg) vg = v->known_var[i];
       double share = vp / (vp + vg);
       err[f] = share * (v->seen.platform[i].z - rest[f] - pos[f][1]);
+      kept += (1 - share) / n_on;
       v->known_var[i] = vp * vg / (vp + vg);
     }
     memset(d, 0, sizeof d);
@@ -413,6 +426,13 @@ static int constrain(mcp_view *v, mcp_portable *port, const int *felt) {
       d[1] = (err[0] + err[1]) / n_on;
     }
     v->st.base_fixes++;
+    /* The Kalman filter's z now knows what the feet said (its variance
+     * shrinks as the map's share of the height). */
+    if (v->have_P)
+      for (int j = 0; j < 6; j++) {
+        v->P[1][j] *= kept;
+        if (j != 1) v->P[j][1] *= kept;
+      }
     int rc = w->shift_base(w->impl, port, d);
     if (rc) return rc;
     w->feet(w->impl, port, pos, vel, load, stance, rest);
@@ -439,6 +459,119 @@ static int constrain(mcp_view *v, mcp_portable *port, const int *felt) {
     if (rc) return rc;
   }
   return MCP_OK;
+}
+
+/* The report's variance of base coordinate k (the configured error; a
+ * coordinate reported exactly gets a tiny one, so the gain stays defined). */
+static double report_var(const mcp_view *v, int k) {
+  double s = k < 3 ? v->cfg.err.state_pos : v->cfg.err.state_vel;
+  return s > 0 ? s * s : 1e-12;
+}
+
+/* --state-kalman: the reported base `port` replaced by the Kalman update
+ * of the model's prediction (fpred, made last cycle with the Jacobian F)
+ * with it: P- = F P F' + Q, K = P- (P- + R)^-1, estimate = prediction +
+ * K (report - prediction), P = (I - K) P-. No prediction (the first
+ * cycle, or the model predicted a fall): the report, P = R. */
+static int kalman(mcp_view *v, mcp_portable *port) {
+  double bm[MCP_MAX_BASE], bp[MCP_MAX_BASE], d[MCP_MAX_BASE];
+  int nm = v->truth->base(v->truth->impl, port, bm);
+  if (nm != 6) return MCP_ERR_STATE;
+  mcp_portable pred;
+  if (!v->have_P || !v->have_filter || mcp_world_export(v->model, v->fpred, &pred) != MCP_OK ||
+      v->model->base(v->model->impl, &pred, bp) != 6) {
+    memset(v->P, 0, sizeof v->P);
+    for (int k = 0; k < 6; k++) v->P[k][k] = report_var(v, k);
+    v->have_P = 1;
+    return MCP_OK;
+  }
+  double Pp[6][6], S[6][6], K[6][6], T[6][6];
+  double q = v->cfg.state_kalman * v->cfg.state_kalman;
+  for (int i = 0; i < 6; i++)
+    for (int j = 0; j < 6; j++) {
+      double a = 0;
+      for (int k = 0; k < 6; k++) a += v->F[i][k] * v->P[k][j];
+      T[i][j] = a;
+    }
+  for (int i = 0; i < 6; i++)
+    for (int j = 0; j < 6; j++) {
+      double a = 0;
+      for (int k = 0; k < 6; k++) a += T[i][k] * v->F[j][k];
+      Pp[i][j] = a + (i == j ? q * report_var(v, i) : 0);
+      S[i][j] = Pp[i][j] + (i == j ? report_var(v, i) : 0);
+    }
+  /* K = Pp S^-1: S is symmetric positive definite; Gauss-Jordan on
+   * [S | I] with partial pivoting gives S^-1. */
+  double A[6][12];
+  for (int i = 0; i < 6; i++)
+    for (int j = 0; j < 12; j++) A[i][j] = j < 6 ? S[i][j] : (j - 6 == i);
+  for (int c = 0; c < 6; c++) {
+    int piv = c;
+    for (int r = c + 1; r < 6; r++)
+      if (fabs(A[r][c]) > fabs(A[piv][c])) piv = r;
+    if (!(fabs(A[piv][c]) > 0)) return MCP_ERR_STATE;
+    for (int j = 0; j < 12; j++) {
+      double t = A[c][j];
+      A[c][j] = A[piv][j];
+      A[piv][j] = t;
+    }
+    double inv = 1.0 / A[c][c];
+    for (int j = 0; j < 12; j++) A[c][j] *= inv;
+    for (int r = 0; r < 6; r++) {
+      if (r == c) continue;
+      double f = A[r][c];
+      for (int j = 0; j < 12; j++) A[r][j] -= f * A[c][j];
+    }
+  }
+  for (int i = 0; i < 6; i++)
+    for (int j = 0; j < 6; j++) {
+      double a = 0;
+      for (int k = 0; k < 6; k++) a += Pp[i][k] * A[k][6 + j];
+      K[i][j] = a;
+    }
+  for (int i = 0; i < 6; i++) {
+    double a = bp[i];
+    for (int k = 0; k < 6; k++) a += K[i][k] * (bm[k] - bp[k]);
+    d[i] = a - bm[i];
+  }
+  for (int i = 0; i < 6; i++)
+    for (int j = 0; j < 6; j++) {
+      double a = Pp[i][j];
+      for (int k = 0; k < 6; k++) a -= K[i][k] * Pp[k][j];
+      T[i][j] = a;
+    }
+  /* Kept symmetric against rounding. */
+  for (int i = 0; i < 6; i++)
+    for (int j = 0; j < 6; j++) v->P[i][j] = 0.5 * (T[i][j] + T[j][i]);
+  v->st.kalman_updates++;
+  return v->truth->shift_base(v->truth->impl, port, d);
+}
+
+/* --state-kalman: the Jacobian of the one-cycle prediction from this
+ * cycle's estimate, by differences: each base coordinate moved by one
+ * report error's size (a secant across the error's spread, as the
+ * contacts make the map far from linear), the model run a cycle. */
+static void kalman_jacobian(mcp_view *v, int running) {
+  const mcp_domain *dm = mcp_world_domain(v->model);
+  mcp_portable p0, pk, out;
+  double b0[MCP_MAX_BASE], bk[MCP_MAX_BASE];
+  int ok = mcp_world_export(v->model, v->fpred, &out) == MCP_OK &&
+           v->model->base(v->model->impl, &out, b0) == 6 &&
+           mcp_world_export(v->model, v->pstate, &p0) == MCP_OK;
+  for (int k = 0; k < 6; k++) {
+    double dd[MCP_MAX_BASE] = {0}, h = sqrt(report_var(v, k));
+    if (h < 1e-4) h = 1e-4;
+    dd[k] = h;
+    pk = p0;
+    mcp_features f;
+    memset(&f, 0, sizeof f);
+    int good = ok && v->model->shift_base(v->model->impl, &pk, dd) == MCP_OK &&
+               mcp_world_import(v->model, &pk, v->fd) == MCP_OK &&
+               dm->advance(dm->ctx, v->fd, running, dm->cycle, &f) == MCP_OK &&
+               mcp_world_export(v->model, v->fd, &out) == MCP_OK &&
+               v->model->base(v->model->impl, &out, bk) == 6;
+    for (int i = 0; i < 6; i++) v->F[i][k] = good ? (bk[i] - b0[i]) / h : (i == k);
+  }
 }
 
 /* Make the planner's state of this cycle from the truth's `state`. */
@@ -494,7 +627,7 @@ static int tell(mcp_view *v, const void *state) {
       rc = v->truth->shift_base(v->truth->impl, &port, d);
       if (rc) return rc;
     }
-    if (v->cfg.state_filter > 0 && v->have_filter) {
+    if (v->cfg.state_filter > 0 && !(v->cfg.state_kalman > 0) && v->have_filter) {
       /* A model-based estimator: the base pulled toward where the model
        * predicted it from last cycle's estimate, by the filter's weight. */
       mcp_portable pred;
@@ -511,6 +644,7 @@ static int tell(mcp_view *v, const void *state) {
         if (rc) return rc;
       }
     }
+    if (v->cfg.state_kalman > 0 && (rc = kalman(v, &port))) return rc;
     if ((v->cfg.contact_base || v->cfg.leg_velocity) && (rc = constrain(v, &port, to.contact)))
       return rc;
     rc = mcp_world_import(v->model, &port, v->pstate);
@@ -643,7 +777,7 @@ static int view_ask(void *user, const mcp_episode *ep, const void *state, int ru
   if (rc) return rc;
   s->v->st.cycles++;
   if (s->v->cfg.diagnose) diagnose_before(s->v, state, running);
-  if (s->v->cfg.state_filter > 0) {
+  if (s->v->cfg.state_filter > 0 || s->v->cfg.state_kalman > 0) {
     /* The estimator's prediction of the next cycle's state: this cycle's
      * estimate under the action that runs (one cycle of the planner's
      * model, outside the planning budget, as a robot's estimator runs its
@@ -654,6 +788,7 @@ static int view_ask(void *user, const mcp_episode *ep, const void *state, int ru
     memset(&f, 0, sizeof f);
     s->v->have_filter = dm->advance(dm->ctx, s->v->fpred, running, dm->cycle, &f) == MCP_OK &&
                         !f.terminal;
+    if (s->v->have_filter && s->v->cfg.state_kalman > 0) kalman_jacobian(s->v, running);
   }
   return s->planner.ask(s->planner.user, ep, s->v->pstate, running);
 }
