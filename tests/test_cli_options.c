@@ -86,6 +86,7 @@ static const run_case run_cases[] = {
      "--state-error-axes x", 0},
     {"--contact-base", "--planner mcds --state-error-pos 0.01", "--contact-base", 0},
     {"--leg-velocity", "--planner mcds --state-error-vel 0.05", "--leg-velocity", 0},
+    {"--state-kalman", "--planner mcds --state-error-vel 0.05", "--state-kalman 0.3", 0},
 };
 enum { N_RUN_CASES = sizeof run_cases / sizeof run_cases[0] };
 

@@ -242,6 +242,37 @@ static void test_state_filter_axes(void **st) {
   assert_true(other.vs.est_rms[1] < 1e-9 && other.vs.est_rms[2] < 1e-9);
 }
 
+/* --state-kalman: under the full state error (1 cm, 0.01 rad; 0.05 m/s,
+ * rad/s) the filter's estimate of the base beats the report several
+ * times over on the coordinates that cost runs (vx, pitch; z with the
+ * contact-consistent base), every cycle after the first. */
+static void test_state_kalman(void **st) {
+  (void)st;
+  mcp_view_cfg vc;
+  memset(&vc, 0, sizeof vc);
+  vc.err.state_pos = 0.01;
+  vc.err.state_vel = 0.05;
+  vc.contact_base = 1;
+  vc.diagnose = 1;
+  vc.seed = 12;
+  run raw = episode(&vc, 6);
+  vc.state_kalman = 0.3;
+  run kf = episode(&vc, 6);
+  print_message("vx %.4f -> %.4f m/s, pitch %.4f -> %.4f rad, z %.4f -> %.4f m (%d updates, "
+                "%d cycles)\n",
+                raw.vs.est_rms[3], kf.vs.est_rms[3], raw.vs.est_rms[2], kf.vs.est_rms[2],
+                raw.vs.est_rms[1], kf.vs.est_rms[1], kf.vs.kalman_updates, kf.vs.cycles);
+  assert_int_equal(kf.rc, MCP_OK);
+  assert_int_equal(raw.vs.kalman_updates, 0);
+  assert_true(kf.vs.kalman_updates >= kf.vs.cycles - 2);
+  assert_true(kf.vs.est_rms[3] < 0.6 * raw.vs.est_rms[3]);
+  assert_true(kf.vs.est_rms[2] < 0.6 * raw.vs.est_rms[2]);
+  /* Deterministic: the same seed, the same estimate. */
+  run again = episode(&vc, 6);
+  assert_true(same_result(&kf.res, &again.res));
+  assert_true(again.vs.est_rms[3] == kf.vs.est_rms[3]);
+}
+
 /* A cycle allocates nothing: with every option on, the view's episode
  * allocates what the plain episode does (its wall-time storage), no more. */
 static void test_cycles_allocate_nothing(void **st) {
@@ -262,6 +293,7 @@ static void test_cycles_allocate_nothing(void **st) {
   vc.state_filter_axes = 0x19; /* x, vx, vz */
   vc.contact_base = 1;
   vc.leg_velocity = 1;
+  vc.state_kalman = 0.3;
   vc.diagnose = 1;
   vc.seed = 4;
   run all = episode(&vc, 3);
@@ -295,6 +327,10 @@ static void test_bad_views_are_refused(void **st) {
   vc.state_filter = 1;
   assert_null(mcp_view_open(w, &wc, NULL, &vc, why, sizeof why));
   assert_non_null(strstr(why, "--state-filter"));
+  memset(&vc, 0, sizeof vc);
+  vc.state_kalman = -1;
+  assert_null(mcp_view_open(w, &wc, NULL, &vc, why, sizeof why));
+  assert_non_null(strstr(why, "--state-kalman"));
   /* A world that refused a map keeps its old one. */
   /* Zeroed first: the lists' unused tails are compared too. */
   static mtf_terrain t, back;
@@ -352,6 +388,7 @@ int main(void) {
       cmocka_unit_test(test_contact_base_rests_the_feet),
       cmocka_unit_test(test_leg_velocity),
       cmocka_unit_test(test_state_filter_axes),
+      cmocka_unit_test(test_state_kalman),
       cmocka_unit_test(test_cycles_allocate_nothing),
       cmocka_unit_test(test_bad_views_are_refused),
       cmocka_unit_test(test_perturb),

@@ -81,6 +81,7 @@ typedef struct mcp_exp_config {
   int contact_base, leg_velocity;
   double state_filter;
   int state_filter_axes;
+  double state_kalman;
 } mcp_exp_config;
 
 /* Why a trial ended (the results file's cause column). */
@@ -122,7 +123,7 @@ typedef struct mcp_exp_row {
  * fall_tau) reads with their defaults (uniform, 0, 0, 0), and --resume
  * rewrites it in this version first. */
 #define MCP_EXP_VERSION 6
-#define MCP_EXP_COLUMNS 42
+#define MCP_EXP_COLUMNS 43
 #define MCP_EXP_COLUMNS_V4 25
 #define MCP_EXP_COLUMNS_V3 24
 #define MCP_EXP_COLUMNS_V2 23
@@ -279,7 +280,7 @@ typedef struct mcp_exp_spec {
    * --state-filter A, --state-filter-axes LIST); a robot preset's
    * configuration gets the preset's where not given. */
   int contact_base, leg_velocity, state_filter_axes;
-  double state_filter;
+  double state_filter, state_kalman; /* and --state-kalman Q */
   unsigned given;    /* the axes given explicitly: 1 << MCP_EXP_GIVEN_* */
   long trials;
   uint64_t seed;     /* base seed */
@@ -299,7 +300,8 @@ typedef struct mcp_exp_spec {
 enum { MCP_EXP_GIVEN_DGEN, MCP_EXP_GIVEN_REUSE, MCP_EXP_GIVEN_FALL_TAU,
        MCP_EXP_GIVEN_GROUND_FIX, MCP_EXP_GIVEN_WORLD_SAMPLES, MCP_EXP_GIVEN_NOISE_SHARE,
        MCP_EXP_GIVEN_MAP_FUSION, MCP_EXP_GIVEN_EDGE_MARGIN, MCP_EXP_GIVEN_CONTACT_BASE,
-       MCP_EXP_GIVEN_LEG_VELOCITY, MCP_EXP_GIVEN_STATE_FILTER, MCP_EXP_GIVEN__COUNT };
+       MCP_EXP_GIVEN_LEG_VELOCITY, MCP_EXP_GIVEN_STATE_FILTER, MCP_EXP_GIVEN_STATE_KALMAN,
+       MCP_EXP_GIVEN__COUNT };
 
 /* Defaults: biped2d on its default terrain, blind, horizon 3, budget 30,
  * noise 0, the planner's cp, 10 trials, seed 1, 30 s, shard 0/1, 1 job. */

@@ -62,7 +62,8 @@ static void usage(FILE *f) {
       "                      rest on the planner's ground (0; one value)\n"
       "  --leg-velocity 0|1  its velocity from the stance leg's kinematics (0)\n"
       "  --state-filter A    its base pulled A toward the model's prediction (0)\n"
-      "  --state-filter-axes LIST  the coordinates filtered: x,z,pitch,vx,vz,w (all)\n",
+      "  --state-filter-axes LIST  the coordinates filtered: x,z,pitch,vx,vz,w (all)\n"
+      "  --state-kalman Q    a Kalman filter on its base, model error Q x report's (0)\n",
       f);
   /* Two strings: one would pass the 4095 characters C requires compilers
    * to take. */
@@ -287,7 +288,7 @@ int main(int argc, char **argv) {
         "--reuse", "--fall-tau", "--preset", "--terrain-error", "--state-error-pos",
         "--state-error-vel", "--model-error", "--ground-fix", "--world-model", "--world-samples",
         "--noise-share", "--map-fusion", "--edge-margin", "--contact-base", "--leg-velocity",
-        "--state-filter", "--state-filter-axes", NULL};
+        "--state-filter", "--state-filter-axes", "--state-kalman", NULL};
     int mine = 0;
     for (int k = 0; own[k]; k++) mine |= !strcmp(f, own[k]);
     if (!mine) {
@@ -410,7 +411,8 @@ int main(int argc, char **argv) {
       if (strcmp(v, "0") && strcmp(v, "1")) return fail("0 or 1, not", v);
       *(cb ? &s.contact_base : &s.leg_velocity) = v[0] == '1';
       s.given |= 1u << (cb ? MCP_EXP_GIVEN_CONTACT_BASE : MCP_EXP_GIVEN_LEG_VELOCITY);
-    } else if (!strcmp(f, "--state-filter") || !strcmp(f, "--state-filter-axes")) {
+    } else if (!strcmp(f, "--state-filter") || !strcmp(f, "--state-filter-axes") ||
+               !strcmp(f, "--state-kalman")) {
       /* Parsed by the shared table (the same bounds and names as mcplan-run). */
       mcp_opts t;
       mcp_opts_default(&t);
@@ -420,6 +422,9 @@ int main(int argc, char **argv) {
       if (!strcmp(f, "--state-filter")) {
         s.state_filter = t.view.state_filter;
         s.given |= 1u << MCP_EXP_GIVEN_STATE_FILTER;
+      } else if (!strcmp(f, "--state-kalman")) {
+        s.state_kalman = t.view.state_kalman;
+        s.given |= 1u << MCP_EXP_GIVEN_STATE_KALMAN;
       } else {
         s.state_filter_axes = (int)t.view.state_filter_axes;
       }

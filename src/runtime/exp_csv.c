@@ -87,6 +87,7 @@ static const col_def cols[] = {
     {"leg_velocity", T_INT, 6, "0", C(leg_velocity), 0, 1},
     {"state_filter", T_KEY, 6, "0", C(state_filter), 0, 0.99},
     {"state_filter_axes", T_INT, 6, "0", C(state_filter_axes), 0, 63},
+    {"state_kalman", T_KEY, 6, "0", C(state_kalman), 0, 10},
     {"wall_ms_mean", T_NUM, 1, NULL, R(wall_ms_mean), 0, 0},
     {"wall_ms_max", T_NUM, 1, NULL, R(wall_ms_max), 0, 0},
 };
@@ -340,7 +341,7 @@ static int row_consistent(const mcp_exp_row *r) {
   if (blind && (c->terrain_error != 0 || c->terrain_fresh || c->state_error_pos != 0 ||
                 c->state_error_vel != 0 || c->ground_fix || c->world_samples || c->map_fusion ||
                 c->edge_margin != 0 || c->contact_base || c->leg_velocity || c->state_filter != 0 ||
-                c->state_filter_axes))
+                c->state_filter_axes || c->state_kalman != 0))
     return col_index("terrain_error");
   /* A success ended for no cause; a failure for one. */
   if (r->success ? r->cause != MCP_EXP_CAUSE_NONE : r->cause == MCP_EXP_CAUSE_NONE) return col_index("cause");
@@ -486,6 +487,7 @@ const char *mcp_exp_config_errors(const mcp_exp_config *c, char *buf, size_t n) 
   if (c->leg_velocity) ADD(" +legvel");
   if (c->state_filter > 0) ADD(" filter=%g", c->state_filter);
   if (c->state_filter_axes) ADD(" faxes=%d", c->state_filter_axes);
+  if (c->state_kalman > 0) ADD(" kalman=%g", c->state_kalman);
   if (c->noise_share != 0.1 && (c->world_samples || c->noise_samples))
     ADD(" share=%g", c->noise_share);
 #undef ADD
@@ -547,6 +549,7 @@ int mcp_exp_row_cmp(const mcp_exp_row *a, const mcp_exp_row *b) {
   if (!c) c = cmp_d(a->cfg.state_filter, b->cfg.state_filter);
   if (!c) c = (a->cfg.state_filter_axes > b->cfg.state_filter_axes) -
               (a->cfg.state_filter_axes < b->cfg.state_filter_axes);
+  if (!c) c = cmp_d(a->cfg.state_kalman, b->cfg.state_kalman);
   if (!c) c = (a->trial > b->trial) - (a->trial < b->trial);
   return c;
 }

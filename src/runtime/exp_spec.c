@@ -108,7 +108,7 @@ static void expand_preset(const mcp_exp_spec *s, mcp_exp_config *x) {
   static const char *const flag[MCP_EXP_GIVEN__COUNT] = {
       "--dgen",          "--reuse",       "--fall-tau",   "--ground-fix",
       "--world-samples", "--noise-share", "--map-fusion", "--edge-margin",
-      "--contact-base",  "--leg-velocity", "--state-filter"};
+      "--contact-base",  "--leg-velocity", "--state-filter", "--state-kalman"};
   for (int k = 0; k < MCP_EXP_GIVEN__COUNT; k++)
     if (s->given & (1u << k)) mcp_opts_mark_given(&o, flag[k]);
   char why[128];
@@ -132,6 +132,7 @@ static void expand_preset(const mcp_exp_spec *s, mcp_exp_config *x) {
     x->state_filter = o.view.state_filter;
     x->state_filter_axes = o.view.state_filter > 0 ? (int)o.view.state_filter_axes : 0;
   }
+  if (!(s->given & (1u << MCP_EXP_GIVEN_STATE_KALMAN))) x->state_kalman = o.view.state_kalman;
 }
 
 long mcp_exp_spec_configs(const mcp_exp_spec *s, mcp_exp_config **out,
@@ -327,6 +328,7 @@ long mcp_exp_spec_configs(const mcp_exp_spec *s, mcp_exp_config **out,
             x.leg_velocity = s->leg_velocity;
             x.state_filter = s->state_filter;
             x.state_filter_axes = s->state_filter > 0 ? s->state_filter_axes : 0;
+            x.state_kalman = s->state_kalman;
           } else {
             x.noise_share = 0.1;
           }

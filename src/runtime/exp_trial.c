@@ -72,6 +72,7 @@ static int prepare(mcp_exp_trial *r, const mcp_exp_config *c, uint64_t ts,
   o->view.leg_velocity = c->leg_velocity;
   o->view.state_filter = c->state_filter;
   o->view.state_filter_axes = (unsigned)c->state_filter_axes;
+  o->view.state_kalman = c->state_kalman;
   o->seed = seed;
   mcp_opts_resolve_seeds(o);
   mcp_world_cfg truth_cfg = o->world;

@@ -102,6 +102,7 @@ static int bad_cfg(const mcp_view_cfg *c, char *why, size_t n) {
                   : !(e->state_pos >= 0 && e->state_pos <= 1) ? "--state-error-pos"
                   : !(e->state_vel >= 0 && e->state_vel <= 10) ? "--state-error-vel"
                   : !(e->model >= 0 && e->model <= 0.9)       ? "--model-error"
+                  : !(c->state_kalman >= 0 && c->state_kalman <= 10) ? "--state-kalman"
                                                                : NULL;
   if (f) snprintf(why, n, "%s: out of range", f);
   return f != NULL;
@@ -449,11 +450,23 @@ static int constrain(mcp_view *v, mcp_portable *port, const int *felt) {
      * (r x dw: |rz| state_vel along x, |rx| state_vel along z). */
     memset(d, 0, sizeof d);
     int best = on[0] && (!on[1] || load[0] >= load[1]) ? 0 : 1;
-    double vv = e->state_vel * e->state_vel;
+    /* The estimate's variances: the report's, or the Kalman filter's. */
+    int kf = v->cfg.state_kalman > 0 && v->have_P;
+    double vx = kf ? v->P[3][3] : e->state_vel * e->state_vel;
+    double vz = kf ? v->P[4][4] : e->state_vel * e->state_vel;
+    double vw = kf ? v->P[5][5] : e->state_vel * e->state_vel;
     double rx = pos[best][0] - b[0], rz = pos[best][1] - b[1];
-    double kx = LEG_SLIP * LEG_SLIP + rz * rz * vv, kz = LEG_SLIP * LEG_SLIP + rx * rx * vv;
-    d[3] = -vel[best][0] * vv / (vv + kx);
-    d[4] = -vel[best][1] * vv / (vv + kz);
+    double kx = LEG_SLIP * LEG_SLIP + rz * rz * vw, kz = LEG_SLIP * LEG_SLIP + rx * rx * vw;
+    double sx = vx / (vx + kx), sz = vz / (vz + kz);
+    d[3] = -vel[best][0] * sx;
+    d[4] = -vel[best][1] * sz;
+    if (kf)
+      for (int j = 0; j < 6; j++) {
+        v->P[3][j] *= 1 - sx;
+        v->P[j][3] *= 1 - sx;
+        v->P[4][j] *= 1 - sz;
+        v->P[j][4] *= 1 - sz;
+      }
     v->st.velocity_fixes++;
     int rc = w->shift_base(w->impl, port, d);
     if (rc) return rc;
