@@ -311,6 +311,18 @@ static void test_preset(void **st) {
   assert_true(p.planner.reward.fall_tau == 0.0);
   assert_int_equal(mcp_opts_preset_expansion(&p, ex, sizeof ex), MCP_OK);
   assert_string_equal(ex, "");
+  /* With a state error on the planar biped, the estimator too (its noise
+   * model is the configured error); a Kalman weight given wins. */
+  mcp_opts e;
+  mcp_opts_default(&e);
+  char *ev[] = {"x", "--preset", "robot", "--planner", "mcds", "--state-error-vel", "0.05",
+                "--state-kalman", "0.5"};
+  assert_int_equal(parse(&e, 9, ev, err, sizeof err), 0);
+  assert_int_equal(mcp_opts_apply_preset(&e, err, sizeof err), MCP_OK);
+  assert_int_equal(e.view.contact_base, 1);
+  assert_true(e.view.state_kalman == 0.5);
+  assert_int_equal(mcp_opts_preset_expansion(&e, ex, sizeof ex), MCP_OK);
+  assert_string_equal(ex, "--dgen learned --reuse --fall-tau 0.5 --ground-fix --contact-base");
 }
 
 static void test_version(void **st) {

@@ -495,14 +495,18 @@ int mcp_opts_load_dgen_model(const char *path, mcp_dgen_model *m, char *err,
  * `mcds` rows apply only to MCDS (the others refuse or ignore them). */
 typedef struct preset_row {
   const char *flag, *value;
-  int when; /* PRE_ALL, or only for MCDS, the planar biped, a map re-measured */
+  int when; /* PRE_ALL, or only for MCDS, the planar biped, a map re-measured,
+               the planar biped with a state error (the estimator's noise
+               model: docs/results/imperfect.md) */
 } preset_row;
-enum { PRE_ALL, PRE_MCDS, PRE_BIPED2D, PRE_FRESH };
+enum { PRE_ALL, PRE_MCDS, PRE_BIPED2D, PRE_FRESH, PRE_STATE };
 static const preset_row robot_preset[] = {{"--dgen", "learned", PRE_MCDS},
                                           {"--reuse", NULL, PRE_MCDS},
                                           {"--fall-tau", "0.5", PRE_ALL},
                                           {"--ground-fix", NULL, PRE_BIPED2D},
                                           {"--map-fusion", NULL, PRE_FRESH},
+                                          {"--contact-base", NULL, PRE_STATE},
+                                          {"--state-kalman", "0.3", PRE_STATE},
                                           {NULL, NULL, 0}};
 
 /* Whether a preset row applies to these options. */
@@ -511,6 +515,9 @@ static int preset_applies(const preset_row *r, const mcp_opts *o) {
   case PRE_MCDS: return o->planner.kind == MCP_PLANNER_MCDS;
   case PRE_BIPED2D: return o->world.domain && !strcmp(o->world.domain, "biped2d");
   case PRE_FRESH: return o->view.err.terrain_fresh && o->view.err.terrain > 0;
+  case PRE_STATE:
+    return o->world.domain && !strcmp(o->world.domain, "biped2d") &&
+           (o->view.err.state_pos > 0 || o->view.err.state_vel > 0);
   default: return 1;
   }
 }
