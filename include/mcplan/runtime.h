@@ -383,6 +383,8 @@ typedef struct mcp_view_stats {
   int height_fixes, edge_fixes; /* ground_fix corrections */
   int base_fixes, velocity_fixes; /* contact_base, leg_velocity corrections */
   int kalman_updates;             /* state_kalman updates made */
+  int contact_rejected;           /* contact_base: stance feet too far off
+                                     their top to be on it (not used) */
   /* diagnose: */
   int predicted, predicted_falls; /* predictions; predicted a fall that
                                      did not happen */

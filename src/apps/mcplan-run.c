@@ -291,8 +291,8 @@ int main(int argc, char **argv) {
       mcp_view_stats_get(view, &vs);
       printf(", \"view\": {\"cycles\": %d, \"import_refused\": %d, \"height_fixes\": %d, "
              "\"edge_fixes\": %d, \"base_fixes\": %d, \"velocity_fixes\": %d, "
-             "\"kalman_updates\": %d", vs.cycles, vs.import_refused, vs.height_fixes,
-             vs.edge_fixes, vs.base_fixes, vs.velocity_fixes, vs.kalman_updates);
+             "\"kalman_updates\": %d, \"contact_rejected\": %d", vs.cycles, vs.import_refused, vs.height_fixes,
+             vs.edge_fixes, vs.base_fixes, vs.velocity_fixes, vs.kalman_updates, vs.contact_rejected);
       if (vc->diagnose)
         printf(", \"predicted\": %d, \"predicted_falls\": %d, \"pred_x_rms\": %.6g, "
                "\"pred_z_rms\": %.6g, \"pred_pitch_rms\": %.6g, \"pred_vx_rms\": %.6g, "

@@ -379,6 +379,9 @@ static int platform_at(const mtf_terrain *m, double x) {
 /* --leg-velocity: how fast a loaded stance foot still moves (m/s RMS; the
  * biped's feet measured so: 0.01 in tests/test_view.c's run). */
 #define LEG_SLIP 0.01
+/* --contact-base: a stance foot further off its top than this many
+ * standard deviations of the two errors together is not on it. */
+#define CONTACT_GATE 4.0
 
 /* The planner-side estimator's kinematic constraints on the reported
  * state `port` (--contact-base, --leg-velocity): the stance feet (felt on
@@ -405,16 +408,34 @@ static int constrain(mcp_view *v, mcp_portable *port, const int *felt) {
      * it by the variances: the base's (state_pos^2) against the map's under
      * that foot (the map error's, fewer by fusion, or what the feet have
      * measured of that platform). The map's share is --ground-fix's. */
-    double err[2] = {0, 0}, vp = e->state_pos * e->state_pos, kept = 0;
+    /* The estimate's height variance: the report's, or the Kalman
+     * filter's when it runs. */
+    int kf = v->cfg.state_kalman > 0 && v->have_P;
+    double err[2] = {0, 0}, vp = kf ? v->P[1][1] : e->state_pos * e->state_pos, kept = 0;
+    double vg[2] = {0, 0};
     for (int f = 0; f < 2; f++) {
       if (!on[f]) continue;
       int i = plat[f];
-      double vg = e->terrain * e->terrain / (v->n_fused > 1 ? (double)v->n_fused : 1.0);
-      if (v->known[i] && v->known_var[i] < vg) vg = v->known_var[i];
-      double share = vp / (vp + vg);
-      err[f] = share * (v->seen.platform[i].z - rest[f] - pos[f][1]);
-      kept += (1 - share) / n_on;
-      v->known_var[i] = vp * vg / (vp + vg);
+      vg[f] = e->terrain * e->terrain / (v->n_fused > 1 ? (double)v->n_fused : 1.0);
+      if (v->known[i] && v->known_var[i] < vg[f]) vg[f] = v->known_var[i];
+      double raw = v->seen.platform[i].z - rest[f] - pos[f][1];
+      /* A foot far more off than the two errors allow (beyond
+       * CONTACT_GATE standard deviations) does not stand on that top: it
+       * is against a side face, or on the next platform. It says nothing. */
+      if (!(fabs(raw) <= CONTACT_GATE * sqrt(vp + vg[f]))) {
+        on[f] = 0;
+        v->st.contact_rejected++;
+        continue;
+      }
+      err[f] = vp / (vp + vg[f]) * raw;
+    }
+    int n_fix = on[0] + on[1];
+    if (!n_fix) goto rates;
+    two = n_fix == 2 && fabs(pos[1][0] - pos[0][0]) > TWO_FEET_SPAN;
+    for (int f = 0; f < 2; f++) {
+      if (!on[f]) continue;
+      kept += vg[f] / (vp + vg[f]) / n_fix;
+      v->known_var[plat[f]] = vp * vg[f] / (vp + vg[f]);
     }
     memset(d, 0, sizeof d);
     if (two) {
@@ -424,7 +445,7 @@ static int constrain(mcp_view *v, mcp_portable *port, const int *felt) {
       d[2] = (err[1] - err[0]) / (r1 - r0);
       d[1] = err[0] - d[2] * r0;
     } else {
-      d[1] = (err[0] + err[1]) / n_on;
+      d[1] = (err[0] + err[1]) / n_fix;
     }
     v->st.base_fixes++;
     /* The Kalman filter's z now knows what the feet said (its variance
@@ -439,6 +460,7 @@ static int constrain(mcp_view *v, mcp_portable *port, const int *felt) {
     w->feet(w->impl, port, pos, vel, load, stance, rest);
     w->base(w->impl, port, b);
   }
+rates:
   if (v->cfg.leg_velocity && e->state_vel > 0) {
     /* A stance foot stands still: after the shift (dvx, dvz) its velocity
      * is v + (dvx, dvz). (The pitch rate from two stance feet was tried:
@@ -448,6 +470,7 @@ static int constrain(mcp_view *v, mcp_portable *port, const int *felt) {
      * (state_vel^2) against the kinematics', which is the foot's own slip
      * (LEG_SLIP) and the reported pitch rate's error carried by the leg
      * (r x dw: |rz| state_vel along x, |rx| state_vel along z). */
+    if (!on[0] && !on[1]) return MCP_OK;
     memset(d, 0, sizeof d);
     int best = on[0] && (!on[1] || load[0] >= load[1]) ? 0 : 1;
     /* The estimate's variances: the report's, or the Kalman filter's. */
