@@ -498,10 +498,17 @@ rates:
 }
 
 /* The report's variance of base coordinate k (the configured error; a
- * coordinate reported exactly gets a tiny one, so the gain stays defined). */
+ * coordinate reported exactly gets 0). */
 static double report_var(const mcp_view *v, int k) {
   double s = k < 3 ? v->cfg.err.state_pos : v->cfg.err.state_vel;
-  return s > 0 ? s * s : 1e-12;
+  return s * s;
+}
+
+/* The model's own error over a cycle (Q): the fraction --state-kalman of
+ * the report's, and never quite 0, so a coordinate reported exactly gets
+ * the gain 1 (the report, as it is). */
+static double model_var(const mcp_view *v, int k) {
+  return v->cfg.state_kalman * v->cfg.state_kalman * report_var(v, k) + 1e-12;
 }
 
 /* --state-kalman: the reported base `port` replaced by the Kalman update
@@ -522,7 +529,6 @@ static int kalman(mcp_view *v, mcp_portable *port) {
     return MCP_OK;
   }
   double Pp[6][6], S[6][6], K[6][6], T[6][6];
-  double q = v->cfg.state_kalman * v->cfg.state_kalman;
   for (int i = 0; i < 6; i++)
     for (int j = 0; j < 6; j++) {
       double a = 0;
@@ -533,7 +539,7 @@ static int kalman(mcp_view *v, mcp_portable *port) {
     for (int j = 0; j < 6; j++) {
       double a = 0;
       for (int k = 0; k < 6; k++) a += T[i][k] * v->F[j][k];
-      Pp[i][j] = a + (i == j ? q * report_var(v, i) : 0);
+      Pp[i][j] = a + (i == j ? model_var(v, i) : 0);
       S[i][j] = Pp[i][j] + (i == j ? report_var(v, i) : 0);
     }
   /* K = Pp S^-1: S is symmetric positive definite; Gauss-Jordan on
