@@ -10,7 +10,8 @@
 # pitch, vx, vz, pitch rate, RMS). Cases split the error by coordinate
 # (--state-error-axes, a diagnosis) and add the estimation options.
 #   bash tools/imperfect-state-why.sh [BUILD] [OUT] [CASES-FILE]   (TRIALS=20)
-# CASES-FILE: lines "name|flags" (default: the cases below).
+# CASES-FILE: lines "name|flags" (default: the cases below). The committed
+# CSV has the first eleven at TRIALS=20 and the last six at TRIALS=10.
 set -eu
 b=${1:-build}
 out=${2:-docs/figures/imperfect-state-why.csv}
@@ -36,9 +37,6 @@ cases=(
   "pitch only at 0.005 rad|$R --state-error-pos 0.005 --state-error-axes pitch"
   "+ contact base|$R $E --contact-base"
   "+ leg velocity|$R $E --leg-velocity"
-  "+ contact base + leg velocity|$R $E --contact-base --leg-velocity"
-  "+ fixed-gain filter 0.8|$R $E --state-filter 0.8"
-  "+ contact base + filter 0.8 on vx and pitch|$R $E --contact-base --state-filter 0.8 --state-filter-axes vx,pitch"
   "+ Kalman 0.3|$R $E --state-kalman 0.3"
   "+ contact base + Kalman 0.3 (the robot preset)|$R $E --contact-base --state-kalman 0.3"
 )
