@@ -405,11 +405,10 @@ static int constrain(mcp_view *v, mcp_portable *port, const int *felt) {
   int two = n_on == 2 && fabs(pos[1][0] - pos[0][0]) > TWO_FEET_SPAN;
   if (v->cfg.contact_base && e->state_pos > 0) {
     /* Each stance foot's height error against the map, the base's share of
-     * it by the variances: the base's (state_pos^2) against the map's under
-     * that foot (the map error's, fewer by fusion, or what the feet have
-     * measured of that platform). The map's share is --ground-fix's. */
-    /* The estimate's height variance: the report's, or the Kalman
-     * filter's when it runs. */
+     * it by the variances: the base's (state_pos^2, or the Kalman filter's
+     * own when it runs) against the map's under that foot (the map error's,
+     * fewer by fusion, or what the feet have measured of that platform).
+     * The map's share is --ground-fix's. */
     int kf = v->cfg.state_kalman > 0 && v->have_P;
     double err[2] = {0, 0}, vp = kf ? v->P[1][1] : e->state_pos * e->state_pos, kept = 0;
     double vg[2] = {0, 0};
