@@ -41,6 +41,11 @@ struct mcp_view {
   void *fpred;                 /* --state-filter: the model's prediction of
                                   this cycle's state from last cycle's */
   int have_filter;
+  /* --state-kalman: the base's covariance (m, rad, m/s, rad/s squared), the
+   * one-cycle Jacobian of the prediction, and a scratch state to make it. */
+  double P[6][6], F[6][6];
+  int have_P;
+  void *fd;
   int have_pred, map_dirty;
   /* Platforms a foot has stood on (ground fix): their height is known, so
    * sampled worlds keep it. */
@@ -50,6 +55,9 @@ struct mcp_view {
   double sum[MTF_MAX_PLATFORMS][3];
   long n_fused;
   double fix_limit; /* ground fix: a map off by more is not the foot's top */
+  /* --contact-base: the variance of what the feet have measured of each
+   * platform's height (m^2; known[] says which were measured). */
+  double known_var[MTF_MAX_PLATFORMS];
   /* --world-samples: worlds drawn from the error model around what the
    * planner is told, for noise-aware scoring (mcp_domain.sample_ctx). */
   int n_samples;
@@ -60,6 +68,9 @@ struct mcp_view {
   mcp_view_stats st;
   double sum_x2, sum_z2, sum_p2, sum_v2, sum_gap;
   int n_gap;
+  double sum_est2[6]; /* diagnose: the estimate's squared error, by base
+                         coordinate */
+  int n_est;
 };
 
 static void with_margin(const mtf_terrain *in, double m, const mcp_obs *so, const int *stance,
@@ -81,7 +92,8 @@ int mcp_view_needed(const mcp_view_cfg *c) {
   const mcp_error_cfg *e = &c->err;
   return e->terrain > 0 || e->state_pos > 0 || e->state_vel > 0 || e->model > 0 ||
          (e->world_model && *e->world_model) || c->ground_fix || c->diagnose ||
-         c->world_samples > 0 || c->edge_margin > 0 || c->state_filter > 0 || c->exact_near > 0;
+         c->world_samples > 0 || c->edge_margin > 0 || c->state_filter > 0 || c->exact_near > 0 ||
+         c->contact_base || c->leg_velocity || c->state_kalman > 0;
 }
 
 static int bad_cfg(const mcp_view_cfg *c, char *why, size_t n) {
@@ -90,6 +102,7 @@ static int bad_cfg(const mcp_view_cfg *c, char *why, size_t n) {
                   : !(e->state_pos >= 0 && e->state_pos <= 1) ? "--state-error-pos"
                   : !(e->state_vel >= 0 && e->state_vel <= 10) ? "--state-error-vel"
                   : !(e->model >= 0 && e->model <= 0.9)       ? "--model-error"
+                  : !(c->state_kalman >= 0 && c->state_kalman <= 10) ? "--state-kalman"
                                                                : NULL;
   if (f) snprintf(why, n, "%s: out of range", f);
   return f != NULL;
@@ -123,7 +136,8 @@ mcp_view *mcp_view_open(mcp_world *truth, const mcp_world_cfg *planner,
     }
   }
   /* The planner's map: the truth's as a robot measured it, or the same. */
-  if (e->terrain > 0 || cfg->ground_fix || cfg->edge_margin > 0 || cfg->exact_near > 0) {
+  if (e->terrain > 0 || cfg->ground_fix || cfg->edge_margin > 0 || cfg->exact_near > 0 ||
+      cfg->contact_base || cfg->leg_velocity) {
     rc = mcp_world_terrain_data(truth, &v->truth_map);
     if (rc) {
       snprintf(why, n, "--terrain-error: the world's terrain as data: %s", mcp_strerror(rc));
@@ -148,6 +162,7 @@ mcp_view *mcp_view_open(mcp_world *truth, const mcp_world_cfg *planner,
     goto fail;
   }
   v->direct = !(e->state_pos > 0 || e->state_vel > 0) && !(cfg->state_filter > 0) &&
+              !(cfg->state_kalman > 0) &&
               !(e->world_model && *e->world_model) &&
               dt->state_size == dm->state_size;
   if (!v->direct && (!truth->export_state || !v->model->import_state)) {
@@ -157,6 +172,12 @@ mcp_view *mcp_view_open(mcp_world *truth, const mcp_world_cfg *planner,
   if ((e->state_pos > 0 || e->state_vel > 0 || cfg->state_filter > 0) &&
       (!truth->base || !truth->shift_base)) {
     snprintf(why, n, "--state-error-*: %s has no state estimator model", dt->name);
+    goto fail;
+  }
+  if ((cfg->contact_base || cfg->leg_velocity) &&
+      (!truth->base || !truth->shift_base || !v->model->feet || v->seen.n_boxes > 0)) {
+    snprintf(why, n, "%s: %s has no planar feet to estimate from",
+             cfg->contact_base ? "--contact-base" : "--leg-velocity", dt->name);
     goto fail;
   }
   if (cfg->map_fusion && !(e->terrain_fresh && e->terrain > 0)) {
@@ -212,11 +233,16 @@ mcp_view *mcp_view_open(mcp_world *truth, const mcp_world_cfg *planner,
   v->pstate = aligned_alloc(64, (dm->state_size + 63) / 64 * 64);
   v->pred = aligned_alloc(64, (dm->state_size + 63) / 64 * 64);
   v->fpred = aligned_alloc(64, (dm->state_size + 63) / 64 * 64);
+  v->fd = aligned_alloc(64, (dm->state_size + 63) / 64 * 64);
   if (!(cfg->state_filter >= 0 && cfg->state_filter < 1)) {
     snprintf(why, n, "--state-filter %g: a weight in [0, 1)", cfg->state_filter);
     goto fail;
   }
-  if (!v->pstate || !v->pred || !v->fpred) {
+  if (cfg->state_kalman > 0 && (!truth->base || !truth->shift_base || !v->model->feet)) {
+    snprintf(why, n, "--state-kalman: %s has no planar base to filter", dt->name);
+    goto fail;
+  }
+  if (!v->pstate || !v->pred || !v->fpred || !v->fd) {
     snprintf(why, n, "out of memory");
     goto fail;
   }
@@ -234,6 +260,7 @@ void mcp_view_free(mcp_view *v) {
   free(v->pstate);
   free(v->pred);
   free(v->fpred);
+  free(v->fd);
   free(v);
 }
 
@@ -249,6 +276,7 @@ void mcp_view_stats_get(const mcp_view *v, mcp_view_stats *out) {
     out->pred_vx_rms = sqrt(v->sum_v2 / k);
   }
   out->contact_gap_mean = v->n_gap ? v->sum_gap / v->n_gap : 0;
+  for (int c = 0; c < 6; c++) out->est_rms[c] = v->n_est ? sqrt(v->sum_est2[c] / v->n_est) : 0;
 }
 
 /* The ground made consistent with the robot's own contacts: a foot the
@@ -338,6 +366,255 @@ static void with_margin(const mtf_terrain *in, double m, const mcp_obs *so, cons
   }
 }
 
+/* The platform of map `m` whose top is under x, or -1 (a gap). */
+static int platform_at(const mtf_terrain *m, double x) {
+  for (int i = 0; i < m->n_platforms; i++)
+    if (x >= m->platform[i].x0 && x < m->platform[i].x1) return i;
+  return -1;
+}
+
+/* Two feet this far apart along x (m) fix a rotation too; nearer, the
+ * pitch (rate) they give is too sensitive to their own errors. */
+#define TWO_FEET_SPAN 0.15
+/* --leg-velocity: how fast a loaded stance foot still moves (m/s RMS; the
+ * biped's feet measured so: 0.01 in tests/test_view.c's run). */
+#define LEG_SLIP 0.01
+/* --contact-base: a stance foot further off its top than this many
+ * standard deviations of the two errors together is not on it. */
+#define CONTACT_GATE 4.0
+
+/* The planner-side estimator's kinematic constraints on the reported
+ * state `port` (--contact-base, --leg-velocity): the stance feet (felt on
+ * the ground, `felt`, and loaded) rest on the planner's map and stand
+ * still. Positions first, then the rates of the moved state. */
+static int constrain(mcp_view *v, mcp_portable *port, const int *felt) {
+  const mcp_error_cfg *e = &v->cfg.err;
+  double pos[2][2], vel[2][2], load[2], rest[2], b[MCP_MAX_BASE], d[MCP_MAX_BASE];
+  int stance[2], on[2], plat[2];
+  mcp_world *w = v->model;
+  int nf = w->feet(w->impl, port, pos, vel, load, stance, rest);
+  int nb = w->base(w->impl, port, b);
+  if (nf != 2 || nb != 6) return MCP_ERR_STATE;
+  int n_on = 0;
+  for (int f = 0; f < 2; f++) {
+    plat[f] = platform_at(&v->seen, pos[f][0]);
+    on[f] = felt[f] && stance[f] && plat[f] >= 0;
+    n_on += on[f];
+  }
+  if (!n_on) return MCP_OK;
+  int two = n_on == 2 && fabs(pos[1][0] - pos[0][0]) > TWO_FEET_SPAN;
+  if (v->cfg.contact_base && e->state_pos > 0) {
+    /* Each stance foot's height error against the map, the base's share of
+     * it by the variances: the base's (state_pos^2, or the Kalman filter's
+     * own when it runs) against the map's under that foot (the map error's,
+     * fewer by fusion, or what the feet have measured of that platform).
+     * The map's share is --ground-fix's. */
+    int kf = v->cfg.state_kalman > 0 && v->have_P;
+    double err[2] = {0, 0}, vp = kf ? v->P[1][1] : e->state_pos * e->state_pos, kept = 0;
+    double vg[2] = {0, 0};
+    for (int f = 0; f < 2; f++) {
+      if (!on[f]) continue;
+      int i = plat[f];
+      vg[f] = e->terrain * e->terrain / (v->n_fused > 1 ? (double)v->n_fused : 1.0);
+      if (v->known[i] && v->known_var[i] < vg[f]) vg[f] = v->known_var[i];
+      double raw = v->seen.platform[i].z - rest[f] - pos[f][1];
+      /* A foot far more off than the two errors allow (beyond
+       * CONTACT_GATE standard deviations) does not stand on that top: it
+       * is against a side face, or on the next platform. It says nothing. */
+      if (!(fabs(raw) <= CONTACT_GATE * sqrt(vp + vg[f]))) {
+        on[f] = 0;
+        v->st.contact_rejected++;
+        continue;
+      }
+      err[f] = vp / (vp + vg[f]) * raw;
+    }
+    int n_fix = on[0] + on[1];
+    if (!n_fix) goto rates;
+    two = n_fix == 2 && fabs(pos[1][0] - pos[0][0]) > TWO_FEET_SPAN;
+    for (int f = 0; f < 2; f++) {
+      if (!on[f]) continue;
+      kept += vg[f] / (vp + vg[f]) / n_fix;
+      v->known_var[plat[f]] = vp * vg[f] / (vp + vg[f]);
+    }
+    memset(d, 0, sizeof d);
+    if (two) {
+      /* dz + dpitch rx_f = err_f for both feet (a pitch turns a foot at
+       * rx from the hip by rx dpitch in z). */
+      double r0 = pos[0][0] - b[0], r1 = pos[1][0] - b[0];
+      d[2] = (err[1] - err[0]) / (r1 - r0);
+      d[1] = err[0] - d[2] * r0;
+    } else {
+      d[1] = (err[0] + err[1]) / n_fix;
+    }
+    v->st.base_fixes++;
+    /* The Kalman filter's z now knows what the feet said (its variance
+     * shrinks as the map's share of the height). */
+    if (v->have_P)
+      for (int j = 0; j < 6; j++) {
+        v->P[1][j] *= kept;
+        if (j != 1) v->P[j][1] *= kept;
+      }
+    int rc = w->shift_base(w->impl, port, d);
+    if (rc) return rc;
+    w->feet(w->impl, port, pos, vel, load, stance, rest);
+    w->base(w->impl, port, b);
+  }
+rates:
+  if (v->cfg.leg_velocity && e->state_vel > 0) {
+    /* A stance foot stands still: after the shift (dvx, dvz) its velocity
+     * is v + (dvx, dvz). (The pitch rate from two stance feet was tried:
+     * their slip, a few cm/s, makes it worse than the report.) */
+    /* The most loaded stance foot only (a lightly loaded one slips), its
+     * velocity fused with the report by the variances: the report's
+     * (state_vel^2) against the kinematics', which is the foot's own slip
+     * (LEG_SLIP) and the reported pitch rate's error carried by the leg
+     * (r x dw: |rz| state_vel along x, |rx| state_vel along z). */
+    if (!on[0] && !on[1]) return MCP_OK;
+    memset(d, 0, sizeof d);
+    int best = on[0] && (!on[1] || load[0] >= load[1]) ? 0 : 1;
+    /* The estimate's variances: the report's, or the Kalman filter's. */
+    int kf = v->cfg.state_kalman > 0 && v->have_P;
+    double vx = kf ? v->P[3][3] : e->state_vel * e->state_vel;
+    double vz = kf ? v->P[4][4] : e->state_vel * e->state_vel;
+    double vw = kf ? v->P[5][5] : e->state_vel * e->state_vel;
+    double rx = pos[best][0] - b[0], rz = pos[best][1] - b[1];
+    double kx = LEG_SLIP * LEG_SLIP + rz * rz * vw, kz = LEG_SLIP * LEG_SLIP + rx * rx * vw;
+    double sx = vx / (vx + kx), sz = vz / (vz + kz);
+    d[3] = -vel[best][0] * sx;
+    d[4] = -vel[best][1] * sz;
+    if (kf)
+      for (int j = 0; j < 6; j++) {
+        v->P[3][j] *= 1 - sx;
+        v->P[j][3] *= 1 - sx;
+        v->P[4][j] *= 1 - sz;
+        v->P[j][4] *= 1 - sz;
+      }
+    v->st.velocity_fixes++;
+    int rc = w->shift_base(w->impl, port, d);
+    if (rc) return rc;
+  }
+  return MCP_OK;
+}
+
+/* The report's variance of base coordinate k (the configured error; a
+ * coordinate reported exactly gets 0). */
+static double report_var(const mcp_view *v, int k) {
+  double s = k < 3 ? v->cfg.err.state_pos : v->cfg.err.state_vel;
+  return s * s;
+}
+
+/* The model's own error over a cycle (Q): the fraction --state-kalman of
+ * the report's, and never quite 0, so a coordinate reported exactly gets
+ * the gain 1 (the report, as it is). */
+static double model_var(const mcp_view *v, int k) {
+  return v->cfg.state_kalman * v->cfg.state_kalman * report_var(v, k) + 1e-12;
+}
+
+/* --state-kalman: the reported base `port` replaced by the Kalman update
+ * of the model's prediction (fpred, made last cycle with the Jacobian F)
+ * with it: P- = F P F' + Q, K = P- (P- + R)^-1, estimate = prediction +
+ * K (report - prediction), P = (I - K) P-. No prediction (the first
+ * cycle, or the model predicted a fall): the report, P = R. */
+static int kalman(mcp_view *v, mcp_portable *port) {
+  double bm[MCP_MAX_BASE], bp[MCP_MAX_BASE], d[MCP_MAX_BASE];
+  int nm = v->truth->base(v->truth->impl, port, bm);
+  if (nm != 6) return MCP_ERR_STATE;
+  mcp_portable pred;
+  if (!v->have_P || !v->have_filter || mcp_world_export(v->model, v->fpred, &pred) != MCP_OK ||
+      v->model->base(v->model->impl, &pred, bp) != 6) {
+    memset(v->P, 0, sizeof v->P);
+    for (int k = 0; k < 6; k++) v->P[k][k] = report_var(v, k);
+    v->have_P = 1;
+    return MCP_OK;
+  }
+  double Pp[6][6], S[6][6], K[6][6], T[6][6];
+  for (int i = 0; i < 6; i++)
+    for (int j = 0; j < 6; j++) {
+      double a = 0;
+      for (int k = 0; k < 6; k++) a += v->F[i][k] * v->P[k][j];
+      T[i][j] = a;
+    }
+  for (int i = 0; i < 6; i++)
+    for (int j = 0; j < 6; j++) {
+      double a = 0;
+      for (int k = 0; k < 6; k++) a += T[i][k] * v->F[j][k];
+      Pp[i][j] = a + (i == j ? model_var(v, i) : 0);
+      S[i][j] = Pp[i][j] + (i == j ? report_var(v, i) : 0);
+    }
+  /* K = Pp S^-1: S is symmetric positive definite; Gauss-Jordan on
+   * [S | I] with partial pivoting gives S^-1. */
+  double A[6][12];
+  for (int i = 0; i < 6; i++)
+    for (int j = 0; j < 12; j++) A[i][j] = j < 6 ? S[i][j] : (j - 6 == i);
+  for (int c = 0; c < 6; c++) {
+    int piv = c;
+    for (int r = c + 1; r < 6; r++)
+      if (fabs(A[r][c]) > fabs(A[piv][c])) piv = r;
+    if (!(fabs(A[piv][c]) > 0)) return MCP_ERR_STATE;
+    for (int j = 0; j < 12; j++) {
+      double t = A[c][j];
+      A[c][j] = A[piv][j];
+      A[piv][j] = t;
+    }
+    double inv = 1.0 / A[c][c];
+    for (int j = 0; j < 12; j++) A[c][j] *= inv;
+    for (int r = 0; r < 6; r++) {
+      if (r == c) continue;
+      double f = A[r][c];
+      for (int j = 0; j < 12; j++) A[r][j] -= f * A[c][j];
+    }
+  }
+  for (int i = 0; i < 6; i++)
+    for (int j = 0; j < 6; j++) {
+      double a = 0;
+      for (int k = 0; k < 6; k++) a += Pp[i][k] * A[k][6 + j];
+      K[i][j] = a;
+    }
+  for (int i = 0; i < 6; i++) {
+    double a = bp[i];
+    for (int k = 0; k < 6; k++) a += K[i][k] * (bm[k] - bp[k]);
+    d[i] = a - bm[i];
+  }
+  for (int i = 0; i < 6; i++)
+    for (int j = 0; j < 6; j++) {
+      double a = Pp[i][j];
+      for (int k = 0; k < 6; k++) a -= K[i][k] * Pp[k][j];
+      T[i][j] = a;
+    }
+  /* Kept symmetric against rounding. */
+  for (int i = 0; i < 6; i++)
+    for (int j = 0; j < 6; j++) v->P[i][j] = 0.5 * (T[i][j] + T[j][i]);
+  v->st.kalman_updates++;
+  return v->truth->shift_base(v->truth->impl, port, d);
+}
+
+/* --state-kalman: the Jacobian of the one-cycle prediction from this
+ * cycle's estimate, by differences: each base coordinate moved by one
+ * report error's size (a secant across the error's spread, as the
+ * contacts make the map far from linear), the model run a cycle. */
+static void kalman_jacobian(mcp_view *v, int running) {
+  const mcp_domain *dm = mcp_world_domain(v->model);
+  mcp_portable p0, pk, out;
+  double b0[MCP_MAX_BASE], bk[MCP_MAX_BASE];
+  int ok = mcp_world_export(v->model, v->fpred, &out) == MCP_OK &&
+           v->model->base(v->model->impl, &out, b0) == 6 &&
+           mcp_world_export(v->model, v->pstate, &p0) == MCP_OK;
+  for (int k = 0; k < 6; k++) {
+    double dd[MCP_MAX_BASE] = {0}, h = sqrt(report_var(v, k));
+    if (h < 1e-4) h = 1e-4;
+    dd[k] = h;
+    pk = p0;
+    mcp_features f;
+    memset(&f, 0, sizeof f);
+    int good = ok && v->model->shift_base(v->model->impl, &pk, dd) == MCP_OK &&
+               mcp_world_import(v->model, &pk, v->fd) == MCP_OK &&
+               dm->advance(dm->ctx, v->fd, running, dm->cycle, &f) == MCP_OK &&
+               mcp_world_export(v->model, v->fd, &out) == MCP_OK &&
+               v->model->base(v->model->impl, &out, bk) == 6;
+    for (int i = 0; i < 6; i++) v->F[i][k] = good ? (bk[i] - b0[i]) / h : (i == k);
+  }
+}
+
 /* Make the planner's state of this cycle from the truth's `state`. */
 static int tell(mcp_view *v, const void *state) {
   const mcp_domain *dm = mcp_world_domain(v->model);
@@ -367,6 +644,9 @@ static int tell(mcp_view *v, const void *state) {
       if (v->known[i]) v->seen.platform[i].z = v->known_z[i];
     v->map_dirty = 1;
   }
+  const mcp_domain *dt = mcp_world_domain(v->truth);
+  mcp_obs to, so;
+  dt->observe(dt->ctx, state, &to);
   if (v->direct) {
     memcpy(v->pstate, state, dm->state_size);
   } else {
@@ -379,12 +659,16 @@ static int tell(mcp_view *v, const void *state) {
       double b[MCP_MAX_BASE], d[MCP_MAX_BASE];
       int nb = v->truth->base(v->truth->impl, &port, b);
       if (nb < 0 || nb > MCP_MAX_BASE) return MCP_ERR_STATE;
-      for (int k = 0; k < nb; k++)
+      for (int k = 0; k < nb; k++) {
         d[k] = (k < nb / 2 ? e->state_pos : e->state_vel) * mcp_rng_normal(&v->rng_state);
+        /* --state-error-axes (a diagnosis): only these coordinates are off;
+         * every draw is still made, so the others keep theirs. */
+        if (v->cfg.state_error_axes && !(v->cfg.state_error_axes & (1u << k))) d[k] = 0;
+      }
       rc = v->truth->shift_base(v->truth->impl, &port, d);
       if (rc) return rc;
     }
-    if (v->cfg.state_filter > 0 && v->have_filter) {
+    if (v->cfg.state_filter > 0 && !(v->cfg.state_kalman > 0) && v->have_filter) {
       /* A model-based estimator: the base pulled toward where the model
        * predicted it from last cycle's estimate, by the filter's weight. */
       mcp_portable pred;
@@ -393,11 +677,17 @@ static int tell(mcp_view *v, const void *state) {
       rc = mcp_world_export(v->model, v->fpred, &pred);
       int np = rc ? -1 : v->model->base(v->model->impl, &pred, bp);
       if (nm > 0 && nm == np) {
-        for (int k = 0; k < nm; k++) d[k] = v->cfg.state_filter * (bp[k] - bm[k]);
+        for (int k = 0; k < nm; k++)
+          d[k] = !v->cfg.state_filter_axes || (v->cfg.state_filter_axes & (1u << k))
+                     ? v->cfg.state_filter * (bp[k] - bm[k])
+                     : 0;
         rc = v->truth->shift_base(v->truth->impl, &port, d);
         if (rc) return rc;
       }
     }
+    if (v->cfg.state_kalman > 0 && (rc = kalman(v, &port))) return rc;
+    if ((v->cfg.contact_base || v->cfg.leg_velocity) && (rc = constrain(v, &port, to.contact)))
+      return rc;
     rc = mcp_world_import(v->model, &port, v->pstate);
     if (rc) {
       /* An estimate the model cannot hold (a foot estimated under its
@@ -407,9 +697,6 @@ static int tell(mcp_view *v, const void *state) {
       return MCP_OK;
     }
   }
-  const mcp_domain *dt = mcp_world_domain(v->truth);
-  mcp_obs to, so;
-  dt->observe(dt->ctx, state, &to);
   dm->observe(dm->ctx, v->pstate, &so);
   if (v->cfg.ground_fix && fix_ground(v, &to, &so)) v->map_dirty = 1;
   if (v->cfg.exact_near > 0) {
@@ -485,6 +772,17 @@ static void diagnose_before(mcp_view *v, const void *state, int running) {
     if (gap < -0.005) v->st.contact_inside++;
     if (gap > 0.005) v->st.contact_above++;
   }
+  /* The estimate against the truth, coordinate by coordinate. */
+  mcp_portable pt, pp;
+  double bt[MCP_MAX_BASE], bp[MCP_MAX_BASE];
+  if (v->truth->base && v->model->base && mcp_world_export(v->truth, state, &pt) == MCP_OK &&
+      mcp_world_export(v->model, v->pstate, &pp) == MCP_OK) {
+    int nt = v->truth->base(v->truth->impl, &pt, bt), np = v->model->base(v->model->impl, &pp, bp);
+    if (nt == np && nt > 0) {
+      for (int k = 0; k < nt && k < 6; k++) v->sum_est2[k] += (bp[k] - bt[k]) * (bp[k] - bt[k]);
+      v->n_est++;
+    }
+  }
   memcpy(v->pred, v->pstate, dm->state_size);
   mcp_features f;
   memset(&f, 0, sizeof f);
@@ -520,7 +818,7 @@ static int view_ask(void *user, const mcp_episode *ep, const void *state, int ru
   if (rc) return rc;
   s->v->st.cycles++;
   if (s->v->cfg.diagnose) diagnose_before(s->v, state, running);
-  if (s->v->cfg.state_filter > 0) {
+  if (s->v->cfg.state_filter > 0 || s->v->cfg.state_kalman > 0) {
     /* The estimator's prediction of the next cycle's state: this cycle's
      * estimate under the action that runs (one cycle of the planner's
      * model, outside the planning budget, as a robot's estimator runs its
@@ -531,6 +829,7 @@ static int view_ask(void *user, const mcp_episode *ep, const void *state, int ru
     memset(&f, 0, sizeof f);
     s->v->have_filter = dm->advance(dm->ctx, s->v->fpred, running, dm->cycle, &f) == MCP_OK &&
                         !f.terminal;
+    if (s->v->have_filter && s->v->cfg.state_kalman > 0) kalman_jacobian(s->v, running);
   }
   return s->planner.ask(s->planner.user, ep, s->v->pstate, running);
 }
