@@ -147,14 +147,29 @@ typedef struct mlcm_snode_cfg {
   int verbose;             /* a line per cycle through `log` */
   mlcm_log_fn log;         /* notes and cycle lines (NULL: none) */
   void *log_user;
-  mcp_opts opts;           /* world and episode flags */
+  mcp_opts opts;           /* world and episode flags; the world side's
+                              errors are opts.view.err (the shared flags,
+                              meant as in mcplan-run): */
   /* As a robot: publish only what a robot can report (the portable state,
    * no snapshot; the terrain's lists labelled "measured", no generator or
-   * seed), with N(0, terrain_error) m of error on every platform edge and
-   * height and box centre (drawn once a run, from --seed), while the world
-   * walks on the true terrain. */
+   * seed), while the world walks on the true terrain and its true state.
+   * What it publishes can be off as a robot's is (each from its own
+   * stream of the run's error seed, numbered as the in-process view's):
+   *   err.terrain (m): N(0, terrain) on every platform edge and height and
+   *     box centre, box yaw N(0, terrain / 0.5 m) rad (Cassie's floor stays
+   *     exact), drawn once a run; with err.terrain_fresh drawn anew before
+   *     every state (a map re-measured: a terrain message each cycle);
+   *   err.state_pos (m, rad), err.state_vel (m/s, rad/s): N(0, S) on each
+   *     floating-base coordinate of the published state, fresh every
+   *     cycle, the joint encoders exact (mcp_world_estimate);
+   * and, with or without robot, err.model: the world's parameters scaled
+   * once at create by factors from U[1-F, 1+F] (mcp_world_perturb; the
+   * planner keeps the nominal ones; every run of the node walks that
+   * world). Refused at create with the flag named: out of range, a
+   * terrain or state error without robot, a state error on a kind with no
+   * estimator model. */
   int robot;
-  double terrain_error;    /* m (0) */
+  double terrain_error;    /* m (0: err.terrain); nonzero overrides it */
   int64_t follow_planner;  /* --follow-planner ID: only this planner (0:
                               the first heard) */
   int switch_after;        /* --planner-switch-cycles K: silent cycles
@@ -168,6 +183,10 @@ typedef struct mlcm_snode_cfg {
 } mlcm_snode_cfg;
 
 void mlcm_snode_cfg_default(mlcm_snode_cfg *cfg);
+/* The configuration's own checks (the errors' ranges, a terrain or state
+ * error without robot), as mlcm_snode_create makes them, before anything
+ * is opened: MCP_OK or MCP_ERR_ARG with the flag named in `why`. */
+int mlcm_snode_cfg_check(const mlcm_snode_cfg *cfg, char *why, size_t why_len);
 
 /* Distinct planner ids a world tells apart (planners_seen stops there). */
 #define MLCM_MAX_PLANNERS 16
@@ -186,6 +205,10 @@ typedef struct mlcm_sresult {
       statuses_ignored_other_planner, planner_switches;
   long long planner_ids[MLCM_MAX_PLANNERS]; /* the first planners_seen */
   int faults[MLCM_FAULT__COUNT]; /* injected on the world's receive */
+  /* The world side's errors: measured maps published (1 a run, or 1 + one
+   * a cycle when re-measured), states published with an estimation error,
+   * and estimates the world's own model refused (not published: misses). */
+  int terrain_maps, estimates, estimates_refused;
   /* The planner's own account, from its last status (have_status). */
   int have_status;
   int planner_kind;
@@ -206,6 +229,8 @@ void mlcm_snode_free(mlcm_snode *n);
 const mcp_world *mlcm_snode_world(const mlcm_snode *n);
 /* The resolved flags (first action, seeds). */
 const mcp_opts *mlcm_snode_opts(const mlcm_snode *n);
+/* The world side's errors in force (opts.view.err, cfg.terrain_error). */
+const mcp_error_cfg *mlcm_snode_errors(const mlcm_snode *n);
 /* One run: until a fall, the duration, or *stop becomes nonzero (then the
  * result covers the cycles done). Returns MCP_OK or an MCP_ERR_* code. */
 int mlcm_snode_run(mlcm_snode *n, volatile sig_atomic_t *stop,

@@ -152,6 +152,19 @@ int mcp_world_import(const mcp_world *w, const struct mcp_portable *p,
  * kind has no parameters to scale; reason in why). */
 int mcp_world_perturb(mcp_world *w, double f, uint64_t seed, char *why,
                       size_t why_len);
+/* State-estimate error, as a robot's estimator gets its floating base
+ * wrong (the joint encoders are exact): N(0, pos) on each base position
+ * (m, rad) and N(0, vel) on each rate (m/s, rad/s) of the portable state
+ * `p`, drawn from `rng` in the base's order (biped2d: body x, z, pitch,
+ * then their rates; Cassie: pelvis x, y, z, roll, pitch, yaw, then its six
+ * rates), the rest moved consistently (the feet with the base). The view
+ * of mcp_view_open and mcplan-sim's --state-error-* mean this. Returns
+ * MCP_OK, MCP_ERR_CONFIG (the kind has no estimator model:
+ * mcp_world_has_estimator is 0) or MCP_ERR_STATE. */
+struct mcp_rng;
+int mcp_world_has_estimator(const mcp_world *w);
+int mcp_world_estimate(const mcp_world *w, struct mcp_portable *p, double pos,
+                       double vel, struct mcp_rng *rng);
 /* Replace the world's terrain in place (a map re-measured): the same
  * checks as mcp_world_open_on's, within the capacity the world was opened
  * with, nothing allocated. Call between cycles, never while a planner

@@ -47,9 +47,24 @@ static void usage(FILE *f) {
           "  --robot                   publish only what a robot can: the portable\n"
           "                            state (no snapshot), the terrain's lists\n"
           "                            labelled \"measured\" (no generator, no seed)\n"
-          "  --terrain-error SIGMA     with --robot: N(0, SIGMA) m of error on each\n"
-          "                            published platform edge and height and box\n"
-          "                            centre (the world walks on the true terrain)\n"
+          "  errors on the world's side (the shared flags of the imperfect model\n"
+          "  below, as mcplan-run means them, from --seed's error streams; off by\n"
+          "  default; the world walks the truth, what it publishes is off):\n"
+          "  --terrain-error SIGMA     with --robot: the published map off by N(0,\n"
+          "                            SIGMA) m on each platform edge and height and\n"
+          "                            box centre (box yaw N(0, SIGMA / 0.5 m) rad;\n"
+          "                            Cassie's floor exact), drawn once a run\n"
+          "  --terrain-error-fresh     re-measured: a fresh error and a terrain\n"
+          "                            message before every state\n"
+          "  --state-error-pos SIGMA   with --robot: N(0, SIGMA) m (rad) on each\n"
+          "                            floating-base position of the published state\n"
+          "                            (biped2d x, z, pitch; Cassie pelvis x, y, z,\n"
+          "                            roll, pitch, yaw), fresh every cycle\n"
+          "  --state-error-vel SIGMA   the same on the base's rates, m/s (rad/s); the\n"
+          "                            joint encoders are exact\n"
+          "  --model-error F           the world's parameters scaled by factors from\n"
+          "                            U[1-F, 1+F], drawn once (the planner keeps the\n"
+          "                            nominal model)\n"
           "  --world-model FILE        cassie: the world simulates this MJCF (e.g.\n"
           "                            models/menagerie/cassie.xml; needs --robot), the\n"
           "                            planner its own --model\n"
@@ -107,12 +122,6 @@ static int node_flag(void *user, int argc, char **argv, int *i, char *err,
   double *slot = NULL;
   if (!strcmp(f, "--lockstep")) cfg->lockstep = 1;
   else if (!strcmp(f, "--robot")) cfg->robot = 1;
-  else if (!strcmp(f, "--terrain-error")) {
-    if (*i + 1 >= argc || mcp_opts_double(argv[++*i], 0, 1, &cfg->terrain_error)) {
-      snprintf(err, n, "--terrain-error needs metres in [0, 1]");
-      return -1;
-    }
-  }
   else if (!strcmp(f, "--verbose")) cfg->verbose = 1;
   else if (!strcmp(f, "--on-miss")) {
     const char *v = *i + 1 < argc ? argv[++*i] : "";
@@ -204,12 +213,28 @@ int main(int argc, char **argv) {
     fprintf(stderr, "mcplan-sim: --svg draws one run; not with --repeat\n");
     return 2;
   }
-  if (cfg.terrain_error > 0 && !cfg.robot) {
-    fprintf(stderr, "mcplan-sim: --terrain-error needs --robot (it is an error "
-            "in what a robot publishes)\n");
+  /* The planner's robust options and diagnoses: the world does not plan
+   * (the shared table offers them to every program). */
+  const mcp_view_cfg *vc = &cfg.opts.view;
+  const char *planner_side = vc->ground_fix         ? "--ground-fix"
+                             : vc->map_fusion       ? "--map-fusion"
+                             : vc->state_filter > 0 ? "--state-filter"
+                             : vc->edge_margin > 0  ? "--edge-margin"
+                             : vc->world_samples    ? "--world-samples"
+                             : vc->exact_near > 0   ? "--exact-near"
+                             : vc->diagnose         ? "--diagnose"
+                                                    : NULL;
+  if (planner_side) {
+    fprintf(stderr, "mcplan-sim: %s is an option of the planner's view; the world does "
+            "not plan (its own errors: --terrain-error, --terrain-error-fresh, "
+            "--state-error-pos, --state-error-vel, --model-error)\n", planner_side);
     return 2;
   }
 
+  if (mlcm_snode_cfg_check(&cfg, err, sizeof err)) {
+    fprintf(stderr, "mcplan-sim: %s\n", err);
+    return 2;
+  }
   lcm_t *lcm = mlcm_cli_open(&cfg.lcm, err, sizeof err);
   if (!lcm) {
     fprintf(stderr, "mcplan-sim: %s\n", err);
@@ -243,6 +268,7 @@ int main(int argc, char **argv) {
     return 2;
   }
   const mcp_opts *o = mlcm_snode_opts(node);
+  const mcp_error_cfg *err_cfg = mlcm_snode_errors(node);
   const mcp_world *world = mlcm_snode_world(node);
   const mcp_domain *dom = mcp_world_domain(world);
   if (o->list_actions) {
@@ -318,6 +344,13 @@ int main(int argc, char **argv) {
            res.planner_switches);
     for (int k = 0; k < MLCM_FAULT__COUNT; k++)
       printf(", \"fault_%s\": %d", mlcm_fault_name(k), res.faults[k]);
+    /* The world side's errors (the keys mcplan-run uses) and what they did. */
+    printf(", \"robot\": %s, \"terrain_error\": %.17g, \"terrain_error_fresh\": %d, "
+           "\"state_error_pos\": %.17g, \"state_error_vel\": %.17g, \"model_error\": %.17g, "
+           "\"terrain_maps\": %d, \"state_estimates\": %d, \"estimates_refused\": %d",
+           cfg.robot ? "true" : "false", err_cfg->terrain, err_cfg->terrain_fresh,
+           err_cfg->state_pos, err_cfg->state_vel, err_cfg->model, res.terrain_maps,
+           res.estimates, res.estimates_refused);
     if (res.have_status) {
       printf(", \"planner_planned\": %d, \"planner_deadline_misses\": %d, "
              "\"planner_resent\": %d, \"planner_other_planners\": %d", res.p_planned,
@@ -343,6 +376,13 @@ int main(int argc, char **argv) {
            res.actions_ignored_other_planner, res.statuses_ignored_other_planner,
            res.planner_switches);
     if (mlcm_fault_on(&cfg.lcm.fault)) print_faults(stdout, "  world faults injected:", res.faults);
+    if (err_cfg->terrain > 0 || err_cfg->state_pos > 0 || err_cfg->state_vel > 0 ||
+        err_cfg->model > 0)
+      printf("  world errors: terrain %g m (%s, %d maps published), state %g m / %g m/s "
+             "(%d estimates published, %d refused by the world's model), model %g\n",
+             err_cfg->terrain, err_cfg->terrain_fresh ? "re-measured every cycle" : "measured once",
+             res.terrain_maps, err_cfg->state_pos, err_cfg->state_vel, res.estimates,
+             res.estimates_refused, err_cfg->model);
     if (res.have_status) {
       printf("  planner: %d planned, %d deadline misses, %d repeated states "
              "answered, %d statuses of other planners heard\n", res.p_planned,

@@ -11,7 +11,9 @@
 #include "lcm/io.h"
 #include "lcm/robot.h"
 #include "lcm/terrain.h"
+#include "mcplan/portable.h"
 #include "mcplan/report.h"
+#include "mcplan/rng.h"
 #include "mcplan/runtime.h"
 
 struct mlcm_snode {
@@ -49,6 +51,13 @@ struct mlcm_snode {
   int enc_size, state_len;
   int64_t terrain_id;
   mtf_terrain measured;  /* --robot: the terrain as published */
+  /* The world side's errors (a robot's perception and estimation, and a
+   * world that is not the planner's model): what they are, the truth's
+   * map they measure, their draws, and the estimated state published. */
+  mcp_error_cfg err;
+  mtf_terrain truth_map;
+  mcp_rng rng_terrain, rng_state;
+  void *est;
 
   /* The run in progress: pacing, the stop flag, wall-time storage (one
    * double a cycle, allocated at create). */
@@ -57,6 +66,28 @@ struct mlcm_snode {
   double *wall_ms;
   int wall_cap;
 };
+
+/* The error streams of the run's error seed (opts.view.seed), numbered as
+ * the in-process view's (src/runtime/view.c): the same --seed draws the
+ * same map error, state error and parameters over LCM as in mcplan-run,
+ * and adding one error leaves the others' draws as they were
+ * (tools/lcm-robot-test.sh errors checks a lockstep run against
+ * mcplan-run's). */
+enum { STREAM_TERRAIN = 1, STREAM_STATE = 2, STREAM_MODEL = 3 };
+
+/* A measurement of map `t` in place, as the view's: N(0, sigma) on every
+ * edge, height and box (mtf_jitter); a world with boxes (Cassie) keeps its
+ * floor exact, only the obstacles are off. */
+static int measure(mtf_terrain *t, double sigma, mcp_rng *rng) {
+  if (t->n_boxes == 0) return mtf_jitter(t, sigma, rng);
+  int np = t->n_platforms;
+  mtf_platform floor[MTF_MAX_PLATFORMS];
+  memcpy(floor, t->platform, sizeof floor[0] * (size_t)np);
+  int rc = mtf_jitter(t, sigma, rng);
+  t->n_platforms = np;
+  memcpy(t->platform, floor, sizeof floor[0] * (size_t)np);
+  return rc;
+}
 
 void mlcm_snode_cfg_default(mlcm_snode_cfg *c) {
   memset(c, 0, sizeof *c);
@@ -185,6 +216,61 @@ static void on_status(const lcm_recv_buf_t *rb, const char *ch, void *user) {
   }
 }
 
+/* The world side's errors, from the shared flags (opts.view.err, as
+ * mcplan-run reads them; cfg.terrain_error, when set, for the terrain),
+ * checked with the flag named; the model error applied to the world now,
+ * once, before any state is made. */
+int mlcm_snode_cfg_check(const mlcm_snode_cfg *cfg, char *why, size_t why_len) {
+  mcp_error_cfg e = cfg->opts.view.err;
+  if (cfg->terrain_error != 0) e.terrain = cfg->terrain_error;
+  const char *bad = !(e.terrain >= 0 && e.terrain <= 1)         ? "--terrain-error"
+                    : !(e.state_pos >= 0 && e.state_pos <= 1)   ? "--state-error-pos"
+                    : !(e.state_vel >= 0 && e.state_vel <= 10)  ? "--state-error-vel"
+                    : !(e.model >= 0 && e.model <= 0.9)         ? "--model-error"
+                                                                : NULL;
+  if (bad) {
+    snprintf(why, why_len, "%s: out of range (terrain-error in [0, 1] m, state-error-pos in "
+             "[0, 1] m, state-error-vel in [0, 10] m/s, model-error in [0, 0.9])", bad);
+    return MCP_ERR_ARG;
+  }
+  /* What a robot publishes is off: only a robot's messages (with a
+   * snapshot the planner would plan from the exact state). */
+  const char *needs_robot = e.terrain > 0     ? "--terrain-error"
+                            : e.state_pos > 0 ? "--state-error-pos"
+                            : e.state_vel > 0 ? "--state-error-vel"
+                                              : NULL;
+  if (needs_robot && !cfg->robot) {
+    snprintf(why, why_len, "%s needs --robot (it is an error in what a robot publishes)",
+             needs_robot);
+    return MCP_ERR_ARG;
+  }
+  return MCP_OK;
+}
+
+static int setup_errors(mlcm_snode *n, char *why, size_t why_len) {
+  if (mlcm_snode_cfg_check(&n->cfg, why, why_len)) return -1;
+  mcp_error_cfg *e = &n->err;
+  *e = n->opts.view.err;
+  if (n->cfg.terrain_error != 0) e->terrain = n->cfg.terrain_error;
+  if ((e->state_pos > 0 || e->state_vel > 0) && !mcp_world_has_estimator(n->world)) {
+    snprintf(why, why_len, "%s: %s has no state estimator model (no floating base to "
+             "put the error on)", e->state_pos > 0 ? "--state-error-pos" : "--state-error-vel",
+             n->dom->name);
+    return -1;
+  }
+  if (e->model > 0) {
+    char reason[400];
+    int rc = mcp_world_perturb(n->world, e->model,
+                               mcp_rng_derive(n->opts.view.seed, STREAM_MODEL), reason,
+                               sizeof reason);
+    if (rc) {
+      snprintf(why, why_len, "--model-error: %s", reason);
+      return -1;
+    }
+  }
+  return 0;
+}
+
 mlcm_snode *mlcm_snode_create(const mlcm_snode_cfg *cfg, lcm_t *lcm,
                               char *why, size_t why_len) {
   mlcm_snode *n = calloc(1, sizeof *n);
@@ -219,15 +305,20 @@ mlcm_snode *mlcm_snode_create(const mlcm_snode_cfg *cfg, lcm_t *lcm,
     mlcm_snode_free(n);
     return NULL;
   }
+  if (setup_errors(n, why, why_len)) {
+    mlcm_snode_free(n);
+    return NULL;
+  }
   n->enc_size = mlcm_msg_max_encoded();
   n->enc = malloc((size_t)n->enc_size);
   n->wall_cap = mcp_episode_cycles(n->opts.episode.duration, n->dom->cycle);
   if (n->wall_cap < 1) n->wall_cap = 1;
   n->wall_ms = malloc(sizeof *n->wall_ms * (size_t)n->wall_cap);
   n->state = aligned_alloc(64, (n->dom->state_size + 63) / 64 * 64);
+  n->est = aligned_alloc(64, (n->dom->state_size + 63) / 64 * 64);
   n->sub_action = mlcm_fault_subscribe(n->fault, cfg->lcm.ch_action, on_action, n);
   n->sub_status = mlcm_fault_subscribe(n->fault, cfg->lcm.ch_status, on_status, n);
-  if (!n->enc || !n->state || !n->wall_ms || !n->sub_action || !n->sub_status) {
+  if (!n->enc || !n->state || !n->est || !n->wall_ms || !n->sub_action || !n->sub_status) {
     snprintf(why, why_len, "out of memory or cannot subscribe");
     mlcm_snode_free(n);
     return NULL;
@@ -242,6 +333,7 @@ void mlcm_snode_free(mlcm_snode *n) {
   mlcm_fault_free(n->fault);
   free(n->enc);
   free(n->state);
+  free(n->est);
   free(n->wall_ms);
   mcp_world_free(n->world);
   free(n);
@@ -249,6 +341,7 @@ void mlcm_snode_free(mlcm_snode *n) {
 
 const mcp_world *mlcm_snode_world(const mlcm_snode *n) { return n->world; }
 const mcp_opts *mlcm_snode_opts(const mlcm_snode *n) { return &n->opts; }
+const mcp_error_cfg *mlcm_snode_errors(const mlcm_snode *n) { return &n->err; }
 
 static double now(void) { return mcp_clock_monotonic_now(NULL); }
 
@@ -274,6 +367,39 @@ static void publish_terrain(mlcm_snode *n) {
   if (len > 0) lcm_publish(n->lcm, n->cfg.lcm.ch_terrain, n->enc, len);
 }
 
+/* --robot: the map published, the truth's as measured (with no terrain
+ * error, the truth's lists as they are); a new terrain id when it
+ * changed. */
+static int remeasure(mlcm_snode *n) {
+  n->measured = n->truth_map;
+  if (n->err.terrain > 0) {
+    int rc = measure(&n->measured, n->err.terrain, &n->rng_terrain);
+    if (rc) return rc;
+  }
+  n->terrain_id = mlcm_terrain_fill_data(&n->out_terrain, n->dom->name, n->dom->cycle,
+                                         &n->measured, "measured", 0, n->run_id);
+  n->res->terrain_maps++;
+  return MCP_OK;
+}
+
+/* The state a robot reports of `state`: with a state error, its floating
+ * base estimated (mcp_world_estimate, fresh draws every cycle) into
+ * n->est, which is returned; NULL when the world's own model cannot hold
+ * the estimate (not published: the cycle is a miss). */
+static const void *reported(mlcm_snode *n, const void *state) {
+  if (!(n->err.state_pos > 0 || n->err.state_vel > 0)) return state;
+  mcp_portable p;
+  if (mcp_world_export(n->world, state, &p) != MCP_OK ||
+      mcp_world_estimate(n->world, &p, n->err.state_pos, n->err.state_vel,
+                         &n->rng_state) != MCP_OK ||
+      mcp_world_import(n->world, &p, n->est) != MCP_OK) {
+    n->res->estimates_refused++;
+    return NULL;
+  }
+  n->res->estimates++;
+  return n->est;
+}
+
 /* The action source of the world's episode: at ask the state goes out
  * (lockstep: and the action is waited for); at answer, after the world ran
  * the cycle, the boundary is waited for in real time and whatever the
@@ -286,7 +412,16 @@ static int snode_ask(void *user, const mcp_episode *ep, const void *state,
   if (!n->cfg.lockstep) pump(n, n->t0 + c * d->cycle, NULL, n->stop);
   n->cycle = c;
   n->got_action = n->got_status = 0;
-  int rc = mlcm_state_fill_world(&n->out_state, n->world, state, n->run_id, c,
+  if (n->cfg.robot && n->err.terrain_fresh && n->err.terrain > 0) {
+    /* A map re-measured: a fresh error before every state, as the view
+     * draws one before every cycle; the state names the new map. */
+    int rc = remeasure(n);
+    if (rc) return rc;
+    publish_terrain(n);
+  }
+  const void *told = reported(n, state);
+  if (!told) return MCP_OK; /* nothing to send: the cycle runs unanswered */
+  int rc = mlcm_state_fill_world(&n->out_state, n->world, told, n->run_id, c,
                                  n->terrain_id, running, !n->cfg.robot);
   if (rc != MCP_OK) return rc;
   n->state_len = mcplan_robot_state_t_encode(n->enc, 0, n->enc_size, &n->out_state);
@@ -425,16 +560,16 @@ int mlcm_snode_run(mlcm_snode *n, volatile sig_atomic_t *stop,
   n->warned_other = 0;
   n->plan_cycle = -1;
   n->plan_step = -1;
+  /* Every run draws its errors afresh from the same seeds: each run of
+   * a --repeat is the run mcplan-run makes with these flags. */
+  mcp_rng_seed(&n->rng_terrain, mcp_rng_derive(n->opts.view.seed, STREAM_TERRAIN));
+  mcp_rng_seed(&n->rng_state, mcp_rng_derive(n->opts.view.seed, STREAM_STATE));
   if (n->cfg.robot) {
     /* What a robot measured: the true lists with perception error. */
-    rc = mcp_world_terrain_data(n->world, &n->measured);
+    rc = mcp_world_terrain_data(n->world, &n->truth_map);
     if (rc) return rc;
-    mcp_rng r;
-    mcp_rng_seed(&r, mcp_rng_derive(n->opts.seed, 0x7465727261696eULL));
-    rc = mtf_jitter(&n->measured, n->cfg.terrain_error, &r);
+    rc = remeasure(n);
     if (rc) return rc;
-    n->terrain_id = mlcm_terrain_fill_data(&n->out_terrain, n->dom->name, n->dom->cycle,
-                                           &n->measured, "measured", 0, n->run_id);
   } else {
     n->terrain_id = mlcm_terrain_fill(&n->out_terrain, n->world,
                                       mcp_world_terrain(n->world),

@@ -88,6 +88,22 @@ int mcp_world_perturb(mcp_world *w, double f, uint64_t seed, char *why,
   return w->perturb(w->impl, f, &r, why, n);
 }
 
+int mcp_world_has_estimator(const mcp_world *w) {
+  return w && w->base && w->shift_base;
+}
+
+int mcp_world_estimate(const mcp_world *w, struct mcp_portable *p, double pos,
+                       double vel, mcp_rng *rng) {
+  if (!w || !p || !rng) return MCP_ERR_ARG;
+  if (!mcp_world_has_estimator(w)) return MCP_ERR_CONFIG;
+  /* As view.c's estimate: one draw per base coordinate, positions first. */
+  double b[MCP_MAX_BASE], d[MCP_MAX_BASE];
+  int nb = w->base(w->impl, p, b);
+  if (nb < 0 || nb > MCP_MAX_BASE) return MCP_ERR_STATE;
+  for (int k = 0; k < nb; k++) d[k] = (k < nb / 2 ? pos : vel) * mcp_rng_normal(rng);
+  return w->shift_base(w->impl, p, d);
+}
+
 int mcp_world_set_terrain(mcp_world *w, const struct mtf_terrain *t,
                           char *why, size_t n) {
   if (!w || !t) return MCP_ERR_ARG;
