@@ -4,7 +4,8 @@
  * decodes every cycle, MCDS walks a hand-made terrain file the planner
  * knows only from the terrain message where blind falls (and the same for
  * Cassie's box file), and lockstep runs
- * from portable states equal the in-process run. */
+ * from portable states equal the in-process run, with the world side's
+ * errors (map, state estimate, model) too. */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -23,6 +24,8 @@ int main(void) {
                        "tools/lcm-robot-test.sh yard"),
       TEST_SCRIPT_CASE("test_portable_lockstep_equals_in_process",
                        "tools/lcm-robot-test.sh portable"),
+      TEST_SCRIPT_CASE("test_world_errors_lockstep_equal_in_process",
+                       "tools/lcm-robot-test.sh errors"),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -15,6 +15,10 @@
 #   portable  lockstep with portable states only equals the in-process run:
 #             biped2d (gaps, noise) byte for byte; Cassie on its course within
 #             a stated tolerance of the trace
+#   errors    the world side's errors (mcplan-sim --robot --terrain-error
+#             --terrain-error-fresh --state-error-pos --state-error-vel
+#             --model-error) in lockstep equal mcplan-run's in-process view
+#             with the same flags: biped2d and Cassie, trace byte for byte
 #   all       every scenario above
 # Each runs in its own private network namespace (lcm-netns.sh), prints what
 # it measured and exits non-zero when a check fails; 77: no namespace.
@@ -131,6 +135,48 @@ portable() {
   check "cassie: trace within 1e-6 (m, m/s) of mcplan-run's"     awk -v m="$(echo "$d" | cut -d' ' -f2)" 'BEGIN { exit !(m <= 1e-6) }'
 }
 
+differ() { ! cmp -s "$1" "$2"; }
+# errors_case LABEL "WORLD" "PLAN" "ERRORS" DURATION PLANNER_ARGS: one
+# domain of the errors scenario.
+errors_case() {
+  local label=$1 w=$2 plan=$3 e=$4 dur=$5 pargs=$6
+  "$B/mcplan-run" $w $plan $e --duration "$dur" --trace "$tmp/$label-run.csv" --json \
+    >"$tmp/$label-run.json" || fail=1
+  "$B/mcplan-run" $w $plan --duration "$dur" --trace "$tmp/$label-exact.csv" --json \
+    >"$tmp/$label-exact.json" || fail=1
+  robot_run "$label" $pargs -- $w $plan $e --duration "$dur" --trace "$tmp/$label.csv"
+  local c; c=$(json "$tmp/$label.json" cycles)
+  echo "  $label: $c cycles, success $(json "$tmp/$label.json" success) (in process" \
+       "$(json "$tmp/$label-run.json" success); without errors $(json "$tmp/$label-exact.json" success));" \
+       "$(json "$tmp/$label.json" terrain_maps) maps, $(json "$tmp/$label.json" state_estimates) estimates published," \
+       "$(json "$tmp/$label.planner.json" planned) planned"
+  check "$label: the same trace as mcplan-run with the same errors, byte for byte" \
+    cmp -s "$tmp/$label-run.csv" "$tmp/$label.csv"
+  check "$label: the errors changed the run (trace differs from the exact one)" \
+    differ "$tmp/$label-exact.csv" "$tmp/$label.csv"
+  check "$label: a map before every state, and the first" [ "$(json "$tmp/$label.json" terrain_maps)" = $((c + 1)) ]
+  check "$label: an estimate every state, none refused" \
+    [ "$(json "$tmp/$label.json" state_estimates)/$(json "$tmp/$label.json" estimates_refused)" = "$c/0" ]
+  check "$label: the maps taken in place" grep -q "taken into the model in place" "$tmp/$label.planner.log"
+  check "$label: nothing rejected by the planner" \
+    [ "$(json "$tmp/$label.planner.json" rejected_value)/$(json "$tmp/$label.planner.json" rejected_domain)" = 0/0 ]
+  check "$label: every state planned from its portable part" all_portable "$tmp/$label.planner.json"
+}
+
+errors() {
+  echo "errors: the world side's errors over LCM against mcplan-run's in-process view"
+  errors_case b2d "--domain biped2d --terrain gaps --terrain-seed 7 --seed 7" \
+    "--planner mcds --budget 10 --horizon 3 --noise 0.05" \
+    "--terrain-error 0.02 --terrain-error-fresh --state-error-pos 0.01 --state-error-vel 0.05 --model-error 0.1" \
+    9 "--domain biped2d --planner mcds --budget 10 --horizon 3 --seed 7"
+  # Cassie: the boxes 5 cm off (its floor exact), the planner on another
+  # course until the first map.
+  errors_case cas "--domain cassie --terrain course --terrain-seed 3 --seed 3" \
+    "--planner mcds --budget 1.5 --horizon 1.5" \
+    "--terrain-error 0.05 --terrain-error-fresh --state-error-pos 0.01 --state-error-vel 0.05 --model-error 0.1" \
+    3 "--domain cassie --seed 3 --planner mcds --budget 1.5 --horizon 1.5"
+}
+
 yard() {
   echo "yard: models/worlds/yard.terrain (Cassie boxes) through messages only"
   local f=models/worlds/yard.terrain
@@ -152,8 +198,8 @@ yard() {
 }
 
 case "$scenario" in
-  all) for s in python file yard portable; do "$s"; done ;;
-  python|file|yard|portable) "$scenario" ;;
+  all) for s in python file yard portable errors; do "$s"; done ;;
+  python|file|yard|portable|errors) "$scenario" ;;
   *) echo "unknown scenario '$scenario'" >&2; exit 2 ;;
 esac
 [ "$fail" = 0 ] && echo "ok" || echo "FAILED"
