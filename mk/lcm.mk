@@ -63,6 +63,17 @@ all test-build: $(LCM_JAR)
 # in real time under injected drops and delays, resumable (rows already in
 # docs/figures/faults-runs.csv are skipped). Not part of make test.
 #   make faults-measure [FAULTS_PARTS="biped biped-plan cassie"]
+# The imperfect world over LCM in real time (docs/results/imperfect.md,
+# "Over LCM"): mcplan-sim --robot with every world-side error against
+# mcplan-planner --preset robot, 60 s a domain, resumable (rows already in
+# docs/figures/imperfect-lcm.csv are skipped). Real time: run it at nice 0
+# on a quiet machine. Not part of make test.
+#   make imperfect-lcm [IMPERFECT_LCM_PARTS="biped2d cassie biped2d-exact cassie-exact"]
+IMPERFECT_LCM_PARTS ?= biped2d cassie
+.PHONY: imperfect-lcm
+imperfect-lcm: all
+	bash tools/imperfect-lcm.sh $(BUILD) $(IMPERFECT_LCM_PARTS)
+
 FAULTS_PARTS ?= biped biped-plan cassie
 .PHONY: faults-measure
 faults-measure: all

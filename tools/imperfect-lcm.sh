@@ -1,0 +1,115 @@
+#!/usr/bin/env bash
+# make imperfect-lcm: the imperfect world over LCM in real time (not
+# lockstep). mcplan-sim --robot (the world: portable states and measured
+# maps only) with every world-side error on, and mcplan-planner --preset
+# robot, as two processes in a private network namespace
+# (tools/lcm-netns.sh), one run of IMPERFECT_LCM_DURATION (60) s a part:
+#   biped2d        gap terrain; the map re-measured before every state with
+#                  2 cm error, the state estimate 1 cm / 0.05 m/s, the model
+#                  10 % off; MCDS horizon 3 s, budget 30 s
+#   cassie         the barrier course; the boxes re-measured with 5 cm error
+#                  (the floor exact), the same state and model errors; MCDS
+#                  horizon 4.5 s, budget 30 s (--dgen uniform: the preset's
+#                  learned generator is a biped2d model)
+#   biped2d-exact, cassie-exact   the same runs without any error (controls)
+# Reports success, the planner's deadline misses and the world's action
+# misses. Not part of make test. Resumable: a run already in the CSV
+# (same part, seed, duration and errors) is not run again; delete its row
+# to run it again.
+#   tools/imperfect-lcm.sh [BUILD] [PART...]   (default parts: biped2d cassie)
+#   IMPERFECT_LCM_SEEDS ("1": terrain seed = seed), IMPERFECT_LCM_DURATION,
+#   IMPERFECT_LCM_THREADS (planner threads; the cores), IMPERFECT_LCM_OUT
+#   (the CSV: docs/figures/imperfect-lcm.csv).
+# Real time: the machine's load decides how much the planner searches in a
+# cycle, so the load average at the start and the nice level are written
+# with each row. The planner daemon plans from what it is told; the robust
+# options of the in-process view (--ground-fix, --map-fusion) are not
+# applied by it yet: this measures what the daemon does today.
+set -u
+here=$(cd "$(dirname "$0")" && pwd)
+B=${1:-build}
+shift || true
+parts=${*:-biped2d cassie}
+if [ "${MCPLAN_LCM_TEST_NS:-}" != 1 ]; then
+  MCPLAN_LCM_TEST_NS=1 exec bash "$here/lcm-netns.sh" bash "$0" "$B" $parts
+fi
+csv=${IMPERFECT_LCM_OUT:-docs/figures/imperfect-lcm.csv}
+seeds=${IMPERFECT_LCM_SEEDS:-1}
+dur=${IMPERFECT_LCM_DURATION:-60}
+thr=${IMPERFECT_LCM_THREADS:-$(getconf _NPROCESSORS_ONLN 2>/dev/null || echo 1)}
+mkdir -p "$(dirname "$csv")"
+tmp=$(mktemp -d /tmp/mcplan-imperfect-lcm.XXXXXX)
+planner=
+trap '[ -n "$planner" ] && kill -TERM "$planner" 2>/dev/null; wait; rm -rf "$tmp"' EXIT
+members() { sed -e 's/^{//' -e 's/}$//' -e 's/, "/\n"/g' "$1"; }
+json() { members "$1" | sed -n "s/^\"$2\": \"\{0,1\}\([^\"]*\)\"\{0,1\}\$/\1/p"; }
+header="part,domain,terrain,seed,duration,terrain_error,terrain_fresh,state_error_pos,state_error_vel,model_error,success,fell_at,distance,cycles,actions_received,action_misses,overruns,planner_planned,planner_deadline_misses,planner_wall_ms_max,sim_seconds_per_cycle_mean,terrain_maps,state_estimates,estimates_refused,planner_rejected_domain,planner_rejected_value,load_average,nice,threads,started_utc,commit,command"
+[ -s "$csv" ] || echo "$header" >"$csv"
+commit=$(git -C "$here/.." rev-parse --short HEAD 2>/dev/null || echo unknown)
+
+# run PART SEED: one real-time run of a part.
+run() {
+  local part=$1 seed=$2 world plan errors
+  case "$part" in
+    biped2d|biped2d-exact)
+      world="--domain biped2d --terrain gaps --terrain-seed $seed --seed $seed"
+      plan="--preset robot --planner mcds --horizon 3 --budget 30 --threads $thr"
+      errors="--terrain-error 0.02 --terrain-error-fresh --state-error-pos 0.01 --state-error-vel 0.05 --model-error 0.1" ;;
+    cassie|cassie-exact)
+      world="--domain cassie --terrain course --terrain-seed $seed --seed $seed"
+      plan="--preset robot --dgen uniform --planner mcds --horizon 4.5 --budget 30 --threads $thr"
+      errors="--terrain-error 0.05 --terrain-error-fresh --state-error-pos 0.01 --state-error-vel 0.05 --model-error 0.1" ;;
+    *) echo "imperfect-lcm: unknown part '$part' (biped2d, cassie, biped2d-exact, cassie-exact)" >&2
+       return 2 ;;
+  esac
+  case "$part" in *-exact) errors= ;; esac
+  local te=0 tf=0 sp=0 sv=0 me=0
+  [ -n "$errors" ] && { te=${errors#*--terrain-error }; te=${te%% *}; tf=1
+    sp=${errors#*--state-error-pos }; sp=${sp%% *}; sv=${errors#*--state-error-vel }; sv=${sv%% *}
+    me=${errors#*--model-error }; me=${me%% *}; }
+  key="$part,$(echo "$world" | cut -d' ' -f2),$(echo "$world" | cut -d' ' -f4),$seed,$dur,$te,$tf,$sp,$sv,$me,"
+  if grep -q "^$key" "$csv"; then
+    echo "  $part seed $seed: in $csv already"
+    return 0
+  fi
+  local load; load=$(cut -d' ' -f1 /proc/loadavg)
+  local started; started=$(date -u +%Y-%m-%dT%H:%M:%SZ)
+  local niceness; niceness=$(nice)
+  local pcmd="mcplan-planner $world $plan"
+  local scmd="mcplan-sim --robot $world --planner mcds${errors:+ $errors} --duration $dur"
+  echo "  $part seed $seed (load $load, nice $niceness): $pcmd & $scmd"
+  "$B/mcplan-planner" $world $plan --json >"$tmp/p.json" 2>"$tmp/p.err" &
+  planner=$!
+  for _ in $(seq 200); do grep -q listening "$tmp/p.err" 2>/dev/null && break; sleep 0.05; done
+  "$B/mcplan-sim" --robot $world --planner mcds $errors --duration "$dur" --json \
+    >"$tmp/s.json" 2>"$tmp/s.err"
+  local rc=$?
+  kill -TERM "$planner"; wait "$planner"
+  planner=
+  if [ "$rc" != 0 ] || [ ! -s "$tmp/s.json" ] || [ ! -s "$tmp/p.json" ]; then
+    echo "imperfect-lcm: run failed ($rc): $scmd" >&2
+    cat "$tmp/s.err" "$tmp/p.err" >&2
+    return 1
+  fi
+  local s=$tmp/s.json p=$tmp/p.json
+  local row
+  row="$key$(json "$s" success),$(json "$s" fell_at),$(json "$s" distance),$(json "$s" cycles)"
+  row="$row,$(json "$s" actions_received),$(json "$s" action_misses),$(json "$s" overruns)"
+  row="$row,$(json "$p" planned),$(json "$p" deadline_misses),$(json "$p" wall_ms_max)"
+  row="$row,$(json "$s" sim_seconds_per_cycle_mean),$(json "$s" terrain_maps)"
+  row="$row,$(json "$s" state_estimates),$(json "$s" estimates_refused)"
+  row="$row,$(json "$p" rejected_domain),$(json "$p" rejected_value)"
+  row="$row,$load,$niceness,$thr,$started,$commit,\"$pcmd & $scmd\""
+  echo "$row" >>"$csv"
+  echo "    success $(json "$s" success), fell at $(json "$s" fell_at), $(json "$s" cycles) cycles," \
+       "$(json "$s" distance) m; deadline misses $(json "$p" deadline_misses) of" \
+       "$(json "$p" planned) planned; action misses $(json "$s" action_misses);" \
+       "$(json "$s" sim_seconds_per_cycle_mean) simulated s a cycle"
+}
+
+echo "imperfect-lcm: $parts, seeds $seeds, $dur s each, real time; rows in $csv"
+status=0
+for part in $parts; do
+  for seed in $seeds; do run "$part" "$seed" || status=1; done
+done
+exit $status
