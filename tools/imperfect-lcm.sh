@@ -12,6 +12,8 @@
 #                  horizon 4.5 s, budget 30 s (--dgen uniform: the preset's
 #                  learned generator is a biped2d model)
 #   biped2d-exact, cassie-exact   the same runs without any error (controls)
+#   biped2d-paper, cassie-paper   the errors against the paper's MCDS (no
+#                  preset: --preset paper, same horizon and budget)
 # Reports success, the planner's deadline misses and the world's action
 # misses. Not part of make test. Resumable: a run already in the CSV
 # (same part, seed, duration and errors) is not run again; delete its row
@@ -51,18 +53,21 @@ commit=$(git -C "$here/.." rev-parse --short HEAD 2>/dev/null || echo unknown)
 run() {
   local part=$1 seed=$2 world plan errors
   case "$part" in
-    biped2d|biped2d-exact)
+    biped2d|biped2d-exact|biped2d-paper)
       world="--domain biped2d --terrain gaps --terrain-seed $seed --seed $seed"
       plan="--preset robot --planner mcds --horizon 3 --budget 30 --threads $thr"
       errors="--terrain-error 0.02 --terrain-error-fresh --state-error-pos 0.01 --state-error-vel 0.05 --model-error 0.1" ;;
-    cassie|cassie-exact)
+    cassie|cassie-exact|cassie-paper)
       world="--domain cassie --terrain course --terrain-seed $seed --seed $seed"
       plan="--preset robot --dgen uniform --planner mcds --horizon 4.5 --budget 30 --threads $thr"
       errors="--terrain-error 0.05 --terrain-error-fresh --state-error-pos 0.01 --state-error-vel 0.05 --model-error 0.1" ;;
-    *) echo "imperfect-lcm: unknown part '$part' (biped2d, cassie, biped2d-exact, cassie-exact)" >&2
+    *) echo "imperfect-lcm: unknown part '$part' (biped2d, cassie, their -exact and -paper)" >&2
        return 2 ;;
   esac
-  case "$part" in *-exact) errors= ;; esac
+  case "$part" in
+    *-exact) errors= ;;
+    *-paper) plan="--preset paper --planner mcds ${plan#*--planner mcds }" ;;
+  esac
   local te=0 tf=0 sp=0 sv=0 me=0
   [ -n "$errors" ] && { te=${errors#*--terrain-error }; te=${te%% *}; tf=1
     sp=${errors#*--state-error-pos }; sp=${sp%% *}; sv=${errors#*--state-error-vel }; sv=${sv%% *}
