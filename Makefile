@@ -170,7 +170,7 @@ test:
 CHECK_TESTS := $(filter $(addprefix $(BUILD)/tests/,test_rng test_planner_% test_biped2d_% \
                  test_terrain_file test_world_terrain test_opts test_cli_run test_cli_options test_view \
                  test_experiment test_lcm_msg test_lcm_node test_lcm_robot test_lcm_robot_node \
-                 test_lcm_sim test_spy_plan test_noalloc fuzz/%),$(TESTS))
+                 test_lcm_sim test_lcm_sim_errors test_spy_plan test_noalloc fuzz/%),$(TESTS))
 check: $(LIBS) $(APPS) $(CHECK_TESTS)
 	@BUILD=$(BUILD) bash tools/run-tests.sh $(CHECK_TESTS)
 
