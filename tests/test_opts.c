@@ -312,6 +312,17 @@ static void test_preset(void **st) {
   assert_true(e.view.state_kalman == 0.5);
   assert_int_equal(mcp_opts_preset_expansion(&e, ex, sizeof ex), MCP_OK);
   assert_string_equal(ex, "--dgen learned --reuse --fall-tau 0.5 --ground-fix --contact-base");
+  /* Cassie's MCDS: reuse and the discount, not the biped's learned
+   * generator (its model has the biped's six actions, Cassie has seven). */
+  mcp_opts c;
+  mcp_opts_default(&c);
+  char *cv[] = {"x", "--domain", "cassie", "--preset", "robot", "--planner", "mcds"};
+  assert_int_equal(parse(&c, 7, cv, err, sizeof err), 0);
+  assert_int_equal(mcp_opts_apply_preset(&c, err, sizeof err), MCP_OK);
+  assert_int_equal(c.planner.dgen_kind, MCP_DGEN_UNIFORM);
+  assert_int_equal(c.planner.reuse, 1);
+  assert_int_equal(mcp_opts_preset_expansion(&c, ex, sizeof ex), MCP_OK);
+  assert_string_equal(ex, "--reuse --fall-tau 0.5");
 }
 
 static void test_version(void **st) {

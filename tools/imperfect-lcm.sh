@@ -9,7 +9,7 @@
 #                  10 % off; MCDS horizon 3 s, budget 30 s
 #   cassie         the barrier course; the boxes re-measured with 5 cm error
 #                  (the floor exact), the same state and model errors; MCDS
-#                  horizon 4.5 s, budget 30 s (--dgen uniform: the preset's
+#                  horizon 4.5 s, budget 30 s (--dgen uniform, as the preset now does for Cassie: the preset's
 #                  learned generator is a biped2d model)
 #   biped2d-exact, cassie-exact   the same runs without any error (controls)
 #   biped2d-paper, cassie-paper   the errors against the paper's MCDS (no

@@ -499,8 +499,10 @@ typedef struct preset_row {
                the planar biped with a state error (the estimator's noise
                model: docs/results/imperfect.md) */
 } preset_row;
-enum { PRE_ALL, PRE_MCDS, PRE_BIPED2D, PRE_FRESH, PRE_STATE };
-static const preset_row robot_preset[] = {{"--dgen", "learned", PRE_MCDS},
+enum { PRE_ALL, PRE_MCDS, PRE_MCDS_BIPED2D, PRE_BIPED2D, PRE_FRESH, PRE_STATE };
+/* The learned generator's model (models/dgen-learned.txt) was trained on
+ * the planar biped's six actions: Cassie's MCDS keeps the uniform one. */
+static const preset_row robot_preset[] = {{"--dgen", "learned", PRE_MCDS_BIPED2D},
                                           {"--reuse", NULL, PRE_MCDS},
                                           {"--fall-tau", "0.5", PRE_ALL},
                                           {"--ground-fix", NULL, PRE_BIPED2D},
@@ -513,6 +515,9 @@ static const preset_row robot_preset[] = {{"--dgen", "learned", PRE_MCDS},
 static int preset_applies(const preset_row *r, const mcp_opts *o) {
   switch (r->when) {
   case PRE_MCDS: return o->planner.kind == MCP_PLANNER_MCDS;
+  case PRE_MCDS_BIPED2D:
+    return o->planner.kind == MCP_PLANNER_MCDS && o->world.domain &&
+           !strcmp(o->world.domain, "biped2d");
   case PRE_BIPED2D: return o->world.domain && !strcmp(o->world.domain, "biped2d");
   case PRE_FRESH: return o->view.err.terrain_fresh && o->view.err.terrain > 0;
   case PRE_STATE:
