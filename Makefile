@@ -137,20 +137,14 @@ CORE_TESTS   := $(filter-out $(CASSIE_TESTS) $(LCM_TESTS) $(FRAMES_TESTS) \
                   $(BUILD)/tests/fuzz/%,$(TESTS))
 TEST_LINK = $(CC) $(SANFLAGS) $(LDFLAGS) $(TEST_LDFLAGS) $(filter %.o,$^) \
             $(filter %.a,$^) -lcmocka $(SYSLIBS) -o $@
-$(CORE_TESTS): $(BUILD)/tests/%: $(BUILD)/obj/tests/%.o $(SUP_OBJ) $(LIB_CORE)
-	@mkdir -p $(dir $@)
-	$(TEST_LINK)
-$(CASSIE_TESTS): $(BUILD)/tests/%: $(BUILD)/obj/tests/%.o $(SUP_OBJ) $(SUP_CASSIE_OBJ) \
-                 $(LIB_CASSIE) $(LIB_CORE)
-	@mkdir -p $(dir $@)
-	$(TEST_LINK)
-$(LCM_TESTS): $(BUILD)/tests/%: $(BUILD)/obj/tests/%.o $(SUP_OBJ) $(SUP_CASSIE_OBJ) \
-              $(SUP_LCM_OBJ) $(LIB_LCM) \
-              $(LIB_CASSIE) $(LIB_CORE)
-	@mkdir -p $(dir $@)
-	$(TEST_LINK)
-$(FRAMES_TESTS): $(BUILD)/tests/%: $(BUILD)/obj/tests/%.o $(SUP_OBJ) $(LIB_FRAMES) \
-                 $(LIB_CASSIE) $(LIB_CORE)
+# What each test links besides its object and tests/support (in link
+# order: a library before the ones it calls).
+$(CORE_TESTS):   $(LIB_CORE)
+$(CASSIE_TESTS): $(SUP_CASSIE_OBJ) $(LIB_CASSIE) $(LIB_CORE)
+$(LCM_TESTS):    $(SUP_CASSIE_OBJ) $(SUP_LCM_OBJ) $(LIB_LCM) $(LIB_CASSIE) $(LIB_CORE)
+$(FRAMES_TESTS): $(LIB_FRAMES) $(LIB_CASSIE) $(LIB_CORE)
+$(CORE_TESTS) $(CASSIE_TESTS) $(LCM_TESTS) $(FRAMES_TESTS): $(BUILD)/tests/%: \
+    $(BUILD)/obj/tests/%.o $(SUP_OBJ)
 	@mkdir -p $(dir $@)
 	$(TEST_LINK)
 

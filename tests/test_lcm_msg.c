@@ -134,6 +134,13 @@ static void test_state_check_rejects(void **ctx) {
     EXPECT_STATE(f, MLCM_REJ_VALUE, memcpy(m_->state + off, &nan, 8));
 }
 
+/* One field of the valid action `a` (status `s`) changed in the copy `b`
+ * (`t`), and `want`. */
+#define EXPECT_ACTION(want, change) \
+  do { b = a; change; assert_int_equal(mlcm_action_check(&b, d, 77, 5), want); } while (0)
+#define EXPECT_STATUS(want, change) \
+  do { t = s; change; assert_int_equal(mlcm_status_check(&t, d, 77, 3), want); } while (0)
+
 static void test_action_check(void **ctx) {
   fixture *f = *ctx;
   const mcp_domain *d = f->dom;
@@ -146,27 +153,17 @@ static void test_action_check(void **ctx) {
   assert_int_equal(mlcm_action_check(&a, d, 77, 4), MLCM_REJ_CYCLE);
   /* Every action names its planner (version 2): 0 or negative is none. */
   assert_int_equal(a.planner_id, 3);
-  b = a; b.planner_id = 0;
-  assert_int_equal(mlcm_action_check(&b, d, 77, 5), MLCM_REJ_VALUE);
-  b = a; b.planner_id = -3;
-  assert_int_equal(mlcm_action_check(&b, d, 77, 5), MLCM_REJ_VALUE);
-  b = a; b.action = (int16_t)d->n_actions;
-  assert_int_equal(mlcm_action_check(&b, d, 77, 5), MLCM_REJ_ACTION);
-  b = a; b.action = -1;
-  assert_int_equal(mlcm_action_check(&b, d, 77, 5), MLCM_REJ_ACTION);
+  EXPECT_ACTION(MLCM_REJ_VALUE, b.planner_id = 0);
+  EXPECT_ACTION(MLCM_REJ_VALUE, b.planner_id = -3);
+  EXPECT_ACTION(MLCM_REJ_ACTION, b.action = (int16_t)d->n_actions);
+  EXPECT_ACTION(MLCM_REJ_ACTION, b.action = -1);
   /* The index of one action with the parameters of another. */
-  b = a; b.action = 1;
-  assert_int_equal(mlcm_action_check(&b, d, 77, 5), MLCM_REJ_ACTION);
-  b = a; b.params[0] += 0.01;
-  assert_int_equal(mlcm_action_check(&b, d, 77, 5), MLCM_REJ_ACTION);
-  b = a; b.params[1] = NAN;
-  assert_int_equal(mlcm_action_check(&b, d, 77, 5), MLCM_REJ_VALUE);
-  b = a; b.n_params = 9;
-  assert_int_equal(mlcm_action_check(&b, d, 77, 5), MLCM_REJ_VALUE);
-  b = a; b.n_params = (int8_t)(a.n_params - 1);
-  assert_int_equal(mlcm_action_check(&b, d, 77, 5), MLCM_REJ_ACTION);
-  b = a; mlcm_name_put(b.domain, "cassie");
-  assert_int_equal(mlcm_action_check(&b, d, 77, 5), MLCM_REJ_DOMAIN);
+  EXPECT_ACTION(MLCM_REJ_ACTION, b.action = 1);
+  EXPECT_ACTION(MLCM_REJ_ACTION, b.params[0] += 0.01);
+  EXPECT_ACTION(MLCM_REJ_VALUE, b.params[1] = NAN);
+  EXPECT_ACTION(MLCM_REJ_VALUE, b.n_params = 9);
+  EXPECT_ACTION(MLCM_REJ_ACTION, b.n_params = (int8_t)(a.n_params - 1));
+  EXPECT_ACTION(MLCM_REJ_DOMAIN, mlcm_name_put(b.domain, "cassie"));
 }
 
 static void test_status_check(void **ctx) {
@@ -186,29 +183,19 @@ static void test_status_check(void **ctx) {
   assert_int_equal(t.best_plan[0], 1);
   assert_int_equal(mlcm_status_check(&t, d, 77, 4), MLCM_REJ_CYCLE);
   assert_int_equal(mlcm_status_check(&t, d, 76, 3), MLCM_REJ_DOMAIN);
-  t = s; t.sim_seconds = NAN;
-  assert_int_equal(mlcm_status_check(&t, d, 77, 3), MLCM_REJ_VALUE);
-  t = s; t.wall_seconds = -1;
-  assert_int_equal(mlcm_status_check(&t, d, 77, 3), MLCM_REJ_VALUE);
-  t = s; t.end = MCP_END__COUNT;
-  assert_int_equal(mlcm_status_check(&t, d, 77, 3), MLCM_REJ_VALUE);
-  t = s; t.deadline_met = 2;
-  assert_int_equal(mlcm_status_check(&t, d, 77, 3), MLCM_REJ_VALUE);
+  EXPECT_STATUS(MLCM_REJ_VALUE, t.sim_seconds = NAN);
+  EXPECT_STATUS(MLCM_REJ_VALUE, t.wall_seconds = -1);
+  EXPECT_STATUS(MLCM_REJ_VALUE, t.end = MCP_END__COUNT);
+  EXPECT_STATUS(MLCM_REJ_VALUE, t.deadline_met = 2);
   /* Version 2: the planner's id (> 0), its counts of other planners and
    * injected faults (>= 0) are carried and checked. */
   assert_int_equal(t.planner_id, 3);
-  t = s; t.planner_id = 0;
-  assert_int_equal(mlcm_status_check(&t, d, 77, 3), MLCM_REJ_VALUE);
-  t = s; t.other_planners = -1;
-  assert_int_equal(mlcm_status_check(&t, d, 77, 3), MLCM_REJ_VALUE);
-  t = s; t.faults[MLCM_FAULT_REORDER] = -1;
-  assert_int_equal(mlcm_status_check(&t, d, 77, 3), MLCM_REJ_VALUE);
-  t = s; t.best_len = 65;
-  assert_int_equal(mlcm_status_check(&t, d, 77, 3), MLCM_REJ_VALUE);
-  t = s; t.best_plan[2] = 99;
-  assert_int_equal(mlcm_status_check(&t, d, 77, 3), MLCM_REJ_ACTION);
-  t = s; t.action = -3;
-  assert_int_equal(mlcm_status_check(&t, d, 77, 3), MLCM_REJ_ACTION);
+  EXPECT_STATUS(MLCM_REJ_VALUE, t.planner_id = 0);
+  EXPECT_STATUS(MLCM_REJ_VALUE, t.other_planners = -1);
+  EXPECT_STATUS(MLCM_REJ_VALUE, t.faults[MLCM_FAULT_REORDER] = -1);
+  EXPECT_STATUS(MLCM_REJ_VALUE, t.best_len = 65);
+  EXPECT_STATUS(MLCM_REJ_ACTION, t.best_plan[2] = 99);
+  EXPECT_STATUS(MLCM_REJ_ACTION, t.action = -3);
 }
 
 static void test_terrain_platforms(void **ctx) {

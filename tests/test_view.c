@@ -28,13 +28,20 @@ typedef struct run {
   int rc;
 } run;
 
+/* The biped2d world of `wc` (the test fails if it cannot be made). */
+static mcp_world *open_biped(const mcp_world_cfg *wc) {
+  char why[256] = "";
+  mcp_world *w = mcp_world_open(&mcp_world_kind_biped2d, wc, why, sizeof why);
+  if (!w) fail_msg("world refused: %s", why);
+  return w;
+}
+
 static run episode(const mcp_view_cfg *vc, double seconds) {
   run r;
   memset(&r, 0, sizeof r);
   mcp_world_cfg wc = {"biped2d", "gaps", 3, NULL};
   char why[256] = "";
-  mcp_world *w = mcp_world_open(&mcp_world_kind_biped2d, &wc, why, sizeof why);
-  assert_non_null(w);
+  mcp_world *w = open_biped(&wc);
   mcp_view *v = NULL;
   if (vc) {
     v = mcp_view_open(w, &wc, NULL, vc, why, sizeof why);
@@ -145,20 +152,17 @@ static void test_ground_fix_meets_the_feet(void **st) {
 static void test_cycles_allocate_nothing(void **st) {
   (void)st;
   run plain = episode(NULL, 3);
-  mcp_view_cfg vc;
-  memset(&vc, 0, sizeof vc);
-  vc.err.terrain = 0.02;
-  vc.err.terrain_fresh = 1;
-  vc.err.state_pos = 0.005;
-  vc.err.state_vel = 0.02;
-  vc.err.model = 0.1;
-  vc.map_fusion = 1;
-  vc.ground_fix = 1;
-  vc.edge_margin = 0.02;
-  vc.world_samples = 2;
-  vc.state_filter = 0.5;
-  vc.diagnose = 1;
-  vc.seed = 4;
+  mcp_view_cfg vc = {
+      .err = {.terrain = 0.02, .terrain_fresh = 1, .state_pos = 0.005, .state_vel = 0.02,
+              .model = 0.1},
+      .map_fusion = 1,
+      .ground_fix = 1,
+      .edge_margin = 0.02,
+      .world_samples = 2,
+      .state_filter = 0.5,
+      .diagnose = 1,
+      .seed = 4,
+  };
   run all = episode(&vc, 3);
   assert_int_equal(all.rc, MCP_OK);
   assert_true(all.vs.cycles == all.res.cycles && all.res.cycles > 3);
@@ -170,8 +174,7 @@ static void test_bad_views_are_refused(void **st) {
   (void)st;
   mcp_world_cfg wc = {"biped2d", "gaps", 3, NULL};
   char why[256];
-  mcp_world *w = mcp_world_open(&mcp_world_kind_biped2d, &wc, why, sizeof why);
-  assert_non_null(w);
+  mcp_world *w = open_biped(&wc);
   mcp_view_cfg vc;
   memset(&vc, 0, sizeof vc);
   vc.map_fusion = 1; /* nothing to fuse without a fresh map error */
@@ -212,15 +215,13 @@ static void test_perturb(void **st) {
   (void)st;
   mcp_world_cfg wc = {"biped2d", "flat", 1, NULL};
   char why[256];
-  mcp_world *w = mcp_world_open(&mcp_world_kind_biped2d, &wc, why, sizeof why);
-  assert_non_null(w);
+  mcp_world *w = open_biped(&wc);
   assert_int_equal(mcp_world_perturb(w, 0, 7, why, sizeof why), MCP_OK);
   assert_int_equal(mcp_world_perturb(w, 0.95, 7, why, sizeof why), MCP_ERR_ARG);
   assert_int_equal(mcp_world_perturb(w, NAN, 7, why, sizeof why), MCP_ERR_ARG);
   double x[3];
   for (int k = 0; k < 3; k++) {
-    mcp_world *u = mcp_world_open(&mcp_world_kind_biped2d, &wc, why, sizeof why);
-    assert_non_null(u);
+    mcp_world *u = open_biped(&wc);
     if (k) assert_int_equal(mcp_world_perturb(u, 0.3, 7, why, sizeof why), MCP_OK);
     const mcp_domain *d = mcp_world_domain(u);
     static _Alignas(64) unsigned char s[4096];

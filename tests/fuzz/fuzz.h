@@ -18,6 +18,7 @@
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
 int LLVMFuzzerInitialize(int *argc, char ***argv);
@@ -32,6 +33,29 @@ __attribute__((weak)) void fuzz_accept(void);
   do {                      \
     if (fuzz_accept) fuzz_accept(); \
   } while (0)
+
+/* The input split at NUL bytes into argv, as a program gets its flags:
+ * argv[0] "fuzz", then at most FUZZ_MAX_ARGS - 1 words (copied into buf),
+ * argv[argc] NULL. Returns argc, or 0 when the input does not fit. */
+enum { FUZZ_MAX_ARGS = 64, FUZZ_MAX_INPUT = 4096 };
+typedef struct fuzz_args {
+  char buf[FUZZ_MAX_INPUT + 1];
+  char *argv[FUZZ_MAX_ARGS + 1];
+  int argc;
+} fuzz_args;
+static inline int fuzz_argv(fuzz_args *a, const uint8_t *data, size_t size) {
+  if (size > FUZZ_MAX_INPUT) return a->argc = 0;
+  memcpy(a->buf, data, size);
+  a->buf[size] = '\0';
+  a->argc = 0;
+  a->argv[a->argc++] = "fuzz";
+  for (size_t at = 0; at < size && a->argc < FUZZ_MAX_ARGS;) {
+    a->argv[a->argc++] = a->buf + at;
+    at += strlen(a->buf + at) + 1;
+  }
+  a->argv[a->argc] = NULL;
+  return a->argc;
+}
 
 /* An invariant of the code under test: abort (a finding) if it fails. */
 #define FUZZ_CHECK(cond)                                                     \

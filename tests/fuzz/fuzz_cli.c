@@ -11,37 +11,25 @@
 #include "mcplan/lcm.h"
 #include "mcplan/opts.h"
 
-enum { MAX_ARGS = 64 };
-
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
-  static char buf[4096 + 1];
-  if (size > sizeof buf - 1) return 0;
-  memcpy(buf, data, size);
-  buf[size] = '\0';
-  char *argv[MAX_ARGS + 1];
-  int argc = 0;
-  argv[argc++] = "fuzz";
-  for (size_t at = 0; at < size && argc < MAX_ARGS;) {
-    argv[argc++] = buf + at;
-    at += strlen(buf + at) + 1;
-  }
-  argv[argc] = NULL;
+  static fuzz_args in;
+  if (!fuzz_argv(&in, data, size)) return 0;
   mcp_opts o;
   mcp_opts_default(&o);
   mlcm_cli c;
   mlcm_cli_default(&c);
   char err[512];
   err[0] = '\0';
-  int rc = mlcm_cli_parse(&o, &c, NULL, NULL, argc, argv, err, sizeof err);
+  int rc = mlcm_cli_parse(&o, &c, NULL, NULL, in.argc, in.argv, err, sizeof err);
   FUZZ_CHECK(rc == 0 || rc == MCP_ERR_ARG);
   if (rc) {
     /* The message names one of the arguments given: the refused flag, or
      * the argument that is no flag at all, quoted ('' for an empty one). */
     int named = 0;
-    for (int i = 1; i < argc && !named; i++) {
+    for (int i = 1; i < in.argc && !named; i++) {
       char quoted[4096 + 32];
-      snprintf(quoted, sizeof quoted, "unknown flag '%s'", argv[i]);
-      named = (argv[i][0] == '-' && strstr(err, argv[i]) != NULL) || strstr(err, quoted) != NULL;
+      snprintf(quoted, sizeof quoted, "unknown flag '%s'", in.argv[i]);
+      named = (in.argv[i][0] == '-' && strstr(err, in.argv[i]) != NULL) || strstr(err, quoted) != NULL;
     }
     FUZZ_CHECK(err[0] != '\0' && named);
     return 0;

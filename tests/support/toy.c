@@ -141,21 +141,23 @@ void toy_init(toy *t, int kind, int n_actions) {
   t->key[2] = 0;
   t->salt = 12345;
   for (int a = 0; a < MCP_MAX_ACTIONS; a++) t->err[a] = 0.1 + 0.05 * a;
-  t->dom.name = "toy";
-  t->dom.state_size = sizeof(toy_state);
-  t->dom.n_actions = n_actions;
-  t->dom.action_names = toy_names;
-  t->dom.default_action = 0;
-  t->dom.cycle = 0.3;
-  t->dom.goal_speed = 1.0;
-  t->dom.n_noise = kind == TOY_NOISY ? 1 : 0;
-  t->dom.ctx = t;
-  t->dom.advance = toy_advance;
-  t->dom.terminal = toy_terminal;
-  t->dom.perturb = toy_perturb;
-  t->dom.observe = toy_observe;
-  t->dom.validate = toy_validate;
-  t->dom.action_params = toy_params;
+  t->dom = (mcp_domain){
+      .name = "toy",
+      .state_size = sizeof(toy_state),
+      .n_actions = n_actions,
+      .action_names = toy_names,
+      .default_action = 0,
+      .cycle = 0.3,
+      .goal_speed = 1.0,
+      .n_noise = kind == TOY_NOISY ? 1 : 0,
+      .ctx = t,
+      .advance = toy_advance,
+      .terminal = toy_terminal,
+      .perturb = toy_perturb,
+      .observe = toy_observe,
+      .validate = toy_validate,
+      .action_params = toy_params,
+  };
 }
 
 void toy_start(toy_state *s) {
