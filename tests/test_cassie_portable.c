@@ -26,8 +26,9 @@ static mcp_domain dom;
 
 static int setup(void **st) { return tcas_setup(st, &world, &dom, CAS_TERRAIN_COURSE, 3); }
 
-/* A state `seconds` into a walk, with a push still acting. */
-static void *walked(double seconds, int push) {
+/* A state `seconds` into a walk, with a push still acting, and (if `p`)
+ * its portable export (which must succeed). */
+static void *walked(double seconds, int push, mcp_portable *p) {
   void *s = malloc(dom.state_size);
   assert_non_null(s);
   cas_state_start(&world, s);
@@ -38,6 +39,7 @@ static void *walked(double seconds, int push) {
     const double force[3] = {20, -10, 0};
     cas_state_push(s, force, 0.1);
   }
+  if (p) assert_int_equal(cas_portable_export(&world.ctx0, s, p), MCP_OK);
   return s;
 }
 
@@ -51,9 +53,8 @@ static double pelvis_gap(const void *a, const void *b) {
 
 static void test_round_trip(void **st) {
   (void)st;
-  void *s = walked(1.2, 1);
   mcp_portable p, p2;
-  assert_int_equal(cas_portable_export(&world.ctx0, s, &p), MCP_OK);
+  void *s = walked(1.2, 1, &p);
   assert_int_equal(p.nq, 35);
   assert_int_equal(p.nv, 32);
   assert_int_equal(p.nmem, CAS_PORT_MEM_FULL);
@@ -72,9 +73,8 @@ static void test_round_trip(void **st) {
  * (the warm start is what differs): the pelvis stays within 1e-9 m (measured: 2e-15). */
 static void test_drift(void **st) {
   (void)st;
-  void *s = walked(1.2, 1);
   mcp_portable p;
-  cas_portable_export(&world.ctx0, s, &p);
+  void *s = walked(1.2, 1, &p);
   void *b = malloc(dom.state_size);
   assert_int_equal(cas_portable_import(&world.ctx0, &p, b), MCP_OK);
   double worst = 0;
@@ -105,7 +105,7 @@ static void test_plans(void **st) {
   assert_non_null(pa);
   mcp_planner *pb = mcp_planner_init(&cfg, &dom, bb, size, &err);
   assert_non_null(pb);
-  void *s = walked(0.9, 0);
+  void *s = walked(0.9, 0, NULL);
   void *b = malloc(dom.state_size);
   int executing = CAS_WALK, differ = 0, cycles = 6;
   for (int c = 0; c < cycles; c++) {
@@ -160,9 +160,8 @@ static void test_names(void **st) {
 
 static void test_partial_and_rejects(void **st) {
   (void)st;
-  void *s = walked(0.6, 0);
   mcp_portable good;
-  cas_portable_export(&world.ctx0, s, &good);
+  void *s = walked(0.6, 0, &good);
   void *out = malloc(dom.state_size);
   /* without the held torques: rewritten before the first step (tick 0);
    * only the recomputed warm start (solved with zero torques) differs */
@@ -216,7 +215,7 @@ static void test_partial_and_rejects(void **st) {
 
 static void test_no_allocation(void **st) {
   (void)st;
-  void *s = walked(0.3, 0), *b = malloc(dom.state_size);
+  void *s = walked(0.3, 0, NULL), *b = malloc(dom.state_size);
   mcp_portable p;
   test_alloc_counts before = test_alloc_get();
   for (int i = 0; i < 20; i++) {

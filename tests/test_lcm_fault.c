@@ -40,6 +40,7 @@
 typedef struct sink {
   int n;
   int seq[4096]; /* the first int of each message delivered, in order */
+  int counts[MLCM_FAULT__COUNT]; /* the injector's, at the end */
 } sink;
 
 static void on_msg(const lcm_recv_buf_t *rb, const char *ch, void *user) {
@@ -54,7 +55,7 @@ static void on_msg(const lcm_recv_buf_t *rb, const char *ch, void *user) {
 
 /* `count` messages of 64 bytes numbered 0.. through an injector with
  * `cfg`, each followed by a pump; then pumped until nothing is held. */
-static void run_injector(const mlcm_fault_cfg *cfg, int count, sink *out, int *counts) {
+static void run_injector(const mlcm_fault_cfg *cfg, int count, sink *out) {
   lcm_t *lcm = lcm_create("memq://");
   assert_non_null(lcm);
   char why[128];
@@ -70,7 +71,7 @@ static void run_injector(const mlcm_fault_cfg *cfg, int count, sink *out, int *c
   }
   for (int k = 0; k < 400 && mlcm_fault_in_flight(f); k++) mlcm_fault_pump(f, 0.01);
   assert_int_equal(mlcm_fault_in_flight(f), 0);
-  if (counts) memcpy(counts, mlcm_fault_counts(f), sizeof(int) * MLCM_FAULT__COUNT);
+  memcpy(out->counts, mlcm_fault_counts(f), sizeof out->counts);
   mlcm_fault_free(f);
   lcm_destroy(lcm);
 }
@@ -80,30 +81,28 @@ static void test_off_passes_everything(void **ctx) {
   mlcm_fault_cfg cfg = {.seed = 1};
   assert_false(mlcm_fault_on(&cfg));
   static sink s;
-  int c[MLCM_FAULT__COUNT];
-  run_injector(&cfg, 500, &s, c);
+  run_injector(&cfg, 500, &s);
   assert_int_equal(s.n, 500);
   for (int k = 0; k < 500; k++) assert_int_equal(s.seq[k], k);
-  for (int k = 0; k < MLCM_FAULT__COUNT; k++) assert_int_equal(c[k], 0);
+  for (int k = 0; k < MLCM_FAULT__COUNT; k++) assert_int_equal(s.counts[k], 0);
 }
 
 static void test_drops_are_seeded_and_counted(void **ctx) {
   (void)ctx;
   mlcm_fault_cfg cfg = {.drop = 0.2, .seed = 5};
   static sink a, b, other;
-  int c[MLCM_FAULT__COUNT];
-  run_injector(&cfg, 2000, &a, c);
+  run_injector(&cfg, 2000, &a);
   /* Every message either delivered (in order) or counted as dropped. */
-  assert_int_equal(a.n + c[MLCM_FAULT_DROP], 2000);
+  assert_int_equal(a.n + a.counts[MLCM_FAULT_DROP], 2000);
   for (int k = 1; k < a.n; k++) assert_true(a.seq[k] > a.seq[k - 1]);
   /* About a fifth: 400 expected, sd 18. */
-  assert_true(c[MLCM_FAULT_DROP] > 320 && c[MLCM_FAULT_DROP] < 480);
+  assert_true(a.counts[MLCM_FAULT_DROP] > 320 && a.counts[MLCM_FAULT_DROP] < 480);
   /* The same seed hits the same messages; another seed others. */
-  run_injector(&cfg, 2000, &b, NULL);
+  run_injector(&cfg, 2000, &b);
   assert_int_equal(a.n, b.n);
   assert_memory_equal(a.seq, b.seq, sizeof(int) * (size_t)a.n);
   cfg.seed = 6;
-  run_injector(&cfg, 2000, &other, NULL);
+  run_injector(&cfg, 2000, &other);
   assert_true(other.n != a.n || memcmp(other.seq, a.seq, sizeof(int) * (size_t)a.n));
 }
 
@@ -111,10 +110,9 @@ static void test_duplicates_follow_their_original(void **ctx) {
   (void)ctx;
   mlcm_fault_cfg cfg = {.dup = 0.3, .seed = 2};
   static sink s;
-  int c[MLCM_FAULT__COUNT];
-  run_injector(&cfg, 1000, &s, c);
-  assert_int_equal(s.n, 1000 + c[MLCM_FAULT_DUP]);
-  assert_true(c[MLCM_FAULT_DUP] > 240 && c[MLCM_FAULT_DUP] < 360);
+  run_injector(&cfg, 1000, &s);
+  assert_int_equal(s.n, 1000 + s.counts[MLCM_FAULT_DUP]);
+  assert_true(s.counts[MLCM_FAULT_DUP] > 240 && s.counts[MLCM_FAULT_DUP] < 360);
   /* Non-decreasing, each value once or twice in a row. */
   for (int k = 1; k < s.n; k++) assert_true(s.seq[k] == s.seq[k - 1] || s.seq[k] == s.seq[k - 1] + 1);
 }
@@ -123,17 +121,16 @@ static void test_reorder_swaps_with_the_next(void **ctx) {
   (void)ctx;
   mlcm_fault_cfg cfg = {.reorder = 1.0, .seed = 3};
   static sink s;
-  int c[MLCM_FAULT__COUNT];
-  run_injector(&cfg, 9, &s, c);
+  run_injector(&cfg, 9, &s);
   /* Every message is held when nothing is: pairs swap; the last waits out
    * MLCM_FAULT_HOLD and comes anyway. */
   int want[9] = {1, 0, 3, 2, 5, 4, 7, 6, 8};
   assert_int_equal(s.n, 9);
   assert_memory_equal(s.seq, want, sizeof want);
-  assert_int_equal(c[MLCM_FAULT_REORDER], 5);
+  assert_int_equal(s.counts[MLCM_FAULT_REORDER], 5);
   /* With a delay too: the same order, later. */
   cfg.delay = 0.02;
-  run_injector(&cfg, 9, &s, c);
+  run_injector(&cfg, 9, &s);
   assert_int_equal(s.n, 9);
   assert_memory_equal(s.seq, want, sizeof want);
 }

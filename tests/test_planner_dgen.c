@@ -99,9 +99,7 @@ static void test_no_allocation(void **st) {
   /* biped2d too (its states are the ones reuse copies). */
   mcp_world *wd = gaps(2, 1);
   const mcp_domain *d = mcp_world_domain(wd);
-  mcp_planner_cfg cfg;
-  mcp_planner_cfg_default(&cfg, MCP_PLANNER_MCDS);
-  cfg.budget = 6;
+  mcp_planner_cfg cfg = toy_cfg(MCP_PLANNER_MCDS, 3.0, 6, 1);
   cfg.reuse = 1;
   set_gen(&cfg, MCP_DGEN_LEARNED);
   mcp_planner *p = toy_planner_make(&cfg, d);
@@ -201,10 +199,7 @@ static void test_reuse_budget_exact_toy(void **st) {
   toy t;
   toy_init(&t, TOY_BANDIT, 4);
   for (int a = 0; a < 4; a++) t.err[a] = 0.1 * (a + 1);
-  mcp_planner_cfg cfg;
-  mcp_planner_cfg_default(&cfg, MCP_PLANNER_MCDS);
-  cfg.horizon = 3.0;
-  cfg.budget = 2.2; /* seven segments and 0.1 s */
+  mcp_planner_cfg cfg = toy_cfg(MCP_PLANNER_MCDS, 3.0, 2.2, 1); /* seven segments and 0.1 s */
   cfg.reuse = 1;
   mcp_planner *p = toy_planner_make(&cfg, &t.dom);
   toy_state s;

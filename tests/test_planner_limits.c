@@ -109,9 +109,7 @@ static void test_pool_full(void **st) {
   TOY_FOR_SEARCHING(kind) {
     toy t;
     toy_init(&t, TOY_HASH, 6);
-    mcp_planner_cfg cfg;
-    mcp_planner_cfg_default(&cfg, kind);
-    cfg.horizon = 1.5;
+    mcp_planner_cfg cfg = toy_cfg(kind, 1.5, 30.0, 1);
     cfg.max_nodes = 1 + 12 * 6 + 5; /* rounds down to twelve blocks */
     mcp_planner *p = make_cfg(&cfg, &t);
     int a = -1;
@@ -191,9 +189,7 @@ static void test_deadline_exact(void **st) {
     toy t;
     toy_init(&t, TOY_HASH, 6);
     t.per_advance = 1.0 / 1024;
-    mcp_planner_cfg cfg;
-    mcp_planner_cfg_default(&cfg, kind);
-    cfg.horizon = 1.5;
+    mcp_planner_cfg cfg = toy_cfg(kind, 1.5, 30.0, 1);
     cfg.deadline = 10.0 / 1024;
     mcp_planner *p = make_cfg(&cfg, &t);
     mcp_clock clock = toy_clock(&t);
@@ -236,9 +232,7 @@ static void test_deadline_ticking_clock(void **st) {
   (void)st;
   toy t;
   toy_init(&t, TOY_HASH, 6);
-  mcp_planner_cfg cfg;
-  mcp_planner_cfg_default(&cfg, MCP_PLANNER_MCDS);
-  cfg.horizon = 1.5;
+  mcp_planner_cfg cfg = toy_cfg(MCP_PLANNER_MCDS, 1.5, 30.0, 1);
   cfg.deadline = 5.0 / 64;
   /* One rollout a batch: each rollout of a batch reads the clock once
    * more when it finds the deadline passed. */

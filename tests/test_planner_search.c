@@ -415,9 +415,7 @@ static void test_uct_ucb1_by_hand(void **st) {
   for (int i = 0; i < 3; i++) {
     toy t;
     toy_init(&t, TOY_BANDIT, 3);
-    mcp_planner_cfg cfg;
-    mcp_planner_cfg_default(&cfg, MCP_PLANNER_UCT);
-    cfg.horizon = 1.5;
+    mcp_planner_cfg cfg = toy_cfg(MCP_PLANNER_UCT, 1.5, 30.0, 1);
     cfg.cp = cps[i];
     mcp_planner *p = toy_planner_new(&cfg, &t.dom, NULL);
     assert_non_null(p);

@@ -25,8 +25,7 @@ static void test_lists_back_exactly(void **st) {
   const char *domains[2] = {"biped2d", "cassie"};
   for (int k = 0; k < 2; k++) {
     assert_int_equal(mtf_load(files[k], &a, why, sizeof why), MCP_OK);
-    mcp_world_cfg wc = {0};
-    wc.domain = domains[k];
+    mcp_world_cfg wc = {.domain = domains[k]};
     mcp_world *w = mcp_world_create_on(&wc, &a, why, sizeof why);
     if (!w) fail_msg("%s: %s", files[k], why);
     assert_string_equal(mcp_world_terrain(w), "file");
@@ -49,17 +48,14 @@ static void test_lists_back_exactly(void **st) {
 static void test_same_run_as_generator(void **st) {
   (void)st;
   char why[256];
-  const char *domains[2] = {"biped2d", "cassie"};
-  const char *terrains[2] = {"gaps", "course"};
+  const mcp_world_cfg generated[2] = {{.domain = "biped2d", .terrain = "gaps", .terrain_seed = 5},
+                                       {.domain = "cassie", .terrain = "course", .terrain_seed = 5}};
   for (int k = 0; k < 2; k++) {
-    mcp_world_cfg wc = {0};
-    wc.domain = domains[k];
-    wc.terrain = terrains[k];
-    wc.terrain_seed = 5;
-    mcp_world *g = mcp_world_create(&wc, why, sizeof why);
+    const mcp_world_cfg *wc = &generated[k];
+    mcp_world *g = mcp_world_create(wc, why, sizeof why);
     assert_non_null(g);
     assert_int_equal(mcp_world_terrain_data(g, &a), MCP_OK);
-    mcp_world *f = mcp_world_create_on(&wc, &a, why, sizeof why);
+    mcp_world *f = mcp_world_create_on(wc, &a, why, sizeof why);
     if (!f) fail_msg("%s", why);
     const mcp_domain *dg = mcp_world_domain(g), *df = mcp_world_domain(f);
     void *sg = malloc(dg->state_size), *sf = malloc(df->state_size);
@@ -81,8 +77,7 @@ static void test_same_run_as_generator(void **st) {
 
 static void expect_refused(const char *domain, const mtf_terrain *t, const char *msg) {
   char why[256] = "";
-  mcp_world_cfg wc = {0};
-  wc.domain = domain;
+  mcp_world_cfg wc = {.domain = domain};
   mcp_world *w = mcp_world_create_on(&wc, t, why, sizeof why);
   if (w) fail_msg("%s accepted (want '%s')", domain, msg);
   if (!strstr(why, msg)) fail_msg("reason '%s', want '%s'", why, msg);
@@ -113,8 +108,7 @@ static void test_refused(void **st) {
   expect_refused("cassie", &a, "65 boxes, but the model reserves 64 box geoms");
   a.n_boxes = 64;
   char why[256];
-  mcp_world_cfg wc = {0};
-  wc.domain = "cassie";
+  mcp_world_cfg wc = {.domain = "cassie"};
   mcp_world *w = mcp_world_create_on(&wc, &a, why, sizeof why);
   if (!w) fail_msg("64 boxes refused: %s", why);
   mcp_world_free(w);
@@ -126,8 +120,7 @@ static void test_portable_through_world(void **st) {
   char why[256];
   const char *domains[2] = {"biped2d", "cassie"};
   for (int k = 0; k < 2; k++) {
-    mcp_world_cfg wc = {0};
-    wc.domain = domains[k];
+    mcp_world_cfg wc = {.domain = domains[k]};
     mcp_world *w = mcp_world_create(&wc, why, sizeof why);
     assert_non_null(w);
     const mcp_domain *d = mcp_world_domain(w);
