@@ -99,43 +99,25 @@ static void check_upright(const run *r, int action) {
   assert_true(r->max_tilt < 0.4);
 }
 
-/* Straight walking at three speeds: upright, and within 15 % of target. */
-static void test_forward_actions(void **st) {
+/* Every action walks upright at its targets (the action's parameters):
+ * straight walks (no yaw rate, no sideways speed) within 15 % of the
+ * forward speed and under 0.1 m/s sideways; sidesteps within 15 % forward
+ * and 25 % sideways; turns within 25 % of the commanded yaw rate. */
+static void test_actions_reach_their_targets(void **st) {
   (void)st;
-  const int acts[3] = {CAS_WALK, CAS_FASTER, CAS_SLOWER};
-  for (int i = 0; i < 3; i++) {
-    run r = simulate(CAS_TEST_SECONDS, acts[i], 0, -1, 0);
-    check_upright(&r, acts[i]);
-    double v = target(acts[i], CAS_P_VX);
-    if (fabs(r.vx - v) > 0.15 * v)
-      print_error("%s: %.3f m/s for %.3f\n", dom.action_names[acts[i]], r.vx, v);
-    assert_true(fabs(r.vx - v) <= 0.15 * v);
-    assert_true(fabs(r.vy) < 0.1);
-  }
-}
-
-/* Sidesteps keep their forward speed and move the right way sideways. */
-static void test_sidesteps(void **st) {
-  (void)st;
-  const int acts[2] = {CAS_SIDE_LEFT, CAS_SIDE_RIGHT};
-  for (int i = 0; i < 2; i++) {
-    run r = simulate(CAS_TEST_SECONDS, acts[i], 0, -1, 0);
-    check_upright(&r, acts[i]);
-    double vx = target(acts[i], CAS_P_VX), vy = target(acts[i], CAS_P_VY);
+  for (int a = 0; a < CAS_N_ACTIONS; a++) {
+    run r = simulate(CAS_TEST_SECONDS, a, 0, -1, 0);
+    check_upright(&r, a);
+    double vx = target(a, CAS_P_VX), vy = target(a, CAS_P_VY), w = target(a, CAS_P_YAWRATE);
+    if (w != 0) {
+      assert_true(fabs(r.yaw_rate - w) <= 0.25 * fabs(w));
+      continue;
+    }
+    if (fabs(r.vx - vx) > 0.15 * vx)
+      print_error("%s: %.3f m/s for %.3f\n", dom.action_names[a], r.vx, vx);
     assert_true(fabs(r.vx - vx) <= 0.15 * vx);
-    assert_true(fabs(r.vy - vy) <= 0.25 * fabs(vy));
-  }
-}
-
-/* Turns keep turning the right way at about the commanded rate. */
-static void test_turns(void **st) {
-  (void)st;
-  const int acts[2] = {CAS_TURN_LEFT, CAS_TURN_RIGHT};
-  for (int i = 0; i < 2; i++) {
-    run r = simulate(CAS_TEST_SECONDS, acts[i], 0, -1, 0);
-    check_upright(&r, acts[i]);
-    double w = target(acts[i], CAS_P_YAWRATE);
-    assert_true(fabs(r.yaw_rate - w) <= 0.25 * fabs(w));
+    if (vy == 0) assert_true(fabs(r.vy) < 0.1);
+    else assert_true(fabs(r.vy - vy) <= 0.25 * fabs(vy));
   }
 }
 
@@ -236,9 +218,7 @@ static void test_damping_matches_mujoco(void **st) {
 
 int main(void) {
   const struct CMUnitTest tests[] = {
-      cmocka_unit_test(test_forward_actions),
-      cmocka_unit_test(test_sidesteps),
-      cmocka_unit_test(test_turns),
+      cmocka_unit_test(test_actions_reach_their_targets),
       cmocka_unit_test(test_random_switching),
       cmocka_unit_test(test_lateral_push),
       cmocka_unit_test(test_fast_settings_walk),

@@ -238,6 +238,17 @@ static void same_portable(const mcp_portable *a, const mcp_portable *b) {
   assert_true(a->t == b->t);
 }
 
+/* State `in` of `from` carried to `to` as `out` through its portable state
+ * (in *sent), which `out` exports again unchanged. */
+static void carry(const cas_world *from, const void *in, cas_world *to, void *out,
+                  mcp_portable *sent) {
+  mcp_portable back;
+  assert_int_equal(cas_portable_export(&from->ctx0, in, sent), MCP_OK);
+  assert_int_equal(cas_portable_import(&to->ctx0, sent, out), MCP_OK);
+  assert_int_equal(cas_portable_export(&to->ctx0, out, &back), MCP_OK);
+  same_portable(sent, &back);
+}
+
 /* Menagerie's model with its legs in the other order (right first), so
  * that its qpos order differs from ours: the portable state must be
  * mapped by names, not copied. */
@@ -285,26 +296,18 @@ static void test_portable_both_ways(void **st) {
   cas_state_start(&theirs, a);
   assert_int_equal(cas_advance(&theirs.ctx0, a, CAS_WALK, 2.0, &f), MCP_OK);
   assert_false(f.terminal);
-  assert_int_equal(cas_portable_export(&theirs.ctx0, a, &pa), MCP_OK);
-  assert_int_equal(cas_portable_import(&ours.ctx0, &pa, b), MCP_OK);
-  assert_int_equal(cas_portable_export(&ours.ctx0, b, &pb), MCP_OK);
-  same_portable(&pa, &pb);
+  carry(&theirs, a, &ours, b, &pa);
   /* the planner's model walks on from it */
   mcp_features g = {0};
   assert_int_equal(cas_advance(&ours.ctx0, b, CAS_WALK, 0.6, &g), MCP_OK);
   assert_false(g.terminal);
 
   /* ours to Menagerie's */
-  assert_int_equal(cas_portable_export(&ours.ctx0, b, &pb), MCP_OK);
-  assert_int_equal(cas_portable_import(&theirs.ctx0, &pb, a), MCP_OK);
-  assert_int_equal(cas_portable_export(&theirs.ctx0, a, &pa), MCP_OK);
-  same_portable(&pa, &pb);
+  carry(&ours, b, &theirs, a, &pb);
 
   /* through a model of another joint order: the same portable state, and
    * the same pose (the left foot where it was) */
-  assert_int_equal(cas_portable_import(&swapped.ctx0, &pb, c), MCP_OK);
-  assert_int_equal(cas_portable_export(&swapped.ctx0, c, &pc), MCP_OK);
-  same_portable(&pb, &pc);
+  carry(&ours, b, &swapped, c, &pb);
   mcp_domain d1, d2;
   cas_domain(&ours, &d1);
   cas_domain(&swapped, &d2);

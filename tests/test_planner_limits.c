@@ -20,8 +20,11 @@ static mcp_planner *make_cfg(const mcp_planner_cfg *cfg, toy *t) {
   return p;
 }
 
+/* A planner of `kind` (horizon 1.5 s, `budget`, `seed`) on `t`, made a
+ * fresh hash toy of six actions first. */
 static mcp_planner *make(mcp_planner_kind kind, toy *t, double budget,
                          uint64_t seed) {
+  toy_init(t, TOY_HASH, 6);
   mcp_planner_cfg cfg = toy_cfg(kind, 1.5, budget, seed);
   return make_cfg(&cfg, t);
 }
@@ -32,7 +35,6 @@ static void test_budget_never_exceeded(void **st) {
   TOY_FOR_SEARCHING(kind) {
     for (size_t b = 0; b < sizeof budgets / sizeof *budgets; b++) {
       toy t, w;
-      toy_init(&t, TOY_HASH, 6);
       toy_init(&w, TOY_HASH, 6);
       mcp_planner *p = make(kind, &t, budgets[b], 17);
       toy_state s;
@@ -69,7 +71,6 @@ static void test_tiny_budget(void **st) {
   (void)st;
   TOY_FOR_SEARCHING(kind) {
     toy t;
-    toy_init(&t, TOY_HASH, 6);
     mcp_planner *p = make(kind, &t, 0.3, 1);
     int a = -1;
     mcp_cycle_stats cs = toy_plan_start(p, 4, &a);
@@ -134,9 +135,6 @@ static void test_lockstep_determinism(void **st) {
   (void)st;
   TOY_FOR_SEARCHING(kind) {
     toy t1, t2, t3, w1, w3;
-    toy_init(&t1, TOY_HASH, 6);
-    toy_init(&t2, TOY_HASH, 6);
-    toy_init(&t3, TOY_HASH, 6);
     toy_init(&w1, TOY_HASH, 6);
     toy_init(&w3, TOY_HASH, 6);
     mcp_planner *p1 = make(kind, &t1, 4.0, 77);
@@ -277,8 +275,6 @@ static void test_bad_inputs(void **st) {
   (void)st;
   for (int kind = 0; kind < MCP_PLANNER__COUNT; kind++) {
     toy t1, t2;
-    toy_init(&t1, TOY_HASH, 6);
-    toy_init(&t2, TOY_HASH, 6);
     mcp_planner *p1 = make(kind, &t1, 3.0, 5);
     mcp_planner *p2 = make(kind, &t2, 3.0, 5);
     toy_state s;
@@ -321,7 +317,6 @@ static void test_bad_inputs(void **st) {
 static void test_null_stats(void **st) {
   (void)st;
   toy t;
-  toy_init(&t, TOY_HASH, 6);
   mcp_planner *p = make(MCP_PLANNER_MCDS, &t, 3.0, 5);
   toy_state s;
   toy_start(&s);
@@ -336,7 +331,6 @@ static void test_fallen_prediction(void **st) {
   (void)st;
   TOY_FOR_SEARCHING(kind) {
     toy t;
-    toy_init(&t, TOY_HASH, 6);
     mcp_planner *p = make(kind, &t, 3.0, 5);
     toy_state s;
     toy_start(&s);
@@ -363,7 +357,8 @@ static void test_cut_rollouts_are_not_plans(void **st) {
     for (int k = 4; k <= 40; k++) {
       toy t;
       toy_init(&t, TOY_CHAIN, 3);
-      mcp_planner *p = make(kind, &t, 0.3 * k, 3);
+      mcp_planner_cfg cfg = toy_cfg(kind, 1.5, 0.3 * k, 3);
+      mcp_planner *p = make_cfg(&cfg, &t);
       toy_state s;
       toy_start(&s);
       s.bad = 1; /* already off the key: everything falls at step 3 */
