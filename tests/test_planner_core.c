@@ -371,9 +371,7 @@ static void test_bad_config(void **st) {
  * default config never reports a full pool. */
 static void test_derived_pool(void **st) {
   (void)st;
-  TOY_FOR_SEARCHING(kind) {
-    toy t;
-    toy_init(&t, TOY_HASH, 6);
+  TOY_FOR_SEARCHING_ON(kind, t, TOY_HASH, 6) {
     mcp_planner_cfg c;
     mcp_planner_cfg_default(&c, kind);
     mcp_planner *p = toy_planner_new(&c, &t.dom, NULL);

@@ -20,11 +20,8 @@ static mcp_planner *make_cfg(const mcp_planner_cfg *cfg, toy *t) {
   return p;
 }
 
-/* A planner of `kind` (horizon 1.5 s, `budget`, `seed`) on `t`, made a
- * fresh hash toy of six actions first. */
 static mcp_planner *make(mcp_planner_kind kind, toy *t, double budget,
                          uint64_t seed) {
-  toy_init(t, TOY_HASH, 6);
   mcp_planner_cfg cfg = toy_cfg(kind, 1.5, budget, seed);
   return make_cfg(&cfg, t);
 }
@@ -35,6 +32,7 @@ static void test_budget_never_exceeded(void **st) {
   TOY_FOR_SEARCHING(kind) {
     for (size_t b = 0; b < sizeof budgets / sizeof *budgets; b++) {
       toy t, w;
+      toy_init(&t, TOY_HASH, 6);
       toy_init(&w, TOY_HASH, 6);
       mcp_planner *p = make(kind, &t, budgets[b], 17);
       toy_state s;
@@ -66,50 +64,42 @@ static void test_budget_never_exceeded(void **st) {
 }
 
 /* 0.3 s and 0.4 s pay for the prediction only (a segment is simulated
- * whole or not at all); 1.8 s adds exactly one rollout to the horizon. */
+ * whole or not at all): the executing action comes back. 1.8 s adds
+ * exactly one rollout to the horizon: from the start state executing 4,
+ * the hash world's rollout of action 4 does not fall, so it needs all five
+ * segments. */
 static void test_tiny_budget(void **st) {
   (void)st;
-  TOY_FOR_SEARCHING(kind) {
-    toy t;
-    mcp_planner *p = make(kind, &t, 0.3, 1);
-    int a = -1;
-    mcp_cycle_stats cs = toy_plan_start(p, 4, &a);
-    assert_int_equal(cs.end, MCP_END_BUDGET);
-    assert_int_equal(cs.rollouts, 0);
-    assert_int_equal(cs.best_len, 0);
-    assert_int_equal(a, 4);
-    toy_planner_free(p);
-
-    p = make(kind, &t, 0.4, 1);
-    toy_count_reset(&t);
-    cs = toy_plan_start(p, 4, &a);
-    assert_int_equal(cs.end, MCP_END_BUDGET);
-    assert_int_equal(cs.rollouts, 0);
-    assert_int_equal(a, 4);
-    assert_true(cs.sim_seconds == 0.3);
-    assert_int_equal(t.advances, 1);
-    toy_planner_free(p);
-
-    /* From the start state executing 4, the hash world's rollout of
-     * action 4 does not fall, so it needs all five segments. */
-    p = make(kind, &t, 1.8, 1);
-    toy_count_reset(&t);
-    cs = toy_plan_start(p, 4, &a);
-    assert_int_equal(cs.end, MCP_END_BUDGET);
-    assert_int_equal(cs.rollouts, 1);
-    assert_int_equal(cs.best_len, 5);
-    assert_in_range(a, 0, 5);
-    assert_int_equal(t.advances, 6);
-    assert_true(cs.sim_seconds <= 1.8);
-    toy_planner_free(p);
+  static const struct {
+    double budget;
+    int rollouts, best_len;
+    long advances;
+  } cases[] = {{0.3, 0, 0, 1}, {0.4, 0, 0, 1}, {1.8, 1, 5, 6}};
+  TOY_FOR_SEARCHING_ON(kind, t, TOY_HASH, 6) {
+    for (int c = 0; c < 3; c++) {
+      mcp_planner *p = make(kind, &t, cases[c].budget, 1);
+      toy_count_reset(&t);
+      int a = -1;
+      mcp_cycle_stats cs = toy_plan_start(p, 4, &a);
+      assert_int_equal(cs.end, MCP_END_BUDGET);
+      assert_int_equal(cs.rollouts, cases[c].rollouts);
+      assert_int_equal(cs.best_len, cases[c].best_len);
+      assert_int_equal(t.advances, cases[c].advances);
+      assert_true(cs.sim_seconds <= cases[c].budget);
+      if (cases[c].rollouts == 0) {
+        assert_int_equal(a, 4);
+        assert_true(cs.sim_seconds == 0.3);
+      } else {
+        assert_in_range(a, 0, 5);
+      }
+      toy_planner_free(p);
+    }
   }
 }
 
 static void test_pool_full(void **st) {
   (void)st;
-  TOY_FOR_SEARCHING(kind) {
-    toy t;
-    toy_init(&t, TOY_HASH, 6);
+  TOY_FOR_SEARCHING_ON(kind, t, TOY_HASH, 6) {
     mcp_planner_cfg cfg = toy_cfg(kind, 1.5, 30.0, 1);
     cfg.max_nodes = 1 + 12 * 6 + 5; /* rounds down to twelve blocks */
     mcp_planner *p = make_cfg(&cfg, &t);
@@ -135,6 +125,9 @@ static void test_lockstep_determinism(void **st) {
   (void)st;
   TOY_FOR_SEARCHING(kind) {
     toy t1, t2, t3, w1, w3;
+    toy_init(&t1, TOY_HASH, 6);
+    toy_init(&t2, TOY_HASH, 6);
+    toy_init(&t3, TOY_HASH, 6);
     toy_init(&w1, TOY_HASH, 6);
     toy_init(&w3, TOY_HASH, 6);
     mcp_planner *p1 = make(kind, &t1, 4.0, 77);
@@ -183,9 +176,7 @@ static void test_lockstep_determinism(void **st) {
  * of 10/1024 s allows exactly ten calls, the prediction included. */
 static void test_deadline_exact(void **st) {
   (void)st;
-  TOY_FOR_SEARCHING(kind) {
-    toy t;
-    toy_init(&t, TOY_HASH, 6);
+  TOY_FOR_SEARCHING_ON(kind, t, TOY_HASH, 6) {
     t.per_advance = 1.0 / 1024;
     mcp_planner_cfg cfg = toy_cfg(kind, 1.5, 30.0, 1);
     cfg.deadline = 10.0 / 1024;
@@ -275,6 +266,8 @@ static void test_bad_inputs(void **st) {
   (void)st;
   for (int kind = 0; kind < MCP_PLANNER__COUNT; kind++) {
     toy t1, t2;
+    toy_init(&t1, TOY_HASH, 6);
+    toy_init(&t2, TOY_HASH, 6);
     mcp_planner *p1 = make(kind, &t1, 3.0, 5);
     mcp_planner *p2 = make(kind, &t2, 3.0, 5);
     toy_state s;
@@ -317,6 +310,7 @@ static void test_bad_inputs(void **st) {
 static void test_null_stats(void **st) {
   (void)st;
   toy t;
+  toy_init(&t, TOY_HASH, 6);
   mcp_planner *p = make(MCP_PLANNER_MCDS, &t, 3.0, 5);
   toy_state s;
   toy_start(&s);
@@ -329,8 +323,7 @@ static void test_null_stats(void **st) {
 /* A fallen prediction leaves nothing to plan: an action still comes back. */
 static void test_fallen_prediction(void **st) {
   (void)st;
-  TOY_FOR_SEARCHING(kind) {
-    toy t;
+  TOY_FOR_SEARCHING_ON(kind, t, TOY_HASH, 6) {
     mcp_planner *p = make(kind, &t, 3.0, 5);
     toy_state s;
     toy_start(&s);
@@ -357,8 +350,7 @@ static void test_cut_rollouts_are_not_plans(void **st) {
     for (int k = 4; k <= 40; k++) {
       toy t;
       toy_init(&t, TOY_CHAIN, 3);
-      mcp_planner_cfg cfg = toy_cfg(kind, 1.5, 0.3 * k, 3);
-      mcp_planner *p = make_cfg(&cfg, &t);
+      mcp_planner *p = make(kind, &t, 0.3 * k, 3);
       toy_state s;
       toy_start(&s);
       s.bad = 1; /* already off the key: everything falls at step 3 */

@@ -309,9 +309,7 @@ static void test_small_budget_avoids_fall(void **st) {
  * one, and no cut plan is reported. */
 static void test_complete_plans_first(void **st) {
   (void)st;
-  TOY_FOR_SEARCHING(kind) {
-    toy t;
-    toy_init(&t, TOY_CHAIN, 3);
+  TOY_FOR_SEARCHING_ON(kind, t, TOY_CHAIN, 3) {
     mcp_planner_cfg cfg = toy_cfg((mcp_planner_kind)kind, 1.5, 7.0, 1);
     mcp_planner *p = toy_planner_make(&cfg, &t.dom);
     toy_state s;

@@ -18,12 +18,12 @@
 #include "mcplan/rng.h"
 #include "mcplan/runtime.h"
 #include "support/alloc.h"
+#include "support/world.h"
 
 typedef struct fixture {
-  mcp_world *world;
-  const mcp_domain *dom;
+  tworld tw; /* biped2d gaps: the world, its domain, the start state */
   mcp_planner_cfg pc;
-  void *pbuf, *state, *tmp;
+  void *pbuf, *tmp;
   mcp_planner *planner;
   mcp_cycle_stats st;
   int action;
@@ -45,23 +45,17 @@ static mcp_planner *make_planner(const mcp_domain *d, mcp_planner_kind k,
 
 static int setup(void **ctx) {
   fixture *f = calloc(1, sizeof *f);
-  mcp_world_cfg wc = {"biped2d", "gaps", 7, NULL};
-  f->world = mcp_world_create(&wc, NULL, 0);
-  assert_non_null(f->world);
-  f->dom = mcp_world_domain(f->world);
-  f->state = aligned_alloc(64, 4096);
-  f->tmp = aligned_alloc(64, 4096);
-  assert_true(f->dom->state_size <= 4096);
-  mcp_world_start(f->world, f->state);
-  f->planner = make_planner(f->dom, MCP_PLANNER_MCDS, &f->pc, &f->pbuf);
+  assert_int_equal(tworld_open(&f->tw, "gaps", 7), 0);
+  f->tmp = aligned_alloc(64, TWORLD_STATE_BYTES);
+  f->planner = make_planner(f->tw.dom, MCP_PLANNER_MCDS, &f->pc, &f->pbuf);
   assert_non_null(f->planner);
-  assert_int_equal(mcp_planner_plan(f->planner, f->state, f->dom->default_action,
+  assert_int_equal(mcp_planner_plan(f->planner, f->tw.state, f->tw.dom->default_action,
                                     NULL, &f->action, &f->st),
                    MCP_OK);
   f->n_states = mcp_planner_plan_states(f->planner, f->st.best_plan, f->st.best_len,
                                         f->states, MCPLAN_PLANNER_PLAN_T_MAX_POINTS);
-  mlcm_plan_src src = {f->dom, &f->pc, 77, 1234, 0, f->state,
-                       f->dom->default_action, f->action, &f->st, f->states,
+  mlcm_plan_src src = {f->tw.dom, &f->pc, 77, 1234, 0, f->tw.state,
+                       f->tw.dom->default_action, f->action, &f->st, f->states,
                        f->n_states, 0.01, 1, 5};
   mlcm_plan_fill(&f->m, &src);
   *ctx = f;
@@ -72,8 +66,7 @@ static int teardown(void **ctx) {
   fixture *f = *ctx;
   mcp_planner_stop(f->planner);
   free(f->pbuf);
-  mcp_world_free(f->world);
-  free(f->state);
+  tworld_free(&f->tw);
   free(f->tmp);
   free(f);
   return 0;
@@ -83,11 +76,11 @@ static int teardown(void **ctx) {
  * prediction reaches the same bodies, segment by segment. */
 static void test_states_are_the_plans(void **ctx) {
   fixture *f = *ctx;
-  const mcp_domain *d = f->dom;
+  const mcp_domain *d = f->tw.dom;
   assert_true(f->st.best_len > 0);
   assert_int_equal(f->n_states, f->st.best_len + 1);
   /* states[0] is the prediction: the state now, one cycle on. */
-  memcpy(f->tmp, f->state, d->state_size);
+  memcpy(f->tmp, f->tw.state, d->state_size);
   mcp_features acc;
   memset(&acc, 0, sizeof acc);
   assert_int_equal(d->advance(d->ctx, f->tmp, d->default_action, d->cycle, &acc), MCP_OK);
@@ -113,7 +106,7 @@ static void test_states_are_the_plans(void **ctx) {
  * prediction, the robot now from the state, and the search's summary. */
 static void test_fill_carries_the_path(void **ctx) {
   fixture *f = *ctx;
-  const mcp_domain *d = f->dom;
+  const mcp_domain *d = f->tw.dom;
   const mcplan_planner_plan_t *m = &f->m;
   assert_int_equal(m->plan_len, f->st.best_len);
   assert_int_equal(m->n_points, f->st.best_len + 1);
@@ -122,7 +115,7 @@ static void test_fill_carries_the_path(void **ctx) {
     d->observe(d->ctx, f->states[k], &o);
     assert_true(m->px[k] == o.x && m->pz[k] == o.z && m->py[k] == 0 && m->ptime[k] == o.t);
   }
-  d->observe(d->ctx, f->state, &o);
+  d->observe(d->ctx, f->tw.state, &o);
   assert_true(m->x == o.x && m->z == o.z && m->t == o.t);
   assert_true(m->foot_x[1] == o.foot[1][0] && m->foot_z[0] == o.foot[0][2]);
   /* Forward: the walk goes along +x. */
@@ -157,7 +150,7 @@ static void test_round_trip(void **ctx) {
 /* Each kind of malformed plan, rejected with its reason. */
 static void test_rejects_malformed(void **ctx) {
   fixture *f = *ctx;
-  const mcp_domain *d = f->dom;
+  const mcp_domain *d = f->tw.dom;
   mcplan_planner_plan_t *m = &f->m2;
 #define REJ(reason, change)                                   \
   do {                                                        \
@@ -217,7 +210,7 @@ static void test_rejects_malformed(void **ctx) {
  * and encoding the message allocates. */
 static void test_query_changes_nothing(void **ctx) {
   fixture *f = *ctx;
-  const mcp_domain *d = f->dom;
+  const mcp_domain *d = f->tw.dom;
   mcp_planner_cfg pc;
   void *b1, *b2;
   mcp_planner *p1 = make_planner(d, MCP_PLANNER_MCDS, &pc, &b1);
@@ -225,7 +218,7 @@ static void test_query_changes_nothing(void **ctx) {
   assert_non_null(p1);
   assert_non_null(p2);
   void *s = aligned_alloc(64, 4096);
-  mcp_world_start(f->world, s);
+  mcp_world_start(f->tw.world, s);
   mcp_rng rng;
   mcp_rng_seed(&rng, 3);
   int exec = d->default_action;
@@ -249,7 +242,7 @@ static void test_query_changes_nothing(void **ctx) {
     assert_memory_equal(st1.best_plan, st2.best_plan, sizeof st1.best_plan);
     mcp_features acc;
     memset(&acc, 0, sizeof acc);
-    if (mcp_world_cycle(f->world, s, exec, 0.0, &rng, &acc, 0, NULL, NULL) != MCP_OK ||
+    if (mcp_world_cycle(f->tw.world, s, exec, 0.0, &rng, &acc, 0, NULL, NULL) != MCP_OK ||
         acc.terminal)
       break;
     exec = a1;
@@ -266,17 +259,17 @@ static void test_blind_has_no_path(void **ctx) {
   fixture *f = *ctx;
   mcp_planner_cfg pc;
   void *b;
-  mcp_planner *p = make_planner(f->dom, MCP_PLANNER_BLIND, &pc, &b);
+  mcp_planner *p = make_planner(f->tw.dom, MCP_PLANNER_BLIND, &pc, &b);
   assert_non_null(p);
   mcp_cycle_stats st;
   int a;
-  assert_int_equal(mcp_planner_plan(p, f->state, 0, NULL, &a, &st), MCP_OK);
+  assert_int_equal(mcp_planner_plan(p, f->tw.state, 0, NULL, &a, &st), MCP_OK);
   int n = mcp_planner_plan_states(p, st.best_plan, st.best_len, f->states, 65);
   assert_int_equal(n, 0);
-  mlcm_plan_src src = {f->dom, &pc, 77, 1234, 0, f->state, 0, a, &st, f->states, n, 0, 1, 5};
+  mlcm_plan_src src = {f->tw.dom, &pc, 77, 1234, 0, f->tw.state, 0, a, &st, f->states, n, 0, 1, 5};
   mlcm_plan_fill(&f->m2, &src);
   assert_int_equal(f->m2.n_points, 0);
-  assert_int_equal(mlcm_plan_check(&f->m2, f->dom), MLCM_ACCEPT);
+  assert_int_equal(mlcm_plan_check(&f->m2, f->tw.dom), MLCM_ACCEPT);
   mcp_planner_stop(p);
   free(b);
 }

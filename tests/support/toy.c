@@ -150,6 +150,11 @@ void toy_init(toy *t, int kind, int n_actions) {
   };
 }
 
+toy *toy_fresh(toy *t, int kind, int n_actions) {
+  toy_init(t, kind, n_actions);
+  return t;
+}
+
 void toy_start(toy_state *s) {
   memset(s, 0, sizeof *s);
   s->last = -1;

@@ -38,6 +38,12 @@ enum { TOY_BANDIT, TOY_CHAIN, TOY_HASH, TOY_NOISY };
   for (int k = 0; k < MCP_PLANNER__COUNT; k++)    \
     if (!mcp_planner_searches((mcp_planner_kind)k)) { \
     } else
+/* The same, each kind on a fresh toy `t` (toy_init(&t, tkind, n)):
+ *   TOY_FOR_SEARCHING_ON(kind, t, TOY_HASH, 6) { ... &t.dom ... }
+ * (a `break` in the body ends that kind's pass only). */
+#define TOY_FOR_SEARCHING_ON(k, t, tkind, n) \
+  TOY_FOR_SEARCHING(k)                       \
+  for (toy t, *t##_fresh = toy_fresh(&t, tkind, n); t##_fresh; t##_fresh = NULL)
 
 typedef struct toy_state {
   double t;   /* seconds since the start */
@@ -75,6 +81,8 @@ typedef struct toy {
 
 /* Set up a toy domain with `n_actions` actions (cycle 0.3 s). */
 void toy_init(toy *t, int kind, int n_actions);
+/* The same, returning t. */
+toy *toy_fresh(toy *t, int kind, int n_actions);
 void toy_start(toy_state *s);
 /* Zero the counters. */
 void toy_count_reset(toy *t);
