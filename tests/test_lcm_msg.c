@@ -136,10 +136,14 @@ static void test_state_check_rejects(void **ctx) {
 
 /* One field of the valid action `a` (status `s`) changed in the copy `b`
  * (`t`), and `want`. */
-#define EXPECT_ACTION(want, change) \
-  do { b = a; change; assert_int_equal(mlcm_action_check(&b, d, 77, 5), want); } while (0)
-#define EXPECT_STATUS(want, change) \
-  do { t = s; change; assert_int_equal(mlcm_status_check(&t, d, 77, 3), want); } while (0)
+#define EXPECT_AFTER(want, copy, change, check) \
+  do {                                          \
+    copy;                                       \
+    change;                                     \
+    assert_int_equal(check, want);              \
+  } while (0)
+#define EXPECT_ACTION(want, change) EXPECT_AFTER(want, b = a, change, mlcm_action_check(&b, d, 77, 5))
+#define EXPECT_STATUS(want, change) EXPECT_AFTER(want, t = s, change, mlcm_status_check(&t, d, 77, 3))
 
 static void test_action_check(void **ctx) {
   fixture *f = *ctx;

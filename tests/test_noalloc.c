@@ -206,12 +206,8 @@ static void cassie_episode(mcp_planner_kind kind, int threads) {
   static count_domain cd;
   count_domain_init(&cd, mcp_world_domain(w), threads);
   const mcp_domain *d = &cd.dom;
-  mcp_planner_cfg cfg;
-  mcp_planner_cfg_default(&cfg, kind);
+  mcp_planner_cfg cfg = toy_cfg(kind, 1.5, 3.1, 3); /* a budget of no whole segments */
   cfg.blind_action = d->default_action;
-  cfg.seed = 3;
-  cfg.budget = 3.1; /* not whole segments */
-  cfg.horizon = 1.5;
   cfg.threads = threads;
   mcp_planner *p = toy_planner_make(&cfg, d);
   void *state = toy_state_alloc(d);

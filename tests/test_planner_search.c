@@ -22,12 +22,8 @@ static int batch_size = 0;
 static mcp_planner *make(mcp_planner_kind kind, toy *t, double horizon,
                          double budget, uint64_t seed, const mcp_dgen *dgen,
                          int reroot) {
-  mcp_planner_cfg cfg;
-  mcp_planner_cfg_default(&cfg, kind);
+  mcp_planner_cfg cfg = toy_cfg(kind, horizon, budget, seed);
   cfg.max_nodes = pool_nodes;
-  cfg.horizon = horizon;
-  cfg.budget = budget;
-  cfg.seed = seed;
   cfg.dgen = dgen;
   cfg.reroot = reroot;
   cfg.batch = batch_size;

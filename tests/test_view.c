@@ -153,8 +153,7 @@ static void test_cycles_allocate_nothing(void **st) {
   (void)st;
   run plain = episode(NULL, 3);
   mcp_view_cfg vc = {
-      .err = {.terrain = 0.02, .terrain_fresh = 1, .state_pos = 0.005, .state_vel = 0.02,
-              .model = 0.1},
+      .err = {.terrain = 0.02, .terrain_fresh = 1, .state_pos = 0.005, .state_vel = 0.02, .model = 0.1},
       .map_fusion = 1,
       .ground_fix = 1,
       .edge_margin = 0.02,

@@ -49,7 +49,7 @@ static void test_same_run_as_generator(void **st) {
   (void)st;
   char why[256];
   const mcp_world_cfg generated[2] = {{.domain = "biped2d", .terrain = "gaps", .terrain_seed = 5},
-                                       {.domain = "cassie", .terrain = "course", .terrain_seed = 5}};
+                                      {.domain = "cassie", .terrain = "course", .terrain_seed = 5}};
   for (int k = 0; k < 2; k++) {
     const mcp_world_cfg *wc = &generated[k];
     mcp_world *g = mcp_world_create(wc, why, sizeof why);

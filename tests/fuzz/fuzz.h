@@ -37,7 +37,8 @@ __attribute__((weak)) void fuzz_accept(void);
 /* The input split at NUL bytes into argv, as a program gets its flags:
  * argv[0] "fuzz", then at most FUZZ_MAX_ARGS - 1 words (copied into buf),
  * argv[argc] NULL. Returns argc, or 0 when the input does not fit. */
-enum { FUZZ_MAX_ARGS = 64, FUZZ_MAX_INPUT = 4096 };
+enum { FUZZ_MAX_ARGS = 64 };
+enum { FUZZ_MAX_INPUT = 4096 };
 typedef struct fuzz_args {
   char buf[FUZZ_MAX_INPUT + 1];
   char *argv[FUZZ_MAX_ARGS + 1];

@@ -142,11 +142,21 @@ void toy_init(toy *t, int kind, int n_actions) {
   t->salt = 12345;
   for (int a = 0; a < MCP_MAX_ACTIONS; a++) t->err[a] = 0.1 + 0.05 * a;
   t->dom = (mcp_domain){
-      .name = "toy", .state_size = sizeof(toy_state), .n_actions = n_actions,
-      .action_names = toy_names, .default_action = 0, .cycle = 0.3, .goal_speed = 1.0,
-      .n_noise = kind == TOY_NOISY ? 1 : 0, .ctx = t,
-      .advance = toy_advance, .terminal = toy_terminal, .perturb = toy_perturb,
-      .observe = toy_observe, .validate = toy_validate, .action_params = toy_params,
+      .name = "toy",
+      .state_size = sizeof(toy_state),
+      .n_actions = n_actions,
+      .action_names = toy_names,
+      .default_action = 0,
+      .cycle = 0.3,
+      .goal_speed = 1.0,
+      .n_noise = kind == TOY_NOISY ? 1 : 0,
+      .ctx = t,
+      .advance = toy_advance,
+      .terminal = toy_terminal,
+      .perturb = toy_perturb,
+      .observe = toy_observe,
+      .validate = toy_validate,
+      .action_params = toy_params,
   };
 }
 
