@@ -64,54 +64,43 @@ static void test_budget_never_exceeded(void **st) {
 }
 
 /* 0.3 s and 0.4 s pay for the prediction only (a segment is simulated
- * whole or not at all); 1.8 s adds exactly one rollout to the horizon. */
+ * whole or not at all): the executing action comes back. 1.8 s adds
+ * exactly one rollout to the horizon: from the start state executing 4,
+ * the hash world's rollout of action 4 does not fall, so it needs all five
+ * segments. */
 static void test_tiny_budget(void **st) {
   (void)st;
-  TOY_FOR_SEARCHING(kind) {
-    toy t;
-    toy_init(&t, TOY_HASH, 6);
-    mcp_planner *p = make(kind, &t, 0.3, 1);
-    int a = -1;
-    mcp_cycle_stats cs = toy_plan_start(p, 4, &a);
-    assert_int_equal(cs.end, MCP_END_BUDGET);
-    assert_int_equal(cs.rollouts, 0);
-    assert_int_equal(cs.best_len, 0);
-    assert_int_equal(a, 4);
-    toy_planner_free(p);
-
-    p = make(kind, &t, 0.4, 1);
-    toy_count_reset(&t);
-    cs = toy_plan_start(p, 4, &a);
-    assert_int_equal(cs.end, MCP_END_BUDGET);
-    assert_int_equal(cs.rollouts, 0);
-    assert_int_equal(a, 4);
-    assert_true(cs.sim_seconds == 0.3);
-    assert_int_equal(t.advances, 1);
-    toy_planner_free(p);
-
-    /* From the start state executing 4, the hash world's rollout of
-     * action 4 does not fall, so it needs all five segments. */
-    p = make(kind, &t, 1.8, 1);
-    toy_count_reset(&t);
-    cs = toy_plan_start(p, 4, &a);
-    assert_int_equal(cs.end, MCP_END_BUDGET);
-    assert_int_equal(cs.rollouts, 1);
-    assert_int_equal(cs.best_len, 5);
-    assert_in_range(a, 0, 5);
-    assert_int_equal(t.advances, 6);
-    assert_true(cs.sim_seconds <= 1.8);
-    toy_planner_free(p);
+  static const struct {
+    double budget;
+    int rollouts, best_len;
+    long advances;
+  } cases[] = {{0.3, 0, 0, 1}, {0.4, 0, 0, 1}, {1.8, 1, 5, 6}};
+  TOY_FOR_SEARCHING_ON(kind, t, TOY_HASH, 6) {
+    for (int c = 0; c < 3; c++) {
+      mcp_planner *p = make(kind, &t, cases[c].budget, 1);
+      toy_count_reset(&t);
+      int a = -1;
+      mcp_cycle_stats cs = toy_plan_start(p, 4, &a);
+      assert_int_equal(cs.end, MCP_END_BUDGET);
+      assert_int_equal(cs.rollouts, cases[c].rollouts);
+      assert_int_equal(cs.best_len, cases[c].best_len);
+      assert_int_equal(t.advances, cases[c].advances);
+      assert_true(cs.sim_seconds <= cases[c].budget);
+      if (cases[c].rollouts == 0) {
+        assert_int_equal(a, 4);
+        assert_true(cs.sim_seconds == 0.3);
+      } else {
+        assert_in_range(a, 0, 5);
+      }
+      toy_planner_free(p);
+    }
   }
 }
 
 static void test_pool_full(void **st) {
   (void)st;
-  TOY_FOR_SEARCHING(kind) {
-    toy t;
-    toy_init(&t, TOY_HASH, 6);
-    mcp_planner_cfg cfg;
-    mcp_planner_cfg_default(&cfg, kind);
-    cfg.horizon = 1.5;
+  TOY_FOR_SEARCHING_ON(kind, t, TOY_HASH, 6) {
+    mcp_planner_cfg cfg = toy_cfg(kind, 1.5, 30.0, 1);
     cfg.max_nodes = 1 + 12 * 6 + 5; /* rounds down to twelve blocks */
     mcp_planner *p = make_cfg(&cfg, &t);
     int a = -1;
@@ -187,13 +176,9 @@ static void test_lockstep_determinism(void **st) {
  * of 10/1024 s allows exactly ten calls, the prediction included. */
 static void test_deadline_exact(void **st) {
   (void)st;
-  TOY_FOR_SEARCHING(kind) {
-    toy t;
-    toy_init(&t, TOY_HASH, 6);
+  TOY_FOR_SEARCHING_ON(kind, t, TOY_HASH, 6) {
     t.per_advance = 1.0 / 1024;
-    mcp_planner_cfg cfg;
-    mcp_planner_cfg_default(&cfg, kind);
-    cfg.horizon = 1.5;
+    mcp_planner_cfg cfg = toy_cfg(kind, 1.5, 30.0, 1);
     cfg.deadline = 10.0 / 1024;
     mcp_planner *p = make_cfg(&cfg, &t);
     mcp_clock clock = toy_clock(&t);
@@ -236,9 +221,7 @@ static void test_deadline_ticking_clock(void **st) {
   (void)st;
   toy t;
   toy_init(&t, TOY_HASH, 6);
-  mcp_planner_cfg cfg;
-  mcp_planner_cfg_default(&cfg, MCP_PLANNER_MCDS);
-  cfg.horizon = 1.5;
+  mcp_planner_cfg cfg = toy_cfg(MCP_PLANNER_MCDS, 1.5, 30.0, 1);
   cfg.deadline = 5.0 / 64;
   /* One rollout a batch: each rollout of a batch reads the clock once
    * more when it finds the deadline passed. */
@@ -340,9 +323,7 @@ static void test_null_stats(void **st) {
 /* A fallen prediction leaves nothing to plan: an action still comes back. */
 static void test_fallen_prediction(void **st) {
   (void)st;
-  TOY_FOR_SEARCHING(kind) {
-    toy t;
-    toy_init(&t, TOY_HASH, 6);
+  TOY_FOR_SEARCHING_ON(kind, t, TOY_HASH, 6) {
     mcp_planner *p = make(kind, &t, 3.0, 5);
     toy_state s;
     toy_start(&s);

@@ -22,12 +22,8 @@ static int batch_size = 0;
 static mcp_planner *make(mcp_planner_kind kind, toy *t, double horizon,
                          double budget, uint64_t seed, const mcp_dgen *dgen,
                          int reroot) {
-  mcp_planner_cfg cfg;
-  mcp_planner_cfg_default(&cfg, kind);
+  mcp_planner_cfg cfg = toy_cfg(kind, horizon, budget, seed);
   cfg.max_nodes = pool_nodes;
-  cfg.horizon = horizon;
-  cfg.budget = budget;
-  cfg.seed = seed;
   cfg.dgen = dgen;
   cfg.reroot = reroot;
   cfg.batch = batch_size;
@@ -415,9 +411,7 @@ static void test_uct_ucb1_by_hand(void **st) {
   for (int i = 0; i < 3; i++) {
     toy t;
     toy_init(&t, TOY_BANDIT, 3);
-    mcp_planner_cfg cfg;
-    mcp_planner_cfg_default(&cfg, MCP_PLANNER_UCT);
-    cfg.horizon = 1.5;
+    mcp_planner_cfg cfg = toy_cfg(MCP_PLANNER_UCT, 1.5, 30.0, 1);
     cfg.cp = cps[i];
     mcp_planner *p = toy_planner_new(&cfg, &t.dom, NULL);
     assert_non_null(p);
