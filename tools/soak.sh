@@ -4,7 +4,8 @@
 # (mcplan-sim --repeat 0: the same 60 m gap course again and again, a new
 # run id each lap), the planner killed with -9 and restarted every
 # SOAK_RESTART_S (300) s, a CPU hog on every core for SOAK_HOG_S (60) s
-# every SOAK_HOG_EVERY_S (900) s, SOAK_DROP (0.05) of the messages lost on
+# every SOAK_HOG_EVERY_S (900) s (a part no longer than that: one hog in
+# its middle), SOAK_DROP (0.05) of the messages lost on
 # both sides (--fault-drop) throughout; then Cassie the same way for
 # SOAK_CASSIE_MINUTES (15) on its course. Every SOAK_SAMPLE_S (10) s the
 # resident memory and open file descriptors of both processes are sampled.
@@ -92,7 +93,11 @@ soak() {
     --json --verbose 2>"$tmp/$part-world.fifo" >"$tmp/$part-world.json" &
   local world_pid=$!
   kids+=("$world_pid")
-  local next_sample=0 next_restart=$restart_s next_hog=$hog_every hog_until=-1 t crashed=0
+  # A part no longer than one hog period (Cassie's 15 min against 900 s)
+  # gets its one hog in its middle: every part is soaked under a hog.
+  local first_hog=$hog_every
+  [ "$first_hog" -ge "$end" ] && first_hog=$((end / 2))
+  local next_sample=0 next_restart=$restart_s next_hog=$first_hog hog_until=-1 t crashed=0
   local restarts=0 hogs=0
   while :; do
     t=$(awk -v a="$(now)" -v b="$t0" 'BEGIN { printf "%d", a - b }')
