@@ -624,7 +624,9 @@ int mcp_opts_parse(mcp_opts *o, mcp_opts_own_fn own, void *user, int argc, char 
     int rc = mcp_opts_parse_one(o, argc, argv, &i, err, n);
     if (rc == 0 && own) rc = own(user, argc, argv, &i, err, n);
     if (rc == 0) {
-      snprintf(err, n, "unknown flag '%s' (see --help)", f);
+      /* Quoted up to 80 bytes: a long argument stays recognisable and the
+       * message whole. */
+      snprintf(err, n, "unknown flag '%.80s%s' (see --help)", f, strlen(f) > 80 ? "..." : "");
       return MCP_ERR_ARG;
     }
     if (rc < 0) return MCP_ERR_ARG;

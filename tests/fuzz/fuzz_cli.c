@@ -24,11 +24,13 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
   FUZZ_CHECK(rc == 0 || rc == MCP_ERR_ARG);
   if (rc) {
     /* The message names one of the arguments given: the refused flag, or
-     * the argument that is no flag at all, quoted ('' for an empty one). */
+     * the argument that is no flag at all, quoted ('' for an empty one; its
+     * first 80 bytes and "..." when longer). */
     int named = 0;
     for (int i = 1; i < in.argc && !named; i++) {
       char quoted[4096 + 32];
-      snprintf(quoted, sizeof quoted, "unknown flag '%s'", in.argv[i]);
+      snprintf(quoted, sizeof quoted, "unknown flag '%.80s%s'", in.argv[i],
+               strlen(in.argv[i]) > 80 ? "..." : "");
       named = (in.argv[i][0] == '-' && strstr(err, in.argv[i]) != NULL) || strstr(err, quoted) != NULL;
     }
     FUZZ_CHECK(err[0] != '\0' && named);
