@@ -79,6 +79,14 @@ static const run_case run_cases[] = {
     {"--world-samples", "--planner mcds --terrain-error 0.02", "--world-samples 2", 0},
     {"--diagnose", "--planner mcds --terrain-error 0.02", "--diagnose", 1},
     {"--exact-near", "--planner mcds --terrain-error 0.02", "--exact-near 1", 0},
+    {"--model-id", "--planner mcds --model-error 0.2", "--model-id 8", 0},
+    {"--model-id-sigma", "--planner mcds --model-error 0.2 --model-id 8", "--model-id-sigma 0.02",
+     0},
+    {"--model-id-jitter", "--planner mcds --model-error 0.2 --model-id 8",
+     "--model-id-jitter 0.2", 0},
+    {"--model-id-best", "--planner mcds --model-error 0.2 --model-id 8", "--model-id-best", 0},
+    {"--model-error-only", "--planner blind --model-error 0.2", "--model-error-only 1", 0},
+    {"--model-known", "--planner mcds --model-error 0.2", "--model-known", 0},
     {"--state-filter", "--planner mcds --state-error-vel 0.05", "--state-filter 0.5", 0},
 };
 enum { N_RUN_CASES = sizeof run_cases / sizeof run_cases[0] };
@@ -212,6 +220,8 @@ static const axis_case axis_cases[] = {
     {"--edge-margin", "--planner mcds --edge-margin 0,0.05"},
     {"--world-samples", "--planner mcds --terrain-error 0.02 --world-samples 0,2"},
     {"--noise-share", "--planner mcds --noise-samples 4 --noise 0.05 --noise-share 0.1,0.5"},
+    {"--model-id", "--planner mcds --model-error 0.2 --model-id 0,8"},
+    {"--model-id-sigma", "--planner mcds --model-error 0.2 --model-id 8 --model-id-sigma 0,0.02"},
 };
 
 static void test_every_grid_axis_changes_the_rows(void **st) {

@@ -117,7 +117,7 @@ static int rows_equal(const mcp_exp_row *a, const mcp_exp_row *b) {
 static void as_version(const char *line, int v, char *out, size_t n) {
   static const int added[MCP_EXP_COLUMNS] = {1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1,
                                              1, 1, 2, 2, 3, 4, 5, 5, 5, 5, 5, 5, 5, 5, 5, 5, 5,
-                                             5, 5, 1, 1};
+                                             5, 5, 6, 6, 1, 1};
   size_t at = 0;
   const char *p = line;
   for (int c = 0; c < MCP_EXP_COLUMNS && *p; c++) {

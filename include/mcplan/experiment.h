@@ -76,6 +76,11 @@ typedef struct mcp_exp_config {
   int world_samples;  /* --world-samples K (0: none) */
   double noise_share; /* the budget's share for noise re-checks (0.1; the
                          blind walker's key keeps it 0.1 too) */
+  /* Version 6: online identification of the world's parameters
+   * (--model-id K hypotheses, 0 = off; --model-id-sigma m, 0 = its
+   * default). */
+  int model_id;
+  double model_id_sigma;
 } mcp_exp_config;
 
 /* Why a trial ended (the results file's cause column). */
@@ -116,18 +121,20 @@ typedef struct mcp_exp_row {
  * the second (23, no noise_samples, fall_tau) or of the third (24, no
  * fall_tau) reads with their defaults (uniform, 0, 0, 0), and --resume
  * rewrites it in this version first. */
-#define MCP_EXP_VERSION 5
-#define MCP_EXP_COLUMNS 38
+#define MCP_EXP_VERSION 6
+#define MCP_EXP_COLUMNS 40
+#define MCP_EXP_COLUMNS_V5 38
 #define MCP_EXP_COLUMNS_V4 25
 #define MCP_EXP_COLUMNS_V3 24
 #define MCP_EXP_COLUMNS_V2 23
 #define MCP_EXP_COLUMNS_V1 21
 const char *mcp_exp_header(void);
+const char *mcp_exp_header_v5(void);
 const char *mcp_exp_header_v4(void);
 const char *mcp_exp_header_v3(void);
 const char *mcp_exp_header_v2(void);
 const char *mcp_exp_header_v1(void);
-/* 1 if `path` begins with an older version's header (v1 to v4), else 0. */
+/* 1 if `path` begins with an older version's header (v1 to v5), else 0. */
 int mcp_exp_file_old(const char *path);
 
 /* A grid's planner names: the planner kinds ("blind", "uct", "mcds") and
@@ -268,6 +275,10 @@ typedef struct mcp_exp_spec {
   double edge_margins[MCP_EXP_MAX_LIST];
   int n_noise_shares;
   double noise_shares[MCP_EXP_MAX_LIST];
+  /* Version 6: --model-id K and --model-id-sigma S lists. */
+  int n_model_ids, model_ids[MCP_EXP_MAX_LIST];
+  int n_model_id_sigmas;
+  double model_id_sigmas[MCP_EXP_MAX_LIST];
   int terrain_fresh; /* --terrain-error-fresh for every terrain error */
   unsigned given;    /* the axes given explicitly: 1 << MCP_EXP_GIVEN_* */
   long trials;
@@ -287,7 +298,8 @@ typedef struct mcp_exp_spec {
 
 enum { MCP_EXP_GIVEN_DGEN, MCP_EXP_GIVEN_REUSE, MCP_EXP_GIVEN_FALL_TAU,
        MCP_EXP_GIVEN_GROUND_FIX, MCP_EXP_GIVEN_WORLD_SAMPLES, MCP_EXP_GIVEN_NOISE_SHARE,
-       MCP_EXP_GIVEN_MAP_FUSION, MCP_EXP_GIVEN_EDGE_MARGIN, MCP_EXP_GIVEN__COUNT };
+       MCP_EXP_GIVEN_MAP_FUSION, MCP_EXP_GIVEN_EDGE_MARGIN, MCP_EXP_GIVEN_MODEL_ID,
+       MCP_EXP_GIVEN_MODEL_ID_SIGMA, MCP_EXP_GIVEN__COUNT };
 
 /* Defaults: biped2d on its default terrain, blind, horizon 3, budget 30,
  * noise 0, the planner's cp, 10 trials, seed 1, 30 s, shard 0/1, 1 job. */

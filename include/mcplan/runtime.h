@@ -152,6 +152,23 @@ int mcp_world_import(const mcp_world *w, const struct mcp_portable *p,
  * kind has no parameters to scale; reason in why). */
 int mcp_world_perturb(mcp_world *w, double f, uint64_t seed, char *why,
                       size_t why_len);
+/* The physical parameters model error scales, as factors of the nominal
+ * values the world was opened with (biped2d: 9, named by
+ * mcp_world_param_name: body mass, pitch inertia, leg length stiffness and
+ * damping, leg angle stiffness and damping, ground stiffness and damping,
+ * friction). mcp_world_params: how many (0: the kind cannot set them in
+ * place; Cassie's model error is mcp_world_perturb only).
+ * mcp_world_model_factors: the factors mcp_world_perturb(w, f, seed) draws
+ * (each U[1-f, 1+f], in order) into factor[mcp_world_params(w)].
+ * mcp_world_set_params: every parameter made its nominal value times
+ * factor[k], in place, nothing allocated (between cycles only, never while
+ * a planner searches; all factors 1 is the nominal model). MCP_OK, or
+ * MCP_ERR_ARG / MCP_ERR_CONFIG (reason in why; the world unchanged). */
+#define MCP_MAX_PARAMS 16
+int mcp_world_params(const mcp_world *w);
+const char *mcp_world_param_name(const mcp_world *w, int k);
+int mcp_world_model_factors(const mcp_world *w, double f, uint64_t seed, double *factor);
+int mcp_world_set_params(mcp_world *w, const double *factor, char *why, size_t why_len);
 /* Replace the world's terrain in place (a map re-measured): the same
  * checks as mcp_world_open_on's, within the capacity the world was opened
  * with, nothing allocated. Call between cycles, never while a planner
@@ -342,6 +359,30 @@ typedef struct mcp_view_cfg {
   double exact_near; /* a diagnosis: the planner's map exact for platforms
                         that begin within this many m ahead of the body
                         (--exact-near; 0 = off) */
+  /* --model-id K: online identification of the world's physical
+   * parameters (src/runtime/model_id.c): K parameter hypotheses drawn from
+   * the error model (U[1-F, 1+F] on each factor, F = err.model; with no
+   * model error given, 0.2), each cycle weighted by how well it predicts
+   * the reported state from last cycle's under the action that ran, then
+   * resampled with jitter when the weights degenerate; the planner's model
+   * is set to the weighted mean each cycle, and sampled worlds
+   * (--world-samples) take hypotheses drawn by weight. Its K one-cycle
+   * simulations are outside the planning budget, as a robot's estimator
+   * runs beside its planner; counted in mcp_view_stats.id_sim_seconds. */
+  int model_id;           /* K hypotheses, 0 = off (MCP_MID_MAX at most) */
+  double model_id_sigma;  /* m: the prediction error a hypothesis is
+                             weighed with on each position (body x, z, feet;
+                             pitch in rad), and sigma / 0.1 s on the body's
+                             forward speed (0: 0.002 m) */
+  double model_id_jitter; /* the spread (a fraction of each factor) of the
+                             jitter of resampled hypotheses (0: 0.01) */
+  int model_id_best;      /* the planner's model is the most likely
+                             hypothesis, not the weighted mean */
+  /* Diagnoses of model error (not methods): */
+  int model_only;  /* the world's parameter k (1..n) alone is off, the rest
+                      nominal (--model-error-only K; 0 = all) */
+  int model_known; /* the planner's model gets the world's parameters (an
+                      oracle's identification: --model-known) */
   int diagnose;   /* measure each cycle: the planner's one-cycle prediction
                      against the world, and the stance feet's start inside
                      or above the planner's ground (costs a cycle of
@@ -358,6 +399,12 @@ typedef struct mcp_view_stats {
   double contact_gap_mean, contact_gap_max; /* m: stance foot height above the
                                                planner's ground (< 0: inside) */
   int contact_inside, contact_above, contact_over_gap; /* > 5 mm, or no ground */
+  /* --model-id: simulated seconds it ran (outside the planning budget),
+   * resamplings, and the error of its last estimate against the world's
+   * factors (RMS over the parameters, and the largest, as fractions). */
+  double id_sim_seconds;
+  int id_updates, id_resamples;
+  double id_err_rms, id_err_max;
 } mcp_view_stats;
 /* Whether a configuration needs a view at all (any error, fix or
  * diagnosis). */

@@ -58,6 +58,9 @@ static void usage(FILE *f) {
       "  --map-fusion LIST   0,1: with a fresh map error, the planner's map is the\n"
       "                      mean of every map measured so far (0)\n"
       "  --edge-margin LIST  m: gap edges moved inward on the planner's map (0)\n"
+      "  --model-id LIST     robust: K parameter hypotheses identified online, the\n"
+      "                      planner's model set to their mean each cycle (0 = off)\n"
+      "  --model-id-sigma LIST  m: its prediction error scale (0 = 0.002)\n"
       "run:\n"
       "  --domain NAME       biped2d|cassie (biped2d)\n"
       "  --model FILE        cassie MJCF\n"
@@ -278,7 +281,8 @@ int main(int argc, char **argv) {
         "--summary-md", "--merge", "--report", "--noise-samples", "--dgen",
         "--reuse", "--fall-tau", "--preset", "--terrain-error", "--state-error-pos",
         "--state-error-vel", "--model-error", "--ground-fix", "--world-model", "--world-samples",
-        "--noise-share", "--map-fusion", "--edge-margin", NULL};
+        "--noise-share", "--map-fusion", "--edge-margin", "--model-id", "--model-id-sigma",
+        NULL};
     int mine = 0;
     for (int k = 0; own[k]; k++) mine |= !strcmp(f, own[k]);
     if (!mine) {
@@ -395,6 +399,17 @@ int main(int argc, char **argv) {
         s.world_samples[k] = (int)ks[k];
       }
       s.given |= 1u << MCP_EXP_GIVEN_WORLD_SAMPLES;
+    } else if (!strcmp(f, "--model-id")) {
+      double ks[MCP_EXP_MAX_LIST];
+      if (num_list(v, f, 0, 64, "hypothesis counts in [0, 64]", ks, &s.n_model_ids)) return 2;
+      for (int k = 0; k < s.n_model_ids; k++) {
+        if (ks[k] != (double)(int)ks[k]) return fail("--model-id: not a whole number:", v);
+        s.model_ids[k] = (int)ks[k];
+      }
+      s.given |= 1u << MCP_EXP_GIVEN_MODEL_ID;
+    } else if (!strcmp(f, "--model-id-sigma")) {
+      if (num_list(v, f, 0, 1, "metres", s.model_id_sigmas, &s.n_model_id_sigmas)) return 2;
+      s.given |= 1u << MCP_EXP_GIVEN_MODEL_ID_SIGMA;
     } else if (!strcmp(f, "--edge-margin")) {
       if (num_list(v, f, 0, 0.2, "metres", s.edge_margins, &s.n_edge_margins)) return 2;
       s.given |= 1u << MCP_EXP_GIVEN_EDGE_MARGIN;

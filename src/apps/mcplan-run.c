@@ -299,6 +299,10 @@ int main(int argc, char **argv) {
                vs.predicted, vs.predicted_falls, vs.pred_x_rms, vs.pred_z_rms, vs.pred_pitch_rms,
                vs.pred_vx_rms, vs.contact_gap_mean, vs.contact_gap_max, vs.contact_inside,
                vs.contact_above, vs.contact_over_gap);
+      if (vc->model_id)
+        printf(", \"id_sim_seconds\": %.6g, \"id_updates\": %d, \"id_resamples\": %d, "
+               "\"id_err_rms\": %.6g, \"id_err_max\": %.6g",
+               vs.id_sim_seconds, vs.id_updates, vs.id_resamples, vs.id_err_rms, vs.id_err_max);
       putchar('}');
     }
     puts("}");

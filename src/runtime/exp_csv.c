@@ -83,6 +83,8 @@ static const col_def cols[] = {
     {"world_samples", T_INT, 5, "0", C(world_samples), 0, MCP_MAX_SAMPLES},
     {"noise_share", T_KEY, 5, "0.1", C(noise_share), 0, 1},
     {"cause", T_CAUSE, 5, "unknown", R(cause), 0, 0},
+    {"model_id", T_INT, 6, "0", C(model_id), 0, 64},
+    {"model_id_sigma", T_KEY, 6, "0", C(model_id_sigma), 0, 1},
     {"wall_ms_mean", T_NUM, 1, NULL, R(wall_ms_mean), 0, 0},
     {"wall_ms_max", T_NUM, 1, NULL, R(wall_ms_max), 0, 0},
 };
@@ -111,6 +113,7 @@ static const char *header_of(int v) {
 }
 
 const char *mcp_exp_header(void) { return header_of(MCP_EXP_VERSION); }
+const char *mcp_exp_header_v5(void) { return header_of(5); }
 const char *mcp_exp_header_v4(void) { return header_of(4); }
 const char *mcp_exp_header_v3(void) { return header_of(3); }
 const char *mcp_exp_header_v2(void) { return header_of(2); }
@@ -335,7 +338,7 @@ static int row_consistent(const mcp_exp_row *r) {
   if (blind && c->preset) return col_index("preset");
   if (blind && (c->terrain_error != 0 || c->terrain_fresh || c->state_error_pos != 0 ||
                 c->state_error_vel != 0 || c->ground_fix || c->world_samples || c->map_fusion ||
-                c->edge_margin != 0))
+                c->edge_margin != 0 || c->model_id || c->model_id_sigma != 0))
     return col_index("terrain_error");
   /* A success ended for no cause; a failure for one. */
   if (r->success ? r->cause != MCP_EXP_CAUSE_NONE : r->cause == MCP_EXP_CAUSE_NONE) return col_index("cause");
@@ -479,6 +482,8 @@ const char *mcp_exp_config_errors(const mcp_exp_config *c, char *buf, size_t n) 
   if (c->world_samples) ADD(" W=%d", c->world_samples);
   if (c->noise_share != 0.1 && (c->world_samples || c->noise_samples))
     ADD(" share=%g", c->noise_share);
+  if (c->model_id) ADD(" id=%d", c->model_id);
+  if (c->model_id_sigma > 0) ADD(" idsig=%g", c->model_id_sigma);
 #undef ADD
   return buf;
 }
@@ -531,6 +536,9 @@ int mcp_exp_row_cmp(const mcp_exp_row *a, const mcp_exp_row *b) {
   if (!c) c = (a->cfg.world_samples > b->cfg.world_samples) -
               (a->cfg.world_samples < b->cfg.world_samples);
   if (!c) c = cmp_d(a->cfg.noise_share, b->cfg.noise_share);
+  /* Version 6's after version 5's, for the same reason. */
+  if (!c) c = (a->cfg.model_id > b->cfg.model_id) - (a->cfg.model_id < b->cfg.model_id);
+  if (!c) c = cmp_d(a->cfg.model_id_sigma, b->cfg.model_id_sigma);
   if (!c) c = (a->trial > b->trial) - (a->trial < b->trial);
   return c;
 }

@@ -105,7 +105,8 @@ static void expand_preset(const mcp_exp_spec *s, mcp_exp_config *x) {
   o.preset = MCP_PRESET_ROBOT;
   static const char *const flag[MCP_EXP_GIVEN__COUNT] = {
       "--dgen",          "--reuse",       "--fall-tau",   "--ground-fix",
-      "--world-samples", "--noise-share", "--map-fusion", "--edge-margin"};
+      "--world-samples", "--noise-share", "--map-fusion", "--edge-margin",
+      "--model-id",      "--model-id-sigma"};
   for (int k = 0; k < MCP_EXP_GIVEN__COUNT; k++)
     if (s->given & (1u << k)) mcp_opts_mark_given(&o, flag[k]);
   char why[128];
@@ -123,6 +124,9 @@ static void expand_preset(const mcp_exp_spec *s, mcp_exp_config *x) {
   if (!(s->given & (1u << MCP_EXP_GIVEN_MAP_FUSION)) && x->terrain_fresh)
     x->map_fusion = o.view.map_fusion;
   if (!(s->given & (1u << MCP_EXP_GIVEN_EDGE_MARGIN))) x->edge_margin = o.view.edge_margin;
+  if (!(s->given & (1u << MCP_EXP_GIVEN_MODEL_ID))) x->model_id = o.view.model_id;
+  if (!(s->given & (1u << MCP_EXP_GIVEN_MODEL_ID_SIGMA)) && x->model_id)
+    x->model_id_sigma = o.view.model_id_sigma;
 }
 
 long mcp_exp_spec_configs(const mcp_exp_spec *s, mcp_exp_config **out,
@@ -225,13 +229,13 @@ long mcp_exp_spec_configs(const mcp_exp_spec *s, mcp_exp_config **out,
    * run it once, at the key's 0). */
   enum { ALL, PLANNED, MCDS_ONLY };
   enum { AX_H, AX_B, AX_CP, AX_K, AX_G, AX_U, AX_TAU, AX_PRESET, AX_TE, AX_SP, AX_SV, AX_ME,
-         AX_GF, AX_WS, AX_NS, AX_MF, AX_EM, AX__N };
+         AX_GF, AX_WS, AX_NS, AX_MF, AX_EM, AX_MID, AX_MIS, AX__N };
   double vals[AX__N][MCP_EXP_MAX_LIST];
   int nv[AX__N];
   static const int scope[AX__N] = {PLANNED, PLANNED, PLANNED, PLANNED, MCDS_ONLY,
                                    MCDS_ONLY, PLANNED, PLANNED, PLANNED, PLANNED,
                                    PLANNED, ALL, PLANNED, PLANNED, PLANNED, PLANNED,
-                                   PLANNED};
+                                   PLANNED, PLANNED, PLANNED};
   const struct {
     int n;
     const double *d;
@@ -253,7 +257,9 @@ long mcp_exp_spec_configs(const mcp_exp_spec *s, mcp_exp_config **out,
                   {s->n_world_samples, NULL, s->world_samples, 0},
                   {s->n_noise_shares, s->noise_shares, NULL, 0.1},
                   {s->n_map_fusions, NULL, s->map_fusions, 0},
-                  {s->n_edge_margins, s->edge_margins, NULL, 0}};
+                  {s->n_edge_margins, s->edge_margins, NULL, 0},
+                  {s->n_model_ids, NULL, s->model_ids, 0},
+                  {s->n_model_id_sigmas, s->model_id_sigmas, NULL, 0}};
   size_t cap = (size_t)s->n_terrains * (size_t)s->n_noises * (size_t)s->n_planners;
   for (int a = 0; a < AX__N; a++) {
     nv[a] = src[a].n ? src[a].n : 1;
@@ -314,6 +320,9 @@ long mcp_exp_spec_configs(const mcp_exp_spec *s, mcp_exp_config **out,
             /* Fusion has something to fuse only with a fresh map error. */
             x.map_fusion = x.terrain_fresh ? (int)vals[AX_MF][at[AX_MF]] : 0;
             x.edge_margin = vals[AX_EM][at[AX_EM]];
+            x.model_id = (int)vals[AX_MID][at[AX_MID]];
+            /* A sigma means something only to an identification. */
+            x.model_id_sigma = x.model_id ? vals[AX_MIS][at[AX_MIS]] : 0;
           } else {
             x.noise_share = 0.1;
           }

@@ -148,7 +148,7 @@ void mcp_exp_summary_csv(FILE *f, const mcp_exp_summary *s, long n) {
         "vel_err_lo,vel_err_hi,sim_s_mean,wall_ms_mean,noise_samples,fall_tau,"
         "preset,terrain_error,terrain_fresh,state_error_pos,state_error_vel,model_error,"
         "world_model,ground_fix,map_fusion,edge_margin,world_samples,noise_share,falls,obstacle,"
-        "short,unknown\n",
+        "short,unknown,model_id,model_id_sigma\n",
         f);
   for (long k = 0; k < n; k++) {
     const mcp_exp_summary *q = &s[k];
@@ -183,9 +183,12 @@ void mcp_exp_summary_csv(FILE *f, const mcp_exp_summary *s, long n) {
     csv_num(f, c->edge_margin);
     fprintf(f, ",%d", c->world_samples);
     csv_num(f, c->noise_share);
-    fprintf(f, ",%ld,%ld,%ld,%ld\n", q->causes[MCP_EXP_CAUSE_FALL],
+    fprintf(f, ",%ld,%ld,%ld,%ld", q->causes[MCP_EXP_CAUSE_FALL],
             q->causes[MCP_EXP_CAUSE_OBSTACLE], q->causes[MCP_EXP_CAUSE_SHORT],
             q->causes[MCP_EXP_CAUSE_UNKNOWN]);
+    fprintf(f, ",%d", c->model_id);
+    csv_num(f, c->model_id_sigma);
+    fputc('\n', f);
   }
 }
 

@@ -68,6 +68,8 @@ static int prepare(mcp_exp_trial *r, const mcp_exp_config *c, uint64_t ts,
   o->view.world_samples = c->world_samples;
   o->view.map_fusion = c->map_fusion;
   o->view.edge_margin = c->edge_margin;
+  o->view.model_id = c->model_id;
+  o->view.model_id_sigma = c->model_id_sigma;
   o->seed = seed;
   mcp_opts_resolve_seeds(o);
   mcp_world_cfg truth_cfg = o->world;

@@ -224,6 +224,30 @@ static const flag_def flags[] = {
      "a sample count", NULL, NULL, 0, NULL, NULL,
      "robust: plans re-checked on K worlds drawn each cycle\n"
      "from the error model (--noise-samples at least K)"},
+    {"--model-id", "K", F_WHOLE, AT(view.model_id), 0, 64, 0, "a hypothesis count", NULL,
+     NULL, 0, NULL, NULL,
+     "robust: identify the world's parameters online: K hypotheses\n"
+     "from the error model weighed each cycle by how well they\n"
+     "predict the robot's state; the planner's model is set to\n"
+     "their mean (K one-cycle simulations a cycle, outside the\n"
+     "budget; biped2d; 0 = off)"},
+    {"--model-id-sigma", "S", F_REAL, AT(view.model_id_sigma), 0, 1, 0, "metres", NULL, NULL,
+     0, NULL, "0.002", "--model-id: m (rad) of prediction error a hypothesis is\n"
+                       "weighed with on positions, S / 0.1 s on the forward speed"},
+    {"--model-id-jitter", "J", F_REAL, AT(view.model_id_jitter), 0, 0.5, 0, "a fraction",
+     NULL, NULL, 0, NULL, "0.01", "--model-id: resampled hypotheses' factors times\n"
+                                  "(1 + N(0, J))"},
+    {"--model-id-best", NULL, F_BOOL, AT(view.model_id_best), 0, 0, 0, NULL, NULL, NULL, 0,
+     NULL, NULL, "--model-id: the most likely hypothesis, not the mean"},
+    {"--model-error-only", "K", F_WHOLE, AT(view.model_only), 0, 16, 0, "a parameter number",
+     NULL, NULL, 0, NULL, NULL,
+     "a diagnosis: only the world's parameter K is off (biped2d:\n"
+     "1 body mass, 2 pitch inertia, 3/4 leg length stiffness/damping,\n"
+     "5/6 leg angle stiffness/damping, 7/8 ground stiffness/damping,\n"
+     "9 friction; 0 = all)"},
+    {"--model-known", NULL, F_BOOL, AT(view.model_known), 0, 0, 0, NULL, NULL, NULL, 0, NULL,
+     NULL, "a diagnosis: the planner's model gets the world's\n"
+           "parameters (what a perfect identification would give)"},
     {"--exact-near", "D", F_REAL, AT(view.exact_near), 0, 100, 0, "metres", NULL, NULL, 0, NULL,
      NULL, "a diagnosis: the map exact for platforms beginning within\n"
            "D m ahead of the body (where does an error matter?)"},

@@ -17,11 +17,13 @@
 #include "mcplan/portable.h"
 #include "mcplan/rng.h"
 #include "mcplan/terrain_file.h"
+#include "runtime/model_id.h"
 #include "runtime/world_impl.h"
 
 /* Error streams of a view's seed: each error draws from its own, so adding
  * one error leaves the others' draws as they were. */
-enum { STREAM_TERRAIN = 1, STREAM_STATE = 2, STREAM_MODEL = 3, STREAM_SAMPLES = 4 };
+enum { STREAM_TERRAIN = 1, STREAM_STATE = 2, STREAM_MODEL = 3, STREAM_SAMPLES = 4,
+       STREAM_MODEL_ID = 5 };
 
 /* --ground-fix: how deep a loaded foot rests in the planner's ground (m;
  * biped2d's 30.8 kg on its 2e5 N/m contact), and how far off the map must
@@ -60,10 +62,57 @@ struct mcp_view {
   mcp_view_stats st;
   double sum_x2, sum_z2, sum_p2, sum_v2, sum_gap;
   int n_gap;
+  /* Model error (model_id.c): the world's factors, and --model-id's bank. */
+  double truth_factor[MCP_MAX_PARAMS];
+  int n_params;
+  mcp_mid *mid;
 };
 
 static void with_margin(const mtf_terrain *in, double m, const mcp_obs *so, const int *stance,
                         mtf_terrain *out);
+
+/* Model error's planner side (model_id.c): --model-known gives the
+ * planner's model the world's parameters; --model-id opens its bank. */
+static int view_model_open(mcp_view *v, char *why, size_t n) {
+  const mcp_view_cfg *c = &v->cfg;
+  char reason[256];
+  if (c->model_only && !(c->err.model > 0)) {
+    snprintf(why, n, "--model-error-only needs --model-error");
+    return MCP_ERR_CONFIG;
+  }
+  if (c->model_known) {
+    if (!(c->err.model > 0) || v->n_params <= 0) {
+      snprintf(why, n, "--model-known needs --model-error on a world that sets its parameters");
+      return MCP_ERR_CONFIG;
+    }
+    int rc = mcp_world_set_params(v->model, v->truth_factor, reason, sizeof reason);
+    if (rc) {
+      snprintf(why, n, "--model-known: %s", reason);
+      return rc;
+    }
+  }
+  if (c->model_id > 0) {
+    mcp_mid_cfg mc = {c->model_id, c->err.model > 0 ? c->err.model : 0.2,
+                      c->model_id_sigma > 0 ? c->model_id_sigma : 0.002,
+                      c->model_id_jitter > 0 ? c->model_id_jitter : 0.01, c->model_id_best,
+                      mcp_rng_derive(c->seed, STREAM_MODEL_ID)};
+    v->mid = mcp_mid_open(v->model, &mc, why, n);
+    if (!v->mid) return MCP_ERR_CONFIG;
+    if (v->n_params <= 0) v->n_params = mcp_world_params(v->model);
+  }
+  return MCP_OK;
+}
+
+/* --model-id each cycle: the bank weighed on what the robot did, the
+ * planner's model set to the estimate, and the sampled worlds' parameters
+ * drawn from the weighed bank. */
+static int view_model_cycle(mcp_view *v, int running) {
+  int rc = mcp_mid_cycle(v->mid, v->model, v->pstate, running);
+  char why[256];
+  for (int k = 0; !rc && k < v->n_samples; k++)
+    rc = mcp_world_set_params(v->sample[k], mcp_mid_draw(v->mid), why, sizeof why);
+  return rc;
+}
 
 /* A measurement of map `t` in place: N(0, sigma) on every edge, height and
  * box (mtf_jitter). A world with boxes (Cassie) stands on a floor it knows
@@ -81,7 +130,8 @@ int mcp_view_needed(const mcp_view_cfg *c) {
   const mcp_error_cfg *e = &c->err;
   return e->terrain > 0 || e->state_pos > 0 || e->state_vel > 0 || e->model > 0 ||
          (e->world_model && *e->world_model) || c->ground_fix || c->diagnose ||
-         c->world_samples > 0 || c->edge_margin > 0 || c->state_filter > 0 || c->exact_near > 0;
+         c->world_samples > 0 || c->edge_margin > 0 || c->state_filter > 0 || c->exact_near > 0 ||
+         c->model_id > 0 || c->model_known || c->model_only > 0;
 }
 
 static int bad_cfg(const mcp_view_cfg *c, char *why, size_t n) {
@@ -115,8 +165,9 @@ mcp_view *mcp_view_open(mcp_world *truth, const mcp_world_cfg *planner,
   char reason[480];
   /* The truth's parameters are off; the planner keeps the nominal ones. */
   if (e->model > 0) {
-    rc = mcp_world_perturb(truth, e->model, mcp_rng_derive(cfg->seed, STREAM_MODEL), reason,
-                           sizeof reason);
+    rc = mcp_mid_perturb_truth(truth, e->model, mcp_rng_derive(cfg->seed, STREAM_MODEL),
+                               cfg->model_only, v->truth_factor, &v->n_params, reason,
+                               sizeof reason);
     if (rc) {
       snprintf(why, n, "--model-error: %s", reason);
       goto fail;
@@ -176,6 +227,7 @@ mcp_view *mcp_view_open(mcp_world *truth, const mcp_world_cfg *planner,
     snprintf(why, n, "--ground-fix: %s has no platforms to correct in place", dm->name);
     goto fail;
   }
+  if ((rc = view_model_open(v, why, n))) goto fail;
   if (cfg->world_samples < 0 || cfg->world_samples > MCP_MAX_SAMPLES) {
     snprintf(why, n, "--world-samples %d: 0 to %d", cfg->world_samples, MCP_MAX_SAMPLES);
     goto fail;
@@ -229,6 +281,7 @@ fail:
 
 void mcp_view_free(mcp_view *v) {
   if (!v) return;
+  mcp_mid_free(v->mid);
   for (int k = 0; k < MCP_MAX_SAMPLES; k++) mcp_world_free(v->sample[k]);
   mcp_world_free(v->model);
   free(v->pstate);
@@ -249,6 +302,18 @@ void mcp_view_stats_get(const mcp_view *v, mcp_view_stats *out) {
     out->pred_vx_rms = sqrt(v->sum_v2 / k);
   }
   out->contact_gap_mean = v->n_gap ? v->sum_gap / v->n_gap : 0;
+  if (v->mid) {
+    mcp_mid_counts(v->mid, &out->id_sim_seconds, &out->id_updates, &out->id_resamples);
+    const double *est = mcp_mid_estimate(v->mid);
+    double s2 = 0.0, mx = 0.0;
+    for (int j = 0; j < v->n_params; j++) {
+      double d = fabs(est[j] - v->truth_factor[j]);
+      s2 += d * d;
+      mx = fmax(mx, d);
+    }
+    out->id_err_rms = v->n_params ? sqrt(s2 / v->n_params) : 0.0;
+    out->id_err_max = mx;
+  }
 }
 
 /* The ground made consistent with the robot's own contacts: a foot the
@@ -518,6 +583,7 @@ static int view_ask(void *user, const mcp_episode *ep, const void *state, int ru
   view_src *s = user;
   int rc = tell(s->v, state);
   if (rc) return rc;
+  if (s->v->mid && (rc = view_model_cycle(s->v, running))) return rc;
   s->v->st.cycles++;
   if (s->v->cfg.diagnose) diagnose_before(s->v, state, running);
   if (s->v->cfg.state_filter > 0) {

@@ -79,13 +79,43 @@ int mcp_world_perturb(mcp_world *w, double f, uint64_t seed, char *why,
                       size_t n) {
   if (!w || !isfinite(f) || f < 0 || f > 0.9) return MCP_ERR_ARG;
   if (f == 0) return MCP_OK;
+  mcp_rng r;
+  mcp_rng_seed(&r, seed);
+  if (w->set_params) {
+    /* The factors in the parameters' order, then set in place. */
+    double factor[MCP_MAX_PARAMS];
+    int rc = mcp_world_model_factors(w, f, seed, factor);
+    return rc ? rc : w->set_params(w->impl, factor, why, n);
+  }
   if (!w->perturb) {
     if (why) snprintf(why, n, "%s has no model parameters to perturb", w->dom.name);
     return MCP_ERR_CONFIG;
   }
+  return w->perturb(w->impl, f, &r, why, n);
+}
+
+int mcp_world_params(const mcp_world *w) { return w && w->set_params ? w->n_params : 0; }
+
+const char *mcp_world_param_name(const mcp_world *w, int k) {
+  return k >= 0 && k < mcp_world_params(w) ? w->param_names[k] : NULL;
+}
+
+int mcp_world_model_factors(const mcp_world *w, double f, uint64_t seed, double *factor) {
+  int np = mcp_world_params(w);
+  if (np <= 0 || !factor || !isfinite(f) || f < 0 || f > 0.9) return MCP_ERR_ARG;
   mcp_rng r;
   mcp_rng_seed(&r, seed);
-  return w->perturb(w->impl, f, &r, why, n);
+  for (int k = 0; k < np; k++) factor[k] = 1.0 + f * (2.0 * mcp_rng_uniform(&r) - 1.0);
+  return MCP_OK;
+}
+
+int mcp_world_set_params(mcp_world *w, const double *factor, char *why, size_t n) {
+  if (!w || !factor) return MCP_ERR_ARG;
+  if (!w->set_params) {
+    if (why) snprintf(why, n, "%s cannot set its model parameters in place", w->dom.name);
+    return MCP_ERR_CONFIG;
+  }
+  return w->set_params(w->impl, factor, why, n);
 }
 
 int mcp_world_set_terrain(mcp_world *w, const struct mtf_terrain *t,

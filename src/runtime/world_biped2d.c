@@ -15,6 +15,7 @@
 typedef struct b2d_world {
   b2d_terrain terrain;
   b2d_ctx ctx;
+  b2d_params nominal; /* the parameters at open: set_params scales these */
   char label[17]; /* a world from lists: its label (cfg->terrain or "file") */
 } b2d_world;
 
@@ -84,23 +85,41 @@ static int from_data(b2d_terrain *t, const mtf_terrain *d, char *why, size_t n) 
   return 0;
 }
 
-/* Model error: the parameters the issue of imperfect models names, each
- * its own factor, drawn in this order (so a seed means the same world on
- * any machine). The domain is laid out anew on them: b2d_model_init
- * derives the reflected inertias from the parameters. */
-static int perturb(void *impl, double f, mcp_rng *rng, char *why, size_t n) {
+/* Model error and identification: the parameters the issue of imperfect
+ * models names, in the order model error draws their factors (so a seed
+ * means the same world on any machine), each the nominal value (the
+ * world's at open) times its factor. The context is laid out anew on a
+ * copy (b2d_domain_init derives the reflected inertias and limits from
+ * the parameters), so refused factors leave the world as it was. Nothing
+ * allocates: the planner's model takes an estimate this way each cycle. */
+static const char *const param_names[] = {
+    "body mass",   "pitch inertia",    "leg length stiffness", "leg length damping",
+    "leg angle stiffness", "leg angle damping", "ground stiffness", "ground damping",
+    "friction"};
+enum { N_PARAMS = sizeof param_names / sizeof param_names[0] };
+_Static_assert(N_PARAMS <= MCP_MAX_PARAMS, "the parameters fit a factor vector");
+
+static int set_params(void *impl, const double *factor, char *why, size_t n) {
   b2d_world *bw = impl;
-  b2d_params prm = bw->ctx.prm;
-  double *scaled[] = {&prm.m_body, &prm.i_body, &prm.k_len,    &prm.b_len, &prm.k_ang,
-                      &prm.b_ang,  &prm.k_ground, &prm.b_ground, &prm.mu};
-  for (size_t k = 0; k < sizeof scaled / sizeof scaled[0]; k++)
-    *scaled[k] *= 1.0 + f * (2.0 * mcp_rng_uniform(rng) - 1.0);
+  b2d_params prm = bw->nominal;
+  double *scaled[N_PARAMS] = {&prm.m_body, &prm.i_body, &prm.k_len,    &prm.b_len, &prm.k_ang,
+                              &prm.b_ang,  &prm.k_ground, &prm.b_ground, &prm.mu};
+  for (int k = 0; k < N_PARAMS; k++) {
+    if (!(factor[k] > 0) || !isfinite(factor[k])) {
+      snprintf(why, n, "biped2d: %s factor %g: not a positive number", param_names[k],
+               factor[k]);
+      return MCP_ERR_CONFIG;
+    }
+    *scaled[k] *= factor[k];
+  }
+  b2d_ctx c;
   mcp_domain d;
-  int rc = b2d_domain_init(&d, &bw->ctx, &bw->terrain, &prm);
+  int rc = b2d_domain_init(&d, &c, &bw->terrain, &prm);
   if (rc) {
     snprintf(why, n, "biped2d: perturbed parameters refused: %s", mcp_strerror(rc));
     return rc;
   }
+  bw->ctx = c;
   return MCP_OK;
 }
 
@@ -218,7 +237,10 @@ static int open_world(mcp_world *w, const mcp_world_cfg *cfg, char *why,
   w->start = start;
   w->ground = ground;
   w->svg_terrain = svg_terrain;
-  w->perturb = perturb;
+  bw->nominal = bw->ctx.prm;
+  w->n_params = N_PARAMS;
+  w->param_names = param_names;
+  w->set_params = set_params;
   w->set_terrain = set_terrain;
   w->base = base;
   w->shift_base = shift_base;

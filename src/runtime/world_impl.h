@@ -39,6 +39,16 @@ struct mcp_world {
    * into the existing model within its reserved capacity, allocating
    * nothing (NULL: the kind cannot). */
   int (*set_terrain)(void *impl, const struct mtf_terrain *t, char *why, size_t n);
+  /* The physical parameters model error scales, settable in place
+   * (mcp_world_set_params: online identification sets the planner's
+   * model to its estimate each cycle): n_params of them, named, in the
+   * order model error draws their factors; set_params makes each the
+   * nominal value (the one the world was opened with) times factor[k],
+   * allocating nothing, and refuses (the world unchanged) what the model
+   * cannot take. n_params 0: the kind has none settable (perturb only). */
+  int n_params;
+  const char *const *param_names;
+  int (*set_params)(void *impl, const double *factor, char *why, size_t n);
   /* The floating base of a portable state, what a state estimator gets
    * wrong (the joint encoders are exact): its n coordinates into b (the
    * first n/2 positions, m and rad, the rest their rates), returning n

@@ -1,0 +1,53 @@
+/* Online identification of the world's physical parameters (model_id.c,
+ * prefix mcp_mid_): a fixed bank of parameter hypotheses, weighed each
+ * cycle by how well each predicts the state the robot reports from last
+ * cycle's under the action that ran. Private to the runtime (view.c). */
+#ifndef MCPLAN_RUNTIME_MODEL_ID_H
+#define MCPLAN_RUNTIME_MODEL_ID_H
+
+#include <stdint.h>
+
+#include "mcplan/runtime.h"
+
+/* Most hypotheses (--model-id K). */
+#define MCP_MID_MAX 64
+
+typedef struct mcp_mid_cfg {
+  int k;           /* hypotheses, 1 to MCP_MID_MAX */
+  double spread;   /* F: hypotheses drawn from U[1-F, 1+F] per factor and
+                      kept inside it */
+  double sigma;    /* m (rad for pitch); the forward speed's is sigma / 0.1 s */
+  double jitter;   /* fraction: resampled hypotheses' factors times
+                      (1 + N(0, jitter)) */
+  int best;        /* the estimate is the most likely hypothesis, not the mean */
+  uint64_t seed;
+} mcp_mid_cfg;
+
+typedef struct mcp_mid mcp_mid;
+
+/* A bank for the planner's world `model` (which must set its parameters
+ * in place: mcp_world_params > 0). Allocates, once; NULL with a reason. */
+mcp_mid *mcp_mid_open(const mcp_world *model, const mcp_mid_cfg *cfg, char *why, size_t n);
+void mcp_mid_free(mcp_mid *m);
+/* One cycle: `now` is the planner's state of this cycle (the robot's
+ * report), `running` the action that runs from it. Weighs the hypotheses
+ * on last cycle's state and action (one cycle of `model` each, under its
+ * parameters set in turn), resamples when they degenerate, and leaves
+ * `model` on the estimate. Allocates nothing. MCP_OK or MCP_ERR_*. */
+int mcp_mid_cycle(mcp_mid *m, mcp_world *model, const void *now, int running);
+/* The estimate (mcp_world_params factors), and a hypothesis drawn by
+ * weight (for sampled worlds). */
+const double *mcp_mid_estimate(const mcp_mid *m);
+const double *mcp_mid_draw(mcp_mid *m);
+/* Simulated seconds run, updates, resamplings. */
+void mcp_mid_counts(const mcp_mid *m, double *sim_seconds, int *updates, int *resamples);
+
+#endif
+
+/* The world's model error as the view applies it: mcp_world_perturb's
+ * factors (the same draws), with only parameter `only` (1..n) off when
+ * only > 0 (a diagnosis), set on `truth` and written to factor[] (all 1
+ * past what the kind has). A kind that cannot set its parameters in place
+ * (Cassie) is perturbed as before; *np is then 0 and only must be 0. */
+int mcp_mid_perturb_truth(mcp_world *truth, double f, uint64_t seed, int only, double *factor,
+                          int *np, char *why, size_t n);
