@@ -85,6 +85,7 @@ static const run_case run_cases[] = {
     {"--model-id-jitter", "--planner mcds --model-error 0.2 --model-id 8",
      "--model-id-jitter 0.2", 0},
     {"--model-id-best", "--planner mcds --model-error 0.2 --model-id 8", "--model-id-best", 0},
+    {"--model-id-pf", "--planner mcds --model-error 0.2 --model-id 8", "--model-id-pf", 0},
     {"--model-error-only", "--planner blind --model-error 0.2", "--model-error-only 1", 0},
     {"--model-known", "--planner mcds --model-error 0.2", "--model-known", 0},
     {"--state-filter", "--planner mcds --state-error-vel 0.05", "--state-filter 0.5", 0},

@@ -362,11 +362,13 @@ typedef struct mcp_view_cfg {
   /* --model-id K: online identification of the world's physical
    * parameters (src/runtime/model_id.c): K parameter hypotheses drawn from
    * the error model (U[1-F, 1+F] on each factor, F = err.model; with no
-   * model error given, 0.2), each cycle weighted by how well it predicts
-   * the reported state from last cycle's under the action that ran, then
-   * resampled with jitter when the weights degenerate; the planner's model
-   * is set to the weighted mean each cycle, and sampled worlds
-   * (--world-samples) take hypotheses drawn by weight. Its K one-cycle
+   * model error given, 0.2), each cycle compared with the reported state
+   * by predicting it from last cycle's under the action that ran, and
+   * moved toward it by an ensemble Kalman update (or, --model-id-pf,
+   * weighted by it and resampled with jitter when the weights
+   * degenerate); the planner's model is set to their (weighted) mean each
+   * cycle, and sampled worlds (--world-samples) take hypotheses drawn by
+   * weight. Its K one-cycle
    * simulations are outside the planning budget, as a robot's estimator
    * runs beside its planner; counted in mcp_view_stats.id_sim_seconds. */
   int model_id;           /* K hypotheses, 0 = off (MCP_MID_MAX at most) */
@@ -374,10 +376,15 @@ typedef struct mcp_view_cfg {
                              weighed with on each position (body x, z, feet;
                              pitch in rad), and sigma / 0.1 s on the body's
                              forward speed (0: 0.002 m) */
-  double model_id_jitter; /* the spread (a fraction of each factor) of the
-                             jitter of resampled hypotheses (0: 0.01) */
+  double model_id_jitter; /* the ensemble's spread about its mean inflated
+                             by (1 + J) each cycle; --model-id-pf: the
+                             resampled hypotheses' factors times
+                             (1 + N(0, J)) (0: 0.01) */
   int model_id_best;      /* the planner's model is the most likely
                              hypothesis, not the weighted mean */
+  int model_id_pf;        /* the bank weighed and resampled each cycle (a
+                             particle filter) instead of moved by an
+                             ensemble Kalman update (--model-id-pf) */
   /* Diagnoses of model error (not methods): */
   int model_only;  /* the world's parameter k (1..n) alone is off, the rest
                       nominal (--model-error-only K; 0 = all) */

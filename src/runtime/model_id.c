@@ -4,13 +4,22 @@
  * it does tells them: the planner knows last cycle's state, the action
  * that ran and the state the robot reports now. A fixed bank of K
  * hypotheses (factors of the nominal parameters, drawn from the error
- * model U[1-F, 1+F]) is weighed every cycle by how well each predicts the
- * report: one cycle of the planner's own model under each hypothesis's
- * parameters, a Gaussian likelihood of the body's position, pitch, forward
- * speed and feet. When the weights degenerate (effective count below
- * K / 2) the bank is resampled (systematic) and the copies jittered, in
- * place: a particle filter over parameters in fixed memory. The planner's
- * model is then set to the weighted mean (or the most likely hypothesis).
+ * model U[1-F, 1+F]; the first is the nominal model) each predicts the
+ * report with one cycle of the planner's own model under its parameters,
+ * compared on the body's position, pitch, forward speed and feet in units
+ * of sigma. Then, by default, an ensemble Kalman update (ensemble Kalman
+ * inversion, as used to fit model parameters from trajectories): every
+ * hypothesis moves by the gain of the ensemble's covariances toward
+ * parameters that predict the report, the spread is inflated a little so
+ * it does not collapse, every factor stays in the error model's range; the
+ * estimate is the ensemble's mean. Or (--model-id-pf) a particle filter:
+ * each hypothesis weighted by its Gaussian likelihood, the bank resampled
+ * (systematic) and the copies jittered when the effective count falls
+ * below K / 2; the estimate is the weighted mean. Measured on the biped
+ * (docs/results/imperfect.md) the Kalman update brings the one-cycle
+ * prediction closer with 16 hypotheses in 9 parameters, where the
+ * particles are too few to cover them. Either way the planner's model is
+ * set to the estimate every cycle, in place.
  *
  * Cost: K cycles of simulation a cycle (K * 0.3 s), outside the planning
  * budget: the identification is the robot's estimator, which runs beside
@@ -26,6 +35,9 @@
 
 #include "mcplan/rng.h"
 
+/* What a prediction is compared on (obs_of). */
+#define MCP_MID_OBS 8
+
 struct mcp_mid {
   mcp_mid_cfg cfg;
   int np;                               /* parameters */
@@ -34,6 +46,8 @@ struct mcp_mid {
   double w[MCP_MID_MAX];                /* normalized weights */
   double tmp[MCP_MID_MAX][MCP_MAX_PARAMS];
   double est[MCP_MAX_PARAMS];
+  double y[MCP_MID_MAX][MCP_MID_OBS];   /* enkf: each member's prediction */
+  unsigned char ok[MCP_MID_MAX];
   void *prev, *scratch;                 /* last cycle's state; a prediction */
   int prev_action, have_prev;
   mcp_rng rng;
@@ -105,16 +119,110 @@ void mcp_mid_counts(const mcp_mid *m, double *sim_seconds, int *updates, int *re
   *resamples = m->resamples;
 }
 
+/* What a prediction is compared on, each in units of its standard
+ * deviation: the body's x, z, pitch and forward speed and the feet's x
+ * and z (sigma; the speed's sigma / 0.1 s). */
+static void obs_of(const mcp_mid_cfg *c, const mcp_obs *o, double *y) {
+  double s = c->sigma, sv = c->sigma / 0.1;
+  const double v[MCP_MID_OBS] = {o->x / s,          o->z / s,          o->pitch / s,
+                                 o->vx / sv,        o->foot[0][0] / s, o->foot[0][2] / s,
+                                 o->foot[1][0] / s, o->foot[1][2] / s};
+  memcpy(y, v, sizeof v);
+}
+
 /* -0.5 times the squared, scaled prediction error of `p` against `o`. */
 static double loglik(const mcp_mid_cfg *c, const mcp_obs *p, const mcp_obs *o) {
-  double s = c->sigma, sv = c->sigma / 0.1;
-  double e[] = {(p->x - o->x) / s, (p->z - o->z) / s, (p->pitch - o->pitch) / s,
-                (p->vx - o->vx) / sv, (p->foot[0][0] - o->foot[0][0]) / s,
-                (p->foot[0][2] - o->foot[0][2]) / s, (p->foot[1][0] - o->foot[1][0]) / s,
-                (p->foot[1][2] - o->foot[1][2]) / s};
-  double r2 = 0.0;
-  for (size_t k = 0; k < sizeof e / sizeof e[0]; k++) r2 += e[k] * e[k];
+  double a[MCP_MID_OBS], b[MCP_MID_OBS], r2 = 0.0;
+  obs_of(c, p, a);
+  obs_of(c, o, b);
+  for (int k = 0; k < MCP_MID_OBS; k++) r2 += (a[k] - b[k]) * (a[k] - b[k]);
   return -0.5 * r2;
+}
+
+/* Solve A x = b in place for a symmetric positive definite n x n A
+ * (Cholesky); 0, or -1 if A is not. */
+static int spd_solve(int n, double A[MCP_MID_OBS][MCP_MID_OBS], double *b) {
+  for (int j = 0; j < n; j++) {
+    double d = A[j][j];
+    for (int k = 0; k < j; k++) d -= A[j][k] * A[j][k];
+    if (!(d > 0)) return -1;
+    A[j][j] = sqrt(d);
+    for (int i = j + 1; i < n; i++) {
+      double s = A[i][j];
+      for (int k = 0; k < j; k++) s -= A[i][k] * A[j][k];
+      A[i][j] = s / A[j][j];
+    }
+  }
+  for (int i = 0; i < n; i++) {
+    double s = b[i];
+    for (int k = 0; k < i; k++) s -= A[i][k] * b[k];
+    b[i] = s / A[i][i];
+  }
+  for (int i = n - 1; i >= 0; i--) {
+    double s = b[i];
+    for (int k = i + 1; k < n; k++) s -= A[k][i] * b[k];
+    b[i] = s / A[i][i];
+  }
+  return 0;
+}
+
+/* The ensemble Kalman update of the parameters (ensemble Kalman
+ * inversion): each member moved by the gain C_ty (C_yy + I)^-1 times its
+ * miss of the report (perturbed by N(0, 1) in each scaled coordinate: the
+ * stochastic EnKF), where C_ty and C_yy are the members' covariances of
+ * parameters with predictions and of predictions; then the spread about
+ * the mean inflated by (1 + jitter) so it does not collapse, and every
+ * factor kept in the error model's range. Members whose prediction failed
+ * are left out and left as they are. */
+static void enkf_update(mcp_mid *m, const double *yo) {
+  int K = m->cfg.k, P = m->np, n = 0;
+  double tm[MCP_MAX_PARAMS] = {0}, ym[MCP_MID_OBS] = {0};
+  for (int k = 0; k < K; k++) {
+    if (!m->ok[k]) continue;
+    n++;
+    for (int j = 0; j < P; j++) tm[j] += m->theta[k][j];
+    for (int i = 0; i < MCP_MID_OBS; i++) ym[i] += m->y[k][i];
+  }
+  if (n < 3) return;
+  for (int j = 0; j < P; j++) tm[j] /= n;
+  for (int i = 0; i < MCP_MID_OBS; i++) ym[i] /= n;
+  double cty[MCP_MAX_PARAMS][MCP_MID_OBS] = {{0}}, cyy[MCP_MID_OBS][MCP_MID_OBS] = {{0}};
+  for (int k = 0; k < K; k++) {
+    if (!m->ok[k]) continue;
+    for (int i = 0; i < MCP_MID_OBS; i++) {
+      double dy = m->y[k][i] - ym[i];
+      for (int j = 0; j < P; j++) cty[j][i] += (m->theta[k][j] - tm[j]) * dy;
+      for (int l = 0; l < MCP_MID_OBS; l++) cyy[i][l] += dy * (m->y[k][l] - ym[l]);
+    }
+  }
+  for (int i = 0; i < MCP_MID_OBS; i++) {
+    for (int j = 0; j < P; j++) cty[j][i] /= n - 1;
+    for (int l = 0; l < MCP_MID_OBS; l++) cyy[i][l] /= n - 1;
+    cyy[i][i] += 1.0;
+  }
+  for (int k = 0; k < K; k++) {
+    if (!m->ok[k]) continue;
+    double a[MCP_MID_OBS][MCP_MID_OBS], r[MCP_MID_OBS];
+    memcpy(a, cyy, sizeof a);
+    for (int i = 0; i < MCP_MID_OBS; i++)
+      r[i] = yo[i] + mcp_rng_normal(&m->rng) - m->y[k][i];
+    if (spd_solve(MCP_MID_OBS, a, r)) return;
+    for (int j = 0; j < P; j++) {
+      double d = 0.0;
+      for (int i = 0; i < MCP_MID_OBS; i++) d += cty[j][i] * r[i];
+      m->tmp[k][j] = m->theta[k][j] + d;
+    }
+  }
+  for (int j = 0; j < P; j++) {
+    double mean = 0.0;
+    for (int k = 0; k < K; k++) mean += m->ok[k] ? m->tmp[k][j] : m->theta[k][j];
+    mean /= K;
+    for (int k = 0; k < K; k++) {
+      double v = m->ok[k] ? m->tmp[k][j] : m->theta[k][j];
+      v = mean + (1.0 + m->cfg.jitter) * (v - mean);
+      m->theta[k][j] = clampf(v, 1.0 - m->cfg.spread, 1.0 + m->cfg.spread);
+    }
+  }
 }
 
 /* Systematic resampling, each copy jittered within the error model. */
@@ -138,6 +246,50 @@ static void resample(mcp_mid *m) {
   m->resamples++;
 }
 
+/* The particle filter's cycle: the weights from the log-likelihoods (the
+ * best at 0, so they cannot all underflow), the estimate (their mean or
+ * the most likely), then a resampling if only a few still count. */
+static void pf_cycle(mcp_mid *m, double top) {
+  int K = m->cfg.k, best = 0;
+  double sum = 0.0, sum2 = 0.0;
+  for (int k = 0; k < K; k++) {
+    m->logw[k] -= top;
+    m->w[k] = exp(m->logw[k]);
+    sum += m->w[k];
+  }
+  for (int k = 0; k < K; k++) {
+    m->w[k] /= sum;
+    sum2 += m->w[k] * m->w[k];
+    if (m->w[k] > m->w[best]) best = k;
+  }
+  for (int j = 0; j < m->np; j++) {
+    double e = 0.0;
+    for (int k = 0; k < K; k++) e += m->w[k] * m->theta[k][j];
+    m->est[j] = m->cfg.best ? m->theta[best][j] : e;
+  }
+  if (1.0 / sum2 < 0.5 * K) resample(m);
+}
+
+/* The ensemble Kalman cycle: the members moved toward the report, the
+ * estimate their mean (--model-id-best: the member nearest the report
+ * before the move); the weights stay equal. */
+static void enkf_cycle(mcp_mid *m, const mcp_obs *o) {
+  int K = m->cfg.k, best = 0;
+  double yo[MCP_MID_OBS];
+  obs_of(&m->cfg, o, yo);
+  for (int k = 1; k < K; k++)
+    if (m->logw[k] > m->logw[best]) best = k;
+  double nearest[MCP_MAX_PARAMS];
+  memcpy(nearest, m->theta[best], sizeof nearest);
+  enkf_update(m, yo);
+  for (int j = 0; j < m->np; j++) {
+    double e = 0.0;
+    for (int k = 0; k < K; k++) e += m->theta[k][j];
+    m->est[j] = m->cfg.best ? nearest[j] : e / K;
+  }
+  for (int k = 0; k < K; k++) m->w[k] = 1.0 / K, m->logw[k] = 0.0;
+}
+
 int mcp_mid_cycle(mcp_mid *m, mcp_world *model, const void *now, int running) {
   const mcp_domain *d = mcp_world_domain(model);
   char why[256];
@@ -154,38 +306,23 @@ int mcp_mid_cycle(mcp_mid *m, mcp_world *model, const void *now, int running) {
       memset(&f, 0, sizeof f);
       rc = d->advance(d->ctx, m->scratch, m->prev_action, d->cycle, &f);
       m->sim += f.time;
-      if (rc || (f.terminal != 0) != (fell != 0)) {
+      m->ok[k] = !rc && (f.terminal != 0) == (fell != 0);
+      if (!m->ok[k]) {
         /* It predicts a fall that did not happen (or none that did): as
          * unlikely as a prediction far off. */
         m->logw[k] += -1e3;
       } else {
         d->observe(d->ctx, m->scratch, &p);
         m->logw[k] += loglik(&m->cfg, &p, &o);
+        obs_of(&m->cfg, &p, m->y[k]);
       }
       if (m->logw[k] > top) top = m->logw[k];
     }
-    double sum = 0.0, sum2 = 0.0;
-    for (int k = 0; k < K; k++) {
-      m->logw[k] -= top; /* the best stays at 0: no underflow of them all */
-      m->w[k] = exp(m->logw[k]);
-      sum += m->w[k];
-    }
-    for (int k = 0; k < K; k++) {
-      m->w[k] /= sum;
-      sum2 += m->w[k] * m->w[k];
-    }
     m->updates++;
-    /* The estimate from the weighed bank, then a resampling if only a few
-     * hypotheses still count (the estimate is unchanged by it on average). */
-    int best = 0;
-    for (int k = 1; k < K; k++)
-      if (m->w[k] > m->w[best]) best = k;
-    for (int j = 0; j < m->np; j++) {
-      double e = 0.0;
-      for (int k = 0; k < K; k++) e += m->w[k] * m->theta[k][j];
-      m->est[j] = m->cfg.best ? m->theta[best][j] : e;
-    }
-    if (1.0 / sum2 < 0.5 * K) resample(m);
+    if (m->cfg.pf)
+      pf_cycle(m, top);
+    else
+      enkf_cycle(m, &o);
   }
   if ((rc = mcp_world_set_params(model, m->est, why, sizeof why))) return rc;
   memcpy(m->prev, now, d->state_size);

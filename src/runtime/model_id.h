@@ -17,9 +17,12 @@ typedef struct mcp_mid_cfg {
   double spread;   /* F: hypotheses drawn from U[1-F, 1+F] per factor and
                       kept inside it */
   double sigma;    /* m (rad for pitch); the forward speed's is sigma / 0.1 s */
-  double jitter;   /* fraction: resampled hypotheses' factors times
-                      (1 + N(0, jitter)) */
+  double jitter;   /* fraction: the ensemble's spread inflated by
+                      (1 + jitter) a cycle; pf: resampled hypotheses'
+                      factors times (1 + N(0, jitter)) */
   int best;        /* the estimate is the most likely hypothesis, not the mean */
+  int pf;          /* the particle filter's weights and resampling instead
+                      of the ensemble Kalman update (see model_id.c) */
   uint64_t seed;
 } mcp_mid_cfg;
 

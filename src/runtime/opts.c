@@ -227,18 +227,21 @@ static const flag_def flags[] = {
     {"--model-id", "K", F_WHOLE, AT(view.model_id), 0, 64, 0, "a hypothesis count", NULL,
      NULL, 0, NULL, NULL,
      "robust: identify the world's parameters online: K hypotheses\n"
-     "from the error model weighed each cycle by how well they\n"
-     "predict the robot's state; the planner's model is set to\n"
-     "their mean (K one-cycle simulations a cycle, outside the\n"
-     "budget; biped2d; 0 = off)"},
+     "from the error model moved each cycle toward what predicts\n"
+     "the robot's state (ensemble Kalman); the planner's model is\n"
+     "set to their mean (K one-cycle simulations a cycle, outside\n"
+     "the budget; biped2d; 0 = off)"},
     {"--model-id-sigma", "S", F_REAL, AT(view.model_id_sigma), 0, 1, 0, "metres", NULL, NULL,
      0, NULL, "0.002", "--model-id: m (rad) of prediction error a hypothesis is\n"
                        "weighed with on positions, S / 0.1 s on the forward speed"},
     {"--model-id-jitter", "J", F_REAL, AT(view.model_id_jitter), 0, 0.5, 0, "a fraction",
-     NULL, NULL, 0, NULL, "0.01", "--model-id: resampled hypotheses' factors times\n"
-                                  "(1 + N(0, J))"},
+     NULL, NULL, 0, NULL, "0.01", "--model-id: the hypotheses' spread inflated by (1 + J)\n"
+                                  "a cycle (--model-id-pf: jitter N(0, J))"},
     {"--model-id-best", NULL, F_BOOL, AT(view.model_id_best), 0, 0, 0, NULL, NULL, NULL, 0,
      NULL, NULL, "--model-id: the most likely hypothesis, not the mean"},
+    {"--model-id-pf", NULL, F_BOOL, AT(view.model_id_pf), 0, 0, 0, NULL, NULL, NULL, 0,
+     NULL, NULL, "--model-id: a particle filter (weights and resampling)\n"
+                 "instead of the ensemble Kalman update"},
     {"--model-error-only", "K", F_WHOLE, AT(view.model_only), 0, 16, 0, "a parameter number",
      NULL, NULL, 0, NULL, NULL,
      "a diagnosis: only the world's parameter K is off (biped2d:\n"

@@ -95,6 +95,7 @@ static int view_model_open(mcp_view *v, char *why, size_t n) {
     mcp_mid_cfg mc = {c->model_id, c->err.model > 0 ? c->err.model : 0.2,
                       c->model_id_sigma > 0 ? c->model_id_sigma : 0.002,
                       c->model_id_jitter > 0 ? c->model_id_jitter : 0.01, c->model_id_best,
+                      c->model_id_pf,
                       mcp_rng_derive(c->seed, STREAM_MODEL_ID)};
     v->mid = mcp_mid_open(v->model, &mc, why, n);
     if (!v->mid) return MCP_ERR_CONFIG;
