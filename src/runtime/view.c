@@ -91,7 +91,9 @@ static int view_model_open(mcp_view *v, char *why, size_t n) {
       return rc;
     }
   }
-  if (c->model_id > 0) {
+  /* Told the world's parameters, there is nothing to identify (the
+   * diagnosis wins over --model-id, which a preset may have set). */
+  if (c->model_id > 0 && !c->model_known) {
     mcp_mid_cfg mc = {c->model_id, c->err.model > 0 ? c->err.model : 0.2,
                       c->model_id_sigma > 0 ? c->model_id_sigma : 0.002,
                       c->model_id_jitter > 0 ? c->model_id_jitter : 0.01, c->model_id_best,

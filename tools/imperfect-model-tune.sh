@@ -1,0 +1,19 @@
+#!/usr/bin/env bash
+# The model-error tuning of docs/results/imperfect.md ("Model error: why
+# and what helps"): MCDS with --preset robot on gap terrain (horizon 3 s,
+# budget 30 s), base seed 4242, into docs/figures/imperfect-tuning-model.csv
+# (resumable: rerun to carry on). The axes are given explicitly, so the
+# rows do not depend on what the preset stands for.
+#   bash tools/imperfect-model-tune.sh [BUILD]
+set -eu
+b=${1:-build}
+x=(nice -n 19 "$b/mcplan-experiment" --seed 4242 -j 1 --quiet --planner mcds --preset robot
+   --out docs/figures/imperfect-tuning-model.csv --resume)
+"${x[@]}" --trials 20 --model-error 0.1,0.2 --world-samples 0,4 --model-id 0,16
+"${x[@]}" --trials 20 --model-error 0 --model-id 0,16
+"${x[@]}" --trials 40 --model-error 0.1,0.2 --model-id 0,16
+"${x[@]}" --trials 20 --model-error 0.1,0.2 --model-id 8,32
+"${x[@]}" --trials 20 --model-error 0.1,0.2 --model-id 16 --budget 25.2
+"${x[@]}" --trials 40 --model-error 0.1,0.2 --model-id 16 --model-id-sigma 0.001
+"${x[@]}" --report docs/figures/imperfect-tuning-model.csv \
+  --summary docs/figures/imperfect-tuning-model-summary.csv
