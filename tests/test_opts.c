@@ -292,7 +292,8 @@ static void test_preset(void **st) {
   assert_true(o.planner.reward.fall_tau == 0.25);
   char ex[256];
   assert_int_equal(mcp_opts_preset_expansion(&o, ex, sizeof ex), MCP_OK);
-  assert_string_equal(ex, "--dgen learned --reuse --ground-fix --model-id 16");
+  assert_string_equal(ex,
+                      "--dgen learned --reuse --ground-fix --model-id 16 --model-id-sigma 0.001");
   assert_int_equal(o.view.model_id, 16);
   /* UCT gets the discount only. */
   mcp_opts u;

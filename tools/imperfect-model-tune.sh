@@ -15,5 +15,7 @@ x=(nice -n 19 "$b/mcplan-experiment" --seed 4242 -j 1 --quiet --planner mcds --p
 "${x[@]}" --trials 20 --model-error 0.1,0.2 --model-id 8,32
 "${x[@]}" --trials 20 --model-error 0.1,0.2 --model-id 16 --budget 25.2
 "${x[@]}" --trials 40 --model-error 0.1,0.2 --model-id 16 --model-id-sigma 0.001
+"${x[@]}" --trials 20 --model-error 0 --model-id 16 --model-id-sigma 0.001
+"${x[@]}" --trials 40 --model-error 0.1,0.2 --model-id 16 --model-id-sigma 0.0005
 "${x[@]}" --report docs/figures/imperfect-tuning-model.csv \
   --summary docs/figures/imperfect-tuning-model-summary.csv

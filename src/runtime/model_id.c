@@ -65,7 +65,7 @@ mcp_mid *mcp_mid_open(const mcp_world *model, const mcp_mid_cfg *cfg, char *why,
     return NULL;
   }
   if (cfg->k < 1 || cfg->k > MCP_MID_MAX || !(cfg->spread > 0 && cfg->spread <= 0.9) ||
-      !(cfg->sigma > 0) || !(cfg->jitter >= 0)) {
+      !(cfg->sigma > 0) || !(cfg->sigma_v > 0) || !(cfg->jitter >= 0)) {
     snprintf(why, n, "--model-id %d: 1 to %d hypotheses, a spread in (0, 0.9], sigma > 0",
              cfg->k, MCP_MID_MAX);
     return NULL;
@@ -121,9 +121,9 @@ void mcp_mid_counts(const mcp_mid *m, double *sim_seconds, int *updates, int *re
 
 /* What a prediction is compared on, each in units of its standard
  * deviation: the body's x, z, pitch and forward speed and the feet's x
- * and z (sigma; the speed's sigma / 0.1 s). */
+ * and z (sigma; the speed's sigma_v). */
 static void obs_of(const mcp_mid_cfg *c, const mcp_obs *o, double *y) {
-  double s = c->sigma, sv = c->sigma / 0.1;
+  double s = c->sigma, sv = c->sigma_v;
   const double v[MCP_MID_OBS] = {o->x / s,          o->z / s,          o->pitch / s,
                                  o->vx / sv,        o->foot[0][0] / s, o->foot[0][2] / s,
                                  o->foot[1][0] / s, o->foot[1][2] / s};

@@ -16,7 +16,8 @@ typedef struct mcp_mid_cfg {
   int k;           /* hypotheses, 1 to MCP_MID_MAX */
   double spread;   /* F: hypotheses drawn from U[1-F, 1+F] per factor and
                       kept inside it */
-  double sigma;    /* m (rad for pitch); the forward speed's is sigma / 0.1 s */
+  double sigma;    /* m (rad for pitch): a position's prediction error */
+  double sigma_v;  /* m/s: the forward speed's */
   double jitter;   /* fraction: the ensemble's spread inflated by
                       (1 + jitter) a cycle; pf: resampled hypotheses'
                       factors times (1 + N(0, jitter)) */

@@ -477,11 +477,13 @@ static const preset_row robot_preset[] = {{"--dgen", "learned", PRE_MCDS},
                                           {"--fall-tau", "0.5", PRE_ALL},
                                           {"--ground-fix", NULL, PRE_BIPED2D},
                                           {"--map-fusion", NULL, PRE_FRESH},
-                                          /* identification: 95-100 % with a
-                                             10-20 % model error where the
-                                             nominal model walks 15-45 %
-                                             (docs/results/imperfect.md) */
+                                          /* identification: 40 of 40 with a
+                                             10 % and a 20 % model error where
+                                             the nominal model walks 50 % and
+                                             15 % (tuning seeds,
+                                             docs/results/imperfect.md) */
                                           {"--model-id", "16", PRE_BIPED2D},
+                                          {"--model-id-sigma", "0.001", PRE_BIPED2D},
                                           {NULL, NULL, 0}};
 
 /* Whether a preset row applies to these options. */

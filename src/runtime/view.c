@@ -94,11 +94,22 @@ static int view_model_open(mcp_view *v, char *why, size_t n) {
   /* Told the world's parameters, there is nothing to identify (the
    * diagnosis wins over --model-id, which a preset may have set). */
   if (c->model_id > 0 && !c->model_known) {
-    mcp_mid_cfg mc = {c->model_id, c->err.model > 0 ? c->err.model : 0.2,
-                      c->model_id_sigma > 0 ? c->model_id_sigma : 0.002,
+    /* The comparison's spread: the model's own (sigma, and sigma / 0.1 s
+     * on the speed), and, with a state estimate that is off, what the
+     * estimate's error adds to a prediction's miss (the report and the
+     * state it was predicted from are both off: twice the variance, and
+     * the velocity's over a cycle on a position), as a robot's estimator
+     * states its covariance. */
+    double s = c->model_id_sigma > 0 ? c->model_id_sigma : 0.002, sv = s / 0.1;
+    double ep = c->err.state_pos, ev = c->err.state_vel;
+    if (ep > 0 || ev > 0) {
+      double cy = mcp_world_domain(v->model)->cycle;
+      s = sqrt(s * s + 2 * ep * ep + cy * cy * ev * ev);
+      sv = sqrt(sv * sv + 2 * ev * ev);
+    }
+    mcp_mid_cfg mc = {c->model_id, c->err.model > 0 ? c->err.model : 0.2, s, sv,
                       c->model_id_jitter > 0 ? c->model_id_jitter : 0.01, c->model_id_best,
-                      c->model_id_pf,
-                      mcp_rng_derive(c->seed, STREAM_MODEL_ID)};
+                      c->model_id_pf, mcp_rng_derive(c->seed, STREAM_MODEL_ID)};
     v->mid = mcp_mid_open(v->model, &mc, why, n);
     if (!v->mid) return MCP_ERR_CONFIG;
     if (v->n_params <= 0) v->n_params = mcp_world_params(v->model);
