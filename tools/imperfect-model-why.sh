@@ -21,8 +21,8 @@ cases=("none|" "model 10 %|--model-error 0.1" "model 20 %|--model-error 0.2")
 for k in 1 2 3 4 5 6 7 8 9; do cases+=("20 %: ${names[$k]} alone|--model-error 0.2 --model-error-only $k"); done
 cases+=("model 10 % + told the world's parameters|--model-error 0.1 --model-known"
         "model 20 % + told the world's parameters|--model-error 0.2 --model-known"
-        "model 10 % + identified online|--model-error 0.1 --model-id 16"
-        "model 20 % + identified online|--model-error 0.2 --model-id 16")
+        "model 10 % + identified online|--model-error 0.1 --model-id 16 --model-id-sigma 0.002"
+        "model 20 % + identified online|--model-error 0.2 --model-id 16 --model-id-sigma 0.002")
 # Resumable: the cases already in the CSV are kept, not run again.
 if [ -s "$out" ]; then cp "$out" "$out.tmp"; else
   echo "case,flags,trials,successes,pred_x_rms,pred_z_rms,pred_pitch_rms,pred_vx_rms,fell_at_mean,command" > "$out.tmp"
