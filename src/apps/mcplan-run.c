@@ -285,7 +285,8 @@ int main(int argc, char **argv) {
            vc->err.model);
     if (vc->err.world_model) printf("\"%s\"", vc->err.world_model);
     else fputs("null", stdout);
-    printf(", \"ground_fix\": %d", vc->ground_fix);
+    printf(", \"ground_fix\": %d, \"model_id\": %d, \"model_id_sigma\": %.17g", vc->ground_fix,
+           vc->model_id, vc->model_id_sigma);
     if (view) {
       mcp_view_stats vs;
       mcp_view_stats_get(view, &vs);
