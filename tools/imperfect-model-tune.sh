@@ -17,5 +17,14 @@ x=(nice -n 19 "$b/mcplan-experiment" --seed 4242 -j 1 --quiet --planner mcds --p
 "${x[@]}" --trials 40 --model-error 0.1,0.2 --model-id 16 --model-id-sigma 0.001
 "${x[@]}" --trials 20 --model-error 0 --model-id 16 --model-id-sigma 0.001
 "${x[@]}" --trials 40 --model-error 0.1,0.2 --model-id 16 --model-id-sigma 0.0005
-"${x[@]}" --report docs/figures/imperfect-tuning-model.csv \
+"$b/mcplan-experiment" --report docs/figures/imperfect-tuning-model.csv \
   --summary docs/figures/imperfect-tuning-model-summary.csv
+# A check on seeds not tuned on (base seed 5151; not the held-out 9001):
+# the preset as it stands, against the nominal model.
+c=(nice -n 19 "$b/mcplan-experiment" --seed 5151 -j 1 --quiet --planner mcds --preset robot
+   --out docs/figures/imperfect-check-model.csv --resume)
+"${c[@]}" --trials 40 --model-error 0.1,0.2
+"${c[@]}" --trials 40 --model-error 0.1,0.2 --model-id 0
+"${c[@]}" --trials 20 --model-error 0 --model-id 0,16
+"$b/mcplan-experiment" --report docs/figures/imperfect-check-model.csv \
+  --summary docs/figures/imperfect-check-model-summary.csv
