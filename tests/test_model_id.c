@@ -235,6 +235,13 @@ static void test_identification_predicts_better(void **st) {
   assert_true(pf.vs.id_resamples > 0);
   assert_true(pf.vs.pred_x_rms < off.vs.pred_x_rms);
   assert_int_equal(pf.allocs, off.allocs);
+  /* Velocity noise allowed for (the planner's noise model) widens the
+   * comparison: another estimate, another prediction. */
+  vc.model_id_noise = 0.015;
+  run noisy = episode_on("flat", 4, &vc, MCP_PLANNER_BLIND, 15);
+  vc.model_id_noise = 0;
+  assert_true(noisy.vs.id_err_rms != id.vs.id_err_rms);
+  assert_true(noisy.vs.pred_x_rms != id.vs.pred_x_rms);
   /* The planner on the estimate, and sampled worlds drawn from the bank. */
   vc.world_samples = 2;
   run mcds = episode(&vc, MCP_PLANNER_MCDS, 3);

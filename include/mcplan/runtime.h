@@ -375,13 +375,19 @@ typedef struct mcp_view_cfg {
   double model_id_sigma;  /* m: the prediction error a hypothesis is
                              weighed with on each position (body x, z, feet;
                              pitch in rad), and sigma / 0.1 s on the body's
-                             forward speed (0: 0.002 m) */
+                             forward speed (0: 0.002 m); with a state error
+                             (err.state_*), what it adds to a miss is added
+                             in quadrature (model_id.c's caller, view.c) */
   double model_id_jitter; /* the ensemble's spread about its mean inflated
                              by (1 + J) each cycle; --model-id-pf: the
                              resampled hypotheses' factors times
                              (1 + N(0, J)) (0: 0.01) */
   int model_id_best;      /* the planner's model is the most likely
                              hypothesis, not the weighted mean */
+  double model_id_noise;  /* m/s: the world's velocity noise per cycle the
+                             comparison allows for (the planner's noise
+                             model; set by the programs from --plan-noise
+                             or --noise; 0 = none) */
   int model_id_pf;        /* the bank weighed and resampled each cycle (a
                              particle filter) instead of moved by an
                              ensemble Kalman update (--model-id-pf) */

@@ -107,6 +107,8 @@ int main(int argc, char **argv) {
   mcp_view *view = NULL;
   if (mcp_view_needed(&o.view)) {
     mcp_opts_resolve_seeds(&o);
+    /* The identification allows for the noise the planner models. */
+    o.view.model_id_noise = o.plan_noise_set ? o.plan_noise : o.episode.noise;
     view = mcp_view_open(world, &o.world, o.terrain_data, &o.view, err, sizeof err);
     if (!view) {
       fprintf(stderr, "mcplan-run: %s\n", err);

@@ -70,6 +70,7 @@ static int prepare(mcp_exp_trial *r, const mcp_exp_config *c, uint64_t ts,
   o->view.edge_margin = c->edge_margin;
   o->view.model_id = c->model_id;
   o->view.model_id_sigma = c->model_id_sigma;
+  o->view.model_id_noise = c->noise; /* the planner's noise model is the world's */
   o->seed = seed;
   mcp_opts_resolve_seeds(o);
   mcp_world_cfg truth_cfg = o->world;

@@ -99,13 +99,15 @@ static int view_model_open(mcp_view *v, char *why, size_t n) {
      * estimate's error adds to a prediction's miss (the report and the
      * state it was predicted from are both off: twice the variance, and
      * the velocity's over a cycle on a position), as a robot's estimator
-     * states its covariance. */
+     * states its covariance; with velocity noise in the world (the
+     * planner's noise model), the impulse a cycle starts with, on the
+     * speed and, over the cycle, on a position. */
     double s = c->model_id_sigma > 0 ? c->model_id_sigma : 0.002, sv = s / 0.1;
-    double ep = c->err.state_pos, ev = c->err.state_vel;
-    if (ep > 0 || ev > 0) {
+    double ep = c->err.state_pos, ev = c->err.state_vel, pn = c->model_id_noise;
+    if (ep > 0 || ev > 0 || pn > 0) {
       double cy = mcp_world_domain(v->model)->cycle;
-      s = sqrt(s * s + 2 * ep * ep + cy * cy * ev * ev);
-      sv = sqrt(sv * sv + 2 * ev * ev);
+      s = sqrt(s * s + 2 * ep * ep + cy * cy * (ev * ev + pn * pn));
+      sv = sqrt(sv * sv + 2 * ev * ev + pn * pn);
     }
     mcp_mid_cfg mc = {c->model_id, c->err.model > 0 ? c->err.model : 0.2, s, sv,
                       c->model_id_jitter > 0 ? c->model_id_jitter : 0.01, c->model_id_best,
