@@ -28,3 +28,12 @@ c=(nice -n 19 "$b/mcplan-experiment" --seed 5151 -j 1 --quiet --planner mcds --p
 "${c[@]}" --trials 20 --model-error 0 --model-id 0,16
 "$b/mcplan-experiment" --report docs/figures/imperfect-check-model.csv \
   --summary docs/figures/imperfect-check-model-summary.csv
+# With the velocity noise 0.015 (imperfect-check-model-noise.csv; the
+# -before file was made before the identification allowed for the noise,
+# with --model-error 0.1 --model-id 0,16 and --model-id-sigma 0.003,0.006).
+n=(nice -n 19 "$b/mcplan-experiment" --seed 5151 -j 1 --quiet --planner mcds --preset robot
+   --noise 0.015 --out docs/figures/imperfect-check-model-noise.csv --resume)
+"${n[@]}" --trials 20 --model-error 0.1
+"${n[@]}" --trials 40 --model-error 0 --model-id 0,16
+"$b/mcplan-experiment" --report docs/figures/imperfect-check-model-noise.csv \
+  --summary docs/figures/imperfect-check-model-noise-summary.csv
