@@ -281,7 +281,9 @@ static void test_preset(void **st) {
   assert_true(o.planner.reward.fall_tau == 0.25);
   char ex[256];
   assert_int_equal(mcp_opts_preset_expansion(&o, ex, sizeof ex), MCP_OK);
-  assert_string_equal(ex, "--dgen learned --reuse --ground-fix");
+  assert_string_equal(ex,
+                      "--dgen learned --reuse --ground-fix --model-id 16 --model-id-sigma 0.001");
+  assert_int_equal(o.view.model_id, 16);
   /* UCT gets the discount only. */
   mcp_opts u;
   mcp_opts_default(&u);
@@ -311,7 +313,8 @@ static void test_preset(void **st) {
   assert_int_equal(e.view.contact_base, 1);
   assert_true(e.view.state_kalman == 0.5);
   assert_int_equal(mcp_opts_preset_expansion(&e, ex, sizeof ex), MCP_OK);
-  assert_string_equal(ex, "--dgen learned --reuse --fall-tau 0.5 --ground-fix --contact-base");
+  assert_string_equal(ex, "--dgen learned --reuse --fall-tau 0.5 --ground-fix --contact-base "
+                          "--model-id 16 --model-id-sigma 0.001");
   /* Cassie's MCDS: reuse and the discount, not the biped's learned
    * generator (its model has the biped's six actions, Cassie has seven). */
   mcp_opts c;

@@ -165,6 +165,23 @@ struct mcp_rng;
 int mcp_world_has_estimator(const mcp_world *w);
 int mcp_world_estimate(const mcp_world *w, struct mcp_portable *p, double pos,
                        double vel, struct mcp_rng *rng);
+/* The physical parameters model error scales, as factors of the nominal
+ * values the world was opened with (biped2d: 9, named by
+ * mcp_world_param_name: body mass, pitch inertia, leg length stiffness and
+ * damping, leg angle stiffness and damping, ground stiffness and damping,
+ * friction). mcp_world_params: how many (0: the kind cannot set them in
+ * place; Cassie's model error is mcp_world_perturb only).
+ * mcp_world_model_factors: the factors mcp_world_perturb(w, f, seed) draws
+ * (each U[1-f, 1+f], in order) into factor[mcp_world_params(w)].
+ * mcp_world_set_params: every parameter made its nominal value times
+ * factor[k], in place, nothing allocated (between cycles only, never while
+ * a planner searches; all factors 1 is the nominal model). MCP_OK, or
+ * MCP_ERR_ARG / MCP_ERR_CONFIG (reason in why; the world unchanged). */
+#define MCP_MAX_PARAMS 16
+int mcp_world_params(const mcp_world *w);
+const char *mcp_world_param_name(const mcp_world *w, int k);
+int mcp_world_model_factors(const mcp_world *w, double f, uint64_t seed, double *factor);
+int mcp_world_set_params(mcp_world *w, const double *factor, char *why, size_t why_len);
 /* Replace the world's terrain in place (a map re-measured): the same
  * checks as mcp_world_open_on's, within the capacity the world was opened
  * with, nothing allocated. Call between cycles, never while a planner
@@ -385,6 +402,43 @@ typedef struct mcp_view_cfg {
                                 pitch rate) gets its --state-error-* noise,
                                 the others none (the draws stay as they
                                 are); 0 = all (--state-error-axes) */
+  /* --model-id K: online identification of the world's physical
+   * parameters (src/runtime/model_id.c): K parameter hypotheses drawn from
+   * the error model (U[1-F, 1+F] on each factor, F = err.model; with no
+   * model error given, 0.2), each cycle compared with the reported state
+   * by predicting it from last cycle's under the action that ran, and
+   * moved toward it by an ensemble Kalman update (or, --model-id-pf,
+   * weighted by it and resampled with jitter when the weights
+   * degenerate); the planner's model is set to their (weighted) mean each
+   * cycle, and sampled worlds (--world-samples) take hypotheses drawn by
+   * weight. Its K one-cycle
+   * simulations are outside the planning budget, as a robot's estimator
+   * runs beside its planner; counted in mcp_view_stats.id_sim_seconds. */
+  int model_id;           /* K hypotheses, 0 = off (MCP_MID_MAX at most) */
+  double model_id_sigma;  /* m: the prediction error a hypothesis is
+                             weighed with on each position (body x, z, feet;
+                             pitch in rad), and sigma / 0.1 s on the body's
+                             forward speed (0: 0.002 m); with a state error
+                             (err.state_*), what it adds to a miss is added
+                             in quadrature (model_id.c's caller, view.c) */
+  double model_id_jitter; /* the ensemble's spread about its mean inflated
+                             by (1 + J) each cycle; --model-id-pf: the
+                             resampled hypotheses' factors times
+                             (1 + N(0, J)) (0: 0.01) */
+  int model_id_best;      /* the planner's model is the most likely
+                             hypothesis, not the weighted mean */
+  double model_id_noise;  /* m/s: the world's velocity noise per cycle the
+                             comparison allows for (the planner's noise
+                             model; set by the programs from --plan-noise
+                             or --noise; 0 = none) */
+  int model_id_pf;        /* the bank weighed and resampled each cycle (a
+                             particle filter) instead of moved by an
+                             ensemble Kalman update (--model-id-pf) */
+  /* Diagnoses of model error (not methods): */
+  int model_only;  /* the world's parameter k (1..n) alone is off, the rest
+                      nominal (--model-error-only K; 0 = all) */
+  int model_known; /* the planner's model gets the world's parameters (an
+                      oracle's identification: --model-known) */
   int diagnose;   /* measure each cycle: the planner's one-cycle prediction
                      against the world, and the stance feet's start inside
                      or above the planner's ground (costs a cycle of
@@ -409,6 +463,12 @@ typedef struct mcp_view_stats {
    * truth's at each cycle, RMS (biped2d: x, z, pitch, vx, vz, pitch rate;
    * m, rad, m/s, rad/s), after every estimation option. */
   double est_rms[6];
+  /* --model-id: simulated seconds it ran (outside the planning budget),
+   * resamplings, and the error of its last estimate against the world's
+   * factors (RMS over the parameters, and the largest, as fractions). */
+  double id_sim_seconds;
+  int id_updates, id_resamples;
+  double id_err_rms, id_err_max;
 } mcp_view_stats;
 /* Whether a configuration needs a view at all (any error, fix or
  * diagnosis). */

@@ -42,8 +42,9 @@ static void usage(FILE *f) {
       "  (the blind walker runs once per terrain and noise: it has no horizon)\n"
       "imperfect model (lists; in process the world walks the truth):\n"
       "  --preset LIST       paper,robot: robot stands for the learned generator,\n"
-      "                      reuse, --fall-tau 0.5 and --ground-fix, for the\n"
-      "                      axes not given here (paper)\n"
+      "                      reuse, --fall-tau 0.5, --ground-fix, --model-id 16\n"
+      "                      and its sigma 0.001 (biped2d), for axes not given\n"
+      "                      here (paper)\n"
       "  --terrain-error LIST  m of map error, N(0, SIGMA) per edge, height and box\n"
       "                      centre, drawn once a trial (0)\n"
       "  --terrain-error-fresh  the map error drawn anew every cycle\n"
@@ -63,7 +64,9 @@ static void usage(FILE *f) {
       "  --leg-velocity 0|1  its velocity from the stance leg's kinematics (0)\n"
       "  --state-filter A    its base pulled A toward the model's prediction (0)\n"
       "  --state-filter-axes LIST  the coordinates filtered: x,z,pitch,vx,vz,w (all)\n"
-      "  --state-kalman Q    a Kalman filter on its base, model error Q x report's (0)\n",
+      "  --state-kalman Q    a Kalman filter on its base, model error Q x report's (0)\n"
+      "  --model-id LIST     robust: K hypotheses of the parameters identified (0)\n"
+      "  --model-id-sigma LIST  m: their prediction error scale (0 = 0.002)\n",
       f);
   /* Two strings: one would pass the 4095 characters C requires compilers
    * to take. */
@@ -303,7 +306,8 @@ int main(int argc, char **argv) {
         "--reuse", "--fall-tau", "--preset", "--terrain-error", "--state-error-pos",
         "--state-error-vel", "--model-error", "--ground-fix", "--world-model", "--world-samples",
         "--noise-share", "--map-fusion", "--edge-margin", "--contact-base", "--leg-velocity",
-        "--state-filter", "--state-filter-axes", "--state-kalman", NULL};
+        "--state-filter", "--state-filter-axes", "--state-kalman", "--model-id",
+        "--model-id-sigma", NULL};
     int mine = 0;
     for (int k = 0; own[k]; k++) mine |= !strcmp(f, own[k]);
     if (!mine) {
@@ -435,6 +439,17 @@ int main(int argc, char **argv) {
       } else {
         s.state_filter_axes = (int)t.view.state_filter_axes;
       }
+    } else if (!strcmp(f, "--model-id")) {
+      double ks[MCP_EXP_MAX_LIST];
+      if (num_list(v, f, 0, 64, "hypothesis counts in [0, 64]", ks, &s.n_model_ids)) return 2;
+      for (int k = 0; k < s.n_model_ids; k++) {
+        if (ks[k] != (double)(int)ks[k]) return fail("--model-id: not a whole number:", v);
+        s.model_ids[k] = (int)ks[k];
+      }
+      s.given |= 1u << MCP_EXP_GIVEN_MODEL_ID;
+    } else if (!strcmp(f, "--model-id-sigma")) {
+      if (num_list(v, f, 0, 1, "metres", s.model_id_sigmas, &s.n_model_id_sigmas)) return 2;
+      s.given |= 1u << MCP_EXP_GIVEN_MODEL_ID_SIGMA;
     } else if (!strcmp(f, "--edge-margin")) {
       if (num_list(v, f, 0, 0.2, "metres", s.edge_margins, &s.n_edge_margins)) return 2;
       s.given |= 1u << MCP_EXP_GIVEN_EDGE_MARGIN;

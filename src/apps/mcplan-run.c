@@ -110,6 +110,8 @@ int main(int argc, char **argv) {
   mcp_view *view = NULL;
   if (mcp_view_needed(&o.view)) {
     mcp_opts_resolve_seeds(&o);
+    /* The identification allows for the noise the planner models. */
+    o.view.model_id_noise = o.plan_noise_set ? o.plan_noise : o.episode.noise;
     view = mcp_view_open(world, &o.world, o.terrain_data, &o.view, err, sizeof err);
     if (!view) {
       fprintf(stderr, "mcplan-run: %s\n", err);
@@ -277,7 +279,8 @@ int main(int argc, char **argv) {
            vc->err.model);
     if (vc->err.world_model) printf("\"%s\"", vc->err.world_model);
     else fputs("null", stdout);
-    printf(", \"ground_fix\": %d", vc->ground_fix);
+    printf(", \"ground_fix\": %d, \"model_id\": %d, \"model_id_sigma\": %.17g", vc->ground_fix,
+           vc->model_id, vc->model_id_sigma);
     if (view) {
       mcp_view_stats vs;
       mcp_view_stats_get(view, &vs);
@@ -296,6 +299,10 @@ int main(int argc, char **argv) {
       if (vc->diagnose)
         printf(", \"est_rms\": [%.6g, %.6g, %.6g, %.6g, %.6g, %.6g]", vs.est_rms[0],
                vs.est_rms[1], vs.est_rms[2], vs.est_rms[3], vs.est_rms[4], vs.est_rms[5]);
+      if (vc->model_id)
+        printf(", \"id_sim_seconds\": %.6g, \"id_updates\": %d, \"id_resamples\": %d, "
+               "\"id_err_rms\": %.6g, \"id_err_max\": %.6g",
+               vs.id_sim_seconds, vs.id_updates, vs.id_resamples, vs.id_err_rms, vs.id_err_max);
       putchar('}');
     }
     puts("}");

@@ -108,7 +108,8 @@ static void expand_preset(const mcp_exp_spec *s, mcp_exp_config *x) {
   static const char *const flag[MCP_EXP_GIVEN__COUNT] = {
       "--dgen",          "--reuse",       "--fall-tau",   "--ground-fix",
       "--world-samples", "--noise-share", "--map-fusion", "--edge-margin",
-      "--contact-base",  "--leg-velocity", "--state-filter", "--state-kalman"};
+      "--contact-base",  "--leg-velocity", "--state-filter", "--state-kalman",
+      "--model-id",      "--model-id-sigma"};
   for (int k = 0; k < MCP_EXP_GIVEN__COUNT; k++)
     if (s->given & (1u << k)) mcp_opts_mark_given(&o, flag[k]);
   char why[128];
@@ -133,6 +134,9 @@ static void expand_preset(const mcp_exp_spec *s, mcp_exp_config *x) {
     x->state_filter_axes = o.view.state_filter > 0 ? (int)o.view.state_filter_axes : 0;
   }
   if (!(s->given & (1u << MCP_EXP_GIVEN_STATE_KALMAN))) x->state_kalman = o.view.state_kalman;
+  if (!(s->given & (1u << MCP_EXP_GIVEN_MODEL_ID))) x->model_id = o.view.model_id;
+  if (!(s->given & (1u << MCP_EXP_GIVEN_MODEL_ID_SIGMA)) && x->model_id)
+    x->model_id_sigma = o.view.model_id_sigma;
 }
 
 /* Stage 1a: the grid's main lists in range, every name a results name. */
@@ -242,11 +246,11 @@ static int spec_check_values(const mcp_exp_spec *s, char *why, size_t wn) {
  * it once, at the key's 0). */
 enum { ALL, PLANNED, MCDS_ONLY };
 enum { AX_H, AX_B, AX_CP, AX_K, AX_G, AX_U, AX_TAU, AX_PRESET, AX_TE, AX_SP, AX_SV, AX_ME,
-       AX_GF, AX_WS, AX_NS, AX_MF, AX_EM, AX__N };
+       AX_GF, AX_WS, AX_NS, AX_MF, AX_EM, AX_MID, AX_MIS, AX__N };
 static const int axis_scope[AX__N] = {PLANNED, PLANNED, PLANNED, PLANNED, MCDS_ONLY,
                                       MCDS_ONLY, PLANNED, PLANNED, PLANNED, PLANNED,
                                       PLANNED, ALL, PLANNED, PLANNED, PLANNED, PLANNED,
-                                      PLANNED};
+                                      PLANNED, PLANNED, PLANNED};
 typedef struct axes {
   double vals[AX__N][MCP_EXP_MAX_LIST];
   int nv[AX__N];
@@ -275,7 +279,9 @@ static size_t spec_axes(const mcp_exp_spec *s, axes *g) {
                   {s->n_world_samples, NULL, s->world_samples, 0},
                   {s->n_noise_shares, s->noise_shares, NULL, 0.1},
                   {s->n_map_fusions, NULL, s->map_fusions, 0},
-                  {s->n_edge_margins, s->edge_margins, NULL, 0}};
+                  {s->n_edge_margins, s->edge_margins, NULL, 0},
+                  {s->n_model_ids, NULL, s->model_ids, 0},
+                  {s->n_model_id_sigmas, s->model_id_sigmas, NULL, 0}};
   size_t cap = (size_t)s->n_terrains * (size_t)s->n_noises * (size_t)s->n_planners;
   for (int a = 0; a < AX__N; a++) {
     g->nv[a] = src[a].n ? src[a].n : 1;
@@ -331,6 +337,9 @@ static void config_at(const mcp_exp_spec *s, const axes *g, int t, int z, int p,
     x->state_filter = s->state_filter;
     x->state_filter_axes = s->state_filter > 0 ? s->state_filter_axes : 0;
     x->state_kalman = s->state_kalman;
+    x->model_id = (int)vals[AX_MID][at[AX_MID]];
+    /* A sigma means something only to an identification. */
+    x->model_id_sigma = x->model_id ? vals[AX_MIS][at[AX_MIS]] : 0;
   } else {
     x->noise_share = 0.1;
   }

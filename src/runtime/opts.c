@@ -277,6 +277,33 @@ static const flag_def flags[] = {
      "a sample count", NULL, NULL, 0, NULL, NULL,
      "robust: plans re-checked on K worlds drawn each cycle\n"
      "from the error model (--noise-samples at least K)"},
+    {"--model-id", "K", F_WHOLE, AT(view.model_id), 0, 64, 0, "a hypothesis count", NULL,
+     NULL, 0, NULL, NULL,
+     "robust: identify the world's parameters online: K hypotheses\n"
+     "from the error model moved each cycle toward what predicts\n"
+     "the robot's state (ensemble Kalman); the planner's model is\n"
+     "set to their mean (K one-cycle simulations a cycle, outside\n"
+     "the budget; biped2d; 0 = off)"},
+    {"--model-id-sigma", "S", F_REAL, AT(view.model_id_sigma), 0, 1, 0, "metres", NULL, NULL,
+     0, NULL, "0.002", "--model-id: m (rad) of prediction error a hypothesis is\n"
+                       "weighed with on positions, S / 0.1 s on the forward speed"},
+    {"--model-id-jitter", "J", F_REAL, AT(view.model_id_jitter), 0, 0.5, 0, "a fraction",
+     NULL, NULL, 0, NULL, "0.01", "--model-id: the hypotheses' spread inflated by (1 + J)\n"
+                                  "a cycle (--model-id-pf: jitter N(0, J))"},
+    {"--model-id-best", NULL, F_BOOL, AT(view.model_id_best), 0, 0, 0, NULL, NULL, NULL, 0,
+     NULL, NULL, "--model-id: the most likely hypothesis, not the mean"},
+    {"--model-id-pf", NULL, F_BOOL, AT(view.model_id_pf), 0, 0, 0, NULL, NULL, NULL, 0,
+     NULL, NULL, "--model-id: a particle filter (weights and resampling)\n"
+                 "instead of the ensemble Kalman update"},
+    {"--model-error-only", "K", F_WHOLE, AT(view.model_only), 0, 16, 0, "a parameter number",
+     NULL, NULL, 0, NULL, NULL,
+     "a diagnosis: only the world's parameter K is off (biped2d:\n"
+     "1 body mass, 2 pitch inertia, 3/4 leg length stiffness/damping,\n"
+     "5/6 leg angle stiffness/damping, 7/8 ground stiffness/damping,\n"
+     "9 friction; 0 = all)"},
+    {"--model-known", NULL, F_BOOL, AT(view.model_known), 0, 0, 0, NULL, NULL, NULL, 0, NULL,
+     NULL, "a diagnosis: the planner's model gets the world's\n"
+           "parameters (what a perfect identification would give)"},
     {"--exact-near", "D", F_REAL, AT(view.exact_near), 0, 100, 0, "metres", NULL, NULL, 0, NULL,
      NULL, "a diagnosis: the map exact for platforms beginning within\n"
            "D m ahead of the body (where does an error matter?)"},
@@ -509,6 +536,13 @@ static const preset_row robot_preset[] = {{"--dgen", "learned", PRE_MCDS_BIPED2D
                                           {"--map-fusion", NULL, PRE_FRESH},
                                           {"--contact-base", NULL, PRE_STATE},
                                           {"--state-kalman", "0.3", PRE_STATE},
+                                          /* identification: 40 of 40 with a
+                                             10 % and a 20 % model error where
+                                             the nominal model walks 50 % and
+                                             15 % (tuning seeds,
+                                             docs/results/imperfect.md) */
+                                          {"--model-id", "16", PRE_BIPED2D},
+                                          {"--model-id-sigma", "0.001", PRE_BIPED2D},
                                           {NULL, NULL, 0}};
 
 /* Whether a preset row applies to these options. */
