@@ -326,6 +326,14 @@ static void test_preset(void **st) {
   assert_int_equal(c.planner.reuse, 1);
   assert_int_equal(mcp_opts_preset_expansion(&c, ex, sizeof ex), MCP_OK);
   assert_string_equal(ex, "--reuse --fall-tau 0.5");
+  /* Under action noise: two noise samples and the shorter discount. */
+  mcp_opts q;
+  mcp_opts_default(&q);
+  char *qv[] = {"x", "--preset", "robot", "--planner", "mcds", "--noise", "0.015"};
+  assert_int_equal(parse(&q, 7, qv, err, sizeof err), 0);
+  assert_int_equal(mcp_opts_apply_preset(&q, err, sizeof err), MCP_OK);
+  assert_int_equal(q.planner.noise_samples, 2);
+  assert_true(q.planner.reward.fall_tau == 0.25);
 }
 
 static void test_version(void **st) {

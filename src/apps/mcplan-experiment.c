@@ -41,10 +41,10 @@ static void usage(FILE *f) {
       "  --terrain-file PATH every trial on this terrain file (named after it)\n"
       "  (the blind walker runs once per terrain and noise: it has no horizon)\n"
       "imperfect model (lists; in process the world walks the truth):\n"
-      "  --preset LIST       paper,robot: robot stands for the learned generator,\n"
-      "                      reuse, --fall-tau 0.5, --ground-fix, --model-id 16\n"
-      "                      and its sigma 0.001 (biped2d), for axes not given\n"
-      "                      here (paper)\n"
+      "  --preset LIST       paper,robot: robot stands for the settings we\n"
+      "                      recommend (docs/results/imperfect.md; mcplan-run\n"
+      "                      --preset robot --json prints them) for the axes\n"
+      "                      not given here (paper)\n"
       "  --terrain-error LIST  m of map error, N(0, SIGMA) per edge, height and box\n"
       "                      centre, drawn once a trial (0)\n"
       "  --terrain-error-fresh  the map error drawn anew every cycle\n"
@@ -497,6 +497,7 @@ int main(int argc, char **argv) {
         return 2;
     } else if (!strcmp(f, "--noise-samples")) {
       if (count_list(v, f, s.ksamples, &s.n_ksamples)) return 2;
+      s.given |= 1u << MCP_EXP_GIVEN_NOISE_SAMPLES;
     } else if (!strcmp(f, "--fall-tau")) {
       if (num_list(v, f, 0, 1e6, "seconds >= 0 (0 = the paper's fall penalty)",
                    s.fall_taus, &s.n_fall_taus))

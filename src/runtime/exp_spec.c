@@ -104,12 +104,13 @@ static void expand_preset(const mcp_exp_spec *s, mcp_exp_config *x) {
   o.view.err.terrain_fresh = x->terrain_fresh;
   o.view.err.state_pos = x->state_error_pos;
   o.view.err.state_vel = x->state_error_vel;
+  o.episode.noise = x->noise;
   o.preset = MCP_PRESET_ROBOT;
   static const char *const flag[MCP_EXP_GIVEN__COUNT] = {
       "--dgen",          "--reuse",       "--fall-tau",   "--ground-fix",
       "--world-samples", "--noise-share", "--map-fusion", "--edge-margin",
       "--contact-base",  "--leg-velocity", "--state-filter", "--state-kalman",
-      "--model-id",      "--model-id-sigma"};
+      "--model-id",      "--model-id-sigma", "--noise-samples"};
   for (int k = 0; k < MCP_EXP_GIVEN__COUNT; k++)
     if (s->given & (1u << k)) mcp_opts_mark_given(&o, flag[k]);
   char why[128];
@@ -119,6 +120,8 @@ static void expand_preset(const mcp_exp_spec *s, mcp_exp_config *x) {
   if (!(s->given & (1u << MCP_EXP_GIVEN_REUSE)) && x->planner == MCP_PLANNER_MCDS)
     x->reuse = o.planner.reuse;
   if (!(s->given & (1u << MCP_EXP_GIVEN_FALL_TAU))) x->fall_tau = o.planner.reward.fall_tau;
+  if (!(s->given & (1u << MCP_EXP_GIVEN_NOISE_SAMPLES)) && x->noise > 0)
+    x->noise_samples = o.planner.noise_samples;
   if (!(s->given & (1u << MCP_EXP_GIVEN_GROUND_FIX))) x->ground_fix = o.view.ground_fix;
   if (!(s->given & (1u << MCP_EXP_GIVEN_WORLD_SAMPLES)) && x->terrain_error > 0)
     x->world_samples = o.view.world_samples;

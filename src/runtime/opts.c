@@ -526,12 +526,20 @@ typedef struct preset_row {
                the planar biped with a state error (the estimator's noise
                model: docs/results/imperfect.md) */
 } preset_row;
-enum { PRE_ALL, PRE_MCDS, PRE_MCDS_BIPED2D, PRE_BIPED2D, PRE_FRESH, PRE_STATE };
+enum { PRE_ALL, PRE_MCDS, PRE_MCDS_BIPED2D, PRE_BIPED2D, PRE_FRESH, PRE_STATE, PRE_NOISE,
+       PRE_QUIET };
 /* The learned generator's model (models/dgen-learned.txt) was trained on
  * the planar biped's six actions: Cassie's MCDS keeps the uniform one. */
 static const preset_row robot_preset[] = {{"--dgen", "learned", PRE_MCDS_BIPED2D},
                                           {"--reuse", NULL, PRE_MCDS},
-                                          {"--fall-tau", "0.5", PRE_ALL},
+                                          /* under action noise: two noise
+                                             samples and a shorter discount
+                                             (88 % against 82 %, 60 tuning
+                                             trials, and 88 % at 200 held-out
+                                             trials in docs/results/beyond.md) */
+                                          {"--fall-tau", "0.5", PRE_QUIET},
+                                          {"--fall-tau", "0.25", PRE_NOISE},
+                                          {"--noise-samples", "2", PRE_NOISE},
                                           {"--ground-fix", NULL, PRE_BIPED2D},
                                           {"--map-fusion", NULL, PRE_FRESH},
                                           {"--contact-base", NULL, PRE_STATE},
@@ -554,6 +562,8 @@ static int preset_applies(const preset_row *r, const mcp_opts *o) {
            !strcmp(o->world.domain, "biped2d");
   case PRE_BIPED2D: return o->world.domain && !strcmp(o->world.domain, "biped2d");
   case PRE_FRESH: return o->view.err.terrain_fresh && o->view.err.terrain > 0;
+  case PRE_NOISE: return o->episode.noise > 0;
+  case PRE_QUIET: return !(o->episode.noise > 0);
   case PRE_STATE:
     return o->world.domain && !strcmp(o->world.domain, "biped2d") &&
            (o->view.err.state_pos > 0 || o->view.err.state_vel > 0);
