@@ -221,10 +221,11 @@ static void test_actions_distinct(void **st) {
     double at = (3.0 + 0.55 + 0.05 * k) / b2d_action_gait(B2D_WALK)->step_rate;
     double td[B2D_NACTIONS], td2[B2D_NACTIONS], clear[B2D_NACTIONS];
     for (int a = 0; a < B2D_NACTIONS; a++) after_switch(a, at, &td[a], &td2[a], &clear[a]);
-    printf("switch at %.2f s: next foothold walk %.3f short %.3f long %.3f jump %.3f; "
-           "second walk %.3f jump %.3f; clearance walk %.3f high %.3f\n",
-           at, td[B2D_WALK], td[B2D_SHORT], td[B2D_LONG], td[B2D_JUMP], td2[B2D_WALK],
-           td2[B2D_JUMP], clear[B2D_WALK], clear[B2D_HIGH]);
+    printf(
+        "switch at %.2f s: next foothold walk %.3f short %.3f long %.3f jump %.3f; "
+        "second walk %.3f jump %.3f; clearance walk %.3f high %.3f\n",
+        at, td[B2D_WALK], td[B2D_SHORT], td[B2D_LONG], td[B2D_JUMP], td2[B2D_WALK],
+        td2[B2D_JUMP], clear[B2D_WALK], clear[B2D_HIGH]);
     assert_true(td[B2D_SHORT] < td[B2D_WALK] - 0.05);
     assert_true(td[B2D_LONG] > td[B2D_WALK] + 0.05);
     assert_true(td[B2D_JUMP] > td[B2D_WALK] + 0.08);

@@ -113,15 +113,15 @@ static void test_rejects(void **st) {
     mcp_portable p;
   } bad[16];
   int n = 0;
-#define BAD(name, stmt)              \
-  do {                               \
-    bad[n].what = name;              \
-    bad[n].p = good;                 \
-    {                                \
-      mcp_portable *p = &bad[n].p;   \
-      stmt;                          \
-    }                                \
-    n++;                             \
+#define BAD(name, stmt)            \
+  do {                             \
+    bad[n].what = name;            \
+    bad[n].p = good;               \
+    {                              \
+      mcp_portable *p = &bad[n].p; \
+      stmt;                        \
+    }                              \
+    n++;                           \
   } while (0)
   BAD("layout", p->layout = 2);
   BAD("nq", p->nq = 10);

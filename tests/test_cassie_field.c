@@ -134,9 +134,9 @@ static void test_held_turn_is_no_success(void **st) {
   ec.first_action = CAS_TURN_LEFT;
   mcp_episode_result r;
   assert_int_equal(mcp_episode_run(&ec, w, p, s, NULL, NULL, NULL, &r), MCP_OK);
-  assert_true(r.fell_at < 0);           /* upright all 30 s */
+  assert_true(r.fell_at < 0); /* upright all 30 s */
   assert_int_equal(r.cycles, 100);
-  assert_true(fabs(r.distance) < 3.0);  /* circles, not progress */
+  assert_true(fabs(r.distance) < 3.0); /* circles, not progress */
   assert_false(r.success);
   toy_planner_free(p);
   free(s);

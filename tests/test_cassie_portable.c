@@ -179,10 +179,21 @@ static void test_partial_and_rejects(void **st) {
 
   memset(out, 0x5a, dom.state_size);
   memcpy(full, out, dom.state_size);
-  struct { const char *what; mcp_portable p; } bad[20];
+  struct {
+    const char *what;
+    mcp_portable p;
+  } bad[20];
   int n = 0;
-#define BAD(name, stmt) do { bad[n].what = name; bad[n].p = good; \
-    { mcp_portable *q = &bad[n].p; stmt; } n++; } while (0)
+#define BAD(name, stmt)            \
+  do {                             \
+    bad[n].what = name;            \
+    bad[n].p = good;               \
+    {                              \
+      mcp_portable *q = &bad[n].p; \
+      stmt;                        \
+    }                              \
+    n++;                           \
+  } while (0)
   BAD("layout", q->layout = 0);
   BAD("nq", q->nq = 34);
   BAD("nv", q->nv = 35);

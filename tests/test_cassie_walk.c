@@ -33,8 +33,8 @@ static int setup(void **st) { return tcas_setup(st, &world, &dom, CAS_TERRAIN_FL
 typedef struct run {
   int fell;
   double t_end;
-  double vx, vy;       /* mean world velocity over the last two thirds */
-  double yaw_rate;     /* mean over the last two thirds, rad/s */
+  double vx, vy;   /* mean world velocity over the last two thirds */
+  double yaw_rate; /* mean over the last two thirds, rad/s */
   double max_tilt;
 } run;
 

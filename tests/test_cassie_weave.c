@@ -85,7 +85,8 @@ static void test_route_clears_in_mujoco(void **st) {
     /* under the model it clears the boxes at the stated clearance */
     double x;
     assert_int_equal(cas_weave_replay_model(w.barrier, w.n_barriers, acts, len,
-                                            CAS_WEAVE_CLEARANCE, &x), -1);
+                                            CAS_WEAVE_CLEARANCE, &x),
+                     -1);
     assert_true(x >= CAS_WEAVE_END);
     void *s = tcas_new_state(&w, &dom);
     assert_non_null(s);
@@ -154,7 +155,8 @@ static void test_plan_model_walks(void **st) {
   static cas_world w, full;
   char why[256] = "";
   assert_int_equal(cas_world_init(&w, "models/cassie-plan.xml", CAS_TERRAIN_FLAT, 1, why,
-                                  sizeof why), MCP_OK);
+                                  sizeof why),
+                   MCP_OK);
   assert_int_equal(cas_world_init(&full, TCAS_MODEL, CAS_TERRAIN_FLAT, 1, why, sizeof why),
                    MCP_OK);
   assert_true(fabs(w.m->opt.timestep - 0.0075) < 1e-12);

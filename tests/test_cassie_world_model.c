@@ -92,7 +92,8 @@ static void test_tool(void **st) {
   char err[512] = "";
   assert_null(mj_loadXML("build/test-wm-in.xml", NULL, err, sizeof err));
   assert_int_equal(run("python3 tools/mjcf-collision build/test-wm-in.xml build/test-wm-out.xml "
-                       "--strict 2>/dev/null"), 0);
+                       "--strict 2>/dev/null"),
+                   0);
   mjModel *m = mj_loadXML("build/test-wm-out.xml", NULL, err, sizeof err);
   assert_non_null(m);
   assert_int_equal(m->nmesh, 0);
@@ -114,10 +115,12 @@ static void test_tool(void **st) {
   free(in);
   remove("build/test-wm-out2.xml");
   assert_int_equal(run("python3 tools/mjcf-collision build/test-wm-in2.xml "
-                       "build/test-wm-out2.xml --strict 2>/dev/null"), 1);
+                       "build/test-wm-out2.xml --strict 2>/dev/null"),
+                   1);
   assert_null(fopen("build/test-wm-out2.xml", "r"));
   assert_int_equal(run("python3 tools/mjcf-collision build/test-wm-in2.xml "
-                       "build/test-wm-out2.xml 2>/dev/null"), 0);
+                       "build/test-wm-out2.xml 2>/dev/null"),
+                   0);
   /* bad use and bad input */
   assert_int_equal(run("python3 tools/mjcf-collision build/test-wm-in.xml 2>/dev/null"), 2);
   assert_int_equal(run("python3 tools/mjcf-collision build/no-such.xml build/x.xml 2>/dev/null"), 2);
@@ -164,7 +167,8 @@ static void test_world_opens(void **st) {
 
   /* its scene brings its own floor: nothing added but boxes and sites */
   assert_int_equal(cas_world_init(&w, "models/menagerie/scene.xml", CAS_TERRAIN_COURSE, 1, why,
-                                  sizeof why), MCP_OK);
+                                  sizeof why),
+                   MCP_OK);
   assert_null(strstr(w.note, "floor plane"));
   assert_int_equal(w.n_barriers, CAS_COURSE_WALLS);
   cas_world_free(&w);
@@ -175,7 +179,8 @@ static void test_world_opens(void **st) {
   spit("build/test-wm-nokey.xml", text);
   free(text);
   assert_int_equal(cas_world_init(&w, "build/test-wm-nokey.xml", CAS_TERRAIN_FLAT, 1,
-                                  why, sizeof why), MCP_OK);
+                                  why, sizeof why),
+                   MCP_OK);
   remove("build/test-wm-nokey.xml");
   assert_true(w.home_key < 0);
   assert_non_null(strstr(w.note, "computed"));
@@ -203,7 +208,8 @@ static void test_world_opens(void **st) {
   spit("build/test-wm-ball.xml",
        "<mujoco><worldbody><body><freejoint/><geom size=\"0.1\"/></body></worldbody></mujoco>\n");
   assert_int_equal(cas_world_init(&w, "build/test-wm-ball.xml", CAS_TERRAIN_FLAT, 1, why,
-                                  sizeof why), MCP_ERR_CONFIG);
+                                  sizeof why),
+                   MCP_ERR_CONFIG);
   assert_non_null(strstr(why, "sizes"));
   assert_int_equal(cas_world_init(&w, "build/no-such.xml", CAS_TERRAIN_FLAT, 1, why, sizeof why),
                    MCP_ERR_CONFIG);
@@ -442,9 +448,9 @@ static void test_perturb(void **st) {
       if (p0.inertia[3 * i + k] > 0)
         assert_true(fabs(p1.inertia[3 * i + k] / p0.inertia[3 * i + k] -
                          p1.mass[i] / p0.mass[i]) < 1e-12);
-  assert_true(nm >= 20);  /* every link */
-  assert_true(nd >= 14);  /* the damped joints */
-  assert_true(ns == 4);   /* shin and heel springs */
+  assert_true(nm >= 20); /* every link */
+  assert_true(nd >= 14); /* the damped joints */
+  assert_true(ns == 4);  /* shin and heel springs */
   assert_true(nf >= 2);
   /* and the world still walks with it */
   double s[4096 / 8];

@@ -141,8 +141,7 @@ static void test_every_planner_flag_changes_the_run(void **st) {
     print_message("%-16s %s -> %s\n", c->flag, c->with, same ? "same run" : "another run");
     if (same != c->same) {
       print_message("FAILED %s: '%s' then '%s': the traces are %s\n", c->flag, c->base,
-                    with, same ? "the same (the flag did not reach the planner)"
-                               : "different (they must not be)");
+                    with, same ? "the same (the flag did not reach the planner)" : "different (they must not be)");
       wrong++;
     }
     free(a);
@@ -264,8 +263,10 @@ static void test_every_grid_axis_changes_the_rows(void **st) {
     }
     print_message("%-16s %s: %d of the result columns differ\n", c->axis, c->flags, differ);
     if (!differ) {
-      print_message("FAILED %s: both rows have the same results (the axis did not reach "
-                    "the trials):\n%s", c->flags, csv);
+      print_message(
+          "FAILED %s: both rows have the same results (the axis did not reach "
+          "the trials):\n%s",
+          c->flags, csv);
       wrong++;
     }
     free(csv);

@@ -59,7 +59,8 @@ static void test_json_fields_and_determinism(void **st) {
   char cmd[512];
   snprintf(cmd, sizeof cmd,
            "%s --planner mcds --terrain gaps --terrain-seed 4 --seed 9 "
-           "--duration 6 --budget 10 --json", cli_program("mcplan-run"));
+           "--duration 6 --budget 10 --json",
+           cli_program("mcplan-run"));
   assert_int_equal(cli_run(cmd, out, sizeof out), 0);
   const char *keys[] = {"\"success\": ", "\"fell_at\": ", "\"duration\": ",
                         "\"distance\": ", "\"rms_velocity_error\": ",
@@ -88,7 +89,8 @@ static void test_json_fields_and_determinism(void **st) {
   /* Another planner seed gives another run. */
   snprintf(cmd, sizeof cmd,
            "%s --planner mcds --terrain gaps --terrain-seed 4 --seed 10 "
-           "--duration 6 --budget 10 --json", cli_program("mcplan-run"));
+           "--duration 6 --budget 10 --json",
+           cli_program("mcplan-run"));
   assert_int_equal(cli_run(cmd, out2, sizeof out2), 0);
   cli_strip_wall(out2, b, sizeof b);
   assert_string_not_equal(a, b);

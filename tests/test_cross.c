@@ -32,8 +32,10 @@ static char native[OUT_CAP], other[OUT_CAP];
 /* Run `cmd` into `out`; fails the test unless it exits 0. */
 static void run(const char *cmd, char *out) {
   int rc = cli_run(cmd, out, OUT_CAP);
-  if (rc != 0) fail_msg("'%s' exited %d (cross build or qemu-user missing? "
-                        "make test installs gcc-*-linux-gnu* and qemu-user)", cmd, rc);
+  if (rc != 0) fail_msg(
+      "'%s' exited %d (cross build or qemu-user missing? "
+      "make test installs gcc-*-linux-gnu* and qemu-user)",
+      cmd, rc);
 }
 
 /* The output past its first line (the buffer bytes). */

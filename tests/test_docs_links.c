@@ -89,7 +89,9 @@ static char fence_of(const char *line, const char *end) {
 /* Decode one UTF-8 sequence at s (at most n bytes); its length in *len. A
  * malformed byte is taken as itself. */
 static uint32_t utf8_at(const unsigned char *s, size_t n, int *len) {
-  int k = s[0] >= 0xf0 ? 4 : s[0] >= 0xe0 ? 3 : s[0] >= 0xc0 ? 2 : 1;
+  int k = s[0] >= 0xf0 ? 4 : s[0] >= 0xe0 ? 3
+                         : s[0] >= 0xc0   ? 2
+                                          : 1;
   if ((size_t)k > n) k = 1;
   uint32_t c = k == 1 ? s[0] : (uint32_t)(s[0] & (0x7f >> k));
   for (int i = 1; i < k; i++) {
@@ -484,33 +486,33 @@ static errs found; /* large: not on the stack */
 static void test_checker_finds_each_break(void **st) {
   (void)st;
   const char *page =
-      "# A page\n"                                       /* 1 */
-      "\n"                                               /* 2 */
-      "[ok](lcm.md) and [gone](nothing-here.md)\n"       /* 3: gone */
-      "![img](img/lcm-spy.png) ![bad](img/none.png)\n"   /* 4: bad */
-      "[up](../README.md) [out](../../x.md)\n"           /* 5: out */
-      "`[in code](missing.md)` and\n"                    /* 6: ignored */
-      "```sh\n"                                          /* 7 */
-      "[in a fence](missing.md)\n"                       /* 8: ignored */
-      "```\n"                                            /* 9 */
-      "[across\n"                                        /* 10 */
-      "lines](missing-too.md)\n"                         /* 11: broken */
-      "[web](https://example.org/x) [mail](mailto:a@b)\n" /* 12: external */
-      "## Same\n"                                        /* 13 */
-      "## Same\n"                                        /* 14 */
-      "## Two words, `code` (and --flags)\n"             /* 15 */
-      "[s](#same) [s1](#same-1) [s2](#same-2)\n"         /* 16: #same-2 */
-      "[t](#two-words-code-and---flags)\n"               /* 17 */
+      "# A page\n"                                                  /* 1 */
+      "\n"                                                          /* 2 */
+      "[ok](lcm.md) and [gone](nothing-here.md)\n"                  /* 3: gone */
+      "![img](img/lcm-spy.png) ![bad](img/none.png)\n"              /* 4: bad */
+      "[up](../README.md) [out](../../x.md)\n"                      /* 5: out */
+      "`[in code](missing.md)` and\n"                               /* 6: ignored */
+      "```sh\n"                                                     /* 7 */
+      "[in a fence](missing.md)\n"                                  /* 8: ignored */
+      "```\n"                                                       /* 9 */
+      "[across\n"                                                   /* 10 */
+      "lines](missing-too.md)\n"                                    /* 11: broken */
+      "[web](https://example.org/x) [mail](mailto:a@b)\n"           /* 12: external */
+      "## Same\n"                                                   /* 13 */
+      "## Same\n"                                                   /* 14 */
+      "## Two words, `code` (and --flags)\n"                        /* 15 */
+      "[s](#same) [s1](#same-1) [s2](#same-2)\n"                    /* 16: #same-2 */
+      "[t](#two-words-code-and---flags)\n"                          /* 17 */
       "[far](lcm.md#two-machines) [far2](lcm.md#no-such-heading)\n" /* 18 */
-      "[b](../build/mcplan-run) [esc]\\(not-a-link.md)\n" /* 19: build */
-      "[ref]: missing-ref.md\n"                          /* 20: broken */
-      "[d](../tests/fuzz/) [a](/README.md)\n";           /* 21: absolute */
+      "[b](../build/mcplan-run) [esc]\\(not-a-link.md)\n"           /* 19: build */
+      "[ref]: missing-ref.md\n"                                     /* 20: broken */
+      "[d](../tests/fuzz/) [a](/README.md)\n";                      /* 21: absolute */
   memset(&found, 0, sizeof found);
   check_text("docs/selftest.md", page, &found);
   static const int want_line[] = {3, 4, 5, 11, 16, 18, 19, 20, 21};
   static const char *want_dest[] = {
-      "nothing-here.md", "img/none.png",  "../../x.md",
-      "missing-too.md",  "#same-2",       "lcm.md#no-such-heading",
+      "nothing-here.md", "img/none.png", "../../x.md",
+      "missing-too.md", "#same-2", "lcm.md#no-such-heading",
       "../build/mcplan-run", "missing-ref.md", "/README.md"};
   size_t nw = sizeof want_line / sizeof want_line[0];
   for (int i = 0; i < found.n && i < MAX_ERRS; i++)
@@ -554,9 +556,10 @@ static void test_readme_and_docs_links(void **st) {
     fail_msg("README.md or docs/ not found: run from the repository root");
   char *docs[MAX_DOCS];
   int n = check_pages(docs);
-  print_message("%d pages, %d relative links, %d anchors, %d external "
-                "(not fetched)\n",
-                n, found.relative, found.anchors, found.external);
+  print_message(
+      "%d pages, %d relative links, %d anchors, %d external "
+      "(not fetched)\n",
+      n, found.relative, found.anchors, found.external);
   for (int i = 0; i < found.n && i < MAX_ERRS; i++)
     print_error("%s\n", found.msg[i]);
   for (int i = 0; i < n; i++) free(docs[i]);

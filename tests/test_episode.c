@@ -60,7 +60,9 @@ typedef struct actions {
 
 static void record_action(void *user, int cycle, const mcp_obs *obs, int action,
                           const mcp_cycle_stats *stats) {
-  (void)cycle; (void)obs; (void)stats;
+  (void)cycle;
+  (void)obs;
+  (void)stats;
   actions *l = user;
   if (l->n < 256) l->a[l->n++] = action;
 }
@@ -79,7 +81,8 @@ static mcp_episode_result run_with(const char *terrain, uint64_t tseed,
   mcp_episode_result res;
   if (acts) acts->n = 0;
   assert_int_equal(mcp_episode_run(&ec, r.world, r.p, r.state,
-                                   acts ? record_action : NULL, NULL, acts, &res), 0);
+                                   acts ? record_action : NULL, NULL, acts, &res),
+                   0);
   /* The planner's seconds as its domain ran them: what it reported, cycle
    * by cycle (the mean over the cycles), never over the budget. */
   double ran = count_domain_seconds(&r.cd);
@@ -134,11 +137,12 @@ static void test_mcds_crosses_gaps_blind_cannot(void **st) {
       paired++;
     }
   }
-  print_message("MCDS succeeded on %d of %d gap terrains where the blind walk fell; "
-                "velocity error over %d of them: MCDS %.3f, UCT %.3f, MCDS without "
-                "its plan memory %.3f m/s\n",
-                mcds_ok, tried, paired, mcds_err / paired, uct_err / paired,
-                bare_err / paired);
+  print_message(
+      "MCDS succeeded on %d of %d gap terrains where the blind walk fell; "
+      "velocity error over %d of them: MCDS %.3f, UCT %.3f, MCDS without "
+      "its plan memory %.3f m/s\n",
+      mcds_ok, tried, paired, mcds_err / paired, uct_err / paired,
+      bare_err / paired);
   assert_int_equal(tried, 20);
   assert_int_equal(mcds_ok, tried);
   assert_int_equal(paired, 5);
@@ -202,7 +206,8 @@ static void test_episode_allocates_nothing(void **st) {
     mcp_episode_planner ps;
     test_alloc_counts before = test_alloc_get();
     assert_int_equal(mcp_episode_begin(&ep, &ec, r.world, r.state, NULL, 0,
-                                       NULL, NULL, NULL), 0);
+                                       NULL, NULL, NULL),
+                     0);
     assert_int_equal(test_alloc_since(before), 1);
     mcp_action_source src = mcp_episode_planner_source(&ps, r.p);
     before = test_alloc_get();
@@ -218,13 +223,19 @@ static void test_episode_allocates_nothing(void **st) {
  * repeats, nothing is tallied, and the episode is the blind walk's. */
 static int silent_ask(void *user, const mcp_episode *ep, const void *state,
                       int running) {
-  (void)ep; (void)state; (void)running;
+  (void)ep;
+  (void)state;
+  (void)running;
   (*(int *)user)++;
   return MCP_OK;
 }
 static int silent_answer(void *user, const mcp_episode *ep, int *next,
                          mcp_cycle_stats *st, double *wall_ms) {
-  (void)user; (void)ep; (void)next; (void)st; (void)wall_ms;
+  (void)user;
+  (void)ep;
+  (void)next;
+  (void)st;
+  (void)wall_ms;
   return 0;
 }
 
@@ -241,9 +252,11 @@ static void test_stepper_with_a_silent_source_walks_blind(void **st) {
   mcp_episode ep;
   /* Too little caller storage for 20 cycles is refused. */
   assert_int_equal(mcp_episode_begin(&ep, &ec, r.world, r.state, wall, 19,
-                                     NULL, NULL, NULL), MCP_ERR_SIZE);
+                                     NULL, NULL, NULL),
+                   MCP_ERR_SIZE);
   assert_int_equal(mcp_episode_begin(&ep, &ec, r.world, r.state, wall, 20,
-                                     NULL, NULL, NULL), 0);
+                                     NULL, NULL, NULL),
+                   0);
   int asked = 0;
   mcp_action_source src = {silent_ask, silent_answer, &asked};
   while (!mcp_episode_done(&ep)) assert_int_equal(mcp_episode_step(&ep, &src), 0);

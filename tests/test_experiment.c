@@ -21,10 +21,11 @@ static const double Z95 = 1.959963984540054;
 /* Newcombe (1998), Table I, method 3 (Wilson score), to 4 places. */
 static void test_wilson_known(void **st) {
   (void)st;
-  const struct { long k, n; double lo, hi; } ref[] = {
-      {81, 263, 0.2553, 0.3662}, {15, 148, 0.0624, 0.1605},
-      {0, 20, 0.0, 0.1611},      {1, 29, 0.0061, 0.1718},
-      {5, 10, 0.2366, 0.7634},   {29, 29, 0.8830, 1.0}};
+  const struct {
+    long k, n;
+    double lo, hi;
+  } ref[] = {
+      {81, 263, 0.2553, 0.3662}, {15, 148, 0.0624, 0.1605}, {0, 20, 0.0, 0.1611}, {1, 29, 0.0061, 0.1718}, {5, 10, 0.2366, 0.7634}, {29, 29, 0.8830, 1.0}};
   for (size_t i = 0; i < sizeof ref / sizeof ref[0]; i++) {
     double lo, hi;
     mcp_exp_wilson(ref[i].k, ref[i].n, Z95, &lo, &hi);
@@ -184,8 +185,7 @@ static void test_row_parse_rejects(void **st) {
   snprintf(bad, sizeof bad, "%.*s,1\n", (int)strcspn(line, "\n"), line);
   assert_int_equal(mcp_exp_row_parse(bad, &b, why, sizeof why), MCP_ERR_ARG);
   /* An unknown planner, a bad number, a success with a fall time. */
-  const char *edits[][2] = {{",uct,", ",greedy,"}, {",1.2,", ",1.2x,"},
-                            {",1,,", ",1,3.5,"}};
+  const char *edits[][2] = {{",uct,", ",greedy,"}, {",1.2,", ",1.2x,"}, {",1,,", ",1,3.5,"}};
   for (int k = 0; k < 3; k++) {
     char *at = strstr(line, edits[k][0]);
     assert_non_null(at);
@@ -443,9 +443,9 @@ static void test_merge(void **st) {
  * from forked workers; a worker's failure comes back with its code and
  * reason (nothing printed), and the sink's failure stops the pool. */
 typedef struct pool_probe {
-  long fail_at;      /* unit whose work fails, or -1 */
-  int sink_fails;    /* the sink refuses its first line */
-  long seen[64];     /* how often each unit's line arrived */
+  long fail_at;   /* unit whose work fails, or -1 */
+  int sink_fails; /* the sink refuses its first line */
+  long seen[64];  /* how often each unit's line arrived */
   long lines;
 } pool_probe;
 

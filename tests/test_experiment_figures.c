@@ -36,9 +36,10 @@ static int run_script(const char *env, const char *script) {
 }
 
 static int figures(void) {
-  return run_script("FIG_TRIALS=2 FIG_DURATION=1.5 FIG_HORIZONS=0.6,1.2 FIG_BUDGET=6 "
-                    "FIG_BUDGETS=3,6 FIG_HORIZON=0.6 FIG_NOISE=0.05",
-                    "figures.sh");
+  return run_script(
+      "FIG_TRIALS=2 FIG_DURATION=1.5 FIG_HORIZONS=0.6,1.2 FIG_BUDGET=6 "
+      "FIG_BUDGETS=3,6 FIG_HORIZON=0.6 FIG_NOISE=0.05",
+      "figures.sh");
 }
 
 static int figure5(void) {

@@ -20,8 +20,8 @@
 #include "support/files.h"
 
 /* Short trials of the blind walker and MCDS, with and without noise. */
-#define GRID                                                                 \
-  "--planner blind,mcds --horizon 0.6,1.2 --budget 3 --noise 0,0.1 "       \
+#define GRID                                                         \
+  "--planner blind,mcds --horizon 0.6,1.2 --budget 3 --noise 0,0.1 " \
   "--duration 1.5 --seed 5 --quiet"
 
 static char dir[200];
@@ -117,7 +117,8 @@ static void test_jobs_and_shards_equal_one_run(void **st) {
 
   for (int k = 1; k <= 3; k++)
     assert_int_equal(run(GRID " --trials 3 --shard %d/3 --out %s", k,
-                         file(k == 1 ? "s1.csv" : k == 2 ? "s2.csv" : "s3.csv")),
+                         file(k == 1 ? "s1.csv" : k == 2 ? "s2.csv"
+                                                         : "s3.csv")),
                      0);
   assert_int_equal(run("--merge %s %s %s %s", file("merged.csv"),
                        file("s3.csv"), file("s1.csv"), file("s2.csv")),
@@ -155,7 +156,7 @@ static void test_trial_in_process_matches_file(void **st) {
   spec.seed = 5;
   mcp_exp_row got;
   assert_int_equal(mcp_exp_trial_once(&spec, &want->cfg, 2, &got, why,
-                                     sizeof why),
+                                      sizeof why),
                    0);
   assert_true(got.terrain_seed == want->terrain_seed && got.seed == want->seed);
   assert_int_equal(got.success, want->success);

@@ -93,7 +93,8 @@ static unsigned char *read_all(FILE *f, size_t *len) {
 
 static void png_roundtrip(void **st) {
   (void)st;
-  enum { W = 7, H = 5 };
+  enum { W = 7,
+         H = 5 };
   unsigned char img[W * H * 3];
   for (int i = 0; i < W * H * 3; i++) img[i] = (unsigned char)(i * 37 + 11);
   FILE *f = tmpfile();
@@ -115,8 +116,9 @@ static void png_roundtrip(void **st) {
 }
 
 /* A short planned run, traced by mcplan-run, shared by the tests below. */
-#define RUN_FLAGS "--domain cassie --planner mcds --horizon 1.2 --budget 3 " \
-                  "--terrain-seed 1 --seed 3 --duration 1.5"
+#define RUN_FLAGS                                            \
+  "--domain cassie --planner mcds --horizon 1.2 --budget 3 " \
+  "--terrain-seed 1 --seed 3 --duration 1.5"
 static char trace_path[] = "/tmp/mcplan-test-frames-XXXXXX";
 
 static int make_trace(void **st) {
@@ -203,12 +205,15 @@ static void trace_replay(void **st) {
 static int need_display(void) {
   if (gl_ready) return 1;
   if (getenv(OWN_XVFB)) fail_msg("no frames under our own Xvfb: %s", gl_why);
-  test_skip_note("no display could be made (%s; xvfb-run not found: apt-get install "
-                 "xvfb xauth)", gl_why);
+  test_skip_note(
+      "no display could be made (%s; xvfb-run not found: apt-get install "
+      "xvfb xauth)",
+      gl_why);
   return 0;
 }
 
-enum { FW = 160, FH = 120 };
+enum { FW = 160,
+       FH = 120 };
 
 static double luma(const unsigned char *p) { return 0.299 * p[0] + 0.587 * p[1] + 0.114 * p[2]; }
 
@@ -318,8 +323,10 @@ static void program_sheet(void **st) {
   free(rgb);
   free(png);
 
-  snprintf(cmd, sizeof cmd, "%s --domain cassie --terrain-seed 1 --seed 3 --noise 0.1 "
-           "--replay %s --out %s 2>&1", cli_program("mcplan-frames"), trace_path, png_path);
+  snprintf(cmd, sizeof cmd,
+           "%s --domain cassie --terrain-seed 1 --seed 3 --noise 0.1 "
+           "--replay %s --out %s 2>&1",
+           cli_program("mcplan-frames"), trace_path, png_path);
   assert_int_equal(cli_run(cmd, out, sizeof out), 1);
   assert_non_null(strstr(out, "replay differs"));
   assert_int_equal(access(png_path, F_OK), -1);
@@ -347,7 +354,7 @@ int main(int argc, char **argv) {
     char *xargv[] = {"xvfb-run", "-a", "-s", "-screen 0 640x480x24",
                      n > 0 ? self : argv[0], NULL};
     execvp("xvfb-run", xargv);
-    unsetenv(OWN_XVFB);  /* not installed: carry on without a display */
+    unsetenv(OWN_XVFB); /* not installed: carry on without a display */
   }
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(png_roundtrip),

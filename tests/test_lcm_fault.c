@@ -39,7 +39,7 @@
 
 typedef struct sink {
   int n;
-  int seq[4096]; /* the first int of each message delivered, in order */
+  int seq[4096];                 /* the first int of each message delivered, in order */
   int counts[MLCM_FAULT__COUNT]; /* the injector's, at the end */
 } sink;
 
@@ -536,7 +536,8 @@ static void test_planner_notes_another_planner(void **ctx) {
   assert_int_equal(mlcm_pnode_id(other), 22);
   for (int c = 0; c < 3; c++) {
     assert_int_equal(mlcm_state_fill(&r.msg, r.tw.dom, r.tw.state, 3, c, r.terrain_id,
-                                     r.tw.dom->default_action, 0.0), MCP_OK);
+                                     r.tw.dom->default_action, 0.0),
+                     MCP_OK);
     tlcm_publish_state(&r.n, &r.msg, r.buf, sizeof r.buf);
     tlcm_node_step(&r.n);
     assert_int_equal(mlcm_pnode_step(other, 0.01) >= 0, 1);

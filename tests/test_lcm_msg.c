@@ -103,13 +103,14 @@ static void test_decode_rejects_bad_bytes(void **ctx) {
 }
 
 /* Change one field of a valid state and expect `want`. */
-#define EXPECT_STATE(f, want, change)                                        \
-  do {                                                                       \
-    (f)->st2 = (f)->st;                                                      \
-    mcplan_robot_state_t *m_ = &(f)->st2;                                    \
-    change;                                                                  \
-    assert_int_equal(mlcm_state_check(m_, (f)->dom, (f)->terrain_id,         \
-                                      (f)->scratch), want);                  \
+#define EXPECT_STATE(f, want, change)                                \
+  do {                                                               \
+    (f)->st2 = (f)->st;                                              \
+    mcplan_robot_state_t *m_ = &(f)->st2;                            \
+    change;                                                          \
+    assert_int_equal(mlcm_state_check(m_, (f)->dom, (f)->terrain_id, \
+                                      (f)->scratch),                 \
+                     want);                                          \
   } while (0)
 
 static void test_state_check_rejects(void **ctx) {

@@ -60,7 +60,8 @@ static int teardown(void **ctx) {
 /* Publish state(cycle) of run `run` from f->state (advanced by the caller). */
 static void send_state(fixture *f, int64_t run, int cycle, int executing) {
   assert_int_equal(mlcm_state_fill(&f->msg, f->dom, f->state, run, cycle,
-                                   f->terrain_id, executing, 0.0), MCP_OK);
+                                   f->terrain_id, executing, 0.0),
+                   MCP_OK);
   tlcm_publish_state(&f->n, &f->msg, f->buf, sizeof f->buf);
 }
 

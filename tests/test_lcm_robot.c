@@ -61,13 +61,20 @@ static void test_portable_rejects(void **st) {
     const char *what;
     int reason;
   } want[] = {
-      {"layout 2", MLCM_REJ_DOMAIN}, {"layout 0", MLCM_REJ_DOMAIN},
-      {"nq 65", MLCM_REJ_VALUE},     {"nq -1", MLCM_REJ_VALUE},
-      {"nv 65", MLCM_REJ_VALUE},     {"n_mem 33", MLCM_REJ_VALUE},
-      {"q NaN", MLCM_REJ_VALUE},     {"v inf", MLCM_REJ_VALUE},
-      {"mem NaN", MLCM_REJ_VALUE},   {"push NaN", MLCM_REJ_VALUE},
-      {"push_left -1", MLCM_REJ_VALUE}, {"push_left inf", MLCM_REJ_VALUE},
-      {"t NaN", MLCM_REJ_VALUE},     {"t negative", MLCM_REJ_VALUE},
+      {"layout 2", MLCM_REJ_DOMAIN},
+      {"layout 0", MLCM_REJ_DOMAIN},
+      {"nq 65", MLCM_REJ_VALUE},
+      {"nq -1", MLCM_REJ_VALUE},
+      {"nv 65", MLCM_REJ_VALUE},
+      {"n_mem 33", MLCM_REJ_VALUE},
+      {"q NaN", MLCM_REJ_VALUE},
+      {"v inf", MLCM_REJ_VALUE},
+      {"mem NaN", MLCM_REJ_VALUE},
+      {"push NaN", MLCM_REJ_VALUE},
+      {"push_left -1", MLCM_REJ_VALUE},
+      {"push_left inf", MLCM_REJ_VALUE},
+      {"t NaN", MLCM_REJ_VALUE},
+      {"t negative", MLCM_REJ_VALUE},
       {"fallen 2", MLCM_REJ_VALUE},
   };
   for (size_t i = 0; i < sizeof want / sizeof want[0]; i++) {
@@ -151,20 +158,63 @@ static void test_terrain_rejects(void **st) {
     mlcm_terrain_put(&tm, &ta);
     const char *what = "";
     switch (i) {
-      case 0: tm.n_boxes = 129; what = "too many boxes"; break;
-      case 1: tm.n_boxes = -1; what = "negative box count"; break;
-      case 2: tm.box_hx[3] = -0.1; what = "negative half extent"; break;
-      case 3: tm.box_hz[0] = 0; what = "zero half extent"; break;
-      case 4: tm.box_yaw[7] = NAN; what = "NaN yaw"; break;
-      case 5: tm.box_x[127] = INFINITY; what = "infinite box x"; break;
-      case 6: tm.box_y[1] = 2e4; what = "box beyond 10 km"; break;
-      case 7: tm.x0[1] = 1.9; what = "overlapping platforms"; break;
-      case 8: tm.x0[2] = 1; tm.x1[2] = 1.5; what = "unordered platforms"; break;
-      case 9: tm.x1[0] = -2; what = "empty platform"; break;
-      case 10: tm.z[2] = NAN; what = "NaN height"; break;
-      case 11: tm.n_platforms = 513; what = "too many platforms"; break;
-      case 12: tm.x1[2] = 1e5; what = "platform beyond 10 km"; break;
-      case 13: tm.cycle = 0; what = "no cycle"; break;
+      case 0:
+        tm.n_boxes = 129;
+        what = "too many boxes";
+        break;
+      case 1:
+        tm.n_boxes = -1;
+        what = "negative box count";
+        break;
+      case 2:
+        tm.box_hx[3] = -0.1;
+        what = "negative half extent";
+        break;
+      case 3:
+        tm.box_hz[0] = 0;
+        what = "zero half extent";
+        break;
+      case 4:
+        tm.box_yaw[7] = NAN;
+        what = "NaN yaw";
+        break;
+      case 5:
+        tm.box_x[127] = INFINITY;
+        what = "infinite box x";
+        break;
+      case 6:
+        tm.box_y[1] = 2e4;
+        what = "box beyond 10 km";
+        break;
+      case 7:
+        tm.x0[1] = 1.9;
+        what = "overlapping platforms";
+        break;
+      case 8:
+        tm.x0[2] = 1;
+        tm.x1[2] = 1.5;
+        what = "unordered platforms";
+        break;
+      case 9:
+        tm.x1[0] = -2;
+        what = "empty platform";
+        break;
+      case 10:
+        tm.z[2] = NAN;
+        what = "NaN height";
+        break;
+      case 11:
+        tm.n_platforms = 513;
+        what = "too many platforms";
+        break;
+      case 12:
+        tm.x1[2] = 1e5;
+        what = "platform beyond 10 km";
+        break;
+      case 13:
+        tm.cycle = 0;
+        what = "no cycle";
+        break;
     }
     tm.terrain_id = mlcm_terrain_id(&tm);
     if (mlcm_terrain_check(&tm) != MLCM_REJ_VALUE) fail_msg("accepted: %s", what);

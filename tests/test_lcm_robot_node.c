@@ -26,7 +26,7 @@
 #include "support/lcm.h"
 
 typedef struct fixture {
-  tlcm_node n; /* the planner, and what it published */
+  tlcm_node n;      /* the planner, and what it published */
   mcp_world *world; /* the robot's side */
   const mcp_domain *dom;
   void *state;
@@ -81,14 +81,15 @@ static void unmake(fixture *f) {
 /* What a robot sends: no snapshot. `mutate` changes the message first. */
 static void send_state(fixture *f, int cycle, int executing, int mutate) {
   assert_int_equal(mlcm_state_fill_world(&f->msg, f->world, f->state, 7, cycle,
-                                         f->terrain_id, executing, 0), MCP_OK);
+                                         f->terrain_id, executing, 0),
+                   MCP_OK);
   assert_int_equal(f->msg.state_size, 0);
   switch (mutate) {
-    case 1: f->msg.layout = 2; break;         /* another layout: domain */
-    case 2: f->msg.nq = 10; break;            /* not biped2d's: value */
-    case 3: f->msg.mem[0] = 1.5; break;       /* phase out of range: value */
-    case 4: f->msg.x += 0.1; break;           /* named field disagrees */
-    case 5: f->msg.v[0] = NAN; break;         /* NaN: value */
+    case 1: f->msg.layout = 2; break;   /* another layout: domain */
+    case 2: f->msg.nq = 10; break;      /* not biped2d's: value */
+    case 3: f->msg.mem[0] = 1.5; break; /* phase out of range: value */
+    case 4: f->msg.x += 0.1; break;     /* named field disagrees */
+    case 5: f->msg.v[0] = NAN; break;   /* NaN: value */
   }
   tlcm_publish_state(&f->n, &f->msg, f->buf, sizeof f->buf);
 }
@@ -116,8 +117,7 @@ static void test_plans_from_lists_and_portable_states(void **st) {
   assert_int_equal(counts(f)->from_portable, 1);
   /* malformed portable states, each counted by its reason */
   static const struct { int mutate, reason; } bad[] = {
-      {1, MLCM_REJ_DOMAIN}, {2, MLCM_REJ_VALUE}, {3, MLCM_REJ_VALUE},
-      {4, MLCM_REJ_VALUE}, {5, MLCM_REJ_VALUE}};
+      {1, MLCM_REJ_DOMAIN}, {2, MLCM_REJ_VALUE}, {3, MLCM_REJ_VALUE}, {4, MLCM_REJ_VALUE}, {5, MLCM_REJ_VALUE}};
   advance(f, a);
   for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
     int before = counts(f)->rejected[MLCM_REJ_SLOT(bad[i].reason)];
@@ -142,9 +142,12 @@ static void test_rejects_malformed_lists(void **st) {
       case 0: f->terrain.x0[3] = f->terrain.x1[2] - 0.05; break; /* overlap */
       case 1: f->terrain.z[4] = NAN; break;
       case 2: f->terrain.n_boxes = 200; break;
-      case 3: f->terrain.n_boxes = 1; f->terrain.box_hx[0] = -1;
-              f->terrain.box_hy[0] = f->terrain.box_hz[0] = 1; break;
-      case 4: f->terrain.x1[5] = f->terrain.x0[5]; break;        /* empty */
+      case 3:
+        f->terrain.n_boxes = 1;
+        f->terrain.box_hx[0] = -1;
+        f->terrain.box_hy[0] = f->terrain.box_hz[0] = 1;
+        break;
+      case 4: f->terrain.x1[5] = f->terrain.x0[5]; break; /* empty */
     }
     f->terrain.terrain_id = mlcm_terrain_id(&f->terrain);
     publish_terrain(f);

@@ -25,9 +25,9 @@
 #define FAKE_ID 9
 
 typedef enum script {
-  SCRIPT_ANSWER,   /* one good action (cycle-dependent) and a status */
-  SCRIPT_HOSTILE,  /* bad messages first, then the good one, then others */
-  SCRIPT_SILENT    /* never answers */
+  SCRIPT_ANSWER,  /* one good action (cycle-dependent) and a status */
+  SCRIPT_HOSTILE, /* bad messages first, then the good one, then others */
+  SCRIPT_SILENT   /* never answers */
 } script;
 
 typedef struct fake {
@@ -39,8 +39,7 @@ typedef struct fake {
 static void send_action(fake *f) { tlcm_fake_send_action(&f->t); }
 
 static void send_status(fake *f, int64_t run, int cycle, int action) {
-  mcp_cycle_stats st = {.sim_seconds = 4.5, .rollouts = 3, .high_water = 10 + cycle,
-                        .end = MCP_END_POOL_FULL};
+  mcp_cycle_stats st = {.sim_seconds = 4.5, .rollouts = 3, .high_water = 10 + cycle, .end = MCP_END_POOL_FULL};
   tlcm_fake_send_status(&f->t, run, FAKE_ID, cycle, action, &st);
 }
 
@@ -77,7 +76,7 @@ static void on_state(const lcm_recv_buf_t *rb, const char *ch, void *user) {
   if (f->how == SCRIPT_HOSTILE) {
     send_action(f); /* the same again: a duplicate */
     mlcm_action_fill(&f->t.a, f->t.dom, run, FAKE_ID, c + 1, (good + 1) % f->t.dom->n_actions);
-    send_action(f); /* a second, different answer: the first stands */
+    send_action(f);                   /* a second, different answer: the first stands */
     send_status(f, run, c + 5, good); /* a status for another cycle */
   }
 }

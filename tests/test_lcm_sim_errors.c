@@ -208,7 +208,8 @@ static void rpy(const double *q, double *out) {
   double w = q[3], x = q[4], y = q[5], z = q[6];
   out[0] = atan2(2 * (w * x + y * z), 1 - 2 * (x * x + y * y));
   double sp = 2 * (w * y - z * x);
-  out[1] = asin(sp > 1 ? 1 : sp < -1 ? -1 : sp);
+  out[1] = asin(sp > 1 ? 1 : sp < -1 ? -1
+                                     : sp);
   out[2] = atan2(2 * (w * z + x * y), 1 - 2 * (y * y + z * z));
 }
 
@@ -308,8 +309,10 @@ static void state_error(const char *domain, int nbase, double pos, double vel) {
    * sigma (a chi-square with 30 or 60 degrees of freedom is in
    * [0.5, 1.6] sigma^2 far beyond 1e-4 of the time). */
   double rms_pos = sqrt(sum2[0] / cnt[0]), rms_vel = sqrt(sum2[1] / cnt[1]);
-  print_message("%s: published base off by %.4f m (rad) RMS (sigma %.4f), rates %.4f m/s "
-                "(sigma %.4f)\n", domain, rms_pos, pos, rms_vel, vel);
+  print_message(
+      "%s: published base off by %.4f m (rad) RMS (sigma %.4f), rates %.4f m/s "
+      "(sigma %.4f)\n",
+      domain, rms_pos, pos, rms_vel, vel);
   assert_true(rms_pos > 0.7 * pos && rms_pos < 1.3 * pos);
   assert_true(rms_vel > 0.7 * vel && rms_vel < 1.3 * vel);
   heard *all[] = {a, b, c2, d};

@@ -215,12 +215,13 @@ static void test_identification_predicts_better(void **st) {
   vc.model_id_pf = 1;
   run pf = episode_on("flat", 4, &vc, MCP_PLANNER_BLIND, 15);
   vc.model_id_pf = 0;
-  print_message("prediction x %.2e m, vx %.2e m/s nominal; %.2e, %.2e identified "
-                "(estimate off by %.3f RMS, %.3f at most; %.1f s simulated); particle "
-                "filter %.2e, %.2e (%d resamplings)\n",
-                off.vs.pred_x_rms, off.vs.pred_vx_rms, id.vs.pred_x_rms, id.vs.pred_vx_rms,
-                id.vs.id_err_rms, id.vs.id_err_max, id.vs.id_sim_seconds, pf.vs.pred_x_rms,
-                pf.vs.pred_vx_rms, pf.vs.id_resamples);
+  print_message(
+      "prediction x %.2e m, vx %.2e m/s nominal; %.2e, %.2e identified "
+      "(estimate off by %.3f RMS, %.3f at most; %.1f s simulated); particle "
+      "filter %.2e, %.2e (%d resamplings)\n",
+      off.vs.pred_x_rms, off.vs.pred_vx_rms, id.vs.pred_x_rms, id.vs.pred_vx_rms,
+      id.vs.id_err_rms, id.vs.id_err_max, id.vs.id_sim_seconds, pf.vs.pred_x_rms,
+      pf.vs.pred_vx_rms, pf.vs.id_resamples);
   assert_int_equal(id.rc, MCP_OK);
   assert_true(id.res.success);
   assert_true(id.vs.pred_x_rms < 0.5 * off.vs.pred_x_rms);

@@ -69,7 +69,7 @@ static void test_counter_counts_every_allocator(void **st) {
 /* ---- the planner daemon over memq:// ---- */
 
 typedef struct daemon_rig {
-  tlcm_node n; /* the daemon, and the actions it published */
+  tlcm_node n;      /* the daemon, and the actions it published */
   mcp_world *world; /* the world's side, stepped by the test */
   const mcp_domain *dom;
   void *state;
@@ -81,7 +81,8 @@ typedef struct daemon_rig {
 
 static void publish_state(daemon_rig *r, int cycle, int executing) {
   assert_int_equal(mlcm_state_fill(&r->msg, r->dom, r->state, 7, cycle, r->terrain_id,
-                                   executing, 0.0), MCP_OK);
+                                   executing, 0.0),
+                   MCP_OK);
   tlcm_publish_state(&r->n, &r->msg, r->buf, sizeof r->buf);
 }
 
@@ -129,7 +130,8 @@ static void daemon_cycles_map(const char *domain, const char *terrain, uint64_t 
     mcp_features acc = {0};
     int next = r->n.action.action;
     assert_int_equal(mcp_world_cycle(r->world, r->state, exec, 0, NULL, &acc, 0, NULL,
-                                     NULL), MCP_OK);
+                                     NULL),
+                     MCP_OK);
     exec = next;
     if (acc.terminal) break;
     if (fresh_map > 0) {
@@ -153,10 +155,11 @@ static void daemon_cycles_map(const char *domain, const char *terrain, uint64_t 
   }
   size_t allocs = test_alloc_since(t0);
   const mlcm_pcounts *pc = mlcm_pnode_counts(r->n.node);
-  printf("%s %s threads %d: %d cycles planned after the first, %d resent, "
-         "%d rejected as garbage, %zu allocations\n",
-         domain, mcp_planner_name(kind), threads, planned, pc->resent,
-         pc->rejected[MLCM_REJ_SLOT(MLCM_REJ_DECODE)], allocs);
+  printf(
+      "%s %s threads %d: %d cycles planned after the first, %d resent, "
+      "%d rejected as garbage, %zu allocations\n",
+      domain, mcp_planner_name(kind), threads, planned, pc->resent,
+      pc->rejected[MLCM_REJ_SLOT(MLCM_REJ_DECODE)], allocs);
   assert_int_equal(allocs, 0);
   assert_true(planned >= 3);
   if (fresh_map > 0) {
@@ -230,9 +233,11 @@ static void cassie_episode(mcp_planner_kind kind, int threads) {
   while (!mcp_episode_done(&ep)) assert_int_equal(mcp_episode_step(&ep, &src), MCP_OK);
   mcp_episode_end(&ep, &res);
   size_t allocs = test_alloc_since(t0);
-  printf("cassie episode, %s threads %d: %d cycles, %.0f rollouts a cycle, %zu "
-         "allocations\n", mcp_planner_name(kind), threads, res.cycles,
-         res.rollouts_per_cycle_mean, allocs);
+  printf(
+      "cassie episode, %s threads %d: %d cycles, %.0f rollouts a cycle, %zu "
+      "allocations\n",
+      mcp_planner_name(kind), threads, res.cycles,
+      res.rollouts_per_cycle_mean, allocs);
   assert_int_equal(allocs, 0);
   assert_true(res.cycles >= 5);
   /* It planned: every cycle spent its budget's whole segments in

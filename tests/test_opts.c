@@ -125,8 +125,7 @@ static int toy_advance(void *ctx, void *state, int action, double seconds,
 /* A configuration the planner refuses is explained in the flags' words. */
 static void test_planner_refusal_names_the_flag(void **st) {
   (void)st;
-  mcp_domain d = {.name = "toy", .n_actions = 5, .action_names = names5, .state_size = 8,
-                  .cycle = 0.3, .advance = toy_advance};
+  mcp_domain d = {.name = "toy", .n_actions = 5, .action_names = names5, .state_size = 8, .cycle = 0.3, .advance = toy_advance};
   mcp_opts o;
   mcp_opts_default(&o);
   char err[256];
@@ -134,8 +133,9 @@ static void test_planner_refusal_names_the_flag(void **st) {
   assert_int_equal(mcp_opts_planner_why(&o.planner, &d, err, sizeof err), MCP_OK);
   o.planner.max_nodes = 1;
   assert_int_equal(mcp_opts_planner_why(&o.planner, &d, err, sizeof err), MCP_ERR_CONFIG);
-  assert_string_equal(err, "planner (mcds): --nodes 1: a tree needs at least 6 (the root "
-                           "and one per action)");
+  assert_string_equal(err,
+                      "planner (mcds): --nodes 1: a tree needs at least 6 (the root "
+                      "and one per action)");
   o.planner.max_nodes = 0;
   o.planner.kind = MCP_PLANNER_UCT;
   o.planner.budget = 0.1;
@@ -173,7 +173,6 @@ static void test_strict_numbers(void **st) {
   assert_int_equal(mcp_opts_int("7", 0, 10, &l), 0);
   assert_int_equal(l, 7);
 }
-
 
 
 static void test_resolve_action(void **st) {
@@ -313,8 +312,9 @@ static void test_preset(void **st) {
   assert_int_equal(e.view.contact_base, 1);
   assert_true(e.view.state_kalman == 0.5);
   assert_int_equal(mcp_opts_preset_expansion(&e, ex, sizeof ex), MCP_OK);
-  assert_string_equal(ex, "--dgen learned --reuse --fall-tau 0.5 --ground-fix --contact-base "
-                          "--model-id 16 --model-id-sigma 0.001");
+  assert_string_equal(ex,
+                      "--dgen learned --reuse --fall-tau 0.5 --ground-fix --contact-base "
+                      "--model-id 16 --model-id-sigma 0.001");
   /* Cassie's MCDS: reuse and the discount, not the biped's learned
    * generator (its model has the biped's six actions, Cassie has seven). */
   mcp_opts c;

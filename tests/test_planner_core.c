@@ -302,11 +302,11 @@ static void test_bad_config(void **st) {
   toy_init(&t, TOY_HASH, 6);
   for (int kind = 0; kind < MCP_PLANNER__COUNT; kind++) {
     mcp_planner_cfg c;
-#define BAD(stmt)                          \
-  do {                                     \
-    mcp_planner_cfg_default(&c, kind);     \
-    stmt;                                  \
-    expect_config_error(&c, &t.dom);       \
+#define BAD(stmt)                      \
+  do {                                 \
+    mcp_planner_cfg_default(&c, kind); \
+    stmt;                              \
+    expect_config_error(&c, &t.dom);   \
   } while (0)
     BAD(c.horizon = NAN);
     BAD(c.horizon = 0.2);
@@ -406,7 +406,7 @@ static void test_memory_report(void **st) {
       assert_int_equal(mcp_planner_memory(&c, &t.dom, &m), MCP_OK);
       assert_int_equal(m.buffer_bytes, mcp_planner_size(&c, &t.dom));
       int nodes = kind == MCP_PLANNER_BLIND ? 0
-                  : 1 + 6 * 101 * (kind == MCP_PLANNER_UCT && reroot ? 2 : 1);
+                                            : 1 + 6 * 101 * (kind == MCP_PLANNER_UCT && reroot ? 2 : 1);
       assert_int_equal(m.pool_nodes, nodes);
       assert_int_equal(m.arena_bytes, stride * (size_t)nodes);
       assert_true(m.pool_bytes >= m.arena_bytes + sizeof(mcp_node) * (size_t)nodes);

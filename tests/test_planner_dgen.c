@@ -254,7 +254,11 @@ static int rec_pick(void *user, const mcp_planner *p, mcp_rng *rng, int *node,
  * trouble often; what the weights add is the margin over it. */
 #define ON_PLAN_RATIO 1.15 /* measured: hazard 1.30, learned 1.66 */
 #define CONSTANT_RATIO 1.6 /* measured: 2.3 (78 % against 34 %) */
-enum { G_UNIFORM, G_HAZARD, G_LEARNED, G_CONSTANT, G_COUNT };
+enum { G_UNIFORM,
+       G_HAZARD,
+       G_LEARNED,
+       G_CONSTANT,
+       G_COUNT };
 static void test_informed_picks_differ(void **st) {
   (void)st;
   mcp_world *w = gaps(3, 1);
@@ -450,12 +454,14 @@ static void test_results_columns(void **st) {
   char lab[48];
   assert_string_equal(mcp_exp_config_label(&b.cfg, lab, sizeof lab), "mcds/hazard+reuse");
   /* Generators and reuse are MCDS's only. */
-  const char *uct = "biped2d,gaps,uct,3,3,0,1,30,4,11,12,1,,0.25,29.5,100,2.9,3,2.5,"
-                    "learned,0,1.5,4.5\n";
+  const char *uct =
+      "biped2d,gaps,uct,3,3,0,1,30,4,11,12,1,,0.25,29.5,100,2.9,3,2.5,"
+      "learned,0,1.5,4.5\n";
   assert_int_equal(mcp_exp_row_parse(uct, &b, why, sizeof why), MCP_ERR_ARG);
   assert_string_equal(why, "bad dgen 'learned'");
-  const char *bad = "biped2d,gaps,mcds,3,3,0,1,30,4,11,12,1,,0.25,29.5,100,2.9,3,2.5,"
-                    "mcds,0,1.5,4.5\n";
+  const char *bad =
+      "biped2d,gaps,mcds,3,3,0,1,30,4,11,12,1,,0.25,29.5,100,2.9,3,2.5,"
+      "mcds,0,1.5,4.5\n";
   assert_int_equal(mcp_exp_row_parse(bad, &b, why, sizeof why), MCP_ERR_ARG);
   assert_string_equal(why, "bad dgen 'mcds'");
   const char *v1bad =

@@ -70,49 +70,49 @@ static int first_choice(mcp_planner_kind kind, int k, double sigma) {
 static void test_fragile_plan_loses_under_samples(void **st) {
   (void)st;
   for (tree_mode = 0; tree_mode <= 2; tree_mode++)
-  for (int i = 0; i < N_SEARCHING; i++) {
-    mcp_planner_kind kind = searching[i];
-    assert_int_not_equal(first_choice(kind, 0, 0.0), 0);
-    assert_int_not_equal(first_choice(kind, 4, 0.0), 0);
-    assert_int_equal(first_choice(kind, 4, 0.1), 0);
+    for (int i = 0; i < N_SEARCHING; i++) {
+      mcp_planner_kind kind = searching[i];
+      assert_int_not_equal(first_choice(kind, 0, 0.0), 0);
+      assert_int_not_equal(first_choice(kind, 4, 0.0), 0);
+      assert_int_equal(first_choice(kind, 4, 0.1), 0);
 
-    int falls[2] = {0, 0};
-    for (int robust = 0; robust <= 1; robust++) {
-      toy t, w;
-      toy_init(&t, TOY_NOISY, 3);
-      toy_init(&w, TOY_NOISY, 3);
-      mcp_planner_cfg cfg;
-      noisy_cfg(&cfg, kind, robust ? 8 : 0, 0.1, 60.0);
-      mcp_planner *p = toy_planner_make(&cfg, &t.dom);
-      mcp_rng world_noise;
-      mcp_rng_seed(&world_noise, 7);
-      toy_state s;
-      toy_start(&s);
-      int exec = 0;
-      for (int cyc = 0; cyc < 30; cyc++) {
-        int a = -1;
-        assert_int_equal(mcp_planner_plan(p, &s, exec, NULL, &a, NULL), MCP_OK);
-        double dv = 0.1 * mcp_rng_normal(&world_noise);
-        w.dom.perturb(&w, &s, &dv);
-        mcp_features f = {0};
-        assert_int_equal(w.dom.advance(&w, &s, exec, w.dom.cycle, &f), MCP_OK);
-        if (s.fallen) {
-          falls[robust]++;
-          toy_start(&s);
+      int falls[2] = {0, 0};
+      for (int robust = 0; robust <= 1; robust++) {
+        toy t, w;
+        toy_init(&t, TOY_NOISY, 3);
+        toy_init(&w, TOY_NOISY, 3);
+        mcp_planner_cfg cfg;
+        noisy_cfg(&cfg, kind, robust ? 8 : 0, 0.1, 60.0);
+        mcp_planner *p = toy_planner_make(&cfg, &t.dom);
+        mcp_rng world_noise;
+        mcp_rng_seed(&world_noise, 7);
+        toy_state s;
+        toy_start(&s);
+        int exec = 0;
+        for (int cyc = 0; cyc < 30; cyc++) {
+          int a = -1;
+          assert_int_equal(mcp_planner_plan(p, &s, exec, NULL, &a, NULL), MCP_OK);
+          double dv = 0.1 * mcp_rng_normal(&world_noise);
+          w.dom.perturb(&w, &s, &dv);
+          mcp_features f = {0};
+          assert_int_equal(w.dom.advance(&w, &s, exec, w.dom.cycle, &f), MCP_OK);
+          if (s.fallen) {
+            falls[robust]++;
+            toy_start(&s);
+          }
+          exec = a;
         }
-        exec = a;
+        toy_planner_free(p);
       }
-      toy_planner_free(p);
-    }
-    assert_true(falls[0] > 0);
-    /* UCT's candidates are its first plan and its best ones by the model:
+      assert_true(falls[0] > 0);
+      /* UCT's candidates are its first plan and its best ones by the model:
      * the safe plan, the worst by the model, is not always among them (1
      * fall in 30 cycles against 19, measured). */
-    if (kind == MCP_PLANNER_UCT)
-      assert_true(falls[1] * 5 <= falls[0]);
-    else
-      assert_int_equal(falls[1], 0);
-  }
+      if (kind == MCP_PLANNER_UCT)
+        assert_true(falls[1] * 5 <= falls[0]);
+      else
+        assert_int_equal(falls[1], 0);
+    }
   tree_mode = 0;
 }
 
@@ -125,38 +125,38 @@ static void test_samples_budget_exact(void **st) {
   const double budgets[] = {0.3, 1.0, 3.0, 7.7};
   const int ks[] = {1, 3};
   for (tree_mode = 0; tree_mode <= 2; tree_mode++)
-  for (int i = 0; i < N_SEARCHING; i++)
-    for (size_t b = 0; b < sizeof budgets / sizeof *budgets; b++)
-      for (size_t q = 0; q < sizeof ks / sizeof *ks; q++) {
-        toy t, w;
-        toy_init(&t, TOY_NOISY, 4);
-        toy_init(&w, TOY_NOISY, 4);
-        mcp_planner_cfg cfg;
-        noisy_cfg(&cfg, searching[i], ks[q], 0.03, budgets[b]);
-        mcp_planner *p = toy_planner_make(&cfg, &t.dom);
-        toy_state s;
-        toy_start(&s);
-        int exec = 0, on_budget = 0;
-        for (int cyc = 0; cyc < 60; cyc++) {
-          toy_count_reset(&t);
-          int a = -1;
-          mcp_cycle_stats cs;
-          assert_int_equal(mcp_planner_plan(p, &s, exec, NULL, &a, &cs), MCP_OK);
-          assert_true(cs.sim_seconds <= budgets[b]);
-          assert_true(fabs(cs.sim_seconds - t.simulated) < 1e-9);
-          if (cs.end == MCP_END_BUDGET) {
-            on_budget++;
-            /* In the tree a segment costs K cycles. (Re-checks may leave
+    for (int i = 0; i < N_SEARCHING; i++)
+      for (size_t b = 0; b < sizeof budgets / sizeof *budgets; b++)
+        for (size_t q = 0; q < sizeof ks / sizeof *ks; q++) {
+          toy t, w;
+          toy_init(&t, TOY_NOISY, 4);
+          toy_init(&w, TOY_NOISY, 4);
+          mcp_planner_cfg cfg;
+          noisy_cfg(&cfg, searching[i], ks[q], 0.03, budgets[b]);
+          mcp_planner *p = toy_planner_make(&cfg, &t.dom);
+          toy_state s;
+          toy_start(&s);
+          int exec = 0, on_budget = 0;
+          for (int cyc = 0; cyc < 60; cyc++) {
+            toy_count_reset(&t);
+            int a = -1;
+            mcp_cycle_stats cs;
+            assert_int_equal(mcp_planner_plan(p, &s, exec, NULL, &a, &cs), MCP_OK);
+            assert_true(cs.sim_seconds <= budgets[b]);
+            assert_true(fabs(cs.sim_seconds - t.simulated) < 1e-9);
+            if (cs.end == MCP_END_BUDGET) {
+              on_budget++;
+              /* In the tree a segment costs K cycles. (Re-checks may leave
              * budget over when the candidates run out.) */
-            if (tree_mode == 1)
-              assert_true(budgets[b] - cs.sim_seconds < 0.3 * ks[q] + 1e-9);
+              if (tree_mode == 1)
+                assert_true(budgets[b] - cs.sim_seconds < 0.3 * ks[q] + 1e-9);
+            }
+            toy_world_step(&w, &s, exec);
+            exec = a;
           }
-          toy_world_step(&w, &s, exec);
-          exec = a;
+          assert_true(on_budget > 0);
+          toy_planner_free(p);
         }
-        assert_true(on_budget > 0);
-        toy_planner_free(p);
-      }
   tree_mode = 0;
 }
 
@@ -164,19 +164,19 @@ static void test_samples_budget_exact(void **st) {
 static void test_no_allocation_noise_sampling(void **st) {
   (void)st;
   for (tree_mode = 0; tree_mode <= 2; tree_mode++)
-  for (int i = 0; i < N_SEARCHING; i++)
-    for (int k = 0; k <= 3; k += 3) {
-      toy t, w;
-      toy_init(&t, TOY_NOISY, 4);
-      toy_init(&w, TOY_NOISY, 4);
-      mcp_planner_cfg cfg;
-      noisy_cfg(&cfg, searching[i], k, 0.03, 10.0);
-      mcp_planner *p = toy_planner_make(&cfg, &t.dom);
-      test_alloc_counts before = test_alloc_get();
-      assert_int_equal(toy_walk(p, &w, 100), MCP_OK);
-      assert_int_equal(test_alloc_since(before), 0);
-      toy_planner_free(p);
-    }
+    for (int i = 0; i < N_SEARCHING; i++)
+      for (int k = 0; k <= 3; k += 3) {
+        toy t, w;
+        toy_init(&t, TOY_NOISY, 4);
+        toy_init(&w, TOY_NOISY, 4);
+        mcp_planner_cfg cfg;
+        noisy_cfg(&cfg, searching[i], k, 0.03, 10.0);
+        mcp_planner *p = toy_planner_make(&cfg, &t.dom);
+        test_alloc_counts before = test_alloc_get();
+        assert_int_equal(toy_walk(p, &w, 100), MCP_OK);
+        assert_int_equal(test_alloc_since(before), 0);
+        toy_planner_free(p);
+      }
   tree_mode = 0;
 }
 
@@ -186,17 +186,17 @@ static void test_threads_lockstep_noise_sampling(void **st) {
   (void)st;
   const int batches[] = {1, 4, 7};
   for (tree_mode = 0; tree_mode <= 2; tree_mode++)
-  for (int i = 0; i < N_SEARCHING; i++)
-    for (int k = 0; k <= 3; k += 3)
-      for (size_t b = 0; b < sizeof batches / sizeof *batches; b++) {
-        if (searching[i] != MCP_PLANNER_SAMPLING && k == 0) continue;
-        mcp_planner_cfg cfg;
-        noisy_cfg(&cfg, searching[i], k, 0.03, 12.0);
-        cfg.batch = batches[b];
-        long rollouts;
-        assert_int_equal(toy_mt_lockstep(&cfg, TOY_NOISY, 4, 99, 60, &rollouts), 0);
-        assert_true(rollouts > 60);
-      }
+    for (int i = 0; i < N_SEARCHING; i++)
+      for (int k = 0; k <= 3; k += 3)
+        for (size_t b = 0; b < sizeof batches / sizeof *batches; b++) {
+          if (searching[i] != MCP_PLANNER_SAMPLING && k == 0) continue;
+          mcp_planner_cfg cfg;
+          noisy_cfg(&cfg, searching[i], k, 0.03, 12.0);
+          cfg.batch = batches[b];
+          long rollouts;
+          assert_int_equal(toy_mt_lockstep(&cfg, TOY_NOISY, 4, 99, 60, &rollouts), 0);
+          assert_true(rollouts > 60);
+        }
   tree_mode = 0;
 }
 

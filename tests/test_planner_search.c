@@ -67,18 +67,16 @@ typedef struct search_case {
   double horizon, budget;
   uint64_t seed_lo, seed_hi;
   int exec, action, end, rollouts, best_len;
-  int min_len; /* best_len >= this (the chain: at least the trap) */
-  int plan[3]; /* the plan's first actions (best_len of them, at most 3) */
-  double sim;  /* sim_seconds, -1 = any */
+  int min_len;   /* best_len >= this (the chain: at least the trap) */
+  int plan[3];   /* the plan's first actions (best_len of them, at most 3) */
+  double sim;    /* sim_seconds, -1 = any */
   int tree_only; /* the case is for the tree kinds (uct, mcds) only */
   int mcds_len;  /* MCDS's best_len (-1 = as best_len) */
 } search_case;
 
 static const search_case search_cases[] = {
-    {"bandit, one step", bandit, 0.3, 30.0, 3, 3, 0, 2, MCP_END_EXHAUSTED, 5, 1, 1,
-     {2}, 6 * 0.3, 0, -1},
-    {"bandit, three steps", bandit, 0.9, 60.0, 5, 5, 4, 2, MCP_END_EXHAUSTED, -1, 3, 3,
-     {2, 2, 2}, 156 * 0.3, 1, -1},
+    {"bandit, one step", bandit, 0.3, 30.0, 3, 3, 0, 2, MCP_END_EXHAUSTED, 5, 1, 1, {2}, 6 * 0.3, 0, -1},
+    {"bandit, three steps", bandit, 0.9, 60.0, 5, 5, 4, 2, MCP_END_EXHAUSTED, -1, 3, 3, {2, 2, 2}, 156 * 0.3, 1, -1},
     {"chain trap", chain, 1.5, 90.0, 1, 5, 0, 1, -1, -1, -1, 3, {1, 2, 0}, -1, 0, 5},
 };
 

@@ -152,11 +152,11 @@ static void test_rejects_malformed(void **ctx) {
   fixture *f = *ctx;
   const mcp_domain *d = f->tw.dom;
   mcplan_planner_plan_t *m = &f->m2;
-#define REJ(reason, change)                                   \
-  do {                                                        \
-    *m = f->m;                                                \
-    change;                                                   \
-    assert_int_equal(mlcm_plan_check(m, d), (reason));        \
+#define REJ(reason, change)                            \
+  do {                                                 \
+    *m = f->m;                                         \
+    change;                                            \
+    assert_int_equal(mlcm_plan_check(m, d), (reason)); \
   } while (0)
   REJ(MLCM_ACCEPT, (void)0);
   REJ(MLCM_REJ_DOMAIN, mlcm_name_put(m->domain, "cassie"));

@@ -80,7 +80,9 @@ static void test_bad_lines(void **st) {
        "f:2: unknown item 'Platform' (platform X0 X1 Z or box X Y YAW HX HY HZ)"},
       {"wall 1 2 3",
        "f:2: unknown item 'wall' (platform X0 X1 Z or box X Y YAW HX HY HZ)"},
-      {"pl\xc3\xa4tform 1 2 3", "f:2: unknown item 'pl?" "?tform' (platform X0 X1 Z or box X Y YAW HX HY HZ)"},
+      {"pl\xc3\xa4tform 1 2 3",
+       "f:2: unknown item 'pl?"
+       "?tform' (platform X0 X1 Z or box X Y YAW HX HY HZ)"},
       {"platform 3 4\x07 0", "f:2: a control character in the line"},
       {"\x01\x02 1", "f:2: a control character in the line"},
   };
@@ -141,8 +143,9 @@ static void test_check(void **st) {
   t.platform[0] = (mtf_platform){0, 1, 0};
   t.platform[1] = (mtf_platform){0.5, 2, 0};
   assert_int_equal(mtf_check(&t, why, sizeof why), MCP_ERR_CONFIG);
-  assert_string_equal(why, "platform 1: starts at 0.5, before the previous platform ends (1): "
-                           "platforms must be in order along x and must not overlap");
+  assert_string_equal(why,
+                      "platform 1: starts at 0.5, before the previous platform ends (1): "
+                      "platforms must be in order along x and must not overlap");
   t.platform[1] = (mtf_platform){1, 2, NAN};
   assert_int_equal(mtf_check(&t, why, sizeof why), MCP_ERR_CONFIG);
   assert_string_equal(why, "platform 1: Z is not finite");
@@ -328,9 +331,14 @@ static void test_fuzz(void **st) {
       for (int e = 0; e < edits && n > 1; e++) {
         size_t at = mcp_rng_below(&r, (uint32_t)n);
         switch (mcp_rng_below(&r, 3)) {
-          case 0: text[at] = it % 7 ? alphabet[mcp_rng_below(&r, sizeof alphabet - 1)]
-                                    : (char)(1 + mcp_rng_below(&r, 255)); break;
-          case 1: memmove(text + at, text + at + 1, n - at - 1); n--; break;
+          case 0:
+            text[at] = it % 7 ? alphabet[mcp_rng_below(&r, sizeof alphabet - 1)]
+                              : (char)(1 + mcp_rng_below(&r, 255));
+            break;
+          case 1:
+            memmove(text + at, text + at + 1, n - at - 1);
+            n--;
+            break;
           default:
             if (n + 8 < sizeof text) {
               memmove(text + at + 8, text + at, n - at);
@@ -377,12 +385,16 @@ static void test_world_names_file_and_line(void **st) {
   const char *f = "build/test-terrain-world.terrain";
   char want[256];
   /* the start in a gap: the platform before it, line 3 */
-  snprintf(want, sizeof want, "%s:3: biped2d terrain: no platform under the start (x = 0): "
-           "it falls in the gap from x = -0.5", f);
+  snprintf(want, sizeof want,
+           "%s:3: biped2d terrain: no platform under the start (x = 0): "
+           "it falls in the gap from x = -0.5",
+           f);
   expect_world_refuses("# a gap at the start\n\nplatform -5 -0.5 0\nplatform 0.5 9 0\n", want);
   /* the start before the first platform (line 2) */
-  snprintf(want, sizeof want, "%s:2: biped2d terrain: no platform under the start (x = 0): "
-           "the first platform starts at x = 1", f);
+  snprintf(want, sizeof want,
+           "%s:2: biped2d terrain: no platform under the start (x = 0): "
+           "the first platform starts at x = 1",
+           f);
   expect_world_refuses("# late\nplatform 1 9 0\n", want);
   /* one box (line 3): "1 box", not "1 boxes" */
   snprintf(want, sizeof want, "%s:3: biped2d terrain: 1 box, but biped2d has no obstacles", f);
@@ -412,10 +424,14 @@ static void test_world_names_file_and_line(void **st) {
 
 int main(void) {
   const struct CMUnitTest tests[] = {
-      cmocka_unit_test(test_good),          cmocka_unit_test(test_bad_lines),
-      cmocka_unit_test(test_limits),        cmocka_unit_test(test_check),
-      cmocka_unit_test(test_write_round_trip), cmocka_unit_test(test_examples),
-      cmocka_unit_test(test_jitter),        cmocka_unit_test(test_fuzz),
+      cmocka_unit_test(test_good),
+      cmocka_unit_test(test_bad_lines),
+      cmocka_unit_test(test_limits),
+      cmocka_unit_test(test_check),
+      cmocka_unit_test(test_write_round_trip),
+      cmocka_unit_test(test_examples),
+      cmocka_unit_test(test_jitter),
+      cmocka_unit_test(test_fuzz),
       cmocka_unit_test(test_world_names_file_and_line),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);

@@ -182,11 +182,12 @@ static void test_contact_base_rests_the_feet(void **st) {
   run off = episode(&vc, 4.5);
   vc.contact_base = 1;
   run on = episode(&vc, 4.5);
-  print_message("feet off the ground: %d of %d cycles raw, %d with the fix (%d fixes); "
-                "z error %.4f -> %.4f m\n",
-                off.vs.contact_inside + off.vs.contact_above, off.vs.cycles,
-                on.vs.contact_inside + on.vs.contact_above, on.vs.base_fixes, off.vs.est_rms[1],
-                on.vs.est_rms[1]);
+  print_message(
+      "feet off the ground: %d of %d cycles raw, %d with the fix (%d fixes); "
+      "z error %.4f -> %.4f m\n",
+      off.vs.contact_inside + off.vs.contact_above, off.vs.cycles,
+      on.vs.contact_inside + on.vs.contact_above, on.vs.base_fixes, off.vs.est_rms[1],
+      on.vs.est_rms[1]);
   assert_true(off.vs.contact_inside + off.vs.contact_above > 3);
   assert_int_equal(on.vs.contact_inside + on.vs.contact_above, 0);
   assert_true(on.vs.base_fixes > on.vs.cycles / 2);
@@ -263,10 +264,11 @@ static void test_state_kalman(void **st) {
   run raw = episode(&vc, 6);
   vc.state_kalman = 0.3;
   run kf = episode(&vc, 6);
-  print_message("vx %.4f -> %.4f m/s, pitch %.4f -> %.4f rad, z %.4f -> %.4f m (%d updates, "
-                "%d cycles)\n",
-                raw.vs.est_rms[3], kf.vs.est_rms[3], raw.vs.est_rms[2], kf.vs.est_rms[2],
-                raw.vs.est_rms[1], kf.vs.est_rms[1], kf.vs.kalman_updates, kf.vs.cycles);
+  print_message(
+      "vx %.4f -> %.4f m/s, pitch %.4f -> %.4f rad, z %.4f -> %.4f m (%d updates, "
+      "%d cycles)\n",
+      raw.vs.est_rms[3], kf.vs.est_rms[3], raw.vs.est_rms[2], kf.vs.est_rms[2],
+      raw.vs.est_rms[1], kf.vs.est_rms[1], kf.vs.kalman_updates, kf.vs.cycles);
   assert_int_equal(kf.rc, MCP_OK);
   assert_int_equal(raw.vs.kalman_updates, 0);
   assert_true(kf.vs.kalman_updates >= kf.vs.cycles - 2);

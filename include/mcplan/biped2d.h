@@ -28,7 +28,9 @@ extern "C" {
 #define B2D_MAX_PLATFORMS 512
 #define B2D_GRID 4096
 
-enum { B2D_TERRAIN_FLAT = 0, B2D_TERRAIN_STEPS = 1, B2D_TERRAIN_GAPS = 2,
+enum { B2D_TERRAIN_FLAT = 0,
+       B2D_TERRAIN_STEPS = 1,
+       B2D_TERRAIN_GAPS = 2,
        B2D_TERRAIN_KINDS = 3 };
 
 /* A platform: solid ground for x0 <= x < x1 and every z <= h. Where two
@@ -40,10 +42,10 @@ typedef struct b2d_platform {
 } b2d_platform;
 
 typedef struct b2d_terrain {
-  int kind;          /* B2D_TERRAIN_* */
-  int n;             /* platforms in use, sorted by x, non-overlapping */
+  int kind; /* B2D_TERRAIN_* */
+  int n;    /* platforms in use, sorted by x, non-overlapping */
   uint64_t seed;
-  double length;     /* ground reaches at least this far, m */
+  double length; /* ground reaches at least this far, m */
   b2d_platform p[B2D_MAX_PLATFORMS];
   /* Lookup grid (built by b2d_terrain_finish): cell c covers
    * [grid_x0 + c / grid_inv, ...) and holds the first platform whose x1 is
@@ -93,38 +95,38 @@ int b2d_terrain_contact(const b2d_terrain *t, double x, double z,
 /* ---- Model parameters --------------------------------------------------- */
 
 typedef struct b2d_params {
-  double m_body;        /* 30 kg */
-  double i_body;        /* 0.3 kg m^2 pitch inertia */
-  double m_foot;        /* 0.4 kg each */
-  double gravity;       /* 9.81 m/s^2 */
-  double k_len, b_len;  /* leg length series spring 1e4 N/m, damper 1e2 N s/m */
-  double k_ang, b_ang;  /* leg angle series spring 1e4 N m/rad, 1e2 N m s/rad */
-  double rotor_inertia; /* 1e-3 kg m^2 (motor side) */
-  double rotor_damping; /* 0.1 N m s/rad (motor side) */
-  double torque_limit;  /* 12 N m (motor side) */
-  double ratio_len;     /* 48: reflected inertia 2.304 kg */
-  double ratio_ang;     /* 16: reflected inertia 0.256 kg m^2 */
-  double len_min, len_max;          /* hard stops on l_eq, 0.3 .. 1.0 m */
+  double m_body;                                 /* 30 kg */
+  double i_body;                                 /* 0.3 kg m^2 pitch inertia */
+  double m_foot;                                 /* 0.4 kg each */
+  double gravity;                                /* 9.81 m/s^2 */
+  double k_len, b_len;                           /* leg length series spring 1e4 N/m, damper 1e2 N s/m */
+  double k_ang, b_ang;                           /* leg angle series spring 1e4 N m/rad, 1e2 N m s/rad */
+  double rotor_inertia;                          /* 1e-3 kg m^2 (motor side) */
+  double rotor_damping;                          /* 0.1 N m s/rad (motor side) */
+  double torque_limit;                           /* 12 N m (motor side) */
+  double ratio_len;                              /* 48: reflected inertia 2.304 kg */
+  double ratio_ang;                              /* 16: reflected inertia 0.256 kg m^2 */
+  double len_min, len_max;                       /* hard stops on l_eq, 0.3 .. 1.0 m */
   double len_stop_kp, len_stop_kd, len_stop_cap; /* 4e3, 4e1, 1e5 */
-  double ang_min, ang_max;          /* hard stops on phi_eq, -1.5 .. 1.5 rad */
+  double ang_min, ang_max;                       /* hard stops on phi_eq, -1.5 .. 1.5 rad */
   double ang_stop_kp, ang_stop_kd, ang_stop_cap; /* 1e3, 1e1, 1e3 */
-  double stop_fade;     /* damping fade-in beyond a stop, 0.01 m (rad) */
+  double stop_fade;                              /* damping fade-in beyond a stop, 0.01 m (rad) */
   /* Ground. The prototype's 1e6 N/m contact with 1.5x critical damping and
    * a 1e4 N s/m friction ramp were stepped at 1/8 ms; at 1.25 ms they are
    * beyond RK4's stability for a 0.4 kg foot and chatter. These defaults
    * are chosen for the 1.25 ms step (test_biped2d_model compares both with
    * an 8x finer step). */
-  double k_ground;      /* 2e5 N/m */
-  double b_ground;      /* 4e2 N s/m (0.7 of critical for a foot) */
-  double mu;            /* 1 */
-  double slip_damping;  /* 3e2 N s/m: friction = -clamp(c v_t / (mu Fn)) mu Fn */
-  double k_grip;        /* 1e5 N/m: on a platform top the friction also has a
+  double k_ground;     /* 2e5 N/m */
+  double b_ground;     /* 4e2 N s/m (0.7 of critical for a foot) */
+  double mu;           /* 1 */
+  double slip_damping; /* 3e2 N s/m: friction = -clamp(c v_t / (mu Fn)) mu Fn */
+  double k_grip;       /* 1e5 N/m: on a platform top the friction also has a
                            spring to where the foot gripped (b2d_state.grip),
                            so a loaded foot stands still instead of creeping;
                            past mu Fn the grip point slides. 0 = viscous only */
-  double dt;            /* RK4 step, 1.25e-3 s (divides the runtime's 0.02 s
+  double dt;           /* RK4 step, 1.25e-3 s (divides the runtime's 0.02 s
                            chunks and the 0.3 s cycle) */
-  int control_div;      /* controller runs every control_div steps (1: 800 Hz) */
+  int control_div;     /* controller runs every control_div steps (1: 800 Hz) */
 } b2d_params;
 
 /* The documented defaults above. */
@@ -135,9 +137,17 @@ void b2d_params_default(b2d_params *p);
 /* Generalized coordinates: index k into b2d_state.y is the coordinate,
  * B2D_V(k) its rate. */
 enum {
-  B2D_X = 0, B2D_Z, B2D_TH,         /* body position and pitch */
-  B2D_F0X, B2D_F0Z, B2D_F1X, B2D_F1Z, /* foot positions (world) */
-  B2D_LE0, B2D_PE0, B2D_LE1, B2D_PE1, /* motor-side equilibrium length and
+  B2D_X = 0,
+  B2D_Z,
+  B2D_TH, /* body position and pitch */
+  B2D_F0X,
+  B2D_F0Z,
+  B2D_F1X,
+  B2D_F1Z, /* foot positions (world) */
+  B2D_LE0,
+  B2D_PE0,
+  B2D_LE1,
+  B2D_PE1, /* motor-side equilibrium length and
                                          angle of each leg */
   B2D_NQ
 };
@@ -146,17 +156,17 @@ enum {
 
 /* One state snapshot: plain bytes, memcpy-able, no pointers, no padding. */
 typedef struct b2d_state {
-  double y[B2D_NY];   /* coordinates y[0..10], rates y[11..21]: see the enum */
-  double phase;       /* gait clock of leg 0 in [0, 1); leg 1 is half a cycle on */
-  double lift_x[2];   /* each foot's x relative to the hip when its swing began */
-  double vx_filt;     /* low-passed body forward speed the foot placement uses */
-  double u[4];        /* motor commands held between controller updates:
+  double y[B2D_NY]; /* coordinates y[0..10], rates y[11..21]: see the enum */
+  double phase;     /* gait clock of leg 0 in [0, 1); leg 1 is half a cycle on */
+  double lift_x[2]; /* each foot's x relative to the hip when its swing began */
+  double vx_filt;   /* low-passed body forward speed the foot placement uses */
+  double u[4];      /* motor commands held between controller updates:
                          output-side force/torque for le0, pe0, le1, pe1 */
-  double grip[2];     /* x of each foot's grip point on a platform top (the
+  double grip[2];   /* x of each foot's grip point on a platform top (the
                          friction spring's rest point); the foot's own x
                          while it is off the top */
-  uint64_t steps;     /* integration steps since the start (time = steps dt) */
-  uint64_t fallen;    /* nonzero once terminal */
+  uint64_t steps;   /* integration steps since the start (time = steps dt) */
+  uint64_t fallen;  /* nonzero once terminal */
 } b2d_state;
 
 /* ---- Controller and actions --------------------------------------------- */
@@ -170,7 +180,12 @@ typedef struct b2d_gait {
   double step_offset; /* foothold shift ahead of the Raibert point, m */
 } b2d_gait;
 
-enum { B2D_WALK = 0, B2D_SHORT, B2D_LONG, B2D_JUMP, B2D_HIGH, B2D_SLOW,
+enum { B2D_WALK = 0,
+       B2D_SHORT,
+       B2D_LONG,
+       B2D_JUMP,
+       B2D_HIGH,
+       B2D_SLOW,
        B2D_NACTIONS };
 
 /* The action table: the gait of action a (NULL if out of range). */
@@ -187,7 +202,7 @@ const char *const *b2d_action_names(void);
 typedef struct b2d_ctx {
   b2d_params prm;
   const b2d_terrain *terrain;
-  double goal_speed;  /* the walk action's speed, m/s */
+  double goal_speed; /* the walk action's speed, m/s */
   /* Derived from prm at init (read-only). */
   double inv_m_body, inv_i_body, inv_m_foot;
   double j_len, j_ang, inv_j_len, inv_j_ang; /* reflected motor inertia */

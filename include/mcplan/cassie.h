@@ -26,7 +26,9 @@ extern "C" {
 struct mjModel_;
 struct mjData_;
 
-enum { CAS_TERRAIN_FLAT = 0, CAS_TERRAIN_COURSE = 1, CAS_TERRAIN_FIELD = 2,
+enum { CAS_TERRAIN_FLAT = 0,
+       CAS_TERRAIN_COURSE = 1,
+       CAS_TERRAIN_FIELD = 2,
        CAS_TERRAIN_WEAVE = 3 };
 
 /* Actions (one table in src/cassie/control.c). */
@@ -42,7 +44,11 @@ enum {
 };
 
 /* Controller parameters an action stands for. */
-enum { CAS_P_VX = 0, CAS_P_VY, CAS_P_YAWRATE, CAS_P_PERIOD, CAS_N_PARAMS };
+enum { CAS_P_VX = 0,
+       CAS_P_VY,
+       CAS_P_YAWRATE,
+       CAS_P_PERIOD,
+       CAS_N_PARAMS };
 
 /* Box geoms the model reserves (barrier0..barrier63): the course uses
  * CAS_COURSE_WALLS of them, a field up to all. */
@@ -59,9 +65,9 @@ enum { CAS_P_VX = 0, CAS_P_VY, CAS_P_YAWRATE, CAS_P_PERIOD, CAS_N_PARAMS };
  * is made of; cas_world_init places the list into the model's reserved
  * box geoms. */
 typedef struct cas_barrier {
-  double x, y;          /* centre on the floor, m */
-  double hx, hy, hz;    /* half extents, m */
-  double yaw;           /* heading of its x side, rad */
+  double x, y;       /* centre on the floor, m */
+  double hx, hy, hz; /* half extents, m */
+  double yaw;        /* heading of its x side, rad */
 } cas_barrier;
 
 typedef struct cas_world cas_world;
@@ -75,8 +81,8 @@ typedef struct cas_ctx {
    * a private copy's pair count too). */
   struct mjModel_ *m;
   struct mjData_ *d;
-  double *jac;          /* Jacobian scratch: 2 feet x (jacp, jacr) x 3 x nv */
-  long pair_overflow;   /* robot-box pairs the last step had no slot for
+  double *jac;        /* Jacobian scratch: 2 feet x (jacp, jacr) x 3 x nv */
+  long pair_overflow; /* robot-box pairs the last step had no slot for
                            (then counted as touching: see cas_advance) */
 } cas_ctx;
 
@@ -86,36 +92,36 @@ struct cas_world {
   uint64_t seed;
   int n_barriers;
   cas_barrier barrier[CAS_MAX_BARRIERS];
-  int barrier_geom0;    /* geom id of barrier0 */
-  int n_fixed_pairs;    /* sole-floor pairs at the head of the pair table */
-  int npair_full;       /* pair slots in the model */
-  int n_robot_geom;     /* robot geoms that collide with boxes */
+  int barrier_geom0; /* geom id of barrier0 */
+  int n_fixed_pairs; /* sole-floor pairs at the head of the pair table */
+  int npair_full;    /* pair slots in the model */
+  int n_robot_geom;  /* robot geoms that collide with boxes */
   int robot_geom[CAS_MAX_ROBOT_GEOMS];
-  double robot_reach;   /* bound on their distance from the pelvis, m */
-  int box_tail;         /* boxes are the static tail of the geom list */
+  double robot_reach; /* bound on their distance from the pelvis, m */
+  int box_tail;       /* boxes are the static tail of the geom list */
   int floor_geom;
   int foot_geom[2];
   int pelvis_body;
-  double ctrl_dt;       /* controller period (multiple of the timestep), s */
-  int ctrl_every;       /* timesteps per controller update */
-  double fall_z;        /* pelvis height below which it has fallen, m */
-  double fall_tilt;     /* |roll| or |pitch| beyond which it has fallen, rad */
-  double dt_max;        /* longest step cas_world_set_rates takes: 4 ms, or
+  double ctrl_dt;   /* controller period (multiple of the timestep), s */
+  int ctrl_every;   /* timesteps per controller update */
+  double fall_z;    /* pelvis height below which it has fallen, m */
+  double fall_tilt; /* |roll| or |pitch| beyond which it has fallen, rad */
+  double dt_max;    /* longest step cas_world_set_rates takes: 4 ms, or
                            the model file's own step if longer (a model
                            that declares one, models/cassie-plan.xml) */
-  void *ctrl_cfg;       /* the controller's fixed configuration */
-  double *solref0;      /* the model's geom then equality time constants */
-  double *damping;      /* the model's joint damping per dof, applied by
+  void *ctrl_cfg;   /* the controller's fixed configuration */
+  double *solref0;  /* the model's geom then equality time constants */
+  double *damping;  /* the model's joint damping per dof, applied by
                            cas_advance (the model's own is zeroed) */
-  cas_ctx ctx0;         /* the default context (cas_domain uses it) */
+  cas_ctx ctx0;     /* the default context (cas_domain uses it) */
   /* A model not written for mcplan (docs/cassie-world-model.md): MuJoCo's
    * own collision and joint damping, and what the world added to it. */
   int foreign;
-  char note[256];       /* what was added or computed ("" for ours) */
-  int n_pool;           /* box geoms reserved: cas_world_set_boxes' room */
+  char note[256];                     /* what was added or computed ("" for ours) */
+  int n_pool;                         /* box geoms reserved: cas_world_set_boxes' room */
   int pool_contype, pool_conaffinity; /* their collision bits when placed */
-  int home_key;         /* keyframe "home", or -1: start_qpos is computed */
-  double *start_qpos;   /* the computed standing start (no "home" key) */
+  int home_key;                       /* keyframe "home", or -1: start_qpos is computed */
+  double *start_qpos;                 /* the computed standing start (no "home" key) */
   /* The portable order (models/cassie.xml's) in this model: portable
    * entry k is qpos[port_q[k]], qvel[port_v[k]], ctrl[port_u[k]]. */
   int port_identity;

@@ -35,19 +35,20 @@ typedef struct mcp_features {
 } mcp_features;
 
 /* Why a state is terminal (mcp_features.terminal). */
-enum { MCP_TERMINAL_FALL = 1, MCP_TERMINAL_CONTACT = 2 };
+enum { MCP_TERMINAL_FALL = 1,
+       MCP_TERMINAL_CONTACT = 2 };
 
 /* Named quantities for people: traces, pictures, LCM monitoring.
  * Planners must not use these. Unused fields are zero. */
 typedef struct mcp_obs {
-  double t;                 /* simulated time of the state, s */
-  double x, y, z;           /* body position; planar domains use x (forward)
+  double t;                /* simulated time of the state, s */
+  double x, y, z;          /* body position; planar domains use x (forward)
                                and z (up) and leave y zero */
-  double roll, pitch, yaw;  /* body orientation, rad */
-  double vx, vy;            /* body velocity in the world frame, m/s */
-  double foot[2][3];        /* foot positions, world frame */
-  int contact[2];           /* foot in contact with the ground */
-  double ground;            /* ground height under the body, m */
+  double roll, pitch, yaw; /* body orientation, rad */
+  double vx, vy;           /* body velocity in the world frame, m/s */
+  double foot[2][3];       /* foot positions, world frame */
+  int contact[2];          /* foot in contact with the ground */
+  double ground;           /* ground height under the body, m */
 } mcp_obs;
 
 /* Error codes returned by domain (and planner) calls; 0 is success. */
@@ -65,15 +66,15 @@ enum {
 const char *mcp_strerror(int err);
 
 typedef struct mcp_domain {
-  const char *name;               /* "biped2d", "cassie", ... */
-  size_t state_size;              /* bytes of one state snapshot */
-  int n_actions;                  /* <= MCP_MAX_ACTIONS */
+  const char *name;  /* "biped2d", "cassie", ... */
+  size_t state_size; /* bytes of one state snapshot */
+  int n_actions;     /* <= MCP_MAX_ACTIONS */
   const char *const *action_names;
-  int default_action;             /* the plain "walk" action */
-  double cycle;                   /* decision cycle, s (0.3) */
-  double goal_speed;              /* m/s the velocity reward matches */
-  int n_noise;                    /* velocity coordinates perturb() takes */
-  void *ctx;                      /* the domain's model and scratch */
+  int default_action; /* the plain "walk" action */
+  double cycle;       /* decision cycle, s (0.3) */
+  double goal_speed;  /* m/s the velocity reward matches */
+  int n_noise;        /* velocity coordinates perturb() takes */
+  void *ctx;          /* the domain's model and scratch */
 
   /* Simulate `seconds` under `action` from `state` (updated in place),
    * adding to `acc`. Stops early at a terminal state (acc->terminal set,

@@ -41,13 +41,13 @@ typedef struct mcp_exp_config {
   char domain[MCP_EXP_NAME];
   char terrain[MCP_EXP_NAME];
   mcp_planner_kind planner;
-  int no_seed;     /* MCDS without its seed plan: named "mcds-noseed" */
-  int uct_choice;  /* UCT's final choice (mcp_uct_choice): "uct-visits",
+  int no_seed;        /* MCDS without its seed plan: named "mcds-noseed" */
+  int uct_choice;     /* UCT's final choice (mcp_uct_choice): "uct-visits",
                       "uct-best" */
-  int reroot;      /* UCT keeping its subtree: "uct-reroot" */
-  int noise_tree;  /* MCDS with its noise samples in the tree:
+  int reroot;         /* UCT keeping its subtree: "uct-reroot" */
+  int noise_tree;     /* MCDS with its noise samples in the tree:
                       "mcds-tree" (cfg.noise_tree) */
-  int noise_samples; /* plans scored under K noise samples (0: the
+  int noise_samples;  /* plans scored under K noise samples (0: the
                         deterministic model); its own column (20th,
                         before the wall times), so results files of the
                         previous version still load (with 0) */
@@ -55,12 +55,12 @@ typedef struct mcp_exp_config {
                          its own column, after noise_samples */
   mcp_dgen_kind dgen; /* MCDS's discrepancy generator (uniform otherwise) */
   int reuse;          /* MCDS --reuse (0 otherwise) */
-  double horizon;  /* s */
-  double budget;   /* simulated s per cycle */
-  double noise;    /* m/s per simulator call */
-  double cp;       /* UCB1 constant as used (the planner's default if none
+  double horizon;     /* s */
+  double budget;      /* simulated s per cycle */
+  double noise;       /* m/s per simulator call */
+  double cp;          /* UCB1 constant as used (the planner's default if none
                       was given) */
-  double duration; /* s per trial */
+  double duration;    /* s per trial */
   /* Version 5: the preset (0 paper, 1 robot: its expansion is in the
    * columns above and below) and the imperfect model (mcp_error_cfg,
    * --ground-fix); world_model is the --world-model file's name without
@@ -114,9 +114,9 @@ typedef struct mcp_exp_row {
   double rms_velocity_error; /* m/s over the time alive */
   double distance;           /* m */
   int cycles;
-  double sim_mean, sim_max;  /* simulated s per cycle */
+  double sim_mean, sim_max; /* simulated s per cycle */
   double rollouts_mean;
-  int cause;                 /* MCP_EXP_CAUSE_* */
+  int cause;                        /* MCP_EXP_CAUSE_* */
   double wall_ms_mean, wall_ms_max; /* the only machine-dependent columns */
 } mcp_exp_row;
 
@@ -227,11 +227,11 @@ double mcp_exp_t975(long df);
 typedef struct mcp_exp_summary {
   mcp_exp_config cfg;
   long n, successes;
-  double rate, rate_lo, rate_hi; /* Wilson 95 % */
-  long n_vel;                    /* successful trials */
-  double vel_mean, vel_lo, vel_hi; /* t interval (lo clamped at 0); NAN
+  double rate, rate_lo, rate_hi;     /* Wilson 95 % */
+  long n_vel;                        /* successful trials */
+  double vel_mean, vel_lo, vel_hi;   /* t interval (lo clamped at 0); NAN
                                       if undefined */
-  double sim_mean, wall_ms_mean;   /* over all trials */
+  double sim_mean, wall_ms_mean;     /* over all trials */
   long causes[MCP_EXP_CAUSE__COUNT]; /* trials by terminal cause */
 } mcp_exp_summary;
 
@@ -250,20 +250,20 @@ void mcp_exp_summary_md(FILE *f, const mcp_exp_summary *s, long n);
 
 typedef struct mcp_exp_spec {
   const char *domain;
-  const char *model; /* cassie MJCF; NULL = default */
-  const char *dgen_model; /* --dgen learned's model; NULL = default */
+  const char *model;       /* cassie MJCF; NULL = default */
+  const char *dgen_model;  /* --dgen learned's model; NULL = default */
   const char *world_model; /* --world-model: the truth's MJCF (NULL: model);
                               rows name it by world_model_label */
   char world_model_label[MCP_EXP_NAME];
   int n_planners, n_horizons, n_budgets, n_noises, n_cps, n_terrains;
   mcp_planner_kind planners[MCP_EXP_MAX_LIST];
-  int planner_no_seed[MCP_EXP_MAX_LIST]; /* with planners[]: "mcds-noseed" */
+  int planner_no_seed[MCP_EXP_MAX_LIST];    /* with planners[]: "mcds-noseed" */
   int planner_uct_choice[MCP_EXP_MAX_LIST]; /* with planners[]: "uct-visits" */
   int planner_reroot[MCP_EXP_MAX_LIST];     /* with planners[]: "uct-reroot" */
   int planner_noise_tree[MCP_EXP_MAX_LIST]; /* with planners[]: "mcds-tree" */
   int n_ksamples;                           /* --noise-samples list (0: 0) */
   int ksamples[MCP_EXP_MAX_LIST];
-  int n_fall_taus;                          /* --fall-tau list (0: 0) */
+  int n_fall_taus; /* --fall-tau list (0: 0) */
   double fall_taus[MCP_EXP_MAX_LIST];
   /* MCDS only (other planners run once per value): generators and reuse. */
   int n_dgens, n_reuses;
@@ -298,15 +298,15 @@ typedef struct mcp_exp_spec {
    * configuration gets the preset's where not given. */
   int contact_base, leg_velocity, state_filter_axes;
   double state_filter, state_kalman; /* and --state-kalman Q */
-  unsigned given;    /* the axes given explicitly: 1 << MCP_EXP_GIVEN_* */
+  unsigned given;                    /* the axes given explicitly: 1 << MCP_EXP_GIVEN_* */
   long trials;
-  uint64_t seed;     /* base seed */
-  double duration;   /* s per trial */
+  uint64_t seed;        /* base seed */
+  double duration;      /* s per trial */
   int shard_k, shard_n; /* this run takes units with unit % shard_n == shard_k
                            (0-based k) */
-  int jobs;          /* worker processes */
+  int jobs;             /* worker processes */
   int resume;
-  const char *out;   /* results CSV */
+  const char *out; /* results CSV */
   /* --terrain-file: every trial walks these lists (the trial's terrain
    * seed is then unused); the results name the terrain `terrain_label`
    * (the file's name without folder and extension). NULL: generators. */
@@ -314,11 +314,21 @@ typedef struct mcp_exp_spec {
   char terrain_label[MCP_EXP_NAME];
 } mcp_exp_spec;
 
-enum { MCP_EXP_GIVEN_DGEN, MCP_EXP_GIVEN_REUSE, MCP_EXP_GIVEN_FALL_TAU,
-       MCP_EXP_GIVEN_GROUND_FIX, MCP_EXP_GIVEN_WORLD_SAMPLES, MCP_EXP_GIVEN_NOISE_SHARE,
-       MCP_EXP_GIVEN_MAP_FUSION, MCP_EXP_GIVEN_EDGE_MARGIN, MCP_EXP_GIVEN_CONTACT_BASE,
-       MCP_EXP_GIVEN_LEG_VELOCITY, MCP_EXP_GIVEN_STATE_FILTER, MCP_EXP_GIVEN_STATE_KALMAN,
-       MCP_EXP_GIVEN_MODEL_ID, MCP_EXP_GIVEN_MODEL_ID_SIGMA, MCP_EXP_GIVEN_NOISE_SAMPLES,
+enum { MCP_EXP_GIVEN_DGEN,
+       MCP_EXP_GIVEN_REUSE,
+       MCP_EXP_GIVEN_FALL_TAU,
+       MCP_EXP_GIVEN_GROUND_FIX,
+       MCP_EXP_GIVEN_WORLD_SAMPLES,
+       MCP_EXP_GIVEN_NOISE_SHARE,
+       MCP_EXP_GIVEN_MAP_FUSION,
+       MCP_EXP_GIVEN_EDGE_MARGIN,
+       MCP_EXP_GIVEN_CONTACT_BASE,
+       MCP_EXP_GIVEN_LEG_VELOCITY,
+       MCP_EXP_GIVEN_STATE_FILTER,
+       MCP_EXP_GIVEN_STATE_KALMAN,
+       MCP_EXP_GIVEN_MODEL_ID,
+       MCP_EXP_GIVEN_MODEL_ID_SIGMA,
+       MCP_EXP_GIVEN_NOISE_SAMPLES,
        MCP_EXP_GIVEN__COUNT };
 
 /* Defaults: biped2d on its default terrain, blind, horizon 3, budget 30,
@@ -365,10 +375,10 @@ void mcp_exp_trial_seeds(uint64_t base, long trial, uint64_t *terrain_seed,
  * rebuilt only when the terrain or its seed changes). */
 typedef struct mcp_exp_trial {
   const mcp_exp_spec *spec;
-  struct mcp_world *world;   /* the truth */
-  struct mcp_view *view;     /* the planner's view of it (NULL: the world
+  struct mcp_world *world; /* the truth */
+  struct mcp_view *view;   /* the planner's view of it (NULL: the world
                                 itself), this trial's */
-  int perturbed;             /* the world carries a trial's model error */
+  int perturbed;           /* the world carries a trial's model error */
   char terrain[MCP_EXP_NAME];
   uint64_t terrain_seed;
   void *pbuf, *state;

@@ -28,19 +28,19 @@ void frm_gl_close(void);
 
 /* A camera following the pelvis, and what is drawn besides the model. */
 typedef struct frm_look {
-  double azimuth;    /* deg: 0 looks along +x (from behind), 90 along +y */
-  double elevation;  /* deg, negative looks down */
-  double distance;   /* m from the look-at point */
-  double ahead;      /* m the look-at point leads the pelvis along x */
-  int robot;         /* draw the robot's bodies (0: the static world only) */
-  int grid;          /* 1 m floor grid lines */
+  double azimuth;   /* deg: 0 looks along +x (from behind), 90 along +y */
+  double elevation; /* deg, negative looks down */
+  double distance;  /* m from the look-at point */
+  double ahead;     /* m the look-at point leads the pelvis along x */
+  int robot;        /* draw the robot's bodies (0: the static world only) */
+  int grid;         /* 1 m floor grid lines */
 } frm_look;
 
 void frm_look_default(frm_look *l);
 
 typedef struct frm_view {
-  mjModel *m;        /* render copy of the world's model */
-  mjData *d;         /* render data: poses are copied in here */
+  mjModel *m; /* render copy of the world's model */
+  mjData *d;  /* render data: poses are copied in here */
   mjvScene scn;
   mjvCamera cam;
   mjvOption opt;
@@ -76,7 +76,7 @@ int frm_png_write(FILE *f, const unsigned char *rgb, int width, int height);
 typedef struct frm_row {
   int cycle;
   double t;
-  int action;        /* index into the domain's actions */
+  int action; /* index into the domain's actions */
   double x, y, z, pitch, vx;
 } frm_row;
 

@@ -143,7 +143,7 @@ void mlcm_cli_lock_memory(const char *program);
  * boundary, and the first planner to answer a later cycle is followed
  * from then on: every cycle's action and status come from one planner. */
 typedef struct mlcm_snode_cfg {
-  mlcm_cli lcm;            /* LCM URL, channel names, faults */
+  mlcm_cli lcm; /* LCM URL, channel names, faults */
   int lockstep;
   double lockstep_timeout; /* s to wait for an action before a miss (10) */
   double resend;           /* lockstep: s between repeats of a state (1) */
@@ -152,11 +152,11 @@ typedef struct mlcm_snode_cfg {
   double sample_dt;        /* on_sample period within a cycle (0 = none) */
   mcp_sample_cb on_sample;
   void *user;
-  FILE *trace;             /* one CSV row per cycle, as mcplan-run's */
-  int verbose;             /* a line per cycle through `log` */
-  mlcm_log_fn log;         /* notes and cycle lines (NULL: none) */
+  FILE *trace;     /* one CSV row per cycle, as mcplan-run's */
+  int verbose;     /* a line per cycle through `log` */
+  mlcm_log_fn log; /* notes and cycle lines (NULL: none) */
   void *log_user;
-  mcp_opts opts;           /* world and episode flags; the world side's
+  mcp_opts opts; /* world and episode flags; the world side's
                               errors are opts.view.err (the shared flags,
                               meant as in mcplan-run): */
   /* As a robot: publish only what a robot can report (the portable state,
@@ -178,13 +178,13 @@ typedef struct mlcm_snode_cfg {
    * terrain or state error without robot, a state error on a kind with no
    * estimator model. */
   int robot;
-  double terrain_error;    /* m (0: err.terrain); nonzero overrides it */
-  int64_t follow_planner;  /* --follow-planner ID: only this planner (0:
+  double terrain_error;   /* m (0: err.terrain); nonzero overrides it */
+  int64_t follow_planner; /* --follow-planner ID: only this planner (0:
                               the first heard) */
-  int switch_after;        /* --planner-switch-cycles K: silent cycles
+  int switch_after;       /* --planner-switch-cycles K: silent cycles
                               before another planner may take over (3;
                               0 never) */
-  int on_miss_plan;        /* --on-miss plan: when no action came, run the
+  int on_miss_plan;       /* --on-miss plan: when no action came, run the
                               next step of the followed planner's last
                               plan (its status's best_plan), as long as the
                               world has been following that plan; 0 (hold):
@@ -201,7 +201,7 @@ int mlcm_snode_cfg_check(const mlcm_snode_cfg *cfg, char *why, size_t why_len);
 #define MLCM_MAX_PLANNERS 16
 
 typedef struct mlcm_sresult {
-  mcp_episode_result ep;   /* as mcp_episode_run fills it */
+  mcp_episode_result ep; /* as mcp_episode_run fills it */
   long long run_id;
   int actions, duplicates, misses, statuses, overruns;
   int misses_plan_steps; /* of the misses, how many ran a plan's step */
@@ -213,7 +213,7 @@ typedef struct mlcm_sresult {
   int planners_seen, actions_ignored_other_planner,
       statuses_ignored_other_planner, planner_switches;
   long long planner_ids[MLCM_MAX_PLANNERS]; /* the first planners_seen */
-  int faults[MLCM_FAULT__COUNT]; /* injected on the world's receive */
+  int faults[MLCM_FAULT__COUNT];            /* injected on the world's receive */
   /* The world side's errors: measured maps published (1 a run, or 1 + one
    * a cycle when re-measured), states published with an estimation error,
    * and estimates the world's own model refused (not published: misses). */
@@ -280,14 +280,14 @@ void mlcm_pnode_cfg_default(mlcm_pnode_cfg *cfg);
 typedef struct mlcm_pcounts {
   int planned, deadline_misses, resent;
   int rejected[MLCM_REJ__COUNT];
-  int other_planners;        /* statuses of other planner ids heard */
+  int other_planners;            /* statuses of other planner ids heard */
   int faults[MLCM_FAULT__COUNT]; /* injected on its receive */
-  double wall_sum, wall_max; /* s, arrival to publication (not sent) */
-  int from_portable;         /* states taken from their portable part, not
+  double wall_sum, wall_max;     /* s, arrival to publication (not sent) */
+  int from_portable;             /* states taken from their portable part, not
                                 the snapshot (not sent) */
-  int terrains_in_place;     /* terrain messages taken into the model in
+  int terrains_in_place;         /* terrain messages taken into the model in
                                 place (no rebuild, no allocation; not sent) */
-  int terrains_rebuilt;      /* ... that needed a new model (not sent) */
+  int terrains_rebuilt;          /* ... that needed a new model (not sent) */
 } mlcm_pcounts;
 
 typedef struct mlcm_pnode mlcm_pnode;
@@ -321,7 +321,7 @@ typedef struct mlcm_rec_terrain {
   char domain[17], kind[17]; /* kind: the generator's label ("" none) */
   uint64_t seed;             /* the generator's seed (a label) */
   int64_t run_id, terrain_id;
-  double cycle;              /* the world's decision cycle, s */
+  double cycle; /* the world's decision cycle, s */
 } mlcm_rec_terrain;
 /* A terrain message; the world it describes into *world (NULL when the
  * message is refused or the world cannot be made, the reason in `why`):

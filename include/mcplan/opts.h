@@ -22,39 +22,40 @@ extern "C" {
 #endif
 
 /* Presets (--preset): named sets of flags applied under the flags given. */
-enum { MCP_PRESET_PAPER = 0, MCP_PRESET_ROBOT = 1 };
+enum { MCP_PRESET_PAPER = 0,
+       MCP_PRESET_ROBOT = 1 };
 /* Room for a mark per row of the flag table (src/runtime/opts.c). */
 #define MCP_OPTS_MAX_FLAGS 96
 
 typedef struct mcp_opts {
   mcp_world_cfg world;
-  mcp_planner_cfg planner; /* kind, horizon, budget, cp, deadline, nodes */
-  mcp_episode_cfg episode; /* duration, noise */
-  uint64_t seed;           /* --seed: planner and noise streams derive */
-  const char *action;      /* --action NAME (blind action, first action) */
-  const char *dgen_model;  /* --dgen-model FILE (NULL: models/dgen-learned.txt,
+  mcp_planner_cfg planner;  /* kind, horizon, budget, cp, deadline, nodes */
+  mcp_episode_cfg episode;  /* duration, noise */
+  uint64_t seed;            /* --seed: planner and noise streams derive */
+  const char *action;       /* --action NAME (blind action, first action) */
+  const char *dgen_model;   /* --dgen-model FILE (NULL: models/dgen-learned.txt,
                               as the cassie model is found); read by
                               mcp_opts_resolve for --dgen learned */
-  const char *trace;       /* --trace FILE.csv */
-  const char *trace_plan;  /* --trace-plan FILE.csv: each cycle's predicted path */
-  const char *svg;         /* --svg FILE.svg */
+  const char *trace;        /* --trace FILE.csv */
+  const char *trace_plan;   /* --trace-plan FILE.csv: each cycle's predicted path */
+  const char *svg;          /* --svg FILE.svg */
   const char *terrain_file; /* --terrain-file PATH (read at parse time) */
   /* Its contents (mcp_world_create_on's terrain), NULL without the flag:
    * points into terrain_store (so copying the options by value keeps a
    * pointer to the original's copy; re-point it if that one goes). */
   const struct mtf_terrain *terrain_data;
   mtf_terrain terrain_store;
-  mcp_view_cfg view;       /* --terrain-error, --state-error-*, --model-error,
+  mcp_view_cfg view;                       /* --terrain-error, --state-error-*, --model-error,
                               --world-model, --ground-fix, --diagnose (its
                               seed derives from --seed at resolve) */
-  int preset, preset_set;  /* --preset (MCP_PRESET_*) */
-  int json;                /* --json */
-  int list_actions;        /* --list-actions */
-  int help;                /* --help */
-  int version;             /* --version */
+  int preset, preset_set;                  /* --preset (MCP_PRESET_*) */
+  int json;                                /* --json */
+  int list_actions;                        /* --list-actions */
+  int help;                                /* --help */
+  int version;                             /* --version */
   unsigned char given[MCP_OPTS_MAX_FLAGS]; /* the flags given, by table row:
                               a preset sets only the others */
-  double plan_noise;       /* --plan-noise, if plan_noise_set; else the
+  double plan_noise;                       /* --plan-noise, if plan_noise_set; else the
                               planner's noise model is the world's --noise */
   int plan_noise_set;
 } mcp_opts;

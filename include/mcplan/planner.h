@@ -202,19 +202,19 @@ const char *mcp_dgen_feature_name(int k, int n_actions);
  * turns a bad value into an ignored one). */
 typedef struct mcp_planner_cfg {
   mcp_planner_kind kind;
-  double horizon;       /* s of lookahead from the planning root (3.0) */
-  double budget;        /* simulated seconds per cycle, hard (30.0) */
-  double deadline;      /* wall seconds per cycle; 0 = none */
-  double cp;            /* UCT: UCB1 exploration constant, in reward
+  double horizon;  /* s of lookahead from the planning root (3.0) */
+  double budget;   /* simulated seconds per cycle, hard (30.0) */
+  double deadline; /* wall seconds per cycle; 0 = none */
+  double cp;       /* UCT: UCB1 exploration constant, in reward
                            units (1) */
-  int max_nodes;        /* node pool size; 0 = derive from budget/cycle */
+  int max_nodes;   /* node pool size; 0 = derive from budget/cycle */
   uint64_t seed;
-  int blind_action;     /* the blind planner's action; -1 = the domain's
+  int blind_action; /* the blind planner's action; -1 = the domain's
                            default_action */
-  int reroot;           /* UCT: keep the chosen subtree (off by default) */
-  int no_seed;          /* MCDS: start every cycle without last cycle's
+  int reroot;       /* UCT: keep the chosen subtree (off by default) */
+  int no_seed;      /* MCDS: start every cycle without last cycle's
                            plan, an ablation (off by default) */
-  int uct_seed;         /* UCT: last cycle's plan, shifted, is each cycle's
+  int uct_seed;     /* UCT: last cycle's plan, shifted, is each cycle's
                            first rollout, as MCDS's seed (off: the paper's) */
   mcp_reward_cfg reward;
   const mcp_dgen *dgen; /* MCDS: NULL = uniform */
@@ -231,7 +231,7 @@ typedef struct mcp_planner_cfg {
    * mean of its K plan rewards. Every sample's segments count against the
    * budget. 0 = the deterministic model of the paper (the default). */
   int noise_samples;
-  double plan_noise;    /* m/s per cycle; >= 0 */
+  double plan_noise; /* m/s per cycle; >= 0 */
   /* How the samples are used. 0 (the default): the search runs on the
    * deterministic model with (1 - noise_share) of the budget; then its
    * candidates (the cycle's first plan, which for MCDS and sampling is
@@ -241,7 +241,7 @@ typedef struct mcp_planner_cfg {
    * 1: every node of the search holds K sampled states (every plan is
    * scored under the samples; each segment costs K). */
   int noise_tree;
-  double noise_share;   /* of the budget for re-checks, in (0, 1) (0.1) */
+  double noise_share; /* of the budget for re-checks, in (0, 1) (0.1) */
   /* Re-checks: how far ahead the samples reach, s (0 = the whole plan;
    * 0.6, two cycles, by default).
    * A sample runs the plan's first noise_window seconds under noise; the
@@ -253,10 +253,10 @@ typedef struct mcp_planner_cfg {
    * fell, then the deterministic plan reward (then the earlier). 1: the
    * mean of the samples' plan rewards. */
   int noise_rank;
-  int uct_choice;       /* UCT: mcp_uct_choice (MCP_UCT_MEAN) */
-  int sample_n;         /* sampling: perturbed plans per cycle, 0 = as
+  int uct_choice;  /* UCT: mcp_uct_choice (MCP_UCT_MEAN) */
+  int sample_n;    /* sampling: perturbed plans per cycle, 0 = as
                            many as the budget pays for (0) */
-  double sample_p;      /* sampling: probability that a step of the
+  double sample_p; /* sampling: probability that a step of the
                            nominal plan switches to another action (0.1) */
   /* MCDS: the generator when `dgen` is NULL (MCP_DGEN_UNIFORM), and the
    * learned one's model (copied: the config owns it). */
@@ -277,28 +277,28 @@ void mcp_planner_cfg_default(mcp_planner_cfg *cfg, mcp_planner_kind kind);
 
 /* Statistics of one planning cycle. */
 typedef struct mcp_cycle_stats {
-  double sim_seconds;  /* simulated seconds spent (<= budget) */
+  double sim_seconds; /* simulated seconds spent (<= budget) */
   int rollouts;
-  int falls;           /* of them, how many ended in a terminal state */
+  int falls; /* of them, how many ended in a terminal state */
   int nodes_used;
   int nodes_free;
-  int high_water;      /* most nodes ever in use since init */
+  int high_water; /* most nodes ever in use since init */
   mcp_end end;
   double wall_seconds; /* by the clock given, 0 if none */
   double best_reward;  /* reward of best_plan (UCT: its mean), 0 if none */
   int best_len;        /* actions in best_plan */
   int best_plan[MCP_MAX_PLAN];
-  int best_cut;        /* best_plan is a rollout the budget, pool or
+  int best_cut; /* best_plan is a rollout the budget, pool or
                           deadline cut short (see mcp_planner_plan) */
   /* How the cycle used the threads (parallel efficiency is
    * sim_seconds / (threads * span_seconds), or cpu_seconds / (threads *
    * span_cpu_seconds) measured): */
-  int batches;         /* batches of rollouts run */
-  double span_seconds; /* simulated s on the busiest thread, the prediction
+  int batches;             /* batches of rollouts run */
+  double span_seconds;     /* simulated s on the busiest thread, the prediction
                           and each batch's busiest thread summed: a model,
                           the same for any machine and load (equal to
                           sim_seconds on one thread) */
-  double cpu_seconds;  /* thread CPU time of the prediction and the
+  double cpu_seconds;      /* thread CPU time of the prediction and the
                           rollouts, all threads (measured, not
                           deterministic; selection and integration not
                           counted) */

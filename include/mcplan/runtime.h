@@ -24,11 +24,11 @@ extern "C" {
 
 /* What builds a world. */
 typedef struct mcp_world_cfg {
-  const char *domain;   /* "biped2d" or "cassie" */
-  const char *terrain;  /* biped2d: flat|steps|gaps; cassie: flat|course;
+  const char *domain;  /* "biped2d" or "cassie" */
+  const char *terrain; /* biped2d: flat|steps|gaps; cassie: flat|course;
                            NULL = the domain's default (gaps, course) */
   uint64_t terrain_seed;
-  const char *model;    /* cassie: MJCF path; NULL = looked up (see README) */
+  const char *model; /* cassie: MJCF path; NULL = looked up (see README) */
 } mcp_world_cfg;
 
 /* What the planner is told wrong, in process (the world walks the truth
@@ -36,12 +36,12 @@ typedef struct mcp_world_cfg {
  * the --terrain-error, --state-error-*, --model-error and --world-model
  * flags. All zero: the planner's model is the world, as in the paper. */
 typedef struct mcp_error_cfg {
-  double terrain;     /* m: N(0, terrain) on each platform edge and height
+  double terrain;          /* m: N(0, terrain) on each platform edge and height
                          and box centre, box yaw N(0, terrain / 0.5 m) rad */
-  int terrain_fresh;  /* 1: drawn anew every cycle; 0: once a trial */
-  double state_pos;   /* m (rad): pelvis position and orientation */
-  double state_vel;   /* m/s (rad/s): pelvis velocity */
-  double model;       /* the world's parameters scaled by U[1-f, 1+f] */
+  int terrain_fresh;       /* 1: drawn anew every cycle; 0: once a trial */
+  double state_pos;        /* m (rad): pelvis position and orientation */
+  double state_vel;        /* m/s (rad/s): pelvis velocity */
+  double model;            /* the world's parameters scaled by U[1-f, 1+f] */
   const char *world_model; /* cassie: the world's MJCF (NULL: the planner's) */
 } mcp_error_cfg;
 
@@ -208,11 +208,11 @@ int mcp_world_cycle(mcp_world *w, void *state, int action, double noise,
                     mcp_sample_cb on_sample, void *user);
 
 typedef struct mcp_episode_cfg {
-  double duration;     /* s (30) */
-  double noise;        /* sigma of velocity noise per simulator call (0) */
+  double duration; /* s (30) */
+  double noise;    /* sigma of velocity noise per simulator call (0) */
   uint64_t noise_seed;
-  int first_action;    /* what runs during cycle 0; -1 = domain default */
-  double sample_dt;    /* observation callback period within a cycle, s
+  int first_action; /* what runs during cycle 0; -1 = domain default */
+  double sample_dt; /* observation callback period within a cycle, s
                           (0 = once per cycle) */
 } mcp_episode_cfg;
 
@@ -226,11 +226,11 @@ void mcp_episode_cfg_default(mcp_episode_cfg *cfg);
 typedef void (*mcp_cycle_cb)(void *user, int cycle, const mcp_obs *obs,
                              int action, const mcp_cycle_stats *stats);
 typedef struct mcp_episode_result {
-  int success;            /* upright for the whole duration and the
+  int success;               /* upright for the whole duration and the
                              world's rule met (mcp_world_success) */
-  double fell_at;         /* s, or a negative number if it did not fall */
-  double duration;        /* s simulated */
-  double distance;        /* m along the goal direction */
+  double fell_at;            /* s, or a negative number if it did not fall */
+  double duration;           /* s simulated */
+  double distance;           /* m along the goal direction */
   double rms_velocity_error; /* m/s over the time alive */
   int cycles;
   double sim_seconds_per_cycle_mean, sim_seconds_per_cycle_max;
@@ -238,14 +238,17 @@ typedef struct mcp_episode_result {
   double wall_ms_per_cycle_mean, wall_ms_per_cycle_p99, wall_ms_per_cycle_max;
   int pool_high_water;
   int end_counts[MCP_END__COUNT];
-  int terminal_cause;     /* MCP_CAUSE_*: why the trial ended as it did */
+  int terminal_cause; /* MCP_CAUSE_*: why the trial ended as it did */
 } mcp_episode_result;
 
 /* The terminal cause of a trial (mcp_episode_result.terminal_cause):
  * none (a success), a fall, an obstacle touched (a domain that tells it,
  * mcp_features.terminal == MCP_TERMINAL_CONTACT), or upright to the end
  * but short of the world's rule (too little distance, or stopped early). */
-enum { MCP_CAUSE_NONE = 0, MCP_CAUSE_FALL, MCP_CAUSE_CONTACT, MCP_CAUSE_SHORT,
+enum { MCP_CAUSE_NONE = 0,
+       MCP_CAUSE_FALL,
+       MCP_CAUSE_CONTACT,
+       MCP_CAUSE_SHORT,
        MCP_CAUSE__COUNT };
 /* "none", "fall", "contact", "short" (NULL out of range). */
 const char *mcp_cause_name(int cause);
@@ -283,10 +286,10 @@ typedef struct mcp_action_source {
  * the first block, the rest is the stepper's. */
 struct mcp_episode {
   const mcp_domain *dom;
-  int cycle;           /* the cycle the next step runs */
-  int cycles;          /* the cycles the duration asks for */
-  int action;          /* the action running during `cycle` */
-  mcp_features acc;    /* the world's features so far */
+  int cycle;        /* the cycle the next step runs */
+  int cycles;       /* the cycles the duration asks for */
+  int action;       /* the action running during `cycle` */
+  mcp_features acc; /* the world's features so far */
   mcp_episode_result res;
   /* private */
   mcp_episode_cfg cfg;
@@ -296,7 +299,7 @@ struct mcp_episode {
   mcp_cycle_cb on_cycle;
   mcp_sample_cb on_sample;
   void *user;
-  double *wall_ms;     /* one per cycle, for the p99 */
+  double *wall_ms; /* one per cycle, for the p99 */
   int own_wall, timed, planned;
   double sim_sum, rollouts_sum, wall_sum;
 };
@@ -350,19 +353,19 @@ int mcp_episode_run(const mcp_episode_cfg *cfg, mcp_world *world,
 typedef struct mcp_view mcp_view;
 typedef struct mcp_view_cfg {
   mcp_error_cfg err;
-  uint64_t seed;  /* the error streams (terrain, state, model) derive */
-  int ground_fix; /* the map under the feet the robot feels on the ground
+  uint64_t seed;              /* the error streams (terrain, state, model) derive */
+  int ground_fix;             /* the map under the feet the robot feels on the ground
                      corrected each cycle: the platform's top to the foot's
                      estimated height, a mapped gap's edge out to the foot
                      (biped2d; --ground-fix) */
-  int map_fusion;     /* with a map re-measured every cycle: the planner's map
+  int map_fusion;             /* with a map re-measured every cycle: the planner's map
                          is the mean of every measurement so far, as a
                          robot's map fusion would keep it (--map-fusion) */
-  double state_filter; /* in [0, 1): a model-based estimator: the reported
+  double state_filter;        /* in [0, 1): a model-based estimator: the reported
                           floating base pulled this far toward the model's
                           prediction of it from last cycle's estimate
                           (--state-filter; 0 = the report as it is) */
-  double state_kalman; /* > 0: a Kalman filter on the floating base instead
+  double state_kalman;        /* > 0: a Kalman filter on the floating base instead
                           (biped2d): the model's one-cycle prediction and its
                           Jacobian (by differences of one error's size on
                           each coordinate, outside the budget) against the
@@ -375,26 +378,26 @@ typedef struct mcp_view_cfg {
   /* The planner-side state estimator (biped2d; each off by default; they
    * act only when a state error is configured, whose sizes are their noise
    * model: an estimate with no error is trusted as it is): */
-  int contact_base; /* the floating base shifted so every stance foot (one
+  int contact_base;          /* the floating base shifted so every stance foot (one
                        the robot feels on the ground, loaded by its leg's
                        spring) rests on the planner's ground at the depth
                        its load holds it (two stance feet far enough apart
                        fix the pitch too); with a map error the
                        discrepancy is split by the two variances, the
                        map's part left to --ground-fix (--contact-base) */
-  int leg_velocity; /* the base's velocity from the stance legs'
+  int leg_velocity;          /* the base's velocity from the stance legs'
                        kinematics: a stance foot does not move and the
                        joint rates are exact, so vx, vz (and with two stance
                        feet the pitch rate) are what make it still
                        (--leg-velocity) */
-  double edge_margin; /* m: the planner's map has every edge that borders a
+  double edge_margin;        /* m: the planner's map has every edge that borders a
                          gap moved this far inward, and every box this much
                          larger on each side (--edge-margin; 0) */
-  int world_samples; /* K worlds drawn each cycle from the error model around
+  int world_samples;         /* K worlds drawn each cycle from the error model around
                         the planner's map (and, with a model error, K
                         parameter draws), on which the planner's K noise
                         samples score plans (--world-samples; 0 = none) */
-  double exact_near; /* a diagnosis: the planner's map exact for platforms
+  double exact_near;         /* a diagnosis: the planner's map exact for platforms
                         that begin within this many m ahead of the body
                         (--exact-near; 0 = off) */
   unsigned state_error_axes; /* a diagnosis: bit k set: base coordinate k
@@ -439,26 +442,26 @@ typedef struct mcp_view_cfg {
                       nominal (--model-error-only K; 0 = all) */
   int model_known; /* the planner's model gets the world's parameters (an
                       oracle's identification: --model-known) */
-  int diagnose;   /* measure each cycle: the planner's one-cycle prediction
+  int diagnose;    /* measure each cycle: the planner's one-cycle prediction
                      against the world, and the stance feet's start inside
                      or above the planner's ground (costs a cycle of
                      simulation outside the budget) */
 } mcp_view_cfg;
 typedef struct mcp_view_stats {
   int cycles;
-  int import_refused;   /* reported states the planner's model refused */
-  int height_fixes, edge_fixes; /* ground_fix corrections */
+  int import_refused;             /* reported states the planner's model refused */
+  int height_fixes, edge_fixes;   /* ground_fix corrections */
   int base_fixes, velocity_fixes; /* contact_base, leg_velocity corrections */
   int kalman_updates;             /* state_kalman updates made */
   int contact_rejected;           /* contact_base: stance feet too far off
                                      their top to be on it (not used) */
   /* diagnose: */
-  int predicted, predicted_falls; /* predictions; predicted a fall that
+  int predicted, predicted_falls;                             /* predictions; predicted a fall that
                                      did not happen */
   double pred_x_rms, pred_z_rms, pred_pitch_rms, pred_vx_rms; /* m, rad, m/s */
-  double contact_gap_mean, contact_gap_max; /* m: stance foot height above the
+  double contact_gap_mean, contact_gap_max;                   /* m: stance foot height above the
                                                planner's ground (< 0: inside) */
-  int contact_inside, contact_above, contact_over_gap; /* > 5 mm, or no ground */
+  int contact_inside, contact_above, contact_over_gap;        /* > 5 mm, or no ground */
   /* diagnose: the planner's estimate of the floating base against the
    * truth's at each cycle, RMS (biped2d: x, z, pitch, vx, vz, pitch rate;
    * m, rad, m/s, rad/s), after every estimation option. */

@@ -22,8 +22,8 @@ typedef enum mcp_svg_view {
 typedef struct mcp_svg_rec {
   mcp_obs *obs; /* caller's array of `cap` samples */
   int cap, n;
-  int dropped;  /* samples past cap (the picture ends early then) */
-  int fell;     /* the last sample is where it fell */
+  int dropped; /* samples past cap (the picture ends early then) */
+  int fell;    /* the last sample is where it fell */
 } mcp_svg_rec;
 
 void mcp_svg_rec_init(mcp_svg_rec *r, mcp_obs *buf, int cap);

@@ -40,7 +40,7 @@ typedef struct mtf_box {
   double x, y, yaw, hx, hy, hz;
 } mtf_box;
 
-#define MTF_MAX_SOURCE 256    /* characters of a file name kept for messages */
+#define MTF_MAX_SOURCE 256 /* characters of a file name kept for messages */
 
 typedef struct mtf_terrain {
   int n_platforms;

@@ -176,7 +176,7 @@ static double realtime_factor_threads(const char *domain, int threads,
 typedef struct cycle_bench {
   double mean_ms, p99_ms, max_ms, overhead, sim_per_cycle;
   int cycles;
-  double sim_per_cpu; /* simulated s per process CPU s while planning */
+  double sim_per_cpu;  /* simulated s per process CPU s while planning */
   mcp_planner_mem mem; /* the planner's buffer for this configuration */
   /* Sums over the cycles of the stats' thread figures (cassie_cycles):
    * simulated s, the model's span, thread CPU s and its span, wall s. */
@@ -381,11 +381,12 @@ int main(int argc, char **argv) {
       }
       cg_cycles = (int)k;
     } else {
-      fprintf(stderr, "usage: mcplan-bench [--json] [--quick] [--cassie] [--domain D] "
-                      "[--model FILE] [--terrain T] [--callgrind uct|mcds CYCLES]\n"
-                      "  --model FILE  Cassie: the planner plans on this MJCF while the world\n"
-                      "                walks the project's full model (e.g. models/cassie-plan.xml)\n"
-                      "  --terrain T   Cassie's planning terrain: course|field|weave (field)\n");
+      fprintf(stderr,
+              "usage: mcplan-bench [--json] [--quick] [--cassie] [--domain D] "
+              "[--model FILE] [--terrain T] [--callgrind uct|mcds CYCLES]\n"
+              "  --model FILE  Cassie: the planner plans on this MJCF while the world\n"
+              "                walks the project's full model (e.g. models/cassie-plan.xml)\n"
+              "  --terrain T   Cassie's planning terrain: course|field|weave (field)\n");
       return 2;
     }
   }
@@ -412,7 +413,8 @@ int main(int argc, char **argv) {
    * tens of seconds where the biped figures take a few. */
   cassie |= !strcmp(domain, "cassie");
   long cores = sysconf(_SC_NPROCESSORS_ONLN);
-  int all = cores < 1 ? 1 : cores > MCP_MAX_THREADS ? MCP_MAX_THREADS : (int)cores;
+  int all = cores < 1 ? 1 : cores > MCP_MAX_THREADS ? MCP_MAX_THREADS
+                                                    : (int)cores;
   double cas1 = NAN, casn = NAN, cpu1 = NAN, cpun = NAN;
   cycle_bench cas = {NAN, NAN, NAN, NAN, NAN, 0, NAN, {0}, NAN, NAN, NAN, NAN, NAN, 0, NAN},
               cas_one = cas;
@@ -435,69 +437,76 @@ int main(int argc, char **argv) {
   double free1 = cas_one.sim / cas_one.span_cpu, freen = cas.sim / cas.span_cpu;
   double busy = cas.cpu_t / (all * cas.wall), busy1 = cas_one.cpu_t / cas_one.wall;
   if (json) {
-    printf("{\"biped2d_realtime_factor\": %.1f, "
-           "\"uct_cycle_ms_mean\": %.3f, \"uct_cycle_ms_p99\": %.3f, \"uct_cycle_ms_max\": %.3f, "
-           "\"mcds_cycle_ms_mean\": %.3f, \"mcds_cycle_ms_p99\": %.3f, \"mcds_cycle_ms_max\": %.3f, "
-           "\"uct_overhead_fraction\": %.4f, \"mcds_overhead_fraction\": %.4f, "
-           "\"planner_overhead_fraction\": %.4f, \"cycles_timed\": %d",
-           rtf, uct.mean_ms, uct.p99_ms, uct.max_ms, mcds.mean_ms, mcds.p99_ms,
-           mcds.max_ms, uct.overhead, mcds.overhead, overhead, uct.cycles + mcds.cycles);
-    printf(", \"uct_buffer_bytes\": %zu, \"uct_pool_nodes\": %d, \"uct_state_arena_bytes\": %zu"
-           ", \"mcds_buffer_bytes\": %zu, \"mcds_pool_nodes\": %d, \"mcds_state_arena_bytes\": %zu",
-           uct.mem.buffer_bytes, uct.mem.pool_nodes, uct.mem.arena_bytes,
-           mcds.mem.buffer_bytes, mcds.mem.pool_nodes, mcds.mem.arena_bytes);
+    printf(
+        "{\"biped2d_realtime_factor\": %.1f, "
+        "\"uct_cycle_ms_mean\": %.3f, \"uct_cycle_ms_p99\": %.3f, \"uct_cycle_ms_max\": %.3f, "
+        "\"mcds_cycle_ms_mean\": %.3f, \"mcds_cycle_ms_p99\": %.3f, \"mcds_cycle_ms_max\": %.3f, "
+        "\"uct_overhead_fraction\": %.4f, \"mcds_overhead_fraction\": %.4f, "
+        "\"planner_overhead_fraction\": %.4f, \"cycles_timed\": %d",
+        rtf, uct.mean_ms, uct.p99_ms, uct.max_ms, mcds.mean_ms, mcds.p99_ms,
+        mcds.max_ms, uct.overhead, mcds.overhead, overhead, uct.cycles + mcds.cycles);
+    printf(
+        ", \"uct_buffer_bytes\": %zu, \"uct_pool_nodes\": %d, \"uct_state_arena_bytes\": %zu"
+        ", \"mcds_buffer_bytes\": %zu, \"mcds_pool_nodes\": %d, \"mcds_state_arena_bytes\": %zu",
+        uct.mem.buffer_bytes, uct.mem.pool_nodes, uct.mem.arena_bytes,
+        mcds.mem.buffer_bytes, mcds.mem.pool_nodes, mcds.mem.arena_bytes);
     if (cassie)
-      printf(", \"cassie_realtime_factor_1thread\": %.1f, "
-             "\"cassie_realtime_factor_all_threads\": %.1f, \"cassie_threads\": %d, "
-             "\"cassie_sim_per_cpu_second_1thread\": %.1f, "
-             "\"cassie_sim_per_cpu_second_all_threads\": %.1f, "
-             "\"cassie_mcds_cycle_ms_mean\": %.1f, \"cassie_mcds_cycle_ms_p99\": %.1f, "
-             "\"cassie_mcds_cycle_ms_max\": %.1f, \"cassie_cycles_timed\": %d, "
-             "\"cassie_mcds_cycle_ms_mean_1thread\": %.1f, "
-             "\"cassie_mcds_realtime_factor_1thread\": %.1f, "
-             "\"cassie_mcds_realtime_factor_all_threads\": %.1f, "
-             "\"cassie_mcds_speedup\": %.3f, \"cassie_parallel_efficiency\": %.3f, "
-             "\"cassie_mcds_sim_per_cpu_second_1thread\": %.1f, "
-             "\"cassie_mcds_sim_per_cpu_second_all_threads\": %.1f",
-             cas1, casn, all, cpu1, cpun, cas.mean_ms, cas.p99_ms, cas.max_ms, cas.cycles,
-             cas_one.mean_ms, 1e3 * cas_one.sim_per_cycle / cas_one.mean_ms,
-             1e3 * cas.sim_per_cycle / cas.mean_ms,
-             (cas.sim_per_cycle / cas.mean_ms) / (cas_one.sim_per_cycle / cas_one.mean_ms),
-             (cas.sim_per_cycle / cas.mean_ms) / (cas_one.sim_per_cycle / cas_one.mean_ms) / all,
-             cas_one.sim_per_cpu, cas.sim_per_cpu);
+      printf(
+          ", \"cassie_realtime_factor_1thread\": %.1f, "
+          "\"cassie_realtime_factor_all_threads\": %.1f, \"cassie_threads\": %d, "
+          "\"cassie_sim_per_cpu_second_1thread\": %.1f, "
+          "\"cassie_sim_per_cpu_second_all_threads\": %.1f, "
+          "\"cassie_mcds_cycle_ms_mean\": %.1f, \"cassie_mcds_cycle_ms_p99\": %.1f, "
+          "\"cassie_mcds_cycle_ms_max\": %.1f, \"cassie_cycles_timed\": %d, "
+          "\"cassie_mcds_cycle_ms_mean_1thread\": %.1f, "
+          "\"cassie_mcds_realtime_factor_1thread\": %.1f, "
+          "\"cassie_mcds_realtime_factor_all_threads\": %.1f, "
+          "\"cassie_mcds_speedup\": %.3f, \"cassie_parallel_efficiency\": %.3f, "
+          "\"cassie_mcds_sim_per_cpu_second_1thread\": %.1f, "
+          "\"cassie_mcds_sim_per_cpu_second_all_threads\": %.1f",
+          cas1, casn, all, cpu1, cpun, cas.mean_ms, cas.p99_ms, cas.max_ms, cas.cycles,
+          cas_one.mean_ms, 1e3 * cas_one.sim_per_cycle / cas_one.mean_ms,
+          1e3 * cas.sim_per_cycle / cas.mean_ms,
+          (cas.sim_per_cycle / cas.mean_ms) / (cas_one.sim_per_cycle / cas_one.mean_ms),
+          (cas.sim_per_cycle / cas.mean_ms) / (cas_one.sim_per_cycle / cas_one.mean_ms) / all,
+          cas_one.sim_per_cpu, cas.sim_per_cpu);
     if (cassie)
-      printf(", \"cassie_mcds_batches_per_cycle\": %.2f, "
-             "\"cassie_mcds_batch_efficiency\": %.3f, "
-             "\"cassie_mcds_thread_cpu_efficiency\": %.3f, "
-             "\"cassie_mcds_realtime_factor_free_cores_1thread\": %.1f, "
-             "\"cassie_mcds_realtime_factor_free_cores_all_threads\": %.1f, "
-             "\"cassie_mcds_speedup_free_cores\": %.3f, "
-             "\"cassie_mcds_cycle_ms_mean_free_cores\": %.1f, "
-             "\"cassie_mcds_cycle_ms_p99_free_cores\": %.1f, "
-             "\"cassie_mcds_busy_fraction_1thread\": %.3f, "
-             "\"cassie_mcds_busy_fraction_all_threads\": %.3f",
-             (double)cas.batches / cas.cycles, eff_model, eff_cpu, free1, freen,
-             freen / free1, 1e3 * cas.span_cpu / cas.cycles, cas.p99_free_ms, busy1, busy);
+      printf(
+          ", \"cassie_mcds_batches_per_cycle\": %.2f, "
+          "\"cassie_mcds_batch_efficiency\": %.3f, "
+          "\"cassie_mcds_thread_cpu_efficiency\": %.3f, "
+          "\"cassie_mcds_realtime_factor_free_cores_1thread\": %.1f, "
+          "\"cassie_mcds_realtime_factor_free_cores_all_threads\": %.1f, "
+          "\"cassie_mcds_speedup_free_cores\": %.3f, "
+          "\"cassie_mcds_cycle_ms_mean_free_cores\": %.1f, "
+          "\"cassie_mcds_cycle_ms_p99_free_cores\": %.1f, "
+          "\"cassie_mcds_busy_fraction_1thread\": %.3f, "
+          "\"cassie_mcds_busy_fraction_all_threads\": %.3f",
+          (double)cas.batches / cas.cycles, eff_model, eff_cpu, free1, freen,
+          freen / free1, 1e3 * cas.span_cpu / cas.cycles, cas.p99_free_ms, busy1, busy);
     if (cassie)
       printf(", \"cassie_plan_model\": \"%s\", \"cassie_plan_terrain\": \"%s\"",
              plan_model ? plan_model : "(the world's)", plan_terrain);
     if (cassie)
-      printf(", \"cassie_mcds_buffer_bytes\": %zu, \"cassie_mcds_pool_nodes\": %d, "
-             "\"cassie_mcds_state_arena_bytes\": %zu",
-             cas.mem.buffer_bytes, cas.mem.pool_nodes, cas.mem.arena_bytes);
+      printf(
+          ", \"cassie_mcds_buffer_bytes\": %zu, \"cassie_mcds_pool_nodes\": %d, "
+          "\"cassie_mcds_state_arena_bytes\": %zu",
+          cas.mem.buffer_bytes, cas.mem.pool_nodes, cas.mem.arena_bytes);
     printf("}\n");
   } else {
-    printf("biped2d simulation, blind walk on flat ground, one core:\n"
-           "  real-time factor %.0fx (simulated seconds per wall second; target >= 2000x)\n",
-           rtf);
+    printf(
+        "biped2d simulation, blind walk on flat ground, one core:\n"
+        "  real-time factor %.0fx (simulated seconds per wall second; target >= 2000x)\n",
+        rtf);
     printf("planning cycle at the paper's defaults (3 s horizon, 30 s budget), gap terrain:\n");
     const cycle_bench *b[2] = {&uct, &mcds};
     const char *nm[2] = {"uct", "mcds"};
     for (int k = 0; k < 2; k++)
-      printf("  %-4s %4d cycles: %.2f ms mean, %.2f ms p99, %.2f ms max; "
-             "%.1f simulated s a cycle; planner's own share %.2f %%\n",
-             nm[k], b[k]->cycles, b[k]->mean_ms, b[k]->p99_ms, b[k]->max_ms,
-             b[k]->sim_per_cycle, 100 * b[k]->overhead);
+      printf(
+          "  %-4s %4d cycles: %.2f ms mean, %.2f ms p99, %.2f ms max; "
+          "%.1f simulated s a cycle; planner's own share %.2f %%\n",
+          nm[k], b[k]->cycles, b[k]->mean_ms, b[k]->p99_ms, b[k]->max_ms,
+          b[k]->sim_per_cycle, 100 * b[k]->overhead);
     printf("  targets: p99 < 30 ms (10x faster than the 0.3 s cycle), planner share < 5 %%\n");
     for (int k = 0; k < 2; k++)
       printf("  %-4s memory: %zu bytes of buffer, %d pool nodes, %zu bytes of state arena\n",
@@ -505,30 +514,36 @@ int main(int argc, char **argv) {
     if (cassie) {
       printf("cassie planner model: %s (the world walks the project's full model)\n",
              plan_model ? plan_model : "the world's own");
-      printf("cassie simulation, blind walk on flat ground:\n"
-             "  real-time factor %.1fx on one thread, %.1fx over %d threads at once\n"
-             "  (the paper's budget, 30 s per 0.3 s cycle, needs 100x)\n"
-             "  per CPU second (blind to other load): %.1fx on one thread, %.1fx per "
-             "thread over %d\n",
-             cas1, casn, all, cpu1, cpun, all);
-      printf("cassie planning cycle, mcds, 4.5 s horizon, 30 s budget, %s, %d threads:\n"
-             "  %d cycles: %.0f ms mean, %.0f ms p99, %.0f ms max; %.1f simulated s a cycle\n",
-             plan_terrain, all, cas.cycles, cas.mean_ms, cas.p99_ms, cas.max_ms, cas.sim_per_cycle);
+      printf(
+          "cassie simulation, blind walk on flat ground:\n"
+          "  real-time factor %.1fx on one thread, %.1fx over %d threads at once\n"
+          "  (the paper's budget, 30 s per 0.3 s cycle, needs 100x)\n"
+          "  per CPU second (blind to other load): %.1fx on one thread, %.1fx per "
+          "thread over %d\n",
+          cas1, casn, all, cpu1, cpun, all);
+      printf(
+          "cassie planning cycle, mcds, 4.5 s horizon, 30 s budget, %s, %d threads:\n"
+          "  %d cycles: %.0f ms mean, %.0f ms p99, %.0f ms max; %.1f simulated s a cycle\n",
+          plan_terrain, all, cas.cycles, cas.mean_ms, cas.p99_ms, cas.max_ms, cas.sim_per_cycle);
       double r1 = 1e3 * cas_one.sim_per_cycle / cas_one.mean_ms;
       double rn = 1e3 * cas.sim_per_cycle / cas.mean_ms;
-      printf("  planning real-time factor (simulated s per wall s): %.1fx on 1 thread "
-             "(%.0f ms a cycle), %.1fx on %d; ratio %.2f, parallel efficiency %.0f %%\n",
-             r1, cas_one.mean_ms, rn, all, rn / r1, 100 * rn / r1 / all);
-      printf("  per process CPU second (blind to other load): %.1f simulated s on 1 thread, "
-             "%.1f on %d\n", cas_one.sim_per_cpu, cas.sim_per_cpu, all);
-      printf("  threads: %.1f batches a cycle; efficiency %.0f %% by the batch model, "
-             "%.0f %% by thread CPU time;\n"
-             "  with a free core per thread %.1fx on 1 thread, %.1fx on %d (ratio %.2f), "
-             "cycles %.0f ms mean, %.0f ms p99;\n"
-             "  the threads ran %.0f %% (1 thread) and %.0f %% (%d) of the wall time\n",
-             (double)cas.batches / cas.cycles, 100 * eff_model, 100 * eff_cpu, free1, freen,
-             all, freen / free1, 1e3 * cas.span_cpu / cas.cycles, cas.p99_free_ms,
-             100 * busy1, 100 * busy, all);
+      printf(
+          "  planning real-time factor (simulated s per wall s): %.1fx on 1 thread "
+          "(%.0f ms a cycle), %.1fx on %d; ratio %.2f, parallel efficiency %.0f %%\n",
+          r1, cas_one.mean_ms, rn, all, rn / r1, 100 * rn / r1 / all);
+      printf(
+          "  per process CPU second (blind to other load): %.1f simulated s on 1 thread, "
+          "%.1f on %d\n",
+          cas_one.sim_per_cpu, cas.sim_per_cpu, all);
+      printf(
+          "  threads: %.1f batches a cycle; efficiency %.0f %% by the batch model, "
+          "%.0f %% by thread CPU time;\n"
+          "  with a free core per thread %.1fx on 1 thread, %.1fx on %d (ratio %.2f), "
+          "cycles %.0f ms mean, %.0f ms p99;\n"
+          "  the threads ran %.0f %% (1 thread) and %.0f %% (%d) of the wall time\n",
+          (double)cas.batches / cas.cycles, 100 * eff_model, 100 * eff_cpu, free1, freen,
+          all, freen / free1, 1e3 * cas.span_cpu / cas.cycles, cas.p99_free_ms,
+          100 * busy1, 100 * busy, all);
       printf("  memory: %zu bytes of buffer, %d pool nodes, %zu bytes of state arena\n",
              cas.mem.buffer_bytes, cas.mem.pool_nodes, cas.mem.arena_bytes);
     }

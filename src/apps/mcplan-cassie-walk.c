@@ -124,9 +124,11 @@ static int field_held(const char *model, double secs) {
   for (int a = 0; a < CAS_N_ACTIONS; a++) {
     double lo, hi;
     wilson(c.fails[a], seeds, &lo, &hi);
-    printf("held %-10s failed %3d/%d = %5.1f %% (95 %% CI %.1f-%.1f), fell or touched %3d, "
-           "mean x %.2f m\n", names[a], c.fails[a], seeds, 100.0 * c.fails[a] / seeds,
-           100 * lo, 100 * hi, c.fell[a], c.dist[a] / seeds);
+    printf(
+        "held %-10s failed %3d/%d = %5.1f %% (95 %% CI %.1f-%.1f), fell or touched %3d, "
+        "mean x %.2f m\n",
+        names[a], c.fails[a], seeds, 100.0 * c.fails[a] / seeds,
+        100 * lo, 100 * hi, c.fell[a], c.dist[a] / seeds);
   }
   return 0;
 }
@@ -214,7 +216,9 @@ static int segment(cas_world *w, mcp_domain *dom, void *s, int a, double out[3],
  * end of each cycle of walking from the standing start.
  * Then the robot's extent around the pelvis (heading frame) over all of it. */
 static int primitives(cas_world *w, mcp_domain *dom, void *s) {
-  enum { K = 8, P = 6, HOLD = 25 };
+  enum { K = 8,
+         P = 6,
+         HOLD = 25 };
   double ext[4] = {0};
   int nact = dom->n_actions, bad = 0;
   printf("csv:from,to,segment,dx,dy,dyaw,dev_dx,dev_dy,dev_dyaw,fell\n");
@@ -225,7 +229,8 @@ static int primitives(cas_world *w, mcp_domain *dom, void *s) {
     for (int c = 0; c < HOLD + 20; c++) {
       double d3[3];
       fell |= segment(w, dom, s, a, d3, ext);
-      if (c >= HOLD) for (int i = 0; i < 3; i++) sum[i] += (seg[c - HOLD][i] = d3[i]) / 20;
+      if (c >= HOLD)
+        for (int i = 0; i < 3; i++) sum[i] += (seg[c - HOLD][i] = d3[i]) / 20;
     }
     double dev[3] = {0};
     for (int c = 0; c < 20; c++)
@@ -388,8 +393,10 @@ static int weave_check(const char *model, double secs) {
     free(st);
     cas_world_free(&fw);
   }
-  printf("weave: routes replayed in MuJoCo cleared %d/%d, succeeded %d/%d, largest model "
-         "error %.3f m (clearance %.2f m)\n", cleared, seeds, ok, seeds, worst, clear);
+  printf(
+      "weave: routes replayed in MuJoCo cleared %d/%d, succeeded %d/%d, largest model "
+      "error %.3f m (clearance %.2f m)\n",
+      cleared, seeds, ok, seeds, worst, clear);
   return 0;
 }
 
@@ -426,9 +433,11 @@ static int weave_held(const char *model, double secs) {
   for (int a = 0; a < CAS_N_ACTIONS; a++) {
     double lo, hi;
     wilson(c.hit[a], seeds, &lo, &hi);
-    printf("held %-10s touched a barrier %3d/%d = %5.1f %% (95 %% CI %.1f-%.1f), fell %d, "
-           "succeeded %d, mean time %.1f s\n", cas_action_names[a], c.hit[a], seeds,
-           100.0 * c.hit[a] / seeds, 100 * lo, 100 * hi, c.fell[a], c.ok[a], c.tsum[a] / seeds);
+    printf(
+        "held %-10s touched a barrier %3d/%d = %5.1f %% (95 %% CI %.1f-%.1f), fell %d, "
+        "succeeded %d, mean time %.1f s\n",
+        cas_action_names[a], c.hit[a], seeds,
+        100.0 * c.hit[a] / seeds, 100 * lo, 100 * hi, c.fell[a], c.ok[a], c.tsum[a] / seeds);
   }
   return 0;
 }
@@ -558,7 +567,10 @@ int main(int argc, char **argv) {
     return 1;
   }
   /* gain overrides from the environment: G_<field>=value */
-  static const struct { const char *n; size_t off; } gf[] = {
+  static const struct {
+    const char *n;
+    size_t off;
+  } gf[] = {
 #define F(x) {#x, offsetof(cas_gains, x)}
       F(height), F(kp_z), F(kd_z), F(kp_roll), F(kd_roll), F(kp_pitch),
       F(kd_pitch), F(kp_yaw), F(kd_yaw), F(kp_swing), F(kd_swing),
@@ -615,8 +627,9 @@ int main(int argc, char **argv) {
       mcp_features f = {0}, f2 = {0};
       int cycles = (int)(secs / dom.cycle + 0.5);
       for (int c = 0; c < cycles && !f.terminal; c++) {
-        int ak = rnd ? (int)mcp_rng_below(&r, (uint32_t)dom.n_actions)
-                     : push >= 0 || sigma > 0 ? 0 : k;
+        int ak = rnd                      ? (int)mcp_rng_below(&r, (uint32_t)dom.n_actions)
+                 : push >= 0 || sigma > 0 ? 0
+                                          : k;
         if (push >= 0 && c == 20) {
           double fp[3] = {pushes[push][0], pushes[push][1], 0};
           cas_state_push(s, fp, 0.2);
@@ -638,7 +651,10 @@ int main(int argc, char **argv) {
         vmean = (f.progress - f2.progress) / (f.time - f2.time);
         if (params[2] == 0) sc += fabs(vmean - vt) / vt;
       }
-      printf("%s alive %.2f v %.2f/%.2f; ", sigma > 0 ? "noise" : rnd ? "rnd" : push >= 0 ? "push" : dom.action_names[k], alive, vmean, vt);
+      printf("%s alive %.2f v %.2f/%.2f; ", sigma > 0 ? "noise" : rnd     ? "rnd"
+                                                              : push >= 0 ? "push"
+                                                                          : dom.action_names[k],
+             alive, vmean, vt);
       score += sc;
     }
     printf("\nSCORE %.3f\n", score);
@@ -664,14 +680,17 @@ int main(int argc, char **argv) {
         dy -= 6.283185307179586 * floor((dy + 3.141592653589793) / 6.283185307179586);
         yaw += dy;
         yaw_prev = o.yaw;
-        if (c + 1 == third) { o3 = o; yaw3 = yaw; }
+        if (c + 1 == third) {
+          o3 = o;
+          yaw3 = yaw;
+        }
       }
       double span = o.t - o3.t;
       double vx = (o.x - o3.x) / span, vy = (o.y - o3.y) / span;
       double wz = (yaw - yaw3) / span;
       /* the error that matters: speed for straight walking, the sideways
        * speed for sidesteps, the yaw rate for turns */
-      double err = params[2] != 0 ? (wz - params[2]) / params[2]
+      double err = params[2] != 0   ? (wz - params[2]) / params[2]
                    : params[1] != 0 ? (vy - params[1]) / params[1]
                                     : (vx - params[0]) / params[0];
       double errx = params[2] == 0 ? (vx - params[0]) / params[0] : 0;
@@ -689,7 +708,10 @@ int main(int argc, char **argv) {
       mcp_features f = {0};
       for (int c = 0; c < cycles && !f.terminal; c++)
         dom.advance(dom.ctx, s, (int)mcp_rng_below(&r, (uint32_t)dom.n_actions), dom.cycle, &f);
-      if (f.terminal) { fell++; printf("random seed %d fell at %.2f s\n", sd, f.time); }
+      if (f.terminal) {
+        fell++;
+        printf("random seed %d fell at %.2f s\n", sd, f.time);
+      }
     }
     printf("ACCURACY worst %.2f %% random %d/%d upright\n", 100 * worst, seeds - fell, seeds);
     free(s);
@@ -710,13 +732,23 @@ int main(int argc, char **argv) {
       dom.advance(dom.ctx, s, CAS_WALK, h, &f);
       dom.observe(dom.ctx, s, &o);
       if (k + 1 == skip) o3 = o;
-      if (k < skip) { was[0] = o.contact[0]; was[1] = o.contact[1]; continue; }
-      zs += o.z; zz += o.z * o.z; nz++;
+      if (k < skip) {
+        was[0] = o.contact[0];
+        was[1] = o.contact[1];
+        continue;
+      }
+      zs += o.z;
+      zz += o.z * o.z;
+      nz++;
       for (int l = 0; l < 2; l++) {
         /* a touch-down counts when feet alternate (no bounce) */
         if (o.contact[l] && !was[l] && l != last_l) {
           last_l = l;
-          if (last_t > 0) { len += o.foot[l][0] - last_x; per += o.t - last_t; steps++; }
+          if (last_t > 0) {
+            len += o.foot[l][0] - last_x;
+            per += o.t - last_t;
+            steps++;
+          }
           last_x = o.foot[l][0];
           last_t = o.t;
         }
@@ -768,7 +800,10 @@ int main(int argc, char **argv) {
   for (int i = 0; i < dom.n_actions; i++)
     if (!strcmp(dom.action_names[i], act)) a = i;
   int random = !strcmp(act, "random");
-  if (a < 0 && !random) { fprintf(stderr, "mcplan-cassie-walk: unknown mode or action '%s'\n", act); return 2; }
+  if (a < 0 && !random) {
+    fprintf(stderr, "mcplan-cassie-walk: unknown mode or action '%s'\n", act);
+    return 2;
+  }
   cas_state_start(&w, s);
   double noise = getenv("CAS_NOISE") ? atof(getenv("CAS_NOISE")) : 0;
   mcp_rng r;
@@ -795,7 +830,10 @@ int main(int argc, char **argv) {
       }
       int pos = total > 0 ? k % total : 0;
       for (int i = 0; i < m; i++) {
-        if (pos < lens[i]) { ak = acts[i]; break; }
+        if (pos < lens[i]) {
+          ak = acts[i];
+          break;
+        }
         pos -= lens[i];
       }
     }

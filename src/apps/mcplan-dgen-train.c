@@ -220,13 +220,14 @@ static double auc(const logger *lg, const double *w) {
 }
 
 static int usage(FILE *f, int rc) {
-  fputs("usage: mcplan-dgen-train --out FILE [--first-seed N] [--terrains N]\n"
-        "                         [--budget LIST] [--duration S] [--lambda L]\n"
-        "Walks MCDS (uniform generator) on gap terrains FIRST .. FIRST+N-1\n"
-        "(10001, 40) at each budget (3,10,30) for --duration s (30), logs\n"
-        "which discrepancies improved the best plan, and writes a logistic\n"
-        "regression model for --dgen learned (L2 penalty --lambda, 1).\n",
-        f);
+  fputs(
+      "usage: mcplan-dgen-train --out FILE [--first-seed N] [--terrains N]\n"
+      "                         [--budget LIST] [--duration S] [--lambda L]\n"
+      "Walks MCDS (uniform generator) on gap terrains FIRST .. FIRST+N-1\n"
+      "(10001, 40) at each budget (3,10,30) for --duration s (30), logs\n"
+      "which discrepancies improved the best plan, and writes a logistic\n"
+      "regression model for --dgen learned (L2 penalty --lambda, 1).\n",
+      f);
   return rc;
 }
 
@@ -268,8 +269,10 @@ int main(int argc, char **argv) {
       n_budgets = 0;
       for (char *s = strtok(buf, ","); s; s = strtok(NULL, ",")) {
         if (n_budgets == 8 || mcp_opts_double(s, 0.3, 1e4, &budgets[n_budgets])) {
-          fprintf(stderr, "mcplan-dgen-train: bad --budget list '%s' (at most 8 "
-                          "values >= 0.3)\n", v);
+          fprintf(stderr,
+                  "mcplan-dgen-train: bad --budget list '%s' (at most 8 "
+                  "values >= 0.3)\n",
+                  v);
           return 2;
         }
         n_budgets++;
@@ -365,17 +368,20 @@ int main(int argc, char **argv) {
     perror(out);
     return 1;
   }
-  fprintf(f, "# The learned discrepancy generator's model (--dgen learned), made by\n"
-             "# mcplan-dgen-train (make dgen-model). Logistic regression: the\n"
-             "# probability that a uniform discrepancy improves the cycle's best plan.\n");
+  fprintf(f,
+          "# The learned discrepancy generator's model (--dgen learned), made by\n"
+          "# mcplan-dgen-train (make dgen-model). Logistic regression: the\n"
+          "# probability that a uniform discrepancy improves the cycle's best plan.\n");
   fprintf(f, "# data: biped2d gap terrains %llu..%llu (seed = terrain seed), budgets",
           (unsigned long long)first, (unsigned long long)(first + (uint64_t)terrains - 1));
   for (int b = 0; b < n_budgets; b++) fprintf(f, " %g", budgets[b]);
-  fprintf(f, " s,\n# horizon 3 s, %g s episodes: %ld episodes (%ld walked), %zu "
-             "discrepancies, %zu improved (%.1f %%)\n",
+  fprintf(f,
+          " s,\n# horizon 3 s, %g s episodes: %ld episodes (%ld walked), %zu "
+          "discrepancies, %zu improved (%.1f %%)\n",
           duration, episodes, walked, lg->n, pos, 100.0 * base);
-  fprintf(f, "# fit: L2 lambda %g; mean log loss %.4f (constant model %.4f), "
-             "training AUC %.3f\n",
+  fprintf(f,
+          "# fit: L2 lambda %g; mean log loss %.4f (constant model %.4f), "
+          "training AUC %.3f\n",
           lambda, loss, loss0, a);
   fprintf(f, "mcplan-dgen-model 1\nactions %d\n", lg->nf - MCP_DGEN_BASE_FEATURES);
   for (int k = 0; k < lg->nf; k++)
@@ -384,9 +390,10 @@ int main(int argc, char **argv) {
     perror(out);
     return 1;
   }
-  printf("%s: %zu discrepancies, %zu improved (%.1f %%); log loss %.4f "
-         "(constant %.4f), AUC %.3f\n",
-         out, lg->n, pos, 100.0 * base, loss, loss0, a);
+  printf(
+      "%s: %zu discrepancies, %zu improved (%.1f %%); log loss %.4f "
+      "(constant %.4f), AUC %.3f\n",
+      out, lg->n, pos, 100.0 * base, loss, loss0, a);
   free(lg->v);
   free(lg);
   return 0;

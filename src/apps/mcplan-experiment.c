@@ -70,7 +70,8 @@ static void usage(FILE *f) {
       f);
   /* Two strings: one would pass the 4095 characters C requires compilers
    * to take. */
-  fputs("run:\n"
+  fputs(
+      "run:\n"
       "  --domain NAME       biped2d|cassie (biped2d)\n"
       "  --model FILE        cassie MJCF\n"
       "  --dgen-model FILE   model of --dgen learned (models/dgen-learned.txt)\n"
@@ -295,9 +296,18 @@ int main(int argc, char **argv) {
       usage(stdout);
       return 0;
     }
-    if (!strcmp(f, "--resume")) { s.resume = 1; continue; }
-    if (!strcmp(f, "--terrain-error-fresh")) { s.terrain_fresh = 1; continue; }
-    if (!strcmp(f, "--quiet")) { quiet = 1; continue; }
+    if (!strcmp(f, "--resume")) {
+      s.resume = 1;
+      continue;
+    }
+    if (!strcmp(f, "--terrain-error-fresh")) {
+      s.terrain_fresh = 1;
+      continue;
+    }
+    if (!strcmp(f, "--quiet")) {
+      quiet = 1;
+      continue;
+    }
     /* Flags with a value. */
     static const char *const own[] = {
         "--planner", "--horizon", "--budget", "--noise", "--cp", "--terrain",
@@ -396,12 +406,14 @@ int main(int argc, char **argv) {
       char *items[MCP_EXP_MAX_LIST];
       int n = split(v, items, MCP_EXP_MAX_LIST, f);
       if (n < 0) return 2;
-      if (n > 2) return fail(preset ? "--preset: paper, robot or both, not" :
-                                      "0, 1 or 0,1, not", v);
-      int *dst = preset ? s.presets : fusion ? s.map_fusions : s.ground_fixes;
+      if (n > 2) return fail(preset ? "--preset: paper, robot or both, not" : "0, 1 or 0,1, not", v);
+      int *dst = preset ? s.presets : fusion ? s.map_fusions
+                                             : s.ground_fixes;
       for (int k = 0; k < n; k++) {
-        int x = preset ? mcp_exp_preset_parse(items[k])
-                       : !strcmp(items[k], "0") ? 0 : !strcmp(items[k], "1") ? 1 : -1;
+        int x = preset                   ? mcp_exp_preset_parse(items[k])
+                : !strcmp(items[k], "0") ? 0
+                : !strcmp(items[k], "1") ? 1
+                                         : -1;
         if (x < 0) {
           fprintf(stderr, "mcplan-experiment: %s: '%s' is not %s\n", f, items[k],
                   preset ? "paper or robot" : "0 or 1");

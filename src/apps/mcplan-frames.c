@@ -15,7 +15,8 @@
 #include "mcplan/frames.h"
 #include "mcplan/runtime_cassie.h"
 
-enum { MAX_ROWS = 20000, MAX_FRAMES = 24 };
+enum { MAX_ROWS = 20000,
+       MAX_FRAMES = 24 };
 
 typedef struct args {
   const char *replay, *out;
@@ -51,19 +52,20 @@ static int parse_own(void *user, int argc, char **argv, int *i, char *err, size_
   if (*i + 1 >= argc) return MCP_ERR_ARG;
   const char *v = argv[++*i];
   switch (k) {
-  case 0: a->replay = v; return 1;
-  case 1: a->out = v; return 1;
-  case 2: return mcp_opts_int(v, 1, MAX_FRAMES, &a->frames) ? MCP_ERR_ARG : 1;
-  case 3: return mcp_opts_int(v, 1, MAX_FRAMES, &a->columns) ? MCP_ERR_ARG : 1;
-  case 4: {
-    char w[16], h[16];
-    if (sscanf(v, "%15[0-9]x%15[0-9]", w, h) != 2) return MCP_ERR_ARG;
-    return mcp_opts_int(w, 16, 4096, &a->width) || mcp_opts_int(h, 16, 4096, &a->height)
-               ? MCP_ERR_ARG : 1;
-  }
-  case 5: return mcp_opts_double(v, -360, 360, &a->look.azimuth) ? MCP_ERR_ARG : 1;
-  case 6: return mcp_opts_double(v, -89, 89, &a->look.elevation) ? MCP_ERR_ARG : 1;
-  default: return mcp_opts_double(v, 0.5, 50, &a->look.distance) ? MCP_ERR_ARG : 1;
+    case 0: a->replay = v; return 1;
+    case 1: a->out = v; return 1;
+    case 2: return mcp_opts_int(v, 1, MAX_FRAMES, &a->frames) ? MCP_ERR_ARG : 1;
+    case 3: return mcp_opts_int(v, 1, MAX_FRAMES, &a->columns) ? MCP_ERR_ARG : 1;
+    case 4: {
+      char w[16], h[16];
+      if (sscanf(v, "%15[0-9]x%15[0-9]", w, h) != 2) return MCP_ERR_ARG;
+      return mcp_opts_int(w, 16, 4096, &a->width) || mcp_opts_int(h, 16, 4096, &a->height)
+                 ? MCP_ERR_ARG
+                 : 1;
+    }
+    case 5: return mcp_opts_double(v, -360, 360, &a->look.azimuth) ? MCP_ERR_ARG : 1;
+    case 6: return mcp_opts_double(v, -89, 89, &a->look.elevation) ? MCP_ERR_ARG : 1;
+    default: return mcp_opts_double(v, 0.5, 50, &a->look.distance) ? MCP_ERR_ARG : 1;
   }
 }
 
@@ -107,7 +109,8 @@ int main(int argc, char **argv) {
   if (tf) fclose(tf);
   if (n <= 0) {
     fprintf(stderr, "mcplan-frames: %s: %s\n", a.replay,
-            !tf ? "cannot read it" : n == 0 ? "no cycles" : err);
+            !tf ? "cannot read it" : n == 0 ? "no cycles"
+                                            : err);
     return 2;
   }
 

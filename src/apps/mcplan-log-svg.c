@@ -65,9 +65,10 @@ int main(int argc, char **argv) {
     }
   }
   if (!log_path || !out_path) {
-    fprintf(stderr, "usage: mcplan-log-svg LOG OUT.svg [--model FILE] [--ch-state NAME] "
-                    "[--ch-status NAME] [--ch-terrain NAME] [--ch-plan NAME] "
-                    "[--trace-plan FILE.csv] [--cycles-csv FILE.csv]\n");
+    fprintf(stderr,
+            "usage: mcplan-log-svg LOG OUT.svg [--model FILE] [--ch-state NAME] "
+            "[--ch-status NAME] [--ch-terrain NAME] [--ch-plan NAME] "
+            "[--trace-plan FILE.csv] [--cycles-csv FILE.csv]\n");
     return 2;
   }
   lcm_eventlog_t *log = lcm_eventlog_create(log_path, "r");
@@ -234,9 +235,7 @@ int main(int argc, char **argv) {
            fell ? "fell" : "walked the whole run");
   rec.fell = fell;
   FILE *f = fopen(out_path, "w");
-  if (!f || mcp_svg_write_plans(f, &rec, &svg_plans, world,
-                                strcmp(dom->name, "cassie") ? MCP_SVG_SIDE : MCP_SVG_TOP,
-                                title) || fclose(f)) {
+  if (!f || mcp_svg_write_plans(f, &rec, &svg_plans, world, strcmp(dom->name, "cassie") ? MCP_SVG_SIDE : MCP_SVG_TOP, title) || fclose(f)) {
     fprintf(stderr, "mcplan-log-svg: cannot write %s\n", out_path);
     return 1;
   }

@@ -53,18 +53,22 @@ static void usage(FILE *f) {
 /* Real-time mode: report each refusal plainly and carry on without it. */
 static void go_realtime(int prio) {
   if (mlockall(MCL_CURRENT | MCL_FUTURE))
-    fprintf(stderr, "mcplan-planner: --rt: cannot lock memory (mlockall: %s); "
+    fprintf(stderr,
+            "mcplan-planner: --rt: cannot lock memory (mlockall: %s); "
             "this needs CAP_IPC_LOCK or a larger memlock limit (ulimit -l); "
-            "running with pageable memory\n", strerror(errno));
+            "running with pageable memory\n",
+            strerror(errno));
   else
     fprintf(stderr, "mcplan-planner: --rt: memory locked\n");
   struct sched_param sp;
   memset(&sp, 0, sizeof sp);
   sp.sched_priority = prio;
   if (sched_setscheduler(0, SCHED_FIFO, &sp))
-    fprintf(stderr, "mcplan-planner: --rt: SCHED_FIFO priority %d not permitted "
+    fprintf(stderr,
+            "mcplan-planner: --rt: SCHED_FIFO priority %d not permitted "
             "(%s); this needs CAP_SYS_NICE or an rtprio limit (ulimit -r); "
-            "running under the normal scheduler\n", prio, strerror(errno));
+            "running under the normal scheduler\n",
+            prio, strerror(errno));
   else
     fprintf(stderr, "mcplan-planner: --rt: SCHED_FIFO priority %d\n", prio);
 }
@@ -113,10 +117,10 @@ static int daemon_flag(void *user, int argc, char **argv, int *i, char *err,
   return 1;
 bad:
   snprintf(err, n, "bad value '%s' for %s: expected %s", v, f,
-           !strcmp(f, "--rt-priority") ? "a whole number in [1, 99]"
+           !strcmp(f, "--rt-priority")  ? "a whole number in [1, 99]"
            : !strcmp(f, "--planner-id") ? "a whole number > 0"
-           : !strcmp(f, "--margin-ms") ? "milliseconds in [0, 1000000]"
-                                       : "a whole number of cycles in [0, 1000000000]");
+           : !strcmp(f, "--margin-ms")  ? "milliseconds in [0, 1000000]"
+                                        : "a whole number of cycles in [0, 1000000000]");
   return MCP_ERR_ARG;
 }
 
@@ -159,8 +163,10 @@ int main(int argc, char **argv) {
 
   const mcp_domain *dom = mlcm_pnode_domain(node);
   const mcp_planner_cfg *pc = mlcm_pnode_planner_cfg(node);
-  fprintf(stderr, "mcplan-planner: %s %s, horizon %.1f s, budget %.1f s, "
-          "deadline %.0f ms; planner id %lld; listening on %s\n", dom->name,
+  fprintf(stderr,
+          "mcplan-planner: %s %s, horizon %.1f s, budget %.1f s, "
+          "deadline %.0f ms; planner id %lld; listening on %s\n",
+          dom->name,
           mcp_planner_name(pc->kind), pc->horizon, pc->budget,
           1e3 * pc->deadline, (long long)mlcm_pnode_id(node), cfg.lcm.ch_state);
   int status = 0;
@@ -178,21 +184,23 @@ int main(int argc, char **argv) {
   double met = c->planned ? 100.0 * (c->planned - c->deadline_misses) / c->planned : 100.0;
   double mean_ms = c->planned ? 1e3 * c->wall_sum / c->planned : 0;
   if (cfg.opts.json) {
-    printf("{\"planned\": %d, \"deadline_misses\": %d, \"deadlines_met_pct\": %.3f, "
-           "\"wall_ms_mean\": %.3f, \"wall_ms_max\": %.3f, \"resent\": %d, "
-           "\"from_portable\": %d, \"planner_id\": %lld, \"other_planners\": %d",
-           c->planned, c->deadline_misses, met, mean_ms, 1e3 * c->wall_max,
-           c->resent, c->from_portable, (long long)mlcm_pnode_id(node), c->other_planners);
+    printf(
+        "{\"planned\": %d, \"deadline_misses\": %d, \"deadlines_met_pct\": %.3f, "
+        "\"wall_ms_mean\": %.3f, \"wall_ms_max\": %.3f, \"resent\": %d, "
+        "\"from_portable\": %d, \"planner_id\": %lld, \"other_planners\": %d",
+        c->planned, c->deadline_misses, met, mean_ms, 1e3 * c->wall_max,
+        c->resent, c->from_portable, (long long)mlcm_pnode_id(node), c->other_planners);
     for (int r = 0; r < MLCM_REJ__COUNT; r++)
       printf(", \"rejected_%s\": %d", mlcm_rej_name(MLCM_REJ_OF_SLOT(r)), c->rejected[r]);
     for (int k = 0; k < MLCM_FAULT__COUNT; k++)
       printf(", \"fault_%s\": %d", mlcm_fault_name(k), c->faults[k]);
     puts("}");
   } else {
-    printf("mcplan-planner: %d cycles planned, %d deadline misses (%.2f %% met), "
-           "wall %.2f ms mean, %.2f ms max; %d repeated states answered\n",
-           c->planned, c->deadline_misses, met, mean_ms, 1e3 * c->wall_max,
-           c->resent);
+    printf(
+        "mcplan-planner: %d cycles planned, %d deadline misses (%.2f %% met), "
+        "wall %.2f ms mean, %.2f ms max; %d repeated states answered\n",
+        c->planned, c->deadline_misses, met, mean_ms, 1e3 * c->wall_max,
+        c->resent);
     printf("  rejected:");
     for (int r = 0; r < MLCM_REJ__COUNT; r++)
       printf(" %s %d", mlcm_rej_name(MLCM_REJ_OF_SLOT(r)), c->rejected[r]);

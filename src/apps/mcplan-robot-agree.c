@@ -59,7 +59,8 @@ int main(int argc, char **argv) {
   mcp_planner *pa = ba ? mcp_planner_init(&o.planner, d, ba, ps, &e1) : NULL;
   mcp_planner *pb = bb ? mcp_planner_init(&o.planner, d, bb, ps, &e2) : NULL;
   if (!pa || !pb || !s || !p || !sa || !sb) {
-    fprintf(stderr, "robot-agree: planner: %s\n", mcp_strerror(e1 ? e1 : e2 ? e2 : MCP_ERR_SIZE));
+    fprintf(stderr, "robot-agree: planner: %s\n", mcp_strerror(e1 ? e1 : e2 ? e2
+                                                                            : MCP_ERR_SIZE));
     return 2;
   }
   mcp_rng noise;
@@ -99,14 +100,15 @@ int main(int argc, char **argv) {
   }
   double lo, hi;
   mcp_exp_wilson(differ, done, 1.959963984540054, &lo, &hi);
-  printf("{\"domain\": \"%s\", \"terrain\": \"%s\", \"planner\": \"%s\", "
-         "\"budget\": %g, \"horizon\": %g, \"noise\": %g, \"seed\": %llu, "
-         "\"cycles\": %d, \"differ\": %d, \"differ_share\": %.4f, "
-         "\"ci95\": [%.4f, %.4f], \"max_position_gap_after_cycle_m\": %.3g}\n",
-         d->name, mcp_world_terrain(w), mcp_planner_name(o.planner.kind),
-         o.planner.budget, o.planner.horizon, o.episode.noise,
-         (unsigned long long)o.seed, done, differ, done ? (double)differ / done : 0,
-         lo, hi, worst);
+  printf(
+      "{\"domain\": \"%s\", \"terrain\": \"%s\", \"planner\": \"%s\", "
+      "\"budget\": %g, \"horizon\": %g, \"noise\": %g, \"seed\": %llu, "
+      "\"cycles\": %d, \"differ\": %d, \"differ_share\": %.4f, "
+      "\"ci95\": [%.4f, %.4f], \"max_position_gap_after_cycle_m\": %.3g}\n",
+      d->name, mcp_world_terrain(w), mcp_planner_name(o.planner.kind),
+      o.planner.budget, o.planner.horizon, o.episode.noise,
+      (unsigned long long)o.seed, done, differ, done ? (double)differ / done : 0,
+      lo, hi, worst);
   mcp_planner_stop(pa);
   mcp_planner_stop(pb);
   free(ba);

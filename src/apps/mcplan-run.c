@@ -52,11 +52,12 @@ static void on_sample(void *user, const mcp_obs *o) {
 }
 
 static void usage(FILE *f) {
-  fprintf(f, "usage: mcplan-run [flags]\n"
-             "Runs one episode: a planner drives the blind-walking controller\n"
-             "of the chosen domain over the chosen terrain.\n\n%s"
-             "  --save-terrain FILE       write the world's terrain as a terrain file\n"
-             "                            (then runs as usual; edit it, replay with --terrain-file)\n",
+  fprintf(f,
+          "usage: mcplan-run [flags]\n"
+          "Runs one episode: a planner drives the blind-walking controller\n"
+          "of the chosen domain over the chosen terrain.\n\n%s"
+          "  --save-terrain FILE       write the world's terrain as a terrain file\n"
+          "                            (then runs as usual; edit it, replay with --terrain-file)\n",
           mcp_opts_usage());
 }
 
@@ -245,10 +246,10 @@ int main(int argc, char **argv) {
                           ? "mcds-noseed"
                           : mcp_planner_name(o.planner.kind);
   mcp_report_info info = {dom->name, pname,
-                           action_name, mcp_world_terrain(world), o.world.terrain_seed,
-                           o.seed, o.planner.horizon, o.planner.budget,
-                           o.planner.cp, o.episode.noise,
-                           o.planner.kind == MCP_PLANNER_BLIND, o.svg};
+                          action_name, mcp_world_terrain(world), o.world.terrain_seed,
+                          o.seed, o.planner.horizon, o.planner.budget,
+                          o.planner.cp, o.episode.noise,
+                          o.planner.kind == MCP_PLANNER_BLIND, o.svg};
   if (o.json) {
     putchar('{');
     mcp_report_json(stdout, &info, &res);
@@ -259,12 +260,13 @@ int main(int argc, char **argv) {
            mem.buffer_bytes, mem.pool_nodes, mem.arena_bytes);
     /* The options beyond the paper (noise samples, UCT's rule, sampling,
      * the fall discount). */
-    printf(", \"noise_samples\": %d, \"plan_noise\": %.17g, \"noise_tree\": %d, "
-           "\"noise_share\": %.17g, \"uct_choice\": \"%s\", \"samples\": %d, "
-           "\"sample_p\": %.17g, \"fall_tau\": %.17g",
-           o.planner.noise_samples, o.planner.plan_noise, o.planner.noise_tree,
-           o.planner.noise_share, mcp_opts_uct_choice_name(o.planner.uct_choice),
-           o.planner.sample_n, o.planner.sample_p, o.planner.reward.fall_tau);
+    printf(
+        ", \"noise_samples\": %d, \"plan_noise\": %.17g, \"noise_tree\": %d, "
+        "\"noise_share\": %.17g, \"uct_choice\": \"%s\", \"samples\": %d, "
+        "\"sample_p\": %.17g, \"fall_tau\": %.17g",
+        o.planner.noise_samples, o.planner.plan_noise, o.planner.noise_tree,
+        o.planner.noise_share, mcp_opts_uct_choice_name(o.planner.uct_choice),
+        o.planner.sample_n, o.planner.sample_p, o.planner.reward.fall_tau);
     if (o.planner.kind == MCP_PLANNER_MCDS)
       printf(", \"dgen\": \"%s\", \"reuse\": %d",
              mcp_dgen_kind_name(o.planner.dgen_kind), o.planner.reuse);
@@ -273,10 +275,11 @@ int main(int argc, char **argv) {
     printf(", \"preset\": \"%s\", \"preset_flags\": \"%s\"",
            mcp_opts_preset_name(o.preset), preset);
     const mcp_view_cfg *vc = &o.view;
-    printf(", \"terrain_error\": %.17g, \"terrain_error_fresh\": %d, \"state_error_pos\": "
-           "%.17g, \"state_error_vel\": %.17g, \"model_error\": %.17g, \"world_model\": ",
-           vc->err.terrain, vc->err.terrain_fresh, vc->err.state_pos, vc->err.state_vel,
-           vc->err.model);
+    printf(
+        ", \"terrain_error\": %.17g, \"terrain_error_fresh\": %d, \"state_error_pos\": "
+        "%.17g, \"state_error_vel\": %.17g, \"model_error\": %.17g, \"world_model\": ",
+        vc->err.terrain, vc->err.terrain_fresh, vc->err.state_pos, vc->err.state_vel,
+        vc->err.model);
     if (vc->err.world_model) printf("\"%s\"", vc->err.world_model);
     else fputs("null", stdout);
     printf(", \"ground_fix\": %d, \"model_id\": %d, \"model_id_sigma\": %.17g", vc->ground_fix,
@@ -284,25 +287,29 @@ int main(int argc, char **argv) {
     if (view) {
       mcp_view_stats vs;
       mcp_view_stats_get(view, &vs);
-      printf(", \"view\": {\"cycles\": %d, \"import_refused\": %d, \"height_fixes\": %d, "
-             "\"edge_fixes\": %d, \"base_fixes\": %d, \"velocity_fixes\": %d, "
-             "\"kalman_updates\": %d, \"contact_rejected\": %d", vs.cycles, vs.import_refused, vs.height_fixes,
-             vs.edge_fixes, vs.base_fixes, vs.velocity_fixes, vs.kalman_updates, vs.contact_rejected);
+      printf(
+          ", \"view\": {\"cycles\": %d, \"import_refused\": %d, \"height_fixes\": %d, "
+          "\"edge_fixes\": %d, \"base_fixes\": %d, \"velocity_fixes\": %d, "
+          "\"kalman_updates\": %d, \"contact_rejected\": %d",
+          vs.cycles, vs.import_refused, vs.height_fixes,
+          vs.edge_fixes, vs.base_fixes, vs.velocity_fixes, vs.kalman_updates, vs.contact_rejected);
       if (vc->diagnose)
-        printf(", \"predicted\": %d, \"predicted_falls\": %d, \"pred_x_rms\": %.6g, "
-               "\"pred_z_rms\": %.6g, \"pred_pitch_rms\": %.6g, \"pred_vx_rms\": %.6g, "
-               "\"contact_gap_mean\": %.6g, \"contact_gap_max\": %.6g, \"contact_inside\": %d, "
-               "\"contact_above\": %d, \"contact_over_gap\": %d",
-               vs.predicted, vs.predicted_falls, vs.pred_x_rms, vs.pred_z_rms, vs.pred_pitch_rms,
-               vs.pred_vx_rms, vs.contact_gap_mean, vs.contact_gap_max, vs.contact_inside,
-               vs.contact_above, vs.contact_over_gap);
+        printf(
+            ", \"predicted\": %d, \"predicted_falls\": %d, \"pred_x_rms\": %.6g, "
+            "\"pred_z_rms\": %.6g, \"pred_pitch_rms\": %.6g, \"pred_vx_rms\": %.6g, "
+            "\"contact_gap_mean\": %.6g, \"contact_gap_max\": %.6g, \"contact_inside\": %d, "
+            "\"contact_above\": %d, \"contact_over_gap\": %d",
+            vs.predicted, vs.predicted_falls, vs.pred_x_rms, vs.pred_z_rms, vs.pred_pitch_rms,
+            vs.pred_vx_rms, vs.contact_gap_mean, vs.contact_gap_max, vs.contact_inside,
+            vs.contact_above, vs.contact_over_gap);
       if (vc->diagnose)
         printf(", \"est_rms\": [%.6g, %.6g, %.6g, %.6g, %.6g, %.6g]", vs.est_rms[0],
                vs.est_rms[1], vs.est_rms[2], vs.est_rms[3], vs.est_rms[4], vs.est_rms[5]);
       if (vc->model_id)
-        printf(", \"id_sim_seconds\": %.6g, \"id_updates\": %d, \"id_resamples\": %d, "
-               "\"id_err_rms\": %.6g, \"id_err_max\": %.6g",
-               vs.id_sim_seconds, vs.id_updates, vs.id_resamples, vs.id_err_rms, vs.id_err_max);
+        printf(
+            ", \"id_sim_seconds\": %.6g, \"id_updates\": %d, \"id_resamples\": %d, "
+            "\"id_err_rms\": %.6g, \"id_err_max\": %.6g",
+            vs.id_sim_seconds, vs.id_updates, vs.id_resamples, vs.id_err_rms, vs.id_err_max);
       putchar('}');
     }
     puts("}");

@@ -125,15 +125,13 @@ static int node_flag(void *user, int argc, char **argv, int *i, char *err,
       snprintf(err, n, "--on-miss needs hold or plan");
       return MCP_ERR_ARG;
     }
-  }
-  else if (!strcmp(f, "--mlock")) lock_memory = 1;
+  } else if (!strcmp(f, "--mlock")) lock_memory = 1;
   else if (!strcmp(f, "--repeat")) {
     if (*i + 1 >= argc || mcp_opts_int(argv[++*i], 0, 1000000000, &repeat_runs)) {
       snprintf(err, n, "--repeat needs a whole number of runs in [0, 1000000000]");
       return MCP_ERR_ARG;
     }
-  }
-  else if (!strcmp(f, "--follow-planner") || !strcmp(f, "--planner-switch-cycles")) {
+  } else if (!strcmp(f, "--follow-planner") || !strcmp(f, "--planner-switch-cycles")) {
     long v;
     int follow = !strcmp(f, "--follow-planner");
     if (*i + 1 >= argc ||
@@ -144,8 +142,7 @@ static int node_flag(void *user, int argc, char **argv, int *i, char *err,
     }
     if (follow) cfg->follow_planner = v;
     else cfg->switch_after = (int)v;
-  }
-  else if (!strcmp(f, "--lockstep-timeout")) slot = &cfg->lockstep_timeout;
+  } else if (!strcmp(f, "--lockstep-timeout")) slot = &cfg->lockstep_timeout;
   else if (!strcmp(f, "--resend")) slot = &cfg->resend;
   else if (!strcmp(f, "--terrain-period")) slot = &cfg->terrain_period;
   else return 0;
@@ -187,14 +184,16 @@ int main(int argc, char **argv) {
     if (!cfg.robot) {
       /* a snapshot is this model's memory layout; the portable state is
        * by joint names (docs/cassie-world-model.md) */
-      fprintf(stderr, "mcplan-sim: --world-model needs --robot (a planner on another "
+      fprintf(stderr,
+              "mcplan-sim: --world-model needs --robot (a planner on another "
               "model reads the portable state)\n");
       return 2;
     }
     cfg.opts.world.model = world_model;
   }
   if (cfg.opts.trace_plan) {
-    fprintf(stderr, "mcplan-sim: --trace-plan: the world does not plan; "
+    fprintf(stderr,
+            "mcplan-sim: --trace-plan: the world does not plan; "
             "mcplan-planner (or mcplan-run) writes the predicted paths\n");
     return 2;
   }
@@ -214,9 +213,11 @@ int main(int argc, char **argv) {
                              : vc->diagnose         ? "--diagnose"
                                                     : NULL;
   if (planner_side) {
-    fprintf(stderr, "mcplan-sim: %s is an option of the planner's view; the world does "
+    fprintf(stderr,
+            "mcplan-sim: %s is an option of the planner's view; the world does "
             "not plan (its own errors: --terrain-error, --terrain-error-fresh, "
-            "--state-error-pos, --state-error-vel, --model-error)\n", planner_side);
+            "--state-error-pos, --state-error-vel, --model-error)\n",
+            planner_side);
     return 2;
   }
 
@@ -271,110 +272,122 @@ int main(int argc, char **argv) {
    * planner sees a restarted world), one summary a run, until N runs or a
    * signal. (The loop's body keeps its old indentation: a small diff.) */
   for (long run = 0; (!repeat_runs || run < repeat_runs) && !*stop; run++) {
-  mlcm_sresult res;
-  int rc = mlcm_snode_run(node, stop, &res);
-  if (rc) {
-    fprintf(stderr, "mcplan-sim: run failed: %s\n", mcp_strerror(rc));
-    return 1;
-  }
-  const char *action_name = dom->action_names[o->planner.blind_action];
-  mcp_report_info info = {dom->name, mcp_planner_name(o->planner.kind),
-                          action_name, mcp_world_terrain(world), o->world.terrain_seed,
-                          o->seed, o->planner.horizon, o->planner.budget,
-                          o->planner.cp, o->episode.noise,
-                          o->planner.kind == MCP_PLANNER_BLIND, o->svg};
-  if (res.have_status) {
-    info.planner = mcp_planner_name((mcp_planner_kind)res.planner_kind);
-    info.horizon = res.horizon;
-    info.budget = res.budget;
-    info.cp = res.cp;
-    info.blind = res.planner_kind == MCP_PLANNER_BLIND;
-  }
-  if (o->svg) {
-    FILE *f = fopen(o->svg, "w");
-    char title[256];
-    snprintf(title, sizeof title, "%s %s on %s terrain (seed %llu), %s",
-             dom->name, info.planner, mcp_world_terrain(world),
-             (unsigned long long)o->world.terrain_seed,
-             res.ep.success ? "walked the whole run" : "fell");
-    svg.fell = !res.ep.success;
-    if (!f || mcp_svg_write(f, &svg, world,
-                            strcmp(dom->name, "cassie") ? MCP_SVG_SIDE : MCP_SVG_TOP,
-                            title)) {
-      fprintf(stderr, "mcplan-sim: cannot write %s\n", o->svg);
+    mlcm_sresult res;
+    int rc = mlcm_snode_run(node, stop, &res);
+    if (rc) {
+      fprintf(stderr, "mcplan-sim: run failed: %s\n", mcp_strerror(rc));
       return 1;
     }
-    fclose(f);
-  }
-  char ids[21 * MLCM_MAX_PLANNERS + 1]; /* up to 19 digits and a space each */
-  planner_list(&res, ids, sizeof ids);
-  if (o->json) {
-    putchar('{');
-    mcp_report_json(stdout, &info, &res.ep);
-    if (repeat_runs != 1) printf(", \"repeat_run\": %ld", run);
-    printf(", \"transport\": \"lcm\", \"lockstep\": %s, \"run_id\": \"%016llx\", "
-           "\"interrupted\": %s, \"actions_received\": %d, \"action_misses\": %d, "
-           "\"misses_plan_steps\": %d, \"duplicates\": %d, \"statuses\": %d, \"overruns\": %d",
-           cfg.lockstep ? "true" : "false", (unsigned long long)res.run_id,
-           *stop ? "true" : "false", res.actions, res.misses,
-           res.misses_plan_steps, res.duplicates, res.statuses, res.overruns);
-    for (int k = 0; k < MLCM_REJ__COUNT; k++)
-      printf(", \"rejected_%s\": %d", mlcm_rej_name(MLCM_REJ_OF_SLOT(k)), res.rejected[k]);
-    printf(", \"followed_planner\": %lld, \"planners_seen\": %d, \"planner_ids\": \"%s\", "
-           "\"actions_ignored_other_planner\": %d, \"statuses_ignored_other_planner\": %d, "
-           "\"planner_switches\": %d", res.followed_planner, res.planners_seen, ids,
-           res.actions_ignored_other_planner, res.statuses_ignored_other_planner,
-           res.planner_switches);
-    for (int k = 0; k < MLCM_FAULT__COUNT; k++)
-      printf(", \"fault_%s\": %d", mlcm_fault_name(k), res.faults[k]);
-    /* The world side's errors (the keys mcplan-run uses) and what they did. */
-    printf(", \"robot\": %s, \"terrain_error\": %.17g, \"terrain_error_fresh\": %d, "
-           "\"state_error_pos\": %.17g, \"state_error_vel\": %.17g, \"model_error\": %.17g, "
-           "\"terrain_maps\": %d, \"state_estimates\": %d, \"estimates_refused\": %d",
-           cfg.robot ? "true" : "false", err_cfg->terrain, err_cfg->terrain_fresh,
-           err_cfg->state_pos, err_cfg->state_vel, err_cfg->model, res.terrain_maps,
-           res.estimates, res.estimates_refused);
+    const char *action_name = dom->action_names[o->planner.blind_action];
+    mcp_report_info info = {dom->name, mcp_planner_name(o->planner.kind),
+                            action_name, mcp_world_terrain(world), o->world.terrain_seed,
+                            o->seed, o->planner.horizon, o->planner.budget,
+                            o->planner.cp, o->episode.noise,
+                            o->planner.kind == MCP_PLANNER_BLIND, o->svg};
     if (res.have_status) {
-      printf(", \"planner_planned\": %d, \"planner_deadline_misses\": %d, "
-             "\"planner_resent\": %d, \"planner_other_planners\": %d", res.p_planned,
-             res.p_deadline_misses, res.p_resent, res.p_other_planners);
+      info.planner = mcp_planner_name((mcp_planner_kind)res.planner_kind);
+      info.horizon = res.horizon;
+      info.budget = res.budget;
+      info.cp = res.cp;
+      info.blind = res.planner_kind == MCP_PLANNER_BLIND;
+    }
+    if (o->svg) {
+      FILE *f = fopen(o->svg, "w");
+      char title[256];
+      snprintf(title, sizeof title, "%s %s on %s terrain (seed %llu), %s",
+               dom->name, info.planner, mcp_world_terrain(world),
+               (unsigned long long)o->world.terrain_seed,
+               res.ep.success ? "walked the whole run" : "fell");
+      svg.fell = !res.ep.success;
+      if (!f || mcp_svg_write(f, &svg, world,
+                              strcmp(dom->name, "cassie") ? MCP_SVG_SIDE : MCP_SVG_TOP,
+                              title)) {
+        fprintf(stderr, "mcplan-sim: cannot write %s\n", o->svg);
+        return 1;
+      }
+      fclose(f);
+    }
+    char ids[21 * MLCM_MAX_PLANNERS + 1]; /* up to 19 digits and a space each */
+    planner_list(&res, ids, sizeof ids);
+    if (o->json) {
+      putchar('{');
+      mcp_report_json(stdout, &info, &res.ep);
+      if (repeat_runs != 1) printf(", \"repeat_run\": %ld", run);
+      printf(
+          ", \"transport\": \"lcm\", \"lockstep\": %s, \"run_id\": \"%016llx\", "
+          "\"interrupted\": %s, \"actions_received\": %d, \"action_misses\": %d, "
+          "\"misses_plan_steps\": %d, \"duplicates\": %d, \"statuses\": %d, \"overruns\": %d",
+          cfg.lockstep ? "true" : "false", (unsigned long long)res.run_id,
+          *stop ? "true" : "false", res.actions, res.misses,
+          res.misses_plan_steps, res.duplicates, res.statuses, res.overruns);
       for (int k = 0; k < MLCM_REJ__COUNT; k++)
-        printf(", \"planner_rejected_%s\": %d", mlcm_rej_name(MLCM_REJ_OF_SLOT(k)), res.p_rejected[k]);
+        printf(", \"rejected_%s\": %d", mlcm_rej_name(MLCM_REJ_OF_SLOT(k)), res.rejected[k]);
+      printf(
+          ", \"followed_planner\": %lld, \"planners_seen\": %d, \"planner_ids\": \"%s\", "
+          "\"actions_ignored_other_planner\": %d, \"statuses_ignored_other_planner\": %d, "
+          "\"planner_switches\": %d",
+          res.followed_planner, res.planners_seen, ids,
+          res.actions_ignored_other_planner, res.statuses_ignored_other_planner,
+          res.planner_switches);
       for (int k = 0; k < MLCM_FAULT__COUNT; k++)
-        printf(", \"planner_fault_%s\": %d", mlcm_fault_name(k), res.p_faults[k]);
+        printf(", \"fault_%s\": %d", mlcm_fault_name(k), res.faults[k]);
+      /* The world side's errors (the keys mcplan-run uses) and what they did. */
+      printf(
+          ", \"robot\": %s, \"terrain_error\": %.17g, \"terrain_error_fresh\": %d, "
+          "\"state_error_pos\": %.17g, \"state_error_vel\": %.17g, \"model_error\": %.17g, "
+          "\"terrain_maps\": %d, \"state_estimates\": %d, \"estimates_refused\": %d",
+          cfg.robot ? "true" : "false", err_cfg->terrain, err_cfg->terrain_fresh,
+          err_cfg->state_pos, err_cfg->state_vel, err_cfg->model, res.terrain_maps,
+          res.estimates, res.estimates_refused);
+      if (res.have_status) {
+        printf(
+            ", \"planner_planned\": %d, \"planner_deadline_misses\": %d, "
+            "\"planner_resent\": %d, \"planner_other_planners\": %d",
+            res.p_planned,
+            res.p_deadline_misses, res.p_resent, res.p_other_planners);
+        for (int k = 0; k < MLCM_REJ__COUNT; k++)
+          printf(", \"planner_rejected_%s\": %d", mlcm_rej_name(MLCM_REJ_OF_SLOT(k)), res.p_rejected[k]);
+        for (int k = 0; k < MLCM_FAULT__COUNT; k++)
+          printf(", \"planner_fault_%s\": %d", mlcm_fault_name(k), res.p_faults[k]);
+      }
+      puts("}");
+    } else {
+      mcp_report_text(stdout, &info, &res.ep);
+      printf(
+          "  lcm: run %016llx%s, %d actions received, %d misses (%d ran the plan's "
+          "next step, the others the last action), %d duplicates, %d statuses, "
+          "%d overruns%s\n",
+          (unsigned long long)res.run_id, cfg.lockstep ? " (lockstep)" : "",
+          res.actions, res.misses, res.misses_plan_steps, res.duplicates, res.statuses,
+          res.overruns,
+          *stop ? "; interrupted" : "");
+      print_counts(stdout, "  world rejected:", res.rejected);
+      printf(
+          "  planners: followed %lld; %d seen (%s); ignored from others: %d actions, "
+          "%d statuses; %d switches\n",
+          res.followed_planner, res.planners_seen, ids,
+          res.actions_ignored_other_planner, res.statuses_ignored_other_planner,
+          res.planner_switches);
+      if (mlcm_fault_on(&cfg.lcm.fault)) print_faults(stdout, "  world faults injected:", res.faults);
+      if (err_cfg->terrain > 0 || err_cfg->state_pos > 0 || err_cfg->state_vel > 0 ||
+          err_cfg->model > 0)
+        printf(
+            "  world errors: terrain %g m (%s, %d maps published), state %g m / %g m/s "
+            "(%d estimates published, %d refused by the world's model), model %g\n",
+            err_cfg->terrain, err_cfg->terrain_fresh ? "re-measured every cycle" : "measured once",
+            res.terrain_maps, err_cfg->state_pos, err_cfg->state_vel, res.estimates,
+            res.estimates_refused, err_cfg->model);
+      if (res.have_status) {
+        printf(
+            "  planner: %d planned, %d deadline misses, %d repeated states "
+            "answered, %d statuses of other planners heard\n",
+            res.p_planned,
+            res.p_deadline_misses, res.p_resent, res.p_other_planners);
+        print_counts(stdout, "  planner rejected:", res.p_rejected);
+        print_faults(stdout, "  planner faults injected:", res.p_faults);
+      }
     }
-    puts("}");
-  } else {
-    mcp_report_text(stdout, &info, &res.ep);
-    printf("  lcm: run %016llx%s, %d actions received, %d misses (%d ran the plan's "
-           "next step, the others the last action), %d duplicates, %d statuses, "
-           "%d overruns%s\n",
-           (unsigned long long)res.run_id, cfg.lockstep ? " (lockstep)" : "",
-           res.actions, res.misses, res.misses_plan_steps, res.duplicates, res.statuses,
-           res.overruns,
-           *stop ? "; interrupted" : "");
-    print_counts(stdout, "  world rejected:", res.rejected);
-    printf("  planners: followed %lld; %d seen (%s); ignored from others: %d actions, "
-           "%d statuses; %d switches\n", res.followed_planner, res.planners_seen, ids,
-           res.actions_ignored_other_planner, res.statuses_ignored_other_planner,
-           res.planner_switches);
-    if (mlcm_fault_on(&cfg.lcm.fault)) print_faults(stdout, "  world faults injected:", res.faults);
-    if (err_cfg->terrain > 0 || err_cfg->state_pos > 0 || err_cfg->state_vel > 0 ||
-        err_cfg->model > 0)
-      printf("  world errors: terrain %g m (%s, %d maps published), state %g m / %g m/s "
-             "(%d estimates published, %d refused by the world's model), model %g\n",
-             err_cfg->terrain, err_cfg->terrain_fresh ? "re-measured every cycle" : "measured once",
-             res.terrain_maps, err_cfg->state_pos, err_cfg->state_vel, res.estimates,
-             res.estimates_refused, err_cfg->model);
-    if (res.have_status) {
-      printf("  planner: %d planned, %d deadline misses, %d repeated states "
-             "answered, %d statuses of other planners heard\n", res.p_planned,
-             res.p_deadline_misses, res.p_resent, res.p_other_planners);
-      print_counts(stdout, "  planner rejected:", res.p_rejected);
-      print_faults(stdout, "  planner faults injected:", res.p_faults);
-    }
-  }
-  fflush(stdout);
+    fflush(stdout);
   }
   if (trace) fclose(trace);
   free(samples);

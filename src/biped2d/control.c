@@ -34,19 +34,19 @@ const char *const *b2d_action_names(void) { return action_names; }
 
 /* Controller constants (not actions: these hold for every gait). */
 enum { N_LEGS = 2 };
-static const double stance_len = 0.80;  /* stance leg equilibrium length */
-static const double swing_len = 0.84;   /* swing foot depth at touchdown */
-static const double ground_depth = 0.76; /* nominal ground below the hip */
-static const double kp_len = 4000.0, kd_len = 50.0;   /* leg length PD */
-static const double kp_ang = 600.0, kd_ang = 20.0;    /* angle hold PD */
+static const double stance_len = 0.80;                  /* stance leg equilibrium length */
+static const double swing_len = 0.84;                   /* swing foot depth at touchdown */
+static const double ground_depth = 0.76;                /* nominal ground below the hip */
+static const double kp_len = 4000.0, kd_len = 50.0;     /* leg length PD */
+static const double kp_ang = 600.0, kd_ang = 20.0;      /* angle hold PD */
 static const double kp_swing = 1500.0, kd_swing = 40.0; /* swing angle PD */
-static const double reach_at = 0.7;     /* swing fraction at the foothold */
+static const double reach_at = 0.7;                     /* swing fraction at the foothold */
 static const double kp_pitch = 2000.0, kd_pitch = 100.0;
-static const double k_raibert = 0.15;   /* foothold shift per m/s of error */
-static const double max_reach = 0.4;    /* foothold limit ahead/behind */
-static const double speed_push = 1000.0; /* N of push per m/s too slow */
-static const double max_push = 600.0;   /* N (the motor limit binds first) */
-static const double filt_tau = 0.05;    /* s, speed filter */
+static const double k_raibert = 0.15;                   /* foothold shift per m/s of error */
+static const double max_reach = 0.4;                    /* foothold limit ahead/behind */
+static const double speed_push = 1000.0;                /* N of push per m/s too slow */
+static const double max_push = 600.0;                   /* N (the motor limit binds first) */
+static const double filt_tau = 0.05;                    /* s, speed filter */
 static const double touch_lo = 0.005, touch_hi = 0.015; /* m deflection */
 
 static double clampd(double v, double lo, double hi) {

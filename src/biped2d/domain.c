@@ -11,12 +11,12 @@
 #include "mcplan/biped2d.h"
 
 /* Terminal limits: beyond these the controller cannot keep stepping. */
-static const double min_height = 0.5;  /* body above the ground, m */
-static const double max_pitch = 1.0;    /* rad */
+static const double min_height = 0.5;                     /* body above the ground, m */
+static const double max_pitch = 1.0;                      /* rad */
 static const double cos_max_split = -0.80901699437494742; /* cos(0.8 pi):
                                                  legs split wider than 144 deg */
-static const double max_foot_sink = 0.12; /* foot below the ground (in a gap), m */
-static const double edge_margin = 0.05;   /* m: footholds nearer a gap are risky */
+static const double max_foot_sink = 0.12;                 /* foot below the ground (in a gap), m */
+static const double edge_margin = 0.05;                   /* m: footholds nearer a gap are risky */
 
 /* Ground height the body and feet are judged against: the platform under
  * x, or over a gap the lower of the two platforms around it. */

@@ -40,7 +40,7 @@ int b2d_portable_export(const b2d_ctx *c, const b2d_state *s, mcp_portable *p) {
   p->nmem = B2D_PORT_MEM_FULL;
   const double mem[B2D_PORT_MEM_FULL] = {
       s->phase, s->lift_x[0], s->lift_x[1], s->vx_filt, s->u[0],
-      s->u[1],  s->u[2],      s->u[3],      s->grip[0], s->grip[1]};
+      s->u[1], s->u[2], s->u[3], s->grip[0], s->grip[1]};
   memcpy(p->mem, mem, sizeof mem);
   p->fallen = s->fallen != 0;
   return MCP_OK;

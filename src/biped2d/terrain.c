@@ -140,11 +140,19 @@ int b2d_terrain_contact(const b2d_terrain *t, double x, double z, double *depth,
   if (i + 1 < t->n && t->p[i + 1].x0 <= p->x1) lo_right = t->p[i + 1].h;
   if (lo_left < p->h) {
     double d = face_dist(x, z, p->x0, lo_left, &fx, &fz);
-    if (d < best) { best = d; bx = fx; bz = fz; }
+    if (d < best) {
+      best = d;
+      bx = fx;
+      bz = fz;
+    }
   }
   if (lo_right < p->h) {
     double d = face_dist(x, z, p->x1, lo_right, &fx, &fz);
-    if (d < best) { best = d; bx = fx; bz = fz; }
+    if (d < best) {
+      best = d;
+      bx = fx;
+      bz = fz;
+    }
   }
   *depth = best;
   *nx = bx;

@@ -16,13 +16,13 @@ const char *const cas_action_names[CAS_N_ACTIONS] = {
  * forward progress while moving sideways, so sidesteps and turns keep a
  * forward component. */
 const double cas_action_table[CAS_N_ACTIONS][CAS_N_PARAMS] = {
-    {0.6, 0.0, 0.0, 0.35},   /* walk */
-    {0.9, 0.0, 0.0, 0.33},   /* faster */
-    {0.3, 0.0, 0.0, 0.37},   /* slower */
-    {0.4, 0.3, 0.0, 0.35},   /* side-left */
-    {0.4, -0.3, 0.0, 0.35},  /* side-right */
-    {0.5, 0.0, 0.4, 0.35},   /* turn-left */
-    {0.5, 0.0, -0.4, 0.35},  /* turn-right */
+    {0.6, 0.0, 0.0, 0.35},  /* walk */
+    {0.9, 0.0, 0.0, 0.33},  /* faster */
+    {0.3, 0.0, 0.0, 0.37},  /* slower */
+    {0.4, 0.3, 0.0, 0.35},  /* side-left */
+    {0.4, -0.3, 0.0, 0.35}, /* side-right */
+    {0.5, 0.0, 0.4, 0.35},  /* turn-left */
+    {0.5, 0.0, -0.4, 0.35}, /* turn-right */
 };
 
 static const char *const leg_joint_names[CAS_J_N] = {
@@ -80,21 +80,30 @@ int cas_ctrl_cfg_init(cas_ctrl_cfg *c, const mjModel *m, double dt, char *why,
 
   cas_gains *g = &c->g;
   g->height = 0.95;
-  g->kp_z = 2500; g->kd_z = 200;
-  g->kp_roll = 640; g->kd_roll = 50;
-  g->kp_pitch = 400; g->kd_pitch = 50;
-  g->kp_yaw = 60; g->kd_yaw = 12.8;
-  g->kp_swing = 1500; g->kd_swing = 60;
-  g->kp_swing_yaw = 60; g->kd_swing_yaw = 2.4;
-  g->kp_foot = 40; g->kd_foot = 1.0;
+  g->kp_z = 2500;
+  g->kd_z = 200;
+  g->kp_roll = 640;
+  g->kd_roll = 50;
+  g->kp_pitch = 400;
+  g->kd_pitch = 50;
+  g->kp_yaw = 60;
+  g->kd_yaw = 12.8;
+  g->kp_swing = 1500;
+  g->kd_swing = 60;
+  g->kp_swing_yaw = 60;
+  g->kd_swing_yaw = 2.4;
+  g->kp_foot = 40;
+  g->kd_foot = 1.0;
   g->width = 0.12;
   g->clearance = 0.06;
   g->blend = 0.15;
-  g->ki_place_x = 0.03; g->ki_place_y = 0.02;
+  g->ki_place_x = 0.03;
+  g->ki_place_y = 0.02;
   g->hlip = 0.4;
   g->lat_drift = 0.35;
   g->max_step = 0.4;
-  g->min_width = 0.04; g->max_width = 0.45;
+  g->min_width = 0.04;
+  g->max_width = 0.45;
   g->early = 0.08;
   g->late = 0.25;
   g->cmd_tau = 0.25;
@@ -112,7 +121,8 @@ void cas_ctrl_reset(const cas_ctrl_cfg *c, cas_ctrl_state *s, const mjData *d) {
 }
 
 static double clamp(double x, double lo, double hi) {
-  return x < lo ? lo : x > hi ? hi : x;
+  return x < lo ? lo : x > hi ? hi
+                              : x;
 }
 
 /* Into [-pi, pi]. remainder() is exact, so for the angles a walk produces
@@ -205,12 +215,12 @@ static void com_vel(const cas_ctrl_cfg *c, const mjModel *m, const mjData *d,
 /* The pelvis in the heading frame (yaw only), read once an update. */
 typedef struct pelvis_view {
   double yaw, pitch, roll;
-  double cy, sy;        /* cos, sin of the yaw */
-  double vh[2];         /* pelvis velocity, heading frame */
-  double wh[3];         /* angular velocity, heading frame */
-  const double *v;      /* qvel (the free joint's linear velocity first) */
-  const double *com;    /* centre of mass of the robot, world */
-  double z;             /* pelvis height */
+  double cy, sy;     /* cos, sin of the yaw */
+  double vh[2];      /* pelvis velocity, heading frame */
+  double wh[3];      /* angular velocity, heading frame */
+  const double *v;   /* qvel (the free joint's linear velocity first) */
+  const double *com; /* centre of mass of the robot, world */
+  double z;          /* pelvis height */
 } pelvis_view;
 
 /* Commands follow the action through a first-order filter, so switching

@@ -11,28 +11,34 @@
 #include "mcplan/cassie.h"
 
 /* Leg joints in the order the controller uses them. */
-enum { CAS_J_ROLL = 0, CAS_J_YAW, CAS_J_PITCH, CAS_J_KNEE, CAS_J_SHIN,
-       CAS_J_TARSUS, CAS_J_FOOT, CAS_J_N };
+enum { CAS_J_ROLL = 0,
+       CAS_J_YAW,
+       CAS_J_PITCH,
+       CAS_J_KNEE,
+       CAS_J_SHIN,
+       CAS_J_TARSUS,
+       CAS_J_FOOT,
+       CAS_J_N };
 /* Actuated joints (one motor each): roll, yaw, pitch, knee, foot. */
 enum { CAS_M_N = 5 };
 
 typedef struct cas_leg {
-  int jnt[CAS_J_N];     /* joint ids */
-  int dof[CAS_J_N];     /* dof addresses */
-  int qadr[CAS_J_N];    /* qpos addresses */
-  int act[CAS_M_N];     /* actuator ids: roll, yaw, pitch, knee, foot */
-  int site;             /* foot point */
+  int jnt[CAS_J_N];  /* joint ids */
+  int dof[CAS_J_N];  /* dof addresses */
+  int qadr[CAS_J_N]; /* qpos addresses */
+  int act[CAS_M_N];  /* actuator ids: roll, yaw, pitch, knee, foot */
+  int site;          /* foot point */
   int foot_body;
-  double side;          /* +1 left, -1 right */
+  double side; /* +1 left, -1 right */
 } cas_leg;
 
 typedef struct cas_gains {
-  double height;                 /* pelvis height target, m */
-  double kp_z, kd_z;             /* stance leg force for height, N/m, N s/m */
-  double kp_roll, kd_roll;       /* stance hip torque for pelvis roll */
-  double kp_pitch, kd_pitch;     /* ... pitch */
-  double kp_yaw, kd_yaw;         /* ... heading */
-  double kp_swing, kd_swing;     /* swing foot task space, N/m, N s/m */
+  double height;             /* pelvis height target, m */
+  double kp_z, kd_z;         /* stance leg force for height, N/m, N s/m */
+  double kp_roll, kd_roll;   /* stance hip torque for pelvis roll */
+  double kp_pitch, kd_pitch; /* ... pitch */
+  double kp_yaw, kd_yaw;     /* ... heading */
+  double kp_swing, kd_swing; /* swing foot task space, N/m, N s/m */
   double kp_swing_yaw, kd_swing_yaw;
   double kp_foot, kd_foot;       /* foot levelling, N m/rad */
   double ki_place_x, ki_place_y; /* integral of velocity error, 1/s */
@@ -53,21 +59,21 @@ typedef struct cas_ctrl_cfg {
   int pelvis_body;
   int nv;
   double mass, gravity;
-  double dt;                     /* controller period, s */
-  double foot_dir[3];            /* heel-to-toe in the foot frame */
-  double foot_z;                 /* foot point height when standing, m */
+  double dt;          /* controller period, s */
+  double foot_dir[3]; /* heel-to-toe in the foot frame */
+  double foot_z;      /* foot point height when standing, m */
   cas_gains g;
 } cas_ctrl_cfg;
 
 /* Everything the controller carries from one update to the next. */
 typedef struct cas_ctrl_state {
-  double t_step;        /* time into the current step, s */
-  double period;        /* this step's period, s */
-  double cmd[3];        /* filtered vx, vy, yaw rate commands */
-  double yaw_des;       /* integrated heading target, rad */
-  double verr_int[2];   /* integral of the velocity error, heading frame, m */
-  double swing0[3];     /* swing foot position at lift-off, world */
-  int stance;           /* 0: left foot in stance, 1: right */
+  double t_step;      /* time into the current step, s */
+  double period;      /* this step's period, s */
+  double cmd[3];      /* filtered vx, vy, yaw rate commands */
+  double yaw_des;     /* integrated heading target, rad */
+  double verr_int[2]; /* integral of the velocity error, heading frame, m */
+  double swing0[3];   /* swing foot position at lift-off, world */
+  int stance;         /* 0: left foot in stance, 1: right */
   int pad;
 } cas_ctrl_state;
 

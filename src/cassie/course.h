@@ -21,12 +21,12 @@ int cas_field_layout(uint64_t seed, cas_barrier *out, int max);
  * barriers every CAS_WEAVE_SPACING m between side walls, one gap a row on
  * alternate sides, feasible by construction under a kinematic model of
  * the measured action primitives. */
-#define CAS_WEAVE_HALF_WIDTH 1.8   /* the corridor: side walls' inner faces, m */
-#define CAS_WEAVE_X1 4.5           /* the first row, m */
-#define CAS_WEAVE_SPACING 3.5      /* between rows, m */
+#define CAS_WEAVE_HALF_WIDTH 1.8 /* the corridor: side walls' inner faces, m */
+#define CAS_WEAVE_X1 4.5         /* the first row, m */
+#define CAS_WEAVE_SPACING 3.5    /* between rows, m */
 #define CAS_WEAVE_ROWS 3
 #define CAS_WEAVE_END CAS_WEAVE_END_X /* the end line: 1 m past the last row */
-#define CAS_WEAVE_GAP_MIN 1.1      /* gap widths, m */
+#define CAS_WEAVE_GAP_MIN 1.1         /* gap widths, m */
 #define CAS_WEAVE_GAP_MAX 1.4
 #define CAS_WEAVE_OFFSET_FIRST 0.2 /* the first gap's near edge off the centre line, m */
 #define CAS_WEAVE_CENTRE_MIN 0.4   /* any other gap's centre off it, on the other */
@@ -34,10 +34,10 @@ int cas_field_layout(uint64_t seed, cas_barrier *out, int max);
 #define CAS_WEAVE_CLEARANCE 0.10   /* the route's footprint grown by this, m */
 #define CAS_WEAVE_ROUTE_CYCLES 90  /* a route reaches the end line within, cycles */
 #define CAS_WEAVE_ATTEMPTS 200
-#define CAS_WEAVE_RUNUP 8          /* a route walks straight for its first cycles */
-#define CAS_WEAVE_CTRL_DT 0.004    /* the controller's period and command filter */
-#define CAS_WEAVE_CMD_TAU 0.25     /* (models/cassie.xml, src/cassie/control.c) */     /* layouts drawn before giving up */
-#define CAS_WEAVE_BOXES 18         /* boxes a layout may use */
+#define CAS_WEAVE_RUNUP 8                                                      /* a route walks straight for its first cycles */
+#define CAS_WEAVE_CTRL_DT 0.004                                                /* the controller's period and command filter */
+#define CAS_WEAVE_CMD_TAU 0.25 /* (models/cassie.xml, src/cassie/control.c) */ /* layouts drawn before giving up */
+#define CAS_WEAVE_BOXES 18                                                     /* boxes a layout may use */
 /* The robot's footprint around the pelvis in the heading frame (the
  * extent of every geom that can touch a box, measured over all actions
  * and switches by `mcplan-cassie-walk primitives`, rounded up). */

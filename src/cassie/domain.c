@@ -193,7 +193,8 @@ static double sole_clearance(const cas_world *w, const mjData *d) {
     const double *p = d->geom_xpos + 3 * g, *R = d->geom_xmat + 9 * g;
     double half = m->geom_type[g] == mjGEOM_CAPSULE ? m->geom_size[3 * g + 1] : 0;
     double r = m->geom_type[g] == mjGEOM_CAPSULE || m->geom_type[g] == mjGEOM_SPHERE
-                   ? m->geom_size[3 * g] : m->geom_rbound[g];
+                   ? m->geom_size[3 * g]
+                   : m->geom_rbound[g];
     for (int e = -1; e <= 1; e += 2) {
       double z = p[2] + e * half * R[8] - r;
       if (z < low) low = z;
@@ -224,14 +225,14 @@ static int compute_start(cas_world *w, char *why, size_t n) {
 /* What a foreign model was given, on stderr once and in w->note. */
 static void say_adapted(cas_world *w, const char *model_path) {
   char extra[160];
-  snprintf(extra, sizeof extra, "; %s", w->home_key >= 0
-               ? "start: its key 'home'"
-               : "start: computed (mcplan's standing pose by joint names, soles on the floor)");
+  snprintf(extra, sizeof extra, "; %s", w->home_key >= 0 ? "start: its key 'home'" : "start: computed (mcplan's standing pose by joint names, soles on the floor)");
   size_t used = strlen(w->note);
   if (used + 1 < sizeof w->note)
     snprintf(w->note + used, sizeof w->note - used, "%s%s", used ? "" : "nothing added", extra);
-  fprintf(stderr, "cassie: %s is not mcplan's model: MuJoCo's own collision and joint "
-                  "damping; added %s\n", model_path, w->note);
+  fprintf(stderr,
+          "cassie: %s is not mcplan's model: MuJoCo's own collision and joint "
+          "damping; added %s\n",
+          model_path, w->note);
 }
 
 static int init(cas_world *w, const char *model_path, int terrain_kind,
@@ -244,7 +245,10 @@ static int init(cas_world *w, const char *model_path, int terrain_kind,
       terrain_kind != CAS_TERRAIN_FIELD && terrain_kind != CAS_TERRAIN_WEAVE)
     return fail(why, n, MCP_ERR_CONFIG, "cassie terrain must be flat, course, field or weave");
   char dummy[8];
-  if (!why) { why = dummy; n = sizeof dummy; }
+  if (!why) {
+    why = dummy;
+    n = sizeof dummy;
+  }
   w->m = cas_model_load(model_path, &w->foreign, w->note, sizeof w->note, why, n);
   if (!w->m) return MCP_ERR_CONFIG;
   mjModel *m = w->m;
@@ -350,7 +354,8 @@ static void rpy(const double *q, double out[3]) {
   double w = q[0], x = q[1], y = q[2], z = q[3];
   out[0] = atan2(2 * (w * x + y * z), 1 - 2 * (x * x + y * y));
   double sp = 2 * (w * y - z * x);
-  out[1] = asin(sp > 1 ? 1 : sp < -1 ? -1 : sp);
+  out[1] = asin(sp > 1 ? 1 : sp < -1 ? -1
+                                     : sp);
   out[2] = atan2(2 * (w * z + x * y), 1 - 2 * (y * y + z * z));
 }
 

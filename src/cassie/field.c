@@ -15,7 +15,8 @@
  * if a robot 0.7 m wide can go from the start to x = 21 m moving +x and
  * sideways on a 5 cm occupancy grid (boxes inflated by half the width);
  * otherwise the generator draws again from the same stream. */
-enum { GX = 480, GY = 120 };          /* grid: x -2.5..21.5, y -3..3 */
+enum { GX = 480,
+       GY = 120 }; /* grid: x -2.5..21.5, y -3..3 */
 static const double X0 = -2.5, Y0 = -3.0, CELL = 0.05, HALF_W = 0.35;
 
 static int inside(const cas_barrier *b, double x, double y, double pad) {
@@ -86,13 +87,10 @@ int cas_field_layout(uint64_t seed, cas_barrier *out, int max) {
     /* the sides: long walls at |y| = 3.3 m */
     for (int side = -1; side <= 1; side += 2)
       for (int i = 0; i < 4; i++)
-        out[k++] = (cas_barrier){.x = -2.5 + 6.0 * i + 3.0, .y = 3.3 * side,
-                                 .hx = 3.0, .hy = 0.1, .hz = 0.5, .yaw = 0};
+        out[k++] = (cas_barrier){.x = -2.5 + 6.0 * i + 3.0, .y = 3.3 * side, .hx = 3.0, .hy = 0.1, .hz = 0.5, .yaw = 0};
     /* a block across the straight line */
     cas_barrier *s = &out[k++];
-    *s = (cas_barrier){.x = mcp_rng_range(&r, 2.5, 5.0), .y = mcp_rng_range(&r, -0.15, 0.15),
-                       .hx = mcp_rng_range(&r, 0.2, 0.35), .hy = mcp_rng_range(&r, 0.45, 0.7),
-                       .hz = 0.5, .yaw = mcp_rng_range(&r, -0.3, 0.3)};
+    *s = (cas_barrier){.x = mcp_rng_range(&r, 2.5, 5.0), .y = mcp_rng_range(&r, -0.15, 0.15), .hx = mcp_rng_range(&r, 0.2, 0.35), .hy = mcp_rng_range(&r, 0.45, 0.7), .hz = 0.5, .yaw = mcp_rng_range(&r, -0.3, 0.3)};
     while (k < CAS_FIELD_BOXES) {
       cas_barrier *b = &out[k];
       draw(&r, b);

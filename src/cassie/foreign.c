@@ -204,8 +204,10 @@ mjModel *cas_model_load(const char *path, int *foreign, char *note, size_t nn,
   }
   if (cas_model_is_native(m0)) return m0;
   if (m0->nq != CAS_PORT_NQ || m0->nv != CAS_PORT_NV || m0->nu != CAS_PORT_NU) {
-    snprintf(why, n, "%s: cassie model sizes differ from models/cassie.xml (nq %d, nv %d, "
-             "nu %d; a Cassie has 35, 32, 10)", path, m0->nq, m0->nv, m0->nu);
+    snprintf(why, n,
+             "%s: cassie model sizes differ from models/cassie.xml (nq %d, nv %d, "
+             "nu %d; a Cassie has 35, 32, 10)",
+             path, m0->nq, m0->nv, m0->nu);
     mj_deleteModel(m0);
     return NULL;
   }
@@ -285,14 +287,16 @@ mjModel *cas_model_load(const char *path, int *foreign, char *note, size_t nn,
          * floor would take them */
         snprintf(buf, sizeof buf,
                  "<geom name=\"floor\" type=\"plane\" size=\"0 0 0.125\" contype=\"0\" "
-                 "conaffinity=\"%d\" condim=\"3\" rgba=\"0.3 0.4 0.5 1\"/>\n", contype);
+                 "conaffinity=\"%d\" condim=\"3\" rgba=\"0.3 0.4 0.5 1\"/>\n",
+                 contype);
         puts_(&out, buf);
       }
       if (need_pool) {
         /* massless, as models/cassie.xml's: a static body's mass moves
          * nothing, but the controller weighs the whole model */
-        puts_(&out, "<body name=\"mcplan-boxes\">\n<inertial pos=\"0 0 0\" mass=\"1e-9\" "
-                    "diaginertia=\"1e-12 1e-12 1e-12\"/>\n");
+        puts_(&out,
+              "<body name=\"mcplan-boxes\">\n<inertial pos=\"0 0 0\" mass=\"1e-9\" "
+              "diaginertia=\"1e-12 1e-12 1e-12\"/>\n");
         for (int i = 0; i < CAS_MAX_BARRIERS; i++) {
           snprintf(buf, sizeof buf,
                    "<geom name=\"barrier%d\" type=\"box\" size=\"0.1 0.6 0.5\" "

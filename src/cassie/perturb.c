@@ -32,7 +32,8 @@ int cas_world_perturb(cas_world *w, double f, mcp_rng *rng, char *why, size_t n)
    * foreign model's by MuJoCo (dof_damping); the other is zero */
   for (int j = 0; j < m->njnt; j++) {
     double k = factor(rng, f);
-    int nd = m->jnt_type[j] == mjJNT_FREE ? 6 : m->jnt_type[j] == mjJNT_BALL ? 3 : 1;
+    int nd = m->jnt_type[j] == mjJNT_FREE ? 6 : m->jnt_type[j] == mjJNT_BALL ? 3
+                                                                             : 1;
     for (int i = m->jnt_dofadr[j]; i < m->jnt_dofadr[j] + nd; i++) {
       w->damping[i] *= k;
       m->dof_damping[i] *= k;
@@ -99,7 +100,7 @@ void cas_ctx_sync_model(cas_ctx *c) {
   if (!c || !c->m || !c->w || c->m == c->w->m) return;
   const mjModel *s = c->w->m;
   mjModel *m = c->m;
-#define COPY(field, count) memcpy(m->field, s->field, sizeof *m->field * (size_t)(count))
+#define COPY(field, count) memcpy(m->field, s->field, sizeof *m->field *(size_t)(count))
   COPY(body_mass, m->nbody);
   COPY(body_inertia, 3 * m->nbody);
   COPY(body_invweight0, 2 * m->nbody);

@@ -22,11 +22,11 @@
 #include "mcplan/portable.h"
 
 static const char *const mem_names[CAS_PORT_MEM_FULL] = {
-    "t_step",     "period",     "cmd_vx",     "cmd_vy",     "cmd_yaw_rate",
-    "yaw_des",    "verr_int_x", "verr_int_y", "swing0_x",   "swing0_y",
-    "swing0_z",   "stance",     "tick",       "ctrl0",      "ctrl1",
-    "ctrl2",      "ctrl3",      "ctrl4",      "ctrl5",      "ctrl6",
-    "ctrl7",      "ctrl8",      "ctrl9"};
+    "t_step", "period", "cmd_vx", "cmd_vy", "cmd_yaw_rate",
+    "yaw_des", "verr_int_x", "verr_int_y", "swing0_x", "swing0_y",
+    "swing0_z", "stance", "tick", "ctrl0", "ctrl1",
+    "ctrl2", "ctrl3", "ctrl4", "ctrl5", "ctrl6",
+    "ctrl7", "ctrl8", "ctrl9"};
 
 /* The portable order is models/cassie.xml's: its joints (the pelvis's
  * free joint first, then each leg, left first) and motors, by name. */
@@ -58,7 +58,8 @@ int cas_portable_map(cas_world *w, char *why, size_t n) {
       int id = mj_name2id(m, mjOBJ_JOINT, name);
       int type = !strcmp(leg_joints[j], "achilles-rod") ? mjJNT_BALL : mjJNT_HINGE;
       if (id < 0 || m->jnt_type[id] != type) {
-        snprintf(why, n, "cassie model: no %s joint '%s' (the portable state's order "
+        snprintf(why, n,
+                 "cassie model: no %s joint '%s' (the portable state's order "
                  "is models/cassie.xml's, by joint names)",
                  type == mjJNT_BALL ? "ball" : "hinge", name);
         return MCP_ERR_CONFIG;
@@ -143,9 +144,9 @@ int cas_portable_export(const cas_ctx *c, const void *state, mcp_portable *p) {
   for (int k = 0; k < CAS_NV; k++) p->v[k] = s->qvel[w->port_v[k]];
   const cas_ctrl_state *cs = &s->cs;
   const double mem[CAS_PORT_MEM_MIN] = {
-      cs->t_step,      cs->period,      cs->cmd[0],      cs->cmd[1],
-      cs->cmd[2],      cs->yaw_des,     cs->verr_int[0], cs->verr_int[1],
-      cs->swing0[0],   cs->swing0[1],   cs->swing0[2],   (double)cs->stance,
+      cs->t_step, cs->period, cs->cmd[0], cs->cmd[1],
+      cs->cmd[2], cs->yaw_des, cs->verr_int[0], cs->verr_int[1],
+      cs->swing0[0], cs->swing0[1], cs->swing0[2], (double)cs->stance,
       (double)s->tick};
   memcpy(p->mem, mem, sizeof mem);
   for (int k = 0; k < CAS_NU; k++) p->mem[CAS_PORT_MEM_MIN + k] = s->ctrl[w->port_u[k]];

@@ -8,7 +8,9 @@
 /* Sizes of models/cassie.xml; a model that differs is refused at init so
  * that the snapshot stays plain fixed-size bytes. The model has no
  * activation states (na == 0), so `act` needs no room. */
-enum { CAS_NQ = CAS_PORT_NQ, CAS_NV = CAS_PORT_NV, CAS_NU = CAS_PORT_NU };
+enum { CAS_NQ = CAS_PORT_NQ,
+       CAS_NV = CAS_PORT_NV,
+       CAS_NU = CAS_PORT_NU };
 
 /* One snapshot. Plain bytes: planners memcpy it. */
 typedef struct cas_state {
@@ -17,10 +19,10 @@ typedef struct cas_state {
   double qvel[CAS_NV];
   double qacc_warmstart[CAS_NV];
   double ctrl[CAS_NU];
-  double push[3];        /* external force on the pelvis, N */
-  double push_left;      /* s it still acts */
+  double push[3];   /* external force on the pelvis, N */
+  double push_left; /* s it still acts */
   cas_ctrl_state cs;
-  int tick;              /* timesteps since the last controller update */
+  int tick; /* timesteps since the last controller update */
   int terminal;
 } cas_state;
 

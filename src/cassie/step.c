@@ -31,8 +31,9 @@ int cas_step_init(cas_world *w, char *why, size_t n) {
     /* MuJoCo's own collision (all pairs by contype / conaffinity): the
      * floor and boxes the loader added collide with the robot's geoms */
     if (m->opt.collision == mjCOL_PAIR) {
-      snprintf(why, n, "a cassie model of our own kind needs its pair table; a foreign "
-                       "one must not use collision=\"predefined\"");
+      snprintf(why, n,
+               "a cassie model of our own kind needs its pair table; a foreign "
+               "one must not use collision=\"predefined\"");
       return MCP_ERR_CONFIG;
     }
     w->n_fixed_pairs = 0;
@@ -58,8 +59,9 @@ int cas_step_init(cas_world *w, char *why, size_t n) {
            !memcmp(m->pair_solimp + mjNIMP * i, m->pair_solimp, mjNIMP * sizeof(mjtNum)) &&
            m->pair_margin[i] == m->pair_margin[0] && m->pair_gap[i] == m->pair_gap[0];
   if (nf != 2 || !same) {
-    snprintf(why, n, "cassie model needs two sole-floor pairs and box slot pairs, "
-                     "all with the same contact parameters");
+    snprintf(why, n,
+             "cassie model needs two sole-floor pairs and box slot pairs, "
+             "all with the same contact parameters");
     return MCP_ERR_CONFIG;
   }
   nf = 2;

@@ -166,8 +166,7 @@ void cas_weave_model_step(cas_weave_pose *p, int action) {
 /* Separating-axis test of two rectangles (centre, half extents, heading). */
 static int rects_overlap(double ax, double ay, double ahx, double ahy, double ayaw,
                          double bx, double by, double bhx, double bhy, double byaw) {
-  double axes[4][2] = {{cos(ayaw), sin(ayaw)}, {-sin(ayaw), cos(ayaw)},
-                       {cos(byaw), sin(byaw)}, {-sin(byaw), cos(byaw)}};
+  double axes[4][2] = {{cos(ayaw), sin(ayaw)}, {-sin(ayaw), cos(ayaw)}, {cos(byaw), sin(byaw)}, {-sin(byaw), cos(byaw)}};
   double dx = bx - ax, dy = by - ay;
   for (int i = 0; i < 4; i++) {
     double ux = axes[i][0], uy = axes[i][1];
@@ -252,7 +251,8 @@ static double score(const cas_weave_pose *p, const double (*gap)[2], double clea
     double x = CAS_WEAVE_X1 + CAS_WEAVE_SPACING * i;
     if (p->x > x + 0.1 + CAS_WEAVE_FOOT_BACK + clear) continue;
     double lo = gap[i][0] + half, hi = gap[i][1] - half;
-    double off = p->y < lo ? lo - p->y : p->y > hi ? p->y - hi : 0;
+    double off = p->y < lo ? lo - p->y : p->y > hi ? p->y - hi
+                                                   : 0;
     return p->x - GUIDE * off;
   }
   return p->x;
@@ -373,8 +373,7 @@ static int side_walls(cas_barrier *out) {
   int k = 0;
   for (int side = -1; side <= 1; side += 2)
     for (double x = -2.0; x < CAS_WEAVE_END + 1.0; x += 3.0)
-      out[k++] = (cas_barrier){.x = x + 1.5, .y = side * (CAS_WEAVE_HALF_WIDTH + 0.1),
-                               .hx = 1.5, .hy = 0.1, .hz = 0.5, .yaw = 0};
+      out[k++] = (cas_barrier){.x = x + 1.5, .y = side * (CAS_WEAVE_HALF_WIDTH + 0.1), .hx = 1.5, .hy = 0.1, .hz = 0.5, .yaw = 0};
   return k;
 }
 
@@ -384,11 +383,9 @@ static int row(cas_barrier *out, double x, double g, double w) {
   int k = 0;
   double lo = g - 0.5 * w, hi = g + 0.5 * w, W = CAS_WEAVE_HALF_WIDTH;
   if (W - hi > 0.02)
-    out[k++] = (cas_barrier){.x = x, .y = 0.5 * (hi + W), .hx = 0.1, .hy = 0.5 * (W - hi),
-                             .hz = 0.5, .yaw = 0};
+    out[k++] = (cas_barrier){.x = x, .y = 0.5 * (hi + W), .hx = 0.1, .hy = 0.5 * (W - hi), .hz = 0.5, .yaw = 0};
   if (lo + W > 0.02)
-    out[k++] = (cas_barrier){.x = x, .y = 0.5 * (lo - W), .hx = 0.1, .hy = 0.5 * (lo + W),
-                             .hz = 0.5, .yaw = 0};
+    out[k++] = (cas_barrier){.x = x, .y = 0.5 * (lo - W), .hx = 0.1, .hy = 0.5 * (lo + W), .hz = 0.5, .yaw = 0};
   return k;
 }
 

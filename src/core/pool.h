@@ -21,13 +21,13 @@ enum {
 };
 
 typedef struct mcp_node {
-  int parent;       /* -1 for the root */
-  int child;        /* first slot of the children block, -1 = none yet */
+  int parent; /* -1 for the root */
+  int child;  /* first slot of the children block, -1 = none yet */
   int visits;
-  int vvisits;      /* virtual visits: selections of the running batch
+  int vvisits; /* virtual visits: selections of the running batch
                        through here, for planners that select by visits */
-  int tried;        /* children simulated */
-  int slot;         /* the planner's own index of the node (a list
+  int tried;   /* children simulated */
+  int slot;    /* the planner's own index of the node (a list
                        position, say); -1 = none */
   short depth;
   signed char action; /* action of the segment ending here, -1 = root */
@@ -40,7 +40,7 @@ typedef struct mcp_pool {
   mcp_node *node;
   unsigned char *state;
   size_t stride;
-  int cap;        /* usable slots: 1 + blocks * n_actions */
+  int cap; /* usable slots: 1 + blocks * n_actions */
   int n_actions;
   int used;
   int high_water; /* most slots ever used since mcp_pool_lay */

@@ -8,9 +8,7 @@
 #include "core/noalloc.h"
 
 void mcp_reward_cfg_default(mcp_reward_cfg *w) {
-  *w = (mcp_reward_cfg){.w_speed = 1.0, .speed_tol = 0.25, .w_tilt = 1.0,
-                        .w_terminal = 100.0, .w_short = 10.0, .w_risk = 5.0,
-                        .fall_tau = 0.0};
+  *w = (mcp_reward_cfg){.w_speed = 1.0, .speed_tol = 0.25, .w_tilt = 1.0, .w_terminal = 100.0, .w_short = 10.0, .w_risk = 5.0, .fall_tau = 0.0};
 }
 
 static int nonneg(double x) { return isfinite(x) && x >= 0.0; }

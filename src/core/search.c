@@ -44,8 +44,7 @@ static void noisy_segment(mcp_planner *p, void *thread_ctx, mcp_job *j, int k,
     mcp_features f;
     memset(&f, 0, sizeof f);
     void *ctx = sample_ctx(dom, thread_ctx, s);
-    dom->perturb(ctx, st, p->xi + ((size_t)s * (size_t)p->depth_max + (size_t)d) *
-                                      (size_t)p->n_noise);
+    dom->perturb(ctx, st, p->xi + ((size_t)s * (size_t)p->depth_max + (size_t)d) * (size_t)p->n_noise);
     if (dom->advance(ctx, st, j->acts[k], g, &f) != MCP_OK) {
       memset(&f, 0, sizeof f);
       f.time = g;
@@ -208,8 +207,7 @@ static void check_task(void *arg, int i, void *thread_ctx) {
       f->time = -1.0; /* unfinished: the check does not count */
       return;
     }
-    dom->perturb(ctx, s, p->xi + ((size_t)i * (size_t)p->depth_max + (size_t)d) *
-                                     (size_t)p->n_noise);
+    dom->perturb(ctx, s, p->xi + ((size_t)i * (size_t)p->depth_max + (size_t)d) * (size_t)p->n_noise);
     mcp_features g;
     memset(&g, 0, sizeof g);
     if (dom->advance(ctx, s, p->chk_plan[d], p->cycle, &g) != MCP_OK) {

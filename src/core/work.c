@@ -85,7 +85,8 @@ static int check_parallel(const mcp_planner_cfg *cfg, const mcp_domain *dom, int
     BAD("sample_ctx: %d sampled worlds without their contexts", dom->n_sample_ctx);
   if (dom->n_sample_ctx > 0 && lo->threads > 1 && !dom->ctx_shared)
     BAD("threads %d: sampled worlds are shared by the threads, and the %s domain's "
-        "contexts cannot be", lo->threads, dom->name ? dom->name : "?");
+        "contexts cannot be",
+        lo->threads, dom->name ? dom->name : "?");
   if (k_all > 0 && (!dom->perturb || dom->n_noise < 1 || dom->n_noise > MCP_MAX_NOISE))
     BAD("noise_samples %d: the %s domain has no noise model (perturb, n_noise 1 to %d)",
         k_all, dom->name ? dom->name : "?", MCP_MAX_NOISE);

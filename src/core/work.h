@@ -22,12 +22,12 @@
  * a job's run, and a run writes only the job and its own slots. */
 typedef struct mcp_job {
   int start;
-  int n_want;            /* segments to the horizon */
-  int n_res;             /* segments reserved so far */
-  int done;              /* segments simulated so far */
-  int terminal;          /* the last one simulated ended terminal */
-  int late;              /* the deadline stopped it */
-  mcp_end why;           /* what stopped the reservation short */
+  int n_want;   /* segments to the horizon */
+  int n_res;    /* segments reserved so far */
+  int done;     /* segments simulated so far */
+  int terminal; /* the last one simulated ended terminal */
+  int late;     /* the deadline stopped it */
+  mcp_end why;  /* what stopped the reservation short */
   int acts[MCP_MAX_PLAN];
   int slot[MCP_MAX_PLAN];
   unsigned char newblk[MCP_MAX_PLAN]; /* segment k's parent got its block
@@ -39,15 +39,15 @@ typedef struct mcp_job {
 
 /* The best cut plan of a cycle (see mcp_planner_plan). */
 typedef struct mcp_cut {
-  int leaf;              /* -1 = none */
+  int leaf; /* -1 = none */
   double time, reward;
 } mcp_cut;
 
 /* What the shared layout implies, for sizing a planner's own region. */
 typedef struct mcp_work_dims {
   int n_actions;
-  int depth_max;         /* segments from the root to the horizon */
-  int cap;               /* node pool slots (0: the planner simulates nothing) */
+  int depth_max; /* segments from the root to the horizon */
+  int cap;       /* node pool slots (0: the planner simulates nothing) */
   size_t state_size;
 } mcp_work_dims;
 
@@ -86,29 +86,29 @@ struct mcp_planner {
   mcp_planner_cfg cfg;
   const mcp_planner_ops *ops;
   const mcp_domain *dom;
-  void *own;              /* the kind's own region (ops->bytes long) */
+  void *own; /* the kind's own region (ops->bytes long) */
   int n_actions;
-  int depth_max;          /* segments from the root to the horizon */
-  double cycle;           /* s per segment */
-  double horizon_time;    /* depth_max * cycle: what the reward sees */
-  int segs_max;           /* most segments one cycle's budget can pay for */
-  int simulates;          /* ops->pool_cycles() > 0 */
+  int depth_max;       /* segments from the root to the horizon */
+  double cycle;        /* s per segment */
+  double horizon_time; /* depth_max * cycle: what the reward sees */
+  int segs_max;        /* most segments one cycle's budget can pay for */
+  int simulates;       /* ops->pool_cycles() > 0 */
 
   mcp_rng rng;
   mcp_pool pool;
   mcp_budget budget;
-  unsigned char *pred;    /* the predicted state at the next boundary */
+  unsigned char *pred; /* the predicted state at the next boundary */
 
   /* This cycle. */
   int rollouts;
-  int falls;              /* complete rollouts that ended terminal */
+  int falls; /* complete rollouts that ended terminal */
   int batch;
-  mcp_job *job;           /* batch slots */
+  mcp_job *job;             /* batch slots */
   int order[MCP_MAX_BATCH]; /* task i of a run simulates job[order[i]] */
-  double span_sim;        /* simulated s on the busiest thread, summed over
+  double span_sim;          /* simulated s on the busiest thread, summed over
                              this cycle's batches (see mcp_search) */
   mcp_cut cut;
-  int best_leaf;          /* the best complete plan so far, -1 = none */
+  int best_leaf; /* the best complete plan so far, -1 = none */
   double best_reward;
   mcp_features best_f;
 
@@ -117,22 +117,22 @@ struct mcp_planner {
    * followed (at `sfeat`) by its plan features summed from the root. The
    * noise table xi[(s * depth_max + d) * n_noise + c] is drawn each cycle:
    * sample s's impulse before the segment that starts at depth d. */
-  int samples;            /* K in the tree (noise_tree); else 0 */
-  int checks;             /* K for re-checks (noise_tree 0); else 0 */
-  int n_cand;             /* candidates kept: cand[], best reward first */
-  int cand_first;         /* the cycle's first complete plan, -1 = none */
+  int samples;    /* K in the tree (noise_tree); else 0 */
+  int checks;     /* K for re-checks (noise_tree 0); else 0 */
+  int n_cand;     /* candidates kept: cand[], best reward first */
+  int cand_first; /* the cycle's first complete plan, -1 = none */
   int cand[MCP_MAX_CANDIDATES];
   double cand_r[MCP_MAX_CANDIDATES];
-  unsigned char *chk_state; /* checks: one scratch state per sample */
-  mcp_features *chk_f;    /* checks: each sample's plan features */
+  unsigned char *chk_state;            /* checks: one scratch state per sample */
+  mcp_features *chk_f;                 /* checks: each sample's plan features */
   int chk_len, chk_plan[MCP_MAX_PLAN]; /* the plan being re-checked */
-  int chk_window;         /* segments under noise (cfg.noise_window) */
-  size_t srec, sfeat;     /* bytes per sample record; features offset */
+  int chk_window;                      /* segments under noise (cfg.noise_window) */
+  size_t srec, sfeat;                  /* bytes per sample record; features offset */
   int n_noise;
   double *xi;
-  double seg_cost;        /* budget reserved per segment: cycle * max(1, K) */
+  double seg_cost; /* budget reserved per segment: cycle * max(1, K) */
 
-  mcp_workers workers;    /* worker 0 is the caller's thread */
+  mcp_workers workers; /* worker 0 is the caller's thread */
 };
 
 /* The shared workspace behind the public mcp_planner_* calls, for a kind

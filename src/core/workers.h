@@ -26,7 +26,7 @@ typedef struct mcp_worker {
   mcp_workers *set;
   void *ctx;
   pthread_t tid;
-  double run_cpu;         /* thread CPU seconds in the current run's tasks */
+  double run_cpu; /* thread CPU seconds in the current run's tasks */
 } mcp_worker;
 
 /* What the runs cost in thread CPU time (CLOCK_THREAD_CPUTIME_ID, read
@@ -41,12 +41,12 @@ typedef struct mcp_workers_acct {
 } mcp_workers_acct;
 
 struct mcp_workers {
-  int n_threads;          /* the caller's included */
-  int live;               /* threads started */
+  int n_threads; /* the caller's included */
+  int live;      /* threads started */
   mcp_worker worker[MCP_MAX_THREADS];
   pthread_mutex_t mu;
   pthread_cond_t go, idle;
-  unsigned gen;           /* run generation */
+  unsigned gen; /* run generation */
   int next, n_tasks, busy, quit;
   mcp_task_fn task;
   void *arg;

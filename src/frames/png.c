@@ -49,8 +49,8 @@ int frm_png_write(FILE *f, const unsigned char *rgb, int width, int height) {
     unsigned char ihdr[13];
     be32(ihdr, (uint32_t)width);
     be32(ihdr + 4, (uint32_t)height);
-    ihdr[8] = 8;  /* bits per channel */
-    ihdr[9] = 2;  /* truecolour RGB */
+    ihdr[8] = 8; /* bits per channel */
+    ihdr[9] = 2; /* truecolour RGB */
     ihdr[10] = ihdr[11] = ihdr[12] = 0;
     if (compress2(z, &z_len, raw, (uLong)raw_len, 9) == Z_OK &&
         fwrite(sig, 1, 8, f) == 8 && !chunk(f, "IHDR", ihdr, sizeof ihdr) &&

@@ -18,9 +18,17 @@
  * while it is being called is not checked; everything else still is. */
 #ifdef __SANITIZE_ADDRESS__
 #include <sanitizer/lsan_interface.h>
-#define DRIVER(call) do { __lsan_disable(); call; __lsan_enable(); } while (0)
+#define DRIVER(call)  \
+  do {                \
+    __lsan_disable(); \
+    call;             \
+    __lsan_enable();  \
+  } while (0)
 #else
-#define DRIVER(call) do { call; } while (0)
+#define DRIVER(call) \
+  do {               \
+    call;            \
+  } while (0)
 #endif
 
 static GLFWwindow *gl_window;

@@ -83,11 +83,16 @@ int mlcm_cli_parse_one(mlcm_cli *c, int argc, char **argv, int *i, char *err,
 const char *mlcm_cli_usage(void) {
   return "lcm:\n"
          "  --lcm-url URL             e.g. udpm://239.255.76.67:7667?ttl=0 (LCM default)\n"
-         "  --ch-state NAME           state channel (" MLCM_CH_STATE ")\n"
-         "  --ch-action NAME          action channel (" MLCM_CH_ACTION ")\n"
-         "  --ch-status NAME          planner status channel (" MLCM_CH_STATUS ")\n"
-         "  --ch-terrain NAME         terrain channel (" MLCM_CH_TERRAIN ")\n"
-         "  --ch-plan NAME            the planner's predicted path (" MLCM_CH_PLAN ")\n"
+         "  --ch-state NAME           state channel (" MLCM_CH_STATE
+         ")\n"
+         "  --ch-action NAME          action channel (" MLCM_CH_ACTION
+         ")\n"
+         "  --ch-status NAME          planner status channel (" MLCM_CH_STATUS
+         ")\n"
+         "  --ch-terrain NAME         terrain channel (" MLCM_CH_TERRAIN
+         ")\n"
+         "  --ch-plan NAME            the planner's predicted path (" MLCM_CH_PLAN
+         ")\n"
          "faults injected on receive (docs/faults.md; all off by default):\n"
          "  --fault-drop P            drop each message with probability P\n"
          "  --fault-delay-ms D        deliver every message D ms late\n"
@@ -107,7 +112,8 @@ void mlcm_log_stderr(void *user, int cycle_line, const char *text) {
 lcm_t *mlcm_cli_open(const mlcm_cli *c, char *why, size_t n) {
   lcm_t *lcm = lcm_create(c->url);
   if (!lcm)
-    snprintf(why, n, "cannot open LCM (%s); on a machine without a "
+    snprintf(why, n,
+             "cannot open LCM (%s); on a machine without a "
              "multicast route try: ip route add 224.0.0.0/4 dev lo",
              c->url ? c->url : "default URL");
   return lcm;
@@ -151,6 +157,8 @@ volatile sig_atomic_t *mlcm_cli_stop_on_signals(void) {
 
 void mlcm_cli_lock_memory(const char *program) {
   if (mlockall(MCL_CURRENT | MCL_FUTURE))
-    fprintf(stderr, "%s: --mlock: cannot lock memory (mlockall: %s); "
-            "running with pageable memory\n", program, strerror(errno));
+    fprintf(stderr,
+            "%s: --mlock: cannot lock memory (mlockall: %s); "
+            "running with pageable memory\n",
+            program, strerror(errno));
 }

@@ -90,12 +90,12 @@ int64_t mlcm_utime_now(void) {
 
 /* A message is exactly one encoded struct: fingerprint, fields, nothing
  * after. lcm-gen's decode checks the fingerprint and bounds. */
-#define DECODE_EXACT(type, buf, len, m)                          \
-  do {                                                           \
-    if (!(buf) || (len) <= 0) return MLCM_REJ_DECODE;            \
-    int used_ = type##_decode((buf), 0, (len), (m));             \
-    if (used_ != (len)) return MLCM_REJ_DECODE;                  \
-    return MLCM_ACCEPT;                                          \
+#define DECODE_EXACT(type, buf, len, m)               \
+  do {                                                \
+    if (!(buf) || (len) <= 0) return MLCM_REJ_DECODE; \
+    int used_ = type##_decode((buf), 0, (len), (m));  \
+    if (used_ != (len)) return MLCM_REJ_DECODE;       \
+    return MLCM_ACCEPT;                               \
   } while (0)
 
 int mlcm_state_parse(const void *buf, int len, mcplan_robot_state_t *m) {
@@ -162,12 +162,12 @@ int mlcm_state_check(const mcplan_robot_state_t *m, const mcp_domain *d,
 
 /* What an action and a status start with: zeroed, then who sent it for
  * which cycle of which run, now. */
-#define HEAD(m, d, run, id, c)                                             \
-  do {                                                                     \
-    memset(m, 0, sizeof *(m));                                             \
-    (m)->utime = mlcm_utime_now();                                         \
-    (m)->run_id = (run), (m)->planner_id = (id), (m)->cycle = (c);         \
-    mlcm_name_put((m)->domain, (d)->name);                                 \
+#define HEAD(m, d, run, id, c)                                     \
+  do {                                                             \
+    memset(m, 0, sizeof *(m));                                     \
+    (m)->utime = mlcm_utime_now();                                 \
+    (m)->run_id = (run), (m)->planner_id = (id), (m)->cycle = (c); \
+    mlcm_name_put((m)->domain, (d)->name);                         \
   } while (0)
 
 void mlcm_action_fill(mcplan_action_cmd_t *m, const mcp_domain *d,
@@ -219,7 +219,8 @@ void mlcm_status_fill(mcplan_planner_status_t *m, const mcp_domain *d,
   m->wall_seconds = wall;
   m->deadline_met = met ? 1 : 0;
   m->best_reward = st->best_reward;
-  int len = st->best_len < 0 ? 0 : st->best_len > 64 ? 64 : st->best_len;
+  int len = st->best_len < 0 ? 0 : st->best_len > 64 ? 64
+                                                     : st->best_len;
   m->best_len = (int16_t)len;
   for (int k = 0; k < len; k++) m->best_plan[k] = (int16_t)st->best_plan[k];
   m->planned = c->planned;

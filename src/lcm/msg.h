@@ -25,18 +25,18 @@
  * counters are public (mcplan/lcm.h); their numbers are the wire's (the
  * REJ_* and FAULT_* constants of planner_status_t), checked here. */
 _Static_assert(MLCM_REJ_DECODE == -1 - MCPLAN_PLANNER_STATUS_T_REJ_DECODE &&
-               MLCM_REJ_DOMAIN == -1 - MCPLAN_PLANNER_STATUS_T_REJ_DOMAIN &&
-               MLCM_REJ_VALUE == -1 - MCPLAN_PLANNER_STATUS_T_REJ_VALUE &&
-               MLCM_REJ_ACTION == -1 - MCPLAN_PLANNER_STATUS_T_REJ_ACTION &&
-               MLCM_REJ_CYCLE == -1 - MCPLAN_PLANNER_STATUS_T_REJ_CYCLE &&
-               MLCM_REJ__COUNT == MCPLAN_PLANNER_STATUS_T_REJ_COUNT,
+                   MLCM_REJ_DOMAIN == -1 - MCPLAN_PLANNER_STATUS_T_REJ_DOMAIN &&
+                   MLCM_REJ_VALUE == -1 - MCPLAN_PLANNER_STATUS_T_REJ_VALUE &&
+                   MLCM_REJ_ACTION == -1 - MCPLAN_PLANNER_STATUS_T_REJ_ACTION &&
+                   MLCM_REJ_CYCLE == -1 - MCPLAN_PLANNER_STATUS_T_REJ_CYCLE &&
+                   MLCM_REJ__COUNT == MCPLAN_PLANNER_STATUS_T_REJ_COUNT,
                "mlcm_rej follows planner_status_t REJ_*");
 _Static_assert(MLCM_FAULT_DROP == MCPLAN_PLANNER_STATUS_T_FAULT_DROP &&
-               MLCM_FAULT_DELAY == MCPLAN_PLANNER_STATUS_T_FAULT_DELAY &&
-               MLCM_FAULT_DUP == MCPLAN_PLANNER_STATUS_T_FAULT_DUP &&
-               MLCM_FAULT_REORDER == MCPLAN_PLANNER_STATUS_T_FAULT_REORDER &&
-               MLCM_FAULT_OVERFLOW == MCPLAN_PLANNER_STATUS_T_FAULT_OVERFLOW &&
-               MLCM_FAULT__COUNT == MCPLAN_PLANNER_STATUS_T_FAULT_COUNT,
+                   MLCM_FAULT_DELAY == MCPLAN_PLANNER_STATUS_T_FAULT_DELAY &&
+                   MLCM_FAULT_DUP == MCPLAN_PLANNER_STATUS_T_FAULT_DUP &&
+                   MLCM_FAULT_REORDER == MCPLAN_PLANNER_STATUS_T_FAULT_REORDER &&
+                   MLCM_FAULT_OVERFLOW == MCPLAN_PLANNER_STATUS_T_FAULT_OVERFLOW &&
+                   MLCM_FAULT__COUNT == MCPLAN_PLANNER_STATUS_T_FAULT_COUNT,
                "mlcm_fault_kind follows planner_status_t FAULT_*");
 
 /* Bytes the largest of our messages encodes to (encode buffers). */

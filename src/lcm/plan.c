@@ -18,7 +18,8 @@ void mlcm_plan_fill(mcplan_planner_plan_t *m, const mlcm_plan_src *s) {
   m->planner = (int8_t)s->cfg->kind;
   m->period = d->cycle;
   int na = d->n_actions < MCPLAN_PLANNER_PLAN_T_MAX_ACTIONS
-               ? d->n_actions : MCPLAN_PLANNER_PLAN_T_MAX_ACTIONS;
+               ? d->n_actions
+               : MCPLAN_PLANNER_PLAN_T_MAX_ACTIONS;
   m->n_actions = (int8_t)na;
   for (int a = 0; a < na; a++)
     mlcm_name_put(m->action_names + 16 * a, d->action_names[a]);
@@ -38,8 +39,8 @@ void mlcm_plan_fill(mcplan_planner_plan_t *m, const mlcm_plan_src *s) {
   m->executing = (int16_t)s->executing;
   m->action = (int16_t)s->action;
 
-  int len = st->best_len < 0 ? 0 : st->best_len > MCPLAN_PLANNER_PLAN_T_MAX_PLAN
-                                        ? MCPLAN_PLANNER_PLAN_T_MAX_PLAN : st->best_len;
+  int len = st->best_len < 0 ? 0 : st->best_len > MCPLAN_PLANNER_PLAN_T_MAX_PLAN ? MCPLAN_PLANNER_PLAN_T_MAX_PLAN
+                                                                                 : st->best_len;
   m->plan_len = (int16_t)len;
   for (int k = 0; k < len; k++) m->plan[k] = (int16_t)st->best_plan[k];
   /* The path covers the whole plan or is left out: a partial path would

@@ -22,15 +22,15 @@ typedef struct mlcm_plan_src {
   const mcp_domain *dom;
   const mcp_planner_cfg *cfg;
   int64_t run_id, terrain_id;
-  int cycle;                 /* the state's cycle */
-  const void *state;         /* the state planned from (boundary cycle) */
-  int executing, action;     /* running during cycle; chosen for cycle + 1 */
+  int cycle;             /* the state's cycle */
+  const void *state;     /* the state planned from (boundary cycle) */
+  int executing, action; /* running during cycle; chosen for cycle + 1 */
   const mcp_cycle_stats *st;
   const void *const *states; /* mcp_planner_plan_states() of st->best_plan */
   int n_states;
-  double wall;               /* s from the state's arrival to the action */
-  int met;                   /* the deadline was met */
-  int64_t planner_id;        /* the planner daemon's id (0: none) */
+  double wall;        /* s from the state's arrival to the action */
+  int met;            /* the deadline was met */
+  int64_t planner_id; /* the planner daemon's id (0: none) */
 } mlcm_plan_src;
 
 /* Fill the whole message (utime included). Points beyond n_states (or all

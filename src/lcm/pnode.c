@@ -24,8 +24,8 @@ struct mlcm_pnode {
   lcm_t *lcm;
   mlcm_fault *fault; /* --fault-*: between LCM and the handlers */
   lcm_subscription_t *sub_state, *sub_terrain, *sub_status;
-  int64_t id;        /* this planner's id, in all it sends */
-  int warned_other;  /* another planner's status was noted */
+  int64_t id;       /* this planner's id, in all it sends */
+  int warned_other; /* another planner's status was noted */
 
   /* The model. */
   mcp_world *world;
@@ -78,8 +78,7 @@ void mlcm_pnode_cfg_default(mlcm_pnode_cfg *c) {
 }
 
 /* A line to the program's log callback. */
-__attribute__((format(printf, 3, 4)))
-static void say(const mlcm_pnode *n, int cycle_line, const char *fmt, ...) {
+__attribute__((format(printf, 3, 4))) static void say(const mlcm_pnode *n, int cycle_line, const char *fmt, ...) {
   if (!n->cfg.log) return;
   char line[512];
   va_list ap;
@@ -187,13 +186,15 @@ static void on_state(const lcm_recv_buf_t *rb, const char *ch, void *user) {
     if (r == MLCM_REJ_DOMAIN && !n->warned_domain) {
       char dom[17];
       mlcm_name_get(m->domain, dom);
-      say(n, 0, "rejecting states of %s (%d-byte states, "
-              "terrain %016llx): the model is %s (%zu bytes, %s terrain "
-              "%016llx); start the planner with the world's --domain "
-              "(and --terrain-file or --terrain and --terrain-seed), or let "
-              "it hear the terrain message", dom, (int)m->state_size,
-              (unsigned long long)m->terrain_id, n->dom->name,
-              n->dom->state_size, n->kind, (unsigned long long)n->terrain_id);
+      say(n, 0,
+          "rejecting states of %s (%d-byte states, "
+          "terrain %016llx): the model is %s (%zu bytes, %s terrain "
+          "%016llx); start the planner with the world's --domain "
+          "(and --terrain-file or --terrain and --terrain-seed), or let "
+          "it hear the terrain message",
+          dom, (int)m->state_size,
+          (unsigned long long)m->terrain_id, n->dom->name,
+          n->dom->state_size, n->kind, (unsigned long long)n->terrain_id);
       n->warned_domain = 1;
     }
     return;
@@ -202,7 +203,7 @@ static void on_state(const lcm_recv_buf_t *rb, const char *ch, void *user) {
     /* A flood of forged run ids must not flood the log too. */
     if (n->run_changes++ < 10)
       say(n, 0, "following run %016llx from cycle %d",
-              (unsigned long long)m->run_id, (int)m->cycle);
+          (unsigned long long)m->run_id, (int)m->cycle);
     n->run_id = m->run_id;
     n->reset_due = 1;
     n->answered_cycle = -1;
@@ -210,14 +211,17 @@ static void on_state(const lcm_recv_buf_t *rb, const char *ch, void *user) {
     /* Only a stale run that itself moves on counts towards following it,
      * so replaying one old message again and again never does. */
     n->stale_streak = n->stale_streak && m->cycle == n->stale_cycle + 1
-                          ? n->stale_streak + 1 : 1;
+                          ? n->stale_streak + 1
+                          : 1;
     n->stale_cycle = m->cycle;
     if (n->stale_streak < STALE_FOLLOW) {
       n->counts.rejected[MLCM_REJ_SLOT(MLCM_REJ_CYCLE)]++;
       return;
     }
-    say(n, 0, "run %016llx went back to cycle %d; "
-            "following it", (unsigned long long)m->run_id, (int)m->cycle);
+    say(n, 0,
+        "run %016llx went back to cycle %d; "
+        "following it",
+        (unsigned long long)m->run_id, (int)m->cycle);
     n->reset_due = 1;
     n->answered_cycle = -1;
   } else if (m->cycle > n->last_cycle && n->last_cycle >= 0 &&
@@ -270,9 +274,10 @@ static void on_status(const lcm_recv_buf_t *rb, const char *ch, void *user) {
   n->counts.other_planners++;
   if (n->warned_other) return;
   n->warned_other = 1;
-  say(n, 0, "WARNING: another planner (id %lld) publishes on %s: two planners "
-          "answer one world; the world follows one of them (mcplan-sim "
-          "--follow-planner picks which); this one is planner %lld",
+  say(n, 0,
+      "WARNING: another planner (id %lld) publishes on %s: two planners "
+      "answer one world; the world follows one of them (mcplan-sim "
+      "--follow-planner picks which); this one is planner %lld",
       (long long)m->planner_id, ch, (long long)n->id);
 }
 
@@ -308,29 +313,34 @@ static void rebuild(mlcm_pnode *n) {
       n->terrain_id = id;
       snprintf(n->kind, sizeof n->kind, "%s", n->want.kind);
       if (!n->counts.terrains_in_place++)
-        say(n, 0, "the world announces a terrain of %d platforms and %d boxes "
-                "(labelled %s, seed %llu); taken into the model in place (and so "
-                "will later maps of this world be)", n->want.data.n_platforms,
+        say(n, 0,
+            "the world announces a terrain of %d platforms and %d boxes "
+            "(labelled %s, seed %llu); taken into the model in place (and so "
+            "will later maps of this world be)",
+            n->want.data.n_platforms,
             n->want.data.n_boxes, n->want.kind[0] ? n->want.kind : "-",
             (unsigned long long)n->want.seed);
       return;
     }
   }
   n->counts.terrains_rebuilt++;
-  say(n, 0, "the world announces a terrain of %d platforms and %d boxes "
-          "(labelled %s, seed %llu); rebuilding the model on it",
-          n->want.data.n_platforms, n->want.data.n_boxes,
-          n->want.kind[0] ? n->want.kind : "-", (unsigned long long)n->want.seed);
+  say(n, 0,
+      "the world announces a terrain of %d platforms and %d boxes "
+      "(labelled %s, seed %llu); rebuilding the model on it",
+      n->want.data.n_platforms, n->want.data.n_boxes,
+      n->want.kind[0] ? n->want.kind : "-", (unsigned long long)n->want.seed);
   if (build_model(n, &n->want, why, sizeof why)) {
     say(n, 0, "cannot build that terrain: %s", why);
     n->failed_id = n->want.id;
     return;
   }
   if (n->terrain_id != n->want.id) {
-    say(n, 0, "the rebuilt terrain does not match the "
-            "announced platforms (%016llx vs %016llx); states on it will be "
-            "rejected", (unsigned long long)n->terrain_id,
-            (unsigned long long)n->want.id);
+    say(n, 0,
+        "the rebuilt terrain does not match the "
+        "announced platforms (%016llx vs %016llx); states on it will be "
+        "rejected",
+        (unsigned long long)n->terrain_id,
+        (unsigned long long)n->want.id);
     n->failed_id = n->want.id;
   }
 }
@@ -471,9 +481,9 @@ static int plan_pending(mlcm_pnode *n) {
   }
   if (n->cfg.verbose)
     say(n, 1, "cycle %d: %s -> %s, %.1f sim s, %d rollouts, %.2f ms%s",
-            n->pending_cycle, n->dom->action_names[n->pending_exec],
-            n->dom->action_names[action], st.sim_seconds, st.rollouts,
-            1e3 * wall, met ? "" : " LATE");
+        n->pending_cycle, n->dom->action_names[n->pending_exec],
+        n->dom->action_names[action], st.sim_seconds, st.rollouts,
+        1e3 * wall, met ? "" : " LATE");
   return 1;
 }
 

@@ -10,8 +10,8 @@
 #include "lcm/terrain.h"
 
 _Static_assert(MLCM_MAX_STATE_BYTES == MCPLAN_ROBOT_STATE_T_MAX_STATE_BYTES &&
-               MLCM_MAX_PLAN == MCPLAN_PLANNER_PLAN_T_MAX_PLAN &&
-               MLCM_MAX_PLAN_POINTS == MCPLAN_PLANNER_PLAN_T_MAX_POINTS,
+                   MLCM_MAX_PLAN == MCPLAN_PLANNER_PLAN_T_MAX_PLAN &&
+                   MLCM_MAX_PLAN_POINTS == MCPLAN_PLANNER_PLAN_T_MAX_POINTS,
                "mcplan/lcm.h sizes follow the message types");
 
 int mlcm_rec_terrain_read(const void *buf, int len, const char *model,

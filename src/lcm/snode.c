@@ -50,7 +50,7 @@ struct mlcm_snode {
   uint8_t *enc;
   int enc_size, state_len;
   int64_t terrain_id;
-  mtf_terrain measured;  /* --robot: the terrain as published */
+  mtf_terrain measured; /* --robot: the terrain as published */
   /* The world side's errors (a robot's perception and estimation, and a
    * world that is not the planner's model): what they are, the truth's
    * map they measure, their draws, and the estimated state published. */
@@ -73,7 +73,9 @@ struct mlcm_snode {
  * and adding one error leaves the others' draws as they were
  * (tools/lcm-robot-test.sh errors checks a lockstep run against
  * mcplan-run's). */
-enum { STREAM_TERRAIN = 1, STREAM_STATE = 2, STREAM_MODEL = 3 };
+enum { STREAM_TERRAIN = 1,
+       STREAM_STATE = 2,
+       STREAM_MODEL = 3 };
 
 /* A measurement of map `t` in place, as the view's: N(0, sigma) on every
  * edge, height and box (mtf_jitter); a world with boxes (Cassie) keeps its
@@ -101,8 +103,7 @@ void mlcm_snode_cfg_default(mlcm_snode_cfg *c) {
 }
 
 /* A line to the program's log callback. */
-__attribute__((format(printf, 2, 3)))
-static void say(const mlcm_snode *n, const char *fmt, ...) {
+__attribute__((format(printf, 2, 3))) static void say(const mlcm_snode *n, const char *fmt, ...) {
   if (!n->cfg.log) return;
   char line[512];
   va_list ap;
@@ -130,12 +131,16 @@ static void ignore_other(mlcm_snode *n, int64_t id, int *counter) {
   if (n->warned_other) return;
   n->warned_other = 1;
   if (n->followed)
-    say(n, "WARNING: another planner (id %lld) answers this world; following "
-           "planner %lld only and ignoring the others (counted as "
-           "actions_ignored_other_planner)", (long long)id, (long long)n->followed);
+    say(n,
+        "WARNING: another planner (id %lld) answers this world; following "
+        "planner %lld only and ignoring the others (counted as "
+        "actions_ignored_other_planner)",
+        (long long)id, (long long)n->followed);
   else
-    say(n, "WARNING: planner %lld answers, but this world follows planner %lld "
-           "(--follow-planner) only", (long long)id, (long long)n->cfg.follow_planner);
+    say(n,
+        "WARNING: planner %lld answers, but this world follows planner %lld "
+        "(--follow-planner) only",
+        (long long)id, (long long)n->cfg.follow_planner);
 }
 
 /* A message that did not parse or check (r, an MLCM_REJ_*): counted by
@@ -225,14 +230,16 @@ static void on_status(const lcm_recv_buf_t *rb, const char *ch, void *user) {
 int mlcm_snode_cfg_check(const mlcm_snode_cfg *cfg, char *why, size_t why_len) {
   mcp_error_cfg e = cfg->opts.view.err;
   if (cfg->terrain_error != 0) e.terrain = cfg->terrain_error;
-  const char *bad = !(e.terrain >= 0 && e.terrain <= 1)         ? "--terrain-error"
-                    : !(e.state_pos >= 0 && e.state_pos <= 1)   ? "--state-error-pos"
-                    : !(e.state_vel >= 0 && e.state_vel <= 10)  ? "--state-error-vel"
-                    : !(e.model >= 0 && e.model <= 0.9)         ? "--model-error"
-                                                                : NULL;
+  const char *bad = !(e.terrain >= 0 && e.terrain <= 1)        ? "--terrain-error"
+                    : !(e.state_pos >= 0 && e.state_pos <= 1)  ? "--state-error-pos"
+                    : !(e.state_vel >= 0 && e.state_vel <= 10) ? "--state-error-vel"
+                    : !(e.model >= 0 && e.model <= 0.9)        ? "--model-error"
+                                                               : NULL;
   if (bad) {
-    snprintf(why, why_len, "%s: out of range (terrain-error in [0, 1] m, state-error-pos in "
-             "[0, 1] m, state-error-vel in [0, 10] m/s, model-error in [0, 0.9])", bad);
+    snprintf(why, why_len,
+             "%s: out of range (terrain-error in [0, 1] m, state-error-pos in "
+             "[0, 1] m, state-error-vel in [0, 10] m/s, model-error in [0, 0.9])",
+             bad);
     return MCP_ERR_ARG;
   }
   /* What a robot publishes is off: only a robot's messages (with a
@@ -255,8 +262,10 @@ static int setup_errors(mlcm_snode *n, char *why, size_t why_len) {
   *e = n->opts.view.err;
   if (n->cfg.terrain_error != 0) e->terrain = n->cfg.terrain_error;
   if ((e->state_pos > 0 || e->state_vel > 0) && !mcp_world_has_estimator(n->world)) {
-    snprintf(why, why_len, "%s: %s has no state estimator model (no floating base to "
-             "put the error on)", e->state_pos > 0 ? "--state-error-pos" : "--state-error-vel",
+    snprintf(why, why_len,
+             "%s: %s has no state estimator model (no floating base to "
+             "put the error on)",
+             e->state_pos > 0 ? "--state-error-pos" : "--state-error-vel",
              n->dom->name);
     return -1;
   }
@@ -483,8 +492,10 @@ static int snode_answer(void *user, const mcp_episode *ep, int *next,
   n->silent = n->got_action ? 0 : n->silent + 1;
   if (n->followed && !n->cfg.follow_planner && n->cfg.switch_after > 0 &&
       n->silent >= n->cfg.switch_after) {
-    say(n, "planner %lld has not answered for %d cycles; from cycle %d the "
-           "first planner to answer is followed", (long long)n->followed,
+    say(n,
+        "planner %lld has not answered for %d cycles; from cycle %d the "
+        "first planner to answer is followed",
+        (long long)n->followed,
         n->silent, ep->cycle + 2);
     n->followed = 0;
     n->warned_other = 0;
@@ -526,8 +537,9 @@ static void snode_on_cycle(void *user, int c, const mcp_obs *obs, int action,
     char line[256];
     snprintf(line, sizeof line, "cycle %d: x %.2f, ran %s, next %s%s, planner %lld",
              c, obs->x, d->action_names[action],
-             d->action_names[n->got_action ? n->next_action
-                              : n->plan_step >= 0 ? n->plan_step : action],
+             d->action_names[n->got_action       ? n->next_action
+                             : n->plan_step >= 0 ? n->plan_step
+                                                 : action],
              n->got_action ? "" : n->plan_step >= 0 ? " (MISS: the plan's next step)"
                                                     : " (MISS: repeated)",
              n->got_action ? (long long)n->answered_by : 0LL);

@@ -77,16 +77,16 @@ static uint64_t bits(double v) {
 int64_t mlcm_terrain_id(const mcplan_terrain_t *m) {
   uint64_t h = 1469598103934665603ULL;
   for (int i = 0; i < 16; i++) h = fnv(h, m->domain[i]);
-  int n = m->n_platforms < 0 ? 0 : m->n_platforms > MCPLAN_TERRAIN_T_MAX_PLATFORMS
-                                        ? MCPLAN_TERRAIN_T_MAX_PLATFORMS : m->n_platforms;
+  int n = m->n_platforms < 0 ? 0 : m->n_platforms > MCPLAN_TERRAIN_T_MAX_PLATFORMS ? MCPLAN_TERRAIN_T_MAX_PLATFORMS
+                                                                                   : m->n_platforms;
   h = fnv(h, (uint64_t)n);
   for (int i = 0; i < n; i++) {
     h = fnv(h, bits(m->x0[i]));
     h = fnv(h, bits(m->x1[i]));
     h = fnv(h, bits(m->z[i]));
   }
-  int nb = m->n_boxes < 0 ? 0 : m->n_boxes > MCPLAN_TERRAIN_T_MAX_BOXES
-                                    ? MCPLAN_TERRAIN_T_MAX_BOXES : m->n_boxes;
+  int nb = m->n_boxes < 0 ? 0 : m->n_boxes > MCPLAN_TERRAIN_T_MAX_BOXES ? MCPLAN_TERRAIN_T_MAX_BOXES
+                                                                        : m->n_boxes;
   h = fnv(h, (uint64_t)nb);
   for (int i = 0; i < nb; i++) {
     const double v[6] = {m->box_x[i], m->box_y[i], m->box_yaw[i],

@@ -60,9 +60,9 @@ int mlcm_terrain_check(const mcplan_terrain_t *m);
 int mlcm_terrain_accept(const void *buf, int len, const mcp_domain *d,
                         mcplan_terrain_t *m);
 typedef struct mlcm_terrain_src {
-  char kind[17];  /* label: generator name, "file", "measured" ("" none) */
-  uint64_t seed;  /* label: generator seed */
-  int64_t id;     /* the lists' fingerprint the model must match */
+  char kind[17];    /* label: generator name, "file", "measured" ("" none) */
+  uint64_t seed;    /* label: generator seed */
+  int64_t id;       /* the lists' fingerprint the model must match */
   mtf_terrain data; /* the lists (checked by mlcm_terrain_accept) */
 } mlcm_terrain_src;
 void mlcm_terrain_source(const mcplan_terrain_t *m, mlcm_terrain_src *src);

@@ -42,7 +42,7 @@ static void blind_plan(mcp_planner *p, int executing, int pred_terminal,
   st->end = MCP_END_EXHAUSTED;
 }
 
-const mcp_planner_ops mcp_blind_ops = {"blind",       blind_check,
+const mcp_planner_ops mcp_blind_ops = {"blind", blind_check,
                                        blind_pool_cycles, blind_bytes,
-                                       blind_layout,  blind_reset,
-                                       blind_plan,        NULL, NULL};
+                                       blind_layout, blind_reset,
+                                       blind_plan, NULL, NULL};

@@ -45,7 +45,7 @@ int mcp_dgen_node(const mcp_planner *p, int node, int *action, int *parent,
 }
 
 int mcp_dgen_uniform_pick(void *user, const mcp_planner *p, mcp_rng *rng,
-                        int *node, int *action) {
+                          int *node, int *action) {
   (void)user;
   int depths = mcp_dgen_depths(p), live = 0;
   for (int d = 0; d < depths; d++) live += mcp_dgen_open_count(p, d) > 0;

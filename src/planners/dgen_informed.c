@@ -49,9 +49,9 @@ int mcp_dgen_kind_parse(const char *name) {
 
 /* The best plan so far, root to leaf, and its trouble segment. */
 typedef struct path_info {
-  int len;                     /* segments; 0 = no plan yet */
-  int node[MCP_MAX_PLAN + 1];  /* node[d] ends at depth d; node[0] = root */
-  int trouble;                 /* depth of the trouble segment, 0 = none */
+  int len;                    /* segments; 0 = no plan yet */
+  int node[MCP_MAX_PLAN + 1]; /* node[d] ends at depth d; node[0] = root */
+  int trouble;                /* depth of the trouble segment, 0 = none */
   int fell;
 } path_info;
 
@@ -159,12 +159,12 @@ int mcp_dgen_feature_count(int n_actions) {
 }
 
 static const char *const base_names[MCP_DGEN_BASE_FEATURES] = {
-    "bias",       "depth",      "on_plan",         "before_trouble",
-    "plan_fell",  "hazard_ahead", "own_hazard",    "own_speed_error",
+    "bias", "depth", "on_plan", "before_trouble",
+    "plan_fell", "hazard_ahead", "own_hazard", "own_speed_error",
     "since_switch", "plan_action", "tried"};
 static const char *const action_names[MCP_MAX_ACTIONS] = {
-    "action0", "action1", "action2",  "action3",  "action4",  "action5",
-    "action6", "action7", "action8",  "action9",  "action10", "action11",
+    "action0", "action1", "action2", "action3", "action4", "action5",
+    "action6", "action7", "action8", "action9", "action10", "action11",
     "action12", "action13", "action14", "action15"};
 
 const char *mcp_dgen_feature_name(int k, int n_actions) {

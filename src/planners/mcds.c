@@ -23,7 +23,7 @@
 /* MCDS's own region (p->own), which only this file reads; generators
  * see its open lists through mcp_mcds_ops.open_count/open_node. */
 typedef struct mcp_mcds {
-  const mcp_dgen *dgen;   /* resolved: never NULL */
+  const mcp_dgen *dgen; /* resolved: never NULL */
   /* Carried between cycles: the best plan's tail and the action it
    * assumes is executing. */
   int seed_len;
@@ -326,6 +326,6 @@ static int mcds_open_node(const mcp_planner *p, int depth, int i) {
   return m->open[m->open_off[depth] + i];
 }
 
-const mcp_planner_ops mcp_mcds_ops = {"mcds",      mcds_check,      mcds_pool_cycles,
-                                      mcds_bytes,  mcds_layout,     mcds_reset,
-                                      mcds_plan,   mcds_open_count, mcds_open_node};
+const mcp_planner_ops mcp_mcds_ops = {"mcds", mcds_check, mcds_pool_cycles,
+                                      mcds_bytes, mcds_layout, mcds_reset,
+                                      mcds_plan, mcds_open_count, mcds_open_node};

@@ -44,11 +44,7 @@ int mcp_planner_parse(const char *name) {
 
 void mcp_planner_cfg_default(mcp_planner_cfg *cfg, mcp_planner_kind kind) {
   /* What is not named is 0: off, none, or derived from the rest. */
-  *cfg = (mcp_planner_cfg){.kind = kind, .horizon = 3.0, .budget = 30.0,
-                           .cp = 1.0, .seed = 1, .blind_action = -1,
-                           .threads = 1, .batch = MCP_DEFAULT_BATCH,
-                           .noise_share = 0.1, .noise_window = 0.6,
-                           .uct_choice = MCP_UCT_MEAN, .sample_p = 0.1};
+  *cfg = (mcp_planner_cfg){.kind = kind, .horizon = 3.0, .budget = 30.0, .cp = 1.0, .seed = 1, .blind_action = -1, .threads = 1, .batch = MCP_DEFAULT_BATCH, .noise_share = 0.1, .noise_window = 0.6, .uct_choice = MCP_UCT_MEAN, .sample_p = 0.1};
   mcp_reward_cfg_default(&cfg->reward);
 }
 
@@ -89,11 +85,14 @@ int mcp_planner_check(const mcp_planner_cfg *cfg, const mcp_domain *dom, char *w
     else if (k == MCP_PLANNER_UCT && (unsigned)cfg->uct_choice >= MCP_UCT_CHOICE__COUNT)
       snprintf(why, why_len, "uct_choice %d: not mean, visits or best", cfg->uct_choice);
     else if (k == MCP_PLANNER_UCT && cfg->reroot && cfg->uct_seed)
-      snprintf(why, why_len, "reroot with uct_seed: a kept subtree already holds last "
-                             "cycle's plan");
+      snprintf(why, why_len,
+               "reroot with uct_seed: a kept subtree already holds last "
+               "cycle's plan");
     else if (k == MCP_PLANNER_UCT && cfg->reroot && cfg->noise_samples > 0)
-      snprintf(why, why_len, "reroot with noise_samples %d: kept states belong to last "
-                             "cycle's samples", cfg->noise_samples);
+      snprintf(why, why_len,
+               "reroot with noise_samples %d: kept states belong to last "
+               "cycle's samples",
+               cfg->noise_samples);
     else if (k == MCP_PLANNER_UCT)
       snprintf(why, why_len, "cp %g: must be finite and >= 0", cfg->cp);
     else if (k == MCP_PLANNER_SAMPLING)

@@ -185,6 +185,6 @@ static void sampling_reset(mcp_planner *p) {
 }
 
 const mcp_planner_ops mcp_sampling_ops = {
-    "sampling",     sampling_check,  sampling_pool_cycles, sampling_bytes,
-    sampling_layout, sampling_reset, sampling_plan,      NULL,
+    "sampling", sampling_check, sampling_pool_cycles, sampling_bytes,
+    sampling_layout, sampling_reset, sampling_plan, NULL,
     NULL};

@@ -35,10 +35,10 @@ typedef struct uct_frame {
  * bounded stack of the subtree walks (no recursion: no node is more than
  * depth_max below the root, so depth_max + 1 frames always do). */
 typedef struct uct {
-  int tree_live;          /* the tree of the last cycle may be kept */
-  int chosen;             /* the root child chosen last cycle, -1 = none */
-  int seed_len;           /* cfg.uct_seed: last cycle's plan (0 = none) */
-  int seed_pending;       /* its rollout not yet handed out this cycle */
+  int tree_live;    /* the tree of the last cycle may be kept */
+  int chosen;       /* the root child chosen last cycle, -1 = none */
+  int seed_len;     /* cfg.uct_seed: last cycle's plan (0 = none) */
+  int seed_pending; /* its rollout not yet handed out this cycle */
   int seed[MCP_MAX_PLAN];
   int n_frames;
   uct_frame frame[];
@@ -392,6 +392,6 @@ static void uct_reset(mcp_planner *p) {
   u->seed_pending = 0;
 }
 
-const mcp_planner_ops mcp_uct_ops = {"uct",      uct_check,  uct_pool_cycles,
-                                     uct_bytes,  uct_layout, uct_reset,
-                                     uct_plan,   NULL,       NULL};
+const mcp_planner_ops mcp_uct_ops = {"uct", uct_check, uct_pool_cycles,
+                                     uct_bytes, uct_layout, uct_reset,
+                                     uct_plan, NULL, NULL};

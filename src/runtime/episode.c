@@ -117,7 +117,7 @@ void mcp_episode_end(mcp_episode *ep, mcp_episode_result *out) {
      * its cycles. */
     res->duration = acc->terminal ? acc->time : res->cycles * ep->dom->cycle;
     res->success = res->cycles == ep->cycles && mcp_world_success(ep->world, acc);
-    res->terminal_cause = res->success ? MCP_CAUSE_NONE
+    res->terminal_cause = res->success                            ? MCP_CAUSE_NONE
                           : acc->terminal == MCP_TERMINAL_CONTACT ? MCP_CAUSE_CONTACT
                           : acc->terminal                         ? MCP_CAUSE_FALL
                                                                   : MCP_CAUSE_SHORT;

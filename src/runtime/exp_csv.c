@@ -95,7 +95,8 @@ static const col_def cols[] = {
 };
 #undef R
 #undef C
-enum { N_COLS = sizeof cols / sizeof cols[0], N_VERSIONS = MCP_EXP_VERSION };
+enum { N_COLS = sizeof cols / sizeof cols[0],
+       N_VERSIONS = MCP_EXP_VERSION };
 _Static_assert(N_COLS == MCP_EXP_COLUMNS, "experiment.h's column count is the table's");
 
 /* Columns a file of version v holds. */
@@ -157,7 +158,7 @@ int mcp_exp_file_old(const char *path) {
 }
 
 static const char *const cause_names[MCP_EXP_CAUSE__COUNT] = {"none", "fall", "obstacle",
-                                                               "short", "unknown"};
+                                                              "short", "unknown"};
 
 const char *mcp_exp_cause_name(int c) {
   return c >= 0 && c < MCP_EXP_CAUSE__COUNT ? cause_names[c] : "unknown";
@@ -170,7 +171,8 @@ int mcp_exp_cause_parse(const char *s) {
 }
 
 int mcp_exp_preset_parse(const char *s) {
-  return !strcmp(s, "paper") ? 0 : !strcmp(s, "robot") ? 1 : -1;
+  return !strcmp(s, "paper") ? 0 : !strcmp(s, "robot") ? 1
+                                                       : -1;
 }
 
 const char *mcp_exp_preset_name(int p) { return p == 1 ? "robot" : "paper"; }
@@ -201,18 +203,18 @@ int mcp_exp_row_format(const mcp_exp_row *r, char *buf, size_t n) {
     char v[40];
     const char *text = v;
     switch (c->type) {
-    case T_NAME:
-    case T_LABEL: text = p; break;
-    case T_PLANNER: text = mcp_exp_planner_name(&r->cfg); break;
-    case T_KEY:
-    case T_NUM:
-    case T_OPT: mcp_exp_fmt_double(v, sizeof v, *(const double *)p); break;
-    case T_LONG: snprintf(v, sizeof v, "%ld", *(const long *)p); break;
-    case T_INT: snprintf(v, sizeof v, "%d", *(const int *)p); break;
-    case T_U64: snprintf(v, sizeof v, "%llu", (unsigned long long)*(const uint64_t *)p); break;
-    case T_DGEN: text = mcp_dgen_kind_name(*(const mcp_dgen_kind *)p); break;
-    case T_PRESET: text = mcp_exp_preset_name(*(const int *)p); break;
-    case T_CAUSE: text = mcp_exp_cause_name(*(const int *)p); break;
+      case T_NAME:
+      case T_LABEL: text = p; break;
+      case T_PLANNER: text = mcp_exp_planner_name(&r->cfg); break;
+      case T_KEY:
+      case T_NUM:
+      case T_OPT: mcp_exp_fmt_double(v, sizeof v, *(const double *)p); break;
+      case T_LONG: snprintf(v, sizeof v, "%ld", *(const long *)p); break;
+      case T_INT: snprintf(v, sizeof v, "%d", *(const int *)p); break;
+      case T_U64: snprintf(v, sizeof v, "%llu", (unsigned long long)*(const uint64_t *)p); break;
+      case T_DGEN: text = mcp_dgen_kind_name(*(const mcp_dgen_kind *)p); break;
+      case T_PRESET: text = mcp_exp_preset_name(*(const int *)p); break;
+      case T_CAUSE: text = mcp_exp_cause_name(*(const int *)p); break;
     }
     int w = snprintf(buf + at, n > at ? n - at : 0, "%s%s", k ? "," : "", text);
     if (w < 0 || (size_t)w >= (n > at ? n - at : 0)) return MCP_ERR_SIZE;
@@ -285,39 +287,39 @@ static int field_parse(const col_def *c, const char *f, mcp_exp_row *r) {
   long l;
   int k;
   switch (c->type) {
-  case T_NAME:
-  case T_LABEL:
-    if (!(c->type == T_LABEL && !*f) && !name_ok(f, strlen(f))) return MCP_ERR_ARG;
-    strcpy(p, f);
-    return 0;
-  case T_PLANNER: return mcp_exp_planner_parse_cfg(f, &r->cfg) ? MCP_ERR_ARG : MCP_OK;
-  case T_KEY:
-    if (num(f, 0, &d) || !isfinite(d) || d < c->lo || d > c->hi) return MCP_ERR_ARG;
-    *(double *)p = d;
-    return 0;
-  case T_NUM:
-  case T_OPT: return num(f, c->type == T_OPT, (double *)p);
-  case T_LONG:
-    if (whole(f, (long)c->lo, LONG_MAX, &l)) return MCP_ERR_ARG;
-    *(long *)p = l;
-    return 0;
-  case T_INT:
-    if (whole(f, (long)c->lo, (long)c->hi, &l)) return MCP_ERR_ARG;
-    *(int *)p = (int)l;
-    return 0;
-  case T_U64: return u64(f, (uint64_t *)p);
-  case T_DGEN:
-    if ((k = mcp_dgen_kind_parse(f)) < 0) return MCP_ERR_ARG;
-    *(mcp_dgen_kind *)p = (mcp_dgen_kind)k;
-    return 0;
-  case T_PRESET:
-    if ((k = mcp_exp_preset_parse(f)) < 0) return MCP_ERR_ARG;
-    *(int *)p = k;
-    return 0;
-  case T_CAUSE:
-    if ((k = mcp_exp_cause_parse(f)) < 0) return MCP_ERR_ARG;
-    *(int *)p = k;
-    return 0;
+    case T_NAME:
+    case T_LABEL:
+      if (!(c->type == T_LABEL && !*f) && !name_ok(f, strlen(f))) return MCP_ERR_ARG;
+      strcpy(p, f);
+      return 0;
+    case T_PLANNER: return mcp_exp_planner_parse_cfg(f, &r->cfg) ? MCP_ERR_ARG : MCP_OK;
+    case T_KEY:
+      if (num(f, 0, &d) || !isfinite(d) || d < c->lo || d > c->hi) return MCP_ERR_ARG;
+      *(double *)p = d;
+      return 0;
+    case T_NUM:
+    case T_OPT: return num(f, c->type == T_OPT, (double *)p);
+    case T_LONG:
+      if (whole(f, (long)c->lo, LONG_MAX, &l)) return MCP_ERR_ARG;
+      *(long *)p = l;
+      return 0;
+    case T_INT:
+      if (whole(f, (long)c->lo, (long)c->hi, &l)) return MCP_ERR_ARG;
+      *(int *)p = (int)l;
+      return 0;
+    case T_U64: return u64(f, (uint64_t *)p);
+    case T_DGEN:
+      if ((k = mcp_dgen_kind_parse(f)) < 0) return MCP_ERR_ARG;
+      *(mcp_dgen_kind *)p = (mcp_dgen_kind)k;
+      return 0;
+    case T_PRESET:
+      if ((k = mcp_exp_preset_parse(f)) < 0) return MCP_ERR_ARG;
+      *(int *)p = k;
+      return 0;
+    case T_CAUSE:
+      if ((k = mcp_exp_cause_parse(f)) < 0) return MCP_ERR_ARG;
+      *(int *)p = k;
+      return 0;
   }
   return MCP_ERR_ARG;
 }

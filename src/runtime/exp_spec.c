@@ -73,8 +73,10 @@ int mcp_exp_spec_resolve(mcp_exp_spec *s, mcp_exp_names *names, char *why,
       return MCP_ERR_CONFIG;
     }
     if (!name_valid(s->terrain_label)) {
-      snprintf(why, wn, "terrain file name '%s' is not a results name "
-               "(letters, digits, _ - .)", s->terrain_label);
+      snprintf(why, wn,
+               "terrain file name '%s' is not a results name "
+               "(letters, digits, _ - .)",
+               s->terrain_label);
       return MCP_ERR_CONFIG;
     }
     s->terrains[0] = s->terrain_label;
@@ -107,10 +109,10 @@ static void expand_preset(const mcp_exp_spec *s, mcp_exp_config *x) {
   o.episode.noise = x->noise;
   o.preset = MCP_PRESET_ROBOT;
   static const char *const flag[MCP_EXP_GIVEN__COUNT] = {
-      "--dgen",          "--reuse",       "--fall-tau",   "--ground-fix",
+      "--dgen", "--reuse", "--fall-tau", "--ground-fix",
       "--world-samples", "--noise-share", "--map-fusion", "--edge-margin",
-      "--contact-base",  "--leg-velocity", "--state-filter", "--state-kalman",
-      "--model-id",      "--model-id-sigma", "--noise-samples"};
+      "--contact-base", "--leg-velocity", "--state-filter", "--state-kalman",
+      "--model-id", "--model-id-sigma", "--noise-samples"};
   for (int k = 0; k < MCP_EXP_GIVEN__COUNT; k++)
     if (s->given & (1u << k)) mcp_opts_mark_given(&o, flag[k]);
   char why[128];
@@ -144,11 +146,11 @@ static void expand_preset(const mcp_exp_spec *s, mcp_exp_config *x) {
 
 /* Stage 1a: the grid's main lists in range, every name a results name. */
 static int spec_check_lists(const mcp_exp_spec *s, char *why, size_t wn) {
-  const struct { const char *flag; int n; } lists[] = {
-      {"--planner", s->n_planners}, {"--horizon", s->n_horizons},
-      {"--budget", s->n_budgets},   {"--noise", s->n_noises},
-      {"--terrain", s->n_terrains}, {"--noise-samples", s->n_ksamples},
-      {"--fall-tau", s->n_fall_taus}};
+  const struct {
+    const char *flag;
+    int n;
+  } lists[] = {
+      {"--planner", s->n_planners}, {"--horizon", s->n_horizons}, {"--budget", s->n_budgets}, {"--noise", s->n_noises}, {"--terrain", s->n_terrains}, {"--noise-samples", s->n_ksamples}, {"--fall-tau", s->n_fall_taus}};
   for (size_t k = 0; k < sizeof lists / sizeof lists[0]; k++)
     if (lists[k].n < 1 || lists[k].n > MCP_EXP_MAX_LIST) {
       snprintf(why, wn, "%s: needs 1 to %d values", lists[k].flag,
@@ -236,8 +238,10 @@ static int spec_check_values(const mcp_exp_spec *s, char *why, size_t wn) {
       }
   }
   if (s->world_model && !name_valid(s->world_model_label)) {
-    snprintf(why, wn, "--world-model: the file's name '%s' is not a results name "
-             "(letters, digits, _ - .)", s->world_model_label);
+    snprintf(why, wn,
+             "--world-model: the file's name '%s' is not a results name "
+             "(letters, digits, _ - .)",
+             s->world_model_label);
     return MCP_ERR_CONFIG;
   }
   return MCP_OK;
@@ -247,9 +251,29 @@ static int spec_check_values(const mcp_exp_spec *s, char *why, size_t wn) {
  * last fastest. Each axis is a list of values (an absent list: its one
  * default); `axis_scope` says which planners it varies for (the others run
  * it once, at the key's 0). */
-enum { ALL, PLANNED, MCDS_ONLY };
-enum { AX_H, AX_B, AX_CP, AX_K, AX_G, AX_U, AX_TAU, AX_PRESET, AX_TE, AX_SP, AX_SV, AX_ME,
-       AX_GF, AX_WS, AX_NS, AX_MF, AX_EM, AX_MID, AX_MIS, AX__N };
+enum { ALL,
+       PLANNED,
+       MCDS_ONLY };
+enum { AX_H,
+       AX_B,
+       AX_CP,
+       AX_K,
+       AX_G,
+       AX_U,
+       AX_TAU,
+       AX_PRESET,
+       AX_TE,
+       AX_SP,
+       AX_SV,
+       AX_ME,
+       AX_GF,
+       AX_WS,
+       AX_NS,
+       AX_MF,
+       AX_EM,
+       AX_MID,
+       AX_MIS,
+       AX__N };
 static const int axis_scope[AX__N] = {PLANNED, PLANNED, PLANNED, PLANNED, MCDS_ONLY,
                                       MCDS_ONLY, PLANNED, PLANNED, PLANNED, PLANNED,
                                       PLANNED, ALL, PLANNED, PLANNED, PLANNED, PLANNED,
@@ -289,7 +313,8 @@ static size_t spec_axes(const mcp_exp_spec *s, axes *g) {
   for (int a = 0; a < AX__N; a++) {
     g->nv[a] = src[a].n ? src[a].n : 1;
     for (int k = 0; k < g->nv[a]; k++)
-      g->vals[a][k] = !src[a].n ? src[a].def : src[a].d ? src[a].d[k] : (double)src[a].i[k];
+      g->vals[a][k] = !src[a].n ? src[a].def : src[a].d ? src[a].d[k]
+                                                        : (double)src[a].i[k];
     cap *= (size_t)g->nv[a];
   }
   return cap;

@@ -26,10 +26,10 @@ void mcp_exp_wilson(long k, long n, double z, double *lo, double *hi) {
 double mcp_exp_t975(long df) {
   /* Tabulated below 31 degrees of freedom, where the expansion is poor. */
   static const double table[31] = {
-      NAN,   12.706, 4.303, 3.182, 2.776, 2.571, 2.447, 2.365,
-      2.306, 2.262,  2.228, 2.201, 2.179, 2.160, 2.145, 2.131,
-      2.120, 2.110,  2.101, 2.093, 2.086, 2.080, 2.074, 2.069,
-      2.064, 2.060,  2.056, 2.052, 2.048, 2.045, 2.042};
+      NAN, 12.706, 4.303, 3.182, 2.776, 2.571, 2.447, 2.365,
+      2.306, 2.262, 2.228, 2.201, 2.179, 2.160, 2.145, 2.131,
+      2.120, 2.110, 2.101, 2.093, 2.086, 2.080, 2.074, 2.069,
+      2.064, 2.060, 2.056, 2.052, 2.048, 2.045, 2.042};
   if (df < 1) return NAN;
   if (df <= 30) return table[df];
   /* Cornish-Fisher expansion of t about the normal quantile. */
@@ -149,13 +149,14 @@ static void csv_num(FILE *f, double v) {
 }
 
 void mcp_exp_summary_csv(FILE *f, const mcp_exp_summary *s, long n) {
-  fputs("domain,terrain,planner,horizon,budget,noise,cp,duration,n,"
-        "successes,success_rate,success_lo,success_hi,n_vel,vel_err_mean,"
-        "vel_err_lo,vel_err_hi,sim_s_mean,wall_ms_mean,noise_samples,fall_tau,"
-        "preset,terrain_error,terrain_fresh,state_error_pos,state_error_vel,model_error,"
-        "world_model,ground_fix,map_fusion,edge_margin,world_samples,noise_share,falls,obstacle,"
-        "short,unknown,model_id,model_id_sigma\n",
-        f);
+  fputs(
+      "domain,terrain,planner,horizon,budget,noise,cp,duration,n,"
+      "successes,success_rate,success_lo,success_hi,n_vel,vel_err_mean,"
+      "vel_err_lo,vel_err_hi,sim_s_mean,wall_ms_mean,noise_samples,fall_tau,"
+      "preset,terrain_error,terrain_fresh,state_error_pos,state_error_vel,model_error,"
+      "world_model,ground_fix,map_fusion,edge_margin,world_samples,noise_share,falls,obstacle,"
+      "short,unknown,model_id,model_id_sigma\n",
+      f);
   for (long k = 0; k < n; k++) {
     const mcp_exp_summary *q = &s[k];
     char lab[48];
@@ -199,10 +200,11 @@ void mcp_exp_summary_csv(FILE *f, const mcp_exp_summary *s, long n) {
 }
 
 void mcp_exp_summary_md(FILE *f, const mcp_exp_summary *s, long n) {
-  fputs("| planner | terrain | horizon (s) | budget (sim. s/cycle) | noise (m/s) "
-        "| trials | success rate (95 % CI) | velocity error, m/s (95 % CI) |\n"
-        "|---|---|---:|---:|---:|---:|---|---|\n",
-        f);
+  fputs(
+      "| planner | terrain | horizon (s) | budget (sim. s/cycle) | noise (m/s) "
+      "| trials | success rate (95 % CI) | velocity error, m/s (95 % CI) |\n"
+      "|---|---|---:|---:|---:|---:|---|---|\n",
+      f);
   for (long k = 0; k < n; k++) {
     const mcp_exp_summary *q = &s[k];
     char h[16], b[16], vel[64], name[224];

@@ -11,7 +11,8 @@
 #include "mcplan/runtime.h"
 
 /* Seed streams of a trial: the terrain and the run (planner + noise). */
-enum { STREAM_TERRAIN = 1, STREAM_RUN = 2 };
+enum { STREAM_TERRAIN = 1,
+       STREAM_RUN = 2 };
 
 void mcp_exp_trial_seeds(uint64_t base, long trial, uint64_t *terrain_seed,
                          uint64_t *seed) {
@@ -190,8 +191,7 @@ int mcp_exp_trial_run(mcp_exp_trial *r, const mcp_exp_config *c, long trial,
   row->wall_ms_max = res.wall_ms_per_cycle_max;
   /* The episode's terminal cause, in the results file's words. */
   static const int cause_of[MCP_CAUSE__COUNT] = {
-      [MCP_CAUSE_NONE] = MCP_EXP_CAUSE_NONE, [MCP_CAUSE_FALL] = MCP_EXP_CAUSE_FALL,
-      [MCP_CAUSE_CONTACT] = MCP_EXP_CAUSE_OBSTACLE, [MCP_CAUSE_SHORT] = MCP_EXP_CAUSE_SHORT};
+      [MCP_CAUSE_NONE] = MCP_EXP_CAUSE_NONE, [MCP_CAUSE_FALL] = MCP_EXP_CAUSE_FALL, [MCP_CAUSE_CONTACT] = MCP_EXP_CAUSE_OBSTACLE, [MCP_CAUSE_SHORT] = MCP_EXP_CAUSE_SHORT};
   row->cause = res.terminal_cause >= 0 && res.terminal_cause < MCP_CAUSE__COUNT
                    ? cause_of[res.terminal_cause]
                    : MCP_EXP_CAUSE_UNKNOWN;

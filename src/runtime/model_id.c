@@ -40,22 +40,23 @@
 
 struct mcp_mid {
   mcp_mid_cfg cfg;
-  int np;                               /* parameters */
+  int np; /* parameters */
   double theta[MCP_MID_MAX][MCP_MAX_PARAMS];
   double logw[MCP_MID_MAX];
-  double w[MCP_MID_MAX];                /* normalized weights */
+  double w[MCP_MID_MAX]; /* normalized weights */
   double tmp[MCP_MID_MAX][MCP_MAX_PARAMS];
   double est[MCP_MAX_PARAMS];
-  double y[MCP_MID_MAX][MCP_MID_OBS];   /* enkf: each member's prediction */
+  double y[MCP_MID_MAX][MCP_MID_OBS]; /* enkf: each member's prediction */
   unsigned char ok[MCP_MID_MAX];
-  void *prev, *scratch;                 /* last cycle's state; a prediction */
+  void *prev, *scratch; /* last cycle's state; a prediction */
   int prev_action, have_prev;
   mcp_rng rng;
   double sim;
   int updates, resamples;
 };
 
-static double clampf(double v, double lo, double hi) { return v < lo ? lo : v > hi ? hi : v; }
+static double clampf(double v, double lo, double hi) { return v < lo ? lo : v > hi ? hi
+                                                                                   : v; }
 
 mcp_mid *mcp_mid_open(const mcp_world *model, const mcp_mid_cfg *cfg, char *why, size_t n) {
   int np = mcp_world_params(model);
@@ -124,8 +125,8 @@ void mcp_mid_counts(const mcp_mid *m, double *sim_seconds, int *updates, int *re
  * and z (sigma; the speed's sigma_v). */
 static void obs_of(const mcp_mid_cfg *c, const mcp_obs *o, double *y) {
   double s = c->sigma, sv = c->sigma_v;
-  const double v[MCP_MID_OBS] = {o->x / s,          o->z / s,          o->pitch / s,
-                                 o->vx / sv,        o->foot[0][0] / s, o->foot[0][2] / s,
+  const double v[MCP_MID_OBS] = {o->x / s, o->z / s, o->pitch / s,
+                                 o->vx / sv, o->foot[0][0] / s, o->foot[0][2] / s,
                                  o->foot[1][0] / s, o->foot[1][2] / s};
   memcpy(y, v, sizeof v);
 }

@@ -13,16 +13,16 @@
 #define MCP_MID_MAX 64
 
 typedef struct mcp_mid_cfg {
-  int k;           /* hypotheses, 1 to MCP_MID_MAX */
-  double spread;   /* F: hypotheses drawn from U[1-F, 1+F] per factor and
+  int k;          /* hypotheses, 1 to MCP_MID_MAX */
+  double spread;  /* F: hypotheses drawn from U[1-F, 1+F] per factor and
                       kept inside it */
-  double sigma;    /* m (rad for pitch): a position's prediction error */
-  double sigma_v;  /* m/s: the forward speed's */
-  double jitter;   /* fraction: the ensemble's spread inflated by
+  double sigma;   /* m (rad for pitch): a position's prediction error */
+  double sigma_v; /* m/s: the forward speed's */
+  double jitter;  /* fraction: the ensemble's spread inflated by
                       (1 + jitter) a cycle; pf: resampled hypotheses'
                       factors times (1 + N(0, jitter)) */
-  int best;        /* the estimate is the most likely hypothesis, not the mean */
-  int pf;          /* the particle filter's weights and resampling instead
+  int best;       /* the estimate is the most likely hypothesis, not the mean */
+  int pf;         /* the particle filter's weights and resampling instead
                       of the ensemble Kalman update (see model_id.c) */
   uint64_t seed;
 } mcp_mid_cfg;

@@ -32,7 +32,10 @@ static void tried(char *list, size_t n, const char *path) {
 int mcp_model_path(const char *given, const char *file, char *buf, size_t n,
                    char *why, size_t why_len) {
   char dummy[8];
-  if (!why) { why = dummy; why_len = sizeof dummy; }
+  if (!why) {
+    why = dummy;
+    why_len = sizeof dummy;
+  }
   if (!file || !buf || n == 0) {
     snprintf(why, why_len, "no model file or buffer");
     return MCP_ERR_ARG;
@@ -50,8 +53,7 @@ int mcp_model_path(const char *given, const char *file, char *buf, size_t n,
   if (env && *env) {
     snprintf(buf, n, "%s/%s", env, file);
     if (access(buf, R_OK) == 0) return MCP_OK;
-    snprintf(why, why_len, "cannot read model %s (from $" MCP_MODEL_DIR_ENV
-             "): %s; unset " MCP_MODEL_DIR_ENV " or give --model FILE",
+    snprintf(why, why_len, "cannot read model %s (from $" MCP_MODEL_DIR_ENV "): %s; unset " MCP_MODEL_DIR_ENV " or give --model FILE",
              buf, strerror(errno));
     return MCP_ERR_ARG;
   }
@@ -67,7 +69,9 @@ int mcp_model_path(const char *given, const char *file, char *buf, size_t n,
   } else {
     tried(list, sizeof list, "(the program's own directory: /proc/self/exe unreadable)");
   }
-  snprintf(why, why_len, "model %s not found; tried %s; give --model FILE "
-           "or set " MCP_MODEL_DIR_ENV, file, list);
+  snprintf(why, why_len,
+           "model %s not found; tried %s; give --model FILE "
+           "or set " MCP_MODEL_DIR_ENV,
+           file, list);
   return MCP_ERR_ARG;
 }

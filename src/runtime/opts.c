@@ -14,7 +14,9 @@
 
 /* Seed streams: a run's --seed feeds independent generators, so adding
  * noise does not change the planner's random choices and vice versa. */
-enum { STREAM_PLANNER = 1, STREAM_NOISE = 2, STREAM_ERRORS = 3 };
+enum { STREAM_PLANNER = 1,
+       STREAM_NOISE = 2,
+       STREAM_ERRORS = 3 };
 
 void mcp_opts_default(mcp_opts *o) {
   memset(o, 0, sizeof *o);
@@ -71,13 +73,13 @@ typedef enum flag_type {
 } flag_type;
 
 typedef struct flag_def {
-  const char *name;  /* "--horizon"; for F_SECTION the heading */
-  const char *meta;  /* the value's placeholder in --help ("S") */
+  const char *name; /* "--horizon"; for F_SECTION the heading */
+  const char *meta; /* the value's placeholder in --help ("S") */
   flag_type type;
-  size_t off;        /* offset of the field in mcp_opts */
-  double lo, hi;     /* F_REAL, F_WHOLE bounds */
-  double scale;      /* F_REAL: stored = value * scale (0 = 1) */
-  const char *what;  /* what the value is, for refusals ("seconds") */
+  size_t off;                   /* offset of the field in mcp_opts */
+  double lo, hi;                /* F_REAL, F_WHOLE bounds */
+  double scale;                 /* F_REAL: stored = value * scale (0 = 1) */
+  const char *what;             /* what the value is, for refusals ("seconds") */
   int (*choice)(const char *v); /* F_CHOICE: index or < 0 */
   int (*custom)(mcp_opts *o, const char *v, char *err, size_t n);
   size_t set_off;    /* nonzero: an int set to 1 when given */
@@ -89,7 +91,8 @@ typedef struct flag_def {
 } flag_def;
 
 static int noise_rank_parse(const char *v) {
-  return !strcmp(v, "falls") ? 0 : !strcmp(v, "mean") ? 1 : -1;
+  return !strcmp(v, "falls") ? 0 : !strcmp(v, "mean") ? 1
+                                                      : -1;
 }
 
 /* The names are the results file's (one list of them). */
@@ -119,8 +122,10 @@ static int axes_parse(const char *flag, const char *v, unsigned *out, char *err,
     int k = 0;
     while (k < 6 && !(strlen(names[k]) == len && !strncmp(at, names[k], len))) k++;
     if (k == 6 || (mask & (1u << k))) {
-      snprintf(err, n, "bad value '%s' for %s: expected distinct names "
-               "among x, z, pitch, vx, vz, w, comma-separated", v, flag);
+      snprintf(err, n,
+               "bad value '%s' for %s: expected distinct names "
+               "among x, z, pitch, vx, vz, w, comma-separated",
+               v, flag);
       return MCP_ERR_ARG;
     }
     mask |= 1u << k;
@@ -144,7 +149,8 @@ static int filter_axes_set(mcp_opts *o, const char *v, char *err, size_t n) {
 }
 
 #define AT(m) offsetof(mcp_opts, m)
-#define SECTION(t) {t, NULL, F_SECTION, 0, 0, 0, 0, NULL, NULL, NULL, 0, NULL, NULL, NULL}
+#define SECTION(t) \
+  { t, NULL, F_SECTION, 0, 0, 0, 0, NULL, NULL, NULL, 0, NULL, NULL, NULL }
 static const flag_def flags[] = {
     SECTION("world:"),
     {"--domain", "biped2d|cassie", F_TEXT, AT(world.domain), 0, 0, 0, NULL, NULL, NULL, 0,
@@ -154,14 +160,16 @@ static const flag_def flags[] = {
     {"--terrain-seed", "N", F_SEED, AT(world.terrain_seed), 0, 0, 0, NULL, NULL, NULL, 0,
      NULL, NULL, "terrain layout seed"},
     {"--terrain-file", "PATH", F_CUSTOM, 0, 0, 0, 0, NULL, NULL, terrain_file_set, 0, NULL,
-     "none", "the terrain from a file: 'platform X0 X1 Z' (biped2d)\n"
-             "and 'box X Y YAW HX HY HZ' (cassie) lines, m and rad"},
+     "none",
+     "the terrain from a file: 'platform X0 X1 Z' (biped2d)\n"
+     "and 'box X Y YAW HX HY HZ' (cassie) lines, m and rad"},
     {"--model", "FILE", F_TEXT, AT(world.model), 0, 0, 0, NULL, NULL, NULL, 0, NULL,
      "models/cassie.xml", "cassie MJCF the planner simulates"},
     SECTION("planner:"),
     {"--preset", "paper|robot", F_CHOICE, AT(preset), 0, 0, 0, "paper or robot", preset_parse,
-     NULL, AT(preset_set), NULL, "paper", "paper: the paper's planner; robot: the settings we\n"
-                             "recommend next to a robot (flags given override it)"},
+     NULL, AT(preset_set), NULL, "paper",
+     "paper: the paper's planner; robot: the settings we\n"
+     "recommend next to a robot (flags given override it)"},
     {"--planner", "KIND", F_CHOICE, AT(planner.kind), 0, 0, 0, "blind, uct, mcds or sampling",
      mcp_planner_parse, NULL, 0, NULL, "blind", "blind|uct|mcds|sampling"},
     {"--action", "NAME", F_TEXT, AT(action), 0, 0, 0, NULL, NULL, NULL, 0, NULL, "walk",
@@ -177,8 +185,9 @@ static const flag_def flags[] = {
     {"--no-seed", NULL, F_BOOL, AT(planner.no_seed), 0, 0, 0, NULL, NULL, NULL, 0, "no_seed",
      NULL, "MCDS: forget last cycle's plan (an ablation)"},
     {"--uct-choice", "RULE", F_CHOICE, AT(planner.uct_choice), 0, 0, 0, "mean, visits or best",
-     mcp_opts_uct_choice, NULL, 0, "uct_choice", "mean", "UCT's final choice: mean (the\n"
-                                                          "paper's), visits or best"},
+     mcp_opts_uct_choice, NULL, 0, "uct_choice", "mean",
+     "UCT's final choice: mean (the\n"
+     "paper's), visits or best"},
     {"--uct-seed", NULL, F_BOOL, AT(planner.uct_seed), 0, 0, 0, NULL, NULL, NULL, 0,
      "uct_seed", NULL, "UCT: last cycle's plan is the first rollout"},
     {"--noise-samples", "K", F_WHOLE, AT(planner.noise_samples), 0, MCP_MAX_SAMPLES, 0,
@@ -228,51 +237,63 @@ static const flag_def flags[] = {
      "planner, noise and error seed"},
     SECTION("imperfect model (in process the world walks the truth, the planner is told):"),
     {"--terrain-error", "SIGMA", F_REAL, AT(view.err.terrain), 0, 1, 0, "metres", NULL, NULL, 0,
-     NULL, NULL, "m: N(0, SIGMA) on each platform edge and height and\n"
-                 "box centre, box yaw N(0, SIGMA / 0.5 m) rad; drawn once a trial"},
+     NULL, NULL,
+     "m: N(0, SIGMA) on each platform edge and height and\n"
+     "box centre, box yaw N(0, SIGMA / 0.5 m) rad; drawn once a trial"},
     {"--terrain-error-fresh", NULL, F_BOOL, AT(view.err.terrain_fresh), 0, 0, 0, NULL, NULL, NULL,
      0, NULL, NULL, "draw the terrain error anew every cycle (a map\nthat is re-measured)"},
     {"--state-error-pos", "SIGMA", F_REAL, AT(view.err.state_pos), 0, 1, 0, "metres (radians)",
-     NULL, NULL, 0, NULL, NULL, "m (rad): N(0, SIGMA) on the estimated pelvis\n"
-                                "position and orientation, fresh every cycle"},
+     NULL, NULL, 0, NULL, NULL,
+     "m (rad): N(0, SIGMA) on the estimated pelvis\n"
+     "position and orientation, fresh every cycle"},
     {"--state-error-vel", "SIGMA", F_REAL, AT(view.err.state_vel), 0, 10, 0, "m/s (rad/s)", NULL,
-     NULL, 0, NULL, NULL, "m/s (rad/s): N(0, SIGMA) on the estimated pelvis\n"
-                          "velocity, fresh every cycle (not the joint encoders)"},
+     NULL, 0, NULL, NULL,
+     "m/s (rad/s): N(0, SIGMA) on the estimated pelvis\n"
+     "velocity, fresh every cycle (not the joint encoders)"},
     {"--state-error-axes", "LIST", F_CUSTOM, 0, 0, 0, 0, NULL, NULL, state_axes_set, 0, NULL,
-     "all", "a diagnosis: only these base coordinates are off\n"
-            "(biped2d: x,z,pitch,vx,vz,w; the others exact)"},
+     "all",
+     "a diagnosis: only these base coordinates are off\n"
+     "(biped2d: x,z,pitch,vx,vz,w; the others exact)"},
     {"--model-error", "F", F_REAL, AT(view.err.model), 0, 0.9, 0, "a fraction", NULL, NULL, 0, NULL,
-     NULL, "the world's physical parameters each scaled by a\n"
-           "factor from [1-F, 1+F], drawn a trial"},
+     NULL,
+     "the world's physical parameters each scaled by a\n"
+     "factor from [1-F, 1+F], drawn a trial"},
     {"--world-model", "FILE", F_TEXT, AT(view.err.world_model), 0, 0, 0, NULL, NULL, NULL, 0, NULL,
      "--model", "cassie: the MJCF the world simulates"},
     {"--ground-fix", NULL, F_BOOL, AT(view.ground_fix), 0, 0, 0, NULL, NULL, NULL, 0, NULL,
-     NULL, "robust: each cycle the planner's map under the feet\n"
-           "the robot feels on the ground is set to their height (biped2d)"},
+     NULL,
+     "robust: each cycle the planner's map under the feet\n"
+     "the robot feels on the ground is set to their height (biped2d)"},
     {"--map-fusion", NULL, F_BOOL, AT(view.map_fusion), 0, 0, 0, NULL, NULL, NULL, 0, NULL,
-     NULL, "robust: with --terrain-error-fresh, the planner's map is\n"
-           "the mean of every map measured so far"},
+     NULL,
+     "robust: with --terrain-error-fresh, the planner's map is\n"
+     "the mean of every map measured so far"},
     {"--state-filter", "A", F_REAL, AT(view.state_filter), 0, 0.99, 0, "a weight", NULL, NULL,
-     0, NULL, NULL, "robust: the estimated floating base pulled A of the way\n"
-                    "toward the model's prediction of it (0 = off)"},
+     0, NULL, NULL,
+     "robust: the estimated floating base pulled A of the way\n"
+     "toward the model's prediction of it (0 = off)"},
     {"--state-kalman", "Q", F_REAL, AT(view.state_kalman), 0, 10, 0,
      "a fraction of the report's noise", NULL, NULL, 0, NULL, NULL,
      "robust (biped2d): a Kalman filter on the estimated base:\n"
      "the model's prediction and Jacobian against the report,\n"
      "the model's error Q times the report's (0 = off)"},
     {"--state-filter-axes", "LIST", F_CUSTOM, 0, 0, 0, 0, NULL, NULL, filter_axes_set, 0, NULL,
-     "all", "the base coordinates --state-filter filters (biped2d:\n"
-            "x,z,pitch,vx,vz,w; the others as reported)"},
+     "all",
+     "the base coordinates --state-filter filters (biped2d:\n"
+     "x,z,pitch,vx,vz,w; the others as reported)"},
     {"--contact-base", NULL, F_BOOL, AT(view.contact_base), 0, 0, 0, NULL, NULL, NULL, 0, NULL,
-     NULL, "robust (biped2d): the estimated base moved so each stance\n"
-           "foot rests on the planner's ground (with a map error: the\n"
-           "difference split by the two errors' variances)"},
+     NULL,
+     "robust (biped2d): the estimated base moved so each stance\n"
+     "foot rests on the planner's ground (with a map error: the\n"
+     "difference split by the two errors' variances)"},
     {"--leg-velocity", NULL, F_BOOL, AT(view.leg_velocity), 0, 0, 0, NULL, NULL, NULL, 0, NULL,
-     NULL, "robust (biped2d): the estimated base velocity from the\n"
-           "stance legs' kinematics (a stance foot stands still)"},
+     NULL,
+     "robust (biped2d): the estimated base velocity from the\n"
+     "stance legs' kinematics (a stance foot stands still)"},
     {"--edge-margin", "M", F_REAL, AT(view.edge_margin), 0, 0.2, 0, "metres", NULL, NULL, 0,
-     NULL, NULL, "robust: the planner's map with every gap's edges moved\n"
-                 "M inward and every box M larger on each side"},
+     NULL, NULL,
+     "robust: the planner's map with every gap's edges moved\n"
+     "M inward and every box M larger on each side"},
     {"--world-samples", "K", F_WHOLE, AT(view.world_samples), 0, MCP_MAX_SAMPLES, 0,
      "a sample count", NULL, NULL, 0, NULL, NULL,
      "robust: plans re-checked on K worlds drawn each cycle\n"
@@ -285,16 +306,19 @@ static const flag_def flags[] = {
      "set to their mean (K one-cycle simulations a cycle, outside\n"
      "the budget; biped2d; 0 = off)"},
     {"--model-id-sigma", "S", F_REAL, AT(view.model_id_sigma), 0, 1, 0, "metres", NULL, NULL,
-     0, NULL, "0.002", "--model-id: m (rad) of prediction error a hypothesis is\n"
-                       "weighed with on positions, S / 0.1 s on the forward speed"},
+     0, NULL, "0.002",
+     "--model-id: m (rad) of prediction error a hypothesis is\n"
+     "weighed with on positions, S / 0.1 s on the forward speed"},
     {"--model-id-jitter", "J", F_REAL, AT(view.model_id_jitter), 0, 0.5, 0, "a fraction",
-     NULL, NULL, 0, NULL, "0.01", "--model-id: the hypotheses' spread inflated by (1 + J)\n"
-                                  "a cycle (--model-id-pf: jitter N(0, J))"},
+     NULL, NULL, 0, NULL, "0.01",
+     "--model-id: the hypotheses' spread inflated by (1 + J)\n"
+     "a cycle (--model-id-pf: jitter N(0, J))"},
     {"--model-id-best", NULL, F_BOOL, AT(view.model_id_best), 0, 0, 0, NULL, NULL, NULL, 0,
      NULL, NULL, "--model-id: the most likely hypothesis, not the mean"},
     {"--model-id-pf", NULL, F_BOOL, AT(view.model_id_pf), 0, 0, 0, NULL, NULL, NULL, 0,
-     NULL, NULL, "--model-id: a particle filter (weights and resampling)\n"
-                 "instead of the ensemble Kalman update"},
+     NULL, NULL,
+     "--model-id: a particle filter (weights and resampling)\n"
+     "instead of the ensemble Kalman update"},
     {"--model-error-only", "K", F_WHOLE, AT(view.model_only), 0, 16, 0, "a parameter number",
      NULL, NULL, 0, NULL, NULL,
      "a diagnosis: only the world's parameter K is off (biped2d:\n"
@@ -302,11 +326,13 @@ static const flag_def flags[] = {
      "5/6 leg angle stiffness/damping, 7/8 ground stiffness/damping,\n"
      "9 friction; 0 = all)"},
     {"--model-known", NULL, F_BOOL, AT(view.model_known), 0, 0, 0, NULL, NULL, NULL, 0, NULL,
-     NULL, "a diagnosis: the planner's model gets the world's\n"
-           "parameters (what a perfect identification would give)"},
+     NULL,
+     "a diagnosis: the planner's model gets the world's\n"
+     "parameters (what a perfect identification would give)"},
     {"--exact-near", "D", F_REAL, AT(view.exact_near), 0, 100, 0, "metres", NULL, NULL, 0, NULL,
-     NULL, "a diagnosis: the map exact for platforms beginning within\n"
-           "D m ahead of the body (where does an error matter?)"},
+     NULL,
+     "a diagnosis: the map exact for platforms beginning within\n"
+     "D m ahead of the body (where does an error matter?)"},
     {"--diagnose", NULL, F_BOOL, AT(view.diagnose), 0, 0, 0, NULL, NULL, NULL, 0, NULL, NULL,
      "measure the planner's one-cycle prediction error and\n"
      "where its stance feet start against its ground (--json)"},
@@ -379,31 +405,31 @@ int mcp_opts_parse_one(mcp_opts *o, int argc, char **argv, int *i, char *err, si
   double x;
   long l;
   switch (d->type) {
-  case F_REAL:
-    if (mcp_opts_double(v, d->lo, d->hi, &x)) return refuse(d, v, err, n);
-    *(double *)(base + d->off) = d->scale ? x * d->scale : x;
-    break;
-  case F_WHOLE:
-    if (mcp_opts_int(v, (long)d->lo, (long)d->hi, &l)) return refuse(d, v, err, n);
-    *(int *)(base + d->off) = (int)l;
-    break;
-  case F_SEED:
-    if (mcp_opts_u64(v, (uint64_t *)(base + d->off))) return refuse(d, v, err, n);
-    break;
-  case F_TEXT:
-    *(const char **)(base + d->off) = v;
-    break;
-  case F_CHOICE: {
-    int c = d->choice(v);
-    if (c < 0) return refuse(d, v, err, n);
-    *(int *)(base + d->off) = c;
-    break;
-  }
-  case F_CUSTOM:
-    if (d->custom(o, v, err, n) != MCP_OK) return MCP_ERR_ARG;
-    break;
-  default:
-    return 0;
+    case F_REAL:
+      if (mcp_opts_double(v, d->lo, d->hi, &x)) return refuse(d, v, err, n);
+      *(double *)(base + d->off) = d->scale ? x * d->scale : x;
+      break;
+    case F_WHOLE:
+      if (mcp_opts_int(v, (long)d->lo, (long)d->hi, &l)) return refuse(d, v, err, n);
+      *(int *)(base + d->off) = (int)l;
+      break;
+    case F_SEED:
+      if (mcp_opts_u64(v, (uint64_t *)(base + d->off))) return refuse(d, v, err, n);
+      break;
+    case F_TEXT:
+      *(const char **)(base + d->off) = v;
+      break;
+    case F_CHOICE: {
+      int c = d->choice(v);
+      if (c < 0) return refuse(d, v, err, n);
+      *(int *)(base + d->off) = c;
+      break;
+    }
+    case F_CUSTOM:
+      if (d->custom(o, v, err, n) != MCP_OK) return MCP_ERR_ARG;
+      break;
+    default:
+      return 0;
   }
   if (d->set_off) *(int *)(base + d->set_off) = 1;
   return 1;
@@ -526,7 +552,13 @@ typedef struct preset_row {
                the planar biped with a state error (the estimator's noise
                model: docs/results/imperfect.md) */
 } preset_row;
-enum { PRE_ALL, PRE_MCDS, PRE_MCDS_BIPED2D, PRE_BIPED2D, PRE_FRESH, PRE_STATE, PRE_NOISE,
+enum { PRE_ALL,
+       PRE_MCDS,
+       PRE_MCDS_BIPED2D,
+       PRE_BIPED2D,
+       PRE_FRESH,
+       PRE_STATE,
+       PRE_NOISE,
        PRE_QUIET };
 /* The learned generator's model (models/dgen-learned.txt) was trained on
  * the planar biped's six actions: Cassie's MCDS keeps the uniform one. */
@@ -556,18 +588,18 @@ static const preset_row robot_preset[] = {{"--dgen", "learned", PRE_MCDS_BIPED2D
 /* Whether a preset row applies to these options. */
 static int preset_applies(const preset_row *r, const mcp_opts *o) {
   switch (r->when) {
-  case PRE_MCDS: return o->planner.kind == MCP_PLANNER_MCDS;
-  case PRE_MCDS_BIPED2D:
-    return o->planner.kind == MCP_PLANNER_MCDS && o->world.domain &&
-           !strcmp(o->world.domain, "biped2d");
-  case PRE_BIPED2D: return o->world.domain && !strcmp(o->world.domain, "biped2d");
-  case PRE_FRESH: return o->view.err.terrain_fresh && o->view.err.terrain > 0;
-  case PRE_NOISE: return o->episode.noise > 0;
-  case PRE_QUIET: return !(o->episode.noise > 0);
-  case PRE_STATE:
-    return o->world.domain && !strcmp(o->world.domain, "biped2d") &&
-           (o->view.err.state_pos > 0 || o->view.err.state_vel > 0);
-  default: return 1;
+    case PRE_MCDS: return o->planner.kind == MCP_PLANNER_MCDS;
+    case PRE_MCDS_BIPED2D:
+      return o->planner.kind == MCP_PLANNER_MCDS && o->world.domain &&
+             !strcmp(o->world.domain, "biped2d");
+    case PRE_BIPED2D: return o->world.domain && !strcmp(o->world.domain, "biped2d");
+    case PRE_FRESH: return o->view.err.terrain_fresh && o->view.err.terrain > 0;
+    case PRE_NOISE: return o->episode.noise > 0;
+    case PRE_QUIET: return !(o->episode.noise > 0);
+    case PRE_STATE:
+      return o->world.domain && !strcmp(o->world.domain, "biped2d") &&
+             (o->view.err.state_pos > 0 || o->view.err.state_vel > 0);
+    default: return 1;
   }
 }
 
@@ -592,7 +624,8 @@ int mcp_opts_apply_preset(mcp_opts *o, char *err, size_t n) {
 }
 
 const char *mcp_opts_preset_name(int preset) {
-  return preset == MCP_PRESET_ROBOT ? "robot" : preset == MCP_PRESET_PAPER ? "paper" : "unknown";
+  return preset == MCP_PRESET_ROBOT ? "robot" : preset == MCP_PRESET_PAPER ? "paper"
+                                                                           : "unknown";
 }
 
 int mcp_opts_preset_expansion(const mcp_opts *o, char *out, size_t n) {

@@ -17,16 +17,24 @@ void mcp_episode_result_json(FILE *f, const mcp_episode_result *r) {
   fprintf(f, "\"success\": %s, ", r->success ? "true" : "false");
   if (r->fell_at >= 0) json_num(f, "fell_at", r->fell_at);
   else fputs("\"fell_at\": null", f);
-  fputs(", ", f); json_num(f, "duration", r->duration);
-  fputs(", ", f); json_num(f, "distance", r->distance);
-  fputs(", ", f); json_num(f, "rms_velocity_error", r->rms_velocity_error);
+  fputs(", ", f);
+  json_num(f, "duration", r->duration);
+  fputs(", ", f);
+  json_num(f, "distance", r->distance);
+  fputs(", ", f);
+  json_num(f, "rms_velocity_error", r->rms_velocity_error);
   fprintf(f, ", \"cycles\": %d, ", r->cycles);
   json_num(f, "sim_seconds_per_cycle_mean", r->sim_seconds_per_cycle_mean);
-  fputs(", ", f); json_num(f, "sim_seconds_per_cycle_max", r->sim_seconds_per_cycle_max);
-  fputs(", ", f); json_num(f, "rollouts_per_cycle_mean", r->rollouts_per_cycle_mean);
-  fputs(", ", f); json_num(f, "wall_ms_per_cycle_mean", r->wall_ms_per_cycle_mean);
-  fputs(", ", f); json_num(f, "wall_ms_per_cycle_p99", r->wall_ms_per_cycle_p99);
-  fputs(", ", f); json_num(f, "wall_ms_per_cycle_max", r->wall_ms_per_cycle_max);
+  fputs(", ", f);
+  json_num(f, "sim_seconds_per_cycle_max", r->sim_seconds_per_cycle_max);
+  fputs(", ", f);
+  json_num(f, "rollouts_per_cycle_mean", r->rollouts_per_cycle_mean);
+  fputs(", ", f);
+  json_num(f, "wall_ms_per_cycle_mean", r->wall_ms_per_cycle_mean);
+  fputs(", ", f);
+  json_num(f, "wall_ms_per_cycle_p99", r->wall_ms_per_cycle_p99);
+  fputs(", ", f);
+  json_num(f, "wall_ms_per_cycle_max", r->wall_ms_per_cycle_max);
   fprintf(f, ", \"pool_high_water\": %d", r->pool_high_water);
   for (int e = 0; e < MCP_END__COUNT; e++)
     fprintf(f, ", \"end_%s\": %d", mcp_end_name((mcp_end)e), r->end_counts[e]);
@@ -34,9 +42,10 @@ void mcp_episode_result_json(FILE *f, const mcp_episode_result *r) {
 
 void mcp_report_json(FILE *f, const mcp_report_info *in,
                      const mcp_episode_result *res) {
-  fprintf(f, "\"domain\": \"%s\", \"planner\": \"%s\", \"action\": \"%s\", "
-             "\"terrain\": \"%s\", \"terrain_seed\": %llu, \"seed\": %llu, "
-             "\"horizon\": %.17g, \"budget\": %.17g, \"cp\": %.17g, \"noise\": %.17g, ",
+  fprintf(f,
+          "\"domain\": \"%s\", \"planner\": \"%s\", \"action\": \"%s\", "
+          "\"terrain\": \"%s\", \"terrain_seed\": %llu, \"seed\": %llu, "
+          "\"horizon\": %.17g, \"budget\": %.17g, \"cp\": %.17g, \"noise\": %.17g, ",
           in->domain, in->planner, in->action, in->terrain,
           (unsigned long long)in->terrain_seed, (unsigned long long)in->seed,
           in->horizon, in->budget, in->cp, in->noise);
@@ -55,12 +64,14 @@ void mcp_report_text(FILE *f, const mcp_report_info *in,
     fprintf(f, "  FELL at %.2f s after %.2f m (rms speed error %.3f m/s)\n",
             res->fell_at, res->distance, res->rms_velocity_error);
   else /* upright to the end but short of the world's rule (the field's progress) */
-    fprintf(f, "  FAILED: upright for the whole %.1f s but only %.2f m, short of the "
-               "terrain's success rule (rms speed error %.3f m/s)\n",
+    fprintf(f,
+            "  FAILED: upright for the whole %.1f s but only %.2f m, short of the "
+            "terrain's success rule (rms speed error %.3f m/s)\n",
             res->duration, res->distance, res->rms_velocity_error);
   if (!in->blind)
-    fprintf(f, "  per cycle: %.1f simulated s (max %.1f), %.1f rollouts, "
-               "wall %.2f ms mean, %.2f ms p99; pool high water %d nodes\n",
+    fprintf(f,
+            "  per cycle: %.1f simulated s (max %.1f), %.1f rollouts, "
+            "wall %.2f ms mean, %.2f ms p99; pool high water %d nodes\n",
             res->sim_seconds_per_cycle_mean, res->sim_seconds_per_cycle_max,
             res->rollouts_per_cycle_mean, res->wall_ms_per_cycle_mean,
             res->wall_ms_per_cycle_p99, res->pool_high_water);
@@ -68,8 +79,10 @@ void mcp_report_text(FILE *f, const mcp_report_info *in,
 }
 
 void mcp_report_trace_header(FILE *f) {
-  fputs("cycle,time,action,x,y,z,pitch,vx,status,best_reward,sim_seconds,"
-        "rollouts,nodes\n", f);
+  fputs(
+      "cycle,time,action,x,y,z,pitch,vx,status,best_reward,sim_seconds,"
+      "rollouts,nodes\n",
+      f);
 }
 
 void mcp_report_trace_row(FILE *f, const mcp_domain *dom, int cycle,

@@ -57,8 +57,10 @@ static void point(FILE *f, const frame *fr, double x, double up) {
 
 static void path(FILE *f, const frame *fr, const mcp_svg_rec *r, int which,
                  const char *color, double width) {
-  fprintf(f, "<polyline fill=\"none\" stroke=\"%s\" stroke-width=\"%.1f\" "
-             "stroke-linejoin=\"round\" points=\"", color, width);
+  fprintf(f,
+          "<polyline fill=\"none\" stroke=\"%s\" stroke-width=\"%.1f\" "
+          "stroke-linejoin=\"round\" points=\"",
+          color, width);
   for (int i = 0; i < r->n; i++) {
     const mcp_obs *o = &r->obs[i];
     double body[3] = {o->x, o->y, o->z};
@@ -72,8 +74,10 @@ static void path(FILE *f, const frame *fr, const mcp_svg_rec *r, int which,
  * where it ends. */
 static void plans_draw(FILE *f, const frame *fr, const mcp_svg_plans *pl,
                        double xa, double xb) {
-  fputs("<g fill=\"none\" stroke=\"#9467bd\" stroke-opacity=\"0.45\" "
-        "stroke-width=\"1\" stroke-linejoin=\"round\">\n", f);
+  fputs(
+      "<g fill=\"none\" stroke=\"#9467bd\" stroke-opacity=\"0.45\" "
+      "stroke-width=\"1\" stroke-linejoin=\"round\">\n",
+      f);
   for (int i = 0; i < pl->n; i++) {
     int a = pl->start[i], b = pl->start[i + 1];
     double lo = INFINITY, hi = -INFINITY;
@@ -85,8 +89,10 @@ static void plans_draw(FILE *f, const frame *fr, const mcp_svg_plans *pl,
     fputs("<polyline points=\"", f);
     for (int k = a; k < b; k++) point(f, fr, pl->pt[k][0], up_of(fr, pl->pt[k]));
     fputs("\"/>\n", f);
-    fprintf(f, "<circle cx=\"%.1f\" cy=\"%.1f\" r=\"1.5\" fill=\"#9467bd\" "
-               "stroke=\"none\"/>\n", (pl->pt[b - 1][0] - fr->x0) * fr->scale,
+    fprintf(f,
+            "<circle cx=\"%.1f\" cy=\"%.1f\" r=\"1.5\" fill=\"#9467bd\" "
+            "stroke=\"none\"/>\n",
+            (pl->pt[b - 1][0] - fr->x0) * fr->scale,
             (fr->v0 - up_of(fr, pl->pt[b - 1])) * fr->scale);
   }
   fputs("</g>\n", f);
@@ -130,10 +136,14 @@ static void strip(FILE *f, const frame *fr, const mcp_svg_rec *r,
     double body[3] = {o->x, o->y, o->z};
     double cx = (o->x - fr->x0) * fr->scale;
     double cy = (fr->v0 - up_of(fr, body)) * fr->scale;
-    fprintf(f, "<path d=\"M%.1f,%.1f l12,12 m0,-12 l-12,12\" stroke=\"black\" "
-               "stroke-width=\"3\"/>\n", cx - 6, cy - 6);
-    fprintf(f, "<text x=\"%.1f\" y=\"%.1f\" font-family=\"sans-serif\" "
-               "font-size=\"13\">fell at %.2f s</text>\n", cx + 10, cy - 10, o->t);
+    fprintf(f,
+            "<path d=\"M%.1f,%.1f l12,12 m0,-12 l-12,12\" stroke=\"black\" "
+            "stroke-width=\"3\"/>\n",
+            cx - 6, cy - 6);
+    fprintf(f,
+            "<text x=\"%.1f\" y=\"%.1f\" font-family=\"sans-serif\" "
+            "font-size=\"13\">fell at %.2f s</text>\n",
+            cx + 10, cy - 10, o->t);
   }
 }
 
@@ -174,24 +184,30 @@ int mcp_svg_write_plans(FILE *f, const mcp_svg_rec *r,
   /* Room on the right for the fall label, and for the caption. */
   double w = fmax(strip_len * fr.scale + 110, 760), sh = (umax - umin) * fr.scale;
   double h = strips * sh + 24;
-  fprintf(f, "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
-             "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"%.0f\" "
-             "height=\"%.0f\" viewBox=\"0 0 %.0f %.0f\">\n"
-             "<rect width=\"100%%\" height=\"100%%\" fill=\"white\"/>\n",
+  fprintf(f,
+          "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
+          "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"%.0f\" "
+          "height=\"%.0f\" viewBox=\"0 0 %.0f %.0f\">\n"
+          "<rect width=\"100%%\" height=\"100%%\" fill=\"white\"/>\n",
           w, h, w, h);
   for (int k = 0; k < strips; k++) {
     double xa = xmin + k * strip_len;
     fr.x0 = xa;
-    fprintf(f, "<clipPath id=\"strip%d\"><rect width=\"%.1f\" height=\"%.1f\"/>"
-               "</clipPath>\n<g transform=\"translate(0,%.1f)\">"
-               "<g clip-path=\"url(#strip%d)\">\n", k, w, sh, k * sh, k);
+    fprintf(f,
+            "<clipPath id=\"strip%d\"><rect width=\"%.1f\" height=\"%.1f\"/>"
+            "</clipPath>\n<g transform=\"translate(0,%.1f)\">"
+            "<g clip-path=\"url(#strip%d)\">\n",
+            k, w, sh, k * sh, k);
     /* Draw as far as the strip is wide (its margin shows the next metre). */
     strip(f, &fr, r, pl, world, xa, xa + w / fr.scale);
-    fprintf(f, "</g><text x=\"4\" y=\"14\" font-family=\"sans-serif\" "
-               "font-size=\"11\" fill=\"#555\">x = %.0f m</text></g>\n", xa);
+    fprintf(f,
+            "</g><text x=\"4\" y=\"14\" font-family=\"sans-serif\" "
+            "font-size=\"11\" fill=\"#555\">x = %.0f m</text></g>\n",
+            xa);
   }
-  fprintf(f, "<text x=\"6\" y=\"%.0f\" font-family=\"sans-serif\" font-size=\"13\">"
-             "%s &#8212; body (blue), feet (red, green), footholds (dots)%s</text>\n",
+  fprintf(f,
+          "<text x=\"6\" y=\"%.0f\" font-family=\"sans-serif\" font-size=\"13\">"
+          "%s &#8212; body (blue), feet (red, green), footholds (dots)%s</text>\n",
           h - 7, title ? title : "",
           with_plans ? ", predicted paths (purple)" : "");
   fputs("</svg>\n", f);

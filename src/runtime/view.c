@@ -22,7 +22,10 @@
 
 /* Error streams of a view's seed: each error draws from its own, so adding
  * one error leaves the others' draws as they were. */
-enum { STREAM_TERRAIN = 1, STREAM_STATE = 2, STREAM_MODEL = 3, STREAM_SAMPLES = 4,
+enum { STREAM_TERRAIN = 1,
+       STREAM_STATE = 2,
+       STREAM_MODEL = 3,
+       STREAM_SAMPLES = 4,
        STREAM_MODEL_ID = 5 };
 
 /* --ground-fix: how deep a loaded foot rests in the planner's ground (m;
@@ -164,12 +167,12 @@ int mcp_view_needed(const mcp_view_cfg *c) {
 
 static int bad_cfg(const mcp_view_cfg *c, char *why, size_t n) {
   const mcp_error_cfg *e = &c->err;
-  const char *f = !(e->terrain >= 0 && e->terrain <= 1)       ? "--terrain-error"
-                  : !(e->state_pos >= 0 && e->state_pos <= 1) ? "--state-error-pos"
-                  : !(e->state_vel >= 0 && e->state_vel <= 10) ? "--state-error-vel"
-                  : !(e->model >= 0 && e->model <= 0.9)       ? "--model-error"
+  const char *f = !(e->terrain >= 0 && e->terrain <= 1)              ? "--terrain-error"
+                  : !(e->state_pos >= 0 && e->state_pos <= 1)        ? "--state-error-pos"
+                  : !(e->state_vel >= 0 && e->state_vel <= 10)       ? "--state-error-vel"
+                  : !(e->model >= 0 && e->model <= 0.9)              ? "--model-error"
                   : !(c->state_kalman >= 0 && c->state_kalman <= 10) ? "--state-kalman"
-                                                               : NULL;
+                                                                     : NULL;
   if (f) snprintf(why, n, "%s: out of range", f);
   return f != NULL;
 }
@@ -248,7 +251,8 @@ mcp_view *mcp_view_open(mcp_world *truth, const mcp_world_cfg *planner,
     goto fail;
   }
   if (cfg->map_fusion && !(e->terrain_fresh && e->terrain > 0)) {
-    snprintf(why, n, "--map-fusion needs --terrain-error-fresh: a map measured once has "
+    snprintf(why, n,
+             "--map-fusion needs --terrain-error-fresh: a map measured once has "
              "nothing to fuse");
     goto fail;
   }

@@ -9,7 +9,7 @@
 #include "runtime/world_impl.h"
 
 mcp_world *mcp_world_open(const mcp_world_kind *kind, const mcp_world_cfg *cfg,
-                         char *why, size_t n) {
+                          char *why, size_t n) {
   return mcp_world_open_on(kind, cfg, NULL, why, n);
 }
 
@@ -17,7 +17,10 @@ mcp_world *mcp_world_open_on(const mcp_world_kind *kind, const mcp_world_cfg *cf
                              const struct mtf_terrain *terrain, char *why,
                              size_t n) {
   char dummy[8];
-  if (!why) { why = dummy; n = sizeof dummy; }
+  if (!why) {
+    why = dummy;
+    n = sizeof dummy;
+  }
   if (!kind || !kind->open || !cfg) {
     snprintf(why, n, "no world kind given");
     return NULL;
@@ -219,7 +222,10 @@ static mcp_world *create_in(const mcp_world_kind *const *kinds,
                             const struct mtf_terrain *terrain, char *why,
                             size_t n) {
   char dummy[8];
-  if (!why) { why = dummy; n = sizeof dummy; }
+  if (!why) {
+    why = dummy;
+    n = sizeof dummy;
+  }
   if (!cfg || !cfg->domain) {
     snprintf(why, n, "no domain given");
     return NULL;

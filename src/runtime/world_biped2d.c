@@ -17,7 +17,7 @@ typedef struct b2d_world {
   b2d_terrain scratch; /* set_terrain's check of a new map (fixed memory) */
   b2d_ctx ctx;
   b2d_params nominal; /* the parameters at open: set_params scales these */
-  char label[17]; /* a world from lists: its label (cfg->terrain or "file") */
+  char label[17];     /* a world from lists: its label (cfg->terrain or "file") */
 } b2d_world;
 
 static void start(void *impl, void *state) {
@@ -61,14 +61,20 @@ static int start_off(const mtf_terrain *d, char *why, size_t n) {
   char where[MTF_MAX_SOURCE + 16];
   mtf_where(d, 'p', at, where, sizeof where);
   if (before < 0)
-    snprintf(why, n, "%sbiped2d terrain: no platform under the start (x = 0): the first "
-             "platform starts at x = %g", where, d->platform[0].x0);
+    snprintf(why, n,
+             "%sbiped2d terrain: no platform under the start (x = 0): the first "
+             "platform starts at x = %g",
+             where, d->platform[0].x0);
   else if (before == d->n_platforms - 1)
-    snprintf(why, n, "%sbiped2d terrain: no platform under the start (x = 0): the last "
-             "platform ends at x = %g", where, d->platform[before].x1);
+    snprintf(why, n,
+             "%sbiped2d terrain: no platform under the start (x = 0): the last "
+             "platform ends at x = %g",
+             where, d->platform[before].x1);
   else
-    snprintf(why, n, "%sbiped2d terrain: no platform under the start (x = 0): it falls "
-             "in the gap from x = %g (this platform's end) to x = %g", where,
+    snprintf(why, n,
+             "%sbiped2d terrain: no platform under the start (x = 0): it falls "
+             "in the gap from x = %g (this platform's end) to x = %g",
+             where,
              d->platform[before].x1, d->platform[before + 1].x0);
   return MCP_ERR_ARG;
 }
@@ -116,7 +122,7 @@ static int from_data(b2d_terrain *t, const mtf_terrain *d, char *why, size_t n) 
  * the parameters), so refused factors leave the world as it was. Nothing
  * allocates: the planner's model takes an estimate this way each cycle. */
 static const char *const param_names[] = {
-    "body mass",   "pitch inertia",    "leg length stiffness", "leg length damping",
+    "body mass", "pitch inertia", "leg length stiffness", "leg length damping",
     "leg angle stiffness", "leg angle damping", "ground stiffness", "ground damping",
     "friction"};
 enum { N_PARAMS = sizeof param_names / sizeof param_names[0] };
@@ -125,8 +131,8 @@ _Static_assert(N_PARAMS <= MCP_MAX_PARAMS, "the parameters fit a factor vector")
 static int set_params(void *impl, const double *factor, char *why, size_t n) {
   b2d_world *bw = impl;
   b2d_params prm = bw->nominal;
-  double *scaled[N_PARAMS] = {&prm.m_body, &prm.i_body, &prm.k_len,    &prm.b_len, &prm.k_ang,
-                              &prm.b_ang,  &prm.k_ground, &prm.b_ground, &prm.mu};
+  double *scaled[N_PARAMS] = {&prm.m_body, &prm.i_body, &prm.k_len, &prm.b_len, &prm.k_ang,
+                              &prm.b_ang, &prm.k_ground, &prm.b_ground, &prm.mu};
   for (int k = 0; k < N_PARAMS; k++) {
     if (!(factor[k] > 0) || !isfinite(factor[k])) {
       snprintf(why, n, "biped2d: %s factor %g: not a positive number", param_names[k],

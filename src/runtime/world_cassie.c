@@ -36,8 +36,9 @@ static void svg_course(void *impl, FILE *f, double x0, double x1, double ytop,
     double r = sqrt(b->hx * b->hx + b->hy * b->hy);
     if (b->x + r < x0 || b->x - r > x1) continue;
     /* SVG y points down: a yaw turns the other way on the page */
-    fprintf(f, "<rect x=\"%.1f\" y=\"%.1f\" width=\"%.1f\" height=\"%.1f\" "
-               "transform=\"rotate(%.2f %.1f %.1f)\"/>\n",
+    fprintf(f,
+            "<rect x=\"%.1f\" y=\"%.1f\" width=\"%.1f\" height=\"%.1f\" "
+            "transform=\"rotate(%.2f %.1f %.1f)\"/>\n",
             (b->x - b->hx - x0) * scale, (ytop - b->y - b->hy) * scale,
             2 * b->hx * scale, 2 * b->hy * scale, -b->yaw * 180 / 3.14159265358979323846,
             (b->x - x0) * scale, (ytop - b->y) * scale);
@@ -83,7 +84,8 @@ static int base(void *impl, const mcp_portable *p, double *b) {
   b[2] = p->q[2];
   b[3] = atan2(2 * (w * x + y * z), 1 - 2 * (x * x + y * y));
   double sp = 2 * (w * y - z * x);
-  b[4] = asin(sp > 1 ? 1 : sp < -1 ? -1 : sp);
+  b[4] = asin(sp > 1 ? 1 : sp < -1 ? -1
+                                   : sp);
   b[5] = atan2(2 * (w * z + x * y), 1 - 2 * (y * y + z * z));
   for (int k = 0; k < 6; k++) b[6 + k] = p->v[k];
   return 12;
@@ -125,7 +127,8 @@ static int check_data(const mtf_terrain *d, char *why, size_t n) {
   }
   for (int i = 0; i < d->n_platforms; i++)
     if (d->platform[i].z != 0) {
-      snprintf(why, n, "%scassie terrain: platform %d is at z = %g; Cassie walks "
+      snprintf(why, n,
+               "%scassie terrain: platform %d is at z = %g; Cassie walks "
                "on a flat floor (z = 0): obstacles are boxes",
                mtf_where(d, 'p', i, where, sizeof where), i, d->platform[i].z);
       return MCP_ERR_ARG;
@@ -188,7 +191,7 @@ static int set_terrain(void *impl, const mtf_terrain *t, char *why, size_t n) {
 }
 
 static int open_world(mcp_world *w, const mcp_world_cfg *cfg, char *why,
-                     size_t n) {
+                      size_t n) {
   const char *name = cfg->terrain ? cfg->terrain : "course";
   int kind = cas_terrain_parse(name);
   if (w->terrain_in) {
@@ -229,10 +232,11 @@ static int open_world(mcp_world *w, const mcp_world_cfg *cfg, char *why,
   cas_domain(cw, &w->dom);
   w->impl = b;
   w->threads = threads;
-  w->terrain = w->terrain_in ? "file"
-               : kind == CAS_TERRAIN_FLAT ? "flat"
+  w->terrain = w->terrain_in               ? "file"
+               : kind == CAS_TERRAIN_FLAT  ? "flat"
                : kind == CAS_TERRAIN_FIELD ? "field"
-               : kind == CAS_TERRAIN_WEAVE ? "weave" : "course";
+               : kind == CAS_TERRAIN_WEAVE ? "weave"
+                                           : "course";
   w->terrain_data = terrain_data;
   w->export_state = export_state;
   w->import_state = import_state;

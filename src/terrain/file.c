@@ -42,7 +42,8 @@ static int check_platform(const mtf_terrain *t, int i, char *msg, size_t n) {
     return 0;
   }
   if (i > 0 && p->x0 < t->platform[i - 1].x1) {
-    snprintf(msg, n, "starts at %g, before the previous platform ends (%g): "
+    snprintf(msg, n,
+             "starts at %g, before the previous platform ends (%g): "
              "platforms must be in order along x and must not overlap",
              p->x0, t->platform[i - 1].x1);
     return 0;

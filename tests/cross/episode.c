@@ -17,11 +17,12 @@
 static void on_cycle(void *user, int cycle, const mcp_obs *o, int action,
                      const mcp_cycle_stats *st) {
   const mcp_domain *d = user;
-  printf("cycle %d action %s t %a x %a z %a pitch %a vx %a foot0 %a %a "
-         "foot1 %a %a reward %a\n",
-         cycle, d->action_names[action], o->t, o->x, o->z, o->pitch, o->vx,
-         o->foot[0][0], o->foot[0][2], o->foot[1][0], o->foot[1][2],
-         st ? st->best_reward : 0.0);
+  printf(
+      "cycle %d action %s t %a x %a z %a pitch %a vx %a foot0 %a %a "
+      "foot1 %a %a reward %a\n",
+      cycle, d->action_names[action], o->t, o->x, o->z, o->pitch, o->vx,
+      o->foot[0][0], o->foot[0][2], o->foot[1][0], o->foot[1][2],
+      st ? st->best_reward : 0.0);
 }
 
 int main(int argc, char **argv) {

@@ -29,8 +29,8 @@ int LLVMFuzzerInitialize(int *argc, char ***argv);
  * tests/fuzz/accepted/<target>, so a parser that rejects (or accepts)
  * everything fails `make test`; under libFuzzer it is not defined. */
 __attribute__((weak)) void fuzz_accept(void);
-#define FUZZ_ACCEPT()       \
-  do {                      \
+#define FUZZ_ACCEPT()               \
+  do {                              \
     if (fuzz_accept) fuzz_accept(); \
   } while (0)
 
@@ -59,13 +59,13 @@ static inline int fuzz_argv(fuzz_args *a, const uint8_t *data, size_t size) {
 }
 
 /* An invariant of the code under test: abort (a finding) if it fails. */
-#define FUZZ_CHECK(cond)                                                     \
-  do {                                                                       \
-    if (!(cond)) {                                                           \
+#define FUZZ_CHECK(cond)                                                    \
+  do {                                                                      \
+    if (!(cond)) {                                                          \
       fprintf(stderr, "%s:%d: FUZZ_CHECK(%s) failed\n", __FILE__, __LINE__, \
-              #cond);                                                        \
-      abort();                                                               \
-    }                                                                        \
+              #cond);                                                       \
+      abort();                                                              \
+    }                                                                       \
   } while (0)
 
 #endif

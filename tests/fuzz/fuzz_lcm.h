@@ -21,13 +21,13 @@
  * `parse` (mlcm_*_parse) decodes exactly into `m` is accepted (else the
  * target returns), and encoding `m` again with `encode` (lcm-gen's
  * _encode) gives the same bytes. `again` is the target's buffer for it. */
-#define FUZZ_LCM_DECODE(parse, encode, m, again)                     \
-  do {                                                                \
-    if (size > (size_t)1 << 20) return 0;                             \
-    if (parse(data, (int)size, &(m)) != MLCM_ACCEPT) return 0;        \
-    FUZZ_ACCEPT();                                                    \
-    int n_ = encode(again, 0, sizeof again, &(m));                    \
-    FUZZ_CHECK(n_ == (int)size && !memcmp(again, data, size));        \
+#define FUZZ_LCM_DECODE(parse, encode, m, again)               \
+  do {                                                         \
+    if (size > (size_t)1 << 20) return 0;                      \
+    if (parse(data, (int)size, &(m)) != MLCM_ACCEPT) return 0; \
+    FUZZ_ACCEPT();                                             \
+    int n_ = encode(again, 0, sizeof again, &(m));             \
+    FUZZ_CHECK(n_ == (int)size && !memcmp(again, data, size)); \
   } while (0)
 
 #define FUZZ_RUN 7

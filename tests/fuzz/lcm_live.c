@@ -82,8 +82,16 @@ typedef struct fuzz {
   long heard;
 } fuzz;
 
-enum { M_RANDOM, M_TRUNCATE, M_EXTEND, M_FLIP, M_NONFINITE, M_FINGERPRINT,
-       M_CROSS, M_REPLAY, M_CORPUS, M__COUNT };
+enum { M_RANDOM,
+       M_TRUNCATE,
+       M_EXTEND,
+       M_FLIP,
+       M_NONFINITE,
+       M_FINGERPRINT,
+       M_CROSS,
+       M_REPLAY,
+       M_CORPUS,
+       M__COUNT };
 static const char *mut_names[M__COUNT] = {"random", "truncate", "extend", "flip",
                                           "nonfinite", "fingerprint", "cross",
                                           "replay", "corpus"};
@@ -133,8 +141,9 @@ int main(int argc, char **argv) {
     else if (ok && !strcmp(argv[i], "--corpus")) corpus_dir = argv[++i];
     else ok = 0;
     if (!ok) {
-      fprintf(stderr, "usage: lcm-fuzz [--lcm-url URL] [--seconds S] [--rate HZ] [--seed N] "
-                      "[--corpus DIR]\n");
+      fprintf(stderr,
+              "usage: lcm-fuzz [--lcm-url URL] [--seconds S] [--rate HZ] [--seed N] "
+              "[--corpus DIR]\n");
       return 2;
     }
   }

@@ -35,7 +35,8 @@ static int accepted;
 void fuzz_accept(void) { accepted++; }
 
 #define ACCEPTED_FILE "tests/fuzz/accepted/" FUZZ_TARGET
-enum { MAX_LISTED = 4096, NAME_LEN = 256 };
+enum { MAX_LISTED = 4096,
+       NAME_LEN = 256 };
 static char listed[MAX_LISTED][NAME_LEN];
 static int n_listed;
 
@@ -94,8 +95,7 @@ static void test_replay_corpus(void **st) {
     if (took_it && !seed && n_took < MAX_LISTED)
       snprintf(took[n_took++], NAME_LEN, "%s", e->d_name);
     if (!write && took_it != expect_accept(e->d_name)) {
-      printf("%s: %s %s\n", path, took_it ? "accepted, but it is not a seed-* and not in"
-                                          : "rejected, but it is a seed-* or in",
+      printf("%s: %s %s\n", path, took_it ? "accepted, but it is not a seed-* and not in" : "rejected, but it is a seed-* or in",
              ACCEPTED_FILE);
       wrong++;
     }

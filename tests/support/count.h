@@ -14,13 +14,13 @@ enum { COUNT_MAX_THREADS = 8 };
 
 typedef struct count_ctx {
   const mcp_domain *inner;
-  void *ctx;         /* the inner domain's context for this thread */
-  double simulated;  /* seconds advanced, acc->time as the domain added it */
+  void *ctx;        /* the inner domain's context for this thread */
+  double simulated; /* seconds advanced, acc->time as the domain added it */
   long advances;
 } count_ctx;
 
 typedef struct count_domain {
-  mcp_domain dom;    /* hand &dom to the planner */
+  mcp_domain dom; /* hand &dom to the planner */
   count_ctx c[COUNT_MAX_THREADS];
   void *worker[COUNT_MAX_THREADS - 1];
 } count_domain;

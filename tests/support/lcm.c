@@ -12,7 +12,8 @@ static void on_message(const lcm_recv_buf_t *rb, const char *ch, void *user) {
   int action = !strcmp(ch, MLCM_CH_ACTION);
   int r = action ? mlcm_action_parse(rb->data, (int)rb->data_size, &n->action)
                  : mlcm_status_parse(rb->data, (int)rb->data_size, &n->status);
-  int *count = r != MLCM_ACCEPT ? &n->bad : action ? &n->actions : &n->statuses;
+  int *count = r != MLCM_ACCEPT ? &n->bad : action ? &n->actions
+                                                   : &n->statuses;
   (*count)++;
 }
 

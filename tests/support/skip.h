@@ -9,10 +9,10 @@
 void test_skip_note(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
 
 /* Say why, then cmocka's skip() (which leaves the test case). */
-#define TEST_SKIP(...)             \
-  do {                             \
-    test_skip_note(__VA_ARGS__);   \
-    skip();                        \
+#define TEST_SKIP(...)           \
+  do {                           \
+    test_skip_note(__VA_ARGS__); \
+    skip();                      \
   } while (0)
 
 #endif

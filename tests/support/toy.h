@@ -29,13 +29,16 @@
 #include "mcplan/planner.h"
 #include "mcplan/runtime.h"
 
-enum { TOY_BANDIT, TOY_CHAIN, TOY_HASH, TOY_NOISY };
+enum { TOY_BANDIT,
+       TOY_CHAIN,
+       TOY_HASH,
+       TOY_NOISY };
 
 /* For each searching planner kind (all but blind, from the kinds' table:
  * mcp_planner_searches), so a loop cannot miss a kind added later:
  *   TOY_FOR_SEARCHING(kind) { ... } */
-#define TOY_FOR_SEARCHING(k)                      \
-  for (int k = 0; k < MCP_PLANNER__COUNT; k++)    \
+#define TOY_FOR_SEARCHING(k)                          \
+  for (int k = 0; k < MCP_PLANNER__COUNT; k++)        \
     if (!mcp_planner_searches((mcp_planner_kind)k)) { \
     } else
 /* The same, each kind on a fresh toy `t` (toy_init(&t, tkind, n)):
@@ -46,11 +49,11 @@ enum { TOY_BANDIT, TOY_CHAIN, TOY_HASH, TOY_NOISY };
   for (toy t, *t##_fresh = toy_fresh(&t, tkind, n); t##_fresh; t##_fresh = NULL)
 
 typedef struct toy_state {
-  double t;   /* seconds since the start */
-  int k;      /* whole segments completed */
-  int bad;    /* chain: a step 1..3 missed its key */
+  double t; /* seconds since the start */
+  int k;    /* whole segments completed */
+  int bad;  /* chain: a step 1..3 missed its key */
   int fallen;
-  int last;   /* action of the last whole segment, -1 = none */
+  int last;     /* action of the last whole segment, -1 = none */
   double drift; /* noisy: the perturbed velocity */
 } toy_state;
 
@@ -68,13 +71,13 @@ typedef struct toy {
   int key[3];
   double err[MCP_MAX_ACTIONS];
   uint64_t salt;
-  int fail_advance;   /* nonzero: advance returns MCP_ERR_STATE */
+  int fail_advance; /* nonzero: advance returns MCP_ERR_STATE */
   long advances;
   double asked, simulated;
   double now, per_advance;
-  int *log;           /* if set: the action of every advance, log_cap */
+  int *log; /* if set: the action of every advance, log_cap */
   int log_cap, n_log;
-  toy_meet *meet;     /* if set: this context meets the others */
+  toy_meet *meet; /* if set: this context meets the others */
   int meet_skip, met;
   mcp_domain dom;
 } toy;
