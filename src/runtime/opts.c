@@ -123,9 +123,9 @@ static int axes_parse(const char *flag, const char *v, unsigned *out, char *err,
     while (k < 6 && !(strlen(names[k]) == len && !strncmp(at, names[k], len))) k++;
     if (k == 6 || (mask & (1u << k))) {
       snprintf(err, n,
-               "bad value '%s' for %s: expected distinct names "
+               "bad value '%.80s%s' for %s: expected distinct names "
                "among x, z, pitch, vx, vz, w, comma-separated",
-               v, flag);
+               v, strlen(v) > 80 ? "..." : "", flag);
       return MCP_ERR_ARG;
     }
     mask |= 1u << k;
@@ -133,7 +133,8 @@ static int axes_parse(const char *flag, const char *v, unsigned *out, char *err,
     if (*at == ',') at++;
   }
   if (!mask) {
-    snprintf(err, n, "bad value '%s' for %s: no coordinate named", v, flag);
+    snprintf(err, n, "bad value '%.80s%s' for %s: no coordinate named", v,
+             strlen(v) > 80 ? "..." : "", flag);
     return MCP_ERR_ARG;
   }
   *out = mask;
@@ -373,7 +374,11 @@ static const flag_def *flag_find(const char *name) {
 
 /* The refusal of a value: names the flag and what it accepts, from the
  * very bounds that are checked. */
-static int refuse(const flag_def *d, const char *v, char *err, size_t n) {
+static int refuse(const flag_def *d, const char *value, char *err, size_t n) {
+  /* The value quoted up to 80 bytes, so the flag's name and the range
+   * after it always fit the message. */
+  char v[88];
+  snprintf(v, sizeof v, "%.80s%s", value, strlen(value) > 80 ? "..." : "");
   if (d->type == F_REAL)
     snprintf(err, n, "bad value '%s' for %s: expected %s in [%.10g, %.10g]", v, d->name,
              d->what, d->lo, d->hi);
@@ -676,8 +681,8 @@ int mcp_opts_resolve(mcp_opts *o, const mcp_domain *dom, char *err,
   if (o->action) {
     a = mcp_opts_action_index(dom, o->action);
     if (a < 0) {
-      int k = snprintf(err, n, "unknown action '%s' for %s; actions:",
-                       o->action, dom->name);
+      int k = snprintf(err, n, "--action: unknown action '%.80s%s' for %s; actions:",
+                       o->action, strlen(o->action) > 80 ? "..." : "", dom->name);
       for (int j = 0; j < dom->n_actions && k > 0 && (size_t)k < n; j++)
         k += snprintf(err + k, n - (size_t)k, " %s", dom->action_names[j]);
       return MCP_ERR_ARG;
