@@ -312,9 +312,8 @@ static void test_preset(void **st) {
   assert_int_equal(e.view.contact_base, 1);
   assert_true(e.view.state_kalman == 0.5);
   assert_int_equal(mcp_opts_preset_expansion(&e, ex, sizeof ex), MCP_OK);
-  assert_string_equal(ex,
-                      "--dgen learned --reuse --fall-tau 0.5 --ground-fix --contact-base "
-                      "--model-id 16 --model-id-sigma 0.001");
+  assert_string_equal(ex, "--dgen learned --reuse --fall-tau 0.5 --ground-fix --contact-base");
+  assert_int_equal(e.view.model_id, 0); /* no identification on a noisy report */
   /* Cassie's MCDS: reuse and the discount, not the biped's learned
    * generator (its model has the biped's six actions, Cassie has seven). */
   mcp_opts c;

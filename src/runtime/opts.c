@@ -561,6 +561,7 @@ enum { PRE_ALL,
        PRE_MCDS,
        PRE_MCDS_BIPED2D,
        PRE_BIPED2D,
+       PRE_BIPED2D_EXACT_STATE,
        PRE_FRESH,
        PRE_STATE,
        PRE_NOISE,
@@ -585,9 +586,14 @@ static const preset_row robot_preset[] = {{"--dgen", "learned", PRE_MCDS_BIPED2D
                                              10 % and a 20 % model error where
                                              the nominal model walks 50 % and
                                              15 % (tuning seeds,
-                                             docs/results/imperfect.md) */
-                                          {"--model-id", "16", PRE_BIPED2D},
-                                          {"--model-id-sigma", "0.001", PRE_BIPED2D},
+                                             docs/results/imperfect.md); not
+                                             with a state error: 1 cm / 5 cm/s
+                                             of report noise swamps the 3 mm /
+                                             2 cm/s a cycle a 10 % model error
+                                             shows (state error on 4242: 100 %
+                                             without, 62 % with) */
+                                          {"--model-id", "16", PRE_BIPED2D_EXACT_STATE},
+                                          {"--model-id-sigma", "0.001", PRE_BIPED2D_EXACT_STATE},
                                           {NULL, NULL, 0}};
 
 /* Whether a preset row applies to these options. */
@@ -599,6 +605,9 @@ static int preset_applies(const preset_row *r, const mcp_opts *o) {
              !strcmp(o->world.domain, "biped2d");
     case PRE_BIPED2D: return o->world.domain && !strcmp(o->world.domain, "biped2d");
     case PRE_FRESH: return o->view.err.terrain_fresh && o->view.err.terrain > 0;
+    case PRE_BIPED2D_EXACT_STATE:
+      return o->world.domain && !strcmp(o->world.domain, "biped2d") &&
+             !(o->view.err.state_pos > 0 || o->view.err.state_vel > 0);
     case PRE_NOISE: return o->episode.noise > 0;
     case PRE_QUIET: return !(o->episode.noise > 0);
     case PRE_STATE:
