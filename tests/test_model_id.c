@@ -19,13 +19,11 @@
 #include "mcplan/runtime.h"
 #include "runtime/model_id.h"
 #include "support/alloc.h"
+#include "support/view.h"
 
 static mcp_world *open_gaps(void) {
   mcp_world_cfg wc = {"biped2d", "gaps", 3, NULL};
-  char why[256] = "";
-  mcp_world *w = mcp_world_open(&mcp_world_kind_biped2d, &wc, why, sizeof why);
-  if (!w) fail_msg("world: %s", why);
-  return w;
+  return tview_world(&wc);
 }
 
 /* The state after `cycles` cycles of walking from the start. */
@@ -126,48 +124,17 @@ static void test_one_parameter_alone(void **st) {
   mcp_world_free(d);
 }
 
-typedef struct run {
-  mcp_episode_result res;
-  mcp_view_stats vs;
-  size_t allocs;
-  int rc;
-} run;
-
 /* An episode of `kind` on a terrain (gaps seed 3, or flat where the blind
  * walker must not fall) through a view with `vc`. */
+typedef tview_run run;
+
 static run episode_on(const char *terrain, uint64_t tseed, const mcp_view_cfg *vc,
                       mcp_planner_kind kind, double seconds) {
-  run r;
-  memset(&r, 0, sizeof r);
-  mcp_world_cfg wc = {"biped2d", terrain, tseed, NULL};
-  char why[256] = "";
-  mcp_world *w = mcp_world_open(&mcp_world_kind_biped2d, &wc, why, sizeof why);
-  assert_non_null(w);
-  mcp_view *v = mcp_view_open(w, &wc, NULL, vc, why, sizeof why);
-  if (!v) fail_msg("view refused: %s", why);
-  const mcp_domain *dom = mcp_world_domain(mcp_view_world(v));
   mcp_planner_cfg pc;
   mcp_planner_cfg_default(&pc, kind);
   pc.budget = 6;
   pc.seed = 11;
-  size_t sz = mcp_planner_size(&pc, dom);
-  void *buf = aligned_alloc(64, (sz + 63) / 64 * 64);
-  int err = 0;
-  mcp_planner *p = mcp_planner_init(&pc, dom, buf, sz, &err);
-  assert_non_null(p);
-  static _Alignas(64) unsigned char state[4096];
-  mcp_episode_cfg ec;
-  mcp_episode_cfg_default(&ec);
-  ec.duration = seconds;
-  test_alloc_counts before = test_alloc_get();
-  r.rc = mcp_view_episode(&ec, v, p, state, NULL, NULL, NULL, &r.res);
-  r.allocs = test_alloc_since(before);
-  mcp_view_stats_get(v, &r.vs);
-  mcp_planner_stop(p);
-  free(buf);
-  mcp_view_free(v);
-  mcp_world_free(w);
-  return r;
+  return tview_episode(terrain, tseed, vc, &pc, seconds);
 }
 
 static run episode(const mcp_view_cfg *vc, mcp_planner_kind kind, double seconds) {
@@ -177,11 +144,7 @@ static run episode(const mcp_view_cfg *vc, mcp_planner_kind kind, double seconds
 /* --model-known: the planner's one-cycle prediction is exact again. */
 static void test_known_model_predicts_exactly(void **st) {
   (void)st;
-  mcp_view_cfg vc;
-  memset(&vc, 0, sizeof vc);
-  vc.err.model = 0.2;
-  vc.seed = 8;
-  vc.diagnose = 1;
+  mcp_view_cfg vc = {.err.model = 0.2, .seed = 8, .diagnose = 1};
   run off = episode(&vc, MCP_PLANNER_BLIND, 6);
   vc.model_known = 1;
   run known = episode(&vc, MCP_PLANNER_BLIND, 6);
@@ -201,9 +164,7 @@ static void test_known_model_predicts_exactly(void **st) {
  * (--model-id-pf) runs too, and resamples. */
 static void test_identification_predicts_better(void **st) {
   (void)st;
-  mcp_view_cfg vc;
-  memset(&vc, 0, sizeof vc);
-  vc.err.model = 0.2;
+  mcp_view_cfg vc = {.err.model = 0.2};
   /* mcplan-run --terrain flat --terrain-seed 4 --seed 4's world (the
    * errors' seed stream of opts.c). */
   vc.seed = mcp_rng_derive(4, 3);
@@ -256,20 +217,9 @@ static void test_refusals(void **st) {
   (void)st;
   mcp_world *w = open_gaps();
   mcp_world_cfg wc = {"biped2d", "gaps", 3, NULL};
-  char why[256];
-  mcp_view_cfg vc;
-  memset(&vc, 0, sizeof vc);
-  vc.model_id = MCP_MID_MAX + 1;
-  assert_null(mcp_view_open(w, &wc, NULL, &vc, why, sizeof why));
-  assert_non_null(strstr(why, "--model-id"));
-  memset(&vc, 0, sizeof vc);
-  vc.model_known = 1;
-  assert_null(mcp_view_open(w, &wc, NULL, &vc, why, sizeof why));
-  assert_non_null(strstr(why, "--model-known"));
-  memset(&vc, 0, sizeof vc);
-  vc.model_only = 2;
-  assert_null(mcp_view_open(w, &wc, NULL, &vc, why, sizeof why));
-  assert_non_null(strstr(why, "--model-error-only"));
+  tview_refused(w, &wc, (mcp_view_cfg){.model_id = MCP_MID_MAX + 1}, "--model-id");
+  tview_refused(w, &wc, (mcp_view_cfg){.model_known = 1}, "--model-known");
+  tview_refused(w, &wc, (mcp_view_cfg){.model_only = 2}, "--model-error-only");
   mcp_world_free(w);
 }
 

@@ -18,57 +18,22 @@
 #include "mcplan/terrain_file.h"
 #include "support/alloc.h"
 #include "support/toy.h"
+#include "support/view.h"
 
 /* A short MCDS episode on gap terrain seed 3, on the world itself (view
  * NULL config) or through a view with `vc`. */
-typedef struct run {
-  mcp_episode_result res;
-  mcp_view_stats vs;
-  size_t allocs; /* allocations during the episode itself */
-  int rc;
-} run;
+typedef tview_run run;
 
-/* The biped2d world of `wc` (the test fails if it cannot be made). */
-static mcp_world *open_biped(const mcp_world_cfg *wc) {
-  char why[256] = "";
-  mcp_world *w = mcp_world_open(&mcp_world_kind_biped2d, wc, why, sizeof why);
-  if (!w) fail_msg("world refused: %s", why);
-  return w;
-}
+/* biped2d base coordinates as the axes flags number them (0 x, 1 z, 2
+ * pitch, 3 vx, 4 vz, 5 pitch rate: --state-error-axes). */
+enum { AX_X = 1 << 0,
+       AX_Z = 1 << 1,
+       AX_VX = 1 << 3,
+       AX_VZ = 1 << 4 };
 
 static run episode(const mcp_view_cfg *vc, double seconds) {
-  run r;
-  memset(&r, 0, sizeof r);
-  mcp_world_cfg wc = {"biped2d", "gaps", 3, NULL};
-  char why[256] = "";
-  mcp_world *w = open_biped(&wc);
-  mcp_view *v = NULL;
-  if (vc) {
-    v = mcp_view_open(w, &wc, NULL, vc, why, sizeof why);
-    if (!v) fail_msg("view refused: %s", why);
-  }
-  const mcp_domain *dom = mcp_world_domain(v ? mcp_view_world(v) : w);
   mcp_planner_cfg pc = toy_cfg(MCP_PLANNER_MCDS, 3.0, 6, 11);
-  size_t sz = mcp_planner_size(&pc, dom);
-  assert_true(sz > 0);
-  void *buf = aligned_alloc(64, (sz + 63) / 64 * 64);
-  int err = 0;
-  mcp_planner *p = mcp_planner_init(&pc, dom, buf, sz, &err);
-  assert_non_null(p);
-  static _Alignas(64) unsigned char state[4096];
-  mcp_episode_cfg ec;
-  mcp_episode_cfg_default(&ec);
-  ec.duration = seconds;
-  test_alloc_counts before = test_alloc_get();
-  r.rc = v ? mcp_view_episode(&ec, v, p, state, NULL, NULL, NULL, &r.res)
-           : mcp_episode_run(&ec, w, p, state, NULL, NULL, NULL, &r.res);
-  r.allocs = test_alloc_since(before);
-  if (v) mcp_view_stats_get(v, &r.vs);
-  mcp_planner_stop(p);
-  free(buf);
-  mcp_view_free(v);
-  mcp_world_free(w);
-  return r;
+  return tview_episode("gaps", 3, vc, &pc, seconds);
 }
 
 static int same_result(const mcp_episode_result *a, const mcp_episode_result *b) {
@@ -82,10 +47,7 @@ static int same_result(const mcp_episode_result *a, const mcp_episode_result *b)
 static void test_exact_view_is_the_world(void **st) {
   (void)st;
   run plain = episode(NULL, 4.5);
-  mcp_view_cfg vc;
-  memset(&vc, 0, sizeof vc);
-  vc.seed = 5;
-  vc.diagnose = 1;
+  mcp_view_cfg vc = {.seed = 5, .diagnose = 1};
   run viewed = episode(&vc, 4.5);
   assert_int_equal(plain.rc, MCP_OK);
   assert_int_equal(viewed.rc, MCP_OK);
@@ -107,17 +69,10 @@ static void test_exact_view_is_the_world(void **st) {
 static void test_errors_are_seeded(void **st) {
   (void)st;
   run plain = episode(NULL, 3);
-  const struct {
-    double te, sp, sv, me;
-  } cases[] = {{0.02, 0, 0, 0}, {0, 0.01, 0, 0}, {0, 0, 0.05, 0}, {0, 0, 0, 0.2}};
+  const mcp_error_cfg cases[] = {
+      {.terrain = 0.02}, {.state_pos = 0.01}, {.state_vel = 0.05}, {.model = 0.2}};
   for (size_t k = 0; k < sizeof cases / sizeof cases[0]; k++) {
-    mcp_view_cfg vc;
-    memset(&vc, 0, sizeof vc);
-    vc.err.terrain = cases[k].te;
-    vc.err.state_pos = cases[k].sp;
-    vc.err.state_vel = cases[k].sv;
-    vc.err.model = cases[k].me;
-    vc.seed = 21;
+    mcp_view_cfg vc = {.err = cases[k], .seed = 21};
     run a = episode(&vc, 3), b = episode(&vc, 3);
     vc.seed = 22;
     run c = episode(&vc, 3);
@@ -131,11 +86,7 @@ static void test_errors_are_seeded(void **st) {
  * above the planner's ground unless the map under them is corrected. */
 static void test_ground_fix_meets_the_feet(void **st) {
   (void)st;
-  mcp_view_cfg vc;
-  memset(&vc, 0, sizeof vc);
-  vc.err.terrain = 0.02;
-  vc.seed = 9;
-  vc.diagnose = 1;
+  mcp_view_cfg vc = {.err.terrain = 0.02, .seed = 9, .diagnose = 1};
   run off = episode(&vc, 6);
   vc.ground_fix = 1;
   run fixed = episode(&vc, 6);
@@ -151,13 +102,8 @@ static void test_ground_fix_meets_the_feet(void **st) {
  * diagnosis): the others are estimated exactly. */
 static void test_state_error_axes(void **st) {
   (void)st;
-  mcp_view_cfg vc;
-  memset(&vc, 0, sizeof vc);
-  vc.err.state_pos = 0.01;
-  vc.err.state_vel = 0.05;
-  vc.state_error_axes = 1u << 3; /* vx */
-  vc.diagnose = 1;
-  vc.seed = 7;
+  mcp_view_cfg vc = {.err = {.state_pos = 0.01, .state_vel = 0.05}, .diagnose = 1, .seed = 7};
+  vc.state_error_axes = AX_VX;
   run r = episode(&vc, 4.5);
   assert_int_equal(r.rc, MCP_OK);
   print_message("est rms %g %g %g %g %g %g\n", r.vs.est_rms[0], r.vs.est_rms[1], r.vs.est_rms[2],
@@ -173,12 +119,7 @@ static void test_state_error_axes(void **st) {
  * exact) it moves nothing: the map's part is the ground fix's. */
 static void test_contact_base_rests_the_feet(void **st) {
   (void)st;
-  mcp_view_cfg vc;
-  memset(&vc, 0, sizeof vc);
-  vc.err.state_pos = 0.01;
-  vc.state_error_axes = 1u << 1; /* z */
-  vc.diagnose = 1;
-  vc.seed = 9;
+  mcp_view_cfg vc = {.err.state_pos = 0.01, .state_error_axes = AX_Z, .diagnose = 1, .seed = 9};
   run off = episode(&vc, 4.5);
   vc.contact_base = 1;
   run on = episode(&vc, 4.5);
@@ -192,10 +133,7 @@ static void test_contact_base_rests_the_feet(void **st) {
   assert_int_equal(on.vs.contact_inside + on.vs.contact_above, 0);
   assert_true(on.vs.base_fixes > on.vs.cycles / 2);
   assert_true(on.vs.est_rms[1] < 0.5 * off.vs.est_rms[1]);
-  memset(&vc, 0, sizeof vc);
-  vc.err.terrain = 0.02;
-  vc.ground_fix = 1;
-  vc.seed = 9;
+  vc = (mcp_view_cfg){.err.terrain = 0.02, .ground_fix = 1, .seed = 9};
   run map = episode(&vc, 4.5);
   vc.contact_base = 1;
   run map_cb = episode(&vc, 4.5);
@@ -207,11 +145,7 @@ static void test_contact_base_rests_the_feet(void **st) {
  * stands still gives them back far better than the report. */
 static void test_leg_velocity(void **st) {
   (void)st;
-  mcp_view_cfg vc;
-  memset(&vc, 0, sizeof vc);
-  vc.err.state_vel = 0.05;
-  vc.state_error_axes = (1u << 3) | (1u << 4); /* vx, vz */
-  vc.diagnose = 1;
+  mcp_view_cfg vc = {.err.state_vel = 0.05, .state_error_axes = AX_VX | AX_VZ, .diagnose = 1};
   vc.seed = 3;
   run off = episode(&vc, 4.5);
   vc.leg_velocity = 1;
@@ -228,16 +162,11 @@ static void test_leg_velocity(void **st) {
  * filtered on vz only it stays the report's. */
 static void test_state_filter_axes(void **st) {
   (void)st;
-  mcp_view_cfg vc;
-  memset(&vc, 0, sizeof vc);
-  vc.err.state_pos = 0.01;
-  vc.state_error_axes = 1u << 0; /* x */
-  vc.diagnose = 1;
-  vc.seed = 5;
+  mcp_view_cfg vc = {.err.state_pos = 0.01, .state_error_axes = AX_X, .diagnose = 1, .seed = 5};
   vc.state_filter = 0.8;
-  vc.state_filter_axes = 1u << 4; /* vz: not the one in error */
+  vc.state_filter_axes = AX_VZ; /* not the one in error */
   run other = episode(&vc, 4.5);
-  vc.state_filter_axes = 1u << 0; /* x */
+  vc.state_filter_axes = AX_X;
   run on_x = episode(&vc, 4.5);
   print_message("x error %.4f filtered elsewhere, %.4f filtered on x\n", other.vs.est_rms[0],
                 on_x.vs.est_rms[0]);
@@ -254,21 +183,15 @@ static void test_state_filter_axes(void **st) {
  * contact-consistent base), every cycle after the first. */
 static void test_state_kalman(void **st) {
   (void)st;
-  mcp_view_cfg vc;
-  memset(&vc, 0, sizeof vc);
-  vc.err.state_pos = 0.01;
-  vc.err.state_vel = 0.05;
-  vc.contact_base = 1;
+  mcp_view_cfg vc = {.err = {.state_pos = 0.01, .state_vel = 0.05}, .contact_base = 1};
   vc.diagnose = 1;
   vc.seed = 12;
   run raw = episode(&vc, 6);
   vc.state_kalman = 0.3;
   run kf = episode(&vc, 6);
-  print_message(
-      "vx %.4f -> %.4f m/s, pitch %.4f -> %.4f rad, z %.4f -> %.4f m (%d updates, "
-      "%d cycles)\n",
-      raw.vs.est_rms[3], kf.vs.est_rms[3], raw.vs.est_rms[2], kf.vs.est_rms[2],
-      raw.vs.est_rms[1], kf.vs.est_rms[1], kf.vs.kalman_updates, kf.vs.cycles);
+  print_message("vx %.4f -> %.4f m/s, pitch %.4f -> %.4f rad, z %.4f -> %.4f m (%d updates, %d cycles)\n",
+                raw.vs.est_rms[3], kf.vs.est_rms[3], raw.vs.est_rms[2], kf.vs.est_rms[2],
+                raw.vs.est_rms[1], kf.vs.est_rms[1], kf.vs.kalman_updates, kf.vs.cycles);
   assert_int_equal(kf.rc, MCP_OK);
   assert_int_equal(raw.vs.kalman_updates, 0);
   assert_true(kf.vs.kalman_updates >= kf.vs.cycles - 2);
@@ -292,7 +215,7 @@ static void test_cycles_allocate_nothing(void **st) {
       .edge_margin = 0.02,
       .world_samples = 2,
       .state_filter = 0.5,
-      .state_filter_axes = 0x19, /* x, vx, vz */
+      .state_filter_axes = AX_X | AX_VX | AX_VZ,
       .contact_base = 1,
       .leg_velocity = 1,
       .state_kalman = 0.3,
@@ -310,29 +233,13 @@ static void test_bad_views_are_refused(void **st) {
   (void)st;
   mcp_world_cfg wc = {"biped2d", "gaps", 3, NULL};
   char why[256];
-  mcp_world *w = open_biped(&wc);
-  mcp_view_cfg vc;
-  memset(&vc, 0, sizeof vc);
-  vc.map_fusion = 1; /* nothing to fuse without a fresh map error */
-  why[0] = '\0';
-  assert_null(mcp_view_open(w, &wc, NULL, &vc, why, sizeof why));
-  assert_non_null(strstr(why, "--map-fusion"));
-  memset(&vc, 0, sizeof vc);
-  vc.err.model = 1.5;
-  assert_null(mcp_view_open(w, &wc, NULL, &vc, why, sizeof why));
-  assert_non_null(strstr(why, "--model-error"));
-  memset(&vc, 0, sizeof vc);
-  vc.world_samples = MCP_MAX_SAMPLES + 1;
-  assert_null(mcp_view_open(w, &wc, NULL, &vc, why, sizeof why));
-  assert_non_null(strstr(why, "--world-samples"));
-  memset(&vc, 0, sizeof vc);
-  vc.state_filter = 1;
-  assert_null(mcp_view_open(w, &wc, NULL, &vc, why, sizeof why));
-  assert_non_null(strstr(why, "--state-filter"));
-  memset(&vc, 0, sizeof vc);
-  vc.state_kalman = -1;
-  assert_null(mcp_view_open(w, &wc, NULL, &vc, why, sizeof why));
-  assert_non_null(strstr(why, "--state-kalman"));
+  mcp_world *w = tview_world(&wc);
+  /* nothing to fuse without a fresh map error */
+  tview_refused(w, &wc, (mcp_view_cfg){.map_fusion = 1}, "--map-fusion");
+  tview_refused(w, &wc, (mcp_view_cfg){.err.model = 1.5}, "--model-error");
+  tview_refused(w, &wc, (mcp_view_cfg){.world_samples = MCP_MAX_SAMPLES + 1}, "--world-samples");
+  tview_refused(w, &wc, (mcp_view_cfg){.state_filter = 1}, "--state-filter");
+  tview_refused(w, &wc, (mcp_view_cfg){.state_kalman = -1}, "--state-kalman");
   /* A world that refused a map keeps its old one. */
   /* Zeroed first: the lists' unused tails are compared too. */
   static mtf_terrain t, back;
@@ -355,13 +262,13 @@ static void test_perturb(void **st) {
   (void)st;
   mcp_world_cfg wc = {"biped2d", "flat", 1, NULL};
   char why[256];
-  mcp_world *w = open_biped(&wc);
+  mcp_world *w = tview_world(&wc);
   assert_int_equal(mcp_world_perturb(w, 0, 7, why, sizeof why), MCP_OK);
   assert_int_equal(mcp_world_perturb(w, 0.95, 7, why, sizeof why), MCP_ERR_ARG);
   assert_int_equal(mcp_world_perturb(w, NAN, 7, why, sizeof why), MCP_ERR_ARG);
   double x[3];
   for (int k = 0; k < 3; k++) {
-    mcp_world *u = open_biped(&wc);
+    mcp_world *u = tview_world(&wc);
     if (k) assert_int_equal(mcp_world_perturb(u, 0.3, 7, why, sizeof why), MCP_OK);
     const mcp_domain *d = mcp_world_domain(u);
     static _Alignas(64) unsigned char s[4096];
