@@ -94,14 +94,8 @@ static int setup(void **ctx) {
   fixture *f = calloc(1, sizeof *f);
   f->lcm = lcm_create("memq://");
   assert_non_null(f->lcm);
-  mlcm_snode_cfg cfg;
-  mlcm_snode_cfg_default(&cfg);
-  cfg.lockstep = 1;
-  cfg.lockstep_timeout = 0.05;
+  mlcm_snode_cfg cfg = tlcm_snode_cfg("flat", 3.0);
   cfg.resend = 1.0;
-  cfg.status_wait = 0.05;
-  cfg.opts.world.terrain = "flat";
-  cfg.opts.episode.duration = 3.0;
   f->trace_f = open_memstream(&f->trace, &f->trace_len);
   cfg.trace = f->trace_f;
   char why[256];

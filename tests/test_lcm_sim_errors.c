@@ -28,10 +28,12 @@
 #include "lcm/robot.h"
 #include "lcm/snode.h"
 #include "lcm/terrain.h"
+#include "mcplan/cassie.h"
 #include "mcplan/runtime.h"
 #include "mcplan/runtime_cassie.h"
 #include "mcplan/terrain_file.h"
 #include "support/alloc.h"
+#include "support/lcm.h"
 
 #define FAKE_ID 11
 #define MAX_C 16 /* cycles recorded */
@@ -138,17 +140,11 @@ static void run(const char *domain, const char *terrain, double duration, const 
   f->h = h;
   f->lcm = lcm_create("memq://");
   assert_non_null(f->lcm);
-  mlcm_snode_cfg cfg;
-  mlcm_snode_cfg_default(&cfg);
-  cfg.lockstep = 1;
-  cfg.lockstep_timeout = 0.05;
-  cfg.status_wait = 0.05;
+  mlcm_snode_cfg cfg = tlcm_snode_cfg(terrain, duration);
   cfg.robot = 1;
   cfg.opts.world.domain = domain;
-  cfg.opts.world.terrain = terrain;
   cfg.opts.world.terrain_seed = 3;
   cfg.opts.seed = e->seed;
-  cfg.opts.episode.duration = duration;
   cfg.opts.view.err.terrain = e->terrain;
   cfg.opts.view.err.terrain_fresh = e->fresh;
   cfg.opts.view.err.state_pos = e->pos;
@@ -181,9 +177,15 @@ static void run(const char *domain, const char *terrain, double duration, const 
   assert_int_equal(res->misses, 0);
 }
 
-static void free_heard(heard *h) {
+static heard *heard_new(void) {
+  heard *h = calloc(1, sizeof *h);
+  assert_non_null(h);
+  return h;
+}
+
+static void heard_free(heard *h) {
   free(h->trace);
-  h->trace = NULL;
+  free(h);
 }
 
 /* The published portable states of two runs, equal? */
@@ -202,21 +204,19 @@ static int same_trace(const heard *a, const heard *b) {
   return a->trace_len == b->trace_len && !memcmp(a->trace, b->trace, a->trace_len);
 }
 
-/* Cassie's base orientation as roll, pitch, yaw (as its estimator model
- * names them), for differences. */
-static void rpy(const double *q, double *out) {
-  double w = q[3], x = q[4], y = q[5], z = q[6];
-  out[0] = atan2(2 * (w * x + y * z), 1 - 2 * (x * x + y * y));
-  double sp = 2 * (w * y - z * x);
-  out[1] = asin(sp > 1 ? 1 : sp < -1 ? -1
-                                     : sp);
-  out[2] = atan2(2 * (w * z + x * y), 1 - 2 * (y * y + z * z));
-}
+/* A domain the tests run on (each test runs on both: main): its name,
+ * the terrain it walks and how many base coordinates it publishes. */
+typedef struct where {
+  const char *domain, *terrain;
+  int nbase;
+} where;
+static where biped2d = {"biped2d", "gaps", 6}, cassie = {"cassie", "course", 12};
 
 /* Every error zero, and a re-measured map with no error: the messages of
  * a run without any (the code path of before). */
-static void zero_is_none(const char *domain, const char *terrain) {
-  heard *a = calloc(1, sizeof *a), *b = calloc(1, sizeof *b);
+static void test_zero_error_is_no_error(void **s) {
+  const char *domain = ((where *)*s)->domain, *terrain = ((where *)*s)->terrain;
+  heard *a = heard_new(), *b = heard_new();
   mlcm_sresult ra, rb;
   errs none = {0, 0, 0, 0, 0, 5}, zero = {0, 0, 0, 0, 1, 5};
   run(domain, terrain, 1.5, &none, a, &ra);
@@ -229,28 +229,18 @@ static void zero_is_none(const char *domain, const char *terrain) {
   assert_int_equal(ra.terrain_maps, 1);
   assert_int_equal(rb.terrain_maps, 1);
   assert_int_equal(ra.estimates + rb.estimates + rb.estimates_refused, 0);
-  free_heard(a);
-  free_heard(b);
-  free(a);
-  free(b);
-}
-
-static void test_zero_error_is_no_error_biped2d(void **s) {
-  (void)s;
-  zero_is_none("biped2d", "gaps");
-}
-
-static void test_zero_error_is_no_error_cassie(void **s) {
-  (void)s;
-  zero_is_none("cassie", "course");
+  heard_free(a);
+  heard_free(b);
 }
 
 /* A state error: the world walks as without it; what is published has
  * its base off by about the sigmas, the rest exact; same seed same
  * draws, another seed others. */
-static void state_error(const char *domain, int nbase, double pos, double vel) {
-  heard *a = calloc(1, sizeof *a), *b = calloc(1, sizeof *b), *c2 = calloc(1, sizeof *c2),
-        *d = calloc(1, sizeof *d);
+static void test_state_error(void **s) {
+  const char *domain = ((where *)*s)->domain;
+  const int nbase = ((where *)*s)->nbase;
+  const double pos = 0.01, vel = 0.05;
+  heard *a = heard_new(), *b = heard_new(), *c2 = heard_new(), *d = heard_new();
   mlcm_sresult ra, rb, rc, rd;
   errs none = {0, 0, 0, 0, 0, 5}, se = {0, pos, vel, 0, 0, 5}, other = {0, pos, vel, 0, 0, 6};
   const double dur = 3.0;
@@ -284,8 +274,8 @@ static void state_error(const char *domain, int nbase, double pos, double vel) {
       }
     } else { /* Cassie: pelvis x y z, roll pitch yaw, six rates */
       for (int k = 0; k < 3; k++) ea[k] = a->q[c][k], eb[k] = b->q[c][k];
-      rpy(a->q[c], ea + 3);
-      rpy(b->q[c], eb + 3);
+      cas_quat_rpy(a->q[c] + 3, ea + 3);
+      cas_quat_rpy(b->q[c] + 3, eb + 3);
       for (int k = 0; k < 6; k++) ea[6 + k] = a->v[c][k], eb[6 + k] = b->v[c][k];
       for (int k = 7; k < a->nq[c]; k++) assert_true(a->q[c][k] == b->q[c][k]);
       for (int k = 6; k < a->nv[c]; k++) assert_true(a->v[c][k] == b->v[c][k]);
@@ -316,26 +306,14 @@ static void state_error(const char *domain, int nbase, double pos, double vel) {
   assert_true(rms_pos > 0.7 * pos && rms_pos < 1.3 * pos);
   assert_true(rms_vel > 0.7 * vel && rms_vel < 1.3 * vel);
   heard *all[] = {a, b, c2, d};
-  for (int k = 0; k < 4; k++) {
-    free_heard(all[k]);
-    free(all[k]);
-  }
-}
-
-static void test_state_error_biped2d(void **s) {
-  (void)s;
-  state_error("biped2d", 6, 0.01, 0.05);
-}
-
-static void test_state_error_cassie(void **s) {
-  (void)s;
-  state_error("cassie", 12, 0.01, 0.05);
+  for (int k = 0; k < 4; k++) heard_free(all[k]);
 }
 
 /* A model error: another walk under the same actions, the same one for
  * the same seed; the map and the state published are the world's own. */
-static void model_error(const char *domain, const char *terrain) {
-  heard *a = calloc(1, sizeof *a), *b = calloc(1, sizeof *b), *c2 = calloc(1, sizeof *c2);
+static void test_model_error(void **s) {
+  const char *domain = ((where *)*s)->domain, *terrain = ((where *)*s)->terrain;
+  heard *a = heard_new(), *b = heard_new(), *c2 = heard_new();
   mlcm_sresult ra, rb, rc;
   errs none = {0, 0, 0, 0, 0, 5}, me = {0, 0, 0, 0.1, 0, 5};
   run(domain, terrain, 1.5, &none, a, &ra);
@@ -351,27 +329,14 @@ static void model_error(const char *domain, const char *terrain) {
   assert_int_equal(rb.estimates, 0);
   assert_int_equal(rb.terrain_maps, 1);
   heard *all[] = {a, b, c2};
-  for (int k = 0; k < 3; k++) {
-    free_heard(all[k]);
-    free(all[k]);
-  }
-}
-
-static void test_model_error_biped2d(void **s) {
-  (void)s;
-  model_error("biped2d", "gaps");
-}
-
-static void test_model_error_cassie(void **s) {
-  (void)s;
-  model_error("cassie", "course");
+  for (int k = 0; k < 3; k++) heard_free(all[k]);
 }
 
 /* The map: measured once (one map, off by about sigma), or re-measured (a
  * new map before every state, named by it); the world walks the truth. */
-static void terrain_error(const char *domain, const char *terrain) {
-  heard *a = calloc(1, sizeof *a), *once = calloc(1, sizeof *once),
-        *fr = calloc(1, sizeof *fr), *fr2 = calloc(1, sizeof *fr2);
+static void test_terrain_error(void **s) {
+  const char *domain = ((where *)*s)->domain, *terrain = ((where *)*s)->terrain;
+  heard *a = heard_new(), *once = heard_new(), *fr = heard_new(), *fr2 = heard_new();
   mlcm_sresult ra, ro, rf, rf2;
   const double sigma = 0.02;
   errs none = {0, 0, 0, 0, 0, 5}, te = {sigma, 0, 0, 0, 0, 5}, tf = {sigma, 0, 0, 0, 1, 5};
@@ -426,27 +391,14 @@ static void terrain_error(const char *domain, const char *terrain) {
   assert_true(cnt >= 50);
   assert_true(rms > 0.8 * sigma && rms < 1.2 * sigma);
   heard *all[] = {a, once, fr, fr2};
-  for (int k = 0; k < 4; k++) {
-    free_heard(all[k]);
-    free(all[k]);
-  }
-}
-
-static void test_terrain_error_biped2d(void **s) {
-  (void)s;
-  terrain_error("biped2d", "gaps");
-}
-
-static void test_terrain_error_cassie(void **s) {
-  (void)s;
-  terrain_error("cassie", "course");
+  for (int k = 0; k < 4; k++) heard_free(all[k]);
 }
 
 /* Every error together: the world walks as with the model error alone,
  * and the counts say what was done. */
 static void test_all_errors_biped2d(void **s) {
   (void)s;
-  heard *m = calloc(1, sizeof *m), *all = calloc(1, sizeof *all);
+  heard *m = heard_new(), *all = heard_new();
   mlcm_sresult rm, ra;
   errs me = {0, 0, 0, 0.1, 0, 7}, every = {0.02, 0.01, 0.05, 0.1, 1, 7};
   run("biped2d", "gaps", 3.0, &me, m, &rm);
@@ -454,10 +406,8 @@ static void test_all_errors_biped2d(void **s) {
   assert_true(same_trace(m, all));
   assert_int_equal(ra.estimates, all->states);
   assert_int_equal(ra.terrain_maps, 1 + all->states);
-  free_heard(m);
-  free_heard(all);
-  free(m);
-  free(all);
+  heard_free(m);
+  heard_free(all);
 }
 
 /* Refusals name the flag. */
@@ -475,32 +425,28 @@ static void refused(const mlcm_snode_cfg *cfg, const char *flag) {
 
 static void test_refusals_name_the_flag(void **s) {
   (void)s;
+  static const struct {
+    int robot;
+    mcp_error_cfg err;
+    double terrain_error; /* the library's own field */
+    const char *flag;
+  } cases[] = {
+      {0, {.state_pos = 0.01}, 0, "--state-error-pos needs --robot"},
+      {0, {.state_vel = 0.05}, 0, "--state-error-vel needs --robot"},
+      {0, {.terrain = 0.02}, 0, "--terrain-error needs --robot"},
+      {1, {.state_vel = NAN}, 0, "--state-error-vel: out of range"},
+      {1, {.model = 0.95}, 0, "--model-error: out of range"},
+      {1, {.state_pos = -0.01}, 0, "--state-error-pos: out of range"},
+      {1, {.terrain = 0}, 2, "--terrain-error: out of range"},
+  };
   mlcm_snode_cfg cfg;
-  mlcm_snode_cfg_default(&cfg);
-  cfg.opts.view.err.state_pos = 0.01; /* no --robot */
-  refused(&cfg, "--state-error-pos needs --robot");
-  mlcm_snode_cfg_default(&cfg);
-  cfg.opts.view.err.state_vel = 0.05;
-  refused(&cfg, "--state-error-vel needs --robot");
-  mlcm_snode_cfg_default(&cfg);
-  cfg.opts.view.err.terrain = 0.02;
-  refused(&cfg, "--terrain-error needs --robot");
-  mlcm_snode_cfg_default(&cfg);
-  cfg.robot = 1;
-  cfg.opts.view.err.state_vel = NAN;
-  refused(&cfg, "--state-error-vel: out of range");
-  mlcm_snode_cfg_default(&cfg);
-  cfg.robot = 1;
-  cfg.opts.view.err.model = 0.95;
-  refused(&cfg, "--model-error: out of range");
-  mlcm_snode_cfg_default(&cfg);
-  cfg.robot = 1;
-  cfg.opts.view.err.state_pos = -0.01;
-  refused(&cfg, "--state-error-pos: out of range");
-  mlcm_snode_cfg_default(&cfg);
-  cfg.robot = 1;
-  cfg.terrain_error = 2; /* the library's own field */
-  refused(&cfg, "--terrain-error: out of range");
+  for (size_t k = 0; k < sizeof cases / sizeof cases[0]; k++) {
+    mlcm_snode_cfg_default(&cfg);
+    cfg.robot = cases[k].robot;
+    cfg.opts.view.err = cases[k].err;
+    cfg.terrain_error = cases[k].terrain_error;
+    refused(&cfg, cases[k].flag);
+  }
   /* A model error needs no --robot (the world, not what it publishes). */
   mlcm_snode_cfg_default(&cfg);
   cfg.opts.view.err.model = 0.1;
@@ -508,17 +454,17 @@ static void test_refusals_name_the_flag(void **s) {
   assert_int_equal(mlcm_snode_cfg_check(&cfg, why, sizeof why), MCP_OK);
 }
 
+/* A test on both domains. */
+#define ON_BOTH(test) \
+  {#test "_biped2d", test, NULL, NULL, &biped2d}, { #test "_cassie", test, NULL, NULL, &cassie }
+
 int main(void) {
   mcp_world_use(mcp_world_kinds_cassie());
   const struct CMUnitTest tests[] = {
-      cmocka_unit_test(test_zero_error_is_no_error_biped2d),
-      cmocka_unit_test(test_zero_error_is_no_error_cassie),
-      cmocka_unit_test(test_state_error_biped2d),
-      cmocka_unit_test(test_state_error_cassie),
-      cmocka_unit_test(test_model_error_biped2d),
-      cmocka_unit_test(test_model_error_cassie),
-      cmocka_unit_test(test_terrain_error_biped2d),
-      cmocka_unit_test(test_terrain_error_cassie),
+      ON_BOTH(test_zero_error_is_no_error),
+      ON_BOTH(test_state_error),
+      ON_BOTH(test_model_error),
+      ON_BOTH(test_terrain_error),
       cmocka_unit_test(test_all_errors_biped2d),
       cmocka_unit_test(test_refusals_name_the_flag),
   };

@@ -269,6 +269,10 @@ int cas_portable_coord_name(const cas_world *w, int k, int vel, char *buf,
 /* Name of mem[k]; NULL out of range. */
 const char *cas_portable_mem_name(int k);
 
+/* Roll, pitch, yaw (ZYX) of the unit quaternion q (w, x, y, z), as the
+ * pelvis's orientation is named (the estimator's base, the diagnoses). */
+void cas_quat_rpy(const double q[4], double rpy[3]);
+
 #ifdef __cplusplus
 }
 #endif

@@ -349,8 +349,7 @@ static void save(const cas_ctx *c, cas_state *s) {
   memcpy(s->ctrl, d->ctrl, sizeof s->ctrl);
 }
 
-/* roll, pitch, yaw (ZYX) of the pelvis from its quaternion */
-static void rpy(const double *q, double out[3]) {
+void cas_quat_rpy(const double q[4], double out[3]) {
   double w = q[0], x = q[1], y = q[2], z = q[3];
   out[0] = atan2(2 * (w * x + y * z), 1 - 2 * (x * x + y * y));
   double sp = 2 * (w * y - z * x);
@@ -376,7 +375,7 @@ static int barrier_contact(const cas_ctx *c) {
 
 static int fallen(const cas_world *w, const double *qpos) {
   double e[3];
-  rpy(qpos + 3, e);
+  cas_quat_rpy(qpos + 3, e);
   return qpos[2] < w->fall_z || fabs(e[0]) > w->fall_tilt ||
          fabs(e[1]) > w->fall_tilt;
 }
@@ -438,7 +437,7 @@ static int advance(cas_ctx *c, cas_state *s, int action, double seconds,
     mj_step2(m, d);
 
     double e[3];
-    rpy(d->qpos + 3, e);
+    cas_quat_rpy(d->qpos + 3, e);
     double dv = d->qvel[0] - CAS_GOAL_SPEED;
     acc->time += dt;
     acc->vel_err2 += dv * dv * dt;
@@ -583,7 +582,7 @@ static void dom_observe(void *ctx, const void *state, mcp_obs *o) {
   o->y = s->qpos[1];
   o->z = s->qpos[2];
   double e[3];
-  rpy(s->qpos + 3, e);
+  cas_quat_rpy(s->qpos + 3, e);
   o->roll = e[0];
   o->pitch = e[1];
   o->yaw = e[2];

@@ -78,15 +78,10 @@ static int export_state(void *impl, const void *state, mcp_portable *out) {
 static int base(void *impl, const mcp_portable *p, double *b) {
   (void)impl;
   if (p->nq < 7 || p->nv < 6) return MCP_ERR_STATE;
-  double w = p->q[3], x = p->q[4], y = p->q[5], z = p->q[6];
   b[0] = p->q[0];
   b[1] = p->q[1];
   b[2] = p->q[2];
-  b[3] = atan2(2 * (w * x + y * z), 1 - 2 * (x * x + y * y));
-  double sp = 2 * (w * y - z * x);
-  b[4] = asin(sp > 1 ? 1 : sp < -1 ? -1
-                                   : sp);
-  b[5] = atan2(2 * (w * z + x * y), 1 - 2 * (y * y + z * z));
+  cas_quat_rpy(p->q + 3, b + 3);
   for (int k = 0; k < 6; k++) b[6 + k] = p->v[k];
   return 12;
 }

@@ -29,6 +29,17 @@ mlcm_pnode_cfg tlcm_pnode_cfg(const char *domain, const char *terrain, mcp_plann
   return cfg;
 }
 
+mlcm_snode_cfg tlcm_snode_cfg(const char *terrain, double duration) {
+  mlcm_snode_cfg cfg;
+  mlcm_snode_cfg_default(&cfg);
+  cfg.lockstep = 1;
+  cfg.lockstep_timeout = 0.05;
+  cfg.status_wait = 0.05;
+  cfg.opts.world.terrain = terrain;
+  cfg.opts.episode.duration = duration;
+  return cfg;
+}
+
 void tlcm_node_open(tlcm_node *n, const mlcm_pnode_cfg *cfg) {
   n->lcm = lcm_create("memq://");
   if (!n->lcm) fail_msg("lcm_create(memq://) failed");

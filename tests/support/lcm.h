@@ -33,6 +33,12 @@ typedef struct tlcm_node {
 mlcm_pnode_cfg tlcm_pnode_cfg(const char *domain, const char *terrain, mcp_planner_kind kind,
                               double budget);
 
+/* The world node's default config stepping in lockstep with a planner
+ * in the same process (the lockstep timeout and the status wait 0.05 s:
+ * a scripted planner answers at once) on `terrain` for `duration`
+ * simulated seconds. */
+mlcm_snode_cfg tlcm_snode_cfg(const char *terrain, double duration);
+
 /* A memq:// transport and a node with `cfg` on it, listened to. Fails the
  * test with the reason when either cannot be made. */
 void tlcm_node_open(tlcm_node *n, const mlcm_pnode_cfg *cfg);
