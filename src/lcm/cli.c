@@ -109,6 +109,13 @@ void mlcm_log_stderr(void *user, int cycle_line, const char *text) {
     fprintf(stderr, "%s: %s\n", (const char *)user, text);
 }
 
+void mlcm_log_vsay(mlcm_log_fn log, void *user, int cycle_line, const char *fmt, va_list ap) {
+  if (!log) return;
+  char line[512];
+  vsnprintf(line, sizeof line, fmt, ap);
+  log(user, cycle_line, line);
+}
+
 lcm_t *mlcm_cli_open(const mlcm_cli *c, char *why, size_t n) {
   lcm_t *lcm = lcm_create(c->url);
   if (!lcm)

@@ -6,6 +6,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "lcm/cli.h"
 #include "lcm/fault.h"
 #include "lcm/io.h"
 #include "lcm/plan.h"
@@ -79,13 +80,10 @@ void mlcm_pnode_cfg_default(mlcm_pnode_cfg *c) {
 
 /* A line to the program's log callback. */
 __attribute__((format(printf, 3, 4))) static void say(const mlcm_pnode *n, int cycle_line, const char *fmt, ...) {
-  if (!n->cfg.log) return;
-  char line[512];
   va_list ap;
   va_start(ap, fmt);
-  vsnprintf(line, sizeof line, fmt, ap);
+  mlcm_log_vsay(n->cfg.log, n->cfg.log_user, cycle_line, fmt, ap);
   va_end(ap);
-  n->cfg.log(n->cfg.log_user, cycle_line, line);
 }
 
 static void *alloc_aligned(size_t n) {

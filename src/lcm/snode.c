@@ -7,6 +7,7 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "lcm/cli.h"
 #include "lcm/fault.h"
 #include "lcm/io.h"
 #include "lcm/robot.h"
@@ -104,13 +105,10 @@ void mlcm_snode_cfg_default(mlcm_snode_cfg *c) {
 
 /* A line to the program's log callback. */
 __attribute__((format(printf, 2, 3))) static void say(const mlcm_snode *n, const char *fmt, ...) {
-  if (!n->cfg.log) return;
-  char line[512];
   va_list ap;
   va_start(ap, fmt);
-  vsnprintf(line, sizeof line, fmt, ap);
+  mlcm_log_vsay(n->cfg.log, n->cfg.log_user, 0, fmt, ap);
   va_end(ap);
-  n->cfg.log(n->cfg.log_user, 0, line);
 }
 
 /* A planner id that sent something valid: remembered (the first
