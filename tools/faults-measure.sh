@@ -22,18 +22,16 @@ here=$(cd "$(dirname "$0")" && pwd)
 B=${1:-build}
 shift || true
 parts=${*:-biped}
-if [ "${MCPLAN_LCM_TEST_NS:-}" != 1 ]; then
-  MCPLAN_LCM_TEST_NS=1 exec bash "$here/lcm-netns.sh" bash "$0" "$B" $parts
-fi
+# Namespace, $tmp, cleanup of $planner, json (tools/lib-lcm.sh).
+lcm_args=("$B" $parts)
+lcm_name=faults-measure
+lcm_tmp=/tmp/mcplan-faults-measure
+planner=
+. "$here/lib-lcm.sh"
 out=${FAULTS_OUT:-docs/figures}
 mkdir -p "$out"
 runs_csv=$out/faults-runs.csv
 sum_csv=$out/faults-summary.csv
-tmp=$(mktemp -d /tmp/mcplan-faults-measure.XXXXXX)
-planner=
-trap '[ -n "$planner" ] && kill -TERM "$planner" 2>/dev/null; wait; rm -rf "$tmp"' EXIT
-members() { sed -e 's/^{//' -e 's/}$//' -e 's/, "/\n"/g' "$1"; }
-json() { members "$1" | sed -n "s/^\"$2\": \"\{0,1\}\([^\"]*\)\"\{0,1\}\$/\1/p"; }
 header="domain,terrain,drop,delay_ms,delay_side,on_miss,seed,duration,success,cycles,actions,misses,distance,planner_planned,planner_deadline_misses,world_dropped,planner_dropped,world_plan_steps,command"
 [ -s "$runs_csv" ] || echo "$header" >"$runs_csv"
 

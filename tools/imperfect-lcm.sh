@@ -32,19 +32,17 @@ here=$(cd "$(dirname "$0")" && pwd)
 B=${1:-build}
 shift || true
 parts=${*:-biped2d cassie}
-if [ "${MCPLAN_LCM_TEST_NS:-}" != 1 ]; then
-  MCPLAN_LCM_TEST_NS=1 exec bash "$here/lcm-netns.sh" bash "$0" "$B" $parts
-fi
+# Namespace, $tmp, cleanup of $planner, json (tools/lib-lcm.sh).
+lcm_args=("$B" $parts)
+lcm_name=imperfect-lcm
+lcm_tmp=/tmp/mcplan-imperfect-lcm
+planner=
+. "$here/lib-lcm.sh"
 csv=${IMPERFECT_LCM_OUT:-docs/figures/imperfect-lcm.csv}
 seeds=${IMPERFECT_LCM_SEEDS:-1}
 dur=${IMPERFECT_LCM_DURATION:-60}
 thr=${IMPERFECT_LCM_THREADS:-$(getconf _NPROCESSORS_ONLN 2>/dev/null || echo 1)}
 mkdir -p "$(dirname "$csv")"
-tmp=$(mktemp -d /tmp/mcplan-imperfect-lcm.XXXXXX)
-planner=
-trap '[ -n "$planner" ] && kill -TERM "$planner" 2>/dev/null; wait; rm -rf "$tmp"' EXIT
-members() { sed -e 's/^{//' -e 's/}$//' -e 's/, "/\n"/g' "$1"; }
-json() { members "$1" | sed -n "s/^\"$2\": \"\{0,1\}\([^\"]*\)\"\{0,1\}\$/\1/p"; }
 header="part,domain,terrain,seed,duration,terrain_error,terrain_fresh,state_error_pos,state_error_vel,model_error,success,fell_at,distance,cycles,actions_received,action_misses,overruns,planner_planned,planner_deadline_misses,planner_wall_ms_max,sim_seconds_per_cycle_mean,terrain_maps,state_estimates,estimates_refused,planner_rejected_domain,planner_rejected_value,load_average,nice,threads,started_utc,commit,command"
 [ -s "$csv" ] || echo "$header" >"$csv"
 commit=$(git -C "$here/.." rev-parse --short HEAD 2>/dev/null || echo unknown)

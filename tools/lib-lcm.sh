@@ -1,12 +1,15 @@
-# Shared by tools/lcm-test.sh and tools/lcm-robot-test.sh; sourced, not run.
-# The caller sets, before sourcing: here (the tools folder), lcm_args (its
-# own arguments), lcm_name (its name in messages) and lcm_tmp (the prefix of
-# its temporary folder); B (the build folder) for start_planner. Sourcing
-# then re-runs the calling script (with lcm_args) in a private network
-# namespace (lcm-netns.sh; exit 77 when none can be made), makes $tmp, and stops every process in
-# $pids and removes $tmp on exit (KEEP=1 keeps it). After it: check, the
-# JSON readers and start_planner / stop_planner; $fail is 1 once a check
-# failed.
+# Shared by the LCM scripts (the tests tools/lcm-*test.sh and spy-shot.sh,
+# the measurements faults-measure.sh, imperfect-lcm.sh and soak.sh);
+# sourced, not run. The caller sets, before sourcing: here (the tools
+# folder), lcm_args (its own arguments), lcm_name (its name in messages)
+# and lcm_tmp (the prefix of its temporary folder); B (the build folder)
+# for start_planner; lcm_signal (TERM) the signal its processes are
+# stopped with at the end. Sourcing then re-runs the calling script (with
+# lcm_args) in a private network namespace (lcm-netns.sh; exit 77 when
+# none can be made), makes $tmp, and on exit stops every process in $pids
+# and the one in $planner and removes $tmp (KEEP=1 keeps it). After it:
+# check, the JSON readers and start_planner / stop_planner; $fail is 1
+# once a check failed.
 
 if [ "${MCPLAN_LCM_TEST_NS:-}" != 1 ]; then
   if ! bash "$here/lcm-netns.sh" true 2>/dev/null; then
@@ -19,7 +22,7 @@ fi
 tmp=$(mktemp -d "$lcm_tmp.XXXXXX")
 pids=()
 cleanup() {
-  for p in "${pids[@]}"; do kill -TERM "$p" 2>/dev/null; done
+  for p in "${pids[@]}" ${planner:+"$planner"}; do kill -"${lcm_signal:-TERM}" "$p" 2>/dev/null; done
   wait 2>/dev/null
   [ -n "${KEEP:-}" ] && echo "kept $tmp" || rm -rf "$tmp"
 }

@@ -21,9 +21,13 @@ here=$(cd "$(dirname "$0")" && pwd)
 B=${1:-build}
 shift || true
 parts=${*:-biped cassie}
-if [ "${MCPLAN_LCM_TEST_NS:-}" != 1 ]; then
-  MCPLAN_LCM_TEST_NS=1 exec bash "$here/lcm-netns.sh" bash "$0" "$B" $parts
-fi
+# Namespace, $tmp, check, and every process in $pids killed (-9) at the
+# end (tools/lib-lcm.sh).
+lcm_args=("$B" $parts)
+lcm_name=soak
+lcm_tmp=/tmp/mcplan-soak
+lcm_signal=KILL
+. "$here/lib-lcm.sh"
 out=${SOAK_OUT:-docs/figures}
 mkdir -p "$out"
 restart_s=${SOAK_RESTART_S:-300}
@@ -39,19 +43,6 @@ sample_s=${SOAK_SAMPLE_S:-10}
 # pageable, as before.
 mlock=--mlock
 [ "${SOAK_MLOCK:-1}" = 0 ] && mlock=
-tmp=$(mktemp -d /tmp/mcplan-soak.XXXXXX)
-kids=()
-cleanup() {
-  for p in "${kids[@]}"; do kill -9 "$p" 2>/dev/null; done
-  wait 2>/dev/null
-  [ -n "${KEEP:-}" ] && echo "kept $tmp" || rm -rf "$tmp"
-}
-trap cleanup EXIT
-fail=0
-check() {
-  local what=$1; shift
-  if "$@"; then echo "  ok: $what"; else echo "  FAILED: $what"; fail=1; fi
-}
 now() { date +%s.%N; }
 # Stamped lines: "SECONDS-SINCE-START LINE".
 stamp() { perl -MTime::HiRes=time -ne 'BEGIN { $| = 1; $t0 = shift } printf "%.3f %s", time - $t0, $_' "$1"; }
@@ -77,22 +68,22 @@ soak() {
     local fifo=$tmp/$part-planner-$incarnation.fifo
     mkfifo "$fifo"
     stamp "$t0" <"$fifo" >>"$tmp/$part-planner.log" &
-    kids+=("$!")
+    pids+=("$!")
     # One planner id for every incarnation (a supervisor restarting "the"
     # planner): the world takes the new process back at once.
     "$B/mcplan-planner" $world $plan --planner-id 1 $mlock --fault-drop "$drop" --fault-seed "$incarnation" --verbose \
       2>"$fifo" >/dev/null &
     planner=$!
-    kids+=("$planner")
+    pids+=("$planner")
   }
   start_p
   mkfifo "$tmp/$part-world.fifo"
   stamp "$t0" <"$tmp/$part-world.fifo" >"$tmp/$part-world.log" &
-  kids+=("$!")
+  pids+=("$!")
   "$B/mcplan-sim" $world --repeat 0 --duration "$lap" $mlock --fault-drop "$drop" --fault-seed 7 \
     --json --verbose 2>"$tmp/$part-world.fifo" >"$tmp/$part-world.json" &
   local world_pid=$!
-  kids+=("$world_pid")
+  pids+=("$world_pid")
   # A part no longer than one hog period (Cassie's 15 min against 900 s)
   # gets its one hog in its middle: every part is soaked under a hog.
   local first_hog=$hog_every
@@ -122,7 +113,7 @@ soak() {
       local c
       for c in $(seq 0 $(($(nproc) - 1))); do
         timeout "$hog_s" taskset -c "$c" bash -c 'while :; do :; done' &
-        kids+=("$!")
+        pids+=("$!")
       done
       echo "$t,cpu hog on every core for $hog_s s" >>"$events"
       hogs=$((hogs + 1))
