@@ -12,6 +12,7 @@
 #include "mcplan/biped2d.h"
 #include "mcplan/portable.h"
 #include "support/alloc.h"
+#include "support/portable.h"
 
 static b2d_terrain terrain;
 static b2d_ctx ctx;
@@ -108,41 +109,29 @@ static void test_rejects(void **st) {
   b2d_portable_export(&ctx, &s, &good);
   memset(&out, 0x5a, sizeof out);
   b2d_state keep = out;
-  struct {
-    const char *what;
-    mcp_portable p;
-  } bad[16];
-  int n = 0;
-#define BAD(name, stmt)            \
-  do {                             \
-    bad[n].what = name;            \
-    bad[n].p = good;               \
-    {                              \
-      mcp_portable *p = &bad[n].p; \
-      stmt;                        \
-    }                              \
-    n++;                           \
-  } while (0)
-  BAD("layout", p->layout = 2);
-  BAD("nq", p->nq = 10);
-  BAD("nv", p->nv = 12);
-  BAD("nmem", p->nmem = 9);
-  BAD("nmem 0", p->nmem = 0);
-  BAD("push", p->push[0] = 5);
-  BAD("push_left", p->push_left = 0.1);
-  BAD("time NaN", p->t = NAN);
-  BAD("time negative", p->t = -0.1);
-  BAD("q NaN", p->q[B2D_Z] = NAN);
-  BAD("v inf", p->v[B2D_TH] = INFINITY);
-  BAD("phase 1", p->mem[0] = 1.0);
-  BAD("phase negative", p->mem[0] = -0.01);
-  BAD("command beyond the motor", p->mem[4] = 1e9);
-  BAD("foot at the hip", (p->q[B2D_F0X] = p->q[B2D_X], p->q[B2D_F0Z] = p->q[B2D_Z]));
-  BAD("grip NaN", p->mem[8] = NAN);
+  static tport_bads bad;
+  bad.n = 0;
+#define BAD(name, stmt) TPORT_BAD(&bad, good, name, stmt)
+  BAD("layout", q->layout = 2);
+  BAD("nq", q->nq = 10);
+  BAD("nv", q->nv = 12);
+  BAD("nmem", q->nmem = 9);
+  BAD("nmem 0", q->nmem = 0);
+  BAD("push", q->push[0] = 5);
+  BAD("push_left", q->push_left = 0.1);
+  BAD("time NaN", q->t = NAN);
+  BAD("time negative", q->t = -0.1);
+  BAD("q NaN", q->q[B2D_Z] = NAN);
+  BAD("v inf", q->v[B2D_TH] = INFINITY);
+  BAD("phase 1", q->mem[0] = 1.0);
+  BAD("phase negative", q->mem[0] = -0.01);
+  BAD("command beyond the motor", q->mem[4] = 1e9);
+  BAD("foot at the hip", (q->q[B2D_F0X] = q->q[B2D_X], q->q[B2D_F0Z] = q->q[B2D_Z]));
+  BAD("grip NaN", q->mem[8] = NAN);
 #undef BAD
-  for (int i = 0; i < n; i++) {
-    int rc = b2d_portable_import(&ctx, &bad[i].p, &out);
-    if (rc != MCP_ERR_STATE) fail_msg("accepted: %s", bad[i].what);
+  for (int i = 0; i < bad.n; i++) {
+    int rc = b2d_portable_import(&ctx, &bad.bad[i].p, &out);
+    if (rc != MCP_ERR_STATE) fail_msg("accepted: %s", bad.bad[i].what);
     assert_memory_equal(&out, &keep, sizeof out);
   }
   assert_int_equal(b2d_portable_import(NULL, &good, &out), MCP_ERR_ARG);

@@ -17,6 +17,7 @@
 #include "mcplan/planner.h"
 #include "mcplan/portable.h"
 #include "support/alloc.h"
+#include "support/portable.h"
 #include "support/cassie.h"
 #include "support/toy.h"
 
@@ -179,21 +180,9 @@ static void test_partial_and_rejects(void **st) {
 
   memset(out, 0x5a, dom.state_size);
   memcpy(full, out, dom.state_size);
-  struct {
-    const char *what;
-    mcp_portable p;
-  } bad[20];
-  int n = 0;
-#define BAD(name, stmt)            \
-  do {                             \
-    bad[n].what = name;            \
-    bad[n].p = good;               \
-    {                              \
-      mcp_portable *q = &bad[n].p; \
-      stmt;                        \
-    }                              \
-    n++;                           \
-  } while (0)
+  static tport_bads bad;
+  bad.n = 0;
+#define BAD(name, stmt) TPORT_BAD(&bad, good, name, stmt)
   BAD("layout", q->layout = 0);
   BAD("nq", q->nq = 34);
   BAD("nv", q->nv = 35);
@@ -214,9 +203,9 @@ static void test_partial_and_rejects(void **st) {
   BAD("pelvis 1 km up", q->q[2] = 1e3);
   BAD("rate 1e4", q->v[20] = 1e4);
 #undef BAD
-  for (int i = 0; i < n; i++) {
-    if (cas_portable_import(&world.ctx0, &bad[i].p, out) != MCP_ERR_STATE)
-      fail_msg("accepted: %s", bad[i].what);
+  for (int i = 0; i < bad.n; i++) {
+    if (cas_portable_import(&world.ctx0, &bad.bad[i].p, out) != MCP_ERR_STATE)
+      fail_msg("accepted: %s", bad.bad[i].what);
     assert_memory_equal(out, full, dom.state_size);
   }
   free(s);
