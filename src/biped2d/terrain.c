@@ -123,6 +123,19 @@ static double face_dist(double x, double z, double xf, double zlo, double *nx,
   return d;
 }
 
+/* The side face at xf down to zlo (exposed if zlo is below the top h),
+ * taken as the contact if it is nearer than *best. */
+static void nearer_face(double x, double z, double xf, double zlo, double h, double *best,
+                        double *bx, double *bz) {
+  if (!(zlo < h)) return;
+  double fx, fz, d = face_dist(x, z, xf, zlo, &fx, &fz);
+  if (d < *best) {
+    *best = d;
+    *bx = fx;
+    *bz = fz;
+  }
+}
+
 int b2d_terrain_contact(const b2d_terrain *t, double x, double z, double *depth,
                         double *nx, double *nz) {
   *depth = 0.0;
@@ -133,27 +146,13 @@ int b2d_terrain_contact(const b2d_terrain *t, double x, double z, double *depth,
   const b2d_platform *p = &t->p[i];
   double best = p->h - z;
   if (best <= 0.0) return 0;
-  double bx = 0.0, bz = 1.0, fx, fz;
+  double bx = 0.0, bz = 1.0;
   /* A side face is exposed where the neighbour is lower or absent. */
   double lo_left = -INFINITY, lo_right = -INFINITY;
   if (i > 0 && t->p[i - 1].x1 >= p->x0) lo_left = t->p[i - 1].h;
   if (i + 1 < t->n && t->p[i + 1].x0 <= p->x1) lo_right = t->p[i + 1].h;
-  if (lo_left < p->h) {
-    double d = face_dist(x, z, p->x0, lo_left, &fx, &fz);
-    if (d < best) {
-      best = d;
-      bx = fx;
-      bz = fz;
-    }
-  }
-  if (lo_right < p->h) {
-    double d = face_dist(x, z, p->x1, lo_right, &fx, &fz);
-    if (d < best) {
-      best = d;
-      bx = fx;
-      bz = fz;
-    }
-  }
+  nearer_face(x, z, p->x0, lo_left, p->h, &best, &bx, &bz);
+  nearer_face(x, z, p->x1, lo_right, p->h, &best, &bx, &bz);
   *depth = best;
   *nx = bx;
   *nz = bz;

@@ -3,6 +3,10 @@
 #include <math.h>
 #include <string.h>
 
+/* A count from the sender, within 0..max (what fits the message). */
+static int clamp_count(int n, int max) { return n < 0 ? 0 : n > max ? max
+                                                                    : n; }
+
 void mlcm_portable_put(mcplan_robot_state_t *m, const mcp_portable *p) {
   m->layout = (int16_t)p->layout;
   m->nq = (int16_t)p->nq;
@@ -11,12 +15,9 @@ void mlcm_portable_put(mcplan_robot_state_t *m, const mcp_portable *p) {
   memset(m->q, 0, sizeof m->q);
   memset(m->v, 0, sizeof m->v);
   memset(m->mem, 0, sizeof m->mem);
-  int nq = p->nq < 0 ? 0 : p->nq > MCPLAN_ROBOT_STATE_T_MAX_Q ? MCPLAN_ROBOT_STATE_T_MAX_Q
-                                                              : p->nq;
-  int nv = p->nv < 0 ? 0 : p->nv > MCPLAN_ROBOT_STATE_T_MAX_V ? MCPLAN_ROBOT_STATE_T_MAX_V
-                                                              : p->nv;
-  int nm = p->nmem < 0 ? 0 : p->nmem > MCPLAN_ROBOT_STATE_T_MAX_MEM ? MCPLAN_ROBOT_STATE_T_MAX_MEM
-                                                                    : p->nmem;
+  int nq = clamp_count(p->nq, MCPLAN_ROBOT_STATE_T_MAX_Q);
+  int nv = clamp_count(p->nv, MCPLAN_ROBOT_STATE_T_MAX_V);
+  int nm = clamp_count(p->nmem, MCPLAN_ROBOT_STATE_T_MAX_MEM);
   memcpy(m->q, p->q, sizeof(double) * (size_t)nq);
   memcpy(m->v, p->v, sizeof(double) * (size_t)nv);
   memcpy(m->mem, p->mem, sizeof(double) * (size_t)nm);
@@ -67,10 +68,8 @@ void mlcm_terrain_put(mcplan_terrain_t *m, const mtf_terrain *t) {
   memset(m->box_hx, 0, sizeof m->box_hx);
   memset(m->box_hy, 0, sizeof m->box_hy);
   memset(m->box_hz, 0, sizeof m->box_hz);
-  int np = t->n_platforms < 0 ? 0 : t->n_platforms > MCPLAN_TERRAIN_T_MAX_PLATFORMS ? MCPLAN_TERRAIN_T_MAX_PLATFORMS
-                                                                                    : t->n_platforms;
-  int nb = t->n_boxes < 0 ? 0 : t->n_boxes > MCPLAN_TERRAIN_T_MAX_BOXES ? MCPLAN_TERRAIN_T_MAX_BOXES
-                                                                        : t->n_boxes;
+  int np = clamp_count(t->n_platforms, MCPLAN_TERRAIN_T_MAX_PLATFORMS);
+  int nb = clamp_count(t->n_boxes, MCPLAN_TERRAIN_T_MAX_BOXES);
   m->n_platforms = np;
   for (int i = 0; i < np; i++) {
     m->x0[i] = t->platform[i].x0;
