@@ -13,28 +13,29 @@ static void json_num(FILE *f, const char *key, double v) {
     fprintf(f, "\"%s\": null", key);
 }
 
+/* n numeric members, ", " between them. */
+static void json_nums(FILE *f, int n, const char *const key[], const double v[]) {
+  for (int k = 0; k < n; k++) {
+    if (k) fputs(", ", f);
+    json_num(f, key[k], v[k]);
+  }
+}
+
 void mcp_episode_result_json(FILE *f, const mcp_episode_result *r) {
   fprintf(f, "\"success\": %s, ", r->success ? "true" : "false");
   if (r->fell_at >= 0) json_num(f, "fell_at", r->fell_at);
   else fputs("\"fell_at\": null", f);
   fputs(", ", f);
-  json_num(f, "duration", r->duration);
-  fputs(", ", f);
-  json_num(f, "distance", r->distance);
-  fputs(", ", f);
-  json_num(f, "rms_velocity_error", r->rms_velocity_error);
+  json_nums(f, 3, (const char *const[]){"duration", "distance", "rms_velocity_error"},
+            (const double[]){r->duration, r->distance, r->rms_velocity_error});
   fprintf(f, ", \"cycles\": %d, ", r->cycles);
-  json_num(f, "sim_seconds_per_cycle_mean", r->sim_seconds_per_cycle_mean);
-  fputs(", ", f);
-  json_num(f, "sim_seconds_per_cycle_max", r->sim_seconds_per_cycle_max);
-  fputs(", ", f);
-  json_num(f, "rollouts_per_cycle_mean", r->rollouts_per_cycle_mean);
-  fputs(", ", f);
-  json_num(f, "wall_ms_per_cycle_mean", r->wall_ms_per_cycle_mean);
-  fputs(", ", f);
-  json_num(f, "wall_ms_per_cycle_p99", r->wall_ms_per_cycle_p99);
-  fputs(", ", f);
-  json_num(f, "wall_ms_per_cycle_max", r->wall_ms_per_cycle_max);
+  json_nums(f, 6,
+            (const char *const[]){"sim_seconds_per_cycle_mean", "sim_seconds_per_cycle_max",
+                                  "rollouts_per_cycle_mean", "wall_ms_per_cycle_mean",
+                                  "wall_ms_per_cycle_p99", "wall_ms_per_cycle_max"},
+            (const double[]){r->sim_seconds_per_cycle_mean, r->sim_seconds_per_cycle_max,
+                             r->rollouts_per_cycle_mean, r->wall_ms_per_cycle_mean,
+                             r->wall_ms_per_cycle_p99, r->wall_ms_per_cycle_max});
   fprintf(f, ", \"pool_high_water\": %d", r->pool_high_water);
   for (int e = 0; e < MCP_END__COUNT; e++)
     fprintf(f, ", \"end_%s\": %d", mcp_end_name((mcp_end)e), r->end_counts[e]);
