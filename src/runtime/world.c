@@ -221,11 +221,7 @@ static mcp_world *create_in(const mcp_world_kind *const *kinds,
                             const mcp_world_cfg *cfg,
                             const struct mtf_terrain *terrain, char *why,
                             size_t n) {
-  char dummy[8];
-  if (!why) {
-    why = dummy;
-    n = sizeof dummy;
-  }
+  if (!why) n = 0; /* snprintf writes nothing then; mcp_world_open_on has its own */
   if (!cfg || !cfg->domain) {
     snprintf(why, n, "no domain given");
     return NULL;
