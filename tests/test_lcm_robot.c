@@ -150,76 +150,38 @@ static void test_terrain_round_trip(void **st) {
 static void test_terrain_rejects(void **st) {
   (void)st;
   terrain_sample(&ta);
-  for (int i = 0; i < 14; i++) {
+  /* What case i of the switch breaks. */
+  static const char *const what[] = {
+      "too many boxes", "negative box count", "negative half extent", "zero half extent",
+      "NaN yaw", "infinite box x", "box beyond 10 km", "overlapping platforms",
+      "unordered platforms", "empty platform", "NaN height", "too many platforms",
+      "platform beyond 10 km", "no cycle"};
+  for (int i = 0; i < (int)(sizeof what / sizeof what[0]); i++) {
     memset(&tm, 0, sizeof tm);
     tm.run_id = 5;
     tm.cycle = 0.3;
     mlcm_name_put(tm.domain, "cassie");
     mlcm_terrain_put(&tm, &ta);
-    const char *what = "";
     switch (i) {
-      case 0:
-        tm.n_boxes = 129;
-        what = "too many boxes";
-        break;
-      case 1:
-        tm.n_boxes = -1;
-        what = "negative box count";
-        break;
-      case 2:
-        tm.box_hx[3] = -0.1;
-        what = "negative half extent";
-        break;
-      case 3:
-        tm.box_hz[0] = 0;
-        what = "zero half extent";
-        break;
-      case 4:
-        tm.box_yaw[7] = NAN;
-        what = "NaN yaw";
-        break;
-      case 5:
-        tm.box_x[127] = INFINITY;
-        what = "infinite box x";
-        break;
-      case 6:
-        tm.box_y[1] = 2e4;
-        what = "box beyond 10 km";
-        break;
-      case 7:
-        tm.x0[1] = 1.9;
-        what = "overlapping platforms";
-        break;
-      case 8:
-        tm.x0[2] = 1;
-        tm.x1[2] = 1.5;
-        what = "unordered platforms";
-        break;
-      case 9:
-        tm.x1[0] = -2;
-        what = "empty platform";
-        break;
-      case 10:
-        tm.z[2] = NAN;
-        what = "NaN height";
-        break;
-      case 11:
-        tm.n_platforms = 513;
-        what = "too many platforms";
-        break;
-      case 12:
-        tm.x1[2] = 1e5;
-        what = "platform beyond 10 km";
-        break;
-      case 13:
-        tm.cycle = 0;
-        what = "no cycle";
-        break;
+      case 0: tm.n_boxes = 129; break;
+      case 1: tm.n_boxes = -1; break;
+      case 2: tm.box_hx[3] = -0.1; break;
+      case 3: tm.box_hz[0] = 0; break;
+      case 4: tm.box_yaw[7] = NAN; break;
+      case 5: tm.box_x[127] = INFINITY; break;
+      case 6: tm.box_y[1] = 2e4; break;
+      case 7: tm.x0[1] = 1.9; break;
+      case 8: tm.x0[2] = 1, tm.x1[2] = 1.5; break;
+      case 9: tm.x1[0] = -2; break;
+      case 10: tm.z[2] = NAN; break;
+      case 11: tm.n_platforms = 513; break;
+      case 12: tm.x1[2] = 1e5; break;
+      case 13: tm.cycle = 0; break;
     }
     tm.terrain_id = mlcm_terrain_id(&tm);
-    if (mlcm_terrain_check(&tm) != MLCM_REJ_VALUE) fail_msg("accepted: %s", what);
+    if (mlcm_terrain_check(&tm) != MLCM_REJ_VALUE) fail_msg("accepted: %s", what[i]);
     if (i <= 12 && mlcm_terrain_get(&tm, &tb) != MLCM_REJ_VALUE)
-      fail_msg("mlcm_terrain_get accepted: %s", what);
+      fail_msg("mlcm_terrain_get accepted: %s", what[i]);
   }
 }
 
