@@ -48,7 +48,7 @@ done
 plot() { # TERM EXT (a series not measured, e.g. UCT off the first panel, is left out)
   gnuplot <<GP
 set terminal $1 size 1200,660 font ",10"
-set output "docs/img/imperfect.$2"
+set output "docs/img/$tag.$2"
 set multiplot layout 2,4 title "Planar biped, gap terrain, held-out base seed $seed: walks (%, Wilson 95 %) and velocity error of the walks (m/s, 95 % t)"
 array T[4] = ["map re-measured every cycle", "map measured once", "state estimate (with 5 cm/s per cm)", "model error"]
 array X[4] = ["terrain error, cm", "terrain error, cm", "position error, cm", "parameters off by up to, %"]
@@ -74,4 +74,4 @@ GP
 } 2> >(grep -v -e "no valid points" -e "^ *$" >&2)
 plot svg svg
 if gnuplot -e 'set terminal' 2>/dev/null | grep -q pngcairo; then plot pngcairo png; else plot png png; fi
-echo "imperfect-figure: docs/img/imperfect.svg, docs/img/imperfect.png"
+echo "imperfect-figure: docs/img/$tag.svg, docs/img/$tag.png"
