@@ -78,13 +78,8 @@ static mcp_world *make_world_on(const char *domain, const char *terrain, uint64_
   return w;
 }
 
-static mcp_world *make_world(const char *domain, const char *terrain,
-                             uint64_t seed) {
-  mcp_world_cfg wc = {domain, terrain, seed, NULL};
-  char why[256];
-  mcp_world *w = mcp_world_create(&wc, why, sizeof why);
-  if (!w) fprintf(stderr, "mcplan-bench: %s\n", why);
-  return w;
+static mcp_world *make_world(const char *domain, const char *terrain, uint64_t seed) {
+  return make_world_on(domain, terrain, seed, NULL);
 }
 
 /* Simulated seconds per wall second of the blind walker on flat ground. */

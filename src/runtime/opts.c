@@ -111,6 +111,17 @@ static int terrain_file_set(mcp_opts *o, const char *v, char *err, size_t n) {
   return MCP_OK;
 }
 
+/* An argument as a refusal quotes it: up to 80 bytes, "..." after a longer
+ * one, so the flag's name and what it expects always fit the message. */
+typedef struct quoted {
+  char s[88];
+} quoted;
+static quoted quote(const char *v) {
+  quoted q;
+  snprintf(q.s, sizeof q.s, "%.80s%s", v, strlen(v) > 80 ? "..." : "");
+  return q;
+}
+
 /* --state-error-axes: base coordinate names (biped2d's base order) to a
  * mask; the same name twice or an unknown one is refused. */
 static int axes_parse(const char *flag, const char *v, unsigned *out, char *err, size_t n) {
@@ -123,9 +134,9 @@ static int axes_parse(const char *flag, const char *v, unsigned *out, char *err,
     while (k < 6 && !(strlen(names[k]) == len && !strncmp(at, names[k], len))) k++;
     if (k == 6 || (mask & (1u << k))) {
       snprintf(err, n,
-               "bad value '%.80s%s' for %s: expected distinct names "
+               "bad value '%s' for %s: expected distinct names "
                "among x, z, pitch, vx, vz, w, comma-separated",
-               v, strlen(v) > 80 ? "..." : "", flag);
+               quote(v).s, flag);
       return MCP_ERR_ARG;
     }
     mask |= 1u << k;
@@ -133,8 +144,7 @@ static int axes_parse(const char *flag, const char *v, unsigned *out, char *err,
     if (*at == ',') at++;
   }
   if (!mask) {
-    snprintf(err, n, "bad value '%.80s%s' for %s: no coordinate named", v,
-             strlen(v) > 80 ? "..." : "", flag);
+    snprintf(err, n, "bad value '%s' for %s: no coordinate named", quote(v).s, flag);
     return MCP_ERR_ARG;
   }
   *out = mask;
@@ -375,10 +385,8 @@ static const flag_def *flag_find(const char *name) {
 /* The refusal of a value: names the flag and what it accepts, from the
  * very bounds that are checked. */
 static int refuse(const flag_def *d, const char *value, char *err, size_t n) {
-  /* The value quoted up to 80 bytes, so the flag's name and the range
-   * after it always fit the message. */
-  char v[88];
-  snprintf(v, sizeof v, "%.80s%s", value, strlen(value) > 80 ? "..." : "");
+  quoted q = quote(value);
+  const char *v = q.s;
   if (d->type == F_REAL)
     snprintf(err, n, "bad value '%s' for %s: expected %s in [%.10g, %.10g]", v, d->name,
              d->what, d->lo, d->hi);
@@ -690,8 +698,8 @@ int mcp_opts_resolve(mcp_opts *o, const mcp_domain *dom, char *err,
   if (o->action) {
     a = mcp_opts_action_index(dom, o->action);
     if (a < 0) {
-      int k = snprintf(err, n, "--action: unknown action '%.80s%s' for %s; actions:",
-                       o->action, strlen(o->action) > 80 ? "..." : "", dom->name);
+      int k = snprintf(err, n, "--action: unknown action '%s' for %s; actions:",
+                       quote(o->action).s, dom->name);
       for (int j = 0; j < dom->n_actions && k > 0 && (size_t)k < n; j++)
         k += snprintf(err + k, n - (size_t)k, " %s", dom->action_names[j]);
       return MCP_ERR_ARG;
@@ -717,7 +725,7 @@ int mcp_opts_parse(mcp_opts *o, mcp_opts_own_fn own, void *user, int argc, char 
     if (rc == 0) {
       /* Quoted up to 80 bytes: a long argument stays recognisable and the
        * message whole. */
-      snprintf(err, n, "unknown flag '%.80s%s' (see --help)", f, strlen(f) > 80 ? "..." : "");
+      snprintf(err, n, "unknown flag '%s' (see --help)", quote(f).s);
       return MCP_ERR_ARG;
     }
     if (rc < 0) return MCP_ERR_ARG;
