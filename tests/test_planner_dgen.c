@@ -206,10 +206,8 @@ static void test_reuse_budget_exact_toy(void **st) {
   toy_start(&s);
   int exec = 0, kept = 0;
   for (int cyc = 0; cyc < 30; cyc++) {
-    toy_count_reset(&t);
-    int a;
     mcp_cycle_stats cs;
-    assert_int_equal(mcp_planner_plan(p, &s, exec, NULL, &a, &cs), MCP_OK);
+    int a = toy_plan_counted(p, &t, &s, exec, &cs);
     assert_true(t.advances <= 7);
     assert_true(t.simulated <= 2.1 + 1e-9);
     assert_true(fabs(t.simulated - cs.sim_seconds) < 1e-9);

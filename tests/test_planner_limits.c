@@ -39,10 +39,8 @@ static void test_budget_never_exceeded(void **st) {
       toy_start(&s);
       int exec = 0, spent = 0, cap = 0;
       for (int cyc = 0; cyc < 200; cyc++) {
-        toy_count_reset(&t);
-        int a = -1;
         mcp_cycle_stats cs;
-        assert_int_equal(mcp_planner_plan(p, &s, exec, NULL, &a, &cs), MCP_OK);
+        int a = toy_plan_counted(p, &t, &s, exec, &cs);
         assert_in_range(a, 0, 5);
         /* The toy sums its seconds in its own order: allow rounding. */
         assert_true(t.simulated <= budgets[b] + 1e-12);
@@ -197,10 +195,8 @@ static void test_deadline_exact(void **st) {
       assert_true(cs.rollouts >= 1);
     }
     /* Without the clock the same config runs to its budget. */
-    toy_count_reset(&t);
-    int a;
     mcp_cycle_stats cs;
-    assert_int_equal(mcp_planner_plan(p, &s, 0, NULL, &a, &cs), MCP_OK);
+    toy_plan_counted(p, &t, &s, 0, &cs);
     assert_true(cs.end != MCP_END_DEADLINE);
     assert_true(t.advances > 10);
     assert_true(cs.wall_seconds == 0.0);

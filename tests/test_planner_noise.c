@@ -90,8 +90,7 @@ static void test_fragile_plan_loses_under_samples(void **st) {
         toy_start(&s);
         int exec = 0;
         for (int cyc = 0; cyc < 30; cyc++) {
-          int a = -1;
-          assert_int_equal(mcp_planner_plan(p, &s, exec, NULL, &a, NULL), MCP_OK);
+          int a = toy_plan(p, &s, exec, NULL);
           double dv = 0.1 * mcp_rng_normal(&world_noise);
           w.dom.perturb(&w, &s, &dv);
           mcp_features f = {0};
@@ -138,10 +137,8 @@ static void test_samples_budget_exact(void **st) {
           toy_start(&s);
           int exec = 0, on_budget = 0;
           for (int cyc = 0; cyc < 60; cyc++) {
-            toy_count_reset(&t);
-            int a = -1;
             mcp_cycle_stats cs;
-            assert_int_equal(mcp_planner_plan(p, &s, exec, NULL, &a, &cs), MCP_OK);
+            int a = toy_plan_counted(p, &t, &s, exec, &cs);
             assert_true(cs.sim_seconds <= budgets[b]);
             assert_true(fabs(cs.sim_seconds - t.simulated) < 1e-9);
             if (cs.end == MCP_END_BUDGET) {
@@ -425,9 +422,8 @@ static void test_uct_seed(void **st) {
       toy_start(&s);
       int exec = 0, plan[MCP_MAX_PLAN] = {0}, len = 0;
       for (int cyc = 0; cyc < 6; cyc++) {
-        int a;
         mcp_cycle_stats cs;
-        assert_int_equal(mcp_planner_plan(p, &s, exec, NULL, &a, &cs), MCP_OK);
+        int a = toy_plan(p, &s, exec, &cs);
         const mcp_node *root = &p->pool.node[0];
         if (cyc > 0 && len > 1 && plan[0] == exec && root->child >= 0) {
           /* Last cycle's plan from its second step, as far as it got. */

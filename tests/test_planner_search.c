@@ -123,8 +123,7 @@ static void test_chain_episode(void **st) {
     toy_start(&s);
     int exec = 0;
     for (int cyc = 0; cyc < 8; cyc++) {
-      int a = -1;
-      assert_int_equal(mcp_planner_plan(p, &s, exec, NULL, &a, NULL), MCP_OK);
+      int a = toy_plan(p, &s, exec, NULL);
       mcp_features f = {0};
       t.dom.advance(t.dom.ctx, &s, exec, t.dom.cycle, &f);
       exec = a;
@@ -314,8 +313,7 @@ static void test_mcds_uniform_depths(void **st) {
   int a = 0, picks = 0;
   for (int cyc = 0; cyc < 200; cyc++) {
     mcp_cycle_stats cs;
-    toy_count_reset(&t);
-    assert_int_equal(mcp_planner_plan(p, &s, a, NULL, &a, &cs), MCP_OK);
+    a = toy_plan_counted(p, &t, &s, a, &cs);
     assert_int_equal(cs.end, MCP_END_BUDGET);
     /* The budget as the domain ran it: what the planner reports, and no
      * more than the budget's whole segments. */
@@ -460,8 +458,7 @@ static void test_mcds_keeps_incumbent(void **st) {
     } else {
       for (int i = 0; i < 3; i++) t.err[i] = 0.0;
     }
-    toy_count_reset(&t);
-    assert_int_equal(mcp_planner_plan(p, &s, a, NULL, &a, &cs), MCP_OK);
+    a = toy_plan_counted(p, &t, &s, a, &cs);
     assert_true(fabs(t.simulated - cs.sim_seconds) < 1e-9);
     if (run == 0) assert_true(fabs(t.simulated - 0.3 * 11) < 1e-9);
     assert_int_equal(a, 2);

@@ -173,11 +173,9 @@ static void test_every_worker_advances(void **st) {
       toy_world_start(&w, &s, TOY_HASH, 6, 5);
       int exec = 0;
       for (int cyc = 0; cyc < 10; cyc++) {
-        int a, b;
         mcp_cycle_stats cs, cq;
-        assert_int_equal(mcp_planner_plan(p, &s, exec, NULL, &a, &cs), MCP_OK);
-        assert_int_equal(mcp_planner_plan(q, &s, exec, NULL, &b, &cq), MCP_OK);
-        assert_int_equal(a, b);
+        int a = toy_plan(p, &s, exec, &cs);
+        assert_int_equal(toy_plan(q, &s, exec, &cq), a);
         assert_true(toy_stats_equal(&cs, &cq));
         if (cyc == 0 && meets) assert_int_equal(atomic_load(&meet.arrived), threads);
         toy_world_step(&w, &s, exec);

@@ -372,8 +372,19 @@ mcp_cycle_stats toy_plan_start(mcp_planner *p, int exec, int *a) {
   toy_state s;
   toy_start(&s);
   mcp_cycle_stats cs;
-  assert_int_equal(mcp_planner_plan(p, &s, exec, NULL, a, &cs), MCP_OK);
+  *a = toy_plan(p, &s, exec, &cs);
   return cs;
+}
+
+int toy_plan(mcp_planner *p, const void *s, int exec, mcp_cycle_stats *cs) {
+  int a = -1;
+  assert_int_equal(mcp_planner_plan(p, s, exec, NULL, &a, cs), MCP_OK);
+  return a;
+}
+
+int toy_plan_counted(mcp_planner *p, toy *t, const void *s, int exec, mcp_cycle_stats *cs) {
+  toy_count_reset(t);
+  return toy_plan(p, s, exec, cs);
 }
 
 void *toy_state_alloc(const mcp_domain *d) {

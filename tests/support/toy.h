@@ -144,6 +144,13 @@ void toy_walk_noalloc(mcp_planner *p, int kind, int n_actions, int cycles);
 /* One cycle planned from the toy's start state with `exec` executing (it
  * must return MCP_OK): the action in *a, the cycle's stats returned. */
 mcp_cycle_stats toy_plan_start(mcp_planner *p, int exec, int *a);
+/* One cycle planned from `s` with `exec` executing, no clock (it must
+ * return MCP_OK): the action returned, the cycle's stats in *cs (NULL:
+ * not wanted). */
+int toy_plan(mcp_planner *p, const void *s, int exec, mcp_cycle_stats *cs);
+/* The same with toy `t`'s counters zeroed first, so that they hold what
+ * this cycle simulated. */
+int toy_plan_counted(mcp_planner *p, toy *t, const void *s, int exec, mcp_cycle_stats *cs);
 /* A state buffer of domain `d` (64-byte aligned; free() it). */
 void *toy_state_alloc(const mcp_domain *d);
 
