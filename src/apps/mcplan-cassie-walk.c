@@ -61,6 +61,15 @@ static void wilson(int k, int n, double *lo, double *hi) {
   *hi = fmin(1, c + h);
 }
 
+/* The start of a held action's line: `what` in k of n trials, with its
+ * interval ("held walk       failed  12/100 = ..."; the caller ends it). */
+static void held_rate(int action, const char *what, int k, int n) {
+  double lo, hi;
+  wilson(k, n, &lo, &hi);
+  printf("held %-10s %s %3d/%d = %5.1f %% (95 %% CI %.1f-%.1f)", cas_action_names[action], what,
+         k, n, 100.0 * k / n, 100 * lo, 100 * hi);
+}
+
 /* Each action held from the start for `secs` (or until a terminal state)
  * on terrain seeds 1..CAS_SEEDS (100) of `terrain`, after the CSV
  * `header`: `row` sees each trial's end state and features. The number
@@ -120,15 +129,9 @@ static int field_held(const char *model, double secs) {
   int seeds = held_trials(model, CAS_TERRAIN_FIELD, secs, "terrain_seed,action,failed,fell,time,x",
                           field_row, &c);
   if (seeds < 0) return 1;
-  const char *const *names = cas_action_names;
   for (int a = 0; a < CAS_N_ACTIONS; a++) {
-    double lo, hi;
-    wilson(c.fails[a], seeds, &lo, &hi);
-    printf(
-        "held %-10s failed %3d/%d = %5.1f %% (95 %% CI %.1f-%.1f), fell or touched %3d, "
-        "mean x %.2f m\n",
-        names[a], c.fails[a], seeds, 100.0 * c.fails[a] / seeds,
-        100 * lo, 100 * hi, c.fell[a], c.dist[a] / seeds);
+    held_rate(a, "failed", c.fails[a], seeds);
+    printf(", fell or touched %3d, mean x %.2f m\n", c.fell[a], c.dist[a] / seeds);
   }
   return 0;
 }
@@ -431,13 +434,8 @@ static int weave_held(const char *model, double secs) {
                           "terrain_seed,action,touched,fell,success,time,x,y", weave_row, &c);
   if (seeds < 0) return 1;
   for (int a = 0; a < CAS_N_ACTIONS; a++) {
-    double lo, hi;
-    wilson(c.hit[a], seeds, &lo, &hi);
-    printf(
-        "held %-10s touched a barrier %3d/%d = %5.1f %% (95 %% CI %.1f-%.1f), fell %d, "
-        "succeeded %d, mean time %.1f s\n",
-        cas_action_names[a], c.hit[a], seeds,
-        100.0 * c.hit[a] / seeds, 100 * lo, 100 * hi, c.fell[a], c.ok[a], c.tsum[a] / seeds);
+    held_rate(a, "touched a barrier", c.hit[a], seeds);
+    printf(", fell %d, succeeded %d, mean time %.1f s\n", c.fell[a], c.ok[a], c.tsum[a] / seeds);
   }
   return 0;
 }
