@@ -23,81 +23,87 @@
 
 #define COMMON "--terrain-seed 1 --duration 6 --budget 10"
 
-/* One planner flag: `base` (after COMMON) with and without `with`. */
+/* One planner flag: `base` (after COMMON) with and without `with`, whose
+ * first word is the flag. */
 typedef struct run_case {
-  const char *flag;
   const char *base;
   const char *with;
-  int same; /* 1: the trace must not change */
 } run_case;
 
+/* The flags that must not change the trace: plans do not depend on the
+ * thread count, and a diagnosis only reports. */
+static const char *const same_run[] = {"--threads", "--diagnose"};
+
 static const run_case run_cases[] = {
-    {"--planner", "--planner blind", "--planner mcds", 0},
-    {"--action", "--planner blind", "--action long", 0},
-    {"--horizon", "--planner mcds", "--horizon 1.5", 0},
-    {"--budget", "--planner mcds", "--budget 6", 0},
-    {"--cp", "--planner uct --budget 30", "--cp 5", 0},
-    {"--reroot", "--planner uct", "--reroot", 0},
-    {"--no-seed", "--planner mcds", "--no-seed", 0},
-    {"--uct-choice", "--planner uct", "--uct-choice visits", 0},
-    {"--uct-seed", "--planner uct", "--uct-seed", 0},
-    {"--noise-samples", "--planner mcds --plan-noise 0.1", "--noise-samples 4", 0},
-    {"--plan-noise", "--planner mcds --noise-samples 4 --noise-share 0.5 --plan-noise 0.01",
-     "--plan-noise 1", 0},
-    {"--noise-share", "--planner mcds --noise-samples 4 --plan-noise 0.1", "--noise-share 0.5", 0},
-    {"--noise-window", "--planner mcds --noise-samples 4 --noise-share 0.5 --plan-noise 0.1",
-     "--noise-window 0", 0},
-    {"--noise-rank", "--planner mcds --noise-samples 4 --noise-share 0.5 --plan-noise 0.1",
-     "--noise-rank mean", 0},
-    {"--noise-tree", "--planner mcds --noise-samples 4 --plan-noise 0.1", "--noise-tree", 0},
-    {"--fall-tau", "--planner mcds --budget 3", "--fall-tau 0.5", 0},
-    {"--samples", "--planner sampling", "--samples 3", 0},
-    {"--sample-p", "--planner sampling", "--sample-p 0.5", 0},
-    {"--dgen", "--planner mcds", "--dgen hazard", 0},
-    {"--dgen-model", "--planner mcds --dgen learned", "--dgen-model build/test-cli-flat.model", 0},
-    {"--reuse", "--planner mcds", "--reuse", 0},
+    {"--planner blind", "--planner mcds"},
+    {"--planner blind", "--action long"},
+    {"--planner mcds", "--horizon 1.5"},
+    {"--planner mcds", "--budget 6"},
+    {"--planner uct --budget 30", "--cp 5"},
+    {"--planner uct", "--reroot"},
+    {"--planner mcds", "--no-seed"},
+    {"--planner uct", "--uct-choice visits"},
+    {"--planner uct", "--uct-seed"},
+    {"--planner mcds --plan-noise 0.1", "--noise-samples 4"},
+    {"--planner mcds --noise-samples 4 --noise-share 0.5 --plan-noise 0.01", "--plan-noise 1"},
+    {"--planner mcds --noise-samples 4 --plan-noise 0.1", "--noise-share 0.5"},
+    {"--planner mcds --noise-samples 4 --noise-share 0.5 --plan-noise 0.1", "--noise-window 0"},
+    {"--planner mcds --noise-samples 4 --noise-share 0.5 --plan-noise 0.1", "--noise-rank mean"},
+    {"--planner mcds --noise-samples 4 --plan-noise 0.1", "--noise-tree"},
+    {"--planner mcds --budget 3", "--fall-tau 0.5"},
+    {"--planner sampling", "--samples 3"},
+    {"--planner sampling", "--sample-p 0.5"},
+    {"--planner mcds", "--dgen hazard"},
+    {"--planner mcds --dgen learned", "--dgen-model build/test-cli-flat.model"},
+    {"--planner mcds", "--reuse"},
     /* 1 us: every cycle ends on its deadline after a segment or so. */
-    {"--deadline-ms", "--planner mcds", "--deadline-ms 0.001", 0},
-    {"--nodes", "--planner mcds", "--nodes 30", 0},
-    {"--batch", "--planner mcds", "--batch 1", 0},
-    {"--seed", "--planner mcds", "--seed 2", 0},
-    {"--threads", "--planner uct --budget 30", "--threads 2", 1},
-    {"--preset", "--planner mcds", "--preset robot", 0},
+    {"--planner mcds", "--deadline-ms 0.001"},
+    {"--planner mcds", "--nodes 30"},
+    {"--planner mcds", "--batch 1"},
+    {"--planner mcds", "--seed 2"},
+    {"--planner uct --budget 30", "--threads 2"},
+    {"--planner mcds", "--preset robot"},
     /* The imperfect model: what the planner is told, and the robust
      * options on it; diagnosing must not change a plan. */
-    {"--terrain-error", "--planner mcds", "--terrain-error 0.02", 0},
-    {"--terrain-error-fresh", "--planner mcds --terrain-error 0.02", "--terrain-error-fresh", 0},
-    {"--state-error-pos", "--planner mcds", "--state-error-pos 0.01", 0},
-    {"--state-error-vel", "--planner mcds", "--state-error-vel 0.05", 0},
-    {"--model-error", "--planner blind", "--model-error 0.2", 0},
-    {"--world-model", "--domain cassie --planner blind",
-     "--world-model models/menagerie/cassie.xml", 0},
-    {"--ground-fix", "--planner mcds --terrain-error 0.02", "--ground-fix", 0},
-    {"--map-fusion", "--planner mcds --terrain-error 0.02 --terrain-error-fresh", "--map-fusion",
-     0},
-    {"--edge-margin", "--planner mcds", "--edge-margin 0.05", 0},
-    {"--world-samples", "--planner mcds --terrain-error 0.02", "--world-samples 2", 0},
-    {"--diagnose", "--planner mcds --terrain-error 0.02", "--diagnose", 1},
-    {"--exact-near", "--planner mcds --terrain-error 0.02", "--exact-near 1", 0},
-    {"--model-id", "--planner mcds --model-error 0.2", "--model-id 8", 0},
-    {"--model-id-sigma", "--planner mcds --model-error 0.2 --model-id 8", "--model-id-sigma 0.02",
-     0},
-    {"--model-id-jitter", "--planner mcds --model-error 0.2 --model-id 8",
-     "--model-id-jitter 0.2", 0},
-    {"--model-id-best", "--planner mcds --model-error 0.2 --model-id 8", "--model-id-best", 0},
-    {"--model-id-pf", "--planner mcds --model-error 0.2 --model-id 8", "--model-id-pf", 0},
-    {"--model-error-only", "--planner blind --model-error 0.2", "--model-error-only 1", 0},
-    {"--model-known", "--planner mcds --model-error 0.2", "--model-known", 0},
-    {"--state-filter", "--planner mcds --state-error-vel 0.05", "--state-filter 0.5", 0},
-    {"--state-filter-axes", "--planner mcds --state-error-vel 0.05 --state-filter 0.5",
-     "--state-filter-axes vx", 0},
-    {"--state-error-axes", "--planner mcds --state-error-pos 0.01 --state-error-vel 0.05",
-     "--state-error-axes x", 0},
-    {"--contact-base", "--planner mcds --state-error-pos 0.01", "--contact-base", 0},
-    {"--leg-velocity", "--planner mcds --state-error-vel 0.05", "--leg-velocity", 0},
-    {"--state-kalman", "--planner mcds --state-error-vel 0.05", "--state-kalman 0.3", 0},
+    {"--planner mcds", "--terrain-error 0.02"},
+    {"--planner mcds --terrain-error 0.02", "--terrain-error-fresh"},
+    {"--planner mcds", "--state-error-pos 0.01"},
+    {"--planner mcds", "--state-error-vel 0.05"},
+    {"--planner blind", "--model-error 0.2"},
+    {"--domain cassie --planner blind", "--world-model models/menagerie/cassie.xml"},
+    {"--planner mcds --terrain-error 0.02", "--ground-fix"},
+    {"--planner mcds --terrain-error 0.02 --terrain-error-fresh", "--map-fusion"},
+    {"--planner mcds", "--edge-margin 0.05"},
+    {"--planner mcds --terrain-error 0.02", "--world-samples 2"},
+    {"--planner mcds --terrain-error 0.02", "--diagnose"},
+    {"--planner mcds --terrain-error 0.02", "--exact-near 1"},
+    {"--planner mcds --model-error 0.2", "--model-id 8"},
+    {"--planner mcds --model-error 0.2 --model-id 8", "--model-id-sigma 0.02"},
+    {"--planner mcds --model-error 0.2 --model-id 8", "--model-id-jitter 0.2"},
+    {"--planner mcds --model-error 0.2 --model-id 8", "--model-id-best"},
+    {"--planner mcds --model-error 0.2 --model-id 8", "--model-id-pf"},
+    {"--planner blind --model-error 0.2", "--model-error-only 1"},
+    {"--planner mcds --model-error 0.2", "--model-known"},
+    {"--planner mcds --state-error-vel 0.05", "--state-filter 0.5"},
+    {"--planner mcds --state-error-vel 0.05 --state-filter 0.5", "--state-filter-axes vx"},
+    {"--planner mcds --state-error-pos 0.01 --state-error-vel 0.05", "--state-error-axes x"},
+    {"--planner mcds --state-error-pos 0.01", "--contact-base"},
+    {"--planner mcds --state-error-vel 0.05", "--leg-velocity"},
+    {"--planner mcds --state-error-vel 0.05", "--state-kalman 0.3"},
 };
 enum { N_RUN_CASES = sizeof run_cases / sizeof run_cases[0] };
+
+/* A case's flag: the first word of its `with`. */
+static void flag_of(const run_case *c, char *flag, size_t cap) {
+  snprintf(flag, cap, "%.*s", (int)strcspn(c->with, " "), c->with);
+}
+
+/* 1 if `flag` must leave the trace as it is (same_run). */
+static int same_expected(const char *flag) {
+  for (size_t k = 0; k < sizeof same_run / sizeof same_run[0]; k++)
+    if (!strcmp(same_run[k], flag)) return 1;
+  return 0;
+}
 
 /* A learned model whose weights are all zero: a plan other than the
  * trained model's. */
@@ -134,13 +140,14 @@ static void test_every_planner_flag_changes_the_run(void **st) {
   int wrong = 0;
   for (int k = 0; k < N_RUN_CASES; k++) {
     const run_case *c = &run_cases[k];
-    char with[512];
+    char with[512], flag[64];
     snprintf(with, sizeof with, "%s %s", c->base, c->with);
+    flag_of(c, flag, sizeof flag);
     char *a = trace_of(c->base), *b = trace_of(with);
     int same = !strcmp(a, b);
-    print_message("%-16s %s -> %s\n", c->flag, c->with, same ? "same run" : "another run");
-    if (same != c->same) {
-      print_message("FAILED %s: '%s' then '%s': the traces are %s\n", c->flag, c->base,
+    print_message("%-16s %s -> %s\n", flag, c->with, same ? "same run" : "another run");
+    if (same != same_expected(flag)) {
+      print_message("FAILED %s: '%s' then '%s': the traces are %s\n", flag, c->base,
                     with, same ? "the same (the flag did not reach the planner)" : "different (they must not be)");
       wrong++;
     }
@@ -166,7 +173,11 @@ static void test_every_planner_flag_has_a_case(void **st) {
     char flag[64];
     if (sscanf(p, "\n  %63[-a-z]", flag) != 1 || strncmp(flag, "--", 2)) continue;
     int found = 0;
-    for (int k = 0; k < N_RUN_CASES; k++) found |= !strcmp(run_cases[k].flag, flag);
+    for (int k = 0; k < N_RUN_CASES; k++) {
+      char of[64];
+      flag_of(&run_cases[k], of, sizeof of);
+      found |= !strcmp(of, flag);
+    }
     if (!found) fail_msg("%s (mcplan-run --help, planner:) has no case in run_cases", flag);
     flags++;
   }
