@@ -202,20 +202,14 @@ static void test_reuse_budget_exact_toy(void **st) {
   mcp_planner_cfg cfg = toy_cfg(MCP_PLANNER_MCDS, 3.0, 2.2, 1); /* seven segments and 0.1 s */
   cfg.reuse = 1;
   mcp_planner *p = toy_planner_make(&cfg, &t.dom);
-  toy_state s;
-  toy_start(&s);
-  int exec = 0, kept = 0;
-  for (int cyc = 0; cyc < 30; cyc++) {
-    mcp_cycle_stats cs;
-    int a = toy_plan_counted(p, &t, &s, exec, &cs);
+  int kept = 0;
+  for (toy_loop l = toy_loop_begin(p, &t, &t); toy_loop_next(&l, 30);) {
     assert_true(t.advances <= 7);
     assert_true(t.simulated <= 2.1 + 1e-9);
-    assert_true(fabs(t.simulated - cs.sim_seconds) < 1e-9);
+    assert_true(fabs(t.simulated - l.cs.sim_seconds) < 1e-9);
     /* Without reuse the 3 s plan cannot be re-simulated in 2.2 s: only
      * cut plans (6 segments). With it, the kept plan completes. */
-    kept += !cs.best_cut && cs.best_len == 10 && cs.rollouts >= 1;
-    toy_world_step(&t, &s, exec);
-    exec = a;
+    kept += !l.cs.best_cut && l.cs.best_len == 10 && l.cs.rollouts >= 1;
   }
   assert_true(kept >= 25);
   toy_planner_free(p);

@@ -35,25 +35,20 @@ static void test_budget_never_exceeded(void **st) {
       toy_init(&t, TOY_HASH, 6);
       toy_init(&w, TOY_HASH, 6);
       mcp_planner *p = make(kind, &t, budgets[b], 17);
-      toy_state s;
-      toy_start(&s);
-      int exec = 0, spent = 0, cap = 0;
-      for (int cyc = 0; cyc < 200; cyc++) {
-        mcp_cycle_stats cs;
-        int a = toy_plan_counted(p, &t, &s, exec, &cs);
-        assert_in_range(a, 0, 5);
+      int spent = 0, cap = 0;
+      for (toy_loop l = toy_loop_begin(p, &t, &w); toy_loop_next(&l, 200);) {
+        const mcp_cycle_stats *cs = &l.cs;
+        assert_in_range(l.a, 0, 5);
         /* The toy sums its seconds in its own order: allow rounding. */
         assert_true(t.simulated <= budgets[b] + 1e-12);
-        assert_true(cs.sim_seconds <= budgets[b]);
-        assert_true(fabs(cs.sim_seconds - t.simulated) < 1e-9);
-        assert_true(cs.end == MCP_END_BUDGET || cs.end == MCP_END_EXHAUSTED);
-        spent += cs.end == MCP_END_BUDGET;
-        if (cyc == 0) cap = cs.nodes_used + cs.nodes_free;
-        assert_int_equal(cs.nodes_used + cs.nodes_free, cap);
-        assert_true(cs.nodes_free > 0);
-        assert_true(cs.high_water >= cs.nodes_used);
-        toy_world_step(&w, &s, exec);
-        exec = a;
+        assert_true(cs->sim_seconds <= budgets[b]);
+        assert_true(fabs(cs->sim_seconds - t.simulated) < 1e-9);
+        assert_true(cs->end == MCP_END_BUDGET || cs->end == MCP_END_EXHAUSTED);
+        spent += cs->end == MCP_END_BUDGET;
+        if (l.cyc == 0) cap = cs->nodes_used + cs->nodes_free;
+        assert_int_equal(cs->nodes_used + cs->nodes_free, cap);
+        assert_true(cs->nodes_free > 0);
+        assert_true(cs->high_water >= cs->nodes_used);
       }
       assert_true(spent > 100);
       toy_planner_free(p);

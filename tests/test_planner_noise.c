@@ -133,23 +133,17 @@ static void test_samples_budget_exact(void **st) {
           mcp_planner_cfg cfg;
           noisy_cfg(&cfg, searching[i], ks[q], 0.03, budgets[b]);
           mcp_planner *p = toy_planner_make(&cfg, &t.dom);
-          toy_state s;
-          toy_start(&s);
-          int exec = 0, on_budget = 0;
-          for (int cyc = 0; cyc < 60; cyc++) {
-            mcp_cycle_stats cs;
-            int a = toy_plan_counted(p, &t, &s, exec, &cs);
-            assert_true(cs.sim_seconds <= budgets[b]);
-            assert_true(fabs(cs.sim_seconds - t.simulated) < 1e-9);
-            if (cs.end == MCP_END_BUDGET) {
+          int on_budget = 0;
+          for (toy_loop l = toy_loop_begin(p, &t, &w); toy_loop_next(&l, 60);) {
+            assert_true(l.cs.sim_seconds <= budgets[b]);
+            assert_true(fabs(l.cs.sim_seconds - t.simulated) < 1e-9);
+            if (l.cs.end == MCP_END_BUDGET) {
               on_budget++;
               /* In the tree a segment costs K cycles. (Re-checks may leave
              * budget over when the candidates run out.) */
               if (tree_mode == 1)
-                assert_true(budgets[b] - cs.sim_seconds < 0.3 * ks[q] + 1e-9);
+                assert_true(budgets[b] - l.cs.sim_seconds < 0.3 * ks[q] + 1e-9);
             }
-            toy_world_step(&w, &s, exec);
-            exec = a;
           }
           assert_true(on_budget > 0);
           toy_planner_free(p);
@@ -418,14 +412,10 @@ static void test_uct_seed(void **st) {
       mcp_planner_cfg cfg = toy_cfg(MCP_PLANNER_UCT, 1.5, 4.0, seed);
       cfg.uct_seed = with;
       mcp_planner *p = toy_planner_make(&cfg, &t.dom);
-      toy_state s;
-      toy_start(&s);
-      int exec = 0, plan[MCP_MAX_PLAN] = {0}, len = 0;
-      for (int cyc = 0; cyc < 6; cyc++) {
-        mcp_cycle_stats cs;
-        int a = toy_plan(p, &s, exec, &cs);
+      int plan[MCP_MAX_PLAN] = {0}, len = 0;
+      for (toy_loop l = toy_loop_begin(p, NULL, &w); toy_loop_next(&l, 6);) {
         const mcp_node *root = &p->pool.node[0];
-        if (cyc > 0 && len > 1 && plan[0] == exec && root->child >= 0) {
+        if (l.cyc > 0 && len > 1 && plan[0] == l.exec && root->child >= 0) {
           /* Last cycle's plan from its second step, as far as it got. */
           int n = root->child + plan[1], ok = (p->pool.node[n].flags & MCP_NODE_SIM) != 0;
           for (int k = 2; ok && k < len && p->pool.node[n].child >= 0; k++) {
@@ -435,10 +425,8 @@ static void test_uct_seed(void **st) {
           if (with) assert_true(ok), checked++;
           else missing_without += !ok;
         }
-        len = cs.best_len;
-        memcpy(plan, cs.best_plan, sizeof plan);
-        toy_world_step(&w, &s, exec);
-        exec = a;
+        len = l.cs.best_len;
+        memcpy(plan, l.cs.best_plan, sizeof plan);
       }
       toy_planner_free(p);
     }

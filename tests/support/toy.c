@@ -387,6 +387,23 @@ int toy_plan_counted(mcp_planner *p, toy *t, const void *s, int exec, mcp_cycle_
   return toy_plan(p, s, exec, cs);
 }
 
+toy_loop toy_loop_begin(mcp_planner *p, toy *t, toy *w) {
+  toy_loop l = {.p = p, .t = t, .w = w, .cyc = -1, .exec = 0, .a = -1};
+  toy_start(&l.s);
+  return l;
+}
+
+int toy_loop_next(toy_loop *l, int cycles) {
+  if (l->cyc >= 0) {
+    toy_world_step(l->w, &l->s, l->exec);
+    l->exec = l->a;
+  }
+  if (++l->cyc >= cycles) return 0;
+  l->a = l->t ? toy_plan_counted(l->p, l->t, &l->s, l->exec, &l->cs)
+              : toy_plan(l->p, &l->s, l->exec, &l->cs);
+  return 1;
+}
+
 void *toy_state_alloc(const mcp_domain *d) {
   void *s = aligned_alloc(64, (d->state_size + 63) / 64 * 64);
   assert_non_null(s);

@@ -151,6 +151,23 @@ int toy_plan(mcp_planner *p, const void *s, int exec, mcp_cycle_stats *cs);
 /* The same with toy `t`'s counters zeroed first, so that they hold what
  * this cycle simulated. */
 int toy_plan_counted(mcp_planner *p, toy *t, const void *s, int exec, mcp_cycle_stats *cs);
+/* A closed loop of planner `p` on a toy world `w`, as a for statement:
+ *   for (toy_loop l = toy_loop_begin(p, &t, &w); toy_loop_next(&l, 30);)
+ *     ... l.cyc, l.a, l.cs, l.exec, l.s ...
+ * From the start state with action 0 executing, each pass plans one cycle
+ * (toy_plan_counted on `t`; t NULL: toy_plan), its action in l.a and its
+ * stats in l.cs; the next pass first steps `w` under the executing action
+ * (toy_world_step), then l.a executes. */
+typedef struct toy_loop {
+  mcp_planner *p;
+  toy *t, *w;
+  toy_state s;
+  int cyc, exec, a;
+  mcp_cycle_stats cs;
+} toy_loop;
+toy_loop toy_loop_begin(mcp_planner *p, toy *t, toy *w);
+/* The next of `cycles` cycles planned (1), or 0 when all have run. */
+int toy_loop_next(toy_loop *l, int cycles);
 /* A state buffer of domain `d` (64-byte aligned; free() it). */
 void *toy_state_alloc(const mcp_domain *d);
 
