@@ -128,9 +128,7 @@ static void test_held_turn_is_no_success(void **st) {
   cfg.blind_action = CAS_TURN_LEFT;
   mcp_planner *p = toy_planner_make(&cfg, d);
   void *s = toy_state_alloc(d);
-  mcp_episode_cfg ec;
-  mcp_episode_cfg_default(&ec);
-  ec.duration = 30.0;
+  mcp_episode_cfg ec = toy_episode_cfg(30.0, 0, 0);
   ec.first_action = CAS_TURN_LEFT;
   mcp_episode_result r;
   assert_int_equal(mcp_episode_run(&ec, w, p, s, NULL, NULL, NULL, &r), MCP_OK);

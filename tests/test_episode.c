@@ -73,11 +73,7 @@ static mcp_episode_result run_with(const char *terrain, uint64_t tseed,
                                    actions *acts) {
   rig r;
   rig_make(&r, terrain, tseed, kind, seed, no_seed);
-  mcp_episode_cfg ec;
-  mcp_episode_cfg_default(&ec);
-  ec.duration = duration;
-  ec.noise = noise;
-  ec.noise_seed = seed + 1000;
+  mcp_episode_cfg ec = toy_episode_cfg(duration, noise, seed + 1000);
   mcp_episode_result res;
   if (acts) acts->n = 0;
   assert_int_equal(mcp_episode_run(&ec, r.world, r.p, r.state,
@@ -197,10 +193,7 @@ static void test_episode_allocates_nothing(void **st) {
   TOY_FOR_SEARCHING(k) {
     rig r;
     rig_make(&r, "gaps", 2, (mcp_planner_kind)k, 1, 0);
-    mcp_episode_cfg ec;
-    mcp_episode_cfg_default(&ec);
-    ec.duration = 9;
-    ec.noise = 0.05;
+    mcp_episode_cfg ec = toy_episode_cfg(9, 0.05, 0);
     mcp_episode_result res;
     mcp_episode ep;
     mcp_episode_planner ps;
@@ -244,10 +237,7 @@ static void test_stepper_with_a_silent_source_walks_blind(void **st) {
   mcp_episode_result blind = run("flat", 1, MCP_PLANNER_BLIND, 3, 0, 6);
   rig r;
   rig_make(&r, "flat", 1, MCP_PLANNER_BLIND, 3, 0);
-  mcp_episode_cfg ec;
-  mcp_episode_cfg_default(&ec);
-  ec.duration = 6;
-  ec.noise_seed = 3 + 1000;
+  mcp_episode_cfg ec = toy_episode_cfg(6, 0, 3 + 1000);
   double wall[20];
   mcp_episode ep;
   /* Too little caller storage for 20 cycles is refused. */

@@ -200,11 +200,7 @@ static void test_daemon_cycle_cassie(void **st) {
 /* ---- whole Cassie planning episodes ---- */
 
 static void cassie_episode(mcp_planner_kind kind, int threads) {
-  mcp_world_cfg wc = {"cassie", "course", 3, NULL};
-  char why[256];
-  mcp_world *w = mcp_world_create(&wc, why, sizeof why);
-  if (!w) fail_msg("world: %s", why);
-  if (threads > 1) assert_int_equal(mcp_world_threads(w, threads), MCP_OK);
+  mcp_world *w = toy_world_open("cassie", "course", 3, threads);
   /* The planner simulates through a counter of the world's domain. */
   static count_domain cd;
   count_domain_init(&cd, mcp_world_domain(w), threads);
@@ -214,11 +210,7 @@ static void cassie_episode(mcp_planner_kind kind, int threads) {
   cfg.threads = threads;
   mcp_planner *p = toy_planner_make(&cfg, d);
   void *state = toy_state_alloc(d);
-  mcp_episode_cfg ec;
-  mcp_episode_cfg_default(&ec);
-  ec.duration = 3;
-  ec.noise = 0.05;
-  ec.noise_seed = 3;
+  mcp_episode_cfg ec = toy_episode_cfg(3, 0.05, 3);
   mcp_episode_result res;
   /* The episode as mcp_episode_run steps it, but with the caller's buffer
    * for the wall times (mcp_episode_run allocates that one at its start),

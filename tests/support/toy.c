@@ -360,6 +360,15 @@ mcp_planner_cfg toy_cfg(mcp_planner_kind kind, double horizon, double budget, ui
   return c;
 }
 
+mcp_episode_cfg toy_episode_cfg(double duration, double noise, uint64_t noise_seed) {
+  mcp_episode_cfg ec;
+  mcp_episode_cfg_default(&ec);
+  ec.duration = duration;
+  ec.noise = noise;
+  ec.noise_seed = noise_seed;
+  return ec;
+}
+
 void toy_walk_noalloc(mcp_planner *p, int kind, int n_actions, int cycles) {
   toy w;
   toy_init(&w, kind, n_actions);

@@ -103,6 +103,9 @@ void toy_planner_free(mcp_planner *p);
 /* The default config of `kind` with this horizon, budget and seed (the
  * defaults: 3.0, 30.0, 1). */
 mcp_planner_cfg toy_cfg(mcp_planner_kind kind, double horizon, double budget, uint64_t seed);
+/* The default episode with this duration (s), noise (m/s) and noise
+ * seed. */
+mcp_episode_cfg toy_episode_cfg(double duration, double noise, uint64_t noise_seed);
 
 /* The same stats, field by field (wall time aside). */
 int toy_stats_equal(const mcp_cycle_stats *x, const mcp_cycle_stats *y);

@@ -8,6 +8,7 @@
 #include <cmocka.h>
 
 #include "alloc.h"
+#include "toy.h"
 
 mcp_world *tview_world(const mcp_world_cfg *wc) {
   char why[256] = "";
@@ -36,9 +37,7 @@ tview_run tview_episode(const char *terrain, uint64_t tseed, const mcp_view_cfg 
   mcp_planner *p = mcp_planner_init(pc, dom, buf, sz, &err);
   assert_non_null(p);
   static _Alignas(64) unsigned char state[4096];
-  mcp_episode_cfg ec;
-  mcp_episode_cfg_default(&ec);
-  ec.duration = seconds;
+  mcp_episode_cfg ec = toy_episode_cfg(seconds, 0, 0);
   test_alloc_counts before = test_alloc_get();
   r.rc = v ? mcp_view_episode(&ec, v, p, state, NULL, NULL, NULL, &r.res)
            : mcp_episode_run(&ec, w, p, state, NULL, NULL, NULL, &r.res);
