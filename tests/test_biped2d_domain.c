@@ -22,6 +22,13 @@ static int setup_flat(void **st) {
   return b2d_domain_init(&dom, &ctx, &terrain, NULL);
 }
 
+/* The start state on the fixture's terrain. */
+static b2d_state started(void) {
+  b2d_state s;
+  b2d_state_start(&s, &terrain);
+  return s;
+}
+
 static void test_fields(void **st) {
   (void)st;
   assert_string_equal(dom.name, "biped2d");
@@ -71,9 +78,7 @@ static void test_init_rejects(void **st) {
 /* Bad input returns an error and leaves the state as it was. */
 static void test_advance_errors(void **st) {
   (void)st;
-  b2d_state s, keep;
-  b2d_state_start(&s, &terrain);
-  keep = s;
+  b2d_state s = started(), keep = s;
   mcp_features f = {0};
   assert_int_equal(dom.advance(&ctx, &s, 6, 0.3, &f), MCP_ERR_ACTION);
   assert_int_equal(dom.advance(&ctx, &s, -1, 0.3, &f), MCP_ERR_ACTION);
@@ -87,11 +92,11 @@ static void test_advance_errors(void **st) {
   assert_memory_equal(&s, &keep, sizeof s);
   assert_true(f.time == 0.0 && f.terminal == 0);
   assert_int_equal(dom.validate(&ctx, &s), MCP_ERR_STATE);
-  b2d_state_start(&s, &terrain);
+  s = started();
   assert_int_equal(dom.validate(&ctx, &s), MCP_OK);
   s.phase = 1.0;
   assert_int_equal(dom.validate(&ctx, &s), MCP_ERR_STATE);
-  b2d_state_start(&s, &terrain);
+  s = started();
   s.u[0] = 1e9;
   assert_int_equal(dom.validate(&ctx, &s), MCP_ERR_STATE);
 }
@@ -100,9 +105,7 @@ static void test_advance_errors(void **st) {
  * long call, across action changes too. */
 static void test_chunk_invariance(void **st) {
   (void)st;
-  b2d_state a, b;
-  b2d_state_start(&a, &terrain);
-  b = a;
+  b2d_state a = started(), b = a;
   mcp_features fa = {0}, fb = {0};
   assert_int_equal(dom.advance(&ctx, &a, B2D_WALK, 0.3, &fa), MCP_OK);
   for (int k = 0; k < 15; k++) assert_int_equal(dom.advance(&ctx, &b, B2D_WALK, 0.02, &fb), MCP_OK);
@@ -122,8 +125,7 @@ static void test_chunk_invariance(void **st) {
 /* Same bytes in, same bytes out; and advance allocates nothing. */
 static void test_deterministic_no_alloc(void **st) {
   (void)st;
-  b2d_state a, b;
-  b2d_state_start(&a, &terrain);
+  b2d_state a = started(), b;
   mcp_features f = {0};
   dom.advance(&ctx, &a, B2D_WALK, 1.0, &f);
   b = a;
@@ -140,9 +142,7 @@ static void test_deterministic_no_alloc(void **st) {
  * checked against the state sampled every step from outside. */
 static void test_features(void **st) {
   (void)st;
-  b2d_state a, b;
-  b2d_state_start(&a, &terrain);
-  b = a;
+  b2d_state a = started(), b = a;
   mcp_features fa = {0};
   assert_int_equal(dom.advance(&ctx, &a, B2D_SLOW, 0.6, &fa), MCP_OK);
   double dt = ctx.prm.dt, verr = 0, tilt = 0, x0 = b.y[B2D_X];
@@ -190,8 +190,7 @@ static void test_terminal_stops(void **st) {
 
 static void test_observe_perturb(void **st) {
   (void)st;
-  b2d_state s;
-  b2d_state_start(&s, &terrain);
+  b2d_state s = started();
   mcp_features f = {0};
   dom.advance(&ctx, &s, B2D_WALK, 0.5, &f);
   mcp_obs o;

@@ -29,6 +29,15 @@ static void *new_state(void) {
   return s;
 }
 
+/* A new state walked `secs` from the start (it must advance), the
+ * walk's features in *f. */
+static void *walked(double secs, mcp_features *f) {
+  void *s = new_state();
+  *f = (mcp_features){0};
+  assert_int_equal(dom.advance(dom.ctx, s, CAS_WALK, secs, f), MCP_OK);
+  return s;
+}
+
 static void test_start_and_observe(void **st) {
   (void)st;
   void *s = new_state();
@@ -49,9 +58,8 @@ static void test_start_and_observe(void **st) {
  * identical bytes and features. */
 static void test_snapshot_determinism(void **st) {
   (void)st;
-  void *s = new_state();
-  mcp_features f = {0};
-  assert_int_equal(dom.advance(dom.ctx, s, CAS_WALK, 1.2, &f), MCP_OK);
+  mcp_features f;
+  void *s = walked(1.2, &f);
   void *a = malloc(dom.state_size), *b = malloc(dom.state_size);
   memcpy(a, s, dom.state_size);
   memcpy(b, s, dom.state_size);
@@ -136,9 +144,8 @@ static void test_no_allocations_in_advance(void **st) {
 
 static void test_features(void **st) {
   (void)st;
-  void *s = new_state();
-  mcp_features f = {0};
-  assert_int_equal(dom.advance(dom.ctx, s, CAS_WALK, 3.0, &f), MCP_OK);
+  mcp_features f;
+  void *s = walked(3.0, &f);
   mcp_obs o;
   dom.observe(dom.ctx, s, &o);
   assert_true(fabs(f.time - 3.0) < 1e-9);
@@ -159,10 +166,9 @@ static void test_features(void **st) {
  * happens, the advance stops there, and a terminal state stays put. */
 static void test_fall_detected_within_cycle(void **st) {
   (void)st;
-  void *s = new_state();
+  mcp_features f;
+  void *s = walked(1.5, &f);
   void *prev = malloc(dom.state_size);
-  mcp_features f = {0};
-  dom.advance(dom.ctx, s, CAS_WALK, 1.5, &f);
   double shove[3] = {0, 1500, 0};
   cas_state_push(s, shove, 0.15);
   int cycle = 0;
