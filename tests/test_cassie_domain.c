@@ -38,6 +38,21 @@ static void *walked(double secs, mcp_features *f) {
   return s;
 }
 
+/* Walk `s` on `d` a cycle (0.3 s) at a time until a cycle ends in a
+ * terminal state, at most `max` cycles: the cycles before that one (max:
+ * none ended so), the state it began from in `prev`, its features in
+ * *f. */
+static int walk_to_terminal(const mcp_domain *d, void *s, void *prev, int max, mcp_features *f) {
+  int cycle = 0;
+  for (; cycle < max; cycle++) {
+    memcpy(prev, s, d->state_size);
+    *f = (mcp_features){0};
+    assert_int_equal(d->advance(d->ctx, s, CAS_WALK, 0.3, f), MCP_OK);
+    if (f->terminal) break;
+  }
+  return cycle;
+}
+
 static void test_start_and_observe(void **st) {
   (void)st;
   void *s = new_state();
@@ -171,15 +186,8 @@ static void test_fall_detected_within_cycle(void **st) {
   void *prev = malloc(dom.state_size);
   double shove[3] = {0, 1500, 0};
   cas_state_push(s, shove, 0.15);
-  int cycle = 0;
-  mcp_features fc = {0};
-  for (; cycle < 20; cycle++) {
-    memcpy(prev, s, dom.state_size);
-    memset(&fc, 0, sizeof fc);
-    assert_int_equal(dom.advance(dom.ctx, s, CAS_WALK, 0.3, &fc), MCP_OK);
-    if (fc.terminal) break;
-  }
-  assert_true(cycle < 20);
+  mcp_features fc;
+  assert_true(walk_to_terminal(&dom, s, prev, 20, &fc) < 20);
   assert_false(dom.terminal(dom.ctx, prev));
   assert_true(dom.terminal(dom.ctx, s));
   assert_true(fc.time < 0.3);
@@ -274,15 +282,8 @@ static void test_barrier_contact_within_cycle(void **st) {
   /* put the robot 1 m before the first wall, facing its middle */
   const cas_barrier *b = &cw.barrier[0];
   cas_state_translate(s, b->x - b->hx - 1.0, b->y);
-  mcp_features f = {0};
-  int cycle = 0;
-  for (; cycle < 30; cycle++) {
-    memcpy(prev, s, cd.state_size);
-    memset(&f, 0, sizeof f);
-    assert_int_equal(cd.advance(cd.ctx, s, CAS_WALK, 0.3, &f), MCP_OK);
-    if (f.terminal) break;
-  }
-  assert_true(cycle < 30);
+  mcp_features f;
+  assert_true(walk_to_terminal(&cd, s, prev, 30, &f) < 30);
   assert_true(f.time < 0.3);
   assert_true(cas_touching_barrier(cd.ctx, s));
   assert_false(cas_touching_barrier(cd.ctx, prev));
