@@ -600,7 +600,7 @@ static void test_variants_and_old_files(void **st) {
     assert_int_equal(rows.n, 1);
     assert_true(rows_equal(&rows.v[0], &a));
     assert_int_equal(rows.v[0].cfg.preset, 0);
-    assert_true(rows.v[0].cfg.terrain_error == 0 && rows.v[0].cfg.model_error == 0);
+    assert_true(rows.v[0].cfg.view.err.terrain == 0 && rows.v[0].cfg.view.err.model == 0);
     mcp_exp_rows_free(&rows);
   }
   /* A new row in an old file is damage. */

@@ -21,6 +21,7 @@
 #include <stdio.h>
 
 #include "mcplan/planner.h"
+#include "mcplan/runtime.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -62,31 +63,24 @@ typedef struct mcp_exp_config {
                       was given) */
   double duration;    /* s per trial */
   /* Version 5: the preset (0 paper, 1 robot: its expansion is in the
-   * columns above and below) and the imperfect model (mcp_error_cfg,
-   * --ground-fix); world_model is the --world-model file's name without
-   * folder and extension ("" = the planner's own). */
+   * columns above and below). */
   int preset;
-  double terrain_error;
-  int terrain_fresh;
-  double state_error_pos, state_error_vel, model_error;
+  /* What the planner is told and what it does about it, as the view takes
+   * it (mcp_view_cfg; the fields without a column stay 0). Version 5: the
+   * imperfect model (err's terrain, terrain_fresh, state_pos, state_vel,
+   * model) and ground_fix, map_fusion (with a fresh map error),
+   * edge_margin (m), world_samples (K, 0: none). Version 6: the
+   * planner-side state estimator (contact_base, leg_velocity,
+   * state_filter, state_filter_axes, state_kalman) and online
+   * identification of the world's parameters (model_id K hypotheses, 0 =
+   * off; model_id_sigma m, 0 = its default). err.world_model stays NULL:
+   * the file is the spec's, named by world_model below. */
+  mcp_view_cfg view;
+  /* The --world-model file's name without folder and extension ("" = the
+   * planner's own). */
   char world_model[MCP_EXP_NAME];
-  int ground_fix;
-  int map_fusion;     /* --map-fusion (with a fresh map error) */
-  double edge_margin; /* --edge-margin, m */
-  int world_samples;  /* --world-samples K (0: none) */
   double noise_share; /* the budget's share for noise re-checks (0.1; the
                          blind walker's key keeps it 0.1 too) */
-  /* Version 6: the planner-side state estimator (mcp_view_cfg's
-   * contact_base, leg_velocity, state_filter, state_filter_axes). */
-  int contact_base, leg_velocity;
-  double state_filter;
-  int state_filter_axes;
-  double state_kalman;
-  /* Version 6: online identification of the world's parameters
-   * (--model-id K hypotheses, 0 = off; --model-id-sigma m, 0 = its
-   * default). */
-  int model_id;
-  double model_id_sigma;
 } mcp_exp_config;
 
 /* Why a trial ended (the results file's cause column). */

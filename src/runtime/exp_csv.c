@@ -71,25 +71,25 @@ static const col_def cols[] = {
     {"noise_samples", T_INT, 3, "0", C(noise_samples), 0, MCP_MAX_SAMPLES},
     {"fall_tau", T_KEY, 4, "0", C(fall_tau), 0, HUGE_VAL},
     {"preset", T_PRESET, 5, "paper", C(preset), 0, 0},
-    {"terrain_error", T_KEY, 5, "0", C(terrain_error), 0, 1},
-    {"terrain_fresh", T_INT, 5, "0", C(terrain_fresh), 0, 1},
-    {"state_error_pos", T_KEY, 5, "0", C(state_error_pos), 0, 1},
-    {"state_error_vel", T_KEY, 5, "0", C(state_error_vel), 0, 10},
-    {"model_error", T_KEY, 5, "0", C(model_error), 0, 0.9},
+    {"terrain_error", T_KEY, 5, "0", C(view.err.terrain), 0, 1},
+    {"terrain_fresh", T_INT, 5, "0", C(view.err.terrain_fresh), 0, 1},
+    {"state_error_pos", T_KEY, 5, "0", C(view.err.state_pos), 0, 1},
+    {"state_error_vel", T_KEY, 5, "0", C(view.err.state_vel), 0, 10},
+    {"model_error", T_KEY, 5, "0", C(view.err.model), 0, 0.9},
     {"world_model", T_LABEL, 5, "", C(world_model), 0, 0},
-    {"ground_fix", T_INT, 5, "0", C(ground_fix), 0, 1},
-    {"map_fusion", T_INT, 5, "0", C(map_fusion), 0, 1},
-    {"edge_margin", T_KEY, 5, "0", C(edge_margin), 0, 0.2},
-    {"world_samples", T_INT, 5, "0", C(world_samples), 0, MCP_MAX_SAMPLES},
+    {"ground_fix", T_INT, 5, "0", C(view.ground_fix), 0, 1},
+    {"map_fusion", T_INT, 5, "0", C(view.map_fusion), 0, 1},
+    {"edge_margin", T_KEY, 5, "0", C(view.edge_margin), 0, 0.2},
+    {"world_samples", T_INT, 5, "0", C(view.world_samples), 0, MCP_MAX_SAMPLES},
     {"noise_share", T_KEY, 5, "0.1", C(noise_share), 0, 1},
     {"cause", T_CAUSE, 5, "unknown", R(cause), 0, 0},
-    {"contact_base", T_INT, 6, "0", C(contact_base), 0, 1},
-    {"leg_velocity", T_INT, 6, "0", C(leg_velocity), 0, 1},
-    {"state_filter", T_KEY, 6, "0", C(state_filter), 0, 0.99},
-    {"state_filter_axes", T_INT, 6, "0", C(state_filter_axes), 0, 63},
-    {"state_kalman", T_KEY, 6, "0", C(state_kalman), 0, 10},
-    {"model_id", T_INT, 6, "0", C(model_id), 0, 64},
-    {"model_id_sigma", T_KEY, 6, "0", C(model_id_sigma), 0, 1},
+    {"contact_base", T_INT, 6, "0", C(view.contact_base), 0, 1},
+    {"leg_velocity", T_INT, 6, "0", C(view.leg_velocity), 0, 1},
+    {"state_filter", T_KEY, 6, "0", C(view.state_filter), 0, 0.99},
+    {"state_filter_axes", T_INT, 6, "0", C(view.state_filter_axes), 0, 63},
+    {"state_kalman", T_KEY, 6, "0", C(view.state_kalman), 0, 10},
+    {"model_id", T_INT, 6, "0", C(view.model_id), 0, 64},
+    {"model_id_sigma", T_KEY, 6, "0", C(view.model_id_sigma), 0, 1},
     {"wall_ms_mean", T_NUM, 1, NULL, R(wall_ms_mean), 0, 0},
     {"wall_ms_max", T_NUM, 1, NULL, R(wall_ms_max), 0, 0},
 };
@@ -343,10 +343,11 @@ static int row_consistent(const mcp_exp_row *r) {
   if (!mcds && c->reuse) return col_index("reuse");
   if (blind && c->fall_tau != 0) return col_index("fall_tau");
   if (blind && c->preset) return col_index("preset");
-  if (blind && (c->terrain_error != 0 || c->terrain_fresh || c->state_error_pos != 0 ||
-                c->state_error_vel != 0 || c->ground_fix || c->world_samples || c->map_fusion ||
-                c->edge_margin != 0 || c->contact_base || c->leg_velocity || c->state_filter != 0 ||
-                c->state_filter_axes || c->state_kalman != 0 || c->model_id || c->model_id_sigma != 0))
+  const mcp_view_cfg *v = &c->view;
+  if (blind && (v->err.terrain != 0 || v->err.terrain_fresh || v->err.state_pos != 0 ||
+                v->err.state_vel != 0 || v->ground_fix || v->world_samples || v->map_fusion ||
+                v->edge_margin != 0 || v->contact_base || v->leg_velocity || v->state_filter != 0 ||
+                v->state_filter_axes || v->state_kalman != 0 || v->model_id || v->model_id_sigma != 0))
     return col_index("terrain_error");
   /* A success ended for no cause; a failure for one. */
   if (r->success ? r->cause != MCP_EXP_CAUSE_NONE : r->cause == MCP_EXP_CAUSE_NONE) return col_index("cause");
@@ -479,24 +480,25 @@ const char *mcp_exp_config_errors(const mcp_exp_config *c, char *buf, size_t n) 
     if (w_ > 0) at = at + (size_t)w_ < n ? at + (size_t)w_ : (n ? n - 1 : 0); \
   } while (0)
   if (c->preset) ADD(" @%s", mcp_exp_preset_name(c->preset));
-  if (c->terrain_error > 0) ADD(" te=%g%s", c->terrain_error, c->terrain_fresh ? "~" : "");
-  if (c->state_error_pos > 0) ADD(" sp=%g", c->state_error_pos);
-  if (c->state_error_vel > 0) ADD(" sv=%g", c->state_error_vel);
-  if (c->model_error > 0) ADD(" me=%g", c->model_error);
+  if (c->view.err.terrain > 0)
+    ADD(" te=%g%s", c->view.err.terrain, c->view.err.terrain_fresh ? "~" : "");
+  if (c->view.err.state_pos > 0) ADD(" sp=%g", c->view.err.state_pos);
+  if (c->view.err.state_vel > 0) ADD(" sv=%g", c->view.err.state_vel);
+  if (c->view.err.model > 0) ADD(" me=%g", c->view.err.model);
   if (c->world_model[0]) ADD(" wm=%s", c->world_model);
-  if (c->ground_fix) ADD(" +gfix");
-  if (c->map_fusion) ADD(" +fusion");
-  if (c->edge_margin > 0) ADD(" margin=%g", c->edge_margin);
-  if (c->world_samples) ADD(" W=%d", c->world_samples);
-  if (c->contact_base) ADD(" +cbase");
-  if (c->leg_velocity) ADD(" +legvel");
-  if (c->state_filter > 0) ADD(" filter=%g", c->state_filter);
-  if (c->state_filter_axes) ADD(" faxes=%d", c->state_filter_axes);
-  if (c->state_kalman > 0) ADD(" kalman=%g", c->state_kalman);
-  if (c->noise_share != 0.1 && (c->world_samples || c->noise_samples))
+  if (c->view.ground_fix) ADD(" +gfix");
+  if (c->view.map_fusion) ADD(" +fusion");
+  if (c->view.edge_margin > 0) ADD(" margin=%g", c->view.edge_margin);
+  if (c->view.world_samples) ADD(" W=%d", c->view.world_samples);
+  if (c->view.contact_base) ADD(" +cbase");
+  if (c->view.leg_velocity) ADD(" +legvel");
+  if (c->view.state_filter > 0) ADD(" filter=%g", c->view.state_filter);
+  if (c->view.state_filter_axes) ADD(" faxes=%d", c->view.state_filter_axes);
+  if (c->view.state_kalman > 0) ADD(" kalman=%g", c->view.state_kalman);
+  if (c->noise_share != 0.1 && (c->view.world_samples || c->noise_samples))
     ADD(" share=%g", c->noise_share);
-  if (c->model_id) ADD(" id=%d", c->model_id);
-  if (c->model_id_sigma > 0) ADD(" idsig=%g", c->model_id_sigma);
+  if (c->view.model_id) ADD(" id=%d", c->view.model_id);
+  if (c->view.model_id_sigma > 0) ADD(" idsig=%g", c->view.model_id_sigma);
 #undef ADD
   return buf;
 }
@@ -536,30 +538,33 @@ int mcp_exp_row_cmp(const mcp_exp_row *a, const mcp_exp_row *b) {
   /* Version 5's keys come after the older ones: files sorted by an older
    * version stay sorted. */
   if (!c) c = (a->cfg.preset > b->cfg.preset) - (a->cfg.preset < b->cfg.preset);
-  if (!c) c = cmp_d(a->cfg.terrain_error, b->cfg.terrain_error);
-  if (!c) c = (a->cfg.terrain_fresh > b->cfg.terrain_fresh) -
-              (a->cfg.terrain_fresh < b->cfg.terrain_fresh);
-  if (!c) c = cmp_d(a->cfg.state_error_pos, b->cfg.state_error_pos);
-  if (!c) c = cmp_d(a->cfg.state_error_vel, b->cfg.state_error_vel);
-  if (!c) c = cmp_d(a->cfg.model_error, b->cfg.model_error);
+  if (!c) c = cmp_d(a->cfg.view.err.terrain, b->cfg.view.err.terrain);
+  if (!c) c = (a->cfg.view.err.terrain_fresh > b->cfg.view.err.terrain_fresh) -
+              (a->cfg.view.err.terrain_fresh < b->cfg.view.err.terrain_fresh);
+  if (!c) c = cmp_d(a->cfg.view.err.state_pos, b->cfg.view.err.state_pos);
+  if (!c) c = cmp_d(a->cfg.view.err.state_vel, b->cfg.view.err.state_vel);
+  if (!c) c = cmp_d(a->cfg.view.err.model, b->cfg.view.err.model);
   if (!c) c = strcmp(a->cfg.world_model, b->cfg.world_model);
-  if (!c) c = (a->cfg.ground_fix > b->cfg.ground_fix) - (a->cfg.ground_fix < b->cfg.ground_fix);
-  if (!c) c = (a->cfg.map_fusion > b->cfg.map_fusion) - (a->cfg.map_fusion < b->cfg.map_fusion);
-  if (!c) c = cmp_d(a->cfg.edge_margin, b->cfg.edge_margin);
-  if (!c) c = (a->cfg.world_samples > b->cfg.world_samples) -
-              (a->cfg.world_samples < b->cfg.world_samples);
+  if (!c) c = (a->cfg.view.ground_fix > b->cfg.view.ground_fix) -
+              (a->cfg.view.ground_fix < b->cfg.view.ground_fix);
+  if (!c) c = (a->cfg.view.map_fusion > b->cfg.view.map_fusion) -
+              (a->cfg.view.map_fusion < b->cfg.view.map_fusion);
+  if (!c) c = cmp_d(a->cfg.view.edge_margin, b->cfg.view.edge_margin);
+  if (!c) c = (a->cfg.view.world_samples > b->cfg.view.world_samples) -
+              (a->cfg.view.world_samples < b->cfg.view.world_samples);
   if (!c) c = cmp_d(a->cfg.noise_share, b->cfg.noise_share);
-  if (!c) c = (a->cfg.contact_base > b->cfg.contact_base) -
-              (a->cfg.contact_base < b->cfg.contact_base);
-  if (!c) c = (a->cfg.leg_velocity > b->cfg.leg_velocity) -
-              (a->cfg.leg_velocity < b->cfg.leg_velocity);
-  if (!c) c = cmp_d(a->cfg.state_filter, b->cfg.state_filter);
-  if (!c) c = (a->cfg.state_filter_axes > b->cfg.state_filter_axes) -
-              (a->cfg.state_filter_axes < b->cfg.state_filter_axes);
-  if (!c) c = cmp_d(a->cfg.state_kalman, b->cfg.state_kalman);
+  if (!c) c = (a->cfg.view.contact_base > b->cfg.view.contact_base) -
+              (a->cfg.view.contact_base < b->cfg.view.contact_base);
+  if (!c) c = (a->cfg.view.leg_velocity > b->cfg.view.leg_velocity) -
+              (a->cfg.view.leg_velocity < b->cfg.view.leg_velocity);
+  if (!c) c = cmp_d(a->cfg.view.state_filter, b->cfg.view.state_filter);
+  if (!c) c = (a->cfg.view.state_filter_axes > b->cfg.view.state_filter_axes) -
+              (a->cfg.view.state_filter_axes < b->cfg.view.state_filter_axes);
+  if (!c) c = cmp_d(a->cfg.view.state_kalman, b->cfg.view.state_kalman);
   /* Version 6's after version 5's, for the same reason. */
-  if (!c) c = (a->cfg.model_id > b->cfg.model_id) - (a->cfg.model_id < b->cfg.model_id);
-  if (!c) c = cmp_d(a->cfg.model_id_sigma, b->cfg.model_id_sigma);
+  if (!c) c = (a->cfg.view.model_id > b->cfg.view.model_id) -
+              (a->cfg.view.model_id < b->cfg.view.model_id);
+  if (!c) c = cmp_d(a->cfg.view.model_id_sigma, b->cfg.view.model_id_sigma);
   if (!c) c = (a->trial > b->trial) - (a->trial < b->trial);
   return c;
 }

@@ -102,10 +102,7 @@ static void expand_preset(const mcp_exp_spec *s, mcp_exp_config *x) {
   mcp_opts_default(&o);
   o.planner.kind = x->planner;
   o.world.domain = s->domain;
-  o.view.err.terrain = x->terrain_error;
-  o.view.err.terrain_fresh = x->terrain_fresh;
-  o.view.err.state_pos = x->state_error_pos;
-  o.view.err.state_vel = x->state_error_vel;
+  o.view.err = x->view.err; /* what the preset's rows depend on */
   o.episode.noise = x->noise;
   o.preset = MCP_PRESET_ROBOT;
   static const char *const flag[MCP_EXP_GIVEN__COUNT] = {
@@ -124,24 +121,25 @@ static void expand_preset(const mcp_exp_spec *s, mcp_exp_config *x) {
   if (!(s->given & (1u << MCP_EXP_GIVEN_FALL_TAU))) x->fall_tau = o.planner.reward.fall_tau;
   if (!(s->given & (1u << MCP_EXP_GIVEN_NOISE_SAMPLES)) && x->noise > 0)
     x->noise_samples = o.planner.noise_samples;
-  if (!(s->given & (1u << MCP_EXP_GIVEN_GROUND_FIX))) x->ground_fix = o.view.ground_fix;
-  if (!(s->given & (1u << MCP_EXP_GIVEN_WORLD_SAMPLES)) && x->terrain_error > 0)
-    x->world_samples = o.view.world_samples;
-  if (!(s->given & (1u << MCP_EXP_GIVEN_NOISE_SHARE)) && (x->world_samples || x->noise_samples))
+  if (!(s->given & (1u << MCP_EXP_GIVEN_GROUND_FIX))) x->view.ground_fix = o.view.ground_fix;
+  if (!(s->given & (1u << MCP_EXP_GIVEN_WORLD_SAMPLES)) && x->view.err.terrain > 0)
+    x->view.world_samples = o.view.world_samples;
+  if (!(s->given & (1u << MCP_EXP_GIVEN_NOISE_SHARE)) &&
+      (x->view.world_samples || x->noise_samples))
     x->noise_share = o.planner.noise_share;
-  if (!(s->given & (1u << MCP_EXP_GIVEN_MAP_FUSION)) && x->terrain_fresh)
-    x->map_fusion = o.view.map_fusion;
-  if (!(s->given & (1u << MCP_EXP_GIVEN_EDGE_MARGIN))) x->edge_margin = o.view.edge_margin;
-  if (!(s->given & (1u << MCP_EXP_GIVEN_CONTACT_BASE))) x->contact_base = o.view.contact_base;
-  if (!(s->given & (1u << MCP_EXP_GIVEN_LEG_VELOCITY))) x->leg_velocity = o.view.leg_velocity;
+  if (!(s->given & (1u << MCP_EXP_GIVEN_MAP_FUSION)) && x->view.err.terrain_fresh)
+    x->view.map_fusion = o.view.map_fusion;
+  if (!(s->given & (1u << MCP_EXP_GIVEN_EDGE_MARGIN))) x->view.edge_margin = o.view.edge_margin;
+  if (!(s->given & (1u << MCP_EXP_GIVEN_CONTACT_BASE))) x->view.contact_base = o.view.contact_base;
+  if (!(s->given & (1u << MCP_EXP_GIVEN_LEG_VELOCITY))) x->view.leg_velocity = o.view.leg_velocity;
   if (!(s->given & (1u << MCP_EXP_GIVEN_STATE_FILTER))) {
-    x->state_filter = o.view.state_filter;
-    x->state_filter_axes = o.view.state_filter > 0 ? (int)o.view.state_filter_axes : 0;
+    x->view.state_filter = o.view.state_filter;
+    x->view.state_filter_axes = o.view.state_filter > 0 ? o.view.state_filter_axes : 0;
   }
-  if (!(s->given & (1u << MCP_EXP_GIVEN_STATE_KALMAN))) x->state_kalman = o.view.state_kalman;
-  if (!(s->given & (1u << MCP_EXP_GIVEN_MODEL_ID))) x->model_id = o.view.model_id;
-  if (!(s->given & (1u << MCP_EXP_GIVEN_MODEL_ID_SIGMA)) && x->model_id)
-    x->model_id_sigma = o.view.model_id_sigma;
+  if (!(s->given & (1u << MCP_EXP_GIVEN_STATE_KALMAN))) x->view.state_kalman = o.view.state_kalman;
+  if (!(s->given & (1u << MCP_EXP_GIVEN_MODEL_ID))) x->view.model_id = o.view.model_id;
+  if (!(s->given & (1u << MCP_EXP_GIVEN_MODEL_ID_SIGMA)) && x->view.model_id)
+    x->view.model_id_sigma = o.view.model_id_sigma;
 }
 
 /* Stage 1a: the grid's main lists in range, every name a results name. */
@@ -339,7 +337,7 @@ static void config_at(const mcp_exp_spec *s, const axes *g, int t, int z, int p,
   x->noise_tree = mcds && s->planner_noise_tree[p];
   x->noise = s->noises[z];
   x->duration = s->duration;
-  x->model_error = vals[AX_ME][at[AX_ME]];
+  x->view.err.model = vals[AX_ME][at[AX_ME]];
   if (s->world_model) snprintf(x->world_model, sizeof x->world_model, "%s",
                                s->world_model_label);
   if (!blind) {
@@ -350,24 +348,24 @@ static void config_at(const mcp_exp_spec *s, const axes *g, int t, int z, int p,
     x->noise_samples = (int)vals[AX_K][at[AX_K]];
     x->fall_tau = vals[AX_TAU][at[AX_TAU]];
     x->preset = (int)vals[AX_PRESET][at[AX_PRESET]];
-    x->terrain_error = vals[AX_TE][at[AX_TE]];
-    x->terrain_fresh = x->terrain_error > 0 && s->terrain_fresh;
-    x->state_error_pos = vals[AX_SP][at[AX_SP]];
-    x->state_error_vel = vals[AX_SV][at[AX_SV]];
-    x->ground_fix = (int)vals[AX_GF][at[AX_GF]];
-    x->world_samples = (int)vals[AX_WS][at[AX_WS]];
+    x->view.err.terrain = vals[AX_TE][at[AX_TE]];
+    x->view.err.terrain_fresh = x->view.err.terrain > 0 && s->terrain_fresh;
+    x->view.err.state_pos = vals[AX_SP][at[AX_SP]];
+    x->view.err.state_vel = vals[AX_SV][at[AX_SV]];
+    x->view.ground_fix = (int)vals[AX_GF][at[AX_GF]];
+    x->view.world_samples = (int)vals[AX_WS][at[AX_WS]];
     x->noise_share = vals[AX_NS][at[AX_NS]];
     /* Fusion has something to fuse only with a fresh map error. */
-    x->map_fusion = x->terrain_fresh ? (int)vals[AX_MF][at[AX_MF]] : 0;
-    x->edge_margin = vals[AX_EM][at[AX_EM]];
-    x->contact_base = s->contact_base;
-    x->leg_velocity = s->leg_velocity;
-    x->state_filter = s->state_filter;
-    x->state_filter_axes = s->state_filter > 0 ? s->state_filter_axes : 0;
-    x->state_kalman = s->state_kalman;
-    x->model_id = (int)vals[AX_MID][at[AX_MID]];
+    x->view.map_fusion = x->view.err.terrain_fresh ? (int)vals[AX_MF][at[AX_MF]] : 0;
+    x->view.edge_margin = vals[AX_EM][at[AX_EM]];
+    x->view.contact_base = s->contact_base;
+    x->view.leg_velocity = s->leg_velocity;
+    x->view.state_filter = s->state_filter;
+    x->view.state_filter_axes = s->state_filter > 0 ? (unsigned)s->state_filter_axes : 0;
+    x->view.state_kalman = s->state_kalman;
+    x->view.model_id = (int)vals[AX_MID][at[AX_MID]];
     /* A sigma means something only to an identification. */
-    x->model_id_sigma = x->model_id ? vals[AX_MIS][at[AX_MIS]] : 0;
+    x->view.model_id_sigma = x->view.model_id ? vals[AX_MIS][at[AX_MIS]] : 0;
   } else {
     x->noise_share = 0.1;
   }

@@ -181,20 +181,20 @@ void mcp_exp_summary_csv(FILE *f, const mcp_exp_summary *s, long n) {
     csv_num(f, q->cfg.fall_tau);
     const mcp_exp_config *c = &q->cfg;
     fprintf(f, ",%s", mcp_exp_preset_name(c->preset));
-    csv_num(f, c->terrain_error);
-    fprintf(f, ",%d", c->terrain_fresh);
-    csv_num(f, c->state_error_pos);
-    csv_num(f, c->state_error_vel);
-    csv_num(f, c->model_error);
-    fprintf(f, ",%s,%d,%d", c->world_model, c->ground_fix, c->map_fusion);
-    csv_num(f, c->edge_margin);
-    fprintf(f, ",%d", c->world_samples);
+    csv_num(f, c->view.err.terrain);
+    fprintf(f, ",%d", c->view.err.terrain_fresh);
+    csv_num(f, c->view.err.state_pos);
+    csv_num(f, c->view.err.state_vel);
+    csv_num(f, c->view.err.model);
+    fprintf(f, ",%s,%d,%d", c->world_model, c->view.ground_fix, c->view.map_fusion);
+    csv_num(f, c->view.edge_margin);
+    fprintf(f, ",%d", c->view.world_samples);
     csv_num(f, c->noise_share);
     fprintf(f, ",%ld,%ld,%ld,%ld", q->causes[MCP_EXP_CAUSE_FALL],
             q->causes[MCP_EXP_CAUSE_OBSTACLE], q->causes[MCP_EXP_CAUSE_SHORT],
             q->causes[MCP_EXP_CAUSE_UNKNOWN]);
-    fprintf(f, ",%d", c->model_id);
-    csv_num(f, c->model_id_sigma);
+    fprintf(f, ",%d", c->view.model_id);
+    csv_num(f, c->view.model_id_sigma);
     fputc('\n', f);
   }
 }

@@ -57,32 +57,17 @@ static int prepare(mcp_exp_trial *r, const mcp_exp_config *c, uint64_t ts,
   /* Trials of one terrain are adjacent units: build its world once (a
    * terrain file's once for all). */
   const mtf_terrain *data = r->spec->terrain_data;
-  /* What the planner is told (version 5's columns); the truth may be
-   * another MJCF. */
-  o->view.err.terrain = c->terrain_error;
-  o->view.err.terrain_fresh = c->terrain_fresh;
-  o->view.err.state_pos = c->state_error_pos;
-  o->view.err.state_vel = c->state_error_vel;
-  o->view.err.model = c->model_error;
+  /* What the planner is told and its estimators, as the configuration
+   * has them; the truth may be another MJCF. */
+  o->view = c->view;
   o->view.err.world_model = r->spec->world_model;
-  o->view.ground_fix = c->ground_fix;
-  o->view.world_samples = c->world_samples;
-  o->view.map_fusion = c->map_fusion;
-  o->view.edge_margin = c->edge_margin;
-  o->view.contact_base = c->contact_base;
-  o->view.leg_velocity = c->leg_velocity;
-  o->view.state_filter = c->state_filter;
-  o->view.state_filter_axes = (unsigned)c->state_filter_axes;
-  o->view.state_kalman = c->state_kalman;
-  o->view.model_id = c->model_id;
-  o->view.model_id_sigma = c->model_id_sigma;
   o->view.model_id_noise = c->noise; /* the planner's noise model is the world's */
   o->seed = seed;
   mcp_opts_resolve_seeds(o);
   mcp_world_cfg truth_cfg = o->world;
   if (r->spec->world_model) truth_cfg.model = r->spec->world_model;
   /* A perturbed truth is this trial's own: open it anew. */
-  int fresh = c->model_error > 0 || r->perturbed;
+  int fresh = c->view.err.model > 0 || r->perturbed;
   mcp_view_free(r->view);
   r->view = NULL;
   if (fresh || !r->world || strcmp(r->terrain, c->terrain) ||
@@ -98,7 +83,7 @@ static int prepare(mcp_exp_trial *r, const mcp_exp_config *c, uint64_t ts,
   if (mcp_view_needed(&o->view)) {
     r->view = mcp_view_open(r->world, &o->world, data, &o->view, why, wn);
     if (!r->view) return MCP_ERR_CONFIG;
-    r->perturbed = c->model_error > 0;
+    r->perturbed = c->view.err.model > 0;
     pworld = mcp_view_world(r->view);
   }
   const mcp_domain *dom = mcp_world_domain(pworld);
