@@ -513,59 +513,49 @@ int mcp_exp_planner_parse(const char *name, mcp_planner_kind *kind,
 }
 
 static int cmp_d(double a, double b) { return (a > b) - (a < b); }
+static int cmp_i(long a, long b) { return (a > b) - (a < b); }
 
 int mcp_exp_row_cmp(const mcp_exp_row *a, const mcp_exp_row *b) {
-  int c = strcmp(a->cfg.domain, b->cfg.domain);
-  if (!c) c = strcmp(a->cfg.terrain, b->cfg.terrain);
-  if (!c) c = ((int)a->cfg.planner > (int)b->cfg.planner) -
-              ((int)a->cfg.planner < (int)b->cfg.planner);
-  if (!c) c = (a->cfg.no_seed > b->cfg.no_seed) - (a->cfg.no_seed < b->cfg.no_seed);
-  if (!c) c = (a->cfg.uct_choice > b->cfg.uct_choice) -
-              (a->cfg.uct_choice < b->cfg.uct_choice);
-  if (!c) c = (a->cfg.reroot > b->cfg.reroot) - (a->cfg.reroot < b->cfg.reroot);
-  if (!c) c = (a->cfg.noise_tree > b->cfg.noise_tree) -
-              (a->cfg.noise_tree < b->cfg.noise_tree);
-  if (!c) c = (a->cfg.noise_samples > b->cfg.noise_samples) -
-              (a->cfg.noise_samples < b->cfg.noise_samples);
-  if (!c) c = cmp_d(a->cfg.fall_tau, b->cfg.fall_tau);
-  if (!c) c = ((int)a->cfg.dgen > (int)b->cfg.dgen) - ((int)a->cfg.dgen < (int)b->cfg.dgen);
-  if (!c) c = (a->cfg.reuse > b->cfg.reuse) - (a->cfg.reuse < b->cfg.reuse);
-  if (!c) c = cmp_d(a->cfg.horizon, b->cfg.horizon);
-  if (!c) c = cmp_d(a->cfg.budget, b->cfg.budget);
-  if (!c) c = cmp_d(a->cfg.noise, b->cfg.noise);
-  if (!c) c = cmp_d(a->cfg.cp, b->cfg.cp);
-  if (!c) c = cmp_d(a->cfg.duration, b->cfg.duration);
+  const mcp_exp_config *x = &a->cfg, *y = &b->cfg;
+  int c = strcmp(x->domain, y->domain);
+  if (!c) c = strcmp(x->terrain, y->terrain);
+  if (!c) c = cmp_i(x->planner, y->planner);
+  if (!c) c = cmp_i(x->no_seed, y->no_seed);
+  if (!c) c = cmp_i(x->uct_choice, y->uct_choice);
+  if (!c) c = cmp_i(x->reroot, y->reroot);
+  if (!c) c = cmp_i(x->noise_tree, y->noise_tree);
+  if (!c) c = cmp_i(x->noise_samples, y->noise_samples);
+  if (!c) c = cmp_d(x->fall_tau, y->fall_tau);
+  if (!c) c = cmp_i(x->dgen, y->dgen);
+  if (!c) c = cmp_i(x->reuse, y->reuse);
+  if (!c) c = cmp_d(x->horizon, y->horizon);
+  if (!c) c = cmp_d(x->budget, y->budget);
+  if (!c) c = cmp_d(x->noise, y->noise);
+  if (!c) c = cmp_d(x->cp, y->cp);
+  if (!c) c = cmp_d(x->duration, y->duration);
   /* Version 5's keys come after the older ones: files sorted by an older
    * version stay sorted. */
-  if (!c) c = (a->cfg.preset > b->cfg.preset) - (a->cfg.preset < b->cfg.preset);
-  if (!c) c = cmp_d(a->cfg.view.err.terrain, b->cfg.view.err.terrain);
-  if (!c) c = (a->cfg.view.err.terrain_fresh > b->cfg.view.err.terrain_fresh) -
-              (a->cfg.view.err.terrain_fresh < b->cfg.view.err.terrain_fresh);
-  if (!c) c = cmp_d(a->cfg.view.err.state_pos, b->cfg.view.err.state_pos);
-  if (!c) c = cmp_d(a->cfg.view.err.state_vel, b->cfg.view.err.state_vel);
-  if (!c) c = cmp_d(a->cfg.view.err.model, b->cfg.view.err.model);
-  if (!c) c = strcmp(a->cfg.world_model, b->cfg.world_model);
-  if (!c) c = (a->cfg.view.ground_fix > b->cfg.view.ground_fix) -
-              (a->cfg.view.ground_fix < b->cfg.view.ground_fix);
-  if (!c) c = (a->cfg.view.map_fusion > b->cfg.view.map_fusion) -
-              (a->cfg.view.map_fusion < b->cfg.view.map_fusion);
-  if (!c) c = cmp_d(a->cfg.view.edge_margin, b->cfg.view.edge_margin);
-  if (!c) c = (a->cfg.view.world_samples > b->cfg.view.world_samples) -
-              (a->cfg.view.world_samples < b->cfg.view.world_samples);
-  if (!c) c = cmp_d(a->cfg.noise_share, b->cfg.noise_share);
-  if (!c) c = (a->cfg.view.contact_base > b->cfg.view.contact_base) -
-              (a->cfg.view.contact_base < b->cfg.view.contact_base);
-  if (!c) c = (a->cfg.view.leg_velocity > b->cfg.view.leg_velocity) -
-              (a->cfg.view.leg_velocity < b->cfg.view.leg_velocity);
-  if (!c) c = cmp_d(a->cfg.view.state_filter, b->cfg.view.state_filter);
-  if (!c) c = (a->cfg.view.state_filter_axes > b->cfg.view.state_filter_axes) -
-              (a->cfg.view.state_filter_axes < b->cfg.view.state_filter_axes);
-  if (!c) c = cmp_d(a->cfg.view.state_kalman, b->cfg.view.state_kalman);
+  if (!c) c = cmp_i(x->preset, y->preset);
+  if (!c) c = cmp_d(x->view.err.terrain, y->view.err.terrain);
+  if (!c) c = cmp_i(x->view.err.terrain_fresh, y->view.err.terrain_fresh);
+  if (!c) c = cmp_d(x->view.err.state_pos, y->view.err.state_pos);
+  if (!c) c = cmp_d(x->view.err.state_vel, y->view.err.state_vel);
+  if (!c) c = cmp_d(x->view.err.model, y->view.err.model);
+  if (!c) c = strcmp(x->world_model, y->world_model);
+  if (!c) c = cmp_i(x->view.ground_fix, y->view.ground_fix);
+  if (!c) c = cmp_i(x->view.map_fusion, y->view.map_fusion);
+  if (!c) c = cmp_d(x->view.edge_margin, y->view.edge_margin);
+  if (!c) c = cmp_i(x->view.world_samples, y->view.world_samples);
+  if (!c) c = cmp_d(x->noise_share, y->noise_share);
+  if (!c) c = cmp_i(x->view.contact_base, y->view.contact_base);
+  if (!c) c = cmp_i(x->view.leg_velocity, y->view.leg_velocity);
+  if (!c) c = cmp_d(x->view.state_filter, y->view.state_filter);
+  if (!c) c = cmp_i(x->view.state_filter_axes, y->view.state_filter_axes);
+  if (!c) c = cmp_d(x->view.state_kalman, y->view.state_kalman);
   /* Version 6's after version 5's, for the same reason. */
-  if (!c) c = (a->cfg.view.model_id > b->cfg.view.model_id) -
-              (a->cfg.view.model_id < b->cfg.view.model_id);
-  if (!c) c = cmp_d(a->cfg.view.model_id_sigma, b->cfg.view.model_id_sigma);
-  if (!c) c = (a->trial > b->trial) - (a->trial < b->trial);
+  if (!c) c = cmp_i(x->view.model_id, y->view.model_id);
+  if (!c) c = cmp_d(x->view.model_id_sigma, y->view.model_id_sigma);
+  if (!c) c = cmp_i(a->trial, b->trial);
   return c;
 }
 
