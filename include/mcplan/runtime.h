@@ -442,6 +442,14 @@ typedef struct mcp_view_cfg {
                       nominal (--model-error-only K; 0 = all) */
   int model_known; /* the planner's model gets the world's parameters (an
                       oracle's identification: --model-known) */
+  /* The estimator's own noise model (src/runtime/estimate.c), which
+   * never reads the world's errors: the report's sigma on the floating
+   * base's positions (m, rad) and rates (m/s, rad/s), the map's (m) and
+   * the parameters' range (a fraction), as --state-kalman, --contact-base,
+   * --leg-velocity, --ground-fix and --model-id weigh them (--est-pos,
+   * --est-vel, --est-terrain, --est-model; 0: the error flags as given,
+   * err above: in process the configured errors, as before). */
+  double est_pos, est_vel, est_terrain, est_model;
   int diagnose;    /* measure each cycle: the planner's one-cycle prediction
                      against the world, and the stance feet's start inside
                      or above the planner's ground (costs a cycle of
