@@ -96,6 +96,14 @@ static const run_case run_cases[] = {
     {"--contact-base", "--planner mcds --state-error-pos 0.01", "--contact-base", 0},
     {"--leg-velocity", "--planner mcds --state-error-vel 0.05", "--leg-velocity", 0},
     {"--state-kalman", "--planner mcds --state-error-vel 0.05", "--state-kalman 0.3", 0},
+    /* The estimator's own noise model, against the error's. */
+    {"--est-pos", "--planner mcds --state-error-pos 0.01 --terrain-error 0.02 --contact-base",
+     "--est-pos 0.03", 0},
+    {"--est-vel", "--planner mcds --state-error-vel 0.05 --leg-velocity", "--est-vel 0.5", 0},
+    {"--est-terrain",
+     "--planner mcds --terrain-error 0.02 --state-error-pos 0.01 --contact-base",
+     "--est-terrain 0.002", 0},
+    {"--est-model", "--planner mcds --model-error 0.2 --model-id 8", "--est-model 0.05", 0},
 };
 enum { N_RUN_CASES = sizeof run_cases / sizeof run_cases[0] };
 

@@ -5,7 +5,8 @@
  * knows only from the terrain message where blind falls (and the same for
  * Cassie's box file), and lockstep runs
  * from portable states equal the in-process run, with the world side's
- * errors (map, state estimate, model) too. */
+ * errors (map, state estimate, model) too, and with the daemon running the
+ * robot-side estimation as mcplan-run does. */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -26,6 +27,8 @@ int main(void) {
                        "tools/lcm-robot-test.sh portable"),
       TEST_SCRIPT_CASE("test_world_errors_lockstep_equal_in_process",
                        "tools/lcm-robot-test.sh errors"),
+      TEST_SCRIPT_CASE("test_estimator_lockstep_equals_in_process",
+                       "tools/lcm-robot-test.sh estimator"),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

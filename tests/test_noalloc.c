@@ -92,16 +92,19 @@ static int pump(daemon_rig *r) { return tlcm_node_step(&r->n); }
  * at a small budget: its first state (which may allocate: the planner is
  * set up for the run), then `cycles` more with everything a running world
  * sends, counted. */
-static void daemon_cycles_map(const char *domain, const char *terrain, uint64_t tseed,
+static void daemon_cycles_est(const char *domain, const char *terrain, uint64_t tseed,
                               mcp_planner_kind kind, int threads, double budget,
-                              double horizon, int cycles, double fresh_map) {
+                              double horizon, int cycles, double fresh_map,
+                              const mcp_view_cfg *est) {
   daemon_rig *r = calloc(1, sizeof *r);
   assert_non_null(r);
   mlcm_pnode_cfg cfg = tlcm_pnode_cfg(domain, terrain, kind, budget);
   cfg.opts.world.terrain_seed = tseed;
   cfg.opts.planner.horizon = horizon;
   cfg.opts.planner.threads = threads;
+  if (est) cfg.opts.view = *est;
   tlcm_node_open(&r->n, &cfg);
+  assert_int_equal(mlcm_pnode_estimating(r->n.node), est != NULL);
   char why[256];
   mcp_world_cfg wc = {domain, terrain, tseed, NULL};
   r->world = mcp_world_create(&wc, why, sizeof why);
@@ -173,10 +176,28 @@ static void daemon_cycles_map(const char *domain, const char *terrain, uint64_t 
   }
   assert_true(pc->resent >= planned);
   assert_true(pc->rejected[MLCM_REJ_SLOT(MLCM_REJ_DECODE)] >= planned);
+  if (est) {
+    /* The estimator ran every planned cycle, and did something. */
+    printf(
+        "  the estimator: %d cycles, %d base fixes, %d Kalman updates, %d map fixes, "
+        "%d identification updates, %d refused\n",
+        pc->est_cycles, pc->est_base_fixes, pc->est_kalman_updates, pc->est_map_fixes,
+        pc->est_id_updates, pc->est_refused);
+    assert_int_equal(pc->est_cycles, planned + 1);
+    assert_true(pc->est_kalman_updates >= planned - 1);
+    assert_true(pc->est_id_updates >= planned - 1);
+  }
   tlcm_node_close(&r->n);
   mcp_world_free(r->world);
   free(r->state);
   free(r);
+}
+
+static void daemon_cycles_map(const char *domain, const char *terrain, uint64_t tseed,
+                              mcp_planner_kind kind, int threads, double budget,
+                              double horizon, int cycles, double fresh_map) {
+  daemon_cycles_est(domain, terrain, tseed, kind, threads, budget, horizon, cycles, fresh_map,
+                    NULL);
 }
 
 static void daemon_cycles(const char *domain, const char *terrain, uint64_t tseed,
@@ -187,6 +208,21 @@ static void daemon_cycles(const char *domain, const char *terrain, uint64_t tsee
 
 static void test_daemon_cycle_biped2d(void **st) {
   (void)st;
+  /* The robot-side estimator on (the daemon told a state error and a map
+   * re-measured with 1 cm): every method of the biped's, the
+   * identification too, on a fresh map a cycle. */
+  mcp_view_cfg est;
+  memset(&est, 0, sizeof est);
+  est.err.state_pos = 0.01;
+  est.err.state_vel = 0.05;
+  est.err.terrain = 0.01;
+  est.err.terrain_fresh = 1;
+  est.err.model = 0.1;
+  est.contact_base = est.leg_velocity = est.ground_fix = est.map_fusion = 1;
+  est.state_kalman = 0.3;
+  est.edge_margin = 0.02;
+  est.model_id = 8;
+  daemon_cycles_est("biped2d", "gaps", 7, MCP_PLANNER_MCDS, 1, 3.0, 3.0, 12, 0.01, &est);
   daemon_cycles_map("biped2d", "gaps", 7, MCP_PLANNER_MCDS, 1, 3.0, 3.0, 12, 0.01);
   daemon_cycles("biped2d", "gaps", 7, MCP_PLANNER_MCDS, 1, 3.0, 3.0, 12);
   daemon_cycles("biped2d", "gaps", 7, MCP_PLANNER_UCT, 2, 3.0, 3.0, 12);

@@ -19,6 +19,12 @@
 #             --terrain-error-fresh --state-error-pos --state-error-vel
 #             --model-error) in lockstep equal mcplan-run's in-process view
 #             with the same flags: biped2d and Cassie, trace byte for byte
+#   estimator the robot-side estimation in the daemon (mcplan-planner with
+#             the estimator's flags, told the world's errors as its noise
+#             model) in lockstep equals mcplan-run with the same flags,
+#             trace byte for byte: biped2d with a state error, --contact-base
+#             and --state-kalman; biped2d with a model error and --model-id;
+#             every error with --preset robot's rows but --ground-fix
 #   all       every scenario above
 # Each runs in its own private network namespace (lcm-netns.sh), prints what
 # it measured and exits non-zero when a check fails; 77: no namespace.
@@ -177,6 +183,60 @@ errors() {
     3 "--domain cassie --seed 3 --planner mcds --budget 1.5 --horizon 1.5"
 }
 
+# estimator_case LABEL "WORLD" "PLAN" "ERRORS" "ESTIMATOR" DURATION: the
+# world with ERRORS, the planner told ERRORS and running ESTIMATOR, against
+# mcplan-run with both (and, for the check that the estimator acted, the
+# lockstep run without ESTIMATOR).
+estimator_case() {
+  local label=$1 w=$2 plan=$3 e=$4 est=$5 dur=$6
+  "$B/mcplan-run" $w $plan $e $est --duration "$dur" --trace "$tmp/$label-run.csv" --json \
+    >"$tmp/$label-run.json" || fail=1
+  robot_run "$label" $w $plan $e $est -- $w $plan $e --duration "$dur" --trace "$tmp/$label.csv"
+  robot_run "$label-raw" $w $plan -- $w $plan $e --duration "$dur" --trace "$tmp/$label-raw.csv"
+  local c; c=$(json "$tmp/$label.json" cycles)
+  echo "  $label: $c cycles, success $(json "$tmp/$label.json" success) (in process" \
+       "$(json "$tmp/$label-run.json" success); the daemon without its estimator" \
+       "$(json "$tmp/$label-raw.json" success)); estimator: $(json "$tmp/$label.planner.json" est_cycles) cycles," \
+       "$(json "$tmp/$label.planner.json" est_base_fixes) base and $(json "$tmp/$label.planner.json" est_velocity_fixes) velocity fixes," \
+       "$(json "$tmp/$label.planner.json" est_kalman_updates) Kalman updates, $(json "$tmp/$label.planner.json" est_id_updates) identification updates;" \
+       "in process: $(json "$tmp/$label-run.json" base_fixes) base fixes, $(json "$tmp/$label-run.json" kalman_updates) Kalman updates," \
+       "$(json "$tmp/$label-run.json" id_updates) identification updates"
+  check "$label: the same trace as mcplan-run with the same flags, byte for byte" \
+    cmp -s "$tmp/$label-run.csv" "$tmp/$label.csv"
+  check "$label: the daemon's estimator ran every planned cycle" \
+    [ "$(json "$tmp/$label.planner.json" estimator)/$(json "$tmp/$label.planner.json" est_cycles)" = "1/$(json "$tmp/$label.planner.json" planned)" ]
+  check "$label: the estimator changed the plan (trace differs without it)" \
+    differ "$tmp/$label-raw.csv" "$tmp/$label.csv"
+  check "$label: every state planned from its portable part" all_portable "$tmp/$label.planner.json"
+}
+
+estimator() {
+  echo "estimator: the daemon's robot-side estimation against mcplan-run's in process"
+  local w="--domain biped2d --terrain gaps --terrain-seed 7 --seed 7"
+  # Action noise too: the identification allows for the planner's noise
+  # model in both.
+  local plan="--planner mcds --budget 10 --horizon 3 --noise 0.02"
+  estimator_case kalman "$w" "$plan" "--state-error-pos 0.01 --state-error-vel 0.05" \
+    "--contact-base --state-kalman 0.3" 9
+  check "kalman: walked the whole 9 s" [ "$(json "$tmp/kalman.json" success)" = true ]
+  check "kalman: the Kalman filter updated and the feet moved the base" \
+    [ "$(json "$tmp/kalman.planner.json" est_kalman_updates)" -gt 0 ] && \
+    [ "$(json "$tmp/kalman.planner.json" est_base_fixes)" -gt 0 ]
+  estimator_case model-id "$w" "$plan" "--model-error 0.1" "--model-id 16 --model-id-sigma 0.001" 9
+  check "model-id: walked the whole 9 s" [ "$(json "$tmp/model-id.json" success)" = true ]
+  check "model-id: the identification updated" [ "$(json "$tmp/model-id.planner.json" est_id_updates)" -gt 0 ]
+  # Every error, and every row --preset robot expands to for biped2d but
+  # --ground-fix: the robot's contacts it corrects the map with are, in
+  # process, the feet the world has on the ground; the state message
+  # carries no contact sensing, so the daemon takes the feet its legs load
+  # (estimate.h), and with a state error the two part (measured: the
+  # trace differs from cycle 7 of 30 with it; docs/results/imperfect.md).
+  estimator_case all "$w" "$plan" \
+    "--terrain-error 0.02 --terrain-error-fresh --state-error-pos 0.01 --state-error-vel 0.05 --model-error 0.1" \
+    "--dgen learned --reuse --fall-tau 0.25 --noise-samples 2 --map-fusion --contact-base --state-kalman 0.3" 9
+  check "all: walked the whole 9 s" [ "$(json "$tmp/all.json" success)" = true ]
+}
+
 yard() {
   echo "yard: models/worlds/yard.terrain (Cassie boxes) through messages only"
   local f=models/worlds/yard.terrain
@@ -198,8 +258,8 @@ yard() {
 }
 
 case "$scenario" in
-  all) for s in python file yard portable errors; do "$s"; done ;;
-  python|file|yard|portable|errors) "$scenario" ;;
+  all) for s in python file yard portable errors estimator; do "$s"; done ;;
+  python|file|yard|portable|errors|estimator) "$scenario" ;;
   *) echo "unknown scenario '$scenario'" >&2; exit 2 ;;
 esac
 [ "$fail" = 0 ] && echo "ok" || echo "FAILED"

@@ -288,6 +288,12 @@ typedef struct mlcm_pcounts {
   int terrains_in_place;         /* terrain messages taken into the model in
                                 place (no rebuild, no allocation; not sent) */
   int terrains_rebuilt;          /* ... that needed a new model (not sent) */
+  /* The robot-side estimator (mcplan/estimate.h; not sent): cycles, the
+   * estimates the model refused, base and velocity corrections from the
+   * feet, Kalman updates, map corrections (heights, edges), identification
+   * updates. */
+  int est_cycles, est_refused, est_base_fixes, est_velocity_fixes, est_kalman_updates,
+      est_map_fixes, est_id_updates;
 } mlcm_pcounts;
 
 typedef struct mlcm_pnode mlcm_pnode;
@@ -309,6 +315,10 @@ const mcp_domain *mlcm_pnode_domain(const mlcm_pnode *n);
 const mcp_planner_cfg *mlcm_pnode_planner_cfg(const mlcm_pnode *n);
 /* This node's planner id. */
 int64_t mlcm_pnode_id(const mlcm_pnode *n);
+/* What --preset expanded to ("" for none), and whether the robot-side
+ * estimator runs (an estimator flag is on). */
+const char *mlcm_pnode_preset_flags(const mlcm_pnode *n);
+int mlcm_pnode_estimating(const mlcm_pnode *n);
 
 /* ---- Recorded messages (an lcm-logger file; mcplan-log-svg) ----------
  * Each call decodes one message's bytes and checks it as the nodes do,

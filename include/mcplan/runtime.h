@@ -450,7 +450,7 @@ typedef struct mcp_view_cfg {
    * --est-vel, --est-terrain, --est-model; 0: the error flags as given,
    * err above: in process the configured errors, as before). */
   double est_pos, est_vel, est_terrain, est_model;
-  int diagnose;    /* measure each cycle: the planner's one-cycle prediction
+  int diagnose; /* measure each cycle: the planner's one-cycle prediction
                      against the world, and the stance feet's start inside
                      or above the planner's ground (costs a cycle of
                      simulation outside the budget) */

@@ -194,6 +194,13 @@ int main(int argc, char **argv) {
       printf(", \"rejected_%s\": %d", mlcm_rej_name(MLCM_REJ_OF_SLOT(r)), c->rejected[r]);
     for (int k = 0; k < MLCM_FAULT__COUNT; k++)
       printf(", \"fault_%s\": %d", mlcm_fault_name(k), c->faults[k]);
+    printf(
+        ", \"preset_flags\": \"%s\", \"estimator\": %d, \"est_cycles\": %d, "
+        "\"est_refused\": %d, \"est_base_fixes\": %d, \"est_velocity_fixes\": %d, "
+        "\"est_kalman_updates\": %d, \"est_map_fixes\": %d, \"est_id_updates\": %d",
+        mlcm_pnode_preset_flags(node), mlcm_pnode_estimating(node), c->est_cycles,
+        c->est_refused, c->est_base_fixes, c->est_velocity_fixes, c->est_kalman_updates,
+        c->est_map_fixes, c->est_id_updates);
     puts("}");
   } else {
     printf(

@@ -12,6 +12,8 @@
 #include "lcm/plan.h"
 #include "lcm/robot.h"
 #include "lcm/terrain.h"
+#include "mcplan/estimate.h"
+#include "mcplan/portable.h"
 #include "mcplan/report.h"
 #include "mcplan/runtime.h"
 
@@ -50,6 +52,17 @@ struct mlcm_pnode {
   int has_pending, pending_cycle, pending_exec;
   double pending_arrival;
   void *pending, *scratch; /* state_size bytes each */
+
+  /* The robot-side estimation (--contact-base, --state-kalman, --ground-fix,
+   * --map-fusion, --edge-margin, --model-id, ...: estimate.c, as mcplan-run
+   * runs it in process) on the model, or NULL: the reports as they are.
+   * est_run: the run whose first map it has (a terrain message of another
+   * run starts it anew); pending_port: the pending state's report. */
+  mcp_est *est;
+  int64_t est_run;
+  mcp_portable pending_port;
+  int warned_est;
+  char preset_flags[256]; /* what --preset expanded to */
 
   /* Deadline keeping: the learned overshoot, s, and this cycle's clock. */
   double guard, clock_rate;
@@ -117,6 +130,39 @@ static int build_model(mlcm_pnode *n, const mlcm_terrain_src *src,
     mcp_world_free(w);
     return MCP_ERR_CONFIG;
   }
+  /* What only a world in process can do: the daemon injects no error and
+   * knows no truth. */
+  const mcp_view_cfg *vc = &o.view;
+  const char *inproc = vc->world_samples > 0                      ? "--world-samples"
+                       : vc->exact_near > 0                       ? "--exact-near"
+                       : vc->diagnose                             ? "--diagnose"
+                       : vc->model_known                          ? "--model-known"
+                       : vc->model_only > 0                       ? "--model-error-only"
+                       : vc->state_error_axes                     ? "--state-error-axes"
+                       : vc->map_fusion && !vc->err.terrain_fresh ? "--map-fusion"
+                                                                  : NULL;
+  if (inproc) {
+    snprintf(why, why_len,
+             "%s: %s (mcplan-run, mcplan-experiment); the daemon plans on what the "
+             "world reports",
+             inproc,
+             !strcmp(inproc, "--map-fusion")
+                 ? "needs --terrain-error-fresh (the world re-measures its map), as in process"
+                 : "in process only");
+    mcp_world_free(w);
+    return MCP_ERR_CONFIG;
+  }
+  mcp_est *est = NULL;
+  if (mcp_est_needed(&o.view)) {
+    /* The identification allows for the noise the planner models, as
+     * mcplan-run's. */
+    o.view.model_id_noise = o.planner.plan_noise;
+    est = mcp_est_open(w, &o.view, src ? &src->data : o.terrain_data, NULL, 0, why, why_len);
+    if (!est) {
+      mcp_world_free(w);
+      return MCP_ERR_CONFIG;
+    }
+  }
   mcp_planner_cfg pc = o.planner;
   if (n->cfg.no_deadline)
     pc.deadline = 0;
@@ -125,6 +171,7 @@ static int build_model(mlcm_pnode *n, const mlcm_terrain_src *src,
   if (!(pc.deadline >= 0) || (!n->cfg.no_deadline && pc.deadline <= 0)) {
     snprintf(why, why_len, "margin %.3f s leaves no time in a %.3f s cycle",
              n->cfg.margin, d->cycle);
+    mcp_est_free(est);
     mcp_world_free(w);
     return MCP_ERR_CONFIG;
   }
@@ -142,6 +189,7 @@ static int build_model(mlcm_pnode *n, const mlcm_terrain_src *src,
     free(pbuf);
     free(pending);
     free(scratch);
+    mcp_est_free(est);
     mcp_world_free(w);
     return err ? err : MCP_ERR_SIZE;
   }
@@ -150,7 +198,11 @@ static int build_model(mlcm_pnode *n, const mlcm_terrain_src *src,
   free(n->pbuf);
   free(n->pending);
   free(n->scratch);
+  mcp_est_free(n->est);
   mcp_world_free(n->world);
+  n->est = est;
+  n->est_run = src ? n->in_terrain.run_id : 0;
+  mcp_opts_preset_expansion(&o, n->preset_flags, sizeof n->preset_flags);
   n->world = w;
   n->dom = d;
   n->pcfg = pc;
@@ -245,6 +297,14 @@ static void on_state(const lcm_recv_buf_t *rb, const char *ch, void *user) {
     n->counts.from_portable++;
   n->last_t = m->t;
   memcpy(n->pending, n->scratch, n->dom->state_size);
+  /* The estimator works on the report: the message's portable state as
+   * it came, or the snapshot's. */
+  if (n->est && ((n->cfg.portable_only || m->state_size != (int32_t)n->dom->state_size)
+                     ? mlcm_portable_get(m, &n->pending_port) != MLCM_ACCEPT
+                     : mcp_world_export(n->world, n->pending, &n->pending_port) != MCP_OK)) {
+    n->counts.rejected[MLCM_REJ_SLOT(MLCM_REJ_VALUE)]++;
+    return;
+  }
   n->pending_cycle = m->cycle;
   n->pending_exec = m->executing;
   /* The deadline holds from the state's publication: a state that spent
@@ -310,6 +370,20 @@ static void rebuild(mlcm_pnode *n) {
     if (id == n->want.id) {
       n->terrain_id = id;
       snprintf(n->kind, sizeof n->kind, "%s", n->want.kind);
+      /* The estimator's map: a new run's first (the map it starts on), or
+       * a re-measurement of the run's map (fused, what the feet measured
+       * kept; also the first map of the run whose states it already
+       * plans from); the model takes it before the next plan. */
+      if (n->est) {
+        int64_t run = n->in_terrain.run_id;
+        if (run != n->est_run && run != n->run_id) {
+          mcp_est_restart(n->est, &n->want.data);
+          n->est_run = run;
+        } else {
+          mcp_est_map(n->est, &n->want.data);
+          n->est_run = run;
+        }
+      }
       if (!n->counts.terrains_in_place++)
         say(n, 0,
             "the world announces a terrain of %d platforms and %d boxes "
@@ -404,6 +478,7 @@ void mlcm_pnode_free(mlcm_pnode *n) {
   free(n->pending);
   free(n->scratch);
   free(n->enc);
+  mcp_est_free(n->est);
   mcp_world_free(n->world);
   free(n);
 }
@@ -421,6 +496,34 @@ static int plan_pending(mlcm_pnode *n) {
   if (n->reset_due) {
     mcp_planner_reset(n->planner);
     n->reset_due = 0;
+    if (n->est && mcp_est_reset(n->est) != MCP_OK) {
+      say(n, 0, "the estimator cannot start the run anew; planning on the reports");
+      mcp_est_free(n->est);
+      n->est = NULL;
+    }
+  }
+  /* The robot-side estimation, inside the cycle's deadline (it counts
+   * from the state's arrival): the estimate from the report, the map into
+   * the model, the identification, the filters' prediction. */
+  const void *from = n->pending;
+  if (n->est) {
+    int r = mcp_est_report(n->est, &n->pending_port, NULL);
+    if (r >= 0) r = mcp_est_commit(n->est, n->pending_exec);
+    if (r < 0) {
+      if (!n->warned_est++) say(n, 0, "the estimator failed: %s", mcp_strerror(r));
+      n->counts.rejected[MLCM_REJ_SLOT(MLCM_REJ_VALUE)]++;
+      return 0;
+    }
+    from = mcp_est_state(n->est);
+    mcp_est_stats es;
+    mcp_est_stats_get(n->est, &es);
+    n->counts.est_cycles = es.cycles;
+    n->counts.est_refused = es.import_refused;
+    n->counts.est_base_fixes = es.base_fixes;
+    n->counts.est_velocity_fixes = es.velocity_fixes;
+    n->counts.est_kalman_updates = es.kalman_updates;
+    n->counts.est_map_fixes = es.height_fixes + es.edge_fixes;
+    n->counts.est_id_updates = es.id_updates;
   }
   /* The planner looks at the clock between rollouts, so it stops up to one
    * rollout past its deadline, and the time since the state arrived counts
@@ -434,7 +537,7 @@ static int plan_pending(mlcm_pnode *n) {
   mcp_cycle_stats st;
   memset(&st, 0, sizeof st);
   int action = n->pending_exec;
-  int rc = mcp_planner_plan(n->planner, n->pending, n->pending_exec,
+  int rc = mcp_planner_plan(n->planner, from, n->pending_exec,
                             dl > 0 ? &clock : NULL, &action, &st);
   /* Learn the overshoot from searches the deadline ended; forget slowly. */
   if (dl > 0 && st.end == MCP_END_DEADLINE) {
@@ -467,7 +570,7 @@ static int plan_pending(mlcm_pnode *n) {
   int ns = mcp_planner_plan_states(n->planner, st.best_plan, st.best_len,
                                    n->plan_states, MCPLAN_PLANNER_PLAN_T_MAX_POINTS);
   mlcm_plan_src src = {n->dom, &n->pcfg, n->run_id, n->terrain_id,
-                       n->pending_cycle, n->pending, n->pending_exec, action,
+                       n->pending_cycle, from, n->pending_exec, action,
                        &st, n->plan_states, ns, wall, met, n->id};
   mlcm_plan_fill(&n->out_plan, &src);
   publish_encoded(n, n->cfg.lcm.ch_plan,
@@ -499,3 +602,5 @@ const mcp_domain *mlcm_pnode_domain(const mlcm_pnode *n) { return n->dom; }
 const mcp_planner_cfg *mlcm_pnode_planner_cfg(const mlcm_pnode *n) {
   return &n->pcfg;
 }
+const char *mlcm_pnode_preset_flags(const mlcm_pnode *n) { return n->preset_flags; }
+int mlcm_pnode_estimating(const mlcm_pnode *n) { return n->est != NULL; }

@@ -301,6 +301,16 @@ static const flag_def flags[] = {
      NULL,
      "robust (biped2d): the estimated base velocity from the\n"
      "stance legs' kinematics (a stance foot stands still)"},
+    {"--est-pos", "SIGMA", F_REAL, AT(view.est_pos), 0, 1, 0, "metres (radians)", NULL, NULL,
+     0, NULL, "--state-error-pos",
+     "the estimator's noise model: the report's base position\n"
+     "error it assumes (the daemon injects no error: tell it)"},
+    {"--est-vel", "SIGMA", F_REAL, AT(view.est_vel), 0, 10, 0, "m/s (rad/s)", NULL, NULL, 0,
+     NULL, "--state-error-vel", "the estimator's noise model: the report's base rates' error"},
+    {"--est-terrain", "SIGMA", F_REAL, AT(view.est_terrain), 0, 1, 0, "metres", NULL, NULL, 0,
+     NULL, "--terrain-error", "the estimator's noise model: the map's error"},
+    {"--est-model", "F", F_REAL, AT(view.est_model), 0, 0.9, 0, "a fraction", NULL, NULL, 0,
+     NULL, "--model-error", "the estimator's noise model: the parameters' range (--model-id)"},
     {"--edge-margin", "M", F_REAL, AT(view.edge_margin), 0, 0.2, 0, "metres", NULL, NULL, 0,
      NULL, NULL,
      "robust: the planner's map with every gap's edges moved\n"
@@ -604,6 +614,14 @@ static const preset_row robot_preset[] = {{"--dgen", "learned", PRE_MCDS_BIPED2D
                                           {"--model-id-sigma", "0.001", PRE_BIPED2D_EXACT_STATE},
                                           {NULL, NULL, 0}};
 
+/* Whether the reported state is off: the error configured (in process),
+ * or the estimator told it is (--est-pos/--est-vel; the daemon, which
+ * injects no error, from either). */
+static int state_noise(const mcp_opts *o) {
+  const mcp_view_cfg *v = &o->view;
+  return v->err.state_pos > 0 || v->err.state_vel > 0 || v->est_pos > 0 || v->est_vel > 0;
+}
+
 /* Whether a preset row applies to these options. */
 static int preset_applies(const preset_row *r, const mcp_opts *o) {
   switch (r->when) {
@@ -614,13 +632,11 @@ static int preset_applies(const preset_row *r, const mcp_opts *o) {
     case PRE_BIPED2D: return o->world.domain && !strcmp(o->world.domain, "biped2d");
     case PRE_FRESH: return o->view.err.terrain_fresh && o->view.err.terrain > 0;
     case PRE_BIPED2D_EXACT_STATE:
-      return o->world.domain && !strcmp(o->world.domain, "biped2d") &&
-             !(o->view.err.state_pos > 0 || o->view.err.state_vel > 0);
+      return o->world.domain && !strcmp(o->world.domain, "biped2d") && !state_noise(o);
     case PRE_NOISE: return o->episode.noise > 0;
     case PRE_QUIET: return !(o->episode.noise > 0);
     case PRE_STATE:
-      return o->world.domain && !strcmp(o->world.domain, "biped2d") &&
-             (o->view.err.state_pos > 0 || o->view.err.state_vel > 0);
+      return o->world.domain && !strcmp(o->world.domain, "biped2d") && state_noise(o);
     default: return 1;
   }
 }
