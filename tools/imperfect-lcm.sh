@@ -17,6 +17,10 @@
 #   biped2d-exact, cassie-exact   the same runs without any error (controls)
 #   biped2d-paper, cassie-paper   the errors against the paper's MCDS (no
 #                  preset: --preset paper, same horizon and budget)
+#   biped2d-model, biped2d-state (and their -paper)   one error alone: the
+#                  model 10 % off (the preset identifies it: --model-id), or
+#                  the state estimate 1 cm / 0.05 m/s (the preset's contact
+#                  base and Kalman filter)
 # Reports success, the planner's deadline misses, the world's action misses
 # and what the daemon's estimator did. Not part of make test. Resumable: a
 # run already in the CSV (same part, seed, duration and errors) is not run
@@ -25,7 +29,9 @@
 #   tools/imperfect-lcm.sh [BUILD] [PART...]   (default parts: biped2d cassie)
 #   IMPERFECT_LCM_SEEDS ("1": terrain seed = seed), IMPERFECT_LCM_DURATION,
 #   IMPERFECT_LCM_THREADS (planner threads; the cores), IMPERFECT_LCM_OUT
-#   (the CSV: docs/figures/imperfect-lcm.csv).
+#   (the CSV: docs/figures/imperfect-lcm.csv), IMPERFECT_LCM_PLANNER_FLAGS
+#   (more flags for the planner, e.g. "--deadline-ms 230": in the command
+#   column, not in the key: give such runs their own CSV).
 # Real time: the machine's load decides how much the planner searches in a
 # cycle, so the load average at the start and the nice level are written
 # with each row.
@@ -58,7 +64,7 @@ commit=$(git -C "$here/.." rev-parse --short HEAD 2>/dev/null || echo unknown)
 run() {
   local part=$1 seed=$2 world plan errors
   case "$part" in
-    biped2d|biped2d-exact|biped2d-paper)
+    biped2d|biped2d-exact|biped2d-paper|biped2d-model|biped2d-model-paper|biped2d-state|biped2d-state-paper)
       world="--domain biped2d --terrain gaps --terrain-seed $seed --seed $seed"
       plan="--preset robot --planner mcds --horizon 3 --budget 30 --threads $thr"
       errors="--terrain-error 0.02 --terrain-error-fresh --state-error-pos 0.01 --state-error-vel 0.05 --model-error 0.1 --noise 0.015" ;;
@@ -66,8 +72,13 @@ run() {
       world="--domain cassie --terrain course --terrain-seed $seed --seed $seed"
       plan="--preset robot --planner mcds --horizon 4.5 --budget 30 --threads $thr"
       errors="--terrain-error 0.02 --terrain-error-fresh --state-error-pos 0.01 --state-error-vel 0.05 --model-error 0.1" ;;
-    *) echo "imperfect-lcm: unknown part '$part' (biped2d, cassie, their -exact and -paper)" >&2
+    *) echo "imperfect-lcm: unknown part '$part' (biped2d, cassie, their -exact and -paper;" \
+            "biped2d-model, biped2d-state and their -paper)" >&2
        return 2 ;;
+  esac
+  case "$part" in
+    *-model|*-model-paper) errors="--model-error 0.1" ;;
+    *-state|*-state-paper) errors="--state-error-pos 0.01 --state-error-vel 0.05" ;;
   esac
   case "$part" in
     *-exact) errors= ;;
@@ -88,10 +99,11 @@ run() {
   local niceness; niceness=$(nice)
   # The planner is told the errors (its estimator's noise model; the preset
   # expands by them as in mcplan-run); it injects none.
-  local pcmd="mcplan-planner $world $plan${errors:+ $errors}"
+  local more=${IMPERFECT_LCM_PLANNER_FLAGS:-}
+  local pcmd="mcplan-planner $world $plan${errors:+ $errors}${more:+ $more}"
   local scmd="mcplan-sim --robot $world --planner mcds${errors:+ $errors} --duration $dur"
   echo "  $part seed $seed (load $load, nice $niceness): $pcmd & $scmd"
-  "$B/mcplan-planner" $world $plan $errors --json >"$tmp/p.json" 2>"$tmp/p.err" &
+  "$B/mcplan-planner" $world $plan $errors $more --json >"$tmp/p.json" 2>"$tmp/p.err" &
   planner=$!
   for _ in $(seq 200); do grep -q listening "$tmp/p.err" 2>/dev/null && break; sleep 0.05; done
   "$B/mcplan-sim" --robot $world --planner mcds $errors --duration "$dur" --json \
