@@ -141,14 +141,18 @@ static int build_model(mlcm_pnode *n, const mlcm_terrain_src *src,
                        : vc->state_error_axes                     ? "--state-error-axes"
                        : vc->map_fusion && !vc->err.terrain_fresh ? "--map-fusion"
                                                                   : NULL;
+  if (inproc && !strcmp(inproc, "--map-fusion")) {
+    snprintf(why, why_len,
+             "--map-fusion needs --terrain-error-fresh: tell the daemon the world "
+             "re-measures its map (as in process)");
+    mcp_world_free(w);
+    return MCP_ERR_CONFIG;
+  }
   if (inproc) {
     snprintf(why, why_len,
-             "%s: %s (mcplan-run, mcplan-experiment); the daemon plans on what the "
-             "world reports",
-             inproc,
-             !strcmp(inproc, "--map-fusion")
-                 ? "needs --terrain-error-fresh (the world re-measures its map), as in process"
-                 : "in process only");
+             "%s: in process only (mcplan-run, mcplan-experiment): the daemon injects no "
+             "error and knows no truth",
+             inproc);
     mcp_world_free(w);
     return MCP_ERR_CONFIG;
   }

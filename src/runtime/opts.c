@@ -303,14 +303,14 @@ static const flag_def flags[] = {
      "stance legs' kinematics (a stance foot stands still)"},
     {"--est-pos", "SIGMA", F_REAL, AT(view.est_pos), 0, 1, 0, "metres (radians)", NULL, NULL,
      0, NULL, "--state-error-pos",
-     "the estimator's noise model: the report's base position\n"
-     "error it assumes (the daemon injects no error: tell it)"},
+     "the estimator's noise model: the report's error on the\n"
+     "base position (the daemon injects none: tell it)"},
     {"--est-vel", "SIGMA", F_REAL, AT(view.est_vel), 0, 10, 0, "m/s (rad/s)", NULL, NULL, 0,
-     NULL, "--state-error-vel", "the estimator's noise model: the report's base rates' error"},
+     NULL, "--state-error-vel", "the estimator's noise model: the report's\nerror on the base rates"},
     {"--est-terrain", "SIGMA", F_REAL, AT(view.est_terrain), 0, 1, 0, "metres", NULL, NULL, 0,
      NULL, "--terrain-error", "the estimator's noise model: the map's error"},
     {"--est-model", "F", F_REAL, AT(view.est_model), 0, 0.9, 0, "a fraction", NULL, NULL, 0,
-     NULL, "--model-error", "the estimator's noise model: the parameters' range (--model-id)"},
+     NULL, "--model-error", "the estimator's noise model: the range of\nthe parameters (--model-id)"},
     {"--edge-margin", "M", F_REAL, AT(view.edge_margin), 0, 0.2, 0, "metres", NULL, NULL, 0,
      NULL, NULL,
      "robust: the planner's map with every gap's edges moved\n"

@@ -1,0 +1,257 @@
+/* The planner's estimator (src/runtime/estimate.c) on the planar biped,
+ * as the daemon drives it: its noise model is its own (--est-pos gives
+ * the same estimates as the error it stands for, and none without either:
+ * the report as it is), re-measured maps are fused to their mean and a
+ * restart forgets them, a refused estimate keeps last cycle's state, a
+ * cycle allocates nothing, and what it cannot do on a world is refused by
+ * its flag. */
+#include <math.h>
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <stdlib.h>
+#include <string.h>
+#include <cmocka.h>
+
+#include "mcplan/estimate.h"
+#include "mcplan/portable.h"
+#include "mcplan/runtime.h"
+#include "mcplan/terrain_file.h"
+#include "support/alloc.h"
+
+typedef struct rig {
+  mcp_world *truth, *model;
+  const mcp_domain *dom;
+  void *state;
+} rig;
+
+static void rig_open(rig *r) {
+  char why[256];
+  mcp_world_cfg wc = {"biped2d", "flat", 3, NULL};
+  r->truth = mcp_world_create(&wc, why, sizeof why);
+  r->model = mcp_world_create(&wc, why, sizeof why);
+  if (!r->truth || !r->model) fail_msg("%s", why);
+  r->dom = mcp_world_domain(r->truth);
+  r->state = aligned_alloc(64, (r->dom->state_size + 63) / 64 * 64);
+  assert_non_null(r->state);
+  mcp_world_start(r->truth, r->state);
+}
+
+static void rig_close(rig *r) {
+  mcp_world_free(r->truth);
+  mcp_world_free(r->model);
+  free(r->state);
+}
+
+/* The truth's state as a robot reports it: its base (and the feet with
+ * it: biped2d's portable q[0, 1] body x, z, q[3..6] the feet) moved by a
+ * fixed, cycle-dependent error of about 1 cm and 0.05 m/s, so two runs
+ * see the same reports. */
+static void report(rig *r, int c, mcp_portable *p) {
+  assert_int_equal(mcp_world_export(r->truth, r->state, p), MCP_OK);
+  double dx = 0.004 * sin(c), dz = 0.008 * cos(1.3 * c);
+  double dvx = 0.04 * cos(c), dvz = 0.03 * sin(2.1 * c);
+  for (int i = 0; i < 2; i++) {
+    p->q[3 + 2 * i] += dx;
+    p->q[4 + 2 * i] += dz;
+    p->v[3 + 2 * i] += dvx;
+    p->v[4 + 2 * i] += dvz;
+    if (p->nmem >= 10) p->mem[8 + i] += dx;
+  }
+  p->q[0] += dx;
+  p->q[1] += dz;
+  p->v[0] += dvx;
+  p->v[1] += dvz;
+}
+
+/* N cycles of estimator `e` on the rig's walk (the default action); the
+ * planner's states into out[c] (state_size bytes each). */
+static void cycles(rig *r, mcp_est *e, int n, unsigned char *out) {
+  mcp_world_start(r->truth, r->state);
+  int a = r->dom->default_action;
+  for (int c = 0; c < n; c++) {
+    mcp_portable p;
+    report(r, c, &p);
+    assert_true(mcp_est_report(e, &p, NULL) >= 0);
+    assert_int_equal(mcp_est_commit(e, a), MCP_OK);
+    memcpy(out + (size_t)c * r->dom->state_size, mcp_est_state(e), r->dom->state_size);
+    mcp_features f;
+    memset(&f, 0, sizeof f);
+    assert_int_equal(r->dom->advance(r->dom->ctx, r->state, a, r->dom->cycle, &f), MCP_OK);
+  }
+}
+
+enum { N = 8 };
+
+/* --est-pos/--est-vel are the error flags' stand-in: the same estimates
+ * bit for bit; with neither, the estimator has no noise model and its
+ * contact base leaves the report as it is. */
+static void test_noise_model_is_its_own(void **st) {
+  (void)st;
+  rig r;
+  rig_open(&r);
+  size_t sz = r.dom->state_size;
+  unsigned char *a = malloc(N * sz), *b = malloc(N * sz), *c = malloc(N * sz),
+                *raw = malloc(N * sz);
+  assert_true(a && b && c && raw);
+  char why[256];
+  mcp_view_cfg told = {.seed = 4, .contact_base = 1, .leg_velocity = 1, .state_kalman = 0.3};
+  told.err.state_pos = 0.01;
+  told.err.state_vel = 0.05;
+  mcp_view_cfg own = {.seed = 4, .contact_base = 1, .leg_velocity = 1, .state_kalman = 0.3};
+  own.est_pos = 0.01;
+  own.est_vel = 0.05;
+  mcp_est *ea = mcp_est_open(r.model, &told, NULL, NULL, 0, why, sizeof why);
+  if (!ea) fail_msg("%s", why);
+  cycles(&r, ea, N, a);
+  mcp_est_stats sa;
+  mcp_est_stats_get(ea, &sa);
+  mcp_est_free(ea);
+  mcp_est *eb = mcp_est_open(r.model, &own, NULL, NULL, 0, why, sizeof why);
+  assert_non_null(eb);
+  cycles(&r, eb, N, b);
+  mcp_est_free(eb);
+  assert_int_equal(memcmp(a, b, N * sz), 0);
+  print_message("estimates: %d cycles, %d Kalman updates, %d base fixes, %d velocity fixes\n",
+                sa.cycles, sa.kalman_updates, sa.base_fixes, sa.velocity_fixes);
+  assert_int_equal(sa.cycles, N);
+  assert_true(sa.kalman_updates >= N - 1);
+  assert_true(sa.base_fixes > 0);
+  /* The estimator acted: the same reports without it import as they are. */
+  mcp_view_cfg none = {.seed = 4, .contact_base = 1};
+  mcp_est *ec = mcp_est_open(r.model, &none, NULL, NULL, 0, why, sizeof why);
+  assert_non_null(ec);
+  cycles(&r, ec, N, c);
+  mcp_est_stats sc;
+  mcp_est_stats_get(ec, &sc);
+  mcp_est_free(ec);
+  mcp_world_start(r.truth, r.state);
+  for (int k = 0; k < N; k++) {
+    mcp_portable p;
+    report(&r, k, &p);
+    assert_int_equal(mcp_world_import(r.model, &p, raw + (size_t)k * sz), MCP_OK);
+    mcp_features f;
+    memset(&f, 0, sizeof f);
+    r.dom->advance(r.dom->ctx, r.state, r.dom->default_action, r.dom->cycle, &f);
+  }
+  assert_int_equal(memcmp(c, raw, N * sz), 0);
+  assert_int_equal(sc.base_fixes, 0);
+  assert_true(memcmp(a, raw, N * sz) != 0);
+  free(a);
+  free(b);
+  free(c);
+  free(raw);
+  rig_close(&r);
+}
+
+/* Fusion: the planner's map is the mean of the maps measured since the
+ * run's first; a restart starts it anew; the model takes the map at the
+ * commit. Nothing allocated by maps, reports or commits. */
+static void test_fusion_and_restart(void **st) {
+  (void)st;
+  rig r;
+  rig_open(&r);
+  mtf_terrain truth, m1, m2, got;
+  assert_int_equal(mcp_world_terrain_data(r.truth, &truth), MCP_OK);
+  m1 = truth;
+  m2 = truth;
+  for (int i = 0; i < truth.n_platforms; i++) {
+    m1.platform[i].z += 0.01;
+    m2.platform[i].z -= 0.01;
+  }
+  char why[256];
+  mcp_view_cfg vc = {.seed = 4, .map_fusion = 1};
+  vc.err.terrain = 0.01;
+  vc.err.terrain_fresh = 1;
+  mcp_est *e = mcp_est_open(r.model, &vc, &truth, NULL, 0, why, sizeof why);
+  if (!e) fail_msg("%s", why);
+  mcp_portable p;
+  assert_int_equal(mcp_world_export(r.truth, r.state, &p), MCP_OK);
+  test_alloc_counts t0 = test_alloc_get();
+  assert_int_equal(mcp_est_map(e, &m1), MCP_OK);
+  assert_int_equal(mcp_est_map(e, &m2), MCP_OK);
+  const mtf_terrain *seen = mcp_est_seen(e);
+  for (int i = 0; i < truth.n_platforms; i++)
+    assert_true(fabs(seen->platform[i].z - truth.platform[i].z) < 1e-12);
+  assert_true(mcp_est_report(e, &p, NULL) >= 0);
+  assert_int_equal(mcp_est_commit(e, r.dom->default_action), MCP_OK);
+  assert_int_equal(test_alloc_since(t0), 0);
+  assert_int_equal(mcp_world_terrain_data(r.model, &got), MCP_OK);
+  for (int i = 0; i < truth.n_platforms; i++)
+    assert_true(fabs(got.platform[i].z - truth.platform[i].z) < 1e-12);
+  /* A new run on m1: the sums forgotten, the next map is its own mean. */
+  assert_int_equal(mcp_est_restart(e, &m1), MCP_OK);
+  assert_int_equal(mcp_est_map(e, &m2), MCP_OK);
+  seen = mcp_est_seen(e);
+  for (int i = 0; i < truth.n_platforms; i++)
+    assert_true(seen->platform[i].z == m2.platform[i].z);
+  mcp_est_free(e);
+  rig_close(&r);
+}
+
+/* A report the model cannot hold is refused (1), counted, and the state
+ * stays last cycle's. */
+static void test_refused_keeps_the_last(void **st) {
+  (void)st;
+  rig r;
+  rig_open(&r);
+  char why[256];
+  mcp_view_cfg vc = {.seed = 4, .state_kalman = 0.3};
+  vc.est_pos = 0.01;
+  mcp_est *e = mcp_est_open(r.model, &vc, NULL, NULL, 0, why, sizeof why);
+  if (!e) fail_msg("%s", why);
+  mcp_portable p;
+  assert_int_equal(mcp_world_export(r.truth, r.state, &p), MCP_OK);
+  assert_int_equal(mcp_est_report(e, &p, NULL), 0);
+  assert_int_equal(mcp_est_commit(e, r.dom->default_action), MCP_OK);
+  size_t sz = r.dom->state_size;
+  unsigned char *keep = malloc(sz);
+  assert_non_null(keep);
+  memcpy(keep, mcp_est_state(e), sz);
+  mcp_portable bad = p;
+  bad.mem[0] = 2.0; /* a gait phase outside [0, 1) */
+  assert_int_equal(mcp_est_report(e, &bad, NULL), 1);
+  assert_int_equal(memcmp(keep, mcp_est_state(e), sz), 0);
+  mcp_est_stats s;
+  mcp_est_stats_get(e, &s);
+  assert_int_equal(s.import_refused, 1);
+  free(keep);
+  mcp_est_free(e);
+  rig_close(&r);
+}
+
+/* Each method that needs what a world lacks is refused by its flag. */
+static void test_refusals_name_the_flag(void **st) {
+  (void)st;
+  rig r;
+  rig_open(&r);
+  char why[256];
+  mcp_view_cfg vc = {.seed = 4, .state_filter = 1.5};
+  assert_null(mcp_est_open(r.model, &vc, NULL, NULL, 0, why, sizeof why));
+  assert_non_null(strstr(why, "--state-filter"));
+  mcp_view_cfg mk = {.seed = 4, .model_known = 1};
+  mk.err.model = 0.1;
+  assert_null(mcp_est_open(r.model, &mk, NULL, NULL, 0, why, sizeof why));
+  assert_non_null(strstr(why, "--model-known"));
+  mcp_view_cfg mo = {.seed = 4, .model_only = 1};
+  assert_null(mcp_est_open(r.model, &mo, NULL, NULL, 0, why, sizeof why));
+  assert_non_null(strstr(why, "--model-error-only"));
+  mcp_view_cfg ok = {.seed = 4, .ground_fix = 1};
+  assert_true(mcp_est_needed(&ok));
+  mcp_view_cfg off = {.seed = 4};
+  off.err.state_pos = 0.01;
+  assert_false(mcp_est_needed(&off));
+  mcp_est_free(mcp_est_open(r.model, &ok, NULL, NULL, 0, why, sizeof why));
+  rig_close(&r);
+}
+
+int main(void) {
+  const struct CMUnitTest tests[] = {
+      cmocka_unit_test(test_noise_model_is_its_own),
+      cmocka_unit_test(test_fusion_and_restart),
+      cmocka_unit_test(test_refused_keeps_the_last),
+      cmocka_unit_test(test_refusals_name_the_flag),
+  };
+  return cmocka_run_group_tests(tests, NULL, NULL);
+}
