@@ -229,8 +229,8 @@ estimator() {
   # --ground-fix: the robot's contacts it corrects the map with are, in
   # process, the feet the world has on the ground; the state message
   # carries no contact sensing, so the daemon takes the feet its legs load
-  # (estimate.h), and with a state error the two part (measured: the
-  # trace differs from cycle 7 of 30 with it; docs/results/imperfect.md).
+  # (estimate.h), and with a state error the two part (measured: with
+  # --ground-fix added the trace differs from cycle 7; imperfect.md).
   estimator_case all "$w" "$plan" \
     "--terrain-error 0.02 --terrain-error-fresh --state-error-pos 0.01 --state-error-vel 0.05 --model-error 0.1" \
     "--dgen learned --reuse --fall-tau 0.25 --noise-samples 2 --map-fusion --contact-base --state-kalman 0.3" 9
