@@ -90,6 +90,12 @@ static const run_case run_cases[] = {
     {"--planner mcds --state-error-pos 0.01", "--contact-base"},
     {"--planner mcds --state-error-vel 0.05", "--leg-velocity"},
     {"--planner mcds --state-error-vel 0.05", "--state-kalman 0.3"},
+    /* The estimator's own noise model, against the error's. */
+    {"--planner mcds --state-error-pos 0.01 --terrain-error 0.02 --contact-base", "--est-pos 0.03"},
+    {"--planner mcds --state-error-vel 0.05 --leg-velocity", "--est-vel 0.5"},
+    {"--planner mcds --terrain-error 0.02 --state-error-pos 0.01 --contact-base",
+     "--est-terrain 0.002"},
+    {"--planner mcds --model-error 0.2 --model-id 8", "--est-model 0.05"},
 };
 enum { N_RUN_CASES = sizeof run_cases / sizeof run_cases[0] };
 

@@ -23,7 +23,13 @@ static void usage(FILE *f) {
           "Plans for a world over LCM (mcplan-sim, or a robot speaking the\n"
           "mcplan messages): each state in, the next cycle's action out.\n"
           "The planner's model of the world is built from the world flags and\n"
-          "rebuilt when the world announces another terrain.\n\n"
+          "rebuilt when the world announces another terrain. With the\n"
+          "estimator's flags (--contact-base, --leg-velocity, --state-kalman,\n"
+          "--state-filter, --ground-fix, --map-fusion, --edge-margin,\n"
+          "--model-id; --preset robot) it estimates from each report and map as\n"
+          "mcplan-run does in process; the error flags (--state-error-*,\n"
+          "--terrain-error[-fresh], --model-error) or --est-* tell it the\n"
+          "world's errors, its noise model: it injects none.\n\n"
           "daemon:\n"
           "  --margin-ms MS            the action goes out this long before the\n"
           "                            next boundary: deadline = cycle - margin (30)\n"
@@ -194,6 +200,13 @@ int main(int argc, char **argv) {
       printf(", \"rejected_%s\": %d", mlcm_rej_name(MLCM_REJ_OF_SLOT(r)), c->rejected[r]);
     for (int k = 0; k < MLCM_FAULT__COUNT; k++)
       printf(", \"fault_%s\": %d", mlcm_fault_name(k), c->faults[k]);
+    printf(
+        ", \"preset_flags\": \"%s\", \"estimator\": %d, \"est_cycles\": %d, "
+        "\"est_refused\": %d, \"est_base_fixes\": %d, \"est_velocity_fixes\": %d, "
+        "\"est_kalman_updates\": %d, \"est_map_fixes\": %d, \"est_id_updates\": %d",
+        mlcm_pnode_preset_flags(node), mlcm_pnode_estimating(node), c->est_cycles,
+        c->est_refused, c->est_base_fixes, c->est_velocity_fixes, c->est_kalman_updates,
+        c->est_map_fixes, c->est_id_updates);
     puts("}");
   } else {
     printf(
