@@ -103,6 +103,19 @@ static void *alloc_aligned(size_t n) {
   return aligned_alloc(64, (n + 63) / 64 * 64);
 }
 
+/* What build_model makes for a world, freed: the planner's threads
+ * stopped before its buffer goes, then the buffers, the estimator and the
+ * world (NULLs ignored). */
+static void model_free(mcp_planner *p, void *pbuf, void *pending, void *scratch, mcp_est *est,
+                       mcp_world *w) {
+  mcp_planner_stop(p);
+  free(pbuf);
+  free(pending);
+  free(scratch);
+  mcp_est_free(est);
+  mcp_world_free(w);
+}
+
 /* World, planner and state buffers for the flags' world (src NULL: the
  * flags' generator or --terrain-file) or the lists a terrain message
  * carries; the old ones are kept until the new ones exist. */
@@ -190,20 +203,10 @@ static int build_model(mlcm_pnode *n, const mlcm_terrain_src *src,
       mcp_opts_planner_why(&pc, d, why, why_len);
     else
       snprintf(why, why_len, "planner: %s", mcp_strerror(err ? err : MCP_ERR_SIZE));
-    free(pbuf);
-    free(pending);
-    free(scratch);
-    mcp_est_free(est);
-    mcp_world_free(w);
+    model_free(p, pbuf, pending, scratch, est, w);
     return err ? err : MCP_ERR_SIZE;
   }
-  /* The old planner's threads stop before its buffer goes. */
-  if (n->planner) mcp_planner_stop(n->planner);
-  free(n->pbuf);
-  free(n->pending);
-  free(n->scratch);
-  mcp_est_free(n->est);
-  mcp_world_free(n->world);
+  model_free(n->planner, n->pbuf, n->pending, n->scratch, n->est, n->world);
   n->est = est;
   n->est_run = src ? n->in_terrain.run_id : 0;
   mcp_opts_preset_expansion(&o, n->preset_flags, sizeof n->preset_flags);
@@ -475,15 +478,10 @@ mlcm_pnode *mlcm_pnode_create(const mlcm_pnode_cfg *cfg, lcm_t *lcm,
 void mlcm_pnode_free(mlcm_pnode *n) {
   if (!n) return;
   mlcm_fault_free(n->fault); /* and the subscriptions */
-  if (n->planner) mcp_planner_stop(n->planner);
+  model_free(n->planner, n->pbuf, n->pending, n->scratch, n->est, n->world);
   if (n->trace_plan) fclose(n->trace_plan);
   free(n->trace_buf);
-  free(n->pbuf);
-  free(n->pending);
-  free(n->scratch);
   free(n->enc);
-  mcp_est_free(n->est);
-  mcp_world_free(n->world);
   free(n);
 }
 
