@@ -181,20 +181,20 @@ static void test_identification_predicts_better(void **st) {
       "(estimate off by %.3f RMS, %.3f at most; %.1f s simulated); particle "
       "filter %.2e, %.2e (%d resamplings)\n",
       off.vs.pred_x_rms, off.vs.pred_vx_rms, id.vs.pred_x_rms, id.vs.pred_vx_rms,
-      id.vs.id_err_rms, id.vs.id_err_max, id.vs.id_sim_seconds, pf.vs.pred_x_rms,
-      pf.vs.pred_vx_rms, pf.vs.id_resamples);
+      id.vs.id_err_rms, id.vs.id_err_max, id.vs.est.id_sim_seconds, pf.vs.pred_x_rms,
+      pf.vs.pred_vx_rms, pf.vs.est.id_resamples);
   assert_int_equal(id.rc, MCP_OK);
   assert_true(id.res.success);
   assert_true(id.vs.pred_x_rms < 0.5 * off.vs.pred_x_rms);
   assert_true(id.vs.pred_vx_rms < 0.5 * off.vs.pred_vx_rms);
   assert_true(id.vs.id_err_rms < 0.2 / sqrt(3.0));
-  assert_int_equal(id.vs.id_updates, id.res.cycles - 1);
-  assert_true(fabs(id.vs.id_sim_seconds - 16 * 0.3 * id.vs.id_updates) < 1e-6);
-  assert_int_equal(id.vs.id_resamples, 0);
+  assert_int_equal(id.vs.est.id_updates, id.res.cycles - 1);
+  assert_true(fabs(id.vs.est.id_sim_seconds - 16 * 0.3 * id.vs.est.id_updates) < 1e-6);
+  assert_int_equal(id.vs.est.id_resamples, 0);
   assert_int_equal(id.allocs, off.allocs);
   assert_true(id.res.distance == again.res.distance && id.vs.id_err_rms == again.vs.id_err_rms);
   assert_int_equal(pf.rc, MCP_OK);
-  assert_true(pf.vs.id_resamples > 0);
+  assert_true(pf.vs.est.id_resamples > 0);
   assert_true(pf.vs.pred_x_rms < off.vs.pred_x_rms);
   assert_int_equal(pf.allocs, off.allocs);
   /* Velocity noise allowed for (the planner's noise model) widens the

@@ -60,7 +60,7 @@ static void test_exact_view_is_the_world(void **st) {
   /* The exact map under the feet is left alone by the fix. */
   vc.ground_fix = 1;
   run fixed = episode(&vc, 4.5);
-  assert_int_equal(fixed.vs.height_fixes + fixed.vs.edge_fixes, 0);
+  assert_int_equal(fixed.vs.est.height_fixes + fixed.vs.est.edge_fixes, 0);
   assert_true(same_result(&plain.res, &fixed.res));
 }
 
@@ -91,10 +91,10 @@ static void test_ground_fix_meets_the_feet(void **st) {
   vc.ground_fix = 1;
   run fixed = episode(&vc, 6);
   print_message("contact gap max %.4f m without the fix, %.4f m with it (%d fixes)\n",
-                off.vs.contact_gap_max, fixed.vs.contact_gap_max, fixed.vs.height_fixes);
+                off.vs.contact_gap_max, fixed.vs.contact_gap_max, fixed.vs.est.height_fixes);
   assert_true(off.vs.contact_inside + off.vs.contact_above > 0);
   assert_int_equal(fixed.vs.contact_inside + fixed.vs.contact_above, 0);
-  assert_true(fixed.vs.height_fixes > 0);
+  assert_true(fixed.vs.est.height_fixes > 0);
   assert_true(fabs(fixed.vs.contact_gap_max) < fabs(off.vs.contact_gap_max));
 }
 
@@ -127,17 +127,17 @@ static void test_contact_base_rests_the_feet(void **st) {
       "feet off the ground: %d of %d cycles raw, %d with the fix (%d fixes); "
       "z error %.4f -> %.4f m\n",
       off.vs.contact_inside + off.vs.contact_above, off.vs.cycles,
-      on.vs.contact_inside + on.vs.contact_above, on.vs.base_fixes, off.vs.est_rms[1],
+      on.vs.contact_inside + on.vs.contact_above, on.vs.est.base_fixes, off.vs.est_rms[1],
       on.vs.est_rms[1]);
   assert_true(off.vs.contact_inside + off.vs.contact_above > 3);
   assert_int_equal(on.vs.contact_inside + on.vs.contact_above, 0);
-  assert_true(on.vs.base_fixes > on.vs.cycles / 2);
+  assert_true(on.vs.est.base_fixes > on.vs.cycles / 2);
   assert_true(on.vs.est_rms[1] < 0.5 * off.vs.est_rms[1]);
   vc = (mcp_view_cfg){.err.terrain = 0.02, .ground_fix = 1, .seed = 9};
   run map = episode(&vc, 4.5);
   vc.contact_base = 1;
   run map_cb = episode(&vc, 4.5);
-  assert_int_equal(map_cb.vs.base_fixes, 0);
+  assert_int_equal(map_cb.vs.est.base_fixes, 0);
   assert_true(same_result(&map.res, &map_cb.res));
 }
 
@@ -151,8 +151,8 @@ static void test_leg_velocity(void **st) {
   vc.leg_velocity = 1;
   run on = episode(&vc, 4.5);
   print_message("vz error %.4f -> %.4f m/s (%d fixes), vx %.4f -> %.4f\n", off.vs.est_rms[4],
-                on.vs.est_rms[4], on.vs.velocity_fixes, off.vs.est_rms[3], on.vs.est_rms[3]);
-  assert_true(on.vs.velocity_fixes > on.vs.cycles / 2);
+                on.vs.est_rms[4], on.vs.est.velocity_fixes, off.vs.est_rms[3], on.vs.est_rms[3]);
+  assert_true(on.vs.est.velocity_fixes > on.vs.cycles / 2);
   assert_true(on.vs.est_rms[4] < 0.7 * off.vs.est_rms[4]);
 }
 
@@ -191,10 +191,10 @@ static void test_state_kalman(void **st) {
   run kf = episode(&vc, 6);
   print_message("vx %.4f -> %.4f m/s, pitch %.4f -> %.4f rad, z %.4f -> %.4f m (%d updates, %d cycles)\n",
                 raw.vs.est_rms[3], kf.vs.est_rms[3], raw.vs.est_rms[2], kf.vs.est_rms[2],
-                raw.vs.est_rms[1], kf.vs.est_rms[1], kf.vs.kalman_updates, kf.vs.cycles);
+                raw.vs.est_rms[1], kf.vs.est_rms[1], kf.vs.est.kalman_updates, kf.vs.cycles);
   assert_int_equal(kf.rc, MCP_OK);
-  assert_int_equal(raw.vs.kalman_updates, 0);
-  assert_true(kf.vs.kalman_updates >= kf.vs.cycles - 2);
+  assert_int_equal(raw.vs.est.kalman_updates, 0);
+  assert_true(kf.vs.est.kalman_updates >= kf.vs.cycles - 2);
   assert_true(kf.vs.est_rms[3] < 0.6 * raw.vs.est_rms[3]);
   assert_true(kf.vs.est_rms[2] < 0.6 * raw.vs.est_rms[2]);
   /* Deterministic: the same seed, the same estimate. */

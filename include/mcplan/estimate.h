@@ -31,18 +31,6 @@ struct mcp_portable;
 struct mtf_terrain;
 typedef struct mcp_est mcp_est;
 
-/* What the estimator did, counted since open (mcp_view_stats has them). */
-typedef struct mcp_est_stats {
-  int cycles;
-  int import_refused;             /* estimates the model refused */
-  int height_fixes, edge_fixes;   /* ground_fix corrections */
-  int base_fixes, velocity_fixes; /* contact_base, leg_velocity corrections */
-  int kalman_updates;
-  int contact_rejected;
-  double id_sim_seconds; /* --model-id */
-  int id_updates, id_resamples;
-} mcp_est_stats;
-
 /* Whether `cfg` asks for any of the estimator's methods (a daemon with
  * none plans on the report as it is). */
 int mcp_est_needed(const mcp_view_cfg *cfg);
@@ -100,6 +88,7 @@ int mcp_est_known(const mcp_est *e, int i, double *z);
 const double *mcp_est_id_estimate(const mcp_est *e);
 const double *mcp_est_id_draw(mcp_est *e);
 int mcp_est_id_params(const mcp_est *e);
+/* What it did (mcp_est_stats: runtime.h, a view's stats hold them). */
 void mcp_est_stats_get(const mcp_est *e, mcp_est_stats *out);
 /* --edge-margin's map: `in` with every edge that borders a gap moved m
  * inward (never past a stance foot of `so`, stance[f] set; so NULL: no

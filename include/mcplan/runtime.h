@@ -416,7 +416,7 @@ typedef struct mcp_view_cfg {
    * cycle, and sampled worlds (--world-samples) take hypotheses drawn by
    * weight. Its K one-cycle
    * simulations are outside the planning budget, as a robot's estimator
-   * runs beside its planner; counted in mcp_view_stats.id_sim_seconds. */
+   * runs beside its planner; counted in mcp_est_stats.id_sim_seconds. */
   int model_id;           /* K hypotheses, 0 = off (MCP_MID_MAX at most) */
   double model_id_sigma;  /* m: the prediction error a hypothesis is
                              weighed with on each position (body x, z, feet;
@@ -455,14 +455,24 @@ typedef struct mcp_view_cfg {
                      or above the planner's ground (costs a cycle of
                      simulation outside the budget) */
 } mcp_view_cfg;
-typedef struct mcp_view_stats {
+/* What the planner's estimator (include/mcplan/estimate.h) did, counted
+ * since open: in process a view's (mcp_view_stats.est), over LCM the
+ * daemon's. */
+typedef struct mcp_est_stats {
   int cycles;
-  int import_refused;             /* reported states the planner's model refused */
+  int import_refused;             /* estimates the model refused */
   int height_fixes, edge_fixes;   /* ground_fix corrections */
   int base_fixes, velocity_fixes; /* contact_base, leg_velocity corrections */
   int kalman_updates;             /* state_kalman updates made */
   int contact_rejected;           /* contact_base: stance feet too far off
                                      their top to be on it (not used) */
+  double id_sim_seconds;          /* --model-id: simulated seconds it ran
+                                     (outside the planning budget) */
+  int id_updates, id_resamples;
+} mcp_est_stats;
+typedef struct mcp_view_stats {
+  int cycles;
+  mcp_est_stats est; /* the estimator's counts */
   /* diagnose: */
   int predicted, predicted_falls;                             /* predictions; predicted a fall that
                                      did not happen */
@@ -474,11 +484,9 @@ typedef struct mcp_view_stats {
    * truth's at each cycle, RMS (biped2d: x, z, pitch, vx, vz, pitch rate;
    * m, rad, m/s, rad/s), after every estimation option. */
   double est_rms[6];
-  /* --model-id: simulated seconds it ran (outside the planning budget),
-   * resamplings, and the error of its last estimate against the world's
-   * factors (RMS over the parameters, and the largest, as fractions). */
-  double id_sim_seconds;
-  int id_updates, id_resamples;
+  /* --model-id: the error of its last estimate against the world's
+   * factors (RMS over the parameters, and the largest, as fractions; what
+   * it ran is counted in est). */
   double id_err_rms, id_err_max;
 } mcp_view_stats;
 /* Whether a configuration needs a view at all (any error, fix or

@@ -291,8 +291,9 @@ int main(int argc, char **argv) {
           ", \"view\": {\"cycles\": %d, \"import_refused\": %d, \"height_fixes\": %d, "
           "\"edge_fixes\": %d, \"base_fixes\": %d, \"velocity_fixes\": %d, "
           "\"kalman_updates\": %d, \"contact_rejected\": %d",
-          vs.cycles, vs.import_refused, vs.height_fixes,
-          vs.edge_fixes, vs.base_fixes, vs.velocity_fixes, vs.kalman_updates, vs.contact_rejected);
+          vs.cycles, vs.est.import_refused, vs.est.height_fixes, vs.est.edge_fixes,
+          vs.est.base_fixes, vs.est.velocity_fixes, vs.est.kalman_updates,
+          vs.est.contact_rejected);
       if (vc->diagnose)
         printf(
             ", \"predicted\": %d, \"predicted_falls\": %d, \"pred_x_rms\": %.6g, "
@@ -309,7 +310,7 @@ int main(int argc, char **argv) {
         printf(
             ", \"id_sim_seconds\": %.6g, \"id_updates\": %d, \"id_resamples\": %d, "
             "\"id_err_rms\": %.6g, \"id_err_max\": %.6g",
-            vs.id_sim_seconds, vs.id_updates, vs.id_resamples, vs.id_err_rms, vs.id_err_max);
+            vs.est.id_sim_seconds, vs.est.id_updates, vs.est.id_resamples, vs.id_err_rms, vs.id_err_max);
       putchar('}');
     }
     puts("}");

@@ -24,7 +24,7 @@
  * Cost: K cycles of simulation a cycle (K * 0.3 s), outside the planning
  * budget: the identification is the robot's estimator, which runs beside
  * its planner on its own core, as a state estimator does; the seconds are
- * counted and reported (mcp_view_stats.id_sim_seconds). Deterministic: its
+ * counted and reported (mcp_est_stats.id_sim_seconds). Deterministic: its
  * draws come from its own seed. */
 #include "runtime/model_id.h"
 

@@ -241,15 +241,7 @@ mcp_world *mcp_view_world(mcp_view *v) { return v ? v->model : NULL; }
 
 void mcp_view_stats_get(const mcp_view *v, mcp_view_stats *out) {
   *out = v->st;
-  mcp_est_stats es;
-  mcp_est_stats_get(v->est, &es);
-  out->import_refused = es.import_refused;
-  out->height_fixes = es.height_fixes;
-  out->edge_fixes = es.edge_fixes;
-  out->base_fixes = es.base_fixes;
-  out->velocity_fixes = es.velocity_fixes;
-  out->kalman_updates = es.kalman_updates;
-  out->contact_rejected = es.contact_rejected;
+  mcp_est_stats_get(v->est, &out->est);
   int k = v->st.predicted;
   if (k > 0) {
     out->pred_x_rms = sqrt(v->sum_x2 / k);
@@ -261,9 +253,6 @@ void mcp_view_stats_get(const mcp_view *v, mcp_view_stats *out) {
   for (int c = 0; c < 6; c++) out->est_rms[c] = v->n_est ? sqrt(v->sum_est2[c] / v->n_est) : 0;
   const double *est = mcp_est_id_estimate(v->est);
   if (est) {
-    out->id_sim_seconds = es.id_sim_seconds;
-    out->id_updates = es.id_updates;
-    out->id_resamples = es.id_resamples;
     double s2 = 0.0, mx = 0.0;
     for (int j = 0; j < v->n_params; j++) {
       double d = fabs(est[j] - v->truth_factor[j]);
