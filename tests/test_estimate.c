@@ -3,8 +3,9 @@
  * the same estimates as the error it stands for, and none without either:
  * the report as it is), re-measured maps are fused to their mean and a
  * restart forgets them, a refused estimate keeps last cycle's state, a
- * cycle allocates nothing, and what it cannot do on a world is refused by
- * its flag. */
+ * cycle allocates nothing, what it cannot do on a world is refused by its
+ * flag, and --edge-margin's map keeps its edges off the gaps but never
+ * past a stance foot. */
 #include <math.h>
 #include <setjmp.h>
 #include <stdarg.h>
@@ -19,29 +20,36 @@
 #include "mcplan/runtime.h"
 #include "mcplan/terrain_file.h"
 #include "support/alloc.h"
+#include "support/world.h"
 
+/* The truth (its world, domain and state) and the planner's model. */
 typedef struct rig {
-  mcp_world *truth, *model;
-  const mcp_domain *dom;
-  void *state;
+  tworld t;
+  mcp_world *model;
 } rig;
 
+/* The truth and the planner's model, both biped2d on flat ground, and
+ * the truth's state at the start. */
 static void rig_open(rig *r) {
+  assert_int_equal(tworld_open(&r->t, "flat", 3), 0);
   char why[256];
   mcp_world_cfg wc = {"biped2d", "flat", 3, NULL};
-  r->truth = mcp_world_create(&wc, why, sizeof why);
   r->model = mcp_world_create(&wc, why, sizeof why);
-  if (!r->truth || !r->model) fail_msg("%s", why);
-  r->dom = mcp_world_domain(r->truth);
-  r->state = aligned_alloc(64, (r->dom->state_size + 63) / 64 * 64);
-  assert_non_null(r->state);
-  mcp_world_start(r->truth, r->state);
+  if (!r->model) fail_msg("%s", why);
 }
 
 static void rig_close(rig *r) {
-  mcp_world_free(r->truth);
+  tworld_free(&r->t);
   mcp_world_free(r->model);
-  free(r->state);
+}
+
+/* The estimator on the rig's model with `vc` and `map` (NULL: the
+ * model's own), or the test fails with the reason. */
+static mcp_est *est_open(rig *r, const mcp_view_cfg *vc, const mtf_terrain *map) {
+  char why[256];
+  mcp_est *e = mcp_est_open(r->model, vc, map, NULL, 0, why, sizeof why);
+  if (!e) fail_msg("%s", why);
+  return e;
 }
 
 /* The truth's state as a robot reports it: its base (and the feet with
@@ -49,7 +57,7 @@ static void rig_close(rig *r) {
  * fixed, cycle-dependent error of about 1 cm and 0.05 m/s, so two runs
  * see the same reports. */
 static void report(rig *r, int c, mcp_portable *p) {
-  assert_int_equal(mcp_world_export(r->truth, r->state, p), MCP_OK);
+  assert_int_equal(mcp_world_export(r->t.world, r->t.state, p), MCP_OK);
   double dx = 0.004 * sin(c), dz = 0.008 * cos(1.3 * c);
   double dvx = 0.04 * cos(c), dvz = 0.03 * sin(2.1 * c);
   for (int i = 0; i < 2; i++) {
@@ -68,17 +76,17 @@ static void report(rig *r, int c, mcp_portable *p) {
 /* N cycles of estimator `e` on the rig's walk (the default action); the
  * planner's states into out[c] (state_size bytes each). */
 static void cycles(rig *r, mcp_est *e, int n, unsigned char *out) {
-  mcp_world_start(r->truth, r->state);
-  int a = r->dom->default_action;
+  mcp_world_start(r->t.world, r->t.state);
+  int a = r->t.dom->default_action;
   for (int c = 0; c < n; c++) {
     mcp_portable p;
     report(r, c, &p);
     assert_true(mcp_est_report(e, &p, NULL) >= 0);
     assert_int_equal(mcp_est_commit(e, a), MCP_OK);
-    memcpy(out + (size_t)c * r->dom->state_size, mcp_est_state(e), r->dom->state_size);
+    memcpy(out + (size_t)c * r->t.dom->state_size, mcp_est_state(e), r->t.dom->state_size);
     mcp_features f;
     memset(&f, 0, sizeof f);
-    assert_int_equal(r->dom->advance(r->dom->ctx, r->state, a, r->dom->cycle, &f), MCP_OK);
+    assert_int_equal(r->t.dom->advance(r->t.dom->ctx, r->t.state, a, r->t.dom->cycle, &f), MCP_OK);
   }
 }
 
@@ -91,25 +99,22 @@ static void test_noise_model_is_its_own(void **st) {
   (void)st;
   rig r;
   rig_open(&r);
-  size_t sz = r.dom->state_size;
-  unsigned char *a = malloc(N * sz), *b = malloc(N * sz), *c = malloc(N * sz),
-                *raw = malloc(N * sz);
-  assert_true(a && b && c && raw);
-  char why[256];
+  size_t sz = r.t.dom->state_size;
+  /* Four runs' states: told, own, none and the raw imports. */
+  unsigned char *a = malloc(4 * N * sz), *b = a + N * sz, *c = b + N * sz, *raw = c + N * sz;
+  assert_non_null(a);
   mcp_view_cfg told = {.seed = 4, .contact_base = 1, .leg_velocity = 1, .state_kalman = 0.3};
   told.err.state_pos = 0.01;
   told.err.state_vel = 0.05;
   mcp_view_cfg own = {.seed = 4, .contact_base = 1, .leg_velocity = 1, .state_kalman = 0.3};
   own.est_pos = 0.01;
   own.est_vel = 0.05;
-  mcp_est *ea = mcp_est_open(r.model, &told, NULL, NULL, 0, why, sizeof why);
-  if (!ea) fail_msg("%s", why);
+  mcp_est *ea = est_open(&r, &told, NULL);
   cycles(&r, ea, N, a);
   mcp_est_stats sa;
   mcp_est_stats_get(ea, &sa);
   mcp_est_free(ea);
-  mcp_est *eb = mcp_est_open(r.model, &own, NULL, NULL, 0, why, sizeof why);
-  assert_non_null(eb);
+  mcp_est *eb = est_open(&r, &own, NULL);
   cycles(&r, eb, N, b);
   mcp_est_free(eb);
   assert_int_equal(memcmp(a, b, N * sz), 0);
@@ -120,28 +125,24 @@ static void test_noise_model_is_its_own(void **st) {
   assert_true(sa.base_fixes > 0);
   /* The estimator acted: the same reports without it import as they are. */
   mcp_view_cfg none = {.seed = 4, .contact_base = 1};
-  mcp_est *ec = mcp_est_open(r.model, &none, NULL, NULL, 0, why, sizeof why);
-  assert_non_null(ec);
+  mcp_est *ec = est_open(&r, &none, NULL);
   cycles(&r, ec, N, c);
   mcp_est_stats sc;
   mcp_est_stats_get(ec, &sc);
   mcp_est_free(ec);
-  mcp_world_start(r.truth, r.state);
+  mcp_world_start(r.t.world, r.t.state);
   for (int k = 0; k < N; k++) {
     mcp_portable p;
     report(&r, k, &p);
     assert_int_equal(mcp_world_import(r.model, &p, raw + (size_t)k * sz), MCP_OK);
     mcp_features f;
     memset(&f, 0, sizeof f);
-    r.dom->advance(r.dom->ctx, r.state, r.dom->default_action, r.dom->cycle, &f);
+    r.t.dom->advance(r.t.dom->ctx, r.t.state, r.t.dom->default_action, r.t.dom->cycle, &f);
   }
   assert_int_equal(memcmp(c, raw, N * sz), 0);
   assert_int_equal(sc.base_fixes, 0);
   assert_true(memcmp(a, raw, N * sz) != 0);
   free(a);
-  free(b);
-  free(c);
-  free(raw);
   rig_close(&r);
 }
 
@@ -153,21 +154,17 @@ static void test_fusion_and_restart(void **st) {
   rig r;
   rig_open(&r);
   mtf_terrain truth, m1, m2, got;
-  assert_int_equal(mcp_world_terrain_data(r.truth, &truth), MCP_OK);
+  assert_int_equal(mcp_world_terrain_data(r.t.world, &truth), MCP_OK);
   m1 = truth;
   m2 = truth;
   for (int i = 0; i < truth.n_platforms; i++) {
     m1.platform[i].z += 0.01;
     m2.platform[i].z -= 0.01;
   }
-  char why[256];
-  mcp_view_cfg vc = {.seed = 4, .map_fusion = 1};
-  vc.err.terrain = 0.01;
-  vc.err.terrain_fresh = 1;
-  mcp_est *e = mcp_est_open(r.model, &vc, &truth, NULL, 0, why, sizeof why);
-  if (!e) fail_msg("%s", why);
+  mcp_view_cfg vc = {.seed = 4, .map_fusion = 1, .err.terrain = 0.01, .err.terrain_fresh = 1};
+  mcp_est *e = est_open(&r, &vc, &truth);
   mcp_portable p;
-  assert_int_equal(mcp_world_export(r.truth, r.state, &p), MCP_OK);
+  assert_int_equal(mcp_world_export(r.t.world, r.t.state, &p), MCP_OK);
   test_alloc_counts t0 = test_alloc_get();
   assert_int_equal(mcp_est_map(e, &m1), MCP_OK);
   assert_int_equal(mcp_est_map(e, &m2), MCP_OK);
@@ -175,7 +172,7 @@ static void test_fusion_and_restart(void **st) {
   for (int i = 0; i < truth.n_platforms; i++)
     assert_true(fabs(seen->platform[i].z - truth.platform[i].z) < 1e-12);
   assert_true(mcp_est_report(e, &p, NULL) >= 0);
-  assert_int_equal(mcp_est_commit(e, r.dom->default_action), MCP_OK);
+  assert_int_equal(mcp_est_commit(e, r.t.dom->default_action), MCP_OK);
   assert_int_equal(test_alloc_since(t0), 0);
   assert_int_equal(mcp_world_terrain_data(r.model, &got), MCP_OK);
   for (int i = 0; i < truth.n_platforms; i++)
@@ -196,16 +193,13 @@ static void test_refused_keeps_the_last(void **st) {
   (void)st;
   rig r;
   rig_open(&r);
-  char why[256];
-  mcp_view_cfg vc = {.seed = 4, .state_kalman = 0.3};
-  vc.est_pos = 0.01;
-  mcp_est *e = mcp_est_open(r.model, &vc, NULL, NULL, 0, why, sizeof why);
-  if (!e) fail_msg("%s", why);
+  mcp_view_cfg vc = {.seed = 4, .state_kalman = 0.3, .est_pos = 0.01};
+  mcp_est *e = est_open(&r, &vc, NULL);
   mcp_portable p;
-  assert_int_equal(mcp_world_export(r.truth, r.state, &p), MCP_OK);
+  assert_int_equal(mcp_world_export(r.t.world, r.t.state, &p), MCP_OK);
   assert_int_equal(mcp_est_report(e, &p, NULL), 0);
-  assert_int_equal(mcp_est_commit(e, r.dom->default_action), MCP_OK);
-  size_t sz = r.dom->state_size;
+  assert_int_equal(mcp_est_commit(e, r.t.dom->default_action), MCP_OK);
+  size_t sz = r.t.dom->state_size;
   unsigned char *keep = malloc(sz);
   assert_non_null(keep);
   memcpy(keep, mcp_est_state(e), sz);
@@ -226,24 +220,71 @@ static void test_refusals_name_the_flag(void **st) {
   (void)st;
   rig r;
   rig_open(&r);
-  char why[256];
-  mcp_view_cfg vc = {.seed = 4, .state_filter = 1.5};
-  assert_null(mcp_est_open(r.model, &vc, NULL, NULL, 0, why, sizeof why));
-  assert_non_null(strstr(why, "--state-filter"));
-  mcp_view_cfg mk = {.seed = 4, .model_known = 1};
-  mk.err.model = 0.1;
-  assert_null(mcp_est_open(r.model, &mk, NULL, NULL, 0, why, sizeof why));
-  assert_non_null(strstr(why, "--model-known"));
-  mcp_view_cfg mo = {.seed = 4, .model_only = 1};
-  assert_null(mcp_est_open(r.model, &mo, NULL, NULL, 0, why, sizeof why));
-  assert_non_null(strstr(why, "--model-error-only"));
+  static const struct {
+    mcp_view_cfg vc;
+    const char *flag;
+  } refused[] = {
+      {{.seed = 4, .state_filter = 1.5}, "--state-filter"},
+      {{.seed = 4, .model_known = 1, .err.model = 0.1}, "--model-known"},
+      {{.seed = 4, .model_only = 1}, "--model-error-only"},
+  };
+  for (size_t k = 0; k < sizeof refused / sizeof refused[0]; k++) {
+    char why[256] = "";
+    assert_null(mcp_est_open(r.model, &refused[k].vc, NULL, NULL, 0, why, sizeof why));
+    if (!strstr(why, refused[k].flag)) fail_msg("%s: \"%s\"", refused[k].flag, why);
+  }
   mcp_view_cfg ok = {.seed = 4, .ground_fix = 1};
   assert_true(mcp_est_needed(&ok));
-  mcp_view_cfg off = {.seed = 4};
-  off.err.state_pos = 0.01;
+  mcp_view_cfg off = {.seed = 4, .err.state_pos = 0.01};
   assert_false(mcp_est_needed(&off));
-  mcp_est_free(mcp_est_open(r.model, &ok, NULL, NULL, 0, why, sizeof why));
+  mcp_est_free(est_open(&r, &ok, NULL));
   rig_close(&r);
+}
+
+/* --edge-margin's map (mcp_est_margin_map): an edge that borders a gap
+ * moves M inward, a step's shared edge stays, a short platform keeps
+ * 2 cm, an edge never moves past a foot the robot stands on (it stops
+ * 2 cm beyond it; a swing foot does not count), and a box grows by M on
+ * every side. */
+static void test_margin_keeps_off_the_gaps(void **st) {
+  (void)st;
+  mtf_terrain in;
+  memset(&in, 0, sizeof in);
+  in.n_platforms = 5;
+  in.platform[0] = (mtf_platform){-1.0, 2.0, 0.0};
+  in.platform[1] = (mtf_platform){2.0, 3.0, 0.1}; /* a step up, then a gap */
+  in.platform[2] = (mtf_platform){3.5, 5.0, 0.0};
+  in.platform[3] = (mtf_platform){5.5, 5.53, 0.0}; /* 3 cm between two gaps */
+  in.platform[4] = (mtf_platform){6.0, 7.0, 0.0};
+  in.n_boxes = 1;
+  in.box[0] = (mtf_box){.x = 4.0, .hx = 0.1, .hy = 0.2, .hz = 0.05};
+  const double m = 0.05;
+  mtf_terrain out;
+  mcp_est_margin_map(&in, m, NULL, NULL, &out);
+  const double want[5][2] = {
+      {-1.0, 2.0}, {2.0, 3.0 - m}, {3.5 + m, 5.0 - m}, {5.505, 5.525}, {6.0 + m, 7.0}};
+  for (int i = 0; i < 5; i++) {
+    assert_true(fabs(out.platform[i].x0 - want[i][0]) < 1e-12);
+    assert_true(fabs(out.platform[i].x1 - want[i][1]) < 1e-12);
+    assert_true(out.platform[i].z == in.platform[i].z);
+  }
+  assert_true(fabs(out.box[0].hx - 0.15) < 1e-12 && fabs(out.box[0].hy - 0.25) < 1e-12);
+  assert_true(out.box[0].hz == in.box[0].hz && out.box[0].x == in.box[0].x);
+  /* A stance foot 4 cm from the gap keeps the edge 2 cm past it; the
+   * same place under a swing foot does not. */
+  mcp_obs so;
+  memset(&so, 0, sizeof so);
+  so.foot[0][0] = 2.96;
+  so.foot[1][0] = 3.53;
+  int stance[2] = {1, 0};
+  mcp_est_margin_map(&in, m, &so, stance, &out);
+  assert_true(fabs(out.platform[1].x1 - 2.98) < 1e-12);
+  assert_true(fabs(out.platform[2].x0 - (3.5 + m)) < 1e-12);
+  stance[0] = 0;
+  stance[1] = 1;
+  mcp_est_margin_map(&in, m, &so, stance, &out);
+  assert_true(fabs(out.platform[1].x1 - (3.0 - m)) < 1e-12);
+  assert_true(fabs(out.platform[2].x0 - 3.51) < 1e-12);
 }
 
 int main(void) {
@@ -252,6 +293,7 @@ int main(void) {
       cmocka_unit_test(test_fusion_and_restart),
       cmocka_unit_test(test_refused_keeps_the_last),
       cmocka_unit_test(test_refusals_name_the_flag),
+      cmocka_unit_test(test_margin_keeps_off_the_gaps),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
