@@ -133,11 +133,8 @@ static void *state_buf(const mcp_domain *d) {
 mcp_est *mcp_est_open(mcp_world *model, const mcp_view_cfg *cfg, const mtf_terrain *map,
                       const double *oracle, int n_oracle, char *why, size_t n) {
   if (!model || !cfg) return NULL;
-  mcp_est *e = calloc(1, sizeof *e);
-  if (!e) {
-    snprintf(why, n, "out of memory");
-    return NULL;
-  }
+  mcp_est *e = mcp_world_zalloc(sizeof *e, why, n);
+  if (!e) return NULL;
   e->cfg = *cfg;
   e->model = model;
   e->oracle = oracle;

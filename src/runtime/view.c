@@ -98,11 +98,8 @@ mcp_view *mcp_view_open(mcp_world *truth, const mcp_world_cfg *planner,
                         char *why, size_t n) {
   if (!truth || !planner || !cfg) return NULL;
   if (bad_cfg(cfg, why, n)) return NULL;
-  mcp_view *v = calloc(1, sizeof *v);
-  if (!v) {
-    snprintf(why, n, "out of memory");
-    return NULL;
-  }
+  mcp_view *v = mcp_world_zalloc(sizeof *v, why, n);
+  if (!v) return NULL;
   v->cfg = *cfg;
   v->truth = truth;
   mcp_rng_seed(&v->rng_terrain, mcp_rng_derive(cfg->seed, STREAM_TERRAIN));

@@ -8,6 +8,12 @@
 #include "mcplan/rng.h"
 #include "runtime/world_impl.h"
 
+void *mcp_world_zalloc(size_t size, char *why, size_t n) {
+  void *p = calloc(1, size);
+  if (!p) snprintf(why, n, "out of memory");
+  return p;
+}
+
 mcp_world *mcp_world_open(const mcp_world_kind *kind, const mcp_world_cfg *cfg,
                           char *why, size_t n) {
   return mcp_world_open_on(kind, cfg, NULL, why, n);
@@ -25,11 +31,8 @@ mcp_world *mcp_world_open_on(const mcp_world_kind *kind, const mcp_world_cfg *cf
     snprintf(why, n, "no world kind given");
     return NULL;
   }
-  mcp_world *w = calloc(1, sizeof *w);
-  if (!w) {
-    snprintf(why, n, "out of memory");
-    return NULL;
-  }
+  mcp_world *w = mcp_world_zalloc(sizeof *w, why, n);
+  if (!w) return NULL;
   w->terrain_in = terrain;
   if (kind->open(w, cfg, why, n) < 0) {
     free(w);

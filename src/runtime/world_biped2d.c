@@ -258,11 +258,8 @@ static int open_world(mcp_world *w, const mcp_world_cfg *cfg, char *why,
     snprintf(why, n, "unknown biped2d terrain '%s' (flat, steps or gaps)", name);
     return MCP_ERR_CONFIG;
   }
-  b2d_world *bw = calloc(1, sizeof *bw);
-  if (!bw) {
-    snprintf(why, n, "out of memory");
-    return MCP_ERR_SIZE;
-  }
+  b2d_world *bw = mcp_world_zalloc(sizeof *bw, why, n);
+  if (!bw) return MCP_ERR_SIZE;
   int rc;
   if (w->terrain_in) {
     rc = from_data(&bw->terrain, w->terrain_in, why, n);

@@ -198,12 +198,9 @@ static int open_world(mcp_world *w, const mcp_world_cfg *cfg, char *why,
     snprintf(why, n, "unknown cassie terrain '%s' (flat, course, field or weave)", name);
     return MCP_ERR_CONFIG;
   }
-  cas_backend *b = calloc(1, sizeof *b);
-  cas_world *cw = b ? &b->w : NULL;
-  if (!cw) {
-    snprintf(why, n, "out of memory");
-    return MCP_ERR_SIZE;
-  }
+  cas_backend *b = mcp_world_zalloc(sizeof *b, why, n);
+  if (!b) return MCP_ERR_SIZE;
+  cas_world *cw = &b->w;
   /* The model: --model, else $MCPLAN_MODEL_DIR, else the source tree's or
    * the installed tree's copy (runtime/model_path.h). */
   char path[1024];

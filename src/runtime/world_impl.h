@@ -74,4 +74,8 @@ struct mcp_world {
  * library above core offers its list as a function of its own
  * (world_list.c: mcp_world_kinds_cassie). */
 
+/* The runtime's objects are zeroed at open: calloc(1, size), or NULL with
+ * "out of memory" in `why` (world.c). */
+void *mcp_world_zalloc(size_t size, char *why, size_t n);
+
 #endif
