@@ -325,6 +325,20 @@ static void test_preset(void **st) {
   assert_int_equal(c.planner.reuse, 1);
   assert_int_equal(mcp_opts_preset_expansion(&c, ex, sizeof ex), MCP_OK);
   assert_string_equal(ex, "--reuse --fall-tau 0.5");
+  /* Cassie with its boxes measured off: the planner's boxes 10 cm larger;
+   * an explicit margin wins. */
+  mcp_opts cb;
+  mcp_opts_default(&cb);
+  char *cbv[] = {"x", "--domain", "cassie", "--preset", "robot", "--terrain-error", "0.05"};
+  assert_int_equal(parse(&cb, 7, cbv, err, sizeof err), 0);
+  assert_int_equal(mcp_opts_apply_preset(&cb, err, sizeof err), MCP_OK);
+  assert_true(cb.view.edge_margin == 0.1);
+  char *cmv[] = {"x", "--domain", "cassie", "--preset", "robot", "--terrain-error", "0.05",
+                 "--edge-margin", "0.02"};
+  mcp_opts_default(&cb);
+  assert_int_equal(parse(&cb, 9, cmv, err, sizeof err), 0);
+  assert_int_equal(mcp_opts_apply_preset(&cb, err, sizeof err), MCP_OK);
+  assert_true(cb.view.edge_margin == 0.02);
   /* Under action noise: two noise samples and the shorter discount. */
   mcp_opts q;
   mcp_opts_default(&q);

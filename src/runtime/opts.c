@@ -583,7 +583,8 @@ enum { PRE_ALL,
        PRE_FRESH,
        PRE_STATE,
        PRE_NOISE,
-       PRE_QUIET };
+       PRE_QUIET,
+       PRE_CASSIE_MAP };
 /* The learned generator's model (models/dgen-learned.txt) was trained on
  * the planar biped's six actions: Cassie's MCDS keeps the uniform one. */
 static const preset_row robot_preset[] = {{"--dgen", "learned", PRE_MCDS_BIPED2D},
@@ -612,6 +613,14 @@ static const preset_row robot_preset[] = {{"--dgen", "learned", PRE_MCDS_BIPED2D
                                              without, 62 % with) */
                                           {"--model-id", "16", PRE_BIPED2D_EXACT_STATE},
                                           {"--model-id-sigma", "0.001", PRE_BIPED2D_EXACT_STATE},
+                                          /* Cassie with boxes measured off:
+                                             the planner's boxes 10 cm larger
+                                             each side (about 2 sigma of a 5
+                                             cm map; course pilot 10 of 10
+                                             against 3 of 10, and no cost with
+                                             exact boxes on the tuning seeds:
+                                             docs/results/imperfect.md) */
+                                          {"--edge-margin", "0.1", PRE_CASSIE_MAP},
                                           {NULL, NULL, 0}};
 
 /* Whether the reported state is off: the error configured (in process),
@@ -637,6 +646,9 @@ static int preset_applies(const preset_row *r, const mcp_opts *o) {
     case PRE_QUIET: return !(o->episode.noise > 0);
     case PRE_STATE:
       return o->world.domain && !strcmp(o->world.domain, "biped2d") && state_noise(o);
+    case PRE_CASSIE_MAP:
+      return o->world.domain && !strcmp(o->world.domain, "cassie") &&
+             (o->view.err.terrain > 0 || o->view.est_terrain > 0);
     default: return 1;
   }
 }
