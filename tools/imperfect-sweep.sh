@@ -49,9 +49,10 @@ run noise --planner mcds --preset paper,robot --noise 0.015
 run none --planner mcds --preset paper,robot
 run none-10s --planner mcds --preset paper,robot --budget 10
 # Cassie: the boxes off by 5 cm (measured once), on the course and the
-# field, horizon 4.5 s (about 20 CPU s a trial).
-run cassie-box --domain cassie --planner mcds --terrain course,field --horizon 4.5 \
-  --terrain-error 0,0.05
+# field, horizon 4.5 s (about 20 CPU s a trial); the preset adds the 10 cm
+# margin on the boxes.
+run cassie-box --domain cassie --planner mcds --preset paper,robot --terrain course,field \
+  --horizon 4.5 --terrain-error 0,0.05
 # ... and with the planner's boxes 10 cm larger on each side.
 run cassie-box-margin --domain cassie --planner mcds --terrain course --horizon 4.5 \
   --terrain-error 0.05 --edge-margin 0.1
