@@ -472,8 +472,9 @@ typedef struct mcp_view_stats {
   int contact_inside, contact_above, contact_over_gap;        /* > 5 mm, or no ground */
   /* diagnose: the planner's estimate of the floating base against the
    * truth's at each cycle, RMS (biped2d: x, z, pitch, vx, vz, pitch rate;
-   * m, rad, m/s, rad/s), after every estimation option. */
-  double est_rms[6];
+   * m, rad, m/s, rad/s), after every estimation option; and its mean
+   * (the estimate's bias: estimate - truth). */
+  double est_rms[6], est_mean[6];
   /* --model-id: simulated seconds it ran (outside the planning budget),
    * resamplings, and the error of its last estimate against the world's
    * factors (RMS over the parameters, and the largest, as fractions). */

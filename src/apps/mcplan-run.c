@@ -305,6 +305,9 @@ int main(int argc, char **argv) {
       if (vc->diagnose)
         printf(", \"est_rms\": [%.6g, %.6g, %.6g, %.6g, %.6g, %.6g]", vs.est_rms[0],
                vs.est_rms[1], vs.est_rms[2], vs.est_rms[3], vs.est_rms[4], vs.est_rms[5]);
+      if (vc->diagnose)
+        printf(", \"est_mean\": [%.6g, %.6g, %.6g, %.6g, %.6g, %.6g]", vs.est_mean[0],
+               vs.est_mean[1], vs.est_mean[2], vs.est_mean[3], vs.est_mean[4], vs.est_mean[5]);
       if (vc->model_id)
         printf(
             ", \"id_sim_seconds\": %.6g, \"id_updates\": %d, \"id_resamples\": %d, "

@@ -54,6 +54,7 @@ struct mcp_view {
   int n_gap;
   double sum_est2[6]; /* diagnose: the estimate's squared error, by base
                          coordinate */
+  double sum_est[6];  /* and its error (the bias) */
   int n_est;
   /* Model error (model_id.c): the world's factors. */
   double truth_factor[MCP_MAX_PARAMS];
@@ -258,7 +259,10 @@ void mcp_view_stats_get(const mcp_view *v, mcp_view_stats *out) {
     out->pred_vx_rms = sqrt(v->sum_v2 / k);
   }
   out->contact_gap_mean = v->n_gap ? v->sum_gap / v->n_gap : 0;
-  for (int c = 0; c < 6; c++) out->est_rms[c] = v->n_est ? sqrt(v->sum_est2[c] / v->n_est) : 0;
+  for (int c = 0; c < 6; c++) {
+    out->est_rms[c] = v->n_est ? sqrt(v->sum_est2[c] / v->n_est) : 0;
+    out->est_mean[c] = v->n_est ? v->sum_est[c] / v->n_est : 0;
+  }
   const double *est = mcp_est_id_estimate(v->est);
   if (est) {
     out->id_sim_seconds = es.id_sim_seconds;
@@ -414,7 +418,10 @@ static void diagnose_before(mcp_view *v, const void *state, int running) {
       mcp_world_export(v->model, mcp_est_state(v->est), &pp) == MCP_OK) {
     int nt = v->truth->base(v->truth->impl, &pt, bt), np = v->model->base(v->model->impl, &pp, bp);
     if (nt == np && nt > 0) {
-      for (int k = 0; k < nt && k < 6; k++) v->sum_est2[k] += (bp[k] - bt[k]) * (bp[k] - bt[k]);
+      for (int k = 0; k < nt && k < 6; k++) {
+        v->sum_est2[k] += (bp[k] - bt[k]) * (bp[k] - bt[k]);
+        v->sum_est[k] += bp[k] - bt[k];
+      }
       v->n_est++;
     }
   }
