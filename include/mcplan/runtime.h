@@ -372,6 +372,14 @@ typedef struct mcp_view_cfg {
                           report, whose noise is the configured state error;
                           the model's own error taken as this fraction of
                           the report's (--state-kalman Q; 0 = off) */
+  double state_kalman_bias;   /* > 0: that filter's model also has a persistent
+                          error (a disturbance observer): bias states, a
+                          constant change per cycle of vx, vz and the pitch
+                          rate (and half of it a cycle on x, z, pitch), added
+                          to the model's prediction, each a random walk of
+                          this fraction of the report's velocity error a
+                          cycle, estimated from the innovations
+                          (--state-kalman-bias QB; 0 = off) */
   unsigned state_filter_axes; /* bit k: the filter acts on base coordinate k
                                  (the order of state_error_axes); 0 = all
                                  (--state-filter-axes) */

@@ -49,6 +49,10 @@ struct mcp_est {
    * one-cycle Jacobian of the prediction, and a scratch state to make it. */
   double P[6][6], F[6][6];
   int have_P;
+  /* --state-kalman-bias: the bias states (a persistent change per cycle of
+   * vx, vz, pitch rate: m/s, rad/s), their covariance with the base (Pb)
+   * and their own (Pbb). */
+  double bias[3], Pb[6][3], Pbb[3][3];
   void *fd;
   int map_dirty, refused;
   int felt[2]; /* the cycle's feet felt on the ground */
@@ -186,6 +190,14 @@ mcp_est *mcp_est_open(mcp_world *model, const mcp_view_cfg *cfg, const mtf_terra
   }
   if (cfg->state_kalman > 0 && (!model->base || !model->shift_base || !model->feet)) {
     snprintf(why, n, "--state-kalman: %s has no planar base to filter", dm->name);
+    goto fail;
+  }
+  if (!(cfg->state_kalman_bias >= 0 && cfg->state_kalman_bias <= 10)) {
+    snprintf(why, n, "--state-kalman-bias %g: a fraction in [0, 10]", cfg->state_kalman_bias);
+    goto fail;
+  }
+  if (cfg->state_kalman_bias > 0 && !(cfg->state_kalman > 0)) {
+    snprintf(why, n, "--state-kalman-bias needs --state-kalman");
     goto fail;
   }
   if (!e->pstate || !e->fpred || !e->fd) {
@@ -438,11 +450,13 @@ static int constrain(mcp_est *v, mcp_portable *port, const int *felt) {
     v->st.base_fixes++;
     /* The Kalman filter's z now knows what the feet said (its variance
      * shrinks as the map's share of the height). */
-    if (v->have_P)
+    if (v->have_P) {
       for (int j = 0; j < 6; j++) {
         v->P[1][j] *= kept;
         if (j != 1) v->P[j][1] *= kept;
       }
+      for (int j = 0; j < 3; j++) v->Pb[1][j] *= kept;
+    }
     int rc = w->shift_base(w->impl, port, d);
     if (rc) return rc;
     w->feet(w->impl, port, pos, vel, load, stance, rest);
@@ -471,13 +485,18 @@ rates:
     double sx = vx / (vx + kx), sz = vz / (vz + kz);
     d[3] = -vel[best][0] * sx;
     d[4] = -vel[best][1] * sz;
-    if (kf)
+    if (kf) {
       for (int j = 0; j < 6; j++) {
         v->P[3][j] *= 1 - sx;
         v->P[j][3] *= 1 - sx;
         v->P[4][j] *= 1 - sz;
         v->P[j][4] *= 1 - sz;
       }
+      for (int j = 0; j < 3; j++) {
+        v->Pb[3][j] *= 1 - sx;
+        v->Pb[4][j] *= 1 - sz;
+      }
+    }
     v->st.velocity_fixes++;
     int rc = w->shift_base(w->impl, port, d);
     if (rc) return rc;
@@ -499,40 +518,9 @@ static double model_var(const mcp_est *v, int k) {
   return v->cfg.state_kalman * v->cfg.state_kalman * report_var(v, k) + 1e-12;
 }
 
-/* --state-kalman: the reported base `port` replaced by the Kalman update
- * of the model's prediction (fpred, made last cycle with the Jacobian F)
- * with it: P- = F P F' + Q, K = P- (P- + R)^-1, estimate = prediction +
- * K (report - prediction), P = (I - K) P-. No prediction (the first
- * cycle, or the model predicted a fall): the report, P = R. */
-static int kalman(mcp_est *v, mcp_portable *port) {
-  double bm[MCP_MAX_BASE], bp[MCP_MAX_BASE], d[MCP_MAX_BASE];
-  mcp_world *w = v->model;
-  int nm = w->base(w->impl, port, bm);
-  if (nm != 6) return MCP_ERR_STATE;
-  mcp_portable pred;
-  if (!v->have_P || !v->have_filter || mcp_world_export(w, v->fpred, &pred) != MCP_OK ||
-      w->base(w->impl, &pred, bp) != 6) {
-    memset(v->P, 0, sizeof v->P);
-    for (int k = 0; k < 6; k++) v->P[k][k] = report_var(v, k);
-    v->have_P = 1;
-    return MCP_OK;
-  }
-  double Pp[6][6], S[6][6], K[6][6], T[6][6];
-  for (int i = 0; i < 6; i++)
-    for (int j = 0; j < 6; j++) {
-      double a = 0;
-      for (int k = 0; k < 6; k++) a += v->F[i][k] * v->P[k][j];
-      T[i][j] = a;
-    }
-  for (int i = 0; i < 6; i++)
-    for (int j = 0; j < 6; j++) {
-      double a = 0;
-      for (int k = 0; k < 6; k++) a += T[i][k] * v->F[j][k];
-      Pp[i][j] = a + (i == j ? model_var(v, i) : 0);
-      S[i][j] = Pp[i][j] + (i == j ? report_var(v, i) : 0);
-    }
-  /* K = Pp S^-1: S is symmetric positive definite; Gauss-Jordan on
-   * [S | I] with partial pivoting gives S^-1. */
+/* S^-1 of the symmetric positive definite 6 x 6 S: Gauss-Jordan on [S | I]
+ * with partial pivoting. Returns 0, or -1 when S is singular. */
+static int invert6(double S[6][6], double Si[6][6]) {
   double A[6][12];
   for (int i = 0; i < 6; i++)
     for (int j = 0; j < 12; j++) A[i][j] = j < 6 ? S[i][j] : (j - 6 == i);
@@ -540,7 +528,7 @@ static int kalman(mcp_est *v, mcp_portable *port) {
     int piv = c;
     for (int r = c + 1; r < 6; r++)
       if (fabs(A[r][c]) > fabs(A[piv][c])) piv = r;
-    if (!(fabs(A[piv][c]) > 0)) return MCP_ERR_STATE;
+    if (!(fabs(A[piv][c]) > 0)) return -1;
     for (int j = 0; j < 12; j++) {
       double t = A[c][j];
       A[c][j] = A[piv][j];
@@ -555,9 +543,156 @@ static int kalman(mcp_est *v, mcp_portable *port) {
     }
   }
   for (int i = 0; i < 6; i++)
+    for (int j = 0; j < 6; j++) Si[i][j] = A[i][6 + j];
+  return 0;
+}
+
+/* --state-kalman-bias: the random walk of a bias state a cycle (the
+ * fraction of the report's velocity variance), and its spread at the
+ * start (the model's own error a cycle, --state-kalman's). */
+static double bias_walk_var(const mcp_est *v) {
+  double q = v->cfg.state_kalman_bias * v->sv;
+  return q * q + 1e-12;
+}
+static double bias_start_var(const mcp_est *v) {
+  double q = v->cfg.state_kalman * v->sv;
+  return q * q + 1e-12;
+}
+
+/* --state-kalman-bias: the update with the base augmented by three bias
+ * states b (a disturbance observer): the model's prediction is off by a
+ * persistent change a cycle of vx, vz and the pitch rate (a mass or a
+ * spring that is not the model's pushes the same way every cycle), and
+ * by half of it on x, z and the pitch over the cycle (a constant
+ * acceleration). Prediction: base = model(last estimate) + G b, b = b;
+ * the 9 x 9 covariance through [F G; 0 I] plus Q and the bias's random
+ * walk; the report measures the base only. `bm` the report, `bp` the
+ * model's prediction without the bias. */
+static int kalman_bias(mcp_est *v, mcp_portable *port, const double *bm, const double *bp) {
+  enum { N = 9 };
+  mcp_world *w = v->model;
+  double cy = mcp_world_domain(w)->cycle;
+  double Fa[N][N], Pa[N][N], Pp[N][N], T[N][N], K[N][6], S[6][6], Si[6][6];
+  memset(Fa, 0, sizeof Fa);
+  for (int i = 0; i < 6; i++)
+    for (int k = 0; k < 6; k++) Fa[i][k] = v->F[i][k];
+  for (int j = 0; j < 3; j++) {
+    Fa[3 + j][6 + j] = 1.0;
+    Fa[j][6 + j] = 0.5 * cy;
+    Fa[6 + j][6 + j] = 1.0;
+  }
+  for (int i = 0; i < N; i++)
+    for (int j = 0; j < N; j++)
+      Pa[i][j] = i < 6 && j < 6 ? v->P[i][j]
+                 : i < 6        ? v->Pb[i][j - 6]
+                 : j < 6        ? v->Pb[j][i - 6]
+                                : v->Pbb[i - 6][j - 6];
+  for (int i = 0; i < N; i++)
+    for (int j = 0; j < N; j++) {
+      double a = 0;
+      for (int k = 0; k < N; k++) a += Fa[i][k] * Pa[k][j];
+      T[i][j] = a;
+    }
+  for (int i = 0; i < N; i++)
+    for (int j = 0; j < N; j++) {
+      double a = 0;
+      for (int k = 0; k < N; k++) a += T[i][k] * Fa[j][k];
+      Pp[i][j] = a + (i == j ? (i < 6 ? model_var(v, i) : bias_walk_var(v)) : 0);
+    }
+  for (int i = 0; i < 6; i++)
+    for (int j = 0; j < 6; j++) S[i][j] = Pp[i][j] + (i == j ? report_var(v, i) : 0);
+  if (invert6(S, Si)) return MCP_ERR_STATE;
+  for (int i = 0; i < N; i++)
     for (int j = 0; j < 6; j++) {
       double a = 0;
-      for (int k = 0; k < 6; k++) a += Pp[i][k] * A[k][6 + j];
+      for (int k = 0; k < 6; k++) a += Pp[i][k] * Si[k][j];
+      K[i][j] = a;
+    }
+  double sp[6], y[6], d[MCP_MAX_BASE];
+  for (int i = 0; i < 6; i++) {
+    sp[i] = bp[i];
+    for (int j = 0; j < 3; j++) sp[i] += Fa[i][6 + j] * v->bias[j];
+  }
+  for (int i = 0; i < 6; i++) y[i] = bm[i] - sp[i];
+  for (int i = 0; i < 6; i++) {
+    double a = sp[i];
+    for (int k = 0; k < 6; k++) a += K[i][k] * y[k];
+    d[i] = a - bm[i];
+  }
+  double nb[3];
+  for (int j = 0; j < 3; j++) {
+    double a = v->bias[j];
+    for (int k = 0; k < 6; k++) a += K[6 + j][k] * y[k];
+    nb[j] = a;
+  }
+  for (int i = 0; i < N; i++)
+    for (int j = 0; j < N; j++) {
+      double a = Pp[i][j];
+      for (int k = 0; k < 6; k++) a -= K[i][k] * Pp[k][j];
+      T[i][j] = a;
+    }
+  for (int i = 0; i < N; i++)
+    for (int j = 0; j < N; j++) Pa[i][j] = 0.5 * (T[i][j] + T[j][i]);
+  for (int j = 0; j < 3; j++)
+    if (!isfinite(nb[j])) return MCP_ERR_STATE;
+  for (int i = 0; i < 6; i++)
+    for (int j = 0; j < 6; j++) v->P[i][j] = Pa[i][j];
+  for (int i = 0; i < 6; i++)
+    for (int j = 0; j < 3; j++) v->Pb[i][j] = Pa[i][6 + j];
+  for (int i = 0; i < 3; i++)
+    for (int j = 0; j < 3; j++) v->Pbb[i][j] = Pa[6 + i][6 + j];
+  memcpy(v->bias, nb, sizeof nb);
+  v->st.kalman_updates++;
+  return w->shift_base(w->impl, port, d);
+}
+
+/* --state-kalman: the reported base `port` replaced by the Kalman update
+ * of the model's prediction (fpred, made last cycle with the Jacobian F)
+ * with it: P- = F P F' + Q, K = P- (P- + R)^-1, estimate = prediction +
+ * K (report - prediction), P = (I - K) P-. No prediction (the first
+ * cycle, or the model predicted a fall): the report, P = R (the bias
+ * states, --state-kalman-bias, keep what they learnt, uncorrelated with
+ * the base; zero at a run's first cycle). */
+static int kalman(mcp_est *v, mcp_portable *port) {
+  double bm[MCP_MAX_BASE], bp[MCP_MAX_BASE], d[MCP_MAX_BASE];
+  mcp_world *w = v->model;
+  int nm = w->base(w->impl, port, bm);
+  if (nm != 6) return MCP_ERR_STATE;
+  mcp_portable pred;
+  if (!v->have_P || !v->have_filter || mcp_world_export(w, v->fpred, &pred) != MCP_OK ||
+      w->base(w->impl, &pred, bp) != 6) {
+    memset(v->P, 0, sizeof v->P);
+    for (int k = 0; k < 6; k++) v->P[k][k] = report_var(v, k);
+    memset(v->Pb, 0, sizeof v->Pb);
+    if (!v->have_P) {
+      memset(v->bias, 0, sizeof v->bias);
+      memset(v->Pbb, 0, sizeof v->Pbb);
+      for (int j = 0; j < 3; j++) v->Pbb[j][j] = bias_start_var(v);
+    }
+    v->have_P = 1;
+    return MCP_OK;
+  }
+  if (v->cfg.state_kalman_bias > 0) return kalman_bias(v, port, bm, bp);
+  double Pp[6][6], S[6][6], K[6][6], T[6][6], Si[6][6];
+  for (int i = 0; i < 6; i++)
+    for (int j = 0; j < 6; j++) {
+      double a = 0;
+      for (int k = 0; k < 6; k++) a += v->F[i][k] * v->P[k][j];
+      T[i][j] = a;
+    }
+  for (int i = 0; i < 6; i++)
+    for (int j = 0; j < 6; j++) {
+      double a = 0;
+      for (int k = 0; k < 6; k++) a += T[i][k] * v->F[j][k];
+      Pp[i][j] = a + (i == j ? model_var(v, i) : 0);
+      S[i][j] = Pp[i][j] + (i == j ? report_var(v, i) : 0);
+    }
+  /* K = Pp S^-1. */
+  if (invert6(S, Si)) return MCP_ERR_STATE;
+  for (int i = 0; i < 6; i++)
+    for (int j = 0; j < 6; j++) {
+      double a = 0;
+      for (int k = 0; k < 6; k++) a += Pp[i][k] * Si[k][j];
       K[i][j] = a;
     }
   for (int i = 0; i < 6; i++) {

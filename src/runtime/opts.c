@@ -288,6 +288,12 @@ static const flag_def flags[] = {
      "robust (biped2d): a Kalman filter on the estimated base:\n"
      "the model's prediction and Jacobian against the report,\n"
      "the model's error Q times the report's (0 = off)"},
+    {"--state-kalman-bias", "QB", F_REAL, AT(view.state_kalman_bias), 0, 10, 0,
+     "a fraction of the report's velocity noise", NULL, NULL, 0, NULL, NULL,
+     "robust (biped2d): with --state-kalman, bias states for the\n"
+     "model's persistent error: a constant change a cycle of vx,\n"
+     "vz, pitch rate, each a random walk of QB times the report's\n"
+     "velocity error a cycle (0 = off)"},
     {"--state-filter-axes", "LIST", F_CUSTOM, 0, 0, 0, 0, NULL, NULL, filter_axes_set, 0, NULL,
      "all",
      "the base coordinates --state-filter filters (biped2d:\n"
