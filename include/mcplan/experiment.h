@@ -292,6 +292,9 @@ typedef struct mcp_exp_spec {
    * configuration gets the preset's where not given. */
   int contact_base, leg_velocity, state_filter_axes;
   double state_filter, state_kalman; /* and --state-kalman Q */
+  double state_kalman_bias;          /* --state-kalman-bias QB: every configuration
+                                        with a Kalman filter (not a column of
+                                        the results file) */
   unsigned given;                    /* the axes given explicitly: 1 << MCP_EXP_GIVEN_* */
   long trials;
   uint64_t seed;        /* base seed */

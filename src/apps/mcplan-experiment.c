@@ -65,6 +65,8 @@ static void usage(FILE *f) {
       "  --state-filter A    its base pulled A toward the model's prediction (0)\n"
       "  --state-filter-axes LIST  the coordinates filtered: x,z,pitch,vx,vz,w (all)\n"
       "  --state-kalman Q    a Kalman filter on its base, model error Q x report's (0)\n"
+      "  --state-kalman-bias QB  and bias states in it, random walk QB x report's\n"
+      "                      (0; not a column of the results file: one value a file)\n"
       "  --model-id LIST     robust: K hypotheses of the parameters identified (0)\n"
       "  --model-id-sigma LIST  m: their prediction error scale (0 = 0.002)\n",
       f);
@@ -316,7 +318,7 @@ int main(int argc, char **argv) {
         "--reuse", "--fall-tau", "--preset", "--terrain-error", "--state-error-pos",
         "--state-error-vel", "--model-error", "--ground-fix", "--world-model", "--world-samples",
         "--noise-share", "--map-fusion", "--edge-margin", "--contact-base", "--leg-velocity",
-        "--state-filter", "--state-filter-axes", "--state-kalman", "--model-id",
+        "--state-filter", "--state-filter-axes", "--state-kalman", "--state-kalman-bias", "--model-id",
         "--model-id-sigma", NULL};
     int mine = 0;
     for (int k = 0; own[k]; k++) mine |= !strcmp(f, own[k]);
@@ -435,7 +437,7 @@ int main(int argc, char **argv) {
       *(cb ? &s.contact_base : &s.leg_velocity) = v[0] == '1';
       s.given |= 1u << (cb ? MCP_EXP_GIVEN_CONTACT_BASE : MCP_EXP_GIVEN_LEG_VELOCITY);
     } else if (!strcmp(f, "--state-filter") || !strcmp(f, "--state-filter-axes") ||
-               !strcmp(f, "--state-kalman")) {
+               !strcmp(f, "--state-kalman") || !strcmp(f, "--state-kalman-bias")) {
       /* Parsed by the shared table (the same bounds and names as mcplan-run). */
       mcp_opts t;
       mcp_opts_default(&t);
@@ -448,6 +450,8 @@ int main(int argc, char **argv) {
       } else if (!strcmp(f, "--state-kalman")) {
         s.state_kalman = t.view.state_kalman;
         s.given |= 1u << MCP_EXP_GIVEN_STATE_KALMAN;
+      } else if (!strcmp(f, "--state-kalman-bias")) {
+        s.state_kalman_bias = t.view.state_kalman_bias;
       } else {
         s.state_filter_axes = (int)t.view.state_filter_axes;
       }

@@ -410,6 +410,10 @@ long mcp_exp_spec_configs(const mcp_exp_spec *s, mcp_exp_config **out,
           config_at(s, &g, t, z, p, at, &x);
           int keep = !(x.reroot && x.noise_samples); /* see uct.c */
           if (keep && x.preset == MCP_PRESET_ROBOT) expand_preset(s, &x);
+          /* --state-kalman-bias: for the configurations whose base is
+           * Kalman filtered (not a column of the results file: one value
+           * a file). */
+          if (x.view.state_kalman > 0) x.view.state_kalman_bias = s->state_kalman_bias;
           /* A value repeated in a list would run twice under one key. */
           for (long j = 0; keep && j < n; j++)
             if (mcp_exp_config_eq(&c[j], &x)) keep = 0;
