@@ -16,6 +16,7 @@
 
 #include "mcplan/estimate.h"
 #include "mcplan/portable.h"
+#include "mcplan/rng.h"
 #include "mcplan/runtime.h"
 #include "mcplan/terrain_file.h"
 #include "support/alloc.h"
@@ -243,6 +244,99 @@ static void test_refusals_name_the_flag(void **st) {
   off.err.state_pos = 0.01;
   assert_false(mcp_est_needed(&off));
   mcp_est_free(mcp_est_open(r.model, &ok, NULL, NULL, 0, why, sizeof why));
+  /* Bias states belong to the Kalman filter. */
+  mcp_view_cfg kb = {.seed = 4, .state_kalman_bias = 0.1};
+  kb.err.state_vel = 0.05;
+  assert_null(mcp_est_open(r.model, &kb, NULL, NULL, 0, why, sizeof why));
+  assert_non_null(strstr(why, "--state-kalman-bias needs --state-kalman"));
+  kb.state_kalman = 0.3;
+  kb.state_kalman_bias = 11;
+  assert_null(mcp_est_open(r.model, &kb, NULL, NULL, 0, why, sizeof why));
+  assert_non_null(strstr(why, "--state-kalman-bias"));
+  rig_close(&r);
+}
+
+/* The estimate's mean error in vx (m/s) over cycles 20..n of a walk on
+ * the rig whose world has a body 20 % heavier than the model's, reported
+ * with N(0, 1 cm) / N(0, 5 cm/s) noise on the base (a fixed seed), by an
+ * estimator configured `vc`; and its RMS. No allocation after the first
+ * cycle. */
+static double heavy_bias(rig *r, const mcp_view_cfg *vc, int n, double *rms) {
+  char why[256];
+  double f[16];
+  int np = mcp_world_params(r->truth);
+  assert_true(np >= 1 && np <= 16);
+  for (int k = 0; k < np; k++) f[k] = 1.0;
+  f[0] = 1.2; /* body mass */
+  assert_int_equal(mcp_world_set_params(r->truth, f, why, sizeof why), MCP_OK);
+  mcp_est *e = mcp_est_open(r->model, vc, NULL, NULL, 0, why, sizeof why);
+  if (!e) fail_msg("%s", why);
+  mcp_rng g;
+  mcp_rng_seed(&g, 77);
+  mcp_world_start(r->truth, r->state);
+  int a = r->dom->default_action;
+  double sum = 0, sum2 = 0;
+  int m = 0;
+  test_alloc_counts t0 = test_alloc_get();
+  for (int c = 0; c < n; c++) {
+    mcp_portable p, t;
+    assert_int_equal(mcp_world_export(r->truth, r->state, &t), MCP_OK);
+    p = t;
+    double dx = 0.01 * mcp_rng_normal(&g), dz = 0.01 * mcp_rng_normal(&g);
+    double dvx = 0.05 * mcp_rng_normal(&g), dvz = 0.05 * mcp_rng_normal(&g);
+    for (int i = 0; i < 2; i++) {
+      p.q[3 + 2 * i] += dx;
+      p.q[4 + 2 * i] += dz;
+      p.v[3 + 2 * i] += dvx;
+      p.v[4 + 2 * i] += dvz;
+      if (p.nmem >= 10) p.mem[8 + i] += dx;
+    }
+    p.q[0] += dx;
+    p.q[1] += dz;
+    p.v[0] += dvx;
+    p.v[1] += dvz;
+    assert_true(mcp_est_report(e, &p, NULL) >= 0);
+    assert_int_equal(mcp_est_commit(e, a), MCP_OK);
+    if (c == 0) t0 = test_alloc_get();
+    mcp_portable got;
+    assert_int_equal(mcp_world_export(r->model, mcp_est_state(e), &got), MCP_OK);
+    if (c >= 20) {
+      double d = got.v[0] - t.v[0];
+      sum += d;
+      sum2 += d * d;
+      m++;
+    }
+    mcp_features ft;
+    memset(&ft, 0, sizeof ft);
+    assert_int_equal(r->dom->advance(r->dom->ctx, r->state, a, r->dom->cycle, &ft), MCP_OK);
+    assert_false(ft.terminal);
+  }
+  assert_int_equal(test_alloc_since(t0), 0);
+  mcp_est_free(e);
+  *rms = sqrt(sum2 / m);
+  return sum / m;
+}
+
+/* --state-kalman-bias: with a model whose error pushes the same way every
+ * cycle (a heavier body), the bias states take most of the estimate's
+ * bias in vx away (QB = 0 is the plain filter: its code path is the one
+ * from before the bias states, checked byte for byte on mcplan-run --json). */
+static void test_bias_states_take_a_model_bias(void **st) {
+  (void)st;
+  rig r;
+  rig_open(&r);
+  mcp_view_cfg plain = {.seed = 4, .contact_base = 1, .state_kalman = 0.3};
+  plain.est_pos = 0.01;
+  plain.est_vel = 0.05;
+  mcp_view_cfg with = plain;
+  with.state_kalman_bias = 0.1;
+  double r0, r1;
+  double b0 = heavy_bias(&r, &plain, 100, &r0);
+  double b1 = heavy_bias(&r, &with, 100, &r1);
+  print_message("vx bias %.4f m/s (RMS %.4f) plain, %.4f (RMS %.4f) with bias states\n", b0, r0,
+                b1, r1);
+  assert_true(fabs(b0) > 0.004); /* the model error shows as a bias */
+  assert_true(fabs(b1) < 0.5 * fabs(b0));
   rig_close(&r);
 }
 
@@ -252,6 +346,7 @@ int main(void) {
       cmocka_unit_test(test_fusion_and_restart),
       cmocka_unit_test(test_refused_keeps_the_last),
       cmocka_unit_test(test_refusals_name_the_flag),
+      cmocka_unit_test(test_bias_states_take_a_model_bias),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -81,6 +81,8 @@ static void test_bad_values_are_named(void **st) {
   expect_bad("--fall-tau", "nan", "--fall-tau");
   expect_bad("--fall-tau", "0.5s", "--fall-tau");
   expect_bad("--noise", "-0.1", "--noise");
+  expect_bad("--state-kalman-bias", "11", "--state-kalman-bias");
+  expect_bad("--state-kalman-bias", "-0.1", "--state-kalman-bias");
   expect_bad("--nodes", "1.5", "--nodes");
   expect_bad("--duration", NULL, "needs a value");
 }

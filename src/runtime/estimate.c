@@ -548,14 +548,13 @@ static int invert6(double S[6][6], double Si[6][6]) {
 }
 
 /* --state-kalman-bias: the random walk of a bias state a cycle (the
- * fraction of the report's velocity variance), and its spread at the
- * start (the model's own error a cycle, --state-kalman's). */
+ * fraction QB of the report's velocity variance), which is also its
+ * spread at a run's start: a bias is taken to be of the size it may
+ * drift by in a cycle, and is learnt slowly. (A first design started it
+ * at --state-kalman's spread, 0.3 x 5 cm/s: the early cycles then took
+ * the report's noise for a bias; docs/results/imperfect.md.) */
 static double bias_walk_var(const mcp_est *v) {
   double q = v->cfg.state_kalman_bias * v->sv;
-  return q * q + 1e-12;
-}
-static double bias_start_var(const mcp_est *v) {
-  double q = v->cfg.state_kalman * v->sv;
   return q * q + 1e-12;
 }
 
@@ -667,7 +666,7 @@ static int kalman(mcp_est *v, mcp_portable *port) {
     if (!v->have_P) {
       memset(v->bias, 0, sizeof v->bias);
       memset(v->Pbb, 0, sizeof v->Pbb);
-      for (int j = 0; j < 3; j++) v->Pbb[j][j] = bias_start_var(v);
+      for (int j = 0; j < 3; j++) v->Pbb[j][j] = bias_walk_var(v);
     }
     v->have_P = 1;
     return MCP_OK;
