@@ -372,6 +372,14 @@ typedef struct mcp_view_cfg {
                           report, whose noise is the configured state error;
                           the model's own error taken as this fraction of
                           the report's (--state-kalman Q; 0 = off) */
+  double state_kalman_bias;   /* > 0: that filter's model also has a persistent
+                          error (a disturbance observer): bias states, a
+                          constant change per cycle of vx, vz and the pitch
+                          rate (and half of it a cycle on x, z, pitch), added
+                          to the model's prediction, each a random walk of
+                          this fraction of the report's velocity error a
+                          cycle, estimated from the innovations
+                          (--state-kalman-bias QB; 0 = off) */
   unsigned state_filter_axes; /* bit k: the filter acts on base coordinate k
                                  (the order of state_error_axes); 0 = all
                                  (--state-filter-axes) */
@@ -482,8 +490,9 @@ typedef struct mcp_view_stats {
   int contact_inside, contact_above, contact_over_gap;        /* > 5 mm, or no ground */
   /* diagnose: the planner's estimate of the floating base against the
    * truth's at each cycle, RMS (biped2d: x, z, pitch, vx, vz, pitch rate;
-   * m, rad, m/s, rad/s), after every estimation option. */
-  double est_rms[6];
+   * m, rad, m/s, rad/s), after every estimation option; and its mean
+   * (the estimate's bias: estimate - truth). */
+  double est_rms[6], est_mean[6];
   /* --model-id: the error of its last estimate against the world's
    * factors (RMS over the parameters, and the largest, as fractions; what
    * it ran is counted in est). */
