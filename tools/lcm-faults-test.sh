@@ -223,7 +223,11 @@ stall() {
   check "misses: the 2 s stop (6-7 cycles) and at most 2 more" [ "$misses" -ge 6 -a "$misses" -le 9 ]
   check "the misses are one block (no miss after it)" \
     bash -c "set -- $block; [ \$((\$2 - \$1 + 1)) = \$3 ]"
-  check "the planner skipped the backlog (a jump of >= 6 cycles, not a replay)" [ "$jump" -ge 6 ]
+  # The stop holds back 6-7 states; a replay would plan each (jumps of 1).
+  # A planner caught in mid-cycle finishes that state first and a state
+  # sent at the moment it wakes may not be in yet, so the newest it takes
+  # is 4 or more on (seen: 5, a CI run on 2026-12-18).
+  check "the planner skipped the backlog (a jump of >= 4 cycles, not a replay)" [ "$jump" -ge 4 ]
   check "and planned in order, each state once" bash -c "echo '$planned' | awk 'NR > 1 && \$1 <= last { bad = 1 } { last = \$1 } END { exit bad }'"
   check "it planned fewer cycles than the world ran by the stop" \
     [ "$(echo "$planned" | wc -l)" -le $((cycles - 5)) ]
