@@ -53,14 +53,10 @@ static mcp_est *est_open(rig *r, const mcp_view_cfg *vc, const mtf_terrain *map)
   return e;
 }
 
-/* The truth's state as a robot reports it: its base (and the feet with
- * it: biped2d's portable q[0, 1] body x, z, q[3..6] the feet) moved by a
- * fixed, cycle-dependent error of about 1 cm and 0.05 m/s, so two runs
- * see the same reports. */
-static void report(rig *r, int c, mcp_portable *p) {
-  assert_int_equal(mcp_world_export(r->t.world, r->t.state, p), MCP_OK);
-  double dx = 0.004 * sin(c), dz = 0.008 * cos(1.3 * c);
-  double dvx = 0.04 * cos(c), dvz = 0.03 * sin(2.1 * c);
+/* A biped2d portable state's base moved by dx, dz (m) and dvx, dvz (m/s),
+ * and the feet with it (q[0, 1] body x, z, q[3..6] the feet, mem[8, 9]
+ * their grip points). */
+static void shift_report(mcp_portable *p, double dx, double dz, double dvx, double dvz) {
   for (int i = 0; i < 2; i++) {
     p->q[3 + 2 * i] += dx;
     p->q[4 + 2 * i] += dz;
@@ -72,6 +68,14 @@ static void report(rig *r, int c, mcp_portable *p) {
   p->q[1] += dz;
   p->v[0] += dvx;
   p->v[1] += dvz;
+}
+
+/* The truth's state as a robot reports it: its base and feet moved by a
+ * fixed, cycle-dependent error of about 1 cm and 0.05 m/s, so two runs
+ * see the same reports. */
+static void report(rig *r, int c, mcp_portable *p) {
+  assert_int_equal(mcp_world_export(r->t.world, r->t.state, p), MCP_OK);
+  shift_report(p, 0.004 * sin(c), 0.008 * cos(1.3 * c), 0.04 * cos(c), 0.03 * sin(2.1 * c));
 }
 
 /* N cycles of estimator `e` on the rig's walk (the default action); the
@@ -279,17 +283,7 @@ static double heavy_bias(rig *r, const mcp_view_cfg *vc, int n, double *rms) {
     p = t;
     double dx = 0.01 * mcp_rng_normal(&g), dz = 0.01 * mcp_rng_normal(&g);
     double dvx = 0.05 * mcp_rng_normal(&g), dvz = 0.05 * mcp_rng_normal(&g);
-    for (int i = 0; i < 2; i++) {
-      p.q[3 + 2 * i] += dx;
-      p.q[4 + 2 * i] += dz;
-      p.v[3 + 2 * i] += dvx;
-      p.v[4 + 2 * i] += dvz;
-      if (p.nmem >= 10) p.mem[8 + i] += dx;
-    }
-    p.q[0] += dx;
-    p.q[1] += dz;
-    p.v[0] += dvx;
-    p.v[1] += dvz;
+    shift_report(&p, dx, dz, dvx, dvz);
     assert_true(mcp_est_report(e, &p, NULL) >= 0);
     assert_int_equal(mcp_est_commit(e, a), MCP_OK);
     if (c == 0) t0 = test_alloc_get();

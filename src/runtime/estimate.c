@@ -74,9 +74,6 @@ struct mcp_est {
   int mid_used;
 };
 
-static void with_margin(const mtf_terrain *in, double m, const mcp_obs *so, const int *stance,
-                        mtf_terrain *out);
-
 /* Model error's planner side (model_id.c): --model-known gives the
  * planner's model the world's parameters; --model-id opens its bank. */
 static int est_model_open(mcp_est *v, char *why, size_t n) {
@@ -162,7 +159,7 @@ mcp_est *mcp_est_open(mcp_world *model, const mcp_view_cfg *cfg, const mtf_terra
     rc = MCP_OK;
   }
   e->planned = e->seen;
-  if (cfg->edge_margin > 0) with_margin(&e->seen, cfg->edge_margin, NULL, NULL, &e->planned);
+  if (cfg->edge_margin > 0) mcp_est_margin_map(&e->seen, cfg->edge_margin, NULL, NULL, &e->planned);
   if ((cfg->contact_base || cfg->leg_velocity) &&
       (!model->base || !model->shift_base || !model->feet || e->seen.n_boxes > 0)) {
     snprintf(why, n, "%s: %s has no planar feet to estimate from",
@@ -332,7 +329,7 @@ static int fix_ground(mcp_est *v, const int *felt, const mcp_obs *seen_obs) {
  * moved M inward (a step's shared edge stays), so plans keep their
  * footholds M from where the map says an edge is; a platform keeps at
  * least 2 cm, and an edge never moves past a foot the robot stands on. */
-static void with_margin(const mtf_terrain *in, double m, const mcp_obs *so, const int *stance,
+void mcp_est_margin_map(const mtf_terrain *in, double m, const mcp_obs *so, const int *stance,
                         mtf_terrain *out) {
   *out = *in;
   for (int i = 0; i < out->n_platforms; i++) {
@@ -358,11 +355,6 @@ static void with_margin(const mtf_terrain *in, double m, const mcp_obs *so, cons
     out->box[i].hx += m;
     out->box[i].hy += m;
   }
-}
-
-void mcp_est_margin_map(const mtf_terrain *in, double m, const mcp_obs *so, const int *stance,
-                        mtf_terrain *out) {
-  with_margin(in, m, so, stance, out);
 }
 
 /* The platform of map `m` whose top is under x, or -1 (a gap). */
@@ -833,7 +825,7 @@ int mcp_est_commit(mcp_est *v, int running) {
     if (m > 0) {
       mcp_obs so;
       dm->observe(dm->ctx, v->pstate, &so);
-      with_margin(&v->seen, m, &so, v->felt, &v->planned);
+      mcp_est_margin_map(&v->seen, m, &so, v->felt, &v->planned);
       plan = &v->planned;
     }
     rc = mcp_world_set_terrain(v->model, plan, why, sizeof why);
