@@ -380,6 +380,14 @@ typedef struct mcp_view_cfg {
                           this fraction of the report's velocity error a
                           cycle, estimated from the innovations
                           (--state-kalman-bias QB; 0 = off) */
+  double state_kalman_gate;   /* > 0: that filter's innovation gate: a report
+                          whose squared Mahalanobis distance from the
+                          model's prediction is above this (chi-square, six
+                          coordinates) restarts the filter from the report:
+                          there the prediction failed (the model put a
+                          touchdown a step early or late), not the report,
+                          whose noise is known (--state-kalman-gate G;
+                          0 = off) */
   unsigned state_filter_axes; /* bit k: the filter acts on base coordinate k
                                  (the order of state_error_axes); 0 = all
                                  (--state-filter-axes) */
@@ -445,6 +453,20 @@ typedef struct mcp_view_cfg {
   int model_id_pf;        /* the bank weighed and resampled each cycle (a
                              particle filter) instead of moved by an
                              ensemble Kalman update (--model-id-pf) */
+  /* Identification when the report is noisy (biped2d, with state_kalman;
+   * not with model_id): a fixed grid of hypotheses over a few parameters,
+   * each one-cycle prediction of the base weighed by the state filter's
+   * innovation likelihood, accumulated over the run (multiple-model
+   * adaptive estimation: the filter's innovation covariance, not a
+   * guessed spread, says how much a miss means); the planner's model is
+   * the posterior mean. G^d one-cycle simulations a cycle (d parameters),
+   * outside the budget, counted in mcp_est_stats.id_sim_seconds. */
+  int model_id_grid;        /* G values a parameter, spanning the noise
+                               model's range (--model-id-grid G; 0 = off) */
+  unsigned model_id_params; /* bit k: parameter k + 1 is on the grid, the
+                               others nominal (--model-id-params LIST;
+                               0: body mass and leg length stiffness, the
+                               two that cost the runs) */
   /* Diagnoses of model error (not methods): */
   int model_only;  /* the world's parameter k (1..n) alone is off, the rest
                       nominal (--model-error-only K; 0 = all) */
@@ -472,6 +494,7 @@ typedef struct mcp_est_stats {
   int height_fixes, edge_fixes;   /* ground_fix corrections */
   int base_fixes, velocity_fixes; /* contact_base, leg_velocity corrections */
   int kalman_updates;             /* state_kalman updates made */
+  int kalman_gated;               /* reports the gate took as they are */
   int contact_rejected;           /* contact_base: stance feet too far off
                                      their top to be on it (not used) */
   double id_sim_seconds;          /* --model-id: simulated seconds it ran

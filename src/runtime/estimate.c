@@ -72,6 +72,7 @@ struct mcp_est {
   int n_params;
   mcp_mid *mid;
   int mid_used;
+  mcp_mgrid *grid; /* --model-id-grid's bank */
 };
 
 /* Model error's planner side (model_id.c): --model-known gives the
@@ -117,6 +118,25 @@ static int est_model_open(mcp_est *v, char *why, size_t n) {
                       c->model_id_pf, mcp_rng_derive(c->seed, STREAM_MODEL_ID)};
     v->mid = mcp_mid_open(v->model, &mc, why, n);
     if (!v->mid) return MCP_ERR_CONFIG;
+    v->n_params = mcp_world_params(v->model);
+  }
+  if (c->model_id_params && !(c->model_id_grid > 0)) {
+    snprintf(why, n, "--model-id-params needs --model-id-grid");
+    return MCP_ERR_CONFIG;
+  }
+  if (c->model_id_grid > 0 && !c->model_known) {
+    /* The grid weighs the state filter's innovations: it needs the
+     * filter, and one identification at a time. */
+    if (!(c->state_kalman > 0) || c->model_id > 0 || c->state_kalman_bias > 0) {
+      snprintf(why, n, "--model-id-grid %s",
+               !(c->state_kalman > 0) ? "needs --state-kalman (it weighs the filter's innovations)"
+               : c->model_id > 0      ? "not with --model-id (one identification at a time)"
+                                      : "not with --state-kalman-bias (both take the model's error)");
+      return MCP_ERR_CONFIG;
+    }
+    v->grid = mcp_mgrid_open(v->model, c->model_id_grid, c->model_id_params,
+                             v->sm > 0 ? v->sm : 0.2, why, n);
+    if (!v->grid) return MCP_ERR_CONFIG;
     v->n_params = mcp_world_params(v->model);
   }
   return MCP_OK;
@@ -194,6 +214,14 @@ mcp_est *mcp_est_open(mcp_world *model, const mcp_view_cfg *cfg, const mtf_terra
     snprintf(why, n, "--state-kalman-bias needs --state-kalman");
     goto fail;
   }
+  if (!(cfg->state_kalman_gate >= 0)) {
+    snprintf(why, n, "--state-kalman-gate %g: a chi-square bound >= 0", cfg->state_kalman_gate);
+    goto fail;
+  }
+  if (cfg->state_kalman_gate > 0 && !(cfg->state_kalman > 0)) {
+    snprintf(why, n, "--state-kalman-gate needs --state-kalman");
+    goto fail;
+  }
   if (!e->pstate || !e->fpred || !e->fd) {
     snprintf(why, n, "out of memory");
     goto fail;
@@ -207,6 +235,7 @@ fail:
 
 void mcp_est_free(mcp_est *e) {
   if (!e) return;
+  mcp_mgrid_free(e->grid);
   mcp_mid_free(e->mid);
   free(e->pstate);
   free(e->fpred);
@@ -218,6 +247,13 @@ int mcp_est_reset(mcp_est *e) {
   e->have_filter = 0;
   e->have_P = 0;
   e->refused = 0;
+  if (e->grid) {
+    /* A new run's world may be another robot's: learnt anew. */
+    char why[256];
+    mcp_mgrid_reset(e->grid);
+    if (mcp_world_set_params(e->model, mcp_mgrid_estimate(e->grid), why, sizeof why))
+      return MCP_ERR_CONFIG;
+  }
   if (e->mid && e->mid_used) {
     /* The bank compares each report with last cycle's state: a new run has
      * none. Opened anew (its draws as at the start). */
@@ -547,6 +583,24 @@ static double bias_walk_var(const mcp_est *v) {
   return q * q + 1e-12;
 }
 
+/* --state-kalman-gate: whether the innovation y, under the inverse of its
+ * covariance Si, is too far to be the report's noise (its squared
+ * Mahalanobis distance above the gate). Then the prediction failed, not
+ * the report, whose noise is known: the filter restarts from the report
+ * (P = R), and the grid bank does not weigh that cycle; counted. */
+static int gated(mcp_est *v, double Si[6][6], const double *y) {
+  if (!(v->cfg.state_kalman_gate > 0)) return 0;
+  double m2 = 0;
+  for (int i = 0; i < 6; i++)
+    for (int k = 0; k < 6; k++) m2 += y[i] * Si[i][k] * y[k];
+  if (!(m2 > v->cfg.state_kalman_gate)) return 0;
+  memset(v->P, 0, sizeof v->P);
+  for (int k = 0; k < 6; k++) v->P[k][k] = report_var(v, k);
+  memset(v->Pb, 0, sizeof v->Pb);
+  v->st.kalman_gated++;
+  return 1;
+}
+
 /* --state-kalman-bias: the update with the base augmented by three bias
  * states b (a disturbance observer): the model's prediction is off by a
  * persistent change a cycle of vx, vz and the pitch rate (a mass or a
@@ -602,6 +656,7 @@ static int kalman_bias(mcp_est *v, mcp_portable *port, const double *bm, const d
     for (int j = 0; j < 3; j++) sp[i] += Fa[i][6 + j] * v->bias[j];
   }
   for (int i = 0; i < 6; i++) y[i] = bm[i] - sp[i];
+  if (gated(v, Si, y)) return MCP_OK;
   for (int i = 0; i < 6; i++) {
     double a = sp[i];
     for (int k = 0; k < 6; k++) a += K[i][k] * y[k];
@@ -652,6 +707,7 @@ static int kalman(mcp_est *v, mcp_portable *port) {
     memset(v->P, 0, sizeof v->P);
     for (int k = 0; k < 6; k++) v->P[k][k] = report_var(v, k);
     memset(v->Pb, 0, sizeof v->Pb);
+    if (v->grid) mcp_mgrid_skip(v->grid);
     if (!v->have_P) {
       memset(v->bias, 0, sizeof v->bias);
       memset(v->Pbb, 0, sizeof v->Pbb);
@@ -683,9 +739,17 @@ static int kalman(mcp_est *v, mcp_portable *port) {
       for (int k = 0; k < 6; k++) a += Pp[i][k] * Si[k][j];
       K[i][j] = a;
     }
+  double y[6];
+  for (int i = 0; i < 6; i++) y[i] = bm[i] - bp[i];
+  if (gated(v, Si, y)) {
+    if (v->grid) mcp_mgrid_skip(v->grid);
+    return MCP_OK;
+  }
+  int rc = v->grid ? mcp_mgrid_weigh(v->grid, w, bm, Si) : MCP_OK;
+  if (rc) return rc;
   for (int i = 0; i < 6; i++) {
     double a = bp[i];
-    for (int k = 0; k < 6; k++) a += K[i][k] * (bm[k] - bp[k]);
+    for (int k = 0; k < 6; k++) a += K[i][k] * y[k];
     d[i] = a - bm[i];
   }
   for (int i = 0; i < 6; i++)
@@ -849,6 +913,14 @@ int mcp_est_commit(mcp_est *v, int running) {
     v->have_filter =
         dm->advance(dm->ctx, v->fpred, running, dm->cycle, &f) == MCP_OK && !f.terminal;
     if (v->have_filter && v->cfg.state_kalman > 0) kalman_jacobian(v, running);
+    /* --model-id-grid: every hypothesis's prediction, weighed next cycle. */
+    if (v->grid) {
+      if (!v->have_filter) {
+        mcp_mgrid_skip(v->grid);
+      } else if ((rc = mcp_mgrid_predict(v->grid, v->model, v->pstate, running))) {
+        return rc;
+      }
+    }
   }
   return MCP_OK;
 }
@@ -863,12 +935,14 @@ int mcp_est_known(const mcp_est *e, int i, double *z) {
 }
 
 const double *mcp_est_id_estimate(const mcp_est *e) {
-  return e->mid ? mcp_mid_estimate(e->mid) : NULL;
+  return e->mid ? mcp_mid_estimate(e->mid) : e->grid ? mcp_mgrid_estimate(e->grid)
+                                                     : NULL;
 }
 const double *mcp_est_id_draw(mcp_est *e) { return e->mid ? mcp_mid_draw(e->mid) : NULL; }
-int mcp_est_id_params(const mcp_est *e) { return e->mid ? e->n_params : 0; }
+int mcp_est_id_params(const mcp_est *e) { return e->mid || e->grid ? e->n_params : 0; }
 
 void mcp_est_stats_get(const mcp_est *e, mcp_est_stats *out) {
   *out = e->st;
   if (e->mid) mcp_mid_counts(e->mid, &out->id_sim_seconds, &out->id_updates, &out->id_resamples);
+  if (e->grid) mcp_mgrid_counts(e->grid, &out->id_sim_seconds, &out->id_updates);
 }

@@ -33,7 +33,9 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "mcplan/portable.h"
 #include "mcplan/rng.h"
+#include "runtime/world_impl.h"
 
 /* What a prediction is compared on (obs_of). */
 #define MCP_MID_OBS 8
@@ -353,4 +355,137 @@ int mcp_mid_perturb_truth(mcp_world *truth, double f, uint64_t seed, int only, d
   for (int j = 0; only && j < *np; j++)
     if (j != only - 1) factor[j] = 1.0;
   return mcp_world_set_params(truth, factor, why, n);
+}
+
+/* --model-id-grid: the grid bank (model_id.h). Why not the ensemble above
+ * under a noisy report: its comparison's spread is a guess, the same for
+ * every cycle, and its members share last cycle's estimate, whose error
+ * they take for the parameters' (the estimate wandered a few per cent from
+ * the nominal with no model error at all). Here a miss is weighed by the
+ * state filter's own innovation covariance (the report's noise and the
+ * estimate's propagated uncertainty together), on a grid over the few
+ * parameters that cost the runs, with no update to go astray: only the
+ * weights move. */
+struct mcp_mgrid {
+  int n, np, have;
+  double th[MCP_MGRID_MAX][MCP_MAX_PARAMS];
+  double ll[MCP_MGRID_MAX];
+  double bp[MCP_MGRID_MAX][6];
+  unsigned char ok[MCP_MGRID_MAX];
+  double est[MCP_MAX_PARAMS];
+  void *scratch;
+  double sim;
+  int updates;
+};
+
+mcp_mgrid *mcp_mgrid_open(const mcp_world *model, int g, unsigned params, double spread,
+                          char *why, size_t n) {
+  int np = mcp_world_params(model), dims[MCP_MAX_PARAMS], nd = 0;
+  if (np <= 0 || !model->base) {
+    snprintf(why, n, "--model-id-grid: %s cannot set its model parameters in place",
+             mcp_world_domain(model)->name);
+    return NULL;
+  }
+  if (!params) params = np >= 3 ? 1u | 4u : 1u;
+  if (params >> np) {
+    snprintf(why, n, "--model-id-params: %s has parameters 1 to %d",
+             mcp_world_domain(model)->name, np);
+    return NULL;
+  }
+  for (int j = 0; j < np; j++)
+    if (params & (1u << j)) dims[nd++] = j;
+  long total = 1;
+  for (int d = 0; d < nd; d++) total *= g;
+  if (g < 2 || g > 9 || total > MCP_MGRID_MAX || !(spread > 0 && spread <= 0.9)) {
+    snprintf(why, n,
+             "--model-id-grid %d: 2 to 9 values a parameter, at most %d hypotheses "
+             "(%d parameters on the grid), a range in (0, 0.9]",
+             g, MCP_MGRID_MAX, nd);
+    return NULL;
+  }
+  mcp_mgrid *m = calloc(1, sizeof *m);
+  const mcp_domain *d = mcp_world_domain(model);
+  if (m) m->scratch = aligned_alloc(64, (d->state_size + 63) / 64 * 64);
+  if (!m || !m->scratch) {
+    mcp_mgrid_free(m);
+    snprintf(why, n, "out of memory");
+    return NULL;
+  }
+  m->n = (int)total;
+  m->np = np;
+  for (int i = 0; i < m->n; i++) {
+    for (int j = 0; j < MCP_MAX_PARAMS; j++) m->th[i][j] = 1.0;
+    for (int k = 0, q = i; k < nd; k++, q /= g)
+      m->th[i][dims[k]] = 1.0 - spread + 2.0 * spread * (q % g) / (g - 1);
+  }
+  mcp_mgrid_reset(m);
+  return m;
+}
+
+void mcp_mgrid_free(mcp_mgrid *m) {
+  if (!m) return;
+  free(m->scratch);
+  free(m);
+}
+
+void mcp_mgrid_reset(mcp_mgrid *m) {
+  m->have = 0;
+  for (int i = 0; i < m->n; i++) m->ll[i] = 0.0;
+  for (int j = 0; j < MCP_MAX_PARAMS; j++) m->est[j] = 1.0;
+}
+
+int mcp_mgrid_predict(mcp_mgrid *m, mcp_world *model, const void *state, int running) {
+  const mcp_domain *d = mcp_world_domain(model);
+  char why[256];
+  int rc;
+  for (int i = 0; i < m->n; i++) {
+    if ((rc = mcp_world_set_params(model, m->th[i], why, sizeof why))) return rc;
+    memcpy(m->scratch, state, d->state_size);
+    mcp_features f;
+    memset(&f, 0, sizeof f);
+    mcp_portable out;
+    m->ok[i] = d->advance(d->ctx, m->scratch, running, d->cycle, &f) == MCP_OK && !f.terminal &&
+               mcp_world_export(model, m->scratch, &out) == MCP_OK &&
+               model->base(model->impl, &out, m->bp[i]) == 6;
+    m->sim += f.time;
+  }
+  m->have = 1;
+  return mcp_world_set_params(model, m->est, why, sizeof why);
+}
+
+void mcp_mgrid_skip(mcp_mgrid *m) { m->have = 0; }
+
+int mcp_mgrid_weigh(mcp_mgrid *m, mcp_world *model, const double *bm, double si[6][6]) {
+  if (!m->have) return MCP_OK;
+  m->have = 0;
+  double top = -INFINITY;
+  for (int i = 0; i < m->n; i++) {
+    double y[6], q = 0.0;
+    for (int k = 0; k < 6; k++) y[k] = bm[k] - m->bp[i][k];
+    for (int k = 0; k < 6; k++)
+      for (int l = 0; l < 6; l++) q += y[k] * si[k][l] * y[l];
+    /* A hypothesis that predicted a fall, or none, for a robot that
+     * reports it stands is as unlikely as a far miss. */
+    m->ll[i] += m->ok[i] && isfinite(q) ? -0.5 * q : -1e3;
+    if (m->ll[i] > top) top = m->ll[i];
+  }
+  double sw = 0.0, est[MCP_MAX_PARAMS] = {0};
+  for (int i = 0; i < m->n; i++) {
+    /* The best at 0, so the weights cannot all underflow. */
+    m->ll[i] -= top;
+    double w = exp(m->ll[i]);
+    sw += w;
+    for (int j = 0; j < m->np; j++) est[j] += w * m->th[i][j];
+  }
+  for (int j = 0; j < m->np; j++) m->est[j] = est[j] / sw;
+  m->updates++;
+  char why[256];
+  return mcp_world_set_params(model, m->est, why, sizeof why);
+}
+
+const double *mcp_mgrid_estimate(const mcp_mgrid *m) { return m->est; }
+int mcp_mgrid_params(const mcp_mgrid *m) { return m->np; }
+void mcp_mgrid_counts(const mcp_mgrid *m, double *sim_seconds, int *updates) {
+  *sim_seconds = m->sim;
+  *updates = m->updates;
 }

@@ -46,6 +46,40 @@ const double *mcp_mid_draw(mcp_mid *m);
 /* Simulated seconds run, updates, resamplings. */
 void mcp_mid_counts(const mcp_mid *m, double *sim_seconds, int *updates, int *resamples);
 
+/* Identification from a noisy report (--model-id-grid, estimate.c's
+ * state filter calls it): a fixed grid of hypotheses over d parameters,
+ * G values each spanning U[1-F, 1+F] (G^d <= MCP_MGRID_MAX), the others
+ * nominal. Each cycle every hypothesis predicts the base one cycle ahead
+ * from the filter's estimate (mcp_mgrid_predict), and next cycle it is
+ * weighed by the Gaussian likelihood of the report under the filter's
+ * innovation covariance (mcp_mgrid_weigh), accumulated over the run; the
+ * estimate is the posterior mean. Multiple-model adaptive estimation. */
+#define MCP_MGRID_MAX 128
+
+typedef struct mcp_mgrid mcp_mgrid;
+
+/* `g` values a parameter (2 to 9), `params` bit k: parameter k + 1 on the
+ * grid (0: body mass and leg length stiffness, parameters 1 and 3),
+ * `spread` F. Allocates, once; NULL with a reason. */
+mcp_mgrid *mcp_mgrid_open(const mcp_world *model, int g, unsigned params, double spread,
+                          char *why, size_t n);
+void mcp_mgrid_free(mcp_mgrid *m);
+/* A new run: equal weights, the nominal estimate. */
+void mcp_mgrid_reset(mcp_mgrid *m);
+/* Each hypothesis's prediction of the base a cycle after `state` under
+ * `running` (its parameters set on `model` in turn; left on the
+ * estimate). MCP_OK or MCP_ERR_*. */
+int mcp_mgrid_predict(mcp_mgrid *m, mcp_world *model, const void *state, int running);
+/* The report's base `bm` (6) against the predictions, with the inverse
+ * innovation covariance `si`; the posterior mean set on `model`. Without
+ * predictions from last cycle nothing is weighed. */
+int mcp_mgrid_weigh(mcp_mgrid *m, mcp_world *model, const double *bm, double si[6][6]);
+/* Last cycle's predictions are not to be weighed (the filter restarted). */
+void mcp_mgrid_skip(mcp_mgrid *m);
+const double *mcp_mgrid_estimate(const mcp_mgrid *m);
+int mcp_mgrid_params(const mcp_mgrid *m);
+void mcp_mgrid_counts(const mcp_mgrid *m, double *sim_seconds, int *updates);
+
 #endif
 
 /* The world's model error as the view applies it: mcp_world_perturb's

@@ -159,6 +159,33 @@ static int filter_axes_set(mcp_opts *o, const char *v, char *err, size_t n) {
   return axes_parse("--state-filter-axes", v, &o->view.state_filter_axes, err, n);
 }
 
+/* --model-id-params: distinct parameter numbers 1..16 (the order of
+ * --model-error-only's), comma-separated, as a mask (bit k: k + 1). */
+static int id_params_set(mcp_opts *o, const char *v, char *err, size_t n) {
+  unsigned mask = 0;
+  const char *at = v;
+  while (*at) {
+    char *end;
+    long k = strtol(at, &end, 10);
+    if (end == at || (*end && *end != ',') || k < 1 || k > MCP_MAX_PARAMS ||
+        (mask & (1u << (k - 1)))) {
+      snprintf(err, n,
+               "bad value '%s' for --model-id-params: expected distinct parameter "
+               "numbers 1 to %d, comma-separated",
+               quote(v).s, MCP_MAX_PARAMS);
+      return MCP_ERR_ARG;
+    }
+    mask |= 1u << (k - 1);
+    at = *end ? end + 1 : end;
+  }
+  if (!mask) {
+    snprintf(err, n, "bad value '%s' for --model-id-params: no parameter named", quote(v).s);
+    return MCP_ERR_ARG;
+  }
+  o->view.model_id_params = mask;
+  return MCP_OK;
+}
+
 #define AT(m) offsetof(mcp_opts, m)
 #define SECTION(t) \
   { t, NULL, F_SECTION, 0, 0, 0, 0, NULL, NULL, NULL, 0, NULL, NULL, NULL }
@@ -294,6 +321,12 @@ static const flag_def flags[] = {
      "model's persistent error: a constant change a cycle of vx,\n"
      "vz, pitch rate, each a random walk of QB times the report's\n"
      "velocity error a cycle (0 = off)"},
+    {"--state-kalman-gate", "G", F_REAL, AT(view.state_kalman_gate), 0, 1e6, 0,
+     "a chi-square bound", NULL, NULL, 0, NULL, NULL,
+     "robust (biped2d): with --state-kalman, a report whose squared\n"
+     "Mahalanobis distance from the prediction is above G (six\n"
+     "coordinates: 22.5 is 1 in 1000) restarts the filter from it\n"
+     "(the prediction failed, not the report) (0 = off)"},
     {"--state-filter-axes", "LIST", F_CUSTOM, 0, 0, 0, 0, NULL, NULL, filter_axes_set, 0, NULL,
      "all",
      "the base coordinates --state-filter filters (biped2d:\n"
@@ -346,6 +379,19 @@ static const flag_def flags[] = {
      NULL, NULL,
      "--model-id: a particle filter (weights and resampling)\n"
      "instead of the ensemble Kalman update"},
+    {"--model-id-grid", "G", F_WHOLE, AT(view.model_id_grid), 0, 9, 0, "values a parameter",
+     NULL, NULL, 0, NULL, NULL,
+     "robust (biped2d): with --state-kalman, identify a few of the\n"
+     "world's parameters (--model-id-params) on a grid of G values\n"
+     "each across the error model's range, each hypothesis's\n"
+     "prediction weighed by the filter's innovation likelihood\n"
+     "over the run; the planner's model is the posterior mean\n"
+     "(G^d one-cycle simulations a cycle, outside the budget; for a\n"
+     "noisy state report; not with --model-id; 0 = off)"},
+    {"--model-id-params", "LIST", F_CUSTOM, 0, 0, 0, 0, NULL, NULL, id_params_set, 0, NULL,
+     "1,3",
+     "--model-id-grid: the parameters on the grid, numbered\n"
+     "as for --model-error-only (1 body mass, 3 leg length stiffness)"},
     {"--model-error-only", "K", F_WHOLE, AT(view.model_only), 0, 16, 0, "a parameter number",
      NULL, NULL, 0, NULL, NULL,
      "a diagnosis: only the world's parameter K is off (biped2d:\n"
