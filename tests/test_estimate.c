@@ -253,6 +253,30 @@ static void test_refusals_name_the_flag(void **st) {
   kb.state_kalman_bias = 11;
   assert_null(mcp_est_open(r.model, &kb, NULL, NULL, 0, why, sizeof why));
   assert_non_null(strstr(why, "--state-kalman-bias"));
+  /* The gate and the grid belong to the Kalman filter; the grid is one
+   * identification, on a few parameters of the world's. */
+  static const struct {
+    mcp_view_cfg vc;
+    const char *why;
+  } kalman_only[] = {
+      {{.seed = 4, .state_kalman_gate = 22.5}, "--state-kalman-gate needs --state-kalman"},
+      {{.seed = 4, .model_id_grid = 5}, "--model-id-grid needs --state-kalman"},
+      {{.seed = 4, .model_id_params = 1}, "--model-id-params needs --model-id-grid"},
+      {{.seed = 4, .state_kalman = 0.3, .model_id_grid = 5, .model_id = 8},
+       "--model-id-grid not with --model-id"},
+      {{.seed = 4, .state_kalman = 0.3, .model_id_grid = 1}, "--model-id-grid 1: 2 to 9"},
+      {{.seed = 4, .state_kalman = 0.3, .model_id_grid = 9, .model_id_params = 7},
+       "at most 128 hypotheses"},
+      {{.seed = 4, .state_kalman = 0.3, .model_id_grid = 3, .model_id_params = 1u << 12},
+       "--model-id-params: biped2d has parameters 1 to 9"},
+  };
+  for (size_t k = 0; k < sizeof kalman_only / sizeof kalman_only[0]; k++) {
+    mcp_view_cfg vc = kalman_only[k].vc;
+    vc.err.state_vel = 0.05;
+    why[0] = '\0';
+    assert_null(mcp_est_open(r.model, &vc, NULL, NULL, 0, why, sizeof why));
+    if (!strstr(why, kalman_only[k].why)) fail_msg("want \"%s\": \"%s\"", kalman_only[k].why, why);
+  }
   rig_close(&r);
 }
 
@@ -329,6 +353,135 @@ static void test_bias_states_take_a_model_bias(void **st) {
   rig_close(&r);
 }
 
+/* The RMS miss (m/s) of the model's one-cycle prediction of the forward
+ * speed against the rig's world over its next n cycles of walking, each
+ * from the world's own state, with parameters `th` (NULL: nominal); the
+ * model is left nominal. */
+static double predict_miss(rig *r, const double *th, int n) {
+  char why[256];
+  double one[16];
+  for (int k = 0; k < 16; k++) one[k] = 1.0;
+  assert_int_equal(mcp_world_set_params(r->model, th ? th : one, why, sizeof why), MCP_OK);
+  const mcp_domain *dm = mcp_world_domain(r->model);
+  void *s = aligned_alloc(64, (dm->state_size + 63) / 64 * 64);
+  unsigned char *save = malloc(r->t.dom->state_size);
+  assert_non_null(s);
+  assert_non_null(save);
+  memcpy(save, r->t.state, r->t.dom->state_size);
+  int a = r->t.dom->default_action;
+  double sum2 = 0;
+  for (int c = 0; c < n; c++) {
+    mcp_portable p, q, t;
+    assert_int_equal(mcp_world_export(r->t.world, r->t.state, &p), MCP_OK);
+    assert_int_equal(mcp_world_import(r->model, &p, s), MCP_OK);
+    mcp_features f;
+    memset(&f, 0, sizeof f);
+    assert_int_equal(dm->advance(dm->ctx, s, a, dm->cycle, &f), MCP_OK);
+    memset(&f, 0, sizeof f);
+    assert_int_equal(r->t.dom->advance(r->t.dom->ctx, r->t.state, a, r->t.dom->cycle, &f), MCP_OK);
+    assert_int_equal(mcp_world_export(r->model, s, &q), MCP_OK);
+    assert_int_equal(mcp_world_export(r->t.world, r->t.state, &t), MCP_OK);
+    sum2 += (q.v[0] - t.v[0]) * (q.v[0] - t.v[0]);
+  }
+  memcpy(r->t.state, save, r->t.dom->state_size);
+  free(save);
+  free(s);
+  assert_int_equal(mcp_world_set_params(r->model, one, why, sizeof why), MCP_OK);
+  return sqrt(sum2 / n);
+}
+
+/* --model-id-grid and --state-kalman-gate on the rig whose world has a
+ * body 15 % heavier than the model's (between two of the grid's values,
+ * 1.1 and 1.2), reported with N(0, 1 cm) / N(0, 5 cm/s) noise on the base:
+ * one report is kicked by 0.5 m/s (cycle 60). With the gate it is taken
+ * as it is (the filter restarts from it, the grid does not weigh it);
+ * without it the kick is filtered (the estimate pulled back toward the
+ * prediction) and weighed as evidence. After 100 cycles of walking the
+ * grid's model predicts the world's forward speed a cycle ahead at least
+ * four times as well as the nominal model, either way (walking on flat
+ * ground shows the ratio of leg stiffness to mass better than either:
+ * the grid takes some of the heavier body for a softer leg). No
+ * allocation after the first cycle. */
+static void test_grid_identifies_under_noise(void **st) {
+  (void)st;
+  rig r;
+  rig_open(&r);
+  char why[256];
+  double f[16];
+  int np = mcp_world_params(r.t.world);
+  for (int k = 0; k < np; k++) f[k] = 1.0;
+  f[0] = 1.15;
+  assert_int_equal(mcp_world_set_params(r.t.world, f, why, sizeof why), MCP_OK);
+  for (int gate = 0; gate <= 1; gate++) {
+    mcp_view_cfg vc = {.seed = 4, .state_kalman = 0.3, .model_id_grid = 5, .est_model = 0.2};
+    vc.est_pos = 0.01;
+    vc.est_vel = 0.05;
+    vc.state_kalman_gate = gate ? 22.5 : 0;
+    mcp_est *e = est_open(&r, &vc, NULL);
+    assert_int_equal(mcp_est_id_params(e), np);
+    mcp_rng g;
+    mcp_rng_seed(&g, 77);
+    mcp_world_start(r.t.world, r.t.state);
+    int a = r.t.dom->default_action;
+    test_alloc_counts t0 = test_alloc_get();
+    for (int c = 0; c < 100; c++) {
+      mcp_portable p;
+      assert_int_equal(mcp_world_export(r.t.world, r.t.state, &p), MCP_OK);
+      double kick = c == 60 ? 0.5 : 0.0;
+      shift_report(&p, 0.01 * mcp_rng_normal(&g), 0.01 * mcp_rng_normal(&g),
+                   0.05 * mcp_rng_normal(&g) + kick, 0.05 * mcp_rng_normal(&g));
+      double vx = p.v[0]; /* the report is filtered in place */
+      assert_true(mcp_est_report(e, &p, NULL) >= 0);
+      if (c == 60) {
+        mcp_portable got;
+        assert_int_equal(mcp_world_export(r.model, mcp_est_state(e), &got), MCP_OK);
+        double off = fabs(got.v[0] - vx);
+        print_message("gate %d: the kicked report's vx %.3f, the estimate %.3f\n", gate, vx,
+                      got.v[0]);
+        if (gate)
+          assert_true(off < 1e-9);
+        else
+          assert_true(off > 0.1);
+      }
+      assert_int_equal(mcp_est_commit(e, a), MCP_OK);
+      if (c == 0) t0 = test_alloc_get();
+      mcp_features ft;
+      memset(&ft, 0, sizeof ft);
+      assert_int_equal(r.t.dom->advance(r.t.dom->ctx, r.t.state, a, r.t.dom->cycle, &ft), MCP_OK);
+      assert_false(ft.terminal);
+    }
+    assert_int_equal(test_alloc_since(t0), 0);
+    const double *th = mcp_est_id_estimate(e);
+    mcp_est_stats es;
+    mcp_est_stats_get(e, &es);
+    print_message(
+        "gate %d: body mass %.3f (world 1.15), leg stiffness %.3f (world 1); "
+        "%d gated, %d weighings, %.1f s simulated\n",
+        gate, th[0], th[2], es.kalman_gated, es.id_updates, es.id_sim_seconds);
+    /* What the planner gets from it: the next 20 cycles predicted from
+     * the world's own state, with the grid's parameters and with the
+     * nominal ones, against the world. */
+    double est[16];
+    memcpy(est, th, sizeof(double) * (size_t)np);
+    double miss = predict_miss(&r, est, 20), nominal = predict_miss(&r, NULL, 20);
+    print_message("gate %d: the forward speed a cycle ahead %.1f mm/s off (nominal %.1f)\n",
+                  gate, 1e3 * miss, 1e3 * nominal);
+    assert_true(th[0] > 1.05); /* heavier, as the world is */
+    assert_true(miss < 0.25 * nominal);
+    /* The kick, and the next report against the prediction from it. */
+    if (gate)
+      assert_true(es.kalman_gated >= 1 && es.kalman_gated <= 2);
+    else
+      assert_int_equal(es.kalman_gated, 0);
+    assert_true(es.id_updates >= 90);
+    /* A new run starts from the nominal model. */
+    assert_int_equal(mcp_est_reset(e), MCP_OK);
+    assert_true(mcp_est_id_estimate(e)[0] == 1.0);
+    mcp_est_free(e);
+  }
+  rig_close(&r);
+}
+
 /* --edge-margin's map (mcp_est_margin_map): an edge that borders a gap
  * moves M inward, a step's shared edge stays, a short platform keeps
  * 2 cm, an edge never moves past a foot the robot stands on (it stops
@@ -383,6 +536,7 @@ int main(void) {
       cmocka_unit_test(test_refusals_name_the_flag),
       cmocka_unit_test(test_margin_keeps_off_the_gaps),
       cmocka_unit_test(test_bias_states_take_a_model_bias),
+      cmocka_unit_test(test_grid_identifies_under_noise),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

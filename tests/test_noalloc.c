@@ -209,7 +209,7 @@ static void daemon_cycles(const char *domain, const char *terrain, uint64_t tsee
 static void test_daemon_cycle_biped2d(void **st) {
   (void)st;
   /* The robot-side estimator on (the daemon told a state error and a map
-   * re-measured with 1 cm): every method of the biped's, the
+   * re-measured with 1 cm): every method of the biped's, either
    * identification too, on a fresh map a cycle. */
   mcp_view_cfg est;
   memset(&est, 0, sizeof est);
@@ -222,6 +222,12 @@ static void test_daemon_cycle_biped2d(void **st) {
   est.state_kalman = 0.3;
   est.edge_margin = 0.02;
   est.model_id = 8;
+  daemon_cycles_est("biped2d", "gaps", 7, MCP_PLANNER_MCDS, 1, 3.0, 3.0, 12, 0.01, &est);
+  /* The identification for a noisy report instead: the grid on the
+   * filter's innovations, with its gate. */
+  est.model_id = 0;
+  est.model_id_grid = 5;
+  est.state_kalman_gate = 22.5;
   daemon_cycles_est("biped2d", "gaps", 7, MCP_PLANNER_MCDS, 1, 3.0, 3.0, 12, 0.01, &est);
   daemon_cycles_map("biped2d", "gaps", 7, MCP_PLANNER_MCDS, 1, 3.0, 3.0, 12, 0.01);
   daemon_cycles("biped2d", "gaps", 7, MCP_PLANNER_MCDS, 1, 3.0, 3.0, 12);

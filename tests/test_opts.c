@@ -314,8 +314,27 @@ static void test_preset(void **st) {
   assert_int_equal(e.view.contact_base, 1);
   assert_true(e.view.state_kalman == 0.5);
   assert_int_equal(mcp_opts_preset_expansion(&e, ex, sizeof ex), MCP_OK);
-  assert_string_equal(ex, "--dgen learned --reuse --fall-tau 0.5 --ground-fix --contact-base");
-  assert_int_equal(e.view.model_id, 0); /* no identification on a noisy report */
+  assert_string_equal(ex,
+                      "--dgen learned --reuse --fall-tau 0.5 --ground-fix --contact-base "
+                      "--state-kalman-gate 22.5");
+  assert_int_equal(e.view.model_id, 0);      /* no ensemble on a noisy report */
+  assert_int_equal(e.view.model_id_grid, 0); /* and no grid: no model error said */
+  /* A model said to be off too: the grid on the filter's innovations; a
+   * --model-id given instead is the identification, without the grid. */
+  char *mv[] = {"x", "--preset", "robot", "--planner", "mcds", "--state-error-vel", "0.05",
+                "--est-model", "0.1"};
+  mcp_opts_default(&e);
+  assert_int_equal(parse(&e, 9, mv, err, sizeof err), 0);
+  assert_int_equal(mcp_opts_apply_preset(&e, err, sizeof err), MCP_OK);
+  assert_int_equal(e.view.model_id_grid, 5);
+  assert_true(e.view.state_kalman_gate == 22.5 && e.view.state_kalman == 0.3);
+  char *iv[] = {"x", "--preset", "robot", "--planner", "mcds", "--state-error-vel", "0.05",
+                "--model-error", "0.1", "--model-id", "16"};
+  mcp_opts_default(&e);
+  assert_int_equal(parse(&e, 11, iv, err, sizeof err), 0);
+  assert_int_equal(mcp_opts_apply_preset(&e, err, sizeof err), MCP_OK);
+  assert_int_equal(e.view.model_id_grid, 0);
+  assert_int_equal(e.view.model_id, 16);
   /* Cassie's MCDS: reuse and the discount, not the biped's learned
    * generator (its model has the biped's six actions, Cassie has seven). */
   mcp_opts c;

@@ -290,10 +290,10 @@ typedef struct mlcm_pcounts {
   int terrains_rebuilt;          /* ... that needed a new model (not sent) */
   /* The robot-side estimator (mcplan/estimate.h; not sent): cycles, the
    * estimates the model refused, base and velocity corrections from the
-   * feet, Kalman updates, map corrections (heights, edges), identification
-   * updates. */
+   * feet, Kalman updates (and reports its gate took as they are), map
+   * corrections (heights, edges), identification updates. */
   int est_cycles, est_refused, est_base_fixes, est_velocity_fixes, est_kalman_updates,
-      est_map_fixes, est_id_updates;
+      est_kalman_gated, est_map_fixes, est_id_updates;
 } mlcm_pcounts;
 
 typedef struct mlcm_pnode mlcm_pnode;

@@ -284,15 +284,17 @@ int main(int argc, char **argv) {
     else fputs("null", stdout);
     printf(", \"ground_fix\": %d, \"model_id\": %d, \"model_id_sigma\": %.17g", vc->ground_fix,
            vc->model_id, vc->model_id_sigma);
+    printf(", \"state_kalman_gate\": %.17g, \"model_id_grid\": %d, \"model_id_params\": %u",
+           vc->state_kalman_gate, vc->model_id_grid, vc->model_id_params);
     if (view) {
       mcp_view_stats vs;
       mcp_view_stats_get(view, &vs);
       printf(
           ", \"view\": {\"cycles\": %d, \"import_refused\": %d, \"height_fixes\": %d, "
           "\"edge_fixes\": %d, \"base_fixes\": %d, \"velocity_fixes\": %d, "
-          "\"kalman_updates\": %d, \"contact_rejected\": %d",
+          "\"kalman_updates\": %d, \"kalman_gated\": %d, \"contact_rejected\": %d",
           vs.cycles, vs.est.import_refused, vs.est.height_fixes, vs.est.edge_fixes,
-          vs.est.base_fixes, vs.est.velocity_fixes, vs.est.kalman_updates,
+          vs.est.base_fixes, vs.est.velocity_fixes, vs.est.kalman_updates, vs.est.kalman_gated,
           vs.est.contact_rejected);
       if (vc->diagnose)
         printf(
@@ -309,7 +311,7 @@ int main(int argc, char **argv) {
       if (vc->diagnose)
         printf(", \"est_mean\": [%.6g, %.6g, %.6g, %.6g, %.6g, %.6g]", vs.est_mean[0],
                vs.est_mean[1], vs.est_mean[2], vs.est_mean[3], vs.est_mean[4], vs.est_mean[5]);
-      if (vc->model_id)
+      if (vc->model_id || vc->model_id_grid)
         printf(
             ", \"id_sim_seconds\": %.6g, \"id_updates\": %d, \"id_resamples\": %d, "
             "\"id_err_rms\": %.6g, \"id_err_max\": %.6g",

@@ -524,6 +524,7 @@ static int plan_pending(mlcm_pnode *n) {
     n->counts.est_base_fixes = es.base_fixes;
     n->counts.est_velocity_fixes = es.velocity_fixes;
     n->counts.est_kalman_updates = es.kalman_updates;
+    n->counts.est_kalman_gated = es.kalman_gated;
     n->counts.est_map_fixes = es.height_fixes + es.edge_fixes;
     n->counts.est_id_updates = es.id_updates;
   }

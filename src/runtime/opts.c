@@ -625,7 +625,8 @@ typedef struct preset_row {
   const char *flag, *value;
   int when; /* PRE_ALL, or only for MCDS, the planar biped, a map re-measured,
                the planar biped with a state error (the estimator's noise
-               model: docs/results/imperfect.md) */
+               model: docs/results/imperfect.md), and with a model error
+               too (and no --model-id given) */
 } preset_row;
 enum { PRE_ALL,
        PRE_MCDS,
@@ -634,6 +635,7 @@ enum { PRE_ALL,
        PRE_BIPED2D_EXACT_STATE,
        PRE_FRESH,
        PRE_STATE,
+       PRE_STATE_MODEL,
        PRE_NOISE,
        PRE_QUIET,
        PRE_CASSIE_MAP };
@@ -653,6 +655,21 @@ static const preset_row robot_preset[] = {{"--dgen", "learned", PRE_MCDS_BIPED2D
                                           {"--map-fusion", NULL, PRE_FRESH},
                                           {"--contact-base", NULL, PRE_STATE},
                                           {"--state-kalman", "0.3", PRE_STATE},
+                                          /* the innovation gate: a report
+                                             the model's prediction misses by
+                                             more than 1 in 1000 restarts the
+                                             filter (the prediction failed:
+                                             S + 10 % model error with the
+                                             ensemble 50 -> 72 %, 40 tuning
+                                             trials, docs/results/imperfect.md) */
+                                          {"--state-kalman-gate", "22.5", PRE_STATE},
+                                          /* a noisy report with a model said
+                                             to be off (--model-error or
+                                             --est-model): the grid on the
+                                             filter's innovations (all errors
+                                             together 10 -> 42 %, 40 tuning
+                                             trials) */
+                                          {"--model-id-grid", "5", PRE_STATE_MODEL},
                                           /* identification: 40 of 40 with a
                                              10 % and a 20 % model error where
                                              the nominal model walks 50 % and
@@ -698,6 +715,9 @@ static int preset_applies(const preset_row *r, const mcp_opts *o) {
     case PRE_QUIET: return !(o->episode.noise > 0);
     case PRE_STATE:
       return o->world.domain && !strcmp(o->world.domain, "biped2d") && state_noise(o);
+    case PRE_STATE_MODEL:
+      return o->world.domain && !strcmp(o->world.domain, "biped2d") && state_noise(o) &&
+             (o->view.err.model > 0 || o->view.est_model > 0) && o->view.model_id == 0;
     case PRE_CASSIE_MAP:
       return o->world.domain && !strcmp(o->world.domain, "cassie") &&
              (o->view.err.terrain > 0 || o->view.est_terrain > 0);
