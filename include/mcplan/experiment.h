@@ -73,7 +73,11 @@ typedef struct mcp_exp_config {
    * planner-side state estimator (contact_base, leg_velocity,
    * state_filter, state_filter_axes, state_kalman) and online
    * identification of the world's parameters (model_id K hypotheses, 0 =
-   * off; model_id_sigma m, 0 = its default). err.world_model stays NULL:
+   * off; model_id_sigma m, 0 = its default). Version 7: the Kalman
+   * filter's innovation gate (state_kalman_gate, a chi-square bound, 0 =
+   * off) and the grid identification (model_id_grid G values a
+   * parameter, 0 = off; model_id_params, bit k: parameter k + 1, 0 = its
+   * default set). err.world_model stays NULL:
    * the file is the spec's, named by world_model below. */
   mcp_view_cfg view;
   /* The --world-model file's name without folder and extension ("" = the
@@ -120,21 +124,25 @@ typedef struct mcp_exp_row {
  * first version (21 columns, no dgen, reuse, noise_samples, fall_tau), of
  * the second (23, no noise_samples, fall_tau) or of the third (24, no
  * fall_tau) reads with their defaults (uniform, 0, 0, 0), and --resume
- * rewrites it in this version first. */
-#define MCP_EXP_VERSION 6
-#define MCP_EXP_COLUMNS 45
+ * rewrites it in this version first. Versions 5 to 7 (38, 45, 48
+ * columns) each added theirs just before the wall times, read the same
+ * way (version 7's three with 0: gate off, no grid). */
+#define MCP_EXP_VERSION 7
+#define MCP_EXP_COLUMNS 48
+#define MCP_EXP_COLUMNS_V6 45
 #define MCP_EXP_COLUMNS_V5 38
 #define MCP_EXP_COLUMNS_V4 25
 #define MCP_EXP_COLUMNS_V3 24
 #define MCP_EXP_COLUMNS_V2 23
 #define MCP_EXP_COLUMNS_V1 21
 const char *mcp_exp_header(void);
+const char *mcp_exp_header_v6(void);
 const char *mcp_exp_header_v5(void);
 const char *mcp_exp_header_v4(void);
 const char *mcp_exp_header_v3(void);
 const char *mcp_exp_header_v2(void);
 const char *mcp_exp_header_v1(void);
-/* 1 if `path` begins with an older version's header (v1 to v5), else 0. */
+/* 1 if `path` begins with an older version's header (v1 to v6), else 0. */
 int mcp_exp_file_old(const char *path);
 
 /* A grid's planner names: the planner kinds ("blind", "uct", "mcds") and
@@ -285,6 +293,13 @@ typedef struct mcp_exp_spec {
   int n_model_ids, model_ids[MCP_EXP_MAX_LIST];
   int n_model_id_sigmas;
   double model_id_sigmas[MCP_EXP_MAX_LIST];
+  /* Version 7: --state-kalman-gate G and --model-id-grid G lists (each for
+   * the configurations with a Kalman filter), --model-id-params one value
+   * a file (for the configurations with a grid; the shared table's mask). */
+  int n_kalman_gates;
+  double kalman_gates[MCP_EXP_MAX_LIST];
+  int n_model_id_grids, model_id_grids[MCP_EXP_MAX_LIST];
+  unsigned model_id_params;
   int terrain_fresh; /* --terrain-error-fresh for every terrain error */
   /* Version 6: the state estimator's options, one value for every
    * planner configuration (--contact-base, --leg-velocity 0|1,
@@ -326,6 +341,9 @@ enum { MCP_EXP_GIVEN_DGEN,
        MCP_EXP_GIVEN_MODEL_ID,
        MCP_EXP_GIVEN_MODEL_ID_SIGMA,
        MCP_EXP_GIVEN_NOISE_SAMPLES,
+       MCP_EXP_GIVEN_STATE_KALMAN_GATE,
+       MCP_EXP_GIVEN_MODEL_ID_GRID,
+       MCP_EXP_GIVEN_MODEL_ID_PARAMS,
        MCP_EXP_GIVEN__COUNT };
 
 /* Defaults: biped2d on its default terrain, blind, horizon 3, budget 30,

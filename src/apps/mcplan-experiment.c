@@ -73,6 +73,18 @@ static void usage(FILE *f) {
   /* Two strings: one would pass the 4095 characters C requires compilers
    * to take. */
   fputs(
+      "  --state-kalman-gate LIST  with the Kalman filter: a report further from its\n"
+      "                      prediction than G (chi-square, six coordinates; 22.5 is\n"
+      "                      1 in 1000) restarts it from the report (0 = off)\n"
+      "  --model-id-grid LIST  with the Kalman filter: G values a parameter (2 to 9)\n"
+      "                      on a grid weighed by its innovations, the planner's model\n"
+      "                      their posterior mean (0 = off; not with --model-id)\n"
+      "  --model-id-params P the parameters on that grid: P is one set for every\n"
+      "                      configuration (not a list of sets), e.g. 1,3 (1 body\n"
+      "                      mass, 3 leg length stiffness: the default); the column\n"
+      "                      model_id_params holds its mask (bit k: parameter k+1)\n"
+      "  (gate and grid run only where there is a Kalman filter: --state-kalman or\n"
+      "  the robot preset with a state error; the others run once, with 0)\n"
       "run:\n"
       "  --domain NAME       biped2d|cassie (biped2d)\n"
       "  --model FILE        cassie MJCF\n"
@@ -170,6 +182,35 @@ static int count_list(const char *s, const char *flag, int *out, int *n_out) {
     }
     out[k] = (int)ks[k];
   }
+  return 0;
+}
+
+/* A list whose every item the shared flag table parses (mcplan-run's
+ * bounds and messages): --state-kalman-gate's bounds, --model-id-grid's
+ * whole numbers. 0, or MCP_ERR_ARG after saying why. */
+static int table_list(const char *flag, const char *s, double *out, int *n_out) {
+  char *items[MCP_EXP_MAX_LIST];
+  int n = split(s, items, MCP_EXP_MAX_LIST, flag);
+  if (n < 0) return MCP_ERR_ARG;
+  int grid = !strcmp(flag, "--model-id-grid");
+  for (int k = 0; k < n; k++) {
+    mcp_opts t;
+    mcp_opts_default(&t);
+    char err[512];
+    int j = 0;
+    char *fv[2] = {(char *)flag, items[k]};
+    if (mcp_opts_parse_one(&t, 2, fv, &j, err, sizeof err) != 1) {
+      fprintf(stderr, "mcplan-experiment: %s\n", err);
+      return MCP_ERR_ARG;
+    }
+    out[k] = grid ? (double)t.view.model_id_grid : t.view.state_kalman_gate;
+    for (int i = 0; i < k; i++)
+      if (out[i] == out[k]) {
+        fprintf(stderr, "mcplan-experiment: %s: '%s' given twice\n", flag, items[k]);
+        return MCP_ERR_ARG;
+      }
+  }
+  *n_out = n;
   return 0;
 }
 
@@ -319,7 +360,7 @@ int main(int argc, char **argv) {
         "--state-error-vel", "--model-error", "--ground-fix", "--world-model", "--world-samples",
         "--noise-share", "--map-fusion", "--edge-margin", "--contact-base", "--leg-velocity",
         "--state-filter", "--state-filter-axes", "--state-kalman", "--state-kalman-bias", "--model-id",
-        "--model-id-sigma", NULL};
+        "--model-id-sigma", "--state-kalman-gate", "--model-id-grid", "--model-id-params", NULL};
     int mine = 0;
     for (int k = 0; own[k]; k++) mine |= !strcmp(f, own[k]);
     if (!mine) {
@@ -455,6 +496,24 @@ int main(int argc, char **argv) {
       } else {
         s.state_filter_axes = (int)t.view.state_filter_axes;
       }
+    } else if (!strcmp(f, "--state-kalman-gate")) {
+      if (table_list(f, v, s.kalman_gates, &s.n_kalman_gates)) return 2;
+      s.given |= 1u << MCP_EXP_GIVEN_STATE_KALMAN_GATE;
+    } else if (!strcmp(f, "--model-id-grid")) {
+      double gs[MCP_EXP_MAX_LIST];
+      if (table_list(f, v, gs, &s.n_model_id_grids)) return 2;
+      for (int k = 0; k < s.n_model_id_grids; k++) s.model_id_grids[k] = (int)gs[k];
+      s.given |= 1u << MCP_EXP_GIVEN_MODEL_ID_GRID;
+    } else if (!strcmp(f, "--model-id-params")) {
+      /* One set (the table's own list syntax: a list of sets would need a
+       * second separator). */
+      mcp_opts t;
+      mcp_opts_default(&t);
+      int j = 0;
+      char *fv[2] = {(char *)f, (char *)v};
+      if (mcp_opts_parse_one(&t, 2, fv, &j, err, sizeof err) != 1) return fail(err, NULL);
+      s.model_id_params = t.view.model_id_params;
+      s.given |= 1u << MCP_EXP_GIVEN_MODEL_ID_PARAMS;
     } else if (!strcmp(f, "--model-id")) {
       double ks[MCP_EXP_MAX_LIST];
       if (num_list(v, f, 0, 64, "hypothesis counts in [0, 64]", ks, &s.n_model_ids)) return 2;

@@ -90,6 +90,11 @@ static const col_def cols[] = {
     {"state_kalman", T_KEY, 6, "0", C(view.state_kalman), 0, 10},
     {"model_id", T_INT, 6, "0", C(view.model_id), 0, 64},
     {"model_id_sigma", T_KEY, 6, "0", C(view.model_id_sigma), 0, 1},
+    /* model_id_params: the shared table's mask (an unsigned, read and
+     * written as the int it fits), bit k = parameter k + 1. */
+    {"state_kalman_gate", T_KEY, 7, "0", C(view.state_kalman_gate), 0, 1e6},
+    {"model_id_grid", T_INT, 7, "0", C(view.model_id_grid), 0, 9},
+    {"model_id_params", T_INT, 7, "0", C(view.model_id_params), 0, (1u << MCP_MAX_PARAMS) - 1},
     {"wall_ms_mean", T_NUM, 1, NULL, R(wall_ms_mean), 0, 0},
     {"wall_ms_max", T_NUM, 1, NULL, R(wall_ms_max), 0, 0},
 };
@@ -119,6 +124,7 @@ static const char *header_of(int v) {
 }
 
 const char *mcp_exp_header(void) { return header_of(MCP_EXP_VERSION); }
+const char *mcp_exp_header_v6(void) { return header_of(6); }
 const char *mcp_exp_header_v5(void) { return header_of(5); }
 const char *mcp_exp_header_v4(void) { return header_of(4); }
 const char *mcp_exp_header_v3(void) { return header_of(3); }
@@ -347,8 +353,15 @@ static int row_consistent(const mcp_exp_row *r) {
   if (blind && (v->err.terrain != 0 || v->err.terrain_fresh || v->err.state_pos != 0 ||
                 v->err.state_vel != 0 || v->ground_fix || v->world_samples || v->map_fusion ||
                 v->edge_margin != 0 || v->contact_base || v->leg_velocity || v->state_filter != 0 ||
-                v->state_filter_axes || v->state_kalman != 0 || v->model_id || v->model_id_sigma != 0))
+                v->state_filter_axes || v->state_kalman != 0 || v->model_id || v->model_id_sigma != 0 ||
+                v->state_kalman_gate != 0 || v->model_id_grid || v->model_id_params))
     return col_index("terrain_error");
+  /* A gate and a grid act through the Kalman filter, the parameters on the
+   * grid only with a grid (the grid makes no such row: estimate.c refuses
+   * them). */
+  if (v->state_kalman_gate != 0 && !(v->state_kalman > 0)) return col_index("state_kalman_gate");
+  if (v->model_id_grid && !(v->state_kalman > 0)) return col_index("model_id_grid");
+  if (v->model_id_params && !v->model_id_grid) return col_index("model_id_params");
   /* A success ended for no cause; a failure for one. */
   if (r->success ? r->cause != MCP_EXP_CAUSE_NONE : r->cause == MCP_EXP_CAUSE_NONE) return col_index("cause");
   return MCP_ERR_ARG;
@@ -499,6 +512,15 @@ const char *mcp_exp_config_errors(const mcp_exp_config *c, char *buf, size_t n) 
     ADD(" share=%g", c->noise_share);
   if (c->view.model_id) ADD(" id=%d", c->view.model_id);
   if (c->view.model_id_sigma > 0) ADD(" idsig=%g", c->view.model_id_sigma);
+  if (c->view.state_kalman_gate > 0) ADD(" gate=%g", c->view.state_kalman_gate);
+  if (c->view.model_id_grid) ADD(" idgrid=%d", c->view.model_id_grid);
+  /* The parameters on the grid by number, as --model-id-params takes them
+   * ("idp=1+3": a comma would split a summary's CSV field). */
+  for (int k = 0, first = 1; k < MCP_MAX_PARAMS; k++)
+    if (c->view.model_id_params & (1u << k)) {
+      ADD("%s%d", first ? " idp=" : "+", k + 1);
+      first = 0;
+    }
 #undef ADD
   return buf;
 }
@@ -555,6 +577,10 @@ int mcp_exp_row_cmp(const mcp_exp_row *a, const mcp_exp_row *b) {
   /* Version 6's after version 5's, for the same reason. */
   if (!c) c = cmp_i(x->view.model_id, y->view.model_id);
   if (!c) c = cmp_d(x->view.model_id_sigma, y->view.model_id_sigma);
+  /* Version 7's after version 6's. */
+  if (!c) c = cmp_d(x->view.state_kalman_gate, y->view.state_kalman_gate);
+  if (!c) c = cmp_i(x->view.model_id_grid, y->view.model_id_grid);
+  if (!c) c = cmp_i(x->view.model_id_params, y->view.model_id_params);
   if (!c) c = cmp_i(a->trial, b->trial);
   return c;
 }

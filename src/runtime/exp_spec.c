@@ -109,7 +109,8 @@ static void expand_preset(const mcp_exp_spec *s, mcp_exp_config *x) {
       "--dgen", "--reuse", "--fall-tau", "--ground-fix",
       "--world-samples", "--noise-share", "--map-fusion", "--edge-margin",
       "--contact-base", "--leg-velocity", "--state-filter", "--state-kalman",
-      "--model-id", "--model-id-sigma", "--noise-samples"};
+      "--model-id", "--model-id-sigma", "--noise-samples", "--state-kalman-gate",
+      "--model-id-grid", "--model-id-params"};
   for (int k = 0; k < MCP_EXP_GIVEN__COUNT; k++)
     if (s->given & (1u << k)) mcp_opts_mark_given(&o, flag[k]);
   char why[128];
@@ -140,6 +141,11 @@ static void expand_preset(const mcp_exp_spec *s, mcp_exp_config *x) {
   if (!(s->given & (1u << MCP_EXP_GIVEN_MODEL_ID))) x->view.model_id = o.view.model_id;
   if (!(s->given & (1u << MCP_EXP_GIVEN_MODEL_ID_SIGMA)) && x->view.model_id)
     x->view.model_id_sigma = o.view.model_id_sigma;
+  if (!(s->given & (1u << MCP_EXP_GIVEN_STATE_KALMAN_GATE)))
+    x->view.state_kalman_gate = o.view.state_kalman_gate;
+  if (!(s->given & (1u << MCP_EXP_GIVEN_MODEL_ID_GRID))) x->view.model_id_grid = o.view.model_id_grid;
+  if (!(s->given & (1u << MCP_EXP_GIVEN_MODEL_ID_PARAMS)))
+    x->view.model_id_params = o.view.model_id_params;
 }
 
 /* Stage 1a: the grid's main lists in range, every name a results name. */
@@ -271,11 +277,13 @@ enum { AX_H,
        AX_EM,
        AX_MID,
        AX_MIS,
+       AX_KG,
+       AX_MIG,
        AX__N };
 static const int axis_scope[AX__N] = {PLANNED, PLANNED, PLANNED, PLANNED, MCDS_ONLY,
                                       MCDS_ONLY, PLANNED, PLANNED, PLANNED, PLANNED,
                                       PLANNED, ALL, PLANNED, PLANNED, PLANNED, PLANNED,
-                                      PLANNED, PLANNED, PLANNED};
+                                      PLANNED, PLANNED, PLANNED, PLANNED, PLANNED};
 typedef struct axes {
   double vals[AX__N][MCP_EXP_MAX_LIST];
   int nv[AX__N];
@@ -306,7 +314,9 @@ static size_t spec_axes(const mcp_exp_spec *s, axes *g) {
                   {s->n_map_fusions, NULL, s->map_fusions, 0},
                   {s->n_edge_margins, s->edge_margins, NULL, 0},
                   {s->n_model_ids, NULL, s->model_ids, 0},
-                  {s->n_model_id_sigmas, s->model_id_sigmas, NULL, 0}};
+                  {s->n_model_id_sigmas, s->model_id_sigmas, NULL, 0},
+                  {s->n_kalman_gates, s->kalman_gates, NULL, 0},
+                  {s->n_model_id_grids, NULL, s->model_id_grids, 0}};
   size_t cap = (size_t)s->n_terrains * (size_t)s->n_noises * (size_t)s->n_planners;
   for (int a = 0; a < AX__N; a++) {
     g->nv[a] = src[a].n ? src[a].n : 1;
@@ -366,6 +376,11 @@ static void config_at(const mcp_exp_spec *s, const axes *g, int t, int z, int p,
     x->view.model_id = (int)vals[AX_MID][at[AX_MID]];
     /* A sigma means something only to an identification. */
     x->view.model_id_sigma = x->view.model_id ? vals[AX_MIS][at[AX_MIS]] : 0;
+    /* Version 7's: kept or dropped once the preset has said whether there
+     * is a Kalman filter (mcp_exp_spec_configs). */
+    x->view.state_kalman_gate = vals[AX_KG][at[AX_KG]];
+    x->view.model_id_grid = (int)vals[AX_MIG][at[AX_MIG]];
+    x->view.model_id_params = s->model_id_params;
   } else {
     x->noise_share = 0.1;
   }
@@ -414,6 +429,14 @@ long mcp_exp_spec_configs(const mcp_exp_spec *s, mcp_exp_config **out,
            * Kalman filtered (not a column of the results file: one value
            * a file). */
           if (x.view.state_kalman > 0) x.view.state_kalman_bias = s->state_kalman_bias;
+          /* A gate and a grid act only through a Kalman filter, the
+           * parameters only on a grid (as a sigma only with --model-id):
+           * without, the configuration runs once, with them 0. */
+          if (!(x.view.state_kalman > 0)) {
+            x.view.state_kalman_gate = 0;
+            x.view.model_id_grid = 0;
+          }
+          if (!x.view.model_id_grid) x.view.model_id_params = 0;
           /* A value repeated in a list would run twice under one key. */
           for (long j = 0; keep && j < n; j++)
             if (mcp_exp_config_eq(&c[j], &x)) keep = 0;
@@ -424,6 +447,27 @@ long mcp_exp_spec_configs(const mcp_exp_spec *s, mcp_exp_config **out,
           if (a < 0) break;
         }
       }
+  /* A gate, a grid or grid parameters asked for that no configuration
+   * can take would vanish from the results unsaid: refused, in mcplan-run's
+   * words. */
+  int kalman_any = 0, grid_any = 0;
+  for (long j = 0; j < n; j++) {
+    kalman_any |= c[j].view.state_kalman > 0;
+    grid_any |= c[j].view.model_id_grid > 0;
+  }
+  const char *unused = NULL;
+  for (int k = 0; k < s->n_kalman_gates && !kalman_any && !unused; k++)
+    if (s->kalman_gates[k] > 0) unused = "--state-kalman-gate needs --state-kalman";
+  for (int k = 0; k < s->n_model_id_grids && !kalman_any && !unused; k++)
+    if (s->model_id_grids[k] > 0)
+      unused = "--model-id-grid needs --state-kalman (it weighs the filter's innovations)";
+  if (!unused && s->model_id_params && !grid_any)
+    unused = "--model-id-params needs --model-id-grid";
+  if (unused) {
+    free(c);
+    snprintf(why, wn, "%s", unused);
+    return MCP_ERR_CONFIG;
+  }
   *out = c;
   return n;
 }
