@@ -33,8 +33,9 @@ extern "C" {
 #define MCP_EXP_MAX_LIST 64
 /* Most generators in one grid. */
 #define MCP_MAX_LIST_DGEN MCP_DGEN__COUNT
-/* Longest results line written (a row is far shorter). */
-#define MCP_EXP_LINE 512
+/* Longest results line written (a row is far shorter; version 7's header
+ * is 523 characters). */
+#define MCP_EXP_LINE 1024
 
 /* One configuration: the key of a results row, with the trial index.
  * The blind planner ignores horizon, budget and cp: they are 0 in its key. */

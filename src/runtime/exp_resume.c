@@ -72,8 +72,8 @@ int mcp_exp_resume_check(const mcp_exp_spec *s, mcp_exp_rows *done,
     *fresh = partial == 0;
   }
   if (!*fresh && mcp_exp_file_old(s->out)) {
-    /* Rows of an older version (no dgen, reuse, noise_samples or fall_tau)
-     * read with their defaults; the file is rewritten in this version
+    /* Rows of an older version (no dgen, reuse, noise_samples or fall_tau,
+     * or none of a later version's columns) read with their defaults; the file is rewritten in this version
      * before rows of it are appended (atomically, as a finished run sorts
      * it). */
     if (mcp_exp_write_atomic(s->out, done, err, sizeof err)) {
@@ -82,9 +82,9 @@ int mcp_exp_resume_check(const mcp_exp_spec *s, mcp_exp_rows *done,
     }
     if (note) {
       snprintf(err, sizeof err,
-               "%s: rewritten with the dgen, reuse, noise_samples and fall_tau "
-               "columns (uniform, 0, 0, 0 for its rows)",
-               s->out);
+               "%s: rewritten as a version %d results file (the columns it "
+               "lacked at their defaults: the settings its rows ran with)",
+               s->out, MCP_EXP_VERSION);
       note(user, err);
     }
   }
