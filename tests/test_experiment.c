@@ -13,6 +13,7 @@
 #include <cmocka.h>
 
 #include "mcplan/experiment.h"
+#include "mcplan/opts.h"
 #include "mcplan/rng.h"
 #include "support/files.h"
 
@@ -118,7 +119,7 @@ static int rows_equal(const mcp_exp_row *a, const mcp_exp_row *b) {
 static void as_version(const char *line, int v, char *out, size_t n) {
   static const int added[MCP_EXP_COLUMNS] = {1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1,
                                              1, 1, 2, 2, 3, 4, 5, 5, 5, 5, 5, 5, 5, 5, 5, 5, 5,
-                                             5, 5, 6, 6, 6, 6, 6, 6, 6, 1, 1};
+                                             5, 5, 6, 6, 6, 6, 6, 6, 6, 7, 7, 7, 1, 1};
   size_t at = 0;
   const char *p = line;
   for (int c = 0; c < MCP_EXP_COLUMNS && *p; c++) {
@@ -335,6 +336,55 @@ static void test_grid(void **st) {
   s.n_budgets = 1;
   s.terrains[0] = "ga,ps";
   assert_int_equal(mcp_exp_spec_configs(&s, &c, why, sizeof why), MCP_ERR_CONFIG);
+
+  /* Version 7's axes act through a Kalman filter: under a state error the
+   * robot preset has one (its 2 gates x 2 grids run, the parameters on
+   * the grid's), the paper's has none (once, with 0). */
+  mcp_exp_spec_default(&s);
+  s.n_planners = 1;
+  s.planners[0] = MCP_PLANNER_MCDS;
+  s.terrains[0] = "gaps";
+  s.n_presets = 2;
+  s.presets[0] = MCP_PRESET_PAPER;
+  s.presets[1] = MCP_PRESET_ROBOT;
+  s.n_state_pos = 1;
+  s.state_pos[0] = 0.01;
+  s.n_kalman_gates = 2;
+  s.kalman_gates[1] = 22.5;
+  s.n_model_id_grids = 2;
+  s.model_id_grids[1] = 5;
+  s.model_id_params = 1u | 4u;
+  s.given |= 1u << MCP_EXP_GIVEN_STATE_KALMAN_GATE | 1u << MCP_EXP_GIVEN_MODEL_ID_GRID |
+             1u << MCP_EXP_GIVEN_MODEL_ID_PARAMS;
+  n = mcp_exp_spec_configs(&s, &c, why, sizeof why);
+  assert_int_equal(n, 1 + 2 * 2);
+  int gated = 0, grids = 0;
+  for (long k = 0; k < n; k++) {
+    const mcp_view_cfg *v = &c[k].view;
+    if (c[k].preset == MCP_PRESET_PAPER)
+      assert_true(v->state_kalman == 0 && v->state_kalman_gate == 0 && v->model_id_grid == 0 &&
+                  v->model_id_params == 0);
+    else
+      assert_true(v->state_kalman > 0);
+    gated += v->state_kalman_gate == 22.5;
+    grids += v->model_id_grid == 5;
+    assert_int_equal(v->model_id_params, v->model_id_grid ? 5u : 0u);
+  }
+  assert_int_equal(gated, 2);
+  assert_int_equal(grids, 2);
+  free(c);
+  /* Asked for where no configuration has a filter: refused, not dropped. */
+  s.n_presets = 1;
+  n = mcp_exp_spec_configs(&s, &c, why, sizeof why);
+  assert_int_equal(n, MCP_ERR_CONFIG);
+  assert_non_null(strstr(why, "--state-kalman-gate needs --state-kalman"));
+  s.n_kalman_gates = 0;
+  assert_int_equal(mcp_exp_spec_configs(&s, &c, why, sizeof why), MCP_ERR_CONFIG);
+  assert_non_null(strstr(why, "--model-id-grid needs --state-kalman"));
+  s.n_model_id_grids = 0;
+  s.state_kalman = 0.3;
+  assert_int_equal(mcp_exp_spec_configs(&s, &c, why, sizeof why), MCP_ERR_CONFIG);
+  assert_non_null(strstr(why, "--model-id-params needs --model-id-grid"));
 }
 
 static void test_summary(void **st) {
@@ -602,6 +652,89 @@ static void test_variants_and_old_files(void **st) {
     assert_int_equal(rows.v[0].cfg.preset, 0);
     assert_true(rows.v[0].cfg.view.err.terrain == 0 && rows.v[0].cfg.view.err.model == 0);
     mcp_exp_rows_free(&rows);
+  }
+  /* A version-6 file reads too, its rows with no gate and no grid, and
+   * merges with a file of this version into one of this version. */
+  {
+    char v6[MCP_EXP_LINE];
+    as_version(line, 6, v6, sizeof v6);
+    snprintf(text, sizeof text, "%s\n%s", mcp_exp_header_v6(), v6);
+    assert_int_equal(tfile_write(path, text), 0);
+    assert_int_equal(mcp_exp_file_old(path), 1);
+    assert_int_equal(mcp_exp_load(path, &rows, &partial, why, sizeof why), 0);
+    assert_int_equal(rows.n, 1);
+    assert_true(rows_equal(&rows.v[0], &a));
+    const mcp_view_cfg *v = &rows.v[0].cfg.view;
+    assert_true(v->state_kalman_gate == 0 && v->model_id_grid == 0 && v->model_id_params == 0);
+    mcp_exp_rows_free(&rows);
+    /* This version's row with a gate and a grid: its own key. */
+    mcp_exp_row g = a;
+    g.cfg.view.err.state_pos = 0.01;
+    g.cfg.view.state_kalman = 0.3;
+    g.cfg.view.state_kalman_gate = 22.5;
+    g.cfg.view.model_id_grid = 5;
+    g.cfg.view.model_id_params = 1u | 4u;
+    char gl[MCP_EXP_LINE];
+    assert_true(mcp_exp_row_format(&g, gl, sizeof gl) > 0);
+    assert_non_null(strstr(gl, ",22.5,5,5,"));
+    assert_int_equal(mcp_exp_row_parse(gl, &b, why, sizeof why), 0);
+    assert_true(rows_equal(&b, &g));
+    assert_true(b.cfg.view.state_kalman_gate == 22.5 && b.cfg.view.model_id_grid == 5 &&
+                b.cfg.view.model_id_params == 5u);
+    assert_false(mcp_exp_config_eq(&a.cfg, &g.cfg));
+    char lab[160];
+    mcp_exp_config_errors(&g.cfg, lab, sizeof lab);
+    assert_non_null(strstr(lab, " gate=22.5 idgrid=5 idp=1+3"));
+    char path7[256], merged[256];
+    snprintf(path7, sizeof path7, "%s/v7.csv", dir);
+    snprintf(merged, sizeof merged, "%s/merged.csv", dir);
+    snprintf(text, sizeof text, "%s\n%s", mcp_exp_header(), gl);
+    assert_int_equal(tfile_write(path7, text), 0);
+    const char *both[2] = {path, path7};
+    assert_int_equal(mcp_exp_merge(merged, both, 2, why, sizeof why), 0);
+    assert_int_equal(mcp_exp_file_old(merged), 0);
+    assert_int_equal(mcp_exp_load(merged, &rows, &partial, why, sizeof why), 0);
+    assert_int_equal(rows.n, 2);
+    assert_true(rows_equal(&rows.v[0], &a)); /* sorted: no gate first */
+    assert_true(rows_equal(&rows.v[1], &g));
+    mcp_exp_rows_free(&rows);
+    /* A gate or a grid without the filter, parameters without a grid, or
+     * any of them on the blind walker is not a row the grid makes. */
+    for (int k = 0; k < 4; k++) {
+      mcp_exp_row w = k == 3 ? sample_row(2, MCP_PLANNER_BLIND, 0, 0) : g;
+      if (k == 0) w.cfg.view.state_kalman = 0, w.cfg.view.model_id_grid = 0;
+      if (k == 0) w.cfg.view.model_id_params = 0;
+      if (k == 1) w.cfg.view.state_kalman = 0, w.cfg.view.state_kalman_gate = 0;
+      if (k == 2) w.cfg.view.model_id_grid = 0;
+      if (k == 3) w.cfg.view.state_kalman_gate = 4;
+      char wl[MCP_EXP_LINE];
+      assert_true(mcp_exp_row_format(&w, wl, sizeof wl) > 0);
+      assert_int_equal(mcp_exp_row_parse(wl, &b, why, sizeof why), MCP_ERR_ARG);
+      static const char *const col[4] = {"state_kalman_gate", "model_id_grid",
+                                         "model_id_params", "terrain_error"};
+      assert_non_null(strstr(why, col[k]));
+    }
+    /* A version-6 file resumed: rewritten in this version first. */
+    snprintf(text, sizeof text, "%s\n%s", mcp_exp_header_v6(), v6);
+    assert_int_equal(tfile_write(path, text), 0);
+    mcp_exp_spec s6;
+    mcp_exp_spec_default(&s6);
+    s6.out = path;
+    s6.resume = 1;
+    mcp_exp_rows d6 = {0};
+    int fresh6 = 1;
+    assert_int_equal(mcp_exp_resume_check(&s6, &d6, &fresh6, NULL, NULL, why, sizeof why), MCP_OK);
+    assert_int_equal(fresh6, 0);
+    assert_int_equal(d6.n, 1);
+    assert_int_equal(mcp_exp_file_old(path), 0);
+    char *now6 = tfile_read(path);
+    assert_non_null(now6);
+    assert_true(!strncmp(now6, mcp_exp_header(), strlen(mcp_exp_header())));
+    assert_non_null(strstr(now6, line));
+    free(now6);
+    mcp_exp_rows_free(&d6);
+    unlink(path7);
+    unlink(merged);
   }
   /* A new row in an old file is damage. */
   snprintf(text, sizeof text, "%s\n%s", mcp_exp_header_v1(), line);
