@@ -256,6 +256,12 @@ static const axis_case axis_cases[] = {
     {"--noise-share", "--planner mcds --noise-samples 4 --noise 0.05 --noise-share 0.1,0.5"},
     {"--model-id", "--planner mcds --model-error 0.2 --model-id 0,8"},
     {"--model-id-sigma", "--planner mcds --model-error 0.2 --model-id 8 --model-id-sigma 0,0.02"},
+    {"--state-kalman-gate",
+     "--planner mcds --state-error-pos 0.01 --state-error-vel 0.05 "
+     "--state-kalman 0.3 --state-kalman-gate 0,4"},
+    {"--model-id-grid",
+     "--planner mcds --state-error-pos 0.01 --state-error-vel 0.05 "
+     "--model-error 0.2 --state-kalman 0.3 --model-id-grid 0,3"},
 };
 
 static void test_every_grid_axis_changes_the_rows(void **st) {
@@ -301,11 +307,60 @@ static void test_every_grid_axis_changes_the_rows(void **st) {
   assert_int_equal(wrong, 0);
 }
 
+/* --model-id-params is one set a file, not an axis: two files, one with
+ * parameter 1 on the grid and one with parameter 3, have their masks (1
+ * and 4) in the column and differ in their results. */
+static void test_model_id_params_reaches_the_rows(void **st) {
+  (void)st;
+  static const char *const sets[2] = {"1", "3"};
+  static const char *const masks[2] = {"1", "4"};
+  static const char *const results[] = {"success", "fell_at", "rms_velocity_error", "distance",
+                                        "cycles", "sim_s_mean", "rollouts_mean"};
+  char rows[2][1024];
+  char *csv[2];
+  for (int k = 0; k < 2; k++) {
+    remove("build/test-cli-params.csv");
+    char cmd[1024];
+    static char out[8192];
+    snprintf(cmd, sizeof cmd,
+             "%s --out build/test-cli-params.csv --trials 1 --duration 6 --budget 10 --quiet "
+             "--planner mcds --state-error-pos 0.01 --state-error-vel 0.05 --model-error 0.2 "
+             "--state-kalman 0.3 --model-id-grid 3 --model-id-params %s 2>&1",
+             cli_program("mcplan-experiment"), sets[k]);
+    int rc = cli_run(cmd, out, sizeof out);
+    if (rc != 0) fail_msg("%s: exit %d: %s", cmd, rc, out);
+    csv[k] = tfile_read("build/test-cli-params.csv");
+    assert_non_null(csv[k]);
+    if (tfile_lines(csv[k]) != 2) fail_msg("%s: not a header and one row:\n%s", cmd, csv[k]);
+    snprintf(rows[k], sizeof rows[k], "%s", strchr(csv[k], '\n') + 1);
+    char m[16];
+    int col = column(csv[k], "model_id_params");
+    assert_true(col >= 0);
+    field(rows[k], col, m, sizeof m);
+    assert_string_equal(m, masks[k]);
+  }
+  int differ = 0;
+  for (size_t j = 0; j < sizeof results / sizeof results[0]; j++) {
+    int col = column(csv[0], results[j]);
+    assert_true(col >= 0);
+    char a[64], b[64];
+    field(rows[0], col, a, sizeof a);
+    field(rows[1], col, b, sizeof b);
+    differ += strcmp(a, b) != 0;
+  }
+  print_message("--model-id-params 1 / 3: %d of the result columns differ\n", differ);
+  assert_true(differ > 0);
+  free(csv[0]);
+  free(csv[1]);
+  remove("build/test-cli-params.csv");
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_every_planner_flag_has_a_case),
       cmocka_unit_test(test_every_planner_flag_changes_the_run),
       cmocka_unit_test(test_every_grid_axis_changes_the_rows),
+      cmocka_unit_test(test_model_id_params_reaches_the_rows),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
