@@ -11,6 +11,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 #include <cmocka.h>
+#include <glob.h>
 
 #include "mcplan/experiment.h"
 #include "mcplan/opts.h"
@@ -769,6 +770,45 @@ static void test_variants_and_old_files(void **st) {
   rmdir(dir);
 }
 
+/* Every results file committed under docs/figures (the rows the pages
+ * quote) reads with this version's reader, whatever version wrote it, so
+ * `--report`, `--resume` and `--merge` work on each; summaries and other
+ * CSVs (no `trial` column after `duration`) are not results files. */
+static void test_committed_results_read(void **st) {
+  (void)st;
+  static const char *const pattern[] = {"docs/figures/*.csv", "docs/figures/*/*.csv"};
+  int files = 0, bad = 0;
+  for (int k = 0; k < 2; k++) {
+    glob_t g;
+    if (glob(pattern[k], 0, NULL, &g) != 0) continue;
+    for (size_t i = 0; i < g.gl_pathc; i++) {
+      FILE *f = fopen(g.gl_pathv[i], "r");
+      char line[1024] = "";
+      if (!f) continue;
+      if (!fgets(line, sizeof line, f)) line[0] = '\0';
+      fclose(f);
+      if (strncmp(line, "domain,terrain,planner,", 23) || !strstr(line, ",duration,trial,"))
+        continue;
+      mcp_exp_rows rows = {0};
+      long partial = -1;
+      char why[512];
+      if (mcp_exp_load(g.gl_pathv[i], &rows, &partial, why, sizeof why) != MCP_OK) {
+        print_message("FAILED %s\n", why);
+        bad++;
+      } else if (partial >= 0) {
+        print_message("FAILED %s: a last line cut short\n", g.gl_pathv[i]);
+        bad++;
+      }
+      mcp_exp_rows_free(&rows);
+      files++;
+    }
+    globfree(&g);
+  }
+  print_message("%d committed results files read, %d did not\n", files, bad);
+  assert_true(files >= 40);
+  assert_int_equal(bad, 0);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_wilson_known),
@@ -784,6 +824,7 @@ int main(void) {
       cmocka_unit_test(test_merge),
       cmocka_unit_test(test_pool),
       cmocka_unit_test(test_variants_and_old_files),
+      cmocka_unit_test(test_committed_results_read),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
