@@ -56,11 +56,12 @@ weave-primitives: $(BUILD)/mcplan-cassie-walk
 
 # Figure 5 on the weave course (tools/figure5.sh with FIG5_TERRAIN=weave):
 # horizons 1.5..7.5 s, the 30 s budget, blind, UCT, MCDS and predictive
-# sampling, 100 trials a point from seed 1001 (held out: no layout of
+# sampling, then MCDS with --preset robot (a fifth panel, run after the
+# others), 100 trials a point from seed 1001 (held out: no layout of
 # those seeds was looked at while the course was made). Resumable (rerun
 # to carry on); the results file and the figure in docs/figures/weave-fig5/.
 # Any FIG_* / FIG5_* variable overrides these. Hours of CPU: run at nice 19.
 .PHONY: figure5-weave
 figure5-weave: all
 	@FIG_OUT=docs/figures/weave-fig5 FIG5_TERRAIN=weave FIG5_TRIALS=100 FIG_SEED=1001 \
-	  FIG5_PLANNERS=blind,uct,mcds,sampling $(FIGURES_ENV) BUILD=$(BUILD) nice -n 19 bash tools/figure5.sh
+	  FIG5_PLANNERS=blind,uct,mcds,sampling,robot $(FIGURES_ENV) BUILD=$(BUILD) nice -n 19 bash tools/figure5.sh

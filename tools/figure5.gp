@@ -2,7 +2,8 @@
 # velocity error against horizon) from the panel files tools/figure5.sh
 # writes. Variables (set with -e): dir, term, ext, place (the terrain's
 # name in the title), budget, trials, panels (the planners drawn, one
-# panel each: 'uct mcds' or 'uct mcds sampling'), the blind
+# panel each: 'uct mcds' or 'uct mcds sampling'; 'robot' is MCDS with
+# --preset robot), the blind
 # baseline b0/b0lo/b0hi, axis ranges xmax, vmax.
 n = words(panels)
 wide = 500 * n
@@ -30,7 +31,7 @@ set xrange [0:xmax]
 set y2range [0:vmax]
 do for [p in panels] {
   f = dir.'/fig5_'.p.'.dat'
-  set title ((p eq 'uct') ? 'UCT' : (p eq 'mcds') ? 'MCDS' : (p eq 'sampling') ? 'predictive sampling' : p)
+  set title ((p eq 'uct') ? 'UCT' : (p eq 'mcds') ? 'MCDS' : (p eq 'sampling') ? 'predictive sampling' : (p eq 'robot') ? 'MCDS, --preset robot' : p)
   plot '+' using 1:(b0lo):(b0hi) with filledcurves lc rgb grey notitle, \
        b0 with lines lc rgb grey dt 3 lw 1.5 title 'blind walker', \
        f using 1:2 with lines lc rgb blue lw 2 title 'success rate', \

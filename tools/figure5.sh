@@ -14,7 +14,9 @@
 #   FIG5_DURATION  seconds per trial          (30)
 #   FIG5_TERRAIN   terrain                    (course)
 #   FIG5_PLANNERS  planners, a panel each but blind's baseline
-#                  (blind,uct,mcds; e.g. blind,uct,mcds,sampling)
+#                  (blind,uct,mcds; e.g. blind,uct,mcds,sampling; `robot`
+#                  is MCDS with --preset robot, run after the others into
+#                  the same results file)
 #   FIG_SEED       base seed                  (1)
 #   FIG_JOBS       worker processes           (number of cores)
 #   BUILD          build directory            (build)
@@ -30,9 +32,20 @@ results=$OUT/cassie-results.csv
 
 start=$(date +%s)
 echo "figure5: Cassie sweep (horizons $H5, budget $B5, $TR5), $T5 trials a point" >&2
-"$EXE" --domain cassie --terrain "$TR5" --duration "$D5" \
-  --trials "$T5" --seed "$SEED" -j "$JOBS" --resume --out "$results" \
-  --planner "$P5" --horizon "$H5" --budget "$B5" --noise 0 >/dev/null
+# The paper's planners (the paper's settings), then `robot`: MCDS with the
+# settings we recommend next to a robot (its rows differ by the preset
+# column, so both share one results file and one resume).
+paper=$(echo "$P5" | tr ',' '\n' | grep -vx robot | paste -sd, -)
+if [ -n "$paper" ]; then
+  "$EXE" --domain cassie --terrain "$TR5" --duration "$D5" \
+    --trials "$T5" --seed "$SEED" -j "$JOBS" --resume --out "$results" \
+    --planner "$paper" --horizon "$H5" --budget "$B5" --noise 0 >/dev/null
+fi
+if echo "$P5" | tr ',' '\n' | grep -qx robot; then
+  "$EXE" --domain cassie --terrain "$TR5" --duration "$D5" \
+    --trials "$T5" --seed "$SEED" -j "$JOBS" --resume --out "$results" \
+    --planner mcds --preset robot --horizon "$H5" --budget "$B5" --noise 0 >/dev/null
+fi
 secs=$(( $(date +%s) - start ))
 
 fig_summarize "$results" "$OUT/cassie-summary"
@@ -44,7 +57,12 @@ panels=$(echo "$P5" | tr ',' '\n' | grep -vx blind | tr '\n' ' ' | sed 's/ $//')
 [ -n "$panels" ] || { echo "figure5: FIG5_PLANNERS names no planner to draw" >&2; exit 2; }
 rm -f "$OUT"/fig5_*.dat
 for p in $panels; do
-  fig_panel "$S" "$p" 0 4 5 "$B5" "$D5" "$TR5" >"$OUT/fig5_${p}.dat"
+  if [ "$p" = robot ]; then
+    # The summary names MCDS with reuse (the preset turns it on) mcds+reuse.
+    fig_panel "$S" mcds+reuse 0 4 5 "$B5" "$D5" "$TR5" robot >"$OUT/fig5_${p}.dat"
+  else
+    fig_panel "$S" "$p" 0 4 5 "$B5" "$D5" "$TR5" paper >"$OUT/fig5_${p}.dat"
+  fi
 done
 read -r b0 b0lo b0hi b0n < <(fig_baseline "$S" 0 "$D5" "$TR5" || true) || true
 xmax=$(awk 'BEGIN { m = 1 } $1 + 0 > m { m = $1 + 0 } END { print m * 1.08 }' "$OUT"/fig5_*.dat)

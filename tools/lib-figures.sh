@@ -43,13 +43,16 @@ fig_check() {
 fig_summarize() {
   "$EXE" --report "$1" --summary "$2.csv" --summary-md "$2.md" >"$2.txt"
 }
-# fig_panel SUMMARY PLANNER NOISE XCOL FIXEDCOL FIXEDVAL DURATION TERRAIN:
+# fig_panel SUMMARY PLANNER NOISE XCOL FIXEDCOL FIXEDVAL DURATION TERRAIN [PRESET]:
 # one curve of a panel on stdout, sorted by x: x, rate, lo, hi, vel, vel
-# lo, vel hi, trials (NaN where a value is undefined, which gnuplot skips).
+# lo, vel hi, trials (NaN where a value is undefined, which gnuplot skips);
+# with PRESET only the rows of that preset (paper, robot).
 fig_panel() {
-  awk -F, -v p="$2" -v z="$3" -v xc="$4" -v fc="$5" -v fv="$6" -v d="$7" -v t="$8" '
+  awk -F, -v p="$2" -v z="$3" -v xc="$4" -v fc="$5" -v fv="$6" -v d="$7" -v t="$8" -v pr="${9:-}" '
     function v(s) { return s == "" ? "NaN" : s }
-    NR > 1 && $3 == p && $2 == t && $6 + 0 == z + 0 && $8 + 0 == d + 0 && $fc + 0 == fv + 0 {
+    NR == 1 { for (k = 1; k <= NF; k++) if ($k == "preset") pc = k }
+    NR > 1 && $3 == p && $2 == t && $6 + 0 == z + 0 && $8 + 0 == d + 0 && $fc + 0 == fv + 0 &&
+      (pr == "" || !pc || $pc == pr) {
       print $xc, v($11), v($12), v($13), v($15), v($16), v($17), $9 }' "$1" | sort -g
 }
 # fig_baseline SUMMARY NOISE DURATION TERRAIN: "rate lo hi n" of the blind
