@@ -9,6 +9,7 @@
 # space-separated list). IMPERFECT_SEED (8128) the base seed: another value
 # is a second held-out set, written to imperfect-sSEED-NAME.csv (9001: the
 # evaluation of the seventh session's options, chosen on 4242 first).
+# IMPERFECT_NICE (19) the priority the trials run at.
 #   bash tools/imperfect-sweep.sh [BUILD]
 set -eu
 b=${1:-build}
@@ -28,7 +29,7 @@ run() { # NAME FLAGS...
   local resume=""
   [ -s "$csv" ] && resume=--resume
   echo "imperfect-sweep: $name: $n trials a point, base seed $seed -> $csv" >&2
-  nice -n 19 "$b/mcplan-experiment" --seed "$seed" --trials "$n" -j "$j" --quiet $resume \
+  nice -n "${IMPERFECT_NICE:-19}" "$b/mcplan-experiment" --seed "$seed" --trials "$n" -j "$j" --quiet $resume \
     --out "$csv" --summary "$out/$tag-$name-summary.csv" "$@"
 }
 # A map re-measured every cycle (fresh error), 2 and 4 cm.
