@@ -22,5 +22,19 @@ x=(nice -n "${TUNE_NICE:-19}" "$b/mcplan-experiment" --seed 4242 -j "${TUNE_JOBS
 A="--terrain-error 0.02 --terrain-error-fresh --model-error 0.1 --noise 0.015"
 "${x[@]}" $S $A --state-kalman-gate 22.5 --model-id 0,16 --model-id-grid 0
 "${x[@]}" $S $A --state-kalman-gate 22.5 --model-id 0 --model-id-grid 5
+# Every error with the preset as it stands, and each error left out in turn
+# (a row of the leave-one-out table; what the preset expands to depends on
+# the errors given).
+l=(nice -n "${TUNE_NICE:-19}" "$b/mcplan-experiment" --seed 4242 -j "${TUNE_JOBS:-2}" --quiet
+   --planner mcds --preset robot --trials 40 --out docs/figures/imperfect-tuning-grid-loo.csv
+   --resume)
+T="--terrain-error 0.02 --terrain-error-fresh"
+"${l[@]}" $T $S --model-error 0.1 --noise 0.015
+"${l[@]}" $S --model-error 0.1 --noise 0.015
+"${l[@]}" $T --model-error 0.1 --noise 0.015
+"${l[@]}" $T $S --noise 0.015
+"${l[@]}" $T $S --model-error 0.1
+"$b/mcplan-experiment" --report docs/figures/imperfect-tuning-grid-loo.csv \
+  --summary docs/figures/imperfect-tuning-grid-loo-summary.csv
 "$b/mcplan-experiment" --report docs/figures/imperfect-tuning-grid.csv \
   --summary docs/figures/imperfect-tuning-grid-summary.csv
