@@ -282,9 +282,22 @@ static void test_preset(void **st) {
   assert_true(o.planner.reward.fall_tau == 0.25);
   char ex[256];
   assert_int_equal(mcp_opts_preset_expansion(&o, ex, sizeof ex), MCP_OK);
-  assert_string_equal(ex,
-                      "--dgen learned --reuse --ground-fix --model-id 16 --model-id-sigma 0.001");
-  assert_int_equal(o.view.model_id, 16);
+  assert_string_equal(ex, "--dgen learned --reuse --ground-fix");
+  assert_int_equal(o.view.model_id, 0); /* no model error said: nothing to identify */
+  /* A model error said (in process, or the estimator's --est-model): the
+   * ensemble identification on the exact report. */
+  for (int k = 0; k < 2; k++) {
+    mcp_opts m;
+    mcp_opts_default(&m);
+    char *mv[] = {"x", "--preset", "robot", "--planner", "mcds",
+                  k ? "--est-model" : "--model-error", "0.1"};
+    assert_int_equal(parse(&m, 7, mv, err, sizeof err), 0);
+    assert_int_equal(mcp_opts_apply_preset(&m, err, sizeof err), MCP_OK);
+    assert_int_equal(mcp_opts_preset_expansion(&m, ex, sizeof ex), MCP_OK);
+    assert_string_equal(ex,
+                        "--dgen learned --reuse --fall-tau 0.5 --ground-fix --model-id 16 "
+                        "--model-id-sigma 0.001");
+  }
   /* UCT gets the discount only. */
   mcp_opts u;
   mcp_opts_default(&u);

@@ -19,16 +19,24 @@ trap 'rm -rf "$tmp"' EXIT
 # Rows of a summary by column name: PLANNER PRESET then the x column's
 # value, rate, lo, hi (percent), then the velocity error's mean, lo, hi
 # (m/s; NaN when nothing walked) for each row of FILE (none: no rows).
+# One point per error size: where a summary holds several configurations
+# of a preset at one size (the preset as it was when a row was first run,
+# and as it is), the one with the most trials, which is the one the sweep
+# carries on.
 points() { # FILE PLANNER_PREFIX PRESET XCOL SCALE
   [ -s "$1" ] || return 0
   awk -F, -v pl="$2" -v pre="$3" -v xc="$4" -v sc="$5" '
     NR == 1 { for (i = 1; i <= NF; i++) c[$i] = i; next }
     index($c["planner"], pl) == 1 && $c["preset"] == pre {
       v = $c["n_vel"] > 0
-      printf "%g %g %g %g %s %s %s\n", $c[xc] * sc, 100 * $c["success_rate"],
+      x = $c[xc] * sc
+      if (x in n && n[x] >= $c["n"] + 0) next
+      n[x] = $c["n"] + 0
+      line[x] = sprintf("%g %g %g %g %s %s %s", x, 100 * $c["success_rate"],
              100 * $c["success_lo"], 100 * $c["success_hi"],
              v ? $c["vel_err_mean"] : "NaN", v ? $c["vel_err_lo"] : "NaN",
-             v ? $c["vel_err_hi"] : "NaN" }' "$1"
+             v ? $c["vel_err_hi"] : "NaN") }
+    END { for (x in line) print line[x] }' "$1"
 }
 for pre in paper robot; do
   for p in mcds uct; do

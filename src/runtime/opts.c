@@ -670,16 +670,18 @@ static const preset_row robot_preset[] = {{"--dgen", "learned", PRE_MCDS_BIPED2D
                                              together 10 -> 42 %, 40 tuning
                                              trials) */
                                           {"--model-id-grid", "5", PRE_STATE_MODEL},
-                                          /* identification: 40 of 40 with a
-                                             10 % and a 20 % model error where
-                                             the nominal model walks 50 % and
-                                             15 % (tuning seeds,
+                                          /* identification, when a model error
+                                             is said: 40 of 40 with a 10 % and
+                                             a 20 % model error where the
+                                             nominal model walks 50 % and 15 %
+                                             (tuning seeds,
                                              docs/results/imperfect.md); not
                                              with a state error: 1 cm / 5 cm/s
                                              of report noise swamps the 3 mm /
                                              2 cm/s a cycle a 10 % model error
                                              shows (state error on 4242: 100 %
-                                             without, 62 % with) */
+                                             without, 62 % with); the grid
+                                             below instead */
                                           {"--model-id", "16", PRE_BIPED2D_EXACT_STATE},
                                           {"--model-id-sigma", "0.001", PRE_BIPED2D_EXACT_STATE},
                                           /* Cassie with boxes measured off:
@@ -700,6 +702,16 @@ static int state_noise(const mcp_opts *o) {
   return v->err.state_pos > 0 || v->err.state_vel > 0 || v->est_pos > 0 || v->est_vel > 0;
 }
 
+/* Whether the model is said to be off: the error configured (in process),
+ * or the estimator told its range (--est-model). Identification only
+ * then: with none said it has nothing to find and chases what else moves
+ * the robot (action noise 0.015: 67.5 % with it against 75 % without, 40
+ * trials of base seed 5151; a map re-measured 2 cm off: 86.8 % against
+ * 94.9 %, 38-39 of 4242; docs/results/imperfect.md). */
+static int model_said(const mcp_opts *o) {
+  return o->view.err.model > 0 || o->view.est_model > 0;
+}
+
 /* Whether a preset row applies to these options. */
 static int preset_applies(const preset_row *r, const mcp_opts *o) {
   switch (r->when) {
@@ -710,14 +722,15 @@ static int preset_applies(const preset_row *r, const mcp_opts *o) {
     case PRE_BIPED2D: return o->world.domain && !strcmp(o->world.domain, "biped2d");
     case PRE_FRESH: return o->view.err.terrain_fresh && o->view.err.terrain > 0;
     case PRE_BIPED2D_EXACT_STATE:
-      return o->world.domain && !strcmp(o->world.domain, "biped2d") && !state_noise(o);
+      return o->world.domain && !strcmp(o->world.domain, "biped2d") && !state_noise(o) &&
+             model_said(o);
     case PRE_NOISE: return o->episode.noise > 0;
     case PRE_QUIET: return !(o->episode.noise > 0);
     case PRE_STATE:
       return o->world.domain && !strcmp(o->world.domain, "biped2d") && state_noise(o);
     case PRE_STATE_MODEL:
       return o->world.domain && !strcmp(o->world.domain, "biped2d") && state_noise(o) &&
-             (o->view.err.model > 0 || o->view.est_model > 0) && o->view.model_id == 0;
+             model_said(o) && o->view.model_id == 0;
     case PRE_CASSIE_MAP:
       return o->world.domain && !strcmp(o->world.domain, "cassie") &&
              (o->view.err.terrain > 0 || o->view.est_terrain > 0);
