@@ -14,6 +14,7 @@
 #include "lcm/terrain.h"
 #include "mcplan/biped2d.h"
 #include "support/alloc.h"
+#include "support/lcm.h"
 
 static uint8_t buf[1 << 16];
 static mcplan_robot_state_t sm, sm2;
@@ -105,6 +106,77 @@ static void test_portable_rejects(void **st) {
   mcplan_robot_state_t m = sm;
   m.q[40] = NAN;
   assert_int_equal(mlcm_portable_get(&m, &out), MLCM_ACCEPT);
+}
+
+/* Contact flags (message version 3): they survive encoding; a count
+ * other than 0 (none) or the feet, or a flag other than 0 / 1, is a
+ * value rejected by both checks. */
+static void test_contacts(void **st) {
+  (void)st;
+  mcp_portable p;
+  put_sample(&p);
+  int felt[MLCM_FEET] = {1, 1}, on[MLCM_FEET] = {0, 1};
+  assert_int_equal(sm.n_contacts, 0);
+  assert_int_equal(mlcm_state_contacts_get(&sm, felt), 0);
+  assert_true(felt[0] == 0 && felt[1] == 0);
+  mlcm_state_contacts_put(&sm, on, MLCM_FEET);
+  int n = mcplan_robot_state_t_encode(buf, 0, sizeof buf, &sm);
+  assert_int_equal(mlcm_state_parse(buf, n, &sm2), MLCM_ACCEPT);
+  assert_int_equal(mlcm_state_contacts_get(&sm2, felt), MLCM_FEET);
+  assert_true(felt[0] == 0 && felt[1] == 1);
+  assert_int_equal(sm2.contact[2], 0); /* the tail zeroed */
+  struct {
+    const char *what;
+    int n_contacts, contact0;
+  } bad[] = {
+      {"n_contacts 1", 1, 0},
+      {"n_contacts 3", 3, 0},
+      {"n_contacts 4", 4, 0},
+      {"n_contacts 5", 5, 0},
+      {"n_contacts -1", -1, 0},
+      {"contact 2", 2, 2},
+      {"contact -1", 2, -1},
+  };
+  for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
+    mcplan_robot_state_t m = sm;
+    m.n_contacts = (int8_t)bad[i].n_contacts;
+    m.contact[0] = (int8_t)bad[i].contact0;
+    int r = mlcm_state_contacts_get(&m, felt);
+    if (r != MLCM_REJ_VALUE) fail_msg("%s: got %d, want value", bad[i].what, r);
+  }
+}
+
+/* A state of message version 2 (an older sender: no contact flags, its
+ * own fingerprint) is accepted as a version 3 one without contact
+ * sensing, every other field as sent; cut or lengthened it is not. */
+static void test_state_v2(void **st) {
+  (void)st;
+  mcp_portable p, back;
+  put_sample(&p);
+  sm.run_id = 9;
+  sm.cycle = 4;
+  sm.executing = 3;
+  sm.x = 1.5;
+  mlcm_name_put(sm.domain, "cassie");
+  sm.state_size = 3;
+  sm.state[2] = 0x5a;
+  static mcplan_robot_state_v2_t old;
+  tlcm_state_to_v2(&old, &sm);
+  int n = mcplan_robot_state_v2_t_encode(buf, 0, sizeof buf, &old);
+  assert_true(n > 0);
+  /* another fingerprint than version 3's */
+  assert_int_not_equal(mcplan_robot_state_t_decode(buf, 0, n, &sm2), n);
+  assert_int_equal(mlcm_state_parse(buf, n, &sm2), MLCM_ACCEPT);
+  assert_int_equal(sm2.n_contacts, 0);
+  int felt[MLCM_FEET];
+  assert_int_equal(mlcm_state_contacts_get(&sm2, felt), 0);
+  assert_memory_equal(&sm, &sm2, sizeof sm);
+  assert_int_equal(mlcm_portable_get(&sm2, &back), MLCM_ACCEPT);
+  assert_memory_equal(&p, &back, sizeof p);
+  assert_int_equal(mlcm_state_parse(buf, n - 1, &sm2), MLCM_REJ_DECODE);
+  assert_int_equal(mlcm_state_parse(buf, n + 1, &sm2), MLCM_REJ_DECODE);
+  buf[0] ^= 1; /* neither fingerprint */
+  assert_int_equal(mlcm_state_parse(buf, n, &sm2), MLCM_REJ_DECODE);
 }
 
 static void terrain_sample(mtf_terrain *t) {
@@ -251,6 +323,8 @@ int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_portable_round_trip),
       cmocka_unit_test(test_portable_rejects),
+      cmocka_unit_test(test_contacts),
+      cmocka_unit_test(test_state_v2),
       cmocka_unit_test(test_terrain_round_trip),
       cmocka_unit_test(test_terrain_rejects),
       cmocka_unit_test(test_fuzz),

@@ -84,12 +84,25 @@ static void send_state(fixture *f, int cycle, int executing, int mutate) {
                                          f->terrain_id, executing, 0),
                    MCP_OK);
   assert_int_equal(f->msg.state_size, 0);
+  /* the world's contact sensing, as it observes its state */
+  mcp_obs o;
+  f->dom->observe(f->dom->ctx, f->state, &o);
+  assert_int_equal(f->msg.n_contacts, MLCM_FEET);
+  assert_int_equal(f->msg.contact[0], o.contact[0]);
+  assert_int_equal(f->msg.contact[1], o.contact[1]);
   switch (mutate) {
     case 1: f->msg.layout = 2; break;   /* another layout: domain */
     case 2: f->msg.nq = 10; break;      /* not biped2d's: value */
     case 3: f->msg.mem[0] = 1.5; break; /* phase out of range: value */
     case 4: f->msg.x += 0.1; break;     /* named field disagrees */
-    case 5: f->msg.v[0] = NAN; break;   /* NaN: value */
+    case 5:
+      f->msg.v[0] = NAN;
+      break; /* NaN: value */
+    /* contact flags: a count other than 0 or the feet, a flag not 0 / 1 */
+    case 6: f->msg.n_contacts = 3; break;
+    case 7: f->msg.n_contacts = -1; break;
+    case 8: f->msg.n_contacts = 1; break;
+    case 9: f->msg.contact[1] = 2; break;
   }
   tlcm_publish_state(&f->n, &f->msg, f->buf, sizeof f->buf);
 }
@@ -117,7 +130,7 @@ static void test_plans_from_lists_and_portable_states(void **st) {
   assert_int_equal(counts(f)->from_portable, 1);
   /* malformed portable states, each counted by its reason */
   static const struct { int mutate, reason; } bad[] = {
-      {1, MLCM_REJ_DOMAIN}, {2, MLCM_REJ_VALUE}, {3, MLCM_REJ_VALUE}, {4, MLCM_REJ_VALUE}, {5, MLCM_REJ_VALUE}};
+      {1, MLCM_REJ_DOMAIN}, {2, MLCM_REJ_VALUE}, {3, MLCM_REJ_VALUE}, {4, MLCM_REJ_VALUE}, {5, MLCM_REJ_VALUE}, {6, MLCM_REJ_VALUE}, {7, MLCM_REJ_VALUE}, {8, MLCM_REJ_VALUE}, {9, MLCM_REJ_VALUE}};
   advance(f, a);
   for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
     int before = counts(f)->rejected[MLCM_REJ_SLOT(bad[i].reason)];
@@ -128,6 +141,24 @@ static void test_plans_from_lists_and_portable_states(void **st) {
   send_state(f, 1, f->n.action.action, 0);
   assert_int_equal(step(f), 1);
   assert_int_equal(counts(f)->from_portable, 2);
+  /* An older sender's state (message version 2: no contact flags, its
+   * own fingerprint) is planned from as well; a version 2 state cut
+   * short is not. */
+  advance(f, f->n.action.action);
+  assert_int_equal(mlcm_state_fill_world(&f->msg, f->world, f->state, 7, 2, f->terrain_id,
+                                         f->n.action.action, 0),
+                   MCP_OK);
+  int dec = counts(f)->rejected[MLCM_REJ_SLOT(MLCM_REJ_DECODE)];
+  static mcplan_robot_state_v2_t old;
+  tlcm_state_to_v2(&old, &f->msg);
+  int len = mcplan_robot_state_v2_t_encode(f->buf, 0, sizeof f->buf, &old);
+  assert_true(len > 0);
+  lcm_publish(f->n.lcm, MLCM_CH_STATE, f->buf, len - 1);
+  assert_int_equal(step(f), 0);
+  assert_int_equal(counts(f)->rejected[MLCM_REJ_SLOT(MLCM_REJ_DECODE)], dec + 1);
+  tlcm_publish_state_v2(&f->n, &f->msg, f->buf, sizeof f->buf);
+  assert_int_equal(step(f), 1);
+  assert_int_equal(counts(f)->from_portable, 3);
   unmake(f);
 }
 

@@ -98,8 +98,72 @@ int64_t mlcm_utime_now(void) {
     return MLCM_ACCEPT;                               \
   } while (0)
 
+_Static_assert(MLCM_FEET == sizeof(((mcp_obs *)0)->contact) / sizeof(int),
+               "MLCM_FEET is mcp_obs's number of feet");
+_Static_assert(MLCM_FEET <= MCPLAN_ROBOT_STATE_T_MAX_CONTACTS, "the feet fit the message");
+
+void mlcm_state_from_v2(mcplan_robot_state_t *m, const mcplan_robot_state_v2_t *o) {
+  memset(m, 0, sizeof *m);
+  m->utime = o->utime;
+  m->run_id = o->run_id;
+  m->cycle = o->cycle;
+  memcpy(m->domain, o->domain, sizeof m->domain);
+  m->terrain_id = o->terrain_id;
+  m->t = o->t;
+  m->executing = o->executing;
+  m->x = o->x;
+  m->height = o->height;
+  m->z = o->z;
+  m->pitch = o->pitch;
+  m->vx = o->vx;
+  m->layout = o->layout;
+  m->nq = o->nq;
+  memcpy(m->q, o->q, sizeof m->q);
+  m->nv = o->nv;
+  memcpy(m->v, o->v, sizeof m->v);
+  m->n_mem = o->n_mem;
+  memcpy(m->mem, o->mem, sizeof m->mem);
+  memcpy(m->push, o->push, sizeof m->push);
+  m->push_left = o->push_left;
+  m->fallen = o->fallen;
+  m->n_contacts = 0; /* version 2 has no contact sensing */
+  m->state_size = o->state_size;
+  memcpy(m->state, o->state, sizeof m->state);
+}
+
+/* An older sender's state (version 2, its own fingerprint): decoded into
+ * a struct of its own on the stack (about 10 kB, only when the current
+ * version did not decode), then copied. */
+static __attribute__((noinline)) int state_parse_v2(const void *buf, int len,
+                                                    mcplan_robot_state_t *m) {
+  mcplan_robot_state_v2_t o;
+  if (mcplan_robot_state_v2_t_decode(buf, 0, len, &o) != len) return MLCM_REJ_DECODE;
+  mlcm_state_from_v2(m, &o);
+  return MLCM_ACCEPT;
+}
+
 int mlcm_state_parse(const void *buf, int len, mcplan_robot_state_t *m) {
-  DECODE_EXACT(mcplan_robot_state_t, buf, len, m);
+  if (!buf || len <= 0) return MLCM_REJ_DECODE;
+  if (mcplan_robot_state_t_decode(buf, 0, len, m) == len) return MLCM_ACCEPT;
+  return state_parse_v2(buf, len, m);
+}
+
+void mlcm_state_contacts_put(mcplan_robot_state_t *m, const int *contact, int n) {
+  if (!contact || n < 0) n = 0;
+  if (n > MCPLAN_ROBOT_STATE_T_MAX_CONTACTS) n = MCPLAN_ROBOT_STATE_T_MAX_CONTACTS;
+  memset(m->contact, 0, sizeof m->contact);
+  m->n_contacts = (int8_t)n;
+  for (int f = 0; f < n; f++) m->contact[f] = contact[f] ? 1 : 0;
+}
+
+int mlcm_state_contacts_get(const mcplan_robot_state_t *m, int felt[MLCM_FEET]) {
+  for (int f = 0; f < MLCM_FEET; f++) felt[f] = 0;
+  if (m->n_contacts != 0 && m->n_contacts != MLCM_FEET) return MLCM_REJ_VALUE;
+  for (int f = 0; f < m->n_contacts; f++) {
+    if (m->contact[f] != 0 && m->contact[f] != 1) return MLCM_REJ_VALUE;
+    felt[f] = m->contact[f];
+  }
+  return m->n_contacts;
 }
 int mlcm_action_parse(const void *buf, int len, mcplan_action_cmd_t *m) {
   DECODE_EXACT(mcplan_action_cmd_t, buf, len, m);
@@ -129,6 +193,7 @@ int mlcm_state_fill(mcplan_robot_state_t *m, const mcp_domain *d,
   m->height = isfinite(ground) ? o.z - ground : o.z;
   m->pitch = o.pitch;
   m->vx = o.vx;
+  mlcm_state_contacts_put(m, o.contact, MLCM_FEET);
   m->state_size = (int32_t)d->state_size;
   memcpy(m->state, state, d->state_size);
   /* Unused tail zeroed: the bytes on the wire depend only on the state. */
@@ -147,6 +212,8 @@ int mlcm_state_check(const mcplan_robot_state_t *m, const mcp_domain *d,
     if (!isfinite(named[i])) return MLCM_REJ_VALUE;
   if (m->t < 0 || m->cycle < 0 || m->run_id == 0) return MLCM_REJ_VALUE;
   if (m->executing < 0 || m->executing >= d->n_actions) return MLCM_REJ_ACTION;
+  int felt[MLCM_FEET];
+  if (mlcm_state_contacts_get(m, felt) < 0) return MLCM_REJ_VALUE;
   memcpy(scratch, m->state, d->state_size);
   if (d->validate(d->ctx, scratch) != MCP_OK) return MLCM_REJ_VALUE;
   /* The named fields must be the snapshot's own: a message changed on the

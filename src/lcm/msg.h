@@ -19,6 +19,7 @@
 #include "mcplan_action_cmd_t.h"
 #include "mcplan_planner_status_t.h"
 #include "mcplan_robot_state_t.h"
+#include "mcplan_robot_state_v2_t.h"
 #include "mcplan_terrain_t.h"
 
 /* The reasons a message is dropped (mlcm_rej), the channel names and the
@@ -55,19 +56,37 @@ int64_t mlcm_utime_now(void);
 
 /* Raw bytes to struct. Each returns MLCM_ACCEPT, or MLCM_REJ_DECODE when
  * the bytes are not exactly one message of that type (wrong fingerprint,
- * truncated, trailing bytes, a length field out of range). */
+ * truncated, trailing bytes, a length field out of range). A state may
+ * also be exactly one message of version 2 (an older sender's, without
+ * contact sensing): it is accepted as mlcm_state_from_v2 makes it. */
 int mlcm_state_parse(const void *buf, int len, mcplan_robot_state_t *m);
+/* A version 2 state as a version 3 one: every field copied, no contact
+ * sensing (n_contacts 0, the flags zero). */
+void mlcm_state_from_v2(mcplan_robot_state_t *m, const mcplan_robot_state_v2_t *old);
+
+/* The feet a state's contact flags can name: mcp_obs's (every domain has
+ * two). */
+#define MLCM_FEET 2
+/* Contact flags into a state: `n` feet of `contact` (0 or NULL: no
+ * contact sensing); the unused tail zeroed. */
+void mlcm_state_contacts_put(mcplan_robot_state_t *m, const int *contact, int n);
+/* The flags a state carries into `felt` (MLCM_FEET entries, zeros when
+ * none): MLCM_FEET, 0 (no contact sensing), or MLCM_REJ_VALUE for a
+ * count other than those or a flag other than 0 / 1. */
+int mlcm_state_contacts_get(const mcplan_robot_state_t *m, int felt[MLCM_FEET]);
 int mlcm_action_parse(const void *buf, int len, mcplan_action_cmd_t *m);
 int mlcm_status_parse(const void *buf, int len, mcplan_planner_status_t *m);
 int mlcm_terrain_parse(const void *buf, int len, mcplan_terrain_t *m);
 
-/* State (world side). `state` is d->state_size bytes; named fields come
- * from d->observe, `ground` the ground height under the body (NAN: none). */
+/* State (world side). `state` is d->state_size bytes; named fields and
+ * the contact flags come from d->observe, `ground` the ground height
+ * under the body (NAN: none). */
 int mlcm_state_fill(mcplan_robot_state_t *m, const mcp_domain *d,
                     const void *state, int64_t run_id, int cycle,
                     int64_t terrain_id, int executing, double ground);
 /* State (planner side): domain and layout, terrain, finite named fields,
- * executing action, cycle >= 0, the domain's own validate() on the
+ * executing action, cycle >= 0, the contact flags
+ * (mlcm_state_contacts_get), the domain's own validate() on the
  * snapshot, which is first copied into `scratch` (state_size bytes,
  * suitably aligned), and named fields equal to what the snapshot shows.
  * On acceptance `scratch` holds the state. */

@@ -57,10 +57,13 @@ struct mlcm_pnode {
    * --map-fusion, --edge-margin, --model-id, ...: estimate.c, as mcplan-run
    * runs it in process) on the model, or NULL: the reports as they are.
    * est_run: the run whose first map it has (a terrain message of another
-   * run starts it anew); pending_port: the pending state's report. */
+   * run starts it anew); pending_port: the pending state's report,
+   * pending_felt the feet it says the robot feels (n_felt 0: no contact
+   * sensing, the estimator takes the feet the legs load). */
   mcp_est *est;
   int64_t est_run;
   mcp_portable pending_port;
+  int pending_felt[MLCM_FEET], pending_n_felt;
   int warned_est;
   char preset_flags[256]; /* what --preset expanded to */
 
@@ -312,6 +315,8 @@ static void on_state(const lcm_recv_buf_t *rb, const char *ch, void *user) {
     n->counts.rejected[MLCM_REJ_SLOT(MLCM_REJ_VALUE)]++;
     return;
   }
+  /* (checked with the state: 0 or MLCM_FEET) */
+  n->pending_n_felt = mlcm_state_contacts_get(m, n->pending_felt);
   n->pending_cycle = m->cycle;
   n->pending_exec = m->executing;
   /* The deadline holds from the state's publication: a state that spent
@@ -509,7 +514,8 @@ static int plan_pending(mlcm_pnode *n) {
    * the model, the identification, the filters' prediction. */
   const void *from = n->pending;
   if (n->est) {
-    int r = mcp_est_report(n->est, &n->pending_port, NULL);
+    int r = mcp_est_report(n->est, &n->pending_port,
+                           n->pending_n_felt == MLCM_FEET ? n->pending_felt : NULL);
     if (r >= 0) r = mcp_est_commit(n->est, n->pending_exec);
     if (r < 0) {
       if (!n->warned_est++) say(n, 0, "the estimator failed: %s", mcp_strerror(r));

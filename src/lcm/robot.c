@@ -138,6 +138,8 @@ int mlcm_state_check_world(const mcplan_robot_state_t *m, const mcp_world *w,
     if (!isfinite(named[i])) return MLCM_REJ_VALUE;
   if (m->t < 0 || m->cycle < 0 || m->run_id == 0) return MLCM_REJ_VALUE;
   if (m->executing < 0 || m->executing >= d->n_actions) return MLCM_REJ_ACTION;
+  int felt[MLCM_FEET];
+  if (mlcm_state_contacts_get(m, felt) < 0) return MLCM_REJ_VALUE;
   mcp_portable p;
   int r = mlcm_portable_get(m, &p);
   if (r != MLCM_ACCEPT) return r;

@@ -431,6 +431,13 @@ static int snode_ask(void *user, const mcp_episode *ep, const void *state,
   int rc = mlcm_state_fill_world(&n->out_state, n->world, told, n->run_id, c,
                                  n->terrain_id, running, !n->cfg.robot);
   if (rc != MCP_OK) return rc;
+  if (told != state) {
+    /* The feet the robot feels are the truth's (its contact sensing has
+     * no state error), as the in-process view hands its estimator. */
+    mcp_obs to;
+    d->observe(d->ctx, state, &to);
+    mlcm_state_contacts_put(&n->out_state, to.contact, MLCM_FEET);
+  }
   n->state_len = mcplan_robot_state_t_encode(n->enc, 0, n->enc_size, &n->out_state);
   publish_state(n);
   if (n->cfg.lockstep) {
