@@ -24,7 +24,9 @@
 #             model) in lockstep equals mcplan-run with the same flags,
 #             trace byte for byte: biped2d with a state error, --contact-base
 #             and --state-kalman; biped2d with a model error and --model-id;
-#             every error with --preset robot's rows but --ground-fix
+#             --ground-fix with a state error and a re-measured map (the
+#             robot's contact flags in the state message); every error
+#             with every row of --preset robot
 #   all       every scenario above
 # Each runs in its own private network namespace (lcm-netns.sh), prints what
 # it measured and exits non-zero when a check fails; 77: no namespace.
@@ -225,15 +227,36 @@ estimator() {
   estimator_case model-id "$w" "$plan" "--model-error 0.1" "--model-id 16 --model-id-sigma 0.001" 9
   check "model-id: walked the whole 9 s" [ "$(json "$tmp/model-id.json" success)" = true ]
   check "model-id: the identification updated" [ "$(json "$tmp/model-id.planner.json" est_id_updates)" -gt 0 ]
-  # Every error, and every row --preset robot expands to for biped2d but
-  # --ground-fix: the robot's contacts it corrects the map with are, in
-  # process, the feet the world has on the ground; the state message
-  # carries no contact sensing, so the daemon takes the feet its legs load
-  # (estimate.h), and with a state error the two part (measured: with
-  # --ground-fix added the trace differs from cycle 7; imperfect.md).
+  # --ground-fix with a state error: the feet it corrects the map under
+  # are the ones the robot feels, in process the world's contacts, over
+  # LCM the contact flags of the state message (version 3; before them
+  # the daemon took the feet its legs load on the noisy state, and this
+  # case left mcplan-run's trace).
+  estimator_case ground-fix "$w" "$plan" \
+    "--terrain-error 0.02 --terrain-error-fresh --state-error-pos 0.01 --state-error-vel 0.05" \
+    "--ground-fix" 9
+  check "ground-fix: the world sent its contact flags, the estimator took them every cycle" \
+    [ "$(json "$tmp/ground-fix.planner.json" est_contact_states)" = "$(json "$tmp/ground-fix.planner.json" planned)" ]
+  check "ground-fix: the feet corrected the map" [ "$(json "$tmp/ground-fix.planner.json" est_map_fixes)" -gt 0 ]
+  # The same world without the flags (mcplan-sim --no-contact-flags, as a
+  # robot with no contact sensing or an older sender): the daemon takes
+  # the feet the legs load and leaves mcplan-run's trace, so the flags
+  # are what makes the case equal.
+  local gw="--terrain-error 0.02 --terrain-error-fresh --state-error-pos 0.01 --state-error-vel 0.05"
+  robot_run ground-fix-noflags $w $plan $gw --ground-fix -- $w $plan $gw --no-contact-flags \
+    --duration 9 --trace "$tmp/ground-fix-noflags.csv"
+  echo "  ground-fix: $(json "$tmp/ground-fix.planner.json" est_map_fixes) map fixes on" \
+       "$(json "$tmp/ground-fix.planner.json" est_contact_states) states with contact flags; without the" \
+       "flags: success $(json "$tmp/ground-fix-noflags.json" success), $(json "$tmp/ground-fix-noflags.planner.json" est_map_fixes) map fixes," \
+       "the trace leaves mcplan-run's at cycle $(($(cmp "$tmp/ground-fix-run.csv" "$tmp/ground-fix-noflags.csv" | sed 's/.* line //') - 2))"
+  check "ground-fix without contact flags: the estimator had none" \
+    [ "$(json "$tmp/ground-fix-noflags.planner.json" est_contact_states)" = 0 ]
+  check "ground-fix without contact flags: the trace leaves mcplan-run's" \
+    differ "$tmp/ground-fix-run.csv" "$tmp/ground-fix-noflags.csv"
+  # Every error, and every row --preset robot expands to for biped2d.
   estimator_case all "$w" "$plan" \
     "--terrain-error 0.02 --terrain-error-fresh --state-error-pos 0.01 --state-error-vel 0.05 --model-error 0.1" \
-    "--dgen learned --reuse --fall-tau 0.25 --noise-samples 2 --map-fusion --contact-base --state-kalman 0.3" 9
+    "--dgen learned --reuse --fall-tau 0.25 --noise-samples 2 --map-fusion --ground-fix --contact-base --state-kalman 0.3" 9
   check "all: walked the whole 9 s" [ "$(json "$tmp/all.json" success)" = true ]
 }
 

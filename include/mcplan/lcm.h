@@ -178,6 +178,11 @@ typedef struct mlcm_snode_cfg {
    * terrain or state error without robot, a state error on a kind with no
    * estimator model. */
   int robot;
+  /* --no-contact-flags: the states carry no contact flags (n_contacts 0:
+   * a robot without contact sensing; the planner takes the feet its legs
+   * load); by default they carry the world's contacts (the truth's, also
+   * under a state error). */
+  int no_contact_flags;
   double terrain_error;   /* m (0: err.terrain); nonzero overrides it */
   int64_t follow_planner; /* --follow-planner ID: only this planner (0:
                               the first heard) */
@@ -291,9 +296,11 @@ typedef struct mlcm_pcounts {
   /* The robot-side estimator (mcplan/estimate.h; not sent): cycles, the
    * estimates the model refused, base and velocity corrections from the
    * feet, Kalman updates (and reports its gate took as they are), map
-   * corrections (heights, edges), identification updates. */
+   * corrections (heights, edges), identification updates; the cycles
+   * the robot's contact flags (robot_state_t version 3) gave the feet it
+   * feels (the others: the feet its legs load). */
   int est_cycles, est_refused, est_base_fixes, est_velocity_fixes, est_kalman_updates,
-      est_kalman_gated, est_map_fixes, est_id_updates;
+      est_kalman_gated, est_map_fixes, est_id_updates, est_contact_states;
 } mlcm_pcounts;
 
 typedef struct mlcm_pnode mlcm_pnode;

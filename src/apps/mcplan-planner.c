@@ -204,10 +204,10 @@ int main(int argc, char **argv) {
         ", \"preset_flags\": \"%s\", \"estimator\": %d, \"est_cycles\": %d, "
         "\"est_refused\": %d, \"est_base_fixes\": %d, \"est_velocity_fixes\": %d, "
         "\"est_kalman_updates\": %d, \"est_kalman_gated\": %d, \"est_map_fixes\": %d, "
-        "\"est_id_updates\": %d",
+        "\"est_id_updates\": %d, \"est_contact_states\": %d",
         mlcm_pnode_preset_flags(node), mlcm_pnode_estimating(node), c->est_cycles,
         c->est_refused, c->est_base_fixes, c->est_velocity_fixes, c->est_kalman_updates,
-        c->est_kalman_gated, c->est_map_fixes, c->est_id_updates);
+        c->est_kalman_gated, c->est_map_fixes, c->est_id_updates, c->est_contact_states);
     puts("}");
   } else {
     printf(

@@ -41,6 +41,8 @@ static void usage(FILE *f) {
           "  --robot                   publish only what a robot can: the portable\n"
           "                            state (no snapshot), the terrain's lists\n"
           "                            labelled \"measured\" (no generator, no seed)\n"
+          "  --no-contact-flags        states without the feet's contact flags (a\n"
+          "                            robot with no contact sensing)\n"
           "  errors on the world's side (the shared flags of the imperfect model\n"
           "  below, as mcplan-run means them, from --seed's error streams; off by\n"
           "  default; the world walks the truth, what it publishes is off):\n"
@@ -116,6 +118,7 @@ static int node_flag(void *user, int argc, char **argv, int *i, char *err,
   double *slot = NULL;
   if (!strcmp(f, "--lockstep")) cfg->lockstep = 1;
   else if (!strcmp(f, "--robot")) cfg->robot = 1;
+  else if (!strcmp(f, "--no-contact-flags")) cfg->no_contact_flags = 1;
   else if (!strcmp(f, "--verbose")) cfg->verbose = 1;
   else if (!strcmp(f, "--on-miss")) {
     const char *v = *i + 1 < argc ? argv[++*i] : "";
@@ -333,10 +336,12 @@ int main(int argc, char **argv) {
         printf(", \"fault_%s\": %d", mlcm_fault_name(k), res.faults[k]);
       /* The world side's errors (the keys mcplan-run uses) and what they did. */
       printf(
-          ", \"robot\": %s, \"terrain_error\": %.17g, \"terrain_error_fresh\": %d, "
+          ", \"robot\": %s, \"contact_flags\": %s, \"terrain_error\": %.17g, "
+          "\"terrain_error_fresh\": %d, "
           "\"state_error_pos\": %.17g, \"state_error_vel\": %.17g, \"model_error\": %.17g, "
           "\"terrain_maps\": %d, \"state_estimates\": %d, \"estimates_refused\": %d",
-          cfg.robot ? "true" : "false", err_cfg->terrain, err_cfg->terrain_fresh,
+          cfg.robot ? "true" : "false", cfg.no_contact_flags ? "false" : "true",
+          err_cfg->terrain, err_cfg->terrain_fresh,
           err_cfg->state_pos, err_cfg->state_vel, err_cfg->model, res.terrain_maps,
           res.estimates, res.estimates_refused);
       if (res.have_status) {

@@ -533,6 +533,7 @@ static int plan_pending(mlcm_pnode *n) {
     n->counts.est_kalman_gated = es.kalman_gated;
     n->counts.est_map_fixes = es.height_fixes + es.edge_fixes;
     n->counts.est_id_updates = es.id_updates;
+    if (n->pending_n_felt == MLCM_FEET) n->counts.est_contact_states++;
   }
   /* The planner looks at the clock between rollouts, so it stops up to one
    * rollout past its deadline, and the time since the state arrived counts

@@ -431,7 +431,9 @@ static int snode_ask(void *user, const mcp_episode *ep, const void *state,
   int rc = mlcm_state_fill_world(&n->out_state, n->world, told, n->run_id, c,
                                  n->terrain_id, running, !n->cfg.robot);
   if (rc != MCP_OK) return rc;
-  if (told != state) {
+  if (n->cfg.no_contact_flags) {
+    mlcm_state_contacts_put(&n->out_state, NULL, 0);
+  } else if (told != state) {
     /* The feet the robot feels are the truth's (its contact sensing has
      * no state error), as the in-process view hands its estimator. */
     mcp_obs to;
