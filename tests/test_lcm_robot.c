@@ -14,7 +14,6 @@
 #include "lcm/terrain.h"
 #include "mcplan/biped2d.h"
 #include "support/alloc.h"
-#include "support/lcm.h"
 
 static uint8_t buf[1 << 16];
 static mcplan_robot_state_t sm, sm2;
@@ -161,7 +160,7 @@ static void test_state_v2(void **st) {
   sm.state_size = 3;
   sm.state[2] = 0x5a;
   static mcplan_robot_state_v2_t old;
-  tlcm_state_to_v2(&old, &sm);
+  mlcm_state_to_v2(&old, &sm);
   int n = mcplan_robot_state_v2_t_encode(buf, 0, sizeof buf, &old);
   assert_true(n > 0);
   /* another fingerprint than version 3's */

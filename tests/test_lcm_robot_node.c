@@ -150,7 +150,7 @@ static void test_plans_from_lists_and_portable_states(void **st) {
                    MCP_OK);
   int dec = counts(f)->rejected[MLCM_REJ_SLOT(MLCM_REJ_DECODE)];
   static mcplan_robot_state_v2_t old;
-  tlcm_state_to_v2(&old, &f->msg);
+  mlcm_state_to_v2(&old, &f->msg);
   int len = mcplan_robot_state_v2_t_encode(f->buf, 0, sizeof f->buf, &old);
   assert_true(len > 0);
   lcm_publish(f->n.lcm, MLCM_CH_STATE, f->buf, len - 1);

@@ -131,6 +131,34 @@ void mlcm_state_from_v2(mcplan_robot_state_t *m, const mcplan_robot_state_v2_t *
   memcpy(m->state, o->state, sizeof m->state);
 }
 
+void mlcm_state_to_v2(mcplan_robot_state_v2_t *o, const mcplan_robot_state_t *m) {
+  memset(o, 0, sizeof *o);
+  o->utime = m->utime;
+  o->run_id = m->run_id;
+  o->cycle = m->cycle;
+  memcpy(o->domain, m->domain, sizeof o->domain);
+  o->terrain_id = m->terrain_id;
+  o->t = m->t;
+  o->executing = m->executing;
+  o->x = m->x;
+  o->height = m->height;
+  o->z = m->z;
+  o->pitch = m->pitch;
+  o->vx = m->vx;
+  o->layout = m->layout;
+  o->nq = m->nq;
+  memcpy(o->q, m->q, sizeof o->q);
+  o->nv = m->nv;
+  memcpy(o->v, m->v, sizeof o->v);
+  o->n_mem = m->n_mem;
+  memcpy(o->mem, m->mem, sizeof o->mem);
+  memcpy(o->push, m->push, sizeof o->push);
+  o->push_left = m->push_left;
+  o->fallen = m->fallen;
+  o->state_size = m->state_size;
+  memcpy(o->state, m->state, sizeof o->state);
+}
+
 /* An older sender's state (version 2, its own fingerprint): decoded into
  * a struct of its own on the stack (about 10 kB, only when the current
  * version did not decode), then copied. */

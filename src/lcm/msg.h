@@ -63,6 +63,9 @@ int mlcm_state_parse(const void *buf, int len, mcplan_robot_state_t *m);
 /* A version 2 state as a version 3 one: every field copied, no contact
  * sensing (n_contacts 0, the flags zero). */
 void mlcm_state_from_v2(mcplan_robot_state_t *m, const mcplan_robot_state_v2_t *old);
+/* And back: a state as a version 2 sender sends it (every field but the
+ * contact flags), for tests and for an older planner. */
+void mlcm_state_to_v2(mcplan_robot_state_v2_t *old, const mcplan_robot_state_t *m);
 
 /* The feet a state's contact flags can name: mcp_obs's (every domain has
  * two). */

@@ -52,6 +52,16 @@ int main(int argc, char **argv) {
       return 1;
     n = mcplan_robot_state_t_encode(buf, 0, sizeof buf, &st);
     put("state", d->name, buf, (size_t)n);
+    {
+      /* The same state from an older sender (message version 2: no
+       * contact flags, its own fingerprint). */
+      char name[64];
+      snprintf(name, sizeof name, "%s-v2", d->name);
+      static mcplan_robot_state_v2_t old;
+      mlcm_state_to_v2(&old, &st);
+      n = mcplan_robot_state_v2_t_encode(buf, 0, sizeof buf, &old);
+      put("state", name, buf, (size_t)n);
+    }
     for (int a = 0; a < d->n_actions && a < 3; a++) {
       mlcm_action_fill(&ac, d, FUZZ_RUN, FUZZ_PLANNER, FUZZ_CYCLE, a);
       n = mcplan_action_cmd_t_encode(buf, 0, sizeof buf, &ac);

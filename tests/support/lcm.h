@@ -54,10 +54,8 @@ void tlcm_publish_state(tlcm_node *n, const mcplan_robot_state_t *msg, uint8_t *
                         int cap);
 void tlcm_publish_terrain(tlcm_node *n, const mcplan_terrain_t *msg, uint8_t *buf,
                           int cap);
-/* `m` as an older sender (message version 2, no contact flags) sends
- * it: every field but the flags. And that, published on the state
- * channel. */
-void tlcm_state_to_v2(mcplan_robot_state_v2_t *old, const mcplan_robot_state_t *m);
+/* `msg` as an older sender (message version 2, no contact flags) sends
+ * it (mlcm_state_to_v2), published on the state channel. */
 void tlcm_publish_state_v2(tlcm_node *n, const mcplan_robot_state_t *msg, uint8_t *buf,
                            int cap);
 
