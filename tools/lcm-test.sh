@@ -194,9 +194,12 @@ spy() {
   local jar="$B/gen/mcplan_lcmtypes.jar"
   local cp=/usr/share/java/lcm.jar
   [ -f /usr/share/java/jchart2d.jar ] && cp=$cp:/usr/share/java/jchart2d.jar
+  # Every lcm_types/*.lcm (six: the five channels' and robot_state_v2_t,
+  # an older sender's states, which lcm-spy decodes too).
+  local ntypes; ntypes=$(ls "$here"/../lcm_types/*.lcm | wc -l)
   check "the types jar exists" [ -s "$jar" ]
-  check "the jar holds the five mcplan types" \
-    [ "$(jar tf "$jar" | grep -c '^mcplan/.*_t\.class$')" = 5 ]
+  check "the jar holds the $ntypes mcplan types" \
+    [ "$(jar tf "$jar" | grep -c '^mcplan/.*_t\.class$')" = "$ntypes" ]
   start_planner "$tmp/planner.log" $WORLD --planner blind
   timeout 8 xvfb-run -a java -Djava.net.preferIPv4Stack=true -Xmx128m \
     -cp "$cp:$jar:$B/gen/mcplan-spy.jar" lcm.spy.Spy >"$tmp/spy.out" 2>&1 &
@@ -211,7 +214,7 @@ spy() {
     -cp "$cp" lcm.spy.Spy >"$tmp/spy0.out" 2>&1
   sed 's/^/  spy: /' "$tmp/spy.out"
   check "lcm-spy ran until stopped (timeout, status 124)" [ "$rc" = 124 ]
-  check "lcm-spy found our 5 types" grep -q "Found 5 LCM types" "$tmp/spy.out"
+  check "lcm-spy found our $ntypes types" grep -q "Found $ntypes LCM types" "$tmp/spy.out"
   check "and our plan view plugin" grep -q "mcplan.spy.PlanPlugin" "$tmp/spy.out"
   check "without the jar it finds none" grep -q "Found 0 LCM types" "$tmp/spy0.out"
   check "no Java exception" bash -c "! grep -q Exception '$tmp/spy.out'"
