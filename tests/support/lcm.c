@@ -71,6 +71,15 @@ void tlcm_publish_state(tlcm_node *n, const mcplan_robot_state_t *msg, uint8_t *
   lcm_publish(n->lcm, MLCM_CH_STATE, buf, len);
 }
 
+void tlcm_publish_state_v2(tlcm_node *n, const mcplan_robot_state_t *msg, uint8_t *buf,
+                           int cap) {
+  static mcplan_robot_state_v2_t old;
+  mlcm_state_to_v2(&old, msg);
+  int len = mcplan_robot_state_v2_t_encode(buf, 0, cap, &old);
+  assert_true(len > 0);
+  lcm_publish(n->lcm, MLCM_CH_STATE, buf, len);
+}
+
 void tlcm_publish_terrain(tlcm_node *n, const mcplan_terrain_t *msg, uint8_t *buf,
                           int cap) {
   int len = mcplan_terrain_t_encode(buf, 0, cap, msg);
