@@ -556,6 +556,30 @@ static void test_pool(void **st) {
   assert_int_equal(mcp_exp_pool_run(2, 3, &none, why, sizeof why), MCP_ERR_ARG);
 }
 
+/* A results file of an older version (`header` and one row, `row`)
+ * resumed: it holds one row done, and is rewritten in this version first;
+ * its text now (the caller frees it). */
+static char *resumed(const char *path, const char *header, const char *row) {
+  char text[2 * MCP_EXP_LINE + 16], why[256];
+  snprintf(text, sizeof text, "%s\n%s", header, row);
+  assert_int_equal(tfile_write(path, text), 0);
+  mcp_exp_spec s;
+  mcp_exp_spec_default(&s);
+  s.out = path;
+  s.resume = 1;
+  mcp_exp_rows done = {0};
+  int fresh = 1;
+  assert_int_equal(mcp_exp_resume_check(&s, &done, &fresh, NULL, NULL, why, sizeof why), MCP_OK);
+  assert_int_equal(fresh, 0);
+  assert_int_equal(done.n, 1);
+  mcp_exp_rows_free(&done);
+  assert_int_equal(mcp_exp_file_old(path), 0);
+  char *now = tfile_read(path);
+  assert_non_null(now);
+  assert_true(!strncmp(now, mcp_exp_header(), strlen(mcp_exp_header())));
+  return now;
+}
+
 /* The variants and noise samples are part of the key and round-trip; a
  * results file of the previous version (21 columns, no noise_samples)
  * still loads, its rows with 0, and resuming rewrites it in this format
@@ -716,24 +740,9 @@ static void test_variants_and_old_files(void **st) {
       assert_non_null(strstr(why, col[k]));
     }
     /* A version-6 file resumed: rewritten in this version first. */
-    snprintf(text, sizeof text, "%s\n%s", mcp_exp_header_v6(), v6);
-    assert_int_equal(tfile_write(path, text), 0);
-    mcp_exp_spec s6;
-    mcp_exp_spec_default(&s6);
-    s6.out = path;
-    s6.resume = 1;
-    mcp_exp_rows d6 = {0};
-    int fresh6 = 1;
-    assert_int_equal(mcp_exp_resume_check(&s6, &d6, &fresh6, NULL, NULL, why, sizeof why), MCP_OK);
-    assert_int_equal(fresh6, 0);
-    assert_int_equal(d6.n, 1);
-    assert_int_equal(mcp_exp_file_old(path), 0);
-    char *now6 = tfile_read(path);
-    assert_non_null(now6);
-    assert_true(!strncmp(now6, mcp_exp_header(), strlen(mcp_exp_header())));
+    char *now6 = resumed(path, mcp_exp_header_v6(), v6);
     assert_non_null(strstr(now6, line));
     free(now6);
-    mcp_exp_rows_free(&d6);
     unlink(path7);
     unlink(merged);
   }
@@ -743,20 +752,7 @@ static void test_variants_and_old_files(void **st) {
   assert_int_equal(mcp_exp_load(path, &rows, &partial, why, sizeof why), MCP_ERR_ARG);
   mcp_exp_rows_free(&rows);
 
-  snprintf(text, sizeof text, "%s\n%s", mcp_exp_header_v1(), old);
-  assert_int_equal(tfile_write(path, text), 0);
-  mcp_exp_spec s;
-  mcp_exp_spec_default(&s);
-  s.out = path;
-  s.resume = 1;
-  mcp_exp_rows done = {0};
-  int fresh = 1;
-  assert_int_equal(mcp_exp_resume_check(&s, &done, &fresh, NULL, NULL, why, sizeof why),
-                   MCP_OK);
-  assert_int_equal(fresh, 0);
-  assert_int_equal(mcp_exp_file_old(path), 0);
-  char *now = tfile_read(path);
-  assert_non_null(now);
+  char *now = resumed(path, mcp_exp_header_v1(), old);
   /* Rewritten in this version: the old row's failure has an unknown cause. */
   mcp_exp_row u = a;
   u.cause = MCP_EXP_CAUSE_UNKNOWN;
@@ -765,7 +761,6 @@ static void test_variants_and_old_files(void **st) {
   snprintf(text, sizeof text, "%s\n%s", mcp_exp_header(), uline);
   assert_string_equal(now, text);
   free(now);
-  mcp_exp_rows_free(&done);
   unlink(path);
   rmdir(dir);
 }

@@ -102,62 +102,34 @@ _Static_assert(MLCM_FEET == sizeof(((mcp_obs *)0)->contact) / sizeof(int),
                "MLCM_FEET is mcp_obs's number of feet");
 _Static_assert(MLCM_FEET <= MCPLAN_ROBOT_STATE_T_MAX_CONTACTS, "the feet fit the message");
 
-void mlcm_state_from_v2(mcplan_robot_state_t *m, const mcplan_robot_state_v2_t *o) {
-  memset(m, 0, sizeof *m);
-  m->utime = o->utime;
-  m->run_id = o->run_id;
-  m->cycle = o->cycle;
-  memcpy(m->domain, o->domain, sizeof m->domain);
-  m->terrain_id = o->terrain_id;
-  m->t = o->t;
-  m->executing = o->executing;
-  m->x = o->x;
-  m->height = o->height;
-  m->z = o->z;
-  m->pitch = o->pitch;
-  m->vx = o->vx;
-  m->layout = o->layout;
-  m->nq = o->nq;
-  memcpy(m->q, o->q, sizeof m->q);
-  m->nv = o->nv;
-  memcpy(m->v, o->v, sizeof m->v);
-  m->n_mem = o->n_mem;
-  memcpy(m->mem, o->mem, sizeof m->mem);
-  memcpy(m->push, o->push, sizeof m->push);
-  m->push_left = o->push_left;
-  m->fallen = o->fallen;
-  m->n_contacts = 0; /* version 2 has no contact sensing */
-  m->state_size = o->state_size;
-  memcpy(m->state, o->state, sizeof m->state);
+/* Version 2's fields, every one of them also version 3's: the scalars
+ * copied by value, the arrays whole (the same sizes in both). One list, so
+ * the two directions cannot disagree. */
+#define STATE_V2_SCALARS(X)                                             \
+  X(utime)                                                              \
+  X(run_id)                                                             \
+  X(cycle) X(terrain_id) X(t) X(executing) X(x) X(height) X(z) X(pitch) \
+      X(vx) X(layout) X(nq) X(nv) X(n_mem) X(push_left) X(fallen) X(state_size)
+#define STATE_V2_ARRAYS(X) X(domain) X(q) X(v) X(mem) X(push) X(state)
+#define COPY_SCALAR(f) to->f = from->f;
+#define COPY_ARRAY(f)                                                      \
+  _Static_assert(sizeof to->f == sizeof from->f, "the same size in both"); \
+  memcpy(to->f, from->f, sizeof to->f);
+
+void mlcm_state_from_v2(mcplan_robot_state_t *to, const mcplan_robot_state_v2_t *from) {
+  memset(to, 0, sizeof *to);
+  STATE_V2_SCALARS(COPY_SCALAR)
+  STATE_V2_ARRAYS(COPY_ARRAY)
+  to->n_contacts = 0; /* version 2 has no contact sensing */
 }
 
-void mlcm_state_to_v2(mcplan_robot_state_v2_t *o, const mcplan_robot_state_t *m) {
-  memset(o, 0, sizeof *o);
-  o->utime = m->utime;
-  o->run_id = m->run_id;
-  o->cycle = m->cycle;
-  memcpy(o->domain, m->domain, sizeof o->domain);
-  o->terrain_id = m->terrain_id;
-  o->t = m->t;
-  o->executing = m->executing;
-  o->x = m->x;
-  o->height = m->height;
-  o->z = m->z;
-  o->pitch = m->pitch;
-  o->vx = m->vx;
-  o->layout = m->layout;
-  o->nq = m->nq;
-  memcpy(o->q, m->q, sizeof o->q);
-  o->nv = m->nv;
-  memcpy(o->v, m->v, sizeof o->v);
-  o->n_mem = m->n_mem;
-  memcpy(o->mem, m->mem, sizeof o->mem);
-  memcpy(o->push, m->push, sizeof o->push);
-  o->push_left = m->push_left;
-  o->fallen = m->fallen;
-  o->state_size = m->state_size;
-  memcpy(o->state, m->state, sizeof o->state);
+void mlcm_state_to_v2(mcplan_robot_state_v2_t *to, const mcplan_robot_state_t *from) {
+  memset(to, 0, sizeof *to);
+  STATE_V2_SCALARS(COPY_SCALAR)
+  STATE_V2_ARRAYS(COPY_ARRAY)
 }
+#undef COPY_SCALAR
+#undef COPY_ARRAY
 
 /* An older sender's state (version 2, its own fingerprint): decoded into
  * a struct of its own on the stack (about 10 kB, only when the current
@@ -229,19 +201,25 @@ int mlcm_state_fill(mcplan_robot_state_t *m, const mcp_domain *d,
   return MCP_OK;
 }
 
-int mlcm_state_check(const mcplan_robot_state_t *m, const mcp_domain *d,
-                     int64_t terrain_id, void *scratch) {
-  if (!mlcm_name_eq(m->domain, d->name) ||
-      m->state_size != (int32_t)d->state_size)
-    return MLCM_REJ_DOMAIN;
-  if (m->terrain_id != terrain_id) return MLCM_REJ_DOMAIN;
-  double named[] = {m->t, m->x, m->height, m->z, m->pitch, m->vx};
+int mlcm_state_check_fields(const mcplan_robot_state_t *m, const mcp_domain *d) {
+  const double named[] = {m->t, m->x, m->height, m->z, m->pitch, m->vx};
   for (size_t i = 0; i < sizeof named / sizeof named[0]; i++)
     if (!isfinite(named[i])) return MLCM_REJ_VALUE;
   if (m->t < 0 || m->cycle < 0 || m->run_id == 0) return MLCM_REJ_VALUE;
   if (m->executing < 0 || m->executing >= d->n_actions) return MLCM_REJ_ACTION;
   int felt[MLCM_FEET];
   if (mlcm_state_contacts_get(m, felt) < 0) return MLCM_REJ_VALUE;
+  return MLCM_ACCEPT;
+}
+
+int mlcm_state_check(const mcplan_robot_state_t *m, const mcp_domain *d,
+                     int64_t terrain_id, void *scratch) {
+  if (!mlcm_name_eq(m->domain, d->name) ||
+      m->state_size != (int32_t)d->state_size)
+    return MLCM_REJ_DOMAIN;
+  if (m->terrain_id != terrain_id) return MLCM_REJ_DOMAIN;
+  int r = mlcm_state_check_fields(m, d);
+  if (r != MLCM_ACCEPT) return r;
   memcpy(scratch, m->state, d->state_size);
   if (d->validate(d->ctx, scratch) != MCP_OK) return MLCM_REJ_VALUE;
   /* The named fields must be the snapshot's own: a message changed on the

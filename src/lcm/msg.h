@@ -87,6 +87,12 @@ int mlcm_terrain_parse(const void *buf, int len, mcplan_terrain_t *m);
 int mlcm_state_fill(mcplan_robot_state_t *m, const mcp_domain *d,
                     const void *state, int64_t run_id, int cycle,
                     int64_t terrain_id, int executing, double ground);
+/* A state's fields that neither its snapshot nor its portable part say:
+ * the named ones finite, the time, cycle and run id in range, the
+ * executing action one of the domain's, the contact flags
+ * (mlcm_state_contacts_get). MLCM_ACCEPT or the rejection. Both checks
+ * below run it. */
+int mlcm_state_check_fields(const mcplan_robot_state_t *m, const mcp_domain *d);
 /* State (planner side): domain and layout, terrain, finite named fields,
  * executing action, cycle >= 0, the contact flags
  * (mlcm_state_contacts_get), the domain's own validate() on the

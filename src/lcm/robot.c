@@ -133,15 +133,10 @@ int mlcm_state_check_world(const mcplan_robot_state_t *m, const mcp_world *w,
   if (m->terrain_id != terrain_id) return MLCM_REJ_DOMAIN;
   if (m->state_size < 0 || m->state_size > MCPLAN_ROBOT_STATE_T_MAX_STATE_BYTES)
     return MLCM_REJ_VALUE;
-  const double named[] = {m->t, m->x, m->height, m->z, m->pitch, m->vx};
-  for (size_t i = 0; i < sizeof named / sizeof named[0]; i++)
-    if (!isfinite(named[i])) return MLCM_REJ_VALUE;
-  if (m->t < 0 || m->cycle < 0 || m->run_id == 0) return MLCM_REJ_VALUE;
-  if (m->executing < 0 || m->executing >= d->n_actions) return MLCM_REJ_ACTION;
-  int felt[MLCM_FEET];
-  if (mlcm_state_contacts_get(m, felt) < 0) return MLCM_REJ_VALUE;
+  int r = mlcm_state_check_fields(m, d);
+  if (r != MLCM_ACCEPT) return r;
   mcp_portable p;
-  int r = mlcm_portable_get(m, &p);
+  r = mlcm_portable_get(m, &p);
   if (r != MLCM_ACCEPT) return r;
   if (mcp_world_import(w, &p, scratch) != MCP_OK) return MLCM_REJ_VALUE;
   if (d->validate(d->ctx, scratch) != MCP_OK) return MLCM_REJ_VALUE;
