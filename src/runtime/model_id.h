@@ -1,7 +1,9 @@
-/* Online identification of the world's physical parameters (model_id.c,
- * prefix mcp_mid_): a fixed bank of parameter hypotheses, weighed each
- * cycle by how well each predicts the state the robot reports from last
- * cycle's under the action that ran. Private to the runtime (view.c). */
+/* Online identification of the world's physical parameters (model_id.c):
+ * banks of parameter hypotheses, weighed each cycle by how well each
+ * predicts the state the robot reports from last cycle's under the action
+ * that ran; mcp_mid_ for an exact report (an ensemble moved toward it),
+ * mcp_mgrid_ for a noisy one (a fixed grid weighed by the state filter's
+ * innovations). Private to the runtime (the estimator, estimate.c). */
 #ifndef MCPLAN_RUNTIME_MODEL_ID_H
 #define MCPLAN_RUNTIME_MODEL_ID_H
 
