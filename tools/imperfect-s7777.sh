@@ -9,3 +9,6 @@ X=(nice -n "${IMPERFECT_NICE:-19}" "$b/mcplan-experiment" --seed 7777 -j 2 --qui
 "${X[@]}" --trials 200 --preset paper,robot --noise 0.015 --out docs/figures/imperfect-s7777-noise.csv --summary docs/figures/imperfect-s7777-noise-summary.csv
 "${X[@]}" --trials 100 --preset robot --terrain-error 0.02 --terrain-error-fresh --out docs/figures/imperfect-s7777-terrain-fresh.csv --summary docs/figures/imperfect-s7777-terrain-fresh-summary.csv
 "${X[@]}" --trials 100 --preset robot --out docs/figures/imperfect-s7777-none.csv --summary docs/figures/imperfect-s7777-none-summary.csv
+# The rule's paired check: the same noise trials with the identification
+# the preset used to turn on (--model-id 16 --model-id-sigma 0.001).
+"${X[@]}" --trials 200 --preset robot --noise 0.015 --model-id 16 --model-id-sigma 0.001 --out docs/figures/imperfect-s7777-noise.csv --summary docs/figures/imperfect-s7777-noise-summary.csv
