@@ -105,12 +105,14 @@ _Static_assert(MLCM_FEET <= MCPLAN_ROBOT_STATE_T_MAX_CONTACTS, "the feet fit the
 /* Version 2's fields, every one of them also version 3's: the scalars
  * copied by value, the arrays whole (the same sizes in both). One list, so
  * the two directions cannot disagree. */
-#define STATE_V2_SCALARS(X)                                    \
-  X(utime)                                                     \
-  X(run_id)                                                    \
-  X(cycle)                                                     \
-  X(terrain_id) X(t) X(executing) X(x) X(height) X(z) X(pitch) \
-      X(vx) X(layout) X(nq) X(nv) X(n_mem) X(push_left) X(fallen) X(state_size)
+/* Kept as written (clang-format does not keep a layout of macro lists
+ * stable). */
+// clang-format off
+#define STATE_V2_SCALARS(X) \
+  X(utime) X(run_id) X(cycle) X(terrain_id) X(t) X(executing) \
+  X(x) X(height) X(z) X(pitch) X(vx) \
+  X(layout) X(nq) X(nv) X(n_mem) X(push_left) X(fallen) X(state_size)
+// clang-format on
 #define STATE_V2_ARRAYS(X) X(domain) X(q) X(v) X(mem) X(push) X(state)
 #define COPY_SCALAR(f) to->f = from->f;
 #define COPY_ARRAY(f)                                                      \
