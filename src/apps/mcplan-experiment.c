@@ -185,6 +185,15 @@ static int count_list(const char *s, const char *flag, int *out, int *n_out) {
   return 0;
 }
 
+/* One flag's value parsed by the shared flag table into `t` (mcplan-run's
+ * bounds and messages). 1, or 0 with the reason in err. */
+static int table_parse(const char *flag, const char *v, mcp_opts *t, char *err, size_t n) {
+  mcp_opts_default(t);
+  int j = 0;
+  char *fv[2] = {(char *)flag, (char *)v};
+  return mcp_opts_parse_one(t, 2, fv, &j, err, n) == 1;
+}
+
 /* A list whose every item the shared flag table parses (mcplan-run's
  * bounds and messages): --state-kalman-gate's bounds, --model-id-grid's
  * whole numbers. 0, or MCP_ERR_ARG after saying why. */
@@ -195,11 +204,8 @@ static int table_list(const char *flag, const char *s, double *out, int *n_out) 
   int grid = !strcmp(flag, "--model-id-grid");
   for (int k = 0; k < n; k++) {
     mcp_opts t;
-    mcp_opts_default(&t);
     char err[512];
-    int j = 0;
-    char *fv[2] = {(char *)flag, items[k]};
-    if (mcp_opts_parse_one(&t, 2, fv, &j, err, sizeof err) != 1) {
+    if (!table_parse(flag, items[k], &t, err, sizeof err)) {
       fprintf(stderr, "mcplan-experiment: %s\n", err);
       return MCP_ERR_ARG;
     }
@@ -481,10 +487,7 @@ int main(int argc, char **argv) {
                !strcmp(f, "--state-kalman") || !strcmp(f, "--state-kalman-bias")) {
       /* Parsed by the shared table (the same bounds and names as mcplan-run). */
       mcp_opts t;
-      mcp_opts_default(&t);
-      int j = 0;
-      char *fv[2] = {(char *)f, (char *)v};
-      if (mcp_opts_parse_one(&t, 2, fv, &j, err, sizeof err) != 1) return fail(err, NULL);
+      if (!table_parse(f, v, &t, err, sizeof err)) return fail(err, NULL);
       if (!strcmp(f, "--state-filter")) {
         s.state_filter = t.view.state_filter;
         s.given |= 1u << MCP_EXP_GIVEN_STATE_FILTER;
@@ -508,10 +511,7 @@ int main(int argc, char **argv) {
       /* One set (the table's own list syntax: a list of sets would need a
        * second separator). */
       mcp_opts t;
-      mcp_opts_default(&t);
-      int j = 0;
-      char *fv[2] = {(char *)f, (char *)v};
-      if (mcp_opts_parse_one(&t, 2, fv, &j, err, sizeof err) != 1) return fail(err, NULL);
+      if (!table_parse(f, v, &t, err, sizeof err)) return fail(err, NULL);
       s.model_id_params = t.view.model_id_params;
       s.given |= 1u << MCP_EXP_GIVEN_MODEL_ID_PARAMS;
     } else if (!strcmp(f, "--model-id")) {

@@ -583,6 +583,16 @@ static double bias_walk_var(const mcp_est *v) {
   return q * q + 1e-12;
 }
 
+/* The filter restarted from the report (P = R, no covariance with the
+ * bias states; they keep what they learnt), and the grid bank's
+ * predictions from the last estimate not weighed. */
+static void restart_from_report(mcp_est *v) {
+  memset(v->P, 0, sizeof v->P);
+  for (int k = 0; k < 6; k++) v->P[k][k] = report_var(v, k);
+  memset(v->Pb, 0, sizeof v->Pb);
+  if (v->grid) mcp_mgrid_skip(v->grid);
+}
+
 /* --state-kalman-gate: whether the innovation y, under the inverse of its
  * covariance Si, is too far to be the report's noise (its squared
  * Mahalanobis distance above the gate). Then the prediction failed, not
@@ -594,9 +604,7 @@ static int gated(mcp_est *v, double Si[6][6], const double *y) {
   for (int i = 0; i < 6; i++)
     for (int k = 0; k < 6; k++) m2 += y[i] * Si[i][k] * y[k];
   if (!(m2 > v->cfg.state_kalman_gate)) return 0;
-  memset(v->P, 0, sizeof v->P);
-  for (int k = 0; k < 6; k++) v->P[k][k] = report_var(v, k);
-  memset(v->Pb, 0, sizeof v->Pb);
+  restart_from_report(v);
   v->st.kalman_gated++;
   return 1;
 }
@@ -704,10 +712,7 @@ static int kalman(mcp_est *v, mcp_portable *port) {
   mcp_portable pred;
   if (!v->have_P || !v->have_filter || mcp_world_export(w, v->fpred, &pred) != MCP_OK ||
       w->base(w->impl, &pred, bp) != 6) {
-    memset(v->P, 0, sizeof v->P);
-    for (int k = 0; k < 6; k++) v->P[k][k] = report_var(v, k);
-    memset(v->Pb, 0, sizeof v->Pb);
-    if (v->grid) mcp_mgrid_skip(v->grid);
+    restart_from_report(v);
     if (!v->have_P) {
       memset(v->bias, 0, sizeof v->bias);
       memset(v->Pbb, 0, sizeof v->Pbb);
@@ -741,10 +746,7 @@ static int kalman(mcp_est *v, mcp_portable *port) {
     }
   double y[6];
   for (int i = 0; i < 6; i++) y[i] = bm[i] - bp[i];
-  if (gated(v, Si, y)) {
-    if (v->grid) mcp_mgrid_skip(v->grid);
-    return MCP_OK;
-  }
+  if (gated(v, Si, y)) return MCP_OK;
   int rc = v->grid ? mcp_mgrid_weigh(v->grid, w, bm, Si) : MCP_OK;
   if (rc) return rc;
   for (int i = 0; i < 6; i++) {

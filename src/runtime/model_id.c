@@ -484,7 +484,6 @@ int mcp_mgrid_weigh(mcp_mgrid *m, mcp_world *model, const double *bm, double si[
 }
 
 const double *mcp_mgrid_estimate(const mcp_mgrid *m) { return m->est; }
-int mcp_mgrid_params(const mcp_mgrid *m) { return m->np; }
 void mcp_mgrid_counts(const mcp_mgrid *m, double *sim_seconds, int *updates) {
   *sim_seconds = m->sim;
   *updates = m->updates;

@@ -79,7 +79,6 @@ int mcp_mgrid_weigh(mcp_mgrid *m, mcp_world *model, const double *bm, double si[
 /* Last cycle's predictions are not to be weighed (the filter restarted). */
 void mcp_mgrid_skip(mcp_mgrid *m);
 const double *mcp_mgrid_estimate(const mcp_mgrid *m);
-int mcp_mgrid_params(const mcp_mgrid *m);
 void mcp_mgrid_counts(const mcp_mgrid *m, double *sim_seconds, int *updates);
 
 #endif
