@@ -296,7 +296,7 @@ typedef struct mlcm_pcounts {
   /* The robot-side estimator (mcplan/estimate.h; not sent): cycles, the
    * estimates the model refused, base and velocity corrections from the
    * feet, Kalman updates (and reports its gate took as they are), map
-   * corrections (heights, edges), identification updates; the cycles
+   * corrections (heights, edges, feet fused into the map), identification updates; the cycles
    * the robot's contact flags (robot_state_t version 3) gave the feet it
    * feels (the others: the feet its legs load). */
   int est_cycles, est_refused, est_base_fixes, est_velocity_fixes, est_kalman_updates,

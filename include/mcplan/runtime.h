@@ -361,6 +361,12 @@ typedef struct mcp_view_cfg {
   int map_fusion;             /* with a map re-measured every cycle: the planner's map
                          is the mean of every measurement so far, as a
                          robot's map fusion would keep it (--map-fusion) */
+  int foot_fusion;            /* the top of a platform a felt, loaded foot stands on:
+                         the map's value fused by the variances with the
+                         heights the reports put that foot at (before any
+                         filter: the filter's estimate leans on the map and
+                         measures nothing of it); needs the map's and the
+                         report's noise (biped2d; --foot-fusion) */
   double state_filter;        /* in [0, 1): a model-based estimator: the reported
                           floating base pulled this far toward the model's
                           prediction of it from last cycle's estimate
@@ -497,6 +503,7 @@ typedef struct mcp_est_stats {
   int kalman_gated;               /* reports the gate took as they are */
   int contact_rejected;           /* contact_base: stance feet too far off
                                      their top to be on it (not used) */
+  int foot_fusions;               /* foot_fusion: reported foot heights fused */
   double id_sim_seconds;          /* --model-id: simulated seconds it ran
                                      (outside the planning budget) */
   int id_updates, id_resamples;
@@ -511,6 +518,8 @@ typedef struct mcp_view_stats {
   double contact_gap_mean, contact_gap_max;                   /* m: stance foot height above the
                                                planner's ground (< 0: inside) */
   int contact_inside, contact_above, contact_over_gap;        /* > 5 mm, or no ground */
+  double ground_err_rms; /* m: the planner's ground under the world's stance
+                            feet against the world's, RMS */
   /* diagnose: the planner's estimate of the floating base against the
    * truth's at each cycle, RMS (biped2d: x, z, pitch, vx, vz, pitch rate;
    * m, rad, m/s, rad/s), after every estimation option; and its mean

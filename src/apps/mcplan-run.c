@@ -286,25 +286,27 @@ int main(int argc, char **argv) {
            vc->model_id, vc->model_id_sigma);
     printf(", \"state_kalman_gate\": %.17g, \"model_id_grid\": %d, \"model_id_params\": %u",
            vc->state_kalman_gate, vc->model_id_grid, vc->model_id_params);
+    printf(", \"foot_fusion\": %d", vc->foot_fusion);
     if (view) {
       mcp_view_stats vs;
       mcp_view_stats_get(view, &vs);
       printf(
           ", \"view\": {\"cycles\": %d, \"import_refused\": %d, \"height_fixes\": %d, "
           "\"edge_fixes\": %d, \"base_fixes\": %d, \"velocity_fixes\": %d, "
-          "\"kalman_updates\": %d, \"kalman_gated\": %d, \"contact_rejected\": %d",
+          "\"kalman_updates\": %d, \"kalman_gated\": %d, \"contact_rejected\": %d, "
+          "\"foot_fusions\": %d",
           vs.cycles, vs.est.import_refused, vs.est.height_fixes, vs.est.edge_fixes,
           vs.est.base_fixes, vs.est.velocity_fixes, vs.est.kalman_updates, vs.est.kalman_gated,
-          vs.est.contact_rejected);
+          vs.est.contact_rejected, vs.est.foot_fusions);
       if (vc->diagnose)
         printf(
             ", \"predicted\": %d, \"predicted_falls\": %d, \"pred_x_rms\": %.6g, "
             "\"pred_z_rms\": %.6g, \"pred_pitch_rms\": %.6g, \"pred_vx_rms\": %.6g, "
             "\"contact_gap_mean\": %.6g, \"contact_gap_max\": %.6g, \"contact_inside\": %d, "
-            "\"contact_above\": %d, \"contact_over_gap\": %d",
+            "\"contact_above\": %d, \"contact_over_gap\": %d, \"ground_err_rms\": %.6g",
             vs.predicted, vs.predicted_falls, vs.pred_x_rms, vs.pred_z_rms, vs.pred_pitch_rms,
             vs.pred_vx_rms, vs.contact_gap_mean, vs.contact_gap_max, vs.contact_inside,
-            vs.contact_above, vs.contact_over_gap);
+            vs.contact_above, vs.contact_over_gap, vs.ground_err_rms);
       if (vc->diagnose)
         printf(", \"est_rms\": [%.6g, %.6g, %.6g, %.6g, %.6g, %.6g]", vs.est_rms[0],
                vs.est_rms[1], vs.est_rms[2], vs.est_rms[3], vs.est_rms[4], vs.est_rms[5]);

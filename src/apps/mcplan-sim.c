@@ -209,6 +209,7 @@ int main(int argc, char **argv) {
   const mcp_view_cfg *vc = &cfg.opts.view;
   const char *planner_side = vc->ground_fix         ? "--ground-fix"
                              : vc->map_fusion       ? "--map-fusion"
+                             : vc->foot_fusion      ? "--foot-fusion"
                              : vc->state_filter > 0 ? "--state-filter"
                              : vc->edge_margin > 0  ? "--edge-margin"
                              : vc->world_samples    ? "--world-samples"

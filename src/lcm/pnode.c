@@ -531,7 +531,7 @@ static int plan_pending(mlcm_pnode *n) {
     n->counts.est_velocity_fixes = es.velocity_fixes;
     n->counts.est_kalman_updates = es.kalman_updates;
     n->counts.est_kalman_gated = es.kalman_gated;
-    n->counts.est_map_fixes = es.height_fixes + es.edge_fixes;
+    n->counts.est_map_fixes = es.height_fixes + es.edge_fixes + es.foot_fusions;
     n->counts.est_id_updates = es.id_updates;
     if (n->pending_n_felt == MLCM_FEET) n->counts.est_contact_states++;
   }

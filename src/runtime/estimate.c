@@ -73,6 +73,10 @@ struct mcp_est {
   mcp_mid *mid;
   int mid_used;
   mcp_mgrid *grid; /* --model-id-grid's bank */
+  /* --foot-fusion: each platform's top as the map has it (its fused mean,
+   * or the last measurement), and what the reports' feet said of it:
+   * the sum of their inverse variances and of their heights weighed so. */
+  double map_z[MTF_MAX_PLATFORMS], ff_w[MTF_MAX_PLATFORMS], ff_wz[MTF_MAX_PLATFORMS];
 };
 
 /* Model error's planner side (model_id.c): --model-known gives the
@@ -143,7 +147,7 @@ static int est_model_open(mcp_est *v, char *why, size_t n) {
 }
 
 int mcp_est_needed(const mcp_view_cfg *c) {
-  return c->ground_fix || c->map_fusion || c->state_filter > 0 || c->state_kalman > 0 ||
+  return c->ground_fix || c->map_fusion || c->foot_fusion || c->state_filter > 0 || c->state_kalman > 0 ||
          c->contact_base || c->leg_velocity || c->edge_margin > 0 || c->model_id > 0;
 }
 
@@ -184,6 +188,15 @@ mcp_est *mcp_est_open(mcp_world *model, const mcp_view_cfg *cfg, const mtf_terra
       (!model->base || !model->shift_base || !model->feet || e->seen.n_boxes > 0)) {
     snprintf(why, n, "%s: %s has no planar feet to estimate from",
              cfg->contact_base ? "--contact-base" : "--leg-velocity", dm->name);
+    goto fail;
+  }
+  if (cfg->foot_fusion && (!model->set_terrain || !model->feet || e->seen.n_boxes > 0 ||
+                           !(e->sp > 0) || !(e->st_map > 0))) {
+    snprintf(why, n, "--foot-fusion: %s",
+             !model->set_terrain || !model->feet || e->seen.n_boxes > 0
+                 ? "needs platforms and planar feet (biped2d)"
+             : !(e->sp > 0) ? "needs the report's error (--state-error-pos or --est-pos)"
+                            : "needs the map's error (--terrain-error or --est-terrain)");
     goto fail;
   }
   if (cfg->ground_fix && (!model->set_terrain || e->seen.n_boxes > 0)) {
@@ -271,10 +284,22 @@ int mcp_est_restart(mcp_est *e, const mtf_terrain *map) {
   memset(e->known, 0, sizeof e->known);
   memset(e->known_z, 0, sizeof e->known_z);
   memset(e->known_var, 0, sizeof e->known_var);
+  memset(e->ff_w, 0, sizeof e->ff_w);
+  memset(e->ff_wz, 0, sizeof e->ff_wz);
   memset(e->sum, 0, sizeof e->sum);
   e->n_fused = 0;
   e->map_dirty = 1;
   return mcp_est_reset(e);
+}
+
+/* --foot-fusion: platform i's top, the map's value and the feet's fused
+ * by their variances (the map's: its error over the maps fused; the
+ * feet's: 1 / ff_w), and, if var, the variance of the result. */
+static double ff_top(const mcp_est *v, int i, double *var) {
+  double vm = v->st_map * v->st_map / (v->cfg.map_fusion && v->n_fused > 1 ? (double)v->n_fused : 1.0);
+  double w = 1.0 / vm + v->ff_w[i];
+  if (var) *var = 1.0 / w;
+  return (v->map_z[i] / vm + v->ff_wz[i]) / w;
 }
 
 int mcp_est_map(mcp_est *v, const mtf_terrain *measured) {
@@ -286,6 +311,10 @@ int mcp_est_map(mcp_est *v, const mtf_terrain *measured) {
     memset(v->sum, 0, sizeof v->sum);
     v->n_fused = 0;
     memset(v->known, 0, sizeof v->known);
+  }
+  if (measured->n_platforms != v->seen.n_platforms) {
+    memset(v->ff_w, 0, sizeof v->ff_w);
+    memset(v->ff_wz, 0, sizeof v->ff_wz);
   }
   v->seen = *measured;
   if (v->cfg.map_fusion) {
@@ -300,8 +329,11 @@ int mcp_est_map(mcp_est *v, const mtf_terrain *measured) {
       p->z = v->sum[i][2] / (double)v->n_fused;
     }
   }
-  for (int i = 0; i < v->seen.n_platforms; i++)
-    if (v->known[i]) v->seen.platform[i].z = v->known_z[i];
+  for (int i = 0; i < v->seen.n_platforms; i++) {
+    v->map_z[i] = v->seen.platform[i].z;
+    if (v->known[i] && !v->cfg.foot_fusion) v->seen.platform[i].z = v->known_z[i];
+    if (v->ff_w[i] > 0) v->seen.platform[i].z = ff_top(v, i, NULL);
+  }
   v->map_dirty = 1;
   return MCP_OK;
 }
@@ -351,7 +383,8 @@ static int fix_ground(mcp_est *v, const int *felt, const mcp_obs *seen_obs) {
     if (at >= 0) v->known[at] = 1;
     /* A foot far off the top is on an edge's side, not standing on it. */
     double off = fabs(m->platform[at < 0 ? 0 : at].z - (z + GROUND_REST_DEPTH));
-    if (at >= 0 && off > GROUND_DEADBAND && off < v->fix_limit) {
+    /* With --foot-fusion the reports' feet measure that top instead. */
+    if (at >= 0 && !v->cfg.foot_fusion && off > GROUND_DEADBAND && off < v->fix_limit) {
       m->platform[at].z = z + GROUND_REST_DEPTH;
       v->st.height_fixes++;
       changed = 1;
@@ -410,6 +443,37 @@ static int platform_at(const mtf_terrain *m, double x) {
  * standard deviations of the two errors together is not on it. */
 #define CONTACT_GATE 4.0
 
+/* --foot-fusion, on the report as it came (before any filter): each felt,
+ * loaded foot on a platform of the map measures that platform's top at
+ * its reported height plus its rest depth. The report's error is fresh
+ * each cycle and independent of the map, so these measurements average
+ * down, where the filtered estimate, whose prediction stands on the map,
+ * would only repeat the map's error back to it. The variance of one: the
+ * base's height error and its pitch error over the foot's lever,
+ * sp^2 (1 + rx^2). A foot further off the map's top than the two errors
+ * allow (CONTACT_GATE) is on a side face or another platform: not used. */
+static void fuse_feet(mcp_est *v, const mcp_portable *port) {
+  double pos[2][2], vel[2][2], load[2], rest[2], b[MCP_MAX_BASE];
+  int stance[2] = {0, 0};
+  mcp_world *w = v->model;
+  if (w->feet(w->impl, port, pos, vel, load, stance, rest) != 2 || w->base(w->impl, port, b) < 1)
+    return;
+  for (int f = 0; f < 2; f++) {
+    if (!v->felt[f] || !stance[f]) continue;
+    int i = platform_at(&v->seen, pos[f][0]);
+    if (i < 0) continue;
+    if (v->ff_w[i] == 0) v->map_z[i] = v->seen.platform[i].z;
+    double rx = pos[f][0] - b[0], var = v->sp * v->sp * (1.0 + rx * rx), vt;
+    double top = pos[f][1] + rest[f], now = ff_top(v, i, &vt);
+    if (!(fabs(top - now) <= CONTACT_GATE * sqrt(var + vt))) continue;
+    v->ff_w[i] += 1.0 / var;
+    v->ff_wz[i] += top / var;
+    v->seen.platform[i].z = ff_top(v, i, NULL);
+    v->map_dirty = 1;
+    v->st.foot_fusions++;
+  }
+}
+
 /* The planner-side estimator's kinematic constraints on the reported
  * state `port` (--contact-base, --leg-velocity): the stance feet (felt on
  * the ground, `felt`, and loaded) rest on the planner's map and stand
@@ -443,6 +507,7 @@ static int constrain(mcp_est *v, mcp_portable *port, const int *felt) {
       int i = plat[f];
       vg[f] = v->st_map * v->st_map / (v->n_fused > 1 ? (double)v->n_fused : 1.0);
       if (v->known[i] && v->known_var[i] < vg[f]) vg[f] = v->known_var[i];
+      if (v->cfg.foot_fusion && v->ff_w[i] > 0) ff_top(v, i, &vg[f]);
       double raw = v->seen.platform[i].z - rest[f] - pos[f][1];
       /* A foot far more off than the two errors allow (beyond
        * CONTACT_GATE standard deviations) does not stand on that top: it
@@ -824,7 +889,7 @@ int mcp_est_report(mcp_est *e, mcp_portable *port, const int *felt) {
   int rc;
   e->st.cycles++;
   e->refused = 0;
-  if (!felt && (e->cfg.contact_base || e->cfg.leg_velocity || e->cfg.ground_fix ||
+  if (!felt && (e->cfg.contact_base || e->cfg.leg_velocity || e->cfg.ground_fix || e->cfg.foot_fusion ||
                 e->cfg.edge_margin > 0))
     set_felt(e, port, NULL);
   else if (felt)
@@ -847,6 +912,7 @@ int mcp_est_report(mcp_est *e, mcp_portable *port, const int *felt) {
       if (rc) return rc;
     }
   }
+  if (e->cfg.foot_fusion) fuse_feet(e, port);
   if (e->cfg.state_kalman > 0 && (rc = kalman(e, port))) return rc;
   if ((e->cfg.contact_base || e->cfg.leg_velocity) && (rc = constrain(e, port, e->felt)))
     return rc;

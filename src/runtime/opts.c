@@ -306,6 +306,10 @@ static const flag_def flags[] = {
      NULL,
      "robust: with --terrain-error-fresh, the planner's map is\n"
      "the mean of every map measured so far"},
+    {"--foot-fusion", NULL, F_BOOL, AT(view.foot_fusion), 0, 0, 0, NULL, NULL, NULL, 0, NULL,
+     NULL,
+     "robust: the top under a foot on the ground fused from\n"
+     "the map and the reports' foot heights (biped2d)"},
     {"--state-filter", "A", F_REAL, AT(view.state_filter), 0, 0.99, 0, "a weight", NULL, NULL,
      0, NULL, NULL,
      "robust: the estimated floating base pulled A of the way\n"
@@ -636,6 +640,7 @@ enum { PRE_ALL,
        PRE_FRESH,
        PRE_STATE,
        PRE_STATE_MODEL,
+       PRE_STATE_MAP,
        PRE_NOISE,
        PRE_QUIET,
        PRE_CASSIE_MAP };
@@ -670,6 +675,14 @@ static const preset_row robot_preset[] = {{"--dgen", "learned", PRE_MCDS_BIPED2D
                                              together 10 -> 42 %, 40 tuning
                                              trials) */
                                           {"--model-id-grid", "5", PRE_STATE_MODEL},
+                                          /* a noisy report on a map said to
+                                             be off: the filter's estimate
+                                             follows the map, so the feet
+                                             measure the ground from the
+                                             report (map 2 cm + state: 67.5
+                                             -> 77.5 %, every error 42.5 ->
+                                             52.5 %, 40 tuning trials) */
+                                          {"--foot-fusion", NULL, PRE_STATE_MAP},
                                           /* identification, when a model error
                                              is said: 40 of 40 with a 10 % and
                                              a 20 % model error where the
@@ -731,6 +744,9 @@ static int preset_applies(const preset_row *r, const mcp_opts *o) {
     case PRE_STATE_MODEL:
       return o->world.domain && !strcmp(o->world.domain, "biped2d") && state_noise(o) &&
              model_said(o) && o->view.model_id == 0;
+    case PRE_STATE_MAP:
+      return o->world.domain && !strcmp(o->world.domain, "biped2d") && state_noise(o) &&
+             (o->view.err.terrain > 0 || o->view.est_terrain > 0);
     case PRE_CASSIE_MAP:
       return o->world.domain && !strcmp(o->world.domain, "cassie") &&
              (o->view.err.terrain > 0 || o->view.est_terrain > 0);

@@ -50,8 +50,8 @@ struct mcp_view {
   mtf_terrain scratch, planned; /* a sample's map; the map with margins */
   mcp_rng rng_samples;
   mcp_view_stats st;
-  double sum_x2, sum_z2, sum_p2, sum_v2, sum_gap;
-  int n_gap;
+  double sum_x2, sum_z2, sum_p2, sum_v2, sum_gap, sum_g2;
+  int n_gap, n_g2;
   double sum_est2[6]; /* diagnose: the estimate's squared error, by base
                          coordinate */
   double sum_est[6];  /* and its error (the bias) */
@@ -76,7 +76,7 @@ static int measure(mtf_terrain *t, double sigma, mcp_rng *rng) {
 int mcp_view_needed(const mcp_view_cfg *c) {
   const mcp_error_cfg *e = &c->err;
   return e->terrain > 0 || e->state_pos > 0 || e->state_vel > 0 || e->model > 0 ||
-         (e->world_model && *e->world_model) || c->ground_fix || c->diagnose ||
+         (e->world_model && *e->world_model) || c->ground_fix || c->foot_fusion || c->diagnose ||
          c->world_samples > 0 || c->edge_margin > 0 || c->state_filter > 0 || c->exact_near > 0 ||
          c->contact_base || c->leg_velocity || c->state_kalman > 0 || c->model_id > 0 ||
          c->model_known || c->model_only > 0;
@@ -248,6 +248,7 @@ void mcp_view_stats_get(const mcp_view *v, mcp_view_stats *out) {
     out->pred_vx_rms = sqrt(v->sum_v2 / k);
   }
   out->contact_gap_mean = v->n_gap ? v->sum_gap / v->n_gap : 0;
+  out->ground_err_rms = v->n_g2 ? sqrt(v->sum_g2 / v->n_g2) : 0;
   for (int c = 0; c < 6; c++) {
     out->est_rms[c] = v->n_est ? sqrt(v->sum_est2[c] / v->n_est) : 0;
     out->est_mean[c] = v->n_est ? v->sum_est[c] / v->n_est : 0;
@@ -385,6 +386,14 @@ static void diagnose_before(mcp_view *v, const void *state, int running) {
   dm->observe(dm->ctx, mcp_est_state(v->est), &so);
   for (int f = 0; f < 2; f++) {
     if (!to.contact[f]) continue;
+    /* The planner's ground where the world's foot stands, against the
+     * world's (the map error a stance foot meets). */
+    double gt = mcp_world_ground(v->truth, to.foot[f][0]);
+    double gp = mcp_world_ground(v->model, to.foot[f][0]);
+    if (!isnan(gt) && !isnan(gp)) {
+      v->sum_g2 += (gp - gt) * (gp - gt);
+      v->n_g2++;
+    }
     double g = mcp_world_ground(v->model, so.foot[f][0]);
     double gap = isnan(g) ? NAN : so.foot[f][2] - g;
     if (isnan(gap)) {
