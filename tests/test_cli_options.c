@@ -100,6 +100,9 @@ static const run_case run_cases[] = {
     {"--planner mcds --state-error-pos 0.01 --state-error-vel 0.05 --model-error 0.2 "
      "--state-kalman 0.3 --model-id-grid 3",
      "--model-id-params 1"},
+    {"--planner mcds --state-error-pos 0.01 --state-error-vel 0.05 --terrain-error 0.02 "
+     "--terrain-error-fresh --map-fusion --ground-fix --contact-base --state-kalman 0.3",
+     "--foot-fusion"},
     /* The estimator's own noise model, against the error's. */
     {"--planner mcds --state-error-pos 0.01 --terrain-error 0.02 --contact-base", "--est-pos 0.03"},
     {"--planner mcds --state-error-vel 0.05 --leg-velocity", "--est-vel 0.5"},

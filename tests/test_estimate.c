@@ -5,7 +5,8 @@
  * restart forgets them, a refused estimate keeps last cycle's state, a
  * cycle allocates nothing, what it cannot do on a world is refused by its
  * flag, and --edge-margin's map keeps its edges off the gaps but never
- * past a stance foot. */
+ * past a stance foot; --foot-fusion measures the ground under the feet
+ * from the reports where the filtered estimate cannot. */
 #include <math.h>
 #include <setjmp.h>
 #include <stdarg.h>
@@ -528,8 +529,80 @@ static void test_margin_keeps_off_the_gaps(void **st) {
   assert_true(fabs(out.platform[2].x0 - 3.51) < 1e-12);
 }
 
+/* The top under the stance foot of a map 1.5 cm too low, the report off
+ * by N(0, 1 cm) in height each cycle (0.05 m/s in speed), the estimator
+ * of --preset robot (Kalman filter, contact base, ground fix): without
+ * --foot-fusion the filter's estimate stands on the map and the ground
+ * fix finds little to fix (a deadband of 3 mm against an estimate that
+ * leans on the map), so the top stays more than 5 mm off; with it the
+ * reported feet average the top to within 4 mm.
+ * Returns the planner's top under the truth's first foot minus the
+ * truth's after n cycles; the cycles allocate nothing. */
+static double top_error(rig *r, int foot_fusion, int n, mcp_est_stats *out) {
+  mtf_terrain truth, low;
+  assert_int_equal(mcp_world_terrain_data(r->t.world, &truth), MCP_OK);
+  low = truth;
+  for (int i = 0; i < low.n_platforms; i++) low.platform[i].z -= 0.015;
+  mcp_view_cfg vc = {.seed = 4, .contact_base = 1, .ground_fix = 1, .state_kalman = 0.3, .state_kalman_gate = 22.5, .foot_fusion = foot_fusion};
+  vc.err.state_pos = 0.01;
+  vc.err.state_vel = 0.05;
+  vc.err.terrain = 0.02;
+  mcp_est *e = est_open(r, &vc, &low);
+  mcp_rng rng;
+  mcp_rng_seed(&rng, 77);
+  mcp_world_start(r->t.world, r->t.state);
+  int a = r->t.dom->default_action;
+  test_alloc_counts t0 = test_alloc_get();
+  for (int c = 0; c < n; c++) {
+    mcp_portable p;
+    assert_int_equal(mcp_world_export(r->t.world, r->t.state, &p), MCP_OK);
+    shift_report(&p, 0.01 * mcp_rng_normal(&rng), 0.01 * mcp_rng_normal(&rng),
+                 0.05 * mcp_rng_normal(&rng), 0.05 * mcp_rng_normal(&rng));
+    assert_true(mcp_est_report(e, &p, NULL) >= 0);
+    assert_int_equal(mcp_est_commit(e, a), MCP_OK);
+    mcp_features f;
+    memset(&f, 0, sizeof f);
+    assert_int_equal(r->t.dom->advance(r->t.dom->ctx, r->t.state, a, r->t.dom->cycle, &f), MCP_OK);
+  }
+  assert_int_equal(test_alloc_since(t0), 0);
+  mcp_obs o;
+  r->t.dom->observe(r->t.dom->ctx, r->t.state, &o);
+  double err = mcp_world_ground(r->model, o.foot[0][0]) - mcp_world_ground(r->t.world, o.foot[0][0]);
+  mcp_est_stats_get(e, out);
+  mcp_est_free(e);
+  return err;
+}
+
+static void test_foot_fusion_measures_the_ground(void **st) {
+  (void)st;
+  rig r;
+  rig_open(&r);
+  mcp_est_stats s0, s1;
+  double e0 = top_error(&r, 0, 30, &s0), e1 = top_error(&r, 1, 30, &s1);
+  print_message(
+      "top under the foot after 30 cycles: %.1f mm off without --foot-fusion "
+      "(%d height fixes), %.1f mm with it (%d foot heights fused)\n",
+      1e3 * e0, s0.height_fixes, 1e3 * e1, s1.foot_fusions);
+  assert_true(fabs(e0) > 0.005);
+  assert_true(fabs(e1) < 0.004);
+  assert_int_equal(s0.foot_fusions, 0);
+  assert_true(s1.foot_fusions >= 30);
+  /* It needs both noise models: the map's and the report's. */
+  char why[256] = "";
+  mcp_view_cfg no_map = {.seed = 4, .foot_fusion = 1};
+  no_map.err.state_pos = 0.01;
+  assert_null(mcp_est_open(r.model, &no_map, NULL, NULL, 0, why, sizeof why));
+  assert_non_null(strstr(why, "--foot-fusion: needs the map's error"));
+  mcp_view_cfg no_report = {.seed = 4, .foot_fusion = 1};
+  no_report.err.terrain = 0.02;
+  assert_null(mcp_est_open(r.model, &no_report, NULL, NULL, 0, why, sizeof why));
+  assert_non_null(strstr(why, "--foot-fusion: needs the report's error"));
+  rig_close(&r);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
+      cmocka_unit_test(test_foot_fusion_measures_the_ground),
       cmocka_unit_test(test_noise_model_is_its_own),
       cmocka_unit_test(test_fusion_and_restart),
       cmocka_unit_test(test_refused_keeps_the_last),

@@ -224,10 +224,12 @@ static void test_daemon_cycle_biped2d(void **st) {
   est.model_id = 8;
   daemon_cycles_est("biped2d", "gaps", 7, MCP_PLANNER_MCDS, 1, 3.0, 3.0, 12, 0.01, &est);
   /* The identification for a noisy report instead: the grid on the
-   * filter's innovations, with its gate. */
+   * filter's innovations, with its gate; and the reports' feet fused
+   * into the map. */
   est.model_id = 0;
   est.model_id_grid = 5;
   est.state_kalman_gate = 22.5;
+  est.foot_fusion = 1;
   daemon_cycles_est("biped2d", "gaps", 7, MCP_PLANNER_MCDS, 1, 3.0, 3.0, 12, 0.01, &est);
   daemon_cycles_map("biped2d", "gaps", 7, MCP_PLANNER_MCDS, 1, 3.0, 3.0, 12, 0.01);
   daemon_cycles("biped2d", "gaps", 7, MCP_PLANNER_MCDS, 1, 3.0, 3.0, 12);
