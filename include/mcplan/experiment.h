@@ -33,8 +33,8 @@ extern "C" {
 #define MCP_EXP_MAX_LIST 64
 /* Most generators in one grid. */
 #define MCP_MAX_LIST_DGEN MCP_DGEN__COUNT
-/* Longest results line written (a row is far shorter; version 7's header
- * is 523 characters). */
+/* Longest results line written (a row is far shorter; version 8's header
+ * is 535 characters). */
 #define MCP_EXP_LINE 1024
 
 /* One configuration: the key of a results row, with the trial index.
@@ -78,7 +78,9 @@ typedef struct mcp_exp_config {
    * filter's innovation gate (state_kalman_gate, a chi-square bound, 0 =
    * off) and the grid identification (model_id_grid G values a
    * parameter, 0 = off; model_id_params, bit k: parameter k + 1, 0 = its
-   * default set). err.world_model stays NULL:
+   * default set). Version 8: foot_fusion (the top under a felt foot fused
+   * from the map and the reports' foot heights; 1 only with a position
+   * error and a map error). err.world_model stays NULL:
    * the file is the spec's, named by world_model below. */
   mcp_view_cfg view;
   /* The --world-model file's name without folder and extension ("" = the
@@ -125,11 +127,13 @@ typedef struct mcp_exp_row {
  * first version (21 columns, no dgen, reuse, noise_samples, fall_tau), of
  * the second (23, no noise_samples, fall_tau) or of the third (24, no
  * fall_tau) reads with their defaults (uniform, 0, 0, 0), and --resume
- * rewrites it in this version first. Versions 5 to 7 (38, 45, 48
+ * rewrites it in this version first. Versions 5 to 8 (38, 45, 48, 49
  * columns) each added theirs just before the wall times, read the same
- * way (version 7's three with 0: gate off, no grid). */
-#define MCP_EXP_VERSION 7
-#define MCP_EXP_COLUMNS 48
+ * way (version 7's three with 0: gate off, no grid; version 8's
+ * foot_fusion with 0). */
+#define MCP_EXP_VERSION 8
+#define MCP_EXP_COLUMNS 49
+#define MCP_EXP_COLUMNS_V7 48
 #define MCP_EXP_COLUMNS_V6 45
 #define MCP_EXP_COLUMNS_V5 38
 #define MCP_EXP_COLUMNS_V4 25
@@ -137,13 +141,14 @@ typedef struct mcp_exp_row {
 #define MCP_EXP_COLUMNS_V2 23
 #define MCP_EXP_COLUMNS_V1 21
 const char *mcp_exp_header(void);
+const char *mcp_exp_header_v7(void);
 const char *mcp_exp_header_v6(void);
 const char *mcp_exp_header_v5(void);
 const char *mcp_exp_header_v4(void);
 const char *mcp_exp_header_v3(void);
 const char *mcp_exp_header_v2(void);
 const char *mcp_exp_header_v1(void);
-/* 1 if `path` begins with an older version's header (v1 to v6), else 0. */
+/* 1 if `path` begins with an older version's header (v1 to v7), else 0. */
 int mcp_exp_file_old(const char *path);
 
 /* A grid's planner names: the planner kinds ("blind", "uct", "mcds") and
@@ -301,6 +306,9 @@ typedef struct mcp_exp_spec {
   double kalman_gates[MCP_EXP_MAX_LIST];
   int n_model_id_grids, model_id_grids[MCP_EXP_MAX_LIST];
   unsigned model_id_params;
+  /* Version 8: --foot-fusion 0/1 (for the configurations with a position
+   * error and a map error: the others run once, with 0). */
+  int n_foot_fusions, foot_fusions[2];
   int terrain_fresh; /* --terrain-error-fresh for every terrain error */
   /* Version 6: the state estimator's options, one value for every
    * planner configuration (--contact-base, --leg-velocity 0|1,
@@ -345,6 +353,7 @@ enum { MCP_EXP_GIVEN_DGEN,
        MCP_EXP_GIVEN_STATE_KALMAN_GATE,
        MCP_EXP_GIVEN_MODEL_ID_GRID,
        MCP_EXP_GIVEN_MODEL_ID_PARAMS,
+       MCP_EXP_GIVEN_FOOT_FUSION,
        MCP_EXP_GIVEN__COUNT };
 
 /* Defaults: biped2d on its default terrain, blind, horizon 3, budget 30,

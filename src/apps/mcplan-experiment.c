@@ -85,6 +85,10 @@ static void usage(FILE *f) {
       "                      model_id_params holds its mask (bit k: parameter k+1)\n"
       "  (gate and grid run only where there is a Kalman filter: --state-kalman or\n"
       "  the robot preset with a state error; the others run once, with 0)\n"
+      "  --foot-fusion LIST  0,1: the top under a felt foot fused from the map and the\n"
+      "                      reports' foot heights (biped2d; only with a position and\n"
+      "                      a map error, the others run once with 0; the robot\n"
+      "                      preset's with both)\n"
       "run:\n"
       "  --domain NAME       biped2d|cassie (biped2d)\n"
       "  --model FILE        cassie MJCF\n"
@@ -366,7 +370,8 @@ int main(int argc, char **argv) {
         "--state-error-vel", "--model-error", "--ground-fix", "--world-model", "--world-samples",
         "--noise-share", "--map-fusion", "--edge-margin", "--contact-base", "--leg-velocity",
         "--state-filter", "--state-filter-axes", "--state-kalman", "--state-kalman-bias", "--model-id",
-        "--model-id-sigma", "--state-kalman-gate", "--model-id-grid", "--model-id-params", NULL};
+        "--model-id-sigma", "--state-kalman-gate", "--model-id-grid", "--model-id-params",
+        "--foot-fusion", NULL};
     int mine = 0;
     for (int k = 0; own[k]; k++) mine |= !strcmp(f, own[k]);
     if (!mine) {
@@ -449,14 +454,20 @@ int main(int argc, char **argv) {
       s.n_reuses = n;
       s.given |= 1u << MCP_EXP_GIVEN_REUSE;
     } else if (!strcmp(f, "--preset") || !strcmp(f, "--ground-fix") ||
-               !strcmp(f, "--map-fusion")) {
-      /* Two-valued lists: presets by name, the fix and fusion as 0/1. */
+               !strcmp(f, "--map-fusion") || !strcmp(f, "--foot-fusion")) {
+      /* Two-valued lists: presets by name, the fix and the fusions as 0/1. */
       int preset = !strcmp(f, "--preset"), fusion = !strcmp(f, "--map-fusion");
+      int feet = !strcmp(f, "--foot-fusion");
       char *items[MCP_EXP_MAX_LIST];
       int n = split(v, items, MCP_EXP_MAX_LIST, f);
       if (n < 0) return 2;
-      if (n > 2) return fail(preset ? "--preset: paper, robot or both, not" : "0, 1 or 0,1, not", v);
+      if (n > 2) {
+        fprintf(stderr, "mcplan-experiment: %s: %s, not %s\n", f,
+                preset ? "paper, robot or both" : "0, 1 or 0,1", v);
+        return 2;
+      }
       int *dst = preset ? s.presets : fusion ? s.map_fusions
+                                  : feet     ? s.foot_fusions
                                              : s.ground_fixes;
       for (int k = 0; k < n; k++) {
         int x = preset                   ? mcp_exp_preset_parse(items[k])
@@ -468,11 +479,15 @@ int main(int argc, char **argv) {
                   preset ? "paper or robot" : "0 or 1");
           return 2;
         }
-        if (k == 1 && dst[0] == x) return fail("a value given twice:", items[k]);
+        if (k == 1 && dst[0] == x) {
+          fprintf(stderr, "mcplan-experiment: %s: '%s' given twice\n", f, items[k]);
+          return 2;
+        }
         dst[k] = x;
       }
       if (preset) s.n_presets = n;
       else if (fusion) s.n_map_fusions = n, s.given |= 1u << MCP_EXP_GIVEN_MAP_FUSION;
+      else if (feet) s.n_foot_fusions = n, s.given |= 1u << MCP_EXP_GIVEN_FOOT_FUSION;
       else s.n_ground_fixes = n, s.given |= 1u << MCP_EXP_GIVEN_GROUND_FIX;
     } else if (!strcmp(f, "--world-samples")) {
       if (count_list(v, f, s.world_samples, &s.n_world_samples)) return 2;

@@ -110,7 +110,7 @@ static void expand_preset(const mcp_exp_spec *s, mcp_exp_config *x) {
       "--world-samples", "--noise-share", "--map-fusion", "--edge-margin",
       "--contact-base", "--leg-velocity", "--state-filter", "--state-kalman",
       "--model-id", "--model-id-sigma", "--noise-samples", "--state-kalman-gate",
-      "--model-id-grid", "--model-id-params"};
+      "--model-id-grid", "--model-id-params", "--foot-fusion"};
   for (int k = 0; k < MCP_EXP_GIVEN__COUNT; k++)
     if (s->given & (1u << k)) mcp_opts_mark_given(&o, flag[k]);
   char why[128];
@@ -146,6 +146,7 @@ static void expand_preset(const mcp_exp_spec *s, mcp_exp_config *x) {
   if (!(s->given & (1u << MCP_EXP_GIVEN_MODEL_ID_GRID))) x->view.model_id_grid = o.view.model_id_grid;
   if (!(s->given & (1u << MCP_EXP_GIVEN_MODEL_ID_PARAMS)))
     x->view.model_id_params = o.view.model_id_params;
+  if (!(s->given & (1u << MCP_EXP_GIVEN_FOOT_FUSION))) x->view.foot_fusion = o.view.foot_fusion;
 }
 
 /* Stage 1a: the grid's main lists in range, every name a results name. */
@@ -220,6 +221,11 @@ static int spec_check_values(const mcp_exp_spec *s, char *why, size_t wn) {
       snprintf(why, wn, "--ground-fix: 0 or 1, not %d", s->ground_fixes[k]);
       return MCP_ERR_CONFIG;
     }
+  for (int k = 0; k < s->n_foot_fusions; k++)
+    if (s->foot_fusions[k] != 0 && s->foot_fusions[k] != 1) {
+      snprintf(why, wn, "--foot-fusion: 0 or 1, not %d", s->foot_fusions[k]);
+      return MCP_ERR_CONFIG;
+    }
   const struct {
     const char *flag;
     int n;
@@ -279,11 +285,12 @@ enum { AX_H,
        AX_MIS,
        AX_KG,
        AX_MIG,
+       AX_FF,
        AX__N };
 static const int axis_scope[AX__N] = {PLANNED, PLANNED, PLANNED, PLANNED, MCDS_ONLY,
                                       MCDS_ONLY, PLANNED, PLANNED, PLANNED, PLANNED,
                                       PLANNED, ALL, PLANNED, PLANNED, PLANNED, PLANNED,
-                                      PLANNED, PLANNED, PLANNED, PLANNED, PLANNED};
+                                      PLANNED, PLANNED, PLANNED, PLANNED, PLANNED, PLANNED};
 typedef struct axes {
   double vals[AX__N][MCP_EXP_MAX_LIST];
   int nv[AX__N];
@@ -316,7 +323,8 @@ static size_t spec_axes(const mcp_exp_spec *s, axes *g) {
                   {s->n_model_ids, NULL, s->model_ids, 0},
                   {s->n_model_id_sigmas, s->model_id_sigmas, NULL, 0},
                   {s->n_kalman_gates, s->kalman_gates, NULL, 0},
-                  {s->n_model_id_grids, NULL, s->model_id_grids, 0}};
+                  {s->n_model_id_grids, NULL, s->model_id_grids, 0},
+                  {s->n_foot_fusions, NULL, s->foot_fusions, 0}};
   size_t cap = (size_t)s->n_terrains * (size_t)s->n_noises * (size_t)s->n_planners;
   for (int a = 0; a < AX__N; a++) {
     g->nv[a] = src[a].n ? src[a].n : 1;
@@ -381,6 +389,9 @@ static void config_at(const mcp_exp_spec *s, const axes *g, int t, int z, int p,
     x->view.state_kalman_gate = vals[AX_KG][at[AX_KG]];
     x->view.model_id_grid = (int)vals[AX_MIG][at[AX_MIG]];
     x->view.model_id_params = s->model_id_params;
+    /* Version 8's: kept or dropped once the preset has said its part
+     * (mcp_exp_spec_configs). */
+    x->view.foot_fusion = (int)vals[AX_FF][at[AX_FF]];
   } else {
     x->noise_share = 0.1;
   }
@@ -437,6 +448,12 @@ long mcp_exp_spec_configs(const mcp_exp_spec *s, mcp_exp_config **out,
             x.view.model_id_grid = 0;
           }
           if (!x.view.model_id_grid) x.view.model_id_params = 0;
+          /* Foot fusion weighs the map's error against the report's
+           * position error (estimate.c refuses it without both): without,
+           * the configuration runs once, with 0. This also keeps the
+           * robot preset's foot fusion off a velocity-only state error,
+           * which its rule (a state error of any kind) would turn on. */
+          if (!(x.view.err.state_pos > 0 && x.view.err.terrain > 0)) x.view.foot_fusion = 0;
           /* A value repeated in a list would run twice under one key. */
           for (long j = 0; keep && j < n; j++)
             if (mcp_exp_config_eq(&c[j], &x)) keep = 0;
@@ -447,13 +464,14 @@ long mcp_exp_spec_configs(const mcp_exp_spec *s, mcp_exp_config **out,
           if (a < 0) break;
         }
       }
-  /* A gate, a grid or grid parameters asked for that no configuration
-   * can take would vanish from the results unsaid: refused, in mcplan-run's
-   * words. */
-  int kalman_any = 0, grid_any = 0;
+  /* A gate, a grid, grid parameters or foot fusion asked for that no
+   * configuration can take would vanish from the results unsaid: refused,
+   * in mcplan-run's words. */
+  int kalman_any = 0, grid_any = 0, ffuse_any = 0;
   for (long j = 0; j < n; j++) {
     kalman_any |= c[j].view.state_kalman > 0;
     grid_any |= c[j].view.model_id_grid > 0;
+    ffuse_any |= c[j].view.foot_fusion;
   }
   const char *unused = NULL;
   for (int k = 0; k < s->n_kalman_gates && !kalman_any && !unused; k++)
@@ -463,6 +481,11 @@ long mcp_exp_spec_configs(const mcp_exp_spec *s, mcp_exp_config **out,
       unused = "--model-id-grid needs --state-kalman (it weighs the filter's innovations)";
   if (!unused && s->model_id_params && !grid_any)
     unused = "--model-id-params needs --model-id-grid";
+  for (int k = 0; k < s->n_foot_fusions && !ffuse_any && !unused; k++)
+    if (s->foot_fusions[k])
+      unused =
+          "--foot-fusion needs a position error and a map error (--state-error-pos and "
+          "--terrain-error above 0)";
   if (unused) {
     free(c);
     snprintf(why, wn, "%s", unused);
