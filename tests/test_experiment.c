@@ -120,7 +120,7 @@ static int rows_equal(const mcp_exp_row *a, const mcp_exp_row *b) {
 static void as_version(const char *line, int v, char *out, size_t n) {
   static const int added[MCP_EXP_COLUMNS] = {1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1,
                                              1, 1, 2, 2, 3, 4, 5, 5, 5, 5, 5, 5, 5, 5, 5, 5, 5,
-                                             5, 5, 6, 6, 6, 6, 6, 6, 6, 7, 7, 7, 1, 1};
+                                             5, 5, 6, 6, 6, 6, 6, 6, 6, 7, 7, 7, 8, 1, 1};
   size_t at = 0;
   const char *p = line;
   for (int c = 0; c < MCP_EXP_COLUMNS && *p; c++) {
@@ -386,6 +386,81 @@ static void test_grid(void **st) {
   s.state_kalman = 0.3;
   assert_int_equal(mcp_exp_spec_configs(&s, &c, why, sizeof why), MCP_ERR_CONFIG);
   assert_non_null(strstr(why, "--model-id-params needs --model-id-grid"));
+}
+
+/* Version 8's --foot-fusion: the robot preset turns it on with a state
+ * error on a map error (and the rows say so), an explicit axis value beats
+ * the preset, the axis is 0 where a position or a map error is missing
+ * (the estimator weighs the two), and refused where none can take it. */
+static void test_grid_foot_fusion(void **st) {
+  (void)st;
+  mcp_exp_spec s;
+  mcp_exp_spec_default(&s);
+  s.n_planners = 2;
+  s.planners[0] = MCP_PLANNER_BLIND;
+  s.planners[1] = MCP_PLANNER_MCDS;
+  s.terrains[0] = "gaps";
+  s.n_presets = 2;
+  s.presets[0] = MCP_PRESET_PAPER;
+  s.presets[1] = MCP_PRESET_ROBOT;
+  s.n_state_pos = 1;
+  s.state_pos[0] = 0.01;
+  s.n_terrain_errors = 2;
+  s.terrain_errors[1] = 0.02;
+  mcp_exp_config *c;
+  char why[256];
+  /* Not given: the preset decides, on only where both errors are. */
+  long n = mcp_exp_spec_configs(&s, &c, why, sizeof why);
+  assert_int_equal(n, 1 + 2 * 2);
+  for (long k = 0; k < n; k++)
+    assert_int_equal(c[k].view.foot_fusion,
+                     c[k].preset == MCP_PRESET_ROBOT && c[k].view.err.terrain > 0);
+  free(c);
+  /* The axis: 0,1 for every planned configuration with both errors (the
+   * paper's and the robot's), once with 0 elsewhere. */
+  s.n_foot_fusions = 2;
+  s.foot_fusions[0] = 0;
+  s.foot_fusions[1] = 1;
+  s.given |= 1u << MCP_EXP_GIVEN_FOOT_FUSION;
+  n = mcp_exp_spec_configs(&s, &c, why, sizeof why);
+  assert_int_equal(n, 1 + 2 * (1 + 2));
+  int on = 0;
+  for (long k = 0; k < n; k++) {
+    if (c[k].planner == MCP_PLANNER_BLIND || c[k].view.err.terrain == 0)
+      assert_int_equal(c[k].view.foot_fusion, 0);
+    on += c[k].view.foot_fusion;
+    for (long j = 0; j < k; j++) assert_false(mcp_exp_config_eq(&c[j], &c[k]));
+  }
+  assert_int_equal(on, 2);
+  free(c);
+  /* An explicit 0 beats the preset: no configuration fuses. */
+  s.n_foot_fusions = 1;
+  s.foot_fusions[0] = 0;
+  n = mcp_exp_spec_configs(&s, &c, why, sizeof why);
+  assert_int_equal(n, 1 + 2 * 2);
+  for (long k = 0; k < n; k++) assert_int_equal(c[k].view.foot_fusion, 0);
+  free(c);
+  /* A velocity-only state error: the robot preset's rule (any state
+   * error) would turn it on, the estimator would refuse it; 0. */
+  s.given &= ~(1u << MCP_EXP_GIVEN_FOOT_FUSION);
+  s.n_foot_fusions = 0;
+  s.state_pos[0] = 0;
+  s.n_state_vel = 1;
+  s.state_vel[0] = 0.05;
+  n = mcp_exp_spec_configs(&s, &c, why, sizeof why);
+  assert_true(n > 0);
+  for (long k = 0; k < n; k++) assert_int_equal(c[k].view.foot_fusion, 0);
+  free(c);
+  /* Asked for where no configuration can take it: refused, not dropped. */
+  s.n_foot_fusions = 2;
+  s.given |= 1u << MCP_EXP_GIVEN_FOOT_FUSION;
+  assert_int_equal(mcp_exp_spec_configs(&s, &c, why, sizeof why), MCP_ERR_CONFIG);
+  assert_non_null(strstr(why, "--foot-fusion needs a position error and a map error"));
+  /* Only 0 and 1, named. */
+  s.state_pos[0] = 0.01;
+  s.foot_fusions[1] = 2;
+  assert_int_equal(mcp_exp_spec_configs(&s, &c, why, sizeof why), MCP_ERR_CONFIG);
+  assert_non_null(strstr(why, "--foot-fusion: 0 or 1, not 2"));
 }
 
 static void test_summary(void **st) {
@@ -746,6 +821,96 @@ static void test_variants_and_old_files(void **st) {
     unlink(path7);
     unlink(merged);
   }
+  /* A version-7 file reads too, its rows without foot fusion, merges with
+   * a file of this version, and resumes as one of this version. */
+  {
+    char v7[MCP_EXP_LINE];
+    as_version(line, 7, v7, sizeof v7);
+    snprintf(text, sizeof text, "%s\n%s", mcp_exp_header_v7(), v7);
+    assert_int_equal(tfile_write(path, text), 0);
+    assert_int_equal(mcp_exp_file_old(path), 1);
+    assert_int_equal(mcp_exp_load(path, &rows, &partial, why, sizeof why), 0);
+    assert_int_equal(rows.n, 1);
+    assert_true(rows_equal(&rows.v[0], &a));
+    assert_int_equal(rows.v[0].cfg.view.foot_fusion, 0);
+    mcp_exp_rows_free(&rows);
+    /* A row alone in version 7's layout (48 fields) too. */
+    assert_int_equal(mcp_exp_row_parse(v7, &b, why, sizeof why), 0);
+    assert_int_equal(b.cfg.view.foot_fusion, 0);
+    /* This version's row with foot fusion: the column just before the
+     * wall times, its own key, its label. */
+    mcp_exp_row ff = a;
+    ff.cfg.view.err.state_pos = 0.01;
+    ff.cfg.view.err.terrain = 0.02;
+    ff.cfg.view.foot_fusion = 1;
+    char fl[MCP_EXP_LINE], wall[64];
+    assert_true(mcp_exp_row_format(&ff, fl, sizeof fl) > 0);
+    snprintf(wall, sizeof wall, ",0,0,1,21.5,40.125\n");
+    assert_non_null(strstr(fl, wall));
+    assert_int_equal(mcp_exp_row_parse(fl, &b, why, sizeof why), 0);
+    assert_true(rows_equal(&b, &ff));
+    assert_int_equal(b.cfg.view.foot_fusion, 1);
+    mcp_exp_row ff0 = ff;
+    ff0.cfg.view.foot_fusion = 0;
+    assert_false(mcp_exp_config_eq(&ff.cfg, &ff0.cfg));
+    assert_true(mcp_exp_row_cmp(&ff0, &ff) < 0);
+    char lab[160];
+    mcp_exp_config_errors(&ff.cfg, lab, sizeof lab);
+    assert_non_null(strstr(lab, " te=0.02 sp=0.01 +ffuse"));
+    mcp_exp_config_errors(&ff0.cfg, lab, sizeof lab);
+    assert_null(strstr(lab, "ffuse"));
+    /* The summary CSV's last column. */
+    mcp_exp_summary sm;
+    memset(&sm, 0, sizeof sm);
+    sm.cfg = ff.cfg;
+    char *buf = NULL;
+    size_t blen = 0;
+    FILE *mf = open_memstream(&buf, &blen);
+    assert_non_null(mf);
+    mcp_exp_summary_csv(mf, &sm, 1);
+    fclose(mf);
+    assert_non_null(strstr(buf, ",model_id_params,foot_fusion\n"));
+    assert_int_equal(buf[blen - 1], '\n');
+    assert_true(blen >= 3 && !strcmp(buf + blen - 3, ",1\n"));
+    free(buf);
+    /* Foot fusion without a position error or without a map error, or
+     * on the blind walker, is not a row the grid makes. */
+    for (int k = 0; k < 3; k++) {
+      mcp_exp_row w = k == 2 ? sample_row(2, MCP_PLANNER_BLIND, 0, 0) : ff;
+      if (k == 0) w.cfg.view.err.state_pos = 0, w.cfg.view.err.state_vel = 0.05;
+      if (k == 1) w.cfg.view.err.terrain = 0;
+      if (k == 2) w.cfg.view.foot_fusion = 1;
+      char wl[MCP_EXP_LINE];
+      assert_true(mcp_exp_row_format(&w, wl, sizeof wl) > 0);
+      assert_int_equal(mcp_exp_row_parse(wl, &b, why, sizeof why), MCP_ERR_ARG);
+      assert_non_null(strstr(why, k == 2 ? "terrain_error" : "foot_fusion"));
+    }
+    /* Merged with a version-7 file: one file of this version, sorted. */
+    char path8[256], merged[256];
+    snprintf(path8, sizeof path8, "%s/v8.csv", dir);
+    snprintf(merged, sizeof merged, "%s/merged8.csv", dir);
+    snprintf(text, sizeof text, "%s\n%s", mcp_exp_header(), fl);
+    assert_int_equal(tfile_write(path8, text), 0);
+    const char *both[2] = {path8, path};
+    assert_int_equal(mcp_exp_merge(merged, both, 2, why, sizeof why), 0);
+    assert_int_equal(mcp_exp_file_old(merged), 0);
+    assert_int_equal(mcp_exp_load(merged, &rows, &partial, why, sizeof why), 0);
+    assert_int_equal(rows.n, 2);
+    assert_true(rows_equal(&rows.v[0], &a));
+    assert_true(rows_equal(&rows.v[1], &ff));
+    mcp_exp_rows_free(&rows);
+    /* A version-7 file resumed: rewritten in this version first. */
+    char *now7 = resumed(path, mcp_exp_header_v7(), v7);
+    assert_non_null(strstr(now7, line));
+    free(now7);
+    /* A file of this version resumes as it is. */
+    char *now8 = resumed(path, mcp_exp_header(), fl);
+    snprintf(text, sizeof text, "%s\n%s", mcp_exp_header(), fl);
+    assert_string_equal(now8, text);
+    free(now8);
+    unlink(path8);
+    unlink(merged);
+  }
   /* A new row in an old file is damage. */
   snprintf(text, sizeof text, "%s\n%s", mcp_exp_header_v1(), line);
   assert_int_equal(tfile_write(path, text), 0);
@@ -815,6 +980,7 @@ int main(void) {
       cmocka_unit_test(test_shards_partition),
       cmocka_unit_test(test_trial_seeds),
       cmocka_unit_test(test_grid),
+      cmocka_unit_test(test_grid_foot_fusion),
       cmocka_unit_test(test_summary),
       cmocka_unit_test(test_merge),
       cmocka_unit_test(test_pool),
