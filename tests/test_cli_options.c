@@ -254,6 +254,8 @@ static const axis_case axis_cases[] = {
     {"--model-error", "--planner blind --model-error 0,0.2"},
     {"--ground-fix", "--planner mcds --terrain-error 0.02 --ground-fix 0,1"},
     {"--map-fusion", "--planner mcds --terrain-error 0.02 --terrain-error-fresh --map-fusion 0,1"},
+    {"--foot-fusion",
+     "--planner mcds --state-error-pos 0.01 --terrain-error 0.02 --foot-fusion 0,1"},
     {"--edge-margin", "--planner mcds --edge-margin 0,0.05"},
     {"--world-samples", "--planner mcds --terrain-error 0.02 --world-samples 0,2"},
     {"--noise-share", "--planner mcds --noise-samples 4 --noise 0.05 --noise-share 0.1,0.5"},
