@@ -299,11 +299,21 @@ static void test_bad_input(void **st) {
   assert_int_equal(run("--terrain moon --out %s", p), 2);
   assert_int_equal(run("--svg x.svg --out %s", p), 2);
   assert_int_equal(run("--trials 1"), 2);
+  /* --foot-fusion: 0 and 1 only, each once, and only where a
+   * configuration has the position and map errors it weighs. */
+  assert_int_equal(run("--planner mcds --foot-fusion 2 --out %s", p), 2);
+  assert_int_equal(run("--planner mcds --foot-fusion 1,1 --out %s", p), 2);
+  assert_int_equal(run("--planner mcds --foot-fusion 0,1,0 --out %s", p), 2);
+  assert_int_equal(run("--planner mcds --state-error-pos 0.01 --foot-fusion 0,1 --out %s", p), 2);
   /* None of these created a results file. */
   assert_int_equal(access(p, F_OK), -1);
   char *log = tfile_read(file("log"));
   assert_non_null(strstr(log, "unknown planner 'greedy'"));
   assert_non_null(strstr(log, "empty"));
+  assert_non_null(strstr(log, "--foot-fusion: '2' is not 0 or 1"));
+  assert_non_null(strstr(log, "--foot-fusion: '1' given twice"));
+  assert_non_null(strstr(log, "--foot-fusion: 0, 1 or 0,1, not 0,1,0"));
+  assert_non_null(strstr(log, "--foot-fusion needs a position error and a map error"));
   free(log);
 }
 
