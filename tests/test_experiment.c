@@ -300,6 +300,21 @@ static void test_trial_seeds(void **st) {
   assert_true(a != c && b != d);
 }
 
+/* A grid of MCDS (after the blind walker if `blind`) on gaps under both
+ * presets, with a 1 cm position error. */
+static void presets_spec(mcp_exp_spec *s, int blind) {
+  mcp_exp_spec_default(s);
+  s->n_planners = blind ? 2 : 1;
+  s->planners[0] = MCP_PLANNER_BLIND;
+  s->planners[blind ? 1 : 0] = MCP_PLANNER_MCDS;
+  s->terrains[0] = "gaps";
+  s->n_presets = 2;
+  s->presets[0] = MCP_PRESET_PAPER;
+  s->presets[1] = MCP_PRESET_ROBOT;
+  s->n_state_pos = 1;
+  s->state_pos[0] = 0.01;
+}
+
 static void test_grid(void **st) {
   (void)st;
   mcp_exp_spec s;
@@ -341,15 +356,7 @@ static void test_grid(void **st) {
   /* Version 7's axes act through a Kalman filter: under a state error the
    * robot preset has one (its 2 gates x 2 grids run, the parameters on
    * the grid's), the paper's has none (once, with 0). */
-  mcp_exp_spec_default(&s);
-  s.n_planners = 1;
-  s.planners[0] = MCP_PLANNER_MCDS;
-  s.terrains[0] = "gaps";
-  s.n_presets = 2;
-  s.presets[0] = MCP_PRESET_PAPER;
-  s.presets[1] = MCP_PRESET_ROBOT;
-  s.n_state_pos = 1;
-  s.state_pos[0] = 0.01;
+  presets_spec(&s, 0);
   s.n_kalman_gates = 2;
   s.kalman_gates[1] = 22.5;
   s.n_model_id_grids = 2;
@@ -395,16 +402,7 @@ static void test_grid(void **st) {
 static void test_grid_foot_fusion(void **st) {
   (void)st;
   mcp_exp_spec s;
-  mcp_exp_spec_default(&s);
-  s.n_planners = 2;
-  s.planners[0] = MCP_PLANNER_BLIND;
-  s.planners[1] = MCP_PLANNER_MCDS;
-  s.terrains[0] = "gaps";
-  s.n_presets = 2;
-  s.presets[0] = MCP_PRESET_PAPER;
-  s.presets[1] = MCP_PRESET_ROBOT;
-  s.n_state_pos = 1;
-  s.state_pos[0] = 0.01;
+  presets_spec(&s, 1);
   s.n_terrain_errors = 2;
   s.terrain_errors[1] = 0.02;
   mcp_exp_config *c;
@@ -631,13 +629,64 @@ static void test_pool(void **st) {
   assert_int_equal(mcp_exp_pool_run(2, 3, &none, why, sizeof why), MCP_ERR_ARG);
 }
 
+/* `path` written as a results file: `header` and one row, `row`. */
+static void file_of(const char *path, const char *header, const char *row) {
+  char text[2 * MCP_EXP_LINE + 16];
+  snprintf(text, sizeof text, "%s\n%s", header, row);
+  assert_int_equal(tfile_write(path, text), 0);
+}
+
+/* The rows of `path`, which loads with `n` of them (the caller frees
+ * them). */
+static mcp_exp_rows loaded(const char *path, size_t n) {
+  mcp_exp_rows rows = {0};
+  long partial;
+  char why[512];
+  assert_int_equal(mcp_exp_load(path, &rows, &partial, why, sizeof why), 0);
+  assert_int_equal(rows.n, n);
+  return rows;
+}
+
+/* A results file of an older version (`header` and one row, `row`, which
+ * must read as `want`) written at `path`: it is old and loads; the row
+ * read. */
+static mcp_exp_row old_read(const char *path, const char *header, const char *row,
+                            const mcp_exp_row *want) {
+  file_of(path, header, row);
+  assert_int_equal(mcp_exp_file_old(path), 1);
+  mcp_exp_rows rows = loaded(path, 1);
+  assert_true(rows_equal(&rows.v[0], want));
+  mcp_exp_row r = rows.v[0];
+  mcp_exp_rows_free(&rows);
+  return r;
+}
+
+/* The old file at `path` (holding `older`) merged with a file of this
+ * version holding `line` (the row `newer`, after `older` in key order):
+ * one file of this version with both, sorted. */
+static void merged_with(const char *path, const char *line, const mcp_exp_row *older,
+                        const mcp_exp_row *newer) {
+  char now[300], merged[300], why[512];
+  snprintf(now, sizeof now, "%s.now.csv", path);
+  snprintf(merged, sizeof merged, "%s.merged.csv", path);
+  file_of(now, mcp_exp_header(), line);
+  const char *both[2] = {now, path};
+  assert_int_equal(mcp_exp_merge(merged, both, 2, why, sizeof why), 0);
+  assert_int_equal(mcp_exp_file_old(merged), 0);
+  mcp_exp_rows rows = loaded(merged, 2);
+  assert_true(rows_equal(&rows.v[0], older));
+  assert_true(rows_equal(&rows.v[1], newer));
+  mcp_exp_rows_free(&rows);
+  unlink(now);
+  unlink(merged);
+}
+
 /* A results file of an older version (`header` and one row, `row`)
  * resumed: it holds one row done, and is rewritten in this version first;
  * its text now (the caller frees it). */
 static char *resumed(const char *path, const char *header, const char *row) {
-  char text[2 * MCP_EXP_LINE + 16], why[256];
-  snprintf(text, sizeof text, "%s\n%s", header, row);
-  assert_int_equal(tfile_write(path, text), 0);
+  char why[256];
+  file_of(path, header, row);
   mcp_exp_spec s;
   mcp_exp_spec_default(&s);
   s.out = path;
@@ -729,16 +778,9 @@ static void test_variants_and_old_files(void **st) {
   assert_non_null(mkdtemp(dir));
   char path[256], text[2 * MCP_EXP_LINE];
   snprintf(path, sizeof path, "%s/old.csv", dir);
-  snprintf(text, sizeof text, "%s\n%s", mcp_exp_header_v1(), old);
-  assert_int_equal(tfile_write(path, text), 0);
-  assert_int_equal(mcp_exp_file_old(path), 1);
+  assert_int_equal(old_read(path, mcp_exp_header_v1(), old, &a).cfg.noise_samples, 0);
   mcp_exp_rows rows = {0};
   long partial;
-  assert_int_equal(mcp_exp_load(path, &rows, &partial, why, sizeof why), 0);
-  assert_int_equal(rows.n, 1);
-  assert_int_equal(rows.v[0].cfg.noise_samples, 0);
-  assert_true(rows_equal(&rows.v[0], &a));
-  mcp_exp_rows_free(&rows);
   /* A version-4 file reads too, and its columns say the paper's preset and
    * no error. */
   {
@@ -758,15 +800,9 @@ static void test_variants_and_old_files(void **st) {
   {
     char v6[MCP_EXP_LINE];
     as_version(line, 6, v6, sizeof v6);
-    snprintf(text, sizeof text, "%s\n%s", mcp_exp_header_v6(), v6);
-    assert_int_equal(tfile_write(path, text), 0);
-    assert_int_equal(mcp_exp_file_old(path), 1);
-    assert_int_equal(mcp_exp_load(path, &rows, &partial, why, sizeof why), 0);
-    assert_int_equal(rows.n, 1);
-    assert_true(rows_equal(&rows.v[0], &a));
-    const mcp_view_cfg *v = &rows.v[0].cfg.view;
+    mcp_exp_row r6 = old_read(path, mcp_exp_header_v6(), v6, &a);
+    const mcp_view_cfg *v = &r6.cfg.view;
     assert_true(v->state_kalman_gate == 0 && v->model_id_grid == 0 && v->model_id_params == 0);
-    mcp_exp_rows_free(&rows);
     /* This version's row with a gate and a grid: its own key. */
     mcp_exp_row g = a;
     g.cfg.view.err.state_pos = 0.01;
@@ -785,19 +821,7 @@ static void test_variants_and_old_files(void **st) {
     char lab[160];
     mcp_exp_config_errors(&g.cfg, lab, sizeof lab);
     assert_non_null(strstr(lab, " gate=22.5 idgrid=5 idp=1+3"));
-    char path7[256], merged[256];
-    snprintf(path7, sizeof path7, "%s/v7.csv", dir);
-    snprintf(merged, sizeof merged, "%s/merged.csv", dir);
-    snprintf(text, sizeof text, "%s\n%s", mcp_exp_header(), gl);
-    assert_int_equal(tfile_write(path7, text), 0);
-    const char *both[2] = {path, path7};
-    assert_int_equal(mcp_exp_merge(merged, both, 2, why, sizeof why), 0);
-    assert_int_equal(mcp_exp_file_old(merged), 0);
-    assert_int_equal(mcp_exp_load(merged, &rows, &partial, why, sizeof why), 0);
-    assert_int_equal(rows.n, 2);
-    assert_true(rows_equal(&rows.v[0], &a)); /* sorted: no gate first */
-    assert_true(rows_equal(&rows.v[1], &g));
-    mcp_exp_rows_free(&rows);
+    merged_with(path, gl, &a, &g); /* sorted: no gate first */
     /* A gate or a grid without the filter, parameters without a grid, or
      * any of them on the blind walker is not a row the grid makes. */
     for (int k = 0; k < 4; k++) {
@@ -818,22 +842,13 @@ static void test_variants_and_old_files(void **st) {
     char *now6 = resumed(path, mcp_exp_header_v6(), v6);
     assert_non_null(strstr(now6, line));
     free(now6);
-    unlink(path7);
-    unlink(merged);
   }
   /* A version-7 file reads too, its rows without foot fusion, merges with
    * a file of this version, and resumes as one of this version. */
   {
     char v7[MCP_EXP_LINE];
     as_version(line, 7, v7, sizeof v7);
-    snprintf(text, sizeof text, "%s\n%s", mcp_exp_header_v7(), v7);
-    assert_int_equal(tfile_write(path, text), 0);
-    assert_int_equal(mcp_exp_file_old(path), 1);
-    assert_int_equal(mcp_exp_load(path, &rows, &partial, why, sizeof why), 0);
-    assert_int_equal(rows.n, 1);
-    assert_true(rows_equal(&rows.v[0], &a));
-    assert_int_equal(rows.v[0].cfg.view.foot_fusion, 0);
-    mcp_exp_rows_free(&rows);
+    assert_int_equal(old_read(path, mcp_exp_header_v7(), v7, &a).cfg.view.foot_fusion, 0);
     /* A row alone in version 7's layout (48 fields) too. */
     assert_int_equal(mcp_exp_row_parse(v7, &b, why, sizeof why), 0);
     assert_int_equal(b.cfg.view.foot_fusion, 0);
@@ -886,19 +901,7 @@ static void test_variants_and_old_files(void **st) {
       assert_non_null(strstr(why, k == 2 ? "terrain_error" : "foot_fusion"));
     }
     /* Merged with a version-7 file: one file of this version, sorted. */
-    char path8[256], merged[256];
-    snprintf(path8, sizeof path8, "%s/v8.csv", dir);
-    snprintf(merged, sizeof merged, "%s/merged8.csv", dir);
-    snprintf(text, sizeof text, "%s\n%s", mcp_exp_header(), fl);
-    assert_int_equal(tfile_write(path8, text), 0);
-    const char *both[2] = {path8, path};
-    assert_int_equal(mcp_exp_merge(merged, both, 2, why, sizeof why), 0);
-    assert_int_equal(mcp_exp_file_old(merged), 0);
-    assert_int_equal(mcp_exp_load(merged, &rows, &partial, why, sizeof why), 0);
-    assert_int_equal(rows.n, 2);
-    assert_true(rows_equal(&rows.v[0], &a));
-    assert_true(rows_equal(&rows.v[1], &ff));
-    mcp_exp_rows_free(&rows);
+    merged_with(path, fl, &a, &ff);
     /* A version-7 file resumed: rewritten in this version first. */
     char *now7 = resumed(path, mcp_exp_header_v7(), v7);
     assert_non_null(strstr(now7, line));
@@ -908,8 +911,6 @@ static void test_variants_and_old_files(void **st) {
     snprintf(text, sizeof text, "%s\n%s", mcp_exp_header(), fl);
     assert_string_equal(now8, text);
     free(now8);
-    unlink(path8);
-    unlink(merged);
   }
   /* A new row in an old file is damage. */
   snprintf(text, sizeof text, "%s\n%s", mcp_exp_header_v1(), line);

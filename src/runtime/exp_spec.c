@@ -197,11 +197,26 @@ static int spec_check_values(const mcp_exp_spec *s, char *why, size_t wn) {
       snprintf(why, wn, "unknown generator %d", (int)s->dgens[g]);
       return MCP_ERR_CONFIG;
     }
-  for (int g = 0; g < s->n_reuses; g++)
-    if (s->reuses[g] != 0 && s->reuses[g] != 1) {
-      snprintf(why, wn, "--reuse: 0 or 1, not %d", s->reuses[g]);
+  /* The 0/1 lists (two values at most: each once). */
+  const struct {
+    const char *flag;
+    int n;
+    const int *v;
+  } bits[] = {{"--reuse", s->n_reuses, s->reuses},
+              {"--ground-fix", s->n_ground_fixes, s->ground_fixes},
+              {"--map-fusion", s->n_map_fusions, s->map_fusions},
+              {"--foot-fusion", s->n_foot_fusions, s->foot_fusions}};
+  for (size_t b = 0; b < sizeof bits / sizeof bits[0]; b++) {
+    if (bits[b].n < 0 || bits[b].n > 2) {
+      snprintf(why, wn, "%s: 0, 1 or 0,1", bits[b].flag);
       return MCP_ERR_CONFIG;
     }
+    for (int k = 0; k < bits[b].n; k++)
+      if (bits[b].v[k] != 0 && bits[b].v[k] != 1) {
+        snprintf(why, wn, "%s: 0 or 1, not %d", bits[b].flag, bits[b].v[k]);
+        return MCP_ERR_CONFIG;
+      }
+  }
   for (int k = 0; k < s->n_fall_taus; k++)
     if (!isfinite(s->fall_taus[k]) || s->fall_taus[k] < 0) {
       snprintf(why, wn, "--fall-tau: seconds >= 0, not %g", s->fall_taus[k]);
@@ -214,16 +229,6 @@ static int spec_check_values(const mcp_exp_spec *s, char *why, size_t wn) {
   for (int k = 0; k < s->n_presets; k++)
     if (s->presets[k] != MCP_PRESET_PAPER && s->presets[k] != MCP_PRESET_ROBOT) {
       snprintf(why, wn, "--preset: paper or robot, not %d", s->presets[k]);
-      return MCP_ERR_CONFIG;
-    }
-  for (int k = 0; k < s->n_ground_fixes; k++)
-    if (s->ground_fixes[k] != 0 && s->ground_fixes[k] != 1) {
-      snprintf(why, wn, "--ground-fix: 0 or 1, not %d", s->ground_fixes[k]);
-      return MCP_ERR_CONFIG;
-    }
-  for (int k = 0; k < s->n_foot_fusions; k++)
-    if (s->foot_fusions[k] != 0 && s->foot_fusions[k] != 1) {
-      snprintf(why, wn, "--foot-fusion: 0 or 1, not %d", s->foot_fusions[k]);
       return MCP_ERR_CONFIG;
     }
   const struct {
