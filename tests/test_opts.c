@@ -360,6 +360,13 @@ static void test_preset(void **st) {
   assert_string_equal(ex,
                       "--dgen learned --reuse --fall-tau 0.5 --ground-fix --contact-base "
                       "--state-kalman 0.3 --state-kalman-gate 22.5 --foot-fusion");
+  /* A velocity error alone gives no foot heights to fuse. */
+  char *fvel[] = {"x", "--preset", "robot", "--planner", "mcds", "--state-error-vel", "0.05",
+                  "--terrain-error", "0.02"};
+  mcp_opts_default(&e);
+  assert_int_equal(parse(&e, 9, fvel, err, sizeof err), 0);
+  assert_int_equal(mcp_opts_apply_preset(&e, err, sizeof err), MCP_OK);
+  assert_int_equal(e.view.foot_fusion, 0);
   /* Cassie's boxes are not the biped's platforms: no fusion there. */
   char *fc[] = {"x", "--domain", "cassie", "--preset", "robot", "--state-error-pos", "0.01",
                 "--terrain-error", "0.02"};

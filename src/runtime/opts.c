@@ -744,8 +744,9 @@ static int preset_applies(const preset_row *r, const mcp_opts *o) {
     case PRE_STATE_MODEL:
       return o->world.domain && !strcmp(o->world.domain, "biped2d") && state_noise(o) &&
              model_said(o) && o->view.model_id == 0;
-    case PRE_STATE_MAP:
-      return o->world.domain && !strcmp(o->world.domain, "biped2d") && state_noise(o) &&
+    case PRE_STATE_MAP: /* the feet's heights: a position error */
+      return o->world.domain && !strcmp(o->world.domain, "biped2d") &&
+             (o->view.err.state_pos > 0 || o->view.est_pos > 0) &&
              (o->view.err.terrain > 0 || o->view.est_terrain > 0);
     case PRE_CASSIE_MAP:
       return o->world.domain && !strcmp(o->world.domain, "cassie") &&
