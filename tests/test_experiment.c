@@ -395,10 +395,10 @@ static void test_grid(void **st) {
   assert_non_null(strstr(why, "--model-id-params needs --model-id-grid"));
 }
 
-/* Version 8's --foot-fusion: the robot preset turns it on with a state
- * error on a map error (and the rows say so), an explicit axis value beats
- * the preset, the axis is 0 where a position or a map error is missing
- * (the estimator weighs the two), and refused where none can take it. */
+/* Version 8's --foot-fusion: not the robot preset's (measured, no gain:
+ * docs/results/imperfect.md), so off unless given; the axis is 0 where a
+ * position or a map error is missing (the estimator weighs the two), and
+ * refused where none can take it. */
 static void test_grid_foot_fusion(void **st) {
   (void)st;
   mcp_exp_spec s;
@@ -407,12 +407,10 @@ static void test_grid_foot_fusion(void **st) {
   s.terrain_errors[1] = 0.02;
   mcp_exp_config *c;
   char why[256];
-  /* Not given: the preset decides, on only where both errors are. */
+  /* Not given: off, the robot preset's configurations too. */
   long n = mcp_exp_spec_configs(&s, &c, why, sizeof why);
   assert_int_equal(n, 1 + 2 * 2);
-  for (long k = 0; k < n; k++)
-    assert_int_equal(c[k].view.foot_fusion,
-                     c[k].preset == MCP_PRESET_ROBOT && c[k].view.err.terrain > 0);
+  for (long k = 0; k < n; k++) assert_int_equal(c[k].view.foot_fusion, 0);
   free(c);
   /* The axis: 0,1 for every planned configuration with both errors (the
    * paper's and the robot's), once with 0 elsewhere. */
@@ -431,27 +429,20 @@ static void test_grid_foot_fusion(void **st) {
   }
   assert_int_equal(on, 2);
   free(c);
-  /* An explicit 0 beats the preset: no configuration fuses. */
+  /* An explicit 0: no configuration fuses. */
   s.n_foot_fusions = 1;
   s.foot_fusions[0] = 0;
   n = mcp_exp_spec_configs(&s, &c, why, sizeof why);
   assert_int_equal(n, 1 + 2 * 2);
   for (long k = 0; k < n; k++) assert_int_equal(c[k].view.foot_fusion, 0);
   free(c);
-  /* A velocity-only state error: the robot preset's rule (any state
-   * error) would turn it on, the estimator would refuse it; 0. */
-  s.given &= ~(1u << MCP_EXP_GIVEN_FOOT_FUSION);
-  s.n_foot_fusions = 0;
+  /* Asked for where no configuration can take it (a velocity-only state
+   * error: no foot heights): refused, not dropped. */
   s.state_pos[0] = 0;
   s.n_state_vel = 1;
   s.state_vel[0] = 0.05;
-  n = mcp_exp_spec_configs(&s, &c, why, sizeof why);
-  assert_true(n > 0);
-  for (long k = 0; k < n; k++) assert_int_equal(c[k].view.foot_fusion, 0);
-  free(c);
-  /* Asked for where no configuration can take it: refused, not dropped. */
   s.n_foot_fusions = 2;
-  s.given |= 1u << MCP_EXP_GIVEN_FOOT_FUSION;
+  s.foot_fusions[1] = 1;
   assert_int_equal(mcp_exp_spec_configs(&s, &c, why, sizeof why), MCP_ERR_CONFIG);
   assert_non_null(strstr(why, "--foot-fusion needs a position error and a map error"));
   /* Only 0 and 1, named. */

@@ -349,31 +349,18 @@ static void test_preset(void **st) {
   assert_int_equal(e.view.model_id_grid, 0);
   assert_int_equal(e.view.model_id, 16);
   assert_int_equal(e.view.foot_fusion, 0); /* no map error said */
-  /* A map said to be off too: the reports' feet fused into it. */
+  /* Foot fusion is not the preset's (measured, no gain): a map said to
+   * be off with a noisy report leaves it off. */
   char *fv[] = {"x", "--preset", "robot", "--planner", "mcds", "--state-error-pos", "0.01",
                 "--est-terrain", "0.02"};
   mcp_opts_default(&e);
   assert_int_equal(parse(&e, 9, fv, err, sizeof err), 0);
   assert_int_equal(mcp_opts_apply_preset(&e, err, sizeof err), MCP_OK);
-  assert_int_equal(e.view.foot_fusion, 1);
+  assert_int_equal(e.view.foot_fusion, 0);
   assert_int_equal(mcp_opts_preset_expansion(&e, ex, sizeof ex), MCP_OK);
   assert_string_equal(ex,
                       "--dgen learned --reuse --fall-tau 0.5 --ground-fix --contact-base "
-                      "--state-kalman 0.3 --state-kalman-gate 22.5 --foot-fusion");
-  /* A velocity error alone gives no foot heights to fuse. */
-  char *fvel[] = {"x", "--preset", "robot", "--planner", "mcds", "--state-error-vel", "0.05",
-                  "--terrain-error", "0.02"};
-  mcp_opts_default(&e);
-  assert_int_equal(parse(&e, 9, fvel, err, sizeof err), 0);
-  assert_int_equal(mcp_opts_apply_preset(&e, err, sizeof err), MCP_OK);
-  assert_int_equal(e.view.foot_fusion, 0);
-  /* Cassie's boxes are not the biped's platforms: no fusion there. */
-  char *fc[] = {"x", "--domain", "cassie", "--preset", "robot", "--state-error-pos", "0.01",
-                "--terrain-error", "0.02"};
-  mcp_opts_default(&e);
-  assert_int_equal(parse(&e, 9, fc, err, sizeof err), 0);
-  assert_int_equal(mcp_opts_apply_preset(&e, err, sizeof err), MCP_OK);
-  assert_int_equal(e.view.foot_fusion, 0);
+                      "--state-kalman 0.3 --state-kalman-gate 22.5");
   /* Cassie's MCDS: reuse and the discount, not the biped's learned
    * generator (its model has the biped's six actions, Cassie has seven). */
   mcp_opts c;

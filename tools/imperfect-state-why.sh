@@ -8,7 +8,10 @@
 # pitch, vx, RMS), how often a stance foot starts a cycle more than 5 mm off
 # the planner's ground, and the estimate's own error against the truth (x, z,
 # pitch, vx, vz, pitch rate, RMS). Cases split the error by coordinate
-# (--state-error-axes, a diagnosis) and add the estimation options.
+# (--state-error-axes, a diagnosis) and add the estimation options. The
+# last column before the command, the planner's ground under the world's
+# stance feet against the world's (RMS), came with --foot-fusion; the
+# committed imperfect-state-why.csv predates it.
 #   bash tools/imperfect-state-why.sh [BUILD] [OUT] [CASES-FILE]   (TRIALS=20)
 # CASES-FILE: lines "name|flags" (default: the cases below). The committed
 # CSV has the first eleven at TRIALS=20 and the last six at TRIALS=10.
@@ -41,7 +44,7 @@ cases=(
   "+ contact base + Kalman 0.3 (the robot preset)|$R $E --contact-base --state-kalman 0.3"
 )
 if [ $# -ge 3 ]; then mapfile -t cases < "$3"; fi
-echo "case,flags,trials,successes,walked_mean_s,pred_x_rms,pred_z_rms,pred_pitch_rms,pred_vx_rms,contact_off_per_cycle,est_x_rms,est_z_rms,est_pitch_rms,est_vx_rms,est_vz_rms,est_w_rms,command" > "$out.tmp"
+echo "case,flags,trials,successes,walked_mean_s,pred_x_rms,pred_z_rms,pred_pitch_rms,pred_vx_rms,contact_off_per_cycle,est_x_rms,est_z_rms,est_pitch_rms,est_vx_rms,est_vz_rms,est_w_rms,ground_err_rms,command" > "$out.tmp"
 for c in "${cases[@]}"; do
   [ -z "$c" ] && continue
   name=${c%%|*}
@@ -56,9 +59,9 @@ for c in "${cases[@]}"; do
       px += val("pred_x_rms")^2; pz += val("pred_z_rms")^2; pp += val("pred_pitch_rms")^2; pv += val("pred_vx_rms")^2;
       off += val("contact_inside") + val("contact_above"); cyc += val("cycles");
       match($0, /"est_rms": \[[^]]*\]/); s = substr($0, RSTART + 12, RLENGTH - 13); m = split(s, e, ", ");
-      for (i = 1; i <= 6; i++) es[i] += e[i]^2 }
+      for (i = 1; i <= 6; i++) es[i] += e[i]^2; ge += val("ground_err_rms")^2 }
     END { printf "%d,%d,%.2f,%.4f,%.4f,%.4f,%.4f,%.3f", n, ok, dur / n, sqrt(px / n), sqrt(pz / n), sqrt(pp / n), sqrt(pv / n), off / cyc;
-          for (i = 1; i <= 6; i++) printf ",%.4f", sqrt(es[i] / n) }')
+          for (i = 1; i <= 6; i++) printf ",%.4f", sqrt(es[i] / n); printf ",%.4f", sqrt(ge / n) }')
   echo "$name,$flags,$acc,mcplan-run --planner mcds --terrain gaps --horizon 3 --budget 30 --terrain-seed K --seed K --json --diagnose $flags" >> "$out.tmp"
   echo "imperfect-state-why: $name: $acc" >&2
 done

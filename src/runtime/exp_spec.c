@@ -455,8 +455,7 @@ long mcp_exp_spec_configs(const mcp_exp_spec *s, mcp_exp_config **out,
           if (!x.view.model_id_grid) x.view.model_id_params = 0;
           /* Foot fusion weighs the map's error against the report's
            * position error (estimate.c refuses it without both): without,
-           * the configuration runs once, with 0 (the robot preset's rule
-           * asks for both too). */
+           * the configuration runs once, with 0. */
           if (!(x.view.err.state_pos > 0 && x.view.err.terrain > 0)) x.view.foot_fusion = 0;
           /* A value repeated in a list would run twice under one key. */
           for (long j = 0; keep && j < n; j++)

@@ -640,7 +640,6 @@ enum { PRE_ALL,
        PRE_FRESH,
        PRE_STATE,
        PRE_STATE_MODEL,
-       PRE_STATE_MAP,
        PRE_NOISE,
        PRE_QUIET,
        PRE_CASSIE_MAP };
@@ -675,14 +674,13 @@ static const preset_row robot_preset[] = {{"--dgen", "learned", PRE_MCDS_BIPED2D
                                              together 10 -> 42 %, 40 tuning
                                              trials) */
                                           {"--model-id-grid", "5", PRE_STATE_MODEL},
-                                          /* a noisy report on a map said to
-                                             be off: the filter's estimate
-                                             follows the map, so the feet
-                                             measure the ground from the
-                                             report (map 2 cm + state: 67.5
-                                             -> 77.5 %, every error 42.5 ->
-                                             52.5 %, 40 tuning trials) */
-                                          {"--foot-fusion", NULL, PRE_STATE_MAP},
+                                          /* not --foot-fusion: it halves the
+                                             ground's error under the feet
+                                             (6.8 -> 3.2 mm) but walks 67 of
+                                             100 map + state tuning trials
+                                             with and without (19 against 19
+                                             discordant pairs:
+                                             docs/results/imperfect.md) */
                                           /* identification, when a model error
                                              is said: 40 of 40 with a 10 % and
                                              a 20 % model error where the
@@ -744,10 +742,6 @@ static int preset_applies(const preset_row *r, const mcp_opts *o) {
     case PRE_STATE_MODEL:
       return o->world.domain && !strcmp(o->world.domain, "biped2d") && state_noise(o) &&
              model_said(o) && o->view.model_id == 0;
-    case PRE_STATE_MAP: /* the feet's heights: a position error */
-      return o->world.domain && !strcmp(o->world.domain, "biped2d") &&
-             (o->view.err.state_pos > 0 || o->view.est_pos > 0) &&
-             (o->view.err.terrain > 0 || o->view.est_terrain > 0);
     case PRE_CASSIE_MAP:
       return o->world.domain && !strcmp(o->world.domain, "cassie") &&
              (o->view.err.terrain > 0 || o->view.est_terrain > 0);
