@@ -24,6 +24,14 @@ static int parse(mcp_opts *o, int argc, char **argv, char *err, size_t n) {
   return 0;
 }
 
+/* Options from argv (a preset among them) with the preset applied. */
+static void preset_on(mcp_opts *o, int argc, char **argv) {
+  char err[256];
+  mcp_opts_default(o);
+  assert_int_equal(parse(o, argc, argv, err, sizeof err), 0);
+  assert_int_equal(mcp_opts_apply_preset(o, err, sizeof err), MCP_OK);
+}
+
 static void test_good_flags(void **st) {
   (void)st;
   mcp_opts o;
@@ -336,16 +344,12 @@ static void test_preset(void **st) {
    * --model-id given instead is the identification, without the grid. */
   char *mv[] = {"x", "--preset", "robot", "--planner", "mcds", "--state-error-vel", "0.05",
                 "--est-model", "0.1"};
-  mcp_opts_default(&e);
-  assert_int_equal(parse(&e, 9, mv, err, sizeof err), 0);
-  assert_int_equal(mcp_opts_apply_preset(&e, err, sizeof err), MCP_OK);
+  preset_on(&e, 9, mv);
   assert_int_equal(e.view.model_id_grid, 5);
   assert_true(e.view.state_kalman_gate == 22.5 && e.view.state_kalman == 0.3);
   char *iv[] = {"x", "--preset", "robot", "--planner", "mcds", "--state-error-vel", "0.05",
                 "--model-error", "0.1", "--model-id", "16"};
-  mcp_opts_default(&e);
-  assert_int_equal(parse(&e, 11, iv, err, sizeof err), 0);
-  assert_int_equal(mcp_opts_apply_preset(&e, err, sizeof err), MCP_OK);
+  preset_on(&e, 11, iv);
   assert_int_equal(e.view.model_id_grid, 0);
   assert_int_equal(e.view.model_id, 16);
   assert_int_equal(e.view.foot_fusion, 0); /* no map error said */
@@ -353,9 +357,7 @@ static void test_preset(void **st) {
    * be off with a noisy report leaves it off. */
   char *fv[] = {"x", "--preset", "robot", "--planner", "mcds", "--state-error-pos", "0.01",
                 "--est-terrain", "0.02"};
-  mcp_opts_default(&e);
-  assert_int_equal(parse(&e, 9, fv, err, sizeof err), 0);
-  assert_int_equal(mcp_opts_apply_preset(&e, err, sizeof err), MCP_OK);
+  preset_on(&e, 9, fv);
   assert_int_equal(e.view.foot_fusion, 0);
   assert_int_equal(mcp_opts_preset_expansion(&e, ex, sizeof ex), MCP_OK);
   assert_string_equal(ex,
