@@ -518,8 +518,9 @@ typedef struct mcp_view_stats {
   double contact_gap_mean, contact_gap_max;                   /* m: stance foot height above the
                                                planner's ground (< 0: inside) */
   int contact_inside, contact_above, contact_over_gap;        /* > 5 mm, or no ground */
-  double ground_err_rms;                                      /* m: the planner's ground under the world's stance
-                            feet against the world's, RMS */
+  /* diagnose: m, the planner's ground under the world's stance feet
+   * against the world's, RMS. */
+  double ground_err_rms;
   /* diagnose: the planner's estimate of the floating base against the
    * truth's at each cycle, RMS (biped2d: x, z, pitch, vx, vz, pitch rate;
    * m, rad, m/s, rad/s), after every estimation option; and its mean
