@@ -115,6 +115,53 @@ static void test_fragile_plan_loses_under_samples(void **st) {
   tree_mode = 0;
 }
 
+/* The re-check counters (mcp_cycle_stats.checked ...): on the toy's first
+ * cycle the search's best is risky; under 4 samples of sigma 0.1 the
+ * re-check sees it fall and replaces it with another first action, under
+ * sigma 0 it checks candidates, none falls and nothing is replaced, and
+ * without re-checks (no samples, or samples in the tree) the counters
+ * stay 0. */
+static void one_cycle_counters(mcp_planner_kind kind, int k, double sigma, mcp_cycle_stats *cs,
+                               int *a) {
+  toy t;
+  toy_init(&t, TOY_NOISY, 3);
+  mcp_planner_cfg cfg;
+  noisy_cfg(&cfg, kind, k, sigma, 120.0);
+  mcp_planner *p = toy_planner_make(&cfg, &t.dom);
+  *cs = toy_plan_start(p, 0, a);
+  toy_planner_free(p);
+}
+
+static void test_recheck_counters(void **st) {
+  (void)st;
+  for (tree_mode = 0; tree_mode <= 2; tree_mode++)
+    for (int i = 0; i < N_SEARCHING; i++) {
+      mcp_cycle_stats cs;
+      int a;
+      one_cycle_counters(searching[i], 0, 0.1, &cs, &a);
+      assert_int_equal(cs.checked + cs.checked_fell + cs.check_switched + cs.check_switched_first, 0);
+      one_cycle_counters(searching[i], 4, 0.0, &cs, &a);
+      if (tree_mode == 1) {
+        assert_int_equal(cs.checked, 0);
+      } else {
+        assert_true(cs.checked >= 2);
+        assert_int_equal(cs.checked_fell, 0);
+        assert_int_equal(cs.check_switched, 0);
+      }
+      assert_int_equal(cs.check_switched_first, 0);
+      one_cycle_counters(searching[i], 4, 0.1, &cs, &a);
+      assert_int_equal(a, 0);
+      if (tree_mode == 1) {
+        assert_int_equal(cs.checked + cs.checked_fell + cs.check_switched, 0);
+        continue;
+      }
+      assert_true(cs.checked_fell >= 1 && cs.checked_fell < cs.checked);
+      assert_int_equal(cs.check_switched, 1);
+      assert_int_equal(cs.check_switched_first, 1);
+    }
+  tree_mode = 0;
+}
+
 /* Every sample's segments count: the budget is never exceeded, what the
  * toy simulated (prediction and all samples) is what the stats say, and
  * a cycle ends on the budget only when less than one segment of every
@@ -472,6 +519,7 @@ static void test_uct_seed(void **st) {
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_fragile_plan_loses_under_samples),
+      cmocka_unit_test(test_recheck_counters),
       cmocka_unit_test(test_samples_budget_exact),
       cmocka_unit_test(test_no_allocation_noise_sampling),
       cmocka_unit_test(test_threads_lockstep_noise_sampling),

@@ -305,6 +305,12 @@ typedef struct mcp_cycle_stats {
   double span_cpu_seconds; /* the same, the busiest thread of each batch
                           only: the wall time on a machine with a free
                           core per thread */
+  /* Noise re-checks (noise_samples > 0, not in the tree; all 0 otherwise),
+   * to see what they do: */
+  int checked;              /* candidates re-checked under every sample */
+  int checked_fell;         /* of them, those that fell in at least one */
+  int check_switched;       /* 1: the re-check replaced the search's best plan */
+  int check_switched_first; /* 1: by one with another first action */
 } mcp_cycle_stats;
 
 /* Bytes the workspace needs for this configuration and domain; 0 for a

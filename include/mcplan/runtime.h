@@ -239,6 +239,11 @@ typedef struct mcp_episode_result {
   int pool_high_water;
   int end_counts[MCP_END__COUNT];
   int terminal_cause; /* MCP_CAUSE_*: why the trial ended as it did */
+  /* Noise re-checks summed over the cycles (mcp_cycle_stats): cycles that
+   * re-checked a candidate, candidates re-checked, those that fell in a
+   * sample, cycles the re-check replaced the best plan, and of those, the
+   * cycles it changed the first action. */
+  int check_cycles, checked, checked_fell, check_switched, check_switched_first;
 } mcp_episode_result;
 
 /* The terminal cause of a trial (mcp_episode_result.terminal_cause):

@@ -219,6 +219,12 @@ static void check_task(void *arg, int i, void *thread_ctx) {
   }
 }
 
+/* The root's child a plan starts with (its first action). */
+static int first_node(const mcp_planner *p, int leaf) {
+  while (leaf > 0 && p->pool.node[leaf].depth > 1) leaf = p->pool.node[leaf].parent;
+  return leaf;
+}
+
 void mcp_search_recheck(mcp_planner *p) {
   int order[MCP_MAX_CANDIDATES + 1], n = 0;
   if (p->cand_first >= 0 && !(p->pool.node[p->cand_first].flags & MCP_NODE_TERMINAL))
@@ -254,6 +260,8 @@ void mcp_search_recheck(mcp_planner *p) {
     }
     mcp_budget_settle(&p->budget, g, late ? g : spent);
     if (late) break;
+    p->chk_n++;
+    p->chk_fell += falls > 0;
     det_checked |= order[c] == p->best_leaf;
     if (p->cfg.noise_rank == 0) {
       /* Falls first, then the model's own reward: a handful of samples
@@ -282,6 +290,10 @@ void mcp_search_recheck(mcp_planner *p) {
   if (p->best_leaf >= 0 && !(p->pool.node[p->best_leaf].flags & MCP_NODE_TERMINAL) &&
       !det_checked)
     return;
+  if (best != p->best_leaf) {
+    p->chk_switched = 1;
+    p->chk_switched_first = p->best_leaf < 0 || first_node(p, best) != first_node(p, p->best_leaf);
+  }
   p->best_leaf = best;
   p->best_reward = best_r;
   mcp_tree_sum_leaf_first(p, best, &p->best_f);

@@ -295,6 +295,7 @@ int mcp_work_plan(mcp_planner *p, const void *state, int executing,
   p->rollouts = 0;
   p->falls = 0;
   p->span_sim = 0.0;
+  p->chk_n = p->chk_fell = p->chk_switched = p->chk_switched_first = 0;
   mcp_workers_acct_reset(&p->workers);
   p->ops->plan(p, executing, f.terminal != 0, action, st);
 
@@ -309,6 +310,10 @@ int mcp_work_plan(mcp_planner *p, const void *state, int executing,
   st->span_seconds = f.time + p->span_sim;
   st->cpu_seconds = c_pred + p->workers.acct.cpu;
   st->span_cpu_seconds = c_pred + p->workers.acct.span;
+  st->checked = p->chk_n;
+  st->checked_fell = p->chk_fell;
+  st->check_switched = p->chk_switched;
+  st->check_switched_first = p->chk_switched_first;
   return MCP_OK;
 }
 

@@ -127,6 +127,7 @@ struct mcp_planner {
   mcp_features *chk_f;                 /* checks: each sample's plan features */
   int chk_len, chk_plan[MCP_MAX_PLAN]; /* the plan being re-checked */
   int chk_window;                      /* segments under noise (cfg.noise_window) */
+  int chk_n, chk_fell, chk_switched, chk_switched_first; /* this cycle's (stats) */
   size_t srec, sfeat;                  /* bytes per sample record; features offset */
   int n_noise;
   double *xi;

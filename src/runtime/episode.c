@@ -74,6 +74,11 @@ static void tally(mcp_episode *ep, const mcp_cycle_stats *st, double ms) {
   if (ep->timed < ep->cycles) ep->wall_ms[ep->timed++] = ms;
   if (st->high_water > res->pool_high_water) res->pool_high_water = st->high_water;
   if ((int)st->end >= 0 && st->end < MCP_END__COUNT) res->end_counts[st->end]++;
+  res->check_cycles += st->checked > 0;
+  res->checked += st->checked;
+  res->checked_fell += st->checked_fell;
+  res->check_switched += st->check_switched;
+  res->check_switched_first += st->check_switched_first;
 }
 
 int mcp_episode_step(mcp_episode *ep, const mcp_action_source *src) {

@@ -39,6 +39,13 @@ void mcp_episode_result_json(FILE *f, const mcp_episode_result *r) {
   fprintf(f, ", \"pool_high_water\": %d", r->pool_high_water);
   for (int e = 0; e < MCP_END__COUNT; e++)
     fprintf(f, ", \"end_%s\": %d", mcp_end_name((mcp_end)e), r->end_counts[e]);
+  /* Only when there were re-checks: other runs print what they did before. */
+  if (r->check_cycles)
+    fprintf(f,
+            ", \"checks\": {\"cycles\": %d, \"candidates\": %d, \"candidates_fell\": %d, "
+            "\"switched\": %d, \"switched_first\": %d}",
+            r->check_cycles, r->checked, r->checked_fell, r->check_switched,
+            r->check_switched_first);
 }
 
 void mcp_report_json(FILE *f, const mcp_report_info *in,
