@@ -40,6 +40,8 @@ def load(paths):
                 else:
                     lab = "%s/K=%s/tau=%s/budget=%s" % (r["planner"], r["noise_samples"],
                                                        r["fall_tau"], r["budget"])
+                    if r.get("edge_margin") not in (None, "", "0"):
+                        lab += "/margin=" + r["edge_margin"]
                     if r.get("noise_share") not in (None, "", "0.1"):
                         lab += "/share=" + r["noise_share"]
                 runs.setdefault(lab, {})[int(r["trial"])] = (
