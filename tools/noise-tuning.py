@@ -53,6 +53,8 @@ def load(paths):
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--ref", default="mcds/K=2/tau=0.25/budget=30")
+    ap.add_argument("--per-trial", nargs="*", metavar="LABEL",
+                    help="also: each trial's falls over these settings")
     ap.add_argument("files", nargs="+")
     o = ap.parse_args()
     runs = load(o.files)
@@ -76,6 +78,15 @@ def main():
         print("| %s | %d/%d = %.1f %% | %.1f-%.1f | %s | %s |" %
               (lab, k, n, 100.0 * k / n, 100 * lo, 100 * hi, pair,
                "%.3f" % (sum(vel) / len(vel)) if vel else "-"))
+    if o.per_trial:
+        falls = {}
+        for lab in o.per_trial:
+            for i, v in runs[lab].items():
+                falls[i] = falls.get(i, 0) + (not v[0])
+        hit = sorted((i for i in falls if falls[i]), key=lambda i: (-falls[i], i))
+        print("\nfalls of each trial over %d settings (%d trials fell at least once):"
+              % (len(o.per_trial), len(hit)))
+        print(", ".join("%d: %d" % (i, falls[i]) for i in hit))
 
 
 if __name__ == "__main__":
