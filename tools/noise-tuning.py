@@ -55,6 +55,10 @@ def main():
     ap.add_argument("--ref", default="mcds/K=2/tau=0.25/budget=30")
     ap.add_argument("--per-trial", nargs="*", metavar="LABEL",
                     help="also: each trial's falls over these settings")
+    ap.add_argument("--pool", action="append", default=[], metavar="NAME=L1,L2,..",
+                    help="settings read as replicates of one (the planner's luck): "
+                         "their pooled rate, and each trial's mean against the first pool's "
+                         "(sign test on the trials where they differ)")
     ap.add_argument("files", nargs="+")
     o = ap.parse_args()
     runs = load(o.files)
@@ -78,6 +82,29 @@ def main():
         print("| %s | %d/%d = %.1f %% | %.1f-%.1f | %s | %s |" %
               (lab, k, n, 100.0 * k / n, 100 * lo, 100 * hi, pair,
                "%.3f" % (sum(vel) / len(vel)) if vel else "-"))
+    pools = []
+    for spec in o.pool:
+        name, labs = spec.split("=", 1)
+        labs = labs.split(",")
+        trials = sorted(set.intersection(*(set(runs[lab]) for lab in labs)))
+        mean = {i: sum(runs[lab][i][0] for lab in labs) / len(labs) for i in trials}
+        pools.append((name, labs, mean))
+    if pools:
+        print("\n| pool (replicates) | walks, pooled | trial means: better / worse than %s, sign p |"
+              % pools[0][0])
+        print("|---|---|---|")
+    for name, labs, mean in pools:
+        k = sum(runs[lab][i][0] for lab in labs for i in mean)
+        n = len(labs) * len(mean)
+        cmp = ""
+        if name != pools[0][0]:
+            ref_mean = pools[0][2]
+            common = [i for i in mean if i in ref_mean]
+            b = sum(1 for i in common if mean[i] > ref_mean[i] + 1e-9)
+            c = sum(1 for i in common if mean[i] < ref_mean[i] - 1e-9)
+            cmp = "%d / %d, p = %.3g" % (b, c, mcnemar(b, c))
+        print("| %s (%d x %d trials) | %d/%d = %.1f %% | %s |" %
+              (name, len(labs), len(mean), k, n, 100.0 * k / n, cmp))
     if o.per_trial:
         falls = {}
         for lab in o.per_trial:
