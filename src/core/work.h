@@ -127,11 +127,13 @@ struct mcp_planner {
   mcp_features *chk_f;                 /* checks: each sample's plan features */
   int chk_len, chk_plan[MCP_MAX_PLAN]; /* the plan being re-checked */
   int chk_window;                      /* segments under noise (cfg.noise_window) */
-  int chk_n, chk_fell, chk_switched, chk_switched_first; /* this cycle's (stats) */
   size_t srec, sfeat;                  /* bytes per sample record; features offset */
   int n_noise;
   double *xi;
   double seg_cost; /* budget reserved per segment: cycle * max(1, K) */
+
+  /* This cycle's re-check counts (mcp_cycle_stats.checked ...). */
+  int chk_n, chk_fell, chk_switched, chk_switched_first;
 
   mcp_workers workers; /* worker 0 is the caller's thread */
 };
