@@ -14,6 +14,7 @@ import argparse
 import csv
 import math
 import os
+import random
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
@@ -90,9 +91,9 @@ def main():
         mean = {i: sum(runs[lab][i][0] for lab in labs) / len(labs) for i in trials}
         pools.append((name, labs, mean))
     if pools:
-        print("\n| pool (replicates) | walks, pooled | trial means: better / worse than %s, sign p |"
-              % pools[0][0])
-        print("|---|---|---|")
+        print("\n| pool (replicates) | walks, pooled | 95 %% over trials (bootstrap) "
+              "| trial means: better / worse than %s, sign p |" % pools[0][0])
+        print("|---|---|---|---|")
     for name, labs, mean in pools:
         k = sum(runs[lab][i][0] for lab in labs for i in mean)
         n = len(labs) * len(mean)
@@ -103,8 +104,15 @@ def main():
             b = sum(1 for i in common if mean[i] > ref_mean[i] + 1e-9)
             c = sum(1 for i in common if mean[i] < ref_mean[i] - 1e-9)
             cmp = "%d / %d, p = %.3g" % (b, c, mcnemar(b, c))
-        print("| %s (%d x %d trials) | %d/%d = %.1f %% | %s |" %
-              (name, len(labs), len(mean), k, n, 100.0 * k / n, cmp))
+        # The trials, not the runs, are the sample: resample them (seeded).
+        rng, ids, bs = random.Random(1), sorted(mean), []
+        for _ in range(4000):
+            pick = [rng.choice(ids) for _ in ids]
+            bs.append(sum(mean[i] for i in pick) / len(pick))
+        bs.sort()
+        print("| %s (%d x %d trials) | %d/%d = %.1f %% | %.1f-%.1f | %s |" %
+              (name, len(labs), len(mean), k, n, 100.0 * k / n, 100 * bs[99],
+               100 * bs[3899], cmp))
     if o.per_trial:
         falls = {}
         for lab in o.per_trial:
