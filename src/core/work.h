@@ -132,6 +132,9 @@ struct mcp_planner {
   double *xi;
   double seg_cost; /* budget reserved per segment: cycle * max(1, K) */
 
+  /* This cycle's re-check counts (mcp_cycle_stats.checked ...). */
+  int chk_n, chk_fell, chk_switched, chk_switched_first;
+
   mcp_workers workers; /* worker 0 is the caller's thread */
 };
 
