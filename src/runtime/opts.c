@@ -651,7 +651,16 @@ static const preset_row robot_preset[] = {{"--dgen", "learned", PRE_MCDS_BIPED2D
                                              samples and a shorter discount
                                              (88 % against 82 %, 60 tuning
                                              trials, and 88 % at 200 held-out
-                                             trials in docs/results/beyond.md) */
+                                             trials in docs/results/beyond.md;
+                                             pooled over placebo budgets 85
+                                             against 81 %, p = 0.14). What
+                                             the samples buy is a re-check
+                                             that vetoes a best plan falling
+                                             in the deterministic model, not
+                                             a model of the noise: with
+                                             --plan-noise 0 the runs are bit
+                                             for bit the same
+                                             (docs/results/noise-tuning.md) */
                                           {"--fall-tau", "0.5", PRE_QUIET},
                                           {"--fall-tau", "0.25", PRE_NOISE},
                                           {"--noise-samples", "2", PRE_NOISE},
