@@ -151,6 +151,18 @@ int mcp_est_needed(const mcp_view_cfg *c) {
          c->contact_base || c->leg_velocity || c->edge_margin > 0 || c->model_id > 0;
 }
 
+/* The variance of a platform's height on the planner's map: the map
+ * error's, fewer by the maps fused so far (n_fused counts only under
+ * --map-fusion). */
+static double map_var(const mcp_est *v) {
+  return v->st_map * v->st_map / (v->n_fused > 1 ? (double)v->n_fused : 1.0);
+}
+
+/* --foot-fusion's record of the map's own tops (before the feet's). */
+static void map_z_take(mcp_est *v) {
+  for (int i = 0; i < v->seen.n_platforms; i++) v->map_z[i] = v->seen.platform[i].z;
+}
+
 static void *state_buf(const mcp_domain *d) {
   return aligned_alloc(64, (d->state_size + 63) / 64 * 64);
 }
@@ -183,6 +195,7 @@ mcp_est *mcp_est_open(mcp_world *model, const mcp_view_cfg *cfg, const mtf_terra
     rc = MCP_OK;
   }
   e->planned = e->seen;
+  map_z_take(e);
   if (cfg->edge_margin > 0) mcp_est_margin_map(&e->seen, cfg->edge_margin, NULL, NULL, &e->planned);
   if ((cfg->contact_base || cfg->leg_velocity) &&
       (!model->base || !model->shift_base || !model->feet || e->seen.n_boxes > 0)) {
@@ -281,6 +294,7 @@ int mcp_est_reset(mcp_est *e) {
 
 int mcp_est_restart(mcp_est *e, const mtf_terrain *map) {
   if (map) e->seen = *map;
+  map_z_take(e);
   memset(e->known, 0, sizeof e->known);
   memset(e->known_z, 0, sizeof e->known_z);
   memset(e->known_var, 0, sizeof e->known_var);
@@ -293,10 +307,10 @@ int mcp_est_restart(mcp_est *e, const mtf_terrain *map) {
 }
 
 /* --foot-fusion: platform i's top, the map's value and the feet's fused
- * by their variances (the map's: its error over the maps fused; the
- * feet's: 1 / ff_w), and, if var, the variance of the result. */
+ * by their variances (the map's, map_var; the feet's: 1 / ff_w), and, if
+ * var, the variance of the result. */
 static double ff_top(const mcp_est *v, int i, double *var) {
-  double vm = v->st_map * v->st_map / (v->cfg.map_fusion && v->n_fused > 1 ? (double)v->n_fused : 1.0);
+  double vm = map_var(v);
   double w = 1.0 / vm + v->ff_w[i];
   if (var) *var = 1.0 / w;
   return (v->map_z[i] / vm + v->ff_wz[i]) / w;
@@ -329,8 +343,8 @@ int mcp_est_map(mcp_est *v, const mtf_terrain *measured) {
       p->z = v->sum[i][2] / (double)v->n_fused;
     }
   }
+  map_z_take(v);
   for (int i = 0; i < v->seen.n_platforms; i++) {
-    v->map_z[i] = v->seen.platform[i].z;
     if (v->known[i] && !v->cfg.foot_fusion) v->seen.platform[i].z = v->known_z[i];
     if (v->ff_w[i] > 0) v->seen.platform[i].z = ff_top(v, i, NULL);
   }
@@ -462,7 +476,6 @@ static void fuse_feet(mcp_est *v, const mcp_portable *port) {
     if (!v->felt[f] || !stance[f]) continue;
     int i = platform_at(&v->seen, pos[f][0]);
     if (i < 0) continue;
-    if (v->ff_w[i] == 0) v->map_z[i] = v->seen.platform[i].z;
     double rx = pos[f][0] - b[0], var = v->sp * v->sp * (1.0 + rx * rx), vt;
     double top = pos[f][1] + rest[f], now = ff_top(v, i, &vt);
     if (!(fabs(top - now) <= CONTACT_GATE * sqrt(var + vt))) continue;
@@ -505,7 +518,7 @@ static int constrain(mcp_est *v, mcp_portable *port, const int *felt) {
     for (int f = 0; f < 2; f++) {
       if (!on[f]) continue;
       int i = plat[f];
-      vg[f] = v->st_map * v->st_map / (v->n_fused > 1 ? (double)v->n_fused : 1.0);
+      vg[f] = map_var(v);
       if (v->known[i] && v->known_var[i] < vg[f]) vg[f] = v->known_var[i];
       if (v->cfg.foot_fusion && v->ff_w[i] > 0) ff_top(v, i, &vg[f]);
       double raw = v->seen.platform[i].z - rest[f] - pos[f][1];
