@@ -34,6 +34,12 @@ static void test_bad_values_say_the_range(void **st) {
       {"--planner mcds --nodes 1",
        "planner (mcds): --nodes 1: a tree needs at least 7 (the root and one per action)"},
       {"--planner uct --budget 0.2", "planner (uct): --budget 0.2: below one cycle"},
+      /* an estimator option alone, with nothing for it to do, is refused
+       * by name, not silently ignored (--map-fusion alone once was) */
+      {"--planner mcds --map-fusion",
+       "--map-fusion needs --terrain-error-fresh: a map measured once has nothing to fuse"},
+      {"--planner mcds --terrain-error 0.02 --map-fusion",
+       "--map-fusion needs --terrain-error-fresh: a map measured once has nothing to fuse"},
   };
   for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
     char cmd[512];

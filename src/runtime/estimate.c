@@ -146,9 +146,21 @@ static int est_model_open(mcp_est *v, char *why, size_t n) {
   return MCP_OK;
 }
 
+/* What each option reads, said once: the options that read the cycle's
+ * felt feet, those that read the planner's map as data, and with the filters
+ * and identification every option of the estimator (mcp_view_needed
+ * counts on this list being whole). */
+static int uses_felt(const mcp_view_cfg *c) {
+  return c->ground_fix || c->foot_fusion || c->contact_base || c->leg_velocity || c->edge_margin > 0;
+}
+
+static int uses_map(const mcp_view_cfg *c) {
+  return c->ground_fix || c->map_fusion || c->foot_fusion || c->contact_base || c->leg_velocity ||
+         c->edge_margin > 0;
+}
+
 int mcp_est_needed(const mcp_view_cfg *c) {
-  return c->ground_fix || c->map_fusion || c->foot_fusion || c->state_filter > 0 || c->state_kalman > 0 ||
-         c->contact_base || c->leg_velocity || c->edge_margin > 0 || c->model_id > 0;
+  return uses_felt(c) || uses_map(c) || c->state_filter > 0 || c->state_kalman > 0 || c->model_id > 0;
 }
 
 /* The variance of a platform's height on the planner's map: the map
@@ -186,8 +198,7 @@ mcp_est *mcp_est_open(mcp_world *model, const mcp_view_cfg *cfg, const mtf_terra
   if (map) {
     e->seen = *map;
   } else if ((rc = mcp_world_terrain_data(model, &e->seen)) != MCP_OK) {
-    if (mcp_est_needed(cfg) && (cfg->ground_fix || cfg->map_fusion || cfg->edge_margin > 0 ||
-                                cfg->contact_base || cfg->leg_velocity)) {
+    if (uses_map(cfg)) {
       snprintf(why, n, "the planner's terrain as data: %s", mcp_strerror(rc));
       goto fail;
     }
@@ -902,8 +913,7 @@ int mcp_est_report(mcp_est *e, mcp_portable *port, const int *felt) {
   int rc;
   e->st.cycles++;
   e->refused = 0;
-  if (!felt && (e->cfg.contact_base || e->cfg.leg_velocity || e->cfg.ground_fix || e->cfg.foot_fusion ||
-                e->cfg.edge_margin > 0))
+  if (!felt && uses_felt(&e->cfg))
     set_felt(e, port, NULL);
   else if (felt)
     set_felt(e, NULL, felt);
@@ -949,7 +959,9 @@ int mcp_est_take(mcp_est *e, const void *state, const int *felt) {
   memcpy(e->pstate, state, dm->state_size);
   if (felt) {
     set_felt(e, NULL, felt);
-  } else if (e->cfg.ground_fix || e->cfg.edge_margin > 0) {
+  } else if (uses_felt(&e->cfg)) {
+    /* (of these, only the ground fix and the margins run on a state
+     * taken as it is; the others read a report) */
     mcp_portable port;
     set_felt(e, mcp_world_export(e->model, state, &port) == MCP_OK ? &port : NULL, NULL);
   }

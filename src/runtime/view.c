@@ -73,13 +73,15 @@ static int measure(mtf_terrain *t, double sigma, mcp_rng *rng) {
   return rc;
 }
 
+/* A view whenever the planner is told other than the truth, estimates, or
+ * is measured. The estimator's options are listed once, in mcp_est_needed:
+ * a second list here forgot one (--map-fusion alone was ignored instead of
+ * refused), and a new option would be forgotten the same way. */
 int mcp_view_needed(const mcp_view_cfg *c) {
   const mcp_error_cfg *e = &c->err;
   return e->terrain > 0 || e->state_pos > 0 || e->state_vel > 0 || e->model > 0 ||
-         (e->world_model && *e->world_model) || c->ground_fix || c->foot_fusion || c->diagnose ||
-         c->world_samples > 0 || c->edge_margin > 0 || c->state_filter > 0 || c->exact_near > 0 ||
-         c->contact_base || c->leg_velocity || c->state_kalman > 0 || c->model_id > 0 ||
-         c->model_known || c->model_only > 0;
+         (e->world_model && *e->world_model) || c->diagnose || c->world_samples > 0 ||
+         c->exact_near > 0 || c->model_known || c->model_only > 0 || mcp_est_needed(c);
 }
 
 static int bad_cfg(const mcp_view_cfg *c, char *why, size_t n) {
