@@ -193,6 +193,54 @@ static void test_fusion_and_restart(void **st) {
   rig_close(&r);
 }
 
+/* Fusion of a map with boxes (Cassie's obstacles, measured off): each box's
+ * centre and heading is the mean of its measurements, its sizes the map's;
+ * a map with another number of boxes is another layout, fused anew. */
+static void test_fusion_of_boxes(void **st) {
+  (void)st;
+  rig r;
+  rig_open(&r);
+  mtf_terrain truth, m[3];
+  assert_int_equal(mcp_world_terrain_data(r.t.world, &truth), MCP_OK);
+  truth.n_boxes = 2;
+  truth.box[0] = (mtf_box){3.0, 0.5, 0.3, 0.2, 0.4, 0.5};
+  truth.box[1] = (mtf_box){6.0, -0.5, -1.0, 0.3, 0.3, 0.5};
+  /* three measurements whose errors sum to zero */
+  const double d[3][3] = {{0.05, -0.02, 0.1}, {-0.03, 0.06, -0.04}, {-0.02, -0.04, -0.06}};
+  for (int k = 0; k < 3; k++) {
+    m[k] = truth;
+    for (int i = 0; i < 2; i++) {
+      m[k].box[i].x += d[k][0];
+      m[k].box[i].y += d[k][1];
+      m[k].box[i].yaw += d[k][2];
+      m[k].box[i].hx += 0.01 * k; /* a size the map gives: not averaged */
+    }
+  }
+  mcp_view_cfg vc = {.seed = 4, .map_fusion = 1, .err.terrain = 0.05, .err.terrain_fresh = 1};
+  mcp_est *e = est_open(&r, &vc, &truth);
+  test_alloc_counts t0 = test_alloc_get();
+  assert_int_equal(mcp_est_map(e, &m[0]), MCP_OK);
+  const mtf_terrain *seen = mcp_est_seen(e);
+  assert_true(seen->box[0].x == m[0].box[0].x);
+  assert_int_equal(mcp_est_map(e, &m[1]), MCP_OK);
+  assert_true(fabs(seen->box[1].y - (truth.box[1].y + 0.02)) < 1e-12);
+  assert_int_equal(mcp_est_map(e, &m[2]), MCP_OK);
+  assert_int_equal(test_alloc_since(t0), 0);
+  for (int i = 0; i < 2; i++) {
+    assert_true(fabs(seen->box[i].x - truth.box[i].x) < 1e-12);
+    assert_true(fabs(seen->box[i].y - truth.box[i].y) < 1e-12);
+    assert_true(fabs(seen->box[i].yaw - truth.box[i].yaw) < 1e-12);
+    assert_true(seen->box[i].hx == m[2].box[i].hx);
+  }
+  /* one box fewer: another layout, its own mean */
+  mtf_terrain other = m[0];
+  other.n_boxes = 1;
+  assert_int_equal(mcp_est_map(e, &other), MCP_OK);
+  assert_true(seen->box[0].x == other.box[0].x && seen->n_boxes == 1);
+  mcp_est_free(e);
+  rig_close(&r);
+}
+
 /* A report the model cannot hold is refused (1), counted, and the state
  * stays last cycle's. */
 static void test_refused_keeps_the_last(void **st) {
@@ -605,6 +653,7 @@ int main(void) {
       cmocka_unit_test(test_foot_fusion_measures_the_ground),
       cmocka_unit_test(test_noise_model_is_its_own),
       cmocka_unit_test(test_fusion_and_restart),
+      cmocka_unit_test(test_fusion_of_boxes),
       cmocka_unit_test(test_refused_keeps_the_last),
       cmocka_unit_test(test_refusals_name_the_flag),
       cmocka_unit_test(test_margin_keeps_off_the_gaps),

@@ -60,8 +60,10 @@ struct mcp_est {
    * re-measured maps and sampled worlds keep it. */
   unsigned char known[MTF_MAX_PLATFORMS];
   double known_z[MTF_MAX_PLATFORMS];
-  /* --map-fusion: the sums of every map measured so far, and their count. */
+  /* --map-fusion: the sums of every map measured so far (a platform's
+   * edges and top; a box's centre and heading), and their count. */
   double sum[MTF_MAX_PLATFORMS][3];
+  double box_sum[MTF_MAX_BOXES][3];
   long n_fused;
   double fix_limit; /* ground fix: a map off by more is not the foot's top */
   /* --contact-base: the variance of what the feet have measured of each
@@ -312,6 +314,7 @@ int mcp_est_restart(mcp_est *e, const mtf_terrain *map) {
   memset(e->ff_w, 0, sizeof e->ff_w);
   memset(e->ff_wz, 0, sizeof e->ff_wz);
   memset(e->sum, 0, sizeof e->sum);
+  memset(e->box_sum, 0, sizeof e->box_sum);
   e->n_fused = 0;
   e->map_dirty = 1;
   return mcp_est_reset(e);
@@ -331,9 +334,11 @@ int mcp_est_map(mcp_est *v, const mtf_terrain *measured) {
   /* A map measured anew; with fusion, the mean of every map measured so
    * far (each edge and height; means of ordered maps stay ordered and
    * shared edges shared). What the feet measured stays. */
-  if (measured->n_platforms != v->seen.n_platforms && v->cfg.map_fusion) {
+  if ((measured->n_platforms != v->seen.n_platforms || measured->n_boxes != v->seen.n_boxes) &&
+      v->cfg.map_fusion) {
     /* Another layout: a new map, not a measurement of this one. */
     memset(v->sum, 0, sizeof v->sum);
+    memset(v->box_sum, 0, sizeof v->box_sum);
     v->n_fused = 0;
     memset(v->known, 0, sizeof v->known);
   }
@@ -352,6 +357,18 @@ int mcp_est_map(mcp_est *v, const mtf_terrain *measured) {
       p->x0 = v->sum[i][0] / (double)v->n_fused;
       p->x1 = v->sum[i][1] / (double)v->n_fused;
       p->z = v->sum[i][2] / (double)v->n_fused;
+    }
+    /* A box's measured centre and heading, each the mean so far (its
+     * sizes are the map's: a measurement does not move them). The heading
+     * is averaged as it is measured, about the box's own: no wrap. */
+    for (int i = 0; i < v->seen.n_boxes; i++) {
+      mtf_box *b = &v->seen.box[i];
+      v->box_sum[i][0] += b->x;
+      v->box_sum[i][1] += b->y;
+      v->box_sum[i][2] += b->yaw;
+      b->x = v->box_sum[i][0] / (double)v->n_fused;
+      b->y = v->box_sum[i][1] / (double)v->n_fused;
+      b->yaw = v->box_sum[i][2] / (double)v->n_fused;
     }
   }
   map_z_take(v);
