@@ -34,6 +34,10 @@ typedef struct mcp_est mcp_est;
 /* Whether `cfg` asks for any of the estimator's methods (a daemon with
  * none plans on the report as it is). */
 int mcp_est_needed(const mcp_view_cfg *cfg);
+/* Whether `cfg` asks for a method that reads the cycle's felt feet (the
+ * robot's contact sensing: a caller with it passes it to mcp_est_report
+ * and mcp_est_take for every such method alike). */
+int mcp_est_uses_felt(const mcp_view_cfg *cfg);
 /* The estimator of the planner's world `model` (the caller's; it must
  * outlive the estimator) with the options of `cfg` (its seed derives the
  * identification's stream), its map `map` (the first measurement: NULL,

@@ -152,7 +152,7 @@ static int est_model_open(mcp_est *v, char *why, size_t n) {
  * felt feet, those that read the planner's map as data, and with the filters
  * and identification every option of the estimator (mcp_view_needed
  * counts on this list being whole). */
-static int uses_felt(const mcp_view_cfg *c) {
+int mcp_est_uses_felt(const mcp_view_cfg *c) {
   return c->ground_fix || c->foot_fusion || c->contact_base || c->leg_velocity || c->edge_margin > 0;
 }
 
@@ -162,7 +162,7 @@ static int uses_map(const mcp_view_cfg *c) {
 }
 
 int mcp_est_needed(const mcp_view_cfg *c) {
-  return uses_felt(c) || uses_map(c) || c->state_filter > 0 || c->state_kalman > 0 || c->model_id > 0;
+  return mcp_est_uses_felt(c) || uses_map(c) || c->state_filter > 0 || c->state_kalman > 0 || c->model_id > 0;
 }
 
 /* The variance of a platform's height on the planner's map: the map
@@ -930,7 +930,7 @@ int mcp_est_report(mcp_est *e, mcp_portable *port, const int *felt) {
   int rc;
   e->st.cycles++;
   e->refused = 0;
-  if (!felt && uses_felt(&e->cfg))
+  if (!felt && mcp_est_uses_felt(&e->cfg))
     set_felt(e, port, NULL);
   else if (felt)
     set_felt(e, NULL, felt);
@@ -976,7 +976,7 @@ int mcp_est_take(mcp_est *e, const void *state, const int *felt) {
   memcpy(e->pstate, state, dm->state_size);
   if (felt) {
     set_felt(e, NULL, felt);
-  } else if (uses_felt(&e->cfg)) {
+  } else if (mcp_est_uses_felt(&e->cfg)) {
     /* (of these, only the ground fix and the margins run on a state
      * taken as it is; the others read a report) */
     mcp_portable port;

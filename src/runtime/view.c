@@ -319,8 +319,7 @@ static int tell(mcp_view *v, const void *state, int running) {
   /* The truth is observed only for what uses it: the contacts the robot
    * feels, the diagnosis of an exact map near, the sampled worlds. */
   int samples = e->terrain > 0 && v->n_samples > 0;
-  int need_to = c->contact_base || c->leg_velocity || c->ground_fix || c->edge_margin > 0 ||
-                c->exact_near > 0 || samples;
+  int need_to = mcp_est_uses_felt(c) || c->exact_near > 0 || samples;
   const mcp_domain *dt = mcp_world_domain(v->truth);
   mcp_obs to;
   if (need_to) dt->observe(dt->ctx, state, &to);
