@@ -214,6 +214,12 @@ typedef struct mcp_episode_cfg {
   int first_action; /* what runs during cycle 0; -1 = domain default */
   double sample_dt; /* observation callback period within a cycle, s
                           (0 = once per cycle) */
+  /* In process (mcp_episode_planner_source): called after the planner
+   * chose, with the state it planned from (a view's estimate, else the
+   * world's), the running action and its choice, outside the planner's
+   * timing and budget: diagnoses (include/mcplan/held.h). NULL: none. */
+  void (*on_plan)(void *user, int cycle, const void *state, int running, int chosen);
+  void *plan_user;
 } mcp_episode_cfg;
 
 void mcp_episode_cfg_default(mcp_episode_cfg *cfg);

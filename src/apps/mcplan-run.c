@@ -5,6 +5,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "mcplan/held.h"
 #include "mcplan/opts.h"
 #include "mcplan/planner.h"
 #include "mcplan/report.h"
@@ -57,7 +58,11 @@ static void usage(FILE *f) {
           "Runs one episode: a planner drives the blind-walking controller\n"
           "of the chosen domain over the chosen terrain.\n\n%s"
           "  --save-terrain FILE       write the world's terrain as a terrain file\n"
-          "                            (then runs as usual; edit it, replay with --terrain-file)\n",
+          "                            (then runs as usual; edit it, replay with --terrain-file)\n"
+          "  --held-survival           each cycle, every action held for the horizon from the\n"
+          "                            planner's root: which survive (--json: held_*; outside\n"
+          "                            the budget, the run unchanged)\n"
+          "  --held-trace FILE         the same, and one CSV row a cycle into FILE\n",
           mcp_opts_usage());
 }
 
@@ -68,14 +73,31 @@ static FILE *open_out(const char *path) {
   return f;
 }
 
-/* --save-terrain FILE, this program's one flag of its own. */
+/* This program's flags of its own. */
+typedef struct own_opts {
+  const char *save_terrain;
+  int held;               /* --held-survival */
+  const char *held_trace; /* --held-trace FILE (implies --held-survival) */
+} own_opts;
+
 static int own_flag(void *user, int argc, char **argv, int *i, char *err, size_t n) {
-  if (strcmp(argv[*i], "--save-terrain")) return 0;
+  own_opts *own = user;
+  if (!strcmp(argv[*i], "--held-survival")) {
+    own->held = 1;
+    return 1;
+  }
+  int save = !strcmp(argv[*i], "--save-terrain");
+  if (!save && strcmp(argv[*i], "--held-trace")) return 0;
   if (*i + 1 >= argc) {
-    snprintf(err, n, "--save-terrain needs a value");
+    snprintf(err, n, "%s needs a value", argv[*i]);
     return MCP_ERR_ARG;
   }
-  *(const char **)user = argv[++*i];
+  if (save) {
+    own->save_terrain = argv[++*i];
+  } else {
+    own->held_trace = argv[++*i];
+    own->held = 1;
+  }
   return 1;
 }
 
@@ -85,8 +107,8 @@ int main(int argc, char **argv) {
   mcp_opts o;
   mcp_opts_default(&o);
   char err[512];
-  const char *save_terrain = NULL;
-  if (mcp_opts_parse(&o, own_flag, &save_terrain, argc, argv, err, sizeof err)) {
+  own_opts own = {NULL, 0, NULL};
+  if (mcp_opts_parse(&o, own_flag, &own, argc, argv, err, sizeof err)) {
     fprintf(stderr, "mcplan-run: %s\n", err);
     return 2;
   }
@@ -122,6 +144,7 @@ int main(int argc, char **argv) {
   }
   mcp_world *pworld = view ? mcp_view_world(view) : world;
   const mcp_domain *dom = mcp_world_domain(pworld);
+  const char *save_terrain = own.save_terrain;
   if (save_terrain) {
     static mtf_terrain t;
     char note[256];
@@ -190,6 +213,21 @@ int main(int argc, char **argv) {
   if (io.trace) mcp_report_trace_header(io.trace);
   if (io.trace_plan) mcp_report_plan_header(io.trace_plan);
   mcp_episode_cfg ecfg = o.episode;
+  /* --held-survival: on the planner's domain (its model and map), from the
+   * state it plans from, after each choice. */
+  mcp_held *held = NULL;
+  FILE *held_trace = NULL;
+  if (own.held) {
+    held = mcp_held_open(dom, o.planner.horizon, err, sizeof err);
+    if (!held) {
+      fprintf(stderr, "mcplan-run: --held-survival: %s\n", err);
+      return 2;
+    }
+    if (own.held_trace && !(held_trace = open_out(own.held_trace))) return 2;
+    mcp_held_trace(held, held_trace);
+    ecfg.on_plan = mcp_held_on_plan;
+    ecfg.plan_user = held;
+  }
   if (o.svg) {
     ecfg.sample_dt = 0.02;
     int cap = (int)(o.episode.duration / ecfg.sample_dt) + 16;
@@ -218,6 +256,7 @@ int main(int argc, char **argv) {
   }
   if (io.trace) fclose(io.trace);
   if (io.trace_plan) fclose(io.trace_plan);
+  if (held_trace) fclose(held_trace);
   const char *action_name = dom->action_names[o.planner.blind_action];
   if (o.svg) {
     FILE *f = fopen(o.svg, "w");
@@ -287,6 +326,12 @@ int main(int argc, char **argv) {
     printf(", \"state_kalman_gate\": %.17g, \"model_id_grid\": %d, \"model_id_params\": %u",
            vc->state_kalman_gate, vc->model_id_grid, vc->model_id_params);
     printf(", \"foot_fusion\": %d", vc->foot_fusion);
+    if (held) {
+      mcp_held_stats hs;
+      mcp_held_stats_get(held, &hs);
+      fputs(", ", stdout);
+      mcp_held_json(stdout, &hs, dom);
+    }
     if (view) {
       mcp_view_stats vs;
       mcp_view_stats_get(view, &vs);
@@ -323,10 +368,17 @@ int main(int argc, char **argv) {
     puts("}");
   } else {
     mcp_report_text(stdout, &info, &res);
+    if (held) {
+      mcp_held_stats hs;
+      mcp_held_stats_get(held, &hs);
+      printf("held survival (%g s): %d cycles, none survived %d (%.3f), one %d\n", hs.horizon,
+             hs.cycles, hs.none, hs.cycles ? (double)hs.none / hs.cycles : 0.0, hs.one);
+    }
   }
   free(samples);
   free(plan_pts);
   free(plan_start);
+  mcp_held_free(held);
   free(state);
   mcp_planner_stop(p);
   free(pbuf);

@@ -148,12 +148,14 @@ void mcp_episode_end(mcp_episode *ep, mcp_episode_result *out) {
  * at the cycle's start, and its choice is the answer. */
 static int planner_ask(void *user, const mcp_episode *ep, const void *state,
                        int running) {
-  (void)ep;
   mcp_episode_planner *s = user;
   s->next = running;
   double t0 = mcp_clock_monotonic_now(NULL);
   int rc = mcp_planner_plan(s->p, state, running, &s->clock, &s->next, &s->st);
   s->ms = 1e3 * (mcp_clock_monotonic_now(NULL) - t0);
+  /* A diagnosis of the planner's state, after its clock stopped. */
+  if (rc == MCP_OK && ep && ep->cfg.on_plan)
+    ep->cfg.on_plan(ep->cfg.plan_user, ep->cycle, state, running, s->next);
   return rc;
 }
 
