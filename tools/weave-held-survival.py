@@ -68,6 +68,15 @@ def sign_test(d):
     return pos, neg, p
 
 
+def pre(s):
+    """The share of no-survivor cycles before the run's final streak of them
+    (the cycles that led to a terminal, if it ended in one, left out)."""
+    n = len(s)
+    while n and s[n - 1] == 0:
+        n -= 1
+    return sum(1 for v in s[:n] if v == 0) / n if n else float("nan")
+
+
 def mean(xs):
     return sum(xs) / len(xs) if xs else float("nan")
 
@@ -86,9 +95,11 @@ def main():
     window = defaultdict(lambda: [0, 0])  # (trial, planner, horizon) -> [none, cycles]
     streak = {}
     seq = defaultdict(list)
+    xcyc = defaultdict(list)  # (trial, planner, horizon) -> [(survivors, x)] by cycle
     for c in csv.DictReader(open(cyc_path)):
         key = (c["trial"], c["planner"], c["horizon"])
         seq[key].append(int(c["survivors"]))
+        xcyc[key].append((int(c["survivors"]), float(c["x"])))
         if int(c["cycle"]) < o.window:
             window[key][0] += c["survivors"] == "0"
             window[key][1] += 1
@@ -118,16 +129,18 @@ def main():
                             cm=int(m["held_cycles"]), cu=int(u["held_cycles"]),
                             om=float(m["share_one"]), ou=float(u["share_one"]),
                             causem=m["cause"], causeu=u["cause"],
-                            stm=streak.get(km, 0), stu=streak.get(ku, 0)))
+                            stm=streak.get(km, 0), stu=streak.get(ku, 0),
+                            pm=pre(seq[km]), pu=pre(seq[ku])))
         lay.sort(key=lambda x: x["trial"])
         print(f"## horizon {h} s: {len(lay)} layouts with both planners\n")
         print("| trial | group | MCDS share none (cycles) | UCT share none (cycles) | mean "
-              f"| first {o.window} cycles: MCDS / UCT | final none-streak MCDS / UCT |")
-        print("| --- | --- | --- | --- | --- | --- | --- |")
+              f"| first {o.window} cycles: MCDS / UCT | before the final streak: MCDS / UCT "
+              "| final streak, cycles: MCDS / UCT |")
+        print("| --- | --- | --- | --- | --- | --- | --- | --- |")
         for x in lay:
             print(f"| {x['trial']} | {x['group']} | {x['sm']:.3f} ({x['cm']}) | {x['su']:.3f} "
                   f"({x['cu']}) | {(x['sm'] + x['su']) / 2:.3f} | {x['wm']:.3f} / {x['wu']:.3f} "
-                  f"| {x['stm']} / {x['stu']} |")
+                  f"| {x['pm']:.3f} / {x['pu']:.3f} | {x['stm']} / {x['stu']} |")
         print()
         groups = ["mcds-only", "uct-only", "both", "neither"]
         print("| group | layouts | MCDS run | UCT run | mean | first-window MCDS | "
@@ -150,9 +163,12 @@ def main():
                         ("mean", lambda x: (x["sm"] + x["su"]) / 2),
                         (f"first {o.window}, MCDS", lambda x: x["wm"]),
                         (f"first {o.window}, UCT", lambda x: x["wu"]),
-                        (f"first {o.window}, mean", lambda x: (x["wm"] + x["wu"]) / 2)):
+                        (f"first {o.window}, mean", lambda x: (x["wm"] + x["wu"]) / 2),
+                        ("before final streak, MCDS", lambda x: x["pm"]),
+                        ("before final streak, UCT", lambda x: x["pu"]),
+                        ("before final streak, mean", lambda x: (x["pm"] + x["pu"]) / 2)):
             a, b = [f(x) for x in disc], [f(x) for x in conc]
-            print(f"  {name:22s} {mean(a):.3f} vs {mean(b):.3f}  p = {rank_test(a, b):.3f}")
+            print(f"  {name:26s} {mean(a):.3f} vs {mean(b):.3f}  p = {rank_test(a, b):.3f}")
         # The other pairing: the layouts both solve against those only MCDS does.
         both = [x for x in lay if x["group"] == "both"]
         a, b = [(x["sm"] + x["su"]) / 2 for x in disc], [(x["sm"] + x["su"]) / 2 for x in both]
@@ -163,6 +179,35 @@ def main():
               f"sign test p = {p:.3f}")
         pos, neg, p = sign_test([x["wu"] - x["wm"] for x in lay])
         print(f"paired, first {o.window} cycles: UCT above in {pos}, below in {neg}: p = {p:.3f}")
+        print()
+        # The planner in a state where no hold survives: does it get out?
+        # A streak is a maximal run of such cycles; it is escaped when a
+        # cycle with a survivor follows, fatal when the run ends in it.
+        print("| planner | runs | streaks of no-survivor cycles | escaped | fatal | cycles in "
+              "escaped streaks, mean | in fatal ones, mean | fatal streak's start: x, m, mean |")
+        print("| --- | --- | --- | --- | --- | --- | --- | --- |")
+        trials = {str(x["trial"]) for x in lay}
+        for pl in ("mcds", "uct"):
+            esc, fat, xs, nr = [], [], [], 0
+            for t in sorted(trials, key=int):
+                rows = xcyc.get((t, pl, h), [])
+                nr += 1
+                k = 0
+                while k < len(rows):
+                    if rows[k][0]:
+                        k += 1
+                        continue
+                    j = k
+                    while j < len(rows) and not rows[j][0]:
+                        j += 1
+                    if j < len(rows):
+                        esc.append(j - k)
+                    else:
+                        fat.append(j - k)
+                        xs.append(rows[k][1])
+                    k = j
+            print(f"| {pl} | {nr} | {len(esc) + len(fat)} | {len(esc)} | {len(fat)} | "
+                  f"{mean(esc):.1f} | {mean(fat):.1f} | {mean(xs):.2f} |")
         print()
 
 
