@@ -96,10 +96,17 @@ def main():
     streak = {}
     seq = defaultdict(list)
     xcyc = defaultdict(list)  # (trial, planner, horizon) -> [(survivors, x)] by cycle
+    # cycles with a survivor, and of them those where the planner chose an
+    # action whose hold survives (a plan that need not switch)
+    kept = defaultdict(lambda: [0, 0])
     for c in csv.DictReader(open(cyc_path)):
         key = (c["trial"], c["planner"], c["horizon"])
         seq[key].append(int(c["survivors"]))
         xcyc[key].append((int(c["survivors"]), float(c["x"])))
+        m, ch = int(c["mask"]), int(c["chosen"])
+        if m and ch >= 0:
+            kept[key][0] += 1
+            kept[key][1] += (m >> ch) & 1
         if int(c["cycle"]) < o.window:
             window[key][0] += c["survivors"] == "0"
             window[key][1] += 1
@@ -208,6 +215,23 @@ def main():
                     k = j
             print(f"| {pl} | {nr} | {len(esc) + len(fat)} | {len(esc)} | {len(fat)} | "
                   f"{mean(esc):.1f} | {mean(fat):.1f} | {mean(xs):.2f} |")
+        print()
+        print("The planner's choice in cycles with a surviving hold: the chosen action's "
+              "hold survives (cycles, by the layout's group):")
+        print()
+        print("| planner | " + " | ".join(groups) + " | all |")
+        print("| --- |" + " --- |" * (len(groups) + 1))
+        for pl in ("mcds", "uct"):
+            cells, tn, tk = [], 0, 0
+            for g in groups:
+                n = k = 0
+                for x in lay:
+                    if x["group"] == g:
+                        n += kept[(str(x["trial"]), pl, h)][0]
+                        k += kept[(str(x["trial"]), pl, h)][1]
+                tn, tk = tn + n, tk + k
+                cells.append(f"{k}/{n} ({k / n:.3f})" if n else "-")
+            print(f"| {pl} | " + " | ".join(cells) + f" | {tk}/{tn} ({tk / tn:.3f}) |")
         print()
 
 
