@@ -77,6 +77,16 @@ def pre(s):
     return sum(1 for v in s[:n] if v == 0) / n if n else float("nan")
 
 
+def fisher(a, b, c, d):
+    """Exact two-sided Fisher p of the 2x2 table [[a, b], [c, d]]."""
+    n1, n2, k = a + b, c + d, a + c
+    def pr(x):
+        return math.comb(n1, x) * math.comb(n2, k - x) / math.comb(n1 + n2, k)
+    p0 = pr(a)
+    lo, hi = max(0, k - n2), min(k, n1)
+    return min(1.0, sum(pr(x) for x in range(lo, hi + 1) if pr(x) <= p0 * (1 + 1e-9)))
+
+
 def mean(xs):
     return sum(xs) / len(xs) if xs else float("nan")
 
@@ -180,12 +190,12 @@ def main():
                         ("before final streak, UCT", lambda x: x["pu"]),
                         ("before final streak, mean", lambda x: (x["pm"] + x["pu"]) / 2)):
             a, b = [f(x) for x in disc], [f(x) for x in conc]
-            print(f"  {name:26s} {mean(a):.3f} vs {mean(b):.3f}  p = {rank_test(a, b):.3f}")
+            print(f"  {name:26s} {mean(a):.3f} vs {mean(b):.3f}  p = {rank_test(a, b):.2g}")
         # The other pairing: the layouts both solve against those only MCDS does.
         both = [x for x in lay if x["group"] == "both"]
         a, b = [(x["sm"] + x["su"]) / 2 for x in disc], [(x["sm"] + x["su"]) / 2 for x in both]
         print(f"  mean, MCDS-only vs both-succeed only: {mean(a):.3f} vs {mean(b):.3f}  "
-              f"p = {rank_test(a, b):.3f}")
+              f"p = {rank_test(a, b):.2g}")
         pos, neg, p = sign_test([x["su"] - x["sm"] for x in lay])
         print(f"paired, UCT's share above MCDS's in {pos} layouts, below in {neg}: "
               f"sign test p = {p:.3f}")
@@ -199,6 +209,7 @@ def main():
               "escaped streaks, mean | in fatal ones, mean | fatal streak's start: x, m, mean |")
         print("| --- | --- | --- | --- | --- | --- | --- | --- |")
         trials = {str(x["trial"]) for x in lay}
+        tally = {}
         for pl in ("mcds", "uct"):
             esc, fat, xs, nr = [], [], [], 0
             for t in sorted(trials, key=int):
@@ -218,9 +229,13 @@ def main():
                         fat.append(j - k)
                         xs.append(rows[k][1])
                     k = j
+            tally[pl] = (len(esc), len(fat))
             print(f"| {pl} | {nr} | {len(esc) + len(fat)} | {len(esc)} | {len(fat)} | "
                   f"{mean(esc):.1f} | {mean(fat):.1f} | {mean(xs):.2f} |")
         print()
+        (a, b), (c, d) = tally["mcds"], tally["uct"]
+        print(f"Streaks escaped / fatal, MCDS {a} / {b} against UCT {c} / {d}: "
+              f"Fisher exact p = {fisher(a, b, c, d):.2g}\n")
         print("The planner's choice in cycles with a surviving hold: the chosen action's "
               "hold survives (cycles, by the layout's group):")
         print()
@@ -238,6 +253,15 @@ def main():
                 cells.append(f"{k}/{n} ({k / n:.3f})" if n else "-")
             print(f"| {pl} | " + " | ".join(cells) + f" | {tk}/{tn} ({tk / tn:.3f}) |")
         print()
+        # Per layout: MCDS's rate of such choices against UCT's.
+        d = []
+        for x in lay:
+            km, ku = kept[(str(x["trial"]), "mcds", h)], kept[(str(x["trial"]), "uct", h)]
+            if km[0] and ku[0]:
+                d.append(km[1] / km[0] - ku[1] / ku[0])
+        pos, neg, p = sign_test(d)
+        print(f"paired by layout, MCDS's rate above UCT's in {pos}, below in {neg}: "
+              f"sign test p = {p:.2g}\n")
 
 
 if __name__ == "__main__":
