@@ -330,6 +330,17 @@ static double ff_top(const mcp_est *v, int i, double *var) {
   return (v->map_z[i] / vm + v->ff_wz[i]) / w;
 }
 
+/* --map-fusion: three measured values added to their sums and replaced by
+ * the means of the n measurements so far. */
+static void fuse3(double sum[3], double *a, double *b, double *c, long n) {
+  sum[0] += *a;
+  sum[1] += *b;
+  sum[2] += *c;
+  *a = sum[0] / (double)n;
+  *b = sum[1] / (double)n;
+  *c = sum[2] / (double)n;
+}
+
 int mcp_est_map(mcp_est *v, const mtf_terrain *measured) {
   /* A map measured anew; with fusion, the mean of every map measured so
    * far (each edge and height; means of ordered maps stay ordered and
@@ -351,24 +362,14 @@ int mcp_est_map(mcp_est *v, const mtf_terrain *measured) {
     v->n_fused++;
     for (int i = 0; i < v->seen.n_platforms; i++) {
       mtf_platform *p = &v->seen.platform[i];
-      v->sum[i][0] += p->x0;
-      v->sum[i][1] += p->x1;
-      v->sum[i][2] += p->z;
-      p->x0 = v->sum[i][0] / (double)v->n_fused;
-      p->x1 = v->sum[i][1] / (double)v->n_fused;
-      p->z = v->sum[i][2] / (double)v->n_fused;
+      fuse3(v->sum[i], &p->x0, &p->x1, &p->z, v->n_fused);
     }
     /* A box's measured centre and heading, each the mean so far (its
      * sizes are the map's: a measurement does not move them). The heading
      * is averaged as it is measured, about the box's own: no wrap. */
     for (int i = 0; i < v->seen.n_boxes; i++) {
       mtf_box *b = &v->seen.box[i];
-      v->box_sum[i][0] += b->x;
-      v->box_sum[i][1] += b->y;
-      v->box_sum[i][2] += b->yaw;
-      b->x = v->box_sum[i][0] / (double)v->n_fused;
-      b->y = v->box_sum[i][1] / (double)v->n_fused;
-      b->yaw = v->box_sum[i][2] / (double)v->n_fused;
+      fuse3(v->box_sum[i], &b->x, &b->y, &b->yaw, v->n_fused);
     }
   }
   map_z_take(v);
