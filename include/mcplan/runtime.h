@@ -100,6 +100,15 @@ mcp_world *mcp_world_open_on(const mcp_world_kind *kind,
                              const mcp_world_cfg *cfg,
                              const struct mtf_terrain *terrain, char *why,
                              size_t why_len);
+/* Buffers for states (src/runtime/buf.c): 64-byte aligned, the size
+ * rounded up to whole 64-byte lines (what aligned_alloc requires; 64 when
+ * `bytes` is 0) and zeroed, so a state's padding never differs between two
+ * runs. Allocate at init only (the planner and the rollouts allocate
+ * nothing after it); release with free(). NULL when out of memory. */
+void *mcp_buf_alloc(size_t bytes);
+/* One state of `dom` (dom->state_size bytes). */
+void *mcp_buf_state(const mcp_domain *dom);
+
 /* The domain, for planners and episodes. */
 const mcp_domain *mcp_world_domain(const mcp_world *w);
 /* The standard start state into `state` (domain state_size bytes). */

@@ -87,7 +87,7 @@ static double realtime_factor(const char *domain, double sim_seconds) {
   mcp_world *w = make_world(domain, "flat", 1);
   if (!w) return NAN;
   const mcp_domain *d = mcp_world_domain(w);
-  void *state = aligned_alloc(64, (d->state_size + 63) / 64 * 64);
+  void *state = mcp_buf_state(d);
   mcp_world_start(w, state);
   double simulated = 0, t0 = mcp_clock_monotonic_now(NULL);
   while (simulated < sim_seconds) {
@@ -114,7 +114,7 @@ typedef struct walk_job {
 static void *walk_thread(void *arg) {
   walk_job *j = arg;
   const mcp_domain *d = mcp_world_domain(j->w);
-  void *state = aligned_alloc(64, (d->state_size + 63) / 64 * 64);
+  void *state = mcp_buf_state(d);
   if (!state) return NULL;
   memcpy(state, j->start, d->state_size);
   while (j->simulated < j->sim_seconds) {
@@ -138,7 +138,7 @@ static double realtime_factor_threads(const char *domain, int threads,
     return NAN;
   }
   const mcp_domain *d = mcp_world_domain(w);
-  void *start = aligned_alloc(64, (d->state_size + 63) / 64 * 64);
+  void *start = mcp_buf_state(d);
   if (!start) return NAN;
   mcp_world_start(w, start);
   walk_job job[MCP_MAX_THREADS];
@@ -207,8 +207,8 @@ static int cycle_time(const char *domain, mcp_planner_kind kind, int episodes,
     size_t size = mcp_planner_size(&cfg, &td.outer);
     int rc = mcp_planner_memory(&cfg, &td.outer, &out->mem);
     if (rc) return rc;
-    void *buf = aligned_alloc(64, (size + 63) / 64 * 64);
-    void *state = aligned_alloc(64, (d->state_size + 63) / 64 * 64);
+    void *buf = mcp_buf_alloc(size);
+    void *state = mcp_buf_state(d);
     mcp_planner *p = mcp_planner_init(&cfg, &td.outer, buf, size, NULL);
     if (!p) return MCP_ERR_SIZE;
     mcp_world_start(w, state);
@@ -263,9 +263,9 @@ static int cassie_cycles(int threads, int cycles, cycle_bench *out) {
   size_t size = mcp_planner_size(&cfg, d);
   int rc = mcp_planner_memory(&cfg, d, &out->mem);
   if (rc) return rc;
-  void *buf = aligned_alloc(64, (size + 63) / 64 * 64);
-  void *state = aligned_alloc(64, (dt->state_size + 63) / 64 * 64);
-  void *pstate = aligned_alloc(64, (d->state_size + 63) / 64 * 64);
+  void *buf = mcp_buf_alloc(size);
+  void *state = mcp_buf_state(dt);
+  void *pstate = mcp_buf_state(d);
   mcp_planner *p = buf ? mcp_planner_init(&cfg, d, buf, size, NULL) : NULL;
   if (!p || !state || !pstate) return MCP_ERR_SIZE;
   mcp_world_start(truth, state);
@@ -331,8 +331,8 @@ static int callgrind_cycles(const char *domain, mcp_planner_kind kind, int cycle
   mcp_planner_cfg_default(&cfg, kind);
   cfg.blind_action = d->default_action;
   size_t size = mcp_planner_size(&cfg, d);
-  void *buf = aligned_alloc(64, (size + 63) / 64 * 64);
-  void *state = aligned_alloc(64, (d->state_size + 63) / 64 * 64);
+  void *buf = mcp_buf_alloc(size);
+  void *state = mcp_buf_state(d);
   mcp_planner *p = mcp_planner_init(&cfg, d, buf, size, NULL);
   if (!p) return 2;
   mcp_world_start(w, state);

@@ -315,7 +315,7 @@ int main(int argc, char **argv) {
       mcp_dgen dg = {"log", log_pick, lg};
       o.planner.dgen = &dg;
       size_t psize = mcp_planner_size(&o.planner, dom);
-      void *pbuf = psize ? aligned_alloc(64, (psize + 63) / 64 * 64) : NULL;
+      void *pbuf = psize ? mcp_buf_alloc(psize) : NULL;
       void *state = malloc(dom->state_size);
       int perr = 0;
       mcp_planner *p = pbuf ? mcp_planner_init(&o.planner, dom, pbuf, psize, &perr) : NULL;

@@ -181,7 +181,7 @@ int main(int argc, char **argv) {
   double sample_dt = 0.02;
   int per_cycle = (int)(dom->cycle / sample_dt) + 2;
   mcp_obs *samples = malloc(sizeof *samples * (size_t)per_cycle * (size_t)ncyc);
-  void *state = aligned_alloc(64, (state_size + 63) / 64 * 64);
+  void *state = mcp_buf_alloc(state_size);
   if (!samples || !state) return 1;
   mcp_svg_rec rec;
   mcp_svg_rec_init(&rec, samples, per_cycle * ncyc);

@@ -22,8 +22,6 @@
 #include "mcplan/runtime.h"
 #include "mcplan/runtime_cassie.h"
 
-static void *alloc64(size_t n) { return aligned_alloc(64, (n + 63) / 64 * 64); }
-
 /* --cycles N, its own flag. */
 static int cycles_flag(void *user, int argc, char **argv, int *i, char *err, size_t n) {
   if (strcmp(argv[*i], "--cycles")) return 0;
@@ -52,9 +50,9 @@ int main(int argc, char **argv) {
   }
   const mcp_domain *d = mcp_world_domain(w);
   size_t ps = mcp_planner_size(&o.planner, d);
-  void *ba = alloc64(ps), *bb = alloc64(ps);
-  void *s = alloc64(d->state_size), *p = alloc64(d->state_size);
-  void *sa = alloc64(d->state_size), *sb = alloc64(d->state_size);
+  void *ba = mcp_buf_alloc(ps), *bb = mcp_buf_alloc(ps);
+  void *s = mcp_buf_alloc(d->state_size), *p = mcp_buf_alloc(d->state_size);
+  void *sa = mcp_buf_alloc(d->state_size), *sb = mcp_buf_alloc(d->state_size);
   int e1 = 0, e2 = 0;
   mcp_planner *pa = ba ? mcp_planner_init(&o.planner, d, ba, ps, &e1) : NULL;
   mcp_planner *pb = bb ? mcp_planner_init(&o.planner, d, bb, ps, &e2) : NULL;

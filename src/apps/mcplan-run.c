@@ -183,8 +183,8 @@ int main(int argc, char **argv) {
     return 2;
   }
   size_t psize = mcp_planner_size(&o.planner, dom);
-  void *pbuf = psize ? aligned_alloc(64, (psize + 63) / 64 * 64) : NULL;
-  void *state = aligned_alloc(64, (dom->state_size + 63) / 64 * 64);
+  void *pbuf = psize ? mcp_buf_alloc(psize) : NULL;
+  void *state = mcp_buf_state(dom);
   int perr = 0;
   mcp_planner *p = pbuf ? mcp_planner_init(&o.planner, dom, pbuf, psize, &perr) : NULL;
   if (!p || !state) {

@@ -102,10 +102,6 @@ __attribute__((format(printf, 3, 4))) static void say(const mlcm_pnode *n, int c
   va_end(ap);
 }
 
-static void *alloc_aligned(size_t n) {
-  return aligned_alloc(64, (n + 63) / 64 * 64);
-}
-
 /* What build_model makes for a world, freed: the planner's threads
  * stopped before its buffer goes, then the buffers, the estimator and the
  * world (NULLs ignored). */
@@ -196,9 +192,9 @@ static int build_model(mlcm_pnode *n, const mlcm_terrain_src *src,
     return MCP_ERR_CONFIG;
   }
   size_t need = mcp_planner_size(&pc, d);
-  void *pbuf = need ? alloc_aligned(need) : NULL;
-  void *pending = alloc_aligned(d->state_size);
-  void *scratch = alloc_aligned(d->state_size);
+  void *pbuf = need ? mcp_buf_alloc(need) : NULL;
+  void *pending = mcp_buf_alloc(d->state_size);
+  void *scratch = mcp_buf_alloc(d->state_size);
   int err = 0;
   mcp_planner *p = pbuf ? mcp_planner_init(&pc, d, pbuf, need, &err) : NULL;
   if (!p || !pending || !scratch) {

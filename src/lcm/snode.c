@@ -323,8 +323,8 @@ mlcm_snode *mlcm_snode_create(const mlcm_snode_cfg *cfg, lcm_t *lcm,
   n->wall_cap = mcp_episode_cycles(n->opts.episode.duration, n->dom->cycle);
   if (n->wall_cap < 1) n->wall_cap = 1;
   n->wall_ms = malloc(sizeof *n->wall_ms * (size_t)n->wall_cap);
-  n->state = aligned_alloc(64, (n->dom->state_size + 63) / 64 * 64);
-  n->est = aligned_alloc(64, (n->dom->state_size + 63) / 64 * 64);
+  n->state = mcp_buf_state(n->dom);
+  n->est = mcp_buf_state(n->dom);
   n->sub_action = mlcm_fault_subscribe(n->fault, cfg->lcm.ch_action, on_action, n);
   n->sub_status = mlcm_fault_subscribe(n->fault, cfg->lcm.ch_status, on_status, n);
   if (!n->enc || !n->state || !n->est || !n->wall_ms || !n->sub_action || !n->sub_status) {

@@ -177,10 +177,6 @@ static void map_z_take(mcp_est *v) {
   for (int i = 0; i < v->seen.n_platforms; i++) v->map_z[i] = v->seen.platform[i].z;
 }
 
-static void *state_buf(const mcp_domain *d) {
-  return aligned_alloc(64, (d->state_size + 63) / 64 * 64);
-}
-
 mcp_est *mcp_est_open(mcp_world *model, const mcp_view_cfg *cfg, const mtf_terrain *map,
                       const double *oracle, int n_oracle, char *why, size_t n) {
   if (!model || !cfg) return NULL;
@@ -230,9 +226,9 @@ mcp_est *mcp_est_open(mcp_world *model, const mcp_view_cfg *cfg, const mtf_terra
     goto fail;
   }
   if ((rc = est_model_open(e, why, n))) goto fail;
-  e->pstate = state_buf(dm);
-  e->fpred = state_buf(dm);
-  e->fd = state_buf(dm);
+  e->pstate = mcp_buf_state(dm);
+  e->fpred = mcp_buf_state(dm);
+  e->fd = mcp_buf_state(dm);
   if (!(cfg->state_filter >= 0 && cfg->state_filter < 1)) {
     snprintf(why, n, "--state-filter %g: a weight in [0, 1)", cfg->state_filter);
     goto fail;

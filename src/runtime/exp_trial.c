@@ -38,9 +38,8 @@ void mcp_exp_trial_free(mcp_exp_trial *r) {
 static void *grow(void **buf, size_t *cap, size_t need) {
   if (need <= *cap && *buf) return *buf;
   free(*buf);
-  size_t sz = (need + 63) / 64 * 64;
-  *buf = aligned_alloc(64, sz ? sz : 64);
-  *cap = *buf ? sz : 0;
+  *buf = mcp_buf_alloc(need);
+  *cap = *buf ? need : 0;
   return *buf;
 }
 

@@ -14,6 +14,7 @@
 #include <string.h>
 
 #include "mcplan/held.h"
+#include "mcplan/runtime.h"
 
 struct mcp_held {
   const mcp_domain *dom;
@@ -23,13 +24,6 @@ struct mcp_held {
   FILE *trace;
   mcp_held_stats st;
 };
-
-static void *state_alloc(size_t size) {
-  size_t sz = (size + 63) / 64 * 64;
-  void *p = aligned_alloc(64, sz ? sz : 64);
-  if (p) memset(p, 0, sz ? sz : 64);
-  return p;
-}
 
 mcp_held *mcp_held_open(const mcp_domain *dom, double horizon, char *why, size_t n) {
   char none[1];
@@ -60,8 +54,8 @@ mcp_held *mcp_held_open(const mcp_domain *dom, double horizon, char *why, size_t
   }
   h->dom = dom;
   h->depth = (int)floor(steps + 1e-9);
-  h->root = state_alloc(dom->state_size);
-  h->sim = state_alloc(dom->state_size);
+  h->root = mcp_buf_state(dom);
+  h->sim = mcp_buf_state(dom);
   if (!h->root || !h->sim) {
     mcp_held_free(h);
     snprintf(why, n, "held survival: out of memory");

@@ -75,10 +75,9 @@ mcp_mid *mcp_mid_open(const mcp_world *model, const mcp_mid_cfg *cfg, char *why,
   }
   mcp_mid *m = calloc(1, sizeof *m);
   const mcp_domain *d = mcp_world_domain(model);
-  size_t sz = (d->state_size + 63) / 64 * 64;
   if (m) {
-    m->prev = aligned_alloc(64, sz);
-    m->scratch = aligned_alloc(64, sz);
+    m->prev = mcp_buf_state(d);
+    m->scratch = mcp_buf_state(d);
   }
   if (!m || !m->prev || !m->scratch) {
     mcp_mid_free(m);
@@ -405,7 +404,7 @@ mcp_mgrid *mcp_mgrid_open(const mcp_world *model, int g, unsigned params, double
   }
   mcp_mgrid *m = calloc(1, sizeof *m);
   const mcp_domain *d = mcp_world_domain(model);
-  if (m) m->scratch = aligned_alloc(64, (d->state_size + 63) / 64 * 64);
+  if (m) m->scratch = mcp_buf_state(d);
   if (!m || !m->scratch) {
     mcp_mgrid_free(m);
     snprintf(why, n, "out of memory");

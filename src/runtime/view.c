@@ -217,7 +217,7 @@ mcp_view *mcp_view_open(mcp_world *truth, const mcp_world_cfg *planner,
     v->model->dom.sample_ctx = v->sample_ctx;
     v->model->dom.n_sample_ctx = v->n_samples;
   }
-  if (cfg->diagnose && !(v->pred = aligned_alloc(64, (dm->state_size + 63) / 64 * 64))) {
+  if (cfg->diagnose && !(v->pred = mcp_buf_state(dm))) {
     snprintf(why, n, "out of memory");
     goto fail;
   }
