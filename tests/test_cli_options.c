@@ -74,6 +74,8 @@ static const run_case run_cases[] = {
     {"--planner mcds --terrain-error 0.02", "--ground-fix"},
     {"--planner mcds --terrain-error 0.02 --terrain-error-fresh", "--map-fusion"},
     {"--planner mcds", "--edge-margin 0.05"},
+    {"--planner mcds --terrain-error 0.02 --terrain-error-fresh --map-fusion --edge-margin 0.05",
+     "--margin-shrink"},
     {"--planner mcds --terrain-error 0.02", "--world-samples 2"},
     {"--planner mcds --terrain-error 0.02", "--diagnose"},
     {"--planner mcds --terrain-error 0.02", "--exact-near 1"},
@@ -257,6 +259,9 @@ static const axis_case axis_cases[] = {
     {"--foot-fusion",
      "--planner mcds --state-error-pos 0.01 --terrain-error 0.02 --foot-fusion 0,1"},
     {"--edge-margin", "--planner mcds --edge-margin 0,0.05"},
+    {"--margin-shrink",
+     "--planner mcds --terrain-error 0.02 --terrain-error-fresh --map-fusion 1 "
+     "--edge-margin 0.05 --margin-shrink 0,1"},
     {"--world-samples", "--planner mcds --terrain-error 0.02 --world-samples 0,2"},
     {"--noise-share", "--planner mcds --noise-samples 4 --noise 0.05 --noise-share 0.1,0.5"},
     {"--model-id", "--planner mcds --model-error 0.2 --model-id 0,8"},

@@ -40,6 +40,11 @@ static void test_bad_values_say_the_range(void **st) {
        "--map-fusion needs --terrain-error-fresh: a map measured once has nothing to fuse"},
       {"--planner mcds --terrain-error 0.02 --map-fusion",
        "--map-fusion needs --terrain-error-fresh: a map measured once has nothing to fuse"},
+      /* and --margin-shrink has nothing to shrink without both */
+      {"--planner mcds --margin-shrink",
+       "--margin-shrink needs --map-fusion and --edge-margin"},
+      {"--planner mcds --terrain-error 0.02 --terrain-error-fresh --map-fusion --margin-shrink",
+       "--margin-shrink needs --map-fusion and --edge-margin"},
   };
   for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
     char cmd[512];

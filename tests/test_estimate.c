@@ -241,6 +241,50 @@ static void test_fusion_of_boxes(void **st) {
   rig_close(&r);
 }
 
+/* --margin-shrink: the margin covers the fused map's error, which falls as
+ * 1 / sqrt(n) with n maps averaged; without it the margin stays the one
+ * sized for one measurement; without fusion and a margin it is refused. */
+static void test_margin_shrinks_with_fusion(void **st) {
+  (void)st;
+  rig r;
+  rig_open(&r);
+  mtf_terrain truth;
+  assert_int_equal(mcp_world_terrain_data(r.t.world, &truth), MCP_OK);
+  mcp_view_cfg vc = {.seed = 4,
+                     .map_fusion = 1,
+                     .edge_margin = 0.1,
+                     .margin_shrink = 1,
+                     .err.terrain = 0.05,
+                     .err.terrain_fresh = 1};
+  mcp_view_cfg fixed = vc;
+  fixed.margin_shrink = 0;
+  mcp_est *e = est_open(&r, &vc, &truth), *f = est_open(&r, &fixed, &truth);
+  assert_true(mcp_est_margin(e) == 0.1); /* no map fused yet */
+  test_alloc_counts t0 = test_alloc_get();
+  for (int k = 1; k <= 9; k++) {
+    assert_int_equal(mcp_est_map(e, &truth), MCP_OK);
+    assert_int_equal(mcp_est_map(f, &truth), MCP_OK);
+    assert_true(fabs(mcp_est_margin(e) - 0.1 / sqrt((double)k)) < 1e-15);
+    assert_true(mcp_est_margin(f) == 0.1);
+  }
+  assert_int_equal(test_alloc_since(t0), 0);
+  assert_true(fabs(mcp_est_margin(e) - 0.1 / 3.0) < 1e-15);
+  /* a new run forgets the maps: the margin is one measurement's again */
+  assert_int_equal(mcp_est_restart(e, &truth), MCP_OK);
+  assert_true(mcp_est_margin(e) == 0.1);
+  mcp_est_free(e);
+  mcp_est_free(f);
+  char why[256];
+  for (int k = 0; k < 2; k++) {
+    mcp_view_cfg bad = vc;
+    if (k == 0) bad.map_fusion = 0;
+    if (k == 1) bad.edge_margin = 0;
+    assert_null(mcp_est_open(r.model, &bad, &truth, NULL, 0, why, sizeof why));
+    assert_non_null(strstr(why, "--margin-shrink needs --map-fusion and --edge-margin"));
+  }
+  rig_close(&r);
+}
+
 /* A report the model cannot hold is refused (1), counted, and the state
  * stays last cycle's. */
 static void test_refused_keeps_the_last(void **st) {
@@ -651,6 +695,7 @@ static void test_foot_fusion_measures_the_ground(void **st) {
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_foot_fusion_measures_the_ground),
+      cmocka_unit_test(test_margin_shrinks_with_fusion),
       cmocka_unit_test(test_noise_model_is_its_own),
       cmocka_unit_test(test_fusion_and_restart),
       cmocka_unit_test(test_fusion_of_boxes),

@@ -120,7 +120,7 @@ static int rows_equal(const mcp_exp_row *a, const mcp_exp_row *b) {
 static void as_version(const char *line, int v, char *out, size_t n) {
   static const int added[MCP_EXP_COLUMNS] = {1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1,
                                              1, 1, 2, 2, 3, 4, 5, 5, 5, 5, 5, 5, 5, 5, 5, 5, 5,
-                                             5, 5, 6, 6, 6, 6, 6, 6, 6, 7, 7, 7, 8, 1, 1};
+                                             5, 5, 6, 6, 6, 6, 6, 6, 6, 7, 7, 7, 8, 9, 1, 1};
   size_t at = 0;
   const char *p = line;
   for (int c = 0; c < MCP_EXP_COLUMNS && *p; c++) {
@@ -393,6 +393,55 @@ static void test_grid(void **st) {
   s.state_kalman = 0.3;
   assert_int_equal(mcp_exp_spec_configs(&s, &c, why, sizeof why), MCP_ERR_CONFIG);
   assert_non_null(strstr(why, "--model-id-params needs --model-id-grid"));
+}
+
+/* Version 9's --margin-shrink: the axis varies where a fresh map is fused
+ * under a margin (the paper's planner given both), is 0 elsewhere, and is
+ * refused where no configuration can take it. */
+static void test_grid_margin_shrink(void **st) {
+  (void)st;
+  mcp_exp_spec s;
+  mcp_exp_spec_default(&s);
+  s.n_planners = 2;
+  s.planners[0] = MCP_PLANNER_BLIND;
+  s.planners[1] = MCP_PLANNER_MCDS;
+  s.terrains[0] = "gaps";
+  s.n_terrain_errors = 1;
+  s.terrain_errors[0] = 0.05;
+  s.terrain_fresh = 1;
+  s.n_map_fusions = 2;
+  s.map_fusions[0] = 0;
+  s.map_fusions[1] = 1;
+  s.given |= 1u << MCP_EXP_GIVEN_MAP_FUSION;
+  s.n_edge_margins = 1;
+  s.edge_margins[0] = 0.1;
+  s.given |= 1u << MCP_EXP_GIVEN_EDGE_MARGIN;
+  s.n_margin_shrinks = 2;
+  s.margin_shrinks[0] = 0;
+  s.margin_shrinks[1] = 1;
+  s.given |= 1u << MCP_EXP_GIVEN_MARGIN_SHRINK;
+  mcp_exp_config *c;
+  char why[256];
+  /* blind once; MCDS without fusion once (0), with fusion 0 and 1 */
+  long n = mcp_exp_spec_configs(&s, &c, why, sizeof why);
+  if (n < 0) fail_msg("%s", why);
+  assert_int_equal(n, 1 + 1 + 2);
+  int on = 0;
+  for (long k = 0; k < n; k++) {
+    if (!c[k].view.map_fusion) assert_int_equal(c[k].view.margin_shrink, 0);
+    on += c[k].view.margin_shrink;
+  }
+  assert_int_equal(on, 1);
+  free(c);
+  /* no margin to shrink: refused, not dropped */
+  s.edge_margins[0] = 0;
+  assert_int_equal(mcp_exp_spec_configs(&s, &c, why, sizeof why), MCP_ERR_CONFIG);
+  assert_non_null(strstr(why, "--margin-shrink needs --map-fusion and --edge-margin"));
+  /* only 0 and 1, named */
+  s.edge_margins[0] = 0.1;
+  s.margin_shrinks[1] = 2;
+  assert_int_equal(mcp_exp_spec_configs(&s, &c, why, sizeof why), MCP_ERR_CONFIG);
+  assert_non_null(strstr(why, "--margin-shrink"));
 }
 
 /* Version 8's --foot-fusion: not the robot preset's (measured, no gain:
@@ -851,7 +900,7 @@ static void test_variants_and_old_files(void **st) {
     ff.cfg.view.foot_fusion = 1;
     char fl[MCP_EXP_LINE], wall[64];
     assert_true(mcp_exp_row_format(&ff, fl, sizeof fl) > 0);
-    snprintf(wall, sizeof wall, ",0,0,1,21.5,40.125\n");
+    snprintf(wall, sizeof wall, ",0,0,1,0,21.5,40.125\n");
     assert_non_null(strstr(fl, wall));
     assert_int_equal(mcp_exp_row_parse(fl, &b, why, sizeof why), 0);
     assert_true(rows_equal(&b, &ff));
@@ -875,9 +924,9 @@ static void test_variants_and_old_files(void **st) {
     assert_non_null(mf);
     mcp_exp_summary_csv(mf, &sm, 1);
     fclose(mf);
-    assert_non_null(strstr(buf, ",model_id_params,foot_fusion\n"));
+    assert_non_null(strstr(buf, ",model_id_params,foot_fusion,margin_shrink\n"));
     assert_int_equal(buf[blen - 1], '\n');
-    assert_true(blen >= 3 && !strcmp(buf + blen - 3, ",1\n"));
+    assert_true(blen >= 5 && !strcmp(buf + blen - 5, ",1,0\n"));
     free(buf);
     /* Foot fusion without a position error or without a map error, or
      * on the blind walker, is not a row the grid makes. */
@@ -897,11 +946,76 @@ static void test_variants_and_old_files(void **st) {
     char *now7 = resumed(path, mcp_exp_header_v7(), v7);
     assert_non_null(strstr(now7, line));
     free(now7);
-    /* A file of this version resumes as it is. */
-    char *now8 = resumed(path, mcp_exp_header(), fl);
-    snprintf(text, sizeof text, "%s\n%s", mcp_exp_header(), fl);
-    assert_string_equal(now8, text);
+  }
+  /* A version-8 file reads too, its rows without a shrinking margin,
+   * merges with a file of this version, and resumes as one of this
+   * version. */
+  {
+    char v8[MCP_EXP_LINE];
+    as_version(line, 8, v8, sizeof v8);
+    assert_int_equal(old_read(path, mcp_exp_header_v8(), v8, &a).cfg.view.margin_shrink, 0);
+    /* A row alone in version 8's layout (49 fields) too. */
+    assert_int_equal(mcp_exp_row_parse(v8, &b, why, sizeof why), 0);
+    assert_int_equal(b.cfg.view.margin_shrink, 0);
+    /* This version's row with a shrinking margin: the column just before
+     * the wall times, its own key, its label. */
+    mcp_exp_row ms = a;
+    ms.cfg.view.err.terrain = 0.05;
+    ms.cfg.view.err.terrain_fresh = 1;
+    ms.cfg.view.map_fusion = 1;
+    ms.cfg.view.edge_margin = 0.1;
+    ms.cfg.view.margin_shrink = 1;
+    char ml[MCP_EXP_LINE], wall[64];
+    assert_true(mcp_exp_row_format(&ms, ml, sizeof ml) > 0);
+    snprintf(wall, sizeof wall, ",0,1,21.5,40.125\n");
+    assert_non_null(strstr(ml, wall));
+    assert_int_equal(mcp_exp_row_parse(ml, &b, why, sizeof why), 0);
+    assert_true(rows_equal(&b, &ms));
+    assert_int_equal(b.cfg.view.margin_shrink, 1);
+    mcp_exp_row ms0 = ms;
+    ms0.cfg.view.margin_shrink = 0;
+    assert_false(mcp_exp_config_eq(&ms.cfg, &ms0.cfg));
+    assert_true(mcp_exp_row_cmp(&ms0, &ms) < 0);
+    char lab[160];
+    mcp_exp_config_errors(&ms.cfg, lab, sizeof lab);
+    assert_non_null(strstr(lab, " +fusion margin=0.1 +shrink"));
+    mcp_exp_config_errors(&ms0.cfg, lab, sizeof lab);
+    assert_null(strstr(lab, "shrink"));
+    /* The summary CSV's last column. */
+    mcp_exp_summary sm;
+    memset(&sm, 0, sizeof sm);
+    sm.cfg = ms.cfg;
+    char *buf = NULL;
+    size_t blen = 0;
+    FILE *mf = open_memstream(&buf, &blen);
+    assert_non_null(mf);
+    mcp_exp_summary_csv(mf, &sm, 1);
+    fclose(mf);
+    assert_true(blen >= 5 && !strcmp(buf + blen - 5, ",0,1\n"));
+    free(buf);
+    /* A shrinking margin without fusion, without a margin, or on the
+     * blind walker is not a row the grid makes. */
+    for (int k = 0; k < 3; k++) {
+      mcp_exp_row w = k == 2 ? sample_row(2, MCP_PLANNER_BLIND, 0, 0) : ms;
+      if (k == 0) w.cfg.view.map_fusion = 0;
+      if (k == 1) w.cfg.view.edge_margin = 0;
+      if (k == 2) w.cfg.view.margin_shrink = 1;
+      char wl[MCP_EXP_LINE];
+      assert_true(mcp_exp_row_format(&w, wl, sizeof wl) > 0);
+      assert_int_equal(mcp_exp_row_parse(wl, &b, why, sizeof why), MCP_ERR_ARG);
+      assert_non_null(strstr(why, k == 2 ? "terrain_error" : "margin_shrink"));
+    }
+    /* Merged with a version-8 file: one file of this version, sorted. */
+    merged_with(path, ml, &a, &ms);
+    /* A version-8 file resumed: rewritten in this version first. */
+    char *now8 = resumed(path, mcp_exp_header_v8(), v8);
+    assert_non_null(strstr(now8, line));
     free(now8);
+    /* A file of this version resumes as it is. */
+    char *now9 = resumed(path, mcp_exp_header(), ml);
+    snprintf(text, sizeof text, "%s\n%s", mcp_exp_header(), ml);
+    assert_string_equal(now9, text);
+    free(now9);
   }
   /* A new row in an old file is damage. */
   snprintf(text, sizeof text, "%s\n%s", mcp_exp_header_v1(), line);
@@ -973,6 +1087,7 @@ int main(void) {
       cmocka_unit_test(test_trial_seeds),
       cmocka_unit_test(test_grid),
       cmocka_unit_test(test_grid_foot_fusion),
+      cmocka_unit_test(test_grid_margin_shrink),
       cmocka_unit_test(test_summary),
       cmocka_unit_test(test_merge),
       cmocka_unit_test(test_pool),

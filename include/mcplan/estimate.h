@@ -87,6 +87,9 @@ const void *mcp_est_state(const mcp_est *e);
  * whether the feet have measured platform i's height (its value in *z). */
 const struct mtf_terrain *mcp_est_seen(const mcp_est *e);
 int mcp_est_known(const mcp_est *e, int i, double *z);
+/* The margin (m) the planner's map gets this cycle: --edge-margin, over
+ * sqrt(maps fused) with --margin-shrink. */
+double mcp_est_margin(const mcp_est *e);
 /* The identification: NULL without one; its estimate, a hypothesis drawn
  * by weight, the parameter count. */
 const double *mcp_est_id_estimate(const mcp_est *e);

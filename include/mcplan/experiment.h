@@ -80,7 +80,9 @@ typedef struct mcp_exp_config {
    * parameter, 0 = off; model_id_params, bit k: parameter k + 1, 0 = its
    * default set). Version 8: foot_fusion (the top under a felt foot fused
    * from the map and the reports' foot heights; 1 only with a position
-   * error and a map error). err.world_model stays NULL:
+   * error and a map error). Version 9: margin_shrink (the margin over
+   * sqrt(maps fused); 1 only with map_fusion and an edge_margin).
+   * err.world_model stays NULL:
    * the file is the spec's, named by world_model below. */
   mcp_view_cfg view;
   /* The --world-model file's name without folder and extension ("" = the
@@ -127,12 +129,13 @@ typedef struct mcp_exp_row {
  * first version (21 columns, no dgen, reuse, noise_samples, fall_tau), of
  * the second (23, no noise_samples, fall_tau) or of the third (24, no
  * fall_tau) reads with their defaults (uniform, 0, 0, 0), and --resume
- * rewrites it in this version first. Versions 5 to 8 (38, 45, 48, 49
+ * rewrites it in this version first. Versions 5 to 9 (38, 45, 48, 49, 50
  * columns) each added theirs just before the wall times, read the same
  * way (version 7's three with 0: gate off, no grid; version 8's
- * foot_fusion with 0). */
-#define MCP_EXP_VERSION 8
-#define MCP_EXP_COLUMNS 49
+ * foot_fusion and version 9's margin_shrink with 0). */
+#define MCP_EXP_VERSION 9
+#define MCP_EXP_COLUMNS 50
+#define MCP_EXP_COLUMNS_V8 49
 #define MCP_EXP_COLUMNS_V7 48
 #define MCP_EXP_COLUMNS_V6 45
 #define MCP_EXP_COLUMNS_V5 38
@@ -141,6 +144,7 @@ typedef struct mcp_exp_row {
 #define MCP_EXP_COLUMNS_V2 23
 #define MCP_EXP_COLUMNS_V1 21
 const char *mcp_exp_header(void);
+const char *mcp_exp_header_v8(void);
 const char *mcp_exp_header_v7(void);
 const char *mcp_exp_header_v6(void);
 const char *mcp_exp_header_v5(void);
@@ -148,7 +152,7 @@ const char *mcp_exp_header_v4(void);
 const char *mcp_exp_header_v3(void);
 const char *mcp_exp_header_v2(void);
 const char *mcp_exp_header_v1(void);
-/* 1 if `path` begins with an older version's header (v1 to v7), else 0. */
+/* 1 if `path` begins with an older version's header (v1 to v8), else 0. */
 int mcp_exp_file_old(const char *path);
 
 /* A grid's planner names: the planner kinds ("blind", "uct", "mcds") and
@@ -309,6 +313,9 @@ typedef struct mcp_exp_spec {
   /* Version 8: --foot-fusion 0/1 (for the configurations with a position
    * error and a map error: the others run once, with 0). */
   int n_foot_fusions, foot_fusions[2];
+  /* Version 9: --margin-shrink 0/1 (for the configurations with map
+   * fusion and a margin: the others run once, with 0). */
+  int n_margin_shrinks, margin_shrinks[2];
   int terrain_fresh; /* --terrain-error-fresh for every terrain error */
   /* Version 6: the state estimator's options, one value for every
    * planner configuration (--contact-base, --leg-velocity 0|1,
@@ -354,6 +361,7 @@ enum { MCP_EXP_GIVEN_DGEN,
        MCP_EXP_GIVEN_MODEL_ID_GRID,
        MCP_EXP_GIVEN_MODEL_ID_PARAMS,
        MCP_EXP_GIVEN_FOOT_FUSION,
+       MCP_EXP_GIVEN_MARGIN_SHRINK,
        MCP_EXP_GIVEN__COUNT };
 
 /* Defaults: biped2d on its default terrain, blind, horizon 3, budget 30,

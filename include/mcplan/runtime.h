@@ -435,6 +435,12 @@ typedef struct mcp_view_cfg {
   double edge_margin;        /* m: the planner's map has every edge that borders a
                          gap moved this far inward, and every box this much
                          larger on each side (--edge-margin; 0) */
+  int margin_shrink;         /* with --map-fusion: the margin covers the fused map's
+                        error, which falls as 1 / sqrt(n) with the n maps
+                        averaged, so the margin applied is edge_margin /
+                        sqrt(n) (a margin sized for one measurement closes
+                        passages the averaged map no longer needs closed;
+                        --margin-shrink) */
   int world_samples;         /* K worlds drawn each cycle from the error model around
                         the planner's map (and, with a model error, K
                         parameter draws), on which the planner's K noise

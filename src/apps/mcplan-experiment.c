@@ -89,6 +89,9 @@ static void usage(FILE *f) {
       "                      reports' foot heights (biped2d; only with a position and\n"
       "                      a map error, the others run once with 0; the robot\n"
       "                      preset's with both)\n"
+      "  --margin-shrink LIST  0,1: with --map-fusion, the margin over sqrt(maps fused)\n"
+      "                      (only with fusion and a margin, the others run once with\n"
+      "                      0; the robot preset's on Cassie with a fresh map error)\n"
       "run:\n"
       "  --domain NAME       biped2d|cassie (biped2d)\n"
       "  --model FILE        cassie MJCF\n"
@@ -371,7 +374,7 @@ int main(int argc, char **argv) {
         "--noise-share", "--map-fusion", "--edge-margin", "--contact-base", "--leg-velocity",
         "--state-filter", "--state-filter-axes", "--state-kalman", "--state-kalman-bias", "--model-id",
         "--model-id-sigma", "--state-kalman-gate", "--model-id-grid", "--model-id-params",
-        "--foot-fusion", NULL};
+        "--foot-fusion", "--margin-shrink", NULL};
     int mine = 0;
     for (int k = 0; own[k]; k++) mine |= !strcmp(f, own[k]);
     if (!mine) {
@@ -454,10 +457,11 @@ int main(int argc, char **argv) {
       s.n_reuses = n;
       s.given |= 1u << MCP_EXP_GIVEN_REUSE;
     } else if (!strcmp(f, "--preset") || !strcmp(f, "--ground-fix") ||
-               !strcmp(f, "--map-fusion") || !strcmp(f, "--foot-fusion")) {
+               !strcmp(f, "--map-fusion") || !strcmp(f, "--foot-fusion") ||
+               !strcmp(f, "--margin-shrink")) {
       /* Two-valued lists: presets by name, the fix and the fusions as 0/1. */
       int preset = !strcmp(f, "--preset"), fusion = !strcmp(f, "--map-fusion");
-      int feet = !strcmp(f, "--foot-fusion");
+      int feet = !strcmp(f, "--foot-fusion"), shrink = !strcmp(f, "--margin-shrink");
       char *items[MCP_EXP_MAX_LIST];
       int n = split(v, items, MCP_EXP_MAX_LIST, f);
       if (n < 0) return 2;
@@ -468,6 +472,7 @@ int main(int argc, char **argv) {
       }
       int *dst = preset ? s.presets : fusion ? s.map_fusions
                                   : feet     ? s.foot_fusions
+                                  : shrink   ? s.margin_shrinks
                                              : s.ground_fixes;
       for (int k = 0; k < n; k++) {
         int x = preset                   ? mcp_exp_preset_parse(items[k])
@@ -488,6 +493,7 @@ int main(int argc, char **argv) {
       if (preset) s.n_presets = n;
       else if (fusion) s.n_map_fusions = n, s.given |= 1u << MCP_EXP_GIVEN_MAP_FUSION;
       else if (feet) s.n_foot_fusions = n, s.given |= 1u << MCP_EXP_GIVEN_FOOT_FUSION;
+      else if (shrink) s.n_margin_shrinks = n, s.given |= 1u << MCP_EXP_GIVEN_MARGIN_SHRINK;
       else s.n_ground_fixes = n, s.given |= 1u << MCP_EXP_GIVEN_GROUND_FIX;
     } else if (!strcmp(f, "--world-samples")) {
       if (count_list(v, f, s.world_samples, &s.n_world_samples)) return 2;

@@ -325,7 +325,7 @@ int main(int argc, char **argv) {
            vc->model_id, vc->model_id_sigma);
     printf(", \"state_kalman_gate\": %.17g, \"model_id_grid\": %d, \"model_id_params\": %u",
            vc->state_kalman_gate, vc->model_id_grid, vc->model_id_params);
-    printf(", \"foot_fusion\": %d", vc->foot_fusion);
+    printf(", \"foot_fusion\": %d, \"margin_shrink\": %d", vc->foot_fusion, vc->margin_shrink);
     if (held) {
       mcp_held_stats hs;
       mcp_held_stats_get(held, &hs);

@@ -212,6 +212,7 @@ int main(int argc, char **argv) {
                              : vc->foot_fusion      ? "--foot-fusion"
                              : vc->state_filter > 0 ? "--state-filter"
                              : vc->edge_margin > 0  ? "--edge-margin"
+                             : vc->margin_shrink    ? "--margin-shrink"
                              : vc->world_samples    ? "--world-samples"
                              : vc->exact_near > 0   ? "--exact-near"
                              : vc->diagnose         ? "--diagnose"

@@ -158,7 +158,7 @@ int mcp_est_uses_felt(const mcp_view_cfg *c) {
 
 static int uses_map(const mcp_view_cfg *c) {
   return c->ground_fix || c->map_fusion || c->foot_fusion || c->contact_base || c->leg_velocity ||
-         c->edge_margin > 0;
+         c->edge_margin > 0 || c->margin_shrink;
 }
 
 int mcp_est_needed(const mcp_view_cfg *c) {
@@ -206,6 +206,14 @@ mcp_est *mcp_est_open(mcp_world *model, const mcp_view_cfg *cfg, const mtf_terra
   e->planned = e->seen;
   map_z_take(e);
   if (cfg->edge_margin > 0) mcp_est_margin_map(&e->seen, cfg->edge_margin, NULL, NULL, &e->planned);
+  /* Here, not in the view: the daemon's estimator (src/lcm/pnode.c) opens
+   * through this too. */
+  if (cfg->margin_shrink && !(cfg->map_fusion && cfg->edge_margin > 0)) {
+    snprintf(why, n,
+             "--margin-shrink needs --map-fusion and --edge-margin: it shrinks a margin "
+             "as the fused map's error falls");
+    goto fail;
+  }
   if ((cfg->contact_base || cfg->leg_velocity) &&
       (!model->base || !model->shift_base || !model->feet || e->seen.n_boxes > 0)) {
     snprintf(why, n, "%s: %s has no planar feet to estimate from",
@@ -986,11 +994,18 @@ int mcp_est_take(mcp_est *e, const void *state, const int *felt) {
 mtf_terrain *mcp_est_map_edit(mcp_est *e) { return &e->seen; }
 void mcp_est_map_changed(mcp_est *e) { e->map_dirty = 1; }
 
+double mcp_est_margin(const mcp_est *v) {
+  double m = v->cfg.edge_margin;
+  /* --margin-shrink: the mean of n maps is off by 1 / sqrt(n) of one. */
+  if (m > 0 && v->cfg.margin_shrink && v->n_fused > 1) m /= sqrt((double)v->n_fused);
+  return m;
+}
+
 int mcp_est_commit(mcp_est *v, int running) {
   const mcp_domain *dm = mcp_world_domain(v->model);
   char why[256];
   int rc;
-  double m = v->cfg.edge_margin;
+  double m = mcp_est_margin(v);
   if (!v->refused && (v->map_dirty || m > 0)) {
     const mtf_terrain *plan = &v->seen;
     if (m > 0) {

@@ -96,6 +96,7 @@ static const col_def cols[] = {
     {"model_id_grid", T_INT, 7, "0", C(view.model_id_grid), 0, 9},
     {"model_id_params", T_INT, 7, "0", C(view.model_id_params), 0, (1u << MCP_MAX_PARAMS) - 1},
     {"foot_fusion", T_INT, 8, "0", C(view.foot_fusion), 0, 1},
+    {"margin_shrink", T_INT, 9, "0", C(view.margin_shrink), 0, 1},
     {"wall_ms_mean", T_NUM, 1, NULL, R(wall_ms_mean), 0, 0},
     {"wall_ms_max", T_NUM, 1, NULL, R(wall_ms_max), 0, 0},
 };
@@ -125,6 +126,7 @@ static const char *header_of(int v) {
 }
 
 const char *mcp_exp_header(void) { return header_of(MCP_EXP_VERSION); }
+const char *mcp_exp_header_v8(void) { return header_of(8); }
 const char *mcp_exp_header_v7(void) { return header_of(7); }
 const char *mcp_exp_header_v6(void) { return header_of(6); }
 const char *mcp_exp_header_v5(void) { return header_of(5); }
@@ -357,7 +359,7 @@ static int row_consistent(const mcp_exp_row *r) {
                 v->edge_margin != 0 || v->contact_base || v->leg_velocity || v->state_filter != 0 ||
                 v->state_filter_axes || v->state_kalman != 0 || v->model_id || v->model_id_sigma != 0 ||
                 v->state_kalman_gate != 0 || v->model_id_grid || v->model_id_params ||
-                v->foot_fusion))
+                v->foot_fusion || v->margin_shrink))
     return col_index("terrain_error");
   /* A gate and a grid act through the Kalman filter, the parameters on the
    * grid only with a grid (the grid makes no such row: estimate.c refuses
@@ -369,6 +371,9 @@ static int row_consistent(const mcp_exp_row *r) {
    * error: without both, estimate.c refuses it and the grid makes it 0. */
   if (v->foot_fusion && !(v->err.state_pos > 0 && v->err.terrain > 0))
     return col_index("foot_fusion");
+  /* A margin shrinks as maps are fused: without both, estimate.c refuses
+   * it and the grid makes it 0. */
+  if (v->margin_shrink && !(v->map_fusion && v->edge_margin > 0)) return col_index("margin_shrink");
   /* A success ended for no cause; a failure for one. */
   if (r->success ? r->cause != MCP_EXP_CAUSE_NONE : r->cause == MCP_EXP_CAUSE_NONE) return col_index("cause");
   return MCP_ERR_ARG;
@@ -510,6 +515,7 @@ const char *mcp_exp_config_errors(const mcp_exp_config *c, char *buf, size_t n) 
   if (c->view.map_fusion) ADD(" +fusion");
   if (c->view.foot_fusion) ADD(" +ffuse");
   if (c->view.edge_margin > 0) ADD(" margin=%g", c->view.edge_margin);
+  if (c->view.margin_shrink) ADD(" +shrink");
   if (c->view.world_samples) ADD(" W=%d", c->view.world_samples);
   if (c->view.contact_base) ADD(" +cbase");
   if (c->view.leg_velocity) ADD(" +legvel");
@@ -591,6 +597,8 @@ int mcp_exp_row_cmp(const mcp_exp_row *a, const mcp_exp_row *b) {
   if (!c) c = cmp_i(x->view.model_id_params, y->view.model_id_params);
   /* Version 8's after version 7's. */
   if (!c) c = cmp_i(x->view.foot_fusion, y->view.foot_fusion);
+  /* Version 9's after version 8's. */
+  if (!c) c = cmp_i(x->view.margin_shrink, y->view.margin_shrink);
   if (!c) c = cmp_i(a->trial, b->trial);
   return c;
 }

@@ -110,7 +110,7 @@ static void expand_preset(const mcp_exp_spec *s, mcp_exp_config *x) {
       "--world-samples", "--noise-share", "--map-fusion", "--edge-margin",
       "--contact-base", "--leg-velocity", "--state-filter", "--state-kalman",
       "--model-id", "--model-id-sigma", "--noise-samples", "--state-kalman-gate",
-      "--model-id-grid", "--model-id-params", "--foot-fusion"};
+      "--model-id-grid", "--model-id-params", "--foot-fusion", "--margin-shrink"};
   for (int k = 0; k < MCP_EXP_GIVEN__COUNT; k++)
     if (s->given & (1u << k)) mcp_opts_mark_given(&o, flag[k]);
   char why[128];
@@ -147,6 +147,7 @@ static void expand_preset(const mcp_exp_spec *s, mcp_exp_config *x) {
   if (!(s->given & (1u << MCP_EXP_GIVEN_MODEL_ID_PARAMS)))
     x->view.model_id_params = o.view.model_id_params;
   if (!(s->given & (1u << MCP_EXP_GIVEN_FOOT_FUSION))) x->view.foot_fusion = o.view.foot_fusion;
+  if (!(s->given & (1u << MCP_EXP_GIVEN_MARGIN_SHRINK))) x->view.margin_shrink = o.view.margin_shrink;
 }
 
 /* Stage 1a: the grid's main lists in range, every name a results name. */
@@ -205,7 +206,8 @@ static int spec_check_values(const mcp_exp_spec *s, char *why, size_t wn) {
   } bits[] = {{"--reuse", s->n_reuses, s->reuses},
               {"--ground-fix", s->n_ground_fixes, s->ground_fixes},
               {"--map-fusion", s->n_map_fusions, s->map_fusions},
-              {"--foot-fusion", s->n_foot_fusions, s->foot_fusions}};
+              {"--foot-fusion", s->n_foot_fusions, s->foot_fusions},
+              {"--margin-shrink", s->n_margin_shrinks, s->margin_shrinks}};
   for (size_t b = 0; b < sizeof bits / sizeof bits[0]; b++) {
     if (bits[b].n < 0 || bits[b].n > 2) {
       snprintf(why, wn, "%s: 0, 1 or 0,1", bits[b].flag);
@@ -291,11 +293,13 @@ enum { AX_H,
        AX_KG,
        AX_MIG,
        AX_FF,
+       AX_MS,
        AX__N };
 static const int axis_scope[AX__N] = {PLANNED, PLANNED, PLANNED, PLANNED, MCDS_ONLY,
                                       MCDS_ONLY, PLANNED, PLANNED, PLANNED, PLANNED,
                                       PLANNED, ALL, PLANNED, PLANNED, PLANNED, PLANNED,
-                                      PLANNED, PLANNED, PLANNED, PLANNED, PLANNED, PLANNED};
+                                      PLANNED, PLANNED, PLANNED, PLANNED, PLANNED, PLANNED,
+                                      PLANNED};
 typedef struct axes {
   double vals[AX__N][MCP_EXP_MAX_LIST];
   int nv[AX__N];
@@ -329,7 +333,8 @@ static size_t spec_axes(const mcp_exp_spec *s, axes *g) {
                   {s->n_model_id_sigmas, s->model_id_sigmas, NULL, 0},
                   {s->n_kalman_gates, s->kalman_gates, NULL, 0},
                   {s->n_model_id_grids, NULL, s->model_id_grids, 0},
-                  {s->n_foot_fusions, NULL, s->foot_fusions, 0}};
+                  {s->n_foot_fusions, NULL, s->foot_fusions, 0},
+                  {s->n_margin_shrinks, NULL, s->margin_shrinks, 0}};
   size_t cap = (size_t)s->n_terrains * (size_t)s->n_noises * (size_t)s->n_planners;
   for (int a = 0; a < AX__N; a++) {
     g->nv[a] = src[a].n ? src[a].n : 1;
@@ -397,6 +402,7 @@ static void config_at(const mcp_exp_spec *s, const axes *g, int t, int z, int p,
     /* Version 8's: kept or dropped once the preset has said its part
      * (mcp_exp_spec_configs). */
     x->view.foot_fusion = (int)vals[AX_FF][at[AX_FF]];
+    x->view.margin_shrink = (int)vals[AX_MS][at[AX_MS]];
   } else {
     x->noise_share = 0.1;
   }
@@ -457,6 +463,9 @@ long mcp_exp_spec_configs(const mcp_exp_spec *s, mcp_exp_config **out,
            * position error (estimate.c refuses it without both): without,
            * the configuration runs once, with 0. */
           if (!(x.view.err.state_pos > 0 && x.view.err.terrain > 0)) x.view.foot_fusion = 0;
+          /* A margin shrinks only as maps are fused (estimate.c refuses it
+           * without fusion and a margin): without, it runs once, with 0. */
+          if (!(x.view.map_fusion && x.view.edge_margin > 0)) x.view.margin_shrink = 0;
           /* A value repeated in a list would run twice under one key. */
           for (long j = 0; keep && j < n; j++)
             if (mcp_exp_config_eq(&c[j], &x)) keep = 0;
@@ -470,11 +479,12 @@ long mcp_exp_spec_configs(const mcp_exp_spec *s, mcp_exp_config **out,
   /* A gate, a grid, grid parameters or foot fusion asked for that no
    * configuration can take would vanish from the results unsaid: refused,
    * in mcplan-run's words. */
-  int kalman_any = 0, grid_any = 0, ffuse_any = 0;
+  int kalman_any = 0, grid_any = 0, ffuse_any = 0, shrink_any = 0;
   for (long j = 0; j < n; j++) {
     kalman_any |= c[j].view.state_kalman > 0;
     grid_any |= c[j].view.model_id_grid > 0;
     ffuse_any |= c[j].view.foot_fusion;
+    shrink_any |= c[j].view.margin_shrink;
   }
   const char *unused = NULL;
   for (int k = 0; k < s->n_kalman_gates && !kalman_any && !unused; k++)
@@ -489,6 +499,9 @@ long mcp_exp_spec_configs(const mcp_exp_spec *s, mcp_exp_config **out,
       unused =
           "--foot-fusion needs a position error and a map error (--state-error-pos and "
           "--terrain-error above 0)";
+  for (int k = 0; k < s->n_margin_shrinks && !shrink_any && !unused; k++)
+    if (s->margin_shrinks[k])
+      unused = "--margin-shrink needs --map-fusion and --edge-margin (a fresh map error fused, a margin)";
   if (unused) {
     free(c);
     snprintf(why, wn, "%s", unused);

@@ -156,7 +156,7 @@ void mcp_exp_summary_csv(FILE *f, const mcp_exp_summary *s, long n) {
       "preset,terrain_error,terrain_fresh,state_error_pos,state_error_vel,model_error,"
       "world_model,ground_fix,map_fusion,edge_margin,world_samples,noise_share,falls,obstacle,"
       "short,unknown,model_id,model_id_sigma,state_kalman_gate,model_id_grid,model_id_params,"
-      "foot_fusion\n",
+      "foot_fusion,margin_shrink\n",
       f);
   for (long k = 0; k < n; k++) {
     const mcp_exp_summary *q = &s[k];
@@ -197,7 +197,8 @@ void mcp_exp_summary_csv(FILE *f, const mcp_exp_summary *s, long n) {
     fprintf(f, ",%d", c->view.model_id);
     csv_num(f, c->view.model_id_sigma);
     csv_num(f, c->view.state_kalman_gate);
-    fprintf(f, ",%d,%u,%d", c->view.model_id_grid, c->view.model_id_params, c->view.foot_fusion);
+    fprintf(f, ",%d,%u,%d,%d", c->view.model_id_grid, c->view.model_id_params, c->view.foot_fusion,
+            c->view.margin_shrink);
     fputc('\n', f);
   }
 }

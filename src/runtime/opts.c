@@ -358,6 +358,10 @@ static const flag_def flags[] = {
      NULL, NULL,
      "robust: the planner's map with every gap's edges moved\n"
      "M inward and every box M larger on each side"},
+    {"--margin-shrink", NULL, F_BOOL, AT(view.margin_shrink), 0, 0, 0, NULL, NULL, NULL, 0, NULL,
+     NULL,
+     "robust: with --map-fusion, the margin shrinks as the\n"
+     "fused map's error does: M / sqrt(maps fused)"},
     {"--world-samples", "K", F_WHOLE, AT(view.world_samples), 0, MCP_MAX_SAMPLES, 0,
      "a sample count", NULL, NULL, 0, NULL, NULL,
      "robust: plans re-checked on K worlds drawn each cycle\n"

@@ -275,7 +275,7 @@ void mcp_view_stats_get(const mcp_view *v, mcp_view_stats *out) {
 static int draw_samples(mcp_view *v, const mcp_obs *to, const mcp_obs *so) {
   char why[256];
   const mtf_terrain *seen = mcp_est_seen(v->est);
-  double m = v->cfg.edge_margin;
+  double m = mcp_est_margin(v->est);
   for (int k = 0; k < v->n_samples; k++) {
     v->scratch = *seen;
     int rc = measure(&v->scratch, v->cfg.err.terrain, &v->rng_samples);
