@@ -113,6 +113,10 @@ static void expand_preset(const mcp_exp_spec *s, mcp_exp_config *x) {
       "--model-id-grid", "--model-id-params", "--foot-fusion", "--margin-shrink"};
   for (int k = 0; k < MCP_EXP_GIVEN__COUNT; k++)
     if (s->given & (1u << k)) mcp_opts_mark_given(&o, flag[k]);
+  /* What a preset row reads of the given axes (--margin-shrink's row asks
+   * whether the map is fused under a margin). */
+  if (s->given & (1u << MCP_EXP_GIVEN_MAP_FUSION)) o.view.map_fusion = x->view.map_fusion;
+  if (s->given & (1u << MCP_EXP_GIVEN_EDGE_MARGIN)) o.view.edge_margin = x->view.edge_margin;
   char why[128];
   if (mcp_opts_apply_preset(&o, why, sizeof why) != MCP_OK) return;
   if (!(s->given & (1u << MCP_EXP_GIVEN_DGEN)) && x->planner == MCP_PLANNER_MCDS)

@@ -646,7 +646,8 @@ enum { PRE_ALL,
        PRE_STATE_MODEL,
        PRE_NOISE,
        PRE_QUIET,
-       PRE_CASSIE_MAP };
+       PRE_CASSIE_MAP,
+       PRE_CASSIE_FUSED };
 /* The learned generator's model (models/dgen-learned.txt) was trained on
  * the planar biped's six actions: Cassie's MCDS keeps the uniform one. */
 static const preset_row robot_preset[] = {{"--dgen", "learned", PRE_MCDS_BIPED2D},
@@ -716,6 +717,16 @@ static const preset_row robot_preset[] = {{"--dgen", "learned", PRE_MCDS_BIPED2D
                                              exact boxes on the tuning seeds:
                                              docs/results/imperfect.md) */
                                           {"--edge-margin", "0.1", PRE_CASSIE_MAP},
+                                          /* and with the boxes re-measured and
+                                             fused, that margin over sqrt(maps
+                                             fused): the mean's error (tuning
+                                             seeds, boxes 5 cm off each cycle:
+                                             course 14 against 11 of 20, field
+                                             5 against 0 of 20, exact boxes 11
+                                             and 7; docs/results/imperfect.md).
+                                             After the margin's row: it reads
+                                             the fusion and margin set by now */
+                                          {"--margin-shrink", NULL, PRE_CASSIE_FUSED},
                                           {NULL, NULL, 0}};
 
 /* Whether the reported state is off: the error configured (in process),
@@ -758,6 +769,9 @@ static int preset_applies(const preset_row *r, const mcp_opts *o) {
     case PRE_CASSIE_MAP:
       return o->world.domain && !strcmp(o->world.domain, "cassie") &&
              (o->view.err.terrain > 0 || o->view.est_terrain > 0);
+    case PRE_CASSIE_FUSED:
+      return o->world.domain && !strcmp(o->world.domain, "cassie") && o->view.map_fusion &&
+             o->view.edge_margin > 0;
     default: return 1;
   }
 }
