@@ -2,19 +2,24 @@
 # (src/apps/mcplan-cassie-walk.c; linked by the Makefile's CASSIE_APPS).
 
 # Instructions per simulated second of Cassie walking (callgrind, inside
-# cas_advance), on the full model (the world's) and on the planning model
-# (models/cassie-plan.xml, docs/cassie-weave.md):
+# cas_advance), on the full model (the world's) and on the planning models
+# (models/cassie-plan.xml, rigid legs; models/cassie-plan-soft.xml, the
+# springs kept; docs/cassie-weave.md section 5; the plan bound holds both):
 #   make callgrind-cassie [CALLGRIND_BOUND=N] [CALLGRIND_PLAN_BOUND=N]
 .PHONY: callgrind-cassie
 callgrind-cassie: $(BUILD)/mcplan-cassie-walk
 	@bash tools/callgrind.sh $(BUILD) 6 cassie-walk $(CALLGRIND_BOUND)
 	@bash tools/weave-callgrind.sh $(BUILD) 6 models/cassie-plan.xml $(CALLGRIND_PLAN_BOUND)
+	@bash tools/weave-callgrind.sh $(BUILD) 6 models/cassie-plan-soft.xml $(CALLGRIND_PLAN_BOUND)
 
-# How well the planning model predicts the full one: the next 0.3 s cycle
-# from 300 states sampled from random walking (docs/figures/cassie-plan-error.txt).
+# How well the planning models predict the full one: the next 0.3 s cycle
+# from 300 states sampled from random walking, models/cassie-plan.xml then
+# models/cassie-plan-soft.xml (docs/figures/cassie-plan-error.txt).
 .PHONY: cassie-plan-error
 cassie-plan-error: $(BUILD)/mcplan-cassie-walk
-	@$(BUILD)/mcplan-cassie-walk model-error | tee docs/figures/cassie-plan-error.txt
+	@{ $(BUILD)/mcplan-cassie-walk model-error && \
+	   CAS_PLAN_MODEL=models/cassie-plan-soft.xml $(BUILD)/mcplan-cassie-walk model-error; } | \
+	  tee docs/figures/cassie-plan-error.txt
 
 # How hard the field is: each action held for 30 s on 100 field layouts,
 # failed by the field's rule (fell, touched a box or under half the goal distance)
