@@ -3,7 +3,9 @@
  * walls; the generator's route exists and, replayed in MuJoCo, clears
  * every box and passes the end line (so a trial can succeed); holding any
  * one action touches a barrier; a trial's terminal cause tells a contact
- * from a fall; the planning model walks on its own longer step; bad
+ * from a fall; the planning models walk on their own longer steps (the
+ * soft one keeps the springs and predicts the full model within a few
+ * millimetres a cycle, from states carried over as portable states); bad
  * arguments are refused. */
 #include <math.h>
 #include <setjmp.h>
@@ -20,6 +22,8 @@
 #include "cassie/course.h"
 #include "cassie/state.h"
 #include "mcplan/cassie.h"
+#include "mcplan/portable.h"
+#include "mcplan/rng.h"
 #include "mcplan/runtime.h"
 #include "support/cassie.h"
 #include "support/cli.h"
@@ -186,6 +190,109 @@ static void test_plan_model_walks(void **st) {
   cas_world_free(&full);
 }
 
+/* The soft planning model (models/cassie-plan-soft.xml) has the full
+ * model's joints in the same order under the same names, keeps the shin
+ * and heel springs' stiffness (with armature on them), closes the achilles
+ * rods as the full model does, takes 36 steps a 0.3 s cycle (a step the
+ * full model refuses), and, from states of the full model walking that
+ * cross as portable states, predicts the next cycle's pelvis position
+ * within 4 mm on average (7 mm for the rigid-legged models/cassie-plan.xml
+ * on the same states) and 1 cm at most; it walks 30 s upright. */
+static void test_plan_soft_model(void **st) {
+  (void)st;
+  static cas_world w, full;
+  char why[256] = "";
+  assert_int_equal(cas_world_init(&w, "models/cassie-plan-soft.xml", CAS_TERRAIN_FLAT, 1, why,
+                                  sizeof why),
+                   MCP_OK);
+  assert_int_equal(cas_world_init(&full, TCAS_MODEL, CAS_TERRAIN_FLAT, 1, why, sizeof why),
+                   MCP_OK);
+  const mjModel *m = w.m, *f = full.m;
+  assert_true(fabs(m->opt.timestep * 36 - 0.3) < 1e-12);
+  assert_int_equal(cas_world_set_rates(&full, m->opt.timestep, 1), MCP_ERR_CONFIG);
+  assert_int_equal(m->nq, f->nq);
+  assert_int_equal(m->nv, f->nv);
+  assert_int_equal(m->njnt, f->njnt);
+  for (int j = 0; j < m->njnt; j++) {
+    assert_string_equal(mj_id2name(m, mjOBJ_JOINT, j), mj_id2name(f, mjOBJ_JOINT, j));
+    assert_int_equal(m->jnt_qposadr[j], f->jnt_qposadr[j]);
+    assert_int_equal(m->jnt_type[j], f->jnt_type[j]);
+  }
+  static const char *const springs[] = {"left-shin", "left-heel-spring", "right-shin",
+                                        "right-heel-spring"};
+  for (int i = 0; i < 4; i++) {
+    int j = mj_name2id(m, mjOBJ_JOINT, springs[i]);
+    assert_true(j >= 0);
+    assert_true(m->jnt_stiffness[j] > 1000);
+    assert_true(m->jnt_stiffness[j] == f->jnt_stiffness[j]);
+    assert_true(m->dof_armature[m->jnt_dofadr[j]] > 0);
+  }
+  /* the two achilles connects, the plantar chains as four joint rows */
+  int connects = 0, joints = 0;
+  for (int i = 0; i < m->neq; i++) {
+    connects += m->eq_type[i] == mjEQ_CONNECT;
+    joints += m->eq_type[i] == mjEQ_JOINT;
+  }
+  assert_int_equal(connects, 2);
+  assert_int_equal(joints, 4);
+
+  mcp_domain dw, dp;
+  cas_domain(&full, &dw);
+  cas_domain(&w, &dp);
+  void *walker = tcas_new_state(&full, &dw), *a = malloc(dw.state_size),
+       *b = tcas_new_state(&w, &dp);
+  assert_non_null(walker);
+  assert_non_null(a);
+  assert_non_null(b);
+  mcp_rng r;
+  mcp_rng_seed(&r, 5);
+  double sum = 0, worst = 0;
+  int n = 0;
+  while (n < 12) {
+    mcp_features fw = {0};
+    assert_int_equal(dw.advance(dw.ctx, walker, (int)mcp_rng_below(&r, CAS_N_ACTIONS), dw.cycle,
+                                &fw),
+                     MCP_OK);
+    assert_int_equal(fw.terminal, 0);
+    if (((cas_state *)walker)->time < 1.5) continue; /* past the first steps */
+    int act = (int)mcp_rng_below(&r, CAS_N_ACTIONS);
+    mcp_portable sent;
+    assert_int_equal(cas_portable_export(&full.ctx0, walker, &sent), MCP_OK);
+    assert_int_equal(cas_portable_import(&w.ctx0, &sent, b), MCP_OK);
+    memcpy(a, walker, dw.state_size);
+    mcp_features fa = {0}, fb = {0};
+    assert_int_equal(dw.advance(dw.ctx, a, act, dw.cycle, &fa), MCP_OK);
+    assert_int_equal(dp.advance(dp.ctx, b, act, dp.cycle, &fb), MCP_OK);
+    assert_int_equal(fa.terminal, 0);
+    assert_int_equal(fb.terminal, 0);
+    mcp_obs oa, ob;
+    dw.observe(dw.ctx, a, &oa);
+    dp.observe(dp.ctx, b, &ob);
+    double e = hypot(ob.x - oa.x, ob.y - oa.y);
+    sum += e;
+    worst = fmax(worst, e);
+    n++;
+  }
+  printf("soft planning model: next-cycle pelvis position error mean %.4f max %.4f m\n", sum / n,
+         worst);
+  assert_true(sum / n < 0.004);
+  assert_true(worst < 0.01);
+
+  cas_state_start(&w, b);
+  mcp_features fs = {0};
+  for (int c = 0; c < 100 && !fs.terminal; c++)
+    assert_int_equal(dp.advance(dp.ctx, b, c % 20 < 10 ? CAS_WALK : CAS_SIDE_LEFT, dp.cycle, &fs),
+                     MCP_OK);
+  assert_int_equal(fs.terminal, 0);
+  assert_true(fabs(fs.time - 30.0) < 1e-9);
+  assert_true(fs.progress > 12.0);
+  free(walker);
+  free(a);
+  free(b);
+  cas_world_free(&w);
+  cas_world_free(&full);
+}
+
 /* Bad names, sizes and arguments are refused with a reason. */
 static void test_bad_input(void **st) {
   (void)st;
@@ -211,6 +318,7 @@ int main(void) {
       cmocka_unit_test(test_held_action_touches),
       cmocka_unit_test(test_blind_run_cause),
       cmocka_unit_test(test_plan_model_walks),
+      cmocka_unit_test(test_plan_soft_model),
       cmocka_unit_test(test_bad_input),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
