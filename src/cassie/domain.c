@@ -278,7 +278,8 @@ static int init(cas_world *w, const char *model_path, int terrain_kind,
   if ((rc = keep_parameters(w, why, n)) != MCP_OK) goto bad;
   if ((rc = cas_ctrl_cfg_init(cfg, m, w->ctrl_dt, why, n)) != MCP_OK) goto bad;
   /* a model file may declare a step longer than 4 ms for itself (the
-   * planning model, models/cassie-plan.xml, which has no stiff springs) */
+   * planning models: models/cassie-plan.xml, which has no stiff springs,
+   * and models/cassie-plan-soft.xml, whose springs carry armature) */
   w->dt_max = fmax(4e-3, m->opt.timestep);
   /* the model's own step gets the same time-constant floor as any other */
   if ((rc = cas_world_set_rates(w, m->opt.timestep, 1)) != MCP_OK) {
