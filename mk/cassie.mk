@@ -14,12 +14,13 @@ callgrind-cassie: $(BUILD)/mcplan-cassie-walk
 
 # How well the planning models predict the full one: the next 0.3 s cycle
 # from 300 states sampled from random walking, models/cassie-plan.xml then
-# models/cassie-plan-soft.xml (docs/figures/cassie-plan-error.txt).
+# models/cassie-plan-soft.xml, then the next 15 cycles (a 4.5 s plan) of
+# each (docs/figures/cassie-plan-error.txt).
 .PHONY: cassie-plan-error
 cassie-plan-error: $(BUILD)/mcplan-cassie-walk
-	@{ $(BUILD)/mcplan-cassie-walk model-error && \
-	   CAS_PLAN_MODEL=models/cassie-plan-soft.xml $(BUILD)/mcplan-cassie-walk model-error; } | \
-	  tee docs/figures/cassie-plan-error.txt
+	@{ for k in 1 15; do for m in models/cassie-plan.xml models/cassie-plan-soft.xml; do \
+	     CAS_CYCLES=$$k CAS_PLAN_MODEL=$$m $(BUILD)/mcplan-cassie-walk model-error || exit 1; \
+	   done; done; } | tee docs/figures/cassie-plan-error.txt
 
 # How hard the field is: each action held for 30 s on 100 field layouts,
 # failed by the field's rule (fell, touched a box or under half the goal distance)

@@ -23,7 +23,7 @@
  * "weave": the generator's routes replayed in MuJoCo (CAS_SEEDS, CAS_SEED0,
  *   CAS_CLEAR, CAS_EVERY; see weave_check).
  * "model-error": a planning model's next-cycle prediction against the
- *   world's model (CAS_PLAN_MODEL, CAS_SEEDS; see model_error).
+ *   world's model (CAS_PLAN_MODEL, CAS_SEEDS, CAS_CYCLES; see model_error).
  * "reference", "primitives": see their functions.
  * "accuracy": every action held for `seconds` (60), the mean velocity and
  *   yaw rate over its last two thirds against the targets, then a random
@@ -445,8 +445,10 @@ static int weave_held(const char *model, double secs) {
  * CAS_SEEDS (300) states sampled along random walking on the world's model
  * (a random action every cycle, one state every cycle, restarting at the
  * start after a fall), the next 0.3 s cycle under a random action, on
- * both; the state is copied as it is (the planning model's couplings pull
- * its passive joints onto their curves within a few steps). Prints the
+ * both (CAS_CYCLES=k: the next k cycles, a random action each, the same
+ * on both; stopped at a fall); the state is copied as it is (the planning
+ * model's couplings pull its passive joints onto their curves within a
+ * few steps). Prints the
  * pelvis position, heading and velocity errors (mean, 95th percentile,
  * max) and how many predicted a fall the world did not (or back). */
 static int cmp_dbl(const void *a, const void *b) {
@@ -457,7 +459,8 @@ static int cmp_dbl(const void *a, const void *b) {
 static int model_error(const char *model) {
   const char *plan = getenv("CAS_PLAN_MODEL") ? getenv("CAS_PLAN_MODEL") : "models/cassie-plan.xml";
   int n = getenv("CAS_SEEDS") ? atoi(getenv("CAS_SEEDS")) : 300;
-  if (n < 1 || n > 100000) return 1;
+  int cycles = getenv("CAS_CYCLES") ? atoi(getenv("CAS_CYCLES")) : 1;
+  if (n < 1 || n > 100000 || cycles < 1 || cycles > 100) return 1;
   static cas_world wf, wp;
   char why[256];
   if (cas_world_init(&wf, model, CAS_TERRAIN_FLAT, 1, why, sizeof why) ||
@@ -477,6 +480,7 @@ static int model_error(const char *model) {
   mcp_rng_seed(&r, 11);
   cas_state_start(&wf, walker);
   int fall_only_plan = 0, fall_only_world = 0, k = 0;
+  double ahead = 0; /* signed: the planning model ahead of the world, along its heading */
   while (k < n) {
     mcp_features fw = {0};
     df.advance(df.ctx, walker, (int)mcp_rng_below(&r, CAS_N_ACTIONS), df.cycle, &fw);
@@ -485,12 +489,14 @@ static int model_error(const char *model) {
       continue;
     }
     if (walker->time < 1.5) continue; /* past the first steps */
-    int act = (int)mcp_rng_below(&r, CAS_N_ACTIONS);
     *a = *walker;
     *b = *walker;
     mcp_features fa = {0}, fb = {0};
-    df.advance(df.ctx, a, act, df.cycle, &fa);
-    dp.advance(dp.ctx, b, act, dp.cycle, &fb);
+    for (int c = 0; c < cycles && !fa.terminal && !fb.terminal; c++) {
+      int act = (int)mcp_rng_below(&r, CAS_N_ACTIONS);
+      df.advance(df.ctx, a, act, df.cycle, &fa);
+      dp.advance(dp.ctx, b, act, dp.cycle, &fb);
+    }
     fall_only_world += fa.terminal && !fb.terminal;
     fall_only_plan += fb.terminal && !fa.terminal;
     mcp_obs oa, ob;
@@ -500,13 +506,18 @@ static int model_error(const char *model) {
     double ex = ob.x - oa.x, ey = ob.y - oa.y;
     err[0][k] = hypot(ex, ey);
     err[1][k] = fabs(-s * ex + c * ey);
+    ahead += c * ex + s * ey;
     err[2][k] = fabs(ob.z - oa.z);
     err[3][k] = fabs(wrap(ob.yaw - oa.yaw));
     err[4][k] = hypot(ob.vx - oa.vx, ob.vy - oa.vy);
     err[5][k] = hypot(ob.roll - oa.roll, ob.pitch - oa.pitch);
     k++;
   }
-  printf("model-error: %s predicting %s, %d states, the next 0.3 s cycle\n", plan, model, n);
+  if (cycles == 1)
+    printf("model-error: %s predicting %s, %d states, the next 0.3 s cycle\n", plan, model, n);
+  else
+    printf("model-error: %s predicting %s, %d states, the next %d cycles (%.1f s)\n", plan, model,
+           n, cycles, 0.3 * cycles);
   for (int i = 0; i < 6; i++) {
     double sum = 0;
     for (int j = 0; j < n; j++) sum += err[i][j];
@@ -515,6 +526,7 @@ static int model_error(const char *model) {
            err[i][n - 1]);
     free(err[i]);
   }
+  if (cycles > 1) printf("  ahead, signed (m)  mean %.4f\n", ahead / n);
   printf("  falls: the world only %d, the planning model only %d\n", fall_only_world, fall_only_plan);
   free(walker);
   free(a);
