@@ -42,6 +42,14 @@
     rad, 0.047 / 0.076 m/s. No fall predicted that did not happen or back.
     Every action held 30 s within 2.1 % of its target, a random action
     each cycle upright on 20/20 seeds.
+    Over the next 15 cycles (a 4.5 s plan) it strays 22 mm sideways (the
+    rigid model 32 mm) but runs 11 cm ahead of the world (the rigid one
+    8 cm behind). Planning on it, the world on the full model, on the
+    weave course (MCDS, 4.5 s, 30 s budget, 100 paired trials, base seed
+    2027): 71/100 against the full model's 84/100 (discordant 25 / 12,
+    exact McNemar p = 0.047) and models/cassie-plan.xml's 50/100.
+    A narrow window: shin armature 0.015, or an impedance of 0.95 0.97
+    or 0.96 0.978, lets an action fall at this step.
   The rest of the file is models/cassie.xml as it is, including its notes:
 -->
 <!--
