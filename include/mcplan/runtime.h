@@ -220,6 +220,13 @@ typedef struct mcp_episode_cfg {
    * timing and budget: diagnoses (include/mcplan/held.h). NULL: none. */
   void (*on_plan)(void *user, int cycle, const void *state, int running, int chosen);
   void *plan_user;
+  /* A hand-over (in process; mcplan-run --hand-over): from decision cycle
+   * hand_cycle (>= 0) on, the in-process source plans with hand_to, a
+   * second planner initialized by the caller over the same domain, reset
+   * when it first plans (a fresh tree on the same state); the world, the
+   * view and the noise go on unchanged. NULL: the one planner throughout. */
+  mcp_planner *hand_to;
+  int hand_cycle;
 } mcp_episode_cfg;
 
 void mcp_episode_cfg_default(mcp_episode_cfg *cfg);

@@ -17,6 +17,8 @@
 typedef struct run_io {
   const mcp_domain *dom;
   const mcp_planner *planner;
+  const mcp_planner *hand_to; /* --hand-over: the planner from hand_cycle on */
+  int hand_cycle;
   FILE *trace, *trace_plan;
   mcp_svg_rec svg;
   mcp_svg_plans plans; /* each cycle's predicted path, for the picture */
@@ -28,9 +30,12 @@ static void on_cycle(void *user, int cycle, const mcp_obs *o, int action,
   run_io *io = user;
   if (io->trace) mcp_report_trace_row(io->trace, io->dom, cycle, o, action, st);
   if (!io->trace_plan && !io->want_plans) return;
-  /* What the planner intends, from the states its search holds. */
+  /* What the planner intends, from the states its search holds (the
+   * planner that planned this cycle). */
+  const mcp_planner *planner =
+      io->hand_to && cycle >= io->hand_cycle ? io->hand_to : io->planner;
   const void *states[MCP_MAX_PLAN + 1];
-  int n = mcp_planner_plan_states(io->planner, st->best_plan, st->best_len,
+  int n = mcp_planner_plan_states(planner, st->best_plan, st->best_len,
                                   states, MCP_MAX_PLAN + 1);
   if (io->trace_plan)
     mcp_report_plan_rows(io->trace_plan, io->dom, cycle, action, st, states, n);
@@ -62,7 +67,10 @@ static void usage(FILE *f) {
           "  --held-survival           each cycle, every action held for the horizon from the\n"
           "                            planner's root: which survive (--json: held_*; outside\n"
           "                            the budget, the run unchanged)\n"
-          "  --held-trace FILE         the same, and one CSV row a cycle into FILE\n",
+          "  --held-trace FILE         the same, and one CSV row a cycle into FILE\n"
+          "  --hand-over CYCLE:KIND    --planner plans cycles 0..CYCLE-1, then a second\n"
+          "                            planner of KIND (blind, uct, mcds or sampling; the\n"
+          "                            same flags and seed, a fresh tree) plans from CYCLE on\n",
           mcp_opts_usage());
 }
 
@@ -78,7 +86,33 @@ typedef struct own_opts {
   const char *save_terrain;
   int held;               /* --held-survival */
   const char *held_trace; /* --held-trace FILE (implies --held-survival) */
+  int hand_cycle;         /* --hand-over CYCLE:KIND; -1: none */
+  int hand_kind;
 } own_opts;
+
+/* --hand-over's value: CYCLE:KIND, a decision cycle >= 0 and a planner
+ * kind. MCP_OK, or MCP_ERR_ARG with the message. */
+static int parse_hand_over(const char *v, own_opts *own, char *err, size_t n) {
+  const char *colon = strchr(v, ':');
+  char num[32];
+  long c = -1;
+  int kind = MCP_ERR_ARG;
+  if (colon && (size_t)(colon - v) < sizeof num) {
+    memcpy(num, v, (size_t)(colon - v));
+    num[colon - v] = '\0';
+    if (mcp_opts_int(num, 0, 1000000, &c) == 0) kind = mcp_planner_parse(colon + 1);
+  }
+  if (c < 0 || kind < 0) {
+    snprintf(err, n,
+             "bad value '%.80s' for --hand-over: expected CYCLE:KIND, a decision cycle in "
+             "[0, 1000000] and blind, uct, mcds or sampling",
+             v);
+    return MCP_ERR_ARG;
+  }
+  own->hand_cycle = (int)c;
+  own->hand_kind = kind;
+  return MCP_OK;
+}
 
 static int own_flag(void *user, int argc, char **argv, int *i, char *err, size_t n) {
   own_opts *own = user;
@@ -87,11 +121,13 @@ static int own_flag(void *user, int argc, char **argv, int *i, char *err, size_t
     return 1;
   }
   int save = !strcmp(argv[*i], "--save-terrain");
-  if (!save && strcmp(argv[*i], "--held-trace")) return 0;
+  int hand = !strcmp(argv[*i], "--hand-over");
+  if (!save && !hand && strcmp(argv[*i], "--held-trace")) return 0;
   if (*i + 1 >= argc) {
     snprintf(err, n, "%s needs a value", argv[*i]);
     return MCP_ERR_ARG;
   }
+  if (hand) return parse_hand_over(argv[++*i], own, err, n) == MCP_OK ? 1 : MCP_ERR_ARG;
   if (save) {
     own->save_terrain = argv[++*i];
   } else {
@@ -107,10 +143,17 @@ int main(int argc, char **argv) {
   mcp_opts o;
   mcp_opts_default(&o);
   char err[512];
-  own_opts own = {NULL, 0, NULL};
+  own_opts own = {NULL, 0, NULL, -1, -1};
   if (mcp_opts_parse(&o, own_flag, &own, argc, argv, err, sizeof err)) {
     fprintf(stderr, "mcplan-run: %s\n", err);
     return 2;
+  }
+  /* --hand-over's planner: the flags as given with its kind, the preset
+   * applied to it as to a run of that kind (resolved below). */
+  static mcp_opts hand_o;
+  if (own.hand_kind >= 0) {
+    hand_o = o;
+    hand_o.planner.kind = (mcp_planner_kind)own.hand_kind;
   }
   if (o.help) {
     usage(stdout);
@@ -200,10 +243,34 @@ int main(int argc, char **argv) {
     mcp_world_free(world);
     return 2;
   }
+  /* --hand-over: the second planner, made here with the first, on the
+   * same domain, with the same flags (seed included: handed over at cycle
+   * 0 it runs as a run of its kind from the start). */
+  mcp_planner *p2 = NULL;
+  void *pbuf2 = NULL;
+  if (own.hand_kind >= 0) {
+    if (mcp_opts_resolve(&hand_o, dom, err, sizeof err)) {
+      fprintf(stderr, "mcplan-run: --hand-over: %s\n", err);
+      return 2;
+    }
+    size_t psize2 = mcp_planner_size(&hand_o.planner, dom);
+    pbuf2 = psize2 ? aligned_alloc(64, (psize2 + 63) / 64 * 64) : NULL;
+    p2 = pbuf2 ? mcp_planner_init(&hand_o.planner, dom, pbuf2, psize2, &perr) : NULL;
+    if (!p2) {
+      if (pbuf2 && perr != MCP_ERR_CONFIG)
+        snprintf(err, sizeof err, "planner: %s", mcp_strerror(perr));
+      else
+        mcp_opts_planner_why(&hand_o.planner, dom, err, sizeof err);
+      fprintf(stderr, "mcplan-run: --hand-over: %s\n", err);
+      return 2;
+    }
+  }
   run_io io;
   memset(&io, 0, sizeof io);
   io.dom = dom;
   io.planner = p;
+  io.hand_to = p2;
+  io.hand_cycle = own.hand_cycle;
   mcp_obs *samples = NULL;
   double(*plan_pts)[3] = NULL;
   int *plan_start = NULL;
@@ -213,6 +280,8 @@ int main(int argc, char **argv) {
   if (io.trace) mcp_report_trace_header(io.trace);
   if (io.trace_plan) mcp_report_plan_header(io.trace_plan);
   mcp_episode_cfg ecfg = o.episode;
+  ecfg.hand_to = p2;
+  ecfg.hand_cycle = own.hand_cycle;
   /* --held-survival: on the planner's domain (its model and map), from the
    * state it plans from, after each choice. */
   mcp_held *held = NULL;
@@ -284,6 +353,10 @@ int main(int argc, char **argv) {
   const char *pname = o.planner.kind == MCP_PLANNER_MCDS && o.planner.no_seed
                           ? "mcds-noseed"
                           : mcp_planner_name(o.planner.kind);
+  const char *hname = !p2 ? NULL
+                      : hand_o.planner.kind == MCP_PLANNER_MCDS && hand_o.planner.no_seed
+                          ? "mcds-noseed"
+                          : mcp_planner_name(hand_o.planner.kind);
   mcp_report_info info = {dom->name, pname,
                           action_name, mcp_world_terrain(world), o.world.terrain_seed,
                           o.seed, o.planner.horizon, o.planner.budget,
@@ -326,6 +399,10 @@ int main(int argc, char **argv) {
     printf(", \"state_kalman_gate\": %.17g, \"model_id_grid\": %d, \"model_id_params\": %u",
            vc->state_kalman_gate, vc->model_id_grid, vc->model_id_params);
     printf(", \"foot_fusion\": %d", vc->foot_fusion);
+    /* --hand-over: the cycle, both planners, and whether the run got there. */
+    if (p2)
+      printf(", \"hand_over\": {\"cycle\": %d, \"from\": \"%s\", \"to\": \"%s\", \"reached\": %d}",
+             own.hand_cycle, pname, hname, res.cycles > own.hand_cycle);
     if (held) {
       mcp_held_stats hs;
       mcp_held_stats_get(held, &hs);
@@ -368,6 +445,9 @@ int main(int argc, char **argv) {
     puts("}");
   } else {
     mcp_report_text(stdout, &info, &res);
+    if (p2)
+      printf("hand-over at cycle %d: %s to %s (%s)\n", own.hand_cycle, pname, hname,
+             res.cycles > own.hand_cycle ? "reached" : "not reached: the run ended before");
     if (held) {
       mcp_held_stats hs;
       mcp_held_stats_get(held, &hs);
@@ -382,6 +462,8 @@ int main(int argc, char **argv) {
   free(state);
   mcp_planner_stop(p);
   free(pbuf);
+  mcp_planner_stop(p2);
+  free(pbuf2);
   mcp_view_free(view);
   mcp_world_free(world);
   return 0;

@@ -29,7 +29,7 @@ int mcp_episode_begin(mcp_episode *ep, const mcp_episode_cfg *cfg,
   memset(ep, 0, sizeof *ep);
   ep->res.fell_at = -1.0;
   if (!cfg || !world || !state || !(cfg->duration > 0) || !(cfg->noise >= 0) ||
-      !isfinite(cfg->duration))
+      !isfinite(cfg->duration) || (cfg->hand_to && cfg->hand_cycle < 0))
     return MCP_ERR_ARG;
   const mcp_domain *d = mcp_world_domain(world);
   int action = cfg->first_action >= 0 ? cfg->first_action : d->default_action;
@@ -150,8 +150,14 @@ static int planner_ask(void *user, const mcp_episode *ep, const void *state,
                        int running) {
   mcp_episode_planner *s = user;
   s->next = running;
+  /* A hand-over: the second planner from its cycle on, fresh at the first. */
+  mcp_planner *p = s->p;
+  if (ep && ep->cfg.hand_to && ep->cycle >= ep->cfg.hand_cycle) {
+    p = ep->cfg.hand_to;
+    if (ep->cycle == ep->cfg.hand_cycle) mcp_planner_reset(p);
+  }
   double t0 = mcp_clock_monotonic_now(NULL);
-  int rc = mcp_planner_plan(s->p, state, running, &s->clock, &s->next, &s->st);
+  int rc = mcp_planner_plan(p, state, running, &s->clock, &s->next, &s->st);
   s->ms = 1e3 * (mcp_clock_monotonic_now(NULL) - t0);
   /* A diagnosis of the planner's state, after its clock stopped. */
   if (rc == MCP_OK && ep && ep->cfg.on_plan)
