@@ -129,7 +129,7 @@ $(BUILD)/mcplan-frames: $(BUILD)/obj/src/apps/mcplan-frames.o $(LIB_FRAMES) \
 # that the core building without MuJoCo and LCM is checked on every build.
 CASSIE_TESTS := $(filter $(BUILD)/tests/test_cassie_% $(BUILD)/tests/test_planner_threads \
                   $(BUILD)/tests/test_episode $(BUILD)/tests/test_world_terrain \
-                  $(BUILD)/tests/test_held,$(TESTS))
+                  $(BUILD)/tests/test_held $(BUILD)/tests/test_hand_over,$(TESTS))
 LCM_TESTS    := $(filter $(BUILD)/tests/test_lcm_% $(BUILD)/tests/test_noalloc \
                   $(BUILD)/tests/test_spy_plan,$(TESTS))
 FRAMES_TESTS := $(filter $(BUILD)/tests/test_frames,$(TESTS))

@@ -40,6 +40,17 @@ static void test_bad_values_say_the_range(void **st) {
        "--map-fusion needs --terrain-error-fresh: a map measured once has nothing to fuse"},
       {"--planner mcds --terrain-error 0.02 --map-fusion",
        "--map-fusion needs --terrain-error-fresh: a map measured once has nothing to fuse"},
+      /* --hand-over CYCLE:KIND (a cycle >= 0, a planner's name) */
+      {"--planner uct --hand-over abc",
+       "bad value 'abc' for --hand-over: expected CYCLE:KIND, a decision cycle in [0, 1000000] "
+       "and blind, uct, mcds or sampling"},
+      {"--planner uct --hand-over -1:mcds", "bad value '-1:mcds' for --hand-over: expected"},
+      {"--planner uct --hand-over 5:nope", "bad value '5:nope' for --hand-over: expected"},
+      {"--planner uct --hand-over 5:", "bad value '5:' for --hand-over: expected"},
+      {"--planner uct --hand-over", "--hand-over needs a value"},
+      /* the second planner's configuration is checked as the first's */
+      {"--planner blind --nodes 1 --hand-over 3:mcds",
+       "--hand-over: planner (mcds): --nodes 1: a tree needs at least 7"},
   };
   for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
     char cmd[512];
@@ -102,6 +113,56 @@ static void test_json_fields_and_determinism(void **st) {
   assert_string_not_equal(a, b);
 }
 
+/* The run's members from "success" up to the memory figures (wall times
+ * stripped): what two runs of the same planner on the same seeds share. */
+static void run_part(const char *args, char *part, size_t cap) {
+  char cmd[1024];
+  snprintf(cmd, sizeof cmd, "%s %s --json", cli_program("mcplan-run"), args);
+  assert_int_equal(cli_run(cmd, out, sizeof out), 0);
+  cli_strip_wall(out, out2, sizeof out2);
+  const char *a = strstr(out2, "\"success\""), *b = strstr(out2, ", \"buffer_bytes\"");
+  assert_non_null(a);
+  assert_non_null(b);
+  assert_true(b > a && (size_t)(b - a) < cap);
+  memcpy(part, a, (size_t)(b - a));
+  part[b - a] = '\0';
+}
+
+/* --hand-over: the JSON names the cycle and both planners; at cycle 0 the
+ * run is the second planner's from the start, past the last cycle the
+ * first planner's, midway neither. */
+static void test_hand_over(void **st) {
+  (void)st;
+  static char uct[8192], mcds[8192], h[8192];
+  const char *w = "--terrain gaps --terrain-seed 4 --seed 9 --duration 6 --budget 10";
+  char args[512];
+  snprintf(args, sizeof args, "--planner uct %s", w);
+  run_part(args, uct, sizeof uct);
+  snprintf(args, sizeof args, "--planner mcds %s", w);
+  run_part(args, mcds, sizeof mcds);
+  assert_string_not_equal(uct, mcds);
+  snprintf(args, sizeof args, "--planner uct %s --hand-over 0:mcds", w);
+  run_part(args, h, sizeof h);
+  assert_string_equal(h, mcds);
+  assert_non_null(
+      strstr(out, "\"hand_over\": {\"cycle\": 0, \"from\": \"uct\", \"to\": \"mcds\", \"reached\": 1}"));
+  assert_non_null(strstr(out, "\"planner\": \"uct\""));
+  /* 6 s: cycles 0..19; 20 is never planned. */
+  snprintf(args, sizeof args, "--planner uct %s --hand-over 20:mcds", w);
+  run_part(args, h, sizeof h);
+  assert_string_equal(h, uct);
+  assert_non_null(strstr(out, "\"reached\": 0}"));
+  snprintf(args, sizeof args, "--planner uct %s --hand-over 10:mcds", w);
+  run_part(args, h, sizeof h);
+  assert_string_not_equal(h, uct);
+  assert_string_not_equal(h, mcds);
+  /* The text report says it too. */
+  char cmd[1024];
+  snprintf(cmd, sizeof cmd, "%s --planner uct %s --hand-over 10:mcds", cli_program("mcplan-run"), w);
+  assert_int_equal(cli_run(cmd, out, sizeof out), 0);
+  assert_non_null(strstr(out, "hand-over at cycle 10: uct to mcds (reached)"));
+}
+
 static void test_trace_and_svg(void **st) {
   (void)st;
   char cmd[1024];
@@ -137,6 +198,7 @@ int main(void) {
       cmocka_unit_test(test_list_actions),
       cmocka_unit_test(test_json_fields_and_determinism),
       cmocka_unit_test(test_trace_and_svg),
+      cmocka_unit_test(test_hand_over),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
