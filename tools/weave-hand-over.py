@@ -1,0 +1,87 @@
+#!/usr/bin/env python3
+"""The hand-over test's tables (docs/cassie-weave.md section 9) from
+docs/figures/weave-hand-over.csv (tools/weave-hand-over.sh): per offset
+(hand-over at C - offset, C the first cycle of UCT's final no-survivor
+streak), how many of the failed UCT runs MCDS rescues and how many a fresh
+UCT does (Wilson 95 % intervals), paired by layout (exact two-sided
+McNemar test on the discordant layouts), and every run.
+
+    python3 tools/weave-hand-over.py [CSV]
+"""
+import csv
+import math
+import sys
+
+
+def wilson(k, n, z=1.959963984540054):
+    if n == 0:
+        return (0.0, 1.0)
+    p = k / n
+    d = 1 + z * z / n
+    c = (p + z * z / (2 * n)) / d
+    h = z * math.sqrt(p * (1 - p) / n + z * z / (4 * n * n)) / d
+    return (max(0.0, c - h), min(1.0, c + h))
+
+
+def mcnemar(b, c):
+    """Exact two-sided McNemar: the binomial test of b against b + c."""
+    n = b + c
+    if n == 0:
+        return 1.0
+    k = min(b, c)
+    p = sum(math.comb(n, i) for i in range(k + 1)) / 2 ** n
+    return min(1.0, 2 * p)
+
+
+def pct(k, n):
+    lo, hi = wilson(k, n)
+    return f"{k}/{n} ({100 * lo:.0f}-{100 * hi:.0f} %)"
+
+
+def main():
+    path = sys.argv[1] if len(sys.argv) > 1 else "docs/figures/weave-hand-over.csv"
+    rows = list(csv.DictReader(open(path)))
+    reruns = [r for r in rows if r["offset"] == "-"]
+    hand = [r for r in rows if r["offset"] != "-"]
+    print(f"UCT reruns: {len(reruns)}, matching their row: "
+          f"{sum(r['match'] == '1' for r in reruns)}")
+    print()
+    by = {}
+    for r in hand:
+        by.setdefault(int(r["offset"]), {}).setdefault(r["layout"], {})[r["to_planner"]] = r
+    print("| hand-over at | layouts | MCDS rescues | fresh UCT rescues | MCDS only / UCT only | exact McNemar p |")
+    print("| --- | --- | --- | --- | --- | --- |")
+    for off in sorted(by, reverse=True):
+        pairs = [v for v in by[off].values() if "mcds" in v and "uct" in v]
+        n = len(pairs)
+        m = sum(v["mcds"]["success"] == "1" for v in pairs)
+        u = sum(v["uct"]["success"] == "1" for v in pairs)
+        b = sum(v["mcds"]["success"] == "1" and v["uct"]["success"] == "0" for v in pairs)
+        c = sum(v["mcds"]["success"] == "0" and v["uct"]["success"] == "1" for v in pairs)
+        name = "C" if off == 0 else f"C-{off}"
+        print(f"| {name} | {n} | {pct(m, n)} | {pct(u, n)} | {b} / {c} | {mcnemar(b, c):.3g} |")
+    print()
+    # Pooled over the offsets: a layout rescued at some offset.
+    lay = {}
+    for r in hand:
+        lay.setdefault(r["layout"], {}).setdefault(r["to_planner"], []).append(
+            (int(r["offset"]), r["success"] == "1"))
+    print("| layout | C | MCDS at C-10 / C-6 / C-3 / C | fresh UCT at C-10 / C-6 / C-3 / C |")
+    print("| --- | --- | --- | --- |")
+    cs = {r["layout"]: r["C"] for r in rows}
+    for L in sorted(lay, key=int):
+        def cells(to):
+            d = dict(lay[L].get(to, []))
+            return " / ".join("-" if o not in d else ("walks" if d[o] else "fails")
+                              for o in (10, 6, 3, 0))
+        print(f"| {L} | {cs[L]} | {cells('mcds')} | {cells('uct')} |")
+    print()
+    print("Every run (distance m, cause, cycles):")
+    for r in rows:
+        print(f"  layout {r['layout']:>2} C {r['C']:>2} offset {r['offset']:>2} to {r['to_planner']:>4}: "
+              f"success {r['success']} {float(r['distance']):6.2f} m {r['cause']:8} {r['cycles']}"
+              + (f" match {r['match']}" if r["offset"] == "-" else ""))
+
+
+if __name__ == "__main__":
+    main()
