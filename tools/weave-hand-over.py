@@ -52,6 +52,8 @@ def main():
     print("| hand-over at | layouts | MCDS rescues | fresh UCT rescues | MCDS only / UCT only | exact McNemar p |")
     print("| --- | --- | --- | --- | --- | --- |")
     for off in sorted(by, reverse=True):
+        if not by[off]:
+            continue
         pairs = [v for v in by[off].values() if "mcds" in v and "uct" in v]
         n = len(pairs)
         m = sum(v["mcds"]["success"] == "1" for v in pairs)
@@ -66,15 +68,32 @@ def main():
     for r in hand:
         lay.setdefault(r["layout"], {}).setdefault(r["to_planner"], []).append(
             (int(r["offset"]), r["success"] == "1"))
-    print("| layout | C | MCDS at C-10 / C-6 / C-3 / C | fresh UCT at C-10 / C-6 / C-3 / C |")
+    offs = sorted(by, reverse=True)
+    names = " / ".join("C" if o == 0 else f"C-{o}" for o in offs)
+    print(f"| layout | C | MCDS at {names} | fresh UCT at {names} |")
     print("| --- | --- | --- | --- |")
     cs = {r["layout"]: r["C"] for r in rows}
     for L in sorted(lay, key=int):
         def cells(to):
             d = dict(lay[L].get(to, []))
             return " / ".join("-" if o not in d else ("walks" if d[o] else "fails")
-                              for o in (10, 6, 3, 0))
+                              for o in offs)
         print(f"| {L} | {cs[L]} | {cells('mcds')} | {cells('uct')} |")
+    print()
+    # By layout: rescued at some offset, MCDS against the fresh UCT (the
+    # offsets of a layout are not independent draws, so one pair a layout).
+    b = sum(any(ok for _, ok in v.get("mcds", [])) and not any(ok for _, ok in v.get("uct", []))
+            for v in lay.values())
+    c = sum(not any(ok for _, ok in v.get("mcds", [])) and any(ok for _, ok in v.get("uct", []))
+            for v in lay.values())
+    print(f"Layouts rescued at some offset: by MCDS only {b}, by the fresh UCT only {c} "
+          f"(exact McNemar p = {mcnemar(b, c):.3g}); of {len(lay)} layouts.")
+    # Pooled over offsets, runs as units (not independent: the same layouts).
+    pm = sum(r["success"] == "1" for r in hand if r["to_planner"] == "mcds")
+    nm = sum(r["to_planner"] == "mcds" for r in hand)
+    pu = sum(r["success"] == "1" for r in hand if r["to_planner"] == "uct")
+    nu = sum(r["to_planner"] == "uct" for r in hand)
+    print(f"All hand-overs: MCDS {pct(pm, nm)}, fresh UCT {pct(pu, nu)}.")
     print()
     print("Every run (distance m, cause, cycles):")
     for r in rows:

@@ -15,7 +15,8 @@
 #   docs/figures/weave-hand-over.csv   one row a run: layout (the trial),
 #       terrain_seed, seed, C, offset (hand-over at C - offset; "-" for the
 #       rerun), hand_cycle, to_planner, success, distance, cause, fell_at,
-#       cycles, match (the rerun's; blank for hand-overs)
+#       (s; blank: it did not fall), cycles, match (the rerun's; blank for
+#       hand-overs)
 # Resumable: runs already in the output are skipped. One run at a time, at
 # nice $HAND_NICE. The offsets in $HAND_OFFSETS order, every layout at an
 # offset before the next offset (so a stopped run has whole offsets).
@@ -101,8 +102,9 @@ if off == "-":
 else:
     h = d["hand_over"]
     assert h["cycle"] == int(hc) and h["from"] == "uct" and h["to"] == to and h["reached"] == 1, h
+fell = "" if d["fell_at"] is None else repr(d["fell_at"])  # blank: did not fall
 row = [layout, ts, seed, C, off, hc, to, ok, repr(d["distance"]), d["terminal_cause"],
-       d["fell_at"], d["cycles"], match]
+       fell, d["cycles"], match]
 with open(out, "a") as f:
     f.write(",".join(str(v) for v in row) + "\n")
 print(f"layout {layout} C {C} offset {off} to {to}: success {ok} ({d['terminal_cause']}), "
