@@ -88,12 +88,28 @@ def main():
             for v in lay.values())
     print(f"Layouts rescued at some offset: by MCDS only {b}, by the fresh UCT only {c} "
           f"(exact McNemar p = {mcnemar(b, c):.3g}); of {len(lay)} layouts.")
+    # Every (layout, offset) as a pair: MCDS and the fresh UCT from the same
+    # state (states of one layout are not independent draws: a rough pool).
+    pairs = [v for o in by for v in by[o].values() if "mcds" in v and "uct" in v]
+    b = sum(v["mcds"]["success"] == "1" and v["uct"]["success"] == "0" for v in pairs)
+    c = sum(v["mcds"]["success"] == "0" and v["uct"]["success"] == "1" for v in pairs)
+    print(f"Every state a pair ({len(pairs)}): MCDS only {b}, fresh UCT only {c} "
+          f"(exact McNemar p = {mcnemar(b, c):.3g}).")
     # Pooled over offsets, runs as units (not independent: the same layouts).
     pm = sum(r["success"] == "1" for r in hand if r["to_planner"] == "mcds")
     nm = sum(r["to_planner"] == "mcds" for r in hand)
     pu = sum(r["success"] == "1" for r in hand if r["to_planner"] == "uct")
     nu = sum(r["to_planner"] == "uct" for r in hand)
     print(f"All hand-overs: MCDS {pct(pm, nm)}, fresh UCT {pct(pu, nu)}.")
+    # The failures after a hand-over: where they end against UCT's own run.
+    ref = {r["layout"]: int(r["cycles"]) for r in reruns}
+    for to in ("mcds", "uct"):
+        d = [int(r["cycles"]) - ref[r["layout"]] for r in hand
+             if r["to_planner"] == to and r["success"] == "0" and r["layout"] in ref]
+        if d:
+            print(f"Failed hand-overs to {to}: {len(d)}, ending {min(d):+d} to {max(d):+d} cycles "
+                  f"from UCT's own end (mean {sum(d) / len(d):+.1f}); causes: "
+                  + ", ".join(sorted({r['cause'] for r in hand if r['to_planner'] == to and r['success'] == '0'})))
     print()
     print("Every run (distance m, cause, cycles):")
     for r in rows:
