@@ -10,6 +10,7 @@ McNemar test on the discordant layouts), and every run.
 """
 import csv
 import math
+import os
 import sys
 
 
@@ -43,6 +44,13 @@ def main():
     rows = list(csv.DictReader(open(path)))
     reruns = [r for r in rows if r["offset"] == "-"]
     hand = [r for r in rows if r["offset"] != "-"]
+    # The offsets pooled below (HAND_POOL="0 3 6 10": the planned four;
+    # default every offset in the file); the per-offset table has all.
+    pool = os.environ.get("HAND_POOL")
+    if pool:
+        keep = set(pool.split())
+    else:
+        keep = {r["offset"] for r in hand}
     print(f"UCT reruns: {len(reruns)}, matching their row: "
           f"{sum(r['match'] == '1' for r in reruns)}")
     print()
@@ -64,8 +72,11 @@ def main():
         print(f"| {name} | {n} | {pct(m, n)} | {pct(u, n)} | {b} / {c} | {mcnemar(b, c):.3g} |")
     print()
     # Pooled over the offsets: a layout rescued at some offset.
+    print(f"Pooled over offsets {' '.join(sorted(keep, key=int))}:")
     lay = {}
     for r in hand:
+        if r["offset"] not in keep:
+            continue
         lay.setdefault(r["layout"], {}).setdefault(r["to_planner"], []).append(
             (int(r["offset"]), r["success"] == "1"))
     offs = sorted(by, reverse=True)
@@ -90,16 +101,17 @@ def main():
           f"(exact McNemar p = {mcnemar(b, c):.3g}); of {len(lay)} layouts.")
     # Every (layout, offset) as a pair: MCDS and the fresh UCT from the same
     # state (states of one layout are not independent draws: a rough pool).
-    pairs = [v for o in by for v in by[o].values() if "mcds" in v and "uct" in v]
+    pairs = [v for o in by if str(o) in keep for v in by[o].values() if "mcds" in v and "uct" in v]
     b = sum(v["mcds"]["success"] == "1" and v["uct"]["success"] == "0" for v in pairs)
     c = sum(v["mcds"]["success"] == "0" and v["uct"]["success"] == "1" for v in pairs)
     print(f"Every state a pair ({len(pairs)}): MCDS only {b}, fresh UCT only {c} "
           f"(exact McNemar p = {mcnemar(b, c):.3g}).")
     # Pooled over offsets, runs as units (not independent: the same layouts).
-    pm = sum(r["success"] == "1" for r in hand if r["to_planner"] == "mcds")
-    nm = sum(r["to_planner"] == "mcds" for r in hand)
-    pu = sum(r["success"] == "1" for r in hand if r["to_planner"] == "uct")
-    nu = sum(r["to_planner"] == "uct" for r in hand)
+    ph = [r for r in hand if r["offset"] in keep]
+    pm = sum(r["success"] == "1" for r in ph if r["to_planner"] == "mcds")
+    nm = sum(r["to_planner"] == "mcds" for r in ph)
+    pu = sum(r["success"] == "1" for r in ph if r["to_planner"] == "uct")
+    nu = sum(r["to_planner"] == "uct" for r in ph)
     print(f"All hand-overs: MCDS {pct(pm, nm)}, fresh UCT {pct(pu, nu)}.")
     # The failures after a hand-over: where they end against UCT's own run.
     ref = {r["layout"]: int(r["cycles"]) for r in reruns}
