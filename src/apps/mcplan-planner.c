@@ -25,7 +25,7 @@ static void usage(FILE *f) {
           "The planner's model of the world is built from the world flags and\n"
           "rebuilt when the world announces another terrain. With the\n"
           "estimator's flags (--contact-base, --leg-velocity, --state-kalman,\n"
-          "--state-filter, --ground-fix, --map-fusion, --edge-margin,\n"
+          "--state-filter, --ground-fix, --map-fusion, --edge-margin, --margin-shrink,\n"
           "--model-id; --preset robot) it estimates from each report and map as\n"
           "mcplan-run does in process; the error flags (--state-error-*,\n"
           "--terrain-error[-fresh], --model-error) or --est-* tell it the\n"
