@@ -435,9 +435,10 @@ static void test_results_columns(void **st) {
   assert_true(mcp_exp_row_format(&r, line, sizeof line) > 0);
   /* K 0, tau 0, the paper's preset, no error, a success: no cause; no
    * state estimator, no identification (version 6), no gate, no grid
-   * (version 7), no foot fusion (version 8). */
+   * (version 7), no foot fusion (version 8), no shrinking margin (version
+   * 9). */
   assert_non_null(strstr(
-      line, ",2.5,hazard,1,0,0,paper,0,0,0,0,0,,0,0,0,0,0.1,none,0,0,0,0,0,0,0,0,0,0,0,1.5,4.5\n"));
+      line, ",2.5,hazard,1,0,0,paper,0,0,0,0,0,,0,0,0,0,0.1,none,0,0,0,0,0,0,0,0,0,0,0,0,1.5,4.5\n"));
   mcp_exp_row b;
   assert_int_equal(mcp_exp_row_parse(line, &b, why, sizeof why), 0);
   assert_int_equal(b.cfg.dgen, MCP_DGEN_HAZARD);
