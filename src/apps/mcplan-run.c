@@ -249,19 +249,29 @@ int main(int argc, char **argv) {
   mcp_planner *p2 = NULL;
   void *pbuf2 = NULL;
   if (own.hand_kind >= 0) {
-    if (mcp_opts_resolve(&hand_o, dom, err, sizeof err)) {
-      fprintf(stderr, "mcplan-run: --hand-over: %s\n", err);
-      return 2;
+    int bad = mcp_opts_resolve(&hand_o, dom, err, sizeof err) != MCP_OK;
+    if (!bad) {
+      size_t psize2 = mcp_planner_size(&hand_o.planner, dom);
+      pbuf2 = psize2 ? mcp_buf_alloc(psize2) : NULL;
+      p2 = pbuf2 ? mcp_planner_init(&hand_o.planner, dom, pbuf2, psize2, &perr) : NULL;
+      if (!p2) {
+        bad = 1;
+        if (pbuf2 && perr != MCP_ERR_CONFIG)
+          snprintf(err, sizeof err, "planner: %s", mcp_strerror(perr));
+        else
+          mcp_opts_planner_why(&hand_o.planner, dom, err, sizeof err);
+      }
     }
-    size_t psize2 = mcp_planner_size(&hand_o.planner, dom);
-    pbuf2 = psize2 ? mcp_buf_alloc(psize2) : NULL;
-    p2 = pbuf2 ? mcp_planner_init(&hand_o.planner, dom, pbuf2, psize2, &perr) : NULL;
-    if (!p2) {
-      if (pbuf2 && perr != MCP_ERR_CONFIG)
-        snprintf(err, sizeof err, "planner: %s", mcp_strerror(perr));
-      else
-        mcp_opts_planner_why(&hand_o.planner, dom, err, sizeof err);
+    if (bad) {
+      /* Refused: everything made so far released (a leak checker counts
+       * an error path too). */
       fprintf(stderr, "mcplan-run: --hand-over: %s\n", err);
+      free(pbuf2);
+      mcp_planner_stop(p);
+      free(pbuf);
+      free(state);
+      mcp_view_free(view);
+      mcp_world_free(world);
       return 2;
     }
   }
