@@ -117,6 +117,21 @@ static int rows_equal(const mcp_exp_row *a, const mcp_exp_row *b) {
 /* A row of this version as version v wrote it: the columns each version
  * added dropped (written out here from the file history, apart from the
  * code's table, so the two check each other). */
+/* The summary CSV (header and one line) of a summary of configuration c
+ * (malloc'd, *len bytes): its last columns are each version's own. */
+static char *summary_csv_of(const mcp_exp_config *c, size_t *len) {
+  mcp_exp_summary sm;
+  memset(&sm, 0, sizeof sm);
+  sm.cfg = *c;
+  char *buf = NULL;
+  *len = 0;
+  FILE *mf = open_memstream(&buf, len);
+  assert_non_null(mf);
+  mcp_exp_summary_csv(mf, &sm, 1);
+  fclose(mf);
+  return buf;
+}
+
 static void as_version(const char *line, int v, char *out, size_t n) {
   static const int added[MCP_EXP_COLUMNS] = {1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1,
                                              1, 1, 2, 2, 3, 4, 5, 5, 5, 5, 5, 5, 5, 5, 5, 5, 5,
@@ -915,15 +930,8 @@ static void test_variants_and_old_files(void **st) {
     mcp_exp_config_errors(&ff0.cfg, lab, sizeof lab);
     assert_null(strstr(lab, "ffuse"));
     /* The summary CSV's last column. */
-    mcp_exp_summary sm;
-    memset(&sm, 0, sizeof sm);
-    sm.cfg = ff.cfg;
-    char *buf = NULL;
-    size_t blen = 0;
-    FILE *mf = open_memstream(&buf, &blen);
-    assert_non_null(mf);
-    mcp_exp_summary_csv(mf, &sm, 1);
-    fclose(mf);
+    size_t blen;
+    char *buf = summary_csv_of(&ff.cfg, &blen);
     assert_non_null(strstr(buf, ",model_id_params,foot_fusion,margin_shrink\n"));
     assert_int_equal(buf[blen - 1], '\n');
     assert_true(blen >= 5 && !strcmp(buf + blen - 5, ",1,0\n"));
@@ -982,15 +990,8 @@ static void test_variants_and_old_files(void **st) {
     mcp_exp_config_errors(&ms0.cfg, lab, sizeof lab);
     assert_null(strstr(lab, "shrink"));
     /* The summary CSV's last column. */
-    mcp_exp_summary sm;
-    memset(&sm, 0, sizeof sm);
-    sm.cfg = ms.cfg;
-    char *buf = NULL;
-    size_t blen = 0;
-    FILE *mf = open_memstream(&buf, &blen);
-    assert_non_null(mf);
-    mcp_exp_summary_csv(mf, &sm, 1);
-    fclose(mf);
+    size_t blen;
+    char *buf = summary_csv_of(&ms.cfg, &blen);
     assert_true(blen >= 5 && !strcmp(buf + blen - 5, ",0,1\n"));
     free(buf);
     /* A shrinking margin without fusion, without a margin, or on the

@@ -22,28 +22,12 @@
 #include "support/alloc.h"
 #include "support/toy.h"
 
-#define MAX_CYC 128
-
-typedef struct record {
-  int n;
-  int action[MAX_CYC];
-  mcp_cycle_stats st[MAX_CYC];
-  double x[MAX_CYC];
-} record;
-
-static void on_cycle(void *user, int cycle, const mcp_obs *o, int action,
-                     const mcp_cycle_stats *st) {
-  record *r = user;
-  if (cycle >= MAX_CYC) return;
-  r->action[cycle] = action;
-  r->st[cycle] = *st;
-  r->x[cycle] = o->x;
-  r->n = cycle + 1;
-}
+/* A run's cycles: toy_record (tests/support/toy.h). */
+enum { MAX_CYC = TOY_MAX_CYC };
 
 typedef struct run {
   mcp_episode_result res;
-  record rec;
+  toy_record rec;
   size_t allocs;
 } run;
 
@@ -90,7 +74,7 @@ static void episode(run *out, const char *domain, const char *terrain, uint64_t 
   if (v) {
     assert_int_equal(how, BY_CFG);
     test_alloc_counts t0 = test_alloc_get();
-    assert_int_equal(mcp_view_episode(&ec, v, p1, state, on_cycle, NULL, &out->rec, &out->res),
+    assert_int_equal(mcp_view_episode(&ec, v, p1, state, toy_record_cycle, NULL, &out->rec, &out->res),
                      MCP_OK);
     out->allocs = test_alloc_since(t0); /* the episode's wall-time buffer: 1 */
   } else {
@@ -99,7 +83,7 @@ static void episode(run *out, const char *domain, const char *terrain, uint64_t 
     mcp_episode_planner ps1, ps2;
     test_alloc_counts t0 = test_alloc_get();
     assert_int_equal(
-        mcp_episode_begin(&ep, &ec, w, state, wall, MAX_CYC, on_cycle, NULL, &out->rec),
+        mcp_episode_begin(&ep, &ec, w, state, wall, MAX_CYC, toy_record_cycle, NULL, &out->rec),
         MCP_OK);
     mcp_planner_reset(p1);
     mcp_action_source src1 = mcp_episode_planner_source(&ps1, p1);

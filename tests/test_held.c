@@ -105,24 +105,8 @@ static void test_refuses_bad_input(void **st) {
 
 /* ---- episodes ---- */
 
-/* What a run did, cycle by cycle, for comparing runs. */
-enum { MAX_CYC = 128 };
-typedef struct record {
-  int n;
-  int action[MAX_CYC];
-  mcp_cycle_stats st[MAX_CYC];
-  double x[MAX_CYC];
-} record;
-
-static void on_cycle(void *user, int cycle, const mcp_obs *o, int action,
-                     const mcp_cycle_stats *st) {
-  record *r = user;
-  if (cycle >= MAX_CYC) return;
-  r->action[cycle] = action;
-  r->st[cycle] = *st;
-  r->x[cycle] = o->x;
-  r->n = cycle + 1;
-}
+/* A run's cycles: toy_record (tests/support/toy.h). */
+enum { MAX_CYC = TOY_MAX_CYC };
 
 /* The hook in the test: the diagnosis, then checks against the planner
  * and an independent replay on another world. */
@@ -171,7 +155,7 @@ static void probe_on_plan(void *user, int cycle, const void *state, int running,
 
 typedef struct run {
   mcp_episode_result res;
-  record rec;
+  toy_record rec;
   mcp_held_stats hs;
   probe pr;
   size_t allocs;
@@ -222,7 +206,7 @@ static void episode(run *out, const char *domain, const char *terrain, uint64_t 
   }
   if (v) {
     test_alloc_counts t0 = test_alloc_get();
-    assert_int_equal(mcp_view_episode(&ec, v, p, state, on_cycle, NULL, &out->rec, &out->res),
+    assert_int_equal(mcp_view_episode(&ec, v, p, state, toy_record_cycle, NULL, &out->rec, &out->res),
                      MCP_OK);
     out->allocs = test_alloc_since(t0); /* the episode's wall-time buffer: 1 */
   } else {
@@ -231,7 +215,7 @@ static void episode(run *out, const char *domain, const char *terrain, uint64_t 
     mcp_episode_planner ps;
     test_alloc_counts t0 = test_alloc_get();
     assert_int_equal(
-        mcp_episode_begin(&ep, &ec, w, state, wall, MAX_CYC, on_cycle, NULL, &out->rec),
+        mcp_episode_begin(&ep, &ec, w, state, wall, MAX_CYC, toy_record_cycle, NULL, &out->rec),
         MCP_OK);
     mcp_planner_reset(p);
     mcp_action_source src = mcp_episode_planner_source(&ps, p);

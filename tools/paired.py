@@ -29,6 +29,17 @@ def mcnemar(b, c):
     return min(1.0, 2.0 * tail)
 
 
+def wilson(k, n, z=1.959963984540054):
+    """Wilson 95 % interval of k successes in n, as fractions in [0, 1]."""
+    if n == 0:
+        return (0.0, 1.0)
+    p = k / n
+    d = 1 + z * z / n
+    c = (p + z * z / (2 * n)) / d
+    h = z * math.sqrt(p * (1 - p) / n + z * z / (4 * n * n)) / d
+    return (max(0.0, c - h), min(1.0, c + h))
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("results")

@@ -9,29 +9,11 @@ McNemar test on the discordant layouts), and every run.
     python3 tools/weave-hand-over.py [CSV]
 """
 import csv
-import math
 import os
 import sys
 
-
-def wilson(k, n, z=1.959963984540054):
-    if n == 0:
-        return (0.0, 1.0)
-    p = k / n
-    d = 1 + z * z / n
-    c = (p + z * z / (2 * n)) / d
-    h = z * math.sqrt(p * (1 - p) / n + z * z / (4 * n * n)) / d
-    return (max(0.0, c - h), min(1.0, c + h))
-
-
-def mcnemar(b, c):
-    """Exact two-sided McNemar: the binomial test of b against b + c."""
-    n = b + c
-    if n == 0:
-        return 1.0
-    k = min(b, c)
-    p = sum(math.comb(n, i) for i in range(k + 1)) / 2 ** n
-    return min(1.0, 2 * p)
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from paired import mcnemar, wilson  # noqa: E402
 
 
 def pct(k, n):

@@ -90,6 +90,22 @@ typedef struct own_opts {
   int hand_kind;
 } own_opts;
 
+/* A planner of `pc` in a buffer of its own (*buf, to free after stopping
+ * it); NULL with the reason in err: the planner's error code, or, for a
+ * configuration it refuses, the flag and the bound (mcp_opts_planner_why).
+ * Both planners of a run are made here (--planner, --hand-over's). */
+static mcp_planner *planner_make(const mcp_planner_cfg *pc, const mcp_domain *dom, void **buf,
+                                 char *err, size_t n) {
+  size_t size = mcp_planner_size(pc, dom);
+  *buf = size ? mcp_buf_alloc(size) : NULL;
+  int perr = 0;
+  mcp_planner *p = *buf ? mcp_planner_init(pc, dom, *buf, size, &perr) : NULL;
+  if (p) return p;
+  if (perr && perr != MCP_ERR_CONFIG) snprintf(err, n, "planner: %s", mcp_strerror(perr));
+  else mcp_opts_planner_why(pc, dom, err, n);
+  return NULL;
+}
+
 /* --hand-over's value: CYCLE:KIND, a decision cycle >= 0 and a planner
  * kind. MCP_OK, or MCP_ERR_ARG with the message. */
 static int parse_hand_over(const char *v, own_opts *own, char *err, size_t n) {
@@ -225,21 +241,16 @@ int main(int argc, char **argv) {
     mcp_world_free(world);
     return 2;
   }
-  size_t psize = mcp_planner_size(&o.planner, dom);
-  void *pbuf = psize ? mcp_buf_alloc(psize) : NULL;
+  void *pbuf = NULL;
   void *state = mcp_buf_state(dom);
-  int perr = 0;
-  mcp_planner *p = pbuf ? mcp_planner_init(&o.planner, dom, pbuf, psize, &perr) : NULL;
+  mcp_planner *p = planner_make(&o.planner, dom, &pbuf, err, sizeof err);
   if (!p || !state) {
-    if (p || (perr && perr != MCP_ERR_CONFIG)) {
-      fprintf(stderr, "mcplan-run: planner: %s\n", mcp_strerror(p ? MCP_ERR_SIZE : perr));
-    } else {
-      mcp_opts_planner_why(&o.planner, dom, err, sizeof err);
-      fprintf(stderr, "mcplan-run: %s\n", err);
-    }
+    if (p) snprintf(err, sizeof err, "planner: %s", mcp_strerror(MCP_ERR_SIZE));
+    fprintf(stderr, "mcplan-run: %s\n", err);
     mcp_planner_stop(p);
     free(pbuf);
     free(state);
+    mcp_view_free(view);
     mcp_world_free(world);
     return 2;
   }
@@ -249,20 +260,9 @@ int main(int argc, char **argv) {
   mcp_planner *p2 = NULL;
   void *pbuf2 = NULL;
   if (own.hand_kind >= 0) {
-    int bad = mcp_opts_resolve(&hand_o, dom, err, sizeof err) != MCP_OK;
-    if (!bad) {
-      size_t psize2 = mcp_planner_size(&hand_o.planner, dom);
-      pbuf2 = psize2 ? mcp_buf_alloc(psize2) : NULL;
-      p2 = pbuf2 ? mcp_planner_init(&hand_o.planner, dom, pbuf2, psize2, &perr) : NULL;
-      if (!p2) {
-        bad = 1;
-        if (pbuf2 && perr != MCP_ERR_CONFIG)
-          snprintf(err, sizeof err, "planner: %s", mcp_strerror(perr));
-        else
-          mcp_opts_planner_why(&hand_o.planner, dom, err, sizeof err);
-      }
-    }
-    if (bad) {
+    if (mcp_opts_resolve(&hand_o, dom, err, sizeof err) == MCP_OK)
+      p2 = planner_make(&hand_o.planner, dom, &pbuf2, err, sizeof err);
+    if (!p2) {
       /* Refused: everything made so far released (a leak checker counts
        * an error path too). */
       fprintf(stderr, "mcplan-run: --hand-over: %s\n", err);

@@ -202,6 +202,16 @@ void toy_planner_free(mcp_planner *p) {
   free(p);
 }
 
+void toy_record_cycle(void *user, int cycle, const mcp_obs *o, int action,
+                      const mcp_cycle_stats *st) {
+  toy_record *r = user;
+  if (cycle >= TOY_MAX_CYC) return;
+  r->action[cycle] = action;
+  r->st[cycle] = *st;
+  r->x[cycle] = o->x;
+  r->n = cycle + 1;
+}
+
 int toy_stats_equal(const mcp_cycle_stats *x, const mcp_cycle_stats *y) {
   if (x->sim_seconds != y->sim_seconds || x->rollouts != y->rollouts ||
       x->nodes_used != y->nodes_used || x->nodes_free != y->nodes_free ||

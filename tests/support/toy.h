@@ -109,6 +109,19 @@ mcp_episode_cfg toy_episode_cfg(double duration, double noise, uint64_t noise_se
 
 /* The same stats, field by field (wall time aside). */
 int toy_stats_equal(const mcp_cycle_stats *x, const mcp_cycle_stats *y);
+
+/* What an episode did, cycle by cycle (the first TOY_MAX_CYC cycles), for
+ * comparing runs: toy_record_cycle is an mcp_episode on_cycle callback
+ * whose user pointer is the record. */
+enum { TOY_MAX_CYC = 128 };
+typedef struct toy_record {
+  int n;
+  int action[TOY_MAX_CYC];
+  mcp_cycle_stats st[TOY_MAX_CYC];
+  double x[TOY_MAX_CYC];
+} toy_record;
+void toy_record_cycle(void *user, int cycle, const mcp_obs *o, int action,
+                      const mcp_cycle_stats *st);
 /* One lockstep cycle: each of the n planners (the same configuration at
  * different thread counts) plans from `state` with `exec` running. 0 when
  * every one chose the same action with the same stats (the first's in
